@@ -1,0 +1,170 @@
+#include "Cli.h"
+
+#include "controllers/Controller.h"
+
+#include <boost/program_options.hpp>
+
+#include <fstream>
+#include <map>
+#include <sstream>
+
+namespace po = boost::program_options;
+
+namespace vrths {
+
+const std::vector<std::pair<std::string, std::string>>& commands() {
+    static const std::vector<std::pair<std::string, std::string>> list{
+        {"chirp", "run the 0.1-5 Hz chirp tracking test on the table (timeseries.csv, metrics.json, config.ini)"},
+        {"config", "print the effective configuration as INI (every key, value and unit)"},
+        {"controllers", "list the registered table controllers"},
+        {"help", "show this help"},
+    };
+    return list;
+}
+
+namespace {
+
+bool isCommand(const std::string& name) {
+    for (const auto& c : commands())
+        if (c.first == name) return true;
+    return false;
+}
+
+std::string commandList() {
+    std::string s;
+    for (const auto& c : commands()) s += (s.empty() ? "" : ", ") + c.first;
+    return s;
+}
+
+std::string optionHelp(const ParamSpec& s) {
+    std::string h = s.help + " [" + s.unit + "]";
+    if (!s.choices.empty()) {
+        h += " (";
+        for (size_t i = 0; i < s.choices.size(); ++i) h += (i ? "|" : "") + s.choices[i];
+        h += ")";
+    }
+    return h + " = " + s.defaultValue;
+}
+
+/// Options of the parameter registry, one group per section.
+std::vector<po::options_description> parameterGroups() {
+    std::map<std::string, size_t> index;
+    std::vector<po::options_description> groups;
+    for (const auto& s : parameterSpecs()) {
+        const auto dot = s.key.find('.');
+        const std::string sec = dot == std::string::npos ? "run selection" : "[" + s.key.substr(0, dot) + "]";
+        if (!index.count(sec)) {
+            index[sec] = groups.size();
+            groups.emplace_back(sec, 100, 50);
+        }
+        groups[index[sec]].add_options()(s.key.c_str(), po::value<std::string>()->value_name("V"),
+                                         optionHelp(s).c_str());
+    }
+    return groups;
+}
+
+po::options_description genericOptions() {
+    po::options_description g("general", 100, 50);
+    g.add_options()("help,h", "show help")(
+        "config", po::value<std::string>()->value_name("FILE"),
+        "read parameters from an INI file (command-line options win)")(
+        "out", po::value<std::string>()->value_name("DIR"),
+        "output directory of a run (default: runs/<command>)");
+    return g;
+}
+
+/// Turns a program_options error into a ConfigError naming the key.
+[[noreturn]] void rethrow(const po::error& e, const std::string& where) {
+    if (const auto* u = dynamic_cast<const po::unknown_option*>(&e)) {
+        std::string key = u->get_option_name();
+        while (!key.empty() && key[0] == '-') key.erase(0, 1);
+        throw ConfigError("unknown key '" + key + "'" + where);
+    }
+    throw ConfigError(std::string(e.what()) + where);
+}
+
+void applyValues(const po::variables_map& vm, Config& cfg) {
+    for (const auto& s : parameterSpecs())
+        if (vm.count(s.key)) cfg.set(s.key, vm[s.key].as<std::string>());
+}
+
+}  // namespace
+
+void applyConfigFile(const std::string& path, Config& cfg) {
+    std::ifstream in(path);
+    if (!in) throw ConfigError("config", path, "cannot open the file");
+    po::options_description params;
+    for (const auto& g : parameterGroups()) params.add(g);
+    po::variables_map vm;
+    try {
+        po::store(po::parse_config_file(in, params, false), vm);
+    } catch (const po::error& e) {
+        rethrow(e, " in " + path);
+    }
+    try {
+        applyValues(vm, cfg);
+    } catch (const ConfigError& e) {
+        throw ConfigError(std::string(e.what()) + " (in " + path + ")");
+    }
+}
+
+CommandLine parseCommandLine(const std::vector<std::string>& args) {
+    ControllerRegistry::instance();  // controllers declare their parameters first
+    CommandLine cl;
+    std::vector<std::string> rest;
+    size_t i = 1;
+    if (i < args.size() && !args[i].empty() && args[i][0] != '-') {
+        cl.command = args[i++];
+        if (!isCommand(cl.command))
+            throw ConfigError("unknown command '" + cl.command + "' (commands: " + commandList() + ")");
+    }
+    rest.assign(args.begin() + long(i), args.end());
+
+    po::options_description all;
+    all.add(genericOptions());
+    for (const auto& g : parameterGroups()) all.add(g);
+    po::variables_map vm;
+    try {
+        po::store(po::command_line_parser(rest).options(all).style(
+                      po::command_line_style::unix_style & ~po::command_line_style::allow_guessing)
+                      .run(),
+                  vm);
+    } catch (const po::error& e) {
+        rethrow(e, "");
+    }
+    cl.help = vm.count("help") != 0 || cl.command == "help";
+    if (cl.command.empty()) cl.command = "help";
+    if (vm.count("out")) {
+        cl.out = vm["out"].as<std::string>();
+        if (cl.out.empty()) throw ConfigError("out", "", "must name a directory");
+    }
+    if (vm.count("config")) {
+        cl.configFile = vm["config"].as<std::string>();
+        applyConfigFile(cl.configFile, cl.config);
+    }
+    applyValues(vm, cl.config);
+    return cl;
+}
+
+std::string helpText(const std::string& command) {
+    std::ostringstream os;
+    if (command.empty() || command == "help") {
+        os << "vrths: virtual real-time hybrid simulation of vehicle-bridge coupling on a\n"
+              "hydraulic shaking table (Simbody plant, Eigen reference model).\n\n"
+              "usage: vrths COMMAND [options]\n\ncommands:\n";
+        for (const auto& c : commands()) os << "  " << c.first << std::string(14 - c.first.size(), ' ') << c.second << "\n";
+        os << "\n`vrths COMMAND --help` lists every option. Every parameter has one dotted name,\n"
+              "used on the command line (--table.kp 0.25) and in INI files (--config FILE,\n"
+              "section [table], key kp). SI units. Exit status: 0 ok, 2 bad input, 3 run stopped\n"
+              "early (the recorded samples are kept), 1 other errors.\n";
+        return os.str();
+    }
+    os << "usage: vrths " << command << " [options]\n";
+    for (const auto& c : commands())
+        if (c.first == command) os << c.second << "\n";
+    os << "\n" << genericOptions() << "\n";
+    for (const auto& g : parameterGroups()) os << g << "\n";
+    return os.str();
+}
+
+}  // namespace vrths

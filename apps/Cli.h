@@ -1,0 +1,35 @@
+#pragma once
+// Command-line and INI handling of the vrths binary (Boost.Program_options).
+// Every parameter of the Config registry is an option `--key value` and an
+// INI entry `key = value` in section [part before the dot]. Precedence:
+// command line > --config FILE > built-in defaults. Bad input throws
+// ConfigError with a one-line message naming the key and the value.
+
+#include "models/Config.h"
+
+#include <string>
+#include <vector>
+
+namespace vrths {
+
+struct CommandLine {
+    std::string command;     ///< chirp, config, controllers, help
+    Config config;           ///< effective configuration
+    std::string out;         ///< --out DIR ("" = the command's default)
+    std::string configFile;  ///< --config FILE, if any
+    bool help = false;       ///< --help given
+};
+
+/// The commands vrths knows, with a one-line description each.
+const std::vector<std::pair<std::string, std::string>>& commands();
+
+/// Parses argv (argv[0] is the program). Throws ConfigError on bad input.
+CommandLine parseCommandLine(const std::vector<std::string>& args);
+
+/// Reads an INI file into cfg (keys validated). Throws ConfigError.
+void applyConfigFile(const std::string& path, Config& cfg);
+
+/// The --help text of a command (all options, grouped by section).
+std::string helpText(const std::string& command);
+
+}  // namespace vrths

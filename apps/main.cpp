@@ -1,0 +1,33 @@
+// vrths: the command-line front end. Wires the libraries together; every
+// command's work lives in Runs.cpp.
+#include "Cli.h"
+#include "Runs.h"
+
+#include <cstdio>
+#include <exception>
+#include <iostream>
+
+int main(int argc, char** argv) {
+    using namespace vrths;
+    try {
+        const CommandLine cl = parseCommandLine(std::vector<std::string>(argv, argv + argc));
+        if (cl.help || cl.command == "help") {
+            std::cout << helpText(cl.command);
+            return kExitOk;
+        }
+        if (cl.command == "config") {
+            std::cout << cl.config.toIni();
+            return kExitOk;
+        }
+        if (cl.command == "controllers") return listControllersCommand(cl);
+        if (cl.command == "chirp") return runChirpCommand(cl);
+        std::fprintf(stderr, "vrths: command '%s' is not implemented\n", cl.command.c_str());
+        return kExitError;
+    } catch (const ConfigError& e) {
+        std::fprintf(stderr, "vrths: %s\n", e.what());
+        return kExitBadInput;
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "vrths: error: %s\n", e.what());
+        return kExitError;
+    }
+}

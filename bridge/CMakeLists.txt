@@ -1,0 +1,1 @@
+# vrths_bridge: placeholder until its issue lands (see README).

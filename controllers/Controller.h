@@ -1,0 +1,85 @@
+#pragma once
+// Controller interface of vrths. A controller law is a plain C++ class (Eigen
+// allowed, Simbody never): at each sample instant t_k = k*T_s it receives the
+// reference x_r[k] and the (possibly noisy) measurements y[k] and returns the
+// command u[k] that the sampled loop holds (zero-order hold) on
+// [t_k, t_{k+1}). Timing contract: update() is called exactly once per
+// sample, in order, starting with k = 0 at t = 0; u[k] may depend on y[k]
+// (no artificial one-sample delay is added by the loop).
+//
+// Controllers are found by name in the ControllerRegistry. A registration
+// carries a one-line description, the controller's own configuration
+// parameters (declared into the Config registry, so `vrths config` prints
+// them and `--key value` sets them), and a factory.
+
+#include "models/Config.h"
+#include "models/Parameters.h"
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace vrths {
+
+/// Sensor readings at one sample instant (SI units).
+struct Measurement {
+    double t = 0;           ///< sample time [s]
+    double x_table = 0;     ///< platen displacement (LVDT) [m]
+    double a_table = 0;     ///< platen acceleration [m/s^2]
+    double F_actuator = 0;  ///< actuator force A_p*p_L (load cell) [N]
+    /// Accelerations of the sprung masses, wheel set upward (bogie, car body
+    /// for Tab. 1); empty for a bare table [m/s^2].
+    std::vector<double> a_masses;
+};
+
+/// What a controller may know when it is built: the sample period, the
+/// effective configuration (its own keys and the plant's nominal values).
+struct ControllerContext {
+    double Ts = 1e-3;  ///< sample period [s]
+    const Config* config = nullptr;
+    PlantParams plant;  ///< nominal plant parameters from the configuration
+};
+
+class Controller {
+public:
+    virtual ~Controller() = default;
+    /// Command u[k] [m] from reference x_r[k] [m] and measurements y[k].
+    virtual double update(double x_ref, const Measurement& y) = 0;
+    /// Optional named internal signals of the last update (e.g. "u_r",
+    /// "d_e"); recorded as extra time-series columns when present.
+    virtual std::vector<std::pair<std::string, double>> signals() const { return {}; }
+};
+
+using ControllerFactory = std::function<std::unique_ptr<Controller>(const ControllerContext&)>;
+
+struct ControllerInfo {
+    std::string name;
+    std::string description;  ///< one line
+    std::vector<ParamSpec> parameters;
+    ControllerFactory factory;
+};
+
+/// Process-wide registry of controllers by name. Built-in controllers are
+/// registered on first use.
+class ControllerRegistry {
+public:
+    static ControllerRegistry& instance();
+    /// Adds a controller; declares its parameters. Throws std::runtime_error
+    /// if the name is taken.
+    void add(ControllerInfo info);
+    const ControllerInfo* find(const std::string& name) const;
+    const std::vector<ControllerInfo>& all() const { return m_infos; }
+    /// Builds the named controller; throws ConfigError("controller", name, ..)
+    /// for an unknown name.
+    std::unique_ptr<Controller> create(const std::string& name, const ControllerContext& ctx) const;
+
+private:
+    ControllerRegistry();
+    std::vector<ControllerInfo> m_infos;
+};
+
+/// Registers the built-in controllers (called by ControllerRegistry's constructor).
+void registerBuiltinControllers(ControllerRegistry& registry);
+
+}  // namespace vrths

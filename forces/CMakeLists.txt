@@ -1,0 +1,7 @@
+# vrths_forces: custom Simbody force elements: the Eq. 13 hydraulic actuator
+# (owns the load-pressure state) and, later, the bridge coupling force.
+file(GLOB VRTHS_FORCES_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_library(vrths_forces STATIC ${VRTHS_FORCES_SOURCES})
+target_include_directories(vrths_forces PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(vrths_forces PUBLIC vrths_simbody)
+target_compile_options(vrths_forces PRIVATE ${VRTHS_WARNINGS})

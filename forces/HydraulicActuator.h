@@ -1,0 +1,81 @@
+#pragma once
+// HydraulicActuator: a Simbody custom force element implementing the
+// servo-hydraulic actuator of Eq. 13 (Guo 2017, identified for the shaking
+// table at Central South University; parameters Tab. 2).
+//
+// It owns its continuous state, the load pressure p_L (x3 of Eq. 13), as one
+// Simbody Z variable, and the held valve command u as a discrete variable
+// (written by the sampled loop at each sample: zero-order hold).
+//
+//   force on the platen (along the table axis X):  F = A_p * p_L
+//   p_L' = -(4 beta_e / V_t)(A_p x2 + C_tl p_L)
+//          + (4 beta_e C_d w k_sv k_p / (V_t sqrt(rho))) (u - x1) sqrt(p_s - sgn(u - x1) p_L)
+// x1, x2: platen displacement and velocity, read from the platen body.
+// The square-root argument is clamped at zero when |p_L| reaches p_s (valve
+// saturation); every clamped evaluation is counted, a NaN is never produced.
+//
+// State layout: one Z (p_L [Pa]), allocated in realizeTopology; one discrete
+// variable (u [m], invalidates Stage::Dynamics). p_L' is written on every
+// realizeAcceleration. Its error weight should be 1/p_s (see
+// setPressureErrorWeight): the default 1 would ask for sub-pascal accuracy.
+
+#include <Simbody.h>
+
+namespace vrths {
+
+struct HydraulicActuatorParams {
+    double valveGain = 0.0024;      // C_d*w*k_sv [SI]
+    double kp = 0.25;               // inner proportional gain k_p [-]
+    double supplyPressure = 2.7e7;  // p_s [Pa]
+    double oilDensity = 860.0;      // rho [kg/m^3]
+    double pistonArea = 3.225e-3;   // A_p [m^2]
+    double leakage = 2.87e-10;      // C_tl [m^3/(s*Pa)]
+    double volume = 1.116e-3;       // V_t [m^3]
+    double bulkModulus = 7.8e8;     // beta_e [Pa]
+};
+
+class HydraulicActuator : public SimTK::Force::Custom::Implementation {
+public:
+    /// platen: the body the piston pushes; its origin's X position and
+    /// velocity in Ground are x1 and x2 (x1 = 0 at rest).
+    HydraulicActuator(const SimTK::GeneralForceSubsystem& forces, const SimTK::MobilizedBody& platen,
+                      const HydraulicActuatorParams& params);
+
+    // Force::Custom::Implementation
+    void calcForce(const SimTK::State& state, SimTK::Vector_<SimTK::SpatialVec>& bodyForces,
+                   SimTK::Vector_<SimTK::Vec3>& particleForces,
+                   SimTK::Vector& mobilityForces) const override;
+    SimTK::Real calcPotentialEnergy(const SimTK::State&) const override { return 0; }
+    bool dependsOnlyOnPositions() const override { return false; }
+    void realizeTopology(SimTK::State& state) const override;
+    void realizeAcceleration(const SimTK::State& state) const override;
+
+    /// Sets p_L's integrator error weight to 1/p_s (call after realizeModel).
+    void setPressureErrorWeight(SimTK::State& state) const;
+
+    double loadPressure(const SimTK::State& state) const;              // p_L [Pa]
+    void setLoadPressure(SimTK::State& state, double pL) const;
+    double actuatorForce(const SimTK::State& state) const;             // A_p*p_L [N]
+    double command(const SimTK::State& state) const;                   // held u [m]
+    void setCommand(SimTK::State& state, double u) const;
+    /// True when the valve's square-root argument is <= 0 in this state.
+    bool valveSaturated(const SimTK::State& state) const;
+    /// Number of realizeAcceleration evaluations with a clamped argument
+    /// (a diagnostic; counts trial evaluations of the integrator too).
+    long clampedEvaluations() const { return m_clamped; }
+
+    const HydraulicActuatorParams& params() const { return m_p; }
+
+private:
+    /// p_L' and whether the square-root argument was clamped.
+    double pressureRate(const SimTK::State& state, bool& clamped) const;
+
+    const SimTK::GeneralForceSubsystem& m_forces;
+    SimTK::MobilizedBody m_platen;
+    HydraulicActuatorParams m_p;
+    mutable SimTK::ZIndex m_pressureIndex;
+    mutable SimTK::DiscreteVariableIndex m_commandIndex;
+    mutable long m_clamped = 0;
+};
+
+}  // namespace vrths

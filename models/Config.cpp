@@ -1,0 +1,182 @@
+#include "Config.h"
+
+#include "Parameters.h"
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <sstream>
+
+namespace vrths {
+
+ConfigError::ConfigError(const std::string& key, const std::string& value,
+                         const std::string& reason)
+    : std::runtime_error("invalid value '" + value + "' for " + key + ": " + reason),
+      m_key(key) {}
+
+ConfigError::ConfigError(const std::string& message) : std::runtime_error(message) {}
+
+namespace {
+
+std::vector<ParamSpec>& registry() {
+    static std::vector<ParamSpec> specs = builtinParameterSpecs();
+    return specs;
+}
+
+std::string trim(const std::string& s) {
+    const auto b = s.find_first_not_of(" \t\r\n");
+    if (b == std::string::npos) return "";
+    const auto e = s.find_last_not_of(" \t\r\n");
+    return s.substr(b, e - b + 1);
+}
+
+void checkNumber(const ParamSpec& spec, const std::string& value, double v) {
+    if (!std::isfinite(v)) throw ConfigError(spec.key, value, "must be finite");
+    if (spec.check == ParamCheck::Positive && !(v > 0))
+        throw ConfigError(spec.key, value, "must be > 0");
+    if (spec.check == ParamCheck::NonNegative && !(v >= 0))
+        throw ConfigError(spec.key, value, "must be >= 0");
+}
+
+}  // namespace
+
+double parseReal(const std::string& key, const std::string& text) {
+    const std::string t = trim(text);
+    if (t.empty()) throw ConfigError(key, text, "expected a number");
+    char* end = nullptr;
+    errno = 0;
+    const double v = std::strtod(t.c_str(), &end);
+    if (end == t.c_str() || *end != '\0' || errno == ERANGE)
+        throw ConfigError(key, text, "expected a number");
+    return v;
+}
+
+std::vector<double> parseRealList(const std::string& key, const std::string& text) {
+    std::vector<double> out;
+    if (trim(text).empty()) return out;
+    std::stringstream ss(text);
+    std::string item;
+    while (std::getline(ss, item, ',')) {
+        if (trim(item).empty())
+            throw ConfigError(key, text, "empty element in comma-separated list");
+        out.push_back(parseReal(key, item));
+    }
+    if (!text.empty() && text.back() == ',')
+        throw ConfigError(key, text, "empty element in comma-separated list");
+    return out;
+}
+
+const std::vector<ParamSpec>& parameterSpecs() { return registry(); }
+
+const ParamSpec* findParameter(const std::string& key) {
+    for (const auto& s : registry())
+        if (s.key == key) return &s;
+    return nullptr;
+}
+
+void declareParameter(const ParamSpec& spec) {
+    if (const ParamSpec* old = findParameter(spec.key)) {
+        if (old->type != spec.type)
+            throw ConfigError("parameter " + spec.key + " declared twice with different types");
+        return;
+    }
+    registry().push_back(spec);
+}
+
+Config::Config() {
+    for (const auto& s : registry()) m_values[s.key] = s.defaultValue;
+}
+
+bool Config::has(const std::string& key) const { return m_values.count(key) != 0; }
+
+void Config::set(const std::string& key, const std::string& rawValue) {
+    const ParamSpec* spec = findParameter(key);
+    if (!spec) throw ConfigError("unknown key '" + key + "'");
+    const std::string value = trim(rawValue);
+    switch (spec->type) {
+    case ParamType::Real:
+        checkNumber(*spec, value, parseReal(key, value));
+        break;
+    case ParamType::Int: {
+        char* end = nullptr;
+        errno = 0;
+        const long v = std::strtol(value.c_str(), &end, 10);
+        if (value.empty() || *end != '\0' || errno == ERANGE)
+            throw ConfigError(key, value, "expected an integer");
+        checkNumber(*spec, value, double(v));
+        break;
+    }
+    case ParamType::RealList: {
+        const auto v = parseRealList(key, value);
+        if (spec->check == ParamCheck::NonEmpty && v.empty())
+            throw ConfigError(key, value, "must not be empty");
+        for (double x : v) checkNumber(*spec, value, x);
+        break;
+    }
+    case ParamType::Choice:
+        if (std::find(spec->choices.begin(), spec->choices.end(), value) == spec->choices.end()) {
+            std::string list;
+            for (const auto& c : spec->choices) list += (list.empty() ? "" : "|") + c;
+            throw ConfigError(key, value, "expected one of " + list);
+        }
+        break;
+    case ParamType::Text:
+        if (spec->check == ParamCheck::NonEmpty && value.empty())
+            throw ConfigError(key, value, "must not be empty");
+        break;
+    }
+    m_values[key] = value;
+}
+
+const std::string& Config::getString(const std::string& key) const {
+    const auto it = m_values.find(key);
+    if (it == m_values.end()) throw ConfigError("unknown key '" + key + "'");
+    return it->second;
+}
+
+double Config::getReal(const std::string& key) const { return parseReal(key, getString(key)); }
+
+long Config::getInt(const std::string& key) const {
+    return std::lround(parseReal(key, getString(key)));
+}
+
+std::vector<double> Config::getRealList(const std::string& key) const {
+    return parseRealList(key, getString(key));
+}
+
+bool Config::getFlag(const std::string& key) const { return getString(key) == "on"; }
+
+std::string Config::toIni() const {
+    // Group by section, keys without a section first, in declaration order.
+    std::vector<std::string> sections{""};
+    for (const auto& s : registry()) {
+        const auto dot = s.key.find('.');
+        const std::string sec = dot == std::string::npos ? "" : s.key.substr(0, dot);
+        if (std::find(sections.begin(), sections.end(), sec) == sections.end())
+            sections.push_back(sec);
+    }
+    std::ostringstream os;
+    os << "# vrths effective configuration (SI units)\n";
+    for (const auto& sec : sections) {
+        bool header = false;
+        for (const auto& s : registry()) {
+            const auto dot = s.key.find('.');
+            const std::string ksec = dot == std::string::npos ? "" : s.key.substr(0, dot);
+            if (ksec != sec) continue;
+            if (!header && !sec.empty()) os << "\n[" << sec << "]\n";
+            header = true;
+            const std::string name = dot == std::string::npos ? s.key : s.key.substr(dot + 1);
+            os << "# " << s.help << " [" << s.unit << "]";
+            if (!s.choices.empty()) {
+                os << " (";
+                for (size_t i = 0; i < s.choices.size(); ++i) os << (i ? "|" : "") << s.choices[i];
+                os << ")";
+            }
+            os << "\n" << name << " = " << getString(s.key) << "\n";
+        }
+    }
+    return os.str();
+}
+
+}  // namespace vrths

@@ -1,0 +1,76 @@
+#include "Metrics.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace vrths {
+
+namespace {
+void checkSizes(const std::vector<double>& a, const std::vector<double>& b) {
+    if (a.size() != b.size() || a.empty())
+        throw std::invalid_argument("metrics: signals must be non-empty and of equal length");
+}
+}  // namespace
+
+double standardDeviation(const std::vector<double>& x) {
+    if (x.empty()) return 0;
+    double mean = 0;
+    for (double v : x) mean += v;
+    mean /= double(x.size());
+    double s = 0;
+    for (double v : x) s += (v - mean) * (v - mean);
+    return std::sqrt(s / double(x.size()));
+}
+
+double maxAbs(const std::vector<double>& x) {
+    double m = 0;
+    for (double v : x) m = std::max(m, std::abs(v));
+    return m;
+}
+
+double delayJ1(const std::vector<double>& xm, const std::vector<double>& xd, double Ts,
+               double maxLagSeconds) {
+    checkSizes(xm, xd);
+    const long n = long(xm.size());
+    const long maxLag = std::min<long>(std::lround(maxLagSeconds / Ts), n - 1);
+    // r(L) = sum_i xm[i+L]*xd[i]: positive L means xm is xd delayed by L samples.
+    auto corr = [&](long L) {
+        double s = 0;
+        for (long i = std::max(0L, -L); i < std::min(n, n - L); ++i) s += xm[size_t(i + L)] * xd[size_t(i)];
+        return s;
+    };
+    long best = 0;
+    double bestValue = corr(0);
+    std::vector<double> r(size_t(2 * maxLag + 1));
+    for (long L = -maxLag; L <= maxLag; ++L) {
+        r[size_t(L + maxLag)] = corr(L);
+        if (r[size_t(L + maxLag)] > bestValue) { bestValue = r[size_t(L + maxLag)]; best = L; }
+    }
+    double frac = 0;
+    if (best > -maxLag && best < maxLag) {
+        const double ym = r[size_t(best - 1 + maxLag)], y0 = r[size_t(best + maxLag)],
+                     yp = r[size_t(best + 1 + maxLag)];
+        const double den = ym - 2 * y0 + yp;
+        if (den < 0) frac = 0.5 * (ym - yp) / den;
+    }
+    return (double(best) + frac) * Ts * 1e3;
+}
+
+double nrmsJ2(const std::vector<double>& xm, const std::vector<double>& xd) {
+    checkSizes(xm, xd);
+    std::vector<double> e(xm.size());
+    for (size_t i = 0; i < e.size(); ++i) e[i] = xm[i] - xd[i];
+    const double sd = standardDeviation(xd);
+    return sd > 0 ? 100.0 * standardDeviation(e) / sd : 0.0;
+}
+
+double peakJ3(const std::vector<double>& xm, const std::vector<double>& xd) {
+    checkSizes(xm, xd);
+    double e = 0;
+    for (size_t i = 0; i < xm.size(); ++i) e = std::max(e, std::abs(xm[i] - xd[i]));
+    const double p = maxAbs(xd);
+    return p > 0 ? 100.0 * e / p : 0.0;
+}
+
+}  // namespace vrths

@@ -1,0 +1,49 @@
+#pragma once
+// ReferenceModel: the Eigen reference model of the shaking table with the
+// recumbent quarter vehicle, written as one state-space ODE, independently of
+// the Simbody plant (MODEL.md section 2; Eq. 13 with the chain of masses).
+//
+// State layout (n = 3 + 2N, N sprung masses, N = 0 for a bare table):
+//   x[0] = x1   platen displacement [m]
+//   x[1] = x2   platen velocity [m/s]
+//   x[2] = x3   load pressure p_L [Pa]
+//   x[3 + 2i]   displacement of sprung mass i (wheel set upward) [m]
+//   x[4 + 2i]   velocity of sprung mass i [m/s]
+// Equations:
+//   (m_t + m_w) x1'' = A_p p_L - F_1
+//   m_i x_i''        = F_i - F_{i+1},   F_i = k_i (x_{i-1} - x_i) + c_i (v_{i-1} - v_i)
+//   p_L' = -(4 beta_e / V_t)(A_p x2 + C_tl p_L)
+//          + (4 beta_e / V_t) (C_d w k_sv) k_p (u - x1) sqrt((p_s - sgn(u - x1) p_L) / rho)
+// The square-root argument is clamped at zero (valve saturation), never NaN.
+// Integration: classical fixed-step RK4, the command u held over the step.
+
+#include "Parameters.h"
+
+#include <Eigen/Dense>
+
+namespace vrths {
+
+class ReferenceModel {
+public:
+    explicit ReferenceModel(const PlantParams& params);
+
+    int size() const { return 3 + 2 * m_n; }
+    int numMasses() const { return m_n; }
+
+    /// dx/dt at state x with held command u. Returns true when the valve's
+    /// square-root argument was clamped at zero.
+    bool derivative(const Eigen::VectorXd& x, double u, Eigen::VectorXd& dx) const;
+
+    /// Advances x by h with `substeps` RK4 steps holding u. Returns the
+    /// number of derivative evaluations in which the valve was clamped.
+    long advance(Eigen::VectorXd& x, double u, double h, long substeps);
+
+    const PlantParams& params() const { return m_p; }
+
+private:
+    PlantParams m_p;
+    int m_n;
+    Eigen::VectorXd m_k1, m_k2, m_k3, m_k4, m_tmp;
+};
+
+}  // namespace vrths

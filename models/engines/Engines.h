@@ -1,0 +1,39 @@
+#pragma once
+// The two plant engines behind every run command (--engine simbody|reference).
+// Both run samples k = 0..lastSample of the SampledLoop at t_k = k*T_s on a
+// plant starting at rest, holding u[k] over [t_k, t_{k+1}).
+//   simbody:   SimbodyPlant + SimbodySampledLoopHandler, TimeStepper with
+//              the chosen error-controlled integrator (simbody.integrator,
+//              simbody.accuracy).
+//   reference: ReferenceModel, fixed-step RK4 with reference.substeps steps
+//              per sample.
+// A run that fails midway (exception, non-finite state) stops, keeps every
+// sample recorded so far and reports status "failed" with the reason.
+
+#include "controllers/SampledLoop.h"
+#include "models/Parameters.h"
+
+#include <string>
+
+namespace vrths {
+
+struct EngineStats {
+    std::string engine;
+    std::string status = "ok";  ///< ok | failed
+    std::string message;        ///< why it stopped, when not ok
+    long steps = 0;             ///< integrator steps taken
+    long realizations = 0;      ///< Simbody realizations / RK4 derivative evaluations
+    long clampedEvaluations = 0;///< derivative evaluations with the valve clamped
+    double simulatedTime = 0;   ///< time reached [s]
+    double wallSeconds = 0;
+};
+
+EngineStats runEngine(const EngineParams& engine, const PlantParams& plant, SampledLoop& loop,
+                      long lastSample);
+
+EngineStats runSimbodyEngine(const EngineParams& engine, const PlantParams& plant,
+                             SampledLoop& loop, long lastSample);
+EngineStats runReferenceEngine(const EngineParams& engine, const PlantParams& plant,
+                               SampledLoop& loop, long lastSample);
+
+}  // namespace vrths

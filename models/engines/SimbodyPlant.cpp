@@ -1,0 +1,77 @@
+#include "SimbodyPlant.h"
+
+using namespace SimTK;
+
+namespace vrths {
+
+namespace {
+Body::Rigid pointMass(double m) {
+    // A translating body: only the mass matters; the unit inertia keeps the
+    // mass properties valid.
+    return Body::Rigid(MassProperties(m, Vec3(0), UnitInertia(1)));
+}
+
+HydraulicActuatorParams actuatorParams(const TableParams& t) {
+    HydraulicActuatorParams p;
+    p.valveGain = t.valveGain;
+    p.kp = t.kp;
+    p.supplyPressure = t.supplyPressure;
+    p.oilDensity = t.oilDensity;
+    p.pistonArea = t.pistonArea;
+    p.leakage = t.leakage;
+    p.volume = t.volume;
+    p.bulkModulus = t.bulkModulus;
+    return p;
+}
+}  // namespace
+
+SimbodyPlant::SimbodyPlant(const PlantParams& params)
+    : m_params(params), m_matter(m_system), m_forces(m_system) {
+    const Transform atOrigin;
+    m_platen = MobilizedBody::Slider(m_matter.updGround(), atOrigin,
+                                     pointMass(params.table.platenMass), atOrigin);
+    if (params.specimen && params.vehicle.wheelMass > 0)
+        MobilizedBody::Weld(m_platen, atOrigin, pointMass(params.vehicle.wheelMass), atOrigin);
+
+    MobilizedBody lower = m_platen;
+    for (int i = 0; i < params.numMasses(); ++i) {
+        const Transform restPosition(Vec3((i + 1) * kSpacing, 0, 0));
+        MobilizedBody::Slider mass(m_matter.updGround(), restPosition,
+                                   pointMass(params.vehicle.masses[size_t(i)]), atOrigin);
+        const double k = params.vehicle.stiffnesses[size_t(i)];
+        const double c = params.vehicle.dampings[size_t(i)];
+        if (k > 0) Force::TwoPointLinearSpring(m_forces, lower, Vec3(0), mass, Vec3(0), k, kSpacing);
+        if (c > 0) Force::TwoPointLinearDamper(m_forces, lower, Vec3(0), mass, Vec3(0), c);
+        m_masses.push_back(mass);
+        lower = mass;
+    }
+
+    auto* actuator = new HydraulicActuator(m_forces, m_platen, actuatorParams(params.table));
+    Force::Custom(m_forces, actuator);  // the force subsystem owns it
+    m_actuator = actuator;
+}
+
+State SimbodyPlant::makeInitialState() {
+    State state = m_system.realizeTopology();
+    m_system.realizeModel(state);
+    m_actuator->setPressureErrorWeight(state);
+    return state;
+}
+
+PlantSample SimbodyPlant::sample(const State& state) const {
+    PlantSample s;
+    s.t = state.getTime();
+    s.x_table = m_platen.getOneQ(state, 0);
+    s.v_table = m_platen.getOneU(state, 0);
+    s.a_table = m_platen.getOneUDot(state, 0);
+    s.p_load = m_actuator->loadPressure(state);
+    s.F_actuator = m_actuator->actuatorForce(state);
+    for (const auto& m : m_masses) {
+        s.x_masses.push_back(m.getOneQ(state, 0));
+        s.a_masses.push_back(m.getOneUDot(state, 0));
+    }
+    s.valveSaturated = m_actuator->valveSaturated(state);
+    return s;
+}
+
+}  // namespace vrths

@@ -1,0 +1,60 @@
+#pragma once
+// SimbodyPlant: the shaking table with the recumbent quarter vehicle as a
+// Simbody multibody system (MODEL.md section 2).
+//
+// What it builds (all motion along Ground's X axis, the table axis):
+//   - the platen: a body on a Slider mobilizer from Ground (x1 = q);
+//   - the wheel set (with specimen, m_w > 0): a body welded to the platen
+//     (rigid wheel-rail contact: it moves with the platen);
+//   - the sprung masses (bogie, car body for Tab. 1): each a body on its own
+//     Slider from Ground, its rest position 1 m further along X;
+//   - suspensions: TwoPointLinearSpring (rest length = the 1 m spacing, so
+//     exactly linear in 1-D) and TwoPointLinearDamper between neighbours;
+//   - the HydraulicActuator force element (Eq. 13) pushing the platen.
+// The vehicle is recumbent: no gravity force element at all, every
+// coordinate is measured from static equilibrium.
+
+#include "controllers/SampledLoop.h"
+#include "forces/HydraulicActuator.h"
+#include "models/Parameters.h"
+
+#include <Simbody.h>
+
+#include <vector>
+
+namespace vrths {
+
+class SimbodyPlant {
+public:
+    explicit SimbodyPlant(const PlantParams& params);
+    SimbodyPlant(const SimbodyPlant&) = delete;
+    SimbodyPlant& operator=(const SimbodyPlant&) = delete;
+
+    const SimTK::MultibodySystem& getSystem() const { return m_system; }
+    SimTK::MultibodySystem& updSystem() { return m_system; }
+    const HydraulicActuator& getActuator() const { return *m_actuator; }
+
+    /// The system's default state, at rest (p_L = 0, u = 0), with the
+    /// pressure's error weight set; realized through Model.
+    SimTK::State makeInitialState();
+
+    /// True plant quantities; the state must be realized through Acceleration.
+    PlantSample sample(const SimTK::State& state) const;
+
+    double platenDisplacement(const SimTK::State& s) const { return m_platen.getOneQ(s, 0); }
+    double massDisplacement(const SimTK::State& s, int i) const { return m_masses[size_t(i)].getOneQ(s, 0); }
+    int numMasses() const { return int(m_masses.size()); }
+
+    static constexpr double kSpacing = 1.0;  ///< rest distance between bodies along X [m]
+
+private:
+    PlantParams m_params;
+    SimTK::MultibodySystem m_system;
+    SimTK::SimbodyMatterSubsystem m_matter;
+    SimTK::GeneralForceSubsystem m_forces;
+    SimTK::MobilizedBody::Slider m_platen;
+    std::vector<SimTK::MobilizedBody::Slider> m_masses;
+    const HydraulicActuator* m_actuator = nullptr;  // owned by its Force::Custom
+};
+
+}  // namespace vrths

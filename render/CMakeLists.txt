@@ -1,0 +1,1 @@
+# vrths_render: placeholder until its issue lands (see README).

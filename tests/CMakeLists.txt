@@ -1,0 +1,10 @@
+# vrths tests: GoogleTest under CTest; physics checked against independent
+# results (analytical solutions, the Eigen reference model, MODEL.md facts).
+find_package(GTest REQUIRED)
+file(GLOB VRTHS_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+add_executable(vrths_tests ${VRTHS_TEST_SOURCES})
+target_link_libraries(vrths_tests PRIVATE vrths_apps GTest::gtest GTest::gtest_main)
+target_compile_definitions(vrths_tests PRIVATE VRTHS_BINARY="$<TARGET_FILE:vrths>")
+add_dependencies(vrths_tests vrths)
+include(GoogleTest)
+gtest_discover_tests(vrths_tests DISCOVERY_TIMEOUT 60)
