@@ -43,7 +43,7 @@ std::string optionHelp(const ParamSpec& s) {
         for (size_t i = 0; i < s.choices.size(); ++i) h += (i ? "|" : "") + s.choices[i];
         h += ")";
     }
-    return h + " = " + s.defaultValue;
+    return h + ", default " + (s.defaultValue.empty() ? "\"\"" : s.defaultValue);
 }
 
 /// Options of the parameter registry, one group per section.
@@ -55,7 +55,7 @@ std::vector<po::options_description> parameterGroups() {
         const std::string sec = dot == std::string::npos ? "run selection" : "[" + s.key.substr(0, dot) + "]";
         if (!index.count(sec)) {
             index[sec] = groups.size();
-            groups.emplace_back(sec, 100, 50);
+            groups.emplace_back(sec, 120, 60);
         }
         groups[index[sec]].add_options()(s.key.c_str(), po::value<std::string>()->value_name("V"),
                                          optionHelp(s).c_str());
@@ -64,7 +64,7 @@ std::vector<po::options_description> parameterGroups() {
 }
 
 po::options_description genericOptions() {
-    po::options_description g("general", 100, 50);
+    po::options_description g("general", 120, 60);
     g.add_options()("help,h", "show help")(
         "config", po::value<std::string>()->value_name("FILE"),
         "read parameters from an INI file (command-line options win)")(

@@ -44,6 +44,8 @@ public:
     double platenDisplacement(const SimTK::State& s) const { return m_platen.getOneQ(s, 0); }
     double massDisplacement(const SimTK::State& s, int i) const { return m_masses[size_t(i)].getOneQ(s, 0); }
     int numMasses() const { return int(m_masses.size()); }
+    const SimTK::MobilizedBody::Slider& getPlatenBody() const { return m_platen; }
+    const SimTK::MobilizedBody::Slider& getMassBody(int i) const { return m_masses[size_t(i)]; }
 
     static constexpr double kSpacing = 1.0;  ///< rest distance between bodies along X [m]
 

@@ -1,0 +1,75 @@
+#pragma once
+// Shared helpers of the vrths tests.
+#include "controllers/Controller.h"
+#include "controllers/NoneController.h"
+#include "controllers/SampledLoop.h"
+#include "models/engines/Engines.h"
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <functional>
+#include <sstream>
+#include <string>
+
+namespace vrths::test {
+
+struct RunResult {
+    TimeSeries series;
+    EngineStats stats;
+    long saturated = 0;
+};
+
+/// Runs samples 0..lastSample of the `none` controller (u = x_r) on the
+/// plant with the given reference function, noise off unless sensors say so.
+inline RunResult runOpenLoop(const PlantParams& plant, EngineParams engine,
+                             std::function<double(double)> reference, long lastSample,
+                             SensorParams sensors = [] { SensorParams s; s.noise = false; return s; }(),
+                             unsigned long seed = 1) {
+    NoneController controller;
+    TimeFunctionReference ref(std::move(reference));
+    SampledLoop loop(controller, ref, sensors, seed, plant.vehicle.massNames());
+    RunResult r;
+    r.stats = runEngine(engine, plant, loop, lastSample);
+    r.series = loop.series();
+    r.saturated = loop.valveSaturatedSamples();
+    return r;
+}
+
+inline EngineParams engineNamed(const std::string& name) {
+    EngineParams e;
+    e.engine = name;
+    return e;
+}
+
+/// Runs the vrths binary with arguments; returns its exit status, stderr in `err`.
+inline int runVrths(const std::string& args, std::string* err = nullptr, std::string* out = nullptr) {
+    const std::string errFile = std::string(std::getenv("TMPDIR") ? std::getenv("TMPDIR") : "/tmp") +
+                                "/vrths_test_stderr_" + std::to_string(::getpid());
+    const std::string outFile = errFile + ".out";
+    const std::string cmd = std::string(VRTHS_BINARY) + " " + args + " >" + outFile + " 2>" + errFile;
+    const int status = std::system(cmd.c_str());
+    auto slurp = [](const std::string& path) {
+        std::ifstream in(path);
+        std::stringstream ss;
+        ss << in.rdbuf();
+        return ss.str();
+    };
+    if (err) *err = slurp(errFile);
+    if (out) *out = slurp(outFile);
+    std::remove(errFile.c_str());
+    std::remove(outFile.c_str());
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+/// A fresh, empty temporary directory path (not created).
+inline std::string tempPath(const std::string& name) {
+    const std::string base = std::getenv("TMPDIR") ? std::getenv("TMPDIR") : "/tmp";
+    const std::string p = base + "/vrths_test_" + std::to_string(::getpid()) + "_" + name;
+    std::system(("rm -rf '" + p + "'").c_str());
+    return p;
+}
+
+}  // namespace vrths::test

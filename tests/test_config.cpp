@@ -1,0 +1,151 @@
+// Configuration: one dotted name per parameter in INI files and on the
+// command line; defaults are the paper's; bad input is a ConfigError naming
+// the key and the value.
+#include "apps/Cli.h"
+#include "models/Parameters.h"
+#include "TestSupport.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+using namespace vrths;
+
+namespace {
+CommandLine parse(std::vector<std::string> args) {
+    args.insert(args.begin(), "vrths");
+    return parseCommandLine(args);
+}
+std::string errorOf(std::vector<std::string> args) {
+    try {
+        parse(std::move(args));
+    } catch (const ConfigError& e) {
+        return e.what();
+    }
+    return "";
+}
+}  // namespace
+
+TEST(Config, DefaultsAreThePapersValues) {
+    const PlantParams p = PlantParams::fromConfig(Config());
+    EXPECT_DOUBLE_EQ(p.table.valveGain, 0.0024);
+    EXPECT_DOUBLE_EQ(p.table.kp, 0.25);
+    EXPECT_DOUBLE_EQ(p.table.supplyPressure, 270e5);   // 270 bar
+    EXPECT_DOUBLE_EQ(p.table.oilDensity, 860);
+    EXPECT_DOUBLE_EQ(p.table.pistonArea, 3225e-6);     // 3225 mm^2
+    EXPECT_DOUBLE_EQ(p.table.leakage, 2.87e-10);
+    EXPECT_DOUBLE_EQ(p.table.volume, 1.116e-3);        // 1.116 L
+    EXPECT_DOUBLE_EQ(p.table.bulkModulus, 7.8e8);
+    // m_t = 4 beta_e A_p^2 / (V_t * 5.0257e4), Eq. 5 (MODEL.md section 1)
+    EXPECT_NEAR(p.table.platenMass, 4 * 7.8e8 * 3.225e-3 * 3.225e-3 / (1.116e-3 * 5.0257e4), 0.01);
+    EXPECT_DOUBLE_EQ(p.vehicle.wheelMass, 633.5);
+    EXPECT_EQ(p.vehicle.masses, (std::vector<double>{514, 4223.25}));
+    EXPECT_EQ(p.vehicle.stiffnesses, (std::vector<double>{886000, 112500}));
+    EXPECT_EQ(p.vehicle.dampings, (std::vector<double>{10000, 5000}));
+    EXPECT_TRUE(p.specimen);
+    const ChirpParams c = ChirpParams::fromConfig(Config());
+    EXPECT_DOUBLE_EQ(c.f0, 0.1);
+    EXPECT_DOUBLE_EQ(c.f1, 5.0);
+    EXPECT_DOUBLE_EQ(c.duration, 20.0);
+    EXPECT_DOUBLE_EQ(EngineParams::fromConfig(Config()).rateHz, 1000.0);
+}
+
+TEST(Config, EveryRequiredKeyExists) {
+    for (const char* key : {"table.valve_gain", "table.kp", "table.supply_pressure", "table.oil_density",
+                            "table.piston_area", "table.leakage", "table.volume", "table.bulk_modulus",
+                            "table.platen_mass", "vehicle.wheel_mass", "vehicle.masses",
+                            "vehicle.stiffnesses", "vehicle.dampings", "specimen", "control.rate_hz",
+                            "sensors.noise", "run.seed", "chirp.f0", "chirp.f1", "chirp.duration",
+                            "chirp.amplitude", "controller", "engine"})
+        EXPECT_NE(findParameter(key), nullptr) << key;
+}
+
+TEST(Config, CommandLineAndIniUseTheSameNames) {
+    const std::string path = test::tempPath("cfg.ini");
+    {
+        std::ofstream f(path);
+        f << "controller = none\nspecimen = off\n[table]\nsupply_pressure = 2.1e7\nkp = 0.3\n"
+             "[vehicle]\nmasses = 1000\nstiffnesses = 1e5\ndampings = 1e3\n";
+    }
+    CommandLine cl = parse({"chirp", "--config", path, "--table.kp", "0.4"});
+    EXPECT_EQ(cl.command, "chirp");
+    EXPECT_EQ(cl.config.getReal("table.supply_pressure"), 2.1e7);
+    EXPECT_EQ(cl.config.getReal("table.kp"), 0.4);  // command line wins
+    EXPECT_FALSE(cl.config.getFlag("specimen"));
+    EXPECT_EQ(cl.config.getRealList("vehicle.masses"), std::vector<double>{1000});
+    std::remove(path.c_str());
+}
+
+TEST(Config, PrintedIniReadsBackToTheSameConfiguration) {
+    CommandLine a = parse({"config", "--table.kp", "0.3", "--vehicle.masses", "1,2,3",
+                           "--vehicle.stiffnesses", "4,5,6", "--vehicle.dampings", "7,8,9",
+                           "--sensors.noise", "off"});
+    const std::string path = test::tempPath("roundtrip.ini");
+    { std::ofstream(path) << a.config.toIni(); }
+    CommandLine b = parse({"config", "--config", path});
+    EXPECT_EQ(a.config.values(), b.config.values());
+    std::remove(path.c_str());
+}
+
+TEST(Config, BadInputNamesKeyAndValue) {
+    struct Case { std::vector<std::string> args; std::string mustContain; };
+    const std::vector<Case> cases{
+        {{"chirp", "--table.nonsense", "1"}, "table.nonsense"},
+        {{"frobnicate"}, "frobnicate"},
+        {{"chirp", "--table.kp", "abc"}, "'abc' for table.kp"},
+        {{"chirp", "--table.kp", "1.5x"}, "'1.5x' for table.kp"},
+        {{"chirp", "--run.seed", "1.5"}, "'1.5' for run.seed"},
+        {{"chirp", "--sensors.noise", "maybe"}, "'maybe' for sensors.noise"},
+        {{"chirp", "--engine", "matlab"}, "'matlab' for engine"},
+        {{"chirp", "--table.platen_mass", "0"}, "'0' for table.platen_mass"},
+        {{"chirp", "--table.piston_area", "-1"}, "'-1' for table.piston_area"},
+        {{"chirp", "--table.volume", "0"}, "'0' for table.volume"},
+        {{"chirp", "--table.bulk_modulus", "-7.8e8"}, "'-7.8e8' for table.bulk_modulus"},
+        {{"chirp", "--table.supply_pressure", "0"}, "'0' for table.supply_pressure"},
+        {{"chirp", "--control.rate_hz", "0"}, "'0' for control.rate_hz"},
+        {{"chirp", "--chirp.duration", "-2"}, "'-2' for chirp.duration"},
+        {{"chirp", "--vehicle.masses", "514,-1"}, "'514,-1' for vehicle.masses"},
+        {{"chirp", "--vehicle.masses", "514,,3"}, "'514,,3' for vehicle.masses"},
+        {{"chirp", "--vehicle.wheel_mass", "-1"}, "'-1' for vehicle.wheel_mass"},
+    };
+    for (const auto& c : cases) {
+        const std::string err = errorOf(c.args);
+        EXPECT_NE(err.find(c.mustContain), std::string::npos) << "args[1]=" << c.args.back() << " -> " << err;
+        EXPECT_EQ(err.find('\n'), std::string::npos) << err;  // one line
+    }
+}
+
+TEST(Config, CrossChecksNameKeyAndValue) {
+    auto fromArgs = [](std::vector<std::string> args) -> std::string {
+        try {
+            CommandLine cl = parse(args);
+            PlantParams::fromConfig(cl.config);
+            ChirpParams::fromConfig(cl.config);
+        } catch (const ConfigError& e) {
+            return e.what();
+        }
+        return "";
+    };
+    EXPECT_NE(fromArgs({"chirp", "--chirp.f0", "5", "--chirp.f1", "5"}).find("'5' for chirp.f1"), std::string::npos);
+    EXPECT_NE(fromArgs({"chirp", "--chirp.f1", "0.05"}).find("chirp.f1"), std::string::npos);
+    EXPECT_NE(fromArgs({"chirp", "--vehicle.stiffnesses", "886000"}).find("'886000' for vehicle.stiffnesses"),
+              std::string::npos);
+    EXPECT_NE(fromArgs({"chirp", "--vehicle.dampings", "1,2,3"}).find("'1,2,3' for vehicle.dampings"),
+              std::string::npos);
+    EXPECT_NE(fromArgs({"chirp", "--vehicle.masses", ""}).find("'' for vehicle.masses: the vehicle chain"),
+              std::string::npos);
+    EXPECT_EQ(fromArgs({"chirp", "--vehicle.masses", "1000", "--vehicle.stiffnesses", "1e5",
+                        "--vehicle.dampings", "1e3"}), "");
+}
+
+TEST(Config, UnknownKeyInIniFileIsNamed) {
+    const std::string path = test::tempPath("bad.ini");
+    { std::ofstream(path) << "[table]\nkp = 0.25\nstroke_typo = 3\n"; }
+    const std::string err = errorOf({"chirp", "--config", path});
+    EXPECT_NE(err.find("table.stroke_typo"), std::string::npos) << err;
+    EXPECT_NE(err.find(path), std::string::npos) << err;
+    { std::ofstream(path) << "[table]\nkp = fast\n"; }
+    EXPECT_NE(errorOf({"chirp", "--config", path}).find("'fast' for table.kp"), std::string::npos);
+    std::remove(path.c_str());
+    EXPECT_NE(errorOf({"chirp", "--config", path}).find(path), std::string::npos);  // missing file
+}

@@ -1,0 +1,99 @@
+// The two engines against each other (Simbody multibody plant vs the Eigen
+// reference model) and the sampled loop's timing and noise contract.
+#include "TestSupport.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace vrths;
+using namespace vrths::test;
+
+namespace {
+double maxAbsDiff(const std::vector<double>& a, const std::vector<double>& b) {
+    double d = 0;
+    for (size_t i = 0; i < a.size(); ++i) d = std::max(d, std::abs(a[i] - b[i]));
+    return d;
+}
+double maxAbsOf(const std::vector<double>& a) {
+    double d = 0;
+    for (double x : a) d = std::max(d, std::abs(x));
+    return d;
+}
+}  // namespace
+
+// Tolerances that make it true: Simbody RK-Merson at simbody.accuracy 1e-7
+// (the default; p_L error weight 1/p_s), reference RK4 with 10 substeps per
+// 1 ms sample. Measured agreement is ~1e-7 of the peak; asserted 1e-5.
+TEST(Engines, SimbodyAndReferenceAgreeOnChirpWithSpecimen) {
+    const PlantParams plant;  // Tab. 1, Tab. 2, specimen on
+    const ChirpParams chirp;  // 0.1-5 Hz, 20 s, 5 mm
+    const long last = std::lround(chirp.duration * 1000.0);
+    const auto ref = [&](double t) { return chirp.at(t); };
+    const RunResult a = runOpenLoop(plant, engineNamed("simbody"), ref, last);
+    const RunResult b = runOpenLoop(plant, engineNamed("reference"), ref, last);
+    ASSERT_EQ(a.stats.status, "ok") << a.stats.message;
+    ASSERT_EQ(b.stats.status, "ok") << b.stats.message;
+    ASSERT_EQ(a.series.rows(), size_t(last + 1));
+    ASSERT_EQ(b.series.rows(), size_t(last + 1));
+    for (const char* col : {"x_table", "x_bogie", "x_carbody"}) {
+        const auto xa = a.series.get(col), xb = b.series.get(col);
+        const double peak = maxAbsOf(xb);
+        EXPECT_GT(peak, 1e-3) << col;  // the run actually moved
+        EXPECT_LT(maxAbsDiff(xa, xb), 1e-5 * peak) << col;
+    }
+    // Pressure too (its scale is p_s): 1e-5 of its peak.
+    EXPECT_LT(maxAbsDiff(a.series.get("p_load"), b.series.get("p_load")),
+              1e-5 * maxAbsOf(b.series.get("p_load")));
+}
+
+TEST(Engines, SamplesAreAtMultiplesOfThePeriodStartingAtZero) {
+    for (const char* engine : {"simbody", "reference"}) {
+        EngineParams e = engineNamed(engine);
+        e.rateHz = 2048;
+        const RunResult r = runOpenLoop(PlantParams{}, e, [](double t) { return 1e-3 * t; }, 100);
+        ASSERT_EQ(r.series.rows(), 101u) << engine;
+        const auto t = r.series.get("t"), u = r.series.get("u_cmd");
+        for (size_t k = 0; k < t.size(); ++k) {
+            EXPECT_DOUBLE_EQ(t[k], double(k) / 2048.0) << engine;
+            EXPECT_DOUBLE_EQ(u[k], 1e-3 * t[k]) << engine;  // u[k] uses x_r[k]: no extra delay
+        }
+    }
+}
+
+TEST(Engines, CommandIsHeldBetweenSamples) {
+    // A command that alternates +-u0 each sample: under a zero-order hold the
+    // engines see the same piecewise-constant input; Simbody's event-driven
+    // hold and the reference's per-sample hold give the same platen motion.
+    auto alternating = [](double t) { return (std::lround(t * 1000.0) % 2 ? 1.0 : -1.0) * 1e-3; };
+    const RunResult a = runOpenLoop(PlantParams{}, engineNamed("simbody"), alternating, 200);
+    const RunResult b = runOpenLoop(PlantParams{}, engineNamed("reference"), alternating, 200);
+    const auto xa = a.series.get("x_table"), xb = b.series.get("x_table");
+    EXPECT_GT(maxAbsOf(xb), 1e-7);
+    EXPECT_LT(maxAbsDiff(xa, xb), 1e-5 * maxAbsOf(xb));
+}
+
+TEST(Engines, SensorNoiseIsSeededWithConfiguredRms) {
+    SensorParams s;
+    s.noise = true;
+    const auto ref = [](double t) { return 1e-3 * std::sin(10 * t); };
+    const RunResult a = runOpenLoop(PlantParams{}, engineNamed("reference"), ref, 20000, s, 7);
+    const RunResult b = runOpenLoop(PlantParams{}, engineNamed("reference"), ref, 20000, s, 7);
+    const RunResult c = runOpenLoop(PlantParams{}, engineNamed("reference"), ref, 20000, s, 8);
+    EXPECT_EQ(a.series.get("x_table_meas"), b.series.get("x_table_meas"));
+    EXPECT_NE(a.series.get("x_table_meas"), c.series.get("x_table_meas"));
+    // noise = measured - true; its RMS within 3 % of the setting (20001 draws)
+    auto rms = [&](const char* meas, const char* truth) {
+        const auto m = a.series.get(meas), t = a.series.get(truth);
+        double sum = 0;
+        for (size_t i = 0; i < m.size(); ++i) sum += (m[i] - t[i]) * (m[i] - t[i]);
+        return std::sqrt(sum / double(m.size()));
+    };
+    EXPECT_NEAR(rms("x_table_meas", "x_table"), s.displacementRms, 0.03 * s.displacementRms);
+    EXPECT_NEAR(rms("a_table_meas", "a_table"), s.accelerationRms, 0.03 * s.accelerationRms);
+    EXPECT_NEAR(rms("F_actuator_meas", "F_actuator"), s.forceRms, 0.03 * s.forceRms);
+    EXPECT_NEAR(rms("a_carbody_meas", "a_carbody"), s.accelerationRms, 0.03 * s.accelerationRms);
+    // The `none` controller ignores measurements: noise must not move the plant.
+    const RunResult quiet = runOpenLoop(PlantParams{}, engineNamed("reference"), ref, 20000);
+    EXPECT_EQ(a.series.get("x_table"), quiet.series.get("x_table"));
+}
