@@ -1,6 +1,7 @@
 #include "Cli.h"
 
 #include "controllers/Controller.h"
+#include "controllers/Plugin.h"
 
 #include <boost/program_options.hpp>
 
@@ -69,7 +70,9 @@ po::options_description genericOptions() {
         "config", po::value<std::string>()->value_name("FILE"),
         "read parameters from an INI file (command-line options win)")(
         "out", po::value<std::string>()->value_name("DIR"),
-        "output directory of a run (default: runs/<command>)");
+        "output directory of a run (default: runs/<command>)")(
+        "plugin", po::value<std::vector<std::string>>()->value_name("PATH.so")->composing(),
+        "load a controller plug-in (repeatable; before the options are read)");
     return g;
 }
 
@@ -110,6 +113,15 @@ void applyConfigFile(const std::string& path, Config& cfg) {
 
 CommandLine parseCommandLine(const std::vector<std::string>& args) {
     ControllerRegistry::instance();  // controllers declare their parameters first
+    // Plug-ins register controllers and parameters: load them before parsing.
+    for (size_t a = 1; a < args.size(); ++a) {
+        if (args[a] == "--plugin") {
+            if (a + 1 >= args.size()) throw ConfigError("option '--plugin' needs a PATH.so");
+            loadPlugin(args[++a]);
+        } else if (args[a].rfind("--plugin=", 0) == 0) {
+            loadPlugin(args[a].substr(9));
+        }
+    }
     CommandLine cl;
     std::vector<std::string> rest;
     size_t i = 1;
@@ -138,6 +150,7 @@ CommandLine parseCommandLine(const std::vector<std::string>& args) {
         cl.out = vm["out"].as<std::string>();
         if (cl.out.empty()) throw ConfigError("out", "", "must name a directory");
     }
+    if (vm.count("plugin")) cl.plugins = vm["plugin"].as<std::vector<std::string>>();
     if (vm.count("config")) {
         cl.configFile = vm["config"].as<std::string>();
         applyConfigFile(cl.configFile, cl.config);

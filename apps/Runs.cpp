@@ -76,6 +76,13 @@ void writeText(const std::string& path, const std::string& text) {
 
 }  // namespace
 
+std::string configIni(const CommandLine& cl) {
+    std::string head;
+    for (const auto& p : cl.plugins)
+        head += "# written with --plugin " + p + " (pass it again to reproduce this run)\n";
+    return head + cl.config.toIni();
+}
+
 int listControllersCommand(const CommandLine&) {
     for (const auto& c : ControllerRegistry::instance().all())
         std::printf("%-12s %s\n", c.name.c_str(), c.description.c_str());
@@ -104,7 +111,7 @@ int runChirpCommand(const CommandLine& cl) {
     // 2. Outputs.
     const std::string dir = outputDir(cl);
     prepareOutputDir(dir);
-    writeText(dir + "/config.ini", cfg.toIni());
+    writeText(dir + "/config.ini", configIni(cl));
 
     TimeFunctionReference reference([&chirp](double t) { return chirp.at(t); });
     SampledLoop loop(*controller, reference, sensors, (unsigned long)cfg.getInt("run.seed"),

@@ -10,6 +10,8 @@ namespace vrths {
 /// Exit statuses of the run commands.
 enum ExitStatus { kExitOk = 0, kExitError = 1, kExitBadInput = 2, kExitStopped = 3 };
 
+/// The effective configuration as written to DIR/config.ini.
+std::string configIni(const CommandLine& cl);
 /// `vrths chirp`: chirp tracking test. Returns the exit status.
 int runChirpCommand(const CommandLine& cl);
 /// `vrths controllers`: the registry's names and descriptions.

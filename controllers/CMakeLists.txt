@@ -12,3 +12,6 @@ target_compile_options(vrths_controllers PRIVATE ${VRTHS_WARNINGS})
 add_library(vrths_controllers_simbody STATIC SimbodySampledLoopHandler.cpp)
 target_link_libraries(vrths_controllers_simbody PUBLIC vrths_controllers vrths_simbody)
 target_compile_options(vrths_controllers_simbody PRIVATE ${VRTHS_WARNINGS})
+
+# Example runtime plug-in, built as a shared library.
+add_subdirectory(plugins/extrapolation)

@@ -1,0 +1,92 @@
+// Example controller plug-in for vrths: a delay compensator in front of an
+// existing controller (default `drc`). It is also the template for writing
+// your own plug-in: copy this folder, rename, and build it as a MODULE
+// library (see CMakeLists.txt beside this file).
+//
+// What it does (Horiuchi's polynomial extrapolation, MODEL.md section 11):
+// the reference handed to the inner controller is the reference predicted
+// `extrap.delay` seconds ahead by the Lagrange polynomial of order p through
+// the last p+1 samples,
+//   x_c[k] = sum_{j=0..p} l_j(h) x_r[k-j],  h = delay/T_s,
+//   l_j(h) = prod_{m != j} (h + m)/(m - j);
+// for p = 3, h = 1 this is x_c = 4x_n - 6x_{n-1} + 4x_{n-2} - x_{n-3}.
+// Until p+1 samples exist it passes the reference through.
+
+#include "controllers/Plugin.h"
+
+#include <deque>
+#include <memory>
+
+namespace {
+
+using namespace vrths;
+
+class ExtrapolationCompensator : public Controller {
+public:
+    ExtrapolationCompensator(std::unique_ptr<Controller> inner, int order, double horizonSamples)
+        : m_inner(std::move(inner)), m_order(order) {
+        for (int j = 0; j <= order; ++j) {
+            double l = 1;
+            for (int m = 0; m <= order; ++m)
+                if (m != j) l *= (horizonSamples + m) / double(m - j);
+            m_weights.push_back(l);
+        }
+    }
+
+    double update(double x_ref, const Measurement& y) override {
+        m_history.push_front(x_ref);
+        if (int(m_history.size()) > m_order + 1) m_history.pop_back();
+        m_compensated = x_ref;
+        if (int(m_history.size()) == m_order + 1) {
+            m_compensated = 0;
+            for (int j = 0; j <= m_order; ++j) m_compensated += m_weights[size_t(j)] * m_history[size_t(j)];
+        }
+        return m_inner->update(m_compensated, y);
+    }
+
+    std::vector<std::pair<std::string, double>> signals() const override {
+        auto s = m_inner->signals();
+        s.insert(s.begin(), {"x_ref_compensated", m_compensated});
+        return s;
+    }
+
+private:
+    std::unique_ptr<Controller> m_inner;
+    int m_order;
+    std::vector<double> m_weights;
+    std::deque<double> m_history;
+    double m_compensated = 0;
+};
+
+ParamSpec spec(const char* key, ParamType type, const char* def, const char* unit, const char* help,
+               ParamCheck check) {
+    ParamSpec s;
+    s.key = key; s.type = type; s.defaultValue = def; s.unit = unit; s.help = help; s.check = check;
+    return s;
+}
+
+}  // namespace
+
+extern "C" int vrths_plugin_register(vrths::ControllerRegistry* registry, int apiVersion) {
+    if (apiVersion != VRTHS_PLUGIN_API_VERSION) return 1;
+    registry->add(
+        {"extrap",
+         "plug-in: polynomial-extrapolation delay compensation of the reference, in front of extrap.inner",
+         {spec("extrap.inner", ParamType::Text, "drc", "-", "controller that receives the compensated reference",
+               ParamCheck::NonEmpty),
+          spec("extrap.order", ParamType::Int, "3", "-", "order p of the extrapolating polynomial (0..5)",
+               ParamCheck::NonNegative),
+          spec("extrap.delay", ParamType::Real, "0.002", "s", "time the reference is predicted ahead",
+               ParamCheck::NonNegative)},
+         [registry](const ControllerContext& ctx) -> std::unique_ptr<Controller> {
+             const Config& cfg = *ctx.config;
+             const long order = cfg.getInt("extrap.order");
+             if (order > 5)
+                 throw ConfigError("extrap.order", cfg.getString("extrap.order"), "must be at most 5");
+             const std::string inner = cfg.getString("extrap.inner");
+             if (inner == "extrap") throw ConfigError("extrap.inner", inner, "cannot wrap itself");
+             return std::make_unique<ExtrapolationCompensator>(registry->create(inner, ctx), int(order),
+                                                               cfg.getReal("extrap.delay") / ctx.Ts);
+         }});
+    return 0;
+}
