@@ -1,0 +1,295 @@
+#include "ModalBridge.h"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace vrths {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+/// Calls f(j, phi_{j+1}) for j = 0..N-1 with phi_n = sin(n theta), by the
+/// recurrence sin((n+1) t) = 2 cos(t) sin(n t) - sin((n-1) t): one sin and
+/// one cos per call instead of N sines.
+template <class F>
+inline void forEachModeShape(double theta, int N, F&& f) {
+    const double twoCos = 2.0 * std::cos(theta);
+    double previous = 0.0;
+    double current = std::sin(theta);
+    for (int j = 0; j < N; ++j) {
+        f(j, current);
+        const double next = twoCos * current - previous;
+        previous = current;
+        current = next;
+    }
+}
+
+/// One mode's discrete update [q;q̇]+ = [a11 a12; a21 a22][q;q̇] + [b1; b2] P.
+struct StepCoefficients {
+    double a11, a12, a21, a22, b1, b2;
+};
+
+/// Exact zero-order hold of M q̈ + 2 zeta w M q̇ + w^2 M q = P, P held over T
+/// (closed-form exp(A T) of the underdamped oscillator).
+StepCoefficients zohCoefficients(double w, double zeta, double M, double T) {
+    const double sigma = zeta * w;                      // decay rate [1/s]
+    const double wd = w * std::sqrt(1.0 - zeta * zeta);  // damped frequency [rad/s]
+    const double e = std::exp(-sigma * T);
+    const double c = std::cos(wd * T);
+    const double s = std::sin(wd * T);
+    StepCoefficients k{};
+    k.a11 = e * (c + sigma / wd * s);
+    k.a12 = e * s / wd;
+    k.a21 = -e * w * w / wd * s;
+    k.a22 = e * (c - sigma / wd * s);
+    // Step response: q = P/(M w^2) (1 - a11), q̇ = P a12 / M. 1 - a11 is
+    // written without the cancellation of 1 - cos for small w T.
+    const double oneMinusA11 =
+        -std::expm1(-sigma * T) + e * (2.0 * std::sin(0.5 * wd * T) * std::sin(0.5 * wd * T) - sigma / wd * s);
+    k.b1 = oneMinusA11 / (M * w * w);
+    k.b2 = k.a12 / M;
+    return k;
+}
+
+/// The coefficients of a linear one-step map (q, q̇, P) -> (q+, q̇+), by
+/// applying it to the unit vectors.
+template <class Map>
+StepCoefficients probe(Map&& map) {
+    double q, v;
+    StepCoefficients k{};
+    map(1.0, 0.0, 0.0, q, v);
+    k.a11 = q; k.a21 = v;
+    map(0.0, 1.0, 0.0, q, v);
+    k.a12 = q; k.a22 = v;
+    map(0.0, 0.0, 1.0, q, v);
+    k.b1 = q; k.b2 = v;
+    return k;
+}
+
+/// Chen-Ricles with the force sample P at t_k (MODEL.md section 7), per mode:
+/// alpha = 4 (4M + 2TC + T^2 K)^-1 M with C = 2 zeta w M, K = w^2 M.
+StepCoefficients chenRiclesCoefficients(double w, double zeta, double M, double T) {
+    const double C = 2.0 * zeta * w * M, K = w * w * M;
+    const double alpha = 4.0 * M / (4.0 * M + 2.0 * T * C + T * T * K);
+    return probe([&](double q, double v, double P, double& q1, double& v1) {
+        const double a = (P - C * v - K * q) / M;  // a_k with the new force sample
+        v1 = v + T * alpha * a;
+        q1 = q + T * v + T * T * alpha * a;
+    });
+}
+
+/// Newmark average acceleration (gamma = 1/2, beta = 1/4) with P held (P_k+1 = P_k).
+StepCoefficients newmarkCoefficients(double w, double zeta, double M, double T) {
+    const double C = 2.0 * zeta * w * M, K = w * w * M;
+    return probe([&](double q, double v, double P, double& q1, double& v1) {
+        const double a = (P - C * v - K * q) / M;
+        // M a1 = P - C (v + T/2 (a + a1)) - K (q + T v + T^2/4 (a + a1)), solved for a1:
+        const double a1 = (P - C * (v + 0.5 * T * a) - K * (q + T * v + 0.25 * T * T * a)) /
+                          (M + 0.5 * T * C + 0.25 * T * T * K);
+        q1 = q + T * v + 0.25 * T * T * (a + a1);
+        v1 = v + 0.5 * T * (a + a1);
+    });
+}
+
+}  // namespace
+
+ModalBridge::ModalBridge(const BridgeParams& params, double samplePeriod) : m_params(params) {
+    m_params.validate();
+    const int K = numSpans(), N = modesPerSpan();
+    const double stiffnessRatio = std::sqrt(m_params.flexuralRigidity / m_params.massPerLength);
+    m_start.resize(size_t(K));
+    m_omega.resize(size_t(K * N));
+    m_modalMass.resize(size_t(K * N));
+    for (int k = 0; k < K; ++k) {
+        const double L = m_params.spans[size_t(k)];
+        m_start[size_t(k)] = m_params.spanStart(k);
+        for (int n = 1; n <= N; ++n) {
+            const double beta = n * kPi / L;  // wavenumber n pi / L [1/m]
+            m_omega[size_t(modeIndex(k, n))] = beta * beta * stiffnessRatio;
+            m_modalMass[size_t(modeIndex(k, n))] = 0.5 * m_params.massPerLength * L;
+        }
+    }
+    for (auto* v : {&m_a11, &m_a12, &m_a21, &m_a22, &m_b1, &m_b2}) v->resize(size_t(K * N));
+    m_state.q = Eigen::VectorXd::Zero(K * N);
+    m_state.qdot = Eigen::VectorXd::Zero(K * N);
+    setSamplePeriod(samplePeriod);
+}
+
+void ModalBridge::checkSpan(int span) const {
+    if (span < 0 || span >= numSpans())
+        throw std::out_of_range("span index " + std::to_string(span) + " outside 0.." +
+                                std::to_string(numSpans() - 1));
+}
+
+double ModalBridge::spanLength(int span) const {
+    checkSpan(span);
+    return m_params.spans[size_t(span)];
+}
+
+double ModalBridge::spanStart(int span) const {
+    checkSpan(span);
+    return m_start[size_t(span)];
+}
+
+std::optional<SpanPoint> ModalBridge::spanAt(double xGlobal) const {
+    for (int k = 0; k < numSpans(); ++k) {
+        const double local = xGlobal - m_start[size_t(k)];
+        if (local < 0.0) return std::nullopt;  // before this span: a gap or before the bridge
+        if (local <= m_params.spans[size_t(k)]) return SpanPoint{k, local};
+    }
+    return std::nullopt;  // beyond the last span (or NaN)
+}
+
+int ModalBridge::modeIndex(int span, int n) const {
+    checkSpan(span);
+    if (n < 1 || n > modesPerSpan())
+        throw std::out_of_range("mode number " + std::to_string(n) + " outside 1.." +
+                                std::to_string(modesPerSpan()));
+    return span * modesPerSpan() + n - 1;
+}
+
+double ModalBridge::naturalFrequency(int span, int n) const { return m_omega[size_t(modeIndex(span, n))]; }
+
+double ModalBridge::naturalFrequencyHz(int span, int n) const { return naturalFrequency(span, n) / (2.0 * kPi); }
+
+std::vector<double> ModalBridge::naturalFrequenciesHz() const {
+    std::vector<double> f(m_omega.size());
+    for (size_t i = 0; i < f.size(); ++i) f[i] = m_omega[i] / (2.0 * kPi);
+    return f;
+}
+
+double ModalBridge::modalMass(int span) const { return 0.5 * m_params.massPerLength * spanLength(span); }
+
+double ModalBridge::modeShape(int span, int n, double xLocal) const {
+    modeIndex(span, n);  // range checks
+    return std::sin(n * kPi * xLocal / spanLength(span));
+}
+
+void ModalBridge::setSamplePeriod(double dt) {
+    if (!(dt > 0) || !std::isfinite(dt))
+        throw std::invalid_argument("bridge sample period must be finite and > 0, got " + std::to_string(dt));
+    m_dt = dt;
+    discretize();
+}
+
+void ModalBridge::setIntegrator(BridgeIntegrator integrator) {
+    m_params.integrator = integrator;
+    discretize();
+}
+
+void ModalBridge::discretize() {
+    const double zeta = m_params.dampingRatio;
+    for (size_t i = 0; i < m_omega.size(); ++i) {
+        const double w = m_omega[i], M = m_modalMass[i];
+        StepCoefficients k{};
+        switch (m_params.integrator) {
+        case BridgeIntegrator::Zoh: k = zohCoefficients(w, zeta, M, m_dt); break;
+        case BridgeIntegrator::ChenRicles: k = chenRiclesCoefficients(w, zeta, M, m_dt); break;
+        case BridgeIntegrator::Newmark: k = newmarkCoefficients(w, zeta, M, m_dt); break;
+        }
+        m_a11[i] = k.a11; m_a12[i] = k.a12; m_a21[i] = k.a21; m_a22[i] = k.a22;
+        m_b1[i] = k.b1; m_b2[i] = k.b2;
+    }
+}
+
+Eigen::Matrix2d ModalBridge::transitionMatrix(int i) const {
+    const size_t j = size_t(i);
+    Eigen::Matrix2d Phi;
+    Phi << m_a11.at(j), m_a12.at(j), m_a21.at(j), m_a22.at(j);
+    return Phi;
+}
+
+Eigen::Vector2d ModalBridge::inputVector(int i) const {
+    return Eigen::Vector2d(m_b1.at(size_t(i)), m_b2.at(size_t(i)));
+}
+
+void ModalBridge::reset() {
+    m_state.q.setZero();
+    m_state.qdot.setZero();
+}
+
+void ModalBridge::setStaticState(double F, double xGlobal) {
+    modalLoad(F, xGlobal, m_state.q);
+    for (int i = 0; i < numModes(); ++i)
+        m_state.q[i] /= m_modalMass[size_t(i)] * m_omega[size_t(i)] * m_omega[size_t(i)];
+    m_state.qdot.setZero();
+}
+
+void ModalBridge::modalLoad(double F, double xGlobal, Eigen::Ref<Eigen::VectorXd> P) const {
+    if (P.size() != numModes())
+        throw std::invalid_argument("modalLoad: P has " + std::to_string(P.size()) + " elements, expected " +
+                                    std::to_string(numModes()));
+    P.setZero();
+    const auto at = spanAt(xGlobal);
+    if (!at) return;
+    const int base = at->span * modesPerSpan();
+    forEachModeShape(kPi * at->x / m_params.spans[size_t(at->span)], modesPerSpan(),
+                     [&](int j, double phi) { P[base + j] = phi * F; });
+}
+
+Eigen::VectorXd ModalBridge::modalLoad(double F, double xGlobal) const {
+    Eigen::VectorXd P(numModes());
+    modalLoad(F, xGlobal, P);
+    return P;
+}
+
+void ModalBridge::step(double F, double xGlobal) {
+    double* q = m_state.q.data();
+    double* v = m_state.qdot.data();
+    const auto at = spanAt(xGlobal);
+    const int loaded = at ? at->span : -1;
+    const int N = modesPerSpan();
+    for (int k = 0; k < numSpans(); ++k) {
+        const int base = k * N;
+        if (k == loaded) {
+            forEachModeShape(kPi * at->x / m_params.spans[size_t(k)], N, [&](int j, double phi) {
+                const size_t i = size_t(base + j);
+                const double P = phi * F;
+                const double qi = q[i], vi = v[i];
+                q[i] = m_a11[i] * qi + m_a12[i] * vi + m_b1[i] * P;
+                v[i] = m_a21[i] * qi + m_a22[i] * vi + m_b2[i] * P;
+            });
+        } else {
+            for (int j = 0; j < N; ++j) {
+                const size_t i = size_t(base + j);
+                const double qi = q[i], vi = v[i];
+                q[i] = m_a11[i] * qi + m_a12[i] * vi;
+                v[i] = m_a21[i] * qi + m_a22[i] * vi;
+            }
+        }
+    }
+}
+
+void ModalBridge::step(double F, double xGlobal, double dt) {
+    if (dt != m_dt) setSamplePeriod(dt);
+    step(F, xGlobal);
+}
+
+double ModalBridge::deflectionAt(const Eigen::VectorXd& q, double xGlobal) const {
+    if (q.size() != numModes())
+        throw std::invalid_argument("deflectionAt: q has " + std::to_string(q.size()) + " elements, expected " +
+                                    std::to_string(numModes()));
+    const auto at = spanAt(xGlobal);
+    if (!at) return 0.0;
+    const int base = at->span * modesPerSpan();
+    double w = 0.0;
+    forEachModeShape(kPi * at->x / m_params.spans[size_t(at->span)], modesPerSpan(),
+                     [&](int j, double phi) { w += phi * q[base + j]; });
+    return w;
+}
+
+double ModalBridge::deflectionAt(double xGlobal) const { return deflectionAt(m_state.q, xGlobal); }
+
+double ModalBridge::midspanDeflection(int span) const {
+    return deflectionAt(spanStart(span) + 0.5 * spanLength(span));
+}
+
+std::vector<double> ModalBridge::midspanDeflections() const {
+    std::vector<double> w(static_cast<size_t>(numSpans()));
+    for (int k = 0; k < numSpans(); ++k) w[size_t(k)] = midspanDeflection(k);
+    return w;
+}
+
+}  // namespace vrths
