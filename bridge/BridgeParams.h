@@ -74,11 +74,11 @@ BridgeIntegrator integratorFromName(const std::string& name);
 /// support of the first span; span k occupies [spanStart(k), spanStart(k) + L_k].
 struct BridgeParams {
     std::vector<double> spans{66.0, 66.0, 66.0};  // span lengths L_k [m]
-    double gap = 0.1;                // gap between spans [m]
-    double flexuralRigidity = 1.1e12;  // EI [N*m^2]
-    double massPerLength = 35000.0;  // m̄ [kg/m]
-    double dampingRatio = 0.02;      // zeta, all modes [-]
-    int modesPerSpan = 10;           // N [-]
+    double gap = 0.1;                             // gap between spans [m]
+    double flexuralRigidity = 1.1e12;             // EI [N*m^2]
+    double massPerLength = 35000.0;               // m̄ [kg/m]
+    double dampingRatio = 0.02;                   // zeta, all modes [-]
+    int modesPerSpan = 10;                        // N [-]
     BridgeIntegrator integrator = BridgeIntegrator::Zoh;
 
     int numSpans() const { return int(spans.size()); }

@@ -34,7 +34,7 @@ struct StepCoefficients {
 /// Exact zero-order hold of M q̈ + 2 zeta w M q̇ + w^2 M q = P, P held over T
 /// (closed-form exp(A T) of the underdamped oscillator).
 StepCoefficients zohCoefficients(double w, double zeta, double M, double T) {
-    const double sigma = zeta * w;                      // decay rate [1/s]
+    const double sigma = zeta * w;                       // decay rate [1/s]
     const double wd = w * std::sqrt(1.0 - zeta * zeta);  // damped frequency [rad/s]
     const double e = std::exp(-sigma * T);
     const double c = std::cos(wd * T);

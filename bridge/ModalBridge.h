@@ -53,9 +53,17 @@
 // T/2 (first order in T; pass the position at t_k + T/2 to centre the hold).
 // chen-ricles uses F_k as the force at the instant t_k in its explicit
 // displacement update, its native RTHS form, and follows a continuously
-// varying force to second order. chen-ricles and newmark have period errors
+// varying force without that delay (0.03 % of the static deflection at
+// T = 1 ms, alpha = 0.5, tests/test_bridge.cpp). chen-ricles and newmark have
+// the trapezoidal rule's eigenvalues: no numerical damping, period errors
 // (about (omega_n T)^2 / 12) for modes with omega_n T not small; zoh has none
 // and is exact for a force that really is held (the table's sampled F_I).
+//
+// References: C. Chen, J. M. Ricles, "Development of direct integration
+// algorithms for structural dynamics using discrete control theory",
+// J. Eng. Mech. 134(8), 2008; N. M. Newmark, "A method of computation for
+// structural dynamics", J. Eng. Mech. Div. 85(3), 1959; L. Fryba, Vibration
+// of Solids and Structures under Moving Loads, 1972 (MovingLoad.h).
 //
 // State layout: modal index i = span * N + (n - 1) (span-major); ModalState
 // holds q_i [m] and q̇_i [m/s] (q_n multiplies the dimensionless phi_n).
@@ -94,8 +102,8 @@ public:
     int numSpans() const { return m_params.numSpans(); }
     int modesPerSpan() const { return m_params.modesPerSpan; }
     int numModes() const { return numSpans() * modesPerSpan(); }
-    double spanLength(int span) const;  // L_k [m]
-    double spanStart(int span) const;   // global x of the left support [m]
+    double spanLength(int span) const;                             // L_k [m]
+    double spanStart(int span) const;                              // global x of the left support [m]
     double totalLength() const { return m_params.totalLength(); }  // [m]
     /// The span under global position x [m] and the local x there; nullopt on
     /// a gap or off the bridge. A support point belongs to its span (where
@@ -103,11 +111,11 @@ public:
     std::optional<SpanPoint> spanAt(double xGlobal) const;
 
     // --- modes (n = mode number 1..N, span = 0..K-1) --------------------------
-    int modeIndex(int span, int n) const;               // i = span * N + n - 1
-    double naturalFrequency(int span, int n) const;     // omega_n [rad/s]
-    double naturalFrequencyHz(int span, int n) const;   // omega_n / (2 pi) [Hz]
-    std::vector<double> naturalFrequenciesHz() const;   // all modes, index i [Hz]
-    double modalMass(int span) const;                    // M_n = m̄ L / 2 [kg]
+    int modeIndex(int span, int n) const;                    // i = span * N + n - 1
+    double naturalFrequency(int span, int n) const;          // omega_n [rad/s]
+    double naturalFrequencyHz(int span, int n) const;        // omega_n / (2 pi) [Hz]
+    std::vector<double> naturalFrequenciesHz() const;        // all modes, index i [Hz]
+    double modalMass(int span) const;                        // M_n = m̄ L / 2 [kg]
     double modeShape(int span, int n, double xLocal) const;  // phi_n(x) [-]
 
     // --- discretization -------------------------------------------------------

@@ -27,8 +27,8 @@ public:
     static double speedForAlpha(double alpha, double L, double EI, double massPerLength);
 
     double alpha() const { return m_alpha; }           // speed parameter [-]
-    double crossingTime() const { return m_L / m_v; }   // L / v [s]
-    double staticMidspan() const;                        // P L^3 / (48 EI) [m]
+    double crossingTime() const { return m_L / m_v; }  // L / v [s]
+    double staticMidspan() const;                      // P L^3 / (48 EI) [m]
     /// w(x, t) [m] for 0 <= x <= L, 0 <= t <= L/v (the force on the beam).
     double deflection(double x, double t) const;
     /// max over t in [0, L/v] of w(L/2, t) / (P L^3 / (48 EI)), from

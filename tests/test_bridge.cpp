@@ -55,8 +55,8 @@ BridgeParams frybaBeam(BridgeIntegrator integrator) {
 }
 
 struct Crossing {
-    double maxRatio = 0;       // max over the samples of w(L/2) / (P L^3 / 48 EI)
-    double maxError = 0;       // max |w(L/2, t_k) - Fryba(L/2, t_k - lag)| / (P L^3 / 48 EI)
+    double maxRatio = 0;  // max over the samples of w(L/2) / (P L^3 / 48 EI)
+    double maxError = 0;  // max |w(L/2, t_k) - Fryba(L/2, t_k - lag)| / (P L^3 / 48 EI)
 };
 
 /// Runs the force P across the span at speed v (samples k = 0.. while the
@@ -387,6 +387,58 @@ TEST(BridgeZoh, StepsAreTheExactFreePlusForcedResponseToAHeldForce) {
     EXPECT_DOUBLE_EQ(one.samplePeriod(), 2 * dt);
 }
 
+// --- Chen-Ricles and Newmark ----------------------------------------------------
+
+TEST(BridgeIntegrators, NewmarkIsTheTrapezoidalRuleAndChenRiclesSharesItsEigenvalues) {
+    // Independent results: Newmark average acceleration with the force held
+    // is the trapezoidal rule on x' = A x + B P: Phi = (I - AT/2)^-1 (I + AT/2),
+    // Gamma = (I - AT/2)^-1 B T. Chen-Ricles has the trapezoidal rule's
+    // characteristic equation (Chen & Ricles 2008): the same eigenvalues,
+    // undamped |lambda| = 1 and arg lambda = 2 atan(w T / 2) at any w T.
+    for (double zeta : {0.0, 0.05})
+        for (double dt : {1e-3, 1e-2}) {
+            BridgeParams p;
+            p.spans = {66.0};
+            p.modesPerSpan = 30;
+            p.dampingRatio = zeta;
+            p.integrator = BridgeIntegrator::Newmark;
+            const ModalBridge nm(p, dt);
+            p.integrator = BridgeIntegrator::ChenRicles;
+            const ModalBridge cr(p, dt);
+            const Eigen::Matrix2d I = Eigen::Matrix2d::Identity();
+            for (int n = 1; n <= 30; ++n) {
+                const int i = nm.modeIndex(0, n);
+                const double w = nm.naturalFrequency(0, n), M = nm.modalMass(0);
+                Eigen::Matrix2d A;
+                A << 0, 1, -w * w, -2 * zeta * w;
+                const Eigen::Matrix2d left = (I - 0.5 * dt * A).inverse();
+                const Eigen::Matrix2d Phi = left * (I + 0.5 * dt * A);
+                const Eigen::Vector2d Gamma = left * Eigen::Vector2d(0, dt / M);
+                const Eigen::Matrix2d PhiNm = nm.transitionMatrix(i);
+                const Eigen::Vector2d GammaNm = nm.inputVector(i);
+                EXPECT_NEAR(PhiNm(0, 0), Phi(0, 0), 1e-12) << n;  // balanced as in BridgeZoh
+                EXPECT_NEAR(PhiNm(0, 1) * w, Phi(0, 1) * w, 1e-12) << n;
+                EXPECT_NEAR(PhiNm(1, 0) / w, Phi(1, 0) / w, 1e-12) << n;
+                EXPECT_NEAR(PhiNm(1, 1), Phi(1, 1), 1e-12) << n;
+                EXPECT_NEAR(GammaNm(0) * M * w * w, Gamma(0) * M * w * w, 1e-12) << n;
+                EXPECT_NEAR(GammaNm(1) * M * w, Gamma(1) * M * w, 1e-12) << n;
+                // Eigenvalues of a real 2x2 matrix from its trace and determinant.
+                const auto eig = [](const Eigen::Matrix2d& m) {
+                    const std::complex<double> tr = m.trace(), det = m.determinant();
+                    const std::complex<double> r = std::sqrt(tr * tr / 4.0 - det);
+                    return std::pair<std::complex<double>, std::complex<double>>{tr / 2.0 + r, tr / 2.0 - r};
+                };
+                const auto [l1, l2] = eig(cr.transitionMatrix(i));
+                const auto [t1, t2] = eig(Phi);
+                EXPECT_NEAR(std::abs(l1 - t1) + std::abs(l2 - t2), 0.0, 1e-11) << n;
+                if (zeta == 0.0) {
+                    EXPECT_NEAR(std::abs(l1), 1.0, 1e-12) << n;
+                    EXPECT_NEAR(std::abs(std::arg(l1)), 2 * std::atan(0.5 * w * dt), 1e-11) << n;
+                }
+            }
+        }
+}
+
 // --- the moving constant force (MODEL.md section 8) ----------------------------
 
 TEST(BridgeMovingForce, FrybaSeriesReproducesTheModelTable) {
@@ -471,9 +523,9 @@ TEST(BridgeMovingForce, TheThreeIntegratorsAgreeOnTheDefaultBridgeAt350kmh) {
     };
     const double peakMid = peak(midspans[0]), peakUnder = peak(underLoad[0]);
     EXPECT_GT(peakMid, 3e-4);  // 0.44 mm
-    EXPECT_LT(maxDiff(midspans[2], midspans[0]), 1e-3 * peakMid);    // newmark
+    EXPECT_LT(maxDiff(midspans[2], midspans[0]), 1e-3 * peakMid);  // newmark
     EXPECT_LT(maxDiff(underLoad[2], underLoad[0]), 1e-3 * peakUnder);
-    EXPECT_LT(maxDiff(midspans[1], midspans[0]), 5e-3 * peakMid);    // chen-ricles
+    EXPECT_LT(maxDiff(midspans[1], midspans[0]), 5e-3 * peakMid);  // chen-ricles
     EXPECT_LT(maxDiff(underLoad[1], underLoad[0]), 5e-3 * peakUnder);
 }
 
