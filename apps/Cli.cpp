@@ -2,6 +2,7 @@
 
 #include "controllers/Controller.h"
 #include "controllers/Plugin.h"
+#include "bridge/BridgeParams.h"
 
 #include <boost/program_options.hpp>
 
@@ -113,6 +114,7 @@ void applyConfigFile(const std::string& path, Config& cfg) {
 
 CommandLine parseCommandLine(const std::vector<std::string>& args) {
     ControllerRegistry::instance();  // controllers declare their parameters first
+    declareBridgeParameters();
     // Plug-ins register controllers and parameters: load them before parsing.
     for (size_t a = 1; a < args.size(); ++a) {
         if (args[a] == "--plugin") {
