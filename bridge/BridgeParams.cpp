@@ -1,4 +1,5 @@
 #include "BridgeParams.h"
+#include "VbiParams.h"
 
 #include <cmath>
 #include <sstream>
@@ -56,6 +57,7 @@ std::vector<ParamSpec> bridgeParameterSpecs() {
 
 void declareBridgeParameters() {
     for (const ParamSpec& s : bridgeParameterSpecs()) declareParameter(s);
+    for (const ParamSpec& s : vbiParameterSpecs()) declareParameter(s);
 }
 
 const char* integratorName(BridgeIntegrator integrator) {

@@ -112,6 +112,17 @@ double TrackIrregularity::at(double x) const {
     return z;
 }
 
+void TrackIrregularity::profile(double x, double& z, double& dz, double& ddz) const {
+    z = dz = ddz = 0.0;
+    for (size_t k = 0; k < m_wavenumber.size(); ++k) {
+        const double w = m_wavenumber[k], arg = w * x + m_phase[k];
+        const double c = m_amplitude[k] * std::cos(arg), s = m_amplitude[k] * std::sin(arg);
+        z += c;
+        dz -= w * s;
+        ddz -= w * w * c;
+    }
+}
+
 double TrackIrregularity::sampleVariance() const {
     double v = 0.0;
     for (double a : m_amplitude) v += 0.5 * a * a;

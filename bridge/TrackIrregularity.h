@@ -82,6 +82,9 @@ public:
 
     /// z(x) [m] at global track position x [m]; 0 for kind none.
     double at(double x) const;
+    /// z(x) [m], dz/dx [-] and d2z/dx2 [1/m] together (the standard model's
+    /// wheel follows z, so its velocity and acceleration need v z', v^2 z'').
+    void profile(double x, double& z, double& dz, double& ddz) const;
 
     /// Omega_min, Omega_max [rad/m] of the band.
     double minWavenumber() const;

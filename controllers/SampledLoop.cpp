@@ -38,6 +38,8 @@ void SampledLoop::makeColumns(const PlantSample& s) {
     for (const char* c : {"x_table_meas", "a_table_meas", "F_actuator_meas"}) cols.push_back(c);
     for (size_t i = 0; i < s.a_masses.size(); ++i) cols.push_back("a_" + m_massNames[i] + "_meas");
     cols.push_back("valve_saturated");
+    for (const auto& sig : m_reference.signals()) cols.push_back(sig.first);
+    for (const auto& sig : s.extras) cols.push_back(sig.first);
     for (const auto& sig : m_controller.signals()) cols.push_back(sig.first);
     m_series = TimeSeries(cols);
 }
@@ -53,6 +55,8 @@ double SampledLoop::onSample(long k, const PlantSample& s) {
     m_row.insert(m_row.end(), {y.x_table, y.a_table, y.F_actuator});
     m_row.insert(m_row.end(), y.a_masses.begin(), y.a_masses.end());
     m_row.push_back(s.valveSaturated ? 1.0 : 0.0);
+    for (const auto& sig : m_reference.signals()) m_row.push_back(sig.second);
+    for (const auto& sig : s.extras) m_row.push_back(sig.second);
     for (const auto& sig : m_controller.signals()) m_row.push_back(sig.second);
     m_series.append(m_row);
     if (s.valveSaturated) ++m_saturated;

@@ -30,6 +30,8 @@ struct PlantSample {
     double F_actuator = 0;                          // A_p*p_L [N]
     std::vector<double> x_masses, a_masses;         // sprung masses, wheel upward
     bool valveSaturated = false;                    // sqrt argument <= 0 now
+    /// Further named plant quantities an engine reports (recorded as columns).
+    std::vector<std::pair<std::string, double>> extras;
 };
 
 /// Source of the reference x_r[k] sent to the table controller.
@@ -37,6 +39,8 @@ class ReferenceSource {
 public:
     virtual ~ReferenceSource() = default;
     virtual double reference(long k, double t, const Measurement& y) = 0;
+    /// Named signals of the last reference() call (recorded as columns).
+    virtual std::vector<std::pair<std::string, double>> signals() const { return {}; }
 };
 
 /// A reference that is a known function of time (the chirp).

@@ -1,0 +1,44 @@
+#include "VbiSubstructure.h"
+
+namespace vrths {
+
+std::vector<std::string> midspanColumns(int spans) {
+    std::vector<std::string> names;
+    for (int k = 0; k < spans; ++k) names.push_back("midspan_" + std::to_string(k + 1));
+    return names;
+}
+
+VbiSubstructure::VbiSubstructure(const BridgeParams& bridge, const VbiParams& vbi, const PlantParams& plant,
+                                 const TrackIrregularityParams& irregularity, double Ts)
+    : m_bridge(bridge, Ts), m_vbi(vbi), m_irregularity(irregularity), m_Ts(Ts) {
+    // The vehicle on the table: its mass is what the platen carries.
+    m_wheelMass = plant.specimen ? plant.vehicle.wheelMass : 0.0;
+    if (plant.specimen) m_masses = plant.vehicle.masses;
+    double m = m_wheelMass;
+    for (double mi : m_masses) m += mi;
+    m_weight = m * vbi.gravity;
+}
+
+double VbiSubstructure::reference(long, double t, const Measurement& y) {
+    // Eq. 12, from the measured accelerations (upward positive).
+    double FI = m_vbi.force;
+    if (m_vbi.load == LoadKind::QuarterVehicle) {
+        FI = m_weight + m_wheelMass * y.a_table;
+        for (size_t i = 0; i < m_masses.size() && i < y.a_masses.size(); ++i) FI += m_masses[i] * y.a_masses[i];
+    }
+    m_signals.assign({{"x_vehicle", m_vbi.positionAt(t)}, {"F_I", FI}});
+    const auto mid = m_bridge.midspanDeflections();
+    const auto names = midspanColumns(int(mid.size()));
+    const double xLoad =
+        m_vbi.positionAt(m_bridge.integrator() == BridgeIntegrator::ChenRicles ? t : t + 0.5 * m_Ts);
+    m_bridge.step(FI, xLoad);
+    const double xNext = m_vbi.positionAt(t + m_Ts);
+    const double z = m_irregularity.active() ? m_irregularity.at(xNext) : 0.0;
+    const double target = -m_bridge.deflectionAt(xNext) + z;
+    m_signals.push_back({"y_ref", target});
+    m_signals.push_back({"irregularity", z});
+    for (size_t i = 0; i < mid.size(); ++i) m_signals.push_back({names[i], mid[i]});
+    return target;
+}
+
+}  // namespace vrths
