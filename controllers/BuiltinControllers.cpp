@@ -1,12 +1,27 @@
 // Registration of the built-in controllers: one place, found by name.
 #include "Controller.h"
+#include "DobController.h"
+#include "DrcController.h"
 #include "NoneController.h"
+#include "OuterLoop.h"
 
 namespace vrths {
 
 void registerBuiltinControllers(ControllerRegistry& registry) {
-    registry.add({"none", "u = x_r: the table's own proportional loop only (no outer control)", {},
+    registry.add({"none",
+                  "u = x_r: the table's own proportional loop only (no outer control)",
+                  {},
                   [](const ControllerContext&) { return std::make_unique<NoneController>(); }});
+    registry.add({"outer",
+                  "outer loop alone: discrete pole placement (Eqs. 9-11) on a Kalman estimate of Eq. 5",
+                  outerLoopParameterSpecs(),
+                  [](const ControllerContext& ctx) { return std::make_unique<OuterController>(ctx); }});
+    registry.add({"drc", "disturbance rejection control: outer loop + compensator d_e of F_L (Eqs. 6-8)",
+                  drcParameterSpecs(),
+                  [](const ControllerContext& ctx) { return std::make_unique<DrcController>(ctx); }});
+    registry.add({"dob", "baseline: outer loop + Iwasaki-style disturbance observer Q (P_n^-1 y - u)",
+                  dobParameterSpecs(),
+                  [](const ControllerContext& ctx) { return std::make_unique<DobController>(ctx); }});
 }
 
 }  // namespace vrths

@@ -1,0 +1,96 @@
+#include "DesignReport.h"
+
+#include "DobController.h"
+#include "DrcController.h"
+#include "OuterLoop.h"
+
+
+namespace vrths {
+
+namespace {
+
+std::string complexListJson(const std::vector<Complex>& v) {
+    std::string s = "[";
+    for (size_t i = 0; i < v.size(); ++i)
+        s += (i ? ", [" : "[") + jsonNumber(v[i].real()) + ", " + jsonNumber(v[i].imag()) + "]";
+    return s + "]";
+}
+
+std::string matrixJson(const Eigen::MatrixXd& m) {
+    std::string s = "[";
+    for (Eigen::Index r = 0; r < m.rows(); ++r) {
+        s += r ? ", [" : "[";
+        for (Eigen::Index c = 0; c < m.cols(); ++c) s += (c ? ", " : "") + jsonNumber(m(r, c));
+        s += "]";
+    }
+    return s + "]";
+}
+
+std::vector<double> toVector(const Eigen::MatrixXd& m) {
+    return std::vector<double>(m.data(), m.data() + m.size());
+}
+
+JsonObject filterJson(const DiscreteTransferFunction& f) {
+    JsonObject o;
+    o.set("numerator_zinv", f.numerator()).set("denominator_zinv", f.denominator());
+    return o;
+}
+
+JsonObject outerLoopJson(const OuterLoop& loop) {
+    const OuterLoopDesign& d = loop.design();
+    const KalmanDesign& k = loop.kalmanDesign();
+    JsonObject o;
+    o.set("Ts_s", loop.discreteModel().Ts);
+    o.setRaw("Phi", matrixJson(loop.discreteModel().Phi));
+    o.set("Gamma", toVector(loop.discreteModel().Gamma));
+    o.setRaw("poles_s_rad_per_s", complexListJson(d.sPoles));
+    o.setRaw("poles_z_requested", complexListJson(d.zPoles));
+    o.setRaw("poles_z_achieved", complexListJson(loop.closedLoopPoles()));
+    o.set("Kf", toVector(d.Kf)).set("K0", d.K0);
+    JsonObject kj;
+    kj.set("measures_acceleration", loop.settings().useAcceleration);
+    kj.set("process_noise_rms_m", loop.settings().processNoiseRms);
+    kj.set("displacement_noise_rms_m", loop.settings().displacementNoiseRms);
+    if (loop.settings().useAcceleration)
+        kj.set("acceleration_noise_rms_m_per_s2", loop.settings().accelerationNoiseRms);
+    kj.setRaw("gain_M", matrixJson(k.M));
+    kj.setRaw("covariance_P", matrixJson(k.P));
+    kj.set("riccati_iterations", long(k.iterations));
+    kj.setRaw("estimator_poles_z", complexListJson(loop.estimatorPoles()));
+    o.set("kalman", kj);
+    return o;
+}
+
+}  // namespace
+
+JsonObject designReport(const std::string& name, const ControllerContext& ctx) {
+    JsonObject o;
+    o.set("controller", name);
+    if (name == "outer") {
+        o.set("outer_loop", outerLoopJson(OuterController(ctx).loop()));
+    } else if (name == "drc") {
+        const DrcController c(ctx);
+        o.set("outer_loop", outerLoopJson(c.loop()));
+        JsonObject comp = filterJson(c.compensator().filter());
+        const double T = effectiveConfig(ctx.config).getReal("drc.filter_time_constant");
+        comp.set("filter_time_constant_s", T);
+        comp.set("max_reference_frequency_hz", DisturbanceCompensator::maxFrequencyForFilter(T));
+        comp.set("continuous_numerator_s", c.compensator().continuousNumerator());
+        comp.set("continuous_denominator_s", c.compensator().continuousDenominator());
+        o.set("compensator", comp);
+    } else if (name == "dob") {
+        const DobController c(ctx);
+        o.set("outer_loop", outerLoopJson(c.loop()));
+        JsonObject obs;
+        obs.set("cutoff_hz", effectiveConfig(ctx.config).getReal("dob.cutoff_hz"));
+        obs.set("y_filter", filterJson(c.observer().yFilter()));
+        obs.set("u_path", "P_n as the ZOH model Phi, Gamma of outer_loop (exact nominal cancellation)");
+        o.set("observer", obs);
+    } else {
+        ControllerRegistry::instance().create(name, ctx);  // validates the name
+        o.set("note", "no model-based design");
+    }
+    return o;
+}
+
+}  // namespace vrths

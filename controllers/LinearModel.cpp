@@ -1,0 +1,112 @@
+#include "LinearModel.h"
+
+#include "Controller.h"
+#include "ParamSpecs.h"
+
+#include <unsupported/Eigen/MatrixFunctions>
+
+#include <cmath>
+
+namespace vrths {
+
+namespace {
+
+void requireNegative(const Config& cfg, const char* key, double v) {
+    if (!(v < 0))
+        throw ConfigError(
+            key, cfg.getString(key),
+            "must be < 0: a stable table model has s^3 - a33 s^2 - a32 s - a31 with positive coefficients");
+}
+
+}  // namespace
+
+std::vector<ParamSpec> linearModelParameterSpecs() {
+    return {
+        realParam("model.a31", "-1.5213e6", "1/s^3", "identified A(3,1) of the bare table (Eq. 5)",
+                  ParamCheck::None),
+        realParam("model.a32", "-5.0257e4", "1/s^2", "identified A(3,2) of the bare table (Eq. 5)",
+                  ParamCheck::None),
+        realParam("model.a33", "-815.2483", "1/s",
+                  "identified A(3,3) of the bare table (Eq. 5); a0 = |a33| in the compensator",
+                  ParamCheck::None),
+        realParam("model.b3", "1.5213e6", "1/s^3", "identified B(3) of the bare table (Eq. 5)",
+                  ParamCheck::Positive),
+        realParam("model.platen_mass", "0", "kg",
+                  "platen mass m_t of B_d = [0 0 -1/m_t] (Eq. 4) and F_L (Eq. 7); 0 = table.platen_mass",
+                  ParamCheck::NonNegative),
+    };
+}
+
+LinearModelParams LinearModelParams::fromConfig(const Config& cfg, const PlantParams& plant) {
+    LinearModelParams p;
+    p.a31 = cfg.getReal("model.a31");
+    p.a32 = cfg.getReal("model.a32");
+    p.a33 = cfg.getReal("model.a33");
+    p.b3 = cfg.getReal("model.b3");
+    requireNegative(cfg, "model.a31", p.a31);
+    requireNegative(cfg, "model.a32", p.a32);
+    requireNegative(cfg, "model.a33", p.a33);
+    const double m = cfg.getReal("model.platen_mass");
+    p.platenMass = m > 0 ? m : plant.table.platenMass;
+    return p;
+}
+
+LinearTableModel::LinearTableModel(const LinearModelParams& p) : m_p(p) {
+    m_A << 0, 1, 0,           //
+        0, 0, 1,              //
+        p.a31, p.a32, p.a33;  // Eq. 5
+    m_B << 0, 0, p.b3;        // Eq. 5
+}
+
+std::vector<double> LinearTableModel::denominator() const { return {-m_p.a31, -m_p.a32, -m_p.a33, 1.0}; }
+
+DiscreteModel LinearTableModel::discretizeZoh(double Ts) const {
+    const auto [Phi, Gamma] = zohDiscretize(m_A, m_B, Ts);
+    DiscreteModel d;
+    d.Phi = Phi;
+    d.Gamma = Gamma;
+    d.Ts = Ts;
+    return d;
+}
+
+Eigen::VectorXd balancingScales(const Eigen::MatrixXd& M) {
+    Eigen::MatrixXd B = M;
+    Eigen::VectorXd d = Eigen::VectorXd::Ones(M.rows());
+    for (int sweep = 0; sweep < 100; ++sweep) {
+        bool changed = false;
+        for (Eigen::Index i = 0; i < B.rows(); ++i) {
+            const double c = B.col(i).cwiseAbs().sum() - std::abs(B(i, i));
+            const double r = B.row(i).cwiseAbs().sum() - std::abs(B(i, i));
+            if (c == 0 || r == 0) continue;
+            const double f = std::exp2(std::round(0.5 * std::log2(r / c)));  // exact power of 2
+            if (f == 1.0) continue;
+            B.col(i) *= f;  // B <- F^-1 B F with F = diag(.., f, ..)
+            B.row(i) /= f;
+            d[i] *= f;
+            changed = true;
+        }
+        if (!changed) break;
+    }
+    return d;
+}
+
+std::pair<Eigen::MatrixXd, Eigen::MatrixXd> zohDiscretize(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
+                                                          double Ts) {
+    const Eigen::Index n = A.rows(), m = B.cols();
+    Eigen::MatrixXd M = Eigen::MatrixXd::Zero(n + m, n + m);
+    M.topLeftCorner(n, n) = A * Ts;
+    M.topRightCorner(n, m) = B * Ts;
+    const Eigen::VectorXd d = balancingScales(M);
+    const Eigen::MatrixXd Mb = d.cwiseInverse().asDiagonal() * M * d.asDiagonal();
+    const Eigen::MatrixXd E = d.asDiagonal() * Mb.exp() * d.cwiseInverse().asDiagonal();
+    return {E.topLeftCorner(n, n), E.topRightCorner(n, m)};
+}
+
+const Config& effectiveConfig(const Config* config) {
+    if (config) return *config;
+    ControllerRegistry::instance();  // declares every controller's parameters first
+    static const Config defaults;
+    return defaults;
+}
+
+}  // namespace vrths

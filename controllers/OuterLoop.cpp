@@ -1,0 +1,135 @@
+#include "OuterLoop.h"
+
+#include "ParamSpecs.h"
+
+namespace vrths {
+
+namespace {
+
+// Default outer-loop poles [rad/s] (chosen): a well-damped pair (zeta = 0.707)
+// at 50 Hz and a real pole at 150 Hz.
+//  - 50 Hz is 10x the highest chirp frequency: the designed closed loop lags
+//    about 10 deg (5.6 ms) at 5 Hz, against -65 deg for the bare table
+//    (7.2 Hz, zeta 0.71); slower poles leave a proportionally larger lag
+//    (25 Hz: ~11 ms, J2 ~21 %), since the lag sets J2 for this regulator.
+//  - 1 kHz / 50 Hz = 20 samples per closed-loop period, inside the usual
+//    10-30x rule for discrete designs; the gains (K_f = [45.6, 0.251, 2.9e-4], K_0 = 46.6)
+//    stay moderate, so the 9 % flow-gain mismatch of Eq. 5 vs Eq. 13 and the
+//    sensor noise do not matter (noise adds ~3e-5 m RMS to u).
+//  - the real pole at 3x the pair keeps the pair dominant and moves the
+//    table's own -751 rad/s pole only a little (to -942 rad/s).
+const char* kDefaultPoles = "-222.144+222.144j,-222.144-222.144j,-942.478";
+
+// Default Kalman process noise on the input channel [m] (chosen): 1e-4 m.
+// The one-step model uncertainty of the acceleration state is then
+// Gamma_3 sigma_w ~ 0.1 m/s^2, ten times the accelerometer noise, so x_hat''
+// follows the accelerometer (correction pole ~870 Hz) and the bare-table
+// model only blends x and the integrated acceleration (a complementary pair
+// at sqrt(sigma_a/sigma_x) ~ 5 Hz). The same filter runs with the 10x heavier
+// specimen on (`outer`), where the bare model is badly wrong: a filter that
+// trusts it (sigma_w <= 2e-5 m) makes `outer` lose most of its feedback
+// (J2 28-46 % on the chirp instead of 13 %). Larger values change little.
+const char* kDefaultProcessNoise = "1e-4";
+
+double sensorDefault(const Config& cfg, const char* kalmanKey, const char* sensorKey) {
+    const double own = cfg.getReal(kalmanKey);
+    const double v = own > 0 ? own : cfg.getReal(sensorKey);
+    if (!(v > 0))
+        throw ConfigError(kalmanKey, cfg.getString(kalmanKey),
+                          std::string("the filter needs a noise RMS > 0, and ") + sensorKey + " is " +
+                              cfg.getString(sensorKey));
+    return v;
+}
+
+}  // namespace
+
+std::vector<ParamSpec> outerLoopParameterSpecs() {
+    return concatSpecs(
+        linearModelParameterSpecs(),
+        {
+            textParam("outer.poles", kDefaultPoles, "rad/s",
+                      "3 s-plane poles of the outer loop, z = exp(p*Ts) (Eq. 9); default: zeta 0.707 "
+                      "pair at 50 Hz (10x the 5 Hz chirp, 20 samples/period) + real pole at 150 Hz"),
+            flagParam("kalman.use_acceleration", "on",
+                      "Kalman filter also measures platen acceleration (C_a = [0 0 1])"),
+            realParam("kalman.process_noise_rms", kDefaultProcessNoise, "m",
+                      "Kalman process noise RMS on the input channel (Q = q^2 Gamma Gamma^T); default: "
+                      "x'' follows the accelerometer, robust to the specimen (<= 2e-5 trusts Eq. 5)"),
+            realParam("kalman.displacement_rms", "0", "m",
+                      "Kalman displacement noise RMS (R); 0 = sensors.displacement_rms",
+                      ParamCheck::NonNegative),
+            realParam("kalman.acceleration_rms", "0", "m/s^2",
+                      "Kalman acceleration noise RMS (R); 0 = sensors.acceleration_rms",
+                      ParamCheck::NonNegative),
+        });
+}
+
+OuterLoopSettings OuterLoopSettings::fromContext(const ControllerContext& ctx) {
+    const Config& cfg = effectiveConfig(ctx.config);
+    OuterLoopSettings s;
+    s.model = LinearModelParams::fromConfig(cfg, ctx.plant);
+    s.poles = parsePoleList("outer.poles", cfg.getString("outer.poles"), 3);
+    s.useAcceleration = cfg.getFlag("kalman.use_acceleration");
+    s.processNoiseRms = cfg.getReal("kalman.process_noise_rms");
+    s.displacementNoiseRms = sensorDefault(cfg, "kalman.displacement_rms", "sensors.displacement_rms");
+    s.accelerationNoiseRms =
+        s.useAcceleration ? sensorDefault(cfg, "kalman.acceleration_rms", "sensors.acceleration_rms") : 0.0;
+    return s;
+}
+
+namespace {
+
+KalmanDesign kalmanFor(const OuterLoopSettings& s, const DiscreteModel& m) {
+    const int p = s.useAcceleration ? 2 : 1;
+    Eigen::MatrixXd C(p, 3);
+    Eigen::MatrixXd R = Eigen::MatrixXd::Zero(p, p);
+    C.row(0) = LinearTableModel::Cx();
+    R(0, 0) = s.displacementNoiseRms * s.displacementNoiseRms;
+    if (s.useAcceleration) {
+        C.row(1) = LinearTableModel::Ca();
+        R(1, 1) = s.accelerationNoiseRms * s.accelerationNoiseRms;
+    }
+    return designSteadyStateKalman(m, C, R, s.processNoiseRms * s.processNoiseRms);
+}
+
+}  // namespace
+
+OuterLoop::OuterLoop(const OuterLoopSettings& settings, double Ts)
+    : m_settings(settings),
+      m_linear(settings.model),
+      m_model(m_linear.discretizeZoh(Ts)),
+      m_design(designOuterLoop(m_model, settings.poles)),
+      m_kalman(m_model, kalmanFor(settings, m_model)),
+      m_y(settings.useAcceleration ? 2 : 1) {}
+
+double OuterLoop::command(double x_ref, const Measurement& y) {
+    m_y[0] = y.x_table;
+    if (m_settings.useAcceleration) m_y[1] = y.a_table;
+    const Eigen::Vector3d& xhat = m_kalman.correct(m_y);
+    return m_design.K0 * x_ref - m_design.Kf.dot(xhat);  // Eq. 11
+}
+
+std::vector<Complex> OuterLoop::closedLoopPoles() const {
+    return eigenvaluesBalanced(m_model.Phi - m_model.Gamma * m_design.Kf);
+}
+
+std::vector<Complex> OuterLoop::estimatorPoles() const {
+    const KalmanDesign& k = m_kalman.design();
+    return eigenvaluesBalanced(m_model.Phi - k.M * k.C * m_model.Phi);
+}
+
+OuterController::OuterController(const ControllerContext& ctx)
+    : m_loop(OuterLoopSettings::fromContext(ctx), ctx.Ts) {}
+
+double OuterController::update(double x_ref, const Measurement& y) {
+    m_ur = m_loop.command(x_ref, y);
+    m_xhat = m_loop.estimate();
+    m_loop.advance(m_ur);  // the model input is the applied command
+    return m_ur;
+}
+
+std::vector<std::pair<std::string, double>> OuterController::signals() const {
+    return {{"u_r", m_ur}, {"xhat_x", m_xhat[0]}, {"xhat_v", m_xhat[1]}, {"xhat_a", m_xhat[2]}};
+}
+
+}  // namespace vrths
