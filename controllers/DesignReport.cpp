@@ -4,7 +4,6 @@
 #include "DrcController.h"
 #include "OuterLoop.h"
 
-
 namespace vrths {
 
 namespace {
