@@ -17,6 +17,8 @@ namespace vrths {
 const std::vector<std::pair<std::string, std::string>>& commands() {
     static const std::vector<std::pair<std::string, std::string>> list{
         {"chirp", "run the 0.1-5 Hz chirp tracking test on the table (timeseries.csv, metrics.json, config.ini)"},
+        {"vbi", "vehicle-bridge RTHS run (Fig. 7): the bridge substructure drives the table (timeseries.csv, metrics.json)"},
+        {"design", "print the designed controller (Phi, Gamma, Kf, K0, Kalman gain, poles, filters) as JSON"},
         {"config", "print the effective configuration as INI (every key, value and unit)"},
         {"controllers", "list the registered table controllers"},
         {"help", "show this help"},
@@ -72,6 +74,7 @@ po::options_description genericOptions() {
         "read parameters from an INI file (command-line options win)")(
         "out", po::value<std::string>()->value_name("DIR"),
         "output directory of a run (default: runs/<command>)")(
+        "compare-standard", "vbi: also run the standard model (table transfer function 1) and compare")(
         "plugin", po::value<std::vector<std::string>>()->value_name("PATH.so")->composing(),
         "load a controller plug-in (repeatable; before the options are read)");
     return g;
@@ -152,6 +155,7 @@ CommandLine parseCommandLine(const std::vector<std::string>& args) {
         cl.out = vm["out"].as<std::string>();
         if (cl.out.empty()) throw ConfigError("out", "", "must name a directory");
     }
+    cl.compareStandard = vm.count("compare-standard") != 0;
     if (vm.count("plugin")) cl.plugins = vm["plugin"].as<std::vector<std::string>>();
     if (vm.count("config")) {
         cl.configFile = vm["config"].as<std::string>();

@@ -18,6 +18,7 @@ struct CommandLine {
     std::string out;         ///< --out DIR ("" = the command's default)
     std::string configFile;  ///< --config FILE, if any
     bool help = false;       ///< --help given
+    bool compareStandard = false;  ///< vbi --compare-standard
     std::vector<std::string> plugins;  ///< --plugin PATH.so, loaded already
 };
 

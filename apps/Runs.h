@@ -14,6 +14,10 @@ enum ExitStatus { kExitOk = 0, kExitError = 1, kExitBadInput = 2, kExitStopped =
 std::string configIni(const CommandLine& cl);
 /// `vrths chirp`: chirp tracking test. Returns the exit status.
 int runChirpCommand(const CommandLine& cl);
+/// `vrths vbi`: vehicle-bridge RTHS (or the standard model). Returns the exit status.
+int runVbiCommand(const CommandLine& cl);
+/// `vrths design`: the designed controller as JSON on stdout.
+int designCommand(const CommandLine& cl);
 /// `vrths controllers`: the registry's names and descriptions.
 int listControllersCommand(const CommandLine& cl);
 

@@ -21,6 +21,8 @@ int main(int argc, char** argv) {
         }
         if (cl.command == "controllers") return listControllersCommand(cl);
         if (cl.command == "chirp") return runChirpCommand(cl);
+        if (cl.command == "vbi") return runVbiCommand(cl);
+        if (cl.command == "design") return designCommand(cl);
         std::fprintf(stderr, "vrths: command '%s' is not implemented\n", cl.command.c_str());
         return kExitError;
     } catch (const ConfigError& e) {

@@ -49,6 +49,9 @@ public:
     /// Optional named internal signals of the last update (e.g. "u_r",
     /// "d_e"); recorded as extra time-series columns when present.
     virtual std::vector<std::pair<std::string, double>> signals() const { return {}; }
+    /// A warning when a reference reaching maxFrequencyHz [Hz] violates an
+    /// assumption of the design (e.g. drc's T < 1/(5 w_r)); "" when fine.
+    virtual std::string checkReference(double maxFrequencyHz) const { return ""; }
 };
 
 using ControllerFactory = std::function<std::unique_ptr<Controller>(const ControllerContext&)>;

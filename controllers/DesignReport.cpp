@@ -60,15 +60,35 @@ JsonObject outerLoopJson(const OuterLoop& loop) {
     return o;
 }
 
+/// The headline design numbers at the top level (the names users script
+/// against): Ts, Phi, Gamma, Kf, K0, kalman_gain, and the achieved
+/// closed-loop poles in z and in s (s = ln z / Ts).
+void setHeadline(JsonObject& o, const OuterLoop& loop) {
+    const double Ts = loop.discreteModel().Ts;
+    o.set("Ts", Ts);
+    o.setRaw("Phi", matrixJson(loop.discreteModel().Phi));
+    o.set("Gamma", toVector(loop.discreteModel().Gamma));
+    o.set("Kf", toVector(loop.design().Kf)).set("K0", loop.design().K0);
+    o.setRaw("kalman_gain", matrixJson(loop.kalmanDesign().M));
+    const std::vector<Complex> z = loop.closedLoopPoles();
+    std::vector<Complex> sp;
+    for (const Complex& zi : z) sp.push_back(std::log(zi) / Ts);
+    o.setRaw("closed_loop_poles_z", complexListJson(z));
+    o.setRaw("closed_loop_poles_s", complexListJson(sp));
+}
+
 }  // namespace
 
 JsonObject designReport(const std::string& name, const ControllerContext& ctx) {
     JsonObject o;
     o.set("controller", name);
     if (name == "outer") {
-        o.set("outer_loop", outerLoopJson(OuterController(ctx).loop()));
+        const OuterController c(ctx);
+        setHeadline(o, c.loop());
+        o.set("outer_loop", outerLoopJson(c.loop()));
     } else if (name == "drc") {
         const DrcController c(ctx);
+        setHeadline(o, c.loop());
         o.set("outer_loop", outerLoopJson(c.loop()));
         JsonObject comp = filterJson(c.compensator().filter());
         const double T = effectiveConfig(ctx.config).getReal("drc.filter_time_constant");
@@ -79,6 +99,7 @@ JsonObject designReport(const std::string& name, const ControllerContext& ctx) {
         o.set("compensator", comp);
     } else if (name == "dob") {
         const DobController c(ctx);
+        setHeadline(o, c.loop());
         o.set("outer_loop", outerLoopJson(c.loop()));
         JsonObject obs;
         obs.set("cutoff_hz", effectiveConfig(ctx.config).getReal("dob.cutoff_hz"));

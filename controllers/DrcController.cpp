@@ -1,5 +1,7 @@
 #include "DrcController.h"
 
+#include <cstdio>
+
 #include "ParamSpecs.h"
 
 #include <cmath>
@@ -64,6 +66,17 @@ double DrcController::update(double x_ref, const Measurement& y) {
     m_ur = m_loop.command(x_ref, y);                 // Eq. 11
     m_loop.advance(m_ur);  // the improved table behaves like the bare one driven by u_r
     return m_ur - m_de;    // Eq. 8
+}
+
+std::string DrcController::checkReference(double maxFrequencyHz) const {
+    const double T = m_comp.timeConstant(), fMax = DisturbanceCompensator::maxFrequencyForFilter(T);
+    if (maxFrequencyHz <= fMax) return "";
+    char buf[256];
+    std::snprintf(buf, sizeof buf,
+                  "drc.filter_time_constant = %g s violates T < 1/(5 w_r) for reference content up to %g Hz "
+                  "(it holds up to %.3g Hz; Eq. 6)",
+                  T, maxFrequencyHz, fMax);
+    return buf;
 }
 
 std::vector<std::pair<std::string, double>> DrcController::signals() const {

@@ -44,6 +44,7 @@ public:
     /// Highest reference frequency [Hz] for which T < 1/(5 w_r) holds:
     /// f_max = 1 / (2 pi 5 T).
     static double maxFrequencyForFilter(double T);
+    double timeConstant() const { return m_T; }
 
 private:
     double m_a0, m_mt, m_b3, m_T;
@@ -58,6 +59,8 @@ public:
     explicit DrcController(const ControllerContext& ctx);
     double update(double x_ref, const Measurement& y) override;
     std::vector<std::pair<std::string, double>> signals() const override;
+    /// Warns when maxFrequencyHz breaks T < 1/(5 w_r) (Eq. 6).
+    std::string checkReference(double maxFrequencyHz) const override;
 
     const OuterLoop& loop() const { return m_loop; }
     const DisturbanceCompensator& compensator() const { return m_comp; }

@@ -20,16 +20,17 @@ namespace {
 //    table's own -751 rad/s pole only a little (to -942 rad/s).
 const char* kDefaultPoles = "-222.144+222.144j,-222.144-222.144j,-942.478";
 
-// Default Kalman process noise on the input channel [m] (chosen): 1e-4 m.
-// The one-step model uncertainty of the acceleration state is then
-// Gamma_3 sigma_w ~ 0.1 m/s^2, ten times the accelerometer noise, so x_hat''
-// follows the accelerometer (correction pole ~870 Hz) and the bare-table
-// model only blends x and the integrated acceleration (a complementary pair
-// at sqrt(sigma_a/sigma_x) ~ 5 Hz). The same filter runs with the 10x heavier
-// specimen on (`outer`), where the bare model is badly wrong: a filter that
-// trusts it (sigma_w <= 2e-5 m) makes `outer` lose most of its feedback
-// (J2 28-46 % on the chirp instead of 13 %). Larger values change little.
-const char* kDefaultProcessNoise = "1e-4";
+// Default Kalman process noise on the input channel [m] (chosen): 2e-5 m.
+// The paper designs the outer loop (K_f and, by the same token, its Kalman
+// filter) for the bare table; sigma_w = 2e-5 m makes the filter trust that
+// Eq. 5 model, which is what reproduces the paper's Fig. 6/7 finding: with
+// the specimen on, `outer` alone is distorted (chirp J2 28 %, J3 57 %) and
+// the compensator restores tracking (`drc` J2 8.2 %). A filter that follows
+// the accelerometer instead (sigma_w = 1e-4: Gamma_3 sigma_w ~ 0.1 m/s^2,
+// ten times the accelerometer noise) makes `outer` itself robust to the
+// specimen (J2 12.8 %) and leaves drc only a small edge (11.0 %); set
+// --kalman.process_noise_rms 1e-4 for that more robust outer loop.
+const char* kDefaultProcessNoise = "2e-5";
 
 double sensorDefault(const Config& cfg, const char* kalmanKey, const char* sensorKey) {
     const double own = cfg.getReal(kalmanKey);
@@ -54,7 +55,8 @@ std::vector<ParamSpec> outerLoopParameterSpecs() {
                       "Kalman filter also measures platen acceleration (C_a = [0 0 1])"),
             realParam("kalman.process_noise_rms", kDefaultProcessNoise, "m",
                       "Kalman process noise RMS on the input channel (Q = q^2 Gamma Gamma^T); default: "
-                      "x'' follows the accelerometer, robust to the specimen (<= 2e-5 trusts Eq. 5)"),
+                      "trusts the bare-table Eq. 5 model as the paper's design (1e-4: follows the accelerometer, "
+                      "outer robust to the specimen)"),
             realParam("kalman.displacement_rms", "0", "m",
                       "Kalman displacement noise RMS (R); 0 = sensors.displacement_rms",
                       ParamCheck::NonNegative),

@@ -16,7 +16,7 @@
 // Defaults (chosen, see outerLoopParameterSpecs for the reasons):
 //   outer.poles = -222.144 +/- 222.144j, -942.478 [rad/s]
 //                 (zeta 0.707 pair at 50 Hz, real pole at 150 Hz)
-//   kalman.process_noise_rms = 1e-4 m on the input channel.
+//   kalman.process_noise_rms = 2e-5 m on the input channel.
 
 #include "Controller.h"
 #include "KalmanFilter.h"
@@ -35,7 +35,7 @@ struct OuterLoopSettings {
     LinearModelParams model;
     std::vector<Complex> poles;          ///< s-plane [rad/s]
     bool useAcceleration = true;         ///< measure x'' as well as x
-    double processNoiseRms = 1e-4;       ///< input-channel process noise sigma_w [m]
+    double processNoiseRms = 2e-5;       ///< input-channel process noise sigma_w [m]
     double displacementNoiseRms = 1e-5;  ///< R for the LVDT [m]
     double accelerationNoiseRms = 0.01;  ///< R for the accelerometer [m/s^2]
 

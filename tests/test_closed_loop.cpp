@@ -30,9 +30,12 @@ struct RunResult {
     TimeSeries series;
 };
 
-RunResult runChirp(const std::string& controller, bool specimen, bool noise) {
+/// processNoise "": the default kalman.process_noise_rms (2e-5 m, trusts the
+/// bare-table model as the paper's design); "1e-4": the robust variant.
+RunResult runChirp(const std::string& controller, bool specimen, bool noise, const std::string& processNoise) {
     ControllerRegistry::instance();
     Config cfg;
+    if (!processNoise.empty()) cfg.set("kalman.process_noise_rms", processNoise);
     cfg.set("engine", "reference");
     cfg.set("specimen", specimen ? "on" : "off");
     cfg.set("sensors.noise", noise ? "on" : "off");
@@ -62,11 +65,13 @@ RunResult runChirp(const std::string& controller, bool specimen, bool noise) {
 }
 
 /// All runs once (16 runs of 20 s, about 1 s in total), cached.
-const RunResult& result(const std::string& controller, bool specimen, bool noise) {
+const RunResult& result(const std::string& controller, bool specimen, bool noise,
+                        const std::string& processNoise = "") {
     static std::map<std::string, RunResult> cache;
-    const std::string key = controller + (specimen ? "/on" : "/off") + (noise ? "/noise" : "/clean");
+    const std::string key =
+        controller + (specimen ? "/on" : "/off") + (noise ? "/noise" : "/clean") + "/" + processNoise;
     auto it = cache.find(key);
-    if (it == cache.end()) it = cache.emplace(key, runChirp(controller, specimen, noise)).first;
+    if (it == cache.end()) it = cache.emplace(key, runChirp(controller, specimen, noise, processNoise)).first;
     return it->second;
 }
 
@@ -100,26 +105,45 @@ TEST(ClosedLoop, OuterTracksTheBareTableChirpMuchBetterThanNone) {
 }
 
 TEST(ClosedLoop, WithSpecimenDrcBeatsOuterWhichBeatsNone) {  // the paper's Fig. 6 claim
+    // Defaults: the outer loop and its Kalman filter are designed for the
+    // bare table (as in the paper), so the specimen distorts `outer` and the
+    // compensator restores the tracking.
     for (bool noise : {false, true}) {
         const RunResult& none = result("none", true, noise);
         const RunResult& outer = result("outer", true, noise);
         const RunResult& drc = result("drc", true, noise);
-        EXPECT_LT(drc.J2, 0.9 * outer.J2) << "noise " << noise;
+        EXPECT_LT(drc.J2, 0.5 * outer.J2) << "noise " << noise;
         EXPECT_LT(outer.J2, 0.5 * none.J2) << "noise " << noise;
         EXPECT_LT(drc.J3, outer.J3);
         EXPECT_LT(drc.J1, outer.J1);
-        // The compensated table with the specimen behaves like the bare one
-        // under the outer loop (MODEL.md section 5).
-        EXPECT_NEAR(drc.J2, result("outer", false, noise).J2, 0.05 * drc.J2);
+        // The compensated table with the specimen tracks at least as well as
+        // the bare table under the outer loop (MODEL.md section 5).
+        EXPECT_LT(drc.J2, 1.05 * result("outer", false, noise).J2) << "noise " << noise;
+    }
+}
+
+TEST(ClosedLoop, RobustKalmanVariantKeepsTheOrdering) {
+    // kalman.process_noise_rms = 1e-4: x_hat'' follows the accelerometer, so
+    // `outer` itself copes with the specimen; drc keeps an edge and behaves
+    // like the bare table under the outer loop.
+    for (bool noise : {false, true}) {
+        const RunResult& outer = result("outer", true, noise, "1e-4");
+        const RunResult& drc = result("drc", true, noise, "1e-4");
+        EXPECT_LT(drc.J2, 0.9 * outer.J2) << "noise " << noise;
+        EXPECT_LT(outer.J2, 0.5 * result("none", true, noise).J2) << "noise " << noise;
+        EXPECT_NEAR(drc.J2, result("outer", false, noise, "1e-4").J2, 0.05 * drc.J2);
     }
 }
 
 TEST(ClosedLoop, DobMatchesOuterOnTheBareTableAndHelpsWithTheSpecimen) {
     for (bool noise : {false, true}) {
-        const RunResult& outerBare = result("outer", false, noise);
-        const RunResult& dobBare = result("dob", false, noise);
+        // With the robust filter Q (P_n^-1 P - 1) is small on the bare table.
+        const RunResult& outerBare = result("outer", false, noise, "1e-4");
+        const RunResult& dobBare = result("dob", false, noise, "1e-4");
         EXPECT_NEAR(dobBare.J2, outerBare.J2, 0.05 * outerBare.J2) << "noise " << noise;
-        EXPECT_LT(result("dob", true, noise).J2, result("outer", true, noise).J2) << "noise " << noise;
+        EXPECT_LT(result("dob", true, noise, "1e-4").J2, result("outer", true, noise, "1e-4").J2);
+        // With the defaults the DOB also rejects most of the specimen's effect.
+        EXPECT_LT(result("dob", true, noise).J2, 0.6 * result("outer", true, noise).J2) << "noise " << noise;
     }
 }
 
@@ -139,8 +163,10 @@ TEST(ClosedLoop, ControllerSignalsAreRecorded) {
     // The Kalman estimate follows the true platen displacement to within a
     // few percent of the 5 mm amplitude even with the specimen on (its model
     // is the bare table's: the largest error, ~2.5 %, is at the top of the chirp).
-    const auto x = result("outer", true, false).series.get("x_table");
-    const auto xh = result("outer", true, false).series.get("xhat_x");
+    // (With the default filter, which trusts that model, the estimate is
+    // worse: that is the distortion drc removes.)
+    const auto x = result("outer", true, false, "1e-4").series.get("x_table");
+    const auto xh = result("outer", true, false, "1e-4").series.get("xhat_x");
     double e = 0;
     for (size_t i = 0; i < x.size(); ++i) e = std::max(e, std::abs(x[i] - xh[i]));
     EXPECT_LT(e, 0.04 * 5e-3);

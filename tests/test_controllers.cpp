@@ -317,7 +317,7 @@ TEST(Kalman, ProcessNoiseMustBePositiveAndMeasurementNoiseDefaultsToSensors) {
     const OuterLoopSettings s = OuterLoopSettings::fromContext(contextFor(cfg));
     EXPECT_DOUBLE_EQ(s.displacementNoiseRms, 1e-5);
     EXPECT_DOUBLE_EQ(s.accelerationNoiseRms, 0.01);
-    EXPECT_DOUBLE_EQ(s.processNoiseRms, 1e-4);
+    EXPECT_DOUBLE_EQ(s.processNoiseRms, 2e-5);  // the chosen default
     EXPECT_TRUE(s.useAcceleration);
     cfg.set("sensors.displacement_rms", "2e-5");
     EXPECT_DOUBLE_EQ(OuterLoopSettings::fromContext(contextFor(cfg)).displacementNoiseRms, 2e-5);

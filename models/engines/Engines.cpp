@@ -1,6 +1,9 @@
 #include "Engines.h"
 
 #include "SimbodyPlant.h"
+#include "SimbodyStandardPlant.h"
+#include "bridge/StandardVbiModel.h"
+#include "bridge/VbiSubstructure.h"
 #include "controllers/SimbodySampledLoopHandler.h"
 #include "models/ReferenceModel.h"
 
@@ -27,35 +30,26 @@ std::unique_ptr<SimTK::Integrator> makeIntegrator(const std::string& name, const
     throw ConfigError("simbody.integrator", name, "unknown integrator");
 }
 
-}  // namespace
-
-EngineStats runEngine(const EngineParams& engine, const PlantParams& plant, SampledLoop& loop,
-                      long lastSample) {
-    if (engine.engine == "reference") return runReferenceEngine(engine, plant, loop, lastSample);
-    if (engine.engine == "simbody") return runSimbodyEngine(engine, plant, loop, lastSample);
-    throw ConfigError("engine", engine.engine, "expected simbody or reference");
-}
-
-EngineStats runSimbodyEngine(const EngineParams& engine, const PlantParams& plant,
-                             SampledLoop& loop, long lastSample) {
-    const auto start = Clock::now();
-    EngineStats stats;
-    stats.engine = "simbody";
+/// The Simbody sampled-loop run shared by the table plant and the standard
+/// model: the handler samples at k*Ts, the TimeStepper integrates between.
+void runSimbodyLoop(SimTK::MultibodySystem& system, SimTK::State state, const EngineParams& engine,
+                    SampledLoop& loop, long lastSample, SimbodySampledLoopHandler::Sense sense,
+                    SimbodySampledLoopHandler::Hold hold, EngineStats& stats) {
     const double Ts = engine.samplePeriod();
-
-    SimbodyPlant model(plant);
-    const HydraulicActuator& actuator = model.getActuator();
-    auto* handler = new SimbodySampledLoopHandler(
-        model.getSystem(), Ts, lastSample, loop,
-        [&model](const SimTK::State& s) { return model.sample(s); },
-        [&actuator](SimTK::State& s, double u) { actuator.setCommand(s, u); });
-    model.updSystem().addEventHandler(handler);  // the system owns it
-
-    SimTK::State state = model.makeInitialState();
-    std::unique_ptr<SimTK::Integrator> integ = makeIntegrator(engine.integrator, model.getSystem());
+    auto* handler = new SimbodySampledLoopHandler(system, Ts, lastSample, loop, std::move(sense), std::move(hold));
+    system.addEventHandler(handler);  // the system owns it
+    // Adding the handler changed the topology: realize it again, keeping the
+    // caller's initial values and weights.
+    const SimTK::State initial = state;
+    state = system.realizeTopology();
+    system.realizeModel(state);
+    state.updY() = initial.getY();
+    state.updZWeights() = initial.getZWeights();
+    state.updUWeights() = initial.getUWeights();
+    std::unique_ptr<SimTK::Integrator> integ = makeIntegrator(engine.integrator, system);
     integ->setAccuracy(engine.accuracy);
     integ->setMaximumStepSize(Ts);
-    SimTK::TimeStepper stepper(model.getSystem(), *integ);
+    SimTK::TimeStepper stepper(system, *integ);
     try {
         stepper.initialize(state);
         // The handler terminates the run after the last sample; half a period
@@ -70,8 +64,24 @@ EngineStats runSimbodyEngine(const EngineParams& engine, const PlantParams& plan
     }
     stats.steps = integ->getNumStepsTaken();
     stats.realizations = integ->getNumRealizations();
-    stats.clampedEvaluations = actuator.clampedEvaluations();
     stats.simulatedTime = double(std::max(0L, handler->lastHandledSample())) * Ts;
+}
+
+}  // namespace
+
+EngineStats runSimbodyEngine(const EngineParams& engine, const PlantParams& plant,
+                             SampledLoop& loop, long lastSample) {
+    const auto start = Clock::now();
+    EngineStats stats;
+    stats.engine = "simbody";
+    SimbodyPlant model(plant);
+    const HydraulicActuator& actuator = model.getActuator();
+    SimTK::State state = model.makeInitialState();
+    runSimbodyLoop(
+        model.updSystem(), state, engine, loop, lastSample,
+        [&model](const SimTK::State& s) { return model.sample(s); },
+        [&actuator](SimTK::State& s, double u) { actuator.setCommand(s, u); }, stats);
+    stats.clampedEvaluations = actuator.clampedEvaluations();
     stats.wallSeconds = secondsSince(start);
     return stats;
 }
@@ -118,6 +128,69 @@ EngineStats runReferenceEngine(const EngineParams& engine, const PlantParams& pl
     stats.simulatedTime = double(std::max(0L, std::min(k, lastSample))) * Ts;
     stats.wallSeconds = secondsSince(start);
     return stats;
+}
+
+EngineStats runStandardEngine(const EngineParams& engine, const PlantParams& plant,
+                              const StandardVbiSetup& setup, SampledLoop& loop, long lastSample) {
+    const auto start = Clock::now();
+    EngineStats stats;
+    stats.engine = engine.engine;
+    const double Ts = engine.samplePeriod();
+    const ModalBridge bridge(setup.bridge, Ts);
+    const TrackIrregularity irregularity(setup.irregularity);
+    if (engine.engine == "simbody") {
+        SimbodyStandardPlant model(plant, bridge, setup.vbi, irregularity);
+        SimTK::State state = model.makeInitialState();
+        runSimbodyLoop(
+            model.updSystem(), state, engine, loop, lastSample,
+            [&model](const SimTK::State& s) { return model.sample(s); }, [](SimTK::State&, double) {}, stats);
+    } else {
+        StandardVbiModel model(bridge, setup.vbi, irregularity, plant);
+        const int n = model.numModes(), N = plant.numMasses(), spans = bridge.numSpans();
+        const auto names = midspanColumns(spans);
+        Eigen::VectorXd x = Eigen::VectorXd::Zero(model.size()), dx(model.size());
+        long k = 0;
+        try {
+            for (k = 0; k <= lastSample; ++k) {
+                if (!x.allFinite())
+                    throw std::runtime_error("non-finite state at t = " + std::to_string(k * Ts) + " s");
+                const double t = double(k) * Ts;
+                StandardVbiModel::Outputs out;
+                model.derivative(t, x, dx, &out);
+                PlantSample s;
+                s.t = t;
+                s.x_table = out.wheelX;
+                s.v_table = out.wheelV;
+                s.a_table = out.wheelA;
+                for (int i = 0; i < N; ++i) {
+                    s.x_masses.push_back(x[2 * n + 2 * i]);
+                    s.a_masses.push_back(dx[2 * n + 2 * i + 1]);
+                }
+                s.extras = {{"x_vehicle", setup.vbi.positionAt(t)}, {"F_I", out.contactForce},
+                            {"y_ref", out.wheelX}, {"irregularity", out.irregularity}};
+                for (int j = 0; j < spans; ++j) s.extras.push_back({names[size_t(j)], model.midspan(x, j)});
+                loop.onSample(k, s);
+                if (k < lastSample) {
+                    model.advance(t, x, Ts, engine.substeps);
+                    stats.steps += engine.substeps;
+                }
+            }
+        } catch (const std::exception& e) {
+            stats.status = "failed";
+            stats.message = e.what();
+        }
+        stats.realizations = 4 * stats.steps;
+        stats.simulatedTime = double(std::max(0L, std::min(k, lastSample))) * Ts;
+    }
+    stats.wallSeconds = secondsSince(start);
+    return stats;
+}
+
+EngineStats runEngine(const EngineParams& engine, const PlantParams& plant, SampledLoop& loop,
+                      long lastSample) {
+    if (engine.engine == "reference") return runReferenceEngine(engine, plant, loop, lastSample);
+    if (engine.engine == "simbody") return runSimbodyEngine(engine, plant, loop, lastSample);
+    throw ConfigError("engine", engine.engine, "expected simbody or reference");
 }
 
 }  // namespace vrths

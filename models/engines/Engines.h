@@ -10,6 +10,9 @@
 // A run that fails midway (exception, non-finite state) stops, keeps every
 // sample recorded so far and reports status "failed" with the reason.
 
+#include "bridge/BridgeParams.h"
+#include "bridge/TrackIrregularity.h"
+#include "bridge/VbiParams.h"
 #include "controllers/SampledLoop.h"
 #include "models/Parameters.h"
 
@@ -30,6 +33,20 @@ struct EngineStats {
 
 EngineStats runEngine(const EngineParams& engine, const PlantParams& plant, SampledLoop& loop,
                       long lastSample);
+
+/// What the standard vehicle-bridge model needs beside the vehicle.
+struct StandardVbiSetup {
+    BridgeParams bridge;
+    VbiParams vbi;
+    TrackIrregularityParams irregularity;
+};
+
+/// The standard RTHS model (table transfer function 1): the vehicle on the
+/// bridge as one continuous system, sampled at k*T_s for recording (the
+/// loop's commands are ignored). simbody: SimbodyStandardPlant;
+/// reference: StandardVbiModel with RK4.
+EngineStats runStandardEngine(const EngineParams& engine, const PlantParams& plant,
+                              const StandardVbiSetup& setup, SampledLoop& loop, long lastSample);
 
 EngineStats runSimbodyEngine(const EngineParams& engine, const PlantParams& plant,
                              SampledLoop& loop, long lastSample);

@@ -25,6 +25,27 @@ HydraulicActuatorParams actuatorParams(const TableParams& t) {
 }
 }  // namespace
 
+std::vector<MobilizedBody::Slider> addSprungChain(SimbodyMatterSubsystem& matter, GeneralForceSubsystem& forces,
+                                                  const VehicleParams& vehicle, int numMasses,
+                                                  const MobilizedBody* lower) {
+    std::vector<MobilizedBody::Slider> masses;
+    masses.reserve(size_t(numMasses));  // `lower` points into it
+    const double spacing = SimbodyPlant::kSpacing;
+    for (int i = 0; i < numMasses; ++i) {
+        const Transform restPosition(Vec3((i + 1) * spacing, 0, 0));
+        MobilizedBody::Slider mass(matter.updGround(), restPosition, pointMass(vehicle.masses[size_t(i)]),
+                                   Transform());
+        const double k = vehicle.stiffnesses[size_t(i)], c = vehicle.dampings[size_t(i)];
+        if (lower) {
+            if (k > 0) Force::TwoPointLinearSpring(forces, *lower, Vec3(0), mass, Vec3(0), k, spacing);
+            if (c > 0) Force::TwoPointLinearDamper(forces, *lower, Vec3(0), mass, Vec3(0), c);
+        }
+        masses.push_back(mass);
+        lower = &masses.back();
+    }
+    return masses;
+}
+
 SimbodyPlant::SimbodyPlant(const PlantParams& params)
     : m_params(params), m_matter(m_system), m_forces(m_system) {
     const Transform atOrigin;
@@ -33,18 +54,7 @@ SimbodyPlant::SimbodyPlant(const PlantParams& params)
     if (params.specimen && params.vehicle.wheelMass > 0)
         MobilizedBody::Weld(m_platen, atOrigin, pointMass(params.vehicle.wheelMass), atOrigin);
 
-    MobilizedBody lower = m_platen;
-    for (int i = 0; i < params.numMasses(); ++i) {
-        const Transform restPosition(Vec3((i + 1) * kSpacing, 0, 0));
-        MobilizedBody::Slider mass(m_matter.updGround(), restPosition,
-                                   pointMass(params.vehicle.masses[size_t(i)]), atOrigin);
-        const double k = params.vehicle.stiffnesses[size_t(i)];
-        const double c = params.vehicle.dampings[size_t(i)];
-        if (k > 0) Force::TwoPointLinearSpring(m_forces, lower, Vec3(0), mass, Vec3(0), k, kSpacing);
-        if (c > 0) Force::TwoPointLinearDamper(m_forces, lower, Vec3(0), mass, Vec3(0), c);
-        m_masses.push_back(mass);
-        lower = mass;
-    }
+    m_masses = addSprungChain(m_matter, m_forces, params.vehicle, params.numMasses(), &m_platen);
 
     auto* actuator = new HydraulicActuator(m_forces, m_platen, actuatorParams(params.table));
     Force::Custom(m_forces, actuator);  // the force subsystem owns it

@@ -24,6 +24,16 @@
 
 namespace vrths {
 
+/// Adds the sprung masses of the vehicle chain, each on its own Slider from
+/// Ground (rest positions 1 m apart along X), and the suspensions between
+/// neighbours; the first suspension (below mass 0) connects to `lower` when
+/// given, otherwise it is left to the caller (the standard model's
+/// BridgeCoupling applies it).
+std::vector<SimTK::MobilizedBody::Slider> addSprungChain(SimTK::SimbodyMatterSubsystem& matter,
+                                                         SimTK::GeneralForceSubsystem& forces,
+                                                         const VehicleParams& vehicle, int numMasses,
+                                                         const SimTK::MobilizedBody* lower);
+
 class SimbodyPlant {
 public:
     explicit SimbodyPlant(const PlantParams& params);

@@ -44,6 +44,10 @@ public:
         return m_inner->update(m_compensated, y);
     }
 
+    std::string checkReference(double maxFrequencyHz) const override {
+        return m_inner->checkReference(maxFrequencyHz);
+    }
+
     std::vector<std::pair<std::string, double>> signals() const override {
         auto s = m_inner->signals();
         s.insert(s.begin(), {"x_ref_compensated", m_compensated});
