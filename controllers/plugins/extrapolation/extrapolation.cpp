@@ -80,7 +80,8 @@ extern "C" int vrths_plugin_register(vrths::ControllerRegistry* registry, int ap
                ParamCheck::NonEmpty),
           spec("extrap.order", ParamType::Int, "3", "-", "order p of the extrapolating polynomial (0..5)",
                ParamCheck::NonNegative),
-          spec("extrap.delay", ParamType::Real, "0.002", "s", "time the reference is predicted ahead",
+          spec("extrap.delay", ParamType::Real, "0.004", "s",
+               "time the reference is predicted ahead (default: about drc's own J1 delay on the chirp)",
                ParamCheck::NonNegative)},
          [registry](const ControllerContext& ctx) -> std::unique_ptr<Controller> {
              const Config& cfg = *ctx.config;
