@@ -1,0 +1,127 @@
+// Every controller on both engines, the design printout, plug-ins and the
+// drc filter warning, as users run them.
+#include "TestSupport.h"
+#include "models/TimeSeries.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+using namespace vrths;
+using namespace vrths::test;
+namespace fs = std::filesystem;
+
+namespace {
+const std::string kPlugin = VRTHS_PLUGIN;
+
+TimeSeries runClosedLoop(const std::string& controller, const std::string& engine, double duration) {
+    ControllerRegistry::instance();
+    Config cfg;
+    cfg.set("engine", engine);
+    cfg.set("sensors.noise", "off");
+    const PlantParams plant = PlantParams::fromConfig(cfg);
+    const ChirpParams chirp = ChirpParams::fromConfig(cfg);
+    ControllerContext ctx;
+    ctx.Ts = 1e-3;
+    ctx.config = &cfg;
+    ctx.plant = plant;
+    auto c = ControllerRegistry::instance().create(controller, ctx);
+    TimeFunctionReference ref([&chirp](double t) { return chirp.at(t); });
+    SampledLoop loop(*c, ref, SensorParams::fromConfig(cfg), 1, plant.vehicle.massNames());
+    const EngineStats stats = runEngine(EngineParams::fromConfig(cfg), plant, loop, std::lround(duration * 1000));
+    EXPECT_EQ(stats.status, "ok") << stats.message;
+    return loop.series();
+}
+}  // namespace
+
+// The closed loops feed measured signals back, so the engines' tiny
+// integration differences could grow: they must not. Simbody RK-Merson at
+// accuracy 1e-7 vs RK4 with 10 substeps; asserted 1e-5 of the peak over the
+// full 20 s chirp with the specimen.
+TEST(ControllerRuns, EnginesAgreeInClosedLoopForEveryController) {
+    for (const char* c : {"outer", "drc", "dob"}) {
+        const TimeSeries a = runClosedLoop(c, "simbody", 20.0), b = runClosedLoop(c, "reference", 20.0);
+        const auto xa = a.get("x_table"), xb = b.get("x_table");
+        ASSERT_EQ(xa.size(), xb.size());
+        double peak = 0, diff = 0;
+        for (size_t k = 0; k < xa.size(); ++k) {
+            peak = std::max(peak, std::abs(xb[k]));
+            diff = std::max(diff, std::abs(xa[k] - xb[k]));
+        }
+        EXPECT_GT(peak, 4e-3) << c;
+        EXPECT_LT(diff, 1e-5 * peak) << c;
+    }
+}
+
+TEST(ControllerRuns, DesignPrintsTheRequiredFields) {
+    std::string out;
+    ASSERT_EQ(runVrths("design --controller drc", nullptr, &out), 0);
+    for (const char* key : {"\"Ts\"", "\"Phi\"", "\"Gamma\"", "\"Kf\"", "\"K0\"", "\"kalman_gain\"",
+                            "\"closed_loop_poles_z\"", "\"closed_loop_poles_s\"", "\"numerator_zinv\"",
+                            "\"denominator_zinv\""})
+        EXPECT_NE(out.find(key), std::string::npos) << key;
+    // The s-plane poles come back as requested (z = exp(p Ts) round trip).
+    EXPECT_NE(out.find("[-222.144, 222.144]"), std::string::npos) << out.substr(0, 800);
+    std::string err;
+    EXPECT_EQ(runVrths("design --controller drc --outer.poles 1,2", &err), 2);
+    EXPECT_NE(err.find("outer.poles"), std::string::npos) << err;
+}
+
+TEST(ControllerRuns, ControllersListIncludesPlugins) {
+    std::string out;
+    ASSERT_EQ(runVrths("controllers", nullptr, &out), 0);
+    out = "\n" + out;
+    for (const char* c : {"none", "outer", "drc", "dob", "standard"})
+        EXPECT_NE(out.find(std::string("\n") + c + " "), std::string::npos) << c << "\n" << out;
+    EXPECT_EQ(out.find("extrap"), std::string::npos);
+    ASSERT_EQ(runVrths("controllers --plugin " + kPlugin, nullptr, &out), 0);
+    EXPECT_NE(out.find("extrap"), std::string::npos) << out;
+    std::string err;
+    EXPECT_EQ(runVrths("controllers --plugin /nonexistent/libnothing.so", &err), 2);
+    EXPECT_NE(err.find("/nonexistent/libnothing.so"), std::string::npos);
+}
+
+TEST(ControllerRuns, PluginCompensatorReducesTheDelayOfDrc) {
+    const std::string a = tempPath("drc"), b = tempPath("extrap");
+    ASSERT_EQ(runVrths("chirp --engine reference --controller drc --out " + a), 0);
+    ASSERT_EQ(runVrths("chirp --engine reference --plugin " + kPlugin + " --controller extrap --out " + b), 0);
+    auto j1 = [](const std::string& dir) {
+        std::ifstream in(dir + "/metrics.json");
+        const std::string s((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+        const auto p = s.find("\"J1_delay_ms\": ");
+        return std::stod(s.substr(p + 15));
+    };
+    EXPECT_GT(j1(a), 2.0);               // drc alone lags a few ms
+    EXPECT_LT(std::abs(j1(b)), 0.5 * j1(a));  // the extrapolation removes most of it
+    // The run's config.ini says which plug-in it needs.
+    std::ifstream ini(b + "/config.ini");
+    std::string first;
+    std::getline(ini, first);
+    EXPECT_NE(first.find("--plugin " + kPlugin), std::string::npos) << first;
+    fs::remove_all(a);
+    fs::remove_all(b);
+}
+
+TEST(ControllerRuns, DrcWarnsWhenTheChirpViolatesTheFilterCondition) {
+    // T = 2 ms holds T < 1/(5 w_r) up to 15.9 Hz.
+    const std::string dir = tempPath("warn");
+    std::string err;
+    ASSERT_EQ(runVrths("chirp --engine reference --controller drc --chirp.duration 1 --chirp.f1 20 --out " + dir,
+                       &err), 0);
+    EXPECT_NE(err.find("warning"), std::string::npos) << err;
+    EXPECT_NE(err.find("drc.filter_time_constant"), std::string::npos) << err;
+    ASSERT_EQ(runVrths("chirp --engine reference --controller drc --chirp.duration 1 --out " + dir, &err), 0);
+    EXPECT_EQ(err.find("warning"), std::string::npos) << err;
+    fs::remove_all(dir);
+}
+
+TEST(ControllerRuns, ChirpMetricsCarryTheFrequencyDomainIndex) {
+    const std::string dir = tempPath("fei");
+    ASSERT_EQ(runVrths("chirp --engine reference --controller outer --out " + dir), 0);
+    std::ifstream in(dir + "/metrics.json");
+    const std::string s((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    for (const char* key : {"\"FEI\"", "\"amplitude\"", "\"phase_deg\"", "\"delay_ms\"", "\"tracking_indicator_m2\""})
+        EXPECT_NE(s.find(key), std::string::npos) << key;
+    fs::remove_all(dir);
+}

@@ -1,0 +1,158 @@
+// The vehicle-bridge runs (`vrths vbi`): the standard model on both engines
+// against each other, the moving constant force against Fryba's solution,
+// the static start, the paper's Fig. 7 ordering, integrators, irregularity.
+#include "TestSupport.h"
+#include "bridge/MovingLoad.h"
+#include "models/TimeSeries.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+using namespace vrths;
+using namespace vrths::test;
+namespace fs = std::filesystem;
+
+namespace {
+
+TimeSeries vbi(const std::string& args, const std::string& name) {
+    const std::string dir = tempPath("vbi_" + name);
+    std::string err;
+    EXPECT_EQ(runVrths("vbi " + args + " --out " + dir, &err), 0) << err;
+    TimeSeries ts = TimeSeries::readCsv(dir + "/timeseries.csv");
+    fs::remove_all(dir);
+    return ts;
+}
+
+double maxAbsDiff(const std::vector<double>& a, const std::vector<double>& b) {
+    double d = 0;
+    for (size_t i = 0; i < a.size(); ++i) d = std::max(d, std::abs(a[i] - b[i]));
+    return d;
+}
+double peakOf(const std::vector<double>& a) {
+    double d = 0;
+    for (double x : a) d = std::max(d, std::abs(x));
+    return d;
+}
+std::string slurp(const std::string& path) {
+    std::ifstream in(path);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+double jsonNumberAt(const std::string& json, const std::string& key) {
+    const auto p = json.find("\"" + key + "\": ");
+    EXPECT_NE(p, std::string::npos) << key;
+    return p == std::string::npos ? 0 : std::stod(json.substr(p + key.size() + 4));
+}
+
+}  // namespace
+
+// The standard model (wheel set rigidly on the track, bridge modes as Z
+// states of the BridgeCoupling force) against the independent monolithic
+// Eigen model of the same equations (RK4, 10 substeps per 1 ms). Stated
+// tolerance 1e-4 of each signal's peak (measured ~2e-6).
+TEST(Vbi, StandardModelSimbodyMatchesMonolithicReference) {
+    const TimeSeries a = vbi("--controller standard --engine simbody", "std_sb");
+    const TimeSeries b = vbi("--controller standard --engine reference", "std_ref");
+    ASSERT_EQ(a.rows(), b.rows());
+    for (const char* col : {"x_table", "x_bogie", "x_carbody", "a_carbody", "F_I", "midspan_1", "midspan_2",
+                            "midspan_3"}) {
+        const auto xa = a.get(col), xb = b.get(col);
+        EXPECT_GT(peakOf(xb), 0) << col;
+        EXPECT_LT(maxAbsDiff(xa, xb), 1e-4 * peakOf(xb)) << col;
+    }
+    // The wheel set follows the track exactly: x_table is y_ref.
+    EXPECT_EQ(a.get("x_table"), a.get("y_ref"));
+}
+
+TEST(Vbi, MovingConstantForceMatchesFryba) {
+    // One 66 m span, no damping, P = 52687 N at 350 km/h (alpha = 0.364):
+    // max midspan deflection while the force is on the span.
+    const double L = 66, EI = 1.1e12, m = 35000, P = 52687, v = 350 / 3.6;
+    const FrybaMovingForce fryba(L, EI, m, P, v);
+    const double expected = fryba.maxMidspanRatio() * fryba.staticMidspan();
+    const std::string args =
+        "--load moving-force --bridge.spans 66 --bridge.damping_ratio 0 --bridge.modes 10 --sensors.noise off";
+    for (const char* controller : {"standard", "none"}) {
+        const TimeSeries ts = vbi(std::string("--controller ") + controller + " " + args, controller);
+        const auto x = ts.get("x_vehicle"), w = ts.get("midspan_1");
+        double wmax = 0;
+        for (size_t k = 0; k < x.size(); ++k)
+            if (x[k] >= 0 && x[k] <= L) wmax = std::max(wmax, w[k]);
+        EXPECT_NEAR(wmax, expected, 0.01 * expected) << controller;  // 1 %
+        // the load is downward and so is the deflection; the track under
+        // the wheel sent to the table is upward positive
+        const auto y = ts.get("y_ref");
+        EXPECT_LT(*std::min_element(y.begin(), y.end()), -0.5 * expected) << controller;
+    }
+}
+
+TEST(Vbi, RunStartsInStaticEquilibriumAndLastsUntilTheLeadOut) {
+    const TimeSeries ts = vbi("--controller drc --sensors.noise off --engine reference", "static");
+    // (10 m approach + 198.2 m) / (350/3.6 m/s) + 1 s lead-out, at 1 kHz
+    EXPECT_EQ(ts.rows(), size_t(std::lround(((10 + 198.2) / (350 / 3.6) + 1) * 1000)) + 1);
+    for (const char* col : {"t", "x_vehicle", "y_ref", "x_table", "u_cmd", "F_I", "x_bogie", "x_carbody",
+                            "a_carbody", "midspan_1", "midspan_2", "midspan_3"})
+        EXPECT_GE(ts.column(col), 0) << col;
+    const auto x = ts.get("x_vehicle");
+    EXPECT_DOUBLE_EQ(x.front(), -10.0);
+    for (const char* col : {"x_table", "x_bogie", "x_carbody", "a_carbody", "midspan_1"}) {
+        const auto c = ts.get(col);
+        for (size_t k = 0; k < c.size() && x[k] < 0; ++k) ASSERT_EQ(c[k], 0.0) << col << " at x = " << x[k];
+    }
+    // F_I on the approach is the vehicle's weight (5370.75 kg x 9.81).
+    EXPECT_NEAR(ts.get("F_I").front(), 5370.75 * 9.81, 1e-6);
+}
+
+TEST(Vbi, DrcIsCloserToTheStandardModelThanOuter) {  // the paper's Fig. 7 claim
+    std::map<std::string, double> nrms, peak;
+    for (const char* c : {"none", "outer", "drc"}) {
+        const std::string dir = tempPath(std::string("fig7_") + c);
+        ASSERT_EQ(runVrths(std::string("vbi --engine reference --compare-standard --controller ") + c + " --out " + dir), 0);
+        const std::string m = slurp(dir + "/metrics.json");
+        nrms[c] = jsonNumberAt(m, "wheelset_nrms_error_percent");
+        peak[c] = jsonNumberAt(m, "wheelset_peak_error_percent");
+        EXPECT_TRUE(fs::exists(dir + "/standard/timeseries.csv"));
+        fs::remove_all(dir);
+    }
+    EXPECT_LT(nrms["drc"], 0.8 * nrms["outer"]);
+    EXPECT_LT(nrms["outer"], 0.5 * nrms["none"]);
+    EXPECT_LT(peak["drc"], peak["outer"]);
+}
+
+TEST(Vbi, BridgeIntegratorsAgree) {
+    const auto base = vbi("--controller none --engine reference --sensors.noise off", "zoh").get("midspan_2");
+    for (const char* integ : {"chen-ricles", "newmark"}) {
+        const auto w = vbi(std::string("--controller none --engine reference --sensors.noise off --bridge.integrator ") +
+                               integ, integ).get("midspan_2");
+        EXPECT_LT(maxAbsDiff(w, base), 5e-3 * peakOf(base)) << integ;
+    }
+}
+
+TEST(Vbi, TrackIrregularityEntersTheTrackUnderTheWheel) {
+    const std::string irr = "--irregularity german-low --irregularity.components 200 --controller standard";
+    const TimeSeries a = vbi(irr + " --engine simbody", "irr_sb");
+    const TimeSeries b = vbi(irr + " --engine reference", "irr_ref");
+    const auto z = a.get("irregularity");
+    EXPECT_GT(peakOf(z), 1e-4);  // German low interference: mm-scale
+    for (const char* col : {"x_table", "x_carbody", "midspan_2"})
+        EXPECT_LT(maxAbsDiff(a.get(col), b.get(col)), 1e-4 * peakOf(b.get(col))) << col;
+    const TimeSeries c = vbi(irr + " --engine reference --run.seed 2", "irr_seed");
+    EXPECT_NE(c.get("irregularity"), b.get("irregularity"));
+    EXPECT_EQ(vbi(irr + " --engine reference", "irr_again").get("irregularity"), b.get("irregularity"));
+}
+
+TEST(Vbi, BadInputExitsTwoWritesNothing) {
+    for (const std::string args : {"--bridge.spans 0", "--bridge.spans 66,-1", "--run.speed_kmh 0",
+                                   "--bridge.damping_ratio 1.5", "--irregularity rough", "--bridge.modes 0",
+                                   "--load heavy", "--bridge.EI 0", "--controller standardx"}) {
+        const std::string dir = tempPath("vbi_bad");
+        std::string err;
+        EXPECT_EQ(runVrths("vbi " + args + " --out " + dir, &err), 2) << args;
+        EXPECT_FALSE(fs::exists(dir)) << args;
+        EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << args << ": " << err;
+    }
+    std::string err;
+    EXPECT_EQ(runVrths("chirp --controller standard --out " + tempPath("chirp_std"), &err), 2);
+    EXPECT_NE(err.find("standard"), std::string::npos);
+}
