@@ -1,6 +1,6 @@
 # vrths_apps: the CLI (Boost.Program_options) and the run commands; the vrths
 # binary only wires the libraries together.
-add_library(vrths_apps STATIC Cli.cpp Runs.cpp)
+add_library(vrths_apps STATIC Cli.cpp Runs.cpp Bench.cpp)
 target_link_libraries(vrths_apps PUBLIC vrths_engines vrths_controllers vrths_bridge Boost::program_options)
 target_compile_options(vrths_apps PRIVATE ${VRTHS_WARNINGS})
 

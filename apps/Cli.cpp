@@ -19,6 +19,7 @@ const std::vector<std::pair<std::string, std::string>>& commands() {
         {"chirp", "run the 0.1-5 Hz chirp tracking test on the table (timeseries.csv, metrics.json, config.ini)"},
         {"vbi", "vehicle-bridge RTHS run (Fig. 7): the bridge substructure drives the table (timeseries.csv, metrics.json)"},
         {"design", "print the designed controller (Phi, Gamma, Kf, K0, Kalman gain, poles, filters) as JSON"},
+        {"bench", "performance: whole runs, real-time factors, per-sample controller and bridge cost (--json FILE)"},
         {"config", "print the effective configuration as INI (every key, value and unit)"},
         {"controllers", "list the registered table controllers"},
         {"help", "show this help"},
@@ -74,6 +75,7 @@ po::options_description genericOptions() {
         "read parameters from an INI file (command-line options win)")(
         "out", po::value<std::string>()->value_name("DIR"),
         "output directory of a run (default: runs/<command>)")(
+        "json", po::value<std::string>()->value_name("FILE"), "bench: also write the results as JSON")(
         "compare-standard", "vbi: also run the standard model (table transfer function 1) and compare")(
         "plugin", po::value<std::vector<std::string>>()->value_name("PATH.so")->composing(),
         "load a controller plug-in (repeatable; before the options are read)");
@@ -156,6 +158,7 @@ CommandLine parseCommandLine(const std::vector<std::string>& args) {
         if (cl.out.empty()) throw ConfigError("out", "", "must name a directory");
     }
     cl.compareStandard = vm.count("compare-standard") != 0;
+    if (vm.count("json")) cl.json = vm["json"].as<std::string>();
     if (vm.count("plugin")) cl.plugins = vm["plugin"].as<std::vector<std::string>>();
     if (vm.count("config")) {
         cl.configFile = vm["config"].as<std::string>();

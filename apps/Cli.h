@@ -19,6 +19,7 @@ struct CommandLine {
     std::string configFile;  ///< --config FILE, if any
     bool help = false;       ///< --help given
     bool compareStandard = false;  ///< vbi --compare-standard
+    std::string json;              ///< bench --json FILE
     std::vector<std::string> plugins;  ///< --plugin PATH.so, loaded already
 };
 

@@ -2,6 +2,7 @@
 // command's work lives in Runs.cpp.
 #include "Cli.h"
 #include "Runs.h"
+#include "Bench.h"
 
 #include <cstdio>
 #include <exception>
@@ -23,6 +24,7 @@ int main(int argc, char** argv) {
         if (cl.command == "chirp") return runChirpCommand(cl);
         if (cl.command == "vbi") return runVbiCommand(cl);
         if (cl.command == "design") return designCommand(cl);
+        if (cl.command == "bench") return benchCommand(cl, cl.json);
         std::fprintf(stderr, "vrths: command '%s' is not implemented\n", cl.command.c_str());
         return kExitError;
     } catch (const ConfigError& e) {

@@ -11,11 +11,25 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-std::vector<std::complex<double>> halfSpectrum(const std::vector<double>& x) {
+/// Smallest n >= N whose prime factors are 2, 3 and 5: kissfft falls back
+/// to an O(N^2) DFT on a large prime factor (20 s at 2048 Hz is 40961 =
+/// 7 x 5851 samples: seconds instead of milliseconds).
+size_t fastLength(size_t N) {
+    for (size_t n = N;; ++n) {
+        size_t m = n;
+        for (size_t p : {2, 3, 5})
+            while (m % p == 0) m /= p;
+        if (m == 1) return n;
+    }
+}
+
+/// Half spectrum (bins 0..n/2) of x zero-padded to n samples.
+std::vector<std::complex<double>> halfSpectrum(std::vector<double> x, size_t n) {
+    x.resize(n, 0.0);
     Eigen::FFT<double> fft;
     fft.SetFlag(Eigen::FFT<double>::HalfSpectrum);
     std::vector<std::complex<double>> X;
-    fft.fwd(X, x);  // bins 0..N/2
+    fft.fwd(X, x);
     return X;
 }
 
@@ -25,11 +39,15 @@ FrequencyEvaluation frequencyEvaluationIndex(const std::vector<double>& xm, cons
                                              double Ts, double fMin, double fMax) {
     if (xm.size() != xd.size() || xd.size() < 2)
         throw std::invalid_argument("FEI: signals must have equal length >= 2");
-    const std::vector<std::complex<double>> Xm = halfSpectrum(xm), Xd = halfSpectrum(xd);
-    const double df = 1.0 / (double(xd.size()) * Ts);  // bin spacing [Hz]
+    // Zero padding to a fast FFT length keeps every sample; the index is a
+    // ratio of cross- to auto-power sums over the bins, which padding only
+    // samples more finely.
+    const size_t n = fastLength(xd.size());
+    const std::vector<std::complex<double>> Xm = halfSpectrum(xm, n), Xd = halfSpectrum(xd, n);
+    const double df = 1.0 / (double(n) * Ts);  // bin spacing [Hz]
     std::complex<double> cross = 0;
     double power = 0, powerFreq = 0;
-    for (size_t j = 1; j <= xd.size() / 2 && j < Xd.size(); ++j) {
+    for (size_t j = 1; j <= n / 2 && j < Xd.size(); ++j) {
         const double f = double(j) * df;
         if (f < fMin || f > fMax) continue;
         const double w = std::norm(Xd[j]);

@@ -96,8 +96,10 @@ std::vector<ParamSpec> builtinParameterSpecs() {
         real("chirp.amplitude", "0.005", "m", "chirp amplitude A (chosen: 5 mm)"),
         choice("simbody.integrator", "rk-merson", {"rk-merson", "rk3", "rk2", "cpodes"},
                "Simbody integrator"),
-        real("simbody.accuracy", "1e-7", "-", "Simbody integrator accuracy (relative)"),
-        integer("reference.substeps", "10", "-", "fixed RK4 steps per control sample (reference engine)",
+        real("simbody.accuracy", "1e-6", "-",
+             "Simbody integrator accuracy (relative); chosen: the drc chirp stays within 3e-6 of its peak of a 1e-10 run"),
+        integer("reference.substeps", "4", "-",
+                "fixed RK4 steps per control sample (reference engine); chosen: 1e-8 of the peak of a 100-step run",
                 ParamCheck::Positive),
         real("metrics.max_lag", "0.25", "s", "largest lag searched for the J1 time delay"),
     };

@@ -78,8 +78,8 @@ struct EngineParams {
     std::string engine = "simbody";       // simbody | reference
     double rateHz = 1000.0;               // control.rate_hz [Hz]
     std::string integrator = "rk-merson"; // simbody.integrator
-    double accuracy = 1e-7;               // simbody.accuracy [-]
-    long substeps = 10;                   // reference.substeps per sample
+    double accuracy = 1e-6;               // simbody.accuracy [-]
+    long substeps = 4;                    // reference.substeps per sample
     double samplePeriod() const { return 1.0 / rateHz; }
     static EngineParams fromConfig(const Config& cfg);
 };

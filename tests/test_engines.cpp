@@ -23,15 +23,19 @@ double maxAbsOf(const std::vector<double>& a) {
 }  // namespace
 
 // Tolerances that make it true: Simbody RK-Merson at simbody.accuracy 1e-7
-// (the default; p_L error weight 1/p_s), reference RK4 with 10 substeps per
-// 1 ms sample. Measured agreement is ~1e-7 of the peak; asserted 1e-5.
+// (p_L error weight 1/p_s), reference RK4 with 10 substeps per 1 ms sample.
+// Measured agreement is ~1e-7 of the peak; asserted 1e-5. (At the defaults,
+// 1e-6 and 4 substeps, the displacements still agree to ~3e-7.)
 TEST(Engines, SimbodyAndReferenceAgreeOnChirpWithSpecimen) {
     const PlantParams plant;  // Tab. 1, Tab. 2, specimen on
     const ChirpParams chirp;  // 0.1-5 Hz, 20 s, 5 mm
     const long last = std::lround(chirp.duration * 1000.0);
     const auto ref = [&](double t) { return chirp.at(t); };
-    const RunResult a = runOpenLoop(plant, engineNamed("simbody"), ref, last);
-    const RunResult b = runOpenLoop(plant, engineNamed("reference"), ref, last);
+    EngineParams simbody = engineNamed("simbody"), reference = engineNamed("reference");
+    simbody.accuracy = 1e-7;
+    reference.substeps = 10;
+    const RunResult a = runOpenLoop(plant, simbody, ref, last);
+    const RunResult b = runOpenLoop(plant, reference, ref, last);
     ASSERT_EQ(a.stats.status, "ok") << a.stats.message;
     ASSERT_EQ(b.stats.status, "ok") << b.stats.message;
     ASSERT_EQ(a.series.rows(), size_t(last + 1));
@@ -96,4 +100,32 @@ TEST(Engines, SensorNoiseIsSeededWithConfiguredRms) {
     // The `none` controller ignores measurements: noise must not move the plant.
     const RunResult quiet = runOpenLoop(PlantParams{}, engineNamed("reference"), ref, 20000);
     EXPECT_EQ(a.series.get("x_table"), quiet.series.get("x_table"));
+}
+
+// Issue 6: the default accuracy (simbody.accuracy 1e-6, chosen for speed)
+// keeps the 20 s drc chirp within 1e-4 of its peak of a run at tight
+// accuracy (1e-9); measured ~3e-6.
+TEST(Engines, DefaultAccuracyIsWithin1e4OfATightRun) {
+    ControllerRegistry::instance();
+    Config cfg;
+    cfg.set("sensors.noise", "off");
+    const PlantParams plant = PlantParams::fromConfig(cfg);
+    const ChirpParams chirp = ChirpParams::fromConfig(cfg);
+    auto run = [&](double accuracy) {
+        ControllerContext ctx;
+        ctx.Ts = 1e-3;
+        ctx.config = &cfg;
+        ctx.plant = plant;
+        auto c = ControllerRegistry::instance().create("drc", ctx);
+        TimeFunctionReference ref([&chirp](double t) { return chirp.at(t); });
+        SampledLoop loop(*c, ref, SensorParams::fromConfig(cfg), 1, plant.vehicle.massNames());
+        EngineParams e = EngineParams::fromConfig(cfg);
+        e.accuracy = accuracy;
+        EXPECT_EQ(runEngine(e, plant, loop, 20000).status, "ok");
+        return loop.series().get("x_table");
+    };
+    const auto loose = run(EngineParams().accuracy), tight = run(1e-9);
+    EXPECT_EQ(EngineParams().accuracy, EngineParams::fromConfig(cfg).accuracy);  // the default is what runs
+    EXPECT_LT(maxAbsDiff(loose, tight), 1e-4 * maxAbsOf(tight));
+    EXPECT_GT(maxAbsDiff(loose, tight), 0.0);  // they are different runs
 }

@@ -49,11 +49,12 @@ double jsonNumberAt(const std::string& json, const std::string& key) {
 
 // The standard model (wheel set rigidly on the track, bridge modes as Z
 // states of the BridgeCoupling force) against the independent monolithic
-// Eigen model of the same equations (RK4, 10 substeps per 1 ms). Stated
-// tolerance 1e-4 of each signal's peak (measured ~2e-6).
+// Eigen model of the same equations, with Simbody at accuracy 1e-7 and RK4
+// with 10 substeps per 1 ms. Stated tolerance 1e-4 of each signal's peak
+// (measured ~2e-6).
 TEST(Vbi, StandardModelSimbodyMatchesMonolithicReference) {
-    const TimeSeries a = vbi("--controller standard --engine simbody", "std_sb");
-    const TimeSeries b = vbi("--controller standard --engine reference", "std_ref");
+    const TimeSeries a = vbi("--controller standard --engine simbody --simbody.accuracy 1e-7", "std_sb");
+    const TimeSeries b = vbi("--controller standard --engine reference --reference.substeps 10", "std_ref");
     ASSERT_EQ(a.rows(), b.rows());
     for (const char* col : {"x_table", "x_bogie", "x_carbody", "a_carbody", "F_I", "midspan_1", "midspan_2",
                             "midspan_3"}) {
@@ -130,7 +131,8 @@ TEST(Vbi, BridgeIntegratorsAgree) {
 }
 
 TEST(Vbi, TrackIrregularityEntersTheTrackUnderTheWheel) {
-    const std::string irr = "--irregularity german-low --irregularity.components 200 --controller standard";
+    const std::string irr = "--irregularity german-low --irregularity.components 200 --controller standard "
+                            "--simbody.accuracy 1e-7 --reference.substeps 10";
     const TimeSeries a = vbi(irr + " --engine simbody", "irr_sb");
     const TimeSeries b = vbi(irr + " --engine reference", "irr_ref");
     const auto z = a.get("irregularity");

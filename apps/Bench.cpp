@@ -1,0 +1,246 @@
+// `vrths bench`: a fixed set of performance cases (issue 6). Speed is
+// measured and reported here, never asserted in tests.
+//
+// Whole runs are executed as child processes of this binary (so each one's
+// peak memory is its own, from wait4's rusage); their engine wall time,
+// integrator steps and realizations come from the child's metrics.json.
+// Micro-measurements time the code that would run on a real-time controller
+// every sample: a controller update and the numerical bridge step, each call
+// timed with steady_clock (the clock's own cost, ~20 ns, is included).
+
+#include "Bench.h"
+
+#include "bridge/ModalBridge.h"
+#include "controllers/Controller.h"
+#include "models/Json.h"
+
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace fs = std::filesystem;
+
+namespace vrths {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+struct CaseResult {
+    std::string name, engine;
+    double simulated = 0, engineWall = 0, processWall = 0, peakMB = 0;
+    long steps = 0, realizations = 0;
+    std::string status;
+};
+
+double jsonNumber(const std::string& json, const std::string& key) {
+    const auto p = json.find("\"" + key + "\": ");
+    if (p == std::string::npos) return NAN;
+    return std::strtod(json.c_str() + p + key.size() + 4, nullptr);
+}
+
+std::string selfExe() {
+    std::error_code ec;
+    const auto p = fs::read_symlink("/proc/self/exe", ec);
+    return ec ? "vrths" : p.string();
+}
+
+/// Runs `vrths ARGS --out DIR` as a child; returns its measurements.
+CaseResult runCase(const std::string& name, const std::string& engine, const std::vector<std::string>& args) {
+    CaseResult r;
+    r.name = name;
+    r.engine = engine;
+    const std::string dir = (fs::temp_directory_path() / ("vrths_bench_" + std::to_string(getpid()))).string();
+    fs::remove_all(dir);
+    std::vector<std::string> argv{selfExe()};
+    argv.insert(argv.end(), args.begin(), args.end());
+    for (const char* a : {"--engine"}) argv.push_back(a);
+    argv.push_back(engine);
+    argv.push_back("--out");
+    argv.push_back(dir);
+    const auto start = Clock::now();
+    const pid_t pid = fork();
+    if (pid == 0) {
+        std::vector<char*> cargv;
+        for (auto& a : argv) cargv.push_back(a.data());
+        cargv.push_back(nullptr);
+        if (!freopen("/dev/null", "w", stdout) || !freopen("/dev/null", "w", stderr)) _exit(127);
+        execv(cargv[0], cargv.data());
+        _exit(127);
+    }
+    int status = 0;
+    struct rusage usage {};
+    wait4(pid, &status, 0, &usage);
+    r.processWall = std::chrono::duration<double>(Clock::now() - start).count();
+    r.peakMB = double(usage.ru_maxrss) / 1024.0;
+    std::ifstream in(dir + "/metrics.json");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    const std::string m = ss.str();
+    r.status = WIFEXITED(status) && WEXITSTATUS(status) == 0 ? "ok" : "failed";
+    r.simulated = jsonNumber(m, "simulated_time_s");
+    r.engineWall = jsonNumber(m, "wall_time_s");
+    r.steps = long(jsonNumber(m, "integrator_steps"));
+    r.realizations = long(jsonNumber(m, "realizations"));
+    fs::remove_all(dir);
+    return r;
+}
+
+struct Stats {
+    double median = 0, p99 = 0, max = 0;  // [us]
+};
+
+Stats summarize(std::vector<double>& us) {
+    std::sort(us.begin(), us.end());
+    Stats s;
+    s.median = us[us.size() / 2];
+    s.p99 = us[size_t(0.99 * double(us.size() - 1))];
+    s.max = us.back();
+    return s;
+}
+
+Stats timeControllerUpdate(const std::string& name, long samples) {
+    Config cfg;
+    ControllerContext ctx;
+    ctx.Ts = 1e-3;
+    ctx.config = &cfg;
+    ctx.plant = PlantParams::fromConfig(cfg);
+    auto c = ControllerRegistry::instance().create(name, ctx);
+    std::vector<double> us;
+    us.reserve(size_t(samples));
+    Measurement y;
+    y.a_masses = {0.0, 0.0};
+    double sink = 0;
+    for (long k = 0; k < samples + 1000; ++k) {
+        const double t = double(k) * 1e-3;
+        y.t = t;
+        y.x_table = 0.005 * std::sin(2 * M_PI * t);
+        y.a_table = -0.005 * 4 * M_PI * M_PI * std::sin(2 * M_PI * t);
+        y.F_actuator = 1e3 * std::sin(2 * M_PI * t + 0.3);
+        const auto t0 = Clock::now();
+        sink += c->update(0.005 * std::sin(2 * M_PI * (t + 0.002)), y);
+        const auto t1 = Clock::now();
+        if (k >= 1000) us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+    }
+    if (sink == 12345.678) std::printf(" ");  // keep the work observable
+    return summarize(us);
+}
+
+Stats timeBridgeStep(int modes, long samples) {
+    BridgeParams p;
+    p.modesPerSpan = modes;
+    ModalBridge bridge(p, 1e-3);
+    std::vector<double> us;
+    us.reserve(size_t(samples));
+    const double v = 350 / 3.6;
+    double sink = 0;
+    for (long k = 0; k < samples + 1000; ++k) {
+        const double x = std::fmod(double(k) * 1e-3 * v, bridge.totalLength());
+        const auto t0 = Clock::now();
+        bridge.step(52687.0, x);
+        sink += bridge.deflectionAt(x);
+        const auto t1 = Clock::now();
+        if (k >= 1000) us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+    }
+    if (sink == 12345.678) std::printf(" ");
+    return summarize(us);
+}
+
+JsonObject statsJson(const Stats& s) {
+    JsonObject o;
+    o.set("median_us", s.median).set("p99_us", s.p99).set("max_us", s.max);
+    o.set("p99_fraction_of_1000hz_period", s.p99 / 1000.0);
+    o.set("p99_fraction_of_4096hz_period", s.p99 / (1e6 / 4096.0));
+    return o;
+}
+
+std::string machine() {
+    std::ifstream in("/proc/cpuinfo");
+    std::string line;
+    while (std::getline(in, line))
+        if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
+    return "unknown";
+}
+
+}  // namespace
+
+int benchCommand(const CommandLine& cl, const std::string& jsonPath) {
+    std::vector<CaseResult> cases;
+    std::fprintf(stderr, "bench: whole runs...\n");
+    for (const char* engine : {"simbody", "reference"}) {
+        cases.push_back(runCase("chirp drc 20 s", engine, {"chirp", "--controller", "drc"}));
+        cases.push_back(runCase("vbi drc default", engine, {"vbi", "--controller", "drc"}));
+    }
+    std::vector<CaseResult> rates, modes;
+    for (const char* engine : {"simbody", "reference"})
+        for (const char* rate : {"1000", "2048", "4096"})
+            rates.push_back(runCase(std::string("chirp drc @ ") + rate + " Hz", engine,
+                                    {"chirp", "--controller", "drc", "--control.rate_hz", rate}));
+    for (const char* engine : {"simbody", "reference"})
+        for (const char* n : {"10", "30", "100"})
+            modes.push_back(runCase(std::string("vbi drc, 3 x ") + n + " modes", engine,
+                                    {"vbi", "--controller", "drc", "--bridge.modes", n}));
+
+    std::fprintf(stderr, "bench: micro-measurements...\n");
+    const long N = 200000;
+    std::vector<std::pair<std::string, Stats>> micro;
+    for (const char* c : {"outer", "drc", "dob"}) micro.push_back({std::string("update ") + c, timeControllerUpdate(c, N)});
+    for (int m : {10, 30, 100})
+        micro.push_back({"bridge step 3 x " + std::to_string(m) + " modes", timeBridgeStep(m, N)});
+
+    const std::string cpu = machine();
+    std::printf("vrths bench on %s (%ld cores)\n\n", cpu.c_str(), sysconf(_SC_NPROCESSORS_ONLN));
+    auto printCases = [](const char* title, const std::vector<CaseResult>& list) {
+        std::printf("%s\n%-28s %-9s %9s %9s %9s %9s %11s %8s\n", title, "case", "engine", "sim [s]", "engine[s]",
+                    "total[s]", "RTF", "steps", "peak MB");
+        for (const auto& c : list)
+            std::printf("%-28s %-9s %9.3f %9.3f %9.3f %9.1f %11ld %8.1f%s\n", c.name.c_str(), c.engine.c_str(),
+                        c.simulated, c.engineWall, c.processWall, c.simulated / c.engineWall, c.steps, c.peakMB,
+                        c.status == "ok" ? "" : "  FAILED");
+        std::printf("\n");
+    };
+    printCases("whole runs (RTF = simulated / engine wall time)", cases);
+    printCases("run time against control.rate_hz", rates);
+    printCases("run time against bridge modes", modes);
+    std::printf("per-sample code (%ld samples each)\n%-28s %9s %9s %9s %12s %12s\n", N, "piece", "median us",
+                "p99 us", "max us", "p99/1kHz", "p99/4096Hz");
+    for (const auto& [name, s] : micro)
+        std::printf("%-28s %9.3f %9.3f %9.2f %11.3f%% %11.3f%%\n", name.c_str(), s.median, s.p99, s.max,
+                    100 * s.p99 / 1000.0, 100 * s.p99 / (1e6 / 4096.0));
+
+    if (!jsonPath.empty()) {
+        JsonObject j;
+        j.set("machine", cpu).set("cores", long(sysconf(_SC_NPROCESSORS_ONLN)));
+        auto casesJson = [](const std::vector<CaseResult>& list) {
+            std::string s = "[";
+            for (size_t i = 0; i < list.size(); ++i) {
+                const auto& c = list[i];
+                JsonObject o;
+                o.set("case", c.name).set("engine", c.engine).set("status", c.status);
+                o.set("simulated_s", c.simulated).set("engine_wall_s", c.engineWall);
+                o.set("process_wall_s", c.processWall).set("real_time_factor", c.simulated / c.engineWall);
+                o.set("integrator_steps", c.steps).set("realizations", c.realizations).set("peak_memory_mb", c.peakMB);
+                s += (i ? ", " : "") + o.str();
+            }
+            return s + "]";
+        };
+        j.setRaw("runs", casesJson(cases)).setRaw("rate_scaling", casesJson(rates)).setRaw("mode_scaling", casesJson(modes));
+        JsonObject m;
+        for (const auto& [name, s] : micro) m.set(name, statsJson(s));
+        j.set("per_sample", m);
+        j.write(jsonPath);
+        std::printf("\nwrote %s\n", jsonPath.c_str());
+    }
+    (void)cl;
+    return 0;
+}
+
+}  // namespace vrths
