@@ -10,6 +10,7 @@
 #include "models/Json.h"
 #include "models/Metrics.h"
 #include "models/engines/Engines.h"
+#include "models/engines/SampledStandard.h"
 
 #include <unistd.h>
 
@@ -27,6 +28,7 @@ namespace vrths {
 namespace {
 
 constexpr const char* kStandard = "standard";
+constexpr const char* kStandardSampled = "standard-sampled";
 
 /// Progress on stderr for runs longer than about a second: one line that
 /// rewrites itself on a terminal, a line per 10 % otherwise.
@@ -88,7 +90,7 @@ struct RunSetup {
     EngineParams engine;
     std::string controllerName;
     ControllerContext ctx;
-    std::unique_ptr<Controller> controller;  // null for the standard model
+    std::unique_ptr<Controller> controller;  // null for the standard models
 
     explicit RunSetup(const Config& cfg, bool allowStandard) {
         plant = PlantParams::fromConfig(cfg);
@@ -98,7 +100,10 @@ struct RunSetup {
         ctx.Ts = engine.samplePeriod();
         ctx.config = &cfg;
         ctx.plant = plant;
-        if (controllerName == kStandard) {
+        if (controllerName == kStandard || controllerName == kStandardSampled) {
+            if (controllerName == kStandardSampled && engine.engine != "reference")
+                throw ConfigError("engine", engine.engine,
+                                  "the standard-sampled model runs on the reference engine only");
             if (!allowStandard)
                 throw ConfigError("controller", controllerName,
                                   "the standard model is a vehicle-bridge coupling (vrths vbi), not a table "
@@ -154,6 +159,8 @@ int listControllersCommand(const CommandLine&) {
         std::printf("%-12s %s\n", c.name.c_str(), c.description.c_str());
     std::printf("%-12s %s\n", kStandard,
                 "(vbi only) the standard RTHS model: table transfer function 1, wheel set on the track");
+    std::printf("%-12s %s\n", kStandardSampled,
+                "(vbi only, reference engine) ideal table with the sampled RTHS coupling of the bridge");
     return kExitOk;
 }
 
@@ -239,7 +246,18 @@ VbiRun runVbi(const RunSetup& setup, const StandardVbiSetup& vbi, unsigned long 
               const std::string& label, double duration) {
     VbiRun r;
     Progress progress(label, duration);
-    if (!setup.controller) {
+    if (setup.controllerName == kStandardSampled) {
+        // Ideal table, sampled numerical substructure; ideal sensors.
+        NoneController none;
+        SensorParams ideal = setup.sensors;
+        ideal.noise = false;
+        VbiSubstructure substructure(vbi.bridge, vbi.vbi, setup.plant, vbi.irregularity,
+                                     setup.engine.samplePeriod());
+        SampledLoop loop(none, substructure, ideal, seed, setup.plant.vehicle.massNames());
+        loop.progress = [&progress](long k, double t) { progress.update(k, t); };
+        r.stats = runSampledStandardEngine(setup.engine, setup.plant, loop, lastSample);
+        r.series = loop.series();
+    } else if (!setup.controller) {
         // The standard model: sensors are ideal (it is the reference solution).
         NoneController none;
         StandardTrack track;
@@ -275,7 +293,7 @@ int runVbiCommand(const CommandLine& cl) {
     const double duration = vbi.vbi.duration(bridge.totalLength());
     const long lastSample = std::lround(duration * setup.engine.rateHz);
     const unsigned long seed = (unsigned long)cfg.getInt("run.seed");
-    const bool compare = cl.compareStandard && setup.controller;
+    const bool compare = cl.compareStandard && setup.controllerName != kStandard;
     std::unique_ptr<RunSetup> standardSetup;
     if (compare) {
         Config standardCfg = cfg;

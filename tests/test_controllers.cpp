@@ -522,3 +522,44 @@ TEST(Registry, DesignReportHasTheDesignNumbers) {
     EXPECT_NE(designReport("none", ctx).str().find("no model-based design"), std::string::npos);
     EXPECT_THROW(designReport("nonsense", ctx), ConfigError);
 }
+
+// K_f from matching the characteristic polynomial directly (no Ackermann):
+// the coefficients of det(zI - (Phi - Gamma K)) are affine in K, so
+// c(K) = c(0) + J K with J's columns c(e_i) - c(0); solve J K = q - c(0).
+// 3x3 coefficients from traces: z^3 + a2 z^2 + a1 z + a0 with a2 = -tr A,
+// a1 = (tr(A)^2 - tr(A^2))/2, a0 = -det A. Two sample rates, two pole sets;
+// K_0 checked by simulating the closed loop to steady state.
+TEST(Ackermann, MatchesCharacteristicPolynomialMatchingAtTwoRates) {
+    auto coeffs = [](const Eigen::Matrix3d& A) {
+        const double t = A.trace(), t2 = (A * A).trace();
+        return Eigen::Vector3d(-A.determinant(), 0.5 * (t * t - t2), -t);  // a0, a1, a2
+    };
+    for (double Ts : {1e-3, 1.0 / 2048})
+        for (const char* text : {"-222.144+222.144j,-222.144-222.144j,-942.478", "-150,-300+80j,-300-80j"}) {
+            const DiscreteModel d = LinearTableModel().discretizeZoh(Ts);
+            const auto s = parsePoleList("outer.poles", text, 3);
+            const OuterLoopDesign des = designOuterLoop(d, s);
+            // desired polynomial from the z-poles, expanded here
+            std::complex<double> p[4] = {1, 0, 0, 0};  // z^3 + p1 z^2 + p2 z + p3
+            int deg = 0;
+            for (const Complex& sp : s) {
+                const Complex z = std::exp(sp * Ts);
+                for (int i = deg + 1; i >= 1; --i) p[i] -= z * p[i - 1];
+                ++deg;
+            }
+            const Eigen::Vector3d q(p[3].real(), p[2].real(), p[1].real());
+            const Eigen::Vector3d c0 = coeffs(d.Phi);
+            Eigen::Matrix3d J;
+            for (int i = 0; i < 3; ++i) {
+                Eigen::RowVector3d e = Eigen::RowVector3d::Zero();
+                e[i] = 1;
+                J.col(i) = coeffs(d.Phi - d.Gamma * e) - c0;
+            }
+            const Eigen::Vector3d K = J.fullPivLu().solve(q - c0);
+            for (int i = 0; i < 3; ++i)
+                EXPECT_NEAR(K[i] / des.Kf[i], 1.0, 1e-6) << text << " Ts " << Ts << " i " << i;
+            Eigen::Vector3d x = Eigen::Vector3d::Zero();
+            for (int k = 0; k < 20000; ++k) x = d.Phi * x + d.Gamma * (des.K0 - des.Kf.dot(x));
+            EXPECT_NEAR(x[0], 1.0, 1e-9) << text << " Ts " << Ts;
+        }
+}

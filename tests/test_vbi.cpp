@@ -66,6 +66,18 @@ TEST(Vbi, StandardModelSimbodyMatchesMonolithicReference) {
     EXPECT_EQ(a.get("x_table"), a.get("y_ref"));
 }
 
+// The RTHS loop with drc on both engines (noise off): Simbody at accuracy
+// 1e-7, RK4 with 10 substeps; asserted 1e-5 of the peak.
+TEST(Vbi, EnginesAgreeOnTheDrcRun) {
+    const TimeSeries a = vbi("--controller drc --sensors.noise off --engine simbody --simbody.accuracy 1e-7", "drc_sb");
+    const TimeSeries b =
+        vbi("--controller drc --sensors.noise off --engine reference --reference.substeps 10", "drc_ref");
+    for (const char* col : {"x_table", "x_carbody", "midspan_2", "y_ref"}) {
+        const auto xa = a.get(col), xb = b.get(col);
+        EXPECT_LT(maxAbsDiff(xa, xb), 1e-5 * peakOf(xb)) << col;
+    }
+}
+
 TEST(Vbi, MovingConstantForceMatchesFryba) {
     // One 66 m span, no damping, P = 52687 N at 350 km/h (alpha = 0.364):
     // max midspan deflection while the force is on the span.
@@ -116,9 +128,24 @@ TEST(Vbi, DrcIsCloserToTheStandardModelThanOuter) {  // the paper's Fig. 7 claim
         EXPECT_TRUE(fs::exists(dir + "/standard/timeseries.csv"));
         fs::remove_all(dir);
     }
-    EXPECT_LT(nrms["drc"], 0.8 * nrms["outer"]);
+    EXPECT_LE(nrms["drc"], 0.75 * nrms["outer"]);  // issue 4: at most three quarters
     EXPECT_LT(nrms["outer"], 0.5 * nrms["none"]);
     EXPECT_LT(peak["drc"], peak["outer"]);
+}
+
+TEST(Vbi, SampledCouplingItselfAddsLittleError) {
+    // Ideal table + the RTHS (sampled) bridge substructure against the
+    // continuously coupled standard model: the RTHS error of the table
+    // controllers (several %) is not the sampling's (measured 0.001 %).
+    const std::string dir = tempPath("sampled");
+    ASSERT_EQ(runVrths("vbi --engine reference --compare-standard --controller standard-sampled --out " + dir), 0);
+    const std::string m = slurp(dir + "/metrics.json");
+    EXPECT_LT(jsonNumberAt(m, "wheelset_nrms_error_percent"), 0.1);
+    EXPECT_GT(jsonNumberAt(m, "wheelset_nrms_error_percent"), 0.0);
+    fs::remove_all(dir);
+    std::string err;
+    EXPECT_EQ(runVrths("vbi --engine simbody --controller standard-sampled --out " + dir, &err), 2);
+    EXPECT_FALSE(fs::exists(dir));
 }
 
 TEST(Vbi, BridgeIntegratorsAgree) {
