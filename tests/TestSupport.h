@@ -8,6 +8,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <functional>
@@ -62,6 +64,20 @@ inline int runVrths(const std::string& args, std::string* err = nullptr, std::st
     std::remove(errFile.c_str());
     std::remove(outFile.c_str());
     return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+/// Largest |a_i - b_i| of two equally long signals.
+inline double maxAbsDiff(const std::vector<double>& a, const std::vector<double>& b) {
+    double d = 0;
+    for (size_t i = 0; i < a.size() && i < b.size(); ++i) d = std::max(d, std::abs(a[i] - b[i]));
+    return d;
+}
+
+/// Largest |a_i|.
+inline double peakOf(const std::vector<double>& a) {
+    double d = 0;
+    for (double x : a) d = std::max(d, std::abs(x));
+    return d;
 }
 
 /// A fresh, empty temporary directory path (not created).

@@ -28,12 +28,7 @@ TEST(Cli, ChirpWritesOutputsAndBothEnginesGiveTheSameTable) {
     ASSERT_EQ(ta.rows(), 20001u);
     ASSERT_EQ(tb.rows(), 20001u);
     const auto xa = ta.get("x_table"), xb = tb.get("x_table");
-    double peak = 0, diff = 0;
-    for (size_t k = 0; k < xa.size(); ++k) {
-        peak = std::max(peak, std::abs(xb[k]));
-        diff = std::max(diff, std::abs(xa[k] - xb[k]));
-    }
-    EXPECT_LT(diff, 1e-5 * peak);
+    EXPECT_LT(maxAbsDiff(xa, xb), 1e-5 * peakOf(xb));
     std::ifstream m(a + "/metrics.json");
     const std::string json((std::istreambuf_iterator<char>(m)), std::istreambuf_iterator<char>());
     for (const char* key : {"\"J1_delay_ms\"", "\"J2_nrms_percent\"", "\"J3_peak_percent\"",

@@ -44,13 +44,8 @@ TEST(ControllerRuns, EnginesAgreeInClosedLoopForEveryController) {
         const TimeSeries a = runClosedLoop(c, "simbody", 20.0), b = runClosedLoop(c, "reference", 20.0);
         const auto xa = a.get("x_table"), xb = b.get("x_table");
         ASSERT_EQ(xa.size(), xb.size());
-        double peak = 0, diff = 0;
-        for (size_t k = 0; k < xa.size(); ++k) {
-            peak = std::max(peak, std::abs(xb[k]));
-            diff = std::max(diff, std::abs(xa[k] - xb[k]));
-        }
-        EXPECT_GT(peak, 4e-3) << c;
-        EXPECT_LT(diff, 1e-5 * peak) << c;
+        EXPECT_GT(peakOf(xb), 4e-3) << c;
+        EXPECT_LT(maxAbsDiff(xa, xb), 1e-5 * peakOf(xb)) << c;
     }
 }
 

@@ -9,18 +9,6 @@
 using namespace vrths;
 using namespace vrths::test;
 
-namespace {
-double maxAbsDiff(const std::vector<double>& a, const std::vector<double>& b) {
-    double d = 0;
-    for (size_t i = 0; i < a.size(); ++i) d = std::max(d, std::abs(a[i] - b[i]));
-    return d;
-}
-double maxAbsOf(const std::vector<double>& a) {
-    double d = 0;
-    for (double x : a) d = std::max(d, std::abs(x));
-    return d;
-}
-}  // namespace
 
 // Tolerances that make it true: Simbody RK-Merson at simbody.accuracy 1e-7
 // (p_L error weight 1/p_s), reference RK4 with 10 substeps per 1 ms sample.
@@ -42,13 +30,13 @@ TEST(Engines, SimbodyAndReferenceAgreeOnChirpWithSpecimen) {
     ASSERT_EQ(b.series.rows(), size_t(last + 1));
     for (const char* col : {"x_table", "x_bogie", "x_carbody"}) {
         const auto xa = a.series.get(col), xb = b.series.get(col);
-        const double peak = maxAbsOf(xb);
+        const double peak = peakOf(xb);
         EXPECT_GT(peak, 1e-3) << col;  // the run actually moved
         EXPECT_LT(maxAbsDiff(xa, xb), 1e-5 * peak) << col;
     }
     // Pressure too (its scale is p_s): 1e-5 of its peak.
     EXPECT_LT(maxAbsDiff(a.series.get("p_load"), b.series.get("p_load")),
-              1e-5 * maxAbsOf(b.series.get("p_load")));
+              1e-5 * peakOf(b.series.get("p_load")));
 }
 
 TEST(Engines, SamplesAreAtMultiplesOfThePeriodStartingAtZero) {
@@ -73,8 +61,8 @@ TEST(Engines, CommandIsHeldBetweenSamples) {
     const RunResult a = runOpenLoop(PlantParams{}, engineNamed("simbody"), alternating, 200);
     const RunResult b = runOpenLoop(PlantParams{}, engineNamed("reference"), alternating, 200);
     const auto xa = a.series.get("x_table"), xb = b.series.get("x_table");
-    EXPECT_GT(maxAbsOf(xb), 1e-7);
-    EXPECT_LT(maxAbsDiff(xa, xb), 1e-5 * maxAbsOf(xb));
+    EXPECT_GT(peakOf(xb), 1e-7);
+    EXPECT_LT(maxAbsDiff(xa, xb), 1e-5 * peakOf(xb));
 }
 
 TEST(Engines, SensorNoiseIsSeededWithConfiguredRms) {
@@ -126,6 +114,6 @@ TEST(Engines, DefaultAccuracyIsWithin1e4OfATightRun) {
     };
     const auto loose = run(EngineParams().accuracy), tight = run(1e-9);
     EXPECT_EQ(EngineParams().accuracy, EngineParams::fromConfig(cfg).accuracy);  // the default is what runs
-    EXPECT_LT(maxAbsDiff(loose, tight), 1e-4 * maxAbsOf(tight));
+    EXPECT_LT(maxAbsDiff(loose, tight), 1e-4 * peakOf(tight));
     EXPECT_GT(maxAbsDiff(loose, tight), 0.0);  // they are different runs
 }

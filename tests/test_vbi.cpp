@@ -25,16 +25,6 @@ TimeSeries vbi(const std::string& args, const std::string& name) {
     return ts;
 }
 
-double maxAbsDiff(const std::vector<double>& a, const std::vector<double>& b) {
-    double d = 0;
-    for (size_t i = 0; i < a.size(); ++i) d = std::max(d, std::abs(a[i] - b[i]));
-    return d;
-}
-double peakOf(const std::vector<double>& a) {
-    double d = 0;
-    for (double x : a) d = std::max(d, std::abs(x));
-    return d;
-}
 std::string slurp(const std::string& path) {
     std::ifstream in(path);
     return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
