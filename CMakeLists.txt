@@ -22,6 +22,12 @@ set(CMAKE_CXX_FLAGS_RELEASE "-O2")
 find_package(Simbody REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Boost REQUIRED COMPONENTS program_options)
+# MPI (Open MPI from Debian, scripts/install-deps.sh) spreads `vrths sweep`
+# over ranks; without it the sweep runs on the local cores only.
+find_package(MPI COMPONENTS CXX)
+if(NOT MPI_CXX_FOUND)
+  message(WARNING "MPI not found: vrths sweep will run on the local cores only")
+endif()
 
 # Project warnings (Simbody's headers are included as SYSTEM, so quiet).
 set(VRTHS_WARNINGS -Wall -Wextra -Wno-unused-parameter)

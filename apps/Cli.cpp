@@ -6,6 +6,7 @@
 
 #include <boost/program_options.hpp>
 
+#include <cstdlib>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -18,6 +19,7 @@ const std::vector<std::pair<std::string, std::string>>& commands() {
     static const std::vector<std::pair<std::string, std::string>> list{
         {"chirp", "run the 0.1-5 Hz chirp tracking test on the table (timeseries.csv, metrics.json, config.ini)"},
         {"vbi", "vehicle-bridge RTHS run (Fig. 7): the bridge substructure drives the table (timeseries.csv, metrics.json)"},
+        {"sweep", "run a study (--study FILE): many chirp/vbi cases in parallel or under mpirun (results.csv, summary.md)"},
         {"design", "print the designed controller (Phi, Gamma, Kf, K0, Kalman gain, poles, filters) as JSON"},
         {"bench", "performance: whole runs, real-time factors, per-sample controller and bridge cost (--json FILE)"},
         {"config", "print the effective configuration as INI (every key, value and unit)"},
@@ -76,6 +78,10 @@ po::options_description genericOptions() {
         "out", po::value<std::string>()->value_name("DIR"),
         "output directory of a run (default: runs/<command>)")(
         "json", po::value<std::string>()->value_name("FILE"), "bench: also write the results as JSON")(
+        "study", po::value<std::string>()->value_name("FILE"),
+        "sweep: the study file ([base], [axes], [sweep])")(
+        "workers", po::value<std::string>()->value_name("N"),
+        "sweep: concurrent local cases (default: the number of cores)")(
         "compare-standard", "vbi: also run the standard model (table transfer function 1) and compare")(
         "plugin", po::value<std::vector<std::string>>()->value_name("PATH.so")->composing(),
         "load a controller plug-in (repeatable; before the options are read)");
@@ -159,6 +165,14 @@ CommandLine parseCommandLine(const std::vector<std::string>& args) {
     }
     cl.compareStandard = vm.count("compare-standard") != 0;
     if (vm.count("json")) cl.json = vm["json"].as<std::string>();
+    if (vm.count("study")) cl.study = vm["study"].as<std::string>();
+    if (vm.count("workers")) {
+        const std::string w = vm["workers"].as<std::string>();
+        char* end = nullptr;
+        const long n = std::strtol(w.c_str(), &end, 10);
+        if (w.empty() || *end || n < 1 || n > 4096) throw ConfigError("workers", w, "must be an integer 1..4096");
+        cl.workers = int(n);
+    }
     if (vm.count("plugin")) cl.plugins = vm["plugin"].as<std::vector<std::string>>();
     if (vm.count("config")) {
         cl.configFile = vm["config"].as<std::string>();

@@ -21,6 +21,8 @@ struct CommandLine {
     bool compareStandard = false;  ///< vbi --compare-standard
     std::string json;              ///< bench --json FILE
     std::vector<std::string> plugins;  ///< --plugin PATH.so, loaded already
+    std::string study;                 ///< sweep --study FILE
+    int workers = 0;                   ///< sweep --workers N (0 = the number of cores)
 };
 
 /// The commands vrths knows, with a one-line description each.

@@ -3,6 +3,7 @@
 #include "Cli.h"
 #include "Runs.h"
 #include "Bench.h"
+#include "Sweep.h"
 
 #include <cstdio>
 #include <exception>
@@ -24,6 +25,7 @@ int main(int argc, char** argv) {
         if (cl.command == "chirp") return runChirpCommand(cl);
         if (cl.command == "vbi") return runVbiCommand(cl);
         if (cl.command == "design") return designCommand(cl);
+        if (cl.command == "sweep") return sweepCommand(cl, argc, argv);
         if (cl.command == "bench") return benchCommand(cl, cl.json);
         std::fprintf(stderr, "vrths: command '%s' is not implemented\n", cl.command.c_str());
         return kExitError;

@@ -262,6 +262,30 @@ void ModalBridge::step(double F, double xGlobal) {
     }
 }
 
+void ModalBridge::addModalLoad(double F, double xGlobal, Eigen::Ref<Eigen::VectorXd> P) const {
+    if (P.size() != numModes())
+        throw std::invalid_argument("addModalLoad: P has " + std::to_string(P.size()) + " elements, expected " +
+                                    std::to_string(numModes()));
+    const auto at = spanAt(xGlobal);
+    if (!at) return;
+    const int base = at->span * modesPerSpan();
+    forEachModeShape(kPi * at->x / m_params.spans[size_t(at->span)], modesPerSpan(),
+                     [&](int j, double phi) { P[base + j] += phi * F; });
+}
+
+void ModalBridge::stepWithModalLoad(const Eigen::Ref<const Eigen::VectorXd>& P) {
+    if (P.size() != numModes())
+        throw std::invalid_argument("stepWithModalLoad: P has " + std::to_string(P.size()) +
+                                    " elements, expected " + std::to_string(numModes()));
+    double* q = m_state.q.data();
+    double* v = m_state.qdot.data();
+    for (size_t i = 0; i < size_t(numModes()); ++i) {
+        const double qi = q[i], vi = v[i], Pi = P[long(i)];
+        q[i] = m_a11[i] * qi + m_a12[i] * vi + m_b1[i] * Pi;
+        v[i] = m_a21[i] * qi + m_a22[i] * vi + m_b2[i] * Pi;
+    }
+}
+
 void ModalBridge::step(double F, double xGlobal, double dt) {
     if (dt != m_dt) setSamplePeriod(dt);
     step(F, xGlobal);

@@ -145,11 +145,17 @@ public:
     /// numModes() elements (allocation-free).
     void modalLoad(double F, double xGlobal, Eigen::Ref<Eigen::VectorXd> P) const;
     Eigen::VectorXd modalLoad(double F, double xGlobal) const;
+    /// P_i += phi_n(x) F: accumulates the generalized forces of several
+    /// point forces (a train's axles); allocation-free.
+    void addModalLoad(double F, double xGlobal, Eigen::Ref<Eigen::VectorXd> P) const;
 
     // --- time stepping (allocation-free) -------------------------------------
     /// Advances all modes over one sample T with the force sample F [N] at
     /// global x [m] (timing contract in the header comment).
     void step(double F, double xGlobal);
+    /// Advances all modes over one sample T with the generalized forces P
+    /// (numModes() elements, e.g. summed by addModalLoad) held.
+    void stepWithModalLoad(const Eigen::Ref<const Eigen::VectorXd>& P);
     /// As step(F, x), after setSamplePeriod(dt) when dt differs from T.
     void step(double F, double xGlobal, double dt);
 

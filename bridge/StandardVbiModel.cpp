@@ -67,6 +67,8 @@ void StandardVbiModel::derivative(double t, const Eigen::VectorXd& s, Eigen::Vec
             const double w = m_bridge.naturalFrequency(span, k), Mj = m_bridge.modalMass(span);
             rhs[j] = -2 * m_bridge.params().dampingRatio * w * Mj * qd[j] - w * w * Mj * q[j] + phi[j] * S;
         }
+    // The full train's other axles: constant loads at their positions (VbiParams.h).
+    m_vbi.forEachTrainLoad(t, [&](double x, double F) { m_bridge.addModalLoad(F, x, rhs); });
     // Unloaded spans: diagonal M. The loaded span's block (M_s I + m_w phi_s
     // phi_s^T) q_s'' = rhs_s by a dense LDL^T solve (independent of the
     // Sherman-Morrison update the Simbody element uses).

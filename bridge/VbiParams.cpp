@@ -1,5 +1,7 @@
 #include "VbiParams.h"
 
+#include <algorithm>
+
 namespace vrths {
 
 std::vector<ParamSpec> vbiParameterSpecs() {
@@ -18,7 +20,33 @@ std::vector<ParamSpec> vbiParameterSpecs() {
          C::None, {"quarter-vehicle", "moving-force"}},
         {"load.force", T::Real, "52687", "N",
          "moving constant force (chosen: the Tab. 1 vehicle's weight, 5370.75 kg x 9.81)", C::NonNegative, {}},
+        {"train", T::Choice, "off", "-",
+         "the full train: off (the quarter vehicle alone, the paper), constant (other axles as constant "
+         "moving loads), vehicles (not implemented yet)",
+         C::None, {"off", "constant", "vehicles"}},
+        {"train.cars", T::Int, "8", "-", "cars in the consist (CRH380A: 8)", C::Positive, {}},
+        {"train.car_length", T::Real, "25", "m", "car length over couplers (CRH380A intermediate car)",
+         C::Positive, {}},
+        {"train.bogie_spacing", T::Real, "17.5", "m", "bogie centre distance (CRH380A)", C::Positive, {}},
+        {"train.wheelbase", T::Real, "2.5", "m", "bogie wheelbase (CRH380A)", C::Positive, {}},
+        {"train.axle_load", T::Real, "142245", "N", "constant load of every other axle (14.5 t x 9.81)",
+         C::NonNegative, {}},
+        {"train.physical_axle", T::Int, "1", "-",
+         "the axle (1 = the first) that carries the physical quarter vehicle", C::Positive, {}},
     };
+}
+
+std::vector<double> trainAxleOffsets(int cars, double carLength, double bogieSpacing, double wheelbase) {
+    std::vector<double> behindFront;  // distance of each axle behind the train's front end [m]
+    for (int c = 0; c < cars; ++c) {
+        const double front = c * carLength;
+        for (double bogie : {0.5 * (carLength - bogieSpacing), 0.5 * (carLength + bogieSpacing)})
+            for (double axle : {-0.5 * wheelbase, 0.5 * wheelbase}) behindFront.push_back(front + bogie + axle);
+    }
+    std::sort(behindFront.begin(), behindFront.end());
+    std::vector<double> d;
+    for (double x : behindFront) d.push_back(x - behindFront.front());
+    return d;
 }
 
 VbiParams VbiParams::fromConfig(const Config& cfg) {
@@ -29,6 +57,27 @@ VbiParams VbiParams::fromConfig(const Config& cfg) {
     p.leadOut = cfg.getReal("run.lead_out");
     p.load = cfg.getString("load") == "moving-force" ? LoadKind::MovingForce : LoadKind::QuarterVehicle;
     p.force = cfg.getReal("load.force");
+    const std::string train = cfg.getString("train");
+    if (train == "vehicles")
+        throw ConfigError("train", train, "numerical quarter vehicles under the other axles are not implemented yet "
+                                          "(use constant)");
+    if (train == "constant") {
+        p.train = TrainKind::Constant;
+        const long cars = cfg.getInt("train.cars");
+        if (cars > 100) throw ConfigError("train.cars", cfg.getString("train.cars"), "at most 100 cars");
+        const double length = cfg.getReal("train.car_length"), bogies = cfg.getReal("train.bogie_spacing"),
+                     wheelbase = cfg.getReal("train.wheelbase");
+        if (!(bogies + wheelbase <= length))
+            throw ConfigError("train.bogie_spacing", cfg.getString("train.bogie_spacing"),
+                              "bogie_spacing + wheelbase must not exceed car_length");
+        p.axleOffsets = trainAxleOffsets(int(cars), length, bogies, wheelbase);
+        const long axle = cfg.getInt("train.physical_axle");
+        if (axle > long(p.axleOffsets.size()))
+            throw ConfigError("train.physical_axle", cfg.getString("train.physical_axle"),
+                              "the train has " + std::to_string(p.axleOffsets.size()) + " axles");
+        p.physicalAxle = int(axle - 1);
+        p.axleLoad = cfg.getReal("train.axle_load");
+    }
     return p;
 }
 

@@ -22,6 +22,32 @@
 //   load            quarter-vehicle | moving-force
 //   load.force      52687    [N] the moving constant force (chosen: the Tab. 1
 //                            quarter vehicle's weight, 5370.75 kg x 9.81)
+//
+// The full train (issue 8). `train = off` (default, the paper's case: the
+// quarter vehicle alone). `train = constant`: a consist of train.cars equal
+// cars; every axle but train.physical_axle is a constant moving load
+// train.axle_load on the bridge of the numerical substructure (and of the
+// standard models), the physical quarter vehicle sits under the chosen axle.
+// `train = vehicles` (numerical quarter vehicles under the other axles) is
+// declared but not implemented yet (bad input, exit 2).
+// Geometry of car c = 0..cars-1 (front of the train first): its front end
+// c * car_length behind the train's front, its bogie centres
+// (car_length -/+ bogie_spacing) / 2 behind its front end, each bogie's two
+// axles wheelbase / 2 before and behind the bogie centre. Axle i's offset d_i
+// is its distance behind the first axle (d_1 = 0); axle i is at
+// x_front(t) - d_i, x_front(t) = -run.approach + v t: the first axle starts
+// run.approach before the bridge, the run lasts until the last axle has left
+// it plus run.lead_out. x_v(t) = x_front(t) - d_p for the physical axle p.
+//   train.cars           8      CRH380A: 8-car consist
+//   train.car_length     25     [m] CRH380A intermediate car over couplers
+//                               (the end cars are 26.5 m; chosen equal)
+//   train.bogie_spacing  17.5   [m] CRH380A bogie centre distance
+//   train.wheelbase      2.5    [m] CRH380A bogie wheelbase
+//   train.axle_load      142245 [N] 14.5 t x 9.81 (CRH380A axle load <= 15 t)
+//   train.physical_axle  1      which axle (1 = the first) carries the
+//                               physical quarter vehicle; its load is F_I
+//   With these the axles repeat every car length d = 25 m: resonance at
+//   v = f d / i (i = 1, 2, ...).
 
 #include "models/Config.h"
 
@@ -32,6 +58,10 @@ namespace vrths {
 std::vector<ParamSpec> vbiParameterSpecs();
 
 enum class LoadKind { QuarterVehicle, MovingForce };
+enum class TrainKind { Off, Constant };
+
+/// Offsets d_i [m] of the consist's axles behind its first axle (d_1 = 0).
+std::vector<double> trainAxleOffsets(int cars, double carLength, double bogieSpacing, double wheelbase);
 
 struct VbiParams {
     double speed = 350.0 / 3.6;  // v [m/s]
@@ -40,11 +70,30 @@ struct VbiParams {
     double leadOut = 1.0;        // [s]
     LoadKind load = LoadKind::QuarterVehicle;
     double force = 52687.0;      // [N]
+    TrainKind train = TrainKind::Off;
+    std::vector<double> axleOffsets{0.0};  // d_i [m], the physical axle's included
+    int physicalAxle = 0;                  // index p into axleOffsets (0-based)
+    double axleLoad = 142245.0;            // [N] every other axle's constant load
 
-    double startPosition() const { return -approach; }
-    double positionAt(double t) const { return -approach + speed * t; }
-    /// Run duration for a bridge of the given total length [s].
-    double duration(double bridgeLength) const { return (approach + bridgeLength) / speed + leadOut; }
+    /// Offset of the physical axle behind the first one [m].
+    double physicalOffset() const { return axleOffsets[size_t(physicalAxle)]; }
+    double startPosition() const { return positionAt(0.0); }
+    /// The physical axle (the quarter vehicle on the table), x_v(t) [m].
+    double positionAt(double t) const { return -approach - physicalOffset() + speed * t; }
+    /// Run duration for a bridge of the given total length [s]: until the
+    /// last axle has left the bridge, plus lead_out.
+    double duration(double bridgeLength) const {
+        return (approach + axleOffsets.back() + bridgeLength) / speed + leadOut;
+    }
+    /// Calls f(x [m], F [N]) for every constant axle load of the train at
+    /// time t (none for train = off); allocation-free.
+    template <class F>
+    void forEachTrainLoad(double t, F&& f) const {
+        if (train == TrainKind::Off) return;
+        const double front = -approach + speed * t;
+        for (size_t i = 0; i < axleOffsets.size(); ++i)
+            if (int(i) != physicalAxle) f(front - axleOffsets[i], axleLoad);
+    }
     static VbiParams fromConfig(const Config& cfg);
 };
 

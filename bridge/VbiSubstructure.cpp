@@ -17,6 +17,7 @@ VbiSubstructure::VbiSubstructure(const BridgeParams& bridge, const VbiParams& vb
     double m = m_wheelMass;
     for (double mi : m_masses) m += mi;
     m_weight = m * vbi.gravity;
+    m_load = Eigen::VectorXd::Zero(m_bridge.numModes());
 }
 
 double VbiSubstructure::reference(long, double t, const Measurement& y) {
@@ -29,9 +30,15 @@ double VbiSubstructure::reference(long, double t, const Measurement& y) {
     m_signals.assign({{"x_vehicle", m_vbi.positionAt(t)}, {"F_I", FI}});
     const auto mid = m_bridge.midspanDeflections();
     const auto names = midspanColumns(int(mid.size()));
-    const double xLoad =
-        m_vbi.positionAt(m_bridge.integrator() == BridgeIntegrator::ChenRicles ? t : t + 0.5 * m_Ts);
-    m_bridge.step(FI, xLoad);
+    const double tLoad = m_bridge.integrator() == BridgeIntegrator::ChenRicles ? t : t + 0.5 * m_Ts;
+    const double xLoad = m_vbi.positionAt(tLoad);
+    if (m_vbi.train == TrainKind::Off) {
+        m_bridge.step(FI, xLoad);
+    } else {
+        m_bridge.modalLoad(FI, xLoad, m_load);
+        m_vbi.forEachTrainLoad(tLoad, [this](double x, double F) { m_bridge.addModalLoad(F, x, m_load); });
+        m_bridge.stepWithModalLoad(m_load);
+    }
     const double xNext = m_vbi.positionAt(t + m_Ts);
     const double z = m_irregularity.active() ? m_irregularity.at(xNext) : 0.0;
     const double target = -m_bridge.deflectionAt(xNext) + z;

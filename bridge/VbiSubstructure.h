@@ -14,6 +14,9 @@
 // Recorded signals of row k: x_vehicle = x_v(t_k), y_ref = x_r[k], F_I[k],
 // irregularity z(x_v(t_k+1)) and midspan_1..K, the midspan deflections
 // (downward positive) at t_k, before the step.
+// With the full train (train = constant, VbiParams.h) the other axles' loads
+// at their own mid-sample positions x_front - d_i are summed with F_I into
+// the generalized forces of the step (ModalBridge::stepWithModalLoad).
 
 #include "BridgeParams.h"
 #include "ModalBridge.h"
@@ -41,6 +44,7 @@ private:
     double m_weight;                   // (m_w + sum m_i) g [N]
     double m_wheelMass;                // m_w [kg]
     std::vector<double> m_masses;      // sprung masses [kg]
+    Eigen::VectorXd m_load;            // generalized forces of the train's step [N]
     std::vector<std::pair<std::string, double>> m_signals;
 };
 

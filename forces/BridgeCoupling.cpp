@@ -75,6 +75,13 @@ BridgeCoupling::Wheel BridgeCoupling::solve(const State& state, Vector* qdd) con
             const double zeta = m_bridge.params().dampingRatio;
             acc[j] = -2 * zeta * wn * z[m_z0 + m_n + j] - wn * wn * z[m_z0 + j];  // M^-1 r
         }
+    // The full train's other axles: constant loads at their positions (VbiParams.h).
+    m_vbi.forEachTrainLoad(t, [&](double x, double F) {
+        if (const auto at = m_bridge.spanAt(x)) {
+            const double L = m_bridge.spanLength(at->span), M = m_bridge.modalMass(at->span);
+            for (int n = 1; n <= N; ++n) acc[at->span * N + n - 1] += std::sin(n * Pi / L * at->x) * F / M;
+        }
+    });
     double phiAcc = 0;  // phi^T q''
     if (on) {
         const double L = m_bridge.spanLength(on->span), M = m_bridge.modalMass(on->span);

@@ -1,0 +1,869 @@
+#include "Sweep.h"
+
+#include "Runs.h"
+#include "bridge/BridgeParams.h"
+#include "bridge/VbiParams.h"
+#include "controllers/Controller.h"
+
+#ifdef VRTHS_HAVE_MPI
+#include <mpi.h>
+#endif
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+namespace fs = std::filesystem;
+
+namespace vrths {
+
+std::string formatValue(double v) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.12g", v);
+    return buf;
+}
+
+namespace {
+
+std::string trim(const std::string& s) {
+    const auto b = s.find_first_not_of(" \t\r\n");
+    if (b == std::string::npos) return "";
+    const auto e = s.find_last_not_of(" \t\r\n");
+    return s.substr(b, e - b + 1);
+}
+
+std::vector<std::string> split(const std::string& s, char sep) {
+    std::vector<std::string> out;
+    std::string item;
+    std::istringstream in(s);
+    while (std::getline(in, item, sep)) out.push_back(trim(item));
+    if (!s.empty() && s.back() == sep) out.push_back("");
+    return out;
+}
+
+std::string formatNumber(double v) { return formatValue(v); }
+
+std::string slurp(const std::string& path) {
+    std::ifstream in(path);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+}
+
+void writeFile(const std::string& path, const std::string& text) {
+    const std::string tmp = path + ".tmp";
+    {
+        std::ofstream out(tmp);
+        out << text;
+        if (!out) throw std::runtime_error("cannot write " + tmp);
+    }
+    fs::rename(tmp, path);  // readers never see a half-written file
+}
+
+// --- study file ---------------------------------------------------------------
+
+/// Values of an axis "a:b[:step]" or "v1,v2,...".
+StudyAxis parseAxis(const std::string& key, const std::string& text, const std::string& mode,
+                    const std::string& where) {
+    StudyAxis axis;
+    axis.key = key;
+    const ParamSpec* spec = findParameter(key);
+    if (!spec) throw ConfigError("unknown key '" + key + "'" + where);
+    axis.integer = spec->type == ParamType::Int;
+    const bool listType = spec->type == ParamType::RealList;
+    // A range needs a numeric key; list-valued keys take ';'-separated values.
+    const auto colon = split(text, ':');
+    const bool numericKey = spec->type == ParamType::Real || spec->type == ParamType::Int;
+    if (numericKey && (colon.size() == 2 || colon.size() == 3)) {
+        const double a = parseReal(key, colon[0]), b = parseReal(key, colon[1]);
+        if (!(b >= a)) throw ConfigError(key, text, "a range a:b[:step] needs b >= a" + where);
+        if (colon.size() == 2 && mode == "random") {
+            axis.continuous = true;
+            axis.lo = a;
+            axis.hi = b;
+            return axis;
+        }
+        const double step = colon.size() == 3 ? parseReal(key, colon[2]) : 1.0;
+        if (!(step > 0)) throw ConfigError(key, text, "the step of a range must be > 0" + where);
+        const long n = long(std::floor((b - a) / step * (1 + 1e-12) + 1e-9)) + 1;
+        if (n > 1000000) throw ConfigError(key, text, "more than 10^6 values" + where);
+        for (long i = 0; i < n; ++i) {
+            const double v = a + double(i) * step;
+            axis.values.push_back(axis.integer ? std::to_string(std::lround(v)) : formatNumber(v));
+        }
+        return axis;
+    }
+    if (colon.size() > 1 && numericKey) throw ConfigError(key, text, "a range is a:b or a:b:step" + where);
+    // Lists: list-valued keys (vehicle.masses = 1,2) separate their values
+    // by ';', the others by ','; a text with a ';' always splits there.
+    axis.values = split(text, listType || text.find(';') != std::string::npos ? ';' : ',');
+    for (const auto& v : axis.values)
+        if (v.empty()) throw ConfigError(key, text, "an empty value in the axis" + where);
+    return axis;
+}
+
+/// The configuration of one case; throws ConfigError.
+Config caseConfig(const Study& s, size_t c) {
+    Config cfg;
+    for (const auto& [k, v] : s.base) cfg.set(k, v);
+    for (size_t a = 0; a < s.axes.size(); ++a) cfg.set(s.axes[a].key, s.cases[c][a]);
+    return cfg;
+}
+
+/// Checks of a case beyond single keys: the controller exists, the bridge
+/// and run parameters of vbi are valid.
+void validateCase(const Study& s, const Config& cfg) {
+    const std::string controller = cfg.getString("controller");
+    if (controller != "standard" && controller != "standard-sampled") {
+        if (!ControllerRegistry::instance().find(controller))
+            throw ConfigError("controller", controller, "unknown controller");
+    } else if (s.command != "vbi") {
+        throw ConfigError("controller", controller, "the standard model is for command = vbi only");
+    }
+    if (s.command == "vbi") {
+        BridgeParams::fromConfig(cfg);
+        VbiParams::fromConfig(cfg);
+    }
+}
+
+}  // namespace
+
+Study readStudy(const std::string& path) {
+    ControllerRegistry::instance();
+    declareBridgeParameters();
+    std::ifstream in(path);
+    if (!in) throw ConfigError("study", path, "cannot open the file");
+    Study s;
+    std::string section, line;
+    std::vector<std::pair<std::string, std::string>> axesText;
+    std::set<std::string> seen;
+    int lineNo = 0;
+    while (std::getline(in, line)) {
+        ++lineNo;
+        const std::string where = " (" + path + ":" + std::to_string(lineNo) + ")";
+        std::string t = trim(line);
+        if (t.empty() || t[0] == '#' || t[0] == ';') continue;
+        if (t.front() == '[') {
+            if (t.back() != ']') throw ConfigError("bad section line '" + t + "'" + where);
+            section = trim(t.substr(1, t.size() - 2));
+            if (section != "base" && section != "axes" && section != "sweep")
+                throw ConfigError("unknown study section [" + section + "] (expected [base], [axes], [sweep])" +
+                                  where);
+            continue;
+        }
+        const auto eq = t.find('=');
+        if (eq == std::string::npos) throw ConfigError("expected 'key = value', got '" + t + "'" + where);
+        const std::string key = trim(t.substr(0, eq)), value = trim(t.substr(eq + 1));
+        if (section.empty()) throw ConfigError("key '" + key + "' outside a section" + where);
+        if (!seen.insert(section + "/" + key).second)
+            throw ConfigError("key '" + key + "' twice in [" + section + "]" + where);
+        if (section == "base") {
+            if (!findParameter(key)) throw ConfigError("unknown key '" + key + "'" + where);
+            s.base.push_back({key, value});
+        } else if (section == "axes") {
+            if (!findParameter(key)) throw ConfigError("unknown key '" + key + "'" + where);
+            axesText.push_back({key, value});
+        } else if (key == "mode") {
+            if (value != "grid" && value != "random") throw ConfigError("mode", value, "expected grid|random" + where);
+            s.mode = value;
+        } else if (key == "samples") {
+            char* end = nullptr;
+            const long n = std::strtol(value.c_str(), &end, 10);
+            if (value.empty() || *end || n < 1) throw ConfigError("samples", value, "must be an integer >= 1" + where);
+            s.samples = n;
+        } else if (key == "seed") {
+            char* end = nullptr;
+            const long n = std::strtol(value.c_str(), &end, 10);
+            if (value.empty() || *end || n < 0) throw ConfigError("seed", value, "must be an integer >= 0" + where);
+            s.seed = (unsigned long)n;
+        } else if (key == "command") {
+            if (value != "vbi" && value != "chirp") throw ConfigError("command", value, "expected vbi|chirp" + where);
+            s.command = value;
+        } else if (key == "compare_standard") {
+            if (value != "on" && value != "off") throw ConfigError("compare_standard", value, "expected on|off" + where);
+            s.compareStandard = value == "on";
+        } else {
+            throw ConfigError("unknown key '" + key + "' in [sweep] (mode, samples, seed, command, compare_standard)" +
+                              where);
+        }
+    }
+    for (const auto& [k, v] : axesText)
+        for (const auto& [bk, bv] : s.base)
+            if (bk == k) throw ConfigError("key '" + k + "' is both in [base] and in [axes] of " + path);
+    for (const auto& [k, v] : axesText) s.axes.push_back(parseAxis(k, v, s.mode, " in [axes] of " + path));
+    if (s.compareStandard && s.command != "vbi")
+        throw ConfigError("compare_standard", "on", "is for command = vbi only (in " + path + ")");
+
+    if (s.mode == "grid") {
+        if (s.samples) throw ConfigError("samples", std::to_string(s.samples), "is for mode = random (in " + path + ")");
+        size_t total = 1;
+        for (const auto& a : s.axes) {
+            total *= a.values.size();
+            if (total > 1000000) throw ConfigError("the grid of " + path + " has more than 10^6 cases");
+        }
+        for (size_t c = 0; c < total; ++c) {
+            std::vector<std::string> values(s.axes.size());
+            size_t rest = c;
+            for (size_t a = s.axes.size(); a-- > 0;) {  // first axis slowest
+                values[a] = s.axes[a].values[rest % s.axes[a].values.size()];
+                rest /= s.axes[a].values.size();
+            }
+            s.cases.push_back(values);
+        }
+    } else {
+        if (s.samples < 1) throw ConfigError("samples", "", "mode = random needs samples >= 1 (in " + path + ")");
+        // mt19937_64 with explicit integer arithmetic: the same draws on every platform.
+        std::mt19937_64 rng(s.seed);
+        for (long c = 0; c < s.samples; ++c) {
+            std::vector<std::string> values;
+            for (const auto& a : s.axes) {
+                const double u = double(rng() >> 11) * (1.0 / 9007199254740992.0);  // [0, 1)
+                if (a.continuous && a.integer) {
+                    const long lo = std::lround(a.lo), hi = std::lround(a.hi);
+                    values.push_back(std::to_string(lo + long(u * double(hi - lo + 1))));
+                } else if (a.continuous) {
+                    values.push_back(formatNumber(a.lo + u * (a.hi - a.lo)));
+                } else {
+                    values.push_back(a.values[size_t(u * double(a.values.size()))]);
+                }
+            }
+            s.cases.push_back(values);
+        }
+    }
+    // Every case's configuration, before anything runs.
+    for (size_t c = 0; c < s.cases.size(); ++c) {
+        try {
+            validateCase(s, caseConfig(s, c));
+        } catch (const ConfigError& e) {
+            throw ConfigError(std::string(e.what()) + " (case " + std::to_string(c) + " of " + path + ")");
+        }
+    }
+    return s;
+}
+
+// --- metrics.json -------------------------------------------------------------
+
+namespace {
+
+/// A minimal JSON reader for metrics.json: objects, arrays, numbers,
+/// strings, true/false/null. Numeric leaves are collected with dotted names.
+class JsonFlattener {
+public:
+    JsonFlattener(const std::string& text, std::map<std::string, double>& out, std::string* status)
+        : m_s(text), m_out(out), m_status(status) {}
+    void run() {
+        skip();
+        if (peek() != '{') fail("expected an object");
+        value("");
+        skip();
+        if (m_i != m_s.size()) fail("trailing text");
+    }
+
+private:
+    [[noreturn]] void fail(const std::string& why) const {
+        throw std::runtime_error("metrics.json: " + why + " at offset " + std::to_string(m_i));
+    }
+    char peek() const { return m_i < m_s.size() ? m_s[m_i] : '\0'; }
+    void skip() {
+        while (m_i < m_s.size() && std::isspace((unsigned char)m_s[m_i])) ++m_i;
+    }
+    void expect(char c) {
+        skip();
+        if (peek() != c) fail(std::string("expected '") + c + "'");
+        ++m_i;
+    }
+    std::string str() {
+        expect('"');
+        std::string r;
+        while (m_i < m_s.size() && m_s[m_i] != '"') {
+            if (m_s[m_i] == '\\' && m_i + 1 < m_s.size()) ++m_i;
+            r += m_s[m_i++];
+        }
+        if (m_i >= m_s.size()) fail("unterminated string");
+        ++m_i;
+        return r;
+    }
+    void value(const std::string& name) {
+        skip();
+        const char c = peek();
+        if (c == '{') {
+            ++m_i;
+            skip();
+            if (peek() == '}') { ++m_i; return; }
+            for (;;) {
+                const std::string k = str();
+                expect(':');
+                value(name.empty() ? k : name + "." + k);
+                skip();
+                if (peek() == ',') { ++m_i; continue; }
+                expect('}');
+                return;
+            }
+        } else if (c == '[') {
+            ++m_i;
+            std::vector<double> items;
+            skip();
+            if (peek() == ']') { ++m_i; return; }
+            for (;;) {
+                skip();
+                if (peek() == '-' || std::isdigit((unsigned char)peek())) items.push_back(number());
+                else value("");  // non-numeric items are skipped
+                skip();
+                if (peek() == ',') { ++m_i; continue; }
+                expect(']');
+                break;
+            }
+            // Short arrays (per-span results) become name_1..name_K and name_max.
+            if (!items.empty() && items.size() <= 8) {
+                double mx = items[0];
+                for (size_t i = 0; i < items.size(); ++i) {
+                    m_out[name + "_" + std::to_string(i + 1)] = items[i];
+                    mx = std::max(mx, items[i]);
+                }
+                m_out[name + "_max"] = mx;
+            }
+        } else if (c == '"') {
+            const std::string v = str();
+            if (name == "status" && m_status) *m_status = v;
+        } else if (c == 't' || c == 'f' || c == 'n') {
+            const char* words[] = {"true", "false", "null"};
+            for (const char* w : words)
+                if (m_s.compare(m_i, std::strlen(w), w) == 0) {
+                    m_i += std::strlen(w);
+                    return;
+                }
+            fail("bad literal");
+        } else {
+            m_out[name] = number();
+        }
+    }
+    double number() {
+        const char* begin = m_s.c_str() + m_i;
+        char* end = nullptr;
+        const double v = std::strtod(begin, &end);
+        if (end == begin) fail("expected a value");
+        m_i += size_t(end - begin);
+        return v;
+    }
+
+    const std::string& m_s;
+    size_t m_i = 0;
+    std::map<std::string, double>& m_out;
+    std::string* m_status;
+};
+
+}  // namespace
+
+std::map<std::string, double> flattenMetrics(const std::string& json, std::string* status) {
+    std::map<std::string, double> out;
+    JsonFlattener(json, out, status).run();
+    return out;
+}
+
+// --- running cases ------------------------------------------------------------
+
+namespace {
+
+struct CaseResult {
+    bool done = false;
+    std::string status;
+    int exitCode = 0;
+    std::map<std::string, double> metrics;
+};
+
+class SweepRunner {
+public:
+    SweepRunner(const Study& study, const CommandLine& cl, std::string dir)
+        : m_study(study), m_cl(cl), m_dir(std::move(dir)) {
+        char buf[4096];
+        const ssize_t n = ::readlink("/proc/self/exe", buf, sizeof buf - 1);
+        if (n <= 0) throw std::runtime_error("cannot find the vrths binary (/proc/self/exe)");
+        m_exe.assign(buf, size_t(n));
+        m_width = std::max<size_t>(4, std::to_string(study.cases.empty() ? 0 : study.cases.size() - 1).size());
+        m_results.resize(study.cases.size());
+    }
+
+    size_t numCases() const { return m_study.cases.size(); }
+    std::string caseId(size_t c) const {
+        std::string s = std::to_string(c);
+        return std::string(m_width > s.size() ? m_width - s.size() : 0, '0') + s;
+    }
+    std::string caseDir(size_t c) const { return m_dir + "/cases/" + caseId(c); }
+
+    /// The case's parameters as an INI text (compared on a restart).
+    std::string caseIni(size_t c) const {
+        std::string s = "# vrths sweep case " + caseId(c) + "\ncommand = " + m_study.command + "\n";
+        if (m_study.compareStandard) s += "compare_standard = on\n";
+        for (const auto& [k, v] : m_study.base) s += k + " = " + v + "\n";
+        for (size_t a = 0; a < m_study.axes.size(); ++a) s += m_study.axes[a].key + " = " + m_study.cases[c][a] + "\n";
+        return s;
+    }
+
+    std::vector<std::string> caseArgs(size_t c) const {
+        std::vector<std::string> args{m_exe, m_study.command};
+        for (const auto& p : m_cl.plugins) args.insert(args.end(), {"--plugin", p});
+        if (!m_cl.configFile.empty()) args.insert(args.end(), {"--config", m_cl.configFile});
+        for (const auto& [k, v] : m_study.base) args.insert(args.end(), {"--" + k, v});
+        for (size_t a = 0; a < m_study.axes.size(); ++a)
+            args.insert(args.end(), {"--" + m_study.axes[a].key, m_study.cases[c][a]});
+        if (m_study.compareStandard) args.push_back("--compare-standard");
+        args.insert(args.end(), {"--out", caseDir(c)});
+        return args;
+    }
+
+    /// Loads a finished case from its directory; false when it must run.
+    bool loadFinished(size_t c) {
+        const std::string d = caseDir(c);
+        if (!fs::exists(d + "/metrics.json") || slurp(d + "/case.ini") != caseIni(c)) return false;
+        CaseResult r;
+        try {
+            r.metrics = flattenMetrics(slurp(d + "/metrics.json"), &r.status);
+        } catch (const std::exception&) {
+            return false;  // half-written: run again
+        }
+        if (r.status.empty()) return false;
+        r.exitCode = r.metrics.count("sweep_exit_code") ? int(r.metrics["sweep_exit_code"]) : 0;
+        r.metrics.erase("sweep_exit_code");
+        r.done = true;
+        m_results[c] = r;
+        return true;
+    }
+
+    /// Prepares a case directory: empties a stale one, writes case.ini.
+    void prepareCase(size_t c) const {
+        const std::string d = caseDir(c);
+        std::error_code ec;
+        fs::remove_all(d, ec);
+        fs::create_directories(d);
+        writeFile(d + "/case.ini", caseIni(c));
+    }
+
+    /// Starts the case's child process (stdout/stderr to log.txt).
+    pid_t spawn(size_t c) const {
+        const auto args = caseArgs(c);
+        const std::string log = caseDir(c) + "/log.txt";
+        std::vector<char*> argv;
+        for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+        argv.push_back(nullptr);
+        const pid_t parent = ::getpid();
+        const pid_t pid = ::fork();
+        if (pid < 0) throw std::runtime_error("fork failed: " + std::string(std::strerror(errno)));
+        if (pid == 0) {
+            ::prctl(PR_SET_PDEATHSIG, SIGKILL);  // dies with the sweep
+            if (::getppid() != parent) ::_exit(127);
+            const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+            if (fd >= 0) {
+                ::dup2(fd, 1);
+                ::dup2(fd, 2);
+                ::close(fd);
+            }
+            // A child never initializes MPI: hide the launcher's environment.
+            ::unsetenv("OMPI_COMM_WORLD_SIZE");
+            ::execv(argv[0], argv.data());
+            ::_exit(127);
+        }
+        return pid;
+    }
+
+    /// Records a finished child: its metrics.json, or (no metrics: bad input,
+    /// crash) a metrics.json the sweep writes with the status it infers.
+    std::string finish(size_t c, int waitStatus) {
+        const std::string d = caseDir(c);
+        const int code = WIFEXITED(waitStatus) ? WEXITSTATUS(waitStatus) : 128 + WTERMSIG(waitStatus);
+        CaseResult r;
+        r.exitCode = code;
+        bool ok = false;
+        try {
+            if (fs::exists(d + "/metrics.json")) {
+                r.metrics = flattenMetrics(slurp(d + "/metrics.json"), &r.status);
+                ok = !r.status.empty();
+            }
+        } catch (const std::exception&) {
+        }
+        if (!ok) {
+            r.metrics.clear();
+            r.status = code == kExitBadInput ? "bad-input" : WIFSIGNALED(waitStatus) ? "crashed" : "error";
+        }
+        // The exit code is kept next to the metrics (resumed sweeps read it back).
+        writeFile(d + "/sweep.json", "{\"exit_code\": " + std::to_string(code) + "}\n");
+        if (!ok)
+            writeFile(d + "/metrics.json", "{\"status\": \"" + r.status + "\", \"sweep_exit_code\": " +
+                                               std::to_string(code) + "}\n");
+        r.done = true;
+        m_results[c] = r;
+        return r.status;
+    }
+
+    /// Stores a result sent by an MPI worker (the metrics.json text).
+    void store(size_t c, int code, const std::string& metricsText) {
+        const std::string d = caseDir(c);
+        if (!fs::exists(d + "/metrics.json")) {  // another machine's file system
+            fs::create_directories(d);
+            writeFile(d + "/case.ini", caseIni(c));
+            writeFile(d + "/metrics.json", metricsText);
+        }
+        CaseResult r;
+        r.exitCode = code;
+        try {
+            r.metrics = flattenMetrics(metricsText, &r.status);
+        } catch (const std::exception&) {
+            r.status = "error";
+        }
+        r.metrics.erase("sweep_exit_code");
+        r.done = true;
+        m_results[c] = r;
+    }
+
+    /// Exit code of a case read back from sweep.json (resumed cases).
+    void readExitCode(size_t c) {
+        const std::string text = slurp(caseDir(c) + "/sweep.json");
+        if (text.empty()) return;
+        try {
+            const auto m = flattenMetrics(text);
+            if (m.count("exit_code")) m_results[c].exitCode = int(m.at("exit_code"));
+        } catch (const std::exception&) {
+        }
+    }
+
+    void writeTables(const std::string& studyPath) const;
+
+    const Study& study() const { return m_study; }
+    const std::string& dir() const { return m_dir; }
+    const std::vector<CaseResult>& results() const { return m_results; }
+
+private:
+    const Study& m_study;
+    const CommandLine& m_cl;
+    std::string m_dir;
+    std::string m_exe;
+    size_t m_width = 4;
+    std::vector<CaseResult> m_results;
+};
+
+std::string csvField(const std::string& s) {
+    if (s.find_first_of(",\"\n") == std::string::npos) return s;
+    std::string r = "\"";
+    for (char ch : s) r += ch == '"' ? std::string("\"\"") : std::string(1, ch);
+    return r + "\"";
+}
+
+double median(std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    const size_t n = v.size();
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+void SweepRunner::writeTables(const std::string& studyPath) const {
+    // Columns: every numeric metric of any case, sorted by name.
+    std::set<std::string> names;
+    for (const auto& r : m_results)
+        for (const auto& [k, v] : r.metrics) names.insert(k);
+    std::ostringstream csv;
+    csv << "case";
+    for (const auto& a : m_study.axes) csv << "," << csvField(a.key);
+    csv << ",status,exit_code";
+    for (const auto& n : names) csv << "," << csvField(n);
+    csv << "\n";
+    for (size_t c = 0; c < m_results.size(); ++c) {
+        const auto& r = m_results[c];
+        csv << caseId(c);
+        for (const auto& v : m_study.cases[c]) csv << "," << csvField(v);
+        csv << "," << (r.done ? r.status : "not-run") << "," << r.exitCode;
+        for (const auto& n : names) {
+            csv << ",";
+            const auto it = r.metrics.find(n);
+            if (it != r.metrics.end()) csv << formatNumber(it->second);
+        }
+        csv << "\n";
+    }
+    writeFile(m_dir + "/results.csv", csv.str());
+
+    // Main metrics present in this sweep.
+    const std::vector<std::string> candidates{
+        "max_midspan_deflection_m_max", "max_carbody_acceleration_m_s2", "wheelset_nrms_error_percent",
+        "wheelset_peak_error_percent", "J1_delay_ms",  "J2_nrms_percent", "J3_peak_percent"};
+    std::vector<std::string> main;
+    for (const auto& n : candidates)
+        if (names.count(n)) main.push_back(n);
+    std::map<std::string, int> counts;
+    for (const auto& r : m_results) ++counts[r.done ? r.status : "not-run"];
+
+    std::ostringstream md;
+    md << "# Sweep " << studyPath << "\n\n" << m_results.size() << " cases of `vrths " << m_study.command << "` ("
+       << m_study.mode << (m_study.mode == "random" ? ", seed " + std::to_string(m_study.seed) : std::string())
+       << "):";
+    for (const auto& [s, n] : counts) md << " " << n << " " << s << ";";
+    md << " full table in results.csv.\n\n";
+    auto header = [&md](const std::vector<std::string>& cols) {
+        md << "|";
+        for (const auto& c : cols) md << " " << c << " |";
+        md << "\n|";
+        for (size_t i = 0; i < cols.size(); ++i) md << "---|";
+        md << "\n";
+    };
+    std::vector<std::string> cols{"case"};
+    for (const auto& a : m_study.axes) cols.push_back(a.key);
+    cols.push_back("status");
+    cols.insert(cols.end(), main.begin(), main.end());
+    header(cols);
+    for (size_t c = 0; c < m_results.size(); ++c) {
+        const auto& r = m_results[c];
+        md << "| " << caseId(c) << " |";
+        for (const auto& v : m_study.cases[c]) md << " " << v << " |";
+        md << " " << (r.done ? r.status : "not-run") << " |";
+        for (const auto& n : main) {
+            const auto it = r.metrics.find(n);
+            md << " " << (it != r.metrics.end() ? formatNumber(it->second) : std::string("–")) << " |";
+        }
+        md << "\n";
+    }
+    // Per numeric axis: min/median/max of the main metrics per axis value.
+    for (size_t a = 0; a < m_study.axes.size(); ++a) {
+        const auto& axis = m_study.axes[a];
+        bool numeric = true;
+        for (size_t c = 0; c < m_study.cases.size() && numeric; ++c) {
+            char* end = nullptr;
+            std::strtod(m_study.cases[c][a].c_str(), &end);
+            numeric = end && *end == '\0';
+        }
+        if (!numeric || main.empty()) continue;
+        std::map<double, std::vector<size_t>> byValue;
+        for (size_t c = 0; c < m_study.cases.size(); ++c)
+            byValue[std::strtod(m_study.cases[c][a].c_str(), nullptr)].push_back(c);
+        md << "\n## By " << axis.key << " (min / median / max over the other axes)\n\n";
+        std::vector<std::string> h{axis.key, "cases"};
+        h.insert(h.end(), main.begin(), main.end());
+        header(h);
+        for (const auto& [value, cs] : byValue) {
+            md << "| " << formatNumber(value) << " | " << cs.size() << " |";
+            for (const auto& n : main) {
+                std::vector<double> v;
+                for (size_t c : cs) {
+                    const auto it = m_results[c].metrics.find(n);
+                    if (it != m_results[c].metrics.end() && std::isfinite(it->second)) v.push_back(it->second);
+                }
+                char buf[128];
+                if (v.empty()) std::snprintf(buf, sizeof buf, "–");
+                else std::snprintf(buf, sizeof buf, "%.4g / %.4g / %.4g", *std::min_element(v.begin(), v.end()),
+                                   median(v), *std::max_element(v.begin(), v.end()));
+                md << " " << buf << " |";
+            }
+            md << "\n";
+        }
+    }
+    writeFile(m_dir + "/summary.md", md.str());
+}
+
+// Children of a local sweep, killed when the sweep is interrupted.
+std::vector<pid_t> g_children;
+volatile sig_atomic_t g_interrupted = 0;
+
+void onSignal(int sig) {
+    g_interrupted = sig;
+    for (pid_t p : g_children)
+        if (p > 0) ::kill(p, SIGTERM);
+}
+
+class Clock {
+public:
+    double seconds() const {
+        return std::chrono::duration<double>(std::chrono::steady_clock::now() - m_start).count();
+    }
+
+private:
+    std::chrono::steady_clock::time_point m_start = std::chrono::steady_clock::now();
+};
+
+/// Runs the pending cases locally, `workers` at a time.
+void runLocal(SweepRunner& runner, const std::vector<size_t>& pending, int workers, size_t alreadyDone) {
+    g_children.assign(size_t(workers), 0);
+    std::vector<size_t> slotCase(size_t(workers), 0);
+    struct sigaction sa {};
+    sa.sa_handler = onSignal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, nullptr);
+    sigaction(SIGTERM, &sa, nullptr);
+    const Clock clock;
+    size_t next = 0, running = 0, done = alreadyDone;
+    const size_t total = runner.numCases();
+    while ((next < pending.size() || running > 0) && !g_interrupted) {
+        while (next < pending.size() && running < size_t(workers)) {
+            const size_t slot = size_t(std::find(g_children.begin(), g_children.end(), 0) - g_children.begin());
+            const size_t c = pending[next++];
+            runner.prepareCase(c);
+            slotCase[slot] = c;
+            g_children[slot] = runner.spawn(c);
+            ++running;
+        }
+        int st = 0;
+        const pid_t pid = ::waitpid(-1, &st, 0);
+        if (pid < 0) {
+            if (errno == EINTR) continue;
+            break;
+        }
+        const auto it = std::find(g_children.begin(), g_children.end(), pid);
+        if (it == g_children.end()) continue;
+        const size_t slot = size_t(it - g_children.begin());
+        *it = 0;
+        --running;
+        if (g_interrupted) break;
+        const std::string status = runner.finish(slotCase[slot], st);
+        ++done;
+        std::fprintf(stderr, "sweep: case %s %s (%zu/%zu done, %zu running, %.1f s)\n",
+                     runner.caseId(slotCase[slot]).c_str(), status.c_str(), done, total, running, clock.seconds());
+    }
+    if (g_interrupted) {
+        for (pid_t p : g_children)
+            if (p > 0) ::waitpid(p, nullptr, 0);
+        std::fprintf(stderr, "sweep: interrupted; %zu/%zu cases finished (start it again to resume)\n", done, total);
+        signal(g_interrupted, SIG_DFL);
+        ::raise(g_interrupted);
+    }
+}
+
+#ifdef VRTHS_HAVE_MPI
+constexpr int kTagRequest = 1, kTagMetrics = 2, kTagWork = 3;
+
+/// Rank 0: hands out the pending case ids on request (dynamic load
+/// balancing), collects each case's exit code and metrics.json.
+void mpiMaster(SweepRunner& runner, const std::vector<size_t>& pending, int ranks, size_t alreadyDone) {
+    const Clock clock;
+    size_t next = 0, done = alreadyDone;
+    int active = ranks - 1;
+    while (active > 0) {
+        long msg[2];
+        MPI_Status st;
+        MPI_Recv(msg, 2, MPI_LONG, MPI_ANY_SOURCE, kTagRequest, MPI_COMM_WORLD, &st);
+        const int worker = st.MPI_SOURCE;
+        if (msg[0] >= 0) {
+            int len = 0;
+            MPI_Status ms;
+            MPI_Probe(worker, kTagMetrics, MPI_COMM_WORLD, &ms);
+            MPI_Get_count(&ms, MPI_CHAR, &len);
+            std::string text(size_t(len), '\0');
+            MPI_Recv(text.data(), len, MPI_CHAR, worker, kTagMetrics, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+            const size_t c = size_t(msg[0]);
+            runner.store(c, int(msg[1]), text);
+            ++done;
+            std::fprintf(stderr, "sweep: case %s %s on rank %d (%zu/%zu done, %.1f s)\n", runner.caseId(c).c_str(),
+                         runner.results()[c].status.c_str(), worker, done, runner.numCases(), clock.seconds());
+        }
+        long work = -1;
+        if (next < pending.size()) {
+            work = long(pending[next++]);
+            runner.prepareCase(size_t(work));
+        } else {
+            --active;
+        }
+        MPI_Send(&work, 1, MPI_LONG, worker, kTagWork, MPI_COMM_WORLD);
+    }
+}
+
+/// Ranks >= 1: ask for a case, run it as a child process, report, repeat.
+void mpiWorker(SweepRunner& runner) {
+    long msg[2] = {-1, 0};
+    for (;;) {
+        MPI_Send(msg, 2, MPI_LONG, 0, kTagRequest, MPI_COMM_WORLD);
+        if (msg[0] >= 0) {
+            const std::string text = slurp(runner.caseDir(size_t(msg[0])) + "/metrics.json");
+            MPI_Send(text.data(), int(text.size()), MPI_CHAR, 0, kTagMetrics, MPI_COMM_WORLD);
+        }
+        long work = -1;
+        MPI_Recv(&work, 1, MPI_LONG, 0, kTagWork, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+        if (work < 0) return;
+        const size_t c = size_t(work);
+        fs::create_directories(runner.caseDir(c));  // on a file system not shared with rank 0
+        if (!fs::exists(runner.caseDir(c) + "/case.ini")) runner.prepareCase(c);
+        const pid_t pid = runner.spawn(c);
+        int st = 0;
+        while (::waitpid(pid, &st, 0) < 0 && errno == EINTR) {
+        }
+        runner.finish(c, st);
+        msg[0] = work;
+        msg[1] = runner.results()[c].exitCode;
+    }
+}
+#endif
+
+}  // namespace
+
+int sweepCommand(const CommandLine& cl, int argc, char** argv) {
+    if (cl.study.empty()) throw ConfigError("study", "", "vrths sweep needs --study FILE");
+    const Study study = readStudy(cl.study);  // validates everything before any output
+    const std::string dir = cl.out.empty() ? "runs/sweep" : cl.out;
+    int workers = cl.workers > 0 ? cl.workers : int(std::max(1u, std::thread::hardware_concurrency()));
+
+    int rank = 0, ranks = 1;
+    bool mpi = false;
+#ifdef VRTHS_HAVE_MPI
+    // Only under mpirun, and only for the sweep command.
+    if (std::getenv("OMPI_COMM_WORLD_SIZE") && std::atoi(std::getenv("OMPI_COMM_WORLD_SIZE")) > 1) {
+        MPI_Init(&argc, &argv);
+        MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+        MPI_Comm_size(MPI_COMM_WORLD, &ranks);
+        mpi = true;
+    }
+#else
+    (void)argc;
+    (void)argv;
+    if (std::getenv("OMPI_COMM_WORLD_SIZE") && std::atoi(std::getenv("OMPI_COMM_WORLD_SIZE")) > 1)
+        throw std::runtime_error("this vrths was built without MPI: run the sweep without mpirun");
+#endif
+
+    SweepRunner runner(study, cl, dir);
+    int exitStatus = kExitOk;
+    if (rank == 0) {
+        std::error_code ec;
+        fs::create_directories(dir + "/cases", ec);
+        if (ec || !fs::is_directory(dir)) throw ConfigError("out", dir, "cannot create the directory");
+        writeFile(dir + "/study.ini", slurp(cl.study));
+        std::vector<size_t> pending;
+        for (size_t c = 0; c < runner.numCases(); ++c) {
+            if (runner.loadFinished(c)) runner.readExitCode(c);
+            else pending.push_back(c);
+        }
+        const size_t already = runner.numCases() - pending.size();
+        std::fprintf(stderr, "sweep: %zu cases of vrths %s, %zu finished before, %zu to run on %s\n",
+                     runner.numCases(), study.command.c_str(), already, pending.size(),
+                     mpi ? (std::to_string(ranks - 1) + " MPI worker rank(s)").c_str()
+                         : (std::to_string(workers) + " local worker(s)").c_str());
+#ifdef VRTHS_HAVE_MPI
+        if (mpi) mpiMaster(runner, pending, ranks, already);
+        else
+#endif
+            runLocal(runner, pending, workers, already);
+        runner.writeTables(cl.study);
+        std::map<std::string, int> counts;
+        for (const auto& r : runner.results()) ++counts[r.status];
+        std::string line;
+        for (const auto& [s, n] : counts) line += " " + std::to_string(n) + " " + s;
+        std::printf("sweep: %zu cases:%s -> %s/results.csv, %s/summary.md\n", runner.numCases(), line.c_str(),
+                    dir.c_str(), dir.c_str());
+    }
+#ifdef VRTHS_HAVE_MPI
+    else {
+        mpiWorker(runner);
+    }
+    if (mpi) MPI_Finalize();
+#endif
+    return exitStatus;
+}
+
+}  // namespace vrths

@@ -1,0 +1,95 @@
+#pragma once
+// `vrths sweep --study FILE [--out DIR] [--workers N]`: many runs of one
+// command (chirp or vbi) over a grid or a random sample of parameter values,
+// in parallel on the local cores or across MPI ranks, gathered into one
+// results table.
+//
+// Study file (INI):
+//   [base]    any config keys, the same for every case (`controller = drc`)
+//   [axes]    the keys to vary, each a comma list (`controller = outer,drc`)
+//             or a range a:b[:step] (`run.speed_kmh = 200:400:10`; the step
+//             defaults to 1, the range includes b when it lands on it);
+//             a list-valued key separates its values by ';'
+//             (`vehicle.masses = 514,4223.25; 600,4223.25`), and so may any key
+//   [sweep]   mode = grid|random       grid: every combination, the first
+//                                      axis varying slowest; random: `samples`
+//                                      cases, each axis drawn independently
+//             samples = N              random mode: number of cases
+//             seed = S                 random mode: seed of the draws
+//             command = vbi|chirp      the command each case runs (default vbi)
+//             compare_standard = on|off  vbi: pass --compare-standard (off)
+//   In random mode a list or a stepped range is drawn uniformly from its
+//   values; a range a:b without a step is uniform on [a, b] (an integer key:
+//   on the integers a..b).
+//
+// Every key and every value of every case is validated before anything is
+// written (ConfigError naming it: exit 2). Case i runs as a child process of
+// the binary itself, `vrths COMMAND --key value ... --out DIR/cases/NNNN`
+// (stdout and stderr in DIR/cases/NNNN/log.txt), so a crashing case cannot
+// take the sweep down and every case's run directory is kept. A case whose
+// directory holds a complete metrics.json for the same parameters (case.ini)
+// is not run again: an interrupted sweep started again resumes. A case that
+// fails, trips an interlock or is rejected is recorded with its status and
+// the sweep goes on.
+//
+// Outputs: DIR/results.csv (one row per case, sorted by case id: case, the
+// axis values, status, exit_code, then every numeric metric in a fixed,
+// sorted column order; nested objects flattened as `standard.x`, short
+// arrays as `name_1..name_K` plus `name_max`), DIR/summary.md (counts per
+// status, the table of the main metrics, and for each numeric axis the
+// min/median/max of the main metrics per axis value).
+//
+// Parallelism: local, --workers N concurrent children (default: the number
+// of cores). Under mpirun (OMPI_COMM_WORLD_SIZE set) rank 0 is the master: it
+// hands case ids to the ranks >= 1 on request (a dynamic work queue), each of
+// which runs its cases one at a time as child processes and sends back the
+// exit status and metrics.json; rank 0 writes the tables. MPI is initialized
+// only then, so neither `vrths sweep` without mpirun nor any case's child
+// process ever calls MPI. With one rank the sweep runs locally.
+
+#include "Cli.h"
+
+#include <map>
+#include <string>
+#include <vector>
+
+namespace vrths {
+
+/// One axis of a study: a key and its values (as strings, validated), or a
+/// continuous range for random mode.
+struct StudyAxis {
+    std::string key;
+    std::vector<std::string> values;  ///< grid values (empty for a continuous range)
+    bool continuous = false;          ///< random mode, a:b without step
+    double lo = 0, hi = 0;            ///< the continuous range
+    bool integer = false;             ///< the key is an integer
+};
+
+struct Study {
+    std::vector<std::pair<std::string, std::string>> base;  ///< [base], in file order
+    std::vector<StudyAxis> axes;                             ///< [axes], in file order
+    std::string mode = "grid";
+    long samples = 0;
+    unsigned long seed = 1;
+    std::string command = "vbi";
+    bool compareStandard = false;
+    /// The cases: each one value per axis (same order as axes).
+    std::vector<std::vector<std::string>> cases;
+};
+
+/// Reads and validates a study file; throws ConfigError naming the bad
+/// section, key or value. Every case's configuration is checked.
+Study readStudy(const std::string& path);
+
+/// Flattens a metrics.json text to numeric fields and the status; throws
+/// std::runtime_error when the text is not complete JSON.
+std::map<std::string, double> flattenMetrics(const std::string& json, std::string* status = nullptr);
+
+/// A metric as results.csv writes it (%.12g).
+std::string formatValue(double v);
+
+/// `vrths sweep`. Returns the exit status (0 when every case ran, whatever
+/// its status; 2 bad study; 1 other errors).
+int sweepCommand(const CommandLine& cl, int argc, char** argv);
+
+}  // namespace vrths

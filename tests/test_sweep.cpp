@@ -1,0 +1,264 @@
+// `vrths sweep`: a sweep's table equals its cases run one by one; an
+// interrupted sweep resumes to the same table; an MPI sweep (mpirun, 2 and 3
+// ranks on loopback) gives the local table; failing cases are recorded; a
+// bad study is rejected before anything is written; random mode is seeded.
+#include "TestSupport.h"
+#include "apps/Sweep.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <set>
+
+using namespace vrths;
+using namespace vrths::test;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string slurp(const std::string& path) {
+    std::ifstream in(path);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+void writeText(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
+
+/// Columns that measure the machine, not the physics.
+bool timingColumn(const std::string& name) {
+    return name.find("wall_time") != std::string::npos || name.find("real_time_factor") != std::string::npos;
+}
+
+std::vector<std::string> splitCsv(const std::string& line) {
+    std::vector<std::string> f;
+    std::string item;
+    std::istringstream in(line);
+    while (std::getline(in, item, ',')) f.push_back(item);
+    if (!line.empty() && line.back() == ',') f.push_back("");
+    return f;
+}
+
+/// results.csv without the timing columns: one string per row.
+std::vector<std::string> physicsTable(const std::string& csvPath) {
+    std::ifstream in(csvPath);
+    std::string line;
+    std::vector<std::string> rows;
+    std::vector<bool> keep;
+    while (std::getline(in, line)) {
+        const auto f = splitCsv(line);
+        if (keep.empty())
+            for (const auto& name : f) keep.push_back(!timingColumn(name));
+        std::string row;
+        for (size_t i = 0; i < f.size(); ++i)
+            if (i < keep.size() && keep[i]) row += f[i] + ",";
+        rows.push_back(row);
+    }
+    return rows;
+}
+
+/// A small vbi study: short bridge, reference engine, the wheel-set error.
+const char* kVbiStudy =
+    "# test study\n"
+    "[base]\nengine = reference\nbridge.spans = 24\nbridge.modes = 4\nrun.lead_out = 0.1\n"
+    "[axes]\ncontroller = outer,drc\nrun.speed_kmh = 300:400:100\n"
+    "[sweep]\nmode = grid\ncommand = vbi\ncompare_standard = on\n";
+
+std::string writeStudy(const std::string& name, const std::string& text) {
+    const std::string path = tempPath(name + ".ini");
+    writeText(path, text);
+    return path;
+}
+
+}  // namespace
+
+TEST(Sweep, ResultsEqualTheCasesRunOneByOne) {
+    const std::string study = writeStudy("sweep_study", kVbiStudy), out = tempPath("sweep_one_by_one");
+    std::string err;
+    ASSERT_EQ(runVrths("sweep --study " + study + " --out " + out + " --workers 2", &err), 0) << err;
+    ASSERT_TRUE(fs::exists(out + "/summary.md"));
+    std::ifstream in(out + "/results.csv");
+    std::string line;
+    std::getline(in, line);
+    const auto header = splitCsv(line);
+    ASSERT_GE(header.size(), 5u);
+    EXPECT_EQ(header[0], "case");
+    EXPECT_EQ(header[1], "controller");
+    EXPECT_EQ(header[2], "run.speed_kmh");
+    EXPECT_EQ(header[3], "status");
+    // Grid order: the first axis slowest.
+    const std::vector<std::pair<std::string, std::string>> cases{
+        {"outer", "300"}, {"outer", "400"}, {"drc", "300"}, {"drc", "400"}};
+    size_t row = 0;
+    while (std::getline(in, line)) {
+        ASSERT_LT(row, cases.size());
+        const auto f = splitCsv(line);
+        EXPECT_EQ(f[1], cases[row].first);
+        EXPECT_EQ(f[2], cases[row].second);
+        EXPECT_EQ(f[3], "ok");
+        // The same case by hand.
+        const std::string dir = tempPath("sweep_single_" + std::to_string(row));
+        ASSERT_EQ(runVrths("vbi --engine reference --bridge.spans 24 --bridge.modes 4 --run.lead_out 0.1 "
+                           "--controller " + cases[row].first + " --run.speed_kmh " + cases[row].second +
+                           " --compare-standard --out " + dir),
+                  0);
+        const auto single = flattenMetrics(slurp(dir + "/metrics.json"));
+        fs::remove_all(dir);
+        size_t compared = 0;
+        for (size_t i = 5; i < header.size(); ++i) {
+            if (timingColumn(header[i])) continue;
+            const auto it = single.find(header[i]);
+            ASSERT_NE(it, single.end()) << header[i];
+            ASSERT_LT(i, f.size());
+            EXPECT_DOUBLE_EQ(std::stod(f[i]), std::stod(formatValue(it->second))) << header[i] << " row " << row;
+            ++compared;
+        }
+        EXPECT_GT(compared, 10u);
+        ++row;
+    }
+    EXPECT_EQ(row, cases.size());
+    for (const char* col : {"wheelset_nrms_error_percent", "max_midspan_deflection_m_max",
+                            "max_carbody_acceleration_m_s2"})
+        EXPECT_NE(std::find(header.begin(), header.end(), col), header.end()) << col;
+    fs::remove_all(out);
+    fs::remove(study);
+}
+
+TEST(Sweep, InterruptedSweepResumesToTheSameTable) {
+    const std::string study = writeStudy("sweep_resume", kVbiStudy), out = tempPath("sweep_resume");
+    std::string err;
+    ASSERT_EQ(runVrths("sweep --study " + study + " --out " + out + " --workers 2", &err), 0) << err;
+    const auto full = physicsTable(out + "/results.csv");
+    // Interrupted: case 1 never ran, case 2 was killed while writing its
+    // metrics, case 3's directory holds a run of other parameters.
+    fs::remove_all(out + "/cases/0001");
+    writeText(out + "/cases/0002/metrics.json", "{\"command\": \"vbi\", \"status\": \"ok\", \"samp");
+    writeText(out + "/cases/0003/case.ini", "command = vbi\ncontroller = none\n");
+    fs::remove(out + "/results.csv");
+    ASSERT_EQ(runVrths("sweep --study " + study + " --out " + out + " --workers 2", &err), 0) << err;
+    EXPECT_NE(err.find("1 finished before, 3 to run"), std::string::npos) << err;
+    EXPECT_EQ(physicsTable(out + "/results.csv"), full);
+    // A finished sweep started again runs nothing and writes the same table.
+    ASSERT_EQ(runVrths("sweep --study " + study + " --out " + out, &err), 0) << err;
+    EXPECT_NE(err.find("4 finished before, 0 to run"), std::string::npos) << err;
+    EXPECT_EQ(slurp(out + "/results.csv").empty(), false);
+    EXPECT_EQ(physicsTable(out + "/results.csv"), full);
+    fs::remove_all(out);
+    fs::remove(study);
+}
+
+TEST(Sweep, InterruptedBySignalAndResumed) {
+    // SIGTERM to the sweep after the first cases have finished: it stops
+    // its children; started again it runs only the rest.
+    const std::string study = writeStudy("sweep_signal",
+                                         "[base]\nengine = reference\ncontroller = outer\nchirp.duration = 5\n"
+                                         "[axes]\nrun.seed = 1:12\n[sweep]\ncommand = chirp\n");
+    const std::string out = tempPath("sweep_signal"), ref = tempPath("sweep_signal_ref");
+    std::string err;
+    ASSERT_EQ(runVrths("sweep --study " + study + " --out " + ref + " --workers 2", &err), 0) << err;
+    const std::string cmd = std::string(VRTHS_BINARY) + " sweep --study " + study + " --out " + out +
+                            " --workers 1 2>/dev/null & pid=$!; "
+                            "while [ ! -f " + out + "/cases/0002/metrics.json ]; do sleep 0.01; done; "
+                            "kill -TERM $pid; wait $pid; exit 0";
+    ASSERT_EQ(std::system(cmd.c_str()), 0);
+    EXPECT_FALSE(fs::exists(out + "/results.csv"));
+    ASSERT_EQ(runVrths("sweep --study " + study + " --out " + out + " --workers 2", &err), 0) << err;
+    EXPECT_EQ(err.find(" 0 finished before"), std::string::npos) << err;
+    EXPECT_EQ(physicsTable(out + "/results.csv"), physicsTable(ref + "/results.csv"));
+    fs::remove_all(out);
+    fs::remove_all(ref);
+    fs::remove(study);
+}
+
+TEST(Sweep, MpiSweepGivesTheLocalTable) {
+    if (std::system("command -v mpirun >/dev/null 2>&1") != 0) GTEST_SKIP() << "mpirun is not installed";
+    const std::string study = writeStudy("sweep_mpi", kVbiStudy);
+    const std::string local = tempPath("sweep_mpi_local");
+    std::string err;
+    ASSERT_EQ(runVrths("sweep --study " + study + " --out " + local + " --workers 1", &err), 0) << err;
+    for (int ranks : {2, 3}) {
+        const std::string out = tempPath("sweep_mpi_" + std::to_string(ranks));
+        const std::string cmd = "OMPI_MCA_btl=self,vader,tcp OMPI_MCA_btl_tcp_if_include=lo "
+                                "mpirun --oversubscribe --allow-run-as-root -np " + std::to_string(ranks) + " " +
+                                VRTHS_BINARY + " sweep --study " + study + " --out " + out + " >" + out +
+                                ".log 2>&1";
+        const int status = std::system(cmd.c_str());
+        ASSERT_EQ(WIFEXITED(status) ? WEXITSTATUS(status) : -1, 0) << slurp(out + ".log");
+        EXPECT_NE(slurp(out + ".log").find("on rank"), std::string::npos) << slurp(out + ".log");
+        EXPECT_EQ(physicsTable(out + "/results.csv"), physicsTable(local + "/results.csv")) << ranks << " ranks";
+        fs::remove_all(out);
+        fs::remove(out + ".log");
+    }
+    fs::remove_all(local);
+    fs::remove(study);
+}
+
+TEST(Sweep, FailingCaseIsRecordedAndTheSweepGoesOn) {
+    // chirp.f1 = 0.05 <= chirp.f0: the case's own run rejects it (exit 2).
+    const std::string study = writeStudy("sweep_fail",
+                                         "[base]\nengine = reference\ncontroller = outer\nchirp.duration = 0.5\n"
+                                         "[axes]\nchirp.f1 = 0.05,5\n[sweep]\ncommand = chirp\n");
+    const std::string out = tempPath("sweep_fail");
+    std::string err;
+    ASSERT_EQ(runVrths("sweep --study " + study + " --out " + out, &err), 0) << err;
+    const auto rows = physicsTable(out + "/results.csv");
+    ASSERT_EQ(rows.size(), 3u);
+    EXPECT_EQ(rows[1].rfind("0000,0.05,bad-input,2,", 0), 0u) << rows[1];
+    EXPECT_EQ(rows[2].rfind("0001,5,ok,0,", 0), 0u) << rows[2];
+    EXPECT_NE(slurp(out + "/summary.md").find("1 bad-input"), std::string::npos);
+    fs::remove_all(out);
+    fs::remove(study);
+}
+
+TEST(Sweep, BadStudyIsRejectedBeforeAnythingIsWritten) {
+    const std::vector<std::pair<std::string, std::string>> bad{
+        {"[axes]\ntable.nonsense = 1,2\n", "table.nonsense"},
+        {"[axes]\ntable.kp = 0.1:x\n", "table.kp"},
+        {"[axes]\ntable.kp = 0.3:0.1\n", "table.kp"},
+        {"[base]\ntable.kp = -1\n", "table.kp"},
+        {"[axes]\ncontroller = outer,nosuch\n", "nosuch"},
+        {"[axes]\nrun.speed_kmh = 300,-5\n", "run.speed_kmh"},
+        {"[sweep]\nmode = lattice\n", "lattice"},
+        {"[sweep]\nworkers = 3\n", "workers"},
+        {"[sweep]\nmode = random\n", "samples"},
+        {"[fancy]\nx = 1\n", "fancy"},
+        {"[base]\nbridge.spans = 66\n[axes]\nbridge.modes = 0,5\n", "bridge.modes"},
+    };
+    for (size_t i = 0; i < bad.size(); ++i) {
+        const std::string study = writeStudy("sweep_bad" + std::to_string(i), bad[i].first);
+        const std::string out = tempPath("sweep_bad_out" + std::to_string(i));
+        std::string err;
+        EXPECT_EQ(runVrths("sweep --study " + study + " --out " + out, &err), 2) << bad[i].first;
+        EXPECT_NE(err.find(bad[i].second), std::string::npos) << err;
+        EXPECT_FALSE(fs::exists(out)) << bad[i].first;
+        fs::remove(study);
+    }
+    std::string err;
+    EXPECT_EQ(runVrths("sweep --out " + tempPath("sweep_nostudy"), &err), 2);
+    EXPECT_NE(err.find("study"), std::string::npos) << err;
+}
+
+TEST(Sweep, RandomModeIsSeededAndStaysInItsRanges) {
+    const std::string text = "[axes]\ntable.kp = 0.2:0.3\nrun.seed = 1:5\ncontroller = outer,drc\n"
+                             "[sweep]\nmode = random\nsamples = 40\nseed = 7\n";
+    const std::string path = writeStudy("sweep_random", text);
+    const Study a = readStudy(path), b = readStudy(path);
+    ASSERT_EQ(a.cases.size(), 40u);
+    EXPECT_EQ(a.cases, b.cases);
+    std::set<std::string> seeds, controllers;
+    for (const auto& c : a.cases) {
+        const double kp = std::stod(c[0]);
+        EXPECT_GE(kp, 0.2);
+        EXPECT_LE(kp, 0.3);
+        const long seed = std::stol(c[1]);
+        EXPECT_GE(seed, 1);
+        EXPECT_LE(seed, 5);
+        EXPECT_EQ(c[1], std::to_string(seed));  // integers stay integers
+        seeds.insert(c[1]);
+        controllers.insert(c[2]);
+    }
+    EXPECT_EQ(seeds.size(), 5u);
+    EXPECT_EQ(controllers.size(), 2u);
+    writeText(path, "[axes]\ntable.kp = 0.2:0.3\n[sweep]\nmode = random\nsamples = 40\nseed = 8\n");
+    EXPECT_NE(readStudy(path).cases[0], a.cases[0]);
+    fs::remove(path);
+}
