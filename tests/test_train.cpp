@@ -134,3 +134,31 @@ TEST(Train, BadTrainInputIsRejected) {
     EXPECT_EQ(runVrths("vbi --train constant --train.bogie_spacing 30 --out " + tempPath("train_bad3"), &err), 2);
     EXPECT_NE(err.find("train.bogie_spacing"), std::string::npos) << err;
 }
+
+// The standard model with the train on both engines: the Simbody
+// BridgeCoupling force element and the monolithic Eigen model add the same
+// constant axle loads. Stated tolerance 1e-5 of the peak of the wheel set and
+// the midspans at the default accuracies (measured ~7e-7); the car body's
+// small (0.04 mm) motion within 1e-2 of its peak (measured 1.5e-3).
+TEST(Train, StandardModelWithTheTrainAgreesOnBothEngines) {
+    TimeSeries ts[2];
+    int i = 0;
+    for (const char* engine : {"simbody", "reference"}) {
+        const std::string dir = tempPath(std::string("train_std_") + engine);
+        std::string err;
+        ASSERT_EQ(runVrths(std::string("vbi --controller standard --train constant --engine ") + engine + " --out " + dir,
+                           &err),
+                  0)
+            << err;
+        ts[i++] = TimeSeries::readCsv(dir + "/timeseries.csv");
+        fs::remove_all(dir);
+    }
+    ASSERT_EQ(ts[0].rows(), ts[1].rows());
+    // (10 m + 195 m of axles + 198.2 m) / (350/3.6 m/s) + 1 s, at 1 kHz
+    EXPECT_EQ(ts[1].rows(), size_t(std::lround(((10 + 195 + 198.2) / (350 / 3.6) + 1) * 1000)) + 1);
+    for (const char* col : {"x_table", "x_carbody", "midspan_1", "midspan_2", "midspan_3"}) {
+        const auto a = ts[0].get(col), b = ts[1].get(col);
+        EXPECT_GT(peakOf(b), 0) << col;
+        EXPECT_LT(maxAbsDiff(a, b), (std::string(col) == "x_carbody" ? 1e-2 : 1e-5) * peakOf(b)) << col;
+    }
+}
