@@ -10,3 +10,5 @@ target_compile_options(vrths PRIVATE ${VRTHS_WARNINGS})
 # Plug-ins resolve the registry's symbols from the binary.
 set_target_properties(vrths PROPERTIES ENABLE_EXPORTS ON)
 target_link_options(vrths PRIVATE -Wl,--whole-archive $<TARGET_FILE:vrths_controllers> $<TARGET_FILE:vrths_models> -Wl,--no-whole-archive)
+# Shared run plumbing and the robustness study (issue 7).
+target_sources(vrths_apps PRIVATE RunSupport.cpp Robustness.cpp)

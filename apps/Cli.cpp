@@ -6,6 +6,9 @@
 
 #include <boost/program_options.hpp>
 
+#include <cerrno>
+#include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -18,6 +21,7 @@ const std::vector<std::pair<std::string, std::string>>& commands() {
     static const std::vector<std::pair<std::string, std::string>> list{
         {"chirp", "run the 0.1-5 Hz chirp tracking test on the table (timeseries.csv, metrics.json, config.ini)"},
         {"vbi", "vehicle-bridge RTHS run (Fig. 7): the bridge substructure drives the table (timeseries.csv, metrics.json)"},
+        {"robustness", "the chirp (or --case vbi) on N perturbed plants, the controller at its nominal design: J1-J3 distribution (robustness.csv, robustness.json)"},
         {"design", "print the designed controller (Phi, Gamma, Kf, K0, Kalman gain, poles, filters) as JSON"},
         {"config", "print the effective configuration as INI (every key, value and unit)"},
         {"controllers", "list the registered table controllers"},
@@ -76,30 +80,51 @@ po::options_description genericOptions() {
         "output directory of a run (default: runs/<command>)")(
         "compare-standard", "vbi: also run the standard model (table transfer function 1) and compare")(
         "plugin", po::value<std::vector<std::string>>()->value_name("PATH.so")->composing(),
-        "load a controller plug-in (repeatable; before the options are read)");
+        "load a controller plug-in (repeatable; before the options are read)")(
+        "samples", po::value<std::string>()->value_name("N"),
+        "robustness: number of perturbed plants (default 50)")(
+        "case", po::value<std::string>()->value_name("chirp|vbi"),
+        "robustness: the chirp test or the vehicle-bridge run compared with the standard model (default chirp)");
     return g;
 }
 
 /// Turns a program_options error into a ConfigError naming the key.
 [[noreturn]] void rethrow(const po::error& e, const std::string& where) {
+    // Quoted input (an invalid line of a file of random bytes) is shortened
+    // and stripped of control characters: the message stays one line.
+    const auto clip = [](std::string text) {
+        if (text.size() > 120) text = text.substr(0, 117) + "...";
+        for (char& c : text)
+            if ((unsigned char)c < 0x20 || c == 0x7f) c = '?';
+        return text;
+    };
     if (const auto* u = dynamic_cast<const po::unknown_option*>(&e)) {
         std::string key = u->get_option_name();
         while (!key.empty() && key[0] == '-') key.erase(0, 1);
-        throw ConfigError("unknown key '" + key + "'" + where);
+        throw ConfigError("unknown key '" + clip(key) + "'" + where);
     }
-    throw ConfigError(std::string(e.what()) + where);
+    throw ConfigError(clip(e.what()) + where);
 }
 
-void applyValues(const po::variables_map& vm, Config& cfg) {
+void applyValues(const po::variables_map& vm, Config& cfg, std::set<std::string>* given = nullptr) {
     for (const auto& s : parameterSpecs())
-        if (vm.count(s.key)) cfg.set(s.key, vm[s.key].as<std::string>());
+        if (vm.count(s.key)) {
+            cfg.set(s.key, vm[s.key].as<std::string>());
+            if (given) given->insert(s.key);
+        }
 }
 
 }  // namespace
 
-void applyConfigFile(const std::string& path, Config& cfg) {
+void applyConfigFile(const std::string& path, Config& cfg) { applyConfigFile(path, cfg, nullptr); }
+
+void applyConfigFile(const std::string& path, Config& cfg, std::set<std::string>* given) {
     std::ifstream in(path);
     if (!in) throw ConfigError("config", path, "cannot open the file");
+    // A directory opens but reads as nothing: refuse it, and anything else
+    // that is not a regular file (a FIFO would block).
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec)) throw ConfigError("config", path, "is not a regular file");
     po::options_description params;
     for (const auto& g : parameterGroups()) params.add(g);
     po::variables_map vm;
@@ -108,8 +133,9 @@ void applyConfigFile(const std::string& path, Config& cfg) {
     } catch (const po::error& e) {
         rethrow(e, " in " + path);
     }
+    if (in.bad()) throw ConfigError("config", path, "cannot read the file");
     try {
-        applyValues(vm, cfg);
+        applyValues(vm, cfg, given);
     } catch (const ConfigError& e) {
         throw ConfigError(std::string(e.what()) + " (in " + path + ")");
     }
@@ -157,11 +183,25 @@ CommandLine parseCommandLine(const std::vector<std::string>& args) {
     }
     cl.compareStandard = vm.count("compare-standard") != 0;
     if (vm.count("plugin")) cl.plugins = vm["plugin"].as<std::vector<std::string>>();
+    if (vm.count("samples")) {
+        const std::string text = vm["samples"].as<std::string>();
+        char* end = nullptr;
+        errno = 0;
+        const long n = std::strtol(text.c_str(), &end, 10);
+        if (text.empty() || *end != '\0' || errno == ERANGE || n < 1 || n > 1000000)
+            throw ConfigError("samples", text, "expected an integer from 1 to 1000000");
+        cl.samples = n;
+    }
+    if (vm.count("case")) {
+        cl.runCase = vm["case"].as<std::string>();
+        if (cl.runCase != "chirp" && cl.runCase != "vbi")
+            throw ConfigError("case", cl.runCase, "expected chirp or vbi");
+    }
     if (vm.count("config")) {
         cl.configFile = vm["config"].as<std::string>();
-        applyConfigFile(cl.configFile, cl.config);
+        applyConfigFile(cl.configFile, cl.config, &cl.givenKeys);
     }
-    applyValues(vm, cl.config);
+    applyValues(vm, cl.config, &cl.givenKeys);
     return cl;
 }
 
@@ -175,7 +215,8 @@ std::string helpText(const std::string& command) {
         os << "\n`vrths COMMAND --help` lists every option. Every parameter has one dotted name,\n"
               "used on the command line (--table.kp 0.25) and in INI files (--config FILE,\n"
               "section [table], key kp). SI units. Exit status: 0 ok, 2 bad input, 3 run stopped\n"
-              "early (the recorded samples are kept), 1 other errors.\n";
+              "early by an interlock or a numerical failure (the recorded samples are kept),\n"
+              "130/143 interrupted by SIGINT/SIGTERM (outputs written), 1 other errors.\n";
         return os.str();
     }
     os << "usage: vrths " << command << " [options]\n";

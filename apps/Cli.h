@@ -7,6 +7,7 @@
 
 #include "models/Config.h"
 
+#include <set>
 #include <string>
 #include <vector>
 
@@ -20,6 +21,9 @@ struct CommandLine {
     bool help = false;       ///< --help given
     bool compareStandard = false;  ///< vbi --compare-standard
     std::vector<std::string> plugins;  ///< --plugin PATH.so, loaded already
+    long samples = 50;               ///< robustness --samples N
+    std::string runCase = "chirp";   ///< robustness --case chirp|vbi
+    std::set<std::string> givenKeys; ///< parameters set by --config FILE or the command line
 };
 
 /// The commands vrths knows, with a one-line description each.
@@ -30,6 +34,8 @@ CommandLine parseCommandLine(const std::vector<std::string>& args);
 
 /// Reads an INI file into cfg (keys validated). Throws ConfigError.
 void applyConfigFile(const std::string& path, Config& cfg);
+/// The same, adding every key the file sets to `given`.
+void applyConfigFile(const std::string& path, Config& cfg, std::set<std::string>* given);
 
 /// The --help text of a command (all options, grouped by section).
 std::string helpText(const std::string& command);

@@ -2,10 +2,22 @@
 // command's work lives in Runs.cpp.
 #include "Cli.h"
 #include "Runs.h"
+#include "controllers/Interrupt.h"
 
 #include <cstdio>
 #include <exception>
 #include <iostream>
+
+namespace {
+
+/// Error messages are one line: control characters become '?'.
+std::string oneLine(std::string text) {
+    for (char& c : text)
+        if ((unsigned char)c < 0x20 || c == 0x7f) c = '?';
+    return text;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
     using namespace vrths;
@@ -20,16 +32,19 @@ int main(int argc, char** argv) {
             return kExitOk;
         }
         if (cl.command == "controllers") return listControllersCommand(cl);
+        // Runs stop cleanly on SIGINT/SIGTERM and still write their outputs.
+        if (cl.command == "chirp" || cl.command == "vbi" || cl.command == "robustness") installInterruptHandlers();
         if (cl.command == "chirp") return runChirpCommand(cl);
         if (cl.command == "vbi") return runVbiCommand(cl);
+        if (cl.command == "robustness") return runRobustnessCommand(cl);
         if (cl.command == "design") return designCommand(cl);
         std::fprintf(stderr, "vrths: command '%s' is not implemented\n", cl.command.c_str());
         return kExitError;
     } catch (const ConfigError& e) {
-        std::fprintf(stderr, "vrths: %s\n", e.what());
+        std::fprintf(stderr, "vrths: %s\n", oneLine(e.what()).c_str());
         return kExitBadInput;
     } catch (const std::exception& e) {
-        std::fprintf(stderr, "vrths: error: %s\n", e.what());
+        std::fprintf(stderr, "vrths: error: %s\n", oneLine(e.what()).c_str());
         return kExitError;
     }
 }

@@ -1,5 +1,8 @@
 #include "SampledLoop.h"
 
+#include "Interrupt.h"
+
+#include <cmath>
 #include <stdexcept>
 
 namespace vrths {
@@ -25,8 +28,17 @@ Measurement SensorModel::measure(const PlantSample& s) {
 SampledLoop::SampledLoop(Controller& controller, ReferenceSource& reference,
                          const SensorParams& sensors, unsigned long seed,
                          std::vector<std::string> massNames)
-    : m_controller(controller), m_reference(reference), m_sensors(sensors, seed),
-      m_massNames(std::move(massNames)) {}
+    : m_controller(controller), m_reference(reference), m_sensorParams(sensors), m_seed(seed),
+      m_sensors(sensors, seed), m_faults(FaultParams(), seed), m_massNames(std::move(massNames)) {}
+
+void SampledLoop::setFaults(const FaultParams& faults) {
+    SensorParams scaled = m_sensorParams;
+    scaled.displacementRms *= faults.noiseScale;
+    scaled.accelerationRms *= faults.noiseScale;
+    scaled.forceRms *= faults.noiseScale;
+    m_sensors = SensorModel(scaled, m_seed);
+    m_faults = FaultInjector(faults, m_seed);
+}
 
 void SampledLoop::makeColumns(const PlantSample& s) {
     if (s.x_masses.size() > m_massNames.size())
@@ -41,13 +53,16 @@ void SampledLoop::makeColumns(const PlantSample& s) {
     for (const auto& sig : m_reference.signals()) cols.push_back(sig.first);
     for (const auto& sig : s.extras) cols.push_back(sig.first);
     for (const auto& sig : m_controller.signals()) cols.push_back(sig.first);
+    // Fault columns only when the fault is on (default files stay as they were).
+    const FaultParams& f = m_faults.params();
+    if (f.commandFaults()) cols.push_back("u_controller");
+    if (f.dropProbability > 0) cols.push_back("dropped");
+    if (f.overrunProbability > 0) cols.push_back("overrun");
     m_series = TimeSeries(cols);
+    if (m_stream) m_stream->header(cols);
 }
 
-double SampledLoop::onSample(long k, const PlantSample& s) {
-    const Measurement y = m_sensors.measure(s);
-    const double xr = m_reference.reference(k, s.t, y);
-    const double u = m_controller.update(xr, y);
+void SampledLoop::record(const PlantSample& s, const Measurement& y, double xr, double u) {
     if (m_series.columns().empty()) makeColumns(s);
     m_row.assign({s.t, xr, s.x_table, s.v_table, s.a_table, s.p_load, u, s.F_actuator});
     m_row.insert(m_row.end(), s.x_masses.begin(), s.x_masses.end());
@@ -58,8 +73,75 @@ double SampledLoop::onSample(long k, const PlantSample& s) {
     for (const auto& sig : m_reference.signals()) m_row.push_back(sig.second);
     for (const auto& sig : s.extras) m_row.push_back(sig.second);
     for (const auto& sig : m_controller.signals()) m_row.push_back(sig.second);
+    const FaultParams& f = m_faults.params();
+    if (f.commandFaults()) m_row.push_back(m_controllerOutput);
+    if (f.dropProbability > 0) m_row.push_back(m_faults.dropped() ? 1.0 : 0.0);
+    if (f.overrunProbability > 0) m_row.push_back(m_faults.overran() ? 1.0 : 0.0);
     m_series.append(m_row);
+    if (m_stream) m_stream->row(m_row);
+}
+
+void SampledLoop::setStop(LoopStop stop) {
+    if (!m_stop) m_stop = std::move(stop);
+}
+
+void SampledLoop::engineFailure(double t, const std::string& reason, const std::string& message) {
+    LoopStop s;
+    s.status = "interlock";
+    s.reason = reason;
+    s.sample = long(m_series.rows()) - 1;
+    s.time = t;
+    s.message = reason + ": " + message;
+    setStop(std::move(s));
+}
+
+double SampledLoop::onSample(long k, const PlantSample& s) {
+    if (m_stop) return m_held;  // an engine that samples on after a stop gets the held command
+    Measurement y = m_faults.sense(m_sensors.measure(s));
+    if (m_faults.dropped()) ++m_droppedCount;
     if (s.valveSaturated) ++m_saturated;
+
+    double xr = std::numeric_limits<double>::quiet_NaN();
+    std::optional<LoopStop> stop;
+    try {
+        xr = m_reference.reference(k, s.t, y);
+    } catch (const std::exception& e) {
+        stop = LoopStop{"interlock", "reference.error", "", k, s.t, NAN, NAN, std::string("reference.error: ") + e.what()};
+    }
+    if (!stop) stop = m_interlock.check(k, s, xr, m_massNames);
+    if (!stop && m_interruptible && interruptSignal() != 0) {
+        const char* name = interruptSignalName(interruptSignal());
+        stop = LoopStop{"interrupted", name, "", k, s.t, NAN, NAN,
+                        std::string("interrupted by ") + name + " at t = " + std::to_string(s.t) + " s"};
+    }
+
+    double u = m_held;
+    if (!stop) {
+        if (m_faults.controllerRuns()) {
+            double c = NAN;
+            try {
+                c = m_controller.update(xr, y);
+            } catch (const std::exception& e) {
+                stop = LoopStop{"interlock", "controller.error", "", k, s.t, NAN, NAN,
+                                std::string("controller.error: ") + e.what()};
+            }
+            if (!stop && !std::isfinite(c)) {
+                LoopStop n{"interlock", "numerical.non_finite", "u_cmd", k, s.t, c, NAN, ""};
+                n.message = describeStop(n);
+                stop = n;
+            }
+            if (!stop) {
+                m_controllerOutput = c;
+                m_faults.submit(c);
+                if (m_faults.overran()) ++m_overrunCount;
+            }
+        }
+        if (!stop) u = m_faults.applied();
+    }
+    // On a stop the previous command stays held: the interlock's action.
+    record(s, y, xr, u);
+    m_held = u;
+    if (stop) setStop(std::move(*stop));
     if (progress) progress(k, s.t);
     return u;
 }

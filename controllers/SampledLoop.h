@@ -3,19 +3,38 @@
 // At each sample instant t_k = k*T_s an engine (Simbody or the Eigen
 // reference) hands over the true plant quantities (PlantSample); the loop
 //   1. turns them into sensor readings y[k] (adding seeded Gaussian noise
-//      when sensors.noise = on),
+//      when sensors.noise = on) and passes them through the sensor faults
+//      (FaultInjector: stuck channel, ADC, dropped samples; off by default),
 //   2. asks the reference source for x_r[k] (it may use y[k], e.g. the
 //      bridge substructure takes F_I from measured accelerations),
-//   3. asks the controller for u[k],
-//   4. records one time-series row,
+//   3. runs the limit detectors on the true quantities and x_r[k]
+//      (Interlock; off unless setLimits) and checks for a stop request
+//      (SIGINT/SIGTERM, Interrupt.h),
+//   4. asks the controller for u[k] (unless it is busy with an overrunning
+//      update) and passes it through the command faults (overrun, delay),
+//   5. records one time-series row (and streams it, see streamTo),
 // and returns u[k], which the engine holds until t_{k+1} (zero-order hold).
 // The engines own the timing; this class owns what happens at a sample.
+//
+// Stopping early. When a limit trips (step 3), the controller's command is
+// not a finite number, the controller or the reference source throws, or a
+// stop was requested, the loop does what an interlock does: the controller
+// is not called, the previous command stays held (recorded as u_cmd of this
+// last row), the row is recorded, and stopRequested() turns true. The
+// engines check it after every sample and end the run there (the Simbody
+// handler sets shouldTerminate, the RK4 loops break), so the recorded rows
+// end exactly at the trip sample. An engine that cannot go on (integrator
+// failure, non-finite state) reports it with engineFailure(). stop() tells
+// why: status "interlock" (reasons in Interlock.h) or "interrupted".
 
 #include "Controller.h"
+#include "Faults.h"
+#include "Interlock.h"
 #include "models/TimeSeries.h"
 
 #include <functional>
 #include <memory>
+#include <optional>
 #include <random>
 #include <string>
 #include <vector>
@@ -69,24 +88,57 @@ public:
     SampledLoop(Controller& controller, ReferenceSource& reference, const SensorParams& sensors,
                 unsigned long seed, std::vector<std::string> massNames);
 
+    /// Limit detectors (default: every limit off; the numerical checks stay on).
+    void setLimits(const LimitParams& limits) { m_interlock = Interlock(limits); }
+    /// Fault injection (default: none). Scales the sensor noise by
+    /// faults.noise_scale; the faults draw from their own stream of `seed`.
+    void setFaults(const FaultParams& faults);
+    /// Also stream every recorded row to `stream` (header at the first row).
+    void streamTo(CsvStream* stream) { m_stream = stream; }
+    /// Whether a SIGINT/SIGTERM stop request ends the run (default true).
+    void setInterruptible(bool on) { m_interruptible = on; }
+
     /// Runs sample k on the true plant quantities s; returns u[k] to hold.
     double onSample(long k, const PlantSample& s);
+
+    /// True once the run must end (after the sample that tripped).
+    bool stopRequested() const { return m_stop.has_value(); }
+    /// Why the run ended early, if it did.
+    const std::optional<LoopStop>& stop() const { return m_stop; }
+    /// An engine reports that it cannot go on at time t (reason
+    /// numerical.integrator or numerical.non_finite). Ignored after a stop.
+    void engineFailure(double t, const std::string& reason, const std::string& message);
 
     const TimeSeries& series() const { return m_series; }
     long samples() const { return long(m_series.rows()); }
     long valveSaturatedSamples() const { return m_saturated; }
+    long droppedSamples() const { return m_droppedCount; }
+    long overruns() const { return m_overrunCount; }
     /// Called after every sample with (k, t); used for progress display.
     std::function<void(long, double)> progress;
 
 private:
     void makeColumns(const PlantSample& s);
+    void record(const PlantSample& s, const Measurement& y, double xr, double u);
+    void setStop(LoopStop stop);
     Controller& m_controller;
     ReferenceSource& m_reference;
+    SensorParams m_sensorParams;
+    unsigned long m_seed;
     SensorModel m_sensors;
+    FaultInjector m_faults;
+    Interlock m_interlock;
     std::vector<std::string> m_massNames;
     TimeSeries m_series;
+    CsvStream* m_stream = nullptr;
     std::vector<double> m_row;
     long m_saturated = 0;
+    long m_droppedCount = 0;
+    long m_overrunCount = 0;
+    double m_held = 0;             // command applied over the last period (0 before the first)
+    double m_controllerOutput = 0; // c[k] of the controller's last update
+    bool m_interruptible = true;
+    std::optional<LoopStop> m_stop;
 };
 
 }  // namespace vrths

@@ -18,7 +18,8 @@ void SimbodySampledLoopHandler::handleEvent(SimTK::State& state, SimTK::Real, bo
     s.t = double(k) * m_Ts;  // the nominal sample instant
     m_hold(state, m_loop->onSample(k, s));
     m_last = k;
-    shouldTerminate = k >= m_lastSample;
+    // The last sample, or the loop tripped an interlock or was interrupted.
+    shouldTerminate = k >= m_lastSample || m_loop->stopRequested();
 }
 
 }  // namespace vrths

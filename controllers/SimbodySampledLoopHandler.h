@@ -4,8 +4,9 @@
 // fires a periodic event at the initial time). At each event it realizes the
 // state through Acceleration, reads the true plant quantities through
 // `sense`, runs SampledLoop::onSample and writes u[k] into the state through
-// `hold` (a discrete variable: the zero-order hold). After sample `lastSample`
-// it asks the time stepper to terminate.
+// `hold` (a discrete variable: the zero-order hold). After sample `lastSample`,
+// or after a sample at which the loop asked to stop (an interlock, a stop
+// request), it asks the time stepper to terminate.
 
 #include "SampledLoop.h"
 

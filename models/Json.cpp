@@ -1,5 +1,7 @@
 #include "Json.h"
 
+#include "TimeSeries.h"
+
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -71,11 +73,6 @@ std::string JsonObject::str(int indent) const {
     return s + "}";
 }
 
-void JsonObject::write(const std::string& path) const {
-    std::ofstream out(path);
-    if (!out) throw std::runtime_error("cannot write " + path);
-    out << str() << "\n";
-    if (!out) throw std::runtime_error("error while writing " + path);
-}
+void JsonObject::write(const std::string& path) const { writeFileAtomically(path, str() + "\n"); }
 
 }  // namespace vrths

@@ -21,6 +21,7 @@ public:
     /// Inserts already-formatted JSON text.
     JsonObject& setRaw(const std::string& key, const std::string& json);
     std::string str(int indent = 2) const;
+    /// Writes str() to path atomically (PATH.part, then rename).
     void write(const std::string& path) const;
 
 private:

@@ -1,5 +1,7 @@
 #include "Parameters.h"
 
+#include "SafetyParams.h"
+
 #include <cmath>
 #include <sstream>
 
@@ -52,7 +54,7 @@ std::vector<ParamSpec> builtinParameterSpecs() {
     controller.defaultValue = "none"; controller.unit = "-";
     controller.help = "table controller, by registry name (vrths controllers lists them)";
     controller.check = ParamCheck::NonEmpty;
-    return {
+    std::vector<ParamSpec> specs{
         controller,
         choice("engine", "simbody", {"simbody", "reference"},
                "plant engine: Simbody multibody system or the Eigen reference model"),
@@ -101,6 +103,9 @@ std::vector<ParamSpec> builtinParameterSpecs() {
                 ParamCheck::Positive),
         real("metrics.max_lag", "0.25", "s", "largest lag searched for the J1 time delay"),
     };
+    // limits.*, faults.*, spread.* (SafetyParams.h).
+    for (ParamSpec& s : safetyParameterSpecs()) specs.push_back(std::move(s));
+    return specs;
 }
 
 std::vector<std::string> VehicleParams::massNames() const {

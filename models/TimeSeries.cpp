@@ -1,6 +1,12 @@
 #include "TimeSeries.h"
 
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <charconv>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -28,22 +34,119 @@ std::vector<double> TimeSeries::get(const std::string& name) const {
     return out;
 }
 
-void TimeSeries::writeCsv(const std::string& path) const {
-    FILE* f = std::fopen(path.c_str(), "w");
-    if (!f) throw std::runtime_error("cannot write " + path);
-    std::vector<char> buffer(1 << 16);
-    std::setvbuf(f, buffer.data(), _IOFBF, buffer.size());
-    for (size_t i = 0; i < m_columns.size(); ++i)
-        std::fprintf(f, "%s%s", i ? "," : "", m_columns[i].c_str());
-    std::fputc('\n', f);
-    const size_t n = m_columns.size();
-    for (size_t r = 0; r < rows(); ++r) {
-        for (size_t c = 0; c < n; ++c) std::fprintf(f, "%s%.10g", c ? "," : "", m_data[r * n + c]);
-        std::fputc('\n', f);
+namespace {
+
+std::string csvHeader(const std::vector<std::string>& columns) {
+    std::string h;
+    for (size_t i = 0; i < columns.size(); ++i) h += (i ? "," : "") + columns[i];
+    return h + "\n";
+}
+
+/// Writes all of data to fd; throws naming path.
+void writeAll(int fd, const char* data, size_t size, const std::string& path) {
+    while (size > 0) {
+        const ssize_t n = ::write(fd, data, size);
+        if (n < 0) {
+            if (errno == EINTR) continue;
+            throw std::runtime_error("error while writing " + path + ": " + std::strerror(errno));
+        }
+        data += n;
+        size -= size_t(n);
     }
-    const bool ok = std::ferror(f) == 0;
-    std::fclose(f);
-    if (!ok) throw std::runtime_error("error while writing " + path);
+}
+
+int openForWriting(const std::string& path) {
+    const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (fd < 0) throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
+    return fd;
+}
+
+void syncCloseRename(int fd, const std::string& part, const std::string& path) {
+    const bool synced = ::fsync(fd) == 0 || errno == EINVAL;  // EINVAL: a file system without fsync
+    const bool closed = ::close(fd) == 0;
+    if (!synced || !closed) throw std::runtime_error("error while writing " + part + ": " + std::strerror(errno));
+    if (std::rename(part.c_str(), path.c_str()) != 0)
+        throw std::runtime_error("cannot rename " + part + " to " + path + ": " + std::strerror(errno));
+}
+
+}  // namespace
+
+void appendCsvRow(std::string& out, const double* values, size_t n) {
+    // std::to_chars(general, 10) formats as printf's %.10g, several times faster.
+    char buf[40];
+    for (size_t c = 0; c < n; ++c) {
+        char* first = buf;
+        if (c) *first++ = ',';
+        const auto r = std::to_chars(first, buf + sizeof buf, values[c], std::chars_format::general, 10);
+        out.append(buf, size_t(r.ptr - buf));
+    }
+    out += '\n';
+}
+
+void writeFileAtomically(const std::string& path, const std::string& text) {
+    const std::string part = path + ".part";
+    const int fd = openForWriting(part);
+    try {
+        writeAll(fd, text.data(), text.size(), part);
+    } catch (...) {
+        ::close(fd);
+        std::remove(part.c_str());
+        throw;
+    }
+    syncCloseRename(fd, part, path);
+}
+
+void TimeSeries::writeCsv(const std::string& path) const {
+    std::string text = csvHeader(m_columns);
+    const size_t n = m_columns.size();
+    text.reserve(text.size() + rows() * n * 12);
+    for (size_t r = 0; r < rows(); ++r) appendCsvRow(text, &m_data[r * n], n);
+    writeFileAtomically(path, text);
+}
+
+CsvStream::CsvStream(const std::string& path, double flushInterval)
+    : m_path(path), m_fd(openForWriting(path + ".part")), m_interval(flushInterval),
+      m_lastFlush(Clock::now()) {
+    m_buffer.reserve(1 << 17);
+}
+
+CsvStream::~CsvStream() {
+    if (m_fd < 0) return;
+    try {
+        flush();
+    } catch (...) {
+        // a destructor must not throw; the rows flushed before stay
+    }
+    ::close(m_fd);
+}
+
+void CsvStream::header(const std::vector<std::string>& columns) {
+    m_buffer += csvHeader(columns);
+    flush();
+}
+
+void CsvStream::row(const std::vector<double>& values) {
+    appendCsvRow(m_buffer, values.data(), values.size());
+    ++m_rows;
+    if (m_buffer.size() >= (1u << 16) ||
+        std::chrono::duration<double>(Clock::now() - m_lastFlush).count() >= m_interval)
+        flush();
+}
+
+void CsvStream::flush() {
+    if (m_fd < 0) return;
+    writeAll(m_fd, m_buffer.data(), m_buffer.size(), partPath());
+    m_buffer.clear();
+    m_lastFlush = Clock::now();
+}
+
+void CsvStream::commit() {
+    if (m_committed) return;
+    flush();
+    const int fd = m_fd;
+    m_fd = -1;
+    m_committed = true;
+    syncCloseRename(fd, partPath(), m_path);
 }
 
 TimeSeries TimeSeries::readCsv(const std::string& path) {

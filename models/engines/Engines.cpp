@@ -22,6 +22,21 @@ double secondsSince(Clock::time_point start) {
     return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
+/// Simbody's exception texts span several lines: keep one.
+std::string oneLine(std::string text) {
+    for (char& c : text)
+        if (c == '\n' || c == '\r' || c == '\t') c = ' ';
+    return text;
+}
+
+/// The run's status is the loop's: ok unless it stopped early.
+void takeStatus(const SampledLoop& loop, EngineStats& stats) {
+    if (const auto& stop = loop.stop()) {
+        stats.status = stop->status;
+        stats.message = stop->message;
+    }
+}
+
 std::unique_ptr<SimTK::Integrator> makeIntegrator(const std::string& name, const SimTK::System& sys) {
     if (name == "rk-merson") return std::make_unique<SimTK::RungeKuttaMersonIntegrator>(sys);
     if (name == "rk3") return std::make_unique<SimTK::RungeKutta3Integrator>(sys);
@@ -52,19 +67,20 @@ void runSimbodyLoop(SimTK::MultibodySystem& system, SimTK::State state, const En
     SimTK::TimeStepper stepper(system, *integ);
     try {
         stepper.initialize(state);
-        // The handler terminates the run after the last sample; half a period
-        // of slack keeps the final event inside the interval.
+        // The handler terminates the run after the last sample (or when the
+        // loop asks to stop); half a period of slack keeps the final event
+        // inside the interval.
         stepper.stepTo((double(lastSample) + 0.5) * Ts);
-        if (handler->lastHandledSample() < lastSample)
+        if (handler->lastHandledSample() < lastSample && !loop.stopRequested())
             throw std::runtime_error("Simbody stopped at t = " + std::to_string(integ->getTime()) +
                                      " s before the last sample");
     } catch (const std::exception& e) {
-        stats.status = "failed";
-        stats.message = e.what();
+        loop.engineFailure(integ->getTime(), "numerical.integrator", oneLine(e.what()));
     }
     stats.steps = integ->getNumStepsTaken();
     stats.realizations = integ->getNumRealizations();
     stats.simulatedTime = double(std::max(0L, handler->lastHandledSample())) * Ts;
+    takeStatus(loop, stats);
 }
 
 }  // namespace
@@ -100,8 +116,8 @@ EngineStats runReferenceEngine(const EngineParams& engine, const PlantParams& pl
     long k = 0;
     try {
         for (k = 0; k <= lastSample; ++k) {
-            if (!x.allFinite())
-                throw std::runtime_error("non-finite plant state at t = " + std::to_string(k * Ts) + " s");
+            // A non-finite state shows in the sample and trips the loop's
+            // numerical.non_finite check (that row is recorded).
             PlantSample s;
             s.t = double(k) * Ts;
             s.valveSaturated = model.derivative(x, u, dx);
@@ -115,18 +131,19 @@ EngineStats runReferenceEngine(const EngineParams& engine, const PlantParams& pl
                 s.a_masses.push_back(dx[4 + 2 * i]);
             }
             u = loop.onSample(k, s);
+            if (loop.stopRequested()) break;
             if (k < lastSample) {
                 stats.clampedEvaluations += model.advance(x, u, Ts, engine.substeps);
                 stats.steps += engine.substeps;
             }
         }
     } catch (const std::exception& e) {
-        stats.status = "failed";
-        stats.message = e.what();
+        loop.engineFailure(double(k) * Ts, "numerical.integrator", oneLine(e.what()));
     }
     stats.realizations = 4 * stats.steps;
     stats.simulatedTime = double(std::max(0L, std::min(k, lastSample))) * Ts;
     stats.wallSeconds = secondsSince(start);
+    takeStatus(loop, stats);
     return stats;
 }
 
@@ -152,8 +169,6 @@ EngineStats runStandardEngine(const EngineParams& engine, const PlantParams& pla
         long k = 0;
         try {
             for (k = 0; k <= lastSample; ++k) {
-                if (!x.allFinite())
-                    throw std::runtime_error("non-finite state at t = " + std::to_string(k * Ts) + " s");
                 const double t = double(k) * Ts;
                 StandardVbiModel::Outputs out;
                 model.derivative(t, x, dx, &out);
@@ -170,17 +185,18 @@ EngineStats runStandardEngine(const EngineParams& engine, const PlantParams& pla
                             {"y_ref", out.wheelX}, {"irregularity", out.irregularity}};
                 for (int j = 0; j < spans; ++j) s.extras.push_back({names[size_t(j)], model.midspan(x, j)});
                 loop.onSample(k, s);
+                if (loop.stopRequested()) break;
                 if (k < lastSample) {
                     model.advance(t, x, Ts, engine.substeps);
                     stats.steps += engine.substeps;
                 }
             }
         } catch (const std::exception& e) {
-            stats.status = "failed";
-            stats.message = e.what();
+            loop.engineFailure(double(k) * Ts, "numerical.integrator", oneLine(e.what()));
         }
         stats.realizations = 4 * stats.steps;
         stats.simulatedTime = double(std::max(0L, std::min(k, lastSample))) * Ts;
+        takeStatus(loop, stats);
     }
     stats.wallSeconds = secondsSince(start);
     return stats;

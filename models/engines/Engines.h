@@ -7,8 +7,11 @@
 //              simbody.accuracy).
 //   reference: ReferenceModel, fixed-step RK4 with reference.substeps steps
 //              per sample.
-// A run that fails midway (exception, non-finite state) stops, keeps every
-// sample recorded so far and reports status "failed" with the reason.
+// A run ends early when the sampled loop asks to stop (an interlock tripped,
+// a non-finite plant quantity or command, SIGINT/SIGTERM: SampledLoop.h) or
+// the integrator cannot proceed (reported to the loop as
+// numerical.integrator). Every sample recorded up to then is kept; the
+// status is the loop's: "interlock" or "interrupted", with the reason.
 
 #include "bridge/BridgeParams.h"
 #include "bridge/TrackIrregularity.h"
@@ -22,7 +25,7 @@ namespace vrths {
 
 struct EngineStats {
     std::string engine;
-    std::string status = "ok";  ///< ok | failed
+    std::string status = "ok";  ///< ok | interlock | interrupted (SampledLoop::stop())
     std::string message;        ///< why it stopped, when not ok
     long steps = 0;             ///< integrator steps taken
     long realizations = 0;      ///< Simbody realizations / RK4 derivative evaluations

@@ -1,0 +1,293 @@
+// `vrths robustness`: robustness of a table controller to plant uncertainty,
+// as the RTHS benchmark problem (Silva, Dyke et al. 2020) evaluates
+// controllers: the controller keeps its NOMINAL design (its
+// ControllerContext, plant and config, are the configuration's values)
+// while the simulated plant is drawn N times with
+//   p_i = p_nominal * (1 + s_p * U(-1, 1))
+// for the bulk modulus, platen mass, leakage, valve gain, wheel-set and
+// sprung masses, suspension stiffnesses and dampings (s_p: spread.* keys,
+// uniform draws, each element of a list independently; the draw of sample i
+// depends only on run.seed and i, so a sample can be rerun alone). Each
+// draw runs the chirp test (or, with --case vbi, the vehicle-bridge RTHS
+// compared with the standard model of the same perturbed vehicle) with the
+// configured sensors, limits and faults; the sensor noise uses run.seed for
+// every draw, so the draws differ only in the plant. The substructure's
+// Eq. 12 uses the perturbed vehicle's masses (as if F_I came from load
+// cells under the specimen), so the wheel-set errors measure the table
+// control alone.
+//
+// Reported over the draws that ran to the end: median, 95th percentile
+// (linear interpolation between order statistics) and worst (largest; for
+// J1 the largest magnitude, sign kept) of J1-J3 and, for vbi, the wheel-set
+// NRMS and peak errors against the standard model; the number of draws an
+// interlock stopped, by reason. The nominal plant is run once beside them.
+// Engine: reference unless --engine (or the config file) sets one.
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <random>
+
+#include "RunSupport.h"
+#include "Runs.h"
+#include "bridge/ModalBridge.h"
+#include "controllers/Interrupt.h"
+#include "models/Metrics.h"
+
+namespace vrths {
+
+namespace {
+
+PlantParams perturb(const PlantParams& nominal, const SpreadParams& s, unsigned long seed, long sample) {
+    std::seed_seq seq{seed, (unsigned long)sample, 0x0b057UL};
+    std::mt19937_64 rng(seq);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    const auto draw = [&](double value, double spread) { return value * (1.0 + spread * u(rng)); };
+    PlantParams p = nominal;
+    // Always the same number of draws in the same order, whatever the spreads.
+    p.table.bulkModulus = draw(p.table.bulkModulus, s.bulkModulus);
+    p.table.platenMass = draw(p.table.platenMass, s.platenMass);
+    p.table.leakage = draw(p.table.leakage, s.leakage);
+    p.table.valveGain = draw(p.table.valveGain, s.valveGain);
+    p.vehicle.wheelMass = draw(p.vehicle.wheelMass, s.vehicleMasses);
+    for (double& m : p.vehicle.masses) m = draw(m, s.vehicleMasses);
+    for (double& k : p.vehicle.stiffnesses) k = draw(k, s.vehicleStiffnesses);
+    for (double& c : p.vehicle.dampings) c = draw(c, s.vehicleDampings);
+    return p;
+}
+
+struct Outcome {
+    long sample = 0;  // 0: the nominal plant
+    PlantParams plant;
+    std::string status, limit;
+    TrackingErrors e;
+    double wheelNrms = NAN, wheelPeak = NAN;
+};
+
+struct Summary {
+    double median = NAN, p95 = NAN, worst = NAN;
+};
+
+double quantile(const std::vector<double>& sorted, double q) {
+    if (sorted.empty()) return NAN;
+    const double h = q * double(sorted.size() - 1);
+    const size_t lo = size_t(std::floor(h));
+    const size_t hi = std::min(lo + 1, sorted.size() - 1);
+    return sorted[lo] + (h - double(lo)) * (sorted[hi] - sorted[lo]);
+}
+
+Summary summarize(std::vector<double> v, bool byMagnitude) {
+    Summary s;
+    v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }), v.end());
+    if (v.empty()) return s;
+    s.worst = *std::max_element(v.begin(), v.end(), [byMagnitude](double a, double b) {
+        return byMagnitude ? std::abs(a) < std::abs(b) : a < b;
+    });
+    std::sort(v.begin(), v.end());
+    s.median = quantile(v, 0.5);
+    s.p95 = quantile(v, 0.95);
+    return s;
+}
+
+std::string num(double v) {
+    if (!std::isfinite(v)) return "nan";
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.10g", v);
+    return buf;
+}
+
+}  // namespace
+
+int runRobustnessCommand(const CommandLine& cl) {
+    // 1. Validate everything before writing anything.
+    Config cfg = cl.config;
+    if (!cl.givenKeys.count("engine")) cfg.set("engine", "reference");  // fast by default
+    const bool vbiCase = cl.runCase == "vbi";
+    const RunSetup setup(cfg, false);  // the nominal design; a table controller
+    const SpreadParams spreads = SpreadParams::fromConfig(cfg);
+    const unsigned long seed = (unsigned long)cfg.getInt("run.seed");
+    const double Ts = setup.engine.samplePeriod(), maxLag = cfg.getReal("metrics.max_lag");
+    const ChirpParams chirp = ChirpParams::fromConfig(cfg);
+    StandardVbiSetup vbi;
+    std::unique_ptr<RunSetup> standardSetup;
+    long lastSample = 0;
+    if (vbiCase) {
+        vbi.bridge = BridgeParams::fromConfig(cfg);
+        vbi.vbi = VbiParams::fromConfig(cfg);
+        vbi.irregularity = TrackIrregularityParams::fromConfig(cfg);
+        const ModalBridge bridge(vbi.bridge, Ts);  // validates
+        lastSample = lastSampleOf(vbi.vbi.duration(bridge.totalLength()), setup.engine.rateHz,
+                                  "run.speed_kmh", cfg.getString("run.speed_kmh"));
+        Config standardCfg = cfg;
+        standardCfg.set("controller", kStandardController);
+        standardSetup = std::make_unique<RunSetup>(standardCfg, true);
+    } else {
+        lastSample = lastSampleOf(chirp.duration, setup.engine.rateHz, "chirp.duration",
+                                  cfg.getString("chirp.duration"));
+        warn(setup.controller->checkReference(chirp.f1));
+    }
+
+    const std::string dir = outputDir(cl);
+    prepareOutputDir(dir);
+    CommandLine effective = cl;
+    effective.config = cfg;
+    writeFileAtomically(dir + "/config.ini", "# vrths robustness --samples " + std::to_string(cl.samples) +
+                                                 " --case " + cl.runCase + "\n" + configIni(effective));
+
+    // 2. The nominal plant, then the draws.
+    const auto start = std::chrono::steady_clock::now();
+    const auto runOne = [&](long sample, const PlantParams& plant) {
+        Outcome o;
+        o.sample = sample;
+        o.plant = plant;
+        const std::unique_ptr<Controller> controller = setup.makeController();  // nominal design, fresh state
+        const LoopResult r =
+            vbiCase ? runVbiLoop(setup, vbi, plant, seed, lastSample, nullptr, nullptr, controller.get())
+                    : runChirpLoop(setup, chirp, plant, seed, lastSample, nullptr, nullptr, controller.get());
+        o.status = r.stats.status;
+        o.limit = r.stop ? r.stop->reason : "";
+        o.e = trackingErrors(r.series, Ts, maxLag);
+        if (vbiCase && o.status == "ok") {
+            const LoopResult s = runVbiLoop(*standardSetup, vbi, plant, seed, lastSample, nullptr, nullptr);
+            if (s.stats.status != "ok") {
+                o.status = s.stats.status;
+                o.limit = s.stop ? "standard:" + s.stop->reason : "standard";
+            } else if (s.series.rows() == r.series.rows()) {
+                const auto xm = r.series.get("x_table"), xs = s.series.get("x_table");
+                o.wheelNrms = nrmsJ2(xm, xs);
+                o.wheelPeak = peakJ3(xm, xs);
+            }
+        }
+        return o;
+    };
+    const Outcome nominal = runOne(0, setup.plant);
+    std::vector<Outcome> draws;
+    std::string status = nominal.status == "interrupted" ? "interrupted" : "ok";
+    for (long i = 1; i <= cl.samples && status == "ok"; ++i) {
+        Outcome o = runOne(i, perturb(setup.plant, spreads, seed, i));
+        if (o.status == "interrupted") {
+            status = "interrupted";  // that draw is incomplete: not reported
+            break;
+        }
+        draws.push_back(std::move(o));
+        if (isatty(2) && i % 10 == 0) std::fprintf(stderr, "robustness: %ld / %ld\n", i, cl.samples);
+    }
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+    // 3. robustness.csv: one row per draw.
+    const auto names = setup.plant.vehicle.massNames();
+    std::string csv = "sample,status,limit,bulk_modulus,platen_mass,leakage,valve_gain,wheel_mass";
+    for (const auto& n : names) csv += ",mass_" + n;
+    for (const auto& n : names) csv += ",stiffness_" + n;
+    for (const auto& n : names) csv += ",damping_" + n;
+    csv += ",J1_delay_ms,J2_nrms_percent,J3_peak_percent";
+    if (vbiCase) csv += ",wheelset_nrms_error_percent,wheelset_peak_error_percent";
+    csv += "\n";
+    for (const Outcome& o : draws) {
+        const TableParams& t = o.plant.table;
+        csv += std::to_string(o.sample) + "," + o.status + "," + o.limit + "," + num(t.bulkModulus) + "," +
+               num(t.platenMass) + "," + num(t.leakage) + "," + num(t.valveGain) + "," +
+               num(o.plant.vehicle.wheelMass);
+        for (double v : o.plant.vehicle.masses) csv += "," + num(v);
+        for (double v : o.plant.vehicle.stiffnesses) csv += "," + num(v);
+        for (double v : o.plant.vehicle.dampings) csv += "," + num(v);
+        csv += "," + num(o.e.J1) + "," + num(o.e.J2) + "," + num(o.e.J3);
+        if (vbiCase) csv += "," + num(o.wheelNrms) + "," + num(o.wheelPeak);
+        csv += "\n";
+    }
+    writeFileAtomically(dir + "/robustness.csv", csv);
+
+    // 4. The distribution over the draws that ran to the end.
+    std::vector<double> J1, J2, J3, WN, WP;
+    long trips = 0;
+    std::map<std::string, long> reasons;
+    for (const Outcome& o : draws) {
+        if (o.status != "ok") {
+            ++trips;
+            ++reasons[o.limit];
+            continue;
+        }
+        J1.push_back(o.e.J1);
+        J2.push_back(o.e.J2);
+        J3.push_back(o.e.J3);
+        WN.push_back(o.wheelNrms);
+        WP.push_back(o.wheelPeak);
+    }
+    struct Row {
+        const char* key;
+        const char* label;
+        double nominal;
+        Summary s;
+    };
+    std::vector<Row> rows{{"J1_delay_ms", "J1 delay [ms]", nominal.e.J1, summarize(J1, true)},
+                          {"J2_nrms_percent", "J2 NRMS error [%]", nominal.e.J2, summarize(J2, false)},
+                          {"J3_peak_percent", "J3 peak error [%]", nominal.e.J3, summarize(J3, false)}};
+    if (vbiCase) {
+        rows.push_back(
+            {"wheelset_nrms_error_percent", "wheel set NRMS [%]", nominal.wheelNrms, summarize(WN, false)});
+        rows.push_back(
+            {"wheelset_peak_error_percent", "wheel set peak [%]", nominal.wheelPeak, summarize(WP, false)});
+    }
+
+    JsonObject m;
+    m.set("command", "robustness").set("status", status);
+    if (status == "interrupted") {
+        JsonObject s;
+        s.set("signal", interruptSignalName(interruptSignal())).set("completed_samples", long(draws.size()));
+        m.set("interrupted", s);
+    }
+    m.set("controller", setup.controllerName).set("case", cl.runCase).set("engine", setup.engine.engine);
+    m.set("specimen", setup.plant.specimen).set("sensors_noise", setup.sensors.noise);
+    m.set("seed", long(seed)).set("samples_requested", cl.samples).set("samples", long(draws.size()));
+    m.set("samples_completed", long(J1.size()));
+    JsonObject sp;
+    sp.set("bulk_modulus", spreads.bulkModulus).set("platen_mass", spreads.platenMass);
+    sp.set("leakage", spreads.leakage).set("valve_gain", spreads.valveGain);
+    sp.set("vehicle_masses", spreads.vehicleMasses).set("vehicle_stiffnesses", spreads.vehicleStiffnesses);
+    sp.set("vehicle_dampings", spreads.vehicleDampings);
+    m.set("spreads", sp);
+    JsonObject nom;
+    nom.set("status", nominal.status);
+    if (!nominal.limit.empty()) nom.set("limit", nominal.limit);
+    for (const Row& r : rows) nom.set(r.key, r.nominal);
+    m.set("nominal", nom);
+    m.set("interlock_trips", trips);
+    JsonObject why;
+    for (const auto& r : reasons) why.set(r.first, r.second);
+    m.set("trip_reasons", why);
+    for (const Row& r : rows) {
+        JsonObject d;
+        d.set("median", r.s.median).set("p95", r.s.p95).set("worst", r.s.worst);
+        m.set(r.key, d);
+    }
+    m.set("wall_time_s", wall);
+    m.write(dir + "/robustness.json");
+
+    // 5. The table.
+    std::printf("robustness: %s, %s (specimen %s), %ld perturbed plants, %s engine, run.seed %lu\n",
+                setup.controllerName.c_str(), vbiCase ? "vehicle-bridge vs standard model" : "chirp",
+                setup.plant.specimen ? "on" : "off", long(draws.size()), setup.engine.engine.c_str(), seed);
+    std::printf(
+        "spreads (uniform +-): bulk modulus %g, platen mass %g, leakage %g, valve gain %g, vehicle masses "
+        "%g, "
+        "stiffnesses %g, dampings %g\n",
+        spreads.bulkModulus, spreads.platenMass, spreads.leakage, spreads.valveGain, spreads.vehicleMasses,
+        spreads.vehicleStiffnesses, spreads.vehicleDampings);
+    std::printf("%-22s %10s %10s %10s %10s\n", "metric", "nominal", "median", "p95", "worst");
+    for (const Row& r : rows)
+        std::printf("%-22s %10.3f %10.3f %10.3f %10.3f\n", r.label, r.nominal, r.s.median, r.s.p95,
+                    r.s.worst);
+    std::printf("interlock trips: %ld of %ld", trips, long(draws.size()));
+    for (const auto& r : reasons) std::printf(" (%s: %ld)", r.first.c_str(), r.second);
+    std::printf("\n-> %s (%.1f s wall)\n", dir.c_str(), wall);
+    if (status != "ok")
+        std::fprintf(stderr,
+                     "vrths: robustness interrupted after %ld of %ld samples (results so far kept in %s)\n",
+                     long(draws.size()), cl.samples, dir.c_str());
+    return exitStatusFor(status);
+}
+
+}  // namespace vrths

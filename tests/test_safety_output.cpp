@@ -1,0 +1,219 @@
+// Output that survives (issue 7): a run interrupted by SIGINT or SIGTERM
+// writes a readable timeseries.csv up to its last sample and metrics.json
+// with "status": "interrupted"; a run killed outright (SIGKILL) leaves its
+// rows up to the last flush in timeseries.csv.part; no final file ever
+// appears half-written.
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <csignal>
+#include <thread>
+
+#include "SafetySupport.h"
+#include "controllers/Interrupt.h"
+
+using namespace vrths;
+using namespace vrths::test;
+namespace fs = std::filesystem;
+
+namespace {
+
+pid_t spawnVrths(const std::vector<std::string>& args) {
+    const pid_t pid = ::fork();
+    if (pid == 0) {
+        const int null = ::open("/dev/null", O_WRONLY);
+        ::dup2(null, 1);
+        ::dup2(null, 2);
+        std::vector<char*> argv{const_cast<char*>(VRTHS_BINARY)};
+        for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+        argv.push_back(nullptr);
+        ::execv(VRTHS_BINARY, argv.data());
+        ::_exit(127);
+    }
+    return pid;
+}
+
+/// Waits (up to a minute, polling) until path holds more than `bytes` bytes.
+bool waitForBytes(const std::string& path, uintmax_t bytes) {
+    for (int i = 0; i < 3000; ++i) {
+        std::error_code ec;
+        if (fs::exists(path, ec) && fs::file_size(path, ec) > bytes) return true;
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    return false;
+}
+
+/// A long Simbody run (200 s of chirp, tens of seconds of wall time) stopped
+/// by a signal once it has streamed a few thousand rows (about 1 s after the
+/// start); returns the wait status.
+int runAndSignal(const std::string& dir, int signo) {
+    const pid_t pid = spawnVrths({"chirp", "--chirp.duration", "200", "--engine", "simbody", "--out", dir});
+    EXPECT_GT(pid, 0);
+    const bool streaming = waitForBytes(dir + "/timeseries.csv.part", 2000000);
+    EXPECT_TRUE(streaming) << "no rows streamed to " << dir << "/timeseries.csv.part";
+    ::kill(pid, signo);
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+    return status;
+}
+
+void expectInterruptedOutputs(const std::string& dir, const char* signal) {
+    EXPECT_FALSE(fs::exists(dir + "/timeseries.csv.part"));
+    EXPECT_FALSE(fs::exists(dir + "/metrics.json.part"));
+    EXPECT_TRUE(fs::exists(dir + "/config.ini"));
+    const std::string json = slurp(dir + "/metrics.json");
+    EXPECT_EQ(jsonRaw(json, "status"), "interrupted");
+    EXPECT_EQ(jsonRaw(json, "signal"), signal);
+    const std::string csv = slurp(dir + "/timeseries.csv");
+    ASSERT_FALSE(csv.empty());
+    EXPECT_EQ(csv.back(), '\n');                                         // the last row is complete
+    const TimeSeries ts = TimeSeries::readCsv(dir + "/timeseries.csv");  // throws on a broken row
+    ASSERT_GT(ts.rows(), 100u);
+    EXPECT_EQ(long(ts.rows()), long(jsonNumber(json, "samples")));
+    EXPECT_NEAR(ts.at(ts.rows() - 1, ts.column("t")), jsonNumber(json, "time_s"), 1e-9);
+    EXPECT_LT(ts.rows(), 200001u);  // it did stop early
+    // J1-J3 of what was recorded are still reported.
+    EXPECT_TRUE(std::isfinite(jsonNumber(json, "J2_nrms_percent")));
+}
+
+}  // namespace
+
+TEST(Interrupt, SigintMidRunWritesEverythingAndExits130) {
+    const std::string dir = tempPath("sigint");
+    const int status = runAndSignal(dir, SIGINT);
+    ASSERT_TRUE(WIFEXITED(status)) << "killed by signal " << WTERMSIG(status);
+    EXPECT_EQ(WEXITSTATUS(status), 130);
+    expectInterruptedOutputs(dir, "SIGINT");
+    fs::remove_all(dir);
+}
+
+TEST(Interrupt, SigtermMidRunWritesEverythingAndExits143) {
+    const std::string dir = tempPath("sigterm");
+    const int status = runAndSignal(dir, SIGTERM);
+    ASSERT_TRUE(WIFEXITED(status)) << "killed by signal " << WTERMSIG(status);
+    EXPECT_EQ(WEXITSTATUS(status), 143);
+    expectInterruptedOutputs(dir, "SIGTERM");
+    fs::remove_all(dir);
+}
+
+TEST(Interrupt, AKilledRunLeavesItsFlushedRowsInThePartFile) {
+    const std::string dir = tempPath("sigkill");
+    const int status = runAndSignal(dir, SIGKILL);
+    ASSERT_TRUE(WIFSIGNALED(status));
+    // Nothing final appeared half-written; the streamed rows are readable.
+    EXPECT_FALSE(fs::exists(dir + "/timeseries.csv"));
+    EXPECT_FALSE(fs::exists(dir + "/metrics.json"));
+    // Rows are written whole at each flush; only a kill in the middle of a write() call
+    // could cut the last one, so read up to the last newline.
+    std::string part = slurp(dir + "/timeseries.csv.part");
+    ASSERT_FALSE(part.empty());
+    part.erase(part.rfind('\n') + 1);
+    {
+        std::ofstream out(dir + "/rows.csv");
+        out << part;
+    }
+    const TimeSeries ts = TimeSeries::readCsv(dir + "/rows.csv");  // throws on a broken row
+    EXPECT_GT(ts.rows(), 100u);
+    EXPECT_EQ(ts.at(0, ts.column("t")), 0.0);
+    fs::remove_all(dir);
+}
+
+TEST(Interrupt, RobustnessKeepsTheDrawsDoneBeforeSigint) {
+    const std::string dir = tempPath("robust_sigint");
+    const pid_t pid = spawnVrths({"robustness", "--controller", "none", "--samples", "100000", "--out", dir});
+    ASSERT_GT(pid, 0);
+    // Its outputs appear at the end: wait until it has started (config.ini),
+    // then give it about a second of draws.
+    EXPECT_TRUE(waitForBytes(dir + "/config.ini", 0));
+    std::this_thread::sleep_for(std::chrono::milliseconds(1000));
+    ::kill(pid, SIGINT);
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+    ASSERT_TRUE(WIFEXITED(status));
+    EXPECT_EQ(WEXITSTATUS(status), 130);
+    const std::string json = slurp(dir + "/robustness.json");
+    EXPECT_EQ(jsonRaw(json, "status"), "interrupted");
+    const long samples = long(jsonNumber(json, "samples"));
+    EXPECT_LT(samples, 100000);
+    const std::string csv = slurp(dir + "/robustness.csv");
+    EXPECT_EQ(long(std::count(csv.begin(), csv.end(), '\n')), samples + 1);  // header + one row per draw
+    for (const auto& e : fs::directory_iterator(dir))
+        EXPECT_EQ(e.path().string().find(".part"), std::string::npos) << e.path();
+    fs::remove_all(dir);
+}
+
+TEST(Interrupt, StopRequestEndsBothEnginesAfterTheNextSample) {
+    for (const char* engine : {"reference", "simbody"}) {
+        clearInterrupt();
+        PlantParams plant;
+        NoneController none;
+        const ChirpParams chirp;
+        TimeFunctionReference ref([&chirp](double t) { return chirp.at(t); });
+        SensorParams quiet;
+        quiet.noise = false;
+        SampledLoop loop(none, ref, quiet, 1, plant.vehicle.massNames());
+        // As the signal handler does, after sample 300 has been recorded.
+        loop.progress = [](long k, double) {
+            if (k == 300) requestInterrupt(SIGINT);
+        };
+        const EngineStats stats = runEngine(engineNamed(engine), plant, loop, 2000);
+        clearInterrupt();
+        EXPECT_EQ(stats.status, "interrupted") << engine;
+        ASSERT_TRUE(loop.stop());
+        EXPECT_EQ(loop.stop()->reason, "SIGINT");
+        EXPECT_EQ(loop.samples(), 302) << engine;  // sample 301 saw the request
+        const auto u = loop.series().get("u_cmd");
+        EXPECT_EQ(u[301], u[300]) << engine;  // command held
+    }
+}
+
+TEST(Output, CsvStreamWritesWholeRowsToPartAndRenamesOnCommit) {
+    const std::string dir = tempPath("stream");
+    fs::create_directories(dir);
+    const std::string path = dir + "/ts.csv";
+    TimeSeries ts({"t", "x"});
+    {
+        CsvStream s(path, 1e9);  // flush only when asked
+        s.header(ts.columns());
+        for (int k = 0; k < 3; ++k) {
+            const std::vector<double> row{k * 1e-3, 1.0 / 3.0 + k};
+            ts.append(row);
+            s.row(row);
+        }
+        EXPECT_EQ(slurp(s.partPath()), "t,x\n");  // header flushed, rows buffered
+        s.flush();
+        EXPECT_EQ(slurp(s.partPath()), "t,x\n0,0.3333333333\n0.001,1.333333333\n0.002,2.333333333\n");
+        EXPECT_FALSE(fs::exists(path));
+        s.commit();
+        EXPECT_FALSE(fs::exists(path + ".part"));
+    }
+    // The same bytes as TimeSeries::writeCsv.
+    ts.writeCsv(dir + "/direct.csv");
+    EXPECT_EQ(slurp(path), slurp(dir + "/direct.csv"));
+    EXPECT_FALSE(fs::exists(dir + "/direct.csv.part"));
+    // Without commit the .part stays with what was flushed (destructor flushes).
+    {
+        CsvStream s(dir + "/unfinished.csv");
+        s.header({"t"});
+        s.row({1.0});
+    }
+    EXPECT_FALSE(fs::exists(dir + "/unfinished.csv"));
+    EXPECT_EQ(slurp(dir + "/unfinished.csv.part"), "t\n1\n");
+    writeFileAtomically(dir + "/a.txt", "hello\n");
+    EXPECT_EQ(slurp(dir + "/a.txt"), "hello\n");
+    EXPECT_FALSE(fs::exists(dir + "/a.txt.part"));
+    fs::remove_all(dir);
+}
+
+TEST(Output, ACompletedRunHasStatusOkAndNoPartFiles) {
+    const std::string dir = tempPath("complete");
+    ASSERT_EQ(runVrths("vbi --engine reference --controller drc --compare-standard --out " + dir), 0);
+    EXPECT_EQ(jsonRaw(slurp(dir + "/metrics.json"), "status"), "ok");
+    for (const auto& e : fs::recursive_directory_iterator(dir))
+        EXPECT_EQ(e.path().string().find(".part"), std::string::npos) << e.path();
+    EXPECT_TRUE(fs::exists(dir + "/standard/timeseries.csv"));
+    fs::remove_all(dir);
+}
