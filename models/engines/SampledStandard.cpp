@@ -50,7 +50,7 @@ EngineStats runSampledStandardEngine(const EngineParams& engine, const PlantPara
                 p.a_masses.push_back(ds[2 * i + 1]);
             }
             const double target = loop.onSample(k, p);
-            if (k == lastSample) break;
+            if (k == lastSample || loop.stopRequested()) break;
             // Advance the chain with the wheel moving linearly to the target.
             const double vNext = (target - y0) / T, h = T / double(engine.substeps);
             for (long j = 0; j < engine.substeps; ++j) {
