@@ -163,6 +163,12 @@ EngineStats runStandardEngine(const EngineParams& engine, const PlantParams& pla
             [&model](const SimTK::State& s) { return model.sample(s); }, [](SimTK::State&, double) {}, stats);
     } else {
         StandardVbiModel model(bridge, setup.vbi, irregularity, plant);
+        // RK4 is stable for |lambda| h < 2.8: the bridge's highest mode sets
+        // the substep (with 10 modes per 66 m span reference.substeps = 4
+        // suffices; 40 modes need ~10 per 1 ms sample).
+        double omegaMax = 0;
+        for (double f : bridge.naturalFrequenciesHz()) omegaMax = std::max(omegaMax, 2 * M_PI * f);
+        const long substeps = std::max(engine.substeps, long(std::ceil(omegaMax * Ts / 2.0)));
         const int n = model.numModes(), N = plant.numMasses(), spans = bridge.numSpans();
         const auto names = midspanColumns(spans);
         Eigen::VectorXd x = Eigen::VectorXd::Zero(model.size()), dx(model.size());
@@ -187,8 +193,8 @@ EngineStats runStandardEngine(const EngineParams& engine, const PlantParams& pla
                 loop.onSample(k, s);
                 if (loop.stopRequested()) break;
                 if (k < lastSample) {
-                    model.advance(t, x, Ts, engine.substeps);
-                    stats.steps += engine.substeps;
+                    model.advance(t, x, Ts, substeps);
+                    stats.steps += substeps;
                 }
             }
         } catch (const std::exception& e) {
