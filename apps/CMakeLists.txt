@@ -1,7 +1,7 @@
 # vrths_apps: the CLI (Boost.Program_options) and the run commands; the vrths
 # binary only wires the libraries together.
-add_library(vrths_apps STATIC Cli.cpp Runs.cpp Bench.cpp Sweep.cpp)
-target_link_libraries(vrths_apps PUBLIC vrths_engines vrths_controllers vrths_bridge Boost::program_options)
+add_library(vrths_apps STATIC Cli.cpp Runs.cpp Bench.cpp Sweep.cpp RenderCommands.cpp)
+target_link_libraries(vrths_apps PUBLIC vrths_engines vrths_controllers vrths_bridge vrths_render Boost::program_options)
 target_compile_options(vrths_apps PRIVATE ${VRTHS_WARNINGS})
 # Open MPI for `vrths sweep` under mpirun (MPI_Init only then, Sweep.h).
 if(MPI_CXX_FOUND)

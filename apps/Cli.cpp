@@ -25,6 +25,9 @@ const std::vector<std::pair<std::string, std::string>>& commands() {
         {"robustness", "the chirp (or --case vbi) on N perturbed plants, the controller at its nominal design: J1-J3 distribution (robustness.csv, robustness.json)"},
         {"design", "print the designed controller (Phi, Gamma, Kf, K0, Kalman gain, poles, filters) as JSON"},
         {"bench", "performance: whole runs, real-time factors, per-sample controller and bridge cost (--json FILE)"},
+        {"render", "draw animation frames of a recorded run off screen (--run DIR; frame_00000.png ..., --video FILE.mp4)"},
+        {"plot", "plot one run's time series as PNG and SVG (--run DIR)"},
+        {"study", "run the paper's study (chirp and vbi for outer, drc, dob; standard model), figures and report.md"},
         {"config", "print the effective configuration as INI (every key, value and unit)"},
         {"controllers", "list the registered table controllers"},
         {"help", "show this help"},
@@ -91,7 +94,15 @@ po::options_description genericOptions() {
         "samples", po::value<std::string>()->value_name("N"),
         "robustness: number of perturbed plants (default 50)")(
         "case", po::value<std::string>()->value_name("chirp|vbi"),
-        "robustness: the chirp test or the vehicle-bridge run compared with the standard model (default chirp)");
+        "robustness: the chirp test or the vehicle-bridge run compared with the standard model (default chirp)")(
+        "run", po::value<std::string>()->value_name("DIR"), "render, plot: the run directory to draw")(
+        "fps", po::value<std::string>()->value_name("F"), "render: frames per second of simulated time (default 30)")(
+        "size", po::value<std::string>()->value_name("WxH"),
+        "render: frame size in pixels (default 1280x720); plot, study: figure size")(
+        "exaggeration", po::value<std::string>()->value_name("X"),
+        "render: table displacement factor (default auto: the run's largest displacement drawn as 0.25 m)")(
+        "video", po::value<std::string>()->value_name("FILE.mp4"), "render: also assemble a video (needs ffmpeg)")(
+        "render", "chirp, vbi: render the animation frames (RUN/frames) right after the run");
     return g;
 }
 
@@ -198,6 +209,10 @@ CommandLine parseCommandLine(const std::vector<std::string>& args) {
         if (w.empty() || *end || n < 1 || n > 4096) throw ConfigError("workers", w, "must be an integer 1..4096");
         cl.workers = int(n);
     }
+    for (auto [key, field] : {std::pair{"run", &cl.run}, {"fps", &cl.fps}, {"size", &cl.size},
+                              {"exaggeration", &cl.exaggeration}, {"video", &cl.video}})
+        if (vm.count(key)) *field = vm[key].as<std::string>();
+    cl.render = vm.count("render") != 0;
     if (vm.count("plugin")) cl.plugins = vm["plugin"].as<std::vector<std::string>>();
     if (vm.count("samples")) {
         const std::string text = vm["samples"].as<std::string>();

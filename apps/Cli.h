@@ -27,6 +27,13 @@ struct CommandLine {
     long samples = 50;               ///< robustness --samples N
     std::string runCase = "chirp";   ///< robustness --case chirp|vbi
     std::set<std::string> givenKeys; ///< parameters set by --config FILE or the command line
+    // Drawing options, as given ("" = default); checked by apps/RenderCommands.
+    std::string run;           ///< render, plot: --run DIR
+    std::string fps;           ///< render: --fps F
+    std::string size;          ///< render: --size WxH (frames); plot, study: figure size
+    std::string exaggeration;  ///< render: --exaggeration X
+    std::string video;         ///< render: --video FILE.mp4
+    bool render = false;       ///< chirp, vbi: --render after the run
 };
 
 /// The commands vrths knows, with a one-line description each.

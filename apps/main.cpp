@@ -1,6 +1,7 @@
 // vrths: the command-line front end. Wires the libraries together; every
 // command's work lives in Runs.cpp.
 #include "Cli.h"
+#include "RenderCommands.h"
 #include "Runs.h"
 #include "Bench.h"
 #include "Sweep.h"
@@ -42,6 +43,9 @@ int main(int argc, char** argv) {
         if (cl.command == "design") return designCommand(cl);
         if (cl.command == "sweep") return sweepCommand(cl, argc, argv);
         if (cl.command == "bench") return benchCommand(cl, cl.json);
+        if (cl.command == "render") return renderCommand(cl);
+        if (cl.command == "plot") return plotCommand(cl);
+        if (cl.command == "study") return studyCommand(cl, std::vector<std::string>(argv, argv + argc));
         std::fprintf(stderr, "vrths: command '%s' is not implemented\n", cl.command.c_str());
         return kExitError;
     } catch (const ConfigError& e) {

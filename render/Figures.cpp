@@ -1,0 +1,252 @@
+#include "Figures.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace vrths {
+
+namespace {
+
+std::vector<double> scaled(std::vector<double> v, double factor) {
+    for (double& x : v) x *= factor;
+    return v;
+}
+
+Curve curve(std::string label, std::vector<double> x, std::vector<double> y, Rgb color,
+            LineStyle style = LineStyle::Solid, double width = 1.4) {
+    Curve c;
+    c.label = std::move(label);
+    c.x = std::move(x);
+    c.y = std::move(y);
+    c.color = color;
+    c.style = style;
+    c.width = width;
+    return c;
+}
+
+/// A copy of a whose x range is [x0, x1] (the data outside are clipped by range).
+Axes zoomed(Axes a, double x0, double x1, const std::string& title) {
+    a.xMin = x0;
+    a.xMax = x1;
+    a.title = title;
+    return a;
+}
+
+/// The other run's column at the instants t (linear interpolation).
+std::vector<double> resampled(const RunRecording& run, const std::string& column, const std::vector<double>& t) {
+    const int c = run.series().column(column);
+    if (c < 0) throw std::runtime_error(run.directory() + ": no column " + column);
+    std::vector<double> v;
+    v.reserve(t.size());
+    for (double ti : t) v.push_back(run.valueAt(c, ti));
+    return v;
+}
+
+std::string runLabel(const RunRecording& run, int index) {
+    return run.controller().empty() ? "run " + std::to_string(index + 1) : run.controller();
+}
+
+double samplePeriod(const RunRecording& run) {
+    const auto& s = run.series();
+    if (s.rows() < 2) throw std::runtime_error("run has fewer than two samples");
+    return (run.endTime() - run.startTime()) / double(s.rows() - 1);
+}
+
+Figure chirpFigure(const std::vector<RunRecording>& runs, double zoomSeconds, bool error) {
+    if (runs.empty()) throw std::invalid_argument("chirp figure: no runs");
+    Axes full;
+    full.xLabel = "time t [s]";
+    if (error) {
+        full.title = "Tracking error of the shaking table, 0.1-5 Hz chirp";
+        full.yLabel = "x#dtable#u - x#dref#u [mm]";
+    } else {
+        full.title = "Fig. 6: tracking displacement of the shaking table, 0.1-5 Hz chirp";
+        full.yLabel = "displacement [mm]";
+        const RunRecording& r0 = runs.front();
+        full.curves.push_back(curve("reference x#dref#u", r0.column("t"), scaled(r0.column("x_ref"), 1e3),
+                                    seriesColor("reference"), LineStyle::Dashed, 1.6));
+    }
+    double tEnd = 0;
+    for (size_t i = 0; i < runs.size(); ++i) {
+        const RunRecording& r = runs[i];
+        std::vector<double> y = r.column("x_table");
+        if (error) {
+            const auto ref = r.column("x_ref");
+            for (size_t k = 0; k < y.size(); ++k) y[k] -= ref[k];
+        }
+        full.curves.push_back(curve(runLabel(r, int(i)), r.column("t"), scaled(y, 1e3),
+                                    seriesColor(r.controller(), int(i))));
+        tEnd = std::max(tEnd, r.endTime());
+    }
+    full.legendRoom = 0.45;
+    Figure f;
+    f.axes.push_back(full);
+    char title[96];
+    std::snprintf(title, sizeof title, "zoom on the last %g s", zoomSeconds);
+    f.axes.push_back(zoomed(full, std::max(0.0, tEnd - zoomSeconds), tEnd, title));
+    f.axes.back().legend = LegendPlace::None;
+    f.axes.back().legendRoom = 0;
+    stackAxes(f);
+    return f;
+}
+
+}  // namespace
+
+Figure chirpTrackingFigure(const std::vector<RunRecording>& runs, double zoomSeconds) {
+    return chirpFigure(runs, zoomSeconds, false);
+}
+
+Figure chirpErrorFigure(const std::vector<RunRecording>& runs, double zoomSeconds) {
+    return chirpFigure(runs, zoomSeconds, true);
+}
+
+Figure wheelsetFigure(const RunRecording& standard, const std::vector<RunRecording>& runs) {
+    Axes full;
+    full.title = "Fig. 7: response displacement of the wheel set in RTHS";
+    full.xLabel = "time t [s]";
+    full.yLabel = "x#dtable#u [mm]";
+    const auto ts = standard.column("t");
+    const auto xs = standard.column("x_table");
+    full.curves.push_back(
+        curve("standard model", ts, scaled(xs, 1e3), seriesColor("standard"), LineStyle::Dashed, 1.8));
+    for (size_t i = 0; i < runs.size(); ++i)
+        full.curves.push_back(curve(runLabel(runs[i], int(i)), runs[i].column("t"),
+                                    scaled(runs[i].column("x_table"), 1e3), seriesColor(runs[i].controller(), int(i))));
+    // Zoom on the standard model's largest |x| (0.3 s either side).
+    size_t peak = 0;
+    for (size_t k = 0; k < xs.size(); ++k)
+        if (std::abs(xs[k]) > std::abs(xs[peak])) peak = k;
+    const double tp = ts.empty() ? 0.0 : ts[peak];
+    Figure f;
+    full.legend = LegendPlace::BottomRight;
+    f.axes.push_back(full);
+    f.axes.push_back(zoomed(full, std::max(ts.empty() ? 0.0 : ts.front(), tp - 0.3), tp + 0.3,
+                            "zoom on the largest peak of the standard model"));
+    f.axes.back().legend = LegendPlace::None;
+    stackAxes(f);
+    return f;
+}
+
+Figure wheelsetErrorFigure(const RunRecording& standard, const std::vector<RunRecording>& runs) {
+    Axes a;
+    a.title = "Wheel-set displacement error against the standard model";
+    a.xLabel = "time t [s]";
+    a.yLabel = "x#dtable#u - x#dtable,standard#u [mm]";
+    for (size_t i = 0; i < runs.size(); ++i) {
+        const auto t = runs[i].column("t");
+        auto e = runs[i].column("x_table");
+        const auto s = resampled(standard, "x_table", t);
+        for (size_t k = 0; k < e.size(); ++k) e[k] -= s[k];
+        a.curves.push_back(curve(runLabel(runs[i], int(i)), t, scaled(e, 1e3), seriesColor(runs[i].controller(), int(i))));
+    }
+    Figure f;
+    f.axes.push_back(a);
+    stackAxes(f);
+    return f;
+}
+
+FrequencyResponse tableTransferEstimate(const RunRecording& run, const WelchOptions& options) {
+    return estimateTransferH1(run.column("x_ref"), run.column("x_table"), samplePeriod(run), options);
+}
+
+Figure bodeFigure(const std::vector<RunRecording>& runs, const Eigen::MatrixXd& A, const Eigen::VectorXd& B,
+                  const Eigen::RowVectorXd& C, const BodeOptions& o) {
+    Axes mag, phase;
+    mag.title = "Achieved table transfer function x#dtable#u/x#dref#u (H1 estimate, Welch) and the Eq. 5 model";
+    mag.xLabel = "frequency f [Hz]";
+    mag.yLabel = "magnitude [dB]";
+    phase.title = "phase";
+    phase.xLabel = "frequency f [Hz]";
+    phase.yLabel = "phase [deg]";
+    mag.logX = phase.logX = true;
+    mag.xMin = phase.xMin = o.fMin;
+    mag.xMax = phase.xMax = o.fMax;
+    mag.legend = LegendPlace::BottomLeft;
+    phase.legend = LegendPlace::None;
+
+    const FrequencyResponse model = stateSpaceFrequencyResponse(A, B, C, logFrequencies(o.fMin, o.fMax, 300));
+    auto addCurves = [&](const FrequencyResponse& r, const std::string& label, Rgb color, LineStyle style, double w) {
+        std::vector<double> f, db;
+        std::vector<std::complex<double>> h;
+        for (size_t k = 0; k < r.frequencyHz.size(); ++k) {
+            if (r.frequencyHz[k] < o.fMin || r.frequencyHz[k] > o.fMax) continue;
+            f.push_back(r.frequencyHz[k]);
+            h.push_back(r.value[k]);
+            db.push_back(20 * std::log10(std::max(std::abs(r.value[k]), 1e-12)));
+        }
+        mag.curves.push_back(curve(label, f, db, color, style, w));
+        phase.curves.push_back(curve(label, f, unwrappedPhaseDeg(h), color, style, w));
+    };
+    addCurves(model, o.modelLabel, seriesColor("reference"), LineStyle::Dashed, 1.8);
+    for (size_t i = 0; i < runs.size(); ++i)
+        addCurves(tableTransferEstimate(runs[i], o.welch), runLabel(runs[i], int(i)),
+                  seriesColor(runs[i].controller(), int(i)), LineStyle::Solid, 1.6);
+    Figure f;
+    f.axes = {mag, phase};
+    stackAxes(f);
+    return f;
+}
+
+Figure runTimeSeriesFigure(const RunRecording& run) {
+    const auto t = run.column("t");
+    const std::string who = run.command() + " " + run.controller();
+    std::vector<Axes> axes;
+    Axes a;
+    a.title = who + ": platen displacement";
+    a.xLabel = "time t [s]";
+    a.yLabel = "displacement [mm]";
+    a.curves.push_back(curve("x#dref#u", t, scaled(run.column("x_ref"), 1e3), seriesColor("reference"),
+                             LineStyle::Dashed, 1.4));
+    a.curves.push_back(curve("x#dtable#u", t, scaled(run.column("x_table"), 1e3), seriesColor("drc")));
+    axes.push_back(a);
+    if (!run.column("u_cmd").empty()) {
+        Axes u;
+        u.title = "command into the table's proportional loop";
+        u.xLabel = "time t [s]";
+        u.yLabel = "u#dcmd#u [mm]";
+        u.curves.push_back(curve("u#dcmd#u", t, scaled(run.column("u_cmd"), 1e3), seriesColor("outer")));
+        axes.push_back(u);
+    }
+    if (!run.column("p_load").empty()) {
+        const auto pl = run.column("p_load");
+        double peak = 0;
+        for (double v : pl) peak = std::max(peak, std::abs(v));
+        const bool kPa = peak < 1e5;  // small pressures (vbi) read better in kPa
+        Axes p;
+        p.title = "load pressure";
+        p.xLabel = "time t [s]";
+        p.yLabel = kPa ? "p#dL#u [kPa]" : "p#dL#u [MPa]";
+        p.curves.push_back(curve("p#dL#u", t, scaled(pl, kPa ? 1e-3 : 1e-6), seriesColor("dob")));
+        axes.push_back(p);
+    }
+    if (run.hasBridge()) {
+        Axes m;
+        m.title = "midspan deflections (downward positive)";
+        m.xLabel = "time t [s]";
+        m.yLabel = "deflection [mm]";
+        for (int k = 1;; ++k) {
+            const auto v = run.column("midspan_" + std::to_string(k));
+            if (v.empty()) break;
+            m.curves.push_back(curve("span " + std::to_string(k), t, scaled(v, 1e3), seriesColor("", k - 1)));
+        }
+        axes.push_back(m);
+        if (!run.column("F_I").empty()) {
+            Axes fi;
+            fi.title = "wheel-rail force on the bridge";
+            fi.xLabel = "time t [s]";
+            fi.yLabel = "F#dI#u [kN]";
+            fi.curves.push_back(curve("F#dI#u", t, scaled(run.column("F_I"), 1e-3), seriesColor("none")));
+            axes.push_back(fi);
+        }
+    }
+    for (auto& ax : axes)
+        if (ax.curves.size() == 1) ax.legend = LegendPlace::None;  // the y label names the one curve
+    Figure f;
+    f.axes = axes;
+    f.height = 240 * int(axes.size());
+    stackAxes(f);
+    return f;
+}
+
+}  // namespace vrths

@@ -1,0 +1,48 @@
+#pragma once
+// The study's figures as Figure data (Plot.h), built from recorded runs:
+//   Fig. 6  chirp tracking displacement: x_ref and each run's x_table, with a
+//           second panel zooming on the last seconds;
+//   Fig. 7  wheel-set displacement x_table of the standard model and of each
+//           RTHS run, with a zoom on the largest peak;
+//   tracking errors: x_table - x_ref (chirp), x_table - x_table,standard (vbi);
+//   Bode plot of the achieved table transfer function x_table / x_ref per
+//   chirp run (H1 estimate, Welch averaging) beside a linear model's response
+//   (Eq. 5);
+//   one run's time series (`vrths plot`).
+// Displacements are drawn in mm, pressures in MPa, forces in kN.
+
+#include "FrequencyResponse.h"
+#include "Plot.h"
+#include "RunRecording.h"
+
+#include <vector>
+
+namespace vrths {
+
+/// Fig. 6 (chirp runs, one curve each, named by controller).
+Figure chirpTrackingFigure(const std::vector<RunRecording>& runs, double zoomSeconds = 2.0);
+/// x_table - x_ref of each chirp run [mm], with the same zoom panel.
+Figure chirpErrorFigure(const std::vector<RunRecording>& runs, double zoomSeconds = 2.0);
+/// Fig. 7: the standard model's and each run's wheel-set displacement.
+Figure wheelsetFigure(const RunRecording& standard, const std::vector<RunRecording>& runs);
+/// x_table - x_table of the standard model at the same instants [mm].
+Figure wheelsetErrorFigure(const RunRecording& standard, const std::vector<RunRecording>& runs);
+
+struct BodeOptions {
+    double fMin = 0.1;       ///< band shown [Hz] (the chirp's f0)
+    double fMax = 5.0;       ///< [Hz] (the chirp's f1)
+    WelchOptions welch;      ///< H1 segments
+    std::string modelLabel = "Eq. 5 model (bare table)";
+};
+/// |x_table/x_ref| [dB] and phase [deg] per chirp run and of the model
+/// (A, B, C); estimate bins outside [fMin, fMax] are left out.
+Figure bodeFigure(const std::vector<RunRecording>& runs, const Eigen::MatrixXd& A, const Eigen::VectorXd& B,
+                  const Eigen::RowVectorXd& C, const BodeOptions& options = {});
+
+/// One run: x_ref and x_table, u_cmd, p_load and, for vbi runs, the midspans and F_I.
+Figure runTimeSeriesFigure(const RunRecording& run);
+
+/// The H1 estimate of one run's x_table / x_ref (sample period from t).
+FrequencyResponse tableTransferEstimate(const RunRecording& run, const WelchOptions& options = {});
+
+}  // namespace vrths

@@ -1,0 +1,105 @@
+#include "FrequencyResponse.h"
+
+#include <unsupported/Eigen/FFT>
+
+#include <cmath>
+#include <stdexcept>
+
+namespace vrths {
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+}
+
+FrequencyResponse estimateTransferH1(const std::vector<double>& input, const std::vector<double>& output, double Ts,
+                                     const WelchOptions& options) {
+    const size_t n = input.size();
+    if (output.size() != n) throw std::invalid_argument("estimateTransferH1: input and output differ in length");
+    if (n < 16) throw std::invalid_argument("estimateTransferH1: fewer than 16 samples");
+    if (!(Ts > 0)) throw std::invalid_argument("estimateTransferH1: T_s must be > 0");
+    if (options.segment < 16 || !(options.overlap >= 0 && options.overlap < 1))
+        throw std::invalid_argument("estimateTransferH1: segment >= 16 and 0 <= overlap < 1 required");
+    const size_t L = std::min(n, size_t(options.segment));
+    const size_t step = std::max<size_t>(1, size_t(std::lround(double(L) * (1.0 - options.overlap))));
+
+    std::vector<double> window(L);
+    for (size_t i = 0; i < L; ++i) window[i] = 0.5 * (1.0 - std::cos(2 * kPi * double(i) / double(L)));
+
+    Eigen::FFT<double> fft;
+    fft.SetFlag(Eigen::FFT<double>::HalfSpectrum);
+    const size_t bins = L / 2 + 1;
+    std::vector<double> gxx(bins, 0.0), gyy(bins, 0.0);
+    std::vector<std::complex<double>> gxy(bins, 0.0);
+    std::vector<double> xs(L), ys(L);
+    std::vector<std::complex<double>> X, Y;
+    FrequencyResponse r;
+    for (size_t start = 0; start + L <= n; start += step) {
+        double mx = 0, my = 0;
+        for (size_t i = 0; i < L; ++i) {
+            mx += input[start + i];
+            my += output[start + i];
+        }
+        mx /= double(L);
+        my /= double(L);
+        for (size_t i = 0; i < L; ++i) {
+            xs[i] = (input[start + i] - mx) * window[i];
+            ys[i] = (output[start + i] - my) * window[i];
+        }
+        fft.fwd(X, xs);
+        fft.fwd(Y, ys);
+        for (size_t k = 0; k < bins; ++k) {
+            gxx[k] += std::norm(X[k]);
+            gyy[k] += std::norm(Y[k]);
+            gxy[k] += std::conj(X[k]) * Y[k];
+        }
+        ++r.segments;
+    }
+    for (size_t k = 0; k < bins; ++k) {
+        r.frequencyHz.push_back(double(k) / (double(L) * Ts));
+        r.value.push_back(gxx[k] > 0 ? gxy[k] / gxx[k] : std::complex<double>(0, 0));
+        r.coherence.push_back(gxx[k] > 0 && gyy[k] > 0 ? std::norm(gxy[k]) / (gxx[k] * gyy[k]) : 0.0);
+    }
+    return r;
+}
+
+std::complex<double> stateSpaceResponse(const Eigen::MatrixXd& A, const Eigen::VectorXd& B,
+                                        const Eigen::RowVectorXd& C, double omega) {
+    using Cd = std::complex<double>;
+    const Eigen::Index n = A.rows();
+    const Eigen::MatrixXcd M = Cd(0, omega) * Eigen::MatrixXcd::Identity(n, n) - A.cast<Cd>();
+    const Eigen::VectorXcd x = M.partialPivLu().solve(B.cast<Cd>());
+    return (C.cast<Cd>() * x)(0);
+}
+
+FrequencyResponse stateSpaceFrequencyResponse(const Eigen::MatrixXd& A, const Eigen::VectorXd& B,
+                                              const Eigen::RowVectorXd& C, const std::vector<double>& frequencyHz) {
+    FrequencyResponse r;
+    r.frequencyHz = frequencyHz;
+    for (double f : frequencyHz) r.value.push_back(stateSpaceResponse(A, B, C, 2 * kPi * f));
+    return r;
+}
+
+std::vector<double> logFrequencies(double f0, double f1, int n) {
+    std::vector<double> f;
+    if (n < 2 || !(f0 > 0) || !(f1 > f0)) throw std::invalid_argument("logFrequencies: need n >= 2, 0 < f0 < f1");
+    const double a = std::log10(f0), b = std::log10(f1);
+    for (int i = 0; i < n; ++i) f.push_back(std::pow(10.0, a + (b - a) * i / (n - 1)));
+    return f;
+}
+
+std::vector<double> unwrappedPhaseDeg(const std::vector<std::complex<double>>& h) {
+    std::vector<double> p;
+    double offset = 0, previous = 0;
+    for (size_t i = 0; i < h.size(); ++i) {
+        const double raw = std::arg(h[i]) * 180.0 / kPi;
+        if (i > 0) {
+            while (raw + offset - previous > 180) offset -= 360;
+            while (raw + offset - previous < -180) offset += 360;
+        }
+        previous = raw + offset;
+        p.push_back(previous);
+    }
+    return p;
+}
+
+}  // namespace vrths

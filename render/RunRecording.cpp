@@ -1,0 +1,393 @@
+#include "RunRecording.h"
+
+#include "models/Config.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+namespace fs = std::filesystem;
+
+namespace vrths {
+
+// ---------------------------------------------------------------- geometry
+
+double BridgeLayout::spanStart(size_t i) const {
+    double x = 0;
+    for (size_t k = 0; k < i && k < spans.size(); ++k) x += spans[k] + gap;
+    return x;
+}
+
+double BridgeLayout::totalLength() const {
+    return spans.empty() ? 0.0 : spanStart(spans.size() - 1) + spans.back();
+}
+
+// ------------------------------------------------------------- file readers
+
+namespace {
+
+std::string trim(const std::string& s) {
+    size_t a = 0, b = s.size();
+    while (a < b && std::isspace(static_cast<unsigned char>(s[a]))) ++a;
+    while (b > a && std::isspace(static_cast<unsigned char>(s[b - 1]))) --b;
+    return s.substr(a, b - a);
+}
+
+/// Recursive-descent reader of the JSON that Json.h writes (and any other).
+class JsonFlattener {
+public:
+    JsonFlattener(const std::string& text, std::map<std::string, std::string>& out) : m_s(text), m_out(out) {}
+    void parseDocument() {
+        value("");
+        skipSpace();
+        if (m_i != m_s.size()) fail("trailing characters");
+    }
+
+private:
+    void fail(const std::string& what) const {
+        throw std::runtime_error("JSON: " + what + " at offset " + std::to_string(m_i));
+    }
+    void skipSpace() {
+        while (m_i < m_s.size() && std::isspace(static_cast<unsigned char>(m_s[m_i]))) ++m_i;
+    }
+    char peek() {
+        skipSpace();
+        if (m_i >= m_s.size()) fail("unexpected end");
+        return m_s[m_i];
+    }
+    void expect(char c) {
+        if (peek() != c) fail(std::string("expected '") + c + "'");
+        ++m_i;
+    }
+    std::string string() {
+        expect('"');
+        std::string r;
+        while (m_i < m_s.size() && m_s[m_i] != '"') {
+            char c = m_s[m_i++];
+            if (c == '\\' && m_i < m_s.size()) {
+                const char e = m_s[m_i++];
+                switch (e) {
+                case 'n': c = '\n'; break;
+                case 't': c = '\t'; break;
+                case 'r': c = '\r'; break;
+                case 'b': c = '\b'; break;
+                case 'f': c = '\f'; break;
+                case 'u':  // keep \uXXXX as written: metrics are ASCII
+                    r += "\\u";
+                    continue;
+                default: c = e;
+                }
+            }
+            r += c;
+        }
+        expect('"');
+        return r;
+    }
+    std::string scalar() {
+        const size_t a = m_i;
+        while (m_i < m_s.size() && m_s[m_i] != ',' && m_s[m_i] != '}' && m_s[m_i] != ']' &&
+               !std::isspace(static_cast<unsigned char>(m_s[m_i])))
+            ++m_i;
+        if (m_i == a) fail("expected a value");
+        return m_s.substr(a, m_i - a);
+    }
+    /// Parses one value; scalars and arrays are stored under key.
+    std::string value(const std::string& key) {
+        const char c = peek();
+        if (c == '{') {
+            ++m_i;
+            if (peek() == '}') {
+                ++m_i;
+                return "";
+            }
+            for (;;) {
+                const std::string name = string();
+                expect(':');
+                value(key.empty() ? name : key + "." + name);
+                if (peek() == ',') {
+                    ++m_i;
+                    continue;
+                }
+                expect('}');
+                return "";
+            }
+        }
+        std::string text;
+        if (c == '[') {
+            ++m_i;
+            if (peek() == ']') {
+                ++m_i;
+            } else {
+                for (int n = 0;; ++n) {
+                    const std::string element = value(key + "[" + std::to_string(n) + "]");
+                    text += (n ? "," : "") + element;
+                    if (peek() == ',') {
+                        ++m_i;
+                        continue;
+                    }
+                    expect(']');
+                    break;
+                }
+            }
+        } else if (c == '"') {
+            text = string();
+        } else {
+            text = scalar();
+        }
+        m_out[key] = text;
+        return text;
+    }
+
+    const std::string& m_s;
+    std::map<std::string, std::string>& m_out;
+    size_t m_i = 0;
+};
+
+}  // namespace
+
+std::map<std::string, std::string> readIniFile(const std::string& path) {
+    std::ifstream in(path);
+    if (!in) throw std::runtime_error("cannot open " + path);
+    std::map<std::string, std::string> out;
+    std::string section, line;
+    while (std::getline(in, line)) {
+        line = trim(line);
+        if (line.empty() || line[0] == '#' || line[0] == ';') continue;
+        if (line.front() == '[' && line.back() == ']') {
+            section = trim(line.substr(1, line.size() - 2));
+            continue;
+        }
+        const auto eq = line.find('=');
+        if (eq == std::string::npos) continue;
+        const std::string key = trim(line.substr(0, eq));
+        out[section.empty() ? key : section + "." + key] = trim(line.substr(eq + 1));
+    }
+    return out;
+}
+
+std::map<std::string, std::string> readJsonFile(const std::string& path) {
+    std::ifstream in(path);
+    if (!in) throw std::runtime_error("cannot open " + path);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    const std::string text = ss.str();
+    std::map<std::string, std::string> out;
+    try {
+        JsonFlattener(text, out).parseDocument();
+    } catch (const std::runtime_error& e) {
+        throw std::runtime_error(path + ": " + e.what());
+    }
+    return out;
+}
+
+std::vector<double> parseNumberList(const std::string& text) {
+    std::vector<double> v;
+    std::stringstream ss(text);
+    std::string item;
+    while (std::getline(ss, item, ',')) {
+        item = trim(item);
+        size_t used = 0;
+        double x = 0;
+        try {
+            x = std::stod(item, &used);
+        } catch (const std::exception&) {
+            used = 0;
+        }
+        if (used == 0 || used != item.size()) throw std::runtime_error("not a number list: '" + text + "'");
+        v.push_back(x);
+    }
+    return v;
+}
+
+// ------------------------------------------------------------ RunRecording
+
+RunRecording::RunRecording(TimeSeries series, std::string command, std::string controller, BridgeLayout bridge)
+    : m_command(std::move(command)), m_controller(std::move(controller)), m_series(std::move(series)),
+      m_bridge(std::move(bridge)) {
+    indexColumns();
+    if (m_colT < 0 || m_colXRef < 0 || m_colXTable < 0 || m_series.rows() == 0)
+        throw std::invalid_argument("RunRecording: the series needs rows and columns t, x_ref, x_table");
+}
+
+RunRecording RunRecording::load(const std::string& dir) {
+    if (dir.empty() || !fs::is_directory(dir)) throw ConfigError("run", dir, "no such run directory");
+    const std::string csv = dir + "/timeseries.csv";
+    if (!fs::exists(csv)) throw ConfigError("run", dir, "the directory has no timeseries.csv");
+    RunRecording r;
+    r.m_dir = dir;
+    try {
+        r.m_series = TimeSeries::readCsv(csv);
+    } catch (const std::exception& e) {
+        throw ConfigError("run", dir, std::string("cannot read timeseries.csv: ") + e.what());
+    }
+    r.indexColumns();
+    if (r.m_colT < 0 || r.m_colXRef < 0 || r.m_colXTable < 0)
+        throw ConfigError("run", dir, "timeseries.csv lacks one of the columns t, x_ref, x_table");
+    if (r.m_series.rows() == 0) throw ConfigError("run", dir, "timeseries.csv has no samples");
+
+    // metrics.json and config.ini are optional (a standard/ subdirectory of
+    // --compare-standard has only the series; its geometry is its parent's).
+    fs::path normal = fs::path(dir).lexically_normal();
+    if (normal.filename().empty()) normal = normal.parent_path();  // trailing '/'
+    const bool standardDir = normal.filename() == "standard";
+    try {
+        if (fs::exists(dir + "/metrics.json")) r.m_metrics = readJsonFile(dir + "/metrics.json");
+        fs::path ini = normal / "config.ini";
+        if (!fs::exists(ini) && standardDir) ini = normal.parent_path() / "config.ini";
+        if (fs::exists(ini)) r.m_config = readIniFile(ini.string());
+    } catch (const std::exception& e) {
+        throw ConfigError("run", dir, e.what());
+    }
+    if (r.m_metrics.count("controller"))
+        r.m_controller = r.m_metrics.at("controller");
+    else if (standardDir)
+        r.m_controller = "standard";
+    else if (r.m_config.count("controller"))
+        r.m_controller = r.m_config.at("controller");
+    else
+        r.m_controller = "unknown";
+    if (r.m_metrics.count("command"))
+        r.m_command = r.m_metrics.at("command");
+    else
+        r.m_command = r.hasBridge() ? "vbi" : "chirp";
+    if (r.hasBridge()) {
+        try {
+            r.m_bridge.spans = parseNumberList(r.m_config.count("bridge.spans") ? r.m_config.at("bridge.spans")
+                                                                                 : "66,66,66");
+            r.m_bridge.gap = r.m_config.count("bridge.gap") ? std::stod(r.m_config.at("bridge.gap")) : 0.1;
+        } catch (const std::exception& e) {
+            throw ConfigError("run", dir, std::string("bad [bridge] geometry in config.ini: ") + e.what());
+        }
+        if (r.m_bridge.spans.size() != r.m_colMidspans.size())
+            throw ConfigError("run", dir,
+                              "config.ini has " + std::to_string(r.m_bridge.spans.size()) +
+                                  " span(s) but timeseries.csv has " + std::to_string(r.m_colMidspans.size()) +
+                                  " midspan column(s)");
+    }
+    return r;
+}
+
+void RunRecording::indexColumns() {
+    const TimeSeries& s = m_series;
+    m_colT = s.column("t");
+    m_colXRef = s.column("x_ref");
+    m_colXTable = s.column("x_table");
+    m_massNames.clear();
+    m_colMasses.clear();
+    for (const auto& c : s.columns()) {
+        if (c.size() < 3 || c.compare(0, 2, "x_") != 0) continue;
+        const std::string name = c.substr(2);
+        const bool sensor = name.size() > 5 && name.compare(name.size() - 5, 5, "_meas") == 0;
+        if (name == "table" || name == "ref" || sensor || s.column("a_" + name) < 0) continue;
+        m_massNames.push_back(name);
+        m_colMasses.push_back(s.column(c));
+    }
+    m_colXVehicle = s.column("x_vehicle");
+    m_colYRef = s.column("y_ref");
+    m_colFI = s.column("F_I");
+    m_colMidspans.clear();
+    for (int k = 1; s.column("midspan_" + std::to_string(k)) >= 0; ++k)
+        m_colMidspans.push_back(s.column("midspan_" + std::to_string(k)));
+    if (m_colYRef < 0 || m_colMidspans.empty()) m_colXVehicle = -1;  // not a usable bridge record
+}
+
+double RunRecording::startTime() const { return m_series.at(0, m_colT); }
+double RunRecording::endTime() const { return m_series.at(m_series.rows() - 1, m_colT); }
+
+std::vector<double> RunRecording::column(const std::string& name) const {
+    return m_series.column(name) >= 0 ? m_series.get(name) : std::vector<double>{};
+}
+
+void RunRecording::locate(double t, size_t& k, double& w) const {
+    const size_t n = m_series.rows();
+    if (n < 2 || t <= startTime()) {
+        k = 0;
+        w = 0;
+        return;
+    }
+    if (t >= endTime()) {
+        k = n - 2;
+        w = 1;
+        return;
+    }
+    // Samples are nearly uniform: guess, then correct by bisection.
+    size_t lo = 0, hi = n - 1;  // invariant t_lo <= t < t_hi
+    while (hi - lo > 1) {
+        const size_t mid = (lo + hi) / 2;
+        if (m_series.at(mid, m_colT) <= t)
+            lo = mid;
+        else
+            hi = mid;
+    }
+    k = lo;
+    const double t0 = m_series.at(lo, m_colT), t1 = m_series.at(hi, m_colT);
+    w = t1 > t0 ? (t - t0) / (t1 - t0) : 0.0;
+}
+
+double RunRecording::interpolate(int column, size_t k, double w) const {
+    const double a = m_series.at(k, column);
+    if (w == 0 || k + 1 >= m_series.rows()) return a;
+    return a + w * (m_series.at(k + 1, column) - a);
+}
+
+double RunRecording::valueAt(int column, double t) const {
+    size_t k;
+    double w;
+    locate(t, k, w);
+    return interpolate(column, k, w);
+}
+
+SceneState RunRecording::stateAt(double t, double traceWindow) const {
+    size_t k;
+    double w;
+    locate(t, k, w);
+    SceneState s;
+    s.t = t;
+    s.xRef = interpolate(m_colXRef, k, w);
+    s.xTable = interpolate(m_colXTable, k, w);
+    for (int c : m_colMasses) s.xMasses.push_back(interpolate(c, k, w));
+
+    // Trace: at most ~400 points over [t - window, t].
+    const double t0 = std::max(startTime(), t - traceWindow);
+    const int points = 400;
+    if (t > t0)
+        for (int i = 0; i <= points; ++i) {
+            const double ti = t0 + (t - t0) * i / points;
+            s.trace.push_back({ti, valueAt(m_colXRef, ti), valueAt(m_colXTable, ti)});
+        }
+    if (hasBridge()) {
+        s.xVehicle = interpolate(m_colXVehicle, k, w);
+        s.yRef = interpolate(m_colYRef, k, w);
+        s.contactForce = m_colFI >= 0 ? interpolate(m_colFI, k, w) : 0.0;
+        for (int c : m_colMidspans) s.midspans.push_back(interpolate(c, k, w));
+        // Wheel path: every sample up to t, thinned to at most ~1000 points.
+        const size_t stride = std::max<size_t>(1, m_series.rows() / 1000);
+        for (size_t r = 0; r <= k; r += stride)
+            s.wheelPath.push_back({m_series.at(r, m_colXVehicle), m_series.at(r, m_colYRef)});
+        s.wheelPath.push_back({s.xVehicle, s.yRef});
+    }
+    return s;
+}
+
+namespace {
+
+double maxAbsOver(const TimeSeries& s, const std::vector<int>& columns) {
+    double m = 0;
+    for (size_t r = 0; r < s.rows(); ++r)
+        for (int c : columns) m = std::max(m, std::abs(s.at(r, c)));
+    return m;
+}
+
+}  // namespace
+
+double RunRecording::maxTableDisplacement() const { return maxAbsOver(m_series, {m_colXRef, m_colXTable}); }
+
+double RunRecording::maxMassDisplacement() const { return maxAbsOver(m_series, m_colMasses); }
+
+double RunRecording::maxMidspanDeflection() const { return maxAbsOver(m_series, m_colMidspans); }
+
+}  // namespace vrths

@@ -1,0 +1,88 @@
+#pragma once
+// RunRecording: a recorded run read back from its directory (timeseries.csv,
+// metrics.json, config.ini) for animation and figures. The time series is
+// interpolated linearly between samples; a run needs only timeseries.csv
+// (metrics.json and config.ini give the controller name and the bridge
+// geometry when present; a `standard/` subdirectory falls back on its
+// parent's config.ini).
+
+#include "Scene.h"
+#include "models/TimeSeries.h"
+
+#include <map>
+#include <string>
+#include <vector>
+
+namespace vrths {
+
+/// INI file as "section.key" -> value ("key" before any section); '#' and
+/// ';' start comments. Throws std::runtime_error when it cannot be opened.
+std::map<std::string, std::string> readIniFile(const std::string& path);
+
+/// JSON object flattened to "outer.inner" -> value: strings unquoted,
+/// numbers and booleans as written, arrays as comma-separated elements.
+/// Throws std::runtime_error on a file it cannot open or parse.
+std::map<std::string, std::string> readJsonFile(const std::string& path);
+
+/// Comma-separated numbers ("66,66,66") -> values; throws std::runtime_error.
+std::vector<double> parseNumberList(const std::string& text);
+
+class RunRecording {
+public:
+    /// Loads DIR; throws ConfigError("run", dir, reason) when DIR has no
+    /// readable timeseries.csv with t, x_ref and x_table.
+    static RunRecording load(const std::string& dir);
+    /// A recording from an in-memory series (tests, figures).
+    RunRecording(TimeSeries series, std::string command, std::string controller, BridgeLayout bridge = {});
+
+    const std::string& directory() const { return m_dir; }
+    const std::string& command() const { return m_command; }        ///< chirp | vbi
+    const std::string& controller() const { return m_controller; }  ///< e.g. drc, standard
+    const TimeSeries& series() const { return m_series; }
+    /// Sprung masses from the header (x_<name> with a_<name>, not the table), wheel set upward.
+    const std::vector<std::string>& massNames() const { return m_massNames; }
+    bool hasBridge() const { return m_colXVehicle >= 0; }
+    const BridgeLayout& bridge() const { return m_bridge; }
+    const std::map<std::string, std::string>& metrics() const { return m_metrics; }
+    const std::map<std::string, std::string>& config() const { return m_config; }
+
+    double startTime() const;  ///< first t [s]
+    double endTime() const;    ///< last t [s]
+    /// Column `name`, or an empty vector when the run has none.
+    std::vector<double> column(const std::string& name) const;
+    /// Column value linearly interpolated at t (clamped to the record).
+    double valueAt(int column, double t) const;
+
+    /// The scene at time t: values interpolated, the trace over the last
+    /// `traceWindow` seconds and the wheel path up to t.
+    SceneState stateAt(double t, double traceWindow = 2.0) const;
+
+    /// max |x_ref|, |x_table| over the run [m].
+    double maxTableDisplacement() const;
+    /// max |x_mass| over the sprung masses and the run [m] (0 for a bare table).
+    double maxMassDisplacement() const;
+    /// max midspan deflection over spans and time [m] (0 without a bridge).
+    double maxMidspanDeflection() const;
+
+private:
+    RunRecording() = default;
+    void indexColumns();
+    /// Row index k and weight w with t between t_k and t_k+1.
+    void locate(double t, size_t& k, double& w) const;
+    double interpolate(int column, size_t k, double w) const;
+
+    std::string m_dir;
+    std::string m_command;
+    std::string m_controller;
+    TimeSeries m_series;
+    std::vector<std::string> m_massNames;
+    BridgeLayout m_bridge;
+    std::map<std::string, std::string> m_metrics;
+    std::map<std::string, std::string> m_config;
+    int m_colT = -1, m_colXRef = -1, m_colXTable = -1;
+    std::vector<int> m_colMasses;
+    int m_colXVehicle = -1, m_colYRef = -1, m_colFI = -1;
+    std::vector<int> m_colMidspans;
+};
+
+}  // namespace vrths
