@@ -1,11 +1,5 @@
 #include "RenderCommands.h"
 
-#include "Runs.h"
-#include "controllers/LinearModel.h"
-#include "models/Parameters.h"
-#include "render/Figures.h"
-#include "render/RunRecording.h"
-
 #include <spawn.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -22,6 +16,12 @@
 #include <memory>
 #include <regex>
 #include <sstream>
+
+#include "Runs.h"
+#include "controllers/LinearModel.h"
+#include "models/Parameters.h"
+#include "render/Figures.h"
+#include "render/RunRecording.h"
 
 extern char** environ;
 
@@ -107,7 +107,8 @@ void removeOldFrames(const std::string& dir) {
     static const std::regex frame("frame_[0-9]{5}\\.png");
     std::error_code ec;
     for (const auto& e : fs::directory_iterator(dir, ec))
-        if (e.is_regular_file() && std::regex_match(e.path().filename().string(), frame)) fs::remove(e.path(), ec);
+        if (e.is_regular_file() && std::regex_match(e.path().filename().string(), frame))
+            fs::remove(e.path(), ec);
 }
 
 void makeDirectory(const std::string& option, const std::string& dir) {
@@ -119,9 +120,14 @@ void makeDirectory(const std::string& option, const std::string& dir) {
 int assembleVideo(const std::string& framesDir, double fps, const std::string& video) {
     char rate[32];
     std::snprintf(rate, sizeof rate, "%.9g", fps);
-    const std::vector<std::string> argv{"ffmpeg", "-y", "-loglevel", "error", "-framerate", rate, "-i",
-                                        framesDir + "/frame_%05d.png", "-c:v", "libx264", "-pix_fmt", "yuv420p",
-                                        "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2", video};
+    const std::vector<std::string> argv{"ffmpeg",     "-y",
+                                        "-loglevel",  "error",
+                                        "-framerate", rate,
+                                        "-i",         framesDir + "/frame_%05d.png",
+                                        "-c:v",       "libx264",
+                                        "-pix_fmt",   "yuv420p",
+                                        "-vf",        "pad=ceil(iw/2)*2:ceil(ih/2)*2",
+                                        video};
     const int status = runProcess(argv);
     if (status != 0) {
         std::fprintf(stderr, "vrths: ffmpeg failed (status %d) assembling %s\n", status, video.c_str());
@@ -166,7 +172,8 @@ RenderOptions renderOptionsFromCommandLine(const CommandLine& cl) {
     if (!cl.fps.empty()) {
         double fps = 0;
         if (!parseNumber(cl.fps, fps) || !(fps > 0) || fps > 10000)
-            throw ConfigError("fps", cl.fps, "must be a number of frames per simulated second, 0 < fps <= 10000");
+            throw ConfigError("fps", cl.fps,
+                              "must be a number of frames per simulated second, 0 < fps <= 10000");
         o.frames.fps = fps;
     }
     if (!cl.size.empty()) parseSize(cl.size, o.frames.width, o.frames.height);
@@ -178,9 +185,10 @@ RenderOptions renderOptionsFromCommandLine(const CommandLine& cl) {
     }
     if (!cl.video.empty()) {
         if (!onPath("ffmpeg"))  // an environment problem, not bad input: exit 1
-            throw std::runtime_error("--video " + cl.video +
-                                     " needs ffmpeg on PATH, and it is not installed (apt-get install ffmpeg); "
-                                     "nothing was written (the frames alone need no --video)");
+            throw std::runtime_error(
+                "--video " + cl.video +
+                " needs ffmpeg on PATH, and it is not installed (apt-get install ffmpeg); "
+                "nothing was written (the frames alone need no --video)");
         o.video = cl.video;
     }
     return o;
@@ -194,10 +202,12 @@ int renderRunDirectory(const RenderOptions& options, const std::string& runDir) 
         removeOldFrames(out);
         FrameProgress progress("render " + run.controller());
         const auto start = std::chrono::steady_clock::now();
-        const int n = writeFrames(run, options.frames, out, [&](int done, int total) { progress.update(done, total); });
+        const int n =
+            writeFrames(run, options.frames, out, [&](int done, int total) { progress.update(done, total); });
         const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        std::printf("render: %d frames of %dx%d at %g fps (%.1f frames/s wall) -> %s\n", n, options.frames.width,
-                    options.frames.height, options.frames.fps, wall > 0 ? n / wall : 0.0, out.c_str());
+        std::printf("render: %d frames of %dx%d at %g fps (%.1f frames/s wall) -> %s\n", n,
+                    options.frames.width, options.frames.height, options.frames.fps,
+                    wall > 0 ? n / wall : 0.0, out.c_str());
         if (!options.video.empty()) return assembleVideo(out, options.frames.fps, options.video);
         return kExitOk;
     } catch (const ConfigError& e) {
@@ -211,7 +221,8 @@ int renderRunDirectory(const RenderOptions& options, const std::string& runDir) 
 
 int renderCommand(const CommandLine& cl) {
     RenderOptions o = renderOptionsFromCommandLine(cl);
-    if (cl.run.empty()) throw ConfigError("run", "", "vrths render needs --run DIR (a run's output directory)");
+    if (cl.run.empty())
+        throw ConfigError("run", "", "vrths render needs --run DIR (a run's output directory)");
     RunRecording::load(cl.run);  // bad run directory: exit 2 before anything is written
     o.out = cl.out;
     return renderRunDirectory(o, cl.run);
@@ -253,14 +264,15 @@ std::vector<std::string> forwardedOptions(const std::vector<std::string>& args) 
             ++i;  // and its value
             continue;
         }
-        if (a.rfind("--out=", 0) == 0 || a.rfind("--controller=", 0) == 0 || a == "--compare-standard") continue;
+        if (a.rfind("--out=", 0) == 0 || a.rfind("--controller=", 0) == 0 || a == "--compare-standard")
+            continue;
         out.push_back(a);
     }
     return out;
 }
 
-std::vector<RunRecording> loadRuns(const std::string& dir, const std::vector<StudyRun>& runs, const std::string& command,
-                                   std::vector<std::string>& problems) {
+std::vector<RunRecording> loadRuns(const std::string& dir, const std::vector<StudyRun>& runs,
+                                   const std::string& command, std::vector<std::string>& problems) {
     std::vector<RunRecording> out;
     for (const auto& r : runs) {
         if (r.command != command || r.controller == "standard") continue;
@@ -299,8 +311,8 @@ int studyCommand(const CommandLine& cl, const std::vector<std::string>& args) {
         argv.insert(argv.end(), forwarded.begin(), forwarded.end());
         argv.push_back("--out");
         argv.push_back(dir + "/" + r.name);
-        std::printf("study [%zu/%zu] %s %s -> %s/%s\n", i + 1, runs.size(), r.command.c_str(), r.controller.c_str(),
-                    dir.c_str(), r.name.c_str());
+        std::printf("study [%zu/%zu] %s %s -> %s/%s\n", i + 1, runs.size(), r.command.c_str(),
+                    r.controller.c_str(), dir.c_str(), r.name.c_str());
         std::fflush(stdout);
         r.status = runProcess(argv);
         if (r.status != 0) {
@@ -329,7 +341,8 @@ int studyCommand(const CommandLine& cl, const std::vector<std::string>& args) {
         write("fig6_chirp_tracking", [&] { return chirpTrackingFigure(chirp); });
         write("fig6_tracking_error", [&] { return chirpErrorFigure(chirp); });
         write("bode_table", [&] {
-            const LinearTableModel model(LinearModelParams::fromConfig(cl.config, PlantParams::fromConfig(cl.config)));
+            const LinearTableModel model(
+                LinearModelParams::fromConfig(cl.config, PlantParams::fromConfig(cl.config)));
             const ChirpParams chirpParams = ChirpParams::fromConfig(cl.config);
             BodeOptions o;
             o.fMin = chirpParams.f0;
@@ -338,7 +351,8 @@ int studyCommand(const CommandLine& cl, const std::vector<std::string>& args) {
         });
     }
     std::unique_ptr<RunRecording> standard;
-    for (const std::string candidate : {"vbi_standard", "vbi_outer/standard", "vbi_drc/standard", "vbi_dob/standard"}) {
+    for (const std::string candidate :
+         {"vbi_standard", "vbi_outer/standard", "vbi_drc/standard", "vbi_dob/standard"}) {
         if (standard) break;
         try {
             if (fs::exists(dir + "/" + candidate + "/timeseries.csv"))
@@ -366,7 +380,8 @@ int studyCommand(const CommandLine& cl, const std::vector<std::string>& args) {
         md << "| `" << r.name << "` | " << r.command << " | " << r.controller << " | "
            << (r.status < 0 ? std::string("not run") : std::to_string(r.status)) << " |\n";
     md << "\n## Chirp tracking (MODEL.md section 9)\n\n"
-          "| controller | J1 delay [ms] | J2 NRMS [%] | J3 peak [%] | FEI amplitude [-] | FEI phase [deg] | FEI "
+          "| controller | J1 delay [ms] | J2 NRMS [%] | J3 peak [%] | FEI amplitude [-] | FEI phase [deg] | "
+          "FEI "
           "delay [ms] |\n|---|---|---|---|---|---|---|\n";
     for (const auto& r : runs) {
         if (r.command != "chirp" || !fs::exists(dir + "/" + r.name + "/metrics.json")) continue;
@@ -381,7 +396,8 @@ int studyCommand(const CommandLine& cl, const std::vector<std::string>& args) {
         }
     }
     md << "\n## Vehicle-bridge RTHS (wheel set against the standard model)\n\n"
-          "| controller | wheel-set NRMS error [%] | wheel-set peak error [%] | max midspan deflection [mm] | max "
+          "| controller | wheel-set NRMS error [%] | wheel-set peak error [%] | max midspan deflection [mm] "
+          "| max "
           "car-body acceleration [m/s²] |\n|---|---|---|---|---|\n";
     for (const auto& r : runs) {
         if (r.command != "vbi" || !fs::exists(dir + "/" + r.name + "/metrics.json")) continue;
@@ -396,10 +412,15 @@ int studyCommand(const CommandLine& cl, const std::vector<std::string>& args) {
         }
     }
     const std::vector<std::pair<std::string, std::string>> captions{
-        {"fig6_chirp_tracking", "Fig. 6: tracking displacement of the table, chirp 0.1-5 Hz (reference and x_table per controller; zoom on the last 2 s)"},
+        {"fig6_chirp_tracking",
+         "Fig. 6: tracking displacement of the table, chirp 0.1-5 Hz (reference and x_table per controller; "
+         "zoom on the last 2 s)"},
         {"fig6_tracking_error", "Tracking error x_table - x_ref of the chirp runs"},
-        {"bode_table", "Achieved table transfer function x_table/x_ref (H1 estimate, Welch: Hann, 4096 samples, 50 % overlap) and the Eq. 5 model"},
-        {"fig7_wheelset", "Fig. 7: wheel-set displacement of the standard model and the RTHS runs (zoom on the largest peak)"},
+        {"bode_table",
+         "Achieved table transfer function x_table/x_ref (H1 estimate, Welch: Hann, 4096 samples, 50 % "
+         "overlap) and the Eq. 5 model"},
+        {"fig7_wheelset",
+         "Fig. 7: wheel-set displacement of the standard model and the RTHS runs (zoom on the largest peak)"},
         {"fig7_wheelset_error", "Wheel-set displacement error against the standard model"}};
     md << "\n## Figures\n\nPNG shown; an SVG of each sits beside it.\n";
     for (const auto& c : captions)
@@ -419,8 +440,8 @@ int studyCommand(const CommandLine& cl, const std::vector<std::string>& args) {
         }
     }
     for (const auto& p : problems) std::fprintf(stderr, "vrths: study: %s\n", p.c_str());
-    std::printf("study: %d of %zu runs ok, %zu figures; report -> %s\n", int(runs.size()) - failures, runs.size(),
-                figures.size(), report.c_str());
+    std::printf("study: %d of %zu runs ok, %zu figures; report -> %s\n", int(runs.size()) - failures,
+                runs.size(), figures.size(), report.c_str());
     return failures || !problems.empty() ? kExitError : kExitOk;
 }
 

@@ -8,11 +8,11 @@
 // Bad options throw ConfigError naming the option and the value (exit 2)
 // before anything is written.
 
-#include "Cli.h"
-#include "render/Animation.h"
-
 #include <string>
 #include <vector>
+
+#include "Cli.h"
+#include "render/Animation.h"
 
 namespace vrths {
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <future>
 #include <stdexcept>
 
 namespace vrths {
@@ -31,8 +32,9 @@ SceneStyle sceneStyleFor(const RunRecording& run, double exaggeration) {
     st.controller = run.controller();
     st.massNames = run.massNames();
     const double maxTable = run.maxTableDisplacement();
-    st.exaggeration = exaggeration > 0 ? exaggeration
-                                       : autoExaggeration(std::max(maxTable, 0.5 * run.maxMassDisplacement()));
+    st.exaggeration = exaggeration > 0
+                          ? exaggeration
+                          : autoExaggeration(std::max(maxTable, 0.5 * run.maxMassDisplacement()));
     st.traceRange = maxTable > 0 ? 1.1 * maxTable : 1e-3;
     st.bridgePanel = run.hasBridge();
     if (st.bridgePanel) {
@@ -55,10 +57,14 @@ FrameRenderer::FrameRenderer(SceneStyle style, int width, int height, int supers
     m_context = createOffscreenContext(width * m_supersample, height * m_supersample);
 }
 
-Image FrameRenderer::render(const SceneState& state) {
+Image FrameRenderer::renderSupersampled(const SceneState& state) {
     if (!m_context->makeCurrent()) throw std::runtime_error("cannot make the off-screen context current");
     m_drawer.draw(state, m_context->width(), m_context->height());
-    return downsample(m_context->readPixels(), m_supersample);
+    return m_context->readPixels();
+}
+
+Image FrameRenderer::render(const SceneState& state) {
+    return downsample(renderSupersampled(state), m_supersample);
 }
 
 std::string frameFileName(int index) {
@@ -76,10 +82,22 @@ int writeFrames(const RunRecording& run, const FrameOptions& options, const std:
     SceneStyle style = sceneStyleFor(run, options.exaggeration);
     FrameRenderer renderer(style, options.width, options.height, options.supersample);
     const int n = int(times.size());
+    std::future<void> pending;  // reduction and PNG of the previous frame
     for (int k = 0; k < n; ++k) {
-        const Image frame = renderer.render(run.stateAt(times[size_t(k)], style.traceWindow));
-        writePng(outDir + "/" + frameFileName(k), frame);
-        if (progress) progress(k + 1, n);
+        Image big = renderer.renderSupersampled(run.stateAt(times[size_t(k)], style.traceWindow));
+        if (pending.valid()) {
+            pending.get();  // rethrows a failed write
+            if (progress) progress(k, n);
+        }
+        const std::string path = outDir + "/" + frameFileName(k);
+        const int factor = renderer.supersample();
+        pending = std::async(std::launch::async, [path, factor, image = std::move(big)] {
+            writePng(path, downsample(image, factor));
+        });
+    }
+    if (pending.valid()) {
+        pending.get();
+        if (progress) progress(n, n);
     }
     return n;
 }

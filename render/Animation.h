@@ -6,15 +6,15 @@
 // the first at the first sample (t = 0), one per 1/fps of simulated time;
 // the series is interpolated linearly between samples.
 
-#include "Image.h"
-#include "OffscreenContext.h"
-#include "RunRecording.h"
-#include "SceneDrawer.h"
-
 #include <functional>
 #include <memory>
 #include <string>
 #include <vector>
+
+#include "Image.h"
+#include "OffscreenContext.h"
+#include "RunRecording.h"
+#include "SceneDrawer.h"
 
 namespace vrths {
 
@@ -46,6 +46,10 @@ public:
     const SceneDrawer& drawer() const { return m_drawer; }
     /// Draws one frame of `width` x `height` pixels.
     Image render(const SceneState& state);
+    /// The frame before the anti-aliasing reduction (supersample times larger);
+    /// downsample(renderSupersampled(s), supersample()) == render(s).
+    Image renderSupersampled(const SceneState& state);
+    int supersample() const { return m_supersample; }
     std::string renderer() const { return m_context->renderer(); }
 
 private:
@@ -56,6 +60,7 @@ private:
 
 /// Writes frame_00000.png ... of the run into outDir (created), calling
 /// progress(done, total) after each frame. Returns the number of frames.
+/// Frame k's reduction and PNG encoding overlap the drawing of frame k+1.
 int writeFrames(const RunRecording& run, const FrameOptions& options, const std::string& outDir,
                 const std::function<void(int, int)>& progress = {});
 

@@ -8,7 +8,7 @@ namespace {
 
 struct GlyphSource {
     char c;
-    const char* rows[7];             // '#' lit, '.' dark; the last row sits on the baseline
+    const char* rows[7];            // '#' lit, '.' dark; the last row sits on the baseline
     const char* descender[2] = {};  // rows below the baseline (g, j, p, q, y), or none
 };
 

@@ -6,5 +6,7 @@ pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
 find_package(PNG REQUIRED)
 file(GLOB VRTHS_RENDER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(vrths_render STATIC ${VRTHS_RENDER_SOURCES})
-target_link_libraries(vrths_render PUBLIC vrths_models PRIVATE PkgConfig::OSMESA PkgConfig::PLPLOT PNG::PNG)
+find_package(Threads REQUIRED)
+target_link_libraries(vrths_render PUBLIC vrths_models PRIVATE PkgConfig::OSMESA PkgConfig::PLPLOT PNG::PNG
+                      Threads::Threads)
 target_compile_options(vrths_render PRIVATE ${VRTHS_WARNINGS})

@@ -34,7 +34,8 @@ Axes zoomed(Axes a, double x0, double x1, const std::string& title) {
 }
 
 /// The other run's column at the instants t (linear interpolation).
-std::vector<double> resampled(const RunRecording& run, const std::string& column, const std::vector<double>& t) {
+std::vector<double> resampled(const RunRecording& run, const std::string& column,
+                              const std::vector<double>& t) {
     const int c = run.series().column(column);
     if (c < 0) throw std::runtime_error(run.directory() + ": no column " + column);
     std::vector<double> v;
@@ -75,18 +76,16 @@ Figure chirpFigure(const std::vector<RunRecording>& runs, double zoomSeconds, bo
             const auto ref = r.column("x_ref");
             for (size_t k = 0; k < y.size(); ++k) y[k] -= ref[k];
         }
-        full.curves.push_back(curve(runLabel(r, int(i)), r.column("t"), scaled(y, 1e3),
-                                    seriesColor(r.controller(), int(i))));
+        full.curves.push_back(
+            curve(runLabel(r, int(i)), r.column("t"), scaled(y, 1e3), seriesColor(r.controller(), int(i))));
         tEnd = std::max(tEnd, r.endTime());
     }
-    full.legendRoom = 0.45;
     Figure f;
     f.axes.push_back(full);
     char title[96];
     std::snprintf(title, sizeof title, "zoom on the last %g s", zoomSeconds);
     f.axes.push_back(zoomed(full, std::max(0.0, tEnd - zoomSeconds), tEnd, title));
     f.axes.back().legend = LegendPlace::None;
-    f.axes.back().legendRoom = 0;
     stackAxes(f);
     return f;
 }
@@ -112,14 +111,14 @@ Figure wheelsetFigure(const RunRecording& standard, const std::vector<RunRecordi
         curve("standard model", ts, scaled(xs, 1e3), seriesColor("standard"), LineStyle::Dashed, 1.8));
     for (size_t i = 0; i < runs.size(); ++i)
         full.curves.push_back(curve(runLabel(runs[i], int(i)), runs[i].column("t"),
-                                    scaled(runs[i].column("x_table"), 1e3), seriesColor(runs[i].controller(), int(i))));
+                                    scaled(runs[i].column("x_table"), 1e3),
+                                    seriesColor(runs[i].controller(), int(i))));
     // Zoom on the standard model's largest |x| (0.3 s either side).
     size_t peak = 0;
     for (size_t k = 0; k < xs.size(); ++k)
         if (std::abs(xs[k]) > std::abs(xs[peak])) peak = k;
     const double tp = ts.empty() ? 0.0 : ts[peak];
     Figure f;
-    full.legend = LegendPlace::BottomRight;
     f.axes.push_back(full);
     f.axes.push_back(zoomed(full, std::max(ts.empty() ? 0.0 : ts.front(), tp - 0.3), tp + 0.3,
                             "zoom on the largest peak of the standard model"));
@@ -138,7 +137,8 @@ Figure wheelsetErrorFigure(const RunRecording& standard, const std::vector<RunRe
         auto e = runs[i].column("x_table");
         const auto s = resampled(standard, "x_table", t);
         for (size_t k = 0; k < e.size(); ++k) e[k] -= s[k];
-        a.curves.push_back(curve(runLabel(runs[i], int(i)), t, scaled(e, 1e3), seriesColor(runs[i].controller(), int(i))));
+        a.curves.push_back(
+            curve(runLabel(runs[i], int(i)), t, scaled(e, 1e3), seriesColor(runs[i].controller(), int(i))));
     }
     Figure f;
     f.axes.push_back(a);
@@ -153,7 +153,7 @@ FrequencyResponse tableTransferEstimate(const RunRecording& run, const WelchOpti
 Figure bodeFigure(const std::vector<RunRecording>& runs, const Eigen::MatrixXd& A, const Eigen::VectorXd& B,
                   const Eigen::RowVectorXd& C, const BodeOptions& o) {
     Axes mag, phase;
-    mag.title = "Achieved table transfer function x#dtable#u/x#dref#u (H1 estimate, Welch) and the Eq. 5 model";
+    mag.title = "Table transfer function x#dtable#u/x#dref#u: H1 estimate and Eq. 5 model";
     mag.xLabel = "frequency f [Hz]";
     mag.yLabel = "magnitude [dB]";
     phase.title = "phase";
@@ -162,11 +162,11 @@ Figure bodeFigure(const std::vector<RunRecording>& runs, const Eigen::MatrixXd& 
     mag.logX = phase.logX = true;
     mag.xMin = phase.xMin = o.fMin;
     mag.xMax = phase.xMax = o.fMax;
-    mag.legend = LegendPlace::BottomLeft;
     phase.legend = LegendPlace::None;
 
     const FrequencyResponse model = stateSpaceFrequencyResponse(A, B, C, logFrequencies(o.fMin, o.fMax, 300));
-    auto addCurves = [&](const FrequencyResponse& r, const std::string& label, Rgb color, LineStyle style, double w) {
+    auto addCurves = [&](const FrequencyResponse& r, const std::string& label, Rgb color, LineStyle style,
+                         double w) {
         std::vector<double> f, db;
         std::vector<std::complex<double>> h;
         for (size_t k = 0; k < r.frequencyHz.size(); ++k) {

@@ -11,11 +11,11 @@
 //   one run's time series (`vrths plot`).
 // Displacements are drawn in mm, pressures in MPa, forces in kN.
 
+#include <vector>
+
 #include "FrequencyResponse.h"
 #include "Plot.h"
 #include "RunRecording.h"
-
-#include <vector>
 
 namespace vrths {
 
@@ -29,9 +29,9 @@ Figure wheelsetFigure(const RunRecording& standard, const std::vector<RunRecordi
 Figure wheelsetErrorFigure(const RunRecording& standard, const std::vector<RunRecording>& runs);
 
 struct BodeOptions {
-    double fMin = 0.1;       ///< band shown [Hz] (the chirp's f0)
-    double fMax = 5.0;       ///< [Hz] (the chirp's f1)
-    WelchOptions welch;      ///< H1 segments
+    double fMin = 0.1;   ///< band shown [Hz] (the chirp's f0)
+    double fMax = 5.0;   ///< [Hz] (the chirp's f1)
+    WelchOptions welch;  ///< H1 segments
     std::string modelLabel = "Eq. 5 model (bare table)";
 };
 /// |x_table/x_ref| [dB] and phase [deg] per chirp run and of the model

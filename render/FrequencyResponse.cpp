@@ -1,9 +1,8 @@
 #include "FrequencyResponse.h"
 
-#include <unsupported/Eigen/FFT>
-
 #include <cmath>
 #include <stdexcept>
+#include <unsupported/Eigen/FFT>
 
 namespace vrths {
 
@@ -11,10 +10,11 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 }
 
-FrequencyResponse estimateTransferH1(const std::vector<double>& input, const std::vector<double>& output, double Ts,
-                                     const WelchOptions& options) {
+FrequencyResponse estimateTransferH1(const std::vector<double>& input, const std::vector<double>& output,
+                                     double Ts, const WelchOptions& options) {
     const size_t n = input.size();
-    if (output.size() != n) throw std::invalid_argument("estimateTransferH1: input and output differ in length");
+    if (output.size() != n)
+        throw std::invalid_argument("estimateTransferH1: input and output differ in length");
     if (n < 16) throw std::invalid_argument("estimateTransferH1: fewer than 16 samples");
     if (!(Ts > 0)) throw std::invalid_argument("estimateTransferH1: T_s must be > 0");
     if (options.segment < 16 || !(options.overlap >= 0 && options.overlap < 1))
@@ -72,7 +72,8 @@ std::complex<double> stateSpaceResponse(const Eigen::MatrixXd& A, const Eigen::V
 }
 
 FrequencyResponse stateSpaceFrequencyResponse(const Eigen::MatrixXd& A, const Eigen::VectorXd& B,
-                                              const Eigen::RowVectorXd& C, const std::vector<double>& frequencyHz) {
+                                              const Eigen::RowVectorXd& C,
+                                              const std::vector<double>& frequencyHz) {
     FrequencyResponse r;
     r.frequencyHz = frequencyHz;
     for (double f : frequencyHz) r.value.push_back(stateSpaceResponse(A, B, C, 2 * kPi * f));
@@ -81,7 +82,8 @@ FrequencyResponse stateSpaceFrequencyResponse(const Eigen::MatrixXd& A, const Ei
 
 std::vector<double> logFrequencies(double f0, double f1, int n) {
     std::vector<double> f;
-    if (n < 2 || !(f0 > 0) || !(f1 > f0)) throw std::invalid_argument("logFrequencies: need n >= 2, 0 < f0 < f1");
+    if (n < 2 || !(f0 > 0) || !(f1 > f0))
+        throw std::invalid_argument("logFrequencies: need n >= 2, 0 < f0 < f1");
     const double a = std::log10(f0), b = std::log10(f1);
     for (int i = 0; i < n; ++i) f.push_back(std::pow(10.0, a + (b - a) * i / (n - 1)));
     return f;

@@ -16,7 +16,6 @@
 // with A, B, C of controllers/LinearModel.h).
 
 #include <Eigen/Dense>
-
 #include <complex>
 #include <vector>
 
@@ -28,16 +27,16 @@ struct WelchOptions {
 };
 
 struct FrequencyResponse {
-    std::vector<double> frequencyHz;               ///< f_k [Hz]
-    std::vector<std::complex<double>> value;       ///< H(f_k) [-]
-    std::vector<double> coherence;                 ///< gamma^2(f_k) [-] (estimates only)
-    int segments = 0;                              ///< segments averaged (estimates only)
+    std::vector<double> frequencyHz;          ///< f_k [Hz]
+    std::vector<std::complex<double>> value;  ///< H(f_k) [-]
+    std::vector<double> coherence;            ///< gamma^2(f_k) [-] (estimates only)
+    int segments = 0;                         ///< segments averaged (estimates only)
 };
 
 /// H1 estimate of output/input sampled at T_s [s]; throws
 /// std::invalid_argument for unequal or too short (< 16 samples) records.
-FrequencyResponse estimateTransferH1(const std::vector<double>& input, const std::vector<double>& output, double Ts,
-                                     const WelchOptions& options = {});
+FrequencyResponse estimateTransferH1(const std::vector<double>& input, const std::vector<double>& output,
+                                     double Ts, const WelchOptions& options = {});
 
 /// C (j omega I - A)^-1 B at omega [rad/s].
 std::complex<double> stateSpaceResponse(const Eigen::MatrixXd& A, const Eigen::VectorXd& B,
@@ -45,7 +44,8 @@ std::complex<double> stateSpaceResponse(const Eigen::MatrixXd& A, const Eigen::V
 
 /// stateSpaceResponse at each frequency [Hz].
 FrequencyResponse stateSpaceFrequencyResponse(const Eigen::MatrixXd& A, const Eigen::VectorXd& B,
-                                              const Eigen::RowVectorXd& C, const std::vector<double>& frequencyHz);
+                                              const Eigen::RowVectorXd& C,
+                                              const std::vector<double>& frequencyHz);
 
 /// n frequencies spaced evenly in log10 from f0 to f1 [Hz].
 std::vector<double> logFrequencies(double f0, double f1, int n);

@@ -18,7 +18,8 @@ void writePng(const std::string& path, const Image& image) {
     png.height = png_uint_32(image.height);
     png.format = PNG_FORMAT_RGB;
     png.flags = PNG_IMAGE_FLAG_FAST;  // frames: speed over a few percent of size
-    if (!png_image_write_to_file(&png, path.c_str(), 0, image.rgb.data(), png_int_32(image.width * 3), nullptr)) {
+    if (!png_image_write_to_file(&png, path.c_str(), 0, image.rgb.data(), png_int_32(image.width * 3),
+                                 nullptr)) {
         const std::string msg = png.message;
         png_image_free(&png);
         throw std::runtime_error("cannot write " + path + ": " + msg);

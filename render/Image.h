@@ -16,7 +16,9 @@ struct Image {
 
     Image() = default;
     Image(int w, int h) : width(w), height(h), rgb(size_t(w) * size_t(h) * 3, 0) {}
-    const std::uint8_t* pixel(int x, int y) const { return &rgb[(size_t(y) * size_t(width) + size_t(x)) * 3]; }
+    const std::uint8_t* pixel(int x, int y) const {
+        return &rgb[(size_t(y) * size_t(width) + size_t(x)) * 3];
+    }
     std::uint8_t* pixel(int x, int y) { return &rgb[(size_t(y) * size_t(width) + size_t(x)) * 3]; }
     bool empty() const { return width <= 0 || height <= 0; }
 };

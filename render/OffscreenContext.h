@@ -6,10 +6,10 @@
 // dropped libOSMesa, so an EGL (surfaceless / pbuffer) backend can replace
 // it behind this interface without touching the drawer.
 
-#include "Image.h"
-
 #include <memory>
 #include <string>
+
+#include "Image.h"
 
 namespace vrths {
 

@@ -3,9 +3,9 @@
 // Debian libosmesa6-dev). Mesa rasterizes in software (llvmpipe or softpipe)
 // into a buffer owned by this object: RGBA, 8 bits per channel, 24-bit depth.
 
-#include "OffscreenContext.h"
-
 #include <vector>
+
+#include "OffscreenContext.h"
 
 struct osmesa_context;  // = OSMesaContext of <GL/osmesa.h>
 

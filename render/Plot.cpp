@@ -71,7 +71,7 @@ void axesRange(const Axes& a, double& x0, double& x1, double& y0, double& y1) {
     if (!(x1 > x0)) x1 = x0 + 1;
     const double pad = ry.valid() ? 0.06 * std::max(ry.hi - ry.lo, 1e-12) : 1.0;
     y0 = finite(a.yMin) ? a.yMin : ry.valid() ? ry.lo - pad : -1.0;
-    y1 = finite(a.yMax) ? a.yMax : ry.valid() ? ry.hi + pad + a.legendRoom * (ry.hi - ry.lo) : 1.0;
+    y1 = finite(a.yMax) ? a.yMax : ry.valid() ? ry.hi + pad : 1.0;
     if (!(y1 > y0)) {
         y0 -= 1;
         y1 += 1;
@@ -80,22 +80,32 @@ void axesRange(const Axes& a, double& x0, double& x1, double& y0, double& y1) {
 
 PLINT lineStyle(LineStyle s) {
     switch (s) {
-    case LineStyle::Dashed: return 3;
-    case LineStyle::Dotted: return 8;
-    default: return 1;
+        case LineStyle::Dashed:
+            return 3;
+        case LineStyle::Dotted:
+            return 8;
+        default:
+            return 1;
     }
 }
 
 PLINT legendPosition(LegendPlace p) {
     switch (p) {
-    case LegendPlace::TopLeft: return PL_POSITION_TOP | PL_POSITION_LEFT | PL_POSITION_INSIDE;
-    case LegendPlace::BottomRight: return PL_POSITION_BOTTOM | PL_POSITION_RIGHT | PL_POSITION_INSIDE;
-    case LegendPlace::BottomLeft: return PL_POSITION_BOTTOM | PL_POSITION_LEFT | PL_POSITION_INSIDE;
-    default: return PL_POSITION_TOP | PL_POSITION_RIGHT | PL_POSITION_INSIDE;
+        case LegendPlace::TopLeft:
+            return PL_POSITION_TOP | PL_POSITION_LEFT | PL_POSITION_INSIDE;
+        case LegendPlace::BottomRight:
+            return PL_POSITION_BOTTOM | PL_POSITION_RIGHT | PL_POSITION_INSIDE;
+        case LegendPlace::BottomLeft:
+            return PL_POSITION_BOTTOM | PL_POSITION_LEFT | PL_POSITION_INSIDE;
+        case LegendPlace::TopRight:
+            return PL_POSITION_TOP | PL_POSITION_RIGHT | PL_POSITION_INSIDE;
+        default:  // Outside: right of the axes, centred on its height
+            return PL_POSITION_RIGHT | PL_POSITION_OUTSIDE;
     }
 }
 
 // Colour map 0 slots: 0 background, 1 ink, 2 grid, 3.. curves.
+constexpr double kLegendSample = 0.06;  // line sample length [fraction of the viewport width]
 constexpr PLINT kInk = 1, kGridColor = 2, kFirstCurve = 3;
 
 void drawAxes(const Axes& a, double charScale) {
@@ -158,10 +168,12 @@ void drawAxes(const Axes& a, double charScale) {
     plwidth(1.0);
     if (a.legend != LegendPlace::None && !texts.empty()) {
         PLFLT w = 0, h = 0;
-        pllegend(&w, &h, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, legendPosition(a.legend), 0.015, 0.03, 0.06,
-                 0, kInk, 1, 0, 0, PLINT(texts.size()), opts.data(), 1.0, charScale, 2.0, 0.0, textColors.data(),
-                 texts.data(), nullptr, nullptr, nullptr, nullptr, colors.data(), styles.data(), widths.data(),
-                 nullptr, nullptr, nullptr, nullptr);
+        const bool outside = a.legend == LegendPlace::Outside;
+        pllegend(&w, &h, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, legendPosition(a.legend),
+                 outside ? 0.01 : 0.015, outside ? 0.0 : 0.03, kLegendSample, 0, kInk, 1, 0, 0,
+                 PLINT(texts.size()), opts.data(), 1.0, charScale, 2.0, 0.0, textColors.data(), texts.data(),
+                 nullptr, nullptr, nullptr, nullptr, colors.data(), styles.data(), widths.data(), nullptr,
+                 nullptr, nullptr, nullptr);
     }
 }
 
@@ -172,18 +184,41 @@ std::string extension(const std::string& path) {
 
 }  // namespace
 
+/// Visible characters of a PLplot string (escapes such as #d, #u dropped).
+static size_t visibleLength(const std::string& s) {
+    size_t n = 0;
+    for (size_t i = 0; i < s.size(); ++i) {
+        if (s[i] == '#' && i + 1 < s.size()) {
+            ++i;
+            continue;
+        }
+        ++n;
+    }
+    return n;
+}
+
 void stackAxes(Figure& f) {
     const size_t n = f.axes.size();
     if (n == 0) return;
     // Margins in pixels of the page: room for the title above and the x label below each axes.
-    const double H = std::max(100, f.height);
+    const double W = std::max(100, f.width), H = std::max(100, f.height);
     const double top = 1.0 - 40.0 / H, bottom = 56.0 / H, gap = 100.0 / H;
     const double h = (top - bottom - gap * double(n - 1)) / double(n);
-    const double left = std::min(0.2, 90.0 / std::max(100, f.width));
+    const double left = std::min(0.2, 90.0 / W);
+    // Outside legends: the widest label (~8.5 px a character at 13 px text)
+    // plus the line sample and padding; every axes narrows alike so the
+    // time axes line up.
+    double legendPx = 0;
+    for (const auto& a : f.axes) {
+        if (a.legend != LegendPlace::Outside) continue;
+        for (const auto& c : a.curves)
+            if (!c.label.empty()) legendPx = std::max(legendPx, 8.5 * double(visibleLength(c.label)) + 80.0);
+    }
+    const double right = legendPx > 0 ? std::max(left + 0.3, 1.0 - (legendPx + 24.0) / W) : 1.0 - 24.0 / W;
     for (size_t i = 0; i < n; ++i) {
         Axes& a = f.axes[i];
         a.left = left;
-        a.right = 1.0 - 24.0 / std::max(100, f.width);
+        a.right = right;
         a.top = top - double(i) * (h + gap);
         a.bottom = a.top - h;
     }
@@ -240,7 +275,7 @@ Rgb seriesColor(const std::string& name, int index) {
     if (name == "drc") return {30, 90, 200};
     if (name == "dob") return {20, 150, 70};
     static const Rgb palette[] = {{200, 40, 40}, {140, 60, 170}, {20, 160, 170}, {170, 120, 40},
-                                  {90, 90, 200},  {200, 80, 150}, {60, 120, 60},  {120, 120, 120}};
+                                  {90, 90, 200}, {200, 80, 150}, {60, 120, 60},  {120, 120, 120}};
     return palette[size_t(index) % 8];
 }
 

@@ -23,23 +23,24 @@ struct Curve {
     std::vector<double> y;
     Rgb color;
     LineStyle style = LineStyle::Solid;
-    double width = 1.4;     ///< line width [PLplot width units, ~px at 90 dpi]
+    double width = 1.4;  ///< line width [PLplot width units, ~px at 90 dpi]
 };
 
-enum class LegendPlace { TopRight, TopLeft, BottomRight, BottomLeft, None };
+/// Where the legend goes: Outside = to the right of the axes (stackAxes
+/// narrows every axes of the figure alike to make room), or inside a corner.
+enum class LegendPlace { Outside, TopRight, TopLeft, BottomRight, BottomLeft, None };
 
 struct Axes {
     std::string title;   ///< above the axes
     std::string xLabel;  ///< with its unit, e.g. "time t [s]"
     std::string yLabel;
     std::vector<Curve> curves;
-    bool logX = false;  ///< logarithmic frequency axis
+    bool logX = false;                                       ///< logarithmic frequency axis
     double xMin = std::numeric_limits<double>::quiet_NaN();  ///< NaN = from the data
     double xMax = std::numeric_limits<double>::quiet_NaN();
     double yMin = std::numeric_limits<double>::quiet_NaN();
     double yMax = std::numeric_limits<double>::quiet_NaN();
-    LegendPlace legend = LegendPlace::TopRight;
-    double legendRoom = 0;  ///< fraction of the data's y range added on top to keep the legend off the curves
+    LegendPlace legend = LegendPlace::Outside;
     /// Viewport in normalized page coordinates (set by stackAxes).
     double left = 0.1, right = 0.95, bottom = 0.1, top = 0.9;
 };
@@ -50,7 +51,8 @@ struct Figure {
     std::vector<Axes> axes;
 };
 
-/// Places the axes of f one above the other (first on top).
+/// Places the axes of f one above the other (first on top), leaving room
+/// on the right for the widest outside legend.
 void stackAxes(Figure& f);
 
 /// Writes f to path; the device follows the extension (.png or .svg).

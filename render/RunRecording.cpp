@@ -1,7 +1,5 @@
 #include "RunRecording.h"
 
-#include "models/Config.h"
-
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -9,6 +7,8 @@
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+
+#include "models/Config.h"
 
 namespace fs = std::filesystem;
 
@@ -71,15 +71,26 @@ private:
             if (c == '\\' && m_i < m_s.size()) {
                 const char e = m_s[m_i++];
                 switch (e) {
-                case 'n': c = '\n'; break;
-                case 't': c = '\t'; break;
-                case 'r': c = '\r'; break;
-                case 'b': c = '\b'; break;
-                case 'f': c = '\f'; break;
-                case 'u':  // keep \uXXXX as written: metrics are ASCII
-                    r += "\\u";
-                    continue;
-                default: c = e;
+                    case 'n':
+                        c = '\n';
+                        break;
+                    case 't':
+                        c = '\t';
+                        break;
+                    case 'r':
+                        c = '\r';
+                        break;
+                    case 'b':
+                        c = '\b';
+                        break;
+                    case 'f':
+                        c = '\f';
+                        break;
+                    case 'u':  // keep \uXXXX as written: metrics are ASCII
+                        r += "\\u";
+                        continue;
+                    default:
+                        c = e;
                 }
             }
             r += c;
@@ -205,8 +216,11 @@ std::vector<double> parseNumberList(const std::string& text) {
 
 // ------------------------------------------------------------ RunRecording
 
-RunRecording::RunRecording(TimeSeries series, std::string command, std::string controller, BridgeLayout bridge)
-    : m_command(std::move(command)), m_controller(std::move(controller)), m_series(std::move(series)),
+RunRecording::RunRecording(TimeSeries series, std::string command, std::string controller,
+                           BridgeLayout bridge)
+    : m_command(std::move(command)),
+      m_controller(std::move(controller)),
+      m_series(std::move(series)),
       m_bridge(std::move(bridge)) {
     indexColumns();
     if (m_colT < 0 || m_colXRef < 0 || m_colXTable < 0 || m_series.rows() == 0)
@@ -256,8 +270,8 @@ RunRecording RunRecording::load(const std::string& dir) {
         r.m_command = r.hasBridge() ? "vbi" : "chirp";
     if (r.hasBridge()) {
         try {
-            r.m_bridge.spans = parseNumberList(r.m_config.count("bridge.spans") ? r.m_config.at("bridge.spans")
-                                                                                 : "66,66,66");
+            r.m_bridge.spans = parseNumberList(
+                r.m_config.count("bridge.spans") ? r.m_config.at("bridge.spans") : "66,66,66");
             r.m_bridge.gap = r.m_config.count("bridge.gap") ? std::stod(r.m_config.at("bridge.gap")) : 0.1;
         } catch (const std::exception& e) {
             throw ConfigError("run", dir, std::string("bad [bridge] geometry in config.ini: ") + e.what());
@@ -265,8 +279,8 @@ RunRecording RunRecording::load(const std::string& dir) {
         if (r.m_bridge.spans.size() != r.m_colMidspans.size())
             throw ConfigError("run", dir,
                               "config.ini has " + std::to_string(r.m_bridge.spans.size()) +
-                                  " span(s) but timeseries.csv has " + std::to_string(r.m_colMidspans.size()) +
-                                  " midspan column(s)");
+                                  " span(s) but timeseries.csv has " +
+                                  std::to_string(r.m_colMidspans.size()) + " midspan column(s)");
     }
     return r;
 }

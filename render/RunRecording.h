@@ -6,12 +6,12 @@
 // geometry when present; a `standard/` subdirectory falls back on its
 // parent's config.ini).
 
-#include "Scene.h"
-#include "models/TimeSeries.h"
-
 #include <map>
 #include <string>
 #include <vector>
+
+#include "Scene.h"
+#include "models/TimeSeries.h"
 
 namespace vrths {
 

@@ -36,15 +36,15 @@ struct PathPoint {
 };
 
 struct SceneState {
-    double t = 0;                  ///< simulation time [s]
-    double xRef = 0;               ///< reference platen displacement x_ref [m]
-    double xTable = 0;             ///< platen and wheel-set displacement x_table [m]
-    std::vector<double> xMasses;   ///< sprung masses, wheel set upward [m]
+    double t = 0;                 ///< simulation time [s]
+    double xRef = 0;              ///< reference platen displacement x_ref [m]
+    double xTable = 0;            ///< platen and wheel-set displacement x_table [m]
+    std::vector<double> xMasses;  ///< sprung masses, wheel set upward [m]
     // Vehicle-bridge runs only:
-    double xVehicle = 0;           ///< wheel position from the first span's start [m]
-    double yRef = 0;               ///< track under the wheel sent to the table, upward positive [m]
-    double contactForce = 0;       ///< wheel-rail force F_I on the bridge [N]
-    std::vector<double> midspans;  ///< midspan deflection of each span, DOWNWARD positive [m]
+    double xVehicle = 0;               ///< wheel position from the first span's start [m]
+    double yRef = 0;                   ///< track under the wheel sent to the table, upward positive [m]
+    double contactForce = 0;           ///< wheel-rail force F_I on the bridge [N]
+    std::vector<double> midspans;      ///< midspan deflection of each span, DOWNWARD positive [m]
     std::vector<TracePoint> trace;     ///< recent history, oldest first (may be empty)
     std::vector<PathPoint> wheelPath;  ///< the wheel's path from the start to t (may be empty)
 };

@@ -1,7 +1,5 @@
 #include "SceneDrawer.h"
 
-#include "BitmapFont.h"
-
 #include <GL/gl.h>
 
 #include <algorithm>
@@ -11,6 +9,8 @@
 #include <string>
 #include <utility>
 #include <vector>
+
+#include "BitmapFont.h"
 
 namespace vrths {
 
@@ -40,8 +40,8 @@ constexpr Color kReferenceFill{0.85f, 0.15f, 0.15f, 0.18f};
 constexpr Color kTableTrace{0.12f, 0.35f, 0.80f, 1};
 constexpr Color kGirder{0.30f, 0.42f, 0.58f, 1};
 constexpr Color kSky{0.93f, 0.95f, 0.98f, 1};
-constexpr Color kMassColors[] = {{0.86f, 0.55f, 0.20f, 1}, {0.18f, 0.55f, 0.60f, 1}, {0.55f, 0.40f, 0.70f, 1},
-                                 {0.45f, 0.62f, 0.25f, 1}};
+constexpr Color kMassColors[] = {
+    {0.86f, 0.55f, 0.20f, 1}, {0.18f, 0.55f, 0.60f, 1}, {0.55f, 0.40f, 0.70f, 1}, {0.45f, 0.62f, 0.25f, 1}};
 
 std::string format(const char* fmt, ...) {
     char buf[256];
@@ -106,7 +106,8 @@ void polyline(const std::vector<std::pair<double, double>>& pts, double width) {
 void fillCircle(double cx, double cy, double r) {
     glBegin(GL_TRIANGLE_FAN);
     glVertex2d(cx, cy);
-    for (int i = 0; i <= 64; ++i) glVertex2d(cx + r * std::cos(2 * kPi * i / 64), cy + r * std::sin(2 * kPi * i / 64));
+    for (int i = 0; i <= 64; ++i)
+        glVertex2d(cx + r * std::cos(2 * kPi * i / 64), cy + r * std::sin(2 * kPi * i / 64));
     glEnd();
 }
 
@@ -147,7 +148,8 @@ void spring(double x, double y0, double y1, double halfWidth, double width) {
     const double lead = 0.15 * (y1 - y0);
     std::vector<std::pair<double, double>> p{{x, y0}, {x, y0 + lead}};
     const int n = 12;
-    for (int i = 1; i < n; ++i) p.push_back({x + (i % 2 ? -halfWidth : halfWidth), y0 + lead + (y1 - y0 - 2 * lead) * i / n});
+    for (int i = 1; i < n; ++i)
+        p.push_back({x + (i % 2 ? -halfWidth : halfWidth), y0 + lead + (y1 - y0 - 2 * lead) * i / n});
     p.push_back({x, y1 - lead});
     p.push_back({x, y1});
     polyline(p, width);
@@ -339,10 +341,11 @@ void SceneDrawer::drawTable(const SceneState& s, const SceneLayout& L) const {
     color(kPlaten);
     fillRect(V.X(-1.3), V.Y(kPlatenRest + dT), V.X(1.3), V.Y(kPlatenRest + kPlatenThick + dT));
     color(kPanel);
-    if (!specimen) text(V.X(-1.2), centredTextY(V.Y(kPlatenRest + 0.5 * kPlatenThick + dT), fs), "platen", fs);
+    if (!specimen)
+        text(V.X(-1.2), centredTextY(V.Y(kPlatenRest + 0.5 * kPlatenThick + dT), fs), "platen", fs);
 
     double lowerTop = kPlatenRest + kPlatenThick + dT;  // attachment of the next suspension [display m]
-    double lowerHalf = 0.5;                               // half spacing of spring and damper [display m]
+    double lowerHalf = 0.5;                             // half spacing of spring and damper [display m]
     if (specimen) {
         const double base = kPlatenRest + kPlatenThick + dT;
         color(kSteelDark);
@@ -461,10 +464,10 @@ void SceneDrawer::drawBridge(const SceneState& s, const SceneLayout& L, double f
     const double pad = 20 * u;
     const double sx = (P.w - 2 * pad) / (x1 - x0);  // px per metre along the bridge
     auto X = [&](double x) { return P.x + pad + (x - x0) * sx; };
-    const double trackY = P.y + 0.58 * P.h;     // undeformed track [px]
+    const double trackY = P.y + 0.58 * P.h;  // undeformed track [px]
     const double groundY = P.y + 0.16 * P.h;
-    const double dy = factor * sx;              // px per metre of deflection
-    const double girder = 9 * u;                // girder depth drawn [px]
+    const double dy = factor * sx;  // px per metre of deflection
+    const double girder = 9 * u;    // girder depth drawn [px]
     const BridgeLayout& B = m_style.bridge;
 
     // Ground and the rigid track before and after the bridge.
@@ -484,8 +487,7 @@ void SceneDrawer::drawBridge(const SceneState& s, const SceneLayout& L, double f
         const double w = i < s.midspans.size() ? s.midspans[i] : 0.0;
         // Piers (abutments at the ends) under the supports.
         color(kSteel);
-        for (double xs : {a, a + len})
-            fillRect(X(xs) - 4 * u, groundY, X(xs) + 4 * u, trackY - girder);
+        for (double xs : {a, a + len}) fillRect(X(xs) - 4 * u, groundY, X(xs) + 4 * u, trackY - girder);
         // Girder: half sine scaled by the midspan deflection (downward positive).
         color(kGirder);
         glBegin(GL_QUAD_STRIP);
@@ -520,8 +522,8 @@ void SceneDrawer::drawBridge(const SceneState& s, const SceneLayout& L, double f
     color(kMassColors[1]);
     fillRect(wx - 26 * u, wy + 2 * r + 20 * u, wx + 26 * u, wy + 2 * r + 38 * u);
     color(kInk);
-    const std::string info =
-        format("x = %.1f m   y_ref = %+.3f mm   F_I = %.1f kN", s.xVehicle, s.yRef * 1e3, s.contactForce * 1e-3);
+    const std::string info = format("x = %.1f m   y_ref = %+.3f mm   F_I = %.1f kN", s.xVehicle, s.yRef * 1e3,
+                                    s.contactForce * 1e-3);
     double tx = wx - 0.5 * textWidth(info, fs);
     tx = std::clamp(tx, P.x + pad, P.x + P.w - pad - textWidth(info, fs));
     text(tx, wy + 2 * r + 46 * u, info, fs);

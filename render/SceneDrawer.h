@@ -28,12 +28,12 @@ struct PixelRect {
 
 /// Where the panels of a frame are.
 struct SceneLayout {
-    PixelRect header;  ///< title lines
-    PixelRect table;   ///< the table and its specimen
-    PixelRect trace;   ///< x_ref and x_table over the last seconds
-    PixelRect bridge;  ///< bridge panel (zero size without one)
-    double unit = 1;   ///< pixels per reference pixel of a 1280 x 720 frame
-    int fontScale = 2; ///< screen pixels per font pixel
+    PixelRect header;   ///< title lines
+    PixelRect table;    ///< the table and its specimen
+    PixelRect trace;    ///< x_ref and x_table over the last seconds
+    PixelRect bridge;   ///< bridge panel (zero size without one)
+    double unit = 1;    ///< pixels per reference pixel of a 1280 x 720 frame
+    int fontScale = 2;  ///< screen pixels per font pixel
 };
 
 SceneLayout computeSceneLayout(int width, int height, bool bridgePanel);

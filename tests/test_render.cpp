@@ -1,0 +1,390 @@
+// Rendering and figures, headless: frames of recorded runs (frame count,
+// size, content, where the moving parts are, a stored reference image),
+// bad options of `vrths render`, the figures of `vrths study` and `vrths
+// plot`, and the H1 estimate / model response behind the Bode plot.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <regex>
+#include <set>
+#include <sstream>
+
+#include "TestSupport.h"
+#include "render/Animation.h"
+#include "render/BitmapFont.h"
+#include "render/Figures.h"
+#include "render/FrequencyResponse.h"
+#include "render/Image.h"
+
+using namespace vrths;
+using namespace vrths::test;
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+int countFrames(const std::string& dir) {
+    static const std::regex frame("frame_[0-9]{5}\\.png");
+    int n = 0;
+    for (const auto& e : fs::directory_iterator(dir))
+        if (std::regex_match(e.path().filename().string(), frame)) ++n;
+    return n;
+}
+
+/// Pixels differing from the top-left (background) pixel, as a fraction.
+double nonBackgroundFraction(const Image& im) {
+    const std::uint8_t* bg = im.pixel(0, 0);
+    long n = 0;
+    for (int y = 0; y < im.height; ++y)
+        for (int x = 0; x < im.width; ++x) {
+            const std::uint8_t* p = im.pixel(x, y);
+            if (p[0] != bg[0] || p[1] != bg[1] || p[2] != bg[2]) ++n;
+        }
+    return double(n) / (double(im.width) * im.height);
+}
+
+size_t distinctColours(const Image& im) {
+    std::set<unsigned> colours;
+    for (size_t i = 0; i + 2 < im.rgb.size(); i += 3)
+        colours.insert(unsigned(im.rgb[i]) << 16 | unsigned(im.rgb[i + 1]) << 8 | im.rgb[i + 2]);
+    return colours.size();
+}
+
+/// Pixels whose colour differs between a and b inside [x0, x1) x [y0, y1) (image rows).
+long differingPixels(const Image& a, const Image& b, int x0, int y0, int x1, int y1) {
+    long n = 0;
+    for (int y = std::max(0, y0); y < std::min(a.height, y1); ++y)
+        for (int x = std::max(0, x0); x < std::min(a.width, x1); ++x)
+            if (std::memcmp(a.pixel(x, y), b.pixel(x, y), 3) != 0) ++n;
+    return n;
+}
+
+/// A two-mass vehicle on a three-span bridge, as the default vbi run.
+SceneStyle syntheticStyle() {
+    SceneStyle st;
+    st.command = "vbi";
+    st.controller = "drc";
+    st.massNames = {"bogie", "carbody"};
+    st.exaggeration = 200;
+    st.traceRange = 1e-3;
+    st.traceWindow = 2;
+    st.bridgePanel = true;
+    st.bridge.spans = {66, 66, 66};
+    st.bridge.gap = 0.1;
+    st.bridgeExaggeration = 20000;
+    st.pathStart = -12;
+    st.pathEnd = 300;
+    return st;
+}
+
+/// A fixed state: the wheel on span 2, everything displaced.
+SceneState syntheticState() {
+    SceneState s;
+    s.t = 1.234;
+    s.xRef = -0.4e-3;
+    s.xTable = -0.38e-3;
+    s.xMasses = {-0.3e-3, -0.1e-3};
+    s.xVehicle = 100;
+    s.yRef = -0.41e-3;
+    s.contactForce = 52700;
+    s.midspans = {0.05e-3, 0.42e-3, 0.0};
+    for (int i = 0; i <= 200; ++i) {
+        const double t = s.t - 2 + 0.01 * i;
+        s.trace.push_back({t, -0.4e-3 * std::sin(kPi * t), -0.38e-3 * std::sin(kPi * (t - 0.01))});
+    }
+    for (int i = 0; i <= 110; ++i)
+        s.wheelPath.push_back({-10.0 + i, -0.4e-3 * std::sin(kPi * (i - 10) / 66.0)});
+    return s;
+}
+
+std::string slurp(const std::string& path) {
+    std::ifstream in(path);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+}
+
+/// The text of an SVG: character references decoded, tags dropped.
+std::string svgText(const std::string& svg) {
+    std::string out;
+    bool inTag = false;
+    for (size_t i = 0; i < svg.size(); ++i) {
+        const char c = svg[i];
+        if (c == '<') {
+            inTag = true;
+            continue;
+        }
+        if (c == '>') {
+            inTag = false;
+            continue;
+        }
+        if (inTag) continue;
+        if (c == '&' && svg.compare(i, 3, "&#x") == 0) {
+            const size_t end = svg.find(';', i);
+            out += char(std::stoi(svg.substr(i + 3, end - i - 3), nullptr, 16));
+            i = end;
+            continue;
+        }
+        out += c;
+    }
+    return out;
+}
+
+}  // namespace
+
+TEST(Render, FramesOfARecordedChirpRunCountSizeAndContent) {
+    const std::string run = tempPath("render_chirp");
+    ASSERT_EQ(runVrths("chirp --chirp.duration 1 --engine reference --out " + run), 0);
+    std::string err;
+    ASSERT_EQ(runVrths("render --run " + run + " --fps 10 --size 320x180 --exaggeration 40", &err), 0) << err;
+    const std::string frames = run + "/frames";
+    // One frame per 1/fps of simulated time, the first at t = 0: 1 s * 10 + 1.
+    EXPECT_EQ(countFrames(frames), 11);
+    EXPECT_NE(err.find("frame 11 / 11"), std::string::npos) << err;  // the progress indicator
+    const Image first = readPng(frames + "/frame_00000.png");
+    const Image last = readPng(frames + "/frame_00010.png");
+    EXPECT_EQ(first.width, 320);
+    EXPECT_EQ(first.height, 180);
+    EXPECT_EQ(last.width, 320);
+    EXPECT_GT(nonBackgroundFraction(first), 0.10);  // drawn, not an empty clear
+    EXPECT_GT(distinctColours(first), 20u);
+    // The table has moved between t = 0 and t = 1 s: the table panel differs.
+    const SceneLayout L = computeSceneLayout(320, 180, false);
+    EXPECT_GT(differingPixels(first, last, int(L.table.x), L.table.imageTop(180), int(L.table.x + L.table.w),
+                              L.table.imageTop(180) + int(L.table.h)),
+              200);
+
+    // `vrths plot` of the same run.
+    ASSERT_EQ(runVrths("plot --run " + run), 0);
+    const Image plot = readPng(run + "/plots/timeseries.png");
+    EXPECT_EQ(plot.width, 1000);
+    EXPECT_GT(distinctColours(plot), 8u);
+    EXPECT_NE(svgText(slurp(run + "/plots/timeseries.svg")).find("load pressure"), std::string::npos);
+    fs::remove_all(run);
+}
+
+TEST(Render, TwoStatesDifferOnlyWhereThePartsMove) {
+    SceneStyle st = syntheticStyle();
+    st.bridgePanel = false;
+    FrameRenderer renderer(st, 480, 270);
+    SceneState rest;
+    rest.t = 0.5;
+    rest.xMasses = {0, 0};
+    SceneState moved = rest;
+    moved.xRef = 1.0e-3;
+    moved.xTable = 0.8e-3;
+    moved.xMasses = {0.6e-3, -0.5e-3};
+    const Image a = renderer.render(rest), b = renderer.render(moved);
+    const SceneLayout L = computeSceneLayout(480, 270, false);
+    const int top = L.table.imageTop(270), bottom = top + int(L.table.h);
+    const long inside = differingPixels(a, b, int(L.table.x), top, int(L.table.x + L.table.w), bottom);
+    const long all = differingPixels(a, b, 0, 0, 480, 270);
+    EXPECT_GT(inside, 500);  // platen, wheel set, bogie, car body, springs and the ghost moved
+    EXPECT_EQ(all, inside);  // nothing else changed (same time, empty traces)
+    // The fixed foundation at the bottom of the table panel did not move.
+    EXPECT_EQ(differingPixels(a, b, int(L.table.x), bottom - int(0.02 * L.table.h),
+                              int(L.table.x + L.table.w), bottom),
+              0);
+}
+
+// Reference image: tests/data/render_reference_640x360.png, drawn by this
+// renderer from syntheticState(). Regenerate after a deliberate change of
+// the drawing with
+//   VRTHS_UPDATE_REFERENCE=1 ./build/tests/vrths_tests --gtest_filter=Render.FixedState*
+// Tolerance (software rasterizers differ in the last bit between CPUs):
+// mean absolute difference per channel < 2/255, and fewer than 1 % of the
+// pixels differing by more than 32/255 in any channel.
+TEST(Render, FixedStateMatchesTheStoredReferenceImage) {
+    const std::string reference = std::string(VRTHS_TEST_DATA) + "/render_reference_640x360.png";
+    FrameRenderer renderer(syntheticStyle(), 640, 360);
+    const Image frame = renderer.render(syntheticState());
+    if (std::getenv("VRTHS_UPDATE_REFERENCE")) {
+        writePng(reference, frame);
+        GTEST_SKIP() << "wrote " << reference;
+    }
+    ASSERT_TRUE(fs::exists(reference)) << reference;
+    const Image ref = readPng(reference);
+    ASSERT_EQ(ref.width, frame.width);
+    ASSERT_EQ(ref.height, frame.height);
+    double sum = 0;
+    long bad = 0;
+    for (int y = 0; y < ref.height; ++y)
+        for (int x = 0; x < ref.width; ++x) {
+            int worst = 0;
+            for (int c = 0; c < 3; ++c) {
+                const int d = std::abs(int(ref.pixel(x, y)[c]) - int(frame.pixel(x, y)[c]));
+                sum += d;
+                worst = std::max(worst, d);
+            }
+            if (worst > 32) ++bad;
+        }
+    const double pixels = double(ref.width) * ref.height;
+    EXPECT_LT(sum / (3 * pixels), 2.0);
+    EXPECT_LT(double(bad) / pixels, 0.01);
+    EXPECT_GT(nonBackgroundFraction(frame), 0.2);
+}
+
+TEST(Render, VbiFramesShowTheWheelMovingAlongTheBridge) {
+    const std::string run = tempPath("render_vbi");
+    ASSERT_EQ(runVrths("vbi --controller drc --engine reference --out " + run), 0);
+    const RunRecording rec = RunRecording::load(run);
+    ASSERT_TRUE(rec.hasBridge());
+    EXPECT_EQ(rec.bridge().spans.size(), 3u);
+    EXPECT_EQ(rec.controller(), "drc");
+    const SceneStyle st = sceneStyleFor(rec, 0);
+    FrameRenderer renderer(st, 480, 270);
+    const Image a = renderer.render(rec.stateAt(0.3)), b = renderer.render(rec.stateAt(1.2));
+    const SceneLayout L = computeSceneLayout(480, 270, true);
+    const int top = L.bridge.imageTop(270);
+    EXPECT_GT(
+        differingPixels(a, b, int(L.bridge.x), top, int(L.bridge.x + L.bridge.w), top + int(L.bridge.h)),
+        300);
+    fs::remove_all(run);
+}
+
+TEST(Render, BadOptionsExitTwoAndWriteNothing) {
+    const std::string run = tempPath("render_bad");
+    ASSERT_EQ(runVrths("chirp --chirp.duration 0.2 --engine reference --out " + run), 0);
+    const std::vector<std::pair<std::string, std::string>> bad{
+        {"render --run " + run + "_missing", "run"},
+        {"render", "run"},
+        {"render --run " + run + " --size 12x", "'12x' for size"},
+        {"render --run " + run + " --size 0x720", "size"},
+        {"render --run " + run + " --fps 0", "'0' for fps"},
+        {"render --run " + run + " --fps -5", "fps"},
+        {"render --run " + run + " --fps abc", "fps"},
+        {"render --run " + run + " --exaggeration 0", "exaggeration"},
+        {"plot --run " + run + "_missing", "run"},
+    };
+    for (const auto& [args, named] : bad) {
+        std::string err;
+        EXPECT_EQ(runVrths(args, &err), 2) << args;
+        EXPECT_NE(err.find(named), std::string::npos) << args << ": " << err;
+        EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << args << ": " << err;
+        EXPECT_FALSE(fs::exists(run + "/frames")) << args;
+    }
+    // --video without ffmpeg on PATH: a clear message, non-zero, nothing written.
+    std::string err;
+    const std::string saved = std::getenv("PATH") ? std::getenv("PATH") : "";
+    ::setenv("PATH", "/nonexistent", 1);
+    const int status = runVrths("render --run " + run + " --video out.mp4", &err);
+    ::setenv("PATH", saved.c_str(), 1);
+    EXPECT_NE(status, 0);
+    EXPECT_NE(err.find("ffmpeg"), std::string::npos) << err;
+    EXPECT_FALSE(fs::exists(run + "/frames"));
+    fs::remove_all(run);
+}
+
+TEST(Render, FrameTimesAndLinearInterpolation) {
+    const auto t = frameTimes(0, 1, 10);
+    ASSERT_EQ(t.size(), 11u);
+    EXPECT_DOUBLE_EQ(t.front(), 0.0);
+    EXPECT_NEAR(t.back(), 1.0, 1e-12);
+    EXPECT_EQ(frameTimes(0, 0.999, 10).size(), 10u);
+    EXPECT_EQ(frameTimes(0, 20, 30).size(), 601u);
+
+    TimeSeries ts({"t", "x_ref", "x_table", "x_bogie", "a_bogie"});
+    for (int k = 0; k <= 10; ++k) ts.append({0.1 * k, 1e-3 * k, -2e-3 * k, 3e-3 * k, 0});
+    const RunRecording rec(ts, "chirp", "none");
+    ASSERT_EQ(rec.massNames(), std::vector<std::string>{"bogie"});
+    const SceneState s = rec.stateAt(0.25);
+    EXPECT_NEAR(s.xRef, 2.5e-3, 1e-15);
+    EXPECT_NEAR(s.xTable, -5e-3, 1e-15);
+    EXPECT_NEAR(s.xMasses.at(0), 7.5e-3, 1e-15);
+    EXPECT_NEAR(rec.stateAt(5.0).xRef, 10e-3, 1e-15);  // clamped to the record
+    EXPECT_DOUBLE_EQ(autoExaggeration(5e-3), 50.0);
+}
+
+TEST(Render, BitmapFontHasTheFrameCharacters) {
+    for (char c : std::string("0123456789.=:-+ ()/_,%abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"))
+        EXPECT_TRUE(hasGlyph(c)) << c;
+    std::set<Glyph> digits;
+    for (char c = '0'; c <= '9'; ++c) digits.insert(glyph(c));
+    EXPECT_EQ(digits.size(), 10u);
+    EXPECT_EQ(textWidth("t = 1.0 s", 2), (9 * kCellWidth - 1) * 2);
+}
+
+TEST(Figures, StudyWritesTheFiguresWithTheExpectedCurvesAndTheReport) {
+    const std::string dir = tempPath("study");
+    std::string err, out;
+    ASSERT_EQ(runVrths("study --chirp.duration 4 --engine reference --size 800x480 --out " + dir, &err, &out),
+              0)
+        << err;
+    for (const char* name : {"fig6_chirp_tracking", "fig6_tracking_error", "bode_table", "fig7_wheelset",
+                             "fig7_wheelset_error"}) {
+        const std::string base = dir + "/" + name;
+        ASSERT_TRUE(fs::exists(base + ".png")) << base;
+        const Image im = readPng(base + ".png");
+        EXPECT_EQ(im.width, 800) << name;
+        EXPECT_EQ(im.height, 480) << name;
+        EXPECT_GT(distinctColours(im), 8u) << name;  // curves in several colours
+        EXPECT_GT(nonBackgroundFraction(im), 0.02) << name;
+        const std::string text = svgText(slurp(base + ".svg"));
+        for (const char* label : {"outer", "drc", "dob"})
+            EXPECT_NE(text.find(label), std::string::npos) << name << ": " << label;
+    }
+    EXPECT_NE(svgText(slurp(dir + "/fig6_chirp_tracking.svg")).find("reference"), std::string::npos);
+    EXPECT_NE(svgText(slurp(dir + "/fig7_wheelset.svg")).find("standard model"), std::string::npos);
+    EXPECT_NE(svgText(slurp(dir + "/bode_table.svg")).find("Eq. 5 model"), std::string::npos);
+    const std::string report = slurp(dir + "/report.md");
+    for (const char* s :
+         {"![fig6_chirp_tracking](fig6_chirp_tracking.png)", "![fig7_wheelset](fig7_wheelset.png)", "| drc |",
+          "J1 delay [ms]", "wheel-set NRMS error [%]"})
+        EXPECT_NE(report.find(s), std::string::npos) << s;
+    EXPECT_NE(out.find("report -> " + dir + "/report.md"), std::string::npos) << out;
+
+    // The figure data: Fig. 6 has the reference and one curve per controller in both panels.
+    std::vector<RunRecording> chirp;
+    for (const char* c : {"outer", "drc", "dob"}) chirp.push_back(RunRecording::load(dir + "/chirp_" + c));
+    const Figure f6 = chirpTrackingFigure(chirp, 2.0);
+    ASSERT_EQ(f6.axes.size(), 2u);
+    for (const auto& a : f6.axes) {
+        ASSERT_EQ(a.curves.size(), 4u);
+        EXPECT_EQ(a.curves[1].label, "outer");
+        EXPECT_EQ(a.curves[3].label, "dob");
+    }
+    EXPECT_DOUBLE_EQ(f6.axes[1].xMin, 2.0);  // the last 2 s of a 4 s chirp
+    fs::remove_all(dir);
+}
+
+// H1 of a known system: y[k] = g x[k-d] + noise with white x gives H = g e^{-j 2 pi f d T_s}
+// (Bendat & Piersol, section 9.2); Eq. 5's response against its transfer
+// function b3 / (s^3 - a33 s^2 - a32 s - a31) written out by hand.
+TEST(Figures, H1EstimateOfADelayAndTheEq5ModelResponse) {
+    const double Ts = 1e-3, g = 0.5;
+    const int d = 3, n = 40000;
+    std::mt19937 rng(7);
+    std::normal_distribution<double> noise(0.0, 1.0);
+    std::vector<double> x(n), y(n, 0.0);
+    for (int k = 0; k < n; ++k) x[k] = noise(rng);
+    for (int k = d; k < n; ++k) y[k] = g * x[k - d] + 0.01 * noise(rng);
+    const FrequencyResponse h = estimateTransferH1(x, y, Ts);
+    EXPECT_EQ(h.segments, 2 * n / 4096 - 1);
+    for (size_t k = 1; k < h.frequencyHz.size(); k += 97) {
+        if (h.frequencyHz[k] > 100) break;
+        const std::complex<double> expected = std::polar(g, -2 * kPi * h.frequencyHz[k] * d * Ts);
+        EXPECT_LT(std::abs(h.value[k] - expected), 0.02) << h.frequencyHz[k];
+        EXPECT_GT(h.coherence[k], 0.99);
+    }
+
+    Eigen::Matrix3d A;
+    A << 0, 1, 0, 0, 0, 1, -1.5213e6, -5.0257e4, -815.2483;
+    const Eigen::Vector3d B(0, 0, 1.5213e6);
+    const Eigen::RowVector3d C(1, 0, 0);
+    EXPECT_NEAR(std::abs(stateSpaceResponse(A, B, C, 0.0) - 1.0), 0.0, 1e-12);
+    for (double f : {0.1, 1.0, 5.0, 30.0}) {
+        const std::complex<double> s(0, 2 * kPi * f);
+        const std::complex<double> tf = 1.5213e6 / (s * s * s + 815.2483 * s * s + 5.0257e4 * s + 1.5213e6);
+        EXPECT_LT(std::abs(stateSpaceResponse(A, B, C, 2 * kPi * f) - tf), 1e-12 * std::abs(tf)) << f;
+    }
+    const auto phase =
+        unwrappedPhaseDeg(stateSpaceFrequencyResponse(A, B, C, logFrequencies(0.1, 500, 400)).value);
+    EXPECT_NEAR(phase.back(), -270, 20);  // third order: the phase reaches -270 deg without a jump
+}
