@@ -223,8 +223,7 @@ int renderCommand(const CommandLine& cl) {
     RenderOptions o = renderOptionsFromCommandLine(cl);
     if (cl.run.empty())
         throw ConfigError("run", "", "vrths render needs --run DIR (a run's output directory)");
-    RunRecording::load(cl.run);  // bad run directory: exit 2 before anything is written
-    o.out = cl.out;
+    o.out = cl.out;  // a bad run directory is reported (exit 2) before anything is written
     return renderRunDirectory(o, cl.run);
 }
 

@@ -106,7 +106,7 @@ PLINT legendPosition(LegendPlace p) {
 
 // Colour map 0 slots: 0 background, 1 ink, 2 grid, 3.. curves.
 constexpr double kLegendSample = 0.06;  // line sample length [fraction of the viewport width]
-constexpr PLINT kInk = 1, kGridColor = 2, kFirstCurve = 3;
+constexpr PLINT kInk = 1, kGridColor = 2, kFirstCurve = 3, kCurveSlots = 32;
 
 void drawAxes(const Axes& a, double charScale) {
     double x0, x1, y0, y1;
@@ -130,7 +130,7 @@ void drawAxes(const Axes& a, double charScale) {
     std::vector<PLINT> textColors;
     for (size_t i = 0; i < a.curves.size(); ++i) {
         const Curve& c = a.curves[i];
-        const PLINT slot = kFirstCurve + PLINT(i);
+        const PLINT slot = kFirstCurve + PLINT(i % kCurveSlots);
         plscol0(slot, c.color.r, c.color.g, c.color.b);
         std::vector<double> xs = c.x;
         if (a.logX)
@@ -249,7 +249,7 @@ void writeFigure(const Figure& f, const std::string& path) {
     plsfnam(path.c_str());
     plspage(0, 0, f.width, f.height, 0, 0);
     plscolbg(255, 255, 255);
-    plscmap0n(std::max<PLINT>(16, kFirstCurve + 32));
+    plscmap0n(kFirstCurve + kCurveSlots);
     plscol0(kInk, 20, 20, 20);
     plscol0(kGridColor, 215, 215, 215);
     plinit();
