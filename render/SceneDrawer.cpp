@@ -464,8 +464,8 @@ void SceneDrawer::drawBridge(const SceneState& s, const SceneLayout& L, double f
     const double pad = 20 * u;
     const double sx = (P.w - 2 * pad) / (x1 - x0);  // px per metre along the bridge
     auto X = [&](double x) { return P.x + pad + (x - x0) * sx; };
-    const double trackY = P.y + 0.58 * P.h;  // undeformed track [px]
-    const double groundY = P.y + 0.16 * P.h;
+    const double trackY = P.y + 0.52 * P.h;  // undeformed track [px]
+    const double groundY = P.y + 0.13 * P.h;
     const double dy = factor * sx;  // px per metre of deflection
     const double girder = 9 * u;    // girder depth drawn [px]
     const BridgeLayout& B = m_style.bridge;
@@ -526,7 +526,7 @@ void SceneDrawer::drawBridge(const SceneState& s, const SceneLayout& L, double f
                                     s.contactForce * 1e-3);
     double tx = wx - 0.5 * textWidth(info, fs);
     tx = std::clamp(tx, P.x + pad, P.x + P.w - pad - textWidth(info, fs));
-    text(tx, wy + 2 * r + 46 * u, info, fs);
+    text(tx, P.y + P.h - pad - 2.5 * ch, info, fs);  // second line, following the wheel
 
     std::string spans;
     for (size_t i = 0; i < B.spans.size(); ++i) spans += format(i ? " + %g" : "%g", B.spans[i]);
