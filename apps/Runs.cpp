@@ -1,5 +1,6 @@
 #include "Runs.h"
 
+#include "RenderCommands.h"
 #include "RunSupport.h"
 #include "bridge/ModalBridge.h"
 #include "bridge/VbiSubstructure.h"
@@ -8,6 +9,7 @@
 #include "models/Metrics.h"
 
 #include <cmath>
+#include <optional>
 #include <cstdio>
 #include <stdexcept>
 
@@ -79,6 +81,8 @@ int runChirpCommand(const CommandLine& cl) {
     const long lastSample =
         lastSampleOf(chirp.duration, setup.engine.rateHz, "chirp.duration", cfg.getString("chirp.duration"));
     warn(setup.controller->checkReference(chirp.f1));
+    std::optional<RenderOptions> render;
+    if (cl.render) render = renderOptionsFromCommandLine(cl);  // validated before any output
 
     // 2. Outputs: config.ini, then the rows stream to timeseries.csv.part.
     const std::string dir = outputDir(cl);
@@ -122,7 +126,7 @@ int runChirpCommand(const CommandLine& cl) {
     std::printf("chirp %s/%s: J1 %.2f ms, J2 %.2f %%, J3 %.2f %%, %ld samples, %.2f s wall -> %s\n",
                 setup.controllerName.c_str(), run.stats.engine.c_str(), e.J1, e.J2, e.J3, long(ts.rows()),
                 run.stats.wallSeconds, dir.c_str());
-    return kExitOk;
+    return render ? renderRunDirectory(*render, dir) : kExitOk;
 }
 
 int runVbiCommand(const CommandLine& cl) {
@@ -143,6 +147,8 @@ int runVbiCommand(const CommandLine& cl) {
         standardCfg.set("controller", kStandardController);
         standardSetup = std::make_unique<RunSetup>(standardCfg, true);
     }
+    std::optional<RenderOptions> render;
+    if (cl.render) render = renderOptionsFromCommandLine(cl);  // validated before any output
 
     const std::string dir = outputDir(cl);
     prepareOutputDir(dir);
@@ -208,7 +214,7 @@ int runVbiCommand(const CommandLine& cl) {
     std::printf("vbi %s/%s: %.0f km/h, %ld samples, max midspan %.3f mm, %.2f s wall -> %s\n",
                 setup.controllerName.c_str(), run.stats.engine.c_str(), vbi.vbi.speed * 3.6, long(ts.rows()),
                 ts.rows() ? 1e3 * maxAbs(ts.get("midspan_1")) : 0.0, run.stats.wallSeconds, dir.c_str());
-    return kExitOk;
+    return render ? renderRunDirectory(*render, dir) : kExitOk;
 }
 
 }  // namespace vrths

@@ -83,3 +83,17 @@ TEST(Cli, ConfigPrintsEveryKeyWithUnit) {
     ASSERT_EQ(runVrths("chirp --help", nullptr, &help), 0);
     EXPECT_NE(help.find("--table.supply_pressure"), std::string::npos);
 }
+
+TEST(Cli, RunCommandsRenderRightAfterTheRun) {
+    const std::string dir = tempPath("render_after");
+    ASSERT_EQ(runVrths("chirp --engine reference --chirp.duration 1 --render --fps 10 --size 160x90 --out " + dir), 0);
+    size_t frames = 0;
+    for (const auto& e : fs::directory_iterator(dir + "/frames")) frames += e.path().extension() == ".png";
+    EXPECT_EQ(frames, 11u);  // 1 s at 10 fps, first at t = 0
+    fs::remove_all(dir);
+    // A bad render option is bad input of the run command: nothing written.
+    std::string err;
+    EXPECT_EQ(runVrths("chirp --engine reference --render --size 12x --out " + dir, &err), 2);
+    EXPECT_FALSE(fs::exists(dir));
+    EXPECT_NE(err.find("12x"), std::string::npos) << err;
+}
