@@ -8,6 +8,7 @@
 #include "models/ReferenceModel.h"
 
 #include <chrono>
+#include <functional>
 #include <cmath>
 #include <memory>
 #include <stdexcept>
@@ -47,20 +48,16 @@ std::unique_ptr<SimTK::Integrator> makeIntegrator(const std::string& name, const
 
 /// The Simbody sampled-loop run shared by the table plant and the standard
 /// model: the handler samples at k*Ts, the TimeStepper integrates between.
-void runSimbodyLoop(SimTK::MultibodySystem& system, SimTK::State state, const EngineParams& engine,
-                    SampledLoop& loop, long lastSample, SimbodySampledLoopHandler::Sense sense,
-                    SimbodySampledLoopHandler::Hold hold, EngineStats& stats) {
+/// makeState builds the initial state; it is called after the handler has
+/// been added, since adding it changes the system's topology.
+void runSimbodyLoop(SimTK::MultibodySystem& system, const std::function<SimTK::State()>& makeState,
+                    const EngineParams& engine, SampledLoop& loop, long lastSample,
+                    SimbodySampledLoopHandler::Sense sense, SimbodySampledLoopHandler::Hold hold,
+                    EngineStats& stats) {
     const double Ts = engine.samplePeriod();
     auto* handler = new SimbodySampledLoopHandler(system, Ts, lastSample, loop, std::move(sense), std::move(hold));
     system.addEventHandler(handler);  // the system owns it
-    // Adding the handler changed the topology: realize it again, keeping the
-    // caller's initial values and weights.
-    const SimTK::State initial = state;
-    state = system.realizeTopology();
-    system.realizeModel(state);
-    state.updY() = initial.getY();
-    state.updZWeights() = initial.getZWeights();
-    state.updUWeights() = initial.getUWeights();
+    SimTK::State state = makeState();
     std::unique_ptr<SimTK::Integrator> integ = makeIntegrator(engine.integrator, system);
     integ->setAccuracy(engine.accuracy);
     integ->setMaximumStepSize(Ts);
@@ -92,9 +89,8 @@ EngineStats runSimbodyEngine(const EngineParams& engine, const PlantParams& plan
     stats.engine = "simbody";
     SimbodyPlant model(plant);
     const HydraulicActuator& actuator = model.getActuator();
-    SimTK::State state = model.makeInitialState();
     runSimbodyLoop(
-        model.updSystem(), state, engine, loop, lastSample,
+        model.updSystem(), [&model] { return model.makeInitialState(); }, engine, loop, lastSample,
         [&model](const SimTK::State& s) { return model.sample(s); },
         [&actuator](SimTK::State& s, double u) { actuator.setCommand(s, u); }, stats);
     stats.clampedEvaluations = actuator.clampedEvaluations();
@@ -157,9 +153,8 @@ EngineStats runStandardEngine(const EngineParams& engine, const PlantParams& pla
     const TrackIrregularity irregularity(setup.irregularity);
     if (engine.engine == "simbody") {
         SimbodyStandardPlant model(plant, bridge, setup.vbi, irregularity);
-        SimTK::State state = model.makeInitialState();
         runSimbodyLoop(
-            model.updSystem(), state, engine, loop, lastSample,
+            model.updSystem(), [&model] { return model.makeInitialState(); }, engine, loop, lastSample,
             [&model](const SimTK::State& s) { return model.sample(s); }, [](SimTK::State&, double) {}, stats);
     } else {
         StandardVbiModel model(bridge, setup.vbi, irregularity, plant);
