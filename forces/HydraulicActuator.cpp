@@ -7,7 +7,7 @@ using namespace SimTK;
 namespace vrths {
 
 HydraulicActuator::HydraulicActuator(const GeneralForceSubsystem& forces, const MobilizedBody& platen,
-                                     const HydraulicActuatorParams& params)
+                                     const TableParams& params)
     : m_forces(forces), m_platen(platen), m_p(params) {}
 
 void HydraulicActuator::realizeTopology(State& state) const {

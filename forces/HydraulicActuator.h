@@ -19,27 +19,18 @@
 // realizeAcceleration. Its error weight should be 1/p_s (see
 // setPressureErrorWeight): the default 1 would ask for sub-pascal accuracy.
 
+#include "models/Parameters.h"
+
 #include <Simbody.h>
 
 namespace vrths {
-
-struct HydraulicActuatorParams {
-    double valveGain = 0.0024;      // C_d*w*k_sv [SI]
-    double kp = 0.25;               // inner proportional gain k_p [-]
-    double supplyPressure = 2.7e7;  // p_s [Pa]
-    double oilDensity = 860.0;      // rho [kg/m^3]
-    double pistonArea = 3.225e-3;   // A_p [m^2]
-    double leakage = 2.87e-10;      // C_tl [m^3/(s*Pa)]
-    double volume = 1.116e-3;       // V_t [m^3]
-    double bulkModulus = 7.8e8;     // beta_e [Pa]
-};
 
 class HydraulicActuator : public SimTK::Force::Custom::Implementation {
 public:
     /// platen: the body the piston pushes; its origin's X position and
     /// velocity in Ground are x1 and x2 (x1 = 0 at rest).
     HydraulicActuator(const SimTK::GeneralForceSubsystem& forces, const SimTK::MobilizedBody& platen,
-                      const HydraulicActuatorParams& params);
+                      const TableParams& params);
 
     // Force::Custom::Implementation
     void calcForce(const SimTK::State& state, SimTK::Vector_<SimTK::SpatialVec>& bodyForces,
@@ -64,7 +55,7 @@ public:
     /// (a diagnostic; counts trial evaluations of the integrator too).
     long clampedEvaluations() const { return m_clamped; }
 
-    const HydraulicActuatorParams& params() const { return m_p; }
+    const TableParams& params() const { return m_p; }
 
 private:
     /// p_L' and whether the square-root argument was clamped.
@@ -72,7 +63,7 @@ private:
 
     const SimTK::GeneralForceSubsystem& m_forces;
     SimTK::MobilizedBody m_platen;
-    HydraulicActuatorParams m_p;
+    TableParams m_p;  // Tab. 2 (units in models/Parameters.h)
     mutable SimTK::ZIndex m_pressureIndex;
     mutable SimTK::DiscreteVariableIndex m_commandIndex;
     mutable long m_clamped = 0;

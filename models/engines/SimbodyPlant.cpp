@@ -11,18 +11,6 @@ Body::Rigid pointMass(double m) {
     return Body::Rigid(MassProperties(m, Vec3(0), UnitInertia(1)));
 }
 
-HydraulicActuatorParams actuatorParams(const TableParams& t) {
-    HydraulicActuatorParams p;
-    p.valveGain = t.valveGain;
-    p.kp = t.kp;
-    p.supplyPressure = t.supplyPressure;
-    p.oilDensity = t.oilDensity;
-    p.pistonArea = t.pistonArea;
-    p.leakage = t.leakage;
-    p.volume = t.volume;
-    p.bulkModulus = t.bulkModulus;
-    return p;
-}
 }  // namespace
 
 std::vector<MobilizedBody::Slider> addSprungChain(SimbodyMatterSubsystem& matter, GeneralForceSubsystem& forces,
@@ -56,7 +44,7 @@ SimbodyPlant::SimbodyPlant(const PlantParams& params)
 
     m_masses = addSprungChain(m_matter, m_forces, params.vehicle, params.numMasses(), &m_platen);
 
-    auto* actuator = new HydraulicActuator(m_forces, m_platen, actuatorParams(params.table));
+    auto* actuator = new HydraulicActuator(m_forces, m_platen, params.table);
     Force::Custom(m_forces, actuator);  // the force subsystem owns it
     m_actuator = actuator;
 }
