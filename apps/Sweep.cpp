@@ -741,6 +741,17 @@ void runLocal(SweepRunner& runner, const std::vector<size_t>& pending, int worke
 #ifdef VRTHS_HAVE_MPI
 constexpr int kTagRequest = 1, kTagMetrics = 2, kTagWork = 3;
 
+/// Waits for a message without spinning: Open MPI's blocking receive polls
+/// and would take a whole core from the cases (rank 0 mostly waits).
+MPI_Status awaitMessage(int source, int tag) {
+    MPI_Status st;
+    for (int flag = 0;;) {
+        MPI_Iprobe(source, tag, MPI_COMM_WORLD, &flag, &st);
+        if (flag) return st;
+        ::usleep(500);
+    }
+}
+
 /// Rank 0: hands out the pending case ids on request (dynamic load
 /// balancing), collects each case's exit code and metrics.json.
 void mpiMaster(SweepRunner& runner, const std::vector<size_t>& pending, int ranks, size_t alreadyDone) {
@@ -749,13 +760,11 @@ void mpiMaster(SweepRunner& runner, const std::vector<size_t>& pending, int rank
     int active = ranks - 1;
     while (active > 0) {
         long msg[2];
-        MPI_Status st;
-        MPI_Recv(msg, 2, MPI_LONG, MPI_ANY_SOURCE, kTagRequest, MPI_COMM_WORLD, &st);
-        const int worker = st.MPI_SOURCE;
+        const int worker = awaitMessage(MPI_ANY_SOURCE, kTagRequest).MPI_SOURCE;
+        MPI_Recv(msg, 2, MPI_LONG, worker, kTagRequest, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
         if (msg[0] >= 0) {
             int len = 0;
-            MPI_Status ms;
-            MPI_Probe(worker, kTagMetrics, MPI_COMM_WORLD, &ms);
+            MPI_Status ms = awaitMessage(worker, kTagMetrics);
             MPI_Get_count(&ms, MPI_CHAR, &len);
             std::string text(size_t(len), '\0');
             MPI_Recv(text.data(), len, MPI_CHAR, worker, kTagMetrics, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
