@@ -82,7 +82,8 @@ po::options_description genericOptions() {
         "config", po::value<std::string>()->value_name("FILE"),
         "read parameters from an INI file (command-line options win)")(
         "out", po::value<std::string>()->value_name("DIR"),
-        "output directory of a run (default: runs/<command>)")(
+        "output directory (default: runs/<command>; render: <run>/frames, plot: <run>/plots, "
+        "study: runs/study, sweep: runs/sweep)")(
         "json", po::value<std::string>()->value_name("FILE"), "bench: also write the results as JSON")(
         "study", po::value<std::string>()->value_name("FILE"),
         "sweep: the study file ([base], [axes], [sweep])")(
