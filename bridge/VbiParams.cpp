@@ -1,5 +1,7 @@
 #include "VbiParams.h"
 
+#include "QuarterVehicleChain.h"
+
 #include <algorithm>
 
 namespace vrths {
@@ -22,7 +24,7 @@ std::vector<ParamSpec> vbiParameterSpecs() {
          "moving constant force (chosen: the Tab. 1 vehicle's weight, 5370.75 kg x 9.81)", C::NonNegative, {}},
         {"train", T::Choice, "off", "-",
          "the full train: off (the quarter vehicle alone, the paper), constant (other axles as constant "
-         "moving loads), vehicles (not implemented yet)",
+         "moving loads), vehicles (numerical quarter vehicles under the other axles, see train.vehicle)",
          C::None, {"off", "constant", "vehicles"}},
         {"train.cars", T::Int, "8", "-", "cars in the consist (CRH380A: 8)", C::Positive, {}},
         {"train.car_length", T::Real, "25", "m", "car length over couplers (CRH380A intermediate car)",
@@ -33,6 +35,11 @@ std::vector<ParamSpec> vbiParameterSpecs() {
          C::NonNegative, {}},
         {"train.physical_axle", T::Int, "1", "-",
          "the axle (1 = the first) that carries the physical quarter vehicle", C::Positive, {}},
+        {"train.vehicle", T::Choice, "axle-load", "-",
+         "train = vehicles: the numerical quarter vehicles: axle-load (the vehicle.* chain with masses, "
+         "stiffnesses and dampings scaled to the static load train.axle_load: same frequencies) or copy "
+         "(the vehicle.* chain itself)",
+         C::None, {"axle-load", "copy"}},
     };
 }
 
@@ -58,11 +65,8 @@ VbiParams VbiParams::fromConfig(const Config& cfg) {
     p.load = cfg.getString("load") == "moving-force" ? LoadKind::MovingForce : LoadKind::QuarterVehicle;
     p.force = cfg.getReal("load.force");
     const std::string train = cfg.getString("train");
-    if (train == "vehicles")
-        throw ConfigError("train", train, "numerical quarter vehicles under the other axles are not implemented yet "
-                                          "(use constant)");
-    if (train == "constant") {
-        p.train = TrainKind::Constant;
+    if (train == "constant" || train == "vehicles") {
+        p.train = train == "constant" ? TrainKind::Constant : TrainKind::Vehicles;
         const long cars = cfg.getInt("train.cars");
         if (cars > 100) throw ConfigError("train.cars", cfg.getString("train.cars"), "at most 100 cars");
         const double length = cfg.getReal("train.car_length"), bogies = cfg.getReal("train.bogie_spacing"),
@@ -77,6 +81,21 @@ VbiParams VbiParams::fromConfig(const Config& cfg) {
                               "the train has " + std::to_string(p.axleOffsets.size()) + " axles");
         p.physicalAxle = int(axle - 1);
         p.axleLoad = cfg.getReal("train.axle_load");
+        if (p.train == TrainKind::Vehicles) {
+            const VehicleParams physical = PlantParams::fromConfig(cfg).vehicle;
+            if (cfg.getString("train.vehicle") == "copy") {
+                p.trainVehicle = physical;
+            } else {
+                const double weight = vehicleTotalMass(physical) * p.gravity;
+                if (!(weight > 0))
+                    throw ConfigError("train.vehicle", cfg.getString("train.vehicle"),
+                                      "axle-load scaling needs gravity > 0 (use copy)");
+                if (!(p.axleLoad > 0))
+                    throw ConfigError("train.axle_load", cfg.getString("train.axle_load"),
+                                      "must be > 0 for train = vehicles with train.vehicle = axle-load");
+                p.trainVehicle = scaledVehicle(physical, p.axleLoad / weight);
+            }
+        }
     }
     return p;
 }

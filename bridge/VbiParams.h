@@ -28,8 +28,22 @@
 // cars; every axle but train.physical_axle is a constant moving load
 // train.axle_load on the bridge of the numerical substructure (and of the
 // standard models), the physical quarter vehicle sits under the chosen axle.
-// `train = vehicles` (numerical quarter vehicles under the other axles) is
-// declared but not implemented yet (bad input, exit 2).
+// `train = vehicles`: under every other axle a numerical quarter vehicle
+// (bridge/QuarterVehicleChain.h: the physical one's chain structure, sprung
+// masses on suspensions above a wheel that follows the track under it,
+// y_j = -w(x_j) + z(x_j), rigidly), integrated with the bridge in the
+// numerical substructure (VbiSubstructure.h: staggered coupling) and exactly
+// coupled in the standard models; its wheel-rail force
+// R_j = W_j + F_0j + m_wj y_j'' (Eq. 12 for that vehicle) loads the bridge.
+// Its parameters (train.vehicle):
+//   axle-load (default) the physical vehicle (vehicle.* keys) with every
+//             mass, stiffness and damping scaled by
+//             train.axle_load / ((m_w + sum m_i) g): its static load is
+//             train.axle_load, as with train = constant (so switching
+//             constant -> vehicles adds the suspension dynamics and keeps
+//             the train's weight), its natural frequencies and damping
+//             ratios are the physical vehicle's (Tab. 1: x 2.70);
+//   copy      the physical vehicle itself (static load its weight, 52687 N).
 // Geometry of car c = 0..cars-1 (front of the train first): its front end
 // c * car_length behind the train's front, its bogie centres
 // (car_length -/+ bogie_spacing) / 2 behind its front end, each bogie's two
@@ -46,10 +60,12 @@
 //   train.axle_load      142245 [N] 14.5 t x 9.81 (CRH380A axle load <= 15 t)
 //   train.physical_axle  1      which axle (1 = the first) carries the
 //                               physical quarter vehicle; its load is F_I
+//   train.vehicle   axle-load   the numerical vehicles (train = vehicles)
 //   With these the axles repeat every car length d = 25 m: resonance at
 //   v = f d / i (i = 1, 2, ...).
 
 #include "models/Config.h"
+#include "models/Parameters.h"
 
 #include <vector>
 
@@ -58,7 +74,7 @@ namespace vrths {
 std::vector<ParamSpec> vbiParameterSpecs();
 
 enum class LoadKind { QuarterVehicle, MovingForce };
-enum class TrainKind { Off, Constant };
+enum class TrainKind { Off, Constant, Vehicles };
 
 /// Offsets d_i [m] of the consist's axles behind its first axle (d_1 = 0).
 std::vector<double> trainAxleOffsets(int cars, double carLength, double bogieSpacing, double wheelbase);
@@ -74,6 +90,7 @@ struct VbiParams {
     std::vector<double> axleOffsets{0.0};  // d_i [m], the physical axle's included
     int physicalAxle = 0;                  // index p into axleOffsets (0-based)
     double axleLoad = 142245.0;            // [N] every other axle's constant load
+    VehicleParams trainVehicle;            // train = vehicles: the numerical quarter vehicle
 
     /// Offset of the physical axle behind the first one [m].
     double physicalOffset() const { return axleOffsets[size_t(physicalAxle)]; }
@@ -86,13 +103,28 @@ struct VbiParams {
         return (approach + axleOffsets.back() + bridgeLength) / speed + leadOut;
     }
     /// Calls f(x [m], F [N]) for every constant axle load of the train at
-    /// time t (none for train = off); allocation-free.
+    /// time t (train = constant only); allocation-free.
     template <class F>
     void forEachTrainLoad(double t, F&& f) const {
-        if (train == TrainKind::Off) return;
+        if (train != TrainKind::Constant) return;
         const double front = -approach + speed * t;
         for (size_t i = 0; i < axleOffsets.size(); ++i)
             if (int(i) != physicalAxle) f(front - axleOffsets[i], axleLoad);
+    }
+    /// Numerical quarter vehicles (train = vehicles: every axle but the
+    /// physical one; else none).
+    int numTrainVehicles() const {
+        return train == TrainKind::Vehicles ? int(axleOffsets.size()) - 1 : 0;
+    }
+    /// Calls f(j, x [m]) for every numerical vehicle j = 0..numTrainVehicles()-1
+    /// (front of the train first) at its position at time t; allocation-free.
+    template <class F>
+    void forEachTrainVehicle(double t, F&& f) const {
+        if (train != TrainKind::Vehicles) return;
+        const double front = -approach + speed * t;
+        int j = 0;
+        for (size_t i = 0; i < axleOffsets.size(); ++i)
+            if (int(i) != physicalAxle) f(j++, front - axleOffsets[i]);
     }
     static VbiParams fromConfig(const Config& cfg);
 };

@@ -1,5 +1,9 @@
 #include "VbiSubstructure.h"
 
+#include "QuarterVehicleChain.h"
+
+#include <cmath>
+
 namespace vrths {
 
 std::vector<std::string> midspanColumns(int spans) {
@@ -18,6 +22,15 @@ VbiSubstructure::VbiSubstructure(const BridgeParams& bridge, const VbiParams& vb
     for (double mi : m_masses) m += mi;
     m_weight = m * vbi.gravity;
     m_load = Eigen::VectorXd::Zero(m_bridge.numModes());
+    const int J = vbi.numTrainVehicles(), c = 2 * int(vbi.trainVehicle.masses.size());
+    m_trainWeight = vehicleTotalMass(vbi.trainVehicle) * vbi.gravity;
+    m_trainChains = Eigen::VectorXd::Zero(J * c);
+    for (auto* y : {&m_trainY1, &m_trainY2, &m_trainYNow, &m_trainF0, &m_trainA}) *y = Eigen::VectorXd::Zero(J);
+    for (auto* v : {&m_k1, &m_k2, &m_k3, &m_k4, &m_tmp, &m_ds}) *v = Eigen::VectorXd::Zero(c);
+}
+
+double VbiSubstructure::trackAt(double x) const {
+    return -m_bridge.deflectionAt(x) + (m_irregularity.active() ? m_irregularity.at(x) : 0.0);
 }
 
 double VbiSubstructure::reference(long, double t, const Measurement& y) {
@@ -37,14 +50,53 @@ double VbiSubstructure::reference(long, double t, const Measurement& y) {
     } else {
         m_bridge.modalLoad(FI, xLoad, m_load);
         m_vbi.forEachTrainLoad(tLoad, [this](double x, double F) { m_bridge.addModalLoad(F, x, m_load); });
+        double carbodyMax = 0;
+        if (m_vbi.train == TrainKind::Vehicles) {
+            // The numerical vehicles' wheel-rail forces at t_k (header comment).
+            const VehicleParams& veh = m_vbi.trainVehicle;
+            const long c = m_ds.size();
+            const double T = m_Ts, theta = (tLoad - t) / T;
+            m_vbi.forEachTrainVehicle(t, [&](int j, double x) {
+                const double y = trackAt(x);
+                const double v = m_samples >= 2   ? (3 * y - 4 * m_trainY1[j] + m_trainY2[j]) / (2 * T)
+                                 : m_samples >= 1 ? (y - m_trainY1[j]) / T
+                                                  : 0.0;
+                const double a = m_samples >= 2 ? (y - 2 * m_trainY1[j] + m_trainY2[j]) / (T * T) : 0.0;
+                // ... centred at t_k-1: extrapolated to the load instant t_k + theta T.
+                const double aLoad = m_samples >= 3 ? a + (1 + theta) * (a - m_trainA[j]) : a;
+                m_trainA[j] = a;
+                const double F0 = sprungChainDerivative(veh, y, v, m_trainChains.segment(j * c, c), m_ds);
+                // F_0 at the load instant t_k + theta T by linear extrapolation from t_k-1.
+                const double F0Load = m_samples >= 1 ? F0 + theta * (F0 - m_trainF0[j]) : F0;
+                m_trainF0[j] = F0;
+                carbodyMax = std::max(carbodyMax, std::abs(m_ds[c - 1]));
+                m_trainYNow[j] = y;
+                m_bridge.addModalLoad(m_trainWeight + F0Load + veh.wheelMass * aLoad, x + m_vbi.speed * (tLoad - t),
+                                      m_load);
+            });
+        }
         m_bridge.stepWithModalLoad(m_load);
+        if (m_vbi.train == TrainKind::Vehicles) {
+            // The chains over [t_k, t_k+1], each wheel moving linearly to the new track.
+            const long c = m_ds.size();
+            m_vbi.forEachTrainVehicle(t + m_Ts, [&](int j, double x) {
+                const double y = m_trainYNow[j], v = (trackAt(x) - y) / m_Ts;
+                advanceSprungChain(m_vbi.trainVehicle, y, v, m_Ts, m_trainChains.segment(j * c, c), m_k1, m_k2, m_k3,
+                                   m_k4, m_tmp);
+            });
+            m_trainY2 = m_trainY1;
+            m_trainY1 = m_trainYNow;
+            m_signalTrainCarbody = carbodyMax;
+        }
     }
+    ++m_samples;
     const double xNext = m_vbi.positionAt(t + m_Ts);
     const double z = m_irregularity.active() ? m_irregularity.at(xNext) : 0.0;
     const double target = -m_bridge.deflectionAt(xNext) + z;
     m_signals.push_back({"y_ref", target});
     m_signals.push_back({"irregularity", z});
     for (size_t i = 0; i < mid.size(); ++i) m_signals.push_back({names[i], mid[i]});
+    if (m_vbi.train == TrainKind::Vehicles) m_signals.push_back({"a_train_carbody_max", m_signalTrainCarbody});
     return target;
 }
 

@@ -1,8 +1,24 @@
 #include "BridgeCoupling.h"
 
+#include "bridge/QuarterVehicleChain.h"
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <vector>
+
 #include <cmath>
 
-using namespace SimTK;
+// Using-declarations, not the using-directive: SimTK's generic operator
+// templates would capture Eigen's internal comparisons.
+using SimTK::GeneralForceSubsystem;
+using SimTK::MobilizedBody;
+using SimTK::Pi;
+using SimTK::SpatialVec;
+using SimTK::State;
+using SimTK::Vec3;
+using SimTK::Vector;
+using SimTK::Vector_;
 
 namespace vrths {
 
@@ -10,10 +26,15 @@ BridgeCoupling::BridgeCoupling(const GeneralForceSubsystem& forces, std::optiona
                                const ModalBridge& bridge, const VbiParams& vbi,
                                const TrackIrregularity& irregularity, const BridgeCouplingVehicle& vehicle)
     : m_forces(forces), m_firstMass(std::move(firstMass)), m_bridge(bridge), m_vbi(vbi),
-      m_irregularity(irregularity), m_vehicle(vehicle), m_n(bridge.numModes()) {}
+      m_irregularity(irregularity), m_vehicle(vehicle), m_n(bridge.numModes()),
+      m_trainWeight(vehicleTotalMass(vbi.trainVehicle) * vbi.gravity) {}
 
 void BridgeCoupling::realizeTopology(State& state) const {
-    m_z0 = m_forces.allocateZ(state, Vector(2 * m_n, 0.0));
+    m_z0 = m_forces.allocateZ(state, Vector(2 * m_n + numTrainChainStates(), 0.0));
+}
+
+int BridgeCoupling::numTrainChainStates() const {
+    return 2 * int(m_vbi.trainVehicle.masses.size()) * m_vbi.numTrainVehicles();
 }
 
 void BridgeCoupling::setErrorWeights(State& state) const {
@@ -22,6 +43,8 @@ void BridgeCoupling::setErrorWeights(State& state) const {
         w[m_z0 + j] = 1.0 / 1e-3;        // q: unit change 1 mm
         w[m_z0 + m_n + j] = 1.0 / 1e-2;  // q': unit change 1 cm/s
     }
+    for (int i = 0; i < numTrainChainStates(); ++i)  // numerical vehicles: 1 mm, 1 cm/s
+        w[m_z0 + 2 * m_n + i] = i % 2 == 0 ? 1.0 / 1e-3 : 1.0 / 1e-2;
 }
 
 double BridgeCoupling::primaryForce(const State& state, double xw, double vw) const {
@@ -30,50 +53,86 @@ double BridgeCoupling::primaryForce(const State& state, double xw, double vw) co
     return m_vehicle.primaryStiffness * (xw - x1) + m_vehicle.primaryDamping * (vw - v1);
 }
 
-BridgeCoupling::Wheel BridgeCoupling::solve(const State& state, Vector* qdd) const {
+BridgeCoupling::Wheel BridgeCoupling::solve(const State& state, Vector* zdot, bool kinematicsOnly) const {
     const Vector& z = m_forces.getZ(state);
-    const double t = state.getTime(), v = m_vbi.speed, xv = m_vbi.positionAt(t);
+    const double t = state.getTime(), v = m_vbi.speed;
     const int N = m_bridge.modesPerSpan();
-    const std::optional<SpanPoint> on = m_bridge.spanAt(xv);
-
-    Wheel w;
-    double dz = 0, ddz = 0;
-    if (m_irregularity.active()) m_irregularity.profile(xv, w.irregularity, dz, ddz);
-
-    // Wheel kinematics from the modes of the span under it.
-    double phiMphi = 0, b = 0;  // phi^T M^-1 phi, b
-    w.x = w.irregularity;
-    w.v = v * dz;
-    if (on) {
-        const double L = m_bridge.spanLength(on->span);
-        for (int n = 1; n <= N; ++n) {
-            const int j = on->span * N + n - 1;
-            const double kn = n * Pi / L, s = std::sin(kn * on->x), c = std::cos(kn * on->x);
-            const double phi = s, dphi = kn * c, ddphi = -kn * kn * s;
-            const double q = z[m_z0 + j], qd = z[m_z0 + m_n + j];
-            w.x -= phi * q;
-            w.v -= phi * qd + v * dphi * q;
-            b += 2 * v * dphi * qd + v * v * ddphi * q;
-            phiMphi += phi * phi / m_bridge.modalMass(on->span);
-        }
-    }
-    const double F1 = primaryForce(state, w.x, w.v);
     const bool vehicleLoad = m_vbi.load == LoadKind::QuarterVehicle;
-    const double mw = vehicleLoad ? m_vehicle.wheelMass : 0.0;
-    const double S = vehicleLoad ? m_vehicle.totalMass * m_vbi.gravity + F1 + mw * (v * v * ddz - b)
-                                 : m_vbi.force;
 
-    // Free modal dynamics r = -C q' - K q, then the loaded span's modes by
-    // Sherman-Morrison: q'' = M^-1 rhs - M^-1 phi (m_w phi^T M^-1 rhs) / (1 + m_w phi^T M^-1 phi).
-    Vector local(qdd ? 0 : m_n);
-    Vector& acc = qdd ? *qdd : local;
-    acc.resize(m_n);
+    // Every wheel on the track: the physical one (c = 0) and the numerical
+    // vehicles' (c = 1 + j), each with its kinematics from the modes of the
+    // span under it, its mass m_w and the force S of its vehicle that does
+    // not depend on q'' (R = S - m_w phi^T q'').
+    struct Contact {
+        std::optional<SpanPoint> on;
+        double mass = 0;              // m_w [kg] (0: no inertia coupling)
+        double x = 0, v = 0, b = 0;   // x_w, x_w', b
+        double z = 0, ddz = 0;        // z(x), z''(x)
+        double S = 0;                 // [N]
+        double primary = 0;           // F_0 of its chain [N]
+    };
+    auto onTrack = [&](double x, double mass) {
+        Contact c;
+        c.on = m_bridge.spanAt(x);
+        c.mass = mass;
+        double dz = 0;
+        if (m_irregularity.active()) m_irregularity.profile(x, c.z, dz, c.ddz);
+        c.x = c.z;
+        c.v = v * dz;
+        if (c.on) {
+            const double L = m_bridge.spanLength(c.on->span);
+            for (int n = 1; n <= N; ++n) {
+                const int j = c.on->span * N + n - 1;
+                const double kn = n * Pi / L, sn = std::sin(kn * c.on->x), cs = std::cos(kn * c.on->x);
+                const double q = z[m_z0 + j], qd = z[m_z0 + m_n + j];
+                c.x -= sn * q;
+                c.v -= sn * qd + v * kn * cs * q;
+                c.b += 2 * v * kn * cs * qd - v * v * kn * kn * sn * q;
+            }
+        }
+        return c;
+    };
+    const int J = m_vbi.numTrainVehicles();
+    std::vector<Contact> contacts;
+    contacts.reserve(size_t(1 + J));
+    contacts.push_back(onTrack(m_vbi.positionAt(t), vehicleLoad ? m_vehicle.wheelMass : 0.0));
+    {
+        Contact& c = contacts.front();
+        c.primary = primaryForce(state, c.x, c.v);
+        c.S = vehicleLoad ? m_vehicle.totalMass * m_vbi.gravity + c.primary + c.mass * (v * v * c.ddz - c.b)
+                          : m_vbi.force;
+    }
+    if (kinematicsOnly) {
+        Wheel w;
+        w.x = contacts.front().x;
+        w.v = contacts.front().v;
+        w.irregularity = contacts.front().z;
+        return w;
+    }
+    const VehicleParams& tv = m_vbi.trainVehicle;
+    const int chainSize = 2 * int(tv.masses.size());
+    Eigen::VectorXd chain(chainSize), chainDot(chainSize);
+    double carbodyMax = 0;
+    m_vbi.forEachTrainVehicle(t, [&](int j, double x) {
+        Contact c = onTrack(x, tv.wheelMass);
+        const int base = m_z0 + 2 * m_n + chainSize * j;
+        for (int i = 0; i < chainSize; ++i) chain[i] = z[base + i];
+        c.primary = sprungChainDerivative(tv, c.x, c.v, chain, chainDot);
+        c.S = m_trainWeight + c.primary + c.mass * (v * v * c.ddz - c.b);
+        carbodyMax = std::max(carbodyMax, std::abs(chainDot[chainSize - 1]));
+        if (zdot)
+            for (int i = 0; i < chainSize; ++i) (*zdot)[base + i] = chainDot[i];
+        contacts.push_back(c);
+    });
+
+    // Free modal dynamics and the loads: acc = M^-1 (-C q' - K q + sum phi S).
+    Eigen::VectorXd acc(m_n);
     for (int span = 0; span < m_bridge.numSpans(); ++span)
         for (int n = 1; n <= N; ++n) {
             const int j = span * N + n - 1;
             const double wn = m_bridge.naturalFrequency(span, n);
             const double zeta = m_bridge.params().dampingRatio;
-            acc[j] = -2 * zeta * wn * z[m_z0 + m_n + j] - wn * wn * z[m_z0 + j];  // M^-1 r
+            acc[j] = -2 * zeta * wn * z[m_z0 + m_n + j] - wn * wn * z[m_z0 + j];
         }
     // The full train's other axles: constant loads at their positions (VbiParams.h).
     m_vbi.forEachTrainLoad(t, [&](double x, double F) {
@@ -82,27 +141,64 @@ BridgeCoupling::Wheel BridgeCoupling::solve(const State& state, Vector* qdd) con
             for (int n = 1; n <= N; ++n) acc[at->span * N + n - 1] += std::sin(n * Pi / L * at->x) * F / M;
         }
     });
-    double phiAcc = 0;  // phi^T q''
-    if (on) {
-        const double L = m_bridge.spanLength(on->span), M = m_bridge.modalMass(on->span);
-        double phiRhs = 0;  // phi^T M^-1 rhs
-        for (int n = 1; n <= N; ++n) {
-            const int j = on->span * N + n - 1;
-            const double phi = std::sin(n * Pi / L * on->x);
-            acc[j] += phi * S / M;
-            phiRhs += phi * acc[j];
+    auto phiOf = [&](const Contact& c, int n) { return std::sin(n * Pi / m_bridge.spanLength(c.on->span) * c.on->x); };
+    for (const Contact& c : contacts)
+        if (c.on) {
+            const double M = m_bridge.modalMass(c.on->span);
+            for (int n = 1; n <= N; ++n) acc[c.on->span * N + n - 1] += phiOf(c, n) * c.S / M;
         }
-        const double correction = mw * phiRhs / (1 + mw * phiMphi);
-        for (int n = 1; n <= N; ++n) {
-            const int j = on->span * N + n - 1;
-            const double phi = std::sin(n * Pi / L * on->x);
-            acc[j] -= phi / M * correction;
-            phiAcc += phi * acc[j];
+    // The wheels' masses on the bridge: (M + Phi D Phi^T)^-1 by the Woodbury
+    // identity with the symmetric capacitance matrix of the massive wheels
+    // on the bridge, C = I + D^1/2 Phi^T M^-1 Phi D^1/2 (wheels on different
+    // spans do not couple), solved by LDL^T:
+    //   q'' = acc - M^-1 Phi D^1/2 C^-1 D^1/2 Phi^T acc.
+    std::vector<int> massive;
+    for (int c = 0; c < int(contacts.size()); ++c)
+        if (contacts[size_t(c)].on && contacts[size_t(c)].mass > 0) massive.push_back(c);
+    const int W = int(massive.size());
+    if (W > 0) {
+        Eigen::MatrixXd C = Eigen::MatrixXd::Identity(W, W);
+        Eigen::VectorXd rhs(W);
+        for (int a = 0; a < W; ++a) {
+            const Contact& ca = contacts[size_t(massive[size_t(a)])];
+            const double M = m_bridge.modalMass(ca.on->span), sa = std::sqrt(ca.mass);
+            double phiAcc = 0;
+            for (int n = 1; n <= N; ++n) phiAcc += phiOf(ca, n) * acc[ca.on->span * N + n - 1];
+            rhs[a] = sa * phiAcc;
+            for (int b = 0; b <= a; ++b) {
+                const Contact& cb = contacts[size_t(massive[size_t(b)])];
+                if (cb.on->span != ca.on->span) continue;
+                double g = 0;
+                for (int n = 1; n <= N; ++n) g += phiOf(ca, n) * phiOf(cb, n) / M;
+                C(a, b) += sa * std::sqrt(cb.mass) * g;
+                if (b != a) C(b, a) = C(a, b);
+            }
+        }
+        const Eigen::VectorXd u = C.ldlt().solve(rhs);
+        for (int a = 0; a < W; ++a) {
+            const Contact& ca = contacts[size_t(massive[size_t(a)])];
+            const double M = m_bridge.modalMass(ca.on->span), sa = std::sqrt(ca.mass);
+            for (int n = 1; n <= N; ++n) acc[ca.on->span * N + n - 1] -= phiOf(ca, n) / M * sa * u[a];
         }
     }
-    w.a = -(phiAcc + b) + v * v * ddz;
-    w.contactForce = vehicleLoad ? m_vehicle.totalMass * m_vbi.gravity + F1 + m_vehicle.wheelMass * w.a
+
+    const Contact& p = contacts.front();
+    Wheel w;
+    w.x = p.x;
+    w.v = p.v;
+    w.irregularity = p.z;
+    double phiAcc = 0;  // phi^T q''
+    if (p.on)
+        for (int n = 1; n <= N; ++n) phiAcc += phiOf(p, n) * acc[p.on->span * N + n - 1];
+    w.a = -(phiAcc + p.b) + v * v * p.ddz;
+    w.contactForce = vehicleLoad ? m_vehicle.totalMass * m_vbi.gravity + p.primary + m_vehicle.wheelMass * w.a
                                  : m_vbi.force;
+    w.trainCarbodyAccMax = carbodyMax;
+    if (zdot)
+        for (int j = 0; j < m_n; ++j) {
+            (*zdot)[m_z0 + j] = z[m_z0 + m_n + j];
+            (*zdot)[m_z0 + m_n + j] = acc[j];
+        }
     return w;
 }
 
@@ -111,20 +207,11 @@ BridgeCoupling::Wheel BridgeCoupling::wheel(const State& state) const { return s
 void BridgeCoupling::calcForce(const State& state, Vector_<SpatialVec>& bodyForces, Vector_<Vec3>&,
                                Vector&) const {
     if (!m_firstMass) return;
-    const Wheel w = wheel(state);
+    const Wheel w = solve(state, nullptr, true);
     m_firstMass->applyForceToBodyPoint(state, Vec3(0), Vec3(primaryForce(state, w.x, w.v), 0, 0), bodyForces);
 }
 
-void BridgeCoupling::realizeAcceleration(const State& state) const {
-    Vector qdd(m_n);
-    solve(state, &qdd);
-    Vector& zdot = m_forces.updZDot(state);
-    const Vector& z = m_forces.getZ(state);
-    for (int j = 0; j < m_n; ++j) {
-        zdot[m_z0 + j] = z[m_z0 + m_n + j];
-        zdot[m_z0 + m_n + j] = qdd[j];
-    }
-}
+void BridgeCoupling::realizeAcceleration(const State& state) const { solve(state, &m_forces.updZDot(state)); }
 
 double BridgeCoupling::midspanDeflection(const State& state, int span) const {
     const Vector& z = m_forces.getZ(state);

@@ -25,8 +25,20 @@
 // velocity jumps (the deflection line has a kink there); the momentum
 // m_w (jump) of that instant is not modelled (a documented idealization).
 //
-// Z layout: z[0..n) = q_j [m], z[n..2n) = q_j' [m/s], j = span*N + n - 1.
-// Error weights: 1/(1 mm) on q, 1/(1 cm/s) on q' (setErrorWeights).
+// The full train of numerical quarter vehicles (train = vehicles,
+// VbiParams.h): each wheel follows the track under it rigidly like the
+// physical one; its chain (bridge/QuarterVehicleChain.h) is Z states here, its
+// force R_j = W_j + F_0j + m_wj x_wj'' loads the modes of its span. With
+// several wheel masses on the bridge the loaded modes solve
+//   (M + sum_w m_w phi_w phi_w^T) q'' = -C q' - K q + sum_w phi_w S_w
+// by the Woodbury identity: a dense LDL^T of the capacitance matrix of the
+// wheels on the bridge (at most one per axle) per evaluation.
+//
+// Z layout: z[0..n) = q_j [m], z[n..2n) = q_j' [m/s], j = span*N + n - 1;
+// then the numerical vehicles' chains, vehicle-major, [x_0, x_0', x_1, ...]
+// each (upward from static equilibrium [m, m/s]).
+// Error weights: 1/(1 mm) on q and the chains' x, 1/(1 cm/s) on the
+// velocities (setErrorWeights).
 
 #include "bridge/ModalBridge.h"
 #include "bridge/TrackIrregularity.h"
@@ -67,6 +79,7 @@ public:
         double x = 0, v = 0, a = 0;  // wheel-set displacement, velocity, acceleration (up) [m, m/s, m/s^2]
         double contactForce = 0;     // R, downward on the bridge [N]
         double irregularity = 0;     // z(x_v) [m]
+        double trainCarbodyAccMax = 0;  // max_j |a| of the numerical vehicles' top masses [m/s^2]
     };
     /// The wheel and the contact force; state realized through Velocity.
     Wheel wheel(const SimTK::State& state) const;
@@ -75,8 +88,11 @@ public:
     int numModes() const { return m_n; }
 
 private:
-    /// Modal accelerations q'' into qdd and the wheel; the heart of the element.
-    Wheel solve(const SimTK::State& state, SimTK::Vector* qdd) const;
+    /// The wheel; with zdot, all of this element's Z derivatives (q', q'',
+    /// the chains'); the heart of the element.
+    /// kinematicsOnly: the physical wheel's x, x' and z alone (what calcForce needs).
+    Wheel solve(const SimTK::State& state, SimTK::Vector* zdot, bool kinematicsOnly = false) const;
+    int numTrainChainStates() const;
     double primaryForce(const SimTK::State& state, double xw, double vw) const;
 
     const SimTK::GeneralForceSubsystem& m_forces;
@@ -86,6 +102,7 @@ private:
     TrackIrregularity m_irregularity;
     BridgeCouplingVehicle m_vehicle;
     int m_n;
+    double m_trainWeight;  // W_j of a numerical vehicle [N]
     mutable SimTK::ZIndex m_z0;
 };
 

@@ -185,6 +185,8 @@ EngineStats runStandardEngine(const EngineParams& engine, const PlantParams& pla
                 s.extras = {{"x_vehicle", setup.vbi.positionAt(t)}, {"F_I", out.contactForce},
                             {"y_ref", out.wheelX}, {"irregularity", out.irregularity}};
                 for (int j = 0; j < spans; ++j) s.extras.push_back({names[size_t(j)], model.midspan(x, j)});
+                if (setup.vbi.train == TrainKind::Vehicles)
+                    s.extras.push_back({"a_train_carbody_max", out.trainCarbodyAccMax});
                 loop.onSample(k, s);
                 if (loop.stopRequested()) break;
                 if (k < lastSample) {

@@ -47,6 +47,7 @@ PlantSample SimbodyStandardPlant::sample(const State& state) const {
                 {"irregularity", w.irregularity}};
     const auto names = midspanColumns(m_spans);
     for (int k = 0; k < m_spans; ++k) s.extras.push_back({names[size_t(k)], m_coupling->midspanDeflection(state, k)});
+    if (m_vbi.train == TrainKind::Vehicles) s.extras.push_back({"a_train_carbody_max", w.trainCarbodyAccMax});
     return s;
 }
 
