@@ -127,7 +127,7 @@ TEST(Train, AllAxlesAsConstantLoadsMatchSuperposedFryba) {
 
 TEST(Train, BadTrainInputIsRejected) {
     std::string err;
-    EXPECT_EQ(runVrths("vbi --train vehicles --out " + tempPath("train_bad1"), &err), 2);
+    EXPECT_EQ(runVrths("vbi --train wagons --out " + tempPath("train_bad1"), &err), 2);
     EXPECT_NE(err.find("train"), std::string::npos) << err;
     EXPECT_EQ(runVrths("vbi --train constant --train.physical_axle 33 --out " + tempPath("train_bad2"), &err), 2);
     EXPECT_NE(err.find("train.physical_axle"), std::string::npos) << err;

@@ -1,0 +1,344 @@
+// The full train of numerical quarter vehicles (train = vehicles): their
+// parameters, the standard model on both engines, independent limits (soft
+// massless vehicles carry their weight like constant loads; the parked train
+// rests on the superposed static deflection; one car on one span against an
+// ODE written here), and the RTHS substructure's staggered coupling against
+// the exact one.
+#include "TestSupport.h"
+#include "bridge/BridgeParams.h"
+#include "bridge/ModalBridge.h"
+#include "bridge/StandardVbiModel.h"
+#include "bridge/VbiParams.h"
+#include "models/TimeSeries.h"
+
+#include <Eigen/Dense>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+using namespace vrths;
+using namespace vrths::test;
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+TimeSeries vbiRun(const std::string& args, const std::string& name, std::string* metrics = nullptr) {
+    const std::string dir = tempPath("trainveh_" + name);
+    std::string err;
+    EXPECT_EQ(runVrths("vbi " + args + " --out " + dir, &err), 0) << err;
+    TimeSeries ts = TimeSeries::readCsv(dir + "/timeseries.csv");
+    if (metrics) {
+        std::ifstream in(dir + "/metrics.json");
+        *metrics = std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    }
+    fs::remove_all(dir);
+    return ts;
+}
+
+double jsonNumber(const std::string& json, const std::string& key) {
+    const auto p = json.find("\"" + key + "\": ");
+    EXPECT_NE(p, std::string::npos) << key;
+    return p == std::string::npos ? 0 : std::stod(json.substr(p + key.size() + 4));
+}
+
+/// Largest |a - b| over the midspan columns, relative to the largest |b|.
+double midspanError(const TimeSeries& a, const TimeSeries& b, int spans) {
+    double err = 0, peak = 0;
+    for (int k = 1; k <= spans; ++k) {
+        const std::string col = "midspan_" + std::to_string(k);
+        err = std::max(err, maxAbsDiff(a.get(col), b.get(col)));
+        peak = std::max(peak, peakOf(b.get(col)));
+    }
+    return err / peak;
+}
+
+}  // namespace
+
+TEST(TrainVehicles, AxleLoadVehicleIsTheScaledPhysicalOne) {
+    declareBridgeParameters();
+    Config cfg;
+    cfg.set("train", "vehicles");
+    const VbiParams p = VbiParams::fromConfig(cfg);
+    EXPECT_EQ(p.train, TrainKind::Vehicles);
+    EXPECT_EQ(p.numTrainVehicles(), 31);  // 32 axles, the first is physical
+    const VehicleParams& v = p.trainVehicle;
+    ASSERT_EQ(v.masses.size(), 2u);
+    // static load = train.axle_load, 14.5 t x 9.81
+    EXPECT_NEAR((v.wheelMass + v.masses[0] + v.masses[1]) * 9.81, 142245.0, 1e-6);
+    // Tab. 1 frequencies and damping ratios kept: k/m and c/m of each suspension
+    EXPECT_NEAR(v.stiffnesses[0] / v.masses[0], 886000.0 / 514.0, 1e-9);
+    EXPECT_NEAR(v.stiffnesses[1] / v.masses[1], 112500.0 / 4223.25, 1e-9);
+    EXPECT_NEAR(v.dampings[1] / v.masses[1], 5000.0 / 4223.25, 1e-12);
+    EXPECT_NEAR(v.wheelMass / v.masses[0], 633.5 / 514.0, 1e-12);
+    cfg.set("train.vehicle", "copy");
+    const VbiParams c = VbiParams::fromConfig(cfg);
+    EXPECT_DOUBLE_EQ(c.trainVehicle.wheelMass, 633.5);
+    EXPECT_EQ(c.trainVehicle.masses, (std::vector<double>{514.0, 4223.25}));
+    // vehicles are numbered front first, skipping the physical axle
+    cfg.set("train.physical_axle", "3");
+    const VbiParams third = VbiParams::fromConfig(cfg);
+    std::vector<double> x;
+    third.forEachTrainVehicle(0.0, [&](int j, double xj) {
+        EXPECT_EQ(j, int(x.size()));
+        x.push_back(xj);
+    });
+    ASSERT_EQ(x.size(), 31u);
+    EXPECT_DOUBLE_EQ(x[0], -10.0);         // axle 1
+    EXPECT_DOUBLE_EQ(x[1], -10.0 - 2.5);   // axle 2
+    EXPECT_DOUBLE_EQ(x[2], -10.0 - 20.0);  // axle 4 (axle 3 at 17.5 m is physical)
+}
+
+TEST(TrainVehicles, BadVehicleInputIsRejected) {
+    std::string err;
+    for (const std::string& args :
+         {std::string("--train vehicles --train.vehicle heavy"), std::string("--train vehicles --train.axle_load 0"),
+          std::string("--train vehicles --gravity 0")}) {
+        const std::string dir = tempPath("trainveh_bad");
+        EXPECT_EQ(runVrths("vbi " + args + " --out " + dir, &err), 2) << args;
+        EXPECT_NE(err.find("train."), std::string::npos) << err;
+        EXPECT_FALSE(fs::exists(dir));
+    }
+}
+
+// The standard model with 31 numerical vehicles on both engines: the
+// Simbody BridgeCoupling (the chains as Z states, the wheels' masses by a
+// Woodbury capacitance solve) against the monolithic Eigen model (its own
+// chain code, a dense LDL^T per span), with a German-low irregularity under
+// every wheel (20 cosines: the profile is evaluated per wheel and evaluation). Stated tolerance 1e-5 of the peak for the wheel set and the
+// midspans at the default accuracies (measured 3.8e-7 .. 8.4e-7), 1e-2 for
+// the physical car body's small motion and the numerical car bodies'
+// accelerations (measured 2.2e-5, 1.5e-4).
+TEST(TrainVehicles, StandardModelWithVehiclesAgreesOnBothEngines) {
+    const std::string args = "--controller standard --train vehicles --irregularity german-low --irregularity.components 20 --engine ";
+    const TimeSeries a = vbiRun(args + "simbody", "std_sb"), b = vbiRun(args + "reference", "std_ref");
+    ASSERT_EQ(a.rows(), b.rows());
+    for (const char* col : {"x_table", "midspan_1", "midspan_2", "midspan_3", "x_carbody", "a_train_carbody_max"}) {
+        const auto xa = a.get(col), xb = b.get(col);
+        EXPECT_GT(peakOf(xb), 0) << col;
+        const bool fine = std::string(col) == "x_table" || std::string(col).rfind("midspan", 0) == 0;
+        EXPECT_LT(maxAbsDiff(xa, xb), (fine ? 1e-5 : 1e-2) * peakOf(xb)) << col;
+    }
+}
+
+// Independent limit: massless wheels on very soft undamped suspensions
+// (100 N/m) carry their weight and nothing else, so the bridge sees the
+// constant-load train (train = constant, the same axle loads). The physical
+// axle is a moving force in both. Stated 1e-4 of the peak (measured ~1.3e-5,
+// the springs' k x).
+TEST(TrainVehicles, SoftMasslessVehiclesActLikeConstantLoads) {
+    const std::string common = "--load moving-force --load.force 142245 --sensors.noise off --engine ";
+    const std::string soft = " --train vehicles --vehicle.wheel_mass 0 --vehicle.stiffnesses 100,100"
+                             " --vehicle.dampings 0,0";
+    for (const char* engine : {"reference", "simbody"}) {
+        const TimeSeries constant = vbiRun(common + engine + " --controller standard --train constant", "soft_c");
+        const TimeSeries vehicles = vbiRun(common + engine + " --controller standard" + soft, "soft_v");
+        EXPECT_LT(midspanError(vehicles, constant, 3), 1e-4) << engine;
+    }
+    // the RTHS substructure (controller none: the bridge step alone)
+    const TimeSeries constant = vbiRun(common + "reference --controller none --train constant", "soft_nc");
+    const TimeSeries vehicles = vbiRun(common + "reference --controller none" + soft, "soft_nv");
+    EXPECT_LT(midspanError(vehicles, constant, 3), 1e-4);
+}
+
+// Independent limit: the train parked on the bridge (v -> 0), every chain
+// resting on its wheel, rests on the superposed static deflection of the
+// axle weights, q_n = sum_i 2 W_i sin(n pi x_i / L) / (m L omega_n^2): the
+// standard model's derivative vanishes there (asserted 1e-9 m/s^2,
+// measured 4.7e-12).
+TEST(TrainVehicles, ParkedTrainRestsOnTheSuperposedStaticDeflection) {
+    const BridgeParams bp;  // 3 x 66 m, gap 0.1 m, EI 1.1e12, 35 t/m, 10 modes
+    const ModalBridge bridge(bp, 1e-3);
+    VbiParams vbi;
+    vbi.speed = 1e-9;
+    vbi.approach = -190;  // the first axle at x = 190 m: 30 axles on the three spans, 2 before them
+    vbi.train = TrainKind::Vehicles;
+    vbi.axleOffsets = trainAxleOffsets(8, 25, 17.5, 2.5);
+    vbi.physicalAxle = 0;
+    const PlantParams plant;
+    const double physicalWeight = 5370.75 * 9.81, axleLoad = 142245.0;
+    VehicleParams tv = plant.vehicle;
+    const double f = axleLoad / physicalWeight;
+    tv.wheelMass *= f;
+    for (auto* l : {&tv.masses, &tv.stiffnesses, &tv.dampings})
+        for (double& x : *l) x *= f;
+    vbi.trainVehicle = tv;
+    const TrackIrregularity flat{TrackIrregularityParams{}};
+    StandardVbiModel model(bridge, vbi, flat, plant);
+
+    const int N = 10, n = 30;
+    const double L = 66, EI = 1.1e12, m = 35000;
+    Eigen::VectorXd q = Eigen::VectorXd::Zero(n);
+    std::vector<double> x;  // axle positions, front first
+    for (double d : vbi.axleOffsets) x.push_back(190.0 - d);
+    auto spanOf = [&](double xi, double& local) {
+        for (int k = 0; k < 3; ++k) {
+            local = xi - k * (L + 0.1);
+            if (local >= 0 && local <= L) return k;
+        }
+        return -1;
+    };
+    int onBridge = 0;
+    for (size_t i = 0; i < x.size(); ++i) {
+        double local = 0;
+        const int k = spanOf(x[i], local);
+        if (k < 0) continue;
+        ++onBridge;
+        const double W = i == 0 ? physicalWeight : axleLoad;
+        for (int j = 1; j <= N; ++j) {
+            const double wj = std::pow(j * kPi / L, 2) * std::sqrt(EI / m);
+            q[k * N + j - 1] += 2 * W * std::sin(j * kPi * local / L) / (m * L * wj * wj);
+        }
+    }
+    EXPECT_EQ(onBridge, 30);
+    auto trackAt = [&](double xi) {  // upward
+        double local = 0, w = 0;
+        const int k = spanOf(xi, local);
+        if (k >= 0)
+            for (int j = 1; j <= N; ++j) w += std::sin(j * kPi * local / L) * q[k * N + j - 1];
+        return -w;
+    };
+    Eigen::VectorXd s = Eigen::VectorXd::Zero(model.size());
+    ASSERT_EQ(model.size(), 2 * n + 4 + 31 * 4);
+    s.head(n) = q;
+    for (int i = 0; i < 2; ++i) s[2 * n + 2 * i] = trackAt(x[0]);  // the physical chain
+    for (int j = 0; j < 31; ++j)
+        for (int i = 0; i < 2; ++i) s[2 * n + 4 + 4 * j + 2 * i] = trackAt(x[size_t(j + 1)]);
+    Eigen::VectorXd ds(model.size());
+    StandardVbiModel::Outputs out;
+    model.derivative(0.0, s, ds, &out);
+    // a 1 m/s^2 scale: omega_1^2 q_1 = 0.8 m/s^2 here
+    EXPECT_GT(q.cwiseAbs().maxCoeff(), 4e-3);
+    EXPECT_LT(ds.cwiseAbs().maxCoeff(), 1e-9);
+    EXPECT_NEAR(out.contactForce, physicalWeight, 1e-6);
+}
+
+namespace {
+
+/// One car (4 axles) on one 66 m span written here: the first axle carries
+/// no load (the physical axle as a zero moving force), axles 2..4 each a
+/// Tab. 1 quarter vehicle (train.vehicle copy) whose wheel follows the
+/// deflected span rigidly. State [q (N), q' (N), per vehicle x_b, x_b',
+/// x_c, x_c']; the bridge rows (M I + sum m_w phi phi^T) q'' = -C q' - K q
+/// + sum phi (W + F_b - m_w b), the whole matrix by partial-pivot LU; RK4.
+struct OneCarOneSpan {
+    static constexpr int N = 10;
+    const double L = 66, EI = 1.1e12, m = 35000, zeta = 0.02, v = 350 / 3.6, g = 9.81;
+    const double mw = 633.5, mb = 514, mc = 4223.25, kb = 886000, cb = 10000, kc = 112500, cc = 5000;
+    const double d[3] = {2.5, 17.5, 20.0};
+    double omega(int j) const { return std::pow(j * kPi / L, 2) * std::sqrt(EI / m); }
+    Eigen::VectorXd f(double t, const Eigen::VectorXd& s) const {
+        const double M = 0.5 * m * L;
+        Eigen::MatrixXd A = M * Eigen::MatrixXd::Identity(N, N);
+        Eigen::VectorXd rhs(N), ds(s.size());
+        for (int j = 1; j <= N; ++j)
+            rhs[j - 1] = -2 * zeta * omega(j) * M * s[N + j - 1] - omega(j) * omega(j) * M * s[j - 1];
+        for (int i = 0; i < 3; ++i) {
+            const double x = -10 - d[i] + v * t;
+            Eigen::VectorXd phi = Eigen::VectorXd::Zero(N);
+            double y = 0, yd = 0, b = 0;
+            if (x >= 0 && x <= L)
+                for (int j = 1; j <= N; ++j) {
+                    const double a = j * kPi / L;
+                    phi[j - 1] = std::sin(a * x);
+                    y -= std::sin(a * x) * s[j - 1];
+                    yd -= std::sin(a * x) * s[N + j - 1] + v * a * std::cos(a * x) * s[j - 1];
+                    b += 2 * v * a * std::cos(a * x) * s[N + j - 1] - v * v * a * a * std::sin(a * x) * s[j - 1];
+                }
+            const int o = 2 * N + 4 * i;
+            const double Fb = kb * (y - s[o]) + cb * (yd - s[o + 1]);
+            const double Fc = kc * (s[o] - s[o + 2]) + cc * (s[o + 1] - s[o + 3]);
+            ds[o] = s[o + 1];
+            ds[o + 1] = (Fb - Fc) / mb;
+            ds[o + 2] = s[o + 3];
+            ds[o + 3] = Fc / mc;
+            rhs += phi * ((mw + mb + mc) * g + Fb - mw * b);
+            A += mw * phi * phi.transpose();
+        }
+        ds.head(N) = s.segment(N, N);
+        ds.segment(N, N) = A.partialPivLu().solve(rhs);
+        return ds;
+    }
+};
+
+}  // namespace
+
+// One car on one span: the standard model (monolithic RK4, 10 substeps)
+// against the ODE above (RK4, 0.1 ms). Stated 1e-5 of the peak midspan
+// deflection and 1e-3 of the peak numerical car-body acceleration (measured
+// 5e-13 m and 5e-12 m/s^2: the same RK4 steps).
+TEST(TrainVehicles, OneCarOnOneSpanMatchesAnIndependentOde) {
+    const TimeSeries ts = vbiRun("--controller standard --engine reference --reference.substeps 10 --train vehicles"
+                                 " --train.cars 1 --train.vehicle copy --load moving-force --load.force 0"
+                                 " --bridge.spans 66 --bridge.modes 10 --bridge.damping_ratio 0.02",
+                                 "onecar");
+    const auto t = ts.get("t"), w = ts.get("midspan_1"), acc = ts.get("a_train_carbody_max");
+    const OneCarOneSpan ode;
+    constexpr int N = OneCarOneSpan::N;
+    Eigen::VectorXd s = Eigen::VectorXd::Zero(2 * N + 12);
+    std::vector<double> expected, expectedAcc;
+    const int sub = 10;
+    const double h = 1e-3 / sub;
+    for (size_t k = 0; k < t.size(); ++k) {
+        double wm = 0;
+        for (int j = 1; j <= N; ++j) wm += std::sin(j * kPi / 2) * s[j - 1];
+        expected.push_back(wm);
+        const Eigen::VectorXd ds = ode.f(t[k], s);
+        expectedAcc.push_back(std::max({std::abs(ds[2 * N + 3]), std::abs(ds[2 * N + 7]), std::abs(ds[2 * N + 11])}));
+        for (int i = 0; i < sub; ++i) {
+            const double ti = t[k] + i * h;
+            const Eigen::VectorXd k1 = ode.f(ti, s), k2 = ode.f(ti + h / 2, s + h / 2 * k1),
+                                  k3 = ode.f(ti + h / 2, s + h / 2 * k2), k4 = ode.f(ti + h, s + h * k3);
+            s += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+        }
+    }
+    // up to three Tab. 1 vehicles on the span at once: above one's static deflection
+    EXPECT_GT(peakOf(expected), 1.5 * 5370.75 * 9.81 * std::pow(66.0, 3) / (48 * 1.1e12));
+    EXPECT_LT(maxAbsDiff(w, expected), 1e-5 * peakOf(expected));
+    EXPECT_GT(peakOf(expectedAcc), 0.0);
+    EXPECT_LT(maxAbsDiff(acc, expectedAcc), 1e-3 * peakOf(expectedAcc));
+}
+
+// The RTHS substructure's staggered coupling of the numerical vehicles
+// (VbiSubstructure.h) against the exact coupling of the standard model:
+// the physical axle a moving force (controller none: the bridge and the
+// numerical vehicles alone). Stated 5e-5 of the peak midspan deflection at
+// 1 kHz (measured 7e-6) and converging with the sample rate (measured 2.6e-6
+// at 2 kHz).
+TEST(TrainVehicles, StaggeredCouplingMatchesTheExactCoupling) {
+    double err[2];
+    int i = 0;
+    for (const char* rate : {"1000", "2000"}) {
+        const std::string common = std::string("--train vehicles --load moving-force --sensors.noise off --engine "
+                                               "reference --reference.substeps 10 --control.rate_hz ") + rate;
+        const TimeSeries rths = vbiRun(common + " --controller none", "stag_none");
+        const TimeSeries exact = vbiRun(common + " --controller standard", "stag_std");
+        ASSERT_EQ(rths.rows(), exact.rows());
+        err[i++] = midspanError(rths, exact, 3);
+    }
+    EXPECT_LT(err[0], 5e-5);
+    EXPECT_LT(err[1], 0.6 * err[0]);
+}
+
+// The ideal table with the sampled RTHS substructure (standard-sampled)
+// against the continuously coupled standard model, with the numerical
+// vehicles: the sampling adds little (measured 0.003 %, constant loads
+// 0.0006 %); drc at 350 km/h keeps the wheel set within a few % of the
+// standard model (measured 2.76 %), at most 3/4 of outer's (7.17 %).
+TEST(TrainVehicles, RthsWithVehiclesAgainstTheStandardModel) {
+    std::string m;
+    vbiRun("--engine reference --compare-standard --controller standard-sampled --train vehicles", "ss", &m);
+    EXPECT_LT(jsonNumber(m, "wheelset_nrms_error_percent"), 0.05);
+    EXPECT_GT(jsonNumber(m, "max_train_carbody_acceleration_m_s2"), 0.0);
+    double nrms[2];
+    int i = 0;
+    for (const char* controller : {"drc", "outer"}) {
+        vbiRun(std::string("--engine reference --compare-standard --train vehicles --controller ") + controller, controller,
+               &m);
+        nrms[i++] = jsonNumber(m, "wheelset_nrms_error_percent");
+    }
+    EXPECT_LT(nrms[0], 5.0);
+    EXPECT_LE(nrms[0], 0.75 * nrms[1]);
+}
