@@ -25,7 +25,7 @@ VbiSubstructure::VbiSubstructure(const BridgeParams& bridge, const VbiParams& vb
     const int J = vbi.numTrainVehicles(), c = 2 * int(vbi.trainVehicle.masses.size());
     m_trainWeight = vehicleTotalMass(vbi.trainVehicle) * vbi.gravity;
     m_trainChains = Eigen::VectorXd::Zero(J * c);
-    for (auto* y : {&m_trainY1, &m_trainY2, &m_trainYNow, &m_trainF0, &m_trainA}) *y = Eigen::VectorXd::Zero(J);
+    for (auto* y : {&m_trainY1, &m_trainY2, &m_trainYNow, &m_trainYNext, &m_trainF0, &m_trainA}) *y = Eigen::VectorXd::Zero(J);
     for (auto* v : {&m_k1, &m_k2, &m_k3, &m_k4, &m_tmp, &m_ds}) *v = Eigen::VectorXd::Zero(c);
 }
 
@@ -57,7 +57,8 @@ double VbiSubstructure::reference(long, double t, const Measurement& y) {
             const long c = m_ds.size();
             const double T = m_Ts, theta = (tLoad - t) / T;
             m_vbi.forEachTrainVehicle(t, [&](int j, double x) {
-                const double y = trackAt(x);
+                // y_j[k]: computed at the end of the last sample from the same bridge state
+                const double y = m_samples >= 1 ? m_trainYNext[j] : trackAt(x);
                 const double v = m_samples >= 2   ? (3 * y - 4 * m_trainY1[j] + m_trainY2[j]) / (2 * T)
                                  : m_samples >= 1 ? (y - m_trainY1[j]) / T
                                                   : 0.0;
@@ -80,7 +81,9 @@ double VbiSubstructure::reference(long, double t, const Measurement& y) {
             // The chains over [t_k, t_k+1], each wheel moving linearly to the new track.
             const long c = m_ds.size();
             m_vbi.forEachTrainVehicle(t + m_Ts, [&](int j, double x) {
-                const double y = m_trainYNow[j], v = (trackAt(x) - y) / m_Ts;
+                const double y = m_trainYNow[j];
+                m_trainYNext[j] = trackAt(x);
+                const double v = (m_trainYNext[j] - y) / m_Ts;
                 advanceSprungChain(m_vbi.trainVehicle, y, v, m_Ts, m_trainChains.segment(j * c, c), m_k1, m_k2, m_k3,
                                    m_k4, m_tmp);
             });

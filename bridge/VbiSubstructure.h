@@ -83,7 +83,7 @@ private:
     double m_trainWeight = 0;          // W_j [N]
     double m_signalTrainCarbody = 0;   // a_train_carbody_max of this sample [m/s^2]
     long m_samples = 0;                // samples taken
-    Eigen::VectorXd m_trainChains, m_trainY1, m_trainY2, m_trainYNow;
+    Eigen::VectorXd m_trainChains, m_trainY1, m_trainY2, m_trainYNow, m_trainYNext;
     Eigen::VectorXd m_trainF0;         // each chain's F_0 at t_k-1 [N]
     Eigen::VectorXd m_trainA;          // each wheel's second difference of the last sample [m/s^2]
     Eigen::VectorXd m_k1, m_k2, m_k3, m_k4, m_tmp, m_ds;  // one chain's scratch

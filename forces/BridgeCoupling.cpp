@@ -71,8 +71,12 @@ BridgeCoupling::Wheel BridgeCoupling::solve(const State& state, Vector* zdot, bo
         double S = 0;                 // [N]
         double primary = 0;           // F_0 of its chain [N]
     };
+    const int J = m_vbi.numTrainVehicles();
+    Eigen::MatrixXd phis(N, 1 + J);  // column c: phi_n(x) of contact c on its span
+    int next = 0;
     auto onTrack = [&](double x, double mass) {
         Contact c;
+        auto phi = phis.col(next++);
         c.on = m_bridge.spanAt(x);
         c.mass = mass;
         double dz = 0;
@@ -85,6 +89,7 @@ BridgeCoupling::Wheel BridgeCoupling::solve(const State& state, Vector* zdot, bo
                 const int j = c.on->span * N + n - 1;
                 const double kn = n * Pi / L, sn = std::sin(kn * c.on->x), cs = std::cos(kn * c.on->x);
                 const double q = z[m_z0 + j], qd = z[m_z0 + m_n + j];
+                phi[n - 1] = sn;
                 c.x -= sn * q;
                 c.v -= sn * qd + v * kn * cs * q;
                 c.b += 2 * v * kn * cs * qd - v * v * kn * kn * sn * q;
@@ -92,7 +97,6 @@ BridgeCoupling::Wheel BridgeCoupling::solve(const State& state, Vector* zdot, bo
         }
         return c;
     };
-    const int J = m_vbi.numTrainVehicles();
     std::vector<Contact> contacts;
     contacts.reserve(size_t(1 + J));
     contacts.push_back(onTrack(m_vbi.positionAt(t), vehicleLoad ? m_vehicle.wheelMass : 0.0));
@@ -141,12 +145,9 @@ BridgeCoupling::Wheel BridgeCoupling::solve(const State& state, Vector* zdot, bo
             for (int n = 1; n <= N; ++n) acc[at->span * N + n - 1] += std::sin(n * Pi / L * at->x) * F / M;
         }
     });
-    auto phiOf = [&](const Contact& c, int n) { return std::sin(n * Pi / m_bridge.spanLength(c.on->span) * c.on->x); };
-    for (const Contact& c : contacts)
-        if (c.on) {
-            const double M = m_bridge.modalMass(c.on->span);
-            for (int n = 1; n <= N; ++n) acc[c.on->span * N + n - 1] += phiOf(c, n) * c.S / M;
-        }
+    for (int c = 0; c < int(contacts.size()); ++c)
+        if (const auto& on = contacts[size_t(c)].on)
+            acc.segment(on->span * N, N) += phis.col(c) * (contacts[size_t(c)].S / m_bridge.modalMass(on->span));
     // The wheels' masses on the bridge: (M + Phi D Phi^T)^-1 by the Woodbury
     // identity with the symmetric capacitance matrix of the massive wheels
     // on the bridge, C = I + D^1/2 Phi^T M^-1 Phi D^1/2 (wheels on different
@@ -158,27 +159,25 @@ BridgeCoupling::Wheel BridgeCoupling::solve(const State& state, Vector* zdot, bo
     const int W = int(massive.size());
     if (W > 0) {
         Eigen::MatrixXd C = Eigen::MatrixXd::Identity(W, W);
-        Eigen::VectorXd rhs(W);
+        Eigen::VectorXd rhs(W), scale(W);
         for (int a = 0; a < W; ++a) {
-            const Contact& ca = contacts[size_t(massive[size_t(a)])];
-            const double M = m_bridge.modalMass(ca.on->span), sa = std::sqrt(ca.mass);
-            double phiAcc = 0;
-            for (int n = 1; n <= N; ++n) phiAcc += phiOf(ca, n) * acc[ca.on->span * N + n - 1];
-            rhs[a] = sa * phiAcc;
-            for (int b = 0; b <= a; ++b) {
-                const Contact& cb = contacts[size_t(massive[size_t(b)])];
-                if (cb.on->span != ca.on->span) continue;
-                double g = 0;
-                for (int n = 1; n <= N; ++n) g += phiOf(ca, n) * phiOf(cb, n) / M;
-                C(a, b) += sa * std::sqrt(cb.mass) * g;
-                if (b != a) C(b, a) = C(a, b);
+            const int ia = massive[size_t(a)];
+            const Contact& ca = contacts[size_t(ia)];
+            scale[a] = std::sqrt(ca.mass / m_bridge.modalMass(ca.on->span));  // (m_w / M)^1/2
+            rhs[a] = std::sqrt(ca.mass) * phis.col(ia).dot(acc.segment(ca.on->span * N, N));
+            for (int b = 0; b < a; ++b) {
+                const int ib = massive[size_t(b)];
+                if (contacts[size_t(ib)].on->span != ca.on->span) continue;
+                C(a, b) = C(b, a) = scale[a] * scale[b] * phis.col(ia).dot(phis.col(ib));
             }
+            C(a, a) += scale[a] * scale[a] * phis.col(ia).squaredNorm();
         }
         const Eigen::VectorXd u = C.ldlt().solve(rhs);
         for (int a = 0; a < W; ++a) {
-            const Contact& ca = contacts[size_t(massive[size_t(a)])];
-            const double M = m_bridge.modalMass(ca.on->span), sa = std::sqrt(ca.mass);
-            for (int n = 1; n <= N; ++n) acc[ca.on->span * N + n - 1] -= phiOf(ca, n) / M * sa * u[a];
+            const int ia = massive[size_t(a)];
+            const Contact& ca = contacts[size_t(ia)];
+            acc.segment(ca.on->span * N, N) -=
+                phis.col(ia) * (std::sqrt(ca.mass) / m_bridge.modalMass(ca.on->span) * u[a]);
         }
     }
 
@@ -188,8 +187,7 @@ BridgeCoupling::Wheel BridgeCoupling::solve(const State& state, Vector* zdot, bo
     w.v = p.v;
     w.irregularity = p.z;
     double phiAcc = 0;  // phi^T q''
-    if (p.on)
-        for (int n = 1; n <= N; ++n) phiAcc += phiOf(p, n) * acc[p.on->span * N + n - 1];
+    if (p.on) phiAcc = phis.col(0).dot(acc.segment(p.on->span * N, N));
     w.a = -(phiAcc + p.b) + v * v * p.ddz;
     w.contactForce = vehicleLoad ? m_vehicle.totalMass * m_vbi.gravity + p.primary + m_vehicle.wheelMass * w.a
                                  : m_vbi.force;
