@@ -2,15 +2,18 @@
 
 namespace vrths {
 
-double sprungChainDerivative(const VehicleParams& v, double xw, double vw, const Eigen::Ref<const Eigen::VectorXd>& s,
-                             Eigen::Ref<Eigen::VectorXd> ds) {
+double sprungChainDerivative(const VehicleParams& v, double xw, double vw,
+                             const Eigen::Ref<const Eigen::VectorXd>& s, Eigen::Ref<Eigen::VectorXd> ds) {
     const int N = int(v.masses.size());
     double primary = 0;
     for (int i = 0; i < N; ++i) {
         const double xl = i == 0 ? xw : s[2 * (i - 1)], vl = i == 0 ? vw : s[2 * (i - 1) + 1];
-        const double F = v.stiffnesses[size_t(i)] * (xl - s[2 * i]) + v.dampings[size_t(i)] * (vl - s[2 * i + 1]);
-        if (i == 0) primary = F;
-        else ds[2 * (i - 1) + 1] -= F / v.masses[size_t(i - 1)];
+        const double F =
+            v.stiffnesses[size_t(i)] * (xl - s[2 * i]) + v.dampings[size_t(i)] * (vl - s[2 * i + 1]);
+        if (i == 0)
+            primary = F;
+        else
+            ds[2 * (i - 1) + 1] -= F / v.masses[size_t(i - 1)];
         ds[2 * i] = s[2 * i + 1];
         ds[2 * i + 1] = F / v.masses[size_t(i)];
     }

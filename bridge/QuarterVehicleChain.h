@@ -13,9 +13,9 @@
 // sum_i m_i x_i'' = F_0):
 //   R = (m_w + sum_i m_i) g + F_0 + m_w x_w''
 
-#include "models/Parameters.h"
-
 #include <Eigen/Core>
+
+#include "models/Parameters.h"
 
 namespace vrths {
 

@@ -33,6 +33,48 @@ double VbiSubstructure::trackAt(double x) const {
     return -m_bridge.deflectionAt(x) + (m_irregularity.active() ? m_irregularity.at(x) : 0.0);
 }
 
+void VbiSubstructure::addTrainVehicleLoads(double t, double tLoad) {
+    double carbodyMax = 0;
+    // The numerical vehicles' wheel-rail forces at t_k (header comment).
+    const VehicleParams& veh = m_vbi.trainVehicle;
+    const long c = m_ds.size();
+    const double T = m_Ts, theta = (tLoad - t) / T;
+    m_vbi.forEachTrainVehicle(t, [&](int j, double x) {
+        // y_j[k]: computed at the end of the last sample from the same bridge state
+        const double y = m_samples >= 1 ? m_trainYNext[j] : trackAt(x);
+        const double v = m_samples >= 2   ? (3 * y - 4 * m_trainY1[j] + m_trainY2[j]) / (2 * T)
+                         : m_samples >= 1 ? (y - m_trainY1[j]) / T
+                                          : 0.0;
+        const double a = m_samples >= 2 ? (y - 2 * m_trainY1[j] + m_trainY2[j]) / (T * T) : 0.0;
+        // ... centred at t_k-1: extrapolated to the load instant t_k + theta T.
+        const double aLoad = m_samples >= 3 ? a + (1 + theta) * (a - m_trainA[j]) : a;
+        m_trainA[j] = a;
+        const double F0 = sprungChainDerivative(veh, y, v, m_trainChains.segment(j * c, c), m_ds);
+        // F_0 at the load instant t_k + theta T by linear extrapolation from t_k-1.
+        const double F0Load = m_samples >= 1 ? F0 + theta * (F0 - m_trainF0[j]) : F0;
+        m_trainF0[j] = F0;
+        carbodyMax = std::max(carbodyMax, std::abs(m_ds[c - 1]));
+        m_trainYNow[j] = y;
+        m_bridge.addModalLoad(m_trainWeight + F0Load + veh.wheelMass * aLoad, x + m_vbi.speed * (tLoad - t),
+                              m_load);
+    });
+    m_signalTrainCarbody = carbodyMax;
+}
+
+void VbiSubstructure::advanceTrainVehicles(double t) {
+    // The chains over [t_k, t_k+1], each wheel moving linearly to the new track.
+    const long c = m_ds.size();
+    m_vbi.forEachTrainVehicle(t + m_Ts, [&](int j, double x) {
+        const double y = m_trainYNow[j];
+        m_trainYNext[j] = trackAt(x);
+        const double v = (m_trainYNext[j] - y) / m_Ts;
+        advanceSprungChain(m_vbi.trainVehicle, y, v, m_Ts, m_trainChains.segment(j * c, c), m_k1, m_k2, m_k3,
+                           m_k4, m_tmp);
+    });
+    m_trainY2 = m_trainY1;
+    m_trainY1 = m_trainYNow;
+}
+
 double VbiSubstructure::reference(long, double t, const Measurement& y) {
     // Eq. 12, from the measured accelerations (upward positive).
     double FI = m_vbi.force;
@@ -50,47 +92,9 @@ double VbiSubstructure::reference(long, double t, const Measurement& y) {
     } else {
         m_bridge.modalLoad(FI, xLoad, m_load);
         m_vbi.forEachTrainLoad(tLoad, [this](double x, double F) { m_bridge.addModalLoad(F, x, m_load); });
-        double carbodyMax = 0;
-        if (m_vbi.train == TrainKind::Vehicles) {
-            // The numerical vehicles' wheel-rail forces at t_k (header comment).
-            const VehicleParams& veh = m_vbi.trainVehicle;
-            const long c = m_ds.size();
-            const double T = m_Ts, theta = (tLoad - t) / T;
-            m_vbi.forEachTrainVehicle(t, [&](int j, double x) {
-                // y_j[k]: computed at the end of the last sample from the same bridge state
-                const double y = m_samples >= 1 ? m_trainYNext[j] : trackAt(x);
-                const double v = m_samples >= 2   ? (3 * y - 4 * m_trainY1[j] + m_trainY2[j]) / (2 * T)
-                                 : m_samples >= 1 ? (y - m_trainY1[j]) / T
-                                                  : 0.0;
-                const double a = m_samples >= 2 ? (y - 2 * m_trainY1[j] + m_trainY2[j]) / (T * T) : 0.0;
-                // ... centred at t_k-1: extrapolated to the load instant t_k + theta T.
-                const double aLoad = m_samples >= 3 ? a + (1 + theta) * (a - m_trainA[j]) : a;
-                m_trainA[j] = a;
-                const double F0 = sprungChainDerivative(veh, y, v, m_trainChains.segment(j * c, c), m_ds);
-                // F_0 at the load instant t_k + theta T by linear extrapolation from t_k-1.
-                const double F0Load = m_samples >= 1 ? F0 + theta * (F0 - m_trainF0[j]) : F0;
-                m_trainF0[j] = F0;
-                carbodyMax = std::max(carbodyMax, std::abs(m_ds[c - 1]));
-                m_trainYNow[j] = y;
-                m_bridge.addModalLoad(m_trainWeight + F0Load + veh.wheelMass * aLoad, x + m_vbi.speed * (tLoad - t),
-                                      m_load);
-            });
-        }
+        if (m_vbi.train == TrainKind::Vehicles) addTrainVehicleLoads(t, tLoad);
         m_bridge.stepWithModalLoad(m_load);
-        if (m_vbi.train == TrainKind::Vehicles) {
-            // The chains over [t_k, t_k+1], each wheel moving linearly to the new track.
-            const long c = m_ds.size();
-            m_vbi.forEachTrainVehicle(t + m_Ts, [&](int j, double x) {
-                const double y = m_trainYNow[j];
-                m_trainYNext[j] = trackAt(x);
-                const double v = (m_trainYNext[j] - y) / m_Ts;
-                advanceSprungChain(m_vbi.trainVehicle, y, v, m_Ts, m_trainChains.segment(j * c, c), m_k1, m_k2, m_k3,
-                                   m_k4, m_tmp);
-            });
-            m_trainY2 = m_trainY1;
-            m_trainY1 = m_trainYNow;
-            m_signalTrainCarbody = carbodyMax;
-        }
+        if (m_vbi.train == TrainKind::Vehicles) advanceTrainVehicles(t);
     }
     ++m_samples;
     const double xNext = m_vbi.positionAt(t + m_Ts);

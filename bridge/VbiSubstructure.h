@@ -69,6 +69,11 @@ public:
 private:
     /// The track under a wheel at x [m], upward: -w(x) + z(x).
     double trackAt(double x) const;
+    /// train = vehicles: adds the numerical vehicles' forces R_j to m_load
+    /// (header comment), records a_train_carbody_max.
+    void addTrainVehicleLoads(double t, double tLoad);
+    /// train = vehicles: every chain over [t, t + T] against the stepped bridge.
+    void advanceTrainVehicles(double t);
 
     ModalBridge m_bridge;
     VbiParams m_vbi;

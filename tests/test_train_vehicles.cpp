@@ -4,18 +4,18 @@
 // rests on the superposed static deflection; one car on one span against an
 // ODE written here), and the RTHS substructure's staggered coupling against
 // the exact one.
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <filesystem>
+#include <fstream>
+
 #include "TestSupport.h"
 #include "bridge/BridgeParams.h"
 #include "bridge/ModalBridge.h"
 #include "bridge/StandardVbiModel.h"
 #include "bridge/VbiParams.h"
 #include "models/TimeSeries.h"
-
-#include <Eigen/Dense>
-#include <gtest/gtest.h>
-
-#include <filesystem>
-#include <fstream>
 
 using namespace vrths;
 using namespace vrths::test;
@@ -94,8 +94,8 @@ TEST(TrainVehicles, AxleLoadVehicleIsTheScaledPhysicalOne) {
 TEST(TrainVehicles, BadVehicleInputIsRejected) {
     std::string err;
     for (const std::string& args :
-         {std::string("--train vehicles --train.vehicle heavy"), std::string("--train vehicles --train.axle_load 0"),
-          std::string("--train vehicles --gravity 0")}) {
+         {std::string("--train vehicles --train.vehicle heavy"),
+          std::string("--train vehicles --train.axle_load 0"), std::string("--train vehicles --gravity 0")}) {
         const std::string dir = tempPath("trainveh_bad");
         EXPECT_EQ(runVrths("vbi " + args + " --out " + dir, &err), 2) << args;
         EXPECT_NE(err.find("train."), std::string::npos) << err;
@@ -107,15 +107,17 @@ TEST(TrainVehicles, BadVehicleInputIsRejected) {
 // Simbody BridgeCoupling (the chains as Z states, the wheels' masses by a
 // Woodbury capacitance solve) against the monolithic Eigen model (its own
 // chain code, a dense LDL^T per span), with a German-low irregularity under
-// every wheel (20 cosines: the profile is evaluated per wheel and evaluation). Stated tolerance 1e-5 of the peak for the wheel set and the
-// midspans at the default accuracies (measured 3.8e-7 .. 8.4e-7), 1e-2 for
-// the physical car body's small motion and the numerical car bodies'
-// accelerations (measured 2.2e-5, 1.5e-4).
+// every wheel (20 cosines: the profile is evaluated per wheel and evaluation). Stated tolerance 1e-5 of the
+// peak for the wheel set and the midspans at the default accuracies (measured 3.8e-7 .. 8.4e-7), 1e-2 for the
+// physical car body's small motion and the numerical car bodies' accelerations (measured 2.2e-5, 1.5e-4).
 TEST(TrainVehicles, StandardModelWithVehiclesAgreesOnBothEngines) {
-    const std::string args = "--controller standard --train vehicles --irregularity german-low --irregularity.components 20 --engine ";
+    const std::string args =
+        "--controller standard --train vehicles --irregularity german-low --irregularity.components 20 "
+        "--engine ";
     const TimeSeries a = vbiRun(args + "simbody", "std_sb"), b = vbiRun(args + "reference", "std_ref");
     ASSERT_EQ(a.rows(), b.rows());
-    for (const char* col : {"x_table", "midspan_1", "midspan_2", "midspan_3", "x_carbody", "a_train_carbody_max"}) {
+    for (const char* col :
+         {"x_table", "midspan_1", "midspan_2", "midspan_3", "x_carbody", "a_train_carbody_max"}) {
         const auto xa = a.get(col), xb = b.get(col);
         EXPECT_GT(peakOf(xb), 0) << col;
         const bool fine = std::string(col) == "x_table" || std::string(col).rfind("midspan", 0) == 0;
@@ -130,10 +132,12 @@ TEST(TrainVehicles, StandardModelWithVehiclesAgreesOnBothEngines) {
 // the springs' k x).
 TEST(TrainVehicles, SoftMasslessVehiclesActLikeConstantLoads) {
     const std::string common = "--load moving-force --load.force 142245 --sensors.noise off --engine ";
-    const std::string soft = " --train vehicles --vehicle.wheel_mass 0 --vehicle.stiffnesses 100,100"
-                             " --vehicle.dampings 0,0";
+    const std::string soft =
+        " --train vehicles --vehicle.wheel_mass 0 --vehicle.stiffnesses 100,100"
+        " --vehicle.dampings 0,0";
     for (const char* engine : {"reference", "simbody"}) {
-        const TimeSeries constant = vbiRun(common + engine + " --controller standard --train constant", "soft_c");
+        const TimeSeries constant =
+            vbiRun(common + engine + " --controller standard --train constant", "soft_c");
         const TimeSeries vehicles = vbiRun(common + engine + " --controller standard" + soft, "soft_v");
         EXPECT_LT(midspanError(vehicles, constant, 3), 1e-4) << engine;
     }
@@ -245,7 +249,8 @@ struct OneCarOneSpan {
                     phi[j - 1] = std::sin(a * x);
                     y -= std::sin(a * x) * s[j - 1];
                     yd -= std::sin(a * x) * s[N + j - 1] + v * a * std::cos(a * x) * s[j - 1];
-                    b += 2 * v * a * std::cos(a * x) * s[N + j - 1] - v * v * a * a * std::sin(a * x) * s[j - 1];
+                    b += 2 * v * a * std::cos(a * x) * s[N + j - 1] -
+                         v * v * a * a * std::sin(a * x) * s[j - 1];
                 }
             const int o = 2 * N + 4 * i;
             const double Fb = kb * (y - s[o]) + cb * (yd - s[o + 1]);
@@ -270,10 +275,11 @@ struct OneCarOneSpan {
 // deflection and 1e-3 of the peak numerical car-body acceleration (measured
 // 5e-13 m and 5e-12 m/s^2: the same RK4 steps).
 TEST(TrainVehicles, OneCarOnOneSpanMatchesAnIndependentOde) {
-    const TimeSeries ts = vbiRun("--controller standard --engine reference --reference.substeps 10 --train vehicles"
-                                 " --train.cars 1 --train.vehicle copy --load moving-force --load.force 0"
-                                 " --bridge.spans 66 --bridge.modes 10 --bridge.damping_ratio 0.02",
-                                 "onecar");
+    const TimeSeries ts = vbiRun(
+        "--controller standard --engine reference --reference.substeps 10 --train vehicles"
+        " --train.cars 1 --train.vehicle copy --load moving-force --load.force 0"
+        " --bridge.spans 66 --bridge.modes 10 --bridge.damping_ratio 0.02",
+        "onecar");
     const auto t = ts.get("t"), w = ts.get("midspan_1"), acc = ts.get("a_train_carbody_max");
     const OneCarOneSpan ode;
     constexpr int N = OneCarOneSpan::N;
@@ -286,7 +292,8 @@ TEST(TrainVehicles, OneCarOnOneSpanMatchesAnIndependentOde) {
         for (int j = 1; j <= N; ++j) wm += std::sin(j * kPi / 2) * s[j - 1];
         expected.push_back(wm);
         const Eigen::VectorXd ds = ode.f(t[k], s);
-        expectedAcc.push_back(std::max({std::abs(ds[2 * N + 3]), std::abs(ds[2 * N + 7]), std::abs(ds[2 * N + 11])}));
+        expectedAcc.push_back(
+            std::max({std::abs(ds[2 * N + 3]), std::abs(ds[2 * N + 7]), std::abs(ds[2 * N + 11])}));
         for (int i = 0; i < sub; ++i) {
             const double ti = t[k] + i * h;
             const Eigen::VectorXd k1 = ode.f(ti, s), k2 = ode.f(ti + h / 2, s + h / 2 * k1),
@@ -311,8 +318,10 @@ TEST(TrainVehicles, StaggeredCouplingMatchesTheExactCoupling) {
     double err[2];
     int i = 0;
     for (const char* rate : {"1000", "2000"}) {
-        const std::string common = std::string("--train vehicles --load moving-force --sensors.noise off --engine "
-                                               "reference --reference.substeps 10 --control.rate_hz ") + rate;
+        const std::string common = std::string(
+                                       "--train vehicles --load moving-force --sensors.noise off --engine "
+                                       "reference --reference.substeps 10 --control.rate_hz ") +
+                                   rate;
         const TimeSeries rths = vbiRun(common + " --controller none", "stag_none");
         const TimeSeries exact = vbiRun(common + " --controller standard", "stag_std");
         ASSERT_EQ(rths.rows(), exact.rows());
@@ -335,8 +344,9 @@ TEST(TrainVehicles, RthsWithVehiclesAgainstTheStandardModel) {
     double nrms[2];
     int i = 0;
     for (const char* controller : {"drc", "outer"}) {
-        vbiRun(std::string("--engine reference --compare-standard --train vehicles --controller ") + controller, controller,
-               &m);
+        vbiRun(
+            std::string("--engine reference --compare-standard --train vehicles --controller ") + controller,
+            controller, &m);
         nrms[i++] = jsonNumber(m, "wheelset_nrms_error_percent");
     }
     EXPECT_LT(nrms[0], 5.0);
