@@ -58,7 +58,8 @@ void StandardVbiModel::derivative(double t, const Eigen::VectorXd& s, Eigen::Vec
         for (int i = 0; i < masses; ++i) {
             const int o = offset + 2 * i;
             const double xl = i == 0 ? xw : s[o - 2], vl = i == 0 ? vw : s[o - 1];
-            const double F = veh.stiffnesses[size_t(i)] * (xl - s[o]) + veh.dampings[size_t(i)] * (vl - s[o + 1]);
+            const double F =
+                veh.stiffnesses[size_t(i)] * (xl - s[o]) + veh.dampings[size_t(i)] * (vl - s[o + 1]);
             if (i == 0) F1 = F;
             else ds[o - 1] -= F / veh.masses[size_t(i - 1)];
             ds[o] = s[o + 1];
@@ -78,7 +79,8 @@ void StandardVbiModel::derivative(double t, const Eigen::VectorXd& s, Eigen::Vec
     const double mw = vehicleLoad ? veh.wheelMass : 0.0;
     double totalMass = veh.wheelMass;
     for (int i = 0; i < N; ++i) totalMass += veh.masses[size_t(i)];
-    const double S = vehicleLoad ? totalMass * m_vbi.gravity + F1 + mw * (v * v * wp.ddz - wp.b) : m_vbi.force;
+    const double S =
+        vehicleLoad ? totalMass * m_vbi.gravity + F1 + mw * (v * v * wp.ddz - wp.b) : m_vbi.force;
     Eigen::VectorXd rhs(n);
     for (int span = 0; span < spans; ++span)
         for (int k = 1; k <= modes; ++k) {
@@ -94,8 +96,8 @@ void StandardVbiModel::derivative(double t, const Eigen::VectorXd& s, Eigen::Vec
     std::vector<int> trainSpan(size_t(J), -1);
     double trainCarbody = 0;
     if (J > 0) {
-        const double trainWeight = (tv.wheelMass + Eigen::Map<const Eigen::VectorXd>(tv.masses.data(), M).sum()) *
-                                   m_vbi.gravity;
+        const double trainWeight =
+            (tv.wheelMass + Eigen::Map<const Eigen::VectorXd>(tv.masses.data(), M).sum()) * m_vbi.gravity;
         m_vbi.forEachTrainVehicle(t, [&](int j, double x) {
             const Wheel w = onTrack(x, m_trainPhi.col(j));
             const int offset = 2 * n + 2 * N + 2 * M * j;

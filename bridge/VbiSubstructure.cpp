@@ -25,7 +25,8 @@ VbiSubstructure::VbiSubstructure(const BridgeParams& bridge, const VbiParams& vb
     const int J = vbi.numTrainVehicles(), c = 2 * int(vbi.trainVehicle.masses.size());
     m_trainWeight = vehicleTotalMass(vbi.trainVehicle) * vbi.gravity;
     m_trainChains = Eigen::VectorXd::Zero(J * c);
-    for (auto* y : {&m_trainY1, &m_trainY2, &m_trainYNow, &m_trainYNext, &m_trainF0, &m_trainA}) *y = Eigen::VectorXd::Zero(J);
+    for (auto* y : {&m_trainY1, &m_trainY2, &m_trainYNow, &m_trainYNext, &m_trainF0, &m_trainA})
+        *y = Eigen::VectorXd::Zero(J);
     for (auto* v : {&m_k1, &m_k2, &m_k3, &m_k4, &m_tmp, &m_ds}) *v = Eigen::VectorXd::Zero(c);
 }
 
@@ -103,7 +104,8 @@ double VbiSubstructure::reference(long, double t, const Measurement& y) {
     m_signals.push_back({"y_ref", target});
     m_signals.push_back({"irregularity", z});
     for (size_t i = 0; i < mid.size(); ++i) m_signals.push_back({names[i], mid[i]});
-    if (m_vbi.train == TrainKind::Vehicles) m_signals.push_back({"a_train_carbody_max", m_signalTrainCarbody});
+    if (m_vbi.train == TrainKind::Vehicles)
+        m_signals.push_back({"a_train_carbody_max", m_signalTrainCarbody});
     return target;
 }
 

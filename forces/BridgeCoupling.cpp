@@ -147,7 +147,8 @@ BridgeCoupling::Wheel BridgeCoupling::solve(const State& state, Vector* zdot, bo
     });
     for (int c = 0; c < int(contacts.size()); ++c)
         if (const auto& on = contacts[size_t(c)].on)
-            acc.segment(on->span * N, N) += phis.col(c) * (contacts[size_t(c)].S / m_bridge.modalMass(on->span));
+            acc.segment(on->span * N, N) +=
+                phis.col(c) * (contacts[size_t(c)].S / m_bridge.modalMass(on->span));
     // The wheels' masses on the bridge: (M + Phi D Phi^T)^-1 by the Woodbury
     // identity with the symmetric capacitance matrix of the massive wheels
     // on the bridge, C = I + D^1/2 Phi^T M^-1 Phi D^1/2 (wheels on different
