@@ -8,7 +8,9 @@ namespace vrths {
 StandardVbiModel::StandardVbiModel(const ModalBridge& bridge, const VbiParams& vbi,
                                    const TrackIrregularity& irregularity, const PlantParams& plant)
     : m_bridge(bridge), m_vbi(vbi), m_irregularity(irregularity), m_plant(plant),
-      m_n(bridge.numModes()), m_N(plant.numMasses()), m_trainMasses(int(vbi.trainVehicle.masses.size())) {
+      m_n(bridge.numModes()), m_N(plant.numMasses()), m_trainMasses(int(vbi.trainVehicle.masses.size())),
+      m_trainIrregularity(irregularity, vbi.trainVehicleOffsets()) {
+    for (auto* v : {&m_trainZ, &m_trainDz, &m_trainDdz}) *v = Eigen::VectorXd::Zero(vbi.numTrainVehicles());
     for (auto* v : {&m_k1, &m_k2, &m_k3, &m_k4, &m_tmp}) v->resize(size());
     m_phi.resize(m_n);
     m_trainPhi.resize(m_n, m_vbi.numTrainVehicles());
@@ -21,12 +23,13 @@ void StandardVbiModel::derivative(double t, const Eigen::VectorXd& s, Eigen::Vec
 
     // A wheel rigidly on the track at x: its mode shapes phi (zero off its
     // span), displacement, velocity, b = sum_j (2 v phi_j' q_j' + v^2 phi_j'' q_j)
-    // and the irregularity; returns its span (-1 off the bridge).
+    // and the irregularity (given, or from the profile when prof is null);
+    // returns its span (-1 off the bridge).
     struct Wheel {
         double x = 0, v = 0, b = 0, z = 0, ddz = 0;
         int span = -1;
     };
-    auto onTrack = [&](double x, Eigen::Ref<Eigen::VectorXd> phi) {
+    auto onTrack = [&](double x, Eigen::Ref<Eigen::VectorXd> phi, const double* prof) {
         Wheel w;
         phi.setZero();
         double dz = 0, phiq = 0, phiqd = 0, dphiq = 0, dphiqd = 0, ddphiq = 0;
@@ -44,7 +47,8 @@ void StandardVbiModel::derivative(double t, const Eigen::VectorXd& s, Eigen::Vec
                 ddphiq += -a * a * sn * q[j];
             }
         }
-        if (m_irregularity.active()) m_irregularity.profile(x, w.z, dz, w.ddz);
+        if (prof) w.z = prof[0], dz = prof[1], w.ddz = prof[2];
+        else if (m_irregularity.active()) m_irregularity.profile(x, w.z, dz, w.ddz);
         w.x = -phiq + w.z;
         w.v = -(phiqd + v * dphiq) + v * dz;
         w.b = 2 * v * dphiqd + v * v * ddphiq;
@@ -70,7 +74,7 @@ void StandardVbiModel::derivative(double t, const Eigen::VectorXd& s, Eigen::Vec
 
     // The physical vehicle's wheel set on the track (upward).
     Eigen::VectorXd& phi = m_phi;
-    const Wheel wp = onTrack(xv, phi);
+    const Wheel wp = onTrack(xv, phi, nullptr);
     const auto& veh = m_plant.vehicle;
     const double F1 = chain(veh, N, 2 * n, wp.x, wp.v);
 
@@ -98,8 +102,10 @@ void StandardVbiModel::derivative(double t, const Eigen::VectorXd& s, Eigen::Vec
     if (J > 0) {
         const double trainWeight =
             (tv.wheelMass + Eigen::Map<const Eigen::VectorXd>(tv.masses.data(), M).sum()) * m_vbi.gravity;
+        m_trainIrregularity.profile(m_vbi.frontAt(t), m_trainZ, m_trainDz, m_trainDdz);
         m_vbi.forEachTrainVehicle(t, [&](int j, double x) {
-            const Wheel w = onTrack(x, m_trainPhi.col(j));
+            const double prof[3] = {m_trainZ[j], m_trainDz[j], m_trainDdz[j]};
+            const Wheel w = onTrack(x, m_trainPhi.col(j), prof);
             const int offset = 2 * n + 2 * N + 2 * M * j;
             const double Fj = chain(tv, M, offset, w.x, w.v);
             trainCarbody = std::max(trainCarbody, std::abs(ds[offset + 2 * M - 1]));

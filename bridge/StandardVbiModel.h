@@ -59,6 +59,8 @@ private:
     Eigen::VectorXd m_k1, m_k2, m_k3, m_k4, m_tmp;
     mutable Eigen::VectorXd m_phi;                   // scratch: the physical wheel's phi
     mutable Eigen::MatrixXd m_trainPhi;              // numerical wheels' phi, one column each
+    AxleIrregularity m_trainIrregularity;            // z, z', z'' under the numerical wheels
+    mutable Eigen::VectorXd m_trainZ, m_trainDz, m_trainDdz;
 };
 
 }  // namespace vrths

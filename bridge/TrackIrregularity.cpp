@@ -133,4 +133,54 @@ double TrackIrregularity::bandVariance() const {
     return germanVerticalVariance(germanRoughness(m_params.kind), minWavenumber(), maxWavenumber());
 }
 
+AxleIrregularity::AxleIrregularity(const TrackIrregularity& irregularity, const std::vector<double>& offsets)
+    : m_active(irregularity.active()) {
+    const long K = long(irregularity.wavenumbers().size()), A = long(offsets.size());
+    m_wavenumber = Eigen::Map<const Eigen::VectorXd>(irregularity.wavenumbers().data(), K);
+    m_phase = Eigen::Map<const Eigen::VectorXd>(irregularity.phases().data(), K);
+    m_amplitude = Eigen::Map<const Eigen::VectorXd>(irregularity.amplitudes().data(), K);
+    m_cosOffset.resize(K, A);
+    m_sinOffset.resize(K, A);
+    for (long i = 0; i < A; ++i)
+        for (long k = 0; k < K; ++k) {
+            m_cosOffset(k, i) = std::cos(m_wavenumber[k] * offsets[size_t(i)]);
+            m_sinOffset(k, i) = std::sin(m_wavenumber[k] * offsets[size_t(i)]);
+        }
+    m_c.resize(K);
+    m_s.resize(K);
+}
+
+void AxleIrregularity::heights(double xFront, Eigen::VectorXd& z) const {
+    if (!m_active || m_wavenumber.size() == 0) {
+        z.setZero();
+        return;
+    }
+    for (long k = 0; k < m_wavenumber.size(); ++k) {
+        const double arg = m_wavenumber[k] * xFront + m_phase[k];
+        m_c[k] = m_amplitude[k] * std::cos(arg);
+        m_s[k] = m_amplitude[k] * std::sin(arg);
+    }
+    // cos(arg - W d) = C cos(W d) + S sin(W d); sin(arg - W d) = S cos(W d) - C sin(W d)
+    z.noalias() = m_cosOffset.transpose() * m_c;
+    z.noalias() += m_sinOffset.transpose() * m_s;
+}
+
+void AxleIrregularity::profile(double xFront, Eigen::VectorXd& z, Eigen::VectorXd& dz, Eigen::VectorXd& ddz) const {
+    if (!m_active || m_wavenumber.size() == 0) {
+        z.setZero();
+        dz.setZero();
+        ddz.setZero();
+        return;
+    }
+    heights(xFront, z);
+    m_c.array() *= m_wavenumber.array();  // a W C, a W S
+    m_s.array() *= m_wavenumber.array();
+    dz.noalias() = m_sinOffset.transpose() * m_c;
+    dz.noalias() -= m_cosOffset.transpose() * m_s;  // -sum a W sin(arg - W d)
+    m_c.array() *= m_wavenumber.array();  // a W^2 C, a W^2 S
+    m_s.array() *= m_wavenumber.array();
+    ddz.noalias() = -(m_cosOffset.transpose() * m_c);
+    ddz.noalias() -= m_sinOffset.transpose() * m_s;
+}
+
 }  // namespace vrths

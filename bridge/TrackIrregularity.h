@@ -33,6 +33,8 @@
 
 #include "models/Config.h"
 
+#include <Eigen/Core>
+
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -101,6 +103,31 @@ public:
 private:
     TrackIrregularityParams m_params;
     std::vector<double> m_wavenumber, m_amplitude, m_phase;
+};
+
+/// The irregularity under a train's axles at x_i = x_front - d_i (d_i fixed
+/// offsets): z, z', z'' of every axle from one cos/sin per cosine and
+/// x_front, by the angle addition
+///   cos(W_k x_front + phi_k - W_k d_i) = C_k cos(W_k d_i) + S_k sin(W_k d_i),
+///   C_k, S_k = cos, sin(W_k x_front + phi_k),
+/// i.e. six matrix-vector products with the precomputed cos/sin(W_k d_i)
+/// (instead of a cos and a sin per cosine and axle). Equal to
+/// TrackIrregularity::profile at each x_i up to rounding.
+class AxleIrregularity {
+public:
+    AxleIrregularity(const TrackIrregularity& irregularity, const std::vector<double>& offsets);
+    bool active() const { return m_active; }
+    /// z, z', z'' [m, -, 1/m] of axle i at x_front [m] into element i (each
+    /// sized offsets.size()); zeros for kind none.
+    void profile(double xFront, Eigen::VectorXd& z, Eigen::VectorXd& dz, Eigen::VectorXd& ddz) const;
+    /// z alone [m].
+    void heights(double xFront, Eigen::VectorXd& z) const;
+
+private:
+    bool m_active;
+    Eigen::VectorXd m_wavenumber, m_phase, m_amplitude;  // W_k, phi_k, a_k
+    Eigen::MatrixXd m_cosOffset, m_sinOffset;            // (k, i): cos, sin(W_k d_i)
+    mutable Eigen::VectorXd m_c, m_s;                    // a_k C_k, a_k S_k (scratch)
 };
 
 }  // namespace vrths

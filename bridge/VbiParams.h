@@ -116,6 +116,16 @@ struct VbiParams {
     int numTrainVehicles() const {
         return train == TrainKind::Vehicles ? int(axleOffsets.size()) - 1 : 0;
     }
+    /// The numerical vehicles' offsets d_i behind the first axle [m], in
+    /// vehicle order (empty unless train = vehicles).
+    std::vector<double> trainVehicleOffsets() const {
+        std::vector<double> d;
+        for (size_t i = 0; i < axleOffsets.size() && train == TrainKind::Vehicles; ++i)
+            if (int(i) != physicalAxle) d.push_back(axleOffsets[i]);
+        return d;
+    }
+    /// The first axle's position x_front(t) [m].
+    double frontAt(double t) const { return -approach + speed * t; }
     /// Calls f(j, x [m]) for every numerical vehicle j = 0..numTrainVehicles()-1
     /// (front of the train first) at its position at time t; allocation-free.
     template <class F>

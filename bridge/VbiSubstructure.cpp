@@ -14,7 +14,8 @@ std::vector<std::string> midspanColumns(int spans) {
 
 VbiSubstructure::VbiSubstructure(const BridgeParams& bridge, const VbiParams& vbi, const PlantParams& plant,
                                  const TrackIrregularityParams& irregularity, double Ts)
-    : m_bridge(bridge, Ts), m_vbi(vbi), m_irregularity(irregularity), m_Ts(Ts) {
+    : m_bridge(bridge, Ts), m_vbi(vbi), m_irregularity(irregularity), m_Ts(Ts),
+      m_trainIrregularity(m_irregularity, vbi.trainVehicleOffsets()) {
     // The vehicle on the table: its mass is what the platen carries.
     m_wheelMass = plant.specimen ? plant.vehicle.wheelMass : 0.0;
     if (plant.specimen) m_masses = plant.vehicle.masses;
@@ -28,6 +29,7 @@ VbiSubstructure::VbiSubstructure(const BridgeParams& bridge, const VbiParams& vb
     for (auto* y : {&m_trainY1, &m_trainY2, &m_trainYNow, &m_trainYNext, &m_trainF0, &m_trainA})
         *y = Eigen::VectorXd::Zero(J);
     for (auto* v : {&m_k1, &m_k2, &m_k3, &m_k4, &m_tmp, &m_ds}) *v = Eigen::VectorXd::Zero(c);
+    m_trainZ = Eigen::VectorXd::Zero(J);
 }
 
 double VbiSubstructure::trackAt(double x) const {
@@ -65,9 +67,10 @@ void VbiSubstructure::addTrainVehicleLoads(double t, double tLoad) {
 void VbiSubstructure::advanceTrainVehicles(double t) {
     // The chains over [t_k, t_k+1], each wheel moving linearly to the new track.
     const long c = m_ds.size();
+    m_trainIrregularity.heights(m_vbi.frontAt(t + m_Ts), m_trainZ);
     m_vbi.forEachTrainVehicle(t + m_Ts, [&](int j, double x) {
         const double y = m_trainYNow[j];
-        m_trainYNext[j] = trackAt(x);
+        m_trainYNext[j] = -m_bridge.deflectionAt(x) + m_trainZ[j];
         const double v = (m_trainYNext[j] - y) / m_Ts;
         advanceSprungChain(m_vbi.trainVehicle, y, v, m_Ts, m_trainChains.segment(j * c, c), m_k1, m_k2, m_k3,
                            m_k4, m_tmp);

@@ -92,6 +92,8 @@ private:
     Eigen::VectorXd m_trainF0;         // each chain's F_0 at t_k-1 [N]
     Eigen::VectorXd m_trainA;          // each wheel's second difference of the last sample [m/s^2]
     Eigen::VectorXd m_k1, m_k2, m_k3, m_k4, m_tmp, m_ds;  // one chain's scratch
+    AxleIrregularity m_trainIrregularity;  // z under the numerical wheels
+    Eigen::VectorXd m_trainZ;
     std::vector<std::pair<std::string, double>> m_signals;
 };
 

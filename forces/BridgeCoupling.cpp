@@ -27,7 +27,8 @@ BridgeCoupling::BridgeCoupling(const GeneralForceSubsystem& forces, std::optiona
                                const TrackIrregularity& irregularity, const BridgeCouplingVehicle& vehicle)
     : m_forces(forces), m_firstMass(std::move(firstMass)), m_bridge(bridge), m_vbi(vbi),
       m_irregularity(irregularity), m_vehicle(vehicle), m_n(bridge.numModes()),
-      m_trainWeight(vehicleTotalMass(vbi.trainVehicle) * vbi.gravity) {}
+      m_trainWeight(vehicleTotalMass(vbi.trainVehicle) * vbi.gravity),
+      m_trainIrregularity(irregularity, vbi.trainVehicleOffsets()) {}
 
 void BridgeCoupling::realizeTopology(State& state) const {
     m_z0 = m_forces.allocateZ(state, Vector(2 * m_n + numTrainChainStates(), 0.0));
@@ -74,13 +75,15 @@ BridgeCoupling::Wheel BridgeCoupling::solve(const State& state, Vector* zdot, bo
     const int J = m_vbi.numTrainVehicles();
     Eigen::MatrixXd phis(N, 1 + J);  // column c: phi_n(x) of contact c on its span
     int next = 0;
-    auto onTrack = [&](double x, double mass) {
+    // prof: z, z', z'' given (the numerical wheels), else from the profile
+    auto onTrack = [&](double x, double mass, const double* prof) {
         Contact c;
         auto phi = phis.col(next++);
         c.on = m_bridge.spanAt(x);
         c.mass = mass;
         double dz = 0;
-        if (m_irregularity.active()) m_irregularity.profile(x, c.z, dz, c.ddz);
+        if (prof) c.z = prof[0], dz = prof[1], c.ddz = prof[2];
+        else if (m_irregularity.active()) m_irregularity.profile(x, c.z, dz, c.ddz);
         c.x = c.z;
         c.v = v * dz;
         if (c.on) {
@@ -99,7 +102,7 @@ BridgeCoupling::Wheel BridgeCoupling::solve(const State& state, Vector* zdot, bo
     };
     std::vector<Contact> contacts;
     contacts.reserve(size_t(1 + J));
-    contacts.push_back(onTrack(m_vbi.positionAt(t), vehicleLoad ? m_vehicle.wheelMass : 0.0));
+    contacts.push_back(onTrack(m_vbi.positionAt(t), vehicleLoad ? m_vehicle.wheelMass : 0.0, nullptr));
     {
         Contact& c = contacts.front();
         c.primary = primaryForce(state, c.x, c.v);
@@ -117,8 +120,11 @@ BridgeCoupling::Wheel BridgeCoupling::solve(const State& state, Vector* zdot, bo
     const int chainSize = 2 * int(tv.masses.size());
     Eigen::VectorXd chain(chainSize), chainDot(chainSize);
     double carbodyMax = 0;
+    Eigen::VectorXd zj(J), dzj(J), ddzj(J);
+    m_trainIrregularity.profile(m_vbi.frontAt(t), zj, dzj, ddzj);
     m_vbi.forEachTrainVehicle(t, [&](int j, double x) {
-        Contact c = onTrack(x, tv.wheelMass);
+        const double prof[3] = {zj[j], dzj[j], ddzj[j]};
+        Contact c = onTrack(x, tv.wheelMass, prof);
         const int base = m_z0 + 2 * m_n + chainSize * j;
         for (int i = 0; i < chainSize; ++i) chain[i] = z[base + i];
         c.primary = sprungChainDerivative(tv, c.x, c.v, chain, chainDot);

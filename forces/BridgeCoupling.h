@@ -103,6 +103,7 @@ private:
     BridgeCouplingVehicle m_vehicle;
     int m_n;
     double m_trainWeight;  // W_j of a numerical vehicle [N]
+    AxleIrregularity m_trainIrregularity;  // z, z', z'' under the numerical wheels
     mutable SimTK::ZIndex m_z0;
 };
 

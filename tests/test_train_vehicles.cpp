@@ -352,3 +352,27 @@ TEST(TrainVehicles, RthsWithVehiclesAgainstTheStandardModel) {
     EXPECT_LT(nrms[0], 5.0);
     EXPECT_LE(nrms[0], 0.75 * nrms[1]);
 }
+
+// The irregularity under the axles by angle addition (one cos/sin per cosine
+// and time) against TrackIrregularity::profile at every axle's own position.
+TEST(TrainVehicles, AxleIrregularityEqualsTheProfileAtEachAxle) {
+    TrackIrregularityParams p;
+    p.kind = IrregularityKind::GermanHigh;
+    const TrackIrregularity irregularity(p);
+    const std::vector<double> d = trainAxleOffsets(8, 25, 17.5, 2.5);
+    const AxleIrregularity axles(irregularity, d);
+    Eigen::VectorXd z(d.size()), dz(d.size()), ddz(d.size()), h(d.size());
+    for (double front : {-10.0, 3.7, 150.0, 391.2}) {
+        axles.profile(front, z, dz, ddz);
+        axles.heights(front, h);
+        for (size_t i = 0; i < d.size(); ++i) {
+            double z0, dz0, ddz0;
+            irregularity.profile(front - d[i], z0, dz0, ddz0);
+            EXPECT_NEAR(z[long(i)], z0, 1e-13);
+            EXPECT_EQ(h[long(i)], z[long(i)]);
+            EXPECT_NEAR(dz[long(i)], dz0, 1e-12);
+            EXPECT_NEAR(ddz[long(i)], ddz0, 1e-11);
+        }
+        EXPECT_GT(z.cwiseAbs().maxCoeff(), 1e-4);  // a real profile (german-high: mm)
+    }
+}
