@@ -31,7 +31,9 @@ std::vector<ParamSpec> vbiParameterSpecs() {
          C::Positive, {}},
         {"train.bogie_spacing", T::Real, "17.5", "m", "bogie centre distance (CRH380A)", C::Positive, {}},
         {"train.wheelbase", T::Real, "2.5", "m", "bogie wheelbase (CRH380A)", C::Positive, {}},
-        {"train.axle_load", T::Real, "142245", "N", "constant load of every other axle (14.5 t x 9.81)",
+        {"train.axle_load", T::Real, "142245", "N",
+         "every other axle's constant load (train = constant) or its numerical vehicle's static load "
+         "(train = vehicles, train.vehicle = axle-load); 14.5 t x 9.81",
          C::NonNegative, {}},
         {"train.physical_axle", T::Int, "1", "-",
          "the axle (1 = the first) that carries the physical quarter vehicle", C::Positive, {}},

@@ -89,7 +89,7 @@ struct VbiParams {
     TrainKind train = TrainKind::Off;
     std::vector<double> axleOffsets{0.0};  // d_i [m], the physical axle's included
     int physicalAxle = 0;                  // index p into axleOffsets (0-based)
-    double axleLoad = 142245.0;            // [N] every other axle's constant load
+    double axleLoad = 142245.0;            // [N] every other axle's constant (or static) load
     VehicleParams trainVehicle;            // train = vehicles: the numerical quarter vehicle
 
     /// Offset of the physical axle behind the first one [m].
