@@ -333,7 +333,7 @@ TEST(TrainVehicles, StaggeredCouplingMatchesTheExactCoupling) {
 
 // The ideal table with the sampled RTHS substructure (standard-sampled)
 // against the continuously coupled standard model, with the numerical
-// vehicles: the sampling adds little (measured 0.003 %, constant loads
+// vehicles: the sampling adds little (measured 0.001 %, constant loads
 // 0.0006 %); drc at 350 km/h keeps the wheel set within a few % of the
 // standard model (measured 2.76 %), at most 3/4 of outer's (7.17 %).
 TEST(TrainVehicles, RthsWithVehiclesAgainstTheStandardModel) {
