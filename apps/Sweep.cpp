@@ -597,7 +597,8 @@ void SweepRunner::writeTables(const std::string& studyPath) const {
 
     // Main metrics present in this sweep.
     const std::vector<std::string> candidates{
-        "max_midspan_deflection_m_max", "max_carbody_acceleration_m_s2", "wheelset_nrms_error_percent",
+        "max_midspan_deflection_m_max", "max_carbody_acceleration_m_s2",
+        "max_train_carbody_acceleration_m_s2", "wheelset_nrms_error_percent",
         "wheelset_peak_error_percent", "J1_delay_ms",  "J2_nrms_percent", "J3_peak_percent"};
     std::vector<std::string> main;
     for (const auto& n : candidates)
