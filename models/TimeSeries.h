@@ -10,11 +10,33 @@
 // process killed outright leaves its rows up to the last flush in PATH.part
 // (only a kill inside a write() call could cut the last of them).
 
-#include <chrono>
+#include <cstddef>
 #include <string>
 #include <vector>
 
 namespace vrths {
+
+void* allocateRowStorage(size_t bytes);
+void deallocateRowStorage(void* p, size_t bytes);
+
+/// Allocator of the rows' storage (allocateRowStorage). Blocks of 1 MiB and more are mapped
+/// directly (mmap) and advised to use transparent huge pages: a 20 s run at
+/// 1 kHz keeps 3-4 MB of rows, which would otherwise be faulted in one 4 KiB
+/// page at a time (a few microseconds each in a VM). Smaller blocks come
+/// from operator new. Throws std::bad_alloc like std::allocator.
+template <class T>
+struct RowStorageAllocator {
+    using value_type = T;
+    RowStorageAllocator() = default;
+    template <class U>
+    RowStorageAllocator(const RowStorageAllocator<U>&) {}
+    T* allocate(size_t n) { return static_cast<T*>(allocateRowStorage(n * sizeof(T))); }
+    void deallocate(T* p, size_t n) { deallocateRowStorage(p, n * sizeof(T)); }
+    template <class U>
+    bool operator==(const RowStorageAllocator<U>&) const { return true; }
+    template <class U>
+    bool operator!=(const RowStorageAllocator<U>&) const { return false; }
+};
 
 class TimeSeries {
 public:
@@ -26,6 +48,10 @@ public:
     int column(const std::string& name) const;
     /// Appends a row; its size must equal the number of columns.
     void append(const std::vector<double>& row);
+    /// Appends a row of columns().size() values.
+    void append(const double* row) { m_data.insert(m_data.end(), row, row + m_columns.size()); }
+    /// Reserves storage for `rows` rows in all (a hint; more may be appended).
+    void reserveRows(size_t rows) { m_data.reserve(rows * m_columns.size()); }
     size_t rows() const { return m_columns.empty() ? 0 : m_data.size() / m_columns.size(); }
     double at(size_t row, int col) const { return m_data[row * m_columns.size() + size_t(col)]; }
     /// A whole column by name; throws std::runtime_error if absent.
@@ -37,10 +63,22 @@ public:
 
 private:
     std::vector<std::string> m_columns;
-    std::vector<double> m_data;  // row-major
+    std::vector<double, RowStorageAllocator<double>> m_data;  // row-major
 };
 
-/// Appends one CSV row (values as %.10g, comma-separated, newline) to out.
+/// Writes v as printf's "%.10g" (byte for byte: 10 significant digits,
+/// correctly rounded, trailing zeros removed, e+XX when the exponent is < -4
+/// or >= 10) at out, which must have room for kMaxFormattedDouble chars; returns
+/// the end. The usual case takes one multiplication by an exact power of ten;
+/// values whose digits lie within 1e-4 of a rounding tie, subnormals, |v| >
+/// 1e31 or < 1e-35, infinities and NaN go to std::to_chars(general, 10).
+char* formatDouble10(char* out, double v);
+constexpr size_t kMaxFormattedDouble = 24;
+
+/// Writes one CSV row (values as %.10g, comma-separated, newline) at out,
+/// which must have room for n * (kMaxFormattedDouble + 1) + 1 chars; returns the end.
+char* formatCsvRow(char* out, const double* values, size_t n);
+/// Appends one CSV row (as formatCsvRow) to out.
 void appendCsvRow(std::string& out, const double* values, size_t n);
 
 /// Writes text to PATH.part, flushes it to disk and renames it to PATH.
@@ -48,8 +86,9 @@ void appendCsvRow(std::string& out, const double* values, size_t n);
 void writeFileAtomically(const std::string& path, const std::string& text);
 
 /// Streams CSV rows to PATH.part while a run goes on. Rows are buffered and
-/// written whole: at least every flushInterval seconds of wall time and
-/// whenever 64 KiB are buffered. commit() writes the rest and renames the
+/// written whole: at least every flushInterval seconds of wall time (read on
+/// the coarse monotonic clock, a few ms resolution) and whenever 256 KiB are
+/// buffered. commit() writes the rest and renames the
 /// file to PATH. Without commit() the .part file stays (the destructor only
 /// flushes and closes it): it is what a run that did not finish left.
 class CsvStream {
@@ -60,7 +99,8 @@ public:
     CsvStream& operator=(const CsvStream&) = delete;
 
     void header(const std::vector<std::string>& columns);
-    void row(const std::vector<double>& values);
+    void row(const std::vector<double>& values) { row(values.data(), values.size()); }
+    void row(const double* values, size_t n);
     /// Writes the buffered rows now.
     void flush();
     /// Flushes, syncs, closes and renames PATH.part to PATH. Idempotent.
@@ -71,12 +111,12 @@ public:
     long rowsStreamed() const { return m_rows; }
 
 private:
-    using Clock = std::chrono::steady_clock;
     std::string m_path;
     int m_fd = -1;
-    std::string m_buffer;
-    double m_interval;
-    Clock::time_point m_lastFlush;
+    std::vector<char> m_buffer;  // capacity fixed at construction, grown only for a huge row
+    size_t m_used = 0;           // bytes of m_buffer holding rows not yet written
+    double m_interval;           // [s]
+    double m_lastFlush;          // coarse monotonic time of the last flush [s]
     long m_rows = 0;
     bool m_committed = false;
 };
