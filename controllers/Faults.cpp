@@ -17,8 +17,7 @@ double FaultInjector::quantize(double v, double range) const {
     return std::clamp(std::round(v / q) * q, -range, range);
 }
 
-Measurement FaultInjector::sense(const Measurement& in) {
-    Measurement y = in;
+void FaultInjector::sense(Measurement& y) {
     // 1. stuck channel
     if (m_p.stuckSensor != StuckSensor::None) {
         if (!m_stuck && y.t >= m_p.stuckTime - 1e-12) {
@@ -61,11 +60,12 @@ Measurement FaultInjector::sense(const Measurement& in) {
         const double t = y.t;
         y = m_last;
         y.t = t;
-        return y;
+        return;
     }
-    m_last = y;
-    m_haveLast = true;
-    return y;
+    if (m_p.dropProbability > 0) {  // only a dropped sample needs the last readings
+        m_last = y;
+        m_haveLast = true;
+    }
 }
 
 bool FaultInjector::controllerRuns() {

@@ -46,7 +46,13 @@ public:
     const FaultParams& params() const { return m_p; }
 
     /// Sensor path of one sample: the readings the controller receives.
-    Measurement sense(const Measurement& y);
+    Measurement sense(const Measurement& y) {
+        Measurement out = y;
+        sense(out);
+        return out;
+    }
+    /// The same in place: y becomes the readings the controller receives.
+    void sense(Measurement& y);
     /// True when the last sense() dropped the sample.
     bool dropped() const { return m_dropped; }
 

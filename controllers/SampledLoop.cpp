@@ -9,8 +9,7 @@ namespace vrths {
 
 SensorModel::SensorModel(const SensorParams& params, unsigned long seed) : m_p(params), m_rng(seed) {}
 
-Measurement SensorModel::measure(const PlantSample& s) {
-    Measurement y;
+void SensorModel::measure(const PlantSample& s, Measurement& y) {
     y.t = s.t;
     y.x_table = s.x_table;
     y.a_table = s.a_table;
@@ -22,7 +21,6 @@ Measurement SensorModel::measure(const PlantSample& s) {
         y.F_actuator += m_p.forceRms * m_normal(m_rng);
         for (double& a : y.a_masses) a += m_p.accelerationRms * m_normal(m_rng);
     }
-    return y;
 }
 
 SampledLoop::SampledLoop(Controller& controller, ReferenceSource& reference,
@@ -59,26 +57,39 @@ void SampledLoop::makeColumns(const PlantSample& s) {
     if (f.dropProbability > 0) cols.push_back("dropped");
     if (f.overrunProbability > 0) cols.push_back("overrun");
     m_series = TimeSeries(cols);
+    m_series.reserveRows(m_rowsHint);
+    m_row.assign(cols.size(), 0.0);
     if (m_stream) m_stream->header(cols);
 }
 
 void SampledLoop::record(const PlantSample& s, const Measurement& y, double xr, double u) {
     if (m_series.columns().empty()) makeColumns(s);
-    m_row.assign({s.t, xr, s.x_table, s.v_table, s.a_table, s.p_load, u, s.F_actuator});
-    m_row.insert(m_row.end(), s.x_masses.begin(), s.x_masses.end());
-    m_row.insert(m_row.end(), s.a_masses.begin(), s.a_masses.end());
-    m_row.insert(m_row.end(), {y.x_table, y.a_table, y.F_actuator});
-    m_row.insert(m_row.end(), y.a_masses.begin(), y.a_masses.end());
-    m_row.push_back(s.valveSaturated ? 1.0 : 0.0);
-    for (const auto& sig : m_reference.signals()) m_row.push_back(sig.second);
-    for (const auto& sig : s.extras) m_row.push_back(sig.second);
-    for (const auto& sig : m_controller.signals()) m_row.push_back(sig.second);
+    // The columns of makeColumns, in order; a sample whose layout differs
+    // from the first one's (more masses, signals or extras) is a logic error.
+    double* const row = m_row.data();
+    double* v = row;
+    for (double value : {s.t, xr, s.x_table, s.v_table, s.a_table, s.p_load, u, s.F_actuator}) *v++ = value;
+    const auto put = [&](double value) {
+        if (v == row + m_row.size()) throw std::logic_error("SampledLoop: a sample has more values than columns");
+        *v++ = value;
+    };
+    for (double value : s.x_masses) put(value);
+    for (double value : s.a_masses) put(value);
+    put(y.x_table);
+    put(y.a_table);
+    put(y.F_actuator);
+    for (double value : y.a_masses) put(value);
+    put(s.valveSaturated ? 1.0 : 0.0);
+    for (const auto& sig : m_reference.signals()) put(sig.second);
+    for (const auto& sig : s.extras) put(sig.second);
+    for (const auto& sig : m_controller.signals()) put(sig.second);
     const FaultParams& f = m_faults.params();
-    if (f.commandFaults()) m_row.push_back(m_controllerOutput);
-    if (f.dropProbability > 0) m_row.push_back(m_faults.dropped() ? 1.0 : 0.0);
-    if (f.overrunProbability > 0) m_row.push_back(m_faults.overran() ? 1.0 : 0.0);
-    m_series.append(m_row);
-    if (m_stream) m_stream->row(m_row);
+    if (f.commandFaults()) put(m_controllerOutput);
+    if (f.dropProbability > 0) put(m_faults.dropped() ? 1.0 : 0.0);
+    if (f.overrunProbability > 0) put(m_faults.overran() ? 1.0 : 0.0);
+    if (v != row + m_row.size()) throw std::logic_error("SampledLoop: a sample has fewer values than columns");
+    m_series.append(row);
+    if (m_stream) m_stream->row(row, m_row.size());
 }
 
 void SampledLoop::setStop(LoopStop stop) {
@@ -97,7 +108,9 @@ void SampledLoop::engineFailure(double t, const std::string& reason, const std::
 
 double SampledLoop::onSample(long k, const PlantSample& s) {
     if (m_stop) return m_held;  // an engine that samples on after a stop gets the held command
-    Measurement y = m_faults.sense(m_sensors.measure(s));
+    Measurement& y = m_measured;
+    m_sensors.measure(s, y);
+    m_faults.sense(y);
     if (m_faults.dropped()) ++m_droppedCount;
     if (s.valveSaturated) ++m_saturated;
 

@@ -76,7 +76,13 @@ private:
 class SensorModel {
 public:
     SensorModel(const SensorParams& params, unsigned long seed);
-    Measurement measure(const PlantSample& s);
+    Measurement measure(const PlantSample& s) {
+        Measurement y;
+        measure(s, y);
+        return y;
+    }
+    /// The readings of s into y (reusing y's storage).
+    void measure(const PlantSample& s, Measurement& y);
 private:
     SensorParams m_p;
     std::mt19937_64 m_rng;
@@ -97,6 +103,9 @@ public:
     void streamTo(CsvStream* stream) { m_stream = stream; }
     /// Whether a SIGINT/SIGTERM stop request ends the run (default true).
     void setInterruptible(bool on) { m_interruptible = on; }
+    /// Storage hint: the run records about `rows` rows (an engine calls it
+    /// with lastSample + 1 before the first sample).
+    void reserveRows(long rows) { m_rowsHint = rows > 0 ? size_t(rows) : 0; }
 
     /// Runs sample k on the true plant quantities s; returns u[k] to hold.
     double onSample(long k, const PlantSample& s);
@@ -131,7 +140,9 @@ private:
     std::vector<std::string> m_massNames;
     TimeSeries m_series;
     CsvStream* m_stream = nullptr;
-    std::vector<double> m_row;
+    std::vector<double> m_row;     // the row being recorded, one value per column
+    size_t m_rowsHint = 0;
+    Measurement m_measured;        // the sensor readings of this sample (storage reused)
     long m_saturated = 0;
     long m_droppedCount = 0;
     long m_overrunCount = 0;
