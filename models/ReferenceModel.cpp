@@ -6,53 +6,66 @@
 namespace vrths {
 
 ReferenceModel::ReferenceModel(const PlantParams& params) : m_p(params), m_n(params.numMasses()) {
-    const int n = size();
-    m_k1.resize(n); m_k2.resize(n); m_k3.resize(n); m_k4.resize(n); m_tmp.resize(n);
+    const TableParams& t = m_p.table;
+    m_area = t.pistonArea;
+    m_supply = t.supplyPressure;
+    m_density = t.oilDensity;
+    m_leakage = t.leakage;
+    m_movingMass = m_p.movingMass();
+    const double c = 4 * t.bulkModulus / t.volume;
+    m_minusC = -c;
+    m_flowGain = c * t.valveGain * t.kp;
+    const VehicleParams& v = m_p.vehicle;
+    m_stiffness.assign(v.stiffnesses.begin(), v.stiffnesses.begin() + m_n);
+    m_damping.assign(v.dampings.begin(), v.dampings.begin() + m_n);
+    m_mass.assign(v.masses.begin(), v.masses.begin() + m_n);
+    const size_t n = size_t(size());
+    for (auto* k : {&m_k1, &m_k2, &m_k3, &m_k4, &m_tmp}) k->assign(n, 0.0);
 }
 
-bool ReferenceModel::derivative(const Eigen::VectorXd& x, double u, Eigen::VectorXd& dx) const {
-    const TableParams& t = m_p.table;
-    const VehicleParams& v = m_p.vehicle;
+bool ReferenceModel::derivative(const double* x, double u, double* dx) const {
     const double x1 = x[0], x2 = x[1], pL = x[2];
 
     // Suspension force F_i below each sprung mass i (positive pushes mass i
     // in +x), lower body i-1 being the platen for i = 0.
-    double forceOnPlaten = t.pistonArea * pL;
+    double forceOnPlaten = m_area * pL;
+    double xl = x1, vl = x2;
     for (int i = 0; i < m_n; ++i) {
-        const double xl = i == 0 ? x1 : x[3 + 2 * (i - 1)];
-        const double vl = i == 0 ? x2 : x[4 + 2 * (i - 1)];
-        const double F = v.stiffnesses[size_t(i)] * (xl - x[3 + 2 * i]) +
-                         v.dampings[size_t(i)] * (vl - x[4 + 2 * i]);
+        const double xi = x[3 + 2 * i], vi = x[4 + 2 * i];
+        const double F = m_stiffness[size_t(i)] * (xl - xi) + m_damping[size_t(i)] * (vl - vi);
         if (i == 0) forceOnPlaten -= F;
-        else dx[4 + 2 * (i - 1)] -= F / v.masses[size_t(i - 1)];
-        dx[3 + 2 * i] = x[4 + 2 * i];
-        dx[4 + 2 * i] = F / v.masses[size_t(i)];
+        else dx[4 + 2 * (i - 1)] -= F / m_mass[size_t(i - 1)];
+        dx[3 + 2 * i] = vi;
+        dx[4 + 2 * i] = F / m_mass[size_t(i)];
+        xl = xi;
+        vl = vi;
     }
     dx[0] = x2;
-    dx[1] = forceOnPlaten / m_p.movingMass();
+    dx[1] = forceOnPlaten / m_movingMass;
 
     const double e = u - x1;
     const double sgn = (e > 0) - (e < 0);
-    double arg = (t.supplyPressure - sgn * pL) / t.oilDensity;
+    double arg = (m_supply - sgn * pL) / m_density;
     const bool clamped = arg <= 0;
     if (clamped) arg = 0;
-    const double c = 4 * t.bulkModulus / t.volume;
-    dx[2] = -c * (t.pistonArea * x2 + t.leakage * pL) + c * t.valveGain * t.kp * e * std::sqrt(arg);
+    dx[2] = m_minusC * (m_area * x2 + m_leakage * pL) + m_flowGain * e * std::sqrt(arg);
     return clamped;
 }
 
-long ReferenceModel::advance(Eigen::VectorXd& x, double u, double h, long substeps) {
-    const double dt = h / double(substeps);
+long ReferenceModel::advance(double* x, double u, double h, long substeps) {
+    const double dt = h / double(substeps), half = 0.5 * dt, sixth = dt / 6.0;
+    const int n = size();
+    double *k1 = m_k1.data(), *k2 = m_k2.data(), *k3 = m_k3.data(), *k4 = m_k4.data(), *tmp = m_tmp.data();
     long clamps = 0;
     for (long s = 0; s < substeps; ++s) {
-        clamps += derivative(x, u, m_k1);
-        m_tmp = x + 0.5 * dt * m_k1;
-        clamps += derivative(m_tmp, u, m_k2);
-        m_tmp = x + 0.5 * dt * m_k2;
-        clamps += derivative(m_tmp, u, m_k3);
-        m_tmp = x + dt * m_k3;
-        clamps += derivative(m_tmp, u, m_k4);
-        x += (dt / 6.0) * (m_k1 + 2 * m_k2 + 2 * m_k3 + m_k4);
+        clamps += derivative(x, u, k1);
+        for (int i = 0; i < n; ++i) tmp[i] = x[i] + half * k1[i];
+        clamps += derivative(tmp, u, k2);
+        for (int i = 0; i < n; ++i) tmp[i] = x[i] + half * k2[i];
+        clamps += derivative(tmp, u, k3);
+        for (int i = 0; i < n; ++i) tmp[i] = x[i] + dt * k3[i];
+        clamps += derivative(tmp, u, k4);
+        for (int i = 0; i < n; ++i) x[i] += sixth * (((k1[i] + 2 * k2[i]) + 2 * k3[i]) + k4[i]);
     }
     return clamps;
 }

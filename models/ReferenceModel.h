@@ -16,10 +16,16 @@
 //          + (4 beta_e / V_t) (C_d w k_sv) k_p (u - x1) sqrt((p_s - sgn(u - x1) p_L) / rho)
 // The square-root argument is clamped at zero (valve saturation), never NaN.
 // Integration: classical fixed-step RK4, the command u held over the step.
-
+// The constants of the equations (4 beta_e / V_t, its products with the
+// valve gain, the moving mass) are formed once at construction with the
+// same operations, in the same order, as the equations above, and the RK4
+// stages run on the model's own work arrays: results are bit for bit those
+// of the plain expressions.
 #include "Parameters.h"
 
 #include <Eigen/Dense>
+
+#include <vector>
 
 namespace vrths {
 
@@ -32,18 +38,29 @@ public:
 
     /// dx/dt at state x with held command u. Returns true when the valve's
     /// square-root argument was clamped at zero.
-    bool derivative(const Eigen::VectorXd& x, double u, Eigen::VectorXd& dx) const;
+    bool derivative(const Eigen::VectorXd& x, double u, Eigen::VectorXd& dx) const {
+        return derivative(x.data(), u, dx.data());
+    }
+    /// The same on arrays of size() values.
+    bool derivative(const double* x, double u, double* dx) const;
 
     /// Advances x by h with `substeps` RK4 steps holding u. Returns the
     /// number of derivative evaluations in which the valve was clamped.
-    long advance(Eigen::VectorXd& x, double u, double h, long substeps);
+    long advance(Eigen::VectorXd& x, double u, double h, long substeps) {
+        return advance(x.data(), u, h, substeps);
+    }
+    long advance(double* x, double u, double h, long substeps);
 
     const PlantParams& params() const { return m_p; }
 
 private:
     PlantParams m_p;
     int m_n;
-    Eigen::VectorXd m_k1, m_k2, m_k3, m_k4, m_tmp;
+    // Constants of the equations [SI]: A_p, p_s, rho, C_tl, m_t + m_w,
+    // -4 beta_e / V_t and (4 beta_e / V_t) (C_d w k_sv) k_p.
+    double m_area, m_supply, m_density, m_leakage, m_movingMass, m_minusC, m_flowGain;
+    std::vector<double> m_stiffness, m_damping, m_mass;  // the chain, wheel set upward
+    std::vector<double> m_k1, m_k2, m_k3, m_k4, m_tmp;  // RK4 stages
 };
 
 }  // namespace vrths

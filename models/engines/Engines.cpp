@@ -12,6 +12,7 @@
 #include <cmath>
 #include <memory>
 #include <stdexcept>
+#include <vector>
 
 namespace vrths {
 
@@ -106,30 +107,32 @@ EngineStats runReferenceEngine(const EngineParams& engine, const PlantParams& pl
     const double Ts = engine.samplePeriod();
     ReferenceModel model(plant);
     const int N = model.numMasses();
-    Eigen::VectorXd x = Eigen::VectorXd::Zero(model.size());
-    Eigen::VectorXd dx(model.size());
+    loop.reserveRows(lastSample + 1);
+    std::vector<double> x(size_t(model.size()), 0.0), dx(size_t(model.size()), 0.0);
+    PlantSample s;  // one sample's storage, reused
+    s.x_masses.resize(size_t(N));
+    s.a_masses.resize(size_t(N));
     double u = 0;  // command held before the first sample
     long k = 0;
     try {
         for (k = 0; k <= lastSample; ++k) {
             // A non-finite state shows in the sample and trips the loop's
             // numerical.non_finite check (that row is recorded).
-            PlantSample s;
             s.t = double(k) * Ts;
-            s.valveSaturated = model.derivative(x, u, dx);
+            s.valveSaturated = model.derivative(x.data(), u, dx.data());
             s.x_table = x[0];
             s.v_table = x[1];
             s.a_table = dx[1];
             s.p_load = x[2];
             s.F_actuator = plant.table.pistonArea * x[2];
             for (int i = 0; i < N; ++i) {
-                s.x_masses.push_back(x[3 + 2 * i]);
-                s.a_masses.push_back(dx[4 + 2 * i]);
+                s.x_masses[size_t(i)] = x[size_t(3 + 2 * i)];
+                s.a_masses[size_t(i)] = dx[size_t(4 + 2 * i)];
             }
             u = loop.onSample(k, s);
             if (loop.stopRequested()) break;
             if (k < lastSample) {
-                stats.clampedEvaluations += model.advance(x, u, Ts, engine.substeps);
+                stats.clampedEvaluations += model.advance(x.data(), u, Ts, engine.substeps);
                 stats.steps += engine.substeps;
             }
         }
