@@ -59,10 +59,28 @@ double riccatiResidual(const DiscreteModel& model, const KalmanDesign& d) {
 }
 
 SteadyStateKalmanFilter::SteadyStateKalmanFilter(const DiscreteModel& model, const KalmanDesign& design)
-    : m_model(model), m_d(design) {}
+    : m_model(model), m_d(design), m_innovation(size_t(design.C.rows()), 0.0) {
+    const Eigen::Index p = m_d.C.rows();
+    for (Eigen::Index i = 0; i < p; ++i)
+        for (int j = 0; j < 3; ++j) m_C.push_back(m_d.C(i, j));
+    for (int i = 0; i < 3; ++i)
+        for (Eigen::Index j = 0; j < p; ++j) m_M.push_back(m_d.M(i, j));
+}
 
-const Eigen::Vector3d& SteadyStateKalmanFilter::correct(const Eigen::VectorXd& y) {
-    m_x += m_d.M * (y - m_d.C * m_x);
+const Eigen::Vector3d& SteadyStateKalmanFilter::correct(const double* y) {
+    // x += M (y - C x), each sum in ascending index order as Eigen's
+    // matrix-vector product forms it.
+    const size_t p = m_innovation.size();
+    for (size_t i = 0; i < p; ++i) {
+        const double* c = &m_C[3 * i];
+        m_innovation[i] = y[i] - ((c[0] * m_x[0] + c[1] * m_x[1]) + c[2] * m_x[2]);
+    }
+    for (int i = 0; i < 3; ++i) {
+        const double* m = &m_M[size_t(i) * p];
+        double dx = m[0] * m_innovation[0];
+        for (size_t j = 1; j < p; ++j) dx += m[j] * m_innovation[j];
+        m_x[i] += dx;
+    }
     return m_x;
 }
 

@@ -27,6 +27,8 @@
 
 #include <Eigen/Dense>
 
+#include <vector>
+
 namespace vrths {
 
 struct KalmanDesign {
@@ -52,7 +54,9 @@ public:
     SteadyStateKalmanFilter(const DiscreteModel& model, const KalmanDesign& design);
 
     /// Corrects the prediction with y[k] (size = rows of C); returns x_hat[k|k].
-    const Eigen::Vector3d& correct(const Eigen::VectorXd& y);
+    const Eigen::Vector3d& correct(const Eigen::VectorXd& y) { return correct(y.data()); }
+    /// The same with y[k] as an array of rows-of-C values.
+    const Eigen::Vector3d& correct(const double* y);
     /// Propagates x_hat[k|k] with the model input u[k] to x_hat[k+1|k].
     void predict(double u);
 
@@ -65,6 +69,9 @@ private:
     DiscreteModel m_model;
     KalmanDesign m_d;
     Eigen::Vector3d m_x = Eigen::Vector3d::Zero();
+    // C and M row-major in arrays, and the innovation: the per-sample
+    // correction runs without temporaries (allocations).
+    std::vector<double> m_C, m_M, m_innovation;
 };
 
 }  // namespace vrths

@@ -107,7 +107,7 @@ OuterLoop::OuterLoop(const OuterLoopSettings& settings, double Ts)
 double OuterLoop::command(double x_ref, const Measurement& y) {
     m_y[0] = y.x_table;
     if (m_settings.useAcceleration) m_y[1] = y.a_table;
-    const Eigen::Vector3d& xhat = m_kalman.correct(m_y);
+    const Eigen::Vector3d& xhat = m_kalman.correct(m_y.data());
     return m_design.K0 * x_ref - m_design.Kf.dot(xhat);  // Eq. 11
 }
 
