@@ -23,20 +23,23 @@ ReferenceModel::ReferenceModel(const PlantParams& params) : m_p(params), m_n(par
     for (auto* k : {&m_k1, &m_k2, &m_k3, &m_k4, &m_tmp}) k->assign(n, 0.0);
 }
 
-bool ReferenceModel::derivative(const double* x, double u, double* dx) const {
+template <int kN>
+bool ReferenceModel::derivativeOf(const double* x, double u, double* dx) const {
+    const int N = kN >= 0 ? kN : m_n;
     const double x1 = x[0], x2 = x[1], pL = x[2];
 
     // Suspension force F_i below each sprung mass i (positive pushes mass i
     // in +x), lower body i-1 being the platen for i = 0.
     double forceOnPlaten = m_area * pL;
     double xl = x1, vl = x2;
-    for (int i = 0; i < m_n; ++i) {
+    const double *k = m_stiffness.data(), *c = m_damping.data(), *m = m_mass.data();
+    for (int i = 0; i < N; ++i) {
         const double xi = x[3 + 2 * i], vi = x[4 + 2 * i];
-        const double F = m_stiffness[size_t(i)] * (xl - xi) + m_damping[size_t(i)] * (vl - vi);
+        const double F = k[i] * (xl - xi) + c[i] * (vl - vi);
         if (i == 0) forceOnPlaten -= F;
-        else dx[4 + 2 * (i - 1)] -= F / m_mass[size_t(i - 1)];
+        else dx[4 + 2 * (i - 1)] -= F / m[i - 1];
         dx[3 + 2 * i] = vi;
-        dx[4 + 2 * i] = F / m_mass[size_t(i)];
+        dx[4 + 2 * i] = F / m[i];
         xl = xi;
         vl = vi;
     }
@@ -52,22 +55,41 @@ bool ReferenceModel::derivative(const double* x, double u, double* dx) const {
     return clamped;
 }
 
-long ReferenceModel::advance(double* x, double u, double h, long substeps) {
+template <int kN>
+long ReferenceModel::advanceOf(double* x, double u, double h, long substeps) {
     const double dt = h / double(substeps), half = 0.5 * dt, sixth = dt / 6.0;
-    const int n = size();
+    const int n = kN >= 0 ? 3 + 2 * kN : size();
     double *k1 = m_k1.data(), *k2 = m_k2.data(), *k3 = m_k3.data(), *k4 = m_k4.data(), *tmp = m_tmp.data();
     long clamps = 0;
     for (long s = 0; s < substeps; ++s) {
-        clamps += derivative(x, u, k1);
+        clamps += derivativeOf<kN>(x, u, k1);
         for (int i = 0; i < n; ++i) tmp[i] = x[i] + half * k1[i];
-        clamps += derivative(tmp, u, k2);
+        clamps += derivativeOf<kN>(tmp, u, k2);
         for (int i = 0; i < n; ++i) tmp[i] = x[i] + half * k2[i];
-        clamps += derivative(tmp, u, k3);
+        clamps += derivativeOf<kN>(tmp, u, k3);
         for (int i = 0; i < n; ++i) tmp[i] = x[i] + dt * k3[i];
-        clamps += derivative(tmp, u, k4);
+        clamps += derivativeOf<kN>(tmp, u, k4);
         for (int i = 0; i < n; ++i) x[i] += sixth * (((k1[i] + 2 * k2[i]) + 2 * k3[i]) + k4[i]);
     }
     return clamps;
+}
+
+bool ReferenceModel::derivative(const double* x, double u, double* dx) const {
+    switch (m_n) {
+        case 0: return derivativeOf<0>(x, u, dx);
+        case 1: return derivativeOf<1>(x, u, dx);
+        case 2: return derivativeOf<2>(x, u, dx);
+        default: return derivativeOf<-1>(x, u, dx);
+    }
+}
+
+long ReferenceModel::advance(double* x, double u, double h, long substeps) {
+    switch (m_n) {
+        case 0: return advanceOf<0>(x, u, h, substeps);
+        case 1: return advanceOf<1>(x, u, h, substeps);
+        case 2: return advanceOf<2>(x, u, h, substeps);
+        default: return advanceOf<-1>(x, u, h, substeps);
+    }
 }
 
 }  // namespace vrths

@@ -54,6 +54,13 @@ public:
     const PlantParams& params() const { return m_p; }
 
 private:
+    /// derivative and advance for a chain of kN masses known at compile
+    /// time (kN = -1: m_n masses); the public functions dispatch on m_n.
+    template <int kN>
+    bool derivativeOf(const double* x, double u, double* dx) const;
+    template <int kN>
+    long advanceOf(double* x, double u, double h, long substeps);
+
     PlantParams m_p;
     int m_n;
     // Constants of the equations [SI]: A_p, p_s, rho, C_tl, m_t + m_w,
