@@ -101,6 +101,12 @@ public:
     void setFaults(const FaultParams& faults);
     /// Also stream every recorded row to `stream` (header at the first row).
     void streamTo(CsvStream* stream) { m_stream = stream; }
+    /// Waits until the stream has written every recorded row (an engine
+    /// calls it at the end of its run, inside its timing: the stream formats
+    /// and writes on a thread of its own). Throws on a write error.
+    void flushStream() {
+        if (m_stream) m_stream->flush();
+    }
     /// Whether a SIGINT/SIGTERM stop request ends the run (default true).
     void setInterruptible(bool on) { m_interruptible = on; }
     /// Storage hint: the run records about `rows` rows (an engine calls it

@@ -1,21 +1,29 @@
 #include "TimeSeries.h"
 
 #include <fcntl.h>
+#include <pthread.h>
 #include <sys/mman.h>
 #include <unistd.h>
 
+#include <csignal>
 #include <time.h>
 
+#include <atomic>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <condition_variable>
 #include <cstring>
+#include <deque>
+#include <exception>
 #include <fstream>
 #include <new>
 #include <sstream>
+#include <mutex>
 #include <stdexcept>
+#include <thread>
 
 namespace vrths {
 
@@ -176,47 +184,44 @@ char* formatDouble10(char* out, double v) {
         q = 1000000000ULL;
         ++e10;
     }
-    char d[10];
+    // The digits, then fixed-size copies that may run past the visible end
+    // (within kMaxFormattedDouble): no variable-length copies, few branches.
+    char d[32];
     tenDigits(d, q);
+    std::memset(d + 10, '0', 16);
     int nd = 10;  // significant digits without trailing zeros
     while (nd > 1 && d[nd - 1] == '0') --nd;
 
-    if (bits >> 63) *out++ = '-';
+    out[0] = '-';
+    out += bits >> 63;
     if (e10 < -4 || e10 >= 10) {  // d.ddde+XX
-        *out++ = d[0];
-        if (nd > 1) {
-            *out++ = '.';
-            std::memcpy(out, d + 1, size_t(nd - 1));
-            out += nd - 1;
-        }
-        *out++ = 'e';
-        *out++ = e10 < 0 ? '-' : '+';
+        out[0] = d[0];
+        out[1] = '.';
+        std::memcpy(out + 2, d + 1, 9);
+        out += nd > 1 ? nd + 1 : 1;
+        out[0] = 'e';
+        out[1] = e10 < 0 ? '-' : '+';
         const int x = e10 < 0 ? -e10 : e10;
         if (x >= 100) {
-            *out++ = char('0' + x / 100);
-            twoDigits(out, uint32_t(x % 100));
-        } else {
-            twoDigits(out, uint32_t(x));
+            out[2] = char('0' + x / 100);
+            twoDigits(out + 3, uint32_t(x % 100));
+            return out + 5;
         }
-        return out + 2;
+        twoDigits(out + 2, uint32_t(x));
+        return out + 4;
     }
     if (e10 >= 0) {  // ddd.ddd
         const int intDigits = e10 + 1;
-        std::memcpy(out, d, size_t(intDigits));
-        out += intDigits;
-        if (nd > intDigits) {
-            *out++ = '.';
-            std::memcpy(out, d + intDigits, size_t(nd - intDigits));
-            out += nd - intDigits;
-        }
-        return out;
+        std::memcpy(out, d, 16);
+        out[intDigits] = '.';
+        std::memcpy(out + intDigits + 1, d + intDigits, 16);
+        return out + (nd > intDigits ? nd + 1 : intDigits);
     }
     // 0.000ddd
-    *out++ = '0';
-    *out++ = '.';
-    for (int z = -1; z > e10; --z) *out++ = '0';
-    std::memcpy(out, d, size_t(nd));
-    return out + nd;
+    std::memcpy(out, "0.000000", 8);
+    const int zeros = -e10 - 1;
+    std::memcpy(out + 2 + zeros, d, 16);
+    return out + 2 + zeros + nd;
 }
 
 char* formatCsvRow(char* out, const double* values, size_t n) {
@@ -258,7 +263,8 @@ void TimeSeries::writeCsv(const std::string& path) const {
 
 namespace {
 
-constexpr size_t kStreamChunk = 1u << 18;  // bytes buffered before a write()
+constexpr size_t kChunkValues = 16384;  // values per hand-over to the writer
+constexpr size_t kMaxQueuedChunks = 16; // row() waits beyond this backlog
 
 /// CLOCK_MONOTONIC_COARSE [s]: a few ms resolution at a fraction of the cost
 /// of the fine clock, enough for flush intervals of a tenth of a second and more.
@@ -270,10 +276,128 @@ double coarseSeconds() {
 
 }  // namespace
 
+/// Rows handed to the writer: their values back to back and each row's length.
+struct CsvStream::Chunk {
+    std::vector<double> values;
+    std::vector<size_t> rowLengths;
+    void clear() {
+        values.clear();
+        rowLengths.clear();
+    }
+};
+
+/// The stream's writer thread: formats and writes the chunks in the order
+/// they were handed over; keeps the first write error for the producer.
+class CsvStream::Writer {
+public:
+    Writer(int fd, std::string path) : m_fd(fd), m_path(std::move(path)), m_thread([this] { run(); }) {}
+    ~Writer() {
+        {
+            std::lock_guard<std::mutex> lock(m_mutex);
+            m_quit = true;
+        }
+        m_work.notify_one();
+        m_thread.join();
+    }
+
+    /// Queues a chunk (waits while the backlog is full); returns an empty chunk to fill.
+    std::unique_ptr<Chunk> submit(std::unique_ptr<Chunk> chunk) {
+        std::unique_lock<std::mutex> lock(m_mutex);
+        m_done.wait(lock, [this] { return m_queue.size() < kMaxQueuedChunks || m_error; });
+        m_queue.push_back(std::move(chunk));
+        std::unique_ptr<Chunk> spare;
+        if (!m_spares.empty()) {
+            spare = std::move(m_spares.back());
+            m_spares.pop_back();
+        }
+        lock.unlock();
+        m_work.notify_one();
+        if (spare) return spare;
+        auto fresh = std::make_unique<Chunk>();
+        fresh->values.reserve(kChunkValues + 1024);
+        return fresh;
+    }
+
+    /// Waits until every queued chunk is written.
+    void drain() {
+        std::unique_lock<std::mutex> lock(m_mutex);
+        m_done.wait(lock, [this] { return (m_queue.empty() && !m_busy) || m_error; });
+    }
+
+    /// Throws the writer's write error, if any (once).
+    void rethrow() {
+        std::exception_ptr e;
+        {
+            std::lock_guard<std::mutex> lock(m_mutex);
+            std::swap(e, m_error);
+        }
+        if (e) std::rethrow_exception(e);
+    }
+    bool failed() const { return m_failed.load(std::memory_order_relaxed); }
+
+private:
+    void run() {
+        // SIGINT/SIGTERM stay with the other threads (the run's stop request).
+        sigset_t stopSignals;
+        sigemptyset(&stopSignals);
+        sigaddset(&stopSignals, SIGINT);
+        sigaddset(&stopSignals, SIGTERM);
+        pthread_sigmask(SIG_BLOCK, &stopSignals, nullptr);
+        std::vector<char> text;
+        std::unique_lock<std::mutex> lock(m_mutex);
+        for (;;) {
+            m_work.wait(lock, [this] { return !m_queue.empty() || m_quit; });
+            if (m_queue.empty()) return;  // quit once everything is written
+            std::unique_ptr<Chunk> chunk = std::move(m_queue.front());
+            m_queue.pop_front();
+            m_busy = true;
+            lock.unlock();
+            try {
+                size_t room = 0;
+                for (size_t n : chunk->rowLengths) room += n * (kMaxFormattedDouble + 1) + 1;
+                if (text.size() < room) text.resize(room);
+                char* out = text.data();
+                const double* v = chunk->values.data();
+                for (size_t n : chunk->rowLengths) {
+                    out = formatCsvRow(out, v, n);
+                    v += n;
+                }
+                if (!m_failed.load(std::memory_order_relaxed)) writeAll(m_fd, text.data(), size_t(out - text.data()), m_path);
+            } catch (...) {
+                std::lock_guard<std::mutex> guard(m_mutex);
+                if (!m_failed.load()) m_error = std::current_exception();
+                m_failed.store(true);
+            }
+            chunk->clear();
+            lock.lock();
+            m_spares.push_back(std::move(chunk));
+            m_busy = false;
+            m_done.notify_all();
+        }
+    }
+
+    const int m_fd;
+    const std::string m_path;
+    std::mutex m_mutex;
+    std::condition_variable m_work, m_done;
+    std::deque<std::unique_ptr<Chunk>> m_queue;
+    std::vector<std::unique_ptr<Chunk>> m_spares;
+    bool m_busy = false, m_quit = false;
+    std::exception_ptr m_error;
+    std::atomic<bool> m_failed{false};
+    std::thread m_thread;  // last: starts once the members above exist
+};
+
 CsvStream::CsvStream(const std::string& path, double flushInterval)
-    : m_path(path), m_fd(openForWriting(path + ".part")), m_interval(flushInterval),
-      m_lastFlush(coarseSeconds()) {
-    m_buffer.resize(kStreamChunk + (1u << 14));
+    : m_path(path), m_fd(openForWriting(path + ".part")), m_chunk(std::make_unique<Chunk>()),
+      m_interval(flushInterval), m_lastHandOver(coarseSeconds()) {
+    m_chunk->values.reserve(kChunkValues + 1024);
+    try {
+        m_writer = std::make_unique<Writer>(m_fd, partPath());
+    } catch (...) {
+        ::close(m_fd);
+        throw;
+    }
 }
 
 CsvStream::~CsvStream() {
@@ -281,40 +405,43 @@ CsvStream::~CsvStream() {
     try {
         flush();
     } catch (...) {
-        // a destructor must not throw; the rows flushed before stay
+        // a destructor must not throw; the rows written before stay
     }
+    m_writer.reset();  // joins the writer
     ::close(m_fd);
 }
 
+void CsvStream::handOver() {
+    if (!m_chunk->rowLengths.empty()) m_chunk = m_writer->submit(std::move(m_chunk));
+    m_lastHandOver = coarseSeconds();
+}
+
 void CsvStream::header(const std::vector<std::string>& columns) {
-    const std::string h = csvHeader(columns);
-    if (m_buffer.size() < m_used + h.size()) m_buffer.resize(m_used + h.size());
-    std::memcpy(m_buffer.data() + m_used, h.data(), h.size());
-    m_used += h.size();
     flush();
+    const std::string h = csvHeader(columns);
+    if (m_fd >= 0) writeAll(m_fd, h.data(), h.size(), partPath());
 }
 
 void CsvStream::row(const double* values, size_t n) {
-    const size_t room = n * (kMaxFormattedDouble + 1) + 1;
-    if (m_buffer.size() < m_used + room) {
-        flush();  // (a no-op after commit: the buffer then only grows)
-        if (m_buffer.size() < m_used + room) m_buffer.resize(m_used + room);
-    }
-    m_used = size_t(formatCsvRow(m_buffer.data() + m_used, values, n) - m_buffer.data());
+    m_chunk->values.insert(m_chunk->values.end(), values, values + n);
+    m_chunk->rowLengths.push_back(n);
     ++m_rows;
-    if (m_used >= kStreamChunk || coarseSeconds() - m_lastFlush >= m_interval) flush();
+    if (!m_writer) return;  // after commit: kept, never written (as before)
+    if (m_writer->failed()) m_writer->rethrow();
+    if (m_chunk->values.size() >= kChunkValues || coarseSeconds() - m_lastHandOver >= m_interval) handOver();
 }
 
 void CsvStream::flush() {
-    if (m_fd < 0) return;
-    writeAll(m_fd, m_buffer.data(), m_used, partPath());
-    m_used = 0;
-    m_lastFlush = coarseSeconds();
+    if (!m_writer) return;
+    handOver();
+    m_writer->drain();
+    m_writer->rethrow();
 }
 
 void CsvStream::commit() {
     if (m_committed) return;
     flush();
+    m_writer.reset();
     const int fd = m_fd;
     m_fd = -1;
     m_committed = true;

@@ -8,9 +8,11 @@
 // (rename is atomic on POSIX file systems). CsvStream streams the rows of a
 // running run to PATH.part in whole rows, flushed at intervals, so even a
 // process killed outright leaves its rows up to the last flush in PATH.part
-// (only a kill inside a write() call could cut the last of them).
+// (only a kill inside a write() call could cut the last of them; rows handed
+// to the stream's writer thread but not yet written are lost with it too).
 
 #include <cstddef>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -69,11 +71,11 @@ private:
 /// Writes v as printf's "%.10g" (byte for byte: 10 significant digits,
 /// correctly rounded, trailing zeros removed, e+XX when the exponent is < -4
 /// or >= 10) at out, which must have room for kMaxFormattedDouble chars; returns
-/// the end. The usual case takes one multiplication by an exact power of ten;
-/// values whose digits lie within 1e-4 of a rounding tie, subnormals, |v| >
+/// the end (bytes after it, within that room, may hold scratch). The usual
+/// case takes one multiplication by an exact power of ten; values whose digits lie within 1e-4 of a rounding tie, subnormals, |v| >
 /// 1e31 or < 1e-35, infinities and NaN go to std::to_chars(general, 10).
 char* formatDouble10(char* out, double v);
-constexpr size_t kMaxFormattedDouble = 24;
+constexpr size_t kMaxFormattedDouble = 32;
 
 /// Writes one CSV row (values as %.10g, comma-separated, newline) at out,
 /// which must have room for n * (kMaxFormattedDouble + 1) + 1 chars; returns the end.
@@ -85,12 +87,18 @@ void appendCsvRow(std::string& out, const double* values, size_t n);
 /// Throws std::runtime_error naming the file.
 void writeFileAtomically(const std::string& path, const std::string& text);
 
-/// Streams CSV rows to PATH.part while a run goes on. Rows are buffered and
-/// written whole: at least every flushInterval seconds of wall time (read on
-/// the coarse monotonic clock, a few ms resolution) and whenever 256 KiB are
-/// buffered. commit() writes the rest and renames the
-/// file to PATH. Without commit() the .part file stays (the destructor only
-/// flushes and closes it): it is what a run that did not finish left.
+/// Streams CSV rows to PATH.part while a run goes on. row() only copies
+/// the values into a chunk; a writer thread of the stream formats full
+/// chunks and write()s them in whole rows, so the formatting runs beside the
+/// simulation (the rows reach the file in order, byte for byte what
+/// appendCsvRow makes). A chunk goes to the writer when it holds 16384
+/// values and, at the latest, flushInterval seconds of wall time (read on
+/// the coarse monotonic clock, a few ms resolution) after the last hand-over.
+/// flush() hands over the rest and waits until the writer has written
+/// everything; commit() flushes, syncs and renames the file to PATH. Without
+/// commit() the .part file stays (the destructor flushes and closes it): it
+/// is what a run that did not finish left. A write error of the writer is
+/// thrown by the next row(), flush() or commit().
 class CsvStream {
 public:
     explicit CsvStream(const std::string& path, double flushInterval = 0.5);
@@ -98,10 +106,11 @@ public:
     CsvStream(const CsvStream&) = delete;
     CsvStream& operator=(const CsvStream&) = delete;
 
+    /// The header row, written at once (after any rows handed over before).
     void header(const std::vector<std::string>& columns);
     void row(const std::vector<double>& values) { row(values.data(), values.size()); }
     void row(const double* values, size_t n);
-    /// Writes the buffered rows now.
+    /// Writes the buffered rows now (returns once they are written).
     void flush();
     /// Flushes, syncs, closes and renames PATH.part to PATH. Idempotent.
     void commit();
@@ -111,12 +120,15 @@ public:
     long rowsStreamed() const { return m_rows; }
 
 private:
+    struct Chunk;
+    class Writer;
+    void handOver();
     std::string m_path;
     int m_fd = -1;
-    std::vector<char> m_buffer;  // capacity fixed at construction, grown only for a huge row
-    size_t m_used = 0;           // bytes of m_buffer holding rows not yet written
-    double m_interval;           // [s]
-    double m_lastFlush;          // coarse monotonic time of the last flush [s]
+    std::unique_ptr<Writer> m_writer;  // null after commit
+    std::unique_ptr<Chunk> m_chunk;    // the rows not yet handed over
+    double m_interval;                 // [s]
+    double m_lastHandOver;             // coarse monotonic time [s]
     long m_rows = 0;
     bool m_committed = false;
 };

@@ -112,3 +112,33 @@ TEST(CsvFormat, LargeRowStorageKeepsEveryValue) {
     }
     EXPECT_EQ(reserved.at(rows - 1, 0), double(rows - 1));
 }
+
+TEST(CsvFormat, StreamWritesManyChunksInOrder) {
+    // 5000 rows x 21 values: several hand-overs to the stream's writer
+    // thread; the file holds the header and then exactly the rows that
+    // appendCsvRow formats one after the other on this thread.
+    const std::string path = ::testing::TempDir() + "vrths_csv_chunks.csv";
+    std::string expected = "a,b\n";
+    {
+        CsvStream s(path, 1e9);
+        s.header({"a", "b"});
+        std::mt19937_64 rng(7);
+        for (int r = 0; r < 5000; ++r) {
+            std::vector<double> row(21);
+            for (double& v : row) v = (double(rng() >> 11) * 0x1p-53 - 0.5) * std::pow(10.0, int(rng() % 20) - 10);
+            appendCsvRow(expected, row.data(), row.size());
+            s.row(row);
+        }
+        EXPECT_EQ(s.rowsStreamed(), 5000);
+        s.commit();
+    }
+    std::FILE* f = std::fopen(path.c_str(), "rb");
+    ASSERT_NE(f, nullptr);
+    std::string got;
+    char buf[65536];
+    for (size_t n; (n = std::fread(buf, 1, sizeof buf, f)) > 0;) got.append(buf, n);
+    std::fclose(f);
+    std::remove(path.c_str());
+    EXPECT_EQ(got.size(), expected.size());
+    EXPECT_TRUE(got == expected);
+}

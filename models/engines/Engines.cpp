@@ -139,6 +139,7 @@ EngineStats runReferenceEngine(const EngineParams& engine, const PlantParams& pl
     } catch (const std::exception& e) {
         loop.engineFailure(double(k) * Ts, "numerical.integrator", oneLine(e.what()));
     }
+    loop.flushStream();  // the streamed rows are part of the run's cost
     stats.realizations = 4 * stats.steps;
     stats.simulatedTime = double(std::max(0L, std::min(k, lastSample))) * Ts;
     stats.wallSeconds = secondsSince(start);
@@ -198,6 +199,7 @@ EngineStats runStandardEngine(const EngineParams& engine, const PlantParams& pla
         } catch (const std::exception& e) {
             loop.engineFailure(double(k) * Ts, "numerical.integrator", oneLine(e.what()));
         }
+        loop.flushStream();
         stats.realizations = 4 * stats.steps;
         stats.simulatedTime = double(std::max(0L, std::min(k, lastSample))) * Ts;
         takeStatus(loop, stats);

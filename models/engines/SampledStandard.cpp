@@ -71,6 +71,7 @@ EngineStats runSampledStandardEngine(const EngineParams& engine, const PlantPara
         stats.status = "failed";
         stats.message = e.what();
     }
+    loop.flushStream();
     stats.realizations = 4 * stats.steps;
     stats.simulatedTime = double(std::min(k, lastSample)) * T;
     stats.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
