@@ -1,5 +1,7 @@
 #include "VbiSubstructure.h"
 
+#include <algorithm>
+
 namespace vrths {
 
 std::vector<std::string> midspanColumns(int spans) {
@@ -18,6 +20,19 @@ VbiSubstructure::VbiSubstructure(const BridgeParams& bridge, const VbiParams& vb
     for (double mi : m_masses) m += mi;
     m_weight = m * vbi.gravity;
     m_load = Eigen::VectorXd::Zero(m_bridge.numModes());
+    m_signalNames = {"x_vehicle", "F_I", "y_ref", "irregularity"};
+    for (const std::string& name : midspanColumns(m_bridge.numSpans())) m_signalNames.push_back(name);
+    m_signals.assign(m_signalNames.size(), 0.0);
+}
+
+std::vector<std::pair<std::string, double>> VbiSubstructure::signals() const {
+    std::vector<std::pair<std::string, double>> s;
+    for (size_t i = 0; i < m_signals.size(); ++i) s.push_back({m_signalNames[i], m_signals[i]});
+    return s;
+}
+
+void VbiSubstructure::signalValues(double* out, size_t n) const {
+    std::copy(m_signals.begin(), m_signals.begin() + std::min(n, m_signals.size()), out);
 }
 
 double VbiSubstructure::reference(long, double t, const Measurement& y) {
@@ -27,9 +42,10 @@ double VbiSubstructure::reference(long, double t, const Measurement& y) {
         FI = m_weight + m_wheelMass * y.a_table;
         for (size_t i = 0; i < m_masses.size() && i < y.a_masses.size(); ++i) FI += m_masses[i] * y.a_masses[i];
     }
-    m_signals.assign({{"x_vehicle", m_vbi.positionAt(t)}, {"F_I", FI}});
-    const auto mid = m_bridge.midspanDeflections();
-    const auto names = midspanColumns(int(mid.size()));
+    // Recorded before the step: x_vehicle, F_I and the midspans at t_k.
+    m_signals[0] = m_vbi.positionAt(t);
+    m_signals[1] = FI;
+    for (int j = 0; j < m_bridge.numSpans(); ++j) m_signals[size_t(4 + j)] = m_bridge.midspanDeflection(j);
     const double tLoad = m_bridge.integrator() == BridgeIntegrator::ChenRicles ? t : t + 0.5 * m_Ts;
     const double xLoad = m_vbi.positionAt(tLoad);
     if (m_vbi.train == TrainKind::Off) {
@@ -42,9 +58,8 @@ double VbiSubstructure::reference(long, double t, const Measurement& y) {
     const double xNext = m_vbi.positionAt(t + m_Ts);
     const double z = m_irregularity.active() ? m_irregularity.at(xNext) : 0.0;
     const double target = -m_bridge.deflectionAt(xNext) + z;
-    m_signals.push_back({"y_ref", target});
-    m_signals.push_back({"irregularity", z});
-    for (size_t i = 0; i < mid.size(); ++i) m_signals.push_back({names[i], mid[i]});
+    m_signals[2] = target;
+    m_signals[3] = z;
     return target;
 }
 

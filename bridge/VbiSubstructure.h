@@ -32,7 +32,9 @@ public:
                     const TrackIrregularityParams& irregularity, double Ts);
 
     double reference(long k, double t, const Measurement& y) override;
-    std::vector<std::pair<std::string, double>> signals() const override { return m_signals; }
+    std::vector<std::pair<std::string, double>> signals() const override;
+    std::vector<std::string> signalNames() const override { return m_signalNames; }
+    void signalValues(double* out, size_t n) const override;
 
     const ModalBridge& bridge() const { return m_bridge; }
 
@@ -45,7 +47,8 @@ private:
     double m_wheelMass;                // m_w [kg]
     std::vector<double> m_masses;      // sprung masses [kg]
     Eigen::VectorXd m_load;            // generalized forces of the train's step [N]
-    std::vector<std::pair<std::string, double>> m_signals;
+    std::vector<std::string> m_signalNames;  // x_vehicle, F_I, y_ref, irregularity, midspan_1..K
+    std::vector<double> m_signals;           // their values at the last sample
 };
 
 /// Names midspan_1..midspan_K of the recorded midspan deflections.

@@ -16,7 +16,9 @@
 #include "models/Parameters.h"
 
 #include <functional>
+#include <initializer_list>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -47,8 +49,32 @@ public:
     /// Command u[k] [m] from reference x_r[k] [m] and measurements y[k].
     virtual double update(double x_ref, const Measurement& y) = 0;
     /// Optional named internal signals of the last update (e.g. "u_r",
-    /// "d_e"); recorded as extra time-series columns when present.
+    /// "d_e"); recorded as extra time-series columns when present. The
+    /// names and their number are the same after every update.
     virtual std::vector<std::pair<std::string, double>> signals() const { return {}; }
+    /// The names of signals(); the sampled loop reads them once, when it
+    /// records the first sample. Default: the names signals() returns.
+    virtual std::vector<std::string> signalNames() const {
+        std::vector<std::string> names;
+        for (const auto& s : signals()) names.push_back(s.first);
+        return names;
+    }
+    /// The values of signals() into out[0..n), n = signalNames().size(), in
+    /// that order; the sampled loop calls it after every update. Default:
+    /// copies signals() (throws std::logic_error if their number changed);
+    /// a controller overrides it to record its signals without allocating.
+    virtual void signalValues(double* out, size_t n) const {
+        const auto s = signals();
+        if (s.size() != n) throw std::logic_error("Controller::signals: the number of signals changed");
+        for (size_t i = 0; i < n; ++i) out[i] = s[i].second;
+    }
+    /// Helper of signalValues overrides: writes the first n of values to out.
+    static void putSignals(double* out, size_t n, std::initializer_list<double> values) {
+        for (double v : values) {
+            if (n-- == 0) return;
+            *out++ = v;
+        }
+    }
     /// A warning when a reference reaching maxFrequencyHz [Hz] violates an
     /// assumption of the design (e.g. drc's T < 1/(5 w_r)); "" when fine.
     virtual std::string checkReference(double maxFrequencyHz) const { return ""; }

@@ -74,4 +74,8 @@ std::vector<std::pair<std::string, double>> DobController::signals() const {
     return {{"u_c", m_uc}, {"d_hat", m_dob.disturbance()}};
 }
 
+void DobController::signalValues(double* out, size_t n) const {
+    putSignals(out, n, {m_uc, m_dob.disturbance()});
+}
+
 }  // namespace vrths

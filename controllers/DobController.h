@@ -59,6 +59,8 @@ public:
     explicit DobController(const ControllerContext& ctx);
     double update(double x_ref, const Measurement& y) override;
     std::vector<std::pair<std::string, double>> signals() const override;
+    std::vector<std::string> signalNames() const override { return {"u_c", "d_hat"}; }
+    void signalValues(double* out, size_t n) const override;
 
     const OuterLoop& loop() const { return m_loop; }
     const DisturbanceObserver& observer() const { return m_dob; }

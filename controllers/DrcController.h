@@ -59,6 +59,8 @@ public:
     explicit DrcController(const ControllerContext& ctx);
     double update(double x_ref, const Measurement& y) override;
     std::vector<std::pair<std::string, double>> signals() const override;
+    std::vector<std::string> signalNames() const override { return {"u_r", "d_e", "F_L"}; }
+    void signalValues(double* out, size_t n) const override;
     /// Warns when maxFrequencyHz breaks T < 1/(5 w_r) (Eq. 6).
     std::string checkReference(double maxFrequencyHz) const override;
 

@@ -134,4 +134,8 @@ std::vector<std::pair<std::string, double>> OuterController::signals() const {
     return {{"u_r", m_ur}, {"xhat_x", m_xhat[0]}, {"xhat_v", m_xhat[1]}, {"xhat_a", m_xhat[2]}};
 }
 
+void OuterController::signalValues(double* out, size_t n) const {
+    putSignals(out, n, {m_ur, m_xhat[0], m_xhat[1], m_xhat[2]});
+}
+
 }  // namespace vrths

@@ -80,6 +80,8 @@ public:
     explicit OuterController(const ControllerContext& ctx);
     double update(double x_ref, const Measurement& y) override;
     std::vector<std::pair<std::string, double>> signals() const override;
+    std::vector<std::string> signalNames() const override { return {"u_r", "xhat_x", "xhat_v", "xhat_a"}; }
+    void signalValues(double* out, size_t n) const override;
     const OuterLoop& loop() const { return m_loop; }
 
 private:

@@ -18,7 +18,8 @@
 
 #include <string>
 
-#define VRTHS_PLUGIN_API_VERSION 1
+// 2: Controller gained signalNames() and signalValues() (a new vtable layout).
+#define VRTHS_PLUGIN_API_VERSION 2
 
 extern "C" {
 typedef int (*vrths_plugin_register_fn)(vrths::ControllerRegistry* registry, int apiVersion);

@@ -48,9 +48,13 @@ void SampledLoop::makeColumns(const PlantSample& s) {
     for (const char* c : {"x_table_meas", "a_table_meas", "F_actuator_meas"}) cols.push_back(c);
     for (size_t i = 0; i < s.a_masses.size(); ++i) cols.push_back("a_" + m_massNames[i] + "_meas");
     cols.push_back("valve_saturated");
-    for (const auto& sig : m_reference.signals()) cols.push_back(sig.first);
+    const std::vector<std::string> referenceSignals = m_reference.signalNames();
+    m_referenceSignals = referenceSignals.size();
+    cols.insert(cols.end(), referenceSignals.begin(), referenceSignals.end());
     for (const auto& sig : s.extras) cols.push_back(sig.first);
-    for (const auto& sig : m_controller.signals()) cols.push_back(sig.first);
+    const std::vector<std::string> controllerSignals = m_controller.signalNames();
+    m_controllerSignals = controllerSignals.size();
+    cols.insert(cols.end(), controllerSignals.begin(), controllerSignals.end());
     // Fault columns only when the fault is on (default files stay as they were).
     const FaultParams& f = m_faults.params();
     if (f.commandFaults()) cols.push_back("u_controller");
@@ -80,9 +84,15 @@ void SampledLoop::record(const PlantSample& s, const Measurement& y, double xr, 
     put(y.F_actuator);
     for (double value : y.a_masses) put(value);
     put(s.valveSaturated ? 1.0 : 0.0);
-    for (const auto& sig : m_reference.signals()) put(sig.second);
+    const auto putSignals = [&](auto& source, size_t count) {
+        if (size_t(row + m_row.size() - v) < count)
+            throw std::logic_error("SampledLoop: a sample has more values than columns");
+        source.signalValues(v, count);
+        v += count;
+    };
+    putSignals(m_reference, m_referenceSignals);
     for (const auto& sig : s.extras) put(sig.second);
-    for (const auto& sig : m_controller.signals()) put(sig.second);
+    putSignals(m_controller, m_controllerSignals);
     const FaultParams& f = m_faults.params();
     if (f.commandFaults()) put(m_controllerOutput);
     if (f.dropProbability > 0) put(m_faults.dropped() ? 1.0 : 0.0);

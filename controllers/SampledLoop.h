@@ -36,6 +36,7 @@
 #include <memory>
 #include <optional>
 #include <random>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -58,8 +59,21 @@ class ReferenceSource {
 public:
     virtual ~ReferenceSource() = default;
     virtual double reference(long k, double t, const Measurement& y) = 0;
-    /// Named signals of the last reference() call (recorded as columns).
+    /// Named signals of the last reference() call (recorded as columns; the
+    /// same names at every sample).
     virtual std::vector<std::pair<std::string, double>> signals() const { return {}; }
+    /// Their names, read once (as Controller::signalNames).
+    virtual std::vector<std::string> signalNames() const {
+        std::vector<std::string> names;
+        for (const auto& s : signals()) names.push_back(s.first);
+        return names;
+    }
+    /// Their values into out[0..n) after every reference() call (as Controller::signalValues).
+    virtual void signalValues(double* out, size_t n) const {
+        const auto s = signals();
+        if (s.size() != n) throw std::logic_error("ReferenceSource::signals: the number of signals changed");
+        for (size_t i = 0; i < n; ++i) out[i] = s[i].second;
+    }
 };
 
 /// A reference that is a known function of time (the chirp).
@@ -148,6 +162,7 @@ private:
     CsvStream* m_stream = nullptr;
     std::vector<double> m_row;     // the row being recorded, one value per column
     size_t m_rowsHint = 0;
+    size_t m_referenceSignals = 0, m_controllerSignals = 0;  // numbers of their columns
     Measurement m_measured;        // the sensor readings of this sample (storage reused)
     long m_saturated = 0;
     long m_droppedCount = 0;

@@ -563,3 +563,29 @@ TEST(Ackermann, MatchesCharacteristicPolynomialMatchingAtTwoRates) {
             EXPECT_NEAR(x[0], 1.0, 1e-9) << text << " Ts " << Ts;
         }
 }
+
+// The per-sample signal path (signalNames once, signalValues per sample)
+// records what signals() reports, for every built-in controller.
+TEST(Controllers, SignalValuesMatchSignalsOfEachBuiltin) {
+    const Config cfg = defaultConfig();
+    for (const char* name : {"none", "outer", "drc", "dob"}) {
+        auto c = ControllerRegistry::instance().create(name, contextFor(cfg));
+        const auto names = c->signalNames();
+        Measurement y;
+        y.a_masses = {0.0, 0.0};
+        for (int k = 0; k < 5; ++k) {
+            y.x_table = 1e-4 * k;
+            y.a_table = 0.5 * k;
+            y.F_actuator = 100.0 * k;
+            c->update(1e-3, y);
+            const auto sig = c->signals();
+            ASSERT_EQ(sig.size(), names.size()) << name;
+            std::vector<double> values(names.size(), NAN);
+            c->signalValues(values.data(), values.size());
+            for (size_t i = 0; i < sig.size(); ++i) {
+                EXPECT_EQ(names[i], sig[i].first) << name;
+                EXPECT_EQ(values[i], sig[i].second) << name << " " << sig[i].first;
+            }
+        }
+    }
+}

@@ -54,6 +54,19 @@ public:
         return s;
     }
 
+    // Names once, values per sample without allocating (plug-in API 2).
+    std::vector<std::string> signalNames() const override {
+        auto names = m_inner->signalNames();
+        names.insert(names.begin(), "x_ref_compensated");
+        return names;
+    }
+
+    void signalValues(double* out, size_t n) const override {
+        if (n == 0) return;
+        out[0] = m_compensated;
+        m_inner->signalValues(out + 1, n - 1);
+    }
+
 private:
     std::unique_ptr<Controller> m_inner;
     int m_order;
