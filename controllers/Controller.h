@@ -43,6 +43,22 @@ struct ControllerContext {
     PlantParams plant;  ///< nominal plant parameters from the configuration
 };
 
+using NamedSignals = std::vector<std::pair<std::string, double>>;
+
+/// The names of a list of named signals.
+inline std::vector<std::string> signalNamesOf(const NamedSignals& signals) {
+    std::vector<std::string> names;
+    for (const auto& s : signals) names.push_back(s.first);
+    return names;
+}
+
+/// Copies the n values of a list of named signals to out; throws
+/// std::logic_error when the list does not hold n signals.
+inline void copySignalValues(const NamedSignals& signals, double* out, size_t n) {
+    if (signals.size() != n) throw std::logic_error("signals: the number of signals changed during the run");
+    for (size_t i = 0; i < n; ++i) out[i] = signals[i].second;
+}
+
 class Controller {
 public:
     virtual ~Controller() = default;
@@ -54,20 +70,12 @@ public:
     virtual std::vector<std::pair<std::string, double>> signals() const { return {}; }
     /// The names of signals(); the sampled loop reads them once, when it
     /// records the first sample. Default: the names signals() returns.
-    virtual std::vector<std::string> signalNames() const {
-        std::vector<std::string> names;
-        for (const auto& s : signals()) names.push_back(s.first);
-        return names;
-    }
+    virtual std::vector<std::string> signalNames() const { return signalNamesOf(signals()); }
     /// The values of signals() into out[0..n), n = signalNames().size(), in
     /// that order; the sampled loop calls it after every update. Default:
     /// copies signals() (throws std::logic_error if their number changed);
     /// a controller overrides it to record its signals without allocating.
-    virtual void signalValues(double* out, size_t n) const {
-        const auto s = signals();
-        if (s.size() != n) throw std::logic_error("Controller::signals: the number of signals changed");
-        for (size_t i = 0; i < n; ++i) out[i] = s[i].second;
-    }
+    virtual void signalValues(double* out, size_t n) const { copySignalValues(signals(), out, n); }
     /// Helper of signalValues overrides: writes the first n of values to out.
     static void putSignals(double* out, size_t n, std::initializer_list<double> values) {
         for (double v : values) {

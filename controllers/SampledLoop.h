@@ -63,17 +63,9 @@ public:
     /// same names at every sample).
     virtual std::vector<std::pair<std::string, double>> signals() const { return {}; }
     /// Their names, read once (as Controller::signalNames).
-    virtual std::vector<std::string> signalNames() const {
-        std::vector<std::string> names;
-        for (const auto& s : signals()) names.push_back(s.first);
-        return names;
-    }
+    virtual std::vector<std::string> signalNames() const { return signalNamesOf(signals()); }
     /// Their values into out[0..n) after every reference() call (as Controller::signalValues).
-    virtual void signalValues(double* out, size_t n) const {
-        const auto s = signals();
-        if (s.size() != n) throw std::logic_error("ReferenceSource::signals: the number of signals changed");
-        for (size_t i = 0; i < n; ++i) out[i] = s[i].second;
-    }
+    virtual void signalValues(double* out, size_t n) const { copySignalValues(signals(), out, n); }
 };
 
 /// A reference that is a known function of time (the chirp).
