@@ -62,7 +62,9 @@ public:
                     const TrackIrregularityParams& irregularity, double Ts);
 
     double reference(long k, double t, const Measurement& y) override;
-    std::vector<std::pair<std::string, double>> signals() const override { return m_signals; }
+    std::vector<std::pair<std::string, double>> signals() const override;
+    std::vector<std::string> signalNames() const override { return m_signalNames; }
+    void signalValues(double* out, size_t n) const override;
 
     const ModalBridge& bridge() const { return m_bridge; }
 
@@ -94,7 +96,8 @@ private:
     Eigen::VectorXd m_k1, m_k2, m_k3, m_k4, m_tmp, m_ds;  // one chain's scratch
     AxleIrregularity m_trainIrregularity;  // z under the numerical wheels
     Eigen::VectorXd m_trainZ;
-    std::vector<std::pair<std::string, double>> m_signals;
+    std::vector<std::string> m_signalNames;  // x_vehicle, F_I, y_ref, irregularity, midspan_1..K[, a_train_carbody_max]
+    std::vector<double> m_signals;           // their values at the last sample
 };
 
 /// Names midspan_1..midspan_K of the recorded midspan deflections.

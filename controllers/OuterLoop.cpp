@@ -107,7 +107,7 @@ OuterLoop::OuterLoop(const OuterLoopSettings& settings, double Ts)
 double OuterLoop::command(double x_ref, const Measurement& y) {
     m_y[0] = y.x_table;
     if (m_settings.useAcceleration) m_y[1] = y.a_table;
-    const Eigen::Vector3d& xhat = m_kalman.correct(m_y);
+    const Eigen::Vector3d& xhat = m_kalman.correct(m_y.data());
     return m_design.K0 * x_ref - m_design.Kf.dot(xhat);  // Eq. 11
 }
 
@@ -132,6 +132,10 @@ double OuterController::update(double x_ref, const Measurement& y) {
 
 std::vector<std::pair<std::string, double>> OuterController::signals() const {
     return {{"u_r", m_ur}, {"xhat_x", m_xhat[0]}, {"xhat_v", m_xhat[1]}, {"xhat_a", m_xhat[2]}};
+}
+
+void OuterController::signalValues(double* out, size_t n) const {
+    putSignals(out, n, {m_ur, m_xhat[0], m_xhat[1], m_xhat[2]});
 }
 
 }  // namespace vrths

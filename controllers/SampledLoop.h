@@ -36,6 +36,7 @@
 #include <memory>
 #include <optional>
 #include <random>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -58,8 +59,13 @@ class ReferenceSource {
 public:
     virtual ~ReferenceSource() = default;
     virtual double reference(long k, double t, const Measurement& y) = 0;
-    /// Named signals of the last reference() call (recorded as columns).
+    /// Named signals of the last reference() call (recorded as columns; the
+    /// same names at every sample).
     virtual std::vector<std::pair<std::string, double>> signals() const { return {}; }
+    /// Their names, read once (as Controller::signalNames).
+    virtual std::vector<std::string> signalNames() const { return signalNamesOf(signals()); }
+    /// Their values into out[0..n) after every reference() call (as Controller::signalValues).
+    virtual void signalValues(double* out, size_t n) const { copySignalValues(signals(), out, n); }
 };
 
 /// A reference that is a known function of time (the chirp).
@@ -76,7 +82,13 @@ private:
 class SensorModel {
 public:
     SensorModel(const SensorParams& params, unsigned long seed);
-    Measurement measure(const PlantSample& s);
+    Measurement measure(const PlantSample& s) {
+        Measurement y;
+        measure(s, y);
+        return y;
+    }
+    /// The readings of s into y (reusing y's storage).
+    void measure(const PlantSample& s, Measurement& y);
 private:
     SensorParams m_p;
     std::mt19937_64 m_rng;
@@ -95,8 +107,17 @@ public:
     void setFaults(const FaultParams& faults);
     /// Also stream every recorded row to `stream` (header at the first row).
     void streamTo(CsvStream* stream) { m_stream = stream; }
+    /// Waits until the stream has written every recorded row (an engine
+    /// calls it at the end of its run, inside its timing: the stream formats
+    /// and writes on a thread of its own). Throws on a write error.
+    void flushStream() {
+        if (m_stream) m_stream->flush();
+    }
     /// Whether a SIGINT/SIGTERM stop request ends the run (default true).
     void setInterruptible(bool on) { m_interruptible = on; }
+    /// Storage hint: the run records about `rows` rows (an engine calls it
+    /// with lastSample + 1 before the first sample).
+    void reserveRows(long rows) { m_rowsHint = rows > 0 ? size_t(rows) : 0; }
 
     /// Runs sample k on the true plant quantities s; returns u[k] to hold.
     double onSample(long k, const PlantSample& s);
@@ -131,7 +152,10 @@ private:
     std::vector<std::string> m_massNames;
     TimeSeries m_series;
     CsvStream* m_stream = nullptr;
-    std::vector<double> m_row;
+    std::vector<double> m_row;     // the row being recorded, one value per column
+    size_t m_rowsHint = 0;
+    size_t m_referenceSignals = 0, m_controllerSignals = 0;  // numbers of their columns
+    Measurement m_measured;        // the sensor readings of this sample (storage reused)
     long m_saturated = 0;
     long m_droppedCount = 0;
     long m_overrunCount = 0;

@@ -1,17 +1,61 @@
 #include "TimeSeries.h"
 
 #include <fcntl.h>
+#include <pthread.h>
+#include <sys/mman.h>
 #include <unistd.h>
 
+#include <csignal>
+#include <time.h>
+
+#include <atomic>
 #include <cerrno>
 #include <charconv>
+#include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <condition_variable>
 #include <cstring>
+#include <deque>
+#include <exception>
 #include <fstream>
+#include <new>
 #include <sstream>
+#include <mutex>
 #include <stdexcept>
+#include <thread>
 
 namespace vrths {
+
+namespace {
+
+constexpr size_t kMappedStorage = size_t(1) << 20;  // blocks from this size on are mapped
+constexpr size_t kHugePage = size_t(2) << 20;
+
+size_t mappedLength(size_t bytes) { return (bytes + kHugePage - 1) / kHugePage * kHugePage; }
+
+}  // namespace
+
+// The size decides the path, so deallocation finds the block's origin from it.
+void* allocateRowStorage(size_t bytes) {
+    if (bytes < kMappedStorage) return ::operator new(bytes);
+    // Over-map by a huge page and trim, so that the block starts on a huge
+    // page boundary (the kernel backs only aligned 2 MiB ranges with them).
+    const size_t length = mappedLength(bytes);
+    void* raw = ::mmap(nullptr, length + kHugePage, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+    if (raw == MAP_FAILED) throw std::bad_alloc();
+    const uintptr_t start = uintptr_t(raw), aligned = (start + kHugePage - 1) / kHugePage * kHugePage;
+    if (aligned > start) ::munmap(raw, aligned - start);
+    if (const size_t tail = start + kHugePage - aligned) ::munmap(reinterpret_cast<void*>(aligned + length), tail);
+    void* p = reinterpret_cast<void*>(aligned);
+    ::madvise(p, length, MADV_HUGEPAGE);  // advice only: without THP the pages stay 4 KiB
+    return p;
+}
+
+void deallocateRowStorage(void* p, size_t bytes) {
+    if (bytes < kMappedStorage) ::operator delete(p);
+    else ::munmap(p, mappedLength(bytes));
+}
 
 int TimeSeries::column(const std::string& name) const {
     for (size_t i = 0; i < m_columns.size(); ++i)
@@ -71,16 +115,129 @@ void syncCloseRename(int fd, const std::string& part, const std::string& path) {
 
 }  // namespace
 
-void appendCsvRow(std::string& out, const double* values, size_t n) {
-    // std::to_chars(general, 10) formats as printf's %.10g, several times faster.
-    char buf[40];
-    for (size_t c = 0; c < n; ++c) {
-        char* first = buf;
-        if (c) *first++ = ',';
-        const auto r = std::to_chars(first, buf + sizeof buf, values[c], std::chars_format::general, 10);
-        out.append(buf, size_t(r.ptr - buf));
+namespace {
+
+// Exact powers of ten: 10^k is a double without rounding for k <= 22.
+constexpr double kPow10[23] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
+                               1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+
+constexpr char kDigitPairs[] =
+    "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
+    "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
+    "8081828384858687888990919293949596979899";
+
+inline void twoDigits(char* d, uint32_t v) { std::memcpy(d, kDigitPairs + 2 * v, 2); }
+
+/// The 10 decimal digits of q, 1e9 <= q < 1e10.
+inline void tenDigits(char* d, uint64_t q) {
+    const uint32_t hi = uint32_t(q / 100000000), lo = uint32_t(q % 100000000);
+    const uint32_t a = lo / 10000, b = lo % 10000;
+    twoDigits(d, hi);
+    twoDigits(d + 2, a / 100);
+    twoDigits(d + 4, a % 100);
+    twoDigits(d + 6, b / 100);
+    twoDigits(d + 8, b % 100);
+}
+
+/// a * 10^s with at most two roundings, false when s is out of the table's reach.
+inline bool scaleByPow10(double a, int s, double& m) {
+    if (s >= 0 && s <= 22) m = a * kPow10[s];
+    else if (s < 0 && s >= -22) m = a / kPow10[-s];
+    else if (s > 22 && s <= 44) m = (a * kPow10[22]) * kPow10[s - 22];
+    else return false;
+    return true;
+}
+
+char* formatDouble10Slow(char* out, double v) {
+    return std::to_chars(out, out + kMaxFormattedDouble, v, std::chars_format::general, 10).ptr;
+}
+
+}  // namespace
+
+char* formatDouble10(char* out, double v) {
+    uint64_t bits;
+    std::memcpy(&bits, &v, sizeof bits);
+    const int biased = int((bits >> 52) & 0x7ff);
+    if (biased == 0 || biased == 0x7ff) {  // zero, subnormal, infinity, NaN
+        if (v != 0 || std::isnan(v)) return formatDouble10Slow(out, v);
+        if (bits >> 63) *out++ = '-';
+        *out++ = '0';
+        return out;
     }
-    out += '\n';
+    const double a = std::fabs(v);
+    // 2^e2 <= a < 2^(e2+1); e10 = floor(e2 log10 2) (exact for |e2| < 1650)
+    // is floor(log10 a) or one less.
+    const int e2 = biased - 1023;
+    int e10 = int((int64_t(e2) * 78913) >> 18);
+    double m;
+    if (!scaleByPow10(a, 9 - e10, m)) return formatDouble10Slow(out, v);
+    if (m >= 1e10) {
+        ++e10;
+        if (!scaleByPow10(a, 9 - e10, m)) return formatDouble10Slow(out, v);
+    }
+    // m = a 10^(9 - e10) in [1e9, 1e10) within a relative 2.3e-16 (absolute
+    // 2.3e-6): rounding it to an integer is exact unless its fraction is near 1/2.
+    const double whole = std::floor(m), fraction = m - whole;
+    if (std::fabs(fraction - 0.5) < 1e-4) return formatDouble10Slow(out, v);
+    uint64_t q = uint64_t(whole) + (fraction > 0.5 ? 1 : 0);
+    if (q >= 10000000000ULL) {  // rounded up to the next power of ten
+        q = 1000000000ULL;
+        ++e10;
+    }
+    // The digits, then fixed-size copies that may run past the visible end
+    // (within kMaxFormattedDouble): no variable-length copies, few branches.
+    char d[32];
+    tenDigits(d, q);
+    std::memset(d + 10, '0', 16);
+    int nd = 10;  // significant digits without trailing zeros
+    while (nd > 1 && d[nd - 1] == '0') --nd;
+
+    out[0] = '-';
+    out += bits >> 63;
+    if (e10 < -4 || e10 >= 10) {  // d.ddde+XX
+        out[0] = d[0];
+        out[1] = '.';
+        std::memcpy(out + 2, d + 1, 9);
+        out += nd > 1 ? nd + 1 : 1;
+        out[0] = 'e';
+        out[1] = e10 < 0 ? '-' : '+';
+        const int x = e10 < 0 ? -e10 : e10;
+        if (x >= 100) {
+            out[2] = char('0' + x / 100);
+            twoDigits(out + 3, uint32_t(x % 100));
+            return out + 5;
+        }
+        twoDigits(out + 2, uint32_t(x));
+        return out + 4;
+    }
+    if (e10 >= 0) {  // ddd.ddd
+        const int intDigits = e10 + 1;
+        std::memcpy(out, d, 16);
+        out[intDigits] = '.';
+        std::memcpy(out + intDigits + 1, d + intDigits, 16);
+        return out + (nd > intDigits ? nd + 1 : intDigits);
+    }
+    // 0.000ddd
+    std::memcpy(out, "0.000000", 8);
+    const int zeros = -e10 - 1;
+    std::memcpy(out + 2 + zeros, d, 16);
+    return out + 2 + zeros + nd;
+}
+
+char* formatCsvRow(char* out, const double* values, size_t n) {
+    for (size_t c = 0; c < n; ++c) {
+        if (c) *out++ = ',';
+        out = formatDouble10(out, values[c]);
+    }
+    *out++ = '\n';
+    return out;
+}
+
+void appendCsvRow(std::string& out, const double* values, size_t n) {
+    const size_t old = out.size();
+    out.resize(old + n * (kMaxFormattedDouble + 1) + 1);
+    char* end = formatCsvRow(&out[old], values, n);
+    out.resize(size_t(end - out.data()));
 }
 
 void writeFileAtomically(const std::string& path, const std::string& text) {
@@ -104,10 +261,143 @@ void TimeSeries::writeCsv(const std::string& path) const {
     writeFileAtomically(path, text);
 }
 
+namespace {
+
+constexpr size_t kChunkValues = 16384;  // values per hand-over to the writer
+constexpr size_t kMaxQueuedChunks = 16; // row() waits beyond this backlog
+
+/// CLOCK_MONOTONIC_COARSE [s]: a few ms resolution at a fraction of the cost
+/// of the fine clock, enough for flush intervals of a tenth of a second and more.
+double coarseSeconds() {
+    timespec ts{};
+    ::clock_gettime(CLOCK_MONOTONIC_COARSE, &ts);
+    return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
+}
+
+}  // namespace
+
+/// Rows handed to the writer: their values back to back and each row's length.
+struct CsvStream::Chunk {
+    std::vector<double> values;
+    std::vector<size_t> rowLengths;
+    void clear() {
+        values.clear();
+        rowLengths.clear();
+    }
+};
+
+/// The stream's writer thread: formats and writes the chunks in the order
+/// they were handed over; keeps the first write error for the producer.
+class CsvStream::Writer {
+public:
+    Writer(int fd, std::string path) : m_fd(fd), m_path(std::move(path)), m_thread([this] { run(); }) {}
+    ~Writer() {
+        {
+            std::lock_guard<std::mutex> lock(m_mutex);
+            m_quit = true;
+        }
+        m_work.notify_one();
+        m_thread.join();
+    }
+
+    /// Queues a chunk (waits while the backlog is full); returns an empty chunk to fill.
+    std::unique_ptr<Chunk> submit(std::unique_ptr<Chunk> chunk) {
+        std::unique_lock<std::mutex> lock(m_mutex);
+        m_done.wait(lock, [this] { return m_queue.size() < kMaxQueuedChunks || m_error; });
+        m_queue.push_back(std::move(chunk));
+        std::unique_ptr<Chunk> spare;
+        if (!m_spares.empty()) {
+            spare = std::move(m_spares.back());
+            m_spares.pop_back();
+        }
+        lock.unlock();
+        m_work.notify_one();
+        if (spare) return spare;
+        auto fresh = std::make_unique<Chunk>();
+        fresh->values.reserve(kChunkValues + 1024);
+        return fresh;
+    }
+
+    /// Waits until every queued chunk is written.
+    void drain() {
+        std::unique_lock<std::mutex> lock(m_mutex);
+        m_done.wait(lock, [this] { return (m_queue.empty() && !m_busy) || m_error; });
+    }
+
+    /// Throws the writer's write error, if any (once).
+    void rethrow() {
+        std::exception_ptr e;
+        {
+            std::lock_guard<std::mutex> lock(m_mutex);
+            std::swap(e, m_error);
+        }
+        if (e) std::rethrow_exception(e);
+    }
+    bool failed() const { return m_failed.load(std::memory_order_relaxed); }
+
+private:
+    void run() {
+        // SIGINT/SIGTERM stay with the other threads (the run's stop request).
+        sigset_t stopSignals;
+        sigemptyset(&stopSignals);
+        sigaddset(&stopSignals, SIGINT);
+        sigaddset(&stopSignals, SIGTERM);
+        pthread_sigmask(SIG_BLOCK, &stopSignals, nullptr);
+        std::vector<char> text;
+        std::unique_lock<std::mutex> lock(m_mutex);
+        for (;;) {
+            m_work.wait(lock, [this] { return !m_queue.empty() || m_quit; });
+            if (m_queue.empty()) return;  // quit once everything is written
+            std::unique_ptr<Chunk> chunk = std::move(m_queue.front());
+            m_queue.pop_front();
+            m_busy = true;
+            lock.unlock();
+            try {
+                size_t room = 0;
+                for (size_t n : chunk->rowLengths) room += n * (kMaxFormattedDouble + 1) + 1;
+                if (text.size() < room) text.resize(room);
+                char* out = text.data();
+                const double* v = chunk->values.data();
+                for (size_t n : chunk->rowLengths) {
+                    out = formatCsvRow(out, v, n);
+                    v += n;
+                }
+                if (!m_failed.load(std::memory_order_relaxed)) writeAll(m_fd, text.data(), size_t(out - text.data()), m_path);
+            } catch (...) {
+                std::lock_guard<std::mutex> guard(m_mutex);
+                if (!m_failed.load()) m_error = std::current_exception();
+                m_failed.store(true);
+            }
+            chunk->clear();
+            lock.lock();
+            m_spares.push_back(std::move(chunk));
+            m_busy = false;
+            m_done.notify_all();
+        }
+    }
+
+    const int m_fd;
+    const std::string m_path;
+    std::mutex m_mutex;
+    std::condition_variable m_work, m_done;
+    std::deque<std::unique_ptr<Chunk>> m_queue;
+    std::vector<std::unique_ptr<Chunk>> m_spares;
+    bool m_busy = false, m_quit = false;
+    std::exception_ptr m_error;
+    std::atomic<bool> m_failed{false};
+    std::thread m_thread;  // last: starts once the members above exist
+};
+
 CsvStream::CsvStream(const std::string& path, double flushInterval)
-    : m_path(path), m_fd(openForWriting(path + ".part")), m_interval(flushInterval),
-      m_lastFlush(Clock::now()) {
-    m_buffer.reserve(1 << 17);
+    : m_path(path), m_fd(openForWriting(path + ".part")), m_chunk(std::make_unique<Chunk>()),
+      m_interval(flushInterval), m_lastHandOver(coarseSeconds()) {
+    m_chunk->values.reserve(kChunkValues + 1024);
+    try {
+        m_writer = std::make_unique<Writer>(m_fd, partPath());
+    } catch (...) {
+        ::close(m_fd);
+        throw;
+    }
 }
 
 CsvStream::~CsvStream() {
@@ -115,34 +405,43 @@ CsvStream::~CsvStream() {
     try {
         flush();
     } catch (...) {
-        // a destructor must not throw; the rows flushed before stay
+        // a destructor must not throw; the rows written before stay
     }
+    m_writer.reset();  // joins the writer
     ::close(m_fd);
 }
 
-void CsvStream::header(const std::vector<std::string>& columns) {
-    m_buffer += csvHeader(columns);
-    flush();
+void CsvStream::handOver() {
+    if (!m_chunk->rowLengths.empty()) m_chunk = m_writer->submit(std::move(m_chunk));
+    m_lastHandOver = coarseSeconds();
 }
 
-void CsvStream::row(const std::vector<double>& values) {
-    appendCsvRow(m_buffer, values.data(), values.size());
+void CsvStream::header(const std::vector<std::string>& columns) {
+    flush();
+    const std::string h = csvHeader(columns);
+    if (m_fd >= 0) writeAll(m_fd, h.data(), h.size(), partPath());
+}
+
+void CsvStream::row(const double* values, size_t n) {
+    m_chunk->values.insert(m_chunk->values.end(), values, values + n);
+    m_chunk->rowLengths.push_back(n);
     ++m_rows;
-    if (m_buffer.size() >= (1u << 16) ||
-        std::chrono::duration<double>(Clock::now() - m_lastFlush).count() >= m_interval)
-        flush();
+    if (!m_writer) return;  // after commit: kept, never written (as before)
+    if (m_writer->failed()) m_writer->rethrow();
+    if (m_chunk->values.size() >= kChunkValues || coarseSeconds() - m_lastHandOver >= m_interval) handOver();
 }
 
 void CsvStream::flush() {
-    if (m_fd < 0) return;
-    writeAll(m_fd, m_buffer.data(), m_buffer.size(), partPath());
-    m_buffer.clear();
-    m_lastFlush = Clock::now();
+    if (!m_writer) return;
+    handOver();
+    m_writer->drain();
+    m_writer->rethrow();
 }
 
 void CsvStream::commit() {
     if (m_committed) return;
     flush();
+    m_writer.reset();
     const int fd = m_fd;
     m_fd = -1;
     m_committed = true;

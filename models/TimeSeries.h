@@ -8,13 +8,37 @@
 // (rename is atomic on POSIX file systems). CsvStream streams the rows of a
 // running run to PATH.part in whole rows, flushed at intervals, so even a
 // process killed outright leaves its rows up to the last flush in PATH.part
-// (only a kill inside a write() call could cut the last of them).
+// (only a kill inside a write() call could cut the last of them; rows handed
+// to the stream's writer thread but not yet written are lost with it too).
 
-#include <chrono>
+#include <cstddef>
+#include <memory>
 #include <string>
 #include <vector>
 
 namespace vrths {
+
+void* allocateRowStorage(size_t bytes);
+void deallocateRowStorage(void* p, size_t bytes);
+
+/// Allocator of the rows' storage (allocateRowStorage). Blocks of 1 MiB and more are mapped
+/// directly (mmap) and advised to use transparent huge pages: a 20 s run at
+/// 1 kHz keeps 3-4 MB of rows, which would otherwise be faulted in one 4 KiB
+/// page at a time (a few microseconds each in a VM). Smaller blocks come
+/// from operator new. Throws std::bad_alloc like std::allocator.
+template <class T>
+struct RowStorageAllocator {
+    using value_type = T;
+    RowStorageAllocator() = default;
+    template <class U>
+    RowStorageAllocator(const RowStorageAllocator<U>&) {}
+    T* allocate(size_t n) { return static_cast<T*>(allocateRowStorage(n * sizeof(T))); }
+    void deallocate(T* p, size_t n) { deallocateRowStorage(p, n * sizeof(T)); }
+    template <class U>
+    bool operator==(const RowStorageAllocator<U>&) const { return true; }
+    template <class U>
+    bool operator!=(const RowStorageAllocator<U>&) const { return false; }
+};
 
 class TimeSeries {
 public:
@@ -26,6 +50,10 @@ public:
     int column(const std::string& name) const;
     /// Appends a row; its size must equal the number of columns.
     void append(const std::vector<double>& row);
+    /// Appends a row of columns().size() values.
+    void append(const double* row) { m_data.insert(m_data.end(), row, row + m_columns.size()); }
+    /// Reserves storage for `rows` rows in all (a hint; more may be appended).
+    void reserveRows(size_t rows) { m_data.reserve(rows * m_columns.size()); }
     size_t rows() const { return m_columns.empty() ? 0 : m_data.size() / m_columns.size(); }
     double at(size_t row, int col) const { return m_data[row * m_columns.size() + size_t(col)]; }
     /// A whole column by name; throws std::runtime_error if absent.
@@ -37,21 +65,40 @@ public:
 
 private:
     std::vector<std::string> m_columns;
-    std::vector<double> m_data;  // row-major
+    std::vector<double, RowStorageAllocator<double>> m_data;  // row-major
 };
 
-/// Appends one CSV row (values as %.10g, comma-separated, newline) to out.
+/// Writes v as printf's "%.10g" (byte for byte: 10 significant digits,
+/// correctly rounded, trailing zeros removed, e+XX when the exponent is < -4
+/// or >= 10) at out, which must have room for kMaxFormattedDouble chars; returns
+/// the end (bytes after it, within that room, may hold scratch). The usual
+/// case takes one multiplication by an exact power of ten; values whose digits lie within 1e-4 of a rounding tie, subnormals, |v| >
+/// 1e31 or < 1e-35, infinities and NaN go to std::to_chars(general, 10).
+char* formatDouble10(char* out, double v);
+constexpr size_t kMaxFormattedDouble = 32;
+
+/// Writes one CSV row (values as %.10g, comma-separated, newline) at out,
+/// which must have room for n * (kMaxFormattedDouble + 1) + 1 chars; returns the end.
+char* formatCsvRow(char* out, const double* values, size_t n);
+/// Appends one CSV row (as formatCsvRow) to out.
 void appendCsvRow(std::string& out, const double* values, size_t n);
 
 /// Writes text to PATH.part, flushes it to disk and renames it to PATH.
 /// Throws std::runtime_error naming the file.
 void writeFileAtomically(const std::string& path, const std::string& text);
 
-/// Streams CSV rows to PATH.part while a run goes on. Rows are buffered and
-/// written whole: at least every flushInterval seconds of wall time and
-/// whenever 64 KiB are buffered. commit() writes the rest and renames the
-/// file to PATH. Without commit() the .part file stays (the destructor only
-/// flushes and closes it): it is what a run that did not finish left.
+/// Streams CSV rows to PATH.part while a run goes on. row() only copies
+/// the values into a chunk; a writer thread of the stream formats full
+/// chunks and write()s them in whole rows, so the formatting runs beside the
+/// simulation (the rows reach the file in order, byte for byte what
+/// appendCsvRow makes). A chunk goes to the writer when it holds 16384
+/// values and, at the latest, flushInterval seconds of wall time (read on
+/// the coarse monotonic clock, a few ms resolution) after the last hand-over.
+/// flush() hands over the rest and waits until the writer has written
+/// everything; commit() flushes, syncs and renames the file to PATH. Without
+/// commit() the .part file stays (the destructor flushes and closes it): it
+/// is what a run that did not finish left. A write error of the writer is
+/// thrown by the next row(), flush() or commit().
 class CsvStream {
 public:
     explicit CsvStream(const std::string& path, double flushInterval = 0.5);
@@ -59,9 +106,11 @@ public:
     CsvStream(const CsvStream&) = delete;
     CsvStream& operator=(const CsvStream&) = delete;
 
+    /// The header row, written at once (after any rows handed over before).
     void header(const std::vector<std::string>& columns);
-    void row(const std::vector<double>& values);
-    /// Writes the buffered rows now.
+    void row(const std::vector<double>& values) { row(values.data(), values.size()); }
+    void row(const double* values, size_t n);
+    /// Writes the buffered rows now (returns once they are written).
     void flush();
     /// Flushes, syncs, closes and renames PATH.part to PATH. Idempotent.
     void commit();
@@ -71,12 +120,15 @@ public:
     long rowsStreamed() const { return m_rows; }
 
 private:
-    using Clock = std::chrono::steady_clock;
+    struct Chunk;
+    class Writer;
+    void handOver();
     std::string m_path;
     int m_fd = -1;
-    std::string m_buffer;
-    double m_interval;
-    Clock::time_point m_lastFlush;
+    std::unique_ptr<Writer> m_writer;  // null after commit
+    std::unique_ptr<Chunk> m_chunk;    // the rows not yet handed over
+    double m_interval;                 // [s]
+    double m_lastHandOver;             // coarse monotonic time [s]
     long m_rows = 0;
     bool m_committed = false;
 };
