@@ -17,30 +17,28 @@ std::vector<MobilizedBody::Slider> addSprungChain(SimbodyMatterSubsystem& matter
                                                   const VehicleParams& vehicle, int numMasses,
                                                   const MobilizedBody* lower) {
     std::vector<MobilizedBody::Slider> masses;
-    masses.reserve(size_t(numMasses));  // `lower` points into it
-    const double spacing = SimbodyPlant::kSpacing;
+    std::vector<MobilizedBody> chain;
     for (int i = 0; i < numMasses; ++i) {
-        const Transform restPosition(Vec3((i + 1) * spacing, 0, 0));
-        MobilizedBody::Slider mass(matter.updGround(), restPosition, pointMass(vehicle.masses[size_t(i)]),
-                                   Transform());
-        const double k = vehicle.stiffnesses[size_t(i)], c = vehicle.dampings[size_t(i)];
-        if (lower) {
-            if (k > 0) Force::TwoPointLinearSpring(forces, *lower, Vec3(0), mass, Vec3(0), k, spacing);
-            if (c > 0) Force::TwoPointLinearDamper(forces, *lower, Vec3(0), mass, Vec3(0), c);
-        }
-        masses.push_back(mass);
-        lower = &masses.back();
+        const Transform restPosition(Vec3((i + 1) * SimbodyPlant::kSpacing, 0, 0));
+        masses.emplace_back(matter.updGround(), restPosition, pointMass(vehicle.masses[size_t(i)]), Transform());
+        chain.push_back(masses.back());
+    }
+    if (numMasses > 0) {
+        const auto n = std::vector<double>::difference_type(numMasses);
+        std::optional<MobilizedBody> below;
+        if (lower) below = *lower;
+        Force::Custom(forces, new SuspensionChain(below, chain,
+                                                  {vehicle.stiffnesses.begin(), vehicle.stiffnesses.begin() + n},
+                                                  {vehicle.dampings.begin(), vehicle.dampings.begin() + n}));
     }
     return masses;
 }
 
 SimbodyPlant::SimbodyPlant(const PlantParams& params)
     : m_params(params), m_matter(m_system), m_forces(m_system) {
+    // The wheel set rides rigidly on the platen: one body of the moving mass.
     const Transform atOrigin;
-    m_platen = MobilizedBody::Slider(m_matter.updGround(), atOrigin,
-                                     pointMass(params.table.platenMass), atOrigin);
-    if (params.specimen && params.vehicle.wheelMass > 0)
-        MobilizedBody::Weld(m_platen, atOrigin, pointMass(params.vehicle.wheelMass), atOrigin);
+    m_platen = MobilizedBody::Slider(m_matter.updGround(), atOrigin, pointMass(params.movingMass()), atOrigin);
 
     m_masses = addSprungChain(m_matter, m_forces, params.vehicle, params.numMasses(), &m_platen);
 

@@ -3,19 +3,21 @@
 // Simbody multibody system (MODEL.md section 2).
 //
 // What it builds (all motion along Ground's X axis, the table axis):
-//   - the platen: a body on a Slider mobilizer from Ground (x1 = q);
-//   - the wheel set (with specimen, m_w > 0): a body welded to the platen
-//     (rigid wheel-rail contact: it moves with the platen);
+//   - the platen: a body on a Slider mobilizer from Ground (x1 = q); with
+//     the specimen its mass includes the wheel set's m_w (rigid wheel-rail
+//     contact: the wheel set moves with the platen, so a separate welded
+//     body would only add work);
 //   - the sprung masses (bogie, car body for Tab. 1): each a body on its own
 //     Slider from Ground, its rest position 1 m further along X;
-//   - suspensions: TwoPointLinearSpring (rest length = the 1 m spacing, so
-//     exactly linear in 1-D) and TwoPointLinearDamper between neighbours;
+//   - suspensions: one SuspensionChain force element (forces/), the linear
+//     springs and dampers between neighbours computed from the sliders' q, u;
 //   - the HydraulicActuator force element (Eq. 13) pushing the platen.
 // The vehicle is recumbent: no gravity force element at all, every
 // coordinate is measured from static equilibrium.
 
 #include "controllers/SampledLoop.h"
 #include "forces/HydraulicActuator.h"
+#include "forces/SuspensionChain.h"
 #include "models/Parameters.h"
 
 #include <Simbody.h>
@@ -26,9 +28,10 @@ namespace vrths {
 
 /// Adds the sprung masses of the vehicle chain, each on its own Slider from
 /// Ground (rest positions 1 m apart along X), and the suspensions between
-/// neighbours; the first suspension (below mass 0) connects to `lower` when
-/// given, otherwise it is left to the caller (the standard model's
-/// BridgeCoupling applies it).
+/// neighbours (one SuspensionChain force element); the first suspension
+/// (below mass 0) connects to `lower` (a Slider body along X) when given,
+/// otherwise it is left to the caller (the standard model's BridgeCoupling
+/// applies it).
 std::vector<SimTK::MobilizedBody::Slider> addSprungChain(SimTK::SimbodyMatterSubsystem& matter,
                                                          SimTK::GeneralForceSubsystem& forces,
                                                          const VehicleParams& vehicle, int numMasses,
