@@ -6,13 +6,20 @@ using namespace SimTK;
 
 namespace vrths {
 
-HydraulicActuator::HydraulicActuator(const GeneralForceSubsystem& forces, const MobilizedBody& platen,
+HydraulicActuator::HydraulicActuator(const GeneralForceSubsystem& forces, const MobilizedBody::Slider& platen,
                                      const TableParams& params)
     : m_forces(forces), m_platen(platen), m_p(params) {}
 
 void HydraulicActuator::realizeTopology(State& state) const {
+    m_forcesIndex = m_forces.getMySubsystemIndex();
     m_pressureIndex = m_forces.allocateZ(state, Vector(1, 0.0));
-    m_commandIndex = m_forces.allocateDiscreteVariable(state, Stage::Dynamics, new Value<Real>(0.0));
+    m_commandIndex = m_forces.allocateDiscreteVariable(state, Stage::Acceleration, new Value<Real>(0.0));
+}
+
+void HydraulicActuator::realizeModel(State& state) const {
+    m_matterIndex = m_platen.getMatterSubsystem().getMySubsystemIndex();
+    m_platenQ = int(m_platen.getFirstQIndex(state));
+    m_platenU = int(m_platen.getFirstUIndex(state));
 }
 
 void HydraulicActuator::setPressureErrorWeight(State& state) const {
@@ -20,7 +27,7 @@ void HydraulicActuator::setPressureErrorWeight(State& state) const {
 }
 
 double HydraulicActuator::loadPressure(const State& state) const {
-    return m_forces.getZ(state)[m_pressureIndex];
+    return state.getZ(m_forcesIndex)[m_pressureIndex];
 }
 
 void HydraulicActuator::setLoadPressure(State& state, double pL) const {
@@ -32,22 +39,23 @@ double HydraulicActuator::actuatorForce(const State& state) const {
 }
 
 double HydraulicActuator::command(const State& state) const {
-    return Value<Real>::downcast(m_forces.getDiscreteVariable(state, m_commandIndex));
+    // The variable is a Value<Real> by construction (realizeTopology).
+    return static_cast<const Value<Real>&>(state.getDiscreteVariable(m_forcesIndex, m_commandIndex)).get();
 }
 
 void HydraulicActuator::setCommand(State& state, double u) const {
     Value<Real>::updDowncast(m_forces.updDiscreteVariable(state, m_commandIndex)) = u;
 }
 
-void HydraulicActuator::calcForce(const State& state, Vector_<SpatialVec>& bodyForces,
-                                  Vector_<Vec3>&, Vector&) const {
+void HydraulicActuator::calcForce(const State& state, Vector_<SpatialVec>&, Vector_<Vec3>&,
+                                  Vector& mobilityForces) const {
     // Eq. 13, second row: the piston pushes the platen with A_p * x3.
-    m_platen.applyForceToBodyPoint(state, Vec3(0), Vec3(actuatorForce(state), 0, 0), bodyForces);
+    mobilityForces[m_platenU] += actuatorForce(state);
 }
 
 double HydraulicActuator::pressureRate(const State& state, bool& clamped) const {
-    const double x1 = m_platen.getBodyOriginLocation(state)[0];
-    const double x2 = m_platen.getBodyOriginVelocity(state)[0];
+    const double x1 = state.getQ(m_matterIndex)[m_platenQ];
+    const double x2 = state.getU(m_matterIndex)[m_platenU];
     const double x3 = loadPressure(state);
     const double e = command(state) - x1;  // (u - x1)
     const double sgn = e > 0 ? 1.0 : (e < 0 ? -1.0 : 0.0);
@@ -67,7 +75,7 @@ bool HydraulicActuator::valveSaturated(const State& state) const {
 
 void HydraulicActuator::realizeAcceleration(const State& state) const {
     bool clamped = false;
-    m_forces.updZDot(state)[m_pressureIndex] = pressureRate(state, clamped);
+    state.updZDot(m_forcesIndex)[m_pressureIndex] = pressureRate(state, clamped);
     if (clamped) ++m_clamped;
 }
 

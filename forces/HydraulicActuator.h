@@ -10,14 +10,20 @@
 //   force on the platen (along the table axis X):  F = A_p * p_L
 //   p_L' = -(4 beta_e / V_t)(A_p x2 + C_tl p_L)
 //          + (4 beta_e C_d w k_sv k_p / (V_t sqrt(rho))) (u - x1) sqrt(p_s - sgn(u - x1) p_L)
-// x1, x2: platen displacement and velocity, read from the platen body.
+// x1, x2: platen displacement and velocity, the q and u of the platen's
+// Slider along Ground's X; the force is applied as the slider's mobility
+// force (the same as a body force at the platen origin along X).
 // The square-root argument is clamped at zero when |p_L| reaches p_s (valve
 // saturation); every clamped evaluation is counted, a NaN is never produced.
 //
 // State layout: one Z (p_L [Pa]), allocated in realizeTopology; one discrete
-// variable (u [m], invalidates Stage::Dynamics). p_L' is written on every
-// realizeAcceleration. Its error weight should be 1/p_s (see
+// variable (u [m]). u enters p_L' only, never the force, so a new command
+// invalidates Stage::Acceleration alone: after a sample the integrator's
+// restart re-evaluates the derivatives without recomputing forces. p_L' is
+// written on every realizeAcceleration. Its error weight should be 1/p_s (see
 // setPressureErrorWeight): the default 1 would ask for sub-pascal accuracy.
+// The platen's q/u and the state indices are looked up in realizeModel, so an
+// evaluation reads the state vectors directly.
 
 #include "models/Parameters.h"
 
@@ -27,9 +33,9 @@ namespace vrths {
 
 class HydraulicActuator : public SimTK::Force::Custom::Implementation {
 public:
-    /// platen: the body the piston pushes; its origin's X position and
-    /// velocity in Ground are x1 and x2 (x1 = 0 at rest).
-    HydraulicActuator(const SimTK::GeneralForceSubsystem& forces, const SimTK::MobilizedBody& platen,
+    /// platen: the body the piston pushes, on a Slider along Ground's X; its
+    /// q and u are x1 and x2 (x1 = 0 at rest).
+    HydraulicActuator(const SimTK::GeneralForceSubsystem& forces, const SimTK::MobilizedBody::Slider& platen,
                       const TableParams& params);
 
     // Force::Custom::Implementation
@@ -39,6 +45,7 @@ public:
     SimTK::Real calcPotentialEnergy(const SimTK::State&) const override { return 0; }
     bool dependsOnlyOnPositions() const override { return false; }
     void realizeTopology(SimTK::State& state) const override;
+    void realizeModel(SimTK::State& state) const override;
     void realizeAcceleration(const SimTK::State& state) const override;
 
     /// Sets p_L's integrator error weight to 1/p_s (call after realizeModel).
@@ -62,10 +69,12 @@ private:
     double pressureRate(const SimTK::State& state, bool& clamped) const;
 
     const SimTK::GeneralForceSubsystem& m_forces;
-    SimTK::MobilizedBody m_platen;
+    SimTK::MobilizedBody::Slider m_platen;
     TableParams m_p;  // Tab. 2 (units in models/Parameters.h)
-    mutable SimTK::ZIndex m_pressureIndex;
-    mutable SimTK::DiscreteVariableIndex m_commandIndex;
+    mutable SimTK::ZIndex m_pressureIndex;                // in the force subsystem's z
+    mutable SimTK::DiscreteVariableIndex m_commandIndex;  // the force subsystem's
+    mutable SimTK::SubsystemIndex m_forcesIndex, m_matterIndex;
+    mutable int m_platenQ = -1, m_platenU = -1;  // the platen's q and u in the matter subsystem
     mutable long m_clamped = 0;
 };
 
