@@ -98,8 +98,9 @@ std::vector<ParamSpec> builtinParameterSpecs() {
         real("chirp.amplitude", "0.005", "m", "chirp amplitude A (chosen: 5 mm)"),
         choice("simbody.integrator", "rk-merson", {"rk-merson", "rk3", "rk2", "cpodes"},
                "Simbody integrator"),
-        real("simbody.accuracy", "1e-6", "-",
-             "Simbody integrator accuracy (relative); chosen: the drc chirp stays within 3e-6 of its peak of a 1e-10 run"),
+        real("simbody.accuracy", "3e-6", "-",
+             "Simbody integrator accuracy (relative); chosen: RK-Merson takes one step per 1 ms sample on the drc "
+             "chirp, which stays within 6e-6 of its peak of a 1e-10 run"),
         integer("reference.substeps", "4", "-",
                 "fixed RK4 steps per control sample (reference engine); chosen: 1e-8 of the peak of a 100-step run",
                 ParamCheck::Positive),

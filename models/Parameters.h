@@ -78,7 +78,7 @@ struct EngineParams {
     std::string engine = "simbody";       // simbody | reference
     double rateHz = 1000.0;               // control.rate_hz [Hz]
     std::string integrator = "rk-merson"; // simbody.integrator
-    double accuracy = 1e-6;               // simbody.accuracy [-]
+    double accuracy = 3e-6;               // simbody.accuracy [-] (one RK-Merson step per 1 ms sample)
     long substeps = 4;                    // reference.substeps per sample
     double samplePeriod() const { return 1.0 / rateHz; }
     static EngineParams fromConfig(const Config& cfg);
