@@ -13,7 +13,7 @@ using namespace vrths::test;
 // Tolerances that make it true: Simbody RK-Merson at simbody.accuracy 1e-7
 // (p_L error weight 1/p_s), reference RK4 with 10 substeps per 1 ms sample.
 // Measured agreement is ~1e-7 of the peak; asserted 1e-5. (At the defaults,
-// 1e-6 and 4 substeps, the displacements still agree to ~3e-7.)
+// 3e-6 and 4 substeps, the displacements still agree to ~4e-7.)
 TEST(Engines, SimbodyAndReferenceAgreeOnChirpWithSpecimen) {
     const PlantParams plant;  // Tab. 1, Tab. 2, specimen on
     const ChirpParams chirp;  // 0.1-5 Hz, 20 s, 5 mm
