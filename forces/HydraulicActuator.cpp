@@ -13,7 +13,9 @@ HydraulicActuator::HydraulicActuator(const GeneralForceSubsystem& forces, const 
 void HydraulicActuator::realizeTopology(State& state) const {
     m_forcesIndex = m_forces.getMySubsystemIndex();
     m_pressureIndex = m_forces.allocateZ(state, Vector(1, 0.0));
-    m_commandIndex = m_forces.allocateDiscreteVariable(state, Stage::Acceleration, new Value<Real>(0.0));
+    // Invalidates only Report: setCommand updates p_L', the one realized
+    // quantity that depends on u (header).
+    m_commandIndex = m_forces.allocateDiscreteVariable(state, Stage::Report, new Value<Real>(0.0));
 }
 
 void HydraulicActuator::realizeModel(State& state) const {
@@ -45,6 +47,7 @@ double HydraulicActuator::command(const State& state) const {
 
 void HydraulicActuator::setCommand(State& state, double u) const {
     Value<Real>::updDowncast(m_forces.updDiscreteVariable(state, m_commandIndex)) = u;
+    if (state.getSystemStage() >= Stage::Acceleration) writePressureRate(state);
 }
 
 void HydraulicActuator::calcForce(const State& state, Vector_<SpatialVec>&, Vector_<Vec3>&,
@@ -73,10 +76,12 @@ bool HydraulicActuator::valveSaturated(const State& state) const {
     return clamped;
 }
 
-void HydraulicActuator::realizeAcceleration(const State& state) const {
+void HydraulicActuator::writePressureRate(const State& state) const {
     bool clamped = false;
     state.updZDot(m_forcesIndex)[m_pressureIndex] = pressureRate(state, clamped);
     if (clamped) ++m_clamped;
 }
+
+void HydraulicActuator::realizeAcceleration(const State& state) const { writePressureRate(state); }
 
 }  // namespace vrths

@@ -17,11 +17,18 @@
 // saturation); every clamped evaluation is counted, a NaN is never produced.
 //
 // State layout: one Z (p_L [Pa]), allocated in realizeTopology; one discrete
-// variable (u [m]). u enters p_L' only, never the force, so a new command
-// invalidates Stage::Acceleration alone: after a sample the integrator's
-// restart re-evaluates the derivatives without recomputing forces. p_L' is
-// written on every realizeAcceleration. Its error weight should be 1/p_s (see
-// setPressureErrorWeight): the default 1 would ask for sub-pascal accuracy.
+// variable (u [m]). p_L' is written on every realizeAcceleration. Its error
+// weight should be 1/p_s (see setPressureErrorWeight): the default 1 would ask
+// for sub-pascal accuracy.
+//
+// The command and the realized state. u enters p_L' alone: no force, no
+// position, velocity or other acceleration depends on it. So setCommand keeps
+// a state that is realized through Acceleration realized: it writes the new
+// u and re-evaluates p_L' in place, and the variable is declared to
+// invalidate nothing below Stage::Report. At each sample the handler realizes
+// the state (for the sampled accelerations), sets u[k], and the integrator's
+// next step starts from those derivatives with p_L' for u[k], instead of
+// realizing Dynamics and Acceleration a second time at the same instant.
 // The platen's q/u and the state indices are looked up in realizeModel, so an
 // evaluation reads the state vectors directly.
 
@@ -55,6 +62,8 @@ public:
     void setLoadPressure(SimTK::State& state, double pL) const;
     double actuatorForce(const SimTK::State& state) const;             // A_p*p_L [N]
     double command(const SimTK::State& state) const;                   // held u [m]
+    /// Sets the held command; in a state realized through Acceleration also
+    /// p_L' (the one derivative that depends on u), so it stays realized.
     void setCommand(SimTK::State& state, double u) const;
     /// True when the valve's square-root argument is <= 0 in this state.
     bool valveSaturated(const SimTK::State& state) const;
@@ -67,6 +76,8 @@ public:
 private:
     /// p_L' and whether the square-root argument was clamped.
     double pressureRate(const SimTK::State& state, bool& clamped) const;
+    /// Writes p_L' into the state's z-derivative (counting a clamp).
+    void writePressureRate(const SimTK::State& state) const;
 
     const SimTK::GeneralForceSubsystem& m_forces;
     SimTK::MobilizedBody::Slider m_platen;
