@@ -13,7 +13,7 @@ using namespace vrths::test;
 // Tolerances that make it true: Simbody RK-Merson at simbody.accuracy 1e-7
 // (p_L error weight 1/p_s), reference RK4 with 10 substeps per 1 ms sample.
 // Measured agreement is ~1e-7 of the peak; asserted 1e-5. (At the defaults,
-// 1e-6 and 4 substeps, the displacements still agree to ~3e-7.)
+// 3e-6 and 4 substeps, the displacements still agree to ~4e-7.)
 TEST(Engines, SimbodyAndReferenceAgreeOnChirpWithSpecimen) {
     const PlantParams plant;  // Tab. 1, Tab. 2, specimen on
     const ChirpParams chirp;  // 0.1-5 Hz, 20 s, 5 mm
@@ -90,9 +90,11 @@ TEST(Engines, SensorNoiseIsSeededWithConfiguredRms) {
     EXPECT_EQ(a.series.get("x_table"), quiet.series.get("x_table"));
 }
 
-// Issue 6: the default accuracy (simbody.accuracy 1e-6, chosen for speed)
-// keeps the 20 s drc chirp within 1e-4 of its peak of a run at tight
-// accuracy (1e-9); measured ~3e-6.
+// Issue 6: the default accuracy (simbody.accuracy 3e-6, chosen for speed:
+// RK-Merson takes one step per 1 ms sample on this run) keeps the 20 s drc
+// chirp within 1e-4 of its peak of a run at tight accuracy (1e-9); measured
+// 5.3e-6. (The alternating-command test above bounds it from the other side:
+// its error grows with the accuracy and passes 1e-5 of the peak up to ~3.3e-6.)
 TEST(Engines, DefaultAccuracyIsWithin1e4OfATightRun) {
     ControllerRegistry::instance();
     Config cfg;
