@@ -56,6 +56,7 @@ void runSimbodyLoop(SimTK::MultibodySystem& system, const std::function<SimTK::S
                     SimbodySampledLoopHandler::Sense sense, SimbodySampledLoopHandler::Hold hold,
                     EngineStats& stats) {
     const double Ts = engine.samplePeriod();
+    loop.reserveRows(lastSample + 1);
     auto* handler = new SimbodySampledLoopHandler(system, Ts, lastSample, loop, std::move(sense), std::move(hold));
     system.addEventHandler(handler);  // the system owns it
     SimTK::State state = makeState();
@@ -75,6 +76,7 @@ void runSimbodyLoop(SimTK::MultibodySystem& system, const std::function<SimTK::S
     } catch (const std::exception& e) {
         loop.engineFailure(integ->getTime(), "numerical.integrator", oneLine(e.what()));
     }
+    loop.flushStream();  // the streamed rows are part of the run's cost
     stats.steps = integ->getNumStepsTaken();
     stats.realizations = integ->getNumRealizations();
     stats.simulatedTime = double(std::max(0L, handler->lastHandledSample())) * Ts;
