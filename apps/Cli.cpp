@@ -88,7 +88,7 @@ po::options_description genericOptions() {
         "study", po::value<std::string>()->value_name("FILE"),
         "sweep: the study file ([base], [axes], [sweep])")(
         "workers", po::value<std::string>()->value_name("N"),
-        "sweep: concurrent local cases (default: the number of cores)")(
+        "sweep: concurrent local cases (default: the CPUs it may run on)")(
         "compare-standard", "vbi: also run the standard model (table transfer function 1) and compare")(
         "plugin", po::value<std::vector<std::string>>()->value_name("PATH.so")->composing(),
         "load a controller plug-in (repeatable; before the options are read)")(

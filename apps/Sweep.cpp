@@ -10,6 +10,7 @@
 #endif
 
 #include <fcntl.h>
+#include <sched.h>
 #include <signal.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
@@ -739,6 +740,15 @@ void runLocal(SweepRunner& runner, const std::vector<size_t>& pending, int worke
     }
 }
 
+/// CPUs this process may run on (its affinity mask: mpirun binds a rank to
+/// one core unless --bind-to none), at least 1.
+int availableCpus() {
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    if (::sched_getaffinity(0, sizeof set, &set) == 0 && CPU_COUNT(&set) > 0) return CPU_COUNT(&set);
+    return int(std::max(1u, std::thread::hardware_concurrency()));
+}
+
 #ifdef VRTHS_HAVE_MPI
 constexpr int kTagRequest = 1, kTagMetrics = 2, kTagWork = 3;
 
@@ -818,7 +828,7 @@ int sweepCommand(const CommandLine& cl, int argc, char** argv) {
     if (cl.study.empty()) throw ConfigError("study", "", "vrths sweep needs --study FILE");
     const Study study = readStudy(cl.study);  // validates everything before any output
     const std::string dir = cl.out.empty() ? "runs/sweep" : cl.out;
-    int workers = cl.workers > 0 ? cl.workers : int(std::max(1u, std::thread::hardware_concurrency()));
+    int workers = cl.workers > 0 ? cl.workers : availableCpus();
 
     int rank = 0, ranks = 1;
     bool mpi = false;

@@ -11,7 +11,7 @@ vrths=build/apps/vrths
 out=${1:-runs/scaling}
 [ -x "$vrths" ] || { echo "scaling.sh: $vrths not built (run scripts/test.sh first)" >&2; exit 1; }
 mkdir -p "$out"
-mpi_flags=(--oversubscribe)
+mpi_flags=(--oversubscribe --bind-to none)
 [ "$(id -u)" = 0 ] && mpi_flags+=(--allow-run-as-root)
 export OMPI_MCA_btl_tcp_if_include=lo OMPI_MCA_btl=self,tcp
 
