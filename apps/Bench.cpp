@@ -3,7 +3,9 @@
 //
 // Whole runs are executed as child processes of this binary (so each one's
 // peak memory is its own, from wait4's rusage); their engine wall time,
-// integrator steps and realizations come from the child's metrics.json.
+// integrator steps and realizations come from the child's metrics.json. Each
+// case runs --repeat times (default 3): the fastest is reported, with the
+// median and the slowest beside it (this VM's speed varies by ~30 % between runs).
 // Micro-measurements time the code that would run on a real-time controller
 // every sample: a controller update and the numerical bridge step, each call
 // timed with steady_clock (the clock's own cost, ~20 ns, is included).
@@ -39,6 +41,10 @@ struct CaseResult {
     double simulated = 0, engineWall = 0, processWall = 0, peakMB = 0;
     long steps = 0, realizations = 0;
     std::string status;
+    // Over the repeats: engineWall and processWall are the fastest run's
+    // (the machine's noise only ever adds time), these the median and slowest.
+    int repeats = 1;
+    double engineWallMedian = 0, engineWallMax = 0;
 };
 
 double jsonNumber(const std::string& json, const std::string& key) {
@@ -92,6 +98,28 @@ CaseResult runCase(const std::string& name, const std::string& engine, const std
     r.realizations = long(jsonNumber(m, "realizations"));
     fs::remove_all(dir);
     return r;
+}
+
+/// runCase `repeats` times: the fastest run, with the median and slowest
+/// engine wall times and the largest peak memory; failed if any run failed.
+CaseResult runCaseRepeated(const std::string& name, const std::string& engine,
+                           const std::vector<std::string>& args, int repeats) {
+    std::vector<CaseResult> runs;
+    for (int i = 0; i < repeats; ++i) runs.push_back(runCase(name, engine, args));
+    std::vector<double> walls;
+    for (const auto& r : runs) walls.push_back(r.engineWall);
+    std::sort(walls.begin(), walls.end());
+    CaseResult best = *std::min_element(runs.begin(), runs.end(), [](const CaseResult& a, const CaseResult& b) {
+        return a.engineWall < b.engineWall;
+    });
+    best.repeats = repeats;
+    best.engineWallMedian = walls[walls.size() / 2];
+    best.engineWallMax = walls.back();
+    for (const auto& r : runs) {
+        best.peakMB = std::max(best.peakMB, r.peakMB);
+        if (r.status != "ok") best.status = r.status;
+    }
+    return best;
 }
 
 struct Stats {
@@ -173,8 +201,11 @@ std::string machine() {
 }  // namespace
 
 int benchCommand(const CommandLine& cl, const std::string& jsonPath) {
+    const int R = cl.repeat;
+    const auto runCase = [R](const std::string& name, const std::string& engine,
+                             const std::vector<std::string>& args) { return runCaseRepeated(name, engine, args, R); };
     std::vector<CaseResult> cases;
-    std::fprintf(stderr, "bench: whole runs...\n");
+    std::fprintf(stderr, "bench: whole runs (%d each)...\n", R);
     for (const char* engine : {"simbody", "reference"}) {
         cases.push_back(runCase("chirp drc 20 s", engine, {"chirp", "--controller", "drc"}));
         cases.push_back(runCase("vbi drc default", engine, {"vbi", "--controller", "drc"}));
@@ -199,14 +230,15 @@ int benchCommand(const CommandLine& cl, const std::string& jsonPath) {
     const std::string cpu = machine();
     std::printf("vrths bench on %s (%ld cores)\n\n", cpu.c_str(), sysconf(_SC_NPROCESSORS_ONLN));
     auto printCases = [](const char* title, const std::vector<CaseResult>& list) {
-        std::printf("%s\n%-28s %-9s %9s %9s %9s %9s %11s %8s\n", title, "case", "engine", "sim [s]", "engine[s]",
-                    "total[s]", "RTF", "steps", "peak MB");
+        std::printf("%s\n%-28s %-9s %9s %9s %9s %9s %9s %11s %8s\n", title, "case", "engine", "sim [s]", "engine[s]",
+                    "median[s]", "total[s]", "RTF", "steps", "peak MB");
         for (const auto& c : list)
-            std::printf("%-28s %-9s %9.3f %9.3f %9.3f %9.1f %11ld %8.1f%s\n", c.name.c_str(), c.engine.c_str(),
-                        c.simulated, c.engineWall, c.processWall, c.simulated / c.engineWall, c.steps, c.peakMB,
-                        c.status == "ok" ? "" : "  FAILED");
+            std::printf("%-28s %-9s %9.3f %9.3f %9.3f %9.3f %9.1f %11ld %8.1f%s\n", c.name.c_str(), c.engine.c_str(),
+                        c.simulated, c.engineWall, c.engineWallMedian, c.processWall, c.simulated / c.engineWall,
+                        c.steps, c.peakMB, c.status == "ok" ? "" : "  FAILED");
         std::printf("\n");
     };
+    std::printf("whole runs: fastest of %d (engine[s], RTF, total[s]) and median engine wall time\n\n", R);
     printCases("whole runs (RTF = simulated / engine wall time)", cases);
     printCases("run time against control.rate_hz", rates);
     printCases("run time against bridge modes", modes);
@@ -227,6 +259,8 @@ int benchCommand(const CommandLine& cl, const std::string& jsonPath) {
                 o.set("case", c.name).set("engine", c.engine).set("status", c.status);
                 o.set("simulated_s", c.simulated).set("engine_wall_s", c.engineWall);
                 o.set("process_wall_s", c.processWall).set("real_time_factor", c.simulated / c.engineWall);
+                o.set("repeats", long(c.repeats)).set("engine_wall_s_median", c.engineWallMedian);
+                o.set("engine_wall_s_max", c.engineWallMax);
                 o.set("integrator_steps", c.steps).set("realizations", c.realizations).set("peak_memory_mb", c.peakMB);
                 s += (i ? ", " : "") + o.str();
             }
@@ -239,7 +273,6 @@ int benchCommand(const CommandLine& cl, const std::string& jsonPath) {
         j.write(jsonPath);
         std::printf("\nwrote %s\n", jsonPath.c_str());
     }
-    (void)cl;
     return 0;
 }
 

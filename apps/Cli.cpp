@@ -85,6 +85,8 @@ po::options_description genericOptions() {
         "output directory (default: runs/<command>; render: <run>/frames, plot: <run>/plots, "
         "study: runs/study, sweep: runs/sweep)")(
         "json", po::value<std::string>()->value_name("FILE"), "bench: also write the results as JSON")(
+        "repeat", po::value<std::string>()->value_name("N"),
+        "bench: runs of each whole-run case; the fastest is reported beside the median (default 3)")(
         "study", po::value<std::string>()->value_name("FILE"),
         "sweep: the study file ([base], [axes], [sweep])")(
         "workers", po::value<std::string>()->value_name("N"),
@@ -223,6 +225,15 @@ CommandLine parseCommandLine(const std::vector<std::string>& args) {
         if (text.empty() || *end != '\0' || errno == ERANGE || n < 1 || n > 1000000)
             throw ConfigError("samples", text, "expected an integer from 1 to 1000000");
         cl.samples = n;
+    }
+    if (vm.count("repeat")) {
+        const std::string text = vm["repeat"].as<std::string>();
+        char* end = nullptr;
+        errno = 0;
+        const long n = std::strtol(text.c_str(), &end, 10);
+        if (text.empty() || *end != '\0' || errno == ERANGE || n < 1 || n > 100)
+            throw ConfigError("repeat", text, "expected an integer from 1 to 100");
+        cl.repeat = int(n);
     }
     if (vm.count("case")) {
         cl.runCase = vm["case"].as<std::string>();

@@ -25,6 +25,7 @@ struct CommandLine {
     std::string study;                 ///< sweep --study FILE
     int workers = 0;                   ///< sweep --workers N (0 = the number of cores)
     long samples = 50;               ///< robustness --samples N
+    int repeat = 3;                  ///< bench --repeat N
     std::string runCase = "chirp";   ///< robustness --case chirp|vbi
     std::set<std::string> givenKeys; ///< parameters set by --config FILE or the command line
     // Drawing options, as given ("" = default); checked by apps/RenderCommands.

@@ -100,6 +100,8 @@ TEST(BadInput, CatalogueExitsTwoWithOneLineNamingTheKeyOrFileAndWritesNothing) {
         // robustness
         {"robustness --samples 0", "samples"},
         {"robustness --samples many", "samples"},
+        {"bench --repeat 0", "repeat"},
+        {"bench --repeat 2.5", "repeat"},
         {"robustness --case bridge", "case"},
         {"robustness --spread.bulk_modulus 1.5", "spread.bulk_modulus"},
         {"robustness --controller standard", "controller"},
