@@ -37,6 +37,17 @@ const std::vector<std::pair<std::string, std::string>>& commands() {
 
 namespace {
 
+/// The integer 1..max given to option `key` (bad input otherwise).
+long countOption(const po::variables_map& vm, const char* key, long max) {
+    const std::string text = vm[key].as<std::string>();
+    char* end = nullptr;
+    errno = 0;
+    const long n = std::strtol(text.c_str(), &end, 10);
+    if (text.empty() || *end != '\0' || errno == ERANGE || n < 1 || n > max)
+        throw ConfigError(key, text, "expected an integer from 1 to " + std::to_string(max));
+    return n;
+}
+
 bool isCommand(const std::string& name) {
     for (const auto& c : commands())
         if (c.first == name) return true;
@@ -205,36 +216,14 @@ CommandLine parseCommandLine(const std::vector<std::string>& args) {
     cl.compareStandard = vm.count("compare-standard") != 0;
     if (vm.count("json")) cl.json = vm["json"].as<std::string>();
     if (vm.count("study")) cl.study = vm["study"].as<std::string>();
-    if (vm.count("workers")) {
-        const std::string w = vm["workers"].as<std::string>();
-        char* end = nullptr;
-        const long n = std::strtol(w.c_str(), &end, 10);
-        if (w.empty() || *end || n < 1 || n > 4096) throw ConfigError("workers", w, "must be an integer 1..4096");
-        cl.workers = int(n);
-    }
+    if (vm.count("workers")) cl.workers = int(countOption(vm, "workers", 4096));
     for (auto [key, field] : {std::pair{"run", &cl.run}, {"fps", &cl.fps}, {"size", &cl.size},
                               {"exaggeration", &cl.exaggeration}, {"video", &cl.video}})
         if (vm.count(key)) *field = vm[key].as<std::string>();
     cl.render = vm.count("render") != 0;
     if (vm.count("plugin")) cl.plugins = vm["plugin"].as<std::vector<std::string>>();
-    if (vm.count("samples")) {
-        const std::string text = vm["samples"].as<std::string>();
-        char* end = nullptr;
-        errno = 0;
-        const long n = std::strtol(text.c_str(), &end, 10);
-        if (text.empty() || *end != '\0' || errno == ERANGE || n < 1 || n > 1000000)
-            throw ConfigError("samples", text, "expected an integer from 1 to 1000000");
-        cl.samples = n;
-    }
-    if (vm.count("repeat")) {
-        const std::string text = vm["repeat"].as<std::string>();
-        char* end = nullptr;
-        errno = 0;
-        const long n = std::strtol(text.c_str(), &end, 10);
-        if (text.empty() || *end != '\0' || errno == ERANGE || n < 1 || n > 100)
-            throw ConfigError("repeat", text, "expected an integer from 1 to 100");
-        cl.repeat = int(n);
-    }
+    if (vm.count("samples")) cl.samples = countOption(vm, "samples", 1000000);
+    if (vm.count("repeat")) cl.repeat = int(countOption(vm, "repeat", 100));
     if (vm.count("case")) {
         cl.runCase = vm["case"].as<std::string>();
         if (cl.runCase != "chirp" && cl.runCase != "vbi")
