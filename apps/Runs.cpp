@@ -1,7 +1,5 @@
 #include "Runs.h"
 
-#include <algorithm>
-
 #include "RenderCommands.h"
 #include "RunSupport.h"
 #include "bridge/ModalBridge.h"
@@ -10,7 +8,6 @@
 #include "models/FrequencyMetrics.h"
 #include "models/Metrics.h"
 
-#include <algorithm>
 #include <cmath>
 #include <optional>
 #include <cstdio>
@@ -178,8 +175,7 @@ int runVbiCommand(const CommandLine& cl) {
             m.set("max_carbody_acceleration_m_s2", maxAbs(ts.get("a_" + names.back())));
         m.set("max_abs_x_table", maxAbs(ts.get("x_table")));
         m.set("max_F_I_N", maxAbs(ts.get("F_I")));
-        const auto& cols = ts.columns();
-        if (std::find(cols.begin(), cols.end(), "a_train_carbody_max") != cols.end())  // train = vehicles
+        if (ts.column("a_train_carbody_max") >= 0)  // train = vehicles
             m.set("max_train_carbody_acceleration_m_s2", maxAbs(ts.get("a_train_carbody_max")));
     }
     std::string status = run.stats.status;

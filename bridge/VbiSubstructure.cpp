@@ -76,7 +76,7 @@ void VbiSubstructure::addTrainVehicleLoads(double t, double tLoad) {
         m_bridge.addModalLoad(m_trainWeight + F0Load + veh.wheelMass * aLoad, x + m_vbi.speed * (tLoad - t),
                               m_load);
     });
-    m_signalTrainCarbody = carbodyMax;
+    m_signals.back() = carbodyMax;  // a_train_carbody_max
 }
 
 void VbiSubstructure::advanceTrainVehicles(double t) {
@@ -122,7 +122,6 @@ double VbiSubstructure::reference(long, double t, const Measurement& y) {
     const double target = -m_bridge.deflectionAt(xNext) + z;
     m_signals[2] = target;
     m_signals[3] = z;
-    if (m_vbi.train == TrainKind::Vehicles) m_signals.back() = m_signalTrainCarbody;
     return target;
 }
 

@@ -88,7 +88,6 @@ private:
     // train = vehicles: chain states, 2 * masses per vehicle, vehicle-major,
     // and each wheel's track position at t_k-1, t_k-2 [m] (VbiParams order).
     double m_trainWeight = 0;          // W_j [N]
-    double m_signalTrainCarbody = 0;   // a_train_carbody_max of this sample [m/s^2]
     long m_samples = 0;                // samples taken
     Eigen::VectorXd m_trainChains, m_trainY1, m_trainY2, m_trainYNow, m_trainYNext;
     Eigen::VectorXd m_trainF0;         // each chain's F_0 at t_k-1 [N]
