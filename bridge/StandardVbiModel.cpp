@@ -1,5 +1,7 @@
 #include "StandardVbiModel.h"
 
+#include "QuarterVehicleChain.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -54,7 +56,9 @@ void StandardVbiModel::derivative(double t, const Eigen::VectorXd& s, Eigen::Vec
         w.b = 2 * v * dphiqd + v * v * ddphiq;
         return w;
     };
-    // A vehicle chain whose masses start at s[offset] on the wheel (x_w, x_w'):
+    // A vehicle chain whose masses start at s[offset] on the wheel (x_w, x_w')
+    // (written here, not QuarterVehicleChain's, which the RTHS substructure
+    // and the Simbody standard model use: this model is their independent check):
     // suspension i below mass i, lower body the wheel for i = 0. Returns the
     // primary suspension force.
     auto chain = [&](const VehicleParams& veh, int masses, int offset, double xw, double vw) {
@@ -100,8 +104,7 @@ void StandardVbiModel::derivative(double t, const Eigen::VectorXd& s, Eigen::Vec
     std::vector<int> trainSpan(size_t(J), -1);
     double trainCarbody = 0;
     if (J > 0) {
-        const double trainWeight =
-            (tv.wheelMass + Eigen::Map<const Eigen::VectorXd>(tv.masses.data(), M).sum()) * m_vbi.gravity;
+        const double trainWeight = vehicleTotalMass(tv) * m_vbi.gravity;
         m_trainIrregularity.profile(m_vbi.frontAt(t), m_trainZ, m_trainDz, m_trainDdz);
         m_vbi.forEachTrainVehicle(t, [&](int j, double x) {
             const double prof[3] = {m_trainZ[j], m_trainDz[j], m_trainDdz[j]};
@@ -119,21 +122,23 @@ void StandardVbiModel::derivative(double t, const Eigen::VectorXd& s, Eigen::Vec
     Eigen::VectorXd qdd(n);
     for (int span = 0; span < spans; ++span) {
         const auto r = rhs.segment(span * modes, modes);
+        const bool physicalOn = wp.span == span && mw > 0;
+        const bool trainOn = tv.wheelMass > 0 && std::find(trainSpan.begin(), trainSpan.end(), span) != trainSpan.end();
+        if (!physicalOn && !trainOn) {
+            qdd.segment(span * modes, modes) = r / m_bridge.modalMass(span);
+            continue;
+        }
         Eigen::MatrixXd A = m_bridge.modalMass(span) * Eigen::MatrixXd::Identity(modes, modes);
-        bool loaded = false;
-        if (wp.span == span && mw > 0) {
+        if (physicalOn) {
             const auto ph = phi.segment(span * modes, modes);
             A += mw * ph * ph.transpose();
-            loaded = true;
         }
-        for (int j = 0; j < J; ++j)
-            if (trainSpan[size_t(j)] == span && tv.wheelMass > 0) {
+        for (int j = 0; j < J && trainOn; ++j)
+            if (trainSpan[size_t(j)] == span) {
                 const auto ph = m_trainPhi.col(j).segment(span * modes, modes);
                 A += tv.wheelMass * ph * ph.transpose();
-                loaded = true;
             }
-        qdd.segment(span * modes, modes) = loaded ? Eigen::VectorXd(A.ldlt().solve(r))
-                                                  : Eigen::VectorXd(r / m_bridge.modalMass(span));
+        qdd.segment(span * modes, modes) = A.ldlt().solve(r);
     }
     ds.head(n) = qd;
     ds.segment(n, n) = qdd;
