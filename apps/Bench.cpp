@@ -202,22 +202,23 @@ std::string machine() {
 
 int benchCommand(const CommandLine& cl, const std::string& jsonPath) {
     const int R = cl.repeat;
-    const auto runCase = [R](const std::string& name, const std::string& engine,
+    // Each whole-run case R times (runCaseRepeated), not once (runCase).
+    const auto measure = [R](const std::string& name, const std::string& engine,
                              const std::vector<std::string>& args) { return runCaseRepeated(name, engine, args, R); };
     std::vector<CaseResult> cases;
     std::fprintf(stderr, "bench: whole runs (%d each)...\n", R);
     for (const char* engine : {"simbody", "reference"}) {
-        cases.push_back(runCase("chirp drc 20 s", engine, {"chirp", "--controller", "drc"}));
-        cases.push_back(runCase("vbi drc default", engine, {"vbi", "--controller", "drc"}));
+        cases.push_back(measure("chirp drc 20 s", engine, {"chirp", "--controller", "drc"}));
+        cases.push_back(measure("vbi drc default", engine, {"vbi", "--controller", "drc"}));
     }
     std::vector<CaseResult> rates, modes;
     for (const char* engine : {"simbody", "reference"})
         for (const char* rate : {"1000", "2048", "4096"})
-            rates.push_back(runCase(std::string("chirp drc @ ") + rate + " Hz", engine,
+            rates.push_back(measure(std::string("chirp drc @ ") + rate + " Hz", engine,
                                     {"chirp", "--controller", "drc", "--control.rate_hz", rate}));
     for (const char* engine : {"simbody", "reference"})
         for (const char* n : {"10", "30", "100"})
-            modes.push_back(runCase(std::string("vbi drc, 3 x ") + n + " modes", engine,
+            modes.push_back(measure(std::string("vbi drc, 3 x ") + n + " modes", engine,
                                     {"vbi", "--controller", "drc", "--bridge.modes", n}));
 
     std::fprintf(stderr, "bench: micro-measurements...\n");
