@@ -38,10 +38,9 @@ target_link_libraries(vrths_simbody INTERFACE ${Simbody_LIBRARIES})
 target_link_directories(vrths_simbody INTERFACE ${Simbody_LIB_DIR})
 
 add_subdirectory(models)
+add_subdirectory(bridge)
 add_subdirectory(controllers)
 add_subdirectory(forces)
-add_subdirectory(bridge)
-add_subdirectory(models/engines)
 add_subdirectory(render)
 add_subdirectory(apps)
 

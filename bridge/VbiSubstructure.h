@@ -52,7 +52,7 @@
 #include "ModalBridge.h"
 #include "TrackIrregularity.h"
 #include "VbiParams.h"
-#include "controllers/SampledLoop.h"
+#include "models/Signals.h"
 
 namespace vrths {
 

@@ -14,6 +14,7 @@
 
 #include "models/Config.h"
 #include "models/Parameters.h"
+#include "models/Signals.h"
 
 #include <functional>
 #include <initializer_list>
@@ -24,17 +25,6 @@
 
 namespace vrths {
 
-/// Sensor readings at one sample instant (SI units).
-struct Measurement {
-    double t = 0;           ///< sample time [s]
-    double x_table = 0;     ///< platen displacement (LVDT) [m]
-    double a_table = 0;     ///< platen acceleration [m/s^2]
-    double F_actuator = 0;  ///< actuator force A_p*p_L (load cell) [N]
-    /// Accelerations of the sprung masses, wheel set upward (bogie, car body
-    /// for Tab. 1); empty for a bare table [m/s^2].
-    std::vector<double> a_masses;
-};
-
 /// What a controller may know when it is built: the sample period, the
 /// effective configuration (its own keys and the plant's nominal values).
 struct ControllerContext {
@@ -42,22 +32,6 @@ struct ControllerContext {
     const Config* config = nullptr;
     PlantParams plant;  ///< nominal plant parameters from the configuration
 };
-
-using NamedSignals = std::vector<std::pair<std::string, double>>;
-
-/// The names of a list of named signals.
-inline std::vector<std::string> signalNamesOf(const NamedSignals& signals) {
-    std::vector<std::string> names;
-    for (const auto& s : signals) names.push_back(s.first);
-    return names;
-}
-
-/// Copies the n values of a list of named signals to out; throws
-/// std::logic_error when the list does not hold n signals.
-inline void copySignalValues(const NamedSignals& signals, double* out, size_t n) {
-    if (signals.size() != n) throw std::logic_error("signals: the number of signals changed during the run");
-    for (size_t i = 0; i < n; ++i) out[i] = signals[i].second;
-}
 
 class Controller {
 public:

@@ -2,8 +2,8 @@
 // Shared helpers of the vrths tests.
 #include "controllers/Controller.h"
 #include "controllers/NoneController.h"
-#include "controllers/SampledLoop.h"
-#include "models/engines/Engines.h"
+#include "controllers/loop/SampledLoop.h"
+#include "apps/engines/Engines.h"
 
 #include <sys/wait.h>
 #include <unistd.h>

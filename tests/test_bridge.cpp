@@ -6,7 +6,7 @@
 // and the MODEL.md section 8 table (moving force), the matrix exponential
 // and the complex-exponential solution of a damped oscillator (zoh), the
 // closed-form and quadrature band integral of the German spectrum.
-#include "apps/Cli.h"
+#include "apps/cli/Cli.h"
 #include "bridge/BridgeParams.h"
 #include "bridge/ModalBridge.h"
 #include "bridge/MovingLoad.h"

@@ -5,10 +5,10 @@
 // numbers are printed for the record; assertions are on orderings and
 // ratios, never on timing.
 #include "controllers/Controller.h"
-#include "controllers/SampledLoop.h"
+#include "controllers/loop/SampledLoop.h"
 #include "models/FrequencyMetrics.h"
 #include "models/Metrics.h"
-#include "models/engines/Engines.h"
+#include "apps/engines/Engines.h"
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
 // Configuration: one dotted name per parameter in INI files and on the
 // command line; defaults are the paper's; bad input is a ConfigError naming
 // the key and the value.
-#include "apps/Cli.h"
+#include "apps/cli/Cli.h"
 #include "models/Parameters.h"
 #include "TestSupport.h"
 

@@ -3,7 +3,7 @@
 // chain's natural frequencies, and the valve clamp.
 #include "TestSupport.h"
 #include "models/ReferenceModel.h"
-#include "models/engines/SimbodyPlant.h"
+#include "apps/engines/SimbodyPlant.h"
 
 #include <Eigen/Eigenvalues>
 #include <unsupported/Eigen/MatrixFunctions>

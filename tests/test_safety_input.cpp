@@ -9,7 +9,7 @@
 #include <random>
 
 #include "SafetySupport.h"
-#include "apps/Cli.h"
+#include "apps/cli/Cli.h"
 #include "bridge/BridgeParams.h"
 #include "bridge/TrackIrregularity.h"
 #include "bridge/VbiParams.h"

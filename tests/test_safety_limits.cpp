@@ -10,7 +10,7 @@
 #include <limits>
 
 #include "SafetySupport.h"
-#include "controllers/Interrupt.h"
+#include "controllers/loop/Interrupt.h"
 
 using namespace vrths;
 using namespace vrths::test;

@@ -13,7 +13,7 @@
 #include <thread>
 
 #include "SafetySupport.h"
-#include "controllers/Interrupt.h"
+#include "controllers/loop/Interrupt.h"
 
 using namespace vrths;
 using namespace vrths::test;

@@ -3,7 +3,7 @@
 // ranks on loopback) gives the local table; failing cases are recorded; a
 // bad study is rejected before anything is written; random mode is seeded.
 #include "TestSupport.h"
-#include "apps/Sweep.h"
+#include "apps/cli/Sweep.h"
 
 #include <gtest/gtest.h>
 

@@ -34,7 +34,7 @@
 #include <deque>
 #include <random>
 
-#include "Controller.h"
+#include "controllers/Controller.h"
 #include "models/SafetyParams.h"
 
 namespace vrths {

@@ -27,7 +27,7 @@
 // failure, non-finite state) reports it with engineFailure(). stop() tells
 // why: status "interlock" (reasons in Interlock.h) or "interrupted".
 
-#include "Controller.h"
+#include "controllers/Controller.h"
 #include "Faults.h"
 #include "Interlock.h"
 #include "models/TimeSeries.h"
@@ -41,41 +41,6 @@
 #include <vector>
 
 namespace vrths {
-
-/// True plant quantities at a sample instant, read by an engine.
-struct PlantSample {
-    double t = 0;
-    double x_table = 0, v_table = 0, a_table = 0;  // platen [m, m/s, m/s^2]
-    double p_load = 0;                              // load pressure p_L [Pa]
-    double F_actuator = 0;                          // A_p*p_L [N]
-    std::vector<double> x_masses, a_masses;         // sprung masses, wheel upward
-    bool valveSaturated = false;                    // sqrt argument <= 0 now
-    /// Further named plant quantities an engine reports (recorded as columns).
-    std::vector<std::pair<std::string, double>> extras;
-};
-
-/// Source of the reference x_r[k] sent to the table controller.
-class ReferenceSource {
-public:
-    virtual ~ReferenceSource() = default;
-    virtual double reference(long k, double t, const Measurement& y) = 0;
-    /// Named signals of the last reference() call (recorded as columns; the
-    /// same names at every sample).
-    virtual std::vector<std::pair<std::string, double>> signals() const { return {}; }
-    /// Their names, read once (as Controller::signalNames).
-    virtual std::vector<std::string> signalNames() const { return signalNamesOf(signals()); }
-    /// Their values into out[0..n) after every reference() call (as Controller::signalValues).
-    virtual void signalValues(double* out, size_t n) const { copySignalValues(signals(), out, n); }
-};
-
-/// A reference that is a known function of time (the chirp).
-class TimeFunctionReference : public ReferenceSource {
-public:
-    explicit TimeFunctionReference(std::function<double(double)> f) : m_f(std::move(f)) {}
-    double reference(long, double t, const Measurement&) override { return m_f(t); }
-private:
-    std::function<double(double)> m_f;
-};
 
 /// Sensors: platen LVDT, platen accelerometer, actuator load cell, one
 /// accelerometer per sprung mass; zero-mean Gaussian noise when enabled.

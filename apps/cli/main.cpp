@@ -5,7 +5,7 @@
 #include "Runs.h"
 #include "Bench.h"
 #include "Sweep.h"
-#include "controllers/Interrupt.h"
+#include "controllers/loop/Interrupt.h"
 
 #include <cstdio>
 #include <exception>

@@ -9,7 +9,7 @@
 #include "bridge/ModalBridge.h"
 #include "bridge/TrackIrregularity.h"
 #include "bridge/VbiParams.h"
-#include "controllers/SampledLoop.h"
+#include "controllers/loop/SampledLoop.h"
 #include "forces/BridgeCoupling.h"
 #include "models/Parameters.h"
 

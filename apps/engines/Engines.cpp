@@ -4,7 +4,7 @@
 #include "SimbodyStandardPlant.h"
 #include "bridge/StandardVbiModel.h"
 #include "bridge/VbiSubstructure.h"
-#include "controllers/SimbodySampledLoopHandler.h"
+#include "controllers/loop/SimbodySampledLoopHandler.h"
 #include "models/ReferenceModel.h"
 
 #include <chrono>

@@ -34,7 +34,7 @@
 #include "RunSupport.h"
 #include "Runs.h"
 #include "bridge/ModalBridge.h"
-#include "controllers/Interrupt.h"
+#include "controllers/loop/Interrupt.h"
 #include "models/Metrics.h"
 
 namespace vrths {

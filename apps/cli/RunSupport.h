@@ -13,11 +13,11 @@
 #include "Runs.h"
 #include "bridge/VbiParams.h"
 #include "controllers/Controller.h"
-#include "controllers/SampledLoop.h"
+#include "controllers/loop/SampledLoop.h"
 #include "models/Json.h"
 #include "models/SafetyParams.h"
 #include "models/TimeSeries.h"
-#include "models/engines/Engines.h"
+#include "apps/engines/Engines.h"
 
 namespace vrths {
 

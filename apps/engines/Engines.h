@@ -16,7 +16,7 @@
 #include "bridge/BridgeParams.h"
 #include "bridge/TrackIrregularity.h"
 #include "bridge/VbiParams.h"
-#include "controllers/SampledLoop.h"
+#include "controllers/loop/SampledLoop.h"
 #include "models/Parameters.h"
 
 #include <string>

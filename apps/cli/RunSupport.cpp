@@ -1,6 +1,6 @@
 #include "RunSupport.h"
 
-#include "models/engines/SampledStandard.h"
+#include "apps/engines/SampledStandard.h"
 
 #include <unistd.h>
 
@@ -9,7 +9,7 @@
 
 #include "bridge/ModalBridge.h"
 #include "bridge/VbiSubstructure.h"
-#include "controllers/Interrupt.h"
+#include "controllers/loop/Interrupt.h"
 #include "controllers/NoneController.h"
 #include "models/Metrics.h"
 

@@ -15,7 +15,7 @@
 // The vehicle is recumbent: no gravity force element at all, every
 // coordinate is measured from static equilibrium.
 
-#include "controllers/SampledLoop.h"
+#include "controllers/loop/SampledLoop.h"
 #include "forces/HydraulicActuator.h"
 #include "forces/SuspensionChain.h"
 #include "models/Parameters.h"

@@ -1,0 +1,81 @@
+#pragma once
+// The plain data that crosses the sampled loop at a sample instant t_k:
+// the true plant quantities an engine reads (PlantSample), the sensor
+// readings a controller and a reference source see (Measurement), the
+// reference source interface (ReferenceSource) and the named internal
+// signals recorded as extra time-series columns. Nothing here knows a
+// controller law, an engine or Simbody, so the bridge substructure (a
+// reference source) and the loop share it from the bottom layer.
+
+#include <cstddef>
+#include <functional>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace vrths {
+
+/// Sensor readings at one sample instant (SI units).
+struct Measurement {
+    double t = 0;           ///< sample time [s]
+    double x_table = 0;     ///< platen displacement (LVDT) [m]
+    double a_table = 0;     ///< platen acceleration [m/s^2]
+    double F_actuator = 0;  ///< actuator force A_p*p_L (load cell) [N]
+    /// Accelerations of the sprung masses, wheel set upward (bogie, car body
+    /// for Tab. 1); empty for a bare table [m/s^2].
+    std::vector<double> a_masses;
+};
+
+using NamedSignals = std::vector<std::pair<std::string, double>>;
+
+/// The names of a list of named signals.
+inline std::vector<std::string> signalNamesOf(const NamedSignals& signals) {
+    std::vector<std::string> names;
+    for (const auto& s : signals) names.push_back(s.first);
+    return names;
+}
+
+/// Copies the n values of a list of named signals to out; throws
+/// std::logic_error when the list does not hold n signals.
+inline void copySignalValues(const NamedSignals& signals, double* out, size_t n) {
+    if (signals.size() != n) throw std::logic_error("signals: the number of signals changed during the run");
+    for (size_t i = 0; i < n; ++i) out[i] = signals[i].second;
+}
+
+/// True plant quantities at a sample instant, read by an engine.
+struct PlantSample {
+    double t = 0;
+    double x_table = 0, v_table = 0, a_table = 0;  // platen [m, m/s, m/s^2]
+    double p_load = 0;                              // load pressure p_L [Pa]
+    double F_actuator = 0;                          // A_p*p_L [N]
+    std::vector<double> x_masses, a_masses;         // sprung masses, wheel upward
+    bool valveSaturated = false;                    // sqrt argument <= 0 now
+    /// Further named plant quantities an engine reports (recorded as columns).
+    std::vector<std::pair<std::string, double>> extras;
+};
+
+/// Source of the reference x_r[k] sent to the table controller.
+class ReferenceSource {
+public:
+    virtual ~ReferenceSource() = default;
+    virtual double reference(long k, double t, const Measurement& y) = 0;
+    /// Named signals of the last reference() call (recorded as columns; the
+    /// same names at every sample).
+    virtual std::vector<std::pair<std::string, double>> signals() const { return {}; }
+    /// Their names, read once (as Controller::signalNames).
+    virtual std::vector<std::string> signalNames() const { return signalNamesOf(signals()); }
+    /// Their values into out[0..n) after every reference() call (as Controller::signalValues).
+    virtual void signalValues(double* out, size_t n) const { copySignalValues(signals(), out, n); }
+};
+
+/// A reference that is a known function of time (the chirp).
+class TimeFunctionReference : public ReferenceSource {
+public:
+    explicit TimeFunctionReference(std::function<double(double)> f) : m_f(std::move(f)) {}
+    double reference(long, double t, const Measurement&) override { return m_f(t); }
+private:
+    std::function<double(double)> m_f;
+};
+
+}  // namespace vrths
