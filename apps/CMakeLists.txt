@@ -3,4 +3,5 @@
 #   runs/     the run API: a case from a Config -> a result in memory
 #   cli/      the vrths binary: options -> run API -> files, exit status
 add_subdirectory(engines)
+add_subdirectory(runs)
 add_subdirectory(cli)

@@ -1,4 +1,4 @@
-// `vrths robustness`: robustness of a table controller to plant uncertainty,
+// Robustness of a table controller to plant uncertainty,
 // as the RTHS benchmark problem (Silva, Dyke et al. 2020) evaluates
 // controllers: the controller keeps its NOMINAL design (its
 // ControllerContext, plant and config, are the configuration's values)
@@ -23,16 +23,14 @@
 // interlock stopped, by reason. The nominal plant is run once beside them.
 // Engine: reference unless --engine (or the config file) sets one.
 
-#include <unistd.h>
-
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <map>
 #include <random>
 
-#include "RunSupport.h"
-#include "Runs.h"
+#include "Robustness.h"
 #include "bridge/ModalBridge.h"
 #include "controllers/loop/Interrupt.h"
 #include "models/Metrics.h"
@@ -67,9 +65,6 @@ struct Outcome {
     double wheelNrms = NAN, wheelPeak = NAN;
 };
 
-struct Summary {
-    double median = NAN, p95 = NAN, worst = NAN;
-};
 
 double quantile(const std::vector<double>& sorted, double q) {
     if (sorted.empty()) return NAN;
@@ -79,8 +74,8 @@ double quantile(const std::vector<double>& sorted, double q) {
     return sorted[lo] + (h - double(lo)) * (sorted[hi] - sorted[lo]);
 }
 
-Summary summarize(std::vector<double> v, bool byMagnitude) {
-    Summary s;
+RobustnessSummary summarize(std::vector<double> v, bool byMagnitude) {
+    RobustnessSummary s;
     v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }), v.end());
     if (v.empty()) return s;
     s.worst = *std::max_element(v.begin(), v.end(), [byMagnitude](double a, double b) {
@@ -101,41 +96,27 @@ std::string num(double v) {
 
 }  // namespace
 
-int runRobustnessCommand(const CommandLine& cl) {
+RobustnessResult runRobustness(const Config& cfg, CaseCommand runCase, long samples, const RunOutput& out,
+                               const std::function<void(long, long)>& progress) {
     // 1. Validate everything before writing anything.
-    Config cfg = cl.config;
-    if (!cl.givenKeys.count("engine")) cfg.set("engine", "reference");  // fast by default
-    const bool vbiCase = cl.runCase == "vbi";
-    const RunSetup setup(cfg, false);  // the nominal design; a table controller
+    const bool vbiCase = runCase == CaseCommand::Vbi;
+    if (samples < 1) throw ConfigError("samples", std::to_string(samples), "expected an integer >= 1");
+    const Case nominalCase(runCase, cfg, vbiCase);  // the nominal design; a table controller
+    if (nominalCase.vbiModel() != VbiModel::Rths)
+        throw ConfigError("controller", nominalCase.controllerName(),
+                          "the standard model is a vehicle-bridge coupling (vrths vbi), not a table controller");
     const SpreadParams spreads = SpreadParams::fromConfig(cfg);
     const unsigned long seed = (unsigned long)cfg.getInt("run.seed");
-    const double Ts = setup.engine.samplePeriod(), maxLag = cfg.getReal("metrics.max_lag");
-    const ChirpParams chirp = ChirpParams::fromConfig(cfg);
-    StandardVbiSetup vbi;
-    std::unique_ptr<RunSetup> standardSetup;
-    long lastSample = 0;
-    if (vbiCase) {
-        vbi.bridge = BridgeParams::fromConfig(cfg);
-        vbi.vbi = VbiParams::fromConfig(cfg);
-        vbi.irregularity = TrackIrregularityParams::fromConfig(cfg);
-        const ModalBridge bridge(vbi.bridge, Ts);  // validates
-        lastSample = lastSampleOf(vbi.vbi.duration(bridge.totalLength()), setup.engine.rateHz,
-                                  "run.speed_kmh", cfg.getString("run.speed_kmh"));
-        Config standardCfg = cfg;
-        standardCfg.set("controller", kStandardController);
-        standardSetup = std::make_unique<RunSetup>(standardCfg, true);
-    } else {
-        lastSample = lastSampleOf(chirp.duration, setup.engine.rateHz, "chirp.duration",
-                                  cfg.getString("chirp.duration"));
-        warn(setup.controller->checkReference(chirp.f1));
+    const double Ts = nominalCase.engine().samplePeriod(), maxLag = cfg.getReal("metrics.max_lag");
+    const PlantParams& nominalPlant = nominalCase.plant();
+    const bool writing = !out.dir.empty();
+    const std::string dir = out.dir;
+    if (writing) {
+        prepareOutputDir(dir);
+        writeFileAtomically(dir + "/config.ini", out.configHeader + cfg.toIni());
     }
-
-    const std::string dir = outputDir(cl);
-    prepareOutputDir(dir);
-    CommandLine effective = cl;
-    effective.config = cfg;
-    writeFileAtomically(dir + "/config.ini", "# vrths robustness --samples " + std::to_string(cl.samples) +
-                                                 " --case " + cl.runCase + "\n" + configIni(effective));
+    RobustnessResult result;
+    result.warnings = nominalCase.warnings();
 
     // 2. The nominal plant, then the draws.
     const auto start = std::chrono::steady_clock::now();
@@ -143,42 +124,38 @@ int runRobustnessCommand(const CommandLine& cl) {
         Outcome o;
         o.sample = sample;
         o.plant = plant;
-        const std::unique_ptr<Controller> controller = setup.makeController();  // nominal design, fresh state
-        const LoopResult r =
-            vbiCase ? runVbiLoop(setup, vbi, plant, seed, lastSample, nullptr, nullptr, controller.get())
-                    : runChirpLoop(setup, chirp, plant, seed, lastSample, nullptr, nullptr, controller.get());
-        o.status = r.stats.status;
-        o.limit = r.stop ? r.stop->reason : "";
-        o.e = trackingErrors(r.series, Ts, maxLag);
-        if (vbiCase && o.status == "ok") {
-            const LoopResult s = runVbiLoop(*standardSetup, vbi, plant, seed, lastSample, nullptr, nullptr);
+        const RunResult r = nominalCase.runOn(plant);
+        o.status = r.run.stats.status;
+        o.limit = r.run.stop ? r.run.stop->reason : "";
+        o.e = trackingErrors(r.series(), Ts, maxLag);
+        if (vbiCase && o.status == "ok" && r.standard) {
+            const LoopResult& s = *r.standard;
             if (s.stats.status != "ok") {
                 o.status = s.stats.status;
                 o.limit = s.stop ? "standard:" + s.stop->reason : "standard";
-            } else if (s.series.rows() == r.series.rows()) {
-                const auto xm = r.series.get("x_table"), xs = s.series.get("x_table");
+            } else if (s.series.rows() == r.series().rows()) {
+                const auto xm = r.series().get("x_table"), xs = s.series.get("x_table");
                 o.wheelNrms = nrmsJ2(xm, xs);
                 o.wheelPeak = peakJ3(xm, xs);
             }
         }
         return o;
     };
-    const Outcome nominal = runOne(0, setup.plant);
+    const Outcome nominal = runOne(0, nominalPlant);
     std::vector<Outcome> draws;
     std::string status = nominal.status == "interrupted" ? "interrupted" : "ok";
-    for (long i = 1; i <= cl.samples && status == "ok"; ++i) {
-        Outcome o = runOne(i, perturb(setup.plant, spreads, seed, i));
+    for (long i = 1; i <= samples && status == "ok"; ++i) {
+        Outcome o = runOne(i, perturb(nominalPlant, spreads, seed, i));
         if (o.status == "interrupted") {
             status = "interrupted";  // that draw is incomplete: not reported
             break;
         }
         draws.push_back(std::move(o));
-        if (isatty(2) && i % 10 == 0) std::fprintf(stderr, "robustness: %ld / %ld\n", i, cl.samples);
+        if (progress) progress(i, samples);
     }
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-
     // 3. robustness.csv: one row per draw.
-    const auto names = setup.plant.vehicle.massNames();
+    const auto names = nominalPlant.vehicle.massNames();
     std::string csv = "sample,status,limit,bulk_modulus,platen_mass,leakage,valve_gain,wheel_mass";
     for (const auto& n : names) csv += ",mass_" + n;
     for (const auto& n : names) csv += ",stiffness_" + n;
@@ -198,7 +175,8 @@ int runRobustnessCommand(const CommandLine& cl) {
         if (vbiCase) csv += "," + num(o.wheelNrms) + "," + num(o.wheelPeak);
         csv += "\n";
     }
-    writeFileAtomically(dir + "/robustness.csv", csv);
+    if (writing) writeFileAtomically(dir + "/robustness.csv", csv);
+    result.csv = csv;
 
     // 4. The distribution over the draws that ran to the end.
     std::vector<double> J1, J2, J3, WN, WP;
@@ -216,13 +194,7 @@ int runRobustnessCommand(const CommandLine& cl) {
         WN.push_back(o.wheelNrms);
         WP.push_back(o.wheelPeak);
     }
-    struct Row {
-        const char* key;
-        const char* label;
-        double nominal;
-        Summary s;
-    };
-    std::vector<Row> rows{{"J1_delay_ms", "J1 delay [ms]", nominal.e.J1, summarize(J1, true)},
+    std::vector<RobustnessRow> rows{{"J1_delay_ms", "J1 delay [ms]", nominal.e.J1, summarize(J1, true)},
                           {"J2_nrms_percent", "J2 NRMS error [%]", nominal.e.J2, summarize(J2, false)},
                           {"J3_peak_percent", "J3 peak error [%]", nominal.e.J3, summarize(J3, false)}};
     if (vbiCase) {
@@ -239,9 +211,9 @@ int runRobustnessCommand(const CommandLine& cl) {
         s.set("signal", interruptSignalName(interruptSignal())).set("completed_samples", long(draws.size()));
         m.set("interrupted", s);
     }
-    m.set("controller", setup.controllerName).set("case", cl.runCase).set("engine", setup.engine.engine);
-    m.set("specimen", setup.plant.specimen).set("sensors_noise", setup.sensors.noise);
-    m.set("seed", long(seed)).set("samples_requested", cl.samples).set("samples", long(draws.size()));
+    m.set("controller", nominalCase.controllerName()).set("case", commandName(runCase)).set("engine", nominalCase.engine().engine);
+    m.set("specimen", nominalPlant.specimen).set("sensors_noise", SensorParams::fromConfig(cfg).noise);
+    m.set("seed", long(seed)).set("samples_requested", samples).set("samples", long(draws.size()));
     m.set("samples_completed", long(J1.size()));
     JsonObject sp;
     sp.set("bulk_modulus", spreads.bulkModulus).set("platen_mass", spreads.platenMass);
@@ -252,42 +224,33 @@ int runRobustnessCommand(const CommandLine& cl) {
     JsonObject nom;
     nom.set("status", nominal.status);
     if (!nominal.limit.empty()) nom.set("limit", nominal.limit);
-    for (const Row& r : rows) nom.set(r.key, r.nominal);
+    for (const RobustnessRow& r : rows) nom.set(r.key, r.nominal);
     m.set("nominal", nom);
     m.set("interlock_trips", trips);
     JsonObject why;
     for (const auto& r : reasons) why.set(r.first, r.second);
     m.set("trip_reasons", why);
-    for (const Row& r : rows) {
+    for (const RobustnessRow& r : rows) {
         JsonObject d;
         d.set("median", r.s.median).set("p95", r.s.p95).set("worst", r.s.worst);
         m.set(r.key, d);
     }
     m.set("wall_time_s", wall);
-    m.write(dir + "/robustness.json");
+    if (writing) m.write(dir + "/robustness.json");
 
-    // 5. The table.
-    std::printf("robustness: %s, %s (specimen %s), %ld perturbed plants, %s engine, run.seed %lu\n",
-                setup.controllerName.c_str(), vbiCase ? "vehicle-bridge vs standard model" : "chirp",
-                setup.plant.specimen ? "on" : "off", long(draws.size()), setup.engine.engine.c_str(), seed);
-    std::printf(
-        "spreads (uniform +-): bulk modulus %g, platen mass %g, leakage %g, valve gain %g, vehicle masses "
-        "%g, "
-        "stiffnesses %g, dampings %g\n",
-        spreads.bulkModulus, spreads.platenMass, spreads.leakage, spreads.valveGain, spreads.vehicleMasses,
-        spreads.vehicleStiffnesses, spreads.vehicleDampings);
-    std::printf("%-22s %10s %10s %10s %10s\n", "metric", "nominal", "median", "p95", "worst");
-    for (const Row& r : rows)
-        std::printf("%-22s %10.3f %10.3f %10.3f %10.3f\n", r.label, r.nominal, r.s.median, r.s.p95,
-                    r.s.worst);
-    std::printf("interlock trips: %ld of %ld", trips, long(draws.size()));
-    for (const auto& r : reasons) std::printf(" (%s: %ld)", r.first.c_str(), r.second);
-    std::printf("\n-> %s (%.1f s wall)\n", dir.c_str(), wall);
-    if (status != "ok")
-        std::fprintf(stderr,
-                     "vrths: robustness interrupted after %ld of %ld samples (results so far kept in %s)\n",
-                     long(draws.size()), cl.samples, dir.c_str());
-    return exitStatusFor(status);
+    result.status = status;
+    result.controller = nominalCase.controllerName();
+    result.engine = nominalCase.engine().engine;
+    result.specimen = nominalPlant.specimen;
+    result.seed = seed;
+    result.spreads = spreads;
+    result.draws = long(draws.size());
+    result.trips = trips;
+    result.tripReasons = reasons;
+    result.rows = rows;
+    result.wallSeconds = wall;
+    result.summary = std::move(m);
+    return result;
 }
 
 }  // namespace vrths
