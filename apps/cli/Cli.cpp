@@ -10,30 +10,13 @@
 #include <cerrno>
 #include <filesystem>
 #include <fstream>
+#include <algorithm>
 #include <map>
 #include <sstream>
 
 namespace po = boost::program_options;
 
 namespace vrths {
-
-const std::vector<std::pair<std::string, std::string>>& commands() {
-    static const std::vector<std::pair<std::string, std::string>> list{
-        {"chirp", "run the 0.1-5 Hz chirp tracking test on the table (timeseries.csv, metrics.json, config.ini)"},
-        {"vbi", "vehicle-bridge RTHS run (Fig. 7): the bridge substructure drives the table (timeseries.csv, metrics.json)"},
-        {"sweep", "run a study (--study FILE): many chirp/vbi cases in parallel or under mpirun (results.csv, summary.md)"},
-        {"robustness", "the chirp (or --case vbi) on N perturbed plants, the controller at its nominal design: J1-J3 distribution (robustness.csv, robustness.json)"},
-        {"design", "print the designed controller (Phi, Gamma, Kf, K0, Kalman gain, poles, filters) as JSON"},
-        {"bench", "performance: whole runs, real-time factors, per-sample controller and bridge cost (--json FILE)"},
-        {"render", "draw animation frames of a recorded run off screen (--run DIR; frame_00000.png ..., --video FILE.mp4)"},
-        {"plot", "plot one run's time series as PNG and SVG (--run DIR)"},
-        {"study", "run the paper's study (chirp and vbi for outer, drc, dob; standard model), figures and report.md"},
-        {"config", "print the effective configuration as INI (every key, value and unit)"},
-        {"controllers", "list the registered table controllers"},
-        {"help", "show this help"},
-    };
-    return list;
-}
 
 namespace {
 
@@ -48,15 +31,9 @@ long countOption(const po::variables_map& vm, const char* key, long max) {
     return n;
 }
 
-bool isCommand(const std::string& name) {
-    for (const auto& c : commands())
-        if (c.first == name) return true;
-    return false;
-}
-
 std::string commandList() {
     std::string s;
-    for (const auto& c : commands()) s += (s.empty() ? "" : ", ") + c.first;
+    for (const auto& c : commands()) s += (s.empty() ? "" : ", ") + c.name;
     return s;
 }
 
@@ -70,11 +47,13 @@ std::string optionHelp(const ParamSpec& s) {
     return h + ", default " + (s.defaultValue.empty() ? "\"\"" : s.defaultValue);
 }
 
-/// Options of the parameter registry, one group per section.
-std::vector<po::options_description> parameterGroups() {
+/// Options of the parameter registry, one group per section; only the
+/// parameters a command reads when `command` is given.
+std::vector<po::options_description> parameterGroups(const CommandSpec* command = nullptr) {
     std::map<std::string, size_t> index;
     std::vector<po::options_description> groups;
     for (const auto& s : parameterSpecs()) {
+        if (command && !(command->reads && command->reads(s.key))) continue;
         const auto dot = s.key.find('.');
         const std::string sec = dot == std::string::npos ? "run selection" : "[" + s.key.substr(0, dot) + "]";
         if (!index.count(sec)) {
@@ -87,36 +66,56 @@ std::vector<po::options_description> parameterGroups() {
     return groups;
 }
 
-po::options_description genericOptions() {
-    po::options_description g("general", 120, 60);
-    g.add_options()("help,h", "show help")(
-        "config", po::value<std::string>()->value_name("FILE"),
-        "read parameters from an INI file (command-line options win)")(
-        "out", po::value<std::string>()->value_name("DIR"),
-        "output directory (default: runs/<command>; render: <run>/frames, plot: <run>/plots, "
-        "study: runs/study, sweep: runs/sweep)")(
-        "json", po::value<std::string>()->value_name("FILE"), "bench: also write the results as JSON")(
-        "repeat", po::value<std::string>()->value_name("N"),
-        "bench: runs of each whole-run case; the fastest is reported beside the median (default 3)")(
-        "study", po::value<std::string>()->value_name("FILE"),
-        "sweep: the study file ([base], [axes], [sweep])")(
-        "workers", po::value<std::string>()->value_name("N"),
-        "sweep: concurrent local cases (default: the CPUs it may run on)")(
-        "compare-standard", "vbi: also run the standard model (table transfer function 1) and compare")(
-        "plugin", po::value<std::vector<std::string>>()->value_name("PATH.so")->composing(),
-        "load a controller plug-in (repeatable; before the options are read)")(
-        "samples", po::value<std::string>()->value_name("N"),
-        "robustness: number of perturbed plants (default 50)")(
-        "case", po::value<std::string>()->value_name("chirp|vbi"),
-        "robustness: the chirp test or the vehicle-bridge run compared with the standard model (default chirp)")(
-        "run", po::value<std::string>()->value_name("DIR"), "render, plot: the run directory to draw")(
-        "fps", po::value<std::string>()->value_name("F"), "render: frames per second of simulated time (default 30)")(
-        "size", po::value<std::string>()->value_name("WxH"),
-        "render: frame size in pixels (default 1280x720); plot, study: figure size")(
-        "exaggeration", po::value<std::string>()->value_name("X"),
-        "render: table displacement factor (default auto: the run's largest displacement drawn as 0.25 m)")(
-        "video", po::value<std::string>()->value_name("FILE.mp4"), "render: also assemble a video (needs ffmpeg)")(
-        "render", "chirp, vbi: render the animation frames (RUN/frames) right after the run");
+/// The options that are not parameters: name, value name ("" for a flag),
+/// help. Commands name the ones they read (Commands.cpp).
+struct GenericOption {
+    const char* name;
+    const char* value;
+    const char* help;
+};
+
+const std::vector<GenericOption>& genericOptionList() {
+    static const std::vector<GenericOption> list{
+        {"help,h", "", "show help"},
+        {"config", "FILE", "read parameters from an INI file (command-line options win)"},
+        {"out", "DIR",
+         "output directory (default: runs/<command>; render: <run>/frames, plot: <run>/plots, study: runs/study, "
+         "sweep: runs/sweep)"},
+        {"json", "FILE", "bench: also write the results as JSON"},
+        {"repeat", "N", "bench: runs of each whole-run case; the fastest is reported beside the median (default 3)"},
+        {"study", "FILE", "sweep: the study file ([base], [axes], [sweep])"},
+        {"workers", "N", "sweep: concurrent local cases (default: the CPUs it may run on)"},
+        {"compare-standard", "", "vbi: also run the standard model (table transfer function 1) and compare"},
+        {"plugin", "PATH.so", "load a controller plug-in (repeatable; before the options are read)"},
+        {"samples", "N", "robustness: number of perturbed plants (default 50)"},
+        {"case", "chirp|vbi",
+         "robustness: the chirp test or the vehicle-bridge run compared with the standard model (default chirp)"},
+        {"run", "DIR", "render, plot: the run directory to draw"},
+        {"fps", "F", "render: frames per second of simulated time (default 30)"},
+        {"size", "WxH", "render: frame size in pixels (default 1280x720); plot, study: figure size"},
+        {"exaggeration", "X",
+         "render: table displacement factor (default auto: the run's largest displacement drawn as 0.25 m)"},
+        {"video", "FILE.mp4", "render: also assemble a video (needs ffmpeg)"},
+        {"render", "", "chirp, vbi: render the animation frames (RUN/frames) right after the run"},
+    };
+    return list;
+}
+
+/// The generic options; only those a command reads when `command` is given.
+po::options_description genericOptions(const CommandSpec* command = nullptr) {
+    po::options_description g(command ? "options" : "general", 120, 60);
+    for (const auto& o : genericOptionList()) {
+        const std::string name = o.name;
+        const std::string key = name.substr(0, name.find(','));
+        if (command && key != "help" &&
+            std::find(command->options.begin(), command->options.end(), key) == command->options.end())
+            continue;
+        if (!*o.value) g.add_options()(o.name, o.help);
+        else if (key == "plugin")
+            g.add_options()(o.name, po::value<std::vector<std::string>>()->value_name(o.value)->composing(), o.help);
+        else
+            g.add_options()(o.name, po::value<std::string>()->value_name(o.value), o.help);
+    }
     return g;
 }
 
@@ -190,7 +189,7 @@ CommandLine parseCommandLine(const std::vector<std::string>& args) {
     size_t i = 1;
     if (i < args.size() && !args[i].empty() && args[i][0] != '-') {
         cl.command = args[i++];
-        if (!isCommand(cl.command))
+        if (!findCommand(cl.command))
             throw ConfigError("unknown command '" + cl.command + "' (commands: " + commandList() + ")");
     }
     rest.assign(args.begin() + long(i), args.end());
@@ -239,23 +238,25 @@ CommandLine parseCommandLine(const std::vector<std::string>& args) {
 
 std::string helpText(const std::string& command) {
     std::ostringstream os;
-    if (command.empty() || command == "help") {
+    const CommandSpec* spec = findCommand(command);
+    if (command.empty() || command == "help" || !spec) {
         os << "vrths: virtual real-time hybrid simulation of vehicle-bridge coupling on a\n"
               "hydraulic shaking table (Simbody plant, Eigen reference model).\n\n"
               "usage: vrths COMMAND [options]\n\ncommands:\n";
-        for (const auto& c : commands()) os << "  " << c.first << std::string(14 - c.first.size(), ' ') << c.second << "\n";
-        os << "\n`vrths COMMAND --help` lists every option. Every parameter has one dotted name,\n"
+        for (const auto& c : commands())
+            os << "  " << c.name << std::string(c.name.size() < 14 ? 14 - c.name.size() : 1, ' ') << c.help << "\n";
+        os << "\n`vrths COMMAND --help` lists the options of a command. Every parameter has one dotted name,\n"
               "used on the command line (--table.kp 0.25) and in INI files (--config FILE,\n"
               "section [table], key kp). SI units. Exit status: 0 ok, 2 bad input, 3 run stopped\n"
               "early by an interlock or a numerical failure (the recorded samples are kept),\n"
-              "130/143 interrupted by SIGINT/SIGTERM (outputs written), 1 other errors.\n";
+              "130/143 interrupted by SIGINT/SIGTERM (outputs written), 1 other errors.\n"
+              "Equations and parameters: docs/MODEL.md, docs/PARAMETERS.md.\n";
         return os.str();
     }
-    os << "usage: vrths " << command << " [options]\n";
-    for (const auto& c : commands())
-        if (c.first == command) os << c.second << "\n";
-    os << "\n" << genericOptions() << "\n";
-    for (const auto& g : parameterGroups()) os << g << "\n";
+    os << "usage: vrths " << command << " [options]\n" << spec->help << "\n\n" << genericOptions(spec) << "\n";
+    const auto groups = parameterGroups(spec);
+    if (!groups.empty()) os << "parameters (every key also as `key = value` in --config FILE):\n\n";
+    for (const auto& g : groups) os << g << "\n";
     return os.str();
 }
 

@@ -7,6 +7,7 @@
 
 #include "models/Config.h"
 
+#include <functional>
 #include <set>
 #include <string>
 #include <vector>
@@ -37,8 +38,21 @@ struct CommandLine {
     bool render = false;       ///< chirp, vbi: --render after the run
 };
 
-/// The commands vrths knows, with a one-line description each.
-const std::vector<std::pair<std::string, std::string>>& commands();
+/// One command of the vrths binary: its name, a one-line help, the
+/// non-parameter options it reads (names without "--"), which parameters it
+/// reads (null: none) and the function that runs it (returns the exit status).
+struct CommandSpec {
+    std::string name;
+    std::string help;
+    std::vector<std::string> options;
+    std::function<bool(const std::string& key)> reads;
+    std::function<int(const CommandLine& cl, int argc, char** argv)> run;
+};
+
+/// The command table (Commands.cpp), in the order `vrths help` lists it.
+const std::vector<CommandSpec>& commands();
+/// The command of that name, or null.
+const CommandSpec* findCommand(const std::string& name);
 
 /// Parses argv (argv[0] is the program). Throws ConfigError on bad input.
 CommandLine parseCommandLine(const std::vector<std::string>& args);
@@ -48,7 +62,8 @@ void applyConfigFile(const std::string& path, Config& cfg);
 /// The same, adding every key the file sets to `given`.
 void applyConfigFile(const std::string& path, Config& cfg, std::set<std::string>* given);
 
-/// The --help text of a command (all options, grouped by section).
+/// The --help text of a command (its options, its parameters grouped by
+/// section), or the overview for "" and "help".
 std::string helpText(const std::string& command);
 
 }  // namespace vrths

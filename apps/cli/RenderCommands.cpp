@@ -18,6 +18,7 @@
 #include <sstream>
 
 #include "Runs.h"
+#include "controllers/loop/Interrupt.h"
 #include "controllers/LinearModel.h"
 #include "models/Parameters.h"
 #include "render/Figures.h"
@@ -295,29 +296,43 @@ int studyCommand(const CommandLine& cl, const std::vector<std::string>& args) {
     const std::string dir = cl.out.empty() ? "runs/study" : cl.out;
     makeDirectory("out", dir);
     const std::vector<std::string> forwarded = forwardedOptions(args);
-    const std::string self = "/proc/self/exe";
 
     std::vector<StudyRun> runs;
     for (const char* c : {"outer", "drc", "dob"}) runs.push_back({std::string("chirp_") + c, "chirp", c});
     runs.push_back({"vbi_standard", "vbi", "standard"});
     for (const char* c : {"outer", "drc", "dob"}) runs.push_back({std::string("vbi_") + c, "vbi", c});
 
+    // Each run is a case of the run API, in this process, with the command
+    // line's parameters and its own controller.
     int failures = 0;
     for (size_t i = 0; i < runs.size(); ++i) {
         StudyRun& r = runs[i];
-        std::vector<std::string> argv{self, r.command, "--controller", r.controller};
-        if (r.command == "vbi" && r.controller != "standard") argv.push_back("--compare-standard");
-        argv.insert(argv.end(), forwarded.begin(), forwarded.end());
-        argv.push_back("--out");
-        argv.push_back(dir + "/" + r.name);
         std::printf("study [%zu/%zu] %s %s -> %s/%s\n", i + 1, runs.size(), r.command.c_str(),
                     r.controller.c_str(), dir.c_str(), r.name.c_str());
         std::fflush(stdout);
-        r.status = runProcess(argv);
+        try {
+            Config cfg = cl.config;
+            cfg.set("controller", r.controller);
+            const Case c(r.command == "chirp" ? CaseCommand::Chirp : CaseCommand::Vbi, cfg,
+                         r.command == "vbi" && r.controller != "standard");
+            for (const auto& w : c.warnings()) std::fprintf(stderr, "vrths: warning: %s\n", w.c_str());
+            RunOutput out;
+            out.dir = dir + "/" + r.name;
+            for (const auto& p : cl.plugins)
+                out.configHeader += "# written with --plugin " + p + " (pass it again to reproduce this run)\n";
+            r.status = c.run(out).exitStatus();
+        } catch (const ConfigError& e) {
+            std::fprintf(stderr, "vrths: %s\n", e.what());
+            r.status = kExitBadInput;
+        } catch (const std::exception& e) {
+            std::fprintf(stderr, "vrths: error: %s\n", e.what());
+            r.status = kExitError;
+        }
         if (r.status != 0) {
             ++failures;
             std::fprintf(stderr, "vrths: study: %s failed (status %d)\n", r.name.c_str(), r.status);
             if (r.status == kExitBadInput) break;  // the same options would fail every run
+            if (interruptSignal()) break;          // Ctrl-C stops the study, not just one run
         }
     }
 

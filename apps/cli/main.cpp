@@ -1,15 +1,13 @@
-// vrths: the command-line front end. Wires the libraries together; every
-// command's work lives in Runs.cpp.
-#include "Cli.h"
-#include "RenderCommands.h"
-#include "Runs.h"
-#include "Bench.h"
-#include "Sweep.h"
-#include "controllers/loop/Interrupt.h"
-
+// vrths: the command-line front end. Parses the options and runs the
+// command through the command table (Commands.cpp); every run goes through
+// the run API (apps/runs).
 #include <cstdio>
 #include <exception>
 #include <iostream>
+
+#include "Cli.h"
+#include "Runs.h"
+#include "controllers/loop/Interrupt.h"
 
 namespace {
 
@@ -26,28 +24,16 @@ int main(int argc, char** argv) {
     using namespace vrths;
     try {
         const CommandLine cl = parseCommandLine(std::vector<std::string>(argv, argv + argc));
-        if (cl.help || cl.command == "help") {
+        if (cl.help) {
             std::cout << helpText(cl.command);
             return kExitOk;
         }
-        if (cl.command == "config") {
-            std::cout << cl.config.toIni();
-            return kExitOk;
-        }
-        if (cl.command == "controllers") return listControllersCommand(cl);
+        const CommandSpec* command = findCommand(cl.command);
+        if (!command) throw ConfigError("unknown command '" + cl.command + "'");
         // Runs stop cleanly on SIGINT/SIGTERM and still write their outputs.
-        if (cl.command == "chirp" || cl.command == "vbi" || cl.command == "robustness") installInterruptHandlers();
-        if (cl.command == "chirp") return runChirpCommand(cl);
-        if (cl.command == "vbi") return runVbiCommand(cl);
-        if (cl.command == "robustness") return runRobustnessCommand(cl);
-        if (cl.command == "design") return designCommand(cl);
-        if (cl.command == "sweep") return sweepCommand(cl, argc, argv);
-        if (cl.command == "bench") return benchCommand(cl, cl.json);
-        if (cl.command == "render") return renderCommand(cl);
-        if (cl.command == "plot") return plotCommand(cl);
-        if (cl.command == "study") return studyCommand(cl, std::vector<std::string>(argv, argv + argc));
-        std::fprintf(stderr, "vrths: command '%s' is not implemented\n", cl.command.c_str());
-        return kExitError;
+        if (cl.command == "chirp" || cl.command == "vbi" || cl.command == "robustness" || cl.command == "study")
+            installInterruptHandlers();
+        return command->run(cl, argc, argv);
     } catch (const ConfigError& e) {
         std::fprintf(stderr, "vrths: %s\n", oneLine(e.what()).c_str());
         return kExitBadInput;

@@ -1,0 +1,101 @@
+// The command table of the vrths binary: every command's name, one-line
+// help, the options and parameters it reads (its --help lists only those)
+// and the function that runs it. main() dispatches through it.
+
+#include <string>
+
+#include "Bench.h"
+#include "Cli.h"
+#include "RenderCommands.h"
+#include "Runs.h"
+#include "Sweep.h"
+#include "models/Config.h"
+
+namespace vrths {
+
+namespace {
+
+bool startsWith(const std::string& key, const char* prefix) { return key.rfind(prefix, 0) == 0; }
+
+/// Keys only the vehicle-bridge run reads.
+bool vbiOnly(const std::string& key) {
+    for (const char* p : {"bridge.", "irregularity", "load", "train", "gravity", "run.speed_kmh", "run.approach",
+                          "run.lead_out"})
+        if (startsWith(key, p)) return true;
+    return false;
+}
+bool chirpOnly(const std::string& key) { return startsWith(key, "chirp."); }
+bool robustnessOnly(const std::string& key) { return startsWith(key, "spread."); }
+bool sweepOnly(const std::string& key) { return startsWith(key, "sweep."); }
+bool any(const std::string&) { return true; }
+
+/// What a controller's design reads: the plant, the sample rate, the
+/// sensors' noise levels and the controllers' own keys.
+bool designReads(const std::string& key) {
+    if (vbiOnly(key) || chirpOnly(key) || robustnessOnly(key) || sweepOnly(key)) return false;
+    for (const char* p : {"limits.", "faults.", "simbody.", "reference.", "metrics.", "run.", "engine"})
+        if (startsWith(key, p)) return false;
+    return true;
+}
+
+}  // namespace
+
+const std::vector<CommandSpec>& commands() {
+    using V = std::vector<std::string>;
+    static const std::vector<CommandSpec> table{
+        {"chirp", "run the 0.1-5 Hz chirp tracking test on the table (timeseries.csv, metrics.json, config.ini)",
+         V{"config", "out", "plugin", "render", "fps", "size", "exaggeration"},
+         [](const std::string& k) { return !vbiOnly(k) && !robustnessOnly(k) && !sweepOnly(k); },
+         [](const CommandLine& cl, int, char**) { return runChirpCommand(cl); }},
+        {"vbi",
+         "vehicle-bridge RTHS run (Fig. 7): the bridge substructure drives the table (timeseries.csv, metrics.json)",
+         V{"config", "out", "plugin", "compare-standard", "render", "fps", "size", "exaggeration"},
+         [](const std::string& k) { return !chirpOnly(k) && !robustnessOnly(k) && !sweepOnly(k); },
+         [](const CommandLine& cl, int, char**) { return runVbiCommand(cl); }},
+        {"sweep",
+         "run a study (--study FILE): many chirp/vbi cases in parallel or under mpirun (results.csv, summary.md)",
+         V{"config", "out", "plugin", "study", "workers", "isolate"}, any,
+         [](const CommandLine& cl, int argc, char** argv) { return sweepCommand(cl, argc, argv); }},
+        {"robustness",
+         "the chirp (or --case vbi) on N perturbed plants, the controller at its nominal design: J1-J3 "
+         "distribution (robustness.csv, robustness.json)",
+         V{"config", "out", "plugin", "samples", "case"}, [](const std::string& k) { return !sweepOnly(k); },
+         [](const CommandLine& cl, int, char**) { return runRobustnessCommand(cl); }},
+        {"design", "print the designed controller (Phi, Gamma, Kf, K0, Kalman gain, poles, filters) as JSON",
+         V{"config", "plugin"}, designReads, [](const CommandLine& cl, int, char**) { return designCommand(cl); }},
+        {"bench", "performance: whole runs, real-time factors, per-sample controller and bridge cost (--json FILE)",
+         V{"json", "repeat"}, nullptr, [](const CommandLine& cl, int, char**) { return benchCommand(cl, cl.json); }},
+        {"render",
+         "draw animation frames of a recorded run off screen (--run DIR; frame_00000.png ..., --video FILE.mp4)",
+         V{"run", "out", "fps", "size", "exaggeration", "video"}, nullptr,
+         [](const CommandLine& cl, int, char**) { return renderCommand(cl); }},
+        {"plot", "plot one run's time series as PNG and SVG (--run DIR)", V{"run", "out", "size"}, nullptr,
+         [](const CommandLine& cl, int, char**) { return plotCommand(cl); }},
+        {"study", "run the paper's study (chirp and vbi for outer, drc, dob; standard model), figures and report.md",
+         V{"config", "out", "plugin", "size"},
+         [](const std::string& k) { return !robustnessOnly(k) && !sweepOnly(k); },
+         [](const CommandLine& cl, int argc, char** argv) {
+             return studyCommand(cl, std::vector<std::string>(argv, argv + argc));
+         }},
+        {"config", "print the effective configuration as INI (every key, value and unit)", V{"config", "plugin"}, any,
+         [](const CommandLine& cl, int, char**) {
+             std::fputs(cl.config.toIni().c_str(), stdout);
+             return 0;
+         }},
+        {"controllers", "list the registered table controllers (with --plugin: also the plug-ins')", V{"plugin"},
+         nullptr, [](const CommandLine& cl, int, char**) { return listControllersCommand(cl); }},
+        {"help", "show this help", V{}, nullptr, [](const CommandLine& cl, int, char**) {
+             std::fputs(helpText("").c_str(), stdout);
+             return 0;
+         }},
+    };
+    return table;
+}
+
+const CommandSpec* findCommand(const std::string& name) {
+    for (const auto& c : commands())
+        if (c.name == name) return &c;
+    return nullptr;
+}
+
+}  // namespace vrths
