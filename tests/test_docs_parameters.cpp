@@ -21,7 +21,6 @@
 // root, VRTHS_SOURCE_DIR (derived from this file's path when not defined).
 
 #include <gtest/gtest.h>
-
 #include <sys/wait.h>
 
 #include <algorithm>
@@ -317,7 +316,8 @@ bool sameValue(const std::string& documented, const std::string& printed) {
 }
 
 void expectConfigRan(const ConfigOutput& c) {
-    ASSERT_EQ(c.status, 0) << "`" << VRTHS_BINARY << " config` failed (status " << c.status << "):\n" << c.text;
+    ASSERT_EQ(c.status, 0) << "`" << VRTHS_BINARY << " config` failed (status " << c.status << "):\n"
+                           << c.text;
     ASSERT_FALSE(c.keys.empty()) << "`vrths config` printed no `key = value` lines:\n" << c.text;
 }
 
