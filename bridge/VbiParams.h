@@ -1,5 +1,5 @@
 #pragma once
-// Parameters of a vehicle-bridge run (`vrths vbi`, issue 4, MODEL.md 6-7).
+// Parameters of a vehicle-bridge run (`vrths vbi`, MODEL.md sections 6-7).
 //
 // Coordinates. The recumbent vehicle's table axis is the vertical, UPWARD
 // positive (so Eq. 12, F_I = (m_c + m_b + m_w) g + m_c a_c + m_b a_b + m_w a_t,
@@ -23,7 +23,7 @@
 //   load.force      52687    [N] the moving constant force (chosen: the Tab. 1
 //                            quarter vehicle's weight, 5370.75 kg x 9.81)
 //
-// The full train (issue 8). `train = off` (default, the paper's case: the
+// The full train. `train = off` (default, the paper's case: the
 // quarter vehicle alone). `train = constant`: a consist of train.cars equal
 // cars; every axle but train.physical_axle is a constant moving load
 // train.axle_load on the bridge of the numerical substructure (and of the

@@ -1,5 +1,5 @@
 #pragma once
-// Parameters of the reliability and safety features (issue 7): the limit
+// Parameters of the reliability and safety features: the limit
 // detectors and interlocks (limits.*), fault injection (faults.*) and the
 // plant-parameter spreads of `vrths robustness` (spread.*). Plain C++: the
 // behaviour lives in controllers/Interlock.h, controllers/Faults.h and

@@ -426,7 +426,7 @@ void CsvStream::row(const double* values, size_t n) {
     m_chunk->values.insert(m_chunk->values.end(), values, values + n);
     m_chunk->rowLengths.push_back(n);
     ++m_rows;
-    if (!m_writer) return;  // after commit: kept, never written (as before)
+    if (!m_writer) return;  // after commit: the rows are kept in memory, never written
     if (m_writer->failed()) m_writer->rethrow();
     if (m_chunk->values.size() >= kChunkValues || coarseSeconds() - m_lastHandOver >= m_interval) handOver();
 }

@@ -6,7 +6,8 @@ add_executable(vrths_tests ${VRTHS_TEST_SOURCES})
 target_link_libraries(vrths_tests PRIVATE vrths_apps vrths_engines vrths_bridge vrths_render GTest::gtest GTest::gtest_main)
 target_compile_definitions(vrths_tests PRIVATE VRTHS_BINARY="$<TARGET_FILE:vrths>"
                                                VRTHS_PLUGIN="$<TARGET_FILE:vrths_plugin_extrapolation>"
-                                               VRTHS_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+                                               VRTHS_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+                                               VRTHS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(vrths_tests vrths vrths_plugin_extrapolation)
 include(GoogleTest)
 gtest_discover_tests(vrths_tests DISCOVERY_TIMEOUT 60)

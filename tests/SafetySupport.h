@@ -1,5 +1,5 @@
 #pragma once
-// Helpers of the reliability and safety tests (issue 7).
+// Helpers of the reliability and safety tests.
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -119,7 +119,7 @@ TEST(ClosedLoop, WithSpecimenDrcBeatsOuterWhichBeatsNone) {  // the paper's Fig.
         // The compensated table with the specimen tracks at least as well as
         // the bare table under the outer loop (MODEL.md section 5).
         EXPECT_LT(drc.J2, 1.05 * result("outer", false, noise).J2) << "noise " << noise;
-        // issue 3: within 25 % of outer on the bare table
+        // the paper's claim: within 25 % of outer on the bare table
         EXPECT_NEAR(drc.J2, result("outer", false, noise).J2, 0.25 * result("outer", false, noise).J2);
     }
 }

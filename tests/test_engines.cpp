@@ -90,7 +90,7 @@ TEST(Engines, SensorNoiseIsSeededWithConfiguredRms) {
     EXPECT_EQ(a.series.get("x_table"), quiet.series.get("x_table"));
 }
 
-// Issue 6: the default accuracy (simbody.accuracy 3e-6, chosen for speed:
+// The default accuracy (simbody.accuracy 3e-6, chosen for speed:
 // RK-Merson takes one step per 1 ms sample on this run) keeps the 20 s drc
 // chirp within 1e-4 of its peak of a run at tight accuracy (1e-9); measured
 // 5.3e-6. (The alternating-command test above bounds it from the other side:

@@ -1,4 +1,4 @@
-// `vrths robustness` (issue 7): the plant is perturbed, the controller keeps
+// `vrths robustness`: the plant is perturbed, the controller keeps
 // its nominal design; the outputs hold one row per draw and the
 // distribution of J1-J3.
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// Fault injection (issue 7, faults.* keys; the model is in
+// Fault injection (faults.* keys; the model is in
 // controllers/Faults.h): each fault does exactly what its documentation says
 // at the sample level, and with every built-in closed-loop controller each
 // runs to the end or trips an interlock with a clear reason, never crashes.

@@ -1,4 +1,4 @@
-// Bad input never corrupts a run (issue 7): a catalogue of bad inputs across
+// Bad input never corrupts a run: a catalogue of bad inputs across
 // every command, each exiting 2 with one line that names the key or the file
 // and leaving no output behind; non-finite and out-of-range numbers refused
 // by Config::set; and a seeded fuzz of the INI parser and the typed

@@ -1,4 +1,4 @@
-// Limit detectors and interlocks (issue 7): each limit, made to be exceeded,
+// Limit detectors and interlocks: each limit, made to be exceeded,
 // trips at the first sample beyond it, ends the run with status 3 and
 // "status": "interlock", keeps every sample up to and including the trip
 // sample and holds the command; numerical failure takes the same path; the

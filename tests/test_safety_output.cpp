@@ -1,4 +1,4 @@
-// Output that survives (issue 7): a run interrupted by SIGINT or SIGTERM
+// Output that survives: a run interrupted by SIGINT or SIGTERM
 // writes a readable timeseries.csv up to its last sample and metrics.json
 // with "status": "interrupted"; a run killed outright (SIGKILL) leaves its
 // rows up to the last flush in timeseries.csv.part; no final file ever

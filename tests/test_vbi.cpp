@@ -118,7 +118,7 @@ TEST(Vbi, DrcIsCloserToTheStandardModelThanOuter) {  // the paper's Fig. 7 claim
         EXPECT_TRUE(fs::exists(dir + "/standard/timeseries.csv"));
         fs::remove_all(dir);
     }
-    EXPECT_LE(nrms["drc"], 0.75 * nrms["outer"]);  // issue 4: at most three quarters
+    EXPECT_LE(nrms["drc"], 0.75 * nrms["outer"]);  // at most three quarters
     EXPECT_LT(nrms["outer"], 0.5 * nrms["none"]);
     EXPECT_LT(peak["drc"], peak["outer"]);
 }

@@ -1,4 +1,4 @@
-// `vrths bench`: a fixed set of performance cases (issue 6). Speed is
+// `vrths bench`: a fixed set of performance cases. Speed is
 // measured and reported here, never asserted in tests.
 //
 // Whole runs are executed as child processes of this binary (so each one's

@@ -1,5 +1,5 @@
 #pragma once
-// `vrths bench [--json FILE]`: the performance cases of issue 6.
+// `vrths bench [--json FILE]`: the performance cases of docs/PERFORMANCE.md.
 #include "Cli.h"
 
 namespace vrths {

@@ -1,5 +1,5 @@
 #pragma once
-// FaultInjector: the faults.* of the sampled loop (issue 7), between the
+// FaultInjector: the faults.* of the sampled loop, between the
 // sensors and the controller and between the controller and the table.
 // Every fault is off by default; then the injector is transparent.
 //

@@ -1,6 +1,6 @@
 #pragma once
 // Interlock: the limit detectors of the sampled loop, one engine-independent
-// check per sample (issue 7). Like a laboratory controller's limit detectors,
+// check per sample. Like a laboratory controller's limit detectors,
 // they watch the TRUE plant quantities (PlantSample: x_table, v_table,
 // F_actuator, p_load, the sprung masses' accelerations, the valve state) and
 // the reference of the same sample, not the controller's feedback sensors: a
