@@ -2,6 +2,8 @@
 #   engines/  plant engines (Simbody, reference) over the sampled loop
 #   runs/     the run API: a case from a Config -> a result in memory
 #   cli/      the vrths binary: options -> run API -> files, exit status
+#   python/   the Python module vrths over the run API (when pybind11 is found)
 add_subdirectory(engines)
 add_subdirectory(runs)
 add_subdirectory(cli)
+add_subdirectory(python)

@@ -6,6 +6,9 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <set>
 #include <sstream>
 
 namespace vrths {
@@ -177,6 +180,52 @@ std::string Config::toIni() const {
         }
     }
     return os.str();
+}
+
+void applyIni(const std::string& text, Config& cfg, const std::string& source) {
+    const auto clip = [](std::string t) {  // messages stay one short line
+        if (t.size() > 120) t = t.substr(0, 117) + "...";
+        for (char& c : t)
+            if ((unsigned char)c < 0x20 || c == 0x7f) c = '?';
+        return t;
+    };
+    std::istringstream in(text);
+    std::string line, section;
+    std::set<std::string> seen;
+    while (std::getline(in, line)) {
+        const auto hash = line.find('#');
+        const std::string l = trim(hash == std::string::npos ? line : line.substr(0, hash));
+        if (l.empty()) continue;
+        if (l.front() == '[' && l.back() == ']') {
+            section = trim(l.substr(1, l.size() - 2));
+            continue;
+        }
+        const auto eq = l.find('=');
+        if (eq == std::string::npos || trim(l.substr(0, eq)).empty())
+            throw ConfigError("invalid line '" + clip(l) + "' in " + source);
+        const std::string name = trim(l.substr(0, eq));
+        const std::string key = section.empty() ? name : section + "." + name;
+        if (!findParameter(key)) throw ConfigError("unknown key '" + clip(key) + "' in " + source);
+        if (!seen.insert(key).second) throw ConfigError("key '" + key + "' given more than once in " + source);
+        try {
+            cfg.set(key, trim(l.substr(eq + 1)));
+        } catch (const ConfigError& e) {
+            throw ConfigError(std::string(e.what()) + " (in " + source + ")");
+        }
+    }
+}
+
+void applyIniFile(const std::string& path, Config& cfg) {
+    std::error_code ec;
+    if (!std::filesystem::exists(path, ec)) throw ConfigError("config", path, "cannot open the file");
+    // A directory would read as nothing and a FIFO would block.
+    if (!std::filesystem::is_regular_file(path, ec)) throw ConfigError("config", path, "is not a regular file");
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw ConfigError("config", path, "cannot open the file");
+    std::ostringstream text;
+    text << in.rdbuf();
+    if (in.bad()) throw ConfigError("config", path, "cannot read the file");
+    applyIni(text.str(), cfg, path);
 }
 
 }  // namespace vrths

@@ -91,6 +91,16 @@ private:
     std::map<std::string, std::string> m_values;
 };
 
+/// Reads INI text into cfg, keys validated: `[section]` lines, `key = value`
+/// lines (the key is section.key, or key before any section), `#` starts a
+/// comment anywhere; what Config::toIni writes reads back. `source` names the
+/// text in messages. Throws ConfigError (an unknown key, an invalid line, a
+/// key given twice, a bad value). For programs without Boost.Program_options
+/// (the Python module); the CLI's --config reads the same files.
+void applyIni(const std::string& text, Config& cfg, const std::string& source = "INI text");
+/// applyIni on the file at path; ConfigError on key "config" if it cannot be read.
+void applyIniFile(const std::string& path, Config& cfg);
+
 /// Parses a comma-separated list of reals; throws ConfigError(key, text, ..).
 std::vector<double> parseRealList(const std::string& key, const std::string& text);
 /// Parses one real; throws ConfigError(key, text, ..).

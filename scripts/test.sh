@@ -1,9 +1,15 @@
 #!/usr/bin/env bash
-# Builds vrths and runs its test suite (GoogleTest under CTest). Installs the
-# Debian packages first if any is missing.
+# Builds vrths and runs its test suite: GoogleTest under CTest, then the
+# Python module's pytest suite (tests/python) on the module just built
+# (CTest runs that one too, as the test `python`; here it runs once, last).
+# Installs the Debian packages first if any is missing.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
 cmake --build build -j"$(nproc)"
-cd build && ctest --output-on-failure -j"$(nproc)"
+(cd build && ctest --output-on-failure -j"$(nproc)" -LE python)
+python=$(sed -n 's/^Python3_EXECUTABLE:[A-Z]*=//p' build/CMakeCache.txt)
+PYTHONPATH="$PWD/build/python${PYTHONPATH:+:$PYTHONPATH}" VRTHS_BUILD="$PWD/build" \
+  VRTHS_PLUGIN=$(ls build/controllers/plugins/extrapolation/*.so 2>/dev/null | head -1) \
+  "${python:-python3}" -m pytest -q tests/python

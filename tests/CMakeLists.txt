@@ -11,3 +11,10 @@ target_compile_definitions(vrths_tests PRIVATE VRTHS_BINARY="$<TARGET_FILE:vrths
 add_dependencies(vrths_tests vrths vrths_plugin_extrapolation)
 include(GoogleTest)
 gtest_discover_tests(vrths_tests DISCOVERY_TIMEOUT 60)
+
+# The Python module's pytest suite (scripts/test.sh runs it after the rest).
+if(TARGET vrths_python)
+  add_test(NAME python COMMAND ${Python3_EXECUTABLE} -m pytest -q ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python PROPERTIES LABELS python TIMEOUT 900
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;VRTHS_BUILD=${PROJECT_BINARY_DIR};VRTHS_BINARY=$<TARGET_FILE:vrths>;VRTHS_PLUGIN=$<TARGET_FILE:vrths_plugin_extrapolation>")
+endif()

@@ -148,16 +148,19 @@ LoopResult collect(const SampledLoop& loop, EngineStats stats) {
 }  // namespace
 
 LoopResult Case::runLoop(VbiModel model, const PlantParams& simulated, CsvStream* stream,
-                         const std::function<void(long, double)>& progress) const {
+                         const std::function<void(long, double)>& progress, const RunHooks& hooks) const {
     const auto attach = [&](SampledLoop& loop) {
         loop.streamTo(stream);
         if (progress) loop.progress = progress;
     };
     if (m_command == CaseCommand::Chirp) {
         const ChirpParams chirp = m_chirp;
-        TimeFunctionReference reference([chirp](double t) { return chirp.at(t); });
-        const std::unique_ptr<Controller> law = makeController();  // nominal design, fresh state
-        SampledLoop loop(*law, reference, m_sensors, m_seed, simulated.vehicle.massNames());
+        TimeFunctionReference chirpReference([chirp](double t) { return chirp.at(t); });
+        ReferenceSource& reference = hooks.reference ? *hooks.reference : chirpReference;
+        std::unique_ptr<Controller> made;  // nominal design, fresh state
+        if (!hooks.controller) made = makeController();
+        Controller& law = hooks.controller ? *hooks.controller : *made;
+        SampledLoop loop(law, reference, m_sensors, m_seed, simulated.vehicle.massNames());
         loop.setLimits(m_limits);
         loop.setFaults(m_faults);
         attach(loop);
@@ -186,9 +189,11 @@ LoopResult Case::runLoop(VbiModel model, const PlantParams& simulated, CsvStream
         return collect(loop, std::move(stats));
     }
     // The substructure's Eq. 12 uses the simulated vehicle's masses.
-    const std::unique_ptr<Controller> law = makeController();
+    std::unique_ptr<Controller> made;
+    if (!hooks.controller) made = makeController();
+    Controller& law = hooks.controller ? *hooks.controller : *made;
     VbiSubstructure substructure(m_vbi.bridge, m_vbi.vbi, simulated, m_vbi.irregularity, m_engine.samplePeriod());
-    SampledLoop loop(*law, substructure, m_sensors, m_seed, simulated.vehicle.massNames());
+    SampledLoop loop(law, substructure, m_sensors, m_seed, simulated.vehicle.massNames());
     loop.setLimits(m_limits);
     loop.setFaults(m_faults);
     attach(loop);
@@ -199,12 +204,14 @@ LoopResult Case::runLoop(VbiModel model, const PlantParams& simulated, CsvStream
 namespace {
 
 /// The fields every run's metrics.json starts with.
-JsonObject runMetrics(const char* command, const Case& c, const LoopResult& run) {
+JsonObject runMetrics(const char* command, const Case& c, const LoopResult& run, const RunHooks& hooks) {
     JsonObject m;
     m.set("command", command).set("status", run.stats.status);
     if (!run.stats.message.empty()) m.set("message", run.stats.message);
     addStopRecord(m, run.stop);
-    m.set("controller", c.controllerName()).set("engine", run.stats.engine);
+    m.set("controller", hooks.controller ? hooks.controllerName : c.controllerName());
+    if (hooks.reference) m.set("reference", hooks.referenceName);
+    m.set("engine", run.stats.engine);
     m.set("specimen", c.plant().specimen).set("sensors_noise", SensorParams::fromConfig(c.config()).noise);
     m.set("sample_rate_hz", c.engine().rateHz).set("samples", long(run.series.rows()));
     m.set("simulated_time_s", run.stats.simulatedTime);
@@ -224,13 +231,19 @@ void addEngineCounts(JsonObject& m, const FaultParams& faults, const LoopResult&
 
 }  // namespace
 
-RunResult Case::run(const RunOutput& out, const ProgressCallback& progress) const {
-    return execute(m_plant, &out, progress);
+RunResult Case::run(const RunOutput& out, const ProgressCallback& progress, const RunHooks& hooks) const {
+    if (hooks.controller && m_model != VbiModel::Rths)
+        throw ConfigError("controller", m_controllerName, "the standard models have no table controller to replace");
+    if (hooks.reference && m_command != CaseCommand::Chirp)
+        throw ConfigError("reference", hooks.referenceName,
+                          "only a chirp case takes another reference (a vbi case's is the bridge substructure)");
+    return execute(m_plant, &out, progress, hooks);
 }
 
-RunResult Case::runOn(const PlantParams& simulated) const { return execute(simulated, nullptr, {}); }
+RunResult Case::runOn(const PlantParams& simulated) const { return execute(simulated, nullptr, {}, {}); }
 
-RunResult Case::execute(const PlantParams& simulated, const RunOutput* out, const ProgressCallback& progress) const {
+RunResult Case::execute(const PlantParams& simulated, const RunOutput* out, const ProgressCallback& progress,
+                        const RunHooks& hooks) const {
     const bool writing = out && !out->dir.empty();
     const std::string dir = writing ? out->dir : "";
     if (writing) {
@@ -246,7 +259,7 @@ RunResult Case::execute(const PlantParams& simulated, const RunOutput* out, cons
             const double end = m_duration;
             tick = [&progress, label, end](long k, double t) { progress(label, k, t, end); };
         }
-        LoopResult r = runLoop(model, simulated, csv.get(), tick);
+        LoopResult r = runLoop(model, simulated, csv.get(), tick, hooks);
         if (csv) csv->commit();  // whatever was recorded is kept, also after a trip or a signal
         return r;
     };
@@ -254,11 +267,19 @@ RunResult Case::execute(const PlantParams& simulated, const RunOutput* out, cons
     RunResult result;
     result.command = command;
     result.warnings = m_warnings;
+    if (hooks.controller) {  // the configured controller's design warnings are not this run's
+        result.warnings.clear();
+        if (m_command == CaseCommand::Chirp) {
+            const std::string w = hooks.controller->checkReference(m_chirp.f1);
+            if (!w.empty()) result.warnings.push_back(w);
+        }
+    }
+    const std::string controllerName = hooks.controller ? hooks.controllerName : m_controllerName;
     result.run = runStreamed(m_model, dir + "/timeseries.csv",
-                             std::string(command) + " " + m_controllerName + "/" + m_engine.engine);
+                             std::string(command) + " " + controllerName + "/" + m_engine.engine);
     const LoopResult& run = result.run;
     const TimeSeries& ts = run.series;
-    JsonObject m = runMetrics(command, *this, run);
+    JsonObject m = runMetrics(command, *this, run, hooks);
     const double Ts = m_engine.samplePeriod();
     std::string status = run.stats.status;
     std::string message = run.stats.message;
@@ -278,7 +299,8 @@ RunResult Case::execute(const PlantParams& simulated, const RunOutput* out, cons
                 m.set("FEI", f);
                 m.set("FEI_amplitude", fei.amplitude).set("FEI_phase_deg", fei.phaseDeg).set("FEI_delay_ms", fei.delayMs);
             } catch (const std::invalid_argument& ex) {
-                if (run.stats.status == "ok") throw;
+                // Another reference need not fill the chirp's band.
+                if (run.stats.status == "ok" && !hooks.reference) throw;
                 m.set("FEI_unavailable", ex.what());
             }
             m.set("tracking_indicator_m2", trackingIndicator(xm, xd));

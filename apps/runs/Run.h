@@ -85,6 +85,24 @@ struct LoopResult {
     long saturated = 0, dropped = 0, overruns = 0;
 };
 
+/// What a caller brings to one run instead of the configured parts (null:
+/// the configured one). The objects are used by that run only, from the
+/// thread that runs it; the caller owns them and resets their state between
+/// runs. Bindings use it (a controller written in Python), as may any C++
+/// program with a law or a reference of its own.
+///   controller  replaces the `controller` key's table controller (RTHS runs
+///               only; the standard models have none); results name it
+///               controllerName ("python:PI"), metrics.json's "controller".
+///   reference   replaces the chirp as the reference of a chirp case (a vbi
+///               case's reference is the bridge substructure); metrics.json
+///               names it "reference". The chirp's band still bounds FEI.
+struct RunHooks {
+    Controller* controller = nullptr;
+    std::string controllerName = "external";
+    ReferenceSource* reference = nullptr;
+    std::string referenceName = "external";
+};
+
 /// The result of a case: the run's time series (the columns of
 /// timeseries.csv), its metrics (the fields of metrics.json) and status.
 struct RunResult {
@@ -120,8 +138,10 @@ public:
         return Case(CaseCommand::Vbi, cfg, compareStandard);
     }
 
-    /// Runs the case on its configured plant.
-    RunResult run(const RunOutput& out = {}, const ProgressCallback& progress = {}) const;
+    /// Runs the case on its configured plant. hooks: a controller or
+    /// reference of the caller's (ConfigError on key "controller" or
+    /// "reference" where the case has no place for it).
+    RunResult run(const RunOutput& out = {}, const ProgressCallback& progress = {}, const RunHooks& hooks = {}) const;
     /// Runs the case on another simulated plant, the controller keeping its
     /// nominal design (robustness); nothing is written.
     RunResult runOn(const PlantParams& simulated) const;
@@ -142,9 +162,10 @@ public:
     std::unique_ptr<Controller> makeController() const;
 
 private:
-    RunResult execute(const PlantParams& simulated, const RunOutput* out, const ProgressCallback& progress) const;
+    RunResult execute(const PlantParams& simulated, const RunOutput* out, const ProgressCallback& progress,
+                      const RunHooks& hooks) const;
     LoopResult runLoop(VbiModel model, const PlantParams& simulated, CsvStream* stream,
-                       const std::function<void(long, double)>& progress) const;
+                       const std::function<void(long, double)>& progress, const RunHooks& hooks) const;
 
     CaseCommand m_command;
     std::shared_ptr<const Config> m_cfg;  // shared: the controller context points into it

@@ -1,0 +1,30 @@
+#pragma once
+// Many cases at once: a pool of worker threads runs a list of cases through
+// Case::run (a Case may run on any thread, Run.h), each into its own output
+// directory when one is given. Used by the Python module's sweep; any
+// program with a list of cases may use it.
+
+#include <cstddef>
+#include <functional>
+#include <vector>
+
+#include "Run.h"
+
+namespace vrths {
+
+/// The number of CPUs this process may run on (its affinity mask), at least 1.
+int availableWorkers();
+
+/// Runs cases[i] into outputs[i] (none when outputs is shorter) on `workers`
+/// threads (0: availableWorkers(); never more than the cases) and returns
+/// the results in the cases' order. A case that throws gets a result with
+/// status "error" and the exception's message; the others go on.
+/// onDone(i, result) is called from the worker thread as each case ends
+/// (concurrently from several threads). A stop request (Interrupt.h) ends
+/// the running cases as "interrupted"; the cases not started yet are not run
+/// and get status "interrupted" with no rows.
+std::vector<RunResult> runCases(const std::vector<Case>& cases, int workers,
+                                const std::vector<RunOutput>& outputs = {},
+                                const std::function<void(size_t, const RunResult&)>& onDone = {});
+
+}  // namespace vrths
