@@ -3,7 +3,7 @@
 find_package(GTest REQUIRED)
 file(GLOB VRTHS_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 add_executable(vrths_tests ${VRTHS_TEST_SOURCES})
-target_link_libraries(vrths_tests PRIVATE vrths_apps vrths_engines vrths_bridge vrths_render GTest::gtest GTest::gtest_main)
+target_link_libraries(vrths_tests PRIVATE vrths_apps vrths_runs vrths_engines vrths_bridge vrths_render GTest::gtest GTest::gtest_main)
 target_compile_definitions(vrths_tests PRIVATE VRTHS_BINARY="$<TARGET_FILE:vrths>"
                                                VRTHS_PLUGIN="$<TARGET_FILE:vrths_plugin_extrapolation>"
                                                VRTHS_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
