@@ -22,6 +22,7 @@ set(CMAKE_CXX_FLAGS_RELEASE "-O2")
 find_package(Simbody REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Boost REQUIRED COMPONENTS program_options)
+find_package(nlohmann_json 3 REQUIRED)
 # MPI (Open MPI from Debian, scripts/install-deps.sh) spreads `vrths sweep`
 # over ranks; without it the sweep runs on the local cores only.
 find_package(MPI COMPONENTS CXX)

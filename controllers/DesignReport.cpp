@@ -8,21 +8,22 @@ namespace vrths {
 
 namespace {
 
-std::string complexListJson(const std::vector<Complex>& v) {
-    std::string s = "[";
-    for (size_t i = 0; i < v.size(); ++i)
-        s += (i ? ", [" : "[") + jsonNumber(v[i].real()) + ", " + jsonNumber(v[i].imag()) + "]";
-    return s + "]";
+/// [[re, im], ...]
+nlohmann::ordered_json complexListJson(const std::vector<Complex>& v) {
+    nlohmann::ordered_json a = nlohmann::ordered_json::array();
+    for (const Complex& z : v) a.push_back({z.real(), z.imag()});
+    return a;
 }
 
-std::string matrixJson(const Eigen::MatrixXd& m) {
-    std::string s = "[";
+/// Rows: [[m00, m01, ...], ...]
+nlohmann::ordered_json matrixJson(const Eigen::MatrixXd& m) {
+    nlohmann::ordered_json a = nlohmann::ordered_json::array();
     for (Eigen::Index r = 0; r < m.rows(); ++r) {
-        s += r ? ", [" : "[";
-        for (Eigen::Index c = 0; c < m.cols(); ++c) s += (c ? ", " : "") + jsonNumber(m(r, c));
-        s += "]";
+        nlohmann::ordered_json row = nlohmann::ordered_json::array();
+        for (Eigen::Index c = 0; c < m.cols(); ++c) row.push_back(m(r, c));
+        a.push_back(row);
     }
-    return s + "]";
+    return a;
 }
 
 std::vector<double> toVector(const Eigen::MatrixXd& m) {
@@ -40,11 +41,11 @@ JsonObject outerLoopJson(const OuterLoop& loop) {
     const KalmanDesign& k = loop.kalmanDesign();
     JsonObject o;
     o.set("Ts_s", loop.discreteModel().Ts);
-    o.setRaw("Phi", matrixJson(loop.discreteModel().Phi));
+    o.set("Phi", matrixJson(loop.discreteModel().Phi));
     o.set("Gamma", toVector(loop.discreteModel().Gamma));
-    o.setRaw("poles_s_rad_per_s", complexListJson(d.sPoles));
-    o.setRaw("poles_z_requested", complexListJson(d.zPoles));
-    o.setRaw("poles_z_achieved", complexListJson(loop.closedLoopPoles()));
+    o.set("poles_s_rad_per_s", complexListJson(d.sPoles));
+    o.set("poles_z_requested", complexListJson(d.zPoles));
+    o.set("poles_z_achieved", complexListJson(loop.closedLoopPoles()));
     o.set("Kf", toVector(d.Kf)).set("K0", d.K0);
     JsonObject kj;
     kj.set("measures_acceleration", loop.settings().useAcceleration);
@@ -52,10 +53,10 @@ JsonObject outerLoopJson(const OuterLoop& loop) {
     kj.set("displacement_noise_rms_m", loop.settings().displacementNoiseRms);
     if (loop.settings().useAcceleration)
         kj.set("acceleration_noise_rms_m_per_s2", loop.settings().accelerationNoiseRms);
-    kj.setRaw("gain_M", matrixJson(k.M));
-    kj.setRaw("covariance_P", matrixJson(k.P));
+    kj.set("gain_M", matrixJson(k.M));
+    kj.set("covariance_P", matrixJson(k.P));
     kj.set("riccati_iterations", long(k.iterations));
-    kj.setRaw("estimator_poles_z", complexListJson(loop.estimatorPoles()));
+    kj.set("estimator_poles_z", complexListJson(loop.estimatorPoles()));
     o.set("kalman", kj);
     return o;
 }
@@ -66,15 +67,15 @@ JsonObject outerLoopJson(const OuterLoop& loop) {
 void setHeadline(JsonObject& o, const OuterLoop& loop) {
     const double Ts = loop.discreteModel().Ts;
     o.set("Ts", Ts);
-    o.setRaw("Phi", matrixJson(loop.discreteModel().Phi));
+    o.set("Phi", matrixJson(loop.discreteModel().Phi));
     o.set("Gamma", toVector(loop.discreteModel().Gamma));
     o.set("Kf", toVector(loop.design().Kf)).set("K0", loop.design().K0);
-    o.setRaw("kalman_gain", matrixJson(loop.kalmanDesign().M));
+    o.set("kalman_gain", matrixJson(loop.kalmanDesign().M));
     const std::vector<Complex> z = loop.closedLoopPoles();
     std::vector<Complex> sp;
     for (const Complex& zi : z) sp.push_back(std::log(zi) / Ts);
-    o.setRaw("closed_loop_poles_z", complexListJson(z));
-    o.setRaw("closed_loop_poles_s", complexListJson(sp));
+    o.set("closed_loop_poles_z", complexListJson(z));
+    o.set("closed_loop_poles_s", complexListJson(sp));
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 #include "Config.h"
 
 #include "Parameters.h"
+#include "Text.h"
 
 #include <algorithm>
 #include <cerrno>
@@ -22,13 +23,6 @@ namespace {
 std::vector<ParamSpec>& registry() {
     static std::vector<ParamSpec> specs = builtinParameterSpecs();
     return specs;
-}
-
-std::string trim(const std::string& s) {
-    const auto b = s.find_first_not_of(" \t\r\n");
-    if (b == std::string::npos) return "";
-    const auto e = s.find_last_not_of(" \t\r\n");
-    return s.substr(b, e - b + 1);
 }
 
 void checkNumber(const ParamSpec& spec, const std::string& value, double v) {
@@ -55,15 +49,10 @@ double parseReal(const std::string& key, const std::string& text) {
 std::vector<double> parseRealList(const std::string& key, const std::string& text) {
     std::vector<double> out;
     if (trim(text).empty()) return out;
-    std::stringstream ss(text);
-    std::string item;
-    while (std::getline(ss, item, ',')) {
-        if (trim(item).empty())
-            throw ConfigError(key, text, "empty element in comma-separated list");
+    for (const std::string& item : split(text, ',')) {
+        if (item.empty()) throw ConfigError(key, text, "empty element in comma-separated list");
         out.push_back(parseReal(key, item));
     }
-    if (!text.empty() && text.back() == ',')
-        throw ConfigError(key, text, "empty element in comma-separated list");
     return out;
 }
 

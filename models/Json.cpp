@@ -1,78 +1,147 @@
 #include "Json.h"
 
-#include "TimeSeries.h"
-
+#include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <fstream>
+#include <sstream>
 #include <stdexcept>
+
+#include "TimeSeries.h"
 
 namespace vrths {
 
-std::string jsonNumber(double v) {
-    if (!std::isfinite(v)) return "null";
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.10g", v);
-    return buf;
+using ordered_json = nlohmann::ordered_json;
+
+namespace {
+
+/// `v` with its non-finite numbers replaced by null, as they are written.
+ordered_json finiteOrNull(ordered_json v) {
+    if (v.is_number_float() && !std::isfinite(v.get<double>())) return nullptr;
+    if (v.is_structured())
+        for (auto& x : v) x = finiteOrNull(std::move(x));
+    return v;
 }
 
-std::string jsonString(const std::string& s) {
-    std::string out = "\"";
-    for (char c : s) {
-        switch (c) {
-        case '"': out += "\\\""; break;
-        case '\\': out += "\\\\"; break;
-        case '\n': out += "\\n"; break;
-        case '\t': out += "\\t"; break;
-        default:
-            if ((unsigned char)c < 0x20) {
-                char buf[8];
-                std::snprintf(buf, sizeof buf, "\\u%04x", c);
-                out += buf;
+/// Scalars and keys are nlohmann's text (shortest round-trip numbers, escapes,
+/// bytes that are not UTF-8 replaced). Objects have one key per line and
+/// arrays stay on one line: nlohmann's pretty printer puts every array
+/// element on its own line, and a per-span list or a 3 x 3 matrix reads
+/// better on one.
+void layout(std::string& out, const ordered_json& v, int indent, int depth) {
+    const auto scalar = [](const ordered_json& x) {
+        return x.dump(-1, ' ', false, ordered_json::error_handler_t::replace);
+    };
+    if (v.is_object() && !v.empty()) {
+        const std::string pad(size_t(std::max(indent, 0) * (depth + 1)), ' ');
+        out += "{\n";
+        for (auto it = v.begin(); it != v.end(); ++it) {
+            if (it != v.begin()) out += ",\n";
+            out += pad + scalar(it.key()) + ": ";
+            layout(out, it.value(), indent, depth + 1);
+        }
+        out += "\n" + std::string(size_t(std::max(indent, 0) * depth), ' ') + "}";
+    } else if (v.is_array() && !v.empty()) {
+        out += "[";
+        for (size_t i = 0; i < v.size(); ++i) {
+            if (i) out += ", ";
+            layout(out, v[i], indent, depth);
+        }
+        out += "]";
+    } else {
+        out += scalar(v);
+    }
+}
+
+void flattenInto(const ordered_json& v, const std::string& name, std::map<std::string, double>& out,
+                 std::string* status) {
+    if (v.is_object()) {
+        for (auto it = v.begin(); it != v.end(); ++it)
+            flattenInto(it.value(), name.empty() ? it.key() : name + "." + it.key(), out, status);
+    } else if (v.is_array()) {
+        std::vector<double> numbers;
+        for (const auto& x : v) {
+            if (x.is_number()) {
+                if (std::isfinite(x.get<double>())) numbers.push_back(x.get<double>());
             } else {
-                out += c;
+                flattenInto(x, "", out, status);
             }
         }
+        if (!numbers.empty() && numbers.size() <= 8) {
+            for (size_t i = 0; i < numbers.size(); ++i) out[name + "_" + std::to_string(i + 1)] = numbers[i];
+            out[name + "_max"] = *std::max_element(numbers.begin(), numbers.end());
+        }
+    } else if (v.is_number()) {
+        if (std::isfinite(v.get<double>())) out[name] = v.get<double>();
+    } else if (v.is_string()) {
+        if (name == "status" && status) *status = v.get<std::string>();
     }
-    return out + "\"";
 }
 
-JsonObject& JsonObject::setRaw(const std::string& key, const std::string& json) {
-    for (auto& item : m_items)
-        if (item.first == key) { item.second = json; return *this; }
-    m_items.emplace_back(key, json);
+}  // namespace
+
+JsonObject::JsonObject(ordered_json object) : m_json(finiteOrNull(std::move(object))) {
+    if (!m_json.is_object()) throw std::invalid_argument("JsonObject: not a JSON object: " + m_json.dump());
+}
+
+JsonObject& JsonObject::set(const std::string& key, double value) {
+    m_json[key] = std::isfinite(value) ? ordered_json(value) : ordered_json(nullptr);
     return *this;
 }
-
-JsonObject& JsonObject::set(const std::string& key, double value) { return setRaw(key, jsonNumber(value)); }
-JsonObject& JsonObject::set(const std::string& key, long value) { return setRaw(key, std::to_string(value)); }
-JsonObject& JsonObject::set(const std::string& key, bool value) { return setRaw(key, value ? "true" : "false"); }
+JsonObject& JsonObject::set(const std::string& key, long value) {
+    m_json[key] = value;
+    return *this;
+}
+JsonObject& JsonObject::set(const std::string& key, bool value) {
+    m_json[key] = value;
+    return *this;
+}
 JsonObject& JsonObject::set(const std::string& key, const std::string& value) {
-    return setRaw(key, jsonString(value));
+    m_json[key] = value;
+    return *this;
 }
 JsonObject& JsonObject::set(const std::string& key, const std::vector<double>& values) {
-    std::string s = "[";
-    for (size_t i = 0; i < values.size(); ++i) s += (i ? ", " : "") + jsonNumber(values[i]);
-    return setRaw(key, s + "]");
+    return set(key, ordered_json(values));
 }
 JsonObject& JsonObject::set(const std::string& key, const JsonObject& object) {
-    return setRaw(key, object.str());
+    m_json[key] = object.m_json;
+    return *this;
+}
+JsonObject& JsonObject::set(const std::string& key, const ordered_json& value) {
+    m_json[key] = finiteOrNull(value);
+    return *this;
+}
+JsonObject& JsonObject::setRaw(const std::string& key, const std::string& json) {
+    return set(key, parseJson(json));
 }
 
 std::string JsonObject::str(int indent) const {
-    if (m_items.empty()) return "{}";
-    std::string pad(size_t(indent), ' ');
-    std::string s = "{\n";
-    for (size_t i = 0; i < m_items.size(); ++i) {
-        std::string value = m_items[i].second;
-        // indent nested objects
-        std::string indented;
-        for (char c : value) { indented += c; if (c == '\n') indented += pad; }
-        s += pad + jsonString(m_items[i].first) + ": " + indented + (i + 1 < m_items.size() ? ",\n" : "\n");
-    }
-    return s + "}";
+    std::string out;
+    layout(out, m_json, indent, 0);
+    return out;
 }
 
 void JsonObject::write(const std::string& path) const { writeFileAtomically(path, str() + "\n"); }
+
+ordered_json parseJson(const std::string& text, const std::string& what) {
+    try {
+        return ordered_json::parse(text);
+    } catch (const ordered_json::parse_error& e) {
+        throw std::runtime_error(what + ": " + e.what());
+    }
+}
+
+ordered_json readJsonFile(const std::string& path) {
+    std::ifstream in(path);
+    if (!in) throw std::runtime_error("cannot open " + path);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return parseJson(ss.str(), path);
+}
+
+std::map<std::string, double> flattenNumeric(const ordered_json& object, std::string* status) {
+    std::map<std::string, double> out;
+    flattenInto(object, "", out, status);
+    return out;
+}
 
 }  // namespace vrths

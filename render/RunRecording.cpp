@@ -1,14 +1,14 @@
 #include "RunRecording.h"
 
 #include <algorithm>
-#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <stdexcept>
 
 #include "models/Config.h"
+#include "models/Json.h"
+#include "models/Text.h"
 
 namespace fs = std::filesystem;
 
@@ -27,138 +27,6 @@ double BridgeLayout::totalLength() const {
 }
 
 // ------------------------------------------------------------- file readers
-
-namespace {
-
-std::string trim(const std::string& s) {
-    size_t a = 0, b = s.size();
-    while (a < b && std::isspace(static_cast<unsigned char>(s[a]))) ++a;
-    while (b > a && std::isspace(static_cast<unsigned char>(s[b - 1]))) --b;
-    return s.substr(a, b - a);
-}
-
-/// Recursive-descent reader of the JSON that Json.h writes (and any other).
-class JsonFlattener {
-public:
-    JsonFlattener(const std::string& text, std::map<std::string, std::string>& out) : m_s(text), m_out(out) {}
-    void parseDocument() {
-        value("");
-        skipSpace();
-        if (m_i != m_s.size()) fail("trailing characters");
-    }
-
-private:
-    void fail(const std::string& what) const {
-        throw std::runtime_error("JSON: " + what + " at offset " + std::to_string(m_i));
-    }
-    void skipSpace() {
-        while (m_i < m_s.size() && std::isspace(static_cast<unsigned char>(m_s[m_i]))) ++m_i;
-    }
-    char peek() {
-        skipSpace();
-        if (m_i >= m_s.size()) fail("unexpected end");
-        return m_s[m_i];
-    }
-    void expect(char c) {
-        if (peek() != c) fail(std::string("expected '") + c + "'");
-        ++m_i;
-    }
-    std::string string() {
-        expect('"');
-        std::string r;
-        while (m_i < m_s.size() && m_s[m_i] != '"') {
-            char c = m_s[m_i++];
-            if (c == '\\' && m_i < m_s.size()) {
-                const char e = m_s[m_i++];
-                switch (e) {
-                    case 'n':
-                        c = '\n';
-                        break;
-                    case 't':
-                        c = '\t';
-                        break;
-                    case 'r':
-                        c = '\r';
-                        break;
-                    case 'b':
-                        c = '\b';
-                        break;
-                    case 'f':
-                        c = '\f';
-                        break;
-                    case 'u':  // keep \uXXXX as written: metrics are ASCII
-                        r += "\\u";
-                        continue;
-                    default:
-                        c = e;
-                }
-            }
-            r += c;
-        }
-        expect('"');
-        return r;
-    }
-    std::string scalar() {
-        const size_t a = m_i;
-        while (m_i < m_s.size() && m_s[m_i] != ',' && m_s[m_i] != '}' && m_s[m_i] != ']' &&
-               !std::isspace(static_cast<unsigned char>(m_s[m_i])))
-            ++m_i;
-        if (m_i == a) fail("expected a value");
-        return m_s.substr(a, m_i - a);
-    }
-    /// Parses one value; scalars and arrays are stored under key.
-    std::string value(const std::string& key) {
-        const char c = peek();
-        if (c == '{') {
-            ++m_i;
-            if (peek() == '}') {
-                ++m_i;
-                return "";
-            }
-            for (;;) {
-                const std::string name = string();
-                expect(':');
-                value(key.empty() ? name : key + "." + name);
-                if (peek() == ',') {
-                    ++m_i;
-                    continue;
-                }
-                expect('}');
-                return "";
-            }
-        }
-        std::string text;
-        if (c == '[') {
-            ++m_i;
-            if (peek() == ']') {
-                ++m_i;
-            } else {
-                for (int n = 0;; ++n) {
-                    const std::string element = value(key + "[" + std::to_string(n) + "]");
-                    text += (n ? "," : "") + element;
-                    if (peek() == ',') {
-                        ++m_i;
-                        continue;
-                    }
-                    expect(']');
-                    break;
-                }
-            }
-        } else if (c == '"') {
-            text = string();
-        } else {
-            text = scalar();
-        }
-        m_out[key] = text;
-        return text;
-    }
-
-    const std::string& m_s;
-    std::map<std::string, std::string>& m_out;
-    size_t m_i = 0;
-};
-
-}  // namespace
 
 std::map<std::string, std::string> readIniFile(const std::string& path) {
     std::ifstream in(path);
@@ -180,27 +48,9 @@ std::map<std::string, std::string> readIniFile(const std::string& path) {
     return out;
 }
 
-std::map<std::string, std::string> readJsonFile(const std::string& path) {
-    std::ifstream in(path);
-    if (!in) throw std::runtime_error("cannot open " + path);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    const std::string text = ss.str();
-    std::map<std::string, std::string> out;
-    try {
-        JsonFlattener(text, out).parseDocument();
-    } catch (const std::runtime_error& e) {
-        throw std::runtime_error(path + ": " + e.what());
-    }
-    return out;
-}
-
 std::vector<double> parseNumberList(const std::string& text) {
     std::vector<double> v;
-    std::stringstream ss(text);
-    std::string item;
-    while (std::getline(ss, item, ',')) {
-        item = trim(item);
+    for (const std::string& item : split(text, ',')) {
         size_t used = 0;
         double x = 0;
         try {
@@ -256,16 +106,16 @@ RunRecording RunRecording::load(const std::string& dir) {
     } catch (const std::exception& e) {
         throw ConfigError("run", dir, e.what());
     }
-    if (r.m_metrics.count("controller"))
-        r.m_controller = r.m_metrics.at("controller");
+    if (r.m_metrics.contains("controller") && r.m_metrics.at("controller").is_string())
+        r.m_controller = r.m_metrics.at("controller").get<std::string>();
     else if (standardDir)
         r.m_controller = "standard";
     else if (r.m_config.count("controller"))
         r.m_controller = r.m_config.at("controller");
     else
         r.m_controller = "unknown";
-    if (r.m_metrics.count("command"))
-        r.m_command = r.m_metrics.at("command");
+    if (r.m_metrics.contains("command") && r.m_metrics.at("command").is_string())
+        r.m_command = r.m_metrics.at("command").get<std::string>();
     else
         r.m_command = r.hasBridge() ? "vbi" : "chirp";
     if (r.hasBridge()) {

@@ -13,16 +13,13 @@
 #include "Scene.h"
 #include "models/TimeSeries.h"
 
+#include <nlohmann/json.hpp>
+
 namespace vrths {
 
 /// INI file as "section.key" -> value ("key" before any section); '#' and
 /// ';' start comments. Throws std::runtime_error when it cannot be opened.
 std::map<std::string, std::string> readIniFile(const std::string& path);
-
-/// JSON object flattened to "outer.inner" -> value: strings unquoted,
-/// numbers and booleans as written, arrays as comma-separated elements.
-/// Throws std::runtime_error on a file it cannot open or parse.
-std::map<std::string, std::string> readJsonFile(const std::string& path);
 
 /// Comma-separated numbers ("66,66,66") -> values; throws std::runtime_error.
 std::vector<double> parseNumberList(const std::string& text);
@@ -43,7 +40,8 @@ public:
     const std::vector<std::string>& massNames() const { return m_massNames; }
     bool hasBridge() const { return m_colXVehicle >= 0; }
     const BridgeLayout& bridge() const { return m_bridge; }
-    const std::map<std::string, std::string>& metrics() const { return m_metrics; }
+    /// metrics.json (an empty object when the run has none).
+    const nlohmann::ordered_json& metrics() const { return m_metrics; }
     const std::map<std::string, std::string>& config() const { return m_config; }
 
     double startTime() const;  ///< first t [s]
@@ -77,7 +75,7 @@ private:
     TimeSeries m_series;
     std::vector<std::string> m_massNames;
     BridgeLayout m_bridge;
-    std::map<std::string, std::string> m_metrics;
+    nlohmann::ordered_json m_metrics = nlohmann::ordered_json::object();
     std::map<std::string, std::string> m_config;
     int m_colT = -1, m_colXRef = -1, m_colXTable = -1;
     std::vector<int> m_colMasses;

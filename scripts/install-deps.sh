@@ -3,7 +3,7 @@
 set -euo pipefail
 PKGS=(build-essential cmake libsimbody-dev libeigen3-dev libosmesa6-dev
       libboost-program-options-dev libpng-dev libgtest-dev libopenmpi-dev openmpi-bin
-      pkg-config libplplot-dev plplot-driver-cairo)
+      pkg-config libplplot-dev plplot-driver-cairo nlohmann-json3-dev)
 missing=()
 for p in "${PKGS[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -3,9 +3,7 @@
 // with "status": "interrupted"; a run killed outright (SIGKILL) leaves its
 // rows up to the last flush in timeseries.csv.part; no final file ever
 // appears half-written.
-#include <fcntl.h>
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -14,6 +12,7 @@
 
 #include "SafetySupport.h"
 #include "controllers/loop/Interrupt.h"
+#include "models/Process.h"
 
 using namespace vrths;
 using namespace vrths::test;
@@ -22,18 +21,11 @@ namespace fs = std::filesystem;
 namespace {
 
 pid_t spawnVrths(const std::vector<std::string>& args) {
-    const pid_t pid = ::fork();
-    if (pid == 0) {
-        const int null = ::open("/dev/null", O_WRONLY);
-        ::dup2(null, 1);
-        ::dup2(null, 2);
-        std::vector<char*> argv{const_cast<char*>(VRTHS_BINARY)};
-        for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-        argv.push_back(nullptr);
-        ::execv(VRTHS_BINARY, argv.data());
-        ::_exit(127);
-    }
-    return pid;
+    std::vector<std::string> argv{VRTHS_BINARY};
+    argv.insert(argv.end(), args.begin(), args.end());
+    ProcessOptions options;
+    options.logFile = "/dev/null";
+    return startProcess(argv, options);
 }
 
 /// Waits (up to a minute, polling) until path holds more than `bytes` bytes.
@@ -48,16 +40,14 @@ bool waitForBytes(const std::string& path, uintmax_t bytes) {
 
 /// A long Simbody run (200 s of chirp, tens of seconds of wall time) stopped
 /// by a signal once it has streamed a few thousand rows (about 1 s after the
-/// start); returns the wait status.
-int runAndSignal(const std::string& dir, int signo) {
+/// start); returns how it ended.
+ProcessExit runAndSignal(const std::string& dir, int signo) {
     const pid_t pid = spawnVrths({"chirp", "--chirp.duration", "200", "--engine", "simbody", "--out", dir});
     EXPECT_GT(pid, 0);
     const bool streaming = waitForBytes(dir + "/timeseries.csv.part", 2000000);
     EXPECT_TRUE(streaming) << "no rows streamed to " << dir << "/timeseries.csv.part";
     ::kill(pid, signo);
-    int status = 0;
-    ::waitpid(pid, &status, 0);
-    return status;
+    return waitProcess(pid);
 }
 
 void expectInterruptedOutputs(const std::string& dir, const char* signal) {
@@ -83,26 +73,26 @@ void expectInterruptedOutputs(const std::string& dir, const char* signal) {
 
 TEST(Interrupt, SigintMidRunWritesEverythingAndExits130) {
     const std::string dir = tempPath("sigint");
-    const int status = runAndSignal(dir, SIGINT);
-    ASSERT_TRUE(WIFEXITED(status)) << "killed by signal " << WTERMSIG(status);
-    EXPECT_EQ(WEXITSTATUS(status), 130);
+    const ProcessExit child = runAndSignal(dir, SIGINT);
+    ASSERT_EQ(child.signal, 0) << "killed by signal " << child.signal;
+    EXPECT_EQ(child.exitCode, 130);
     expectInterruptedOutputs(dir, "SIGINT");
     fs::remove_all(dir);
 }
 
 TEST(Interrupt, SigtermMidRunWritesEverythingAndExits143) {
     const std::string dir = tempPath("sigterm");
-    const int status = runAndSignal(dir, SIGTERM);
-    ASSERT_TRUE(WIFEXITED(status)) << "killed by signal " << WTERMSIG(status);
-    EXPECT_EQ(WEXITSTATUS(status), 143);
+    const ProcessExit child = runAndSignal(dir, SIGTERM);
+    ASSERT_EQ(child.signal, 0) << "killed by signal " << child.signal;
+    EXPECT_EQ(child.exitCode, 143);
     expectInterruptedOutputs(dir, "SIGTERM");
     fs::remove_all(dir);
 }
 
 TEST(Interrupt, AKilledRunLeavesItsFlushedRowsInThePartFile) {
     const std::string dir = tempPath("sigkill");
-    const int status = runAndSignal(dir, SIGKILL);
-    ASSERT_TRUE(WIFSIGNALED(status));
+    const ProcessExit child = runAndSignal(dir, SIGKILL);
+    ASSERT_EQ(child.signal, SIGKILL);
     // Nothing final appeared half-written; the streamed rows are readable.
     EXPECT_FALSE(fs::exists(dir + "/timeseries.csv"));
     EXPECT_FALSE(fs::exists(dir + "/metrics.json"));
@@ -130,10 +120,9 @@ TEST(Interrupt, RobustnessKeepsTheDrawsDoneBeforeSigint) {
     EXPECT_TRUE(waitForBytes(dir + "/config.ini", 0));
     std::this_thread::sleep_for(std::chrono::milliseconds(1000));
     ::kill(pid, SIGINT);
-    int status = 0;
-    ::waitpid(pid, &status, 0);
-    ASSERT_TRUE(WIFEXITED(status));
-    EXPECT_EQ(WEXITSTATUS(status), 130);
+    const ProcessExit child = waitProcess(pid);
+    ASSERT_EQ(child.signal, 0);
+    EXPECT_EQ(child.exitCode, 130);
     const std::string json = slurp(dir + "/robustness.json");
     EXPECT_EQ(jsonRaw(json, "status"), "interrupted");
     const long samples = long(jsonNumber(json, "samples"));

@@ -15,9 +15,8 @@
 #include "bridge/ModalBridge.h"
 #include "controllers/Controller.h"
 #include "models/Json.h"
+#include "models/Process.h"
 
-#include <sys/resource.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -26,7 +25,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 
 namespace fs = std::filesystem;
 
@@ -47,10 +45,10 @@ struct CaseResult {
     double engineWallMedian = 0, engineWallMax = 0;
 };
 
-double jsonNumber(const std::string& json, const std::string& key) {
-    const auto p = json.find("\"" + key + "\": ");
-    if (p == std::string::npos) return NAN;
-    return std::strtod(json.c_str() + p + key.size() + 4, nullptr);
+/// A top-level number of metrics.json; NaN when absent (or null).
+double jsonNumber(const nlohmann::ordered_json& metrics, const std::string& key) {
+    return metrics.is_object() && metrics.contains(key) && metrics.at(key).is_number() ? metrics.at(key).get<double>()
+                                                                                         : NAN;
 }
 
 std::string selfExe() {
@@ -72,26 +70,17 @@ CaseResult runCase(const std::string& name, const std::string& engine, const std
     argv.push_back(engine);
     argv.push_back("--out");
     argv.push_back(dir);
-    const auto start = Clock::now();
-    const pid_t pid = fork();
-    if (pid == 0) {
-        std::vector<char*> cargv;
-        for (auto& a : argv) cargv.push_back(a.data());
-        cargv.push_back(nullptr);
-        if (!freopen("/dev/null", "w", stdout) || !freopen("/dev/null", "w", stderr)) _exit(127);
-        execv(cargv[0], cargv.data());
-        _exit(127);
+    ProcessOptions options;
+    options.logFile = "/dev/null";
+    const ProcessExit child = runProcess(argv, options);
+    r.processWall = child.wallSeconds;
+    r.peakMB = double(child.maxRssKb) / 1024.0;
+    r.status = child.exitCode == 0 ? "ok" : "failed";
+    nlohmann::ordered_json m;
+    try {
+        m = readJsonFile(dir + "/metrics.json");
+    } catch (const std::exception&) {  // no metrics: the numbers are NaN
     }
-    int status = 0;
-    struct rusage usage {};
-    wait4(pid, &status, 0, &usage);
-    r.processWall = std::chrono::duration<double>(Clock::now() - start).count();
-    r.peakMB = double(usage.ru_maxrss) / 1024.0;
-    std::ifstream in(dir + "/metrics.json");
-    std::stringstream ss;
-    ss << in.rdbuf();
-    const std::string m = ss.str();
-    r.status = WIFEXITED(status) && WEXITSTATUS(status) == 0 ? "ok" : "failed";
     r.simulated = jsonNumber(m, "simulated_time_s");
     r.engineWall = jsonNumber(m, "wall_time_s");
     r.steps = long(jsonNumber(m, "integrator_steps"));
@@ -253,9 +242,8 @@ int benchCommand(const CommandLine& cl, const std::string& jsonPath) {
         JsonObject j;
         j.set("machine", cpu).set("cores", long(sysconf(_SC_NPROCESSORS_ONLN)));
         auto casesJson = [](const std::vector<CaseResult>& list) {
-            std::string s = "[";
-            for (size_t i = 0; i < list.size(); ++i) {
-                const auto& c = list[i];
+            nlohmann::ordered_json a = nlohmann::ordered_json::array();
+            for (const auto& c : list) {
                 JsonObject o;
                 o.set("case", c.name).set("engine", c.engine).set("status", c.status);
                 o.set("simulated_s", c.simulated).set("engine_wall_s", c.engineWall);
@@ -263,11 +251,11 @@ int benchCommand(const CommandLine& cl, const std::string& jsonPath) {
                 o.set("repeats", long(c.repeats)).set("engine_wall_s_median", c.engineWallMedian);
                 o.set("engine_wall_s_max", c.engineWallMax);
                 o.set("integrator_steps", c.steps).set("realizations", c.realizations).set("peak_memory_mb", c.peakMB);
-                s += (i ? ", " : "") + o.str();
+                a.push_back(o.json());
             }
-            return s + "]";
+            return a;
         };
-        j.setRaw("runs", casesJson(cases)).setRaw("rate_scaling", casesJson(rates)).setRaw("mode_scaling", casesJson(modes));
+        j.set("runs", casesJson(cases)).set("rate_scaling", casesJson(rates)).set("mode_scaling", casesJson(modes));
         JsonObject m;
         for (const auto& [name, s] : micro) m.set(name, statsJson(s));
         j.set("per_sample", m);

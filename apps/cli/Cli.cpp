@@ -3,6 +3,7 @@
 #include "controllers/Controller.h"
 #include "controllers/Plugin.h"
 #include "bridge/BridgeParams.h"
+#include "models/Text.h"
 
 #include <boost/program_options.hpp>
 
@@ -123,13 +124,8 @@ po::options_description genericOptions() {
 /// Turns a program_options error into a ConfigError naming the key.
 [[noreturn]] void rethrow(const po::error& e, const std::string& where) {
     // Quoted input (an invalid line of a file of random bytes) is shortened
-    // and stripped of control characters: the message stays one line.
-    const auto clip = [](std::string text) {
-        if (text.size() > 120) text = text.substr(0, 117) + "...";
-        for (char& c : text)
-            if ((unsigned char)c < 0x20 || c == 0x7f) c = '?';
-        return text;
-    };
+    // and made printable: the message stays one line.
+    const auto clip = [](const std::string& text) { return oneLine(text, kQuoteChars); };
     if (const auto* u = dynamic_cast<const po::unknown_option*>(&e)) {
         std::string key = u->get_option_name();
         while (!key.empty() && key[0] == '-') key.erase(0, 1);

@@ -1,8 +1,6 @@
 #include "RenderCommands.h"
 
-#include <spawn.h>
 #include <sys/stat.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -19,11 +17,11 @@
 
 #include "Runs.h"
 #include "controllers/LinearModel.h"
+#include "models/Json.h"
 #include "models/Parameters.h"
+#include "models/Process.h"
 #include "render/Figures.h"
 #include "render/RunRecording.h"
-
-extern char** environ;
 
 namespace fs = std::filesystem;
 
@@ -67,17 +65,12 @@ bool onPath(const std::string& program) {
 
 /// Runs argv[0] (searched on PATH unless it has a '/'), inheriting stdout
 /// and stderr. Returns its exit status, 128 + signal, or -1 if it cannot start.
-int runProcess(const std::vector<std::string>& argv) {
-    std::vector<char*> cargv;
-    for (const auto& a : argv) cargv.push_back(const_cast<char*>(a.c_str()));
-    cargv.push_back(nullptr);
-    pid_t pid = 0;
-    if (posix_spawnp(&pid, cargv[0], nullptr, nullptr, cargv.data(), environ) != 0) return -1;
-    int status = 0;
-    if (::waitpid(pid, &status, 0) < 0) return -1;
-    if (WIFEXITED(status)) return WEXITSTATUS(status);
-    if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
-    return -1;
+int childStatus(const std::vector<std::string>& argv) {
+    try {
+        return runProcess(argv).status();
+    } catch (const std::runtime_error&) {
+        return -1;
+    }
 }
 
 /// Frame progress on stderr: one self-rewriting line on a terminal, a line
@@ -128,7 +121,7 @@ int assembleVideo(const std::string& framesDir, double fps, const std::string& v
                                         "-pix_fmt",   "yuv420p",
                                         "-vf",        "pad=ceil(iw/2)*2:ceil(ih/2)*2",
                                         video};
-    const int status = runProcess(argv);
+    const int status = childStatus(argv);
     if (status != 0) {
         std::fprintf(stderr, "vrths: ffmpeg failed (status %d) assembling %s\n", status, video.c_str());
         return kExitError;
@@ -146,23 +139,27 @@ void applyFigureSize(const CommandLine& cl, Figure& f) {
 
 /// A metric of metrics.json formatted for the report; a list (one value per
 /// span) shows its largest magnitude; "-" when absent.
-std::string jsonValue(const std::map<std::string, std::string>& m, const std::string& key, double scale = 1.0,
+std::string jsonValue(const nlohmann::ordered_json& m, const std::string& key, double scale = 1.0,
                       int decimals = 2) {
-    const auto it = m.find(key);
-    if (it == m.end() || it->second.empty()) return "-";
-    try {
-        const std::vector<double> values = parseNumberList(it->second);
-        double v = values.front();
-        if (values.size() > 1) {
+    if (!m.is_object() || !m.contains(key)) return "-";
+    const nlohmann::ordered_json& j = m.at(key);
+    if (j.is_string()) return j.get<std::string>().empty() ? "-" : j.get<std::string>();
+    if (j.is_array() && j.empty()) return "-";
+    double v = 0;
+    if (j.is_number()) {
+        v = j.get<double>();
+    } else if (j.is_array() && std::all_of(j.begin(), j.end(), [](const auto& x) { return x.is_number(); })) {
+        v = j.front().get<double>();
+        if (j.size() > 1) {
             v = 0;
-            for (double x : values) v = std::max(v, std::abs(x));
+            for (const auto& x : j) v = std::max(v, std::abs(x.get<double>()));
         }
-        char buf[64];
-        std::snprintf(buf, sizeof buf, "%.*f", decimals, v * scale);
-        return buf;
-    } catch (const std::exception&) {
-        return it->second;
+    } else {
+        return j.dump();  // null, a boolean, a mixed list: as written
     }
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.*f", decimals, v * scale);
+    return buf;
 }
 
 }  // namespace
@@ -313,7 +310,7 @@ int studyCommand(const CommandLine& cl, const std::vector<std::string>& args) {
         std::printf("study [%zu/%zu] %s %s -> %s/%s\n", i + 1, runs.size(), r.command.c_str(),
                     r.controller.c_str(), dir.c_str(), r.name.c_str());
         std::fflush(stdout);
-        r.status = runProcess(argv);
+        r.status = childStatus(argv);
         if (r.status != 0) {
             ++failures;
             std::fprintf(stderr, "vrths: study: %s failed (status %d)\n", r.name.c_str(), r.status);

@@ -4,16 +4,16 @@
 #include "bridge/BridgeParams.h"
 #include "bridge/VbiParams.h"
 #include "controllers/Controller.h"
+#include "models/Json.h"
+#include "models/Process.h"
+#include "models/Text.h"
 
 #ifdef VRTHS_HAVE_MPI
 #include <mpi.h>
 #endif
 
-#include <fcntl.h>
 #include <sched.h>
 #include <signal.h>
-#include <sys/prctl.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -42,22 +42,6 @@ std::string formatValue(double v) {
 }
 
 namespace {
-
-std::string trim(const std::string& s) {
-    const auto b = s.find_first_not_of(" \t\r\n");
-    if (b == std::string::npos) return "";
-    const auto e = s.find_last_not_of(" \t\r\n");
-    return s.substr(b, e - b + 1);
-}
-
-std::vector<std::string> split(const std::string& s, char sep) {
-    std::vector<std::string> out;
-    std::string item;
-    std::istringstream in(s);
-    while (std::getline(in, item, sep)) out.push_back(trim(item));
-    if (!s.empty() && s.back() == sep) out.push_back("");
-    return out;
-}
 
 std::string formatNumber(double v) { return formatValue(v); }
 
@@ -261,121 +245,10 @@ Study readStudy(const std::string& path) {
 
 // --- metrics.json -------------------------------------------------------------
 
-namespace {
-
-/// A minimal JSON reader for metrics.json: objects, arrays, numbers,
-/// strings, true/false/null. Numeric leaves are collected with dotted names.
-class JsonFlattener {
-public:
-    JsonFlattener(const std::string& text, std::map<std::string, double>& out, std::string* status)
-        : m_s(text), m_out(out), m_status(status) {}
-    void run() {
-        skip();
-        if (peek() != '{') fail("expected an object");
-        value("");
-        skip();
-        if (m_i != m_s.size()) fail("trailing text");
-    }
-
-private:
-    [[noreturn]] void fail(const std::string& why) const {
-        throw std::runtime_error("metrics.json: " + why + " at offset " + std::to_string(m_i));
-    }
-    char peek() const { return m_i < m_s.size() ? m_s[m_i] : '\0'; }
-    void skip() {
-        while (m_i < m_s.size() && std::isspace((unsigned char)m_s[m_i])) ++m_i;
-    }
-    void expect(char c) {
-        skip();
-        if (peek() != c) fail(std::string("expected '") + c + "'");
-        ++m_i;
-    }
-    std::string str() {
-        expect('"');
-        std::string r;
-        while (m_i < m_s.size() && m_s[m_i] != '"') {
-            if (m_s[m_i] == '\\' && m_i + 1 < m_s.size()) ++m_i;
-            r += m_s[m_i++];
-        }
-        if (m_i >= m_s.size()) fail("unterminated string");
-        ++m_i;
-        return r;
-    }
-    void value(const std::string& name) {
-        skip();
-        const char c = peek();
-        if (c == '{') {
-            ++m_i;
-            skip();
-            if (peek() == '}') { ++m_i; return; }
-            for (;;) {
-                const std::string k = str();
-                expect(':');
-                value(name.empty() ? k : name + "." + k);
-                skip();
-                if (peek() == ',') { ++m_i; continue; }
-                expect('}');
-                return;
-            }
-        } else if (c == '[') {
-            ++m_i;
-            std::vector<double> items;
-            skip();
-            if (peek() == ']') { ++m_i; return; }
-            for (;;) {
-                skip();
-                if (peek() == '-' || std::isdigit((unsigned char)peek())) items.push_back(number());
-                else value("");  // non-numeric items are skipped
-                skip();
-                if (peek() == ',') { ++m_i; continue; }
-                expect(']');
-                break;
-            }
-            // Short arrays (per-span results) become name_1..name_K and name_max.
-            if (!items.empty() && items.size() <= 8) {
-                double mx = items[0];
-                for (size_t i = 0; i < items.size(); ++i) {
-                    m_out[name + "_" + std::to_string(i + 1)] = items[i];
-                    mx = std::max(mx, items[i]);
-                }
-                m_out[name + "_max"] = mx;
-            }
-        } else if (c == '"') {
-            const std::string v = str();
-            if (name == "status" && m_status) *m_status = v;
-        } else if (c == 't' || c == 'f' || c == 'n') {
-            const char* words[] = {"true", "false", "null"};
-            for (const char* w : words)
-                if (m_s.compare(m_i, std::strlen(w), w) == 0) {
-                    m_i += std::strlen(w);
-                    return;
-                }
-            fail("bad literal");
-        } else {
-            m_out[name] = number();
-        }
-    }
-    double number() {
-        const char* begin = m_s.c_str() + m_i;
-        char* end = nullptr;
-        const double v = std::strtod(begin, &end);
-        if (end == begin) fail("expected a value");
-        m_i += size_t(end - begin);
-        return v;
-    }
-
-    const std::string& m_s;
-    size_t m_i = 0;
-    std::map<std::string, double>& m_out;
-    std::string* m_status;
-};
-
-}  // namespace
-
 std::map<std::string, double> flattenMetrics(const std::string& json, std::string* status) {
-    std::map<std::string, double> out;
-    JsonFlattener(json, out, status).run();
-    return out;
+    const nlohmann::ordered_json metrics = parseJson(json, "metrics.json");
+    if (!metrics.is_object()) throw std::runtime_error("metrics.json: expected an object");
+    return flattenNumeric(metrics, status);
 }
 
 // --- running cases ------------------------------------------------------------
@@ -458,36 +331,19 @@ public:
 
     /// Starts the case's child process (stdout/stderr to log.txt).
     pid_t spawn(size_t c) const {
-        const auto args = caseArgs(c);
-        const std::string log = caseDir(c) + "/log.txt";
-        std::vector<char*> argv;
-        for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-        argv.push_back(nullptr);
-        const pid_t parent = ::getpid();
-        const pid_t pid = ::fork();
-        if (pid < 0) throw std::runtime_error("fork failed: " + std::string(std::strerror(errno)));
-        if (pid == 0) {
-            ::prctl(PR_SET_PDEATHSIG, SIGKILL);  // dies with the sweep
-            if (::getppid() != parent) ::_exit(127);
-            const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-            if (fd >= 0) {
-                ::dup2(fd, 1);
-                ::dup2(fd, 2);
-                ::close(fd);
-            }
-            // A child never initializes MPI: hide the launcher's environment.
-            ::unsetenv("OMPI_COMM_WORLD_SIZE");
-            ::execv(argv[0], argv.data());
-            ::_exit(127);
-        }
-        return pid;
+        ProcessOptions options;
+        options.logFile = caseDir(c) + "/log.txt";
+        options.dieWithParent = true;  // dies with the sweep
+        // A child never initializes MPI: hide the launcher's environment.
+        options.unsetEnv = {"OMPI_COMM_WORLD_SIZE"};
+        return startProcess(caseArgs(c), options);
     }
 
     /// Records a finished child: its metrics.json, or (no metrics: bad input,
     /// crash) a metrics.json the sweep writes with the status it infers.
-    std::string finish(size_t c, int waitStatus) {
+    std::string finish(size_t c, const ProcessExit& child) {
         const std::string d = caseDir(c);
-        const int code = WIFEXITED(waitStatus) ? WEXITSTATUS(waitStatus) : 128 + WTERMSIG(waitStatus);
+        const int code = child.status();
         CaseResult r;
         r.exitCode = code;
         bool ok = false;
@@ -500,7 +356,7 @@ public:
         }
         if (!ok) {
             r.metrics.clear();
-            r.status = code == kExitBadInput ? "bad-input" : WIFSIGNALED(waitStatus) ? "crashed" : "error";
+            r.status = code == kExitBadInput ? "bad-input" : child.signal ? "crashed" : "error";
         }
         // The exit code is kept next to the metrics (resumed sweeps read it back).
         writeFile(d + "/sweep.json", "{\"exit_code\": " + std::to_string(code) + "}\n");
@@ -714,26 +570,22 @@ void runLocal(SweepRunner& runner, const std::vector<size_t>& pending, int worke
             g_children[slot] = runner.spawn(c);
             ++running;
         }
-        int st = 0;
-        const pid_t pid = ::waitpid(-1, &st, 0);
-        if (pid < 0) {
-            if (errno == EINTR) continue;
-            break;
-        }
-        const auto it = std::find(g_children.begin(), g_children.end(), pid);
+        const ProcessExit child = waitProcess(-1);
+        if (child.pid < 0) break;
+        const auto it = std::find(g_children.begin(), g_children.end(), child.pid);
         if (it == g_children.end()) continue;
         const size_t slot = size_t(it - g_children.begin());
         *it = 0;
         --running;
         if (g_interrupted) break;
-        const std::string status = runner.finish(slotCase[slot], st);
+        const std::string status = runner.finish(slotCase[slot], child);
         ++done;
         std::fprintf(stderr, "sweep: case %s %s (%zu/%zu done, %zu running, %.1f s)\n",
                      runner.caseId(slotCase[slot]).c_str(), status.c_str(), done, total, running, clock.seconds());
     }
     if (g_interrupted) {
         for (pid_t p : g_children)
-            if (p > 0) ::waitpid(p, nullptr, 0);
+            if (p > 0) waitProcess(p);
         std::fprintf(stderr, "sweep: interrupted; %zu/%zu cases finished (start it again to resume)\n", done, total);
         signal(g_interrupted, SIG_DFL);
         ::raise(g_interrupted);
@@ -811,11 +663,7 @@ void mpiWorker(SweepRunner& runner) {
         const size_t c = size_t(work);
         fs::create_directories(runner.caseDir(c));  // on a file system not shared with rank 0
         if (!fs::exists(runner.caseDir(c) + "/case.ini")) runner.prepareCase(c);
-        const pid_t pid = runner.spawn(c);
-        int st = 0;
-        while (::waitpid(pid, &st, 0) < 0 && errno == EINTR) {
-        }
-        runner.finish(c, st);
+        runner.finish(c, waitProcess(runner.spawn(c)));
         msg[0] = work;
         msg[1] = runner.results()[c].exitCode;
     }

@@ -6,21 +6,11 @@
 #include "Bench.h"
 #include "Sweep.h"
 #include "controllers/loop/Interrupt.h"
+#include "models/Text.h"
 
 #include <cstdio>
 #include <exception>
 #include <iostream>
-
-namespace {
-
-/// Error messages are one line: control characters become '?'.
-std::string oneLine(std::string text) {
-    for (char& c : text)
-        if ((unsigned char)c < 0x20 || c == 0x7f) c = '?';
-    return text;
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
     using namespace vrths;

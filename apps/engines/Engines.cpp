@@ -6,6 +6,7 @@
 #include "bridge/VbiSubstructure.h"
 #include "controllers/loop/SimbodySampledLoopHandler.h"
 #include "models/ReferenceModel.h"
+#include "models/Text.h"
 
 #include <chrono>
 #include <functional>
@@ -22,13 +23,6 @@ using Clock = std::chrono::steady_clock;
 
 double secondsSince(Clock::time_point start) {
     return std::chrono::duration<double>(Clock::now() - start).count();
-}
-
-/// Simbody's exception texts span several lines: keep one.
-std::string oneLine(std::string text) {
-    for (char& c : text)
-        if (c == '\n' || c == '\r' || c == '\t') c = ' ';
-    return text;
 }
 
 /// The run's status is the loop's: ok unless it stopped early.

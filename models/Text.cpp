@@ -1,0 +1,81 @@
+#include "Text.h"
+
+namespace vrths {
+
+namespace {
+
+constexpr const char* kSpace = " \t\n\v\f\r";
+
+/// Length of the valid UTF-8 sequence at s[i], or 0 when it is not one
+/// (bad lead byte, missing continuation, overlong form, surrogate, > U+10FFFF).
+std::size_t utf8Length(const std::string& s, std::size_t i) {
+    const auto byte = [&s](std::size_t k) { return static_cast<unsigned char>(s[k]); };
+    const unsigned char b = byte(i);
+    if (b < 0x80) return 1;
+    std::size_t n = 0;
+    unsigned long cp = 0;
+    if (b >= 0xC2 && b <= 0xDF) {
+        n = 2;
+        cp = b & 0x1F;
+    } else if (b >= 0xE0 && b <= 0xEF) {
+        n = 3;
+        cp = b & 0x0F;
+    } else if (b >= 0xF0 && b <= 0xF4) {
+        n = 4;
+        cp = b & 0x07;
+    } else {
+        return 0;
+    }
+    if (i + n > s.size()) return 0;
+    for (std::size_t k = 1; k < n; ++k) {
+        if ((byte(i + k) & 0xC0) != 0x80) return 0;
+        cp = (cp << 6) | (byte(i + k) & 0x3F);
+    }
+    if ((n == 3 && cp < 0x800) || (n == 4 && cp < 0x10000) || cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF))
+        return 0;
+    return n;
+}
+
+}  // namespace
+
+std::string trim(const std::string& text) {
+    const auto b = text.find_first_not_of(kSpace);
+    if (b == std::string::npos) return "";
+    const auto e = text.find_last_not_of(kSpace);
+    return text.substr(b, e - b + 1);
+}
+
+std::vector<std::string> split(const std::string& text, char sep) {
+    std::vector<std::string> out;
+    std::size_t begin = 0;
+    for (;;) {
+        const auto end = text.find(sep, begin);
+        out.push_back(trim(text.substr(begin, end == std::string::npos ? std::string::npos : end - begin)));
+        if (end == std::string::npos) return out;
+        begin = end + 1;
+    }
+}
+
+std::string oneLine(const std::string& text, std::size_t maxChars) {
+    std::string out;
+    std::vector<std::size_t> starts;  // byte offset of each character in out
+    for (std::size_t i = 0; i < text.size();) {
+        starts.push_back(out.size());
+        const unsigned char b = static_cast<unsigned char>(text[i]);
+        const std::size_t n = utf8Length(text, i);
+        if (b == '\n' || b == '\r' || b == '\t') {
+            out += ' ';
+        } else if (n == 0 || b < 0x20 || b == 0x7F ||
+                   (b == 0xC2 && static_cast<unsigned char>(text[i + 1]) < 0xA0)) {
+            out += '?';  // C0 and C1 controls, DEL, invalid bytes
+        } else {
+            out.append(text, i, n);
+        }
+        i += n ? n : 1;
+    }
+    if (maxChars != std::string::npos && starts.size() > maxChars)
+        out = out.substr(0, starts[maxChars >= 3 ? maxChars - 3 : 0]) + "...";
+    return out;
+}
+
+}  // namespace vrths
