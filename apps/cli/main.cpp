@@ -8,17 +8,7 @@
 #include "Cli.h"
 #include "Runs.h"
 #include "controllers/loop/Interrupt.h"
-
-namespace {
-
-/// Error messages are one line: control characters become '?'.
-std::string oneLine(std::string text) {
-    for (char& c : text)
-        if ((unsigned char)c < 0x20 || c == 0x7f) c = '?';
-    return text;
-}
-
-}  // namespace
+#include "models/Text.h"
 
 int main(int argc, char** argv) {
     using namespace vrths;
