@@ -1,6 +1,7 @@
 #include "Config.h"
 
 #include "Parameters.h"
+#include "Text.h"
 
 #include <algorithm>
 #include <cerrno>
@@ -27,13 +28,6 @@ std::vector<ParamSpec>& registry() {
     return specs;
 }
 
-std::string trim(const std::string& s) {
-    const auto b = s.find_first_not_of(" \t\r\n");
-    if (b == std::string::npos) return "";
-    const auto e = s.find_last_not_of(" \t\r\n");
-    return s.substr(b, e - b + 1);
-}
-
 void checkNumber(const ParamSpec& spec, const std::string& value, double v) {
     if (!std::isfinite(v)) throw ConfigError(spec.key, value, "must be finite");
     if (spec.check == ParamCheck::Positive && !(v > 0))
@@ -58,15 +52,10 @@ double parseReal(const std::string& key, const std::string& text) {
 std::vector<double> parseRealList(const std::string& key, const std::string& text) {
     std::vector<double> out;
     if (trim(text).empty()) return out;
-    std::stringstream ss(text);
-    std::string item;
-    while (std::getline(ss, item, ',')) {
-        if (trim(item).empty())
-            throw ConfigError(key, text, "empty element in comma-separated list");
+    for (const std::string& item : split(text, ',')) {
+        if (item.empty()) throw ConfigError(key, text, "empty element in comma-separated list");
         out.push_back(parseReal(key, item));
     }
-    if (!text.empty() && text.back() == ',')
-        throw ConfigError(key, text, "empty element in comma-separated list");
     return out;
 }
 
@@ -183,12 +172,7 @@ std::string Config::toIni() const {
 }
 
 void applyIni(const std::string& text, Config& cfg, const std::string& source) {
-    const auto clip = [](std::string t) {  // messages stay one short line
-        if (t.size() > 120) t = t.substr(0, 117) + "...";
-        for (char& c : t)
-            if ((unsigned char)c < 0x20 || c == 0x7f) c = '?';
-        return t;
-    };
+    const auto clip = [](const std::string& t) { return oneLine(t, kQuoteChars); };
     std::istringstream in(text);
     std::string line, section;
     std::set<std::string> seen;

@@ -3,7 +3,7 @@
 set -euo pipefail
 PKGS=(build-essential cmake libsimbody-dev libeigen3-dev libosmesa6-dev
       libboost-program-options-dev libpng-dev libgtest-dev libopenmpi-dev openmpi-bin
-      pkg-config libplplot-dev plplot-driver-cairo
+      pkg-config libplplot-dev plplot-driver-cairo nlohmann-json3-dev
       python3-dev pybind11-dev python3-numpy python3-pytest python3-matplotlib)
 missing=()
 for p in "${PKGS[@]}"; do
