@@ -14,6 +14,7 @@
 // "interrupted" and returns what it recorded. The request is forgotten when
 // the last running case has ended, so no later run sees a stale one.
 
+#include <dlfcn.h>
 #include <pybind11/functional.h>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
@@ -24,7 +25,6 @@
 #include <condition_variable>
 #include <csignal>
 #include <cstdlib>
-#include <dlfcn.h>
 #include <mutex>
 #include <set>
 #include <thread>
@@ -69,7 +69,8 @@ std::string resolveKey(const std::string& name) {
             if (findParameter(k)) found.push_back(k);
         }
     if (found.size() == 1) return found[0];
-    if (found.size() > 1) throw ConfigError("ambiguous key '" + name + "' (" + found[0] + " or " + found[1] + ")");
+    if (found.size() > 1)
+        throw ConfigError("ambiguous key '" + name + "' (" + found[0] + " or " + found[1] + ")");
     throw ConfigError("unknown key '" + name + "' (vrths.Config().keys() lists them)");
 }
 
@@ -81,7 +82,8 @@ std::string formatValue(const std::string& key, py::handle value) {
     if (py::isinstance<py::float_>(value)) return py::repr(value).cast<std::string>();
     if (py::hasattr(value, "__fspath__")) return py::str(value).cast<std::string>();
     if (py::isinstance<py::sequence>(value) || py::hasattr(value, "tolist")) {
-        py::object seq = py::hasattr(value, "tolist") ? value.attr("tolist")() : py::reinterpret_borrow<py::object>(value);
+        py::object seq =
+            py::hasattr(value, "tolist") ? value.attr("tolist")() : py::reinterpret_borrow<py::object>(value);
         if (!py::isinstance<py::sequence>(seq)) return formatValue(key, seq);  // a NumPy scalar
         std::string s;
         for (py::handle v : seq) s += (s.empty() ? "" : ",") + formatValue(key, v);
@@ -100,20 +102,29 @@ py::object typedValue(const Config& cfg, const std::string& key) {
     const ParamSpec* spec = findParameter(key);
     if (!spec || !cfg.has(key)) throw py::key_error(key);
     switch (spec->type) {
-    case ParamType::Real: return py::float_(cfg.getReal(key));
-    case ParamType::Int: return py::int_(cfg.getInt(key));
-    case ParamType::RealList: return py::cast(cfg.getRealList(key));
-    default: return py::str(cfg.getString(key));
+        case ParamType::Real:
+            return py::float_(cfg.getReal(key));
+        case ParamType::Int:
+            return py::int_(cfg.getInt(key));
+        case ParamType::RealList:
+            return py::cast(cfg.getRealList(key));
+        default:
+            return py::str(cfg.getString(key));
     }
 }
 
 const char* typeName(ParamType t) {
     switch (t) {
-    case ParamType::Real: return "real";
-    case ParamType::Int: return "int";
-    case ParamType::RealList: return "real list";
-    case ParamType::Choice: return "choice";
-    default: return "text";
+        case ParamType::Real:
+            return "real";
+        case ParamType::Int:
+            return "int";
+        case ParamType::RealList:
+            return "real list";
+        case ParamType::Choice:
+            return "choice";
+        default:
+            return "text";
     }
 }
 
@@ -122,7 +133,8 @@ const char* typeName(ParamType t) {
 ConfigValues makeConfig(py::object config, const py::dict& overrides) {
     ConfigValues c;
     if (!config.is_none()) {
-        if (py::isinstance<ConfigValues>(config)) c = config.cast<ConfigValues>();
+        if (py::isinstance<ConfigValues>(config))
+            c = config.cast<ConfigValues>();
         else if (py::isinstance<py::dict>(config))
             for (auto item : config.cast<py::dict>()) setKey(c, py::str(item.first), item.second);
         else if (py::isinstance<py::str>(config) || py::hasattr(config, "__fspath__")) {
@@ -264,7 +276,8 @@ std::string lastLine(py::error_already_set& e) {
 std::string pythonName(py::handle obj) {
     if (py::hasattr(obj, "name") && py::isinstance<py::str>(obj.attr("name")))
         return "python:" + obj.attr("name").cast<std::string>();
-    py::object named = py::hasattr(obj, "__name__") ? py::reinterpret_borrow<py::object>(obj) : py::type::of(obj);
+    py::object named =
+        py::hasattr(obj, "__name__") ? py::reinterpret_borrow<py::object>(obj) : py::type::of(obj);
     return "python:" + named.attr("__name__").cast<std::string>();
 }
 
@@ -277,7 +290,8 @@ struct PySignals {
         : fn(py::hasattr(obj, "signals") ? obj.attr("signals") : py::object(py::none())) {}
     py::dict call() const {
         py::object d = fn();
-        if (!py::isinstance<py::dict>(d)) throw std::runtime_error("signals() must return a dict {name: value}");
+        if (!py::isinstance<py::dict>(d))
+            throw std::runtime_error("signals() must return a dict {name: value}");
         return d.cast<py::dict>();
     }
     std::vector<std::string> signalNames() const {
@@ -302,10 +316,13 @@ struct PySignals {
 class PyController : public Controller {
 public:
     explicit PyController(py::object obj)
-        : m_obj(obj), m_update(py::hasattr(obj, "update") ? obj.attr("update") : obj), m_signals(obj),
+        : m_obj(obj),
+          m_update(py::hasattr(obj, "update") ? obj.attr("update") : obj),
+          m_signals(obj),
           m_name(pythonName(obj)) {
         if (!PyCallable_Check(m_update.ptr()))
-            throw py::type_error("controller must be a registered name, an object with update(x_ref, y) or a callable");
+            throw py::type_error(
+                "controller must be a registered name, an object with update(x_ref, y) or a callable");
     }
     const std::string& name() const { return m_name; }
     double update(double x_ref, const Measurement& y) override {
@@ -337,7 +354,9 @@ private:
 class PyReference : public ReferenceSource {
 public:
     explicit PyReference(py::object obj)
-        : m_obj(obj), m_fn(py::hasattr(obj, "reference") ? obj.attr("reference") : obj), m_signals(obj),
+        : m_obj(obj),
+          m_fn(py::hasattr(obj, "reference") ? obj.attr("reference") : obj),
+          m_signals(obj),
           m_name(pythonName(obj)) {
         if (!PyCallable_Check(m_fn.ptr()))
             throw py::type_error("reference must be an object with reference(k, t, y) or a callable");
@@ -421,8 +440,12 @@ std::shared_ptr<const TimeSeries> shareSeries(TimeSeries&& ts) {
 class Result {
 public:
     explicit Result(RunResult&& r)
-        : command(r.command), status(r.status), message(r.message), warnings(r.warnings),
-          series(shareSeries(std::move(r.run.series))), stop(stopDict(r.run.stop)),
+        : command(r.command),
+          status(r.status),
+          message(r.message),
+          warnings(r.warnings),
+          series(shareSeries(std::move(r.run.series))),
+          stop(stopDict(r.run.stop)),
           metrics(parseJson(r.metrics.str())) {
         if (r.standard) standard = py::cast(Series(shareSeries(std::move(r.standard->series))));
     }
@@ -435,7 +458,8 @@ public:
 // --- running ----------------------------------------------------------------------
 
 /// One run of a case from Python: the hooks, the GIL released, signals polled.
-Result runCase(const Case& c, py::object out, py::object controller, py::object reference, const char* command) {
+Result runCase(const Case& c, py::object out, py::object controller, py::object reference,
+               const char* command) {
     RunHooks hooks;
     std::unique_ptr<PyController> law;
     std::unique_ptr<PyReference> source;
@@ -474,7 +498,8 @@ Result runCase(const Case& c, py::object out, py::object controller, py::object 
     std::optional<RunResult> r;
     {
         py::gil_scoped_release release;
-        r = c.run(output, [&poll](const std::string&, long, double, double) { poll(); }, hooks);
+        r = c.run(
+            output, [&poll](const std::string&, long, double, double) { poll(); }, hooks);
     }
     raisePendingError();
     return Result(std::move(*r));
@@ -498,11 +523,12 @@ Result chirp(py::object config, py::object out, py::object controller, py::objec
     return runCase(k, out, law, reference, "chirp");
 }
 
-Result vbi(py::object config, py::object out, bool compareStandard, py::object controller, py::kwargs kw) {
+Result vbi(py::object config, py::object out, bool compareStandard, py::object controller,
+           py::object reference, py::kwargs kw) {
     ConfigValues c = makeConfig(config, kw);
     py::object law = takeController(c, controller);
     const Case k = Case::vbi(c.cfg, compareStandard);
-    return runCase(k, out, law, py::none(), "vbi");
+    return runCase(k, out, law, reference, "vbi");  // a reference is refused: the bridge substructure is it
 }
 
 py::object design(py::object config, py::object controller, py::kwargs kw) {
@@ -515,8 +541,9 @@ py::object design(py::object config, py::object controller, py::kwargs kw) {
     ctx.config = &cfg;
     const std::string name = cfg.getString("controller");
     if (vbiModelOf(name) != VbiModel::Rths)
-        throw ConfigError("controller", name,
-                          "the standard model is a vehicle-bridge coupling (vrths vbi), not a table controller");
+        throw ConfigError(
+            "controller", name,
+            "the standard model is a vehicle-bridge coupling (vrths vbi), not a table controller");
     return parseJson(designReport(name, ctx).str());
 }
 
@@ -567,15 +594,19 @@ py::dict csvColumns(const std::string& text) {
     return d;
 }
 
-py::dict robustness(py::object config, py::object out, long samples, const std::string& caseName, py::kwargs kw) {
+py::dict robustness(py::object config, py::object out, long samples, const std::string& caseName,
+                    py::kwargs kw) {
     ConfigValues c = makeConfig(config, kw);
     if (!c.given.count("engine")) c.cfg.set("engine", "reference");  // fast by default, as the CLI
-    if (caseName != "chirp" && caseName != "vbi") throw ConfigError("case", caseName, "expected chirp or vbi");
-    if (samples < 1 || samples > 1000000) throw ConfigError("samples", std::to_string(samples), "expected 1 to 1000000");
+    if (caseName != "chirp" && caseName != "vbi")
+        throw ConfigError("case", caseName, "expected chirp or vbi");
+    if (samples < 1 || samples > 1000000)
+        throw ConfigError("samples", std::to_string(samples), "expected 1 to 1000000");
     RunOutput output;
     if (!out.is_none()) {
         output.dir = py::str(out);
-        output.configHeader = "# vrths.robustness(samples=" + std::to_string(samples) + ", case='" + caseName + "')\n";
+        output.configHeader =
+            "# vrths.robustness(samples=" + std::to_string(samples) + ", case='" + caseName + "')\n";
     }
     RunningCase running;
     SignalPoll poll;
@@ -615,7 +646,8 @@ py::dict robustness(py::object config, py::object out, long samples, const std::
 /// axes' values (the first axis varies slowest, as in `vrths sweep`).
 py::list sweep(py::object base, py::dict axes, py::object workers, py::object out, const std::string& command,
                bool compareStandard) {
-    if (command != "chirp" && command != "vbi") throw ConfigError("command", command, "expected chirp or vbi");
+    if (command != "chirp" && command != "vbi")
+        throw ConfigError("command", command, "expected chirp or vbi");
     ConfigValues b = makeConfig(base, py::dict());
     std::vector<std::string> keys;
     std::vector<std::vector<std::string>> values;
@@ -666,7 +698,8 @@ py::list sweep(py::object base, py::dict axes, py::object workers, py::object ou
 py::dict controllers() {
     py::dict d;
     for (const auto& c : ControllerRegistry::instance().all()) d[py::str(c.name)] = c.description;
-    d[kStandardController] = "(vbi only) the standard RTHS model: table transfer function 1, wheel set on the track";
+    d[kStandardController] =
+        "(vbi only) the standard RTHS model: table transfer function 1, wheel set on the track";
     d[kStandardSampledController] =
         "(vbi only, reference engine) ideal table with the sampled RTHS coupling of the bridge";
     return d;
@@ -695,11 +728,13 @@ strings, booleans (on/off keys) and sequences (list keys).)";
 PYBIND11_MODULE(vrths, m) {
     ControllerRegistry::instance();  // controllers declare their parameters first
     declareBridgeParameters();
-    m.doc() = "vrths: virtual real-time hybrid simulation of vehicle-bridge coupling on a hydraulic shaking table.\n\n"
-              "  r = vrths.chirp(controller='drc', engine='reference')\n"
-              "  r.status, r.metrics['J2_nrms_percent'], r['x_table'] (NumPy), r.columns\n\n"
-              "Runs release the GIL (threads run cases in parallel); Ctrl-C stops a run as 'interrupted'.\n"
-              "Bad input raises ValueError naming the key and value. See docs/PYTHON.md.";
+    m.doc() =
+        "vrths: virtual real-time hybrid simulation of vehicle-bridge coupling on a hydraulic shaking "
+        "table.\n\n"
+        "  r = vrths.chirp(controller='drc', engine='reference')\n"
+        "  r.status, r.metrics['J2_nrms_percent'], r['x_table'] (NumPy), r.columns\n\n"
+        "Runs release the GIL (threads run cases in parallel); Ctrl-C stops a run as 'interrupted'.\n"
+        "Bad input raises ValueError naming the key and value. See docs/PYTHON.md.";
 
     py::register_exception_translator([](std::exception_ptr p) {
         try {
@@ -709,7 +744,8 @@ PYBIND11_MODULE(vrths, m) {
         }
     });
 
-    py::class_<ConfigValues>(m, "Config", R"(The configuration of a run: every key of `vrths config` by its dotted name.
+    py::class_<ConfigValues>(m, "Config",
+                             R"(The configuration of a run: every key of `vrths config` by its dotted name.
 
   cfg = vrths.Config(**{"table.kp": 0.25}, engine="reference")
   cfg["chirp.duration"] = 2; cfg["chirp.duration"] -> 2.0
@@ -720,11 +756,9 @@ CLI stores them, so a Config runs exactly as the same keys on the command line.)
         .def(py::init([](py::kwargs kw) { return makeConfig(py::none(), kw); }),
              "All keys at their defaults, the keyword arguments set on top.")
         .def_static(
-            "from_ini",
-            [](py::object path, py::kwargs kw) {
-                return makeConfig(py::str(path), kw);
-            },
-            py::arg("path"), "A configuration read from an INI file (as `vrths --config FILE`), keywords on top.")
+            "from_ini", [](py::object path, py::kwargs kw) { return makeConfig(py::str(path), kw); },
+            py::arg("path"),
+            "A configuration read from an INI file (as `vrths --config FILE`), keywords on top.")
         .def_static(
             "from_ini_text",
             [](const std::string& text) {
@@ -733,37 +767,50 @@ CLI stores them, so a Config runs exactly as the same keys on the command line.)
                 return c;
             },
             py::arg("text"), "A configuration from INI text.")
-        .def("to_ini", [](const ConfigValues& c) { return c.cfg.toIni(); }, "The configuration as INI text (config.ini).")
+        .def(
+            "to_ini", [](const ConfigValues& c) { return c.cfg.toIni(); },
+            "The configuration as INI text (config.ini).")
         .def(
             "save",
             [](const ConfigValues& c, py::object path) {
                 py::module_::import("pathlib").attr("Path")(path).attr("write_text")(c.cfg.toIni());
             },
             py::arg("path"), "Writes to_ini() to path.")
-        .def("__getitem__", [](const ConfigValues& c, const std::string& key) { return typedValue(c.cfg, resolveKey(key)); })
+        .def("__getitem__",
+             [](const ConfigValues& c, const std::string& key) { return typedValue(c.cfg, resolveKey(key)); })
         .def("__setitem__", [](ConfigValues& c, const std::string& key, py::object v) { setKey(c, key, v); })
-        .def("__contains__", [](const ConfigValues& c, const std::string& key) { return findParameter(key) != nullptr; })
-        .def("__iter__", [](const ConfigValues& c) { return py::iter(py::cast(c.cfg.values()).attr("keys")()); })
+        .def("__contains__",
+             [](const ConfigValues& c, const std::string& key) { return findParameter(key) != nullptr; })
+        .def("__iter__",
+             [](const ConfigValues& c) { return py::iter(py::cast(c.cfg.values()).attr("keys")()); })
         .def("__len__", [](const ConfigValues& c) { return c.cfg.values().size(); })
-        .def("__eq__", [](const ConfigValues& a, const ConfigValues& b) { return a.cfg.values() == b.cfg.values(); })
+        .def("__eq__",
+             [](const ConfigValues& a, const ConfigValues& b) { return a.cfg.values() == b.cfg.values(); })
         .def(
             "get",
             [](const ConfigValues& c, const std::string& key, py::object dflt) {
                 return findParameter(key) ? typedValue(c.cfg, key) : dflt;
             },
             py::arg("key"), py::arg("default") = py::none())
-        .def("get_string", [](const ConfigValues& c, const std::string& key) { return c.cfg.getString(resolveKey(key)); },
-             "The value as stored (the text the CLI would take).")
         .def(
-            "update", [](ConfigValues& c, py::kwargs kw) { for (auto item : kw) setKey(c, py::str(item.first), item.second); },
+            "get_string",
+            [](const ConfigValues& c, const std::string& key) { return c.cfg.getString(resolveKey(key)); },
+            "The value as stored (the text the CLI would take).")
+        .def(
+            "update",
+            [](ConfigValues& c, py::kwargs kw) {
+                for (auto item : kw) setKey(c, py::str(item.first), item.second);
+            },
             "Sets keys from keyword arguments (dotted names via **{...}).")
         .def("keys", [](const ConfigValues& c) { return py::cast(c.cfg.values()).attr("keys")(); })
-        .def("items", [](const ConfigValues& c) {
-            py::list l;
-            for (const auto& [k, v] : c.cfg.values()) l.append(py::make_tuple(k, typedValue(c.cfg, k)));
-            return l;
-        })
-        .def("to_dict", [](const ConfigValues& c) { return c.cfg.values(); }, "{key: value as stored (str)}.")
+        .def("items",
+             [](const ConfigValues& c) {
+                 py::list l;
+                 for (const auto& [k, v] : c.cfg.values()) l.append(py::make_tuple(k, typedValue(c.cfg, k)));
+                 return l;
+             })
+        .def(
+            "to_dict", [](const ConfigValues& c) { return c.cfg.values(); }, "{key: value as stored (str)}.")
         .def("copy", [](const ConfigValues& c) { return c; })
         .def_static(
             "spec",
@@ -795,12 +842,14 @@ CLI stores them, so a Config runs exactly as the same keys on the command line.)
         .def_readonly("x_table", &Measurement::x_table, "platen displacement [m]")
         .def_readonly("a_table", &Measurement::a_table, "platen acceleration [m/s^2]")
         .def_readonly("F_actuator", &Measurement::F_actuator, "actuator force [N]")
-        .def_readonly("a_masses", &Measurement::a_masses, "sprung-mass accelerations, wheel set upward [m/s^2]")
+        .def_readonly("a_masses", &Measurement::a_masses,
+                      "sprung-mass accelerations, wheel set upward [m/s^2]")
         .def("__repr__", [](const Measurement& y) {
             return "Measurement(t=" + std::to_string(y.t) + ", x_table=" + std::to_string(y.x_table) + ")";
         });
 
-    py::class_<Series>(m, "Series", "A run's time series: {column: read-only NumPy array} (timeseries.csv's columns).")
+    py::class_<Series>(m, "Series",
+                       "A run's time series: {column: read-only NumPy array} (timeseries.csv's columns).")
         .def("__getitem__", &Series::get)
         .def("__contains__", &Series::contains)
         .def("__len__", [](const Series& s) { return s.columns().size(); })
@@ -810,8 +859,8 @@ CLI stores them, so a Config runs exactly as the same keys on the command line.)
         .def_property_readonly("rows", &Series::rows, "number of samples")
         .def("to_dict", &Series::toDict)
         .def("__repr__", [](const Series& s) {
-            return "<vrths.Series " + std::to_string(s.rows()) + " rows x " + std::to_string(s.columns().size()) +
-                   " columns>";
+            return "<vrths.Series " + std::to_string(s.rows()) + " rows x " +
+                   std::to_string(s.columns().size()) + " columns>";
         });
 
     py::class_<Result>(m, "Result", py::dynamic_attr(), R"(A finished run.
@@ -827,18 +876,21 @@ CLI stores them, so a Config runs exactly as the same keys on the command line.)
         .def_readonly("status", &Result::status)
         .def_readonly("message", &Result::message)
         .def_readonly("warnings", &Result::warnings)
-        .def_property_readonly("series", [](Result& r) -> Series& { return r.series; },
-                               py::return_value_policy::reference_internal)
+        .def_property_readonly(
+            "series", [](Result& r) -> Series& { return r.series; },
+            py::return_value_policy::reference_internal)
         .def_property_readonly("columns", [](const Result& r) { return r.series.columns(); })
         .def_readonly("metrics", &Result::metrics)
         .def_readonly("stop", &Result::stop)
         .def_readonly("standard", &Result::standard)
-        .def_property_readonly("exit_status", [](const Result& r) { return exitStatusFor(r.status); },
-                               "the CLI's exit status for this result")
+        .def_property_readonly(
+            "exit_status", [](const Result& r) { return exitStatusFor(r.status); },
+            "the CLI's exit status for this result")
         .def("__getitem__", [](Result& r, const std::string& name) { return r.series.get(name); })
         .def("__contains__", [](const Result& r, const std::string& name) { return r.series.contains(name); })
         .def("__repr__", [](const Result& r) {
-            return "<vrths.Result " + r.command + " " + r.status + ", " + std::to_string(r.series.rows()) + " samples>";
+            return "<vrths.Result " + r.command + " " + r.status + ", " + std::to_string(r.series.rows()) +
+                   " samples>";
         });
     // Results of a sweep carry their axis values; other attributes stay read-only.
     py::setattr(m.attr("Result"), "parameters", py::none());
@@ -853,14 +905,17 @@ controller  a registered name ('drc'), or a Python controller: an object with
             update(x_ref, y) -> u (y: vrths.Measurement), or a callable f(x_ref, y);
             optional start(info) before the run and signals() -> {name: value}
 reference   a Python reference instead of the chirp: an object with reference(k, t, y)
-            or a callable f(k, t, y) -> x_ref)") + kRunKwargsDoc)
+            or a callable f(k, t, y) -> x_ref)") +
+           kRunKwargsDoc)
               .c_str());
     m.def("vbi", &vbi, py::arg("config") = py::none(), py::arg("out") = py::none(),
           py::arg("compare_standard") = false, py::arg("controller") = py::none(),
+          py::arg("reference") = py::none(),
           (std::string(R"(Runs the vehicle-bridge coupling (`vrths vbi`); returns a Result.
 
 compare_standard  also runs the standard model (Result.standard) and compares the wheel set
-config, out, controller as for chirp().)") + kRunKwargsDoc)
+config, out, controller as for chirp().)") +
+           kRunKwargsDoc)
               .c_str());
     m.def("design", &design, py::arg("config") = py::none(), py::arg("controller") = py::none(),
           "The design report of the configured controller as a dict (`vrths design`).");
@@ -881,12 +936,16 @@ in order (the first axis varies slowest); each has .parameters = {key: value}.
 
 out writes each case's files to OUT/case_<i>. A case that trips or fails keeps its
 status; the others go on.)");
-    m.def("controllers", &controllers, "The registered table controllers {name: description} (`vrths controllers`).");
+    m.def("controllers", &controllers,
+          "The registered table controllers {name: description} (`vrths controllers`).");
     m.def("load_plugin", &loadPluginFromPython, py::arg("path"),
           "Loads a controller plug-in (PATH.so, as `--plugin`): its controllers and keys become usable.");
-    m.def("keys", [] {
-        std::vector<std::string> k;
-        for (const auto& s : parameterSpecs()) k.push_back(s.key);
-        return k;
-    }, "Every configuration key, in declaration order.");
+    m.def(
+        "keys",
+        [] {
+            std::vector<std::string> k;
+            for (const auto& s : parameterSpecs()) k.push_back(s.key);
+            return k;
+        },
+        "Every configuration key, in declaration order.");
 }

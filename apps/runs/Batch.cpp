@@ -17,7 +17,8 @@ int availableWorkers() {
     return std::max(1, int(std::thread::hardware_concurrency()));
 }
 
-std::vector<RunResult> runCases(const std::vector<Case>& cases, int workers, const std::vector<RunOutput>& outputs,
+std::vector<RunResult> runCases(const std::vector<Case>& cases, int workers,
+                                const std::vector<RunOutput>& outputs,
                                 const std::function<void(size_t, const RunResult&)>& onDone) {
     std::vector<RunResult> results(cases.size());
     std::atomic<size_t> next{0};

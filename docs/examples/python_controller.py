@@ -7,7 +7,9 @@ of the table's lag, plus a PI on the tracking error,
 
     u = x_ref + T_lead * dx_ref/dt + Kp e + Ki sum(e) Ts,   e = x_ref - x_table.
 
-It runs inside the sampled loop (the reference engine here; engine="simbody"
+It removes most of the lag (J1 below drc's) but, knowing nothing of the oil
+column, overshoots towards the chirp's 5 Hz, where drc's model of the table
+wins on J2. It runs inside the sampled loop (the reference engine here; engine="simbody"
 works the same) and its result reads like any other run's. Writes
 OUT_DIR/python_controller.png. VRTHS_EXAMPLE_SHORT=1 runs a 2 s chirp.
 """
@@ -26,7 +28,7 @@ import vrths  # noqa: E402
 class LeadPI:
     name = "LeadPI"  # results name it python:LeadPI
 
-    def __init__(self, t_lead=0.012, kp=0.5, ki=40.0):
+    def __init__(self, t_lead=0.05, kp=2.0, ki=5.0):
         self.t_lead, self.kp, self.ki = t_lead, kp, ki
 
     def start(self, info):  # before every run: the sample period, fresh state

@@ -268,7 +268,7 @@ def test_python_reference():
 
     r = vrths.chirp(reference=broken, **SHORT)
     assert r.stop["reason"] == "reference.error" and "ZeroDivisionError" in r.message
-    with pytest.raises(ValueError, match="reference"):
+    with pytest.raises(ValueError, match="only a chirp case takes another reference"):
         vrths.vbi(engine="reference", reference=broken)
 
 
@@ -291,15 +291,16 @@ def test_interlock_returns_its_record(binary, tmp_path):
 def test_ctrl_c_stops_a_run_as_interrupted_and_the_next_run_is_not_stopped():
     script = textwrap.dedent("""
         import sys, vrths
+        slow = {"chirp.duration": 60, "reference.substeps": 500}  # seconds of wall time
         print("ready", flush=True)
-        r = vrths.chirp(controller="drc", engine="reference", **{"chirp.duration": 4000})
+        r = vrths.chirp(controller="drc", engine="reference", **slow)
         print(r.status, r.stop["reason"] if r.stop else "", r.series.rows, flush=True)
         r = vrths.chirp(controller="drc", engine="reference", **{"chirp.duration": 0.5})
         print(r.status, flush=True)
         class Slow:
             def update(self, x, y):
                 return x
-        r = vrths.chirp(controller=Slow(), engine="reference", **{"chirp.duration": 4000})
+        r = vrths.chirp(controller=Slow(), engine="reference", **slow)
         print(r.status, flush=True)
     """)
     p = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
@@ -314,7 +315,7 @@ def test_ctrl_c_stops_a_run_as_interrupted_and_the_next_run_is_not_stopped():
     third = p.stdout.readline().strip()
     _, err = p.communicate(timeout=60)
     assert p.returncode == 0, err
-    assert first[:2] == ["interrupted", "SIGINT"] and 0 < int(first[2]) < 4000 * 1000
+    assert first[:2] == ["interrupted", "SIGINT"] and 0 < int(first[2]) < 60 * 1000
     assert second == "ok"
     assert third == "interrupted"
 
