@@ -1,0 +1,339 @@
+#include "Run.h"
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <stdexcept>
+
+#include "apps/engines/SampledStandard.h"
+#include "bridge/ModalBridge.h"
+#include "bridge/VbiSubstructure.h"
+#include "controllers/NoneController.h"
+#include "controllers/loop/Interrupt.h"
+#include "models/FrequencyMetrics.h"
+#include "models/Metrics.h"
+
+namespace fs = std::filesystem;
+
+namespace vrths {
+
+const char* const kStandardController = "standard";
+const char* const kStandardSampledController = "standard-sampled";
+
+int exitStatusFor(const std::string& status) {
+    if (status == "ok") return kExitOk;
+    if (status == "interlock") return kExitStopped;
+    if (status == "interrupted") return 128 + (interruptSignal() ? interruptSignal() : 2);
+    return kExitError;
+}
+
+const char* commandName(CaseCommand command) { return command == CaseCommand::Chirp ? "chirp" : "vbi"; }
+
+VbiModel vbiModelOf(const std::string& controllerName) {
+    if (controllerName == kStandardController) return VbiModel::Standard;
+    if (controllerName == kStandardSampledController) return VbiModel::StandardSampled;
+    return VbiModel::Rths;
+}
+
+long lastSampleOf(double duration, double rateHz, const std::string& key, const std::string& value) {
+    const double samples = duration * rateHz;
+    if (!std::isfinite(samples) || samples > 1e8)
+        throw ConfigError(key, value, "gives more than 1e8 samples at control.rate_hz (the rows are kept in memory)");
+    const long last = std::lround(samples);
+    if (last < 1) throw ConfigError(key, value, "shorter than one sample period of control.rate_hz");
+    return last;
+}
+
+TrackingErrors trackingErrors(const TimeSeries& ts, double Ts, double maxLag) {
+    TrackingErrors e;
+    if (ts.rows() < 2) return e;
+    const auto xm = ts.get("x_table"), xd = ts.get("x_ref");
+    e.J1 = delayJ1(xm, xd, Ts, maxLag);
+    e.J2 = nrmsJ2(xm, xd);
+    e.J3 = peakJ3(xm, xd);
+    return e;
+}
+
+void addStopRecord(JsonObject& m, const std::optional<LoopStop>& stop) {
+    if (!stop) return;
+    JsonObject s;
+    if (stop->status == "interrupted") {
+        s.set("signal", stop->reason).set("sample", stop->sample).set("time_s", stop->time);
+        m.set("interrupted", s);
+        return;
+    }
+    s.set("limit", stop->reason);
+    if (!stop->quantity.empty()) s.set("quantity", stop->quantity);
+    s.set("sample", stop->sample).set("time_s", stop->time);
+    if (!stop->quantity.empty()) s.set("value", stop->value);  // null when not finite
+    if (std::isfinite(stop->threshold)) s.set("threshold", stop->threshold);
+    s.set("message", stop->message);
+    m.set("interlock", s);
+}
+
+void prepareOutputDir(const std::string& dir) {
+    std::error_code ec;
+    fs::create_directories(dir, ec);
+    if (ec || !fs::is_directory(dir)) throw ConfigError("out", dir, "cannot create the directory");
+}
+
+// --- the case -----------------------------------------------------------------
+
+Case::Case(CaseCommand command, const Config& cfg, bool compareStandard)
+    : m_command(command), m_cfg(std::make_shared<const Config>(cfg)) {
+    const Config& c = *m_cfg;
+    m_plant = PlantParams::fromConfig(c);
+    m_sensors = SensorParams::fromConfig(c);
+    m_engine = EngineParams::fromConfig(c);
+    m_limits = LimitParams::fromConfig(c);
+    m_faults = FaultParams::fromConfig(c);
+    m_controllerName = c.getString("controller");
+    m_ctx.Ts = m_engine.samplePeriod();
+    m_ctx.config = m_cfg.get();
+    m_ctx.plant = m_plant;
+    m_model = vbiModelOf(m_controllerName);
+    std::unique_ptr<Controller> probe;
+    if (m_model != VbiModel::Rths) {
+        if (m_model == VbiModel::StandardSampled && m_engine.engine != "reference")
+            throw ConfigError("engine", m_engine.engine, "the standard-sampled model runs on the reference engine only");
+        if (command != CaseCommand::Vbi)
+            throw ConfigError("controller", m_controllerName,
+                              "the standard model is a vehicle-bridge coupling (vrths vbi), not a table controller");
+    } else {
+        probe = makeController();  // validates the controller's own keys
+    }
+    m_seed = (unsigned long)c.getInt("run.seed");
+    m_maxLag = c.getReal("metrics.max_lag");
+    if (command == CaseCommand::Chirp) {
+        m_chirp = ChirpParams::fromConfig(c);
+        m_duration = m_chirp.duration;
+        m_lastSample = lastSampleOf(m_chirp.duration, m_engine.rateHz, "chirp.duration", c.getString("chirp.duration"));
+        const std::string w = probe->checkReference(m_chirp.f1);
+        if (!w.empty()) m_warnings.push_back(w);
+    } else {
+        m_vbi.bridge = BridgeParams::fromConfig(c);
+        m_vbi.vbi = VbiParams::fromConfig(c);
+        m_vbi.irregularity = TrackIrregularityParams::fromConfig(c);
+        const ModalBridge bridge(m_vbi.bridge, m_engine.samplePeriod());  // validates
+        m_duration = m_vbi.vbi.duration(bridge.totalLength());
+        m_lastSample = lastSampleOf(m_duration, m_engine.rateHz, "run.speed_kmh", c.getString("run.speed_kmh"));
+        m_compare = compareStandard && m_model != VbiModel::Standard;
+    }
+}
+
+std::unique_ptr<Controller> Case::makeController() const {
+    if (m_model != VbiModel::Rths) return nullptr;
+    return ControllerRegistry::instance().create(m_controllerName, m_ctx);
+}
+
+namespace {
+
+/// The track under the wheel seen by the standard model (no controller).
+class StandardTrack : public ReferenceSource {
+public:
+    double reference(long, double, const Measurement& y) override { return y.x_table; }
+};
+
+LoopResult collect(const SampledLoop& loop, EngineStats stats) {
+    LoopResult r;
+    r.series = loop.series();
+    r.stats = std::move(stats);
+    r.stop = loop.stop();
+    r.saturated = loop.valveSaturatedSamples();
+    r.dropped = loop.droppedSamples();
+    r.overruns = loop.overruns();
+    return r;
+}
+
+}  // namespace
+
+LoopResult Case::runLoop(VbiModel model, const PlantParams& simulated, CsvStream* stream,
+                         const std::function<void(long, double)>& progress) const {
+    const auto attach = [&](SampledLoop& loop) {
+        loop.streamTo(stream);
+        if (progress) loop.progress = progress;
+    };
+    if (m_command == CaseCommand::Chirp) {
+        const ChirpParams chirp = m_chirp;
+        TimeFunctionReference reference([chirp](double t) { return chirp.at(t); });
+        const std::unique_ptr<Controller> law = makeController();  // nominal design, fresh state
+        SampledLoop loop(*law, reference, m_sensors, m_seed, simulated.vehicle.massNames());
+        loop.setLimits(m_limits);
+        loop.setFaults(m_faults);
+        attach(loop);
+        EngineStats stats = runEngine(m_engine, simulated, loop, m_lastSample);
+        return collect(loop, std::move(stats));
+    }
+    // The standard models have ideal sensors; the continuous one has no table
+    // and so no limits (it is the reference solution); numerical checks and
+    // stop requests stay.
+    SensorParams ideal = m_sensors;
+    ideal.noise = false;
+    if (model == VbiModel::StandardSampled) {
+        NoneController none;
+        VbiSubstructure substructure(m_vbi.bridge, m_vbi.vbi, simulated, m_vbi.irregularity, m_engine.samplePeriod());
+        SampledLoop loop(none, substructure, ideal, m_seed, simulated.vehicle.massNames());
+        attach(loop);
+        EngineStats stats = runSampledStandardEngine(m_engine, simulated, loop, m_lastSample);
+        return collect(loop, std::move(stats));
+    }
+    if (model == VbiModel::Standard) {
+        NoneController none;
+        StandardTrack track;
+        SampledLoop loop(none, track, ideal, m_seed, simulated.vehicle.massNames());
+        attach(loop);
+        EngineStats stats = runStandardEngine(m_engine, simulated, m_vbi, loop, m_lastSample);
+        return collect(loop, std::move(stats));
+    }
+    // The substructure's Eq. 12 uses the simulated vehicle's masses.
+    const std::unique_ptr<Controller> law = makeController();
+    VbiSubstructure substructure(m_vbi.bridge, m_vbi.vbi, simulated, m_vbi.irregularity, m_engine.samplePeriod());
+    SampledLoop loop(*law, substructure, m_sensors, m_seed, simulated.vehicle.massNames());
+    loop.setLimits(m_limits);
+    loop.setFaults(m_faults);
+    attach(loop);
+    EngineStats stats = runEngine(m_engine, simulated, loop, m_lastSample);
+    return collect(loop, std::move(stats));
+}
+
+namespace {
+
+/// The fields every run's metrics.json starts with.
+JsonObject runMetrics(const char* command, const Case& c, const LoopResult& run) {
+    JsonObject m;
+    m.set("command", command).set("status", run.stats.status);
+    if (!run.stats.message.empty()) m.set("message", run.stats.message);
+    addStopRecord(m, run.stop);
+    m.set("controller", c.controllerName()).set("engine", run.stats.engine);
+    m.set("specimen", c.plant().specimen).set("sensors_noise", SensorParams::fromConfig(c.config()).noise);
+    m.set("sample_rate_hz", c.engine().rateHz).set("samples", long(run.series.rows()));
+    m.set("simulated_time_s", run.stats.simulatedTime);
+    return m;
+}
+
+void addEngineCounts(JsonObject& m, const FaultParams& faults, const LoopResult& run) {
+    const EngineStats& stats = run.stats;
+    m.set("valve_saturation_count", run.saturated);
+    m.set("valve_clamped_evaluations", stats.clampedEvaluations);
+    if (faults.dropProbability > 0) m.set("dropped_samples", run.dropped);
+    if (faults.overrunProbability > 0) m.set("controller_overruns", run.overruns);
+    m.set("integrator_steps", stats.steps).set("realizations", stats.realizations);
+    m.set("wall_time_s", stats.wallSeconds);
+    m.set("real_time_factor", stats.wallSeconds > 0 ? stats.simulatedTime / stats.wallSeconds : 0.0);
+}
+
+}  // namespace
+
+RunResult Case::run(const RunOutput& out, const ProgressCallback& progress) const {
+    return execute(m_plant, &out, progress);
+}
+
+RunResult Case::runOn(const PlantParams& simulated) const { return execute(simulated, nullptr, {}); }
+
+RunResult Case::execute(const PlantParams& simulated, const RunOutput* out, const ProgressCallback& progress) const {
+    const bool writing = out && !out->dir.empty();
+    const std::string dir = writing ? out->dir : "";
+    if (writing) {
+        prepareOutputDir(dir);
+        writeFileAtomically(dir + "/config.ini", out->configHeader + m_cfg->toIni());
+    }
+    const char* command = commandName(m_command);
+    const auto runStreamed = [&](VbiModel model, const std::string& csvPath, const std::string& label) {
+        std::unique_ptr<CsvStream> csv;
+        if (writing && out->timeseries) csv = std::make_unique<CsvStream>(csvPath);
+        std::function<void(long, double)> tick;
+        if (progress) {
+            const double end = m_duration;
+            tick = [&progress, label, end](long k, double t) { progress(label, k, t, end); };
+        }
+        LoopResult r = runLoop(model, simulated, csv.get(), tick);
+        if (csv) csv->commit();  // whatever was recorded is kept, also after a trip or a signal
+        return r;
+    };
+
+    RunResult result;
+    result.command = command;
+    result.warnings = m_warnings;
+    result.run = runStreamed(m_model, dir + "/timeseries.csv",
+                             std::string(command) + " " + m_controllerName + "/" + m_engine.engine);
+    const LoopResult& run = result.run;
+    const TimeSeries& ts = run.series;
+    JsonObject m = runMetrics(command, *this, run);
+    const double Ts = m_engine.samplePeriod();
+    std::string status = run.stats.status;
+    std::string message = run.stats.message;
+
+    if (m_command == CaseCommand::Chirp) {
+        const TrackingErrors e = trackingErrors(ts, Ts, m_maxLag);
+        if (ts.rows() >= 2) {
+            const auto xm = ts.get("x_table"), xd = ts.get("x_ref");
+            m.set("J1_delay_ms", e.J1).set("J2_nrms_percent", e.J2).set("J3_peak_percent", e.J3);
+            // Frequency-domain evaluation index over the chirp's band (MODEL.md
+            // section 9); a run stopped within its first samples has no content there.
+            try {
+                const FrequencyEvaluation fei = frequencyEvaluationIndex(xm, xd, Ts, m_chirp.f0, m_chirp.f1);
+                JsonObject f;
+                f.set("amplitude", fei.amplitude).set("phase_deg", fei.phaseDeg);
+                f.set("equivalent_frequency_hz", fei.equivalentFrequency).set("delay_ms", fei.delayMs);
+                m.set("FEI", f);
+                m.set("FEI_amplitude", fei.amplitude).set("FEI_phase_deg", fei.phaseDeg).set("FEI_delay_ms", fei.delayMs);
+            } catch (const std::invalid_argument& ex) {
+                if (run.stats.status == "ok") throw;
+                m.set("FEI_unavailable", ex.what());
+            }
+            m.set("tracking_indicator_m2", trackingIndicator(xm, xd));
+            m.set("max_abs_x_ref", maxAbs(xd)).set("max_abs_x_table", maxAbs(xm));
+            m.set("max_abs_p_load", maxAbs(ts.get("p_load")));
+        }
+    } else {
+        const ModalBridge bridge(m_vbi.bridge, Ts);
+        m.set("speed_kmh", m_vbi.vbi.speed * 3.6).set("bridge_length_m", bridge.totalLength());
+        m.set("load", m_cfg->getString("load")).set("irregularity", m_cfg->getString("irregularity"));
+        m.set("bridge_frequencies_hz", bridge.naturalFrequenciesHz());
+        if (ts.rows() >= 2) {
+            std::vector<double> maxMid;
+            for (const auto& name : midspanColumns(bridge.numSpans())) maxMid.push_back(maxAbs(ts.get(name)));
+            m.set("max_midspan_deflection_m", maxMid);
+            const auto names = m_plant.vehicle.massNames();
+            if (m_plant.numMasses() > 0) m.set("max_carbody_acceleration_m_s2", maxAbs(ts.get("a_" + names.back())));
+            m.set("max_abs_x_table", maxAbs(ts.get("x_table")));
+            m.set("max_F_I_N", maxAbs(ts.get("F_I")));
+            if (ts.column("a_train_carbody_max") >= 0)  // train = vehicles
+                m.set("max_train_carbody_acceleration_m_s2", maxAbs(ts.get("a_train_carbody_max")));
+        }
+        if (m_compare && status == "ok") {
+            if (writing) prepareOutputDir(dir + "/standard");
+            result.standard = std::make_shared<LoopResult>(
+                runStreamed(VbiModel::Standard, dir + "/standard/timeseries.csv", "vbi standard/" + m_engine.engine));
+            const LoopResult& standard = *result.standard;
+            JsonObject c;
+            c.set("status", standard.stats.status);
+            addStopRecord(c, standard.stop);
+            if (standard.stats.status == "ok" && standard.series.rows() == ts.rows()) {
+                const auto xm = ts.get("x_table"), xs = standard.series.get("x_table");
+                c.set("wheelset_nrms_error_percent", nrmsJ2(xm, xs));
+                c.set("wheelset_peak_error_percent", peakJ3(xm, xs));
+                c.set("wheelset_delay_ms", delayJ1(xm, xs, Ts, m_maxLag));
+                c.set("max_abs_x_wheelset_standard_m", maxAbs(xs));
+                m.set("wheelset_nrms_error_percent", nrmsJ2(xm, xs));
+                m.set("wheelset_peak_error_percent", peakJ3(xm, xs));
+            } else {
+                c.set("message", standard.stats.message);
+                // The comparison is incomplete: the run's status says why.
+                status = standard.stats.status == "ok" ? "interlock" : standard.stats.status;
+                message = "standard model: " + standard.stats.message;
+                m.set("status", status).set("message", message);
+            }
+            c.set("wall_time_s", standard.stats.wallSeconds);
+            m.set("standard", c);
+        }
+    }
+    addEngineCounts(m, m_faults, run);
+    if (writing) m.write(dir + "/metrics.json");
+    result.status = status;
+    result.message = message;
+    result.metrics = std::move(m);
+    return result;
+}
+
+}  // namespace vrths

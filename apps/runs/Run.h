@@ -1,0 +1,179 @@
+#pragma once
+// The run API of vrths: a case is built from a Config (the same dotted keys
+// as the command line and INI files), validated once, and run as often as
+// wanted; each run returns its result in memory. The CLI, the sweep, the
+// study, the robustness study and the tests all run cases through it.
+//
+//   const Case c = Case::chirp(cfg);          // throws ConfigError on bad input
+//   const RunResult r = c.run();              // in memory only
+//   c.run(RunOutput{"runs/p21"});             // also writes the run directory
+//
+// A case owns a copy of its configuration and builds a fresh controller for
+// every run, so one Case may run on several threads at once (a run touches
+// no shared mutable state except the process-wide stop request of
+// controllers/loop/Interrupt.h, which stops every running case).
+//
+// Outputs (RunOutput::dir set): config.ini first, then the rows stream to
+// timeseries.csv.part (renamed to timeseries.csv at the end), then
+// metrics.json; every file appears complete or not at all. A vbi case with
+// the comparison on also writes DIR/standard/timeseries.csv. Nothing is
+// printed: progress goes to the callback, warnings are returned.
+
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "apps/engines/Engines.h"
+#include "bridge/VbiParams.h"
+#include "controllers/Controller.h"
+#include "controllers/loop/SampledLoop.h"
+#include "models/Config.h"
+#include "models/Json.h"
+#include "models/Parameters.h"
+#include "models/SafetyParams.h"
+#include "models/TimeSeries.h"
+
+namespace vrths {
+
+/// Exit statuses of a run: 0 ok, 1 other error, 2 bad input, 3 stopped early
+/// (an interlock tripped or the numerics failed; "status": "interlock"). An
+/// interrupted run ("status": "interrupted") has 128 + the signal number, as
+/// a shell reports a process killed by that signal: 130 for SIGINT, 143 for
+/// SIGTERM.
+enum ExitStatus { kExitOk = 0, kExitError = 1, kExitBadInput = 2, kExitStopped = 3 };
+/// 0 for "ok", 3 for "interlock", 128 + the signal for "interrupted", 1 otherwise.
+int exitStatusFor(const std::string& status);
+
+/// The command a case runs.
+enum class CaseCommand {
+    Chirp,  ///< the chirp tracking test on the table (Fig. 6)
+    Vbi,    ///< the vehicle-bridge run (Fig. 7)
+};
+const char* commandName(CaseCommand command);
+
+/// What drives the table in a vehicle-bridge case, from the `controller` key.
+enum class VbiModel {
+    Rths,             ///< a table controller; the bridge substructure gives its reference (RTHS)
+    Standard,         ///< controller = standard: table transfer function 1, the wheel set on the track
+    StandardSampled,  ///< controller = standard-sampled: ideal table, sampled RTHS coupling (reference engine)
+};
+/// The pseudo controller names of the standard models (vbi only).
+extern const char* const kStandardController;        ///< "standard"
+extern const char* const kStandardSampledController;  ///< "standard-sampled"
+/// The model a controller name selects (Rths for every table controller).
+VbiModel vbiModelOf(const std::string& controllerName);
+
+/// Progress of a running case: (label, sample k, time t [s], end time [s]),
+/// called after every sample from the thread that runs the case.
+using ProgressCallback = std::function<void(const std::string& label, long k, double t, double endTime)>;
+
+/// Where a run writes its files; an empty dir writes nothing.
+struct RunOutput {
+    std::string dir;
+    std::string configHeader;  ///< comment lines put before config.ini's keys
+    bool timeseries = true;    ///< false: no timeseries.csv (metrics.json, config.ini only)
+};
+
+/// What one run of the sampled loop produced (one model: the RTHS loop or
+/// the standard model).
+struct LoopResult {
+    TimeSeries series;
+    EngineStats stats;
+    std::optional<LoopStop> stop;
+    long saturated = 0, dropped = 0, overruns = 0;
+};
+
+/// The result of a case: the run's time series (the columns of
+/// timeseries.csv), its metrics (the fields of metrics.json) and status.
+struct RunResult {
+    std::string command;  ///< chirp | vbi
+    std::string status;   ///< ok | interlock | interrupted (a failed comparison sets it too)
+    std::string message;  ///< why it stopped, when not ok
+    LoopResult run;       ///< the RTHS (or standard) run itself
+    /// The standard model's run of a comparing vbi case (null otherwise).
+    std::shared_ptr<LoopResult> standard;
+    JsonObject metrics;   ///< metrics.json
+    std::vector<std::string> warnings;
+
+    const TimeSeries& series() const { return run.series; }
+    const std::optional<LoopStop>& stop() const { return run.stop; }
+    int exitStatus() const { return exitStatusFor(status); }
+};
+
+/// J1-J3 of x_table against x_ref (MODEL.md section 9), NaN with < 2 rows.
+struct TrackingErrors {
+    double J1 = NAN, J2 = NAN, J3 = NAN;
+};
+TrackingErrors trackingErrors(const TimeSeries& ts, double Ts, double maxLag);
+
+/// A validated case. Copyable; cheap to run many times.
+class Case {
+public:
+    /// Validates every key the command reads (ConfigError naming the key and
+    /// the value). vbi: compareStandard also runs the standard model and
+    /// compares the wheel set against it (ignored for the standard model itself).
+    Case(CaseCommand command, const Config& cfg, bool compareStandard = false);
+    static Case chirp(const Config& cfg) { return Case(CaseCommand::Chirp, cfg); }
+    static Case vbi(const Config& cfg, bool compareStandard = false) {
+        return Case(CaseCommand::Vbi, cfg, compareStandard);
+    }
+
+    /// Runs the case on its configured plant.
+    RunResult run(const RunOutput& out = {}, const ProgressCallback& progress = {}) const;
+    /// Runs the case on another simulated plant, the controller keeping its
+    /// nominal design (robustness); nothing is written.
+    RunResult runOn(const PlantParams& simulated) const;
+
+    CaseCommand command() const { return m_command; }
+    const Config& config() const { return *m_cfg; }
+    const std::string& controllerName() const { return m_controllerName; }
+    VbiModel vbiModel() const { return m_model; }
+    bool comparesStandard() const { return m_compare; }
+    const PlantParams& plant() const { return m_plant; }
+    const EngineParams& engine() const { return m_engine; }
+    /// Simulated time of a run [s] and its last sample index.
+    double duration() const { return m_duration; }
+    long lastSample() const { return m_lastSample; }
+    /// Design warnings (e.g. drc's filter against the chirp's band).
+    const std::vector<std::string>& warnings() const { return m_warnings; }
+    /// A fresh controller of the nominal design (null for the standard models).
+    std::unique_ptr<Controller> makeController() const;
+
+private:
+    RunResult execute(const PlantParams& simulated, const RunOutput* out, const ProgressCallback& progress) const;
+    LoopResult runLoop(VbiModel model, const PlantParams& simulated, CsvStream* stream,
+                       const std::function<void(long, double)>& progress) const;
+
+    CaseCommand m_command;
+    std::shared_ptr<const Config> m_cfg;  // shared: the controller context points into it
+    bool m_compare = false;
+    std::string m_controllerName;
+    VbiModel m_model = VbiModel::Rths;
+    PlantParams m_plant;
+    SensorParams m_sensors;
+    EngineParams m_engine;
+    LimitParams m_limits;
+    FaultParams m_faults;
+    ControllerContext m_ctx;
+    ChirpParams m_chirp;
+    StandardVbiSetup m_vbi;
+    double m_maxLag = 0.25;
+    unsigned long m_seed = 1;
+    double m_duration = 0;
+    long m_lastSample = 0;
+    std::vector<std::string> m_warnings;
+};
+
+/// Number of the last sample of a run of `duration` at `rateHz`; a run
+/// shorter than one sample or longer than 1e8 samples is bad input on key.
+long lastSampleOf(double duration, double rateHz, const std::string& key, const std::string& value);
+
+/// Adds "interlock": {...} or "interrupted": {...} for a run that stopped early.
+void addStopRecord(JsonObject& m, const std::optional<LoopStop>& stop);
+
+/// Creates the output directory; a bad path is bad input on key `out`.
+void prepareOutputDir(const std::string& dir);
+
+}  // namespace vrths
