@@ -1,7 +1,9 @@
-// `vrths sweep`: a sweep's table equals its cases run one by one; an
-// interrupted sweep resumes to the same table; an MPI sweep (mpirun, 2 and 3
-// ranks on loopback) gives the local table; failing cases are recorded; a
-// bad study is rejected before anything is written; random mode is seeded.
+// `vrths sweep`: a sweep's table equals its cases run one by one; the
+// in-process sweep's table equals the process-per-case (--isolate) one,
+// locally and over MPI; an interrupted sweep resumes to the same table; an
+// MPI sweep (mpirun, 2 and 3 ranks on loopback) gives the local table;
+// failing cases are recorded; sweep.save keeps what it says; a bad study is
+// rejected before anything is written; random mode is seeded.
 #include "TestSupport.h"
 #include "apps/cli/Sweep.h"
 
@@ -9,6 +11,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 
 using namespace vrths;
@@ -147,24 +150,49 @@ TEST(Sweep, InterruptedSweepResumesToTheSameTable) {
 }
 
 TEST(Sweep, InterruptedBySignalAndResumed) {
-    // SIGTERM to the sweep after the first cases have finished: it stops
-    // its children; started again it runs only the rest.
+    // SIGTERM to the sweep after the first cases have finished: it stops the
+    // running cases (in process, or its children with --isolate), leaves
+    // them unfinished, writes no table and ends by the signal; started again
+    // it runs only the rest. The cases are long enough (30 s chirps) to be
+    // running when the signal comes.
     const std::string study = writeStudy("sweep_signal",
-                                         "[base]\nengine = reference\ncontroller = outer\nchirp.duration = 5\n"
+                                         "[base]\nengine = reference\ncontroller = outer\nchirp.duration = 30\n"
                                          "[axes]\nrun.seed = 1:12\n[sweep]\ncommand = chirp\n");
-    const std::string out = tempPath("sweep_signal"), ref = tempPath("sweep_signal_ref");
+    const std::string ref = tempPath("sweep_signal_ref");
     std::string err;
     ASSERT_EQ(runVrths("sweep --study " + study + " --out " + ref + " --workers 2", &err), 0) << err;
-    const std::string cmd = std::string(VRTHS_BINARY) + " sweep --study " + study + " --out " + out +
-                            " --workers 1 2>/dev/null & pid=$!; "
-                            "while [ ! -f " + out + "/cases/0002/metrics.json ]; do sleep 0.01; done; "
-                            "kill -TERM $pid; wait $pid; exit 0";
-    ASSERT_EQ(std::system(cmd.c_str()), 0);
-    EXPECT_FALSE(fs::exists(out + "/results.csv"));
-    ASSERT_EQ(runVrths("sweep --study " + study + " --out " + out + " --workers 2", &err), 0) << err;
-    EXPECT_EQ(err.find(" 0 finished before"), std::string::npos) << err;
-    EXPECT_EQ(physicsTable(out + "/results.csv"), physicsTable(ref + "/results.csv"));
-    fs::remove_all(out);
+    for (const std::string mode : {"", " --isolate"}) {
+        const std::string out = tempPath("sweep_signal" + std::string(mode.empty() ? "" : "_isolated"));
+        const std::string cmd = std::string(VRTHS_BINARY) + " sweep --study " + study + " --out " + out +
+                                " --workers 1" + mode + " 2>" + out + ".log & pid=$!; "
+                                "while [ ! -f " + out + "/cases/0002/metrics.json ]; do sleep 0.01; done; "
+                                "kill -TERM $pid; wait $pid; echo $? >" + out + ".status; exit 0";
+        ASSERT_EQ(std::system(cmd.c_str()), 0);
+        EXPECT_EQ(slurp(out + ".status"), "143\n") << mode;
+        EXPECT_NE(slurp(out + ".log").find("sweep: interrupted;"), std::string::npos) << slurp(out + ".log");
+        EXPECT_FALSE(fs::exists(out + "/results.csv")) << mode;
+        size_t finished = 0;
+        for (int c = 0; c < 12; ++c) {
+            char id[8];
+            std::snprintf(id, sizeof id, "%04d", c);
+            const std::string m = out + "/cases/" + id + "/metrics.json";
+            if (!fs::exists(m)) continue;
+            EXPECT_EQ(slurp(m).find("interrupted"), std::string::npos) << m;
+            ++finished;
+        }
+        // With --isolate a child that finished as the signal came is not
+        // counted (its exit was not seen): at least the two before it.
+        EXPECT_GE(finished, 2u) << mode;
+        EXPECT_LT(finished, 12u) << mode;
+        ASSERT_EQ(runVrths("sweep --study " + study + " --out " + out + " --workers 2" + mode, &err), 0) << err;
+        EXPECT_NE(err.find(std::to_string(finished) + " finished before, " + std::to_string(12 - finished) + " to run"),
+                  std::string::npos)
+            << err;
+        EXPECT_EQ(physicsTable(out + "/results.csv"), physicsTable(ref + "/results.csv")) << mode;
+        fs::remove_all(out);
+        fs::remove(out + ".log");
+        fs::remove(out + ".status");
+    }
     fs::remove_all(ref);
     fs::remove(study);
 }
@@ -261,4 +289,173 @@ TEST(Sweep, RandomModeIsSeededAndStaysInItsRanges) {
     writeText(path, "[axes]\ntable.kp = 0.2:0.3\n[sweep]\nmode = random\nsamples = 40\nseed = 8\n");
     EXPECT_NE(readStudy(path).cases[0], a.cases[0]);
     fs::remove(path);
+}
+
+namespace {
+
+/// 24 short chirps: outer and drc over three noise seeds, each with the
+/// default force limit and with 1 N (an interlock at once), each with a
+/// valid sweep and one the case itself rejects (chirp.f1 <= chirp.f0: bad input).
+const char* kChirpStudy =
+    "[base]\nengine = reference\nchirp.duration = 0.2\n"
+    "[axes]\ncontroller = outer,drc\nrun.seed = 1:3\nlimits.force = 70000,1\nchirp.f1 = 5,0.05\n"
+    "[sweep]\ncommand = chirp\n";
+
+/// mpirun with the loopback settings of scripts/scaling.sh ("" when mpirun is absent).
+std::string mpirun(int ranks) {
+    if (std::system("command -v mpirun >/dev/null 2>&1") != 0) return "";
+    return std::string("OMPI_MCA_btl_tcp_if_include=lo OMPI_MCA_btl=self,tcp mpirun --oversubscribe --bind-to none ") +
+           (::getuid() == 0 ? "--allow-run-as-root " : "") + "-np " + std::to_string(ranks) + " ";
+}
+
+/// The status and exit_code columns of a physicsTable row ("case,axes...,status,exit_code,...").
+std::pair<std::string, std::string> statusOf(const std::string& row, size_t axes) {
+    const auto f = splitCsv(row);
+    return {f.at(axes + 1), f.at(axes + 2)};
+}
+
+}  // namespace
+
+TEST(Sweep, InProcessTableEqualsIsolatedTable) {
+    const std::string study = writeStudy("sweep_inproc", kChirpStudy);
+    const std::string threads = tempPath("sweep_inproc_threads"), isolated = tempPath("sweep_inproc_isolated");
+    std::string err;
+    ASSERT_EQ(runVrths("sweep --study " + study + " --out " + isolated + " --workers 2 --isolate", &err), 0) << err;
+    ASSERT_EQ(runVrths("sweep --study " + study + " --out " + threads + " --workers 2", &err), 0) << err;
+    const auto a = physicsTable(threads + "/results.csv"), b = physicsTable(isolated + "/results.csv");
+    ASSERT_EQ(a.size(), 25u);
+    EXPECT_EQ(a, b);
+    std::map<std::string, int> statuses;
+    for (size_t r = 1; r < a.size(); ++r) {
+        const auto [status, code] = statusOf(a[r], 4);
+        ++statuses[status + " " + code];
+    }
+    EXPECT_EQ(statuses["ok 0"], 6) << a[1];
+    EXPECT_EQ(statuses["interlock 3"], 6);
+    EXPECT_EQ(statuses["bad-input 2"], 12);
+    // Every case is recorded the same way on disk too.
+    for (const char* c : {"0000", "0001", "0002"}) {
+        const std::string d = std::string("/cases/") + c;
+        EXPECT_EQ(slurp(threads + d + "/case.ini"), slurp(isolated + d + "/case.ini")) << c;
+        EXPECT_EQ(slurp(threads + d + "/sweep.json"), slurp(isolated + d + "/sweep.json")) << c;
+        // A case rejected before it ran (0001) has no config.ini either way.
+        EXPECT_EQ(fs::exists(threads + d + "/config.ini"), std::string(c) != "0001") << c;
+        EXPECT_EQ(slurp(threads + d + "/config.ini"), slurp(isolated + d + "/config.ini")) << c;
+    }
+    EXPECT_EQ(slurp(threads + "/cases/0001/metrics.json"), slurp(isolated + "/cases/0001/metrics.json"));
+    EXPECT_NE(slurp(threads + "/cases/0001/log.txt").find("chirp.f1"), std::string::npos);
+    EXPECT_FALSE(fs::exists(threads + "/cases/0000/timeseries.csv"));  // sweep.save = metrics
+    EXPECT_FALSE(fs::exists(isolated + "/cases/0000/timeseries.csv"));
+    fs::remove_all(threads);
+    fs::remove_all(isolated);
+    fs::remove(study);
+}
+
+TEST(Sweep, MpiInProcessTableEqualsIsolatedTable) {
+    const std::string launch = mpirun(2);
+    if (launch.empty()) GTEST_SKIP() << "mpirun is not installed";
+    const std::string study = writeStudy("sweep_mpi_inproc", kChirpStudy);
+    const std::string isolated = tempPath("sweep_mpi_inproc_isolated");
+    std::string err;
+    ASSERT_EQ(runVrths("sweep --study " + study + " --out " + isolated + " --workers 2 --isolate", &err), 0) << err;
+    for (const std::string mode : {"", " --isolate"}) {
+        const std::string out = tempPath("sweep_mpi_inproc_2" + std::string(mode.empty() ? "" : "_isolated"));
+        const std::string cmd = launch + VRTHS_BINARY + " sweep --study " + study + " --out " + out +
+                                " --workers 2" + mode + " >" + out + ".log 2>&1";
+        const int status = std::system(cmd.c_str());
+        ASSERT_EQ(WIFEXITED(status) ? WEXITSTATUS(status) : -1, 0) << slurp(out + ".log");
+        EXPECT_NE(slurp(out + ".log").find("on rank 1"), std::string::npos) << slurp(out + ".log");
+        EXPECT_EQ(physicsTable(out + "/results.csv"), physicsTable(isolated + "/results.csv")) << mode;
+        fs::remove_all(out);
+        fs::remove(out + ".log");
+    }
+    fs::remove_all(isolated);
+    fs::remove(study);
+}
+
+TEST(Sweep, SaveSummaryKeepsNoCaseFiles) {
+    const std::string study = writeStudy("sweep_save_summary",
+                                         std::string(kChirpStudy).replace(std::string(kChirpStudy).find("[axes]"), 0,
+                                                                          "sweep.save = summary\n"));
+    const std::string study2 = writeStudy("sweep_save_metrics", kChirpStudy);
+    const std::string out = tempPath("sweep_save_summary"), ref = tempPath("sweep_save_metrics");
+    const std::string cli = tempPath("sweep_save_summary_cli");
+    std::string err;
+    ASSERT_EQ(runVrths("sweep --study " + study + " --out " + out + " --workers 2", &err), 0) << err;
+    ASSERT_EQ(runVrths("sweep --study " + study2 + " --out " + ref + " --workers 2", &err), 0) << err;
+    EXPECT_EQ(physicsTable(out + "/results.csv"), physicsTable(ref + "/results.csv"));
+    EXPECT_TRUE(fs::exists(out + "/summary.md"));
+    EXPECT_FALSE(fs::exists(out + "/cases"));
+    // Started again it keeps nothing to resume from: every case runs again.
+    ASSERT_EQ(runVrths("sweep --study " + study + " --out " + out + " --workers 2", &err), 0) << err;
+    EXPECT_NE(err.find("0 finished before, 24 to run"), std::string::npos) << err;
+    // On the command line it wins over [base]; --isolate keeps nothing either.
+    ASSERT_EQ(runVrths("sweep --study " + study2 + " --out " + cli + " --workers 2 --sweep.save summary --isolate", &err),
+              0)
+        << err;
+    EXPECT_EQ(physicsTable(cli + "/results.csv"), physicsTable(ref + "/results.csv"));
+    size_t metricsFiles = 0;
+    for (const auto& e : fs::recursive_directory_iterator(cli))
+        if (e.path().filename() == "metrics.json") ++metricsFiles;
+    EXPECT_EQ(metricsFiles, 0u);
+    for (const auto& d : {out, ref, cli}) fs::remove_all(d);
+    fs::remove(study);
+    fs::remove(study2);
+}
+
+TEST(Sweep, SaveAllKeepsEachTimeSeries) {
+    const std::string study = writeStudy("sweep_save_all", kChirpStudy);
+    const std::string out = tempPath("sweep_save_all");
+    std::string err;
+    ASSERT_EQ(runVrths("sweep --study " + study + " --out " + out + " --workers 2 --sweep.save all", &err), 0) << err;
+    const auto rows = physicsTable(out + "/results.csv");
+    ASSERT_EQ(rows.size(), 25u);
+    for (size_t r = 1; r < rows.size(); ++r) {
+        const std::string d = out + "/cases/" + splitCsv(rows[r])[0];
+        if (statusOf(rows[r], 4).first == "bad-input") continue;  // rejected before it ran
+        ASSERT_TRUE(fs::exists(d + "/timeseries.csv")) << d;
+        EXPECT_FALSE(fs::exists(d + "/timeseries.csv.part")) << d;
+        EXPECT_EQ(slurp(d + "/timeseries.csv").rfind("t,", 0), 0u) << d;
+    }
+    // A finished sweep with `all` is only finished where the time series is kept.
+    fs::remove(out + "/cases/0000/timeseries.csv");
+    ASSERT_EQ(runVrths("sweep --study " + study + " --out " + out + " --workers 2 --sweep.save all", &err), 0) << err;
+    EXPECT_NE(err.find("23 finished before, 1 to run"), std::string::npos) << err;
+    EXPECT_TRUE(fs::exists(out + "/cases/0000/timeseries.csv"));
+    fs::remove_all(out);
+    fs::remove(study);
+}
+
+TEST(Sweep, PartialSweepResumesOnlyTheMissingCases) {
+    const std::string study = writeStudy("sweep_partial", kChirpStudy);
+    const std::string full = tempPath("sweep_partial_full"), out = tempPath("sweep_partial");
+    std::string err;
+    ASSERT_EQ(runVrths("sweep --study " + study + " --out " + full + " --workers 2", &err), 0) << err;
+    ASSERT_EQ(runVrths("sweep --study " + study + " --out " + out + " --workers 2", &err), 0) << err;
+    // What an interrupted sweep leaves: cases never started, and a case
+    // stopped by the signal (its run says interrupted: not finished).
+    for (const char* c : {"0004", "0010", "0017"}) fs::remove_all(out + "/cases/" + c);
+    const std::string m = out + "/cases/0020/metrics.json";
+    std::string text = slurp(m);
+    text.replace(text.find("\"status\": \"ok\""), 14, "\"status\": \"interrupted\"");
+    writeText(m, text);
+    fs::remove(out + "/results.csv");
+    ASSERT_EQ(runVrths("sweep --study " + study + " --out " + out + " --workers 2", &err), 0) << err;
+    EXPECT_NE(err.find("20 finished before, 4 to run"), std::string::npos) << err;
+    for (const char* c : {"0004", "0010", "0017", "0020"})
+        EXPECT_NE(err.find(std::string("case ") + c), std::string::npos) << c << "\n" << err;
+    EXPECT_EQ(physicsTable(out + "/results.csv"), physicsTable(full + "/results.csv"));
+    fs::remove_all(out);
+    fs::remove_all(full);
+    fs::remove(study);
+}
+
+TEST(Sweep, ConfigListsSweepSave) {
+    std::string out;
+    ASSERT_EQ(runVrths("config", nullptr, &out), 0);
+    EXPECT_NE(out.find("[sweep]"), std::string::npos) << out;
+    EXPECT_NE(out.find("save = metrics"), std::string::npos) << out;
+    std::string err;
+    EXPECT_EQ(runVrths("config --sweep.save everything", &err), 2);
+    EXPECT_NE(err.find("sweep.save"), std::string::npos) << err;
 }

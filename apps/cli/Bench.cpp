@@ -6,6 +6,10 @@
 // integrator steps and realizations come from the child's metrics.json. Each
 // case runs --repeat times (default 3): the fastest is reported, with the
 // median and the slowest beside it (this VM's speed varies by ~30 % between runs).
+// The sweep case times `vrths sweep` of the 200 two-second reference drc
+// chirps of studies/scaling_200.ini on 2 workers (in process and --isolate)
+// and one 400 s chirp (the same simulated time in one run), each as a whole
+// command, and prints the ratio sweep / chirp.
 // Micro-measurements time the code that would run on a real-time controller
 // every sample: a controller update and the numerical bridge step, each call
 // timed with steady_clock (the clock's own cost, ~20 ns, is included).
@@ -68,8 +72,7 @@ CaseResult runCase(const std::string& name, const std::string& engine, const std
     fs::remove_all(dir);
     std::vector<std::string> argv{selfExe()};
     argv.insert(argv.end(), args.begin(), args.end());
-    for (const char* a : {"--engine"}) argv.push_back(a);
-    argv.push_back(engine);
+    if (!engine.empty()) argv.insert(argv.end(), {"--engine", engine});
     argv.push_back("--out");
     argv.push_back(dir);
     const auto start = Clock::now();
@@ -120,6 +123,36 @@ CaseResult runCaseRepeated(const std::string& name, const std::string& engine,
         if (r.status != "ok") best.status = r.status;
     }
     return best;
+}
+
+/// Process wall times of a whole command over its repeats [s].
+struct CommandTiming {
+    double fastest = 0, median = 0, slowest = 0;
+    std::string status = "ok";
+};
+
+CommandTiming timeCommand(const std::string& name, const std::vector<std::string>& args, int repeats) {
+    CommandTiming t;
+    std::vector<double> walls;
+    for (int i = 0; i < repeats; ++i) {
+        const CaseResult r = runCase(name, "", args);
+        walls.push_back(r.processWall);
+        if (r.status != "ok") t.status = r.status;
+    }
+    std::sort(walls.begin(), walls.end());
+    t.fastest = walls.front();
+    t.median = walls[walls.size() / 2];
+    t.slowest = walls.back();
+    return t;
+}
+
+/// studies/scaling_200.ini, written where bench can find it from any directory.
+std::string writeScalingStudy() {
+    const std::string path =
+        (fs::temp_directory_path() / ("vrths_bench_study_" + std::to_string(getpid()) + ".ini")).string();
+    std::ofstream(path) << "[base]\nengine = reference\ncontroller = drc\nchirp.duration = 2\nsweep.save = metrics\n"
+                           "[axes]\nrun.seed = 1:200\n[sweep]\nmode = grid\ncommand = chirp\n";
+    return path;
 }
 
 struct Stats {
@@ -211,6 +244,14 @@ int benchCommand(const CommandLine& cl, const std::string& jsonPath) {
         cases.push_back(measure("chirp drc 20 s", engine, {"chirp", "--controller", "drc"}));
         cases.push_back(measure("vbi drc default", engine, {"vbi", "--controller", "drc"}));
     }
+    std::fprintf(stderr, "bench: the 200-case sweep against one 400 s chirp (%d each)...\n", R);
+    const std::string study = writeScalingStudy();
+    const CommandTiming sweep = timeCommand("sweep", {"sweep", "--study", study, "--workers", "2"}, R);
+    const CommandTiming isolated =
+        timeCommand("sweep --isolate", {"sweep", "--study", study, "--workers", "2", "--isolate"}, R);
+    const CommandTiming longChirp = timeCommand(
+        "chirp 400 s", {"chirp", "--engine", "reference", "--controller", "drc", "--chirp.duration", "400"}, R);
+    fs::remove(study);
     std::vector<CaseResult> rates, modes;
     for (const char* engine : {"simbody", "reference"})
         for (const char* rate : {"1000", "2048", "4096"})
@@ -241,6 +282,16 @@ int benchCommand(const CommandLine& cl, const std::string& jsonPath) {
     };
     std::printf("whole runs: fastest of %d (engine[s], RTF, total[s]) and median engine wall time\n\n", R);
     printCases("whole runs (RTF = simulated / engine wall time)", cases);
+    std::printf("sweep throughput: whole commands, fastest / median / slowest of %d [s]\n", R);
+    const auto printTiming = [](const char* name, const CommandTiming& t) {
+        std::printf("%-52s %8.3f %8.3f %8.3f%s\n", name, t.fastest, t.median, t.slowest,
+                    t.status == "ok" ? "" : "  FAILED");
+    };
+    printTiming("sweep 200 x 2 s reference drc chirps, 2 workers", sweep);
+    printTiming("the same sweep --isolate (a process per case)", isolated);
+    printTiming("chirp 400 s, reference drc (the same simulated time)", longChirp);
+    std::printf("sweep / 400 s chirp: %.2f (medians %.2f; target <= 1); --isolate / in process: %.1f\n\n",
+                sweep.fastest / longChirp.fastest, sweep.median / longChirp.median, isolated.median / sweep.median);
     printCases("run time against control.rate_hz", rates);
     printCases("run time against bridge modes", modes);
     std::printf("per-sample code (%ld samples each)\n%-28s %9s %9s %9s %12s %12s\n", N, "piece", "median us",
@@ -267,6 +318,18 @@ int benchCommand(const CommandLine& cl, const std::string& jsonPath) {
             }
             return s + "]";
         };
+        JsonObject sj;
+        const auto timingJson = [](const CommandTiming& t) {
+            JsonObject o;
+            o.set("status", t.status).set("wall_s", t.fastest).set("wall_s_median", t.median).set("wall_s_max", t.slowest);
+            return o;
+        };
+        sj.set("repeats", long(R)).set("sweep", timingJson(sweep)).set("sweep_isolated", timingJson(isolated));
+        sj.set("chirp_400s", timingJson(longChirp));
+        sj.set("ratio_sweep_to_chirp", sweep.fastest / longChirp.fastest);
+        sj.set("ratio_sweep_to_chirp_median", sweep.median / longChirp.median);
+        sj.set("speedup_over_isolated_median", isolated.median / sweep.median);
+        j.set("sweep_throughput", sj);
         j.setRaw("runs", casesJson(cases)).setRaw("rate_scaling", casesJson(rates)).setRaw("mode_scaling", casesJson(modes));
         JsonObject m;
         for (const auto& [name, s] : micro) m.set(name, statsJson(s));

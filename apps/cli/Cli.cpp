@@ -3,6 +3,7 @@
 #include "controllers/Controller.h"
 #include "controllers/Plugin.h"
 #include "bridge/BridgeParams.h"
+#include "Sweep.h"
 
 #include <boost/program_options.hpp>
 
@@ -101,7 +102,9 @@ po::options_description genericOptions() {
         "study", po::value<std::string>()->value_name("FILE"),
         "sweep: the study file ([base], [axes], [sweep])")(
         "workers", po::value<std::string>()->value_name("N"),
-        "sweep: concurrent local cases (default: the CPUs it may run on)")(
+        "sweep: cases run at once, in this process or in each MPI worker rank (default: the CPUs it may run "
+        "on)")(
+        "isolate", "sweep: run each case in a child process of vrths (for untrusted plug-ins; slower)")(
         "compare-standard", "vbi: also run the standard model (table transfer function 1) and compare")(
         "plugin", po::value<std::vector<std::string>>()->value_name("PATH.so")->composing(),
         "load a controller plug-in (repeatable; before the options are read)")(
@@ -176,6 +179,7 @@ void applyConfigFile(const std::string& path, Config& cfg, std::set<std::string>
 CommandLine parseCommandLine(const std::vector<std::string>& args) {
     ControllerRegistry::instance();  // controllers declare their parameters first
     declareBridgeParameters();
+    declareSweepParameters();
     // Plug-ins register controllers and parameters: load them before parsing.
     for (size_t a = 1; a < args.size(); ++a) {
         if (args[a] == "--plugin") {
@@ -214,6 +218,7 @@ CommandLine parseCommandLine(const std::vector<std::string>& args) {
         if (cl.out.empty()) throw ConfigError("out", "", "must name a directory");
     }
     cl.compareStandard = vm.count("compare-standard") != 0;
+    cl.isolate = vm.count("isolate") != 0;
     if (vm.count("json")) cl.json = vm["json"].as<std::string>();
     if (vm.count("study")) cl.study = vm["study"].as<std::string>();
     if (vm.count("workers")) cl.workers = int(countOption(vm, "workers", 4096));

@@ -24,6 +24,7 @@ struct CommandLine {
     std::vector<std::string> plugins;  ///< --plugin PATH.so, loaded already
     std::string study;                 ///< sweep --study FILE
     int workers = 0;                   ///< sweep --workers N (0 = the number of cores)
+    bool isolate = false;              ///< sweep --isolate: each case in a child process
     long samples = 50;               ///< robustness --samples N
     int repeat = 3;                  ///< bench --repeat N
     std::string runCase = "chirp";   ///< robustness --case chirp|vbi

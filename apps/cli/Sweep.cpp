@@ -1,9 +1,11 @@
 #include "Sweep.h"
 
+#include "RunSupport.h"
 #include "Runs.h"
 #include "bridge/BridgeParams.h"
 #include "bridge/VbiParams.h"
 #include "controllers/Controller.h"
+#include "controllers/loop/Interrupt.h"
 
 #ifdef VRTHS_HAVE_MPI
 #include <mpi.h>
@@ -20,11 +22,15 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <deque>
+#include <exception>
 #include <filesystem>
 #include <fstream>
+#include <mutex>
 #include <random>
 #include <set>
 #include <sstream>
@@ -146,9 +152,22 @@ void validateCase(const Study& s, const Config& cfg) {
 
 }  // namespace
 
+void declareSweepParameters() {
+    ParamSpec save;
+    save.key = "sweep.save";
+    save.type = ParamType::Choice;
+    save.defaultValue = "metrics";
+    save.unit = "-";
+    save.help = "vrths sweep: what is kept: summary (results.csv, summary.md), metrics (also each case's "
+                "metrics.json, config.ini), all (also its timeseries.csv)";
+    save.choices = {"summary", "metrics", "all"};
+    declareParameter(save);
+}
+
 Study readStudy(const std::string& path) {
     ControllerRegistry::instance();
     declareBridgeParameters();
+    declareSweepParameters();
     std::ifstream in(path);
     if (!in) throw ConfigError("study", path, "cannot open the file");
     Study s;
@@ -389,10 +408,29 @@ struct CaseResult {
     std::map<std::string, double> metrics;
 };
 
+/// sweep.save: what the sweep keeps of each case.
+enum class SaveMode { Summary, Metrics, All };
+
+SaveMode saveModeOf(const std::string& name) {
+    return name == "summary" ? SaveMode::Summary : name == "all" ? SaveMode::All : SaveMode::Metrics;
+}
+
+/// What running a case left: its exit status and the text recorded as its
+/// metrics.json (the run's own, or the sweep's record of a failure). An
+/// interrupted case left nothing to record: it runs again on a resume.
+struct CaseOutcome {
+    bool interrupted = false;
+    int exitCode = 0;
+    std::string status;
+    std::string metricsText;
+};
+
 class SweepRunner {
 public:
-    SweepRunner(const Study& study, const CommandLine& cl, std::string dir)
-        : m_study(study), m_cl(cl), m_dir(std::move(dir)) {
+    /// base: the configuration every case starts from (defaults, --config FILE).
+    SweepRunner(const Study& study, const CommandLine& cl, std::string dir, SaveMode save, Config base)
+        : m_study(study), m_cl(cl), m_dir(std::move(dir)), m_save(save), m_base(std::move(base)),
+          m_command(study.command == "chirp" ? CaseCommand::Chirp : CaseCommand::Vbi), m_header(pluginHeader(cl)) {
         char buf[4096];
         const ssize_t n = ::readlink("/proc/self/exe", buf, sizeof buf - 1);
         if (n <= 0) throw std::runtime_error("cannot find the vrths binary (/proc/self/exe)");
@@ -412,7 +450,8 @@ public:
     std::string caseIni(size_t c) const {
         std::string s = "# vrths sweep case " + caseId(c) + "\ncommand = " + m_study.command + "\n";
         if (m_study.compareStandard) s += "compare_standard = on\n";
-        for (const auto& [k, v] : m_study.base) s += k + " = " + v + "\n";
+        for (const auto& [k, v] : m_study.base)
+            if (k != "sweep.save") s += k + " = " + v + "\n";  // what is kept does not change the case
         for (size_t a = 0; a < m_study.axes.size(); ++a) s += m_study.axes[a].key + " = " + m_study.cases[c][a] + "\n";
         return s;
     }
@@ -431,6 +470,7 @@ public:
 
     /// Loads a finished case from its directory; false when it must run.
     bool loadFinished(size_t c) {
+        if (m_save == SaveMode::Summary) return false;  // nothing of a case was kept
         const std::string d = caseDir(c);
         if (!fs::exists(d + "/metrics.json") || slurp(d + "/case.ini") != caseIni(c)) return false;
         CaseResult r;
@@ -439,7 +479,10 @@ public:
         } catch (const std::exception&) {
             return false;  // half-written: run again
         }
-        if (r.status.empty()) return false;
+        if (r.status.empty() || r.status == "interrupted") return false;
+        // With sweep.save = all a case that ran (not one rejected before) keeps its time series.
+        const bool ran = r.status != "bad-input" && r.status != "error" && r.status != "crashed";
+        if (m_save == SaveMode::All && ran && !fs::exists(d + "/timeseries.csv")) return false;
         r.exitCode = r.metrics.count("sweep_exit_code") ? int(r.metrics["sweep_exit_code"]) : 0;
         r.metrics.erase("sweep_exit_code");
         r.done = true;
@@ -449,6 +492,7 @@ public:
 
     /// Prepares a case directory: empties a stale one, writes case.ini.
     void prepareCase(size_t c) const {
+        if (!writesCaseDirs()) return;
         const std::string d = caseDir(c);
         std::error_code ec;
         fs::remove_all(d, ec);
@@ -483,39 +527,155 @@ public:
         return pid;
     }
 
+    /// A case directory exists while the case runs: the sweep keeps the
+    /// case's files, or its child process writes them.
+    bool writesCaseDirs() const { return m_save != SaveMode::Summary || m_cl.isolate; }
+
+    /// An MPI worker rank's preparation of a case rank 0 prepared already
+    /// (again when the ranks do not share a file system).
+    void prepareOnWorker(size_t c) const {
+        if (!writesCaseDirs()) return;
+        fs::create_directories(caseDir(c));
+        if (!fs::exists(caseDir(c) + "/case.ini")) prepareCase(c);
+    }
+
+    /// Runs case c in this process or (--isolate) as a child process; may
+    /// be called from several threads at once for different cases.
+    CaseOutcome runCase(size_t c) { return m_cl.isolate ? runIsolated(c) : runInProcess(c); }
+
+    /// Runs case c through the run API: the configuration and the exit
+    /// status its `vrths COMMAND` child would have had, recorded the same way.
+    CaseOutcome runInProcess(size_t c) {
+        const std::string d = caseDir(c);
+        const bool keep = m_save != SaveMode::Summary;
+        std::string text, log;
+        int code = kExitOk;
+        try {
+            Config cfg = m_base;
+            for (const auto& [k, v] : m_study.base) cfg.set(k, v);
+            for (size_t a = 0; a < m_study.axes.size(); ++a) cfg.set(m_study.axes[a].key, m_study.cases[c][a]);
+            const Case run(m_command, cfg, m_study.compareStandard);
+            for (const auto& w : run.warnings()) log += "vrths: warning: " + w + "\n";
+            RunOutput out;
+            if (keep) {
+                out.dir = d;
+                out.configHeader = m_header;
+                out.timeseries = m_save == SaveMode::All;
+            }
+            const RunResult r = run.run(out);  // no progress callback: the sweep prints per case
+            if (r.status == "interrupted") {
+                std::error_code ec;
+                fs::remove(d + "/metrics.json", ec);  // the case did not finish
+                CaseOutcome o;
+                o.interrupted = true;
+                return o;
+            }
+            // Flattened from the JSON text, as a child's metrics.json is: the same digits.
+            text = r.metrics.str();
+            // What `vrths chirp|vbi` returns: the run's own stop first, then the comparison's.
+            code = exitStatusFor(r.run.stats.status != "ok" ? r.run.stats.status : r.status);
+        } catch (const ConfigError& e) {
+            code = kExitBadInput;
+            log += std::string("vrths: ") + e.what() + "\n";
+        } catch (const std::exception& e) {
+            code = kExitError;
+            log += std::string("vrths: error: ") + e.what() + "\n";
+        }
+        if (keep && !log.empty()) writeFile(d + "/log.txt", log);
+        CaseOutcome o;
+        o.exitCode = code;
+        o.metricsText = record(c, code, false, text);
+        o.status = m_results[c].status;
+        return o;
+    }
+
+    /// Runs case c as a child process and waits for it (a pool thread).
+    CaseOutcome runIsolated(size_t c) {
+        const pid_t pid = spawn(c);
+        {
+            std::lock_guard<std::mutex> lock(m_childMutex);
+            m_children.insert(pid);
+        }
+        int st = 0;
+        while (::waitpid(pid, &st, 0) < 0 && errno == EINTR) {
+        }
+        {
+            std::lock_guard<std::mutex> lock(m_childMutex);
+            m_children.erase(pid);
+        }
+        if (interruptSignal()) {
+            std::error_code ec;
+            fs::remove(caseDir(c) + "/metrics.json", ec);
+            CaseOutcome o;
+            o.interrupted = true;
+            return o;
+        }
+        return finish(c, st);
+    }
+
+    /// Sends SIGTERM to the running children (the sweep was interrupted).
+    void stopChildren() {
+        std::lock_guard<std::mutex> lock(m_childMutex);
+        for (pid_t p : m_children) ::kill(p, SIGTERM);
+    }
+
     /// Records a finished child: its metrics.json, or (no metrics: bad input,
-    /// crash) a metrics.json the sweep writes with the status it infers.
-    std::string finish(size_t c, int waitStatus) {
+    /// crash) the record the sweep writes with the status it infers.
+    CaseOutcome finish(size_t c, int waitStatus) {
         const std::string d = caseDir(c);
         const int code = WIFEXITED(waitStatus) ? WEXITSTATUS(waitStatus) : 128 + WTERMSIG(waitStatus);
+        const std::string text = fs::exists(d + "/metrics.json") ? slurp(d + "/metrics.json") : std::string();
+        CaseOutcome o;
+        o.exitCode = code;
+        o.metricsText = record(c, code, WIFSIGNALED(waitStatus), text);
+        o.status = m_results[c].status;
+        std::error_code ec;
+        if (m_save == SaveMode::Summary) {
+            fs::remove_all(d, ec);
+        } else if (m_save == SaveMode::Metrics) {
+            fs::remove(d + "/timeseries.csv", ec);
+            fs::remove(d + "/standard/timeseries.csv", ec);
+        }
+        return o;
+    }
+
+    /// Records a finished case from its exit status and the metrics text it
+    /// left ("" when none: bad input, a crash); returns the text kept as its
+    /// metrics.json. Writes sweep.json (and a failure's metrics.json) unless
+    /// the sweep keeps nothing per case.
+    std::string record(size_t c, int code, bool crashed, const std::string& text) {
         CaseResult r;
         r.exitCode = code;
         bool ok = false;
         try {
-            if (fs::exists(d + "/metrics.json")) {
-                r.metrics = flattenMetrics(slurp(d + "/metrics.json"), &r.status);
+            if (!text.empty()) {
+                r.metrics = flattenMetrics(text, &r.status);
                 ok = !r.status.empty();
             }
         } catch (const std::exception&) {
         }
         if (!ok) {
             r.metrics.clear();
-            r.status = code == kExitBadInput ? "bad-input" : WIFSIGNALED(waitStatus) ? "crashed" : "error";
+            r.status = code == kExitBadInput ? "bad-input" : crashed ? "crashed" : "error";
         }
-        // The exit code is kept next to the metrics (resumed sweeps read it back).
-        writeFile(d + "/sweep.json", "{\"exit_code\": " + std::to_string(code) + "}\n");
-        if (!ok)
-            writeFile(d + "/metrics.json", "{\"status\": \"" + r.status + "\", \"sweep_exit_code\": " +
-                                               std::to_string(code) + "}\n");
+        const std::string kept = ok ? text
+                                    : "{\"status\": \"" + r.status + "\", \"sweep_exit_code\": " +
+                                          std::to_string(code) + "}\n";
+        if (m_save != SaveMode::Summary) {
+            const std::string d = caseDir(c);
+            // The exit code is kept next to the metrics (resumed sweeps read it back).
+            writeFile(d + "/sweep.json", "{\"exit_code\": " + std::to_string(code) + "}\n");
+            if (!ok) writeFile(d + "/metrics.json", kept);
+        }
         r.done = true;
-        m_results[c] = r;
-        return r.status;
+        m_results[c] = std::move(r);  // each case's own slot: no lock
+        return kept;
     }
 
     /// Stores a result sent by an MPI worker (the metrics.json text).
     void store(size_t c, int code, const std::string& metricsText) {
         const std::string d = caseDir(c);
-        if (!fs::exists(d + "/metrics.json")) {  // another machine's file system
+        if (m_save != SaveMode::Summary && !fs::exists(d + "/metrics.json")) {  // another machine's file system
             fs::create_directories(d);
             writeFile(d + "/case.ini", caseIni(c));
             writeFile(d + "/metrics.json", metricsText);
@@ -547,6 +707,7 @@ public:
 
     const Study& study() const { return m_study; }
     const std::string& dir() const { return m_dir; }
+    SaveMode save() const { return m_save; }
     const std::vector<CaseResult>& results() const { return m_results; }
 
 private:
@@ -556,6 +717,12 @@ private:
     std::string m_exe;
     size_t m_width = 4;
     std::vector<CaseResult> m_results;
+    SaveMode m_save;
+    Config m_base;
+    CaseCommand m_command;
+    std::string m_header;  // config.ini's head: the plug-ins
+    std::mutex m_childMutex;
+    std::set<pid_t> m_children;  // isolated cases running on pool threads
 };
 
 std::string csvField(const std::string& s) {
@@ -693,7 +860,61 @@ private:
     std::chrono::steady_clock::time_point m_start = std::chrono::steady_clock::now();
 };
 
-/// Runs the pending cases locally, `workers` at a time.
+/// Ends an interrupted sweep: says how far it got and ends by the signal
+/// (a shell reports 128 + its number), writing no table.
+[[noreturn]] void endByInterrupt(int sig, size_t done, size_t total, bool resumable) {
+    std::fprintf(stderr, "sweep: interrupted; %zu/%zu cases finished (%s)\n", done, total,
+                 resumable ? "start it again to resume"
+                           : "sweep.save = summary keeps nothing of a case: started again it runs every case");
+    std::fflush(stderr);
+    ::signal(sig, SIG_DFL);
+    ::raise(sig);
+    std::_Exit(128 + sig);
+}
+
+/// Runs the pending cases in this process, on `workers` threads.
+void runThreads(SweepRunner& runner, const std::vector<size_t>& pending, int workers, size_t alreadyDone) {
+    installInterruptHandlers();
+    const Clock clock;
+    std::mutex mutex;  // the counters, the progress lines, the first failure
+    size_t next = 0, done = alreadyDone, running = 0;
+    std::exception_ptr failure;
+    const size_t total = runner.numCases();
+    const auto work = [&] {
+        for (;;) {
+            size_t c = 0;
+            {
+                std::lock_guard<std::mutex> lock(mutex);
+                if (failure || interruptSignal() || next >= pending.size()) return;
+                c = pending[next++];
+                ++running;
+            }
+            CaseOutcome o;
+            try {
+                runner.prepareCase(c);
+                o = runner.runInProcess(c);
+            } catch (...) {  // the sweep's own files (a case's errors are its record): stop
+                std::lock_guard<std::mutex> lock(mutex);
+                if (!failure) failure = std::current_exception();
+                --running;
+                return;
+            }
+            std::lock_guard<std::mutex> lock(mutex);
+            --running;
+            if (o.interrupted) return;
+            ++done;
+            std::fprintf(stderr, "sweep: case %s %s (%zu/%zu done, %zu running, %.1f s)\n", runner.caseId(c).c_str(),
+                         o.status.c_str(), done, total, running, clock.seconds());
+        }
+    };
+    std::vector<std::thread> pool;
+    for (size_t i = 0; i < std::min(pending.size(), size_t(workers)); ++i) pool.emplace_back(work);
+    for (auto& t : pool) t.join();
+    if (failure) std::rethrow_exception(failure);
+    if (const int sig = interruptSignal()) endByInterrupt(sig, done, total, runner.save() != SaveMode::Summary);
+}
+
+/// Runs the pending cases locally as child processes, `workers` at a time.
 void runLocal(SweepRunner& runner, const std::vector<size_t>& pending, int workers, size_t alreadyDone) {
     g_children.assign(size_t(workers), 0);
     std::vector<size_t> slotCase(size_t(workers), 0);
@@ -726,14 +947,19 @@ void runLocal(SweepRunner& runner, const std::vector<size_t>& pending, int worke
         *it = 0;
         --running;
         if (g_interrupted) break;
-        const std::string status = runner.finish(slotCase[slot], st);
+        const std::string status = runner.finish(slotCase[slot], st).status;
         ++done;
         std::fprintf(stderr, "sweep: case %s %s (%zu/%zu done, %zu running, %.1f s)\n",
                      runner.caseId(slotCase[slot]).c_str(), status.c_str(), done, total, running, clock.seconds());
     }
     if (g_interrupted) {
-        for (pid_t p : g_children)
-            if (p > 0) ::waitpid(p, nullptr, 0);
+        for (size_t slot = 0; slot < g_children.size(); ++slot) {
+            if (g_children[slot] <= 0) continue;
+            ::waitpid(g_children[slot], nullptr, 0);
+            // A child stopped by the signal records its run as interrupted: not finished.
+            std::error_code ec;
+            fs::remove(runner.caseDir(slotCase[slot]) + "/metrics.json", ec);
+        }
         std::fprintf(stderr, "sweep: interrupted; %zu/%zu cases finished (start it again to resume)\n", done, total);
         signal(g_interrupted, SIG_DFL);
         ::raise(g_interrupted);
@@ -753,29 +979,41 @@ int availableCpus() {
 constexpr int kTagRequest = 1, kTagMetrics = 2, kTagWork = 3;
 
 /// Waits for a message without spinning: Open MPI's blocking receive polls
-/// and would take a whole core from the cases (rank 0 mostly waits).
-MPI_Status awaitMessage(int source, int tag) {
-    MPI_Status st;
+/// and would take a whole core from the cases (rank 0 mostly waits). False
+/// when a stop was requested first.
+bool awaitMessage(int source, int tag, MPI_Status& st) {
     for (int flag = 0;;) {
         MPI_Iprobe(source, tag, MPI_COMM_WORLD, &flag, &st);
-        if (flag) return st;
+        if (flag) return true;
+        if (interruptSignal()) return false;
         ::usleep(500);
     }
 }
 
+// A worker rank's message to rank 0 (tag kTagRequest): {case id or -1, its
+// exit status, 1 to be sent a case id (-1: none left) or 0}, followed for a
+// case by its metrics text (kTagMetrics). {-1, 0, 0} ends the rank.
+
 /// Rank 0: hands out the pending case ids on request (dynamic load
-/// balancing), collects each case's exit code and metrics.json.
+/// balancing), collects each case's exit code and metrics text.
 void mpiMaster(SweepRunner& runner, const std::vector<size_t>& pending, int ranks, size_t alreadyDone) {
+    installInterruptHandlers();
     const Clock clock;
     size_t next = 0, done = alreadyDone;
     int active = ranks - 1;
+    const auto stop = [&] {
+        endByInterrupt(interruptSignal(), done, runner.numCases(), runner.save() != SaveMode::Summary);
+    };
     while (active > 0) {
-        long msg[2];
-        const int worker = awaitMessage(MPI_ANY_SOURCE, kTagRequest).MPI_SOURCE;
-        MPI_Recv(msg, 2, MPI_LONG, worker, kTagRequest, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+        long msg[3];
+        MPI_Status st;
+        if (!awaitMessage(MPI_ANY_SOURCE, kTagRequest, st)) stop();
+        const int worker = st.MPI_SOURCE;
+        MPI_Recv(msg, 3, MPI_LONG, worker, kTagRequest, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
         if (msg[0] >= 0) {
             int len = 0;
-            MPI_Status ms = awaitMessage(worker, kTagMetrics);
+            MPI_Status ms;
+            if (!awaitMessage(worker, kTagMetrics, ms)) stop();
             MPI_Get_count(&ms, MPI_CHAR, &len);
             std::string text(size_t(len), '\0');
             MPI_Recv(text.data(), len, MPI_CHAR, worker, kTagMetrics, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
@@ -785,40 +1023,119 @@ void mpiMaster(SweepRunner& runner, const std::vector<size_t>& pending, int rank
             std::fprintf(stderr, "sweep: case %s %s on rank %d (%zu/%zu done, %.1f s)\n", runner.caseId(c).c_str(),
                          runner.results()[c].status.c_str(), worker, done, runner.numCases(), clock.seconds());
         }
-        long work = -1;
-        if (next < pending.size()) {
-            work = long(pending[next++]);
-            runner.prepareCase(size_t(work));
-        } else {
+        if (msg[2]) {
+            long work = -1;
+            if (next < pending.size()) {
+                work = long(pending[next++]);
+                runner.prepareCase(size_t(work));
+            }
+            MPI_Send(&work, 1, MPI_LONG, worker, kTagWork, MPI_COMM_WORLD);
+        } else if (msg[0] < 0) {
             --active;
         }
-        MPI_Send(&work, 1, MPI_LONG, worker, kTagWork, MPI_COMM_WORLD);
     }
+    if (interruptSignal()) stop();
 }
 
-/// Ranks >= 1: ask for a case, run it as a child process, report, repeat.
-void mpiWorker(SweepRunner& runner) {
-    long msg[2] = {-1, 0};
-    for (;;) {
-        MPI_Send(msg, 2, MPI_LONG, 0, kTagRequest, MPI_COMM_WORLD);
-        if (msg[0] >= 0) {
-            const std::string text = slurp(runner.caseDir(size_t(msg[0])) + "/metrics.json");
-            MPI_Send(text.data(), int(text.size()), MPI_CHAR, 0, kTagMetrics, MPI_COMM_WORLD);
+/// Ranks >= 1: keeps up to `workers` cases running on a pool of threads,
+/// asking rank 0 for a case whenever one finishes; only this thread calls MPI.
+void mpiWorker(SweepRunner& runner, int workers) {
+    installInterruptHandlers();
+    std::mutex mutex;  // todo, finished, closing, failure
+    std::condition_variable changed;
+    std::deque<size_t> todo;
+    std::deque<std::pair<size_t, CaseOutcome>> finished;
+    bool closing = false;
+    std::exception_ptr failure;
+    const auto work = [&] {
+        for (;;) {
+            size_t c = 0;
+            {
+                std::unique_lock<std::mutex> lock(mutex);
+                changed.wait(lock, [&] { return !todo.empty() || closing; });
+                if (todo.empty()) return;
+                c = todo.front();
+                todo.pop_front();
+            }
+            CaseOutcome o;
+            try {
+                runner.prepareOnWorker(c);
+                o = runner.runCase(c);
+            } catch (...) {  // the sweep's own files: the rank stops
+                std::lock_guard<std::mutex> lock(mutex);
+                if (!failure) failure = std::current_exception();
+                o.interrupted = true;
+            }
+            std::lock_guard<std::mutex> lock(mutex);
+            finished.push_back({c, std::move(o)});
+            changed.notify_all();
         }
-        long work = -1;
-        MPI_Recv(&work, 1, MPI_LONG, 0, kTagWork, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-        if (work < 0) return;
-        const size_t c = size_t(work);
-        fs::create_directories(runner.caseDir(c));  // on a file system not shared with rank 0
-        if (!fs::exists(runner.caseDir(c) + "/case.ini")) runner.prepareCase(c);
-        const pid_t pid = runner.spawn(c);
-        int st = 0;
-        while (::waitpid(pid, &st, 0) < 0 && errno == EINTR) {
+    };
+    std::vector<std::thread> pool;
+    for (int i = 0; i < workers; ++i) pool.emplace_back(work);
+
+    size_t inFlight = 0;
+    bool exhausted = false;
+    const auto stopping = [&] {
+        std::lock_guard<std::mutex> lock(mutex);
+        return interruptSignal() || failure;
+    };
+    const auto send = [&](long c, int code, const std::string& text) {
+        const bool want = !exhausted && !stopping();
+        long msg[3] = {c, long(code), want ? 1L : 0L};
+        MPI_Send(msg, 3, MPI_LONG, 0, kTagRequest, MPI_COMM_WORLD);
+        if (c >= 0) MPI_Send(text.data(), int(text.size()), MPI_CHAR, 0, kTagMetrics, MPI_COMM_WORLD);
+        if (!want) return;
+        MPI_Status st;
+        long id = -1;
+        if (awaitMessage(0, kTagWork, st)) MPI_Recv(&id, 1, MPI_LONG, 0, kTagWork, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+        if (id < 0) {
+            exhausted = true;
+            return;
         }
-        runner.finish(c, st);
-        msg[0] = work;
-        msg[1] = runner.results()[c].exitCode;
+        std::lock_guard<std::mutex> lock(mutex);
+        todo.push_back(size_t(id));
+        ++inFlight;
+        changed.notify_all();
+    };
+    const auto fill = [&] {
+        while (!exhausted && inFlight < size_t(workers) && !stopping()) send(-1, 0, "");
+    };
+    fill();
+    bool childrenStopped = false;
+    while (inFlight > 0) {
+        std::pair<size_t, CaseOutcome> f;
+        {
+            std::unique_lock<std::mutex> lock(mutex);
+            while (finished.empty()) {
+                changed.wait_for(lock, std::chrono::milliseconds(50));
+                if (interruptSignal() && !childrenStopped) {  // isolated cases: their children stop too
+                    runner.stopChildren();
+                    childrenStopped = true;
+                }
+            }
+            f = std::move(finished.front());
+            finished.pop_front();
+        }
+        --inFlight;
+        if (f.second.interrupted) continue;
+        send(long(f.first), f.second.exitCode, f.second.metricsText);
+        fill();
     }
+    {
+        std::lock_guard<std::mutex> lock(mutex);
+        closing = true;
+    }
+    changed.notify_all();
+    for (auto& t : pool) t.join();
+    if (failure) std::rethrow_exception(failure);
+    if (const int sig = interruptSignal()) {
+        ::signal(sig, SIG_DFL);
+        ::raise(sig);
+        std::_Exit(128 + sig);
+    }
+    long bye[3] = {-1, 0, 0};
+    MPI_Send(bye, 3, MPI_LONG, 0, kTagRequest, MPI_COMM_WORLD);
 }
 #endif
 
@@ -829,13 +1146,26 @@ int sweepCommand(const CommandLine& cl, int argc, char** argv) {
     const Study study = readStudy(cl.study);  // validates everything before any output
     const std::string dir = cl.out.empty() ? "runs/sweep" : cl.out;
     int workers = cl.workers > 0 ? cl.workers : availableCpus();
+    // Every case starts from the defaults and --config FILE; [base] and its
+    // axis values go on top (as on a child's command line).
+    Config base;
+    if (!cl.configFile.empty()) applyConfigFile(cl.configFile, base);
+    // sweep.save: the command line wins over [base], which wins over --config FILE.
+    std::string save = base.getString("sweep.save");
+    for (const auto& [k, v] : study.base)
+        if (k == "sweep.save") save = v;
+    for (int i = 1; i < argc; ++i) {
+        const std::string a = argv[i];
+        if (a == "--sweep.save" || a.rfind("--sweep.save=", 0) == 0) save = cl.config.getString("sweep.save");
+    }
 
     int rank = 0, ranks = 1;
     bool mpi = false;
 #ifdef VRTHS_HAVE_MPI
     // Only under mpirun, and only for the sweep command.
     if (std::getenv("OMPI_COMM_WORLD_SIZE") && std::atoi(std::getenv("OMPI_COMM_WORLD_SIZE")) > 1) {
-        MPI_Init(&argc, &argv);
+        int provided = 0;  // a worker rank's pool threads never call MPI
+        MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided);
         MPI_Comm_rank(MPI_COMM_WORLD, &rank);
         MPI_Comm_size(MPI_COMM_WORLD, &ranks);
         mpi = true;
@@ -847,11 +1177,11 @@ int sweepCommand(const CommandLine& cl, int argc, char** argv) {
         throw std::runtime_error("this vrths was built without MPI: run the sweep without mpirun");
 #endif
 
-    SweepRunner runner(study, cl, dir);
+    SweepRunner runner(study, cl, dir, saveModeOf(save), base);
     int exitStatus = kExitOk;
     if (rank == 0) {
         std::error_code ec;
-        fs::create_directories(dir + "/cases", ec);
+        fs::create_directories(runner.writesCaseDirs() ? dir + "/cases" : dir, ec);
         if (ec || !fs::is_directory(dir)) throw ConfigError("out", dir, "cannot create the directory");
         writeFile(dir + "/study.ini", slurp(cl.study));
         std::vector<size_t> pending;
@@ -862,13 +1192,16 @@ int sweepCommand(const CommandLine& cl, int argc, char** argv) {
         const size_t already = runner.numCases() - pending.size();
         std::fprintf(stderr, "sweep: %zu cases of vrths %s, %zu finished before, %zu to run on %s\n",
                      runner.numCases(), study.command.c_str(), already, pending.size(),
-                     mpi ? (std::to_string(ranks - 1) + " MPI worker rank(s)").c_str()
-                         : (std::to_string(workers) + " local worker(s)").c_str());
+                     (mpi ? std::to_string(ranks - 1) + " MPI worker rank(s) x " + std::to_string(workers) +
+                                (cl.isolate ? " isolated worker(s)" : " worker thread(s)")
+                          : std::to_string(workers) + (cl.isolate ? " local isolated worker(s)" : " local worker(s)"))
+                         .c_str());
 #ifdef VRTHS_HAVE_MPI
         if (mpi) mpiMaster(runner, pending, ranks, already);
         else
 #endif
-            runLocal(runner, pending, workers, already);
+            if (cl.isolate) runLocal(runner, pending, workers, already);
+            else runThreads(runner, pending, workers, already);
         runner.writeTables(cl.study);
         std::map<std::string, int> counts;
         for (const auto& r : runner.results()) ++counts[r.status];
@@ -879,7 +1212,7 @@ int sweepCommand(const CommandLine& cl, int argc, char** argv) {
     }
 #ifdef VRTHS_HAVE_MPI
     else {
-        mpiWorker(runner);
+        mpiWorker(runner, workers);
     }
     if (mpi) MPI_Finalize();
 #endif

@@ -33,7 +33,7 @@ void clearInterrupt() { g_signal.store(0, std::memory_order_relaxed); }
 const char* interruptSignalName(int signo) {
     if (signo == SIGINT) return "SIGINT";
     if (signo == SIGTERM) return "SIGTERM";
-    static char buf[32];
+    thread_local char buf[32];  // runs on several threads may name their stop at once
     std::snprintf(buf, sizeof buf, "signal %d", signo);
     return buf;
 }
