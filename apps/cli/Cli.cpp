@@ -3,6 +3,7 @@
 #include "controllers/Controller.h"
 #include "controllers/Plugin.h"
 #include "bridge/BridgeParams.h"
+#include "Sweep.h"
 #include "models/Text.h"
 
 #include <boost/program_options.hpp>
@@ -85,7 +86,9 @@ const std::vector<GenericOption>& genericOptionList() {
         {"json", "FILE", "bench: also write the results as JSON"},
         {"repeat", "N", "bench: runs of each whole-run case; the fastest is reported beside the median (default 3)"},
         {"study", "FILE", "sweep: the study file ([base], [axes], [sweep])"},
-        {"workers", "N", "sweep: concurrent local cases (default: the CPUs it may run on)"},
+        {"workers", "N",
+         "sweep: cases run at once, in this process or in each MPI worker rank (default: the CPUs it may run on)"},
+        {"isolate", "", "sweep: run each case in a child process of vrths (for untrusted plug-ins; slower)"},
         {"compare-standard", "", "vbi: also run the standard model (table transfer function 1) and compare"},
         {"plugin", "PATH.so", "load a controller plug-in (repeatable; before the options are read)"},
         {"samples", "N", "robustness: number of perturbed plants (default 50)"},
@@ -171,6 +174,7 @@ void applyConfigFile(const std::string& path, Config& cfg, std::set<std::string>
 CommandLine parseCommandLine(const std::vector<std::string>& args) {
     ControllerRegistry::instance();  // controllers declare their parameters first
     declareBridgeParameters();
+    declareSweepParameters();
     // Plug-ins register controllers and parameters: load them before parsing.
     for (size_t a = 1; a < args.size(); ++a) {
         if (args[a] == "--plugin") {
@@ -209,6 +213,7 @@ CommandLine parseCommandLine(const std::vector<std::string>& args) {
         if (cl.out.empty()) throw ConfigError("out", "", "must name a directory");
     }
     cl.compareStandard = vm.count("compare-standard") != 0;
+    cl.isolate = vm.count("isolate") != 0;
     if (vm.count("json")) cl.json = vm["json"].as<std::string>();
     if (vm.count("study")) cl.study = vm["study"].as<std::string>();
     if (vm.count("workers")) cl.workers = int(countOption(vm, "workers", 4096));
