@@ -136,18 +136,6 @@ void validateCase(const Study& s, const Config& cfg) {
 
 }  // namespace
 
-void declareSweepParameters() {
-    ParamSpec save;
-    save.key = "sweep.save";
-    save.type = ParamType::Choice;
-    save.defaultValue = "metrics";
-    save.unit = "-";
-    save.help = "vrths sweep: what is kept: summary (results.csv, summary.md), metrics (also each case's "
-                "metrics.json, config.ini), all (also its timeseries.csv)";
-    save.choices = {"summary", "metrics", "all"};
-    declareParameter(save);
-}
-
 Study readStudy(const std::string& path) {
     ControllerRegistry::instance();
     declareBridgeParameters();

@@ -75,6 +75,7 @@
 // locally.
 
 #include "Cli.h"
+#include "apps/runs/Batch.h"  // declareSweepParameters
 
 #include <map>
 #include <string>
@@ -103,9 +104,6 @@ struct Study {
     /// The cases: each one value per axis (same order as axes).
     std::vector<std::vector<std::string>> cases;
 };
-
-/// Declares the sweep's config keys (sweep.save); idempotent.
-void declareSweepParameters();
 
 /// Reads and validates a study file; throws ConfigError naming the bad
 /// section, key or value. Every case's configuration is checked.

@@ -728,6 +728,7 @@ strings, booleans (on/off keys) and sequences (list keys).)";
 PYBIND11_MODULE(vrths, m) {
     ControllerRegistry::instance();  // controllers declare their parameters first
     declareBridgeParameters();
+    declareSweepParameters();  // every key of `vrths config`, so config.ini is the CLI's
     m.doc() =
         "vrths: virtual real-time hybrid simulation of vehicle-bridge coupling on a hydraulic shaking "
         "table.\n\n"

@@ -11,6 +11,18 @@
 
 namespace vrths {
 
+void declareSweepParameters() {
+    ParamSpec save;
+    save.key = "sweep.save";
+    save.type = ParamType::Choice;
+    save.defaultValue = "metrics";
+    save.unit = "-";
+    save.help = "vrths sweep: what is kept: summary (results.csv, summary.md), metrics (also each case's "
+                "metrics.json, config.ini), all (also its timeseries.csv)";
+    save.choices = {"summary", "metrics", "all"};
+    declareParameter(save);
+}
+
 int availableWorkers() {
     cpu_set_t set;
     if (sched_getaffinity(0, sizeof set, &set) == 0) return std::max(1, CPU_COUNT(&set));

@@ -12,6 +12,10 @@
 
 namespace vrths {
 
+/// Declares the sweep's config keys (sweep.save; read by `vrths sweep`); idempotent.
+/// Here, below the CLI, so every program's Config (and config.ini) has them.
+void declareSweepParameters();
+
 /// The number of CPUs this process may run on (its affinity mask), at least 1.
 int availableWorkers();
 
