@@ -17,8 +17,9 @@ void declareSweepParameters() {
     save.type = ParamType::Choice;
     save.defaultValue = "metrics";
     save.unit = "-";
-    save.help = "vrths sweep: what is kept: summary (results.csv, summary.md), metrics (also each case's "
-                "metrics.json, config.ini), all (also its timeseries.csv)";
+    save.help =
+        "vrths sweep: what is kept: summary (results.csv, summary.md), metrics (also each case's "
+        "metrics.json, config.ini), all (also its timeseries.csv)";
     save.choices = {"summary", "metrics", "all"};
     declareParameter(save);
 }
