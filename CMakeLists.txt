@@ -31,12 +31,36 @@ if(NOT MPI_CXX_FOUND)
 endif()
 
 # Project warnings (Simbody's headers are included as SYSTEM, so quiet).
+# CI builds with VRTHS_WERROR=ON so that a new warning fails the build; off
+# by default, since another compiler may warn where GCC 12 does not.
 set(VRTHS_WARNINGS -Wall -Wextra -Wno-unused-parameter)
+option(VRTHS_WERROR "Treat warnings in vrths's own code as errors" OFF)
+if(VRTHS_WERROR)
+  list(APPEND VRTHS_WARNINGS -Werror)
+endif()
 
+# Everything that includes Simbody's headers links vrths_simbody, which also
+# carries the no-NDEBUG rule to code built against an installed vrths
+# (-UNDEBUG comes after the build type's -DNDEBUG on the command line).
+# Installed, the include and link directories come with Simbody's own
+# imported targets (find_dependency(Simbody) in vrthsConfig.cmake).
 add_library(vrths_simbody INTERFACE)
-target_include_directories(vrths_simbody SYSTEM INTERFACE ${Simbody_INCLUDE_DIR})
+target_include_directories(vrths_simbody SYSTEM INTERFACE $<BUILD_INTERFACE:${Simbody_INCLUDE_DIR}>)
 target_link_libraries(vrths_simbody INTERFACE ${Simbody_LIBRARIES})
-target_link_directories(vrths_simbody INTERFACE ${Simbody_LIB_DIR})
+target_link_directories(vrths_simbody INTERFACE $<BUILD_INTERFACE:${Simbody_LIB_DIR}>)
+target_compile_options(vrths_simbody INTERFACE $<$<COMPILE_LANGUAGE:CXX>:-UNDEBUG>)
+
+# What a controller plug-in compiles against: the controller and plug-in
+# API's headers (controllers/Plugin.h and what it includes), nothing to link,
+# since a plug-in resolves vrths's symbols from the host binary at load time.
+# The same target in the tree and installed (vrths::plugin), so the example
+# plug-in builds both ways.
+add_library(vrths_plugin INTERFACE)
+add_library(vrths::plugin ALIAS vrths_plugin)
+target_include_directories(vrths_plugin INTERFACE $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
+target_link_libraries(vrths_plugin INTERFACE Eigen3::Eigen)
+target_compile_features(vrths_plugin INTERFACE cxx_std_17)
+target_compile_options(vrths_plugin INTERFACE $<$<COMPILE_LANGUAGE:CXX>:-UNDEBUG>)
 
 add_subdirectory(models)
 add_subdirectory(bridge)
@@ -44,6 +68,134 @@ add_subdirectory(controllers)
 add_subdirectory(forces)
 add_subdirectory(render)
 add_subdirectory(apps)
+
+# --- Install: the binary, the libraries, their headers, a package config ---
+# `cmake --install build --prefix P` lays out
+#   P/bin/vrths
+#   P/lib/libvrths_*.a, P/lib/vrths/plugins/libvrths_extrapolation.so
+#   P/include/vrths/{models,bridge,controllers,...}/*.h  (the source tree's paths)
+#   P/lib/cmake/vrths/vrthsConfig.cmake, its version file and exported targets
+# so that `find_package(vrths)` gives vrths::plugin (plug-ins), vrths::runs
+# (the run API) and every library below it; vrths::render and vrths::apps
+# are the components `render` and `apps`, whose dependencies (OSMesa,
+# PLplot, libpng; Boost.Program_options, MPI) a plug-in should not need.
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+set(VRTHS_INSTALL_INCLUDEDIR ${CMAKE_INSTALL_INCLUDEDIR}/vrths)
+set(VRTHS_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/vrths)
+
+# Each export set with the source folders whose headers its libraries own.
+# A new library goes into one of these lists (configure fails otherwise).
+set(VRTHS_EXPORT_core vrths_simbody vrths_plugin vrths_models vrths_bridge vrths_controllers vrths_loop
+    vrths_loop_simbody vrths_forces vrths_engines vrths_runs vrths)
+set(VRTHS_HEADERS_core models bridge controllers controllers/loop forces apps/engines apps/runs)
+set(VRTHS_EXPORT_render vrths_render)
+set(VRTHS_HEADERS_render render)
+set(VRTHS_EXPORT_apps vrths_apps)
+set(VRTHS_HEADERS_apps apps/cli)
+
+function(vrths_check_exported dir)
+  get_property(targets DIRECTORY ${dir} PROPERTY BUILDSYSTEM_TARGETS)
+  foreach(t IN LISTS targets)
+    get_target_property(type ${t} TYPE)
+    if(type STREQUAL "STATIC_LIBRARY" AND NOT t IN_LIST VRTHS_EXPORT_core
+       AND NOT t IN_LIST VRTHS_EXPORT_render AND NOT t IN_LIST VRTHS_EXPORT_apps)
+      message(FATAL_ERROR "library ${t} is in no export set of the top CMakeLists.txt")
+    endif()
+  endforeach()
+  get_property(subdirs DIRECTORY ${dir} PROPERTY SUBDIRECTORIES)
+  foreach(d IN LISTS subdirs)
+    vrths_check_exported(${d})
+  endforeach()
+endfunction()
+vrths_check_exported(${PROJECT_SOURCE_DIR})
+
+foreach(set core render apps)
+  foreach(t IN LISTS VRTHS_EXPORT_${set})
+    string(REGEX REPLACE "^vrths_" "" name ${t})
+    set_target_properties(${t} PROPERTIES EXPORT_NAME ${name})
+  endforeach()
+  install(TARGETS ${VRTHS_EXPORT_${set}} EXPORT vrths_${set}
+          RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
+          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+          INCLUDES DESTINATION ${VRTHS_INSTALL_INCLUDEDIR})
+  install(EXPORT vrths_${set} NAMESPACE vrths:: FILE vrths_${set}Targets.cmake
+          DESTINATION ${VRTHS_INSTALL_CMAKEDIR})
+  foreach(dir IN LISTS VRTHS_HEADERS_${set})
+    file(GLOB headers CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/${dir}/*.h)
+    install(FILES ${headers} DESTINATION ${VRTHS_INSTALL_INCLUDEDIR}/${dir})
+  endforeach()
+endforeach()
+install(TARGETS vrths_plugin_extrapolation LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/vrths/plugins)
+
+# The package config: what the exported targets need, found again on the
+# user's side. Written here rather than from a .cmake.in so the repository's
+# top level keeps its folders; configure_package_config_file substitutes
+# @VAR@ and leaves ${...} to the user's CMake.
+if(TARGET nlohmann_json::nlohmann_json)
+  set(VRTHS_NEEDS_NLOHMANN_JSON TRUE)
+else()
+  set(VRTHS_NEEDS_NLOHMANN_JSON FALSE)
+endif()
+if(MPI_CXX_FOUND)
+  set(VRTHS_NEEDS_MPI TRUE)
+else()
+  set(VRTHS_NEEDS_MPI FALSE)
+endif()
+file(WRITE ${PROJECT_BINARY_DIR}/vrthsConfig.cmake.in [=[
+# vrths @PROJECT_VERSION@ package config.
+#   find_package(vrths REQUIRED)                            vrths::plugin, vrths::runs, ...
+#   find_package(vrths REQUIRED COMPONENTS render apps)     also vrths::render, vrths::apps
+# Code built against vrths must not define NDEBUG (Debian's Simbody changes
+# its State layout under NDEBUG); the targets add -UNDEBUG.
+@PACKAGE_INIT@
+include(CMakeFindDependencyMacro)
+find_dependency(Threads)
+find_dependency(Eigen3 3.3 NO_MODULE)
+find_dependency(Simbody)
+if(@VRTHS_NEEDS_NLOHMANN_JSON@)
+  find_dependency(nlohmann_json 3)
+endif()
+include("${CMAKE_CURRENT_LIST_DIR}/vrths_coreTargets.cmake")
+
+set(_vrths_components ${vrths_FIND_COMPONENTS})
+if(apps IN_LIST _vrths_components)
+  list(APPEND _vrths_components render)  # vrths::apps links vrths::render
+endif()
+set(vrths_render_FOUND FALSE)
+set(vrths_apps_FOUND FALSE)
+if(render IN_LIST _vrths_components)
+  find_dependency(PkgConfig)
+  find_dependency(PNG)
+  if(NOT TARGET PkgConfig::OSMESA)
+    pkg_check_modules(OSMESA QUIET IMPORTED_TARGET osmesa)
+  endif()
+  if(NOT TARGET PkgConfig::PLPLOT)
+    pkg_check_modules(PLPLOT QUIET IMPORTED_TARGET plplot)
+  endif()
+  if(TARGET PkgConfig::OSMESA AND TARGET PkgConfig::PLPLOT)
+    include("${CMAKE_CURRENT_LIST_DIR}/vrths_renderTargets.cmake")
+    set(vrths_render_FOUND TRUE)
+  endif()
+endif()
+if(apps IN_LIST _vrths_components AND vrths_render_FOUND)
+  find_dependency(Boost COMPONENTS program_options)
+  if(@VRTHS_NEEDS_MPI@)
+    find_dependency(MPI COMPONENTS CXX)
+  endif()
+  include("${CMAKE_CURRENT_LIST_DIR}/vrths_appsTargets.cmake")
+  set(vrths_apps_FOUND TRUE)
+endif()
+unset(_vrths_components)
+check_required_components(vrths)
+]=])
+configure_package_config_file(${PROJECT_BINARY_DIR}/vrthsConfig.cmake.in ${PROJECT_BINARY_DIR}/vrthsConfig.cmake
+                              INSTALL_DESTINATION ${VRTHS_INSTALL_CMAKEDIR})
+# 0.x: a minor version may change the plug-in API (VRTHS_PLUGIN_API_VERSION).
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/vrthsConfigVersion.cmake
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/vrthsConfig.cmake ${PROJECT_BINARY_DIR}/vrthsConfigVersion.cmake
+        DESTINATION ${VRTHS_INSTALL_CMAKEDIR})
 
 include(CTest)
 if(BUILD_TESTING)

@@ -3,6 +3,6 @@
 # bridge coupling force (SuspensionChain.cpp is one of the globbed sources).
 file(GLOB VRTHS_FORCES_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(vrths_forces STATIC ${VRTHS_FORCES_SOURCES})
-target_include_directories(vrths_forces PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(vrths_forces PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_link_libraries(vrths_forces PUBLIC vrths_bridge vrths_simbody)
 target_compile_options(vrths_forces PRIVATE ${VRTHS_WARNINGS})

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian packages vrths needs to build and test (run as root).
 set -euo pipefail
-PKGS=(build-essential cmake libsimbody-dev libeigen3-dev libosmesa6-dev
+PKGS=(build-essential cmake clang-format libsimbody-dev libeigen3-dev libosmesa6-dev
       libboost-program-options-dev libpng-dev libgtest-dev libopenmpi-dev openmpi-bin
       pkg-config libplplot-dev plplot-driver-cairo nlohmann-json3-dev)
 missing=()

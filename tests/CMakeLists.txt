@@ -1,13 +1,82 @@
 # vrths tests: GoogleTest under CTest; physics checked against independent
 # results (analytical solutions, the Eigen reference model, MODEL.md facts).
+#
+# Three executables, one CTest label each (`ctest -L unit` ...), each linking
+# only the libraries its tests exercise:
+#   unit         models, bridge, controllers, the loop, forces; in process,
+#                never the binary (TestSupport.h's runVrths is not compiled)
+#   integration  the engines, the run API and render in process; some also
+#                run the binary to compare its outputs end to end
+#   cli          the commands: drive the binary (options, exit statuses,
+#                outputs); link vrths_apps for the Cli.h / Sweep.h parsing
+# A file that includes an apps/cli header is a cli test (test_text_json.cpp
+# tests Sweep.h's flattenMetrics and readStudy beside models/ helpers).
+# Every tests/test_*.cpp is in exactly one list (configure fails otherwise);
+# a listed file that is not there yet is skipped.
 find_package(GTest REQUIRED)
-file(GLOB VRTHS_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
-add_executable(vrths_tests ${VRTHS_TEST_SOURCES})
-target_link_libraries(vrths_tests PRIVATE vrths_apps vrths_runs vrths_engines vrths_bridge vrths_render GTest::gtest GTest::gtest_main)
-target_compile_definitions(vrths_tests PRIVATE VRTHS_BINARY="$<TARGET_FILE:vrths>"
-                                               VRTHS_PLUGIN="$<TARGET_FILE:vrths_plugin_extrapolation>"
-                                               VRTHS_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
-                                               VRTHS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-add_dependencies(vrths_tests vrths vrths_plugin_extrapolation)
 include(GoogleTest)
-gtest_discover_tests(vrths_tests DISCOVERY_TIMEOUT 60)
+
+set(VRTHS_UNIT_TESTS
+    test_bridge.cpp test_controllers.cpp test_csv_format.cpp test_forces.cpp test_frequency_metrics.cpp)
+set(VRTHS_INTEGRATION_TESTS
+    test_closed_loop.cpp test_engines.cpp test_plant.cpp test_render.cpp test_run_api.cpp
+    test_safety_faults.cpp test_safety_limits.cpp test_safety_output.cpp test_train.cpp
+    test_train_vehicles.cpp test_vbi.cpp)
+set(VRTHS_CLI_TESTS
+    test_cli.cpp test_config.cpp test_controller_runs.cpp test_docs_parameters.cpp test_robustness.cpp
+    test_safety_input.cpp test_sweep.cpp test_text_json.cpp)
+
+file(GLOB VRTHS_TEST_FILES RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} CONFIGURE_DEPENDS
+     ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+foreach(f IN LISTS VRTHS_TEST_FILES)
+  set(n 0)
+  foreach(kind UNIT INTEGRATION CLI)
+    if(f IN_LIST VRTHS_${kind}_TESTS)
+      math(EXPR n "${n} + 1")
+    endif()
+  endforeach()
+  if(NOT n EQUAL 1)
+    message(FATAL_ERROR "tests/${f} must be in exactly one of VRTHS_UNIT_TESTS, VRTHS_INTEGRATION_TESTS, "
+                        "VRTHS_CLI_TESTS in tests/CMakeLists.txt (it is in ${n})")
+  endif()
+endforeach()
+
+# vrths_add_tests(NAME LABEL FILES... ) adds the executable of the listed files present.
+function(vrths_add_tests name label)
+  set(sources)
+  foreach(f IN LISTS ARGN)
+    if(f IN_LIST VRTHS_TEST_FILES)
+      list(APPEND sources ${f})
+    endif()
+  endforeach()
+  add_executable(${name} ${sources})
+  target_link_libraries(${name} PRIVATE GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE VRTHS_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${label})
+endfunction()
+
+# The binary, the example plug-in and the source tree, for the tests that run them.
+function(vrths_tests_use_binary name)
+  target_compile_definitions(${name} PRIVATE VRTHS_BINARY="$<TARGET_FILE:vrths>"
+                                             VRTHS_PLUGIN="$<TARGET_FILE:vrths_plugin_extrapolation>"
+                                             VRTHS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(${name} vrths vrths_plugin_extrapolation)
+endfunction()
+
+vrths_add_tests(vrths_unit_tests unit ${VRTHS_UNIT_TESTS})
+target_link_libraries(vrths_unit_tests PRIVATE vrths_forces vrths_loop vrths_controllers vrths_bridge vrths_models)
+
+vrths_add_tests(vrths_integration_tests integration ${VRTHS_INTEGRATION_TESTS})
+target_link_libraries(vrths_integration_tests PRIVATE vrths_runs vrths_engines vrths_render)
+vrths_tests_use_binary(vrths_integration_tests)
+
+vrths_add_tests(vrths_cli_tests cli ${VRTHS_CLI_TESTS})
+target_link_libraries(vrths_cli_tests PRIVATE vrths_apps)
+vrths_tests_use_binary(vrths_cli_tests)
+
+# Install the build, then build the example plug-in and the run-API example
+# out of the tree against it and run them with the installed binary.
+add_test(NAME install.OutOfTreePluginAndProgram
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CXX_COMPILER})
+set_tests_properties(install.OutOfTreePluginAndProgram PROPERTIES LABELS "integration;install" TIMEOUT 600)

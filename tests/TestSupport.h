@@ -46,6 +46,9 @@ inline EngineParams engineNamed(const std::string& name) {
     return e;
 }
 
+// Only the test executables that may run the binary define VRTHS_BINARY
+// (tests/CMakeLists.txt): a unit test calling runVrths does not compile.
+#ifdef VRTHS_BINARY
 /// Runs the vrths binary with arguments; returns its exit status, stderr in `err`.
 inline int runVrths(const std::string& args, std::string* err = nullptr, std::string* out = nullptr) {
     const std::string errFile = std::string(std::getenv("TMPDIR") ? std::getenv("TMPDIR") : "/tmp") +
@@ -65,6 +68,7 @@ inline int runVrths(const std::string& args, std::string* err = nullptr, std::st
     std::remove(outFile.c_str());
     return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
+#endif
 
 /// Largest |a_i - b_i| of two equally long signals.
 inline double maxAbsDiff(const std::vector<double>& a, const std::vector<double>& b) {

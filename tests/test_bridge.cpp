@@ -6,7 +6,6 @@
 // and the MODEL.md section 8 table (moving force), the matrix exponential
 // and the complex-exponential solution of a damped oscillator (zoh), the
 // closed-form and quadrature band integral of the German spectrum.
-#include "apps/cli/Cli.h"
 #include "bridge/BridgeParams.h"
 #include "bridge/ModalBridge.h"
 #include "bridge/MovingLoad.h"
@@ -156,32 +155,6 @@ TEST(BridgeParams, BadValuesNameKeyAndValue) {
     p.dampingRatio = 1.0;
     EXPECT_NE(errorOf([&] { ModalBridge(p, 1e-3); }).find("'1' for bridge.damping_ratio"), std::string::npos);
     EXPECT_THROW(ModalBridge(BridgeParams(), 0.0), std::invalid_argument);
-}
-
-TEST(BridgeParams, CommandLineAndIniAcceptIrregularityBesideItsSection) {
-    // `irregularity` (no section) and `irregularity.*` coexist: boost
-    // program_options without guessing matches option names exactly.
-    declareBridgeParameters();
-    CommandLine cl = parseCommandLine({"vrths", "config", "--irregularity", "german-low",
-                                       "--irregularity.min_wavelength", "2", "--bridge.spans", "30,40"});
-    EXPECT_EQ(cl.config.getString("irregularity"), "german-low");
-    EXPECT_EQ(cl.config.getReal("irregularity.min_wavelength"), 2.0);
-    EXPECT_EQ(cl.config.getRealList("bridge.spans"), (std::vector<double>{30, 40}));
-    const std::string path = test::tempPath("bridge.ini");
-    {
-        std::ofstream f(path);
-        f << "irregularity = german-high\n[irregularity]\nmax_wavelength = 80\ncomponents = 50\n"
-             "[bridge]\nintegrator = newmark\n";
-    }
-    cl = parseCommandLine({"vrths", "config", "--config", path});
-    EXPECT_EQ(TrackIrregularityParams::fromConfig(cl.config).kind, IrregularityKind::GermanHigh);
-    EXPECT_EQ(cl.config.getReal("irregularity.max_wavelength"), 80.0);
-    EXPECT_EQ(cl.config.getInt("irregularity.components"), 50);
-    EXPECT_EQ(BridgeParams::fromConfig(cl.config).integrator, BridgeIntegrator::Newmark);
-    // The printed INI reads back to the same configuration.
-    { std::ofstream(path) << cl.config.toIni(); }
-    EXPECT_EQ(parseCommandLine({"vrths", "config", "--config", path}).config.values(), cl.config.values());
-    std::remove(path.c_str());
 }
 
 // --- geometry, modes, loads -------------------------------------------------

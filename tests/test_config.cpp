@@ -2,6 +2,8 @@
 // command line; defaults are the paper's; bad input is a ConfigError naming
 // the key and the value.
 #include "apps/cli/Cli.h"
+#include "bridge/BridgeParams.h"
+#include "bridge/TrackIrregularity.h"
 #include "models/Parameters.h"
 #include "TestSupport.h"
 
@@ -148,4 +150,30 @@ TEST(Config, UnknownKeyInIniFileIsNamed) {
     EXPECT_NE(errorOf({"chirp", "--config", path}).find("'fast' for table.kp"), std::string::npos);
     std::remove(path.c_str());
     EXPECT_NE(errorOf({"chirp", "--config", path}).find(path), std::string::npos);  // missing file
+}
+
+TEST(BridgeParams, CommandLineAndIniAcceptIrregularityBesideItsSection) {
+    // `irregularity` (no section) and `irregularity.*` coexist: boost
+    // program_options without guessing matches option names exactly.
+    declareBridgeParameters();
+    CommandLine cl = parseCommandLine({"vrths", "config", "--irregularity", "german-low",
+                                       "--irregularity.min_wavelength", "2", "--bridge.spans", "30,40"});
+    EXPECT_EQ(cl.config.getString("irregularity"), "german-low");
+    EXPECT_EQ(cl.config.getReal("irregularity.min_wavelength"), 2.0);
+    EXPECT_EQ(cl.config.getRealList("bridge.spans"), (std::vector<double>{30, 40}));
+    const std::string path = test::tempPath("bridge.ini");
+    {
+        std::ofstream f(path);
+        f << "irregularity = german-high\n[irregularity]\nmax_wavelength = 80\ncomponents = 50\n"
+             "[bridge]\nintegrator = newmark\n";
+    }
+    cl = parseCommandLine({"vrths", "config", "--config", path});
+    EXPECT_EQ(TrackIrregularityParams::fromConfig(cl.config).kind, IrregularityKind::GermanHigh);
+    EXPECT_EQ(cl.config.getReal("irregularity.max_wavelength"), 80.0);
+    EXPECT_EQ(cl.config.getInt("irregularity.components"), 50);
+    EXPECT_EQ(BridgeParams::fromConfig(cl.config).integrator, BridgeIntegrator::Newmark);
+    // The printed INI reads back to the same configuration.
+    { std::ofstream(path) << cl.config.toIni(); }
+    EXPECT_EQ(parseCommandLine({"vrths", "config", "--config", path}).config.values(), cl.config.values());
+    std::remove(path.c_str());
 }

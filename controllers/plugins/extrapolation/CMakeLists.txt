@@ -1,7 +1,19 @@
 # Example controller plug-in (template for your own): a MODULE library that
-# resolves vrths's symbols from the host binary at load time.
+# resolves vrths's symbols from the host binary at load time, so it links
+# nothing of vrths; vrths::plugin gives it the API's headers and flags.
+#
+# In the vrths tree it is built with the rest. Out of the tree, against an
+# installed vrths (cmake --install build --prefix P):
+#   cmake -S controllers/plugins/extrapolation -B build-plugin -DCMAKE_PREFIX_PATH=P
+#   cmake --build build-plugin
+#   P/bin/vrths chirp --plugin build-plugin/libvrths_extrapolation.so --controller extrap
+cmake_minimum_required(VERSION 3.16)
+project(vrths_plugin_extrapolation LANGUAGES CXX)
+if(NOT TARGET vrths::plugin)
+  find_package(vrths REQUIRED)
+endif()
+
 add_library(vrths_plugin_extrapolation MODULE extrapolation.cpp)
-target_include_directories(vrths_plugin_extrapolation PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(vrths_plugin_extrapolation PRIVATE Eigen3::Eigen)
+target_link_libraries(vrths_plugin_extrapolation PRIVATE vrths::plugin)
 target_compile_options(vrths_plugin_extrapolation PRIVATE ${VRTHS_WARNINGS})
 set_target_properties(vrths_plugin_extrapolation PROPERTIES PREFIX "lib" OUTPUT_NAME "vrths_extrapolation")
