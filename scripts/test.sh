@@ -1,12 +1,14 @@
 #!/usr/bin/env bash
-# Builds vrths and runs its test suite: GoogleTest under CTest, then the
-# Python module's pytest suite (tests/python) on the module just built
-# (CTest runs that one too, as the test `python`; here it runs once, last).
-# Installs the Debian packages first if any is missing.
+# Builds vrths and runs its whole test suite: GoogleTest under CTest (the
+# unit, integration and cli labels, and the install test), then the Python
+# module's pytest suite (tests/python) on the module just built (CTest has it
+# too, as the test `python`; here it runs once, last). Installs the Debian
+# packages first if any is missing. VRTHS_WERROR=ON (as CI sets it) makes a
+# warning in vrths's own code fail the build.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DVRTHS_WERROR="${VRTHS_WERROR:-OFF}"
 cmake --build build -j"$(nproc)"
 (cd build && ctest --output-on-failure -j"$(nproc)" -LE python)
 python=$(sed -n 's/^Python3_EXECUTABLE:[A-Z]*=//p' build/CMakeCache.txt)
