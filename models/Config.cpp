@@ -190,7 +190,8 @@ void applyIni(const std::string& text, Config& cfg, const std::string& source) {
         const std::string name = trim(l.substr(0, eq));
         const std::string key = section.empty() ? name : section + "." + name;
         if (!findParameter(key)) throw ConfigError("unknown key '" + clip(key) + "' in " + source);
-        if (!seen.insert(key).second) throw ConfigError("key '" + key + "' given more than once in " + source);
+        if (!seen.insert(key).second)
+            throw ConfigError("key '" + key + "' given more than once in " + source);
         try {
             cfg.set(key, trim(l.substr(eq + 1)));
         } catch (const ConfigError& e) {
@@ -203,7 +204,8 @@ void applyIniFile(const std::string& path, Config& cfg) {
     std::error_code ec;
     if (!std::filesystem::exists(path, ec)) throw ConfigError("config", path, "cannot open the file");
     // A directory would read as nothing and a FIFO would block.
-    if (!std::filesystem::is_regular_file(path, ec)) throw ConfigError("config", path, "is not a regular file");
+    if (!std::filesystem::is_regular_file(path, ec))
+        throw ConfigError("config", path, "is not a regular file");
     std::ifstream in(path, std::ios::binary);
     if (!in) throw ConfigError("config", path, "cannot open the file");
     std::ostringstream text;

@@ -233,10 +233,12 @@ void addEngineCounts(JsonObject& m, const FaultParams& faults, const LoopResult&
 
 RunResult Case::run(const RunOutput& out, const ProgressCallback& progress, const RunHooks& hooks) const {
     if (hooks.controller && m_model != VbiModel::Rths)
-        throw ConfigError("controller", m_controllerName, "the standard models have no table controller to replace");
+        throw ConfigError("controller", m_controllerName,
+                          "the standard models have no table controller to replace");
     if (hooks.reference && m_command != CaseCommand::Chirp)
-        throw ConfigError("reference", hooks.referenceName,
-                          "only a chirp case takes another reference (a vbi case's is the bridge substructure)");
+        throw ConfigError(
+            "reference", hooks.referenceName,
+            "only a chirp case takes another reference (a vbi case's is the bridge substructure)");
     return execute(m_plant, &out, progress, hooks);
 }
 

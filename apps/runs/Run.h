@@ -141,7 +141,8 @@ public:
     /// Runs the case on its configured plant. hooks: a controller or
     /// reference of the caller's (ConfigError on key "controller" or
     /// "reference" where the case has no place for it).
-    RunResult run(const RunOutput& out = {}, const ProgressCallback& progress = {}, const RunHooks& hooks = {}) const;
+    RunResult run(const RunOutput& out = {}, const ProgressCallback& progress = {},
+                  const RunHooks& hooks = {}) const;
     /// Runs the case on another simulated plant, the controller keeping its
     /// nominal design (robustness); nothing is written.
     RunResult runOn(const PlantParams& simulated) const;
