@@ -1,8 +1,9 @@
 #include "BridgeParams.h"
-#include "VbiParams.h"
 
 #include <cmath>
 #include <sstream>
+
+#include "VbiParams.h"
 
 namespace vrths {
 
@@ -27,31 +28,83 @@ std::vector<ParamSpec> bridgeParameterSpecs() {
     using T = ParamType;
     using C = ParamCheck;
     return {
-        {"bridge.spans", T::RealList, "66,66,66", "m",
-         "simply supported span lengths, comma-separated (chosen: 3 x 66 m, MODEL.md section 7)",
-         C::Positive, {}},
-        {"bridge.gap", T::Real, "0.1", "m", "gap between consecutive spans (3 x 66 + 2 x 0.1 = 198.2 m)",
-         C::NonNegative, {}},
-        {"bridge.EI", T::Real, "1.1e12", "N*m^2", "girder flexural rigidity EI (chosen, f1 = 2.02 Hz)",
-         C::Positive, {}},
-        {"bridge.mass_per_length", T::Real, "35000", "kg/m", "girder mass per unit length (chosen)",
-         C::Positive, {}},
-        {"bridge.damping_ratio", T::Real, "0.02", "-", "modal damping ratio of every mode (0 <= zeta < 1)",
-         C::NonNegative, {}},
-        {"bridge.modes", T::Int, "10", "-", "modes per span (f_10 = 100 f_1 = 202 Hz for the default span)",
-         C::Positive, {}},
-        {"bridge.integrator", T::Choice, "zoh", "-",
+        {"bridge.spans",
+         T::RealList,
+         "66,66,66",
+         "m",
+         "simply supported span lengths, comma-separated (chosen: 3 x 66 m, docs/MODEL.md section 7)",
+         C::Positive,
+         {}},
+        {"bridge.gap",
+         T::Real,
+         "0.1",
+         "m",
+         "gap between consecutive spans (3 x 66 + 2 x 0.1 = 198.2 m)",
+         C::NonNegative,
+         {}},
+        {"bridge.EI",
+         T::Real,
+         "1.1e12",
+         "N*m^2",
+         "girder flexural rigidity EI (chosen, f1 = 2.02 Hz)",
+         C::Positive,
+         {}},
+        {"bridge.mass_per_length",
+         T::Real,
+         "35000",
+         "kg/m",
+         "girder mass per unit length (chosen)",
+         C::Positive,
+         {}},
+        {"bridge.damping_ratio",
+         T::Real,
+         "0.02",
+         "-",
+         "modal damping ratio of every mode (0 <= zeta < 1)",
+         C::NonNegative,
+         {}},
+        {"bridge.modes",
+         T::Int,
+         "10",
+         "-",
+         "modes per span (f_10 = 100 f_1 = 202 Hz for the default span)",
+         C::Positive,
+         {}},
+        {"bridge.integrator",
+         T::Choice,
+         "zoh",
+         "-",
          "modal time integration: exact zero-order hold, Chen-Ricles, Newmark average acceleration",
-         C::None, {"zoh", "chen-ricles", "newmark"}},
-        {"irregularity", T::Choice, "none", "-",
-         "vertical track irregularity: none or a sample of the German high-speed spectrum", C::None,
+         C::None,
+         {"zoh", "chen-ricles", "newmark"}},
+        {"irregularity",
+         T::Choice,
+         "none",
+         "-",
+         "vertical track irregularity: none or a sample of the German high-speed spectrum",
+         C::None,
          {"none", "german-low", "german-high"}},
-        {"irregularity.min_wavelength", T::Real, "1.5", "m", "shortest wavelength of the irregularity sample",
-         C::Positive, {}},
-        {"irregularity.max_wavelength", T::Real, "120", "m", "longest wavelength of the irregularity sample",
-         C::Positive, {}},
-        {"irregularity.components", T::Int, "1000", "-", "number of cosines in the irregularity sample",
-         C::Positive, {}},
+        {"irregularity.min_wavelength",
+         T::Real,
+         "1.5",
+         "m",
+         "shortest wavelength of the irregularity sample",
+         C::Positive,
+         {}},
+        {"irregularity.max_wavelength",
+         T::Real,
+         "120",
+         "m",
+         "longest wavelength of the irregularity sample",
+         C::Positive,
+         {}},
+        {"irregularity.components",
+         T::Int,
+         "1000",
+         "-",
+         "number of cosines in the irregularity sample",
+         C::Positive,
+         {}},
     };
 }
 
@@ -62,15 +115,19 @@ void declareBridgeParameters() {
 
 const char* integratorName(BridgeIntegrator integrator) {
     switch (integrator) {
-    case BridgeIntegrator::Zoh: return "zoh";
-    case BridgeIntegrator::ChenRicles: return "chen-ricles";
-    case BridgeIntegrator::Newmark: return "newmark";
+        case BridgeIntegrator::Zoh:
+            return "zoh";
+        case BridgeIntegrator::ChenRicles:
+            return "chen-ricles";
+        case BridgeIntegrator::Newmark:
+            return "newmark";
     }
     return "?";
 }
 
 BridgeIntegrator integratorFromName(const std::string& name) {
-    for (BridgeIntegrator i : {BridgeIntegrator::Zoh, BridgeIntegrator::ChenRicles, BridgeIntegrator::Newmark})
+    for (BridgeIntegrator i :
+         {BridgeIntegrator::Zoh, BridgeIntegrator::ChenRicles, BridgeIntegrator::Newmark})
         if (name == integratorName(i)) return i;
     throw ConfigError("bridge.integrator", name, "expected one of zoh|chen-ricles|newmark");
 }
@@ -106,7 +163,8 @@ BridgeParams BridgeParams::fromConfig(const Config& cfg) {
     BridgeParams p;
     p.spans = cfg.getRealList("bridge.spans");
     if (p.spans.empty())
-        throw ConfigError("bridge.spans", cfg.getString("bridge.spans"), "the bridge needs at least one span");
+        throw ConfigError("bridge.spans", cfg.getString("bridge.spans"),
+                          "the bridge needs at least one span");
     p.gap = cfg.getReal("bridge.gap");
     p.flexuralRigidity = cfg.getReal("bridge.EI");
     p.massPerLength = cfg.getReal("bridge.mass_per_length");

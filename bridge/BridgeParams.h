@@ -1,9 +1,9 @@
 #pragma once
 // Parameters of the numerical substructure: the bridge of K simply supported
-// Euler-Bernoulli spans (MODEL.md section 7) and the track irregularity
-// (MODEL.md section 10). Plain C++: nothing here includes Simbody.
+// Euler-Bernoulli spans (docs/MODEL.md section 7) and the track irregularity
+// (docs/MODEL.md section 10). Plain C++: nothing here includes Simbody.
 //
-// Keys and defaults (SI units; the bridge is a (chosen) default of MODEL.md
+// Keys and defaults (SI units; the bridge is a (chosen) default of docs/MODEL.md
 // section 7 because the paper gives only "198.2 m, 3 spans, linear FE"):
 //
 //   bridge.spans            66,66,66   span lengths L_k [m], comma-separated
@@ -31,7 +31,7 @@
 //                                      (the paper's runs have no irregularity)
 //   irregularity.min_wavelength 1.5    shortest wavelength of the sample [m]
 //   irregularity.max_wavelength 120    longest wavelength of the sample [m]
-//                                      (1.5-120 m: the common band, MODEL.md
+//                                      (1.5-120 m: the common band, docs/MODEL.md
 //                                      section 10)
 //   irregularity.components 1000       number of cosines in the sample [-]
 //                                      (dOmega = 4.1e-3 rad/m over the default
@@ -46,10 +46,10 @@
 // needs more than one key or a bound other than > 0 / >= 0 happens in
 // fromConfig() / validate() and throws ConfigError naming key and value.
 
-#include "models/Config.h"
-
 #include <string>
 #include <vector>
+
+#include "models/Config.h"
 
 namespace vrths {
 

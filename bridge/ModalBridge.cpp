@@ -46,8 +46,8 @@ StepCoefficients zohCoefficients(double w, double zeta, double M, double T) {
     k.a22 = e * (c - sigma / wd * s);
     // Step response: q = P/(M w^2) (1 - a11), q̇ = P a12 / M. 1 - a11 is
     // written without the cancellation of 1 - cos for small w T.
-    const double oneMinusA11 =
-        -std::expm1(-sigma * T) + e * (2.0 * std::sin(0.5 * wd * T) * std::sin(0.5 * wd * T) - sigma / wd * s);
+    const double oneMinusA11 = -std::expm1(-sigma * T) +
+                               e * (2.0 * std::sin(0.5 * wd * T) * std::sin(0.5 * wd * T) - sigma / wd * s);
     k.b1 = oneMinusA11 / (M * w * w);
     k.b2 = k.a12 / M;
     return k;
@@ -60,15 +60,18 @@ StepCoefficients probe(Map&& map) {
     double q, v;
     StepCoefficients k{};
     map(1.0, 0.0, 0.0, q, v);
-    k.a11 = q; k.a21 = v;
+    k.a11 = q;
+    k.a21 = v;
     map(0.0, 1.0, 0.0, q, v);
-    k.a12 = q; k.a22 = v;
+    k.a12 = q;
+    k.a22 = v;
     map(0.0, 0.0, 1.0, q, v);
-    k.b1 = q; k.b2 = v;
+    k.b1 = q;
+    k.b2 = v;
     return k;
 }
 
-/// Chen-Ricles with the force sample P at t_k (MODEL.md section 7), per mode:
+/// Chen-Ricles with the force sample P at t_k (docs/MODEL.md section 7), per mode:
 /// alpha = 4 (4M + 2TC + T^2 K)^-1 M with C = 2 zeta w M, K = w^2 M.
 StepCoefficients chenRiclesCoefficients(double w, double zeta, double M, double T) {
     const double C = 2.0 * zeta * w * M, K = w * w * M;
@@ -152,7 +155,9 @@ int ModalBridge::modeIndex(int span, int n) const {
 
 double ModalBridge::naturalFrequency(int span, int n) const { return m_omega[size_t(modeIndex(span, n))]; }
 
-double ModalBridge::naturalFrequencyHz(int span, int n) const { return naturalFrequency(span, n) / (2.0 * kPi); }
+double ModalBridge::naturalFrequencyHz(int span, int n) const {
+    return naturalFrequency(span, n) / (2.0 * kPi);
+}
 
 std::vector<double> ModalBridge::naturalFrequenciesHz() const {
     std::vector<double> f(m_omega.size());
@@ -185,12 +190,22 @@ void ModalBridge::discretize() {
         const double w = m_omega[i], M = m_modalMass[i];
         StepCoefficients k{};
         switch (m_params.integrator) {
-        case BridgeIntegrator::Zoh: k = zohCoefficients(w, zeta, M, m_dt); break;
-        case BridgeIntegrator::ChenRicles: k = chenRiclesCoefficients(w, zeta, M, m_dt); break;
-        case BridgeIntegrator::Newmark: k = newmarkCoefficients(w, zeta, M, m_dt); break;
+            case BridgeIntegrator::Zoh:
+                k = zohCoefficients(w, zeta, M, m_dt);
+                break;
+            case BridgeIntegrator::ChenRicles:
+                k = chenRiclesCoefficients(w, zeta, M, m_dt);
+                break;
+            case BridgeIntegrator::Newmark:
+                k = newmarkCoefficients(w, zeta, M, m_dt);
+                break;
         }
-        m_a11[i] = k.a11; m_a12[i] = k.a12; m_a21[i] = k.a21; m_a22[i] = k.a22;
-        m_b1[i] = k.b1; m_b2[i] = k.b2;
+        m_a11[i] = k.a11;
+        m_a12[i] = k.a12;
+        m_a21[i] = k.a21;
+        m_a22[i] = k.a22;
+        m_b1[i] = k.b1;
+        m_b2[i] = k.b2;
     }
 }
 
@@ -264,8 +279,8 @@ void ModalBridge::step(double F, double xGlobal) {
 
 void ModalBridge::addModalLoad(double F, double xGlobal, Eigen::Ref<Eigen::VectorXd> P) const {
     if (P.size() != numModes())
-        throw std::invalid_argument("addModalLoad: P has " + std::to_string(P.size()) + " elements, expected " +
-                                    std::to_string(numModes()));
+        throw std::invalid_argument("addModalLoad: P has " + std::to_string(P.size()) +
+                                    " elements, expected " + std::to_string(numModes()));
     const auto at = spanAt(xGlobal);
     if (!at) return;
     const int base = at->span * modesPerSpan();
@@ -293,8 +308,8 @@ void ModalBridge::step(double F, double xGlobal, double dt) {
 
 double ModalBridge::deflectionAt(const Eigen::VectorXd& q, double xGlobal) const {
     if (q.size() != numModes())
-        throw std::invalid_argument("deflectionAt: q has " + std::to_string(q.size()) + " elements, expected " +
-                                    std::to_string(numModes()));
+        throw std::invalid_argument("deflectionAt: q has " + std::to_string(q.size()) +
+                                    " elements, expected " + std::to_string(numModes()));
     const auto at = spanAt(xGlobal);
     if (!at) return 0.0;
     const int base = at->span * modesPerSpan();

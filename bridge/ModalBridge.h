@@ -1,6 +1,6 @@
 #pragma once
 // ModalBridge: the numerical substructure of the RTHS, a bridge of K simply
-// supported Euler-Bernoulli spans by modal superposition (MODEL.md section 7),
+// supported Euler-Bernoulli spans by modal superposition (docs/MODEL.md section 7),
 // loaded by one moving point force (the interaction force F_I of Eq. 12).
 // Plain C++/Eigen: nothing here includes Simbody (an adapter elsewhere
 // connects it to the multibody system).
@@ -39,7 +39,7 @@
 //                underdamped): the exact response to P held over [t_k, t_k+1).
 //   chen-ricles  a_k = (P_k - C q̇_k - K q_k)/M_n, alpha = 4 (4M + 2TC + T^2 K)^-1 M,
 //                q̇_k+1 = q̇_k + T alpha a_k, q_k+1 = q_k + T q̇_k + T^2 alpha a_k
-//                (Chen & Ricles; MODEL.md section 7).
+//                (Chen & Ricles; docs/MODEL.md section 7).
 //   newmark      average acceleration (gamma = 1/2, beta = 1/4) with the force
 //                held, F_k+1 = F_k: q_k+1 = q_k + T q̇_k + T^2/4 (a_k + a_k+1),
 //                q̇_k+1 = q̇_k + T/2 (a_k + a_k+1), M a_k+1 = P_k - C q̇_k+1 - K q_k+1.
@@ -68,12 +68,11 @@
 // State layout: modal index i = span * N + (n - 1) (span-major); ModalState
 // holds q_i [m] and q̇_i [m/s] (q_n multiplies the dimensionless phi_n).
 
-#include "BridgeParams.h"
-
 #include <Eigen/Core>
-
 #include <optional>
 #include <vector>
+
+#include "BridgeParams.h"
 
 namespace vrths {
 

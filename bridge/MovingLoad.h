@@ -2,7 +2,7 @@
 // FrybaMovingForce: the analytical response of an undamped simply supported
 // Euler-Bernoulli beam to a constant force P moving at constant speed v
 // (L. Fryba, Vibration of Solids and Structures under Moving Loads, 1972,
-// ch. 1; MODEL.md section 8), for validating ModalBridge:
+// ch. 1; docs/MODEL.md section 8), for validating ModalBridge:
 //
 //   w(x, t) = w0 sum_j [sin(j omega t) - (alpha / j) sin(omega_j t)]
 //                      / (j^2 (j^2 - alpha^2)) sin(j pi x / L),  0 <= t <= L/v,

@@ -4,7 +4,7 @@
 // VbiParams.h) in the RTHS substructure and in the Simbody standard model,
 // and the ideal table's vehicle of `standard-sampled`. Plain C++/Eigen.
 //
-// Chain (MODEL.md section 2, upward positive, from static equilibrium):
+// Chain (docs/MODEL.md section 2, upward positive, from static equilibrium):
 // suspension i (k_i, c_i) below mass i, the lower body the wheel for i = 0,
 //   F_i = k_i (x_{i-1} - x_i) + c_i (x_{i-1}' - x_i'),   x_{-1} = x_w
 //   m_i x_i'' = F_i - F_{i+1}

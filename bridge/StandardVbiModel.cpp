@@ -1,16 +1,21 @@
 #include "StandardVbiModel.h"
 
-#include "QuarterVehicleChain.h"
-
 #include <algorithm>
 #include <cmath>
+
+#include "QuarterVehicleChain.h"
 
 namespace vrths {
 
 StandardVbiModel::StandardVbiModel(const ModalBridge& bridge, const VbiParams& vbi,
                                    const TrackIrregularity& irregularity, const PlantParams& plant)
-    : m_bridge(bridge), m_vbi(vbi), m_irregularity(irregularity), m_plant(plant),
-      m_n(bridge.numModes()), m_N(plant.numMasses()), m_trainMasses(int(vbi.trainVehicle.masses.size())),
+    : m_bridge(bridge),
+      m_vbi(vbi),
+      m_irregularity(irregularity),
+      m_plant(plant),
+      m_n(bridge.numModes()),
+      m_N(plant.numMasses()),
+      m_trainMasses(int(vbi.trainVehicle.masses.size())),
       m_trainIrregularity(irregularity, vbi.trainVehicleOffsets()) {
     for (auto* v : {&m_trainZ, &m_trainDz, &m_trainDdz}) *v = Eigen::VectorXd::Zero(vbi.numTrainVehicles());
     for (auto* v : {&m_k1, &m_k2, &m_k3, &m_k4, &m_tmp}) v->resize(size());
@@ -18,7 +23,8 @@ StandardVbiModel::StandardVbiModel(const ModalBridge& bridge, const VbiParams& v
     m_trainPhi.resize(m_n, m_vbi.numTrainVehicles());
 }
 
-void StandardVbiModel::derivative(double t, const Eigen::VectorXd& s, Eigen::VectorXd& ds, Outputs* out) const {
+void StandardVbiModel::derivative(double t, const Eigen::VectorXd& s, Eigen::VectorXd& ds,
+                                  Outputs* out) const {
     const int n = m_n, N = m_N, modes = m_bridge.modesPerSpan(), spans = m_bridge.numSpans();
     const double v = m_vbi.speed, xv = m_vbi.positionAt(t);
     const auto q = s.head(n), qd = s.segment(n, n);
@@ -49,8 +55,10 @@ void StandardVbiModel::derivative(double t, const Eigen::VectorXd& s, Eigen::Vec
                 ddphiq += -a * a * sn * q[j];
             }
         }
-        if (prof) w.z = prof[0], dz = prof[1], w.ddz = prof[2];
-        else if (m_irregularity.active()) m_irregularity.profile(x, w.z, dz, w.ddz);
+        if (prof)
+            w.z = prof[0], dz = prof[1], w.ddz = prof[2];
+        else if (m_irregularity.active())
+            m_irregularity.profile(x, w.z, dz, w.ddz);
         w.x = -phiq + w.z;
         w.v = -(phiqd + v * dphiq) + v * dz;
         w.b = 2 * v * dphiqd + v * v * ddphiq;
@@ -68,8 +76,10 @@ void StandardVbiModel::derivative(double t, const Eigen::VectorXd& s, Eigen::Vec
             const double xl = i == 0 ? xw : s[o - 2], vl = i == 0 ? vw : s[o - 1];
             const double F =
                 veh.stiffnesses[size_t(i)] * (xl - s[o]) + veh.dampings[size_t(i)] * (vl - s[o + 1]);
-            if (i == 0) F1 = F;
-            else ds[o - 1] -= F / veh.masses[size_t(i - 1)];
+            if (i == 0)
+                F1 = F;
+            else
+                ds[o - 1] -= F / veh.masses[size_t(i - 1)];
             ds[o] = s[o + 1];
             ds[o + 1] = F / veh.masses[size_t(i)];
         }
@@ -123,7 +133,8 @@ void StandardVbiModel::derivative(double t, const Eigen::VectorXd& s, Eigen::Vec
     for (int span = 0; span < spans; ++span) {
         const auto r = rhs.segment(span * modes, modes);
         const bool physicalOn = wp.span == span && mw > 0;
-        const bool trainOn = tv.wheelMass > 0 && std::find(trainSpan.begin(), trainSpan.end(), span) != trainSpan.end();
+        const bool trainOn =
+            tv.wheelMass > 0 && std::find(trainSpan.begin(), trainSpan.end(), span) != trainSpan.end();
         if (!physicalOn && !trainOn) {
             qdd.segment(span * modes, modes) = r / m_bridge.modalMass(span);
             continue;

@@ -18,12 +18,12 @@
 // LDL^T per span.
 // Fixed-step RK4 (reference.substeps per control sample).
 
+#include <Eigen/Dense>
+
 #include "ModalBridge.h"
 #include "TrackIrregularity.h"
 #include "VbiParams.h"
 #include "models/Parameters.h"
-
-#include <Eigen/Dense>
 
 namespace vrths {
 
@@ -39,7 +39,7 @@ public:
         double wheelX = 0, wheelV = 0, wheelA = 0;  // wheel set, upward [m, m/s, m/s^2]
         double contactForce = 0;                    // R, downward on the bridge [N]
         double irregularity = 0;                    // z(x_v) [m]
-        double trainCarbodyAccMax = 0;             // max_j |a| of the numerical vehicles' top masses [m/s^2]
+        double trainCarbodyAccMax = 0;              // max_j |a| of the numerical vehicles' top masses [m/s^2]
     };
     /// ds/dt at time t; fills the outputs of that instant when out != nullptr.
     void derivative(double t, const Eigen::VectorXd& s, Eigen::VectorXd& ds, Outputs* out = nullptr) const;
@@ -57,9 +57,9 @@ private:
     int m_n, m_N;
     int m_trainMasses;  // sprung masses per numerical vehicle
     Eigen::VectorXd m_k1, m_k2, m_k3, m_k4, m_tmp;
-    mutable Eigen::VectorXd m_phi;                   // scratch: the physical wheel's phi
-    mutable Eigen::MatrixXd m_trainPhi;              // numerical wheels' phi, one column each
-    AxleIrregularity m_trainIrregularity;            // z, z', z'' under the numerical wheels
+    mutable Eigen::VectorXd m_phi;         // scratch: the physical wheel's phi
+    mutable Eigen::MatrixXd m_trainPhi;    // numerical wheels' phi, one column each
+    AxleIrregularity m_trainIrregularity;  // z, z', z'' under the numerical wheels
     mutable Eigen::VectorXd m_trainZ, m_trainDz, m_trainDdz;
 };
 

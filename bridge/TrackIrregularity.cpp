@@ -46,9 +46,9 @@ TrackIrregularityParams TrackIrregularityParams::fromConfig(const Config& cfg) {
     p.components = cfg.getInt("irregularity.components");
     p.seed = (unsigned long)cfg.getInt("run.seed");
     if (!(p.minWavelength < p.maxWavelength))
-        throw ConfigError("irregularity.min_wavelength", cfg.getString("irregularity.min_wavelength"),
-                          "must be below irregularity.max_wavelength = " +
-                              cfg.getString("irregularity.max_wavelength"));
+        throw ConfigError(
+            "irregularity.min_wavelength", cfg.getString("irregularity.min_wavelength"),
+            "must be below irregularity.max_wavelength = " + cfg.getString("irregularity.max_wavelength"));
     if (p.components < 1 || p.components > 10000000)
         throw ConfigError("irregularity.components", cfg.getString("irregularity.components"),
                           "must be between 1 and 10000000");
@@ -58,9 +58,12 @@ TrackIrregularityParams TrackIrregularityParams::fromConfig(const Config& cfg) {
 
 double germanRoughness(IrregularityKind kind) {
     switch (kind) {
-    case IrregularityKind::None: return 0.0;
-    case IrregularityKind::GermanLow: return kGermanLowAv;
-    case IrregularityKind::GermanHigh: return kGermanHighAv;
+        case IrregularityKind::None:
+            return 0.0;
+        case IrregularityKind::GermanLow:
+            return kGermanLowAv;
+        case IrregularityKind::GermanHigh:
+            return kGermanHighAv;
     }
     return 0.0;
 }
@@ -165,7 +168,8 @@ void AxleIrregularity::heights(double xFront, Eigen::VectorXd& z) const {
     z.noalias() += m_sinOffset.transpose() * m_s;
 }
 
-void AxleIrregularity::profile(double xFront, Eigen::VectorXd& z, Eigen::VectorXd& dz, Eigen::VectorXd& ddz) const {
+void AxleIrregularity::profile(double xFront, Eigen::VectorXd& z, Eigen::VectorXd& dz,
+                               Eigen::VectorXd& ddz) const {
     if (!m_active || m_wavenumber.size() == 0) {
         z.setZero();
         dz.setZero();
@@ -177,7 +181,7 @@ void AxleIrregularity::profile(double xFront, Eigen::VectorXd& z, Eigen::VectorX
     m_s.array() *= m_wavenumber.array();
     dz.noalias() = m_sinOffset.transpose() * m_c;
     dz.noalias() -= m_cosOffset.transpose() * m_s;  // -sum a W sin(arg - W d)
-    m_c.array() *= m_wavenumber.array();  // a W^2 C, a W^2 S
+    m_c.array() *= m_wavenumber.array();            // a W^2 C, a W^2 S
     m_s.array() *= m_wavenumber.array();
     ddz.noalias() = -(m_cosOffset.transpose() * m_c);
     ddz.noalias() -= m_sinOffset.transpose() * m_s;

@@ -1,6 +1,6 @@
 #pragma once
 // TrackIrregularity: a sample of the German high-speed vertical track
-// spectrum (MODEL.md section 10), added to the track deformation under the
+// spectrum (docs/MODEL.md section 10), added to the track deformation under the
 // wheel. Plain C++.
 //
 //   S_v(Omega) = A_v Omega_c^2 / ((Omega^2 + Omega_r^2)(Omega^2 + Omega_c^2))
@@ -31,13 +31,12 @@
 // span's left support; z is defined on the approach too). With kind none,
 // z = 0 everywhere.
 
-#include "models/Config.h"
-
 #include <Eigen/Core>
-
 #include <cstdint>
 #include <string>
 #include <vector>
+
+#include "models/Config.h"
 
 namespace vrths {
 

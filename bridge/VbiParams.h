@@ -1,5 +1,5 @@
 #pragma once
-// Parameters of a vehicle-bridge run (`vrths vbi`, MODEL.md sections 6-7).
+// Parameters of a vehicle-bridge run (`vrths vbi`, docs/MODEL.md sections 6-7).
 //
 // Coordinates. The recumbent vehicle's table axis is the vertical, UPWARD
 // positive (so Eq. 12, F_I = (m_c + m_b + m_w) g + m_c a_c + m_b a_b + m_w a_t,
@@ -64,10 +64,10 @@
 //   With these the axles repeat every car length d = 25 m: resonance at
 //   v = f d / i (i = 1, 2, ...).
 
+#include <vector>
+
 #include "models/Config.h"
 #include "models/Parameters.h"
-
-#include <vector>
 
 namespace vrths {
 
@@ -85,7 +85,7 @@ struct VbiParams {
     double approach = 10.0;      // [m]
     double leadOut = 1.0;        // [s]
     LoadKind load = LoadKind::QuarterVehicle;
-    double force = 52687.0;      // [N]
+    double force = 52687.0;  // [N]
     TrainKind train = TrainKind::Off;
     std::vector<double> axleOffsets{0.0};  // d_i [m], the physical axle's included
     int physicalAxle = 0;                  // index p into axleOffsets (0-based)
@@ -113,9 +113,7 @@ struct VbiParams {
     }
     /// Numerical quarter vehicles (train = vehicles: every axle but the
     /// physical one; else none).
-    int numTrainVehicles() const {
-        return train == TrainKind::Vehicles ? int(axleOffsets.size()) - 1 : 0;
-    }
+    int numTrainVehicles() const { return train == TrainKind::Vehicles ? int(axleOffsets.size()) - 1 : 0; }
     /// The numerical vehicles' offsets d_i behind the first axle [m], in
     /// vehicle order (empty unless train = vehicles).
     std::vector<double> trainVehicleOffsets() const {

@@ -1,9 +1,9 @@
 #include "VbiSubstructure.h"
 
-#include "QuarterVehicleChain.h"
-
 #include <algorithm>
 #include <cmath>
+
+#include "QuarterVehicleChain.h"
 
 namespace vrths {
 
@@ -15,7 +15,10 @@ std::vector<std::string> midspanColumns(int spans) {
 
 VbiSubstructure::VbiSubstructure(const BridgeParams& bridge, const VbiParams& vbi, const PlantParams& plant,
                                  const TrackIrregularityParams& irregularity, double Ts)
-    : m_bridge(bridge, Ts), m_vbi(vbi), m_irregularity(irregularity), m_Ts(Ts),
+    : m_bridge(bridge, Ts),
+      m_vbi(vbi),
+      m_irregularity(irregularity),
+      m_Ts(Ts),
       m_trainIrregularity(m_irregularity, vbi.trainVehicleOffsets()) {
     // The vehicle on the table: its mass is what the platen carries.
     m_wheelMass = plant.specimen ? plant.vehicle.wheelMass : 0.0;
@@ -99,7 +102,8 @@ double VbiSubstructure::reference(long, double t, const Measurement& y) {
     double FI = m_vbi.force;
     if (m_vbi.load == LoadKind::QuarterVehicle) {
         FI = m_weight + m_wheelMass * y.a_table;
-        for (size_t i = 0; i < m_masses.size() && i < y.a_masses.size(); ++i) FI += m_masses[i] * y.a_masses[i];
+        for (size_t i = 0; i < m_masses.size() && i < y.a_masses.size(); ++i)
+            FI += m_masses[i] * y.a_masses[i];
     }
     // Recorded before the step: x_vehicle, F_I and the midspans at t_k.
     m_signals[0] = m_vbi.positionAt(t);

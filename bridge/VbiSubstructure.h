@@ -81,22 +81,23 @@ private:
     VbiParams m_vbi;
     TrackIrregularity m_irregularity;
     double m_Ts;
-    double m_weight;                   // (m_w + sum m_i) g [N]
-    double m_wheelMass;                // m_w [kg]
-    std::vector<double> m_masses;      // sprung masses [kg]
-    Eigen::VectorXd m_load;            // generalized forces of the train's step [N]
+    double m_weight;               // (m_w + sum m_i) g [N]
+    double m_wheelMass;            // m_w [kg]
+    std::vector<double> m_masses;  // sprung masses [kg]
+    Eigen::VectorXd m_load;        // generalized forces of the train's step [N]
     // train = vehicles: chain states, 2 * masses per vehicle, vehicle-major,
     // and each wheel's track position at t_k-1, t_k-2 [m] (VbiParams order).
-    double m_trainWeight = 0;          // W_j [N]
-    long m_samples = 0;                // samples taken
+    double m_trainWeight = 0;  // W_j [N]
+    long m_samples = 0;        // samples taken
     Eigen::VectorXd m_trainChains, m_trainY1, m_trainY2, m_trainYNow, m_trainYNext;
-    Eigen::VectorXd m_trainF0;         // each chain's F_0 at t_k-1 [N]
-    Eigen::VectorXd m_trainA;          // each wheel's second difference of the last sample [m/s^2]
+    Eigen::VectorXd m_trainF0;  // each chain's F_0 at t_k-1 [N]
+    Eigen::VectorXd m_trainA;   // each wheel's second difference of the last sample [m/s^2]
     Eigen::VectorXd m_k1, m_k2, m_k3, m_k4, m_tmp, m_ds;  // one chain's scratch
-    AxleIrregularity m_trainIrregularity;  // z under the numerical wheels
+    AxleIrregularity m_trainIrregularity;                 // z under the numerical wheels
     Eigen::VectorXd m_trainZ;
-    std::vector<std::string> m_signalNames;  // x_vehicle, F_I, y_ref, irregularity, midspan_1..K[, a_train_carbody_max]
-    std::vector<double> m_signals;           // their values at the last sample
+    std::vector<std::string>
+        m_signalNames;  // x_vehicle, F_I, y_ref, irregularity, midspan_1..K[, a_train_carbody_max]
+    std::vector<double> m_signals;  // their values at the last sample
 };
 
 /// Names midspan_1..midspan_K of the recorded midspan deflections.

@@ -12,16 +12,16 @@
 // parameters (declared into the Config registry, so `vrths config` prints
 // them and `--key value` sets them), and a factory.
 
-#include "models/Config.h"
-#include "models/Parameters.h"
-#include "models/Signals.h"
-
 #include <functional>
 #include <initializer_list>
 #include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "models/Config.h"
+#include "models/Parameters.h"
+#include "models/Signals.h"
 
 namespace vrths {
 

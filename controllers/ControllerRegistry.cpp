@@ -1,6 +1,6 @@
-#include "Controller.h"
-
 #include <stdexcept>
+
+#include "Controller.h"
 
 namespace vrths {
 
@@ -12,8 +12,7 @@ ControllerRegistry& ControllerRegistry::instance() {
 ControllerRegistry::ControllerRegistry() { registerBuiltinControllers(*this); }
 
 void ControllerRegistry::add(ControllerInfo info) {
-    if (find(info.name))
-        throw std::runtime_error("controller '" + info.name + "' is registered twice");
+    if (find(info.name)) throw std::runtime_error("controller '" + info.name + "' is registered twice");
     for (const auto& p : info.parameters) declareParameter(p);
     m_infos.push_back(std::move(info));
 }
@@ -25,7 +24,7 @@ const ControllerInfo* ControllerRegistry::find(const std::string& name) const {
 }
 
 std::unique_ptr<Controller> ControllerRegistry::create(const std::string& name,
-                                                      const ControllerContext& ctx) const {
+                                                       const ControllerContext& ctx) const {
     const ControllerInfo* info = find(name);
     if (!info) {
         std::string names;

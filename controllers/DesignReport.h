@@ -7,10 +7,10 @@
 // coefficients in z^-1. Building a report builds the controller, so bad
 // parameters throw ConfigError exactly as a run would.
 
+#include <string>
+
 #include "Controller.h"
 #include "models/Json.h"
-
-#include <string>
 
 namespace vrths {
 

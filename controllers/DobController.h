@@ -1,6 +1,6 @@
 #pragma once
 // `dob`: disturbance-observer baseline in the style of Iwasaki (2005),
-// MODEL.md section 11, around the same outer loop as `outer`:
+// docs/MODEL.md section 11, around the same outer loop as `outer`:
 //   d_hat = Q(s) [P_n^-1(s) y - u],   u = u_c - d_hat,
 //   u_c from OuterLoop (Eq. 11), Kalman model input u_c (the observed table
 //   is meant to behave like P_n driven by u_c),

@@ -1,10 +1,9 @@
 #include "DrcController.h"
 
+#include <cmath>
 #include <cstdio>
 
 #include "ParamSpecs.h"
-
-#include <cmath>
 
 namespace vrths {
 
@@ -83,8 +82,6 @@ std::vector<std::pair<std::string, double>> DrcController::signals() const {
     return {{"u_r", m_ur}, {"d_e", m_de}, {"F_L", m_FL}};
 }
 
-void DrcController::signalValues(double* out, size_t n) const {
-    putSignals(out, n, {m_ur, m_de, m_FL});
-}
+void DrcController::signalValues(double* out, size_t n) const { putSignals(out, n, {m_ur, m_de, m_FL}); }
 
 }  // namespace vrths

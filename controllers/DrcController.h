@@ -1,6 +1,6 @@
 #pragma once
 // `drc`: the paper's disturbance rejection control = disturbance compensator
-// (Eqs. 4, 6-8, with the errata of MODEL.md section 5) + the outer loop
+// (Eqs. 4, 6-8, with the errata of docs/MODEL.md section 5) + the outer loop
 // (Eqs. 9-11).
 //
 // Per sample k:

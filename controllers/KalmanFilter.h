@@ -1,5 +1,5 @@
 #pragma once
-// Steady-state Kalman filter on the ZOH model of Eq. 5 (MODEL.md section 4).
+// Steady-state Kalman filter on the ZOH model of Eq. 5 (docs/MODEL.md section 4).
 //
 // Model:  x[k+1] = Phi x[k] + Gamma (u[k] + w[k]),   y[k] = C_m x[k] + v[k]
 //   w: white process noise on the input channel, variance q [m^2]
@@ -21,13 +21,12 @@
 //   predict(u[k]):  x_hat[k+1|k] = Phi x_hat[k|k] + Gamma u[k]
 // with x_hat[0|-1] = 0 (the plant starts at rest). u[k] is the command
 // applied to the *model*: u_r for drc, u_c for dob (the compensated table
-// behaves like the bare table driven by that command, MODEL.md section 5).
-
-#include "LinearModel.h"
+// behaves like the bare table driven by that command, docs/MODEL.md section 5).
 
 #include <Eigen/Dense>
-
 #include <vector>
+
+#include "LinearModel.h"
 
 namespace vrths {
 

@@ -1,11 +1,10 @@
 #include "LinearModel.h"
 
-#include "Controller.h"
-#include "ParamSpecs.h"
-
+#include <cmath>
 #include <unsupported/Eigen/MatrixFunctions>
 
-#include <cmath>
+#include "Controller.h"
+#include "ParamSpecs.h"
 
 namespace vrths {
 

@@ -15,12 +15,11 @@
 //   x[k+1] = Phi x[k] + Gamma u[k],   [Phi Gamma; 0 1] = expm([A B; 0 0] T_s),
 // computed with Eigen's MatrixFunctions (scaling and squaring Pade).
 
+#include <Eigen/Dense>
+#include <vector>
+
 #include "models/Config.h"
 #include "models/Parameters.h"
-
-#include <Eigen/Dense>
-
-#include <vector>
 
 namespace vrths {
 

@@ -53,10 +53,11 @@ std::vector<ParamSpec> outerLoopParameterSpecs() {
                       "pair at 50 Hz (10x the 5 Hz chirp, 20 samples/period) + real pole at 150 Hz"),
             flagParam("kalman.use_acceleration", "on",
                       "Kalman filter also measures platen acceleration (C_a = [0 0 1])"),
-            realParam("kalman.process_noise_rms", kDefaultProcessNoise, "m",
-                      "Kalman process noise RMS on the input channel (Q = q^2 Gamma Gamma^T); default: "
-                      "trusts the bare-table Eq. 5 model as the paper's design (1e-4: follows the accelerometer, "
-                      "outer robust to the specimen)"),
+            realParam(
+                "kalman.process_noise_rms", kDefaultProcessNoise, "m",
+                "Kalman process noise RMS on the input channel (Q = q^2 Gamma Gamma^T); default: "
+                "trusts the bare-table Eq. 5 model as the paper's design (1e-4: follows the accelerometer, "
+                "outer robust to the specimen)"),
             realParam("kalman.displacement_rms", "0", "m",
                       "Kalman displacement noise RMS (R); 0 = sensors.displacement_rms",
                       ParamCheck::NonNegative),

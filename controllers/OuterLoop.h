@@ -1,5 +1,5 @@
 #pragma once
-// `outer`: the outer-loop controller alone (Eqs. 9-11, MODEL.md section 4):
+// `outer`: the outer-loop controller alone (Eqs. 9-11, docs/MODEL.md section 4):
 // full-state feedback on the Kalman estimate of [x, x', x''] of the Eq. 5
 // model, poles placed by Ackermann's formula in discrete time, unit DC gain
 // by K_0.
@@ -18,15 +18,14 @@
 //                 (zeta 0.707 pair at 50 Hz, real pole at 150 Hz)
 //   kalman.process_noise_rms = 2e-5 m on the input channel.
 
+#include <Eigen/Dense>
+#include <string>
+#include <vector>
+
 #include "Controller.h"
 #include "KalmanFilter.h"
 #include "LinearModel.h"
 #include "PolePlacement.h"
-
-#include <Eigen/Dense>
-
-#include <string>
-#include <vector>
 
 namespace vrths {
 

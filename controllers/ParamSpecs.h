@@ -1,10 +1,10 @@
 #pragma once
 // Small builders for the ParamSpec declarations of the controllers (one
 // place, used by every controller's parameter list).
-#include "models/Config.h"
-
 #include <string>
 #include <vector>
+
+#include "models/Config.h"
 
 namespace vrths {
 

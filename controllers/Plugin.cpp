@@ -23,9 +23,9 @@ void loadPlugin(const std::string& path) {
         throw ConfigError("plugin", path, std::string("registration failed: ") + e.what());
     }
     if (status != 0)
-        throw ConfigError("plugin", path, "registration returned " + std::to_string(status) +
-                                              " (host plug-in API version " +
-                                              std::to_string(VRTHS_PLUGIN_API_VERSION) + ")");
+        throw ConfigError("plugin", path,
+                          "registration returned " + std::to_string(status) + " (host plug-in API version " +
+                              std::to_string(VRTHS_PLUGIN_API_VERSION) + ")");
     loaded.insert(path);  // the handle stays open for the life of the process
 }
 

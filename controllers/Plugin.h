@@ -14,9 +14,9 @@
 // it resolves the registry's symbols from the host binary (built with
 // ENABLE_EXPORTS). See controllers/plugins/extrapolation for a template.
 
-#include "Controller.h"
-
 #include <string>
+
+#include "Controller.h"
 
 // 2: Controller gained signalNames() and signalValues() (a new vtable layout).
 #define VRTHS_PLUGIN_API_VERSION 2

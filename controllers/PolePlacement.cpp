@@ -1,7 +1,6 @@
 #include "PolePlacement.h"
 
 #include <Eigen/Eigenvalues>
-
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>

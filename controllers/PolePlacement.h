@@ -1,5 +1,5 @@
 #pragma once
-// Discrete outer-loop design (Eqs. 9-11, MODEL.md section 4).
+// Discrete outer-loop design (Eqs. 9-11, docs/MODEL.md section 4).
 //
 // Desired poles p_i are given in the s-plane [rad/s] and mapped to the
 // z-plane by z_i = exp(p_i T_s). With the ZOH model (Phi, Gamma) of Eq. 5:
@@ -10,13 +10,12 @@
 // Eq. 9 of the paper writes the controllability matrix in the reverse column
 // order and picks its first row; that is the same gain.
 
-#include "LinearModel.h"
-
 #include <Eigen/Dense>
-
 #include <complex>
 #include <string>
 #include <vector>
+
+#include "LinearModel.h"
 
 namespace vrths {
 

@@ -1,13 +1,11 @@
 #include "BridgeCoupling.h"
 
-#include "bridge/QuarterVehicleChain.h"
-
 #include <Eigen/Dense>
-
 #include <algorithm>
+#include <cmath>
 #include <vector>
 
-#include <cmath>
+#include "bridge/QuarterVehicleChain.h"
 
 // Using-declarations, not the using-directive: SimTK's generic operator
 // templates would capture Eigen's internal comparisons.
@@ -25,8 +23,13 @@ namespace vrths {
 BridgeCoupling::BridgeCoupling(const GeneralForceSubsystem& forces, std::optional<MobilizedBody> firstMass,
                                const ModalBridge& bridge, const VbiParams& vbi,
                                const TrackIrregularity& irregularity, const BridgeCouplingVehicle& vehicle)
-    : m_forces(forces), m_firstMass(std::move(firstMass)), m_bridge(bridge), m_vbi(vbi),
-      m_irregularity(irregularity), m_vehicle(vehicle), m_n(bridge.numModes()),
+    : m_forces(forces),
+      m_firstMass(std::move(firstMass)),
+      m_bridge(bridge),
+      m_vbi(vbi),
+      m_irregularity(irregularity),
+      m_vehicle(vehicle),
+      m_n(bridge.numModes()),
       m_trainWeight(vehicleTotalMass(vbi.trainVehicle) * vbi.gravity),
       m_trainIrregularity(irregularity, vbi.trainVehicleOffsets()) {}
 
@@ -66,11 +69,11 @@ BridgeCoupling::Wheel BridgeCoupling::solve(const State& state, Vector* zdot, bo
     // not depend on q'' (R = S - m_w phi^T q'').
     struct Contact {
         std::optional<SpanPoint> on;
-        double mass = 0;              // m_w [kg] (0: no inertia coupling)
-        double x = 0, v = 0, b = 0;   // x_w, x_w', b
-        double z = 0, ddz = 0;        // z(x), z''(x)
-        double S = 0;                 // [N]
-        double primary = 0;           // F_0 of its chain [N]
+        double mass = 0;             // m_w [kg] (0: no inertia coupling)
+        double x = 0, v = 0, b = 0;  // x_w, x_w', b
+        double z = 0, ddz = 0;       // z(x), z''(x)
+        double S = 0;                // [N]
+        double primary = 0;          // F_0 of its chain [N]
     };
     const int J = m_vbi.numTrainVehicles();
     Eigen::MatrixXd phis(N, 1 + J);  // column c: phi_n(x) of contact c on its span
@@ -82,8 +85,10 @@ BridgeCoupling::Wheel BridgeCoupling::solve(const State& state, Vector* zdot, bo
         c.on = m_bridge.spanAt(x);
         c.mass = mass;
         double dz = 0;
-        if (prof) c.z = prof[0], dz = prof[1], c.ddz = prof[2];
-        else if (m_irregularity.active()) m_irregularity.profile(x, c.z, dz, c.ddz);
+        if (prof)
+            c.z = prof[0], dz = prof[1], c.ddz = prof[2];
+        else if (m_irregularity.active())
+            m_irregularity.profile(x, c.z, dz, c.ddz);
         c.x = c.z;
         c.v = v * dz;
         if (c.on) {

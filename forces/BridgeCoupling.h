@@ -4,7 +4,7 @@
 // the wheel set follows the track under it exactly). A Simbody custom force
 // element that owns the bridge's modal coordinates as Z variables, so the
 // vehicle-bridge system is integrated as one continuous system (exact rigid
-// wheel-rail contact, MODEL.md section 7, first of the workable forms).
+// wheel-rail contact, docs/MODEL.md section 7, first of the workable forms).
 //
 // Coordinates: vehicle upward positive; bridge q and deflection downward
 // positive (ModalBridge.h); x_v(t) = -run.approach + v t on the track.
@@ -40,13 +40,13 @@
 // Error weights: 1/(1 mm) on q and the chains' x, 1/(1 cm/s) on the
 // velocities (setErrorWeights).
 
-#include "bridge/ModalBridge.h"
-#include "bridge/TrackIrregularity.h"
-#include "bridge/VbiParams.h"
-
 #include <Simbody.h>
 
 #include <optional>
+
+#include "bridge/ModalBridge.h"
+#include "bridge/TrackIrregularity.h"
+#include "bridge/VbiParams.h"
 
 namespace vrths {
 
@@ -61,9 +61,8 @@ class BridgeCoupling : public SimTK::Force::Custom::Implementation {
 public:
     /// firstMass: the sprung mass on the primary suspension; nullopt when
     /// the wheel set carries nothing.
-    BridgeCoupling(const SimTK::GeneralForceSubsystem& forces,
-                   std::optional<SimTK::MobilizedBody> firstMass, const ModalBridge& bridge,
-                   const VbiParams& vbi, const TrackIrregularity& irregularity,
+    BridgeCoupling(const SimTK::GeneralForceSubsystem& forces, std::optional<SimTK::MobilizedBody> firstMass,
+                   const ModalBridge& bridge, const VbiParams& vbi, const TrackIrregularity& irregularity,
                    const BridgeCouplingVehicle& vehicle);
 
     void calcForce(const SimTK::State& state, SimTK::Vector_<SimTK::SpatialVec>& bodyForces,
@@ -76,9 +75,9 @@ public:
     void setErrorWeights(SimTK::State& state) const;
 
     struct Wheel {
-        double x = 0, v = 0, a = 0;  // wheel-set displacement, velocity, acceleration (up) [m, m/s, m/s^2]
-        double contactForce = 0;     // R, downward on the bridge [N]
-        double irregularity = 0;     // z(x_v) [m]
+        double x = 0, v = 0, a = 0;     // wheel-set displacement, velocity, acceleration (up) [m, m/s, m/s^2]
+        double contactForce = 0;        // R, downward on the bridge [N]
+        double irregularity = 0;        // z(x_v) [m]
         double trainCarbodyAccMax = 0;  // max_j |a| of the numerical vehicles' top masses [m/s^2]
     };
     /// The wheel and the contact force; state realized through Velocity.
@@ -102,7 +101,7 @@ private:
     TrackIrregularity m_irregularity;
     BridgeCouplingVehicle m_vehicle;
     int m_n;
-    double m_trainWeight;  // W_j of a numerical vehicle [N]
+    double m_trainWeight;                  // W_j of a numerical vehicle [N]
     AxleIrregularity m_trainIrregularity;  // z, z', z'' under the numerical wheels
     mutable SimTK::ZIndex m_z0;
 };

@@ -32,9 +32,9 @@
 // The platen's q/u and the state indices are looked up in realizeModel, so an
 // evaluation reads the state vectors directly.
 
-#include "models/Parameters.h"
-
 #include <Simbody.h>
+
+#include "models/Parameters.h"
 
 namespace vrths {
 
@@ -47,8 +47,7 @@ public:
 
     // Force::Custom::Implementation
     void calcForce(const SimTK::State& state, SimTK::Vector_<SimTK::SpatialVec>& bodyForces,
-                   SimTK::Vector_<SimTK::Vec3>& particleForces,
-                   SimTK::Vector& mobilityForces) const override;
+                   SimTK::Vector_<SimTK::Vec3>& particleForces, SimTK::Vector& mobilityForces) const override;
     SimTK::Real calcPotentialEnergy(const SimTK::State&) const override { return 0; }
     bool dependsOnlyOnPositions() const override { return false; }
     void realizeTopology(SimTK::State& state) const override;
@@ -58,10 +57,10 @@ public:
     /// Sets p_L's integrator error weight to 1/p_s (call after realizeModel).
     void setPressureErrorWeight(SimTK::State& state) const;
 
-    double loadPressure(const SimTK::State& state) const;              // p_L [Pa]
+    double loadPressure(const SimTK::State& state) const;  // p_L [Pa]
     void setLoadPressure(SimTK::State& state, double pL) const;
-    double actuatorForce(const SimTK::State& state) const;             // A_p*p_L [N]
-    double command(const SimTK::State& state) const;                   // held u [m]
+    double actuatorForce(const SimTK::State& state) const;  // A_p*p_L [N]
+    double command(const SimTK::State& state) const;        // held u [m]
     /// Sets the held command; in a state realized through Acceleration also
     /// p_L' (the one derivative that depends on u), so it stays realized.
     void setCommand(SimTK::State& state, double u) const;
@@ -81,7 +80,7 @@ private:
 
     const SimTK::GeneralForceSubsystem& m_forces;
     SimTK::MobilizedBody::Slider m_platen;
-    TableParams m_p;  // Tab. 2 (units in models/Parameters.h)
+    TableParams m_p;                                      // Tab. 2 (units in models/Parameters.h)
     mutable SimTK::ZIndex m_pressureIndex;                // in the force subsystem's z
     mutable SimTK::DiscreteVariableIndex m_commandIndex;  // the force subsystem's
     mutable SimTK::SubsystemIndex m_forcesIndex, m_matterIndex;

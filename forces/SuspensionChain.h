@@ -1,5 +1,5 @@
 #pragma once
-// SuspensionChain: the vehicle's suspensions (MODEL.md section 2) as one
+// SuspensionChain: the vehicle's suspensions (docs/MODEL.md section 2) as one
 // Simbody custom force element. The bodies of the chain each move along
 // Ground's X axis on a Slider (q = displacement from the rest position,
 // u = its rate), so a linear spring between neighbours with its rest length
@@ -43,8 +43,8 @@ public:
 private:
     /// Bottom body first (when given), then the masses.
     std::vector<SimTK::MobilizedBody> m_bodies;
-    std::vector<double> m_k, m_c;  // per suspension i, below mass i
-    int m_first;                   // index in m_bodies of mass 0 (1 with a lower body, else 0)
+    std::vector<double> m_k, m_c;            // per suspension i, below mass i
+    int m_first;                             // index in m_bodies of mass 0 (1 with a lower body, else 0)
     mutable SimTK::SubsystemIndex m_matter;  // the bodies' matter subsystem
     mutable std::vector<int> m_q, m_u;       // its q and u index of each body
 };

@@ -1,8 +1,5 @@
 #include "Config.h"
 
-#include "Parameters.h"
-#include "Text.h"
-
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
@@ -12,12 +9,13 @@
 #include <set>
 #include <sstream>
 
+#include "Parameters.h"
+#include "Text.h"
+
 namespace vrths {
 
-ConfigError::ConfigError(const std::string& key, const std::string& value,
-                         const std::string& reason)
-    : std::runtime_error("invalid value '" + value + "' for " + key + ": " + reason),
-      m_key(key) {}
+ConfigError::ConfigError(const std::string& key, const std::string& value, const std::string& reason)
+    : std::runtime_error("invalid value '" + value + "' for " + key + ": " + reason), m_key(key) {}
 
 ConfigError::ConfigError(const std::string& message) : std::runtime_error(message) {}
 
@@ -30,8 +28,7 @@ std::vector<ParamSpec>& registry() {
 
 void checkNumber(const ParamSpec& spec, const std::string& value, double v) {
     if (!std::isfinite(v)) throw ConfigError(spec.key, value, "must be finite");
-    if (spec.check == ParamCheck::Positive && !(v > 0))
-        throw ConfigError(spec.key, value, "must be > 0");
+    if (spec.check == ParamCheck::Positive && !(v > 0)) throw ConfigError(spec.key, value, "must be > 0");
     if (spec.check == ParamCheck::NonNegative && !(v >= 0))
         throw ConfigError(spec.key, value, "must be >= 0");
 }
@@ -87,36 +84,36 @@ void Config::set(const std::string& key, const std::string& rawValue) {
     if (!spec) throw ConfigError("unknown key '" + key + "'");
     const std::string value = trim(rawValue);
     switch (spec->type) {
-    case ParamType::Real:
-        checkNumber(*spec, value, parseReal(key, value));
-        break;
-    case ParamType::Int: {
-        char* end = nullptr;
-        errno = 0;
-        const long v = std::strtol(value.c_str(), &end, 10);
-        if (value.empty() || *end != '\0' || errno == ERANGE)
-            throw ConfigError(key, value, "expected an integer");
-        checkNumber(*spec, value, double(v));
-        break;
-    }
-    case ParamType::RealList: {
-        const auto v = parseRealList(key, value);
-        if (spec->check == ParamCheck::NonEmpty && v.empty())
-            throw ConfigError(key, value, "must not be empty");
-        for (double x : v) checkNumber(*spec, value, x);
-        break;
-    }
-    case ParamType::Choice:
-        if (std::find(spec->choices.begin(), spec->choices.end(), value) == spec->choices.end()) {
-            std::string list;
-            for (const auto& c : spec->choices) list += (list.empty() ? "" : "|") + c;
-            throw ConfigError(key, value, "expected one of " + list);
+        case ParamType::Real:
+            checkNumber(*spec, value, parseReal(key, value));
+            break;
+        case ParamType::Int: {
+            char* end = nullptr;
+            errno = 0;
+            const long v = std::strtol(value.c_str(), &end, 10);
+            if (value.empty() || *end != '\0' || errno == ERANGE)
+                throw ConfigError(key, value, "expected an integer");
+            checkNumber(*spec, value, double(v));
+            break;
         }
-        break;
-    case ParamType::Text:
-        if (spec->check == ParamCheck::NonEmpty && value.empty())
-            throw ConfigError(key, value, "must not be empty");
-        break;
+        case ParamType::RealList: {
+            const auto v = parseRealList(key, value);
+            if (spec->check == ParamCheck::NonEmpty && v.empty())
+                throw ConfigError(key, value, "must not be empty");
+            for (double x : v) checkNumber(*spec, value, x);
+            break;
+        }
+        case ParamType::Choice:
+            if (std::find(spec->choices.begin(), spec->choices.end(), value) == spec->choices.end()) {
+                std::string list;
+                for (const auto& c : spec->choices) list += (list.empty() ? "" : "|") + c;
+                throw ConfigError(key, value, "expected one of " + list);
+            }
+            break;
+        case ParamType::Text:
+            if (spec->check == ParamCheck::NonEmpty && value.empty())
+                throw ConfigError(key, value, "must not be empty");
+            break;
     }
     m_values[key] = value;
 }
@@ -129,9 +126,7 @@ const std::string& Config::getString(const std::string& key) const {
 
 double Config::getReal(const std::string& key) const { return parseReal(key, getString(key)); }
 
-long Config::getInt(const std::string& key) const {
-    return std::lround(parseReal(key, getString(key)));
-}
+long Config::getInt(const std::string& key) const { return std::lround(parseReal(key, getString(key))); }
 
 std::vector<double> Config::getRealList(const std::string& key) const {
     return parseRealList(key, getString(key));
@@ -145,8 +140,7 @@ std::string Config::toIni() const {
     for (const auto& s : registry()) {
         const auto dot = s.key.find('.');
         const std::string sec = dot == std::string::npos ? "" : s.key.substr(0, dot);
-        if (std::find(sections.begin(), sections.end(), sec) == sections.end())
-            sections.push_back(sec);
+        if (std::find(sections.begin(), sections.end(), sec) == sections.end()) sections.push_back(sec);
     }
     std::ostringstream os;
     os << "# vrths effective configuration (SI units)\n";

@@ -21,10 +21,10 @@ namespace vrths {
 /// physically invalid value. what() is one line naming the key and value.
 class ConfigError : public std::runtime_error {
 public:
-    ConfigError(const std::string& key, const std::string& value,
-                const std::string& reason);
+    ConfigError(const std::string& key, const std::string& value, const std::string& reason);
     explicit ConfigError(const std::string& message);
     const std::string& key() const { return m_key; }
+
 private:
     std::string m_key;
 };
@@ -45,7 +45,7 @@ enum class ParamCheck {
 };
 
 struct ParamSpec {
-    std::string key;           ///< dotted name, e.g. "table.kp"
+    std::string key;  ///< dotted name, e.g. "table.kp"
     ParamType type = ParamType::Real;
     std::string defaultValue;  ///< as it would be written in an INI file
     std::string unit;          ///< SI unit, "-" for dimensionless

@@ -1,9 +1,8 @@
 #include "FrequencyMetrics.h"
 
-#include <unsupported/Eigen/FFT>
-
 #include <cmath>
 #include <stdexcept>
+#include <unsupported/Eigen/FFT>
 
 namespace vrths {
 

@@ -1,5 +1,5 @@
 #pragma once
-// Frequency-domain tracking metrics of MODEL.md section 9.
+// Frequency-domain tracking metrics of docs/MODEL.md section 9.
 //
 // FEI (frequency-domain evaluation index, Guo et al.): with X_d, X_m the
 // discrete Fourier transforms of the desired x_d and measured x_m,

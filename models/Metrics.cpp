@@ -45,7 +45,10 @@ double delayJ1(const std::vector<double>& xm, const std::vector<double>& xd, dou
     std::vector<double> r(size_t(2 * maxLag + 1));
     for (long L = -maxLag; L <= maxLag; ++L) {
         r[size_t(L + maxLag)] = corr(L);
-        if (r[size_t(L + maxLag)] > bestValue) { bestValue = r[size_t(L + maxLag)]; best = L; }
+        if (r[size_t(L + maxLag)] > bestValue) {
+            bestValue = r[size_t(L + maxLag)];
+            best = L;
+        }
     }
     double frac = 0;
     if (best > -maxLag && best < maxLag) {

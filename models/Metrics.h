@@ -1,5 +1,5 @@
 #pragma once
-// Tracking metrics of MODEL.md section 9 (RTHS benchmark, Silva, Dyke et al.
+// Tracking metrics of docs/MODEL.md section 9 (RTHS benchmark, Silva, Dyke et al.
 // 2020). x_d desired (reference), x_m measured, sigma the standard deviation
 // with the mean removed.
 //   J1 time delay [ms]: the lag maximizing the cross-correlation of x_m and
@@ -13,8 +13,7 @@
 
 namespace vrths {
 
-double delayJ1(const std::vector<double>& xm, const std::vector<double>& xd, double Ts,
-               double maxLagSeconds);
+double delayJ1(const std::vector<double>& xm, const std::vector<double>& xd, double Ts, double maxLagSeconds);
 double nrmsJ2(const std::vector<double>& xm, const std::vector<double>& xd);
 double peakJ3(const std::vector<double>& xm, const std::vector<double>& xd);
 double standardDeviation(const std::vector<double>& x);

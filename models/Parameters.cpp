@@ -1,9 +1,9 @@
 #include "Parameters.h"
 
-#include "SafetyParams.h"
-
 #include <cmath>
 #include <sstream>
+
+#include "SafetyParams.h"
 
 namespace vrths {
 
@@ -12,8 +12,12 @@ namespace {
 ParamSpec real(const std::string& key, const std::string& def, const std::string& unit,
                const std::string& help, ParamCheck check = ParamCheck::Positive) {
     ParamSpec s;
-    s.key = key; s.type = ParamType::Real; s.defaultValue = def; s.unit = unit;
-    s.help = help; s.check = check;
+    s.key = key;
+    s.type = ParamType::Real;
+    s.defaultValue = def;
+    s.unit = unit;
+    s.help = help;
+    s.check = check;
     return s;
 }
 
@@ -24,11 +28,15 @@ ParamSpec list(const std::string& key, const std::string& def, const std::string
     return s;
 }
 
-ParamSpec choice(const std::string& key, const std::string& def,
-                 std::vector<std::string> choices, const std::string& help) {
+ParamSpec choice(const std::string& key, const std::string& def, std::vector<std::string> choices,
+                 const std::string& help) {
     ParamSpec s;
-    s.key = key; s.type = ParamType::Choice; s.defaultValue = def; s.unit = "-";
-    s.help = help; s.choices = std::move(choices);
+    s.key = key;
+    s.type = ParamType::Choice;
+    s.defaultValue = def;
+    s.unit = "-";
+    s.help = help;
+    s.choices = std::move(choices);
     return s;
 }
 
@@ -50,16 +58,17 @@ std::string joinList(const std::vector<double>& v) {
 
 std::vector<ParamSpec> builtinParameterSpecs() {
     ParamSpec controller;
-    controller.key = "controller"; controller.type = ParamType::Text;
-    controller.defaultValue = "none"; controller.unit = "-";
+    controller.key = "controller";
+    controller.type = ParamType::Text;
+    controller.defaultValue = "none";
+    controller.unit = "-";
     controller.help = "table controller, by registry name (vrths controllers lists them)";
     controller.check = ParamCheck::NonEmpty;
     std::vector<ParamSpec> specs{
         controller,
         choice("engine", "simbody", {"simbody", "reference"},
                "plant engine: Simbody multibody system or the Eigen reference model"),
-        choice("specimen", "on", {"on", "off"},
-               "vehicle specimen on the platen (off: bare table)"),
+        choice("specimen", "on", {"on", "off"}, "vehicle specimen on the platen (off: bare table)"),
         real("table.valve_gain", "0.0024", "m^2/s/sqrt(Pa*m^3/kg)/m",
              "lumped servo-valve gain C_d*w*k_sv (Tab. 2)"),
         real("table.kp", "0.25", "-", "inner proportional loop gain k_p (Tab. 2)"),
@@ -74,24 +83,18 @@ std::vector<ParamSpec> builtinParameterSpecs() {
         real("vehicle.wheel_mass", "633.5", "kg", "wheel-set mass m_w, fixed on the platen (Tab. 1)",
              ParamCheck::NonNegative),
         list("vehicle.masses", "514,4223.25", "kg",
-             "sprung masses from the wheel set upward (Tab. 1: bogie, car body)",
-             ParamCheck::Positive),
+             "sprung masses from the wheel set upward (Tab. 1: bogie, car body)", ParamCheck::Positive),
         list("vehicle.stiffnesses", "886000,112500", "N/m",
-             "suspension stiffness below each mass (Tab. 1: primary, secondary)",
-             ParamCheck::NonNegative),
+             "suspension stiffness below each mass (Tab. 1: primary, secondary)", ParamCheck::NonNegative),
         list("vehicle.dampings", "10000,5000", "N*s/m",
-             "suspension damping below each mass (Tab. 1: primary, secondary)",
-             ParamCheck::NonNegative),
+             "suspension damping below each mass (Tab. 1: primary, secondary)", ParamCheck::NonNegative),
         real("control.rate_hz", "1000", "Hz", "control sample rate (zero-order-held commands)"),
         choice("sensors.noise", "on", {"on", "off"}, "add seeded Gaussian sensor noise"),
         real("sensors.displacement_rms", "1e-5", "m", "platen displacement sensor noise RMS",
              ParamCheck::NonNegative),
-        real("sensors.acceleration_rms", "0.01", "m/s^2", "accelerometer noise RMS",
-             ParamCheck::NonNegative),
-        real("sensors.force_rms", "20", "N", "actuator load-cell noise RMS",
-             ParamCheck::NonNegative),
-        integer("run.seed", "1", "-", "seed of every random generator of a run",
-                ParamCheck::NonNegative),
+        real("sensors.acceleration_rms", "0.01", "m/s^2", "accelerometer noise RMS", ParamCheck::NonNegative),
+        real("sensors.force_rms", "20", "N", "actuator load-cell noise RMS", ParamCheck::NonNegative),
+        integer("run.seed", "1", "-", "seed of every random generator of a run", ParamCheck::NonNegative),
         real("chirp.f0", "0.1", "Hz", "chirp start frequency", ParamCheck::NonNegative),
         real("chirp.f1", "5", "Hz", "chirp end frequency (must exceed chirp.f0)"),
         real("chirp.duration", "20", "s", "chirp duration T"),
@@ -99,10 +102,12 @@ std::vector<ParamSpec> builtinParameterSpecs() {
         choice("simbody.integrator", "rk-merson", {"rk-merson", "rk3", "rk2", "cpodes"},
                "Simbody integrator"),
         real("simbody.accuracy", "3e-6", "-",
-             "Simbody integrator accuracy (relative); chosen: RK-Merson takes one step per 1 ms sample on the drc "
+             "Simbody integrator accuracy (relative); chosen: RK-Merson takes one step per 1 ms sample on "
+             "the drc "
              "chirp, which stays within 6e-6 of its peak of a 1e-10 run"),
         integer("reference.substeps", "4", "-",
-                "fixed RK4 steps per control sample (reference engine); chosen: 1e-8 of the peak of a 100-step run",
+                "fixed RK4 steps per control sample (reference engine); chosen: 1e-8 of the peak of a "
+                "100-step run",
                 ParamCheck::Positive),
         real("metrics.max_lag", "0.25", "s", "largest lag searched for the J1 time delay"),
     };

@@ -1,13 +1,13 @@
 #pragma once
 // Typed, validated parameter sets built from a Config. Defaults are the
 // paper's values (Tab. 1, Tab. 2; platen mass 578.57 kg implied by Eq. 5,
-// MODEL.md section 1). Cross-parameter checks (list lengths, f1 > f0, ...)
+// docs/MODEL.md section 1). Cross-parameter checks (list lengths, f1 > f0, ...)
 // happen here and throw ConfigError naming the key and its value.
-
-#include "Config.h"
 
 #include <string>
 #include <vector>
+
+#include "Config.h"
 
 namespace vrths {
 
@@ -16,15 +16,15 @@ std::vector<ParamSpec> builtinParameterSpecs();
 
 /// Hydraulic shaking table of Eq. 13 (Tab. 2).
 struct TableParams {
-    double valveGain = 0.0024;       // C_d*w*k_sv, lumped valve gain [SI]
-    double kp = 0.25;                // inner proportional loop gain k_p [-]
-    double supplyPressure = 2.7e7;   // p_s [Pa]
-    double oilDensity = 860.0;       // rho [kg/m^3]
-    double pistonArea = 3.225e-3;    // A_p [m^2]
-    double leakage = 2.87e-10;       // C_tl [m^3/(s*Pa)]
-    double volume = 1.116e-3;        // V_t [m^3]
-    double bulkModulus = 7.8e8;      // beta_e [Pa]
-    double platenMass = 578.57;      // m_t [kg]
+    double valveGain = 0.0024;      // C_d*w*k_sv, lumped valve gain [SI]
+    double kp = 0.25;               // inner proportional loop gain k_p [-]
+    double supplyPressure = 2.7e7;  // p_s [Pa]
+    double oilDensity = 860.0;      // rho [kg/m^3]
+    double pistonArea = 3.225e-3;   // A_p [m^2]
+    double leakage = 2.87e-10;      // C_tl [m^3/(s*Pa)]
+    double volume = 1.116e-3;       // V_t [m^3]
+    double bulkModulus = 7.8e8;     // beta_e [Pa]
+    double platenMass = 578.57;     // m_t [kg]
 };
 
 /// Recumbent quarter vehicle: a wheel set fixed on the platen and a chain of
@@ -32,8 +32,8 @@ struct TableParams {
 /// Element i of the lists is mass i and the suspension below it (between
 /// mass i-1, or the wheel set for i = 0, and mass i).
 struct VehicleParams {
-    double wheelMass = 633.5;                    // m_w [kg], may be 0
-    std::vector<double> masses{514.0, 4223.25};  // m_b, m_c [kg]
+    double wheelMass = 633.5;                             // m_w [kg], may be 0
+    std::vector<double> masses{514.0, 4223.25};           // m_b, m_c [kg]
     std::vector<double> stiffnesses{886000.0, 112500.0};  // k_b, k_c [N/m]
     std::vector<double> dampings{10000.0, 5000.0};        // c_b, c_c [N*s/m]
     /// Column-name stems of the masses: "bogie","carbody" for N = 2,
@@ -56,10 +56,10 @@ struct PlantParams {
 
 /// Reference chirp x_r(t) = A sin(2 pi (f0 t + (f1 - f0) t^2 / (2 T))), 0 <= t <= T.
 struct ChirpParams {
-    double f0 = 0.1;          // start frequency [Hz]
-    double f1 = 5.0;          // end frequency [Hz]
-    double duration = 20.0;   // T [s]
-    double amplitude = 0.005; // A [m] (chosen)
+    double f0 = 0.1;           // start frequency [Hz]
+    double f1 = 5.0;           // end frequency [Hz]
+    double duration = 20.0;    // T [s]
+    double amplitude = 0.005;  // A [m] (chosen)
     double at(double t) const;
     static ChirpParams fromConfig(const Config& cfg);
 };
@@ -75,11 +75,11 @@ struct SensorParams {
 
 /// Integration settings of the two engines.
 struct EngineParams {
-    std::string engine = "simbody";       // simbody | reference
-    double rateHz = 1000.0;               // control.rate_hz [Hz]
-    std::string integrator = "rk-merson"; // simbody.integrator
-    double accuracy = 3e-6;               // simbody.accuracy [-] (one RK-Merson step per 1 ms sample)
-    long substeps = 4;                    // reference.substeps per sample
+    std::string engine = "simbody";        // simbody | reference
+    double rateHz = 1000.0;                // control.rate_hz [Hz]
+    std::string integrator = "rk-merson";  // simbody.integrator
+    double accuracy = 3e-6;                // simbody.accuracy [-] (one RK-Merson step per 1 ms sample)
+    long substeps = 4;                     // reference.substeps per sample
     double samplePeriod() const { return 1.0 / rateHz; }
     static EngineParams fromConfig(const Config& cfg);
 };

@@ -36,8 +36,10 @@ bool ReferenceModel::derivativeOf(const double* x, double u, double* dx) const {
     for (int i = 0; i < N; ++i) {
         const double xi = x[3 + 2 * i], vi = x[4 + 2 * i];
         const double F = k[i] * (xl - xi) + c[i] * (vl - vi);
-        if (i == 0) forceOnPlaten -= F;
-        else dx[4 + 2 * (i - 1)] -= F / m[i - 1];
+        if (i == 0)
+            forceOnPlaten -= F;
+        else
+            dx[4 + 2 * (i - 1)] -= F / m[i - 1];
         dx[3 + 2 * i] = vi;
         dx[4 + 2 * i] = F / m[i];
         xl = xi;
@@ -76,19 +78,27 @@ long ReferenceModel::advanceOf(double* x, double u, double h, long substeps) {
 
 bool ReferenceModel::derivative(const double* x, double u, double* dx) const {
     switch (m_n) {
-        case 0: return derivativeOf<0>(x, u, dx);
-        case 1: return derivativeOf<1>(x, u, dx);
-        case 2: return derivativeOf<2>(x, u, dx);
-        default: return derivativeOf<-1>(x, u, dx);
+        case 0:
+            return derivativeOf<0>(x, u, dx);
+        case 1:
+            return derivativeOf<1>(x, u, dx);
+        case 2:
+            return derivativeOf<2>(x, u, dx);
+        default:
+            return derivativeOf<-1>(x, u, dx);
     }
 }
 
 long ReferenceModel::advance(double* x, double u, double h, long substeps) {
     switch (m_n) {
-        case 0: return advanceOf<0>(x, u, h, substeps);
-        case 1: return advanceOf<1>(x, u, h, substeps);
-        case 2: return advanceOf<2>(x, u, h, substeps);
-        default: return advanceOf<-1>(x, u, h, substeps);
+        case 0:
+            return advanceOf<0>(x, u, h, substeps);
+        case 1:
+            return advanceOf<1>(x, u, h, substeps);
+        case 2:
+            return advanceOf<2>(x, u, h, substeps);
+        default:
+            return advanceOf<-1>(x, u, h, substeps);
     }
 }
 

@@ -1,7 +1,7 @@
 #pragma once
 // ReferenceModel: the Eigen reference model of the shaking table with the
 // recumbent quarter vehicle, written as one state-space ODE, independently of
-// the Simbody plant (MODEL.md section 2; Eq. 13 with the chain of masses).
+// the Simbody plant (docs/MODEL.md section 2; Eq. 13 with the chain of masses).
 //
 // State layout (n = 3 + 2N, N sprung masses, N = 0 for a bare table):
 //   x[0] = x1   platen displacement [m]
@@ -21,11 +21,10 @@
 // same operations, in the same order, as the equations above, and the RK4
 // stages run on the model's own work arrays: results are bit for bit those
 // of the plain expressions.
-#include "Parameters.h"
-
 #include <Eigen/Dense>
-
 #include <vector>
+
+#include "Parameters.h"
 
 namespace vrths {
 
@@ -67,7 +66,7 @@ private:
     // -4 beta_e / V_t and (4 beta_e / V_t) (C_d w k_sv) k_p.
     double m_area, m_supply, m_density, m_leakage, m_movingMass, m_minusC, m_flowGain;
     std::vector<double> m_stiffness, m_damping, m_mass;  // the chain, wheel set upward
-    std::vector<double> m_k1, m_k2, m_k3, m_k4, m_tmp;  // RK4 stages
+    std::vector<double> m_k1, m_k2, m_k3, m_k4, m_tmp;   // RK4 stages
 };
 
 }  // namespace vrths

@@ -47,10 +47,10 @@ inline void copySignalValues(const NamedSignals& signals, double* out, size_t n)
 struct PlantSample {
     double t = 0;
     double x_table = 0, v_table = 0, a_table = 0;  // platen [m, m/s, m/s^2]
-    double p_load = 0;                              // load pressure p_L [Pa]
-    double F_actuator = 0;                          // A_p*p_L [N]
-    std::vector<double> x_masses, a_masses;         // sprung masses, wheel upward
-    bool valveSaturated = false;                    // sqrt argument <= 0 now
+    double p_load = 0;                             // load pressure p_L [Pa]
+    double F_actuator = 0;                         // A_p*p_L [N]
+    std::vector<double> x_masses, a_masses;        // sprung masses, wheel upward
+    bool valveSaturated = false;                   // sqrt argument <= 0 now
     /// Further named plant quantities an engine reports (recorded as columns).
     std::vector<std::pair<std::string, double>> extras;
 };
@@ -74,6 +74,7 @@ class TimeFunctionReference : public ReferenceSource {
 public:
     explicit TimeFunctionReference(std::function<double(double)> f) : m_f(std::move(f)) {}
     double reference(long, double t, const Measurement&) override { return m_f(t); }
+
 private:
     std::function<double(double)> m_f;
 };

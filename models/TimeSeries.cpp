@@ -3,25 +3,24 @@
 #include <fcntl.h>
 #include <pthread.h>
 #include <sys/mman.h>
-#include <unistd.h>
-
-#include <csignal>
 #include <time.h>
+#include <unistd.h>
 
 #include <atomic>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <condition_variable>
+#include <csignal>
 #include <cstdint>
 #include <cstdio>
-#include <condition_variable>
 #include <cstring>
 #include <deque>
 #include <exception>
 #include <fstream>
+#include <mutex>
 #include <new>
 #include <sstream>
-#include <mutex>
 #include <stdexcept>
 #include <thread>
 
@@ -42,19 +41,23 @@ void* allocateRowStorage(size_t bytes) {
     // Over-map by a huge page and trim, so that the block starts on a huge
     // page boundary (the kernel backs only aligned 2 MiB ranges with them).
     const size_t length = mappedLength(bytes);
-    void* raw = ::mmap(nullptr, length + kHugePage, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+    void* raw =
+        ::mmap(nullptr, length + kHugePage, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
     if (raw == MAP_FAILED) throw std::bad_alloc();
     const uintptr_t start = uintptr_t(raw), aligned = (start + kHugePage - 1) / kHugePage * kHugePage;
     if (aligned > start) ::munmap(raw, aligned - start);
-    if (const size_t tail = start + kHugePage - aligned) ::munmap(reinterpret_cast<void*>(aligned + length), tail);
+    if (const size_t tail = start + kHugePage - aligned)
+        ::munmap(reinterpret_cast<void*>(aligned + length), tail);
     void* p = reinterpret_cast<void*>(aligned);
     ::madvise(p, length, MADV_HUGEPAGE);  // advice only: without THP the pages stay 4 KiB
     return p;
 }
 
 void deallocateRowStorage(void* p, size_t bytes) {
-    if (bytes < kMappedStorage) ::operator delete(p);
-    else ::munmap(p, mappedLength(bytes));
+    if (bytes < kMappedStorage)
+        ::operator delete(p);
+    else
+        ::munmap(p, mappedLength(bytes));
 }
 
 int TimeSeries::column(const std::string& name) const {
@@ -65,8 +68,8 @@ int TimeSeries::column(const std::string& name) const {
 
 void TimeSeries::append(const std::vector<double>& row) {
     if (row.size() != m_columns.size())
-        throw std::logic_error("TimeSeries::append: row has " + std::to_string(row.size()) +
-                               " values for " + std::to_string(m_columns.size()) + " columns");
+        throw std::logic_error("TimeSeries::append: row has " + std::to_string(row.size()) + " values for " +
+                               std::to_string(m_columns.size()) + " columns");
     m_data.insert(m_data.end(), row.begin(), row.end());
 }
 
@@ -108,7 +111,8 @@ int openForWriting(const std::string& path) {
 void syncCloseRename(int fd, const std::string& part, const std::string& path) {
     const bool synced = ::fsync(fd) == 0 || errno == EINVAL;  // EINVAL: a file system without fsync
     const bool closed = ::close(fd) == 0;
-    if (!synced || !closed) throw std::runtime_error("error while writing " + part + ": " + std::strerror(errno));
+    if (!synced || !closed)
+        throw std::runtime_error("error while writing " + part + ": " + std::strerror(errno));
     if (std::rename(part.c_str(), path.c_str()) != 0)
         throw std::runtime_error("cannot rename " + part + " to " + path + ": " + std::strerror(errno));
 }
@@ -141,10 +145,14 @@ inline void tenDigits(char* d, uint64_t q) {
 
 /// a * 10^s with at most two roundings, false when s is out of the table's reach.
 inline bool scaleByPow10(double a, int s, double& m) {
-    if (s >= 0 && s <= 22) m = a * kPow10[s];
-    else if (s < 0 && s >= -22) m = a / kPow10[-s];
-    else if (s > 22 && s <= 44) m = (a * kPow10[22]) * kPow10[s - 22];
-    else return false;
+    if (s >= 0 && s <= 22)
+        m = a * kPow10[s];
+    else if (s < 0 && s >= -22)
+        m = a / kPow10[-s];
+    else if (s > 22 && s <= 44)
+        m = (a * kPow10[22]) * kPow10[s - 22];
+    else
+        return false;
     return true;
 }
 
@@ -263,8 +271,8 @@ void TimeSeries::writeCsv(const std::string& path) const {
 
 namespace {
 
-constexpr size_t kChunkValues = 16384;  // values per hand-over to the writer
-constexpr size_t kMaxQueuedChunks = 16; // row() waits beyond this backlog
+constexpr size_t kChunkValues = 16384;   // values per hand-over to the writer
+constexpr size_t kMaxQueuedChunks = 16;  // row() waits beyond this backlog
 
 /// CLOCK_MONOTONIC_COARSE [s]: a few ms resolution at a fraction of the cost
 /// of the fine clock, enough for flush intervals of a tenth of a second and more.
@@ -362,7 +370,8 @@ private:
                     out = formatCsvRow(out, v, n);
                     v += n;
                 }
-                if (!m_failed.load(std::memory_order_relaxed)) writeAll(m_fd, text.data(), size_t(out - text.data()), m_path);
+                if (!m_failed.load(std::memory_order_relaxed))
+                    writeAll(m_fd, text.data(), size_t(out - text.data()), m_path);
             } catch (...) {
                 std::lock_guard<std::mutex> guard(m_mutex);
                 if (!m_failed.load()) m_error = std::current_exception();
@@ -389,8 +398,11 @@ private:
 };
 
 CsvStream::CsvStream(const std::string& path, double flushInterval)
-    : m_path(path), m_fd(openForWriting(path + ".part")), m_chunk(std::make_unique<Chunk>()),
-      m_interval(flushInterval), m_lastHandOver(coarseSeconds()) {
+    : m_path(path),
+      m_fd(openForWriting(path + ".part")),
+      m_chunk(std::make_unique<Chunk>()),
+      m_interval(flushInterval),
+      m_lastHandOver(coarseSeconds()) {
     m_chunk->values.reserve(kChunkValues + 1024);
     try {
         m_writer = std::make_unique<Writer>(m_fd, partPath());

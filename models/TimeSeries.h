@@ -35,9 +35,13 @@ struct RowStorageAllocator {
     T* allocate(size_t n) { return static_cast<T*>(allocateRowStorage(n * sizeof(T))); }
     void deallocate(T* p, size_t n) { deallocateRowStorage(p, n * sizeof(T)); }
     template <class U>
-    bool operator==(const RowStorageAllocator<U>&) const { return true; }
+    bool operator==(const RowStorageAllocator<U>&) const {
+        return true;
+    }
     template <class U>
-    bool operator!=(const RowStorageAllocator<U>&) const { return false; }
+    bool operator!=(const RowStorageAllocator<U>&) const {
+        return false;
+    }
 };
 
 class TimeSeries {
@@ -72,8 +76,8 @@ private:
 /// correctly rounded, trailing zeros removed, e+XX when the exponent is < -4
 /// or >= 10) at out, which must have room for kMaxFormattedDouble chars; returns
 /// the end (bytes after it, within that room, may hold scratch). The usual
-/// case takes one multiplication by an exact power of ten; values whose digits lie within 1e-4 of a rounding tie, subnormals, |v| >
-/// 1e31 or < 1e-35, infinities and NaN go to std::to_chars(general, 10).
+/// case takes one multiplication by an exact power of ten; values whose digits lie within 1e-4 of a rounding
+/// tie, subnormals, |v| > 1e31 or < 1e-35, infinities and NaN go to std::to_chars(general, 10).
 char* formatDouble10(char* out, double v);
 constexpr size_t kMaxFormattedDouble = 32;
 

@@ -7,13 +7,12 @@
 // parent's config.ini).
 
 #include <map>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
 #include "Scene.h"
 #include "models/TimeSeries.h"
-
-#include <nlohmann/json.hpp>
 
 namespace vrths {
 

@@ -1,5 +1,5 @@
 # vrths tests: GoogleTest under CTest; physics checked against independent
-# results (analytical solutions, the Eigen reference model, MODEL.md facts).
+# results (analytical solutions, the Eigen reference model, docs/MODEL.md facts).
 #
 # Three executables, one CTest label each (`ctest -L unit` ...), each linking
 # only the libraries its tests exercise:

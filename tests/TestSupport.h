@@ -1,10 +1,5 @@
 #pragma once
 // Shared helpers of the vrths tests.
-#include "controllers/Controller.h"
-#include "controllers/NoneController.h"
-#include "controllers/loop/SampledLoop.h"
-#include "apps/engines/Engines.h"
-
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -16,6 +11,11 @@
 #include <sstream>
 #include <string>
 
+#include "apps/engines/Engines.h"
+#include "controllers/Controller.h"
+#include "controllers/NoneController.h"
+#include "controllers/loop/SampledLoop.h"
+
 namespace vrths::test {
 
 struct RunResult {
@@ -26,10 +26,15 @@ struct RunResult {
 
 /// Runs samples 0..lastSample of the `none` controller (u = x_r) on the
 /// plant with the given reference function, noise off unless sensors say so.
-inline RunResult runOpenLoop(const PlantParams& plant, EngineParams engine,
-                             std::function<double(double)> reference, long lastSample,
-                             SensorParams sensors = [] { SensorParams s; s.noise = false; return s; }(),
-                             unsigned long seed = 1) {
+inline RunResult runOpenLoop(
+    const PlantParams& plant, EngineParams engine, std::function<double(double)> reference, long lastSample,
+    SensorParams sensors =
+        [] {
+            SensorParams s;
+            s.noise = false;
+            return s;
+        }(),
+    unsigned long seed = 1) {
     NoneController controller;
     TimeFunctionReference ref(std::move(reference));
     SampledLoop loop(controller, ref, sensors, seed, plant.vehicle.massNames());

@@ -1,26 +1,26 @@
-// The bridge (numerical substructure, MODEL.md sections 7, 8, 10): modal
+// The bridge (numerical substructure, docs/MODEL.md sections 7, 8, 10): modal
 // frequencies, static deflection, the moving constant force, the exactness
 // and timing of the zero-order-hold step, the three integrators, the track
 // irregularity, and its parameters. Every comparison names its independent
 // result: Euler-Bernoulli formulas and beam tables (statics), Fryba's series
-// and the MODEL.md section 8 table (moving force), the matrix exponential
+// and the docs/MODEL.md section 8 table (moving force), the matrix exponential
 // and the complex-exponential solution of a damped oscillator (zoh), the
 // closed-form and quadrature band integral of the German spectrum.
-#include "bridge/BridgeParams.h"
-#include "bridge/ModalBridge.h"
-#include "bridge/MovingLoad.h"
-#include "bridge/TrackIrregularity.h"
-#include "TestSupport.h"
-
 #include <gtest/gtest.h>
-#include <unsupported/Eigen/FFT>
-#include <unsupported/Eigen/MatrixFunctions>
 
 #include <algorithm>
 #include <cmath>
 #include <complex>
 #include <fstream>
 #include <random>
+#include <unsupported/Eigen/FFT>
+#include <unsupported/Eigen/MatrixFunctions>
+
+#include "TestSupport.h"
+#include "bridge/BridgeParams.h"
+#include "bridge/ModalBridge.h"
+#include "bridge/MovingLoad.h"
+#include "bridge/TrackIrregularity.h"
 
 using namespace vrths;
 
@@ -72,15 +72,15 @@ Crossing runCrossing(const BridgeParams& p, double alpha, double dt, double offs
         bridge.step(P, v * (k * dt + offset));
         const double t = (k + 1) * dt, w = bridge.midspanDeflection(0);
         c.maxRatio = std::max(c.maxRatio, w / fryba.staticMidspan());
-        c.maxError = std::max(c.maxError, std::abs(w - fryba.deflection(0.5 * L, t - lag)) / fryba.staticMidspan());
+        c.maxError =
+            std::max(c.maxError, std::abs(w - fryba.deflection(0.5 * L, t - lag)) / fryba.staticMidspan());
     }
     return c;
 }
 
-// MODEL.md section 8: alpha -> max midspan deflection / (P L^3 / 48 EI).
-const std::vector<std::pair<double, double>> kFrybaTable{{0.05, 1.048}, {0.10, 1.097}, {0.20, 1.065},
-                                                         {0.30, 1.411}, {0.50, 1.705}, {0.615, 1.732},
-                                                         {0.75, 1.702}};
+// docs/MODEL.md section 8: alpha -> max midspan deflection / (P L^3 / 48 EI).
+const std::vector<std::pair<double, double>> kFrybaTable{
+    {0.05, 1.048}, {0.10, 1.097}, {0.20, 1.065}, {0.30, 1.411}, {0.50, 1.705}, {0.615, 1.732}, {0.75, 1.702}};
 
 const std::vector<BridgeIntegrator> kIntegrators{BridgeIntegrator::Zoh, BridgeIntegrator::ChenRicles,
                                                  BridgeIntegrator::Newmark};
@@ -188,14 +188,14 @@ TEST(BridgeModes, NaturalFrequenciesFollowEulerBernoulli) {
     ASSERT_EQ(all.size(), 90u);
     for (int k = 0; k < 3; ++k)
         for (int n = 1; n <= 30; ++n) {
-            // f_n = (n pi / L)^2 sqrt(EI / m̄) / (2 pi), MODEL.md section 7
+            // f_n = (n pi / L)^2 sqrt(EI / m̄) / (2 pi), docs/MODEL.md section 7
             const double expected = std::pow(n * kPi / p.spans[size_t(k)], 2) *
                                     std::sqrt(p.flexuralRigidity / p.massPerLength) / (2 * kPi);
             EXPECT_NEAR(b.naturalFrequencyHz(k, n), expected, 1e-12 * expected) << k << " " << n;
             EXPECT_DOUBLE_EQ(all[size_t(b.modeIndex(k, n))], b.naturalFrequencyHz(k, n));
         }
     EXPECT_DOUBLE_EQ(b.modalMass(1), 35000 * 40.0 / 2);
-    // The default 66 m span: f1 = 2.0216 Hz (MODEL.md: "f1 ~ 2.0 Hz").
+    // The default 66 m span: f1 = 2.0216 Hz (docs/MODEL.md: "f1 ~ 2.0 Hz").
     const ModalBridge d(BridgeParams(), 1e-3);
     EXPECT_NEAR(d.naturalFrequencyHz(0, 1), 2.0216, 1e-4);
     EXPECT_NEAR(d.naturalFrequencyHz(2, 10), 100 * d.naturalFrequencyHz(2, 1), 1e-9);
@@ -238,7 +238,7 @@ TEST(BridgeStatic, MidspanDeflectionUnderMidspanLoadConvergesToPL3Over48EI) {
         previousError = error;
         if (modes == 1) EXPECT_NEAR(error, 1 - 96 / std::pow(kPi, 4), 1e-9);  // one term: 96/pi^4
         if (modes >= 10) EXPECT_LT(error, 2e-4) << modes;  // 0.5 % asked; measured 1.6e-4 at 10 modes
-        EXPECT_EQ(b.midspanDeflection(0), 0.0);  // spans are uncoupled
+        EXPECT_EQ(b.midspanDeflection(0), 0.0);            // spans are uncoupled
         EXPECT_EQ(b.midspanDeflection(2), 0.0);
     }
 }
@@ -323,7 +323,8 @@ TEST(BridgeZoh, StepsAreTheExactFreePlusForcedResponseToAHeldForce) {
     const double dt = 2e-3, F = 8e4, q0 = 3e-4, v0 = -2e-3;
     ModalBridge b(p, dt);
     const double w = b.naturalFrequency(0, 1), M = b.modalMass(0), qs = F / (M * w * w);
-    const std::complex<double> lambda(-p.dampingRatio * w, w * std::sqrt(1 - p.dampingRatio * p.dampingRatio));
+    const std::complex<double> lambda(-p.dampingRatio * w,
+                                      w * std::sqrt(1 - p.dampingRatio * p.dampingRatio));
     const double cr = q0 - qs, ci = (lambda.real() * cr - v0) / lambda.imag();
     const std::complex<double> C(cr, ci);
     const auto q = [&](double t) { return qs + (C * std::exp(lambda * t)).real(); };
@@ -412,7 +413,7 @@ TEST(BridgeIntegrators, NewmarkIsTheTrapezoidalRuleAndChenRiclesSharesItsEigenva
         }
 }
 
-// --- the moving constant force (MODEL.md section 8) ----------------------------
+// --- the moving constant force (docs/MODEL.md section 8) ----------------------------
 
 TEST(BridgeMovingForce, FrybaSeriesReproducesTheModelTable) {
     for (const auto& [alpha, ratio] : kFrybaTable) {
@@ -495,14 +496,14 @@ TEST(BridgeMovingForce, TheThreeIntegratorsAgreeOnTheDefaultBridgeAt350kmh) {
         return m;
     };
     const double peakMid = peak(midspans[0]), peakUnder = peak(underLoad[0]);
-    EXPECT_GT(peakMid, 3e-4);  // 0.44 mm
+    EXPECT_GT(peakMid, 3e-4);                                      // 0.44 mm
     EXPECT_LT(maxDiff(midspans[2], midspans[0]), 1e-3 * peakMid);  // newmark
     EXPECT_LT(maxDiff(underLoad[2], underLoad[0]), 1e-3 * peakUnder);
     EXPECT_LT(maxDiff(midspans[1], midspans[0]), 5e-3 * peakMid);  // chen-ricles
     EXPECT_LT(maxDiff(underLoad[1], underLoad[0]), 5e-3 * peakUnder);
 }
 
-// --- track irregularity (MODEL.md section 10) ----------------------------------
+// --- track irregularity (docs/MODEL.md section 10) ----------------------------------
 
 TEST(BridgeIrregularity, SpectrumIntegralIsTheQuadratureOfTheSpectrum) {
     // Closed form against composite Simpson over the default band.
@@ -513,7 +514,8 @@ TEST(BridgeIrregularity, SpectrumIntegralIsTheQuadratureOfTheSpectrum) {
     for (int i = 1; i < n; ++i) s += (i % 2 ? 4 : 2) * germanVerticalPsd(kGermanLowAv, O1 + i * h);
     EXPECT_NEAR(germanVerticalVariance(kGermanLowAv, O1, O2), s * h / 3, 1e-9 * s * h / 3);
     // S_v at Omega_c: A_v Omega_c^2 / ((Omega_c^2 + Omega_r^2) 2 Omega_c^2).
-    EXPECT_NEAR(germanVerticalPsd(1.08e-6, 0.8246), 1.08e-6 / (2 * (0.8246 * 0.8246 + 0.0206 * 0.0206)), 1e-18);
+    EXPECT_NEAR(germanVerticalPsd(1.08e-6, 0.8246), 1.08e-6 / (2 * (0.8246 * 0.8246 + 0.0206 * 0.0206)),
+                1e-18);
 }
 
 TEST(BridgeIrregularity, SampleVarianceAndPsdMatchTheGermanSpectrum) {

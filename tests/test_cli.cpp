@@ -1,12 +1,12 @@
 // The vrths binary as users run it: outputs, reproducibility from config.ini,
 // and bad input (exit 2, one line naming key and value, nothing written).
-#include "TestSupport.h"
-#include "models/TimeSeries.h"
-
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
+
+#include "TestSupport.h"
+#include "models/TimeSeries.h"
 
 using namespace vrths;
 using namespace vrths::test;
@@ -31,9 +31,9 @@ TEST(Cli, ChirpWritesOutputsAndBothEnginesGiveTheSameTable) {
     EXPECT_LT(maxAbsDiff(xa, xb), 1e-5 * peakOf(xb));
     std::ifstream m(a + "/metrics.json");
     const std::string json((std::istreambuf_iterator<char>(m)), std::istreambuf_iterator<char>());
-    for (const char* key : {"\"J1_delay_ms\"", "\"J2_nrms_percent\"", "\"J3_peak_percent\"",
-                            "\"valve_saturation_count\"", "\"integrator_steps\"", "\"wall_time_s\"",
-                            "\"status\": \"ok\""})
+    for (const char* key :
+         {"\"J1_delay_ms\"", "\"J2_nrms_percent\"", "\"J3_peak_percent\"", "\"valve_saturation_count\"",
+          "\"integrator_steps\"", "\"wall_time_s\"", "\"status\": \"ok\""})
         EXPECT_NE(json.find(key), std::string::npos) << key;
     fs::remove_all(b);
 
@@ -48,13 +48,20 @@ TEST(Cli, ChirpWritesOutputsAndBothEnginesGiveTheSameTable) {
 
 TEST(Cli, BadInputExitsTwoWritesNothing) {
     const std::vector<std::string> bad{
-        "chirp --table.bogus 1",          "chirp --table.kp x",
-        "chirp --table.platen_mass 0",    "chirp --table.piston_area -3",
-        "chirp --table.volume 0",         "chirp --table.bulk_modulus 0",
-        "chirp --table.supply_pressure -1", "chirp --control.rate_hz 0",
-        "chirp --chirp.duration 0",       "chirp --chirp.f0 3 --chirp.f1 2",
-        "chirp --vehicle.masses 1,2,3",   "chirp --vehicle.masses ''",
-        "chirp --controller nosuch",      "nosuchcommand",
+        "chirp --table.bogus 1",
+        "chirp --table.kp x",
+        "chirp --table.platen_mass 0",
+        "chirp --table.piston_area -3",
+        "chirp --table.volume 0",
+        "chirp --table.bulk_modulus 0",
+        "chirp --table.supply_pressure -1",
+        "chirp --control.rate_hz 0",
+        "chirp --chirp.duration 0",
+        "chirp --chirp.f0 3 --chirp.f1 2",
+        "chirp --vehicle.masses 1,2,3",
+        "chirp --vehicle.masses ''",
+        "chirp --controller nosuch",
+        "nosuchcommand",
         "chirp --vehicle.masses 514,0",
     };
     for (const auto& args : bad) {
@@ -86,7 +93,9 @@ TEST(Cli, ConfigPrintsEveryKeyWithUnit) {
 
 TEST(Cli, RunCommandsRenderRightAfterTheRun) {
     const std::string dir = tempPath("render_after");
-    ASSERT_EQ(runVrths("chirp --engine reference --chirp.duration 1 --render --fps 10 --size 160x90 --out " + dir), 0);
+    ASSERT_EQ(
+        runVrths("chirp --engine reference --chirp.duration 1 --render --fps 10 --size 160x90 --out " + dir),
+        0);
     size_t frames = 0;
     for (const auto& e : fs::directory_iterator(dir + "/frames")) frames += e.path().extension() == ".png";
     EXPECT_EQ(frames, 11u);  // 1 s at 10 fps, first at t = 0

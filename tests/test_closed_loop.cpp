@@ -4,18 +4,18 @@
 // tracks better than the table's own loop) and the DOB baseline. The
 // numbers are printed for the record; assertions are on orderings and
 // ratios, never on timing.
-#include "controllers/Controller.h"
-#include "controllers/loop/SampledLoop.h"
-#include "models/FrequencyMetrics.h"
-#include "models/Metrics.h"
-#include "apps/engines/Engines.h"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
 #include <map>
 #include <string>
+
+#include "apps/engines/Engines.h"
+#include "controllers/Controller.h"
+#include "controllers/loop/SampledLoop.h"
+#include "models/FrequencyMetrics.h"
+#include "models/Metrics.h"
 
 using namespace vrths;
 
@@ -32,7 +32,8 @@ struct RunResult {
 
 /// processNoise "": the default kalman.process_noise_rms (2e-5 m, trusts the
 /// bare-table model as the paper's design); "1e-4": the robust variant.
-RunResult runChirp(const std::string& controller, bool specimen, bool noise, const std::string& processNoise) {
+RunResult runChirp(const std::string& controller, bool specimen, bool noise,
+                   const std::string& processNoise) {
     ControllerRegistry::instance();
     Config cfg;
     if (!processNoise.empty()) cfg.set("kalman.process_noise_rms", processNoise);
@@ -117,7 +118,7 @@ TEST(ClosedLoop, WithSpecimenDrcBeatsOuterWhichBeatsNone) {  // the paper's Fig.
         EXPECT_LT(drc.J3, outer.J3);
         EXPECT_LT(drc.J1, outer.J1);
         // The compensated table with the specimen tracks at least as well as
-        // the bare table under the outer loop (MODEL.md section 5).
+        // the bare table under the outer loop (docs/MODEL.md section 5).
         EXPECT_LT(drc.J2, 1.05 * result("outer", false, noise).J2) << "noise " << noise;
         // the paper's claim: within 25 % of outer on the bare table
         EXPECT_NEAR(drc.J2, result("outer", false, noise).J2, 0.25 * result("outer", false, noise).J2);

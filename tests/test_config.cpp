@@ -1,15 +1,15 @@
 // Configuration: one dotted name per parameter in INI files and on the
 // command line; defaults are the paper's; bad input is a ConfigError naming
 // the key and the value.
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "TestSupport.h"
 #include "apps/cli/Cli.h"
 #include "bridge/BridgeParams.h"
 #include "bridge/TrackIrregularity.h"
 #include "models/Parameters.h"
-#include "TestSupport.h"
-
-#include <gtest/gtest.h>
-
-#include <fstream>
 
 using namespace vrths;
 
@@ -32,13 +32,13 @@ TEST(Config, DefaultsAreThePapersValues) {
     const PlantParams p = PlantParams::fromConfig(Config());
     EXPECT_DOUBLE_EQ(p.table.valveGain, 0.0024);
     EXPECT_DOUBLE_EQ(p.table.kp, 0.25);
-    EXPECT_DOUBLE_EQ(p.table.supplyPressure, 270e5);   // 270 bar
+    EXPECT_DOUBLE_EQ(p.table.supplyPressure, 270e5);  // 270 bar
     EXPECT_DOUBLE_EQ(p.table.oilDensity, 860);
-    EXPECT_DOUBLE_EQ(p.table.pistonArea, 3225e-6);     // 3225 mm^2
+    EXPECT_DOUBLE_EQ(p.table.pistonArea, 3225e-6);  // 3225 mm^2
     EXPECT_DOUBLE_EQ(p.table.leakage, 2.87e-10);
-    EXPECT_DOUBLE_EQ(p.table.volume, 1.116e-3);        // 1.116 L
+    EXPECT_DOUBLE_EQ(p.table.volume, 1.116e-3);  // 1.116 L
     EXPECT_DOUBLE_EQ(p.table.bulkModulus, 7.8e8);
-    // m_t = 4 beta_e A_p^2 / (V_t * 5.0257e4), Eq. 5 (MODEL.md section 1)
+    // m_t = 4 beta_e A_p^2 / (V_t * 5.0257e4), Eq. 5 (docs/MODEL.md section 1)
     EXPECT_NEAR(p.table.platenMass, 4 * 7.8e8 * 3.225e-3 * 3.225e-3 / (1.116e-3 * 5.0257e4), 0.01);
     EXPECT_DOUBLE_EQ(p.vehicle.wheelMass, 633.5);
     EXPECT_EQ(p.vehicle.masses, (std::vector<double>{514, 4223.25}));
@@ -53,12 +53,29 @@ TEST(Config, DefaultsAreThePapersValues) {
 }
 
 TEST(Config, EveryRequiredKeyExists) {
-    for (const char* key : {"table.valve_gain", "table.kp", "table.supply_pressure", "table.oil_density",
-                            "table.piston_area", "table.leakage", "table.volume", "table.bulk_modulus",
-                            "table.platen_mass", "vehicle.wheel_mass", "vehicle.masses",
-                            "vehicle.stiffnesses", "vehicle.dampings", "specimen", "control.rate_hz",
-                            "sensors.noise", "run.seed", "chirp.f0", "chirp.f1", "chirp.duration",
-                            "chirp.amplitude", "controller", "engine"})
+    for (const char* key : {"table.valve_gain",
+                            "table.kp",
+                            "table.supply_pressure",
+                            "table.oil_density",
+                            "table.piston_area",
+                            "table.leakage",
+                            "table.volume",
+                            "table.bulk_modulus",
+                            "table.platen_mass",
+                            "vehicle.wheel_mass",
+                            "vehicle.masses",
+                            "vehicle.stiffnesses",
+                            "vehicle.dampings",
+                            "specimen",
+                            "control.rate_hz",
+                            "sensors.noise",
+                            "run.seed",
+                            "chirp.f0",
+                            "chirp.f1",
+                            "chirp.duration",
+                            "chirp.amplitude",
+                            "controller",
+                            "engine"})
         EXPECT_NE(findParameter(key), nullptr) << key;
 }
 
@@ -79,9 +96,9 @@ TEST(Config, CommandLineAndIniUseTheSameNames) {
 }
 
 TEST(Config, PrintedIniReadsBackToTheSameConfiguration) {
-    CommandLine a = parse({"config", "--table.kp", "0.3", "--vehicle.masses", "1,2,3",
-                           "--vehicle.stiffnesses", "4,5,6", "--vehicle.dampings", "7,8,9",
-                           "--sensors.noise", "off"});
+    CommandLine a =
+        parse({"config", "--table.kp", "0.3", "--vehicle.masses", "1,2,3", "--vehicle.stiffnesses", "4,5,6",
+               "--vehicle.dampings", "7,8,9", "--sensors.noise", "off"});
     const std::string path = test::tempPath("roundtrip.ini");
     { std::ofstream(path) << a.config.toIni(); }
     CommandLine b = parse({"config", "--config", path});
@@ -90,7 +107,10 @@ TEST(Config, PrintedIniReadsBackToTheSameConfiguration) {
 }
 
 TEST(Config, BadInputNamesKeyAndValue) {
-    struct Case { std::vector<std::string> args; std::string mustContain; };
+    struct Case {
+        std::vector<std::string> args;
+        std::string mustContain;
+    };
     const std::vector<Case> cases{
         {{"chirp", "--table.nonsense", "1"}, "table.nonsense"},
         {{"frobnicate"}, "frobnicate"},
@@ -128,7 +148,8 @@ TEST(Config, CrossChecksNameKeyAndValue) {
         }
         return "";
     };
-    EXPECT_NE(fromArgs({"chirp", "--chirp.f0", "5", "--chirp.f1", "5"}).find("'5' for chirp.f1"), std::string::npos);
+    EXPECT_NE(fromArgs({"chirp", "--chirp.f0", "5", "--chirp.f1", "5"}).find("'5' for chirp.f1"),
+              std::string::npos);
     EXPECT_NE(fromArgs({"chirp", "--chirp.f1", "0.05"}).find("chirp.f1"), std::string::npos);
     EXPECT_NE(fromArgs({"chirp", "--vehicle.stiffnesses", "886000"}).find("'886000' for vehicle.stiffnesses"),
               std::string::npos);
@@ -137,7 +158,8 @@ TEST(Config, CrossChecksNameKeyAndValue) {
     EXPECT_NE(fromArgs({"chirp", "--vehicle.masses", ""}).find("'' for vehicle.masses: the vehicle chain"),
               std::string::npos);
     EXPECT_EQ(fromArgs({"chirp", "--vehicle.masses", "1000", "--vehicle.stiffnesses", "1e5",
-                        "--vehicle.dampings", "1e3"}), "");
+                        "--vehicle.dampings", "1e3"}),
+              "");
 }
 
 TEST(Config, UnknownKeyInIniFileIsNamed) {

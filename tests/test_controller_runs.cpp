@@ -1,12 +1,12 @@
 // Every controller on both engines, the design printout, plug-ins and the
 // drc filter warning, as users run them.
-#include "TestSupport.h"
-#include "models/TimeSeries.h"
-
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
+
+#include "TestSupport.h"
+#include "models/TimeSeries.h"
 
 using namespace vrths;
 using namespace vrths::test;
@@ -29,7 +29,8 @@ TimeSeries runClosedLoop(const std::string& controller, const std::string& engin
     auto c = ControllerRegistry::instance().create(controller, ctx);
     TimeFunctionReference ref([&chirp](double t) { return chirp.at(t); });
     SampledLoop loop(*c, ref, SensorParams::fromConfig(cfg), 1, plant.vehicle.massNames());
-    const EngineStats stats = runEngine(EngineParams::fromConfig(cfg), plant, loop, std::lround(duration * 1000));
+    const EngineStats stats =
+        runEngine(EngineParams::fromConfig(cfg), plant, loop, std::lround(duration * 1000));
     EXPECT_EQ(stats.status, "ok") << stats.message;
     return loop.series();
 }
@@ -52,9 +53,9 @@ TEST(ControllerRuns, EnginesAgreeInClosedLoopForEveryController) {
 TEST(ControllerRuns, DesignPrintsTheRequiredFields) {
     std::string out;
     ASSERT_EQ(runVrths("design --controller drc", nullptr, &out), 0);
-    for (const char* key : {"\"Ts\"", "\"Phi\"", "\"Gamma\"", "\"Kf\"", "\"K0\"", "\"kalman_gain\"",
-                            "\"closed_loop_poles_z\"", "\"closed_loop_poles_s\"", "\"numerator_zinv\"",
-                            "\"denominator_zinv\""})
+    for (const char* key :
+         {"\"Ts\"", "\"Phi\"", "\"Gamma\"", "\"Kf\"", "\"K0\"", "\"kalman_gain\"", "\"closed_loop_poles_z\"",
+          "\"closed_loop_poles_s\"", "\"numerator_zinv\"", "\"denominator_zinv\""})
         EXPECT_NE(out.find(key), std::string::npos) << key;
     // The s-plane poles come back as requested (z = exp(p Ts) round trip).
     EXPECT_NE(out.find("[-222.144, 222.144]"), std::string::npos) << out.substr(0, 800);
@@ -80,14 +81,15 @@ TEST(ControllerRuns, ControllersListIncludesPlugins) {
 TEST(ControllerRuns, PluginCompensatorReducesTheDelayOfDrc) {
     const std::string a = tempPath("drc"), b = tempPath("extrap");
     ASSERT_EQ(runVrths("chirp --engine reference --controller drc --out " + a), 0);
-    ASSERT_EQ(runVrths("chirp --engine reference --plugin " + kPlugin + " --controller extrap --out " + b), 0);
+    ASSERT_EQ(runVrths("chirp --engine reference --plugin " + kPlugin + " --controller extrap --out " + b),
+              0);
     auto j1 = [](const std::string& dir) {
         std::ifstream in(dir + "/metrics.json");
         const std::string s((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
         const auto p = s.find("\"J1_delay_ms\": ");
         return std::stod(s.substr(p + 15));
     };
-    EXPECT_GT(j1(a), 2.0);               // drc alone lags a few ms
+    EXPECT_GT(j1(a), 2.0);                    // drc alone lags a few ms
     EXPECT_LT(std::abs(j1(b)), 0.5 * j1(a));  // the extrapolation removes most of it
     // The run's config.ini says which plug-in it needs.
     std::ifstream ini(b + "/config.ini");
@@ -102,8 +104,10 @@ TEST(ControllerRuns, DrcWarnsWhenTheChirpViolatesTheFilterCondition) {
     // T = 2 ms holds T < 1/(5 w_r) up to 15.9 Hz.
     const std::string dir = tempPath("warn");
     std::string err;
-    ASSERT_EQ(runVrths("chirp --engine reference --controller drc --chirp.duration 1 --chirp.f1 20 --out " + dir,
-                       &err), 0);
+    ASSERT_EQ(
+        runVrths("chirp --engine reference --controller drc --chirp.duration 1 --chirp.f1 20 --out " + dir,
+                 &err),
+        0);
     EXPECT_NE(err.find("warning"), std::string::npos) << err;
     EXPECT_NE(err.find("drc.filter_time_constant"), std::string::npos) << err;
     ASSERT_EQ(runVrths("chirp --engine reference --controller drc --chirp.duration 1 --out " + dir, &err), 0);
@@ -116,7 +120,8 @@ TEST(ControllerRuns, ChirpMetricsCarryTheFrequencyDomainIndex) {
     ASSERT_EQ(runVrths("chirp --engine reference --controller outer --out " + dir), 0);
     std::ifstream in(dir + "/metrics.json");
     const std::string s((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    for (const char* key : {"\"FEI\"", "\"amplitude\"", "\"phase_deg\"", "\"delay_ms\"", "\"tracking_indicator_m2\""})
+    for (const char* key :
+         {"\"FEI\"", "\"amplitude\"", "\"phase_deg\"", "\"delay_ms\"", "\"tracking_indicator_m2\""})
         EXPECT_NE(s.find(key), std::string::npos) << key;
     fs::remove_all(dir);
 }

@@ -3,6 +3,12 @@
 // closed-loop simulation (K_0), the Riccati equation written out here, the
 // continuous transfer functions of Eqs. 6 and of the DOB, and the timing
 // contract of Controller.h.
+#include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
+#include <cmath>
+#include <string>
+
 #include "controllers/Controller.h"
 #include "controllers/DesignReport.h"
 #include "controllers/DiscreteFilter.h"
@@ -12,13 +18,6 @@
 #include "controllers/LinearModel.h"
 #include "controllers/OuterLoop.h"
 #include "controllers/PolePlacement.h"
-
-#include <gtest/gtest.h>
-
-#include <Eigen/Eigenvalues>
-
-#include <cmath>
-#include <string>
 
 using namespace vrths;
 
@@ -84,7 +83,7 @@ TEST(LinearModel, PaperDefaultsAndOpenLoopPoles) {
     EXPECT_DOUBLE_EQ(m.A()(2, 1), -5.0257e4);
     EXPECT_DOUBLE_EQ(m.A()(2, 2), -815.2483);
     EXPECT_DOUBLE_EQ(m.B()[2], 1.5213e6);
-    // MODEL.md section 3: poles -751.0 and -32.11 +/- 31.54j rad/s.
+    // docs/MODEL.md section 3: poles -751.0 and -32.11 +/- 31.54j rad/s.
     const auto p = eigenvaluesBalanced(m.A());
     for (const Complex& expected : {Complex(-751.0, 0), Complex(-32.11, 31.54), Complex(-32.11, -31.54)}) {
         double best = 1e300;
@@ -418,7 +417,7 @@ TEST(DrcFilter, DiscreteResponseMatchesContinuousBelow50Hz) {
 
 TEST(DrcFilter, MaxFrequencyForFilterIsOneOverTenPiT) {
     EXPECT_NEAR(DisturbanceCompensator::maxFrequencyForFilter(0.0064), 4.97,
-                0.01);  // MODEL.md: 5 Hz -> 6.4 ms
+                0.01);  // docs/MODEL.md: 5 Hz -> 6.4 ms
     EXPECT_NEAR(DisturbanceCompensator::maxFrequencyForFilter(0.002), 1 / (10 * kPi * 0.002), 1e-12);
 }
 

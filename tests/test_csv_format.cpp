@@ -35,11 +35,43 @@ std::string ours(double v) {
 
 TEST(CsvFormat, SpecialValuesAndDecadeBoundariesMatchPrintf) {
     const double inf = std::numeric_limits<double>::infinity();
-    const double values[] = {0.0, -0.0, 1.0, -1.0, 0.1, 0.5, 1.5, 2.5, 1e-5, 1e-4, 1.5e-4, 9.9999999995e-5,
-                             9.99999999949e-5, 1e9, 1e10, 9999999999.0, 9999999999.5, 9999999998.5,
-                             12345678905.0, 12345678915.0, 123456789012345.0, 1e15, 1e22, 1e23, 1e31,
-                             1e-35, 1e-36, 1e300, 5e-324, 2.2250738585072014e-308, 1.7976931348623157e308,
-                             inf, -inf, std::nan(""), 2734.189521, 1.343218851e-05, -3.868317616e-06};
+    const double values[] = {0.0,
+                             -0.0,
+                             1.0,
+                             -1.0,
+                             0.1,
+                             0.5,
+                             1.5,
+                             2.5,
+                             1e-5,
+                             1e-4,
+                             1.5e-4,
+                             9.9999999995e-5,
+                             9.99999999949e-5,
+                             1e9,
+                             1e10,
+                             9999999999.0,
+                             9999999999.5,
+                             9999999998.5,
+                             12345678905.0,
+                             12345678915.0,
+                             123456789012345.0,
+                             1e15,
+                             1e22,
+                             1e23,
+                             1e31,
+                             1e-35,
+                             1e-36,
+                             1e300,
+                             5e-324,
+                             2.2250738585072014e-308,
+                             1.7976931348623157e308,
+                             inf,
+                             -inf,
+                             std::nan(""),
+                             2734.189521,
+                             1.343218851e-05,
+                             -3.868317616e-06};
     for (double v : values) EXPECT_EQ(ours(v), printfG10(v)) << std::hexfloat << v;
     EXPECT_EQ(ours(2734.189521), "2734.189521");
     EXPECT_EQ(ours(1.0 / 3.0), "0.3333333333");
@@ -54,7 +86,8 @@ TEST(CsvFormat, RandomValuesAndNearTiesMatchPrintf) {
     long mismatches = 0;
     const auto check = [&](double v) {
         const std::string a = ours(v), b = printfG10(v);
-        if (a != b && ++mismatches <= 10) ADD_FAILURE() << std::hexfloat << v << ": " << a << " vs printf " << b;
+        if (a != b && ++mismatches <= 10)
+            ADD_FAILURE() << std::hexfloat << v << ": " << a << " vs printf " << b;
     };
     for (int i = 0; i < 40000; ++i) {
         // any bit pattern: every exponent, subnormals, NaN, infinities
@@ -102,7 +135,8 @@ TEST(CsvFormat, LargeRowStorageKeepsEveryValue) {
     const TimeSeries copy = ts;
     TimeSeries reserved({"a", "b", "c"});
     reserved.reserveRows(rows);
-    for (size_t r = 0; r < rows; ++r) reserved.append(std::vector<double>{copy.at(r, 0), copy.at(r, 1), copy.at(r, 2)});
+    for (size_t r = 0; r < rows; ++r)
+        reserved.append(std::vector<double>{copy.at(r, 0), copy.at(r, 1), copy.at(r, 2)});
     ASSERT_EQ(copy.rows(), rows);
     ASSERT_EQ(reserved.rows(), rows);
     for (size_t r = 0; r < rows; r += 997) {
@@ -125,7 +159,8 @@ TEST(CsvFormat, StreamWritesManyChunksInOrder) {
         std::mt19937_64 rng(7);
         for (int r = 0; r < 5000; ++r) {
             std::vector<double> row(21);
-            for (double& v : row) v = (double(rng() >> 11) * 0x1p-53 - 0.5) * std::pow(10.0, int(rng() % 20) - 10);
+            for (double& v : row)
+                v = (double(rng() >> 11) * 0x1p-53 - 0.5) * std::pow(10.0, int(rng() % 20) - 10);
             appendCsvRow(expected, row.data(), row.size());
             s.row(row);
         }

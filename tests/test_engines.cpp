@@ -1,14 +1,13 @@
 // The two engines against each other (Simbody multibody plant vs the Eigen
 // reference model) and the sampled loop's timing and noise contract.
-#include "TestSupport.h"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
 
+#include "TestSupport.h"
+
 using namespace vrths;
 using namespace vrths::test;
-
 
 // Tolerances that make it true: Simbody RK-Merson at simbody.accuracy 1e-7
 // (p_L error weight 1/p_s), reference RK4 with 10 substeps per 1 ms sample.
@@ -43,7 +42,8 @@ TEST(Engines, SamplesAreAtMultiplesOfThePeriodStartingAtZero) {
     for (const char* engine : {"simbody", "reference"}) {
         EngineParams e = engineNamed(engine);
         e.rateHz = 2048;
-        const RunResult r = runOpenLoop(PlantParams{}, e, [](double t) { return 1e-3 * t; }, 100);
+        const RunResult r = runOpenLoop(
+            PlantParams{}, e, [](double t) { return 1e-3 * t; }, 100);
         ASSERT_EQ(r.series.rows(), 101u) << engine;
         const auto t = r.series.get("t"), u = r.series.get("u_cmd");
         for (size_t k = 0; k < t.size(); ++k) {

@@ -1,12 +1,12 @@
 // The custom force elements against Simbody's own: SuspensionChain (one pass
 // over the sliders' q/u) must give the accelerations that Simbody's
 // TwoPointLinearSpring + TwoPointLinearDamper give on the same bodies.
-#include "forces/SuspensionChain.h"
-
 #include <gtest/gtest.h>
 
 #include <optional>
 #include <vector>
+
+#include "forces/SuspensionChain.h"
 
 using namespace SimTK;
 using namespace vrths;
@@ -25,12 +25,14 @@ struct Chain {
           const std::vector<double>& c) {
         if (withLower) bodies.emplace_back(matter.updGround(), Transform(), body(700), Transform());
         for (size_t i = 0; i < m.size(); ++i)
-            bodies.emplace_back(matter.updGround(), Transform(Vec3(double(i + 1), 0, 0)), body(m[i]), Transform());
+            bodies.emplace_back(matter.updGround(), Transform(Vec3(double(i + 1), 0, 0)), body(m[i]),
+                                Transform());
         const size_t first = withLower ? 1 : 0;
         if (custom) {
             std::optional<MobilizedBody> lower;
             if (withLower) lower = bodies[0];
-            Force::Custom(forces, new SuspensionChain(lower, {bodies.begin() + long(first), bodies.end()}, k, c));
+            Force::Custom(forces,
+                          new SuspensionChain(lower, {bodies.begin() + long(first), bodies.end()}, k, c));
         } else {
             for (size_t b = 1; b < bodies.size(); ++b) {
                 const size_t i = b - first;
@@ -39,7 +41,9 @@ struct Chain {
             }
         }
     }
-    static Body::Rigid body(double mass) { return Body::Rigid(MassProperties(mass, Vec3(0), UnitInertia(1))); }
+    static Body::Rigid body(double mass) {
+        return Body::Rigid(MassProperties(mass, Vec3(0), UnitInertia(1)));
+    }
 
     /// udot of every body and the potential energy at the given q, u.
     std::vector<double> accelerations(const std::vector<double>& q, const std::vector<double>& u,

@@ -1,13 +1,13 @@
-// FEI and TI (MODEL.md section 9) against signals with known answers: a pure
+// FEI and TI (docs/MODEL.md section 9) against signals with known answers: a pure
 // delay, a scaled copy, a sine with a known phase shift, identical and
 // lagging signals.
-#include "models/FrequencyMetrics.h"
-#include "models/Parameters.h"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <vector>
+
+#include "models/FrequencyMetrics.h"
+#include "models/Parameters.h"
 
 using namespace vrths;
 

@@ -1,15 +1,15 @@
 // Physics of the plant, on both engines, against independent results:
 // rest, constant command, the analytical linearization of Eq. 13, the
 // chain's natural frequencies, and the valve clamp.
-#include "TestSupport.h"
-#include "models/ReferenceModel.h"
-#include "apps/engines/SimbodyPlant.h"
-
-#include <Eigen/Eigenvalues>
-#include <unsupported/Eigen/MatrixFunctions>
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
 #include <cmath>
+#include <unsupported/Eigen/MatrixFunctions>
+
+#include "TestSupport.h"
+#include "apps/engines/SimbodyPlant.h"
+#include "models/ReferenceModel.h"
 
 using namespace vrths;
 using namespace vrths::test;
@@ -50,8 +50,14 @@ Eigen::MatrixXd linearizedAugmented(const PlantParams& p) {
         const double mi = p.vehicle.masses[size_t(i)];
         M(xi, vi) = 1;
         // force on mass i: k (x_lo - x_i) + d (v_lo - v_i); minus that on lo
-        M(vi, lo_x) += k / mi;  M(vi, xi) -= k / mi;  M(vi, lo_v) += d / mi;  M(vi, vi) -= d / mi;
-        M(lo_v, lo_x) -= k / mlo; M(lo_v, xi) += k / mlo; M(lo_v, lo_v) -= d / mlo; M(lo_v, vi) += d / mlo;
+        M(vi, lo_x) += k / mi;
+        M(vi, xi) -= k / mi;
+        M(vi, lo_v) += d / mi;
+        M(vi, vi) -= d / mi;
+        M(lo_v, lo_x) -= k / mlo;
+        M(lo_v, xi) += k / mlo;
+        M(lo_v, lo_v) -= d / mlo;
+        M(lo_v, vi) += d / mlo;
     }
     return M;
 }
@@ -63,7 +69,8 @@ TEST(Plant, TableAtRestWithZeroCommandStaysAtRest) {
         for (bool specimen : {false, true}) {
             PlantParams p;
             p.specimen = specimen;
-            const RunResult r = runOpenLoop(p, engineNamed(engine), [](double) { return 0.0; }, 2000);
+            const RunResult r = runOpenLoop(
+                p, engineNamed(engine), [](double) { return 0.0; }, 2000);
             ASSERT_EQ(r.stats.status, "ok") << r.stats.message;
             for (const char* col : {"x_table", "v_table", "a_table", "p_load"}) {
                 const auto v = r.series.get(col);
@@ -76,12 +83,14 @@ TEST(Plant, ConstantCommandSettlesToCommand) {
     const double u0 = 0.002;  // 2 mm
     for (const char* engine : kEngines) {
         // Bare table: poles -751, -32 +- 31.5j rad/s: settled to 1e-6 within 1 s.
-        const RunResult bare = runOpenLoop(bareTable(), engineNamed(engine), [=](double) { return u0; }, 1000);
+        const RunResult bare = runOpenLoop(
+            bareTable(), engineNamed(engine), [=](double) { return u0; }, 1000);
         EXPECT_NEAR(bare.series.get("x_table").back(), u0, 1e-6 * u0) << engine;
         // With the vehicle (slowest mode 0.77 Hz, zeta 0.11): 25 s.
         PlantParams withVehicle;
         const TableParams& t = withVehicle.table;
-        const RunResult r = runOpenLoop(withVehicle, engineNamed(engine), [=](double) { return u0; }, 25000);
+        const RunResult r = runOpenLoop(
+            withVehicle, engineNamed(engine), [=](double) { return u0; }, 25000);
         EXPECT_NEAR(r.series.get("x_table").back(), u0, 1e-4 * u0) << engine;
         EXPECT_NEAR(r.series.get("x_carbody").back(), u0, 1e-3 * u0) << engine;
         // springs relaxed: residual actuator force below 0.1 N (k_b u0 = 1772 N)
@@ -101,16 +110,19 @@ TEST(Plant, SmallSignalStepMatchesAnalyticalLinearization) {
         // matrix exponential is well scaled (entries ~1e11 otherwise).
         Eigen::MatrixXd D = Eigen::MatrixXd::Identity(3 + 2 * p.numMasses() + 1, 3 + 2 * p.numMasses() + 1);
         D(2, 2) = 1e-6;
-        const Eigen::MatrixXd Phi =
-            D.inverse() * (D * linearizedAugmented(p) * D.inverse() * Ts).exp() * D;
+        const Eigen::MatrixXd Phi = D.inverse() * (D * linearizedAugmented(p) * D.inverse() * Ts).exp() * D;
         Eigen::VectorXd z = Eigen::VectorXd::Zero(Phi.rows());
         z[z.size() - 1] = u0;
         std::vector<double> xlin;
-        for (long k = 0; k <= last; ++k) { xlin.push_back(z[0]); z = Phi * z; }
+        for (long k = 0; k <= last; ++k) {
+            xlin.push_back(z[0]);
+            z = Phi * z;
+        }
         double peak = 0;
         for (double x : xlin) peak = std::max(peak, std::abs(x));
         for (const char* engine : kEngines) {
-            const RunResult r = runOpenLoop(p, engineNamed(engine), [=](double) { return u0; }, last);
+            const RunResult r = runOpenLoop(
+                p, engineNamed(engine), [=](double) { return u0; }, last);
             const auto x = r.series.get("x_table");
             ASSERT_EQ(x.size(), xlin.size());
             double err = 0;
@@ -131,7 +143,7 @@ TEST(Plant, PlatenLockedChainFrequenciesMatchEigenvaluesOfMK) {
     Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::Matrix2d> analytic(K, M);
     const double twoPi = 2 * M_PI;
     const Eigen::Vector2d fAnalytic = analytic.eigenvalues().cwiseSqrt() / twoPi;
-    EXPECT_NEAR(fAnalytic[0], 0.773, 5e-4);  // MODEL.md / issue: 0.773 Hz
+    EXPECT_NEAR(fAnalytic[0], 0.773, 5e-4);  // docs/MODEL.md / issue: 0.773 Hz
     EXPECT_NEAR(fAnalytic[1], 7.020, 5e-4);  //                     7.020 Hz
 
     // The Simbody plant's stiffness seen by the masses: acceleration per
@@ -176,8 +188,10 @@ TEST(Plant, ChainOfOneMassAndZeroWheelMass) {
     plant.getSystem().realize(s, SimTK::Stage::Acceleration);
     EXPECT_NEAR(plant.getMassBody(0).getOneUDot(s, 0), -4e5 * 1e-3 / 1000, 1e-12);
     // And both engines agree on a step.
-    const auto a = runOpenLoop(p, engineNamed("simbody"), [](double) { return 1e-3; }, 500);
-    const auto b = runOpenLoop(p, engineNamed("reference"), [](double) { return 1e-3; }, 500);
+    const auto a = runOpenLoop(
+        p, engineNamed("simbody"), [](double) { return 1e-3; }, 500);
+    const auto b = runOpenLoop(
+        p, engineNamed("reference"), [](double) { return 1e-3; }, 500);
     const auto xa = a.series.get("x_mass1"), xb = b.series.get("x_mass1");
     for (size_t k = 0; k < xa.size(); ++k) ASSERT_NEAR(xa[k], xb[k], 1e-5 * 1e-3);
 }

@@ -2,8 +2,6 @@
 // from a Config runs in memory, writes the run directory only when asked,
 // runs on several threads at once, refuses bad input before anything is
 // written and returns an interlock as a result, not an exception.
-#include "apps/runs/Run.h"
-
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -14,6 +12,7 @@
 #include <sstream>
 #include <thread>
 
+#include "apps/runs/Run.h"
 #include "bridge/BridgeParams.h"
 #include "controllers/Controller.h"
 
@@ -33,7 +32,8 @@ Config baseConfig() {
 }
 
 std::string tempDir(const std::string& name) {
-    const fs::path d = fs::temp_directory_path() / ("vrths_run_api_" + std::to_string(::getpid()) + "_" + name);
+    const fs::path d =
+        fs::temp_directory_path() / ("vrths_run_api_" + std::to_string(::getpid()) + "_" + name);
     fs::remove_all(d);
     return d.string();
 }
@@ -75,7 +75,8 @@ TEST(RunApi, RunsInMemoryWithoutWritingAndTheFilesMatchTheResult) {
 
     const std::string dir = tempDir("files");
     const RunResult written = c.run(RunOutput{dir});
-    for (const char* f : {"config.ini", "metrics.json", "timeseries.csv"}) EXPECT_TRUE(fs::exists(dir + "/" + f)) << f;
+    for (const char* f : {"config.ini", "metrics.json", "timeseries.csv"})
+        EXPECT_TRUE(fs::exists(dir + "/" + f)) << f;
     EXPECT_FALSE(fs::exists(dir + "/timeseries.csv.part"));
     // The same case twice: the same numbers (seeded noise, a fresh controller each run).
     const auto xm = memory.series().get("x_table"), xw = written.series().get("x_table");
@@ -90,7 +91,8 @@ TEST(RunApi, RunsInMemoryWithoutWritingAndTheFilesMatchTheResult) {
         while (!t.empty() && std::isspace((unsigned char)t.back())) t.pop_back();
         return t;
     };
-    EXPECT_EQ(trimmed(slurp(dir + "/metrics.json")), trimmed(written.metrics.str())) << "metrics.json is the result's";
+    EXPECT_EQ(trimmed(slurp(dir + "/metrics.json")), trimmed(written.metrics.str()))
+        << "metrics.json is the result's";
     fs::remove_all(dir);
 }
 
@@ -110,7 +112,8 @@ TEST(RunApi, OneCaseRunsOnTwoThreadsAtOnceAsItRunsAlone) {
             for (const char* col : {"x_table", "u_cmd", "p_load"}) {
                 const auto x = r->series().get(col), y = alone.series().get(col);
                 ASSERT_EQ(x.size(), y.size());
-                for (size_t i = 0; i < x.size(); ++i) ASSERT_EQ(x[i], y[i]) << engine << " " << col << " row " << i;
+                for (size_t i = 0; i < x.size(); ++i)
+                    ASSERT_EQ(x[i], y[i]) << engine << " " << col << " row " << i;
             }
         }
     }

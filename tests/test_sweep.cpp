@@ -4,15 +4,15 @@
 // MPI sweep (mpirun, 2 and 3 ranks on loopback) gives the local table;
 // failing cases are recorded; sweep.save keeps what it says; a bad study is
 // rejected before anything is written; random mode is seeded.
-#include "TestSupport.h"
-#include "apps/cli/Sweep.h"
-
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <set>
+
+#include "TestSupport.h"
+#include "apps/cli/Sweep.h"
 
 using namespace vrths;
 using namespace vrths::test;
@@ -101,7 +101,8 @@ TEST(Sweep, ResultsEqualTheCasesRunOneByOne) {
         // The same case by hand.
         const std::string dir = tempPath("sweep_single_" + std::to_string(row));
         ASSERT_EQ(runVrths("vbi --engine reference --bridge.spans 24 --bridge.modes 4 --run.lead_out 0.1 "
-                           "--controller " + cases[row].first + " --run.speed_kmh " + cases[row].second +
+                           "--controller " +
+                           cases[row].first + " --run.speed_kmh " + cases[row].second +
                            " --compare-standard --out " + dir),
                   0);
         const auto single = flattenMetrics(slurp(dir + "/metrics.json"));
@@ -112,15 +113,16 @@ TEST(Sweep, ResultsEqualTheCasesRunOneByOne) {
             const auto it = single.find(header[i]);
             ASSERT_NE(it, single.end()) << header[i];
             ASSERT_LT(i, f.size());
-            EXPECT_DOUBLE_EQ(std::stod(f[i]), std::stod(formatValue(it->second))) << header[i] << " row " << row;
+            EXPECT_DOUBLE_EQ(std::stod(f[i]), std::stod(formatValue(it->second)))
+                << header[i] << " row " << row;
             ++compared;
         }
         EXPECT_GT(compared, 10u);
         ++row;
     }
     EXPECT_EQ(row, cases.size());
-    for (const char* col : {"wheelset_nrms_error_percent", "max_midspan_deflection_m_max",
-                            "max_carbody_acceleration_m_s2"})
+    for (const char* col :
+         {"wheelset_nrms_error_percent", "max_midspan_deflection_m_max", "max_carbody_acceleration_m_s2"})
         EXPECT_NE(std::find(header.begin(), header.end(), col), header.end()) << col;
     fs::remove_all(out);
     fs::remove(study);
@@ -155,18 +157,23 @@ TEST(Sweep, InterruptedBySignalAndResumed) {
     // them unfinished, writes no table and ends by the signal; started again
     // it runs only the rest. The cases are long enough (30 s chirps) to be
     // running when the signal comes.
-    const std::string study = writeStudy("sweep_signal",
-                                         "[base]\nengine = reference\ncontroller = outer\nchirp.duration = 30\n"
-                                         "[axes]\nrun.seed = 1:12\n[sweep]\ncommand = chirp\n");
+    const std::string study =
+        writeStudy("sweep_signal",
+                   "[base]\nengine = reference\ncontroller = outer\nchirp.duration = 30\n"
+                   "[axes]\nrun.seed = 1:12\n[sweep]\ncommand = chirp\n");
     const std::string ref = tempPath("sweep_signal_ref");
     std::string err;
     ASSERT_EQ(runVrths("sweep --study " + study + " --out " + ref + " --workers 2", &err), 0) << err;
     for (const std::string mode : {"", " --isolate"}) {
         const std::string out = tempPath("sweep_signal" + std::string(mode.empty() ? "" : "_isolated"));
         const std::string cmd = std::string(VRTHS_BINARY) + " sweep --study " + study + " --out " + out +
-                                " --workers 1" + mode + " 2>" + out + ".log & pid=$!; "
-                                "while [ ! -f " + out + "/cases/0002/metrics.json ]; do sleep 0.01; done; "
-                                "kill -TERM $pid; wait $pid; echo $? >" + out + ".status; exit 0";
+                                " --workers 1" + mode + " 2>" + out +
+                                ".log & pid=$!; "
+                                "while [ ! -f " +
+                                out +
+                                "/cases/0002/metrics.json ]; do sleep 0.01; done; "
+                                "kill -TERM $pid; wait $pid; echo $? >" +
+                                out + ".status; exit 0";
         ASSERT_EQ(std::system(cmd.c_str()), 0);
         EXPECT_EQ(slurp(out + ".status"), "143\n") << mode;
         EXPECT_NE(slurp(out + ".log").find("sweep: interrupted;"), std::string::npos) << slurp(out + ".log");
@@ -184,8 +191,10 @@ TEST(Sweep, InterruptedBySignalAndResumed) {
         // counted (its exit was not seen): at least the two before it.
         EXPECT_GE(finished, 2u) << mode;
         EXPECT_LT(finished, 12u) << mode;
-        ASSERT_EQ(runVrths("sweep --study " + study + " --out " + out + " --workers 2" + mode, &err), 0) << err;
-        EXPECT_NE(err.find(std::to_string(finished) + " finished before, " + std::to_string(12 - finished) + " to run"),
+        ASSERT_EQ(runVrths("sweep --study " + study + " --out " + out + " --workers 2" + mode, &err), 0)
+            << err;
+        EXPECT_NE(err.find(std::to_string(finished) + " finished before, " + std::to_string(12 - finished) +
+                           " to run"),
                   std::string::npos)
             << err;
         EXPECT_EQ(physicsTable(out + "/results.csv"), physicsTable(ref + "/results.csv")) << mode;
@@ -205,14 +214,16 @@ TEST(Sweep, MpiSweepGivesTheLocalTable) {
     ASSERT_EQ(runVrths("sweep --study " + study + " --out " + local + " --workers 1", &err), 0) << err;
     for (int ranks : {2, 3}) {
         const std::string out = tempPath("sweep_mpi_" + std::to_string(ranks));
-        const std::string cmd = "OMPI_MCA_btl=self,vader,tcp OMPI_MCA_btl_tcp_if_include=lo "
-                                "mpirun --oversubscribe --allow-run-as-root -np " + std::to_string(ranks) + " " +
-                                VRTHS_BINARY + " sweep --study " + study + " --out " + out + " >" + out +
-                                ".log 2>&1";
+        const std::string cmd =
+            "OMPI_MCA_btl=self,vader,tcp OMPI_MCA_btl_tcp_if_include=lo "
+            "mpirun --oversubscribe --allow-run-as-root -np " +
+            std::to_string(ranks) + " " + VRTHS_BINARY + " sweep --study " + study + " --out " + out + " >" +
+            out + ".log 2>&1";
         const int status = std::system(cmd.c_str());
         ASSERT_EQ(WIFEXITED(status) ? WEXITSTATUS(status) : -1, 0) << slurp(out + ".log");
         EXPECT_NE(slurp(out + ".log").find("on rank"), std::string::npos) << slurp(out + ".log");
-        EXPECT_EQ(physicsTable(out + "/results.csv"), physicsTable(local + "/results.csv")) << ranks << " ranks";
+        EXPECT_EQ(physicsTable(out + "/results.csv"), physicsTable(local + "/results.csv"))
+            << ranks << " ranks";
         fs::remove_all(out);
         fs::remove(out + ".log");
     }
@@ -222,9 +233,10 @@ TEST(Sweep, MpiSweepGivesTheLocalTable) {
 
 TEST(Sweep, FailingCaseIsRecordedAndTheSweepGoesOn) {
     // chirp.f1 = 0.05 <= chirp.f0: the case's own run rejects it (exit 2).
-    const std::string study = writeStudy("sweep_fail",
-                                         "[base]\nengine = reference\ncontroller = outer\nchirp.duration = 0.5\n"
-                                         "[axes]\nchirp.f1 = 0.05,5\n[sweep]\ncommand = chirp\n");
+    const std::string study =
+        writeStudy("sweep_fail",
+                   "[base]\nengine = reference\ncontroller = outer\nchirp.duration = 0.5\n"
+                   "[axes]\nchirp.f1 = 0.05,5\n[sweep]\ncommand = chirp\n");
     const std::string out = tempPath("sweep_fail");
     std::string err;
     ASSERT_EQ(runVrths("sweep --study " + study + " --out " + out, &err), 0) << err;
@@ -266,8 +278,9 @@ TEST(Sweep, BadStudyIsRejectedBeforeAnythingIsWritten) {
 }
 
 TEST(Sweep, RandomModeIsSeededAndStaysInItsRanges) {
-    const std::string text = "[axes]\ntable.kp = 0.2:0.3\nrun.seed = 1:5\ncontroller = outer,drc\n"
-                             "[sweep]\nmode = random\nsamples = 40\nseed = 7\n";
+    const std::string text =
+        "[axes]\ntable.kp = 0.2:0.3\nrun.seed = 1:5\ncontroller = outer,drc\n"
+        "[sweep]\nmode = random\nsamples = 40\nseed = 7\n";
     const std::string path = writeStudy("sweep_random", text);
     const Study a = readStudy(path), b = readStudy(path);
     ASSERT_EQ(a.cases.size(), 40u);
@@ -304,7 +317,9 @@ const char* kChirpStudy =
 /// mpirun with the loopback settings of scripts/scaling.sh ("" when mpirun is absent).
 std::string mpirun(int ranks) {
     if (std::system("command -v mpirun >/dev/null 2>&1") != 0) return "";
-    return std::string("OMPI_MCA_btl_tcp_if_include=lo OMPI_MCA_btl=self,tcp mpirun --oversubscribe --bind-to none ") +
+    return std::string(
+               "OMPI_MCA_btl_tcp_if_include=lo OMPI_MCA_btl=self,tcp mpirun --oversubscribe --bind-to "
+               "none ") +
            (::getuid() == 0 ? "--allow-run-as-root " : "") + "-np " + std::to_string(ranks) + " ";
 }
 
@@ -318,9 +333,11 @@ std::pair<std::string, std::string> statusOf(const std::string& row, size_t axes
 
 TEST(Sweep, InProcessTableEqualsIsolatedTable) {
     const std::string study = writeStudy("sweep_inproc", kChirpStudy);
-    const std::string threads = tempPath("sweep_inproc_threads"), isolated = tempPath("sweep_inproc_isolated");
+    const std::string threads = tempPath("sweep_inproc_threads"),
+                      isolated = tempPath("sweep_inproc_isolated");
     std::string err;
-    ASSERT_EQ(runVrths("sweep --study " + study + " --out " + isolated + " --workers 2 --isolate", &err), 0) << err;
+    ASSERT_EQ(runVrths("sweep --study " + study + " --out " + isolated + " --workers 2 --isolate", &err), 0)
+        << err;
     ASSERT_EQ(runVrths("sweep --study " + study + " --out " + threads + " --workers 2", &err), 0) << err;
     const auto a = physicsTable(threads + "/results.csv"), b = physicsTable(isolated + "/results.csv");
     ASSERT_EQ(a.size(), 25u);
@@ -357,7 +374,8 @@ TEST(Sweep, MpiInProcessTableEqualsIsolatedTable) {
     const std::string study = writeStudy("sweep_mpi_inproc", kChirpStudy);
     const std::string isolated = tempPath("sweep_mpi_inproc_isolated");
     std::string err;
-    ASSERT_EQ(runVrths("sweep --study " + study + " --out " + isolated + " --workers 2 --isolate", &err), 0) << err;
+    ASSERT_EQ(runVrths("sweep --study " + study + " --out " + isolated + " --workers 2 --isolate", &err), 0)
+        << err;
     for (const std::string mode : {"", " --isolate"}) {
         const std::string out = tempPath("sweep_mpi_inproc_2" + std::string(mode.empty() ? "" : "_isolated"));
         const std::string cmd = launch + VRTHS_BINARY + " sweep --study " + study + " --out " + out +
@@ -374,9 +392,10 @@ TEST(Sweep, MpiInProcessTableEqualsIsolatedTable) {
 }
 
 TEST(Sweep, SaveSummaryKeepsNoCaseFiles) {
-    const std::string study = writeStudy("sweep_save_summary",
-                                         std::string(kChirpStudy).replace(std::string(kChirpStudy).find("[axes]"), 0,
-                                                                          "sweep.save = summary\n"));
+    const std::string study =
+        writeStudy("sweep_save_summary",
+                   std::string(kChirpStudy)
+                       .replace(std::string(kChirpStudy).find("[axes]"), 0, "sweep.save = summary\n"));
     const std::string study2 = writeStudy("sweep_save_metrics", kChirpStudy);
     const std::string out = tempPath("sweep_save_summary"), ref = tempPath("sweep_save_metrics");
     const std::string cli = tempPath("sweep_save_summary_cli");
@@ -390,8 +409,10 @@ TEST(Sweep, SaveSummaryKeepsNoCaseFiles) {
     ASSERT_EQ(runVrths("sweep --study " + study + " --out " + out + " --workers 2", &err), 0) << err;
     EXPECT_NE(err.find("0 finished before, 24 to run"), std::string::npos) << err;
     // On the command line it wins over [base]; --isolate keeps nothing either.
-    ASSERT_EQ(runVrths("sweep --study " + study2 + " --out " + cli + " --workers 2 --sweep.save summary --isolate", &err),
-              0)
+    ASSERT_EQ(
+        runVrths("sweep --study " + study2 + " --out " + cli + " --workers 2 --sweep.save summary --isolate",
+                 &err),
+        0)
         << err;
     EXPECT_EQ(physicsTable(cli + "/results.csv"), physicsTable(ref + "/results.csv"));
     size_t metricsFiles = 0;
@@ -407,7 +428,8 @@ TEST(Sweep, SaveAllKeepsEachTimeSeries) {
     const std::string study = writeStudy("sweep_save_all", kChirpStudy);
     const std::string out = tempPath("sweep_save_all");
     std::string err;
-    ASSERT_EQ(runVrths("sweep --study " + study + " --out " + out + " --workers 2 --sweep.save all", &err), 0) << err;
+    ASSERT_EQ(runVrths("sweep --study " + study + " --out " + out + " --workers 2 --sweep.save all", &err), 0)
+        << err;
     const auto rows = physicsTable(out + "/results.csv");
     ASSERT_EQ(rows.size(), 25u);
     for (size_t r = 1; r < rows.size(); ++r) {
@@ -419,7 +441,8 @@ TEST(Sweep, SaveAllKeepsEachTimeSeries) {
     }
     // A finished sweep with `all` is only finished where the time series is kept.
     fs::remove(out + "/cases/0000/timeseries.csv");
-    ASSERT_EQ(runVrths("sweep --study " + study + " --out " + out + " --workers 2 --sweep.save all", &err), 0) << err;
+    ASSERT_EQ(runVrths("sweep --study " + study + " --out " + out + " --workers 2 --sweep.save all", &err), 0)
+        << err;
     EXPECT_NE(err.find("23 finished before, 1 to run"), std::string::npos) << err;
     EXPECT_TRUE(fs::exists(out + "/cases/0000/timeseries.csv"));
     fs::remove_all(out);

@@ -1,17 +1,17 @@
 // The full train (train = constant): the consist's geometry, the summed
 // modal load step, and the whole train of constant axle loads on one span
-// against the superposition of Fryba's moving-force solution (MODEL.md
+// against the superposition of Fryba's moving-force solution (docs/MODEL.md
 // section 8), extended past each axle's exit by the free vibration of the
 // undamped modes.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
 #include "TestSupport.h"
 #include "bridge/ModalBridge.h"
 #include "bridge/MovingLoad.h"
 #include "bridge/VbiParams.h"
 #include "models/TimeSeries.h"
-
-#include <gtest/gtest.h>
-
-#include <filesystem>
 
 using namespace vrths;
 using namespace vrths::test;
@@ -42,8 +42,11 @@ public:
         for (int j = 1; j <= m_terms; ++j) {
             const double jj = double(j) * j, wj = jj * m_w1, c = m_w0 / (jj * (jj - m_alpha * m_alpha));
             auto q = [&](double s) { return c * (std::sin(j * omega * s) - m_alpha / j * std::sin(wj * s)); };
-            auto qd = [&](double s) { return c * (j * omega * std::cos(j * omega * s) - m_alpha / j * wj * std::cos(wj * s)); };
-            const double qj = t <= T ? q(t) : q(T) * std::cos(wj * (t - T)) + qd(T) / wj * std::sin(wj * (t - T));
+            auto qd = [&](double s) {
+                return c * (j * omega * std::cos(j * omega * s) - m_alpha / j * wj * std::cos(wj * s));
+            };
+            const double qj =
+                t <= T ? q(t) : q(T) * std::cos(wj * (t - T)) + qd(T) / wj * std::sin(wj * (t - T));
             w += qj * std::sin(j * kPi * x / m_L);
         }
         return w;
@@ -81,7 +84,8 @@ TEST(Train, SummedModalLoadStepEqualsTheSingleForceStep) {
         b.addModalLoad(0.75 * F, x, P);
         b.stepWithModalLoad(P);
     }
-    EXPECT_LT((a.getState().q - b.getState().q).cwiseAbs().maxCoeff(), 1e-12 * a.getState().q.cwiseAbs().maxCoeff());
+    EXPECT_LT((a.getState().q - b.getState().q).cwiseAbs().maxCoeff(),
+              1e-12 * a.getState().q.cwiseAbs().maxCoeff());
 }
 
 TEST(Train, ModalFrybaHelperMatchesFrybaWhileTheForceIsOn) {  // the helper itself, against MovingLoad.h
@@ -105,11 +109,13 @@ TEST(Train, AllAxlesAsConstantLoadsMatchSuperposedFryba) {
     for (const char* controller : {"standard", "none"}) {
         const std::string dir = tempPath(std::string("train_fryba_") + controller);
         std::string err;
-        ASSERT_EQ(runVrths(std::string("vbi --engine reference --controller ") + controller +
-                               " --train constant --load moving-force --load.force 142245 --train.axle_load 142245"
-                               " --bridge.spans 66 --bridge.damping_ratio 0 --sensors.noise off --out " + dir,
-                           &err),
-                  0)
+        ASSERT_EQ(
+            runVrths(std::string("vbi --engine reference --controller ") + controller +
+                         " --train constant --load moving-force --load.force 142245 --train.axle_load 142245"
+                         " --bridge.spans 66 --bridge.damping_ratio 0 --sensors.noise off --out " +
+                         dir,
+                     &err),
+            0)
             << err;
         const TimeSeries ts = TimeSeries::readCsv(dir + "/timeseries.csv");
         fs::remove_all(dir);
@@ -129,9 +135,11 @@ TEST(Train, BadTrainInputIsRejected) {
     std::string err;
     EXPECT_EQ(runVrths("vbi --train wagons --out " + tempPath("train_bad1"), &err), 2);
     EXPECT_NE(err.find("train"), std::string::npos) << err;
-    EXPECT_EQ(runVrths("vbi --train constant --train.physical_axle 33 --out " + tempPath("train_bad2"), &err), 2);
+    EXPECT_EQ(runVrths("vbi --train constant --train.physical_axle 33 --out " + tempPath("train_bad2"), &err),
+              2);
     EXPECT_NE(err.find("train.physical_axle"), std::string::npos) << err;
-    EXPECT_EQ(runVrths("vbi --train constant --train.bogie_spacing 30 --out " + tempPath("train_bad3"), &err), 2);
+    EXPECT_EQ(runVrths("vbi --train constant --train.bogie_spacing 30 --out " + tempPath("train_bad3"), &err),
+              2);
     EXPECT_NE(err.find("train.bogie_spacing"), std::string::npos) << err;
 }
 
@@ -146,7 +154,8 @@ TEST(Train, StandardModelWithTheTrainAgreesOnBothEngines) {
     for (const char* engine : {"simbody", "reference"}) {
         const std::string dir = tempPath(std::string("train_std_") + engine);
         std::string err;
-        ASSERT_EQ(runVrths(std::string("vbi --controller standard --train constant --engine ") + engine + " --out " + dir,
+        ASSERT_EQ(runVrths(std::string("vbi --controller standard --train constant --engine ") + engine +
+                               " --out " + dir,
                            &err),
                   0)
             << err;

@@ -1,14 +1,14 @@
 // The vehicle-bridge runs (`vrths vbi`): the standard model on both engines
 // against each other, the moving constant force against Fryba's solution,
 // the static start, the paper's Fig. 7 ordering, integrators, irregularity.
-#include "TestSupport.h"
-#include "bridge/MovingLoad.h"
-#include "models/TimeSeries.h"
-
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
+
+#include "TestSupport.h"
+#include "bridge/MovingLoad.h"
+#include "models/TimeSeries.h"
 
 using namespace vrths;
 using namespace vrths::test;
@@ -46,8 +46,8 @@ TEST(Vbi, StandardModelSimbodyMatchesMonolithicReference) {
     const TimeSeries a = vbi("--controller standard --engine simbody --simbody.accuracy 1e-7", "std_sb");
     const TimeSeries b = vbi("--controller standard --engine reference --reference.substeps 10", "std_ref");
     ASSERT_EQ(a.rows(), b.rows());
-    for (const char* col : {"x_table", "x_bogie", "x_carbody", "a_carbody", "F_I", "midspan_1", "midspan_2",
-                            "midspan_3"}) {
+    for (const char* col :
+         {"x_table", "x_bogie", "x_carbody", "a_carbody", "F_I", "midspan_1", "midspan_2", "midspan_3"}) {
         const auto xa = a.get(col), xb = b.get(col);
         EXPECT_GT(peakOf(xb), 0) << col;
         EXPECT_LT(maxAbsDiff(xa, xb), 1e-4 * peakOf(xb)) << col;
@@ -59,7 +59,8 @@ TEST(Vbi, StandardModelSimbodyMatchesMonolithicReference) {
 // The RTHS loop with drc on both engines (noise off): Simbody at accuracy
 // 1e-7, RK4 with 10 substeps; asserted 1e-5 of the peak.
 TEST(Vbi, EnginesAgreeOnTheDrcRun) {
-    const TimeSeries a = vbi("--controller drc --sensors.noise off --engine simbody --simbody.accuracy 1e-7", "drc_sb");
+    const TimeSeries a =
+        vbi("--controller drc --sensors.noise off --engine simbody --simbody.accuracy 1e-7", "drc_sb");
     const TimeSeries b =
         vbi("--controller drc --sensors.noise off --engine reference --reference.substeps 10", "drc_ref");
     for (const char* col : {"x_table", "x_carbody", "midspan_2", "y_ref"}) {
@@ -75,7 +76,8 @@ TEST(Vbi, MovingConstantForceMatchesFryba) {
     const FrybaMovingForce fryba(L, EI, m, P, v);
     const double expected = fryba.maxMidspanRatio() * fryba.staticMidspan();
     const std::string args =
-        "--load moving-force --bridge.spans 66 --bridge.damping_ratio 0 --bridge.modes 10 --sensors.noise off";
+        "--load moving-force --bridge.spans 66 --bridge.damping_ratio 0 --bridge.modes 10 --sensors.noise "
+        "off";
     for (const char* controller : {"standard", "none"}) {
         const TimeSeries ts = vbi(std::string("--controller ") + controller + " " + args, controller);
         const auto x = ts.get("x_vehicle"), w = ts.get("midspan_1");
@@ -111,7 +113,9 @@ TEST(Vbi, DrcIsCloserToTheStandardModelThanOuter) {  // the paper's Fig. 7 claim
     std::map<std::string, double> nrms, peak;
     for (const char* c : {"none", "outer", "drc"}) {
         const std::string dir = tempPath(std::string("fig7_") + c);
-        ASSERT_EQ(runVrths(std::string("vbi --engine reference --compare-standard --controller ") + c + " --out " + dir), 0);
+        ASSERT_EQ(runVrths(std::string("vbi --engine reference --compare-standard --controller ") + c +
+                           " --out " + dir),
+                  0);
         const std::string m = slurp(dir + "/metrics.json");
         nrms[c] = jsonNumberAt(m, "wheelset_nrms_error_percent");
         peak[c] = jsonNumberAt(m, "wheelset_peak_error_percent");
@@ -128,7 +132,8 @@ TEST(Vbi, SampledCouplingItselfAddsLittleError) {
     // continuously coupled standard model: the RTHS error of the table
     // controllers (several %) is not the sampling's (measured 0.001 %).
     const std::string dir = tempPath("sampled");
-    ASSERT_EQ(runVrths("vbi --engine reference --compare-standard --controller standard-sampled --out " + dir), 0);
+    ASSERT_EQ(
+        runVrths("vbi --engine reference --compare-standard --controller standard-sampled --out " + dir), 0);
     const std::string m = slurp(dir + "/metrics.json");
     EXPECT_LT(jsonNumberAt(m, "wheelset_nrms_error_percent"), 0.1);
     EXPECT_GT(jsonNumberAt(m, "wheelset_nrms_error_percent"), 0.0);
@@ -141,15 +146,19 @@ TEST(Vbi, SampledCouplingItselfAddsLittleError) {
 TEST(Vbi, BridgeIntegratorsAgree) {
     const auto base = vbi("--controller none --engine reference --sensors.noise off", "zoh").get("midspan_2");
     for (const char* integ : {"chen-ricles", "newmark"}) {
-        const auto w = vbi(std::string("--controller none --engine reference --sensors.noise off --bridge.integrator ") +
-                               integ, integ).get("midspan_2");
+        const auto w =
+            vbi(std::string("--controller none --engine reference --sensors.noise off --bridge.integrator ") +
+                    integ,
+                integ)
+                .get("midspan_2");
         EXPECT_LT(maxAbsDiff(w, base), 5e-3 * peakOf(base)) << integ;
     }
 }
 
 TEST(Vbi, TrackIrregularityEntersTheTrackUnderTheWheel) {
-    const std::string irr = "--irregularity german-low --irregularity.components 200 --controller standard "
-                            "--simbody.accuracy 1e-7 --reference.substeps 10";
+    const std::string irr =
+        "--irregularity german-low --irregularity.components 200 --controller standard "
+        "--simbody.accuracy 1e-7 --reference.substeps 10";
     const TimeSeries a = vbi(irr + " --engine simbody", "irr_sb");
     const TimeSeries b = vbi(irr + " --engine reference", "irr_ref");
     const auto z = a.get("irregularity");

@@ -16,11 +16,6 @@
 
 #include "Bench.h"
 
-#include "bridge/ModalBridge.h"
-#include "controllers/Controller.h"
-#include "models/Json.h"
-#include "models/Process.h"
-
 #include <unistd.h>
 
 #include <algorithm>
@@ -29,6 +24,11 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+
+#include "bridge/ModalBridge.h"
+#include "controllers/Controller.h"
+#include "models/Json.h"
+#include "models/Process.h"
 
 namespace fs = std::filesystem;
 
@@ -51,8 +51,9 @@ struct CaseResult {
 
 /// A top-level number of metrics.json; NaN when absent (or null).
 double jsonNumber(const nlohmann::ordered_json& metrics, const std::string& key) {
-    return metrics.is_object() && metrics.contains(key) && metrics.at(key).is_number() ? metrics.at(key).get<double>()
-                                                                                         : NAN;
+    return metrics.is_object() && metrics.contains(key) && metrics.at(key).is_number()
+               ? metrics.at(key).get<double>()
+               : NAN;
 }
 
 std::string selfExe() {
@@ -66,7 +67,8 @@ CaseResult runCase(const std::string& name, const std::string& engine, const std
     CaseResult r;
     r.name = name;
     r.engine = engine;
-    const std::string dir = (fs::temp_directory_path() / ("vrths_bench_" + std::to_string(getpid()))).string();
+    const std::string dir =
+        (fs::temp_directory_path() / ("vrths_bench_" + std::to_string(getpid()))).string();
     fs::remove_all(dir);
     std::vector<std::string> argv{selfExe()};
     argv.insert(argv.end(), args.begin(), args.end());
@@ -101,9 +103,9 @@ CaseResult runCaseRepeated(const std::string& name, const std::string& engine,
     std::vector<double> walls;
     for (const auto& r : runs) walls.push_back(r.engineWall);
     std::sort(walls.begin(), walls.end());
-    CaseResult best = *std::min_element(runs.begin(), runs.end(), [](const CaseResult& a, const CaseResult& b) {
-        return a.engineWall < b.engineWall;
-    });
+    CaseResult best = *std::min_element(
+        runs.begin(), runs.end(),
+        [](const CaseResult& a, const CaseResult& b) { return a.engineWall < b.engineWall; });
     best.repeats = repeats;
     best.engineWallMedian = walls[walls.size() / 2];
     best.engineWallMax = walls.back();
@@ -139,8 +141,9 @@ CommandTiming timeCommand(const std::string& name, const std::vector<std::string
 std::string writeScalingStudy() {
     const std::string path =
         (fs::temp_directory_path() / ("vrths_bench_study_" + std::to_string(getpid()) + ".ini")).string();
-    std::ofstream(path) << "[base]\nengine = reference\ncontroller = drc\nchirp.duration = 2\nsweep.save = metrics\n"
-                           "[axes]\nrun.seed = 1:200\n[sweep]\nmode = grid\ncommand = chirp\n";
+    std::ofstream(path)
+        << "[base]\nengine = reference\ncontroller = drc\nchirp.duration = 2\nsweep.save = metrics\n"
+           "[axes]\nrun.seed = 1:200\n[sweep]\nmode = grid\ncommand = chirp\n";
     return path;
 }
 
@@ -226,7 +229,9 @@ int benchCommand(const CommandLine& cl, const std::string& jsonPath) {
     const int R = cl.repeat;
     // Each whole-run case R times (runCaseRepeated), not once (runCase).
     const auto measure = [R](const std::string& name, const std::string& engine,
-                             const std::vector<std::string>& args) { return runCaseRepeated(name, engine, args, R); };
+                             const std::vector<std::string>& args) {
+        return runCaseRepeated(name, engine, args, R);
+    };
     std::vector<CaseResult> cases;
     std::fprintf(stderr, "bench: whole runs (%d each)...\n", R);
     for (const char* engine : {"simbody", "reference"}) {
@@ -238,8 +243,9 @@ int benchCommand(const CommandLine& cl, const std::string& jsonPath) {
     const CommandTiming sweep = timeCommand("sweep", {"sweep", "--study", study, "--workers", "2"}, R);
     const CommandTiming isolated =
         timeCommand("sweep --isolate", {"sweep", "--study", study, "--workers", "2", "--isolate"}, R);
-    const CommandTiming longChirp = timeCommand(
-        "chirp 400 s", {"chirp", "--engine", "reference", "--controller", "drc", "--chirp.duration", "400"}, R);
+    const CommandTiming longChirp =
+        timeCommand("chirp 400 s",
+                    {"chirp", "--engine", "reference", "--controller", "drc", "--chirp.duration", "400"}, R);
     fs::remove(study);
     std::vector<CaseResult> rates, modes;
     for (const char* engine : {"simbody", "reference"})
@@ -254,19 +260,20 @@ int benchCommand(const CommandLine& cl, const std::string& jsonPath) {
     std::fprintf(stderr, "bench: micro-measurements...\n");
     const long N = 200000;
     std::vector<std::pair<std::string, Stats>> micro;
-    for (const char* c : {"outer", "drc", "dob"}) micro.push_back({std::string("update ") + c, timeControllerUpdate(c, N)});
+    for (const char* c : {"outer", "drc", "dob"})
+        micro.push_back({std::string("update ") + c, timeControllerUpdate(c, N)});
     for (int m : {10, 30, 100})
         micro.push_back({"bridge step 3 x " + std::to_string(m) + " modes", timeBridgeStep(m, N)});
 
     const std::string cpu = machine();
     std::printf("vrths bench on %s (%ld cores)\n\n", cpu.c_str(), sysconf(_SC_NPROCESSORS_ONLN));
     auto printCases = [](const char* title, const std::vector<CaseResult>& list) {
-        std::printf("%s\n%-28s %-9s %9s %9s %9s %9s %9s %11s %8s\n", title, "case", "engine", "sim [s]", "engine[s]",
-                    "median[s]", "total[s]", "RTF", "steps", "peak MB");
+        std::printf("%s\n%-28s %-9s %9s %9s %9s %9s %9s %11s %8s\n", title, "case", "engine", "sim [s]",
+                    "engine[s]", "median[s]", "total[s]", "RTF", "steps", "peak MB");
         for (const auto& c : list)
-            std::printf("%-28s %-9s %9.3f %9.3f %9.3f %9.3f %9.1f %11ld %8.1f%s\n", c.name.c_str(), c.engine.c_str(),
-                        c.simulated, c.engineWall, c.engineWallMedian, c.processWall, c.simulated / c.engineWall,
-                        c.steps, c.peakMB, c.status == "ok" ? "" : "  FAILED");
+            std::printf("%-28s %-9s %9.3f %9.3f %9.3f %9.3f %9.1f %11ld %8.1f%s\n", c.name.c_str(),
+                        c.engine.c_str(), c.simulated, c.engineWall, c.engineWallMedian, c.processWall,
+                        c.simulated / c.engineWall, c.steps, c.peakMB, c.status == "ok" ? "" : "  FAILED");
         std::printf("\n");
     };
     std::printf("whole runs: fastest of %d (engine[s], RTF, total[s]) and median engine wall time\n\n", R);
@@ -280,7 +287,8 @@ int benchCommand(const CommandLine& cl, const std::string& jsonPath) {
     printTiming("the same sweep --isolate (a process per case)", isolated);
     printTiming("chirp 400 s, reference drc (the same simulated time)", longChirp);
     std::printf("sweep / 400 s chirp: %.2f (medians %.2f; target <= 1); --isolate / in process: %.1f\n\n",
-                sweep.fastest / longChirp.fastest, sweep.median / longChirp.median, isolated.median / sweep.median);
+                sweep.fastest / longChirp.fastest, sweep.median / longChirp.median,
+                isolated.median / sweep.median);
     printCases("run time against control.rate_hz", rates);
     printCases("run time against bridge modes", modes);
     std::printf("per-sample code (%ld samples each)\n%-28s %9s %9s %9s %12s %12s\n", N, "piece", "median us",
@@ -301,7 +309,9 @@ int benchCommand(const CommandLine& cl, const std::string& jsonPath) {
                 o.set("process_wall_s", c.processWall).set("real_time_factor", c.simulated / c.engineWall);
                 o.set("repeats", long(c.repeats)).set("engine_wall_s_median", c.engineWallMedian);
                 o.set("engine_wall_s_max", c.engineWallMax);
-                o.set("integrator_steps", c.steps).set("realizations", c.realizations).set("peak_memory_mb", c.peakMB);
+                o.set("integrator_steps", c.steps)
+                    .set("realizations", c.realizations)
+                    .set("peak_memory_mb", c.peakMB);
                 a.push_back(o.json());
             }
             return a;
@@ -309,16 +319,23 @@ int benchCommand(const CommandLine& cl, const std::string& jsonPath) {
         JsonObject sj;
         const auto timingJson = [](const CommandTiming& t) {
             JsonObject o;
-            o.set("status", t.status).set("wall_s", t.fastest).set("wall_s_median", t.median).set("wall_s_max", t.slowest);
+            o.set("status", t.status)
+                .set("wall_s", t.fastest)
+                .set("wall_s_median", t.median)
+                .set("wall_s_max", t.slowest);
             return o;
         };
-        sj.set("repeats", long(R)).set("sweep", timingJson(sweep)).set("sweep_isolated", timingJson(isolated));
+        sj.set("repeats", long(R))
+            .set("sweep", timingJson(sweep))
+            .set("sweep_isolated", timingJson(isolated));
         sj.set("chirp_400s", timingJson(longChirp));
         sj.set("ratio_sweep_to_chirp", sweep.fastest / longChirp.fastest);
         sj.set("ratio_sweep_to_chirp_median", sweep.median / longChirp.median);
         sj.set("speedup_over_isolated_median", isolated.median / sweep.median);
         j.set("sweep_throughput", sj);
-                j.set("runs", casesJson(cases)).set("rate_scaling", casesJson(rates)).set("mode_scaling", casesJson(modes));
+        j.set("runs", casesJson(cases))
+            .set("rate_scaling", casesJson(rates))
+            .set("mode_scaling", casesJson(modes));
         JsonObject m;
         for (const auto& [name, s] : micro) m.set(name, statsJson(s));
         j.set("per_sample", m);

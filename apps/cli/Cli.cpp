@@ -1,20 +1,19 @@
 #include "Cli.h"
 
-#include "controllers/Controller.h"
-#include "controllers/Plugin.h"
-#include "bridge/BridgeParams.h"
-#include "Sweep.h"
-#include "models/Text.h"
-
+#include <algorithm>
 #include <boost/program_options.hpp>
-
-#include <cstdlib>
 #include <cerrno>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <algorithm>
 #include <map>
 #include <sstream>
+
+#include "Sweep.h"
+#include "bridge/BridgeParams.h"
+#include "controllers/Controller.h"
+#include "controllers/Plugin.h"
+#include "models/Text.h"
 
 namespace po = boost::program_options;
 
@@ -81,19 +80,23 @@ const std::vector<GenericOption>& genericOptionList() {
         {"help,h", "", "show help"},
         {"config", "FILE", "read parameters from an INI file (command-line options win)"},
         {"out", "DIR",
-         "output directory (default: runs/<command>; render: <run>/frames, plot: <run>/plots, study: runs/study, "
+         "output directory (default: runs/<command>; render: <run>/frames, plot: <run>/plots, study: "
+         "runs/study, "
          "sweep: runs/sweep)"},
         {"json", "FILE", "bench: also write the results as JSON"},
-        {"repeat", "N", "bench: runs of each whole-run case; the fastest is reported beside the median (default 3)"},
+        {"repeat", "N",
+         "bench: runs of each whole-run case; the fastest is reported beside the median (default 3)"},
         {"study", "FILE", "sweep: the study file ([base], [axes], [sweep])"},
         {"workers", "N",
-         "sweep: cases run at once, in this process or in each MPI worker rank (default: the CPUs it may run on)"},
+         "sweep: cases run at once, in this process or in each MPI worker rank (default: the CPUs it may run "
+         "on)"},
         {"isolate", "", "sweep: run each case in a child process of vrths (for untrusted plug-ins; slower)"},
         {"compare-standard", "", "vbi: also run the standard model (table transfer function 1) and compare"},
         {"plugin", "PATH.so", "load a controller plug-in (repeatable; before the options are read)"},
         {"samples", "N", "robustness: number of perturbed plants (default 50)"},
         {"case", "chirp|vbi",
-         "robustness: the chirp test or the vehicle-bridge run compared with the standard model (default chirp)"},
+         "robustness: the chirp test or the vehicle-bridge run compared with the standard model (default "
+         "chirp)"},
         {"run", "DIR", "render, plot: the run directory to draw"},
         {"fps", "F", "render: frames per second of simulated time (default 30)"},
         {"size", "WxH", "render: frame size in pixels (default 1280x720); plot, study: figure size"},
@@ -114,9 +117,11 @@ po::options_description genericOptions(const CommandSpec* command = nullptr) {
         if (command && key != "help" &&
             std::find(command->options.begin(), command->options.end(), key) == command->options.end())
             continue;
-        if (!*o.value) g.add_options()(o.name, o.help);
+        if (!*o.value)
+            g.add_options()(o.name, o.help);
         else if (key == "plugin")
-            g.add_options()(o.name, po::value<std::vector<std::string>>()->value_name(o.value)->composing(), o.help);
+            g.add_options()(o.name, po::value<std::vector<std::string>>()->value_name(o.value)->composing(),
+                            o.help);
         else
             g.add_options()(o.name, po::value<std::string>()->value_name(o.value), o.help);
     }
@@ -154,7 +159,8 @@ void applyConfigFile(const std::string& path, Config& cfg, std::set<std::string>
     // A directory opens but reads as nothing: refuse it, and anything else
     // that is not a regular file (a FIFO would block).
     std::error_code ec;
-    if (!std::filesystem::is_regular_file(path, ec)) throw ConfigError("config", path, "is not a regular file");
+    if (!std::filesystem::is_regular_file(path, ec))
+        throw ConfigError("config", path, "is not a regular file");
     po::options_description params;
     for (const auto& g : parameterGroups()) params.add(g);
     po::variables_map vm;
@@ -199,8 +205,9 @@ CommandLine parseCommandLine(const std::vector<std::string>& args) {
     for (const auto& g : parameterGroups()) all.add(g);
     po::variables_map vm;
     try {
-        po::store(po::command_line_parser(rest).options(all).style(
-                      po::command_line_style::unix_style & ~po::command_line_style::allow_guessing)
+        po::store(po::command_line_parser(rest)
+                      .options(all)
+                      .style(po::command_line_style::unix_style & ~po::command_line_style::allow_guessing)
                       .run(),
                   vm);
     } catch (const po::error& e) {
@@ -217,8 +224,11 @@ CommandLine parseCommandLine(const std::vector<std::string>& args) {
     if (vm.count("json")) cl.json = vm["json"].as<std::string>();
     if (vm.count("study")) cl.study = vm["study"].as<std::string>();
     if (vm.count("workers")) cl.workers = int(countOption(vm, "workers", 4096));
-    for (auto [key, field] : {std::pair{"run", &cl.run}, {"fps", &cl.fps}, {"size", &cl.size},
-                              {"exaggeration", &cl.exaggeration}, {"video", &cl.video}})
+    for (auto [key, field] : {std::pair{"run", &cl.run},
+                              {"fps", &cl.fps},
+                              {"size", &cl.size},
+                              {"exaggeration", &cl.exaggeration},
+                              {"video", &cl.video}})
         if (vm.count(key)) *field = vm[key].as<std::string>();
     cl.render = vm.count("render") != 0;
     if (vm.count("plugin")) cl.plugins = vm["plugin"].as<std::vector<std::string>>();
@@ -245,8 +255,10 @@ std::string helpText(const std::string& command) {
               "hydraulic shaking table (Simbody plant, Eigen reference model).\n\n"
               "usage: vrths COMMAND [options]\n\ncommands:\n";
         for (const auto& c : commands())
-            os << "  " << c.name << std::string(c.name.size() < 14 ? 14 - c.name.size() : 1, ' ') << c.help << "\n";
-        os << "\n`vrths COMMAND --help` lists the options of a command. Every parameter has one dotted name,\n"
+            os << "  " << c.name << std::string(c.name.size() < 14 ? 14 - c.name.size() : 1, ' ') << c.help
+               << "\n";
+        os << "\n`vrths COMMAND --help` lists the options of a command. Every parameter has one dotted "
+              "name,\n"
               "used on the command line (--table.kp 0.25) and in INI files (--config FILE,\n"
               "section [table], key kp). SI units. Exit status: 0 ok, 2 bad input, 3 run stopped\n"
               "early by an interlock or a numerical failure (the recorded samples are kept),\n"
@@ -254,7 +266,9 @@ std::string helpText(const std::string& command) {
               "Equations and parameters: docs/MODEL.md, docs/PARAMETERS.md.\n";
         return os.str();
     }
-    os << "usage: vrths " << command << " [options]\n" << spec->help << "\n\n" << genericOptions(spec) << "\n";
+    os << "usage: vrths " << command << " [options]\n"
+       << spec->help << "\n\n"
+       << genericOptions(spec) << "\n";
     const auto groups = parameterGroups(spec);
     if (!groups.empty()) os << "parameters (every key also as `key = value` in --config FILE):\n\n";
     for (const auto& g : groups) os << g << "\n";

@@ -5,31 +5,31 @@
 // command line > --config FILE > built-in defaults. Bad input throws
 // ConfigError with a one-line message naming the key and the value.
 
-#include "models/Config.h"
-
 #include <functional>
 #include <set>
 #include <string>
 #include <vector>
 
+#include "models/Config.h"
+
 namespace vrths {
 
 struct CommandLine {
-    std::string command;     ///< chirp, config, controllers, help
-    Config config;           ///< effective configuration
-    std::string out;         ///< --out DIR ("" = the command's default)
-    std::string configFile;  ///< --config FILE, if any
-    bool help = false;       ///< --help given
-    bool compareStandard = false;  ///< vbi --compare-standard
-    std::string json;              ///< bench --json FILE
+    std::string command;               ///< chirp, config, controllers, help
+    Config config;                     ///< effective configuration
+    std::string out;                   ///< --out DIR ("" = the command's default)
+    std::string configFile;            ///< --config FILE, if any
+    bool help = false;                 ///< --help given
+    bool compareStandard = false;      ///< vbi --compare-standard
+    std::string json;                  ///< bench --json FILE
     std::vector<std::string> plugins;  ///< --plugin PATH.so, loaded already
     std::string study;                 ///< sweep --study FILE
     int workers = 0;                   ///< sweep --workers N (0 = the number of cores)
     bool isolate = false;              ///< sweep --isolate: each case in a child process
-    long samples = 50;               ///< robustness --samples N
-    int repeat = 3;                  ///< bench --repeat N
-    std::string runCase = "chirp";   ///< robustness --case chirp|vbi
-    std::set<std::string> givenKeys; ///< parameters set by --config FILE or the command line
+    long samples = 50;                 ///< robustness --samples N
+    int repeat = 3;                    ///< bench --repeat N
+    std::string runCase = "chirp";     ///< robustness --case chirp|vbi
+    std::set<std::string> givenKeys;   ///< parameters set by --config FILE or the command line
     // Drawing options, as given ("" = default); checked by apps/RenderCommands.
     std::string run;           ///< render, plot: --run DIR
     std::string fps;           ///< render: --fps F

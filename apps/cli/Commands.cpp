@@ -19,8 +19,8 @@ bool startsWith(const std::string& key, const char* prefix) { return key.rfind(p
 
 /// Keys only the vehicle-bridge run reads.
 bool vbiOnly(const std::string& key) {
-    for (const char* p : {"bridge.", "irregularity", "load", "train", "gravity", "run.speed_kmh", "run.approach",
-                          "run.lead_out"})
+    for (const char* p : {"bridge.", "irregularity", "load", "train", "gravity", "run.speed_kmh",
+                          "run.approach", "run.lead_out"})
         if (startsWith(key, p)) return true;
     return false;
 }
@@ -43,17 +43,20 @@ bool designReads(const std::string& key) {
 const std::vector<CommandSpec>& commands() {
     using V = std::vector<std::string>;
     static const std::vector<CommandSpec> table{
-        {"chirp", "run the 0.1-5 Hz chirp tracking test on the table (timeseries.csv, metrics.json, config.ini)",
+        {"chirp",
+         "run the 0.1-5 Hz chirp tracking test on the table (timeseries.csv, metrics.json, config.ini)",
          V{"config", "out", "plugin", "render", "fps", "size", "exaggeration"},
          [](const std::string& k) { return !vbiOnly(k) && !robustnessOnly(k) && !sweepOnly(k); },
          [](const CommandLine& cl, int, char**) { return runChirpCommand(cl); }},
         {"vbi",
-         "vehicle-bridge RTHS run (Fig. 7): the bridge substructure drives the table (timeseries.csv, metrics.json)",
+         "vehicle-bridge RTHS run (Fig. 7): the bridge substructure drives the table (timeseries.csv, "
+         "metrics.json)",
          V{"config", "out", "plugin", "compare-standard", "render", "fps", "size", "exaggeration"},
          [](const std::string& k) { return !chirpOnly(k) && !robustnessOnly(k) && !sweepOnly(k); },
          [](const CommandLine& cl, int, char**) { return runVbiCommand(cl); }},
         {"sweep",
-         "run a study (--study FILE): many chirp/vbi cases in parallel or under mpirun (results.csv, summary.md)",
+         "run a study (--study FILE): many chirp/vbi cases in parallel or under mpirun (results.csv, "
+         "summary.md)",
          V{"config", "out", "plugin", "study", "workers", "isolate"}, any,
          [](const CommandLine& cl, int argc, char** argv) { return sweepCommand(cl, argc, argv); }},
         {"robustness",
@@ -62,29 +65,36 @@ const std::vector<CommandSpec>& commands() {
          V{"config", "out", "plugin", "samples", "case"}, [](const std::string& k) { return !sweepOnly(k); },
          [](const CommandLine& cl, int, char**) { return runRobustnessCommand(cl); }},
         {"design", "print the designed controller (Phi, Gamma, Kf, K0, Kalman gain, poles, filters) as JSON",
-         V{"config", "plugin"}, designReads, [](const CommandLine& cl, int, char**) { return designCommand(cl); }},
-        {"bench", "performance: whole runs, real-time factors, per-sample controller and bridge cost (--json FILE)",
-         V{"json", "repeat"}, nullptr, [](const CommandLine& cl, int, char**) { return benchCommand(cl, cl.json); }},
+         V{"config", "plugin"}, designReads,
+         [](const CommandLine& cl, int, char**) { return designCommand(cl); }},
+        {"bench",
+         "performance: whole runs, real-time factors, per-sample controller and bridge cost (--json FILE)",
+         V{"json", "repeat"}, nullptr,
+         [](const CommandLine& cl, int, char**) { return benchCommand(cl, cl.json); }},
         {"render",
-         "draw animation frames of a recorded run off screen (--run DIR; frame_00000.png ..., --video FILE.mp4)",
+         "draw animation frames of a recorded run off screen (--run DIR; frame_00000.png ..., --video "
+         "FILE.mp4)",
          V{"run", "out", "fps", "size", "exaggeration", "video"}, nullptr,
          [](const CommandLine& cl, int, char**) { return renderCommand(cl); }},
         {"plot", "plot one run's time series as PNG and SVG (--run DIR)", V{"run", "out", "size"}, nullptr,
          [](const CommandLine& cl, int, char**) { return plotCommand(cl); }},
-        {"study", "run the paper's study (chirp and vbi for outer, drc, dob; standard model), figures and report.md",
+        {"study",
+         "run the paper's study (chirp and vbi for outer, drc, dob; standard model), figures and report.md",
          V{"config", "out", "plugin", "size"},
          [](const std::string& k) { return !robustnessOnly(k) && !sweepOnly(k); },
          [](const CommandLine& cl, int argc, char** argv) {
              return studyCommand(cl, std::vector<std::string>(argv, argv + argc));
          }},
-        {"config", "print the effective configuration as INI (every key, value and unit)", V{"config", "plugin"}, any,
+        {"config", "print the effective configuration as INI (every key, value and unit)",
+         V{"config", "plugin"}, any,
          [](const CommandLine& cl, int, char**) {
              std::fputs(cl.config.toIni().c_str(), stdout);
              return 0;
          }},
-        {"controllers", "list the registered table controllers (with --plugin: also the plug-ins')", V{"plugin"},
-         nullptr, [](const CommandLine& cl, int, char**) { return listControllersCommand(cl); }},
-        {"help", "show this help", V{}, nullptr, [](const CommandLine& cl, int, char**) {
+        {"controllers", "list the registered table controllers (with --plugin: also the plug-ins')",
+         V{"plugin"}, nullptr, [](const CommandLine& cl, int, char**) { return listControllersCommand(cl); }},
+        {"help", "show this help", V{}, nullptr,
+         [](const CommandLine& cl, int, char**) {
              std::fputs(helpText("").c_str(), stdout);
              return 0;
          }},

@@ -16,8 +16,8 @@
 #include <sstream>
 
 #include "Runs.h"
-#include "controllers/loop/Interrupt.h"
 #include "controllers/LinearModel.h"
+#include "controllers/loop/Interrupt.h"
 #include "models/Json.h"
 #include "models/Parameters.h"
 #include "models/Process.h"
@@ -316,7 +316,8 @@ int studyCommand(const CommandLine& cl, const std::vector<std::string>& args) {
             RunOutput out;
             out.dir = dir + "/" + r.name;
             for (const auto& p : cl.plugins)
-                out.configHeader += "# written with --plugin " + p + " (pass it again to reproduce this run)\n";
+                out.configHeader +=
+                    "# written with --plugin " + p + " (pass it again to reproduce this run)\n";
             r.status = c.run(out).exitStatus();
         } catch (const ConfigError& e) {
             std::fprintf(stderr, "vrths: %s\n", e.what());
@@ -390,7 +391,7 @@ int studyCommand(const CommandLine& cl, const std::vector<std::string>& args) {
     for (const auto& r : runs)
         md << "| `" << r.name << "` | " << r.command << " | " << r.controller << " | "
            << (r.status < 0 ? std::string("not run") : std::to_string(r.status)) << " |\n";
-    md << "\n## Chirp tracking (MODEL.md section 9)\n\n"
+    md << "\n## Chirp tracking (docs/MODEL.md section 9)\n\n"
           "| controller | J1 delay [ms] | J2 NRMS [%] | J3 peak [%] | FEI amplitude [-] | FEI phase [deg] | "
           "FEI "
           "delay [ms] |\n|---|---|---|---|---|---|---|\n";

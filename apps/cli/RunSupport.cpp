@@ -22,8 +22,8 @@ void Progress::update(const std::string& label, long k, double t, double endTime
     const int percent = int(100.0 * t / endTime);
     if (m_tty) {
         if (wall - m_lastPrint < 0.25) return;
-        std::fprintf(stderr, "\r%s: t = %.2f / %.2f s (%3d %%), %.1f s wall", m_label.c_str(), t, endTime, percent,
-                     wall);
+        std::fprintf(stderr, "\r%s: t = %.2f / %.2f s (%3d %%), %.1f s wall", m_label.c_str(), t, endTime,
+                     percent, wall);
     } else {
         if (percent / 10 <= m_lastDecile) return;
         m_lastDecile = percent / 10;
@@ -46,7 +46,8 @@ void warn(const std::string& text) {
 
 std::string pluginHeader(const CommandLine& cl) {
     std::string head;
-    for (const auto& p : cl.plugins) head += "# written with --plugin " + p + " (pass it again to reproduce this run)\n";
+    for (const auto& p : cl.plugins)
+        head += "# written with --plugin " + p + " (pass it again to reproduce this run)\n";
     return head;
 }
 

@@ -54,8 +54,9 @@ int designCommand(const CommandLine& cl) {
     ctx.config = &cfg;
     const std::string name = cfg.getString("controller");
     if (vbiModelOf(name) != VbiModel::Rths)
-        throw ConfigError("controller", name,
-                          "the standard model is a vehicle-bridge coupling (vrths vbi), not a table controller");
+        throw ConfigError(
+            "controller", name,
+            "the standard model is a vehicle-bridge coupling (vrths vbi), not a table controller");
     std::printf("%s\n", designReport(name, ctx).str().c_str());
     return kExitOk;
 }
@@ -67,10 +68,11 @@ int runChirpCommand(const CommandLine& cl) {
     const std::string dir = outputDir(cl);
     const RunResult r = runInto(c, cl, dir);
     if (r.status != "ok") return reportStop(r, dir);
-    const TrackingErrors e = trackingErrors(r.series(), c.engine().samplePeriod(), c.config().getReal("metrics.max_lag"));
+    const TrackingErrors e =
+        trackingErrors(r.series(), c.engine().samplePeriod(), c.config().getReal("metrics.max_lag"));
     std::printf("chirp %s/%s: J1 %.2f ms, J2 %.2f %%, J3 %.2f %%, %ld samples, %.2f s wall -> %s\n",
-                c.controllerName().c_str(), r.run.stats.engine.c_str(), e.J1, e.J2, e.J3, long(r.series().rows()),
-                r.run.stats.wallSeconds, dir.c_str());
+                c.controllerName().c_str(), r.run.stats.engine.c_str(), e.J1, e.J2, e.J3,
+                long(r.series().rows()), r.run.stats.wallSeconds, dir.c_str());
     return render ? renderRunDirectory(*render, dir) : kExitOk;
 }
 
@@ -82,7 +84,8 @@ int runVbiCommand(const CommandLine& cl) {
     const RunResult r = runInto(c, cl, dir);
     if (r.run.stats.status != "ok") return reportStop(r, dir);
     if (r.status != "ok") {
-        std::fprintf(stderr, "vrths: the standard model for --compare-standard stopped (%s)\n", r.status.c_str());
+        std::fprintf(stderr, "vrths: the standard model for --compare-standard stopped (%s)\n",
+                     r.status.c_str());
         return r.exitStatus();
     }
     const TimeSeries& ts = r.series();
@@ -99,8 +102,8 @@ int runRobustnessCommand(const CommandLine& cl) {
     const CaseCommand runCase = cl.runCase == "vbi" ? CaseCommand::Vbi : CaseCommand::Chirp;
     RunOutput out;
     out.dir = outputDir(cl);
-    out.configHeader =
-        "# vrths robustness --samples " + std::to_string(cl.samples) + " --case " + cl.runCase + "\n" + pluginHeader(cl);
+    out.configHeader = "# vrths robustness --samples " + std::to_string(cl.samples) + " --case " +
+                       cl.runCase + "\n" + pluginHeader(cl);
     const bool tty = isatty(2);
     const RobustnessResult r = runRobustness(cfg, runCase, cl.samples, out, [tty](long i, long n) {
         if (tty && i % 10 == 0) std::fprintf(stderr, "robustness: %ld / %ld\n", i, n);
@@ -108,7 +111,8 @@ int runRobustnessCommand(const CommandLine& cl) {
     for (const auto& w : r.warnings) warn(w);
     const SpreadParams& spreads = r.spreads;
     std::printf("robustness: %s, %s (specimen %s), %ld perturbed plants, %s engine, run.seed %lu\n",
-                r.controller.c_str(), runCase == CaseCommand::Vbi ? "vehicle-bridge vs standard model" : "chirp",
+                r.controller.c_str(),
+                runCase == CaseCommand::Vbi ? "vehicle-bridge vs standard model" : "chirp",
                 r.specimen ? "on" : "off", r.draws, r.engine.c_str(), r.seed);
     std::printf(
         "spreads (uniform +-): bulk modulus %g, platen mass %g, leakage %g, valve gain %g, vehicle masses "
@@ -123,7 +127,8 @@ int runRobustnessCommand(const CommandLine& cl) {
     for (const auto& [reason, n] : r.tripReasons) std::printf(" (%s: %ld)", reason.c_str(), n);
     std::printf("\n-> %s (%.1f s wall)\n", out.dir.c_str(), r.wallSeconds);
     if (r.status != "ok")
-        std::fprintf(stderr, "vrths: robustness interrupted after %ld of %ld samples (results so far kept in %s)\n",
+        std::fprintf(stderr,
+                     "vrths: robustness interrupted after %ld of %ld samples (results so far kept in %s)\n",
                      r.draws, cl.samples, out.dir.c_str());
     return r.exitStatus();
 }

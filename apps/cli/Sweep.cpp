@@ -2,6 +2,7 @@
 
 #include "RunSupport.h"
 #include "Runs.h"
+#include "apps/runs/Batch.h"
 #include "bridge/BridgeParams.h"
 #include "bridge/VbiParams.h"
 #include "controllers/Controller.h"
@@ -156,8 +157,8 @@ Study readStudy(const std::string& path) {
             if (t.back() != ']') throw ConfigError("bad section line '" + t + "'" + where);
             section = trim(t.substr(1, t.size() - 2));
             if (section != "base" && section != "axes" && section != "sweep")
-                throw ConfigError("unknown study section [" + section + "] (expected [base], [axes], [sweep])" +
-                                  where);
+                throw ConfigError("unknown study section [" + section +
+                                  "] (expected [base], [axes], [sweep])" + where);
             continue;
         }
         const auto eq = t.find('=');
@@ -173,27 +174,32 @@ Study readStudy(const std::string& path) {
             if (!findParameter(key)) throw ConfigError("unknown key '" + key + "'" + where);
             axesText.push_back({key, value});
         } else if (key == "mode") {
-            if (value != "grid" && value != "random") throw ConfigError("mode", value, "expected grid|random" + where);
+            if (value != "grid" && value != "random")
+                throw ConfigError("mode", value, "expected grid|random" + where);
             s.mode = value;
         } else if (key == "samples") {
             char* end = nullptr;
             const long n = std::strtol(value.c_str(), &end, 10);
-            if (value.empty() || *end || n < 1) throw ConfigError("samples", value, "must be an integer >= 1" + where);
+            if (value.empty() || *end || n < 1)
+                throw ConfigError("samples", value, "must be an integer >= 1" + where);
             s.samples = n;
         } else if (key == "seed") {
             char* end = nullptr;
             const long n = std::strtol(value.c_str(), &end, 10);
-            if (value.empty() || *end || n < 0) throw ConfigError("seed", value, "must be an integer >= 0" + where);
+            if (value.empty() || *end || n < 0)
+                throw ConfigError("seed", value, "must be an integer >= 0" + where);
             s.seed = (unsigned long)n;
         } else if (key == "command") {
-            if (value != "vbi" && value != "chirp") throw ConfigError("command", value, "expected vbi|chirp" + where);
+            if (value != "vbi" && value != "chirp")
+                throw ConfigError("command", value, "expected vbi|chirp" + where);
             s.command = value;
         } else if (key == "compare_standard") {
-            if (value != "on" && value != "off") throw ConfigError("compare_standard", value, "expected on|off" + where);
+            if (value != "on" && value != "off")
+                throw ConfigError("compare_standard", value, "expected on|off" + where);
             s.compareStandard = value == "on";
         } else {
-            throw ConfigError("unknown key '" + key + "' in [sweep] (mode, samples, seed, command, compare_standard)" +
-                              where);
+            throw ConfigError("unknown key '" + key +
+                              "' in [sweep] (mode, samples, seed, command, compare_standard)" + where);
         }
     }
     for (const auto& [k, v] : axesText)
@@ -204,7 +210,8 @@ Study readStudy(const std::string& path) {
         throw ConfigError("compare_standard", "on", "is for command = vbi only (in " + path + ")");
 
     if (s.mode == "grid") {
-        if (s.samples) throw ConfigError("samples", std::to_string(s.samples), "is for mode = random (in " + path + ")");
+        if (s.samples)
+            throw ConfigError("samples", std::to_string(s.samples), "is for mode = random (in " + path + ")");
         size_t total = 1;
         for (const auto& a : s.axes) {
             total *= a.values.size();
@@ -220,7 +227,8 @@ Study readStudy(const std::string& path) {
             s.cases.push_back(values);
         }
     } else {
-        if (s.samples < 1) throw ConfigError("samples", "", "mode = random needs samples >= 1 (in " + path + ")");
+        if (s.samples < 1)
+            throw ConfigError("samples", "", "mode = random needs samples >= 1 (in " + path + ")");
         // mt19937_64 with explicit integer arithmetic: the same draws on every platform.
         std::mt19937_64 rng(s.seed);
         for (long c = 0; c < s.samples; ++c) {
@@ -290,13 +298,19 @@ class SweepRunner {
 public:
     /// base: the configuration every case starts from (defaults, --config FILE).
     SweepRunner(const Study& study, const CommandLine& cl, std::string dir, SaveMode save, Config base)
-        : m_study(study), m_cl(cl), m_dir(std::move(dir)), m_save(save), m_base(std::move(base)),
-          m_command(study.command == "chirp" ? CaseCommand::Chirp : CaseCommand::Vbi), m_header(pluginHeader(cl)) {
+        : m_study(study),
+          m_cl(cl),
+          m_dir(std::move(dir)),
+          m_save(save),
+          m_base(std::move(base)),
+          m_command(study.command == "chirp" ? CaseCommand::Chirp : CaseCommand::Vbi),
+          m_header(pluginHeader(cl)) {
         char buf[4096];
         const ssize_t n = ::readlink("/proc/self/exe", buf, sizeof buf - 1);
         if (n <= 0) throw std::runtime_error("cannot find the vrths binary (/proc/self/exe)");
         m_exe.assign(buf, size_t(n));
-        m_width = std::max<size_t>(4, std::to_string(study.cases.empty() ? 0 : study.cases.size() - 1).size());
+        m_width =
+            std::max<size_t>(4, std::to_string(study.cases.empty() ? 0 : study.cases.size() - 1).size());
         m_results.resize(study.cases.size());
     }
 
@@ -313,7 +327,8 @@ public:
         if (m_study.compareStandard) s += "compare_standard = on\n";
         for (const auto& [k, v] : m_study.base)
             if (k != "sweep.save") s += k + " = " + v + "\n";  // what is kept does not change the case
-        for (size_t a = 0; a < m_study.axes.size(); ++a) s += m_study.axes[a].key + " = " + m_study.cases[c][a] + "\n";
+        for (size_t a = 0; a < m_study.axes.size(); ++a)
+            s += m_study.axes[a].key + " = " + m_study.cases[c][a] + "\n";
         return s;
     }
 
@@ -397,7 +412,8 @@ public:
         try {
             Config cfg = m_base;
             for (const auto& [k, v] : m_study.base) cfg.set(k, v);
-            for (size_t a = 0; a < m_study.axes.size(); ++a) cfg.set(m_study.axes[a].key, m_study.cases[c][a]);
+            for (size_t a = 0; a < m_study.axes.size(); ++a)
+                cfg.set(m_study.axes[a].key, m_study.cases[c][a]);
             const Case run(m_command, cfg, m_study.compareStandard);
             for (const auto& w : run.warnings()) log += "vrths: warning: " + w + "\n";
             RunOutput out;
@@ -500,9 +516,9 @@ public:
             r.metrics.clear();
             r.status = code == kExitBadInput ? "bad-input" : crashed ? "crashed" : "error";
         }
-        const std::string kept = ok ? text
-                                    : "{\"status\": \"" + r.status + "\", \"sweep_exit_code\": " +
-                                          std::to_string(code) + "}\n";
+        const std::string kept =
+            ok ? text
+               : "{\"status\": \"" + r.status + "\", \"sweep_exit_code\": " + std::to_string(code) + "}\n";
         if (m_save != SaveMode::Summary) {
             const std::string d = caseDir(c);
             // The exit code is kept next to the metrics (resumed sweeps read it back).
@@ -517,7 +533,8 @@ public:
     /// Stores a result sent by an MPI worker (the metrics.json text).
     void store(size_t c, int code, const std::string& metricsText) {
         const std::string d = caseDir(c);
-        if (m_save != SaveMode::Summary && !fs::exists(d + "/metrics.json")) {  // another machine's file system
+        if (m_save != SaveMode::Summary &&
+            !fs::exists(d + "/metrics.json")) {  // another machine's file system
             fs::create_directories(d);
             writeFile(d + "/case.ini", caseIni(c));
             writeFile(d + "/metrics.json", metricsText);
@@ -606,10 +623,14 @@ void SweepRunner::writeTables(const std::string& studyPath) const {
     writeFile(m_dir + "/results.csv", csv.str());
 
     // Main metrics present in this sweep.
-    const std::vector<std::string> candidates{
-        "max_midspan_deflection_m_max", "max_carbody_acceleration_m_s2",
-        "max_train_carbody_acceleration_m_s2", "wheelset_nrms_error_percent",
-        "wheelset_peak_error_percent", "J1_delay_ms",  "J2_nrms_percent", "J3_peak_percent"};
+    const std::vector<std::string> candidates{"max_midspan_deflection_m_max",
+                                              "max_carbody_acceleration_m_s2",
+                                              "max_train_carbody_acceleration_m_s2",
+                                              "wheelset_nrms_error_percent",
+                                              "wheelset_peak_error_percent",
+                                              "J1_delay_ms",
+                                              "J2_nrms_percent",
+                                              "J3_peak_percent"};
     std::vector<std::string> main;
     for (const auto& n : candidates)
         if (names.count(n)) main.push_back(n);
@@ -617,9 +638,9 @@ void SweepRunner::writeTables(const std::string& studyPath) const {
     for (const auto& r : m_results) ++counts[r.done ? r.status : "not-run"];
 
     std::ostringstream md;
-    md << "# Sweep " << studyPath << "\n\n" << m_results.size() << " cases of `vrths " << m_study.command << "` ("
-       << m_study.mode << (m_study.mode == "random" ? ", seed " + std::to_string(m_study.seed) : std::string())
-       << "):";
+    md << "# Sweep " << studyPath << "\n\n"
+       << m_results.size() << " cases of `vrths " << m_study.command << "` (" << m_study.mode
+       << (m_study.mode == "random" ? ", seed " + std::to_string(m_study.seed) : std::string()) << "):";
     for (const auto& [s, n] : counts) md << " " << n << " " << s << ";";
     md << " full table in results.csv.\n\n";
     auto header = [&md](const std::vector<std::string>& cols) {
@@ -668,12 +689,16 @@ void SweepRunner::writeTables(const std::string& studyPath) const {
                 std::vector<double> v;
                 for (size_t c : cs) {
                     const auto it = m_results[c].metrics.find(n);
-                    if (it != m_results[c].metrics.end() && std::isfinite(it->second)) v.push_back(it->second);
+                    if (it != m_results[c].metrics.end() && std::isfinite(it->second))
+                        v.push_back(it->second);
                 }
                 char buf[128];
-                if (v.empty()) std::snprintf(buf, sizeof buf, "–");
-                else std::snprintf(buf, sizeof buf, "%.4g / %.4g / %.4g", *std::min_element(v.begin(), v.end()),
-                                   median(v), *std::max_element(v.begin(), v.end()));
+                if (v.empty())
+                    std::snprintf(buf, sizeof buf, "–");
+                else
+                    std::snprintf(buf, sizeof buf, "%.4g / %.4g / %.4g",
+                                  *std::min_element(v.begin(), v.end()), median(v),
+                                  *std::max_element(v.begin(), v.end()));
                 md << " " << buf << " |";
             }
             md << "\n";
@@ -706,8 +731,9 @@ private:
 /// (a shell reports 128 + its number), writing no table.
 [[noreturn]] void endByInterrupt(int sig, size_t done, size_t total, bool resumable) {
     std::fprintf(stderr, "sweep: interrupted; %zu/%zu cases finished (%s)\n", done, total,
-                 resumable ? "start it again to resume"
-                           : "sweep.save = summary keeps nothing of a case: started again it runs every case");
+                 resumable
+                     ? "start it again to resume"
+                     : "sweep.save = summary keeps nothing of a case: started again it runs every case");
     std::fflush(stderr);
     ::signal(sig, SIG_DFL);
     ::raise(sig);
@@ -718,42 +744,34 @@ private:
 void runThreads(SweepRunner& runner, const std::vector<size_t>& pending, int workers, size_t alreadyDone) {
     installInterruptHandlers();
     const Clock clock;
-    std::mutex mutex;  // the counters, the progress lines, the first failure
-    size_t next = 0, done = alreadyDone, running = 0;
-    std::exception_ptr failure;
+    std::mutex mutex;  // the counters and the progress lines
+    size_t done = alreadyDone, running = 0;
     const size_t total = runner.numCases();
-    const auto work = [&] {
-        for (;;) {
-            size_t c = 0;
-            {
-                std::lock_guard<std::mutex> lock(mutex);
-                if (failure || interruptSignal() || next >= pending.size()) return;
-                c = pending[next++];
-                ++running;
-            }
-            CaseOutcome o;
-            try {
-                runner.prepareCase(c);
-                o = runner.runInProcess(c);
-            } catch (...) {  // the sweep's own files (a case's errors are its record): stop
-                std::lock_guard<std::mutex> lock(mutex);
-                if (!failure) failure = std::current_exception();
-                --running;
-                return;
-            }
+    parallelFor(pending.size(), workers, [&](size_t j) {
+        const size_t c = pending[j];
+        {
+            std::lock_guard<std::mutex> lock(mutex);
+            ++running;
+        }
+        CaseOutcome o;
+        try {
+            runner.prepareCase(c);
+            o = runner.runInProcess(c);  // a case's own errors are its record
+        } catch (...) {                  // the sweep's own files: stop
             std::lock_guard<std::mutex> lock(mutex);
             --running;
-            if (o.interrupted) return;
-            ++done;
-            std::fprintf(stderr, "sweep: case %s %s (%zu/%zu done, %zu running, %.1f s)\n", runner.caseId(c).c_str(),
-                         o.status.c_str(), done, total, running, clock.seconds());
+            throw;
         }
-    };
-    std::vector<std::thread> pool;
-    for (size_t i = 0; i < std::min(pending.size(), size_t(workers)); ++i) pool.emplace_back(work);
-    for (auto& t : pool) t.join();
-    if (failure) std::rethrow_exception(failure);
-    if (const int sig = interruptSignal()) endByInterrupt(sig, done, total, runner.save() != SaveMode::Summary);
+        std::lock_guard<std::mutex> lock(mutex);
+        --running;
+        if (o.interrupted) return false;
+        ++done;
+        std::fprintf(stderr, "sweep: case %s %s (%zu/%zu done, %zu running, %.1f s)\n",
+                     runner.caseId(c).c_str(), o.status.c_str(), done, total, running, clock.seconds());
+        return true;
+    });
+    if (const int sig = interruptSignal())
+        endByInterrupt(sig, done, total, runner.save() != SaveMode::Summary);
 }
 
 /// Runs the pending cases locally as child processes, `workers` at a time.
@@ -770,7 +788,8 @@ void runLocal(SweepRunner& runner, const std::vector<size_t>& pending, int worke
     const size_t total = runner.numCases();
     while ((next < pending.size() || running > 0) && !g_interrupted) {
         while (next < pending.size() && running < size_t(workers)) {
-            const size_t slot = size_t(std::find(g_children.begin(), g_children.end(), 0) - g_children.begin());
+            const size_t slot =
+                size_t(std::find(g_children.begin(), g_children.end(), 0) - g_children.begin());
             const size_t c = pending[next++];
             runner.prepareCase(c);
             slotCase[slot] = c;
@@ -788,7 +807,8 @@ void runLocal(SweepRunner& runner, const std::vector<size_t>& pending, int worke
         const std::string status = runner.finish(slotCase[slot], child).status;
         ++done;
         std::fprintf(stderr, "sweep: case %s %s (%zu/%zu done, %zu running, %.1f s)\n",
-                     runner.caseId(slotCase[slot]).c_str(), status.c_str(), done, total, running, clock.seconds());
+                     runner.caseId(slotCase[slot]).c_str(), status.c_str(), done, total, running,
+                     clock.seconds());
     }
     if (g_interrupted) {
         for (size_t slot = 0; slot < g_children.size(); ++slot) {
@@ -798,19 +818,11 @@ void runLocal(SweepRunner& runner, const std::vector<size_t>& pending, int worke
             std::error_code ec;
             fs::remove(runner.caseDir(slotCase[slot]) + "/metrics.json", ec);
         }
-        std::fprintf(stderr, "sweep: interrupted; %zu/%zu cases finished (start it again to resume)\n", done, total);
+        std::fprintf(stderr, "sweep: interrupted; %zu/%zu cases finished (start it again to resume)\n", done,
+                     total);
         signal(g_interrupted, SIG_DFL);
         ::raise(g_interrupted);
     }
-}
-
-/// CPUs this process may run on (its affinity mask: mpirun binds a rank to
-/// one core unless --bind-to none), at least 1.
-int availableCpus() {
-    cpu_set_t set;
-    CPU_ZERO(&set);
-    if (::sched_getaffinity(0, sizeof set, &set) == 0 && CPU_COUNT(&set) > 0) return CPU_COUNT(&set);
-    return int(std::max(1u, std::thread::hardware_concurrency()));
 }
 
 #ifdef VRTHS_HAVE_MPI
@@ -858,8 +870,9 @@ void mpiMaster(SweepRunner& runner, const std::vector<size_t>& pending, int rank
             const size_t c = size_t(msg[0]);
             runner.store(c, int(msg[1]), text);
             ++done;
-            std::fprintf(stderr, "sweep: case %s %s on rank %d (%zu/%zu done, %.1f s)\n", runner.caseId(c).c_str(),
-                         runner.results()[c].status.c_str(), worker, done, runner.numCases(), clock.seconds());
+            std::fprintf(stderr, "sweep: case %s %s on rank %d (%zu/%zu done, %.1f s)\n",
+                         runner.caseId(c).c_str(), runner.results()[c].status.c_str(), worker, done,
+                         runner.numCases(), clock.seconds());
         }
         if (msg[2]) {
             long work = -1;
@@ -926,7 +939,8 @@ void mpiWorker(SweepRunner& runner, int workers) {
         if (!want) return;
         MPI_Status st;
         long id = -1;
-        if (awaitMessage(0, kTagWork, st)) MPI_Recv(&id, 1, MPI_LONG, 0, kTagWork, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+        if (awaitMessage(0, kTagWork, st))
+            MPI_Recv(&id, 1, MPI_LONG, 0, kTagWork, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
         if (id < 0) {
             exhausted = true;
             return;
@@ -983,7 +997,7 @@ int sweepCommand(const CommandLine& cl, int argc, char** argv) {
     if (cl.study.empty()) throw ConfigError("study", "", "vrths sweep needs --study FILE");
     const Study study = readStudy(cl.study);  // validates everything before any output
     const std::string dir = cl.out.empty() ? "runs/sweep" : cl.out;
-    int workers = cl.workers > 0 ? cl.workers : availableCpus();
+    int workers = cl.workers > 0 ? cl.workers : availableWorkers();
     // Every case starts from the defaults and --config FILE; [base] and its
     // axis values go on top (as on a child's command line).
     Config base;
@@ -1024,22 +1038,28 @@ int sweepCommand(const CommandLine& cl, int argc, char** argv) {
         writeFile(dir + "/study.ini", slurp(cl.study));
         std::vector<size_t> pending;
         for (size_t c = 0; c < runner.numCases(); ++c) {
-            if (runner.loadFinished(c)) runner.readExitCode(c);
-            else pending.push_back(c);
+            if (runner.loadFinished(c))
+                runner.readExitCode(c);
+            else
+                pending.push_back(c);
         }
         const size_t already = runner.numCases() - pending.size();
-        std::fprintf(stderr, "sweep: %zu cases of vrths %s, %zu finished before, %zu to run on %s\n",
-                     runner.numCases(), study.command.c_str(), already, pending.size(),
-                     (mpi ? std::to_string(ranks - 1) + " MPI worker rank(s) x " + std::to_string(workers) +
-                                (cl.isolate ? " isolated worker(s)" : " worker thread(s)")
-                          : std::to_string(workers) + (cl.isolate ? " local isolated worker(s)" : " local worker(s)"))
-                         .c_str());
+        std::fprintf(
+            stderr, "sweep: %zu cases of vrths %s, %zu finished before, %zu to run on %s\n",
+            runner.numCases(), study.command.c_str(), already, pending.size(),
+            (mpi ? std::to_string(ranks - 1) + " MPI worker rank(s) x " + std::to_string(workers) +
+                       (cl.isolate ? " isolated worker(s)" : " worker thread(s)")
+                 : std::to_string(workers) + (cl.isolate ? " local isolated worker(s)" : " local worker(s)"))
+                .c_str());
 #ifdef VRTHS_HAVE_MPI
-        if (mpi) mpiMaster(runner, pending, ranks, already);
+        if (mpi)
+            mpiMaster(runner, pending, ranks, already);
         else
 #endif
-            if (cl.isolate) runLocal(runner, pending, workers, already);
-            else runThreads(runner, pending, workers, already);
+            if (cl.isolate)
+            runLocal(runner, pending, workers, already);
+        else
+            runThreads(runner, pending, workers, already);
         runner.writeTables(cl.study);
         std::map<std::string, int> counts;
         for (const auto& r : runner.results()) ++counts[r.status];

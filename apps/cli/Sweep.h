@@ -74,12 +74,12 @@
 // isolated case's child process ever calls MPI. With one rank the sweep runs
 // locally.
 
-#include "Cli.h"
-#include "apps/runs/Batch.h"  // declareSweepParameters
-
 #include <map>
 #include <string>
 #include <vector>
+
+#include "Cli.h"
+#include "apps/runs/Batch.h"  // declareSweepParameters
 
 namespace vrths {
 
@@ -95,7 +95,7 @@ struct StudyAxis {
 
 struct Study {
     std::vector<std::pair<std::string, std::string>> base;  ///< [base], in file order
-    std::vector<StudyAxis> axes;                             ///< [axes], in file order
+    std::vector<StudyAxis> axes;                            ///< [axes], in file order
     std::string mode = "grid";
     long samples = 0;
     unsigned long seed = 1;

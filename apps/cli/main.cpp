@@ -21,7 +21,8 @@ int main(int argc, char** argv) {
         const CommandSpec* command = findCommand(cl.command);
         if (!command) throw ConfigError("unknown command '" + cl.command + "'");
         // Runs stop cleanly on SIGINT/SIGTERM and still write their outputs.
-        if (cl.command == "chirp" || cl.command == "vbi" || cl.command == "robustness" || cl.command == "study")
+        if (cl.command == "chirp" || cl.command == "vbi" || cl.command == "robustness" ||
+            cl.command == "study")
             installInterruptHandlers();
         return command->run(cl, argc, argv);
     } catch (const ConfigError& e) {

@@ -1,5 +1,12 @@
 #include "Engines.h"
 
+#include <chrono>
+#include <cmath>
+#include <functional>
+#include <memory>
+#include <stdexcept>
+#include <vector>
+
 #include "SimbodyPlant.h"
 #include "SimbodyStandardPlant.h"
 #include "bridge/StandardVbiModel.h"
@@ -7,13 +14,6 @@
 #include "controllers/loop/SimbodySampledLoopHandler.h"
 #include "models/ReferenceModel.h"
 #include "models/Text.h"
-
-#include <chrono>
-#include <functional>
-#include <cmath>
-#include <memory>
-#include <stdexcept>
-#include <vector>
 
 namespace vrths {
 
@@ -51,7 +51,8 @@ void runSimbodyLoop(SimTK::MultibodySystem& system, const std::function<SimTK::S
                     EngineStats& stats) {
     const double Ts = engine.samplePeriod();
     loop.reserveRows(lastSample + 1);
-    auto* handler = new SimbodySampledLoopHandler(system, Ts, lastSample, loop, std::move(sense), std::move(hold));
+    auto* handler =
+        new SimbodySampledLoopHandler(system, Ts, lastSample, loop, std::move(sense), std::move(hold));
     system.addEventHandler(handler);  // the system owns it
     SimTK::State state = makeState();
     std::unique_ptr<SimTK::Integrator> integ = makeIntegrator(engine.integrator, system);
@@ -79,8 +80,8 @@ void runSimbodyLoop(SimTK::MultibodySystem& system, const std::function<SimTK::S
 
 }  // namespace
 
-EngineStats runSimbodyEngine(const EngineParams& engine, const PlantParams& plant,
-                             SampledLoop& loop, long lastSample) {
+EngineStats runSimbodyEngine(const EngineParams& engine, const PlantParams& plant, SampledLoop& loop,
+                             long lastSample) {
     const auto start = Clock::now();
     EngineStats stats;
     stats.engine = "simbody";
@@ -95,8 +96,8 @@ EngineStats runSimbodyEngine(const EngineParams& engine, const PlantParams& plan
     return stats;
 }
 
-EngineStats runReferenceEngine(const EngineParams& engine, const PlantParams& plant,
-                               SampledLoop& loop, long lastSample) {
+EngineStats runReferenceEngine(const EngineParams& engine, const PlantParams& plant, SampledLoop& loop,
+                               long lastSample) {
     const auto start = Clock::now();
     EngineStats stats;
     stats.engine = "reference";
@@ -182,8 +183,10 @@ EngineStats runStandardEngine(const EngineParams& engine, const PlantParams& pla
                     s.x_masses.push_back(x[2 * n + 2 * i]);
                     s.a_masses.push_back(dx[2 * n + 2 * i + 1]);
                 }
-                s.extras = {{"x_vehicle", setup.vbi.positionAt(t)}, {"F_I", out.contactForce},
-                            {"y_ref", out.wheelX}, {"irregularity", out.irregularity}};
+                s.extras = {{"x_vehicle", setup.vbi.positionAt(t)},
+                            {"F_I", out.contactForce},
+                            {"y_ref", out.wheelX},
+                            {"irregularity", out.irregularity}};
                 for (int j = 0; j < spans; ++j) s.extras.push_back({names[size_t(j)], model.midspan(x, j)});
                 if (setup.vbi.train == TrainKind::Vehicles)
                     s.extras.push_back({"a_train_carbody_max", out.trainCarbodyAccMax});

@@ -13,24 +13,24 @@
 // numerical.integrator). Every sample recorded up to then is kept; the
 // status is the loop's: "interlock" or "interrupted", with the reason.
 
+#include <string>
+
 #include "bridge/BridgeParams.h"
 #include "bridge/TrackIrregularity.h"
 #include "bridge/VbiParams.h"
 #include "controllers/loop/SampledLoop.h"
 #include "models/Parameters.h"
 
-#include <string>
-
 namespace vrths {
 
 struct EngineStats {
     std::string engine;
-    std::string status = "ok";  ///< ok | interlock | interrupted (SampledLoop::stop())
-    std::string message;        ///< why it stopped, when not ok
-    long steps = 0;             ///< integrator steps taken
-    long realizations = 0;      ///< Simbody realizations / RK4 derivative evaluations
-    long clampedEvaluations = 0;///< derivative evaluations with the valve clamped
-    double simulatedTime = 0;   ///< time reached [s]
+    std::string status = "ok";    ///< ok | interlock | interrupted (SampledLoop::stop())
+    std::string message;          ///< why it stopped, when not ok
+    long steps = 0;               ///< integrator steps taken
+    long realizations = 0;        ///< Simbody realizations / RK4 derivative evaluations
+    long clampedEvaluations = 0;  ///< derivative evaluations with the valve clamped
+    double simulatedTime = 0;     ///< time reached [s]
     double wallSeconds = 0;
 };
 
@@ -51,9 +51,9 @@ struct StandardVbiSetup {
 EngineStats runStandardEngine(const EngineParams& engine, const PlantParams& plant,
                               const StandardVbiSetup& setup, SampledLoop& loop, long lastSample);
 
-EngineStats runSimbodyEngine(const EngineParams& engine, const PlantParams& plant,
-                             SampledLoop& loop, long lastSample);
-EngineStats runReferenceEngine(const EngineParams& engine, const PlantParams& plant,
-                               SampledLoop& loop, long lastSample);
+EngineStats runSimbodyEngine(const EngineParams& engine, const PlantParams& plant, SampledLoop& loop,
+                             long lastSample);
+EngineStats runReferenceEngine(const EngineParams& engine, const PlantParams& plant, SampledLoop& loop,
+                               long lastSample);
 
 }  // namespace vrths

@@ -1,11 +1,10 @@
 #include "SampledStandard.h"
 
-#include "bridge/QuarterVehicleChain.h"
-
 #include <Eigen/Dense>
-
 #include <chrono>
 #include <stdexcept>
+
+#include "bridge/QuarterVehicleChain.h"
 
 namespace vrths {
 
@@ -27,7 +26,8 @@ EngineStats runSampledStandardEngine(const EngineParams& engine, const PlantPara
     long k = 0;
     try {
         for (k = 0; k <= lastSample; ++k) {
-            if (!s.allFinite()) throw std::runtime_error("non-finite state at t = " + std::to_string(k * T) + " s");
+            if (!s.allFinite())
+                throw std::runtime_error("non-finite state at t = " + std::to_string(k * T) + " s");
             PlantSample p;
             p.t = double(k) * T;
             p.x_table = y0;

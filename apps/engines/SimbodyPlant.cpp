@@ -13,23 +13,25 @@ Body::Rigid pointMass(double m) {
 
 }  // namespace
 
-std::vector<MobilizedBody::Slider> addSprungChain(SimbodyMatterSubsystem& matter, GeneralForceSubsystem& forces,
-                                                  const VehicleParams& vehicle, int numMasses,
-                                                  const MobilizedBody* lower) {
+std::vector<MobilizedBody::Slider> addSprungChain(SimbodyMatterSubsystem& matter,
+                                                  GeneralForceSubsystem& forces, const VehicleParams& vehicle,
+                                                  int numMasses, const MobilizedBody* lower) {
     std::vector<MobilizedBody::Slider> masses;
     std::vector<MobilizedBody> chain;
     for (int i = 0; i < numMasses; ++i) {
         const Transform restPosition(Vec3((i + 1) * SimbodyPlant::kSpacing, 0, 0));
-        masses.emplace_back(matter.updGround(), restPosition, pointMass(vehicle.masses[size_t(i)]), Transform());
+        masses.emplace_back(matter.updGround(), restPosition, pointMass(vehicle.masses[size_t(i)]),
+                            Transform());
         chain.push_back(masses.back());
     }
     if (numMasses > 0) {
         const auto n = std::vector<double>::difference_type(numMasses);
         std::optional<MobilizedBody> below;
         if (lower) below = *lower;
-        Force::Custom(forces, new SuspensionChain(below, chain,
-                                                  {vehicle.stiffnesses.begin(), vehicle.stiffnesses.begin() + n},
-                                                  {vehicle.dampings.begin(), vehicle.dampings.begin() + n}));
+        Force::Custom(
+            forces,
+            new SuspensionChain(below, chain, {vehicle.stiffnesses.begin(), vehicle.stiffnesses.begin() + n},
+                                {vehicle.dampings.begin(), vehicle.dampings.begin() + n}));
     }
     return masses;
 }
@@ -38,7 +40,8 @@ SimbodyPlant::SimbodyPlant(const PlantParams& params)
     : m_params(params), m_matter(m_system), m_forces(m_system) {
     // The wheel set rides rigidly on the platen: one body of the moving mass.
     const Transform atOrigin;
-    m_platen = MobilizedBody::Slider(m_matter.updGround(), atOrigin, pointMass(params.movingMass()), atOrigin);
+    m_platen =
+        MobilizedBody::Slider(m_matter.updGround(), atOrigin, pointMass(params.movingMass()), atOrigin);
 
     m_masses = addSprungChain(m_matter, m_forces, params.vehicle, params.numMasses(), &m_platen);
 

@@ -1,6 +1,6 @@
 #pragma once
 // SimbodyPlant: the shaking table with the recumbent quarter vehicle as a
-// Simbody multibody system (MODEL.md section 2).
+// Simbody multibody system (docs/MODEL.md section 2).
 //
 // What it builds (all motion along Ground's X axis, the table axis):
 //   - the platen: a body on a Slider mobilizer from Ground (x1 = q); with
@@ -15,14 +15,14 @@
 // The vehicle is recumbent: no gravity force element at all, every
 // coordinate is measured from static equilibrium.
 
+#include <Simbody.h>
+
+#include <vector>
+
 #include "controllers/loop/SampledLoop.h"
 #include "forces/HydraulicActuator.h"
 #include "forces/SuspensionChain.h"
 #include "models/Parameters.h"
-
-#include <Simbody.h>
-
-#include <vector>
 
 namespace vrths {
 

@@ -43,10 +43,13 @@ PlantSample SimbodyStandardPlant::sample(const State& state) const {
         s.x_masses.push_back(m.getOneQ(state, 0));
         s.a_masses.push_back(m.getOneUDot(state, 0));
     }
-    s.extras = {{"x_vehicle", m_vbi.positionAt(s.t)}, {"F_I", w.contactForce}, {"y_ref", w.x},
+    s.extras = {{"x_vehicle", m_vbi.positionAt(s.t)},
+                {"F_I", w.contactForce},
+                {"y_ref", w.x},
                 {"irregularity", w.irregularity}};
     const auto names = midspanColumns(m_spans);
-    for (int k = 0; k < m_spans; ++k) s.extras.push_back({names[size_t(k)], m_coupling->midspanDeflection(state, k)});
+    for (int k = 0; k < m_spans; ++k)
+        s.extras.push_back({names[size_t(k)], m_coupling->midspanDeflection(state, k)});
     if (m_vbi.train == TrainKind::Vehicles) s.extras.push_back({"a_train_carbody_max", w.trainCarbodyAccMax});
     return s;
 }

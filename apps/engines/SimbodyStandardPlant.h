@@ -6,14 +6,14 @@
 // BridgeCoupling force element (forces/BridgeCoupling.h), which also
 // applies the primary suspension force. One continuous system.
 
+#include <Simbody.h>
+
 #include "bridge/ModalBridge.h"
 #include "bridge/TrackIrregularity.h"
 #include "bridge/VbiParams.h"
 #include "controllers/loop/SampledLoop.h"
 #include "forces/BridgeCoupling.h"
 #include "models/Parameters.h"
-
-#include <Simbody.h>
 
 namespace vrths {
 

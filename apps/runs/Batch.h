@@ -1,8 +1,8 @@
 #pragma once
 // Many cases at once: a pool of worker threads runs a list of cases through
 // Case::run (a Case may run on any thread, Run.h), each into its own output
-// directory when one is given. Used by the Python module's sweep; any
-// program with a list of cases may use it.
+// directory when one is given. Used by `vrths sweep` and the Python
+// module's sweep; any program with a list of cases may use it.
 
 #include <cstddef>
 #include <functional>
@@ -18,6 +18,14 @@ void declareSweepParameters();
 
 /// The number of CPUs this process may run on (its affinity mask), at least 1.
 int availableWorkers();
+
+/// Calls task(i) for i = 0..n-1 on `workers` threads (0: availableWorkers();
+/// never more than n; the calling thread is one of them), each index once,
+/// handed out in increasing order. Stops handing out indices once a task
+/// returns false, a task throws or a stop is requested (Interrupt.h); the
+/// first exception is rethrown after every thread has finished. The one
+/// thread pool of vrths: the sweep and runCases stand on it.
+void parallelFor(size_t n, int workers, const std::function<bool(size_t)>& task);
 
 /// Runs cases[i] into outputs[i] (none when outputs is shorter) on `workers`
 /// threads (0: availableWorkers(); never more than the cases) and returns

@@ -23,6 +23,8 @@
 // interlock stopped, by reason. The nominal plant is run once beside them.
 // Engine: reference unless --engine (or the config file) sets one.
 
+#include "Robustness.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -30,7 +32,6 @@
 #include <map>
 #include <random>
 
-#include "Robustness.h"
 #include "bridge/ModalBridge.h"
 #include "controllers/loop/Interrupt.h"
 #include "models/Metrics.h"
@@ -64,7 +65,6 @@ struct Outcome {
     TrackingErrors e;
     double wheelNrms = NAN, wheelPeak = NAN;
 };
-
 
 double quantile(const std::vector<double>& sorted, double q) {
     if (sorted.empty()) return NAN;
@@ -103,8 +103,9 @@ RobustnessResult runRobustness(const Config& cfg, CaseCommand runCase, long samp
     if (samples < 1) throw ConfigError("samples", std::to_string(samples), "expected an integer >= 1");
     const Case nominalCase(runCase, cfg, vbiCase);  // the nominal design; a table controller
     if (nominalCase.vbiModel() != VbiModel::Rths)
-        throw ConfigError("controller", nominalCase.controllerName(),
-                          "the standard model is a vehicle-bridge coupling (vrths vbi), not a table controller");
+        throw ConfigError(
+            "controller", nominalCase.controllerName(),
+            "the standard model is a vehicle-bridge coupling (vrths vbi), not a table controller");
     const SpreadParams spreads = SpreadParams::fromConfig(cfg);
     const unsigned long seed = (unsigned long)cfg.getInt("run.seed");
     const double Ts = nominalCase.engine().samplePeriod(), maxLag = cfg.getReal("metrics.max_lag");
@@ -194,9 +195,10 @@ RobustnessResult runRobustness(const Config& cfg, CaseCommand runCase, long samp
         WN.push_back(o.wheelNrms);
         WP.push_back(o.wheelPeak);
     }
-    std::vector<RobustnessRow> rows{{"J1_delay_ms", "J1 delay [ms]", nominal.e.J1, summarize(J1, true)},
-                          {"J2_nrms_percent", "J2 NRMS error [%]", nominal.e.J2, summarize(J2, false)},
-                          {"J3_peak_percent", "J3 peak error [%]", nominal.e.J3, summarize(J3, false)}};
+    std::vector<RobustnessRow> rows{
+        {"J1_delay_ms", "J1 delay [ms]", nominal.e.J1, summarize(J1, true)},
+        {"J2_nrms_percent", "J2 NRMS error [%]", nominal.e.J2, summarize(J2, false)},
+        {"J3_peak_percent", "J3 peak error [%]", nominal.e.J3, summarize(J3, false)}};
     if (vbiCase) {
         rows.push_back(
             {"wheelset_nrms_error_percent", "wheel set NRMS [%]", nominal.wheelNrms, summarize(WN, false)});
@@ -211,7 +213,9 @@ RobustnessResult runRobustness(const Config& cfg, CaseCommand runCase, long samp
         s.set("signal", interruptSignalName(interruptSignal())).set("completed_samples", long(draws.size()));
         m.set("interrupted", s);
     }
-    m.set("controller", nominalCase.controllerName()).set("case", commandName(runCase)).set("engine", nominalCase.engine().engine);
+    m.set("controller", nominalCase.controllerName())
+        .set("case", commandName(runCase))
+        .set("engine", nominalCase.engine().engine);
     m.set("specimen", nominalPlant.specimen).set("sensors_noise", SensorParams::fromConfig(cfg).noise);
     m.set("seed", long(seed)).set("samples_requested", samples).set("samples", long(draws.size()));
     m.set("samples_completed", long(J1.size()));

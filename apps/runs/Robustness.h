@@ -49,7 +49,8 @@ struct RobustnessResult {
 /// Runs the nominal plant and `samples` perturbed plants of the case
 /// `runCase` configured by cfg (the engine as configured). progress(i, n)
 /// after each draw. Throws ConfigError on bad input before writing anything.
-RobustnessResult runRobustness(const Config& cfg, CaseCommand runCase, long samples, const RunOutput& out = {},
+RobustnessResult runRobustness(const Config& cfg, CaseCommand runCase, long samples,
+                               const RunOutput& out = {},
                                const std::function<void(long, long)>& progress = {});
 
 }  // namespace vrths

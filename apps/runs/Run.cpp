@@ -38,7 +38,8 @@ VbiModel vbiModelOf(const std::string& controllerName) {
 long lastSampleOf(double duration, double rateHz, const std::string& key, const std::string& value) {
     const double samples = duration * rateHz;
     if (!std::isfinite(samples) || samples > 1e8)
-        throw ConfigError(key, value, "gives more than 1e8 samples at control.rate_hz (the rows are kept in memory)");
+        throw ConfigError(key, value,
+                          "gives more than 1e8 samples at control.rate_hz (the rows are kept in memory)");
     const long last = std::lround(samples);
     if (last < 1) throw ConfigError(key, value, "shorter than one sample period of control.rate_hz");
     return last;
@@ -95,10 +96,12 @@ Case::Case(CaseCommand command, const Config& cfg, bool compareStandard)
     std::unique_ptr<Controller> probe;
     if (m_model != VbiModel::Rths) {
         if (m_model == VbiModel::StandardSampled && m_engine.engine != "reference")
-            throw ConfigError("engine", m_engine.engine, "the standard-sampled model runs on the reference engine only");
+            throw ConfigError("engine", m_engine.engine,
+                              "the standard-sampled model runs on the reference engine only");
         if (command != CaseCommand::Vbi)
-            throw ConfigError("controller", m_controllerName,
-                              "the standard model is a vehicle-bridge coupling (vrths vbi), not a table controller");
+            throw ConfigError(
+                "controller", m_controllerName,
+                "the standard model is a vehicle-bridge coupling (vrths vbi), not a table controller");
     } else {
         probe = makeController();  // validates the controller's own keys
     }
@@ -107,7 +110,8 @@ Case::Case(CaseCommand command, const Config& cfg, bool compareStandard)
     if (command == CaseCommand::Chirp) {
         m_chirp = ChirpParams::fromConfig(c);
         m_duration = m_chirp.duration;
-        m_lastSample = lastSampleOf(m_chirp.duration, m_engine.rateHz, "chirp.duration", c.getString("chirp.duration"));
+        m_lastSample =
+            lastSampleOf(m_chirp.duration, m_engine.rateHz, "chirp.duration", c.getString("chirp.duration"));
         const std::string w = probe->checkReference(m_chirp.f1);
         if (!w.empty()) m_warnings.push_back(w);
     } else {
@@ -116,7 +120,8 @@ Case::Case(CaseCommand command, const Config& cfg, bool compareStandard)
         m_vbi.irregularity = TrackIrregularityParams::fromConfig(c);
         const ModalBridge bridge(m_vbi.bridge, m_engine.samplePeriod());  // validates
         m_duration = m_vbi.vbi.duration(bridge.totalLength());
-        m_lastSample = lastSampleOf(m_duration, m_engine.rateHz, "run.speed_kmh", c.getString("run.speed_kmh"));
+        m_lastSample =
+            lastSampleOf(m_duration, m_engine.rateHz, "run.speed_kmh", c.getString("run.speed_kmh"));
         m_compare = compareStandard && m_model != VbiModel::Standard;
     }
 }
@@ -174,7 +179,8 @@ LoopResult Case::runLoop(VbiModel model, const PlantParams& simulated, CsvStream
     ideal.noise = false;
     if (model == VbiModel::StandardSampled) {
         NoneController none;
-        VbiSubstructure substructure(m_vbi.bridge, m_vbi.vbi, simulated, m_vbi.irregularity, m_engine.samplePeriod());
+        VbiSubstructure substructure(m_vbi.bridge, m_vbi.vbi, simulated, m_vbi.irregularity,
+                                     m_engine.samplePeriod());
         SampledLoop loop(none, substructure, ideal, m_seed, simulated.vehicle.massNames());
         attach(loop);
         EngineStats stats = runSampledStandardEngine(m_engine, simulated, loop, m_lastSample);
@@ -192,7 +198,8 @@ LoopResult Case::runLoop(VbiModel model, const PlantParams& simulated, CsvStream
     std::unique_ptr<Controller> made;
     if (!hooks.controller) made = makeController();
     Controller& law = hooks.controller ? *hooks.controller : *made;
-    VbiSubstructure substructure(m_vbi.bridge, m_vbi.vbi, simulated, m_vbi.irregularity, m_engine.samplePeriod());
+    VbiSubstructure substructure(m_vbi.bridge, m_vbi.vbi, simulated, m_vbi.irregularity,
+                                 m_engine.samplePeriod());
     SampledLoop loop(law, substructure, m_sensors, m_seed, simulated.vehicle.massNames());
     loop.setLimits(m_limits);
     loop.setFaults(m_faults);
@@ -291,7 +298,7 @@ RunResult Case::execute(const PlantParams& simulated, const RunOutput* out, cons
         if (ts.rows() >= 2) {
             const auto xm = ts.get("x_table"), xd = ts.get("x_ref");
             m.set("J1_delay_ms", e.J1).set("J2_nrms_percent", e.J2).set("J3_peak_percent", e.J3);
-            // Frequency-domain evaluation index over the chirp's band (MODEL.md
+            // Frequency-domain evaluation index over the chirp's band (docs/MODEL.md
             // section 9); a run stopped within its first samples has no content there.
             try {
                 const FrequencyEvaluation fei = frequencyEvaluationIndex(xm, xd, Ts, m_chirp.f0, m_chirp.f1);
@@ -299,7 +306,9 @@ RunResult Case::execute(const PlantParams& simulated, const RunOutput* out, cons
                 f.set("amplitude", fei.amplitude).set("phase_deg", fei.phaseDeg);
                 f.set("equivalent_frequency_hz", fei.equivalentFrequency).set("delay_ms", fei.delayMs);
                 m.set("FEI", f);
-                m.set("FEI_amplitude", fei.amplitude).set("FEI_phase_deg", fei.phaseDeg).set("FEI_delay_ms", fei.delayMs);
+                m.set("FEI_amplitude", fei.amplitude)
+                    .set("FEI_phase_deg", fei.phaseDeg)
+                    .set("FEI_delay_ms", fei.delayMs);
             } catch (const std::invalid_argument& ex) {
                 // Another reference need not fill the chirp's band.
                 if (run.stats.status == "ok" && !hooks.reference) throw;
@@ -319,7 +328,8 @@ RunResult Case::execute(const PlantParams& simulated, const RunOutput* out, cons
             for (const auto& name : midspanColumns(bridge.numSpans())) maxMid.push_back(maxAbs(ts.get(name)));
             m.set("max_midspan_deflection_m", maxMid);
             const auto names = m_plant.vehicle.massNames();
-            if (m_plant.numMasses() > 0) m.set("max_carbody_acceleration_m_s2", maxAbs(ts.get("a_" + names.back())));
+            if (m_plant.numMasses() > 0)
+                m.set("max_carbody_acceleration_m_s2", maxAbs(ts.get("a_" + names.back())));
             m.set("max_abs_x_table", maxAbs(ts.get("x_table")));
             m.set("max_F_I_N", maxAbs(ts.get("F_I")));
             if (ts.column("a_train_carbody_max") >= 0)  // train = vehicles
@@ -327,8 +337,8 @@ RunResult Case::execute(const PlantParams& simulated, const RunOutput* out, cons
         }
         if (m_compare && status == "ok") {
             if (writing) prepareOutputDir(dir + "/standard");
-            result.standard = std::make_shared<LoopResult>(
-                runStreamed(VbiModel::Standard, dir + "/standard/timeseries.csv", "vbi standard/" + m_engine.engine));
+            result.standard = std::make_shared<LoopResult>(runStreamed(
+                VbiModel::Standard, dir + "/standard/timeseries.csv", "vbi standard/" + m_engine.engine));
             const LoopResult& standard = *result.standard;
             JsonObject c;
             c.set("status", standard.stats.status);

@@ -57,10 +57,11 @@ const char* commandName(CaseCommand command);
 enum class VbiModel {
     Rths,             ///< a table controller; the bridge substructure gives its reference (RTHS)
     Standard,         ///< controller = standard: table transfer function 1, the wheel set on the track
-    StandardSampled,  ///< controller = standard-sampled: ideal table, sampled RTHS coupling (reference engine)
+    StandardSampled,  ///< controller = standard-sampled: ideal table, sampled RTHS coupling (reference
+                      ///< engine)
 };
 /// The pseudo controller names of the standard models (vbi only).
-extern const char* const kStandardController;        ///< "standard"
+extern const char* const kStandardController;         ///< "standard"
 extern const char* const kStandardSampledController;  ///< "standard-sampled"
 /// The model a controller name selects (Rths for every table controller).
 VbiModel vbiModelOf(const std::string& controllerName);
@@ -112,7 +113,7 @@ struct RunResult {
     LoopResult run;       ///< the RTHS (or standard) run itself
     /// The standard model's run of a comparing vbi case (null otherwise).
     std::shared_ptr<LoopResult> standard;
-    JsonObject metrics;   ///< metrics.json
+    JsonObject metrics;  ///< metrics.json
     std::vector<std::string> warnings;
 
     const TimeSeries& series() const { return run.series; }
@@ -120,7 +121,7 @@ struct RunResult {
     int exitStatus() const { return exitStatusFor(status); }
 };
 
-/// J1-J3 of x_table against x_ref (MODEL.md section 9), NaN with < 2 rows.
+/// J1-J3 of x_table against x_ref (docs/MODEL.md section 9), NaN with < 2 rows.
 struct TrackingErrors {
     double J1 = NAN, J2 = NAN, J3 = NAN;
 };

@@ -1,9 +1,9 @@
 #include "SampledLoop.h"
 
-#include "Interrupt.h"
-
 #include <cmath>
 #include <stdexcept>
+
+#include "Interrupt.h"
 
 namespace vrths {
 
@@ -23,11 +23,15 @@ void SensorModel::measure(const PlantSample& s, Measurement& y) {
     }
 }
 
-SampledLoop::SampledLoop(Controller& controller, ReferenceSource& reference,
-                         const SensorParams& sensors, unsigned long seed,
-                         std::vector<std::string> massNames)
-    : m_controller(controller), m_reference(reference), m_sensorParams(sensors), m_seed(seed),
-      m_sensors(sensors, seed), m_faults(FaultParams(), seed), m_massNames(std::move(massNames)) {}
+SampledLoop::SampledLoop(Controller& controller, ReferenceSource& reference, const SensorParams& sensors,
+                         unsigned long seed, std::vector<std::string> massNames)
+    : m_controller(controller),
+      m_reference(reference),
+      m_sensorParams(sensors),
+      m_seed(seed),
+      m_sensors(sensors, seed),
+      m_faults(FaultParams(), seed),
+      m_massNames(std::move(massNames)) {}
 
 void SampledLoop::setFaults(const FaultParams& faults) {
     SensorParams scaled = m_sensorParams;
@@ -41,8 +45,8 @@ void SampledLoop::setFaults(const FaultParams& faults) {
 void SampledLoop::makeColumns(const PlantSample& s) {
     if (s.x_masses.size() > m_massNames.size())
         throw std::logic_error("SampledLoop: more masses than mass names");
-    std::vector<std::string> cols{"t", "x_ref", "x_table", "v_table", "a_table",
-                                  "p_load", "u_cmd", "F_actuator"};
+    std::vector<std::string> cols{"t",       "x_ref",  "x_table", "v_table",
+                                  "a_table", "p_load", "u_cmd",   "F_actuator"};
     for (size_t i = 0; i < s.x_masses.size(); ++i) cols.push_back("x_" + m_massNames[i]);
     for (size_t i = 0; i < s.a_masses.size(); ++i) cols.push_back("a_" + m_massNames[i]);
     for (const char* c : {"x_table_meas", "a_table_meas", "F_actuator_meas"}) cols.push_back(c);
@@ -74,7 +78,8 @@ void SampledLoop::record(const PlantSample& s, const Measurement& y, double xr, 
     double* v = row;
     for (double value : {s.t, xr, s.x_table, s.v_table, s.a_table, s.p_load, u, s.F_actuator}) *v++ = value;
     const auto put = [&](double value) {
-        if (v == row + m_row.size()) throw std::logic_error("SampledLoop: a sample has more values than columns");
+        if (v == row + m_row.size())
+            throw std::logic_error("SampledLoop: a sample has more values than columns");
         *v++ = value;
     };
     for (double value : s.x_masses) put(value);
@@ -97,7 +102,8 @@ void SampledLoop::record(const PlantSample& s, const Measurement& y, double xr, 
     if (f.commandFaults()) put(m_controllerOutput);
     if (f.dropProbability > 0) put(m_faults.dropped() ? 1.0 : 0.0);
     if (f.overrunProbability > 0) put(m_faults.overran() ? 1.0 : 0.0);
-    if (v != row + m_row.size()) throw std::logic_error("SampledLoop: a sample has fewer values than columns");
+    if (v != row + m_row.size())
+        throw std::logic_error("SampledLoop: a sample has fewer values than columns");
     m_series.append(row);
     if (m_stream) m_stream->row(row, m_row.size());
 }
@@ -129,12 +135,21 @@ double SampledLoop::onSample(long k, const PlantSample& s) {
     try {
         xr = m_reference.reference(k, s.t, y);
     } catch (const std::exception& e) {
-        stop = LoopStop{"interlock", "reference.error", "", k, s.t, NAN, NAN, std::string("reference.error: ") + e.what()};
+        stop = LoopStop{"interlock", "reference.error",
+                        "",          k,
+                        s.t,         NAN,
+                        NAN,         std::string("reference.error: ") + e.what()};
     }
     if (!stop) stop = m_interlock.check(k, s, xr, m_massNames);
     if (!stop && m_interruptible && interruptSignal() != 0) {
         const char* name = interruptSignalName(interruptSignal());
-        stop = LoopStop{"interrupted", name, "", k, s.t, NAN, NAN,
+        stop = LoopStop{"interrupted",
+                        name,
+                        "",
+                        k,
+                        s.t,
+                        NAN,
+                        NAN,
                         std::string("interrupted by ") + name + " at t = " + std::to_string(s.t) + " s"};
     }
 
@@ -145,8 +160,10 @@ double SampledLoop::onSample(long k, const PlantSample& s) {
             try {
                 c = m_controller.update(xr, y);
             } catch (const std::exception& e) {
-                stop = LoopStop{"interlock", "controller.error", "", k, s.t, NAN, NAN,
-                                std::string("controller.error: ") + e.what()};
+                stop = LoopStop{"interlock", "controller.error",
+                                "",          k,
+                                s.t,         NAN,
+                                NAN,         std::string("controller.error: ") + e.what()};
             }
             if (!stop && !std::isfinite(c)) {
                 LoopStop n{"interlock", "numerical.non_finite", "u_cmd", k, s.t, c, NAN, ""};

@@ -27,11 +27,6 @@
 // failure, non-finite state) reports it with engineFailure(). stop() tells
 // why: status "interlock" (reasons in Interlock.h) or "interrupted".
 
-#include "controllers/Controller.h"
-#include "Faults.h"
-#include "Interlock.h"
-#include "models/TimeSeries.h"
-
 #include <functional>
 #include <memory>
 #include <optional>
@@ -39,6 +34,11 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "Faults.h"
+#include "Interlock.h"
+#include "controllers/Controller.h"
+#include "models/TimeSeries.h"
 
 namespace vrths {
 
@@ -54,6 +54,7 @@ public:
     }
     /// The readings of s into y (reusing y's storage).
     void measure(const PlantSample& s, Measurement& y);
+
 private:
     SensorParams m_p;
     std::mt19937_64 m_rng;
@@ -117,15 +118,15 @@ private:
     std::vector<std::string> m_massNames;
     TimeSeries m_series;
     CsvStream* m_stream = nullptr;
-    std::vector<double> m_row;     // the row being recorded, one value per column
+    std::vector<double> m_row;  // the row being recorded, one value per column
     size_t m_rowsHint = 0;
     size_t m_referenceSignals = 0, m_controllerSignals = 0;  // numbers of their columns
-    Measurement m_measured;        // the sensor readings of this sample (storage reused)
+    Measurement m_measured;  // the sensor readings of this sample (storage reused)
     long m_saturated = 0;
     long m_droppedCount = 0;
     long m_overrunCount = 0;
-    double m_held = 0;             // command applied over the last period (0 before the first)
-    double m_controllerOutput = 0; // c[k] of the controller's last update
+    double m_held = 0;              // command applied over the last period (0 before the first)
+    double m_controllerOutput = 0;  // c[k] of the controller's last update
     bool m_interruptible = true;
     std::optional<LoopStop> m_stop;
 };

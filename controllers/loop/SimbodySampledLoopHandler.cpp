@@ -4,11 +4,15 @@
 
 namespace vrths {
 
-SimbodySampledLoopHandler::SimbodySampledLoopHandler(const SimTK::System& system, double Ts,
-                                                     long lastSample, SampledLoop& loop, Sense sense,
-                                                     Hold hold)
-    : SimTK::PeriodicEventHandler(Ts), m_system(system), m_Ts(Ts), m_lastSample(lastSample),
-      m_loop(&loop), m_sense(std::move(sense)), m_hold(std::move(hold)) {}
+SimbodySampledLoopHandler::SimbodySampledLoopHandler(const SimTK::System& system, double Ts, long lastSample,
+                                                     SampledLoop& loop, Sense sense, Hold hold)
+    : SimTK::PeriodicEventHandler(Ts),
+      m_system(system),
+      m_Ts(Ts),
+      m_lastSample(lastSample),
+      m_loop(&loop),
+      m_sense(std::move(sense)),
+      m_hold(std::move(hold)) {}
 
 void SimbodySampledLoopHandler::handleEvent(SimTK::State& state, SimTK::Real, bool& shouldTerminate) const {
     const long k = std::lround(state.getTime() / m_Ts);

@@ -8,11 +8,11 @@
 // or after a sample at which the loop asked to stop (an interlock, a stop
 // request), it asks the time stepper to terminate.
 
-#include "SampledLoop.h"
-
 #include <Simbody.h>
 
 #include <functional>
+
+#include "SampledLoop.h"
 
 namespace vrths {
 
@@ -21,8 +21,8 @@ public:
     using Sense = std::function<PlantSample(const SimTK::State&)>;
     using Hold = std::function<void(SimTK::State&, double)>;
 
-    SimbodySampledLoopHandler(const SimTK::System& system, double Ts, long lastSample,
-                              SampledLoop& loop, Sense sense, Hold hold);
+    SimbodySampledLoopHandler(const SimTK::System& system, double Ts, long lastSample, SampledLoop& loop,
+                              Sense sense, Hold hold);
 
     void handleEvent(SimTK::State& state, SimTK::Real accuracy, bool& shouldTerminate) const override;
 

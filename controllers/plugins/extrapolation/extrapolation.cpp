@@ -3,7 +3,7 @@
 // your own plug-in: copy this folder, rename, and build it as a MODULE
 // library (see CMakeLists.txt beside this file).
 //
-// What it does (Horiuchi's polynomial extrapolation, MODEL.md section 11):
+// What it does (Horiuchi's polynomial extrapolation, docs/MODEL.md section 11):
 // the reference handed to the inner controller is the reference predicted
 // `extrap.delay` seconds ahead by the Lagrange polynomial of order p through
 // the last p+1 samples,
@@ -12,10 +12,10 @@
 // for p = 3, h = 1 this is x_c = 4x_n - 6x_{n-1} + 4x_{n-2} - x_{n-3}.
 // Until p+1 samples exist it passes the reference through.
 
-#include "controllers/Plugin.h"
-
 #include <deque>
 #include <memory>
+
+#include "controllers/Plugin.h"
 
 namespace {
 
@@ -78,7 +78,12 @@ private:
 ParamSpec spec(const char* key, ParamType type, const char* def, const char* unit, const char* help,
                ParamCheck check) {
     ParamSpec s;
-    s.key = key; s.type = type; s.defaultValue = def; s.unit = unit; s.help = help; s.check = check;
+    s.key = key;
+    s.type = type;
+    s.defaultValue = def;
+    s.unit = unit;
+    s.help = help;
+    s.check = check;
     return s;
 }
 
@@ -89,8 +94,8 @@ extern "C" int vrths_plugin_register(vrths::ControllerRegistry* registry, int ap
     registry->add(
         {"extrap",
          "plug-in: polynomial-extrapolation delay compensation of the reference, in front of extrap.inner",
-         {spec("extrap.inner", ParamType::Text, "drc", "-", "controller that receives the compensated reference",
-               ParamCheck::NonEmpty),
+         {spec("extrap.inner", ParamType::Text, "drc", "-",
+               "controller that receives the compensated reference", ParamCheck::NonEmpty),
           spec("extrap.order", ParamType::Int, "3", "-", "order p of the extrapolating polynomial (0..5)",
                ParamCheck::NonNegative),
           spec("extrap.delay", ParamType::Real, "0.004", "s",

@@ -1,12 +1,12 @@
 // One chirp tracking run with the drc controller through the run API, in
 // memory, and its J1-J3 (docs/MODEL.md section 9). Optional arguments are
 // `key value` pairs of the configuration, as `vrths chirp --key value`.
+#include <cstdio>
+#include <exception>
+
 #include "apps/runs/Run.h"
 #include "controllers/Controller.h"
 #include "models/Config.h"
-
-#include <cstdio>
-#include <exception>
 
 int main(int argc, char** argv) {
     try {
