@@ -8,7 +8,6 @@
 #include "RenderCommands.h"
 #include "RunSupport.h"
 #include "apps/runs/Robustness.h"
-#include "controllers/DesignReport.h"
 #include "models/Metrics.h"
 
 namespace vrths {
@@ -47,17 +46,7 @@ int listControllersCommand(const CommandLine&) {
 }
 
 int designCommand(const CommandLine& cl) {
-    const Config& cfg = cl.config;
-    ControllerContext ctx;
-    ctx.plant = PlantParams::fromConfig(cfg);
-    ctx.Ts = EngineParams::fromConfig(cfg).samplePeriod();
-    ctx.config = &cfg;
-    const std::string name = cfg.getString("controller");
-    if (vbiModelOf(name) != VbiModel::Rths)
-        throw ConfigError(
-            "controller", name,
-            "the standard model is a vehicle-bridge coupling (vrths vbi), not a table controller");
-    std::printf("%s\n", designReport(name, ctx).str().c_str());
+    std::printf("%s\n", designOf(cl.config).str().c_str());
     return kExitOk;
 }
 

@@ -34,7 +34,6 @@
 #include "apps/runs/Run.h"
 #include "bridge/BridgeParams.h"
 #include "controllers/Controller.h"
-#include "controllers/DesignReport.h"
 #include "controllers/Plugin.h"
 #include "controllers/loop/Interrupt.h"
 
@@ -534,17 +533,7 @@ Result vbi(py::object config, py::object out, bool compareStandard, py::object c
 py::object design(py::object config, py::object controller, py::kwargs kw) {
     ConfigValues c = makeConfig(config, kw);
     takeController(c, controller);
-    const Config& cfg = c.cfg;
-    ControllerContext ctx;
-    ctx.plant = PlantParams::fromConfig(cfg);
-    ctx.Ts = EngineParams::fromConfig(cfg).samplePeriod();
-    ctx.config = &cfg;
-    const std::string name = cfg.getString("controller");
-    if (vbiModelOf(name) != VbiModel::Rths)
-        throw ConfigError(
-            "controller", name,
-            "the standard model is a vehicle-bridge coupling (vrths vbi), not a table controller");
-    return parseJson(designReport(name, ctx).str());
+    return parseJson(designOf(c.cfg).str());
 }
 
 /// CSV text (header row) as {column: NumPy array, or list of str for text}.

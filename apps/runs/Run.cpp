@@ -8,6 +8,7 @@
 #include "apps/engines/SampledStandard.h"
 #include "bridge/ModalBridge.h"
 #include "bridge/VbiSubstructure.h"
+#include "controllers/DesignReport.h"
 #include "controllers/NoneController.h"
 #include "controllers/loop/Interrupt.h"
 #include "models/FrequencyMetrics.h"
@@ -33,6 +34,19 @@ VbiModel vbiModelOf(const std::string& controllerName) {
     if (controllerName == kStandardController) return VbiModel::Standard;
     if (controllerName == kStandardSampledController) return VbiModel::StandardSampled;
     return VbiModel::Rths;
+}
+
+JsonObject designOf(const Config& cfg) {
+    ControllerContext ctx;
+    ctx.plant = PlantParams::fromConfig(cfg);
+    ctx.Ts = EngineParams::fromConfig(cfg).samplePeriod();
+    ctx.config = &cfg;
+    const std::string name = cfg.getString("controller");
+    if (vbiModelOf(name) != VbiModel::Rths)
+        throw ConfigError(
+            "controller", name,
+            "the standard model is a vehicle-bridge coupling (vrths vbi), not a table controller");
+    return designReport(name, ctx);
 }
 
 long lastSampleOf(double duration, double rateHz, const std::string& key, const std::string& value) {

@@ -189,6 +189,11 @@ private:
     std::vector<std::string> m_warnings;
 };
 
+/// The design of the configured controller (`vrths design`): its numbers as
+/// JSON (controllers/DesignReport.h). ConfigError for bad input and for the
+/// standard models, which have no table controller.
+JsonObject designOf(const Config& cfg);
+
 /// Number of the last sample of a run of `duration` at `rateHz`; a run
 /// shorter than one sample or longer than 1e8 samples is bad input on key.
 long lastSampleOf(double duration, double rateHz, const std::string& key, const std::string& value);
