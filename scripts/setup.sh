@@ -13,6 +13,24 @@ if [ -n "$(ls build/python/vrths.*.so 2>/dev/null)" ]; then
   SUDO=""
   [ "$(id -u)" -eq 0 ] || SUDO=sudo
   $SUDO cmake --install build --component python
+  # A python3 first on PATH that is not Debian's (pyenv, a venv) does not
+  # see Debian's site directories, where the module and NumPy are. When it
+  # is the same Python X.Y (the module's ABI), a .pth file in its own site
+  # directory appends them (after its own packages), so `python3 -c "import
+  # vrths"` works with it too.
+  if command -v python3 >/dev/null && [ "$(command -v python3)" != /usr/bin/python3 ] &&
+     ! python3 -c "import vrths" 2>/dev/null; then
+    sys_ver=$(/usr/bin/python3 -c 'import sys; print("%d.%d" % sys.version_info[:2])')
+    path_ver=$(python3 -c 'import sys; print("%d.%d" % sys.version_info[:2])')
+    if [ "$sys_ver" = "$path_ver" ]; then
+      site=$(python3 -c 'import site; print(site.getsitepackages()[0])')
+      printf '%s\n' "/usr/local/lib/python$sys_ver/dist-packages" /usr/lib/python3/dist-packages \
+        > "$site/vrths-debian-packages.pth"
+      echo "setup: $(command -v python3) is not Debian's python3: wrote $site/vrths-debian-packages.pth (Debian's site directories, for vrths and NumPy)"
+    else
+      echo "setup: note: python3 on PATH is Python $path_ver, the module is built for Debian's $sys_ver: use /usr/bin/python3"
+    fi
+  fi
 fi
 ./build/apps/vrths study --out runs/study
 echo "setup: done; the study (runs, figures, report.md) is in runs/study"
