@@ -165,7 +165,7 @@ std::string Config::toIni() const {
     return os.str();
 }
 
-void applyIni(const std::string& text, Config& cfg, const std::string& source) {
+void applyIni(const std::string& text, Config& cfg, const std::string& source, std::set<std::string>* given) {
     const auto clip = [](const std::string& t) { return oneLine(t, kQuoteChars); };
     std::istringstream in(text);
     std::string line, section;
@@ -188,13 +188,14 @@ void applyIni(const std::string& text, Config& cfg, const std::string& source) {
             throw ConfigError("key '" + key + "' given more than once in " + source);
         try {
             cfg.set(key, trim(l.substr(eq + 1)));
+            if (given) given->insert(key);
         } catch (const ConfigError& e) {
             throw ConfigError(std::string(e.what()) + " (in " + source + ")");
         }
     }
 }
 
-void applyIniFile(const std::string& path, Config& cfg) {
+void applyIniFile(const std::string& path, Config& cfg, std::set<std::string>* given) {
     std::error_code ec;
     if (!std::filesystem::exists(path, ec)) throw ConfigError("config", path, "cannot open the file");
     // A directory would read as nothing and a FIFO would block.
@@ -205,7 +206,7 @@ void applyIniFile(const std::string& path, Config& cfg) {
     std::ostringstream text;
     text << in.rdbuf();
     if (in.bad()) throw ConfigError("config", path, "cannot read the file");
-    applyIni(text.str(), cfg, path);
+    applyIni(text.str(), cfg, path, given);
 }
 
 }  // namespace vrths

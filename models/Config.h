@@ -11,6 +11,7 @@
 
 #include <functional>
 #include <map>
+#include <set>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -96,10 +97,12 @@ private:
 /// comment anywhere; what Config::toIni writes reads back. `source` names the
 /// text in messages. Throws ConfigError (an unknown key, an invalid line, a
 /// key given twice, a bad value). For programs without Boost.Program_options
-/// (the Python module); the CLI's --config reads the same files.
-void applyIni(const std::string& text, Config& cfg, const std::string& source = "INI text");
+/// The one INI reader: the CLI's --config and the Python module use it.
+/// Every key the text sets is added to `given` when it is not null.
+void applyIni(const std::string& text, Config& cfg, const std::string& source = "INI text",
+              std::set<std::string>* given = nullptr);
 /// applyIni on the file at path; ConfigError on key "config" if it cannot be read.
-void applyIniFile(const std::string& path, Config& cfg);
+void applyIniFile(const std::string& path, Config& cfg, std::set<std::string>* given = nullptr);
 
 /// Parses a comma-separated list of reals; throws ConfigError(key, text, ..).
 std::vector<double> parseRealList(const std::string& key, const std::string& text);

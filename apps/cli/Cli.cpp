@@ -154,27 +154,7 @@ void applyValues(const po::variables_map& vm, Config& cfg, std::set<std::string>
 void applyConfigFile(const std::string& path, Config& cfg) { applyConfigFile(path, cfg, nullptr); }
 
 void applyConfigFile(const std::string& path, Config& cfg, std::set<std::string>* given) {
-    std::ifstream in(path);
-    if (!in) throw ConfigError("config", path, "cannot open the file");
-    // A directory opens but reads as nothing: refuse it, and anything else
-    // that is not a regular file (a FIFO would block).
-    std::error_code ec;
-    if (!std::filesystem::is_regular_file(path, ec))
-        throw ConfigError("config", path, "is not a regular file");
-    po::options_description params;
-    for (const auto& g : parameterGroups()) params.add(g);
-    po::variables_map vm;
-    try {
-        po::store(po::parse_config_file(in, params, false), vm);
-    } catch (const po::error& e) {
-        rethrow(e, " in " + path);
-    }
-    if (in.bad()) throw ConfigError("config", path, "cannot read the file");
-    try {
-        applyValues(vm, cfg, given);
-    } catch (const ConfigError& e) {
-        throw ConfigError(std::string(e.what()) + " (in " + path + ")");
-    }
+    applyIniFile(path, cfg, given);
 }
 
 CommandLine parseCommandLine(const std::vector<std::string>& args) {
