@@ -15,6 +15,7 @@
 #include <regex>
 #include <sstream>
 
+#include "RunSupport.h"
 #include "Runs.h"
 #include "controllers/LinearModel.h"
 #include "controllers/loop/Interrupt.h"
@@ -312,12 +313,10 @@ int studyCommand(const CommandLine& cl, const std::vector<std::string>& args) {
             cfg.set("controller", r.controller);
             const Case c(r.command == "chirp" ? CaseCommand::Chirp : CaseCommand::Vbi, cfg,
                          r.command == "vbi" && r.controller != "standard");
-            for (const auto& w : c.warnings()) std::fprintf(stderr, "vrths: warning: %s\n", w.c_str());
+            for (const auto& w : c.warnings()) warn(w);
             RunOutput out;
             out.dir = dir + "/" + r.name;
-            for (const auto& p : cl.plugins)
-                out.configHeader +=
-                    "# written with --plugin " + p + " (pass it again to reproduce this run)\n";
+            out.configHeader = pluginHeader(cl);
             r.status = c.run(out).exitStatus();
         } catch (const ConfigError& e) {
             std::fprintf(stderr, "vrths: %s\n", e.what());
