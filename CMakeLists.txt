@@ -42,6 +42,21 @@ if(VRTHS_WERROR)
   list(APPEND VRTHS_WARNINGS -Werror)
 endif()
 
+# Sanitizers: -DVRTHS_SANITIZE=address,undefined builds everything of vrths
+# (libraries, binary, Python module, test plug-ins) with AddressSanitizer and
+# UndefinedBehaviorSanitizer; any report stops the process (no recovery), so
+# a finding fails its test. scripts/sanitize.sh builds build-sanitize this way
+# and runs the whole suite (docs/TESTING.md). The libraries it links (Simbody,
+# OSMesa, MPI) are not instrumented. The link flag goes with vrths_simbody's
+# interface, so a program built against an installed sanitized vrths links
+# the sanitizer runtime too.
+set(VRTHS_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined (empty: none)")
+if(VRTHS_SANITIZE)
+  set(VRTHS_SANITIZE_FLAGS -fsanitize=${VRTHS_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_compile_options(${VRTHS_SANITIZE_FLAGS})
+  add_link_options(-fsanitize=${VRTHS_SANITIZE})
+endif()
+
 # Everything that includes Simbody's headers links vrths_simbody, which also
 # carries the NDEBUG rule to code built against an installed vrths: -UNDEBUG
 # for Debian's Simbody (it comes after the build type's -DNDEBUG on the
@@ -61,6 +76,9 @@ target_include_directories(vrths_simbody SYSTEM INTERFACE $<BUILD_INTERFACE:${Si
 target_link_libraries(vrths_simbody INTERFACE ${Simbody_LIBRARIES})
 target_link_directories(vrths_simbody INTERFACE $<BUILD_INTERFACE:${Simbody_LIB_DIR}>)
 target_compile_options(vrths_simbody INTERFACE $<$<COMPILE_LANGUAGE:CXX>:${VRTHS_NDEBUG_RULE}>)
+if(VRTHS_SANITIZE)
+  target_link_options(vrths_simbody INTERFACE -fsanitize=${VRTHS_SANITIZE})
+endif()
 
 # What a controller plug-in compiles against: the controller and plug-in
 # API's headers (controllers/Plugin.h and what it includes), nothing to link,

@@ -99,6 +99,9 @@ std::vector<ParamSpec> builtinParameterSpecs() {
         real("chirp.f1", "5", "Hz", "chirp end frequency (must exceed chirp.f0)"),
         real("chirp.duration", "20", "s", "chirp duration T"),
         real("chirp.amplitude", "0.005", "m", "chirp amplitude A (chosen: 5 mm)"),
+        integer("chirp.repeat", "1", "-",
+                "sweeps of the chirp back to back: a run lasts chirp.repeat x chirp.duration (soaks)",
+                ParamCheck::Positive),
         choice("simbody.integrator", "rk-merson", {"rk-merson", "rk3", "rk2", "cpodes"},
                "Simbody integrator"),
         real("simbody.accuracy", "3e-6", "-",
@@ -110,6 +113,14 @@ std::vector<ParamSpec> builtinParameterSpecs() {
                 "100-step run",
                 ParamCheck::Positive),
         real("metrics.max_lag", "0.25", "s", "largest lag searched for the J1 time delay"),
+        real("metrics.window", "0", "s",
+             "chirp runs: also evaluate J1-J3 and the mean positions over windows of this length "
+             "(metrics.json windows; 0: none)",
+             ParamCheck::NonNegative),
+        choice("metrics.keep_series", "on", {"on", "off"},
+               "off: a chirp run holds only the current metrics.window of rows in memory (long runs; "
+               "timeseries.csv still gets every row; the whole-run J1, FEI and tracking indicator are "
+               "then not evaluated)"),
     };
     // limits.*, faults.*, spread.* (SafetyParams.h).
     for (ParamSpec& s : safetyParameterSpecs()) specs.push_back(std::move(s));
@@ -162,7 +173,10 @@ PlantParams PlantParams::fromConfig(const Config& cfg) {
 
 double ChirpParams::at(double t) const {
     constexpr double pi = 3.14159265358979323846;
-    if (t < 0 || t > duration) return 0.0;
+    if (t < 0 || t > duration * repeat) return 0.0;
+    // Sweep j covers (jT, (j+1)T]: its last sample is the sweep's end, the
+    // next one the start of the next sweep (chirp.repeat).
+    if (t > duration) t -= duration * (std::ceil(t / duration) - 1.0);
     return amplitude * std::sin(2 * pi * (f0 * t + (f1 - f0) * t * t / (2 * duration)));
 }
 
@@ -172,6 +186,7 @@ ChirpParams ChirpParams::fromConfig(const Config& cfg) {
     c.f1 = cfg.getReal("chirp.f1");
     c.duration = cfg.getReal("chirp.duration");
     c.amplitude = cfg.getReal("chirp.amplitude");
+    c.repeat = cfg.getInt("chirp.repeat");
     if (!(c.f1 > c.f0))
         throw ConfigError("chirp.f1", cfg.getString("chirp.f1"),
                           "must exceed chirp.f0 = " + cfg.getString("chirp.f0"));

@@ -60,7 +60,10 @@ struct ChirpParams {
     double f1 = 5.0;           // end frequency [Hz]
     double duration = 20.0;    // T [s]
     double amplitude = 0.005;  // A [m] (chosen)
+    long repeat = 1;           // sweeps back to back (chirp.repeat); the run lasts repeat * T
+    /// x_r(t) [m]: the sweep, started again every T; 0 outside [0, repeat * T].
     double at(double t) const;
+    double totalDuration() const { return duration * double(repeat); }
     static ChirpParams fromConfig(const Config& cfg);
 };
 

@@ -59,6 +59,8 @@ public:
     /// Reserves storage for `rows` rows in all (a hint; more may be appended).
     void reserveRows(size_t rows) { m_data.reserve(rows * m_columns.size()); }
     size_t rows() const { return m_columns.empty() ? 0 : m_data.size() / m_columns.size(); }
+    /// Drops every row, keeping the columns and the storage.
+    void clearRows() { m_data.clear(); }
     double at(size_t row, int col) const { return m_data[row * m_columns.size() + size_t(col)]; }
     /// A whole column by name; throws std::runtime_error if absent.
     std::vector<double> get(const std::string& name) const;

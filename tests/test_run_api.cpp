@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <filesystem>
@@ -15,6 +16,7 @@
 #include "apps/runs/Run.h"
 #include "bridge/BridgeParams.h"
 #include "controllers/Controller.h"
+#include "models/Metrics.h"
 
 using namespace vrths;
 namespace fs = std::filesystem;
@@ -181,4 +183,149 @@ TEST(RunApi, TheComparisonIsTheWheelsetNrmsAgainstTheStandardRun) {
     const double byHand = nrmsByHand(xm, xs);
     EXPECT_GT(byHand, 0.1);  // a real table is not the ideal one
     EXPECT_NEAR(reported, byHand, 1e-6 * byHand);
+}
+
+namespace {
+
+/// A chirp of `repeat` sweeps of 2 s on the reference engine with 2 s windows.
+Config windowedConfig(long repeat, bool keepSeries) {
+    Config cfg = baseConfig();
+    cfg.set("chirp.duration", "2");
+    cfg.set("chirp.repeat", std::to_string(repeat));
+    cfg.set("metrics.window", "2");
+    cfg.set("metrics.keep_series", keepSeries ? "on" : "off");
+    return cfg;
+}
+
+std::vector<double> slice(const std::vector<double>& x, size_t first, size_t count) {
+    return std::vector<double>(x.begin() + long(first), x.begin() + long(first + count));
+}
+
+double meanByHand(const std::vector<double>& x) {
+    double s = 0;
+    for (double v : x) s += v;
+    return s / double(x.size());
+}
+
+}  // namespace
+
+TEST(RunApi, RepeatedChirpSweepsAgainEveryDuration) {
+    const RunResult r = Case::chirp(windowedConfig(3, true)).run();
+    ASSERT_EQ(r.status, "ok");
+    const std::vector<double> xr = r.series().get("x_ref"), t = r.series().get("t");
+    ASSERT_EQ(xr.size(), 6001u);  // 3 sweeps of 2000 samples and the last sample
+    EXPECT_NEAR(t.back(), 6.0, 1e-12);
+    Config single = baseConfig();
+    single.set("chirp.duration", "2");
+    const ChirpParams once = ChirpParams::fromConfig(single);
+    // A sweep ends on its last sample (t = T, 2T) and the next one starts after it.
+    EXPECT_NEAR(xr[2000], once.at(2.0), 1e-15);
+    EXPECT_NEAR(xr[4000], once.at(2.0), 1e-12);
+    for (size_t k = 1; k < 2000; k += 7) {
+        EXPECT_NEAR(xr[k], once.at(t[k]), 1e-15);
+        EXPECT_NEAR(xr[k + 2000], xr[k], 1e-12) << k;  // the second sweep is the first again
+        EXPECT_NEAR(xr[k + 4000], xr[k], 1e-12) << k;
+    }
+}
+
+TEST(RunApi, WindowsHoldTheCriteriaOfTheirRows) {
+    const RunResult r = Case::chirp(windowedConfig(3, true)).run();
+    ASSERT_EQ(r.status, "ok");
+    const auto& windows = r.metrics.json().at("windows");
+    ASSERT_EQ(windows.size(), 3u);  // the run's last sample alone is no window
+    const std::vector<double> xm = r.series().get("x_table"), xd = r.series().get("x_ref");
+    for (size_t w = 0; w < 3; ++w) {
+        const auto& o = windows[w];
+        const auto m = slice(xm, 2000 * w, 2000), d = slice(xd, 2000 * w, 2000);
+        std::vector<double> e(m.size());
+        double peak = 0, peakRef = 0;
+        for (size_t i = 0; i < m.size(); ++i) {
+            e[i] = m[i] - d[i];
+            peak = std::max(peak, std::abs(e[i]));
+            peakRef = std::max(peakRef, std::abs(d[i]));
+        }
+        EXPECT_EQ(o.at("samples").get<long>(), 2000);
+        EXPECT_NEAR(o.at("t_start_s").get<double>(), 2.0 * double(w), 1e-12);
+        EXPECT_NEAR(o.at("t_end_s").get<double>(), 2.0 * double(w) + 1.999, 1e-12);
+        EXPECT_NEAR(o.at("J2_nrms_percent").get<double>(), nrmsByHand(m, d), 1e-9);
+        EXPECT_NEAR(o.at("J3_peak_percent").get<double>(), 100.0 * peak / peakRef, 1e-9);
+        EXPECT_DOUBLE_EQ(o.at("J1_delay_ms").get<double>(), delayJ1(m, d, 1e-3, 0.25));
+        EXPECT_NEAR(o.at("mean_x_table_m").get<double>(), meanByHand(m), 1e-15);
+        EXPECT_NEAR(o.at("mean_error_m").get<double>(), meanByHand(e), 1e-15);
+    }
+    // Each sweep starts from rest only the first time: the later windows
+    // differ from the first (the table carries the end of the last sweep in).
+    EXPECT_NE(windows[0].at("J2_nrms_percent").get<double>(), windows[1].at("J2_nrms_percent").get<double>());
+}
+
+TEST(RunApi, WithoutTheSeriesInMemoryTheWindowsAndTheFileAreTheSame) {
+    const std::string kept = tempDir("kept"), dropped = tempDir("dropped");
+    const RunResult a = Case::chirp(windowedConfig(3, true)).run(RunOutput{kept});
+    const RunResult b = Case::chirp(windowedConfig(3, false)).run(RunOutput{dropped});
+    ASSERT_EQ(b.status, "ok");
+    EXPECT_EQ(b.series().rows(), 0u);  // nothing held after the run
+    EXPECT_EQ(b.metrics.json().at("samples").get<long>(), 6001);
+    EXPECT_EQ(slurp(kept + "/timeseries.csv"), slurp(dropped + "/timeseries.csv"));  // every row streamed
+    EXPECT_EQ(a.metrics.json().at("windows"), b.metrics.json().at("windows"));
+    // The whole run's J2 merged from the windows' moments = the whole series'.
+    const std::vector<double> xm = a.series().get("x_table"), xd = a.series().get("x_ref");
+    EXPECT_NEAR(b.metrics.json().at("J2_nrms_percent").get<double>(), nrmsByHand(xm, xd), 1e-9);
+    for (const char* key : {"J3_peak_percent", "max_abs_x_ref", "max_abs_x_table", "max_abs_p_load"})
+        EXPECT_EQ(b.metrics.json().at(key).get<double>(), a.metrics.json().at(key).get<double>()) << key;
+    for (const char* key : {"J1_delay_ms", "FEI", "tracking_indicator_m2"})
+        EXPECT_FALSE(b.metrics.json().contains(key)) << key;
+    fs::remove_all(kept);
+    fs::remove_all(dropped);
+}
+
+TEST(RunApi, WindowKeysRefuseWhatTheyCannotDo) {
+    const auto keyOf = [](const Config& cfg, bool vbi) {
+        try {
+            if (vbi)
+                Case::vbi(cfg, true);
+            else
+                Case::chirp(cfg);
+        } catch (const ConfigError& e) {
+            return e.key();
+        }
+        return std::string("(accepted)");
+    };
+    Config vbi = baseConfig();
+    vbi.set("metrics.window", "5");
+    EXPECT_EQ(keyOf(vbi, true), "(accepted)");
+    vbi.set("metrics.keep_series", "off");
+    EXPECT_EQ(keyOf(vbi, true), "metrics.keep_series");  // the comparison needs the whole run
+    Config shortWindow = baseConfig();
+    shortWindow.set("metrics.window", "0.4");  // under 2 x metrics.max_lag
+    EXPECT_EQ(keyOf(shortWindow, false), "metrics.window");
+    Config noWindow = baseConfig();
+    noWindow.set("metrics.keep_series", "off");
+    EXPECT_EQ(keyOf(noWindow, false), "metrics.keep_series");
+    Config zeroRepeat = baseConfig();
+    EXPECT_THROW(zeroRepeat.set("chirp.repeat", "0"), ConfigError);
+}
+
+TEST(RunApi, AVehicleBridgeRunWithoutItsSeriesHasTheSamePeaks) {
+    Config cfg = baseConfig();
+    cfg.set("metrics.window", "1");
+    const RunResult a = Case::vbi(cfg).run();
+    cfg.set("metrics.keep_series", "off");
+    const RunResult b = Case::vbi(cfg).run();
+    ASSERT_EQ(a.status, "ok");
+    ASSERT_EQ(b.status, "ok");
+    EXPECT_EQ(b.series().rows(), 0u);
+    EXPECT_EQ(b.metrics.json().at("samples"), a.metrics.json().at("samples"));
+    for (const char* key : {"max_midspan_deflection_m", "max_carbody_acceleration_m_s2", "max_abs_x_table",
+                            "max_F_I_N", "windows"})
+        EXPECT_EQ(b.metrics.json().at(key), a.metrics.json().at(key)) << key;
+    // Each window's peak is that of its rows (1 s = 1000 samples each).
+    const std::vector<double> x = a.series().get("x_table");
+    const auto& windows = a.metrics.json().at("windows");
+    ASSERT_GE(windows.size(), 2u);
+    for (size_t w = 0; w < windows.size(); ++w) {
+        const size_t n = windows[w].at("samples").get<size_t>();
+        double peak = 0;
+        for (size_t i = 1000 * w; i < 1000 * w + n; ++i) peak = std::max(peak, std::abs(x[i]));
+        EXPECT_EQ(windows[w].at("max_abs_x_table_m").get<double>(), peak) << w;
+    }
 }

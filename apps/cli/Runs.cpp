@@ -74,11 +74,14 @@ int runChirpCommand(const CommandLine& cl) {
     const std::string dir = outputDir(cl);
     const RunResult r = runInto(c, cl, dir);
     if (r.status != "ok") return reportStop(r, dir);
-    const TrackingErrors e =
-        trackingErrors(r.series(), c.engine().samplePeriod(), c.config().getReal("metrics.max_lag"));
-    std::printf("chirp %s/%s: J1 %.2f ms, J2 %.2f %%, J3 %.2f %%, %ld samples, %.2f s wall -> %s\n",
-                c.controllerName().c_str(), r.run.stats.engine.c_str(), e.J1, e.J2, e.J3,
-                long(r.series().rows()), r.run.stats.wallSeconds, dir.c_str());
+    const auto& m = r.metrics.json();
+    const auto field = [&m](const char* key) { return m.contains(key) ? m.at(key).get<double>() : NAN; };
+    // Without the whole series (metrics.keep_series = off) J1 is per window only.
+    char j1[48] = "J1 per window";
+    if (m.contains("J1_delay_ms")) std::snprintf(j1, sizeof j1, "J1 %.2f ms", field("J1_delay_ms"));
+    std::printf("chirp %s/%s: %s, J2 %.2f %%, J3 %.2f %%, %ld samples, %.2f s wall -> %s\n",
+                c.controllerName().c_str(), r.run.stats.engine.c_str(), j1, field("J2_nrms_percent"),
+                field("J3_peak_percent"), r.run.samples, r.run.stats.wallSeconds, dir.c_str());
     return render ? renderRunDirectory(*render, dir) : kExitOk;
 }
 

@@ -1,9 +1,11 @@
 #include "Run.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <stdexcept>
 
 #include "apps/engines/SampledStandard.h"
@@ -93,6 +95,22 @@ void prepareOutputDir(const std::string& dir) {
 
 // --- the case -----------------------------------------------------------------
 
+void Case::readWindows(const Config& c) {
+    const double window = c.getReal("metrics.window");
+    m_keepSeries = c.getFlag("metrics.keep_series");
+    if (window > 0) {
+        const double rows = window * m_engine.rateHz;
+        if (!(rows <= 1e8) || rows < 2.0 * m_maxLag * m_engine.rateHz + 2)
+            throw ConfigError(
+                "metrics.window", c.getString("metrics.window"),
+                "must be longer than 2 x metrics.max_lag (the J1 search) and at most 1e8 samples");
+        m_windowRows = size_t(std::lround(rows));
+    }
+    if (!m_keepSeries && m_windowRows == 0)
+        throw ConfigError("metrics.keep_series", c.getString("metrics.keep_series"),
+                          "off needs metrics.window > 0 (the rows are evaluated window by window)");
+}
+
 Case::Case(CaseCommand command, const Config& cfg, bool compareStandard)
     : m_command(command), m_cfg(std::make_shared<const Config>(cfg)) {
     const Config& c = *m_cfg;
@@ -118,11 +136,12 @@ Case::Case(CaseCommand command, const Config& cfg, bool compareStandard)
     }
     m_seed = (unsigned long)c.getInt("run.seed");
     m_maxLag = c.getReal("metrics.max_lag");
+    readWindows(c);
     if (command == CaseCommand::Chirp) {
         m_chirp = ChirpParams::fromConfig(c);
-        m_duration = m_chirp.duration;
+        m_duration = m_chirp.totalDuration();
         m_lastSample =
-            lastSampleOf(m_chirp.duration, m_engine.rateHz, "chirp.duration", c.getString("chirp.duration"));
+            lastSampleOf(m_duration, m_engine.rateHz, "chirp.duration", c.getString("chirp.duration"));
         const std::string w = probe->checkReference(m_chirp.f1);
         if (!w.empty()) m_warnings.push_back(w);
     } else {
@@ -134,6 +153,10 @@ Case::Case(CaseCommand command, const Config& cfg, bool compareStandard)
         m_lastSample =
             lastSampleOf(m_duration, m_engine.rateHz, "run.speed_kmh", c.getString("run.speed_kmh"));
         m_compare = compareStandard && m_model != VbiModel::Standard;
+        if (m_compare && !m_keepSeries)
+            throw ConfigError(
+                "metrics.keep_series", c.getString("metrics.keep_series"),
+                "off cannot compare with the standard model (the comparison needs the whole run)");
         double first = 0, last = 0;
         trackRangeOf(m_vbi.vbi, m_vbi.irregularity, m_duration, m_engine.samplePeriod(), first, last);
         m_vbi.irregularity.checkCoverage(first, last);
@@ -190,9 +213,11 @@ public:
     double reference(long, double, const Measurement& y) override { return y.x_table; }
 };
 
-LoopResult collect(const SampledLoop& loop, EngineStats stats) {
+LoopResult collect(SampledLoop& loop, EngineStats stats) {
+    loop.endWindows();
     LoopResult r;
     r.series = loop.series();
+    r.samples = loop.samples();
     r.stats = std::move(stats);
     r.stop = loop.stop();
     r.saturated = loop.valveSaturatedSamples();
@@ -204,10 +229,12 @@ LoopResult collect(const SampledLoop& loop, EngineStats stats) {
 }  // namespace
 
 LoopResult Case::runLoop(VbiModel model, const PlantParams& simulated, CsvStream* stream,
-                         const std::function<void(long, double)>& progress, const RunHooks& hooks) const {
+                         const std::function<void(long, double)>& progress, const RunHooks& hooks,
+                         const SampledLoop::WindowCallback& onWindow) const {
     const auto attach = [&](SampledLoop& loop) {
         loop.streamTo(stream);
         if (progress) loop.progress = progress;
+        if (onWindow) loop.setWindows(m_windowRows, m_keepSeries, onWindow);
     };
     if (m_command == CaseCommand::Chirp) {
         const ChirpParams chirp = m_chirp;
@@ -261,6 +288,99 @@ LoopResult Case::runLoop(VbiModel model, const PlantParams& simulated, CsvStream
 
 namespace {
 
+/// A run evaluated window by window (metrics.window; docs/MODEL.md section
+/// 9): each window's criteria (chirp runs: J1-J3 and the mean positions;
+/// vbi runs: the table's mean and peak), and for the whole run the peaks of
+/// the named columns and (chirp) J2 and J3 merged from the windows' moments,
+/// which is what a run with metrics.keep_series = off reports, its rows being
+/// gone.
+class RunWindows {
+public:
+    RunWindows(bool tracking, double Ts, double maxLag) : m_tracking(tracking), m_Ts(Ts), m_maxLag(maxLag) {}
+
+    /// Rows first..first+count-1 of ts, the next window of the run.
+    void add(const TimeSeries& ts, size_t first, size_t count) {
+        const auto column = [&](const std::string& name) {
+            const int c = ts.column(name);
+            std::vector<double> x(count);
+            for (size_t i = 0; i < count; ++i) x[i] = ts.at(first + i, c);
+            return x;
+        };
+        for (size_t c = 0; c < ts.columns().size(); ++c) {
+            double& peak = m_peaks[ts.columns()[c]];
+            for (size_t i = 0; i < count; ++i) peak = std::max(peak, std::abs(ts.at(first + i, int(c))));
+        }
+        const std::vector<double> xm = column("x_table");
+        nlohmann::ordered_json w;
+        w["t_start_s"] = ts.at(first, 0);
+        w["t_end_s"] = ts.at(first + count - 1, 0);
+        w["samples"] = long(count);
+        if (m_tracking) {
+            const std::vector<double> xd = column("x_ref");
+            std::vector<double> e(count);
+            for (size_t i = 0; i < count; ++i) e[i] = xm[i] - xd[i];
+            m_error.merge(e);
+            m_ref.merge(xd);
+            m_maxError = std::max(m_maxError, maxAbs(e));
+            if (count < 2) return;  // a run's last sample alone (k = repeat * T / Ts) is no window
+            w["J1_delay_ms"] = delayJ1(xm, xd, m_Ts, m_maxLag);
+            w["J2_nrms_percent"] = nrmsJ2(xm, xd);
+            w["J3_peak_percent"] = peakJ3(xm, xd);
+            w["mean_x_table_m"] = mean(xm);
+            w["mean_x_ref_m"] = mean(xd);
+            w["mean_error_m"] = mean(e);
+        } else {
+            if (count < 2) return;
+            w["mean_x_table_m"] = mean(xm);
+            w["max_abs_x_table_m"] = maxAbs(xm);
+        }
+        m_windows.push_back(std::move(w));
+    }
+
+    const nlohmann::ordered_json& windows() const { return m_windows; }
+    bool has(const std::string& column) const { return m_peaks.count(column) != 0; }
+    /// max |column| over every row seen (0 for a column never seen).
+    double peak(const std::string& column) const {
+        const auto it = m_peaks.find(column);
+        return it == m_peaks.end() ? 0.0 : it->second;
+    }
+    /// 100 sigma(e) / sigma(x_d) over every row: the windows' moments merged.
+    double J2() const { return m_ref.m2 > 0 ? 100.0 * std::sqrt(m_error.m2 / m_ref.m2) : 0.0; }
+    double J3() const {
+        const double ref = peak("x_ref");
+        return ref > 0 ? 100.0 * m_maxError / ref : 0.0;
+    }
+
+private:
+    /// Count, mean and sum of squared deviations, merged chunk by chunk
+    /// (Chan, Golub and LeVeque's pairwise update).
+    struct Moments {
+        double n = 0, mean = 0, m2 = 0;
+        void merge(const std::vector<double>& x) {
+            if (x.empty()) return;
+            const double nb = double(x.size()), meanB = RunWindows::mean(x);
+            double m2b = 0;
+            for (double v : x) m2b += (v - meanB) * (v - meanB);
+            const double delta = meanB - mean, total = n + nb;
+            mean += delta * nb / total;
+            m2 += m2b + delta * delta * n * nb / total;
+            n = total;
+        }
+    };
+    static double mean(const std::vector<double>& x) {
+        double s = 0;
+        for (double v : x) s += v;
+        return s / double(x.size());
+    }
+
+    bool m_tracking;
+    double m_Ts, m_maxLag;
+    Moments m_error, m_ref;
+    double m_maxError = 0;
+    std::map<std::string, double> m_peaks;
+    nlohmann::ordered_json m_windows = nlohmann::ordered_json::array();
+};
+
 /// The fields every run's metrics.json starts with.
 JsonObject runMetrics(const char* command, const Case& c, const LoopResult& run, const RunHooks& hooks) {
     JsonObject m;
@@ -276,7 +396,7 @@ JsonObject runMetrics(const char* command, const Case& c, const LoopResult& run,
     // timings of different builds are told apart (apps/engines/SimbodyBuild.h).
     m.set("engine_build", simbodyBuild().build).set("simbody_version", simbodyBuild().version);
     m.set("specimen", c.plant().specimen).set("sensors_noise", SensorParams::fromConfig(c.config()).noise);
-    m.set("sample_rate_hz", c.engine().rateHz).set("samples", long(run.series.rows()));
+    m.set("sample_rate_hz", c.engine().rateHz).set("samples", run.samples);
     m.set("simulated_time_s", run.stats.simulatedTime);
     return m;
 }
@@ -318,7 +438,9 @@ RunResult Case::execute(const PlantParams& simulated, const RunOutput* out, cons
             writeFileAtomically(dir + "/track_profile.csv", trackProfileCsv(trackProfileOf(*m_cfg)));
     }
     const char* command = commandName(m_command);
-    const auto runStreamed = [&](VbiModel model, const std::string& csvPath, const std::string& label) {
+    RunWindows windows(m_command == CaseCommand::Chirp, m_engine.samplePeriod(), m_maxLag);
+    const auto runStreamed = [&](VbiModel model, const std::string& csvPath, const std::string& label,
+                                 const SampledLoop::WindowCallback& onWindow = {}) {
         std::unique_ptr<CsvStream> csv;
         if (writing && out->timeseries) csv = std::make_unique<CsvStream>(csvPath);
         std::function<void(long, double)> tick;
@@ -326,7 +448,7 @@ RunResult Case::execute(const PlantParams& simulated, const RunOutput* out, cons
             const double end = m_duration;
             tick = [&progress, label, end](long k, double t) { progress(label, k, t, end); };
         }
-        LoopResult r = runLoop(model, simulated, csv.get(), tick, hooks);
+        LoopResult r = runLoop(model, simulated, csv.get(), tick, hooks, onWindow);
         if (csv) csv->commit();  // whatever was recorded is kept, also after a trip or a signal
         return r;
     };
@@ -342,8 +464,13 @@ RunResult Case::execute(const PlantParams& simulated, const RunOutput* out, cons
         }
     }
     const std::string controllerName = hooks.controller ? hooks.controllerName : m_controllerName;
+    SampledLoop::WindowCallback onWindow;
+    if (m_windowRows > 0)
+        onWindow = [&windows](const TimeSeries& ts, size_t first, size_t count) {
+            windows.add(ts, first, count);
+        };
     result.run = runStreamed(m_model, dir + "/timeseries.csv",
-                             std::string(command) + " " + controllerName + "/" + m_engine.engine);
+                             std::string(command) + " " + controllerName + "/" + m_engine.engine, onWindow);
     const LoopResult& run = result.run;
     const TimeSeries& ts = run.series;
     JsonObject m = runMetrics(command, *this, run, hooks);
@@ -351,7 +478,21 @@ RunResult Case::execute(const PlantParams& simulated, const RunOutput* out, cons
     std::string status = run.stats.status;
     std::string message = run.stats.message;
 
-    if (m_command == CaseCommand::Chirp) {
+    // Without the series (metrics.keep_series = off) the peaks come from the
+    // windows; they are the same numbers.
+    const auto peak = [&](const std::string& column) {
+        return m_keepSeries ? maxAbs(ts.get(column)) : windows.peak(column);
+    };
+    if (m_command == CaseCommand::Chirp && !m_keepSeries) {
+        // The rows were evaluated window by window and are gone: what
+        // merges from windows is given for the whole run, J1, FEI and TI
+        // (which need the whole signals) per window only.
+        if (run.samples >= 2) {
+            m.set("J2_nrms_percent", windows.J2()).set("J3_peak_percent", windows.J3());
+            m.set("max_abs_x_ref", peak("x_ref")).set("max_abs_x_table", peak("x_table"));
+            m.set("max_abs_p_load", peak("p_load"));
+        }
+    } else if (m_command == CaseCommand::Chirp) {
         const TrackingErrors e = trackingErrors(ts, Ts, m_maxLag);
         if (ts.rows() >= 2) {
             const auto xm = ts.get("x_table"), xd = ts.get("x_ref");
@@ -381,17 +522,16 @@ RunResult Case::execute(const PlantParams& simulated, const RunOutput* out, cons
         m.set("speed_kmh", m_vbi.vbi.speed * 3.6).set("bridge_length_m", bridge.totalLength());
         m.set("load", m_cfg->getString("load")).set("irregularity", m_cfg->getString("irregularity"));
         m.set("bridge_frequencies_hz", bridge.naturalFrequenciesHz());
-        if (ts.rows() >= 2) {
+        if (run.samples >= 2) {
             std::vector<double> maxMid;
-            for (const auto& name : midspanColumns(bridge.numSpans())) maxMid.push_back(maxAbs(ts.get(name)));
+            for (const auto& name : midspanColumns(bridge.numSpans())) maxMid.push_back(peak(name));
             m.set("max_midspan_deflection_m", maxMid);
             const auto names = m_plant.vehicle.massNames();
-            if (m_plant.numMasses() > 0)
-                m.set("max_carbody_acceleration_m_s2", maxAbs(ts.get("a_" + names.back())));
-            m.set("max_abs_x_table", maxAbs(ts.get("x_table")));
-            m.set("max_F_I_N", maxAbs(ts.get("F_I")));
-            if (ts.column("a_train_carbody_max") >= 0)  // train = vehicles
-                m.set("max_train_carbody_acceleration_m_s2", maxAbs(ts.get("a_train_carbody_max")));
+            if (m_plant.numMasses() > 0) m.set("max_carbody_acceleration_m_s2", peak("a_" + names.back()));
+            m.set("max_abs_x_table", peak("x_table"));
+            m.set("max_F_I_N", peak("F_I"));
+            if (m_keepSeries ? ts.column("a_train_carbody_max") >= 0 : windows.has("a_train_carbody_max"))
+                m.set("max_train_carbody_acceleration_m_s2", peak("a_train_carbody_max"));
         }
         if (m_compare && status == "ok") {
             if (writing) prepareOutputDir(dir + "/standard");
@@ -420,6 +560,7 @@ RunResult Case::execute(const PlantParams& simulated, const RunOutput* out, cons
             m.set("standard", c);
         }
     }
+    if (m_windowRows > 0) m.set("windows", windows.windows());
     addEngineCounts(m, m_faults, run);
     if (writing) m.write(dir + "/metrics.json");
     result.status = status;

@@ -80,7 +80,8 @@ struct RunOutput {
 /// What one run of the sampled loop produced (one model: the RTHS loop or
 /// the standard model).
 struct LoopResult {
-    TimeSeries series;
+    TimeSeries series;  ///< every row, or none with metrics.keep_series = off
+    long samples = 0;   ///< rows recorded (also those no longer held)
     EngineStats stats;
     std::optional<LoopStop> stop;
     long saturated = 0, dropped = 0, overruns = 0;
@@ -170,7 +171,9 @@ private:
     RunResult execute(const PlantParams& simulated, const RunOutput* out, const ProgressCallback& progress,
                       const RunHooks& hooks) const;
     LoopResult runLoop(VbiModel model, const PlantParams& simulated, CsvStream* stream,
-                       const std::function<void(long, double)>& progress, const RunHooks& hooks) const;
+                       const std::function<void(long, double)>& progress, const RunHooks& hooks,
+                       const SampledLoop::WindowCallback& onWindow) const;
+    void readWindows(const Config& c);
 
     CaseCommand m_command;
     std::shared_ptr<const Config> m_cfg;  // shared: copies of a case are cheap
@@ -186,6 +189,8 @@ private:
     ChirpParams m_chirp;
     StandardVbiSetup m_vbi;
     double m_maxLag = 0.25;
+    size_t m_windowRows = 0;   // metrics.window in samples (0: none)
+    bool m_keepSeries = true;  // metrics.keep_series
     unsigned long m_seed = 1;
     double m_duration = 0;
     long m_lastSample = 0;

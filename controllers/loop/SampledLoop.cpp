@@ -1,5 +1,6 @@
 #include "SampledLoop.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -68,7 +69,7 @@ void SampledLoop::makeColumns(const PlantSample& s) {
     if (f.dropProbability > 0) cols.push_back("dropped");
     if (f.overrunProbability > 0) cols.push_back("overrun");
     m_series = TimeSeries(cols);
-    m_series.reserveRows(m_rowsHint);
+    m_series.reserveRows(m_windowRows > 0 && !m_keepRows ? std::min(m_rowsHint, m_windowRows) : m_rowsHint);
     m_row.assign(cols.size(), 0.0);
     if (m_stream) m_stream->header(cols);
 }
@@ -108,7 +109,28 @@ void SampledLoop::record(const PlantSample& s, const Measurement& y, double xr, 
     if (v != row + m_row.size())
         throw std::logic_error("SampledLoop: a sample has fewer values than columns");
     m_series.append(row);
+    ++m_recorded;
     if (m_stream) m_stream->row(row, m_row.size());
+    if (m_windowRows > 0 && m_series.rows() - m_windowFirst == m_windowRows) endWindows();
+}
+
+void SampledLoop::setWindows(size_t rows, bool keepRows, WindowCallback onWindow) {
+    if (rows == 0) throw std::invalid_argument("SampledLoop::setWindows: a window needs rows");
+    m_windowRows = rows;
+    m_keepRows = keepRows;
+    m_onWindow = std::move(onWindow);
+}
+
+void SampledLoop::endWindows() {
+    const size_t count = m_series.rows() - m_windowFirst;
+    if (m_windowRows == 0 || count == 0) return;
+    m_onWindow(m_series, m_windowFirst, count);
+    if (m_keepRows) {
+        m_windowFirst = m_series.rows();
+    } else {
+        m_series.clearRows();
+        m_windowFirst = 0;
+    }
 }
 
 void SampledLoop::setStop(LoopStop stop) {
@@ -119,7 +141,7 @@ void SampledLoop::engineFailure(double t, const std::string& reason, const std::
     LoopStop s;
     s.status = "interlock";
     s.reason = reason;
-    s.sample = long(m_series.rows()) - 1;
+    s.sample = m_recorded - 1;
     s.time = t;
     s.message = reason + ": " + message;
     setStop(std::move(s));

@@ -87,6 +87,19 @@ public:
     /// with lastSample + 1 before the first sample).
     void reserveRows(long rows) { m_rowsHint = rows > 0 ? size_t(rows) : 0; }
 
+    /// Called with (series, first row, row count) for each window of rows.
+    using WindowCallback = std::function<void(const TimeSeries&, size_t, size_t)>;
+    /// Windows of `rows` rows (> 0): after the last row of each window the
+    /// loop calls onWindow on it, from the sampling thread, before the next
+    /// sample; endWindows() hands over the last, partial window. keepRows =
+    /// false drops a window's rows once it has been handed over, so a long
+    /// run holds at most one window in memory (the stream still gets every
+    /// row; series() then holds the current window only). Call before the
+    /// first sample.
+    void setWindows(size_t rows, bool keepRows, WindowCallback onWindow);
+    /// Hands over the rows recorded since the last full window (if any).
+    void endWindows();
+
     /// Runs sample k on the true plant quantities s; returns u[k] to hold.
     double onSample(long k, const PlantSample& s);
 
@@ -98,8 +111,10 @@ public:
     /// numerical.integrator or numerical.non_finite). Ignored after a stop.
     void engineFailure(double t, const std::string& reason, const std::string& message);
 
+    /// The recorded rows (all of them, or the current window: setWindows).
     const TimeSeries& series() const { return m_series; }
-    long samples() const { return long(m_series.rows()); }
+    /// Number of samples recorded since the start (also rows no longer held).
+    long samples() const { return m_recorded; }
     long valveSaturatedSamples() const { return m_saturated; }
     long droppedSamples() const { return m_droppedCount; }
     long overruns() const { return m_overrunCount; }
@@ -122,6 +137,11 @@ private:
     CsvStream* m_stream = nullptr;
     std::vector<double> m_row;  // the row being recorded, one value per column
     size_t m_rowsHint = 0;
+    long m_recorded = 0;       // rows recorded since the start
+    size_t m_windowRows = 0;   // 0: no windows
+    size_t m_windowFirst = 0;  // first row (in m_series) of the current window
+    bool m_keepRows = true;
+    WindowCallback m_onWindow;
     size_t m_referenceSignals = 0, m_controllerSignals = 0;  // numbers of their columns
     Measurement m_measured;  // the sensor readings of this sample (storage reused)
     long m_saturated = 0;

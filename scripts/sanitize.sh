@@ -1,0 +1,38 @@
+#!/usr/bin/env bash
+# Builds vrths with AddressSanitizer and UndefinedBehaviorSanitizer
+# (-DVRTHS_SANITIZE=address,undefined, in build-sanitize) and runs the whole
+# test suite under them: every CTest test (unit, integration, cli, the install
+# test and the configure checks) and the Python module's pytest suite. A
+# sanitizer report (a memory error, a leak, undefined behaviour) aborts the
+# process that made it, so the test fails. CI (.ci/run) runs it after the
+# plain suite. Options by environment, as scripts/test.sh:
+#   VRTHS_SANITIZE_BUILD_DIR  build directory (default build-sanitize)
+#   VRTHS_SIMBODY_DIR, VRTHS_WERROR  as for scripts/test.sh
+# Usage: scripts/sanitize.sh [CTEST_ARGS...]   (e.g. -R Sweep to run a subset; then pytest is skipped)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+case "${1:-}" in -h|--help) sed -n '2,12p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;; esac
+bash scripts/install-deps.sh
+build=${VRTHS_SANITIZE_BUILD_DIR:-build-sanitize}
+cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DVRTHS_SANITIZE=address,undefined \
+  -DVRTHS_WERROR="${VRTHS_WERROR:-OFF}" ${VRTHS_SIMBODY_DIR+-DVRTHS_SIMBODY_DIR="$VRTHS_SIMBODY_DIR"}
+cmake --build "$build" -j"$(nproc)"
+
+# Every process the tests start (vrths, MPI ranks, the install test's
+# programs) inherits these. Leaks are reported except those of the
+# uninstrumented libraries listed in tests/sanitize/lsan.supp.
+export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1:check_initialization_order=1"
+export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
+export LSAN_OPTIONS="suppressions=$PWD/tests/sanitize/lsan.supp:print_suppressions=0"
+(cd "$build" && ctest --output-on-failure -j"$(nproc)" -LE python "$@")
+[ $# -eq 0 ] || exit 0
+
+# The Python interpreter is not instrumented: the sanitizer runtimes are
+# preloaded for it, and leak checking is off (CPython does not free
+# everything at exit).
+python=$(sed -n 's/^Python3_EXECUTABLE:[A-Z]*=//p' "$build/CMakeCache.txt")
+runtimes="$(g++ -print-file-name=libasan.so):$(g++ -print-file-name=libubsan.so)"
+LD_PRELOAD="$runtimes" ASAN_OPTIONS="${ASAN_OPTIONS/detect_leaks=1/detect_leaks=0}" \
+  PYTHONPATH="$PWD/$build/python${PYTHONPATH:+:$PYTHONPATH}" VRTHS_BUILD="$PWD/$build" \
+  VRTHS_PLUGIN=$(ls "$build"/controllers/plugins/extrapolation/*.so 2>/dev/null | head -1) \
+  "${python:-python3}" -m pytest -q tests/python
