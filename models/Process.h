@@ -41,6 +41,10 @@ pid_t startProcess(const std::vector<std::string>& argv, const ProcessOptions& o
 /// interrupts the wait. Returns pid -1 when there is no such child.
 ProcessExit waitProcess(pid_t pid);
 
+/// The signal's name as <signal.h> spells it ("SIGSEGV", "SIGABRT", ...);
+/// "signal N" for one without a name here.
+std::string signalName(int signo);
+
 /// startProcess, then waitProcess.
 ProcessExit runProcess(const std::vector<std::string>& argv, const ProcessOptions& options = {});
 

@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <pthread.h>
 #include <sys/mman.h>
+#include <sys/stat.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -89,17 +90,43 @@ std::string csvHeader(const std::vector<std::string>& columns) {
     return h + "\n";
 }
 
-/// Writes all of data to fd; throws naming path.
-void writeAll(int fd, const char* data, size_t size, const std::string& path) {
-    while (size > 0) {
-        const ssize_t n = ::write(fd, data, size);
+/// Writes all of data to fd; throws naming path. written: the bytes that
+/// reached the file, also when it throws.
+void writeAll(int fd, const char* data, size_t size, const std::string& path, size_t* written = nullptr) {
+    size_t done = 0;
+    while (done < size) {
+        const ssize_t n = ::write(fd, data + done, size - done);
         if (n < 0) {
             if (errno == EINTR) continue;
+            if (written) *written = done;
             throw std::runtime_error("error while writing " + path + ": " + std::strerror(errno));
         }
-        data += n;
-        size -= size_t(n);
+        done += size_t(n);
     }
+    if (written) *written = done;
+}
+
+/// Appends data (whole lines) to fd: after a failed write (a full disk, a
+/// file over the size limit) the file is cut back to the last whole line
+/// that reached it, so it still ends after a whole row. Also fails when the
+/// file was removed while it is written (its directory deleted under a
+/// running run): writing on would only fill an unnamed file. Throws naming path.
+void appendWhole(int fd, const char* data, size_t size, const std::string& path) {
+    const off_t before = ::lseek(fd, 0, SEEK_CUR);
+    size_t written = 0;
+    try {
+        writeAll(fd, data, size, path, &written);
+    } catch (...) {
+        size_t keep = written;
+        while (keep > 0 && data[keep - 1] != '\n') --keep;
+        const off_t end = before + off_t(keep);
+        if (before >= 0 && ::ftruncate(fd, end) == 0) ::lseek(fd, end, SEEK_SET);
+        throw;
+    }
+    struct stat st {};
+    if (::fstat(fd, &st) == 0 && st.st_nlink == 0)
+        throw std::runtime_error("error while writing " + path +
+                                 ": the file was removed while it was written (its directory deleted?)");
 }
 
 int openForWriting(const std::string& path) {
@@ -258,7 +285,12 @@ void writeFileAtomically(const std::string& path, const std::string& text) {
         std::remove(part.c_str());
         throw;
     }
-    syncCloseRename(fd, part, path);
+    try {
+        syncCloseRename(fd, part, path);
+    } catch (...) {
+        std::remove(part.c_str());  // an incomplete file is no use to anyone
+        throw;
+    }
 }
 
 void TimeSeries::writeCsv(const std::string& path) const {
@@ -371,7 +403,7 @@ private:
                     v += n;
                 }
                 if (!m_failed.load(std::memory_order_relaxed))
-                    writeAll(m_fd, text.data(), size_t(out - text.data()), m_path);
+                    appendWhole(m_fd, text.data(), size_t(out - text.data()), m_path);
             } catch (...) {
                 std::lock_guard<std::mutex> guard(m_mutex);
                 if (!m_failed.load()) m_error = std::current_exception();
@@ -428,10 +460,27 @@ void CsvStream::handOver() {
     m_lastHandOver = coarseSeconds();
 }
 
+void CsvStream::throwIfFailed() {
+    if (m_error.empty() && m_writer && m_writer->failed()) {
+        try {
+            m_writer->rethrow();
+        } catch (const std::exception& e) {
+            m_error = e.what();
+        }
+    }
+    if (!m_error.empty()) throw std::runtime_error(m_error);
+}
+
 void CsvStream::header(const std::vector<std::string>& columns) {
     flush();
     const std::string h = csvHeader(columns);
-    if (m_fd >= 0) writeAll(m_fd, h.data(), h.size(), partPath());
+    if (m_fd < 0) return;
+    try {
+        appendWhole(m_fd, h.data(), h.size(), partPath());
+    } catch (const std::exception& e) {
+        m_error = e.what();
+        throw;
+    }
 }
 
 void CsvStream::row(const double* values, size_t n) {
@@ -439,25 +488,31 @@ void CsvStream::row(const double* values, size_t n) {
     m_chunk->rowLengths.push_back(n);
     ++m_rows;
     if (!m_writer) return;  // after commit: the rows are kept in memory, never written
-    if (m_writer->failed()) m_writer->rethrow();
+    if (m_writer->failed() || !m_error.empty()) throwIfFailed();
     if (m_chunk->values.size() >= kChunkValues || coarseSeconds() - m_lastHandOver >= m_interval) handOver();
 }
 
 void CsvStream::flush() {
-    if (!m_writer) return;
-    handOver();
-    m_writer->drain();
-    m_writer->rethrow();
+    if (m_writer && m_error.empty()) {
+        handOver();
+        m_writer->drain();
+    }
+    throwIfFailed();
 }
 
 void CsvStream::commit() {
     if (m_committed) return;
-    flush();
+    flush();  // a write error stays: the stream never commits what it could not write
     m_writer.reset();
     const int fd = m_fd;
     m_fd = -1;
+    try {
+        syncCloseRename(fd, partPath(), m_path);
+    } catch (const std::exception& e) {
+        m_error = e.what();
+        throw;
+    }
     m_committed = true;
-    syncCloseRename(fd, partPath(), m_path);
 }
 
 TimeSeries TimeSeries::readCsv(const std::string& path) {

@@ -101,8 +101,11 @@ void writeFileAtomically(const std::string& path, const std::string& text);
 /// flush() hands over the rest and waits until the writer has written
 /// everything; commit() flushes, syncs and renames the file to PATH. Without
 /// commit() the .part file stays (the destructor flushes and closes it): it
-/// is what a run that did not finish left. A write error of the writer is
-/// thrown by the next row(), flush() or commit().
+/// is what a run that did not finish left. A write error (a full disk, a
+/// file over the size limit, the file or its directory removed) is thrown
+/// by the next row(), flush() or commit() and by every one after it: a
+/// stream that failed once never renames its .part to PATH. A failed write
+/// leaves the .part cut back to its last whole row.
 class CsvStream {
 public:
     explicit CsvStream(const std::string& path, double flushInterval = 0.5);
@@ -127,7 +130,9 @@ private:
     struct Chunk;
     class Writer;
     void handOver();
+    void throwIfFailed();  // the first write error, again and again
     std::string m_path;
+    std::string m_error;  // the first write error; empty while none
     int m_fd = -1;
     std::unique_ptr<Writer> m_writer;  // null after commit
     std::unique_ptr<Chunk> m_chunk;    // the rows not yet handed over

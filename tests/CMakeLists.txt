@@ -25,8 +25,8 @@ set(VRTHS_INTEGRATION_TESTS
     test_track.cpp test_train_vehicles.cpp test_vbi.cpp)
 set(VRTHS_CLI_TESTS
     test_cli.cpp test_config.cpp test_controller_runs.cpp test_docs_parameters.cpp test_robustness.cpp
-    test_safety_input.cpp test_simbody_build.cpp test_sweep.cpp test_text_json.cpp test_track_cli.cpp
-    test_tune.cpp)
+    test_safety_input.cpp test_simbody_build.cpp test_survive.cpp test_sweep.cpp test_text_json.cpp
+    test_track_cli.cpp test_tune.cpp)
 
 file(GLOB VRTHS_TEST_FILES RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
@@ -75,6 +75,15 @@ vrths_tests_use_binary(vrths_integration_tests)
 vrths_add_tests(vrths_cli_tests cli ${VRTHS_CLI_TESTS})
 target_link_libraries(vrths_cli_tests PRIVATE vrths_apps)
 vrths_tests_use_binary(vrths_cli_tests)
+
+# A plug-in that crashes on purpose (segv, abort, throw) for test_survive.cpp:
+# built with the tests only, never installed; its keys exist only when loaded.
+add_library(vrths_test_plugin_crash MODULE plugins/crash/crash.cpp)
+target_link_libraries(vrths_test_plugin_crash PRIVATE vrths::plugin)
+target_compile_options(vrths_test_plugin_crash PRIVATE ${VRTHS_WARNINGS})
+set_target_properties(vrths_test_plugin_crash PROPERTIES PREFIX "lib" OUTPUT_NAME "vrths_test_crash")
+target_compile_definitions(vrths_cli_tests PRIVATE CRASH_PLUGIN="$<TARGET_FILE:vrths_test_plugin_crash>")
+add_dependencies(vrths_cli_tests vrths_test_plugin_crash)
 # What the configure found (cmake/VrthsSimbody.cmake), for test_simbody_build.cpp.
 set_source_files_properties(test_simbody_build.cpp PROPERTIES COMPILE_DEFINITIONS
   "VRTHS_TEST_SIMBODY_BUILD=\"${VRTHS_SIMBODY_BUILD}\";VRTHS_TEST_SIMBODY_NDEBUG=$<BOOL:${VRTHS_SIMBODY_NDEBUG}>;VRTHS_TEST_SIMBODY_VERSION=\"${VRTHS_SIMBODY_VERSION}\";VRTHS_TEST_SIMBODY_LIB_DIR=\"${Simbody_LIB_DIR}\";VRTHS_TEST_VERSION=\"${PROJECT_VERSION}\"")

@@ -11,6 +11,7 @@
 #include <map>
 #include <set>
 
+#include "SweepSupport.h"
 #include "TestSupport.h"
 #include "apps/cli/Sweep.h"
 
@@ -26,38 +27,6 @@ std::string slurp(const std::string& path) {
 }
 
 void writeText(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
-
-/// Columns that measure the machine, not the physics.
-bool timingColumn(const std::string& name) {
-    return name.find("wall_time") != std::string::npos || name.find("real_time_factor") != std::string::npos;
-}
-
-std::vector<std::string> splitCsv(const std::string& line) {
-    std::vector<std::string> f;
-    std::string item;
-    std::istringstream in(line);
-    while (std::getline(in, item, ',')) f.push_back(item);
-    if (!line.empty() && line.back() == ',') f.push_back("");
-    return f;
-}
-
-/// results.csv without the timing columns: one string per row.
-std::vector<std::string> physicsTable(const std::string& csvPath) {
-    std::ifstream in(csvPath);
-    std::string line;
-    std::vector<std::string> rows;
-    std::vector<bool> keep;
-    while (std::getline(in, line)) {
-        const auto f = splitCsv(line);
-        if (keep.empty())
-            for (const auto& name : f) keep.push_back(!timingColumn(name));
-        std::string row;
-        for (size_t i = 0; i < f.size(); ++i)
-            if (i < keep.size() && keep[i]) row += f[i] + ",";
-        rows.push_back(row);
-    }
-    return rows;
-}
 
 /// A small vbi study: short bridge, reference engine, the wheel-set error.
 const char* kVbiStudy =
@@ -313,15 +282,6 @@ const char* kChirpStudy =
     "[base]\nengine = reference\nchirp.duration = 0.2\n"
     "[axes]\ncontroller = outer,drc\nrun.seed = 1:3\nlimits.force = 70000,1\nchirp.f1 = 5,0.05\n"
     "[sweep]\ncommand = chirp\n";
-
-/// mpirun with the loopback settings of scripts/scaling.sh ("" when mpirun is absent).
-std::string mpirun(int ranks) {
-    if (std::system("command -v mpirun >/dev/null 2>&1") != 0) return "";
-    return std::string(
-               "OMPI_MCA_btl_tcp_if_include=lo OMPI_MCA_btl=self,tcp mpirun --oversubscribe --bind-to "
-               "none ") +
-           (::getuid() == 0 ? "--allow-run-as-root " : "") + "-np " + std::to_string(ranks) + " ";
-}
 
 /// The status and exit_code columns of a physicsTable row ("case,axes...,status,exit_code,...").
 std::pair<std::string, std::string> statusOf(const std::string& row, size_t axes) {

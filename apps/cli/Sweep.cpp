@@ -10,6 +10,7 @@
 #include "models/Json.h"
 #include "models/Process.h"
 #include "models/Text.h"
+#include "models/TimeSeries.h"
 
 #ifdef VRTHS_HAVE_MPI
 #include <mpi.h>
@@ -59,15 +60,9 @@ std::string slurp(const std::string& path) {
     return ss.str();
 }
 
-void writeFile(const std::string& path, const std::string& text) {
-    const std::string tmp = path + ".tmp";
-    {
-        std::ofstream out(tmp);
-        out << text;
-        if (!out) throw std::runtime_error("cannot write " + tmp);
-    }
-    fs::rename(tmp, path);  // readers never see a half-written file
-}
+/// PATH.part, synced and renamed: readers never see a half-written file, and
+/// a write that fails (a full disk) is an error naming the file (exit 1).
+void writeFile(const std::string& path, const std::string& text) { writeFileAtomically(path, text); }
 
 // --- study file ---------------------------------------------------------------
 
@@ -274,6 +269,7 @@ struct CaseResult {
     bool done = false;
     std::string status;
     int exitCode = 0;
+    int signal = 0;  ///< the signal that ended a crashed case's process
     std::map<std::string, double> metrics;
 };
 
@@ -348,10 +344,17 @@ public:
     bool loadFinished(size_t c) {
         if (m_save == SaveMode::Summary) return false;  // nothing of a case was kept
         const std::string d = caseDir(c);
-        if (!fs::exists(d + "/metrics.json") || slurp(d + "/case.ini") != caseIni(c)) return false;
+        // sweep.json is written last: a case killed (or its sweep) before it is not finished.
+        if (!fs::exists(d + "/metrics.json") || !fs::exists(d + "/sweep.json") ||
+            slurp(d + "/case.ini") != caseIni(c))
+            return false;
         CaseResult r;
         try {
             r.metrics = flattenMetrics(slurp(d + "/metrics.json"), &r.status);
+            const auto record = flattenMetrics(slurp(d + "/sweep.json"));
+            if (!record.count("exit_code")) return false;
+            r.exitCode = int(record.at("exit_code"));
+            if (record.count("signal")) r.signal = int(record.at("signal"));
         } catch (const std::exception&) {
             return false;  // half-written: run again
         }
@@ -359,7 +362,6 @@ public:
         // With sweep.save = all a case that ran (not one rejected before) keeps its time series.
         const bool ran = r.status != "bad-input" && r.status != "error" && r.status != "crashed";
         if (m_save == SaveMode::All && ran && !fs::exists(d + "/timeseries.csv")) return false;
-        r.exitCode = r.metrics.count("sweep_exit_code") ? int(r.metrics["sweep_exit_code"]) : 0;
         r.metrics.erase("sweep_exit_code");
         r.done = true;
         m_results[c] = r;
@@ -444,8 +446,8 @@ public:
         if (keep && !log.empty()) writeFile(d + "/log.txt", log);
         CaseOutcome o;
         o.exitCode = code;
-        o.metricsText = record(c, code, false, text);
-        o.status = m_results[c].status;
+        o.metricsText = record(c, code, 0, text);
+        o.status = statusText(c);
         return o;
     }
 
@@ -485,8 +487,8 @@ public:
         const std::string text = fs::exists(d + "/metrics.json") ? slurp(d + "/metrics.json") : std::string();
         CaseOutcome o;
         o.exitCode = code;
-        o.metricsText = record(c, code, child.signal != 0, text);
-        o.status = m_results[c].status;
+        o.metricsText = record(c, code, child.signal, text);
+        o.status = statusText(c);
         std::error_code ec;
         if (m_save == SaveMode::Summary) {
             fs::remove_all(d, ec);
@@ -497,11 +499,14 @@ public:
         return o;
     }
 
-    /// Records a finished case from its exit status and the metrics text it
-    /// left ("" when none: bad input, a crash); returns the text kept as its
-    /// metrics.json. Writes sweep.json (and a failure's metrics.json) unless
-    /// the sweep keeps nothing per case.
-    std::string record(size_t c, int code, bool crashed, const std::string& text) {
+    /// Records a finished case from its exit status, the signal that ended
+    /// its process (0: it exited) and the metrics text it left ("" when none:
+    /// bad input, a crash); returns the text kept as its metrics.json. Writes
+    /// a failure's metrics.json, then sweep.json (last: it marks the case
+    /// finished), unless the sweep keeps nothing per case. A case without
+    /// metrics whose process a signal ended is "crashed", with the signal's
+    /// number (results.csv's `signal` column) and name.
+    std::string record(size_t c, int code, int signal, const std::string& text) {
         CaseResult r;
         r.exitCode = code;
         bool ok = false;
@@ -512,18 +517,26 @@ public:
             }
         } catch (const std::exception&) {
         }
+        std::string signalFields;
         if (!ok) {
             r.metrics.clear();
-            r.status = code == kExitBadInput ? "bad-input" : crashed ? "crashed" : "error";
+            r.status = code == kExitBadInput ? "bad-input" : signal ? "crashed" : "error";
+            if (signal) {
+                r.signal = signal;
+                r.metrics["signal"] = signal;
+                signalFields = ", \"signal\": " + std::to_string(signal) + ", \"signal_name\": \"" +
+                               signalName(signal) + "\"";
+            }
         }
-        const std::string kept =
-            ok ? text
-               : "{\"status\": \"" + r.status + "\", \"sweep_exit_code\": " + std::to_string(code) + "}\n";
+        const std::string kept = ok ? text
+                                    : "{\"status\": \"" + r.status +
+                                          "\", \"sweep_exit_code\": " + std::to_string(code) + signalFields +
+                                          "}\n";
         if (m_save != SaveMode::Summary) {
             const std::string d = caseDir(c);
-            // The exit code is kept next to the metrics (resumed sweeps read it back).
-            writeFile(d + "/sweep.json", "{\"exit_code\": " + std::to_string(code) + "}\n");
             if (!ok) writeFile(d + "/metrics.json", kept);
+            // The exit code is kept next to the metrics (resumed sweeps read it back).
+            writeFile(d + "/sweep.json", "{\"exit_code\": " + std::to_string(code) + signalFields + "}\n");
         }
         r.done = true;
         m_results[c] = std::move(r);  // each case's own slot: no lock
@@ -538,6 +551,7 @@ public:
             fs::create_directories(d);
             writeFile(d + "/case.ini", caseIni(c));
             writeFile(d + "/metrics.json", metricsText);
+            writeFile(d + "/sweep.json", "{\"exit_code\": " + std::to_string(code) + "}\n");
         }
         CaseResult r;
         r.exitCode = code;
@@ -546,20 +560,18 @@ public:
         } catch (const std::exception&) {
             r.status = "error";
         }
+        if (r.metrics.count("signal") && r.status == "crashed") r.signal = int(r.metrics.at("signal"));
         r.metrics.erase("sweep_exit_code");
         r.done = true;
         m_results[c] = r;
     }
 
-    /// Exit code of a case read back from sweep.json (resumed cases).
-    void readExitCode(size_t c) {
-        const std::string text = slurp(caseDir(c) + "/sweep.json");
-        if (text.empty()) return;
-        try {
-            const auto m = flattenMetrics(text);
-            if (m.count("exit_code")) m_results[c].exitCode = int(m.at("exit_code"));
-        } catch (const std::exception&) {
-        }
+    /// A case's status as the progress lines and summary.md show it:
+    /// "crashed (SIGSEGV)" for a crash, else the status.
+    std::string statusText(size_t c) const {
+        const CaseResult& r = m_results[c];
+        if (!r.done) return "not-run";
+        return r.signal ? r.status + " (" + signalName(r.signal) + ")" : r.status;
     }
 
     void writeTables(const std::string& studyPath) const;
@@ -659,7 +671,7 @@ void SweepRunner::writeTables(const std::string& studyPath) const {
         const auto& r = m_results[c];
         md << "| " << caseId(c) << " |";
         for (const auto& v : m_study.cases[c]) md << " " << v << " |";
-        md << " " << (r.done ? r.status : "not-run") << " |";
+        md << " " << statusText(c) << " |";
         for (const auto& n : main) {
             const auto it = r.metrics.find(n);
             md << " " << (it != r.metrics.end() ? formatNumber(it->second) : std::string("–")) << " |";
@@ -871,7 +883,7 @@ void mpiMaster(SweepRunner& runner, const std::vector<size_t>& pending, int rank
             runner.store(c, int(msg[1]), text);
             ++done;
             std::fprintf(stderr, "sweep: case %s %s on rank %d (%zu/%zu done, %.1f s)\n",
-                         runner.caseId(c).c_str(), runner.results()[c].status.c_str(), worker, done,
+                         runner.caseId(c).c_str(), runner.statusText(c).c_str(), worker, done,
                          runner.numCases(), clock.seconds());
         }
         if (msg[2]) {
@@ -1038,10 +1050,7 @@ int sweepCommand(const CommandLine& cl, int argc, char** argv) {
         writeFile(dir + "/study.ini", slurp(cl.study));
         std::vector<size_t> pending;
         for (size_t c = 0; c < runner.numCases(); ++c) {
-            if (runner.loadFinished(c))
-                runner.readExitCode(c);
-            else
-                pending.push_back(c);
+            if (!runner.loadFinished(c)) pending.push_back(c);
         }
         const size_t already = runner.numCases() - pending.size();
         std::fprintf(

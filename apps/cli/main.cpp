@@ -1,6 +1,7 @@
 // vrths: the command-line front end. Parses the options and runs the
 // command through the command table (Commands.cpp); every run goes through
 // the run API (apps/runs).
+#include <csignal>
 #include <cstdio>
 #include <exception>
 #include <iostream>
@@ -12,6 +13,9 @@
 
 int main(int argc, char** argv) {
     using namespace vrths;
+    // A file over the size limit (ulimit -f) fails its write with EFBIG, which
+    // is reported like a full disk, instead of killing the process unseen.
+    std::signal(SIGXFSZ, SIG_IGN);
     try {
         const CommandLine cl = parseCommandLine(std::vector<std::string>(argv, argv + argc));
         if (cl.version) {

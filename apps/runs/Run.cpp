@@ -1,5 +1,7 @@
 #include "Run.h"
 
+#include <fnmatch.h>
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -85,10 +87,55 @@ void addStopRecord(JsonObject& m, const std::optional<LoopStop>& stop) {
     m.set("interlock", s);
 }
 
-void prepareOutputDir(const std::string& dir) {
+const std::vector<std::string>& runOutputNames() {
+    static const std::vector<std::string> names{"config.ini",
+                                                "metrics.json",
+                                                "timeseries.csv",
+                                                "track_profile.csv",
+                                                "standard/timeseries.csv",
+                                                "standard/",
+                                                "frames/frame_[0-9][0-9][0-9][0-9][0-9].png",
+                                                "frames/",
+                                                "plots/timeseries.png",
+                                                "plots/timeseries.svg",
+                                                "plots/"};
+    return names;
+}
+
+namespace {
+
+/// Removes dir/name (a file, its .part too; a name ending in '/' is a
+/// directory, removed when empty; a file name may be an fnmatch pattern).
+void removeOwned(const std::string& dir, const std::string& name) {
+    std::error_code ec;
+    if (!name.empty() && name.back() == '/') {
+        const fs::path d = fs::path(dir) / name.substr(0, name.size() - 1);
+        if (fs::is_directory(d, ec) && fs::is_empty(d, ec)) fs::remove(d, ec);
+        return;  // a directory the user keeps files in stays
+    }
+    const fs::path p = fs::path(dir) / name;
+    std::vector<fs::path> victims;
+    if (name.find_first_of("*?[") == std::string::npos) {
+        victims = {p, fs::path(p.string() + ".part")};
+    } else if (fs::is_directory(p.parent_path(), ec)) {
+        const std::string pattern = p.filename().string();
+        for (const auto& e : fs::directory_iterator(p.parent_path(), ec))
+            if (::fnmatch(pattern.c_str(), e.path().filename().c_str(), 0) == 0) victims.push_back(e.path());
+    }
+    for (const auto& v : victims) {
+        if (!fs::exists(fs::symlink_status(v, ec)) || fs::is_directory(fs::symlink_status(v, ec))) continue;
+        if (!fs::remove(v, ec) && ec)
+            throw std::runtime_error("cannot remove " + v.string() + " of an earlier run: " + ec.message());
+    }
+}
+
+}  // namespace
+
+void prepareOutputDir(const std::string& dir, const std::vector<std::string>& owned) {
     std::error_code ec;
     fs::create_directories(dir, ec);
     if (ec || !fs::is_directory(dir)) throw ConfigError("out", dir, "cannot create the directory");
+    for (const auto& name : owned) removeOwned(dir, name);
 }
 
 // --- the case -----------------------------------------------------------------
@@ -312,7 +359,10 @@ RunResult Case::execute(const PlantParams& simulated, const RunOutput* out, cons
     const bool writing = out && !out->dir.empty();
     const std::string dir = writing ? out->dir : "";
     if (writing) {
-        prepareOutputDir(dir);
+        // A run owns its outputs' names: what an earlier run left there under
+        // them (a killed run's .part, a comparison's standard/, frames) goes
+        // first, so the directory never mixes two runs. Other files stay.
+        prepareOutputDir(dir, runOutputNames());
         writeFileAtomically(dir + "/config.ini", out->configHeader + m_cfg->toIni());
         if (m_command == CaseCommand::Vbi && m_vbi.irregularity.kind != IrregularityKind::None)
             writeFileAtomically(dir + "/track_profile.csv", trackProfileCsv(trackProfileOf(*m_cfg)));

@@ -13,7 +13,8 @@
 // no shared mutable state except the process-wide stop request of
 // controllers/loop/Interrupt.h, which stops every running case).
 //
-// Outputs (RunOutput::dir set): config.ini first, then the rows stream to
+// Outputs (RunOutput::dir set): the earlier run's files of the same names
+// removed (prepareOutputDir), config.ini first, then the rows stream to
 // timeseries.csv.part (renamed to timeseries.csv at the end), then
 // metrics.json; every file appears complete or not at all. A vbi case with
 // the comparison on also writes DIR/standard/timeseries.csv. Nothing is
@@ -226,7 +227,20 @@ TrackProfileSample trackProfileOf(const Config& cfg);
 /// [m] (%.17g: irregularity = file reads it back exactly).
 std::string trackProfileCsv(const TrackProfileSample& sample);
 
-/// Creates the output directory; a bad path is bad input on key `out`.
-void prepareOutputDir(const std::string& dir);
+/// The outputs a chirp or vbi run owns in its directory, relative to it: the
+/// files it writes (config.ini, metrics.json, timeseries.csv,
+/// track_profile.csv, standard/timeseries.csv) and what is made from them
+/// there (frames/frame_NNNNN.png of --render, plots/timeseries.png|svg of
+/// vrths plot); a name ending in '/' is a directory, a file name may be an
+/// fnmatch(3) pattern.
+const std::vector<std::string>& runOutputNames();
+
+/// Creates the output directory (a bad path is bad input on key `out`) and
+/// removes what an earlier run left there under the names in `owned`
+/// (runOutputNames(): each file and its .part; a directory only when it is
+/// empty then), so that a run never mixes its files with an earlier one's.
+/// Files of other names are never touched. std::runtime_error when an
+/// owned file cannot be removed.
+void prepareOutputDir(const std::string& dir, const std::vector<std::string>& owned = {});
 
 }  // namespace vrths

@@ -1,0 +1,107 @@
+// A controller plug-in that fails on purpose, for the tests of what a sweep
+// and a run keep when a plug-in crashes (tests/test_survive.cpp). Built with
+// the tests only, never installed; its keys exist only when it is loaded
+// (`--plugin .../libvrths_test_crash.so`), so `vrths config` and the
+// parameter docs do not list them.
+//
+// controller = crash passes every sample to crash.inner (default outer) and,
+// once it has computed crash.after_samples samples, fails as crash.mode says:
+//   none   never (the inner controller's results, byte for byte)
+//   segv   a write through a null pointer (SIGSEGV)
+//   abort  std::abort() (SIGABRT)
+//   throw  a C++ exception from update() (the loop's controller.error interlock)
+
+#include <csignal>
+#include <cstdlib>
+#include <memory>
+#include <stdexcept>
+
+#include "controllers/Plugin.h"
+
+namespace {
+
+using namespace vrths;
+
+enum class CrashMode { None, Segv, Abort, Throw };
+
+class CrashingController : public Controller {
+public:
+    CrashingController(std::unique_ptr<Controller> inner, CrashMode mode, long afterSamples)
+        : m_inner(std::move(inner)), m_mode(mode), m_after(afterSamples) {}
+
+    double update(double x_ref, const Measurement& y) override {
+        if (m_samples++ >= m_after) fail();
+        return m_inner->update(x_ref, y);
+    }
+
+    std::string checkReference(double maxFrequencyHz) const override {
+        return m_inner->checkReference(maxFrequencyHz);
+    }
+    std::vector<std::pair<std::string, double>> signals() const override { return m_inner->signals(); }
+    std::vector<std::string> signalNames() const override { return m_inner->signalNames(); }
+    void signalValues(double* out, size_t n) const override { m_inner->signalValues(out, n); }
+
+private:
+    void fail() const {
+        switch (m_mode) {
+            case CrashMode::None:
+                return;
+            case CrashMode::Segv: {
+                volatile int* nowhere = nullptr;
+                *nowhere = 1;
+                std::raise(SIGSEGV);  // should the store not fault
+                return;
+            }
+            case CrashMode::Abort:
+                std::abort();
+            case CrashMode::Throw:
+                throw std::runtime_error("crash.mode = throw");
+        }
+    }
+
+    std::unique_ptr<Controller> m_inner;
+    CrashMode m_mode;
+    long m_after;
+    long m_samples = 0;
+};
+
+ParamSpec spec(const char* key, ParamType type, const char* def, const char* unit, const char* help,
+               ParamCheck check, std::vector<std::string> choices = {}) {
+    ParamSpec s;
+    s.key = key;
+    s.type = type;
+    s.defaultValue = def;
+    s.unit = unit;
+    s.help = help;
+    s.check = check;
+    s.choices = std::move(choices);
+    return s;
+}
+
+}  // namespace
+
+extern "C" int vrths_plugin_register(vrths::ControllerRegistry* registry, int apiVersion) {
+    if (apiVersion != VRTHS_PLUGIN_API_VERSION) return 1;
+    registry->add(
+        {"crash",
+         "test plug-in: crash.inner, failing on purpose after crash.after_samples samples (crash.mode)",
+         {spec("crash.mode", ParamType::Choice, "segv", "-", "how it fails: none|segv|abort|throw",
+               ParamCheck::None, {"none", "segv", "abort", "throw"}),
+          spec("crash.after_samples", ParamType::Int, "100", "-", "samples computed before it fails",
+               ParamCheck::NonNegative),
+          spec("crash.inner", ParamType::Text, "outer", "-", "the controller it runs until then",
+               ParamCheck::NonEmpty)},
+         [registry](const ControllerContext& ctx) -> std::unique_ptr<Controller> {
+             const Config& cfg = *ctx.config;
+             const std::string inner = cfg.getString("crash.inner");
+             if (inner == "crash") throw ConfigError("crash.inner", inner, "cannot wrap itself");
+             const std::string m = cfg.getString("crash.mode");
+             const CrashMode mode = m == "none"    ? CrashMode::None
+                                    : m == "segv"  ? CrashMode::Segv
+                                    : m == "abort" ? CrashMode::Abort
+                                                   : CrashMode::Throw;
+             return std::make_unique<CrashingController>(registry->create(inner, ctx), mode,
+                                                         cfg.getInt("crash.after_samples"));
+         }});
+    return 0;
+}
