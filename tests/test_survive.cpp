@@ -152,6 +152,9 @@ ProcessExit startAndKill(const std::string& args, const std::string& dir, uintma
     EXPECT_GT(pid, 0);
     const bool streaming = waitFor([&] { return sizeOf(dir + "/timeseries.csv.part") > bytes; });
     EXPECT_TRUE(streaming) << "no rows streamed to " << dir << "/timeseries.csv.part\n" << slurp(log);
+    // Not at the moment the file grows (a write() in progress, most likely):
+    // a while later, as a kill would come at any time. Not a timing check.
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
     ::kill(pid, SIGKILL);
     return waitProcess(pid);
 }
@@ -450,6 +453,10 @@ TEST(Survive, CrashingPluginCaseIsRecordedWithItsSignal) {
                 EXPECT_EQ(jsonRaw(record, "signal_name"), name) << record;
                 EXPECT_EQ(jsonRaw(record, "exit_code"), std::to_string(128 + sig)) << record;
                 EXPECT_EQ(jsonRaw(slurp(out + "/cases/" + c + "/metrics.json"), "status"), "crashed");
+                EXPECT_NE(slurp(out + "/cases/" + c + "/log.txt").find("ended by " + name),
+                          std::string::npos);
+                // Its header and whatever rows were flushed before the crash stay whole.
+                EXPECT_GE(expectWholeRows(slurp(out + "/cases/" + c + "/timeseries.csv.part"), true, id), 0);
                 continue;
             }
             // The other cases: the sweep without the crashing one, column for column.

@@ -154,10 +154,11 @@ TEST(Sweep, InterruptedBySignalAndResumed) {
             const std::string m = out + "/cases/" + id + "/metrics.json";
             if (!fs::exists(m)) continue;
             EXPECT_EQ(slurp(m).find("interrupted"), std::string::npos) << m;
-            ++finished;
+            // Finished: recorded by the sweep (sweep.json, written last).
+            if (fs::exists(out + "/cases/" + id + "/sweep.json")) ++finished;
         }
         // With --isolate a child that finished as the signal came is not
-        // counted (its exit was not seen): at least the two before it.
+        // recorded (its exit was not seen) and runs again: at least the two before it.
         EXPECT_GE(finished, 2u) << mode;
         EXPECT_LT(finished, 12u) << mode;
         ASSERT_EQ(runVrths("sweep --study " + study + " --out " + out + " --workers 2" + mode, &err), 0)

@@ -568,14 +568,7 @@ int studyCommand(const CommandLine& cl, const std::vector<std::string>& args) {
         for (const auto& p : problems) md << "- " << p << "\n";
     }
     const std::string report = dir + "/report.md";
-    {
-        std::ofstream out(report);
-        out << md.str();
-        if (!out) {
-            std::fprintf(stderr, "vrths: cannot write %s\n", report.c_str());
-            return kExitError;
-        }
-    }
+    writeFileAtomically(report, md.str());  // a failed write: one line naming it, exit 1
     for (const auto& p : problems) std::fprintf(stderr, "vrths: study: %s\n", p.c_str());
     std::printf("study: %d of %zu runs ok, %zu figures; report -> %s\n", int(runs.size()) - failures,
                 runs.size(), figures.size(), report.c_str());

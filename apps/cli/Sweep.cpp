@@ -485,6 +485,11 @@ public:
         const std::string d = caseDir(c);
         const int code = child.status();
         const std::string text = fs::exists(d + "/metrics.json") ? slurp(d + "/metrics.json") : std::string();
+        if (child.signal) {  // a killed process says nothing itself: its log says what ended it
+            std::ofstream log(d + "/log.txt", std::ios::app);
+            log << "sweep: the case's process was ended by " << signalName(child.signal) << " (signal "
+                << child.signal << ")\n";
+        }
         CaseOutcome o;
         o.exitCode = code;
         o.metricsText = record(c, code, child.signal, text);
