@@ -84,7 +84,12 @@ def main():
     ap.add_argument("--spans", type=int, default=100, help="spans of the bridge run (default 100)")
     ap.add_argument("--out", default="build/soak")
     ap.add_argument("--keep", action="store_true", help="keep the runs' timeseries.csv")
+    ap.add_argument("--plot-only", action="store_true", help="redraw soak.png from --out's soak.json")
     args = ap.parse_args()
+    if args.plot_only:
+        with open(os.path.join(args.out, "soak.json")) as f:
+            plot(json.load(f), os.path.join(args.out, "soak.png"))
+        return 0
     if args.hours <= 0 or args.spans < 1:
         ap.error("--hours must be > 0 and --spans >= 1")
     os.makedirs(args.out, exist_ok=True)
@@ -158,27 +163,35 @@ def plot(runs, path):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    fig, ax = plt.subplots(1, 3, figsize=(15, 4))
+    fig, ax = plt.subplots(1, 4, figsize=(18, 4))
     for r in runs:
-        t = np.array([s[0] for s in r["rss"]])
-        ax[0].plot(t / max(r["wall_s"], 1e-9) * r["simulated_s"] / 60.0, np.array([s[1] for s in r["rss"]]) / 1024.0,
-                   label=f"{r['kind']} / {r['engine']}")
-        if r["kind"] == "chirp" and "J2_windows" in r:
-            x = np.arange(len(r["J2_windows"])) * 20 / 60.0
-            ax[1].plot(x[1:], (np.array(r["mean_x_table_m"][1:]) - r["mean_x_table_m"][1]) * 1e6,
-                       label=r["engine"])
-            ax[2].plot(x, r["J2_windows"], label=r["engine"])
-    ax[0].set(xlabel="simulated time [min]", ylabel="resident memory [MiB]", title="memory")
-    ax[1].axhline(10, color="grey", ls=":")
-    ax[1].axhline(-10, color="grey", ls=":", label="sensor noise RMS")
-    ax[1].set(xlabel="simulated time [min]", ylabel="mean x_table - 2nd window's [um]",
+        # wall time -> simulated time by the run's mean real-time factor
+        t = np.array([s[0] for s in r["rss"]]) / max(r["wall_s"], 1e-9) * r["simulated_s"]
+        rss = np.array([s[1] for s in r["rss"]]) / 1024.0
+        if r["kind"] == "chirp":
+            ax[0].plot(t / 60.0, rss, label=r["engine"])
+            if "J2_windows" in r:
+                x = np.arange(len(r["J2_windows"])) * 20 / 60.0
+                ax[2].plot(x[1:], (np.array(r["mean_x_table_m"][1:]) - r["mean_x_table_m"][1]) * 1e6,
+                           label=r["engine"])
+                ax[3].plot(x, r["J2_windows"], label=r["engine"])
+        else:
+            ax[1].plot(t, rss, label=r["engine"])
+    ax[0].set(xlabel="simulated time [min]", ylabel="resident memory [MiB]", title="drc chirp: memory")
+    ax[1].set(xlabel="simulated time [s]", ylabel="resident memory [MiB]",
+              title="100-span bridge, 350 km/h: memory")
+    ax[2].axhline(10, color="grey", ls=":")
+    ax[2].axhline(-10, color="grey", ls=":", label="sensor noise RMS")
+    ax[2].set(xlabel="simulated time [min]", ylabel="mean x_table - 2nd window's [um]",
               title="drift of the table's mean position")
-    ax[2].set(xlabel="simulated time [min]", ylabel="J2 [%]", title="drc chirp: J2 per 20 s window")
+    ax[3].set(xlabel="simulated time [min]", ylabel="J2 [%]", title="drc chirp: J2 per 20 s window")
     for a in ax:
         a.grid(True, alpha=0.3)
         a.legend(fontsize=8)
+    for a in ax[:2]:
+        a.set_ylim(bottom=0)
     fig.tight_layout()
-    fig.savefig(path, dpi=90)
+    fig.savefig(path, dpi=80)
 
 
 if __name__ == "__main__":
