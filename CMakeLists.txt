@@ -74,6 +74,22 @@ target_link_libraries(vrths_plugin INTERFACE Eigen3::Eigen)
 target_compile_features(vrths_plugin INTERFACE cxx_std_17)
 target_compile_options(vrths_plugin INTERFACE $<$<COMPILE_LANGUAGE:CXX>:${VRTHS_NDEBUG_RULE}>)
 
+# The fuzz build (tests/fuzz, scripts/fuzz.sh): a build tree of its own,
+# configured with CC=clang CXX=clang++ -DVRTHS_FUZZ=ON -DBUILD_TESTING=OFF.
+# All of vrths's code is instrumented for libFuzzer's coverage and checked
+# by AddressSanitizer and UndefinedBehaviorSanitizer (UB aborts: libFuzzer
+# reports it as a crash). NDEBUG stays undefined (Debian's Simbody).
+option(VRTHS_FUZZ "Build the libFuzzer harnesses of tests/fuzz (needs clang)" OFF)
+if(VRTHS_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "VRTHS_FUZZ=ON needs clang (libFuzzer): configure a build tree of its own with "
+                        "CC=clang CXX=clang++ (scripts/fuzz.sh does); this one uses ${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 add_subdirectory(models)
 add_subdirectory(bridge)
 add_subdirectory(controllers)
@@ -214,4 +230,7 @@ install(FILES ${PROJECT_BINARY_DIR}/vrthsConfig.cmake ${PROJECT_BINARY_DIR}/vrth
 include(CTest)
 if(BUILD_TESTING)
   add_subdirectory(tests)
+endif()
+if(VRTHS_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

@@ -95,13 +95,29 @@ struct ControllerInfo {
     bool usesSpecimen = false;
 };
 
+/// Longest controller name and parameter key a registration may use.
+constexpr std::size_t kMaxRegisteredName = 64;
+
+/// The checks of a registration (a built-in's or a plug-in's) before it is
+/// added: the name is a word (A-Z a-z 0-9 _ -, at most kMaxRegisteredName)
+/// and not the standard model's; the description, units and helps are one
+/// printable line each (they are written into config.ini's comments); each
+/// parameter key is a dotted word, declared once here and with the type of
+/// an existing declaration; a choice has distinct word choices; the default
+/// is a value its key accepts (checkParameterValue); each tunable names a
+/// declared key or key.coordinate, once, with finite bounds lower < upper
+/// (lower > 0 for Log) and get and set; there is a factory. Throws
+/// ConfigError "controller 'NAME': why" (one printable line).
+void validateControllerInfo(const ControllerInfo& info);
+
 /// Process-wide registry of controllers by name. Built-in controllers are
 /// registered on first use.
 class ControllerRegistry {
 public:
     static ControllerRegistry& instance();
-    /// Adds a controller; declares its parameters. Throws std::runtime_error
-    /// if the name is taken.
+    /// Adds a controller; declares its parameters. Throws ConfigError when
+    /// validateControllerInfo refuses it, std::runtime_error if the name is
+    /// taken (nothing is declared then).
     void add(ControllerInfo info);
     const ControllerInfo* find(const std::string& name) const;
     const std::vector<ControllerInfo>& all() const { return m_infos; }

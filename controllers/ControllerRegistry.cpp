@@ -1,8 +1,95 @@
+#include <cmath>
+#include <set>
 #include <stdexcept>
 
 #include "Controller.h"
+#include "models/Text.h"
 
 namespace vrths {
+
+namespace {
+
+/// A text that prints as it is on one line (no control bytes, valid UTF-8).
+bool printableLine(const std::string& text) {
+    return oneLine(text) == text && text.find('\t') == std::string::npos;
+}
+
+/// [A-Za-z0-9_-] and, for keys, '.' between parts: writable in INI
+/// (`key = value`, no '#', '=', '[' or space) and as `--key` on the command line.
+bool wordChar(char c) {
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-';
+}
+
+bool validName(const std::string& name, bool dotted) {
+    if (name.empty() || name.size() > kMaxRegisteredName || name.front() == '-') return false;
+    char prev = '.';
+    for (char c : name) {
+        if (!(wordChar(c) || (dotted && c == '.' && prev != '.'))) return false;
+        prev = c;
+    }
+    return prev != '.';
+}
+
+}  // namespace
+
+void validateControllerInfo(const ControllerInfo& info) {
+    const std::string who = "controller '" + oneLine(info.name, kQuoteChars) + "'";
+    const auto fail = [&who](const std::string& why) { return ConfigError(who + ": " + why); };
+    if (!validName(info.name, false))
+        throw fail("the name must be 1-" + std::to_string(kMaxRegisteredName) +
+                   " characters of A-Z a-z 0-9 _ - (not starting with -)");
+    if (info.name == "standard" || info.name == "standard-sampled")
+        throw fail("the name is the standard model's (vbi --controller standard)");
+    if (!printableLine(info.description)) throw fail("the description must be one printable line");
+    if (!info.factory) throw fail("no factory");
+    std::set<std::string> keys;
+    for (const ParamSpec& p : info.parameters) {
+        const std::string key = oneLine(p.key, kQuoteChars);
+        if (!validName(p.key, true))
+            throw fail("parameter key '" + key + "' must be dotted words of A-Z a-z 0-9 _ - (at most " +
+                       std::to_string(kMaxRegisteredName) + " characters)");
+        if (!keys.insert(p.key).second) throw fail("parameter '" + key + "' is declared twice");
+        if (!printableLine(p.unit) || !printableLine(p.help))
+            throw fail("parameter '" + key + "': the unit and the help must be one printable line each");
+        if (const ParamSpec* old = findParameter(p.key); old && old->type != p.type)
+            throw fail("parameter '" + key + "' is declared already with another type");
+        if (p.type == ParamType::Choice) {
+            if (p.choices.empty()) throw fail("parameter '" + key + "' is a choice without choices");
+            std::set<std::string> seen;
+            for (const auto& c : p.choices)
+                if (!validName(c, true) || !seen.insert(c).second)
+                    throw fail("parameter '" + key + "': choice '" + oneLine(c, kQuoteChars) +
+                               "' is empty, repeated or not a word");
+        }
+        if (trim(p.defaultValue) != p.defaultValue)
+            throw fail("parameter '" + key + "': the default has leading or trailing white space");
+        try {
+            checkParameterValue(p, p.defaultValue);  // the default must be a value the key accepts
+        } catch (const ConfigError& e) {
+            throw fail(std::string("default: ") + e.what());
+        }
+    }
+    std::set<std::string> tunables;
+    for (const TunableParam& t : info.tunables) {
+        const std::string name = oneLine(t.name, kQuoteChars);
+        if (!validName(t.name, true)) throw fail("tunable '" + name + "' is not a dotted name");
+        if (!tunables.insert(t.name).second) throw fail("tunable '" + name + "' is listed twice");
+        // A key, or key.coordinate, of a declared parameter (this controller's or any other).
+        const auto declared = [&keys](const std::string& k) { return keys.count(k) || findParameter(k); };
+        const auto dot = t.name.rfind('.');
+        if (!declared(t.name) && !(dot != std::string::npos && declared(t.name.substr(0, dot))))
+            throw fail("tunable '" + name + "' is no declared key (nor key.coordinate)");
+        if (!printableLine(t.unit) || !printableLine(t.help))
+            throw fail("tunable '" + name + "': the unit and the help must be one printable line each");
+        if (!(std::isfinite(t.lower) && std::isfinite(t.upper) && t.lower < t.upper))
+            throw fail("tunable '" + name + "' needs finite bounds lower < upper");
+        if (t.scale == TuneScale::Log && !(t.lower > 0))
+            throw fail("tunable '" + name + "' is searched in log10: it needs lower > 0");
+        if (!(std::isfinite(t.maxRateFraction) && t.maxRateFraction >= 0))
+            throw fail("tunable '" + name + "' needs a finite maxRateFraction >= 0");
+        if (!t.get || !t.set) throw fail("tunable '" + name + "' lacks get or set");
+    }
+}
 
 ControllerRegistry& ControllerRegistry::instance() {
     static ControllerRegistry registry;
@@ -12,6 +99,7 @@ ControllerRegistry& ControllerRegistry::instance() {
 ControllerRegistry::ControllerRegistry() { registerBuiltinControllers(*this); }
 
 void ControllerRegistry::add(ControllerInfo info) {
+    validateControllerInfo(info);  // nothing is declared unless all of it is valid
     if (find(info.name)) throw std::runtime_error("controller '" + info.name + "' is registered twice");
     for (const auto& p : info.parameters) declareParameter(p);
     m_infos.push_back(std::move(info));

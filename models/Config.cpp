@@ -14,10 +14,15 @@
 
 namespace vrths {
 
+// The quoted key and value are clipped (a line of a binary file stays a short
+// quote); the whole message is made printable on one line whatever its
+// parts (readers quote through oneLine already: this is the net under them).
 ConfigError::ConfigError(const std::string& key, const std::string& value, const std::string& reason)
-    : std::runtime_error("invalid value '" + value + "' for " + key + ": " + reason), m_key(key) {}
+    : std::runtime_error(oneLine("invalid value '" + oneLine(value, kQuoteChars) + "' for " +
+                                 oneLine(key, kQuoteChars) + ": " + reason)),
+      m_key(key) {}
 
-ConfigError::ConfigError(const std::string& message) : std::runtime_error(message) {}
+ConfigError::ConfigError(const std::string& message) : std::runtime_error(oneLine(message)) {}
 
 namespace {
 
@@ -79,13 +84,11 @@ Config::Config() {
 
 bool Config::has(const std::string& key) const { return m_values.count(key) != 0; }
 
-void Config::set(const std::string& key, const std::string& rawValue) {
-    const ParamSpec* spec = findParameter(key);
-    if (!spec) throw ConfigError("unknown key '" + key + "'");
-    const std::string value = trim(rawValue);
-    switch (spec->type) {
+void checkParameterValue(const ParamSpec& spec, const std::string& value) {
+    const std::string& key = spec.key;
+    switch (spec.type) {
         case ParamType::Real:
-            checkNumber(*spec, value, parseReal(key, value));
+            checkNumber(spec, value, parseReal(key, value));
             break;
         case ParamType::Int: {
             char* end = nullptr;
@@ -93,28 +96,35 @@ void Config::set(const std::string& key, const std::string& rawValue) {
             const long v = std::strtol(value.c_str(), &end, 10);
             if (value.empty() || *end != '\0' || errno == ERANGE)
                 throw ConfigError(key, value, "expected an integer");
-            checkNumber(*spec, value, double(v));
+            checkNumber(spec, value, double(v));
             break;
         }
         case ParamType::RealList: {
             const auto v = parseRealList(key, value);
-            if (spec->check == ParamCheck::NonEmpty && v.empty())
+            if (spec.check == ParamCheck::NonEmpty && v.empty())
                 throw ConfigError(key, value, "must not be empty");
-            for (double x : v) checkNumber(*spec, value, x);
+            for (double x : v) checkNumber(spec, value, x);
             break;
         }
         case ParamType::Choice:
-            if (std::find(spec->choices.begin(), spec->choices.end(), value) == spec->choices.end()) {
+            if (std::find(spec.choices.begin(), spec.choices.end(), value) == spec.choices.end()) {
                 std::string list;
-                for (const auto& c : spec->choices) list += (list.empty() ? "" : "|") + c;
+                for (const auto& c : spec.choices) list += (list.empty() ? "" : "|") + c;
                 throw ConfigError(key, value, "expected one of " + list);
             }
             break;
         case ParamType::Text:
-            if (spec->check == ParamCheck::NonEmpty && value.empty())
+            if (spec.check == ParamCheck::NonEmpty && value.empty())
                 throw ConfigError(key, value, "must not be empty");
             break;
     }
+}
+
+void Config::set(const std::string& key, const std::string& rawValue) {
+    const ParamSpec* spec = findParameter(key);
+    if (!spec) throw ConfigError("unknown key '" + oneLine(key, kQuoteChars) + "'");
+    const std::string value = trim(rawValue);
+    checkParameterValue(*spec, value);
     m_values[key] = value;
 }
 
@@ -123,7 +133,7 @@ const std::string& Config::getString(const std::string& key) const {
     if (it != m_values.end()) return it->second;
     if (!m_hiddenReason.empty() && findParameter(key))
         throw ConfigError("key '" + key + "' " + m_hiddenReason);
-    throw ConfigError("unknown key '" + key + "'");
+    throw ConfigError("unknown key '" + oneLine(key, kQuoteChars) + "'");
 }
 
 Config Config::without(const std::function<bool(const std::string&)>& hide, const std::string& reason) const {
@@ -194,17 +204,17 @@ void applyIni(const std::string& text, Config& cfg, const std::string& source, s
         }
         const auto eq = l.find('=');
         if (eq == std::string::npos || trim(l.substr(0, eq)).empty())
-            throw ConfigError("invalid line '" + clip(l) + "' in " + source);
+            throw ConfigError("invalid line '" + clip(l) + "' in " + clip(source));
         const std::string name = trim(l.substr(0, eq));
         const std::string key = section.empty() ? name : section + "." + name;
-        if (!findParameter(key)) throw ConfigError("unknown key '" + clip(key) + "' in " + source);
+        if (!findParameter(key)) throw ConfigError("unknown key '" + clip(key) + "' in " + clip(source));
         if (!seen.insert(key).second)
-            throw ConfigError("key '" + key + "' given more than once in " + source);
+            throw ConfigError("key '" + key + "' given more than once in " + clip(source));
         try {
             cfg.set(key, trim(l.substr(eq + 1)));
             if (given) given->insert(key);
         } catch (const ConfigError& e) {
-            throw ConfigError(std::string(e.what()) + " (in " + source + ")");
+            throw ConfigError(std::string(e.what()) + " (in " + clip(source) + ")");
         }
     }
 }

@@ -19,7 +19,9 @@
 namespace vrths {
 
 /// Thrown for bad input: an unknown key, a value that does not parse, or a
-/// physically invalid value. what() is one line naming the key and value.
+/// physically invalid value. what() is one printable line naming the key and
+/// value (models/Text.h oneLine: no control bytes, valid UTF-8; the key and
+/// value quoted at most kQuoteChars characters each).
 class ConfigError : public std::runtime_error {
 public:
     ConfigError(const std::string& key, const std::string& value, const std::string& reason);
@@ -64,6 +66,10 @@ const std::vector<ParamSpec>& parameterSpecs();
 void declareParameter(const ParamSpec& spec);
 /// The spec of key, or nullptr.
 const ParamSpec* findParameter(const std::string& key);
+/// The check Config::set runs on a trimmed value of spec's key: it parses as
+/// spec.type and passes spec.check (choices: one of them); ConfigError
+/// naming key and value otherwise. Also checks a plug-in's defaults.
+void checkParameterValue(const ParamSpec& spec, const std::string& value);
 
 class Config {
 public:

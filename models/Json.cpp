@@ -6,6 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "Text.h"
 #include "TimeSeries.h"
 
 namespace vrths {
@@ -123,10 +124,24 @@ std::string JsonObject::str(int indent) const {
 void JsonObject::write(const std::string& path) const { writeFileAtomically(path, str() + "\n"); }
 
 ordered_json parseJson(const std::string& text, const std::string& what) {
+    // Nesting is bounded: the writers and readers of the values (layout,
+    // flattenInto, finiteOrNull) recurse, and a file of 100000 '[' would
+    // overflow the stack.
+    bool tooDeep = false;
+    const ordered_json::parser_callback_t depthCheck = [&tooDeep](int depth, ordered_json::parse_event_t,
+                                                                  ordered_json&) {
+        if (depth > kMaxJsonDepth) tooDeep = true;
+        return !tooDeep;  // false discards the value: parsing goes on cheaply to the end
+    };
     try {
-        return ordered_json::parse(text);
-    } catch (const ordered_json::parse_error& e) {
-        throw std::runtime_error(what + ": " + e.what());
+        ordered_json v = ordered_json::parse(text, depthCheck);
+        if (tooDeep)
+            throw std::runtime_error(oneLine(what, kQuoteChars) + ": nested deeper than " +
+                                     std::to_string(kMaxJsonDepth) + " levels");
+        return v;
+    } catch (const ordered_json::exception& e) {
+        // nlohmann quotes the last token read: clipped, printable.
+        throw std::runtime_error(oneLine(what, kQuoteChars) + ": " + oneLine(e.what(), 2 * kQuoteChars));
     }
 }
 

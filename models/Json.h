@@ -44,8 +44,13 @@ private:
     nlohmann::ordered_json m_json = nlohmann::ordered_json::object();
 };
 
+/// Deepest nesting of arrays and objects parseJson accepts.
+constexpr int kMaxJsonDepth = 256;
+
 /// Parses a JSON text, keeping the keys' order; throws std::runtime_error
-/// naming `what` (a file name) when the text is not complete JSON.
+/// naming `what` (a file name) when the text is not complete JSON or nests
+/// deeper than kMaxJsonDepth. The message is one printable line (the input
+/// it quotes clipped, models/Text.h).
 nlohmann::ordered_json parseJson(const std::string& text, const std::string& what = "JSON");
 
 /// Reads and parses a JSON file; throws std::runtime_error naming the path

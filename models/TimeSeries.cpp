@@ -24,6 +24,8 @@
 #include <stdexcept>
 #include <thread>
 
+#include "Text.h"
+
 namespace vrths {
 
 namespace {
@@ -460,34 +462,70 @@ void CsvStream::commit() {
     syncCloseRename(fd, partPath(), m_path);
 }
 
+namespace {
+
+/// One line of `in` into `line` (without the '\n'); false at the end of
+/// the input. A line longer than kMaxCsvLine characters is an error: a file
+/// without line breaks cannot grow `line` unboundedly.
+bool readCsvLine(std::istream& in, std::string& line, const std::string& where) {
+    line.clear();
+    std::streambuf& buf = *in.rdbuf();
+    int c = buf.sbumpc();
+    if (c == std::char_traits<char>::eof()) return false;
+    for (; c != std::char_traits<char>::eof() && c != '\n'; c = buf.sbumpc()) {
+        if (line.size() >= TimeSeries::kMaxCsvLine)
+            throw std::runtime_error(where + ": line longer than " + std::to_string(TimeSeries::kMaxCsvLine) +
+                                     " characters");
+        line.push_back(char(c));
+    }
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    return true;
+}
+
+}  // namespace
+
 TimeSeries TimeSeries::readCsv(const std::string& path) {
-    std::ifstream in(path);
-    if (!in) throw std::runtime_error("cannot read " + path);
+    const std::string file = oneLine(path, kQuoteChars);
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw std::runtime_error("cannot read " + file);
     std::string line;
-    if (!std::getline(in, line)) throw std::runtime_error(path + ": empty file");
+    if (!readCsvLine(in, line, file + ":1")) throw std::runtime_error(file + ": empty file");
     std::vector<std::string> cols;
     {
         std::stringstream ss(line);
         std::string c;
-        while (std::getline(ss, c, ',')) cols.push_back(c);
+        while (std::getline(ss, c, ',')) {
+            if (cols.size() >= kMaxCsvColumns)
+                throw std::runtime_error(file + ":1: more than " + std::to_string(kMaxCsvColumns) +
+                                         " columns");
+            cols.push_back(c);
+        }
     }
     TimeSeries ts(cols);
     std::vector<double> row(cols.size());
     size_t lineNo = 1;
-    while (std::getline(in, line)) {
+    while (readCsvLine(in, line, file + ":" + std::to_string(lineNo + 1))) {
         ++lineNo;
         if (line.empty()) continue;
+        const std::string where = file + ":" + std::to_string(lineNo);
         std::stringstream ss(line);
         std::string v;
         size_t i = 0;
         while (std::getline(ss, v, ',')) {
             if (i >= cols.size()) break;
-            row[i++] = std::stod(v);
+            // The whole field is the number (the writer's %.10g, nan and inf
+            // of a diverged run): strtod's prefix alone would take "1x" as 1.
+            const std::string field = trim(v);
+            char* end = nullptr;
+            const double x = std::strtod(field.c_str(), &end);
+            if (field.empty() || *end != '\0')
+                throw std::runtime_error(where + ": '" + oneLine(field, kQuoteChars) + "' is not a number");
+            row[i++] = x;
         }
-        if (i != cols.size())
-            throw std::runtime_error(path + ":" + std::to_string(lineNo) + ": wrong number of values");
+        if (i != cols.size()) throw std::runtime_error(where + ": wrong number of values");
         ts.append(row);
     }
+    if (in.bad()) throw std::runtime_error(file + ": read error");
     return ts;
 }
 

@@ -64,8 +64,14 @@ public:
     std::vector<double> get(const std::string& name) const;
 
     void writeCsv(const std::string& path) const;
-    /// Reads a CSV written by writeCsv (header row, numbers).
+    /// Reads a CSV written by writeCsv (header row, numbers). Bounded for
+    /// any input: lines of at most kMaxCsvLine characters, at most
+    /// kMaxCsvColumns columns; every field must be a whole number (or nan,
+    /// inf). Throws std::runtime_error naming the file and line, in one
+    /// printable line (models/Text.h oneLine).
     static TimeSeries readCsv(const std::string& path);
+    static constexpr size_t kMaxCsvLine = size_t(1) << 20;
+    static constexpr size_t kMaxCsvColumns = 4096;
 
 private:
     std::vector<std::string> m_columns;

@@ -30,7 +30,7 @@ double BridgeLayout::totalLength() const {
 
 std::map<std::string, std::string> readIniFile(const std::string& path) {
     std::ifstream in(path);
-    if (!in) throw std::runtime_error("cannot open " + path);
+    if (!in) throw std::runtime_error("cannot open " + oneLine(path, kQuoteChars));
     std::map<std::string, std::string> out;
     std::string section, line;
     while (std::getline(in, line)) {
@@ -58,7 +58,8 @@ std::vector<double> parseNumberList(const std::string& text) {
         } catch (const std::exception&) {
             used = 0;
         }
-        if (used == 0 || used != item.size()) throw std::runtime_error("not a number list: '" + text + "'");
+        if (used == 0 || used != item.size())
+            throw std::runtime_error("not a number list: '" + oneLine(text, kQuoteChars) + "'");
         v.push_back(x);
     }
     return v;
@@ -86,7 +87,7 @@ RunRecording RunRecording::load(const std::string& dir) {
     try {
         r.m_series = TimeSeries::readCsv(csv);
     } catch (const std::exception& e) {
-        throw ConfigError("run", dir, std::string("cannot read timeseries.csv: ") + e.what());
+        throw ConfigError("run", dir, "cannot read timeseries.csv: " + oneLine(e.what(), 2 * kQuoteChars));
     }
     r.indexColumns();
     if (r.m_colT < 0 || r.m_colXRef < 0 || r.m_colXTable < 0)
@@ -104,7 +105,7 @@ RunRecording RunRecording::load(const std::string& dir) {
         if (!fs::exists(ini) && standardDir) ini = normal.parent_path() / "config.ini";
         if (fs::exists(ini)) r.m_config = readIniFile(ini.string());
     } catch (const std::exception& e) {
-        throw ConfigError("run", dir, e.what());
+        throw ConfigError("run", dir, oneLine(e.what(), 2 * kQuoteChars));
     }
     if (r.m_metrics.contains("controller") && r.m_metrics.at("controller").is_string())
         r.m_controller = r.m_metrics.at("controller").get<std::string>();
@@ -122,9 +123,11 @@ RunRecording RunRecording::load(const std::string& dir) {
         try {
             r.m_bridge.spans = parseNumberList(
                 r.m_config.count("bridge.spans") ? r.m_config.at("bridge.spans") : "66,66,66");
-            r.m_bridge.gap = r.m_config.count("bridge.gap") ? std::stod(r.m_config.at("bridge.gap")) : 0.1;
+            r.m_bridge.gap =
+                r.m_config.count("bridge.gap") ? parseReal("bridge.gap", r.m_config.at("bridge.gap")) : 0.1;
         } catch (const std::exception& e) {
-            throw ConfigError("run", dir, std::string("bad [bridge] geometry in config.ini: ") + e.what());
+            throw ConfigError("run", dir,
+                              "bad [bridge] geometry in config.ini: " + oneLine(e.what(), 2 * kQuoteChars));
         }
         if (r.m_bridge.spans.size() != r.m_colMidspans.size())
             throw ConfigError("run", dir,

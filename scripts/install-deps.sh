@@ -5,13 +5,16 @@
 #   scripts/install-deps.sh --fast-simbody   also a Release build of Debian's own Simbody
 #                                            source package, once, into VRTHS_SIMBODY_PREFIX
 #                                            (default /opt/vrths/simbody); docs/PERFORMANCE.md
+#   scripts/install-deps.sh --fuzz           also clang and libFuzzer for scripts/fuzz.sh
 set -euo pipefail
 fast=0
+fuzz=0
 for arg in "$@"; do
   case "$arg" in
     --fast-simbody) fast=1 ;;
-    -h|--help) sed -n '2,7p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
-    *) echo "install-deps: unknown option '$arg' (known: --fast-simbody)" >&2; exit 2 ;;
+    --fuzz) fuzz=1 ;;
+    -h|--help) sed -n '2,8p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    *) echo "install-deps: unknown option '$arg' (known: --fast-simbody, --fuzz)" >&2; exit 2 ;;
   esac
 done
 PKGS=(build-essential cmake clang-format libsimbody-dev libeigen3-dev libosmesa6-dev
@@ -21,6 +24,11 @@ PKGS=(build-essential cmake clang-format libsimbody-dev libeigen3-dev libosmesa6
 # What the fast Simbody needs besides: dpkg-source (apt-get source) and
 # Simbody's own build dependencies without the visualizer.
 [ "$fast" -eq 0 ] || PKGS+=(dpkg-dev liblapack-dev libblas-dev)
+# The fuzz build (scripts/fuzz.sh, tests/fuzz): clang, whose libclang-rt-14-dev
+# holds libFuzzer's runtime (libclang_rt.fuzzer) and the sanitizers';
+# libfuzzer-14-dev is libFuzzer as a library of its own, for builds that link
+# it by name. Only on request: the normal build and CI's tests need neither.
+[ "$fuzz" -eq 0 ] || PKGS+=(clang libclang-rt-14-dev libfuzzer-14-dev)
 SUDO=""
 [ "$(id -u)" -eq 0 ] || SUDO=sudo
 missing=()

@@ -104,6 +104,12 @@ if(VRTHS_SIMBODY_NDEBUG)
                           -DVRTHS_SIMBODY_DIR=${Simbody_ROOT_DIR} -DCMAKE_BUILD_TYPE=Debug)
 endif()
 
+# The fuzz harnesses replayed on their kept corpus and regressions (label
+# fuzz); the fuzz build (-DVRTHS_FUZZ=ON) builds them as libFuzzer binaries.
+if(NOT VRTHS_FUZZ)
+  add_subdirectory(fuzz)
+endif()
+
 # The Python module's pytest suite (scripts/test.sh runs it after the rest).
 if(TARGET vrths_python)
   add_test(NAME python COMMAND ${Python3_EXECUTABLE} -m pytest -q ${CMAKE_CURRENT_SOURCE_DIR}/python)

@@ -10,6 +10,7 @@
 #include "bridge/BridgeParams.h"
 #include "bridge/TrackIrregularity.h"
 #include "models/Parameters.h"
+#include "models/Text.h"
 
 using namespace vrths;
 
@@ -198,4 +199,25 @@ TEST(BridgeParams, CommandLineAndIniAcceptIrregularityBesideItsSection) {
     { std::ofstream(path) << cl.config.toIni(); }
     EXPECT_EQ(parseCommandLine({"vrths", "config", "--config", path}).config.values(), cl.config.values());
     std::remove(path.c_str());
+}
+
+// A value given in INI text is quoted clipped and printable: a line of a
+// binary file used to be echoed whole, control bytes and all
+// (tests/fuzz/fuzz_ini.cpp).
+TEST(Config, BadValueOfBinaryInputIsQuotedOnOneShortPrintableLine) {
+    std::string value;
+    for (int i = 0; i < 3000; ++i) value += char(i % 3 == 0 ? 0x1b : i % 3 == 1 ? 0xfe : 'a');
+    for (const std::string& text : {"[table]\nkp = " + value + "\n", "controller = " + value + "\n",
+                                    "[vehicle]\nmasses = 1," + value + "\n"}) {
+        Config cfg;
+        try {
+            applyIni(text, cfg, "binary.ini");
+            ADD_FAILURE() << "accepted";
+        } catch (const ConfigError& e) {
+            const std::string m = e.what();
+            EXPECT_EQ(oneLine(m), m);
+            EXPECT_LE(m.size(), 300u) << m;
+            EXPECT_NE(m.find("binary.ini"), std::string::npos) << m;
+        }
+    }
 }

@@ -7,6 +7,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <cmath>
+#include <functional>
 #include <string>
 
 #include "controllers/Controller.h"
@@ -18,6 +19,7 @@
 #include "controllers/LinearModel.h"
 #include "controllers/OuterLoop.h"
 #include "controllers/PolePlacement.h"
+#include "models/Text.h"
 
 using namespace vrths;
 
@@ -583,4 +585,78 @@ TEST(Controllers, SignalValuesMatchSignalsOfEachBuiltin) {
             }
         }
     }
+}
+
+// What a plug-in registers is checked before anything is declared
+// (tests/fuzz/fuzz_plugin.cpp): each refusal a ConfigError of one printable
+// line naming the controller; every built-in passes the same checks.
+TEST(Registry, RegistrationsAreValidatedBeforeAnythingIsDeclared) {
+    for (const auto& info : ControllerRegistry::instance().all())
+        EXPECT_NO_THROW(validateControllerInfo(info));
+    const auto good = [] {
+        ControllerInfo info;
+        info.name = "fuzzcheck";
+        info.description = "a test registration";
+        info.factory = [](const ControllerContext&) { return std::unique_ptr<Controller>(); };
+        ParamSpec p;
+        p.key = "fuzzcheck.gain";
+        p.defaultValue = "0.5";
+        p.unit = "-";
+        p.help = "gain";
+        p.check = ParamCheck::Positive;
+        info.parameters.push_back(p);
+        info.tunables.push_back(keyTunable("fuzzcheck.gain", "-", "gain", TuneScale::Log, 0.1, 2));
+        return info;
+    };
+    EXPECT_NO_THROW(validateControllerInfo(good()));
+    const std::vector<std::pair<std::string, std::function<void(ControllerInfo&)>>> bad{
+        {"name", [](ControllerInfo& i) { i.name = "two words"; }},
+        {"name", [](ControllerInfo& i) { i.name = std::string(100, 'a'); }},
+        {"name", [](ControllerInfo& i) { i.name = "x\x1b[31m"; }},
+        {"standard", [](ControllerInfo& i) { i.name = "standard"; }},
+        {"description", [](ControllerInfo& i) { i.description = "line 1\nline 2"; }},
+        {"factory", [](ControllerInfo& i) { i.factory = nullptr; }},
+        {"parameter key", [](ControllerInfo& i) { i.parameters[0].key = "fuzzcheck..gain"; }},
+        {"parameter key", [](ControllerInfo& i) { i.parameters[0].key = "fuzzcheck.gain = 1 #"; }},
+        {"help", [](ControllerInfo& i) { i.parameters[0].help = "gain\n[table]\nkp = 9"; }},
+        {"declared twice", [](ControllerInfo& i) { i.parameters.push_back(i.parameters[0]); }},
+        {"another type",
+         [](ControllerInfo& i) { i.parameters[0].key = "table.kp", i.parameters[0].type = ParamType::Text; }},
+        {"default", [](ControllerInfo& i) { i.parameters[0].defaultValue = "-1"; }},
+        {"default", [](ControllerInfo& i) { i.parameters[0].defaultValue = "fast"; }},
+        {"white space", [](ControllerInfo& i) { i.parameters[0].defaultValue = " 0.5"; }},
+        {"without choices", [](ControllerInfo& i) { i.parameters[0].type = ParamType::Choice; }},
+        {"choice",
+         [](ControllerInfo& i) {
+             i.parameters[0].type = ParamType::Choice;
+             i.parameters[0].choices = {"0.5", "0.5"};
+         }},
+        {"no declared key", [](ControllerInfo& i) { i.tunables[0].name = "nosuch.key"; }},
+        {"lower < upper", [](ControllerInfo& i) { i.tunables[0].upper = 0.05; }},
+        {"lower < upper", [](ControllerInfo& i) { i.tunables[0].upper = NAN; }},
+        {"lower > 0", [](ControllerInfo& i) { i.tunables[0].lower = 0; }},
+        {"maxRateFraction", [](ControllerInfo& i) { i.tunables[0].maxRateFraction = -1; }},
+        {"get or set", [](ControllerInfo& i) { i.tunables[0].set = nullptr; }},
+        {"listed twice", [](ControllerInfo& i) { i.tunables.push_back(i.tunables[0]); }},
+    };
+    for (const auto& [names, change] : bad) {
+        ControllerInfo info = good();
+        change(info);
+        try {
+            validateControllerInfo(info);
+            ADD_FAILURE() << "accepted, expected a refusal naming " << names;
+        } catch (const ConfigError& e) {
+            const std::string m = e.what();
+            EXPECT_NE(m.find(names), std::string::npos) << m;
+            EXPECT_EQ(m.rfind("controller '", 0), 0u) << m;
+            EXPECT_EQ(oneLine(m), m);
+            EXPECT_LE(m.size(), 300u) << m;
+        }
+    }
+    // add() refuses the same, before declaring any of its parameters.
+    ControllerInfo info = good();
+    info.parameters[0].key = "fuzzcheck.never_declared";
+    info.parameters[0].defaultValue = "nope";
+    EXPECT_THROW(ControllerRegistry::instance().add(info), ConfigError);
+    EXPECT_EQ(findParameter("fuzzcheck.never_declared"), nullptr);
 }

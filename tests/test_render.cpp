@@ -16,11 +16,14 @@
 #include <sstream>
 
 #include "TestSupport.h"
+#include "models/Config.h"
+#include "models/Text.h"
 #include "render/Animation.h"
 #include "render/BitmapFont.h"
 #include "render/Figures.h"
 #include "render/FrequencyResponse.h"
 #include "render/Image.h"
+#include "render/RunRecording.h"
 
 using namespace vrths;
 using namespace vrths::test;
@@ -387,4 +390,39 @@ TEST(Figures, H1EstimateOfADelayAndTheEq5ModelResponse) {
     const auto phase =
         unwrappedPhaseDeg(stateSpaceFrequencyResponse(A, B, C, logFrequencies(0.1, 500, 400)).value);
     EXPECT_NEAR(phase.back(), -270, 20);  // third order: the phase reaches -270 deg without a jump
+}
+
+// The run-directory readers refuse what is not a recorded run with a
+// ConfigError of one printable line (tests/fuzz/fuzz_run_recording.cpp).
+TEST(Render, BadRunFilesGiveOneCleanLine) {
+    const std::string run = tempPath("render_bad_run");
+    const auto refused = [&run](const std::string& csv, const std::string& ini, const std::string& names) {
+        fs::remove_all(run);
+        fs::create_directories(run);
+        std::ofstream(run + "/timeseries.csv", std::ios::binary) << csv;
+        if (!ini.empty()) std::ofstream(run + "/config.ini", std::ios::binary) << ini;
+        try {
+            RunRecording::load(run);
+            ADD_FAILURE() << "loaded: " << csv.substr(0, 80);
+        } catch (const ConfigError& e) {
+            const std::string m = e.what();
+            EXPECT_NE(m.find(names), std::string::npos) << m;
+            EXPECT_EQ(oneLine(m), m);
+            EXPECT_LE(m.size(), 300u) << m;
+        }
+    };
+    // A field with trailing bytes was read as its number prefix (std::stod).
+    refused("t,x_ref,x_table\n0,0,0\n0.001,1x,0\n", "", "'1x' is not a number");
+    // Columns and line length are bounded (indexColumns is quadratic in the columns).
+    std::string wide = "t,x_ref,x_table";
+    for (int i = 0; i < 5000; ++i) wide += ",c" + std::to_string(i);
+    refused(wide + "\n", "", "more than 4096 columns");
+    refused("t,x_ref,x_table\n" + std::string(1100000, '1') + "\n", "", "line longer than");
+    // A binary field is quoted clipped and printable.
+    refused("t,x_ref,x_table\n0,0," + std::string(1000, '\x9b') + "\n", "", "is not a number");
+    // The bridge's gap was read by std::stod (its prefix) and parseNumberList quoted all of it.
+    const std::string vbi = "t,x_ref,x_table,x_vehicle,y_ref,midspan_1\n0,0,0,0,0,0\n0.001,0,0,0.1,0,0\n";
+    refused(vbi, "[bridge]\nspans = 66\ngap = 0.1abc\n", "bridge.gap");
+    refused(vbi, "[bridge]\nspans = 66," + std::string(2000, '\x01') + "\n", "not a number list");
+    fs::remove_all(run);
 }

@@ -14,6 +14,7 @@
 #include "bridge/TrackIrregularity.h"
 #include "bridge/VbiParams.h"
 #include "models/SafetyParams.h"
+#include "models/Text.h"
 
 using namespace vrths;
 using namespace vrths::test;
@@ -273,4 +274,28 @@ TEST(BadInput, ConfigParserFuzzNeverCrashesAndFailsOnlyWithConfigError) {
     // Both outcomes occur: the fuzz reaches past the parser.
     EXPECT_GT(parsed, 100);
     EXPECT_GT(rejected, 100);
+}
+
+// `vrths chirp --config /bin/ls`: a binary file given as a config file is
+// refused with one short printable line (it printed part of the ELF header
+// as the unknown key), exit 2 and nothing written. The binary vrths itself
+// is the ELF file here (/bin/ls too where there is one).
+TEST(BadInput, BinaryConfigFileGivesOneShortPrintableLine) {
+    std::vector<std::string> files{VRTHS_BINARY};
+    if (fs::exists("/bin/ls")) files.push_back("/bin/ls");
+    for (const std::string& file : files) {
+        SCOPED_TRACE(file);
+        const std::string dir = tempPath("binary_config_out");
+        std::string err, out;
+        EXPECT_EQ(runVrths("chirp --config " + file + " --out " + dir, &err, &out), 2) << err;
+        ASSERT_FALSE(err.empty());
+        EXPECT_EQ(err.back(), '\n');
+        const std::string line = err.substr(0, err.size() - 1);
+        EXPECT_EQ(line.find('\n'), std::string::npos) << err;
+        EXPECT_EQ(oneLine(line), line);  // no control bytes, valid UTF-8
+        EXPECT_LE(line.size(), 300u) << line;
+        EXPECT_NE(line.find(file), std::string::npos) << line;
+        EXPECT_TRUE(out.empty()) << out;
+        EXPECT_FALSE(fs::exists(dir));
+    }
 }

@@ -287,3 +287,86 @@ TEST(Text, StudyAxisWithAnEmptyValueIsRejected) {
     }
     fs::remove(path);
 }
+
+// ------------------------------------------- fuzzed readers (tests/fuzz)
+
+namespace {
+
+/// One printable line (no control bytes, valid UTF-8) of at most 300
+/// characters: the property tests/fuzz/FuzzSupport.h checks on every message.
+void expectCleanMessage(const std::string& message) {
+    EXPECT_EQ(oneLine(message), message);
+    EXPECT_LE(message.size(), 300u) << message;
+    EXPECT_FALSE(message.empty());
+}
+
+}  // namespace
+
+TEST(Json, DeepNestingIsRefusedNotAStackOverflow) {
+    // 100000 '[' (a crafted metrics.json) used to recurse through the
+    // writers and readers of the value: now refused at kMaxJsonDepth levels.
+    const std::string deep(100000, '[');
+    try {
+        parseJson(deep + std::string(100000, ']'), "metrics.json");
+        ADD_FAILURE() << "nesting accepted";
+    } catch (const std::runtime_error& e) {
+        EXPECT_NE(std::string(e.what()).find("nested deeper than 256"), std::string::npos) << e.what();
+        expectCleanMessage(e.what());
+    }
+    const std::string ok = std::string(kMaxJsonDepth, '[') + std::string(kMaxJsonDepth, ']');
+    EXPECT_NO_THROW(parseJson(ok));
+    EXPECT_THROW(flattenMetrics("{\"a\": " + deep), std::runtime_error);
+}
+
+TEST(Json, ParseErrorQuotingBinaryInputIsOneShortPrintableLine) {
+    // nlohmann quotes the last token: here 2000 bytes of control and non-UTF-8 bytes.
+    std::string bad = "{\"a\": tru";
+    for (int i = 0; i < 2000; ++i) bad += char(i % 2 ? 0x01 : 0xff);
+    try {
+        parseJson(bad, "metrics.json");
+        ADD_FAILURE() << "accepted";
+    } catch (const std::runtime_error& e) {
+        EXPECT_EQ(std::string(e.what()).rfind("metrics.json: ", 0), 0u) << e.what();
+        expectCleanMessage(e.what());
+    }
+}
+
+TEST(Json, RecordedExitCodeIsBoundedForAnyNumber) {
+    // A sweep.json's exit_code converted without a check was UB for 1e300.
+    EXPECT_EQ(recordedExitCode({}, "exit_code"), 0);
+    EXPECT_EQ(recordedExitCode({{"exit_code", 2}}, "exit_code"), 2);
+    EXPECT_EQ(recordedExitCode({{"exit_code", 1e300}}, "exit_code"), 1);
+    EXPECT_EQ(recordedExitCode({{"exit_code", -3}}, "exit_code"), 1);
+    EXPECT_EQ(recordedExitCode({{"exit_code", 2.5}}, "exit_code"), 1);
+    EXPECT_EQ(recordedExitCode(flattenMetrics("{\"exit_code\": 1e308}"), "exit_code"), 1);
+}
+
+TEST(Text, StudyBoundsAndMessagesForAnyInput) {
+    const auto refused = [](const std::string& text, const std::string& names) {
+        try {
+            parseStudy(text, "study.ini");
+            ADD_FAILURE() << "accepted: " << text;
+        } catch (const ConfigError& e) {
+            EXPECT_NE(std::string(e.what()).find(names), std::string::npos) << e.what();
+            expectCleanMessage(e.what());
+        }
+    };
+    // samples without an upper bound allocated a case per sample.
+    refused("[sweep]\nmode = random\nsamples = 99999999999\n[axes]\nrun.seed = 1,2\n", "samples");
+    refused("[sweep]\nmode = random\nsamples = 99999999999999999999999\n", "samples");
+    // A range's count beyond a long was converted to long (UB).
+    refused("[sweep]\ncommand = chirp\n[axes]\nchirp.amplitude = 1e-300:1e300:1e-300\n", "chirp.amplitude");
+    // An integer range beyond a long made hi - lo + 1 overflow in the draws.
+    refused("[sweep]\nmode = random\nsamples = 3\ncommand = chirp\n[axes]\nrun.seed = 0:1e300\n", "run.seed");
+    // Lines of binary input are quoted clipped and printable.
+    std::string binary = "[base]\n";
+    for (int i = 0; i < 600; ++i) binary += char(0x80 + i % 60);
+    refused(binary + "\n", "expected 'key = value'");
+    refused("[base]\n" + std::string(500, 'k') + " = 1\n", "unknown key");
+    refused("[" + std::string(500, '\x01') + "\n", "bad section line");
+    refused("[sweep]\nseed = " + std::string(400, '9') + "\n", "seed");
+    EXPECT_EQ(parseStudy("[sweep]\ncommand = chirp\nmode = random\nsamples = 5\n[axes]\nrun.seed = 0:10\n",
+                         "study.ini")
+                  .cases.size(),
+              5u);
+}

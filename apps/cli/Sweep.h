@@ -80,41 +80,9 @@
 
 #include "Cli.h"
 #include "apps/runs/Batch.h"  // declareSweepParameters
+#include "apps/runs/Study.h"  // Study, readStudy, flattenMetrics, formatValue
 
 namespace vrths {
-
-/// One axis of a study: a key and its values (as strings, validated), or a
-/// continuous range for random mode.
-struct StudyAxis {
-    std::string key;
-    std::vector<std::string> values;  ///< grid values (empty for a continuous range)
-    bool continuous = false;          ///< random mode, a:b without step
-    double lo = 0, hi = 0;            ///< the continuous range
-    bool integer = false;             ///< the key is an integer
-};
-
-struct Study {
-    std::vector<std::pair<std::string, std::string>> base;  ///< [base], in file order
-    std::vector<StudyAxis> axes;                            ///< [axes], in file order
-    std::string mode = "grid";
-    long samples = 0;
-    unsigned long seed = 1;
-    std::string command = "vbi";
-    bool compareStandard = false;
-    /// The cases: each one value per axis (same order as axes).
-    std::vector<std::vector<std::string>> cases;
-};
-
-/// Reads and validates a study file; throws ConfigError naming the bad
-/// section, key or value. Every case's configuration is checked.
-Study readStudy(const std::string& path);
-
-/// Flattens a metrics.json text to numeric fields and the status; throws
-/// std::runtime_error when the text is not complete JSON.
-std::map<std::string, double> flattenMetrics(const std::string& json, std::string* status = nullptr);
-
-/// A metric as results.csv writes it (%.12g).
-std::string formatValue(double v);
 
 /// `vrths sweep`. Returns the exit status (0 when every case ran, whatever
 /// its status; 2 bad study; 1 other errors).

@@ -1,0 +1,265 @@
+#include "Study.h"
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <set>
+#include <sstream>
+
+#include "Batch.h"
+#include "bridge/BridgeParams.h"
+#include "bridge/VbiParams.h"
+#include "controllers/Controller.h"
+#include "models/Json.h"
+#include "models/Text.h"
+
+namespace vrths {
+
+std::string formatValue(double v) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.12g", v);
+    return buf;
+}
+
+namespace {
+
+std::string clip(const std::string& text) { return oneLine(text, kQuoteChars); }
+
+/// Values of an axis "a:b[:step]" or "v1,v2,...".
+StudyAxis parseAxis(const std::string& key, const std::string& text, const std::string& mode,
+                    const std::string& where, std::size_t maxCases) {
+    StudyAxis axis;
+    axis.key = key;
+    const ParamSpec* spec = findParameter(key);
+    if (!spec) throw ConfigError("unknown key '" + clip(key) + "'" + where);
+    axis.integer = spec->type == ParamType::Int;
+    const bool listType = spec->type == ParamType::RealList;
+    // A range needs a numeric key; list-valued keys take ';'-separated values.
+    const auto colon = split(text, ':');
+    const bool numericKey = spec->type == ParamType::Real || spec->type == ParamType::Int;
+    if (numericKey && (colon.size() == 2 || colon.size() == 3)) {
+        const double a = parseReal(key, colon[0]), b = parseReal(key, colon[1]);
+        if (!(b >= a)) throw ConfigError(key, text, "a range a:b[:step] needs b >= a" + where);
+        // An integer key's range stays where a long and a double agree (the
+        // draws compute hi - lo + 1 in long).
+        if (axis.integer && !(std::abs(a) <= 1e15 && std::abs(b) <= 1e15))
+            throw ConfigError(key, text, "an integer range must lie within +-1e15" + where);
+        if (colon.size() == 2 && mode == "random") {
+            axis.continuous = true;
+            axis.lo = a;
+            axis.hi = b;
+            return axis;
+        }
+        const double step = colon.size() == 3 ? parseReal(key, colon[2]) : 1.0;
+        if (!(step > 0)) throw ConfigError(key, text, "the step of a range must be > 0" + where);
+        // The count in double first: (b - a) / step may be far beyond a long.
+        const double count = std::floor((b - a) / step * (1 + 1e-12) + 1e-9) + 1;
+        if (!(count <= double(maxCases)))
+            throw ConfigError(key, text, "more than " + std::to_string(maxCases) + " values" + where);
+        const long n = long(count);
+        for (long i = 0; i < n; ++i) {
+            const double v = a + double(i) * step;
+            axis.values.push_back(axis.integer ? std::to_string(std::lround(v)) : formatValue(v));
+        }
+        return axis;
+    }
+    if (colon.size() > 1 && numericKey) throw ConfigError(key, text, "a range is a:b or a:b:step" + where);
+    // Lists: list-valued keys (vehicle.masses = 1,2) separate their values
+    // by ';', the others by ','; a text with a ';' always splits there.
+    axis.values = split(text, listType || text.find(';') != std::string::npos ? ';' : ',');
+    for (const auto& v : axis.values)
+        if (v.empty()) throw ConfigError(key, text, "an empty value in the axis" + where);
+    return axis;
+}
+
+/// The configuration of one case; throws ConfigError.
+Config caseConfig(const Study& s, size_t c) {
+    Config cfg;
+    for (const auto& [k, v] : s.base) cfg.set(k, v);
+    for (size_t a = 0; a < s.axes.size(); ++a) cfg.set(s.axes[a].key, s.cases[c][a]);
+    return cfg;
+}
+
+/// Checks of a case beyond single keys: the controller exists, the bridge
+/// and run parameters of vbi are valid.
+void validateCase(const Study& s, const Config& cfg) {
+    const std::string controller = cfg.getString("controller");
+    if (controller != "standard" && controller != "standard-sampled") {
+        if (!ControllerRegistry::instance().find(controller))
+            throw ConfigError("controller", controller, "unknown controller");
+    } else if (s.command != "vbi") {
+        throw ConfigError("controller", controller, "the standard model is for command = vbi only");
+    }
+    if (s.command == "vbi") {
+        BridgeParams::fromConfig(cfg);
+        VbiParams::fromConfig(cfg);
+    }
+}
+
+}  // namespace
+
+Study parseStudy(const std::string& text, const std::string& source, std::size_t maxCases) {
+    ControllerRegistry::instance();
+    declareBridgeParameters();
+    declareSweepParameters();
+    maxCases = std::min(maxCases, kMaxStudyCases);
+    const std::string path = clip(source);
+    std::istringstream in(text);
+    Study s;
+    std::string section, line;
+    std::vector<std::pair<std::string, std::string>> axesText;
+    std::set<std::string> seen;
+    int lineNo = 0;
+    while (std::getline(in, line)) {
+        ++lineNo;
+        const std::string where = " (" + path + ":" + std::to_string(lineNo) + ")";
+        std::string t = trim(line);
+        if (t.empty() || t[0] == '#' || t[0] == ';') continue;
+        if (t.front() == '[') {
+            if (t.back() != ']') throw ConfigError("bad section line '" + clip(t) + "'" + where);
+            section = trim(t.substr(1, t.size() - 2));
+            if (section != "base" && section != "axes" && section != "sweep")
+                throw ConfigError("unknown study section [" + clip(section) +
+                                  "] (expected [base], [axes], [sweep])" + where);
+            continue;
+        }
+        const auto eq = t.find('=');
+        if (eq == std::string::npos)
+            throw ConfigError("expected 'key = value', got '" + clip(t) + "'" + where);
+        const std::string key = trim(t.substr(0, eq)), value = trim(t.substr(eq + 1));
+        if (section.empty()) throw ConfigError("key '" + clip(key) + "' outside a section" + where);
+        if (!seen.insert(section + "/" + key).second)
+            throw ConfigError("key '" + clip(key) + "' twice in [" + section + "]" + where);
+        if (section == "base") {
+            if (!findParameter(key)) throw ConfigError("unknown key '" + clip(key) + "'" + where);
+            s.base.push_back({key, value});
+        } else if (section == "axes") {
+            if (!findParameter(key)) throw ConfigError("unknown key '" + clip(key) + "'" + where);
+            axesText.push_back({key, value});
+        } else if (key == "mode") {
+            if (value != "grid" && value != "random")
+                throw ConfigError("mode", value, "expected grid|random" + where);
+            s.mode = value;
+        } else if (key == "samples") {
+            char* end = nullptr;
+            errno = 0;
+            const long n = std::strtol(value.c_str(), &end, 10);
+            if (value.empty() || *end || n < 1 || errno == ERANGE)
+                throw ConfigError("samples", value, "must be an integer >= 1" + where);
+            if (size_t(n) > maxCases)
+                throw ConfigError("samples", value, "must be at most " + std::to_string(maxCases) + where);
+            s.samples = n;
+        } else if (key == "seed") {
+            char* end = nullptr;
+            errno = 0;
+            const long n = std::strtol(value.c_str(), &end, 10);
+            if (value.empty() || *end || n < 0 || errno == ERANGE)
+                throw ConfigError("seed", value, "must be an integer >= 0" + where);
+            s.seed = (unsigned long)n;
+        } else if (key == "command") {
+            if (value != "vbi" && value != "chirp")
+                throw ConfigError("command", value, "expected vbi|chirp" + where);
+            s.command = value;
+        } else if (key == "compare_standard") {
+            if (value != "on" && value != "off")
+                throw ConfigError("compare_standard", value, "expected on|off" + where);
+            s.compareStandard = value == "on";
+        } else {
+            throw ConfigError("unknown key '" + clip(key) +
+                              "' in [sweep] (mode, samples, seed, command, compare_standard)" + where);
+        }
+    }
+    for (const auto& [k, v] : axesText)
+        for (const auto& [bk, bv] : s.base)
+            if (bk == k) throw ConfigError("key '" + k + "' is both in [base] and in [axes] of " + path);
+    for (const auto& [k, v] : axesText)
+        s.axes.push_back(parseAxis(k, v, s.mode, " in [axes] of " + path, maxCases));
+    if (s.compareStandard && s.command != "vbi")
+        throw ConfigError("compare_standard", "on", "is for command = vbi only (in " + path + ")");
+
+    if (s.mode == "grid") {
+        if (s.samples)
+            throw ConfigError("samples", std::to_string(s.samples), "is for mode = random (in " + path + ")");
+        size_t total = 1;
+        for (const auto& a : s.axes) {
+            total *= a.values.size();
+            if (total > maxCases)
+                throw ConfigError("the grid of " + path + " has more than " + std::to_string(maxCases) +
+                                  " cases");
+        }
+        for (size_t c = 0; c < total; ++c) {
+            std::vector<std::string> values(s.axes.size());
+            size_t rest = c;
+            for (size_t a = s.axes.size(); a-- > 0;) {  // first axis slowest
+                values[a] = s.axes[a].values[rest % s.axes[a].values.size()];
+                rest /= s.axes[a].values.size();
+            }
+            s.cases.push_back(values);
+        }
+    } else {
+        if (s.samples < 1)
+            throw ConfigError("samples", "", "mode = random needs samples >= 1 (in " + path + ")");
+        // mt19937_64 with explicit integer arithmetic: the same draws on every platform.
+        std::mt19937_64 rng(s.seed);
+        for (long c = 0; c < s.samples; ++c) {
+            std::vector<std::string> values;
+            for (const auto& a : s.axes) {
+                const double u = double(rng() >> 11) * (1.0 / 9007199254740992.0);  // [0, 1)
+                if (a.continuous && a.integer) {
+                    const long lo = std::lround(a.lo), hi = std::lround(a.hi);
+                    values.push_back(std::to_string(lo + long(u * double(hi - lo + 1))));
+                } else if (a.continuous) {
+                    values.push_back(formatValue(a.lo + u * (a.hi - a.lo)));
+                } else {
+                    values.push_back(a.values[size_t(u * double(a.values.size()))]);
+                }
+            }
+            s.cases.push_back(values);
+        }
+    }
+    // Every case's configuration, before anything runs.
+    for (size_t c = 0; c < s.cases.size(); ++c) {
+        try {
+            validateCase(s, caseConfig(s, c));
+        } catch (const ConfigError& e) {
+            throw ConfigError(std::string(e.what()) + " (case " + std::to_string(c) + " of " + path + ")");
+        }
+    }
+    return s;
+}
+
+Study readStudy(const std::string& path) {
+    std::error_code ec;
+    if (!std::filesystem::exists(path, ec)) throw ConfigError("study", path, "cannot open the file");
+    // A directory would read as nothing and a FIFO would block.
+    if (!std::filesystem::is_regular_file(path, ec))
+        throw ConfigError("study", path, "is not a regular file");
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw ConfigError("study", path, "cannot open the file");
+    std::ostringstream text;
+    text << in.rdbuf();
+    if (in.bad()) throw ConfigError("study", path, "cannot read the file");
+    return parseStudy(text.str(), path);
+}
+
+// --- the sweep's records --------------------------------------------------------
+
+std::map<std::string, double> flattenMetrics(const std::string& json, std::string* status) {
+    const nlohmann::ordered_json metrics = parseJson(json, "metrics.json");
+    if (!metrics.is_object()) throw std::runtime_error("metrics.json: expected an object");
+    return flattenNumeric(metrics, status);
+}
+
+int recordedExitCode(const std::map<std::string, double>& metrics, const std::string& key) {
+    const auto it = metrics.find(key);
+    if (it == metrics.end()) return 0;
+    const double v = it->second;  // any number a file holds: no cast before the check
+    return v >= 0 && v <= 255 && v == std::floor(v) ? int(v) : 1;
+}
+
+}  // namespace vrths
