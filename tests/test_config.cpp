@@ -207,7 +207,7 @@ TEST(BridgeParams, CommandLineAndIniAcceptIrregularityBesideItsSection) {
 TEST(Config, BadValueOfBinaryInputIsQuotedOnOneShortPrintableLine) {
     std::string value;
     for (int i = 0; i < 3000; ++i) value += char(i % 3 == 0 ? 0x1b : i % 3 == 1 ? 0xfe : 'a');
-    for (const std::string& text : {"[table]\nkp = " + value + "\n", "controller = " + value + "\n",
+    for (const std::string& text : {"[table]\nkp = " + value + "\n", "[run]\nseed = " + value + "\n",
                                     "[vehicle]\nmasses = 1," + value + "\n"}) {
         Config cfg;
         try {
