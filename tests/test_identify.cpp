@@ -367,6 +367,13 @@ TEST(BadRecording, EachCaseExitsTwoWithOneLineNamingTheRowOrColumnAndWritesNothi
          "--model eq13", "needs the actuator force (F) or the load pressure (p)"},
         {"columns_syntax", good, "--columns t:time", "for columns"},
         {"columns_quantity", good, "--columns q=time", "unknown quantity 'q'"},
+        // Found by tests/fuzz/fuzz_recording.cpp: a column name that is not
+        // UTF-8 was printed and written into identified.ini and .json.
+        // Found by fuzz_recording too: --units quoted whole and its entry
+        // quoted again made a message of 330 characters.
+        {"units_long", good, "--units " + std::string(200, 'u'), "got 'uuu"},
+        {"columns_not_utf8", good, "--columns 'x=x_table\xff\x01meas'",
+         "has control characters or bytes that are not UTF-8"},
         {"units_unknown", good, "--units x=furlong", "x: unknown unit 'furlong'"},
         {"units_wrong_kind", good, "--units F=mm", "F: unknown unit 'mm'"},
         {"units_negative", good, "--units x=-1", "for units"},
@@ -386,7 +393,7 @@ TEST(BadRecording, EachCaseExitsTwoWithOneLineNamingTheRowOrColumnAndWritesNothi
             << c.name << ": " << err;
         EXPECT_NE(err.find(c.mentions), std::string::npos) << c.name << ": " << err;
         EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << c.name << ": " << err;
-        EXPECT_LT(err.size(), 400u) << c.name;
+        EXPECT_LE(err.size(), 301u) << c.name << ": " << err;  // 300 characters and the newline
         EXPECT_EQ(oneLine(err.substr(0, err.size() - 1)), err.substr(0, err.size() - 1)) << c.name;
         EXPECT_FALSE(std::filesystem::exists(out)) << c.name;
     }

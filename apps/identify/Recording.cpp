@@ -20,7 +20,10 @@ constexpr size_t kMaxLineBytes = 64 * 1024;
 constexpr size_t kMaxColumns = 4096;
 constexpr size_t kMaxRows = 2000000;
 
-std::string quote(const std::string& text) { return "'" + oneLine(text, kQuoteChars) + "'"; }
+/// A part of the input quoted inside a message that quotes the whole of it
+/// already (an entry of --units): half of kQuoteChars, so the message stays
+/// within 300 characters (tests/fuzz/fuzz_recording.cpp found 330).
+std::string quote(const std::string& text) { return "'" + oneLine(text, kQuoteChars / 2) + "'"; }
 
 const std::map<std::string, std::string>& defaultColumns() {
     static const std::map<std::string, std::string> d{
@@ -108,6 +111,12 @@ ColumnMap ColumnMap::parse(const std::string& columns, const std::string& units)
     m.names = defaultColumns();
     if (!trim(columns).empty())
         for (const auto& [q, name] : assignments("columns", columns)) {
+            // The name is printed, written into identified.ini's comment and
+            // identified.json: one printable line of valid UTF-8 only.
+            if (oneLine(name) != name || name.find('\t') != std::string::npos)
+                throw ConfigError("columns", oneLine(columns, kQuoteChars),
+                                  q + ": the column name " + quote(name) +
+                                      " has control characters or bytes that are not UTF-8");
             m.names[q] = name;
             m.named.insert(q);
         }

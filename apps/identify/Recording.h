@@ -11,9 +11,10 @@
 //   p  load pressure p_L [Pa]                     (none; optional)
 // `--columns t=time,u=cmd,...` renames any of them (a named column must be
 // in the file; an optional one under its default name may be absent);
-// `--units x=mm,F=kN,p=bar,...` gives the unit of a column: a unit name of
-// the quantity's kind or a positive factor to SI. u_cmd at row k is the
-// command held over [t_k, t_k+1); the measurements are taken at t_k.
+// A column name must be printable UTF-8 (it is printed and written into
+// identified.ini and identified.json). `--units x=mm,F=kN,p=bar,...` gives the unit of a column: a unit name
+// of the quantity's kind or a positive factor to SI. u_cmd at row k is the command held over [t_k, t_k+1);
+// the measurements are taken at t_k.
 //
 // The reader is bounded for any input: lines longer than 64 KiB, more than
 // 4096 columns or 2e6 rows are refused; every message names the file, the
