@@ -88,7 +88,7 @@ for n in "${names[@]}"; do
   # What adds coverage to the kept corpus (its files stay, minimized ones are added).
   nice -n 10 "$build/tests/fuzz/fuzz_$n" -merge=1 -rss_limit_mb=2048 -timeout=25 -max_len="$(max_len "$n")" \
     "tests/fuzz/corpus/$n" "$build/fuzz-corpus/$n" >>"$logs/$n.merge.log" 2>&1 || true
-  execs=$(sed -n 's/^#\([0-9]*\).*/\1/p' "$log" | tail -1)
+  execs=$(sed -n 's/^stat::number_of_executed_units: *\([0-9]*\).*/\1/p' "$log" | tail -1)
   secs=$(sed -n 's/^seconds=\([0-9]*\).*/\1/p' "$log" | tail -1)
   found=$(find "$crashes" -type f | wc -l)
   printf '%-14s %8s %12s %8s %8s\n' "$n" "${secs:-?}" "${execs:-?}" "$(ls "tests/fuzz/corpus/$n" | wc -l)" "$found"
