@@ -7,21 +7,29 @@
 # process that made it, so the test fails. CI (.ci/run) runs it after the
 # plain suite. Options by environment, as scripts/test.sh:
 #   VRTHS_SANITIZE_BUILD_DIR  build directory (default build-sanitize)
-#   VRTHS_SIMBODY_DIR, VRTHS_WERROR  as for scripts/test.sh
+#   VRTHS_SIMBODY_DIR  as for scripts/test.sh
+# Warnings are not errors here (the plain build, scripts/test.sh with
+# VRTHS_WERROR=ON, is their gate): under ASan GCC 12 reports false
+# maybe-uninitialized warnings, e.g. in libstdc++'s <regex>.
 # Usage: scripts/sanitize.sh [CTEST_ARGS...]   (e.g. -R Sweep to run a subset; then pytest is skipped)
 set -euo pipefail
 cd "$(dirname "$0")/.."
-case "${1:-}" in -h|--help) sed -n '2,12p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;; esac
+case "${1:-}" in -h|--help) sed -n '2,15p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;; esac
 bash scripts/install-deps.sh
 build=${VRTHS_SANITIZE_BUILD_DIR:-build-sanitize}
-cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DVRTHS_SANITIZE=address,undefined \
-  -DVRTHS_WERROR="${VRTHS_WERROR:-OFF}" ${VRTHS_SIMBODY_DIR+-DVRTHS_SIMBODY_DIR="$VRTHS_SIMBODY_DIR"}
+cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DVRTHS_SANITIZE=address,undefined -DVRTHS_WERROR=OFF \
+  ${VRTHS_SIMBODY_DIR+-DVRTHS_SIMBODY_DIR="$VRTHS_SIMBODY_DIR"}
 cmake --build "$build" -j"$(nproc)"
 
 # Every process the tests start (vrths, MPI ranks, the install test's
 # programs) inherits these. Leaks are reported except those of the
 # uninstrumented libraries listed in tests/sanitize/lsan.supp.
-export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1:check_initialization_order=1"
+# handle_segv/handle_abort=0: a deliberate crash (the crash test plug-in)
+# dies by its signal as in a plain build; memory errors are still found by
+# the instrumentation, and an ASan report still aborts.
+export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1:check_initialization_order=1:handle_segv=0:handle_sigbus=0:handle_abort=0"
+# The MPI tests' ranks are not leak-checked (tests/SweepSupport.h: Open
+# MPI's runtime keeps, and partly unloads, its allocations at exit).
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 export LSAN_OPTIONS="suppressions=$PWD/tests/sanitize/lsan.supp:print_suppressions=0"
 (cd "$build" && ctest --output-on-failure -j"$(nproc)" -LE python "$@")

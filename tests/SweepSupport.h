@@ -64,12 +64,19 @@ inline std::vector<std::map<std::string, std::string>> tableRows(const std::stri
     return rows;
 }
 
+/// The environment an mpirun command line starts with: under the sanitizers
+/// (scripts/sanitize.sh sets ASAN_OPTIONS) the ranks are not leak-checked,
+/// since Open MPI's runtime keeps, and partly unloads, its allocations at
+/// exit, which LeakSanitizer cannot attribute; "" otherwise.
+inline std::string mpiSanitizerEnv() {
+    return std::getenv("ASAN_OPTIONS") ? "ASAN_OPTIONS=\"$ASAN_OPTIONS:detect_leaks=0\" " : "";
+}
+
 /// mpirun with the loopback settings of scripts/scaling.sh ("" when mpirun is absent).
 inline std::string mpirun(int ranks) {
     if (std::system("command -v mpirun >/dev/null 2>&1") != 0) return "";
-    return std::string(
-               "OMPI_MCA_btl_tcp_if_include=lo OMPI_MCA_btl=self,tcp mpirun --oversubscribe --bind-to "
-               "none ") +
+    return mpiSanitizerEnv() +
+           "OMPI_MCA_btl_tcp_if_include=lo OMPI_MCA_btl=self,tcp mpirun --oversubscribe --bind-to none " +
            (::getuid() == 0 ? "--allow-run-as-root " : "") + "-np " + std::to_string(ranks) + " ";
 }
 

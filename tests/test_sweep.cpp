@@ -184,11 +184,11 @@ TEST(Sweep, MpiSweepGivesTheLocalTable) {
     ASSERT_EQ(runVrths("sweep --study " + study + " --out " + local + " --workers 1", &err), 0) << err;
     for (int ranks : {2, 3}) {
         const std::string out = tempPath("sweep_mpi_" + std::to_string(ranks));
-        const std::string cmd =
-            "OMPI_MCA_btl=self,vader,tcp OMPI_MCA_btl_tcp_if_include=lo "
-            "mpirun --oversubscribe --allow-run-as-root -np " +
-            std::to_string(ranks) + " " + VRTHS_BINARY + " sweep --study " + study + " --out " + out + " >" +
-            out + ".log 2>&1";
+        const std::string cmd = mpiSanitizerEnv() +
+                                "OMPI_MCA_btl=self,vader,tcp OMPI_MCA_btl_tcp_if_include=lo "
+                                "mpirun --oversubscribe --allow-run-as-root -np " +
+                                std::to_string(ranks) + " " + VRTHS_BINARY + " sweep --study " + study +
+                                " --out " + out + " >" + out + ".log 2>&1";
         const int status = std::system(cmd.c_str());
         ASSERT_EQ(WIFEXITED(status) ? WEXITSTATUS(status) : -1, 0) << slurp(out + ".log");
         EXPECT_NE(slurp(out + ".log").find("on rank"), std::string::npos) << slurp(out + ".log");

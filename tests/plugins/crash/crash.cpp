@@ -42,7 +42,9 @@ public:
     void signalValues(double* out, size_t n) const override { m_inner->signalValues(out, n); }
 
 private:
-    void fail() const {
+    // A real invalid store, as a faulty plug-in makes; UBSan (the sanitized
+    // build) would stop it as undefined behaviour before it faults.
+    __attribute__((no_sanitize("undefined"))) void fail() const {
         switch (m_mode) {
             case CrashMode::None:
                 return;
