@@ -133,8 +133,8 @@ set(VRTHS_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/vrths)
 # Each export set with the source folders whose headers its libraries own.
 # A new library goes into one of these lists (configure fails otherwise).
 set(VRTHS_EXPORT_core vrths_simbody vrths_plugin vrths_models vrths_bridge vrths_controllers vrths_loop
-    vrths_loop_simbody vrths_forces vrths_engines vrths_runs vrths)
-set(VRTHS_HEADERS_core models bridge controllers controllers/loop forces apps/engines apps/runs)
+    vrths_loop_simbody vrths_forces vrths_engines vrths_link vrths_runs vrths)
+set(VRTHS_HEADERS_core models bridge controllers controllers/loop forces apps/engines apps/link apps/runs)
 set(VRTHS_EXPORT_render vrths_render)
 set(VRTHS_HEADERS_render render)
 set(VRTHS_EXPORT_apps vrths_identify vrths_apps)

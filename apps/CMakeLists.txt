@@ -1,10 +1,12 @@
 # apps/: the layers that assemble the libraries below into runs:
 #   engines/  plant engines (Simbody, reference) over the sampled loop
+#   link/     wall-clock pacing, the link between the substructures, OpenFresco
 #   runs/     the run API: a case from a Config -> a result in memory
 #   identify/ system identification: excitation runs, recordings, Eq. 5 / Eq. 13 fits
 #   cli/      the vrths binary: options -> run API -> files, exit status
 #   python/   the Python module vrths over the run API (when pybind11 is found)
 add_subdirectory(engines)
+add_subdirectory(link)
 add_subdirectory(runs)
 add_subdirectory(identify)
 add_subdirectory(cli)

@@ -22,7 +22,7 @@ set(VRTHS_UNIT_TESTS
     test_bridge.cpp test_command_hold.cpp test_controllers.cpp test_csv_format.cpp test_forces.cpp
     test_formulas.cpp test_frequency_metrics.cpp test_tunables.cpp)
 set(VRTHS_INTEGRATION_TESTS
-    test_closed_loop.cpp test_engines.cpp test_identify.cpp test_plant.cpp test_render.cpp test_run_api.cpp test_run_hooks.cpp
+    test_closed_loop.cpp test_engines.cpp test_identify.cpp test_plant.cpp test_realtime.cpp test_render.cpp test_run_api.cpp test_run_hooks.cpp
     test_safety_faults.cpp test_safety_limits.cpp test_train.cpp
     test_track.cpp test_train_vehicles.cpp test_vbi.cpp)
 set(VRTHS_CLI_TESTS

@@ -35,6 +35,8 @@ RunResult runInto(const Case& c, const CommandLine& cl, const std::string& dir) 
     Progress progress;
     RunResult r = c.run(out, progress.callback());
     progress.finish();
+    // What the run itself found (realtime.priority refused): after the case's own.
+    for (size_t i = c.warnings().size(); i < r.warnings.size(); ++i) warn(r.warnings[i]);
     return r;
 }
 

@@ -8,5 +8,5 @@ add_library(vrths_runs STATIC Run.cpp ExitStatus.cpp Robustness.cpp Batch.cpp Tu
             Sweep.cpp AllParameters.cpp)
 find_package(Threads REQUIRED)
 target_link_libraries(vrths_runs PRIVATE NLopt::nlopt)
-target_link_libraries(vrths_runs PUBLIC Threads::Threads vrths_engines vrths_loop vrths_controllers vrths_bridge vrths_models)
+target_link_libraries(vrths_runs PUBLIC Threads::Threads vrths_link vrths_engines vrths_loop vrths_controllers vrths_bridge vrths_models)
 target_compile_options(vrths_runs PRIVATE ${VRTHS_WARNINGS})

@@ -12,6 +12,7 @@
 
 #include "apps/engines/SampledStandard.h"
 #include "apps/engines/SimbodyBuild.h"
+#include "apps/link/Pacer.h"
 #include "bridge/ModalBridge.h"
 #include "bridge/VbiSubstructure.h"
 #include "controllers/DesignReport.h"
@@ -171,6 +172,7 @@ Case::Case(CaseCommand command, const Config& cfg, bool compareStandard)
     m_plant = PlantParams::fromConfig(c);
     m_sensors = SensorParams::fromConfig(c);
     m_engine = EngineParams::fromConfig(c);
+    m_realtime = RealtimeParams::fromConfig(c);
     m_limits = LimitParams::fromConfig(c);
     m_faults = FaultParams::fromConfig(c);
     m_controllerName = c.getString("controller");
@@ -265,7 +267,7 @@ public:
     double reference(long, double, const Measurement& y) override { return y.x_table; }
 };
 
-LoopResult collect(SampledLoop& loop, EngineStats stats) {
+LoopResult collectLoop(SampledLoop& loop, EngineStats stats, const WallClockPacer* pacer) {
     loop.endWindows();
     LoopResult r;
     r.series = loop.series();
@@ -275,6 +277,10 @@ LoopResult collect(SampledLoop& loop, EngineStats stats) {
     r.saturated = loop.valveSaturatedSamples();
     r.dropped = loop.droppedSamples();
     r.overruns = loop.overruns();
+    if (pacer) {
+        r.realtime = pacer->metrics();
+        r.realtimeRefusals = pacer->outcome().refusals;
+    }
     return r;
 }
 
@@ -282,9 +288,16 @@ LoopResult collect(SampledLoop& loop, EngineStats stats) {
 
 LoopResult Case::runLoop(VbiModel model, const PlantParams& simulated, CsvStream* stream,
                          const std::function<void(long, double)>& progress, const RunHooks& hooks,
-                         const SampledLoop::WindowCallback& onWindow) const {
+                         const SampledLoop::WindowCallback& onWindow, bool paced) const {
+    // Made here, in the thread that runs the loop: realtime.priority applies to it.
+    std::unique_ptr<WallClockPacer> pacer;
+    if (paced) pacer = std::make_unique<WallClockPacer>(m_engine.samplePeriod(), m_realtime);
+    const auto collect = [&pacer](SampledLoop& loop, EngineStats stats) {
+        return collectLoop(loop, std::move(stats), pacer.get());
+    };
     const auto attach = [&](SampledLoop& loop) {
         loop.streamTo(stream);
+        loop.paceWith(pacer.get());
         if (progress) loop.progress = progress;
         if (onWindow) loop.setWindows(m_windowRows, m_keepSeries, onWindow);
     };
@@ -474,7 +487,7 @@ RunResult Case::execute(const PlantParams& simulated, const RunOutput* out, cons
     const char* command = commandName(m_command);
     RunWindows windows(m_command == CaseCommand::Chirp, m_engine.samplePeriod(), m_maxLag);
     const auto runStreamed = [&](VbiModel model, const std::string& csvPath, const std::string& label,
-                                 const SampledLoop::WindowCallback& onWindow = {}) {
+                                 const SampledLoop::WindowCallback& onWindow = {}, bool paced = false) {
         std::unique_ptr<CsvStream> csv;
         if (writing && out->timeseries) csv = std::make_unique<CsvStream>(csvPath);
         std::function<void(long, double)> tick;
@@ -482,7 +495,7 @@ RunResult Case::execute(const PlantParams& simulated, const RunOutput* out, cons
             const double end = m_duration;
             tick = [&progress, label, end](long k, double t) { progress(label, k, t, end); };
         }
-        LoopResult r = runLoop(model, simulated, csv.get(), tick, hooks, onWindow);
+        LoopResult r = runLoop(model, simulated, csv.get(), tick, hooks, onWindow, paced);
         if (csv) csv->commit();  // whatever was recorded is kept, also after a trip or a signal
         return r;
     };
@@ -503,8 +516,11 @@ RunResult Case::execute(const PlantParams& simulated, const RunOutput* out, cons
         onWindow = [&windows](const TimeSeries& ts, size_t first, size_t count) {
             windows.add(ts, first, count);
         };
+    // realtime = on paces the case's run; a comparison's standard model is
+    // the reference solution and runs unpaced after it.
     result.run = runStreamed(m_model, dir + "/timeseries.csv",
-                             std::string(command) + " " + controllerName + "/" + m_engine.engine, onWindow);
+                             std::string(command) + " " + controllerName + "/" + m_engine.engine, onWindow,
+                             m_realtime.enabled);
     const LoopResult& run = result.run;
     const TimeSeries& ts = run.series;
     JsonObject m = runMetrics(command, *this, run, hooks);
@@ -597,6 +613,10 @@ RunResult Case::execute(const PlantParams& simulated, const RunOutput* out, cons
     }
     if (m_windowRows > 0) m.set("windows", windows.windows());
     addEngineCounts(m, m_faults, run);
+    if (run.realtime) m.set("realtime", *run.realtime);
+    for (const auto& refusal : run.realtimeRefusals)
+        result.warnings.push_back("realtime.priority " + std::to_string(m_realtime.priority) + ": " + refusal +
+                                  "; the run went on at " + (*run.realtime).json().at("scheduler").get<std::string>());
     if (writing) m.write(dir + "/metrics.json");
     result.status = status;
     result.message = message;

@@ -28,6 +28,7 @@
 
 #include "ExitStatus.h"
 #include "apps/engines/Engines.h"
+#include "apps/link/LinkParams.h"
 #include "bridge/VbiParams.h"
 #include "controllers/Controller.h"
 #include "controllers/loop/SampledLoop.h"
@@ -92,6 +93,10 @@ struct LoopResult {
     EngineStats stats;
     std::optional<LoopStop> stop;
     long saturated = 0, dropped = 0, overruns = 0;
+    /// realtime = on: the pacer's figures (metrics.json "realtime", apps/link/Pacer.h)
+    /// and what the system refused of realtime.priority, one line each.
+    std::optional<JsonObject> realtime;
+    std::vector<std::string> realtimeRefusals;
 };
 
 /// What a caller brings to one run instead of the configured parts (null:
@@ -163,6 +168,8 @@ public:
     bool comparesStandard() const { return m_compare; }
     const PlantParams& plant() const { return m_plant; }
     const EngineParams& engine() const { return m_engine; }
+    /// The wall-clock pacing of its runs (realtime*).
+    const RealtimeParams& realtime() const { return m_realtime; }
     /// Simulated time of a run [s] and its last sample index.
     double duration() const { return m_duration; }
     long lastSample() const { return m_lastSample; }
@@ -179,7 +186,7 @@ private:
                       const RunHooks& hooks) const;
     LoopResult runLoop(VbiModel model, const PlantParams& simulated, CsvStream* stream,
                        const std::function<void(long, double)>& progress, const RunHooks& hooks,
-                       const SampledLoop::WindowCallback& onWindow) const;
+                       const SampledLoop::WindowCallback& onWindow, bool paced) const;
     void readWindows(const Config& c);
 
     CaseCommand m_command;
@@ -190,6 +197,7 @@ private:
     PlantParams m_plant;
     SensorParams m_sensors;
     EngineParams m_engine;
+    RealtimeParams m_realtime;
     LimitParams m_limits;
     FaultParams m_faults;
     ControllerContext m_ctx;

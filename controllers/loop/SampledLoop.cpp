@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "Interrupt.h"
+#include "LoopStopRequest.h"
 
 namespace vrths {
 
@@ -68,6 +69,11 @@ void SampledLoop::makeColumns(const PlantSample& s) {
     if (f.commandFaults()) cols.push_back("u_controller");
     if (f.dropProbability > 0) cols.push_back("dropped");
     if (f.overrunProbability > 0) cols.push_back("overrun");
+    if (m_pacer) {
+        const std::vector<std::string> pacerColumns = m_pacer->columnNames();
+        m_pacerColumns = pacerColumns.size();
+        cols.insert(cols.end(), pacerColumns.begin(), pacerColumns.end());
+    }
     m_series = TimeSeries(cols);
     m_series.reserveRows(m_windowRows > 0 && !m_keepRows ? std::min(m_rowsHint, m_windowRows) : m_rowsHint);
     m_row.assign(cols.size(), 0.0);
@@ -106,6 +112,12 @@ void SampledLoop::record(const PlantSample& s, const Measurement& y, double xr, 
     if (f.commandFaults()) put(m_controllerOutput);
     if (f.dropProbability > 0) put(m_faults.dropped() ? 1.0 : 0.0);
     if (f.overrunProbability > 0) put(m_faults.overran() ? 1.0 : 0.0);
+    if (m_pacer) {
+        if (size_t(row + m_row.size() - v) < m_pacerColumns)
+            throw std::logic_error("SampledLoop: a sample has more values than columns");
+        m_pacer->columnValues(v, m_pacerColumns);
+        v += m_pacerColumns;
+    }
     if (v != row + m_row.size())
         throw std::logic_error("SampledLoop: a sample has fewer values than columns");
     m_series.append(row);
@@ -149,6 +161,7 @@ void SampledLoop::engineFailure(double t, const std::string& reason, const std::
 
 double SampledLoop::onSample(long k, const PlantSample& s) {
     if (m_stop) return m_held;  // an engine that samples on after a stop gets the held command
+    if (m_pacer) m_pacer->awaitSample(k);
     Measurement& y = m_measured;
     m_sensors.measure(s, y);
     m_faults.sense(y);
@@ -159,6 +172,9 @@ double SampledLoop::onSample(long k, const PlantSample& s) {
     std::optional<LoopStop> stop;
     try {
         xr = m_reference.reference(k, s.t, y);
+    } catch (const LoopStopRequest& e) {
+        xr = e.reference();
+        stop = e.stop();
     } catch (const std::exception& e) {
         stop = LoopStop{RunStatus::Interlock,
                         "reference.error",
@@ -170,6 +186,7 @@ double SampledLoop::onSample(long k, const PlantSample& s) {
                         std::string("reference.error: ") + e.what()};
     }
     if (!stop) stop = m_interlock.check(k, s, xr, m_massNames);
+    if (!stop && m_pacer) stop = m_pacer->check(k, s.t);
     if (!stop && m_interruptible && interruptSignal() != 0) {
         const std::string name = signalName(interruptSignal());
         stop = LoopStop{RunStatus::Interrupted,

@@ -25,7 +25,14 @@
 // handler sets shouldTerminate, the RK4 loops break), so the recorded rows
 // end exactly at the trip sample. An engine that cannot go on (integrator
 // failure, non-finite state) reports it with engineFailure(). stop() tells
-// why: status "interlock" (reasons in Interlock.h) or "interrupted".
+// why: status "interlock" (reasons in Interlock.h) or "interrupted"; a
+// reference source that must end the run (a link's watchdog, a peer that
+// ended it) throws LoopStopRequest with its own record (LoopStopRequest.h).
+//
+// Wall clock. With a pacer (paceWith, SamplePacer.h) each sample first
+// waits for its instant on the wall clock, the pacer's columns close the
+// row and its check (an overrun with realtime.overrun = stop) is one more
+// limit at step 3.
 
 #include <functional>
 #include <memory>
@@ -37,6 +44,7 @@
 
 #include "Faults.h"
 #include "Interlock.h"
+#include "SamplePacer.h"
 #include "controllers/Controller.h"
 #include "models/TimeSeries.h"
 
@@ -81,6 +89,10 @@ public:
     void flushStream() {
         if (m_stream) m_stream->flush();
     }
+    /// Paces the samples on a wall clock (default: none, as fast as the CPU
+    /// allows): SamplePacer.h's contract; its columns follow the fault
+    /// columns. Call before the first sample; the pacer outlives the run.
+    void paceWith(SamplePacer* pacer) { m_pacer = pacer; }
     /// Whether a SIGINT/SIGTERM stop request ends the run (default true).
     void setInterruptible(bool on) { m_interruptible = on; }
     /// Storage hint: the run records about `rows` rows (an engine calls it
@@ -143,6 +155,8 @@ private:
     bool m_keepRows = true;
     WindowCallback m_onWindow;
     size_t m_referenceSignals = 0, m_controllerSignals = 0;  // numbers of their columns
+    SamplePacer* m_pacer = nullptr;
+    size_t m_pacerColumns = 0;
     Measurement m_measured;  // the sensor readings of this sample (storage reused)
     long m_saturated = 0;
     long m_droppedCount = 0;
