@@ -20,7 +20,7 @@
 # or out-of-memory input (libFuzzer writes it to build-fuzz/fuzz-crashes/NAME/).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-all=(ini json study run_recording recording track_profile plugin)
+all=(ini json study run_recording recording track_profile plugin link)
 time_s=600
 jobs=1
 names=()
@@ -55,6 +55,7 @@ max_len() {
   case "$1" in
     recording) echo 65536 ;;
     run_recording|json|track_profile) echo 16384 ;;
+    link) echo 9000 ;;  # past the largest message (8192 bytes)
     *) echo 4096 ;;
   esac
 }

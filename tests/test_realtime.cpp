@@ -112,7 +112,8 @@ TEST(Realtime, PacingChangesNoResultOfTheRun) {
     cfg.set("realtime", "off");
     const RunResult free = Case::chirp(cfg).run();
     ASSERT_EQ(paced.status, RunStatus::Ok);
-    for (const auto& col : free.series().columns()) EXPECT_EQ(paced.series().get(col), free.series().get(col)) << col;
+    for (const auto& col : free.series().columns())
+        EXPECT_EQ(paced.series().get(col), free.series().get(col)) << col;
     EXPECT_EQ(free.series().column("slack"), -1);  // an unpaced run's files stay as they were
     EXPECT_FALSE(free.metrics.json().contains("realtime"));
     EXPECT_EQ(paced.metrics.json()["J2_nrms_percent"], free.metrics.json()["J2_nrms_percent"]);
@@ -180,8 +181,8 @@ TEST(Realtime, ThePriorityRequestIsGrantedOrRefusedAndSaidPlainly) {
         EXPECT_EQ(rt["priority_requested"].get<long>(), 10);
         const std::string policy = rt["scheduler"];
         if (policy == "SCHED_FIFO 10") {
-            EXPECT_FALSE(rt.contains("refused") && rt["refused"].get<std::string>().find("SCHED_FIFO") !=
-                                                       std::string::npos);
+            EXPECT_FALSE(rt.contains("refused") &&
+                         rt["refused"].get<std::string>().find("SCHED_FIFO") != std::string::npos);
         } else {
             EXPECT_EQ(policy, "SCHED_OTHER");
             EXPECT_NE(rt["refused"].get<std::string>().find("SCHED_FIFO 10 refused"), std::string::npos);
@@ -200,8 +201,9 @@ TEST(Realtime, ThePriorityRequestIsGrantedOrRefusedAndSaidPlainly) {
                             dir + " >/dev/null 2>" + dir + ".err";
     ASSERT_EQ(std::system(cmd.c_str()), 0);
     const std::string err = slurp(dir + ".err");
-    EXPECT_NE(err.find("vrths: warning: realtime.priority 50: SCHED_FIFO 50 refused: Operation not permitted"),
-              std::string::npos)
+    EXPECT_NE(
+        err.find("vrths: warning: realtime.priority 50: SCHED_FIFO 50 refused: Operation not permitted"),
+        std::string::npos)
         << err;
     EXPECT_NE(err.find("mlockall refused"), std::string::npos) << err;
     const std::string metrics = slurp(dir + "/metrics.json");

@@ -135,6 +135,14 @@ const std::vector<GenericOption>& genericOptionList() {
          "identify: units of the columns (t: s|ms, u,x: m|cm|mm|um, a: m/s^2|mm/s^2|g, F: N|kN, p: "
          "Pa|kPa|MPa|bar, or a factor to SI)"},
         {"model", "eq5|eq13|both", "identify: the models to fit (default both)"},
+        {"listen", "URL",
+         "serve: where to wait for the peer, udp://HOST:PORT (--protocol openfresco: also tcp://); port 0 "
+         "picks a free one, printed first as `listening on URL`"},
+        {"link", "URL",
+         "vbi: run the numerical substructure against the table served at udp://HOST:PORT (vrths serve)"},
+        {"protocol", "vrths|openfresco",
+         "serve: the vrths link (a numerical substructure: vrths vbi --link) or an OpenFresco client "
+         "(OpenSees GenericClient; openfresco.* keys); default vrths"},
     };
     return list;
 }
@@ -247,6 +255,11 @@ CommandLine parseCommandLine(const std::vector<std::string>& args) {
                               {"units", &cl.units},
                               {"model", &cl.model}})
         if (vm.count(key)) *field = vm[key].as<std::string>();
+    for (auto [key, field] :
+         {std::pair{"listen", &cl.listen}, {"link", &cl.link}, {"protocol", &cl.protocol}})
+        if (vm.count(key)) *field = vm[key].as<std::string>();
+    if (cl.protocol != "vrths" && cl.protocol != "openfresco")
+        throw ConfigError("protocol", cl.protocol, "expected vrths or openfresco");
     if (vm.count("plugin")) cl.plugins = vm["plugin"].as<std::vector<std::string>>();
     if (vm.count("samples")) cl.samples = countOption(vm, "samples", kMaxRobustnessSamples);
     if (vm.count("objective")) cl.objective = vm["objective"].as<std::string>();

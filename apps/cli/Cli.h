@@ -60,6 +60,10 @@ struct CommandLine {
     std::string columns;           ///< identify: --columns q=NAME,...
     std::string units;             ///< identify: --units q=UNIT,...
     std::string model = "both";    ///< identify: --model eq5|eq13|both
+    // The link (apps/cli/LinkCommands.cpp, docs/LINK.md).
+    std::string listen;              ///< serve: --listen udp://HOST:PORT (tcp:// for openfresco)
+    std::string link;                ///< vbi: --link udp://HOST:PORT, the table to run against
+    std::string protocol = "vrths";  ///< serve: --protocol vrths|openfresco
 };
 
 /// One command of the vrths binary: its name, a one-line help, the

@@ -7,6 +7,7 @@
 #include "Bench.h"
 #include "Cli.h"
 #include "Identify.h"
+#include "LinkCommands.h"
 #include "RenderCommands.h"
 #include "Runs.h"
 #include "Sweep.h"
@@ -61,6 +62,12 @@ const std::vector<CommandSpec>& commands() {
              return !chirpOnly(k) && !robustnessOnly(k) && !sweepOnly(k) && !exciteOnly(k);
          },
          [](const CommandLine& cl, int, char**) { return runVbiCommand(cl); }},
+        {"serve",
+         "the transfer system of a split vbi run (table, controller, interlocks) waiting at --listen URL for "
+         "its substructure (vrths vbi --link) or an OpenFresco client (--protocol openfresco)",
+         V{"config", "out", "plugin", "listen", "protocol"},
+         [](const std::string& k) { return !robustnessOnly(k) && !sweepOnly(k) && !exciteOnly(k); },
+         [](const CommandLine& cl, int, char**) { return serveCommand(cl); }},
         {"sweep",
          "run a study (--study FILE): many chirp/vbi cases in parallel or under mpirun (results.csv, "
          "summary.md)",

@@ -8,6 +8,7 @@
 #include <optional>
 #include <set>
 
+#include "LinkCommands.h"
 #include "RenderCommands.h"
 #include "RunSupport.h"
 #include "apps/runs/Robustness.h"
@@ -85,6 +86,7 @@ ExitStatus runChirpCommand(const CommandLine& cl) {
 }
 
 ExitStatus runVbiCommand(const CommandLine& cl) {
+    if (!cl.link.empty()) return vbiLinkCommand(cl);  // the substructure against a served table
     const Case c = Case::vbi(cl.config, cl.compareStandard);
     std::optional<RenderOptions> render;
     if (cl.render) render = renderOptionsFromCommandLine(cl);  // validated before any output

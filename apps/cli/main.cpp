@@ -29,7 +29,7 @@ int main(int argc, char** argv) {
         if (!command) throw ConfigError("unknown command '" + cl.command + "'");
         // Runs stop cleanly on SIGINT/SIGTERM and still write their outputs.
         if (cl.command == "chirp" || cl.command == "vbi" || cl.command == "robustness" ||
-            cl.command == "study" || cl.command == "excite" || cl.command == "tune")
+            cl.command == "study" || cl.command == "excite" || cl.command == "tune" || cl.command == "serve")
             installInterruptHandlers();
         return command->run(cl, argc, argv);
     } catch (const std::exception& e) {

@@ -49,7 +49,8 @@ const ParamList<OpenFrescoParams>& OpenFrescoParams::params() {
             .choice("openfresco.variant", &O::variant, kOpenFrescoVariants,
                     "the OpenFresco protocol served: element (GenericClient, the C client: 11 integers, "
                     "then dataSize doubles) or site (ShadowExpSite: open, setup, trial, daq)")
-            .integer("openfresco.tag", &O::tag, "-", "site variant: the tag this server answers open and die with");
+            .integer("openfresco.tag", &O::tag, "-",
+                     "site variant: the tag this server answers open and die with");
     return list;
 }
 

@@ -37,9 +37,9 @@ constexpr NamedValue<OverrunPolicy> kOverrunPolicies[] = {{OverrunPolicy::Count,
                                                           {OverrunPolicy::Stop, "stop"}};
 
 struct RealtimeParams {
-    bool enabled = false;                         // realtime
+    bool enabled = false;                          // realtime
     OverrunPolicy overrun = OverrunPolicy::Count;  // realtime.overrun
-    long priority = 0;                            // realtime.priority (0: normal scheduling)
+    long priority = 0;                             // realtime.priority (0: normal scheduling)
     static RealtimeParams fromConfig(const Config& cfg) { return params().read(cfg); }
     static const ParamList<RealtimeParams>& params();
 };

@@ -26,10 +26,14 @@ namespace {
 
 std::string policyName(int policy, int priority) {
     switch (policy) {
-        case SCHED_FIFO: return "SCHED_FIFO " + std::to_string(priority);
-        case SCHED_RR: return "SCHED_RR " + std::to_string(priority);
-        case SCHED_OTHER: return "SCHED_OTHER";
-        default: return "policy " + std::to_string(policy);
+        case SCHED_FIFO:
+            return "SCHED_FIFO " + std::to_string(priority);
+        case SCHED_RR:
+            return "SCHED_RR " + std::to_string(priority);
+        case SCHED_OTHER:
+            return "SCHED_OTHER";
+        default:
+            return "policy " + std::to_string(policy);
     }
 }
 
@@ -58,10 +62,10 @@ WallClockPacer::WallClockPacer(double Ts, const RealtimeParams& params) : m_Ts(T
             m_outcome.fifo = true;
         } else {
             const int err = errno;
-            m_outcome.refusals.push_back("SCHED_FIFO " + std::to_string(params.priority) + " refused: " +
-                                         std::strerror(err) + " (it needs CAP_SYS_NICE or RLIMIT_RTPRIO >= " +
-                                         std::to_string(params.priority) + "; RLIMIT_RTPRIO is " +
-                                         limitText(RLIMIT_RTPRIO, 1, "") + ")");
+            m_outcome.refusals.push_back(
+                "SCHED_FIFO " + std::to_string(params.priority) + " refused: " + std::strerror(err) +
+                " (it needs CAP_SYS_NICE or RLIMIT_RTPRIO >= " + std::to_string(params.priority) +
+                "; RLIMIT_RTPRIO is " + limitText(RLIMIT_RTPRIO, 1, "") + ")");
         }
         if (mlockall(MCL_CURRENT | MCL_FUTURE) == 0) {
             m_outcome.memoryLocked = true;

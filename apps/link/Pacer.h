@@ -44,10 +44,10 @@ double monotonicSeconds();
 
 /// What realtime.priority asked the system for and what it got.
 struct SchedulingOutcome {
-    long requested = 0;             ///< realtime.priority (0: nothing asked)
-    bool fifo = false;              ///< SCHED_FIFO granted
-    bool memoryLocked = false;      ///< mlockall granted
-    std::string policy;             ///< the thread's policy during the run ("SCHED_FIFO 80", "SCHED_OTHER")
+    long requested = 0;         ///< realtime.priority (0: nothing asked)
+    bool fifo = false;          ///< SCHED_FIFO granted
+    bool memoryLocked = false;  ///< mlockall granted
+    std::string policy;         ///< the thread's policy during the run ("SCHED_FIFO 80", "SCHED_OTHER")
     std::vector<std::string> refusals;  ///< one line per refusal, with the system's reason
 };
 

@@ -14,7 +14,8 @@ void declareAllParameters() {
         declareBridgeParameters();       // bridge.*, irregularity*, the vbi run's keys
         declareSweepParameters();        // sweep.save
         for (const ParamSpec& s : excitationParameterSpecs()) declareParameter(s);
-        for (const ParamSpec& s : linkParameterSpecs()) declareParameter(s);  // realtime*, link.*, openfresco.*
+        for (const ParamSpec& s : linkParameterSpecs())
+            declareParameter(s);  // realtime*, link.*, openfresco.*
         return true;
     }();
     (void)declared;

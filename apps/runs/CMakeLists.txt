@@ -4,7 +4,7 @@
 # run directory; the robustness study, the sweep, the tuner and the
 # identification test (`vrths excite`, Excitation.h) stand on it. No
 # Boost.Program_options, no printing.
-add_library(vrths_runs STATIC Run.cpp ExitStatus.cpp Robustness.cpp Batch.cpp Tune.cpp Excitation.cpp Study.cpp
+add_library(vrths_runs STATIC Run.cpp ExitStatus.cpp Robustness.cpp Batch.cpp Tune.cpp Excitation.cpp Study.cpp LinkRuns.cpp
             Sweep.cpp AllParameters.cpp)
 find_package(Threads REQUIRED)
 target_link_libraries(vrths_runs PRIVATE NLopt::nlopt)

@@ -97,6 +97,14 @@ void addStopRecord(JsonObject& m, const std::optional<LoopStop>& stop) {
     m.set("interlock", s);
 }
 
+void addVbiCaseFields(JsonObject& m, const Case& c) {
+    const StandardVbiSetup& v = c.vbiSetup();
+    const ModalBridge bridge(v.bridge, c.engine().samplePeriod());
+    m.set("speed_kmh", v.vbi.speed * 3.6).set("bridge_length_m", bridge.totalLength());
+    m.set("load", c.config().getString("load")).set("irregularity", c.config().getString("irregularity"));
+    m.set("bridge_frequencies_hz", bridge.naturalFrequenciesHz());
+}
+
 const std::vector<std::string>& runOutputNames() {
     static const std::vector<std::string> names{"config.ini",
                                                 "metrics.json",
@@ -343,7 +351,8 @@ LoopResult Case::runLoop(VbiModel model, const PlantParams& simulated, CsvStream
     Controller& law = hooks.controller ? *hooks.controller : *made;
     VbiSubstructure substructure(m_vbi.bridge, m_vbi.vbi, simulated, m_vbi.irregularity,
                                  m_engine.samplePeriod());
-    SampledLoop loop(law, substructure, m_sensors, m_seed, simulated.vehicle.massNames());
+    ReferenceSource& numerical = hooks.substructure ? *hooks.substructure : substructure;
+    SampledLoop loop(law, numerical, m_sensors, m_seed, simulated.vehicle.massNames());
     loop.setLimits(m_limits);
     loop.setFaults(m_faults);
     attach(loop);
@@ -466,6 +475,10 @@ RunResult Case::run(const RunOutput& out, const ProgressCallback& progress, cons
         throw ConfigError(
             "reference", hooks.referenceName,
             "only a chirp case takes another reference (a vbi case's is the bridge substructure)");
+    if (hooks.substructure && (m_command != CaseCommand::Vbi || m_model != VbiModel::Rths || m_compare))
+        throw ConfigError("controller", m_controllerName,
+                          "another substructure drives a vbi case's table controller only, without the "
+                          "comparison");
     return execute(m_plant, &out, progress, hooks);
 }
 
@@ -569,18 +582,24 @@ RunResult Case::execute(const PlantParams& simulated, const RunOutput* out, cons
         }
     } else {
         const ModalBridge bridge(m_vbi.bridge, Ts);
-        m.set("speed_kmh", m_vbi.vbi.speed * 3.6).set("bridge_length_m", bridge.totalLength());
-        m.set("load", m_cfg->getString("load")).set("irregularity", m_cfg->getString("irregularity"));
-        m.set("bridge_frequencies_hz", bridge.naturalFrequenciesHz());
+        addVbiCaseFields(m, *this);
+        // Every column is there in process; another substructure
+        // (hooks.substructure) may record fewer of the bridge's.
+        const auto has = [&](const std::string& column) {
+            return m_keepSeries ? ts.column(column) >= 0 : windows.has(column);
+        };
         if (run.samples >= 2) {
-            std::vector<double> maxMid;
-            for (const auto& name : midspanColumns(bridge.numSpans())) maxMid.push_back(peak(name));
-            m.set("max_midspan_deflection_m", maxMid);
+            const std::vector<std::string> midspans = midspanColumns(bridge.numSpans());
+            if (std::all_of(midspans.begin(), midspans.end(), has)) {
+                std::vector<double> maxMid;
+                for (const auto& name : midspans) maxMid.push_back(peak(name));
+                m.set("max_midspan_deflection_m", maxMid);
+            }
             const auto names = m_plant.vehicle.massNames();
             if (m_plant.numMasses() > 0) m.set("max_carbody_acceleration_m_s2", peak("a_" + names.back()));
             m.set("max_abs_x_table", peak("x_table"));
-            m.set("max_F_I_N", peak("F_I"));
-            if (m_keepSeries ? ts.column("a_train_carbody_max") >= 0 : windows.has("a_train_carbody_max"))
+            if (has("F_I")) m.set("max_F_I_N", peak("F_I"));
+            if (has("a_train_carbody_max"))
                 m.set("max_train_carbody_acceleration_m_s2", peak("a_train_carbody_max"));
         }
         if (m_compare && status == RunStatus::Ok) {
@@ -614,9 +633,11 @@ RunResult Case::execute(const PlantParams& simulated, const RunOutput* out, cons
     if (m_windowRows > 0) m.set("windows", windows.windows());
     addEngineCounts(m, m_faults, run);
     if (run.realtime) m.set("realtime", *run.realtime);
+    if (hooks.addMetrics) hooks.addMetrics(m);
     for (const auto& refusal : run.realtimeRefusals)
-        result.warnings.push_back("realtime.priority " + std::to_string(m_realtime.priority) + ": " + refusal +
-                                  "; the run went on at " + (*run.realtime).json().at("scheduler").get<std::string>());
+        result.warnings.push_back("realtime.priority " + std::to_string(m_realtime.priority) + ": " +
+                                  refusal + "; the run went on at " +
+                                  (*run.realtime).json().at("scheduler").get<std::string>());
     if (writing) m.write(dir + "/metrics.json");
     result.status = status;
     result.message = message;

@@ -110,11 +110,19 @@ struct LoopResult {
 ///   reference   replaces the chirp as the reference of a chirp case (a vbi
 ///               case's reference is the bridge substructure); metrics.json
 ///               names it "reference". The chirp's band still bounds FEI.
+///   substructure  replaces the bridge substructure of a vbi RTHS case: a
+///               numerical substructure elsewhere (apps/link's TableLink,
+///               `vrths serve`); its signals are the columns the bridge's
+///               would be, and the bridge's metrics are given for those there.
+///   addMetrics  called with metrics.json's fields before it is written (a
+///               link's "link" object).
 struct RunHooks {
     Controller* controller = nullptr;
     std::string controllerName = "external";
     ReferenceSource* reference = nullptr;
     std::string referenceName = "external";
+    ReferenceSource* substructure = nullptr;
+    std::function<void(JsonObject&)> addMetrics;
 };
 
 /// The result of a case: the run's time series (the columns of
@@ -167,6 +175,8 @@ public:
     VbiModel vbiModel() const { return m_model; }
     bool comparesStandard() const { return m_compare; }
     const PlantParams& plant() const { return m_plant; }
+    /// A vbi case's bridge, train and track (what its substructure is built from).
+    const StandardVbiSetup& vbiSetup() const { return m_vbi; }
     const EngineParams& engine() const { return m_engine; }
     /// The wall-clock pacing of its runs (realtime*).
     const RealtimeParams& realtime() const { return m_realtime; }
@@ -223,6 +233,10 @@ long lastSampleOf(double duration, double rateHz, const std::string& key, const 
 
 /// Adds "interlock": {...} or "interrupted": {...} for a run that stopped early.
 void addStopRecord(JsonObject& m, const std::optional<LoopStop>& stop);
+
+/// The fields of a vbi case's metrics.json that say which run it was:
+/// speed_kmh, bridge_length_m, load, irregularity, bridge_frequencies_hz.
+void addVbiCaseFields(JsonObject& m, const Case& c);
 
 /// The track positions [m] a vbi run's wheels pass: from the rearmost
 /// axle's start (or the fade-in's start, TrackIrregularityParams::neededFirst)

@@ -1,0 +1,69 @@
+#include "LinkCommands.h"
+
+#include <cstdio>
+
+#include "RunSupport.h"
+#include "apps/runs/LinkRuns.h"
+#include "controllers/loop/Interrupt.h"
+
+namespace vrths {
+
+namespace {
+
+/// What a split run prints at its end (both sides), and its exit status.
+ExitStatus reportSide(const char* side, const RunResult& r, const std::string& dir) {
+    const auto& link = r.metrics.json().at("link");
+    if (r.status != RunStatus::Ok) {
+        std::fprintf(stderr, "vrths: %s stopped (%s): %s (recorded samples kept in %s)\n", side,
+                     statusName(r.status), r.message.c_str(), dir.c_str());
+        return r.exitStatus();
+    }
+    std::printf("%s: %ld samples over the link (%s), %ld datagrams sent, %ld received -> %s\n", side,
+                r.run.samples, link.at("mode").get<std::string>().c_str(), link.at("sent").get<long>(),
+                link.at("received").get<long>(), dir.c_str());
+    return kExitOk;
+}
+
+}  // namespace
+
+ExitStatus serveCommand(const CommandLine& cl) {
+    if (cl.listen.empty()) throw ConfigError("listen", "", "vrths serve needs --listen udp://HOST:PORT");
+    Config cfg = cl.config;
+    // A realtime link paces the table at its clock.
+    if (LinkParams::fromConfig(cfg).mode == LinkMode::Realtime) cfg.set("realtime", "on");
+    const Case c = Case::vbi(cfg);
+    for (const auto& w : c.warnings()) warn(w);
+    TableLink link(parseEndpoint(cl.listen, "listen", {"udp"}), LinkParams::fromConfig(cfg), tableOfferOf(c));
+    std::printf("listening on %s\n", link.endpoint().text().c_str());
+    std::fflush(stdout);
+    if (!link.accept([] { return interruptSignal() != 0; })) {
+        std::fprintf(stderr, "vrths: serve: %s before a substructure connected (nothing written)\n",
+                     signalName(interruptSignal()).c_str());
+        return exitStatusFor(RunStatus::Interrupted);
+    }
+    RunOutput out;
+    out.dir = outputDir(cl);
+    out.configHeader = pluginHeader(cl);
+    Progress progress;
+    const RunResult r = runTableSide(c, link, out, progress.callback());
+    progress.finish();
+    for (size_t i = c.warnings().size(); i < r.warnings.size(); ++i) warn(r.warnings[i]);
+    return reportSide("serve", r, out.dir);
+}
+
+ExitStatus vbiLinkCommand(const CommandLine& cl) {
+    if (cl.compareStandard)
+        throw ConfigError("compare-standard", "on",
+                          "the substructure side has no table to compare (--link runs the bridge only)");
+    const Case c = Case::vbi(cl.config);
+    SubstructureLink link(parseEndpoint(cl.link, "link", {"udp"}), LinkParams::fromConfig(cl.config));
+    RunOutput out;
+    out.dir = outputDir(cl);
+    out.configHeader = pluginHeader(cl);
+    Progress progress;
+    const RunResult r = runSubstructureSide(c, link, out, progress.callback());
+    progress.finish();
+    return reportSide("vbi --link", r, out.dir);
+}
+
+}  // namespace vrths

@@ -1,0 +1,75 @@
+#pragma once
+// What both sides of a link share (docs/LINK.md): the measurement channels a
+// table offers and their mapping to a Measurement, the session the
+// handshake agrees on (mode, rate, samples, the two channel lists), and the
+// counts of what came in wrong, late or not at all.
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "LinkParams.h"
+#include "LinkProtocol.h"
+#include "models/Json.h"
+#include "models/Signals.h"
+
+namespace vrths {
+
+/// The channels a table with these sprung masses measures, in this order:
+/// t, x_table_meas, a_table_meas, F_actuator_meas, a_<mass>_meas (the
+/// timeseries.csv names of its sensor readings; t is t_k).
+std::vector<std::string> measurementChannels(const std::vector<std::string>& massNames);
+
+/// A list of measurement channels (a subset of measurementChannels, in any
+/// order) read from and written into a Measurement.
+class MeasurementChannels {
+public:
+    /// std::invalid_argument naming the first channel the table does not measure.
+    MeasurementChannels(const std::vector<std::string>& channels, const std::vector<std::string>& massNames);
+    size_t size() const { return m_fields.size(); }
+    void encode(const Measurement& y, double* out) const;
+    /// The channels' values into y (y.a_masses sized for every mass); a
+    /// channel not in the list keeps y's value.
+    void decode(const double* in, Measurement& y) const;
+
+private:
+    std::vector<int> m_fields;  // -1 t, -2 x_table, -3 a_table, -4 F_actuator, i >= 0 a_masses[i]
+    size_t m_masses = 0;
+};
+
+/// The session a handshake agrees on.
+struct LinkSession {
+    LinkMode mode = LinkMode::Lockstep;
+    double rateHz = 0;                      ///< control.rate_hz of both sides [Hz]
+    long samples = 0;                       ///< samples of the run (last sample + 1)
+    std::vector<std::string> measurements;  ///< table -> substructure, per sample
+    std::vector<std::string> targets;       ///< substructure -> table: x_ref first, then its recorded signals
+
+    /// The hello's or welcome's fields (role "substructure" or "table").
+    Fields fields(const std::string& role) const;
+    /// The session of a hello's or welcome's fields; false and why when a
+    /// field is missing or does not parse, or a channel list is not a list
+    /// of distinct names [A-Za-z0-9_]+ within kLinkMaxChannels.
+    static bool read(const std::map<std::string, std::string>& fields, LinkSession& out, std::string& role,
+                     std::string& why);
+    /// The first difference from `other` as a sentence ("" when equal).
+    std::string differenceFrom(const LinkSession& other) const;
+};
+
+/// The counts metrics.json's "link" object reports.
+struct LinkCounts {
+    long sent = 0, received = 0;        ///< datagrams
+    long oversized = 0, malformed = 0;  ///< refused by decodeMessage
+    long wrongVersion = 0;              ///< another protocol version (at the handshake and after)
+    long outOfOrder = 0;  ///< a seq not above the last accepted one, or a sample ahead of the run
+    long foreign = 0;     ///< from an address other than the peer's
+    long unexpected = 0;  ///< well formed, but of a type not expected then
+    long stale = 0;       ///< for a sample already past: late, or sent again
+    long held = 0;        ///< table, realtime: samples at which the last target was held
+    long resent = 0;      ///< sent again (table: measurements after link.resend; substructure: targets)
+    long lost = 0;        ///< substructure, realtime: samples computed on the last measurement
+    void count(MessageProblem p);
+    void addTo(JsonObject& o) const;
+};
+
+}  // namespace vrths

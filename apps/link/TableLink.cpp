@@ -1,0 +1,229 @@
+#include "TableLink.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "Pacer.h"
+#include "controllers/loop/LoopStopRequest.h"
+
+namespace vrths {
+
+namespace {
+
+/// Checks a substructure's session against what this table offers; the
+/// reason it cannot be served, or "".
+std::string refusalOf(const LinkSession& asked, const std::string& role, LinkMode mode,
+                      const TableLink::Offer& offer) {
+    if (role != "substructure") return "role is " + role + ", this is the table: expected substructure";
+    if (asked.mode != mode)
+        return std::string("link.mode ") + nameOf(kLinkModes, asked.mode) + " asked, this table runs " +
+               nameOf(kLinkModes, mode);
+    if (asked.rateHz != offer.rateHz)
+        return "control.rate_hz " + formatExact(asked.rateHz) + " asked, this table samples at " +
+               formatExact(offer.rateHz);
+    if (asked.samples != offer.samples)
+        return std::to_string(asked.samples) + " samples asked, this table's run has " +
+               std::to_string(offer.samples) + " (give both sides the same vbi keys)";
+    try {
+        MeasurementChannels(asked.measurements, offer.massNames);
+    } catch (const std::invalid_argument& e) {
+        return std::string(e.what()) + " (it measures " + joinNames(measurementChannels(offer.massNames)) +
+               ")";
+    }
+    if (asked.targets.empty() || asked.targets[0] != "x_ref")
+        return "the first target channel must be x_ref (the table's reference)";
+    for (size_t i = 1; i < asked.targets.size(); ++i)
+        if (std::find(offer.reservedNames.begin(), offer.reservedNames.end(), asked.targets[i]) !=
+            offer.reservedNames.end())
+            return "target channel " + asked.targets[i] + " is a column of the table's own";
+    return "";
+}
+
+}  // namespace
+
+TableLink::TableLink(Endpoint listen, const LinkParams& params, Offer offer)
+    : m_endpoint(std::move(listen)),
+      m_params(params),
+      m_offer(std::move(offer)),
+      m_channel(UdpSocket::bound(m_endpoint)) {}
+
+bool TableLink::accept(const std::function<bool()>& stopWaiting) {
+    for (;;) {
+        if (stopWaiting && stopWaiting()) return false;
+        std::optional<ReceivedDatagram> d = m_channel.receive(0.2);
+        if (!d) continue;
+        const LinkMessage& m = d->message;
+        if (d->problem == MessageProblem::WrongVersion) {
+            // A clear error for the peer (the header's first fields are the
+            // same in every version); this table waits on for one it speaks.
+            m_channel.sendTo(d->from, MessageType::Refuse, -1,
+                             fieldsText({{"reason", "link protocol " + d->detail}}));
+            continue;
+        }
+        if (d->problem != MessageProblem::None) continue;
+        if (m.type != MessageType::Hello) {
+            ++m_channel.counts().unexpected;
+            continue;
+        }
+        std::map<std::string, std::string> fields;
+        std::string why, role;
+        LinkSession asked;
+        if (!parseFields(m.text, fields, why) || !LinkSession::read(fields, asked, role, why)) {
+            ++m_channel.counts().malformed;
+            m_channel.sendTo(d->from, MessageType::Refuse, -1, fieldsText({{"reason", "hello: " + why}}));
+            continue;
+        }
+        const std::string refusal = refusalOf(asked, role, m_params.mode, m_offer);
+        if (!refusal.empty()) {
+            m_channel.sendTo(d->from, MessageType::Refuse, -1, fieldsText({{"reason", refusal}}));
+            continue;
+        }
+        m_session = asked;
+        m_channel.setPeer(d->from, m.seq);
+        m_measurements.emplace(m_session.measurements, m_offer.massNames);
+        m_sendBuffer.assign(m_measurements->size(), 0.0);
+        m_target.assign(m_session.targets.size(), 0.0);
+        m_channel.send(MessageType::Welcome, -1, fieldsText(m_session.fields("table")));
+        return true;
+    }
+}
+
+std::vector<std::string> TableLink::signalNames() const {
+    if (m_session.targets.empty()) return {};
+    return std::vector<std::string>(m_session.targets.begin() + 1, m_session.targets.end());
+}
+
+void TableLink::signalValues(double* out, size_t n) const {
+    for (size_t i = 0; i < n && i + 1 < m_target.size(); ++i) out[i] = m_target[i + 1];
+}
+
+TableLink::Handled TableLink::handle(const LinkMessage& m, long k) {
+    LinkCounts& c = m_channel.counts();
+    switch (m.type) {
+        case MessageType::Target:
+            if (m.values.size() != m_target.size()) {
+                ++c.malformed;  // well formed, but not the agreed channels
+            } else if (m.sample == k) {
+                m_target = m.values;
+                m_roundTrip.add(monotonicSeconds() - m_firstSentAt);
+                ++m_accepted;
+                return Handled::Target;
+            } else if (m.sample < k) {
+                ++c.stale;
+            } else {
+                ++c.outOfOrder;  // a target for a sample the table has not measured yet
+            }
+            return Handled::Other;
+        case MessageType::Bye: {
+            std::map<std::string, std::string> f;
+            std::string why;
+            parseFields(m.text, f, why);
+            m_peerSaid = f.count("message") && !f["message"].empty() ? f["message"]
+                         : f.count("status")                         ? f["status"]
+                                                                     : "";
+            return Handled::PeerStopped;
+        }
+        case MessageType::Hello:
+            // It missed our welcome: say it again.
+            ++c.resent;
+            m_channel.send(MessageType::Welcome, -1, fieldsText(m_session.fields("table")));
+            return Handled::Other;
+        default:
+            ++c.unexpected;
+            return Handled::Other;
+    }
+}
+
+void TableLink::trip(long k, double t, const std::string& reason, const std::string& why) {
+    m_tripped = true;
+    m_tripSample = k;
+    m_tripTarget = m_target.empty() ? 0.0 : m_target[0];
+    m_rampSamples = long(std::ceil(m_params.rampTime * m_session.rateHz - 1e-9));
+    m_tripReason = reason;
+    char text[160];
+    std::snprintf(text, sizeof text,
+                  " at t = %.4f s (sample %ld); the target ramped from %.6g m to rest over %ld samples", t, k,
+                  m_tripTarget, m_rampSamples);
+    m_tripWhy = reason + ": " + why + text;
+}
+
+double TableLink::rampStep(long k, double t) {
+    const long j = k - m_tripSample;
+    if (j >= m_rampSamples) {
+        LoopStop s;
+        s.status = RunStatus::Interlock;
+        s.reason = m_tripReason;
+        s.sample = k;
+        s.time = t;
+        s.message = m_tripWhy;
+        throw LoopStopRequest(s, m_rampSamples == 0 ? m_tripTarget : 0.0);
+    }
+    return m_tripTarget * (1.0 - double(j) / double(m_rampSamples));
+}
+
+double TableLink::reference(long k, double t, const Measurement& y) {
+    if (m_tripped) return rampStep(k, t);
+    if (!m_measurements) throw std::logic_error("TableLink: reference before accept");
+    m_measurements->encode(y, m_sendBuffer.data());
+    m_channel.send(MessageType::Measurement, k, m_sendBuffer);
+    const double sent = monotonicSeconds();
+    m_firstSentAt = sent;
+    const double Ts = 1.0 / m_session.rateHz;
+    const bool lockstep = m_params.mode == LinkMode::Lockstep;
+    double nextResend = lockstep && m_params.resend > 0 ? sent + m_params.resend : HUGE_VAL;
+    const double answerBy = lockstep ? HUGE_VAL : sent + m_params.wait * Ts;
+    for (;;) {
+        const double now = monotonicSeconds();
+        const double watchdog = m_channel.lastGoodAt() + m_params.timeout;
+        if (now >= watchdog) {
+            trip(k, t, "link.timeout",
+                 "no message from the substructure for " + formatExact(m_params.timeout) +
+                     " s (link.timeout)");
+            return rampStep(k, t);
+        }
+        if (now >= answerBy) {
+            ++m_channel.counts().held;
+            return m_target[0];
+        }
+        if (now >= nextResend) {
+            m_channel.send(MessageType::Measurement, k, m_sendBuffer);
+            ++m_channel.counts().resent;
+            nextResend = now + m_params.resend;
+        }
+        const double wait = std::min({watchdog, answerBy, nextResend}) - now;
+        std::optional<LinkMessage> m = m_channel.receiveGood(wait);
+        if (!m) continue;
+        const Handled h = handle(*m, k);
+        if (h == Handled::Target) return m_target[0];
+        if (h == Handled::PeerStopped) {
+            trip(k, t, "link.peer_stopped",
+                 "the substructure stopped" + (m_peerSaid.empty() ? std::string() : " (" + m_peerSaid + ")"));
+            return rampStep(k, t);
+        }
+    }
+}
+
+void TableLink::finish(RunStatus status, const std::string& message) {
+    if (!m_channel.peer()) return;
+    m_channel.send(MessageType::Bye, -1, fieldsText({{"status", statusName(status)}, {"message", message}}));
+}
+
+JsonObject TableLink::metrics() const {
+    JsonObject o;
+    o.set("role", "table").set("protocol_version", long(kLinkVersion)).set("endpoint", m_endpoint.text());
+    if (m_channel.peer()) o.set("peer", addressText(*m_channel.peer()));
+    o.set("mode", nameOf(kLinkModes, m_params.mode)).set("timeout_s", m_params.timeout);
+    o.set("measurements", joinNames(m_session.measurements)).set("targets", joinNames(m_session.targets));
+    o.set("targets_accepted", m_accepted);
+    m_channel.counts().addTo(o);
+    o.set("round_trip_s", m_roundTrip.summary());
+    if (m_tripped) {
+        JsonObject w;
+        w.set("reason", m_tripReason).set("sample", m_tripSample).set("ramp_samples", m_rampSamples);
+        o.set("watchdog", w);
+    }
+    return o;
+}
+
+}  // namespace vrths

@@ -1,0 +1,102 @@
+#pragma once
+// TableLink: the transfer system's end of a vrths link (`vrths serve`): a
+// ReferenceSource for the table's sampled loop whose reference comes from a
+// numerical substructure in another process (`vrths vbi --link`, or a
+// laboratory's own program speaking docs/LINK.md). Neither the table's
+// controller nor the loop knows: at sample k the loop hands over y[k] and
+// gets x_r[k] back, as from VbiSubstructure in process.
+//
+// Per sample k (reference(k, t, y)):
+//   sends MEASUREMENT k (the agreed channels of y[k]) and waits for TARGET k:
+//   lockstep  as long as it takes, sending MEASUREMENT k again every
+//             link.resend (a lost datagram); exact: the run equals the
+//             in-process run bit for bit;
+//   realtime  at most link.wait * T_s; a target not there by then is late:
+//             the last target is held (counted `held`), the late one dropped
+//             when it comes (`stale`);
+//   returns target[0] as x_r[k]; the target's other values are the
+//   reference's signals (recorded columns, the substructure's own names).
+// Watchdog. No good message from the substructure for link.timeout, or its
+// BYE: the target is held at its last value and ramped linearly to 0 (rest)
+// over link.ramp_time, then the run stops (LoopStopRequest: interlock
+// link.timeout or link.peer_stopped at the ramp's last sample, exit 3, data
+// kept). Everything that comes in wrong is counted and dropped (LinkChannel).
+
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "DurationHistogram.h"
+#include "LinkChannel.h"
+#include "LinkParams.h"
+#include "LinkSession.h"
+#include "models/Json.h"
+#include "models/RunStatus.h"
+#include "models/Signals.h"
+
+namespace vrths {
+
+class TableLink : public ReferenceSource {
+public:
+    /// What the table side offers: its rate, its samples, its sensors'
+    /// masses, and the names its own recorded columns take (a target channel
+    /// may not reuse one).
+    struct Offer {
+        double rateHz = 0;
+        long samples = 0;
+        std::vector<std::string> massNames;
+        std::vector<std::string> reservedNames;
+    };
+
+    /// Binds the endpoint (udp://HOST:PORT; port 0: a free one). Throws
+    /// std::runtime_error when it cannot.
+    TableLink(Endpoint listen, const LinkParams& params, Offer offer);
+
+    /// The bound endpoint (`listening on ` + text()).
+    const Endpoint& endpoint() const { return m_endpoint; }
+    /// Waits for a substructure's HELLO and answers WELCOME; a HELLO it
+    /// cannot accept (another protocol version, mode, rate or run length, a
+    /// channel it does not measure) is answered with REFUSE and the reason,
+    /// counted, and it waits on. Returns false when stopWaiting() (asked
+    /// every 0.2 s) says so.
+    bool accept(const std::function<bool()>& stopWaiting);
+    const LinkSession& session() const { return m_session; }
+
+    double reference(long k, double t, const Measurement& y) override;
+    std::vector<std::string> signalNames() const override;
+    void signalValues(double* out, size_t n) const override;
+
+    /// Tells the substructure that the run ended (BYE with the status).
+    void finish(RunStatus status, const std::string& message);
+    /// metrics.json's "link" object.
+    JsonObject metrics() const;
+
+private:
+    void trip(long k, double t, const std::string& reason, const std::string& why);
+    double rampStep(long k, double t);
+    enum class Handled { Other, Target, PeerStopped };
+    /// A message that came while waiting for sample k's target.
+    Handled handle(const LinkMessage& m, long k);
+
+    Endpoint m_endpoint;
+    LinkParams m_params;
+    Offer m_offer;
+    LinkChannel m_channel;
+    LinkSession m_session;
+    std::optional<MeasurementChannels> m_measurements;
+    std::vector<double> m_sendBuffer;
+    std::vector<double> m_target;  // the last accepted target (zeros before the first)
+    double m_firstSentAt = 0;      // when MEASUREMENT k first left [s]
+    DurationHistogram m_roundTrip;
+    long m_accepted = 0;  // targets accepted
+    // The watchdog.
+    bool m_tripped = false;
+    long m_tripSample = 0;
+    double m_tripTarget = 0;
+    long m_rampSamples = 0;
+    std::string m_tripReason, m_tripWhy;
+    std::string m_peerSaid;  // the substructure's BYE message
+};
+
+}  // namespace vrths

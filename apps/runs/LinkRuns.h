@@ -1,0 +1,42 @@
+#pragma once
+// A vbi case split over a link (docs/LINK.md): its two halves as runs of the
+// run API, each writing its own run directory.
+//
+//   table side (`vrths serve`): the case's plant, sensors, table controller
+//     and interlocks, the reference from a TableLink instead of the bridge;
+//     its timeseries.csv and metrics.json are those of the in-process run
+//     (bit for bit in lockstep; the substructure's signals come over the
+//     link), plus metrics.json's "link" object;
+//   substructure side (`vrths vbi --link`): the case's bridge substructure
+//     (VbiSubstructure) driven by the table's measurements; its
+//     timeseries.csv has t, the measurement channels, x_ref and the
+//     substructure's signals per sample, its metrics.json the bridge's
+//     fields and its own "link" object.
+// Joined, the two directories hold what the in-process run's holds.
+
+#include "Run.h"
+#include "apps/link/SubstructureLink.h"
+#include "apps/link/TableLink.h"
+
+namespace vrths {
+
+/// What the table of a vbi case offers a substructure (TableLink::Offer):
+/// its rate and samples, its masses, the names of its own columns.
+/// ConfigError for a case that has no table controller.
+TableLink::Offer tableOfferOf(const Case& c);
+
+/// The table side of a vbi case over an accepted link: runs the case with
+/// the link as its substructure, then tells the peer how it ended (BYE).
+RunResult runTableSide(const Case& c, TableLink& link, const RunOutput& out = {},
+                       const ProgressCallback& progress = {});
+
+/// The substructure side of a vbi case: the handshake (std::runtime_error
+/// when the table refuses or does not answer; nothing is written then),
+/// then one bridge step per measurement received. Status ok when every
+/// sample was answered; interlock on the watchdog (link.timeout), when the
+/// table stopped early (link.peer_stopped) or the substructure failed
+/// (reference.error); interrupted on SIGINT/SIGTERM (the table is told).
+RunResult runSubstructureSide(const Case& c, SubstructureLink& link, const RunOutput& out = {},
+                              const ProgressCallback& progress = {});
+
+}  // namespace vrths

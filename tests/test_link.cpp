@@ -1,0 +1,538 @@
+// The link between the substructures (docs/LINK.md): `vrths serve` (the
+// table) and `vrths vbi --link` (the bridge) as two processes on 127.0.0.1.
+//   - lockstep: the two processes give the in-process run bit for bit
+//     (timeseries.csv and metrics.json), and the substructure's directory
+//     holds the bridge's columns of the in-process run;
+//   - realtime at 1 kHz: paced, completes, reports its latency figures
+//     (the bookkeeping is asserted, not the latencies);
+//   - a peer killed with SIGKILL: the other side's watchdog stops it (exit
+//     3, whole rows kept) after link.timeout; the time it took is printed and
+//     bounded generously (a few times link.timeout), not timed tightly;
+//   - a substructure written here from the protocol's description (not from
+//     vrths's encoder) sends malformed, oversized, reordered, wrong-count and
+//     wrong-version messages: each is counted and the run survives; a wrong
+//     version at the handshake is refused with a reason.
+// Every process is bounded in time (killed after a generous limit) and in
+// messages (the run's samples).
+#include <arpa/inet.h>
+#include <gtest/gtest.h>
+#include <netinet/in.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/socket.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstring>
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <random>
+#include <thread>
+
+#include "SafetySupport.h"
+#include "TestSupport.h"
+#include "apps/cli/Process.h"
+#include "apps/link/LinkProtocol.h"
+#include "apps/link/LinkSession.h"
+#include "models/Json.h"
+#include "models/TimeSeries.h"
+
+using namespace vrths;
+using namespace vrths::test;
+namespace fs = std::filesystem;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double secondsSince(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+/// A vrths process with its stdout and stderr in files.
+struct Child {
+    pid_t pid = -1;
+    std::string out, err;
+};
+
+Child start(const std::string& args, const std::string& base) {
+    Child c;
+    c.out = base + ".out";
+    c.err = base + ".err";
+    c.pid = startProcess(
+        {"/bin/sh", "-c",
+         "ulimit -c 0; exec " + std::string(VRTHS_BINARY) + " " + args + " >" + c.out + " 2>" + c.err});
+    return c;
+}
+
+/// Waits for the child to end, at most `limit` s (then SIGKILL and a failure); its exit status.
+int finish(const Child& c, double limit = 120) {
+    const auto t0 = Clock::now();
+    int status = 0;
+    while (::waitpid(c.pid, &status, WNOHANG) == 0) {
+        if (secondsSince(t0) > limit) {
+            ::kill(c.pid, SIGKILL);
+            ::waitpid(c.pid, &status, 0);
+            ADD_FAILURE() << "process " << c.pid << " did not end within " << limit << " s\n" << slurp(c.err);
+            return -1;
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+/// The port of a serve's first line, which must be exactly "listening on udp://127.0.0.1:PORT".
+int listeningPort(const Child& serve) {
+    const auto t0 = Clock::now();
+    std::string text;
+    while ((text = slurp(serve.out)).find('\n') == std::string::npos) {
+        if (secondsSince(t0) > 60) {
+            ADD_FAILURE() << "serve printed no line\n" << slurp(serve.err);
+            return -1;
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    const std::string line = text.substr(0, text.find('\n'));
+    const std::string head = "listening on udp://127.0.0.1:";
+    EXPECT_EQ(line.rfind(head, 0), 0u) << line;
+    const std::string port = line.substr(head.size());
+    EXPECT_EQ(port.find_first_not_of("0123456789"), std::string::npos) << line;
+    return std::stoi(port);
+}
+
+const char* kVbi = " --controller drc --engine simbody";  // the default bridge, train and speed
+
+/// Runs the split vbi (serve + vbi --link, `extra` on both) into dir/serve and dir/substructure.
+void runSplit(const std::string& dir, const std::string& extra, int& serveStatus, int& linkStatus) {
+    fs::create_directories(dir);
+    const Child serve =
+        start("serve --listen udp://127.0.0.1:0" + std::string(kVbi) + extra + " --out " + dir + "/serve",
+              dir + "/serve");
+    const int port = listeningPort(serve);
+    const Child link = start("vbi --link udp://127.0.0.1:" + std::to_string(port) + kVbi + extra + " --out " +
+                                 dir + "/substructure",
+                             dir + "/link");
+    linkStatus = finish(link);
+    serveStatus = finish(serve);
+}
+
+nlohmann::ordered_json metricsOf(const std::string& dir) { return parseJson(slurp(dir + "/metrics.json")); }
+
+// --- a substructure written from docs/LINK.md --------------------------------------
+
+/// Little-endian writers and readers, written here from the table in docs/LINK.md.
+void putLe(std::vector<unsigned char>& b, uint64_t v, int n) {
+    for (int i = 0; i < n; ++i) b.push_back(static_cast<unsigned char>((v >> (8 * i)) & 0xff));
+}
+uint64_t getLe(const unsigned char* p, int n) {
+    uint64_t v = 0;
+    for (int i = n - 1; i >= 0; --i) v = (v << 8) | p[i];
+    return v;
+}
+void putF64(std::vector<unsigned char>& b, double d) {
+    uint64_t u;
+    std::memcpy(&u, &d, 8);
+    putLe(b, u, 8);
+}
+double getF64(const unsigned char* p) {
+    const uint64_t u = getLe(p, 8);
+    double d;
+    std::memcpy(&d, &u, 8);
+    return d;
+}
+
+/// magic, version, type, seq, count, sample, timestamp, payload.
+std::vector<unsigned char> datagram(int version, int type, uint32_t seq, long sample,
+                                    const std::vector<double>& values, const std::string& text = "") {
+    std::vector<unsigned char> b{'V', 'R', 'T', 'L'};
+    putLe(b, uint64_t(version), 2);
+    putLe(b, uint64_t(type), 2);
+    putLe(b, seq, 4);
+    putLe(b, text.empty() ? values.size() : text.size(), 4);
+    putLe(b, uint64_t(int64_t(sample)), 8);
+    putF64(b, 0.0);
+    for (double v : values) putF64(b, v);
+    b.insert(b.end(), text.begin(), text.end());
+    return b;
+}
+
+struct Received {
+    int version = 0, type = 0;
+    long sample = 0;
+    std::vector<double> values;
+    std::string text;
+};
+
+class TestSubstructure {
+public:
+    explicit TestSubstructure(int port) {
+        m_fd = ::socket(AF_INET, SOCK_DGRAM, 0);
+        m_table.sin_family = AF_INET;
+        m_table.sin_port = htons(uint16_t(port));
+        ::inet_pton(AF_INET, "127.0.0.1", &m_table.sin_addr);
+    }
+    ~TestSubstructure() { ::close(m_fd); }
+    void send(const std::vector<unsigned char>& b) {
+        ::sendto(m_fd, b.data(), b.size(), 0, reinterpret_cast<const sockaddr*>(&m_table), sizeof m_table);
+    }
+    /// The next datagram within `timeout` s, decoded by the table of docs/LINK.md.
+    std::optional<Received> receive(double timeout = 5) {
+        pollfd p{m_fd, POLLIN, 0};
+        if (::poll(&p, 1, int(timeout * 1000)) <= 0) return std::nullopt;
+        unsigned char buf[9000];
+        const ssize_t n = ::recv(m_fd, buf, sizeof buf, 0);
+        if (n < 32) return std::nullopt;
+        Received r;
+        r.version = int(getLe(buf + 4, 2));
+        r.type = int(getLe(buf + 6, 2));
+        const size_t count = size_t(getLe(buf + 12, 4));
+        r.sample = long(int64_t(getLe(buf + 16, 8)));
+        if (r.type == 4 || r.type == 5)
+            for (size_t i = 0; i < count; ++i) r.values.push_back(getF64(buf + 32 + 8 * i));
+        else
+            r.text.assign(reinterpret_cast<const char*>(buf + 32), count);
+        return r;
+    }
+    uint32_t nextSeq() { return m_seq++; }
+
+private:
+    int m_fd = -1;
+    sockaddr_in m_table{};
+    uint32_t m_seq = 0;
+};
+
+}  // namespace
+
+TEST(Link, LockstepTwoProcessVbiEqualsTheInProcessRunBitForBit) {
+    const std::string dir = tempPath("link_lockstep");
+    int serveStatus = -1, linkStatus = -1;
+    runSplit(dir, "", serveStatus, linkStatus);
+    ASSERT_EQ(serveStatus, 0) << slurp(dir + "/serve.err");
+    ASSERT_EQ(linkStatus, 0) << slurp(dir + "/link.err");
+    std::string err;
+    ASSERT_EQ(runVrths(std::string("vbi") + kVbi + " --out " + dir + "/inproc", &err), 0) << err;
+
+    // The table's directory is the in-process run's, byte for byte.
+    EXPECT_EQ(slurp(dir + "/serve/timeseries.csv"), slurp(dir + "/inproc/timeseries.csv"));
+    const auto served = metricsOf(dir + "/serve"), inproc = metricsOf(dir + "/inproc");
+    for (const auto& [key, value] : inproc.items()) {
+        if (key == "wall_time_s" || key == "real_time_factor") continue;  // the only timings
+        EXPECT_EQ(served.at(key), value) << key;
+    }
+    for (const auto& [key, value] : served.items())
+        if (key != "link") EXPECT_TRUE(inproc.contains(key)) << key;
+    // The substructure's directory holds the bridge's side of the same run.
+    const TimeSeries in = TimeSeries::readCsv(dir + "/inproc/timeseries.csv");
+    const TimeSeries sub = TimeSeries::readCsv(dir + "/substructure/timeseries.csv");
+    ASSERT_EQ(sub.rows(), in.rows());
+    for (const auto& col : sub.columns()) {
+        ASSERT_GE(in.column(col), 0) << col << " is no column of the in-process run";
+        EXPECT_EQ(sub.get(col), in.get(col)) << col;
+    }
+    for (const char* col : {"x_ref", "F_I", "midspan_1", "midspan_3", "a_carbody_meas"})
+        EXPECT_GE(sub.column(col), 0);
+    const auto bridge = metricsOf(dir + "/substructure");
+    EXPECT_EQ(bridge.at("status"), "ok");
+    EXPECT_EQ(bridge.at("max_midspan_deflection_m"), inproc.at("max_midspan_deflection_m"));
+    EXPECT_EQ(bridge.at("max_F_I_N"), inproc.at("max_F_I_N"));
+    // Lockstep on loopback: every target came, nothing was counted wrong.
+    const auto& link = served.at("link");
+    EXPECT_EQ(link.at("targets_accepted").get<long>(), inproc.at("samples").get<long>());
+    for (const char* count : {"malformed", "oversized", "wrong_version", "out_of_order", "foreign", "held"})
+        EXPECT_EQ(link.at(count).get<long>(), 0) << count;
+    std::printf("lockstep link round trip on loopback: p50 %.1f us, p99 %.1f us, max %.1f us\n",
+                1e6 * link.at("round_trip_s").at("p50").get<double>(),
+                1e6 * link.at("round_trip_s").at("p99").get<double>(),
+                1e6 * link.at("round_trip_s").at("max").get<double>());
+}
+
+TEST(Link, RealtimeModeAt1kHzCompletesWithItsLatencyFigures) {
+    const std::string dir = tempPath("link_realtime");
+    int serveStatus = -1, linkStatus = -1;
+    // A generous watchdog: a busy machine may hold targets, it must not stop the run.
+    runSplit(dir, " --link.mode realtime --link.timeout 2", serveStatus, linkStatus);
+    ASSERT_EQ(serveStatus, 0) << slurp(dir + "/serve.err");
+    ASSERT_EQ(linkStatus, 0) << slurp(dir + "/link.err");
+    const auto served = metricsOf(dir + "/serve");
+    const long samples = served.at("samples").get<long>();
+    const auto& rt = served.at("realtime");
+    EXPECT_EQ(rt.at("paced_samples").get<long>(), samples);
+    EXPECT_EQ(served.at("sample_rate_hz").get<double>(), 1000.0);
+    for (const char* q : {"wake_lateness_s", "compute_time_s", "slack_s"})
+        for (const char* f : {"p50", "p99", "p99_9", "max"})
+            EXPECT_TRUE(rt.at(q).at(f).is_number()) << q << f;
+    const auto& link = served.at("link");
+    // Every sample either had its target in time or held the last one.
+    EXPECT_EQ(link.at("targets_accepted").get<long>() + link.at("held").get<long>(), samples);
+    for (const char* f : {"p50", "p99", "max"}) EXPECT_TRUE(link.at("round_trip_s").at(f).is_number()) << f;
+    const TimeSeries ts = TimeSeries::readCsv(dir + "/serve/timeseries.csv");
+    EXPECT_EQ(long(ts.rows()), samples);
+    EXPECT_GE(ts.column("wake_lateness"), 0);
+    // The substructure answered every measurement it got; those it never got it computed on the last (lost).
+    const auto bridge = metricsOf(dir + "/substructure");
+    const TimeSeries sub = TimeSeries::readCsv(dir + "/substructure/timeseries.csv");
+    EXPECT_EQ(long(sub.rows()), samples);
+    long held = 0;
+    for (double h : sub.get("measurement_held")) held += h != 0;
+    EXPECT_EQ(bridge.at("link").at("lost").get<long>(), held);
+    std::printf(
+        "realtime link at 1 kHz: wake-up lateness p50 %.1f us p99 %.1f us max %.1f us; compute p50 %.1f us "
+        "max %.1f us; overruns %ld; round trip p50 %.1f us p99 %.1f us max %.1f us; held %ld of %ld\n",
+        1e6 * rt.at("wake_lateness_s").at("p50").get<double>(),
+        1e6 * rt.at("wake_lateness_s").at("p99").get<double>(),
+        1e6 * rt.at("wake_lateness_s").at("max").get<double>(),
+        1e6 * rt.at("compute_time_s").at("p50").get<double>(),
+        1e6 * rt.at("compute_time_s").at("max").get<double>(), rt.at("overruns").get<long>(),
+        1e6 * link.at("round_trip_s").at("p50").get<double>(),
+        1e6 * link.at("round_trip_s").at("p99").get<double>(),
+        1e6 * link.at("round_trip_s").at("max").get<double>(), link.at("held").get<long>(), samples);
+}
+
+TEST(Link, APeerKilledWithSigkillStopsTheOtherSideByItsWatchdog) {
+    constexpr double kTimeout = 0.5;
+    const std::string args = std::string(kVbi) + " --link.mode realtime --link.timeout 0.5";
+    for (const char* victim : {"substructure", "table"}) {
+        SCOPED_TRACE(victim);
+        const std::string dir = tempPath(std::string("link_kill_") + victim);
+        fs::create_directories(dir);
+        const Child serve =
+            start("serve --listen udp://127.0.0.1:0" + args + " --out " + dir + "/serve", dir + "/serve");
+        const int port = listeningPort(serve);
+        const Child link = start(
+            "vbi --link udp://127.0.0.1:" + std::to_string(port) + args + " --out " + dir + "/substructure",
+            dir + "/link");
+        // Mid-run: the realtime run lasts 3.1 s of wall time; kill after 1 s.
+        std::this_thread::sleep_for(std::chrono::milliseconds(1000));
+        const Child& killed = std::string(victim) == "table" ? serve : link;
+        const Child& other = std::string(victim) == "table" ? link : serve;
+        const std::string otherDir = dir + (std::string(victim) == "table" ? "/substructure" : "/serve");
+        ASSERT_EQ(::kill(killed.pid, SIGKILL), 0);
+        const auto killedAt = Clock::now();
+        EXPECT_EQ(finish(killed), 128 + SIGKILL);
+        const int status = finish(other, 30);
+        const double stoppedAfter = secondsSince(killedAt);
+        EXPECT_EQ(status, 3) << slurp(other.err);
+        // The bound the issue asks for is link.timeout + 0.1 s; asserted with slack for a
+        // loaded machine (the figure is printed), never as a tight timing.
+        EXPECT_LT(stoppedAfter, 4 * kTimeout + 1.0);
+        EXPECT_GT(stoppedAfter, kTimeout * 0.9);  // the watchdog waits its timeout first
+        std::printf("%s killed: the other side stopped %.3f s later (link.timeout %.1f s, ramp 0.05 s)\n",
+                    victim, stoppedAfter, kTimeout);
+        // Whole rows kept, the metrics say why.
+        const auto m = metricsOf(otherDir);
+        EXPECT_EQ(m.at("status"), "interlock");
+        EXPECT_EQ(m.at("interlock").at("limit"), "link.timeout");
+        const TimeSeries ts = TimeSeries::readCsv(otherDir + "/timeseries.csv");
+        EXPECT_EQ(long(ts.rows()), m.at("samples").get<long>());
+        EXPECT_GT(ts.rows(), 500u);
+        EXPECT_LT(long(ts.rows()), 3000L);
+        if (std::string(victim) == "substructure") {
+            // The table held its last target and ramped it to rest: the last row's reference is 0.
+            const auto xr = ts.get("x_ref");
+            EXPECT_EQ(xr.back(), 0.0);
+            const long ramp = m.at("link").at("watchdog").at("ramp_samples").get<long>();
+            EXPECT_EQ(ramp, 50);
+            const size_t trip = xr.size() - 1 - size_t(ramp);
+            for (size_t j = 0; j <= size_t(ramp); ++j)
+                EXPECT_NEAR(xr[trip + j], xr[trip] * (1.0 - double(j) / double(ramp)),
+                            1e-9 * std::abs(xr[trip]))
+                    << j;  // timeseries.csv's 10 digits
+        }
+    }
+}
+
+TEST(Link, BadMessagesAreCountedAndDroppedAndTheRunGoesOn) {
+    const std::string dir = tempPath("link_bad");
+    fs::create_directories(dir);
+    const Child serve =
+        start(std::string("serve --listen udp://127.0.0.1:0 --engine reference --controller drc "
+                          "--link.timeout 5 --out ") +
+                  dir + "/serve",
+              dir + "/serve");
+    const int port = listeningPort(serve);
+    TestSubstructure client(port);
+    // The table's session: the vbi defaults (3142 samples at 1 kHz).
+    const std::string measurements = "t,x_table_meas,a_table_meas";
+    const std::string hello =
+        "role=substructure\nmode=lockstep\nrate_hz=1000\nsamples=3142\nmeasurements=" + measurements +
+        "\ntargets=x_ref\n";
+    // A wrong version at the handshake is refused, with the reason; the table waits on.
+    client.send(datagram(2, 1, client.nextSeq(), -1, {}, hello));
+    std::optional<Received> r = client.receive();
+    ASSERT_TRUE(r);
+    EXPECT_EQ(r->type, 3);
+    EXPECT_NE(r->text.find("version 2"), std::string::npos) << r->text;
+    // A session it cannot serve: refused with the reason.
+    client.send(datagram(
+        1, 1, client.nextSeq(), -1, {},
+        "role=substructure\nmode=lockstep\nrate_hz=2000\nsamples=3142\nmeasurements=t\ntargets=x_ref\n"));
+    r = client.receive();
+    ASSERT_TRUE(r);
+    EXPECT_EQ(r->type, 3);
+    EXPECT_NE(r->text.find("control.rate_hz 2000"), std::string::npos) << r->text;
+    client.send(datagram(1, 1, client.nextSeq(), -1, {}, hello));
+    r = client.receive();
+    ASSERT_TRUE(r);
+    ASSERT_EQ(r->type, 2) << r->text;
+    EXPECT_NE(r->text.find("measurements=" + measurements), std::string::npos) << r->text;
+
+    std::map<std::string, long> sent;  // what this client sent wrong, by the count it should land in
+    long answered = 0;
+    for (long k = 0; k < 3142; ++k) {
+        r = client.receive();
+        ASSERT_TRUE(r) << "no measurement for sample " << k;
+        ASSERT_EQ(r->type, 4);
+        ASSERT_EQ(r->sample, k);
+        ASSERT_EQ(r->values.size(), 3u);
+        EXPECT_EQ(r->values[0], 1e-3 * double(k));  // t
+        if (k % 500 == 7) {
+            std::vector<unsigned char> bad = datagram(1, 5, client.nextSeq(), k, {0.0});
+            bad[0] = 'X';  // no magic
+            client.send(bad);
+            ++sent["malformed"];
+            client.send(std::vector<unsigned char>(9000, 0x55));  // longer than any message
+            ++sent["oversized"];
+            client.send(datagram(7, 5, client.nextSeq(), k, {0.0}));  // another version
+            ++sent["wrong_version"];
+            client.send(datagram(1, 5, client.nextSeq(), k, {0.0, 1.0}));  // two values where one was agreed
+            ++sent["malformed"];
+            std::vector<unsigned char> cut = datagram(1, 5, client.nextSeq(), k, {0.0});
+            cut.resize(cut.size() - 3);  // shorter than its count says
+            client.send(cut);
+            ++sent["malformed"];
+            // Reordered: the next good one goes first, an older seq after it.
+            const uint32_t older = client.nextSeq();
+            client.send(datagram(1, 5, client.nextSeq(), k, {0.0}));
+            client.send(datagram(1, 5, older, k, {0.0}));
+            ++sent["out_of_order"];
+        } else {
+            client.send(datagram(1, 5, client.nextSeq(), k, {0.0}));
+        }
+        ++answered;
+    }
+    r = client.receive();
+    ASSERT_TRUE(r);
+    EXPECT_EQ(r->type, 6);  // bye
+    EXPECT_NE(r->text.find("status=ok"), std::string::npos) << r->text;
+    ASSERT_EQ(finish(serve), 0) << slurp(serve.err);
+    const auto m = metricsOf(dir + "/serve");
+    const auto& link = m.at("link");
+    for (const auto& [count, n] : sent)
+        EXPECT_EQ(link.at(count).get<long>(), n + (count == "wrong_version")) << count;
+    EXPECT_EQ(link.at("targets_accepted").get<long>(), answered);
+    // The table followed the targets it accepted (x_ref = 0) and recorded no bridge column it was not sent.
+    const TimeSeries ts = TimeSeries::readCsv(dir + "/serve/timeseries.csv");
+    EXPECT_EQ(long(ts.rows()), answered);
+    EXPECT_EQ(peakOf(ts.get("x_ref")), 0.0);
+    EXPECT_EQ(ts.column("F_I"), -1);
+    EXPECT_FALSE(m.contains("max_midspan_deflection_m"));
+}
+
+TEST(Link, AMismatchedSubstructureIsRefusedWithTheReasonAndNothingWritten) {
+    const std::string dir = tempPath("link_refused");
+    fs::create_directories(dir);
+    const Child serve =
+        start("serve --listen udp://127.0.0.1:0 --engine reference --controller drc --out " + dir + "/serve",
+              dir + "/serve");
+    const int port = listeningPort(serve);
+    // Another run length (another speed) is another session.
+    const Child link =
+        start("vbi --link udp://127.0.0.1:" + std::to_string(port) +
+                  " --engine reference --controller drc --run.speed_kmh 300 --out " + dir + "/sub",
+              dir + "/link");
+    EXPECT_EQ(finish(link), 1);
+    std::string err = slurp(link.err);
+    EXPECT_NE(err.find("refused the link:"), std::string::npos) << err;
+    EXPECT_NE(err.find("samples asked"), std::string::npos) << err;
+    EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+    EXPECT_FALSE(fs::exists(dir + "/sub"));
+    // The table still waits; SIGTERM ends it with nothing written.
+    ::kill(serve.pid, SIGTERM);
+    EXPECT_EQ(finish(serve), 128 + SIGTERM);
+    EXPECT_FALSE(fs::exists(dir + "/serve"));
+    // No table at all: the substructure gives up after link.timeout.
+    EXPECT_EQ(runVrths("vbi --link udp://127.0.0.1:" + std::to_string(port) + " --link.timeout 0.3 --out " +
+                           dir + "/none",
+                       &err),
+              1);
+    EXPECT_NE(err.find("no table answered"), std::string::npos) << err;
+    // Bad endpoints are bad input.
+    EXPECT_EQ(runVrths("vbi --link tcp://127.0.0.1:5 --out " + dir + "/x", &err), 2);
+    EXPECT_NE(err.find("link"), std::string::npos) << err;
+    EXPECT_EQ(runVrths("serve --listen udp://nowhere:5 --out " + dir + "/x", &err), 2);
+    EXPECT_NE(err.find("listen"), std::string::npos) << err;
+    EXPECT_EQ(runVrths("serve --out " + dir + "/x", &err), 2);
+    EXPECT_FALSE(fs::exists(dir + "/x"));
+}
+
+TEST(LinkProtocol, EveryMessageReadsBackAndEveryDefectIsNamed) {
+    LinkMessage m;
+    m.type = MessageType::Target;
+    m.seq = 41;
+    m.sample = 1234567890123;
+    m.timestamp = 12.5;
+    m.values = {1.0, -2.5e-300, 3.0};
+    const auto bytes = encodeMessage(m);
+    ASSERT_EQ(bytes.size(), 32u + 24u);
+    // The documented layout, byte by byte.
+    EXPECT_EQ(std::string(bytes.begin(), bytes.begin() + 4), "VRTL");
+    EXPECT_EQ(getLe(bytes.data() + 4, 2), 1u);
+    EXPECT_EQ(getLe(bytes.data() + 6, 2), 5u);
+    EXPECT_EQ(getLe(bytes.data() + 8, 4), 41u);
+    EXPECT_EQ(getLe(bytes.data() + 12, 4), 3u);
+    EXPECT_EQ(int64_t(getLe(bytes.data() + 16, 8)), 1234567890123);
+    EXPECT_EQ(getF64(bytes.data() + 24), 12.5);
+    EXPECT_EQ(getF64(bytes.data() + 40), -2.5e-300);
+    const DecodedMessage d = decodeMessage(bytes.data(), bytes.size());
+    ASSERT_EQ(d.problem, MessageProblem::None) << d.detail;
+    EXPECT_EQ(d.message.values, m.values);
+    EXPECT_EQ(d.message.sample, m.sample);
+    // The same bytes the test's own writer makes.
+    EXPECT_EQ(datagram(1, 5, 41, 1234567890123, {1.0, -2.5e-300, 3.0}).size(), bytes.size());
+
+    auto defect = [](std::vector<unsigned char> b, size_t length) {
+        return decodeMessage(b.data(), length).problem;
+    };
+    EXPECT_EQ(defect(bytes, 31), MessageProblem::Malformed);
+    EXPECT_EQ(defect(bytes, bytes.size() - 8), MessageProblem::Malformed);  // count 3, two values there
+    auto noMagic = bytes;
+    noMagic[3] = 'X';
+    EXPECT_EQ(defect(noMagic, noMagic.size()), MessageProblem::Malformed);
+    auto version = bytes;
+    version[4] = 9;
+    EXPECT_EQ(defect(version, version.size()), MessageProblem::WrongVersion);
+    auto type = bytes;
+    type[6] = 77;
+    EXPECT_EQ(defect(type, type.size()), MessageProblem::Malformed);
+    EXPECT_EQ(defect(bytes, kLinkMaxMessageBytes + 1), MessageProblem::Oversized);
+    // Random bytes never throw and are never taken for a message unless they are one.
+    std::mt19937 rng(3);
+    for (int i = 0; i < 20000; ++i) {
+        std::vector<unsigned char> b(size_t(rng() % 80));
+        for (auto& c : b) c = static_cast<unsigned char>(rng());
+        if (b.size() >= 4 && rng() % 2) std::memcpy(b.data(), "VRTL", 4);
+        const DecodedMessage r = decodeMessage(b.data(), b.size());
+        if (r.problem == MessageProblem::None) EXPECT_EQ(encodeMessage(r.message), b);
+    }
+    // The handshake's fields.
+    std::map<std::string, std::string> f;
+    std::string why;
+    EXPECT_TRUE(parseFields("a=1\nb=x,y\n", f, why));
+    EXPECT_EQ(f["b"], "x,y");
+    EXPECT_FALSE(parseFields("a=1\na=2\n", f, why));
+    EXPECT_FALSE(parseFields("novalue\n", f, why));
+    LinkSession s;
+    std::string role;
+    EXPECT_TRUE(parseFields(
+        "role=substructure\nmode=realtime\nrate_hz=1000\nsamples=5\nmeasurements=t\ntargets=x_ref,F_I\n", f,
+        why));
+    ASSERT_TRUE(LinkSession::read(f, s, role, why)) << why;
+    EXPECT_EQ(s.mode, LinkMode::Realtime);
+    EXPECT_EQ(s.targets, (std::vector<std::string>{"x_ref", "F_I"}));
+    f["targets"] = "x_ref,x_ref";
+    EXPECT_FALSE(LinkSession::read(f, s, role, why));
+    EXPECT_NE(why.find("twice"), std::string::npos);
+    f["targets"] = "x ref";
+    EXPECT_FALSE(LinkSession::read(f, s, role, why));
+}
