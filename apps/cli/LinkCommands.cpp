@@ -24,10 +24,49 @@ ExitStatus reportSide(const char* side, const RunResult& r, const std::string& d
     return kExitOk;
 }
 
+/// `vrths serve --protocol openfresco`: the chirp case's table driven by an OpenFresco client.
+ExitStatus serveOpenFresco(const CommandLine& cl) {
+    const LinkParams linkParams = LinkParams::fromConfig(cl.config);
+    if (linkParams.mode != LinkMode::Lockstep)
+        throw ConfigError("link.mode", nameOf(kLinkModes, linkParams.mode),
+                          "an OpenFresco client has no clock of the table's: lockstep only (pace the table "
+                          "with realtime = on)");
+    const Case c = Case::chirp(cl.config);
+    for (const auto& w : c.warnings()) warn(w);
+    OpenFrescoServer server(parseEndpoint(cl.listen, "listen", {"tcp", "udp"}),
+                            OpenFrescoParams::fromConfig(cl.config), linkParams, openFrescoSpecimenOf(c),
+                            c.engine().samplePeriod());
+    std::printf("listening on %s\n", server.endpoint().text().c_str());
+    std::fflush(stdout);
+    if (!server.accept([] { return interruptSignal() != 0; })) {
+        std::fprintf(stderr, "vrths: serve: %s before an OpenFresco client connected (nothing written)\n",
+                     signalName(interruptSignal()).c_str());
+        return exitStatusFor(RunStatus::Interrupted);
+    }
+    RunOutput out;
+    out.dir = outputDir(cl);
+    out.configHeader = pluginHeader(cl);
+    Progress progress;
+    const RunResult r = runOpenFrescoServer(c, server, out, progress.callback());
+    progress.finish();
+    if (r.status != RunStatus::Ok) {
+        std::fprintf(stderr, "vrths: serve (openfresco) stopped (%s): %s (recorded samples kept in %s)\n",
+                     statusName(r.status), r.message.c_str(), out.dir.c_str());
+        return r.exitStatus();
+    }
+    std::printf("serve (openfresco, %s variant): %ld samples, %s -> %s\n",
+                nameOf(kOpenFrescoVariants, OpenFrescoParams::fromConfig(cl.config).variant), r.run.samples,
+                r.message.empty() ? "to the run's end" : r.message.c_str(), out.dir.c_str());
+    return kExitOk;
+}
+
 }  // namespace
 
 ExitStatus serveCommand(const CommandLine& cl) {
-    if (cl.listen.empty()) throw ConfigError("listen", "", "vrths serve needs --listen udp://HOST:PORT");
+    if (cl.listen.empty())
+        throw ConfigError("listen", "",
+                          "vrths serve needs --listen udp://HOST:PORT (openfresco: tcp:// or udp://)");
+    if (cl.protocol == "openfresco") return serveOpenFresco(cl);
     Config cfg = cl.config;
     // A realtime link paces the table at its clock.
     if (LinkParams::fromConfig(cfg).mode == LinkMode::Realtime) cfg.set("realtime", "on");

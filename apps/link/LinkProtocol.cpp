@@ -3,32 +3,18 @@
 #include <algorithm>
 #include <cstring>
 
+#include "LittleEndian.h"
+
 namespace vrths {
 
 namespace {
 
 constexpr unsigned char kMagic[4] = {'V', 'R', 'T', 'L'};
 
-// Little-endian, whatever the host's order.
-void putUnsigned(std::vector<unsigned char>& out, uint64_t v, int bytes) {
-    for (int i = 0; i < bytes; ++i) out.push_back(static_cast<unsigned char>(v >> (8 * i)));
-}
-uint64_t getUnsigned(const unsigned char* p, int bytes) {
-    uint64_t v = 0;
-    for (int i = 0; i < bytes; ++i) v |= uint64_t(p[i]) << (8 * i);
-    return v;
-}
-void putDouble(std::vector<unsigned char>& out, double d) {
-    uint64_t bits = 0;
-    std::memcpy(&bits, &d, sizeof bits);
-    putUnsigned(out, bits, 8);
-}
-double getDouble(const unsigned char* p) {
-    const uint64_t bits = getUnsigned(p, 8);
-    double d = 0;
-    std::memcpy(&d, &bits, sizeof d);
-    return d;
-}
+using le::getDouble;
+using le::getUnsigned;
+using le::putDouble;
+using le::putUnsigned;
 
 bool carriesValues(MessageType t) { return t == MessageType::Measurement || t == MessageType::Target; }
 

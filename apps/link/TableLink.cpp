@@ -5,7 +5,6 @@
 #include <stdexcept>
 
 #include "Pacer.h"
-#include "controllers/loop/LoopStopRequest.h"
 
 namespace vrths {
 
@@ -135,35 +134,8 @@ TableLink::Handled TableLink::handle(const LinkMessage& m, long k) {
     }
 }
 
-void TableLink::trip(long k, double t, const std::string& reason, const std::string& why) {
-    m_tripped = true;
-    m_tripSample = k;
-    m_tripTarget = m_target.empty() ? 0.0 : m_target[0];
-    m_rampSamples = long(std::ceil(m_params.rampTime * m_session.rateHz - 1e-9));
-    m_tripReason = reason;
-    char text[160];
-    std::snprintf(text, sizeof text,
-                  " at t = %.4f s (sample %ld); the target ramped from %.6g m to rest over %ld samples", t, k,
-                  m_tripTarget, m_rampSamples);
-    m_tripWhy = reason + ": " + why + text;
-}
-
-double TableLink::rampStep(long k, double t) {
-    const long j = k - m_tripSample;
-    if (j >= m_rampSamples) {
-        LoopStop s;
-        s.status = RunStatus::Interlock;
-        s.reason = m_tripReason;
-        s.sample = k;
-        s.time = t;
-        s.message = m_tripWhy;
-        throw LoopStopRequest(s, m_rampSamples == 0 ? m_tripTarget : 0.0);
-    }
-    return m_tripTarget * (1.0 - double(j) / double(m_rampSamples));
-}
-
 double TableLink::reference(long k, double t, const Measurement& y) {
-    if (m_tripped) return rampStep(k, t);
+    if (m_ramp.active()) return m_ramp.step(k, t);
     if (!m_measurements) throw std::logic_error("TableLink: reference before accept");
     m_measurements->encode(y, m_sendBuffer.data());
     m_channel.send(MessageType::Measurement, k, m_sendBuffer);
@@ -177,10 +149,9 @@ double TableLink::reference(long k, double t, const Measurement& y) {
         const double now = monotonicSeconds();
         const double watchdog = m_channel.lastGoodAt() + m_params.timeout;
         if (now >= watchdog) {
-            trip(k, t, "link.timeout",
-                 "no message from the substructure for " + formatExact(m_params.timeout) +
-                     " s (link.timeout)");
-            return rampStep(k, t);
+            m_ramp.trip(k, t, m_target[0], m_params.rampTime, Ts, "link.timeout",
+                        "no message from the substructure for " + formatExact(m_params.timeout) + " s");
+            return m_ramp.step(k, t);
         }
         if (now >= answerBy) {
             ++m_channel.counts().held;
@@ -197,9 +168,10 @@ double TableLink::reference(long k, double t, const Measurement& y) {
         const Handled h = handle(*m, k);
         if (h == Handled::Target) return m_target[0];
         if (h == Handled::PeerStopped) {
-            trip(k, t, "link.peer_stopped",
-                 "the substructure stopped" + (m_peerSaid.empty() ? std::string() : " (" + m_peerSaid + ")"));
-            return rampStep(k, t);
+            m_ramp.trip(
+                k, t, m_target[0], m_params.rampTime, Ts, "link.peer_stopped",
+                "the substructure stopped" + (m_peerSaid.empty() ? std::string() : " (" + m_peerSaid + ")"));
+            return m_ramp.step(k, t);
         }
     }
 }
@@ -218,11 +190,7 @@ JsonObject TableLink::metrics() const {
     o.set("targets_accepted", m_accepted);
     m_channel.counts().addTo(o);
     o.set("round_trip_s", m_roundTrip.summary());
-    if (m_tripped) {
-        JsonObject w;
-        w.set("reason", m_tripReason).set("sample", m_tripSample).set("ramp_samples", m_rampSamples);
-        o.set("watchdog", w);
-    }
+    if (m_ramp.active()) o.set("watchdog", m_ramp.record());
     return o;
 }
 

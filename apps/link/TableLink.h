@@ -31,6 +31,7 @@
 #include "LinkChannel.h"
 #include "LinkParams.h"
 #include "LinkSession.h"
+#include "RestRamp.h"
 #include "models/Json.h"
 #include "models/RunStatus.h"
 #include "models/Signals.h"
@@ -73,8 +74,6 @@ public:
     JsonObject metrics() const;
 
 private:
-    void trip(long k, double t, const std::string& reason, const std::string& why);
-    double rampStep(long k, double t);
     enum class Handled { Other, Target, PeerStopped };
     /// A message that came while waiting for sample k's target.
     Handled handle(const LinkMessage& m, long k);
@@ -89,13 +88,8 @@ private:
     std::vector<double> m_target;  // the last accepted target (zeros before the first)
     double m_firstSentAt = 0;      // when MEASUREMENT k first left [s]
     DurationHistogram m_roundTrip;
-    long m_accepted = 0;  // targets accepted
-    // The watchdog.
-    bool m_tripped = false;
-    long m_tripSample = 0;
-    double m_tripTarget = 0;
-    long m_rampSamples = 0;
-    std::string m_tripReason, m_tripWhy;
+    long m_accepted = 0;     // targets accepted
+    RestRamp m_ramp;         // the watchdog's action
     std::string m_peerSaid;  // the substructure's BYE message
 };
 

@@ -6,6 +6,7 @@
 #include "apps/link/Pacer.h"
 #include "bridge/ModalBridge.h"
 #include "bridge/VbiSubstructure.h"
+#include "controllers/LinearModel.h"
 #include "controllers/loop/Interrupt.h"
 #include "models/Metrics.h"
 
@@ -187,6 +188,26 @@ RunResult runSubstructureSide(const Case& c, SubstructureLink& link, const RunOu
     r.metrics = std::move(m);
     r.run.series = std::move(series);
     return r;
+}
+
+OpenFrescoServer::Specimen openFrescoSpecimenOf(const Case& c) {
+    OpenFrescoServer::Specimen s;
+    if (c.plant().specimen) {
+        s.wheelMass = c.plant().vehicle.wheelMass;
+        s.masses = c.plant().vehicle.masses;
+    }
+    const LinearModelParams model = LinearModelParams::fromConfig(c.config(), c.plant().table);
+    s.tangentStiffness = -model.a32 * model.platenMass;
+    return s;
+}
+
+RunResult runOpenFrescoServer(const Case& c, OpenFrescoServer& server, const RunOutput& out,
+                              const ProgressCallback& progress) {
+    RunHooks hooks;
+    hooks.reference = &server;
+    hooks.referenceName = "openfresco";
+    hooks.addMetrics = [&server](JsonObject& m) { m.set("openfresco", server.metrics()); };
+    return c.run(out, progress, hooks);
 }
 
 }  // namespace vrths

@@ -15,6 +15,7 @@
 // Joined, the two directories hold what the in-process run's holds.
 
 #include "Run.h"
+#include "apps/link/OpenFresco.h"
 #include "apps/link/SubstructureLink.h"
 #include "apps/link/TableLink.h"
 
@@ -37,6 +38,20 @@ RunResult runTableSide(const Case& c, TableLink& link, const RunOutput& out = {}
 /// table stopped early (link.peer_stopped) or the substructure failed
 /// (reference.error); interrupted on SIGINT/SIGTERM (the table is told).
 RunResult runSubstructureSide(const Case& c, SubstructureLink& link, const RunOutput& out = {},
+                              const ProgressCallback& progress = {});
+
+/// What the OpenFresco server answers with for a chirp case's table: the
+/// specimen's masses (none with specimen = off) and the oil-column stiffness
+/// of the identified Eq. 5 table, k_h = -model.a32 * m_t (model.platen_mass,
+/// 0: table.platen_mass).
+OpenFrescoServer::Specimen openFrescoSpecimenOf(const Case& c);
+
+/// The table of a chirp case driven by an accepted OpenFresco client
+/// (`vrths serve --protocol openfresco`): its reference is the client's
+/// trials, metrics.json names it "openfresco" and adds the server's
+/// "openfresco" object. The run ends when the client sends DIE (status ok),
+/// at the case's last sample, or by the server's watchdog (exit 3).
+RunResult runOpenFrescoServer(const Case& c, OpenFrescoServer& server, const RunOutput& out = {},
                               const ProgressCallback& progress = {});
 
 }  // namespace vrths

@@ -83,6 +83,12 @@ TrackingErrors trackingErrors(const TimeSeries& ts, double Ts, double maxLag) {
 void addStopRecord(JsonObject& m, const std::optional<LoopStop>& stop) {
     if (!stop) return;
     JsonObject s;
+    if (stop->status == RunStatus::Ok) {  // a peer that ended the run as agreed (apps/link)
+        s.set("by", stop->reason).set("sample", stop->sample).set("time_s", stop->time);
+        s.set("message", stop->message);
+        m.set("ended", s);
+        return;
+    }
     if (stop->status == RunStatus::Interrupted) {
         s.set("signal", stop->reason).set("sample", stop->sample).set("time_s", stop->time);
         m.set("interrupted", s);

@@ -231,7 +231,8 @@ JsonObject designOf(const Config& cfg);
 /// shorter than one sample or longer than 1e8 samples is bad input on key.
 long lastSampleOf(double duration, double rateHz, const std::string& key, const std::string& value);
 
-/// Adds "interlock": {...} or "interrupted": {...} for a run that stopped early.
+/// Adds "interlock": {...} or "interrupted": {...} for a run that stopped
+/// early, "ended": {...} for one a peer ended as agreed (status ok).
 void addStopRecord(JsonObject& m, const std::optional<LoopStop>& stop);
 
 /// The fields of a vbi case's metrics.json that say which run it was:

@@ -1,0 +1,376 @@
+#include "OpenFresco.h"
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <optional>
+#include <stdexcept>
+
+#include "LittleEndian.h"
+#include "Pacer.h"
+#include "controllers/loop/LoopStopRequest.h"
+#include "models/Numbers.h"
+
+namespace vrths {
+
+namespace {
+
+constexpr const char* kKinds[5] = {"disp", "vel", "accel", "force", "time"};
+constexpr long kMaxDataSize = 65536;
+/// The site variant's open and setup are this long whatever the data size (OF_Network_dataSize).
+constexpr size_t kSiteHandshakeDoubles = 256;
+
+std::string commandName(int code) {
+    switch (code) {
+        case kFrescoOpen:
+            return "open";
+        case kFrescoSetup:
+            return "setup";
+        case kFrescoSetTrialResponse:
+            return "setTrialResponse";
+        case kFrescoExecute:
+            return "execute";
+        case kFrescoCommitState:
+            return "commitState";
+        case kFrescoGetDaqResponse:
+            return "getDaqResponse";
+        case kFrescoGetDisp:
+            return "getDisp";
+        case kFrescoGetVel:
+            return "getVel";
+        case kFrescoGetAccel:
+            return "getAccel";
+        case kFrescoGetForce:
+            return "getForce";
+        case kFrescoGetTime:
+            return "getTime";
+        case kFrescoGetInitialStiff:
+            return "getInitialStiff";
+        case kFrescoGetTangentStiff:
+            return "getTangentStiff";
+        case kFrescoGetDamp:
+            return "getDamp";
+        case kFrescoGetMass:
+            return "getMass";
+        case kFrescoShutdown:
+            return "shutdown";
+        case kFrescoDie:
+            return "DIE";
+        default:
+            return "unknown";
+    }
+}
+
+std::string sizesText(const int (&s)[5]) {
+    std::string t;
+    for (int i = 0; i < 5; ++i) t += std::string(i ? ", " : "") + kKinds[i] + " " + std::to_string(s[i]);
+    return t;
+}
+
+}  // namespace
+
+FrescoSizes readElementHeader(const unsigned char* p) {
+    FrescoSizes s;
+    for (int i = 0; i < 5; ++i) s.ctrl[i] = le::getInt32(p + 4 * i);
+    for (int i = 0; i < 5; ++i) s.daq[i] = le::getInt32(p + 20 + 4 * i);
+    s.dataSize = le::getInt32(p + 40);
+    return s;
+}
+
+std::string refusalOf(const FrescoSizes& s) {
+    const std::string sizes = " (trial: " + sizesText(s.ctrl) + "; answer: " + sizesText(s.daq) + ")";
+    if (s.ctrl[0] != 1)
+        return "the trial must carry exactly one displacement: vrths serves one displacement-controlled "
+               "degree "
+               "of freedom" +
+               sizes;
+    if (s.ctrl[3] != 0) return "force control is not served: the table follows displacements" + sizes;
+    for (int i : {1, 2, 4})
+        if (s.ctrl[i] != 0 && s.ctrl[i] != 1)
+            return std::string("the trial's ") + kKinds[i] + " size must be 0 or 1 (one degree of freedom)" +
+                   sizes;
+    for (int i = 0; i < 5; ++i)
+        if (s.daq[i] != 0 && s.daq[i] != 1)
+            return std::string("the answer's ") + kKinds[i] + " size must be 0 or 1 (one degree of freedom)" +
+                   sizes;
+    long trial = 1, answer = 0;
+    for (int i = 0; i < 5; ++i) {
+        trial += s.ctrl[i];
+        answer += s.daq[i];
+    }
+    if (s.dataSize < trial || s.dataSize < answer || s.dataSize < 1 || s.dataSize > kMaxDataSize)
+        return "dataSize " + std::to_string(s.dataSize) + " must hold the command and the trial (" +
+               std::to_string(trial) + ") and the answer (" + std::to_string(answer) + "), at most " +
+               std::to_string(kMaxDataSize) + sizes;
+    return "";
+}
+
+// --- the transport: one TCP client, or one UDP peer -----------------------------
+
+struct OpenFrescoServer::Transport {
+    enum class Read { Ok, Timeout, Closed };
+
+    std::optional<TcpListener> listener;
+    std::optional<TcpStream> stream;
+    std::optional<UdpSocket> udp;
+    std::optional<sockaddr_in> peer;
+    std::deque<unsigned char> pending;  // UDP bytes received, not yet read
+    size_t largest = 0;                 // the client's largest datagram [bytes]
+    std::vector<unsigned char> datagram = std::vector<unsigned char>(65536);
+
+    /// Waits for the client at most `timeout` [s].
+    bool waitClient(double timeout) {
+        if (listener) {
+            stream = listener->accept(timeout);
+            return stream.has_value();
+        }
+        sockaddr_in from{};
+        const long n = udp->receive(datagram.data(), datagram.size(), timeout, from);
+        if (n < 0) return false;
+        peer = from;
+        if (n == 1) {  // OpenSees's UDP handshake: 'a', answered 'b'
+            const unsigned char b = 'b';
+            udp->sendTo(*peer, &b, 1);
+        } else {
+            pending.insert(pending.end(), datagram.begin(),
+                           datagram.begin() + std::min<long>(n, long(datagram.size())));
+            largest = size_t(n);
+        }
+        return true;
+    }
+
+    Read read(void* buf, size_t n, double timeout) {
+        if (stream) {
+            try {
+                return stream->readExact(buf, n, timeout) ? Read::Ok : Read::Timeout;
+            } catch (const std::runtime_error&) {
+                if (stream->closed()) return Read::Closed;
+                throw;
+            }
+        }
+        const double until = monotonicSeconds() + timeout;
+        while (pending.size() < n) {
+            sockaddr_in from{};
+            const long got = udp->receive(datagram.data(), datagram.size(), until - monotonicSeconds(), from);
+            if (got < 0) return Read::Timeout;
+            if (!sameAddress(from, *peer)) continue;  // one client
+            pending.insert(pending.end(), datagram.begin(),
+                           datagram.begin() + std::min<long>(got, long(datagram.size())));
+            largest = std::max(largest, size_t(got));
+        }
+        auto* out = static_cast<unsigned char*>(buf);
+        std::copy(pending.begin(), pending.begin() + long(n), out);
+        pending.erase(pending.begin(), pending.begin() + long(n));
+        return Read::Ok;
+    }
+
+    /// false when the client is gone.
+    bool write(const unsigned char* data, size_t n) {
+        if (stream) {
+            try {
+                stream->writeAll(data, n);
+                return true;
+            } catch (const std::runtime_error&) {
+                if (stream->closed()) return false;
+                throw;
+            }
+        }
+        const size_t piece = largest > 0 ? largest : n;
+        for (size_t sent = 0; sent < n; sent += piece)
+            udp->sendTo(*peer, data + sent, std::min(piece, n - sent));
+        return true;
+    }
+};
+
+OpenFrescoServer::OpenFrescoServer(Endpoint listen, const OpenFrescoParams& params, const LinkParams& link,
+                                   Specimen specimen, double Ts)
+    : m_endpoint(std::move(listen)),
+      m_params(params),
+      m_link(link),
+      m_specimen(std::move(specimen)),
+      m_Ts(Ts),
+      m_transport(std::make_unique<Transport>()) {
+    if (m_endpoint.scheme == "tcp")
+        m_transport->listener.emplace(TcpListener::bound(m_endpoint));
+    else
+        m_transport->udp.emplace(UdpSocket::bound(m_endpoint));
+}
+
+OpenFrescoServer::~OpenFrescoServer() = default;
+
+bool OpenFrescoServer::accept(const std::function<bool()>& stopWaiting) {
+    while (!m_transport->waitClient(0.2))
+        if (stopWaiting && stopWaiting()) return false;
+    Transport& tr = *m_transport;
+    const auto need = [&](void* buf, size_t n, const char* what) {
+        if (tr.read(buf, n, m_link.timeout) != Transport::Read::Ok)
+            throw std::runtime_error(std::string("openfresco: the client sent no ") + what +
+                                     " within link.timeout = " + formatExact(m_link.timeout) + " s");
+    };
+    const auto doubles = [&](size_t n, const char* what) {
+        m_bytes.resize(8 * n);
+        need(m_bytes.data(), m_bytes.size(), what);
+        std::vector<double> v(n);
+        for (size_t i = 0; i < n; ++i) v[i] = le::getDouble(m_bytes.data() + 8 * i);
+        return v;
+    };
+    const auto ints = [&](int(&out)[5], const char* what) {
+        unsigned char b[20];
+        need(b, sizeof b, what);
+        for (int i = 0; i < 5; ++i) out[i] = le::getInt32(b + 4 * i);
+    };
+    if (m_params.variant == OpenFrescoVariant::Element) {
+        unsigned char header[44];
+        need(header, sizeof header, "header (11 integers)");
+        m_sizes = readElementHeader(header);
+    } else {
+        if (tr.stream) {
+            // The endianness word: the client's int 1 in its order, answered with ours (little-endian).
+            unsigned char word[4];
+            need(word, sizeof word, "endianness word");
+            const unsigned char one[4] = {1, 0, 0, 0};
+            tr.write(one, sizeof one);
+        }
+        const std::vector<double> open = doubles(kSiteHandshakeDoubles, "open");
+        if (int(open[0]) != kFrescoOpen)
+            throw std::runtime_error("openfresco: the site's first message is command " +
+                                     std::to_string(int(open[0])) + ", expected open (1)");
+        // [completed, our tag, the client's own version]: every OpenFresco version passes its equality check.
+        m_reply.assign(kSiteHandshakeDoubles, 0.0);
+        m_reply[1] = double(m_params.tag);
+        m_reply[2] = open[2];
+        reply();
+        const std::vector<double> setup = doubles(kSiteHandshakeDoubles, "setup");
+        if (int(setup[0]) != kFrescoSetup)
+            throw std::runtime_error("openfresco: the site's second message is command " +
+                                     std::to_string(int(setup[0])) + ", expected setup (2)");
+        m_sizes.dataSize = long(setup[1]);
+        ints(m_sizes.ctrl, "trial sizes");
+        ints(m_sizes.daq, "output sizes");
+    }
+    const std::string refusal = refusalOf(m_sizes);
+    if (!refusal.empty()) throw std::runtime_error("openfresco: the client's sizes are refused: " + refusal);
+    m_request.assign(size_t(m_sizes.dataSize), 0.0);
+    m_reply.assign(size_t(m_sizes.dataSize), 0.0);
+    return true;
+}
+
+void OpenFrescoServer::reply() {
+    m_bytes.clear();
+    for (double v : m_reply) le::putDouble(m_bytes, v);
+    m_transport->write(m_bytes.data(), m_bytes.size());
+}
+
+void OpenFrescoServer::signalValues(double* out, size_t n) const {
+    if (n > 0) out[0] = m_force;
+}
+
+double OpenFrescoServer::stopped(long k, double t, const std::string& reason, const std::string& why) {
+    m_ramp.trip(k, t, m_target, m_link.rampTime, m_Ts, reason, why);
+    return m_ramp.step(k, t);
+}
+
+double OpenFrescoServer::reference(long k, double t, const Measurement& y) {
+    if (m_ramp.active()) return m_ramp.step(k, t);
+    // The answers of this sample: the response to the last trial, one sample on.
+    m_force = m_specimen.wheelMass * y.a_table;
+    for (size_t i = 0; i < m_specimen.masses.size() && i < y.a_masses.size(); ++i)
+        m_force += m_specimen.masses[i] * y.a_masses[i];
+    const double response[5] = {y.x_table, (y.x_table - m_previousX) / m_Ts, y.a_table, m_force, y.t};
+    m_previousX = y.x_table;
+    const bool site = m_params.variant == OpenFrescoVariant::Site;
+    const size_t n = m_request.size();
+    m_bytes.resize(8 * n);
+    for (;;) {
+        const Transport::Read r = m_transport->read(m_bytes.data(), m_bytes.size(), m_link.timeout);
+        if (r == Transport::Read::Timeout)
+            return stopped(k, t, "link.timeout",
+                           "no request from the OpenFresco client for " + formatExact(m_link.timeout) + " s");
+        if (r == Transport::Read::Closed)
+            return stopped(k, t, "link.peer_stopped",
+                           "the OpenFresco client closed the connection without DIE (99)");
+        for (size_t i = 0; i < n; ++i) m_request[i] = le::getDouble(m_bytes.data() + 8 * i);
+        const int code = int(m_request[0]);
+        ++m_commands[code];
+        std::fill(m_reply.begin(), m_reply.end(), 0.0);
+        const auto answer = [&] {
+            try {
+                reply();
+                return true;
+            } catch (const std::runtime_error&) {
+                return false;
+            }
+        };
+        const auto gone = [&] {
+            return stopped(k, t, "link.peer_stopped", "the OpenFresco client closed the connection");
+        };
+        if (code == kFrescoSetTrialResponse) {
+            m_target = m_request[1];  // the trial's displacement block (its size is 1) starts at 1
+            return m_target;
+        }
+        if (code == kFrescoDie) {
+            if (site) {
+                m_reply[0] = 4;  // received
+                m_reply[1] = double(m_params.tag);
+                answer();
+            }
+            LoopStop s;
+            s.status = RunStatus::Ok;
+            s.reason = "openfresco.die";
+            s.sample = k;
+            s.time = t;
+            s.message = "the OpenFresco client ended the trial (DIE) at sample " + std::to_string(k);
+            throw LoopStopRequest(s, m_target);
+        }
+        if (code == kFrescoCommitState || (!site && (code == kFrescoOpen || code == kFrescoSetup))) continue;
+        if (code == kFrescoGetDaqResponse) {
+            size_t at = 0;
+            for (int i = 0; i < 5; ++i)
+                if (m_sizes.daq[i]) m_reply[at++] = response[i];
+            if (!answer()) return gone();
+            continue;
+        }
+        if (!site && code >= kFrescoGetDisp && code <= kFrescoGetTime) {
+            // One block, at its place in the getDaqResponse answer.
+            const int kind = code - kFrescoGetDisp;
+            if (m_sizes.daq[kind] == 0)
+                return stopped(k, t, "openfresco.unsupported",
+                               "the client asked for its " + std::string(kKinds[kind]) + " (" +
+                                   commandName(code) + ") but declared none in its answer sizes");
+            size_t at = 0;
+            for (int i = 0; i < kind; ++i) at += size_t(m_sizes.daq[i]);
+            m_reply[at] = response[kind];
+            if (!answer()) return gone();
+            continue;
+        }
+        if (!site && code >= kFrescoGetInitialStiff && code <= kFrescoGetMass) {
+            // A 1 x 1 matrix at element 0: the identified table's stiffness; no damping
+            // or mass of its own (they are in the measured force).
+            m_reply[0] = code <= kFrescoGetTangentStiff ? m_specimen.tangentStiffness : 0.0;
+            if (!answer()) return gone();
+            continue;
+        }
+        return stopped(k, t, "openfresco.unsupported",
+                       "command " + std::to_string(code) + " (" + commandName(code) +
+                           ") is not served by the " + (site ? "site" : "element") +
+                           " variant (docs/LINK.md lists those that are)");
+    }
+}
+
+JsonObject OpenFrescoServer::metrics() const {
+    JsonObject o;
+    o.set("variant", nameOf(kOpenFrescoVariants, m_params.variant)).set("endpoint", m_endpoint.text());
+    if (m_transport->stream) o.set("client", addressText(m_transport->stream->peer()));
+    if (m_transport->peer) o.set("client", addressText(*m_transport->peer));
+    o.set("data_size", m_sizes.dataSize);
+    o.set("trial_sizes", sizesText(m_sizes.ctrl)).set("answer_sizes", sizesText(m_sizes.daq));
+    o.set("tangent_stiffness_n_m", m_specimen.tangentStiffness);
+    JsonObject commands;
+    for (const auto& [code, count] : m_commands)
+        commands.set(std::to_string(code) + " " + commandName(code), count);
+    o.set("commands", commands);
+    if (m_ramp.active()) o.set("watchdog", m_ramp.record());
+    return o;
+}
+
+}  // namespace vrths
