@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <stdexcept>
 
 namespace vrths {
@@ -361,6 +362,58 @@ Figure identificationFigure(const IdentificationFigureData& d) {
     fig.axes = axes;
     stackAxes(fig);
     return fig;
+}
+
+Figure durationHistogramFigure(const std::string& title, const std::vector<DurationBins>& series) {
+    // Tenths of a decade from 0.1 us: bin i is [0.1 us 10^(i/10), 0.1 us 10^((i+1)/10)).
+    static constexpr double kLowestUs = 0.1;
+    static constexpr int kPerDecade = 10;
+    const auto binOf = [](double us) {
+        return std::max(0, int(std::floor(kPerDecade * std::log10(std::max(us, kLowestUs) / kLowestUs))));
+    };
+    const auto edge = [](int i) { return kLowestUs * std::pow(10.0, double(i) / kPerDecade); };
+    Axes a;
+    a.title = title;
+    a.xLabel = "duration [us]";
+    a.yLabel = "share of the samples [%]";
+    a.logX = true;
+    a.yMin = 0;
+    int lo = 1 << 30, hi = 0;
+    int index = 0;
+    for (const DurationBins& d : series) {
+        std::map<int, double> share;
+        double total = 0;
+        for (size_t i = 0; i < d.count.size(); ++i) total += double(d.count[i]);
+        for (size_t i = 0; i < d.count.size(); ++i) {
+            // The bin's geometric centre decides (the source's bins are ~1 % wide).
+            const double us = 1e6 * (d.lower[i] > 0 ? std::sqrt(d.lower[i] * d.upper[i]) : d.upper[i] / 2);
+            share[binOf(us)] += 100.0 * double(d.count[i]) / std::max(total, 1.0);
+        }
+        if (share.empty()) continue;
+        std::vector<double> x, y;
+        const int first = share.begin()->first, last = share.rbegin()->first;
+        lo = std::min(lo, first);
+        hi = std::max(hi, last + 1);
+        x.push_back(edge(first));
+        y.push_back(0);
+        for (int i = first; i <= last; ++i) {
+            const double v = share.count(i) ? share[i] : 0.0;
+            x.insert(x.end(), {edge(i), edge(i + 1)});
+            y.insert(y.end(), {v, v});
+        }
+        x.push_back(edge(last + 1));
+        y.push_back(0);
+        a.curves.push_back(curve(d.label, x, y, seriesColor(d.label, index++), LineStyle::Solid, 1.6));
+    }
+    if (hi > lo) {
+        a.xMin = edge(lo);
+        a.xMax = edge(hi);
+    }
+    a.legend = LegendPlace::TopRight;
+    Figure f;
+    f.axes.push_back(a);
+    stackAxes(f);
+    return f;
 }
 
 }  // namespace vrths

@@ -313,14 +313,21 @@ TEST(Link, APeerKilledWithSigkillStopsTheOtherSideByItsWatchdog) {
         const int status = finish(other, 30);
         const double stoppedAfter = secondsSince(killedAt);
         EXPECT_EQ(status, 3) << slurp(other.err);
-        // The bound the issue asks for is link.timeout + 0.1 s; asserted with slack for a
-        // loaded machine (the figure is printed), never as a tight timing.
-        EXPECT_LT(stoppedAfter, 4 * kTimeout + 1.0);
-        EXPECT_GT(stoppedAfter, kTimeout * 0.9);  // the watchdog waits its timeout first
-        std::printf("%s killed: the other side stopped %.3f s later (link.timeout %.1f s, ramp 0.05 s)\n",
-                    victim, stoppedAfter, kTimeout);
         // Whole rows kept, the metrics say why.
         const auto m = metricsOf(otherDir);
+        // The issue's bound, link.timeout + 0.1 s, on the survivor's own clock: from the
+        // last message it had from the killed peer (sent every millisecond until the kill,
+        // so no later than the kill) to the moment its loop stopped (the table after its
+        // 0.05 s ramp). From outside, the test's polling and the process's exit on a
+        // loaded machine come on top: that figure only has a bound against a hang.
+        const double silent = m.at("link").at("watchdog").at("peer_silent_s").get<double>();
+        EXPECT_LE(silent, kTimeout + 0.1);
+        EXPECT_GE(silent, kTimeout);  // the watchdog waits its timeout first
+        EXPECT_LT(stoppedAfter, 4 * kTimeout + 1.0);
+        std::printf(
+            "%s killed: the other side's loop stopped %.3f s after its last message from it, its "
+            "process ended %.3f s after the kill (link.timeout %.1f s, ramp 0.05 s)\n",
+            victim, silent, stoppedAfter, kTimeout);
         EXPECT_EQ(m.at("status"), "interlock");
         EXPECT_EQ(m.at("interlock").at("limit"), "link.timeout");
         const TimeSeries ts = TimeSeries::readCsv(otherDir + "/timeseries.csv");

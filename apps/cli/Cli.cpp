@@ -79,7 +79,7 @@ const std::vector<GenericOption>& genericOptionList() {
         {"out", "DIR",
          "output directory (default: runs/<command>; render: <run>/frames, plot: <run>/plots, study: "
          "runs/study, "
-         "sweep: runs/sweep)"},
+         "sweep: runs/sweep; bench: runs/bench, its latency.png/.svg)"},
         {"json", "FILE", "bench: also write the results as JSON"},
         {"repeat", "N",
          "bench: runs of each whole-run case; the fastest is reported beside the median (default " +

@@ -107,8 +107,9 @@ const std::vector<CommandSpec>& commands() {
          V{"config", "plugin"}, designReads,
          [](const CommandLine& cl, int, char**) { return designCommand(cl); }},
         {"bench",
-         "performance: whole runs, real-time factors, per-sample controller and bridge cost (--json FILE)",
-         V{"json", "repeat"}, nullptr,
+         "performance: whole runs, real-time factors, per-sample controller and bridge cost, a run paced at "
+         "the wall clock and its latency histogram (--out DIR: latency.png/.svg; --json FILE)",
+         V{"json", "repeat", "out"}, nullptr,
          [](const CommandLine& cl, int, char**) { return benchCommand(cl, cl.json); }},
         {"render",
          "draw animation frames of a recorded run off screen (--run DIR; frame_00000.png ..., --video "

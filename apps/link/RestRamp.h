@@ -21,6 +21,8 @@ public:
               const std::string& why);
     /// The target of sample k >= the trip sample; throws LoopStopRequest at the ramp's end.
     double step(long k, double t) const;
+    /// True when step(k) is the last: the one that stops the run.
+    bool endsAt(long k) const { return m_active && k - m_sample >= m_samples; }
 
     long tripSample() const { return m_sample; }
     long rampSamples() const { return m_samples; }

@@ -92,6 +92,7 @@ SubstructureLink::Next SubstructureLink::next(long expected) {
         const double left = m_channel.lastGoodAt() + m_params.timeout - monotonicSeconds();
         if (left <= 0) {
             out.kind = Next::Kind::Timeout;
+            out.silentFor = monotonicSeconds() - m_channel.lastGoodAt();
             return out;
         }
         std::optional<LinkMessage> m = m_channel.receiveGood(left);

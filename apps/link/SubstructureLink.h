@@ -41,6 +41,7 @@ public:
         long sample = -1;
         std::vector<double> values;              ///< Measurement: the agreed channels
         std::map<std::string, std::string> bye;  ///< Bye: status, message
+        double silentFor = 0;                    ///< Timeout: since the table's last good message [s]
     };
     /// The measurements of sample `expected` (or, realtime, of a later one).
     Next next(long expected);

@@ -134,8 +134,13 @@ TableLink::Handled TableLink::handle(const LinkMessage& m, long k) {
     }
 }
 
+double TableLink::ramped(long k, double t) {
+    if (m_ramp.endsAt(k)) m_silentAtStop = monotonicSeconds() - m_channel.lastGoodAt();
+    return m_ramp.step(k, t);
+}
+
 double TableLink::reference(long k, double t, const Measurement& y) {
-    if (m_ramp.active()) return m_ramp.step(k, t);
+    if (m_ramp.active()) return ramped(k, t);
     if (!m_measurements) throw std::logic_error("TableLink: reference before accept");
     m_measurements->encode(y, m_sendBuffer.data());
     m_channel.send(MessageType::Measurement, k, m_sendBuffer);
@@ -151,7 +156,7 @@ double TableLink::reference(long k, double t, const Measurement& y) {
         if (now >= watchdog) {
             m_ramp.trip(k, t, m_target[0], m_params.rampTime, Ts, "link.timeout",
                         "no message from the substructure for " + formatExact(m_params.timeout) + " s");
-            return m_ramp.step(k, t);
+            return ramped(k, t);
         }
         if (now >= answerBy) {
             ++m_channel.counts().held;
@@ -171,7 +176,7 @@ double TableLink::reference(long k, double t, const Measurement& y) {
             m_ramp.trip(
                 k, t, m_target[0], m_params.rampTime, Ts, "link.peer_stopped",
                 "the substructure stopped" + (m_peerSaid.empty() ? std::string() : " (" + m_peerSaid + ")"));
-            return m_ramp.step(k, t);
+            return ramped(k, t);
         }
     }
 }
@@ -190,7 +195,12 @@ JsonObject TableLink::metrics() const {
     o.set("targets_accepted", m_accepted);
     m_channel.counts().addTo(o);
     o.set("round_trip_s", m_roundTrip.summary());
-    if (m_ramp.active()) o.set("watchdog", m_ramp.record());
+    if (m_ramp.active()) {
+        JsonObject w = m_ramp.record();
+        // The watchdog's own clock: the peer's silence when the table stopped (docs/LINK.md).
+        if (m_silentAtStop >= 0) w.set("peer_silent_s", m_silentAtStop);
+        o.set("watchdog", w);
+    }
     return o;
 }
 

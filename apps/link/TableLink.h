@@ -77,6 +77,8 @@ private:
     enum class Handled { Other, Target, PeerStopped };
     /// A message that came while waiting for sample k's target.
     Handled handle(const LinkMessage& m, long k);
+    /// The ramp's target of sample k; at its end, how long the peer had been silent.
+    double ramped(long k, double t);
 
     Endpoint m_endpoint;
     LinkParams m_params;
@@ -88,9 +90,10 @@ private:
     std::vector<double> m_target;  // the last accepted target (zeros before the first)
     double m_firstSentAt = 0;      // when MEASUREMENT k first left [s]
     DurationHistogram m_roundTrip;
-    long m_accepted = 0;     // targets accepted
-    RestRamp m_ramp;         // the watchdog's action
-    std::string m_peerSaid;  // the substructure's BYE message
+    long m_accepted = 0;         // targets accepted
+    RestRamp m_ramp;             // the watchdog's action
+    double m_silentAtStop = -1;  // [s] from the peer's last good message to the ramp's end
+    std::string m_peerSaid;      // the substructure's BYE message
 };
 
 }  // namespace vrths

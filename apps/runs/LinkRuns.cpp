@@ -114,9 +114,11 @@ RunResult runSubstructureSide(const Case& c, SubstructureLink& link, const RunOu
     };
     long k = 0;
     const long last = c.lastSample();
+    double silentAtStop = -1;  // the watchdog's: since the table's last good message [s]
     for (; k <= last && !stop; ++k) {
         SubstructureLink::Next next = link.next(k);
         if (next.kind == SubstructureLink::Next::Kind::Timeout) {
+            silentAtStop = next.silentFor;
             stopWith(RunStatus::Interlock, "link.timeout", k,
                      "link.timeout: no message from the table for " +
                          formatExact(LinkParams::fromConfig(c.config()).timeout) + " s at sample " +
@@ -182,7 +184,13 @@ RunResult runSubstructureSide(const Case& c, SubstructureLink& link, const RunOu
         m.set("max_midspan_deflection_m", maxMid);
         m.set("max_F_I_N", maxAbs(series.get("F_I")));
     }
-    m.set("link", link.metrics());
+    JsonObject linkMetrics = link.metrics();
+    if (silentAtStop >= 0) {
+        JsonObject w;
+        w.set("reason", "link.timeout").set("peer_silent_s", silentAtStop);
+        linkMetrics.set("watchdog", w);
+    }
+    m.set("link", linkMetrics);
     m.set("wall_time_s", r.run.stats.wallSeconds);
     if (writing) m.write(out.dir + "/metrics.json");
     r.metrics = std::move(m);
