@@ -380,6 +380,7 @@ Figure durationHistogramFigure(const std::string& title, const std::vector<Durat
     a.yMin = 0;
     int lo = 1 << 30, hi = 0;
     int index = 0;
+    double top = 0;
     for (const DurationBins& d : series) {
         std::map<int, double> share;
         double total = 0;
@@ -403,11 +404,13 @@ Figure durationHistogramFigure(const std::string& title, const std::vector<Durat
         }
         x.push_back(edge(last + 1));
         y.push_back(0);
+        top = std::max(top, *std::max_element(y.begin(), y.end()));
         a.curves.push_back(curve(d.label, x, y, seriesColor(d.label, index++), LineStyle::Solid, 1.6));
     }
     if (hi > lo) {
         a.xMin = edge(lo);
         a.xMax = edge(hi);
+        a.yMax = 1.15 * top;  // room for the legend above the tallest bin
     }
     a.legend = LegendPlace::TopRight;
     Figure f;
