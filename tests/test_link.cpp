@@ -6,8 +6,10 @@
 //   - realtime at 1 kHz: paced, completes, reports its latency figures
 //     (the bookkeeping is asserted, not the latencies);
 //   - a peer killed with SIGKILL: the other side's watchdog stops it (exit
-//     3, whole rows kept) after link.timeout; the time it took is printed and
-//     bounded generously (a few times link.timeout), not timed tightly;
+//     3, whole rows kept) within link.timeout + 0.1 s of its peer's last
+//     message, on its own clock (the one timed bound, the issue's); the
+//     time from the kill to its exit, seen from outside on a loaded
+//     machine, is printed and bounded only against a hang;
 //   - a substructure written here from the protocol's description (not from
 //     vrths's encoder) sends malformed, oversized, reordered, wrong-count and
 //     wrong-version messages: each is counted and the run survives; a wrong
@@ -33,6 +35,7 @@
 #include <thread>
 
 #include "SafetySupport.h"
+#include "ServeSupport.h"
 #include "TestSupport.h"
 #include "apps/cli/Process.h"
 #include "apps/link/LinkProtocol.h"
@@ -45,61 +48,6 @@ using namespace vrths::test;
 namespace fs = std::filesystem;
 
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double secondsSince(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
-
-/// A vrths process with its stdout and stderr in files.
-struct Child {
-    pid_t pid = -1;
-    std::string out, err;
-};
-
-Child start(const std::string& args, const std::string& base) {
-    Child c;
-    c.out = base + ".out";
-    c.err = base + ".err";
-    c.pid = startProcess(
-        {"/bin/sh", "-c",
-         "ulimit -c 0; exec " + std::string(VRTHS_BINARY) + " " + args + " >" + c.out + " 2>" + c.err});
-    return c;
-}
-
-/// Waits for the child to end, at most `limit` s (then SIGKILL and a failure); its exit status.
-int finish(const Child& c, double limit = 120) {
-    const auto t0 = Clock::now();
-    int status = 0;
-    while (::waitpid(c.pid, &status, WNOHANG) == 0) {
-        if (secondsSince(t0) > limit) {
-            ::kill(c.pid, SIGKILL);
-            ::waitpid(c.pid, &status, 0);
-            ADD_FAILURE() << "process " << c.pid << " did not end within " << limit << " s\n" << slurp(c.err);
-            return -1;
-        }
-        std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    }
-    return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-}
-
-/// The port of a serve's first line, which must be exactly "listening on udp://127.0.0.1:PORT".
-int listeningPort(const Child& serve) {
-    const auto t0 = Clock::now();
-    std::string text;
-    while ((text = slurp(serve.out)).find('\n') == std::string::npos) {
-        if (secondsSince(t0) > 60) {
-            ADD_FAILURE() << "serve printed no line\n" << slurp(serve.err);
-            return -1;
-        }
-        std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    }
-    const std::string line = text.substr(0, text.find('\n'));
-    const std::string head = "listening on udp://127.0.0.1:";
-    EXPECT_EQ(line.rfind(head, 0), 0u) << line;
-    const std::string port = line.substr(head.size());
-    EXPECT_EQ(port.find_first_not_of("0123456789"), std::string::npos) << line;
-    return std::stoi(port);
-}
 
 const char* kVbi = " --controller drc --engine simbody";  // the default bridge, train and speed
 

@@ -27,6 +27,7 @@
 #include <thread>
 
 #include "SafetySupport.h"
+#include "ServeSupport.h"
 #include "TestSupport.h"
 #include "apps/cli/Process.h"
 #include "apps/runs/AllParameters.h"
@@ -39,57 +40,11 @@ namespace fs = std::filesystem;
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
 constexpr long kSteps = 1000;
 constexpr const char* kTable = " --controller drc --engine reference --chirp.duration 1.5";
 
 /// The trial: a 2 mm, 2 Hz sine (t_k = k ms).
 double trial(long k) { return 0.002 * std::sin(2 * M_PI * 2.0 * 1e-3 * double(k)); }
-
-struct Child {
-    pid_t pid = -1;
-    std::string out, err;
-};
-
-Child start(const std::string& args, const std::string& base) {
-    Child c{-1, base + ".out", base + ".err"};
-    c.pid = startProcess(
-        {"/bin/sh", "-c",
-         "ulimit -c 0; exec " + std::string(VRTHS_BINARY) + " " + args + " >" + c.out + " 2>" + c.err});
-    return c;
-}
-
-int finish(const Child& c, double limit = 60) {
-    const auto t0 = Clock::now();
-    int status = 0;
-    while (::waitpid(c.pid, &status, WNOHANG) == 0) {
-        if (std::chrono::duration<double>(Clock::now() - t0).count() > limit) {
-            ::kill(c.pid, SIGKILL);
-            ::waitpid(c.pid, &status, 0);
-            ADD_FAILURE() << "serve did not end within " << limit << " s\n" << slurp(c.err);
-            return -1;
-        }
-        std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    }
-    return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-}
-
-/// The port of "listening on SCHEME://127.0.0.1:PORT", the first line.
-int listeningPort(const Child& serve, const std::string& scheme) {
-    const auto t0 = Clock::now();
-    std::string text;
-    while ((text = slurp(serve.out)).find('\n') == std::string::npos) {
-        if (std::chrono::duration<double>(Clock::now() - t0).count() > 60) {
-            ADD_FAILURE() << "serve printed no line\n" << slurp(serve.err);
-            return -1;
-        }
-        std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    }
-    const std::string head = "listening on " + scheme + "://127.0.0.1:";
-    EXPECT_EQ(text.rfind(head, 0), 0u) << text;
-    return std::stoi(text.substr(head.size()));
-}
 
 /// A client's end of the connection: whole messages over TCP, or datagrams
 /// of at most `piece` bytes over UDP (OpenFresco's C client: 512).

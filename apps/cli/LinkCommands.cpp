@@ -10,6 +10,25 @@ namespace vrths {
 
 namespace {
 
+RunOutput runOutputOf(const CommandLine& cl) {
+    RunOutput out;
+    out.dir = outputDir(cl);
+    out.configHeader = pluginHeader(cl);
+    return out;
+}
+
+/// Prints the endpoint (the first line) and waits for the peer; false, having
+/// said so, when SIGINT/SIGTERM came first (nothing is written then).
+template <class Server>
+bool announceAndAccept(Server& server, const char* peer) {
+    std::printf("listening on %s\n", server.endpoint().text().c_str());
+    std::fflush(stdout);
+    if (server.accept([] { return interruptSignal() != 0; })) return true;
+    std::fprintf(stderr, "vrths: serve: %s before %s connected (nothing written)\n",
+                 signalName(interruptSignal()).c_str(), peer);
+    return false;
+}
+
 /// What a split run prints at its end (both sides), and its exit status.
 ExitStatus reportSide(const char* side, const RunResult& r, const std::string& dir) {
     const auto& link = r.metrics.json().at("link");
@@ -36,16 +55,8 @@ ExitStatus serveOpenFresco(const CommandLine& cl) {
     OpenFrescoServer server(parseEndpoint(cl.listen, "listen", {"tcp", "udp"}),
                             OpenFrescoParams::fromConfig(cl.config), linkParams, openFrescoSpecimenOf(c),
                             c.engine().samplePeriod());
-    std::printf("listening on %s\n", server.endpoint().text().c_str());
-    std::fflush(stdout);
-    if (!server.accept([] { return interruptSignal() != 0; })) {
-        std::fprintf(stderr, "vrths: serve: %s before an OpenFresco client connected (nothing written)\n",
-                     signalName(interruptSignal()).c_str());
-        return exitStatusFor(RunStatus::Interrupted);
-    }
-    RunOutput out;
-    out.dir = outputDir(cl);
-    out.configHeader = pluginHeader(cl);
+    if (!announceAndAccept(server, "an OpenFresco client")) return exitStatusFor(RunStatus::Interrupted);
+    const RunOutput out = runOutputOf(cl);
     Progress progress;
     const RunResult r = runOpenFrescoServer(c, server, out, progress.callback());
     progress.finish();
@@ -73,16 +84,8 @@ ExitStatus serveCommand(const CommandLine& cl) {
     const Case c = Case::vbi(cfg);
     for (const auto& w : c.warnings()) warn(w);
     TableLink link(parseEndpoint(cl.listen, "listen", {"udp"}), LinkParams::fromConfig(cfg), tableOfferOf(c));
-    std::printf("listening on %s\n", link.endpoint().text().c_str());
-    std::fflush(stdout);
-    if (!link.accept([] { return interruptSignal() != 0; })) {
-        std::fprintf(stderr, "vrths: serve: %s before a substructure connected (nothing written)\n",
-                     signalName(interruptSignal()).c_str());
-        return exitStatusFor(RunStatus::Interrupted);
-    }
-    RunOutput out;
-    out.dir = outputDir(cl);
-    out.configHeader = pluginHeader(cl);
+    if (!announceAndAccept(link, "a substructure")) return exitStatusFor(RunStatus::Interrupted);
+    const RunOutput out = runOutputOf(cl);
     Progress progress;
     const RunResult r = runTableSide(c, link, out, progress.callback());
     progress.finish();
@@ -96,9 +99,7 @@ ExitStatus vbiLinkCommand(const CommandLine& cl) {
                           "the substructure side has no table to compare (--link runs the bridge only)");
     const Case c = Case::vbi(cl.config);
     SubstructureLink link(parseEndpoint(cl.link, "link", {"udp"}), LinkParams::fromConfig(cl.config));
-    RunOutput out;
-    out.dir = outputDir(cl);
-    out.configHeader = pluginHeader(cl);
+    const RunOutput out = runOutputOf(cl);
     Progress progress;
     const RunResult r = runSubstructureSide(c, link, out, progress.callback());
     progress.finish();
