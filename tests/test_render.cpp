@@ -15,6 +15,7 @@
 #include <regex>
 #include <set>
 #include <sstream>
+#include <tuple>
 
 #include "TestSupport.h"
 #include "apps/reports/PaperStudy.h"
@@ -491,4 +492,36 @@ TEST(Render, BadRunFilesGiveOneCleanLine) {
     refused(vbi, "[bridge]\nspans = 66," + std::string(2000, '\x01') + "\n",
             "for bridge.spans: expected a number");
     fs::remove_all(run);
+}
+
+TEST(Figures, TheLatencyHistogramIsEachDistributionsShareInTenthsOfADecade) {
+    // By hand: 1 sample at 0.15 us, 1 at 1.5 us and 2 at 2.0 us (its bin is [1.585, 1.995) us,
+    // the tenth of a decade 10^0.2 .. 10^0.3 us), of 4: 25 %, 25 % and 50 %.
+    DurationBins d;
+    d.label = "lateness";
+    for (const auto& [lower, upper, n] : std::vector<std::tuple<double, double, long>>{
+             {0.15e-6, 0.1515e-6, 1}, {1.5e-6, 1.515e-6, 1}, {1.9e-6, 1.919e-6, 2}}) {
+        d.lower.push_back(lower);
+        d.upper.push_back(upper);
+        d.count.push_back(n);
+    }
+    const Figure f = durationHistogramFigure("t", {d});
+    ASSERT_EQ(f.axes.size(), 1u);
+    const Axes& a = f.axes[0];
+    EXPECT_TRUE(a.logX);
+    ASSERT_EQ(a.curves.size(), 1u);
+    const Curve& c = a.curves[0];
+    // The share [%] drawn over the decade-tenth bin that holds x [us].
+    const auto shareAt = [&c](double us) {
+        for (size_t i = 0; i + 1 < c.x.size(); ++i)
+            if (c.x[i] < c.x[i + 1] && c.x[i] <= us && us < c.x[i + 1]) return c.y[i];
+        return -1.0;
+    };
+    EXPECT_DOUBLE_EQ(shareAt(0.15), 25.0);                       // [0.1259, 0.1585) us
+    EXPECT_DOUBLE_EQ(shareAt(1.52), 25.0);                       // [1.259, 1.585) us
+    EXPECT_DOUBLE_EQ(shareAt(1.9), 50.0);                        // [1.585, 1.995) us
+    EXPECT_DOUBLE_EQ(shareAt(1.0), 0.0);                         // an empty bin between them
+    EXPECT_NEAR(c.x.front(), 0.1 * std::pow(10.0, 0.1), 1e-12);  // the first bin's lower edge
+    EXPECT_NEAR(c.x.back(), std::pow(10.0, 0.3), 1e-12);         // the last one's upper edge
+    EXPECT_DOUBLE_EQ(a.yMax, 1.15 * 50.0);
 }
