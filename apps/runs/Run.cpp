@@ -186,7 +186,10 @@ Case::Case(CaseCommand command, const Config& cfg, bool compareStandard)
     m_plant = PlantParams::fromConfig(c);
     m_sensors = SensorParams::fromConfig(c);
     m_engine = EngineParams::fromConfig(c);
-    m_realtime = RealtimeParams::fromConfig(c);
+    // A program's Config made before the realtime keys were declared (they are
+    // declareAllParameters's; docs/examples/run_api declares only the
+    // controllers' keys) has none of them: the run is not paced, as before.
+    m_realtime = c.has("realtime") ? RealtimeParams::fromConfig(c) : RealtimeParams{};
     m_limits = LimitParams::fromConfig(c);
     m_faults = FaultParams::fromConfig(c);
     m_controllerName = c.getString("controller");
