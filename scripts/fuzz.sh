@@ -20,7 +20,7 @@
 # or out-of-memory input (libFuzzer writes it to build-fuzz/fuzz-crashes/NAME/).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-all=(ini json study run_recording recording track_profile plugin link)
+all=(ini json study run_recording recording track_profile plugin link openfresco)
 time_s=600
 jobs=1
 names=()
@@ -56,6 +56,7 @@ max_len() {
     recording) echo 65536 ;;
     run_recording|json|track_profile) echo 16384 ;;
     link) echo 9000 ;;  # past the largest message (8192 bytes)
+    openfresco) echo 64 ;;  # the 44-byte header and a little more
     *) echo 4096 ;;
   esac
 }
