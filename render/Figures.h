@@ -55,6 +55,18 @@ Figure trackPsdFigure(const std::string& title, const std::vector<double>& omega
 Figure tuneConvergenceFigure(const std::vector<double>& objective, const std::string& objectiveLabel,
                              const std::string& who);
 
+/// One distribution of durations for durationHistogramFigure: bins
+/// [lower, upper) [s] with their counts (any widths, ascending, lower >= 0).
+struct DurationBins {
+    std::string label;
+    std::vector<double> lower, upper;
+    std::vector<long> count;
+};
+/// `vrths bench`'s real-time case: each distribution as the share of its
+/// samples [%] per bin of a tenth of a decade, against the duration [us] on
+/// a log axis (bins below 0.1 us drawn at 0.1 us).
+Figure durationHistogramFigure(const std::string& title, const std::vector<DurationBins>& series);
+
 /// One identified model in the identification figure: its simulated
 /// displacement (and force) for the recorded command, and the Eq. 5 form
 /// (A, B; for Eq. 13 its linearization) drawn against the H1 estimate.

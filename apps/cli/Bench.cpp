@@ -8,6 +8,8 @@
 #include <filesystem>
 
 #include "Process.h"
+#include "RunSupport.h"
+#include "apps/reports/BenchFigure.h"
 #include "apps/runs/Bench.h"
 
 namespace fs = std::filesystem;
@@ -72,6 +74,21 @@ ExitStatus benchCommand(const CommandLine& cl, const std::string& jsonPath) {
     for (const SampleCost& s : b.perSample)
         std::printf("%-28s %9.3f %9.3f %9.2f %11.3f%% %11.3f%%\n", s.piece.c_str(), s.median, s.p99, s.max,
                     100 * s.p99FractionOf(1000), 100 * s.p99FractionOf(4096));
+    const RealtimeCase& rt = b.realtime;
+    std::printf("\nreal-time case: chirp drc 20 s paced at 1 kHz (realtime = on, %s)%s\n",
+                rt.scheduler().c_str(), rt.status == RunStatus::Ok ? "" : "  FAILED");
+    std::printf("%-28s %9s %9s %9s %9s\n", "per sample [us]", "p50", "p99", "p99.9", "max");
+    for (const auto& [name, key] :
+         {std::pair{"wake-up lateness", "wake_lateness_s"}, std::pair{"compute time", "compute_time_s"},
+          std::pair{"slack", "slack_s"}})
+        std::printf("%-28s %9.1f %9.1f %9.1f %9.1f\n", name, rt.microseconds(key, "p50"),
+                    rt.microseconds(key, "p99"), rt.microseconds(key, "p99_9"), rt.microseconds(key, "max"));
+    std::printf("overruns %ld, missed samples %ld of %ld paced\n", rt.count("overruns"),
+                rt.count("missed_samples"), rt.count("paced_samples"));
+    const std::string dir = outputDir(cl);
+    fs::create_directories(dir);
+    for (const auto& path : writeRealtimeLatencyFigure(b, dir + "/latency"))
+        std::printf("wrote %s\n", path.c_str());
     if (!jsonPath.empty()) {
         b.json().write(jsonPath);
         std::printf("\nwrote %s\n", jsonPath.c_str());

@@ -8,6 +8,7 @@
 #include <optional>
 #include <set>
 
+#include "LinkCommands.h"
 #include "RenderCommands.h"
 #include "RunSupport.h"
 #include "apps/reports/TuneFigure.h"
@@ -35,6 +36,8 @@ RunResult runInto(const Case& c, const CommandLine& cl, const std::string& dir) 
     Progress progress;
     RunResult r = c.run(out, progress.callback());
     progress.finish();
+    // What the run itself found (realtime.priority refused): after the case's own.
+    for (size_t i = c.warnings().size(); i < r.warnings.size(); ++i) warn(r.warnings[i]);
     return r;
 }
 
@@ -83,6 +86,7 @@ ExitStatus runChirpCommand(const CommandLine& cl) {
 }
 
 ExitStatus runVbiCommand(const CommandLine& cl) {
+    if (!cl.link.empty()) return vbiLinkCommand(cl);  // the substructure against a served table
     const Case c = Case::vbi(cl.config, cl.compareStandard);
     std::optional<RenderOptions> render;
     if (cl.render) render = renderOptionsFromCommandLine(cl);  // validated before any output

@@ -11,6 +11,7 @@
 #include "apps/engines/SimbodyBuild.h"
 #include "bridge/ModalBridge.h"
 #include "controllers/Controller.h"
+#include "models/TimeSeries.h"
 
 namespace fs = std::filesystem;
 
@@ -170,6 +171,35 @@ std::string machine() {
     return "unknown";
 }
 
+/// The binned values of column `name`, rows 1.. (row 0 has no period before it).
+std::vector<DurationHistogram::Bin> columnBins(const TimeSeries& ts, const std::string& name) {
+    DurationHistogram h;
+    const std::vector<double> v = ts.get(name);
+    for (size_t k = 1; k < v.size(); ++k) h.add(v[k]);
+    return h.positiveBins();
+}
+
+RealtimeCase measureRealtime(const RunBinary& runBinary) {
+    RealtimeCase r;
+    const std::string dir =
+        (fs::temp_directory_path() / ("vrths_bench_realtime_" + std::to_string(getpid()))).string();
+    fs::remove_all(dir);
+    const ProcessMeasurement child =
+        runBinary({"chirp", "--controller", "drc", "--realtime", "on", "--out", dir});
+    r.status = child.exitCode == 0 ? RunStatus::Ok : RunStatus::Failed;
+    try {
+        const nlohmann::ordered_json m = readJsonFile(dir + "/metrics.json");
+        if (m.contains("realtime")) r.realtime = JsonObject(m.at("realtime"));
+        const TimeSeries ts = TimeSeries::readCsv(dir + "/timeseries.csv");
+        r.lateness = columnBins(ts, "wake_lateness");
+        r.compute = columnBins(ts, "compute_time");
+    } catch (const std::exception&) {  // no run directory: no figures
+        r.status = RunStatus::Failed;
+    }
+    fs::remove_all(dir);
+    return r;
+}
+
 nlohmann::ordered_json casesJson(const std::vector<BenchMeasurement>& list) {
     nlohmann::ordered_json a = nlohmann::ordered_json::array();
     for (const auto& c : list) {
@@ -198,6 +228,25 @@ JsonObject timingJson(const CommandTiming& t) {
 
 }  // namespace
 
+double RealtimeCase::microseconds(const std::string& duration, const std::string& quantile) const {
+    const nlohmann::ordered_json& rt = realtime.json();
+    return rt.contains(duration) && rt.at(duration).contains(quantile) &&
+                   rt.at(duration).at(quantile).is_number()
+               ? 1e6 * rt.at(duration).at(quantile).get<double>()
+               : NAN;
+}
+
+long RealtimeCase::count(const std::string& key) const {
+    const nlohmann::ordered_json& rt = realtime.json();
+    return rt.contains(key) && rt.at(key).is_number() ? rt.at(key).get<long>() : -1;
+}
+
+std::string RealtimeCase::scheduler() const {
+    const nlohmann::ordered_json& rt = realtime.json();
+    return rt.contains("scheduler") && rt.at("scheduler").is_string() ? rt.at("scheduler").get<std::string>()
+                                                                      : "?";
+}
+
 JsonObject BenchResult::json() const {
     JsonObject j;
     j.set("machine", machine).set("cores", cores);
@@ -223,6 +272,10 @@ JsonObject BenchResult::json() const {
         m.set(s.piece, o);
     }
     j.set("per_sample", m);
+    JsonObject rt;
+    rt.set("case", "chirp drc 20 s at 1 kHz, realtime = on").set("status", statusName(realtime.status));
+    rt.set("realtime", realtime.realtime);
+    j.set("realtime", rt);
     return j;
 }
 
@@ -272,6 +325,9 @@ BenchResult runBench(const BenchOptions& options, const RunBinary& runBinary,
     for (const char* c : {"outer", "drc", "dob"})
         b.perSample.push_back(timeControllerUpdate(c, options.samples));
     for (int m : {10, 30, 100}) b.perSample.push_back(timeBridgeStep(m, options.samples));
+
+    say("the real-time case (a 20 s chirp paced at the wall clock)...");
+    b.realtime = measureRealtime(runBinary);
 
     b.machine = machine();
     b.cores = sysconf(_SC_NPROCESSORS_ONLN);

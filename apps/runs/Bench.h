@@ -15,13 +15,17 @@
 // The per-sample costs time, in this process, the code a real-time
 // controller runs every sample: a controller update and the numerical
 // bridge step, each call timed with steady_clock (the clock's own cost,
-// ~20 ns, is included). Nothing is printed.
+// ~20 ns, is included). The real-time case runs the 20 s drc chirp paced
+// at the wall clock (`realtime = on`, Simbody, the normal scheduler; the
+// machine's own load shows in it) as one process and reads its pacing
+// figures back. Nothing is printed.
 
 #include <functional>
 #include <string>
 #include <vector>
 
 #include "RunDefaults.h"
+#include "apps/link/DurationHistogram.h"
 #include "models/Json.h"
 #include "models/RunStatus.h"
 
@@ -66,6 +70,24 @@ struct SampleCost {
     double p99FractionOf(double rateHz) const { return p99 / (1e6 / rateHz); }
 };
 
+/// The real-time case: `vrths chirp --controller drc --realtime on` (20 s
+/// at 1 kHz) as one process of the binary.
+struct RealtimeCase {
+    RunStatus status = RunStatus::Ok;  ///< Ok, or Failed when the process did not exit 0
+    JsonObject realtime;               ///< its metrics.json "realtime" object (apps/link/Pacer.h)
+    /// Wake-up lateness and compute time of its samples 1.. (timeseries.csv
+    /// wake_lateness, compute_time), binned as DurationHistogram bins [s]:
+    /// the figure of `vrths bench` (apps/reports/BenchFigure.h).
+    std::vector<DurationHistogram::Bin> lateness, compute;
+    /// realtime.<duration>.<quantile> in microseconds, e.g. ("wake_lateness_s",
+    /// "p99"); NaN when absent.
+    double microseconds(const std::string& duration, const std::string& quantile) const;
+    /// realtime.<key> (overruns, missed_samples, paced_samples); -1 when absent.
+    long count(const std::string& key) const;
+    /// realtime.scheduler ("?" when absent).
+    std::string scheduler() const;
+};
+
 struct BenchOptions {
     int repeat = kBenchRepeat;  ///< runs of each whole-run case and command (1..kMaxBenchRepeat)
     long samples = 200000;      ///< timed calls of each per-sample piece (>= 1)
@@ -85,6 +107,7 @@ struct BenchResult {
     std::vector<BenchMeasurement> rateScaling;     ///< chirp drc at control.rate_hz 1000, 2048, 4096
     std::vector<BenchMeasurement> modeScaling;     ///< vbi drc with 10, 30, 100 modes a span
     std::vector<SampleCost> perSample;             ///< controller updates, bridge steps
+    RealtimeCase realtime;                         ///< the paced run
     /// Fastest sweep / fastest 400 s chirp (target <= 1).
     double sweepToChirp() const { return sweep.fastest / chirp400.fastest; }
     double sweepToChirpMedian() const { return sweep.median / chirp400.median; }

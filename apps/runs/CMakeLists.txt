@@ -5,9 +5,9 @@
 # identification test (`vrths excite`, Excitation.h) stand on it, and the
 # benchmark's measurements (`vrths bench`, Bench.h). No
 # Boost.Program_options, no printing.
-add_library(vrths_runs STATIC Run.cpp ExitStatus.cpp Robustness.cpp Batch.cpp Tune.cpp Excitation.cpp Study.cpp
+add_library(vrths_runs STATIC Run.cpp ExitStatus.cpp Robustness.cpp Batch.cpp Tune.cpp Excitation.cpp Study.cpp LinkRuns.cpp
             Sweep.cpp AllParameters.cpp Bench.cpp)
 find_package(Threads REQUIRED)
 target_link_libraries(vrths_runs PRIVATE NLopt::nlopt)
-target_link_libraries(vrths_runs PUBLIC Threads::Threads vrths_engines vrths_loop vrths_controllers vrths_bridge vrths_models)
+target_link_libraries(vrths_runs PUBLIC Threads::Threads vrths_link vrths_engines vrths_loop vrths_controllers vrths_bridge vrths_models)
 target_compile_options(vrths_runs PRIVATE ${VRTHS_WARNINGS})

@@ -12,6 +12,7 @@
 
 #include "apps/engines/SampledStandard.h"
 #include "apps/engines/SimbodyBuild.h"
+#include "apps/link/Pacer.h"
 #include "bridge/ModalBridge.h"
 #include "bridge/VbiSubstructure.h"
 #include "controllers/DesignReport.h"
@@ -82,6 +83,12 @@ TrackingErrors trackingErrors(const TimeSeries& ts, double Ts, double maxLag) {
 void addStopRecord(JsonObject& m, const std::optional<LoopStop>& stop) {
     if (!stop) return;
     JsonObject s;
+    if (stop->status == RunStatus::Ok) {  // a peer that ended the run as agreed (apps/link)
+        s.set("by", stop->reason).set("sample", stop->sample).set("time_s", stop->time);
+        s.set("message", stop->message);
+        m.set("ended", s);
+        return;
+    }
     if (stop->status == RunStatus::Interrupted) {
         s.set("signal", stop->reason).set("sample", stop->sample).set("time_s", stop->time);
         m.set("interrupted", s);
@@ -94,6 +101,14 @@ void addStopRecord(JsonObject& m, const std::optional<LoopStop>& stop) {
     if (std::isfinite(stop->threshold)) s.set("threshold", stop->threshold);
     s.set("message", stop->message);
     m.set("interlock", s);
+}
+
+void addVbiCaseFields(JsonObject& m, const Case& c) {
+    const StandardVbiSetup& v = c.vbiSetup();
+    const ModalBridge bridge(v.bridge, c.engine().samplePeriod());
+    m.set("speed_kmh", v.vbi.speed * 3.6).set("bridge_length_m", bridge.totalLength());
+    m.set("load", c.config().getString("load")).set("irregularity", c.config().getString("irregularity"));
+    m.set("bridge_frequencies_hz", bridge.naturalFrequenciesHz());
 }
 
 const std::vector<std::string>& runOutputNames() {
@@ -171,6 +186,10 @@ Case::Case(CaseCommand command, const Config& cfg, bool compareStandard)
     m_plant = PlantParams::fromConfig(c);
     m_sensors = SensorParams::fromConfig(c);
     m_engine = EngineParams::fromConfig(c);
+    // A program's Config made before the realtime keys were declared (they are
+    // declareAllParameters's; docs/examples/run_api declares only the
+    // controllers' keys) has none of them: the run is not paced, as before.
+    m_realtime = c.has("realtime") ? RealtimeParams::fromConfig(c) : RealtimeParams{};
     m_limits = LimitParams::fromConfig(c);
     m_faults = FaultParams::fromConfig(c);
     m_controllerName = c.getString("controller");
@@ -265,7 +284,7 @@ public:
     double reference(long, double, const Measurement& y) override { return y.x_table; }
 };
 
-LoopResult collect(SampledLoop& loop, EngineStats stats) {
+LoopResult collectLoop(SampledLoop& loop, EngineStats stats, const WallClockPacer* pacer) {
     loop.endWindows();
     LoopResult r;
     r.series = loop.series();
@@ -275,6 +294,10 @@ LoopResult collect(SampledLoop& loop, EngineStats stats) {
     r.saturated = loop.valveSaturatedSamples();
     r.dropped = loop.droppedSamples();
     r.overruns = loop.overruns();
+    if (pacer) {
+        r.realtime = pacer->metrics();
+        r.realtimeRefusals = pacer->outcome().refusals;
+    }
     return r;
 }
 
@@ -282,9 +305,16 @@ LoopResult collect(SampledLoop& loop, EngineStats stats) {
 
 LoopResult Case::runLoop(VbiModel model, const PlantParams& simulated, CsvStream* stream,
                          const std::function<void(long, double)>& progress, const RunHooks& hooks,
-                         const SampledLoop::WindowCallback& onWindow) const {
+                         const SampledLoop::WindowCallback& onWindow, bool paced) const {
+    // Made here, in the thread that runs the loop: realtime.priority applies to it.
+    std::unique_ptr<WallClockPacer> pacer;
+    if (paced) pacer = std::make_unique<WallClockPacer>(m_engine.samplePeriod(), m_realtime);
+    const auto collect = [&pacer](SampledLoop& loop, EngineStats stats) {
+        return collectLoop(loop, std::move(stats), pacer.get());
+    };
     const auto attach = [&](SampledLoop& loop) {
         loop.streamTo(stream);
+        loop.paceWith(pacer.get());
         if (progress) loop.progress = progress;
         if (onWindow) loop.setWindows(m_windowRows, m_keepSeries, onWindow);
     };
@@ -330,7 +360,8 @@ LoopResult Case::runLoop(VbiModel model, const PlantParams& simulated, CsvStream
     Controller& law = hooks.controller ? *hooks.controller : *made;
     VbiSubstructure substructure(m_vbi.bridge, m_vbi.vbi, simulated, m_vbi.irregularity,
                                  m_engine.samplePeriod());
-    SampledLoop loop(law, substructure, m_sensors, m_seed, simulated.vehicle.massNames());
+    ReferenceSource& numerical = hooks.substructure ? *hooks.substructure : substructure;
+    SampledLoop loop(law, numerical, m_sensors, m_seed, simulated.vehicle.massNames());
     loop.setLimits(m_limits);
     loop.setFaults(m_faults);
     attach(loop);
@@ -453,6 +484,10 @@ RunResult Case::run(const RunOutput& out, const ProgressCallback& progress, cons
         throw ConfigError(
             "reference", hooks.referenceName,
             "only a chirp case takes another reference (a vbi case's is the bridge substructure)");
+    if (hooks.substructure && (m_command != CaseCommand::Vbi || m_model != VbiModel::Rths || m_compare))
+        throw ConfigError("controller", m_controllerName,
+                          "another substructure drives a vbi case's table controller only, without the "
+                          "comparison");
     return execute(m_plant, &out, progress, hooks);
 }
 
@@ -474,7 +509,7 @@ RunResult Case::execute(const PlantParams& simulated, const RunOutput* out, cons
     const char* command = commandName(m_command);
     RunWindows windows(m_command == CaseCommand::Chirp, m_engine.samplePeriod(), m_maxLag);
     const auto runStreamed = [&](VbiModel model, const std::string& csvPath, const std::string& label,
-                                 const SampledLoop::WindowCallback& onWindow = {}) {
+                                 const SampledLoop::WindowCallback& onWindow = {}, bool paced = false) {
         std::unique_ptr<CsvStream> csv;
         if (writing && out->timeseries) csv = std::make_unique<CsvStream>(csvPath);
         std::function<void(long, double)> tick;
@@ -482,7 +517,7 @@ RunResult Case::execute(const PlantParams& simulated, const RunOutput* out, cons
             const double end = m_duration;
             tick = [&progress, label, end](long k, double t) { progress(label, k, t, end); };
         }
-        LoopResult r = runLoop(model, simulated, csv.get(), tick, hooks, onWindow);
+        LoopResult r = runLoop(model, simulated, csv.get(), tick, hooks, onWindow, paced);
         if (csv) csv->commit();  // whatever was recorded is kept, also after a trip or a signal
         return r;
     };
@@ -503,8 +538,11 @@ RunResult Case::execute(const PlantParams& simulated, const RunOutput* out, cons
         onWindow = [&windows](const TimeSeries& ts, size_t first, size_t count) {
             windows.add(ts, first, count);
         };
+    // realtime = on paces the case's run; a comparison's standard model is
+    // the reference solution and runs unpaced after it.
     result.run = runStreamed(m_model, dir + "/timeseries.csv",
-                             std::string(command) + " " + controllerName + "/" + m_engine.engine, onWindow);
+                             std::string(command) + " " + controllerName + "/" + m_engine.engine, onWindow,
+                             m_realtime.enabled);
     const LoopResult& run = result.run;
     const TimeSeries& ts = run.series;
     JsonObject m = runMetrics(command, *this, run, hooks);
@@ -553,18 +591,24 @@ RunResult Case::execute(const PlantParams& simulated, const RunOutput* out, cons
         }
     } else {
         const ModalBridge bridge(m_vbi.bridge, Ts);
-        m.set("speed_kmh", m_vbi.vbi.speed * 3.6).set("bridge_length_m", bridge.totalLength());
-        m.set("load", m_cfg->getString("load")).set("irregularity", m_cfg->getString("irregularity"));
-        m.set("bridge_frequencies_hz", bridge.naturalFrequenciesHz());
+        addVbiCaseFields(m, *this);
+        // Every column is there in process; another substructure
+        // (hooks.substructure) may record fewer of the bridge's.
+        const auto has = [&](const std::string& column) {
+            return m_keepSeries ? ts.column(column) >= 0 : windows.has(column);
+        };
         if (run.samples >= 2) {
-            std::vector<double> maxMid;
-            for (const auto& name : midspanColumns(bridge.numSpans())) maxMid.push_back(peak(name));
-            m.set("max_midspan_deflection_m", maxMid);
+            const std::vector<std::string> midspans = midspanColumns(bridge.numSpans());
+            if (std::all_of(midspans.begin(), midspans.end(), has)) {
+                std::vector<double> maxMid;
+                for (const auto& name : midspans) maxMid.push_back(peak(name));
+                m.set("max_midspan_deflection_m", maxMid);
+            }
             const auto names = m_plant.vehicle.massNames();
             if (m_plant.numMasses() > 0) m.set("max_carbody_acceleration_m_s2", peak("a_" + names.back()));
             m.set("max_abs_x_table", peak("x_table"));
-            m.set("max_F_I_N", peak("F_I"));
-            if (m_keepSeries ? ts.column("a_train_carbody_max") >= 0 : windows.has("a_train_carbody_max"))
+            if (has("F_I")) m.set("max_F_I_N", peak("F_I"));
+            if (has("a_train_carbody_max"))
                 m.set("max_train_carbody_acceleration_m_s2", peak("a_train_carbody_max"));
         }
         if (m_compare && status == RunStatus::Ok) {
@@ -597,6 +641,12 @@ RunResult Case::execute(const PlantParams& simulated, const RunOutput* out, cons
     }
     if (m_windowRows > 0) m.set("windows", windows.windows());
     addEngineCounts(m, m_faults, run);
+    if (run.realtime) m.set("realtime", *run.realtime);
+    if (hooks.addMetrics) hooks.addMetrics(m);
+    for (const auto& refusal : run.realtimeRefusals)
+        result.warnings.push_back("realtime.priority " + std::to_string(m_realtime.priority) + ": " +
+                                  refusal + "; the run went on at " +
+                                  (*run.realtime).json().at("scheduler").get<std::string>());
     if (writing) m.write(dir + "/metrics.json");
     result.status = status;
     result.message = message;

@@ -28,6 +28,7 @@
 
 #include "ExitStatus.h"
 #include "apps/engines/Engines.h"
+#include "apps/link/LinkParams.h"
 #include "bridge/VbiParams.h"
 #include "controllers/Controller.h"
 #include "controllers/loop/SampledLoop.h"
@@ -92,6 +93,10 @@ struct LoopResult {
     EngineStats stats;
     std::optional<LoopStop> stop;
     long saturated = 0, dropped = 0, overruns = 0;
+    /// realtime = on: the pacer's figures (metrics.json "realtime", apps/link/Pacer.h)
+    /// and what the system refused of realtime.priority, one line each.
+    std::optional<JsonObject> realtime;
+    std::vector<std::string> realtimeRefusals;
 };
 
 /// What a caller brings to one run instead of the configured parts (null:
@@ -105,11 +110,19 @@ struct LoopResult {
 ///   reference   replaces the chirp as the reference of a chirp case (a vbi
 ///               case's reference is the bridge substructure); metrics.json
 ///               names it "reference". The chirp's band still bounds FEI.
+///   substructure  replaces the bridge substructure of a vbi RTHS case: a
+///               numerical substructure elsewhere (apps/link's TableLink,
+///               `vrths serve`); its signals are the columns the bridge's
+///               would be, and the bridge's metrics are given for those there.
+///   addMetrics  called with metrics.json's fields before it is written (a
+///               link's "link" object).
 struct RunHooks {
     Controller* controller = nullptr;
     std::string controllerName = "external";
     ReferenceSource* reference = nullptr;
     std::string referenceName = "external";
+    ReferenceSource* substructure = nullptr;
+    std::function<void(JsonObject&)> addMetrics;
 };
 
 /// The result of a case: the run's time series (the columns of
@@ -162,7 +175,11 @@ public:
     VbiModel vbiModel() const { return m_model; }
     bool comparesStandard() const { return m_compare; }
     const PlantParams& plant() const { return m_plant; }
+    /// A vbi case's bridge, train and track (what its substructure is built from).
+    const StandardVbiSetup& vbiSetup() const { return m_vbi; }
     const EngineParams& engine() const { return m_engine; }
+    /// The wall-clock pacing of its runs (realtime*).
+    const RealtimeParams& realtime() const { return m_realtime; }
     /// Simulated time of a run [s] and its last sample index.
     double duration() const { return m_duration; }
     long lastSample() const { return m_lastSample; }
@@ -179,7 +196,7 @@ private:
                       const RunHooks& hooks) const;
     LoopResult runLoop(VbiModel model, const PlantParams& simulated, CsvStream* stream,
                        const std::function<void(long, double)>& progress, const RunHooks& hooks,
-                       const SampledLoop::WindowCallback& onWindow) const;
+                       const SampledLoop::WindowCallback& onWindow, bool paced) const;
     void readWindows(const Config& c);
 
     CaseCommand m_command;
@@ -190,6 +207,7 @@ private:
     PlantParams m_plant;
     SensorParams m_sensors;
     EngineParams m_engine;
+    RealtimeParams m_realtime;
     LimitParams m_limits;
     FaultParams m_faults;
     ControllerContext m_ctx;
@@ -213,8 +231,13 @@ JsonObject designOf(const Config& cfg);
 /// shorter than one sample or longer than 1e8 samples is bad input on key.
 long lastSampleOf(double duration, double rateHz, const std::string& key, const std::string& value);
 
-/// Adds "interlock": {...} or "interrupted": {...} for a run that stopped early.
+/// Adds "interlock": {...} or "interrupted": {...} for a run that stopped
+/// early, "ended": {...} for one a peer ended as agreed (status ok).
 void addStopRecord(JsonObject& m, const std::optional<LoopStop>& stop);
+
+/// The fields of a vbi case's metrics.json that say which run it was:
+/// speed_kmh, bridge_length_m, load, irregularity, bridge_frequencies_hz.
+void addVbiCaseFields(JsonObject& m, const Case& c);
 
 /// The track positions [m] a vbi run's wheels pass: from the rearmost
 /// axle's start (or the fade-in's start, TrackIrregularityParams::neededFirst)
