@@ -22,7 +22,7 @@ set(VRTHS_UNIT_TESTS
     test_bridge.cpp test_command_hold.cpp test_controllers.cpp test_csv_format.cpp test_forces.cpp
     test_formulas.cpp test_frequency_metrics.cpp test_tunables.cpp)
 set(VRTHS_INTEGRATION_TESTS
-    test_closed_loop.cpp test_engines.cpp test_identify.cpp test_plant.cpp test_render.cpp test_run_api.cpp test_run_hooks.cpp
+    test_closed_loop.cpp test_engines.cpp test_identify.cpp test_matfile.cpp test_plant.cpp test_render.cpp test_run_api.cpp test_run_hooks.cpp
     test_safety_faults.cpp test_safety_limits.cpp test_train.cpp
     test_track.cpp test_train_vehicles.cpp test_vbi.cpp)
 set(VRTHS_CLI_TESTS
@@ -73,7 +73,8 @@ vrths_add_tests(vrths_unit_tests unit ${VRTHS_UNIT_TESTS})
 target_link_libraries(vrths_unit_tests PRIVATE vrths_forces vrths_loop vrths_controllers vrths_bridge vrths_models)
 
 vrths_add_tests(vrths_integration_tests integration ${VRTHS_INTEGRATION_TESTS})
-target_link_libraries(vrths_integration_tests PRIVATE vrths_identify vrths_reports vrths_runs vrths_engines vrths_render)
+target_link_libraries(vrths_integration_tests PRIVATE vrths_identify vrths_reports vrths_runs vrths_engines vrths_render
+                      PkgConfig::MATIO)
 vrths_tests_use_binary(vrths_integration_tests)
 
 vrths_add_tests(vrths_cli_tests cli ${VRTHS_CLI_TESTS})
@@ -116,6 +117,21 @@ if(VRTHS_SIMBODY_NDEBUG)
   vrths_add_mismatch_test(SimbodyMismatchFastWithoutNdebug "needs vrths built with NDEBUG"
                           -DVRTHS_SIMBODY_DIR=${Simbody_ROOT_DIR} -DCMAKE_BUILD_TYPE=Debug)
 endif()
+
+# The MATLAB/Octave toolbox (apps/matlab/) on real runs of the binary, with
+# Octave from Debian (octave-cli, scripts/install-deps.sh): without it the
+# test is there and fails saying so, so a machine that lacks it cannot pass
+# for one that checked the toolbox.
+find_program(VRTHS_OCTAVE octave-cli)
+if(VRTHS_OCTAVE)
+  add_test(NAME octave.Toolbox
+           COMMAND ${VRTHS_OCTAVE} --no-gui --norc --quiet --eval
+                   "addpath('${PROJECT_SOURCE_DIR}/apps/matlab', '${CMAKE_CURRENT_SOURCE_DIR}/octave'); test_toolbox('$<TARGET_FILE:vrths>', '${CMAKE_CURRENT_BINARY_DIR}/octave_runs')")
+else()
+  add_test(NAME octave.Toolbox COMMAND ${CMAKE_COMMAND} -E false)
+  message(WARNING "octave-cli not found (scripts/install-deps.sh installs it): the test octave.Toolbox fails")
+endif()
+set_tests_properties(octave.Toolbox PROPERTIES LABELS octave TIMEOUT 300)
 
 # The fuzz harnesses replayed on their kept corpus and regressions (label
 # fuzz); the fuzz build (-DVRTHS_FUZZ=ON) builds them as libFuzzer binaries.

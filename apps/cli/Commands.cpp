@@ -36,7 +36,8 @@ bool any(const std::string&) { return true; }
 bool designReads(const std::string& key) {
     if (vbiOnly(key) || chirpOnly(key) || robustnessOnly(key) || sweepOnly(key) || exciteOnly(key))
         return false;
-    for (const char* p : {"limits.", "faults.", "simbody.", "reference.", "metrics.", "run.", "engine"})
+    for (const char* p :
+         {"limits.", "faults.", "simbody.", "reference.", "metrics.", "output.", "run.", "engine"})
         if (startsWith(key, p)) return false;
     return true;
 }

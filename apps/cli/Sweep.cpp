@@ -357,11 +357,12 @@ void mpiWorker(Sweep& sweep, IsolatedCases* iso, int workers) {
 }
 #endif
 
-/// Whether --sweep.save is on the command line (it wins over [base] and --config FILE).
-bool saveOnCommandLine(int argc, char** argv) {
+/// Whether --KEY is on the command line (sweep.save and output.mat there win
+/// over [base] and --config FILE).
+bool onCommandLine(int argc, char** argv, const std::string& key) {
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
-        if (a == "--sweep.save" || a.rfind("--sweep.save=", 0) == 0) return true;
+        if (a == "--" + key || a.rfind("--" + key + "=", 0) == 0) return true;
     }
     return false;
 }
@@ -378,8 +379,10 @@ ExitStatus sweepCommand(const CommandLine& cl, int argc, char** argv) {
     if (!cl.configFile.empty()) applyConfigFile(cl.configFile, base);
     SweepOutput out;
     out.dir = cl.out.empty() ? "runs/sweep" : cl.out;
-    out.save = saveOnCommandLine(argc, argv) ? saveModeOf(cl.config.getString("sweep.save"))
-                                             : saveModeOf(study, base);
+    out.save = onCommandLine(argc, argv, "sweep.save") ? saveModeOf(cl.config.getString("sweep.save"))
+                                                       : saveModeOf(study, base);
+    out.mat =
+        onCommandLine(argc, argv, "output.mat") ? cl.config.getFlag("output.mat") : writesMatOf(study, base);
     out.configHeader = pluginHeader(cl);
     out.childProcesses = cl.isolate;
     Sweep sweep(std::move(study), std::move(base), out);  // every case checked: before any output

@@ -10,6 +10,7 @@
 #include <map>
 #include <stdexcept>
 
+#include "MatFile.h"
 #include "apps/engines/SampledStandard.h"
 #include "apps/engines/SimbodyBuild.h"
 #include "bridge/ModalBridge.h"
@@ -101,6 +102,7 @@ const std::vector<std::string>& runOutputNames() {
                                                 "metrics.json",
                                                 "timeseries.csv",
                                                 "track_profile.csv",
+                                                "results.mat",
                                                 "standard/timeseries.csv",
                                                 "standard/",
                                                 "frames/frame_[0-9][0-9][0-9][0-9][0-9].png",
@@ -163,6 +165,10 @@ void Case::readWindows(const Config& c) {
     if (!m_keepSeries && m_windowRows == 0)
         throw ConfigError("metrics.keep_series", c.getString("metrics.keep_series"),
                           "off needs metrics.window > 0 (the rows are evaluated window by window)");
+    m_writeMat = writesMat(c);
+    if (m_writeMat && !m_keepSeries)
+        throw ConfigError("output.mat", c.getString("output.mat"),
+                          "on needs the whole series in memory (metrics.keep_series = on)");
 }
 
 Case::Case(CaseCommand command, const Config& cfg, bool compareStandard)
@@ -601,6 +607,7 @@ RunResult Case::execute(const PlantParams& simulated, const RunOutput* out, cons
     result.status = status;
     result.message = message;
     result.metrics = std::move(m);
+    if (writing && m_writeMat) writeRunMat(dir + "/" + kMatFileName, result, *m_cfg, out->timeseries);
     return result;
 }
 

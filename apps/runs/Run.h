@@ -16,7 +16,8 @@
 // Outputs (RunOutput::dir set): the earlier run's files of the same names
 // removed (prepareOutputDir), config.ini first, then the rows stream to
 // timeseries.csv.part (renamed to timeseries.csv at the end), then
-// metrics.json; every file appears complete or not at all. A vbi case with
+// metrics.json, and with output.mat = on results.mat (MatFile.h); every
+// file appears complete or not at all. A vbi case with
 // the comparison on also writes DIR/standard/timeseries.csv. Nothing is
 // printed: progress goes to the callback, warnings are returned.
 
@@ -198,6 +199,7 @@ private:
     double m_maxLag = 0.25;
     size_t m_windowRows = 0;   // metrics.window in samples (0: none)
     bool m_keepSeries = true;  // metrics.keep_series
+    bool m_writeMat = false;   // output.mat: DIR/results.mat (MatFile.h)
     unsigned long m_seed = 1;
     double m_duration = 0;
     long m_lastSample = 0;

@@ -6,11 +6,13 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <mutex>
 #include <set>
 #include <sstream>
 
 #include "Batch.h"
+#include "MatFile.h"
 #include "bridge/BridgeParams.h"
 #include "bridge/VbiParams.h"
 #include "controllers/Controller.h"
@@ -105,6 +107,13 @@ SaveMode saveModeOf(const Study& study, const Config& base) {
     for (const auto& [k, v] : study.base)
         if (k == "sweep.save") save = v;
     return saveModeOf(save);
+}
+
+bool writesMatOf(const Study& study, const Config& base) {
+    Config c = base;
+    for (const auto& [k, v] : study.base)
+        if (k == "output.mat") c.set(k, v);
+    return writesMat(c);
 }
 
 Sweep::Sweep(Study study, Config base, SweepOutput output)
@@ -353,6 +362,46 @@ std::map<std::string, int> Sweep::statusCounts() const {
     return counts;
 }
 
+void Sweep::writeResultsMat(const std::set<std::string>& metricNames) const {
+    // results.csv's columns, in its order: text where results.csv has text.
+    std::vector<MatColumn> columns;
+    const auto textColumn = [&](const std::string& name, const std::function<std::string(size_t)>& value) {
+        MatColumn col{name, true, {}, {}};
+        for (size_t c = 0; c < m_records.size(); ++c) col.text.push_back(value(c));
+        columns.push_back(std::move(col));
+    };
+    textColumn("case", [this](size_t c) { return caseId(c); });
+    for (size_t a = 0; a < m_study.axes.size(); ++a) {
+        // A numeric axis (every value a number) is a double column, else text.
+        MatColumn col{m_study.axes[a].key, false, {}, {}};
+        for (size_t c = 0; c < m_records.size() && !col.isText; ++c) {
+            const std::optional<double> x = readReal(m_study.cases[c][a]);
+            if (x)
+                col.numbers.push_back(*x);
+            else
+                col.isText = true;
+        }
+        if (col.isText) {
+            col.numbers.clear();
+            for (size_t c = 0; c < m_records.size(); ++c) col.text.push_back(m_study.cases[c][a]);
+        }
+        columns.push_back(std::move(col));
+    }
+    textColumn("status", [this](size_t c) { return std::string(statusName(m_records[c].status)); });
+    MatColumn exit{"exit_code", false, {}, {}};
+    for (const auto& r : m_records) exit.numbers.push_back(double(int(r.exitCode)));
+    columns.push_back(std::move(exit));
+    for (const auto& n : metricNames) {
+        MatColumn col{n, false, {}, {}};
+        for (const auto& r : m_records) {
+            const auto it = r.metrics.find(n);
+            col.numbers.push_back(it != r.metrics.end() ? it->second : NAN);
+        }
+        columns.push_back(std::move(col));
+    }
+    writeTableMat(m_out.dir + "/" + kMatFileName, columns);
+}
+
 void Sweep::writeTables(const std::string& title) const {
     if (m_out.dir.empty()) return;
     // Columns: every numeric metric of any case, sorted by name.
@@ -378,6 +427,7 @@ void Sweep::writeTables(const std::string& title) const {
         csv << "\n";
     }
     writeFile(m_out.dir + "/results.csv", csv.str());
+    if (m_out.mat) writeResultsMat(names);
 
     // Main metrics present in this sweep.
     const std::vector<std::string> candidates{"max_midspan_deflection_m_max",

@@ -64,7 +64,11 @@
 // arrays as `name_1..name_K` plus `name_max`; the values are read back from
 // each case's metrics.json text however it ran), DIR/summary.md (counts per
 // status, the table of the main metrics, and for each numeric axis the
-// min/median/max of the main metrics per axis value).
+// min/median/max of the main metrics per axis value), and with
+// SweepOutput::mat DIR/results.mat: results.csv's columns for MATLAB/Octave
+// (MatFile.h). output.mat on the sweep's command line asks for that table
+// only; in [base] or --config FILE it is every case's key too, so each case
+// writes its own results.mat as well.
 //
 // Threads: the methods that take a case (prepareCase, runInProcess,
 // recordProcess, ...) may run at once on several threads for different
@@ -74,6 +78,7 @@
 #include <functional>
 #include <map>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -88,6 +93,8 @@ enum class SaveMode { Summary, Metrics, All };
 SaveMode saveModeOf(const std::string& name);
 /// sweep.save of a study run on `base`: [base]'s value when it sets one, else the base's.
 SaveMode saveModeOf(const Study& study, const Config& base);
+/// output.mat of [base], else of base: whether the sweep writes results.mat.
+bool writesMatOf(const Study& study, const Config& base);
 
 /// What a sweep knows of a case.
 struct CaseRecord {
@@ -115,6 +122,7 @@ struct SweepOutput {
     SaveMode save = SaveMode::Metrics;  ///< sweep.save
     std::string configHeader;           ///< comment lines before each case's config.ini (the plug-ins)
     bool childProcesses = false;        ///< each case's own process writes its directory (--isolate)
+    bool mat = false;                   ///< output.mat: DIR/results.mat, the results table (MatFile.h)
 };
 
 class Sweep {
@@ -174,6 +182,7 @@ public:
     void writeTables(const std::string& title) const;
 
 private:
+    void writeResultsMat(const std::set<std::string>& metricNames) const;
     CaseOutcome record(size_t c, ExitStatus code, int signal, const std::string& text);
     bool keepsCaseFiles() const;
     bool loadFinished(size_t c);
