@@ -15,6 +15,7 @@
 #include "apps/identify/Identification.h"
 #include "apps/runs/AllParameters.h"
 #include "apps/runs/Excitation.h"
+#include "models/Files.h"
 #include "models/Json.h"
 #include "models/Text.h"
 #include "render/FrequencyResponse.h"
@@ -245,6 +246,82 @@ TEST(Identification, ExternalColumnNamesAndUnitsGiveTheSameResultAsTheSIFile) {
     EXPECT_NEAR(
         std::stod(ini.at("table.leakage")) / j["eq13"]["parameters"]["leakage"]["value"].get<double>(), 1.0,
         1e-9);
+}
+
+TEST(Identification, ProblemsAreNonConvergenceADecadeFromTheStartAndAnUnstablePole) {
+    // A usable identification, then each departure from it alone.
+    Identification id;
+    Eq5Identification e;
+    e.converged = true;
+    e.iterations = 7;
+    e.parameters = {{"a31", "1/s^3", -9.0e6, 0, -1.0e6}, {"b3", "1/s^3", 1.0e5, 0, 0.95e6}};  // x9, x0.105
+    e.poles = {{-762, 0}, {-32, 34}, {-32, -34}};
+    id.eq5 = e;
+    EXPECT_TRUE(identificationProblems(id).empty());
+    id.eq5->parameters[0].value = -11.0e6;  // 11 x its start
+    auto p = identificationProblems(id);
+    ASSERT_EQ(p.size(), 1u);
+    EXPECT_NE(p[0].find("a31"), std::string::npos) << p[0];
+    id.eq5->parameters[0].value = -9.0e6;
+    id.eq5->parameters[1].value = 0.9e5;  // 1/10.6 of its start
+    p = identificationProblems(id);
+    ASSERT_EQ(p.size(), 1u);
+    EXPECT_NE(p[0].find("b3"), std::string::npos) << p[0];
+    id.eq5->parameters[1].value = 1.0e5;
+    id.eq5->parameters[1].value = -1.0e5;  // a sign flipped: no ratio within the factor
+    EXPECT_EQ(identificationProblems(id).size(), 1u);
+    id.eq5->parameters[1].value = 1.0e5;
+    id.eq5->poles[0] = {0.0, 0};  // on the imaginary axis
+    p = identificationProblems(id);
+    ASSERT_EQ(p.size(), 1u);
+    EXPECT_NE(p[0].find("pole"), std::string::npos) << p[0];
+    id.eq5->poles[0] = {-762, 0};
+    id.eq5->converged = false;
+    p = identificationProblems(id);
+    ASSERT_EQ(p.size(), 1u);
+    EXPECT_NE(p[0].find("converge"), std::string::npos) << p[0];
+    id.eq5.reset();
+    Eq13Identification t;
+    t.converged = true;
+    t.parameters = {{"bulk_modulus", "Pa", 4.6e13, 0, 7.8e8}};  // the 4.6e13 Pa
+    id.eq13 = t;
+    p = identificationProblems(id);
+    ASSERT_EQ(p.size(), 1u);
+    EXPECT_NE(p[0].find("bulk_modulus"), std::string::npos) << p[0];
+}
+
+TEST(Identification, AFitOfARecordReadInTheWrongUnitsIsNotWrittenAsAConfiguration) {
+    // The record in metres read as centimetres (the issue's `--units x=cm`):
+    // the fit cannot explain it with a table near Tab. 2. An earlier,
+    // usable identified.ini in the same directory goes too. A 2 s record of
+    // the reference engine: the fits take a fraction of a second.
+    const std::string dir = tempPath("identify_wrong_units");
+    RunOutput out;
+    out.dir = dir + "/record";
+    ASSERT_EQ(runExcitation(changedTableConfig("reference", "2"), ExcitationKind::Chirp, out).status,
+              RunStatus::Ok);
+    const std::string record = out.dir + "/timeseries.csv";
+    writeText(dir + "/identified.ini", "[model]\na31 = -1\n");
+    std::string err;
+    EXPECT_EQ(runVrths("identify --data " + record + " --units x=cm --out " + dir, &err), 3) << err;
+    EXPECT_NE(err.find("identified.ini not written"), std::string::npos) << err;
+    EXPECT_FALSE(std::filesystem::exists(dir + "/identified.ini"));
+    const auto j = readJsonFile(dir + "/identified.json");
+    EXPECT_FALSE(j.at("usable").get<bool>());
+    ASSERT_FALSE(j.at("problems").empty());
+    // The rejected values are there to read, but --config reads none of them.
+    const std::string rejected = dir + "/identified.rejected.ini";
+    ASSERT_TRUE(std::filesystem::exists(rejected));
+    std::string withRejected, defaults;
+    ASSERT_EQ(runVrths("config --config " + rejected, &err, &withRejected), 0) << err;
+    ASSERT_EQ(runVrths("config", &err, &defaults), 0) << err;
+    EXPECT_EQ(withRejected, defaults);
+    EXPECT_NE(readFile(rejected, "file").find("NOT USABLE"), std::string::npos);
+    // The same record in its own units: usable, and the rejected file of before is gone.
+    EXPECT_EQ(runVrths("identify --data " + record + " --out " + dir, &err), 0) << err;
+    EXPECT_TRUE(std::filesystem::exists(dir + "/identified.ini"));
+    EXPECT_FALSE(std::filesystem::exists(rejected));
+    EXPECT_TRUE(readJsonFile(dir + "/identified.json").at("usable").get<bool>());
 }
 
 TEST(Excitation, SignalsHaveTheirBandAmplitudeAndLevels) {

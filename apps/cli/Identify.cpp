@@ -85,7 +85,15 @@ ExitStatus identifyCommand(const CommandLine& cl) {
     std::printf("%.2f s wall ->", id.wallSeconds);
     for (const auto& f : files) std::printf(" %s", f.c_str());
     std::printf("\n");
-    return kExitOk;
+    const std::vector<std::string> problems = identificationProblems(id);
+    if (problems.empty()) return kExitOk;
+    for (const auto& p : problems) std::fprintf(stderr, "vrths: identify: %s\n", p.c_str());
+    std::fprintf(
+        stderr,
+        "vrths: identify: not a usable table model: %s/identified.ini not written (the values are in "
+        "identified.rejected.ini; check --columns, --units and the record)\n",
+        dir.c_str());
+    return kExitStopped;
 }
 
 }  // namespace vrths

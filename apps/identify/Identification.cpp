@@ -358,8 +358,40 @@ std::string num(double v) { return formatTable(v); }
 
 }  // namespace
 
+std::vector<std::string> identificationProblems(const Identification& id) {
+    std::vector<std::string> problems;
+    const auto check = [&](const char* model, int iterations, bool converged,
+                           const std::vector<IdentifiedValue>& values) {
+        if (!converged)
+            problems.push_back(std::string(model) + ": the fit did not converge (" +
+                               std::to_string(iterations) + " iterations)");
+        for (const auto& v : values) {
+            const double ratio = v.value / v.start;
+            if (!(ratio <= kPlausibleFactor && ratio >= 1.0 / kPlausibleFactor))
+                problems.push_back(std::string(model) + ": " + v.name + " = " + num(v.value) + " " + v.unit +
+                                   " is " + num(ratio) + " x its start " + num(v.start) +
+                                   " (plausible: within a factor " + num(kPlausibleFactor) + ")");
+        }
+    };
+    if (id.eq5) {
+        const Eq5Identification& e = *id.eq5;
+        check("Eq. 5", e.iterations, e.converged, e.parameters);
+        for (const auto& p : e.poles)
+            if (!(p.real() < 0)) {
+                problems.push_back("Eq. 5: a pole at " + num(p.real()) + (p.imag() < 0 ? "" : "+") +
+                                   num(p.imag()) + "j rad/s is not stable");
+                break;
+            }
+    }
+    if (id.eq13) check("Eq. 13", id.eq13->iterations, id.eq13->converged, id.eq13->parameters);
+    return problems;
+}
+
 JsonObject identificationJson(const Identification& id) {
     JsonObject j;
+    const std::vector<std::string> problems = identificationProblems(id);
+    j.set("usable", problems.empty());
+    j.set("problems", nlohmann::ordered_json(problems));
     j.set("data", id.recording.source);
     j.set("columns", id.columns.describe());
     j.set("samples", long(id.recording.size()));
@@ -424,9 +456,24 @@ std::string identifiedIni(const Identification& id) {
 
 std::vector<std::string> writeIdentification(const Identification& id, const std::string& dir) {
     std::filesystem::create_directories(dir);
-    const std::string json = dir + "/identified.json", ini = dir + "/identified.ini";
+    const std::string json = dir + "/identified.json";
+    const std::vector<std::string> problems = identificationProblems(id);
+    // What an earlier identification left must not pass for this one's.
+    for (const char* old : {"/identified.ini", "/identified.rejected.ini"}) std::remove((dir + old).c_str());
     identificationJson(id).write(json);
-    writeFileAtomically(ini, identifiedIni(id));
+    std::string ini = dir + "/identified.ini";
+    if (problems.empty()) {
+        writeFileAtomically(ini, identifiedIni(id));
+    } else {
+        ini = dir + "/identified.rejected.ini";
+        std::string text =
+            "# NOT USABLE: this identification is no configuration of a table (vrths identify exited 3)\n";
+        for (const auto& p : problems) text += "#   " + p + "\n";
+        text += "# the values, commented out:\n";
+        for (const std::string& line : split(identifiedIni(id), '\n'))
+            if (!line.empty()) text += (line[0] == '#' ? "" : "# ") + line + "\n";
+        writeFileAtomically(ini, text);
+    }
     IdentificationFigureData fig;
     fig.t = id.recording.t;
     fig.measuredX = id.recording.x;

@@ -130,13 +130,32 @@ void checkModelChoice(const Recording& rec, const std::string& model);
 Identification identify(const Recording& rec, const ColumnMap& columns, const std::string& model,
                         const Config& cfg);
 
-/// identified.json's content.
+/// How far an identified parameter may lie from its start, either way, and
+/// still be a plausible table: a factor of 10. The start is the configured
+/// model.* and table.* values (the paper's by default; a laboratory starts
+/// from its own table's nominal values), so a fit a decade off is a record
+/// the model does not explain (wrong --units, a specimen on the platen, a
+/// saturated valve), not a table.
+constexpr double kPlausibleFactor = 10.0;
+
+/// Why an identification is not a usable configuration (empty: it is): a
+/// fit that did not converge, a parameter further than kPlausibleFactor from
+/// its start, an Eq. 5 model with a pole in the closed right half plane (the
+/// table is a stable system). Each reason is one line naming the model and
+/// the parameter.
+std::vector<std::string> identificationProblems(const Identification& id);
+
+/// identified.json's content (with "usable" and "problems").
 JsonObject identificationJson(const Identification& id);
 /// identified.ini: the model.* keys (Eq. 5) and the table.* keys (Eq. 13)
 /// that were identified, readable by --config.
 std::string identifiedIni(const Identification& id);
 /// Writes DIR/identified.json, DIR/identified.ini and the figure
-/// DIR/identification.png + .svg; returns the files written.
+/// DIR/identification.png + .svg; returns the files written. An unusable
+/// identification (identificationProblems) writes DIR/identified.rejected.ini
+/// instead of identified.ini: the reasons, then the values commented out, so
+/// that neither --config nor a glance takes it for a table. Either ini file
+/// an earlier identification left in DIR is removed first.
 std::vector<std::string> writeIdentification(const Identification& id, const std::string& dir);
 
 }  // namespace vrths
