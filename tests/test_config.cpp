@@ -3,6 +3,9 @@
 // the key and the value.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cctype>
+#include <filesystem>
 #include <fstream>
 
 #include "TestSupport.h"
@@ -137,6 +140,67 @@ TEST(Config, BadInputNamesKeyAndValue) {
         EXPECT_NE(err.find(c.mustContain), std::string::npos) << "args[1]=" << c.args.back() << " -> " << err;
         EXPECT_EQ(err.find('\n'), std::string::npos) << err;  // one line
     }
+}
+
+TEST(Config, AnOptionOrKeyOfAnotherCommandIsRefusedNamingTheCommandsItBelongsTo) {
+    // The issue's `vrths chirp --robust 10 --budget 10 --units x=mm` ran and
+    // exited 0, changing nothing: each is refused, naming its commands.
+    for (const auto& [args, names] : std::vector<std::pair<std::vector<std::string>, std::string>>{
+             {{"chirp", "--robust", "10"},
+              "'--robust' is not read by vrths chirp (it belongs to: tune, study)"},
+             {{"chirp", "--units", "x=mm"}, "'--units' is not read by vrths chirp (it belongs to: identify)"},
+             {{"vbi", "--samples", "4"}, "(it belongs to: robustness)"},
+             {{"chirp", "--sweep.save", "all"},
+              "'--sweep.save' is not read by vrths chirp (it belongs to: sweep"},
+             {{"chirp", "--bridge.spans", "20"},
+              "'--bridge.spans' is not read by vrths chirp (it belongs to: vbi"},
+             {{"identify", "--engine", "reference"}, "not read by vrths identify (it belongs to: chirp, vbi"},
+             {{"excite", "--chirp.duration", "2"}, "'--chirp.duration' is not read by vrths excite"}}) {
+        const std::string err = errorOf(args);
+        EXPECT_NE(err.find(names), std::string::npos) << args[1] << " -> " << err;
+    }
+    // Each on its own command is read; a --config FILE may set any key (a
+    // vbi run's config.ini read by a chirp).
+    EXPECT_EQ(parse({"tune", "--robust", "10", "--budget", "10"}).robust, 10);
+    EXPECT_EQ(parse({"identify", "--units", "x=mm"}).units, "x=mm");
+    EXPECT_EQ(parse({"vbi", "--bridge.spans", "20"}).config.getString("bridge.spans"), "20");
+    const std::string path = test::tempPath("other_command_keys.ini");
+    { std::ofstream(path) << "[bridge]\nspans = 20\n"; }
+    EXPECT_EQ(parse({"chirp", "--config", path}).config.getString("bridge.spans"), "20");
+    std::remove(path.c_str());
+    // Through the binary: exit 2, one line, nothing written.
+    const std::string dir = test::tempPath("other_command_option");
+    std::string err;
+    EXPECT_EQ(test::runVrths("chirp --robust 10 --budget 10 --units x=mm --out " + dir, &err), 2);
+    EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+    EXPECT_FALSE(std::filesystem::exists(dir));
+}
+
+TEST(Config, ACommandsHelpShowsTheDefaultsItRunsWith) {
+    // tune and robustness run on the reference engine unless engine is
+    // given; excite open loop on the bare table. --help said simbody.
+    const auto helpDefault = [](const std::string& command, const std::string& key) {
+        const std::string h = helpText(command);
+        const size_t at = h.find("  --" + key + " ");
+        EXPECT_NE(at, std::string::npos) << command << " --help has no --" << key;
+        std::string line;  // the option's help, its wrapped lines joined
+        for (size_t i = at + 2; i < h.size() && h.compare(i, 4, "\n  -") != 0; ++i)
+            if (!(std::isspace(static_cast<unsigned char>(h[i])) && !line.empty() && line.back() == ' '))
+                line += std::isspace(static_cast<unsigned char>(h[i])) ? ' ' : h[i];
+        const size_t d = line.rfind(", default ");
+        return d == std::string::npos ? line : line.substr(d + 10, line.find(' ', d + 10) - d - 10);
+    };
+    for (const char* c : {"tune", "robustness"}) {
+        EXPECT_EQ(helpDefault(c, "engine"), "reference") << c;
+        EXPECT_EQ(parse({c}).config.getString("engine"), "reference") << c;
+        EXPECT_EQ(parse({c, "--engine", "simbody"}).config.getString("engine"), "simbody") << c;
+    }
+    EXPECT_EQ(helpDefault("excite", "specimen"), "off");
+    EXPECT_EQ(helpDefault("excite", "controller"), "none");
+    EXPECT_EQ(parse({"excite"}).config.getString("specimen"), "off");
+    EXPECT_EQ(helpDefault("chirp", "engine"), "simbody");
+    EXPECT_EQ(helpDefault("chirp", "specimen"), "on");
+    EXPECT_EQ(parse({"chirp"}).config.getString("engine"), "simbody");
 }
 
 TEST(Config, CrossChecksNameKeyAndValue) {

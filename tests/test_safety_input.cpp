@@ -29,9 +29,9 @@ void writeFile(const std::string& path, const std::string& text) {
 }
 
 struct BadInput {
-    std::string args;   // command and options (the test appends --out DIR unless told)
-    std::string names;  // the key or file the message must name
-    bool addOut = true;
+    std::string args;    // command and options (the test appends --out DIR unless told)
+    std::string names;   // the key or file the message must name
+    bool addOut = true;  // false: a command that writes no directory (--out is refused there)
 };
 
 }  // namespace
@@ -72,7 +72,7 @@ TEST(BadInput, CatalogueExitsTwoWithOneLineNamingTheKeyOrFileAndWritesNothing) {
         {"chirp --vehicle.masses 514,nan", "vehicle.masses"},
         {"chirp --run.seed 1.5", "run.seed"},
         {"chirp --limits.valve_saturation_samples 2.5", "limits.valve_saturation_samples"},
-        {"config --table.kp abc", "table.kp"},
+        {"config --table.kp abc", "table.kp", false},
         // negative or zero physical quantities
         {"chirp --table.platen_mass 0", "table.platen_mass"},
         {"chirp --table.bulk_modulus -7.8e8", "table.bulk_modulus"},
@@ -82,7 +82,7 @@ TEST(BadInput, CatalogueExitsTwoWithOneLineNamingTheKeyOrFileAndWritesNothing) {
         {"chirp --limits.stroke -0.1", "limits.stroke"},
         {"vbi --run.speed_kmh 0", "run.speed_kmh"},
         {"vbi --bridge.EI 0", "bridge.EI"},
-        {"design --controller drc --drc.filter_time_constant 0", "drc.filter_time_constant"},
+        {"design --controller drc --drc.filter_time_constant 0", "drc.filter_time_constant", false},
         // out of range, inconsistent
         {"chirp --chirp.f0 3 --chirp.f1 2", "chirp.f1"},
         {"chirp --chirp.duration 1e300", "chirp.duration"},
@@ -92,7 +92,7 @@ TEST(BadInput, CatalogueExitsTwoWithOneLineNamingTheKeyOrFileAndWritesNothing) {
         {"chirp --faults.delay_samples -1", "faults.delay_samples"},
         {"chirp --engine warp", "engine"},
         {"chirp --controller nosuch", "controller"},
-        {"design --controller outer --outer.poles 1,2", "outer.poles"},
+        {"design --controller outer --outer.poles 1,2", "outer.poles", false},
         // inconsistent lists
         {"chirp --vehicle.masses 1,2,3", "vehicle.stiffnesses"},
         {"chirp --vehicle.dampings 1", "vehicle.dampings"},
@@ -102,8 +102,8 @@ TEST(BadInput, CatalogueExitsTwoWithOneLineNamingTheKeyOrFileAndWritesNothing) {
         // robustness
         {"robustness --samples 0", "samples"},
         {"robustness --samples many", "samples"},
-        {"bench --repeat 0", "repeat"},
-        {"bench --repeat 2.5", "repeat"},
+        {"bench --repeat 0", "repeat", false},
+        {"bench --repeat 2.5", "repeat", false},
         {"robustness --case bridge", "case"},
         {"robustness --spread.bulk_modulus 1.5", "spread.bulk_modulus"},
         {"robustness --controller standard", "controller"},

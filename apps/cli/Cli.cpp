@@ -4,7 +4,9 @@
 #include <boost/program_options.hpp>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <map>
+#include <optional>
 #include <sstream>
 
 #include "Sweep.h"
@@ -32,14 +34,17 @@ std::string commandList() {
     return s;
 }
 
-std::string optionHelp(const ParamSpec& s) {
+/// A parameter's help line; its default as the command sets it (`defaults`
+/// applied to the declared ones), else as declared.
+std::string optionHelp(const ParamSpec& s, const Config* defaults = nullptr) {
     std::string h = s.help + " [" + s.unit + "]";
     if (!s.choices.empty()) {
         h += " (";
         for (size_t i = 0; i < s.choices.size(); ++i) h += (i ? "|" : "") + s.choices[i];
         h += ")";
     }
-    return h + ", default " + (s.defaultValue.empty() ? "\"\"" : s.defaultValue);
+    const std::string d = defaults && defaults->has(s.key) ? defaults->getString(s.key) : s.defaultValue;
+    return h + ", default " + (d.empty() ? "\"\"" : d);
 }
 
 /// Options of the parameter registry, one group per section; only the
@@ -47,6 +52,8 @@ std::string optionHelp(const ParamSpec& s) {
 std::vector<po::options_description> parameterGroups(const CommandSpec* command = nullptr) {
     std::map<std::string, size_t> index;
     std::vector<po::options_description> groups;
+    const std::optional<Config> defaults =
+        command && command->defaults ? std::optional<Config>(command->defaults(Config(), {})) : std::nullopt;
     for (const auto& s : parameterSpecs()) {
         if (command && !(command->reads && command->reads(s.key))) continue;
         const auto dot = s.key.find('.');
@@ -56,7 +63,7 @@ std::vector<po::options_description> parameterGroups(const CommandSpec* command 
             groups.emplace_back(sec, 120, 60);
         }
         groups[index[sec]].add_options()(s.key.c_str(), po::value<std::string>()->value_name("V"),
-                                         optionHelp(s).c_str());
+                                         optionHelp(s, defaults ? &*defaults : nullptr).c_str());
     }
     return groups;
 }
@@ -172,6 +179,37 @@ po::options_description genericOptions(const CommandSpec* command = nullptr) {
     throw ConfigError(clip(e.what()) + where);
 }
 
+/// The commands that read an option or a key (`reads`); of a key, not
+/// config and sweep, which take every key, unless no other command reads it.
+std::string commandsReading(const std::function<bool(const CommandSpec&)>& reads, bool isKey) {
+    std::string named, catchAll;
+    for (const CommandSpec& c : commands()) {
+        if (!reads(c)) continue;
+        std::string& list = isKey && (c.name == "config" || c.name == "sweep") ? catchAll : named;
+        list += (list.empty() ? "" : ", ") + c.name;
+    }
+    return named.empty() ? catchAll : named;
+}
+
+/// An option or key given on the command line that the command does not
+/// read would be accepted silently and change nothing (`vrths chirp
+/// --robust 10`): refused, naming the commands it belongs to. A --config
+/// FILE may set any key (a run's config.ini sets them all).
+void refuseOptionsOfOtherCommands(const CommandSpec& spec, const po::variables_map& vm) {
+    for (const auto& [name, value] : vm) {
+        if (value.defaulted() || name == "help" || name == "version") continue;
+        const bool isKey = findParameter(name) != nullptr;
+        const auto reads = [&name, isKey](const CommandSpec& c) {
+            return isKey ? c.reads && c.reads(name)
+                         : std::find(c.options.begin(), c.options.end(), name) != c.options.end();
+        };
+        if (reads(spec)) continue;
+        const std::string others = commandsReading(reads, isKey);
+        throw ConfigError("option '--" + name + "' is not read by vrths " + spec.name +
+                          (others.empty() ? std::string() : " (it belongs to: " + others + ")"));
+    }
+}
+
 void applyValues(const po::variables_map& vm, Config& cfg, std::set<std::string>* given = nullptr) {
     for (const auto& s : parameterSpecs())
         if (vm.count(s.key)) {
@@ -271,6 +309,10 @@ CommandLine parseCommandLine(const std::vector<std::string>& args) {
         applyConfigFile(cl.configFile, cl.config, &cl.givenKeys);
     }
     applyValues(vm, cl.config, &cl.givenKeys);
+    const CommandSpec* spec = findCommand(cl.command);
+    // After the values' own checks: a bad value is named as such first.
+    if (!cl.help && !cl.version) refuseOptionsOfOtherCommands(*spec, vm);
+    if (spec->defaults) cl.config = spec->defaults(cl.config, cl.givenKeys);
     return cl;
 }
 

@@ -59,13 +59,17 @@ struct CommandLine {
 
 /// One command of the vrths binary: its name, a one-line help, the
 /// non-parameter options it reads (names without "--"), which parameters it
-/// reads (null: none) and the function that runs it (returns the exit status).
+/// reads (null: none), the function that runs it (returns the exit status)
+/// and the command's own defaults (null: the keys' declared ones):
+/// parseCommandLine applies them to the configuration, and the command's
+/// --help shows them, so the two cannot differ.
 struct CommandSpec {
     std::string name;
     std::string help;
     std::vector<std::string> options;
     std::function<bool(const std::string& key)> reads;
     std::function<ExitStatus(const CommandLine& cl, int argc, char** argv)> run;
+    Config (*defaults)(Config cfg, const std::set<std::string>& given) = nullptr;
 };
 
 /// The command table (Commands.cpp), in the order `vrths help` lists it.

@@ -10,6 +10,7 @@
 #include "RenderCommands.h"
 #include "Runs.h"
 #include "Sweep.h"
+#include "apps/runs/RunDefaults.h"
 #include "models/Config.h"
 
 namespace vrths {
@@ -72,14 +73,15 @@ const std::vector<CommandSpec>& commands() {
          "distribution (robustness.csv, robustness.json)",
          V{"config", "out", "plugin", "samples", "case"},
          [](const std::string& k) { return !sweepOnly(k) && !exciteOnly(k); },
-         [](const CommandLine& cl, int, char**) { return runRobustnessCommand(cl); }},
+         [](const CommandLine& cl, int, char**) { return runRobustnessCommand(cl); },
+         withReferenceEngineByDefault},
         {"tune",
          "search a controller's tunable parameters (NLopt) for the lowest J2 (chirp) or wheel-set error "
          "(vbi), optionally over perturbed plants (tune.json, best.ini, convergence.png)",
          V{"config", "out", "plugin", "case", "objective", "params", "budget", "robust", "starts",
            "optimizer", "workers"},
          [](const std::string& k) { return !sweepOnly(k) && !exciteOnly(k); },
-         [](const CommandLine& cl, int, char**) { return runTuneCommand(cl); }},
+         [](const CommandLine& cl, int, char**) { return runTuneCommand(cl); }, withReferenceEngineByDefault},
         {"excite",
          "record an identification test on the simulated table: --signal chirp|multisine|prbs open loop, "
          "bare "
@@ -88,7 +90,8 @@ const std::vector<CommandSpec>& commands() {
          [](const std::string& k) {
              return !vbiOnly(k) && !chirpOnly(k) && !robustnessOnly(k) && !sweepOnly(k);
          },
-         [](const CommandLine& cl, int, char**) { return exciteCommand(cl); }},
+         [](const CommandLine& cl, int, char**) { return exciteCommand(cl); },
+         withOpenLoopBareTableByDefault},
         {"identify",
          "fit Eq. 5 (design model) and Eq. 13 (plant) to a recording --data FILE.csv (identified.json, "
          "identified.ini, identification.png/.svg)",

@@ -12,7 +12,7 @@ namespace vrths {
 
 ExitStatus exciteCommand(const CommandLine& cl) {
     const ExcitationKind kind = excitationKindOf(cl.signal);
-    const Config cfg = withOpenLoopBareTableByDefault(cl.config, cl.givenKeys);
+    const Config& cfg = cl.config;  // open loop, bare table unless given (the command table's defaults)
     const ExcitationParams p = ExcitationParams::fromConfig(cfg);
     const Case c = Case::chirp(excitationCaseConfig(cfg));  // validates everything before writing
     for (const auto& w : c.warnings()) warn(w);

@@ -103,7 +103,7 @@ ExitStatus runVbiCommand(const CommandLine& cl) {
 }
 
 ExitStatus runRobustnessCommand(const CommandLine& cl) {
-    const Config cfg = withReferenceEngineByDefault(cl.config, cl.givenKeys);
+    const Config& cfg = cl.config;  // on the reference engine unless given (the command table's defaults)
     const CaseCommand runCase = cl.caseKind;
     RunOutput out;
     out.dir = outputDir(cl);
@@ -139,7 +139,7 @@ ExitStatus runRobustnessCommand(const CommandLine& cl) {
 }
 
 ExitStatus runTuneCommand(const CommandLine& cl) {
-    const Config cfg = withReferenceEngineByDefault(cl.config, cl.givenKeys);
+    const Config& cfg = cl.config;  // on the reference engine unless given (the command table's defaults)
     const std::set<std::string>& given = cl.givenKeys;
     TuneOptions o;
     o.runCase = cl.caseKind;

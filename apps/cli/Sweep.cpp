@@ -122,7 +122,8 @@ private:
         std::vector<std::string> a{m_exe, commandName(s.command)};
         for (const auto& p : m_cl.plugins) a.insert(a.end(), {"--plugin", p});
         if (!m_cl.configFile.empty()) a.insert(a.end(), {"--config", m_cl.configFile});
-        for (const auto& [k, v] : s.base) a.insert(a.end(), {"--" + k, v});
+        for (const auto& [k, v] : s.base)  // sweep.* is the sweep's, not the case's (a run refuses it)
+            if (k.rfind("sweep.", 0) != 0) a.insert(a.end(), {"--" + k, v});
         for (size_t i = 0; i < s.axes.size(); ++i) a.insert(a.end(), {"--" + s.axes[i].key, s.cases[c][i]});
         if (s.compareStandard) a.push_back("--compare-standard");
         a.insert(a.end(), {"--out", m_sweep.caseDir(c)});
