@@ -26,7 +26,7 @@ set(VRTHS_INTEGRATION_TESTS
     test_safety_faults.cpp test_safety_limits.cpp test_train.cpp
     test_track.cpp test_train_vehicles.cpp test_vbi.cpp)
 set(VRTHS_CLI_TESTS
-    test_cli.cpp test_config.cpp test_controller_runs.cpp test_docs_parameters.cpp test_robustness.cpp
+    test_cli.cpp test_config.cpp test_controller_runs.cpp test_docs_parameters.cpp test_docs_readme.cpp test_robustness.cpp
     test_safety_input.cpp test_safety_output.cpp test_simbody_build.cpp test_survive.cpp test_sweep.cpp test_text_json.cpp
     test_track_cli.cpp test_tune.cpp)
 list(APPEND VRTHS_UNIT_TESTS test_ini.cpp test_parse_format.cpp)

@@ -6,7 +6,8 @@ function test_toolbox(binary, dir)
 %   timeseries.csv (its 10 significant digits), J2 recomputed here from the
 %   MAT-file's series by its definition (docs/MODEL.md section 9), the
 %   config struct against the options given; a two-case sweep's results.mat
-%   against each case's metrics.json; a bad key is an error naming it.
+%   against each case's metrics.json; a bad key is an error naming it;
+%   README's MATLAB block, run as it stands.
 
   if exist(dir, 'dir') == 7
     confirm_recursive_rmdir(false);
@@ -75,6 +76,25 @@ function test_toolbox(binary, dir)
   catch err
     check(~isempty(strfind(err.message, 'results.mat')), err.message);
   end
+  % README's MATLAB block as it stands, in a directory of its own.
+  text = fileread(fullfile(fileparts(mfilename('fullpath')), '..', '..', 'README.md'));
+  first = strfind(text, sprintf('```matlab\n'));
+  check(numel(first) == 1, 'README has one MATLAB block');
+  block = text(first + 10:end);
+  block = block(1:strfind(block, sprintf('\n```'))(1));
+  here = pwd();
+  readme_dir = fullfile(dir, 'readme');
+  mkdir(readme_dir);
+  cd(readme_dir);
+  setenv('VRTHS', binary);
+  unwind_protect
+    eval(block);
+    mr = jsondecode(fileread(fullfile('runs', 'chirp', 'metrics.json')));
+    check(r.metrics.J2_nrms_percent == mr.J2_nrms_percent && strcmp(r.metrics.controller, 'drc'), ...
+          'README block: J2 of its run against metrics.json');
+  unwind_protect_cleanup
+    cd(here);
+  end_unwind_protect
   fprintf('octave toolbox: all checks passed\n');
 end
 
