@@ -173,6 +173,8 @@ foreach(set core render apps)
   endforeach()
 endforeach()
 install(TARGETS vrths_plugin_extrapolation LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/vrths/plugins)
+# The MATLAB/Octave toolbox (addpath PREFIX/share/vrths/matlab).
+install(DIRECTORY apps/matlab/ DESTINATION ${CMAKE_INSTALL_DATADIR}/vrths/matlab FILES_MATCHING PATTERN "*.m")
 
 # The package config: what the exported targets need, found again on the
 # user's side. Written here rather than from a .cmake.in so the repository's

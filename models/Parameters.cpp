@@ -144,6 +144,11 @@ std::vector<ParamSpec> builtinParameterSpecs() {
                     "off: a chirp run holds only the current metrics.window of rows in memory (long runs; "
                     "timeseries.csv still gets every row; the whole-run J1, FEI and tracking indicator are "
                     "then not evaluated)"),
+            // Every run reads it (apps/runs/MatFile.h writes the file).
+            P::flag("output.mat", false,
+                    "also write the results as a MAT-file (results.mat: the series, metrics, config and "
+                    "units for "
+                    "MATLAB/Octave; a sweep: its results table)"),
         });
     // limits.*, faults.*, spread.* (SafetyParams.h).
     append(specs, LimitParams::params().specs());

@@ -2,7 +2,6 @@
 
 #include "Batch.h"
 #include "Excitation.h"
-#include "MatFile.h"
 #include "bridge/BridgeParams.h"
 #include "controllers/Controller.h"
 
@@ -14,7 +13,6 @@ void declareAllParameters() {
         declareBridgeParameters();       // bridge.*, irregularity*, the vbi run's keys
         declareSweepParameters();        // sweep.save
         for (const ParamSpec& s : excitationParameterSpecs()) declareParameter(s);
-        for (const ParamSpec& s : outputParameterSpecs()) declareParameter(s);  // output.mat
         return true;
     }();
     (void)declared;

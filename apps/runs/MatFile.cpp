@@ -19,12 +19,6 @@ namespace vrths {
 
 const char* const kMatFileName = "results.mat";
 
-std::vector<ParamSpec> outputParameterSpecs() {
-    return {ParamSpec::flag("output.mat", false,
-                            "also write the results as a MAT-file (results.mat: the series, metrics, config "
-                            "and units for MATLAB/Octave; a sweep: its results table)")};
-}
-
 bool writesMat(const Config& cfg) { return cfg.getFlag("output.mat"); }
 
 namespace {

@@ -45,9 +45,8 @@
 
 namespace vrths {
 
-/// The output.* keys (output.mat), declared by declareAllParameters.
-std::vector<ParamSpec> outputParameterSpecs();
-/// Whether cfg asks for MAT-files (output.mat = on).
+/// Whether cfg asks for MAT-files (output.mat = on, a key of
+/// models/Parameters: every run reads it).
 bool writesMat(const Config& cfg);
 /// The MAT-file's name in a run's or a sweep's directory.
 extern const char* const kMatFileName;  // "results.mat"

@@ -3,9 +3,12 @@
     python3 docs/examples/parameter_study.py [OUT_DIR]      (default runs/examples)
 
 The plant's bulk modulus (table.bulk_modulus) sets the oil column's stiffness
-and so the table's bandwidth; each controller is designed for the configured
-plant, so the study shows how the tracking error J2 of the chirp test moves
-with it. The cases run on a pool of threads (vrths.sweep). Writes
+and so the table's bandwidth. Each controller is designed, as in a laboratory,
+on the fixed design model (Eq. 5, the model.* keys: the paper's, of the
+nominal table), which the swept table.bulk_modulus does not reach; so the
+study shows how the tracking error J2 of the chirp test moves when the real
+table's oil is stiffer or softer than the table the design assumed (a
+robustness study, not one design per plant). The cases run on a pool of threads (vrths.sweep). Writes
 OUT_DIR/parameter_study.png and parameter_study.csv. VRTHS_EXAMPLE_SHORT=1
 runs fewer, shorter cases.
 """
