@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <limits>
@@ -15,6 +16,9 @@
 #include <vector>
 
 #include "apps/engines/Engines.h"
+#ifdef VRTHS_BINARY
+#include "apps/runs/AllParameters.h"
+#endif
 #include "controllers/Controller.h"
 #include "controllers/NoneController.h"
 #include "controllers/loop/SampledLoop.h"
@@ -77,6 +81,19 @@ inline int runVrths(const std::string& args, std::string* err = nullptr, std::st
     std::remove(errFile.c_str());
     std::remove(outFile.c_str());
     return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+/// The source tree (README.md, docs/, the toolbox).
+inline std::filesystem::path sourceDir() { return std::filesystem::path(VRTHS_SOURCE_DIR); }
+
+/// A 1 s drc chirp on the reference engine: a run of a fraction of a second.
+inline Config shortDrcChirpConfig() {
+    declareAllParameters();
+    Config cfg;
+    cfg.set("controller", "drc");
+    cfg.set("engine", "reference");
+    cfg.set("chirp.duration", "1");
+    return cfg;
 }
 #endif
 

@@ -22,16 +22,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-fs::path sourceDir() {
-#ifdef VRTHS_SOURCE_DIR
-    return fs::path(VRTHS_SOURCE_DIR);
-#else
-    return fs::absolute(fs::path(__FILE__)).parent_path().parent_path();
-#endif
-}
-
 std::string readme() {
-    std::ifstream in(sourceDir() / "README.md");
+    std::ifstream in(test::sourceDir() / "README.md");
     std::stringstream s;
     s << in.rdbuf();
     return s.str();

@@ -99,11 +99,7 @@ const matvar_t* field(const matvar_t* s, const char* name) {
 }
 
 Config runConfig() {
-    declareAllParameters();
-    Config cfg;
-    cfg.set("controller", "drc");
-    cfg.set("engine", "reference");
-    cfg.set("chirp.duration", "1");
+    Config cfg = shortDrcChirpConfig();
     cfg.set("output.mat", "on");
     return cfg;
 }

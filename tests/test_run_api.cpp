@@ -13,6 +13,7 @@
 #include <sstream>
 #include <thread>
 
+#include "TestSupport.h"
 #include "apps/runs/AllParameters.h"
 #include "apps/runs/Run.h"
 #include "bridge/BridgeParams.h"
@@ -24,14 +25,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-Config baseConfig() {
-    declareAllParameters();
-    Config cfg;
-    cfg.set("controller", "drc");
-    cfg.set("engine", "reference");
-    cfg.set("chirp.duration", "1");
-    return cfg;
-}
+Config baseConfig() { return test::shortDrcChirpConfig(); }
 
 std::string tempDir(const std::string& name) {
     const fs::path d =
