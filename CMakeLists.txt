@@ -173,6 +173,8 @@ foreach(set core render apps)
   endforeach()
 endforeach()
 install(TARGETS vrths_plugin_extrapolation LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/vrths/plugins)
+# The MATLAB/Octave toolbox (addpath PREFIX/share/vrths/matlab).
+install(DIRECTORY apps/matlab/ DESTINATION ${CMAKE_INSTALL_DATADIR}/vrths/matlab FILES_MATCHING PATTERN "*.m")
 
 # The package config: what the exported targets need, found again on the
 # user's side. Written here rather than from a .cmake.in so the repository's
@@ -201,6 +203,10 @@ find_dependency(Threads)
 find_dependency(Eigen3 3.3 NO_MODULE)
 find_dependency(Simbody HINTS "@Simbody_DIR@")
 find_dependency(NLopt)
+find_dependency(PkgConfig)
+if(NOT TARGET PkgConfig::MATIO)
+  pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)  # vrths::runs writes MAT-files with libmatio
+endif()
 if(@VRTHS_NEEDS_NLOHMANN_JSON@)
   find_dependency(nlohmann_json 3)
 endif()
