@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Builds vrths with AddressSanitizer and UndefinedBehaviorSanitizer
-# (-DVRTHS_SANITIZE=address,undefined, in build-sanitize) and runs the whole
+# (-DVRTHS_SANITIZE=address,undefined, in build-sanitize) and runs the
 # test suite under them: every CTest test (unit, integration, cli, the install
-# test and the configure checks) and the Python module's pytest suite. A
+# test and the configure checks) but the slowest physics ones (skip, below),
+# and the Python module's pytest suite. A
 # sanitizer report (a memory error, a leak, undefined behaviour) aborts the
 # process that made it, so the test fails. CI (.ci/run) runs it after the
 # plain suite. Options by environment, as scripts/test.sh:
@@ -32,8 +33,12 @@ export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1:dete
 # MPI's runtime keeps, and partly unloads, its allocations at exit).
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 export LSAN_OPTIONS="suppressions=$PWD/tests/sanitize/lsan.supp:print_suppressions=0"
+# The whole suite but its slowest physics tests (minutes each under ASan),
+# whose code the shorter tests also run here; the plain suite runs them.
+skip='^(TrainVehicles[.](StaggeredCouplingMatchesTheExactCoupling|RthsWithVehiclesAgainstTheStandardModel|StandardModelWithVehiclesAgreesOnBothEngines)|TrackCleanStart[.].*|Engines[.]DefaultAccuracyIsWithin1e4OfATightRun)$'
+if [ $# -eq 0 ]; then set -- -E "$skip"; full=1; else full=0; fi
 (cd "$build" && ctest --output-on-failure -j"$(nproc)" -LE python "$@")
-[ $# -eq 0 ] || exit 0
+[ $full -eq 1 ] || exit 0
 
 # The Python interpreter is not instrumented: the sanitizer runtimes are
 # preloaded for it, and leak checking is off (CPython does not free

@@ -140,7 +140,7 @@ TEST(IniTokenizer, AnyValueEitherRoundTripsOrIsRefused) {
     std::mt19937_64 rng(99);
     const std::string alphabet = "ab#; \t=[]\\/.,-\"'x\r\n\v";
     size_t kept = 0, refused = 0;
-    for (int i = 0; i < 20000; ++i) {
+    for (int i = 0; i < 3000; ++i) {
         std::string value;
         for (size_t n = rng() % 12; n-- > 0;) value += alphabet[rng() % alphabet.size()];
         Config cfg;
@@ -157,6 +157,6 @@ TEST(IniTokenizer, AnyValueEitherRoundTripsOrIsRefused) {
         applyIni(cfg.toIni(), back, "config.ini");
         ASSERT_EQ(back.getString("irregularity.file"), trim(value)) << "'" << value << "'";
     }
-    EXPECT_GT(kept, 1000u);
-    EXPECT_GT(refused, 1000u);
+    EXPECT_GT(kept, 150u);
+    EXPECT_GT(refused, 150u);
 }

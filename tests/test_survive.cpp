@@ -541,6 +541,13 @@ std::string oneLineOf(const std::string& err) {
     return err.substr(0, err.size() - 1);
 }
 
+/// The last line of err: a long run's progress lines (printed on a slow
+/// machine, e.g. under the sanitizers) come before its error.
+std::string lastLineOf(const std::string& err) {
+    const std::string body = !err.empty() && err.back() == '\n' ? err.substr(0, err.size() - 1) : err;
+    return body.substr(body.rfind('\n') + 1);  // npos + 1 == 0: the only line
+}
+
 }  // namespace
 
 TEST(Survive, FileSizeLimitFailsTheRunWithAClearError) {
@@ -621,7 +628,7 @@ TEST(Survive, RemovedOutputDirectoryFailsTheRun) {
     const ProcessExit child = waitProcess(pid);
     EXPECT_EQ(child.signal, 0);
     EXPECT_EQ(child.exitCode, 1) << slurp(log);
-    const std::string line = oneLineOf(slurp(log));
+    const std::string line = lastLineOf(slurp(log));
     EXPECT_EQ(line.rfind("vrths: error: error while writing " + dir + "/timeseries.csv.part: ", 0), 0u)
         << slurp(log);
     EXPECT_NE(line.find("removed"), std::string::npos) << line;

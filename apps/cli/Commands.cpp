@@ -59,7 +59,7 @@ const std::vector<CommandSpec>& commands() {
         {"vbi",
          "vehicle-bridge RTHS run (Fig. 7): the bridge substructure drives the table (timeseries.csv, "
          "metrics.json)",
-         V{"config", "out", "plugin", "compare-standard", "render", "fps", "size", "exaggeration"},
+         V{"config", "out", "plugin", "compare-standard", "link", "render", "fps", "size", "exaggeration"},
          [](const std::string& k) {
              return !chirpOnly(k) && !robustnessOnly(k) && !sweepOnly(k) && !exciteOnly(k);
          },
