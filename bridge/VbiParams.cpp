@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "QuarterVehicleChain.h"
+#include "models/Specimen.h"
 
 namespace vrths {
 
@@ -86,6 +87,16 @@ std::vector<double> trainAxleOffsets(int cars, double carLength, double bogieSpa
 VbiParams VbiParams::fromConfig(const Config& cfg) {
     VbiParams p = params().read(cfg);
     p.speed = cfg.getReal("run.speed_kmh") / 3.6;
+    const PlantParams plant = PlantParams::fromConfig(cfg);
+    if (plant.isCar()) {
+        // The car's four axles are the consist; the first is the run's x_v.
+        if (p.train != TrainKind::Off)
+            throw ConfigError("train", cfg.getString("train"),
+                              "the car (specimen = car) runs alone on the bridge: train = off");
+        p.axleOffsets = carAxleOffsets(plant.car);
+        p.physicalAxle = 0;
+        return p;
+    }
     if (p.train != TrainKind::Off) {
         const long cars = cfg.getInt("train.cars");
         if (cars > 100) throw ConfigError("train.cars", cfg.getString("train.cars"), "at most 100 cars");
@@ -101,7 +112,7 @@ VbiParams VbiParams::fromConfig(const Config& cfg) {
                               "the train has " + std::to_string(p.axleOffsets.size()) + " axles");
         p.physicalAxle = int(axle - 1);
         if (p.train == TrainKind::Vehicles) {
-            const VehicleParams physical = PlantParams::fromConfig(cfg).vehicle;
+            const VehicleParams physical = plant.vehicle;
             if (cfg.getString("train.vehicle") == "copy") {
                 p.trainVehicle = physical;
             } else {

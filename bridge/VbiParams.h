@@ -63,6 +63,9 @@
 //   train.vehicle   axle-load   the numerical vehicles (train = vehicles)
 //   With these the axles repeat every car length d = 25 m: resonance at
 //   v = f d / i (i = 1, 2, ...).
+// The whole car (specimen = car, docs/MODEL.md section 14.7) is its own
+// consist: axleOffsets are its four axles' d_i = 0, 2 l_t, 2 l_c,
+// 2 l_c + 2 l_t (train must be off), the first is the physical axle.
 
 #include <vector>
 

@@ -21,8 +21,9 @@ VbiSubstructure::VbiSubstructure(const BridgeParams& bridge, const VbiParams& vb
       m_Ts(Ts),
       m_trainIrregularity(m_irregularity, vbi.trainVehicleOffsets()) {
     // The vehicle on the table: its mass is what the platen carries.
-    m_wheelMass = plant.specimen ? plant.vehicle.wheelMass : 0.0;
-    if (plant.specimen) m_masses = plant.vehicle.masses;
+    const bool quarter = plant.specimen == SpecimenKind::Quarter;
+    m_wheelMass = quarter ? plant.vehicle.wheelMass : 0.0;
+    if (quarter) m_masses = plant.vehicle.masses;
     double m = m_wheelMass;
     for (double mi : m_masses) m += mi;
     m_weight = m * vbi.gravity;

@@ -46,7 +46,7 @@ struct ControllerContext {
 };
 
 /// Keys a table controller does not know unless it declares usesSpecimen:
-/// the specimen (specimen, vehicle.*), the numerical substructure and its
+/// the specimen (specimen, vehicle.*, car.*), the numerical substructure and its
 /// track (bridge.*, irregularity*, load*, train*, gravity) and the test's
 /// own conditions (faults.*, spread.*).
 bool isSpecimenKey(const std::string& key);
@@ -80,19 +80,80 @@ public:
     virtual std::string checkReference(double maxFrequencyHz) const { return ""; }
 };
 
+/// A controller of several tables at once (docs/CONTROLLERS.md, "Several
+/// tables"): at each sample t_k it receives every table's reference x_r[k]
+/// and readings y[k] and returns every table's command u[k], each held on
+/// [t_k, t_{k+1}); the timing contract is Controller's. A coupled law
+/// implements it directly; the common case, one single-channel Controller
+/// per table, is DecentralizedController.
+class MultiChannelController {
+public:
+    virtual ~MultiChannelController() = default;
+    /// The number of tables it controls.
+    virtual size_t channels() const = 0;
+    /// u[j], j < channels(), from x_ref[j] [m] and table j's readings y[j].
+    virtual void update(const double* x_ref, const Measurement* y, double* u) = 0;
+    /// Its named signals, read once; their values after every update (as Controller's).
+    virtual std::vector<std::string> signalNames() const { return {}; }
+    virtual void signalValues(double* out, size_t n) const {}
+    /// As Controller::checkReference.
+    virtual std::string checkReference(double maxFrequencyHz) const { return ""; }
+    /// The run's reference source, attached once before sample 0 (the
+    /// preview of its known part, Signals.h).
+    virtual void attachReference(const ReferenceSource& source) {}
+};
+
+/// One single-channel Controller per table, law j seeing only table j's
+/// sensors and reference (decentralized, as a laboratory runs its tables).
+/// Law j's signals are recorded as NAME_j (j = 1..N); a law that uses the
+/// preview gets its own table's (ChannelReference). Built around one law of
+/// the one table it is the single-channel controller itself: its signals
+/// keep their names and its preview is the source's own.
+class DecentralizedController : public MultiChannelController {
+public:
+    /// One law per table, owned.
+    explicit DecentralizedController(std::vector<std::unique_ptr<Controller>> laws);
+    /// The one law of the one table (not owned).
+    explicit DecentralizedController(Controller& law);
+
+    size_t channels() const override { return m_laws.size(); }
+    void update(const double* x_ref, const Measurement* y, double* u) override {
+        for (size_t j = 0; j < m_laws.size(); ++j) u[j] = m_laws[j]->update(x_ref[j], y[j]);
+    }
+    std::vector<std::string> signalNames() const override;
+    void signalValues(double* out, size_t n) const override;
+    std::string checkReference(double maxFrequencyHz) const override;
+    void attachReference(const ReferenceSource& source) override;
+    Controller& law(size_t j) { return *m_laws[j]; }
+
+private:
+    std::vector<std::unique_ptr<Controller>> m_owned;
+    std::vector<Controller*> m_laws;
+    bool m_numbered;
+    mutable std::vector<size_t> m_signalCounts;  // each law's number of signals, read by signalNames()
+    std::vector<std::unique_ptr<ChannelReference>> m_views;
+};
+
 using ControllerFactory = std::function<std::unique_ptr<Controller>(const ControllerContext&)>;
+/// Builds a coupled controller of `channels` tables (ControllerInfo::multiFactory).
+using MultiChannelFactory =
+    std::function<std::unique_ptr<MultiChannelController>(const ControllerContext&, size_t channels)>;
 
 struct ControllerInfo {
     std::string name;
     std::string description;  ///< one line
     std::vector<ParamSpec> parameters;
-    ControllerFactory factory;
+    ControllerFactory factory;  ///< the single-channel law (one instance per table)
     /// The coordinates `vrths tune` may search (empty: nothing to tune).
     std::vector<TunableParam> tunables = {};
     /// true: the controller is built with the specimen's parameters
     /// (ControllerContext::specimen and every key); `vrths controllers`,
     /// metrics.json ("controller_uses_specimen") and the study say so.
     bool usesSpecimen = false;
+    /// A coupled law of several tables (plug-in API 4); when set, a run of
+    /// several tables builds one of these instead of one `factory` law per
+    /// table. A registration has `factory`, `multiFactory` or both.
+    MultiChannelFactory multiFactory = {};
 };
 
 /// a followed by the specs of b (a shared list, e.g. model.*, goes into
@@ -113,7 +174,8 @@ constexpr std::size_t kMaxRegisteredName = 64;
 /// an existing declaration; a choice has distinct word choices; the default
 /// is a value its key accepts (checkParameterValue); each tunable names a
 /// declared key or key.coordinate, once, with finite bounds lower < upper
-/// (lower > 0 for Log) and get and set; there is a factory. Throws
+/// (lower > 0 for Log) and get and set; there is a factory or a
+/// multiFactory. Throws
 /// ConfigError "controller 'NAME': why" (one printable line).
 void validateControllerInfo(const ControllerInfo& info);
 
@@ -131,6 +193,13 @@ public:
     /// Builds the named controller; throws ConfigError("controller", name, ..)
     /// for an unknown name.
     std::unique_ptr<Controller> create(const std::string& name, const ControllerContext& ctx) const;
+    /// The named controller of `tables` tables: its multiFactory's coupled
+    /// law, or one `factory` law per table (DecentralizedController).
+    /// ConfigError as create(), and for a single-channel call (create) of a
+    /// controller that has only a multiFactory.
+    std::unique_ptr<MultiChannelController> createForTables(const std::string& name,
+                                                            const ControllerContext& ctx,
+                                                            size_t tables) const;
 
 private:
     ControllerRegistry();

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 #include <set>
 #include <stdexcept>
@@ -41,7 +42,7 @@ void validateControllerInfo(const ControllerInfo& info) {
     if (info.name == "standard" || info.name == "standard-sampled")
         throw fail("the name is the standard model's (vbi --controller standard)");
     if (!printableLine(info.description)) throw fail("the description must be one printable line");
-    if (!info.factory) throw fail("no factory");
+    if (!info.factory && !info.multiFactory) throw fail("no factory");
     std::set<std::string> keys;
     for (const ParamSpec& p : info.parameters) {
         const std::string key = oneLine(p.key, kQuoteChars);
@@ -119,11 +120,81 @@ std::unique_ptr<Controller> ControllerRegistry::create(const std::string& name,
         for (const auto& i : m_infos) names += (names.empty() ? "" : ", ") + i.name;
         throw ConfigError("controller", name, "unknown controller (registered: " + names + ")");
     }
+    if (!info->factory)
+        throw ConfigError("controller", name, "is a controller of several tables only (specimen = car)");
     return info->factory(ctx);
 }
 
+std::unique_ptr<MultiChannelController> ControllerRegistry::createForTables(const std::string& name,
+                                                                            const ControllerContext& ctx,
+                                                                            size_t tables) const {
+    const ControllerInfo* info = find(name);
+    if (info && info->multiFactory) {
+        std::unique_ptr<MultiChannelController> c = info->multiFactory(ctx, tables);
+        if (!c || c->channels() != tables)
+            throw ConfigError("controller", name,
+                              "its multi-channel factory did not build a controller of " +
+                                  std::to_string(tables) + " tables");
+        return c;
+    }
+    std::vector<std::unique_ptr<Controller>> laws;
+    for (size_t j = 0; j < tables; ++j) laws.push_back(create(name, ctx));
+    return std::make_unique<DecentralizedController>(std::move(laws));
+}
+
+DecentralizedController::DecentralizedController(std::vector<std::unique_ptr<Controller>> laws)
+    : m_owned(std::move(laws)), m_numbered(true) {
+    for (auto& l : m_owned) m_laws.push_back(l.get());
+}
+
+DecentralizedController::DecentralizedController(Controller& law) : m_laws{&law}, m_numbered(false) {}
+
+std::vector<std::string> DecentralizedController::signalNames() const {
+    if (!m_numbered) return m_laws[0]->signalNames();
+    std::vector<std::string> names;
+    m_signalCounts.clear();
+    for (size_t j = 0; j < m_laws.size(); ++j) {
+        const std::vector<std::string> own = m_laws[j]->signalNames();
+        m_signalCounts.push_back(own.size());
+        for (const auto& n : own) names.push_back(n + "_" + std::to_string(j + 1));
+    }
+    return names;
+}
+
+void DecentralizedController::signalValues(double* out, size_t n) const {
+    if (!m_numbered) {
+        m_laws[0]->signalValues(out, n);
+        return;
+    }
+    for (size_t j = 0; j < m_laws.size() && j < m_signalCounts.size(); ++j) {
+        const size_t c = std::min(m_signalCounts[j], n);
+        m_laws[j]->signalValues(out, c);
+        out += c;
+        n -= c;
+    }
+}
+
+std::string DecentralizedController::checkReference(double maxFrequencyHz) const {
+    return m_laws[0]->checkReference(maxFrequencyHz);  // the laws are alike
+}
+
+void DecentralizedController::attachReference(const ReferenceSource& source) {
+    m_views.clear();
+    for (size_t j = 0; j < m_laws.size(); ++j) {
+        auto* user = dynamic_cast<ReferencePreviewUser*>(m_laws[j]);
+        if (!user) continue;
+        if (!m_numbered) {
+            user->attachPreview(source);  // the one table's preview is the source's own
+            continue;
+        }
+        m_views.push_back(std::make_unique<ChannelReference>(source, j));
+        user->attachPreview(*m_views.back());
+    }
+}
+
 bool isSpecimenKey(const std::string& key) {
-    for (const char* p : {"vehicle.", "bridge.", "irregularity", "load", "train", "faults.", "spread."})
+    for (const char* p :
+         {"vehicle.", "car.", "bridge.", "irregularity", "load", "train", "faults.", "spread."})
         if (key.rfind(p, 0) == 0) return true;
     return key == "specimen" || key == "gravity";
 }

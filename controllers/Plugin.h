@@ -22,7 +22,10 @@
 // 3: ControllerContext holds the table's knowledge only (table, specimen on
 //    request); ControllerInfo gained tunables and usesSpecimen;
 //    ReferenceSource gained previewKnown (models/Signals.h).
-#define VRTHS_PLUGIN_API_VERSION 3
+// 4: ControllerInfo gained multiFactory (a MultiChannelController of several
+//    tables); ReferenceSource gained channels(), references() and
+//    previewKnownOf() (the car's tables, docs/CONTROLLERS.md "Several tables").
+#define VRTHS_PLUGIN_API_VERSION 4
 
 extern "C" {
 typedef int (*vrths_plugin_register_fn)(vrths::ControllerRegistry* registry, int apiVersion);

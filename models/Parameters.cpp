@@ -28,7 +28,53 @@ const ParamList<TableParams>& TableParams::params() {
             .real("table.volume", &T::volume, "m^3", "actuator volume V_t (1.116 L, Tab. 2)", positive)
             .real("table.bulk_modulus", &T::bulkModulus, "Pa", "effective bulk modulus beta_e (Tab. 2)",
                   positive)
-            .real("table.platen_mass", &T::platenMass, "kg", "platen mass m_t (implied by Eq. 5)", positive);
+            .real("table.platen_mass", &T::platenMass, "kg", "platen mass m_t (implied by Eq. 5)", positive)
+            .real("table.scale", &T::scale, "-",
+                  "each table s times Tab. 2's: A_p, V_t, C_tl, valve gain, m_t and limits.force times s "
+                  "(same Eq. 5, s times the force; docs/MODEL.md section 14.6)",
+                  positive);
+    return list;
+}
+
+TableParams TableParams::scaled() const {
+    TableParams t = *this;
+    t.pistonArea *= scale;
+    t.volume *= scale;
+    t.leakage *= scale;
+    t.valveGain *= scale;
+    t.platenMass *= scale;
+    t.scale = 1.0;
+    return t;
+}
+
+const ParamList<CarParams>& CarParams::params() {
+    using C = CarParams;
+    constexpr auto positive = ParamCheck::Positive;
+    constexpr auto nonNegative = ParamCheck::NonNegative;
+    const char* source = " (Zeng et al. 2014, Table 1, trailer car)";
+    const auto help = [source](const char* what) { return std::string(what) + source; };
+    static const auto list =
+        ParamList<C>()
+            .real("car.body_mass", &C::bodyMass, "kg", help("car body mass m_c"), positive)
+            .real("car.body_pitch_inertia", &C::bodyPitchInertia, "kg*m^2",
+                  help("car body pitch moment of inertia J_c"), positive)
+            .real("car.bogie_mass", &C::bogieMass, "kg", help("mass m_t of each bogie"), positive)
+            .real("car.bogie_pitch_inertia", &C::bogiePitchInertia, "kg*m^2",
+                  help("pitch moment of inertia J_t of each bogie"), positive)
+            .real("car.wheelset_mass", &C::wheelsetMass, "kg",
+                  help("mass m_w of each wheel set, fixed on its platen"), nonNegative)
+            .real("car.primary_stiffness", &C::primaryStiffness, "N/m",
+                  help("primary suspension stiffness k1 per wheel set, both sides lumped"), positive)
+            .real("car.primary_damping", &C::primaryDamping, "N*s/m",
+                  help("primary suspension damping c1 per wheel set, both sides lumped"), nonNegative)
+            .real("car.secondary_stiffness", &C::secondaryStiffness, "N/m",
+                  help("secondary suspension stiffness k2 per bogie, both sides lumped"), positive)
+            .real("car.secondary_damping", &C::secondaryDamping, "N*s/m",
+                  help("secondary suspension damping c2 per bogie, both sides lumped"), nonNegative)
+            .real("car.half_bogie_spacing", &C::halfBogieSpacing, "m",
+                  help("half the distance l_c between the bogie centres"), positive)
+            .real("car.half_wheelbase", &C::halfWheelbase, "m", help("half the bogie wheelbase l_t"),
+                  positive);
     return list;
 }
 
@@ -50,8 +96,14 @@ const ParamList<VehicleParams>& VehicleParams::params() {
 }
 
 const ParamList<PlantParams>& PlantParams::params() {
-    static const auto list = ParamList<PlantParams>().flag(
-        "specimen", &PlantParams::specimen, "vehicle specimen on the platen (off: bare table)");
+    static const auto list =
+        ParamList<PlantParams>()
+            .choice("specimen", &PlantParams::specimen, kSpecimenNames,
+                    "on the table(s): quarter (the paper's quarter vehicle, vehicle.*; on = quarter), car "
+                    "(the whole car, car.*, on `tables` tables) or off (bare table)")
+            .declare(ParamSpec::choice("tables", "4", {"4", "2", "1"},
+                                       "specimen = car: 4 tables (one per wheel set), 2 (one per bogie) "
+                                       "or 1 (one platen under all four wheel sets)"));
     return list;
 }
 
@@ -67,7 +119,11 @@ const ParamList<ChirpParams>& ChirpParams::params() {
                   ParamCheck::Positive)
             .integer("chirp.repeat", &C::repeat, "-",
                      "sweeps of the chirp back to back: a run lasts chirp.repeat x chirp.duration (soaks)",
-                     ParamCheck::Positive);
+                     ParamCheck::Positive)
+            .integer("chirp.table", &C::table, "-",
+                     "0: every table follows the chirp; j: only table j, the others hold 0 (specimen = car: "
+                     "the coupling between tables, docs/OUTPUTS.md)",
+                     ParamCheck::NonNegative);
     return list;
 }
 
@@ -124,6 +180,7 @@ std::vector<ParamSpec> builtinParameterSpecs() {
     append(specs, PlantParams::params().specs());
     append(specs, TableParams::params().specs());
     append(specs, VehicleParams::params().specs());
+    append(specs, CarParams::params().specs());
     specs.push_back(engine.spec("control.rate_hz"));
     append(specs, SensorParams::params().specs());
     specs.push_back(P::integer("run.seed", long(kDefaultSeed), "-", "seed of every random generator of a run",
@@ -161,8 +218,10 @@ std::vector<std::string> VehicleParams::massNames() const {
 
 PlantParams PlantParams::fromConfig(const Config& cfg) {
     PlantParams p = params().read(cfg);
-    p.table = TableParams::params().read(cfg);
+    p.tables = int(cfg.getInt("tables"));
+    p.table = TableParams::params().read(cfg).scaled();
     p.vehicle = VehicleParams::params().read(cfg);
+    p.car = CarParams::params().read(cfg);
     const VehicleParams& v = p.vehicle;
     if (v.masses.empty())
         throw ConfigError("vehicle.masses", cfg.getString("vehicle.masses"),

@@ -33,6 +33,14 @@ struct TableParams {
     double volume = 1.116e-3;       // V_t [m^3]
     double bulkModulus = 7.8e8;     // beta_e [Pa]
     double platenMass = 578.57;     // m_t [kg]
+    /// table.scale s: a table s times Tab. 2's (docs/MODEL.md section 14.6).
+    /// PlantParams::fromConfig folds it into the fields above (scaled()),
+    /// so a plant's table holds its effective parameters and scale 1.
+    double scale = 1.0;
+    /// The table with A_p, V_t, C_tl, the valve gain and m_t times scale
+    /// (scale 1): Eq. 13's p_L' and the bare table's Eq. 5 are unchanged,
+    /// the force capacity A_p p_s is scale times Tab. 2's.
+    TableParams scaled() const;
     /// The table.* keys: declarations and reader (Parameters.cpp).
     static const ParamList<TableParams>& params();
 };
@@ -53,15 +61,60 @@ struct VehicleParams {
     static const ParamList<VehicleParams>& params();
 };
 
-struct PlantParams {
-    TableParams table;
-    VehicleParams vehicle;
-    bool specimen = true;  ///< false: bare table (no wheel set, no chain)
+/// The whole railway car in the pitch plane (docs/MODEL.md section 14):
+/// a car body and two bogies, each bouncing and pitching, on four wheel
+/// sets. Primary suspension per wheel set and secondary per bogie, both
+/// sides of the car lumped. Defaults: the trailer car of Zeng et al. 2014,
+/// Shock and Vibration 2014:304219, Table 1 (a Chinese high-speed car,
+/// 58.4 t, 143 kN per axle; docs/MODEL.md section 14.2).
+struct CarParams {
+    double bodyMass = 44000.0;          // m_c [kg]
+    double bodyPitchInertia = 2.7e6;    // J_c [kg*m^2]
+    double bogieMass = 2400.0;          // m_t, each bogie [kg]
+    double bogiePitchInertia = 2200.0;  // J_t [kg*m^2]
+    double wheelsetMass = 2400.0;       // m_w, each wheel set [kg]
+    double primaryStiffness = 1.4e6;    // k1 per wheel set [N/m]
+    double primaryDamping = 8.0e4;      // c1 per wheel set [N*s/m]
+    double secondaryStiffness = 6.0e5;  // k2 per bogie [N/m]
+    double secondaryDamping = 8.0e4;    // c2 per bogie [N*s/m]
+    double halfBogieSpacing = 8.6875;   // l_c, body centre to bogie centre [m]
+    double halfWheelbase = 1.25;        // l_t, bogie centre to axle [m]
+    /// Each axle's static load (m_c / 4 + m_t / 2 + m_w) g [N] (symmetric car).
+    double axleWeight(double g) const { return (bodyMass / 4 + bogieMass / 2 + wheelsetMass) * g; }
+    /// The car.* keys: declarations and reader (Parameters.cpp).
+    static const ParamList<CarParams>& params();
+};
 
-    /// Number of sprung masses actually on the table (0 for a bare table).
-    int numMasses() const { return specimen ? int(vehicle.masses.size()) : 0; }
-    /// Mass moving with the piston: platen plus (with specimen) wheel set.
-    double movingMass() const { return table.platenMass + (specimen ? vehicle.wheelMass : 0.0); }
+/// What stands on the table(s): the paper's quarter vehicle, the car, nothing.
+enum class SpecimenKind { Quarter, Car, Off };
+/// The names of `specimen` (on: the quarter vehicle, the key's former on|off).
+constexpr NamedValue<SpecimenKind> kSpecimenNames[] = {{SpecimenKind::Quarter, "quarter"},
+                                                       {SpecimenKind::Car, "car"},
+                                                       {SpecimenKind::Off, "off"},
+                                                       {SpecimenKind::Quarter, "on"}};
+
+struct PlantParams {
+    TableParams table;  ///< each table's effective parameters (table.scale folded in)
+    VehicleParams vehicle;
+    CarParams car;
+    SpecimenKind specimen = SpecimenKind::Quarter;
+    /// Tables under the car (tables key): 4 (one per wheel set), 2 (one per
+    /// bogie), 1 (one platen under all four); 1 for the quarter vehicle and
+    /// the bare table.
+    int tables = 4;
+
+    bool hasSpecimen() const { return specimen != SpecimenKind::Off; }
+    bool isCar() const { return specimen == SpecimenKind::Car; }
+    /// Shaking tables of the plant.
+    int numTables() const { return isCar() ? tables : 1; }
+    /// Number of sprung masses of the quarter vehicle's chain on the table
+    /// (0 for a bare table and for the car, which is no chain).
+    int numMasses() const { return specimen == SpecimenKind::Quarter ? int(vehicle.masses.size()) : 0; }
+    /// Mass moving with the piston of the one table: platen plus (with the
+    /// quarter vehicle) its wheel set.
+    double movingMass() const {
+        return table.platenMass + (specimen == SpecimenKind::Quarter ? vehicle.wheelMass : 0.0);
+    }
 
     static PlantParams fromConfig(const Config& cfg);
     /// The specimen keys: declarations and reader (Parameters.cpp).
@@ -75,6 +128,9 @@ struct ChirpParams {
     double duration = 20.0;    // T [s]
     double amplitude = 0.005;  // A [m] (chosen)
     long repeat = 1;           // sweeps back to back (chirp.repeat); the run lasts repeat * T
+    /// chirp.table: 0 every table follows the chirp; j (1..tables) only
+    /// table j, the others hold 0 (the car's coupling measurement).
+    long table = 0;
     /// x_r(t) [m]: the sweep, started again every T; 0 outside [0, repeat * T].
     double at(double t) const;
     double totalDuration() const { return duration * double(repeat); }

@@ -43,7 +43,9 @@ const ParamList<LimitParams>& LimitParams::params() {
                   "0.19)",
                   nonNegative)
             .real("limits.force", &L::force, "N",
-                  "interlock: |F_actuator| limit, 0 = off (chosen: 80 % of the rating A_p*p_s = 87.1 kN)",
+                  "interlock: |F_actuator| limit of each table, times table.scale, 0 = off (chosen: 80 % of "
+                  "the "
+                  "rating A_p*p_s = 87.1 kN)",
                   nonNegative)
             .real("limits.pressure", &L::pressure, "Pa",
                   "interlock: |p_load| limit, 0 = off (chosen: 90 % of the supply pressure 2.7e7 Pa)",
@@ -137,7 +139,12 @@ LimitParams LimitParams::disabled() {
     return l;
 }
 
-LimitParams LimitParams::fromConfig(const Config& cfg) { return params().read(cfg); }
+LimitParams LimitParams::fromConfig(const Config& cfg) {
+    LimitParams l = params().read(cfg);
+    // A table table.scale times Tab. 2's has that much more force (Parameters.h).
+    l.force *= cfg.getReal("table.scale");
+    return l;
+}
 
 FaultParams FaultParams::fromConfig(const Config& cfg) { return params().read(cfg); }
 

@@ -43,23 +43,64 @@ inline void copySignalValues(const NamedSignals& signals, double* out, size_t n)
     for (size_t i = 0; i < n; ++i) out[i] = signals[i].second;
 }
 
-/// True plant quantities at a sample instant, read by an engine.
+/// One table's true quantities at a sample instant.
+struct TableSample {
+    double x_table = 0, v_table = 0, a_table = 0;  // platen [m, m/s, m/s^2]
+    double p_load = 0;                             // load pressure p_L [Pa]
+    double F_actuator = 0;                         // A_p*p_L [N]
+    bool valveSaturated = false;                   // sqrt argument <= 0 now
+};
+
+/// True plant quantities at a sample instant, read by an engine. The
+/// scalar table fields are table 1's, the only table of the quarter
+/// vehicle's plant; a plant of several tables (the car on 2 or 4) puts
+/// tables 2..N in otherTables.
 struct PlantSample {
     double t = 0;
     double x_table = 0, v_table = 0, a_table = 0;  // platen [m, m/s, m/s^2]
     double p_load = 0;                             // load pressure p_L [Pa]
     double F_actuator = 0;                         // A_p*p_L [N]
-    std::vector<double> x_masses, a_masses;        // sprung masses, wheel upward
-    bool valveSaturated = false;                   // sqrt argument <= 0 now
+    /// The specimen's coordinates and their accelerations: the quarter
+    /// vehicle's sprung masses (wheel upward), or the car's q and q''
+    /// (models/Specimen.h: z_c, theta_c, z_t1, theta_t1, z_t2, theta_t2).
+    std::vector<double> x_masses, a_masses;
+    bool valveSaturated = false;  // sqrt argument <= 0 now
     /// Further named plant quantities an engine reports (recorded as columns).
     std::vector<std::pair<std::string, double>> extras;
+    /// Tables 2..N (empty for one table).
+    std::vector<TableSample> otherTables;
+
+    size_t numTables() const { return 1 + otherTables.size(); }
+    /// Table j (0-based).
+    TableSample table(size_t j) const {
+        if (j > 0) return otherTables[j - 1];
+        return {x_table, v_table, a_table, p_load, F_actuator, valveSaturated};
+    }
+    /// Sets table j (0-based), growing otherTables to hold it.
+    void setTable(size_t j, const TableSample& s) {
+        if (j > 0) {
+            if (otherTables.size() < j) otherTables.resize(j);
+            otherTables[j - 1] = s;
+            return;
+        }
+        x_table = s.x_table, v_table = s.v_table, a_table = s.a_table;
+        p_load = s.p_load, F_actuator = s.F_actuator, valveSaturated = s.valveSaturated;
+    }
 };
 
-/// Source of the reference x_r[k] sent to the table controller.
+/// Source of the reference x_r[k] sent to the table controller; with
+/// several tables (the car), of every table's reference (references()).
 class ReferenceSource {
 public:
     virtual ~ReferenceSource() = default;
     virtual double reference(long k, double t, const Measurement& y) = 0;
+    /// Tables this source gives references to (1: reference() is the one).
+    virtual size_t channels() const { return 1; }
+    /// x_r[k] of every table j < channels() from every table's readings
+    /// y[j] (each table's own sensors). Default: the one reference().
+    virtual void references(long k, double t, const Measurement* y, double* xr) {
+        xr[0] = reference(k, t, y[0]);
+    }
     /// Named signals of the last reference() call (recorded as columns; the
     /// same names at every sample).
     virtual std::vector<std::pair<std::string, double>> signals() const { return {}; }
@@ -77,6 +118,30 @@ public:
     /// written, 0 when the reference has no known component (the default).
     /// Const and repeatable: a controller may call it at every update.
     virtual size_t previewKnown(double t, double* out, size_t n) const { return 0; }
+    /// previewKnown of table j's reference (several tables); default: table
+    /// 0's is previewKnown, the others have none.
+    virtual size_t previewKnownOf(size_t channel, double t, double* out, size_t n) const {
+        return channel == 0 ? previewKnown(t, out, n) : 0;
+    }
+};
+
+/// One table's view of a several-table reference source: its reference and
+/// preview are channel j's (how a decentralized controller of table j
+/// attaches the preview of its own table).
+class ChannelReference : public ReferenceSource {
+public:
+    ChannelReference(const ReferenceSource& source, size_t channel) : m_source(&source), m_channel(channel) {}
+    /// Not a source of its own: the loop asks the source it views.
+    double reference(long, double, const Measurement&) override {
+        throw std::logic_error("ChannelReference: a view for the preview only");
+    }
+    size_t previewKnown(double t, double* out, size_t n) const override {
+        return m_source->previewKnownOf(m_channel, t, out, n);
+    }
+
+private:
+    const ReferenceSource* m_source;
+    size_t m_channel;
 };
 
 /// A controller that uses the preview implements this beside Controller;

@@ -46,7 +46,7 @@ TEST(Config, DefaultsAreThePapersValues) {
     EXPECT_EQ(p.vehicle.masses, (std::vector<double>{514, 4223.25}));
     EXPECT_EQ(p.vehicle.stiffnesses, (std::vector<double>{886000, 112500}));
     EXPECT_EQ(p.vehicle.dampings, (std::vector<double>{10000, 5000}));
-    EXPECT_TRUE(p.specimen);
+    EXPECT_EQ(p.specimen, SpecimenKind::Quarter);
     const ChirpParams c = ChirpParams::fromConfig(Config());
     EXPECT_DOUBLE_EQ(c.f0, 0.1);
     EXPECT_DOUBLE_EQ(c.f1, 5.0);

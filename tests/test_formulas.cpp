@@ -262,7 +262,7 @@ std::vector<ValveCase> valveCases() {
 TEST(Formulas, Eq13PressureRateAtHalfSupplyPressureOnTheReferenceModel) {
     PlantParams plant;
     plant.table = tableTwo();
-    plant.specimen = false;  // x = [x1, x2, p_L]
+    plant.specimen = SpecimenKind::Off;  // x = [x1, x2, p_L]
     const ReferenceModel model(plant);
     for (const ValveCase& v : valveCases()) {
         const double x[3] = {kX1, kX2, v.pL};

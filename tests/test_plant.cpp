@@ -20,7 +20,7 @@ const char* kEngines[] = {"simbody", "reference"};
 
 PlantParams bareTable() {
     PlantParams p;
-    p.specimen = false;
+    p.specimen = SpecimenKind::Off;
     return p;
 }
 
@@ -34,7 +34,7 @@ Eigen::MatrixXd linearizedAugmented(const PlantParams& p) {
     Eigen::MatrixXd M = Eigen::MatrixXd::Zero(n + 1, n + 1);
     const double c = 4 * t.bulkModulus / t.volume;
     const double kq = t.valveGain * t.kp * std::sqrt(t.supplyPressure / t.oilDensity);
-    const double m1 = t.platenMass + (p.specimen ? p.vehicle.wheelMass : 0.0);
+    const double m1 = t.platenMass + (p.hasSpecimen() ? p.vehicle.wheelMass : 0.0);
     M(0, 1) = 1;
     M(1, 2) = t.pistonArea / m1;
     M(2, 0) = -c * kq;
@@ -68,7 +68,7 @@ TEST(Plant, TableAtRestWithZeroCommandStaysAtRest) {
     for (const char* engine : kEngines)
         for (bool specimen : {false, true}) {
             PlantParams p;
-            p.specimen = specimen;
+            p.specimen = specimen ? SpecimenKind::Quarter : SpecimenKind::Off;
             const EngineRun r = runOpenLoop(
                 p, engineNamed(engine), [](double) { return 0.0; }, 2000);
             ASSERT_EQ(r.stats.status, RunStatus::Ok) << r.stats.message;
@@ -105,7 +105,7 @@ TEST(Plant, SmallSignalStepMatchesAnalyticalLinearization) {
     const long last = 2000;
     for (bool specimen : {false, true}) {
         PlantParams p;
-        p.specimen = specimen;
+        p.specimen = specimen ? SpecimenKind::Quarter : SpecimenKind::Off;
         // exact ZOH, computed with p_L in MPa (similarity D M D^-1) so the
         // matrix exponential is well scaled (entries ~1e11 otherwise).
         Eigen::MatrixXd D = Eigen::MatrixXd::Identity(3 + 2 * p.numMasses() + 1, 3 + 2 * p.numMasses() + 1);

@@ -80,7 +80,7 @@ const std::vector<GenericOption>& genericOptionList() {
          "output directory (default: runs/<command>; render: <run>/frames, plot: <run>/plots, study: "
          "runs/study, "
          "sweep: runs/sweep)"},
-        {"json", "FILE", "bench: also write the results as JSON"},
+        {"json", "FILE", "bench, modes: also write the results as JSON"},
         {"repeat", "N",
          "bench: runs of each whole-run case; the fastest is reported beside the median (default " +
              num(kBenchRepeat) + ")"},

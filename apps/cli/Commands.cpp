@@ -7,6 +7,7 @@
 #include "Bench.h"
 #include "Cli.h"
 #include "Identify.h"
+#include "Modes.h"
 #include "RenderCommands.h"
 #include "Runs.h"
 #include "Sweep.h"
@@ -99,6 +100,15 @@ const std::vector<CommandSpec>& commands() {
         {"design", "print the designed controller (Phi, Gamma, Kf, K0, Kalman gain, poles, filters) as JSON",
          V{"config", "plugin"}, designReads,
          [](const CommandLine& cl, int, char**) { return designCommand(cl); }},
+        {"modes",
+         "the specimen's natural frequencies, damping ratios, labels and mode shapes with its wheel sets "
+         "held "
+         "fixed (--specimen quarter|car; --json FILE)",
+         V{"config", "json"},
+         [](const std::string& k) {
+             return k == "specimen" || startsWith(k, "vehicle.") || startsWith(k, "car.");
+         },
+         [](const CommandLine& cl, int, char**) { return modesCommand(cl); }},
         {"bench",
          "performance: whole runs, real-time factors, per-sample controller and bridge cost (--json FILE)",
          V{"json", "repeat"}, nullptr,

@@ -35,7 +35,7 @@ ExitStatus exciteCommand(const CommandLine& cl) {
         "excite %s: %.3g-%.3g Hz, amplitude %.3g mm, controller %s, specimen %s, %s engine, %ld samples, "
         "%.2f s wall -> %s/timeseries.csv\n",
         excitationName(kind), p.f0, p.f1, 1e3 * p.amplitude, c.controllerName().c_str(),
-        c.plant().specimen ? "on" : "off", r.run.stats.engine.c_str(), long(r.series().rows()),
+        c.plant().hasSpecimen() ? "on" : "off", r.run.stats.engine.c_str(), long(r.series().rows()),
         r.run.stats.wallSeconds, out.dir.c_str());
     return kExitOk;
 }

@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "CarEngines.h"
+#include "SimbodyLoop.h"
 #include "SimbodyPlant.h"
 #include "SimbodyStandardPlant.h"
 #include "bridge/StandardVbiModel.h"
@@ -25,14 +27,6 @@ double secondsSince(Clock::time_point start) {
     return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
-/// The run's status is the loop's: ok unless it stopped early.
-void takeStatus(const SampledLoop& loop, EngineStats& stats) {
-    if (const auto& stop = loop.stop()) {
-        stats.status = stop->status;
-        stats.message = stop->message;
-    }
-}
-
 std::unique_ptr<SimTK::Integrator> makeIntegrator(const std::string& name, const SimTK::System& sys) {
     if (name == "rk-merson") return std::make_unique<SimTK::RungeKuttaMersonIntegrator>(sys);
     if (name == "rk3") return std::make_unique<SimTK::RungeKutta3Integrator>(sys);
@@ -41,10 +35,15 @@ std::unique_ptr<SimTK::Integrator> makeIntegrator(const std::string& name, const
     throw ConfigError("simbody.integrator", name, "unknown integrator");
 }
 
-/// The Simbody sampled-loop run shared by the table plant and the standard
-/// model: the handler samples at k*Ts, the TimeStepper integrates between.
-/// makeState builds the initial state; it is called after the handler has
-/// been added, since adding it changes the system's topology.
+}  // namespace
+
+void takeLoopStatus(const SampledLoop& loop, EngineStats& stats) {
+    if (const auto& stop = loop.stop()) {
+        stats.status = stop->status;
+        stats.message = stop->message;
+    }
+}
+
 void runSimbodyLoop(SimTK::MultibodySystem& system, const std::function<SimTK::State()>& makeState,
                     const EngineParams& engine, SampledLoop& loop, long lastSample,
                     SimbodySampledLoopHandler::Sense sense, SimbodySampledLoopHandler::Hold hold,
@@ -75,13 +74,12 @@ void runSimbodyLoop(SimTK::MultibodySystem& system, const std::function<SimTK::S
     stats.steps = integ->getNumStepsTaken();
     stats.realizations = integ->getNumRealizations();
     stats.simulatedTime = double(std::max(0L, handler->lastHandledSample())) * Ts;
-    takeStatus(loop, stats);
+    takeLoopStatus(loop, stats);
 }
-
-}  // namespace
 
 EngineStats runSimbodyEngine(const EngineParams& engine, const PlantParams& plant, SampledLoop& loop,
                              long lastSample) {
+    if (plant.isCar()) return runSimbodyCarEngine(engine, plant, loop, lastSample);
     const auto start = Clock::now();
     EngineStats stats;
     stats.engine = "simbody";
@@ -90,7 +88,7 @@ EngineStats runSimbodyEngine(const EngineParams& engine, const PlantParams& plan
     runSimbodyLoop(
         model.updSystem(), [&model] { return model.makeInitialState(); }, engine, loop, lastSample,
         [&model](const SimTK::State& s) { return model.sample(s); },
-        [&actuator](SimTK::State& s, double u) { actuator.setCommand(s, u); }, stats);
+        [&actuator](SimTK::State& s, const std::vector<double>& u) { actuator.setCommand(s, u[0]); }, stats);
     stats.clampedEvaluations = actuator.clampedEvaluations();
     stats.wallSeconds = secondsSince(start);
     return stats;
@@ -98,6 +96,7 @@ EngineStats runSimbodyEngine(const EngineParams& engine, const PlantParams& plan
 
 EngineStats runReferenceEngine(const EngineParams& engine, const PlantParams& plant, SampledLoop& loop,
                                long lastSample) {
+    if (plant.isCar()) return runCarReferenceEngine(engine, plant, loop, lastSample);
     const auto start = Clock::now();
     EngineStats stats;
     stats.engine = "reference";
@@ -140,12 +139,13 @@ EngineStats runReferenceEngine(const EngineParams& engine, const PlantParams& pl
     stats.realizations = 4 * stats.steps;
     stats.simulatedTime = double(std::max(0L, std::min(k, lastSample))) * Ts;
     stats.wallSeconds = secondsSince(start);
-    takeStatus(loop, stats);
+    takeLoopStatus(loop, stats);
     return stats;
 }
 
 EngineStats runStandardEngine(const EngineParams& engine, const PlantParams& plant,
                               const StandardVbiSetup& setup, SampledLoop& loop, long lastSample) {
+    if (plant.isCar()) return runCarStandardEngine(engine, plant, setup, loop, lastSample);
     const auto start = Clock::now();
     EngineStats stats;
     stats.engine = engine.engine;
@@ -156,7 +156,8 @@ EngineStats runStandardEngine(const EngineParams& engine, const PlantParams& pla
         SimbodyStandardPlant model(plant, bridge, setup.vbi, irregularity);
         runSimbodyLoop(
             model.updSystem(), [&model] { return model.makeInitialState(); }, engine, loop, lastSample,
-            [&model](const SimTK::State& s) { return model.sample(s); }, [](SimTK::State&, double) {}, stats);
+            [&model](const SimTK::State& s) { return model.sample(s); },
+            [](SimTK::State&, const std::vector<double>&) {}, stats);
     } else {
         StandardVbiModel model(bridge, setup.vbi, irregularity, plant);
         // RK4 is stable for |lambda| h < 2.8: the bridge's highest mode sets
@@ -203,10 +204,22 @@ EngineStats runStandardEngine(const EngineParams& engine, const PlantParams& pla
         loop.flushStream();
         stats.realizations = 4 * stats.steps;
         stats.simulatedTime = double(std::max(0L, std::min(k, lastSample))) * Ts;
-        takeStatus(loop, stats);
+        takeLoopStatus(loop, stats);
     }
     stats.wallSeconds = secondsSince(start);
     return stats;
+}
+
+LoopColumns carColumns() {
+    LoopColumns c;
+    c.numbered = true;
+    for (const char* body : {"carbody", "bogie_1", "bogie_2"}) {
+        c.displacements.push_back(std::string("x_") + body);
+        c.displacements.push_back(std::string("theta_") + body);
+        c.accelerations.push_back(std::string("a_") + body);
+        c.accelerations.push_back(std::string("alpha_") + body);
+    }
+    return c;
 }
 
 EngineStats runEngine(const EngineParams& engine, const PlantParams& plant, SampledLoop& loop,

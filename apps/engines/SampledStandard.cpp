@@ -4,12 +4,14 @@
 #include <chrono>
 #include <stdexcept>
 
+#include "CarEngines.h"
 #include "bridge/QuarterVehicleChain.h"
 
 namespace vrths {
 
 EngineStats runSampledStandardEngine(const EngineParams& engine, const PlantParams& plant, SampledLoop& loop,
                                      long lastSample) {
+    if (plant.isCar()) return runCarSampledStandardEngine(engine, plant, loop, lastSample);
     const auto start = std::chrono::steady_clock::now();
     EngineStats stats;
     stats.engine = "reference";

@@ -99,7 +99,7 @@ LinearModelParams withCoefficients(LinearModelParams m, const std::vector<double
 
 PlantParams bareTable(const PlantParams& start, const std::vector<double>& p) {
     PlantParams plant = start;
-    plant.specimen = false;
+    plant.specimen = SpecimenKind::Off;
     plant.table.valveGain = p[0] / start.table.kp;
     plant.table.leakage = p[1];
     plant.table.bulkModulus = p[2];

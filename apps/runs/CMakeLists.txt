@@ -5,7 +5,7 @@
 # identification test (`vrths excite`, Excitation.h) stand on it. No
 # Boost.Program_options, no printing.
 add_library(vrths_runs STATIC Run.cpp ExitStatus.cpp Robustness.cpp Batch.cpp Tune.cpp Excitation.cpp Study.cpp
-            Sweep.cpp AllParameters.cpp)
+            Sweep.cpp AllParameters.cpp Modes.cpp CarRun.cpp)
 find_package(Threads REQUIRED)
 target_link_libraries(vrths_runs PRIVATE NLopt::nlopt)
 target_link_libraries(vrths_runs PUBLIC Threads::Threads vrths_engines vrths_loop vrths_controllers vrths_bridge vrths_models)

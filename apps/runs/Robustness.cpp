@@ -221,7 +221,7 @@ RobustnessResult runRobustness(const Config& cfg, CaseCommand runCase, long samp
     m.set("controller", nominalCase.controllerName())
         .set("case", commandName(runCase))
         .set("engine", nominalCase.engine().engine);
-    m.set("specimen", nominalPlant.specimen).set("sensors_noise", SensorParams::fromConfig(cfg).noise);
+    m.set("specimen", nominalPlant.hasSpecimen()).set("sensors_noise", SensorParams::fromConfig(cfg).noise);
     m.set("seed", long(seed)).set("samples_requested", samples).set("samples", long(draws.size()));
     m.set("samples_completed", long(J1.size()));
     JsonObject sp;
@@ -250,7 +250,7 @@ RobustnessResult runRobustness(const Config& cfg, CaseCommand runCase, long samp
     result.status = status;
     result.controller = nominalCase.controllerName();
     result.engine = nominalCase.engine().engine;
-    result.specimen = nominalPlant.specimen;
+    result.specimen = nominalPlant.hasSpecimen();
     result.seed = seed;
     result.spreads = spreads;
     result.draws = long(draws.size());

@@ -10,8 +10,10 @@
 #include <map>
 #include <stdexcept>
 
+#include "CarRun.h"
 #include "apps/engines/SampledStandard.h"
 #include "apps/engines/SimbodyBuild.h"
+#include "bridge/CarSubstructure.h"
 #include "bridge/ModalBridge.h"
 #include "bridge/VbiSubstructure.h"
 #include "controllers/DesignReport.h"
@@ -152,6 +154,9 @@ void prepareOutputDir(const std::string& dir, const std::vector<std::string>& ow
 void Case::readWindows(const Config& c) {
     const double window = c.getReal("metrics.window");
     m_keepSeries = c.getFlag("metrics.keep_series");
+    if (window > 0 && m_plant.isCar())
+        throw ConfigError("metrics.window", c.getString("metrics.window"),
+                          "windows are evaluated for one table (specimen = car: 0)");
     if (window > 0) {
         const double rows = window * m_engine.rateHz;
         if (!(rows <= 1e8) || rows < 2.0 * m_maxLag * m_engine.rateHz + 2)
@@ -176,7 +181,11 @@ Case::Case(CaseCommand command, const Config& cfg, bool compareStandard)
     m_controllerName = c.getString("controller");
     m_model = vbiModelOf(m_controllerName);
     m_ctx = controllerContext(m_controllerName, c, m_engine.samplePeriod());
+    if (m_plant.isCar() && m_plant.tables > 1 && m_faults.overrunProbability > 0)
+        throw ConfigError("faults.overrun_probability", c.getString("faults.overrun_probability"),
+                          "is not modelled for several tables (an overrun would hold every table's law)");
     std::unique_ptr<Controller> probe;
+    std::unique_ptr<MultiChannelController> probeTables;
     if (m_model != VbiModel::Rths) {
         if (m_model == VbiModel::StandardSampled && m_engine.engine != "reference")
             throw ConfigError("engine", m_engine.engine,
@@ -185,6 +194,8 @@ Case::Case(CaseCommand command, const Config& cfg, bool compareStandard)
             throw ConfigError(
                 "controller", m_controllerName,
                 "the standard model is a vehicle-bridge coupling (vrths vbi), not a table controller");
+    } else if (m_plant.isCar()) {
+        probeTables = makeTablesController();  // validates the controller's own keys
     } else {
         probe = makeController();  // validates the controller's own keys
     }
@@ -196,7 +207,11 @@ Case::Case(CaseCommand command, const Config& cfg, bool compareStandard)
         m_duration = m_chirp.totalDuration();
         m_lastSample =
             lastSampleOf(m_duration, m_engine.rateHz, "chirp.duration", c.getString("chirp.duration"));
-        const std::string w = probe->checkReference(m_chirp.f1);
+        if (m_chirp.table > m_plant.numTables())
+            throw ConfigError("chirp.table", c.getString("chirp.table"),
+                              "names a table beyond the plant's " + std::to_string(m_plant.numTables()));
+        const std::string w =
+            probe ? probe->checkReference(m_chirp.f1) : probeTables->checkReference(m_chirp.f1);
         if (!w.empty()) m_warnings.push_back(w);
     } else {
         m_vbi.bridge = BridgeParams::fromConfig(c);
@@ -257,6 +272,12 @@ std::unique_ptr<Controller> Case::makeController() const {
     return ControllerRegistry::instance().create(m_controllerName, m_ctx);
 }
 
+std::unique_ptr<MultiChannelController> Case::makeTablesController() const {
+    if (m_model != VbiModel::Rths) return nullptr;
+    return ControllerRegistry::instance().createForTables(m_controllerName, m_ctx,
+                                                          size_t(m_plant.numTables()));
+}
+
 namespace {
 
 /// The track under the wheel seen by the standard model (no controller).
@@ -288,6 +309,7 @@ LoopResult Case::runLoop(VbiModel model, const PlantParams& simulated, CsvStream
         if (progress) loop.progress = progress;
         if (onWindow) loop.setWindows(m_windowRows, m_keepSeries, onWindow);
     };
+    if (simulated.isCar()) return runCarLoop(model, simulated, hooks, attach);
     if (m_command == CaseCommand::Chirp) {
         const ChirpParams chirp = m_chirp;
         TimeFunctionReference chirpReference([chirp](double t) { return chirp.at(t); });
@@ -331,6 +353,81 @@ LoopResult Case::runLoop(VbiModel model, const PlantParams& simulated, CsvStream
     VbiSubstructure substructure(m_vbi.bridge, m_vbi.vbi, simulated, m_vbi.irregularity,
                                  m_engine.samplePeriod());
     SampledLoop loop(law, substructure, m_sensors, m_seed, simulated.vehicle.massNames());
+    loop.setLimits(m_limits);
+    loop.setFaults(m_faults);
+    attach(loop);
+    EngineStats stats = runEngine(m_engine, simulated, loop, m_lastSample);
+    return collect(loop, std::move(stats));
+}
+
+namespace {
+
+/// The track under each table seen by the car's standard model (no controller).
+class CarStandardTrack : public ReferenceSource {
+public:
+    explicit CarStandardTrack(size_t tables) : m_tables(tables) {}
+    double reference(long, double, const Measurement& y) override { return y.x_table; }
+    size_t channels() const override { return m_tables; }
+    void references(long, double, const Measurement* y, double* xr) override {
+        for (size_t j = 0; j < m_tables; ++j) xr[j] = y[j].x_table;
+    }
+
+private:
+    size_t m_tables;
+};
+
+/// `none` on every table (the standard models' loops record only).
+DecentralizedController noneOnTables(size_t tables) {
+    std::vector<std::unique_ptr<Controller>> laws;
+    for (size_t j = 0; j < tables; ++j) laws.push_back(std::make_unique<NoneController>());
+    return DecentralizedController(std::move(laws));
+}
+
+}  // namespace
+
+LoopResult Case::runCarLoop(VbiModel model, const PlantParams& simulated, const RunHooks& hooks,
+                            const std::function<void(SampledLoop&)>& attach) const {
+    const size_t N = size_t(simulated.numTables());
+    const LoopColumns columns = carColumns();
+    if (m_command == CaseCommand::Vbi && model != VbiModel::Rths) {
+        // The standard models: ideal tables and sensors (as the quarter vehicle's).
+        SensorParams ideal = m_sensors;
+        ideal.noise = false;
+        DecentralizedController none = noneOnTables(N);
+        if (model == VbiModel::StandardSampled) {
+            CarSubstructure substructure(m_vbi.bridge, m_vbi.vbi, simulated, m_vbi.irregularity,
+                                         m_engine.samplePeriod());
+            SampledLoop loop(none, substructure, ideal, m_seed, columns);
+            attach(loop);
+            EngineStats stats = runSampledStandardEngine(m_engine, simulated, loop, m_lastSample);
+            return collect(loop, std::move(stats));
+        }
+        CarStandardTrack track(N);
+        SampledLoop loop(none, track, ideal, m_seed, columns);
+        attach(loop);
+        EngineStats stats = runStandardEngine(m_engine, simulated, m_vbi, loop, m_lastSample);
+        return collect(loop, std::move(stats));
+    }
+    std::unique_ptr<MultiChannelController> law;
+    if (hooks.controller) {
+        if (N > 1)
+            throw ConfigError("controller", hooks.controllerName,
+                              "one outside controller cannot run " + std::to_string(N) + " tables");
+        law = std::make_unique<DecentralizedController>(*hooks.controller);
+    } else {
+        law = makeTablesController();
+    }
+    TablesChirp chirp(m_chirp, N);
+    std::unique_ptr<CarSubstructure> substructure;
+    if (m_command == CaseCommand::Vbi)
+        substructure = std::make_unique<CarSubstructure>(m_vbi.bridge, m_vbi.vbi, simulated,
+                                                         m_vbi.irregularity, m_engine.samplePeriod());
+    ReferenceSource& reference = substructure ? *substructure : hooks.reference ? *hooks.reference : chirp;
+    if (reference.channels() != N)
+        throw ConfigError("reference", hooks.referenceName,
+                          "gives " + std::to_string(reference.channels()) +
+                              " table(s) a reference, the car has " + std::to_string(N));
+    SampledLoop loop(*law, reference, m_sensors, m_seed, columns);
     loop.setLimits(m_limits);
     loop.setFaults(m_faults);
     attach(loop);
@@ -426,7 +523,9 @@ JsonObject runMetrics(const char* command, const Case& c, const LoopResult& run,
     // The Simbody this binary runs with, whichever engine ran, so that
     // timings of different builds are told apart (apps/engines/SimbodyBuild.h).
     m.set("engine_build", simbodyBuild().build).set("simbody_version", simbodyBuild().version);
-    m.set("specimen", c.plant().specimen).set("sensors_noise", SensorParams::fromConfig(c.config()).noise);
+    m.set("specimen", c.plant().hasSpecimen());
+    if (c.plant().isCar()) m.set("specimen_kind", "car").set("tables", c.plant().tables);
+    m.set("sensors_noise", SensorParams::fromConfig(c.config()).noise);
     m.set("sample_rate_hz", c.engine().rateHz).set("samples", run.samples);
     m.set("simulated_time_s", run.stats.simulatedTime);
     return m;
@@ -527,26 +626,32 @@ RunResult Case::execute(const PlantParams& simulated, const RunOutput* out, cons
             m.set("max_abs_p_load", peak("p_load"));
         }
     } else if (m_command == CaseCommand::Chirp) {
-        const TrackingErrors e = trackingErrors(ts, Ts, m_maxLag);
-        if (ts.rows() >= 2) {
-            const auto xm = ts.get("x_table"), xd = ts.get("x_ref");
-            m.set("J1_delay_ms", e.J1).set("J2_nrms_percent", e.J2).set("J3_peak_percent", e.J3);
-            // Frequency-domain evaluation index over the chirp's band (docs/MODEL.md
-            // section 9); a run stopped within its first samples has no content there.
+        // Frequency-domain evaluation index over the chirp's band (docs/MODEL.md
+        // section 9); a run stopped within its first samples has no content there.
+        const auto addFei = [&](JsonObject& to, const std::vector<double>& xm,
+                                const std::vector<double>& xd) {
             try {
                 const FrequencyEvaluation fei = frequencyEvaluationIndex(xm, xd, Ts, m_chirp.f0, m_chirp.f1);
                 JsonObject f;
                 f.set("amplitude", fei.amplitude).set("phase_deg", fei.phaseDeg);
                 f.set("equivalent_frequency_hz", fei.equivalentFrequency).set("delay_ms", fei.delayMs);
-                m.set("FEI", f);
-                m.set("FEI_amplitude", fei.amplitude)
+                to.set("FEI", f);
+                to.set("FEI_amplitude", fei.amplitude)
                     .set("FEI_phase_deg", fei.phaseDeg)
                     .set("FEI_delay_ms", fei.delayMs);
             } catch (const std::invalid_argument& ex) {
                 // Another reference need not fill the chirp's band.
                 if (run.stats.status == RunStatus::Ok && !hooks.reference) throw;
-                m.set("FEI_unavailable", ex.what());
+                to.set("FEI_unavailable", ex.what());
             }
+        };
+        const TrackingErrors e = m_plant.isCar() ? TrackingErrors{} : trackingErrors(ts, Ts, m_maxLag);
+        if (m_plant.isCar()) {
+            addCarChirpMetrics(m, ts, m_plant.tables, m_chirp, Ts, m_maxLag, addFei);
+        } else if (ts.rows() >= 2) {
+            const auto xm = ts.get("x_table"), xd = ts.get("x_ref");
+            m.set("J1_delay_ms", e.J1).set("J2_nrms_percent", e.J2).set("J3_peak_percent", e.J3);
+            addFei(m, xm, xd);
             m.set("tracking_indicator_m2", trackingIndicator(xm, xd));
             m.set("max_abs_x_ref", maxAbs(xd)).set("max_abs_x_table", maxAbs(xm));
             m.set("max_abs_p_load", maxAbs(ts.get("p_load")));
@@ -556,7 +661,9 @@ RunResult Case::execute(const PlantParams& simulated, const RunOutput* out, cons
         m.set("speed_kmh", m_vbi.vbi.speed * 3.6).set("bridge_length_m", bridge.totalLength());
         m.set("load", m_cfg->getString("load")).set("irregularity", m_cfg->getString("irregularity"));
         m.set("bridge_frequencies_hz", bridge.naturalFrequenciesHz());
-        if (run.samples >= 2) {
+        if (run.samples >= 2 && m_plant.isCar()) {
+            addCarVbiMetrics(m, ts, m_plant.tables, bridge.numSpans());
+        } else if (run.samples >= 2) {
             std::vector<double> maxMid;
             for (const auto& name : midspanColumns(bridge.numSpans())) maxMid.push_back(peak(name));
             m.set("max_midspan_deflection_m", maxMid);
@@ -575,7 +682,10 @@ RunResult Case::execute(const PlantParams& simulated, const RunOutput* out, cons
             JsonObject c;
             c.set("status", statusName(standard.stats.status));
             addStopRecord(c, standard.stop);
-            if (standard.stats.status == RunStatus::Ok && standard.series.rows() == ts.rows()) {
+            if (standard.stats.status == RunStatus::Ok && standard.series.rows() == ts.rows() &&
+                m_plant.isCar()) {
+                addCarComparison(m, c, ts, standard.series, m_plant.tables, Ts, m_maxLag);
+            } else if (standard.stats.status == RunStatus::Ok && standard.series.rows() == ts.rows()) {
                 const auto xm = ts.get("x_table"), xs = standard.series.get("x_table");
                 c.set("wheelset_nrms_error_percent", nrmsJ2(xm, xs));
                 c.set("wheelset_peak_error_percent", peakJ3(xm, xs));

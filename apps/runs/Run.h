@@ -173,6 +173,8 @@ public:
     bool usesSpecimen() const { return m_ctx.specimen.has_value(); }
     /// A fresh controller of the nominal design (null for the standard models).
     std::unique_ptr<Controller> makeController() const;
+    /// The same for every table of the car (ControllerRegistry::createForTables).
+    std::unique_ptr<MultiChannelController> makeTablesController() const;
 
 private:
     RunResult execute(const PlantParams& simulated, const RunOutput* out, const ProgressCallback& progress,
@@ -180,6 +182,9 @@ private:
     LoopResult runLoop(VbiModel model, const PlantParams& simulated, CsvStream* stream,
                        const std::function<void(long, double)>& progress, const RunHooks& hooks,
                        const SampledLoop::WindowCallback& onWindow) const;
+    /// The car's loop (specimen = car): its tables' controller and references.
+    LoopResult runCarLoop(VbiModel model, const PlantParams& simulated, const RunHooks& hooks,
+                          const std::function<void(SampledLoop&)>& attach) const;
     void readWindows(const Config& c);
 
     CaseCommand m_command;

@@ -24,17 +24,68 @@ void SensorModel::measure(const PlantSample& s, Measurement& y) {
     }
 }
 
+void SensorModel::measureTable(double t, const TableSample& s, Measurement& y) {
+    y.t = t;
+    y.x_table = s.x_table;
+    y.a_table = s.a_table;
+    y.F_actuator = s.F_actuator;
+    y.a_masses.clear();
+    if (m_p.noise) {
+        y.x_table += m_p.displacementRms * m_normal(m_rng);
+        y.a_table += m_p.accelerationRms * m_normal(m_rng);
+        y.F_actuator += m_p.forceRms * m_normal(m_rng);
+    }
+}
+
+unsigned long tableSeed(unsigned long seed, size_t table) {
+    // Table 1 keeps the run's own streams (the one-table plant's); the others
+    // get seeds far from it and from each other (the golden-ratio increment).
+    return seed + (unsigned long)table * 0x9e3779b97f4a7c15ULL;
+}
+
 SampledLoop::SampledLoop(Controller& controller, ReferenceSource& reference, const SensorParams& sensors,
                          unsigned long seed, std::vector<std::string> massNames)
-    : m_controller(controller),
+    : m_single(std::make_unique<DecentralizedController>(controller)),
+      m_controller(*m_single),
       m_reference(reference),
+      m_tables(1),
       m_sensorParams(sensors),
       m_seed(seed),
-      m_sensors(sensors, seed),
-      m_faults(FaultParams(), seed),
-      m_massNames(std::move(massNames)) {
+      m_sensors{SensorModel(sensors, seed)},
+      m_faults{FaultInjector(FaultParams(), seed)},
+      m_columns(LoopColumns::quarter(massNames)),
+      m_quarter(true) {
+    m_measured.resize(1);
+    m_xref.assign(1, 0.0);
+    m_output.assign(1, 0.0);
+    m_update.assign(1, 0.0);
+    m_held.assign(1, 0.0);
     // A controller that uses the preview of the reference's known part.
-    if (auto* user = dynamic_cast<ReferencePreviewUser*>(&m_controller)) user->attachPreview(m_reference);
+    m_controller.attachReference(m_reference);
+}
+
+SampledLoop::SampledLoop(MultiChannelController& controller, ReferenceSource& reference,
+                         const SensorParams& sensors, unsigned long seed, LoopColumns specimen)
+    : m_controller(controller),
+      m_reference(reference),
+      m_tables(controller.channels()),
+      m_sensorParams(sensors),
+      m_seed(seed),
+      m_columns(std::move(specimen)),
+      m_quarter(false) {
+    if (m_tables == 0 || reference.channels() != m_tables)
+        throw std::logic_error("SampledLoop: the controller's and the reference's tables differ");
+    m_columns.numbered = true;
+    for (size_t j = 0; j < m_tables; ++j) {
+        m_sensors.emplace_back(sensors, tableSeed(seed, j));
+        m_faults.emplace_back(FaultParams(), tableSeed(seed, j));
+    }
+    m_measured.resize(m_tables);
+    m_xref.assign(m_tables, 0.0);
+    m_output.assign(m_tables, 0.0);
+    m_update.assign(m_tables, 0.0);
+    m_held.assign(m_tables, 0.0);
+    m_controller.attachReference(m_reference);
 }
 
 void SampledLoop::setFaults(const FaultParams& faults) {
@@ -42,20 +93,30 @@ void SampledLoop::setFaults(const FaultParams& faults) {
     scaled.displacementRms *= faults.noiseScale;
     scaled.accelerationRms *= faults.noiseScale;
     scaled.forceRms *= faults.noiseScale;
-    m_sensors = SensorModel(scaled, m_seed);
-    m_faults = FaultInjector(faults, m_seed);
+    for (size_t j = 0; j < m_tables; ++j) {
+        m_sensors[j] = SensorModel(scaled, tableSeed(m_seed, j));
+        m_faults[j] = FaultInjector(faults, tableSeed(m_seed, j));
+    }
 }
 
 void SampledLoop::makeColumns(const PlantSample& s) {
-    if (s.x_masses.size() > m_massNames.size())
+    if (s.x_masses.size() > m_columns.displacements.size() ||
+        s.a_masses.size() > m_columns.accelerations.size())
         throw std::logic_error("SampledLoop: more masses than mass names");
-    std::vector<std::string> cols{"t",       "x_ref",  "x_table", "v_table",
-                                  "a_table", "p_load", "u_cmd",   "F_actuator"};
-    for (size_t i = 0; i < s.x_masses.size(); ++i) cols.push_back("x_" + m_massNames[i]);
-    for (size_t i = 0; i < s.a_masses.size(); ++i) cols.push_back("a_" + m_massNames[i]);
-    for (const char* c : {"x_table_meas", "a_table_meas", "F_actuator_meas"}) cols.push_back(c);
-    for (size_t i = 0; i < s.a_masses.size(); ++i) cols.push_back("a_" + m_massNames[i] + "_meas");
-    cols.push_back("valve_saturated");
+    if (s.numTables() != m_tables)
+        throw std::logic_error("SampledLoop: the plant's tables differ from the loop's");
+    std::vector<std::string> cols{"t"};
+    const auto perTable = [&](const char* q) {
+        for (size_t j = 0; j < m_tables; ++j) cols.push_back(m_columns.table(q, j));
+    };
+    for (const char* q : {"x_ref", "x_table", "v_table", "a_table", "p_load", "u_cmd", "F_actuator"})
+        perTable(q);
+    for (size_t i = 0; i < s.x_masses.size(); ++i) cols.push_back(m_columns.displacements[i]);
+    for (size_t i = 0; i < s.a_masses.size(); ++i) cols.push_back(m_columns.accelerations[i]);
+    for (const char* q : {"x_table_meas", "a_table_meas", "F_actuator_meas"}) perTable(q);
+    if (m_quarter)
+        for (size_t i = 0; i < s.a_masses.size(); ++i) cols.push_back(m_columns.accelerations[i] + "_meas");
+    perTable("valve_saturated");
     const std::vector<std::string> referenceSignals = m_reference.signalNames();
     m_referenceSignals = referenceSignals.size();
     cols.insert(cols.end(), referenceSignals.begin(), referenceSignals.end());
@@ -64,35 +125,45 @@ void SampledLoop::makeColumns(const PlantSample& s) {
     m_controllerSignals = controllerSignals.size();
     cols.insert(cols.end(), controllerSignals.begin(), controllerSignals.end());
     // Fault columns only when the fault is on (default files stay as they were).
-    const FaultParams& f = m_faults.params();
-    if (f.commandFaults()) cols.push_back("u_controller");
-    if (f.dropProbability > 0) cols.push_back("dropped");
-    if (f.overrunProbability > 0) cols.push_back("overrun");
+    const FaultParams& f = m_faults[0].params();
+    if (f.commandFaults()) perTable("u_controller");
+    if (f.dropProbability > 0) perTable("dropped");
+    if (f.overrunProbability > 0) perTable("overrun");
     m_series = TimeSeries(cols);
     m_series.reserveRows(m_windowRows > 0 && !m_keepRows ? std::min(m_rowsHint, m_windowRows) : m_rowsHint);
     m_row.assign(cols.size(), 0.0);
     if (m_stream) m_stream->header(cols);
 }
 
-void SampledLoop::record(const PlantSample& s, const Measurement& y, double xr, double u) {
+void SampledLoop::record(const PlantSample& s) {
     if (m_series.columns().empty()) makeColumns(s);
     // The columns of makeColumns, in order; a sample whose layout differs
     // from the first one's (more masses, signals or extras) is a logic error.
     double* const row = m_row.data();
     double* v = row;
-    for (double value : {s.t, xr, s.x_table, s.v_table, s.a_table, s.p_load, u, s.F_actuator}) *v++ = value;
     const auto put = [&](double value) {
         if (v == row + m_row.size())
             throw std::logic_error("SampledLoop: a sample has more values than columns");
         *v++ = value;
     };
+    put(s.t);
+    const size_t N = m_tables;
+    for (size_t j = 0; j < N; ++j) put(m_xref[j]);
+    for (size_t j = 0; j < N; ++j) put(j == 0 ? s.x_table : s.otherTables[j - 1].x_table);
+    for (size_t j = 0; j < N; ++j) put(j == 0 ? s.v_table : s.otherTables[j - 1].v_table);
+    for (size_t j = 0; j < N; ++j) put(j == 0 ? s.a_table : s.otherTables[j - 1].a_table);
+    for (size_t j = 0; j < N; ++j) put(j == 0 ? s.p_load : s.otherTables[j - 1].p_load);
+    for (size_t j = 0; j < N; ++j) put(m_held[j]);
+    for (size_t j = 0; j < N; ++j) put(j == 0 ? s.F_actuator : s.otherTables[j - 1].F_actuator);
     for (double value : s.x_masses) put(value);
     for (double value : s.a_masses) put(value);
-    put(y.x_table);
-    put(y.a_table);
-    put(y.F_actuator);
-    for (double value : y.a_masses) put(value);
-    put(s.valveSaturated ? 1.0 : 0.0);
+    for (size_t j = 0; j < N; ++j) put(m_measured[j].x_table);
+    for (size_t j = 0; j < N; ++j) put(m_measured[j].a_table);
+    for (size_t j = 0; j < N; ++j) put(m_measured[j].F_actuator);
+    if (m_quarter)
+        for (double value : m_measured[0].a_masses) put(value);
+    for (size_t j = 0; j < N; ++j)
+        put((j == 0 ? s.valveSaturated : s.otherTables[j - 1].valveSaturated) ? 1.0 : 0.0);
     const auto putSignals = [&](auto& source, size_t count) {
         if (size_t(row + m_row.size() - v) < count)
             throw std::logic_error("SampledLoop: a sample has more values than columns");
@@ -102,10 +173,13 @@ void SampledLoop::record(const PlantSample& s, const Measurement& y, double xr, 
     putSignals(m_reference, m_referenceSignals);
     for (const auto& sig : s.extras) put(sig.second);
     putSignals(m_controller, m_controllerSignals);
-    const FaultParams& f = m_faults.params();
-    if (f.commandFaults()) put(m_controllerOutput);
-    if (f.dropProbability > 0) put(m_faults.dropped() ? 1.0 : 0.0);
-    if (f.overrunProbability > 0) put(m_faults.overran() ? 1.0 : 0.0);
+    const FaultParams& f = m_faults[0].params();
+    if (f.commandFaults())
+        for (size_t j = 0; j < N; ++j) put(m_output[j]);
+    if (f.dropProbability > 0)
+        for (size_t j = 0; j < N; ++j) put(m_faults[j].dropped() ? 1.0 : 0.0);
+    if (f.overrunProbability > 0)
+        for (size_t j = 0; j < N; ++j) put(m_faults[j].overran() ? 1.0 : 0.0);
     if (v != row + m_row.size())
         throw std::logic_error("SampledLoop: a sample has fewer values than columns");
     m_series.append(row);
@@ -148,17 +222,27 @@ void SampledLoop::engineFailure(double t, const std::string& reason, const std::
 }
 
 double SampledLoop::onSample(long k, const PlantSample& s) {
-    if (m_stop) return m_held;  // an engine that samples on after a stop gets the held command
-    Measurement& y = m_measured;
-    m_sensors.measure(s, y);
-    m_faults.sense(y);
-    if (m_faults.dropped()) ++m_droppedCount;
-    if (s.valveSaturated) ++m_saturated;
+    if (m_stop) return m_held[0];  // an engine that samples on after a stop gets the held commands
+    const size_t N = m_tables;
+    bool dropped = false;
+    for (size_t j = 0; j < N; ++j) {
+        Measurement& y = m_measured[j];
+        if (m_quarter)
+            m_sensors[0].measure(s, y);
+        else
+            m_sensors[j].measureTable(s.t, j == 0 ? s.table(0) : s.otherTables[j - 1], y);
+        m_faults[j].sense(y);
+        dropped = dropped || m_faults[j].dropped();
+    }
+    if (dropped) ++m_droppedCount;
+    bool saturated = s.valveSaturated;
+    for (const TableSample& t : s.otherTables) saturated = saturated || t.valveSaturated;
+    if (saturated) ++m_saturated;
 
-    double xr = std::numeric_limits<double>::quiet_NaN();
+    std::fill(m_xref.begin(), m_xref.end(), std::numeric_limits<double>::quiet_NaN());
     std::optional<LoopStop> stop;
     try {
-        xr = m_reference.reference(k, s.t, y);
+        m_reference.references(k, s.t, m_measured.data(), m_xref.data());
     } catch (const std::exception& e) {
         stop = LoopStop{RunStatus::Interlock,
                         "reference.error",
@@ -169,7 +253,7 @@ double SampledLoop::onSample(long k, const PlantSample& s) {
                         NAN,
                         std::string("reference.error: ") + e.what()};
     }
-    if (!stop) stop = m_interlock.check(k, s, xr, m_massNames);
+    if (!stop) stop = m_interlock.check(k, s, m_xref.data(), m_columns);
     if (!stop && m_interruptible && interruptSignal() != 0) {
         const std::string name = signalName(interruptSignal());
         stop = LoopStop{RunStatus::Interrupted,
@@ -182,12 +266,15 @@ double SampledLoop::onSample(long k, const PlantSample& s) {
                         std::string("interrupted by ") + name + " at t = " + std::to_string(s.t) + " s"};
     }
 
-    double u = m_held;
+    // On a stop the previous commands stay held: the interlock's action.
     if (!stop) {
-        if (m_faults.controllerRuns()) {
-            double c = NAN;
+        bool runs = true;
+        for (size_t j = 0; j < N; ++j) runs = m_faults[j].controllerRuns() && runs;
+        if (runs) {
+            std::vector<double>& out = m_update;
+            std::fill(out.begin(), out.end(), NAN);
             try {
-                c = m_controller.update(xr, y);
+                m_controller.update(m_xref.data(), m_measured.data(), out.data());
             } catch (const std::exception& e) {
                 stop = LoopStop{RunStatus::Interlock,
                                 "controller.error",
@@ -198,25 +285,33 @@ double SampledLoop::onSample(long k, const PlantSample& s) {
                                 NAN,
                                 std::string("controller.error: ") + e.what()};
             }
-            if (!stop && !std::isfinite(c)) {
-                LoopStop n{RunStatus::Interlock, "numerical.non_finite", "u_cmd", k, s.t, c, NAN, ""};
-                n.message = describeStop(n);
-                stop = n;
-            }
-            if (!stop) {
-                m_controllerOutput = c;
-                m_faults.submit(c);
-                if (m_faults.overran()) ++m_overrunCount;
-            }
+            for (size_t j = 0; j < N && !stop; ++j)
+                if (!std::isfinite(out[j])) {
+                    LoopStop n{RunStatus::Interlock,
+                               "numerical.non_finite",
+                               m_columns.table("u_cmd", j),
+                               k,
+                               s.t,
+                               out[j],
+                               NAN,
+                               ""};
+                    n.message = describeStop(n);
+                    stop = n;
+                }
+            if (!stop)
+                for (size_t j = 0; j < N; ++j) {
+                    m_output[j] = out[j];
+                    m_faults[j].submit(out[j]);
+                    if (m_faults[j].overran()) ++m_overrunCount;
+                }
         }
-        if (!stop) u = m_faults.applied();
+        if (!stop)
+            for (size_t j = 0; j < N; ++j) m_held[j] = m_faults[j].applied();
     }
-    // On a stop the previous command stays held: the interlock's action.
-    record(s, y, xr, u);
-    m_held = u;
+    record(s);
     if (stop) setStop(std::move(*stop));
     if (progress) progress(k, s.t);
-    return u;
+    return m_held[0];
 }
 
 }  // namespace vrths

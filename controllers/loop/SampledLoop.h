@@ -16,6 +16,17 @@
 // and returns u[k], which the engine holds until t_{k+1} (zero-order hold).
 // The engines own the timing; this class owns what happens at a sample.
 //
+// Several tables (the car on 2 or 4; docs/MODEL.md section 14.5): built with
+// a MultiChannelController of N channels, the loop does the same for every
+// table at once. Each table has its own sensors (noise seeded per table:
+// table 1 draws from run.seed's stream, table j from its own), its own
+// faults (sensor faults and delay; faults.overrun_probability is refused for
+// several tables by the run API) and its own limit detectors; the reference
+// source gives all N references from the N tables' readings; the
+// controller returns all N commands (commands()). Every table's columns
+// end in _j (x_table_1, ...; also the car on one table), the specimen's
+// are named by SpecimenColumns (the car: x_carbody, theta_carbody, ...).
+//
 // Stopping early. When a limit trips (step 3), the controller's command is
 // not a finite number, the controller or the reference source throws, or a
 // stop was requested, the loop does what an interlock does: the controller
@@ -54,6 +65,8 @@ public:
     }
     /// The readings of s into y (reusing y's storage).
     void measure(const PlantSample& s, Measurement& y);
+    /// One table's readings alone (no specimen accelerometers): the car's tables.
+    void measureTable(double t, const TableSample& s, Measurement& y);
 
 private:
     SensorParams m_p;
@@ -61,12 +74,20 @@ private:
     std::normal_distribution<double> m_normal{0.0, 1.0};
 };
 
+/// Seed of table j's sensor noise and faults (j = 0: run.seed itself).
+unsigned long tableSeed(unsigned long seed, size_t table);
+
 class SampledLoop {
 public:
-    /// A controller that is also a ReferencePreviewUser gets `reference`
+    /// The one table of the quarter vehicle (or the bare table). A
+    /// controller that is also a ReferencePreviewUser gets `reference`
     /// attached here (Signals.h).
     SampledLoop(Controller& controller, ReferenceSource& reference, const SensorParams& sensors,
                 unsigned long seed, std::vector<std::string> massNames);
+    /// controller.channels() tables (the car): numbered table columns, the
+    /// specimen's named by `specimen`; reference.channels() must match.
+    SampledLoop(MultiChannelController& controller, ReferenceSource& reference, const SensorParams& sensors,
+                unsigned long seed, LoopColumns specimen);
 
     /// Limit detectors (default: every limit off; the numerical checks stay on).
     void setLimits(const LimitParams& limits) { m_interlock = Interlock(limits); }
@@ -100,8 +121,13 @@ public:
     /// Hands over the rows recorded since the last full window (if any).
     void endWindows();
 
-    /// Runs sample k on the true plant quantities s; returns u[k] to hold.
+    /// Runs sample k on the true plant quantities s; returns u[k] to hold
+    /// (table 1's; every table's: commands()).
     double onSample(long k, const PlantSample& s);
+    /// The commands of every table to hold after the last onSample.
+    const std::vector<double>& commands() const { return m_held; }
+    /// The number of tables.
+    size_t tables() const { return m_tables; }
 
     /// True once the run must end (after the sample that tripped).
     bool stopRequested() const { return m_stop.has_value(); }
@@ -123,16 +149,19 @@ public:
 
 private:
     void makeColumns(const PlantSample& s);
-    void record(const PlantSample& s, const Measurement& y, double xr, double u);
+    void record(const PlantSample& s);
     void setStop(LoopStop stop);
-    Controller& m_controller;
+    std::unique_ptr<DecentralizedController> m_single;  // the one-table constructor's adapter
+    MultiChannelController& m_controller;
     ReferenceSource& m_reference;
+    size_t m_tables;
     SensorParams m_sensorParams;
     unsigned long m_seed;
-    SensorModel m_sensors;
-    FaultInjector m_faults;
+    std::vector<SensorModel> m_sensors;   // per table
+    std::vector<FaultInjector> m_faults;  // per table
     Interlock m_interlock;
-    std::vector<std::string> m_massNames;
+    LoopColumns m_columns;
+    bool m_quarter;  // the one-table layout (the quarter vehicle's accelerometers are sensors)
     TimeSeries m_series;
     CsvStream* m_stream = nullptr;
     std::vector<double> m_row;  // the row being recorded, one value per column
@@ -143,12 +172,14 @@ private:
     bool m_keepRows = true;
     WindowCallback m_onWindow;
     size_t m_referenceSignals = 0, m_controllerSignals = 0;  // numbers of their columns
-    Measurement m_measured;  // the sensor readings of this sample (storage reused)
+    std::vector<Measurement> m_measured;  // each table's readings of this sample (storage reused)
+    std::vector<double> m_xref;           // x_r[k] of each table
+    std::vector<double> m_output;         // c[k] of the controller's last update, each table
+    std::vector<double> m_update;         // the update's outputs before they are checked (storage reused)
     long m_saturated = 0;
     long m_droppedCount = 0;
     long m_overrunCount = 0;
-    double m_held = 0;              // command applied over the last period (0 before the first)
-    double m_controllerOutput = 0;  // c[k] of the controller's last update
+    std::vector<double> m_held;  // commands applied over the last period (0 before the first)
     bool m_interruptible = true;
     std::optional<LoopStop> m_stop;
 };

@@ -20,7 +20,8 @@ void SimbodySampledLoopHandler::handleEvent(SimTK::State& state, SimTK::Real, bo
     m_system.realize(state, SimTK::Stage::Acceleration);
     PlantSample s = m_sense(state);
     s.t = double(k) * m_Ts;  // the nominal sample instant
-    m_hold(state, m_loop->onSample(k, s));
+    m_loop->onSample(k, s);
+    m_hold(state, m_loop->commands());
     m_last = k;
     // The last sample, or the loop tripped an interlock or was interrupted.
     shouldTerminate = k >= m_lastSample || m_loop->stopRequested();

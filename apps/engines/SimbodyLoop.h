@@ -1,0 +1,24 @@
+#pragma once
+// The Simbody sampled-loop run shared by every Simbody plant (Engines.cpp,
+// CarEngines.cpp): the handler samples at k*Ts, the TimeStepper integrates
+// between. makeState builds the initial state; it is called after the
+// handler has been added, since adding it changes the system's topology.
+
+#include <Simbody.h>
+
+#include <functional>
+
+#include "Engines.h"
+#include "controllers/loop/SimbodySampledLoopHandler.h"
+
+namespace vrths {
+
+void runSimbodyLoop(SimTK::MultibodySystem& system, const std::function<SimTK::State()>& makeState,
+                    const EngineParams& engine, SampledLoop& loop, long lastSample,
+                    SimbodySampledLoopHandler::Sense sense, SimbodySampledLoopHandler::Hold hold,
+                    EngineStats& stats);
+
+/// The run's status is the loop's: ok unless it stopped early.
+void takeLoopStatus(const SampledLoop& loop, EngineStats& stats);
+
+}  // namespace vrths

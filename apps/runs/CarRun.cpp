@@ -1,0 +1,146 @@
+#include "CarRun.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "models/Metrics.h"
+
+namespace vrths {
+
+std::string tableColumn(const std::string& quantity, int table) {
+    return quantity + "_" + std::to_string(table + 1);
+}
+
+void addCarPeaks(JsonObject& m, const TimeSeries& ts, int tables) {
+    m.set("max_carbody_acceleration_m_s2", maxAbs(ts.get("a_carbody")));
+    m.set("max_carbody_pitch_acceleration_rad_s2", maxAbs(ts.get("alpha_carbody")));
+    m.set("max_carbody_pitch_rad", maxAbs(ts.get("theta_carbody")));
+    std::vector<double> x, F, p;
+    for (int j = 0; j < tables; ++j) {
+        x.push_back(maxAbs(ts.get(tableColumn("x_table", j))));
+        F.push_back(maxAbs(ts.get(tableColumn("F_actuator", j))));
+        p.push_back(maxAbs(ts.get(tableColumn("p_load", j))));
+    }
+    m.set("max_abs_x_table_per_table", x).set("max_abs_F_actuator_per_table", F);
+    m.set("max_abs_p_load", *std::max_element(p.begin(), p.end()));
+}
+
+void addCarVbiMetrics(JsonObject& m, const TimeSeries& ts, int tables, int spans) {
+    std::vector<double> mid;
+    for (int s = 0; s < spans; ++s) mid.push_back(maxAbs(ts.get("midspan_" + std::to_string(s + 1))));
+    m.set("max_midspan_deflection_m", mid);
+    addCarPeaks(m, ts, tables);
+    double F = 0;
+    for (int i = 0; i < 4; ++i) F = std::max(F, maxAbs(ts.get("F_I_" + std::to_string(i + 1))));
+    m.set("max_F_I_N", F);
+}
+
+void addCarComparison(JsonObject& m, JsonObject& standard, const TimeSeries& ts, const TimeSeries& reference,
+                      int tables, double Ts, double maxLag) {
+    nlohmann::ordered_json per = nlohmann::ordered_json::array();
+    double nrms = -HUGE_VAL, peak = -HUGE_VAL;
+    int worst = 0;
+    for (int j = 0; j < tables; ++j) {
+        const auto xm = ts.get(tableColumn("x_table", j)), xs = reference.get(tableColumn("x_table", j));
+        nlohmann::ordered_json o;
+        o["table"] = j + 1;
+        o["wheelset_nrms_error_percent"] = nrmsJ2(xm, xs);
+        o["wheelset_peak_error_percent"] = peakJ3(xm, xs);
+        o["wheelset_delay_ms"] = delayJ1(xm, xs, Ts, maxLag);
+        o["max_abs_x_wheelset_standard_m"] = maxAbs(xs);
+        if (o["wheelset_nrms_error_percent"].get<double>() > nrms) {
+            nrms = o["wheelset_nrms_error_percent"].get<double>();
+            worst = j;
+        }
+        peak = std::max(peak, o["wheelset_peak_error_percent"].get<double>());
+        per.push_back(o);
+    }
+    standard.set("tables", per);
+    standard.set("wheelset_nrms_error_percent", nrms).set("wheelset_peak_error_percent", peak);
+    standard.set("worst_table", worst + 1);
+    const auto body = [&](const char* column, const char* name) {
+        const auto a = ts.get(column), b = reference.get(column);
+        standard.set(std::string(name) + "_nrms_error_percent", nrmsJ2(a, b));
+        standard.set(std::string(name) + "_peak_error_percent", peakJ3(a, b));
+        m.set(std::string(name) + "_nrms_error_percent", nrmsJ2(a, b));
+    };
+    body("a_carbody", "carbody_acceleration");
+    body("alpha_carbody", "carbody_pitch_acceleration");
+    m.set("wheelset_nrms_error_percent", nrms).set("wheelset_peak_error_percent", peak);
+}
+
+void addCarChirpMetrics(
+    JsonObject& m, const TimeSeries& ts, int tables, const ChirpParams& chirp, double Ts, double maxLag,
+    const std::function<void(JsonObject&, const std::vector<double>&, const std::vector<double>&)>& fei) {
+    if (ts.rows() < 2) return;
+    addCarPeaks(m, ts, tables);
+    const double inf = HUGE_VAL;
+    if (chirp.table == 0) {
+        // Every table follows the chirp: its J1-J3, the worst of each.
+        nlohmann::ordered_json per = nlohmann::ordered_json::array();
+        double J1 = -inf, J2 = -inf, J3 = -inf;
+        int worst = 0;
+        for (int j = 0; j < tables; ++j) {
+            const auto xm = ts.get(tableColumn("x_table", j)), xd = ts.get(tableColumn("x_ref", j));
+            nlohmann::ordered_json o;
+            o["table"] = j + 1;
+            o["J1_delay_ms"] = delayJ1(xm, xd, Ts, maxLag);
+            o["J2_nrms_percent"] = nrmsJ2(xm, xd);
+            o["J3_peak_percent"] = peakJ3(xm, xd);
+            J1 = std::max(J1, o["J1_delay_ms"].get<double>());
+            if (o["J2_nrms_percent"].get<double>() > J2) {
+                J2 = o["J2_nrms_percent"].get<double>();
+                worst = j;
+            }
+            J3 = std::max(J3, o["J3_peak_percent"].get<double>());
+            per.push_back(o);
+        }
+        m.set("J1_delay_ms", J1).set("J2_nrms_percent", J2).set("J3_peak_percent", J3);
+        m.set("worst_table", worst + 1);
+        m.set("tables_tracking", per);
+        const auto xm = ts.get(tableColumn("x_table", worst)), xd = ts.get(tableColumn("x_ref", worst));
+        fei(m, xm, xd);
+        m.set("max_abs_x_ref", maxAbs(xd)).set("max_abs_x_table", maxAbs(xm));
+        return;
+    }
+    // One table driven: its tracking, and how much every other table moves.
+    const int i = int(chirp.table) - 1;
+    const auto xi = ts.get(tableColumn("x_table", i)), xd = ts.get(tableColumn("x_ref", i));
+    m.set("J1_delay_ms", delayJ1(xi, xd, Ts, maxLag)).set("J2_nrms_percent", nrmsJ2(xi, xd));
+    m.set("J3_peak_percent", peakJ3(xi, xd)).set("worst_table", i + 1);
+    fei(m, xi, xd);
+    m.set("max_abs_x_ref", maxAbs(xd)).set("max_abs_x_table", maxAbs(xi));
+    // Bands of the sweep: equal time slices, each named by its mean frequency.
+    const size_t bands = 10, n = xi.size() / bands;
+    std::vector<double> bandHz;
+    for (size_t b = 0; b < bands; ++b) {
+        const double t = (double(b) + 0.5) * double(n) * Ts;
+        const double tau = std::fmod(t, chirp.duration);
+        bandHz.push_back(chirp.f0 + (chirp.f1 - chirp.f0) * tau / chirp.duration);
+    }
+    const auto rms = [](const std::vector<double>& x, size_t from, size_t count) {
+        double s = 0;
+        for (size_t k = from; k < from + count; ++k) s += x[k] * x[k];
+        return std::sqrt(s / double(count));
+    };
+    JsonObject c;
+    c.set("driven_table", i + 1).set("band_frequency_hz", bandHz);
+    nlohmann::ordered_json others = nlohmann::ordered_json::array();
+    for (int j = 0; j < tables; ++j) {
+        if (j == i) continue;
+        const auto xj = ts.get(tableColumn("x_table", j));
+        nlohmann::ordered_json o;
+        o["table"] = j + 1;
+        o["max_abs_x_table_m"] = maxAbs(xj);
+        o["peak_ratio"] = maxAbs(xj) / maxAbs(xi);
+        o["rms_ratio"] = rms(xj, 0, xj.size()) / rms(xi, 0, xi.size());
+        std::vector<double> band;
+        for (size_t b = 0; b < bands; ++b) band.push_back(rms(xj, b * n, n) / rms(xi, b * n, n));
+        o["band_rms_ratio"] = band;
+        others.push_back(o);
+    }
+    c.set("tables", others);
+    m.set("coupling", c);
+}
+
+}  // namespace vrths

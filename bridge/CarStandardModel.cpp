@@ -1,0 +1,140 @@
+#include "CarStandardModel.h"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "models/Specimen.h"
+
+namespace vrths {
+
+CarStandardModel::CarStandardModel(const ModalBridge& bridge, const VbiParams& vbi,
+                                   const TrackIrregularity& irregularity, const PlantParams& plant)
+    : m_bridge(bridge),
+      m_vbi(vbi),
+      m_irregularity(irregularity),
+      m_plant(plant),
+      m_n(bridge.numModes()),
+      m_tables(plant.numTables()) {
+    if (!plant.isCar() || vbi.axleOffsets.size() != 4)
+        throw std::invalid_argument("CarStandardModel: the plant is not the car on its four axles");
+    const SpecimenMatrices m = carMatrices(plant.car);
+    m_M = m.M, m_K = m.K, m_C = m.C, m_Kw = m.Kw, m_Cw = m.Cw;
+    m_E = carAxleBoxMap(plant.car);
+    m_G.setZero();
+    for (int j = 0; j < m_tables; ++j) {
+        const std::vector<int> on = wheelsetsOnTable(m_tables, j);
+        for (int a : on)
+            for (int b : on) m_G(a, b) = 1.0 / double(on.size());
+    }
+    for (auto* v : {&m_k1, &m_k2, &m_k3, &m_k4, &m_tmp}) v->resize(size());
+}
+
+void CarStandardModel::derivative(double t, const Eigen::VectorXd& s, Eigen::VectorXd& ds,
+                                  Outputs* out) const {
+    const int n = m_n, modes = m_bridge.modesPerSpan();
+    const double v = m_vbi.speed;
+    const auto q = s.head(n), qd = s.segment(n, n);
+    const auto qv = s.segment(2 * n, 6), qvd = s.segment(2 * n + 6, 6);
+
+    // Each axle on the track (header comment): phi_i, y_i, y_i', b_i, z_i''.
+    Eigen::MatrixXd Phi = Eigen::MatrixXd::Zero(n, 4);
+    Eigen::Vector4d y, yd, b, ddz, z;
+    bool onBridge = false;
+    for (int i = 0; i < 4; ++i) {
+        const double x = m_vbi.frontAt(t) - m_vbi.axleOffsets[size_t(i)];
+        double dz = 0;
+        z[i] = 0, ddz[i] = 0;
+        if (m_irregularity.active()) m_irregularity.profile(x, z[i], dz, ddz[i]);
+        double phiq = 0, phiqd = 0, dphiq = 0, dphiqd = 0, ddphiq = 0;
+        if (const auto on = m_bridge.spanAt(x)) {
+            onBridge = true;
+            const double L = m_bridge.spanLength(on->span);
+            for (int k = 1; k <= modes; ++k) {
+                const int j = on->span * modes + k - 1;
+                const double a = k * M_PI / L, sn = std::sin(a * on->x), cs = std::cos(a * on->x);
+                Phi(j, i) = sn;
+                phiq += sn * q[j], phiqd += sn * qd[j];
+                dphiq += a * cs * q[j], dphiqd += a * cs * qd[j];
+                ddphiq += -a * a * sn * q[j];
+            }
+        }
+        y[i] = -phiq + z[i];
+        yd[i] = -(phiqd + v * dphiq) + v * dz;
+        b[i] = 2 * v * dphiqd + v * v * ddphiq;
+    }
+    // The car on its platens.
+    const Eigen::Vector4d zw = m_G * y, zwd = m_G * yd;
+    const Eigen::VectorXd qvdd =
+        m_M.diagonal().cwiseInverse().asDiagonal() * (-m_C * qvd - m_K * qv + m_Kw * zw + m_Cw * zwd);
+    const CarParams& car = m_plant.car;
+    const Eigen::Vector4d F1 =
+        car.primaryStiffness * (zw - m_E * qv) + car.primaryDamping * (zwd - m_E * qvd);
+    // The bridge: (M_b + m_w Phi G Phi^T) q'' = rhs.
+    const bool vehicleLoad = m_vbi.load == LoadKind::QuarterVehicle;
+    const double mw = vehicleLoad ? car.wheelsetMass : 0.0;
+    const Eigen::Vector4d W = Eigen::Vector4d::Constant(car.axleWeight(m_vbi.gravity));
+    const Eigen::Vector4d S =
+        vehicleLoad ? Eigen::Vector4d(W + m_G * F1 + mw * (m_G * (v * v * ddz - b))) : W;
+    Eigen::VectorXd rhs(n), Md(n);
+    for (int span = 0; span < m_bridge.numSpans(); ++span)
+        for (int k = 1; k <= modes; ++k) {
+            const int j = span * modes + k - 1;
+            const double w = m_bridge.naturalFrequency(span, k);
+            Md[j] = m_bridge.modalMass(span);
+            rhs[j] = -2 * m_bridge.params().dampingRatio * w * Md[j] * qd[j] - w * w * Md[j] * q[j];
+        }
+    rhs += Phi * S;
+    Eigen::VectorXd qdd;
+    if (onBridge && mw > 0) {
+        Eigen::MatrixXd A = Md.asDiagonal();
+        A += mw * Phi * m_G * Phi.transpose();
+        qdd = A.ldlt().solve(rhs);
+    } else {
+        qdd = rhs.cwiseQuotient(Md);
+    }
+    ds.head(n) = qd;
+    ds.segment(n, n) = qdd;
+    ds.segment(2 * n, 6) = qvd;
+    ds.segment(2 * n + 6, 6) = qvdd;
+
+    if (out) {
+        const Eigen::Vector4d ydd = -(Phi.transpose() * qdd) - b + v * v * ddz;
+        const Eigen::Vector4d zwdd = m_G * ydd;
+        const Eigen::Vector4d R = vehicleLoad ? Eigen::Vector4d(W + m_G * (F1 + mw * zwdd)) : W;
+        out->tableX.clear(), out->tableV.clear(), out->tableA.clear();
+        for (int j = 0; j < m_tables; ++j) {
+            const int first = wheelsetsOnTable(m_tables, j).front();
+            out->tableX.push_back(zw[first]);
+            out->tableV.push_back(zwd[first]);
+            out->tableA.push_back(zwdd[first]);
+        }
+        out->axleLoad.assign(R.data(), R.data() + 4);
+        out->axleTrack.assign(y.data(), y.data() + 4);
+        out->irregularity.assign(z.data(), z.data() + 4);
+        out->carAcceleration.assign(qvdd.data(), qvdd.data() + 6);
+    }
+}
+
+void CarStandardModel::advance(double t, Eigen::VectorXd& s, double h, long substeps) {
+    const double dt = h / double(substeps);
+    for (long i = 0; i < substeps; ++i) {
+        const double ti = t + double(i) * dt;
+        derivative(ti, s, m_k1);
+        m_tmp = s + 0.5 * dt * m_k1;
+        derivative(ti + 0.5 * dt, m_tmp, m_k2);
+        m_tmp = s + 0.5 * dt * m_k2;
+        derivative(ti + 0.5 * dt, m_tmp, m_k3);
+        m_tmp = s + dt * m_k3;
+        derivative(ti + dt, m_tmp, m_k4);
+        s += (dt / 6.0) * (m_k1 + 2 * m_k2 + 2 * m_k3 + m_k4);
+    }
+}
+
+double CarStandardModel::midspan(const Eigen::VectorXd& s, int span) const {
+    const int modes = m_bridge.modesPerSpan();
+    double w = 0;
+    for (int k = 1; k <= modes; ++k) w += std::sin(k * M_PI / 2) * s[span * modes + k - 1];
+    return w;
+}
+
+}  // namespace vrths

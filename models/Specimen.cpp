@@ -1,0 +1,260 @@
+#include "Specimen.h"
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <limits>
+#include <stdexcept>
+
+namespace vrths {
+
+namespace {
+
+constexpr double kTwoPi = 6.283185307179586476925;
+
+/// S (2x6): the secondary deflections D2 = S q (header of Specimen.h).
+Eigen::Matrix<double, 2, 6> secondaryMap(const CarParams& car) {
+    const double lc = car.halfBogieSpacing;
+    Eigen::Matrix<double, 2, 6> S = Eigen::Matrix<double, 2, 6>::Zero();
+    S(0, 0) = -1, S(0, 1) = -lc, S(0, 2) = 1;  // D2_1 = z_t1 - z_c - l_c theta_c
+    S(1, 0) = -1, S(1, 1) = lc, S(1, 4) = 1;   // D2_2 = z_t2 - z_c + l_c theta_c
+    return S;
+}
+
+/// The orthonormal bases of the joint eigenspaces of commuting involutions.
+std::vector<Eigen::MatrixXd> jointEigenspaces(int n, const std::vector<Eigen::MatrixXd>& symmetries) {
+    std::vector<Eigen::MatrixXd> spaces{Eigen::MatrixXd::Identity(n, n)};
+    for (const Eigen::MatrixXd& P : symmetries) {
+        std::vector<Eigen::MatrixXd> split;
+        for (const Eigen::MatrixXd& B : spaces) {
+            const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(B.transpose() * P * B);
+            std::vector<int> plus, minus;
+            for (int i = 0; i < eig.eigenvalues().size(); ++i)
+                (eig.eigenvalues()[i] > 0 ? plus : minus).push_back(i);
+            for (const auto* part : {&minus, &plus}) {
+                if (part->empty()) continue;
+                Eigen::MatrixXd b(n, int(part->size()));
+                for (size_t c = 0; c < part->size(); ++c)
+                    b.col(int(c)) = B * eig.eigenvectors().col((*part)[c]);
+                split.push_back(b);
+            }
+        }
+        spaces = std::move(split);
+    }
+    return spaces;
+}
+
+/// A damped eigenvalue of a subspace: a complex one (Im > 0; its conjugate
+/// belongs to the same mode, weight 2) or a real one (weight 1), with its
+/// displacement part.
+struct Root {
+    std::complex<double> lambda;
+    Eigen::VectorXcd displacement;
+    int weight = 1;
+    int mode = -1;
+};
+
+}  // namespace
+
+Eigen::Matrix<double, 4, 6> carAxleBoxMap(const CarParams& car) {
+    const double lt = car.halfWheelbase;
+    Eigen::Matrix<double, 4, 6> E = Eigen::Matrix<double, 4, 6>::Zero();
+    E(0, 2) = 1, E(0, 3) = lt;   // w1: front bogie, ahead of its centre
+    E(1, 2) = 1, E(1, 3) = -lt;  // w2: front bogie, behind
+    E(2, 4) = 1, E(2, 5) = lt;   // w3: rear bogie, ahead
+    E(3, 4) = 1, E(3, 5) = -lt;  // w4: rear bogie, behind
+    return E;
+}
+
+SpecimenMatrices carMatrices(const CarParams& car) {
+    const Eigen::Matrix<double, 4, 6> E = carAxleBoxMap(car);
+    const Eigen::Matrix<double, 2, 6> S = secondaryMap(car);
+    SpecimenMatrices m;
+    m.M = Eigen::VectorXd((Eigen::VectorXd(6) << car.bodyMass, car.bodyPitchInertia, car.bogieMass,
+                           car.bogiePitchInertia, car.bogieMass, car.bogiePitchInertia)
+                              .finished())
+              .asDiagonal();
+    // From the suspensions' energy 1/2 k1 |z_w - E q|^2 + 1/2 k2 |S q|^2 (and the same for the dampers).
+    m.K = car.primaryStiffness * E.transpose() * E + car.secondaryStiffness * S.transpose() * S;
+    m.C = car.primaryDamping * E.transpose() * E + car.secondaryDamping * S.transpose() * S;
+    m.Kw = car.primaryStiffness * E.transpose();
+    m.Cw = car.primaryDamping * E.transpose();
+    m.coordinates = {"z_carbody",     "theta_carbody", "z_bogie_1",
+                     "theta_bogie_1", "z_bogie_2",     "theta_bogie_2"};
+    m.lever = {1.0, car.halfBogieSpacing, 1.0, car.halfWheelbase, 1.0, car.halfWheelbase};
+    return m;
+}
+
+SpecimenMatrices quarterMatrices(const VehicleParams& v) {
+    const int n = int(v.masses.size());
+    SpecimenMatrices m;
+    m.M = Eigen::MatrixXd::Zero(n, n);
+    m.K = Eigen::MatrixXd::Zero(n, n);
+    m.C = Eigen::MatrixXd::Zero(n, n);
+    m.Kw = Eigen::MatrixXd::Zero(n, 1);
+    m.Cw = Eigen::MatrixXd::Zero(n, 1);
+    for (int i = 0; i < n; ++i) {
+        m.M(i, i) = v.masses[size_t(i)];
+        // suspension i between mass i-1 (the wheel set for i = 0) and mass i
+        const double k = v.stiffnesses[size_t(i)], c = v.dampings[size_t(i)];
+        m.K(i, i) += k, m.C(i, i) += c;
+        if (i == 0) {
+            m.Kw(0, 0) = k, m.Cw(0, 0) = c;
+        } else {
+            m.K(i - 1, i - 1) += k, m.C(i - 1, i - 1) += c;
+            m.K(i, i - 1) = m.K(i - 1, i) = -k;
+            m.C(i, i - 1) = m.C(i - 1, i) = -c;
+        }
+    }
+    const std::vector<std::string> names = v.massNames();
+    for (int i = 0; i < n; ++i) m.coordinates.push_back("x_" + names[size_t(i)]);
+    m.lever.assign(size_t(n), 1.0);
+    return m;
+}
+
+std::vector<double> carWheelsetPositions(const CarParams& car) {
+    const double lc = car.halfBogieSpacing, lt = car.halfWheelbase;
+    return {lc + lt, lc - lt, -lc + lt, -lc - lt};
+}
+
+std::vector<double> carAxleOffsets(const CarParams& car) {
+    const std::vector<double> xi = carWheelsetPositions(car);
+    std::vector<double> d;
+    for (double x : xi) d.push_back(xi[0] - x);
+    return d;
+}
+
+std::vector<int> wheelsetsOnTable(int tables, int table) {
+    if (tables == 4) return {table};
+    if (tables == 2) return {2 * table, 2 * table + 1};
+    if (tables == 1) return {0, 1, 2, 3};
+    throw std::invalid_argument("wheelsetsOnTable: tables must be 1, 2 or 4");
+}
+
+std::vector<SpecimenMode> specimenModes(const SpecimenMatrices& m,
+                                        const std::vector<Eigen::MatrixXd>& symmetries,
+                                        const std::function<std::string(const std::vector<double>&)>& label) {
+    const int n = int(m.M.rows());
+    std::vector<SpecimenMode> modes;
+    for (const Eigen::MatrixXd& B : jointEigenspaces(n, symmetries)) {
+        const int d = int(B.cols());
+        const Eigen::MatrixXd Ms = B.transpose() * m.M * B, Ks = B.transpose() * m.K * B,
+                              Cs = B.transpose() * m.C * B;
+        // Undamped: K phi = w^2 M phi (M-orthonormal phi).
+        const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> undamped(Ks, Ms);
+        const Eigen::MatrixXd& Phi = undamped.eigenvectors();
+        // Damped: the state matrix's eigenvalues, each given to the mode its
+        // displacement correlates with best (mass-weighted), two per mode.
+        Eigen::MatrixXd A = Eigen::MatrixXd::Zero(2 * d, 2 * d);
+        A.topRightCorner(d, d).setIdentity();
+        A.bottomLeftCorner(d, d) = -Ms.ldlt().solve(Ks);
+        A.bottomRightCorner(d, d) = -Ms.ldlt().solve(Cs);
+        const Eigen::EigenSolver<Eigen::MatrixXd> damped(A);
+        std::vector<Root> roots;
+        for (int i = 0; i < 2 * d; ++i) {
+            const std::complex<double> l = damped.eigenvalues()[i];
+            const bool real = std::abs(l.imag()) <= 1e-12 * std::abs(l);
+            if (!real && l.imag() < 0) continue;
+            roots.push_back({real ? std::complex<double>(l.real(), 0) : l,
+                             damped.eigenvectors().col(i).head(d), real ? 1 : 2, -1});
+        }
+        struct Pair {
+            double correlation;
+            int root, mode;
+        };
+        std::vector<Pair> pairs;
+        for (int r = 0; r < int(roots.size()); ++r)
+            for (int k = 0; k < d; ++k) {
+                const Eigen::VectorXcd& u = roots[size_t(r)].displacement;
+                const Eigen::VectorXcd Mu = Ms.cast<std::complex<double>>() * u;
+                const double num = std::norm(Phi.col(k).cast<std::complex<double>>().dot(Mu));
+                pairs.push_back({num / std::abs(u.dot(Mu)), r, k});
+            }
+        std::stable_sort(pairs.begin(), pairs.end(),
+                         [](const Pair& a, const Pair& b) { return a.correlation > b.correlation; });
+        std::vector<int> taken(size_t(d), 0);
+        for (const Pair& p : pairs) {
+            Root& r = roots[size_t(p.root)];
+            if (r.mode >= 0 || taken[size_t(p.mode)] + r.weight > 2) continue;
+            r.mode = p.mode;
+            taken[size_t(p.mode)] += r.weight;
+        }
+        for (int k = 0; k < d; ++k) {
+            SpecimenMode mode;
+            mode.frequencyHz = std::sqrt(std::max(0.0, undamped.eigenvalues()[k])) / kTwoPi;
+            std::vector<std::complex<double>> own;
+            for (const Root& r : roots)
+                if (r.mode == k) own.push_back(r.lambda);
+            if (own.size() == 1) {  // a complex pair
+                mode.dampingRatio = -own[0].real() / std::abs(own[0]);
+            } else if (own.size() == 2) {  // two real roots
+                const double l1 = own[0].real(), l2 = own[1].real();
+                mode.dampingRatio = -(l1 + l2) / (2 * std::sqrt(l1 * l2));
+                mode.overdamped = true;
+            } else {
+                throw std::logic_error("specimenModes: the damped roots do not pair with the modes");
+            }
+            // The shape, scaled by its largest suspension-point displacement.
+            const Eigen::VectorXd phi = B * Phi.col(k);
+            int big = 0;
+            for (int i = 1; i < n; ++i)
+                if (std::abs(phi[i] * m.lever[size_t(i)]) > std::abs(phi[big] * m.lever[size_t(big)]))
+                    big = i;
+            const double scale = phi[big] * m.lever[size_t(big)];
+            for (int i = 0; i < n; ++i) mode.shape.push_back(phi[i] / scale);
+            mode.label = label(mode.shape);
+            modes.push_back(std::move(mode));
+        }
+    }
+    std::stable_sort(modes.begin(), modes.end(), [](const SpecimenMode& a, const SpecimenMode& b) {
+        return a.frequencyHz < b.frequencyHz;
+    });
+    return modes;
+}
+
+std::vector<SpecimenMode> carModes(const CarParams& car) {
+    const SpecimenMatrices m = carMatrices(car);
+    // The front-rear mirror xi -> -xi: z_c, -theta_c, bogies swapped with their pitch reversed.
+    Eigen::MatrixXd mirror = Eigen::MatrixXd::Zero(6, 6);
+    mirror(0, 0) = 1, mirror(1, 1) = -1;
+    mirror(2, 4) = mirror(4, 2) = 1;
+    mirror(3, 5) = mirror(5, 3) = -1;
+    // Both bogies' pitch reversed (with the wheel sets fixed each bogie's
+    // pitch is uncoupled from everything else).
+    Eigen::MatrixXd pitch = Eigen::MatrixXd::Identity(6, 6);
+    pitch(3, 3) = pitch(5, 5) = -1;
+    const std::vector<double> lever = m.lever;
+    return specimenModes(m, {mirror, pitch}, [lever](const std::vector<double>& s) {
+        int big = 0;
+        for (int i = 1; i < 6; ++i)
+            if (std::abs(s[size_t(i)] * lever[size_t(i)]) > std::abs(s[size_t(big)] * lever[size_t(big)]))
+                big = i;
+        if (big == 0) return std::string("body bounce");
+        if (big == 1) return std::string("body pitch");
+        const bool bounce = big == 2 || big == 4;
+        const double a = bounce ? s[2] : s[3], b = bounce ? s[4] : s[5];
+        return std::string(bounce ? "bogie bounce" : "bogie pitch") +
+               (a * b > 0 ? ", in phase" : ", anti-phase");
+    });
+}
+
+std::vector<SpecimenMode> quarterModes(const VehicleParams& vehicle) {
+    const std::vector<std::string> names = vehicle.massNames();
+    return specimenModes(quarterMatrices(vehicle), {}, [names](const std::vector<double>& s) {
+        size_t big = 0;
+        for (size_t i = 1; i < s.size(); ++i)
+            if (std::abs(s[i]) > std::abs(s[big])) big = i;
+        return names[big] + " bounce";
+    });
+}
+
+double publishedCarFrequencyHz(const std::string& label) {
+    const auto starts = [&label](const char* p) { return label.rfind(p, 0) == 0; };
+    if (starts("body bounce")) return 0.75;
+    if (starts("body pitch")) return 0.84;
+    if (starts("bogie bounce")) return 6.00;
+    if (starts("bogie pitch")) return 7.10;
+    return std::numeric_limits<double>::quiet_NaN();
+}
+
+}  // namespace vrths

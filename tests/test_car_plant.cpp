@@ -1,0 +1,130 @@
+// The car as a Simbody multibody system (apps/engines/SimbodyCar.h,
+// forces/CarSuspension.h) with its wheel sets held fixed, in free decay,
+// against the linear description of models/Specimen.h: each undamped mode
+// (dampers off) oscillates as phi cos(w t) at the mode's frequency; with the
+// dampers on, a start in every coordinate follows the matrix exponential of
+// the state matrix [[0, I], [-M^-1 K, -M^-1 C]]; and the decay of the body
+// modes, fitted from the Simbody run, gives the damping ratio `vrths modes`
+// reports.
+#include <Simbody.h>
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <unsupported/Eigen/MatrixFunctions>
+
+#include "apps/engines/SimbodyBuild.h"
+#include "apps/engines/SimbodyCar.h"
+#include "forces/CarSuspension.h"
+#include "models/Specimen.h"
+
+namespace vrths {
+namespace {
+
+/// q(t) of the Simbody car on fixed wheel sets, from q0 at rest, at t = k dt, k = 0..steps.
+std::vector<Eigen::VectorXd> simbodyFreeDecay(const CarParams& car, const Eigen::VectorXd& q0, double dt,
+                                              int steps) {
+    SimTK::MultibodySystem system;
+    SimTK::SimbodyMatterSubsystem matter(system);
+    SimTK::GeneralForceSubsystem forces(system);
+    const SimbodyCar simCar(matter, car);
+    const SimTK::MobilizedBody ground = matter.Ground();
+    SimTK::Force::Custom(
+        forces, new CarSuspension(simCar.bodies(), car,
+                                  std::array<SimTK::MobilizedBody, 4>{ground, ground, ground, ground}));
+    requireConsistentSimbody();
+    SimTK::State state = system.realizeTopology();
+    const double zero[6] = {0, 0, 0, 0, 0, 0};
+    simCar.setCoordinates(state, q0.data(), zero);
+    SimTK::RungeKuttaMersonIntegrator integ(system);
+    integ.setAccuracy(1e-10);
+    integ.setAllowInterpolation(false);  // the state at each report time, integrated there
+    integ.initialize(state);
+    std::vector<Eigen::VectorXd> out;
+    for (int k = 0; k <= steps; ++k) {
+        // stepTo may return before the report time (the start of the continuous interval).
+        while (integ.getTime() < k * dt - 1e-12) integ.stepTo(k * dt);
+        Eigen::VectorXd q(6), u(6);
+        simCar.coordinates(integ.getState(), q.data(), u.data());
+        out.push_back(q);
+    }
+    return out;
+}
+
+double peakOf(const std::vector<Eigen::VectorXd>& x, int i) {
+    double p = 0;
+    for (const auto& v : x) p = std::max(p, std::abs(v[i]));
+    return p;
+}
+
+TEST(CarPlant, UndampedModesOscillateAtTheirFrequencies) {
+    CarParams car;
+    car.primaryDamping = car.secondaryDamping = 0;  // the bogie modes are overdamped otherwise
+    const double dt = 0.005;
+    for (const SpecimenMode& mode : carModes(car)) {
+        Eigen::VectorXd q0(6);
+        for (int i = 0; i < 6; ++i) q0[i] = 1e-3 * mode.shape[size_t(i)];  // 1 mm at the largest point
+        const double w = 2 * M_PI * mode.frequencyHz;
+        const int steps = int(std::ceil(3.0 / mode.frequencyHz / dt));  // three periods
+        const auto q = simbodyFreeDecay(car, q0, dt, std::min(steps, 2000));
+        double err = 0;
+        for (size_t k = 0; k < q.size(); ++k)
+            err = std::max(err, (q[k] - q0 * std::cos(w * double(k) * dt)).cwiseAbs().maxCoeff());
+        EXPECT_LT(err, 2e-5 * q0.cwiseAbs().maxCoeff()) << mode.label;
+    }
+}
+
+TEST(CarPlant, DampedFreeDecayFollowsTheLinearDescription) {
+    const CarParams car;  // the default car, its bogie modes overdamped
+    const SpecimenMatrices m = carMatrices(car);
+    Eigen::MatrixXd A = Eigen::MatrixXd::Zero(12, 12);
+    A.topRightCorner(6, 6).setIdentity();
+    A.bottomLeftCorner(6, 6) = -m.M.inverse() * m.K;
+    A.bottomRightCorner(6, 6) = -m.M.inverse() * m.C;
+    const double dt = 0.01;
+    const int steps = 300;
+    Eigen::VectorXd q0(6);
+    q0 << 1e-3, 0.5e-3 / car.halfBogieSpacing, -0.7e-3, 0.3e-3 / car.halfWheelbase, 0.4e-3,
+        -0.6e-3 / car.halfWheelbase;
+    const auto q = simbodyFreeDecay(car, q0, dt, steps);
+    const Eigen::MatrixXd Phi = (A * dt).exp();
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(12);
+    x.head(6) = q0;
+    double err = 0;
+    for (int k = 0; k <= steps; ++k) {
+        err = std::max(err, (q[size_t(k)] - x.head(6)).cwiseAbs().maxCoeff());
+        x = Phi * x;
+    }
+    EXPECT_LT(err, 1e-5 * q0.cwiseAbs().maxCoeff());
+}
+
+TEST(CarPlant, FittedDecayOfTheBodyModesIsTheirDampingRatio) {
+    // From the body-bounce and body-pitch shapes the overdamped bogie part
+    // dies within ~0.3 s; the body's motion is then the damped mode
+    // exp(-sigma t) cos(w_d t): its zero crossings give w_d, the ratio of
+    // successive peaks exp(-sigma T_d), so zeta = sigma / sqrt(sigma^2 + w_d^2).
+    const CarParams car;
+    for (const SpecimenMode& mode : carModes(car)) {
+        if (mode.label != "body bounce" && mode.label != "body pitch") continue;
+        const int c = mode.label == "body bounce" ? 0 : 1;
+        Eigen::VectorXd q0(6);
+        for (int i = 0; i < 6; ++i) q0[i] = 1e-3 * mode.shape[size_t(i)];
+        const double dt = 1e-3;
+        const auto q = simbodyFreeDecay(car, q0, dt, 6000);
+        std::vector<double> crossings, peaks;
+        for (size_t k = 1000; k + 1 < q.size(); ++k) {
+            const double a = q[k - 1][c], b = q[k][c], n = q[k + 1][c];
+            if ((a < 0) != (b < 0)) crossings.push_back((double(k) - 1 + a / (a - b)) * dt);
+            if (std::abs(b) > std::abs(a) && std::abs(b) >= std::abs(n)) peaks.push_back(std::abs(b));
+        }
+        ASSERT_GE(crossings.size(), 5u) << mode.label;
+        ASSERT_GE(peaks.size(), 4u) << mode.label;
+        const double Td = 2 * (crossings[4] - crossings[0]) / 4;
+        const double wd = 2 * M_PI / Td, sigma = std::log(peaks[0] / peaks[2]) / Td;
+        const double zeta = sigma / std::sqrt(sigma * sigma + wd * wd);
+        EXPECT_NEAR(zeta, mode.dampingRatio, 0.01 * mode.dampingRatio) << mode.label;
+    }
+}
+
+}  // namespace
+}  // namespace vrths
