@@ -3,6 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "Rk4.h"
 #include "models/Specimen.h"
 
 namespace vrths {
@@ -20,12 +21,7 @@ CarStandardModel::CarStandardModel(const ModalBridge& bridge, const VbiParams& v
     const SpecimenMatrices m = carMatrices(plant.car);
     m_M = m.M, m_K = m.K, m_C = m.C, m_Kw = m.Kw, m_Cw = m.Cw;
     m_E = carAxleBoxMap(plant.car);
-    m_G.setZero();
-    for (int j = 0; j < m_tables; ++j) {
-        const std::vector<int> on = wheelsetsOnTable(m_tables, j);
-        for (int a : on)
-            for (int b : on) m_G(a, b) = 1.0 / double(on.size());
-    }
+    m_G = tableMeans(m_tables);
     for (auto* v : {&m_k1, &m_k2, &m_k3, &m_k4, &m_tmp}) v->resize(size());
 }
 
@@ -116,18 +112,10 @@ void CarStandardModel::derivative(double t, const Eigen::VectorXd& s, Eigen::Vec
 }
 
 void CarStandardModel::advance(double t, Eigen::VectorXd& s, double h, long substeps) {
-    const double dt = h / double(substeps);
-    for (long i = 0; i < substeps; ++i) {
-        const double ti = t + double(i) * dt;
-        derivative(ti, s, m_k1);
-        m_tmp = s + 0.5 * dt * m_k1;
-        derivative(ti + 0.5 * dt, m_tmp, m_k2);
-        m_tmp = s + 0.5 * dt * m_k2;
-        derivative(ti + 0.5 * dt, m_tmp, m_k3);
-        m_tmp = s + dt * m_k3;
-        derivative(ti + dt, m_tmp, m_k4);
-        s += (dt / 6.0) * (m_k1 + 2 * m_k2 + 2 * m_k3 + m_k4);
-    }
+    const auto f = [this](double ti, const Eigen::VectorXd& x, Eigen::VectorXd& dx) {
+        derivative(ti, x, dx);
+    };
+    rk4Advance(f, t, s, h, substeps, m_k1, m_k2, m_k3, m_k4, m_tmp);
 }
 
 double CarStandardModel::midspan(const Eigen::VectorXd& s, int span) const {

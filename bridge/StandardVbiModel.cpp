@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "QuarterVehicleChain.h"
+#include "Rk4.h"
 
 namespace vrths {
 
@@ -165,18 +166,10 @@ void StandardVbiModel::derivative(double t, const Eigen::VectorXd& s, Eigen::Vec
 }
 
 void StandardVbiModel::advance(double t, Eigen::VectorXd& s, double h, long substeps) {
-    const double dt = h / double(substeps);
-    for (long i = 0; i < substeps; ++i) {
-        const double ti = t + double(i) * dt;
-        derivative(ti, s, m_k1);
-        m_tmp = s + 0.5 * dt * m_k1;
-        derivative(ti + 0.5 * dt, m_tmp, m_k2);
-        m_tmp = s + 0.5 * dt * m_k2;
-        derivative(ti + 0.5 * dt, m_tmp, m_k3);
-        m_tmp = s + dt * m_k3;
-        derivative(ti + dt, m_tmp, m_k4);
-        s += (dt / 6.0) * (m_k1 + 2 * m_k2 + 2 * m_k3 + m_k4);
-    }
+    const auto f = [this](double ti, const Eigen::VectorXd& x, Eigen::VectorXd& dx) {
+        derivative(ti, x, dx);
+    };
+    rk4Advance(f, t, s, h, substeps, m_k1, m_k2, m_k3, m_k4, m_tmp);
 }
 
 double StandardVbiModel::midspan(const Eigen::VectorXd& s, int span) const {

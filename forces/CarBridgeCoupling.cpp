@@ -24,12 +24,7 @@ CarBridgeCoupling::CarBridgeCoupling(const GeneralForceSubsystem& forces, const 
       m_tables(plant.numTables()) {
     if (!plant.isCar() || vbi.axleOffsets.size() != 4)
         throw std::invalid_argument("CarBridgeCoupling: the plant is not the car on its four axles");
-    m_G.setZero();
-    for (int j = 0; j < m_tables; ++j) {
-        const std::vector<int> on = wheelsetsOnTable(m_tables, j);
-        for (int a : on)
-            for (int b : on) m_G(a, b) = 1.0 / double(on.size());
-    }
+    m_G = tableMeans(m_tables);
 }
 
 void CarBridgeCoupling::realizeTopology(State& state) const {

@@ -44,8 +44,7 @@ const ParamList<LimitParams>& LimitParams::params() {
                   nonNegative)
             .real("limits.force", &L::force, "N",
                   "interlock: |F_actuator| limit of each table, times table.scale, 0 = off (chosen: 80 % of "
-                  "the "
-                  "rating A_p*p_s = 87.1 kN)",
+                  "the rating A_p*p_s = 87.1 kN)",
                   nonNegative)
             .real("limits.pressure", &L::pressure, "Pa",
                   "interlock: |p_load| limit, 0 = off (chosen: 90 % of the supply pressure 2.7e7 Pa)",

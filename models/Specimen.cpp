@@ -131,6 +131,16 @@ std::vector<int> wheelsetsOnTable(int tables, int table) {
     throw std::invalid_argument("wheelsetsOnTable: tables must be 1, 2 or 4");
 }
 
+Eigen::Matrix4d tableMeans(int tables) {
+    Eigen::Matrix4d G = Eigen::Matrix4d::Zero();
+    for (int j = 0; j < tables; ++j) {
+        const std::vector<int> on = wheelsetsOnTable(tables, j);
+        for (int a : on)
+            for (int b : on) G(a, b) = 1.0 / double(on.size());
+    }
+    return G;
+}
+
 std::vector<SpecimenMode> specimenModes(const SpecimenMatrices& m,
                                         const std::vector<Eigen::MatrixXd>& symmetries,
                                         const std::function<std::string(const std::vector<double>&)>& label) {

@@ -60,6 +60,11 @@ std::vector<double> carAxleOffsets(const CarParams& car);
 /// 2 -> {2j, 2j+1}, 1 -> {0, 1, 2, 3}.
 std::vector<int> wheelsetsOnTable(int tables, int table);
 
+/// G (4x4): the mean over each table's wheel sets, G(a, b) = 1/n_j for
+/// wheel sets a and b on the same table j of n_j (I for 4 tables); the
+/// platens' motion z_w = G y of the axles' track y, G G = G.
+Eigen::Matrix4d tableMeans(int tables);
+
 /// One mode of a specimen with its wheel sets held fixed.
 struct SpecimenMode {
     double frequencyHz = 0;   ///< undamped natural frequency, eig(M^-1 K) [Hz]

@@ -244,6 +244,16 @@ TEST(CarGeometry, WheelSetsAndTables) {
     EXPECT_EQ(wheelsetsOnTable(4, 2), std::vector<int>{2});
     EXPECT_EQ(wheelsetsOnTable(2, 1), (std::vector<int>{2, 3}));
     EXPECT_EQ(wheelsetsOnTable(1, 0), (std::vector<int>{0, 1, 2, 3}));
+    // The platens' mean: with 2 tables each bogie's two axles average, with
+    // 1 all four; a mean of a mean is the mean (G G = G).
+    const Eigen::Matrix4d G2 = tableMeans(2), G1 = tableMeans(1);
+    EXPECT_EQ(tableMeans(4), Eigen::Matrix4d::Identity());
+    EXPECT_EQ(G2(0, 1), 0.5);
+    EXPECT_EQ(G2(3, 2), 0.5);
+    EXPECT_EQ(G2(1, 2), 0.0);
+    EXPECT_EQ(G1(3, 0), 0.25);
+    EXPECT_LT((G2 * G2 - G2).norm(), 1e-15);
+    EXPECT_LT((G1 * G1 - G1).norm(), 1e-15);
 }
 
 }  // namespace

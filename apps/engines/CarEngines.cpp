@@ -18,12 +18,6 @@ namespace vrths {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
-double secondsSince(Clock::time_point start) {
-    return std::chrono::duration<double>(Clock::now() - start).count();
-}
-
 /// RK4 substeps for the bridge's highest mode (as the quarter vehicle's standard model).
 long bridgeSubsteps(const ModalBridge& bridge, const EngineParams& engine) {
     double omegaMax = 0;
@@ -35,7 +29,7 @@ long bridgeSubsteps(const ModalBridge& bridge, const EngineParams& engine) {
 
 EngineStats runSimbodyCarEngine(const EngineParams& engine, const PlantParams& plant, SampledLoop& loop,
                                 long lastSample) {
-    const auto start = Clock::now();
+    const auto start = EngineClock::now();
     EngineStats stats;
     stats.engine = "simbody";
     SimbodyCarPlant model(plant);
@@ -50,7 +44,7 @@ EngineStats runSimbodyCarEngine(const EngineParams& engine, const PlantParams& p
 
 EngineStats runCarReferenceEngine(const EngineParams& engine, const PlantParams& plant, SampledLoop& loop,
                                   long lastSample) {
-    const auto start = Clock::now();
+    const auto start = EngineClock::now();
     EngineStats stats;
     stats.engine = "reference";
     const double Ts = engine.samplePeriod();
@@ -93,17 +87,14 @@ EngineStats runCarReferenceEngine(const EngineParams& engine, const PlantParams&
     } catch (const std::exception& e) {
         loop.engineFailure(double(k) * Ts, "numerical.integrator", oneLine(e.what()));
     }
-    loop.flushStream();  // the streamed rows are part of the run's cost
-    stats.realizations = 4 * stats.steps;
-    stats.simulatedTime = double(std::max(0L, std::min(k, lastSample))) * Ts;
+    finishFixedStepRun(loop, k, lastSample, Ts, stats);
     stats.wallSeconds = secondsSince(start);
-    takeLoopStatus(loop, stats);
     return stats;
 }
 
 EngineStats runCarStandardEngine(const EngineParams& engine, const PlantParams& plant,
                                  const StandardVbiSetup& setup, SampledLoop& loop, long lastSample) {
-    const auto start = Clock::now();
+    const auto start = EngineClock::now();
     EngineStats stats;
     stats.engine = engine.engine;
     const double Ts = engine.samplePeriod();
@@ -153,17 +144,14 @@ EngineStats runCarStandardEngine(const EngineParams& engine, const PlantParams& 
     } catch (const std::exception& e) {
         loop.engineFailure(double(k) * Ts, "numerical.integrator", oneLine(e.what()));
     }
-    loop.flushStream();
-    stats.realizations = 4 * stats.steps;
-    stats.simulatedTime = double(std::max(0L, std::min(k, lastSample))) * Ts;
+    finishFixedStepRun(loop, k, lastSample, Ts, stats);
     stats.wallSeconds = secondsSince(start);
-    takeLoopStatus(loop, stats);
     return stats;
 }
 
 EngineStats runCarSampledStandardEngine(const EngineParams& engine, const PlantParams& plant,
                                         SampledLoop& loop, long lastSample) {
-    const auto start = Clock::now();
+    const auto start = EngineClock::now();
     EngineStats stats;
     stats.engine = "reference";
     const double T = engine.samplePeriod();
@@ -248,9 +236,7 @@ EngineStats runCarSampledStandardEngine(const EngineParams& engine, const PlantP
         stats.status = RunStatus::Failed;
         stats.message = e.what();
     }
-    loop.flushStream();
-    stats.realizations = 4 * stats.steps;
-    stats.simulatedTime = double(std::min(k, lastSample)) * T;
+    finishFixedStepRun(loop, k, lastSample, T, stats);
     stats.wallSeconds = secondsSince(start);
     return stats;
 }

@@ -21,12 +21,6 @@ namespace vrths {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
-double secondsSince(Clock::time_point start) {
-    return std::chrono::duration<double>(Clock::now() - start).count();
-}
-
 std::unique_ptr<SimTK::Integrator> makeIntegrator(const std::string& name, const SimTK::System& sys) {
     if (name == "rk-merson") return std::make_unique<SimTK::RungeKuttaMersonIntegrator>(sys);
     if (name == "rk3") return std::make_unique<SimTK::RungeKutta3Integrator>(sys);
@@ -36,6 +30,17 @@ std::unique_ptr<SimTK::Integrator> makeIntegrator(const std::string& name, const
 }
 
 }  // namespace
+
+double secondsSince(EngineClock::time_point start) {
+    return std::chrono::duration<double>(EngineClock::now() - start).count();
+}
+
+void finishFixedStepRun(SampledLoop& loop, long k, long lastSample, double Ts, EngineStats& stats) {
+    loop.flushStream();  // the streamed rows are part of the run's cost
+    stats.realizations = 4 * stats.steps;
+    stats.simulatedTime = double(std::max(0L, std::min(k, lastSample))) * Ts;
+    takeLoopStatus(loop, stats);
+}
 
 void takeLoopStatus(const SampledLoop& loop, EngineStats& stats) {
     if (const auto& stop = loop.stop()) {
@@ -80,7 +85,7 @@ void runSimbodyLoop(SimTK::MultibodySystem& system, const std::function<SimTK::S
 EngineStats runSimbodyEngine(const EngineParams& engine, const PlantParams& plant, SampledLoop& loop,
                              long lastSample) {
     if (plant.isCar()) return runSimbodyCarEngine(engine, plant, loop, lastSample);
-    const auto start = Clock::now();
+    const auto start = EngineClock::now();
     EngineStats stats;
     stats.engine = "simbody";
     SimbodyPlant model(plant);
@@ -97,7 +102,7 @@ EngineStats runSimbodyEngine(const EngineParams& engine, const PlantParams& plan
 EngineStats runReferenceEngine(const EngineParams& engine, const PlantParams& plant, SampledLoop& loop,
                                long lastSample) {
     if (plant.isCar()) return runCarReferenceEngine(engine, plant, loop, lastSample);
-    const auto start = Clock::now();
+    const auto start = EngineClock::now();
     EngineStats stats;
     stats.engine = "reference";
     const double Ts = engine.samplePeriod();
@@ -135,18 +140,15 @@ EngineStats runReferenceEngine(const EngineParams& engine, const PlantParams& pl
     } catch (const std::exception& e) {
         loop.engineFailure(double(k) * Ts, "numerical.integrator", oneLine(e.what()));
     }
-    loop.flushStream();  // the streamed rows are part of the run's cost
-    stats.realizations = 4 * stats.steps;
-    stats.simulatedTime = double(std::max(0L, std::min(k, lastSample))) * Ts;
+    finishFixedStepRun(loop, k, lastSample, Ts, stats);
     stats.wallSeconds = secondsSince(start);
-    takeLoopStatus(loop, stats);
     return stats;
 }
 
 EngineStats runStandardEngine(const EngineParams& engine, const PlantParams& plant,
                               const StandardVbiSetup& setup, SampledLoop& loop, long lastSample) {
     if (plant.isCar()) return runCarStandardEngine(engine, plant, setup, loop, lastSample);
-    const auto start = Clock::now();
+    const auto start = EngineClock::now();
     EngineStats stats;
     stats.engine = engine.engine;
     const double Ts = engine.samplePeriod();
@@ -201,10 +203,7 @@ EngineStats runStandardEngine(const EngineParams& engine, const PlantParams& pla
         } catch (const std::exception& e) {
             loop.engineFailure(double(k) * Ts, "numerical.integrator", oneLine(e.what()));
         }
-        loop.flushStream();
-        stats.realizations = 4 * stats.steps;
-        stats.simulatedTime = double(std::max(0L, std::min(k, lastSample))) * Ts;
-        takeLoopStatus(loop, stats);
+        finishFixedStepRun(loop, k, lastSample, Ts, stats);
     }
     stats.wallSeconds = secondsSince(start);
     return stats;

@@ -1,10 +1,10 @@
 #include "SampledStandard.h"
 
 #include <Eigen/Dense>
-#include <chrono>
 #include <stdexcept>
 
 #include "CarEngines.h"
+#include "EngineLoop.h"
 #include "bridge/QuarterVehicleChain.h"
 
 namespace vrths {
@@ -12,7 +12,7 @@ namespace vrths {
 EngineStats runSampledStandardEngine(const EngineParams& engine, const PlantParams& plant, SampledLoop& loop,
                                      long lastSample) {
     if (plant.isCar()) return runCarSampledStandardEngine(engine, plant, loop, lastSample);
-    const auto start = std::chrono::steady_clock::now();
+    const auto start = EngineClock::now();
     EngineStats stats;
     stats.engine = "reference";
     const double T = engine.samplePeriod();
@@ -56,10 +56,8 @@ EngineStats runSampledStandardEngine(const EngineParams& engine, const PlantPara
         stats.status = RunStatus::Failed;
         stats.message = e.what();
     }
-    loop.flushStream();
-    stats.realizations = 4 * stats.steps;
-    stats.simulatedTime = double(std::min(k, lastSample)) * T;
-    stats.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    finishFixedStepRun(loop, k, lastSample, T, stats);
+    stats.wallSeconds = secondsSince(start);
     return stats;
 }
 

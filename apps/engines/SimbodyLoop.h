@@ -8,7 +8,7 @@
 
 #include <functional>
 
-#include "Engines.h"
+#include "EngineLoop.h"
 #include "controllers/loop/SimbodySampledLoopHandler.h"
 
 namespace vrths {
@@ -17,8 +17,5 @@ void runSimbodyLoop(SimTK::MultibodySystem& system, const std::function<SimTK::S
                     const EngineParams& engine, SampledLoop& loop, long lastSample,
                     SimbodySampledLoopHandler::Sense sense, SimbodySampledLoopHandler::Hold hold,
                     EngineStats& stats);
-
-/// The run's status is the loop's: ok unless it stopped early.
-void takeLoopStatus(const SampledLoop& loop, EngineStats& stats);
 
 }  // namespace vrths

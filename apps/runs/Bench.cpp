@@ -249,6 +249,9 @@ BenchResult runBench(const BenchOptions& options, const RunBinary& runBinary,
     for (const char* engine : {"simbody", "reference"}) {
         b.runs.push_back(measure("chirp drc 20 s", engine, {"chirp", "--controller", "drc"}));
         b.runs.push_back(measure("vbi drc default", engine, {"vbi", "--controller", "drc"}));
+        // The whole car on its 4 tables (docs/MODEL.md section 14) beside the quarter vehicle.
+        b.runs.push_back(measure("vbi drc car, 4 tables", engine,
+                                 {"vbi", "--controller", "drc", "--specimen", "car", "--tables", "4"}));
     }
     say("the 200-case sweep against one 400 s chirp (" + std::to_string(R) + " each)...");
     const std::string study = writeScalingStudy();

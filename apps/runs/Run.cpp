@@ -301,6 +301,15 @@ LoopResult collect(SampledLoop& loop, EngineStats stats) {
 
 }  // namespace
 
+LoopResult Case::runRths(SampledLoop& loop, const PlantParams& simulated,
+                         const std::function<void(SampledLoop&)>& attach) const {
+    loop.setLimits(m_limits);
+    loop.setFaults(m_faults);
+    attach(loop);
+    EngineStats stats = runEngine(m_engine, simulated, loop, m_lastSample);
+    return collect(loop, std::move(stats));
+}
+
 LoopResult Case::runLoop(VbiModel model, const PlantParams& simulated, CsvStream* stream,
                          const std::function<void(long, double)>& progress, const RunHooks& hooks,
                          const SampledLoop::WindowCallback& onWindow) const {
@@ -318,11 +327,7 @@ LoopResult Case::runLoop(VbiModel model, const PlantParams& simulated, CsvStream
         if (!hooks.controller) made = makeController();
         Controller& law = hooks.controller ? *hooks.controller : *made;
         SampledLoop loop(law, reference, m_sensors, m_seed, simulated.vehicle.massNames());
-        loop.setLimits(m_limits);
-        loop.setFaults(m_faults);
-        attach(loop);
-        EngineStats stats = runEngine(m_engine, simulated, loop, m_lastSample);
-        return collect(loop, std::move(stats));
+        return runRths(loop, simulated, attach);
     }
     // The standard models have ideal sensors; the continuous one has no table
     // and so no limits (it is the reference solution); numerical checks and
@@ -353,11 +358,7 @@ LoopResult Case::runLoop(VbiModel model, const PlantParams& simulated, CsvStream
     VbiSubstructure substructure(m_vbi.bridge, m_vbi.vbi, simulated, m_vbi.irregularity,
                                  m_engine.samplePeriod());
     SampledLoop loop(law, substructure, m_sensors, m_seed, simulated.vehicle.massNames());
-    loop.setLimits(m_limits);
-    loop.setFaults(m_faults);
-    attach(loop);
-    EngineStats stats = runEngine(m_engine, simulated, loop, m_lastSample);
-    return collect(loop, std::move(stats));
+    return runRths(loop, simulated, attach);
 }
 
 namespace {
@@ -428,11 +429,7 @@ LoopResult Case::runCarLoop(VbiModel model, const PlantParams& simulated, const 
                           "gives " + std::to_string(reference.channels()) +
                               " table(s) a reference, the car has " + std::to_string(N));
     SampledLoop loop(*law, reference, m_sensors, m_seed, columns);
-    loop.setLimits(m_limits);
-    loop.setFaults(m_faults);
-    attach(loop);
-    EngineStats stats = runEngine(m_engine, simulated, loop, m_lastSample);
-    return collect(loop, std::move(stats));
+    return runRths(loop, simulated, attach);
 }
 
 namespace {

@@ -182,6 +182,9 @@ private:
     LoopResult runLoop(VbiModel model, const PlantParams& simulated, CsvStream* stream,
                        const std::function<void(long, double)>& progress, const RunHooks& hooks,
                        const SampledLoop::WindowCallback& onWindow) const;
+    /// An RTHS loop on the plant: the run's limits and faults, attach, the engine.
+    LoopResult runRths(SampledLoop& loop, const PlantParams& simulated,
+                       const std::function<void(SampledLoop&)>& attach) const;
     /// The car's loop (specimen = car): its tables' controller and references.
     LoopResult runCarLoop(VbiModel model, const PlantParams& simulated, const RunHooks& hooks,
                           const std::function<void(SampledLoop&)>& attach) const;
