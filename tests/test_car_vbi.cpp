@@ -26,16 +26,16 @@ namespace {
 const std::string kShortBridge =
     "--specimen car --bridge.spans 30 --bridge.modes 4 --run.approach 2 --run.lead_out 0.2 ";
 
-struct Run {
+struct RunFiles {
     TimeSeries ts;
     nlohmann::ordered_json metrics;
 };
 
-Run run(const std::string& command, const std::string& args, const std::string& name) {
+RunFiles run(const std::string& command, const std::string& args, const std::string& name) {
     const std::string dir = tempPath("car_vbi_" + name);
     std::string err;
     EXPECT_EQ(runVrths(command + " " + args + " --out " + dir, &err), 0) << args << "\n" << err;
-    Run r{TimeSeries::readCsv(dir + "/timeseries.csv"), readJsonFile(dir + "/metrics.json")};
+    RunFiles r{TimeSeries::readCsv(dir + "/timeseries.csv"), readJsonFile(dir + "/metrics.json")};
     fs::remove_all(dir);
     return r;
 }
@@ -67,12 +67,16 @@ double nrmsPercent(const std::vector<double>& a, const std::vector<double>& ref)
 TEST(CarVbi, StandardModelSimbodyMatchesEigen) {
     for (int tables : {4, 2}) {
         const std::string args = kShortBridge + "--controller standard --tables " + std::to_string(tables);
-        const Run a = run("vbi", args + " --engine simbody --simbody.accuracy 1e-7", "std_sb");
-        const Run b = run("vbi", args + " --engine reference --reference.substeps 10", "std_ref");
+        const RunFiles a = run("vbi", args + " --engine simbody --simbody.accuracy 1e-7", "std_sb");
+        const RunFiles b = run("vbi", args + " --engine reference --reference.substeps 10", "std_ref");
         ASSERT_EQ(a.ts.rows(), b.ts.rows());
-        std::vector<std::pair<std::string, double>> cols = {
-            {"midspan_1", 1e-5},     {"x_carbody", 1e-4}, {"theta_carbody", 1e-4}, {"x_bogie_1", 1e-4},
-            {"theta_bogie_2", 1e-3}, {"a_carbody", 1e-3}, {"alpha_carbody", 1e-3}};
+        std::vector<std::pair<std::string, double>> cols = {{"midspan_1", 1e-5},     {"x_carbody", 1e-4},
+                                                            {"theta_carbody", 1e-4}, {"x_bogie_1", 1e-4},
+                                                            {"a_carbody", 1e-3},     {"alpha_carbody", 1e-3}};
+        if (tables == 4) cols.push_back({"theta_bogie_2", 1e-3});
+        // On two platens the bogies never pitch (docs/MODEL.md 14.3).
+        if (tables == 2)
+            for (const RunFiles* r : {&a, &b}) EXPECT_EQ(peakOf(r->ts.get("theta_bogie_2")), 0.0);
         for (const auto& c : tableColumns("x_table", tables)) cols.push_back({c, 1e-5});
         for (const auto& c : tableColumns("F_I", 4)) cols.push_back({c, 1e-5});
         for (const auto& [col, tolerance] : cols) {
@@ -91,12 +95,12 @@ TEST(CarVbi, StandardModelSimbodyMatchesEigen) {
 // 157 Hz), far below the controllers' (several %).
 TEST(CarVbi, SampledIdealTablesEqualTheStandardModel) {
     const std::string args = kShortBridge + "--tables 4";
-    const Run sampled =
+    const RunFiles sampled =
         run("vbi", args + " --controller standard-sampled --engine reference --compare-standard", "sampled");
     const double e = sampled.metrics["standard"]["wheelset_nrms_error_percent"].get<double>();
     EXPECT_GT(e, 0.0);
     EXPECT_LT(e, 0.1);
-    const Run sb =
+    const RunFiles sb =
         run("vbi", args + " --controller standard --engine simbody --simbody.accuracy 1e-7", "std_sb");
     ASSERT_EQ(sb.ts.rows(), sampled.ts.rows());
     for (const auto& col : tableColumns("x_table", 4))
@@ -111,8 +115,8 @@ TEST(CarVbi, SampledIdealTablesEqualTheStandardModel) {
 // inertia carries the integrators' error at the supports' kinks into them.
 TEST(CarVbi, EnginesAgreeOnTheDrcRun) {
     const std::string args = kShortBridge + "--tables 4 --controller drc --sensors.noise off";
-    const Run a = run("vbi", args + " --engine simbody --simbody.accuracy 1e-7", "drc_sb");
-    const Run b = run("vbi", args + " --engine reference --reference.substeps 10", "drc_ref");
+    const RunFiles a = run("vbi", args + " --engine simbody --simbody.accuracy 1e-7", "drc_sb");
+    const RunFiles b = run("vbi", args + " --engine reference --reference.substeps 10", "drc_ref");
     std::vector<std::pair<std::string, double>> cols = {
         {"x_carbody", 1e-5}, {"theta_carbody", 1e-5}, {"midspan_1", 1e-5}, {"theta_bogie_1", 3e-4}};
     for (const auto& c : tableColumns("x_table", 4)) cols.push_back({c, 3e-5});
@@ -134,15 +138,15 @@ TEST(CarVbi, EnginesAgreeOnTheDrcRun) {
 TEST(CarChirp, EnginesAgreeAndTwoTablesNeverPitchTheBogies) {
     const std::string args =
         "--specimen car --tables 2 --controller drc --sensors.noise off --chirp.duration 1 --chirp.table 1";
-    const Run a = run("chirp", args + " --engine simbody --simbody.accuracy 1e-7", "chirp_sb");
-    const Run b = run("chirp", args + " --engine reference --reference.substeps 10", "chirp_ref");
+    const RunFiles a = run("chirp", args + " --engine simbody --simbody.accuracy 1e-7", "chirp_sb");
+    const RunFiles b = run("chirp", args + " --engine reference --reference.substeps 10", "chirp_ref");
     const double driven = peakOf(b.ts.get("x_table_1"));
     for (const char* col :
          {"x_table_1", "F_actuator_1", "x_carbody", "theta_carbody", "a_carbody", "alpha_carbody"})
         EXPECT_LT(maxAbsDiff(a.ts.get(col), b.ts.get(col)), 2e-5 * peakOf(b.ts.get(col))) << col;
     EXPECT_GT(peakOf(b.ts.get("x_table_2")), 1e-4 * driven);  // it is coupled
     EXPECT_LT(maxAbsDiff(a.ts.get("x_table_2"), b.ts.get("x_table_2")), 1e-5 * driven);
-    for (const Run* r : {&a, &b})
+    for (const RunFiles* r : {&a, &b})
         for (const char* col : {"theta_bogie_1", "theta_bogie_2"})
             EXPECT_EQ(peakOf(r->ts.get(col)), 0.0) << col;
     // metrics.json's coupling is table 2's response against table 1's.
@@ -165,8 +169,8 @@ TEST(CarVbi, TabOneCarTimesEightOnOneTableIsEightQuarterVehicles) {
         "--car.wheelset_mass 1267 --car.primary_stiffness 1772000 --car.primary_damping 20000 "
         "--car.secondary_stiffness 450000 --car.secondary_damping 20000";
     const std::string chirp = " --controller drc --sensors.noise off --chirp.duration 4 --engine reference";
-    const Run q = run("chirp", chirp, "quarter");
-    const Run c = run("chirp", car + chirp, "car8");
+    const RunFiles q = run("chirp", chirp, "quarter");
+    const RunFiles c = run("chirp", car + chirp, "car8");
     ASSERT_EQ(q.ts.rows(), c.ts.rows());
     const auto pairs = {
         std::pair{"x_table", "x_table_1"}, {"x_carbody", "x_carbody"}, {"x_bogie", "x_bogie_1"}};
