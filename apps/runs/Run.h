@@ -41,6 +41,8 @@
 
 namespace vrths {
 
+class WallClockPacer;  // apps/link/Pacer.h
+
 /// The command a case runs.
 enum class CaseCommand {
     Chirp,  ///< the chirp tracking test on the table (Fig. 6)
@@ -191,6 +193,8 @@ public:
     bool usesSpecimen() const { return m_ctx.specimen.has_value(); }
     /// A fresh controller of the nominal design (null for the standard models).
     std::unique_ptr<Controller> makeController() const;
+    /// The same for every table of the car (ControllerRegistry::createForTables).
+    std::unique_ptr<MultiChannelController> makeTablesController() const;
 
 private:
     RunResult execute(const PlantParams& simulated, const RunOutput* out, const ProgressCallback& progress,
@@ -198,6 +202,12 @@ private:
     LoopResult runLoop(VbiModel model, const PlantParams& simulated, CsvStream* stream,
                        const std::function<void(long, double)>& progress, const RunHooks& hooks,
                        const SampledLoop::WindowCallback& onWindow, bool paced) const;
+    /// An RTHS loop on the plant: the run's limits and faults, attach, the engine.
+    LoopResult runRths(SampledLoop& loop, const PlantParams& simulated,
+                       const std::function<void(SampledLoop&)>& attach, const WallClockPacer* pacer) const;
+    /// The car's loop (specimen = car): its tables' controller and references.
+    LoopResult runCarLoop(VbiModel model, const PlantParams& simulated, const RunHooks& hooks,
+                          const std::function<void(SampledLoop&)>& attach, const WallClockPacer* pacer) const;
     void readWindows(const Config& c);
 
     CaseCommand m_command;
