@@ -199,7 +199,7 @@ TEST(Config, ACommandsHelpShowsTheDefaultsItRunsWith) {
     EXPECT_EQ(helpDefault("excite", "controller"), "none");
     EXPECT_EQ(parse({"excite"}).config.getString("specimen"), "off");
     EXPECT_EQ(helpDefault("chirp", "engine"), "simbody");
-    EXPECT_EQ(helpDefault("chirp", "specimen"), "on");
+    EXPECT_EQ(helpDefault("chirp", "specimen"), "quarter");
     EXPECT_EQ(parse({"chirp"}).config.getString("engine"), "simbody");
 }
 

@@ -200,7 +200,7 @@ RunResult runSubstructureSide(const Case& c, SubstructureLink& link, const RunOu
 
 OpenFrescoServer::Specimen openFrescoSpecimenOf(const Case& c) {
     OpenFrescoServer::Specimen s;
-    if (c.plant().specimen) {
+    if (c.plant().specimen == SpecimenKind::Quarter) {
         s.wheelMass = c.plant().vehicle.wheelMass;
         s.masses = c.plant().vehicle.masses;
     }
