@@ -170,6 +170,12 @@ TEST(Realtime, ASlowUpdateIsAnOverrunCountedOrStoppingTheRun) {
     }
 }
 
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kAddressSanitizer = true;
+#else
+constexpr bool kAddressSanitizer = false;
+#endif
+
 TEST(Realtime, ThePriorityRequestIsGrantedOrRefusedAndSaidPlainly) {
     // In process: either outcome is possible; what is reported must match the thread's policy.
     {
@@ -205,10 +211,14 @@ TEST(Realtime, ThePriorityRequestIsGrantedOrRefusedAndSaidPlainly) {
         err.find("vrths: warning: realtime.priority 50: SCHED_FIFO 50 refused: Operation not permitted"),
         std::string::npos)
         << err;
-    EXPECT_NE(err.find("mlockall refused"), std::string::npos) << err;
     const std::string metrics = slurp(dir + "/metrics.json");
     EXPECT_EQ(jsonRaw(metrics, "scheduler"), "SCHED_OTHER");
-    EXPECT_EQ(jsonRaw(metrics, "memory_locked"), "false");
+    // AddressSanitizer intercepts mlockall and returns success without
+    // locking anything, so only an uninstrumented build sees the refusal.
+    if (!kAddressSanitizer) {
+        EXPECT_NE(err.find("mlockall refused"), std::string::npos) << err;
+        EXPECT_EQ(jsonRaw(metrics, "memory_locked"), "false");
+    }
     EXPECT_EQ(jsonRaw(metrics, "status"), "ok");
 }
 
