@@ -4,7 +4,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <regex>
 #include <stdexcept>
+
+#include "models/Config.h"
+#include "models/Numbers.h"
 
 namespace vrths {
 
@@ -222,6 +226,17 @@ void stackAxes(Figure& f) {
         a.top = top - double(i) * (h + gap);
         a.bottom = a.top - h;
     }
+}
+
+void parseFigureSize(const std::string& value, int& width, int& height) {
+    static const std::regex pattern("([0-9]{1,5})x([0-9]{1,5})");
+    std::smatch m;
+    if (!std::regex_match(value, m, pattern))
+        throw ConfigError("size", value, "must be WIDTHxHEIGHT in pixels, e.g. 1280x720");
+    width = int(*readInteger(m[1].str()));  // 1-5 digits (the pattern)
+    height = int(*readInteger(m[2].str()));
+    if (width < 16 || height < 16 || width > 8192 || height > 8192)
+        throw ConfigError("size", value, "width and height must be 16..8192 pixels");
 }
 
 void resizeFigure(Figure& f, int width, int height) {

@@ -57,6 +57,9 @@ void stackAxes(Figure& f);
 /// Sets f's size [px] and places its axes again (stackAxes); width and
 /// height 0 keep the figure's own size.
 void resizeFigure(Figure& f, int width, int height);
+/// "1280x720" -> width, height [px], each 16..8192 (the --size option and
+/// Python's size=); ConfigError on key "size" otherwise.
+void parseFigureSize(const std::string& value, int& width, int& height);
 
 /// Writes f to path; the device follows the extension (.png or .svg).
 /// Curves longer than 4000 points are drawn min/max-decimated (peaks kept).

@@ -18,8 +18,7 @@ ExitStatus exciteCommand(const CommandLine& cl) {
     for (const auto& w : c.warnings()) warn(w);
     RunOutput out;
     out.dir = outputDir(cl);
-    out.configHeader =
-        std::string("# vrths excite --signal ") + excitationName(kind) + "\n" + pluginHeader(cl);
+    out.configHeader = excitationConfigHeader(kind) + pluginHeader(cl);
     Progress progress;
     const RunResult r = runExcitation(cfg, kind, out, progress.callback());
     progress.finish();

@@ -6,7 +6,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <regex>
 #include <sstream>
 
 #include "Process.h"
@@ -27,18 +26,6 @@ bool parseNumber(const std::string& text, double& value) {
     const auto v = readReal(text);
     if (v) value = *v;
     return v.has_value();
-}
-
-/// "1280x720" -> width, height [px]; 16..8192 each.
-void parseSize(const std::string& value, int& width, int& height) {
-    static const std::regex pattern("([0-9]{1,5})x([0-9]{1,5})");
-    std::smatch m;
-    if (!std::regex_match(value, m, pattern))
-        throw ConfigError("size", value, "must be WIDTHxHEIGHT in pixels, e.g. 1280x720");
-    width = int(*readInteger(m[1].str()));  // 1-5 digits (the pattern)
-    height = int(*readInteger(m[2].str()));
-    if (width < 16 || height < 16 || width > 8192 || height > 8192)
-        throw ConfigError("size", value, "width and height must be 16..8192 pixels");
 }
 
 /// True when an executable `program` is in a directory of PATH.
@@ -117,7 +104,7 @@ RenderOptions renderOptionsFromCommandLine(const CommandLine& cl) {
                               "must be a number of frames per simulated second, 0 < fps <= 10000");
         o.frames.fps = fps;
     }
-    if (!cl.size.empty()) parseSize(cl.size, o.frames.width, o.frames.height);
+    if (!cl.size.empty()) parseFigureSize(cl.size, o.frames.width, o.frames.height);
     if (!cl.exaggeration.empty() && cl.exaggeration != "auto") {
         double e = 0;
         if (!parseNumber(cl.exaggeration, e) || !(e > 0))
@@ -168,7 +155,7 @@ ExitStatus renderCommand(const CommandLine& cl) {
 ExitStatus plotCommand(const CommandLine& cl) {
     if (cl.run.empty()) throw ConfigError("run", "", "vrths plot needs --run DIR (a run's output directory)");
     int width = 0, height = 0;
-    if (!cl.size.empty()) parseSize(cl.size, width, height);
+    if (!cl.size.empty()) parseFigureSize(cl.size, width, height);
     const RunRecording run = RunRecording::load(cl.run);
     const std::string out = cl.out.empty() ? cl.run + "/plots" : cl.out;
     prepareOutputDir(out);
@@ -182,7 +169,7 @@ ExitStatus plotCommand(const CommandLine& cl) {
 
 ExitStatus trackCommand(const CommandLine& cl) {
     int width = 0, height = 0;
-    if (!cl.size.empty()) parseSize(cl.size, width, height);
+    if (!cl.size.empty()) parseFigureSize(cl.size, width, height);
     const std::string out = outputDir(cl);
     const TrackReport r = writeTrackReport(cl.config, out, width, height);
     const TrackProfileSample& sample = r.sample;
@@ -219,7 +206,7 @@ std::vector<std::string> forwardedOptions(const std::vector<std::string>& args) 
 
 ExitStatus studyCommand(const CommandLine& cl, const std::vector<std::string>& args) {
     PaperStudyOptions o;
-    if (!cl.size.empty()) parseSize(cl.size, o.figureWidth, o.figureHeight);
+    if (!cl.size.empty()) parseFigureSize(cl.size, o.figureWidth, o.figureHeight);
     o.invocation = forwardedOptions(args);
     o.configHeader = pluginHeader(cl);
     o.tuned = cl.tuned;

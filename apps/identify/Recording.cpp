@@ -99,6 +99,62 @@ std::string unquoted(const std::string& field) {
     return field;
 }
 
+/// The checks of a recording once read (rows, uniform time, a command
+/// that moves), its sample period set; `bad(where, why)` makes the error,
+/// `rowOf(k)` names sample k.
+template <class Bad, class RowOf>
+void checkRecording(Recording& r, const ColumnMap& map, const Bad& bad, const RowOf& rowOf) {
+    const size_t n = r.t.size();
+    if (n < kMinimumRows)
+        throw bad("rows", "too short a record: " + std::to_string(n) + " samples, at least " +
+                              std::to_string(kMinimumRows) + " needed");
+    r.Ts = (r.t.back() - r.t.front()) / double(n - 1);
+    const std::string tColumn = "column " + quote(map.names.at("t")) + " (t)";
+    if (!(r.Ts > 0)) throw bad("rows", tColumn + " does not increase");
+    for (size_t k = 1; k < n; ++k) {
+        const double step = r.t[k] - r.t[k - 1];
+        if (std::abs(step - r.Ts) > 0.01 * r.Ts) {
+            char buf[160];
+            std::snprintf(buf, sizeof buf,
+                          "%s: step %.6g s from the previous row, the record's step is %.6g s",
+                          tColumn.c_str(), step, r.Ts);
+            throw bad(rowOf(k), std::string(buf) + " (non-uniform, missing or repeated samples)");
+        }
+    }
+    double lo = r.u.front(), hi = r.u.front();
+    for (double v : r.u) lo = std::min(lo, v), hi = std::max(hi, v);
+    if (!(hi - lo > 1e-12 * std::max(1.0, std::abs(hi))))
+        throw bad("column " + quote(map.names.at("u")) + " (u)",
+                  "the command is constant: nothing excites the table");
+}
+
+/// The columns to read: quantity -> its name, in the order t, u, x, a, F, p;
+/// `has(name)` says whether the record has a column. ConfigError (`bad`) for
+/// an absent required one.
+template <class Bad, class Has>
+std::vector<std::pair<std::string, std::string>> wantedColumns(const ColumnMap& map, const Bad& bad,
+                                                               const Has& has, const char* where) {
+    std::vector<std::pair<std::string, std::string>> wanted;
+    for (const auto& q : recordingQuantities()) {
+        const auto it = map.names.find(q);
+        if (it == map.names.end()) continue;
+        const bool required = q == "t" || q == "u" || q == "x" || map.named.count(q);
+        if (!has(it->second)) {
+            if (required)
+                throw bad(where, "column " + quote(it->second) + " (" + q + ") is not in the " +
+                                     (std::string(where) == "row 1" ? "header" : "record") +
+                                     (map.named.count(q) ? "" : " (name it with --columns " + q + "=NAME)"));
+            continue;
+        }
+        wanted.emplace_back(q, it->second);
+    }
+    return wanted;
+}
+
+std::vector<double>& destination(Recording& r, const std::string& q) {
+    return q == "t" ? r.t : q == "u" ? r.u : q == "x" ? r.x : q == "a" ? r.a : q == "F" ? r.F : r.p;
+}
+
 }  // namespace
 
 const std::vector<std::string>& recordingQuantities() {
@@ -178,24 +234,10 @@ Recording readRecording(const std::string& path, const ColumnMap& map) {
     // Columns to read: quantity -> (field index, destination).
     Recording r;
     r.source = path;
-    std::map<std::string, std::vector<double>*> dest{{"t", &r.t}, {"u", &r.u}, {"x", &r.x},
-                                                     {"a", &r.a}, {"F", &r.F}, {"p", &r.p}};
     std::vector<std::pair<std::string, size_t>> wanted;
-    for (const auto& q : recordingQuantities()) {
-        const auto it = map.names.find(q);
-        if (it == map.names.end()) continue;
-        const auto col = index.find(it->second);
-        const bool required = q == "t" || q == "u" || q == "x" || map.named.count(q);
-        if (col == index.end()) {
-            if (required)
-                throw bad("row 1",
-                          "column " + quote(it->second) + " (" + q + ") is not in the header" +
-                              (map.named.count(q) ? "" : " (name it with --columns " + q + "=NAME)"));
-            continue;
-        }
-        wanted.emplace_back(q, col->second);
-    }
-
+    for (const auto& [q, name] : wantedColumns(
+             map, bad, [&index](const std::string& c) { return index.count(c) != 0; }, "row 1"))
+        wanted.emplace_back(q, index.at(name));
     size_t row = 1;
     while (readLine(*in.rdbuf(), line, tooLong)) {
         ++row;
@@ -218,34 +260,44 @@ Recording readRecording(const std::string& path, const ColumnMap& map) {
                                      (number ? " is not a finite number" : " is not a number"));
             }
             const auto f = map.scale.find(q);
-            dest[q]->push_back(f == map.scale.end() ? *v : *v * f->second);
+            destination(r, q).push_back(f == map.scale.end() ? *v : *v * f->second);
         }
     }
     if (in.bad()) throw ConfigError("data", path, "cannot read the file");
 
-    const size_t n = r.t.size();
-    if (n < kMinimumRows)
-        throw bad("rows", "too short a record: " + std::to_string(n) + " samples, at least " +
-                              std::to_string(kMinimumRows) + " needed");
-    r.Ts = (r.t.back() - r.t.front()) / double(n - 1);
-    const std::string tColumn = "column " + quote(map.names.at("t")) + " (t)";
-    if (!(r.Ts > 0)) throw bad("rows", tColumn + " does not increase");
-    for (size_t k = 1; k < n; ++k) {
-        const double step = r.t[k] - r.t[k - 1];
-        if (std::abs(step - r.Ts) > 0.01 * r.Ts) {
-            char buf[160];
-            std::snprintf(buf, sizeof buf,
-                          "%s: step %.6g s from the previous row, the record's step is %.6g s",
-                          tColumn.c_str(), step, r.Ts);
-            throw bad("row " + std::to_string(k + 2),
-                      std::string(buf) + " (non-uniform, missing or repeated samples)");
+    checkRecording(r, map, bad, [](size_t k) { return "row " + std::to_string(k + 2); });
+    return r;
+}
+
+Recording recordingOfColumns(const std::string& source,
+                             const std::map<std::string, std::vector<double>>& columns,
+                             const ColumnMap& map) {
+    const std::string name = oneLine(source, kQuoteChars);
+    const auto bad = [&](const std::string& where, const std::string& why) {
+        return ConfigError("data " + name + ": " + where + ": " + why);
+    };
+    Recording r;
+    r.source = source;
+    const auto wanted = wantedColumns(
+        map, bad, [&columns](const std::string& c) { return columns.count(c) != 0; }, "columns");
+    const size_t n = columns.at(wanted.front().second).size();
+    for (const auto& [q, column] : wanted) {
+        const std::vector<double>& v = columns.at(column);
+        const std::string what = "column " + quote(column) + " (" + q + ")";
+        if (v.size() != n)
+            throw bad(what, std::to_string(v.size()) + " samples, column " + quote(wanted.front().second) +
+                                " has " + std::to_string(n));
+        if (n > kMaxRows) throw bad(what, "more than 2000000 samples");
+        const auto f = map.scale.find(q);
+        std::vector<double>& out = destination(r, q);
+        for (size_t k = 0; k < n; ++k) {
+            if (!std::isfinite(v[k]))
+                throw bad("sample " + std::to_string(k),
+                          what + ": " + formatTable(v[k]) + " is not a finite number");
+            out.push_back(f == map.scale.end() ? v[k] : v[k] * f->second);
         }
     }
-    double lo = r.u.front(), hi = r.u.front();
-    for (double v : r.u) lo = std::min(lo, v), hi = std::max(hi, v);
-    if (!(hi - lo > 1e-12 * std::max(1.0, std::abs(hi))))
-        throw bad("column " + quote(map.names.at("u")) + " (u)",
-                  "the command is constant: nothing excites the table");
+    checkRecording(r, map, bad, [](size_t k) { return "sample " + std::to_string(k); });
     return r;
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 // Recording: the signals of an identification test read from a CSV file
-// (vrths's timeseries.csv or a laboratory's own export), in SI units.
+// (vrths's timeseries.csv or a laboratory's own export) or given as columns
+// in memory (recordingOfColumns), in SI units.
 //
 // Quantities and their default columns (vrths's timeseries.csv names):
 //   t  time [s]                                   t
@@ -61,5 +62,14 @@ constexpr size_t kMinimumRows = 500;
 
 /// Reads and checks a recording (see the header). ConfigError on bad input.
 Recording readRecording(const std::string& path, const ColumnMap& map);
+
+/// A recording from columns already in memory (Python's dict of NumPy
+/// arrays), column name -> samples, found and scaled by the same map and
+/// checked as readRecording checks a file (a named or required column
+/// absent, columns of unequal length, a value not finite, fewer than
+/// kMinimumRows samples, time not uniform, a constant command); `source`
+/// names the record in messages. ConfigError on bad input.
+Recording recordingOfColumns(const std::string& source,
+                             const std::map<std::string, std::vector<double>>& columns, const ColumnMap& map);
 
 }  // namespace vrths

@@ -1,5 +1,6 @@
 # vrths_python: the Python module `vrths` (pybind11) over the run API
-# (apps/runs): configurations, runs with NumPy results, controllers and
+# (apps/runs), the reports (apps/reports) and the identification
+# (apps/identify): configurations, runs with NumPy results, controllers and
 # reference sources written in Python. Built into build/python/ when
 # pybind11 and the Python headers are found; docs/PYTHON.md describes it.
 
@@ -23,7 +24,7 @@ endif()
 # -DNDEBUG (python3-config --cflags would); the top CMakeLists defines it
 # only as the Simbody found was built (cmake/VrthsSimbody.cmake).
 pybind11_add_module(vrths_python MODULE NO_EXTRAS vrths_module.cpp)
-target_link_libraries(vrths_python PRIVATE vrths_runs)
+target_link_libraries(vrths_python PRIVATE vrths_reports vrths_identify vrths_runs)
 target_compile_options(vrths_python PRIVATE ${VRTHS_WARNINGS})
 set_target_properties(vrths_python PROPERTIES OUTPUT_NAME vrths LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python)
 # Controller plug-ins (vrths.load_plugin) resolve the registry's and the

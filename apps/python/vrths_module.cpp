@@ -22,15 +22,25 @@
 
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <condition_variable>
 #include <csignal>
+#include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <thread>
 
+#include "apps/identify/Identification.h"
+#include "apps/reports/BenchFigure.h"
+#include "apps/reports/PaperStudy.h"
+#include "apps/reports/TrackReport.h"
+#include "apps/reports/TuneFigure.h"
 #include "apps/runs/AllParameters.h"
 #include "apps/runs/Batch.h"
+#include "apps/runs/Bench.h"
 #include "apps/runs/Excitation.h"
 #include "apps/runs/Robustness.h"
 #include "apps/runs/Run.h"
@@ -39,6 +49,8 @@
 #include "controllers/Controller.h"
 #include "controllers/Plugin.h"
 #include "controllers/loop/Interrupt.h"
+#include "models/Files.h"
+#include "render/Plot.h"
 
 namespace py = pybind11;
 using namespace vrths;
@@ -305,10 +317,11 @@ struct PySignals {
 /// A Python callable returning a number, called from the loop's thread: the
 /// one place that takes the GIL, turns KeyboardInterrupt into the stop
 /// request (the loop stops at the next sample as "interrupted", the last
-/// value held) and any other exception into a std::runtime_error with the
-/// traceback's last line. `method` is the attribute to call when the object
-/// has it (else the object itself must be callable); `what` names it in
-/// messages.
+/// value held) and any other exception (or a value that is not a number, as
+/// a TypeError) into a std::runtime_error with the traceback's last line,
+/// which stops the loop; the exception itself is kept, so that the call
+/// that ran the case raises it (raiseKeptError) with the user's traceback. `method` is the attribute to call
+/// when the object has it (else the object itself must be callable); `what` names it in messages.
 class PyNumberCall {
 public:
     PyNumberCall(py::object obj, const char* method, const char* what, const char* usage)
@@ -330,10 +343,25 @@ public:
                 requestStop();
                 return m_last;
             }
+            if (!m_error) m_error = e;
             throw std::runtime_error(m_name + ": " + lastLine(e));
         } catch (const py::cast_error&) {
-            throw std::runtime_error(m_name + ": " + m_what + " must return a number");
+            const std::string message = m_name + ": " + m_what + " must return a number";
+            if (!m_error) {
+                PyErr_SetString(PyExc_TypeError, message.c_str());
+                m_error = py::error_already_set();
+            }
+            throw std::runtime_error(message);
         }
+    }
+    /// Raises the exception a call raised (with the GIL), if any, with a
+    /// note saying where the run stopped.
+    void raiseKeptError(const std::string& note) {
+        if (!m_error) return;
+        py::error_already_set e = *m_error;
+        m_error.reset();
+        if (py::hasattr(e.value(), "add_note")) e.value().attr("add_note")(note);
+        throw e;
     }
     const std::string& name() const { return m_name; }
     const PySignals& signals() const { return m_signals; }
@@ -344,11 +372,12 @@ private:
     std::string m_name;
     std::string m_what;
     double m_last = 0;
+    std::optional<py::error_already_set> m_error;  // the first exception a call raised
 };
 
 /// A Python object's update(x_ref, y) -> u (or a callable f(x_ref, y)) as a
 /// table controller (errors and Ctrl-C: PyNumberCall; an exception stops the
-/// run as controller.error).
+/// run as controller.error and is raised by the call that ran it).
 class PyController : public Controller {
 public:
     explicit PyController(py::object obj)
@@ -358,6 +387,7 @@ public:
     double update(double x_ref, const Measurement& y) override { return m_call(x_ref, y); }
     std::vector<std::string> signalNames() const override { return m_call.signals().signalNames(); }
     void signalValues(double* out, size_t n) const override { m_call.signals().values(out, n); }
+    void raiseKeptError(const std::string& note) { m_call.raiseKeptError(note); }
 
 private:
     PyNumberCall m_call;
@@ -373,6 +403,7 @@ public:
     double reference(long k, double t, const Measurement& y) override { return m_call(k, t, y); }
     std::vector<std::string> signalNames() const override { return m_call.signals().signalNames(); }
     void signalValues(double* out, size_t n) const override { m_call.signals().values(out, n); }
+    void raiseKeptError(const std::string& note) { m_call.raiseKeptError(note); }
 
 private:
     PyNumberCall m_call;
@@ -451,6 +482,30 @@ public:
 
 // --- running ----------------------------------------------------------------------
 
+/// Runs run(progress) -> RunResult, the GIL released, Python's signals
+/// polled from its progress; re-raises what a signal handler raised.
+template <class Run>
+RunResult runCasePolled(Run&& run) {
+    RunningCase running;
+    SignalPoll poll;
+    std::optional<RunResult> r;
+    {
+        py::gil_scoped_release release;
+        r = run([&poll](const std::string&, long, double, double) { poll(); });
+    }
+    raisePendingError();
+    return std::move(*r);
+}
+
+/// Where a run stopped, for the note of the exception a Python controller
+/// or reference raised.
+std::string stopNote(const RunResult& r, const RunOutput& output) {
+    char text[200];
+    std::snprintf(text, sizeof text, "vrths.%s stopped at t = %.4f s (%s)", r.command.c_str(),
+                  r.run.stats.simulatedTime, statusName(r.run.stats.status));
+    return std::string(text) + (output.dir.empty() ? "" : "; the recorded samples are in " + output.dir);
+}
+
 /// One run of a case from Python: the hooks, the GIL released, signals polled.
 Result runWithHooks(const Case& c, py::object out, py::object controller, py::object reference,
                     const char* command) {
@@ -487,16 +542,12 @@ Result runWithHooks(const Case& c, py::object out, py::object controller, py::ob
     for (py::handle obj : {controller, reference})
         if (!obj.is_none() && py::hasattr(obj, "start")) obj.attr("start")(info);
 
-    RunningCase running;
-    SignalPoll poll;
-    std::optional<RunResult> r;
-    {
-        py::gil_scoped_release release;
-        r = c.run(
-            output, [&poll](const std::string&, long, double, double) { poll(); }, hooks);
-    }
-    raisePendingError();
-    return Result(std::move(*r));
+    RunResult r =
+        runCasePolled([&](const ProgressCallback& progress) { return c.run(output, progress, hooks); });
+    // The user's own exception, not a stopped run: their bug is theirs to see.
+    if (law) law->raiseKeptError(stopNote(r, output));
+    if (source) source->raiseKeptError(stopNote(r, output));
+    return Result(std::move(r));
 }
 
 /// Takes controller=<name> into the configuration; returns a Python
@@ -671,10 +722,425 @@ py::list sweep(py::object base, py::dict axes, py::object workers, py::object ou
     return list;
 }
 
-py::dict controllers() {
+// --- the lab loop: excite, identify, tune ------------------------------------------
+
+py::array_t<double> numpyArray(const std::vector<double>& v) {
+    return py::array_t<double>(py::ssize_t(v.size()), v.data());
+}
+
+Result excite(py::object config, py::object out, const std::string& signal, py::kwargs kw) {
+    ConfigValues c = makeConfig(config, kw);
+    const Config cfg = withOpenLoopBareTableByDefault(c.cfg, c.given);  // as the CLI
+    const ExcitationKind kind = excitationKindOf(signal);
+    RunOutput output;
+    if (!out.is_none()) {
+        output.dir = py::str(out);
+        output.configHeader = excitationConfigHeader(kind);
+    }
+    return Result(runCasePolled(
+        [&](const ProgressCallback& progress) { return runExcitation(cfg, kind, output, progress); }));
+}
+
+/// columns= / units= as the CLI's text: "q=NAME,..." or a dict {q: name}.
+std::string assignmentText(py::handle value) {
+    if (value.is_none()) return "";
+    if (!py::isinstance<py::dict>(value)) return py::str(value);
+    std::string text;
+    for (auto item : value.cast<py::dict>())
+        text += (text.empty() ? "" : ",") + std::string(py::str(item.first)) + "=" +
+                (py::isinstance<py::float_>(item.second) ? formatExact(item.second.cast<double>())
+                                                         : std::string(py::str(item.second)));
+    return text;
+}
+
+/// data=: a CSV path (readRecording), a vrths.Result or Series (its
+/// columns), or a mapping {column: array} (recordingOfColumns).
+Recording recordingOf(py::object data, const ColumnMap& columns) {
+    if (py::isinstance<py::str>(data) || py::hasattr(data, "__fspath__"))
+        return readRecording(py::str(data), columns);
+    if (py::isinstance<Result>(data))
+        data = py::cast(data.cast<Result&>().series, py::return_value_policy::copy);
+    if (!py::hasattr(data, "keys"))
+        throw py::type_error("data must be a CSV path, a vrths.Result or a dict {column: array}");
+    std::map<std::string, std::vector<double>> values;
+    for (py::handle name : data.attr("keys")()) {
+        const std::string column = py::str(name);
+        py::array_t<double, py::array::forcecast> a(data[name]);
+        if (a.ndim() != 1) throw ConfigError("data", column, "a column must be a 1-D array");
+        values[column].assign(a.data(), a.data() + a.size());
+    }
+    return recordingOfColumns(py::isinstance<py::dict>(data) ? "(arrays)" : "(a vrths.Result)", values,
+                              columns);
+}
+
+/// The fits' responses to the recorded command as NumPy arrays.
+py::dict identifiedResponses(const Identification& id) {
     py::dict d;
-    for (const auto& c : ControllerRegistry::instance().all()) d[py::str(c.name)] = c.description;
-    for (const StandardModelInfo& s : standardModels()) d[s.name] = s.description;
+    if (id.eq5) {
+        py::dict e;
+        e["x"] = numpyArray(id.eq5->x);
+        if (!id.eq5->a.empty()) e["a"] = numpyArray(id.eq5->a);
+        d["eq5"] = e;
+    }
+    if (id.eq13) {
+        py::dict e;
+        e["x"] = numpyArray(id.eq13->x);
+        if (!id.eq13->F.empty()) e["F"] = numpyArray(id.eq13->F);
+        if (!id.eq13->a.empty()) e["a"] = numpyArray(id.eq13->a);
+        d["eq13"] = e;
+    }
+    return d;
+}
+
+py::dict identifyData(py::object data, py::object columnsArg, py::object unitsArg, const std::string& model,
+                      py::object config, py::object out, py::kwargs kw) {
+    if (data.is_none()) throw ConfigError("data", "", "vrths.identify needs data= (a recording)");
+    const ConfigValues c = makeConfig(config, kw);
+    const ColumnMap columns = ColumnMap::parse(assignmentText(columnsArg), assignmentText(unitsArg));
+    const Recording rec = recordingOf(data, columns);
+    std::optional<Identification> id;
+    {
+        py::gil_scoped_release release;
+        id = identify(rec, columns, model, c.cfg);
+    }
+    std::vector<std::string> files;
+    if (!out.is_none()) {  // as the CLI
+        const std::string dir = py::str(out);
+        prepareOutputDir(dir);
+        files = writeIdentification(*id, dir);
+    }
+    py::dict d = parseJson(identificationJson(*id).str());  // identified.json's fields
+    const bool usable = identificationProblems(*id).empty();
+    py::object identified = py::none();
+    if (usable) {
+        ConfigValues cfg = c;
+        applyIni(identifiedIni(*id), cfg.cfg, "identified.ini", &cfg.given);
+        identified = py::cast(cfg);
+    }
+    d["config"] = identified;
+    d["response"] = identifiedResponses(*id);
+    d["files"] = files;
+    d["exit_status"] = int(usable ? kExitOk : kExitStopped);
+    return d;
+}
+
+/// A tuning's evaluations as columns: stage, status, message (lists of str),
+/// objective and each coordinate (NumPy arrays, NaN for a bad point's objective).
+py::dict tuneEvaluations(const TuneResult& r) {
+    std::vector<std::string> stage, status, message;
+    std::vector<double> objective;
+    std::vector<std::vector<double>> values(r.params.size());
+    for (const TuneEvaluation& e : r.evaluations) {
+        stage.push_back(e.stage);
+        status.push_back(statusName(e.status));
+        message.push_back(e.message);
+        objective.push_back(e.objective);
+        for (size_t i = 0; i < values.size(); ++i) values[i].push_back(e.values[i]);
+    }
+    py::dict d;
+    d["stage"] = stage;
+    d["status"] = status;
+    d["message"] = message;
+    d["objective"] = numpyArray(objective);
+    for (size_t i = 0; i < values.size(); ++i) d[py::str(r.params[i].name)] = numpyArray(values[i]);
+    return d;
+}
+
+/// The configuration of a tuning's best point as a vrths.Config (None
+/// without a good point).
+py::object bestConfig(const TuneResult& r) {
+    if (r.best < 0) return py::none();
+    ConfigValues c{r.bestConfig, {}};
+    for (const auto& [key, value] : r.bestConfig.values())
+        if (value != findParameter(key)->defaultValue) c.given.insert(key);
+    return py::cast(c);
+}
+
+py::dict tuneResultDict(const TuneResult& r) {
+    py::dict d;
+    d["status"] = statusName(r.status);
+    d["controller"] = r.controller;
+    d["engine"] = r.engine;
+    d["case"] = commandName(r.runCase);
+    d["objective"] = r.objective;
+    d["metric"] = r.metric;
+    d["budget"] = r.budget;
+    d["robust"] = r.robust;
+    d["optimizer"] = r.optimizer;
+    std::vector<std::string> names;
+    for (const auto& t : r.params) names.push_back(t.name);
+    d["params"] = names;
+    d["lower"] = numpyArray(r.lower);
+    d["upper"] = numpyArray(r.upper);
+    d["evaluations"] = tuneEvaluations(r);
+    d["best_index"] = r.best;
+    py::dict bestValues;
+    if (r.best >= 0)
+        for (size_t i = 0; i < names.size(); ++i)
+            bestValues[py::str(names[i])] = r.evaluations[size_t(r.best)].values[i];
+    d["best_values"] = bestValues;
+    d["best_objective"] = r.best >= 0 ? r.evaluations[size_t(r.best)].objective : NAN;
+    d["best_nominal"] = r.bestNominal;
+    d["best"] = bestConfig(r);
+    d["best_ini"] = r.bestIni;
+    d["stop_reasons"] = r.stopReasons;
+    d["wall_time_s"] = r.wallSeconds;
+    d["summary"] = parseJson(r.json.str());  // tune.json
+    d["exit_status"] = int(r.status != RunStatus::Ok ? r.exitStatus() : r.best < 0 ? kExitStopped : kExitOk);
+    return d;
+}
+
+py::dict tune(py::object config, py::object out, const std::string& caseName, const std::string& objective,
+              py::object params, long budget, long robust, int starts, const std::string& optimizer,
+              py::object workers, py::kwargs kw) {
+    ConfigValues c = makeConfig(config, kw);
+    const Config cfg = withReferenceEngineByDefault(c.cfg, c.given);  // as the CLI
+    TuneOptions o;
+    o.runCase = caseCommandOf(caseName, "case");
+    o.objective = objective;
+    if (!params.is_none()) {
+        if (py::isinstance<py::str>(params)) params = py::make_tuple(params);
+        for (py::handle name : params) o.params.push_back(py::str(name));
+    }
+    o.budget = budget;
+    o.robust = robust;
+    o.starts = starts;
+    o.optimizer = optimizer;
+    o.workers = workers.is_none() ? 0 : workers.cast<int>();
+    RunOutput output;
+    if (!out.is_none()) output.dir = py::str(out);
+    std::optional<TuneResult> r;
+    RunningCase running;
+    runPolled([&] {
+        r = runTune(cfg, c.given, o, output);
+        if (!output.dir.empty()) writeTuneConvergence(*r, output.dir);  // as the CLI
+    });
+    raisePendingError();
+    py::dict d = tuneResultDict(*r);
+    if (!output.dir.empty())
+        d["files"] =
+            std::vector<std::string>{output.dir + "/tune.json", output.dir + "/best.ini",
+                                     output.dir + "/convergence.png", output.dir + "/convergence.svg"};
+    return d;
+}
+
+// --- track, study, bench -----------------------------------------------------------
+
+/// size= as the CLI's --size: "WxH", or a (width, height) pair; None: the figures' own.
+std::pair<int, int> figureSize(py::object size) {
+    int w = 0, h = 0;
+    if (size.is_none()) return {w, h};
+    const std::string text = py::isinstance<py::str>(size) ? std::string(py::str(size))
+                                                           : std::string(py::str(size[py::int_(0)])) + "x" +
+                                                                 std::string(py::str(size[py::int_(1)]));
+    parseFigureSize(text, w, h);
+    return {w, h};
+}
+
+py::dict track(py::object config, py::object out, py::object size, py::kwargs kw) {
+    const ConfigValues c = makeConfig(config, kw);
+    const auto [w, h] = figureSize(size);
+    const TrackReport r = out.is_none() ? trackReportOf(c.cfg) : writeTrackReport(c.cfg, py::str(out), w, h);
+    py::dict d;
+    d["kind"] = r.sample.kind;
+    d["spacing"] = r.sample.spacing;
+    d["x"] = numpyArray(r.sample.x);
+    d["z"] = numpyArray(r.sample.z);
+    d["rms"] = r.rms;
+    d["band_rms"] = r.bandRms;
+    py::dict psd, spectrum;
+    psd["omega"] = numpyArray(r.omega);
+    psd["psd"] = numpyArray(r.psd);
+    spectrum["omega"] = numpyArray(r.spectrumOmega);
+    spectrum["psd"] = numpyArray(r.spectrum);
+    d["psd"] = psd;
+    d["spectrum"] = spectrum;
+    d["files"] = r.files;
+    return d;
+}
+
+py::dict tunedRowDict(const TunedRow& row) {
+    py::dict d;
+    d["controller"] = row.controller;
+    d["settings"] = row.settings;
+    d["nominal"] = row.nominal;
+    d["held_out_median"] = row.heldOutMedian;
+    d["held_out_p95"] = row.heldOutP95;
+    d["held_out_trips"] = row.heldOutTrips;
+    py::dict tuned;
+    for (const auto& [name, value] : row.tuned) tuned[py::str(name)] = value;
+    d["tuned"] = tuned;
+    d["config"] = ConfigValues{row.config, {}};
+    return d;
+}
+
+py::dict study(py::object config, py::object out, py::object size, bool tuned, py::object budget,
+               py::object robust, long heldOut, py::object workers, py::kwargs kw) {
+    const ConfigValues c = makeConfig(config, kw);
+    PaperStudyOptions o;
+    std::tie(o.figureWidth, o.figureHeight) = figureSize(size);
+    // report.md quotes the keys set, as the CLI quotes its options.
+    for (const std::string& key : c.given) {
+        o.invocation.push_back("--" + key);
+        o.invocation.push_back(c.cfg.getString(key));
+    }
+    o.tuned = tuned;
+    if (!budget.is_none()) o.budget = budget.cast<long>();
+    if (!robust.is_none()) o.robust = robust.cast<long>();
+    o.heldOut = heldOut;
+    o.workers = workers.is_none() ? 0 : workers.cast<int>();
+    o.givenKeys = c.given;
+    const std::string dir =
+        out.is_none() ? std::string("runs/study") : std::string(py::str(out));  // the CLI's
+    std::vector<std::string> warnings;
+    PaperStudyProgress progress;
+    progress.warning = [&warnings](const std::string& text) { warnings.push_back(text); };
+    std::optional<PaperStudyResult> r;
+    RunningCase running;
+    runPolled([&] { r = runPaperStudy(c.cfg, o, dir, progress); });
+    raisePendingError();
+    py::dict d;
+    d["dir"] = r->dir;
+    d["report"] = r->report;
+    py::list runs;
+    for (const PaperStudyRun& run : r->runs) {
+        py::dict x;
+        x["name"] = run.name;
+        x["command"] = commandName(run.command);
+        x["controller"] = run.controller;
+        x["exit_status"] = run.status ? py::object(py::int_(int(*run.status))) : py::object(py::none());
+        const std::string metrics = r->dir + "/" + run.name + "/metrics.json";
+        x["metrics"] = std::filesystem::exists(metrics) ? parseJson(readFile(metrics, "metrics"))
+                                                        : py::object(py::none());
+        runs.append(x);
+    }
+    d["runs"] = runs;
+    d["runs_ok"] = r->runsOk();
+    d["figures"] = r->figures;
+    d["problems"] = r->problems;
+    d["warnings"] = warnings;
+    py::list comparisons;
+    for (const TunedComparison& t : r->tuned) {
+        py::dict x;
+        x["case"] = commandName(t.runCase);
+        x["objective"] = t.objective;
+        x["metric"] = t.metric;
+        x["engine"] = t.engine;
+        py::list rows;
+        for (const TunedRow& row : t.rows) rows.append(tunedRowDict(row));
+        x["rows"] = rows;
+        py::list tunings;
+        for (const TuneResult& tr : t.tunings) tunings.append(tuneResultDict(tr));
+        x["tunings"] = tunings;
+        comparisons.append(x);
+    }
+    d["tuned"] = comparisons;
+    d["exit_status"] = int(r->exitStatus());
+    return d;
+}
+
+/// The vrths binary bench() runs: binary=, else the build's (BUILD/apps/vrths
+/// beside BUILD/python, this module's directory), else vrths on PATH.
+std::string benchBinary(py::object binary) {
+    if (!binary.is_none()) return py::str(binary);
+    py::object path = py::module_::import("pathlib").attr("Path");
+    py::object built = path(py::module_::import("vrths").attr("__file__"))
+                           .attr("resolve")()
+                           .attr("parent")
+                           .attr("parent")
+                           .attr("joinpath")("apps", "vrths");
+    if (built.attr("is_file")().cast<bool>()) return py::str(built);
+    py::object found = py::module_::import("shutil").attr("which")("vrths");
+    if (found.is_none()) throw ConfigError("binary", "", "no vrths binary: give binary=PATH");
+    return py::str(found);
+}
+
+/// One whole run of bench() as a child process through Python's subprocess
+/// and os.wait4 (its own peak memory), its output thrown away.
+ProcessMeasurement runBinaryFromPython(const std::string& binary, const std::vector<std::string>& args) {
+    py::gil_scoped_acquire gil;
+    py::module_ subprocess = py::module_::import("subprocess"), os = py::module_::import("os"),
+                time = py::module_::import("time");
+    py::list argv;
+    argv.append(binary);
+    for (const auto& a : args) argv.append(a);
+    const double start = time.attr("monotonic")().cast<double>();
+    py::object child;
+    try {
+        child = subprocess.attr("Popen")(argv, py::arg("stdout") = subprocess.attr("DEVNULL"),
+                                         py::arg("stderr") = subprocess.attr("DEVNULL"));
+    } catch (py::error_already_set&) {
+        return {};  // could not start: exit code -1
+    }
+    py::tuple waited = os.attr("wait4")(child.attr("pid"), 0);
+    child.attr("returncode") = 0;  // reaped here: Popen must not wait for it again
+    ProcessMeasurement m;
+    m.wallSeconds = time.attr("monotonic")().cast<double>() - start;
+    const int code = os.attr("waitstatus_to_exitcode")(waited[1]).cast<int>();
+    m.exitCode = code < 0 ? -1 : code;
+    m.peakMB = waited[2].attr("ru_maxrss").cast<double>() / 1024.0;  // KiB on Linux
+    return m;
+}
+
+py::dict bench(py::object binary, int repeat, long samples, py::object out, py::object json) {
+    const std::string program = benchBinary(binary);
+    BenchOptions o;
+    o.repeat = repeat;
+    o.samples = samples;
+    const std::string dir =
+        out.is_none() ? std::string("runs/bench") : std::string(py::str(out));  // the CLI's
+    std::optional<BenchResult> b;
+    RunningCase running;
+    runPolled([&] {
+        b = runBench(o, [&program](const std::vector<std::string>& args) {
+            return runBinaryFromPython(program, args);
+        });
+    });
+    raisePendingError();
+    std::filesystem::create_directories(dir);  // as the CLI
+    std::vector<std::string> files = writeRealtimeLatencyFigure(*b, dir + "/latency");
+    if (!json.is_none()) {
+        b->json().write(py::str(json));
+        files.push_back(py::str(json));
+    }
+    py::dict d = parseJson(b->json().str());  // the --json document
+    d["files"] = files;
+    return d;
+}
+
+/// {name: {description, uses_specimen_knowledge, tunables, kind}}: what
+/// `vrths controllers` and `vrths controllers --tunables` print, the
+/// tunables' upper bounds at the configuration's control.rate_hz.
+py::dict controllers(py::object config, py::kwargs kw) {
+    const double rateHz = makeConfig(config, kw).cfg.getReal("control.rate_hz");
+    py::dict d;
+    for (const auto& c : ControllerRegistry::instance().all()) {
+        py::list tunables;
+        for (const auto& t : c.tunables) {
+            py::dict x;
+            x["name"] = t.name;
+            x["scale"] = t.scale == TuneScale::Log ? "log" : "linear";
+            x["lower"] = t.lower;
+            x["upper"] = t.upperAt(rateHz);
+            x["unit"] = t.unit;
+            x["help"] = t.help;
+            tunables.append(x);
+        }
+        py::dict x;
+        x["description"] = c.description;
+        x["uses_specimen_knowledge"] = c.usesSpecimen;
+        x["tunables"] = tunables;
+        x["kind"] = "controller";
+        d[py::str(c.name)] = x;
+    }
+    for (const StandardModelInfo& s : standardModels()) {
+        py::dict x;
+        x["description"] = s.description;
+        x["uses_specimen_knowledge"] = false;
+        x["tunables"] = py::list();
+        x["kind"] = "standard model";
+        d[s.name] = x;
+    }
     return d;
 }
 
@@ -919,8 +1385,73 @@ out       writes what `vrths sweep --out` writes: OUT/results.csv, OUT/summary.m
 Every case's configuration is checked before anything runs (ValueError). A case that
 trips, fails or is rejected by its own run keeps its status (interlock, bad-input,
 ...); the others go on.)");
-    m.def("controllers", &controllers,
-          "The registered table controllers {name: description} (`vrths controllers`).");
+    m.def("controllers", &controllers, py::arg("config") = py::none(),
+          R"(The registered table controllers and the standard models (`vrths controllers`,
+`vrths controllers --tunables`), in the CLI's order: {name: {"description": str,
+"uses_specimen_knowledge": bool, "tunables": [{"name", "scale" ('log'|'linear'),
+"lower", "upper" (at the configuration's control.rate_hz), "unit", "help"}],
+"kind": 'controller' | 'standard model'}}. config/keys as for chirp().)");
+    m.def("excite", &excite, py::arg("config") = py::none(), py::arg("out") = py::none(),
+          py::arg("signal") = "chirp",
+          (std::string(R"(The identification test (`vrths excite`): the excitation signal
+('chirp' | 'multisine' | 'prbs', excite.* keys) as the reference, open loop on the bare
+table unless controller/specimen are set; returns a Result (the recording: u_cmd,
+x_table_meas, a_table_meas, F_actuator_meas, ...), which identify(data=...) takes.
+out writes the CLI's run directory (timeseries.csv, metrics.json, config.ini).)") +
+           kRunKwargsDoc)
+              .c_str());
+    m.def("identify", &identifyData, py::arg("data") = py::none(), py::arg("columns") = py::none(),
+          py::arg("units") = py::none(), py::arg("model") = "both", py::arg("config") = py::none(),
+          py::arg("out") = py::none(),
+          R"(Fits Eq. 5 and/or Eq. 13 to a recording (`vrths identify`).
+
+data     a CSV path (as --data), a vrths.Result of excite(), or a dict {column: 1-D array}
+columns  'q=NAME,...' as --columns, or a dict {q: name} (q: t, u, x, a, F, p)
+units    'q=UNIT,...' as --units, or a dict {q: unit or factor to SI}
+model    'eq5' | 'eq13' | 'both'
+config   start and fixed values (model.*, table.*, reference.substeps), keys on top
+out      writes identified.json, identified.ini (identified.rejected.ini when not usable)
+         and identification.png/.svg as the CLI
+Returns identified.json's fields as a dict (usable, problems, eq5, eq13, ...) and
+config (a vrths.Config with the identified keys set, None when not usable),
+response {eq5: {x, a}, eq13: {x, F, a}} (the fits' responses, NumPy), files,
+exit_status (the CLI's: 0, or 3 when not usable).)");
+    m.def("tune", &tune, py::arg("config") = py::none(), py::arg("out") = py::none(),
+          py::arg("case") = "chirp", py::arg("objective") = "", py::arg("params") = py::none(),
+          py::arg("budget") = kTuneBudget, py::arg("robust") = 0, py::arg("starts") = kTuneStarts,
+          py::arg("optimizer") = kTuneOptimizer, py::arg("workers") = py::none(),
+          R"(Tunes the configured controller (`vrths tune`; the same options as keywords), on
+the reference engine unless `engine` is set. out writes tune.json, best.ini and
+convergence.png/.svg as the CLI. Returns a dict: best (a vrths.Config of the best
+point, None without one), best_values {tunable: value}, best_objective, best_nominal,
+evaluations {stage, status, message: lists; objective and each tunable: NumPy arrays,
+in tune.json's order}, params, lower, upper, status, controller, engine, case,
+objective, metric, budget, robust, optimizer, stop_reasons, best_ini, summary
+(tune.json), wall_time_s, exit_status (the CLI's), files.)");
+    m.def("track", &track, py::arg("config") = py::none(), py::arg("out") = py::none(),
+          py::arg("size") = py::none(),
+          R"(The configuration's track profile and its spectrum (`vrths track`). out writes
+track_profile.csv and track_psd.png/.svg as the CLI (size 'WxH' or (w, h)); without out
+nothing is written. Returns a dict: kind, spacing, x, z (NumPy) [m], rms, band_rms [m],
+psd {omega [rad/m], psd} of the sample, spectrum {omega, psd}, files.)");
+    m.def("study", &study, py::arg("config") = py::none(), py::arg("out") = py::none(),
+          py::arg("size") = py::none(), py::arg("tuned") = false, py::arg("budget") = py::none(),
+          py::arg("robust") = py::none(), py::arg("held_out") = kHeldOutPlants,
+          py::arg("workers") = py::none(),
+          R"(The paper's study (`vrths study`): chirp and vbi for outer, drc, dob and the
+standard model into out (default runs/study, as the CLI), figures and report.md;
+tuned=True adds best against best (budget, robust, held_out, workers as the CLI's).
+Returns a dict: dir, report, runs [{name, command, controller, exit_status, metrics}],
+runs_ok, figures, problems, warnings, tuned [{case, objective, metric, engine, rows,
+tunings}], exit_status (the CLI's).)");
+    m.def("bench", &bench, py::arg("binary") = py::none(), py::arg("repeat") = kBenchRepeat,
+          py::arg("samples") = BenchOptions{}.samples, py::arg("out") = py::none(),
+          py::arg("json") = py::none(),
+          R"(The performance cases (`vrths bench`, docs/PERFORMANCE.md): whole runs of the
+binary (binary=, else the build's apps/vrths, else vrths on PATH) as child processes,
+`repeat` times each, and `samples` timed calls of each per-sample piece in this process.
+Writes out/latency.png/.svg (default runs/bench, as the CLI) and, with json=, the
+--json document. Returns that document as a dict, with files.)");
     m.def("load_plugin", &loadPluginFromPython, py::arg("path"),
           "Loads a controller plug-in (PATH.so, as `--plugin`): its controllers and keys become usable.");
     m.def(

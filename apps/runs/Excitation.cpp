@@ -110,6 +110,10 @@ Config excitationCaseConfig(const Config& cfg) {
     return c;
 }
 
+std::string excitationConfigHeader(ExcitationKind kind) {
+    return std::string("# vrths excite --signal ") + excitationName(kind) + "\n";
+}
+
 RunResult runExcitation(const Config& cfg, ExcitationKind kind, const RunOutput& out,
                         const ProgressCallback& progress) {
     const ExcitationParams p = ExcitationParams::fromConfig(cfg);

@@ -70,6 +70,10 @@ private:
 /// band is the excitation's band). ConfigError on bad input.
 Config excitationCaseConfig(const Config& cfg);
 
+/// The comment line at the head of an excitation test's config.ini: how to
+/// run it again ("# vrths excite --signal chirp"), the signal not being a key.
+std::string excitationConfigHeader(ExcitationKind kind);
+
 /// Runs the excitation test on the configured plant (controller, specimen
 /// and engine as cfg says; the caller chooses their defaults) and writes
 /// the run directory when out.dir is set. metrics.json names the reference
