@@ -501,8 +501,9 @@ RunResult runCasePolled(Run&& run) {
 /// or reference raised.
 std::string stopNote(const RunResult& r, const RunOutput& output) {
     char text[200];
-    std::snprintf(text, sizeof text, "vrths.%s stopped at t = %.4f s (%s)", r.command.c_str(),
-                  r.run.stats.simulatedTime, statusName(r.run.stats.status));
+    std::snprintf(text, sizeof text, "vrths.%s stopped at t = %.4f s (%s %s)", r.command.c_str(),
+                  r.run.stats.simulatedTime, statusName(r.run.stats.status),
+                  r.run.stop ? r.run.stop->reason.c_str() : "");
     return std::string(text) + (output.dir.empty() ? "" : "; the recorded samples are in " + output.dir);
 }
 
@@ -765,7 +766,7 @@ Recording recordingOf(py::object data, const ColumnMap& columns) {
     std::map<std::string, std::vector<double>> values;
     for (py::handle name : data.attr("keys")()) {
         const std::string column = py::str(name);
-        py::array_t<double, py::array::forcecast> a(data[name]);
+        py::array_t<double, py::array::c_style | py::array::forcecast> a(data[name]);
         if (a.ndim() != 1) throw ConfigError("data", column, "a column must be a 1-D array");
         values[column].assign(a.data(), a.data() + a.size());
     }

@@ -229,23 +229,28 @@ def test_python_controller_on_vbi():
     assert np.array_equal(py["x_table"], builtin["x_table"]) and py.status == "ok"
 
 
-def test_python_exception_stops_the_run_as_controller_error():
+def test_a_python_controllers_exception_is_raised_with_its_traceback(tmp_path):
     class Faulty:
         def update(self, x_ref, y):
             if y.t >= 0.1:
                 raise RuntimeError(f"lost the valve at t = {y.t:.3f}")
             return x_ref
 
-    r = vrths.chirp(controller=Faulty(), **SHORT)
-    assert r.status == "interlock"
-    assert r.stop["reason"] == "controller.error"
-    assert "RuntimeError: lost the valve at t = 0.100" in r.message
-    assert "python:Faulty" in r.stop["message"]
-    assert r.metrics["interlock"]["limit"] == "controller.error"
-    assert r.series.rows == r.stop["sample"] + 1 == 101
+    with pytest.raises(RuntimeError, match="lost the valve at t = 0.100") as e:
+        vrths.chirp(controller=Faulty(), out=tmp_path, **SHORT)
+    # the user's own frame is in the traceback, and a note says where the run stopped
+    assert any(entry.name == "update" for entry in e.traceback)
+    assert "vrths.chirp stopped at t = 0.1000 s (interlock controller.error)" in "".join(e.value.__notes__)
+    # the run stopped there, its samples kept
+    assert len((tmp_path / "timeseries.csv").read_text().splitlines()) == 1 + 101
+    assert load_metrics(tmp_path)["interlock"]["limit"] == "controller.error"
 
-    r = vrths.chirp(controller=lambda x, y: "not a number", **SHORT)
-    assert r.stop["reason"] == "controller.error" and "must return a number" in r.message
+    with pytest.raises(TypeError, match="python:<lambda>: update\\(\\) must return a number"):
+        vrths.chirp(controller=lambda x, y: "not a number", **SHORT)
+    with pytest.raises(ZeroDivisionError):
+        vrths.chirp(reference=lambda k, t, y: 0.0 if k < 5 else 1 / 0, **SHORT)
+    # the next run is not affected
+    assert vrths.chirp(controller=lambda x_ref, y: x_ref, **SHORT).status == "ok"
 
 
 def test_python_reference():
