@@ -1,8 +1,12 @@
-// The Python module vrths: the run API (apps/runs) for scripts and notebooks.
-// Configurations by dotted key, chirp/vbi runs with their time series as
-// NumPy arrays and metrics as dicts, the design report, the robustness study,
-// sweeps on a thread pool, and controllers and reference sources written in
-// Python that run inside the sampled loop. docs/PYTHON.md is the guide.
+// The Python module vrths: the run API (apps/runs), the reports
+// (apps/reports) and the identification (apps/identify) for scripts and
+// notebooks. Configurations by dotted key, chirp/vbi runs with their time
+// series as NumPy arrays and metrics as dicts, the design report, the
+// robustness study, sweeps on a thread pool, every other command of the CLI
+// as a call of the same library functions (excite, identify, tune, track,
+// study, bench, controllers: the CLI's options as keywords, its defaults,
+// its files), and controllers and reference sources written in Python that
+// run inside the sampled loop. docs/PYTHON.md is the guide.
 //
 // Threads and signals. A run releases the GIL, so Python threads run cases
 // in parallel; a Python controller or reference takes the GIL back for each
@@ -1343,7 +1347,8 @@ config      a vrths.Config, a dict of keys, an INI file path or None (defaults)
 out         a directory: writes config.ini, timeseries.csv and metrics.json as the CLI
 controller  a registered name ('drc'), or a Python controller: an object with
             update(x_ref, y) -> u (y: vrths.Measurement), or a callable f(x_ref, y);
-            optional start(info) before the run and signals() -> {name: value}
+            optional start(info) before the run and signals() -> {name: value};
+            an exception it raises stops the run and is raised by this call
 reference   a Python reference instead of the chirp: an object with reference(k, t, y)
             or a callable f(k, t, y) -> x_ref)") +
            kRunKwargsDoc)

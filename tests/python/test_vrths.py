@@ -247,8 +247,6 @@ def test_a_python_controllers_exception_is_raised_with_its_traceback(tmp_path):
 
     with pytest.raises(TypeError, match="python:<lambda>: update\\(\\) must return a number"):
         vrths.chirp(controller=lambda x, y: "not a number", **SHORT)
-    with pytest.raises(ZeroDivisionError):
-        vrths.chirp(reference=lambda k, t, y: 0.0 if k < 5 else 1 / 0, **SHORT)
     # the next run is not affected
     assert vrths.chirp(controller=lambda x_ref, y: x_ref, **SHORT).status == "ok"
 
@@ -271,8 +269,9 @@ def test_python_reference():
     def broken(k, t, y):
         return 1 / 0
 
-    r = vrths.chirp(reference=broken, **SHORT)
-    assert r.stop["reason"] == "reference.error" and "ZeroDivisionError" in r.message
+    with pytest.raises(ZeroDivisionError) as e:
+        vrths.chirp(reference=broken, **SHORT)
+    assert "(interlock reference.error)" in "".join(e.value.__notes__)
     with pytest.raises(ValueError, match="only a chirp case takes another reference"):
         vrths.vbi(engine="reference", reference=broken)
 
