@@ -236,11 +236,9 @@ void raisePendingError() {
     throw py::error_already_set();
 }
 
-/// Runs work() on a thread of its own, the GIL released, while this thread
-/// polls Python's signals every 100 ms (work that does not report progress
-/// to this thread: the pool of a sweep).
+/// runPolled's thread and polling (the GIL held on entry and on return).
 template <class Work>
-void runPolled(Work&& work) {
+void runPolledUnlocked(Work&& work) {
     std::mutex mutex;
     std::condition_variable cv;
     bool done = false;
@@ -268,6 +266,18 @@ void runPolled(Work&& work) {
     lock.unlock();
     worker.join();
     if (error) std::rethrow_exception(error);
+}
+
+/// Runs work() on a thread of its own, the GIL released, while this thread
+/// polls Python's signals every 100 ms (work that does not report progress
+/// to this thread: the pool of a sweep, a tuning, the study, the bench);
+/// work counts as a running case, and what a signal handler raised is
+/// raised after it.
+template <class Work>
+void runPolled(Work&& work) {
+    RunningCase running;
+    runPolledUnlocked(std::forward<Work>(work));
+    raisePendingError();
 }
 
 // --- controllers and references written in Python ---------------------------------
@@ -701,13 +711,11 @@ py::list sweep(py::object base, py::dict axes, py::object workers, py::object ou
     for (size_t c = 0; c < all.size(); ++c) all[c] = c;
     std::vector<std::optional<RunResult>> results(all.size());
     const int n = workers.is_none() ? 0 : workers.cast<int>();
-    RunningCase running;
     bool interrupted = false;
     runPolled([&] {
         runSweepCases(runs, all, n, [&](size_t c, CaseOutcome& o, size_t) { results[c] = std::move(o.run); });
         interrupted = interruptSignal() != 0;
     });
-    raisePendingError();
     if (!interrupted) runs.writeTables(studyPath.empty() ? runs.study().source : studyPath);
     py::list list;
     const Study& s = runs.study();
@@ -915,12 +923,10 @@ py::dict tune(py::object config, py::object out, const std::string& caseName, co
     RunOutput output;
     if (!out.is_none()) output.dir = py::str(out);
     std::optional<TuneResult> r;
-    RunningCase running;
     runPolled([&] {
         r = runTune(cfg, c.given, o, output);
         if (!output.dir.empty()) writeTuneConvergence(*r, output.dir);  // as the CLI
     });
-    raisePendingError();
     py::dict d = tuneResultDict(*r);
     if (!output.dir.empty())
         d["files"] =
@@ -1001,9 +1007,7 @@ py::dict study(py::object config, py::object out, py::object size, bool tuned, p
     PaperStudyProgress progress;
     progress.warning = [&warnings](const std::string& text) { warnings.push_back(text); };
     std::optional<PaperStudyResult> r;
-    RunningCase running;
     runPolled([&] { r = runPaperStudy(c.cfg, o, dir, progress); });
-    raisePendingError();
     py::dict d;
     d["dir"] = r->dir;
     d["report"] = r->report;
@@ -1095,13 +1099,11 @@ py::dict bench(py::object binary, int repeat, long samples, py::object out, py::
     const std::string dir =
         out.is_none() ? std::string("runs/bench") : std::string(py::str(out));  // the CLI's
     std::optional<BenchResult> b;
-    RunningCase running;
     runPolled([&] {
         b = runBench(o, [&program](const std::vector<std::string>& args) {
             return runBinaryFromPython(program, args);
         });
     });
-    raisePendingError();
     std::filesystem::create_directories(dir);  // as the CLI
     std::vector<std::string> files = writeRealtimeLatencyFigure(*b, dir + "/latency");
     if (!json.is_none()) {
