@@ -29,8 +29,8 @@ set(VRTHS_CLI_TESTS
     test_cli.cpp test_config.cpp test_controller_runs.cpp test_docs_parameters.cpp test_docs_readme.cpp test_link.cpp test_openfresco.cpp test_robustness.cpp
     test_safety_input.cpp test_safety_output.cpp test_simbody_build.cpp test_survive.cpp test_sweep.cpp test_text_json.cpp
     test_track_cli.cpp test_tune.cpp)
-list(APPEND VRTHS_UNIT_TESTS test_ini.cpp test_parse_format.cpp test_car_modes.cpp)
-list(APPEND VRTHS_INTEGRATION_TESTS test_car_plant.cpp test_car_vbi.cpp)
+list(APPEND VRTHS_UNIT_TESTS test_ini.cpp test_parse_format.cpp test_car_modes.cpp test_loop_analysis.cpp)
+list(APPEND VRTHS_INTEGRATION_TESTS test_car_plant.cpp test_car_vbi.cpp test_command_costs.cpp)
 list(APPEND VRTHS_CLI_TESTS test_readers.cpp test_car_cli.cpp)
 
 file(GLOB VRTHS_TEST_FILES RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} CONFIGURE_DEPENDS

@@ -53,7 +53,8 @@ TEST(ControllerRuns, DesignPrintsTheRequiredFields) {
     ASSERT_EQ(runVrths("design --controller drc", nullptr, &out), 0);
     for (const char* key :
          {"\"Ts\"", "\"Phi\"", "\"Gamma\"", "\"Kf\"", "\"K0\"", "\"kalman_gain\"", "\"closed_loop_poles_z\"",
-          "\"closed_loop_poles_s\"", "\"numerator_zinv\"", "\"denominator_zinv\""})
+          "\"closed_loop_poles_s\"", "\"numerator_zinv\"", "\"denominator_zinv\"", "\"margins\"",
+          "\"gain_db\"", "\"phase_deg\"", "\"delay_ms\"", "\"sensitivity_peak_db\"", "\"command_noise_rms\""})
         EXPECT_NE(out.find(key), std::string::npos) << key;
     // The s-plane poles come back as requested (z = exp(p Ts) round trip).
     EXPECT_NE(out.find("[-222.144, 222.144]"), std::string::npos) << out.substr(0, 800);

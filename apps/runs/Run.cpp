@@ -19,6 +19,7 @@
 #include "bridge/ModalBridge.h"
 #include "bridge/VbiSubstructure.h"
 #include "controllers/DesignReport.h"
+#include "controllers/LoopAnalysis.h"
 #include "controllers/NoneController.h"
 #include "models/FrequencyMetrics.h"
 #include "models/Metrics.h"
@@ -53,6 +54,30 @@ VbiModel vbiModelOf(const std::string& controllerName) {
     return VbiModel::Rths;
 }
 
+namespace {
+
+// The designed loop of the named controller, on the Eq. 5 model it knows
+// (model.*), for the loop analysis; null when the controller has no
+// single-table law (a coupled law of several tables only).
+std::optional<std::pair<ControllerMaker, SampledTablePlant>> designedLoopOf(const std::string& name,
+                                                                            const ControllerContext& ctx) {
+    const ControllerInfo* info = ControllerRegistry::instance().find(name);
+    if (!info || !info->factory) return std::nullopt;
+    ControllerMaker make = [name, ctx] { return ControllerRegistry::instance().create(name, ctx); };
+    return std::make_pair(
+        make, SampledTablePlant::ofEq5(LinearModelParams::fromConfig(*ctx.config, ctx.table), ctx.Ts));
+}
+
+}  // namespace
+
+JsonObject marginsJson(const LoopMargins& m) {
+    JsonObject o;
+    o.set("gain_db", m.gainDb).set("phase_deg", m.phaseDeg).set("delay_ms", m.delayMs);
+    o.set("sensitivity_peak_db", m.sensitivityPeakDb);
+    o.set("gain_crossover_hz", m.gainCrossoverHz).set("phase_crossover_hz", m.phaseCrossoverHz);
+    return o;
+}
+
 JsonObject designOf(const Config& cfg) {
     const std::string name = cfg.getString("controller");
     const ControllerContext ctx = controllerContext(name, cfg, EngineParams::fromConfig(cfg).samplePeriod());
@@ -60,7 +85,13 @@ JsonObject designOf(const Config& cfg) {
         throw ConfigError(
             "controller", name,
             "the standard model is a vehicle-bridge coupling (vrths vbi), not a table controller");
-    return designReport(name, ctx);
+    JsonObject report = designReport(name, ctx);
+    if (const auto loop = designedLoopOf(name, ctx)) {
+        report.set("margins", marginsJson(loopMargins(loop->first, loop->second)));
+        report.set("command_noise_rms",
+                   commandNoiseRms(loop->first, loop->second, SensorParams::fromConfig(cfg)));
+    }
+    return report;
 }
 
 long lastSampleOf(double duration, double rateHz, const std::string& key, const std::string& value) {
@@ -545,6 +576,28 @@ private:
 };
 
 /// The fields every run's metrics.json starts with.
+// The command's RMS [m] and peak rate [m/s] as recorded (u_cmd; with
+// several tables the worst table's).
+void addCommandMetrics(JsonObject& m, const TimeSeries& ts, double Ts) {
+    if (ts.rows() < 2) return;
+    std::vector<std::string> columns;
+    if (ts.column("u_cmd") >= 0) columns.push_back("u_cmd");
+    for (int j = 1; ts.column("u_cmd_" + std::to_string(j)) >= 0; ++j)
+        columns.push_back("u_cmd_" + std::to_string(j));
+    if (columns.empty()) return;
+    double rms = 0, rate = 0;
+    for (const auto& name : columns) {
+        const std::vector<double> u = ts.get(name);
+        double sum = 0;
+        for (size_t k = 0; k < u.size(); ++k) {
+            sum += u[k] * u[k];
+            if (k > 0) rate = std::max(rate, std::abs(u[k] - u[k - 1]) / Ts);
+        }
+        rms = std::max(rms, std::sqrt(sum / double(u.size())));
+    }
+    m.set("command_rms", rms).set("command_rate_peak", rate);
+}
+
 JsonObject runMetrics(const char* command, const Case& c, const LoopResult& run, const RunHooks& hooks) {
     JsonObject m;
     m.set("command", command).set("status", statusName(run.stats.status));
@@ -753,6 +806,10 @@ RunResult Case::execute(const PlantParams& simulated, const RunOutput* out, cons
             m.set("standard", c);
         }
     }
+    if (m_keepSeries) addCommandMetrics(m, ts, m_engine.samplePeriod());
+    if (!hooks.controller)
+        if (const auto loop = designedLoopOf(m_controllerName, m_ctx); loop && m_model == VbiModel::Rths)
+            m.set("command_noise_rms", commandNoiseRms(loop->first, loop->second, m_sensors));
     if (m_windowRows > 0) m.set("windows", windows.windows());
     addEngineCounts(m, m_faults, run);
     if (run.realtime) m.set("realtime", *run.realtime);

@@ -234,10 +234,17 @@ private:
     std::vector<std::string> m_warnings;
 };
 
+struct LoopMargins;  // controllers/LoopAnalysis.h
+
 /// The design of the configured controller (`vrths design`): its numbers as
 /// JSON (controllers/DesignReport.h). ConfigError for bad input and for the
 /// standard models, which have no table controller.
 JsonObject designOf(const Config& cfg);
+
+/// A loop's stability margins as JSON (`margins` of `vrths design`):
+/// gain_db, phase_deg, delay_ms, sensitivity_peak_db and the crossover
+/// frequencies [Hz]; an infinite margin is null.
+JsonObject marginsJson(const LoopMargins& m);
 
 /// Number of the last sample of a run of `duration` at `rateHz`; a run
 /// shorter than one sample or longer than 1e8 samples is bad input on key.
