@@ -104,7 +104,7 @@ LoopMargins loopMargins(const ControllerMaker& make, const SampledTablePlant& pl
                       std::complex<double>& Lc, double& phc) {
         double lo = f[i], hi = f[i + 1], phLo = phase[i];
         const double gLo = g(L[i], phase[i]);
-        for (int it = 0; it < 30; ++it) {
+        for (int it = 0; it < 20; ++it) {
             const double mid = std::sqrt(lo * hi);
             const std::complex<double> Lm = loopGainAt(make, plant, mid);
             const double phm = phaseNear(Lm, phLo);
@@ -155,7 +155,7 @@ LoopMargins loopMargins(const ControllerMaker& make, const SampledTablePlant& pl
     auto distance = [&](double lf) { return std::abs(1.0 + loopGainAt(make, plant, std::exp(lf))); };
     const double phi = 0.5 * (std::sqrt(5.0) - 1.0);
     double a = hi - phi * (hi - lo), b = lo + phi * (hi - lo), da = distance(a), db = distance(b);
-    for (int it = 0; it < 30; ++it) {
+    for (int it = 0; it < 20; ++it) {
         if (da < db) {
             hi = b;
             b = a;

@@ -8,6 +8,8 @@
 
 #include "TestSupport.h"
 #include "apps/runs/Run.h"
+#include "apps/runs/Tune.h"
+#include "controllers/LoopAnalysis.h"
 
 using namespace vrths;
 
@@ -63,4 +65,63 @@ TEST(CommandCosts, RmsAndPeakRateAreTheRecordedCommands) {
     }
     EXPECT_DOUBLE_EQ(r.metrics.json().at("command_rms").get<double>(), std::sqrt(sum / double(u.size())));
     EXPECT_DOUBLE_EQ(r.metrics.json().at("command_rate_peak").get<double>(), rate);
+}
+
+// A tuning of outer's Kalman process noise alone: J2 falls as the estimator
+// opens up and the command's noise rises, so a bound on the noise below the
+// unconstrained best's must end the search on it.
+TEST(ConstrainedTuning, TheBestMeetsItsConstraintOnTheBoundAndSaysSo) {
+    Config cfg = bareChirp("outer");
+    cfg.set("specimen", "quarter");
+    cfg.set("chirp.duration", "2");
+    TuneOptions o;
+    o.params = {"kalman.process_noise_rms"};
+    o.budget = 30;
+    o.starts = 1;
+    const TuneResult free = runTune(cfg, {}, o);
+    ASSERT_GE(free.best, 0);
+    const auto noiseOf = [](const Config& c) {
+        return Case::chirp(c).run().metrics.json().at("command_noise_rms").get<double>();
+    };
+    const double bound = 1.2e-5;
+    EXPECT_GT(noiseOf(free.bestConfig), 1.5 * bound);
+
+    o.constraints = {TuneConstraint::parse("command_noise_rms<=1.2e-5")};
+    const TuneResult bounded = runTune(cfg, {}, o);
+    ASSERT_GE(bounded.best, 0);
+    const double noise = noiseOf(bounded.bestConfig);  // the best point run again
+    EXPECT_LE(noise, bound);
+    EXPECT_GT(noise, 0.98 * bound);
+    ASSERT_EQ(bounded.active.size(), 1u);
+    EXPECT_EQ(bounded.active[0], "command_noise_rms<=1.2e-5");
+    EXPECT_GT(bounded.bestNominal, free.bestNominal);  // the bound costs tracking
+    EXPECT_EQ(bounded.json.json().at("constraints").at(0).at("satisfied"), true);
+
+    // A margin: the best design's phase margin, computed again here, meets it.
+    o.params = {"outer.poles.pair_hz"};
+    o.budget = 20;
+    o.constraints = {TuneConstraint::parse("phase_margin_deg>=70")};
+    const TuneResult margin = runTune(cfg, {}, o);
+    ASSERT_GE(margin.best, 0);
+    EXPECT_GE(designMarginsOf(Case::chirp(margin.bestConfig)).phaseDeg, 70.0);
+}
+
+TEST(ConstrainedTuning, ABadConstraintOrPenaltyNamesItself) {
+    for (const char* bad : {"command_noise_rms", "<=3", "phase_margin_deg>=x", "J2<=inf"})
+        EXPECT_THROW(TuneConstraint::parse(bad), ConfigError) << bad;
+    EXPECT_THROW(TunePenalty::parse("command_noise_rms"), ConfigError);
+    const TuneConstraint k = TuneConstraint::parse("phase_margin_deg >= 45");
+    EXPECT_EQ(k.name, "phase_margin_deg");
+    EXPECT_FALSE(k.atMost);
+    EXPECT_EQ(k.bound, 45.0);
+    Config cfg = bareChirp("outer");
+    TuneOptions o;
+    o.budget = 20;
+    o.constraints = {TuneConstraint::parse("no_such_field<=1")};
+    try {
+        runTune(cfg, {}, o);
+        ADD_FAILURE() << "an unknown figure was accepted";
+    } catch (const ConfigError& e) {
+        EXPECT_NE(std::string(e.what()).find("no_such_field"), std::string::npos) << e.what();
+    }
 }

@@ -106,6 +106,12 @@ const std::vector<GenericOption>& genericOptionList() {
          "tune: J1, J2, J3 (chirp), wheelset_nrms, wheelset_peak (vbi) or any numeric metrics.json field "
          "(default J2 / wheelset_nrms)"},
         {"params", "K1,K2,..", "tune: the tunable parameters to search (default: all the controller's)"},
+        {"constraint", "NAME<=X",
+         "tune: a bound on a figure of each point (repeatable): NAME<=X or NAME>=X on a metrics.json field "
+         "(command_noise_rms, command_rate_peak, J2, ...) or a margin of the design (phase_margin_deg, "
+         "gain_margin_db, delay_margin_ms, sensitivity_peak_db)"},
+        {"penalty", "NAME=W",
+         "tune: add W times the figure NAME (as --constraint's) to the objective (repeatable)"},
         {"budget", "N",
          "tune: runs of the objective in all (default " + num(kTuneBudget) +
              "; study --tuned: " + num(kStudyTunedBudget) + " per tuning)"},
@@ -165,7 +171,7 @@ po::options_description genericOptions(const CommandSpec* command = nullptr) {
             continue;
         if (!*o.value)
             g.add_options()(o.name, o.help.c_str());
-        else if (key == "plugin")
+        else if (key == "plugin" || key == "constraint" || key == "penalty")  // repeatable
             g.add_options()(o.name, po::value<std::vector<std::string>>()->value_name(o.value)->composing(),
                             o.help.c_str());
         else
@@ -301,6 +307,12 @@ CommandLine parseCommandLine(const std::vector<std::string>& args) {
     if (vm.count("plugin")) cl.plugins = vm["plugin"].as<std::vector<std::string>>();
     if (vm.count("samples")) cl.samples = countOption(vm, "samples", kMaxRobustnessSamples);
     if (vm.count("objective")) cl.objective = vm["objective"].as<std::string>();
+    if (vm.count("constraint"))
+        for (const auto& text : vm["constraint"].as<std::vector<std::string>>())
+            cl.constraints.push_back(TuneConstraint::parse(text));
+    if (vm.count("penalty"))
+        for (const auto& text : vm["penalty"].as<std::vector<std::string>>())
+            cl.penalties.push_back(TunePenalty::parse(text));
     if (vm.count("params")) {
         const std::string text = vm["params"].as<std::string>();
         for (const std::string& p : split(text, ','))

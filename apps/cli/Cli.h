@@ -12,6 +12,7 @@
 
 #include "apps/runs/Run.h"
 #include "apps/runs/RunDefaults.h"
+#include "apps/runs/Tune.h"
 #include "models/Config.h"
 
 namespace vrths {
@@ -34,6 +35,8 @@ struct CommandLine {
     CaseCommand caseKind = CaseCommand::Chirp;  ///< robustness, tune: --case chirp|vbi
     std::string objective;                      ///< tune --objective KEY ("" = the case's default)
     std::vector<std::string> params;            ///< tune --params k1,k2 (empty = every tunable)
+    std::vector<TuneConstraint> constraints;    ///< tune --constraint NAME<=X (repeatable)
+    std::vector<TunePenalty> penalties;         ///< tune --penalty NAME=W (repeatable)
     long budget = 0;  ///< tune, study --tuned: --budget N (0: kTuneBudget, kStudyTunedBudget)
     long robust = 0;  ///< tune --robust N (0 = the nominal plant only; study --tuned: kStudyTunedRobust)
     bool tunables = false;                   ///< controllers --tunables

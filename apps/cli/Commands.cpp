@@ -86,8 +86,8 @@ const std::vector<CommandSpec>& commands() {
         {"tune",
          "search a controller's tunable parameters (NLopt) for the lowest J2 (chirp) or wheel-set error "
          "(vbi), optionally over perturbed plants (tune.json, best.ini, convergence.png)",
-         V{"config", "out", "plugin", "case", "objective", "params", "budget", "robust", "starts",
-           "optimizer", "workers"},
+         V{"config", "out", "plugin", "case", "objective", "params", "constraint", "penalty", "budget",
+           "robust", "starts", "optimizer", "workers"},
          [](const std::string& k) { return !sweepOnly(k) && !exciteOnly(k); },
          [](const CommandLine& cl, int, char**) { return runTuneCommand(cl); }, withReferenceEngineByDefault},
         {"excite",

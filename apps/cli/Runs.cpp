@@ -154,6 +154,8 @@ ExitStatus runTuneCommand(const CommandLine& cl) {
     o.starts = cl.starts;
     o.workers = cl.workers;
     o.optimizer = cl.optimizer;
+    o.constraints = cl.constraints;
+    o.penalties = cl.penalties;
     RunOutput out;
     out.dir = outputDir(cl);
     out.configHeader = pluginHeader(cl);
@@ -175,13 +177,27 @@ ExitStatus runTuneCommand(const CommandLine& cl) {
     const TuneEvaluation* best = r.best >= 0 ? &r.evaluations[size_t(r.best)] : nullptr;
     std::printf("%-32s %14s %14s\n", "", "start", "best");
     std::printf("%-32s %14.6g %14.6g\n", r.objective.c_str(),
-                r.evaluations.empty() ? NAN : r.evaluations[0].objective, best ? best->objective : NAN);
+                r.evaluations.empty() ? NAN : r.evaluations[0].value, best ? best->value : NAN);
     if (r.robust > 0) std::printf("%-32s %14s %14.6g\n", (r.metric + " nominal").c_str(), "", r.bestNominal);
     for (size_t i = 0; i < r.params.size(); ++i)
         std::printf("%-32s %14.6g %14.6g  [%s, %g..%g %s]\n", r.params[i].name.c_str(),
                     r.evaluations.empty() ? NAN : r.evaluations[0].values[i], best ? best->values[i] : NAN,
                     r.params[i].scale == TuneScale::Log ? "log" : "linear", r.lower[i], r.upper[i],
                     r.params[i].unit.c_str());
+    for (size_t i = 0; best && i < r.constraints.size(); ++i)
+        std::printf("%-32s %14s %14.6g  [%s]\n", r.constraints[i].text.c_str(), "", best->figures[i],
+                    best->feasible || (r.constraints[i].atMost ? best->figures[i] <= r.constraints[i].bound
+                                                               : best->figures[i] >= r.constraints[i].bound)
+                        ? "met"
+                        : "VIOLATED");
+    for (size_t i = 0; best && i < r.penalties.size(); ++i)
+        std::printf("%-32s %14s %14.6g\n", r.penalties[i].text.c_str(), "",
+                    best->figures[r.constraints.size() + i]);
+    std::string active;
+    for (const auto& a : r.active) active += (active.empty() ? "" : ", ") + a;
+    if (best)
+        std::printf("active at the best: %s\n",
+                    active.empty() ? "nothing (an interior optimum)" : active.c_str());
     std::printf("-> %s (tune.json, best.ini, convergence.png)\n", out.dir.c_str());
     if (r.status != RunStatus::Ok) {
         std::fprintf(stderr, "vrths: tune interrupted after %zu evaluations (results so far kept in %s)\n",

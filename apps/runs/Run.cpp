@@ -78,6 +78,18 @@ JsonObject marginsJson(const LoopMargins& m) {
     return o;
 }
 
+LoopMargins designMarginsOf(const Case& c) {
+    const auto loop =
+        c.vbiModel() == VbiModel::Rths
+            ? designedLoopOf(c.controllerName(),
+                             controllerContext(c.controllerName(), c.config(), c.engine().samplePeriod()))
+            : std::nullopt;
+    if (!loop)
+        throw ConfigError("controller", c.controllerName(),
+                          "has no single-table law whose margins could be computed");
+    return loopMargins(loop->first, loop->second);
+}
+
 JsonObject designOf(const Config& cfg) {
     const std::string name = cfg.getString("controller");
     const ControllerContext ctx = controllerContext(name, cfg, EngineParams::fromConfig(cfg).samplePeriod());

@@ -246,6 +246,11 @@ JsonObject designOf(const Config& cfg);
 /// frequencies [Hz]; an infinite margin is null.
 JsonObject marginsJson(const LoopMargins& m);
 
+/// The stability margins of a case's table controller at its design, on the
+/// Eq. 5 model it knows (controllers/LoopAnalysis.h); ConfigError for the
+/// standard models and a controller without a single-table law.
+LoopMargins designMarginsOf(const Case& c);
+
 /// Number of the last sample of a run of `duration` at `rateHz`; a run
 /// shorter than one sample or longer than 1e8 samples is bad input on key.
 long lastSampleOf(double duration, double rateHz, const std::string& key, const std::string& value);

@@ -11,7 +11,10 @@
 
 #include "Batch.h"
 #include "Robustness.h"
+#include "controllers/LoopAnalysis.h"
 #include "controllers/loop/Interrupt.h"
+#include "models/Numbers.h"
+#include "models/Text.h"
 #include "models/TimeSeries.h"
 
 namespace vrths {
@@ -44,6 +47,42 @@ std::string objectiveMetric(const std::string& objective) {
     for (const ObjectiveAlias& a : kAliases)
         if (objective == a.name) return a.field;
     return objective;
+}
+
+const std::vector<std::string>& marginFigureNames() {
+    static const std::vector<std::string> names{"phase_margin_deg", "gain_margin_db", "delay_margin_ms",
+                                                "sensitivity_peak_db"};
+    return names;
+}
+
+TuneConstraint TuneConstraint::parse(const std::string& text) {
+    TuneConstraint c;
+    c.text = text;
+    size_t at = text.find("<=");
+    if (at == std::string::npos) {
+        at = text.find(">=");
+        c.atMost = false;
+    }
+    if (at == std::string::npos || at == 0)
+        throw ConfigError("constraint", text, "expected NAME<=X or NAME>=X (e.g. phase_margin_deg>=45)");
+    c.name = trim(text.substr(0, at));
+    const std::optional<double> v = readReal(trim(text.substr(at + 2)));
+    if (!v) throw ConfigError("constraint", text, "the bound is not a finite number");
+    c.bound = *v;
+    return c;
+}
+
+TunePenalty TunePenalty::parse(const std::string& text) {
+    TunePenalty p;
+    p.text = text;
+    const size_t at = text.find('=');
+    if (at == std::string::npos || at == 0)
+        throw ConfigError("penalty", text, "expected NAME=WEIGHT (e.g. command_noise_rms=1e5)");
+    p.name = trim(text.substr(0, at));
+    const std::optional<double> w = readReal(trim(text.substr(at + 1)));
+    if (!w) throw ConfigError("penalty", text, "the weight is not a finite number");
+    p.weight = *w;
+    return p;
 }
 
 namespace {
@@ -159,6 +198,59 @@ public:
         return *v;
     }
 
+    /// Whether a search has figures besides its objective.
+    bool hasFigures() const { return !m_options.constraints.empty() || !m_options.penalties.empty(); }
+
+    /// The constraints' then the penalties' figures of a case whose nominal
+    /// run is r; ConfigError (key constraint or penalty) for a name r's
+    /// metrics do not hold.
+    std::vector<double> figuresOf(const Case& c, const RunResult& r) const {
+        const auto fields = flattenNumeric(r.metrics.json());
+        std::optional<LoopMargins> margins;
+        const auto figure = [&](const std::string& name, const char* key, const std::string& text) {
+            const auto& m = marginFigureNames();
+            if (std::find(m.begin(), m.end(), name) != m.end()) {
+                if (!margins) margins = designMarginsOf(c);
+                if (name == "phase_margin_deg") return margins->phaseDeg;
+                if (name == "gain_margin_db") return margins->gainDb;
+                if (name == "delay_margin_ms") return margins->delayMs;
+                return margins->sensitivityPeakDb;
+            }
+            const auto it = fields.find(objectiveMetric(name));
+            if (it == fields.end())
+                throw ConfigError(key, text,
+                                  "'" + name +
+                                      "' is neither a margin (phase_margin_deg, gain_margin_db, "
+                                      "delay_margin_ms, sensitivity_peak_db)" +
+                                      " nor a numeric field of the " + r.command + " case's metrics.json");
+            return it->second;
+        };
+        std::vector<double> out;
+        for (const auto& k : m_options.constraints) out.push_back(figure(k.name, "constraint", k.text));
+        for (const auto& p : m_options.penalties) out.push_back(figure(p.name, "penalty", p.text));
+        return out;
+    }
+
+    /// Adds the figures of point e (its case c, nominal run r) and its
+    /// penalized objective.
+    void addFigures(TuneEvaluation& e, const Case& c, const RunResult& r) const {
+        e.figures = figuresOf(c, r);
+        double violation = 0, weighted = 0;
+        const size_t nc = m_options.constraints.size();
+        for (size_t i = 0; i < nc; ++i) {
+            const TuneConstraint& k = m_options.constraints[i];
+            const double over = k.atMost ? e.figures[i] - k.bound : k.bound - e.figures[i];
+            // An infinite margin satisfies a lower bound; NaN violates.
+            if (!(over <= 0)) {
+                e.feasible = false;
+                violation += std::isfinite(over) ? over / std::max(std::abs(k.bound), 1e-300) : 1e3;
+            }
+        }
+        for (size_t i = 0; i < m_options.penalties.size(); ++i)
+            weighted += m_options.penalties[i].weight * e.figures[nc + i];
+        e.objective = e.value + weighted + 1e3 * (1 + std::abs(e.value)) * violation;
+    }
+
     TuneEvaluation evaluate(const std::vector<double>& x, const std::string& stage) const {
         TuneEvaluation e;
         e.stage = stage;
@@ -173,7 +265,9 @@ public:
             return e;
         }
         if (m_options.robust <= 0) {
-            e.objective = metricOf(c->run(), e.status, e.message);
+            const RunResult r = c->run();
+            e.objective = e.value = metricOf(r, e.status, e.message);
+            if (hasFigures() && std::isfinite(e.value)) addFigures(e, *c, r);
             return e;
         }
         std::vector<double> draws;
@@ -192,12 +286,22 @@ public:
             draws.push_back(status == RunStatus::Ok ? v : INFINITY);
         }
         std::sort(draws.begin(), draws.end());
-        e.objective = quantileOfSorted(draws, 0.95);
+        e.objective = e.value = quantileOfSorted(draws, 0.95);
         if (!std::isfinite(e.objective)) {
-            e.objective = NAN;
+            e.objective = e.value = NAN;
             e.status = RunStatus::Interlock;
             e.message = std::to_string(trips) + " of " + std::to_string(m_options.robust) +
                         " perturbed plants stopped: the 95th percentile is unbounded";
+        } else if (hasFigures()) {
+            const RunResult r = c->run();  // the figures are the nominal plant's
+            if (r.status == RunStatus::Ok) {
+                addFigures(e, *c, r);
+            } else {
+                e.feasible = false;
+                e.objective = NAN;
+                e.status = r.status == RunStatus::Interrupted ? r.status : RunStatus::Interlock;
+                e.message = "the nominal plant's run (for the constraints): " + r.message;
+            }
         }
         return e;
     }
@@ -244,10 +348,13 @@ std::vector<std::vector<double>> latinHypercube(size_t n, size_t d, unsigned lon
     return z;
 }
 
-/// a before b: a lower objective; any finite one before a bad point.
+/// a before b: any finite objective before a bad point, a point that meets
+/// every constraint before one that does not, then the lower objective.
 bool better(const TuneEvaluation& a, const TuneEvaluation& b) {
     if (!std::isfinite(b.objective)) return std::isfinite(a.objective);
-    return std::isfinite(a.objective) && a.objective < b.objective;
+    if (!std::isfinite(a.objective)) return false;
+    if (a.feasible != b.feasible) return a.feasible;
+    return a.objective < b.objective;
 }
 
 using EvaluateFn = std::function<TuneEvaluation(const std::vector<double>&, const std::string&)>;
@@ -421,10 +528,14 @@ TuneResult runTune(const Config& cfg, const std::set<std::string>& given, const 
         x0.push_back(std::clamp(t.get(cfg), box.lower.back(), box.upper.back()));  // ConfigError if undefined
     }
     const Evaluator evaluator(cfg, params, o, objective, metric);
-    if (objective == metric) {  // a metrics.json field by name: one run shows whether the case has it
+    if (objective == metric || evaluator.hasFigures()) {
+        // A metrics.json field by name, a constraint's or a penalty's
+        // figure: one run shows whether the case has it.
         RunStatus status = RunStatus::Ok;
         std::string message;
-        evaluator.metricOf(nominal.run(), status, message);
+        const RunResult r = nominal.run();
+        if (objective == metric) evaluator.metricOf(r, status, message);
+        if (r.status == RunStatus::Ok) evaluator.figuresOf(nominal, r);
     }
     if (!out.dir.empty()) prepareOutputDir(out.dir);
 
@@ -466,13 +577,33 @@ TuneResult runTune(const Config& cfg, const std::set<std::string>& given, const 
     const std::vector<double>& bestX = best ? best->values : x0;
     result.bestConfig = evaluator.configOf(bestX);
     if (best && o.robust <= 0) {
-        result.bestNominal = best->objective;
+        result.bestNominal = best->value;
     } else if (best && !interrupted) {
         RunStatus status = RunStatus::Ok;
         std::string message;
         result.bestNominal = evaluator.metricOf(evaluator.caseOf(result.bestConfig).run(), status, message);
     }
     result.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    result.constraints = o.constraints;
+    result.penalties = o.penalties;
+    if (best) {
+        for (size_t i = 0; i < o.constraints.size(); ++i) {
+            const TuneConstraint& k = o.constraints[i];
+            const double g = best->figures[i];
+            if (!(std::abs(g - k.bound) <= 0.02 * std::abs(k.bound)) &&
+                (k.atMost ? g <= k.bound : g >= k.bound))
+                continue;
+            result.active.push_back(k.text + ((k.atMost ? g <= k.bound : g >= k.bound) ? "" : " (violated)"));
+        }
+        const UnitMap map{box};
+        const std::vector<double> z = map.unit(best->values);
+        for (size_t i = 0; i < params.size(); ++i) {
+            if (z[i] <= 1e-3)
+                result.active.push_back(params[i].name + " at lower bound " + formatTable(box.lower[i]));
+            if (z[i] >= 1 - 1e-3)
+                result.active.push_back(params[i].name + " at upper bound " + formatTable(box.upper[i]));
+        }
+    }
 
     // best.ini: the keys set for the search, the engine and the controller,
     // and every key whose value is not the default; run again it reproduces
@@ -537,6 +668,25 @@ TuneResult runTune(const Config& cfg, const std::set<std::string>& given, const 
                  {"nominal_objective", finiteOrNull(result.bestNominal)},
                  {"values", valuesJson(params, bestX)},
                  {"config", changed}};
+    if (evaluator.hasFigures()) {
+        J ks = J::array();
+        for (size_t i = 0; i < o.constraints.size(); ++i) {
+            const double g = best ? best->figures[i] : NAN;
+            ks.push_back({{"constraint", o.constraints[i].text},
+                          {"value", finiteOrNull(g)},
+                          {"satisfied", o.constraints[i].atMost ? g <= o.constraints[i].bound
+                                                                : g >= o.constraints[i].bound}});
+        }
+        J pe = J::array();
+        for (size_t i = 0; i < o.penalties.size(); ++i)
+            pe.push_back({{"penalty", o.penalties[i].text},
+                          {"value", finiteOrNull(best ? best->figures[o.constraints.size() + i] : NAN)}});
+        j["best"]["value"] = finiteOrNull(best ? best->value : NAN);
+        j["best"]["feasible"] = best ? best->feasible : false;
+        j["constraints"] = ks;
+        j["penalties"] = pe;
+    }
+    j["active"] = result.active;
     J rows = J::array();
     for (size_t i = 0; i < evals.size(); ++i) {
         const TuneEvaluation& e = evals[i];
@@ -546,6 +696,12 @@ TuneResult runTune(const Config& cfg, const std::set<std::string>& given, const 
                  {"objective", finiteOrNull(e.objective)},
                  {"status", statusName(e.status)}};
         if (!e.message.empty()) row["message"] = e.message;
+        if (evaluator.hasFigures()) {
+            row["value"] = finiteOrNull(e.value);
+            row["figures"] = J::array();
+            for (double g : e.figures) row["figures"].push_back(finiteOrNull(g));
+            row["feasible"] = e.feasible;
+        }
         rows.push_back(row);
     }
     j["evaluations"] = rows;

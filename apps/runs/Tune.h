@@ -33,6 +33,32 @@
 
 namespace vrths {
 
+/// `--constraint NAME<=X` or `NAME>=X`: a bound on a figure of each point
+/// (docs/MODEL.md section 13a), a numeric metrics.json field of the nominal
+/// run (objective names too: J2, wheelset_nrms...) or a margin of the
+/// point's design: phase_margin_deg, gain_margin_db, delay_margin_ms,
+/// sensitivity_peak_db (controllers/LoopAnalysis.h).
+struct TuneConstraint {
+    std::string text;  ///< as given
+    std::string name;  ///< the figure
+    bool atMost = true;
+    double bound = 0;
+    /// Parses "NAME<=X" / "NAME>=X"; ConfigError on key "constraint".
+    static TuneConstraint parse(const std::string& text);
+};
+
+/// `--penalty NAME=W`: W times the figure NAME (as a constraint's) added to
+/// the objective (a weighted sum).
+struct TunePenalty {
+    std::string text, name;
+    double weight = 0;
+    /// Parses "NAME=W"; ConfigError on key "penalty".
+    static TunePenalty parse(const std::string& text);
+};
+
+/// The margin figures a constraint or a penalty may name.
+const std::vector<std::string>& marginFigureNames();
+
 /// What a search is asked to do.
 struct TuneOptions {
     CaseCommand runCase = CaseCommand::Chirp;
@@ -48,6 +74,12 @@ struct TuneOptions {
     int starts = kTuneStarts;                ///< local searches (1..kMaxTuneStarts)
     int workers = 0;                         ///< threads (0: availableWorkers())
     std::string optimizer = kTuneOptimizer;  ///< local: sbplx | bobyqa | neldermead | cobyla
+    /// Bounds on figures of a point: the search minimizes the objective plus
+    /// 1000 (1 + |objective|) times each constraint's relative violation,
+    /// and the best is the lowest objective among the points that satisfy
+    /// every constraint (the least violating when none does).
+    std::vector<TuneConstraint> constraints;
+    std::vector<TunePenalty> penalties;  ///< weighted figures added to the objective
 };
 
 /// The objective value of a bad point (tripped, failed, not designable).
@@ -55,9 +87,12 @@ constexpr double kBadPoint = 1e10;
 
 /// One evaluated point.
 struct TuneEvaluation {
-    std::string stage;                 ///< start | global | local-1, local-2, ...
-    std::vector<double> values;        ///< the coordinates, in TuneResult::params' order
-    double objective = NAN;            ///< NaN for a bad point
+    std::string stage;           ///< start | global | local-1, local-2, ...
+    std::vector<double> values;  ///< the coordinates, in TuneResult::params' order
+    double objective = NAN;      ///< what the search minimizes (with penalties); NaN for a bad point
+    double value = NAN;  ///< the objective's figure alone (= objective without constraints, penalties)
+    std::vector<double> figures;       ///< each constraint's, then each penalty's figure (nominal plant)
+    bool feasible = true;              ///< every constraint satisfied
     RunStatus status = RunStatus::Ok;  ///< Ok, Interlock, Failed, Interrupted
     std::string message;               ///< why, when not ok
 };
@@ -77,6 +112,13 @@ struct TuneResult {
     std::string optimizer;
     std::vector<std::string> stopReasons;  ///< one per local search
     double wallSeconds = 0;
+    std::vector<TuneConstraint> constraints;
+    std::vector<TunePenalty> penalties;
+    /// What decided the best point: the constraints it meets within 2 % of
+    /// their bound (or violates), and the coordinates at a bound of their
+    /// box (within 1e-3 of its width), e.g. "phase_margin_deg>=45",
+    /// "outer.poles.frequency at upper bound 125".
+    std::vector<std::string> active;
     Config bestConfig;    ///< the configuration of the best point
     std::string bestIni;  ///< best.ini
     JsonObject json;      ///< tune.json
