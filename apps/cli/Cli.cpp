@@ -110,6 +110,13 @@ const std::vector<GenericOption>& genericOptionList() {
          "tune: a bound on a figure of each point (repeatable): NAME<=X or NAME>=X on a metrics.json field "
          "(command_noise_rms, command_rate_peak, J2, ...) or a margin of the design (phase_margin_deg, "
          "gain_margin_db, delay_margin_ms, sensitivity_peak_db)"},
+        {"pareto", "N",
+         "tune, study --tuned: trace the front of the objective against the command's noise: N tunings under "
+         "noise bounds (one unconstrained, N-1 over a decade below the noisiest), each run on the held-out "
+         "plants, and one under the --margin bound (pareto.json, pareto.csv, pareto.png)"},
+        {"margin", "DEG",
+         "tune --pareto, study --tuned --pareto: the phase-margin bound of the equal-margin row (default "
+         "60)"},
         {"penalty", "NAME=W",
          "tune: add W times the figure NAME (as --constraint's) to the objective (repeatable)"},
         {"budget", "N",
@@ -124,7 +131,7 @@ const std::vector<GenericOption>& genericOptionList() {
          "study: also tune outer, drc and dob (nominal and robust) and compare best against best (slow: "
          "minutes)"},
         {"held-out", "N",
-         "study --tuned: perturbed plants, never used by a tuning, to compare on (default " +
+         "study --tuned, tune --pareto: perturbed plants, never used by a tuning, to compare on (default " +
              num(kHeldOutPlants) + ")"},
         {"starts", "N",
          "tune: local searches from the best points of the global sample (default " + num(kTuneStarts) + ")"},
@@ -325,6 +332,8 @@ CommandLine parseCommandLine(const std::vector<std::string>& args) {
     cl.tuned = vm.count("tuned") != 0;
     cl.tunables = vm.count("tunables") != 0;
     if (vm.count("held-out")) cl.heldOut = countOption(vm, "held-out", kMaxHeldOutPlants);
+    if (vm.count("pareto")) cl.pareto = int(countOption(vm, "pareto", 12));
+    if (vm.count("margin")) cl.margin = parseReal("margin", vm["margin"].as<std::string>());
     if (vm.count("starts")) cl.starts = int(countOption(vm, "starts", kMaxTuneStarts));
     if (vm.count("optimizer")) cl.optimizer = vm["optimizer"].as<std::string>();
     if (vm.count("repeat")) cl.repeat = int(countOption(vm, "repeat", kMaxBenchRepeat));

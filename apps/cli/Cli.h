@@ -42,6 +42,8 @@ struct CommandLine {
     bool tunables = false;                   ///< controllers --tunables
     bool tuned = false;                      ///< study --tuned: also best against best
     long heldOut = kHeldOutPlants;           ///< study --tuned: --held-out N perturbed plants
+    int pareto = 0;                          ///< tune, study --tuned: --pareto N front points (0: no front)
+    double margin = 60;                      ///< --margin DEG: the equal-margin row's phase-margin bound
     int starts = kTuneStarts;                ///< tune --starts N
     std::string optimizer = kTuneOptimizer;  ///< tune --optimizer NAME
     std::set<std::string> givenKeys;         ///< parameters set by --config FILE or the command line

@@ -87,7 +87,7 @@ const std::vector<CommandSpec>& commands() {
          "search a controller's tunable parameters (NLopt) for the lowest J2 (chirp) or wheel-set error "
          "(vbi), optionally over perturbed plants (tune.json, best.ini, convergence.png)",
          V{"config", "out", "plugin", "case", "objective", "params", "constraint", "penalty", "budget",
-           "robust", "starts", "optimizer", "workers"},
+           "robust", "starts", "optimizer", "workers", "pareto", "held-out", "margin"},
          [](const std::string& k) { return !sweepOnly(k) && !exciteOnly(k); },
          [](const CommandLine& cl, int, char**) { return runTuneCommand(cl); }, withReferenceEngineByDefault},
         {"excite",
@@ -143,7 +143,8 @@ const std::vector<CommandSpec>& commands() {
         {"study",
          "run the paper's study (chirp and vbi for outer, drc, dob; standard model), figures and report.md; "
          "--tuned: also each controller at its tuned best",
-         V{"config", "out", "plugin", "size", "tuned", "budget", "robust", "held-out", "workers"},
+         V{"config", "out", "plugin", "size", "tuned", "budget", "robust", "held-out", "workers", "pareto",
+           "margin"},
          [](const std::string& k) { return !robustnessOnly(k) && !sweepOnly(k) && !exciteOnly(k); },
          [](const CommandLine& cl, int argc, char** argv) {
              return studyCommand(cl, std::vector<std::string>(argv, argv + argc));

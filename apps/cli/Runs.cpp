@@ -12,8 +12,10 @@
 #include "RenderCommands.h"
 #include "RunSupport.h"
 #include "apps/reports/TuneFigure.h"
+#include "apps/runs/Pareto.h"
 #include "apps/runs/Robustness.h"
 #include "apps/runs/Tune.h"
+#include "controllers/loop/Interrupt.h"
 #include "models/Metrics.h"
 
 namespace vrths {
@@ -142,6 +144,44 @@ ExitStatus runRobustnessCommand(const CommandLine& cl) {
     return r.exitStatus();
 }
 
+namespace {
+
+/// Prints a front's table: each tuning's bound, the best's noise, margin,
+/// nominal objective and held-out p95, and what was active.
+void printFronts(const ParetoResult& r) {
+    std::printf("%-8s %-34s %12s %9s %12s %12s  %s\n", "", "bound", "noise [um]", "PM [deg]",
+                (r.objective + " nom").c_str(), (r.objective + " p95").c_str(), "active at the best");
+    for (const ParetoFront& f : r.fronts) {
+        std::vector<const FrontPoint*> rows;
+        for (const FrontPoint& p : f.points) rows.push_back(&p);
+        rows.push_back(&f.equalMargin);
+        for (const FrontPoint* p : rows) {
+            std::string active;
+            for (const auto& a : p->active) active += (active.empty() ? "" : ", ") + a;
+            std::printf("%-8s %-34s %12.4g %9.1f %12.4g %12.4g  %s%s\n", f.controller.c_str(),
+                        p->bound.empty() ? "none" : p->bound.c_str(), 1e6 * p->commandNoise,
+                        p->phaseMarginDeg, p->row.nominal, p->row.heldOutP95,
+                        active.empty() ? "-" : active.c_str(), p->dominated ? " (dominated)" : "");
+        }
+    }
+}
+
+/// `vrths tune --pareto N`: the front of the configured controller.
+ExitStatus paretoCommand(const CommandLine& cl, const TuneOptions& o, const std::string& dir) {
+    const ParetoResult r = traceFronts(
+        cl.config, {cl.config.getString("controller")}, o, cl.pareto, cl.heldOut, cl.margin, dir,
+        [](const std::string& text) { std::fprintf(stderr, "tune --pareto: %s\n", text.c_str()); });
+    writeParetoFigure(r, dir);
+    std::printf(
+        "tune --pareto, %s case: %s against the command's noise, %d bounds, %ld held-out plants, %.1f s\n",
+        commandName(r.runCase), r.objective.c_str(), cl.pareto, r.heldOut, r.wallSeconds);
+    printFronts(r);
+    std::printf("-> %s (pareto.json, pareto.csv, pareto.png)\n", dir.c_str());
+    return interruptSignal() ? exitStatusFor(RunStatus::Interrupted) : kExitOk;
+}
+
+}  // namespace
+
 ExitStatus runTuneCommand(const CommandLine& cl) {
     const Config& cfg = cl.config;  // on the reference engine unless given (the command table's defaults)
     const std::set<std::string>& given = cl.givenKeys;
@@ -159,6 +199,7 @@ ExitStatus runTuneCommand(const CommandLine& cl) {
     RunOutput out;
     out.dir = outputDir(cl);
     out.configHeader = pluginHeader(cl);
+    if (cl.pareto > 0) return paretoCommand(cl, o, out.dir);
     const auto start = std::chrono::steady_clock::now();
     int lastDecile = -1;
     const TuneResult r = runTune(cfg, given, o, out, [&](long done, long budget, double best) {

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "apps/runs/Pareto.h"
 #include "apps/runs/Tune.h"
 
 namespace vrths {
@@ -13,5 +14,11 @@ namespace vrths {
 /// Writes dir/convergence.png and .svg of r (dir exists: runTune wrote
 /// into it); returns both paths.
 std::vector<std::string> writeTuneConvergence(const TuneResult& r, const std::string& dir);
+
+/// Writes dir/pareto.png and .svg: every controller's front of its nominal
+/// objective (top) and held-out 95th percentile (bottom) against the
+/// command's noise (log axis), the dominated points left out; returns both
+/// paths.
+std::vector<std::string> writeParetoFigure(const ParetoResult& r, const std::string& dir);
 
 }  // namespace vrths

@@ -5,7 +5,7 @@
 # identification test (`vrths excite`, Excitation.h) stand on it, and the
 # benchmark's measurements (`vrths bench`, Bench.h). No
 # Boost.Program_options, no printing.
-add_library(vrths_runs STATIC Run.cpp ExitStatus.cpp Robustness.cpp Batch.cpp Tune.cpp Excitation.cpp Study.cpp LinkRuns.cpp
+add_library(vrths_runs STATIC Run.cpp ExitStatus.cpp Robustness.cpp Batch.cpp Tune.cpp Pareto.cpp Excitation.cpp Study.cpp LinkRuns.cpp
             Sweep.cpp AllParameters.cpp Bench.cpp MatFile.cpp Modes.cpp CarRun.cpp)
 find_package(Threads REQUIRED)
 target_link_libraries(vrths_runs PRIVATE NLopt::nlopt)

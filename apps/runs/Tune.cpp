@@ -717,11 +717,8 @@ TuneResult runTune(const Config& cfg, const std::set<std::string>& given, const 
 
 namespace vrths {
 
-namespace {
-
-/// The objective of cfg's case on the nominal plant and on the held-out draws.
-void measureRow(TunedRow& row, CaseCommand runCase, const std::string& metric, long heldOut, long first,
-                int workers) {
+void measureTunedRow(TunedRow& row, CaseCommand runCase, const std::string& metric, long heldOut, long first,
+                     int workers) {
     const Case c(runCase, row.config, runCase == CaseCommand::Vbi);
     const auto value = [&metric](const RunResult& r) {
         const std::optional<double> v =
@@ -744,8 +741,6 @@ void measureRow(TunedRow& row, CaseCommand runCase, const std::string& metric, l
     if (!std::isfinite(row.heldOutMedian)) row.heldOutMedian = NAN;
     if (!std::isfinite(row.heldOutP95)) row.heldOutP95 = NAN;
 }
-
-}  // namespace
 
 TunedComparison compareTuned(const Config& cfg, CaseCommand runCase,
                              const std::vector<std::string>& controllers, const TuneOptions& o, long heldOut,
@@ -797,7 +792,7 @@ TunedComparison compareTuned(const Config& cfg, CaseCommand runCase,
         for (TunedRow& row : rows) {
             if (interruptSignal() != 0) break;
             row.controller = name;
-            measureRow(row, runCase, cmp.metric, heldOut, cmp.heldOutFirst, o.workers);
+            measureTunedRow(row, runCase, cmp.metric, heldOut, cmp.heldOutFirst, o.workers);
             cmp.rows.push_back(std::move(row));
         }
     }

@@ -192,6 +192,12 @@ struct TunedComparison {
     double wallSeconds = 0;
 };
 
+/// Fills row's nominal objective (metric of row.config's case) and its
+/// median, 95th percentile and trips over the held-out plants first ..
+/// first + heldOut - 1 (a trip counts as +inf), on `workers` threads.
+void measureTunedRow(TunedRow& row, CaseCommand runCase, const std::string& metric, long heldOut, long first,
+                     int workers);
+
 /// Best against best: each controller at the configured (paper's) settings,
 /// tuned on the nominal plant (o with robust = 0) and tuned robustly (o.robust
 /// draws 1..N), all three then run on the nominal plant and on `heldOut`

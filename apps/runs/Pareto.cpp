@@ -1,0 +1,178 @@
+#include "Pareto.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+#include "Run.h"
+#include "controllers/LoopAnalysis.h"
+#include "controllers/loop/Interrupt.h"
+#include "models/Files.h"
+#include "models/Numbers.h"
+#include "models/TimeSeries.h"
+
+namespace vrths {
+
+namespace {
+
+using J = nlohmann::ordered_json;
+
+J finite(double v) { return std::isfinite(v) ? J(v) : J(nullptr); }
+
+// The tuning of one controller under extra constraints, its best measured.
+FrontPoint tunePoint(const Config& base, const TuneOptions& o, const std::vector<TuneConstraint>& extra,
+                     const std::string& metric, long heldOut, long heldOutFirst, const std::string& dir) {
+    TuneOptions to = o;
+    to.constraints.insert(to.constraints.end(), extra.begin(), extra.end());
+    RunOutput out;
+    out.dir = dir;
+    const TuneResult t = runTune(base, {}, to, out);
+    FrontPoint p;
+    if (!extra.empty()) p.bound = extra.back().text;
+    p.active = t.active;
+    if (t.best < 0) return p;
+    p.row.controller = base.getString("controller");
+    p.row.settings = p.bound.empty() ? "tuned" : p.bound;
+    p.row.config = t.bestConfig;
+    for (size_t i = 0; i < t.params.size(); ++i)
+        p.row.tuned.emplace_back(t.params[i].name, t.evaluations[size_t(t.best)].values[i]);
+    measureTunedRow(p.row, o.runCase, metric, heldOut, heldOutFirst, o.workers);
+    const Case c(o.runCase, t.bestConfig, o.runCase == CaseCommand::Vbi);
+    const RunResult r = c.run();
+    if (r.metrics.json().contains("command_noise_rms"))
+        p.commandNoise = r.metrics.json().at("command_noise_rms").get<double>();
+    p.phaseMarginDeg = designMarginsOf(c).phaseDeg;
+    return p;
+}
+
+J pointJson(const FrontPoint& p) {
+    J tuned = J::object();
+    for (const auto& [k, v] : p.row.tuned) tuned[k] = v;
+    return {{"bound", p.bound},
+            {"noise_bound", finite(p.noiseBound)},
+            {"command_noise_rms", finite(p.commandNoise)},
+            {"phase_margin_deg", finite(p.phaseMarginDeg)},
+            {"nominal", finite(p.row.nominal)},
+            {"held_out_median", finite(p.row.heldOutMedian)},
+            {"held_out_p95", finite(p.row.heldOutP95)},
+            {"held_out_trips", p.row.heldOutTrips},
+            {"dominated", p.dominated},
+            {"active", p.active},
+            {"tuned", tuned}};
+}
+
+}  // namespace
+
+ParetoResult traceFronts(const Config& cfg, const std::vector<std::string>& controllers, const TuneOptions& o,
+                         int points, long heldOut, double phaseMarginBound, const std::string& dir,
+                         const std::function<void(const std::string&)>& progress) {
+    if (points < 2 || points > 12)
+        throw ConfigError("pareto", std::to_string(points), "expected 2 to 12 points");
+    if (heldOut < 1 || heldOut > kMaxHeldOutPlants)
+        throw ConfigError("held-out", std::to_string(heldOut),
+                          "expected an integer from 1 to " + std::to_string(kMaxHeldOutPlants));
+    const auto t0 = std::chrono::steady_clock::now();
+    ParetoResult res;
+    res.runCase = o.runCase;
+    res.objective =
+        o.objective.empty() ? (o.runCase == CaseCommand::Vbi ? "wheelset_nrms" : "J2") : o.objective;
+    res.metric = objectiveMetric(res.objective);
+    res.heldOut = heldOut;
+    res.budget = o.budget;
+    res.phaseMarginBound = phaseMarginBound;
+    if (!dir.empty()) prepareOutputDir(dir);
+    const auto say = [&](const std::string& text) {
+        if (progress) progress(text);
+    };
+    const auto subdir = [&](const std::string& name, const std::string& label) {
+        return dir.empty() ? std::string() : dir + "/" + name + "_" + label;
+    };
+
+    // 1. Every controller unconstrained: the noisiest end of the fronts.
+    double noiseMax = 0;
+    for (const std::string& name : controllers) {
+        Config base = cfg;
+        base.set("controller", name);
+        ParetoFront f;
+        f.controller = name;
+        f.points.push_back(tunePoint(base, o, {}, res.metric, heldOut, res.heldOutFirst, subdir(name, "0")));
+        f.points.back().noiseBound = INFINITY;
+        if (std::isfinite(f.points.back().commandNoise))
+            noiseMax = std::max(noiseMax, f.points.back().commandNoise);
+        say(name + ": unconstrained, command noise " + formatTable(f.points.back().commandNoise) + " m");
+        res.fronts.push_back(std::move(f));
+        if (interruptSignal()) break;
+    }
+    res.noiseBounds.push_back(INFINITY);
+    for (int i = 1; i < points; ++i)
+        res.noiseBounds.push_back(noiseMax * std::pow(10.0, -double(i) / (points - 1)));
+
+    // 2. The same noise bounds for every controller, then the margin bound.
+    for (ParetoFront& f : res.fronts) {
+        Config base = cfg;
+        base.set("controller", f.controller);
+        for (int i = 1; i < points && !interruptSignal(); ++i) {
+            const std::string bound = "command_noise_rms<=" + formatExact(res.noiseBounds[size_t(i)]);
+            f.points.push_back(tunePoint(base, o, {TuneConstraint::parse(bound)}, res.metric, heldOut,
+                                         res.heldOutFirst, subdir(f.controller, std::to_string(i))));
+            f.points.back().noiseBound = res.noiseBounds[size_t(i)];
+            say(f.controller + ": " + bound + " -> " + res.objective + " " +
+                formatTable(f.points.back().row.nominal));
+        }
+        if (interruptSignal()) break;
+        const std::string margin = "phase_margin_deg>=" + formatExact(phaseMarginBound);
+        f.equalMargin = tunePoint(base, o, {TuneConstraint::parse(margin)}, res.metric, heldOut,
+                                  res.heldOutFirst, subdir(f.controller, "margin"));
+        say(f.controller + ": " + margin + " -> " + res.objective + " " +
+            formatTable(f.equalMargin.row.nominal));
+        for (FrontPoint& p : f.points)
+            for (const FrontPoint& q : f.points)
+                if (&p != &q && q.commandNoise < p.commandNoise && q.row.nominal < p.row.nominal)
+                    p.dominated = true;
+    }
+    res.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+    J j = J::object();
+    j["command"] = "pareto";
+    j["case"] = commandName(o.runCase);
+    j["objective"] = res.objective;
+    j["metric"] = res.metric;
+    j["budget"] = o.budget;
+    j["held_out"] = heldOut;
+    j["held_out_first"] = res.heldOutFirst;
+    J bounds = J::array();
+    for (double b : res.noiseBounds) bounds.push_back(finite(b));
+    j["noise_bounds"] = bounds;
+    j["phase_margin_bound_deg"] = phaseMarginBound;
+    J fronts = J::array();
+    for (const ParetoFront& f : res.fronts) {
+        J pts = J::array();
+        for (const FrontPoint& p : f.points) pts.push_back(pointJson(p));
+        fronts.push_back(
+            {{"controller", f.controller}, {"points", pts}, {"equal_margin", pointJson(f.equalMargin)}});
+    }
+    j["fronts"] = fronts;
+    j["wall_time_s"] = res.wallSeconds;
+    res.json = JsonObject(j);
+    if (!dir.empty()) {
+        res.json.write(dir + "/pareto.json");
+        std::string csv =
+            "controller,bound,noise_bound,command_noise_rms,phase_margin_deg,nominal,held_out_median,"
+            "held_out_p95,held_out_trips,dominated\n";
+        for (const ParetoFront& f : res.fronts) {
+            std::vector<const FrontPoint*> rows;
+            for (const FrontPoint& p : f.points) rows.push_back(&p);
+            rows.push_back(&f.equalMargin);
+            for (const FrontPoint* p : rows)
+                csv += f.controller + "," + (p->bound.empty() ? "none" : p->bound) + "," +
+                       formatTable(p->noiseBound) + "," + formatTable(p->commandNoise) + "," +
+                       formatTable(p->phaseMarginDeg) + "," + formatTable(p->row.nominal) + "," +
+                       formatTable(p->row.heldOutMedian) + "," + formatTable(p->row.heldOutP95) + "," +
+                       std::to_string(p->row.heldOutTrips) + "," + (p->dominated ? "1" : "0") + "\n";
+        }
+        writeFileAtomically(dir + "/pareto.csv", csv);
+    }
+    return res;
+}
+
+}  // namespace vrths
