@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 
 #include "Run.h"
 #include "controllers/LoopAnalysis.h"
@@ -104,8 +105,12 @@ ParetoResult traceFronts(const Config& cfg, const std::vector<std::string>& cont
         if (interruptSignal()) break;
     }
     res.noiseBounds.push_back(INFINITY);
-    for (int i = 1; i < points; ++i)
-        res.noiseBounds.push_back(noiseMax * std::pow(10.0, -double(i) / (points - 1)));
+    for (int i = 1; i < points; ++i) {  // three significant digits: bounds a user can type again
+        const double eps = noiseMax * std::pow(10.0, -double(i) / (points - 1));
+        char text[32];
+        std::snprintf(text, sizeof text, "%.3g", eps);
+        res.noiseBounds.push_back(std::strtod(text, nullptr));
+    }
 
     // 2. The same noise bounds for every controller, then the margin bound.
     for (ParetoFront& f : res.fronts) {
