@@ -106,6 +106,19 @@ const std::vector<GenericOption>& genericOptionList() {
          "tune: J1, J2, J3 (chirp), wheelset_nrms, wheelset_peak (vbi) or any numeric metrics.json field "
          "(default J2 / wheelset_nrms)"},
         {"params", "K1,K2,..", "tune: the tunable parameters to search (default: all the controller's)"},
+        {"constraint", "NAME<=X",
+         "tune: a bound on a figure of each point (repeatable): NAME<=X or NAME>=X on a metrics.json field "
+         "(command_noise_rms, command_rate_peak, J2, ...) or a margin of the design (phase_margin_deg, "
+         "gain_margin_db, delay_margin_ms, sensitivity_peak_db)"},
+        {"pareto", "N",
+         "tune, study --tuned: trace the front of the objective against the command's noise: N tunings under "
+         "noise bounds (one unconstrained, N-1 over a decade below the noisiest), each run on the held-out "
+         "plants, and one under the --margin bound (pareto.json, pareto.csv, pareto.png)"},
+        {"margin", "DEG",
+         "tune --pareto, study --tuned --pareto: the phase-margin bound of the equal-margin row (default "
+         "60)"},
+        {"penalty", "NAME=W",
+         "tune: add W times the figure NAME (as --constraint's) to the objective (repeatable)"},
         {"budget", "N",
          "tune: runs of the objective in all (default " + num(kTuneBudget) +
              "; study --tuned: " + num(kStudyTunedBudget) + " per tuning)"},
@@ -118,7 +131,7 @@ const std::vector<GenericOption>& genericOptionList() {
          "study: also tune outer, drc and dob (nominal and robust) and compare best against best (slow: "
          "minutes)"},
         {"held-out", "N",
-         "study --tuned: perturbed plants, never used by a tuning, to compare on (default " +
+         "study --tuned, tune --pareto: perturbed plants, never used by a tuning, to compare on (default " +
              num(kHeldOutPlants) + ")"},
         {"starts", "N",
          "tune: local searches from the best points of the global sample (default " + num(kTuneStarts) + ")"},
@@ -165,7 +178,7 @@ po::options_description genericOptions(const CommandSpec* command = nullptr) {
             continue;
         if (!*o.value)
             g.add_options()(o.name, o.help.c_str());
-        else if (key == "plugin")
+        else if (key == "plugin" || key == "constraint" || key == "penalty")  // repeatable
             g.add_options()(o.name, po::value<std::vector<std::string>>()->value_name(o.value)->composing(),
                             o.help.c_str());
         else
@@ -301,6 +314,12 @@ CommandLine parseCommandLine(const std::vector<std::string>& args) {
     if (vm.count("plugin")) cl.plugins = vm["plugin"].as<std::vector<std::string>>();
     if (vm.count("samples")) cl.samples = countOption(vm, "samples", kMaxRobustnessSamples);
     if (vm.count("objective")) cl.objective = vm["objective"].as<std::string>();
+    if (vm.count("constraint"))
+        for (const auto& text : vm["constraint"].as<std::vector<std::string>>())
+            cl.constraints.push_back(TuneConstraint::parse(text));
+    if (vm.count("penalty"))
+        for (const auto& text : vm["penalty"].as<std::vector<std::string>>())
+            cl.penalties.push_back(TunePenalty::parse(text));
     if (vm.count("params")) {
         const std::string text = vm["params"].as<std::string>();
         for (const std::string& p : split(text, ','))
@@ -313,6 +332,8 @@ CommandLine parseCommandLine(const std::vector<std::string>& args) {
     cl.tuned = vm.count("tuned") != 0;
     cl.tunables = vm.count("tunables") != 0;
     if (vm.count("held-out")) cl.heldOut = countOption(vm, "held-out", kMaxHeldOutPlants);
+    if (vm.count("pareto")) cl.pareto = int(countOption(vm, "pareto", 12));
+    if (vm.count("margin")) cl.margin = parseReal("margin", vm["margin"].as<std::string>());
     if (vm.count("starts")) cl.starts = int(countOption(vm, "starts", kMaxTuneStarts));
     if (vm.count("optimizer")) cl.optimizer = vm["optimizer"].as<std::string>();
     if (vm.count("repeat")) cl.repeat = int(countOption(vm, "repeat", kMaxBenchRepeat));

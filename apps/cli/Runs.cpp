@@ -12,8 +12,10 @@
 #include "RenderCommands.h"
 #include "RunSupport.h"
 #include "apps/reports/TuneFigure.h"
+#include "apps/runs/Pareto.h"
 #include "apps/runs/Robustness.h"
 #include "apps/runs/Tune.h"
+#include "controllers/loop/Interrupt.h"
 #include "models/Metrics.h"
 
 namespace vrths {
@@ -142,6 +144,44 @@ ExitStatus runRobustnessCommand(const CommandLine& cl) {
     return r.exitStatus();
 }
 
+namespace {
+
+/// Prints a front's table: each tuning's bound, the best's noise, margin,
+/// nominal objective and held-out p95, and what was active.
+void printFronts(const ParetoResult& r) {
+    std::printf("%-8s %-34s %12s %9s %12s %12s  %s\n", "", "bound", "noise [um]", "PM [deg]",
+                (r.objective + " nom").c_str(), (r.objective + " p95").c_str(), "active at the best");
+    for (const ParetoFront& f : r.fronts) {
+        std::vector<const FrontPoint*> rows;
+        for (const FrontPoint& p : f.points) rows.push_back(&p);
+        rows.push_back(&f.equalMargin);
+        for (const FrontPoint* p : rows) {
+            std::string active;
+            for (const auto& a : p->active) active += (active.empty() ? "" : ", ") + a;
+            std::printf("%-8s %-34s %12.4g %9.1f %12.4g %12.4g  %s%s\n", f.controller.c_str(),
+                        p->bound.empty() ? "none" : p->bound.c_str(), 1e6 * p->commandNoise,
+                        p->phaseMarginDeg, p->row.nominal, p->row.heldOutP95,
+                        active.empty() ? "-" : active.c_str(), p->dominated ? " (dominated)" : "");
+        }
+    }
+}
+
+/// `vrths tune --pareto N`: the front of the configured controller.
+ExitStatus paretoCommand(const CommandLine& cl, const TuneOptions& o, const std::string& dir) {
+    const ParetoResult r = traceFronts(
+        cl.config, {cl.config.getString("controller")}, o, cl.pareto, cl.heldOut, cl.margin, dir,
+        [](const std::string& text) { std::fprintf(stderr, "tune --pareto: %s\n", text.c_str()); });
+    writeParetoFigure(r, dir);
+    std::printf(
+        "tune --pareto, %s case: %s against the command's noise, %d bounds, %ld held-out plants, %.1f s\n",
+        commandName(r.runCase), r.objective.c_str(), cl.pareto, r.heldOut, r.wallSeconds);
+    printFronts(r);
+    std::printf("-> %s (pareto.json, pareto.csv, pareto.png)\n", dir.c_str());
+    return interruptSignal() ? exitStatusFor(RunStatus::Interrupted) : kExitOk;
+}
+
+}  // namespace
+
 ExitStatus runTuneCommand(const CommandLine& cl) {
     const Config& cfg = cl.config;  // on the reference engine unless given (the command table's defaults)
     const std::set<std::string>& given = cl.givenKeys;
@@ -154,9 +194,12 @@ ExitStatus runTuneCommand(const CommandLine& cl) {
     o.starts = cl.starts;
     o.workers = cl.workers;
     o.optimizer = cl.optimizer;
+    o.constraints = cl.constraints;
+    o.penalties = cl.penalties;
     RunOutput out;
     out.dir = outputDir(cl);
     out.configHeader = pluginHeader(cl);
+    if (cl.pareto > 0) return paretoCommand(cl, o, out.dir);
     const auto start = std::chrono::steady_clock::now();
     int lastDecile = -1;
     const TuneResult r = runTune(cfg, given, o, out, [&](long done, long budget, double best) {
@@ -175,13 +218,27 @@ ExitStatus runTuneCommand(const CommandLine& cl) {
     const TuneEvaluation* best = r.best >= 0 ? &r.evaluations[size_t(r.best)] : nullptr;
     std::printf("%-32s %14s %14s\n", "", "start", "best");
     std::printf("%-32s %14.6g %14.6g\n", r.objective.c_str(),
-                r.evaluations.empty() ? NAN : r.evaluations[0].objective, best ? best->objective : NAN);
+                r.evaluations.empty() ? NAN : r.evaluations[0].value, best ? best->value : NAN);
     if (r.robust > 0) std::printf("%-32s %14s %14.6g\n", (r.metric + " nominal").c_str(), "", r.bestNominal);
     for (size_t i = 0; i < r.params.size(); ++i)
         std::printf("%-32s %14.6g %14.6g  [%s, %g..%g %s]\n", r.params[i].name.c_str(),
                     r.evaluations.empty() ? NAN : r.evaluations[0].values[i], best ? best->values[i] : NAN,
                     r.params[i].scale == TuneScale::Log ? "log" : "linear", r.lower[i], r.upper[i],
                     r.params[i].unit.c_str());
+    for (size_t i = 0; best && i < r.constraints.size(); ++i)
+        std::printf("%-32s %14s %14.6g  [%s]\n", r.constraints[i].text.c_str(), "", best->figures[i],
+                    best->feasible || (r.constraints[i].atMost ? best->figures[i] <= r.constraints[i].bound
+                                                               : best->figures[i] >= r.constraints[i].bound)
+                        ? "met"
+                        : "VIOLATED");
+    for (size_t i = 0; best && i < r.penalties.size(); ++i)
+        std::printf("%-32s %14s %14.6g\n", r.penalties[i].text.c_str(), "",
+                    best->figures[r.constraints.size() + i]);
+    std::string active;
+    for (const auto& a : r.active) active += (active.empty() ? "" : ", ") + a;
+    if (best)
+        std::printf("active at the best: %s\n",
+                    active.empty() ? "nothing (an interior optimum)" : active.c_str());
     std::printf("-> %s (tune.json, best.ini, convergence.png)\n", out.dir.c_str());
     if (r.status != RunStatus::Ok) {
         std::fprintf(stderr, "vrths: tune interrupted after %zu evaluations (results so far kept in %s)\n",
