@@ -893,6 +893,7 @@ py::dict tuneResultDict(const TuneResult& r) {
             bestValues[py::str(names[i])] = r.evaluations[size_t(r.best)].values[i];
     d["best_values"] = bestValues;
     d["best_objective"] = r.best >= 0 ? r.evaluations[size_t(r.best)].objective : NAN;
+    d["active"] = r.active;
     d["best_nominal"] = r.bestNominal;
     d["best"] = bestConfig(r);
     d["best_ini"] = r.bestIni;
@@ -903,9 +904,19 @@ py::dict tuneResultDict(const TuneResult& r) {
     return d;
 }
 
+/// A keyword given as one text or a list of texts.
+std::vector<std::string> textList(py::object value) {
+    std::vector<std::string> out;
+    if (value.is_none()) return out;
+    if (py::isinstance<py::str>(value)) value = py::make_tuple(value);
+    for (py::handle v : value) out.push_back(py::str(v));
+    return out;
+}
+
 py::dict tune(py::object config, py::object out, const std::string& caseName, const std::string& objective,
               py::object params, long budget, long robust, int starts, const std::string& optimizer,
-              py::object workers, py::kwargs kw) {
+              py::object workers, py::object constraint, py::object penalty, int pareto, long heldOut,
+              double margin, py::kwargs kw) {
     ConfigValues c = makeConfig(config, kw);
     const Config cfg = withReferenceEngineByDefault(c.cfg, c.given);  // as the CLI
     TuneOptions o;
@@ -920,8 +931,22 @@ py::dict tune(py::object config, py::object out, const std::string& caseName, co
     o.starts = starts;
     o.optimizer = optimizer;
     o.workers = workers.is_none() ? 0 : workers.cast<int>();
+    for (const std::string& text : textList(constraint)) o.constraints.push_back(TuneConstraint::parse(text));
+    for (const std::string& text : textList(penalty)) o.penalties.push_back(TunePenalty::parse(text));
     RunOutput output;
     if (!out.is_none()) output.dir = py::str(out);
+    if (pareto > 0) {  // `vrths tune --pareto N`: the front, pareto.json's fields
+        std::optional<ParetoResult> f;
+        runPolled([&] {
+            f = traceFronts(cfg, {cfg.getString("controller")}, o, pareto, heldOut, margin, output.dir);
+            if (!output.dir.empty()) writeParetoFigure(*f, output.dir);
+        });
+        py::dict d = parseJson(f->json.str());
+        if (!output.dir.empty())
+            d["files"] = std::vector<std::string>{output.dir + "/pareto.json", output.dir + "/pareto.csv",
+                                                  output.dir + "/pareto.png", output.dir + "/pareto.svg"};
+        return d;
+    }
     std::optional<TuneResult> r;
     runPolled([&] {
         r = runTune(cfg, c.given, o, output);
@@ -1428,6 +1453,8 @@ exit_status (the CLI's: 0, or 3 when not usable).)");
           py::arg("case") = "chirp", py::arg("objective") = "", py::arg("params") = py::none(),
           py::arg("budget") = kTuneBudget, py::arg("robust") = 0, py::arg("starts") = kTuneStarts,
           py::arg("optimizer") = kTuneOptimizer, py::arg("workers") = py::none(),
+          py::arg("constraint") = py::none(), py::arg("penalty") = py::none(), py::arg("pareto") = 0,
+          py::arg("held_out") = kHeldOutPlants, py::arg("margin") = 60.0,
           R"(Tunes the configured controller (`vrths tune`; the same options as keywords), on
 the reference engine unless `engine` is set. out writes tune.json, best.ini and
 convergence.png/.svg as the CLI. Returns a dict: best (a vrths.Config of the best
@@ -1435,7 +1462,11 @@ point, None without one), best_values {tunable: value}, best_objective, best_nom
 evaluations {stage, status, message: lists; objective and each tunable: NumPy arrays,
 in tune.json's order}, params, lower, upper, status, controller, engine, case,
 objective, metric, budget, robust, optimizer, stop_reasons, best_ini, summary
-(tune.json), wall_time_s, exit_status (the CLI's), files.)");
+(tune.json: with constraint= / penalty= (a text or a list, as --constraint and
+--penalty) also its constraints, penalties and active), wall_time_s, exit_status
+(the CLI's), files. pareto=N (with held_out=, margin=) traces the front instead and
+returns pareto.json's fields (fronts: points with bound, command_noise_rms,
+phase_margin_deg, nominal, held_out_p95, active...).)");
     m.def("track", &track, py::arg("config") = py::none(), py::arg("out") = py::none(),
           py::arg("size") = py::none(),
           R"(The configuration's track profile and its spectrum (`vrths track`). out writes

@@ -1,6 +1,6 @@
 #pragma once
 // The trade-off of tuning, not one point (`vrths tune --pareto N`, `vrths
-// study --tuned --pareto N`; docs/MODEL.md section 13b): each controller's
+// study --tuned --pareto N`; docs/MODEL.md section 13, "The trade-off"): each controller's
 // front of its objective (J2 of the chirp, the wheel-set NRMS of the vbi
 // run) against the command's noise, traced by epsilon-constraint tunings
 // under the same noise bounds for every controller, each front point then

@@ -69,6 +69,31 @@ def test_identify_equals_cli_and_takes_arrays(binary, record, tmp_path):
         vrths.identify(data={"t": arrays["t"], "x_table_meas": arrays["x_table_meas"]})
 
 
+def test_constrained_tune_and_pareto_equal_cli(binary, tmp_path):
+    keys = ["--controller", "outer", "--budget", 10, "--starts", 1, "--chirp.duration", 1,
+            "--params", "kalman.process_noise_rms"]
+    bound = "command_noise_rms<=1.2e-5"
+    cli(binary, "tune", *keys, "--constraint", bound, "--out", tmp_path / "cli")
+    t = vrths.tune(controller="outer", budget=10, starts=1, chirp_duration=1, params="kalman.process_noise_rms",
+                   constraint=bound, out=tmp_path / "py")
+    assert (tmp_path / "py/best.ini").read_bytes() == (tmp_path / "cli/best.ini").read_bytes()
+    j = json.loads((tmp_path / "cli/tune.json").read_text())
+    assert t["summary"]["constraints"] == j["constraints"] and t["active"] == j["active"]
+    # the best meets its bound: its run's command noise, measured again
+    assert vrths.chirp(t["best"]).metrics["command_noise_rms"] <= 1.2e-5
+    with pytest.raises(ValueError, match="constraint"):
+        vrths.tune(controller="outer", budget=10, constraint="command_noise_rms")
+    # the front: the same pareto.json (but its wall time) from both
+    front = ["--pareto", 2, "--held-out", 2]
+    cli(binary, "tune", *keys, *front, "--out", tmp_path / "cli_front")
+    f = vrths.tune(controller="outer", budget=10, starts=1, chirp_duration=1, params="kalman.process_noise_rms",
+                   pareto=2, held_out=2, out=tmp_path / "py_front")
+    jf = json.loads((tmp_path / "cli_front/pareto.json").read_text())
+    assert without(f, TIMING | {"files"}) == without(jf, TIMING)
+    assert [len(x["points"]) for x in jf["fronts"]] == [2]
+    assert (tmp_path / "py_front/pareto.png").exists()
+
+
 def test_identify_in_the_wrong_units_is_not_a_configuration(binary, record, tmp_path):
     p = cli(binary, "identify", "--data", record / "timeseries.csv", "--model", "eq5", "--units", "x=cm",
             "--out", tmp_path / "cli", check=False)
