@@ -60,12 +60,16 @@ void flattenInto(const ordered_json& v, const std::string& name, std::map<std::s
         for (auto it = v.begin(); it != v.end(); ++it)
             flattenInto(it.value(), name.empty() ? it.key() : name + "." + it.key(), out, status);
     } else if (v.is_array()) {
+        // Numbers are numbered over the numbers only; any other element
+        // (the car's per-table objects) by its place in the array, so no
+        // element's fields land on another's or on the top level's.
         std::vector<double> numbers;
-        for (const auto& x : v) {
+        for (size_t i = 0; i < v.size(); ++i) {
+            const auto& x = v[i];
             if (x.is_number()) {
                 if (std::isfinite(x.get<double>())) numbers.push_back(x.get<double>());
             } else {
-                flattenInto(x, "", out, status);
+                flattenInto(x, name + "_" + std::to_string(i + 1), out, status);
             }
         }
         if (!numbers.empty() && numbers.size() <= 8) {

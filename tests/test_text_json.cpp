@@ -77,15 +77,15 @@ TEST(Json, FlattenNumericOfAHandWrittenMetricsText) {
         {"eight_7", 7},
         {"eight_8", 8},
         {"eight_max", 8},
-        // the elements of an array that are not numbers are flattened at the top level
-        {"inner", 6},
+        // the elements of an array that are not numbers by their place in it
+        {"objects_1.inner", 6},
         {"standard.wheelset.nrms", 1.25},
         {"standard.x_1", 0.5},
         {"standard.x_max", 0.5},
     };
     EXPECT_EQ(m, expected);
-    // the top-level status, then (later in the text) the one of an object in an array
-    EXPECT_EQ(status, "listed");
+    // the top-level status only, not that of an object in an array
+    EXPECT_EQ(status, "interlock");
 
     std::string onlyTop;
     flattenMetrics(R"({"status": "ok", "standard": {"status": "error"}})", &onlyTop);

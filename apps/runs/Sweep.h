@@ -61,7 +61,9 @@
 // Outputs: DIR/results.csv (one row per case, sorted by case id: case, the
 // axis values, status, exit_code, then every numeric metric in a fixed,
 // sorted column order; nested objects flattened as `standard.x`, short
-// arrays as `name_1..name_K` plus `name_max`; the values are read back from
+// arrays of numbers as `name_1..name_K` plus `name_max`, an array's other
+// elements as `name_i.x` (the car's `standard.tables_2.wheelset_nrms_error_percent`,
+// table 2's); the values are read back from
 // each case's metrics.json text however it ran), DIR/summary.md (counts per
 // status, the table of the main metrics, and for each numeric axis the
 // min/median/max of the main metrics per axis value), and with
