@@ -8,6 +8,9 @@
 #include <regex>
 #include <stdexcept>
 
+#include "models/Numbers.h"
+#include "models/Parameters.h"
+
 namespace vrths {
 
 std::vector<double> frameTimes(double start, double end, double fps) {
@@ -27,6 +30,8 @@ double autoExaggeration(double displacement) {
     return (m >= 5 ? 5 : m >= 2 ? 2 : 1) * p;
 }
 
+double autoPitchExaggeration(double pitch) { return pitch > 0 ? autoExaggeration(pitch / 0.24) : 0.0; }
+
 SceneStyle sceneStyleFor(const RunRecording& run, double exaggeration) {
     SceneStyle st;
     st.command = run.command();
@@ -38,6 +43,20 @@ SceneStyle sceneStyleFor(const RunRecording& run, double exaggeration) {
                           : autoExaggeration(std::max(maxTable, 0.5 * run.maxMassDisplacement()));
     st.traceRange = maxTable > 0 ? 1.1 * maxTable : 1e-3;
     st.bridgePanel = run.hasBridge();
+    st.carTables = run.carTables();
+    if (st.carTables > 0) {
+        const CarParams car;  // the default car, for a run whose config.ini does not name its own
+        const auto& ini = run.config();
+        const auto length = [&](const char* key, double fallback) {
+            return ini.count(key) ? parseReal(key, ini.at(key)) : fallback;
+        };
+        st.halfBogieSpacing = length("car.half_bogie_spacing", car.halfBogieSpacing);
+        st.halfWheelbase = length("car.half_wheelbase", car.halfWheelbase);
+        // The largest body pitch of the run as a tilt of about 0.06 (3.4 degrees).
+        double pitch = 0;
+        for (double theta : run.column("theta_carbody")) pitch = std::max(pitch, std::abs(theta));
+        st.pitchExaggeration = autoPitchExaggeration(pitch);
+    }
     if (st.bridgePanel) {
         st.bridge = run.bridge();
         st.maxMidspan = run.maxMidspanDeflection();

@@ -36,7 +36,12 @@ std::vector<double> frameTimes(double start, double end, double fps);
 /// body, 50 for the bare table.
 double autoExaggeration(double displacement);
 
-/// The style of a run's frames (names, bridge geometry, factors).
+/// The car's automatic pitch factor (SceneStyle::pitchExaggeration): the
+/// run's largest |theta_carbody| drawn as a tilt of 0.06, rounded down to 1,
+/// 2 or 5 x 10^k as autoExaggeration; 0 (the displacements' factor) for a
+/// car that does not pitch.
+double autoPitchExaggeration(double pitch);
+/// The style of a run's frames (names, bridge geometry, factors; the car's).
 SceneStyle sceneStyleFor(const RunRecording& run, double exaggeration);
 
 class FrameRenderer {

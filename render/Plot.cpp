@@ -59,8 +59,9 @@ void axesRange(const Axes& a, double& x0, double& x1, double& y0, double& y1) {
         for (size_t i = 0; i < std::min(c.x.size(), c.y.size()); ++i) {
             if (fixedX && (c.x[i] < a.xMin || c.x[i] > a.xMax)) continue;
             if (a.logX && !(c.x[i] > 0)) continue;
+            if (a.logY && !(c.y[i] > 0)) continue;
             rx.add(c.x[i]);
-            ry.add(c.y[i]);
+            ry.add(a.logY ? std::log10(c.y[i]) : c.y[i]);
         }
     x0 = finite(a.xMin) ? a.xMin : rx.valid() ? rx.lo : 0.0;
     x1 = finite(a.xMax) ? a.xMax : rx.valid() ? rx.hi : 1.0;
@@ -70,8 +71,9 @@ void axesRange(const Axes& a, double& x0, double& x1, double& y0, double& y1) {
     }
     if (!(x1 > x0)) x1 = x0 + 1;
     const double pad = ry.valid() ? 0.06 * std::max(ry.hi - ry.lo, 1e-12) : 1.0;
-    y0 = finite(a.yMin) ? a.yMin : ry.valid() ? ry.lo - pad : -1.0;
-    y1 = finite(a.yMax) ? a.yMax : ry.valid() ? ry.hi + pad : 1.0;
+    const auto plotY = [&](double y) { return a.logY ? std::log10(std::max(y, 1e-300)) : y; };
+    y0 = finite(a.yMin) ? plotY(a.yMin) : ry.valid() ? ry.lo - pad : -1.0;
+    y1 = finite(a.yMax) ? plotY(a.yMax) : ry.valid() ? ry.hi + pad : 1.0;
     if (!(y1 > y0)) {
         y0 -= 1;
         y1 += 1;
@@ -113,14 +115,14 @@ void drawAxes(const Axes& a, double charScale) {
     axesRange(a, x0, x1, y0, y1);
     plvpor(a.left, a.right, a.bottom, a.top);
     plwind(x0, x1, y0, y1);
-    const std::string xopt = a.logX ? "l" : "";
+    const std::string xopt = a.logX ? "l" : "", yopt = a.logY ? "l" : "";
     plwidth(0.5);
     plcol0(kGridColor);
     pllsty(1);
-    plbox(("g" + xopt).c_str(), 0, 0, "g", 0, 0);
+    plbox(("g" + xopt).c_str(), 0, 0, ("g" + yopt).c_str(), 0, 0);
     plwidth(1.0);
     plcol0(kInk);
-    plbox(("bcnst" + xopt).c_str(), 0, 0, "bcnstv", 0, 0);
+    plbox(("bcnst" + xopt).c_str(), 0, 0, ("bcnstv" + yopt).c_str(), 0, 0);
     pllab(a.xLabel.c_str(), a.yLabel.c_str(), a.title.c_str());
 
     std::vector<PLFLT> px, py;
@@ -135,7 +137,10 @@ void drawAxes(const Axes& a, double charScale) {
         std::vector<double> xs = c.x;
         if (a.logX)
             for (double& v : xs) v = v > 0 ? std::log10(v) : std::numeric_limits<double>::quiet_NaN();
-        decimate(xs, c.y, px, py, 4000);
+        std::vector<double> ys = c.y;
+        if (a.logY)
+            for (double& v : ys) v = v > 0 ? std::log10(v) : std::numeric_limits<double>::quiet_NaN();
+        decimate(xs, ys, px, py, 4000);
         // Drop non-finite points (log of 0): split the line there.
         std::vector<PLFLT> sx, sy;
         plcol0(slot);

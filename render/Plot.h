@@ -36,6 +36,7 @@ struct Axes {
     std::string yLabel;
     std::vector<Curve> curves;
     bool logX = false;                                       ///< logarithmic frequency axis
+    bool logY = false;                                       ///< logarithmic y axis (errors over decades)
     double xMin = std::numeric_limits<double>::quiet_NaN();  ///< NaN = from the data
     double xMax = std::numeric_limits<double>::quiet_NaN();
     double yMin = std::numeric_limits<double>::quiet_NaN();

@@ -117,7 +117,31 @@ void RunRecording::indexColumns() {
     m_colXTable = s.column("x_table");
     m_massNames.clear();
     m_colMasses.clear();
+    m_colCarTables.clear();
+    m_colCarRefs.clear();
+    static const char* const carColumns[6] = {"x_carbody",     "theta_carbody", "x_bogie_1",
+                                              "theta_bogie_1", "x_bogie_2",     "theta_bogie_2"};
+    bool car = m_colXTable < 0;
+    for (int i = 0; i < 6; ++i) car = car && (m_colCar[i] = s.column(carColumns[i])) >= 0;
+    if (car) {
+        for (int j = 1; s.column("x_table_" + std::to_string(j)) >= 0; ++j) {
+            m_colCarTables.push_back(s.column("x_table_" + std::to_string(j)));
+            m_colCarRefs.push_back(s.column("x_ref_" + std::to_string(j)));
+        }
+        if (m_colCarTables.empty() || *std::min_element(m_colCarRefs.begin(), m_colCarRefs.end()) < 0) {
+            m_colCarTables.clear();
+            m_colCarRefs.clear();
+        } else {
+            m_colXRef = m_colCarRefs[0];
+            m_colXTable = m_colCarTables[0];
+            m_colMasses = {m_colCar[0], m_colCar[2], m_colCar[4]};  // displacements of the bodies
+            m_colXVehicle = s.column("x_vehicle");
+            m_colYRef = s.column("y_axle_1");
+            m_colFI = s.column("F_I_1");
+        }
+    }
     for (const auto& c : s.columns()) {
+        if (carTables() > 0) break;  // the car's bodies are drawn as the car, not as a chain
         if (c.size() < 3 || c.compare(0, 2, "x_") != 0) continue;
         const std::string name = c.substr(2);
         const bool sensor = name.size() > 5 && name.compare(name.size() - 5, 5, "_meas") == 0;
@@ -125,9 +149,11 @@ void RunRecording::indexColumns() {
         m_massNames.push_back(name);
         m_colMasses.push_back(s.column(c));
     }
-    m_colXVehicle = s.column("x_vehicle");
-    m_colYRef = s.column("y_ref");
-    m_colFI = s.column("F_I");
+    if (carTables() == 0) {
+        m_colXVehicle = s.column("x_vehicle");
+        m_colYRef = s.column("y_ref");
+        m_colFI = s.column("F_I");
+    }
     m_colMidspans.clear();
     for (int k = 1; s.column("midspan_" + std::to_string(k)) >= 0; ++k)
         m_colMidspans.push_back(s.column("midspan_" + std::to_string(k)));
@@ -188,7 +214,20 @@ SceneState RunRecording::stateAt(double t, double traceWindow) const {
     s.t = t;
     s.xRef = interpolate(m_colXRef, k, w);
     s.xTable = interpolate(m_colXTable, k, w);
-    for (int c : m_colMasses) s.xMasses.push_back(interpolate(c, k, w));
+    if (carTables() > 0) {
+        for (size_t j = 0; j < m_colCarTables.size(); ++j) {
+            s.car.xTables.push_back(interpolate(m_colCarTables[j], k, w));
+            s.car.xRefs.push_back(interpolate(m_colCarRefs[j], k, w));
+        }
+        s.car.xBody = interpolate(m_colCar[0], k, w);
+        s.car.thetaBody = interpolate(m_colCar[1], k, w);
+        for (int b = 0; b < 2; ++b) {
+            s.car.xBogie[b] = interpolate(m_colCar[2 + 2 * b], k, w);
+            s.car.thetaBogie[b] = interpolate(m_colCar[3 + 2 * b], k, w);
+        }
+    } else {
+        for (int c : m_colMasses) s.xMasses.push_back(interpolate(c, k, w));
+    }
 
     // Trace: at most ~400 points over [t - window, t].
     const double t0 = std::max(startTime(), t - traceWindow);
@@ -223,7 +262,14 @@ double maxAbsOver(const TimeSeries& s, const std::vector<int>& columns) {
 
 }  // namespace
 
-double RunRecording::maxTableDisplacement() const { return maxAbsOver(m_series, {m_colXRef, m_colXTable}); }
+double RunRecording::maxTableDisplacement() const {
+    if (carTables() > 0) {
+        std::vector<int> columns = m_colCarTables;
+        columns.insert(columns.end(), m_colCarRefs.begin(), m_colCarRefs.end());
+        return maxAbsOver(m_series, columns);
+    }
+    return maxAbsOver(m_series, {m_colXRef, m_colXTable});
+}
 
 double RunRecording::maxMassDisplacement() const { return maxAbsOver(m_series, m_colMasses); }
 

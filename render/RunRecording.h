@@ -36,6 +36,11 @@ public:
     /// Sprung masses from the header (x_<name> with a_<name>, not the table), wheel set upward.
     const std::vector<std::string>& massNames() const { return m_massNames; }
     bool hasBridge() const { return m_colXVehicle >= 0; }
+    /// The car's tables (specimen = car: columns x_table_j, theta_carbody);
+    /// 0 for the quarter vehicle or the bare table. A car's x_ref, x_table,
+    /// y_ref and F_I are table 1's and the first axle's (x_ref_1, x_table_1,
+    /// y_axle_1, F_I_1).
+    int carTables() const { return int(m_colCarTables.size()); }
     const BridgeLayout& bridge() const { return m_bridge; }
     /// metrics.json (an empty object when the run has none).
     const nlohmann::ordered_json& metrics() const { return m_metrics; }
@@ -52,9 +57,10 @@ public:
     /// `traceWindow` seconds and the wheel path up to t.
     SceneState stateAt(double t, double traceWindow = 2.0) const;
 
-    /// max |x_ref|, |x_table| over the run [m].
+    /// max |x_ref|, |x_table| over the run (the car: over its tables) [m].
     double maxTableDisplacement() const;
-    /// max |x_mass| over the sprung masses and the run [m] (0 for a bare table).
+    /// max |x_mass| over the sprung masses and the run [m] (0 for a bare
+    /// table; the car: its body and bogies).
     double maxMassDisplacement() const;
     /// max midspan deflection over spans and time [m] (0 without a bridge).
     double maxMidspanDeflection() const;
@@ -78,6 +84,9 @@ private:
     std::vector<int> m_colMasses;
     int m_colXVehicle = -1, m_colYRef = -1, m_colFI = -1;
     std::vector<int> m_colMidspans;
+    std::vector<int> m_colCarTables, m_colCarRefs;
+    int m_colCar[6] = {-1, -1, -1,
+                       -1, -1, -1};  ///< x_carbody, theta_carbody, x_bogie_1, theta_bogie_1, ..._2
 };
 
 }  // namespace vrths

@@ -35,6 +35,16 @@ struct PathPoint {
     double y = 0;  ///< y_ref, track under the wheel, upward positive [m]
 };
 
+/// The car's pitch-plane state (specimen = car, docs/MODEL.md section 14):
+/// upward and nose-up positive, bogie 1 the front one, as recorded.
+struct CarSceneState {
+    std::vector<double> xTables;      ///< x_table_j, table j = 1 .. tables [m]
+    std::vector<double> xRefs;        ///< x_ref_j [m]
+    double xBody = 0, thetaBody = 0;  ///< x_carbody [m], theta_carbody [rad]
+    double xBogie[2] = {0, 0};        ///< x_bogie_1, x_bogie_2 [m]
+    double thetaBogie[2] = {0, 0};    ///< theta_bogie_1, theta_bogie_2 [rad]
+};
+
 struct SceneState {
     double t = 0;                 ///< simulation time [s]
     double xRef = 0;              ///< reference platen displacement x_ref [m]
@@ -47,6 +57,7 @@ struct SceneState {
     std::vector<double> midspans;      ///< midspan deflection of each span, DOWNWARD positive [m]
     std::vector<TracePoint> trace;     ///< recent history, oldest first (may be empty)
     std::vector<PathPoint> wheelPath;  ///< the wheel's path from the start to t (may be empty)
+    CarSceneState car;                 ///< the car (SceneStyle::carTables > 0)
 };
 
 struct SceneStyle {
@@ -62,6 +73,16 @@ struct SceneStyle {
     double maxMidspan = 1e-3;            ///< largest midspan deflection of the run (auto factor) [m]
     double pathStart = -10;              ///< leftmost wheel position shown [m]
     double pathEnd = 300;                ///< rightmost wheel position shown [m]
+    /// The car on its tables (1, 2 or 4) instead of the quarter vehicle; 0: not the car.
+    int carTables = 0;
+    /// The car's l_c and l_t [m] (sceneStyleFor: the run's config.ini, else
+    /// the default car): without pitchExaggeration a point of a body at its
+    /// true distance xi from the body's centre is drawn displaced by
+    /// exaggeration (x + xi theta).
+    double halfBogieSpacing = 0, halfWheelbase = 0;
+    /// The car's pitch drawn as a tilt of pitchExaggeration * theta [display
+    /// m per display m, per rad]; 0: as the displacements (exaggeration, above).
+    double pitchExaggeration = 0;
 };
 
 }  // namespace vrths

@@ -271,7 +271,13 @@ void SceneDrawer::drawHeader(const SceneState& s, const SceneLayout& L, int widt
     const std::string time = format("t = %.3f s", s.t);
     text(width - m - textWidth(time, fs), y1, time, fs);
     color(kMuted);
-    std::string sub = format("table displacements x %g, ghost = reference x_ref", m_style.exaggeration);
+    std::string sub = m_style.carTables > 0
+                          ? (m_style.pitchExaggeration > 0
+                                 ? format("displacements x %g, pitch x %g (not to scale), ghosts = x_ref",
+                                          m_style.exaggeration, m_style.pitchExaggeration)
+                                 : format("displacements x %g (x + xi theta; not to scale), ghosts = x_ref",
+                                          m_style.exaggeration))
+                          : format("table displacements x %g, ghost = reference x_ref", m_style.exaggeration);
     if (m_style.bridgePanel)
         sub += format("   bridge deflections x %g (half-sine display)", bridgeExaggeration(width, height));
     text(m, y2, sub, fs);
@@ -280,6 +286,10 @@ void SceneDrawer::drawHeader(const SceneState& s, const SceneLayout& L, int widt
 }
 
 void SceneDrawer::drawTable(const SceneState& s, const SceneLayout& L) const {
+    if (m_style.carTables > 0) {
+        drawCar(s, L);
+        return;
+    }
     const PixelRect& P = L.table;
     const double u = L.unit;
     const int fs = L.fontScale;
@@ -400,6 +410,170 @@ void SceneDrawer::drawTable(const SceneState& s, const SceneLayout& L) const {
     glVertex2d(V.X(1.34) + 14 * u, my - 8 * u);
     glEnd();
     text(V.X(1.34) + 18 * u, centredTextY(my, fs), "x_ref", fs);
+}
+
+namespace {
+
+// Car geometry [display m]: bogie centres at +-kCarBogie, axles +-kCarAxle
+// about them, the body +-kCarBody long; heights from the platen up.
+constexpr double kCarBogie = 2.4, kCarAxle = 0.6, kCarBody = 3.6;
+constexpr double kCarWheel = 0.25, kCarPrimary = 0.40, kCarBogieH = 0.30, kCarSecondary = 0.50,
+                 kCarBodyH = 0.80;
+
+/// A body drawn as the quad over [x0, x1] display m, its bottom at rest at
+/// `bottom`, raised by e x and tilted by `slope` [display m per display m]
+/// about `centre`.
+void tiltedBody(const TableView& V, double x0, double x1, double bottom, double height, double e, double x,
+                double slope, double centre, const Color& fill, double lw) {
+    const auto y = [&](double X) { return bottom + e * x + (X - centre) * slope; };
+    color(fill);
+    glBegin(GL_QUADS);
+    glVertex2d(V.X(x0), V.Y(y(x0)));
+    glVertex2d(V.X(x1), V.Y(y(x1)));
+    glVertex2d(V.X(x1), V.Y(y(x1) + height));
+    glVertex2d(V.X(x0), V.Y(y(x0) + height));
+    glEnd();
+    color(kInk);
+    glLineWidth(float(lw));
+    glBegin(GL_LINE_LOOP);
+    glVertex2d(V.X(x0), V.Y(y(x0)));
+    glVertex2d(V.X(x1), V.Y(y(x1)));
+    glVertex2d(V.X(x1), V.Y(y(x1) + height));
+    glVertex2d(V.X(x0), V.Y(y(x0) + height));
+    glEnd();
+}
+
+}  // namespace
+
+void SceneDrawer::drawCar(const SceneState& s, const SceneLayout& L) const {
+    const PixelRect& P = L.table;
+    const double u = L.unit;
+    const int fs = L.fontScale;
+    const double e = m_style.exaggeration;
+    const int tables = m_style.carTables;
+    const CarSceneState& car = s.car;
+    const double lc = m_style.halfBogieSpacing, lt = m_style.halfWheelbase;
+
+    const double platenTop = kPlatenRest + kPlatenThick;
+    const double wheelCentre = platenTop + kRailHeight + kCarWheel;
+    const double bogieBottom = wheelCentre + 0.06 + kCarPrimary;
+    const double bodyBottom = bogieBottom + kCarBogieH + kCarSecondary;
+    const double xMin = -5.2, xMax = 4.2, yMin = -0.05, yMax = bodyBottom + kCarBodyH + 0.45;
+    TableView V;
+    V.s = std::min(P.w / (xMax - xMin), P.h / (yMax - yMin));
+    V.cx = P.x + 0.5 * P.w - 0.5 * (xMax + xMin) * V.s;
+    V.y0 = P.y + 0.5 * (P.h - (yMax - yMin) * V.s) - yMin * V.s;
+    const double lw = 1.6 * u;
+
+    // Axle i (front to rear) at display X; its table, from the car's numbering of tables.
+    const double axleX[4] = {kCarBogie + kCarAxle, kCarBogie - kCarAxle, -kCarBogie + kCarAxle,
+                             -kCarBogie - kCarAxle};
+    const auto tableOf = [&](int axle) { return tables == 4 ? axle : tables == 2 ? axle / 2 : 0; };
+    const auto tableValue = [](const std::vector<double>& v, int j) {
+        return size_t(j) < v.size() ? v[size_t(j)] : 0.0;
+    };
+
+    // Foundation, rest level and the scale bar, as for the quarter vehicle.
+    color(kFoundation);
+    fillRect(V.X(-4.0), V.Y(0), V.X(4.0), V.Y(0.2));
+    color(kSteelDark);
+    for (double x = -3.95; x < 3.8; x += 0.2) line(V.X(x), V.Y(0.02), V.X(x + 0.15), V.Y(0.18), u);
+    color(kMuted);
+    dashes(true);
+    line(V.X(-4.05), V.Y(kPlatenRest), V.X(4.05), V.Y(kPlatenRest), u);
+    dashes(false);
+    const double bar = niceFloor(0.3 / e);
+    const double bx = V.X(-4.05);
+    color(kInk);
+    line(bx, V.Y(kPlatenRest), bx, V.Y(kPlatenRest + e * bar), lw);
+    line(bx - 5 * u, V.Y(kPlatenRest), bx + 5 * u, V.Y(kPlatenRest), lw);
+    line(bx - 5 * u, V.Y(kPlatenRest + e * bar), bx + 5 * u, V.Y(kPlatenRest + e * bar), lw);
+    const std::string barLabel = lengthLabel(bar);
+    text(bx - 8 * u - textWidth(barLabel, fs), centredTextY(V.Y(kPlatenRest + e * bar), fs), barLabel, fs);
+
+    // Each table: actuator, ghost at x_ref_j, platen at x_table_j.
+    for (int j = 0; j < tables; ++j) {
+        double x0 = 1e9, x1 = -1e9;
+        for (int i = 0; i < 4; ++i)
+            if (tableOf(i) == j) {
+                x0 = std::min(x0, axleX[i] - 0.4);
+                x1 = std::max(x1, axleX[i] + 0.4);
+            }
+        const double c = 0.5 * (x0 + x1);
+        const double dT = e * tableValue(car.xTables, j), dR = e * tableValue(car.xRefs, j);
+        color(kRod);
+        fillRect(V.X(c - 0.05), V.Y(0.6), V.X(c + 0.05), V.Y(kPlatenRest + dT));
+        color(kSteel);
+        fillRect(V.X(c - 0.2), V.Y(0.2), V.X(c + 0.2), V.Y(0.85));
+        color(kSteelDark);
+        fillRect(V.X(c - 0.22), V.Y(0.80), V.X(c + 0.22), V.Y(0.87));
+        color(kReferenceFill);
+        fillRect(V.X(x0), V.Y(kPlatenRest + dR), V.X(x1), V.Y(platenTop + dR));
+        color(kPlaten);
+        fillRect(V.X(x0), V.Y(kPlatenRest + dT), V.X(x1), V.Y(platenTop + dT));
+        color(kReference);
+        dashes(true);
+        strokeRect(V.X(x0), V.Y(kPlatenRest + dR), V.X(x1), V.Y(platenTop + dR), 1.5 * u);
+        dashes(false);
+        color(kPanel);
+        const std::string label = tables == 4 ? format("%d", j + 1) : format("table %d", j + 1);
+        text(V.X(c) - 0.5 * textWidth(label, fs),
+             centredTextY(V.Y(kPlatenRest + 0.5 * kPlatenThick + dT), fs), label, fs);
+    }
+
+    // Wheel sets on their platens, primary suspensions up to the bogies.
+    const double bogieX[2] = {kCarBogie, -kCarBogie};
+    // A pitch theta tilts a body by slope(theta, xi per display m) [display m per display m].
+    const double p = m_style.pitchExaggeration;
+    const auto slope = [&](double theta, double metresPerDisplay) {
+        return p > 0 ? p * theta : e * metresPerDisplay * theta;
+    };
+    const double perDisplayBogie = lt / kCarAxle, perDisplayBody = lc / kCarBogie;  // [m per display m]
+    for (int i = 0; i < 4; ++i) {
+        const int b = i / 2;
+        const double dT = e * tableValue(car.xTables, tableOf(i));
+        const double cx = axleX[i], cy = wheelCentre + dT;
+        color(kSteelDark);
+        fillRect(V.X(cx - 0.22), V.Y(platenTop + dT), V.X(cx + 0.22), V.Y(platenTop + kRailHeight + dT));
+        color(kWheelRim);
+        fillCircle(V.X(cx), V.Y(cy), kCarWheel * V.s);
+        color(kWheel);
+        fillCircle(V.X(cx), V.Y(cy), 0.85 * kCarWheel * V.s);
+        color(kRod);
+        fillCircle(V.X(cx), V.Y(cy), 0.07 * V.s);
+        // The bogie's underside above this axle: x_t + xi theta_t at xi = +-l_t.
+        const double top =
+            bogieBottom + e * car.xBogie[b] + (cx - bogieX[b]) * slope(car.thetaBogie[b], perDisplayBogie);
+        const double y0 = cy + 0.06, y1 = std::max(top, y0 + 0.05);
+        color(kInk);
+        spring(V.X(cx - 0.12), V.Y(y0), V.Y(y1), 0.06 * V.s, lw);
+        damper(V.X(cx + 0.12), V.Y(y0), V.Y(y1), 0.05 * V.s, lw, kCarPrimary * V.s);
+    }
+
+    // Bogies, the secondary suspensions at their centres, the car body.
+    for (int b = 0; b < 2; ++b) {
+        const double c = bogieX[b];
+        tiltedBody(V, c - kCarAxle - 0.3, c + kCarAxle + 0.3, bogieBottom, kCarBogieH, e, car.xBogie[b],
+                   slope(car.thetaBogie[b], perDisplayBogie), c, kMassColors[0], u);
+        color(kPanel);
+        const std::string label = format("bogie %d", b + 1);
+        text(V.X(c) - 0.5 * textWidth(label, fs),
+             centredTextY(V.Y(bogieBottom + 0.5 * kCarBogieH + e * car.xBogie[b]), fs), label, fs);
+        const double y0 = bogieBottom + kCarBogieH + e * car.xBogie[b];
+        const double y1 =
+            std::max(bodyBottom + e * car.xBody + c * slope(car.thetaBody, perDisplayBody), y0 + 0.05);
+        color(kInk);
+        spring(V.X(c - 0.25), V.Y(y0), V.Y(y1), 0.08 * V.s, lw);
+        damper(V.X(c + 0.25), V.Y(y0), V.Y(y1), 0.07 * V.s, lw, kCarSecondary * V.s);
+    }
+    tiltedBody(V, -kCarBody, kCarBody, bodyBottom, kCarBodyH, e, car.xBody,
+               slope(car.thetaBody, perDisplayBody), 0, kMassColors[1], u);
+    color(kPanel);
+    const std::string name = format("car body, pitch %+.2g mrad", 1e3 * car.thetaBody);
+    text(V.X(0) - 0.5 * textWidth(name, fs),
+         centredTextY(V.Y(bodyBottom + 0.5 * kCarBodyH + e * car.xBody), fs), name, fs);
+    color(kMuted);
+    text(V.X(kCarBody) - textWidth("front ->", fs), V.Y(bodyBottom + kCarBodyH + 0.12) + 0, "front ->", fs);
 }
 
 void SceneDrawer::drawTrace(const SceneState& s, const SceneLayout& L) const {

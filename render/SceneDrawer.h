@@ -13,6 +13,13 @@
 // approximation: timeseries.csv keeps only the midspans), the piers, the
 // wheel at x_vehicle riding on the track y_ref under it (the table's
 // reference), its path so far, and F_I.
+// The car (SceneStyle::carTables > 0) replaces the table panel's chain: its
+// 1, 2 or 4 tables side by side, each with its actuator, platen and ghost,
+// a wheel set at each axle, the two bogies on their primary suspensions and
+// the car body on the secondary, front (bogie 1) to the right, the direction
+// of travel. Lengths along the car are not to scale; each point of a body is
+// displaced by exaggeration * (x + xi theta) at its true distance xi from the
+// body's centre, so the bodies' pitch shows at the same factor as the tables.
 // The header shows the command, the controller, the time and the factors.
 
 #include "Scene.h"
@@ -50,6 +57,7 @@ public:
 private:
     void drawHeader(const SceneState& s, const SceneLayout& L, int width, int height) const;
     void drawTable(const SceneState& s, const SceneLayout& L) const;
+    void drawCar(const SceneState& s, const SceneLayout& L) const;
     void drawTrace(const SceneState& s, const SceneLayout& L) const;
     void drawBridge(const SceneState& s, const SceneLayout& L, double bridgeFactor) const;
 

@@ -21,6 +21,7 @@
 #include "apps/reports/PaperStudy.h"
 #include "apps/runs/AllParameters.h"
 #include "models/Config.h"
+#include "models/Parameters.h"
 #include "models/Text.h"
 #include "render/Animation.h"
 #include "render/BitmapFont.h"
@@ -524,4 +525,95 @@ TEST(Figures, TheLatencyHistogramIsEachDistributionsShareInTenthsOfADecade) {
     EXPECT_NEAR(c.x.front(), 0.1 * std::pow(10.0, 0.1), 1e-12);  // the first bin's lower edge
     EXPECT_NEAR(c.x.back(), std::pow(10.0, 0.3), 1e-12);         // the last one's upper edge
     EXPECT_DOUBLE_EQ(a.yMax, 1.15 * 50.0);
+}
+
+namespace {
+
+/// The car on 4 tables, nothing displaced but the body's pitch.
+SceneStyle carStyle(double pitchExaggeration, double halfBogieSpacing) {
+    SceneStyle st;
+    st.command = "vbi";
+    st.controller = "drc";
+    st.exaggeration = 100;
+    st.carTables = 4;
+    st.halfBogieSpacing = halfBogieSpacing;
+    st.halfWheelbase = 1.25;
+    st.pitchExaggeration = pitchExaggeration;
+    return st;
+}
+
+/// Rows the car body's top edge rises from its rear (left) end to its
+/// front (right) end: the top row of the body's colour 12 px inside each end.
+int bodyRise(const Image& im) {
+    const auto isBody = [&](int x, int y) {  // kMassColors[1] (0.18, 0.55, 0.60)
+        const std::uint8_t* p = im.pixel(x, y);
+        return std::abs(p[0] - 46) <= 3 && std::abs(p[1] - 140) <= 3 && std::abs(p[2] - 153) <= 3;
+    };
+    int x0 = im.width, x1 = -1;
+    for (int y = 0; y < im.height; ++y)
+        for (int x = 0; x < im.width / 2 + 100; ++x)
+            if (isBody(x, y)) {
+                x0 = std::min(x0, x);
+                x1 = std::max(x1, x);
+            }
+    const auto topRow = [&](int x) {
+        for (int y = 0; y < im.height; ++y)
+            if (isBody(x, y)) return y;
+        return -1;
+    };
+    EXPECT_GT(x1 - x0, 200) << "no car body drawn";
+    return topRow(x0 + 12) - topRow(x1 - 12);
+}
+
+}  // namespace
+
+// The car's frame shows the body's pitch: nose up (theta > 0) lifts the front
+// (right) end, linearly in theta, opposite for theta < 0, level for 0; with
+// the displacements' own factor (pitchExaggeration 0) a point at its true xi
+// moves by e xi theta, so twice l_c tilts the body twice as much.
+TEST(Render, CarFrameShowsTheBodyPitch) {
+    const auto rise = [](const SceneStyle& st, double theta) {
+        FrameRenderer renderer(st, 1280, 720);
+        SceneState s;
+        s.car.xTables.assign(4, 0.0);
+        s.car.xRefs.assign(4, 0.0);
+        s.car.thetaBody = theta;
+        return bodyRise(renderer.render(s));
+    };
+    const SceneStyle scaled = carStyle(100, 8.6875);
+    const int r = rise(scaled, 5e-4), r2 = rise(scaled, 1e-3), rn = rise(scaled, -5e-4), r0 = rise(scaled, 0);
+    EXPECT_GT(r, 10);
+    EXPECT_NEAR(r2, 2 * r, 2);
+    EXPECT_NEAR(rn, -r, 2);
+    EXPECT_NEAR(r0, 0, 1);
+    const int g1 = rise(carStyle(0, 8.6875), 1.4e-4), g2 = rise(carStyle(0, 2 * 8.6875), 1.4e-4);
+    EXPECT_GT(g1, 10);
+    EXPECT_NEAR(g2, 2 * g1, 2);
+}
+
+// A recorded car: its tables, bodies and pitch read back per table, table 1
+// as x_ref/x_table; its pitch factor the largest pitch as a tilt of 0.06
+// rounded down to 1, 2, 5 x 10^k: 4e-4 rad -> 150 -> 100.
+TEST(Render, RecordedCarRunGivesTheCarsScene) {
+    TimeSeries ts({"t", "x_ref_1", "x_ref_2", "x_table_1", "x_table_2", "x_carbody", "theta_carbody",
+                   "x_bogie_1", "theta_bogie_1", "x_bogie_2", "theta_bogie_2", "a_carbody", "a_bogie_1"});
+    ts.append({0.0, 1e-3, 2e-3, 0.9e-3, 1.9e-3, 0.5e-3, -4e-4, 0.7e-3, 1e-4, 0.8e-3, -1e-4, 0, 0});
+    ts.append({0.1, 3e-3, 4e-3, 2.9e-3, 3.9e-3, 1.5e-3, 2e-4, 1.7e-3, 3e-4, 1.8e-3, 1e-4, 0, 0});
+    const RunRecording rec(ts, "chirp", "drc");
+    EXPECT_EQ(rec.carTables(), 2);
+    EXPECT_TRUE(rec.massNames().empty());  // the car is drawn as the car, not as a chain
+    const SceneState s = rec.stateAt(0.05);
+    ASSERT_EQ(s.car.xTables.size(), 2u);
+    EXPECT_NEAR(s.car.xTables[1], 2.9e-3, 1e-12);
+    EXPECT_NEAR(s.car.xRefs[0], 2e-3, 1e-12);
+    EXPECT_NEAR(s.xTable, 1.9e-3, 1e-12);
+    EXPECT_NEAR(s.car.thetaBody, -1e-4, 1e-12);
+    EXPECT_NEAR(s.car.xBogie[1], 1.3e-3, 1e-12);
+    EXPECT_NEAR(s.car.thetaBogie[0], 2e-4, 1e-12);
+    EXPECT_NEAR(rec.maxTableDisplacement(), 4e-3, 1e-15);
+    const SceneStyle st = sceneStyleFor(rec, 0);
+    EXPECT_EQ(st.carTables, 2);
+    EXPECT_EQ(st.pitchExaggeration, 100);
+    EXPECT_EQ(st.halfBogieSpacing, CarParams().halfBogieSpacing);  // no config.ini: the default car
+    EXPECT_EQ(autoPitchExaggeration(1e-4), 500);                   // 0.06 / 1e-4 = 600 -> 500
 }

@@ -130,7 +130,10 @@ const std::vector<CommandSpec>& commands() {
          "FILE.mp4)",
          V{"run", "out", "fps", "size", "exaggeration", "video"}, nullptr,
          [](const CommandLine& cl, int, char**) { return renderCommand(cl); }},
-        {"plot", "plot one run's time series as PNG and SVG (--run DIR)", V{"run", "out", "size"}, nullptr,
+        {"plot",
+         "plot one run's time series as PNG and SVG (--run DIR); a sweep of the car (studies/car.ini): its "
+         "errors per table",
+         V{"run", "out", "size"}, nullptr,
          [](const CommandLine& cl, int, char**) { return plotCommand(cl); }},
         {"track",
          "write a track profile (track_profile.csv) and its PSD against the spectrum (track_psd.png, .svg)",

@@ -11,6 +11,7 @@
 
 #include "Process.h"
 #include "RunSupport.h"
+#include "apps/reports/CarStudy.h"
 #include "apps/reports/PaperStudy.h"
 #include "apps/reports/TrackReport.h"
 #include "render/Figures.h"
@@ -169,8 +170,13 @@ ExitStatus plotCommand(const CommandLine& cl) {
     if (cl.run.empty()) throw ConfigError("run", "", "vrths plot needs --run DIR (a run's output directory)");
     int width = 0, height = 0;
     if (!cl.size.empty()) parseSize(cl.size, width, height);
-    const RunRecording run = RunRecording::load(cl.run);
     const std::string out = cl.out.empty() ? cl.run + "/plots" : cl.out;
+    if (fs::is_regular_file(cl.run + "/study.ini")) {  // a sweep's directory: the car study's figure
+        for (const auto& p : writeCarStudyFigure(cl.run, out, width, height))
+            std::printf("plot: %s\n", p.c_str());
+        return kExitOk;
+    }
+    const RunRecording run = RunRecording::load(cl.run);
     prepareOutputDir(out);
     Figure f = runTimeSeriesFigure(run);
     resizeFigure(f, width, height);

@@ -124,7 +124,7 @@ private:
         if (!m_cl.configFile.empty()) a.insert(a.end(), {"--config", m_cl.configFile});
         for (const auto& [k, v] : s.base)  // sweep.* is the sweep's, not the case's (a run refuses it)
             if (k.rfind("sweep.", 0) != 0) a.insert(a.end(), {"--" + k, v});
-        for (size_t i = 0; i < s.axes.size(); ++i) a.insert(a.end(), {"--" + s.axes[i].key, s.cases[c][i]});
+        for (const auto& [k, v] : s.caseValues(c)) a.insert(a.end(), {"--" + k, v});
         if (s.compareStandard) a.push_back("--compare-standard");
         a.insert(a.end(), {"--out", m_sweep.caseDir(c)});
         return a;

@@ -664,7 +664,7 @@ py::list sweep(py::object base, py::dict axes, py::object workers, py::object ou
         }
         py::object r = py::cast(Result(std::move(*results[c])));
         py::dict parameters;
-        for (size_t a = 0; a < s.axes.size(); ++a) parameters[py::str(s.axes[a].key)] = s.cases[c][a];
+        for (const auto& [k, v] : s.caseValues(c)) parameters[py::str(k)] = v;
         r.attr("parameters") = parameters;
         list.append(r);
     }

@@ -139,14 +139,18 @@ Study parseStudy(const std::string& text, const std::string& source, std::size_t
     Study s;
     s.source = path;
     std::vector<std::pair<std::string, std::string>> axesText;
+    struct LinkText {
+        std::string key, value, where;
+    };
+    std::vector<LinkText> linksText;
     std::set<std::string> seen;
     for (const IniLine& l : readIniLines(text, source)) {
         const std::string where = iniWhere(source, l.number);
         const std::string& section = l.section;
         if (l.isSection()) {
-            if (section != "base" && section != "axes" && section != "sweep")
+            if (section != "base" && section != "axes" && section != "linked" && section != "sweep")
                 throw ConfigError("unknown study section [" + clip(section) +
-                                  "] (expected [base], [axes], [sweep])" + where);
+                                  "] (expected [base], [axes], [linked], [sweep])" + where);
             continue;
         }
         const std::string &key = l.key, &value = l.value;
@@ -161,6 +165,9 @@ Study parseStudy(const std::string& text, const std::string& source, std::size_t
         } else if (section == "axes") {
             if (!findParameter(key)) throw ConfigError("unknown key '" + clip(key) + "'" + where);
             axesText.push_back({key, value});
+        } else if (section == "linked") {
+            if (!findParameter(key)) throw ConfigError("unknown key '" + clip(key) + "'" + where);
+            linksText.push_back({key, value, where});
         } else if (key == "mode") {
             if (value != "grid" && value != "random")
                 throw ConfigError("mode", value, "expected grid|random" + where);
@@ -191,10 +198,48 @@ Study parseStudy(const std::string& text, const std::string& source, std::size_t
             if (bk == k) throw ConfigError("key '" + k + "' is both in [base] and in [axes] of " + path);
     for (const auto& [k, v] : axesText)
         s.axes.push_back(parseAxis(k, v, s.mode, " in [axes] of " + path, maxCases));
+    for (const auto& l : linksText) {  // `key = axis: v1,v2,...`, one value per value of the axis
+        const size_t colon = l.value.find(':');
+        const std::string axisKey = trim(l.value.substr(0, colon));
+        size_t a = 0;
+        while (a < s.axes.size() && s.axes[a].key != axisKey) ++a;
+        if (colon == std::string::npos || a == s.axes.size() || s.axes[a].continuous)
+            throw ConfigError(l.key, l.value,
+                              "expected `AXIS: v1,v2,...` naming a listed axis of [axes]" + l.where);
+        for (const auto& [bk, bv] : s.base)
+            if (bk == l.key)
+                throw ConfigError("key '" + l.key + "' is both in [base] and in [linked] of " + path);
+        for (const auto& ax : s.axes)
+            if (ax.key == l.key)
+                throw ConfigError("key '" + l.key + "' is both in [axes] and in [linked] of " + path);
+        StudyLink link{l.key, a, split(l.value.substr(colon + 1), ',')};
+        for (auto& v : link.values) {
+            v = trim(v);
+            if (v.empty()) throw ConfigError(l.key, l.value, "an empty value" + l.where);
+            checkValue(*findParameter(l.key), v, l.where);
+        }
+        if (link.values.size() != s.axes[a].values.size())
+            throw ConfigError(l.key, l.value,
+                              "needs " + std::to_string(s.axes[a].values.size()) +
+                                  " values, one per value of " + axisKey + l.where);
+        s.links.push_back(std::move(link));
+    }
     if (s.compareStandard && s.command != CaseCommand::Vbi)
         throw ConfigError("compare_standard", "on", "is for command = vbi only (in " + path + ")");
     expandStudy(s, maxCases);
     return s;
+}
+
+std::vector<std::pair<std::string, std::string>> Study::caseValues(size_t c) const {
+    std::vector<std::pair<std::string, std::string>> kv;
+    for (size_t a = 0; a < axes.size(); ++a) kv.push_back({axes[a].key, cases[c][a]});
+    for (const auto& l : links) {
+        const auto& values = axes[l.axis].values;
+        const size_t place =
+            size_t(std::find(values.begin(), values.end(), cases[c][l.axis]) - values.begin());
+        kv.push_back({l.key, l.values[place]});  // a grid's or random list's value is one of the axis's
+    }
+    return kv;
 }
 
 Study readStudy(const std::string& path) { return parseStudy(readFile(path, "study"), path); }

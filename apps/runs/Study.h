@@ -31,10 +31,20 @@ struct StudyAxis {
     bool integer = false;             ///< the key is an integer
 };
 
+/// A key that follows an axis ([linked] `table.scale = tables: 8,4,2`): in
+/// each case the value at the place of that axis's value (the car's table
+/// sized to its load on 1, 2, 4 tables). Not a column of its own.
+struct StudyLink {
+    std::string key;
+    size_t axis = 0;                  ///< index in Study::axes
+    std::vector<std::string> values;  ///< one per value of that axis
+};
+
 struct Study {
     std::string source;                                     ///< what it was read from (messages)
     std::vector<std::pair<std::string, std::string>> base;  ///< [base], in file order
     std::vector<StudyAxis> axes;                            ///< [axes], in file order
+    std::vector<StudyLink> links;                           ///< [linked], in file order
     std::string mode = "grid";
     long samples = 0;
     unsigned long seed = 1;
@@ -42,6 +52,8 @@ struct Study {
     bool compareStandard = false;
     /// The cases: each one value per axis (same order as axes).
     std::vector<std::vector<std::string>> cases;
+    /// Case c's own keys and values: each axis's, then each link's.
+    std::vector<std::pair<std::string, std::string>> caseValues(size_t c) const;
 };
 
 /// Most cases a study may have (and values an axis may have).

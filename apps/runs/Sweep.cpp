@@ -144,15 +144,14 @@ std::string Sweep::caseIni(size_t c) const {
     if (m_study.compareStandard) s += "compare_standard = on\n";
     for (const auto& [k, v] : m_study.base)
         if (k != "sweep.save") s += k + " = " + v + "\n";  // what is kept does not change the case
-    for (size_t a = 0; a < m_study.axes.size(); ++a)
-        s += m_study.axes[a].key + " = " + m_study.cases[c][a] + "\n";
+    for (const auto& [k, v] : m_study.caseValues(c)) s += k + " = " + v + "\n";
     return s;
 }
 
 Config Sweep::caseConfig(size_t c) const {
     Config cfg = m_base;
     for (const auto& [k, v] : m_study.base) cfg.set(k, v);
-    for (size_t a = 0; a < m_study.axes.size(); ++a) cfg.set(m_study.axes[a].key, m_study.cases[c][a]);
+    for (const auto& [k, v] : m_study.caseValues(c)) cfg.set(k, v);
     return cfg;
 }
 

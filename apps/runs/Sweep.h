@@ -13,6 +13,8 @@
 //             defaults to 1, the range includes b when it lands on it);
 //             a list-valued key separates its values by ';'
 //             (`vehicle.masses = 514,4223.25; 600,4223.25`), and so may any key
+//   [linked]  keys that follow an axis (`table.scale = tables: 8,4,2`): in
+//             each case the value at the place of that axis's value (Study.h)
 //   [sweep]   mode = grid|random       grid: every combination, the first
 //                                      axis varying slowest; random: `samples`
 //                                      cases, each axis drawn independently
@@ -26,7 +28,7 @@
 //
 // A case's configuration, the one composition: the built-in defaults, then
 // the base (`vrths sweep --config FILE`; Python's base configuration), then
-// [base], then the case's axis values. Every case's configuration is
+// [base], then the case's axis values and linked values (Study::caseValues). Every case's configuration is
 // composed and checked when the Sweep is made, before anything is written
 // (each key's value, the controller, a standard model only for vbi, vbi's
 // bridge and train): a ConfigError naming the case (exit 2). What only the
