@@ -426,21 +426,19 @@ constexpr double kCarWheel = 0.25, kCarPrimary = 0.40, kCarBogieH = 0.30, kCarSe
 void tiltedBody(const TableView& V, double x0, double x1, double bottom, double height, double e, double x,
                 double slope, double centre, const Color& fill, double lw) {
     const auto y = [&](double X) { return bottom + e * x + (X - centre) * slope; };
+    const auto corners = [&](GLenum mode) {  // filled, then outlined
+        glBegin(mode);
+        glVertex2d(V.X(x0), V.Y(y(x0)));
+        glVertex2d(V.X(x1), V.Y(y(x1)));
+        glVertex2d(V.X(x1), V.Y(y(x1) + height));
+        glVertex2d(V.X(x0), V.Y(y(x0) + height));
+        glEnd();
+    };
     color(fill);
-    glBegin(GL_QUADS);
-    glVertex2d(V.X(x0), V.Y(y(x0)));
-    glVertex2d(V.X(x1), V.Y(y(x1)));
-    glVertex2d(V.X(x1), V.Y(y(x1) + height));
-    glVertex2d(V.X(x0), V.Y(y(x0) + height));
-    glEnd();
+    corners(GL_QUADS);
     color(kInk);
     glLineWidth(float(lw));
-    glBegin(GL_LINE_LOOP);
-    glVertex2d(V.X(x0), V.Y(y(x0)));
-    glVertex2d(V.X(x1), V.Y(y(x1)));
-    glVertex2d(V.X(x1), V.Y(y(x1) + height));
-    glVertex2d(V.X(x0), V.Y(y(x0) + height));
-    glEnd();
+    corners(GL_LINE_LOOP);
 }
 
 }  // namespace
