@@ -18,7 +18,13 @@
    the lowest f whose error stays below twice that of f = 1 (bisection to
    0.005) beside the linear threshold f* of docs/MODEL.md section 16
    (closed form without G_L, and with G_L) -> OUT/threshold.csv.
-The figure (--figure) shows the three.
+4. The law with the compensator's a0 scaled by alpha (d = F_L' + alpha |a33| F_L,
+   `drc` written out in Python from `vrths design`; alpha = 1 reproduces the
+   built-in `drc`) on the nominal plant and on the 40 plants of the default
+   spreads (the draws of `vrths robustness`, replayed on its reference
+   engine) -> OUT/fix.csv.
+   --only-fix runs this part alone.
+The figure (--figure) shows 1-3.
 """
 import argparse
 import csv
@@ -105,6 +111,69 @@ def scan_run(leak0, gain0, f, g):
     return v.status, v.metrics.get(METRIC, float("nan"))
 
 
+class ScaledA0Drc:
+    """`drc` (Eqs. 6-8, 11) as a Python controller from `vrths design`'s
+    matrices, with the compensator's a0 = alpha |a33|; the design (the outer
+    loop, the Kalman filter, m_t, b3) is the nominal one."""
+
+    def __init__(self, alpha=1.0):
+        d = vrths.design(controller="drc")
+        self.phi, self.gamma = np.array(d["Phi"]), np.array(d["Gamma"])
+        self.kf, self.k0, self.m = np.array(d["Kf"]), d["K0"], np.array(d["kalman_gain"])
+        cfg = vrths.Config()
+        self.mass = cfg["model.platen_mass"] or cfg["table.platen_mass"]
+        a0, b3, T = -alpha * cfg["model.a33"], cfg["model.b3"], cfg["drc.filter_time_constant"]
+        c = 2 / d["Ts"]  # Tustin, docs/MODEL.md section 5
+        self.b0 = -(c + a0) / ((T * c + 1) * self.mass * b3)
+        self.b1 = (c - a0) / ((T * c + 1) * self.mass * b3)
+        self.a1 = (1 - T * c) / (1 + T * c)
+
+    def start(self, info):
+        self.xp, self.fl1, self.de1 = np.zeros(3), 0.0, 0.0
+
+    def update(self, x_ref, y):
+        fl = y.F_actuator - self.mass * y.a_table  # Eq. 7
+        de = self.b0 * fl + self.b1 * self.fl1 - self.a1 * self.de1  # Eq. 6
+        self.fl1, self.de1 = fl, de
+        xc = self.xp + self.m @ np.array([y.x_table - self.xp[0], y.a_table - self.xp[2]])
+        ur = self.k0 * x_ref - self.kf @ xc  # Eq. 11
+        self.xp = self.phi @ xc + self.gamma * ur
+        return ur - de  # Eq. 8
+
+
+def quantile(values, q):
+    """The quantile of `vrths robustness` (linear between order statistics)."""
+    v = np.sort(values)
+    h = q * (len(v) - 1)
+    lo = int(math.floor(h))
+    hi = min(lo + 1, len(v) - 1)
+    return v[lo] if v[hi] == v[lo] else v[lo] + (h - lo) * (v[hi] - v[lo])
+
+
+def fix_rows(samples, alphas=(1.0, 0.8, 0.6, 0.4)):
+    draws = vrths.robustness(samples=samples, case="vbi", controller="drc")["table"]
+
+    def plant(i):
+        return {"table.bulk_modulus": draws["bulk_modulus"][i], "table.platen_mass": draws["platen_mass"][i],
+                "table.leakage": draws["leakage"][i], "table.valve_gain": draws["valve_gain"][i],
+                "vehicle.wheel_mass": draws["wheel_mass"][i],
+                "vehicle.masses": [draws["mass_bogie"][i], draws["mass_carbody"][i]],
+                "vehicle.stiffnesses": [draws["stiffness_bogie"][i], draws["stiffness_carbody"][i]],
+                "vehicle.dampings": [draws["damping_bogie"][i], draws["damping_carbody"][i]]}
+
+    rows = []
+    for alpha in alphas:
+        errors = []
+        for i in range(samples):
+            v = vrths.vbi(controller=ScaledA0Drc(alpha), compare_standard=True, engine="reference", **plant(i))
+            errors.append(v.metrics[METRIC] if v.status == "ok" else float("inf"))
+        nominal = vrths.vbi(controller=ScaledA0Drc(alpha), compare_standard=True, engine="reference").metrics[METRIC]
+        rows.append({"alpha": alpha, "samples": samples, "nominal": nominal, "median": quantile(errors, 0.5),
+                     "p95": quantile(errors, 0.95), "worst": max(errors)})
+        print(rows[-1], flush=True)
+    return rows
+
+
 def write_csv(path, rows):
     with open(path, "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=list(rows[0]))
@@ -160,9 +229,14 @@ def main():
     ap.add_argument("--samples", type=int, default=40)
     ap.add_argument("--out", default="build/drc_sensitivity")
     ap.add_argument("--figure", default="docs/drc_sensitivity.png")
+    ap.add_argument("--only-fix", action="store_true", help="run part 4 alone")
     args = ap.parse_args()
     os.makedirs(args.out, exist_ok=True)
     t0 = time.time()
+    write_csv(os.path.join(args.out, "fix.csv"), fix_rows(args.samples))
+    if args.only_fix:
+        print(f"wrote {args.out}/fix.csv in {time.time() - t0:.0f} s")
+        return
 
     oat = []
     for c in CONTROLLERS:
