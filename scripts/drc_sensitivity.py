@@ -84,7 +84,7 @@ def linear_threshold(cfg, valve_factor=1.0, with_filter=True):
     beta, ap, vol = cfg["table.bulk_modulus"], cfg["table.piston_area"], cfg["table.volume"]
     m_t, m_w = cfg["table.platen_mass"], cfg["vehicle.wheel_mass"]
     flow = valve_factor * cfg["table.valve_gain"] * math.sqrt(cfg["table.supply_pressure"] / cfg["table.oil_density"])
-    k_h = 4 * beta * ap**2 / vol                        # hydraulic stiffness coefficient [N s/m]
+    k_h = 4 * beta * ap**2 / vol                        # the oil column's stiffness [N/m]
     k_v = 4 * beta * ap * flow * cfg["table.kp"] / vol  # valve force gain [N/(m s)]
     a0_nominal = 4 * beta * cfg["table.leakage"] / vol  # 4 beta_e C_tl / V_t [1/s]
     a0_hat, b3_hat, T = -cfg["model.a33"], cfg["model.b3"], cfg["drc.filter_time_constant"]
