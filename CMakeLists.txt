@@ -251,6 +251,37 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/vrthsConfigVersion.cmake
 install(FILES ${PROJECT_BINARY_DIR}/vrthsConfig.cmake ${PROJECT_BINARY_DIR}/vrthsConfigVersion.cmake
         DESTINATION ${VRTHS_INSTALL_CMAKEDIR})
 
+# --- The Debian package: `cpack -G DEB` in the build tree -------------------
+# vrths_VERSION_ARCH.deb with everything `cmake --install` lays out under
+# /usr (binary, plug-in, headers and libraries for plug-ins and programs,
+# the Python module, the MATLAB/Octave toolbox, the man page, the bash
+# completion). dpkg-shlibdeps finds the libraries the binary and the module
+# link (Simbody, Boost, MPI, PLplot, OSMesa, matio, NLopt ...); declared by
+# hand: what is loaded at run time or interpreted (PLplot's cairo driver for
+# the figures, python3 and NumPy for the module). scripts/check-deb.sh
+# installs it on a fresh Debian 12 root. Built against the fast Simbody of
+# /opt (install-deps.sh --fast-simbody) it would need that Simbody too,
+# which no Debian package provides: package a build on Debian's libsimbody.
+set(CPACK_GENERATOR DEB)
+set(CPACK_PACKAGE_NAME vrths)
+set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY
+    "virtual real-time hybrid simulation of vehicle-bridge coupling on a hydraulic shaking table")
+set(CPACK_PACKAGE_CONTACT "vrths maintainers <vrths@localhost>")
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(CPACK_DEBIAN_PACKAGE_DEPENDS "plplot-driver-cairo")
+if(VRTHS_PYTHON_DEB_DEPENDS AND TARGET vrths_python)
+  string(APPEND CPACK_DEBIAN_PACKAGE_DEPENDS ", ${VRTHS_PYTHON_DEB_DEPENDS}")
+endif()
+if(NOT VRTHS_SIMBODY_BUILD STREQUAL "debian-binary")
+  message(STATUS "cpack -G DEB: this build uses Simbody from ${Simbody_ROOT_DIR}, which no Debian package "
+                 "provides; the .deb would not install on a fresh Debian")
+endif()
+include(CPack)
+
 include(CTest)
 if(BUILD_TESTING)
   add_subdirectory(tests)

@@ -189,6 +189,9 @@ public:
     /// taken (nothing is declared then).
     void add(ControllerInfo info);
     const ControllerInfo* find(const std::string& name) const;
+    /// The controller called name; ConfigError naming the registered ones
+    /// and the nearest to name (a slip of the keyboard) otherwise.
+    const ControllerInfo& require(const std::string& name) const;
     const std::vector<ControllerInfo>& all() const { return m_infos; }
     /// Builds the named controller; throws ConfigError("controller", name, ..)
     /// for an unknown name.

@@ -112,14 +112,21 @@ const ControllerInfo* ControllerRegistry::find(const std::string& name) const {
     return nullptr;
 }
 
+const ControllerInfo& ControllerRegistry::require(const std::string& name) const {
+    if (const ControllerInfo* info = find(name)) return *info;
+    std::string names;
+    std::vector<std::string> list;
+    for (const auto& i : m_infos) {
+        names += (names.empty() ? "" : ", ") + i.name;
+        list.push_back(i.name);
+    }
+    throw ConfigError("controller", name,
+                      "unknown controller (registered: " + names + ")" + didYouMean(name, list));
+}
+
 std::unique_ptr<Controller> ControllerRegistry::create(const std::string& name,
                                                        const ControllerContext& ctx) const {
-    const ControllerInfo* info = find(name);
-    if (!info) {
-        std::string names;
-        for (const auto& i : m_infos) names += (names.empty() ? "" : ", ") + i.name;
-        throw ConfigError("controller", name, "unknown controller (registered: " + names + ")");
-    }
+    const ControllerInfo* info = &require(name);
     if (!info->factory)
         throw ConfigError("controller", name, "is a controller of several tables only (specimen = car)");
     return info->factory(ctx);

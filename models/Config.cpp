@@ -40,6 +40,12 @@ void checkNumber(const ParamSpec& spec, const std::string& value, double v) {
 
 const std::vector<ParamSpec>& parameterSpecs() { return registry(); }
 
+ConfigError unknownKeyError(const std::string& key, const std::string& where) {
+    std::vector<std::string> keys;
+    for (const auto& s : registry()) keys.push_back(s.key);
+    return ConfigError("unknown key '" + oneLine(key, kQuoteChars) + "'" + where + didYouMean(key, keys));
+}
+
 const ParamSpec* findParameter(const std::string& key) {
     for (const auto& s : registry())
         if (s.key == key) return &s;
@@ -81,7 +87,7 @@ void checkParameterValue(const ParamSpec& spec, const std::string& value) {
             if (std::find(spec.choices.begin(), spec.choices.end(), value) == spec.choices.end()) {
                 std::string list;
                 for (const auto& c : spec.choices) list += (list.empty() ? "" : "|") + c;
-                throw ConfigError(key, value, "expected one of " + list);
+                throw ConfigError(key, value, "expected one of " + list + didYouMean(value, spec.choices));
             }
             break;
         case ParamType::Text:
@@ -95,7 +101,7 @@ void checkParameterValue(const ParamSpec& spec, const std::string& value) {
 
 void Config::set(const std::string& key, const std::string& rawValue) {
     const ParamSpec* spec = findParameter(key);
-    if (!spec) throw ConfigError("unknown key '" + oneLine(key, kQuoteChars) + "'");
+    if (!spec) throw unknownKeyError(key);
     const std::string value = trim(rawValue);
     checkParameterValue(*spec, value);
     m_values[key] = value;
@@ -106,7 +112,7 @@ const std::string& Config::getString(const std::string& key) const {
     if (it != m_values.end()) return it->second;
     if (!m_hiddenReason.empty() && findParameter(key))
         throw ConfigError("key '" + key + "' " + m_hiddenReason);
-    throw ConfigError("unknown key '" + oneLine(key, kQuoteChars) + "'");
+    throw unknownKeyError(key);
 }
 
 Config Config::without(const std::function<bool(const std::string&)>& hide, const std::string& reason) const {
@@ -168,7 +174,7 @@ void applyIni(const std::string& text, Config& cfg, const std::string& source, s
         if (line.isSection()) continue;
         const std::string where = iniWhere(source, line.number);
         const std::string key = line.section.empty() ? line.key : line.section + "." + line.key;
-        if (!findParameter(key)) throw ConfigError("unknown key '" + oneLine(key, kQuoteChars) + "'" + where);
+        if (!findParameter(key)) throw unknownKeyError(key, where);
         if (!seen.insert(key).second)
             throw ConfigError("key '" + oneLine(key, kQuoteChars) + "' given more than once" + where);
         try {

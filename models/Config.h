@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "Numbers.h"
+#include "Text.h"
 
 namespace vrths {
 
@@ -140,7 +141,8 @@ std::vector<std::string> namesOf(const NamedValue<E> (&table)[N]) {
     return names;
 }
 
-/// The value named `name`; ConfigError(key, name, "expected one of a|b|c") otherwise.
+/// The value named `name`; ConfigError(key, name, "expected one of a|b|c")
+/// otherwise, with the nearest name if one is near.
 template <class E, size_t N>
 E valueOf(const NamedValue<E> (&table)[N], const std::string& key, const std::string& name) {
     std::string list;
@@ -148,7 +150,7 @@ E valueOf(const NamedValue<E> (&table)[N], const std::string& key, const std::st
         if (name == n.name) return n.value;
         list += (list.empty() ? "" : "|") + std::string(n.name);
     }
-    throw ConfigError(key, name, "expected one of " + list);
+    throw ConfigError(key, name, "expected one of " + list + didYouMean(name, namesOf(table)));
 }
 
 /// The process-wide list of declared parameters. Built-in parameters are
@@ -160,6 +162,9 @@ const std::vector<ParamSpec>& parameterSpecs();
 void declareParameter(const ParamSpec& spec);
 /// The spec of key, or nullptr.
 const ParamSpec* findParameter(const std::string& key);
+/// The error for a key no parameter has: "unknown key 'KEY'" + `where`,
+/// and the nearest declared key if one is near (didYouMean, models/Text.h).
+ConfigError unknownKeyError(const std::string& key, const std::string& where = "");
 /// The check Config::set runs on a trimmed value of spec's key: it parses as
 /// spec.type (models/Numbers.h) and passes spec.check (choices: one of
 /// them), and INI can hold it (models/Ini.h iniValueProblem: no line break,

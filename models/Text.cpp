@@ -1,5 +1,7 @@
 #include "Text.h"
 
+#include <algorithm>
+
 namespace vrths {
 
 namespace {
@@ -76,6 +78,45 @@ std::string oneLine(const std::string& text, std::size_t maxChars) {
     if (maxChars != std::string::npos && starts.size() > maxChars)
         out = out.substr(0, starts[maxChars >= 3 ? maxChars - 3 : 0]) + "...";
     return out;
+}
+
+std::size_t editDistance(const std::string& a, const std::string& b) {
+    // Three rows of the dynamic programme: d[i][j] is the distance between
+    // the first i bytes of a and the first j of b.
+    std::vector<std::size_t> before(b.size() + 1), previous(b.size() + 1), row(b.size() + 1);
+    for (std::size_t j = 0; j <= b.size(); ++j) previous[j] = j;
+    for (std::size_t i = 1; i <= a.size(); ++i) {
+        row[0] = i;
+        for (std::size_t j = 1; j <= b.size(); ++j) {
+            const std::size_t cost = a[i - 1] == b[j - 1] ? 0 : 1;
+            row[j] = std::min({previous[j] + 1, row[j - 1] + 1, previous[j - 1] + cost});
+            if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1])
+                row[j] = std::min(row[j], before[j - 2] + 1);
+        }
+        before.swap(previous);
+        previous.swap(row);
+    }
+    return previous[b.size()];
+}
+
+std::string nearestName(const std::string& word, const std::vector<std::string>& candidates) {
+    const std::size_t allowed = word.size() <= 4 ? 1 : word.size() <= 8 ? 2 : 3;
+    std::string best;
+    std::size_t bestDistance = allowed + 1;
+    for (const std::string& c : candidates) {
+        const std::size_t d = editDistance(word, c);
+        if (d < bestDistance && c != word) {
+            best = c;
+            bestDistance = d;
+        }
+    }
+    return best;
+}
+
+std::string didYouMean(const std::string& word, const std::vector<std::string>& candidates,
+                       const std::string& prefix) {
+    const std::string near = nearestName(word, candidates);
+    return near.empty() ? std::string() : " \u2014 did you mean '" + prefix + near + "'?";
 }
 
 }  // namespace vrths

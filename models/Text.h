@@ -23,6 +23,23 @@ std::vector<std::string> split(const std::string& text, char sep);
 /// line of a binary file given as --config) stays one short, printable line.
 std::string oneLine(const std::string& text, std::size_t maxChars = std::string::npos);
 
+/// The number of single-character edits (insertion, deletion, substitution,
+/// or swap of two neighbours: the optimal string alignment distance) that
+/// turn `a` into `b`, on bytes.
+std::size_t editDistance(const std::string& a, const std::string& b);
+
+/// The candidate nearest to `word` by editDistance if it is near enough to
+/// be a slip of the keyboard (at most 1 edit for words of up to 4
+/// characters, 2 up to 8, 3 beyond); "" when none is. The first of equally
+/// near candidates wins, so callers list the likelier ones first.
+std::string nearestName(const std::string& word, const std::vector<std::string>& candidates);
+
+/// " — did you mean 'NAME'?" for the nearest candidate (`prefix` before
+/// NAME, e.g. "--"), or "" when none is near: the tail of the messages
+/// that refuse an unknown name.
+std::string didYouMean(const std::string& word, const std::vector<std::string>& candidates,
+                       const std::string& prefix = "");
+
 /// The length used for quoted input in messages.
 constexpr std::size_t kQuoteChars = 120;
 

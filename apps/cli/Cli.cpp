@@ -30,7 +30,8 @@ long countOption(const po::variables_map& vm, const char* key, long max) {
 
 std::string commandList() {
     std::string s;
-    for (const auto& c : commands()) s += (s.empty() ? "" : ", ") + c.name;
+    for (const auto& c : commands())
+        if (!c.hidden) s += (s.empty() ? "" : ", ") + c.name;
     return s;
 }
 
@@ -174,17 +175,58 @@ po::options_description genericOptions(const CommandSpec* command = nullptr) {
     return g;
 }
 
+/// The names --NAME may take: `first`'s options and keys first (of equally
+/// near names the command's own is suggested), then every other.
+std::vector<std::string> optionNames(const CommandSpec* first) {
+    std::vector<std::string> mine, others;
+    for (const auto& o : genericOptionList()) {
+        const std::string name = std::string(o.name).substr(0, std::string(o.name).find(','));
+        const bool own =
+            first && std::find(first->options.begin(), first->options.end(), name) != first->options.end();
+        (own ? mine : others).push_back(name);
+    }
+    for (const auto& s : parameterSpecs())
+        (first && first->reads && first->reads(s.key) ? mine : others).push_back(s.key);
+    mine.insert(mine.end(), others.begin(), others.end());
+    return mine;
+}
+
+/// "unknown key 'NAME'" for --NAME (or NAME=VALUE), with the nearest option
+/// or key of the command line (an option as --OPTION, a key as KEY).
+ConfigError unknownOption(const std::string& name, const CommandSpec* command) {
+    const std::string clipped = oneLine(name, kQuoteChars);
+    const std::string near = nearestName(name, optionNames(command));
+    if (near.empty() || findParameter(near)) return unknownKeyError(name);
+    return ConfigError("unknown option '--" + clipped + "'" + didYouMean(name, {near}, "--"));
+}
+
 /// Turns a program_options error into a ConfigError naming the key.
-[[noreturn]] void rethrow(const po::error& e, const std::string& where) {
+[[noreturn]] void rethrow(const po::error& e, const CommandSpec* command) {
     // Quoted input (an invalid line of a file of random bytes) is shortened
     // and made printable: the message stays one line.
-    const auto clip = [](const std::string& text) { return oneLine(text, kQuoteChars); };
     if (const auto* u = dynamic_cast<const po::unknown_option*>(&e)) {
         std::string key = u->get_option_name();
         while (!key.empty() && key[0] == '-') key.erase(0, 1);
-        throw ConfigError("unknown key '" + clip(key) + "'" + where);
+        throw unknownOption(key, command);
     }
-    throw ConfigError(clip(e.what()) + where);
+    throw ConfigError(oneLine(e.what(), kQuoteChars));
+}
+
+/// Words that are not options (`vrths chirp controller=drc`) would be
+/// dropped unseen: refused, with the option meant.
+void refuseArguments(const po::parsed_options& parsed, const CommandSpec* command) {
+    for (const auto& o : parsed.options) {
+        if (o.position_key < 0 || o.original_tokens.empty()) continue;
+        const std::string& word = o.original_tokens.front();
+        const auto eq = word.find('=');
+        if (eq == std::string::npos || eq == 0)
+            throw ConfigError("unexpected argument '" + oneLine(word, kQuoteChars) +
+                              "': options only, as --name value");
+        const std::string key = word.substr(0, eq);
+        if (!findParameter(key)) throw unknownOption(key, command);
+        throw ConfigError("unexpected argument '" + oneLine(word, kQuoteChars) + "' \u2014 did you mean '--" +
+                          key + " " + oneLine(word.substr(eq + 1), kQuoteChars) + "'?");
+    }
 }
 
 /// The commands that read an option or a key (`reads`); of a key, not
@@ -250,8 +292,13 @@ CommandLine parseCommandLine(const std::vector<std::string>& args) {
     size_t i = 1;
     if (i < args.size() && !args[i].empty() && args[i][0] != '-') {
         cl.command = args[i++];
-        if (!findCommand(cl.command))
-            throw ConfigError("unknown command '" + cl.command + "' (commands: " + commandList() + ")");
+        if (!findCommand(cl.command)) {
+            std::vector<std::string> names;
+            for (const auto& c : commands())
+                if (!c.hidden) names.push_back(c.name);
+            throw ConfigError("unknown command '" + oneLine(cl.command, kQuoteChars) +
+                              "' (commands: " + commandList() + ")" + didYouMean(cl.command, names));
+        }
     }
     rest.assign(args.begin() + long(i), args.end());
 
@@ -259,14 +306,17 @@ CommandLine parseCommandLine(const std::vector<std::string>& args) {
     all.add(genericOptions());
     for (const auto& g : parameterGroups()) all.add(g);
     po::variables_map vm;
+    const CommandSpec* named = findCommand(cl.command);
     try {
-        po::store(po::command_line_parser(rest)
-                      .options(all)
-                      .style(po::command_line_style::unix_style & ~po::command_line_style::allow_guessing)
-                      .run(),
-                  vm);
+        const po::parsed_options parsed =
+            po::command_line_parser(rest)
+                .options(all)
+                .style(po::command_line_style::unix_style & ~po::command_line_style::allow_guessing)
+                .run();
+        refuseArguments(parsed, named);
+        po::store(parsed, vm);
     } catch (const po::error& e) {
-        rethrow(e, "");
+        rethrow(e, named);
     }
     cl.version = vm.count("version") != 0;
     cl.help = vm.count("help") != 0 || cl.command == "help";
@@ -329,12 +379,46 @@ CommandLine parseCommandLine(const std::vector<std::string>& args) {
     return cl;
 }
 
+std::vector<OptionDoc> optionDocs(const CommandSpec* command) {
+    std::vector<OptionDoc> docs;
+    for (const auto& o : genericOptionList()) {
+        const std::string name = std::string(o.name).substr(0, std::string(o.name).find(','));
+        if (command && name != "help" &&
+            std::find(command->options.begin(), command->options.end(), name) == command->options.end())
+            continue;
+        docs.push_back({name, o.value, o.help, {}, false});
+    }
+    const std::optional<Config> defaults =
+        command && command->defaults ? std::optional<Config>(command->defaults(Config(), {})) : std::nullopt;
+    for (const auto& s : parameterSpecs()) {
+        if (command && !(command->reads && command->reads(s.key))) continue;
+        OptionDoc d{s.key, "V", optionHelp(s, defaults ? &*defaults : nullptr), s.choices, true};
+        if (s.key == "controller") {  // a text key: the registry's names (and the plug-ins' loaded)
+            for (const auto& c : ControllerRegistry::instance().all()) d.values.push_back(c.name);
+            for (const auto& m : standardModels()) d.values.push_back(m.name);
+        }
+        docs.push_back(std::move(d));
+    }
+    return docs;
+}
+
 std::string versionText() {
     const SimbodyBuild& b = simbodyBuild();
     return std::string("vrths ") + VRTHS_VERSION + "\n" + b.describe() + "\n" +
            (b.consistent() ? std::string()
                            : std::string("warning: vrths was built ") + (b.codeNdebug ? "with" : "without") +
                                  " NDEBUG: the Simbody engine will refuse to run\n");
+}
+
+std::string overviewNotes() {
+    return "`vrths COMMAND --help` lists the options of a command. Every parameter has one dotted "
+           "name,\n"
+           "used on the command line (--table.kp 0.25) and in INI files (--config FILE,\n"
+           "section [table], key kp). SI units. Exit status: 0 ok, 2 bad input, 3 run stopped\n"
+           "early by an interlock or a numerical failure (the recorded samples are kept),\n"
+           "130/143 interrupted by SIGINT/SIGTERM (outputs written), 1 other errors.\n"
+           "Equations and parameters: docs/MODEL.md, docs/PARAMETERS.md.\n"
+           "`vrths --version` prints the version and the Simbody build it runs with.\n";
 }
 
 std::string helpText(const std::string& command) {
@@ -344,17 +428,12 @@ std::string helpText(const std::string& command) {
         os << "vrths: virtual real-time hybrid simulation of vehicle-bridge coupling on a\n"
               "hydraulic shaking table (Simbody plant, Eigen reference model).\n\n"
               "usage: vrths COMMAND [options]\n\ncommands:\n";
-        for (const auto& c : commands())
+        for (const auto& c : commands()) {
+            if (c.hidden) continue;
             os << "  " << c.name << std::string(c.name.size() < 14 ? 14 - c.name.size() : 1, ' ') << c.help
                << "\n";
-        os << "\n`vrths COMMAND --help` lists the options of a command. Every parameter has one dotted "
-              "name,\n"
-              "used on the command line (--table.kp 0.25) and in INI files (--config FILE,\n"
-              "section [table], key kp). SI units. Exit status: 0 ok, 2 bad input, 3 run stopped\n"
-              "early by an interlock or a numerical failure (the recorded samples are kept),\n"
-              "130/143 interrupted by SIGINT/SIGTERM (outputs written), 1 other errors.\n"
-              "Equations and parameters: docs/MODEL.md, docs/PARAMETERS.md.\n"
-              "`vrths --version` prints the version and the Simbody build it runs with.\n";
+        }
+        os << "\n" << overviewNotes();
         return os.str();
     }
     os << "usage: vrths " << command << " [options]\n"

@@ -74,6 +74,7 @@ struct CommandSpec {
     std::function<bool(const std::string& key)> reads;
     std::function<ExitStatus(const CommandLine& cl, int argc, char** argv)> run;
     Config (*defaults)(Config cfg, const std::set<std::string>& given) = nullptr;
+    bool hidden = false;  ///< not listed by `vrths help` (the generators of Manual.h)
 };
 
 /// The command table (Commands.cpp), in the order `vrths help` lists it.
@@ -89,8 +90,25 @@ void applyConfigFile(const std::string& path, Config& cfg);
 /// The same, adding every key the file sets to `given`.
 void applyConfigFile(const std::string& path, Config& cfg, std::set<std::string>* given);
 
+/// An option of a command as its --help lists it: the name without "--",
+/// the value's name ("" for a flag), the help line (a key's with its unit,
+/// choices and default), the values it takes when they are a closed list
+/// (a choice key's, the controller names), whether it is a parameter key.
+struct OptionDoc {
+    std::string name, value, help;
+    std::vector<std::string> values;
+    bool isKey = false;
+};
+/// The options a command reads (the generic ones, then its keys in
+/// declaration order); every option and key of every command for null.
+std::vector<OptionDoc> optionDocs(const CommandSpec* command);
+
 /// `vrths --version`: the version and the Simbody build it runs with.
 std::string versionText();
+
+/// The paragraph after the command list of `vrths help` (and the man
+/// page's description): options and keys, units, exit statuses, the docs.
+std::string overviewNotes();
 
 /// The --help text of a command (its options, its parameters grouped by
 /// section), or the overview for "" and "help".

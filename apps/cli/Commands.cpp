@@ -8,6 +8,7 @@
 #include "Cli.h"
 #include "Identify.h"
 #include "LinkCommands.h"
+#include "Manual.h"
 #include "Modes.h"
 #include "RenderCommands.h"
 #include "Runs.h"
@@ -159,6 +160,19 @@ const std::vector<CommandSpec>& commands() {
          "tune may search)",
          V{"plugin", "tunables", "config"}, [](const std::string& k) { return k == "control.rate_hz"; },
          [](const CommandLine& cl, int, char**) { return listControllersCommand(cl); }},
+        // Hidden: what the build generates for bash and man (Manual.h).
+        {"completion", "print the bash completion script", V{}, nullptr,
+         [](const CommandLine&, int, char**) {
+             std::fputs(bashCompletion().c_str(), stdout);
+             return kExitOk;
+         },
+         nullptr, true},
+        {"man", "print the manual page vrths.1 (roff)", V{}, nullptr,
+         [](const CommandLine&, int, char**) {
+             std::fputs(manPage().c_str(), stdout);
+             return kExitOk;
+         },
+         nullptr, true},
         {"help", "show this help", V{}, nullptr,
          [](const CommandLine& cl, int, char**) {
              std::fputs(helpText("").c_str(), stdout);

@@ -65,28 +65,6 @@ int childStatus(const std::vector<std::string>& argv) {
     }
 }
 
-/// Frame progress on stderr: one self-rewriting line on a terminal, a line
-/// per 10 % otherwise.
-class FrameProgress {
-public:
-    explicit FrameProgress(std::string label) : m_label(std::move(label)), m_tty(::isatty(2) != 0) {}
-    void update(int done, int total) {
-        const int percent = total > 0 ? 100 * done / total : 100;
-        if (m_tty) {
-            std::fprintf(stderr, "\r%s: frame %d / %d (%3d %%)", m_label.c_str(), done, total, percent);
-            if (done == total) std::fprintf(stderr, "\n");
-        } else if (percent / 10 > m_lastDecile || done == total) {
-            m_lastDecile = percent / 10;
-            std::fprintf(stderr, "%s: frame %d / %d (%d %%)\n", m_label.c_str(), done, total, percent);
-        }
-    }
-
-private:
-    std::string m_label;
-    bool m_tty;
-    int m_lastDecile = -1;
-};
-
 ExitStatus assembleVideo(const std::string& framesDir, double fps, const std::string& video) {
     const std::string rate = formatExact(fps);
     const std::vector<std::string> argv{"ffmpeg",     "-y",
@@ -140,10 +118,12 @@ ExitStatus renderRunDirectory(const RenderOptions& options, const std::string& r
         const RunRecording run = RunRecording::load(runDir);
         const std::string out = options.out.empty() ? runDir + "/frames" : options.out;
         prepareOutputDir(out);
-        FrameProgress progress("render " + run.controller());
+        Progress progress;
+        const std::string label = "render " + run.controller();
         const auto start = std::chrono::steady_clock::now();
-        const int n =
-            writeFrames(run, options.frames, out, [&](int done, int total) { progress.update(done, total); });
+        const int n = writeFrames(run, options.frames, out,
+                                  [&](int done, int total) { progress.step(label, done, total, "frames"); });
+        progress.finish();
         const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         std::printf("render: %d frames of %dx%d at %g fps (%.1f frames/s wall) -> %s\n", n,
                     options.frames.width, options.frames.height, options.frames.fps,
@@ -243,11 +223,17 @@ ExitStatus studyCommand(const CommandLine& cl, const std::vector<std::string>& a
     progress.figure = [&dir](const std::string& name) {
         std::printf("study: figure %s/%s.png (.svg)\n", dir.c_str(), name.c_str());
     };
-    progress.tuned = [](const std::string& text) {
+    Progress tuning;
+    progress.tuned = [&tuning](const std::string& text) {
+        tuning.finish();  // the progress line stays above the result
         std::printf("study: tuned %s\n", text.c_str());
         std::fflush(stdout);
     };
+    progress.tuning = [&tuning](long done, long total) {
+        tuning.step("study --tuned", done, total, "tuning evaluations");
+    };
     const PaperStudyResult r = runPaperStudy(cl.config, o, dir, progress);
+    tuning.finish();
     for (const auto& p : r.problems) std::fprintf(stderr, "vrths: study: %s\n", p.c_str());
     std::printf("study: %ld of %zu runs ok, %zu figures; report -> %s\n", r.runsOk(), r.runs.size(),
                 r.figures.size(), r.report.c_str());

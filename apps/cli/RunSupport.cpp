@@ -6,35 +6,55 @@
 
 namespace vrths {
 
-Progress::Progress(bool enabled) : m_enabled(enabled), m_tty(isatty(2)) {}
+Progress::Progress(bool enabled) : m_tty(enabled && isatty(2)) {}
 
 void Progress::update(const std::string& label, long k, double t, double endTime) {
-    if (!m_enabled || k % 64 != 0) return;
-    if (label != m_label) {  // a new run (vbi --compare-standard runs two)
-        finish();
+    if (!m_tty || k % 64 != 0) return;
+    char text[96];
+    std::snprintf(text, sizeof text, "t = %.2f / %.2f s", t, endTime);
+    show(label, endTime > 0 ? t / endTime : 1.0, text, true);
+}
+
+void Progress::step(const std::string& label, long done, long total, const std::string& detail) {
+    if (!m_tty) return;
+    const std::string text =
+        std::to_string(done) + " / " + std::to_string(total) + (detail.empty() ? "" : " ") + detail;
+    show(label, total > 0 ? double(done) / double(total) : 1.0, text, false);
+}
+
+void Progress::show(const std::string& label, double fraction, const std::string& text, bool afterASecond) {
+    std::lock_guard<std::mutex> lock(m_mutex);
+    if (label != m_label) {  // a new run (vbi --compare-standard runs two): its own clock
+        if (m_printed) std::fprintf(stderr, "\n");
+        if (!m_label.empty()) m_start = Clock::now();
         m_label = label;
-        m_start = Clock::now();
         m_lastPrint = -1;
-        m_lastDecile = -1;
+        m_printed = false;
     }
     const double wall = std::chrono::duration<double>(Clock::now() - m_start).count();
-    if (wall < 1.0) return;
-    const int percent = int(100.0 * t / endTime);
-    if (m_tty) {
-        if (wall - m_lastPrint < 0.25) return;
-        std::fprintf(stderr, "\r%s: t = %.2f / %.2f s (%3d %%), %.1f s wall", m_label.c_str(), t, endTime,
-                     percent, wall);
-    } else {
-        if (percent / 10 <= m_lastDecile) return;
-        m_lastDecile = percent / 10;
-        std::fprintf(stderr, "%s: t = %.2f / %.2f s (%d %%)\n", m_label.c_str(), t, endTime, percent);
+    if ((afterASecond && wall < 1.0) || (wall - m_lastPrint < 0.25 && fraction < 1.0)) return;
+    char eta[48] = "";
+    if (fraction > 0 && fraction < 1) {
+        const double left = wall * (1 - fraction) / fraction;
+        std::snprintf(eta, sizeof eta, left < 10 ? ", ETA %.1f s" : ", ETA %.0f s", left);
     }
+    std::fprintf(stderr, "\r\033[K%s: %s (%3d %%), %.1f s%s", m_label.c_str(), text.c_str(),
+                 int(100 * fraction), wall, eta);
+    std::fflush(stderr);
     m_lastPrint = wall;
     m_printed = true;
 }
 
+void Progress::note(const std::string& line) {
+    std::lock_guard<std::mutex> lock(m_mutex);
+    std::fprintf(stderr, "%s%s\n", m_printed ? "\r\033[K" : "", line.c_str());
+    m_lastPrint = -1;  // the progress line comes back at the next update
+    m_printed = false;
+}
+
 void Progress::finish() {
-    if (m_printed && m_tty) std::fprintf(stderr, "\n");
+    std::lock_guard<std::mutex> lock(m_mutex);
+    if (m_printed) std::fprintf(stderr, "\n");
     m_printed = false;
 }
 

@@ -4,6 +4,7 @@
 // header naming the plug-ins of a run.
 
 #include <chrono>
+#include <mutex>
 #include <string>
 
 #include "Cli.h"
@@ -11,13 +12,23 @@
 
 namespace vrths {
 
-/// Progress on stderr for runs longer than about a second: one line that
-/// rewrites itself on a terminal, a line per 10 % otherwise. callback()
-/// adapts it to the run API's ProgressCallback (one run at a time).
+/// The progress of the commands on stderr, on a terminal only (isatty(2)):
+/// one line that rewrites itself with the fraction done, the wall time and
+/// the estimated time left (ETA: the wall time so far scaled by the fraction
+/// left over the fraction done); nothing in a pipe or a file, where a log
+/// wants the results, not the way there. Two kinds of work: a run's
+/// simulated time (update, the run API's ProgressCallback through
+/// callback(); shown after a second, so short runs print nothing), and
+/// counted items (step: sweep cases, tune evaluations, robustness draws,
+/// the study's tunings). note() prints a line that must be seen (a failed
+/// sweep case) in a pipe too, above the progress line on a terminal.
+/// Thread-safe (a sweep's cases end on its worker threads).
 class Progress {
 public:
     explicit Progress(bool enabled = true);
     void update(const std::string& label, long k, double t, double endTime);
+    void step(const std::string& label, long done, long total, const std::string& detail = "");
+    void note(const std::string& line);
     void finish();
     ProgressCallback callback() {
         return [this](const std::string& label, long k, double t, double end) { update(label, k, t, end); };
@@ -25,12 +36,12 @@ public:
 
 private:
     using Clock = std::chrono::steady_clock;
-    bool m_enabled;
+    void show(const std::string& label, double fraction, const std::string& text, bool afterASecond);
     bool m_tty;
+    std::mutex m_mutex;
     std::string m_label;
-    Clock::time_point m_start;
+    Clock::time_point m_start = Clock::now();
     double m_lastPrint = -1;
-    int m_lastDecile = -1;
     bool m_printed = false;
 };
 

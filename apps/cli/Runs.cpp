@@ -1,8 +1,5 @@
 #include "Runs.h"
 
-#include <unistd.h>
-
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <optional>
@@ -113,10 +110,11 @@ ExitStatus runRobustnessCommand(const CommandLine& cl) {
     out.dir = outputDir(cl);
     out.configHeader = "# vrths robustness --samples " + std::to_string(cl.samples) + " --case " +
                        commandName(runCase) + "\n" + pluginHeader(cl);
-    const bool tty = isatty(2);
-    const RobustnessResult r = runRobustness(cfg, runCase, cl.samples, out, [tty](long i, long n) {
-        if (tty && i % 10 == 0) std::fprintf(stderr, "robustness: %ld / %ld\n", i, n);
+    Progress progress;
+    const RobustnessResult r = runRobustness(cfg, runCase, cl.samples, out, [&progress](long i, long n) {
+        progress.step("robustness", i, n, "perturbed plants");
     });
+    progress.finish();
     for (const auto& w : r.warnings) warn(w);
     const SpreadParams& spreads = r.spreads;
     std::printf("robustness: %s, %s (specimen %s), %ld perturbed plants, %s engine, run.seed %lu\n",
@@ -157,15 +155,13 @@ ExitStatus runTuneCommand(const CommandLine& cl) {
     RunOutput out;
     out.dir = outputDir(cl);
     out.configHeader = pluginHeader(cl);
-    const auto start = std::chrono::steady_clock::now();
-    int lastDecile = -1;
-    const TuneResult r = runTune(cfg, given, o, out, [&](long done, long budget, double best) {
-        const int decile = int(10 * done / budget);
-        if (decile <= lastDecile) return;
-        lastDecile = decile;
-        const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        std::fprintf(stderr, "tune: %ld / %ld evaluations, best %.4g (%.1f s)\n", done, budget, best, wall);
+    Progress progress;
+    const TuneResult r = runTune(cfg, given, o, out, [&progress](long done, long budget, double best) {
+        char text[64];
+        std::snprintf(text, sizeof text, "evaluations, best %.4g", best);
+        progress.step("tune", done, budget, text);
     });
+    progress.finish();
     writeTuneConvergence(r, out.dir);
 
     std::printf("tune %s, %s case, %s engine: objective %s%s, %zu evaluations (%s), %.1f s wall\n",

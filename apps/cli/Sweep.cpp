@@ -30,15 +30,13 @@ namespace vrths {
 
 namespace {
 
-class Clock {
-public:
-    double seconds() const {
-        return std::chrono::duration<double>(std::chrono::steady_clock::now() - m_start).count();
-    }
-
-private:
-    std::chrono::steady_clock::time_point m_start = std::chrono::steady_clock::now();
-};
+/// A finished case on the progress line; one that did not end ok also as
+/// a line of its own, which a pipe keeps.
+void reportCase(Progress& progress, const std::string& id, const std::string& status, size_t done,
+                size_t total, const std::string& where) {
+    progress.step("sweep", long(done), long(total), "cases" + where + ", last " + id + " " + status);
+    if (status != statusName(RunStatus::Ok)) progress.note("sweep: case " + id + " " + status + where);
+}
 
 /// The cases of a sweep run as child processes of this binary (--isolate),
 /// each started and waited for by the thread that runs it.
@@ -156,7 +154,7 @@ private:
 void runLocal(Sweep& sweep, IsolatedCases* iso, const std::vector<size_t>& pending, int workers,
               size_t alreadyDone) {
     installInterruptHandlers();
-    const Clock clock;
+    Progress progress;
     size_t done = alreadyDone;
     const size_t total = sweep.numCases();
     CaseRunner run;
@@ -167,9 +165,8 @@ void runLocal(Sweep& sweep, IsolatedCases* iso, const std::vector<size_t>& pendi
             [&](size_t c, CaseOutcome& o, size_t running) {
                 if (o.interrupted) return;
                 ++done;
-                std::fprintf(stderr, "sweep: case %s %s (%zu/%zu done, %zu running, %.1f s)\n",
-                             sweep.caseId(c).c_str(), o.status.c_str(), done, total, running,
-                             clock.seconds());
+                reportCase(progress, sweep.caseId(c), o.status, done, total,
+                           ", " + std::to_string(running) + " running");
             },
             run);
     };
@@ -177,6 +174,7 @@ void runLocal(Sweep& sweep, IsolatedCases* iso, const std::vector<size_t>& pendi
         iso->whileWatching(cases);
     else
         cases();
+    progress.finish();
     if (const int sig = interruptSignal())
         endByInterrupt(sig, done, total, sweep.output().save != SaveMode::Summary);
 }
@@ -204,10 +202,11 @@ bool awaitMessage(int source, int tag, MPI_Status& st) {
 /// balancing), collects each case's exit code and metrics text.
 void mpiMaster(Sweep& sweep, const std::vector<size_t>& pending, int ranks, size_t alreadyDone) {
     installInterruptHandlers();
-    const Clock clock;
+    Progress progress;
     size_t next = 0, done = alreadyDone;
     int active = ranks - 1;
     const auto stop = [&] {
+        progress.finish();
         endByInterrupt(interruptSignal(), done, sweep.numCases(), sweep.output().save != SaveMode::Summary);
     };
     while (active > 0) {
@@ -226,9 +225,8 @@ void mpiMaster(Sweep& sweep, const std::vector<size_t>& pending, int ranks, size
             const size_t c = size_t(msg[0]);
             sweep.recordReport(c, exitStatusOf(double(msg[1])), text);
             ++done;
-            std::fprintf(stderr, "sweep: case %s %s on rank %d (%zu/%zu done, %.1f s)\n",
-                         sweep.caseId(c).c_str(), sweep.statusText(c).c_str(), worker, done, sweep.numCases(),
-                         clock.seconds());
+            reportCase(progress, sweep.caseId(c), sweep.statusText(c), done, sweep.numCases(),
+                       " on rank " + std::to_string(worker));
         }
         if (msg[2]) {
             long work = -1;
@@ -241,6 +239,7 @@ void mpiMaster(Sweep& sweep, const std::vector<size_t>& pending, int ranks, size
             --active;
         }
     }
+    progress.finish();
     if (interruptSignal()) stop();
 }
 

@@ -31,12 +31,25 @@ set_target_properties(vrths_python PROPERTIES OUTPUT_NAME vrths LIBRARY_OUTPUT_D
 target_link_options(vrths_python PRIVATE -Wl,--whole-archive $<TARGET_FILE:vrths_controllers>
                     $<TARGET_FILE:vrths_models> -Wl,--no-whole-archive)
 
+# `cmake --install build` puts the module in Debian's directory of packaged
+# Python modules under the prefix, lib/python3/dist-packages (/usr in the
+# .deb: found by Debian's python3; under another prefix it needs PYTHONPATH,
+# docs/PYTHON.md).
+set(VRTHS_PYTHON_PACKAGE_DIR lib/python3/dist-packages CACHE STRING
+    "where `cmake --install` puts the Python module vrths (relative: under the prefix)")
+install(TARGETS vrths_python LIBRARY DESTINATION ${VRTHS_PYTHON_PACKAGE_DIR})
 # The interpreter's own site directory (on Debian /usr/local/lib/python3.X/
 # dist-packages, which /usr/bin/python3 searches): `cmake --install build
-# --component python` (scripts/setup.sh) makes `import vrths` work anywhere.
+# --component python` (scripts/setup.sh) makes `import vrths` work anywhere
+# without a package.
 if(NOT DEFINED VRTHS_PYTHON_INSTALL_DIR)
   execute_process(COMMAND ${Python3_EXECUTABLE} -c "import site; print(site.getsitepackages()[0])"
                   OUTPUT_VARIABLE site_dir OUTPUT_STRIP_TRAILING_WHITESPACE)
   set(VRTHS_PYTHON_INSTALL_DIR "${site_dir}" CACHE PATH "where `cmake --install --component python` puts vrths")
 endif()
 install(TARGETS vrths_python LIBRARY DESTINATION ${VRTHS_PYTHON_INSTALL_DIR} COMPONENT python EXCLUDE_FROM_ALL)
+# What the .deb needs for the module: the Python X.Y it was built for, NumPy.
+math(EXPR vrths_next_minor "${Python3_VERSION_MINOR} + 1")
+set(VRTHS_PYTHON_DEB_DEPENDS
+    "python3 (>= ${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}~), python3 (<< ${Python3_VERSION_MAJOR}.${vrths_next_minor}), python3-numpy"
+    CACHE INTERNAL "the .deb's dependencies of the Python module")

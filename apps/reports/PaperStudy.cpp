@@ -196,13 +196,22 @@ void compareTunedControllers(const Config& cfg, const PaperStudyOptions& options
     o.budget = options.budget;
     o.robust = options.robust;
     o.workers = options.workers;
-    for (const CaseCommand c : {CaseCommand::Chirp, CaseCommand::Vbi}) {
+    const std::vector<std::string> controllers{"outer", "drc", "dob"};
+    const std::vector<CaseCommand> cases{CaseCommand::Chirp, CaseCommand::Vbi};
+    // compareTuned counts its own evaluations: two tunings per controller.
+    const long perCase = long(controllers.size()) * 2 * o.budget;
+    long before = 0;  // the evaluations of the cases before
+    const TuneProgress evaluations = [&](long done, long, double) {
+        if (progress.tuning) progress.tuning(before + done, perCase * long(cases.size()));
+    };
+    for (const CaseCommand c : cases) {
         try {
-            result.tuned.push_back(compareTuned(tunedCfg, c, {"outer", "drc", "dob"}, o, options.heldOut,
-                                                result.dir + "/tuned", progress.tuned));
+            result.tuned.push_back(compareTuned(tunedCfg, c, controllers, o, options.heldOut,
+                                                result.dir + "/tuned", progress.tuned, evaluations));
         } catch (const std::exception& e) {
             result.problems.push_back(std::string("tuned ") + commandName(c) + ": " + e.what());
         }
+        before += perCase;
     }
 }
 

@@ -64,13 +64,15 @@ struct PaperStudyRun {
 /// warning for each of its case's warnings, failed when it did not end with
 /// kExitOk (message: the one line of failureOf when it threw, else ""); figure
 /// after each figure written (its base name, under the study's directory);
-/// tuned with compareTuned's progress lines.
+/// tuned with compareTuned's progress lines; tuning(done, total) after each
+/// evaluation of the tunings (--tuned), counted over all of them.
 struct PaperStudyProgress {
     std::function<void(size_t index, size_t count, const PaperStudyRun& run)> run;
     std::function<void(const std::string& text)> warning;
     std::function<void(const PaperStudyRun& run, const std::string& message)> failed;
     std::function<void(const std::string& name)> figure;
     std::function<void(const std::string& text)> tuned;
+    std::function<void(long done, long total)> tuning;
 };
 
 struct PaperStudyResult {

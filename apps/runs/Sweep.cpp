@@ -47,8 +47,7 @@ void writeFile(const std::string& path, const std::string& text) { writeFileAtom
 void validateCase(CaseCommand command, const Config& cfg) {
     const std::string controller = cfg.getString("controller");
     if (vbiModelOf(controller) == VbiModel::Rths) {
-        if (!ControllerRegistry::instance().find(controller))
-            throw ConfigError("controller", controller, "unknown controller");
+        ControllerRegistry::instance().require(controller);
     } else if (command != CaseCommand::Vbi) {
         throw ConfigError("controller", controller, "the standard model is for command = vbi only");
     }

@@ -593,8 +593,8 @@ void measureRow(TunedRow& row, CaseCommand runCase, const std::string& metric, l
 
 TunedComparison compareTuned(const Config& cfg, CaseCommand runCase,
                              const std::vector<std::string>& controllers, const TuneOptions& o, long heldOut,
-                             const std::string& dir,
-                             const std::function<void(const std::string&)>& progress) {
+                             const std::string& dir, const std::function<void(const std::string&)>& progress,
+                             const TuneProgress& evaluations) {
     if (heldOut < 1 || heldOut > kMaxHeldOutPlants)
         throw ConfigError("held-out", std::to_string(heldOut),
                           "expected an integer from 1 to " + std::to_string(kMaxHeldOutPlants));
@@ -607,6 +607,7 @@ TunedComparison compareTuned(const Config& cfg, CaseCommand runCase,
     cmp.objective = objectiveName(o, runCase);
     cmp.metric = objectiveMetric(cmp.objective);
     cmp.engine = cfg.getString("engine");
+    long tuningsDone = 0;
     for (const std::string& name : controllers) {
         Config base = cfg;
         base.set("controller", name);
@@ -621,7 +622,14 @@ TunedComparison compareTuned(const Config& cfg, CaseCommand runCase,
             const std::string label = robust ? "tuned-robust" : "tuned";
             RunOutput out;
             if (!dir.empty()) out.dir = dir + "/" + commandName(runCase) + "_" + name + "_" + label;
-            TuneResult t = runTune(base, {}, to, out);
+            TuneProgress counted;
+            if (evaluations)
+                counted = [&evaluations, before = tuningsDone * o.budget,
+                           total = long(controllers.size()) * 2 * o.budget](long done, long, double best) {
+                    evaluations(before + done, total, best);
+                };
+            TuneResult t = runTune(base, {}, to, out, counted);
+            ++tuningsDone;
             if (progress) {
                 char text[256];
                 std::snprintf(text, sizeof text, "%s %s %s: %zu evaluations, %.1f s", commandName(runCase),

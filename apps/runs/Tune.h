@@ -156,10 +156,13 @@ struct TunedComparison {
 /// other perturbed plants (draws heldOutFirst .. heldOutFirst + heldOut - 1,
 /// the robustness command's law and spreads). dir (optional): each tuning's
 /// files in DIR/<case>_<controller>_{tuned,tuned-robust}/. progress(text)
-/// after each tuning.
+/// after each tuning; evaluations(done, total, best) after each evaluation,
+/// done counted over all the tunings (total: two per controller of
+/// o.budget each), best the current tuning's.
 TunedComparison compareTuned(const Config& cfg, CaseCommand runCase,
                              const std::vector<std::string>& controllers, const TuneOptions& o, long heldOut,
                              const std::string& dir = "",
-                             const std::function<void(const std::string&)>& progress = {});
+                             const std::function<void(const std::string&)>& progress = {},
+                             const TuneProgress& evaluations = {});
 
 }  // namespace vrths
