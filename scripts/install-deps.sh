@@ -6,24 +6,29 @@
 #                                            source package, once, into VRTHS_SIMBODY_PREFIX
 #                                            (default /opt/vrths/simbody); docs/PERFORMANCE.md
 #   scripts/install-deps.sh --fuzz           also clang and libFuzzer for scripts/fuzz.sh
+#   scripts/install-deps.sh --deb            also debootstrap for scripts/check-deb.sh
 set -euo pipefail
 fast=0
 fuzz=0
+deb=0
 for arg in "$@"; do
   case "$arg" in
     --fast-simbody) fast=1 ;;
     --fuzz) fuzz=1 ;;
-    -h|--help) sed -n '2,8p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
-    *) echo "install-deps: unknown option '$arg' (known: --fast-simbody, --fuzz)" >&2; exit 2 ;;
+    --deb) deb=1 ;;
+    -h|--help) sed -n '2,9p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    *) echo "install-deps: unknown option '$arg' (known: --fast-simbody, --fuzz, --deb)" >&2; exit 2 ;;
   esac
 done
 PKGS=(build-essential cmake clang-format libsimbody-dev libeigen3-dev libosmesa6-dev
       libboost-program-options-dev libpng-dev libgtest-dev libopenmpi-dev openmpi-bin
       pkg-config libplplot-dev plplot-driver-cairo nlohmann-json3-dev libnlopt-dev libnlopt-cxx-dev
       python3-dev pybind11-dev python3-numpy python3-pytest python3-matplotlib
-      libmatio-dev octave)
+      libmatio-dev octave dpkg-dev file)
 # libmatio-dev: the MAT-files of output.mat; octave (its octave-cli): the
 # test of the MATLAB/Octave toolbox in apps/matlab (CTest octave.Toolbox).
+# dpkg-dev (dpkg-shlibdeps) and file: `cpack -G DEB` declaring the
+# libraries the binary and the Python module link as the .deb's Depends.
 # What the fast Simbody needs besides: dpkg-source (apt-get source) and
 # Simbody's own build dependencies without the visualizer.
 [ "$fast" -eq 0 ] || PKGS+=(dpkg-dev liblapack-dev libblas-dev)
@@ -32,6 +37,9 @@ PKGS=(build-essential cmake clang-format libsimbody-dev libeigen3-dev libosmesa6
 # libfuzzer-14-dev is libFuzzer as a library of its own, for builds that link
 # it by name. Only on request: the normal build and CI's tests need neither.
 [ "$fuzz" -eq 0 ] || PKGS+=(clang libclang-rt-14-dev libfuzzer-14-dev)
+# scripts/check-deb.sh: a fresh Debian root to install the .deb in (only on
+# request: neither the build nor CI's tests need it).
+[ "$deb" -eq 0 ] || PKGS+=(debootstrap)
 SUDO=""
 [ "$(id -u)" -eq 0 ] || SUDO=sudo
 missing=()

@@ -1,5 +1,7 @@
 #!/usr/bin/env bash
-# Installs a vrths build into a temporary prefix, then, against that prefix
+# Installs a vrths build into a temporary prefix, checks the man page, the
+# bash completion, the MATLAB/Octave toolbox and the Python module are
+# there (and the completion and the module work), then, against that prefix
 # only (CMAKE_PREFIX_PATH, no source tree on the include path):
 #   - builds the example plug-in out of the tree and runs it with the
 #     installed binary (`vrths controllers`, a short `vrths chirp`);
@@ -24,6 +26,25 @@ for h in controllers/Controller.h controllers/Plugin.h models/Config.h models/Pa
          apps/runs/Run.h; do
   [ -f "$prefix/include/vrths/$h" ] || fail "header $h not installed"
 done
+# What a user finds besides the binary: the man page and the bash completion
+# (generated from the command table), the MATLAB/Octave toolbox, the Python
+# module (when built) in Debian's directory of packaged modules.
+man=$prefix/share/man/man1/vrths.1
+[ -s "$man" ] || fail "no man page $man"
+grep -q '^\.TH VRTHS 1' "$man" || fail "$man is not a man page"
+completion=$prefix/share/bash-completion/completions/vrths
+[ -s "$completion" ] || fail "no bash completion $completion"
+words=$(bash -c "source '$completion'; COMP_WORDS=(vrths chirp --controller dr); COMP_CWORD=3; _vrths; echo \${COMPREPLY[*]}")
+[ "$words" = "drc drc-preview" ] || fail "the installed completion offers '$words' for vrths chirp --controller dr"
+for m in vrths_run.m vrths_load.m vrths_plot_example.m; do
+  [ -f "$prefix/share/vrths/matlab/$m" ] || fail "toolbox file $m not installed"
+done
+if ls "$build"/python/vrths.*.so >/dev/null 2>&1; then
+  module=$(ls "$prefix"/lib/python3/dist-packages/vrths.*.so 2>/dev/null | head -n1)
+  [ -n "$module" ] || fail "the Python module is not installed in lib/python3/dist-packages"
+  PYTHONPATH=$prefix/lib/python3/dist-packages python3 -c "import vrths, sys; assert vrths.__file__.startswith(sys.argv[1])" \
+    "$prefix" || fail "the installed Python module does not import"
+fi
 config=$(find "$prefix" -name vrthsConfig.cmake | head -n1)
 [ -n "$config" ] || fail "no vrthsConfig.cmake installed"
 
