@@ -100,12 +100,17 @@ std::size_t editDistance(const std::string& a, const std::string& b) {
 }
 
 std::string nearestName(const std::string& word, const std::vector<std::string>& candidates) {
-    const std::size_t allowed = word.size() <= 4 ? 1 : word.size() <= 8 ? 2 : 3;
     std::string best;
-    std::size_t bestDistance = allowed + 1;
+    std::size_t bestDistance = std::string::npos;
     for (const std::string& c : candidates) {
+        // What a slip may change is judged on the part after the start the
+        // two share ("table." of table.nope and table.kp is no likeness).
+        std::size_t shared = 0;
+        while (shared < word.size() && shared < c.size() && word[shared] == c[shared]) ++shared;
+        const std::size_t rest = word.size() - shared;
+        const std::size_t allowed = rest <= 4 ? 1 : rest <= 8 ? 2 : 3;
         const std::size_t d = editDistance(word, c);
-        if (d < bestDistance && c != word) {
+        if (d <= allowed && d < bestDistance && c != word) {
             best = c;
             bestDistance = d;
         }

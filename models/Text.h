@@ -29,9 +29,12 @@ std::string oneLine(const std::string& text, std::size_t maxChars = std::string:
 std::size_t editDistance(const std::string& a, const std::string& b);
 
 /// The candidate nearest to `word` by editDistance if it is near enough to
-/// be a slip of the keyboard (at most 1 edit for words of up to 4
-/// characters, 2 up to 8, 3 beyond); "" when none is. The first of equally
-/// near candidates wins, so callers list the likelier ones first.
+/// be a slip of the keyboard: at most 1 edit when up to 4 characters of
+/// `word` follow the start it shares with the candidate, 2 up to 8, 3
+/// beyond ("controler" is 1 from "controller"; "table.nope" is 3 from
+/// "table.kp", too far for its 4 characters after "table."); "" when none
+/// is. The first of equally near candidates wins, so callers list the
+/// likelier ones first.
 std::string nearestName(const std::string& word, const std::vector<std::string>& candidates);
 
 /// " — did you mean 'NAME'?" for the nearest candidate (`prefix` before

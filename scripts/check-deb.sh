@@ -27,16 +27,15 @@ start=$(date +%s)
 step() { echo "check-deb: [$(( $(date +%s) - start )) s] $*"; }
 
 # The mirror the machine uses, so the root sees the same archive.
-mirror=$(sed -n -E 's/^URIs:[[:space:]]*([^[:space:]]*\/debian)\/?$/\1/p' /etc/apt/sources.list.d/*.sources 2>/dev/null | head -n1)
-[ -n "$mirror" ] || mirror=$(sed -n -E 's/^deb[[:space:]]+(\[[^]]*\][[:space:]]+)?([^[:space:]]*\/debian)\/?[[:space:]].*/\2/p' /etc/apt/sources.list 2>/dev/null | head -n1)
+mirror=$(sed -n -E 's/^URIs:[[:space:]]*([^[:space:]]*\/debian)\/?$/\1/p' /etc/apt/sources.list.d/*.sources 2>/dev/null | head -n1 || true)
+[ -n "$mirror" ] || mirror=$(sed -n -E 's/^deb[[:space:]]+(\[[^]]*\][[:space:]]+)?([^[:space:]]*\/debian)\/?[[:space:]].*/\2/p' /etc/apt/sources.list 2>/dev/null | head -n1 || true)
 [ -n "$mirror" ] || mirror=http://deb.debian.org/debian
 
 mkdir -p "$work"
-# What the package installs, built first (not the tests).
-targets=(vrths vrths_manual vrths_plugin_extrapolation)
-cmake --build "$build" --target help | grep -q '\bvrths_python\b' && targets+=(vrths_python)
-step "building ${targets[*]}; cpack -G DEB in $build"
-(cmake --build "$build" -j2 --target "${targets[@]}" && cd "$build" && cpack -G DEB) >"$work/cpack.log" 2>&1 || {
+# cpack builds the whole build tree first (its preinstall target: the tests
+# too), in parallel here.
+step "cmake --build -j2, cpack -G DEB in $build"
+(cmake --build "$build" -j2 && cd "$build" && MAKEFLAGS=-j2 cpack -G DEB) >"$work/cpack.log" 2>&1 || {
   tail -n 30 "$work/cpack.log" >&2; echo "check-deb: building the package failed ($work/cpack.log)" >&2; exit 1; }
 deb=$(ls -t "$build"/vrths_*.deb | head -n1)
 step "package $deb ($(du -h "$deb" | cut -f1)); Depends:"

@@ -4,10 +4,10 @@
 // bash completion script and the man page are made from the command table.
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 
 #include "TestSupport.h"
 #include "apps/cli/Cli.h"
-#include "apps/cli/Manual.h"
 #include "models/Text.h"
 
 namespace vrths::test {
@@ -23,12 +23,14 @@ std::string slurpFile(const std::string& path) {
 /// being completed), the script sourced from `vrths completion`.
 std::string complete(const std::string& words) {
     const std::string script = tempPath("completion.bash");
-    EXPECT_EQ(runVrths("completion >" + script), 0);
+    std::string text;
+    EXPECT_EQ(runVrths("completion", nullptr, &text), 0);
+    std::ofstream(script) << text;
     const std::string out = tempPath("completion.out");
     const std::string cmd = "bash -c 'source " + script + "; COMP_WORDS=(" + words +
                             "); COMP_CWORD=$((${#COMP_WORDS[@]} - 1)); _vrths; echo ${COMPREPLY[@]}' >" + out;
     EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
-    std::string text = slurpFile(out);
+    text = slurpFile(out);
     std::filesystem::remove(script);
     std::filesystem::remove(out);
     return trim(text);
@@ -56,6 +58,11 @@ TEST(EditDistance, SuggestsOnlyANearName) {
     EXPECT_EQ(nearestName("outr", controllers), "outer");
     EXPECT_EQ(nearestName("xyz", controllers), "");  // 3 edits from every name: not a slip
     EXPECT_EQ(nearestName("drc", controllers), "");  // a known name is no suggestion
+    // Judged after the shared start: 3 edits of "nope" are not a slip, 1 of "kpp" is.
+    EXPECT_EQ(editDistance("table.nope", "table.kp"), 3u);
+    EXPECT_EQ(nearestName("table.nope", {"table.kp"}), "");
+    EXPECT_EQ(nearestName("table.kpp", {"table.kp"}), "table.kp");
+    EXPECT_EQ(nearestName("xontroller", {"controller"}), "controller");
     // Of equally near names the first listed wins (the command's own first).
     EXPECT_EQ(nearestName("dxb", {"dob", "drb"}), "dob");
     EXPECT_EQ(didYouMean("optimzer", {"optimizer"}, "--"), " \u2014 did you mean '--optimizer'?");
@@ -155,7 +162,8 @@ TEST(CliCompletion, OffersCommandsOptionsKeysAndControllers) {
 }
 
 TEST(CliManual, ManPageListsEveryCommandOptionAndKey) {
-    const std::string page = manPage();
+    std::string page;
+    ASSERT_EQ(runVrths("man", nullptr, &page), 0);
     EXPECT_EQ(page.find(".TH VRTHS 1"), page.find(".TH"));
     for (const CommandSpec& c : commands())
         EXPECT_EQ(page.find("\n.B " + c.name + "\n") != std::string::npos, !c.hidden) << c.name;
@@ -169,9 +177,6 @@ TEST(CliManual, ManPageListsEveryCommandOptionAndKey) {
                         line.rfind(".B", 0) == 0 || line.rfind(".PP", 0) == 0 || line.rfind(".RI", 0) == 0 ||
                         line.rfind(".I ", 0) == 0 || line.rfind(".br", 0) == 0 || line.rfind(".\\\"", 0) == 0)
                 << line;
-    std::string err, out;
-    ASSERT_EQ(runVrths("man", &err, &out), 0);
-    EXPECT_EQ(out, page);
 }
 
 }  // namespace vrths::test
