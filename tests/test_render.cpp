@@ -149,12 +149,14 @@ std::string svgText(const std::string& svg) {
 TEST(Render, FramesOfARecordedChirpRunCountSizeAndContent) {
     const std::string run = tempPath("render_chirp");
     ASSERT_EQ(runVrths("chirp --chirp.duration 1 --engine reference --out " + run), 0);
-    std::string err;
-    ASSERT_EQ(runVrths("render --run " + run + " --fps 10 --size 320x180 --exaggeration 40", &err), 0) << err;
+    std::string err, out;
+    ASSERT_EQ(runVrths("render --run " + run + " --fps 10 --size 320x180 --exaggeration 40", &err, &out), 0)
+        << err;
     const std::string frames = run + "/frames";
     // One frame per 1/fps of simulated time, the first at t = 0: 1 s * 10 + 1.
     EXPECT_EQ(countFrames(frames), 11);
-    EXPECT_NE(err.find("frame 11 / 11"), std::string::npos) << err;  // the progress indicator
+    EXPECT_NE(out.find("render: 11 frames of 320x180 at 10 fps"), std::string::npos) << out;
+    EXPECT_EQ(err, "");  // the progress line is a terminal's only
     const Image first = readPng(frames + "/frame_00000.png");
     const Image last = readPng(frames + "/frame_00010.png");
     EXPECT_EQ(first.width, 320);

@@ -191,7 +191,10 @@ TEST(Sweep, MpiSweepGivesTheLocalTable) {
                                 " --out " + out + " >" + out + ".log 2>&1";
         const int status = std::system(cmd.c_str());
         ASSERT_EQ(WIFEXITED(status) ? WEXITSTATUS(status) : -1, 0) << slurp(out + ".log");
-        EXPECT_NE(slurp(out + ".log").find("on rank"), std::string::npos) << slurp(out + ".log");
+        // The cases ran on the worker ranks (the progress line, per case, is a terminal's only).
+        EXPECT_NE(slurp(out + ".log").find("on " + std::to_string(ranks - 1) + " MPI worker rank(s)"),
+                  std::string::npos)
+            << slurp(out + ".log");
         EXPECT_EQ(physicsTable(out + "/results.csv"), physicsTable(local + "/results.csv"))
             << ranks << " ranks";
         fs::remove_all(out);
@@ -384,7 +387,8 @@ TEST(Sweep, MpiInProcessTableEqualsIsolatedTable) {
                                 " --workers 2" + mode + " >" + out + ".log 2>&1";
         const int status = std::system(cmd.c_str());
         ASSERT_EQ(WIFEXITED(status) ? WEXITSTATUS(status) : -1, 0) << slurp(out + ".log");
-        EXPECT_NE(slurp(out + ".log").find("on rank 1"), std::string::npos) << slurp(out + ".log");
+        EXPECT_NE(slurp(out + ".log").find("on 1 MPI worker rank(s)"), std::string::npos)
+            << slurp(out + ".log");
         EXPECT_EQ(physicsTable(out + "/results.csv"), physicsTable(isolated + "/results.csv")) << mode;
         fs::remove_all(out);
         fs::remove(out + ".log");
@@ -465,10 +469,19 @@ TEST(Sweep, PartialSweepResumesOnlyTheMissingCases) {
     text.replace(text.find("\"status\": \"ok\""), 14, "\"status\": \"interrupted\"");
     writeText(m, text);
     fs::remove(out + "/results.csv");
+    // The finished cases' records are left as they are: only the four run again.
+    std::map<std::string, fs::file_time_type> kept;
+    for (const auto& e : fs::directory_iterator(out + "/cases"))
+        if (e.path().filename() != "0020")
+            kept[e.path().filename()] = fs::last_write_time(e.path() / "metrics.json");
+    ASSERT_EQ(kept.size(), 20u);
     ASSERT_EQ(runVrths("sweep --study " + study + " --out " + out + " --workers 2", &err), 0) << err;
     EXPECT_NE(err.find("20 finished before, 4 to run"), std::string::npos) << err;
+    for (const auto& [c, time] : kept)
+        EXPECT_EQ(fs::last_write_time(out + "/cases/" + c + "/metrics.json"), time) << c;
     for (const char* c : {"0004", "0010", "0017", "0020"})
-        EXPECT_NE(err.find(std::string("case ") + c), std::string::npos) << c << "\n" << err;
+        EXPECT_EQ(slurp(out + "/cases/" + c + "/metrics.json").find("\"interrupted\""), std::string::npos)
+            << c;
     EXPECT_EQ(physicsTable(out + "/results.csv"), physicsTable(full + "/results.csv"));
     fs::remove_all(out);
     fs::remove_all(full);
