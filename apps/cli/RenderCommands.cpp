@@ -227,6 +227,8 @@ ExitStatus studyCommand(const CommandLine& cl, const std::vector<std::string>& a
     if (cl.robust > 0) o.robust = cl.robust;
     o.heldOut = cl.heldOut;
     o.workers = cl.workers;
+    o.pareto = cl.pareto;
+    o.margin = cl.margin;
     o.givenKeys = cl.givenKeys;
     const std::string dir = outputDir(cl);
     PaperStudyProgress progress;

@@ -8,6 +8,7 @@
 #include <memory>
 #include <sstream>
 
+#include "TuneFigure.h"
 #include "controllers/LinearModel.h"
 #include "controllers/loop/Interrupt.h"
 #include "models/Json.h"
@@ -70,6 +71,14 @@ std::string number(double v, const char* format = "%.3g") {
     return buf;
 }
 
+/// What decided a tuned row's best: its active constraints and bounds.
+std::string activeText(const TunedRow& r) {
+    if (r.settings == "paper") return "-";
+    std::string text;
+    for (const auto& a : r.active) text += (text.empty() ? "" : "; ") + a;
+    return text.empty() ? "interior" : text;
+}
+
 /// report.md's table of one best-against-best comparison.
 std::string tunedSection(const TunedComparison& c) {
     std::ostringstream md;
@@ -80,17 +89,56 @@ std::string tunedSection(const TunedComparison& c) {
        << " runs each; robust: the 95th percentile over perturbed plants 1-" << c.robust
        << "), then every setting run on the nominal plant and on " << c.heldOut << " other perturbed plants ("
        << c.heldOutFirst << "-" << c.heldOutFirst + c.heldOut - 1 << ", used by no tuning; a trip counts as "
-       << "+inf).\n\n| controller | settings | nominal | held-out median | held-out p95 | trips | tuned "
-          "values |\n"
-       << "|---|---|---|---|---|---|---|\n";
+       << "+inf). Active: what decided the best (a coordinate on a bound of its box, a constraint on its "
+          "bound; interior: neither).\n\n| controller | settings | nominal | held-out median | held-out p95 "
+          "| "
+          "trips | tuned values | active |\n"
+       << "|---|---|---|---|---|---|---|---|\n";
     for (const TunedRow& r : c.rows) {
         std::string values;
         for (const auto& [name, value] : r.tuned)
             values += (values.empty() ? "" : ", ") + name + " " + number(value);
         md << "| " << r.controller << " | " << r.settings << " | " << number(r.nominal, "%.2f") << " | "
            << number(r.heldOutMedian, "%.2f") << " | " << number(r.heldOutP95, "%.2f") << " | "
-           << r.heldOutTrips << " | " << (values.empty() ? "the paper's (defaults)" : values) << " |\n";
+           << r.heldOutTrips << " | " << (values.empty() ? "the paper's (defaults)" : values) << " | "
+           << activeText(r) << " |\n";
     }
+    return md.str();
+}
+
+/// report.md's comparison at equal command noise and at equal margin.
+std::string frontsSection(const ParetoResult& f) {
+    std::ostringstream md;
+    const bool vbi = f.runCase == CaseCommand::Vbi;
+    md << "\n### " << (vbi ? "Vehicle-bridge RTHS" : "Chirp tracking")
+       << " at equal command noise and at equal margin (" << f.objective
+       << ")\n\nEach controller tuned under the same bound on the command's noise "
+       << "(command_noise_rms, docs/MODEL.md section 15; none = unconstrained), and under phase_margin_deg "
+          ">= "
+       << number(f.phaseMarginBound, "%.0f") << "; each best run on the nominal plant and on " << f.heldOut
+       << " held-out plants (nominal / p95). Figure: pareto_" << commandName(f.runCase) << "/pareto.png.\n\n"
+       << "| bound |";
+    for (const ParetoFront& c : f.fronts) md << " " << c.controller << " |";
+    md << "\n|---|";
+    for (size_t i = 0; i < f.fronts.size(); ++i) md << "---|";
+    md << "\n";
+    const auto cell = [](const FrontPoint& p) {
+        return number(p.row.nominal, "%.2f") + " / " + number(p.row.heldOutP95, "%.2f") + " (noise " +
+               number(1e6 * p.commandNoise, "%.3g") + " um, PM " + number(p.phaseMarginDeg, "%.0f") +
+               " deg; " + activeText(p.row) + ")";
+    };
+    for (size_t i = 0; i < f.noiseBounds.size(); ++i) {
+        md << "| "
+           << (std::isfinite(f.noiseBounds[i]) ? "noise <= " + number(1e6 * f.noiseBounds[i], "%.3g") + " um"
+                                               : std::string("none"))
+           << " |";
+        for (const ParetoFront& c : f.fronts)
+            md << " " << (i < c.points.size() ? cell(c.points[i]) : "-") << " |";
+        md << "\n";
+    }
+    md << "| PM >= " << number(f.phaseMarginBound, "%.0f") << " deg |";
+    for (const ParetoFront& c : f.fronts) md << " " << cell(c.equalMargin) << " |";
+    md << "\n";
     return md.str();
 }
 
@@ -200,6 +248,14 @@ void compareTunedControllers(const Config& cfg, const PaperStudyOptions& options
         try {
             result.tuned.push_back(compareTuned(tunedCfg, c, {"outer", "drc", "dob"}, o, options.heldOut,
                                                 result.dir + "/tuned", progress.tuned));
+            if (options.pareto > 0 && !interruptSignal()) {
+                TuneOptions po = o;
+                po.runCase = c;
+                const std::string dir = result.dir + "/pareto_" + commandName(c);
+                result.fronts.push_back(traceFronts(tunedCfg, {"outer", "drc", "dob"}, po, options.pareto,
+                                                    options.heldOut, options.margin, dir, progress.tuned));
+                writeParetoFigure(result.fronts.back(), dir);
+            }
         } catch (const std::exception& e) {
             result.problems.push_back(std::string("tuned ") + commandName(c) + ": " + e.what());
         }
@@ -272,6 +328,7 @@ std::string reportText(const PaperStudyOptions& options, PaperStudyResult& resul
               "--tunables`); the "
               "figures depend on them, on the budget and on the spreads (spread.*).\n";
         for (const auto& c : result.tuned) md << tunedSection(c);
+        for (const auto& f : result.fronts) md << frontsSection(f);
     }
     const std::vector<std::pair<std::string, std::string>> captions{
         {"fig6_chirp_tracking",

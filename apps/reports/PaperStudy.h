@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "apps/runs/ExitStatus.h"
+#include "apps/runs/Pareto.h"
 #include "apps/runs/Run.h"
 #include "apps/runs/RunDefaults.h"
 #include "apps/runs/Tune.h"
@@ -48,6 +49,10 @@ struct PaperStudyOptions {
     long robust = kStudyTunedRobust;  ///< perturbed plants of each robust tuning
     long heldOut = kHeldOutPlants;    ///< perturbed plants no tuning saw, compared on
     int workers = 0;                  ///< threads of a tuning (0: availableWorkers())
+    /// With tuned: also each case's fronts against the command's noise
+    /// (traceFronts, this many bounds; 0: none) and the equal-margin row.
+    int pareto = 0;
+    double margin = 60;               ///< the equal-margin row's phase-margin bound [deg]
     std::set<std::string> givenKeys;  ///< the keys the user set (command line, --config, Python)
 };
 
@@ -74,12 +79,14 @@ struct PaperStudyProgress {
 };
 
 struct PaperStudyResult {
-    std::string dir;                     ///< the study's directory
-    std::vector<PaperStudyRun> runs;     ///< in the order run: chirp_*, vbi_standard, vbi_*
-    std::vector<std::string> figures;    ///< base names written (.png and .svg each)
-    std::vector<std::string> problems;   ///< recordings, figures, metrics or tunings that failed
-    std::vector<TunedComparison> tuned;  ///< chirp then vbi, when asked for and not failed
-    std::string report;                  ///< the path of report.md
+    std::string dir;                    ///< the study's directory
+    std::vector<PaperStudyRun> runs;    ///< in the order run: chirp_*, vbi_standard, vbi_*
+    std::vector<std::string> figures;   ///< base names written (.png and .svg each)
+    std::vector<std::string> problems;  ///< recordings, figures, metrics or tunings that failed
+    std::vector<TunedComparison> tuned;
+    std::vector<ParetoResult>
+        fronts;  ///< chirp then vbi, with options.pareto  ///< chirp then vbi, when asked for and not failed
+    std::string report;  ///< the path of report.md
     /// Runs that ended with kExitOk.
     long runsOk() const;
     /// kExitOk when every run ran and ended ok and there is no problem, else kExitError.

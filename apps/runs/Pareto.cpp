@@ -31,6 +31,7 @@ FrontPoint tunePoint(const Config& base, const TuneOptions& o, const std::vector
     FrontPoint p;
     if (!extra.empty()) p.bound = extra.back().text;
     p.active = t.active;
+    p.row.active = t.active;
     if (t.best < 0) return p;
     p.row.controller = base.getString("controller");
     p.row.settings = p.bound.empty() ? "tuned" : p.bound;

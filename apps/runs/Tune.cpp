@@ -785,6 +785,7 @@ TunedComparison compareTuned(const Config& cfg, CaseCommand runCase,
                 row.config = t.bestConfig;
                 for (size_t i = 0; i < t.params.size(); ++i)
                     row.tuned.emplace_back(t.params[i].name, t.evaluations[size_t(t.best)].values[i]);
+                row.active = t.active;
                 rows.push_back(std::move(row));
             }
             cmp.tunings.push_back(std::move(t));

@@ -181,6 +181,8 @@ struct TunedRow {
     Config config;  ///< the settings' configuration
     /// The tuned coordinates (name, value) of a tuning's best; empty for paper.
     std::vector<std::pair<std::string, double>> tuned;
+    /// What decided a tuning's best (TuneResult::active); empty for paper.
+    std::vector<std::string> active;
 };
 
 struct TunedComparison {
