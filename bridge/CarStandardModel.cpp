@@ -1,8 +1,10 @@
 #include "CarStandardModel.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
+#include "CarSubstructure.h"
 #include "Rk4.h"
 #include "models/Specimen.h"
 
@@ -23,9 +25,15 @@ CarStandardModel::CarStandardModel(const ModalBridge& bridge, const VbiParams& v
     m_E = carAxleBoxMap(plant.car);
     m_G = tableMeans(m_tables);
     for (auto* v : {&m_k1, &m_k2, &m_k3, &m_k4, &m_tmp}) v->resize(size());
+    m_kinks = supportPassageTimes(bridge, vbi);
 }
 
 void CarStandardModel::derivative(double t, const Eigen::VectorXd& s, Eigen::VectorXd& ds,
+                                  Outputs* out) const {
+    derivative(t, t, s, ds, out);
+}
+
+void CarStandardModel::derivative(double t, double spanTime, const Eigen::VectorXd& s, Eigen::VectorXd& ds,
                                   Outputs* out) const {
     const int n = m_n, modes = m_bridge.modesPerSpan();
     const double v = m_vbi.speed;
@@ -42,12 +50,12 @@ void CarStandardModel::derivative(double t, const Eigen::VectorXd& s, Eigen::Vec
         z[i] = 0, ddz[i] = 0;
         if (m_irregularity.active()) m_irregularity.profile(x, z[i], dz, ddz[i]);
         double phiq = 0, phiqd = 0, dphiq = 0, dphiqd = 0, ddphiq = 0;
-        if (const auto on = m_bridge.spanAt(x)) {
+        if (const auto on = m_bridge.spanAt(m_vbi.frontAt(spanTime) - m_vbi.axleOffsets[size_t(i)])) {
             onBridge = true;
-            const double L = m_bridge.spanLength(on->span);
+            const double L = m_bridge.spanLength(on->span), local = x - m_bridge.spanStart(on->span);
             for (int k = 1; k <= modes; ++k) {
                 const int j = on->span * modes + k - 1;
-                const double a = k * M_PI / L, sn = std::sin(a * on->x), cs = std::cos(a * on->x);
+                const double a = k * M_PI / L, sn = std::sin(a * local), cs = std::cos(a * local);
                 Phi(j, i) = sn;
                 phiq += sn * q[j], phiqd += sn * qd[j];
                 dphiq += a * cs * q[j], dphiqd += a * cs * qd[j];
@@ -112,10 +120,23 @@ void CarStandardModel::derivative(double t, const Eigen::VectorXd& s, Eigen::Vec
 }
 
 void CarStandardModel::advance(double t, Eigen::VectorXd& s, double h, long substeps) {
-    const auto f = [this](double ti, const Eigen::VectorXd& x, Eigen::VectorXd& dx) {
-        derivative(ti, x, dx);
-    };
-    rk4Advance(f, t, s, h, substeps, m_k1, m_k2, m_k3, m_k4, m_tmp);
+    const double dt = h / double(substeps);
+    for (long i = 0; i < substeps; ++i) {
+        // The substep split at every kink inside it (a sliver of less than
+        // 1e-9 of the substep is not worth a step: it is left as it is).
+        const double t0 = t + double(i) * dt, t1 = t0 + dt;
+        double a = t0;
+        auto kink = std::upper_bound(m_kinks.begin(), m_kinks.end(), t0 + 1e-9 * dt);
+        while (a < t1) {
+            const double b = (kink != m_kinks.end() && *kink < t1 - 1e-9 * dt) ? *kink++ : t1;
+            const double middle = 0.5 * (a + b);
+            const auto f = [this, middle](double ti, const Eigen::VectorXd& x, Eigen::VectorXd& dx) {
+                derivative(ti, middle, x, dx, nullptr);
+            };
+            rk4Step(f, a, s, b - a, m_k1, m_k2, m_k3, m_k4, m_tmp);
+            a = b;
+        }
+    }
 }
 
 double CarStandardModel::midspan(const Eigen::VectorXd& s, int span) const {

@@ -19,7 +19,13 @@
 //
 // State layout (n bridge modes):
 //   s[0..n) q, s[n..2n) q', s[2n..2n+6) q_v (models/Specimen.h), s[2n+6..2n+12) q_v'.
-// Fixed-step RK4 (the engine's substeps).
+// Fixed-step RK4 (the engine's substeps), each substep split where an axle
+// passes over a support: there the track's slope (the mode shapes' slope
+// under the axle) kinks, the wheel sets' velocity and the primary dampers'
+// forces jump, and an RK4 step across the jump would be first order. Over
+// each piece every axle stays on the span it is on at the piece's middle
+// (its mode shapes continued to the piece's ends), so the jump falls
+// between two steps.
 
 #include <Eigen/Dense>
 #include <vector>
@@ -50,10 +56,15 @@ public:
     };
     /// ds/dt at time t; fills the outputs of that instant when out != nullptr.
     void derivative(double t, const Eigen::VectorXd& s, Eigen::VectorXd& ds, Outputs* out = nullptr) const;
+    /// s from t to t + h by `substeps` RK4 steps, split at the supports.
     void advance(double t, Eigen::VectorXd& s, double h, long substeps);
     double midspan(const Eigen::VectorXd& s, int span) const;
 
 private:
+    /// ds/dt at time t, each axle on the span it is on at spanTime.
+    void derivative(double t, double spanTime, const Eigen::VectorXd& s, Eigen::VectorXd& ds,
+                    Outputs* out) const;
+
     ModalBridge m_bridge;
     VbiParams m_vbi;
     TrackIrregularity m_irregularity;
@@ -62,6 +73,7 @@ private:
     Eigen::MatrixXd m_M, m_K, m_C, m_Kw, m_Cw, m_E;  // the car (models/Specimen.h)
     Eigen::Matrix4d m_G;                             // averaging over each table's axles
     Eigen::VectorXd m_k1, m_k2, m_k3, m_k4, m_tmp;
+    std::vector<double> m_kinks;  // the times an axle is over a support [s], ascending
 };
 
 }  // namespace vrths

@@ -1,5 +1,6 @@
 #include "CarBridgeCoupling.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -29,6 +30,34 @@ CarBridgeCoupling::CarBridgeCoupling(const GeneralForceSubsystem& forces, const 
 
 void CarBridgeCoupling::realizeTopology(State& state) const {
     m_z0 = m_forces.allocateZ(state, Vector(2 * m_n, 0.0));
+    m_spans = m_forces.allocateDiscreteVariable(state, SimTK::Stage::Dynamics,
+                                                new SimTK::Value<SimTK::Vec4>(spansAt(0.0)));
+}
+
+SimTK::Vec4 CarBridgeCoupling::spansAt(double t) const {
+    // 1 um past the axle: beyond a support it is at, short of the next one.
+    SimTK::Vec4 spans(-1);
+    for (int i = 0; i < 4; ++i)
+        if (const auto on = m_bridge.spanAt(m_vbi.frontAt(t) - m_vbi.axleOffsets[size_t(i)] + 1e-6))
+            spans[i] = on->span;
+    return spans;
+}
+
+void CarBridgeCoupling::updateSpans(State& state) const {
+    SimTK::Value<SimTK::Vec4>::updDowncast(m_forces.updDiscreteVariable(state, m_spans)) =
+        spansAt(state.getTime());
+}
+
+SimTK::Real SupportPassageHandler::getNextEventTime(const State& state, bool includeCurrentTime) const {
+    const double t = state.getTime();
+    const auto next = includeCurrentTime ? std::lower_bound(m_times.begin(), m_times.end(), t)
+                                         : std::upper_bound(m_times.begin(), m_times.end(), t);
+    return next == m_times.end() ? SimTK::Infinity : *next;
+}
+
+void SupportPassageHandler::handleEvent(State& state, SimTK::Real, bool& shouldTerminate) const {
+    shouldTerminate = false;
+    m_coupling.updateSpans(state);
 }
 
 void CarBridgeCoupling::setErrorWeights(State& state) const {
@@ -45,18 +74,21 @@ CarBridgeCoupling::Track CarBridgeCoupling::track(const State& state) const {
     const int N = m_bridge.modesPerSpan();
     Track tr;
     tr.Phi = Eigen::MatrixXd::Zero(m_n, 4);
+    const SimTK::Vec4& spans =
+        SimTK::Value<SimTK::Vec4>::downcast(m_forces.getDiscreteVariable(state, m_spans));
     for (int i = 0; i < 4; ++i) {
         const double x = m_vbi.frontAt(t) - m_vbi.axleOffsets[size_t(i)];
         double zi = 0, dz = 0, ddz = 0;
         if (m_irregularity.active()) m_irregularity.profile(x, zi, dz, ddz);
         tr.z[i] = zi, tr.ddz[i] = ddz;
         tr.y[i] = zi, tr.yd[i] = v * dz, tr.b[i] = 0;
-        if (const auto on = m_bridge.spanAt(x)) {
+        if (const int span = int(spans[i]); span >= 0) {
+            // The span's mode shapes continued to an axle a rounding error past its support.
             tr.onBridge = true;
-            const double L = m_bridge.spanLength(on->span);
+            const double L = m_bridge.spanLength(span), local = x - m_bridge.spanStart(span);
             for (int n = 1; n <= N; ++n) {
-                const int j = on->span * N + n - 1;
-                const double kn = n * Pi / L, sn = std::sin(kn * on->x), cs = std::cos(kn * on->x);
+                const int j = span * N + n - 1;
+                const double kn = n * Pi / L, sn = std::sin(kn * local), cs = std::cos(kn * local);
                 const double q = z[m_z0 + j], qd = z[m_z0 + m_n + j];
                 tr.Phi(j, i) = sn;
                 tr.y[i] -= sn * q;

@@ -14,6 +14,12 @@
 // solved by the Woodbury identity with the 4x4 capacitance I + U^T M^-1 U
 // (M diagonal), where the Eigen model factors the whole modal mass matrix.
 //
+// Each axle's span is a discrete variable, changed only by the
+// SupportPassageHandler at the instants an axle is over a support
+// (bridge/CarSubstructure.h supportPassageTimes): the track's slope kinks
+// there, and an integrator step must end at the kink with the old span's
+// mode shapes and start after it with the new one's, or it is first order.
+//
 // Z layout: z[0..n) = q_j [m], z[n..2n) = q_j' [m/s], j = span*N + n - 1.
 // Error weights: 1/(1 mm) on q, 1/(1 cm/s) on q' (setErrorWeights).
 
@@ -48,6 +54,10 @@ public:
 
     void wheelsets(const SimTK::State& state, double* x, double* v) const override;
 
+    /// Sets each axle's span (-1: off the bridge) to the one it is on just
+    /// after the state's time (at the start, and at each support passage).
+    void updateSpans(SimTK::State& state) const;
+
     struct Axles {
         std::vector<double> tableX, tableV, tableA;     ///< each platen [m, m/s, m/s^2]
         std::vector<double> load, track, irregularity;  ///< R_i [N], y_i, z(x_i) [m]
@@ -64,6 +74,7 @@ private:
         bool onBridge = false;
     };
     Track track(const SimTK::State& state) const;
+    SimTK::Vec4 spansAt(double t) const;
     /// q'' and the axles' loads.
     void solve(const SimTK::State& state, const Track& tr, Eigen::VectorXd& qdd, Eigen::Vector4d& R) const;
 
@@ -76,6 +87,21 @@ private:
     Eigen::Matrix4d m_G;
     const CarSuspension* m_suspension = nullptr;
     mutable SimTK::ZIndex m_z0;
+    mutable SimTK::DiscreteVariableIndex m_spans;  // Vec4: each axle's span, -1 off the bridge
+};
+
+/// Stops the integrator at every support passage of an axle and moves the
+/// axle to its new span there (CarBridgeCoupling::updateSpans).
+class SupportPassageHandler : public SimTK::ScheduledEventHandler {
+public:
+    SupportPassageHandler(const CarBridgeCoupling& coupling, std::vector<double> times)
+        : m_coupling(coupling), m_times(std::move(times)) {}
+    SimTK::Real getNextEventTime(const SimTK::State& state, bool includeCurrentTime) const override;
+    void handleEvent(SimTK::State& state, SimTK::Real accuracy, bool& shouldTerminate) const override;
+
+private:
+    const CarBridgeCoupling& m_coupling;
+    std::vector<double> m_times;  // ascending [s]
 };
 
 }  // namespace vrths

@@ -54,35 +54,36 @@ double nrmsPercent(const std::vector<double>& a, const std::vector<double>& ref)
 
 }  // namespace
 
-// The standard model (ideal tables, rigid contact): Simbody (accuracy 1e-7)
+// The standard model (ideal tables, rigid contact): Simbody (accuracy 1e-9)
 // against Eigen (RK4, 10 substeps), on 4 tables and on 2 (each bogie's
-// wheel sets on one platen, the mean of their track). The tables, the axle
-// loads and the bridge agree within 1e-5 of each signal's peak (measured
-// 2e-6). The car's own coordinates carry the integrators' first-order error
-// at the supports, where each axle's track slope (the bridge's mode shapes)
-// has a kink and the primary dampers' forces jump (both integrators move
-// by as much between 10 and 40 substeps, or 1e-7 and 1e-9): 1e-4 of the peak
-// for the body (measured 2e-5), 1e-3 for the bogies' pitch and the
-// accelerations (measured 4e-4).
+// wheel sets on one platen, the mean of their track): every signal, the
+// car's accelerations included, within 1e-5 of its peak (measured 4e-6 on
+// the bogies' accelerations, 2e-7 on the car body's, 1e-7 and below on the
+// coordinates, tables, loads and bridge). Both integrators stop where an axle
+// passes a support, whose slope kink makes the primary dampers' forces jump;
+// stepping across it, as they did before, left 2e-4 of the peak on the
+// bogies' pitch and 4e-4 on the accelerations, and would fail here.
 TEST(CarVbi, StandardModelSimbodyMatchesEigen) {
     for (int tables : {4, 2}) {
         const std::string args = kShortBridge + "--controller standard --tables " + std::to_string(tables);
-        const RunFiles a = run("vbi", args + " --engine simbody --simbody.accuracy 1e-7", "std_sb");
+        const RunFiles a = run("vbi", args + " --engine simbody --simbody.accuracy 1e-9", "std_sb");
         const RunFiles b = run("vbi", args + " --engine reference --reference.substeps 10", "std_ref");
         ASSERT_EQ(a.ts.rows(), b.ts.rows());
-        std::vector<std::pair<std::string, double>> cols = {{"midspan_1", 1e-5},     {"x_carbody", 1e-4},
-                                                            {"theta_carbody", 1e-4}, {"x_bogie_1", 1e-4},
-                                                            {"a_carbody", 1e-3},     {"alpha_carbody", 1e-3}};
-        if (tables == 4) cols.push_back({"theta_bogie_2", 1e-3});
+        std::vector<std::string> cols = {"midspan_1",     "x_carbody", "theta_carbody",
+                                         "x_bogie_1",     "x_bogie_2", "a_carbody",
+                                         "alpha_carbody", "a_bogie_1", "a_bogie_2"};
+        if (tables == 4)
+            for (const char* c : {"theta_bogie_1", "theta_bogie_2", "alpha_bogie_1", "alpha_bogie_2"})
+                cols.push_back(c);
         // On two platens the bogies never pitch (docs/MODEL.md 14.3).
         if (tables == 2)
             for (const RunFiles* r : {&a, &b}) EXPECT_EQ(peakOf(r->ts.get("theta_bogie_2")), 0.0);
-        for (const auto& c : tableColumns("x_table", tables)) cols.push_back({c, 1e-5});
-        for (const auto& c : tableColumns("F_I", 4)) cols.push_back({c, 1e-5});
-        for (const auto& [col, tolerance] : cols) {
+        for (const auto& c : tableColumns("x_table", tables)) cols.push_back(c);
+        for (const auto& c : tableColumns("F_I", 4)) cols.push_back(c);
+        for (const auto& col : cols) {
             const auto xa = a.ts.get(col), xb = b.ts.get(col);
             EXPECT_GT(peakOf(xb), 0) << col;
-            EXPECT_LT(maxAbsDiff(xa, xb), tolerance * peakOf(xb)) << tables << " tables, " << col;
+            EXPECT_LT(maxAbsDiff(xa, xb), 1e-5 * peakOf(xb)) << tables << " tables, " << col;
         }
     }
 }

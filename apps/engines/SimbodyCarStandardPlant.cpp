@@ -1,6 +1,7 @@
 #include "SimbodyCarStandardPlant.h"
 
 #include "SimbodyBuild.h"
+#include "bridge/CarSubstructure.h"
 #include "bridge/VbiSubstructure.h"
 
 using namespace SimTK;
@@ -31,6 +32,7 @@ SimbodyCarStandardPlant::SimbodyCarStandardPlant(const PlantParams& plant, const
     Force::Custom(m_forces, suspension);
     coupling->setSuspension(*suspension);
     m_coupling = coupling;
+    m_system.addEventHandler(new SupportPassageHandler(*coupling, supportPassageTimes(bridge, vbi)));
 }
 
 State SimbodyCarStandardPlant::makeInitialState() {
