@@ -15,7 +15,7 @@ CarSubstructure::CarSubstructure(const BridgeParams& bridge, const VbiParams& vb
     if (!plant.isCar() || vbi.axleOffsets.size() != 4)
         throw std::invalid_argument("CarSubstructure: the plant is not the car on its four axles");
     for (int j = 0; j < m_tables; ++j) m_onTable.push_back(wheelsetsOnTable(m_tables, j));
-    m_platenMass = plant.table.platenMass;
+    for (int j = 0; j < plant.numTables(); ++j) m_platenMass.push_back(plant.tableParams(j).platenMass);
     m_axleWeight = plant.car.axleWeight(vbi.gravity);
     m_load = Eigen::VectorXd::Zero(m_bridge.numModes());
     m_axleLoad.assign(4, 0.0);
@@ -46,7 +46,7 @@ double CarSubstructure::reference(long, double, const Measurement&) {
 void CarSubstructure::references(long, double t, const Measurement* y, double* xr) {
     // Each table's interface force, split over its axles (header comment).
     for (int j = 0; j < m_tables; ++j) {
-        const double FL = y[j].F_actuator - m_platenMass * y[j].a_table;
+        const double FL = y[j].F_actuator - m_platenMass[size_t(j)] * y[j].a_table;
         for (int i : m_onTable[size_t(j)])
             m_axleLoad[size_t(i)] = m_vbi.load == LoadKind::QuarterVehicle
                                         ? m_axleWeight + FL / double(m_onTable[size_t(j)].size())

@@ -63,7 +63,7 @@ private:
     double m_Ts;
     int m_tables;
     std::vector<std::vector<int>> m_onTable;  // S_j
-    double m_platenMass;                      // m_t of each table [kg]
+    std::vector<double> m_platenMass;         // m_t of each table [kg]
     double m_axleWeight;                      // W_i [N]
     Eigen::VectorXd m_load;                   // generalized forces of the step [N]
     std::vector<double> m_axleLoad, m_target;

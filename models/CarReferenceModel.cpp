@@ -11,17 +11,19 @@ CarReferenceModel::CarReferenceModel(const PlantParams& params) : m_p(params), m
     if (!params.isCar())
         throw std::invalid_argument("CarReferenceModel: the plant's specimen is not the car");
     m_tableOf.assign(4, 0);
-    m_platen.assign(size_t(m_tables), params.table.platenMass);
-    for (int j = 0; j < m_tables; ++j)
+    m_platen.assign(size_t(m_tables), 0.0);
+    for (int j = 0; j < m_tables; ++j) {
+        m_platen[size_t(j)] = params.tableParams(j).platenMass;
         for (int i : wheelsetsOnTable(m_tables, j)) {
             m_tableOf[size_t(i)] = j;
             m_platen[size_t(j)] += params.car.wheelsetMass;
         }
+    }
     for (auto* k : {&m_k1, &m_k2, &m_k3, &m_k4, &m_tmp}) k->assign(size_t(size()), 0.0);
 }
 
 bool CarReferenceModel::valveClamped(const double* x, int j, double u) const {
-    const TableParams& t = m_p.table;
+    const TableParams& t = m_p.tableParams(j);
     const double e = u - x[12 + 3 * j];
     const double sgn = (e > 0) - (e < 0);
     return (t.supplyPressure - sgn * x[14 + 3 * j]) / t.oilDensity <= 0;
@@ -29,7 +31,6 @@ bool CarReferenceModel::valveClamped(const double* x, int j, double u) const {
 
 int CarReferenceModel::derivative(const double* x, const double* u, double* dx) const {
     const CarParams& c = m_p.car;
-    const TableParams& t = m_p.table;
     const double lc = c.halfBogieSpacing, lt = c.halfWheelbase;
     const double *q = x, *qd = x + 6;
     // Secondary, bogie j at xi = +-l_c.
@@ -57,9 +58,10 @@ int CarReferenceModel::derivative(const double* x, const double* u, double* dx) 
         dx[9 + 2 * b] = lt * (F1[2 * b] - F1[2 * b + 1]) / c.bogiePitchInertia;
     }
     // Each table: Eq. 13 (as models/ReferenceModel.h) with its platen's load.
-    const double cOil = 4 * t.bulkModulus / t.volume;
     int clamped = 0;
     for (int j = 0; j < m_tables; ++j) {
+        const TableParams& t = m_p.tableParams(j);
+        const double cOil = 4 * t.bulkModulus / t.volume;
         const double x1 = x[12 + 3 * j], x2 = x[13 + 3 * j], pL = x[14 + 3 * j];
         dx[12 + 3 * j] = x2;
         dx[13 + 3 * j] = (t.pistonArea * pL - onPlaten[j]) / m_platen[size_t(j)];

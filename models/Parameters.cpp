@@ -123,7 +123,10 @@ const ParamList<ChirpParams>& ChirpParams::params() {
             .integer("chirp.table", &C::table, "-",
                      "0: every table follows the chirp; j: only table j, the others hold 0 (specimen = car: "
                      "the coupling between tables, docs/OUTPUTS.md)",
-                     ParamCheck::NonNegative);
+                     ParamCheck::NonNegative)
+            .choice("chirp.signal", &C::signal, kChirpSignalNames,
+                    "sweep: the chirp; step: x_r = chirp.amplitude from the first sample on, for "
+                    "chirp.repeat x chirp.duration (with chirp.table: the car's step coupling)");
     return list;
 }
 
@@ -250,6 +253,7 @@ PlantParams PlantParams::fromConfig(const Config& cfg) {
 double ChirpParams::at(double t) const {
     constexpr double pi = 3.14159265358979323846;
     if (t < 0 || t > duration * repeat) return 0.0;
+    if (signal == ChirpSignal::Step) return t > 0 ? amplitude : 0.0;
     // Sweep j covers (jT, (j+1)T]: its last sample is the sweep's end, the
     // next one the start of the next sweep (chirp.repeat).
     if (t > duration) t -= duration * (std::ceil(t / duration) - 1.0);

@@ -95,6 +95,9 @@ constexpr NamedValue<SpecimenKind> kSpecimenNames[] = {{SpecimenKind::Quarter, "
 
 struct PlantParams {
     TableParams table;  ///< each table's effective parameters (table.scale folded in)
+    /// Table j's own parameters where the tables differ (the robustness
+    /// study's draws, one set per table; not a key); empty: every table is `table`.
+    std::vector<TableParams> perTable;
     VehicleParams vehicle;
     CarParams car;
     SpecimenKind specimen = SpecimenKind::Quarter;
@@ -107,6 +110,8 @@ struct PlantParams {
     bool isCar() const { return specimen == SpecimenKind::Car; }
     /// Shaking tables of the plant.
     int numTables() const { return isCar() ? tables : 1; }
+    /// Table j's parameters (0-based): perTable[j] when set, else `table`.
+    const TableParams& tableParams(int j) const { return perTable.empty() ? table : perTable[size_t(j)]; }
     /// Number of sprung masses of the quarter vehicle's chain on the table
     /// (0 for a bare table and for the car, which is no chain).
     int numMasses() const { return specimen == SpecimenKind::Quarter ? int(vehicle.masses.size()) : 0; }
@@ -121,7 +126,14 @@ struct PlantParams {
     static const ParamList<PlantParams>& params();
 };
 
-/// Reference chirp x_r(t) = A sin(2 pi (f0 t + (f1 - f0) t^2 / (2 T))), 0 <= t <= T.
+/// What the chirp command's reference is (chirp.signal): the sweep, or a
+/// step of the amplitude (the car's coupling, with chirp.table).
+enum class ChirpSignal { Sweep, Step };
+constexpr NamedValue<ChirpSignal> kChirpSignalNames[] = {{ChirpSignal::Sweep, "sweep"},
+                                                         {ChirpSignal::Step, "step"}};
+
+/// Reference chirp x_r(t) = A sin(2 pi (f0 t + (f1 - f0) t^2 / (2 T))), 0 <= t <= T;
+/// chirp.signal = step: x_r(t) = A for 0 < t <= repeat * T.
 struct ChirpParams {
     double f0 = 0.1;           // start frequency [Hz]
     double f1 = 5.0;           // end frequency [Hz]
@@ -131,7 +143,8 @@ struct ChirpParams {
     /// chirp.table: 0 every table follows the chirp; j (1..tables) only
     /// table j, the others hold 0 (the car's coupling measurement).
     long table = 0;
-    /// x_r(t) [m]: the sweep, started again every T; 0 outside [0, repeat * T].
+    ChirpSignal signal = ChirpSignal::Sweep;
+    /// x_r(t) [m]: the sweep, started again every T (or the step); 0 outside [0, repeat * T].
     double at(double t) const;
     double totalDuration() const { return duration * double(repeat); }
     static ChirpParams fromConfig(const Config& cfg);

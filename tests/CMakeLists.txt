@@ -30,7 +30,7 @@ set(VRTHS_CLI_TESTS
     test_safety_input.cpp test_safety_output.cpp test_simbody_build.cpp test_survive.cpp test_sweep.cpp test_text_json.cpp
     test_track_cli.cpp test_tune.cpp)
 list(APPEND VRTHS_UNIT_TESTS test_ini.cpp test_parse_format.cpp test_car_modes.cpp)
-list(APPEND VRTHS_INTEGRATION_TESTS test_car_plant.cpp test_car_vbi.cpp)
+list(APPEND VRTHS_INTEGRATION_TESTS test_car_plant.cpp test_car_vbi.cpp test_car_tables.cpp)
 list(APPEND VRTHS_CLI_TESTS test_readers.cpp test_car_cli.cpp)
 
 file(GLOB VRTHS_TEST_FILES RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} CONFIGURE_DEPENDS

@@ -68,7 +68,7 @@ EngineStats runCarReferenceEngine(const EngineParams& engine, const PlantParams&
                 t.v_table = x[size_t(13 + 3 * j)];
                 t.a_table = dx[size_t(13 + 3 * j)];
                 t.p_load = x[size_t(14 + 3 * j)];
-                t.F_actuator = plant.table.pistonArea * t.p_load;
+                t.F_actuator = plant.tableParams(j).pistonArea * t.p_load;
                 t.valveSaturated = model.valveClamped(x.data(), j, u[size_t(j)]);
                 s.setTable(size_t(j), t);
             }

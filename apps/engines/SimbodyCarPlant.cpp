@@ -14,7 +14,7 @@ SimbodyCarPlant::SimbodyCarPlant(const PlantParams& params)
     std::array<MobilizedBody, 4> carriers;
     for (int j = 0; j < N; ++j) {
         const std::vector<int> on = wheelsetsOnTable(N, j);
-        double mass = params.table.platenMass, at = 0;
+        double mass = params.tableParams(j).platenMass, at = 0;
         for (int i : on) {
             mass += params.car.wheelsetMass;
             at += xi[size_t(i)] / double(on.size());
@@ -29,7 +29,7 @@ SimbodyCarPlant::SimbodyCarPlant(const PlantParams& params)
     for (int j = 0; j < N; ++j) {
         // The fast path of the held command: no force of this plant reads u
         // (checked at the first sample by each actuator).
-        auto* actuator = new HydraulicActuator(m_forces, m_platens[size_t(j)], params.table,
+        auto* actuator = new HydraulicActuator(m_forces, m_platens[size_t(j)], params.tableParams(j),
                                                CommandInvalidation::PressureRateOnly);
         Force::Custom(m_forces, actuator);  // the force subsystem owns it
         m_actuators.push_back(actuator);

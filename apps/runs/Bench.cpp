@@ -143,6 +143,39 @@ SampleCost timeControllerUpdate(const std::string& name, long samples) {
     return summarize("update " + name, us);
 }
 
+/// One update of the named controller on the car's 4 tables (each table its
+/// own law, or the controller's coupled one: the run's createForTables),
+/// every table reading the same sine.
+SampleCost timeCarControllerUpdate(const std::string& name, long samples) {
+    Config cfg;
+    cfg.set("specimen", "car");
+    cfg.set("tables", "4");
+    const ControllerContext ctx = controllerContext(name, cfg, 1e-3);
+    auto c = ControllerRegistry::instance().createForTables(name, ctx, 4);
+    std::vector<double> us;
+    us.reserve(size_t(samples));
+    Measurement y[4];
+    double xr[4], u[4];
+    double sink = 0;
+    for (long k = 0; k < samples + 1000; ++k) {
+        const double t = double(k) * 1e-3;
+        for (int j = 0; j < 4; ++j) {
+            y[j].t = t;
+            y[j].x_table = 0.005 * std::sin(2 * M_PI * t + 0.1 * j);
+            y[j].a_table = -0.005 * 4 * M_PI * M_PI * std::sin(2 * M_PI * t + 0.1 * j);
+            y[j].F_actuator = 1e3 * std::sin(2 * M_PI * t + 0.3 + 0.1 * j);
+            xr[j] = 0.005 * std::sin(2 * M_PI * (t + 0.002) + 0.1 * j);
+        }
+        const auto t0 = Clock::now();
+        c->update(xr, y, u);
+        const auto t1 = Clock::now();
+        sink += u[0] + u[3];
+        if (k >= 1000) us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+    }
+    g_sink = sink;
+    return summarize("update " + name + ", car on 4 tables", us);
+}
+
 SampleCost timeBridgeStep(int modes, long samples) {
     BridgeParams p;
     p.modesPerSpan = modes;
@@ -327,6 +360,8 @@ BenchResult runBench(const BenchOptions& options, const RunBinary& runBinary,
     say("micro-measurements...");
     for (const char* c : {"outer", "drc", "dob"})
         b.perSample.push_back(timeControllerUpdate(c, options.samples));
+    for (const char* c : {"none", "outer", "drc", "dob"})
+        b.perSample.push_back(timeCarControllerUpdate(c, options.samples));
     for (int m : {10, 30, 100}) b.perSample.push_back(timeBridgeStep(m, options.samples));
 
     say("the real-time case (a 20 s chirp paced at the wall clock)...");

@@ -108,6 +108,33 @@ void addCarChirpMetrics(
     const auto xi = ts.get(tableColumn("x_table", i)), xd = ts.get(tableColumn("x_ref", i));
     m.set("J1_delay_ms", delayJ1(xi, xd, Ts, maxLag)).set("J2_nrms_percent", nrmsJ2(xi, xd));
     m.set("J3_peak_percent", peakJ3(xi, xd)).set("worst_table", i + 1);
+    if (chirp.signal == ChirpSignal::Step) {
+        m.set("max_abs_x_ref", maxAbs(xd)).set("max_abs_x_table", maxAbs(xi));
+        // The step response of every other table: its peak and when, and
+        // where it ends (0 for the statically determinate car: a table's
+        // static offset loads no other, docs/MODEL.md 14.3).
+        JsonObject c;
+        c.set("driven_table", i + 1).set("signal", "step").set("step_m", chirp.amplitude);
+        c.set("final_x_table_m", xi.back());
+        nlohmann::ordered_json others = nlohmann::ordered_json::array();
+        for (int j = 0; j < tables; ++j) {
+            if (j == i) continue;
+            const auto xj = ts.get(tableColumn("x_table", j));
+            size_t at = 0;
+            for (size_t k = 0; k < xj.size(); ++k)
+                if (std::abs(xj[k]) > std::abs(xj[at])) at = k;
+            nlohmann::ordered_json o;
+            o["table"] = j + 1;
+            o["max_abs_x_table_m"] = std::abs(xj[at]);
+            o["peak_ratio"] = std::abs(xj[at]) / chirp.amplitude;
+            o["peak_time_s"] = double(at) * Ts;
+            o["final_x_table_m"] = xj.back();
+            others.push_back(o);
+        }
+        c.set("tables", others);
+        m.set("coupling", c);
+        return;
+    }
     fei(m, xi, xd);
     m.set("max_abs_x_ref", maxAbs(xd)).set("max_abs_x_table", maxAbs(xi));
     // Bands of the sweep: equal time slices, each named by its mean frequency.

@@ -7,7 +7,11 @@
 // for the bulk modulus, platen mass, leakage, valve gain, wheel-set and
 // sprung masses, suspension stiffnesses and dampings (s_p: spread.* keys,
 // uniform draws, each element of a list independently; the draw of sample i
-// depends only on run.seed and i, so a sample can be rerun alone). Each
+// depends only on run.seed and i, so a sample can be rerun alone). With the
+// car, each of its tables draws its own bulk modulus, platen mass, leakage
+// and valve gain (PlantParams::perTable), and the car's masses and pitch
+// inertias, stiffnesses and dampings are drawn under the vehicle spreads;
+// its errors are its worst table's (metrics.json). Each
 // draw runs the chirp test (or, with --case vbi, the vehicle-bridge RTHS
 // compared with the standard model of the same perturbed vehicle) with the
 // configured sensors, limits and faults; the sensor noise uses run.seed for
@@ -32,6 +36,7 @@
 #include <map>
 #include <random>
 
+#include "CarRun.h"
 #include "bridge/ModalBridge.h"
 #include "controllers/loop/Interrupt.h"
 #include "models/Metrics.h"
@@ -44,12 +49,29 @@ PlantParams perturbedPlant(const PlantParams& nominal, const SpreadParams& s, un
     std::mt19937_64 rng(seq);
     std::uniform_real_distribution<double> u(-1.0, 1.0);
     const auto draw = [&](double value, double spread) { return value * (1.0 + spread * u(rng)); };
+    const auto drawTable = [&](TableParams& t) {
+        t.bulkModulus = draw(t.bulkModulus, s.bulkModulus);
+        t.platenMass = draw(t.platenMass, s.platenMass);
+        t.leakage = draw(t.leakage, s.leakage);
+        t.valveGain = draw(t.valveGain, s.valveGain);
+    };
     PlantParams p = nominal;
     // Always the same number of draws in the same order, whatever the spreads.
-    p.table.bulkModulus = draw(p.table.bulkModulus, s.bulkModulus);
-    p.table.platenMass = draw(p.table.platenMass, s.platenMass);
-    p.table.leakage = draw(p.table.leakage, s.leakage);
-    p.table.valveGain = draw(p.table.valveGain, s.valveGain);
+    if (p.isCar()) {
+        // Each table is a machine of its own: its own draw, table 1 first;
+        // then the car's masses, stiffnesses and dampings (one value each:
+        // the model is of a symmetric car; its geometry is not drawn).
+        p.perTable.assign(size_t(p.numTables()), p.table);
+        for (TableParams& t : p.perTable) drawTable(t);
+        CarParams& c = p.car;
+        for (double* m :
+             {&c.bodyMass, &c.bodyPitchInertia, &c.bogieMass, &c.bogiePitchInertia, &c.wheelsetMass})
+            *m = draw(*m, s.vehicleMasses);
+        for (double* k : {&c.primaryStiffness, &c.secondaryStiffness}) *k = draw(*k, s.vehicleStiffnesses);
+        for (double* d : {&c.primaryDamping, &c.secondaryDamping}) *d = draw(*d, s.vehicleDampings);
+        return p;
+    }
+    drawTable(p.table);
     p.vehicle.wheelMass = draw(p.vehicle.wheelMass, s.vehicleMasses);
     for (double& m : p.vehicle.masses) m = draw(m, s.vehicleMasses);
     for (double& k : p.vehicle.stiffnesses) k = draw(k, s.vehicleStiffnesses);
@@ -85,8 +107,34 @@ std::string num(double v) { return std::isfinite(v) ? formatTable(v) : "nan"; }
 
 }  // namespace
 
+namespace {
+
+/// The car's drawn parameters, as robustnessColumns names them (the car.* keys' names).
+std::vector<std::pair<const char*, double>> carDrawn(const CarParams& c) {
+    return {{"body_mass", c.bodyMass},
+            {"body_pitch_inertia", c.bodyPitchInertia},
+            {"bogie_mass", c.bogieMass},
+            {"bogie_pitch_inertia", c.bogiePitchInertia},
+            {"wheelset_mass", c.wheelsetMass},
+            {"primary_stiffness", c.primaryStiffness},
+            {"secondary_stiffness", c.secondaryStiffness},
+            {"primary_damping", c.primaryDamping},
+            {"secondary_damping", c.secondaryDamping}};
+}
+
+}  // namespace
+
 std::vector<std::string> robustnessColumns(const RobustnessResult& r) {
-    std::vector<std::string> c{"bulk_modulus", "platen_mass", "leakage", "valve_gain", "wheel_mass"};
+    std::vector<std::string> c;
+    if (r.carTables > 0) {
+        // The car: each table's draw (bulk_modulus_1 ...), the car's; its worst table's J1-J3.
+        for (int j = 1; j <= r.carTables; ++j)
+            for (const char* n : {"bulk_modulus_", "platen_mass_", "leakage_", "valve_gain_"})
+                c.push_back(n + std::to_string(j));
+        for (const auto& [name, value] : carDrawn(CarParams{})) c.push_back(name);
+    } else {
+        c = {"bulk_modulus", "platen_mass", "leakage", "valve_gain", "wheel_mass"};
+    }
     for (const char* what : {"mass_", "stiffness_", "damping_"})
         for (const auto& n : r.massNames) c.push_back(what + n);
     for (const char* m : {"J1_delay_ms", "J2_nrms_percent", "J3_peak_percent"}) c.push_back(m);
@@ -96,11 +144,20 @@ std::vector<std::string> robustnessColumns(const RobustnessResult& r) {
 }
 
 std::vector<double> robustnessValues(const RobustnessResult& r, const RobustnessDraw& d) {
-    const TableParams& t = d.plant.table;
-    std::vector<double> v{t.bulkModulus, t.platenMass, t.leakage, t.valveGain, d.plant.vehicle.wheelMass};
-    for (const auto* list :
-         {&d.plant.vehicle.masses, &d.plant.vehicle.stiffnesses, &d.plant.vehicle.dampings})
-        v.insert(v.end(), list->begin(), list->end());
+    std::vector<double> v;
+    if (r.carTables > 0) {
+        for (int j = 0; j < r.carTables; ++j) {
+            const TableParams& t = d.plant.tableParams(j);
+            v.insert(v.end(), {t.bulkModulus, t.platenMass, t.leakage, t.valveGain});
+        }
+        for (const auto& [name, value] : carDrawn(d.plant.car)) v.push_back(value);
+    } else {
+        const TableParams& t = d.plant.table;
+        v = {t.bulkModulus, t.platenMass, t.leakage, t.valveGain, d.plant.vehicle.wheelMass};
+        for (const auto* list :
+             {&d.plant.vehicle.masses, &d.plant.vehicle.stiffnesses, &d.plant.vehicle.dampings})
+            v.insert(v.end(), list->begin(), list->end());
+    }
     v.insert(v.end(), {d.errors.J1, d.errors.J2, d.errors.J3});
     if (r.runCase == CaseCommand::Vbi) v.insert(v.end(), {d.wheelNrms, d.wheelPeak});
     return v;
@@ -152,13 +209,35 @@ RobustnessResult runRobustness(const Config& cfg, CaseCommand runCase, long samp
         const RunResult r = nominalCase.runOn(plant);
         o.status = r.run.stats.status;
         o.limit = r.run.stop ? r.run.stop->reason : "";
-        o.errors = trackingErrors(r.series(), Ts, maxLag);
+        if (nominalPlant.isCar()) {
+            // The worst table's J1-J3 (each the largest over the tables, as
+            // a car chirp's metrics.json) and wheel-set errors (CarRun.h).
+            o.errors = {-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
+            for (int j = 0; j < nominalPlant.numTables(); ++j) {
+                const auto xm = r.series().get(tableColumn("x_table", j)),
+                           xr = r.series().get(tableColumn("x_ref", j));
+                o.errors.J1 = std::max(o.errors.J1, delayJ1(xm, xr, Ts, maxLag));
+                o.errors.J2 = std::max(o.errors.J2, nrmsJ2(xm, xr));
+                o.errors.J3 = std::max(o.errors.J3, peakJ3(xm, xr));
+            }
+            const auto& m = r.metrics.json();
+            const auto value = [&m](const char* key) {
+                return m.contains(key) && m[key].is_number() ? m[key].get<double>() : NAN;
+            };
+            if (vbiCase && o.status == RunStatus::Ok && r.standard &&
+                r.standard->stats.status == RunStatus::Ok) {
+                o.wheelNrms = value("wheelset_nrms_error_percent");
+                o.wheelPeak = value("wheelset_peak_error_percent");
+            }
+        } else {
+            o.errors = trackingErrors(r.series(), Ts, maxLag);
+        }
         if (vbiCase && o.status == RunStatus::Ok && r.standard) {
             const LoopResult& s = *r.standard;
             if (s.stats.status != RunStatus::Ok) {
                 o.status = s.stats.status;
                 o.limit = s.stop ? "standard:" + s.stop->reason : "standard";
-            } else if (s.series.rows() == r.series().rows()) {
+            } else if (!nominalPlant.isCar() && s.series.rows() == r.series().rows()) {
                 const auto xm = r.series().get("x_table"), xs = s.series.get("x_table");
                 o.wheelNrms = nrmsJ2(xm, xs);
                 o.wheelPeak = peakJ3(xm, xs);
@@ -181,7 +260,8 @@ RobustnessResult runRobustness(const Config& cfg, CaseCommand runCase, long samp
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     // 3. robustness.csv: one row per draw.
     result.runCase = runCase;
-    result.massNames = nominalPlant.vehicle.massNames();
+    result.carTables = nominalPlant.isCar() ? nominalPlant.numTables() : 0;
+    if (!nominalPlant.isCar()) result.massNames = nominalPlant.vehicle.massNames();
     if (writing) writeFileAtomically(dir + "/robustness.csv", robustnessCsv(result));
 
     // 4. The distribution over the draws that ran to the end.

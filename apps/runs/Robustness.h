@@ -54,6 +54,7 @@ struct RobustnessResult {
     /// Every draw reported, in order: robustness.csv's rows.
     std::vector<RobustnessDraw> table;
     std::vector<std::string> massNames;  ///< the sprung masses, bottom up (the table's per-mass columns)
+    int carTables = 0;                   ///< the car's tables (0: the quarter vehicle or none)
     double wallSeconds = 0;
     JsonObject summary;  ///< robustness.json
     std::vector<std::string> warnings;

@@ -1,0 +1,151 @@
+// The car's tables as separate machines (docs/MODEL.md section 14): the
+// robustness study draws each table's parameters on its own and both
+// engines run each table on its own draw; a step on one table, the others
+// holding, measures the coupling and ends where the statics of the
+// statically determinate car put it.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "TestSupport.h"
+#include "apps/runs/Robustness.h"
+#include "apps/runs/Run.h"
+
+using namespace vrths;
+using namespace vrths::test;
+
+namespace {
+
+Config carChirp(const std::string& engine, const std::string& duration) {
+    Config cfg;
+    cfg.set("specimen", "car");
+    cfg.set("tables", "4");
+    cfg.set("controller", "drc");
+    cfg.set("sensors.noise", "off");
+    cfg.set("engine", engine);
+    cfg.set("simbody.accuracy", "1e-7");
+    cfg.set("chirp.duration", duration);
+    return cfg;
+}
+
+std::string col(const char* quantity, int table) {
+    return std::string(quantity) + "_" + std::to_string(table);
+}
+
+}  // namespace
+
+// Draw 3 of seed 1 under the default spreads (bulk modulus 0.2, platen mass
+// 0.1, leakage 0.5, valve gain 0.2; vehicle masses 0.1, stiffnesses 0.2,
+// dampings 0): every table has its own values, each within its spread of
+// the nominal one; the car's masses and stiffnesses are drawn, its dampers
+// (spread 0) and geometry are not; the same seed and sample give the same
+// plant, another seed another.
+TEST(CarRobustness, EachTableDrawsItsOwnParametersReproducibly) {
+    const Case c = Case::chirp(carChirp("reference", "1"));
+    const PlantParams& nominal = c.plant();
+    const SpreadParams spreads = SpreadParams::fromConfig(c.config());
+    const PlantParams p = perturbedPlant(nominal, spreads, 1, 3);
+    ASSERT_EQ(p.perTable.size(), 4u);
+    const auto fields = {std::pair{&TableParams::bulkModulus, 0.2}, std::pair{&TableParams::platenMass, 0.1},
+                         std::pair{&TableParams::leakage, 0.5}, std::pair{&TableParams::valveGain, 0.2}};
+    for (const auto& [field, spread] : fields)
+        for (int j = 0; j < 4; ++j) {
+            const double v = p.tableParams(j).*field, v0 = nominal.table.*field;
+            EXPECT_LE(std::abs(v / v0 - 1), spread + 1e-12) << j;
+            EXPECT_NE(v, v0) << j;
+            for (int k = 0; k < j; ++k) EXPECT_NE(v, p.tableParams(k).*field) << j << " " << k;
+        }
+    for (const auto& [v, v0, spread] : {std::tuple{p.car.bodyMass, nominal.car.bodyMass, 0.1},
+                                        {p.car.bogiePitchInertia, nominal.car.bogiePitchInertia, 0.1},
+                                        {p.car.wheelsetMass, nominal.car.wheelsetMass, 0.1},
+                                        {p.car.primaryStiffness, nominal.car.primaryStiffness, 0.2},
+                                        {p.car.secondaryStiffness, nominal.car.secondaryStiffness, 0.2}}) {
+        EXPECT_NE(v, v0);
+        EXPECT_LE(std::abs(v / v0 - 1), spread + 1e-12);
+    }
+    EXPECT_EQ(p.car.primaryDamping, nominal.car.primaryDamping);
+    EXPECT_EQ(p.car.halfBogieSpacing, nominal.car.halfBogieSpacing);
+    const PlantParams again = perturbedPlant(nominal, spreads, 1, 3),
+                      other = perturbedPlant(nominal, spreads, 2, 3);
+    for (int j = 0; j < 4; ++j) {
+        EXPECT_EQ(again.tableParams(j).leakage, p.tableParams(j).leakage);
+        EXPECT_NE(other.tableParams(j).leakage, p.tableParams(j).leakage);
+    }
+    EXPECT_EQ(again.car.bodyMass, p.car.bodyMass);
+}
+
+// The same chirp on every table: with identical tables the four respond
+// identically (the car is symmetric and no difference of wheel-set motions
+// drives it); each table on its own draw, they differ, and the Simbody plant
+// and the Eigen reference model, each reading every table's own parameters,
+// agree (as on the nominal drc run, tests/test_car_vbi.cpp).
+TEST(CarRobustness, BothEnginesRunEachTableOnItsOwnParameters) {
+    const Case ref = Case::chirp(carChirp("reference", "0.5"));
+    const Case sb = Case::chirp(carChirp("simbody", "0.5"));
+    const PlantParams p = perturbedPlant(ref.plant(), SpreadParams::fromConfig(ref.config()), 1, 3);
+    const TimeSeries nominal = ref.runOn(ref.plant()).series();
+    const TimeSeries a = ref.runOn(p).series(), b = sb.runOn(p).series();
+    const double peak = peakOf(nominal.get("x_table_1"));
+    EXPECT_LT(maxAbsDiff(nominal.get("x_table_1"), nominal.get("x_table_2")), 1e-9 * peak);
+    EXPECT_GT(maxAbsDiff(a.get("x_table_1"), a.get("x_table_2")), 1e-3 * peak);
+    for (int j = 1; j <= 4; ++j) {
+        EXPECT_LT(maxAbsDiff(a.get(col("x_table", j)), b.get(col("x_table", j))),
+                  3e-5 * peakOf(a.get(col("x_table", j))))
+            << j;
+        EXPECT_LT(maxAbsDiff(a.get(col("F_actuator", j)), b.get(col("F_actuator", j))),
+                  3e-4 * peakOf(a.get(col("F_actuator", j))))
+            << j;
+    }
+}
+
+// A 1 mm step on table 1 of 4 (drc, the others holding 0; 5 mm would trip
+// limits.force at once). The car is statically determinate on its four
+// wheel sets, so once the transient has died out no spring is loaded: the
+// holding tables are back at 0, table 1 at the step A, and the car sits on
+// them rigidly: bogie 1 (its axles at +-l_t, the front one on table 1) at
+// A/2 pitched A/(2 l_t) nose up, bogie 2 at 0, and the car body on the bogie
+// centres (+-l_c) at A/4 pitched A/(4 l_c) (measured within 7e-5 A after
+// 6 s, the body bounce's decay). On the way the same bogie's other table
+// (2) moves 4.9 % of the step, the other bogie's (3, 4: reached only
+// through the car body) 0.045 %; metrics.json's coupling reports each
+// table's peak against the step, and the Simbody plant gives the same peaks.
+TEST(CarCoupling, AStepOnOneTableEndsAtTheStaticsOfTheDeterminateCar) {
+    Config cfg = carChirp("reference", "6");
+    cfg.set("chirp.signal", "step");
+    cfg.set("chirp.table", "1");
+    cfg.set("chirp.amplitude", "0.001");
+    const Case c = Case::chirp(cfg);
+    const RunResult r = c.runOn(c.plant());
+    const TimeSeries& ts = r.series();
+    const double A = 0.001, lc = c.plant().car.halfBogieSpacing, lt = c.plant().car.halfWheelbase;
+    const auto last = [&ts](const std::string& name) { return ts.get(name).back(); };
+    EXPECT_NEAR(last("x_table_1"), A, 1e-3 * A);
+    for (int j = 2; j <= 4; ++j) EXPECT_NEAR(last(col("x_table", j)), 0.0, 1e-3 * A) << j;
+    EXPECT_NEAR(last("x_bogie_1"), A / 2, 1e-3 * A);
+    EXPECT_NEAR(last("theta_bogie_1"), A / (2 * lt), 1e-3 * A / lt);
+    EXPECT_NEAR(last("x_bogie_2"), 0.0, 1e-3 * A);
+    EXPECT_NEAR(last("x_carbody"), A / 4, 1e-3 * A);
+    EXPECT_NEAR(last("theta_carbody"), A / (4 * lc), 1e-3 * A / lc);
+    const auto& coupling = r.metrics.json().at("coupling");
+    EXPECT_EQ(coupling.at("signal"), "step");
+    std::vector<double> ratio;
+    for (const auto& o : coupling.at("tables")) {
+        const int j = o.at("table").get<int>();
+        EXPECT_NEAR(o.at("peak_ratio").get<double>(), peakOf(ts.get(col("x_table", j))) / A, 1e-12) << j;
+        ratio.push_back(o.at("peak_ratio").get<double>());
+    }
+    ASSERT_EQ(ratio.size(), 3u);
+    EXPECT_GT(ratio[0], 1e-2);
+    EXPECT_GT(ratio[0], 30 * std::max(ratio[1], ratio[2]));
+    // The step's first second (the peaks at 61 ms and 0.74 s) on both engines.
+    cfg.set("chirp.duration", "1");
+    const RunResult e = Case::chirp(cfg).runOn(c.plant());
+    cfg.set("engine", "simbody");
+    const RunResult s = Case::chirp(cfg).runOn(c.plant());
+    const auto& ec = e.metrics.json().at("coupling").at("tables");
+    const auto& sc = s.metrics.json().at("coupling").at("tables");
+    for (size_t j = 0; j < 3; ++j) {
+        const double expected = ec[j].at("peak_ratio").get<double>();
+        EXPECT_NEAR(sc[j].at("peak_ratio").get<double>(), expected, 2e-5 * expected) << j + 2;
+    }
+}
