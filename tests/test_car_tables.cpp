@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "TestSupport.h"
+#include "apps/runs/AllParameters.h"
 #include "apps/runs/Robustness.h"
 #include "apps/runs/Run.h"
 
@@ -17,6 +18,7 @@ using namespace vrths::test;
 namespace {
 
 Config carChirp(const std::string& engine, const std::string& duration) {
+    declareAllParameters();
     Config cfg;
     cfg.set("specimen", "car");
     cfg.set("tables", "4");
