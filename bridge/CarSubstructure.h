@@ -63,7 +63,7 @@ private:
     double m_Ts;
     int m_tables;
     std::vector<std::vector<int>> m_onTable;  // S_j
-    double m_platenMass;                      // m_t of each table [kg]
+    std::vector<double> m_platenMass;         // m_t of each table [kg]
     double m_axleWeight;                      // W_i [N]
     Eigen::VectorXd m_load;                   // generalized forces of the step [N]
     std::vector<double> m_axleLoad, m_target;
@@ -74,5 +74,12 @@ private:
     mutable std::vector<std::vector<double>> m_preview;
     mutable std::vector<long> m_previewStart;
 };
+
+/// The times at which an axle of the car is over a support [s], ascending:
+/// axle i is over support X at t = (X + run.approach + d_i) / v. There the
+/// track's slope under it kinks, so the wheel sets' velocity jumps; the
+/// continuous standard models (CarStandardModel, CarBridgeCoupling) stop
+/// their integrators there rather than step across the jump.
+std::vector<double> supportPassageTimes(const ModalBridge& bridge, const VbiParams& vbi);
 
 }  // namespace vrths
