@@ -13,6 +13,7 @@
 #include "apps/reports/CarStudy.h"
 #include "apps/reports/PaperStudy.h"
 #include "apps/reports/TrackReport.h"
+#include "apps/reports/TuneFigure.h"
 #include "render/Figures.h"
 #include "render/RunRecording.h"
 
@@ -140,6 +141,12 @@ ExitStatus plotCommand(const CommandLine& cl) {
     const std::string out = cl.out.empty() ? cl.run + "/plots" : cl.out;
     if (fs::is_regular_file(cl.run + "/study.ini")) {  // a sweep's directory: the car study's figure
         for (const auto& p : writeCarStudyFigure(cl.run, out, width, height))
+            std::printf("plot: %s\n", p.c_str());
+        return kExitOk;
+    }
+    if (fs::is_regular_file(cl.run + "/pareto.json")) {  // a front's directory: its figure again
+        fs::create_directories(out);
+        for (const auto& p : writeParetoFigure(paretoOfJson(cl.run + "/pareto.json"), out))
             std::printf("plot: %s\n", p.c_str());
         return kExitOk;
     }

@@ -260,8 +260,8 @@ void compareTunedControllers(const Config& cfg, const PaperStudyOptions& options
                 TuneOptions po = o;
                 po.runCase = c;
                 const std::string dir = result.dir + "/pareto_" + commandName(c);
-                result.fronts.push_back(traceFronts(tunedCfg, controllers, po, options.pareto, options.heldOut,
-                                                    options.margin, dir, progress.tuned));
+                result.fronts.push_back(traceFronts(tunedCfg, controllers, po, options.pareto,
+                                                    options.heldOut, options.margin, dir, progress.tuned));
                 writeParetoFigure(result.fronts.back(), dir);
             }
         } catch (const std::exception& e) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "models/Json.h"
 #include "render/Figures.h"
 #include "render/Plot.h"
 
@@ -37,13 +38,24 @@ std::vector<std::string> writeParetoFigure(const ParetoResult& r, const std::str
         nominal.label = p95.label = f.controller;
         nominal.color = p95.color = seriesColor(f.controller, index++);
         nominal.width = p95.width = 2.0;
-        for (const FrontPoint* p : pts) {
-            nominal.x.push_back(1e6 * p->commandNoise);
-            nominal.y.push_back(p->row.nominal);
-            if (std::isfinite(p->row.heldOutP95)) {
-                p95.x.push_back(1e6 * p->commandNoise);
-                p95.y.push_back(p->row.heldOutP95);
+        // A front of one point (its quietest tuning dominates the rest) is
+        // drawn as a small cross, a polyline through the point.
+        const auto add = [](Curve& c, double x, double y, bool alone) {
+            if (!alone) {
+                c.x.push_back(x);
+                c.y.push_back(y);
+                return;
             }
+            for (const auto& [dx, dy] :
+                 {std::pair{0.94, 1.0}, {1.06, 1.0}, {1.0, 1.0}, {1.0, 0.97}, {1.0, 1.03}}) {
+                c.x.push_back(x * dx);
+                c.y.push_back(y * dy);
+            }
+        };
+        for (const FrontPoint* p : pts) {
+            add(nominal, 1e6 * p->commandNoise, p->row.nominal, pts.size() == 1);
+            if (std::isfinite(p->row.heldOutP95))
+                add(p95, 1e6 * p->commandNoise, p->row.heldOutP95, pts.size() == 1);
         }
         top.curves.push_back(nominal);
         bottom.curves.push_back(p95);
@@ -55,6 +67,34 @@ std::vector<std::string> writeParetoFigure(const ParetoResult& r, const std::str
     fig.axes = {top, bottom};
     stackAxes(fig);
     return writeFigureFiles(fig, dir + "/pareto");
+}
+
+ParetoResult paretoOfJson(const std::string& path) {
+    const nlohmann::ordered_json j = readJsonFile(path);
+    if (!j.contains("fronts") || j.value("command", "") != "pareto")
+        throw std::runtime_error(path + ": not a pareto.json (no fronts)");
+    const auto number = [](const nlohmann::ordered_json& v) { return v.is_number() ? v.get<double>() : NAN; };
+    ParetoResult r;
+    r.runCase = caseCommandOf(j.at("case").get<std::string>(), "case");
+    r.objective = j.at("objective").get<std::string>();
+    r.metric = j.at("metric").get<std::string>();
+    r.heldOut = j.at("held_out").get<long>();
+    for (const auto& f : j.at("fronts")) {
+        ParetoFront front;
+        front.controller = f.at("controller").get<std::string>();
+        for (const auto& p : f.at("points")) {
+            FrontPoint q;
+            q.bound = p.at("bound").get<std::string>();
+            q.commandNoise = number(p.at("command_noise_rms"));
+            q.phaseMarginDeg = number(p.at("phase_margin_deg"));
+            q.row.nominal = number(p.at("nominal"));
+            q.row.heldOutP95 = number(p.at("held_out_p95"));
+            q.dominated = p.at("dominated").get<bool>();
+            front.points.push_back(q);
+        }
+        r.fronts.push_back(std::move(front));
+    }
+    return r;
 }
 
 }  // namespace vrths

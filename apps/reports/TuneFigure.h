@@ -21,4 +21,10 @@ std::vector<std::string> writeTuneConvergence(const TuneResult& r, const std::st
 /// paths.
 std::vector<std::string> writeParetoFigure(const ParetoResult& r, const std::string& dir);
 
+/// The fronts of a pareto.json (what the figure draws: case, objective,
+/// held-out count, each point's noise, nominal, p95 and dominance), for
+/// `vrths plot --run DIR` of a front's directory. std::runtime_error for a
+/// file that is not one.
+ParetoResult paretoOfJson(const std::string& path);
+
 }  // namespace vrths

@@ -92,6 +92,9 @@ def test_constrained_tune_and_pareto_equal_cli(binary, tmp_path):
     assert without(f, TIMING | {"files"}) == without(jf, TIMING)
     assert [len(x["points"]) for x in jf["fronts"]] == [2]
     assert (tmp_path / "py_front/pareto.png").exists()
+    # the figure drawn again from pareto.json
+    cli(binary, "plot", "--run", tmp_path / "cli_front")
+    assert (tmp_path / "cli_front/plots/pareto.png").stat().st_size > 1000
 
 
 def test_identify_in_the_wrong_units_is_not_a_configuration(binary, record, tmp_path):
