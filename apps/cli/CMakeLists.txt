@@ -34,3 +34,6 @@ add_custom_target(vrths_manual ALL DEPENDS ${VRTHS_GENERATED_DIR}/bash-completio
 install(FILES ${VRTHS_GENERATED_DIR}/bash-completion/completions/vrths
         DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions)
 install(FILES ${VRTHS_GENERATED_DIR}/man/man1/vrths.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+# The binary is built (and linked once) before the target that runs it:
+# without the target-level order a parallel make links it again here.
+add_dependencies(vrths_manual vrths)
