@@ -99,9 +99,15 @@ JsonObject designOf(const Config& cfg) {
             "the standard model is a vehicle-bridge coupling (vrths vbi), not a table controller");
     JsonObject report = designReport(name, ctx);
     if (const auto loop = designedLoopOf(name, ctx)) {
-        report.set("margins", marginsJson(loopMargins(loop->first, loop->second)));
-        report.set("command_noise_rms",
-                   commandNoiseRms(loop->first, loop->second, SensorParams::fromConfig(cfg)));
+        try {  // the analysis runs the law: one that throws leaves the figures out, with why
+            report.set("margins", marginsJson(loopMargins(loop->first, loop->second)));
+            report.set("command_noise_rms",
+                       commandNoiseRms(loop->first, loop->second, SensorParams::fromConfig(cfg)));
+        } catch (const ConfigError&) {
+            throw;
+        } catch (const std::exception& e) {
+            report.set("margins_unavailable", std::string(e.what()));
+        }
     }
     return report;
 }
@@ -819,9 +825,18 @@ RunResult Case::execute(const PlantParams& simulated, const RunOutput* out, cons
         }
     }
     if (m_keepSeries) addCommandMetrics(m, ts, m_engine.samplePeriod());
-    if (!hooks.controller)
-        if (const auto loop = designedLoopOf(m_controllerName, m_ctx); loop && m_model == VbiModel::Rths)
-            m.set("command_noise_rms", commandNoiseRms(loop->first, loop->second, m_sensors));
+    // The designed loop's noise figure runs fresh instances of the law: only
+    // after a run whose law ran to the end (a law that threw or tripped the
+    // run is not run again outside the loop's guard), and a law that throws
+    // there leaves the figure out with why.
+    if (!hooks.controller && run.stats.status == RunStatus::Ok)
+        if (const auto loop = designedLoopOf(m_controllerName, m_ctx); loop && m_model == VbiModel::Rths) {
+            try {
+                m.set("command_noise_rms", commandNoiseRms(loop->first, loop->second, m_sensors));
+            } catch (const std::exception& e) {
+                m.set("command_noise_unavailable", std::string(e.what()));
+            }
+        }
     if (m_windowRows > 0) m.set("windows", windows.windows());
     addEngineCounts(m, m_faults, run);
     if (run.realtime) m.set("realtime", *run.realtime);
