@@ -42,7 +42,14 @@ done
 if ls "$build"/python/vrths.*.so >/dev/null 2>&1; then
   module=$(ls "$prefix"/lib/python3/dist-packages/vrths.*.so 2>/dev/null | head -n1)
   [ -n "$module" ] || fail "the Python module is not installed in lib/python3/dist-packages"
-  PYTHONPATH=$prefix/lib/python3/dist-packages python3 -c "import vrths, sys; assert vrths.__file__.startswith(sys.argv[1])" \
+  # A sanitizer build's module needs the runtimes preloaded into the
+  # uninstrumented CPython (as scripts/sanitize.sh does for pytest).
+  preload=""
+  if ldd "$module" | grep -q libasan; then
+    preload="$("$cxx" -print-file-name=libasan.so):$("$cxx" -print-file-name=libubsan.so)"
+  fi
+  LD_PRELOAD="$preload" ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0" \
+    PYTHONPATH=$prefix/lib/python3/dist-packages python3 -c "import vrths, sys; assert vrths.__file__.startswith(sys.argv[1])" \
     "$prefix" || fail "the installed Python module does not import"
 fi
 config=$(find "$prefix" -name vrthsConfig.cmake | head -n1)
