@@ -3,7 +3,8 @@
 // locally and over MPI; an interrupted sweep resumes to the same table; an
 // MPI sweep (mpirun, 2 and 3 ranks on loopback) gives the local table;
 // failing cases are recorded; sweep.save keeps what it says; a bad study is
-// rejected before anything is written; random mode is seeded.
+// rejected before anything is written; keys on the command line join the
+// base; random mode is seeded.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -289,6 +290,36 @@ TEST(Sweep, ConfigThatMakesACaseInvalidIsRefusedBeforeAnythingIsWritten) {
     }
     fs::remove(config);
     fs::remove(study);
+}
+
+TEST(Sweep, KeysOnTheCommandLineJoinTheBaseAndOnesTheStudySetsAreRefused) {
+    // The same study without bridge.modes in [base]: --bridge.modes 4 on the
+    // command line gives kVbiStudy's table (the default 10 modes would not).
+    std::string reduced = kVbiStudy;
+    const std::string modes = "bridge.modes = 4\n";
+    reduced.erase(reduced.find(modes), modes.size());
+    const std::string study = writeStudy("sweep_cli_keys", reduced);
+    const std::string full = writeStudy("sweep_cli_keys_full", kVbiStudy);
+    const std::string out = tempPath("sweep_cli_keys_out"), ref = tempPath("sweep_cli_keys_ref"),
+                      plain = tempPath("sweep_cli_keys_plain");
+    std::string err;
+    ASSERT_EQ(runVrths("sweep --study " + study + " --bridge.modes 4 --out " + out + " --workers 2", &err), 0)
+        << err;
+    ASSERT_EQ(runVrths("sweep --study " + full + " --out " + ref + " --workers 2", &err), 0) << err;
+    ASSERT_EQ(runVrths("sweep --study " + study + " --out " + plain + " --workers 2", &err), 0) << err;
+    EXPECT_EQ(physicsTable(out + "/results.csv"), physicsTable(ref + "/results.csv"));
+    EXPECT_NE(physicsTable(plain + "/results.csv"), physicsTable(ref + "/results.csv"));
+    // A key of [axes] or [base] on the command line: exit 2, nothing written.
+    for (const auto& [option, section] : std::vector<std::pair<std::string, std::string>>{
+             {"--controller dob", "axes"}, {"--engine simbody", "base"}}) {
+        const std::string refused = tempPath("sweep_cli_keys_refused");
+        EXPECT_EQ(runVrths("sweep --study " + study + " " + option + " --out " + refused, &err), 2) << option;
+        EXPECT_NE(err.find("the study sets it in its [" + section + "]"), std::string::npos) << err;
+        EXPECT_FALSE(fs::exists(refused)) << option;
+    }
+    for (const std::string& d : {out, ref, plain}) fs::remove_all(d);
+    fs::remove(study);
+    fs::remove(full);
 }
 
 TEST(Sweep, RandomModeIsSeededAndStaysInItsRanges) {

@@ -150,12 +150,9 @@ void printFronts(const ParetoResult& r) {
     std::printf("%-8s %-34s %12s %9s %12s %12s  %s\n", "", "bound", "noise [um]", "PM [deg]",
                 (r.objective + " nom").c_str(), (r.objective + " p95").c_str(), "active at the best");
     for (const ParetoFront& f : r.fronts) {
-        std::vector<const FrontPoint*> rows;
-        for (const FrontPoint& p : f.points) rows.push_back(&p);
-        rows.push_back(&f.equalMargin);
-        for (const FrontPoint* p : rows) {
+        for (const FrontPoint* p : f.rows()) {
             std::string active;
-            for (const auto& a : p->active) active += (active.empty() ? "" : ", ") + a;
+            for (const auto& a : p->row.active) active += (active.empty() ? "" : ", ") + a;
             std::printf("%-8s %-34s %12.4g %9.1f %12.4g %12.4g  %s%s\n", f.controller.c_str(),
                         p->bound.empty() ? "none" : p->bound.c_str(), 1e6 * p->commandNoise,
                         p->phaseMarginDeg, p->row.nominal, p->row.heldOutP95,

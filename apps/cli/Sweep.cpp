@@ -367,16 +367,37 @@ bool onCommandLine(int argc, char** argv, const std::string& key) {
     return false;
 }
 
+/// The section of the study that sets key ([base], [axes], [linked]), or null.
+const char* studySectionSetting(const Study& s, const std::string& key) {
+    for (const auto& kv : s.base)
+        if (kv.first == key) return "base";
+    for (const StudyAxis& a : s.axes)
+        if (a.key == key) return "axes";
+    for (const StudyLink& l : s.links)
+        if (l.key == key) return "linked";
+    return nullptr;
+}
+
 }  // namespace
 
 ExitStatus sweepCommand(const CommandLine& cl, int argc, char** argv) {
     if (cl.study.empty()) throw ConfigError("study", "", "vrths sweep needs --study FILE");
     Study study = readStudy(cl.study);
     const int workers = cl.workers > 0 ? cl.workers : availableWorkers();
-    // Every case starts from the defaults and --config FILE; [base] and its
-    // axis values go on top (as on a child's command line).
+    // Every case starts from the defaults, --config FILE and the keys on the
+    // command line (which win over the file, as in every command); [base]
+    // and its axis values go on top (as on a child's command line). A key the
+    // study sets itself would be overridden there: refused, not ignored.
     Config base;
     if (!cl.configFile.empty()) applyConfigFile(cl.configFile, base);
+    for (const std::string& key : cl.givenKeys) {
+        if (key == "sweep.save" || key == "output.mat" || !onCommandLine(argc, argv, key)) continue;
+        if (const char* section = studySectionSetting(study, key))
+            throw ConfigError(key, cl.config.getString(key),
+                              std::string("the study sets it in its [") + section + "] (" + cl.study +
+                                  "), which a case applies over the command line: change it there");
+        base.set(key, cl.config.getString(key));
+    }
     SweepOutput out;
     out.dir = cl.out.empty() ? "runs/sweep" : cl.out;
     out.save = onCommandLine(argc, argv, "sweep.save") ? saveModeOf(cl.config.getString("sweep.save"))

@@ -674,14 +674,15 @@ py::dict robustness(py::object config, py::object out, long samples, const std::
 /// the part of `vrths sweep --config FILE`: every case is the defaults, the
 /// base, the study's [base], its axis values.
 py::list sweep(py::object base, py::dict axes, py::object workers, py::object out, py::object command,
-               bool compareStandard, py::object studyFile) {
+               bool compareStandard, py::object studyFile, py::dict linked) {
     const ConfigValues b = makeConfig(base, py::dict());
     Study study;
     std::string studyPath;
     if (!studyFile.is_none()) {
         studyPath = py::str(studyFile);
-        if (py::len(axes) > 0)
-            throw ConfigError("axes", "", "a study file has its own [axes] (" + studyPath + ")");
+        if (py::len(axes) > 0 || py::len(linked) > 0)
+            throw ConfigError(py::len(axes) > 0 ? "axes" : "linked", "",
+                              "a study file has its own [axes] and [linked] (" + studyPath + ")");
         if (!command.is_none() || compareStandard)
             throw ConfigError("command", command.is_none() ? "" : std::string(py::str(command)),
                               "a study file's [sweep] section says it (" + studyPath + ")");
@@ -698,6 +699,26 @@ py::list sweep(py::object base, py::dict axes, py::object workers, py::object ou
             for (py::handle x : seq) axis.values.push_back(formatValue(axis.key, x));
             if (axis.values.empty()) throw ConfigError("axis '" + axis.key + "' has no values");
             study.axes.push_back(std::move(axis));
+        }
+        for (auto item : linked) {  // key: "AXIS: v1,v2,..." (a study file's) or (AXIS, [v1, v2, ...])
+            const std::string key = resolveKey(py::str(item.first));
+            std::string text;
+            if (py::isinstance<py::str>(item.second)) {
+                text = py::str(item.second);
+            } else {
+                const auto pair = item.second.cast<py::sequence>();
+                if (py::len(pair) != 2 || !py::isinstance<py::sequence>(pair[1]) ||
+                    py::isinstance<py::str>(pair[1]))
+                    throw ConfigError(key, std::string(py::str(item.second)),
+                                      "expected (AXIS, [v1, v2, ...]) or 'AXIS: v1,v2,...'");
+                text = std::string(py::str(pair[0])) + ":";
+                const char* sep = " ";
+                for (py::handle x : pair[1].cast<py::sequence>()) {
+                    text += sep + formatValue(key, x);
+                    sep = ",";
+                }
+            }
+            linkStudyKey(study, key, text, " (vrths.sweep linked=)");
         }
         expandStudy(study);
     }
@@ -1399,7 +1420,7 @@ Returns a dict: status, draws, trips, trip_reasons, rows {metric: nominal, media
 p95, worst}, summary (robustness.json), table (robustness.csv as columns), warnings.)");
     m.def("sweep", &sweep, py::arg("base") = py::none(), py::arg("axes") = py::dict(),
           py::arg("workers") = py::none(), py::arg("out") = py::none(), py::arg("command") = py::none(),
-          py::arg("compare_standard") = false, py::arg("study") = py::none(),
+          py::arg("compare_standard") = false, py::arg("study") = py::none(), py::arg("linked") = py::dict(),
           R"(A sweep (`vrths sweep`): every combination of the axes' values on the base
 configuration, or the cases of a study file, on a pool of `workers` threads (default:
 the CPUs this process may use); returns the Results in case order (the first axis
@@ -1410,6 +1431,9 @@ varies slowest); each has .parameters = {key: value}.
   rs = vrths.sweep(study="studies/speed_sweep.ini", out="runs/speed_sweep")
 
 base      a vrths.Config, a dict, an INI path or None: as `vrths sweep --config FILE`
+linked    keys that follow an axis, as a study file's [linked]: {key: (axis, [values])}
+          or {key: "axis: v1,v2,..."}, one value per value of that axis
+          (linked={"table.scale": ("tables", [8, 4, 2])})
 command   'vbi' (default, as a study file's) or 'chirp'; compare_standard: vbi also
           runs the standard model. With study=, the file's [sweep] section says these.
 out       writes what `vrths sweep --out` writes: OUT/results.csv, OUT/summary.md and

@@ -30,7 +30,6 @@ FrontPoint tunePoint(const Config& base, const TuneOptions& o, const std::vector
     const TuneResult t = runTune(base, {}, to, out);
     FrontPoint p;
     if (!extra.empty()) p.bound = extra.back().text;
-    p.active = t.active;
     p.row.active = t.active;
     if (t.best < 0) return p;
     p.row.controller = base.getString("controller");
@@ -40,9 +39,8 @@ FrontPoint tunePoint(const Config& base, const TuneOptions& o, const std::vector
         p.row.tuned.emplace_back(t.params[i].name, t.evaluations[size_t(t.best)].values[i]);
     measureTunedRow(p.row, o.runCase, metric, heldOut, heldOutFirst, o.workers);
     const Case c(o.runCase, t.bestConfig, o.runCase == CaseCommand::Vbi);
-    const RunResult r = c.run();
-    if (r.metrics.json().contains("command_noise_rms"))
-        p.commandNoise = r.metrics.json().at("command_noise_rms").get<double>();
+    // As a run's metrics.json has it: only of a nominal run that ended ok.
+    if (std::isfinite(p.row.nominal)) p.commandNoise = designNoiseOf(c);
     p.phaseMarginDeg = designMarginsOf(c).phaseDeg;
     return p;
 }
@@ -59,7 +57,7 @@ J pointJson(const FrontPoint& p) {
             {"held_out_p95", finite(p.row.heldOutP95)},
             {"held_out_trips", p.row.heldOutTrips},
             {"dominated", p.dominated},
-            {"active", p.active},
+            {"active", p.row.active},
             {"tuned", tuned}};
 }
 
@@ -76,8 +74,7 @@ ParetoResult traceFronts(const Config& cfg, const std::vector<std::string>& cont
     const auto t0 = std::chrono::steady_clock::now();
     ParetoResult res;
     res.runCase = o.runCase;
-    res.objective =
-        o.objective.empty() ? (o.runCase == CaseCommand::Vbi ? "wheelset_nrms" : "J2") : o.objective;
+    res.objective = objectiveName(o, o.runCase);
     res.metric = objectiveMetric(res.objective);
     res.heldOut = heldOut;
     res.budget = o.budget;
@@ -166,10 +163,7 @@ ParetoResult traceFronts(const Config& cfg, const std::vector<std::string>& cont
             "controller,bound,noise_bound,command_noise_rms,phase_margin_deg,nominal,held_out_median,"
             "held_out_p95,held_out_trips,dominated\n";
         for (const ParetoFront& f : res.fronts) {
-            std::vector<const FrontPoint*> rows;
-            for (const FrontPoint& p : f.points) rows.push_back(&p);
-            rows.push_back(&f.equalMargin);
-            for (const FrontPoint* p : rows)
+            for (const FrontPoint* p : f.rows())
                 csv += f.controller + "," + (p->bound.empty() ? "none" : p->bound) + "," +
                        formatTable(p->noiseBound) + "," + formatTable(p->commandNoise) + "," +
                        formatTable(p->phaseMarginDeg) + "," + formatTable(p->row.nominal) + "," +

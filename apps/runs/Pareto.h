@@ -27,15 +27,23 @@ struct FrontPoint {
     double noiseBound = NAN;    ///< eps [m] (+inf = none)
     double commandNoise = NAN;  ///< the best's command_noise_rms [m]
     double phaseMarginDeg = NAN;
-    TunedRow row;                     ///< nominal objective, held-out median / p95, trips, config, tuned
-    std::vector<std::string> active;  ///< TuneResult::active of its tuning
-    bool dominated = false;           ///< another point has less noise and a lower nominal objective
+    /// Nominal objective, held-out median / p95, trips, config, tuned and
+    /// what was active at the best (TuneResult::active of its tuning).
+    TunedRow row;
+    bool dominated = false;  ///< another point has less noise and a lower nominal objective
 };
 
 struct ParetoFront {
     std::string controller;
     std::vector<FrontPoint> points;  ///< in the order of the bounds (eps_0 = none first)
     FrontPoint equalMargin;          ///< tuned under phaseMarginBound
+    /// Every tuning of the front as a table lists them: points, then equalMargin.
+    std::vector<const FrontPoint*> rows() const {
+        std::vector<const FrontPoint*> r;
+        for (const FrontPoint& p : points) r.push_back(&p);
+        r.push_back(&equalMargin);
+        return r;
+    }
 };
 
 struct ParetoResult {

@@ -68,6 +68,18 @@ std::optional<std::pair<ControllerMaker, SampledTablePlant>> designedLoopOf(cons
         make, SampledTablePlant::ofEq5(LinearModelParams::fromConfig(*ctx.config, ctx.table), ctx.Ts));
 }
 
+/// The designed loop of a case's table controller; ConfigError without one.
+std::pair<ControllerMaker, SampledTablePlant> caseLoopOf(const Case& c) {
+    auto loop = c.vbiModel() == VbiModel::Rths
+                    ? designedLoopOf(c.controllerName(), controllerContext(c.controllerName(), c.config(),
+                                                                           c.engine().samplePeriod()))
+                    : std::nullopt;
+    if (!loop)
+        throw ConfigError("controller", c.controllerName(),
+                          "has no single-table law whose margins could be computed");
+    return std::move(*loop);
+}
+
 }  // namespace
 
 JsonObject marginsJson(const LoopMargins& m) {
@@ -79,15 +91,13 @@ JsonObject marginsJson(const LoopMargins& m) {
 }
 
 LoopMargins designMarginsOf(const Case& c) {
-    const auto loop =
-        c.vbiModel() == VbiModel::Rths
-            ? designedLoopOf(c.controllerName(),
-                             controllerContext(c.controllerName(), c.config(), c.engine().samplePeriod()))
-            : std::nullopt;
-    if (!loop)
-        throw ConfigError("controller", c.controllerName(),
-                          "has no single-table law whose margins could be computed");
-    return loopMargins(loop->first, loop->second);
+    const auto loop = caseLoopOf(c);
+    return loopMargins(loop.first, loop.second);
+}
+
+double designNoiseOf(const Case& c) {
+    const auto loop = caseLoopOf(c);
+    return commandNoiseRms(loop.first, loop.second, SensorParams::fromConfig(c.config()));
 }
 
 JsonObject designOf(const Config& cfg) {

@@ -251,6 +251,11 @@ JsonObject marginsJson(const LoopMargins& m);
 /// standard models and a controller without a single-table law.
 LoopMargins designMarginsOf(const Case& c);
 
+/// The command noise [m] of a case's table controller at its design (the
+/// `command_noise_rms` of its run's metrics.json, computed without the run);
+/// ConfigError as designMarginsOf.
+double designNoiseOf(const Case& c);
+
 /// Number of the last sample of a run of `duration` at `rateHz`; a run
 /// shorter than one sample or longer than 1e8 samples is bad input on key.
 long lastSampleOf(double duration, double rateHz, const std::string& key, const std::string& value);

@@ -132,6 +132,36 @@ void expandStudy(Study& s, std::size_t maxCases) {
     }
 }
 
+void linkStudyKey(Study& s, const std::string& key, const std::string& text, const std::string& where) {
+    const ParamSpec* spec = findParameter(key);
+    if (!spec) throw ConfigError("unknown key '" + clip(key) + "'" + where);
+    const size_t colon = text.find(':');
+    const std::string axisKey = trim(text.substr(0, colon));
+    size_t a = 0;
+    while (a < s.axes.size() && s.axes[a].key != axisKey) ++a;
+    if (colon == std::string::npos || a == s.axes.size() || s.axes[a].continuous)
+        throw ConfigError(key, text, "expected `AXIS: v1,v2,...` naming a listed axis of [axes]" + where);
+    for (const auto& [bk, bv] : s.base)
+        if (bk == key)
+            throw ConfigError("key '" + key + "' is both in [base] and in [linked] of " + s.source);
+    for (const auto& ax : s.axes)
+        if (ax.key == key)
+            throw ConfigError("key '" + key + "' is both in [axes] and in [linked] of " + s.source);
+    for (const auto& l : s.links)
+        if (l.key == key) throw ConfigError("key '" + key + "' twice in [linked] of " + s.source);
+    StudyLink link{key, a, split(text.substr(colon + 1), ',')};
+    for (auto& v : link.values) {
+        v = trim(v);
+        if (v.empty()) throw ConfigError(key, text, "an empty value" + where);
+        checkValue(*spec, v, where);
+    }
+    if (link.values.size() != s.axes[a].values.size())
+        throw ConfigError(key, text,
+                          "needs " + std::to_string(s.axes[a].values.size()) + " values, one per value of " +
+                              axisKey + where);
+    s.links.push_back(std::move(link));
+}
+
 Study parseStudy(const std::string& text, const std::string& source, std::size_t maxCases) {
     declareAllParameters();
     maxCases = std::min(maxCases, kMaxStudyCases);
@@ -198,32 +228,7 @@ Study parseStudy(const std::string& text, const std::string& source, std::size_t
             if (bk == k) throw ConfigError("key '" + k + "' is both in [base] and in [axes] of " + path);
     for (const auto& [k, v] : axesText)
         s.axes.push_back(parseAxis(k, v, s.mode, " in [axes] of " + path, maxCases));
-    for (const auto& l : linksText) {  // `key = axis: v1,v2,...`, one value per value of the axis
-        const size_t colon = l.value.find(':');
-        const std::string axisKey = trim(l.value.substr(0, colon));
-        size_t a = 0;
-        while (a < s.axes.size() && s.axes[a].key != axisKey) ++a;
-        if (colon == std::string::npos || a == s.axes.size() || s.axes[a].continuous)
-            throw ConfigError(l.key, l.value,
-                              "expected `AXIS: v1,v2,...` naming a listed axis of [axes]" + l.where);
-        for (const auto& [bk, bv] : s.base)
-            if (bk == l.key)
-                throw ConfigError("key '" + l.key + "' is both in [base] and in [linked] of " + path);
-        for (const auto& ax : s.axes)
-            if (ax.key == l.key)
-                throw ConfigError("key '" + l.key + "' is both in [axes] and in [linked] of " + path);
-        StudyLink link{l.key, a, split(l.value.substr(colon + 1), ',')};
-        for (auto& v : link.values) {
-            v = trim(v);
-            if (v.empty()) throw ConfigError(l.key, l.value, "an empty value" + l.where);
-            checkValue(*findParameter(l.key), v, l.where);
-        }
-        if (link.values.size() != s.axes[a].values.size())
-            throw ConfigError(l.key, l.value,
-                              "needs " + std::to_string(s.axes[a].values.size()) +
-                                  " values, one per value of " + axisKey + l.where);
-        s.links.push_back(std::move(link));
-    }
+    for (const auto& l : linksText) linkStudyKey(s, l.key, l.value, l.where);
     if (s.compareStandard && s.command != CaseCommand::Vbi)
         throw ConfigError("compare_standard", "on", "is for command = vbi only (in " + path + ")");
     expandStudy(s, maxCases);

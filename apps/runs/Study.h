@@ -66,6 +66,12 @@ constexpr std::size_t kMaxStudyCases = 1000000;
 /// for a grid of more than maxCases cases or random mode without samples.
 void expandStudy(Study& s, std::size_t maxCases = kMaxStudyCases);
 
+/// Adds the [linked] entry `key = text` (text: `AXIS: v1,v2,...`, one value
+/// per value of AXIS, a listed axis of s.axes; key in neither s.base nor
+/// s.axes nor s.links; each value checked) to s. ConfigError naming key and
+/// text, `where` appended to the message (a file's place, or "").
+void linkStudyKey(Study& s, const std::string& key, const std::string& text, const std::string& where);
+
 /// Parses the text of a study file (`source` names it in messages) and
 /// expands its cases; throws ConfigError naming the bad section, key or
 /// value. Each key is checked; the cases' configurations are checked by the

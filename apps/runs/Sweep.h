@@ -27,7 +27,8 @@
 //   on the integers a..b).
 //
 // A case's configuration, the one composition: the built-in defaults, then
-// the base (`vrths sweep --config FILE`; Python's base configuration), then
+// the base (`vrths sweep --config FILE` and the keys on its command line,
+// none the study sets itself; Python's base configuration), then
 // [base], then the case's axis values and linked values (Study::caseValues). Every case's configuration is
 // composed and checked when the Sweep is made, before anything is written
 // (each key's value, the controller, a standard model only for vbi, vbi's

@@ -35,13 +35,12 @@ constexpr ObjectiveAlias kAliases[] = {
     {"wheelset_peak", "wheelset_peak_error_percent", CaseCommand::Vbi},
 };
 
-/// The objective's name: as given, or the case's default.
+}  // namespace
+
 std::string objectiveName(const TuneOptions& o, CaseCommand runCase) {
     if (!o.objective.empty()) return o.objective;
     return runCase == CaseCommand::Vbi ? "wheelset_nrms" : "J2";
 }
-
-}  // namespace
 
 std::string objectiveMetric(const std::string& objective) {
     for (const ObjectiveAlias& a : kAliases)
@@ -239,12 +238,10 @@ public:
         const size_t nc = m_options.constraints.size();
         for (size_t i = 0; i < nc; ++i) {
             const TuneConstraint& k = m_options.constraints[i];
+            if (k.met(e.figures[i])) continue;
+            e.feasible = false;
             const double over = k.atMost ? e.figures[i] - k.bound : k.bound - e.figures[i];
-            // An infinite margin satisfies a lower bound; NaN violates.
-            if (!(over <= 0)) {
-                e.feasible = false;
-                violation += std::isfinite(over) ? over / std::max(std::abs(k.bound), 1e-300) : 1e3;
-            }
+            violation += std::isfinite(over) ? over / std::max(std::abs(k.bound), 1e-300) : 1e3;
         }
         for (size_t i = 0; i < m_options.penalties.size(); ++i)
             weighted += m_options.penalties[i].weight * e.figures[nc + i];
@@ -590,10 +587,8 @@ TuneResult runTune(const Config& cfg, const std::set<std::string>& given, const 
         for (size_t i = 0; i < o.constraints.size(); ++i) {
             const TuneConstraint& k = o.constraints[i];
             const double g = best->figures[i];
-            if (!(std::abs(g - k.bound) <= 0.02 * std::abs(k.bound)) &&
-                (k.atMost ? g <= k.bound : g >= k.bound))
-                continue;
-            result.active.push_back(k.text + ((k.atMost ? g <= k.bound : g >= k.bound) ? "" : " (violated)"));
+            if (!(std::abs(g - k.bound) <= 0.02 * std::abs(k.bound)) && k.met(g)) continue;
+            result.active.push_back(k.text + (k.met(g) ? "" : " (violated)"));
         }
         const UnitMap map{box};
         const std::vector<double> z = map.unit(best->values);
@@ -674,8 +669,7 @@ TuneResult runTune(const Config& cfg, const std::set<std::string>& given, const 
             const double g = best ? best->figures[i] : NAN;
             ks.push_back({{"constraint", o.constraints[i].text},
                           {"value", finiteOrNull(g)},
-                          {"satisfied", o.constraints[i].atMost ? g <= o.constraints[i].bound
-                                                                : g >= o.constraints[i].bound}});
+                          {"satisfied", o.constraints[i].met(g)}});
         }
         J pe = J::array();
         for (size_t i = 0; i < o.penalties.size(); ++i)

@@ -45,6 +45,9 @@ struct TuneConstraint {
     double bound = 0;
     /// Parses "NAME<=X" / "NAME>=X"; ConfigError on key "constraint".
     static TuneConstraint parse(const std::string& text);
+    /// Whether figure meets the bound (NaN never does; an infinite margin
+    /// meets a lower bound).
+    bool met(double figure) const { return atMost ? figure <= bound : figure >= bound; }
 };
 
 /// `--penalty NAME=W`: W times the figure NAME (as a constraint's) added to
@@ -163,6 +166,10 @@ TuneResult runTune(const Config& cfg, const std::set<std::string>& given, const 
 /// The metrics.json field an objective name means (J2 -> J2_nrms_percent,
 /// ...); other names are returned as they are.
 std::string objectiveMetric(const std::string& objective);
+
+/// The objective's name: o.objective as given, or runCase's default (J2 for
+/// the chirp, wheelset_nrms for vbi).
+std::string objectiveName(const TuneOptions& o, CaseCommand runCase);
 
 }  // namespace vrths
 

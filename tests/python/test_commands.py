@@ -91,6 +91,10 @@ def test_constrained_tune_and_pareto_equal_cli(binary, tmp_path):
     jf = json.loads((tmp_path / "cli_front/pareto.json").read_text())
     assert without(f, TIMING | {"files"}) == without(jf, TIMING)
     assert [len(x["points"]) for x in jf["fronts"]] == [2]
+    # each point's noise is its best's run's, measured again from its tuning's best.ini
+    for i, p in enumerate(jf["fronts"][0]["points"]):
+        best = str(tmp_path / f"cli_front/outer_{i}/best.ini")
+        assert p["command_noise_rms"] == pytest.approx(vrths.chirp(best).metrics["command_noise_rms"], rel=1e-12)
     assert (tmp_path / "py_front/pareto.png").exists()
     # the figure drawn again from pareto.json
     cli(binary, "plot", "--run", tmp_path / "cli_front")

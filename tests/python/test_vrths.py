@@ -406,6 +406,27 @@ def test_sweep_equals_single_runs(tmp_path):
     assert [r.status for r in bad] == ["interlock", "ok"]
 
 
+def test_sweep_linked_keys_follow_their_axis(binary, tmp_path):
+    """linked= is a study file's [linked]: the same table as the CLI's sweep of that file."""
+    study = tmp_path / "linked.ini"
+    study.write_text("[base]\nengine = reference\nchirp.duration = 0.5\nsensors.noise = on\n"
+                     "[axes]\ncontroller = outer,drc\n[linked]\nrun.seed = controller: 3,5\n"
+                     "[sweep]\ncommand = chirp\n")
+    cli(binary, "sweep", "--study", study, "--out", tmp_path / "cli", "--workers", 1)
+    base = {"engine": "reference", "chirp.duration": 0.5, "sensors.noise": "on"}
+    for linked in ({"run.seed": ("controller", [3, 5])}, {"run.seed": "controller: 3,5"}):
+        out = tmp_path / ("py" + str(type(linked["run.seed"]).__name__))
+        rs = vrths.sweep(base, {"controller": ["outer", "drc"]}, command="chirp", linked=linked, out=out)
+        assert physics_table(out / "results.csv") == physics_table(tmp_path / "cli" / "results.csv")
+        for r, seed in zip(rs, (3, 5)):  # each case's seed is its controller's
+            single = vrths.chirp(base, controller=r.parameters["controller"], run_seed=seed)
+            assert np.array_equal(r["x_table"], single["x_table"])
+    with pytest.raises(ValueError, match="run.seed.*one per value of controller"):
+        vrths.sweep(base, {"controller": ["outer", "drc"]}, command="chirp", linked={"run.seed": ("controller", [3])})
+    with pytest.raises(ValueError, match="naming a listed axis"):
+        vrths.sweep(base, {"controller": ["outer", "drc"]}, command="chirp", linked={"run.seed": ("tables", [3, 5])})
+
+
 def timing_column(name):
     """The columns of results.csv that measure the machine (tests/SweepSupport.h's timingColumn)."""
     return "wall_time" in name or "real_time_factor" in name
