@@ -14,7 +14,7 @@ CarStandardModel::CarStandardModel(const ModalBridge& bridge, const VbiParams& v
                                    const TrackIrregularity& irregularity, const PlantParams& plant)
     : m_bridge(bridge),
       m_vbi(vbi),
-      m_irregularity(irregularity),
+      m_axleIrregularity(irregularity, vbi.axleOffsets),
       m_plant(plant),
       m_n(bridge.numModes()),
       m_tables(plant.numTables()) {
@@ -25,7 +25,18 @@ CarStandardModel::CarStandardModel(const ModalBridge& bridge, const VbiParams& v
     m_E = carAxleBoxMap(plant.car);
     m_G = tableMeans(m_tables);
     for (auto* v : {&m_k1, &m_k2, &m_k3, &m_k4, &m_tmp}) v->resize(size());
+    for (auto* v : {&m_z, &m_dz, &m_ddz}) v->resize(4);
     m_kinks = supportPassageTimes(bridge, vbi);
+    m_modalMass.resize(m_n), m_modalDamping.resize(m_n), m_modalStiffness.resize(m_n);
+    const int modes = bridge.modesPerSpan();
+    for (int span = 0; span < bridge.numSpans(); ++span)
+        for (int k = 1; k <= modes; ++k) {
+            const int j = span * modes + k - 1;
+            const double w = bridge.naturalFrequency(span, k), md = bridge.modalMass(span);
+            m_modalMass[j] = md;
+            m_modalDamping[j] = 2 * bridge.params().dampingRatio * w * md;
+            m_modalStiffness[j] = w * w * md;
+        }
 }
 
 void CarStandardModel::derivative(double t, const Eigen::VectorXd& s, Eigen::VectorXd& ds,
@@ -44,11 +55,16 @@ void CarStandardModel::derivative(double t, double spanTime, const Eigen::Vector
     Eigen::MatrixXd Phi = Eigen::MatrixXd::Zero(n, 4);
     Eigen::Vector4d y, yd, b, ddz, z;
     bool onBridge = false;
+    // RK4 evaluates each substep's middle twice and its end again as the
+    // next one's start: the profile of the last front position is kept.
+    if (const double front = m_vbi.frontAt(t); !(front == m_profileFront)) {
+        m_axleIrregularity.profile(front, m_z, m_dz, m_ddz);  // zeros without an irregularity
+        m_profileFront = front;
+    }
     for (int i = 0; i < 4; ++i) {
         const double x = m_vbi.frontAt(t) - m_vbi.axleOffsets[size_t(i)];
-        double dz = 0;
-        z[i] = 0, ddz[i] = 0;
-        if (m_irregularity.active()) m_irregularity.profile(x, z[i], dz, ddz[i]);
+        const double dz = m_dz[i];
+        z[i] = m_z[i], ddz[i] = m_ddz[i];
         double phiq = 0, phiqd = 0, dphiq = 0, dphiqd = 0, ddphiq = 0;
         if (const auto on = m_bridge.spanAt(m_vbi.frontAt(spanTime) - m_vbi.axleOffsets[size_t(i)])) {
             onBridge = true;
@@ -79,22 +95,18 @@ void CarStandardModel::derivative(double t, double spanTime, const Eigen::Vector
     const Eigen::Vector4d W = Eigen::Vector4d::Constant(car.axleWeight(m_vbi.gravity));
     const Eigen::Vector4d S =
         vehicleLoad ? Eigen::Vector4d(W + m_G * F1 + mw * (m_G * (v * v * ddz - b))) : W;
-    Eigen::VectorXd rhs(n), Md(n);
-    for (int span = 0; span < m_bridge.numSpans(); ++span)
-        for (int k = 1; k <= modes; ++k) {
-            const int j = span * modes + k - 1;
-            const double w = m_bridge.naturalFrequency(span, k);
-            Md[j] = m_bridge.modalMass(span);
-            rhs[j] = -2 * m_bridge.params().dampingRatio * w * Md[j] * qd[j] - w * w * Md[j] * q[j];
-        }
-    rhs += Phi * S;
-    Eigen::VectorXd qdd;
+    Eigen::VectorXd rhs = -m_modalDamping.cwiseProduct(qd) - m_modalStiffness.cwiseProduct(q) + Phi * S;
+    Eigen::VectorXd qdd = rhs.cwiseQuotient(m_modalMass);
     if (onBridge && mw > 0) {
-        Eigen::MatrixXd A = Md.asDiagonal();
-        A += mw * Phi * m_G * Phi.transpose();
-        qdd = A.ldlt().solve(rhs);
-    } else {
-        qdd = rhs.cwiseQuotient(Md);
+        // (D + Phi C Phi^T) q'' = rhs with D the diagonal modal mass and
+        // C = m_w G of rank 4 at most (G may be singular): by the Woodbury
+        // identity q'' = D^-1 rhs - D^-1 Phi (I + C Phi^T D^-1 Phi)^-1 C Phi^T D^-1 rhs,
+        // a 4 x 4 solve instead of an n x n one. I + C P (P = Phi^T D^-1 Phi
+        // >= 0) has the eigenvalues of I + P^1/2 C P^1/2 >= 1: never singular.
+        const Eigen::MatrixXd DPhi = m_modalMass.cwiseInverse().asDiagonal() * Phi;
+        const Eigen::Matrix4d C = mw * m_G;
+        const Eigen::Matrix4d S4 = Eigen::Matrix4d::Identity() + C * (Phi.transpose() * DPhi);
+        qdd -= DPhi * S4.partialPivLu().solve(C * (Phi.transpose() * qdd));
     }
     ds.head(n) = qd;
     ds.segment(n, n) = qdd;

@@ -4,8 +4,9 @@
 // every platen follows the mean of the track under its axles exactly; the
 // car and the bridge as one monolithic ODE, written independently of the
 // Simbody CarBridgeCoupling (forces/) that implements the same equations:
-// the car through the matrices of models/Specimen.h, the bridge's modes by
-// a dense LDL^T of the whole modal mass matrix.
+// the car through the matrices of models/Specimen.h, the bridge's modes
+// through the modal mass matrix, diagonal but for the wheel sets' rank-4
+// term (solved by the Woodbury identity).
 //
 // Axle i at x_i(t) = x_front(t) - d_i (CarSubstructure.h), on the track
 //   y_i = -phi_i^T q + z(x_i),  y_i' = -(phi_i^T q' + v phi_i'^T q) + v z'(x_i),
@@ -26,8 +27,12 @@
 // each piece every axle stays on the span it is on at the piece's middle
 // (its mode shapes continued to the piece's ends), so the jump falls
 // between two steps.
+//
+// Not for two threads at once: derivative keeps the last track profile
+// (one model per thread, as every engine builds its own).
 
 #include <Eigen/Dense>
+#include <cmath>
 #include <vector>
 
 #include "ModalBridge.h"
@@ -67,11 +72,16 @@ private:
 
     ModalBridge m_bridge;
     VbiParams m_vbi;
-    TrackIrregularity m_irregularity;
+    // The track under the four axles from one cos/sin per cosine (the
+    // irregularity's cost is most of the model's with a profile on).
+    AxleIrregularity m_axleIrregularity;
+    mutable Eigen::VectorXd m_z, m_dz, m_ddz;  // its z, z', z'' at m_profileFront [m]
+    mutable double m_profileFront = NAN;
     PlantParams m_plant;
     int m_n, m_tables;
-    Eigen::MatrixXd m_M, m_K, m_C, m_Kw, m_Cw, m_E;  // the car (models/Specimen.h)
-    Eigen::Matrix4d m_G;                             // averaging over each table's axles
+    Eigen::MatrixXd m_M, m_K, m_C, m_Kw, m_Cw, m_E;                 // the car (models/Specimen.h)
+    Eigen::Matrix4d m_G;                                            // averaging over each table's axles
+    Eigen::VectorXd m_modalMass, m_modalDamping, m_modalStiffness;  // M_b, C_b, K_b (diagonal)
     Eigen::VectorXd m_k1, m_k2, m_k3, m_k4, m_tmp;
     std::vector<double> m_kinks;  // the times an axle is over a support [s], ascending
 };

@@ -63,9 +63,16 @@ double nrmsPercent(const std::vector<double>& a, const std::vector<double>& ref)
 // passes a support, whose slope kink makes the primary dampers' forces jump;
 // stepping across it, as they did before, left 2e-4 of the peak on the
 // bogies' pitch and 4e-4 on the accelerations, and would fail here.
+//
+// And on the german-low track, 4 tables (measured 5e-7 on the bogies'
+// pitch acceleration, 3e-8 and below elsewhere): each model takes the
+// track under the axles its own way (Simbody per axle, Eigen by angle
+// addition over the four axles at once).
 TEST(CarVbi, StandardModelSimbodyMatchesEigen) {
-    for (int tables : {4, 2}) {
-        const std::string args = kShortBridge + "--controller standard --tables " + std::to_string(tables);
+    for (const auto& [tables, track] :
+         std::vector<std::pair<int, std::string>>{{4, ""}, {2, ""}, {4, " --irregularity german-low"}}) {
+        const std::string args =
+            kShortBridge + "--controller standard --tables " + std::to_string(tables) + track;
         const RunFiles a = run("vbi", args + " --engine simbody --simbody.accuracy 1e-9", "std_sb");
         const RunFiles b = run("vbi", args + " --engine reference --reference.substeps 10", "std_ref");
         ASSERT_EQ(a.ts.rows(), b.ts.rows());
@@ -83,7 +90,7 @@ TEST(CarVbi, StandardModelSimbodyMatchesEigen) {
         for (const auto& col : cols) {
             const auto xa = a.ts.get(col), xb = b.ts.get(col);
             EXPECT_GT(peakOf(xb), 0) << col;
-            EXPECT_LT(maxAbsDiff(xa, xb), 1e-5 * peakOf(xb)) << tables << " tables, " << col;
+            EXPECT_LT(maxAbsDiff(xa, xb), 1e-5 * peakOf(xb)) << tables << " tables" << track << ", " << col;
         }
     }
 }
