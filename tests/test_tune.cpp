@@ -1,15 +1,18 @@
 // `vrths tune`: the search on functions whose minimum is known, the tuning
 // of a controller reproduced from best.ini, the robust objective recomputed
-// from the robustness draws, bad points, and the command's outputs.
+// from the robustness draws, bad points, the command's outputs, and the
+// fronts' count of their evaluations.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <mutex>
 #include <sstream>
 
 #include "TestSupport.h"
 #include "apps/runs/AllParameters.h"
+#include "apps/runs/Pareto.h"
 #include "apps/runs/Robustness.h"
 #include "apps/runs/Tune.h"
 #include "models/Json.h"
@@ -245,4 +248,26 @@ TEST(Tune, BestAgainstBestRunsEverySettingOnHeldOutPlants) {
     EXPECT_DOUBLE_EQ(c.rows[0].heldOutP95, v[1] + 0.9 * (v[2] - v[1]));
     // The tuned row is the nominal tuning's best point, run again.
     EXPECT_EQ(c.rows[1].nominal, c.tunings[0].bestNominal);
+}
+
+// The fronts count their evaluations on over their tunings: points + 1 per
+// controller of the budget each (the noise bounds, then the margin row), so
+// a progress line reaches its total once, at the end.
+TEST(Tune, FrontsCountEveryTuningsEvaluations) {
+    const Config cfg = shortChirp("outer");
+    TuneOptions o;
+    o.budget = 5;
+    o.params = {"kalman.process_noise_rms"};
+    std::mutex m;
+    long last = 0, total = 0, calls = 0;
+    const ParetoResult r = traceFronts(cfg, {"outer"}, o, 2, 1, 60, "", {}, [&](long done, long all, double) {
+        std::lock_guard<std::mutex> lock(m);
+        last = std::max(last, done), total = all, ++calls;
+    });
+    ASSERT_EQ(r.fronts.size(), 1u);
+    EXPECT_EQ(r.fronts[0].points.size(), 2u);
+    EXPECT_EQ(frontEvaluations(o, 1, 2), 3 * 5);  // unconstrained, one noise bound, the margin row
+    EXPECT_EQ(total, 15);
+    EXPECT_EQ(last, 15);
+    EXPECT_EQ(calls, 15);
 }

@@ -246,28 +246,35 @@ void compareTunedControllers(const Config& cfg, const PaperStudyOptions& options
     o.workers = options.workers;
     const std::vector<std::string> controllers{"outer", "drc", "dob"};
     const std::vector<CaseCommand> cases{CaseCommand::Chirp, CaseCommand::Vbi};
-    // compareTuned counts its own evaluations: two tunings per controller.
-    const long perCase = long(controllers.size()) * 2 * o.budget;
-    long before = 0;  // the evaluations of the cases before
+    // compareTuned and traceFronts count their own evaluations: two tunings
+    // per controller, then the fronts'.
+    const long compared = long(controllers.size()) * 2 * o.budget;
+    const long perCase =
+        compared + (options.pareto > 0 ? frontEvaluations(o, controllers.size(), options.pareto) : 0);
+    long before = 0;  // the evaluations of the tunings before
     const TuneProgress evaluations = [&](long done, long, double) {
         if (progress.tuning) progress.tuning(before + done, perCase * long(cases.size()));
     };
+
     for (const CaseCommand c : cases) {
+        const long caseBefore = before;
         try {
             result.tuned.push_back(compareTuned(tunedCfg, c, controllers, o, options.heldOut,
                                                 result.dir + "/tuned", progress.tuned, evaluations));
             if (options.pareto > 0 && !interruptSignal()) {
+                before = caseBefore + compared;
                 TuneOptions po = o;
                 po.runCase = c;
                 const std::string dir = result.dir + "/pareto_" + commandName(c);
                 result.fronts.push_back(traceFronts(tunedCfg, controllers, po, options.pareto,
-                                                    options.heldOut, options.margin, dir, progress.tuned));
+                                                    options.heldOut, options.margin, dir, progress.tuned,
+                                                    evaluations));
                 writeParetoFigure(result.fronts.back(), dir);
             }
         } catch (const std::exception& e) {
             result.problems.push_back(std::string("tuned ") + commandName(c) + ": " + e.what());
         }
-        before += perCase;
+        before = caseBefore + perCase;
     }
 }
 

@@ -22,12 +22,13 @@ J finite(double v) { return std::isfinite(v) ? J(v) : J(nullptr); }
 
 // The tuning of one controller under extra constraints, its best measured.
 FrontPoint tunePoint(const Config& base, const TuneOptions& o, const std::vector<TuneConstraint>& extra,
-                     const std::string& metric, long heldOut, long heldOutFirst, const std::string& dir) {
+                     const std::string& metric, long heldOut, long heldOutFirst, const std::string& dir,
+                     const TuneProgress& evaluations) {
     TuneOptions to = o;
     to.constraints.insert(to.constraints.end(), extra.begin(), extra.end());
     RunOutput out;
     out.dir = dir;
-    const TuneResult t = runTune(base, {}, to, out);
+    const TuneResult t = runTune(base, {}, to, out, evaluations);
     FrontPoint p;
     if (!extra.empty()) p.bound = extra.back().text;
     p.row.active = t.active;
@@ -63,9 +64,14 @@ J pointJson(const FrontPoint& p) {
 
 }  // namespace
 
+long frontEvaluations(const TuneOptions& o, size_t controllers, int points) {
+    return long(controllers) * (points + 1) * o.budget;
+}
+
 ParetoResult traceFronts(const Config& cfg, const std::vector<std::string>& controllers, const TuneOptions& o,
                          int points, long heldOut, double phaseMarginBound, const std::string& dir,
-                         const std::function<void(const std::string&)>& progress) {
+                         const std::function<void(const std::string&)>& progress,
+                         const TuneProgress& evaluations) {
     if (points < 2 || points > 12)
         throw ConfigError("pareto", std::to_string(points), "expected 2 to 12 points");
     if (heldOut < 1 || heldOut > kMaxHeldOutPlants)
@@ -86,6 +92,19 @@ ParetoResult traceFronts(const Config& cfg, const std::vector<std::string>& cont
     const auto subdir = [&](const std::string& name, const std::string& label) {
         return dir.empty() ? std::string() : dir + "/" + name + "_" + label;
     };
+    // Each tuning's evaluations counted on from the tunings before it (read
+    // by the tuning's threads, moved on between tunings).
+    const long total = frontEvaluations(o, controllers.size(), points);
+    long before = 0;
+    const TuneProgress counted = [&](long done, long, double best) {
+        if (evaluations) evaluations(before + done, total, best);
+    };
+    const auto point = [&](const Config& base, const std::vector<TuneConstraint>& extra,
+                           const std::string& d) {
+        FrontPoint p = tunePoint(base, o, extra, res.metric, heldOut, res.heldOutFirst, d, counted);
+        before += o.budget;
+        return p;
+    };
 
     // 1. Every controller unconstrained: the noisiest end of the fronts.
     double noiseMax = 0;
@@ -94,7 +113,7 @@ ParetoResult traceFronts(const Config& cfg, const std::vector<std::string>& cont
         base.set("controller", name);
         ParetoFront f;
         f.controller = name;
-        f.points.push_back(tunePoint(base, o, {}, res.metric, heldOut, res.heldOutFirst, subdir(name, "0")));
+        f.points.push_back(point(base, {}, subdir(name, "0")));
         f.points.back().noiseBound = INFINITY;
         if (std::isfinite(f.points.back().commandNoise))
             noiseMax = std::max(noiseMax, f.points.back().commandNoise);
@@ -116,16 +135,15 @@ ParetoResult traceFronts(const Config& cfg, const std::vector<std::string>& cont
         base.set("controller", f.controller);
         for (int i = 1; i < points && !interruptSignal(); ++i) {
             const std::string bound = "command_noise_rms<=" + formatExact(res.noiseBounds[size_t(i)]);
-            f.points.push_back(tunePoint(base, o, {TuneConstraint::parse(bound)}, res.metric, heldOut,
-                                         res.heldOutFirst, subdir(f.controller, std::to_string(i))));
+            f.points.push_back(
+                point(base, {TuneConstraint::parse(bound)}, subdir(f.controller, std::to_string(i))));
             f.points.back().noiseBound = res.noiseBounds[size_t(i)];
             say(f.controller + ": " + bound + " -> " + res.objective + " " +
                 formatTable(f.points.back().row.nominal));
         }
         if (interruptSignal()) break;
         const std::string margin = "phase_margin_deg>=" + formatExact(phaseMarginBound);
-        f.equalMargin = tunePoint(base, o, {TuneConstraint::parse(margin)}, res.metric, heldOut,
-                                  res.heldOutFirst, subdir(f.controller, "margin"));
+        f.equalMargin = point(base, {TuneConstraint::parse(margin)}, subdir(f.controller, "margin"));
         say(f.controller + ": " + margin + " -> " + res.objective + " " +
             formatTable(f.equalMargin.row.nominal));
         for (FrontPoint& p : f.points)

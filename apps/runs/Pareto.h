@@ -62,9 +62,17 @@ struct ParetoResult {
 /// bounds and `heldOut` held-out plants; phase margin bound [deg] for the
 /// equal-margin row. dir (optional): pareto.json, pareto.csv and each
 /// tuning's files in DIR/<controller>_<i>/. ConfigError before anything
-/// runs for bad points/heldOut.
+/// runs for bad points/heldOut. progress(text) after each tuning;
+/// evaluations(done, total, best) after each evaluation, done counted over
+/// all the tunings (total: points + 1 per controller of o.budget each), best
+/// the current tuning's.
 ParetoResult traceFronts(const Config& cfg, const std::vector<std::string>& controllers, const TuneOptions& o,
                          int points, long heldOut, double phaseMarginBound, const std::string& dir,
-                         const std::function<void(const std::string&)>& progress = {});
+                         const std::function<void(const std::string&)>& progress = {},
+                         const TuneProgress& evaluations = {});
+
+/// The evaluations traceFronts runs in all: points + 1 tunings per
+/// controller of o.budget each.
+long frontEvaluations(const TuneOptions& o, size_t controllers, int points);
 
 }  // namespace vrths
