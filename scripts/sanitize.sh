@@ -45,7 +45,8 @@ if [ $# -eq 0 ]; then set -- -E "$skip"; full=1; else full=0; fi
 # everything at exit).
 python=$(sed -n 's/^Python3_EXECUTABLE:[A-Z]*=//p' "$build/CMakeCache.txt")
 runtimes="$(g++ -print-file-name=libasan.so):$(g++ -print-file-name=libubsan.so)"
-LD_PRELOAD="$runtimes" ASAN_OPTIONS="${ASAN_OPTIONS/detect_leaks=1/detect_leaks=0}" \
+# VRTHS_SANITIZED=1: pytest skips its slowest test (the car study's 60 cases).
+LD_PRELOAD="$runtimes" ASAN_OPTIONS="${ASAN_OPTIONS/detect_leaks=1/detect_leaks=0}" VRTHS_SANITIZED=1 \
   PYTHONPATH="$PWD/$build/python${PYTHONPATH:+:$PYTHONPATH}" VRTHS_BUILD="$PWD/$build" \
   VRTHS_PLUGIN=$(ls "$build"/controllers/plugins/extrapolation/*.so 2>/dev/null | head -1) \
   "${python:-python3}" -m pytest -q tests/python
