@@ -44,8 +44,10 @@ if ls "$build"/python/vrths.*.so >/dev/null 2>&1; then
   [ -n "$module" ] || fail "the Python module is not installed in lib/python3/dist-packages"
   # A sanitizer build's module needs the runtimes preloaded into the
   # uninstrumented CPython (as scripts/sanitize.sh does for pytest).
+  # (ldd's output taken whole: `ldd | grep -q` under pipefail fails when
+  # grep's early exit breaks ldd's pipe, a race that left the preload out.)
   preload=""
-  if ldd "$module" | grep -q libasan; then
+  if [[ $(ldd "$module") == *libasan* ]]; then
     preload="$("$cxx" -print-file-name=libasan.so):$("$cxx" -print-file-name=libubsan.so)"
   fi
   LD_PRELOAD="$preload" ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0" \
