@@ -57,12 +57,13 @@ void CarStandardModel::derivative(double t, double spanTime, const Eigen::Vector
     bool onBridge = false;
     // RK4 evaluates each substep's middle twice and its end again as the
     // next one's start: the profile of the last front position is kept.
-    if (const double front = m_vbi.frontAt(t); !(front == m_profileFront)) {
+    const double front = m_vbi.frontAt(t);
+    if (!(front == m_profileFront)) {
         m_axleIrregularity.profile(front, m_z, m_dz, m_ddz);  // zeros without an irregularity
         m_profileFront = front;
     }
     for (int i = 0; i < 4; ++i) {
-        const double x = m_vbi.frontAt(t) - m_vbi.axleOffsets[size_t(i)];
+        const double x = front - m_vbi.axleOffsets[size_t(i)];
         const double dz = m_dz[i];
         z[i] = m_z[i], ddz[i] = m_ddz[i];
         double phiq = 0, phiqd = 0, dphiq = 0, dphiqd = 0, ddphiq = 0;
@@ -95,8 +96,8 @@ void CarStandardModel::derivative(double t, double spanTime, const Eigen::Vector
     const Eigen::Vector4d W = Eigen::Vector4d::Constant(car.axleWeight(m_vbi.gravity));
     const Eigen::Vector4d S =
         vehicleLoad ? Eigen::Vector4d(W + m_G * F1 + mw * (m_G * (v * v * ddz - b))) : W;
-    Eigen::VectorXd rhs = -m_modalDamping.cwiseProduct(qd) - m_modalStiffness.cwiseProduct(q) + Phi * S;
-    Eigen::VectorXd qdd = rhs.cwiseQuotient(m_modalMass);
+    Eigen::VectorXd qdd = (-m_modalDamping.cwiseProduct(qd) - m_modalStiffness.cwiseProduct(q) + Phi * S)
+                              .cwiseQuotient(m_modalMass);
     if (onBridge && mw > 0) {
         // (D + Phi C Phi^T) q'' = rhs with D the diagonal modal mass and
         // C = m_w G of rank 4 at most (G may be singular): by the Woodbury

@@ -367,17 +367,6 @@ bool onCommandLine(int argc, char** argv, const std::string& key) {
     return false;
 }
 
-/// The section of the study that sets key ([base], [axes], [linked]), or null.
-const char* studySectionSetting(const Study& s, const std::string& key) {
-    for (const auto& kv : s.base)
-        if (kv.first == key) return "base";
-    for (const StudyAxis& a : s.axes)
-        if (a.key == key) return "axes";
-    for (const StudyLink& l : s.links)
-        if (l.key == key) return "linked";
-    return nullptr;
-}
-
 }  // namespace
 
 ExitStatus sweepCommand(const CommandLine& cl, int argc, char** argv) {
@@ -392,7 +381,7 @@ ExitStatus sweepCommand(const CommandLine& cl, int argc, char** argv) {
     if (!cl.configFile.empty()) applyConfigFile(cl.configFile, base);
     for (const std::string& key : cl.givenKeys) {
         if (key == "sweep.save" || key == "output.mat" || !onCommandLine(argc, argv, key)) continue;
-        if (const char* section = studySectionSetting(study, key))
+        if (const char* section = study.sectionSetting(key))
             throw ConfigError(key, cl.config.getString(key),
                               std::string("the study sets it in its [") + section + "] (" + cl.study +
                                   "), which a case applies over the command line: change it there");

@@ -132,6 +132,16 @@ void expandStudy(Study& s, std::size_t maxCases) {
     }
 }
 
+const char* Study::sectionSetting(const std::string& key) const {
+    for (const auto& kv : base)
+        if (kv.first == key) return "base";
+    for (const StudyAxis& a : axes)
+        if (a.key == key) return "axes";
+    for (const StudyLink& l : links)
+        if (l.key == key) return "linked";
+    return nullptr;
+}
+
 void linkStudyKey(Study& s, const std::string& key, const std::string& text, const std::string& where) {
     const ParamSpec* spec = findParameter(key);
     if (!spec) throw ConfigError("unknown key '" + clip(key) + "'" + where);
@@ -141,14 +151,12 @@ void linkStudyKey(Study& s, const std::string& key, const std::string& text, con
     while (a < s.axes.size() && s.axes[a].key != axisKey) ++a;
     if (colon == std::string::npos || a == s.axes.size() || s.axes[a].continuous)
         throw ConfigError(key, text, "expected `AXIS: v1,v2,...` naming a listed axis of [axes]" + where);
-    for (const auto& [bk, bv] : s.base)
-        if (bk == key)
-            throw ConfigError("key '" + key + "' is both in [base] and in [linked] of " + s.source);
-    for (const auto& ax : s.axes)
-        if (ax.key == key)
-            throw ConfigError("key '" + key + "' is both in [axes] and in [linked] of " + s.source);
-    for (const auto& l : s.links)
-        if (l.key == key) throw ConfigError("key '" + key + "' twice in [linked] of " + s.source);
+    if (const char* section = s.sectionSetting(key))
+        throw ConfigError("key '" + key + "' " +
+                          (section == std::string("linked")
+                               ? std::string("twice in [linked]")
+                               : "is both in [" + std::string(section) + "] and in [linked]") +
+                          " of " + s.source);
     StudyLink link{key, a, split(text.substr(colon + 1), ',')};
     for (auto& v : link.values) {
         v = trim(v);

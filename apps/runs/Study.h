@@ -54,6 +54,8 @@ struct Study {
     std::vector<std::vector<std::string>> cases;
     /// Case c's own keys and values: each axis's, then each link's.
     std::vector<std::pair<std::string, std::string>> caseValues(size_t c) const;
+    /// The section that sets key: "base", "axes", "linked", or null.
+    const char* sectionSetting(const std::string& key) const;
 };
 
 /// Most cases a study may have (and values an axis may have).
