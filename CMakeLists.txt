@@ -80,17 +80,19 @@ if(VRTHS_SANITIZE)
   target_link_options(vrths_simbody INTERFACE -fsanitize=${VRTHS_SANITIZE})
 endif()
 
-# What a controller plug-in compiles against: the controller and plug-in
-# API's headers (controllers/Plugin.h and what it includes), nothing to link,
-# since a plug-in resolves vrths's symbols from the host binary at load time.
-# The same target in the tree and installed (vrths::plugin), so the example
-# plug-in builds both ways.
+# What a controller plug-in compiles against: the C ABI's headers
+# (controllers/plugin/vrths_plugin.h, C; vrths_plugin.hpp, its header-only
+# C++ wrapper), nothing to link: a plug-in shares no C++ type with the host,
+# only the C table it returns from vrths_plugin_entry. Its other symbols are
+# hidden (two plug-ins' inline wrapper code stays apart). The same target in
+# the tree and installed (vrths::plugin), so the example plug-in builds both
+# ways.
 add_library(vrths_plugin INTERFACE)
 add_library(vrths::plugin ALIAS vrths_plugin)
 target_include_directories(vrths_plugin INTERFACE $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
-target_link_libraries(vrths_plugin INTERFACE Eigen3::Eigen)
 target_compile_features(vrths_plugin INTERFACE cxx_std_17)
-target_compile_options(vrths_plugin INTERFACE $<$<COMPILE_LANGUAGE:CXX>:${VRTHS_NDEBUG_RULE}>)
+target_compile_options(vrths_plugin INTERFACE -fvisibility=hidden
+                       $<$<COMPILE_LANGUAGE:CXX>:-fvisibility-inlines-hidden>)
 
 # The fuzz build (tests/fuzz, scripts/fuzz.sh): a build tree of its own,
 # configured with CC=clang CXX=clang++ -DVRTHS_FUZZ=ON -DBUILD_TESTING=OFF.
@@ -134,7 +136,7 @@ set(VRTHS_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/vrths)
 # A new library goes into one of these lists (configure fails otherwise).
 set(VRTHS_EXPORT_core vrths_simbody vrths_plugin vrths_models vrths_bridge vrths_controllers vrths_loop
     vrths_loop_simbody vrths_forces vrths_engines vrths_link vrths_runs vrths)
-set(VRTHS_HEADERS_core models bridge controllers controllers/loop forces apps/engines apps/link apps/runs)
+set(VRTHS_HEADERS_core models bridge controllers controllers/plugin controllers/loop forces apps/engines apps/link apps/runs)
 set(VRTHS_EXPORT_render vrths_render)
 set(VRTHS_HEADERS_render render)
 set(VRTHS_EXPORT_apps vrths_identify vrths_reports vrths_apps)
@@ -168,7 +170,7 @@ foreach(set core render apps)
   install(EXPORT vrths_${set} NAMESPACE vrths:: FILE vrths_${set}Targets.cmake
           DESTINATION ${VRTHS_INSTALL_CMAKEDIR})
   foreach(dir IN LISTS VRTHS_HEADERS_${set})
-    file(GLOB headers CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/${dir}/*.h)
+    file(GLOB headers CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/${dir}/*.h ${PROJECT_SOURCE_DIR}/${dir}/*.hpp)
     install(FILES ${headers} DESTINATION ${VRTHS_INSTALL_INCLUDEDIR}/${dir})
   endforeach()
 endforeach()
@@ -245,7 +247,8 @@ check_required_components(vrths)
 ]=])
 configure_package_config_file(${PROJECT_BINARY_DIR}/vrthsConfig.cmake.in ${PROJECT_BINARY_DIR}/vrthsConfig.cmake
                               INSTALL_DESTINATION ${VRTHS_INSTALL_CMAKEDIR})
-# 0.x: a minor version may change the plug-in API (VRTHS_PLUGIN_API_VERSION).
+# 0.x: a minor version may change the library API; a plug-in depends on its
+# C ABI version only (VRTHS_PLUGIN_ABI_VERSION, controllers/plugin/vrths_plugin.h).
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/vrthsConfigVersion.cmake
                                  COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/vrthsConfig.cmake ${PROJECT_BINARY_DIR}/vrthsConfigVersion.cmake

@@ -150,7 +150,7 @@ struct ControllerInfo {
     /// (ControllerContext::specimen and every key); `vrths controllers`,
     /// metrics.json ("controller_uses_specimen") and the study say so.
     bool usesSpecimen = false;
-    /// A coupled law of several tables (plug-in API 4); when set, a run of
+    /// A coupled law of several tables (built-ins only); when set, a run of
     /// several tables builds one of these instead of one `factory` law per
     /// table. A registration has `factory`, `multiFactory` or both.
     MultiChannelFactory multiFactory = {};

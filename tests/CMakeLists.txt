@@ -90,6 +90,23 @@ target_compile_options(vrths_test_plugin_crash PRIVATE ${VRTHS_WARNINGS})
 set_target_properties(vrths_test_plugin_crash PROPERTIES PREFIX "lib" OUTPUT_NAME "vrths_test_crash")
 target_compile_definitions(vrths_cli_tests PRIVATE CRASH_PLUGIN="$<TARGET_FILE:vrths_test_plugin_crash>")
 add_dependencies(vrths_cli_tests vrths_test_plugin_crash)
+# A plug-in in plain C (plugins/abi/abi.c): the C ABI as this vrths speaks
+# it, with abi_version + 1, and with a table too small, for the loader's
+# refusals (test_controller_runs.cpp, PluginAbi.*).
+enable_language(C)
+foreach(variant IN ITEMS "" _next _small)
+  add_library(vrths_test_plugin_abi${variant} MODULE plugins/abi/abi.c)
+  target_link_libraries(vrths_test_plugin_abi${variant} PRIVATE vrths::plugin)
+  target_compile_options(vrths_test_plugin_abi${variant} PRIVATE ${VRTHS_WARNINGS})
+  set_target_properties(vrths_test_plugin_abi${variant} PROPERTIES PREFIX "lib" OUTPUT_NAME "vrths_test_abi${variant}"
+                        C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+  add_dependencies(vrths_cli_tests vrths_test_plugin_abi${variant})
+endforeach()
+target_compile_definitions(vrths_test_plugin_abi_next PRIVATE ABI_OFFSET=1)
+target_compile_definitions(vrths_test_plugin_abi_small PRIVATE "TABLE_SIZE=offsetof(vrths_plugin, update)")
+target_compile_definitions(vrths_cli_tests PRIVATE ABI_PLUGIN="$<TARGET_FILE:vrths_test_plugin_abi>"
+                           ABI_NEXT_PLUGIN="$<TARGET_FILE:vrths_test_plugin_abi_next>"
+                           ABI_SMALL_PLUGIN="$<TARGET_FILE:vrths_test_plugin_abi_small>")
 # What the configure found (cmake/VrthsSimbody.cmake), for test_simbody_build.cpp.
 set_source_files_properties(test_simbody_build.cpp PROPERTIES COMPILE_DEFINITIONS
   "VRTHS_TEST_SIMBODY_BUILD=\"${VRTHS_SIMBODY_BUILD}\";VRTHS_TEST_SIMBODY_NDEBUG=$<BOOL:${VRTHS_SIMBODY_NDEBUG}>;VRTHS_TEST_SIMBODY_VERSION=\"${VRTHS_SIMBODY_VERSION}\";VRTHS_TEST_SIMBODY_LIB_DIR=\"${Simbody_LIB_DIR}\";VRTHS_TEST_VERSION=\"${PROJECT_VERSION}\"")

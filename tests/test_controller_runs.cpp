@@ -2,11 +2,15 @@
 // drc filter warning, as users run them.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 
+#include "SafetySupport.h"
 #include "TestSupport.h"
 #include "apps/runs/AllParameters.h"
+#include "controllers/plugin/vrths_plugin.h"
 #include "models/TimeSeries.h"
 
 using namespace vrths;
@@ -123,4 +127,93 @@ TEST(ControllerRuns, ChirpMetricsCarryTheFrequencyDomainIndex) {
          {"\"FEI\"", "\"amplitude\"", "\"phase_deg\"", "\"delay_ms\"", "\"tracking_indicator_m2\""})
         EXPECT_NE(s.find(key), std::string::npos) << key;
     fs::remove_all(dir);
+}
+
+// --- the plug-ins' C ABI (controllers/plugin/vrths_plugin.h) --------------------
+
+namespace {
+
+/// The stderr of a command that must exit 2, and that it wrote one line and no run directory.
+std::string refusal(const std::string& args, const std::string& out) {
+    std::string err;
+    EXPECT_EQ(runVrths(args, &err), 2) << err;
+    EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+    EXPECT_FALSE(fs::exists(out)) << args;
+    return err;
+}
+
+}  // namespace
+
+TEST(PluginAbi, AnotherAbiVersionIsRefusedNamingBoth) {
+    const std::string out = tempPath("abi_next");
+    const std::string err =
+        refusal(std::string("chirp --plugin ") + ABI_NEXT_PLUGIN + " --controller c-abi --out " + out, out);
+    EXPECT_NE(err.find(std::string("--plugin ") + ABI_NEXT_PLUGIN + ": ABI version " +
+                       std::to_string(VRTHS_PLUGIN_ABI_VERSION + 1) + ", this vrths speaks " +
+                       std::to_string(VRTHS_PLUGIN_ABI_VERSION)),
+              std::string::npos)
+        << err;
+}
+
+TEST(PluginAbi, TableSmallerThanTheHostNeedsIsRefused) {
+    const std::string out = tempPath("abi_small");
+    const std::string err =
+        refusal(std::string("chirp --plugin ") + ABI_SMALL_PLUGIN + " --controller c-abi --out " + out, out);
+    EXPECT_NE(err.find(std::string("--plugin ") + ABI_SMALL_PLUGIN + ": its table is " +
+                       std::to_string(offsetof(vrths_plugin, update)) + " bytes, this vrths needs at least " +
+                       std::to_string(sizeof(vrths_plugin))),
+              std::string::npos)
+        << err;
+}
+
+TEST(PluginAbi, PluginInCRunsAndItsErrorCodeStopsTheRun) {
+    const std::string plugin = std::string("--plugin ") + ABI_PLUGIN + " ";
+    const std::string a = tempPath("abi_c"), b = tempPath("abi_none");
+    const std::string run = "chirp --engine reference --chirp.duration 0.3 --out ";
+    std::string err;
+    // u = x_ref: the run of `none`, its signal an extra column.
+    ASSERT_EQ(runVrths(run + a + " " + plugin + "--controller c-abi", &err), 0) << err;
+    ASSERT_EQ(runVrths(run + b + " --controller none", &err), 0) << err;
+    const TimeSeries c = TimeSeries::readCsv(a + "/timeseries.csv"),
+                     none = TimeSeries::readCsv(b + "/timeseries.csv");
+    EXPECT_EQ(c.get("u"), none.get("u"));
+    EXPECT_EQ(c.get("x_table"), none.get("x_table"));
+    const std::vector<double> samples = c.get("c_abi_samples");
+    ASSERT_FALSE(samples.empty());
+    EXPECT_EQ(samples.front(), 1.0);
+    EXPECT_EQ(samples.back(), double(samples.size()));
+    // An error code from update: the loop holds the command and stops (controller.error, exit 3).
+    EXPECT_EQ(runVrths(run + a + " " + plugin + "--controller c-abi --cabi.fail_after 50", &err), 3) << err;
+    const std::string metrics = slurp(a + "/metrics.json");
+    EXPECT_EQ(jsonRaw(metrics, "limit"), "controller.error") << metrics;
+    EXPECT_NE(err.find("c-abi: update failed on purpose at sample 50"), std::string::npos) << err;
+    EXPECT_EQ(TimeSeries::readCsv(a + "/timeseries.csv").get("u").size(), 51u);
+    // Specimen knowledge through the host's key functions is refused as for a built-in.
+    EXPECT_EQ(runVrths(run + a + " " + plugin + "--controller c-abi --cabi.read_key vehicle.masses", &err),
+              2);
+    EXPECT_NE(err.find("specimen knowledge"), std::string::npos) << err;
+    fs::remove_all(a);
+    fs::remove_all(b);
+}
+
+TEST(PluginAbi, ExtrapolationPluginGivesItsReadmeRow) {
+    // README's Fig. 6 row of `extrap` (the default chirp, Simbody engine):
+    // J1 0.34 ms, J2 1.61 %, J3 4.45 % to their printed digits.
+    const std::string out = tempPath("extrap_row");
+    std::string err;
+    ASSERT_EQ(runVrths("chirp --plugin " + kPlugin + " --controller extrap --out " + out, &err), 0) << err;
+    const std::string metrics = slurp(out + "/metrics.json");
+    const auto printed = [&metrics](const char* key) {
+        char buf[32];
+        std::snprintf(buf, sizeof buf, "%.2f", jsonNumber(metrics, key));
+        return std::string(buf);
+    };
+    EXPECT_EQ(printed("J1_delay_ms"), "0.34") << metrics;
+    EXPECT_EQ(printed("J2_nrms_percent"), "1.61") << metrics;
+    EXPECT_EQ(printed("J3_peak_percent"), "4.45") << metrics;
+    // Its own signal and the inner drc's, through the host's inner-controller functions.
+    const TimeSeries ts = TimeSeries::readCsv(out + "/timeseries.csv");
+    EXPECT_FALSE(ts.get("x_ref_compensated").empty());
+    EXPECT_FALSE(ts.get("u_r").empty());
+    fs::remove_all(out);
 }

@@ -14,7 +14,8 @@ endif()
 add_executable(vrths main.cpp)
 target_link_libraries(vrths PRIVATE vrths_apps)
 target_compile_options(vrths PRIVATE ${VRTHS_WARNINGS})
-# Plug-ins resolve the registry's symbols from the binary.
+# The binary exports the whole of vrths_controllers and vrths_models (a
+# plug-in of the C ABI needs none of them: controllers/plugin/vrths_plugin.h).
 # The binary stays at build/apps/vrths, where the scripts and docs name it.
 set_target_properties(vrths PROPERTIES ENABLE_EXPORTS ON RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/apps)
 target_link_options(vrths PRIVATE -Wl,--whole-archive $<TARGET_FILE:vrths_controllers> $<TARGET_FILE:vrths_models> -Wl,--no-whole-archive)

@@ -1,6 +1,7 @@
 # Example controller plug-in (template for your own): a MODULE library that
-# resolves vrths's symbols from the host binary at load time, so it links
-# nothing of vrths; vrths::plugin gives it the API's headers and flags.
+# speaks the C ABI of controllers/plugin/vrths_plugin.h through its C++
+# wrapper, so it links nothing of vrths; vrths::plugin gives it the ABI's
+# headers and flags.
 #
 # In the vrths tree it is built with the rest. Out of the tree, against an
 # installed vrths (cmake --install build --prefix P):

@@ -1,7 +1,9 @@
 // Example controller plug-in for vrths: a delay compensator in front of an
 // existing controller (default `drc`). It is also the template for writing
 // your own plug-in: copy this folder, rename, and build it as a MODULE
-// library (see CMakeLists.txt beside this file).
+// library (see CMakeLists.txt beside this file). It includes only the C ABI's
+// C++ wrapper (controllers/plugin/vrths_plugin.hpp): nothing of vrths's C++
+// crosses dlopen, so it runs with any vrths that speaks its ABI version.
 //
 // What it does (Horiuchi's polynomial extrapolation, docs/MODEL.md section 11):
 // the reference handed to the inner controller is the reference predicted
@@ -15,15 +17,15 @@
 #include <deque>
 #include <memory>
 
-#include "controllers/Plugin.h"
+#include "controllers/plugin/vrths_plugin.hpp"
 
 namespace {
 
-using namespace vrths;
+using namespace vrths::plugin;
 
 class ExtrapolationCompensator : public Controller {
 public:
-    ExtrapolationCompensator(std::unique_ptr<Controller> inner, int order, double horizonSamples)
+    ExtrapolationCompensator(std::unique_ptr<Inner> inner, int order, double horizonSamples)
         : m_inner(std::move(inner)), m_order(order) {
         for (int j = 0; j <= order; ++j) {
             double l = 1;
@@ -48,13 +50,7 @@ public:
         return m_inner->checkReference(maxFrequencyHz);
     }
 
-    std::vector<std::pair<std::string, double>> signals() const override {
-        auto s = m_inner->signals();
-        s.insert(s.begin(), {"x_ref_compensated", m_compensated});
-        return s;
-    }
-
-    // Names once, values per sample without allocating (plug-in API 2).
+    // Names once, values per sample without allocating.
     std::vector<std::string> signalNames() const override {
         auto names = m_inner->signalNames();
         names.insert(names.begin(), "x_ref_compensated");
@@ -68,37 +64,34 @@ public:
     }
 
 private:
-    std::unique_ptr<Controller> m_inner;
+    std::unique_ptr<Inner> m_inner;
     int m_order;
     std::vector<double> m_weights;
     std::deque<double> m_history;
     double m_compensated = 0;
 };
 
+Registration extrapolation() {
+    return {
+        "extrap",
+        "plug-in: polynomial-extrapolation delay compensation of the reference, in front of extrap.inner",
+        {Param::text("extrap.inner", "drc", "-", "controller that receives the compensated reference",
+                     Check::NonEmpty),
+         Param::integer("extrap.order", 3, "-", "order p of the extrapolating polynomial (0..5)",
+                        Check::NonNegative),
+         Param::real("extrap.delay", 0.004, "s",
+                     "time the reference is predicted ahead (default: about drc's own J1 delay on the chirp)",
+                     Check::NonNegative)},
+        [](const Context& ctx) -> std::unique_ptr<Controller> {
+            const long order = ctx.integer("extrap.order");
+            if (order > 5) throw ConfigError("extrap.order", ctx.text("extrap.order"), "must be at most 5");
+            const std::string inner = ctx.text("extrap.inner");
+            if (inner == "extrap") throw ConfigError("extrap.inner", inner, "cannot wrap itself");
+            return std::make_unique<ExtrapolationCompensator>(ctx.controller(inner), int(order),
+                                                              ctx.real("extrap.delay") / ctx.Ts());
+        }};
+}
+
 }  // namespace
 
-extern "C" int vrths_plugin_register(vrths::ControllerRegistry* registry, int apiVersion) {
-    if (apiVersion != VRTHS_PLUGIN_API_VERSION) return 1;
-    registry->add(
-        {"extrap",
-         "plug-in: polynomial-extrapolation delay compensation of the reference, in front of extrap.inner",
-         {ParamSpec::text("extrap.inner", "drc", "-", "controller that receives the compensated reference",
-                          ParamCheck::NonEmpty),
-          ParamSpec::integer("extrap.order", 3, "-", "order p of the extrapolating polynomial (0..5)",
-                             ParamCheck::NonNegative),
-          ParamSpec::real(
-              "extrap.delay", 0.004, "s",
-              "time the reference is predicted ahead (default: about drc's own J1 delay on the chirp)",
-              ParamCheck::NonNegative)},
-         [registry](const ControllerContext& ctx) -> std::unique_ptr<Controller> {
-             const Config& cfg = *ctx.config;
-             const long order = cfg.getInt("extrap.order");
-             if (order > 5)
-                 throw ConfigError("extrap.order", cfg.getString("extrap.order"), "must be at most 5");
-             const std::string inner = cfg.getString("extrap.inner");
-             if (inner == "extrap") throw ConfigError("extrap.inner", inner, "cannot wrap itself");
-             return std::make_unique<ExtrapolationCompensator>(registry->create(inner, ctx), int(order),
-                                                               cfg.getReal("extrap.delay") / ctx.Ts);
-         }});
-    return 0;
-}
+VRTHS_PLUGIN(extrapolation)

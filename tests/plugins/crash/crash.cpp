@@ -9,24 +9,25 @@
 //   none   never (the inner controller's results, byte for byte)
 //   segv   a write through a null pointer (SIGSEGV)
 //   abort  std::abort() (SIGABRT)
-//   throw  a C++ exception from update() (the loop's controller.error interlock)
+//   throw  a C++ exception from update(), which the C ABI's wrapper turns
+//          into VRTHS_FAILED and its message (the loop's controller.error)
 
 #include <csignal>
 #include <cstdlib>
 #include <memory>
 #include <stdexcept>
 
-#include "controllers/Plugin.h"
+#include "controllers/plugin/vrths_plugin.hpp"
 
 namespace {
 
-using namespace vrths;
+using namespace vrths::plugin;
 
 enum class CrashMode { None, Segv, Abort, Throw };
 
 class CrashingController : public Controller {
 public:
-    CrashingController(std::unique_ptr<Controller> inner, CrashMode mode, long afterSamples)
+    CrashingController(std::unique_ptr<Inner> inner, CrashMode mode, long afterSamples)
         : m_inner(std::move(inner)), m_mode(mode), m_after(afterSamples) {}
 
     double update(double x_ref, const Measurement& y) override {
@@ -37,7 +38,6 @@ public:
     std::string checkReference(double maxFrequencyHz) const override {
         return m_inner->checkReference(maxFrequencyHz);
     }
-    std::vector<std::pair<std::string, double>> signals() const override { return m_inner->signals(); }
     std::vector<std::string> signalNames() const override { return m_inner->signalNames(); }
     void signalValues(double* out, size_t n) const override { m_inner->signalValues(out, n); }
 
@@ -61,36 +61,33 @@ private:
         }
     }
 
-    std::unique_ptr<Controller> m_inner;
+    std::unique_ptr<Inner> m_inner;
     CrashMode m_mode;
     long m_after;
     long m_samples = 0;
 };
 
+Registration crash() {
+    return {"crash",
+            "test plug-in: crash.inner, failing on purpose after crash.after_samples samples (crash.mode)",
+            {Param::choice("crash.mode", "segv", {"none", "segv", "abort", "throw"},
+                           "how it fails: none|segv|abort|throw"),
+             Param::integer("crash.after_samples", 100, "-", "samples computed before it fails",
+                            Check::NonNegative),
+             Param::text("crash.inner", "outer", "-", "the controller it runs until then", Check::NonEmpty)},
+            [](const Context& ctx) -> std::unique_ptr<Controller> {
+                const std::string inner = ctx.text("crash.inner");
+                if (inner == "crash") throw ConfigError("crash.inner", inner, "cannot wrap itself");
+                const std::string m = ctx.text("crash.mode");
+                const CrashMode mode = m == "none"    ? CrashMode::None
+                                       : m == "segv"  ? CrashMode::Segv
+                                       : m == "abort" ? CrashMode::Abort
+                                                      : CrashMode::Throw;
+                return std::make_unique<CrashingController>(ctx.controller(inner), mode,
+                                                            ctx.integer("crash.after_samples"));
+            }};
+}
+
 }  // namespace
 
-extern "C" int vrths_plugin_register(vrths::ControllerRegistry* registry, int apiVersion) {
-    if (apiVersion != VRTHS_PLUGIN_API_VERSION) return 1;
-    registry->add(
-        {"crash",
-         "test plug-in: crash.inner, failing on purpose after crash.after_samples samples (crash.mode)",
-         {ParamSpec::choice("crash.mode", "segv", {"none", "segv", "abort", "throw"},
-                            "how it fails: none|segv|abort|throw"),
-          ParamSpec::integer("crash.after_samples", 100, "-", "samples computed before it fails",
-                             ParamCheck::NonNegative),
-          ParamSpec::text("crash.inner", "outer", "-", "the controller it runs until then",
-                          ParamCheck::NonEmpty)},
-         [registry](const ControllerContext& ctx) -> std::unique_ptr<Controller> {
-             const Config& cfg = *ctx.config;
-             const std::string inner = cfg.getString("crash.inner");
-             if (inner == "crash") throw ConfigError("crash.inner", inner, "cannot wrap itself");
-             const std::string m = cfg.getString("crash.mode");
-             const CrashMode mode = m == "none"    ? CrashMode::None
-                                    : m == "segv"  ? CrashMode::Segv
-                                    : m == "abort" ? CrashMode::Abort
-                                                   : CrashMode::Throw;
-             return std::make_unique<CrashingController>(registry->create(inner, ctx), mode,
-                                                         cfg.getInt("crash.after_samples"));
-         }});
-    return 0;
-}
+VRTHS_PLUGIN(crash)
