@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -10,6 +11,7 @@
 #include "SafetySupport.h"
 #include "TestSupport.h"
 #include "apps/runs/AllParameters.h"
+#include "controllers/Plugin.h"
 #include "controllers/plugin/vrths_plugin.h"
 #include "models/TimeSeries.h"
 
@@ -176,7 +178,7 @@ TEST(PluginAbi, PluginInCRunsAndItsErrorCodeStopsTheRun) {
     ASSERT_EQ(runVrths(run + b + " --controller none", &err), 0) << err;
     const TimeSeries c = TimeSeries::readCsv(a + "/timeseries.csv"),
                      none = TimeSeries::readCsv(b + "/timeseries.csv");
-    EXPECT_EQ(c.get("u"), none.get("u"));
+    EXPECT_EQ(c.get("u_cmd"), none.get("u_cmd"));
     EXPECT_EQ(c.get("x_table"), none.get("x_table"));
     const std::vector<double> samples = c.get("c_abi_samples");
     ASSERT_FALSE(samples.empty());
@@ -187,7 +189,7 @@ TEST(PluginAbi, PluginInCRunsAndItsErrorCodeStopsTheRun) {
     const std::string metrics = slurp(a + "/metrics.json");
     EXPECT_EQ(jsonRaw(metrics, "limit"), "controller.error") << metrics;
     EXPECT_NE(err.find("c-abi: update failed on purpose at sample 50"), std::string::npos) << err;
-    EXPECT_EQ(TimeSeries::readCsv(a + "/timeseries.csv").get("u").size(), 51u);
+    EXPECT_EQ(TimeSeries::readCsv(a + "/timeseries.csv").get("u_cmd").size(), 51u);
     // Specimen knowledge through the host's key functions is refused as for a built-in.
     EXPECT_EQ(runVrths(run + a + " " + plugin + "--controller c-abi --cabi.read_key vehicle.masses", &err),
               2);
@@ -216,4 +218,73 @@ TEST(PluginAbi, ExtrapolationPluginGivesItsReadmeRow) {
     EXPECT_FALSE(ts.get("x_ref_compensated").empty());
     EXPECT_FALSE(ts.get("u_r").empty());
     fs::remove_all(out);
+}
+
+namespace {
+vrths_status noCreate(const vrths_context*, void**, char*, uint32_t) { return VRTHS_FAILED; }
+void noDestroy(void*) {}
+vrths_status noUpdate(void*, double, const vrths_measurement*, double*, char*, uint32_t) {
+    return VRTHS_FAILED;
+}
+}  // namespace
+
+TEST(PluginAbi, TableIsReadIntoTheRegistrationOfABuiltIn) {
+    declareAllParameters();
+    const char* const choices[] = {"a", "b"};
+    const vrths_param params[] = {
+        {"tbl.gain", VRTHS_PARAM_REAL, "1.50", "-", "gain", VRTHS_CHECK_POSITIVE, nullptr, 0},
+        {"tbl.list", VRTHS_PARAM_REAL_LIST, "1e-5,2.0", "m", "list", VRTHS_CHECK_NONE, nullptr, 0},
+        {"tbl.mode", VRTHS_PARAM_CHOICE, "b", "-", "mode", VRTHS_CHECK_NONE, choices, 2},
+    };
+    const vrths_tunable tunables[] = {
+        {"tbl.gain", "-", "gain", VRTHS_TUNE_LOG, 0.1, 10, 0},
+        {"outer.poles.pair_hz", "Hz", "pair", VRTHS_TUNE_LOG, 5, 200, 0.125},
+    };
+    vrths_plugin t{};
+    t.abi_version = VRTHS_PLUGIN_ABI_VERSION;
+    t.struct_size = sizeof t;
+    t.name = "tbl";
+    t.description = "a table";
+    t.params = params;
+    t.n_params = 3;
+    t.tunables = tunables;
+    t.n_tunables = 2;
+    t.uses_specimen = 1;
+    t.create = noCreate;
+    t.destroy = noDestroy;
+    t.update = noUpdate;
+    const ControllerInfo info = pluginControllerInfo(&t, "x.so");
+    validateControllerInfo(info);
+    EXPECT_EQ(info.name, "tbl");
+    EXPECT_TRUE(info.usesSpecimen);
+    ASSERT_EQ(info.parameters.size(), 3u);
+    EXPECT_EQ(info.parameters[0].defaultValue, "1.5");  // the exact format, as `vrths config` prints
+    EXPECT_EQ(info.parameters[1].defaultValue, "1e-5,2");
+    EXPECT_EQ(info.parameters[2].choices, (std::vector<std::string>{"a", "b"}));
+    ASSERT_EQ(info.tunables.size(), 2u);
+    // A key's tunable and a pole list's coordinate read and write the configuration.
+    Config cfg;
+    cfg.set("outer.poles", "-100+100j,-100-100j,-300");
+    ASSERT_TRUE(info.tunables[1].get && info.tunables[1].set);
+    EXPECT_NEAR(info.tunables[1].get(cfg), std::sqrt(2.0) * 100 / (2 * M_PI), 1e-9);
+    info.tunables[1].set(cfg, 40);
+    EXPECT_NEAR(info.tunables[1].get(cfg), 40, 1e-9);
+    ASSERT_TRUE(info.tunables[0].get && info.tunables[0].set);
+    // The table's own refusals: no update; parameters counted but not there.
+    vrths_plugin bad = t;
+    bad.update = nullptr;
+    EXPECT_NE(
+        configErrorOf([&] { pluginControllerInfo(&bad, "x.so"); }).find("lacks create, destroy or update"),
+        std::string::npos);
+    bad = t;
+    bad.params = nullptr;
+    EXPECT_NE(configErrorOf([&] { pluginControllerInfo(&bad, "x.so"); }).find("does not point to"),
+              std::string::npos);
+    // A table larger than this host's (a newer header of the same version) is read up to what it knows.
+    struct Larger {
+        vrths_plugin known;
+        double appended;
+    } larger{t, 1.0};
+    larger.known.struct_size = sizeof larger;
+    EXPECT_EQ(pluginControllerInfo(&larger.known, "x.so").name, "tbl");
 }
