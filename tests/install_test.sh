@@ -22,7 +22,7 @@ fail() { echo "install_test: $*" >&2; exit 1; }
 cmake --install "$build" --prefix "$prefix" >"$work/install.log" || { cat "$work/install.log"; fail "install failed"; }
 vrths=$prefix/bin/vrths
 [ -x "$vrths" ] || fail "no $vrths"
-for h in controllers/Controller.h controllers/Plugin.h models/Config.h models/Parameters.h models/Signals.h \
+for h in controllers/plugin/vrths_plugin.h controllers/plugin/vrths_plugin.hpp controllers/Controller.h controllers/Plugin.h models/Config.h models/Parameters.h models/Signals.h \
          apps/runs/Run.h; do
   [ -f "$prefix/include/vrths/$h" ] || fail "header $h not installed"
 done
@@ -68,6 +68,9 @@ configure() {  # SOURCE BINARY
 configure "$src/controllers/plugins/extrapolation" "$work/plugin"
 plugin=$work/plugin/libvrths_extrapolation.so
 [ -f "$plugin" ] || fail "the plug-in build made no $plugin"
+# The C ABI: the plug-in exports its entry point and nothing else of its own.
+exported=$(nm -D --defined-only "$plugin" | awk '$2 ~ /^[TDBVW]$/ {print $3}' | grep -v '^_' || true)
+[ "$exported" = "vrths_plugin_entry" ] || fail "the plug-in exports '$exported', not only vrths_plugin_entry"
 "$vrths" controllers --plugin "$plugin" >"$work/controllers.txt" || fail "vrths controllers --plugin exited $?"
 grep -q '^ *extrap' "$work/controllers.txt" || { cat "$work/controllers.txt"; fail "extrap is not listed"; }
 "$vrths" chirp --plugin "$plugin" --controller extrap --chirp.duration 0.5 --engine reference \
