@@ -126,7 +126,9 @@ vrths_status hostInnerUpdate(vrths_inner* inner, double x_ref, const vrths_measu
         m.x_table = y->x_table;
         m.a_table = y->a_table;
         m.F_actuator = y->F_actuator;
-        m.a_masses.assign(y->a_masses, y->a_masses + (y->a_masses ? y->n_masses : 0));
+        // A plug-in's own measurement: its struct_size says which fields it has.
+        const bool masses = VRTHS_PLUGIN_HAS(y, vrths_measurement, a_masses) && y->a_masses;
+        m.a_masses.assign(y->a_masses, y->a_masses + (masses ? y->n_masses : 0));
         *u = inner->law->update(x_ref, m);
     });
 }
