@@ -1,4 +1,4 @@
-"""Per-sample cost of a controller written in Python (README, docs/PYTHON.md).
+"""Per-sample cost of a controller written in Python (docs/RESULTS.md, docs/PYTHON.md).
 
     PYTHONPATH=build/python python3 scripts/bench_python.py [--repeat N] [--duration S]
 

@@ -24,13 +24,16 @@ PKGS=(build-essential cmake clang-format libsimbody-dev libeigen3-dev libosmesa6
       libboost-program-options-dev libpng-dev libgtest-dev libopenmpi-dev openmpi-bin
       pkg-config libplplot-dev plplot-driver-cairo nlohmann-json3-dev libnlopt-dev libnlopt-cxx-dev
       python3-dev pybind11-dev python3-numpy python3-pytest python3-matplotlib
-      libmatio-dev octave jupyter-nbconvert python3-ipykernel dpkg-dev file)
+      libmatio-dev octave jupyter-nbconvert python3-ipykernel dpkg-dev file
+      man-db bash-completion)
 # libmatio-dev: the MAT-files of output.mat; octave (its octave-cli): the
 # test of the MATLAB/Octave toolbox in apps/matlab (CTest octave.Toolbox).
 # jupyter-nbconvert, python3-ipykernel: pytest executes the notebook
 # docs/examples/lab_loop.ipynb (tests/python/test_notebook.py).
 # dpkg-dev (dpkg-shlibdeps) and file: `cpack -G DEB` declaring the
 # libraries the binary and the Python module link as the .deb's Depends.
+# man-db and bash-completion: `man vrths` and the completion that
+# scripts/setup.sh installs work on a minimal Debian too.
 # What the fast Simbody needs besides: dpkg-source (apt-get source) and
 # Simbody's own build dependencies without the visualizer.
 [ "$fast" -eq 0 ] || PKGS+=(dpkg-dev liblapack-dev libblas-dev)

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Scaling figures of the README (docs/PERFORMANCE.md): wall time of the 200-case sweep
+# Scaling figures of docs/PERFORMANCE.md: wall time of the 200-case sweep
 # studies/scaling_200.ini against local workers (1, 2) and MPI ranks (1, 2, 4
 # on loopback; rank 0 dispatches), and the cost of one reference-engine drc
 # vehicle-bridge run against axles and modes. Run on an idle machine after a

@@ -1,21 +1,32 @@
 #!/usr/bin/env bash
 # One command for a fresh machine: installs the Debian packages vrths needs,
-# builds it optimized (NDEBUG as the Simbody found, cmake/VrthsSimbody.cmake) and runs the
-# default study with the embedded defaults (the paper's values). Installs
-# the Python module vrths into the system Python's site directory, so
-# `python3 -c "import vrths"` works afterwards (docs/PYTHON.md).
+# builds it optimized (NDEBUG as the Simbody found, cmake/VrthsSimbody.cmake),
+# installs the whole project (`cmake --install build`, prefix VRTHS_PREFIX,
+# default /usr/local: bin/vrths on PATH, the man page, the bash completion,
+# the Python module, the MATLAB/Octave toolbox, the example plug-in, the
+# libraries, headers and CMake package) and runs the default study with the
+# embedded defaults (the paper's values). The Python module also goes into
+# the system Python's site directory, so `python3 -c "import vrths"` works
+# anywhere afterwards (docs/PYTHON.md). build/install_manifest*.txt list
+# every file installed: `cat build/install_manifest*.txt | xargs rm -f`
+# removes them (docs/TESTING.md, "Installing").
 #   scripts/setup.sh                  Debian's Simbody binary (a few minutes)
 #   scripts/setup.sh --fast-simbody   first builds Debian's Simbody source Release
 #                                     (install-deps.sh --fast-simbody, ~10-30 min
 #                                     once); vrths then runs ~2x faster on it
 set -euo pipefail
 cd "$(dirname "$0")/.."
+prefix=${VRTHS_PREFIX:-/usr/local}
 bash scripts/install-deps.sh "$@"
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
 cmake --build build -j"$(nproc)"
+SUDO=""
+[ "$(id -u)" -eq 0 ] || SUDO=sudo
+$SUDO cmake --install build --prefix "$prefix"
 if [ -n "$(ls build/python/vrths.*.so 2>/dev/null)" ]; then
-  SUDO=""
-  [ "$(id -u)" -eq 0 ] || SUDO=sudo
+  # PREFIX/lib/python3/dist-packages (above) is Debian's directory of
+  # packaged modules, which python3 searches only for /usr: the component
+  # puts the module where Debian's python3 finds it for any prefix.
   $SUDO cmake --install build --component python
   # A python3 first on PATH that is not Debian's (pyenv, a venv) does not
   # see Debian's site directories, where the module and NumPy are. When it
@@ -36,5 +47,13 @@ if [ -n "$(ls build/python/vrths.*.so 2>/dev/null)" ]; then
     fi
   fi
 fi
-./build/apps/vrths study --out runs/study
+"$prefix/bin/vrths" study --out runs/study
+echo "setup: installed into $prefix: bin/vrths, share/man/man1/vrths.1 (man vrths),"
+echo "  share/bash-completion/completions/vrths, share/vrths/matlab, lib/vrths/plugins, lib, include,"
+echo "  the Python module (import vrths); every file is listed in build/install_manifest*.txt"
+echo "  (undo: cat build/install_manifest*.txt | xargs rm -f)"
+case ":$PATH:" in
+  *":$prefix/bin:"*) ;;
+  *) echo "setup: note: $prefix/bin is not on PATH: add it (export PATH=$prefix/bin:\$PATH)" ;;
+esac
 echo "setup: done; the study (runs, figures, report.md) is in runs/study"

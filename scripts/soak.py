@@ -1,4 +1,4 @@
-"""Soak of vrths (README "Soak"; a benchmark, not part of CI).
+"""Soak of vrths (docs/RESULTS.md "Long runs and the soak"; a benchmark, not part of CI).
 
     python3 scripts/soak.py [--vrths build/apps/vrths] [--hours 1] [--engines reference,simbody]
                             [--spans 100] [--out build/soak] [--keep]

@@ -1,15 +1,20 @@
-// README.md's commands cannot drift from the binary: every `vrths` line of
-// its sh blocks, and Fig. 7's command for each controller of its table, is
-// read by the binary's own parser and, for a chirp or vbi run, its case is
-// built: every check a run makes before it writes anything (an unknown
-// option, an option of another command, a controller an engine does not
-// run). The runs themselves take minutes; the figures are the study's
-// (docs/FIGURES.md). README's Python block runs in tests/python/
-// test_readme.py, its MATLAB block in tests/octave/test_toolbox.m.
+// README.md's and docs/RESULTS.md's commands cannot drift from the binary:
+// every `vrths` line of their sh blocks, and Fig. 7's command for each
+// controller of its table (RESULTS.md), is read by the binary's own parser
+// and, for a chirp or vbi run, its case is built: every check a run makes
+// before it writes anything (an unknown option, an option of another command,
+// a controller an engine does not run). Those runs take minutes; the figures
+// are the study's (docs/FIGURES.md). README's first run is run as it stands
+// and prints what README quotes. README's Python block and RESULTS.md's table
+// of the car's study run in tests/python/test_readme.py, README's MATLAB block
+// in tests/octave/test_toolbox.m.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "TestSupport.h"
@@ -22,8 +27,10 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string readme() {
-    std::ifstream in(test::sourceDir() / "README.md");
+/// A file of the source tree, relative to its root ("README.md", "docs/RESULTS.md").
+std::string sourceFile(const std::string& name) {
+    std::ifstream in(test::sourceDir() / name);
+    EXPECT_TRUE(in.good()) << name;
     std::stringstream s;
     s << in.rdbuf();
     return s.str();
@@ -62,10 +69,9 @@ void inReadmeDirectory(F f) {
     fs::current_path(back);
 }
 
-}  // namespace
-
-TEST(DocsReadme, EveryCommandLineOfItsShellBlocksPassesTheChecksOfARun) {
-    std::istringstream in(readme());
+/// The `vrths` lines of `file`'s sh blocks checked; returns how many.
+int checkShellBlocks(const std::string& file) {
+    std::istringstream in(sourceFile(file));
     std::string line, fence;
     int checked = 0;
     inReadmeDirectory([&] {
@@ -82,15 +88,67 @@ TEST(DocsReadme, EveryCommandLineOfItsShellBlocksPassesTheChecksOfARun) {
             std::vector<std::string> words;
             std::istringstream w(line.substr(6));
             for (std::string word; w >> word;) words.push_back(word);
-            EXPECT_EQ(errorOf(words), "") << line;
+            EXPECT_EQ(errorOf(words), "") << file << ": " << line;
             ++checked;
         }
     });
-    EXPECT_GE(checked, 8);  // the first run's five, the lab loop's four, less none
+    return checked;
+}
+
+}  // namespace
+
+TEST(DocsReadme, EveryCommandLineOfItsShellBlocksPassesTheChecksOfARun) {
+    EXPECT_GE(checkShellBlocks("README.md"), 9);  // the first run's five, the lab loop's four
+}
+
+TEST(DocsReadme, EveryCommandLineOfResultsShellBlocksPassesTheChecksOfARun) {
+    // The car's three, the lab loop's four, real time's two, the split run's two, OpenFresco's one.
+    EXPECT_GE(checkShellBlocks("docs/RESULTS.md"), 12);
+}
+
+TEST(DocsReadme, TheFirstRunPrintsTheFiguresReadmeQuotes) {
+    // README: "prints one line, `chirp drc/simbody: J1 ..., J2 ..., J3 ...,
+    // 20001 samples, … -> runs/chirp`" and names J2_nrms_percent's value.
+    std::string text = sourceFile("README.md");
+    std::replace(text.begin(), text.end(), '\n', ' ');
+    const std::string lead = "prints one line, `";
+    const size_t at = text.find(lead);
+    ASSERT_NE(at, std::string::npos) << "README's first run quotes the line it prints";
+    const std::string quote =
+        text.substr(at + lead.size(), text.find('`', at + lead.size()) - at - lead.size());
+    const std::string ellipsis = "…";
+    const size_t cut = quote.find(ellipsis);
+    ASSERT_NE(cut, std::string::npos) << quote;
+    const std::string head = quote.substr(0, cut), tail = quote.substr(cut + ellipsis.size());
+    ASSERT_NE(head.find("J2 "), std::string::npos) << quote;
+    const size_t j2 = text.find("`J2_nrms_percent` first");
+    ASSERT_NE(j2, std::string::npos);
+    const std::string j2Text = text.substr(j2, text.find(')', j2) - j2);
+    const std::string j2Quoted = trim(j2Text.substr(j2Text.rfind(':') + 1));  // "8.20 %"
+
+    const std::string dir = test::tempPath("readme_first_run"), back = fs::current_path();
+    fs::create_directories(dir);
+    fs::current_path(dir);
+    std::string out, err;
+    const int status = test::runVrths("chirp --controller drc", &err, &out);  // README's command
+    fs::current_path(back);
+    ASSERT_EQ(status, 0) << err;
+    out = trim(out);
+    EXPECT_EQ(out.substr(0, head.size()), head) << "README quotes: " << quote;
+    ASSERT_GE(out.size(), tail.size());
+    EXPECT_EQ(out.substr(out.size() - tail.size()), tail) << "README quotes: " << quote;
+    std::ifstream metrics(dir + "/runs/chirp/metrics.json");
+    std::stringstream m;
+    m << metrics.rdbuf();
+    const auto json = nlohmann::json::parse(m.str());
+    char j2Value[32];
+    std::snprintf(j2Value, sizeof j2Value, "%.2f %%", json.at("J2_nrms_percent").get<double>());
+    EXPECT_EQ(j2Quoted, j2Value) << "README: " << j2Text;
+    fs::remove_all(dir);
 }
 
 TEST(DocsReadme, Fig7sCommandRunsEachControllerOfItsTable) {
-    const std::string text = readme();
+    const std::string text = sourceFile("docs/RESULTS.md");
     const size_t fig = text.find("**Fig. 7");
     ASSERT_NE(fig, std::string::npos);
     const std::string note =

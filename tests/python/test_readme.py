@@ -1,5 +1,5 @@
-"""README.md's Python block, run as it stands, and its table of the car's study, every cell (the
-front page cannot drift)."""
+"""README.md's Python block, run as it stands, and docs/RESULTS.md's table of the car's study,
+every cell (the front page and the results cannot drift)."""
 import os
 import re
 
@@ -28,8 +28,8 @@ def test_readme_python_block_runs_and_does_what_it_says(root, tmp_path, monkeypa
 @pytest.mark.skipif(os.environ.get("VRTHS_SANITIZED") == "1",
                     reason="60 car cases: minutes under the sanitizers; the plain suite runs it")
 def test_readme_car_study_table_is_what_the_study_gives(root):
-    """README's table of the car's study, every cell, is studies/car.ini run now (the reference engine, 60 cases)."""
-    text = (root / "README.md").read_text()
+    """RESULTS.md's table of the car's study, every cell, is studies/car.ini run now (the reference engine, 60 cases)."""
+    text = (root / "docs" / "RESULTS.md").read_text()
     rows = re.findall(r"^\| (smooth|german-low), (\d+) km/h \| (\d) \|(.*)\|$", text, re.M)
     assert len(rows) == 12
     results = vrths.sweep(study=str(root / "studies" / "car.ini"), workers=2)
