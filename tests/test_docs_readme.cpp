@@ -7,14 +7,19 @@
 // are the study's (docs/FIGURES.md). README's first run is run as it stands
 // and prints what README quotes. README's Python block and RESULTS.md's table
 // of the car's study run in tests/python/test_readme.py, README's MATLAB block
-// in tests/octave/test_toolbox.m.
+// in tests/octave/test_toolbox.m. Every relative link of README.md and docs/*.md
+// names a file that exists and, with a #anchor into a page, one of its headings.
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
+#include <regex>
+#include <set>
 #include <sstream>
 
 #include "TestSupport.h"
@@ -174,4 +179,78 @@ TEST(DocsReadme, Fig7sCommandRunsEachControllerOfItsTable) {
         ++controllers;
     }
     EXPECT_EQ(controllers, 5);  // none, outer, drc, dob, standard-sampled
+}
+
+namespace {
+
+/// GitHub's anchor of a heading: lower case, every character but letters,
+/// digits, '_', '-' and ' ' dropped, spaces made '-'. The headings' only
+/// non-ASCII characters are dashes and arrows, which GitHub drops too.
+std::string anchorOf(const std::string& heading) {
+    std::string a;
+    for (unsigned char c : trim(heading)) {
+        if (std::isalnum(c) || c == '_' || c == '-') a += static_cast<char>(std::tolower(c));
+        if (c == ' ') a += '-';
+    }
+    return a;
+}
+
+/// The text of a Markdown file without its fenced blocks, and its headings' anchors.
+struct Page {
+    std::string prose;
+    std::set<std::string> anchors;
+};
+
+Page pageOf(const fs::path& file) {
+    std::ifstream in(file);
+    Page page;
+    std::map<std::string, int> seen;
+    bool fenced = false;
+    for (std::string line; std::getline(in, line);) {
+        if (line.rfind("```", 0) == 0) {
+            fenced = !fenced;
+            continue;
+        }
+        if (fenced) continue;
+        page.prose += line + "\n";
+        if (line.rfind("#", 0) == 0) {
+            const std::string a = anchorOf(line.substr(line.find_first_not_of('#')));
+            const int n = seen[a]++;  // GitHub numbers a repeated heading's anchor
+            page.anchors.insert(n == 0 ? a : a + "-" + std::to_string(n));
+        }
+    }
+    return page;
+}
+
+}  // namespace
+
+TEST(DocsReadme, EveryRelativeLinkOfReadmeAndDocsNamesAFileAndAHeadingThatExist) {
+    const fs::path root = test::sourceDir();
+    std::vector<fs::path> files{root / "README.md"};
+    for (const auto& e : fs::directory_iterator(root / "docs"))
+        if (e.path().extension() == ".md") files.push_back(e.path());
+    ASSERT_TRUE(std::find(files.begin(), files.end(), root / "docs" / "RESULTS.md") != files.end());
+    const std::regex link(R"(\]\(([^)\s]+)\))");
+    int checked = 0, anchored = 0;
+    for (const auto& file : files) {
+        const Page page = pageOf(file);
+        for (std::sregex_iterator m(page.prose.begin(), page.prose.end(), link), end; m != end; ++m) {
+            const std::string target = (*m)[1];
+            if (target.find("://") != std::string::npos || target.rfind("mailto:", 0) == 0) continue;
+            const size_t hash = target.find('#');
+            const std::string path = target.substr(0, hash);
+            const fs::path to = path.empty() ? file : (file.parent_path() / path).lexically_normal();
+            const std::string where = fs::relative(file, root).string() + ": " + target;
+            ++checked;
+            if (!fs::exists(to)) {
+                ADD_FAILURE() << where << " names no file";
+                continue;
+            }
+            if (hash == std::string::npos || to.extension() != ".md") continue;
+            EXPECT_EQ(pageOf(to).anchors.count(target.substr(hash + 1)), 1u) << where << " names no heading";
+            ++anchored;
+        }
+    }
+    EXPECT_GE(checked, 100);
+    EXPECT_GE(anchored, 30);
 }
