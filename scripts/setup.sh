@@ -7,9 +7,9 @@
 # libraries, headers and CMake package) and runs the default study with the
 # embedded defaults (the paper's values). The Python module also goes into
 # the system Python's site directory, so `python3 -c "import vrths"` works
-# anywhere afterwards (docs/PYTHON.md). build/install_manifest*.txt list
-# every file installed: `cat build/install_manifest*.txt | xargs rm -f`
-# removes them (docs/TESTING.md, "Installing").
+# anywhere afterwards (docs/PYTHON.md). build/install_manifest.txt and
+# build/install_manifest_python.txt list every file installed: `xargs rm -f
+# < FILE` for each removes them (docs/TESTING.md, "Installing").
 #   scripts/setup.sh                  Debian's Simbody binary (a few minutes)
 #   scripts/setup.sh --fast-simbody   first builds Debian's Simbody source Release
 #                                     (install-deps.sh --fast-simbody, ~10-30 min
@@ -51,7 +51,7 @@ fi
 echo "setup: installed into $prefix: bin/vrths, share/man/man1/vrths.1 (man vrths),"
 echo "  share/bash-completion/completions/vrths, share/vrths/matlab, lib/vrths/plugins, lib, include,"
 echo "  the Python module (import vrths); every file is listed in build/install_manifest*.txt"
-echo "  (undo: cat build/install_manifest*.txt | xargs rm -f)"
+echo "  (undo: xargs rm -f < build/install_manifest.txt; xargs rm -f < build/install_manifest_python.txt)"
 case ":$PATH:" in
   *":$prefix/bin:"*) ;;
   *) echo "setup: note: $prefix/bin is not on PATH: add it (export PATH=$prefix/bin:\$PATH)" ;;
