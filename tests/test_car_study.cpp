@@ -11,6 +11,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 
 #include "SweepSupport.h"
 #include "TestSupport.h"
@@ -18,6 +19,8 @@
 #include "apps/runs/Study.h"
 #include "apps/runs/Sweep.h"
 #include "models/Config.h"
+#include "models/Json.h"
+#include "models/Numbers.h"
 
 using namespace vrths;
 using namespace vrths::test;
@@ -138,4 +141,36 @@ TEST(CarStudy, OneCaseSweepReportsTheWorstTableAndDrawsTheFigure) {
     EXPECT_GT(fs::file_size(dir + "/plots/car_tables.png"), 1000u);
     EXPECT_TRUE(fs::exists(dir + "/plots/car_tables.svg"));
     fs::remove_all(dir);
+}
+
+// A coupling sweep's summary.md shows its point: each other table's peak
+// ratio, the same number as a plain `vrths chirp` of that case writes in its
+// metrics.json (coupling.tables[0].peak_ratio), in the summary's format.
+TEST(CarStudy, CouplingSummaryShowsEachOtherTablesPeakRatio) {
+    const std::string dir = tempPath("car_coupling_sweep"), single = tempPath("car_coupling_one");
+    fs::remove_all(dir);
+    fs::remove_all(single);
+    const std::string study = tempPath("car_coupling.ini");
+    std::ofstream(study)
+        << "[base]\nengine = reference\nspecimen = car\nchirp.table = 1\nchirp.duration = 2\n"
+           "controller = drc\n[axes]\ntables = 2\n[linked]\ntable.scale = tables: 4\n"
+           "[sweep]\ncommand = chirp\n";
+    std::string err;
+    ASSERT_EQ(runVrths("sweep --study " + study + " --workers 1 --out " + dir, &err), 0) << err;
+    ASSERT_EQ(runVrths("chirp --engine reference --specimen car --chirp.table 1 --chirp.duration 2 "
+                       "--controller drc --tables 2 --table.scale 4 --out " +
+                           single,
+                       &err),
+              0)
+        << err;
+    const auto m = readJsonFile(single + "/metrics.json");
+    const double ratio = m.at("coupling").at("tables")[0].at("peak_ratio").get<double>();
+    EXPECT_GT(ratio, 0.0);
+    std::ifstream in(dir + "/summary.md");
+    const std::string md((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    EXPECT_NE(md.find("| coupling.tables_1.peak_ratio |"), std::string::npos) << md;
+    EXPECT_NE(md.find("| " + formatTable(ratio) + " |"), std::string::npos) << md;
+    fs::remove_all(dir);
+    fs::remove_all(single);
+    fs::remove(study);
 }

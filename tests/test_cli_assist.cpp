@@ -99,7 +99,7 @@ TEST(CliSuggestions, UnknownOptionKeyCommandAndController) {
     EXPECT_EQ(refused("chrp"),
               "vrths: unknown command 'chrp' (commands: chirp, vbi, serve, sweep, robustness, "
               "tune, excite, identify, design, modes, bench, render, plot, track, study, config, "
-              "controllers, help) \u2014 did you mean 'chirp'?\n");
+              "controllers, completion, man, help) \u2014 did you mean 'chirp'?\n");
     EXPECT_EQ(
         refused("chirp --controller drx --engine reference --chirp.duration 0.1"),
         "vrths: invalid value 'drx' for controller: unknown controller (registered: none, outer, drc, dob, "
@@ -145,7 +145,7 @@ TEST(CliProgress, QuietInAPipeWithAnEtaOnATerminal) {
 
 TEST(CliCompletion, OffersCommandsOptionsKeysAndControllers) {
     EXPECT_EQ(complete("vrths ch"), "chirp");
-    EXPECT_EQ(complete("vrths co"), "config controllers");  // completion and man are hidden
+    EXPECT_EQ(complete("vrths co"), "config controllers completion");  // the table's order
     EXPECT_EQ(complete("vrths chirp --controller d"), "drc dob drc-preview");
     EXPECT_EQ(complete("vrths vbi --controller standard"), "standard standard-sampled");
     EXPECT_EQ(complete("vrths chirp --engine = r"), "reference");  // --engine=r, split by bash
@@ -159,6 +159,25 @@ TEST(CliCompletion, OffersCommandsOptionsKeysAndControllers) {
     for (const CommandSpec& c : commands())
         if (!c.hidden) all += (all.empty() ? "" : " ") + c.name;
     EXPECT_EQ(complete("vrths \"\""), all);
+}
+
+// Piped, `vrths man` is the roff source; on a terminal (a pty through
+// script(1)) it is formatted by man(1): the roff requests are gone.
+TEST(CliManual, ManIsFormattedOnATerminalAndRoffInAPipe) {
+    std::string page;
+    ASSERT_EQ(runVrths("man", nullptr, &page), 0);
+    EXPECT_NE(page.find(".TH VRTHS 1"), std::string::npos);
+    if (std::system("command -v script >/dev/null && command -v man >/dev/null") != 0)
+        GTEST_SKIP() << "no script(1) or man(1)";
+    const std::string tty = tempPath("man.tty");
+    const std::string cmd = "MANPAGER=cat PAGER=cat MANWIDTH=80 script -qec '" + std::string(VRTHS_BINARY) +
+                            " man' /dev/null >" + tty;
+    ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+    const std::string shown = slurpFile(tty);
+    EXPECT_EQ(shown.find(".TH"), std::string::npos) << shown.substr(0, 400);
+    EXPECT_EQ(shown.find("\n.B "), std::string::npos) << shown.substr(0, 400);
+    EXPECT_NE(shown.find("VRTHS(1)"), std::string::npos) << shown.substr(0, 400);
+    std::filesystem::remove(tty);
 }
 
 TEST(CliManual, ManPageListsEveryCommandOptionAndKey) {

@@ -121,6 +121,25 @@ TEST(TuneSearch, BadPointsAreSkippedAndTheResultDoesNotDependOnThreads) {
     EXPECT_NEAR(bestOf(one).values[0], 1.3, 2e-2);
 }
 
+TEST(TuneSearch, TheBestIsConvergedOnlyWhereItsLocalSearchStoppedByItsTolerance) {
+    TuneEvaluation e;
+    const std::vector<std::string> reasons{"budget used", "xtol reached", "ftol reached", "interrupted"};
+    e.stage = "local-1";
+    EXPECT_FALSE(searchConverged(e, reasons));
+    e.stage = "local-2";
+    EXPECT_TRUE(searchConverged(e, reasons));
+    e.stage = "local-3";
+    EXPECT_TRUE(searchConverged(e, reasons));
+    e.stage = "local-4";
+    EXPECT_FALSE(searchConverged(e, reasons));
+    e.stage = "local-5";  // no such search
+    EXPECT_FALSE(searchConverged(e, reasons));
+    for (const char* stage : {"start", "global"}) {
+        e.stage = stage;
+        EXPECT_FALSE(searchConverged(e, reasons)) << stage;
+    }
+}
+
 TEST(Tune, BestIniReproducesTheBestObjectiveExactly) {
     const Config cfg = shortChirp("drc");
     TuneOptions o;
@@ -181,10 +200,10 @@ TEST(Tune, PointsThatTripAreBadPointsNotErrors) {
 
 TEST(TuneCommand, WritesItsFilesAndChirpWithBestIniReportsTheSameJ2) {
     const std::string dir = tempPath("tune_cli"), rerun = tempPath("tune_cli_rerun");
-    std::string err;
+    std::string err, out;
     ASSERT_EQ(
         runVrths("tune --controller dob --chirp.duration 2 --budget 8 --params dob.cutoff_hz --out " + dir,
-                 &err),
+                 &err, &out),
         0)
         << err;
     for (const char* f : {"tune.json", "best.ini", "convergence.png", "convergence.svg"})
@@ -193,6 +212,13 @@ TEST(TuneCommand, WritesItsFilesAndChirpWithBestIniReportsTheSameJ2) {
     EXPECT_EQ(j.at("controller"), "dob");
     EXPECT_EQ(j.at("objective"), "J2");
     EXPECT_EQ(j.at("evaluations").size(), size_t(j.at("evaluations_run").get<long>()));
+    // 8 runs: the start, one global point, 3 for each of the two local
+    // searches, which spend them before their tolerance: no optimum is
+    // shown, and the summary must not call the best one.
+    for (const auto& why : j.at("optimizer").at("stop_reasons")) EXPECT_EQ(why, "budget used");
+    EXPECT_EQ(j.at("converged"), false);
+    EXPECT_EQ(out.find("interior optimum"), std::string::npos) << out;
+    EXPECT_NE(out.find("the budget was spent before a local search converged"), std::string::npos) << out;
     ASSERT_EQ(runVrths("chirp --config " + dir + "/best.ini --out " + rerun, &err), 0) << err;
     const auto m = parseJson(readFile(rerun + "/metrics.json"));
     EXPECT_EQ(m.at("J2_nrms_percent").get<double>(), j.at("best").at("objective").get<double>());

@@ -164,19 +164,15 @@ const std::vector<CommandSpec>& commands() {
          "tune may search)",
          V{"plugin", "tunables", "config"}, [](const std::string& k) { return k == "control.rate_hz"; },
          [](const CommandLine& cl, int, char**) { return listControllersCommand(cl); }},
-        // Hidden: what the build generates for bash and man (Manual.h).
-        {"completion", "print the bash completion script", V{}, nullptr,
+        // What the build also installs for bash and man (Manual.h).
+        {"completion", "print the bash completion script (`source <(vrths completion)`; set-up installs it)",
+         V{}, nullptr,
          [](const CommandLine&, int, char**) {
              std::fputs(bashCompletion().c_str(), stdout);
              return kExitOk;
-         },
-         nullptr, true},
-        {"man", "print the manual page vrths.1 (roff)", V{}, nullptr,
-         [](const CommandLine&, int, char**) {
-             std::fputs(manPage().c_str(), stdout);
-             return kExitOk;
-         },
-         nullptr, true},
+         }},
+        {"man", "show the manual page (formatted on a terminal; piped: the roff of vrths.1)", V{}, nullptr,
+         [](const CommandLine&, int, char**) { return showManPage() == 0 ? kExitOk : kExitError; }},
         {"help", "show this help", V{}, nullptr,
          [](const CommandLine& cl, int, char**) {
              std::fputs(helpText("").c_str(), stdout);

@@ -1,6 +1,10 @@
 #include "Manual.h"
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <cstdio>
+#include <cstdlib>
 #include <map>
 #include <set>
 #include <sstream>
@@ -169,6 +173,18 @@ std::string manPage() {
               "docs/PARAMETERS.md (every key), docs/PYTHON.md (the Python module vrths). The MATLAB/Octave "
               "toolbox is installed in share/vrths/matlab.\n");
     return os.str();
+}
+
+int showManPage() {
+    const std::string page = manPage();
+    // Raw roff is unreadable on a terminal; man(1) formats it (and pages it).
+    if (isatty(STDOUT_FILENO) && std::system("command -v man >/dev/null 2>&1") == 0) {
+        if (FILE* pipe = popen("man -l -", "w")) {
+            const bool written = std::fwrite(page.data(), 1, page.size(), pipe) == page.size();
+            if (pclose(pipe) == 0 && written) return 0;
+        }
+    }
+    return std::fwrite(page.data(), 1, page.size(), stdout) == page.size() ? 0 : 1;
 }
 
 }  // namespace vrths

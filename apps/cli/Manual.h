@@ -19,4 +19,9 @@ std::string bashCompletion();
 /// key with its unit, choices and default, the exit statuses.
 std::string manPage();
 
+/// `vrths man`: on a terminal the page formatted by `man -l -` (when man(1)
+/// is there), else its roff on stdout (`vrths man > vrths.1`). Returns the
+/// exit status.
+int showManPage();
+
 }  // namespace vrths

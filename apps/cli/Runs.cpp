@@ -234,7 +234,10 @@ ExitStatus runTuneCommand(const CommandLine& cl) {
     for (const auto& a : r.active) active += (active.empty() ? "" : ", ") + a;
     if (best)
         std::printf("active at the best: %s\n",
-                    active.empty() ? "nothing (an interior optimum)" : active.c_str());
+                    !active.empty() ? active.c_str()
+                    : r.converged   ? "nothing (an interior optimum)"
+                                    : "nothing at a bound, but the budget was spent before a local search "
+                                      "converged (raise --budget to know whether it is an optimum)");
     std::printf("-> %s (tune.json, best.ini, convergence.png)\n", out.dir.c_str());
     if (r.status != RunStatus::Ok) {
         std::fprintf(stderr, "vrths: tune interrupted after %zu evaluations (results so far kept in %s)\n",

@@ -89,7 +89,7 @@ std::string resolveKey(const std::string& name) {
     if (found.size() == 1) return found[0];
     if (found.size() > 1)
         throw ConfigError("ambiguous key '" + name + "' (" + found[0] + " or " + found[1] + ")");
-    throw ConfigError("unknown key '" + name + "' (vrths.Config().keys() lists them)");
+    throw unknownKeyError(name, " (vrths.Config().keys() lists them)");
 }
 
 std::string formatValue(const std::string& key, py::handle value) {
@@ -915,6 +915,7 @@ py::dict tuneResultDict(const TuneResult& r) {
     d["best_values"] = bestValues;
     d["best_objective"] = r.best >= 0 ? r.evaluations[size_t(r.best)].objective : NAN;
     d["active"] = r.active;
+    d["converged"] = r.converged;
     d["best_nominal"] = r.bestNominal;
     d["best"] = bestConfig(r);
     d["best_ini"] = r.bestIni;

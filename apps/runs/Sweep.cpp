@@ -439,6 +439,12 @@ void Sweep::writeTables(const std::string& title) const {
     std::vector<std::string> main;
     for (const auto& n : candidates)
         if (names.count(n)) main.push_back(n);
+    // A coupling run's point is how far the driven table moves the others:
+    // each other table's peak ratio (metrics.json `coupling.tables`).
+    for (const auto& n : names)
+        if (n.rfind("coupling.tables_", 0) == 0 && n.size() > 11 &&
+            n.compare(n.size() - 11, 11, ".peak_ratio") == 0)
+            main.push_back(n);
 
     std::ostringstream md;
     md << "# Sweep " << title << "\n\n"

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <mutex>
 #include <nlopt.hpp>
 #include <numeric>
@@ -403,6 +404,19 @@ std::string localSearch(nlopt::algorithm algorithm, const UnitMap& map, std::vec
     }
 }
 
+}  // namespace
+
+bool searchConverged(const TuneEvaluation& best, const std::vector<std::string>& stopReasons) {
+    const std::string prefix = "local-";
+    if (best.stage.compare(0, prefix.size(), prefix) != 0) return false;
+    const size_t s = size_t(std::strtoul(best.stage.c_str() + prefix.size(), nullptr, 10));
+    if (s < 1 || s > stopReasons.size()) return false;
+    const std::string& why = stopReasons[s - 1];
+    return why == "success" || why == "ftol reached" || why == "xtol reached" || why == "stopval reached";
+}
+
+namespace {
+
 nlohmann::ordered_json valuesJson(const std::vector<TunableParam>& params, const std::vector<double>& x) {
     nlohmann::ordered_json v = nlohmann::ordered_json::object();
     for (size_t i = 0; i < params.size(); ++i) v[params[i].name] = x[i];
@@ -584,6 +598,7 @@ TuneResult runTune(const Config& cfg, const std::set<std::string>& given, const 
     result.constraints = o.constraints;
     result.penalties = o.penalties;
     if (best) {
+        result.converged = searchConverged(*best, search.stopReasons);
         for (size_t i = 0; i < o.constraints.size(); ++i) {
             const TuneConstraint& k = o.constraints[i];
             const double g = best->figures[i];
@@ -681,6 +696,7 @@ TuneResult runTune(const Config& cfg, const std::set<std::string>& given, const 
         j["penalties"] = pe;
     }
     j["active"] = result.active;
+    j["converged"] = result.converged;
     J rows = J::array();
     for (size_t i = 0; i < evals.size(); ++i) {
         const TuneEvaluation& e = evals[i];

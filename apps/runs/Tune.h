@@ -122,6 +122,11 @@ struct TuneResult {
     /// box (within 1e-3 of its width), e.g. "phase_margin_deg>=45",
     /// "outer.poles.frequency at upper bound 125".
     std::vector<std::string> active;
+    /// Whether the best point is where a local search stopped by its own
+    /// tolerance (success, ftol, xtol, stopval): false when the best is a start
+    /// or global point or its search spent its budget, so an empty `active`
+    /// then shows no optimum, only where the budget ran out.
+    bool converged = false;
     Config bestConfig;    ///< the configuration of the best point
     std::string bestIni;  ///< best.ini
     JsonObject json;      ///< tune.json
@@ -144,6 +149,11 @@ struct TuneSearch {
     long globalPoints = 0;                    ///< the Latin-hypercube points
     std::vector<std::string> stopReasons;     ///< one per local search
 };
+
+/// Whether best was found by a local search (stage "local-N") that ended by
+/// its own tolerance (stopReasons[N-1] success, ftol, xtol or stopval
+/// reached), not by its budget: TuneResult::converged.
+bool searchConverged(const TuneEvaluation& best, const std::vector<std::string>& stopReasons);
 
 /// The search of runTune on any objective (steps 1 and 2 above) with the
 /// budget, starts, optimizer and workers of o: evaluate(values, stage) is

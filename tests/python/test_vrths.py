@@ -102,6 +102,12 @@ def test_unknown_and_ambiguous_keys_raise():
         vrths.chirp(**{"table.nope": 1})
     with pytest.raises(ValueError, match="unknown key 'tablekp'"):
         vrths.Config(tablekp=1)
+    # A mistyped key gets the CLI's suggestion, by item and by keyword.
+    cfg = vrths.Config()
+    with pytest.raises(ValueError, match="unknown key 'controler'.*did you mean 'controller'"):
+        cfg["controler"] = "drc"
+    with pytest.raises(ValueError, match="did you mean 'controller'"):
+        vrths.chirp(controler="drc")
 
 
 # --- runs equal the CLI's ------------------------------------------------------------------
