@@ -328,3 +328,37 @@ TEST(Promises, BadInputNamesTheKeyAndTheValue) {
     EXPECT_EQ(err, "vrths: option '--robust' is not read by vrths chirp (it belongs to: tune, study)\n");
     EXPECT_FALSE(fs::exists(dir));
 }
+
+// LINK.md: `vrths serve` waits for its peer; "SIGINT/SIGTERM while
+// waiting: exit 130/143, nothing written" — for the link and for OpenFresco.
+TEST(Promises, ServeStoppedWhileWaitingExits130Or143AndWritesNothing) {
+    struct Wait {
+        std::vector<std::string> args;
+        int signo, status;
+    };
+    const std::vector<Wait> waits{
+        {{"serve", "--listen", "udp://127.0.0.1:0"}, SIGTERM, 143},
+        {{"serve", "--protocol", "openfresco", "--listen", "tcp://127.0.0.1:0"}, SIGINT, 130},
+    };
+    for (const Wait& w : waits) {
+        SCOPED_TRACE(w.args.back() + " " + signalName(w.signo));
+        const std::string dir = tempPath("promise_serve_wait"), log = dir + ".log";
+        std::vector<std::string> argv{VRTHS_BINARY};
+        argv.insert(argv.end(), w.args.begin(), w.args.end());
+        argv.insert(argv.end(), {"--out", dir});
+        ProcessOptions options;
+        options.logFile = log;
+        const pid_t pid = startProcess(argv, options);
+        ASSERT_GT(pid, 0);
+        EXPECT_TRUE(waitFor([&] { return slurp(log).find("listening on") != std::string::npos; }))
+            << slurp(log);
+        ::kill(pid, w.signo);
+        const std::optional<int> end = waitBounded(pid, 60);
+        ASSERT_TRUE(end.has_value()) << "serve did not stop within 60 s\n" << slurp(log);
+        ASSERT_TRUE(WIFEXITED(*end)) << "ended by signal " << WTERMSIG(*end);
+        EXPECT_EQ(WEXITSTATUS(*end), w.status) << slurp(log);
+        EXPECT_FALSE(fs::exists(dir)) << slurp(log);
+        fs::remove(log);
+        fs::remove_all(dir);
+    }
+}
