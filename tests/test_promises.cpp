@@ -3,6 +3,7 @@
 // every promise and where it is tested):
 //   - a second Ctrl-C kills a run that is still busy after the first, and
 //     the first one's outputs carry "interrupted": {"signal", "sample", "time_s"};
+//   - vbi and excite interrupted write their run directory (130/143);
 //   - `vrths tune` interrupted by SIGINT writes its files with the
 //     evaluations so far and exits 130;
 //   - a run started into an --out holding every name a run owns (and each
@@ -10,7 +11,8 @@
 //     once empty, and keeps every other file;
 //   - rows reach timeseries.csv.part within 0.5 s of wall time without a flush;
 //   - bad input names the key and the value (PARAMETERS.md "Bad input"),
-//     and the two examples there print exactly what they show.
+//     and the two examples there print exactly what they show;
+//   - `vrths serve` stopped while it waits writes nothing (130/143).
 // Processes are waited for with generous bounds; nothing here is timed.
 #include <fcntl.h>
 #include <gtest/gtest.h>
@@ -360,5 +362,54 @@ TEST(Promises, ServeStoppedWhileWaitingExits130Or143AndWritesNothing) {
         EXPECT_FALSE(fs::exists(dir)) << slurp(log);
         fs::remove(log);
         fs::remove_all(dir);
+    }
+}
+
+// README "Command line": "130 / 143 interrupted by SIGINT / SIGTERM (outputs
+// written)" for every run command, not only chirp: a vbi comparison and an
+// identification record stopped mid-run write their run directory.
+TEST(Promises, InterruptedVbiAndExciteWriteTheirRunAndExit130Or143) {
+    struct Stop {
+        std::vector<std::string> args;
+        int signo, status;
+        const char* name;
+    };
+    const std::vector<Stop> stops{
+        {{"vbi", "--engine", "simbody", "--run.speed_kmh", "10", "--compare-standard"},
+         SIGTERM,
+         143,
+         "SIGTERM"},
+        {{"excite", "--signal", "chirp", "--engine", "simbody", "--excite.duration", "200"},
+         SIGINT,
+         130,
+         "SIGINT"},
+    };
+    for (const Stop& s : stops) {
+        SCOPED_TRACE(s.args.front() + " " + s.name);
+        const std::string dir = tempPath("promise_interrupted_" + s.args.front()), log = dir + ".log";
+        std::vector<std::string> argv{VRTHS_BINARY};
+        argv.insert(argv.end(), s.args.begin(), s.args.end());
+        argv.insert(argv.end(), {"--out", dir});
+        ProcessOptions options;
+        options.logFile = log;
+        const pid_t pid = startProcess(argv, options);
+        ASSERT_GT(pid, 0);
+        EXPECT_TRUE(waitFor([&] { return sizeOf(dir + "/timeseries.csv.part") > 200000; })) << slurp(log);
+        ::kill(pid, s.signo);
+        const std::optional<int> end = waitBounded(pid, 300);
+        ASSERT_TRUE(end.has_value()) << "did not stop within 300 s\n" << slurp(log);
+        ASSERT_TRUE(WIFEXITED(*end)) << "ended by signal " << WTERMSIG(*end);
+        EXPECT_EQ(WEXITSTATUS(*end), s.status) << slurp(log);
+        EXPECT_TRUE(partFiles(dir).empty());
+        EXPECT_TRUE(fs::exists(dir + "/config.ini"));
+        const auto m = readJsonFile(dir + "/metrics.json");
+        EXPECT_EQ(m.at("status"), "interrupted");
+        EXPECT_EQ(m.at("interrupted").at("signal"), s.name);
+        const TimeSeries ts = TimeSeries::readCsv(dir + "/timeseries.csv");
+        EXPECT_GT(ts.rows(), 100u);
+        EXPECT_EQ(m.at("samples").get<long>(), long(ts.rows()));
+        EXPECT_EQ(m.at("interrupted").at("sample").get<long>(), long(ts.rows()) - 1);
+        fs::remove_all(dir);
+        fs::remove(log);
     }
 }
