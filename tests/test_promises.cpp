@@ -1,4 +1,4 @@
-// The promises of README.md, docs/OUTPUTS.md and docs/PARAMETERS.md that
+// The promises of README.md, docs/OUTPUTS.md, docs/PARAMETERS.md and docs/LINK.md that
 // no other test checked (docs/TESTING.md "Promises and their tests" lists
 // every promise and where it is tested):
 //   - a second Ctrl-C kills a run that is still busy after the first, and
