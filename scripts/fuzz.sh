@@ -6,6 +6,7 @@
 #   --time SECONDS  how long each harness runs (default 600)
 #   --jobs N        harnesses fuzzed at once (default 1; each uses one core)
 #   HARNESS         ini json study run_recording recording track_profile plugin
+#                   link openfresco link_session
 #                   (default: all)
 #
 # Build tree build-fuzz (VRTHS_FUZZ_BUILD_DIR), clang with
@@ -20,7 +21,7 @@
 # or out-of-memory input (libFuzzer writes it to build-fuzz/fuzz-crashes/NAME/).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-all=(ini json study run_recording recording track_profile plugin link openfresco)
+all=(ini json study run_recording recording track_profile plugin link openfresco link_session)
 time_s=600
 jobs=1
 names=()
@@ -28,7 +29,7 @@ while [ $# -gt 0 ]; do
   case "$1" in
     --time) time_s=${2:?--time needs SECONDS}; shift 2 ;;
     --jobs) jobs=${2:?--jobs needs N}; shift 2 ;;
-    -h|--help) sed -n '2,20p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,21p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     -*) echo "fuzz.sh: unknown option '$1' (see --help)" >&2; exit 2 ;;
     *) [[ " ${all[*]} " == *" $1 "* ]] || { echo "fuzz.sh: unknown harness '$1' (known: ${all[*]})" >&2; exit 2; }
        names+=("$1"); shift ;;
@@ -56,6 +57,7 @@ max_len() {
     recording) echo 65536 ;;
     run_recording|json|track_profile) echo 16384 ;;
     link) echo 9000 ;;  # past the largest message (8192 bytes)
+    link_session) echo 16384 ;;  # a sequence of datagrams, one past the largest
     openfresco) echo 64 ;;  # the 44-byte header and a little more
     *) echo 4096 ;;
   esac

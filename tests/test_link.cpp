@@ -27,6 +27,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <map>
@@ -38,8 +39,10 @@
 #include "ServeSupport.h"
 #include "TestSupport.h"
 #include "apps/cli/Process.h"
+#include "apps/link/LinkChannel.h"
 #include "apps/link/LinkProtocol.h"
 #include "apps/link/LinkSession.h"
+#include "apps/link/SubstructureLink.h"
 #include "models/Json.h"
 #include "models/TimeSeries.h"
 
@@ -490,4 +493,244 @@ TEST(LinkProtocol, EveryMessageReadsBackAndEveryDefectIsNamed) {
     EXPECT_NE(why.find("twice"), std::string::npos);
     f["targets"] = "x ref";
     EXPECT_FALSE(LinkSession::read(f, s, role, why));
+}
+
+namespace {
+
+/// A table written here from docs/LINK.md: it welcomes the substructure's
+/// hello with the same session and sends the measurements it is told to.
+class TestTable {
+public:
+    TestTable() {
+        m_fd = ::socket(AF_INET, SOCK_DGRAM, 0);
+        sockaddr_in a{};
+        a.sin_family = AF_INET;
+        ::inet_pton(AF_INET, "127.0.0.1", &a.sin_addr);
+        ::bind(m_fd, reinterpret_cast<sockaddr*>(&a), sizeof a);
+        socklen_t n = sizeof a;
+        ::getsockname(m_fd, reinterpret_cast<sockaddr*>(&a), &n);
+        m_port = ntohs(a.sin_port);
+    }
+    ~TestTable() { ::close(m_fd); }
+    int port() const { return m_port; }
+    /// The next datagram within `timeout` s (the sender becomes the peer); its type, sample, values, text.
+    std::optional<Received> receive(double timeout = 10) {
+        pollfd p{m_fd, POLLIN, 0};
+        if (::poll(&p, 1, int(timeout * 1000)) <= 0) return std::nullopt;
+        unsigned char buf[9000];
+        socklen_t n = sizeof m_peer;
+        const ssize_t got = ::recvfrom(m_fd, buf, sizeof buf, 0, reinterpret_cast<sockaddr*>(&m_peer), &n);
+        if (got < 32) return std::nullopt;
+        Received r;
+        r.version = int(getLe(buf + 4, 2));
+        r.type = int(getLe(buf + 6, 2));
+        const size_t count = size_t(getLe(buf + 12, 4));
+        r.sample = long(int64_t(getLe(buf + 16, 8)));
+        if (r.type == 4 || r.type == 5)
+            for (size_t i = 0; i < count; ++i) r.values.push_back(getF64(buf + 32 + 8 * i));
+        else
+            r.text.assign(reinterpret_cast<const char*>(buf + 32), count);
+        return r;
+    }
+    void send(const std::vector<unsigned char>& b) {
+        ::sendto(m_fd, b.data(), b.size(), 0, reinterpret_cast<const sockaddr*>(&m_peer), sizeof m_peer);
+    }
+    uint32_t nextSeq() { return m_seq++; }
+
+private:
+    int m_fd = -1;
+    int m_port = 0;
+    sockaddr_in m_peer{};
+    uint32_t m_seq = 0;
+};
+
+/// The value of `key=` in a hello's lines.
+std::string fieldOf(const std::string& text, const std::string& key) {
+    const size_t at = text.find(key + "=");
+    if (at == std::string::npos) return "";
+    const size_t from = at + key.size() + 1;
+    return text.substr(from, text.find('\n', from) - from);
+}
+
+}  // namespace
+
+// A table that sends a NaN or an absurd measurement (1e300 m/s^2) does not
+// drive the bridge: the substructure stops (interlock link.bad_measurement,
+// exit 3), keeps the rows before it, counts it and tells the table.
+TEST(Link, ANonFiniteOrAbsurdMeasurementStopsTheSubstructureAsAnInterlock) {
+    const std::string dir = tempPath("link_bad_measurement");
+    fs::create_directories(dir);
+    constexpr long kBadAt = 40;
+    for (const double bad : {std::nan(""), 1e300}) {
+        SCOPED_TRACE(bad);
+        const std::string out = dir + (std::isnan(bad) ? "/nan" : "/huge");
+        TestTable table;
+        const Child link = start("vbi --link udp://127.0.0.1:" + std::to_string(table.port()) +
+                                     " --engine reference --controller drc --link.timeout 5 --out " + out,
+                                 out);
+        std::optional<Received> r = table.receive();
+        ASSERT_TRUE(r);
+        ASSERT_EQ(r->type, 1) << r->text;  // hello
+        std::string welcome = r->text;
+        welcome.replace(welcome.find("role=substructure"), 17, "role=table");
+        const std::vector<std::string> channels = splitNames(fieldOf(r->text, "measurements"));
+        ASSERT_EQ(channels[0], "t");
+        ASSERT_EQ(channels[2], "a_table_meas");
+        table.send(datagram(1, 2, table.nextSeq(), -1, {}, welcome));
+        for (long k = 0; k <= kBadAt; ++k) {
+            std::vector<double> y(channels.size(), 0.0);
+            y[0] = 1e-3 * double(k);
+            if (k == kBadAt) y[2] = bad;
+            table.send(datagram(1, 4, table.nextSeq(), k, y));
+            r = table.receive();
+            ASSERT_TRUE(r) << "no answer at sample " << k;
+            if (k < kBadAt) {
+                ASSERT_EQ(r->type, 5);  // its target
+                ASSERT_EQ(r->sample, k);
+            }
+        }
+        // The answer to the bad one: a bye with the reason.
+        ASSERT_EQ(r->type, 6) << r->text;
+        EXPECT_NE(r->text.find("status=interlock"), std::string::npos) << r->text;
+        EXPECT_NE(r->text.find("link.bad_measurement"), std::string::npos) << r->text;
+        EXPECT_EQ(finish(link), 3) << slurp(link.err);
+        const std::string err = slurp(link.err);
+        EXPECT_NE(err.find("link.bad_measurement: a_table_meas = "), std::string::npos) << err;
+        const auto m = metricsOf(out);
+        EXPECT_EQ(m.at("status"), "interlock");
+        EXPECT_EQ(m.at("interlock").at("limit"), "link.bad_measurement");
+        EXPECT_EQ(m.at("link").at("bad_measurements").get<long>(), 1);
+        const TimeSeries ts = TimeSeries::readCsv(out + "/timeseries.csv");
+        EXPECT_EQ(long(ts.rows()), kBadAt);  // the rows before it, each finite
+        for (const auto& name : ts.columns())
+            for (double v : ts.get(name)) EXPECT_TRUE(std::isfinite(v)) << name;
+        EXPECT_TRUE(std::isfinite(m.at("max_F_I_N").get<double>()));
+        EXPECT_LT(m.at("max_F_I_N").get<double>(), 1e7);
+    }
+}
+
+// A datagram from the substructure's own address with seq 0xFFFFFFFF (a
+// stale target), or one 2^30 ahead, changes nothing: every later message of
+// the real substructure is still taken and the run ends ok. The
+// substructure's own seq wraps around (from 0xFFFFFF00) on the way.
+TEST(Link, AForgedSeqFromThePeerIsDroppedWithoutStateAndSeqsWrapAround) {
+    const std::string dir = tempPath("link_forged_seq");
+    fs::create_directories(dir);
+    const Child serve =
+        start(std::string("serve --listen udp://127.0.0.1:0 --engine reference --controller drc "
+                          "--link.timeout 2 --out ") +
+                  dir + "/serve",
+              dir + "/serve");
+    const int port = listeningPort(serve);
+    TestSubstructure client(port);
+    uint32_t seq = 0xFFFFFF00u;
+    client.send(datagram(1, 1, seq++, -1, {},
+                         "role=substructure\nmode=lockstep\nrate_hz=1000\nsamples=3142\nmeasurements=t\n"
+                         "targets=x_ref\n"));
+    std::optional<Received> r = client.receive();
+    ASSERT_TRUE(r);
+    ASSERT_EQ(r->type, 2) << r->text;
+    for (long k = 0; k < 3142; ++k) {
+        r = client.receive();
+        ASSERT_TRUE(r) << "no measurement for sample " << k;
+        ASSERT_EQ(r->type, 4) << r->text;
+        ASSERT_EQ(r->sample, k);
+        client.send(datagram(1, 5, seq++, k, {0.0}));
+        // Each arrives while the table waits for sample k + 1. Before the
+        // wrap 0xFFFFFFFF is newer (a stale target, dropped); after it,
+        // behind (out of order); 2^30 ahead is newer (stale).
+        if (k == 100 || k == 1000) client.send(datagram(1, 5, 0xFFFFFFFFu, k, {0.0}));
+        if (k == 2000) client.send(datagram(1, 5, seq + 0x40000000u, k, {0.0}));
+    }
+    r = client.receive();
+    ASSERT_TRUE(r);
+    EXPECT_EQ(r->type, 6);
+    EXPECT_NE(r->text.find("status=ok"), std::string::npos) << r->text;
+    ASSERT_EQ(finish(serve), 0) << slurp(serve.err);
+    const auto m = metricsOf(dir + "/serve");
+    const auto& link = m.at("link");
+    EXPECT_EQ(link.at("targets_accepted").get<long>(), 3142);
+    EXPECT_EQ(link.at("out_of_order").get<long>(), 1);
+    EXPECT_EQ(link.at("stale").get<long>(), 2);
+    EXPECT_EQ(link.at("resent").get<long>(), 0);
+}
+
+// The link and the OpenFresco server carry the quarter vehicle's one table:
+// the car is refused before a socket is opened or a file written (exit 2,
+// one line naming the key and value).
+TEST(Link, TheCarIsRefusedBeforeListeningOrWriting) {
+    const std::string dir = tempPath("link_car");
+    fs::create_directories(dir);
+    for (const std::string args :
+         {"serve --listen udp://127.0.0.1:0 --specimen car --engine reference --controller drc",
+          "serve --protocol openfresco --listen tcp://127.0.0.1:0 --specimen car --engine reference "
+          "--controller drc",
+          "vbi --link udp://127.0.0.1:9 --specimen car --engine reference --controller drc"}) {
+        SCOPED_TRACE(args);
+        const Child c = start(args + " --out " + dir + "/out", dir + "/car");
+        EXPECT_EQ(finish(c, 60), 2);
+        const std::string err = slurp(c.err);
+        EXPECT_NE(err.find("'car' for specimen"), std::string::npos) << err;
+        EXPECT_NE(err.find("quarter vehicle's one table"), std::string::npos) << err;
+        EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+        EXPECT_EQ(slurp(c.out).find("listening"), std::string::npos);
+        EXPECT_FALSE(fs::exists(dir + "/out"));
+    }
+}
+
+TEST(LinkInbox, SeqsCompareWithWrapAroundAndADroppedMessageChangesNoState) {
+    EXPECT_TRUE(seqNewer(0, 0xFFFFFFFFu));
+    EXPECT_TRUE(seqNewer(5, 0xFFFFFFF0u));
+    EXPECT_FALSE(seqNewer(0xFFFFFFFFu, 100));
+    EXPECT_FALSE(seqNewer(7, 7));
+    EXPECT_TRUE(seqNewer(0x7FFFFFFFu, 0));
+    EXPECT_FALSE(seqNewer(0x80000000u, 0));  // half the space ahead reads as behind
+
+    sockaddr_in table{}, other{};
+    table.sin_family = other.sin_family = AF_INET;
+    table.sin_port = htons(4000);
+    other.sin_port = htons(4001);
+    table.sin_addr.s_addr = other.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    LinkSession session;
+    session.rateHz = 1000;
+    session.samples = 10;
+    session.measurements = {"t", "a_table_meas"};
+    session.targets = {"x_ref"};
+    LinkInbox inbox;
+    inbox.setPeer(table, 0xFFFFFFFEu, 0.0);
+    const auto offer = [&](uint32_t seq, long k, std::vector<double> y, const sockaddr_in& from,
+                           long expected, long answered, double now) {
+        const std::vector<unsigned char> b = datagram(1, 4, seq, k, y);
+        std::optional<ReceivedDatagram> d = inbox.screen(b.data(), b.size(), from);
+        if (!d) return std::string("skipped");
+        return std::to_string(
+            int(judgeAtSubstructure(inbox, session, d->message, expected, answered, now).action));
+    };
+    using A = SubstructureVerdict::Action;
+    EXPECT_EQ(offer(0xFFFFFFFFu, 0, {0.0, 1.0}, table, 0, -1, 1.0), std::to_string(int(A::Measurement)));
+    EXPECT_EQ(*inbox.lastSeq(), 0xFFFFFFFFu);
+    EXPECT_EQ(inbox.lastGoodAt(), 1.0);
+    // Past the wrap: seq 0 is newer.
+    EXPECT_EQ(offer(0, 1, {1e-3, 1.0}, table, 1, 0, 2.0), std::to_string(int(A::Measurement)));
+    EXPECT_EQ(*inbox.lastSeq(), 0u);
+    // Dropped, whatever their seq: nothing moves.
+    EXPECT_EQ(offer(0x40000000u, 0, {0.0, 1.0}, table, 2, 1, 3.0), std::to_string(int(A::Drop)));   // stale
+    EXPECT_EQ(offer(0x40000001u, 5, {5e-3, 1.0}, table, 2, 1, 3.0), std::to_string(int(A::Drop)));  // ahead
+    EXPECT_EQ(offer(0x40000002u, 2, {2e-3}, table, 2, 1, 3.0), std::to_string(int(A::Drop)));  // one value
+    EXPECT_EQ(offer(0x40000003u, 2, {2e-3, 1.0}, other, 2, 1, 3.0), "skipped");                // foreign
+    EXPECT_EQ(offer(0xFFFFFFFFu, 2, {2e-3, 1.0}, table, 2, 1, 3.0), "skipped");                // behind
+    EXPECT_EQ(offer(0x40000004u, 2, {2e-3, NAN}, table, 2, 1, 3.0), std::to_string(int(A::Bad)));
+    EXPECT_EQ(offer(0x40000005u, 2, {2e-3, 2e4}, table, 2, 1, 3.0), std::to_string(int(A::Bad)));
+    EXPECT_EQ(offer(0x40000006u, 2, {0.5, 1.0}, table, 2, 1, 3.0), std::to_string(int(A::Bad)));  // t
+    EXPECT_EQ(*inbox.lastSeq(), 0u);
+    EXPECT_EQ(inbox.lastGoodAt(), 2.0);
+    const LinkCounts& c = inbox.counts();
+    EXPECT_EQ(c.received, 10);
+    EXPECT_EQ(c.stale, 1);
+    EXPECT_EQ(c.outOfOrder, 2);
+    EXPECT_EQ(c.malformed, 1);
+    EXPECT_EQ(c.foreign, 1);
+    EXPECT_EQ(c.badMeasurements, 3);
+    // Still the run goes on: the measurement of sample 2 is taken.
+    EXPECT_EQ(offer(1, 2, {2e-3, 1.0}, table, 2, 1, 4.0), std::to_string(int(A::Measurement)));
 }

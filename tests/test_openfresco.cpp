@@ -387,3 +387,59 @@ TEST(OpenFresco, WhatIsNotServedIsRefusedWithTheReason) {
     EXPECT_EQ(runVrths("serve --protocol opensees --listen tcp://127.0.0.1:0 --out " + dir + "/x", &err), 2);
     EXPECT_FALSE(fs::exists(dir + "/x"));
 }
+
+// A trial no table can follow (not finite, or beyond the link's 10 m bound)
+// is a bad number from the network: the table ramps its last good target to
+// rest and stops (interlock link.bad_measurement, exit 3, rows kept).
+TEST(OpenFresco, ANonFiniteOrAbsurdTrialStopsTheTableAsABadMeasurement) {
+    const std::string dir = tempPath("openfresco_bad_trial");
+    fs::create_directories(dir);
+    for (const double bad : {std::nan(""), 1e300}) {
+        SCOPED_TRACE(bad);
+        const std::string out = dir + (std::isnan(bad) ? "/nan" : "/huge");
+        const Child serve = start(
+            "serve --protocol openfresco --listen tcp://127.0.0.1:0" + std::string(kTable) + " --out " + out,
+            out);
+        const int port = listeningPort(serve, "tcp");
+        {
+            Connection c("tcp", port);
+            ElementClient client{c, 256, true};
+            client.header();
+            for (long k = 0; k < 30; ++k) client.step(k);
+            client.buf[1] = bad;
+            client.command(3);
+            std::this_thread::sleep_for(std::chrono::milliseconds(200));
+        }
+        EXPECT_EQ(finish(serve), 3) << slurp(serve.err);
+        const auto m = parseJson(slurp(out + "/metrics.json"));
+        EXPECT_EQ(m.at("interlock").at("limit"), "link.bad_measurement");
+        EXPECT_NE(m.at("interlock").at("message").get<std::string>().find("trial displacement"),
+                  std::string::npos);
+        const TimeSeries ts = TimeSeries::readCsv(out + "/timeseries.csv");
+        EXPECT_GE(ts.rows(), 30u);
+        for (double x : ts.get("x_ref")) EXPECT_TRUE(std::isfinite(x) && std::fabs(x) <= 0.002);
+        EXPECT_EQ(ts.get("x_ref").back(), 0.0);  // ramped to rest
+    }
+}
+
+// A client that closes the connection within its header is said to have
+// closed it (not to have sent nothing within link.timeout); nothing written.
+TEST(OpenFresco, AClientClosingMidHeaderIsSaidToHaveClosed) {
+    const std::string dir = tempPath("openfresco_closed");
+    fs::create_directories(dir);
+    const Child serve = start("serve --protocol openfresco --listen tcp://127.0.0.1:0 --link.timeout 30" +
+                                  std::string(kTable) + " --out " + dir + "/serve",
+                              dir + "/serve");
+    const int port = listeningPort(serve, "tcp");
+    {
+        Connection c("tcp", port);
+        c.send(int32s({1, 1, 1, 0, 1}));  // 20 of the header's 44 bytes
+    }
+    EXPECT_EQ(finish(serve), 1);
+    const std::string err = slurp(serve.err);
+    EXPECT_NE(err.find("the client closed the connection after 20 of 44 bytes of its header"),
+              std::string::npos)
+        << err;
+    EXPECT_EQ(err.find("within link.timeout"), std::string::npos) << err;
+    EXPECT_FALSE(fs::exists(dir + "/serve"));
+}

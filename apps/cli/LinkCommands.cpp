@@ -1,6 +1,7 @@
 #include "LinkCommands.h"
 
 #include <cstdio>
+#include <utility>
 
 #include "RunSupport.h"
 #include "apps/runs/LinkRuns.h"
@@ -51,9 +52,11 @@ ExitStatus serveOpenFresco(const CommandLine& cl) {
                           "an OpenFresco client has no clock of the table's: lockstep only (pace the table "
                           "with realtime = on)");
     const Case c = Case::chirp(cl.config);
+    // Checked before the socket is bound (the car is refused here).
+    OpenFrescoServer::Specimen specimen = openFrescoSpecimenOf(c);
     for (const auto& w : c.warnings()) warn(w);
     OpenFrescoServer server(parseEndpoint(cl.listen, "listen", {"tcp", "udp"}),
-                            OpenFrescoParams::fromConfig(cl.config), linkParams, openFrescoSpecimenOf(c),
+                            OpenFrescoParams::fromConfig(cl.config), linkParams, std::move(specimen),
                             c.engine().samplePeriod());
     if (!announceAndAccept(server, "an OpenFresco client")) return exitStatusFor(RunStatus::Interrupted);
     const RunOutput out = runOutputOf(cl);
@@ -82,8 +85,11 @@ ExitStatus serveCommand(const CommandLine& cl) {
     // A realtime link paces the table at its clock.
     if (LinkParams::fromConfig(cfg).mode == LinkMode::Realtime) cfg.set("realtime", "on");
     const Case c = Case::vbi(cfg);
+    // Checked before the socket is bound (the car is refused here).
+    TableLink::Offer offer = tableOfferOf(c);
     for (const auto& w : c.warnings()) warn(w);
-    TableLink link(parseEndpoint(cl.listen, "listen", {"udp"}), LinkParams::fromConfig(cfg), tableOfferOf(c));
+    TableLink link(parseEndpoint(cl.listen, "listen", {"udp"}), LinkParams::fromConfig(cfg),
+                   std::move(offer));
     if (!announceAndAccept(link, "a substructure")) return exitStatusFor(RunStatus::Interrupted);
     const RunOutput out = runOutputOf(cl);
     Progress progress;
@@ -98,6 +104,7 @@ ExitStatus vbiLinkCommand(const CommandLine& cl) {
         throw ConfigError("compare-standard", "on",
                           "the substructure side has no table to compare (--link runs the bridge only)");
     const Case c = Case::vbi(cl.config);
+    checkSubstructureCase(c);  // before the socket is opened
     SubstructureLink link(parseEndpoint(cl.link, "link", {"udp"}), LinkParams::fromConfig(cl.config));
     const RunOutput out = runOutputOf(cl);
     Progress progress;

@@ -6,32 +6,67 @@
 
 namespace vrths {
 
-void LinkChannel::setPeer(const sockaddr_in& peer, uint32_t seq) {
+void LinkInbox::setPeer(const sockaddr_in& peer, uint32_t seq, double now) {
     m_peer = peer;
     m_lastSeq = seq;
-    m_lastGoodAt = monotonicSeconds();
+    m_lastGoodAt = now;
 }
+
+std::optional<ReceivedDatagram> LinkInbox::screen(const unsigned char* data, size_t length,
+                                                  const sockaddr_in& from) {
+    ++m_counts.received;
+    if (m_peer && !sameAddress(from, *m_peer)) {
+        ++m_counts.foreign;
+        return std::nullopt;
+    }
+    ReceivedDatagram d;
+    d.from = from;
+    DecodedMessage decoded = decodeMessage(data, length);
+    d.problem = decoded.problem;
+    d.detail = std::move(decoded.detail);
+    d.message = std::move(decoded.message);
+    if (d.problem != MessageProblem::None) {
+        m_counts.count(d.problem);
+        return d;
+    }
+    if (m_peer && m_lastSeq && !seqNewer(d.message.seq, *m_lastSeq)) {
+        ++m_counts.outOfOrder;
+        return std::nullopt;
+    }
+    return d;
+}
+
+void LinkInbox::accept(const LinkMessage& m, double now) {
+    m_lastSeq = m.seq;
+    m_lastGoodAt = now;
+}
+
+void LinkChannel::setPeer(const sockaddr_in& peer, uint32_t seq) {
+    m_inbox.setPeer(peer, seq, monotonicSeconds());
+}
+
+void LinkChannel::accept(const LinkMessage& m) { m_inbox.accept(m, monotonicSeconds()); }
 
 void LinkChannel::sendMessage(const sockaddr_in& to, LinkMessage& m) {
     m.seq = m_seq++;
     m.timestamp = monotonicSeconds();
     const std::vector<unsigned char> bytes = encodeMessage(m);
     m_socket.sendTo(to, bytes.data(), bytes.size());
-    ++m_counts.sent;
+    ++counts().sent;
 }
 
 void LinkChannel::send(MessageType type, long sample, const std::vector<double>& values) {
-    if (!m_peer) throw std::logic_error("LinkChannel: no peer to send to");
+    if (!peer()) throw std::logic_error("LinkChannel: no peer to send to");
     LinkMessage m;
     m.type = type;
     m.sample = sample;
     m.values = values;
-    sendMessage(*m_peer, m);
+    sendMessage(*peer(), m);
 }
 
 void LinkChannel::send(MessageType type, long sample, const std::string& text) {
-    if (!m_peer) throw std::logic_error("LinkChannel: no peer to send to");
-    sendTo(*m_peer, type, sample, text);
+    if (!peer()) throw std::logic_error("LinkChannel: no peer to send to");
+    sendTo(*peer(), type, sample, text);
 }
 
 void LinkChannel::sendTo(const sockaddr_in& to, MessageType type, long sample, const std::string& text) {
@@ -45,31 +80,11 @@ void LinkChannel::sendTo(const sockaddr_in& to, MessageType type, long sample, c
 std::optional<ReceivedDatagram> LinkChannel::receive(double timeout) {
     const double until = monotonicSeconds() + timeout;
     for (;;) {
-        ReceivedDatagram d;
-        const long n = m_socket.receive(m_buffer.data(), m_buffer.size(), until - monotonicSeconds(), d.from);
+        sockaddr_in from{};
+        const long n = m_socket.receive(m_buffer.data(), m_buffer.size(), until - monotonicSeconds(), from);
         if (n < 0) return std::nullopt;
-        ++m_counts.received;
-        if (m_peer && !sameAddress(d.from, *m_peer)) {
-            ++m_counts.foreign;
-            continue;
-        }
-        DecodedMessage decoded = decodeMessage(m_buffer.data(), size_t(n));
-        d.problem = decoded.problem;
-        d.detail = decoded.detail;
-        d.message = std::move(decoded.message);
-        if (d.problem != MessageProblem::None) {
-            m_counts.count(d.problem);
-            return d;
-        }
-        if (m_peer) {
-            if (m_lastSeq && d.message.seq <= *m_lastSeq) {
-                ++m_counts.outOfOrder;
-                continue;
-            }
-            m_lastSeq = d.message.seq;
-            m_lastGoodAt = monotonicSeconds();
-        }
-        return d;
+        std::optional<ReceivedDatagram> d = m_inbox.screen(m_buffer.data(), size_t(n), from);
+        if (d) return d;
     }
 }
 

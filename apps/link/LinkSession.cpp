@@ -1,6 +1,7 @@
 #include "LinkSession.h"
 
 #include <cctype>
+#include <cmath>
 #include <set>
 #include <stdexcept>
 
@@ -47,6 +48,32 @@ void MeasurementChannels::decode(const double* in, Measurement& y) const {
          : f == -4 ? y.F_actuator
                    : y.a_masses[size_t(f)]) = in[i];
     }
+}
+
+std::optional<BadMeasurement> badMeasurementOf(const std::vector<std::string>& channels,
+                                               const std::vector<double>& values, long sample, double Ts) {
+    for (size_t i = 0; i < channels.size() && i < values.size(); ++i) {
+        const std::string& name = channels[i];
+        const double v = values[i];
+        const std::string said = name + " = " + formatExact(v) + " at sample " + std::to_string(sample);
+        if (name == "t") {
+            const double expected = double(sample) * Ts;
+            if (!(std::fabs(v - expected) <= 0.5 * Ts))
+                return BadMeasurement{
+                    name, v, expected,
+                    said + ", not within half a period of its time " + formatExact(expected) + " s"};
+            continue;
+        }
+        const double bound = name == "x_table_meas"      ? kLinkMaxDisplacement
+                             : name == "F_actuator_meas" ? kLinkMaxForce
+                                                         : kLinkMaxAcceleration;
+        if (!std::isfinite(v)) return BadMeasurement{name, v, bound, said + ", not a finite number"};
+        const char* unit = name == "x_table_meas" ? " m" : name == "F_actuator_meas" ? " N" : " m/s^2";
+        if (std::fabs(v) > bound)
+            return BadMeasurement{name, v, bound,
+                                  said + ", beyond the link's bound " + formatExact(bound) + unit};
+    }
+    return std::nullopt;
 }
 
 Fields LinkSession::fields(const std::string& role) const {
@@ -129,6 +156,7 @@ void LinkCounts::addTo(JsonObject& o) const {
     o.set("oversized", oversized).set("malformed", malformed).set("wrong_version", wrongVersion);
     o.set("out_of_order", outOfOrder).set("foreign", foreign).set("unexpected", unexpected);
     o.set("stale", stale).set("held", held).set("resent", resent).set("lost", lost);
+    o.set("bad_measurements", badMeasurements);
 }
 
 }  // namespace vrths

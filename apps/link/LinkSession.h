@@ -5,6 +5,7 @@
 // counts of what came in wrong, late or not at all.
 
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -37,6 +38,29 @@ private:
     size_t m_masses = 0;
 };
 
+/// The bounds of the measurement channels a substructure accepts (docs/LINK.md
+/// "Bad numbers"): far beyond any table's travel and any specimen's motion
+/// (the default limits are a 0.1 m stroke, 70 kN, 50 m/s^2), so that a value
+/// past one is a broken or hostile peer, never a reading.
+constexpr double kLinkMaxDisplacement = 10.0;  ///< |x_table_meas| [m]
+constexpr double kLinkMaxAcceleration = 1e4;   ///< |a_table_meas|, |a_<mass>_meas| [m/s^2] (about 1000 g)
+constexpr double kLinkMaxForce = 1e8;          ///< |F_actuator_meas| [N]
+
+/// A value of a measurement refused: its channel, the value, the bound it
+/// broke (t: the sample's time k T_s it must be within T_s / 2 of), and one line.
+struct BadMeasurement {
+    std::string channel;
+    double value = 0;
+    double bound = 0;
+    std::string text;
+};
+/// The first value of a measurement of sample k (values in the order of
+/// `channels`, T_s [s]) that is not finite or out of its channel's range:
+/// t within T_s / 2 of k T_s, the others within the bounds above; none when
+/// every value is good.
+std::optional<BadMeasurement> badMeasurementOf(const std::vector<std::string>& channels,
+                                               const std::vector<double>& values, long sample, double Ts);
+
 /// The session a handshake agrees on.
 struct LinkSession {
     LinkMode mode = LinkMode::Lockstep;
@@ -61,13 +85,14 @@ struct LinkCounts {
     long sent = 0, received = 0;        ///< datagrams
     long oversized = 0, malformed = 0;  ///< refused by decodeMessage
     long wrongVersion = 0;              ///< another protocol version (at the handshake and after)
-    long outOfOrder = 0;  ///< a seq not above the last accepted one, or a sample ahead of the run
-    long foreign = 0;     ///< from an address other than the peer's
-    long unexpected = 0;  ///< well formed, but of a type not expected then
-    long stale = 0;       ///< for a sample already past: late, or sent again
-    long held = 0;        ///< table, realtime: samples at which the last target was held
-    long resent = 0;      ///< sent again (table: measurements after link.resend; substructure: targets)
-    long lost = 0;        ///< substructure, realtime: samples computed on the last measurement
+    long outOfOrder = 0;       ///< a seq not above the last accepted one, or a sample ahead of the run
+    long foreign = 0;          ///< from an address other than the peer's
+    long unexpected = 0;       ///< well formed, but of a type not expected then
+    long stale = 0;            ///< for a sample already past: late, or sent again
+    long held = 0;             ///< table, realtime: samples at which the last target was held
+    long resent = 0;           ///< sent again (table: measurements after link.resend; substructure: targets)
+    long lost = 0;             ///< substructure, realtime: samples computed on the last measurement
+    long badMeasurements = 0;  ///< substructure: a measurement not finite or out of range (it stops the run)
     void count(MessageProblem p);
     void addTo(JsonObject& o) const;
 };

@@ -6,6 +6,7 @@
 #include <optional>
 #include <stdexcept>
 
+#include "LinkSession.h"
 #include "LittleEndian.h"
 #include "Pacer.h"
 #include "controllers/loop/LoopStopRequest.h"
@@ -117,6 +118,7 @@ struct OpenFrescoServer::Transport {
     std::deque<unsigned char> pending;  // UDP bytes received, not yet read
     size_t largest = 0;                 // the client's largest datagram [bytes]
     std::vector<unsigned char> datagram = std::vector<unsigned char>(65536);
+    std::string closedHow;  // the last Read::Closed's words ("the client closed the connection after ...")
 
     /// Waits for the client at most `timeout` [s].
     bool waitClient(double timeout) {
@@ -143,9 +145,10 @@ struct OpenFrescoServer::Transport {
         if (stream) {
             try {
                 return stream->readExact(buf, n, timeout) ? Read::Ok : Read::Timeout;
-            } catch (const std::runtime_error&) {
-                if (stream->closed()) return Read::Closed;
-                throw;
+            } catch (const std::runtime_error& e) {
+                if (!stream->closed()) throw;
+                closedHow = e.what();
+                return Read::Closed;
             }
         }
         const double until = monotonicSeconds() + timeout;
@@ -203,7 +206,10 @@ bool OpenFrescoServer::accept(const std::function<bool()>& stopWaiting) {
         if (stopWaiting && stopWaiting()) return false;
     Transport& tr = *m_transport;
     const auto need = [&](void* buf, size_t n, const char* what) {
-        if (tr.read(buf, n, m_link.timeout) != Transport::Read::Ok)
+        const Transport::Read r = tr.read(buf, n, m_link.timeout);
+        if (r == Transport::Read::Closed)
+            throw std::runtime_error("openfresco: " + tr.closedHow + " of its " + what);
+        if (r != Transport::Read::Ok)
             throw std::runtime_error(std::string("openfresco: the client sent no ") + what +
                                      " within link.timeout = " + formatExact(m_link.timeout) + " s");
     };
@@ -305,7 +311,19 @@ double OpenFrescoServer::reference(long k, double t, const Measurement& y) {
             return stopped(k, t, "link.peer_stopped", "the OpenFresco client closed the connection");
         };
         if (code == kFrescoSetTrialResponse) {
-            m_target = m_request[1];  // the trial's displacement block (its size is 1) starts at 1
+            // The trial's displacement block (its size is 1) starts at 1. A
+            // number no table can follow is refused as the link refuses a
+            // measurement (docs/LINK.md "Bad numbers"): the last good target
+            // ramps to rest.
+            const double trial = m_request[1];
+            if (!(std::fabs(trial) <= kLinkMaxDisplacement))
+                return stopped(k, t, "link.bad_measurement",
+                               "the OpenFresco client's trial displacement " + formatExact(trial) +
+                                   " at sample " + std::to_string(k) +
+                                   (std::isfinite(trial) ? ", beyond the link's bound " +
+                                                               formatExact(kLinkMaxDisplacement) + " m"
+                                                         : ", not a finite number"));
+            m_target = trial;
             return m_target;
         }
         if (code == kFrescoDie) {

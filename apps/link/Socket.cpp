@@ -188,7 +188,8 @@ bool TcpStream::readExact(void* buf, size_t n, double timeout) {
         const ssize_t r = ::recv(m_fd.get(), p + got, n - got, 0);
         if (r == 0) {
             m_closed = true;
-            throw std::runtime_error("the client closed the connection");
+            throw std::runtime_error("the client closed the connection after " + std::to_string(got) +
+                                     " of " + std::to_string(n) + " bytes");
         }
         if (r < 0) {
             if (errno == EINTR) continue;

@@ -82,7 +82,8 @@ class TcpStream {
 public:
     /// Reads exactly n bytes, waiting at most `timeout` [s] for each part.
     /// false on a timeout before the first byte; std::runtime_error on a
-    /// timeout within the message, on the peer's close (EOF, "closed") or an error.
+    /// timeout within the message, on the peer's close (EOF: "the client
+    /// closed the connection after N of n bytes") or an error.
     bool readExact(void* buf, size_t n, double timeout);
     /// Writes all n bytes (std::runtime_error on an error).
     void writeAll(const void* data, size_t n);

@@ -53,37 +53,78 @@ void SubstructureLink::connect(const LinkSession& wanted) {
     }
 }
 
-bool SubstructureLink::handle(const LinkMessage& m, long expected, Next& out) {
-    LinkCounts& c = m_channel.counts();
+SubstructureVerdict judgeAtSubstructure(LinkInbox& inbox, const LinkSession& session, const LinkMessage& m,
+                                        long expected, long answered, double now) {
+    using Action = SubstructureVerdict::Action;
+    LinkCounts& c = inbox.counts();
+    SubstructureVerdict v;
     switch (m.type) {
         case MessageType::Measurement:
-            if (m.values.size() != m_session.measurements.size()) {
+            if (m.values.size() != session.measurements.size()) {
                 ++c.malformed;
-            } else if (m.sample == m_answered && m_answered >= 0) {
-                // The table did not get our target: the same one again.
-                m_channel.send(MessageType::Target, m_answered, m_lastTarget);
-                ++c.resent;
+                return v;
+            }
+            // Any measurement of the peer's is checked, whatever its sample: a
+            // table that sends such a number is broken.
+            v.bad = badMeasurementOf(session.measurements, m.values, long(m.sample), 1.0 / session.rateHz);
+            if (v.bad) {
+                ++c.badMeasurements;
+                v.action = Action::Bad;
+                return v;
+            }
+            if (m.sample == answered && answered >= 0) {
+                v.action = Action::Resend;
             } else if (m.sample < expected) {
                 ++c.stale;
-            } else if (m.sample > expected && m_params.mode == LinkMode::Lockstep) {
+                return v;
+            } else if (m.sample > expected && session.mode == LinkMode::Lockstep) {
                 ++c.outOfOrder;
+                return v;
             } else {
-                out.kind = Next::Kind::Measurement;
-                out.sample = long(m.sample);
-                out.values = m.values;
-                return true;
+                v.action = Action::Measurement;
             }
+            inbox.accept(m, now);
+            return v;
+        case MessageType::Bye:
+            inbox.accept(m, now);
+            v.action = Action::Bye;
+            return v;
+        default:
+            ++c.unexpected;
+            return v;
+    }
+}
+
+bool SubstructureLink::handle(const LinkMessage& m, long expected, Next& out) {
+    using Action = SubstructureVerdict::Action;
+    const SubstructureVerdict v =
+        judgeAtSubstructure(m_channel.inbox(), m_session, m, expected, m_answered, monotonicSeconds());
+    switch (v.action) {
+        case Action::Measurement:
+            out.kind = Next::Kind::Measurement;
+            out.sample = long(m.sample);
+            out.values = m.values;
+            return true;
+        case Action::Resend:
+            // The table did not get our target: the same one again.
+            m_channel.send(MessageType::Target, m_answered, m_lastTarget);
+            ++m_channel.counts().resent;
             return false;
-        case MessageType::Bye: {
+        case Action::Bye: {
             std::string why;
             parseFields(m.text, out.bye, why);
             out.kind = Next::Kind::Bye;
             return true;
         }
-        default:
-            ++c.unexpected;
+        case Action::Bad:
+            out.kind = Next::Kind::BadMeasurement;
+            out.sample = long(m.sample);
+            out.bad = v.bad;
+            return true;
+        case Action::Drop:
             return false;
     }
+    return false;
 }
 
 SubstructureLink::Next SubstructureLink::next(long expected) {
@@ -110,7 +151,7 @@ bool SubstructureLink::awaitBye() {
     for (;;) {
         Next out = next(m_answered + 1);
         if (out.kind == Next::Kind::Bye) return true;
-        if (out.kind == Next::Kind::Timeout) return false;
+        if (out.kind == Next::Kind::Timeout || out.kind == Next::Kind::BadMeasurement) return false;
         ++m_channel.counts().outOfOrder;  // a measurement beyond the agreed run
     }
 }

@@ -12,10 +12,14 @@
 // the same target again (counted `resent`); one of an earlier sample is
 // stale; a later one is, in realtime mode, the table having moved on (the
 // samples between are lost: the driver computes them on the last
-// measurement), and in lockstep out of order. BYE ends the run; no good
-// message for link.timeout is the watchdog (the driver stops, exit 3).
+// measurement), and in lockstep out of order. A measurement with a value
+// not finite or out of its channel's range (badMeasurementOf, LinkSession.h)
+// stops the run (the driver's interlock link.bad_measurement, exit 3). BYE
+// ends the run; no accepted message for link.timeout is the watchdog (the
+// driver stops, exit 3).
 
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -25,6 +29,27 @@
 #include "models/Json.h"
 
 namespace vrths {
+
+/// What the substructure's end does with one message from the table that
+/// its LinkInbox screened (problem None) while it waits for the measurements
+/// of sample `expected`, having answered sample `answered` last (-1: none
+/// yet). The acceptance logic of SubstructureLink::next without a socket
+/// (tests/fuzz/fuzz_link_session.cpp drives it): what it takes it accepts
+/// (inbox.accept at `now`), what it refuses it counts, and then nothing else
+/// changes.
+struct SubstructureVerdict {
+    enum class Action {
+        Measurement,  ///< the measurements to compute on: sample `expected` (realtime: or a later one)
+        Resend,       ///< the measurements of the sample answered last again: its target was lost
+        Bye,          ///< the table ended the run
+        Bad,          ///< a value not finite or out of range (counted bad_measurements): the run stops
+        Drop,         ///< counted (malformed, stale, out_of_order, unexpected) and dropped
+    };
+    Action action = Action::Drop;
+    std::optional<BadMeasurement> bad;  ///< Bad: which value
+};
+SubstructureVerdict judgeAtSubstructure(LinkInbox& inbox, const LinkSession& session, const LinkMessage& m,
+                                        long expected, long answered, double now);
 
 class SubstructureLink {
 public:
@@ -37,8 +62,9 @@ public:
     const LinkSession& session() const { return m_session; }
 
     struct Next {
-        enum class Kind { Measurement, Bye, Timeout } kind = Kind::Timeout;
+        enum class Kind { Measurement, Bye, Timeout, BadMeasurement } kind = Kind::Timeout;
         long sample = -1;
+        std::optional<BadMeasurement> bad;       ///< BadMeasurement: the value refused
         std::vector<double> values;              ///< Measurement: the agreed channels
         std::map<std::string, std::string> bye;  ///< Bye: status, message
         double silentFor = 0;                    ///< Timeout: since the table's last good message [s]

@@ -104,6 +104,7 @@ TableLink::Handled TableLink::handle(const LinkMessage& m, long k) {
             if (m.values.size() != m_target.size()) {
                 ++c.malformed;  // well formed, but not the agreed channels
             } else if (m.sample == k) {
+                m_channel.accept(m);
                 m_target = m.values;
                 m_roundTrip.add(monotonicSeconds() - m_firstSentAt);
                 ++m_accepted;
@@ -115,6 +116,7 @@ TableLink::Handled TableLink::handle(const LinkMessage& m, long k) {
             }
             return Handled::Other;
         case MessageType::Bye: {
+            m_channel.accept(m);
             std::map<std::string, std::string> f;
             std::string why;
             parseFields(m.text, f, why);
@@ -125,6 +127,7 @@ TableLink::Handled TableLink::handle(const LinkMessage& m, long k) {
         }
         case MessageType::Hello:
             // It missed our welcome: say it again.
+            m_channel.accept(m);
             ++c.resent;
             m_channel.send(MessageType::Welcome, -1, fieldsText(m_session.fields("table")));
             return Handled::Other;

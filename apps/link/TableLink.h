@@ -16,7 +16,10 @@
 //             when it comes (`stale`);
 //   returns target[0] as x_r[k]; the target's other values are the
 //   reference's signals (recorded columns, the substructure's own names).
-// Watchdog. No good message from the substructure for link.timeout, or its
+// Only a message it takes (the target of sample k, a BYE, a HELLO again)
+// moves the peer's last seq and the watchdog's clock on (LinkInbox); one it
+// drops (stale, ahead, of the wrong count) changes nothing but its count.
+// Watchdog. No accepted message from the substructure for link.timeout, or its
 // BYE: the target is held at its last value and ramped linearly to 0 (rest)
 // over link.ramp_time, then the run stops (LoopStopRequest: interlock
 // link.timeout or link.peer_stopped at the ramp's last sample, exit 3, data

@@ -12,7 +12,33 @@
 
 namespace vrths {
 
+namespace {
+
+/// The link and the OpenFresco server carry one table: the car's tables
+/// (specimen = car) are refused before a socket is opened.
+void refuseCar(const Case& c, const std::string& what) {
+    if (c.plant().isCar())
+        throw ConfigError("specimen", "car",
+                          what + " the quarter vehicle's one table, not the car's " +
+                              std::to_string(c.plant().numTables()) + " (specimen = quarter)");
+}
+
+}  // namespace
+
+void checkSubstructureCase(const Case& c) {
+    refuseCar(c, "the link carries");
+    if (c.command() != CaseCommand::Vbi || c.vbiModel() != VbiModel::Rths || c.comparesStandard())
+        throw ConfigError("controller", c.controllerName(),
+                          "--link runs a vbi case's bridge substructure against a table (no standard model, "
+                          "no --compare-standard)");
+    if (c.realtime().enabled)
+        throw ConfigError("realtime", "on",
+                          "the substructure side is paced by the table's messages: set realtime (or "
+                          "link.mode = realtime) on the table's side");
+}
+
 TableLink::Offer tableOfferOf(const Case& c) {
+    refuseCar(c, "the link carries");
     std::unique_ptr<Controller> controller = c.makeController();
     if (!controller)
         throw ConfigError("controller", c.controllerName(),
@@ -34,6 +60,7 @@ TableLink::Offer tableOfferOf(const Case& c) {
 
 RunResult runTableSide(const Case& c, TableLink& link, const RunOutput& out,
                        const ProgressCallback& progress) {
+    refuseCar(c, "the link carries");
     RunHooks hooks;
     hooks.substructure = &link;
     hooks.addMetrics = [&link](JsonObject& m) { m.set("link", link.metrics()); };
@@ -44,14 +71,7 @@ RunResult runTableSide(const Case& c, TableLink& link, const RunOutput& out,
 
 RunResult runSubstructureSide(const Case& c, SubstructureLink& link, const RunOutput& out,
                               const ProgressCallback& progress) {
-    if (c.command() != CaseCommand::Vbi || c.vbiModel() != VbiModel::Rths || c.comparesStandard())
-        throw ConfigError("controller", c.controllerName(),
-                          "--link runs a vbi case's bridge substructure against a table (no standard model, "
-                          "no --compare-standard)");
-    if (c.realtime().enabled)
-        throw ConfigError("realtime", "on",
-                          "the substructure side is paced by the table's messages: set realtime (or "
-                          "link.mode = realtime) on the table's side");
+    checkSubstructureCase(c);
     const auto start = std::chrono::steady_clock::now();
     const double Ts = c.engine().samplePeriod();
     const StandardVbiSetup& setup = c.vbiSetup();
@@ -123,6 +143,14 @@ RunResult runSubstructureSide(const Case& c, SubstructureLink& link, const RunOu
                      "link.timeout: no message from the table for " +
                          formatExact(LinkParams::fromConfig(c.config()).timeout) + " s at sample " +
                          std::to_string(k));
+            break;
+        }
+        if (next.kind == SubstructureLink::Next::Kind::BadMeasurement) {
+            // A number the bridge must not be driven by: the rows so far are kept.
+            stop = LoopStop{RunStatus::Interlock, "link.bad_measurement",
+                            next.bad->channel,    k,
+                            double(k) * Ts,       next.bad->value,
+                            next.bad->bound,      "link.bad_measurement: " + next.bad->text};
             break;
         }
         if (next.kind == SubstructureLink::Next::Kind::Bye) {
@@ -199,6 +227,7 @@ RunResult runSubstructureSide(const Case& c, SubstructureLink& link, const RunOu
 }
 
 OpenFrescoServer::Specimen openFrescoSpecimenOf(const Case& c) {
+    refuseCar(c, "the OpenFresco server serves");
     OpenFrescoServer::Specimen s;
     if (c.plant().specimen == SpecimenKind::Quarter) {
         s.wheelMass = c.plant().vehicle.wheelMass;
@@ -211,6 +240,7 @@ OpenFrescoServer::Specimen openFrescoSpecimenOf(const Case& c) {
 
 RunResult runOpenFrescoServer(const Case& c, OpenFrescoServer& server, const RunOutput& out,
                               const ProgressCallback& progress) {
+    refuseCar(c, "the OpenFresco server serves");
     RunHooks hooks;
     hooks.reference = &server;
     hooks.referenceName = "openfresco";

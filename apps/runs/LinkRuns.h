@@ -23,7 +23,9 @@ namespace vrths {
 
 /// What the table of a vbi case offers a substructure (TableLink::Offer):
 /// its rate and samples, its masses, the names of its own columns.
-/// ConfigError for a case that has no table controller.
+/// ConfigError for a case that has no table controller, or the car
+/// (specimen = car: the link carries one table). Called before the table's
+/// socket is bound.
 TableLink::Offer tableOfferOf(const Case& c);
 
 /// The table side of a vbi case over an accepted link: runs the case with
@@ -31,19 +33,26 @@ TableLink::Offer tableOfferOf(const Case& c);
 RunResult runTableSide(const Case& c, TableLink& link, const RunOutput& out = {},
                        const ProgressCallback& progress = {});
 
+/// ConfigError when a case cannot be a link's substructure side (not an RTHS
+/// vbi case, --compare-standard, realtime = on, the car): the checks of
+/// runSubstructureSide, for a caller to make before it opens the link's socket.
+void checkSubstructureCase(const Case& c);
+
 /// The substructure side of a vbi case: the handshake (std::runtime_error
 /// when the table refuses or does not answer; nothing is written then),
 /// then one bridge step per measurement received. Status ok when every
 /// sample was answered; interlock on the watchdog (link.timeout), when the
-/// table stopped early (link.peer_stopped) or the substructure failed
-/// (reference.error); interrupted on SIGINT/SIGTERM (the table is told).
+/// table stopped early (link.peer_stopped), sent a value not finite or out
+/// of range (link.bad_measurement, LinkSession.h badMeasurementOf) or the
+/// substructure failed (reference.error); interrupted on SIGINT/SIGTERM (the table is told).
 RunResult runSubstructureSide(const Case& c, SubstructureLink& link, const RunOutput& out = {},
                               const ProgressCallback& progress = {});
 
 /// What the OpenFresco server answers with for a chirp case's table: the
 /// specimen's masses (none with specimen = off) and the oil-column stiffness
 /// of the identified Eq. 5 table, k_h = -model.a32 * m_t (model.platen_mass,
-/// 0: table.platen_mass).
+/// 0: table.platen_mass). ConfigError for the car (specimen = car: the
+/// server serves one table), before the server's socket is bound.
 OpenFrescoServer::Specimen openFrescoSpecimenOf(const Case& c);
 
 /// The table of a chirp case driven by an accepted OpenFresco client
