@@ -655,6 +655,51 @@ TEST(Link, AForgedSeqFromThePeerIsDroppedWithoutStateAndSeqsWrapAround) {
     EXPECT_EQ(link.at("resent").get<long>(), 0);
 }
 
+// The same at the table: a target with a non-finite value (here a signal of
+// the substructure's) or an x_ref of 1e300 m is refused, the last good
+// target ramped to rest (interlock link.bad_measurement, exit 3, rows kept).
+TEST(Link, ANonFiniteOrAbsurdTargetStopsTheTableAsAnInterlock) {
+    const std::string dir = tempPath("link_bad_target");
+    fs::create_directories(dir);
+    constexpr long kBadAt = 50;
+    for (const auto& [bad, name] : std::vector<std::pair<std::vector<double>, std::string>>{
+             {{1e-3, std::nan("")}, "nan"}, {{1e300, 0.0}, "huge"}}) {
+        SCOPED_TRACE(name);
+        const std::string out = dir + "/" + name;
+        const Child serve =
+            start(std::string("serve --listen udp://127.0.0.1:0 --engine reference --controller "
+                              "drc --link.timeout 5 --out ") +
+                      out,
+                  out);
+        TestSubstructure client(listeningPort(serve));
+        client.send(datagram(1, 1, client.nextSeq(), -1, {},
+                             "role=substructure\nmode=lockstep\nrate_hz=1000\nsamples=3142\nmeasurements=t\n"
+                             "targets=x_ref,F_I\n"));
+        std::optional<Received> r = client.receive();
+        ASSERT_TRUE(r);
+        ASSERT_EQ(r->type, 2) << r->text;
+        for (long k = 0;; ++k) {
+            r = client.receive();
+            ASSERT_TRUE(r) << "nothing at sample " << k;
+            if (r->type == 6) break;  // bye
+            ASSERT_LE(k, kBadAt) << "the table went on past the bad target";
+            ASSERT_EQ(r->type, 4);
+            client.send(
+                datagram(1, 5, client.nextSeq(), k, k == kBadAt ? bad : std::vector<double>{1e-3, 1.0}));
+        }
+        EXPECT_NE(r->text.find("status=interlock"), std::string::npos) << r->text;
+        EXPECT_EQ(finish(serve), 3) << slurp(serve.err);
+        const auto m = metricsOf(out);
+        EXPECT_EQ(m.at("interlock").at("limit"), "link.bad_measurement");
+        EXPECT_EQ(m.at("link").at("bad_measurements").get<long>(), 1);
+        const TimeSeries ts = TimeSeries::readCsv(out + "/timeseries.csv");
+        EXPECT_GT(long(ts.rows()), kBadAt);  // the rows, and the ramp's
+        for (const char* column : {"x_ref", "F_I"})
+            for (double v : ts.get(column)) EXPECT_TRUE(std::isfinite(v) && std::fabs(v) <= 1.0) << column;
+        EXPECT_EQ(ts.get("x_ref").back(), 0.0);  // ramped to rest
+    }
+}
+
 // The link and the OpenFresco server carry the quarter vehicle's one table:
 // the car is refused before a socket is opened or a file written (exit 2,
 // one line naming the key and value).

@@ -39,6 +39,20 @@ std::string refusalOf(const LinkSession& asked, const std::string& role, LinkMod
     return "";
 }
 
+/// What is wrong with a target's values ("" when nothing): each finite,
+/// x_ref (the first) within the link's displacement bound.
+std::string badTargetOf(const LinkMessage& m) {
+    for (size_t i = 0; i < m.values.size(); ++i) {
+        const double v = m.values[i];
+        const std::string said = (i == 0 ? std::string("x_ref") : "target value " + std::to_string(i)) +
+                                 " = " + formatExact(v) + " at sample " + std::to_string(m.sample);
+        if (!std::isfinite(v)) return said + ", not a finite number";
+        if (i == 0 && std::fabs(v) > kLinkMaxDisplacement)
+            return said + ", beyond the link's bound " + formatExact(kLinkMaxDisplacement) + " m";
+    }
+    return "";
+}
+
 }  // namespace
 
 TableLink::TableLink(Endpoint listen, const LinkParams& params, Offer offer)
@@ -103,6 +117,11 @@ TableLink::Handled TableLink::handle(const LinkMessage& m, long k) {
         case MessageType::Target:
             if (m.values.size() != m_target.size()) {
                 ++c.malformed;  // well formed, but not the agreed channels
+            } else if (const std::string bad = badTargetOf(m); !bad.empty()) {
+                // Whatever its sample: a substructure that sends such a number is broken.
+                ++c.badMeasurements;
+                m_badSaid = bad;
+                return Handled::BadTarget;
             } else if (m.sample == k) {
                 m_channel.accept(m);
                 m_target = m.values;
@@ -175,6 +194,10 @@ double TableLink::reference(long k, double t, const Measurement& y) {
         if (!m) continue;
         const Handled h = handle(*m, k);
         if (h == Handled::Target) return m_target[0];
+        if (h == Handled::BadTarget) {
+            m_ramp.trip(k, t, m_target[0], m_params.rampTime, Ts, "link.bad_measurement", m_badSaid);
+            return ramped(k, t);
+        }
         if (h == Handled::PeerStopped) {
             m_ramp.trip(
                 k, t, m_target[0], m_params.rampTime, Ts, "link.peer_stopped",

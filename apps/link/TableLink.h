@@ -16,6 +16,10 @@
 //             when it comes (`stale`);
 //   returns target[0] as x_r[k]; the target's other values are the
 //   reference's signals (recorded columns, the substructure's own names).
+// A target with a value not finite, or an x_ref beyond the link's bound
+// (kLinkMaxDisplacement, LinkSession.h), is refused as the substructure
+// refuses a bad measurement: counted bad_measurements, the last good target
+// ramped to rest, interlock link.bad_measurement (exit 3, data kept).
 // Only a message it takes (the target of sample k, a BYE, a HELLO again)
 // moves the peer's last seq and the watchdog's clock on (LinkInbox); one it
 // drops (stale, ahead, of the wrong count) changes nothing but its count.
@@ -77,7 +81,7 @@ public:
     JsonObject metrics() const;
 
 private:
-    enum class Handled { Other, Target, PeerStopped };
+    enum class Handled { Other, Target, PeerStopped, BadTarget };
     /// A message that came while waiting for sample k's target.
     Handled handle(const LinkMessage& m, long k);
     /// The ramp's target of sample k; at its end, how long the peer had been silent.
@@ -97,6 +101,7 @@ private:
     RestRamp m_ramp;             // the watchdog's action
     double m_silentAtStop = -1;  // [s] from the peer's last good message to the ramp's end
     std::string m_peerSaid;      // the substructure's BYE message
+    std::string m_badSaid;       // what was wrong with a target refused (badTargetOf)
 };
 
 }  // namespace vrths

@@ -147,10 +147,15 @@ RunResult runSubstructureSide(const Case& c, SubstructureLink& link, const RunOu
         }
         if (next.kind == SubstructureLink::Next::Kind::BadMeasurement) {
             // A number the bridge must not be driven by: the rows so far are kept.
-            stop = LoopStop{RunStatus::Interlock, "link.bad_measurement",
-                            next.bad->channel,    k,
-                            double(k) * Ts,       next.bad->value,
-                            next.bad->bound,      "link.bad_measurement: " + next.bad->text};
+            LoopStop s;
+            s.reason = "link.bad_measurement";
+            s.quantity = next.bad->channel;
+            s.sample = k;
+            s.time = double(k) * Ts;
+            s.value = next.bad->value;
+            s.threshold = next.bad->bound;
+            s.message = "link.bad_measurement: " + next.bad->text;
+            stop = s;
             break;
         }
         if (next.kind == SubstructureLink::Next::Kind::Bye) {
