@@ -30,8 +30,7 @@ struct ReceivedDatagram {
 /// Serial-number arithmetic on the uint32 seq (RFC 1982): a is newer than b
 /// when it is ahead by less than half the number space, 0 < (a - b) mod 2^32
 /// < 2^31. The counter may wrap (0xFFFFFFFF, then 0); a number 2^31 or more
-/// ahead reads as behind, so a single datagram with a forged seq cannot
-/// make every later one of the peer look old.
+/// ahead reads as behind (a forged 0xFFFFFFFF is behind a young counter).
 constexpr bool seqNewer(uint32_t a, uint32_t b) {
     const uint32_t ahead = a - b;
     return ahead != 0 && ahead < 0x80000000u;
