@@ -443,3 +443,39 @@ TEST(OpenFresco, AClientClosingMidHeaderIsSaidToHaveClosed) {
     EXPECT_EQ(err.find("within link.timeout"), std::string::npos) << err;
     EXPECT_FALSE(fs::exists(dir + "/serve"));
 }
+
+// Waiting for its client, serve prints the line a client connects with
+// (OpenSees's GenericClient element; OpenFresco's ShadowSite for the site
+// variant) and gives up after openfresco.accept_timeout: exit 1, the key
+// named, nothing written.
+TEST(OpenFresco, ServePrintsTheClientsLineAndBoundsItsWaitForOne) {
+    const std::string dir = tempPath("openfresco_accept");
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    struct Case {
+        std::string scheme, variant, line;
+    };
+    for (const Case& k :
+         {Case{"tcp", "element", "OpenSees:   element genericClient 1 -node 2 -dof 1 -server PORT 127.0.0.1"},
+          Case{"udp", "site", "OpenFresco: expSite ShadowSite 3 \"127.0.0.1\" PORT -udp"}}) {
+        const std::string base = dir + "/" + k.variant;
+        const Child serve = start("serve --protocol openfresco --listen " + k.scheme +
+                                      "://127.0.0.1:0 --openfresco.variant " + k.variant +
+                                      " --openfresco.tag 3 --openfresco.accept_timeout 0.5" +
+                                      std::string(kTable) + " --out " + base + "_run",
+                                  base);
+        const int port = listeningPort(serve, k.scheme);
+        EXPECT_EQ(finish(serve, 60), 1) << k.variant;
+        const std::string out = slurp(serve.out);
+        std::string line = k.line;
+        line.replace(line.find("PORT"), 4, std::to_string(port));
+        EXPECT_NE(out.find("\n" + line + "\n"), std::string::npos) << out;
+        const std::string err = slurp(serve.err);
+        EXPECT_NE(err.find("an OpenFresco client did not connect within openfresco.accept_timeout = 0.5 s "
+                           "(nothing written)"),
+                  std::string::npos)
+            << err;
+        EXPECT_FALSE(fs::exists(base + "_run")) << k.variant;
+    }
+    fs::remove_all(dir);
+}

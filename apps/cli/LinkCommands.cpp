@@ -1,11 +1,15 @@
 #include "LinkCommands.h"
 
+#include <chrono>
 #include <cstdio>
+#include <stdexcept>
+#include <string>
 #include <utility>
 
 #include "RunSupport.h"
 #include "apps/runs/LinkRuns.h"
 #include "controllers/loop/Interrupt.h"
+#include "models/Numbers.h"
 
 namespace vrths {
 
@@ -18,16 +22,39 @@ RunOutput runOutputOf(const CommandLine& cl) {
     return out;
 }
 
-/// Prints the endpoint (the first line) and waits for the peer; false, having
-/// said so, when SIGINT/SIGTERM came first (nothing is written then).
+/// Prints the endpoint (the first line) and `hint` (how a peer connects, when
+/// not empty), then waits for the peer; false, having said so, when
+/// SIGINT/SIGTERM came first (nothing is written then). With a wait bound
+/// (`timeoutKey`'s value > 0 s), no peer by then is an error naming the key.
 template <class Server>
-bool announceAndAccept(Server& server, const char* peer) {
+bool announceAndAccept(Server& server, const char* peer, const std::string& hint = "", double timeout = 0,
+                       const char* timeoutKey = "") {
     std::printf("listening on %s\n", server.endpoint().text().c_str());
+    if (!hint.empty()) std::printf("%s\n", hint.c_str());
     std::fflush(stdout);
-    if (server.accept([] { return interruptSignal() != 0; })) return true;
+    const auto start = std::chrono::steady_clock::now();
+    const auto expired = [&] {
+        return timeout > 0 &&
+               std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() >= timeout;
+    };
+    if (server.accept([&] { return interruptSignal() != 0 || expired(); })) return true;
+    if (interruptSignal() == 0)
+        throw std::runtime_error(std::string("serve: ") + peer + " did not connect within " + timeoutKey +
+                                 " = " + formatExact(timeout) + " s (nothing written)");
     std::fprintf(stderr, "vrths: serve: %s before %s connected (nothing written)\n",
                  signalName(interruptSignal()).c_str(), peer);
     return false;
+}
+
+/// The client's line that connects to this server: OpenSees's GenericClient
+/// element (element variant) or OpenFresco's ShadowSite (site variant).
+std::string openFrescoClientLine(const Endpoint& e, const OpenFrescoParams& p) {
+    const std::string udp = e.scheme == "udp" ? " -udp" : "";
+    if (p.variant == OpenFrescoVariant::Site)
+        return "OpenFresco: expSite ShadowSite " + std::to_string(p.tag) + " \"" + e.host + "\" " +
+               std::to_string(e.port) + udp;
+    return "OpenSees:   element genericClient 1 -node 2 -dof 1 -server " + std::to_string(e.port) + " " +
+           e.host + udp;
 }
 
 /// What a split run prints at its end (both sides), and its exit status.
@@ -58,7 +85,10 @@ ExitStatus serveOpenFresco(const CommandLine& cl) {
     OpenFrescoServer server(parseEndpoint(cl.listen, "listen", {"tcp", "udp"}),
                             OpenFrescoParams::fromConfig(cl.config), linkParams, std::move(specimen),
                             c.engine().samplePeriod());
-    if (!announceAndAccept(server, "an OpenFresco client")) return exitStatusFor(RunStatus::Interrupted);
+    const OpenFrescoParams fresco = OpenFrescoParams::fromConfig(cl.config);
+    if (!announceAndAccept(server, "an OpenFresco client", openFrescoClientLine(server.endpoint(), fresco),
+                           fresco.acceptTimeout, "openfresco.accept_timeout"))
+        return exitStatusFor(RunStatus::Interrupted);
     const RunOutput out = runOutputOf(cl);
     Progress progress;
     const RunResult r = runOpenFrescoServer(c, server, out, progress.callback());

@@ -50,7 +50,11 @@ const ParamList<OpenFrescoParams>& OpenFrescoParams::params() {
                     "the OpenFresco protocol served: element (GenericClient, the C client: 11 integers, "
                     "then dataSize doubles) or site (ShadowExpSite: open, setup, trial, daq)")
             .integer("openfresco.tag", &O::tag, "-",
-                     "site variant: the tag this server answers open and die with");
+                     "site variant: the tag this server answers open and die with")
+            .real("openfresco.accept_timeout", &O::acceptTimeout, "s",
+                  "how long vrths serve waits for the OpenFresco client to connect (exit 1, nothing "
+                  "written, when none did); 0: no bound",
+                  ParamCheck::NonNegative);
     return list;
 }
 

@@ -23,6 +23,7 @@
 //                             again after this long without its target (a lost datagram)
 //   openfresco.variant  element  element | site (docs/LINK.md)
 //   openfresco.tag      1     the site variant's tag of this server [-]
+//   openfresco.accept_timeout 0  how long serve waits for the client to connect [s]; 0: no bound
 
 #include <string>
 #include <vector>
@@ -65,6 +66,7 @@ constexpr NamedValue<OpenFrescoVariant> kOpenFrescoVariants[] = {{OpenFrescoVari
 struct OpenFrescoParams {
     OpenFrescoVariant variant = OpenFrescoVariant::Element;  // openfresco.variant
     long tag = 1;                                            // openfresco.tag
+    double acceptTimeout = 0;                                // openfresco.accept_timeout [s]; 0: no bound
     static OpenFrescoParams fromConfig(const Config& cfg) { return params().read(cfg); }
     static const ParamList<OpenFrescoParams>& params();
 };
