@@ -7,6 +7,9 @@
 #include <cctype>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
 
 #include "TestSupport.h"
 #include "apps/cli/Cli.h"
@@ -201,6 +204,91 @@ TEST(Config, ACommandsHelpShowsTheDefaultsItRunsWith) {
     EXPECT_EQ(helpDefault("chirp", "engine"), "simbody");
     EXPECT_EQ(helpDefault("chirp", "specimen"), "quarter");
     EXPECT_EQ(parse({"chirp"}).config.getString("engine"), "simbody");
+}
+
+TEST(Config, ACommandsHelpListsOnlyWhatItReads) {
+    // chirp --help listed [link] and [openfresco], tune's --workers said
+    // "sweep: ...", every --out listed every command's default.
+    declareAllParameters();
+    const std::map<std::string, std::vector<std::string>> notRead{
+        {"chirp", {"link", "openfresco", "spread", "sweep", "excite", "bridge", "train", "irregularity"}},
+        {"vbi", {"chirp", "openfresco", "spread", "sweep", "excite"}},
+        {"tune", {"link", "openfresco", "sweep", "excite"}},
+        {"serve", {"spread", "sweep", "excite"}},
+        {"sweep", {}}};
+    for (const auto& [command, sections] : notRead) {
+        const std::string h = helpText(command);
+        // The keys it names: as --KEY, and those of its "also read" lines
+        // ("  [section] key, key," wrapped under the keys).
+        std::set<std::string> named;
+        std::istringstream lines(h);
+        std::string line, section;
+        bool brief = false;
+        while (std::getline(lines, line)) {
+            if (line.rfind("also read", 0) == 0) brief = true;
+            if (line.empty()) brief = false;
+            if (brief && line.rfind("  [", 0) == 0) {
+                section = line.substr(3, line.find(']') - 3);
+                line = line.substr(line.find(']') + 1);
+            }
+            for (const std::string& word : split(line, brief ? ',' : ' ')) {
+                if (brief && !section.empty() && !word.empty()) named.insert(section + "." + word);
+                if (!brief && word.rfind("--", 0) == 0 && findParameter(word.substr(2)))
+                    named.insert(word.substr(2));
+            }
+        }
+        const CommandSpec* spec = findCommand(command);
+        std::set<std::string> reads;
+        for (const auto& s : parameterSpecs())
+            if (spec->reads(s.key)) reads.insert(s.key);
+        EXPECT_EQ(named, reads) << command;
+        for (const std::string& sec : sections) {
+            EXPECT_EQ(h.find("--" + sec + "."), std::string::npos)
+                << command << " --help names " << sec << ".*";
+            EXPECT_EQ(h.find("[" + sec + "]"), std::string::npos)
+                << command << " --help names [" << sec << "]";
+            for (const std::string& key : reads)
+                EXPECT_NE(key.rfind(sec + ".", 0), 0u) << command << " reads " << key;
+        }
+        // --out: the command's own default only.
+        const size_t out = h.find("  --out DIR");
+        ASSERT_NE(out, std::string::npos) << command;
+        const std::string outText = h.substr(out, h.find("\n  --", out + 1) - out);
+        EXPECT_NE(outText.find("runs/" + command), std::string::npos) << outText;
+        EXPECT_EQ(outText.find("runs/", outText.find("runs/") + 1), std::string::npos) << outText;
+        EXPECT_EQ(outText.find("frames"), std::string::npos) << outText;
+        // The last line points to the full list.
+        const std::string last = h.substr(h.rfind('\n', h.size() - 2) + 1);
+        EXPECT_NE(last.find("vrths config"), std::string::npos) << command << ": " << last;
+        EXPECT_NE(last.find("docs/PARAMETERS.md"), std::string::npos) << command << ": " << last;
+    }
+    // tune's --workers says what it is for tune.
+    const std::string tune = helpText("tune");
+    const size_t workers = tune.find("  --workers N");
+    ASSERT_NE(workers, std::string::npos);
+    const std::string workersText = tune.substr(workers, tune.find("\n  --", workers + 1) - workers);
+    EXPECT_EQ(workersText.find("sweep"), std::string::npos) << workersText;
+    EXPECT_NE(workersText.find("objective"), std::string::npos) << workersText;
+    // The most used first: chirp's run selection, chirp.*, table.*, then the rest.
+    const std::string chirp = helpText("chirp");
+    const std::vector<size_t> order{chirp.find("--controller "), chirp.find("--engine "),
+                                    chirp.find("--chirp.duration "), chirp.find("--table.kp "),
+                                    chirp.find("[faults]")};
+    for (size_t i = 0; i < order.size(); ++i) EXPECT_NE(order[i], std::string::npos) << i;
+    EXPECT_TRUE(std::is_sorted(order.begin(), order.end()));
+    // The refusal follows: the link's keys on a chirp are refused, on
+    // their own commands read.
+    EXPECT_NE(errorOf({"chirp", "--link.timeout", "0.5"})
+                  .find("'--link.timeout' is not read by vrths chirp (it belongs to: vbi, serve)"),
+              std::string::npos);
+    EXPECT_NE(errorOf({"tune", "--openfresco.variant", findParameter("openfresco.variant")->defaultValue})
+                  .find("(it belongs to: serve)"),
+              std::string::npos);
+    EXPECT_EQ(parse({"vbi", "--link.timeout", "0.5"}).config.getString("link.timeout"), "0.5");
+    EXPECT_EQ(parse({"serve", "--link.timeout", "0.5"}).config.getString("link.timeout"), "0.5");
+    EXPECT_EQ(parse({"chirp", "--realtime.priority", "0"}).config.getString("realtime.priority"), "0");
+    EXPECT_NO_THROW(
+        parse({"serve", "--openfresco.variant", findParameter("openfresco.variant")->defaultValue}));
 }
 
 TEST(Config, CrossChecksNameKeyAndValue) {

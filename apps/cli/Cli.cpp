@@ -48,23 +48,73 @@ std::string optionHelp(const ParamSpec& s, const Config* defaults = nullptr) {
     return h + ", default " + (d.empty() ? "\"\"" : d);
 }
 
+/// A key's section: the part before its dot, "" for the run selection.
+std::string sectionOf(const std::string& key) {
+    const auto dot = key.find('.');
+    return dot == std::string::npos ? std::string() : key.substr(0, dot);
+}
+
+/// The sections a command's --help lists first and in full, the most used
+/// first (the run selection, "", always); the others it reads are named
+/// only (their texts: `vrths config`, docs/PARAMETERS.md). A command not
+/// here, or reading at most kHelpAllKeys keys, has every key in full.
+const std::vector<std::string>& helpSections(const std::string& command) {
+    static const std::map<std::string, std::vector<std::string>> first{
+        {"chirp", {"", "chirp", "table"}},
+        {"vbi", {"", "run", "bridge", "train", "irregularity", "load", "table"}},
+        {"serve", {"", "link", "openfresco", "realtime", "table"}},
+        {"sweep", {"", "sweep", "output"}},
+        {"robustness", {"", "spread", "chirp"}},
+        {"tune", {"", "spread", "chirp"}},
+        {"excite", {"", "excite", "table"}},
+        {"study", {"", "spread"}},
+        {"design", {"", "model", "outer", "kalman", "drc", "dob", "preview"}},
+        {"config", {""}},
+    };
+    static const std::vector<std::string> none;
+    const auto it = first.find(command);
+    return it == first.end() ? none : it->second;
+}
+constexpr size_t kHelpAllKeys = 30;
+
 /// Options of the parameter registry, one group per section; only the
-/// parameters a command reads when `command` is given.
-std::vector<po::options_description> parameterGroups(const CommandSpec* command = nullptr) {
-    std::map<std::string, size_t> index;
-    std::vector<po::options_description> groups;
+/// parameters a command reads when `command` is given, its help's sections
+/// first (helpSections), and of its other sections only the keys whose
+/// default the command sets (the rest: `brief`, section -> its keys).
+std::vector<po::options_description> parameterGroups(
+    const CommandSpec* command = nullptr, std::vector<std::pair<std::string, std::string>>* brief = nullptr) {
+    std::vector<const ParamSpec*> specs;
+    for (const auto& s : parameterSpecs())
+        if (!command || (command->reads && command->reads(s.key))) specs.push_back(&s);
+    const std::vector<std::string>& first =
+        command && specs.size() > kHelpAllKeys ? helpSections(command->name) : std::vector<std::string>{};
+    const auto rank = [&first](const ParamSpec* s) {
+        return size_t(std::find(first.begin(), first.end(), sectionOf(s->key)) - first.begin());
+    };
+    std::stable_sort(specs.begin(), specs.end(),
+                     [&rank](const ParamSpec* a, const ParamSpec* b) { return rank(a) < rank(b); });
     const std::optional<Config> defaults =
         command && command->defaults ? std::optional<Config>(command->defaults(Config(), {})) : std::nullopt;
-    for (const auto& s : parameterSpecs()) {
-        if (command && !(command->reads && command->reads(s.key))) continue;
-        const auto dot = s.key.find('.');
-        const std::string sec = dot == std::string::npos ? "run selection" : "[" + s.key.substr(0, dot) + "]";
-        if (!index.count(sec)) {
-            index[sec] = groups.size();
-            groups.emplace_back(sec, 120, 60);
+    std::map<std::string, size_t> index;
+    std::vector<po::options_description> groups;
+    for (const ParamSpec* s : specs) {
+        const std::string sec = sectionOf(s->key);
+        const bool ownDefault =
+            defaults && defaults->has(s->key) && defaults->getString(s->key) != s->defaultValue;
+        if (brief && !first.empty() && rank(s) == first.size() && !ownDefault) {
+            auto named =
+                std::find_if(brief->begin(), brief->end(), [&sec](const auto& b) { return b.first == sec; });
+            if (named == brief->end()) named = brief->insert(brief->end(), {sec, ""});
+            named->second += (named->second.empty() ? "" : ", ") + s->key.substr(sec.size() + 1);
+            continue;
         }
-        groups[index[sec]].add_options()(s.key.c_str(), po::value<std::string>()->value_name("V"),
-                                         optionHelp(s, defaults ? &*defaults : nullptr).c_str());
+        const std::string title = sec.empty() ? "run selection" : "[" + sec + "]";
+        if (!index.count(title)) {
+            index[title] = groups.size();
+            groups.emplace_back(title, 120, 60);
+        }
+        groups[index[title]].add_options()(s->key.c_str(), po::value<std::string>()->value_name("V"),
+                                           optionHelp(*s, defaults ? &*defaults : nullptr).c_str());
     }
     return groups;
 }
@@ -74,7 +124,10 @@ std::vector<po::options_description> parameterGroups(const CommandSpec* command 
 struct GenericOption {
     const char* name;
     const char* value;
-    std::string help;
+    std::string help;  ///< the text of `vrths help` and the man page, naming its commands
+    /// The text of a command's own --help where the overview's, its
+    /// commands' names cut off, would not say what it means there.
+    std::vector<std::pair<std::string, std::string>> own = {};
 };
 
 std::string num(long n) { return std::to_string(n); }
@@ -84,18 +137,31 @@ const std::vector<GenericOption>& genericOptionList() {
         {"help,h", "", "show help"},
         {"version", "", "print vrths's version and the Simbody build it runs with"},
         {"config", "FILE", "read parameters from an INI file (command-line options win)"},
-        {"out", "DIR",
+        {"out",
+         "DIR",
          "output directory (default: runs/<command>; render: <run>/frames, plot: <run>/plots, study: "
          "runs/study, "
-         "sweep: runs/sweep; bench: runs/bench, its latency.png/.svg)"},
+         "sweep: runs/sweep; bench: runs/bench, its latency.png/.svg)",
+         {{"render", "the frames' directory (default RUN/frames)"},
+          {"plot", "the figures' directory (default RUN/plots)"},
+          {"bench", "the directory of the paced run's latency.png/.svg (default runs/bench)"}}},
         {"json", "FILE", "bench, modes: also write the results as JSON"},
         {"repeat", "N",
          "bench: runs of each whole-run case; the fastest is reported beside the median (default " +
              num(kBenchRepeat) + ")"},
         {"study", "FILE", "sweep: the study file ([base], [axes], [sweep])"},
-        {"workers", "N",
-         "sweep: cases run at once, in this process or in each MPI worker rank (default: the CPUs it may run "
-         "on)"},
+        {"workers",
+         "N",
+         "sweep: cases run at once, in this process or in each MPI worker rank; tune: runs of the objective "
+         "at once; study --tuned: those of each tuning (default: the CPUs it may run on)",
+         {{"sweep",
+           "cases run at once, in this process or in each MPI worker rank (default: the CPUs it may run on)"},
+          {"tune",
+           "runs of the objective evaluated at once, threads (the global sample's points, the local searches "
+           "from their starts, the held-out plants; default: the CPUs it may run on)"},
+          {"study",
+           "--tuned: runs of the objective evaluated at once by each tuning, threads (default: the CPUs it "
+           "may run on)"}}},
         {"isolate", "", "sweep: run each case in a child process of vrths (for untrusted plug-ins; slower)"},
         {"compare-standard", "", "vbi: also run the standard model (table transfer function 1) and compare"},
         {"plugin", "PATH.so", "load a controller plug-in (repeatable; before the options are read)"},
@@ -111,39 +177,75 @@ const std::vector<GenericOption>& genericOptionList() {
          "tune: a bound on a figure of each point (repeatable): NAME<=X or NAME>=X on a metrics.json field "
          "(command_noise_rms, command_rate_peak, J2, ...) or a margin of the design (phase_margin_deg, "
          "gain_margin_db, delay_margin_ms, sensitivity_peak_db)"},
-        {"pareto", "N",
+        {"pareto",
+         "N",
          "tune, study --tuned: trace the front of the objective against the command's noise: N tunings under "
          "noise bounds (one unconstrained, N-1 over a decade below the noisiest), each run on the held-out "
-         "plants, and one under the --margin bound (pareto.json, pareto.csv, pareto.png)"},
-        {"margin", "DEG",
+         "plants, and one under the --margin bound (pareto.json, pareto.csv, pareto.png)",
+         {{"study",
+           "--tuned: trace each controller's front of the objective against the command's noise: N tunings "
+           "under noise bounds, each run on the held-out plants, and one under the --margin bound"}}},
+        {"margin",
+         "DEG",
          "tune --pareto, study --tuned --pareto: the phase-margin bound of the equal-margin row (default "
-         "60)"},
+         "60)",
+         {{"tune", "--pareto: the phase-margin bound of the equal-margin row (default 60)"},
+          {"study", "--tuned --pareto: the phase-margin bound of the equal-margin row (default 60)"}}},
         {"penalty", "NAME=W",
          "tune: add W times the figure NAME (as --constraint's) to the objective (repeatable)"},
-        {"budget", "N",
+        {"budget",
+         "N",
          "tune: runs of the objective in all (default " + num(kTuneBudget) +
-             "; study --tuned: " + num(kStudyTunedBudget) + " per tuning)"},
-        {"robust", "N",
+             "; study --tuned: " + num(kStudyTunedBudget) + " per tuning)",
+         {{"tune", "runs of the objective in all (default " + num(kTuneBudget) + ")"},
+          {"study", "--tuned: runs of the objective per tuning (default " + num(kStudyTunedBudget) + ")"}}},
+        {"robust",
+         "N",
          "tune: minimize the 95th percentile over N perturbed plants (spread.* keys) instead of the nominal "
          "plant's value (study --tuned: default " +
-             num(kStudyTunedRobust) + ")"},
+             num(kStudyTunedRobust) + ")",
+         {{"tune",
+           "minimize the 95th percentile over N perturbed plants (spread.* keys) instead of the nominal "
+           "plant's value (default: the nominal plant only)"},
+          {"study", "--tuned: the robust tunings' perturbed plants (spread.* keys; default " +
+                        num(kStudyTunedRobust) + ")"}}},
         {"tunables", "", "controllers: list each controller's tunable parameters, scales and bounds"},
         {"tuned", "",
          "study: also tune outer, drc and dob (nominal and robust) and compare best against best (slow: "
          "minutes)"},
-        {"held-out", "N",
+        {"held-out",
+         "N",
          "study --tuned, tune --pareto: perturbed plants, never used by a tuning, to compare on (default " +
-             num(kHeldOutPlants) + ")"},
+             num(kHeldOutPlants) + ")",
+         {{"tune", "--pareto: perturbed plants, never used by a tuning, to compare on (default " +
+                       num(kHeldOutPlants) + ")"},
+          {"study", "--tuned: perturbed plants, never used by a tuning, to compare on (default " +
+                        num(kHeldOutPlants) + ")"}}},
         {"starts", "N",
          "tune: local searches from the best points of the global sample (default " + num(kTuneStarts) + ")"},
         {"optimizer", "NAME",
          std::string("tune: the local search: sbplx, bobyqa, neldermead, cobyla (default ") + kTuneOptimizer +
              ")"},
         {"run", "DIR", "render, plot: the run directory to draw"},
-        {"fps", "F", "render: frames per second of simulated time (default 30)"},
-        {"size", "WxH", "render: frame size in pixels (default 1280x720); plot, study: figure size"},
-        {"exaggeration", "X",
-         "render: table displacement factor (default auto: the run's largest displacement drawn as 0.25 m)"},
+        {"fps",
+         "F",
+         "render: frames per second of simulated time (default 30)",
+         {{"chirp", "--render: frames per second of simulated time (default 30)"},
+          {"vbi", "--render: frames per second of simulated time (default 30)"}}},
+        {"size",
+         "WxH",
+         "render: frame size in pixels (default 1280x720); plot, study: figure size",
+         {{"render", "frame size in pixels (default 1280x720)"},
+          {"chirp", "--render: frame size in pixels (default 1280x720)"},
+          {"vbi", "--render: frame size in pixels (default 1280x720)"},
+          {"plot", "figure size in pixels (default: each figure's own)"},
+          {"study", "figure size in pixels (default: each figure's own)"},
+          {"track", "figure size in pixels (default: the figure's own)"}}},
+        {"exaggeration",
+         "X",
+         "render: table displacement factor (default auto: the run's largest displacement drawn as 0.25 m)",
+         {{"chirp", "--render: table displacement factor (default auto: the largest drawn as 0.25 m)"},
+          {"vbi", "--render: table displacement factor (default auto: the largest drawn as 0.25 m)"}}},
         {"video", "FILE.mp4", "render: also assemble a video (needs ffmpeg)"},
         {"render", "", "chirp, vbi: render the animation frames (RUN/frames) right after the run"},
         {"signal", "chirp|multisine|prbs", "excite: the excitation signal (default chirp; excite.* keys)"},
@@ -168,6 +270,22 @@ const std::vector<GenericOption>& genericOptionList() {
     return list;
 }
 
+/// An option's text in `command`'s --help: its own text there, else the
+/// overview's with the names of the commands it is for cut off ("tune: the
+/// local search" -> "the local search"); the overview's for null. --out
+/// names the command's default directory only (RunSupport's outputDir).
+std::string optionText(const GenericOption& o, const CommandSpec* command) {
+    if (!command) return o.help;
+    for (const auto& [name, text] : o.own)
+        if (name == command->name) return text;
+    if (std::string(o.name) == "out") return "output directory (default runs/" + command->name + ")";
+    const size_t colon = o.help.find(": ");
+    if (colon == std::string::npos) return o.help;
+    for (const std::string& piece : split(o.help.substr(0, colon), ','))
+        if (!findCommand(split(trim(piece), ' ').front())) return o.help;
+    return o.help.substr(colon + 2);
+}
+
 /// The generic options; only those a command reads when `command` is given.
 po::options_description genericOptions(const CommandSpec* command = nullptr) {
     po::options_description g(command ? "options" : "general", 120, 60);
@@ -177,13 +295,14 @@ po::options_description genericOptions(const CommandSpec* command = nullptr) {
         if (command && key != "help" &&
             std::find(command->options.begin(), command->options.end(), key) == command->options.end())
             continue;
+        const std::string help = optionText(o, command);
         if (!*o.value)
-            g.add_options()(o.name, o.help.c_str());
+            g.add_options()(o.name, help.c_str());
         else if (key == "plugin" || key == "constraint" || key == "penalty")  // repeatable
             g.add_options()(o.name, po::value<std::vector<std::string>>()->value_name(o.value)->composing(),
-                            o.help.c_str());
+                            help.c_str());
         else
-            g.add_options()(o.name, po::value<std::string>()->value_name(o.value), o.help.c_str());
+            g.add_options()(o.name, po::value<std::string>()->value_name(o.value), help.c_str());
     }
     return g;
 }
@@ -407,7 +526,7 @@ std::vector<OptionDoc> optionDocs(const CommandSpec* command) {
         if (command && name != "help" &&
             std::find(command->options.begin(), command->options.end(), name) == command->options.end())
             continue;
-        docs.push_back({name, o.value, o.help, {}, false});
+        docs.push_back({name, o.value, optionText(o, command), {}, false});
     }
     const std::optional<Config> defaults =
         command && command->defaults ? std::optional<Config>(command->defaults(Config(), {})) : std::nullopt;
@@ -460,9 +579,35 @@ std::string helpText(const std::string& command) {
     os << "usage: vrths " << command << " [options]\n"
        << spec->help << "\n\n"
        << genericOptions(spec) << "\n";
-    const auto groups = parameterGroups(spec);
+    std::vector<std::pair<std::string, std::string>> brief;
+    const auto groups = parameterGroups(spec, &brief);
     if (!groups.empty()) os << "parameters (every key also as `key = value` in --config FILE):\n\n";
     for (const auto& g : groups) os << g << "\n";
+    if (!brief.empty()) os << "also read (--SECTION.KEY V):\n";
+    for (const auto& [section, keys] : brief) {
+        // Wrapped at 110 columns under the keys' column.
+        std::string line = "  [" + section + "]";
+        line.resize(std::max<size_t>(line.size() + 1, 16), ' ');
+        const size_t indent = line.size();
+        size_t width = line.size();
+        for (const std::string& k : split(keys, ',')) {
+            const std::string word = trim(k) + ",";
+            if (width + word.size() + 1 > 110) {
+                line += "\n" + std::string(indent, ' ');
+                width = indent;
+            } else if (width > indent) {
+                line += ' ';
+                ++width;
+            }
+            line += word;
+            width += word.size();
+        }
+        line.pop_back();  // the last comma
+        os << line << "\n";
+    }
+    if (groups.size() + brief.size() > 0)
+        os << (brief.empty() ? "" : "\n")
+           << "Every key with its text, unit and default: `vrths config` (as INI), docs/PARAMETERS.md.\n";
     return os.str();
 }
 

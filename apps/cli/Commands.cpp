@@ -34,14 +34,21 @@ bool robustnessOnly(const std::string& key) { return startsWith(key, "spread.");
 bool sweepOnly(const std::string& key) { return startsWith(key, "sweep."); }
 bool exciteOnly(const std::string& key) { return startsWith(key, "excite."); }
 bool any(const std::string&) { return true; }
+/// The link's keys: read by the two ends of a split run (serve, vbi --link)
+/// only; openfresco.* by serve only.
+bool linkKey(const std::string& key) { return startsWith(key, "link."); }
+bool openFrescoKey(const std::string& key) { return startsWith(key, "openfresco."); }
+/// What a run in this process reads besides its kind's own keys: neither
+/// end of a link.
+bool linkless(const std::string& key) { return !linkKey(key) && !openFrescoKey(key); }
 
 /// What a controller's design reads: the plant, the sample rate, the
 /// sensors' noise levels and the controllers' own keys.
 bool designReads(const std::string& key) {
     if (vbiOnly(key) || chirpOnly(key) || robustnessOnly(key) || sweepOnly(key) || exciteOnly(key))
         return false;
-    for (const char* p :
-         {"limits.", "faults.", "simbody.", "reference.", "metrics.", "output.", "run.", "engine"})
+    for (const char* p : {"limits.", "faults.", "simbody.", "reference.", "metrics.", "output.", "run.",
+                          "engine", "realtime", "link.", "openfresco."})
         if (startsWith(key, p)) return false;
     return true;
 }
@@ -55,7 +62,7 @@ const std::vector<CommandSpec>& commands() {
          "run the 0.1-5 Hz chirp tracking test on the table (timeseries.csv, metrics.json, config.ini)",
          V{"config", "out", "plugin", "render", "fps", "size", "exaggeration"},
          [](const std::string& k) {
-             return !vbiOnly(k) && !robustnessOnly(k) && !sweepOnly(k) && !exciteOnly(k);
+             return !vbiOnly(k) && !robustnessOnly(k) && !sweepOnly(k) && !exciteOnly(k) && linkless(k);
          },
          [](const CommandLine& cl, int, char**) { return runChirpCommand(cl); }},
         {"vbi",
@@ -63,7 +70,8 @@ const std::vector<CommandSpec>& commands() {
          "metrics.json)",
          V{"config", "out", "plugin", "compare-standard", "link", "render", "fps", "size", "exaggeration"},
          [](const std::string& k) {
-             return !chirpOnly(k) && !robustnessOnly(k) && !sweepOnly(k) && !exciteOnly(k);
+             return !chirpOnly(k) && !robustnessOnly(k) && !sweepOnly(k) && !exciteOnly(k) &&
+                    !openFrescoKey(k);
          },
          [](const CommandLine& cl, int, char**) { return runVbiCommand(cl); }},
         {"serve",
@@ -81,7 +89,7 @@ const std::vector<CommandSpec>& commands() {
          "the chirp (or --case vbi) on N perturbed plants, the controller at its nominal design: J1-J3 "
          "distribution (robustness.csv, robustness.json)",
          V{"config", "out", "plugin", "samples", "case"},
-         [](const std::string& k) { return !sweepOnly(k) && !exciteOnly(k); },
+         [](const std::string& k) { return !sweepOnly(k) && !exciteOnly(k) && linkless(k); },
          [](const CommandLine& cl, int, char**) { return runRobustnessCommand(cl); },
          withReferenceEngineByDefault},
         {"tune",
@@ -89,7 +97,7 @@ const std::vector<CommandSpec>& commands() {
          "(vbi), optionally over perturbed plants (tune.json, best.ini, convergence.png)",
          V{"config", "out", "plugin", "case", "objective", "params", "constraint", "penalty", "budget",
            "robust", "starts", "optimizer", "workers", "pareto", "held-out", "margin"},
-         [](const std::string& k) { return !sweepOnly(k) && !exciteOnly(k); },
+         [](const std::string& k) { return !sweepOnly(k) && !exciteOnly(k) && linkless(k); },
          [](const CommandLine& cl, int, char**) { return runTuneCommand(cl); }, withReferenceEngineByDefault},
         {"excite",
          "record an identification test on the simulated table: --signal chirp|multisine|prbs open loop, "
@@ -97,7 +105,7 @@ const std::vector<CommandSpec>& commands() {
          "table (timeseries.csv, metrics.json, config.ini)",
          V{"config", "out", "plugin", "signal"},
          [](const std::string& k) {
-             return !vbiOnly(k) && !chirpOnly(k) && !robustnessOnly(k) && !sweepOnly(k);
+             return !vbiOnly(k) && !chirpOnly(k) && !robustnessOnly(k) && !sweepOnly(k) && linkless(k);
          },
          [](const CommandLine& cl, int, char**) { return exciteCommand(cl); },
          withOpenLoopBareTableByDefault},
@@ -149,7 +157,9 @@ const std::vector<CommandSpec>& commands() {
          "--tuned: also each controller at its tuned best",
          V{"config", "out", "plugin", "size", "tuned", "budget", "robust", "held-out", "workers", "pareto",
            "margin"},
-         [](const std::string& k) { return !robustnessOnly(k) && !sweepOnly(k) && !exciteOnly(k); },
+         [](const std::string& k) {
+             return !robustnessOnly(k) && !sweepOnly(k) && !exciteOnly(k) && linkless(k);
+         },
          [](const CommandLine& cl, int argc, char** argv) {
              return studyCommand(cl, std::vector<std::string>(argv, argv + argc));
          }},
