@@ -177,6 +177,13 @@ endforeach()
 install(TARGETS vrths_plugin_extrapolation LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/vrths/plugins)
 # The MATLAB/Octave toolbox (addpath PREFIX/share/vrths/matlab).
 install(DIRECTORY apps/matlab/ DESTINATION ${CMAKE_INSTALL_DATADIR}/vrths/matlab FILES_MATCHING PATTERN "*.m")
+# The same in the build tree, beside build/apps/vrths as beside PREFIX/bin/vrths
+# (`vrths --version` names it: BIN/../share/vrths/matlab).
+file(GLOB VRTHS_MATLAB_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/matlab/*.m)
+add_custom_target(vrths_matlab ALL
+                  COMMAND ${CMAKE_COMMAND} -E make_directory ${PROJECT_BINARY_DIR}/share/vrths/matlab
+                  COMMAND ${CMAKE_COMMAND} -E copy_if_different ${VRTHS_MATLAB_FILES} ${PROJECT_BINARY_DIR}/share/vrths/matlab
+                  COMMENT "the MATLAB/Octave toolbox in build/share/vrths/matlab")
 
 # The package config: what the exported targets need, found again on the
 # user's side. Written here rather than from a .cmake.in so the repository's

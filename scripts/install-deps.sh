@@ -24,10 +24,12 @@ PKGS=(build-essential cmake clang-format libsimbody-dev libeigen3-dev libosmesa6
       libboost-program-options-dev libpng-dev libgtest-dev libopenmpi-dev openmpi-bin
       pkg-config libplplot-dev plplot-driver-cairo nlohmann-json3-dev libnlopt-dev libnlopt-cxx-dev
       python3-dev pybind11-dev python3-numpy python3-pytest python3-matplotlib
-      libmatio-dev octave jupyter-nbconvert python3-ipykernel dpkg-dev file
+      libmatio-dev octave gnuplot-nox fonts-freefont-otf jupyter-nbconvert python3-ipykernel dpkg-dev file
       man-db bash-completion)
 # libmatio-dev: the MAT-files of output.mat; octave (its octave-cli): the
-# test of the MATLAB/Octave toolbox in apps/matlab (CTest octave.Toolbox).
+# test of the MATLAB/Octave toolbox in apps/matlab (CTest octave.Toolbox);
+# gnuplot-nox and fonts-freefont-otf (Octave's recommends): its figures
+# without a display (vrths_plot_example).
 # jupyter-nbconvert, python3-ipykernel: pytest executes the notebook
 # docs/examples/lab_loop.ipynb (tests/python/test_notebook.py).
 # dpkg-dev (dpkg-shlibdeps) and file: `cpack -G DEB` declaring the

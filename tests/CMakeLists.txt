@@ -139,12 +139,13 @@ endif()
 # The MATLAB/Octave toolbox (apps/matlab/) on real runs of the binary, with
 # Octave from Debian (octave-cli, scripts/install-deps.sh): without it the
 # test is there and fails saying so, so a machine that lacks it cannot pass
-# for one that checked the toolbox.
+# for one that checked the toolbox. The toolbox is the one `vrths --version`
+# names (build/share/vrths/matlab, a copy of apps/matlab).
 find_program(VRTHS_OCTAVE octave-cli)
 if(VRTHS_OCTAVE)
   add_test(NAME octave.Toolbox
            COMMAND ${VRTHS_OCTAVE} --no-gui --norc --quiet --eval
-                   "addpath('${PROJECT_SOURCE_DIR}/apps/matlab', '${CMAKE_CURRENT_SOURCE_DIR}/octave'); test_toolbox('$<TARGET_FILE:vrths>', '${CMAKE_CURRENT_BINARY_DIR}/octave_runs')")
+                   "addpath('${CMAKE_CURRENT_SOURCE_DIR}/octave'); test_toolbox('$<TARGET_FILE:vrths>', '${CMAKE_CURRENT_BINARY_DIR}/octave_runs')")
 else()
   add_test(NAME octave.Toolbox COMMAND ${CMAKE_COMMAND} -E false)
   message(WARNING "octave-cli not found (scripts/install-deps.sh installs it): the test octave.Toolbox fails")

@@ -542,9 +542,24 @@ std::vector<OptionDoc> optionDocs(const CommandSpec* command) {
     return docs;
 }
 
+namespace {
+/// The MATLAB/Octave toolbox beside the binary: BIN/../share/vrths/matlab,
+/// where `cmake --install` puts it (PREFIX/bin, PREFIX/share) and the build
+/// copies it (build/apps/vrths, build/share); "" if it is not there.
+std::string toolboxDir() {
+    std::error_code ec;
+    const std::filesystem::path exe = std::filesystem::canonical("/proc/self/exe", ec);
+    if (ec) return "";
+    const std::filesystem::path dir = exe.parent_path().parent_path() / "share" / "vrths" / "matlab";
+    return std::filesystem::exists(dir / "vrths_run.m", ec) ? dir.string() : "";
+}
+}  // namespace
+
 std::string versionText() {
     const SimbodyBuild& b = simbodyBuild();
+    const std::string toolbox = toolboxDir();
     return std::string("vrths ") + VRTHS_VERSION + "\n" + b.describe() + "\n" +
+           (toolbox.empty() ? std::string() : "MATLAB/Octave toolbox: " + toolbox + "\n") +
            (b.consistent() ? std::string()
                            : std::string("warning: vrths was built ") + (b.codeNdebug ? "with" : "without") +
                                  " NDEBUG: the Simbody engine will refuse to run\n");

@@ -7,13 +7,23 @@ function test_toolbox(binary, dir)
 %   MAT-file's series by its definition (docs/MODEL.md section 9), the
 %   config struct against the options given; a two-case sweep's results.mat
 %   against each case's metrics.json; a bad key is an error naming it;
-%   README's MATLAB block, run as it stands.
+%   README's MATLAB block from a directory outside the checkout (the
+%   toolbox `vrths --version` names), and vrths_plot_example without a
+%   display.
 
   if exist(dir, 'dir') == 7
     confirm_recursive_rmdir(false);
     rmdir(dir, 's');
   end
   mkdir(dir);
+  % The toolbox `vrths --version` names (BIN/../share/vrths/matlab).
+  [status, version] = system(['"' binary '" --version']);
+  check(status == 0, 'vrths --version');
+  line = regexp(version, 'MATLAB/Octave toolbox: ([^\n]+)', 'tokens', 'once');
+  check(~isempty(line), ['vrths --version names the toolbox: ' version]);
+  toolbox = line{1};
+  check(exist(fullfile(toolbox, 'vrths_run.m'), 'file') == 2, ['the toolbox is there: ' toolbox]);
+  addpath(toolbox);
   run_dir = fullfile(dir, 'chirp');
   r = vrths_run('chirp', 'binary', binary, 'out', run_dir, 'controller', 'drc', ...
                 'engine', 'reference', 'chirp.duration', 2, 'table.kp', 0.26);
@@ -82,18 +92,48 @@ function test_toolbox(binary, dir)
   check(numel(first) == 1, 'README has one MATLAB block');
   block = text(first + 10:end);
   block = block(1:strfind(block, sprintf('\n```'))(1));
+  % From a directory outside the checkout, the toolbox off the path: the
+  % block's addpath finds it (README names the installed directory; a build
+  % tree's or another prefix's is the one `vrths --version` printed).
+  installed = '/usr/local/share/vrths/matlab';
+  check(~isempty(strfind(block, ['addpath(''' installed ''')'])), 'README adds the installed toolbox');
+  block = strrep(block, installed, toolbox);
   here = pwd();
-  readme_dir = fullfile(dir, 'readme');
+  readme_dir = tempname();
   mkdir(readme_dir);
+  rmpath(toolbox);
+  check(exist('vrths_run') == 0, 'the toolbox is off the path before the block');
   cd(readme_dir);
   setenv('VRTHS', binary);
+  display = getenv('DISPLAY');
   unwind_protect
     eval(block);
     mr = jsondecode(fileread(fullfile('runs', 'chirp', 'metrics.json')));
     check(r.metrics.J2_nrms_percent == mr.J2_nrms_percent && strcmp(r.metrics.controller, 'drc'), ...
           'README block: J2 of its run against metrics.json');
+    % vrths_plot_example without a display: a PNG, or the message that
+    % says what to install.
+    setenv('DISPLAY', '');
+    try
+      vrths_plot_example();
+      ok = true;
+    catch err
+      ok = false;
+      check(~isempty(strfind(err.message, 'gnuplot-nox')), ['vrths_plot_example headless: ' err.message]);
+      fprintf('vrths_plot_example headless: %s\n', err.message);
+    end
+    if ok
+      f = fopen('vrths_plot_example.png', 'r');
+      check(f >= 0, 'vrths_plot_example wrote vrths_plot_example.png');
+      magic = fread(f, 8)';
+      fclose(f);
+      check(isequal(magic, [137 80 78 71 13 10 26 10]), 'vrths_plot_example.png is a PNG');
+    end
   unwind_protect_cleanup
+    setenv('DISPLAY', display);
     cd(here);
+    confirm_recursive_rmdir(false);
+    rmdir(readme_dir, 's');
   end_unwind_protect
   fprintf('octave toolbox: all checks passed\n');
 end
