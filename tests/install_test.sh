@@ -39,6 +39,10 @@ words=$(bash -c "source '$completion'; COMP_WORDS=(vrths chirp --controller dr);
 for m in vrths_run.m vrths_load.m vrths_plot_example.m; do
   [ -f "$prefix/share/vrths/matlab/$m" ] || fail "toolbox file $m not installed"
 done
+# `vrths --version` names the toolbox beside it, for MATLAB's addpath.
+toolbox=$("$vrths" --version | sed -n 's|^MATLAB/Octave toolbox: ||p')
+[ "$toolbox" = "$(realpath "$prefix/share/vrths/matlab")" ] ||
+  fail "the installed vrths --version names the toolbox '$toolbox', not $prefix/share/vrths/matlab"
 if ls "$build"/python/vrths.*.so >/dev/null 2>&1; then
   module=$(ls "$prefix"/lib/python3/dist-packages/vrths.*.so 2>/dev/null | head -n1)
   [ -n "$module" ] || fail "the Python module is not installed in lib/python3/dist-packages"

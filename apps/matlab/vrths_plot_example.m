@@ -47,18 +47,24 @@ function vrths_plot_example(file)
   else
     f = figure();
   end
-  subplot(2, 1, 1);
+  top = subplot(2, 1, 1);
   plot(r.t, 1e3 * r.x_ref, r.t, 1e3 * r.x_table);
   ylabel('displacement [mm]');
   legend('x_{ref}', 'x_{table}');
   title(sprintf('chirp, %s on the %s engine', r.metrics.controller, r.metrics.engine));
-  subplot(2, 1, 2);
+  bottom = subplot(2, 1, 2);
   plot(r.t, 1e3 * e);
   xlabel(['t [' r.units.t ']']);
   ylabel('x_{table} - x_{ref} [mm]');
+  if strcmp(device, '-dpngcairo')
+    % gnuplot draws the subplots' boxes to the figure's edges: the title
+    % and the x label fell outside.
+    set(findall(f, '-property', 'fontsize'), 'fontsize', 8);
+    set(top, 'outerposition', [0 0.5 1 0.45]);
+    set(bottom, 'outerposition', [0 0.05 1 0.45]);
+  end
   if to_file
-    % At gnuplot's own text size the title and the x label fall outside.
-    print(f, file, device, '-S900,600', '-F:8');
+    print(f, file, device, '-S900,600');
     close(f);
     fprintf('-> %s\n', file);
   end
