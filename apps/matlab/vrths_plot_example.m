@@ -30,7 +30,12 @@ function vrths_plot_example(file)
   if to_file && exist('OCTAVE_VERSION', 'builtin') ~= 0 && headless
     % Octave's qt and fltk toolkits need a display; gnuplot writes PNG
     % through its cairo terminal (its -dpng would need Ghostscript).
-    if ~any(strcmp(available_graphics_toolkits(), 'gnuplot'))
+    has_gnuplot = any(strcmp(available_graphics_toolkits(), 'gnuplot'));
+    if has_gnuplot
+      [status, ~] = system(['"' gnuplot_binary() '" --version 2>/dev/null']);
+      has_gnuplot = status == 0;
+    end
+    if ~has_gnuplot
       error(['vrths_plot_example: Octave has no graphics toolkit without a display (qt and fltk ' ...
              'need one); install gnuplot (Debian: apt-get install gnuplot-nox fonts-freefont-otf) to ' ...
              'write %s, or run with a display. The run itself is done (J2 %.2f %% above).'], ...
