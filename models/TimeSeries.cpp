@@ -24,6 +24,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "Files.h"
 #include "Text.h"
 
 namespace vrths {
@@ -125,24 +126,9 @@ void appendWhole(int fd, const char* data, size_t size, const std::string& path)
         throw;
     }
     struct stat st {};
-    if (::fstat(fd, &st) == 0 && st.st_nlink == 0)
+    if (::fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && st.st_nlink == 0)
         throw std::runtime_error("error while writing " + path +
                                  ": the file was removed while it was written (its directory deleted?)");
-}
-
-int openForWriting(const std::string& path) {
-    const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-    if (fd < 0) throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
-    return fd;
-}
-
-void syncCloseRename(int fd, const std::string& part, const std::string& path) {
-    const bool synced = ::fsync(fd) == 0 || errno == EINVAL;  // EINVAL: a file system without fsync
-    const bool closed = ::close(fd) == 0;
-    if (!synced || !closed)
-        throw std::runtime_error("error while writing " + part + ": " + std::strerror(errno));
-    if (std::rename(part.c_str(), path.c_str()) != 0)
-        throw std::runtime_error("cannot rename " + part + " to " + path + ": " + std::strerror(errno));
 }
 
 }  // namespace
@@ -164,19 +150,23 @@ void appendCsvRow(std::string& out, const double* values, size_t n) {
 }
 
 void writeFileAtomically(const std::string& path, const std::string& text) {
-    const std::string part = path + ".part";
-    const int fd = openForWriting(part);
+    const OutputTarget target = outputTargetOf(path);
+    const int fd = openOutput(target);
+    // An incomplete file is no use to anyone: a failed .part goes.
+    const auto discard = [&target] {
+        if (!target.writeThrough) std::remove(target.written().c_str());
+    };
     try {
-        writeAll(fd, text.data(), text.size(), part);
+        writeAll(fd, text.data(), text.size(), target.written());
     } catch (...) {
         ::close(fd);
-        std::remove(part.c_str());
+        discard();
         throw;
     }
     try {
-        syncCloseRename(fd, part, path);
+        finishOutput(fd, target);
     } catch (...) {
-        std::remove(part.c_str());  // an incomplete file is no use to anyone
+        discard();
         throw;
     }
 }
@@ -319,7 +309,8 @@ private:
 
 CsvStream::CsvStream(const std::string& path, double flushInterval)
     : m_path(path),
-      m_fd(openForWriting(path + ".part")),
+      m_target(outputTargetOf(path)),
+      m_fd(openOutput(m_target)),
       m_chunk(std::make_unique<Chunk>()),
       m_interval(flushInterval),
       m_lastHandOver(coarseSeconds()) {
@@ -395,7 +386,7 @@ void CsvStream::commit() {
     const int fd = m_fd;
     m_fd = -1;
     try {
-        syncCloseRename(fd, partPath(), m_path);
+        finishOutput(fd, m_target);
     } catch (const std::exception& e) {
         m_error = e.what();
         throw;

@@ -5,7 +5,10 @@
 //
 // Files never appear half-written: writeCsv, CsvStream and
 // writeFileAtomically write PATH.part and rename it to PATH when complete
-// (rename is atomic on POSIX file systems). CsvStream streams the rows of a
+// (rename is atomic on POSIX file systems). A PATH that is a device, a FIFO
+// or /dev/stdout is written through instead, and a symbolic link's target is
+// what is replaced: the one rule of models/Files.h (outputTargetOf), so
+// `--json /dev/null` never replaces /dev/null. CsvStream streams the rows of a
 // running run to PATH.part in whole rows, flushed at intervals, so even a
 // process killed outright leaves its rows up to the last flush in PATH.part
 // (only a kill inside a write() call could cut the last of them; rows handed
@@ -16,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "Files.h"
 #include "Numbers.h"
 
 namespace vrths {
@@ -89,8 +93,10 @@ char* formatCsvRow(char* out, const double* values, size_t n);
 /// Appends one CSV row (as formatCsvRow) to out.
 void appendCsvRow(std::string& out, const double* values, size_t n);
 
-/// Writes text to PATH.part, flushes it to disk and renames it to PATH.
-/// Throws std::runtime_error naming the file.
+/// Writes text to PATH.part, flushes it to disk and renames it to PATH; a
+/// PATH that is no regular file (a device, a FIFO) is written through
+/// (models/Files.h outputTargetOf). Throws std::runtime_error naming the
+/// file (ENOSPC of /dev/full too); a failed .part is removed.
 void writeFileAtomically(const std::string& path, const std::string& text);
 
 /// Streams CSV rows to PATH.part while a run goes on. row() only copies
@@ -101,7 +107,8 @@ void writeFileAtomically(const std::string& path, const std::string& text);
 /// values and, at the latest, flushInterval seconds of wall time (read on
 /// the coarse monotonic clock, a few ms resolution) after the last hand-over.
 /// flush() hands over the rest and waits until the writer has written
-/// everything; commit() flushes, syncs and renames the file to PATH. Without
+/// everything; commit() flushes, syncs and renames the file to PATH (a PATH
+/// written through, outputTargetOf, gets the rows directly, no .part). Without
 /// commit() the .part file stays (the destructor flushes and closes it): it
 /// is what a run that did not finish left. A write error (a full disk, a
 /// file over the size limit, the file or its directory removed) is thrown
@@ -125,7 +132,9 @@ public:
     void commit();
 
     const std::string& path() const { return m_path; }
-    std::string partPath() const { return m_path + ".part"; }
+    /// Where the rows go until commit: PATH.part (beside a symbolic link's
+    /// target), or PATH itself written through.
+    std::string partPath() const { return m_target.written(); }
     long rowsStreamed() const { return m_rows; }
 
 private:
@@ -134,7 +143,8 @@ private:
     void handOver();
     void throwIfFailed();  // the first write error, again and again
     std::string m_path;
-    std::string m_error;  // the first write error; empty while none
+    OutputTarget m_target;  // what PATH names: replaced through a .part or written through
+    std::string m_error;    // the first write error; empty while none
     int m_fd = -1;
     std::unique_ptr<Writer> m_writer;  // null after commit
     std::unique_ptr<Chunk> m_chunk;    // the rows not yet handed over

@@ -4,12 +4,17 @@
 // rows up to the last flush in timeseries.csv.part; no final file ever
 // appears half-written.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
 #include <csignal>
+#include <cstring>
+#include <fstream>
 #include <thread>
 
+#include "OutputSupport.h"
 #include "SafetySupport.h"
 #include "apps/cli/Process.h"
 #include "controllers/loop/Interrupt.h"
@@ -204,5 +209,76 @@ TEST(Output, ACompletedRunHasStatusOkAndNoPartFiles) {
     for (const auto& e : fs::recursive_directory_iterator(dir))
         EXPECT_EQ(e.path().string().find(".part"), std::string::npos) << e.path();
     EXPECT_TRUE(fs::exists(dir + "/standard/timeseries.csv"));
+    fs::remove_all(dir);
+}
+
+// A path the user named that is not a regular file is written through,
+// never replaced (models/Files.h outputTargetOf), end to end: the device
+// nodes are the test's own (mknod, root only), so a binary that still renamed
+// over them would replace those, not /dev/null.
+TEST(Output, ModesJsonWritesThroughDevicesFifosAndLinks) {
+    const std::string dir = makeTempDir("modes_json");
+    std::string err;
+    // A symbolic link to a regular file: the link stays, the target gets the JSON.
+    std::ofstream(dir + "/target.json") << "stale\n";
+    fs::create_symlink("target.json", dir + "/link.json");
+    ASSERT_EQ(runVrths("modes --specimen car --json " + dir + "/link.json", &err), 0) << err;
+    EXPECT_TRUE(S_ISLNK(lstatOf(dir + "/link.json").st_mode));
+    EXPECT_EQ(jsonRaw(fileBytes(dir + "/target.json"), "specimen"), "car");
+    EXPECT_FALSE(fs::exists(dir + "/link.json.part"));
+    // A FIFO: a reader gets the JSON, the FIFO stays.
+    const std::string fifo = dir + "/modes.fifo";
+    ASSERT_EQ(::mkfifo(fifo.c_str(), 0644), 0);
+    {
+        FifoReader reader(fifo);
+        ASSERT_EQ(runVrths("modes --specimen car --json " + fifo, &err), 0) << err;
+        EXPECT_EQ(jsonRaw(reader.text(), "specimen"), "car");
+    }
+    EXPECT_TRUE(S_ISFIFO(lstatOf(fifo).st_mode));
+    EXPECT_FALSE(fs::exists(fifo + ".part"));
+    // Its standard output by name (what /dev/stdout links to; never /dev/stdout
+    // itself here: a binary that still renamed would replace that link).
+    std::string out;
+    ASSERT_EQ(runVrths("modes --specimen car --json /proc/self/fd/1", &err, &out), 0) << err;
+    EXPECT_EQ(jsonRaw(out, "specimen"), "car");
+    // Devices: /dev/null's numbers stay a device; /dev/full's refuse the write.
+    const std::string null = dir + "/null", full = dir + "/full";
+    if (!makeCharDevice(null, 1, 3) || !makeCharDevice(full, 1, 7))
+        GTEST_SKIP() << "cannot make a device node here: " << std::strerror(errno);
+    ASSERT_EQ(runVrths("modes --specimen car --json " + null, &err), 0) << err;
+    EXPECT_TRUE(S_ISCHR(lstatOf(null).st_mode));
+    EXPECT_FALSE(fs::exists(null + ".part"));
+    EXPECT_EQ(runVrths("modes --specimen car --json " + full, &err), 1);
+    EXPECT_NE(err.find(full + ": " + std::strerror(ENOSPC)), std::string::npos) << err;
+    EXPECT_TRUE(S_ISCHR(lstatOf(full).st_mode));
+    EXPECT_FALSE(fs::exists(full + ".part"));
+    fs::remove_all(dir);
+}
+
+TEST(Output, ARunWritesThroughTheDevicesAndLinksInItsDirectory) {
+    const std::string dir = makeTempDir("run_devices"), out = dir + "/run";
+    fs::create_directories(out);
+    // metrics.json a link to a regular file elsewhere: the link stays, the target is the run's.
+    std::ofstream(dir + "/kept_metrics.json") << "{\"status\": \"stale\"}\n";
+    fs::create_symlink("../kept_metrics.json", out + "/metrics.json");
+    if (!makeCharDevice(out + "/timeseries.csv", 1, 3) || !makeCharDevice(out + "/results.mat", 1, 3))
+        GTEST_SKIP() << "cannot make a device node here: " << std::strerror(errno);
+    const std::string run = "chirp --engine reference --chirp.duration 0.5 --output.mat on --out " + out;
+    std::string err;
+    ASSERT_EQ(runVrths(run, &err), 0) << err;
+    EXPECT_TRUE(S_ISCHR(lstatOf(out + "/timeseries.csv").st_mode));
+    EXPECT_TRUE(S_ISCHR(lstatOf(out + "/results.mat").st_mode));
+    EXPECT_TRUE(S_ISLNK(lstatOf(out + "/metrics.json").st_mode));
+    EXPECT_EQ(jsonRaw(fileBytes(dir + "/kept_metrics.json"), "status"), "ok");
+    EXPECT_TRUE(S_ISREG(lstatOf(out + "/config.ini").st_mode));
+    for (const auto& e : fs::directory_iterator(out))
+        EXPECT_EQ(e.path().string().find(".part"), std::string::npos) << e.path();
+    // results.mat a device refusing writes: exit 1 naming it, the device stays.
+    fs::remove(out + "/results.mat");
+    ASSERT_TRUE(makeCharDevice(out + "/results.mat", 1, 7));
+    EXPECT_EQ(runVrths(run, &err), 1);
+    EXPECT_NE(err.find(out + "/results.mat: " + std::strerror(ENOSPC)), std::string::npos) << err;
+    EXPECT_TRUE(S_ISCHR(lstatOf(out + "/results.mat").st_mode));
+    EXPECT_FALSE(fs::exists(out + "/results.mat.part"));
     fs::remove_all(dir);
 }

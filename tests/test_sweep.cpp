@@ -6,11 +6,16 @@
 // rejected before anything is written; keys on the command line join the
 // base; random mode is seeded.
 #include <gtest/gtest.h>
+#include <sys/statvfs.h>
 
+#include <cctype>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <set>
+#include <sstream>
+#include <vector>
 
 #include "SweepSupport.h"
 #include "TestSupport.h"
@@ -527,4 +532,57 @@ TEST(Sweep, ConfigListsSweepSave) {
     std::string err;
     EXPECT_EQ(runVrths("config --sweep.save everything", &err), 2);
     EXPECT_NE(err.find("sweep.save"), std::string::npos) << err;
+}
+
+namespace {
+
+/// The bytes of a figure as the sweep's message writes it ("16 PiB", "79.2 GiB"), -1 if none follows `after`.
+double bytesAfter(const std::string& text, const std::string& after) {
+    const auto p = text.find(after);
+    if (p == std::string::npos) return -1;
+    std::istringstream in(text.substr(p + after.size()));
+    double value = 0;
+    std::string unit;
+    if (!(in >> value >> unit)) return -1;
+    const std::vector<std::string> units{"B", "KiB", "MiB", "GiB", "TiB", "PiB", "EiB"};
+    for (size_t u = 0; u < units.size(); ++u)
+        if (unit.rfind(units[u], 0) == 0 &&
+            (unit.size() == units[u].size() || !std::isalpha(unit[units[u].size()])))
+            return value * std::pow(1024.0, double(u));
+    return -1;
+}
+
+}  // namespace
+
+TEST(Sweep, ASweepLargerThanItsDiskIsRefusedBeforeAnythingIsWritten) {
+    // A million cases, each keeping 1e8 rows of time series (1e5 s of chirp at
+    // 1 kHz, sweep.save = all): at the fewest 18 columns of 10 bytes, 18 GB a
+    // case, 1.8e16 bytes in all, more than any disk holds.
+    const std::string study =
+        writeStudy("sweep_huge",
+                   "[base]\nengine = reference\nchirp.duration = 100000\nsweep.save = all\n"
+                   "[axes]\nrun.seed = 1:1000000\n[sweep]\ncommand = chirp\n");
+    const std::string out =
+        tempPath("sweep_huge") + "/deeper/out";  // made on the nearest existing ancestor's
+    std::string err;
+    EXPECT_EQ(runVrths("sweep --study " + study + " --out " + out, &err), 2) << err;
+    EXPECT_NE(err.find("'" + out + "' for out"), std::string::npos) << err;
+    const double needed = bytesAfter(err, "needs about "), free = bytesAfter(err, "has ");
+    EXPECT_GE(needed, 1e6 * 1e8 * 18 * 10 * 0.99) << err;
+    EXPECT_LE(needed, 1e6 * 1e8 * 80 * 17) << err;  // not more than the widest rows take
+    struct statvfs vfs {};
+    ASSERT_EQ(::statvfs(fs::path(out).parent_path().parent_path().parent_path().c_str(), &vfs), 0);
+    const double available = double(vfs.f_bavail) * double(vfs.f_frsize);
+    EXPECT_NEAR(free, available, 0.05 * available + 1e8) << err;  // others write beside this test
+    EXPECT_NE(err.find(" free"), std::string::npos) << err;
+    EXPECT_FALSE(fs::exists(fs::path(out).parent_path().parent_path())) << "nothing written";
+    // A small sweep into the same place still runs and keeps its series.
+    writeText(study,
+              "[base]\nengine = reference\nchirp.duration = 0.2\nsweep.save = all\n"
+              "[axes]\nrun.seed = 1:2\n[sweep]\ncommand = chirp\n");
+    ASSERT_EQ(runVrths("sweep --study " + study + " --out " + out, &err), 0) << err;
+    EXPECT_TRUE(fs::exists(out + "/results.csv"));
+    EXPECT_TRUE(fs::exists(out + "/cases/0001/timeseries.csv"));
+    fs::remove_all(fs::path(out).parent_path().parent_path());
+    fs::remove(study);
 }

@@ -9,11 +9,16 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <memory>
 #include <set>
 #include <stdexcept>
 
+#include "models/Files.h"
 #include "models/Numbers.h"
+#include "models/TimeSeries.h"
+
+namespace fs = std::filesystem;
 
 namespace vrths {
 
@@ -240,19 +245,29 @@ matvar_t* seriesStruct(const char* name, const TimeSeries& ts) {
                        [&ts](size_t, size_t c) { return doubles(nullptr, ts.get(ts.columns()[c]), true); });
 }
 
-/// A MAT-file written to PATH.part and renamed to PATH when it is complete.
+/// A MAT-file written whole: to PATH.part and renamed to PATH when it is
+/// complete, or for a PATH written through (a device, a FIFO:
+/// models/Files.h outputTargetOf) to a temporary file, which libmatio can
+/// seek in, copied to PATH at the end.
 class MatOut {
 public:
-    explicit MatOut(const std::string& path) : m_path(path), m_part(path + ".part") {
-        std::remove(m_part.c_str());
+    explicit MatOut(const std::string& path) : m_path(path), m_target(outputTargetOf(path)) {
+        if (m_target.writeThrough) {
+            std::string name = (fs::temp_directory_path() / "vrths_matXXXXXX").string();
+            const int fd = ::mkstemp(name.data());
+            if (fd < 0) fail("cannot create a temporary file for");
+            ::close(fd);
+            m_part = name;
+        } else {
+            m_part = m_target.written();
+            std::remove(m_part.c_str());
+        }
         m_mat = Mat_CreateVer(m_part.c_str(), nullptr, MAT_FT_MAT5);
         if (!m_mat) fail("cannot create");
     }
     ~MatOut() {
-        if (m_mat) {
-            Mat_Close(m_mat);
-            std::remove(m_part.c_str());
-        }
+        if (m_mat) Mat_Close(m_mat);
+        if (!m_committed) std::remove(m_part.c_str());
     }
     /// Writes the variable (null: libmatio could not make it) and frees it.
     void write(matvar_t* v, const std::string& what) {
@@ -265,14 +280,23 @@ public:
         const int rc = Mat_Close(m_mat);
         m_mat = nullptr;
         if (rc != 0) fail("cannot write");
-        // The data on disk before the name: a crash leaves the old file or the whole new one.
-        const int fd = ::open(m_part.c_str(), O_RDONLY);
-        if (fd < 0 || ::fsync(fd) != 0) {
-            if (fd >= 0) ::close(fd);
-            fail("cannot write");
+        if (m_target.writeThrough) {
+            const std::string bytes = readFile(m_part, "output.mat");
+            std::remove(m_part.c_str());
+            writeFileAtomically(m_path, bytes);  // written through, a write error naming PATH
+            m_committed = true;
+            return;
         }
-        ::close(fd);
-        if (std::rename(m_part.c_str(), m_path.c_str()) != 0) fail("cannot rename to");
+        // The data on disk before the name: a crash leaves the old file or the whole new one.
+        const int fd = ::open(m_part.c_str(), O_RDONLY | O_CLOEXEC);
+        if (fd < 0) fail("cannot write");
+        try {
+            finishOutput(fd, m_target);
+        } catch (...) {
+            std::remove(m_part.c_str());
+            throw;
+        }
+        m_committed = true;
     }
 
 private:
@@ -280,12 +304,15 @@ private:
         const int e = errno;
         if (m_mat) Mat_Close(m_mat);
         m_mat = nullptr;
-        std::remove(m_part.c_str());
+        if (!m_part.empty()) std::remove(m_part.c_str());
+        m_committed = true;  // nothing left to remove
         throw std::runtime_error(what + " " + m_path +
                                  (e ? std::string(": ") + std::strerror(e) : std::string()));
     }
     std::string m_path, m_part;
+    OutputTarget m_target;
     mat_t* m_mat = nullptr;
+    bool m_committed = false;
 };
 
 const std::set<std::string> kRunVariables{"kind", "columns", "units", "metrics", "config", "standard"};

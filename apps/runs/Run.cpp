@@ -21,6 +21,7 @@
 #include "controllers/DesignReport.h"
 #include "controllers/LoopAnalysis.h"
 #include "controllers/NoneController.h"
+#include "models/Files.h"
 #include "models/FrequencyMetrics.h"
 #include "models/Metrics.h"
 
@@ -211,8 +212,12 @@ void removeOwned(const std::string& dir, const std::string& name) {
     }
     for (const auto& v : victims) {
         if (!fs::exists(fs::symlink_status(v, ec)) || fs::is_directory(fs::symlink_status(v, ec))) continue;
-        if (!fs::remove(v, ec) && ec)
-            throw std::runtime_error("cannot remove " + v.string() + " of an earlier run: " + ec.message());
+        // The writers' rule (models/Files.h): a device or FIFO stays, the run
+        // writes through it; of a symbolic link the regular target goes, the link stays.
+        const OutputTarget target = outputTargetOf(v.string());
+        if (target.writeThrough || !fs::exists(fs::symlink_status(target.path, ec))) continue;
+        if (!fs::remove(target.path, ec) && ec)
+            throw std::runtime_error("cannot remove " + target.path + " of an earlier run: " + ec.message());
     }
 }
 

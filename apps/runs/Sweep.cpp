@@ -1,5 +1,7 @@
 #include "Sweep.h"
 
+#include <sys/statvfs.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -7,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <iterator>
 #include <mutex>
 #include <set>
 #include <sstream>
@@ -89,6 +92,58 @@ std::string csvField(const std::string& s) {
     return r + "\"";
 }
 
+// What estimatedBytes counts (docs/SWEEPS.md, "Disk space"): measured on
+// runs of the reference engine with the defaults.
+constexpr double kChirpColumns = 18;      // the fewest a chirp records (quarter vehicle; car 57)
+constexpr double kVbiColumns = 25;        // the fewest a vbi run records (quarter vehicle; car 73)
+constexpr double kSeriesValueBytes = 10;  // a value and its comma (%.10g of noisy signals: 12-13)
+constexpr double kMetricsBytes = 1100;    // metrics.json (1.2 KB for a chirp, 1.5-2 KB for vbi)
+constexpr double kSweepRecordBytes = 20;  // sweep.json, {"exit_code": 0}
+constexpr double kResultsRowBytes = 100;  // a row of results.csv (its metrics: 20 and more values)
+
+/// The rows of time series a case records: its samples (and the standard
+/// model's, comparing); 0 for a case its run will refuse (chirp.f1 below
+/// chirp.f0: bad-input when it runs, nothing recorded).
+double seriesRowsOf(CaseCommand command, bool compareStandard, const Config& cfg) {
+    try {
+        const double rate = EngineParams::fromConfig(cfg).rateHz;
+        if (command == CaseCommand::Chirp)
+            return std::floor(ChirpParams::fromConfig(cfg).totalDuration() * rate) + 1;
+        const double length = BridgeParams::fromConfig(cfg).totalLength();
+        const double rows = std::floor(VbiParams::fromConfig(cfg).duration(length) * rate) + 1;
+        return compareStandard && vbiModelOf(cfg.getString("controller")) == VbiModel::Rths ? 2 * rows : rows;
+    } catch (const ConfigError&) {
+        return 0;
+    }
+}
+
+/// bytes rounded up to whole blocks of `block` (an empty file takes none).
+double inBlocks(double bytes, double block) { return std::ceil(bytes / block) * block; }
+
+/// bytes in binary units, three digits: "812 B", "31.4 KiB", "18.6 PiB".
+std::string bytesText(double bytes) {
+    static const char* const units[] = {"B", "KiB", "MiB", "GiB", "TiB", "PiB", "EiB"};
+    size_t u = 0;
+    while (bytes >= 1024 && u + 1 < std::size(units)) {
+        bytes /= 1024;
+        ++u;
+    }
+    char buf[32];
+    std::snprintf(buf, sizeof buf, u == 0 || bytes >= 100 ? "%.0f %s" : "%.3g %s", bytes, units[u]);
+    return buf;
+}
+
+/// The file system holding path, or the nearest existing directory above it
+/// (what DIR will be made on): false when none can be asked.
+bool fileSystemOf(const std::string& path, struct statvfs& vfs) {
+    fs::path p = fs::absolute(path);
+    for (;;) {
+        if (::statvfs(p.c_str(), &vfs) == 0) return true;
+        if (!p.has_relative_path()) return false;
+        p = p.parent_path();
+    }
+}
+
 double median(std::vector<double> v) {
     std::sort(v.begin(), v.end());
     const size_t n = v.size();
@@ -121,9 +176,13 @@ Sweep::Sweep(Study study, Config base, SweepOutput output)
     m_width = std::max<size_t>(4, std::to_string(n == 0 ? 0 : n - 1).size());
     m_records.resize(n);
     // Every case's configuration, before anything is written.
+    const bool series = !m_out.dir.empty() && m_out.save == SaveMode::All;
+    if (series) m_seriesRows.resize(n);
     for (size_t c = 0; c < n; ++c) {
         try {
-            validateCase(m_study.command, caseConfig(c));
+            const Config cfg = caseConfig(c);
+            validateCase(m_study.command, cfg);
+            if (series) m_seriesRows[c] = seriesRowsOf(m_study.command, m_study.compareStandard, cfg);
         } catch (const ConfigError& e) {
             throw ConfigError(std::string(e.what()) + " (case " + std::to_string(c) + " of " +
                               m_study.source + ")");
@@ -160,8 +219,45 @@ bool Sweep::writesCaseDirs() const {
 
 bool Sweep::keepsCaseFiles() const { return !m_out.dir.empty() && m_out.save != SaveMode::Summary; }
 
+double Sweep::estimatedBytes(double block, size_t* counted) const {
+    if (counted) *counted = 0;
+    if (m_out.dir.empty() || numCases() == 0) return 0;
+    std::error_code ec;
+    const bool resumed = fs::is_directory(m_out.dir + "/cases", ec);
+    const bool records = keepsCaseFiles();
+    double perCase = kResultsRowBytes;
+    if (records) {
+        perCase += block;  // the directory
+        perCase += inBlocks(double(caseIni(0).size()), block);
+        perCase += inBlocks(double(m_out.configHeader.size() + caseConfig(0).toIni().size()), block);
+        perCase += inBlocks(kMetricsBytes, block) + inBlocks(kSweepRecordBytes, block);
+    }
+    const double columns = m_study.command == CaseCommand::Chirp ? kChirpColumns : kVbiColumns;
+    double bytes = 0;
+    for (size_t c = 0; c < numCases(); ++c) {
+        if (resumed && fs::exists(caseDir(c) + "/sweep.json", ec)) continue;  // finished: its bytes are there
+        bytes += perCase;
+        if (counted) ++*counted;
+        if (records && !m_seriesRows.empty())
+            bytes += inBlocks(m_seriesRows[c] * columns * kSeriesValueBytes, block);
+    }
+    return bytes;
+}
+
 void Sweep::createDirectory(const std::string& studyFile) const {
     const std::string& dir = m_out.dir;
+    struct statvfs vfs {};
+    if (fileSystemOf(dir, vfs)) {
+        const double block = vfs.f_frsize ? double(vfs.f_frsize) : double(vfs.f_bsize);
+        size_t cases = 0;
+        const double free = double(vfs.f_bavail) * block, needed = estimatedBytes(block, &cases);
+        if (needed > free)
+            throw ConfigError(
+                "out", dir,
+                "the sweep needs about " + bytesText(needed) + " (" + std::to_string(cases) +
+                    " cases to run, estimated as docs/SWEEPS.md says) but its file system has " +
+                    bytesText(free) + " free");
+    }
     std::error_code ec;
     fs::create_directories(writesCaseDirs() ? dir + "/cases" : dir, ec);
     if (ec || !fs::is_directory(dir)) throw ConfigError("out", dir, "cannot create the directory");

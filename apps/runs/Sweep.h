@@ -151,9 +151,25 @@ public:
     /// the cases' own processes write them).
     bool writesCaseDirs() const;
 
+    /// An estimate of the bytes the sweep writes into DIR (docs/SWEEPS.md,
+    /// "Disk space"), for the cases not finished there before (no sweep.json
+    /// in their directory): each case's directory and record files (case.ini,
+    /// config.ini, metrics.json, sweep.json), each rounded up to whole blocks
+    /// of blockBytes (the file system's); with sweep.save = all also its time
+    /// series, its rows times the fewest columns a run of its command records
+    /// times the fewest bytes a value takes (Sweep.cpp: 18 columns for chirp,
+    /// 25 for vbi, 10 bytes); and a row of results.csv per case. It leaves out
+    /// what not every case writes (log.txt, a case's own results.mat,
+    /// track_profile.csv): it errs low, never refusing a sweep that fits.
+    /// counted: the number of cases counted.
+    double estimatedBytes(double blockBytes, size_t* counted = nullptr) const;
+
     /// Creates DIR (and DIR/cases when case directories are written) and
     /// copies the study file to DIR/study.ini (when studyFile is not "").
-    /// ConfigError on key "out" when DIR cannot be made.
+    /// ConfigError on key "out" when DIR cannot be made, and before anything
+    /// is written when estimatedBytes exceeds the free space of the file
+    /// system DIR is on (statvfs of DIR or its nearest existing ancestor),
+    /// the message saying both in binary units (KiB, MiB, GiB, ...).
     void createDirectory(const std::string& studyFile) const;
     /// The cases to run: those not finished before (the others loaded).
     std::vector<size_t> pendingCases();
@@ -197,6 +213,8 @@ private:
     SweepOutput m_out;
     size_t m_width = 4;
     std::vector<CaseRecord> m_records;
+    /// With sweep.save = all: each case's rows of time series (both models' when it compares).
+    std::vector<double> m_seriesRows;
 };
 
 /// How a scheduler runs one case: Sweep::runInProcess, or (the CLI's
