@@ -7,9 +7,11 @@
 // base; random mode is seeded.
 #include <gtest/gtest.h>
 #include <sys/statvfs.h>
+#include <sys/wait.h>
 
 #include <cctype>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -557,32 +559,40 @@ double bytesAfter(const std::string& text, const std::string& after) {
 TEST(Sweep, ASweepLargerThanItsDiskIsRefusedBeforeAnythingIsWritten) {
     // A million cases, each keeping 1e8 rows of time series (1e5 s of chirp at
     // 1 kHz, sweep.save = all): at the fewest 18 columns of 10 bytes, 18 GB a
-    // case, 1.8e16 bytes in all, more than any disk holds.
-    const std::string study =
-        writeStudy("sweep_huge",
-                   "[base]\nengine = reference\nchirp.duration = 100000\nsweep.save = all\n"
-                   "[axes]\nrun.seed = 1:1000000\n[sweep]\ncommand = chirp\n");
-    const std::string out =
-        tempPath("sweep_huge") + "/deeper/out";  // made on the nearest existing ancestor's
-    std::string err;
-    EXPECT_EQ(runVrths("sweep --study " + study + " --out " + out, &err), 2) << err;
+    // case, 1.8e16 bytes in all, more than any disk holds. Should a sweep
+    // start it anyway, each case trips limits.stroke within 10 ms (a few KB)
+    // and the sweep is killed after 120 s: the test fails without filling the disk.
+    const std::string study = writeStudy(
+        "sweep_huge",
+        "[base]\nengine = reference\nchirp.duration = 100000\nsweep.save = all\nlimits.stroke = 1e-7\n"
+        "[axes]\nrun.seed = 1:1000000\n[sweep]\ncommand = chirp\n");
+    const std::string top = tempPath("sweep_huge"), out = top + "/deeper/out";  // on the nearest ancestor's
+    const std::string errFile = tempPath("sweep_huge_stderr");
+    const int status = std::system(("timeout -s KILL 120 " + std::string(VRTHS_BINARY) + " sweep --study " +
+                                    study + " --out " + out + " --workers 1 >/dev/null 2>" + errFile)
+                                       .c_str());
+    const std::string err = slurp(errFile);
+    fs::remove(errFile);
+    EXPECT_EQ(WIFEXITED(status) ? WEXITSTATUS(status) : -1, 2) << err;
     EXPECT_NE(err.find("'" + out + "' for out"), std::string::npos) << err;
     const double needed = bytesAfter(err, "needs about "), free = bytesAfter(err, "has ");
     EXPECT_GE(needed, 1e6 * 1e8 * 18 * 10 * 0.99) << err;
     EXPECT_LE(needed, 1e6 * 1e8 * 80 * 17) << err;  // not more than the widest rows take
     struct statvfs vfs {};
-    ASSERT_EQ(::statvfs(fs::path(out).parent_path().parent_path().parent_path().c_str(), &vfs), 0);
+    ASSERT_EQ(::statvfs(fs::path(top).parent_path().c_str(), &vfs), 0);
     const double available = double(vfs.f_bavail) * double(vfs.f_frsize);
     EXPECT_NEAR(free, available, 0.05 * available + 1e8) << err;  // others write beside this test
     EXPECT_NE(err.find(" free"), std::string::npos) << err;
-    EXPECT_FALSE(fs::exists(fs::path(out).parent_path().parent_path())) << "nothing written";
+    EXPECT_FALSE(fs::exists(top)) << "nothing written";
+    fs::remove_all(top);
     // A small sweep into the same place still runs and keeps its series.
     writeText(study,
               "[base]\nengine = reference\nchirp.duration = 0.2\nsweep.save = all\n"
               "[axes]\nrun.seed = 1:2\n[sweep]\ncommand = chirp\n");
-    ASSERT_EQ(runVrths("sweep --study " + study + " --out " + out, &err), 0) << err;
+    std::string smallErr;
+    ASSERT_EQ(runVrths("sweep --study " + study + " --out " + out, &smallErr), 0) << smallErr;
     EXPECT_TRUE(fs::exists(out + "/results.csv"));
     EXPECT_TRUE(fs::exists(out + "/cases/0001/timeseries.csv"));
-    fs::remove_all(fs::path(out).parent_path().parent_path());
+    fs::remove_all(top);
     fs::remove(study);
 }
