@@ -496,8 +496,10 @@ def test_sweep_runs_vbi_unless_told_and_checks_every_case_first(tmp_path):
 
 def test_sweep_larger_than_its_disk_is_refused_before_anything_is_written(tmp_path):
     # a million cases of 1e8 rows each (sweep.save = all): petabytes, more than any disk
+    # (were it started, each case would trip limits.stroke at once: kilobytes, not gigabytes)
     study = tmp_path / "huge.ini"
     study.write_text("[base]\nengine = reference\nchirp.duration = 100000\nsweep.save = all\n"
+                     "limits.stroke = 1e-7\n"
                      "[axes]\nrun.seed = 1:1000000\n[sweep]\ncommand = chirp\n")
     with pytest.raises(ValueError, match=r"needs about [0-9.]+ PiB .* has [0-9.]+ [KMGTP]?i?B free"):
         vrths.sweep(study=str(study), out=tmp_path / "out")
