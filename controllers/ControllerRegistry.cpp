@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "Controller.h"
+#include "Names.h"
 #include "models/Text.h"
 
 namespace vrths {
@@ -21,7 +22,9 @@ bool wordChar(char c) {
     return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-';
 }
 
-bool validName(const std::string& name, bool dotted) {
+}  // namespace
+
+bool isRegisteredName(const std::string& name, bool dotted) {
     if (name.empty() || name.size() > kMaxRegisteredName || name.front() == '-') return false;
     char prev = '.';
     for (char c : name) {
@@ -31,12 +34,10 @@ bool validName(const std::string& name, bool dotted) {
     return prev != '.';
 }
 
-}  // namespace
-
 void validateControllerInfo(const ControllerInfo& info) {
     const std::string who = "controller '" + oneLine(info.name, kQuoteChars) + "'";
     const auto fail = [&who](const std::string& why) { return ConfigError(who + ": " + why); };
-    if (!validName(info.name, false))
+    if (!isRegisteredName(info.name, false))
         throw fail("the name must be 1-" + std::to_string(kMaxRegisteredName) +
                    " characters of A-Z a-z 0-9 _ - (not starting with -)");
     if (info.name == "standard" || info.name == "standard-sampled")
@@ -46,7 +47,7 @@ void validateControllerInfo(const ControllerInfo& info) {
     std::set<std::string> keys;
     for (const ParamSpec& p : info.parameters) {
         const std::string key = oneLine(p.key, kQuoteChars);
-        if (!validName(p.key, true))
+        if (!isRegisteredName(p.key, true))
             throw fail("parameter key '" + key + "' must be dotted words of A-Z a-z 0-9 _ - (at most " +
                        std::to_string(kMaxRegisteredName) + " characters)");
         if (!keys.insert(p.key).second) throw fail("parameter '" + key + "' is declared twice");
@@ -58,7 +59,7 @@ void validateControllerInfo(const ControllerInfo& info) {
             if (p.choices.empty()) throw fail("parameter '" + key + "' is a choice without choices");
             std::set<std::string> seen;
             for (const auto& c : p.choices)
-                if (!validName(c, true) || !seen.insert(c).second)
+                if (!isRegisteredName(c, true) || !seen.insert(c).second)
                     throw fail("parameter '" + key + "': choice '" + oneLine(c, kQuoteChars) +
                                "' is empty, repeated or not a word");
         }
@@ -73,7 +74,7 @@ void validateControllerInfo(const ControllerInfo& info) {
     std::set<std::string> tunables;
     for (const TunableParam& t : info.tunables) {
         const std::string name = oneLine(t.name, kQuoteChars);
-        if (!validName(t.name, true)) throw fail("tunable '" + name + "' is not a dotted name");
+        if (!isRegisteredName(t.name, true)) throw fail("tunable '" + name + "' is not a dotted name");
         if (!tunables.insert(t.name).second) throw fail("tunable '" + name + "' is listed twice");
         // A key, or key.coordinate, of a declared parameter (this controller's or any other).
         const auto declared = [&keys](const std::string& k) { return keys.count(k) || findParameter(k); };

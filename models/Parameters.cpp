@@ -240,6 +240,20 @@ PlantParams PlantParams::fromConfig(const Config& cfg) {
                               "has " + std::to_string(l.size()) + " element(s) but vehicle.masses has " +
                                   std::to_string(v.masses.size()));
     };
+    if (p.isCar() && !(p.car.halfWheelbase < p.car.halfBogieSpacing)) {
+        // Axles at d = 0, 2 l_t, 2 l_c, 2 l_c + 2 l_t from the front: in that
+        // order only with l_t < l_c (the bogies' inner axles would cross).
+        // Blamed: the key moved from its default (l_c when both or neither).
+        const CarParams defaults;
+        const bool wheelbase = p.car.halfWheelbase != defaults.halfWheelbase &&
+                               p.car.halfBogieSpacing == defaults.halfBogieSpacing;
+        const char* key = wheelbase ? "car.half_wheelbase" : "car.half_bogie_spacing";
+        const char* other = wheelbase ? "car.half_bogie_spacing" : "car.half_wheelbase";
+        throw ConfigError(key, cfg.getString(key),
+                          std::string("must be ") + (wheelbase ? "less than " : "more than ") + other + " " +
+                              cfg.getString(other) +
+                              " (the axles at 0, 2 l_t, 2 l_c, 2 l_c + 2 l_t would be out of order)");
+    }
     sameLength("vehicle.stiffnesses", v.stiffnesses);
     sameLength("vehicle.dampings", v.dampings);
     for (size_t i = 0; i < v.masses.size(); ++i)

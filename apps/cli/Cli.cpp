@@ -273,6 +273,26 @@ void refuseOptionsOfOtherCommands(const CommandSpec& spec, const po::variables_m
     }
 }
 
+/// A key the configuration leaves unread (unreadKeys) changes nothing: given
+/// on the command line it is refused, naming the key that makes it unread;
+/// set away from its default by a --config FILE (which may carry every key:
+/// a run's config.ini does) it is a warning. Not for `config`, which only
+/// prints, nor `sweep`, whose cases set keys of their own.
+void checkUnreadKeys(CommandLine& cl) {
+    if (cl.command == "config" || cl.command == "sweep") return;
+    const Config& cfg = cl.config;
+    for (const UnreadKey& u : unreadKeys(cfg)) {
+        const std::string value = cfg.getString(u.key);
+        const std::string because = u.because + " = " + cfg.getString(u.because);
+        if (cl.commandLineKeys.count(u.key))
+            throw ConfigError(u.key, value, "changes nothing with " + because + " (" + u.why + ")");
+        const ParamSpec* spec = findParameter(u.key);
+        if (cl.givenKeys.count(u.key) && spec && value != spec->defaultValue)
+            cl.warnings.push_back(u.key + " = " + value + " (from " + oneLine(cl.configFile, kQuoteChars) +
+                                  ") changes nothing with " + because + " (" + u.why + ")");
+    }
+}
+
 void applyValues(const po::variables_map& vm, Config& cfg, std::set<std::string>* given = nullptr) {
     for (const auto& s : parameterSpecs())
         if (vm.count(s.key)) {
@@ -393,10 +413,12 @@ CommandLine parseCommandLine(const std::vector<std::string>& args) {
         applyConfigFile(cl.configFile, cl.config, &cl.givenKeys);
     }
     applyValues(vm, cl.config, &cl.givenKeys);
+    applyValues(vm, cl.config, &cl.commandLineKeys);
     const CommandSpec* spec = findCommand(cl.command);
     // After the values' own checks: a bad value is named as such first.
     if (!cl.help && !cl.version) refuseOptionsOfOtherCommands(*spec, vm);
     if (spec->defaults) cl.config = spec->defaults(cl.config, cl.givenKeys);
+    if (!cl.help && !cl.version) checkUnreadKeys(cl);
     return cl;
 }
 

@@ -47,6 +47,10 @@ struct CommandLine {
     int starts = kTuneStarts;                ///< tune --starts N
     std::string optimizer = kTuneOptimizer;  ///< tune --optimizer NAME
     std::set<std::string> givenKeys;         ///< parameters set by --config FILE or the command line
+    std::set<std::string> commandLineKeys;   ///< parameters set on the command line itself
+    /// Keys a --config FILE sets away from their defaults that the run does
+    /// not read (unreadKeys), one line each for stderr before the command runs.
+    std::vector<std::string> warnings;
     // Drawing options, as given ("" = default); checked by apps/RenderCommands.
     std::string run;           ///< render, plot: --run DIR
     std::string fps;           ///< render: --fps F

@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
         }
         const CommandSpec* command = findCommand(cl.command);
         if (!command) throw ConfigError("unknown command '" + cl.command + "'");
+        for (const auto& w : cl.warnings) std::fprintf(stderr, "vrths: warning: %s\n", w.c_str());
         // Runs stop cleanly on SIGINT/SIGTERM and still write their outputs.
         if (cl.command == "chirp" || cl.command == "vbi" || cl.command == "robustness" ||
             cl.command == "study" || cl.command == "excite" || cl.command == "tune" || cl.command == "serve")

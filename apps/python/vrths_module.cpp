@@ -16,7 +16,10 @@
 // KeyboardInterrupt into the process-wide stop request of
 // controllers/loop/Interrupt.h, so every running case stops as
 // "interrupted" and returns what it recorded. The request is forgotten when
-// the last running case has ended, so no later run sees a stale one.
+// the last running case has ended, so no later run sees a stale one. While
+// a case runs on the main thread, the default SIGINT handler is replaced by
+// one that requests the stop without raising (RunningCase), so a
+// KeyboardInterrupt inside a Python controller is always the controller's.
 
 #include <dlfcn.h>
 #include <pybind11/functional.h>
@@ -192,17 +195,52 @@ bool checkSignals() {
     return true;
 }
 
+// While cases run on the main thread, Python's default SIGINT handler is
+// replaced by one that requests the stop without raising: a Ctrl-C then
+// never surfaces as a KeyboardInterrupt inside a Python controller's call
+// (where it could not be told from one the controller raised itself, which
+// is the controller's exception and is raised as such). Guarded by the GIL.
+int g_mainThreadCases = 0;
+std::optional<py::object> g_replacedSigint;  // the handler to put back; empty: none replaced
+
+bool onMainThread() {
+    py::module_ threading = py::module_::import("threading");
+    return threading.attr("current_thread")().is(threading.attr("main_thread")());
+}
+
+void quietSigint() {
+    py::module_ signal = py::module_::import("signal");
+    py::object current = signal.attr("getsignal")(SIGINT);
+    if (!current.is(signal.attr("default_int_handler")))
+        return;  // the user's own (or SIG_DFL, SIG_IGN) stays
+    signal.attr("signal")(SIGINT, py::cpp_function([](py::args) { requestStop(); }));
+    g_replacedSigint = current;
+}
+
+void restoreSigint() {
+    if (!g_replacedSigint) return;
+    py::module_::import("signal").attr("signal")(SIGINT, *g_replacedSigint);
+    g_replacedSigint.reset();
+}
+
 /// Counts a running case; forgets a stop request when the last one ends.
 struct RunningCase {
-    RunningCase() {
+    RunningCase() : m_main(onMainThread()) {
         if (g_runningCases++ == 0 && interruptSignal() != 0) clearInterrupt();  // stale: nothing was running
+        if (m_main && g_mainThreadCases++ == 0) quietSigint();
     }
     ~RunningCase() {
+        if (m_main && --g_mainThreadCases == 0) restoreSigint();
         if (--g_runningCases == 0 && g_stopRequestedHere) {
             clearInterrupt();
             g_stopRequestedHere = false;
         }
     }
+    RunningCase(const RunningCase&) = delete;
+    RunningCase& operator=(const RunningCase&) = delete;
+
+private:
+    bool m_main;
 };
 
 /// Polls Python's signal handlers about every 100 ms of wall time from a
@@ -329,12 +367,13 @@ struct PySignals {
 };
 
 /// A Python callable returning a number, called from the loop's thread: the
-/// one place that takes the GIL, turns KeyboardInterrupt into the stop
-/// request (the loop stops at the next sample as "interrupted", the last
-/// value held) and any other exception (or a value that is not a number, as
-/// a TypeError) into a std::runtime_error with the traceback's last line,
-/// which stops the loop; the exception itself is kept, so that the call
-/// that ran the case raises it (raiseKeptError) with the user's traceback. `method` is the attribute to call
+/// one place that takes the GIL and turns an exception (or a value that is
+/// not a number, as a TypeError) into a std::runtime_error with the
+/// traceback's last line, which stops the loop; the exception itself is
+/// kept, so that the call that ran the case raises it (raiseKeptError) with
+/// the user's traceback. A KeyboardInterrupt the object raises is its own
+/// exception too: a Ctrl-C during a run requests the stop without raising
+/// (RunningCase), so none reaches the object's code. `method` is the attribute to call
 /// when the object has it (else the object itself must be callable); `what` names it in messages.
 class PyNumberCall {
 public:
@@ -350,13 +389,8 @@ public:
     double operator()(Args&&... args) {
         py::gil_scoped_acquire gil;
         try {
-            m_last = m_fn(std::forward<Args>(args)...).template cast<double>();
-            return m_last;
+            return m_fn(std::forward<Args>(args)...).template cast<double>();
         } catch (py::error_already_set& e) {
-            if (e.matches(PyExc_KeyboardInterrupt)) {
-                requestStop();
-                return m_last;
-            }
             if (!m_error) m_error = e;
             throw std::runtime_error(m_name + ": " + lastLine(e));
         } catch (const py::cast_error&) {
@@ -385,7 +419,6 @@ private:
     PySignals m_signals;
     std::string m_name;
     std::string m_what;
-    double m_last = 0;
     std::optional<py::error_already_set> m_error;  // the first exception a call raised
 };
 

@@ -381,6 +381,12 @@ ExitStatus PaperStudyResult::exitStatus() const {
 
 PaperStudyResult runPaperStudy(const Config& cfg, const PaperStudyOptions& options, const std::string& dir,
                                const PaperStudyProgress& progress) {
+    // The paper's study is of the quarter vehicle on one table (its figures
+    // read one table's columns): the car's is a sweep of studies/car.ini.
+    if (PlantParams::fromConfig(cfg).isCar())
+        throw ConfigError("specimen", cfg.getString("specimen"),
+                          "the paper's study is the quarter vehicle's on one table (the car's: vrths sweep "
+                          "--study studies/car.ini)");
     PaperStudyResult result;
     result.dir = dir;
     result.runs = studyRuns();

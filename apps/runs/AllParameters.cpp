@@ -21,4 +21,27 @@ void declareAllParameters() {
     (void)declared;
 }
 
+std::vector<UnreadKey> unreadKeys(const Config& cfg) {
+    std::vector<UnreadKey> unread;
+    const auto has = [&cfg](const std::string& key) { return cfg.has(key); };
+    if (has("specimen") && cfg.getString("specimen") != "car") {
+        const std::string why = "only specimen = car reads it";
+        if (has("tables")) unread.push_back({"tables", "specimen", why});
+        for (const ParamSpec& s : parameterSpecs())
+            if (s.key.rfind("car.", 0) == 0 && has(s.key)) unread.push_back({s.key, "specimen", why});
+    }
+    if (has("realtime") && !cfg.getFlag("realtime") &&
+        !(has("link.mode") && cfg.getString("link.mode") == "realtime"))
+        for (const char* key : {"realtime.priority", "realtime.overrun"})
+            if (has(key)) unread.push_back({key, "realtime", "only realtime = on, the paced run, reads it"});
+    if (has("load.force") && has("load") && has("specimen")) {
+        if (cfg.getString("specimen") == "car")
+            unread.push_back(
+                {"load.force", "specimen", "the car's moving loads are its axle weights, car.*"});
+        else if (cfg.getString("load") != "moving-force")
+            unread.push_back({"load.force", "load", "only load = moving-force reads it"});
+    }
+    return unread;
+}
+
 }  // namespace vrths

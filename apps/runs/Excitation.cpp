@@ -103,6 +103,13 @@ double ExcitationReference::reference(long k, double, const Measurement&) {
 
 Config excitationCaseConfig(const Config& cfg) {
     ExcitationParams::fromConfig(cfg);  // validates the excite.* keys first
+    // The test records one table's response to one excitation (the fits of
+    // vrths identify are one table's): the car's tables are not one table.
+    if (PlantParams::fromConfig(cfg).isCar())
+        throw ConfigError("specimen", cfg.getString("specimen"),
+                          "the identification test drives one table (specimen = quarter or off; the car "
+                          "stands on " +
+                              cfg.getString("tables") + " tables)");
     Config c = cfg;
     c.set("chirp.duration", cfg.getString("excite.duration"));
     c.set("chirp.f0", cfg.getString("excite.f0"));

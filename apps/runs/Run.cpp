@@ -250,6 +250,49 @@ void Case::readWindows(const Config& c) {
                           "on needs the whole series in memory (metrics.keep_series = on)");
 }
 
+namespace {
+
+/// The key a run too long to hold is blamed on: of the keys its rows grow
+/// with, the one farthest above its default (value / default; the speed's
+/// default / value), so that `--car.half_bogie_spacing 1e6` is named, not
+/// the speed it is run at. The first of equal ones wins.
+std::string longRunKey(const Config& c, CaseCommand command, const PlantParams& plant) {
+    const auto number = [&c](const std::string& key, bool atDefault) {
+        const ParamSpec* spec = findParameter(key);
+        const std::string text = atDefault ? spec->defaultValue : c.getString(key);
+        double sum = 0;
+        for (double v : parseRealList(key, text)) sum += v;
+        return sum;
+    };
+    std::vector<std::pair<std::string, bool>> keys;  // key, whether the rows grow with its inverse
+    if (command == CaseCommand::Chirp) {
+        keys = {{"chirp.duration", false}, {"chirp.repeat", false}};
+    } else {
+        if (plant.isCar()) keys = {{"car.half_bogie_spacing", false}, {"car.half_wheelbase", false}};
+        if (!plant.isCar() && c.getString("train") != "off")
+            keys = {{"train.cars", false}, {"train.car_length", false}};
+        for (const char* key : {"bridge.spans", "run.approach", "run.lead_out"}) keys.push_back({key, false});
+        keys.push_back({"run.speed_kmh", true});
+    }
+    keys.push_back({"control.rate_hz", false});
+    std::string worst = keys.front().first;
+    double worstRatio = -1;
+    for (const auto& [key, inverse] : keys) {
+        const double value = number(key, false), fallback = number(key, true);
+        const double ratio = inverse ? fallback / value : value / fallback;
+        if (ratio > worstRatio || std::isnan(ratio)) {
+            worst = key;
+            worstRatio = std::isnan(ratio) ? INFINITY : ratio;
+        }
+    }
+    return worst;
+}
+
+/// The most a run's rows may take in memory [bytes] (docs/PARAMETERS.md, "Bad input").
+constexpr double kMaxSeriesBytes = 4.0 * 1024 * 1024 * 1024;
+
+}  // namespace
+
 Case::Case(CaseCommand command, const Config& cfg, bool compareStandard)
     : m_command(command), m_cfg(std::make_shared<const Config>(cfg)) {
     const Config& c = *m_cfg;
@@ -283,12 +326,33 @@ Case::Case(CaseCommand command, const Config& cfg, bool compareStandard)
     } else {
         probe = makeController();  // validates the controller's own keys
     }
+    // The signals a built controller records, checked before anything is
+    // written (the loop checks them again against every column at the first
+    // sample: the reference's signals, an outside controller's).
+    if (probe || probeTables) {
+        const LoopColumns columns =
+            m_plant.isCar() ? carColumns() : LoopColumns::quarter(m_plant.vehicle.massNames());
+        const size_t masses = m_plant.isCar() ? columns.displacements.size() : size_t(m_plant.numMasses());
+        checkSignalNames(
+            probe ? probe->signalNames() : probeTables->signalNames(),
+            loopOwnColumns(columns, size_t(m_plant.numTables()), masses, !m_plant.isCar(), m_faults),
+            "controller");
+    }
     m_seed = (unsigned long)c.getInt("run.seed");
     m_maxLag = c.getReal("metrics.max_lag");
     readWindows(c);
+    // A run whose rows could not be held is refused on the key that made it long.
+    const auto checkLength = [&] {
+        const double samples = m_duration * m_engine.rateHz;
+        if (std::isfinite(samples) && samples <= 1e8) return;
+        const std::string key = longRunKey(c, command, m_plant);
+        throw ConfigError(key, c.getString(key),
+                          "gives more than 1e8 samples at control.rate_hz (the rows are kept in memory)");
+    };
     if (command == CaseCommand::Chirp) {
         m_chirp = ChirpParams::fromConfig(c);
         m_duration = m_chirp.totalDuration();
+        checkLength();
         m_lastSample =
             lastSampleOf(m_duration, m_engine.rateHz, "chirp.duration", c.getString("chirp.duration"));
         if (m_chirp.table > m_plant.numTables())
@@ -303,6 +367,7 @@ Case::Case(CaseCommand command, const Config& cfg, bool compareStandard)
         m_vbi.irregularity = TrackIrregularityParams::fromConfig(c);
         const ModalBridge bridge(m_vbi.bridge, m_engine.samplePeriod());  // validates
         m_duration = m_vbi.vbi.duration(bridge.totalLength());
+        checkLength();
         m_lastSample =
             lastSampleOf(m_duration, m_engine.rateHz, "run.speed_kmh", c.getString("run.speed_kmh"));
         m_compare = compareStandard && m_model != VbiModel::Standard;
@@ -313,6 +378,32 @@ Case::Case(CaseCommand command, const Config& cfg, bool compareStandard)
         double first = 0, last = 0;
         trackRangeOf(m_vbi.vbi, m_vbi.irregularity, m_duration, m_engine.samplePeriod(), first, last);
         m_vbi.irregularity.checkCoverage(first, last);
+    }
+    // The rows the run holds, at 8 bytes a value: the loop's own columns, the
+    // controller's signals, the substructure's (vbi) and the pacer's;
+    // twice that with the standard model's comparison.
+    const LoopColumns columns =
+        m_plant.isCar() ? carColumns() : LoopColumns::quarter(m_plant.vehicle.massNames());
+    double width =
+        double(loopOwnColumns(columns, size_t(m_plant.numTables()),
+                              m_plant.isCar() ? columns.displacements.size() : size_t(m_plant.numMasses()),
+                              !m_plant.isCar(), m_faults)
+                   .size());
+    if (probe) width += double(probe->signalNames().size());
+    if (probeTables) width += double(probeTables->signalNames().size());
+    if (command == CaseCommand::Vbi)
+        width += double(m_vbi.bridge.spans.size()) + (m_plant.isCar() ? 13.0 : 5.0);
+    if (m_realtime.enabled) width += 3.0;
+    const double rows = m_keepSeries ? double(m_lastSample + 1) : double(m_windowRows);
+    const double bytes = rows * width * 8.0 * (m_compare ? 2.0 : 1.0);
+    if (bytes > kMaxSeriesBytes) {
+        const std::string key = longRunKey(c, command, m_plant);
+        char text[200];
+        std::snprintf(text, sizeof text,
+                      "the run would hold %.0f rows of %.0f columns in memory, %.3g bytes, more than the "
+                      "bound of %.0f bytes (4 GiB)",
+                      rows, width, bytes, kMaxSeriesBytes);
+        throw ConfigError(key, c.getString(key), text);
     }
 }
 
@@ -371,6 +462,7 @@ public:
 };
 
 LoopResult collectLoop(SampledLoop& loop, EngineStats stats, const WallClockPacer* pacer) {
+    if (loop.refusal()) std::rethrow_exception(loop.refusal());  // a signal's name: bad input, no row
     loop.endWindows();
     LoopResult r;
     r.series = loop.series();
@@ -668,6 +760,15 @@ RunResult Case::run(const RunOutput& out, const ProgressCallback& progress, cons
         throw ConfigError(
             "reference", hooks.referenceName,
             "only a chirp case takes another reference (a vbi case's is the bridge substructure)");
+    // The car's checks of the hooks, before anything is written (runCarLoop's own stay).
+    const size_t tables = size_t(m_plant.numTables());
+    if (hooks.controller && tables > 1)
+        throw ConfigError("controller", hooks.controllerName,
+                          "one outside controller cannot run " + std::to_string(tables) + " tables");
+    if (hooks.reference && hooks.reference->channels() != tables)
+        throw ConfigError("specimen", m_cfg->getString("specimen"),
+                          hooks.referenceName + " gives " + std::to_string(hooks.reference->channels()) +
+                              " table(s) a reference, the plant has " + std::to_string(tables));
     if (hooks.substructure && (m_command != CaseCommand::Vbi || m_model != VbiModel::Rths || m_compare))
         throw ConfigError("controller", m_controllerName,
                           "another substructure drives a vbi case's table controller only, without the "
@@ -681,6 +782,8 @@ RunResult Case::execute(const PlantParams& simulated, const RunOutput* out, cons
                         const RunHooks& hooks) const {
     const bool writing = out && !out->dir.empty();
     const std::string dir = writing ? out->dir : "";
+    std::error_code ec;
+    const bool dirExisted = writing && fs::exists(dir, ec);
     if (writing) {
         // A run owns its outputs' names: what an earlier run left there under
         // them (a killed run's .part, a comparison's standard/, frames) goes
@@ -724,9 +827,19 @@ RunResult Case::execute(const PlantParams& simulated, const RunOutput* out, cons
         };
     // realtime = on paces the case's run; a comparison's standard model is
     // the reference solution and runs unpaced after it.
-    result.run = runStreamed(m_model, dir + "/timeseries.csv",
-                             std::string(command) + " " + controllerName + "/" + m_engine.engine, onWindow,
-                             m_realtime.enabled);
+    try {
+        result.run = runStreamed(m_model, dir + "/timeseries.csv",
+                                 std::string(command) + " " + controllerName + "/" + m_engine.engine,
+                                 onWindow, m_realtime.enabled);
+    } catch (const ConfigError&) {
+        // Refused before its first row (an outside controller's signal
+        // names, SampledLoop::refusal): bad input leaves nothing behind.
+        if (writing) {
+            for (const auto& name : runOutputNames()) removeOwned(dir, name);
+            if (!dirExisted && fs::is_empty(dir, ec)) fs::remove(dir, ec);
+        }
+        throw;
+    }
     const LoopResult& run = result.run;
     const TimeSeries& ts = run.series;
     JsonObject m = runMetrics(command, *this, run, hooks);

@@ -2,10 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <set>
 #include <stdexcept>
 
 #include "Interrupt.h"
 #include "LoopStopRequest.h"
+#include "controllers/Names.h"
+#include "models/Text.h"
 
 namespace vrths {
 
@@ -100,41 +103,107 @@ void SampledLoop::setFaults(const FaultParams& faults) {
     }
 }
 
+namespace {
+
+/// t and every column up to valve_saturated (loopOwnColumns).
+std::vector<std::string> headColumns(const LoopColumns& c, size_t tables, size_t xMasses, size_t aMasses,
+                                     bool quarter) {
+    std::vector<std::string> cols{"t"};
+    const auto perTable = [&](const char* q) {
+        for (size_t j = 0; j < tables; ++j) cols.push_back(c.table(q, j));
+    };
+    for (const char* q : {"x_ref", "x_table", "v_table", "a_table", "p_load", "u_cmd", "F_actuator"})
+        perTable(q);
+    for (size_t i = 0; i < xMasses; ++i) cols.push_back(c.displacements[i]);
+    for (size_t i = 0; i < aMasses; ++i) cols.push_back(c.accelerations[i]);
+    for (const char* q : {"x_table_meas", "a_table_meas", "F_actuator_meas"}) perTable(q);
+    if (quarter)
+        for (size_t i = 0; i < aMasses; ++i) cols.push_back(c.accelerations[i] + "_meas");
+    perTable("valve_saturated");
+    return cols;
+}
+
+/// The fault columns, only when the fault is on (default files stay as they were).
+void appendFaultColumns(std::vector<std::string>& cols, const LoopColumns& c, size_t tables,
+                        const FaultParams& f) {
+    const auto perTable = [&](const char* q) {
+        for (size_t j = 0; j < tables; ++j) cols.push_back(c.table(q, j));
+    };
+    if (f.commandFaults()) perTable("u_controller");
+    if (f.dropProbability > 0) perTable("dropped");
+    if (f.overrunProbability > 0) perTable("overrun");
+}
+
+}  // namespace
+
+std::vector<std::string> loopOwnColumns(const LoopColumns& columns, size_t tables, size_t masses,
+                                        bool quarter, const FaultParams& faults) {
+    if (masses > columns.displacements.size() || masses > columns.accelerations.size())
+        throw std::logic_error("loopOwnColumns: more masses than mass names");
+    std::vector<std::string> cols = headColumns(columns, tables, masses, masses, quarter);
+    appendFaultColumns(cols, columns, tables, faults);
+    return cols;
+}
+
+void checkSignalNames(const std::vector<std::string>& signals, const std::vector<std::string>& recorded,
+                      const std::string& owner) {
+    std::set<std::string> seen;
+    for (const std::string& name : signals) {
+        const std::string which = owner + " signal '" + oneLine(name, kQuoteChars) + "'";
+        if (!isRegisteredName(name, true))
+            throw ConfigError(which + ": a signal's name must be 1-" + std::to_string(kMaxRegisteredName) +
+                              " characters of A-Z a-z 0-9 _ - (words joined by '.'): it becomes a "
+                              "time-series column (no comma, quote, blank or line break)");
+        if (std::find(recorded.begin(), recorded.end(), name) != recorded.end())
+            throw ConfigError(which + " is a column the run records already: rename the signal");
+        if (!seen.insert(name).second) throw ConfigError(which + " is reported twice");
+    }
+}
+
 void SampledLoop::makeColumns(const PlantSample& s) {
     if (s.x_masses.size() > m_columns.displacements.size() ||
         s.a_masses.size() > m_columns.accelerations.size())
         throw std::logic_error("SampledLoop: more masses than mass names");
     if (s.numTables() != m_tables)
         throw std::logic_error("SampledLoop: the plant's tables differ from the loop's");
-    std::vector<std::string> cols{"t"};
-    const auto perTable = [&](const char* q) {
-        for (size_t j = 0; j < m_tables; ++j) cols.push_back(m_columns.table(q, j));
-    };
-    for (const char* q : {"x_ref", "x_table", "v_table", "a_table", "p_load", "u_cmd", "F_actuator"})
-        perTable(q);
-    for (size_t i = 0; i < s.x_masses.size(); ++i) cols.push_back(m_columns.displacements[i]);
-    for (size_t i = 0; i < s.a_masses.size(); ++i) cols.push_back(m_columns.accelerations[i]);
-    for (const char* q : {"x_table_meas", "a_table_meas", "F_actuator_meas"}) perTable(q);
-    if (m_quarter)
-        for (size_t i = 0; i < s.a_masses.size(); ++i) cols.push_back(m_columns.accelerations[i] + "_meas");
-    perTable("valve_saturated");
+    std::vector<std::string> cols =
+        headColumns(m_columns, m_tables, s.x_masses.size(), s.a_masses.size(), m_quarter);
     const std::vector<std::string> referenceSignals = m_reference.signalNames();
-    m_referenceSignals = referenceSignals.size();
+    const size_t referenceAt = cols.size();
     cols.insert(cols.end(), referenceSignals.begin(), referenceSignals.end());
     for (const auto& sig : s.extras) cols.push_back(sig.first);
     const std::vector<std::string> controllerSignals = m_controller.signalNames();
-    m_controllerSignals = controllerSignals.size();
+    const size_t controllerAt = cols.size();
     cols.insert(cols.end(), controllerSignals.begin(), controllerSignals.end());
-    // Fault columns only when the fault is on (default files stay as they were).
-    const FaultParams& f = m_faults[0].params();
-    if (f.commandFaults()) perTable("u_controller");
-    if (f.dropProbability > 0) perTable("dropped");
-    if (f.overrunProbability > 0) perTable("overrun");
+    appendFaultColumns(cols, m_columns, m_tables, m_faults[0].params());
     if (m_pacer) {
         const std::vector<std::string> pacerColumns = m_pacer->columnNames();
         m_pacerColumns = pacerColumns.size();
         cols.insert(cols.end(), pacerColumns.begin(), pacerColumns.end());
     }
+    // A signal named like another column (or with a comma) would break the
+    // CSV and every reader of it: refused before the header is written. Each
+    // source's against the loop's own columns first, then the controller's
+    // against the reference's (an outside controller beside the substructure).
+    const auto without = [&cols](size_t first, size_t count, size_t first2, size_t count2) {
+        std::vector<std::string> others;
+        for (size_t i = 0; i < cols.size(); ++i)
+            if (!(i >= first && i < first + count) && !(i >= first2 && i < first2 + count2))
+                others.push_back(cols[i]);
+        return others;
+    };
+    checkSignalNames(referenceSignals,
+                     without(referenceAt, referenceSignals.size(), controllerAt, controllerSignals.size()),
+                     "reference");
+    checkSignalNames(controllerSignals,
+                     without(referenceAt, referenceSignals.size(), controllerAt, controllerSignals.size()),
+                     "controller");
+    for (const std::string& name : controllerSignals)
+        if (std::find(referenceSignals.begin(), referenceSignals.end(), name) != referenceSignals.end())
+            throw ConfigError("controller signal '" + oneLine(name, kQuoteChars) +
+                              "' is also a signal of the reference source: rename the signal");
+    m_referenceSignals = referenceSignals.size();
+    m_controllerSignals = controllerSignals.size();
     m_series = TimeSeries(cols);
     m_series.reserveRows(m_windowRows > 0 && !m_keepRows ? std::min(m_rowsHint, m_windowRows) : m_rowsHint);
     m_row.assign(cols.size(), 0.0);
@@ -324,6 +393,17 @@ double SampledLoop::onSample(long k, const PlantSample& s) {
         }
         if (!stop)
             for (size_t j = 0; j < N; ++j) m_held[j] = m_faults[j].applied();
+    }
+    if (m_series.columns().empty()) {
+        try {
+            makeColumns(s);
+        } catch (const ConfigError& e) {
+            // Nothing is recorded: the run ends before its first row, and
+            // the caller raises the refusal (refusal()).
+            m_refusal = std::current_exception();
+            setStop(LoopStop{RunStatus::BadInput, "signals", "", k, s.t, NAN, NAN, e.what()});
+            return m_held[0];
+        }
     }
     record(s);
     if (stop) setStop(std::move(*stop));

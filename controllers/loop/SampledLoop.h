@@ -45,6 +45,7 @@
 // row and its check (an overrun with realtime.overrun = stop) is one more
 // limit at step 3.
 
+#include <exception>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -84,6 +85,22 @@ private:
 
 /// Seed of table j's sensor noise and faults (j = 0: run.seed itself).
 unsigned long tableSeed(unsigned long seed, size_t table);
+
+/// The columns the loop records of its own, in the order of a row: t, each
+/// table's x_ref .. F_actuator, the specimen's `masses` coordinates and
+/// their accelerations, the readings, valve_saturated, then the fault
+/// columns `faults` turns on; not the signals of the reference source and
+/// the controller, an engine's extras or a pacer's columns. `quarter`: the
+/// one-table layout (its masses' accelerometers are recorded as readings).
+std::vector<std::string> loopOwnColumns(const LoopColumns& columns, size_t tables, size_t masses,
+                                        bool quarter, const FaultParams& faults);
+
+/// Checks the names of the signals `owner` ("controller", "reference")
+/// records as columns beside `recorded`: each a name of controllers/Names.h
+/// (a CSV column and an INI word: no ',', quote, blank or line break), none
+/// twice, none a name in `recorded`. Throws ConfigError naming the signal.
+void checkSignalNames(const std::vector<std::string>& signals, const std::vector<std::string>& recorded,
+                      const std::string& owner);
 
 class SampledLoop {
 public:
@@ -145,6 +162,10 @@ public:
     bool stopRequested() const { return m_stop.has_value(); }
     /// Why the run ended early, if it did.
     const std::optional<LoopStop>& stop() const { return m_stop; }
+    /// A signal name refused when the first sample's columns were made
+    /// (checkSignalNames; no row is recorded then and the run stops at
+    /// once): the caller rethrows it after the engine returned, as bad input.
+    std::exception_ptr refusal() const { return m_refusal; }
     /// An engine reports that it cannot go on at time t (reason
     /// numerical.integrator or numerical.non_finite). Ignored after a stop.
     void engineFailure(double t, const std::string& reason, const std::string& message);
@@ -196,6 +217,7 @@ private:
     std::vector<double> m_held;  // commands applied over the last period (0 before the first)
     bool m_interruptible = true;
     std::optional<LoopStop> m_stop;
+    std::exception_ptr m_refusal;
 };
 
 }  // namespace vrths

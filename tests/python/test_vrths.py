@@ -251,6 +251,58 @@ def test_a_python_controllers_exception_is_raised_with_its_traceback(tmp_path):
     assert vrths.chirp(controller=lambda x_ref, y: x_ref, **SHORT).status == "ok"
 
 
+def test_a_python_controllers_signal_names_are_checked_like_keys(tmp_path):
+    class Signals:
+        def __init__(self, signals):
+            self.signals_ = signals
+
+        def update(self, x_ref, y):
+            return x_ref
+
+        def signals(self):
+            return self.signals_
+
+    # A recorded column's name, a comma, a quote, a blank or a name twice over
+    # would break timeseries.csv: refused with the name before any row.
+    for signals, name in [({"x_table": float("nan"), "a,b": 2}, "'x_table'"), ({"a,b": 2}, "'a,b'"),
+                          ({'say "hi"': 1}, "'say \"hi\"'"), ({"u_cmd": 0}, "'u_cmd'")]:
+        out = tmp_path / "refused"
+        with pytest.raises(ValueError, match="controller signal " + name):
+            vrths.chirp(controller=Signals(signals), out=out, **SHORT)
+        assert not out.exists()
+    class Reference:
+        def reference(self, k, t, y):
+            return 0.0
+
+        def signals(self):
+            return {"x_ref": 0.0}
+
+    with pytest.raises(ValueError, match="reference signal 'x_ref'"):
+        vrths.chirp(reference=Reference(), **SHORT)
+    # a good name is a column, and vrths plot draws the run
+    r = vrths.chirp(controller=Signals({"lead.error": 1.5}), out=tmp_path / "good", **SHORT)
+    assert r.status == "ok" and np.all(r["lead.error"] == 1.5)
+    header = (tmp_path / "good/timeseries.csv").read_text().splitlines()[0].split(",")
+    assert header.count("lead.error") == 1 and len(header) == len(set(header)) == len(r.columns)
+
+
+def test_a_keyboard_interrupt_a_python_controller_raises_is_its_own_exception(tmp_path):
+    class Quits:
+        def update(self, x_ref, y):
+            if y.t >= 0.1:
+                raise KeyboardInterrupt("the controller gives up")
+            return x_ref
+
+    with pytest.raises(KeyboardInterrupt, match="the controller gives up") as e:
+        vrths.chirp(controller=Quits(), out=tmp_path, **SHORT)
+    assert any(entry.name == "update" for entry in e.traceback)
+    assert "(interlock controller.error)" in "".join(e.value.__notes__)
+    assert load_metrics(tmp_path)["interlock"]["limit"] == "controller.error"
+    # the SIGINT handler is Python's own again, and the next run is not stopped
+    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+    assert vrths.chirp(controller=lambda x_ref, y: x_ref, **SHORT).status == "ok"
+
+
 def test_python_reference():
     class Step:
         def reference(self, k, t, y):

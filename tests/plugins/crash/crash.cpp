@@ -10,11 +10,15 @@
 //   segv   a write through a null pointer (SIGSEGV)
 //   abort  std::abort() (SIGABRT)
 //   throw  a C++ exception from update() (the loop's controller.error interlock)
+// crash.signal, when not empty, is one more signal of that name (value 0)
+// after the inner controller's: a plug-in's signal name for the tests of
+// the names a run refuses.
 
 #include <csignal>
 #include <cstdlib>
 #include <memory>
 #include <stdexcept>
+#include <string>
 
 #include "controllers/Plugin.h"
 
@@ -26,8 +30,9 @@ enum class CrashMode { None, Segv, Abort, Throw };
 
 class CrashingController : public Controller {
 public:
-    CrashingController(std::unique_ptr<Controller> inner, CrashMode mode, long afterSamples)
-        : m_inner(std::move(inner)), m_mode(mode), m_after(afterSamples) {}
+    CrashingController(std::unique_ptr<Controller> inner, CrashMode mode, long afterSamples,
+                       std::string signal)
+        : m_inner(std::move(inner)), m_mode(mode), m_after(afterSamples), m_signal(std::move(signal)) {}
 
     double update(double x_ref, const Measurement& y) override {
         if (m_samples++ >= m_after) fail();
@@ -37,9 +42,21 @@ public:
     std::string checkReference(double maxFrequencyHz) const override {
         return m_inner->checkReference(maxFrequencyHz);
     }
-    std::vector<std::pair<std::string, double>> signals() const override { return m_inner->signals(); }
-    std::vector<std::string> signalNames() const override { return m_inner->signalNames(); }
-    void signalValues(double* out, size_t n) const override { m_inner->signalValues(out, n); }
+    std::vector<std::pair<std::string, double>> signals() const override {
+        auto s = m_inner->signals();
+        if (!m_signal.empty()) s.push_back({m_signal, 0.0});
+        return s;
+    }
+    std::vector<std::string> signalNames() const override {
+        auto names = m_inner->signalNames();
+        if (!m_signal.empty()) names.push_back(m_signal);
+        return names;
+    }
+    void signalValues(double* out, size_t n) const override {
+        const size_t own = m_signal.empty() ? 0 : 1;
+        m_inner->signalValues(out, n - own);
+        if (own) out[n - 1] = 0.0;
+    }
 
 private:
     // A real invalid store, as a faulty plug-in makes; UBSan (the sanitized
@@ -64,6 +81,7 @@ private:
     std::unique_ptr<Controller> m_inner;
     CrashMode m_mode;
     long m_after;
+    std::string m_signal;
     long m_samples = 0;
 };
 
@@ -79,7 +97,9 @@ extern "C" int vrths_plugin_register(vrths::ControllerRegistry* registry, int ap
           ParamSpec::integer("crash.after_samples", 100, "-", "samples computed before it fails",
                              ParamCheck::NonNegative),
           ParamSpec::text("crash.inner", "outer", "-", "the controller it runs until then",
-                          ParamCheck::NonEmpty)},
+                          ParamCheck::NonEmpty),
+          ParamSpec::text("crash.signal", "", "-",
+                          "one more signal of this name after the inner's (empty: none)")},
          [registry](const ControllerContext& ctx) -> std::unique_ptr<Controller> {
              const Config& cfg = *ctx.config;
              const std::string inner = cfg.getString("crash.inner");
@@ -90,7 +110,8 @@ extern "C" int vrths_plugin_register(vrths::ControllerRegistry* registry, int ap
                                     : m == "abort" ? CrashMode::Abort
                                                    : CrashMode::Throw;
              return std::make_unique<CrashingController>(registry->create(inner, ctx), mode,
-                                                         cfg.getInt("crash.after_samples"));
+                                                         cfg.getInt("crash.after_samples"),
+                                                         cfg.getString("crash.signal"));
          }});
     return 0;
 }
