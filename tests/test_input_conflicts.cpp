@@ -176,3 +176,24 @@ TEST(CarCommands, WhatCannotRunTheCarIsRefusedNamingSpecimenBeforeAFileIsWritten
         {"study --specimen car", {"specimen", "studies/car.ini"}},
     });
 }
+
+TEST(UnreadKeys, ASweepsCasesMayLeaveAStudysKeyUnreadInProcessAndIsolated) {
+    const std::string dir = tempPath("unread_sweep");
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    const std::string study = dir + "/study.ini";
+    writeFile(study,
+              "[base]\nengine = reference\nchirp.duration = 2\ntables = 2\n[axes]\nspecimen = quarter,car\n"
+              "[sweep]\nmode = grid\ncommand = chirp\n");
+    for (const std::string isolate : {"", " --isolate"}) {
+        SCOPED_TRACE(isolate);
+        const std::string out = dir + "/out" + (isolate.empty() ? "" : "_isolated");
+        std::string err;
+        EXPECT_EQ(runVrths("sweep --study " + study + isolate + " --workers 1 --out " + out, &err), 0) << err;
+        const std::string results = slurp(out + "/results.csv");
+        EXPECT_EQ(std::count(results.begin(), results.end(), '\n'), 3)
+            << results;  // the header and two ok cases
+        EXPECT_EQ(results.find("bad-input"), std::string::npos) << results;
+    }
+    fs::remove_all(dir);
+}

@@ -38,10 +38,11 @@ std::string refusalOf(const std::vector<std::string>& names, const std::vector<s
 
 TEST(SignalNames, AreWordsLikeKeysNeverTwiceAndNeverARecordedColumn) {
     const std::vector<std::string> recorded{"t", "x_table", "u_cmd"};
-    for (const std::string good :
-         {"u_r", "xhat_x", "F_L", "a-b", "lead.error", "x_table_2", std::string(64, 'a')})
+    for (const std::string& good : std::vector<std::string>{"u_r", "xhat_x", "F_L", "a-b", "lead.error",
+                                                            "x_table_2", std::string(64, 'a')})
         EXPECT_EQ(refusalOf({good}, recorded), "") << good;
-    for (const std::string bad : {"a,b", "", "a b", "a\nb", "a\"b", "a'b", ".a", "a.", "a..b", "-a", "a=b",
+    for (const std::string& bad :
+         std::vector<std::string>{"a,b", "", "a b", "a\nb", "a\"b", "a'b", ".a", "a.", "a..b", "-a", "a=b",
                                   "a#b", std::string(65, 'a')}) {
         const std::string why = refusalOf({bad}, recorded);
         EXPECT_NE(why.find("controller signal '"), std::string::npos) << bad << ": " << why;
@@ -73,8 +74,8 @@ TEST(SignalNames, LoopOwnColumnsAreTheFirstSamplesColumnsBeforeTheSignals) {
 }
 
 TEST(SignalNames, ARefusedNameStopsTheLoopBeforeItsFirstRow) {
-    for (const std::vector<std::string> names :
-         {std::vector<std::string>{"x_table", "a,b"}, {"a,b"}, {"p_load"}}) {
+    for (const std::vector<std::string>& names :
+         std::vector<std::vector<std::string>>{{"x_table", "a,b"}, {"a,b"}, {"p_load"}}) {
         NamedSignals law(names);
         TimeFunctionReference reference([](double) { return 0.0; });
         SampledLoop loop(law, reference, SensorParams(), 1, {"bogie", "carbody"});

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <boost/program_options.hpp>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -277,9 +278,10 @@ void refuseOptionsOfOtherCommands(const CommandSpec& spec, const po::variables_m
 /// on the command line it is refused, naming the key that makes it unread;
 /// set away from its default by a --config FILE (which may carry every key:
 /// a run's config.ini does) it is a warning. Not for `config`, which only
-/// prints, nor `sweep`, whose cases set keys of their own.
+/// prints, nor `sweep`, whose cases set keys of their own, nor a sweep's
+/// --isolate case (kSweepCaseEnv), whose command line is its study's.
 void checkUnreadKeys(CommandLine& cl) {
-    if (cl.command == "config" || cl.command == "sweep") return;
+    if (cl.command == "config" || cl.command == "sweep" || std::getenv(kSweepCaseEnv)) return;
     const Config& cfg = cl.config;
     for (const UnreadKey& u : unreadKeys(cfg)) {
         const std::string value = cfg.getString(u.key);

@@ -17,6 +17,11 @@
 
 namespace vrths {
 
+/// Set (to 1) in the environment of a sweep's --isolate case: its command
+/// line carries the study's keys, which parseCommandLine then takes as a
+/// --config file's (a key the case leaves unread is no refusal).
+constexpr const char* kSweepCaseEnv = "VRTHS_SWEEP_CASE";
+
 struct CommandLine {
     std::string command;                        ///< chirp, config, controllers, help
     Config config;                              ///< effective configuration

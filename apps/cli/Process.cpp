@@ -44,6 +44,7 @@ pid_t startProcess(const std::vector<std::string>& argv, const ProcessOptions& o
             });
         if (!unset) envp.push_back(*e);
     }
+    for (const auto& entry : options.addEnv) envp.push_back(const_cast<char*>(entry.c_str()));
     envp.push_back(nullptr);
     const char* log = options.logFile.empty() ? nullptr : options.logFile.c_str();
     const pid_t parent = ::getpid();

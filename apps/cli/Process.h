@@ -21,6 +21,8 @@ struct ProcessOptions {
     bool dieWithParent = false;
     /// Environment variables the child does not inherit.
     std::vector<std::string> unsetEnv;
+    /// NAME=VALUE entries added to the child's environment.
+    std::vector<std::string> addEnv;
 };
 
 struct ProcessExit {

@@ -58,6 +58,9 @@ public:
         options.dieWithParent = true;  // dies with the sweep
         // A child never initializes MPI: hide the launcher's environment.
         options.unsetEnv = {"OMPI_COMM_WORLD_SIZE"};
+        // The study's keys reach the child on its command line; a study may
+        // set keys some of its cases leave unread (Cli.cpp checkUnreadKeys).
+        options.addEnv = {std::string(kSweepCaseEnv) + "=1"};
         const pid_t pid = startProcess(args(c), options);
         {
             std::lock_guard<std::mutex> lock(m_mutex);
