@@ -21,6 +21,7 @@ namespace {
 struct Refusal {
     std::string args;                // the command and its options (--out DIR appended)
     std::vector<std::string> names;  // what the one line must name
+    bool addOut = true;              // false: a command without --out (modes)
 };
 
 void expectRefused(const std::vector<Refusal>& refusals) {
@@ -29,7 +30,7 @@ void expectRefused(const std::vector<Refusal>& refusals) {
         const std::string dir = tempPath("conflict_out");
         fs::remove_all(dir);
         std::string err, out;
-        EXPECT_EQ(runVrths(r.args + " --out " + dir, &err, &out), 2) << err;
+        EXPECT_EQ(runVrths(r.args + (r.addOut ? " --out " + dir : std::string()), &err, &out), 2) << err;
         EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
         EXPECT_EQ(err.rfind("vrths: ", 0), 0u) << err;
         for (const std::string& name : r.names)
@@ -56,7 +57,7 @@ TEST(UnreadKeys, OnTheCommandLineTheyAreRefusedNamingTheKeyThatMakesThemUnread) 
          {"tables", "specimen = quarter"}},  // the default changes nothing too
         {"chirp --car.half_wheelbase 1" + kShortChirp, {"car.half_wheelbase", "specimen = quarter"}},
         {"excite --car.body_mass 40000", {"car.body_mass", "specimen = off"}},
-        {"modes --car.body_mass 40000", {"car.body_mass", "specimen = quarter"}},
+        {"modes --car.body_mass 40000", {"car.body_mass", "specimen = quarter"}, false},
         {"chirp --realtime.priority 50" + kShortChirp, {"realtime.priority", "realtime = off"}},
         {"chirp --realtime.overrun stop" + kShortChirp, {"realtime.overrun", "realtime = off"}},
         {"vbi --engine reference --specimen car --load.force 1000", {"load.force", "specimen = car"}},
@@ -121,7 +122,7 @@ TEST(CarGeometry, AxlesOutOfOrderAreRefusedFromTheCommandLineAndFromAFile) {
         {"chirp --config " + ini + kShortChirp, {"car.half_bogie_spacing", "car.half_wheelbase"}},
         {"vbi --engine reference --specimen car --car.half_wheelbase 1e300",
          {"'1e300' for car.half_wheelbase"}},
-        {"modes --specimen car --car.half_bogie_spacing 1.25", {"car.half_bogie_spacing"}},
+        {"modes --specimen car --car.half_bogie_spacing 1.25", {"car.half_bogie_spacing"}, false},
     });
     fs::remove(ini);
 }

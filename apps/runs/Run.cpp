@@ -326,18 +326,20 @@ Case::Case(CaseCommand command, const Config& cfg, bool compareStandard)
     } else {
         probe = makeController();  // validates the controller's own keys
     }
+    // The loop's own columns (the first sample's, before the signals).
+    const LoopColumns columns =
+        m_plant.isCar() ? carColumns() : LoopColumns::quarter(m_plant.vehicle.massNames());
+    const std::vector<std::string> ownColumns =
+        loopOwnColumns(columns, size_t(m_plant.numTables()),
+                       m_plant.isCar() ? columns.displacements.size() : size_t(m_plant.numMasses()),
+                       !m_plant.isCar(), m_faults);
     // The signals a built controller records, checked before anything is
     // written (the loop checks them again against every column at the first
     // sample: the reference's signals, an outside controller's).
-    if (probe || probeTables) {
-        const LoopColumns columns =
-            m_plant.isCar() ? carColumns() : LoopColumns::quarter(m_plant.vehicle.massNames());
-        const size_t masses = m_plant.isCar() ? columns.displacements.size() : size_t(m_plant.numMasses());
-        checkSignalNames(
-            probe ? probe->signalNames() : probeTables->signalNames(),
-            loopOwnColumns(columns, size_t(m_plant.numTables()), masses, !m_plant.isCar(), m_faults),
-            "controller");
-    }
+    const std::vector<std::string> signals = probe         ? probe->signalNames()
+                                             : probeTables ? probeTables->signalNames()
+                                                           : std::vector<std::string>{};
+    checkSignalNames(signals, ownColumns, "controller");
     m_seed = (unsigned long)c.getInt("run.seed");
     m_maxLag = c.getReal("metrics.max_lag");
     readWindows(c);
@@ -382,15 +384,7 @@ Case::Case(CaseCommand command, const Config& cfg, bool compareStandard)
     // The rows the run holds, at 8 bytes a value: the loop's own columns, the
     // controller's signals, the substructure's (vbi) and the pacer's;
     // twice that with the standard model's comparison.
-    const LoopColumns columns =
-        m_plant.isCar() ? carColumns() : LoopColumns::quarter(m_plant.vehicle.massNames());
-    double width =
-        double(loopOwnColumns(columns, size_t(m_plant.numTables()),
-                              m_plant.isCar() ? columns.displacements.size() : size_t(m_plant.numMasses()),
-                              !m_plant.isCar(), m_faults)
-                   .size());
-    if (probe) width += double(probe->signalNames().size());
-    if (probeTables) width += double(probeTables->signalNames().size());
+    double width = double(ownColumns.size() + signals.size());
     if (command == CaseCommand::Vbi)
         width += double(m_vbi.bridge.spans.size()) + (m_plant.isCar() ? 13.0 : 5.0);
     if (m_realtime.enabled) width += 3.0;
