@@ -34,6 +34,8 @@ list(APPEND VRTHS_INTEGRATION_TESTS test_car_plant.cpp test_car_vbi.cpp test_com
 list(APPEND VRTHS_UNIT_TESTS test_output_files.cpp)
 list(APPEND VRTHS_CLI_TESTS test_readers.cpp test_car_cli.cpp test_car_study.cpp test_cli_assist.cpp)
 list(APPEND VRTHS_CLI_TESTS test_promises.cpp)
+list(APPEND VRTHS_CLI_TESTS test_input_conflicts.cpp)
+list(APPEND VRTHS_UNIT_TESTS test_signal_names.cpp)
 
 file(GLOB VRTHS_TEST_FILES RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)

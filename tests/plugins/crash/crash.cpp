@@ -11,11 +11,15 @@
 //   abort  std::abort() (SIGABRT)
 //   throw  a C++ exception from update(), which the C ABI's wrapper turns
 //          into VRTHS_FAILED and its message (the loop's controller.error)
+// crash.signal, when not empty, is one more signal of that name (value 0)
+// after the inner controller's: a plug-in's signal name for the tests of
+// the names a run refuses.
 
 #include <csignal>
 #include <cstdlib>
 #include <memory>
 #include <stdexcept>
+#include <string>
 
 #include "controllers/plugin/vrths_plugin.hpp"
 
@@ -27,8 +31,8 @@ enum class CrashMode { None, Segv, Abort, Throw };
 
 class CrashingController : public Controller {
 public:
-    CrashingController(std::unique_ptr<Inner> inner, CrashMode mode, long afterSamples)
-        : m_inner(std::move(inner)), m_mode(mode), m_after(afterSamples) {}
+    CrashingController(std::unique_ptr<Inner> inner, CrashMode mode, long afterSamples, std::string signal)
+        : m_inner(std::move(inner)), m_mode(mode), m_after(afterSamples), m_signal(std::move(signal)) {}
 
     double update(double x_ref, const Measurement& y) override {
         if (m_samples++ >= m_after) fail();
@@ -38,8 +42,16 @@ public:
     std::string checkReference(double maxFrequencyHz) const override {
         return m_inner->checkReference(maxFrequencyHz);
     }
-    std::vector<std::string> signalNames() const override { return m_inner->signalNames(); }
-    void signalValues(double* out, size_t n) const override { m_inner->signalValues(out, n); }
+    std::vector<std::string> signalNames() const override {
+        auto names = m_inner->signalNames();
+        if (!m_signal.empty()) names.push_back(m_signal);
+        return names;
+    }
+    void signalValues(double* out, size_t n) const override {
+        const size_t own = m_signal.empty() ? 0 : 1;
+        m_inner->signalValues(out, n - own);
+        if (own) out[n - 1] = 0.0;
+    }
 
 private:
     // A real invalid store, as a faulty plug-in makes; UBSan (the sanitized
@@ -64,6 +76,7 @@ private:
     std::unique_ptr<Inner> m_inner;
     CrashMode m_mode;
     long m_after;
+    std::string m_signal;
     long m_samples = 0;
 };
 
@@ -74,7 +87,9 @@ Registration crash() {
                            "how it fails: none|segv|abort|throw"),
              Param::integer("crash.after_samples", 100, "-", "samples computed before it fails",
                             Check::NonNegative),
-             Param::text("crash.inner", "outer", "-", "the controller it runs until then", Check::NonEmpty)},
+             Param::text("crash.inner", "outer", "-", "the controller it runs until then", Check::NonEmpty),
+             Param::text("crash.signal", "", "-",
+                         "one more signal of this name after the inner's (empty: none)")},
             [](const Context& ctx) -> std::unique_ptr<Controller> {
                 const std::string inner = ctx.text("crash.inner");
                 if (inner == "crash") throw ConfigError("crash.inner", inner, "cannot wrap itself");
@@ -84,7 +99,8 @@ Registration crash() {
                                        : m == "abort" ? CrashMode::Abort
                                                       : CrashMode::Throw;
                 return std::make_unique<CrashingController>(ctx.controller(inner), mode,
-                                                            ctx.integer("crash.after_samples"));
+                                                            ctx.integer("crash.after_samples"),
+                                                            ctx.text("crash.signal"));
             }};
 }
 
