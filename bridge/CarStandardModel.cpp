@@ -5,7 +5,8 @@
 #include <stdexcept>
 
 #include "CarSubstructure.h"
-#include "Rk4.h"
+#include "Midspan.h"
+#include "models/Rk4.h"
 #include "models/Specimen.h"
 
 namespace vrths {
@@ -146,7 +147,7 @@ void CarStandardModel::advance(double t, Eigen::VectorXd& s, double h, long subs
             const auto f = [this, middle](double ti, const Eigen::VectorXd& x, Eigen::VectorXd& dx) {
                 derivative(ti, middle, x, dx, nullptr);
             };
-            rk4Step(f, a, s, b - a, m_k1, m_k2, m_k3, m_k4, m_tmp);
+            rk4Step(f, a, s, b - a, size(), m_k1, m_k2, m_k3, m_k4, m_tmp);
             a = b;
         }
     }
@@ -154,9 +155,7 @@ void CarStandardModel::advance(double t, Eigen::VectorXd& s, double h, long subs
 
 double CarStandardModel::midspan(const Eigen::VectorXd& s, int span) const {
     const int modes = m_bridge.modesPerSpan();
-    double w = 0;
-    for (int k = 1; k <= modes; ++k) w += std::sin(k * M_PI / 2) * s[span * modes + k - 1];
-    return w;
+    return midspanDeflectionOf(s, span * modes, modes);
 }
 
 }  // namespace vrths

@@ -4,6 +4,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "Midspan.h"
+
 namespace vrths {
 
 namespace {
@@ -322,7 +324,8 @@ double ModalBridge::deflectionAt(const Eigen::VectorXd& q, double xGlobal) const
 double ModalBridge::deflectionAt(double xGlobal) const { return deflectionAt(m_state.q, xGlobal); }
 
 double ModalBridge::midspanDeflection(int span) const {
-    return deflectionAt(spanStart(span) + 0.5 * spanLength(span));
+    checkSpan(span);
+    return midspanDeflectionOf(m_state.q, span * modesPerSpan(), modesPerSpan());
 }
 
 std::vector<double> ModalBridge::midspanDeflections() const {

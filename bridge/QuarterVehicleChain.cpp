@@ -1,5 +1,7 @@
 #include "QuarterVehicleChain.h"
 
+#include "models/Rk4.h"
+
 namespace vrths {
 
 double sprungChainDerivative(const VehicleParams& v, double xw, double vw,
@@ -23,14 +25,12 @@ double sprungChainDerivative(const VehicleParams& v, double xw, double vw,
 void advanceSprungChain(const VehicleParams& v, double xw, double vw, double h, Eigen::Ref<Eigen::VectorXd> s,
                         Eigen::VectorXd& k1, Eigen::VectorXd& k2, Eigen::VectorXd& k3, Eigen::VectorXd& k4,
                         Eigen::VectorXd& tmp) {
-    sprungChainDerivative(v, xw, vw, s, k1);
-    tmp = s + 0.5 * h * k1;
-    sprungChainDerivative(v, xw + 0.5 * h * vw, vw, tmp, k2);
-    tmp = s + 0.5 * h * k2;
-    sprungChainDerivative(v, xw + 0.5 * h * vw, vw, tmp, k3);
-    tmp = s + h * k3;
-    sprungChainDerivative(v, xw + h * vw, vw, tmp, k4);
-    s += (h / 6.0) * (k1 + 2 * k2 + 2 * k3 + k4);
+    // tau from the step's start: the wheel at xw + tau vw.
+    const auto f = [&v, xw, vw](double tau, const Eigen::Ref<const Eigen::VectorXd>& x,
+                                Eigen::Ref<Eigen::VectorXd> dx) {
+        sprungChainDerivative(v, xw + tau * vw, vw, x, dx);
+    };
+    rk4Step(f, 0.0, s, h, int(s.size()), k1, k2, k3, k4, tmp);
 }
 
 double vehicleTotalMass(const VehicleParams& v) {

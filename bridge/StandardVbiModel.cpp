@@ -3,8 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "Midspan.h"
 #include "QuarterVehicleChain.h"
-#include "Rk4.h"
+#include "models/Rk4.h"
 
 namespace vrths {
 
@@ -169,14 +170,12 @@ void StandardVbiModel::advance(double t, Eigen::VectorXd& s, double h, long subs
     const auto f = [this](double ti, const Eigen::VectorXd& x, Eigen::VectorXd& dx) {
         derivative(ti, x, dx);
     };
-    rk4Advance(f, t, s, h, substeps, m_k1, m_k2, m_k3, m_k4, m_tmp);
+    rk4Advance(f, t, s, h, substeps, size(), m_k1, m_k2, m_k3, m_k4, m_tmp);
 }
 
 double StandardVbiModel::midspan(const Eigen::VectorXd& s, int span) const {
     const int modes = m_bridge.modesPerSpan();
-    double w = 0;
-    for (int k = 1; k <= modes; ++k) w += std::sin(k * M_PI / 2) * s[span * modes + k - 1];
-    return w;
+    return midspanDeflectionOf(s, span * modes, modes);
 }
 
 }  // namespace vrths

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <vector>
 
+#include "bridge/Midspan.h"
 #include "bridge/QuarterVehicleChain.h"
 
 // Using-declarations, not the using-directive: SimTK's generic operator
@@ -224,11 +225,8 @@ void BridgeCoupling::calcForce(const State& state, Vector_<SpatialVec>& bodyForc
 void BridgeCoupling::realizeAcceleration(const State& state) const { solve(state, &m_forces.updZDot(state)); }
 
 double BridgeCoupling::midspanDeflection(const State& state, int span) const {
-    const Vector& z = m_forces.getZ(state);
     const int N = m_bridge.modesPerSpan();
-    double w = 0;
-    for (int n = 1; n <= N; ++n) w += std::sin(n * Pi / 2) * z[m_z0 + span * N + n - 1];
-    return w;
+    return midspanDeflectionOf(m_forces.getZ(state), m_z0 + span * N, N);
 }
 
 }  // namespace vrths

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "bridge/Midspan.h"
 #include "models/Specimen.h"
 
 using SimTK::GeneralForceSubsystem;
@@ -180,11 +181,8 @@ CarBridgeCoupling::Axles CarBridgeCoupling::axles(const State& state) const {
 }
 
 double CarBridgeCoupling::midspanDeflection(const State& state, int span) const {
-    const Vector& z = m_forces.getZ(state);
     const int N = m_bridge.modesPerSpan();
-    double w = 0;
-    for (int n = 1; n <= N; ++n) w += std::sin(n * Pi / 2) * z[m_z0 + span * N + n - 1];
-    return w;
+    return midspanDeflectionOf(m_forces.getZ(state), m_z0 + span * N, N);
 }
 
 }  // namespace vrths

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "Rk4.h"
 #include "Specimen.h"
 
 namespace vrths {
@@ -79,21 +80,9 @@ int CarReferenceModel::derivative(const double* x, const double* u, double* dx) 
 }
 
 long CarReferenceModel::advance(double* x, const double* u, double h, long substeps) {
-    const double dt = h / double(substeps), half = 0.5 * dt, sixth = dt / 6.0;
-    const int n = size();
+    const auto f = [this, u](double, const double* s, double* ds) { return derivative(s, u, ds); };
     double *k1 = m_k1.data(), *k2 = m_k2.data(), *k3 = m_k3.data(), *k4 = m_k4.data(), *tmp = m_tmp.data();
-    long clamps = 0;
-    for (long s = 0; s < substeps; ++s) {
-        clamps += derivative(x, u, k1);
-        for (int i = 0; i < n; ++i) tmp[i] = x[i] + half * k1[i];
-        clamps += derivative(tmp, u, k2);
-        for (int i = 0; i < n; ++i) tmp[i] = x[i] + half * k2[i];
-        clamps += derivative(tmp, u, k3);
-        for (int i = 0; i < n; ++i) tmp[i] = x[i] + dt * k3[i];
-        clamps += derivative(tmp, u, k4);
-        for (int i = 0; i < n; ++i) x[i] += sixth * (((k1[i] + 2 * k2[i]) + 2 * k3[i]) + k4[i]);
-    }
-    return clamps;
+    return rk4Advance(f, 0.0, x, h, substeps, size(), k1, k2, k3, k4, tmp);
 }
 
 }  // namespace vrths

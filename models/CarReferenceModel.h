@@ -20,7 +20,7 @@
 //   (m_t,p + n_j m_w) x_j'' = A_p p_L,j - sum_{i on table j} F1_i
 //   p_L,j' = Eq. 13 with table j's command u_j (models/ReferenceModel.h)
 // The square-root argument is clamped at zero (valve saturation), never NaN.
-// Fixed-step RK4, each table's command held over the step.
+// Fixed-step RK4 (models/Rk4.h), each table's command held over the step.
 
 #include <vector>
 

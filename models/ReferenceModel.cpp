@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "Rk4.h"
+
 namespace vrths {
 
 ReferenceModel::ReferenceModel(const PlantParams& params) : m_p(params), m_n(params.numMasses()) {
@@ -59,21 +61,9 @@ bool ReferenceModel::derivativeOf(const double* x, double u, double* dx) const {
 
 template <int kN>
 long ReferenceModel::advanceOf(double* x, double u, double h, long substeps) {
-    const double dt = h / double(substeps), half = 0.5 * dt, sixth = dt / 6.0;
-    const int n = kN >= 0 ? 3 + 2 * kN : size();
+    const auto f = [this, u](double, const double* s, double* ds) { return derivativeOf<kN>(s, u, ds); };
     double *k1 = m_k1.data(), *k2 = m_k2.data(), *k3 = m_k3.data(), *k4 = m_k4.data(), *tmp = m_tmp.data();
-    long clamps = 0;
-    for (long s = 0; s < substeps; ++s) {
-        clamps += derivativeOf<kN>(x, u, k1);
-        for (int i = 0; i < n; ++i) tmp[i] = x[i] + half * k1[i];
-        clamps += derivativeOf<kN>(tmp, u, k2);
-        for (int i = 0; i < n; ++i) tmp[i] = x[i] + half * k2[i];
-        clamps += derivativeOf<kN>(tmp, u, k3);
-        for (int i = 0; i < n; ++i) tmp[i] = x[i] + dt * k3[i];
-        clamps += derivativeOf<kN>(tmp, u, k4);
-        for (int i = 0; i < n; ++i) x[i] += sixth * (((k1[i] + 2 * k2[i]) + 2 * k3[i]) + k4[i]);
-    }
-    return clamps;
+    return rk4Advance(f, 0.0, x, h, substeps, kN >= 0 ? 3 + 2 * kN : size(), k1, k2, k3, k4, tmp);
 }
 
 bool ReferenceModel::derivative(const double* x, double u, double* dx) const {

@@ -15,7 +15,8 @@
 //   p_L' = -(4 beta_e / V_t)(A_p x2 + C_tl p_L)
 //          + (4 beta_e / V_t) (C_d w k_sv) k_p (u - x1) sqrt((p_s - sgn(u - x1) p_L) / rho)
 // The square-root argument is clamped at zero (valve saturation), never NaN.
-// Integration: classical fixed-step RK4, the command u held over the step.
+// Integration: classical fixed-step RK4 (models/Rk4.h), the command u held
+// over the step.
 // The constants of the equations (4 beta_e / V_t, its products with the
 // valve gain, the moving mass) are formed once at construction with the
 // same operations, in the same order, as the equations above, and the RK4

@@ -1,29 +1,188 @@
 #include "CarEngines.h"
 
 #include <Eigen/Dense>
-#include <chrono>
-#include <cmath>
-#include <stdexcept>
+#include <vector>
 
+#include "FixedStepLoop.h"
 #include "SimbodyCarPlant.h"
 #include "SimbodyCarStandardPlant.h"
 #include "SimbodyLoop.h"
 #include "bridge/CarStandardModel.h"
 #include "bridge/VbiSubstructure.h"
 #include "models/CarReferenceModel.h"
+#include "models/Rk4.h"
 #include "models/Specimen.h"
-#include "models/Text.h"
 
 namespace vrths {
 
 namespace {
 
-/// RK4 substeps for the bridge's highest mode (as the quarter vehicle's standard model).
-long bridgeSubsteps(const ModalBridge& bridge, const EngineParams& engine) {
-    double omegaMax = 0;
-    for (double f : bridge.naturalFrequenciesHz()) omegaMax = std::max(omegaMax, 2 * M_PI * f);
-    return std::max(engine.substeps, long(std::ceil(omegaMax * engine.samplePeriod() / 2.0)));
-}
+/// The car on its tables: CarReferenceModel.
+class CarReferencePlant final : public FixedStepPlant {
+public:
+    explicit CarReferencePlant(const PlantParams& plant)
+        : m_plant(plant), m_model(plant), m_x(size_t(m_model.size()), 0.0), m_dx(m_x) {}
+
+    void sample(long, double t, const std::vector<double>& held, PlantSample& s) override {
+        s.t = t;
+        m_model.derivative(m_x.data(), held.data(), m_dx.data());
+        for (int j = 0; j < m_model.numTables(); ++j) {
+            TableSample tj;
+            tj.x_table = m_x[size_t(12 + 3 * j)];
+            tj.v_table = m_x[size_t(13 + 3 * j)];
+            tj.a_table = m_dx[size_t(13 + 3 * j)];
+            tj.p_load = m_x[size_t(14 + 3 * j)];
+            tj.F_actuator = m_plant.tableParams(j).pistonArea * tj.p_load;
+            tj.valveSaturated = m_model.valveClamped(m_x.data(), j, held[size_t(j)]);
+            s.setTable(size_t(j), tj);
+        }
+        s.x_masses.assign(m_x.begin(), m_x.begin() + 6);
+        s.a_masses.assign(m_dx.begin() + 6, m_dx.begin() + 12);
+    }
+    long advance(double, double h, long substeps, const std::vector<double>& u) override {
+        return m_model.advance(m_x.data(), u.data(), h, substeps);
+    }
+    bool finite() const override { return allFinite(m_x.data(), m_x.size()); }
+
+private:
+    PlantParams m_plant;
+    CarReferenceModel m_model;
+    std::vector<double> m_x, m_dx;
+};
+
+/// The car and the bridge, every platen on the track: CarStandardModel.
+class CarStandardPlant final : public FixedStepPlant {
+public:
+    CarStandardPlant(const ModalBridge& bridge, const VbiParams& vbi, const TrackIrregularity& irregularity,
+                     const PlantParams& plant)
+        : m_model(bridge, vbi, irregularity, plant),
+          m_vbi(vbi),
+          m_spans(bridge.numSpans()),
+          m_x(Eigen::VectorXd::Zero(m_model.size())),
+          m_dx(m_model.size()) {}
+
+    void sample(long, double t, const std::vector<double>&, PlantSample& s) override {
+        CarStandardModel::Outputs out;
+        m_model.derivative(t, m_x, m_dx, &out);
+        s.t = t;
+        for (int j = 0; j < m_model.numTables(); ++j) {
+            TableSample tj;
+            tj.x_table = out.tableX[size_t(j)];
+            tj.v_table = out.tableV[size_t(j)];
+            tj.a_table = out.tableA[size_t(j)];
+            s.setTable(size_t(j), tj);
+        }
+        const int n = m_model.numModes();
+        s.x_masses.assign(m_x.data() + 2 * n, m_x.data() + 2 * n + 6);
+        s.a_masses = out.carAcceleration;
+        std::vector<double> mid;
+        for (int j = 0; j < m_spans; ++j) mid.push_back(m_model.midspan(m_x, j));
+        s.extras = carStandardExtras(m_vbi.frontAt(t), out.axleLoad, out.axleTrack, out.irregularity, mid);
+    }
+    long advance(double t, double h, long substeps, const std::vector<double>&) override {
+        m_model.advance(t, m_x, h, substeps);
+        return 0;
+    }
+    bool finite() const override { return m_x.allFinite(); }
+
+private:
+    CarStandardModel m_model;
+    VbiParams m_vbi;
+    int m_spans;
+    Eigen::VectorXd m_x, m_dx;
+};
+
+/// The car on ideal tables (runCarSampledStandardEngine): each platen moves
+/// linearly from its position at t_k to its target over the sample.
+class CarSampledPlant final : public FixedStepPlant {
+public:
+    CarSampledPlant(const PlantParams& plant, double Ts)
+        : m_car(plant.car),
+          m_platenMass(plant.table.platenMass),
+          m_Ts(Ts),
+          m_tables(plant.numTables()),
+          m_m(carMatrices(plant.car)),
+          m_E(carAxleBoxMap(plant.car)),
+          m_invM(m_m.M.diagonal().cwiseInverse()),
+          m_tableOf(4, 0),
+          m_y0(size_t(m_tables), 0.0),
+          m_y1(m_y0),
+          m_y2(m_y0),
+          m_vb(m_y0),
+          m_vNext(m_y0),
+          m_xs(m_y0) {
+        for (int j = 0; j < m_tables; ++j)
+            for (int i : wheelsetsOnTable(m_tables, j)) m_tableOf[size_t(i)] = j;
+        for (auto* v : {&m_s, &m_ds, &m_k1, &m_k2, &m_k3, &m_k4, &m_tmp}) *v = Eigen::VectorXd::Zero(12);
+    }
+
+    void sample(long k, double t, const std::vector<double>&, PlantSample& p) override {
+        const double T = m_Ts;
+        p.t = t;
+        Eigen::Vector4d zw, zwd;
+        wheelsets(m_y0, m_vb, zw, zwd);
+        derivative(m_s, zw, zwd, m_ds);
+        const Eigen::Vector4d F1 = m_car.primaryStiffness * (zw - m_E * m_s.head(6)) +
+                                   m_car.primaryDamping * (zwd - m_E * m_s.tail(6));
+        for (int j = 0; j < m_tables; ++j) {
+            const size_t J = size_t(j);
+            TableSample tj;
+            tj.x_table = m_y0[J];
+            tj.v_table = m_vb[J];
+            tj.a_table = k >= 2 ? (m_y0[J] - 2 * m_y1[J] + m_y2[J]) / (T * T) : 0.0;
+            double FL = 0;
+            for (int i : wheelsetsOnTable(m_tables, j)) FL += m_car.wheelsetMass * tj.a_table + F1[i];
+            tj.F_actuator = m_platenMass * tj.a_table + FL;
+            p.setTable(J, tj);
+        }
+        p.x_masses.assign(m_s.data(), m_s.data() + 6);
+        p.a_masses.assign(m_ds.data() + 6, m_ds.data() + 12);
+    }
+    long advance(double, double h, long substeps, const std::vector<double>& target) override {
+        for (int j = 0; j < m_tables; ++j) m_vNext[size_t(j)] = (target[size_t(j)] - m_y0[size_t(j)]) / h;
+        // tau from t_k: each platen at y0 + vNext tau.
+        const auto f = [this](double tau, const Eigen::VectorXd& s, Eigen::VectorXd& ds) {
+            for (int j = 0; j < m_tables; ++j) m_xs[size_t(j)] = m_y0[size_t(j)] + m_vNext[size_t(j)] * tau;
+            Eigen::Vector4d zw, zwd;
+            wheelsets(m_xs, m_vNext, zw, zwd);
+            derivative(s, zw, zwd, ds);
+        };
+        rk4Advance(f, 0.0, m_s, h, substeps, 12, m_k1, m_k2, m_k3, m_k4, m_tmp);
+        m_y2 = m_y1;
+        m_y1 = m_y0;
+        for (int j = 0; j < m_tables; ++j) m_y0[size_t(j)] = target[size_t(j)];
+        m_vb = m_vNext;
+        return 0;
+    }
+    bool finite() const override { return m_s.allFinite(); }
+
+private:
+    /// The wheel sets on the platens at positions x and rates v (per table).
+    void wheelsets(const std::vector<double>& x, const std::vector<double>& v, Eigen::Vector4d& zw,
+                   Eigen::Vector4d& zwd) const {
+        for (int i = 0; i < 4; ++i)
+            zw[i] = x[size_t(m_tableOf[size_t(i)])], zwd[i] = v[size_t(m_tableOf[size_t(i)])];
+    }
+    /// The car's ds/dt on wheel sets at zw, zwd.
+    void derivative(const Eigen::VectorXd& s, const Eigen::Vector4d& zw, const Eigen::Vector4d& zwd,
+                    Eigen::VectorXd& ds) const {
+        ds.head(6) = s.tail(6);
+        ds.tail(6) =
+            m_invM.asDiagonal() * (-m_m.C * s.tail(6) - m_m.K * s.head(6) + m_m.Kw * zw + m_m.Cw * zwd);
+    }
+
+    CarParams m_car;
+    double m_platenMass;  // m_t [kg]
+    double m_Ts;          // [s]
+    int m_tables;
+    SpecimenMatrices m_m;
+    Eigen::Matrix<double, 4, 6> m_E;
+    Eigen::VectorXd m_invM;
+    std::vector<int> m_tableOf;  // table of each wheel set
+    // Platens at t_k, t_k-1, t_k-2, their rates over the last and the next sample, at a stage.
+    std::vector<double> m_y0, m_y1, m_y2, m_vb, m_vNext, m_xs;
+    Eigen::VectorXd m_s, m_ds, m_k1, m_k2, m_k3, m_k4, m_tmp;  // the car's [q; q'] and RK4 stages
+};
 
 }  // namespace
 
@@ -45,106 +204,29 @@ EngineStats runSimbodyCarEngine(const EngineParams& engine, const PlantParams& p
 EngineStats runCarReferenceEngine(const EngineParams& engine, const PlantParams& plant, SampledLoop& loop,
                                   long lastSample) {
     const auto start = EngineClock::now();
-    EngineStats stats;
-    stats.engine = "reference";
-    const double Ts = engine.samplePeriod();
-    CarReferenceModel model(plant);
-    const int N = model.numTables();
-    loop.reserveRows(lastSample + 1);
-    std::vector<double> x(size_t(model.size()), 0.0), dx(size_t(model.size()), 0.0);
-    std::vector<double> u(size_t(N), 0.0);  // commands held before the first sample
-    PlantSample s;                          // one sample's storage, reused
-    s.x_masses.resize(6);
-    s.a_masses.resize(6);
-    long k = 0;
-    try {
-        for (k = 0; k <= lastSample; ++k) {
-            // A non-finite state shows in the sample and trips the loop's numerical.non_finite check.
-            s.t = double(k) * Ts;
-            model.derivative(x.data(), u.data(), dx.data());
-            for (int j = 0; j < N; ++j) {
-                TableSample t;
-                t.x_table = x[size_t(12 + 3 * j)];
-                t.v_table = x[size_t(13 + 3 * j)];
-                t.a_table = dx[size_t(13 + 3 * j)];
-                t.p_load = x[size_t(14 + 3 * j)];
-                t.F_actuator = plant.tableParams(j).pistonArea * t.p_load;
-                t.valveSaturated = model.valveClamped(x.data(), j, u[size_t(j)]);
-                s.setTable(size_t(j), t);
-            }
-            for (int i = 0; i < 6; ++i) {
-                s.x_masses[size_t(i)] = x[size_t(i)];
-                s.a_masses[size_t(i)] = dx[size_t(6 + i)];
-            }
-            loop.onSample(k, s);
-            u = loop.commands();
-            if (loop.stopRequested()) break;
-            if (k < lastSample) {
-                stats.clampedEvaluations += model.advance(x.data(), u.data(), Ts, engine.substeps);
-                stats.steps += engine.substeps;
-            }
-        }
-    } catch (const std::exception& e) {
-        loop.engineFailure(double(k) * Ts, "numerical.integrator", oneLine(e.what()));
-    }
-    finishFixedStepRun(loop, k, lastSample, Ts, stats);
-    stats.wallSeconds = secondsSince(start);
-    return stats;
+    CarReferencePlant model(plant);
+    return runFixedStepLoop(model, "reference", engine.samplePeriod(), engine.substeps, loop, lastSample,
+                            start);
 }
 
 EngineStats runCarStandardEngine(const EngineParams& engine, const PlantParams& plant,
                                  const StandardVbiSetup& setup, SampledLoop& loop, long lastSample) {
     const auto start = EngineClock::now();
-    EngineStats stats;
-    stats.engine = engine.engine;
     const double Ts = engine.samplePeriod();
     const ModalBridge bridge(setup.bridge, Ts);
     const TrackIrregularity irregularity(setup.irregularity);
-    if (engine.engine == "simbody") {
-        SimbodyCarStandardPlant model(plant, bridge, setup.vbi, irregularity);
-        runSimbodyLoop(
-            model.updSystem(), [&model] { return model.makeInitialState(); }, engine, loop, lastSample,
-            [&model](const SimTK::State& s) { return model.sample(s); },
-            [](SimTK::State&, const std::vector<double>&) {}, stats);
-        stats.wallSeconds = secondsSince(start);
-        return stats;
+    if (engine.engine != "simbody") {
+        CarStandardPlant model(bridge, setup.vbi, irregularity, plant);
+        return runFixedStepLoop(model, engine.engine, Ts, bridgeSubsteps(bridge, engine), loop, lastSample,
+                                start);
     }
-    CarStandardModel model(bridge, setup.vbi, irregularity, plant);
-    const long substeps = bridgeSubsteps(bridge, engine);
-    const int n = model.numModes(), spans = bridge.numSpans();
-    Eigen::VectorXd x = Eigen::VectorXd::Zero(model.size()), dx(model.size());
-    long k = 0;
-    try {
-        for (k = 0; k <= lastSample; ++k) {
-            const double t = double(k) * Ts;
-            CarStandardModel::Outputs out;
-            model.derivative(t, x, dx, &out);
-            PlantSample s;
-            s.t = t;
-            for (int j = 0; j < model.numTables(); ++j) {
-                TableSample tj;
-                tj.x_table = out.tableX[size_t(j)];
-                tj.v_table = out.tableV[size_t(j)];
-                tj.a_table = out.tableA[size_t(j)];
-                s.setTable(size_t(j), tj);
-            }
-            for (int i = 0; i < 6; ++i) s.x_masses.push_back(x[2 * n + i]);
-            s.a_masses = out.carAcceleration;
-            std::vector<double> mid;
-            for (int j = 0; j < spans; ++j) mid.push_back(model.midspan(x, j));
-            s.extras =
-                carStandardExtras(setup.vbi.frontAt(t), out.axleLoad, out.axleTrack, out.irregularity, mid);
-            loop.onSample(k, s);
-            if (loop.stopRequested()) break;
-            if (k < lastSample) {
-                model.advance(t, x, Ts, substeps);
-                stats.steps += substeps;
-            }
-        }
-    } catch (const std::exception& e) {
-        loop.engineFailure(double(k) * Ts, "numerical.integrator", oneLine(e.what()));
-    }
-    finishFixedStepRun(loop, k, lastSample, Ts, stats);
+    EngineStats stats;
+    stats.engine = engine.engine;
+    SimbodyCarStandardPlant model(plant, bridge, setup.vbi, irregularity);
+    runSimbodyLoop(
+        model.updSystem(), [&model] { return model.makeInitialState(); }, engine, loop, lastSample,
+        [&model](const SimTK::State& s) { return model.sample(s); },
+        [](SimTK::State&, const std::vector<double>&) {}, stats);
     stats.wallSeconds = secondsSince(start);
     return stats;
 }
@@ -152,93 +234,9 @@ EngineStats runCarStandardEngine(const EngineParams& engine, const PlantParams& 
 EngineStats runCarSampledStandardEngine(const EngineParams& engine, const PlantParams& plant,
                                         SampledLoop& loop, long lastSample) {
     const auto start = EngineClock::now();
-    EngineStats stats;
-    stats.engine = "reference";
-    const double T = engine.samplePeriod();
-    const int N = plant.numTables();
-    const SpecimenMatrices m = carMatrices(plant.car);
-    const Eigen::Matrix<double, 4, 6> E = carAxleBoxMap(plant.car);
-    const Eigen::VectorXd invM = m.M.diagonal().cwiseInverse();
-    std::vector<int> tableOf(4, 0);
-    for (int j = 0; j < N; ++j)
-        for (int i : wheelsetsOnTable(N, j)) tableOf[size_t(i)] = j;
-    // The car on its platens moving at positions x and rates v (per table).
-    const auto wheelsets = [&](const std::vector<double>& x, const std::vector<double>& v,
-                               Eigen::Vector4d& zw, Eigen::Vector4d& zwd) {
-        for (int i = 0; i < 4; ++i)
-            zw[i] = x[size_t(tableOf[size_t(i)])], zwd[i] = v[size_t(tableOf[size_t(i)])];
-    };
-    const auto derivative = [&](const Eigen::VectorXd& s, const Eigen::Vector4d& zw,
-                                const Eigen::Vector4d& zwd, Eigen::VectorXd& ds) {
-        ds.head(6) = s.tail(6);
-        ds.tail(6) = invM.asDiagonal() * (-m.C * s.tail(6) - m.K * s.head(6) + m.Kw * zw + m.Cw * zwd);
-    };
-    Eigen::VectorXd s = Eigen::VectorXd::Zero(12), ds(12), k1(12), k2(12), k3(12), k4(12), tmp(12);
-    std::vector<double> y0(size_t(N), 0.0), y1 = y0, y2 = y0, vb = y0, vNext = y0, xs = y0;
-    long k = 0;
-    try {
-        for (k = 0; k <= lastSample; ++k) {
-            if (!s.allFinite())
-                throw std::runtime_error("non-finite state at t = " + std::to_string(k * T) + " s");
-            PlantSample p;
-            p.t = double(k) * T;
-            Eigen::Vector4d zw, zwd;
-            wheelsets(y0, vb, zw, zwd);
-            derivative(s, zw, zwd, ds);
-            const Eigen::Vector4d F1 = plant.car.primaryStiffness * (zw - E * s.head(6)) +
-                                       plant.car.primaryDamping * (zwd - E * s.tail(6));
-            for (int j = 0; j < N; ++j) {
-                TableSample t;
-                t.x_table = y0[size_t(j)];
-                t.v_table = vb[size_t(j)];
-                t.a_table = k >= 2 ? (y0[size_t(j)] - 2 * y1[size_t(j)] + y2[size_t(j)]) / (T * T) : 0.0;
-                double FL = 0;
-                for (int i : wheelsetsOnTable(N, j)) FL += plant.car.wheelsetMass * t.a_table + F1[i];
-                t.F_actuator = plant.table.platenMass * t.a_table + FL;
-                p.setTable(size_t(j), t);
-            }
-            for (int i = 0; i < 6; ++i) {
-                p.x_masses.push_back(s[i]);
-                p.a_masses.push_back(ds[6 + i]);
-            }
-            loop.onSample(k, p);
-            if (k == lastSample || loop.stopRequested()) break;
-            // Each platen moves linearly to its target over the sample.
-            const std::vector<double>& target = loop.commands();
-            for (int j = 0; j < N; ++j) vNext[size_t(j)] = (target[size_t(j)] - y0[size_t(j)]) / T;
-            const double h = T / double(engine.substeps);
-            for (long q = 0; q < engine.substeps; ++q) {
-                const auto at = [&](double tau, Eigen::Vector4d& x4, Eigen::Vector4d& v4) {
-                    for (int j = 0; j < N; ++j) xs[size_t(j)] = y0[size_t(j)] + vNext[size_t(j)] * tau;
-                    wheelsets(xs, vNext, x4, v4);
-                };
-                const double tau = double(q) * h;
-                Eigen::Vector4d xa, va;
-                at(tau, xa, va);
-                derivative(s, xa, va, k1);
-                at(tau + 0.5 * h, xa, va);
-                tmp = s + 0.5 * h * k1;
-                derivative(tmp, xa, va, k2);
-                tmp = s + 0.5 * h * k2;
-                derivative(tmp, xa, va, k3);
-                at(tau + h, xa, va);
-                tmp = s + h * k3;
-                derivative(tmp, xa, va, k4);
-                s += (h / 6.0) * (k1 + 2 * k2 + 2 * k3 + k4);
-            }
-            stats.steps += engine.substeps;
-            y2 = y1;
-            y1 = y0;
-            for (int j = 0; j < N; ++j) y0[size_t(j)] = target[size_t(j)];
-            vb = vNext;
-        }
-    } catch (const std::exception& e) {
-        stats.status = RunStatus::Failed;
-        stats.message = e.what();
-    }
-    finishFixedStepRun(loop, k, lastSample, T, stats);
-    stats.wallSeconds = secondsSince(start);
-    return stats;
+    CarSampledPlant model(plant, engine.samplePeriod());
+    return runFixedStepLoop(model, "reference", engine.samplePeriod(), engine.substeps, loop, lastSample,
+                            start);
 }
 
 }  // namespace vrths

@@ -1,7 +1,7 @@
 #pragma once
-// What every engine does around the sampled loop (Engines.cpp,
-// CarEngines.cpp, SampledStandard.cpp): its wall clock, and the end of a
-// run, where the loop's status and the counts become the engine's.
+// What every engine does around the sampled loop (the Simbody loop,
+// SimbodyLoop.h, and the Eigen engines' FixedStepLoop.h): its wall clock,
+// and the end of a run, where the loop's status becomes the engine's.
 
 #include <chrono>
 
@@ -16,11 +16,5 @@ double secondsSince(EngineClock::time_point start);
 
 /// The run's status is the loop's: ok unless it stopped early.
 void takeLoopStatus(const SampledLoop& loop, EngineStats& stats);
-
-/// The end of a fixed-step RK4 run stopped at sample k: the streamed rows
-/// flushed (they are part of the run's cost), 4 realizations per step, the
-/// simulated time up to the last sample integrated (k, at most lastSample)
-/// and the loop's status.
-void finishFixedStepRun(SampledLoop& loop, long k, long lastSample, double Ts, EngineStats& stats);
 
 }  // namespace vrths

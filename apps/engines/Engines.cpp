@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "CarEngines.h"
+#include "FixedStepLoop.h"
 #include "SimbodyLoop.h"
 #include "SimbodyPlant.h"
 #include "SimbodyStandardPlant.h"
@@ -29,17 +30,92 @@ std::unique_ptr<SimTK::Integrator> makeIntegrator(const std::string& name, const
     throw ConfigError("simbody.integrator", name, "unknown integrator");
 }
 
+/// The quarter vehicle (or the bare table) on its table: ReferenceModel.
+class QuarterReferencePlant final : public FixedStepPlant {
+public:
+    explicit QuarterReferencePlant(const PlantParams& plant)
+        : m_model(plant), m_area(plant.table.pistonArea), m_x(size_t(m_model.size()), 0.0), m_dx(m_x) {}
+
+    void sample(long, double t, const std::vector<double>& held, PlantSample& s) override {
+        const int N = m_model.numMasses();
+        s.t = t;
+        s.valveSaturated = m_model.derivative(m_x.data(), held[0], m_dx.data());
+        s.x_table = m_x[0];
+        s.v_table = m_x[1];
+        s.a_table = m_dx[1];
+        s.p_load = m_x[2];
+        s.F_actuator = m_area * m_x[2];
+        s.x_masses.resize(size_t(N));
+        s.a_masses.resize(size_t(N));
+        for (int i = 0; i < N; ++i) {
+            s.x_masses[size_t(i)] = m_x[size_t(3 + 2 * i)];
+            s.a_masses[size_t(i)] = m_dx[size_t(4 + 2 * i)];
+        }
+    }
+    long advance(double, double h, long substeps, const std::vector<double>& u) override {
+        return m_model.advance(m_x.data(), u[0], h, substeps);
+    }
+    bool finite() const override { return allFinite(m_x.data(), m_x.size()); }
+
+private:
+    ReferenceModel m_model;
+    double m_area;  // A_p [m^2]
+    std::vector<double> m_x, m_dx;
+};
+
+/// The quarter vehicle on the bridge, its wheel on the track: StandardVbiModel.
+class QuarterStandardPlant final : public FixedStepPlant {
+public:
+    QuarterStandardPlant(const ModalBridge& bridge, const VbiParams& vbi,
+                         const TrackIrregularity& irregularity, const PlantParams& plant)
+        : m_model(bridge, vbi, irregularity, plant),
+          m_vbi(vbi),
+          m_masses(plant.numMasses()),
+          m_names(midspanColumns(bridge.numSpans())),
+          m_x(Eigen::VectorXd::Zero(m_model.size())),
+          m_dx(m_model.size()) {}
+
+    void sample(long, double t, const std::vector<double>&, PlantSample& s) override {
+        StandardVbiModel::Outputs out;
+        m_model.derivative(t, m_x, m_dx, &out);
+        const int n = m_model.numModes();
+        s.t = t;
+        s.x_table = out.wheelX;
+        s.v_table = out.wheelV;
+        s.a_table = out.wheelA;
+        s.x_masses.resize(size_t(m_masses));
+        s.a_masses.resize(size_t(m_masses));
+        for (int i = 0; i < m_masses; ++i) {
+            s.x_masses[size_t(i)] = m_x[2 * n + 2 * i];
+            s.a_masses[size_t(i)] = m_dx[2 * n + 2 * i + 1];
+        }
+        s.extras = {{"x_vehicle", m_vbi.positionAt(t)},
+                    {"F_I", out.contactForce},
+                    {"y_ref", out.wheelX},
+                    {"irregularity", out.irregularity}};
+        for (size_t j = 0; j < m_names.size(); ++j)
+            s.extras.push_back({m_names[j], m_model.midspan(m_x, int(j))});
+        if (m_vbi.train == TrainKind::Vehicles)
+            s.extras.push_back({"a_train_carbody_max", out.trainCarbodyAccMax});
+    }
+    long advance(double t, double h, long substeps, const std::vector<double>&) override {
+        m_model.advance(t, m_x, h, substeps);
+        return 0;
+    }
+    bool finite() const override { return m_x.allFinite(); }
+
+private:
+    StandardVbiModel m_model;
+    VbiParams m_vbi;
+    int m_masses;
+    std::vector<std::string> m_names;  // midspan_1..K
+    Eigen::VectorXd m_x, m_dx;
+};
+
 }  // namespace
 
 double secondsSince(EngineClock::time_point start) {
     return std::chrono::duration<double>(EngineClock::now() - start).count();
-}
-
-void finishFixedStepRun(SampledLoop& loop, long k, long lastSample, double Ts, EngineStats& stats) {
-    loop.flushStream();  // the streamed rows are part of the run's cost
-    stats.realizations = 4 * stats.steps;
-    stats.simulatedTime = double(std::max(0L, std::min(k, lastSample))) * Ts;
-    takeLoopStatus(loop, stats);
 }
 
 void takeLoopStatus(const SampledLoop& loop, EngineStats& stats) {
@@ -70,8 +146,7 @@ void runSimbodyLoop(SimTK::MultibodySystem& system, const std::function<SimTK::S
         // inside the interval.
         stepper.stepTo((double(lastSample) + 0.5) * Ts);
         if (handler->lastHandledSample() < lastSample && !loop.stopRequested())
-            throw std::runtime_error("Simbody stopped at t = " + std::to_string(integ->getTime()) +
-                                     " s before the last sample");
+            throw std::runtime_error("Simbody stopped before the last sample");
     } catch (const std::exception& e) {
         loop.engineFailure(integ->getTime(), "numerical.integrator", oneLine(e.what()));
     }
@@ -103,108 +178,30 @@ EngineStats runReferenceEngine(const EngineParams& engine, const PlantParams& pl
                                long lastSample) {
     if (plant.isCar()) return runCarReferenceEngine(engine, plant, loop, lastSample);
     const auto start = EngineClock::now();
-    EngineStats stats;
-    stats.engine = "reference";
-    const double Ts = engine.samplePeriod();
-    ReferenceModel model(plant);
-    const int N = model.numMasses();
-    loop.reserveRows(lastSample + 1);
-    std::vector<double> x(size_t(model.size()), 0.0), dx(size_t(model.size()), 0.0);
-    PlantSample s;  // one sample's storage, reused
-    s.x_masses.resize(size_t(N));
-    s.a_masses.resize(size_t(N));
-    double u = 0;  // command held before the first sample
-    long k = 0;
-    try {
-        for (k = 0; k <= lastSample; ++k) {
-            // A non-finite state shows in the sample and trips the loop's
-            // numerical.non_finite check (that row is recorded).
-            s.t = double(k) * Ts;
-            s.valveSaturated = model.derivative(x.data(), u, dx.data());
-            s.x_table = x[0];
-            s.v_table = x[1];
-            s.a_table = dx[1];
-            s.p_load = x[2];
-            s.F_actuator = plant.table.pistonArea * x[2];
-            for (int i = 0; i < N; ++i) {
-                s.x_masses[size_t(i)] = x[size_t(3 + 2 * i)];
-                s.a_masses[size_t(i)] = dx[size_t(4 + 2 * i)];
-            }
-            u = loop.onSample(k, s);
-            if (loop.stopRequested()) break;
-            if (k < lastSample) {
-                stats.clampedEvaluations += model.advance(x.data(), u, Ts, engine.substeps);
-                stats.steps += engine.substeps;
-            }
-        }
-    } catch (const std::exception& e) {
-        loop.engineFailure(double(k) * Ts, "numerical.integrator", oneLine(e.what()));
-    }
-    finishFixedStepRun(loop, k, lastSample, Ts, stats);
-    stats.wallSeconds = secondsSince(start);
-    return stats;
+    QuarterReferencePlant model(plant);
+    return runFixedStepLoop(model, "reference", engine.samplePeriod(), engine.substeps, loop, lastSample,
+                            start);
 }
 
 EngineStats runStandardEngine(const EngineParams& engine, const PlantParams& plant,
                               const StandardVbiSetup& setup, SampledLoop& loop, long lastSample) {
     if (plant.isCar()) return runCarStandardEngine(engine, plant, setup, loop, lastSample);
     const auto start = EngineClock::now();
-    EngineStats stats;
-    stats.engine = engine.engine;
     const double Ts = engine.samplePeriod();
     const ModalBridge bridge(setup.bridge, Ts);
     const TrackIrregularity irregularity(setup.irregularity);
-    if (engine.engine == "simbody") {
-        SimbodyStandardPlant model(plant, bridge, setup.vbi, irregularity);
-        runSimbodyLoop(
-            model.updSystem(), [&model] { return model.makeInitialState(); }, engine, loop, lastSample,
-            [&model](const SimTK::State& s) { return model.sample(s); },
-            [](SimTK::State&, const std::vector<double>&) {}, stats);
-    } else {
-        StandardVbiModel model(bridge, setup.vbi, irregularity, plant);
-        // RK4 is stable for |lambda| h < 2.8: the bridge's highest mode sets
-        // the substep (with 10 modes per 66 m span reference.substeps = 4
-        // suffices; 40 modes need ~10 per 1 ms sample).
-        double omegaMax = 0;
-        for (double f : bridge.naturalFrequenciesHz()) omegaMax = std::max(omegaMax, 2 * M_PI * f);
-        const long substeps = std::max(engine.substeps, long(std::ceil(omegaMax * Ts / 2.0)));
-        const int n = model.numModes(), N = plant.numMasses(), spans = bridge.numSpans();
-        const auto names = midspanColumns(spans);
-        Eigen::VectorXd x = Eigen::VectorXd::Zero(model.size()), dx(model.size());
-        long k = 0;
-        try {
-            for (k = 0; k <= lastSample; ++k) {
-                const double t = double(k) * Ts;
-                StandardVbiModel::Outputs out;
-                model.derivative(t, x, dx, &out);
-                PlantSample s;
-                s.t = t;
-                s.x_table = out.wheelX;
-                s.v_table = out.wheelV;
-                s.a_table = out.wheelA;
-                for (int i = 0; i < N; ++i) {
-                    s.x_masses.push_back(x[2 * n + 2 * i]);
-                    s.a_masses.push_back(dx[2 * n + 2 * i + 1]);
-                }
-                s.extras = {{"x_vehicle", setup.vbi.positionAt(t)},
-                            {"F_I", out.contactForce},
-                            {"y_ref", out.wheelX},
-                            {"irregularity", out.irregularity}};
-                for (int j = 0; j < spans; ++j) s.extras.push_back({names[size_t(j)], model.midspan(x, j)});
-                if (setup.vbi.train == TrainKind::Vehicles)
-                    s.extras.push_back({"a_train_carbody_max", out.trainCarbodyAccMax});
-                loop.onSample(k, s);
-                if (loop.stopRequested()) break;
-                if (k < lastSample) {
-                    model.advance(t, x, Ts, substeps);
-                    stats.steps += substeps;
-                }
-            }
-        } catch (const std::exception& e) {
-            loop.engineFailure(double(k) * Ts, "numerical.integrator", oneLine(e.what()));
-        }
-        finishFixedStepRun(loop, k, lastSample, Ts, stats);
+    if (engine.engine != "simbody") {
+        QuarterStandardPlant model(bridge, setup.vbi, irregularity, plant);
+        return runFixedStepLoop(model, engine.engine, Ts, bridgeSubsteps(bridge, engine), loop, lastSample,
+                                start);
     }
+    EngineStats stats;
+    stats.engine = engine.engine;
+    SimbodyStandardPlant model(plant, bridge, setup.vbi, irregularity);
+    runSimbodyLoop(
+        model.updSystem(), [&model] { return model.makeInitialState(); }, engine, loop, lastSample,
+        [&model](const SimTK::State& s) { return model.sample(s); },
+        [](SimTK::State&, const std::vector<double>&) {}, stats);
     stats.wallSeconds = secondsSince(start);
     return stats;
 }

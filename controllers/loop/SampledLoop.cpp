@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 #include "Interrupt.h"
@@ -229,7 +230,9 @@ void SampledLoop::engineFailure(double t, const std::string& reason, const std::
     s.reason = reason;
     s.sample = m_recorded - 1;
     s.time = t;
-    s.message = reason + ": " + message;
+    char at[48];
+    std::snprintf(at, sizeof at, " at t = %.4f s", t);
+    s.message = reason + ": " + message + at;
     setStop(std::move(s));
 }
 

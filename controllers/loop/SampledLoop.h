@@ -146,7 +146,9 @@ public:
     /// Why the run ended early, if it did.
     const std::optional<LoopStop>& stop() const { return m_stop; }
     /// An engine reports that it cannot go on at time t (reason
-    /// numerical.integrator or numerical.non_finite). Ignored after a stop.
+    /// numerical.integrator or numerical.non_finite): status interlock, the
+    /// message "<reason>: <message> at t = <t> s" (the shape of every stop's,
+    /// describeStop). Ignored after a stop.
     void engineFailure(double t, const std::string& reason, const std::string& message);
 
     /// The recorded rows (all of them, or the current window: setWindows).
