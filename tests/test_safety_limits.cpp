@@ -8,8 +8,12 @@
 #include <csignal>
 #include <functional>
 #include <limits>
+#include <memory>
+#include <regex>
 
 #include "SafetySupport.h"
+#include "apps/engines/FixedStepLoop.h"
+#include "apps/runs/ExitStatus.h"
 #include "controllers/loop/Interrupt.h"
 
 using namespace vrths;
@@ -205,6 +209,140 @@ TEST(Interlock, AnIntegratorThatCannotProceedStopsTheRunWithItsOwnReason) {
         EXPECT_EQ(std::count(r.stats.message.begin(), r.stats.message.end(), '\n'), 0);
         EXPECT_GE(r.series.rows(), 51u) << c.first;
         EXPECT_LE(r.series.rows(), 52u) << c.first;
+    }
+}
+
+namespace {
+
+/// The chirp on every one of `tables` tables.
+class ChirpOnTables : public ReferenceSource {
+public:
+    explicit ChirpOnTables(size_t tables) : m_tables(tables) {}
+    double reference(long, double t, const Measurement&) override { return m_chirp.at(t); }
+    size_t channels() const override { return m_tables; }
+    void references(long, double t, const Measurement*, double* xr) override {
+        for (size_t j = 0; j < m_tables; ++j) xr[j] = m_chirp.at(t);
+    }
+
+private:
+    size_t m_tables;
+    ChirpParams m_chirp;
+};
+
+/// runBroken for the car on 2 tables, every table's law broken at `bad`.
+EngineRun runBrokenCar(const std::string& engine, long bad, double value, long lastSample) {
+    PlantParams plant;
+    plant.specimen = SpecimenKind::Car;
+    plant.tables = 2;
+    std::vector<std::unique_ptr<Controller>> laws;
+    for (int j = 0; j < plant.tables; ++j) laws.push_back(std::make_unique<BrokenController>(bad, value));
+    DecentralizedController law(std::move(laws));
+    ChirpOnTables ref(size_t(plant.tables));
+    SensorParams quiet;
+    quiet.noise = false;
+    SampledLoop loop(law, ref, quiet, 1, carColumns());
+    loop.setLimits(LimitParams::disabled());
+    EngineRun r;
+    r.stats = runEngine(engineNamed(engine), plant, loop, lastSample);
+    r.series = loop.series();
+    return r;
+}
+
+/// The one shape of a numerical failure's message on every engine.
+bool numericalFailureShape(const std::string& message) {
+    static const std::regex shape(R"(numerical\.(non_finite|integrator): [^\n]+ at t = [0-9]+\.[0-9]{4} s)");
+    return std::regex_match(message, shape);
+}
+
+}  // namespace
+
+TEST(Interlock, NumericalFailureReadsTheSameOnEveryEngine) {
+    // A command of 1e250 m at sample 50 (as above) on the quarter vehicle's
+    // and the car's plants, both engines: status interlock (exit 3), one
+    // message "numerical.<reason>: <what> at t = <t> s", the samples before
+    // kept. Simbody's integrator failure once read without its time.
+    struct Case {
+        const char* name;
+        EngineRun run;
+    };
+    const Case cases[] = {{"quarter reference", runBroken("reference", 50, 1e250, 500)},
+                          {"quarter simbody", runBroken("simbody", 50, 1e250, 500)},
+                          {"car reference", runBrokenCar("reference", 50, 1e250, 500)},
+                          {"car simbody", runBrokenCar("simbody", 50, 1e250, 500)}};
+    for (const Case& c : cases) {
+        SCOPED_TRACE(c.name);
+        EXPECT_EQ(c.run.stats.status, RunStatus::Interlock);
+        EXPECT_EQ(exitStatusFor(c.run.stats.status), kExitStopped);
+        EXPECT_TRUE(numericalFailureShape(c.run.stats.message)) << c.run.stats.message;
+        EXPECT_GE(c.run.series.rows(), 51u);
+        EXPECT_LE(c.run.series.rows(), 52u);
+    }
+}
+
+TEST(Interlock, NumericalFailureOfEveryStandardModelExitsThreeAsAnyEngine) {
+    // A primary suspension of 1e15 N/m makes RK4 at 4 substeps per 1 ms
+    // unstable: the state overflows within ~0.1 s. The standard models and
+    // standard-sampled (the quarter vehicle's and the car's) stop as the
+    // reference engine does; standard-sampled once ended "failed" with exit 1.
+    const std::string stiff = " --vehicle.stiffnesses 1e15,112500 --car.primary_stiffness 1e15";
+    for (const char* args : {"--controller standard-sampled", "--controller standard",
+                             "--specimen car --tables 2 --controller standard-sampled",
+                             "--specimen car --tables 2 --controller standard"}) {
+        SCOPED_TRACE(args);
+        const Tripped t =
+            runTripped(std::string("vbi --engine reference ") + args + stiff, "standard_nonfinite");
+        expectKeptUpToTheTrip(t, "numerical.non_finite");
+        EXPECT_TRUE(numericalFailureShape(jsonRaw(t.json, "message"))) << jsonRaw(t.json, "message");
+    }
+}
+
+namespace {
+
+/// A plant at rest whose advance from sample `failAt` throws or leaves a
+/// state variable that no sampled quantity shows not finite.
+class FailingPlant : public FixedStepPlant {
+public:
+    FailingPlant(long failAt, bool throws) : m_failAt(failAt), m_throws(throws) {}
+    void sample(long, double t, const std::vector<double>&, PlantSample& s) override { s.t = t; }
+    long advance(double t, double h, long, const std::vector<double>&) override {
+        if (std::lround(t / h) == m_failAt) {
+            if (m_throws) throw std::runtime_error("step failed");
+            m_finite = false;
+        }
+        return 0;
+    }
+    bool finite() const override { return m_finite; }
+
+private:
+    long m_failAt;
+    bool m_throws;
+    bool m_finite = true;
+};
+
+}  // namespace
+
+TEST(Interlock, NumericalFailureOfTheFixedStepLoopStopsAtItsSample) {
+    NoneController none;
+    TimeFunctionReference ref([](double) { return 0.0; });
+    SensorParams quiet;
+    quiet.noise = false;
+    for (const bool throws : {false, true}) {
+        SCOPED_TRACE(throws ? "throws" : "non-finite state");
+        SampledLoop loop(none, ref, quiet, 1, {});
+        FailingPlant plant(10, throws);
+        const EngineStats stats =
+            runFixedStepLoop(plant, "reference", 1e-3, 4, loop, 100, EngineClock::now());
+        // A throw at the advance from sample 10 stops there; a state gone
+        // non-finite then is seen at sample 11, after its row.
+        const long last = throws ? 10 : 11;
+        EXPECT_EQ(stats.status, RunStatus::Interlock);
+        EXPECT_EQ(exitStatusFor(stats.status), kExitStopped);
+        EXPECT_EQ(stats.message, throws ? "numerical.integrator: step failed at t = 0.0100 s"
+                                        : "numerical.non_finite: state not finite at t = 0.0110 s");
+        ASSERT_TRUE(loop.stop());
+        EXPECT_EQ(loop.stop()->sample, last);
+        EXPECT_EQ(long(loop.series().rows()), last + 1);
+        EXPECT_EQ(stats.steps, 4 * (throws ? 10 : 11));
     }
 }
 

@@ -7,6 +7,7 @@
 #include "SimbodyCarPlant.h"
 #include "SimbodyCarStandardPlant.h"
 #include "SimbodyLoop.h"
+#include "StandardEngine.h"
 #include "bridge/CarStandardModel.h"
 #include "bridge/VbiSubstructure.h"
 #include "models/CarReferenceModel.h"
@@ -211,24 +212,8 @@ EngineStats runCarReferenceEngine(const EngineParams& engine, const PlantParams&
 
 EngineStats runCarStandardEngine(const EngineParams& engine, const PlantParams& plant,
                                  const StandardVbiSetup& setup, SampledLoop& loop, long lastSample) {
-    const auto start = EngineClock::now();
-    const double Ts = engine.samplePeriod();
-    const ModalBridge bridge(setup.bridge, Ts);
-    const TrackIrregularity irregularity(setup.irregularity);
-    if (engine.engine != "simbody") {
-        CarStandardPlant model(bridge, setup.vbi, irregularity, plant);
-        return runFixedStepLoop(model, engine.engine, Ts, bridgeSubsteps(bridge, engine), loop, lastSample,
-                                start);
-    }
-    EngineStats stats;
-    stats.engine = engine.engine;
-    SimbodyCarStandardPlant model(plant, bridge, setup.vbi, irregularity);
-    runSimbodyLoop(
-        model.updSystem(), [&model] { return model.makeInitialState(); }, engine, loop, lastSample,
-        [&model](const SimTK::State& s) { return model.sample(s); },
-        [](SimTK::State&, const std::vector<double>&) {}, stats);
-    stats.wallSeconds = secondsSince(start);
-    return stats;
+    return runStandardModel<CarStandardPlant, SimbodyCarStandardPlant>(engine, plant, setup, loop,
+                                                                       lastSample);
 }
 
 EngineStats runCarSampledStandardEngine(const EngineParams& engine, const PlantParams& plant,

@@ -12,6 +12,7 @@
 #include "SimbodyLoop.h"
 #include "SimbodyPlant.h"
 #include "SimbodyStandardPlant.h"
+#include "StandardEngine.h"
 #include "bridge/StandardVbiModel.h"
 #include "bridge/VbiSubstructure.h"
 #include "controllers/loop/SimbodySampledLoopHandler.h"
@@ -186,24 +187,8 @@ EngineStats runReferenceEngine(const EngineParams& engine, const PlantParams& pl
 EngineStats runStandardEngine(const EngineParams& engine, const PlantParams& plant,
                               const StandardVbiSetup& setup, SampledLoop& loop, long lastSample) {
     if (plant.isCar()) return runCarStandardEngine(engine, plant, setup, loop, lastSample);
-    const auto start = EngineClock::now();
-    const double Ts = engine.samplePeriod();
-    const ModalBridge bridge(setup.bridge, Ts);
-    const TrackIrregularity irregularity(setup.irregularity);
-    if (engine.engine != "simbody") {
-        QuarterStandardPlant model(bridge, setup.vbi, irregularity, plant);
-        return runFixedStepLoop(model, engine.engine, Ts, bridgeSubsteps(bridge, engine), loop, lastSample,
-                                start);
-    }
-    EngineStats stats;
-    stats.engine = engine.engine;
-    SimbodyStandardPlant model(plant, bridge, setup.vbi, irregularity);
-    runSimbodyLoop(
-        model.updSystem(), [&model] { return model.makeInitialState(); }, engine, loop, lastSample,
-        [&model](const SimTK::State& s) { return model.sample(s); },
-        [](SimTK::State&, const std::vector<double>&) {}, stats);
-    stats.wallSeconds = secondsSince(start);
-    return stats;
+    return runStandardModel<QuarterStandardPlant, SimbodyStandardPlant>(engine, plant, setup, loop,
+                                                                        lastSample);
 }
 
 LoopColumns carColumns() {
