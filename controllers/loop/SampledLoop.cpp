@@ -232,7 +232,8 @@ void SampledLoop::engineFailure(double t, const std::string& reason, const std::
     s.time = t;
     char at[48];
     std::snprintf(at, sizeof at, " at t = %.4f s", t);
-    s.message = reason + ": " + message + at;
+    const size_t end = message.find_last_not_of(" \t");  // an integrator's text may end in blanks
+    s.message = reason + ": " + message.substr(0, end == std::string::npos ? 0 : end + 1) + at;
     setStop(std::move(s));
 }
 
