@@ -6,7 +6,6 @@
 #include "FixedStepLoop.h"
 #include "SimbodyCarPlant.h"
 #include "SimbodyCarStandardPlant.h"
-#include "SimbodyLoop.h"
 #include "StandardEngine.h"
 #include "bridge/CarStandardModel.h"
 #include "bridge/VbiSubstructure.h"
@@ -52,15 +51,11 @@ private:
 };
 
 /// The car and the bridge, every platen on the track: CarStandardModel.
-class CarStandardPlant final : public FixedStepPlant {
+class CarStandardPlant final : public BridgeModelPlant<CarStandardModel> {
 public:
     CarStandardPlant(const ModalBridge& bridge, const VbiParams& vbi, const TrackIrregularity& irregularity,
                      const PlantParams& plant)
-        : m_model(bridge, vbi, irregularity, plant),
-          m_vbi(vbi),
-          m_spans(bridge.numSpans()),
-          m_x(Eigen::VectorXd::Zero(m_model.size())),
-          m_dx(m_model.size()) {}
+        : BridgeModelPlant(bridge, vbi, irregularity, plant), m_spans(bridge.numSpans()) {}
 
     void sample(long, double t, const std::vector<double>&, PlantSample& s) override {
         CarStandardModel::Outputs out;
@@ -80,17 +75,9 @@ public:
         for (int j = 0; j < m_spans; ++j) mid.push_back(m_model.midspan(m_x, j));
         s.extras = carStandardExtras(m_vbi.frontAt(t), out.axleLoad, out.axleTrack, out.irregularity, mid);
     }
-    long advance(double t, double h, long substeps, const std::vector<double>&) override {
-        m_model.advance(t, m_x, h, substeps);
-        return 0;
-    }
-    bool finite() const override { return m_x.allFinite(); }
 
 private:
-    CarStandardModel m_model;
-    VbiParams m_vbi;
     int m_spans;
-    Eigen::VectorXd m_x, m_dx;
 };
 
 /// The car on ideal tables (runCarSampledStandardEngine): each platen moves

@@ -65,16 +65,13 @@ private:
 };
 
 /// The quarter vehicle on the bridge, its wheel on the track: StandardVbiModel.
-class QuarterStandardPlant final : public FixedStepPlant {
+class QuarterStandardPlant final : public BridgeModelPlant<StandardVbiModel> {
 public:
     QuarterStandardPlant(const ModalBridge& bridge, const VbiParams& vbi,
                          const TrackIrregularity& irregularity, const PlantParams& plant)
-        : m_model(bridge, vbi, irregularity, plant),
-          m_vbi(vbi),
+        : BridgeModelPlant(bridge, vbi, irregularity, plant),
           m_masses(plant.numMasses()),
-          m_names(midspanColumns(bridge.numSpans())),
-          m_x(Eigen::VectorXd::Zero(m_model.size())),
-          m_dx(m_model.size()) {}
+          m_names(midspanColumns(bridge.numSpans())) {}
 
     void sample(long, double t, const std::vector<double>&, PlantSample& s) override {
         StandardVbiModel::Outputs out;
@@ -99,18 +96,10 @@ public:
         if (m_vbi.train == TrainKind::Vehicles)
             s.extras.push_back({"a_train_carbody_max", out.trainCarbodyAccMax});
     }
-    long advance(double t, double h, long substeps, const std::vector<double>&) override {
-        m_model.advance(t, m_x, h, substeps);
-        return 0;
-    }
-    bool finite() const override { return m_x.allFinite(); }
 
 private:
-    StandardVbiModel m_model;
-    VbiParams m_vbi;
     int m_masses;
     std::vector<std::string> m_names;  // midspan_1..K
-    Eigen::VectorXd m_x, m_dx;
 };
 
 }  // namespace

@@ -10,6 +10,30 @@
 
 namespace vrths {
 
+/// An Eigen bridge model (StandardVbiModel, CarStandardModel: Model(bridge,
+/// vbi, irregularity, plant), size(), advance(t, s, h, substeps)) as a
+/// FixedStepPlant from rest, but for its sample(); the commands are ignored.
+template <class Model>
+class BridgeModelPlant : public FixedStepPlant {
+public:
+    BridgeModelPlant(const ModalBridge& bridge, const VbiParams& vbi, const TrackIrregularity& irregularity,
+                     const PlantParams& plant)
+        : m_model(bridge, vbi, irregularity, plant),
+          m_vbi(vbi),
+          m_x(Eigen::VectorXd::Zero(m_model.size())),
+          m_dx(m_model.size()) {}
+    long advance(double t, double h, long substeps, const std::vector<double>&) override {
+        m_model.advance(t, m_x, h, substeps);
+        return 0;
+    }
+    bool finite() const override { return m_x.allFinite(); }
+
+protected:
+    Model m_model;
+    VbiParams m_vbi;
+    Eigen::VectorXd m_x, m_dx;  // the state and its derivative at the last sample
+};
+
 /// EigenModel(bridge, vbi, irregularity, plant), a FixedStepPlant;
 /// SimbodyModel(plant, bridge, vbi, irregularity) with updSystem(),
 /// makeInitialState() and sample(state). The loop's commands are ignored.
