@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <set>
 #include <stdexcept>
 
@@ -298,7 +299,10 @@ void SampledLoop::engineFailure(double t, const std::string& reason, const std::
     s.reason = reason;
     s.sample = m_recorded - 1;
     s.time = t;
-    s.message = reason + ": " + message;
+    char at[48];
+    std::snprintf(at, sizeof at, " at t = %.4f s", t);
+    const size_t end = message.find_last_not_of(" \t");  // an integrator's text may end in blanks
+    s.message = reason + ": " + message.substr(0, end == std::string::npos ? 0 : end + 1) + at;
     setStop(std::move(s));
 }
 
