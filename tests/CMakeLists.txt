@@ -21,6 +21,7 @@ include(GoogleTest)
 set(VRTHS_UNIT_TESTS
     test_bridge.cpp test_command_hold.cpp test_controllers.cpp test_csv_format.cpp test_forces.cpp
     test_formulas.cpp test_frequency_metrics.cpp test_tunables.cpp)
+list(APPEND VRTHS_UNIT_TESTS test_step_metrics.cpp)
 set(VRTHS_INTEGRATION_TESTS
     test_closed_loop.cpp test_engines.cpp test_identify.cpp test_matfile.cpp test_plant.cpp test_realtime.cpp test_render.cpp test_run_api.cpp test_run_hooks.cpp
     test_safety_faults.cpp test_safety_limits.cpp test_train.cpp

@@ -37,8 +37,25 @@ ExitStatus reportSide(const char* side, const RunResult& r, const std::string& d
                      statusName(r.status), r.message.c_str(), dir.c_str());
         return r.exitStatus();
     }
-    std::printf("%s: %ld samples over the link (%s), %ld datagrams sent, %ld received -> %s\n", side,
-                r.run.samples, link.at("mode").get<std::string>().c_str(), link.at("sent").get<long>(),
+    // The link's own figures: the round trip (timed on the table's side), the
+    // targets the table held for want of one in time and those that came too
+    // late (stale); the substructure's samples computed on held measurements (lost).
+    std::string figures;
+    if (link.contains("round_trip_s")) {
+        const auto micro = [&link](const char* q) {
+            const auto& v = link.at("round_trip_s").at(q);
+            return v.is_number() ? threeDigits(1e6 * v.get<double>()) : std::string("n/a");
+        };
+        figures += ", round trip p50 " + micro("p50") + " us, p99 " + micro("p99") + " us";
+    }
+    const bool table = link.contains("targets_accepted");
+    figures += table ? ", targets held " + std::to_string(link.at("held").get<long>()) + ", late " +
+                           std::to_string(link.at("stale").get<long>())
+                     : ", samples on held measurements " + std::to_string(link.at("lost").get<long>()) +
+                           ", late messages " + std::to_string(link.at("stale").get<long>());
+    std::printf("%s: %ld samples over the link (%s)%s%s, %ld datagrams sent, %ld received -> %s\n", side,
+                r.run.samples, link.at("mode").get<std::string>().c_str(), figures.c_str(),
+                pacingSummary(r.metrics.json()).c_str(), link.at("sent").get<long>(),
                 link.at("received").get<long>(), dir.c_str());
     return kExitOk;
 }

@@ -2,6 +2,8 @@
 
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 namespace vrths {
@@ -69,6 +71,34 @@ std::string pluginHeader(const CommandLine& cl) {
     for (const auto& p : cl.plugins)
         head += "# written with --plugin " + p + " (pass it again to reproduce this run)\n";
     return head;
+}
+
+std::string figure(const char* format, double v) {
+    if (!std::isfinite(v)) return "n/a";
+    char text[64];
+    std::snprintf(text, sizeof text, format, v);
+    return text;
+}
+
+std::string threeDigits(double v) {
+    if (!std::isfinite(v)) return "n/a";
+    if (v == 0) return "0";
+    const int decimals = std::max(0, 2 - int(std::floor(std::log10(std::abs(v)))));
+    char text[64];
+    std::snprintf(text, sizeof text, "%.*f", std::min(decimals, 12), v);
+    return text;
+}
+
+std::string pacingSummary(const nlohmann::ordered_json& metrics) {
+    if (!metrics.contains("realtime")) return "";
+    const auto& rt = metrics.at("realtime");
+    const auto micro = [](const nlohmann::ordered_json& v) {
+        return v.is_number() ? threeDigits(1e6 * v.get<double>()) : std::string("n/a");
+    };
+    const auto& late = rt.at("wake_lateness_s");
+    return ", paced: " + std::to_string(rt.at("overruns").get<long>()) + " overruns, " +
+           std::to_string(rt.at("missed_samples").get<long>()) + " missed, wake-up lateness p50 " +
+           micro(late.at("p50")) + " us, p99 " + micro(late.at("p99")) + " us";
 }
 
 }  // namespace vrths

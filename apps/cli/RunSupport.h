@@ -52,4 +52,16 @@ void warn(const std::string& text);
 /// Comment lines naming the plug-ins a run was made with (config.ini's head).
 std::string pluginHeader(const CommandLine& cl);
 
+/// A summary's figure whose size varies by decades (ratios, latencies):
+/// three significant digits in fixed notation, decimals = max(0, 2 -
+/// floor(log10 |v|)): "2.63", "0.0447", "35.4", "180"; "0" for 0, "n/a"
+/// for a non-finite value (null in metrics.json).
+std::string threeDigits(double v);
+/// A fixed-format figure ("%.2f" ...), "n/a" for a non-finite value.
+std::string figure(const char* format, double v);
+/// What a paced run's summary adds from metrics.json's `realtime` (the
+/// overruns, the samples missed, the wake-up lateness p50 and p99 in us):
+/// ", paced: ..."; "" for a run without it.
+std::string pacingSummary(const nlohmann::ordered_json& metrics);
+
 }  // namespace vrths

@@ -66,6 +66,57 @@ ExitStatus designCommand(const CommandLine& cl) {
     return kExitOk;
 }
 
+namespace {
+
+/// What a chirp's summary says of its tracking: J1-J3 for the sweep; for a
+/// step (chirp.signal = step) its rise time, overshoot, settling time and
+/// steady-state error instead (J1-J3 stay in metrics.json); with one of the
+/// car's tables driven (chirp.table), each other table's peak ratio, the
+/// coupling the run measures.
+std::string chirpFigures(const nlohmann::ordered_json& m, const Config& cfg) {
+    const auto field = [&m](const char* key) {
+        return m.contains(key) && m.at(key).is_number() ? m.at(key).get<double>() : NAN;
+    };
+    std::string text;
+    if (m.contains("step")) {
+        const auto& s = m.at("step");
+        const auto of = [&s](const char* key) {
+            return s.at(key).is_number() ? s.at(key).get<double>() : NAN;
+        };
+        const nlohmann::ordered_json* coupling = m.contains("coupling") ? &m.at("coupling") : nullptr;
+        text = "step " + figure("%g", 1e3 * cfg.getReal("chirp.amplitude")) + " mm" +
+               (coupling ? " on table " + std::to_string(coupling->at("driven_table").get<long>()) : "") +
+               ": rise " + figure("%.1f", 1e3 * of("rise_time_s")) + " ms, overshoot " +
+               figure("%.2f", of("overshoot_percent")) + " %, settling " +
+               figure("%.3f", of("settling_time_s")) + " s, steady-state error " +
+               figure("%.2f", 1e6 * of("steady_state_error_m")) + " um";
+    } else if (m.contains("J1_delay_ms")) {
+        text = "J1 " + figure("%.2f", field("J1_delay_ms")) + " ms";
+    } else {  // without the whole series (metrics.keep_series = off) J1 is per window only
+        text = "J1 per window";
+    }
+    if (!m.contains("step"))
+        text += ", J2 " + figure("%.2f", field("J2_nrms_percent")) + " %, J3 " +
+                figure("%.2f", field("J3_peak_percent")) + " %";
+    if (m.contains("coupling")) {
+        const auto& c = m.at("coupling");
+        const bool step = c.contains("signal") && c.at("signal") == "step";
+        text += step ? ", coupling (peak against the step):"
+                     : ", coupling (peak against table " + std::to_string(c.at("driven_table").get<long>()) +
+                           "'s):";
+        for (const auto& t : c.at("tables")) {
+            text += " table " + std::to_string(t.at("table").get<long>()) + " " +
+                    threeDigits(100 * t.at("peak_ratio").get<double>()) + " %";
+            if (step) text += " at " + figure("%.3f", t.at("peak_time_s").get<double>()) + " s";
+            text += ",";
+        }
+        text.pop_back();
+    }
+    return text;
+}
+
+}  // namespace
+
 ExitStatus runChirpCommand(const CommandLine& cl) {
     const Case c = Case::chirp(cl.config);  // validates everything before writing anything
     std::optional<RenderOptions> render;
@@ -74,13 +125,9 @@ ExitStatus runChirpCommand(const CommandLine& cl) {
     const RunResult r = runInto(c, cl, dir);
     if (r.status != RunStatus::Ok) return reportStop(r, dir);
     const auto& m = r.metrics.json();
-    const auto field = [&m](const char* key) { return m.contains(key) ? m.at(key).get<double>() : NAN; };
-    // Without the whole series (metrics.keep_series = off) J1 is per window only.
-    char j1[48] = "J1 per window";
-    if (m.contains("J1_delay_ms")) std::snprintf(j1, sizeof j1, "J1 %.2f ms", field("J1_delay_ms"));
-    std::printf("chirp %s/%s: %s, J2 %.2f %%, J3 %.2f %%, %ld samples, %.2f s wall -> %s\n",
-                c.controllerName().c_str(), r.run.stats.engine.c_str(), j1, field("J2_nrms_percent"),
-                field("J3_peak_percent"), r.run.samples, r.run.stats.wallSeconds, dir.c_str());
+    std::printf("chirp %s/%s: %s%s, %ld samples, %.2f s wall -> %s\n", c.controllerName().c_str(),
+                r.run.stats.engine.c_str(), chirpFigures(m, c.config()).c_str(), pacingSummary(m).c_str(),
+                r.run.samples, r.run.stats.wallSeconds, dir.c_str());
     return render ? renderRunDirectory(*render, dir) : kExitOk;
 }
 
@@ -98,10 +145,28 @@ ExitStatus runVbiCommand(const CommandLine& cl) {
         return r.exitStatus();
     }
     const TimeSeries& ts = r.series();
-    std::printf("vbi %s/%s: %.0f km/h, %ld samples, max midspan %.3f mm, %.2f s wall -> %s\n",
+    const auto& m = r.metrics.json();
+    // --compare-standard: the wheel set's error against the standard model
+    // (the car: its worst table's, and which).
+    std::string standard;
+    if (m.contains("standard") && m.at("standard").contains("wheelset_nrms_error_percent")) {
+        const auto& s = m.at("standard");
+        const bool car = s.contains("worst_table");
+        const long worstTable = car ? s.at("worst_table").get<long>() : 0;
+        const auto& worst = car ? s.at("tables").at(size_t(worstTable - 1)) : s;
+        const auto percent = [&worst](const char* key) {
+            const auto& v = worst.at(key);
+            return figure("%.2f", v.is_number() ? v.get<double>() : NAN);
+        };
+        standard = car ? ", wheel sets vs standard: worst table " + std::to_string(worstTable) + " NRMS "
+                       : std::string(", wheel set vs standard: NRMS ");
+        standard += percent("wheelset_nrms_error_percent") + " %, peak " +
+                    percent("wheelset_peak_error_percent") + " %";
+    }
+    std::printf("vbi %s/%s: %.0f km/h, %ld samples, max midspan %.3f mm%s%s, %.2f s wall -> %s\n",
                 c.controllerName().c_str(), r.run.stats.engine.c_str(), c.config().getReal("run.speed_kmh"),
-                long(ts.rows()), ts.rows() ? 1e3 * maxAbs(ts.get("midspan_1")) : 0.0, r.run.stats.wallSeconds,
-                dir.c_str());
+                long(ts.rows()), ts.rows() ? 1e3 * maxAbs(ts.get("midspan_1")) : 0.0, standard.c_str(),
+                pacingSummary(m).c_str(), r.run.stats.wallSeconds, dir.c_str());
     return render ? renderRunDirectory(*render, dir) : kExitOk;
 }
 

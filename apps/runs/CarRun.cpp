@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "models/Metrics.h"
+#include "models/StepMetrics.h"
 
 namespace vrths {
 
@@ -101,6 +102,7 @@ void addCarChirpMetrics(
         const auto xm = ts.get(tableColumn("x_table", worst)), xd = ts.get(tableColumn("x_ref", worst));
         fei(m, xm, xd);
         m.set("max_abs_x_ref", maxAbs(xd)).set("max_abs_x_table", maxAbs(xm));
+        if (chirp.signal == ChirpSignal::Step) m.set("step", stepJson(stepResponseToReference(xm, xd, Ts)));
         return;
     }
     // One table driven: its tracking, and how much every other table moves.
@@ -110,6 +112,7 @@ void addCarChirpMetrics(
     m.set("J3_peak_percent", peakJ3(xi, xd)).set("worst_table", i + 1);
     if (chirp.signal == ChirpSignal::Step) {
         m.set("max_abs_x_ref", maxAbs(xd)).set("max_abs_x_table", maxAbs(xi));
+        m.set("step", stepJson(stepResponseToReference(xi, xd, Ts)));
         // The step response of every other table: its peak and when, and
         // where it ends (0 for the statically determinate car: a table's
         // static offset loads no other, docs/MODEL.md 14.3).

@@ -34,7 +34,8 @@ private:
 /// i the coupling: every other table's response against table i's (peak
 /// and RMS ratios, and the RMS ratio per band of the sweep; for
 /// chirp.signal = step each one's peak against the step, its time and its
-/// final value). Adds
+/// final value; a step also gives "step", the step response of the driven
+/// table, or of the worst with chirp.table = 0: models/StepMetrics.h). Adds
 /// "specimen_kind", "tables", "tables_tracking" (or "coupling"), the worst
 /// J1-J3 as J1_delay_ms, J2_nrms_percent, J3_peak_percent and the FEI of
 /// the worst table (fei: the FEI of x_table against x_ref, which may throw

@@ -23,6 +23,7 @@
 #include "controllers/NoneController.h"
 #include "models/FrequencyMetrics.h"
 #include "models/Metrics.h"
+#include "models/StepMetrics.h"
 
 namespace fs = std::filesystem;
 
@@ -778,6 +779,9 @@ RunResult Case::execute(const PlantParams& simulated, const RunOutput* out, cons
             m.set("tracking_indicator_m2", trackingIndicator(xm, xd));
             m.set("max_abs_x_ref", maxAbs(xd)).set("max_abs_x_table", maxAbs(xm));
             m.set("max_abs_p_load", maxAbs(ts.get("p_load")));
+            // J2 and J3 of a step measure its transient against a jump (docs/MODEL.md section 9).
+            if (m_chirp.signal == ChirpSignal::Step)
+                m.set("step", stepJson(stepResponseToReference(xm, xd, Ts)));
         }
     } else {
         const ModalBridge bridge(m_vbi.bridge, Ts);
