@@ -21,7 +21,6 @@ include(GoogleTest)
 set(VRTHS_UNIT_TESTS
     test_bridge.cpp test_command_hold.cpp test_controllers.cpp test_csv_format.cpp test_forces.cpp
     test_formulas.cpp test_frequency_metrics.cpp test_tunables.cpp)
-list(APPEND VRTHS_UNIT_TESTS test_step_metrics.cpp)
 set(VRTHS_INTEGRATION_TESTS
     test_closed_loop.cpp test_engines.cpp test_identify.cpp test_matfile.cpp test_plant.cpp test_realtime.cpp test_render.cpp test_run_api.cpp test_run_hooks.cpp
     test_safety_faults.cpp test_safety_limits.cpp test_train.cpp
@@ -33,6 +32,8 @@ set(VRTHS_CLI_TESTS
 list(APPEND VRTHS_UNIT_TESTS test_ini.cpp test_parse_format.cpp test_car_modes.cpp test_loop_analysis.cpp)
 list(APPEND VRTHS_INTEGRATION_TESTS test_car_plant.cpp test_car_vbi.cpp test_command_costs.cpp test_car_tables.cpp)
 list(APPEND VRTHS_CLI_TESTS test_readers.cpp test_car_cli.cpp test_car_study.cpp test_cli_assist.cpp)
+list(APPEND VRTHS_UNIT_TESTS test_step_metrics.cpp)
+list(APPEND VRTHS_CLI_TESTS test_summaries.cpp)
 
 file(GLOB VRTHS_TEST_FILES RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
