@@ -36,11 +36,13 @@
 
 #include "SafetySupport.h"
 #include "ServeSupport.h"
+#include "SummarySupport.h"
 #include "TestSupport.h"
 #include "apps/cli/Process.h"
 #include "apps/link/LinkProtocol.h"
 #include "apps/link/LinkSession.h"
 #include "models/Json.h"
+#include "models/Text.h"
 #include "models/TimeSeries.h"
 
 using namespace vrths;
@@ -224,6 +226,30 @@ TEST(Link, RealtimeModeAt1kHzCompletesWithItsLatencyFigures) {
     long held = 0;
     for (double h : sub.get("measurement_held")) held += h != 0;
     EXPECT_EQ(bridge.at("link").at("lost").get<long>(), held);
+    // Each side's summary prints its link figures as metrics.json holds them:
+    // the table's round trip, held and late targets and its pacing; the
+    // substructure's samples on held measurements and late messages.
+    const auto micro = [](const nlohmann::ordered_json& v) {
+        return threeSignificant(1e6 * v.get<double>());
+    };
+    const std::string serveOut = slurp(dir + "/serve.out");  // after "listening on ..."
+    const std::string serveLine = trim(serveOut.substr(serveOut.find('\n')));
+    EXPECT_NE(serveLine.find("serve: " + std::to_string(samples) +
+                             " samples over the link (realtime), round trip p50 " +
+                             micro(link.at("round_trip_s").at("p50")) + " us, p99 " +
+                             micro(link.at("round_trip_s").at("p99")) + " us, targets held " +
+                             std::to_string(link.at("held").get<long>()) + ", late " +
+                             std::to_string(link.at("stale").get<long>()) +
+                             ", paced: " + std::to_string(rt.at("overruns").get<long>()) + " overruns, "),
+              std::string::npos)
+        << serveLine;
+    const std::string linkLine = trim(slurp(dir + "/link.out"));
+    EXPECT_NE(linkLine.find("vbi --link: " + std::to_string(samples) +
+                            " samples over the link (realtime), samples on held measurements " +
+                            std::to_string(bridge.at("link").at("lost").get<long>()) + ", late messages " +
+                            std::to_string(bridge.at("link").at("stale").get<long>()) + ", "),
+              std::string::npos)
+        << linkLine;
     std::printf(
         "realtime link at 1 kHz: wake-up lateness p50 %.1f us p99 %.1f us max %.1f us; compute p50 %.1f us "
         "max %.1f us; overruns %ld; round trip p50 %.1f us p99 %.1f us max %.1f us; held %ld of %ld\n",
