@@ -5,7 +5,8 @@
 // before it writes anything (an unknown option, an option of another command,
 // a controller an engine does not run). Those runs take minutes; the figures
 // are the study's (docs/FIGURES.md). README's first run is run as it stands
-// and prints what README quotes. README's Python block and RESULTS.md's table
+// and prints what README quotes; RESULTS.md's car commands are run and print
+// each figure its prose quotes (the coupling, the step, the modes). README's Python block and RESULTS.md's table
 // of the car's study run in tests/python/test_readme.py, README's MATLAB block
 // in tests/octave/test_toolbox.m. Every relative link of README.md and docs/*.md
 // names a file that exists and, with a #anchor into a page, one of its headings.
@@ -150,6 +151,91 @@ TEST(DocsReadme, TheFirstRunPrintsTheFiguresReadmeQuotes) {
     std::snprintf(j2Value, sizeof j2Value, "%.2f %%", json.at("J2_nrms_percent").get<double>());
     EXPECT_EQ(j2Quoted, j2Value) << "README: " << j2Text;
     fs::remove_all(dir);
+}
+
+namespace {
+
+/// The command between the backticks opening at `from` (without "vrths ") and where its text ends.
+std::pair<std::string, size_t> commandAt(const std::string& text, size_t from) {
+    const size_t end = text.find('`', from + 1);
+    std::string command = text.substr(from + 1, end - from - 1);
+    if (command.rfind("vrths ", 0) == 0) command = command.substr(6);
+    return {command, end + 1};
+}
+
+/// Every figure of `text` followed by `unit` ("2.63 %", "0.061 s").
+std::vector<std::string> quoted(const std::string& text, const std::string& unit) {
+    const std::regex figure("(\\d+(?:\\.\\d+)?) " + unit + "(?![A-Za-z])");
+    std::vector<std::string> found;
+    for (std::sregex_iterator m(text.begin(), text.end(), figure), end; m != end; ++m)
+        found.push_back((*m)[1].str() + " " + unit);
+    return found;
+}
+
+/// The summary `vrths ARGS` prints (run in a fresh directory, exit 0 expected).
+std::string summaryOf(const std::string& args) {
+    const std::string dir = test::tempPath("results_car_run");
+    fs::remove_all(dir);
+    std::string out, err;
+    EXPECT_EQ(test::runVrths(args + " --out " + dir, &err, &out), 0) << args << "\n" << err;
+    fs::remove_all(dir);
+    return trim(out);
+}
+
+}  // namespace
+
+TEST(DocsReadme, TheCarsCouplingCommandsPrintTheFiguresResultsQuotes) {
+    // RESULTS.md: "`vrths chirp --specimen car … --chirp.table 1 …` drives table 1
+    // alone … moves A % …, the other bogie's B % and C % ([OUTPUTS.md…); the same
+    // with `--chirp.signal step …` (a 1 mm step) D % and E % of the step at their
+    // peaks (T1 s and T2 s), all of them back at 0": each figure is printed.
+    std::string text = sourceFile("docs/RESULTS.md");
+    std::replace(text.begin(), text.end(), '\n', ' ');
+    const size_t at = text.find("`vrths chirp --specimen car");
+    ASSERT_NE(at, std::string::npos);
+    const auto [chirp, afterChirp] = commandAt(text, at);
+    const size_t cited = text.find("([OUTPUTS.md]", afterChirp);
+    ASSERT_NE(cited, std::string::npos);
+    const std::vector<std::string> coupling = quoted(text.substr(afterChirp, cited - afterChirp), "%");
+    EXPECT_GE(coupling.size(), 3u) << "table 2's and the other bogie's two";
+    const std::string printed = summaryOf(chirp);
+    for (const auto& f : coupling)
+        EXPECT_NE(printed.find(" " + f), std::string::npos) << f << ": " << printed;
+
+    const size_t with = text.find("same with `", cited);
+    ASSERT_NE(with, std::string::npos);
+    const auto [step, afterStep] = commandAt(text, with + std::string("same with ").size());
+    const size_t back = text.find("back at 0", afterStep);
+    ASSERT_NE(back, std::string::npos);
+    const std::string prose = text.substr(afterStep, back - afterStep);
+    const std::vector<std::string> peaks = quoted(prose, "%"), times = quoted(prose, "s");
+    EXPECT_GE(peaks.size(), 2u);
+    EXPECT_GE(times.size(), 2u);
+    const std::string stepPrinted = summaryOf(chirp + " " + step);
+    for (const auto& f : peaks)
+        EXPECT_NE(stepPrinted.find(" " + f), std::string::npos) << f << ": " << stepPrinted;
+    for (const auto& t : times)
+        EXPECT_NE(stepPrinted.find(" at " + t), std::string::npos) << t << ": " << stepPrinted;
+}
+
+TEST(DocsReadme, TheCarsModesAreWhatVrthsModesPrints) {
+    const std::string text = sourceFile("docs/RESULTS.md");
+    const std::string prompt = "$ vrths modes --specimen car\n";
+    const size_t at = text.find(prompt);
+    ASSERT_NE(at, std::string::npos);
+    const size_t from = at + prompt.size();
+    const std::string block = text.substr(from, text.find("```", from) - from);
+    std::string out;
+    ASSERT_EQ(test::runVrths("modes --specimen car", nullptr, &out), 0);
+    std::istringstream quotedLines(block), printedLines(out);
+    std::string q, p;
+    int lines = 0;
+    while (std::getline(quotedLines, q)) {
+        ASSERT_TRUE(std::getline(printedLines, p)) << "RESULTS.md quotes more lines than printed: " << q;
+        EXPECT_EQ(trim(q), trim(p));
+        ++lines;
+    }
+    EXPECT_EQ(lines, 8);  // the title, the header and the six modes
 }
 
 TEST(DocsReadme, Fig7sCommandRunsEachControllerOfItsTable) {
