@@ -43,8 +43,7 @@ ExitStatus reportSide(const char* side, const RunResult& r, const std::string& d
     std::string figures;
     if (link.contains("round_trip_s")) {
         const auto micro = [&link](const char* q) {
-            const auto& v = link.at("round_trip_s").at(q);
-            return v.is_number() ? threeDigits(1e6 * v.get<double>()) : std::string("n/a");
+            return threeDigits(1e6 * numberOf(link.at("round_trip_s").at(q)));
         };
         figures += ", round trip p50 " + micro("p50") + " us, p99 " + micro("p99") + " us";
     }

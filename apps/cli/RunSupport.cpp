@@ -73,6 +73,8 @@ std::string pluginHeader(const CommandLine& cl) {
     return head;
 }
 
+double numberOf(const nlohmann::ordered_json& v) { return v.is_number() ? v.get<double>() : NAN; }
+
 std::string figure(const char* format, double v) {
     if (!std::isfinite(v)) return "n/a";
     char text[64];
@@ -92,9 +94,7 @@ std::string threeDigits(double v) {
 std::string pacingSummary(const nlohmann::ordered_json& metrics) {
     if (!metrics.contains("realtime")) return "";
     const auto& rt = metrics.at("realtime");
-    const auto micro = [](const nlohmann::ordered_json& v) {
-        return v.is_number() ? threeDigits(1e6 * v.get<double>()) : std::string("n/a");
-    };
+    const auto micro = [](const nlohmann::ordered_json& v) { return threeDigits(1e6 * numberOf(v)); };
     const auto& late = rt.at("wake_lateness_s");
     return ", paced: " + std::to_string(rt.at("overruns").get<long>()) + " overruns, " +
            std::to_string(rt.at("missed_samples").get<long>()) + " missed, wake-up lateness p50 " +

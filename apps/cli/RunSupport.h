@@ -57,6 +57,8 @@ std::string pluginHeader(const CommandLine& cl);
 /// floor(log10 |v|)): "2.63", "0.0447", "35.4", "180"; "0" for 0, "n/a"
 /// for a non-finite value (null in metrics.json).
 std::string threeDigits(double v);
+/// A metrics.json number, NaN for null (a non-finite value) or a missing one.
+double numberOf(const nlohmann::ordered_json& v);
 /// A fixed-format figure ("%.2f" ...), "n/a" for a non-finite value.
 std::string figure(const char* format, double v);
 /// What a paced run's summary adds from metrics.json's `realtime` (the

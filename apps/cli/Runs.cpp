@@ -74,15 +74,11 @@ namespace {
 /// car's tables driven (chirp.table), each other table's peak ratio, the
 /// coupling the run measures.
 std::string chirpFigures(const nlohmann::ordered_json& m, const Config& cfg) {
-    const auto field = [&m](const char* key) {
-        return m.contains(key) && m.at(key).is_number() ? m.at(key).get<double>() : NAN;
-    };
+    const auto field = [&m](const char* key) { return m.contains(key) ? numberOf(m.at(key)) : NAN; };
     std::string text;
     if (m.contains("step")) {
         const auto& s = m.at("step");
-        const auto of = [&s](const char* key) {
-            return s.at(key).is_number() ? s.at(key).get<double>() : NAN;
-        };
+        const auto of = [&s](const char* key) { return numberOf(s.at(key)); };
         const nlohmann::ordered_json* coupling = m.contains("coupling") ? &m.at("coupling") : nullptr;
         text = "step " + figure("%g", 1e3 * cfg.getReal("chirp.amplitude")) + " mm" +
                (coupling ? " on table " + std::to_string(coupling->at("driven_table").get<long>()) : "") +
@@ -106,8 +102,8 @@ std::string chirpFigures(const nlohmann::ordered_json& m, const Config& cfg) {
                            "'s):";
         for (const auto& t : c.at("tables")) {
             text += " table " + std::to_string(t.at("table").get<long>()) + " " +
-                    threeDigits(100 * t.at("peak_ratio").get<double>()) + " %";
-            if (step) text += " at " + figure("%.3f", t.at("peak_time_s").get<double>()) + " s";
+                    threeDigits(100 * numberOf(t.at("peak_ratio"))) + " %";
+            if (step) text += " at " + figure("%.3f", numberOf(t.at("peak_time_s"))) + " s";
             text += ",";
         }
         text.pop_back();
@@ -154,10 +150,7 @@ ExitStatus runVbiCommand(const CommandLine& cl) {
         const bool car = s.contains("worst_table");
         const long worstTable = car ? s.at("worst_table").get<long>() : 0;
         const auto& worst = car ? s.at("tables").at(size_t(worstTable - 1)) : s;
-        const auto percent = [&worst](const char* key) {
-            const auto& v = worst.at(key);
-            return figure("%.2f", v.is_number() ? v.get<double>() : NAN);
-        };
+        const auto percent = [&worst](const char* key) { return figure("%.2f", numberOf(worst.at(key))); };
         standard = car ? ", wheel sets vs standard: worst table " + std::to_string(worstTable) + " NRMS "
                        : std::string(", wheel set vs standard: NRMS ");
         standard += percent("wheelset_nrms_error_percent") + " %, peak " +
