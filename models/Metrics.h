@@ -5,7 +5,11 @@
 //   J1 time delay [ms]: the lag maximizing the cross-correlation of x_m and
 //      x_d, searched over 0..maxLag samples both ways; refined to a fraction
 //      of a sample by a parabola through the peak and its neighbours.
-//      Positive: x_m lags x_d.
+//      Positive: x_m lags x_d. The correlation at every lag comes from
+//      Eigen's FFT (blocks of x_d against zero-padded stretches of x_m:
+//      O(n log maxLag) time, O(maxLag) memory); the lags within its
+//      rounding of the maximum and the parabola's points are summed
+//      directly, so the result is that of the direct sums.
 //   J2 NRMS tracking error [%]: 100*sigma(x_m - x_d)/sigma(x_d).
 //   J3 peak tracking error [%]: 100*max|x_m - x_d| / max|x_d|.
 // A flat reference has no scale to measure an error against: J1 and J2 are
@@ -18,6 +22,12 @@
 namespace vrths {
 
 double delayJ1(const std::vector<double>& xm, const std::vector<double>& xd, double Ts, double maxLagSeconds);
+/// The cross-correlation r(L) = sum_i x_m[i+L] x_d[i] (over the i where
+/// both exist) at L = -maxLag..maxLag, element L + maxLag, by FFT (to
+/// rounding: ~1e-15 log2(4 maxLag) of |x_m| |x_d|); x_m, x_d of equal length,
+/// 0 <= maxLag < their length.
+std::vector<double> crossCorrelation(const std::vector<double>& xm, const std::vector<double>& xd,
+                                     long maxLag);
 double nrmsJ2(const std::vector<double>& xm, const std::vector<double>& xd);
 double peakJ3(const std::vector<double>& xm, const std::vector<double>& xd);
 double standardDeviation(const std::vector<double>& x);

@@ -10,6 +10,8 @@
 
 #include <cmath>
 #include <limits>
+#include <random>
+#include <string>
 #include <vector>
 
 #include "TestSupport.h"
@@ -68,6 +70,107 @@ TEST(Formulas, J1OfAKnownFractionalDelay) {
         const Pair p = delayedPair(D, Ts, 4001);
         const double expected = D * Ts * 1e3;  // [ms]
         EXPECT_NEAR(delayJ1(p.xm, p.xd, Ts, 0.25), expected, 1e-4 * std::abs(expected)) << "D " << D;
+    }
+}
+
+namespace {
+
+/// A random-ish signal known at every t: eight sines of random frequency
+/// (0.5-40 Hz), amplitude and phase under a Hann taper over [0, duration],
+/// drawn from a fixed-seed mt19937's raw output (the same on every platform).
+struct RandomishSignal {
+    explicit RandomishSignal(double duration) : duration(duration) {
+        std::mt19937 draw(20261224u);
+        const auto unit = [&draw] { return double(draw()) / 4294967296.0; };  // [0, 1)
+        for (int k = 0; k < 8; ++k) {
+            frequency.push_back(0.5 + 39.5 * unit());
+            amplitude.push_back(1e-3 * (0.2 + unit()));
+            phase.push_back(2 * kPi * unit());
+        }
+    }
+    double operator()(double t) const {
+        if (t <= 0 || t >= duration) return 0.0;
+        double x = 0;
+        for (size_t k = 0; k < frequency.size(); ++k)
+            x += amplitude[k] * std::sin(2 * kPi * frequency[k] * t + phase[k]);
+        return std::pow(std::sin(kPi * t / duration), 2) * x;
+    }
+    double duration;
+    std::vector<double> frequency, amplitude, phase;
+};
+
+/// The cross-correlation at one lag, summed directly: sum over every i with
+/// both samples present of xm[i + L] xd[i].
+double directCorrelation(const std::vector<double>& xm, const std::vector<double>& xd, long L) {
+    double s = 0;
+    for (long i = 0; i < long(xd.size()); ++i)
+        if (i + L >= 0 && i + L < long(xm.size())) s += xm[size_t(i + L)] * xd[size_t(i)];
+    return s;
+}
+
+/// J1 as MODEL.md section 9 defines it, by direct sums at every lag: the
+/// largest r(L) over |L| <= maxLag (the first from -maxLag; lag 0 unless
+/// another is strictly larger), then the vertex of the parabola through it
+/// and its neighbours when it is inside the range and the parabola opens down.
+double directJ1(const std::vector<double>& xm, const std::vector<double>& xd, double Ts, long maxLag) {
+    std::vector<double> r;
+    for (long L = -maxLag; L <= maxLag; ++L) r.push_back(directCorrelation(xm, xd, L));
+    long best = 0;
+    for (long L = -maxLag; L <= maxLag; ++L)
+        if (r[size_t(L + maxLag)] > r[size_t(best + maxLag)]) best = L;
+    double vertex = double(best);
+    if (best > -maxLag && best < maxLag) {
+        const double a = r[size_t(best - 1 + maxLag)], b = r[size_t(best + maxLag)],
+                     c = r[size_t(best + 1 + maxLag)];
+        if (a - 2 * b + c < 0) vertex += 0.5 * (a - c) / (a - 2 * b + c);
+    }
+    return vertex * Ts * 1e3;
+}
+
+}  // namespace
+
+TEST(Formulas, J1ByFftIsTheDirectSearchOnARandomishSignal) {
+    // x_m(t) = x(t - D Ts) of a random-ish x, for delays of whole and
+    // fractional samples both ways (D < 0: x_m leads, the peak at a negative
+    // lag). delayJ1 (the correlation by FFT, models/Metrics.cpp) against the
+    // direct sums at every lag written out above: the same J1 to 1e-9 ms; and
+    // the FFT's correlation itself against the direct sum at every lag, to
+    // 1e-12 of |x_m| |x_d| (its rounding is ~1e-15 log2 N). Lengths and lags
+    // that give one block and many (the FFT's 16..4096 samples), lag 0 and
+    // the largest lag n - 1.
+    const double Ts = 1e-3;
+    struct Trial {
+        long n;
+        double D;     // delay [samples]
+        long maxLag;  // [samples]
+    };
+    for (const Trial& trial :
+         {Trial{3001, 7.3, 250}, Trial{3001, -12.6, 250}, Trial{3001, 40.0, 250}, Trial{3001, -0.45, 20},
+          Trial{400, 5.5, 399}, Trial{257, -3.2, 0}, Trial{5000, 2.25, 100}}) {
+        const RandomishSignal x(double(trial.n - 1) * Ts);
+        std::vector<double> xm, xd;
+        for (long i = 0; i < trial.n; ++i) {
+            xd.push_back(x(double(i) * Ts));
+            xm.push_back(x((double(i) - trial.D) * Ts));
+        }
+        SCOPED_TRACE("n " + std::to_string(trial.n) + ", D " + std::to_string(trial.D) + ", lags " +
+                     std::to_string(trial.maxLag));
+        const double expected = directJ1(xm, xd, Ts, trial.maxLag);
+        EXPECT_NEAR(delayJ1(xm, xd, Ts, double(trial.maxLag) * Ts), expected, 1e-9);
+        if (trial.maxLag > 0)  // the random-ish signal's delay is found (to its parabola's bias)
+            EXPECT_NEAR(expected, trial.D * Ts * 1e3, 0.05 * Ts * 1e3);
+
+        double normM = 0, normD = 0;
+        for (long i = 0; i < trial.n; ++i) {
+            normM += xm[size_t(i)] * xm[size_t(i)];
+            normD += xd[size_t(i)] * xd[size_t(i)];
+        }
+        const std::vector<double> r = crossCorrelation(xm, xd, trial.maxLag);
+        ASSERT_EQ(long(r.size()), 2 * trial.maxLag + 1);
+        double worst = 0;
+        for (long L = -trial.maxLag; L <= trial.maxLag; ++L)
+            worst = std::max(worst, std::abs(r[size_t(L + trial.maxLag)] - directCorrelation(xm, xd, L)));
+        EXPECT_LT(worst, 1e-12 * std::sqrt(normM * normD));
     }
 }
 

@@ -4,10 +4,13 @@
 // rows up to the last flush in timeseries.csv.part; no final file ever
 // appears half-written.
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
 #include <csignal>
+#include <functional>
+#include <optional>
 #include <thread>
 
 #include "SafetySupport.h"
@@ -69,6 +72,71 @@ void expectInterruptedOutputs(const std::string& dir, const char* signal) {
     EXPECT_TRUE(std::isfinite(jsonNumber(json, "J2_nrms_percent")));
 }
 
+/// Polls (every 10 ms) until done() or `seconds` have passed; whether done().
+bool waitUntil(const std::function<bool()>& done, double seconds) {
+    const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+    while (!done()) {
+        if (std::chrono::steady_clock::now() > end) return false;
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    return true;
+}
+
+/// How pid ended, waiting at most `seconds`; none (and the child killed
+/// with SIGKILL, then reaped) when it is still running by then.
+std::optional<ProcessExit> waitAtMost(pid_t pid, double seconds) {
+    ProcessExit e;
+    int status = 0;
+    if (!waitUntil([&] { return ::waitpid(pid, &status, WNOHANG) == pid; }, seconds)) {
+        ::kill(pid, SIGKILL);
+        ::waitpid(pid, &status, 0);
+        return std::nullopt;
+    }
+    e.pid = pid;
+    if (WIFEXITED(status)) e.exitCode = WEXITSTATUS(status);
+    if (WIFSIGNALED(status)) e.signal = WTERMSIG(status);
+    return e;
+}
+
+/// t of the last whole row of a CSV file being written (NaN before a row).
+double lastRowTime(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) return NAN;
+    in.seekg(0, std::ios::end);
+    const std::streamoff size = in.tellg();
+    in.seekg(std::max<std::streamoff>(0, size - 8192));
+    const std::string tail((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const size_t end = tail.rfind('\n');
+    if (end == std::string::npos || end == 0) return NAN;
+    const size_t start = tail.rfind('\n', end - 1);
+    if (start == std::string::npos) return NAN;
+    return std::strtod(tail.c_str() + start + 1, nullptr);
+}
+
+/// A chirp of `duration` s at `rateHz` on the reference engine into dir,
+/// followed until its loop has ended: its last sample's row (t = duration)
+/// is in timeseries.csv.part, or timeseries.csv is there (as main had it,
+/// renamed before the metrics). Returns the child, or -1 (a test failure)
+/// when that did not come within a bound.
+pid_t startAndAwaitThePostRunPhase(const std::string& dir, const std::string& duration, double rateHz) {
+    char rate[32];
+    std::snprintf(rate, sizeof rate, "%g", rateHz);
+    const pid_t pid = spawnVrths({"chirp", "--engine", "reference", "--chirp.duration", duration,
+                                  "--control.rate_hz", rate, "--out", dir});
+    EXPECT_GT(pid, 0);
+    const double end = std::stod(duration);
+    const bool after = waitUntil(
+        [&] {
+            return fs::exists(dir + "/timeseries.csv") ||
+                   std::abs(lastRowTime(dir + "/timeseries.csv.part") - end) < 0.5 / rateHz;
+        },
+        600);
+    EXPECT_TRUE(after) << "the run's last row never reached " << dir << "/timeseries.csv.part";
+    if (after) return pid;
+    waitAtMost(pid, 0);
+    return -1;
+}
+
 }  // namespace
 
 TEST(Interrupt, SigintMidRunWritesEverythingAndExits130) {
@@ -108,6 +176,77 @@ TEST(Interrupt, AKilledRunLeavesItsFlushedRowsInThePartFile) {
     const TimeSeries ts = TimeSeries::readCsv(dir + "/rows.csv");  // throws on a broken row
     EXPECT_GT(ts.rows(), 100u);
     EXPECT_EQ(ts.at(0, ts.column("t")), 0.0);
+    fs::remove_all(dir);
+}
+
+TEST(Interrupt, SigtermDuringThePostRunMetricsAbandonsThemAndExits143) {
+    // 1e6 samples (1 s at 1 MHz): the metrics after the run took minutes when
+    // J1 searched every lag by direct sums, SIGTERM unanswered meanwhile; now
+    // they are steps of O(n log n) with the stop request checked between.
+    // SIGTERM once the loop has ended: the metrics are abandoned, the rows
+    // all kept, exit 143. The wait is bounded (60 s), not timed.
+    const std::string dir = tempPath("sigterm_metrics");
+    const pid_t pid = startAndAwaitThePostRunPhase(dir, "1", 1e6);
+    ASSERT_GT(pid, 0);
+    ::kill(pid, SIGTERM);
+    const std::optional<ProcessExit> child = waitAtMost(pid, 60);
+    ASSERT_TRUE(child) << "SIGTERM after the run was not answered within 60 s (killed)";
+    ASSERT_EQ(child->signal, 0);
+    EXPECT_EQ(child->exitCode, 143);
+    const std::string json = slurp(dir + "/metrics.json");
+    EXPECT_EQ(jsonRaw(json, "status"), "interrupted");
+    EXPECT_EQ(jsonRaw(json, "signal"), "SIGTERM");
+    EXPECT_EQ(jsonRaw(json, "during"), "metrics");
+    EXPECT_EQ(jsonRaw(json, "message"), "interrupted by SIGTERM during the metrics");
+    EXPECT_EQ(jsonNumber(json, "samples"), 1000001.0);  // the whole run was recorded
+    EXPECT_EQ(jsonNumber(json, "sample"), 1000000.0);
+    EXPECT_EQ(jsonRaw(json, "J1_delay_ms"), "");  // abandoned, not half-computed
+    EXPECT_EQ(jsonRaw(json, "FEI"), "");
+    // Every row is in timeseries.csv, renamed last.
+    EXPECT_FALSE(fs::exists(dir + "/timeseries.csv.part"));
+    std::ifstream csv(dir + "/timeseries.csv");
+    long lines = 0;
+    for (std::string line; std::getline(csv, line);) ++lines;
+    EXPECT_EQ(lines, 1000001 + 1);
+    EXPECT_DOUBLE_EQ(lastRowTime(dir + "/timeseries.csv"), 1.0);
+    fs::remove_all(dir);
+}
+
+TEST(Interrupt, AKillAfterTheRunLeavesNoTimeSeriesWithoutMetrics) {
+    // SIGKILL once the loop has ended, during the metrics: timeseries.csv is
+    // renamed into place only after metrics.json, so there is no
+    // complete-looking timeseries.csv without metrics.json (main renamed it
+    // first, then spent seconds on the metrics of 2e5 samples).
+    const std::string dir = tempPath("sigkill_metrics");
+    const pid_t pid = startAndAwaitThePostRunPhase(dir, "1", 2e5);
+    ASSERT_GT(pid, 0);
+    ::kill(pid, SIGKILL);
+    const std::optional<ProcessExit> child = waitAtMost(pid, 60);
+    ASSERT_TRUE(child);
+    if (fs::exists(dir + "/timeseries.csv")) {  // the kill came after the end
+        EXPECT_TRUE(fs::exists(dir + "/metrics.json")) << "timeseries.csv without metrics.json";
+        EXPECT_EQ(jsonRaw(slurp(dir + "/metrics.json"), "status"), "ok");
+    } else {  // the rows are all in the .part, flushed when the loop ended
+        EXPECT_NEAR(lastRowTime(dir + "/timeseries.csv.part"), 1.0, 1e-9);
+    }
+    fs::remove_all(dir);
+}
+
+TEST(Interrupt, AKillDuringTheComparisonLeavesNoTimeSeriesWithoutMetrics) {
+    // vbi --compare-standard runs the standard model after the case, into
+    // standard/timeseries.csv.part: a kill then leaves neither time series
+    // renamed (main had renamed the case's before the standard model ran).
+    const std::string dir = tempPath("sigkill_compare");
+    const pid_t pid = spawnVrths({"vbi", "--engine", "reference", "--controller", "drc", "--compare-standard",
+                                  "--control.rate_hz", "2e4", "--out", dir});
+    ASSERT_GT(pid, 0);
+    EXPECT_TRUE(waitUntil([&] { return fs::exists(dir + "/standard/timeseries.csv.part"); }, 600));
+    ::kill(pid, SIGKILL);
+    ASSERT_TRUE(waitAtMost(pid, 60));
+    EXPECT_FALSE(fs::exists(dir + "/metrics.json"));
+    EXPECT_FALSE(fs::exists(dir + "/timeseries.csv")) << "the case's time series renamed before its metrics";
+    EXPECT_FALSE(fs::exists(dir + "/standard/timeseries.csv"));
+    EXPECT_TRUE(fs::exists(dir + "/timeseries.csv.part"));
     fs::remove_all(dir);
 }
 

@@ -24,8 +24,7 @@ ExitStatus exciteCommand(const CommandLine& cl) {
     progress.finish();
     if (r.status != RunStatus::Ok) {
         std::fprintf(stderr, "vrths: excite stopped at t = %.4f s (%s): %s (recorded samples kept in %s)\n",
-                     r.run.stats.simulatedTime, statusName(r.run.stats.status), r.run.stats.message.c_str(),
-                     out.dir.c_str());
+                     r.run.stats.simulatedTime, statusName(r.status), r.message.c_str(), out.dir.c_str());
         return r.exitStatus();
     }
     std::printf(

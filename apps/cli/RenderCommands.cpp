@@ -14,6 +14,7 @@
 #include "apps/reports/PaperStudy.h"
 #include "apps/reports/TrackReport.h"
 #include "apps/reports/TuneFigure.h"
+#include "controllers/loop/Interrupt.h"
 #include "render/Figures.h"
 #include "render/RunRecording.h"
 
@@ -103,15 +104,23 @@ RenderOptions renderOptionsFromCommandLine(const CommandLine& cl) {
 }
 
 ExitStatus renderRunDirectory(const RenderOptions& options, const std::string& runDir) {
+    // A run command's --render: a stop request (SIGINT/SIGTERM, installed
+    // for the run) ends the frames at the next one; those written stay.
+    struct Interrupted {
+        int done;
+    };
+    const std::string out = options.out.empty() ? runDir + "/frames" : options.out;
+    Progress progress;
     try {
+        if (interruptSignal()) throw Interrupted{0};
         const RunRecording run = RunRecording::load(runDir);
-        const std::string out = options.out.empty() ? runDir + "/frames" : options.out;
         prepareOutputDir(out);
-        Progress progress;
         const std::string label = "render " + run.controller();
         const auto start = std::chrono::steady_clock::now();
-        const int n = writeFrames(run, options.frames, out,
-                                  [&](int done, int total) { progress.step(label, done, total, "frames"); });
+        const int n = writeFrames(run, options.frames, out, [&](int done, int total) {
+            if (interruptSignal()) throw Interrupted{done};
+            progress.step(label, done, total, "frames");
+        });
         progress.finish();
         const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         std::printf("render: %d frames of %dx%d at %g fps (%.1f frames/s wall) -> %s\n", n,
@@ -119,6 +128,12 @@ ExitStatus renderRunDirectory(const RenderOptions& options, const std::string& r
                     wall > 0 ? n / wall : 0.0, out.c_str());
         if (!options.video.empty()) return assembleVideo(out, options.frames.fps, options.video);
         return kExitOk;
+    } catch (const Interrupted& stop) {
+        progress.finish();
+        std::fprintf(stderr,
+                     "vrths: render interrupted by %s after %d frames (the run's files are complete)\n",
+                     signalName(interruptSignal()).c_str(), stop.done);
+        return exitStatusFor(RunStatus::Interrupted);
     } catch (const std::exception& e) {  // after a run: its own files stay, the rendering failed
         const Failure f = failureOf(e);
         std::fprintf(stderr, "%s\n", f.message.c_str());

@@ -19,11 +19,12 @@ namespace vrths {
 
 namespace {
 
+// The run's status and message: the loop's own, or a stop request's during the metrics after it.
 ExitStatus reportStop(const RunResult& r, const std::string& dir) {
     std::fprintf(stderr, "vrths: %s stopped at t = %.4f s (%s): %s (recorded samples kept in %s)\n",
-                 r.command.c_str(), r.run.stats.simulatedTime, statusName(r.run.stats.status),
-                 r.run.stats.message.c_str(), dir.c_str());
-    return exitStatusFor(r.run.stats.status);
+                 r.command.c_str(), r.run.stats.simulatedTime, statusName(r.status), r.message.c_str(),
+                 dir.c_str());
+    return r.exitStatus();
 }
 
 /// Runs a case into the command's output directory with progress on stderr.
@@ -91,7 +92,7 @@ ExitStatus runVbiCommand(const CommandLine& cl) {
     if (cl.render) render = renderOptionsFromCommandLine(cl);  // validated before any output
     const std::string dir = outputDir(cl);
     const RunResult r = runInto(c, cl, dir);
-    if (r.run.stats.status != RunStatus::Ok) return reportStop(r, dir);
+    if (r.run.stats.status != RunStatus::Ok || r.status == RunStatus::Interrupted) return reportStop(r, dir);
     if (r.status != RunStatus::Ok) {
         std::fprintf(stderr, "vrths: the standard model for --compare-standard stopped (%s)\n",
                      statusName(r.status));

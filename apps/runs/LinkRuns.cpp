@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 
 #include "apps/link/Pacer.h"
 #include "bridge/ModalBridge.h"
@@ -156,8 +157,8 @@ RunResult runSubstructureSide(const Case& c, SubstructureLink& link, const RunOu
     if (stop)
         link.bye(statusName(stop->status), stop->message);
     else
-        link.awaitBye();  // answers a resend of the last measurement; ends on BYE or link.timeout
-    if (csv) csv->commit();
+        link.awaitBye();    // answers a resend of the last measurement; ends on BYE or link.timeout
+    if (csv) csv->flush();  // a write error ends the run here, nothing committed
 
     RunResult r;
     r.command = "vbi";
@@ -192,7 +193,17 @@ RunResult runSubstructureSide(const Case& c, SubstructureLink& link, const RunOu
     }
     m.set("link", linkMetrics);
     m.set("wall_time_s", r.run.stats.wallSeconds);
-    if (writing) m.write(out.dir + "/metrics.json");
+    if (writing) {
+        // timeseries.csv last, as a table's run (Run.cpp): never a complete-looking series alone.
+        m.write(out.dir + "/metrics.json");
+        try {
+            if (csv) csv->commit();
+        } catch (...) {
+            std::error_code ec;
+            std::filesystem::remove(out.dir + "/metrics.json", ec);
+            throw;
+        }
+    }
     r.metrics = std::move(m);
     r.run.series = std::move(series);
     return r;

@@ -207,7 +207,8 @@ RobustnessResult runRobustness(const Config& cfg, CaseCommand runCase, long samp
         o.sample = sample;
         o.plant = plant;
         const RunResult r = nominalCase.runOn(plant);
-        o.status = r.run.stats.status;
+        // A stop request during the run's metrics interrupts the draw too.
+        o.status = r.status == RunStatus::Interrupted ? r.status : r.run.stats.status;
         o.limit = r.run.stop ? r.run.stop->reason : "";
         if (nominalPlant.isCar()) {
             // The worst table's J1-J3 (each the largest over the tables, as

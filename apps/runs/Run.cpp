@@ -1,6 +1,8 @@
 #include "Run.h"
 
+#include <fcntl.h>
 #include <fnmatch.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
@@ -21,6 +23,7 @@
 #include "controllers/DesignReport.h"
 #include "controllers/LoopAnalysis.h"
 #include "controllers/NoneController.h"
+#include "controllers/loop/Interrupt.h"
 #include "models/FrequencyMetrics.h"
 #include "models/Metrics.h"
 
@@ -152,7 +155,10 @@ void addStopRecord(JsonObject& m, const std::optional<LoopStop>& stop) {
         return;
     }
     if (stop->status == RunStatus::Interrupted) {
-        s.set("signal", stop->reason).set("sample", stop->sample).set("time_s", stop->time);
+        s.set("signal", stop->reason)
+            .set("during", "run")
+            .set("sample", stop->sample)
+            .set("time_s", stop->time);
         m.set("interrupted", s);
         return;
     }
@@ -531,6 +537,21 @@ LoopResult Case::runCarLoop(VbiModel model, const PlantParams& simulated, const 
 
 namespace {
 
+/// Thrown at a checkpoint of the post-run metrics when a stop request came
+/// after the loop ended (Case::execute); not a std::exception, so that no
+/// handler of a metric's own failure takes it.
+struct MetricsInterrupted {};
+
+/// Writes a file's data to the disk now (fsync, through a descriptor of its
+/// own), so that the commit at the end, after the metrics, has little left
+/// to wait for; a failure shows again at the commit's own fsync.
+void syncToDisk(const std::string& path) {
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0) return;
+    ::fsync(fd);
+    ::close(fd);
+}
+
 /// A run evaluated window by window (metrics.window; docs/MODEL.md section
 /// 9): each window's criteria (chirp runs: J1-J3 and the mean positions;
 /// vbi runs: the table's mean and peak), and for the whole run the peaks of
@@ -691,6 +712,7 @@ RunResult Case::execute(const PlantParams& simulated, const RunOutput* out, cons
             writeFileAtomically(dir + "/track_profile.csv", trackProfileCsv(trackProfileOf(*m_cfg)));
     }
     const char* command = commandName(m_command);
+    std::vector<std::unique_ptr<CsvStream>> streams;  // committed last, the run's own the very last
     RunWindows windows(m_command == CaseCommand::Chirp, m_engine.samplePeriod(), m_maxLag);
     const auto runStreamed = [&](VbiModel model, const std::string& csvPath, const std::string& label,
                                  const SampledLoop::WindowCallback& onWindow = {}, bool paced = false) {
@@ -702,7 +724,14 @@ RunResult Case::execute(const PlantParams& simulated, const RunOutput* out, cons
             tick = [&progress, label, end](long k, double t) { progress(label, k, t, end); };
         }
         LoopResult r = runLoop(model, simulated, csv.get(), tick, hooks, onWindow, paced);
-        if (csv) csv->commit();  // whatever was recorded is kept, also after a trip or a signal
+        // Whatever was recorded is kept, also after a trip or a signal: the
+        // rows are written now (a write error ends the run here, nothing
+        // committed) and renamed to PATH once metrics.json is written.
+        if (csv) {
+            csv->flush();
+            syncToDisk(csv->partPath());
+            streams.push_back(std::move(csv));
+        }
         return r;
     };
 
@@ -733,120 +762,152 @@ RunResult Case::execute(const PlantParams& simulated, const RunOutput* out, cons
     const double Ts = m_engine.samplePeriod();
     RunStatus status = run.stats.status;
     std::string message = run.stats.message;
-
-    // Without the series (metrics.keep_series = off) the peaks come from the
-    // windows; they are the same numbers.
-    const auto peak = [&](const std::string& column) {
-        return m_keepSeries ? maxAbs(ts.get(column)) : windows.peak(column);
+    // A stop request that comes after the loop ended (a loop that ended on
+    // one has answered it): the metrics still to compute are abandoned at
+    // the next checkpoint, each a bounded step (the metrics are O(n log n)).
+    bool signalAnswered = run.stats.status == RunStatus::Interrupted;
+    const auto checkpoint = [&signalAnswered] {
+        if (!signalAnswered && interruptSignal() != 0) throw MetricsInterrupted{};
     };
-    if (m_command == CaseCommand::Chirp && !m_keepSeries) {
-        // The rows were evaluated window by window and are gone: what
-        // merges from windows is given for the whole run, J1, FEI and TI
-        // (which need the whole signals) per window only.
-        if (run.samples >= 2) {
-            m.set("J2_nrms_percent", windows.J2()).set("J3_peak_percent", windows.J3());
-            m.set("max_abs_x_ref", peak("x_ref")).set("max_abs_x_table", peak("x_table"));
-            m.set("max_abs_p_load", peak("p_load"));
-        }
-    } else if (m_command == CaseCommand::Chirp) {
-        // Frequency-domain evaluation index over the chirp's band (docs/MODEL.md
-        // section 9); a run stopped within its first samples has no content there.
-        const auto addFei = [&](JsonObject& to, const std::vector<double>& xm,
-                                const std::vector<double>& xd) {
-            try {
-                const FrequencyEvaluation fei = frequencyEvaluationIndex(xm, xd, Ts, m_chirp.f0, m_chirp.f1);
-                JsonObject f;
-                f.set("amplitude", fei.amplitude).set("phase_deg", fei.phaseDeg);
-                f.set("equivalent_frequency_hz", fei.equivalentFrequency).set("delay_ms", fei.delayMs);
-                to.set("FEI", f);
-                to.set("FEI_amplitude", fei.amplitude)
-                    .set("FEI_phase_deg", fei.phaseDeg)
-                    .set("FEI_delay_ms", fei.delayMs);
-            } catch (const std::invalid_argument& ex) {
-                // Another reference need not fill the chirp's band.
-                if (run.stats.status == RunStatus::Ok && !hooks.reference) throw;
-                to.set("FEI_unavailable", ex.what());
-            }
+    try {
+        checkpoint();
+        // Without the series (metrics.keep_series = off) the peaks come from the
+        // windows; they are the same numbers.
+        const auto peak = [&](const std::string& column) {
+            return m_keepSeries ? maxAbs(ts.get(column)) : windows.peak(column);
         };
-        const TrackingErrors e = m_plant.isCar() ? TrackingErrors{} : trackingErrors(ts, Ts, m_maxLag);
-        if (m_plant.isCar()) {
-            addCarChirpMetrics(m, ts, m_plant.tables, m_chirp, Ts, m_maxLag, addFei);
-        } else if (ts.rows() >= 2) {
-            const auto xm = ts.get("x_table"), xd = ts.get("x_ref");
-            m.set("J1_delay_ms", e.J1).set("J2_nrms_percent", e.J2).set("J3_peak_percent", e.J3);
-            addFei(m, xm, xd);
-            m.set("tracking_indicator_m2", trackingIndicator(xm, xd));
-            m.set("max_abs_x_ref", maxAbs(xd)).set("max_abs_x_table", maxAbs(xm));
-            m.set("max_abs_p_load", maxAbs(ts.get("p_load")));
-        }
-    } else {
-        const ModalBridge bridge(m_vbi.bridge, Ts);
-        addVbiCaseFields(m, *this);
-        // Every column is there in process; another substructure
-        // (hooks.substructure) may record fewer of the bridge's.
-        const auto has = [&](const std::string& column) {
-            return m_keepSeries ? ts.column(column) >= 0 : windows.has(column);
-        };
-        if (run.samples >= 2 && m_plant.isCar()) {
-            addCarVbiMetrics(m, ts, m_plant.tables, bridge.numSpans());
-        } else if (run.samples >= 2) {
-            const std::vector<std::string> midspans = midspanColumns(bridge.numSpans());
-            if (std::all_of(midspans.begin(), midspans.end(), has)) {
-                std::vector<double> maxMid;
-                for (const auto& name : midspans) maxMid.push_back(peak(name));
-                m.set("max_midspan_deflection_m", maxMid);
+        if (m_command == CaseCommand::Chirp && !m_keepSeries) {
+            // The rows were evaluated window by window and are gone: what
+            // merges from windows is given for the whole run, J1, FEI and TI
+            // (which need the whole signals) per window only.
+            if (run.samples >= 2) {
+                m.set("J2_nrms_percent", windows.J2()).set("J3_peak_percent", windows.J3());
+                m.set("max_abs_x_ref", peak("x_ref")).set("max_abs_x_table", peak("x_table"));
+                m.set("max_abs_p_load", peak("p_load"));
             }
-            const auto names = m_plant.vehicle.massNames();
-            if (m_plant.numMasses() > 0) m.set("max_carbody_acceleration_m_s2", peak("a_" + names.back()));
-            m.set("max_abs_x_table", peak("x_table"));
-            if (has("F_I")) m.set("max_F_I_N", peak("F_I"));
-            if (has("a_train_carbody_max"))
-                m.set("max_train_carbody_acceleration_m_s2", peak("a_train_carbody_max"));
-        }
-        if (m_compare && status == RunStatus::Ok) {
-            if (writing) prepareOutputDir(dir + "/standard");
-            result.standard = std::make_shared<LoopResult>(runStreamed(
-                VbiModel::Standard, dir + "/standard/timeseries.csv", "vbi standard/" + m_engine.engine));
-            const LoopResult& standard = *result.standard;
-            JsonObject c;
-            c.set("status", statusName(standard.stats.status));
-            addStopRecord(c, standard.stop);
-            if (standard.stats.status == RunStatus::Ok && standard.series.rows() == ts.rows() &&
-                m_plant.isCar()) {
-                addCarComparison(m, c, ts, standard.series, m_plant.tables, Ts, m_maxLag);
-            } else if (standard.stats.status == RunStatus::Ok && standard.series.rows() == ts.rows()) {
-                const auto xm = ts.get("x_table"), xs = standard.series.get("x_table");
-                c.set("wheelset_nrms_error_percent", nrmsJ2(xm, xs));
-                c.set("wheelset_peak_error_percent", peakJ3(xm, xs));
-                c.set("wheelset_delay_ms", delayJ1(xm, xs, Ts, m_maxLag));
-                c.set("max_abs_x_wheelset_standard_m", maxAbs(xs));
-                m.set("wheelset_nrms_error_percent", nrmsJ2(xm, xs));
-                m.set("wheelset_peak_error_percent", peakJ3(xm, xs));
-            } else {
-                c.set("message", standard.stats.message);
-                // The comparison is incomplete: the run's status says why.
-                status =
-                    standard.stats.status == RunStatus::Ok ? RunStatus::Interlock : standard.stats.status;
-                message = "standard model: " + standard.stats.message;
-                m.set("status", statusName(status)).set("message", message);
+        } else if (m_command == CaseCommand::Chirp) {
+            // Frequency-domain evaluation index over the chirp's band (docs/MODEL.md
+            // section 9); a run stopped within its first samples has no content there.
+            const auto addFei = [&](JsonObject& to, const std::vector<double>& xm,
+                                    const std::vector<double>& xd) {
+                checkpoint();  // once per table
+                try {
+                    const FrequencyEvaluation fei =
+                        frequencyEvaluationIndex(xm, xd, Ts, m_chirp.f0, m_chirp.f1);
+                    JsonObject f;
+                    f.set("amplitude", fei.amplitude).set("phase_deg", fei.phaseDeg);
+                    f.set("equivalent_frequency_hz", fei.equivalentFrequency).set("delay_ms", fei.delayMs);
+                    to.set("FEI", f);
+                    to.set("FEI_amplitude", fei.amplitude)
+                        .set("FEI_phase_deg", fei.phaseDeg)
+                        .set("FEI_delay_ms", fei.delayMs);
+                } catch (const std::invalid_argument& ex) {
+                    // Another reference need not fill the chirp's band.
+                    if (run.stats.status == RunStatus::Ok && !hooks.reference) throw;
+                    to.set("FEI_unavailable", ex.what());
+                }
+            };
+            const TrackingErrors e = m_plant.isCar() ? TrackingErrors{} : trackingErrors(ts, Ts, m_maxLag);
+            checkpoint();
+            if (m_plant.isCar()) {
+                addCarChirpMetrics(m, ts, m_plant.tables, m_chirp, Ts, m_maxLag, addFei);
+            } else if (ts.rows() >= 2) {
+                const auto xm = ts.get("x_table"), xd = ts.get("x_ref");
+                m.set("J1_delay_ms", e.J1).set("J2_nrms_percent", e.J2).set("J3_peak_percent", e.J3);
+                addFei(m, xm, xd);
+                checkpoint();
+                m.set("tracking_indicator_m2", trackingIndicator(xm, xd));
+                m.set("max_abs_x_ref", maxAbs(xd)).set("max_abs_x_table", maxAbs(xm));
+                m.set("max_abs_p_load", maxAbs(ts.get("p_load")));
             }
-            c.set("wall_time_s", standard.stats.wallSeconds);
-            m.set("standard", c);
+        } else {
+            const ModalBridge bridge(m_vbi.bridge, Ts);
+            addVbiCaseFields(m, *this);
+            // Every column is there in process; another substructure
+            // (hooks.substructure) may record fewer of the bridge's.
+            const auto has = [&](const std::string& column) {
+                return m_keepSeries ? ts.column(column) >= 0 : windows.has(column);
+            };
+            if (run.samples >= 2 && m_plant.isCar()) {
+                addCarVbiMetrics(m, ts, m_plant.tables, bridge.numSpans());
+            } else if (run.samples >= 2) {
+                const std::vector<std::string> midspans = midspanColumns(bridge.numSpans());
+                if (std::all_of(midspans.begin(), midspans.end(), has)) {
+                    std::vector<double> maxMid;
+                    for (const auto& name : midspans) maxMid.push_back(peak(name));
+                    m.set("max_midspan_deflection_m", maxMid);
+                }
+                const auto names = m_plant.vehicle.massNames();
+                if (m_plant.numMasses() > 0)
+                    m.set("max_carbody_acceleration_m_s2", peak("a_" + names.back()));
+                m.set("max_abs_x_table", peak("x_table"));
+                if (has("F_I")) m.set("max_F_I_N", peak("F_I"));
+                if (has("a_train_carbody_max"))
+                    m.set("max_train_carbody_acceleration_m_s2", peak("a_train_carbody_max"));
+            }
+            checkpoint();  // before the comparison's run
+            if (m_compare && status == RunStatus::Ok) {
+                if (writing) prepareOutputDir(dir + "/standard");
+                result.standard = std::make_shared<LoopResult>(runStreamed(
+                    VbiModel::Standard, dir + "/standard/timeseries.csv", "vbi standard/" + m_engine.engine));
+                const LoopResult& standard = *result.standard;
+                if (standard.stats.status == RunStatus::Interrupted) signalAnswered = true;
+                JsonObject c;
+                c.set("status", statusName(standard.stats.status));
+                addStopRecord(c, standard.stop);
+                if (standard.stats.status == RunStatus::Ok && standard.series.rows() == ts.rows() &&
+                    m_plant.isCar()) {
+                    addCarComparison(m, c, ts, standard.series, m_plant.tables, Ts, m_maxLag);
+                } else if (standard.stats.status == RunStatus::Ok && standard.series.rows() == ts.rows()) {
+                    const auto xm = ts.get("x_table"), xs = standard.series.get("x_table");
+                    c.set("wheelset_nrms_error_percent", nrmsJ2(xm, xs));
+                    c.set("wheelset_peak_error_percent", peakJ3(xm, xs));
+                    c.set("wheelset_delay_ms", delayJ1(xm, xs, Ts, m_maxLag));
+                    c.set("max_abs_x_wheelset_standard_m", maxAbs(xs));
+                    m.set("wheelset_nrms_error_percent", nrmsJ2(xm, xs));
+                    m.set("wheelset_peak_error_percent", peakJ3(xm, xs));
+                } else {
+                    c.set("message", standard.stats.message);
+                    // The comparison is incomplete: the run's status says why.
+                    status =
+                        standard.stats.status == RunStatus::Ok ? RunStatus::Interlock : standard.stats.status;
+                    message = "standard model: " + standard.stats.message;
+                    m.set("status", statusName(status)).set("message", message);
+                }
+                c.set("wall_time_s", standard.stats.wallSeconds);
+                m.set("standard", c);
+            }
         }
+        checkpoint();
+        if (m_keepSeries) addCommandMetrics(m, ts, m_engine.samplePeriod());
+        checkpoint();
+        // The designed loop's noise figure runs fresh instances of the law: only
+        // after a run whose law ran to the end (a law that threw or tripped the
+        // run is not run again outside the loop's guard), and a law that throws
+        // there leaves the figure out with why.
+        if (!hooks.controller && run.stats.status == RunStatus::Ok)
+            if (const auto loop = designedLoopOf(m_controllerName, m_ctx);
+                loop && m_model == VbiModel::Rths) {
+                try {
+                    m.set("command_noise_rms", commandNoiseRms(loop->first, loop->second, m_sensors));
+                } catch (const std::exception& e) {
+                    m.set("command_noise_unavailable", std::string(e.what()));
+                }
+            }
+        checkpoint();  // the last: from here on the outputs are written whole
+    } catch (const MetricsInterrupted&) {
+        // What the run itself counted stays; what would have come from its rows does not.
+        const std::string name = signalName(interruptSignal());
+        m = runMetrics(command, *this, run, hooks);
+        status = RunStatus::Interrupted;
+        message = "interrupted by " + name + " during the metrics";
+        m.set("status", statusName(status)).set("message", message);
+        JsonObject s;
+        s.set("signal", name).set("during", "metrics").set("sample", run.samples - 1);
+        s.set("time_s", run.samples > 0 ? double(run.samples - 1) * Ts : 0.0);
+        m.set("interrupted", s);
+        if (m_command == CaseCommand::Vbi) addVbiCaseFields(m, *this);
     }
-    if (m_keepSeries) addCommandMetrics(m, ts, m_engine.samplePeriod());
-    // The designed loop's noise figure runs fresh instances of the law: only
-    // after a run whose law ran to the end (a law that threw or tripped the
-    // run is not run again outside the loop's guard), and a law that throws
-    // there leaves the figure out with why.
-    if (!hooks.controller && run.stats.status == RunStatus::Ok)
-        if (const auto loop = designedLoopOf(m_controllerName, m_ctx); loop && m_model == VbiModel::Rths) {
-            try {
-                m.set("command_noise_rms", commandNoiseRms(loop->first, loop->second, m_sensors));
-            } catch (const std::exception& e) {
-                m.set("command_noise_unavailable", std::string(e.what()));
-            }
-        }
     if (m_windowRows > 0) m.set("windows", windows.windows());
     addEngineCounts(m, m_faults, run);
     if (run.realtime) m.set("realtime", *run.realtime);
@@ -855,11 +916,25 @@ RunResult Case::execute(const PlantParams& simulated, const RunOutput* out, cons
         result.warnings.push_back("realtime.priority " + std::to_string(m_realtime.priority) + ": " +
                                   refusal + "; the run went on at " +
                                   (*run.realtime).json().at("scheduler").get<std::string>());
-    if (writing) m.write(dir + "/metrics.json");
     result.status = status;
     result.message = message;
     result.metrics = std::move(m);
-    if (writing && m_writeMat) writeRunMat(dir + "/" + kMatFileName, result, *m_cfg, out->timeseries);
+    if (!writing) return result;
+    // timeseries.csv is renamed into place last: beside it every other
+    // output is complete, and a run killed before leaves only .part rows
+    // (and perhaps metrics.json), never a complete-looking series alone.
+    try {
+        if (m_writeMat) writeRunMat(dir + "/" + kMatFileName, result, *m_cfg, out->timeseries);
+        result.metrics.write(dir + "/metrics.json");
+        for (auto it = streams.rbegin(); it != streams.rend(); ++it) (*it)->commit();
+    } catch (...) {
+        // An output or the rows could not all be written: none of the
+        // others then (a status never describes rows that are not there).
+        std::error_code ec;
+        fs::remove(dir + "/metrics.json", ec);
+        fs::remove(dir + "/" + kMatFileName, ec);
+        throw;
+    }
     return result;
 }
 

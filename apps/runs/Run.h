@@ -15,11 +15,15 @@
 //
 // Outputs (RunOutput::dir set): the earlier run's files of the same names
 // removed (prepareOutputDir), config.ini first, then the rows stream to
-// timeseries.csv.part (renamed to timeseries.csv at the end), then
-// metrics.json, and with output.mat = on results.mat (MatFile.h); every
-// file appears complete or not at all. A vbi case with
-// the comparison on also writes DIR/standard/timeseries.csv. Nothing is
-// printed: progress goes to the callback, warnings are returned.
+// timeseries.csv.part; after the metrics, with output.mat = on results.mat
+// (MatFile.h), then metrics.json, and last the rename of the .part to
+// timeseries.csv, so a timeseries.csv is only ever beside the complete
+// outputs of its run; every file appears complete or not at all. A vbi
+// case with the comparison on also writes DIR/standard/timeseries.csv
+// (renamed just before the run's own). A stop request during the metrics
+// (Interrupt.h) abandons them: status Interrupted, the rows all kept
+// (docs/OUTPUTS.md). Nothing is printed: progress goes to the callback,
+// warnings are returned.
 
 #include <functional>
 #include <memory>
