@@ -213,23 +213,27 @@ TEST(Interrupt, SigtermDuringThePostRunMetricsAbandonsThemAndExits143) {
 }
 
 TEST(Interrupt, AKillAfterTheRunLeavesNoTimeSeriesWithoutMetrics) {
-    // SIGKILL once the loop has ended, during the metrics: timeseries.csv is
-    // renamed into place only after metrics.json, so there is no
-    // complete-looking timeseries.csv without metrics.json (main renamed it
-    // first, then spent seconds on the metrics of 2e5 samples).
-    const std::string dir = tempPath("sigkill_metrics");
-    const pid_t pid = startAndAwaitThePostRunPhase(dir, "1", 2e5);
-    ASSERT_GT(pid, 0);
-    ::kill(pid, SIGKILL);
-    const std::optional<ProcessExit> child = waitAtMost(pid, 60);
-    ASSERT_TRUE(child);
-    if (fs::exists(dir + "/timeseries.csv")) {  // the kill came after the end
-        EXPECT_TRUE(fs::exists(dir + "/metrics.json")) << "timeseries.csv without metrics.json";
-        EXPECT_EQ(jsonRaw(slurp(dir + "/metrics.json"), "status"), "ok");
-    } else {  // the rows are all in the .part, flushed when the loop ended
-        EXPECT_NEAR(lastRowTime(dir + "/timeseries.csv.part"), 1.0, 1e-9);
+    // SIGKILL after the loop of 2e5 samples: (1) once its last row is in
+    // timeseries.csv.part, during the metrics; (2) the moment timeseries.csv
+    // appears. timeseries.csv is renamed into place only after metrics.json,
+    // so neither leaves a complete-looking timeseries.csv without
+    // metrics.json (main renamed it first, then spent seconds on the metrics).
+    for (const bool atTheRename : {false, true}) {
+        SCOPED_TRACE(atTheRename ? "killed as timeseries.csv appeared" : "killed during the metrics");
+        const std::string dir = tempPath("sigkill_metrics");
+        const pid_t pid = startAndAwaitThePostRunPhase(dir, "1", 2e5);
+        ASSERT_GT(pid, 0);
+        if (atTheRename) EXPECT_TRUE(waitUntil([&] { return fs::exists(dir + "/timeseries.csv"); }, 600));
+        ::kill(pid, SIGKILL);
+        ASSERT_TRUE(waitAtMost(pid, 60));
+        if (fs::exists(dir + "/timeseries.csv")) {
+            EXPECT_TRUE(fs::exists(dir + "/metrics.json")) << "timeseries.csv without metrics.json";
+            EXPECT_EQ(jsonRaw(slurp(dir + "/metrics.json"), "status"), "ok");
+        } else {  // the rows are all in the .part, flushed when the loop ended
+            EXPECT_NEAR(lastRowTime(dir + "/timeseries.csv.part"), 1.0, 1e-9);
+        }
+        fs::remove_all(dir);
     }
-    fs::remove_all(dir);
 }
 
 TEST(Interrupt, AKillDuringTheComparisonLeavesNoTimeSeriesWithoutMetrics) {
