@@ -154,15 +154,16 @@ TEST(Promises, TheFirstCtrlCWritesTheInterruptedRecordAndASecondKills) {
     ASSERT_TRUE(waitFor([&] { return sizeOf(dir + "/timeseries.csv.part") > 200000; }))
         << "no rows streamed to " << dir << "/timeseries.csv.part";
     ::kill(pid, SIGINT);
-    // The outputs of the interrupted run appear; the process stays (blocked on stderr).
-    const bool written = waitFor([&] { return fs::exists(dir + "/metrics.json"); });
+    // The outputs of the interrupted run appear, timeseries.csv renamed the
+    // last of them; the process stays (blocked on stderr).
+    const bool written = waitFor([&] { return fs::exists(dir + "/timeseries.csv"); });
     int status = 0;
     if (::waitpid(pid, &status, WNOHANG) == pid) {
         ::close(pipe[0]);
         ::close(pipe[1]);
         FAIL() << "vrths ended before the second SIGINT (status " << status << ")";
     }
-    EXPECT_TRUE(written) << "no metrics.json after the first SIGINT";
+    EXPECT_TRUE(written) << "no timeseries.csv after the first SIGINT";
     ::kill(pid, SIGINT);
     const std::optional<int> end = waitBounded(pid, 60);
     ::close(pipe[0]);
