@@ -71,6 +71,9 @@ void checkParameterValue(const ParamSpec& spec, const std::string& value) {
     const std::string& key = spec.key;
     switch (spec.type) {
         case ParamType::Real:
+            // A real key whose default is `auto` (table.scale) also takes
+            // `auto`: its reader resolves it (models/TableScale.h).
+            if (value == "auto" && spec.defaultValue == "auto") break;
             checkNumber(spec, value, parseReal(key, value));
             break;
         case ParamType::Int:

@@ -3,12 +3,42 @@
 #include <cmath>
 
 #include "SafetyParams.h"
+#include "TableScale.h"
 
 namespace vrths {
 
 // Every key of a struct below is one line of its ParamList: the key, the
 // field (whose initializer in Parameters.h is the default), unit, help,
 // check. builtinParameterSpecs and fromConfig both read these lists.
+
+namespace {
+
+// table.scale: a positive number or `auto` (Config.cpp's check accepts
+// `auto` for a real key whose default is `auto`); fromConfig resolves it
+// (models/TableScale.h).
+ParamSpec autoScaleSpec() {
+    ParamSpec s = ParamSpec::real(
+        "table.scale", 1.0, "-",
+        "each table s times Tab. 2's: A_p, V_t, C_tl, valve gain, m_t and limits.force times s (same Eq. 5, "
+        "s times the force); auto: 2 per wheel set on the platen for the car (8, 4, 2 for 1, 2, 4 tables), "
+        "1 for the quarter vehicle (docs/MODEL.md section 14.6)",
+        ParamCheck::Positive);
+    s.defaultValue = "auto";
+    return s;
+}
+
+}  // namespace
+
+bool tableScaleIsAuto(const Config& cfg) { return cfg.getString("table.scale") == "auto"; }
+
+double autoTableScale(const Config& cfg) {
+    if (cfg.getString("specimen") != "car") return 1.0;
+    return 2.0 * 4.0 / double(cfg.getInt("tables"));
+}
+
+double tableScale(const Config& cfg) {
+    return tableScaleIsAuto(cfg) ? autoTableScale(cfg) : cfg.getReal("table.scale");
+}
 
 const ParamList<TableParams>& TableParams::params() {
     using T = TableParams;
@@ -29,10 +59,7 @@ const ParamList<TableParams>& TableParams::params() {
             .real("table.bulk_modulus", &T::bulkModulus, "Pa", "effective bulk modulus beta_e (Tab. 2)",
                   positive)
             .real("table.platen_mass", &T::platenMass, "kg", "platen mass m_t (implied by Eq. 5)", positive)
-            .real("table.scale", &T::scale, "-",
-                  "each table s times Tab. 2's: A_p, V_t, C_tl, valve gain, m_t and limits.force times s "
-                  "(same Eq. 5, s times the force; docs/MODEL.md section 14.6)",
-                  positive);
+            .declare(autoScaleSpec());
     return list;
 }
 
@@ -227,7 +254,9 @@ std::vector<std::string> VehicleParams::massNames() const {
 PlantParams PlantParams::fromConfig(const Config& cfg) {
     PlantParams p = params().read(cfg);
     p.tables = int(cfg.getInt("tables"));
-    p.table = TableParams::params().read(cfg).scaled();
+    p.table = TableParams::params().read(cfg);
+    p.table.scale = tableScale(cfg);
+    p.table = p.table.scaled();
     p.vehicle = VehicleParams::params().read(cfg);
     p.car = CarParams::params().read(cfg);
     const VehicleParams& v = p.vehicle;

@@ -1,5 +1,7 @@
 #include "SafetyParams.h"
 
+#include "TableScale.h"
+
 namespace vrths {
 
 namespace {
@@ -141,7 +143,7 @@ LimitParams LimitParams::disabled() {
 LimitParams LimitParams::fromConfig(const Config& cfg) {
     LimitParams l = params().read(cfg);
     // A table table.scale times Tab. 2's has that much more force (Parameters.h).
-    l.force *= cfg.getReal("table.scale");
+    l.force *= tableScale(cfg);
     return l;
 }
 

@@ -21,6 +21,7 @@ Config carChirp(const std::string& engine, const std::string& duration) {
     declareAllParameters();
     Config cfg;
     cfg.set("specimen", "car");
+    cfg.set("table.scale", "1");  // the numbers below are Tab. 2's table's
     cfg.set("tables", "4");
     cfg.set("controller", "drc");
     cfg.set("sensors.noise", "off");

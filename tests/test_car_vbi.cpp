@@ -8,10 +8,12 @@
 // move as the quarter vehicle's does, with 8 times the force.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
 #include "TestSupport.h"
+#include "models/Files.h"
 #include "models/Json.h"
 #include "models/TimeSeries.h"
 
@@ -24,7 +26,7 @@ namespace {
 /// One 30 m span with 4 modes, the car starting 2 m before it: the run
 /// lasts (2 + 19.875 + 30) m / 97.2 m/s + 0.2 s = 0.73 s at 350 km/h.
 const std::string kShortBridge =
-    "--specimen car --bridge.spans 30 --bridge.modes 4 --run.approach 2 --run.lead_out 0.2 ";
+    "--specimen car --table.scale 1 --bridge.spans 30 --bridge.modes 4 --run.approach 2 --run.lead_out 0.2 ";
 
 struct RunFiles {
     TimeSeries ts;
@@ -145,7 +147,8 @@ TEST(CarVbi, EnginesAgreeOnTheDrcRun) {
 // the difference of a bogie's two wheel sets, which share a platen).
 TEST(CarChirp, EnginesAgreeAndTwoTablesNeverPitchTheBogies) {
     const std::string args =
-        "--specimen car --tables 2 --controller drc --sensors.noise off --chirp.duration 1 --chirp.table 1";
+        "--specimen car --table.scale 1 --tables 2 --controller drc --sensors.noise off --chirp.duration 1 "
+        "--chirp.table 1";
     const RunFiles a = run("chirp", args + " --engine simbody --simbody.accuracy 1e-7", "chirp_sb");
     const RunFiles b = run("chirp", args + " --engine reference --reference.substeps 10", "chirp_ref");
     const double driven = peakOf(b.ts.get("x_table_1"));
@@ -191,4 +194,45 @@ TEST(CarVbi, TabOneCarTimesEightOnOneTableIsEightQuarterVehicles) {
     EXPECT_NEAR(c.metrics["J2_nrms_percent"].get<double>(), q.metrics["J2_nrms_percent"].get<double>(), 1e-9);
     // The pitch is never excited on one platen.
     EXPECT_LT(peakOf(c.ts.get("theta_carbody")), 1e-12);
+}
+
+// table.scale = auto (the default): the car's table is 2 per wheel set on
+// its platen, 8, 4, 2 on 1, 2, 4 tables (the studies' scales), the same run
+// as the explicit value, bit for bit; metrics.json, config.ini (`auto`, as
+// given) and the summary line say so, with the force margin. The quarter
+// vehicle's auto is 1: Tab. 2, the run as before.
+TEST(CarChirp, DefaultTableScaleIsTwoPerWheelSetOnThePlaten) {
+    const std::string chirp = " --controller drc --sensors.noise off --chirp.duration 0.3 --engine reference";
+    for (const auto& [tables, scale] : {std::pair{1, 8}, {2, 4}, {4, 2}}) {
+        const std::string car = "--specimen car --tables " + std::to_string(tables) + chirp;
+        const std::string dir = tempPath("car_auto_" + std::to_string(tables));
+        std::string err, out;
+        ASSERT_EQ(runVrths("chirp " + car + " --out " + dir, &err, &out), 0) << err;
+        const auto m = readJsonFile(dir + "/metrics.json");
+        EXPECT_EQ(m.value("table_scale", 0.0), double(scale)) << tables;
+        EXPECT_EQ(m.value("table_scale_auto", false), true) << tables;
+        // Tab. 2's A_p p_s = 3225 mm^2 x 270 bar = 87.075 kN, times the scale.
+        EXPECT_NEAR(m.value("table_force_capacity_N", 0.0), scale * 3225e-6 * 2.7e7, 1e-6 * scale * 87075);
+        double F = 0;
+        for (const auto& f : m.at("max_abs_F_actuator_per_table")) F = std::max(F, f.get<double>());
+        EXPECT_EQ(m.value("max_abs_F_actuator_N", -1.0), F);
+        EXPECT_EQ(m.value("force_capacity_fraction", -1.0), F / m.value("table_force_capacity_N", 0.0));
+        EXPECT_NE(out.find("table.scale " + std::to_string(scale) + " (auto: 2 per wheel set on the platen)"),
+                  std::string::npos)
+            << out;
+        EXPECT_NE(out.find("% of it"), std::string::npos) << out;
+        const std::string ini = readFile(dir + "/config.ini", "config");
+        EXPECT_NE(ini.find("\nscale = auto\n", ini.find("[table]")), std::string::npos);
+        const TimeSeries autoTs = TimeSeries::readCsv(dir + "/timeseries.csv");
+        fs::remove_all(dir);
+        const RunFiles given = run("chirp", car + " --table.scale " + std::to_string(scale), "car_given");
+        EXPECT_EQ(given.metrics.value("table_scale_auto", true), false);
+        ASSERT_EQ(autoTs.columns(), given.ts.columns());
+        for (const auto& c : autoTs.columns())
+            EXPECT_EQ(autoTs.get(c), given.ts.get(c)) << tables << " " << c;
+    }
+    const RunFiles q = run("chirp", chirp, "quarter_auto"),
+                   q1 = run("chirp", chirp + " --table.scale 1", "quarter_1");
+    EXPECT_FALSE(q.metrics.contains("table_scale"));  // the quarter vehicle's table is Tab. 2
+    for (const auto& c : q.ts.columns()) EXPECT_EQ(q.ts.get(c), q1.ts.get(c)) << c;
 }

@@ -40,6 +40,21 @@ RunResult runInto(const Case& c, const CommandLine& cl, const std::string& dir) 
     return r;
 }
 
+/// A car run's table (metrics.json table_scale, table_force_capacity_N,
+/// max_abs_F_actuator_N): the scale it ran with and its force margin.
+void printCarTable(const nlohmann::ordered_json& m) {
+    if (!m.contains("table_scale")) return;
+    const bool isAuto = m.at("table_scale_auto").get<bool>();
+    const double capacity = m.at("table_force_capacity_N").get<double>();
+    std::printf("table.scale %g%s: capacity A_p*p_s %.1f kN per table", m.at("table_scale").get<double>(),
+                isAuto ? " (auto: 2 per wheel set on the platen)" : "", 1e-3 * capacity);
+    if (m.contains("max_abs_F_actuator_N"))
+        std::printf(", peak actuator force %.2f kN = %.1f %% of it",
+                    1e-3 * m.at("max_abs_F_actuator_N").get<double>(),
+                    100.0 * m.at("force_capacity_fraction").get<double>());
+    std::printf("\n");
+}
+
 }  // namespace
 
 ExitStatus listControllersCommand(const CommandLine& cl) {
@@ -81,6 +96,7 @@ ExitStatus runChirpCommand(const CommandLine& cl) {
     std::printf("chirp %s/%s: %s, J2 %.2f %%, J3 %.2f %%, %ld samples, %.2f s wall -> %s\n",
                 c.controllerName().c_str(), r.run.stats.engine.c_str(), j1, field("J2_nrms_percent"),
                 field("J3_peak_percent"), r.run.samples, r.run.stats.wallSeconds, dir.c_str());
+    printCarTable(m);
     return render ? renderRunDirectory(*render, dir) : kExitOk;
 }
 
@@ -102,6 +118,7 @@ ExitStatus runVbiCommand(const CommandLine& cl) {
                 c.controllerName().c_str(), r.run.stats.engine.c_str(), c.config().getReal("run.speed_kmh"),
                 long(ts.rows()), ts.rows() ? 1e3 * maxAbs(ts.get("midspan_1")) : 0.0, r.run.stats.wallSeconds,
                 dir.c_str());
+    printCarTable(r.metrics.json());
     return render ? renderRunDirectory(*render, dir) : kExitOk;
 }
 

@@ -120,7 +120,8 @@ py::object typedValue(const Config& cfg, const std::string& key) {
     const ParamSpec* spec = findParameter(key);
     if (!spec || !cfg.has(key)) throw py::key_error(key);
     switch (spec->type) {
-        case ParamType::Real:
+        case ParamType::Real:  // `auto` where the key takes it (table.scale) stays a string
+            if (cfg.getString(key) == "auto") return py::str("auto");
             return py::float_(cfg.getReal(key));
         case ParamType::Int:
             return py::int_(cfg.getInt(key));

@@ -223,7 +223,8 @@ matvar_t* fromJson(const char* name, const nlohmann::ordered_json& j) {
 /// A configuration value typed as its declaration says (as Python's Config reads it back).
 matvar_t* configValue(const Config& cfg, const ParamSpec& s) {
     switch (s.type) {
-        case ParamType::Real:
+        case ParamType::Real:  // `auto` where the key takes it (table.scale) stays text
+            if (cfg.getString(s.key) == "auto") return chars(nullptr, "auto");
             return scalar(nullptr, cfg.getReal(s.key));
         case ParamType::Int:
             return scalar(nullptr, double(cfg.getInt(s.key)));

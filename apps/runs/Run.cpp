@@ -23,6 +23,7 @@
 #include "controllers/NoneController.h"
 #include "models/FrequencyMetrics.h"
 #include "models/Metrics.h"
+#include "models/TableScale.h"
 
 namespace fs = std::filesystem;
 
@@ -647,6 +648,22 @@ JsonObject runMetrics(const char* command, const Case& c, const LoopResult& run,
     return m;
 }
 
+/// The car's table: table.scale as the run resolved it (`auto`: 2 per wheel
+/// set on the platen, models/TableScale.h), each table's force capacity
+/// A_p p_s and the peak actuator force against it (the force margin the
+/// summary prints).
+void addTableForceMargin(JsonObject& m, const Case& c) {
+    const TableParams& t = c.plant().table;  // scale folded in
+    const double capacity = t.pistonArea * t.supplyPressure;
+    m.set("table_scale", tableScale(c.config())).set("table_scale_auto", tableScaleIsAuto(c.config()));
+    m.set("table_force_capacity_N", capacity);
+    const auto& j = m.json();
+    if (!j.contains("max_abs_F_actuator_per_table")) return;
+    double F = 0;
+    for (const auto& f : j.at("max_abs_F_actuator_per_table")) F = std::max(F, f.get<double>());
+    m.set("max_abs_F_actuator_N", F).set("force_capacity_fraction", F / capacity);
+}
+
 void addEngineCounts(JsonObject& m, const FaultParams& faults, const LoopResult& run) {
     const EngineStats& stats = run.stats;
     m.set("valve_saturation_count", run.saturated);
@@ -835,6 +852,7 @@ RunResult Case::execute(const PlantParams& simulated, const RunOutput* out, cons
         }
     }
     if (m_keepSeries) addCommandMetrics(m, ts, m_engine.samplePeriod());
+    if (m_plant.isCar()) addTableForceMargin(m, *this);
     // The designed loop's noise figure runs fresh instances of the law: only
     // after a run whose law ran to the end (a law that threw or tripped the
     // run is not run again outside the loop's guard), and a law that throws

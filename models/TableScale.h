@@ -1,0 +1,21 @@
+#pragma once
+// table.scale, resolved: the number a run multiplies Tab. 2's table by
+// (docs/MODEL.md section 14.6). The key holds a positive number or `auto`
+// (its default): 2 per wheel set on the platen for the car (8, 4, 2 for 1,
+// 2, 4 tables: every table count gets the same loaded table), 1 for the
+// quarter vehicle and the bare table (Tab. 2 itself).
+
+#include "Config.h"
+
+namespace vrths {
+
+/// What `table.scale = auto` stands for: 2 x the wheel sets on each platen
+/// for specimen = car (`tables` 1, 2, 4 -> 8, 4, 2), 1 otherwise.
+double autoTableScale(const Config& cfg);
+/// table.scale as a run uses it: the key's number, or autoTableScale(cfg)
+/// for `auto` (ConfigError naming the key otherwise).
+double tableScale(const Config& cfg);
+/// Whether the key reads `auto`.
+bool tableScaleIsAuto(const Config& cfg);
+
+}  // namespace vrths
