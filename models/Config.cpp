@@ -73,7 +73,10 @@ void checkParameterValue(const ParamSpec& spec, const std::string& value) {
         case ParamType::Real:
             // A real key whose default is `auto` (table.scale) also takes
             // `auto`: its reader resolves it (models/TableScale.h).
-            if (value == "auto" && spec.defaultValue == "auto") break;
+            if (spec.defaultValue == "auto") {
+                if (value == "auto") break;
+                if (!readReal(value)) throw ConfigError(key, value, "expected a number or auto");
+            }
             checkNumber(spec, value, parseReal(key, value));
             break;
         case ParamType::Int:

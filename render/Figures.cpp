@@ -264,33 +264,62 @@ Figure trackPsdFigure(const std::string& title, const std::vector<double>& omega
 Figure runTimeSeriesFigure(const RunRecording& run) {
     const auto t = run.column("t");
     const std::string who = run.command() + " " + run.controller();
+    // The car records each table's columns as x_table_1 .. x_table_N: one
+    // curve per table (its number in the legend), the one reference x_ref_1
+    // unless another table's differs from it.
+    std::vector<std::string> tables{""};
+    if (run.column("x_table").empty() && !run.column("x_table_1").empty()) {
+        tables.clear();
+        for (int j = 1; !run.column("x_table_" + std::to_string(j)).empty(); ++j)
+            tables.push_back("_" + std::to_string(j));
+    }
+    const bool car = tables.size() > 1 || !tables[0].empty();
+    const auto label = [&](const char* symbol, const std::string& table) {
+        return std::string(symbol) + (table.empty() ? "" : "," + table.substr(1)) + "#u";
+    };
+    const auto tableColor = [&](size_t j, const char* single) {
+        return car ? seriesColor("", int(j)) : seriesColor(single);
+    };
     std::vector<Axes> axes;
     Axes a;
-    a.title = who + ": platen displacement";
+    a.title = who + ": platen displacement" + (car ? " of each table" : "");
     a.xLabel = "time t [s]";
     a.yLabel = "displacement [mm]";
-    a.curves.push_back(curve("x#dref#u", t, scaled(run.column("x_ref"), 1e3), seriesColor("reference"),
-                             LineStyle::Dashed, 1.4));
-    a.curves.push_back(curve("x#dtable#u", t, scaled(run.column("x_table"), 1e3), seriesColor("drc")));
+    const auto ref1 = run.column("x_ref" + tables[0]);
+    for (size_t j = 0; j < tables.size(); ++j) {
+        const auto ref = run.column("x_ref" + tables[j]);
+        if (j > 0 && ref == ref1) continue;
+        a.curves.push_back(curve(label("x#dref", tables[j]), t, scaled(ref, 1e3),
+                                 j == 0 ? seriesColor("reference") : tableColor(j, "reference"),
+                                 LineStyle::Dashed, 1.4));
+    }
+    for (size_t j = 0; j < tables.size(); ++j)
+        a.curves.push_back(curve(label("x#dtable", tables[j]), t,
+                                 scaled(run.column("x_table" + tables[j]), 1e3), tableColor(j, "drc")));
     axes.push_back(a);
-    if (!run.column("u_cmd").empty()) {
+    if (!run.column("u_cmd" + tables[0]).empty()) {
         Axes u;
         u.title = "command into the table's proportional loop";
         u.xLabel = "time t [s]";
         u.yLabel = "u#dcmd#u [mm]";
-        u.curves.push_back(curve("u#dcmd#u", t, scaled(run.column("u_cmd"), 1e3), seriesColor("outer")));
+        for (size_t j = 0; j < tables.size(); ++j)
+            u.curves.push_back(curve(label("u#dcmd", tables[j]), t,
+                                     scaled(run.column("u_cmd" + tables[j]), 1e3), tableColor(j, "outer")));
         axes.push_back(u);
     }
-    if (!run.column("p_load").empty()) {
-        const auto pl = run.column("p_load");
+    if (!run.column("p_load" + tables[0]).empty()) {
         double peak = 0;
-        for (double v : pl) peak = std::max(peak, std::abs(v));
+        for (const auto& j : tables)
+            for (double v : run.column("p_load" + j)) peak = std::max(peak, std::abs(v));
         const bool kPa = peak < 1e5;  // small pressures (vbi) read better in kPa
         Axes p;
         p.title = "load pressure";
         p.xLabel = "time t [s]";
         p.yLabel = kPa ? "p#dL#u [kPa]" : "p#dL#u [MPa]";
-        p.curves.push_back(curve("p#dL#u", t, scaled(pl, kPa ? 1e-3 : 1e-6), seriesColor("dob")));
+        for (size_t j = 0; j < tables.size(); ++j)
+            p.curves.push_back(curve(label("p#dL", tables[j]), t,
+                                     scaled(run.column("p_load" + tables[j]), kPa ? 1e-3 : 1e-6),
+                                     tableColor(j, "dob")));
         axes.push_back(p);
     }
     if (run.hasBridge()) {
@@ -310,6 +339,16 @@ Figure runTimeSeriesFigure(const RunRecording& run) {
             fi.xLabel = "time t [s]";
             fi.yLabel = "F#dI#u [kN]";
             fi.curves.push_back(curve("F#dI#u", t, scaled(run.column("F_I"), 1e-3), seriesColor("none")));
+            axes.push_back(fi);
+        } else if (!run.column("F_I_1").empty()) {  // the car: each axle's
+            Axes fi;
+            fi.title = "each axle's force on the bridge";
+            fi.xLabel = "time t [s]";
+            fi.yLabel = "F#dI#u [kN]";
+            for (int i = 1; !run.column("F_I_" + std::to_string(i)).empty(); ++i)
+                fi.curves.push_back(curve("F#dI," + std::to_string(i) + "#u", t,
+                                          scaled(run.column("F_I_" + std::to_string(i)), 1e-3),
+                                          seriesColor("", i - 1)));
             axes.push_back(fi);
         }
     }

@@ -126,8 +126,23 @@ void drawAxes(const Axes& a, double charScale) {
     plbox(("g" + xopt).c_str(), 0, 0, ("g" + yopt).c_str(), 0, 0);
     plwidth(1.0);
     plcol0(kInk);
-    plbox(("bcnst" + xopt).c_str(), 0, 0, ("bcnstv" + yopt).c_str(), 0, 0);
-    pllab(a.xLabel.c_str(), a.yLabel.c_str(), a.title.c_str());
+    if (a.xTicks.empty()) {
+        plbox(("bcnst" + xopt).c_str(), 0, 0, ("bcnstv" + yopt).c_str(), 0, 0);
+        pllab(a.xLabel.c_str(), a.yLabel.c_str(), a.title.c_str());
+    } else {
+        // The words under their places (plmtex: distances in character
+        // heights below the viewport, positions as fractions of its width).
+        plbox(("bc" + xopt).c_str(), 0, 0, ("bcnstv" + yopt).c_str(), 0, 0);
+        int rows = 0;
+        for (const auto& t : a.xTicks) {
+            const double x = a.logX ? std::log10(std::max(t.x, 1e-300)) : t.x;
+            if (x < x0 || x > x1) continue;
+            plmtex("b", 1.5 + 1.6 * t.row, (x - x0) / (x1 - x0), 0.5, t.text.c_str());
+            rows = std::max(rows, t.row + 1);
+        }
+        plmtex("b", 1.5 + 1.6 * rows + 0.2, 0.5, 0.5, a.xLabel.c_str());
+        pllab("", a.yLabel.c_str(), a.title.c_str());
+    }
 
     std::vector<PLFLT> px, py;
     std::vector<PLINT> opts, colors, styles;
@@ -211,7 +226,12 @@ void stackAxes(Figure& f) {
     if (n == 0) return;
     // Margins in pixels of the page: room for the title above and the x label below each axes.
     const double W = std::max(100, f.width), H = std::max(100, f.height);
-    const double top = 1.0 - 40.0 / H, bottom = 56.0 / H, gap = 100.0 / H;
+    // Words under the x axis on more than one row (Axes::xTicks) need a line each.
+    int tickRows = 1;
+    for (const auto& a : f.axes)
+        for (const auto& t : a.xTicks) tickRows = std::max(tickRows, t.row + 1);
+    const double extra = 22.0 * double(tickRows - 1);
+    const double top = 1.0 - 40.0 / H, bottom = (56.0 + extra) / H, gap = (100.0 + extra) / H;
     const double h = (top - bottom - gap * double(n - 1)) / double(n);
     const double left = std::min(0.2, 90.0 / W);
     // Outside legends: the widest label (~8.5 px a character at 13 px text)

@@ -42,6 +42,15 @@ struct Axes {
     double yMin = std::numeric_limits<double>::quiet_NaN();
     double yMax = std::numeric_limits<double>::quiet_NaN();
     LegendPlace legend = LegendPlace::Outside;
+    /// Words in place of the x axis's numbers: each text centred under its
+    /// x, on the line of the numbers (row 0) or the one below it (row 1);
+    /// the x label then goes on the line below those. Empty: the numbers.
+    struct XTick {
+        double x = 0;
+        std::string text;
+        int row = 0;
+    };
+    std::vector<XTick> xTicks;
     /// Viewport in normalized page coordinates (set by stackAxes).
     double left = 0.1, right = 0.95, bottom = 0.1, top = 0.9;
 };

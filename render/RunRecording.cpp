@@ -138,6 +138,10 @@ void RunRecording::indexColumns() {
             m_colXVehicle = s.column("x_vehicle");
             m_colYRef = s.column("y_axle_1");
             m_colFI = s.column("F_I_1");
+            for (int i = 1; s.column("y_axle_" + std::to_string(i)) >= 0; ++i) {
+                m_colAxleYRefs.push_back(s.column("y_axle_" + std::to_string(i)));
+                m_colAxleForces.push_back(s.column("F_I_" + std::to_string(i)));
+            }
         }
     }
     for (const auto& c : s.columns()) {
@@ -242,6 +246,10 @@ SceneState RunRecording::stateAt(double t, double traceWindow) const {
         s.yRef = interpolate(m_colYRef, k, w);
         s.contactForce = m_colFI >= 0 ? interpolate(m_colFI, k, w) : 0.0;
         for (int c : m_colMidspans) s.midspans.push_back(interpolate(c, k, w));
+        for (size_t i = 0; i < m_colAxleYRefs.size(); ++i) {
+            s.axleYRefs.push_back(interpolate(m_colAxleYRefs[i], k, w));
+            s.axleForces.push_back(m_colAxleForces[i] >= 0 ? interpolate(m_colAxleForces[i], k, w) : 0.0);
+        }
         // Wheel path: every sample up to t, thinned to at most ~1000 points.
         const size_t stride = std::max<size_t>(1, m_series.rows() / 1000);
         for (size_t r = 0; r <= k; r += stride)

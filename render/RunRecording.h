@@ -83,6 +83,7 @@ private:
     int m_colT = -1, m_colXRef = -1, m_colXTable = -1;
     std::vector<int> m_colMasses;
     int m_colXVehicle = -1, m_colYRef = -1, m_colFI = -1;
+    std::vector<int> m_colAxleYRefs, m_colAxleForces;  ///< the car's y_axle_i, F_I_i
     std::vector<int> m_colMidspans;
     std::vector<int> m_colCarTables, m_colCarRefs;
     int m_colCar[6] = {-1, -1, -1,

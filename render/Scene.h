@@ -58,6 +58,9 @@ struct SceneState {
     std::vector<TracePoint> trace;     ///< recent history, oldest first (may be empty)
     std::vector<PathPoint> wheelPath;  ///< the wheel's path from the start to t (may be empty)
     CarSceneState car;                 ///< the car (SceneStyle::carTables > 0)
+    /// The car on the bridge: y_axle_i and F_I_i of each axle, front (axle 1,
+    /// at xVehicle) first; empty otherwise.
+    std::vector<double> axleYRefs, axleForces;
 };
 
 struct SceneStyle {

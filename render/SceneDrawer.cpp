@@ -211,7 +211,8 @@ SceneLayout computeSceneLayout(int width, int height, bool bridgePanel) {
     L.unit = std::min(width / 1280.0, height / 720.0);
     L.fontScale = std::max(1, int(std::lround(2 * L.unit)));
     const double m = 12 * L.unit;
-    const double headerH = 2 * kCellHeight * L.fontScale + 3 * m;
+    const int lines = bridgePanel ? 3 : 2;
+    const double headerH = lines * kCellHeight * L.fontScale + (lines + 1) * m;
     L.header = {0, height - headerH, double(width), headerH};
     const double bodyTop = height - headerH, bodyH = bodyTop - m;
     double top = bodyTop, tableH = bodyH;
@@ -260,27 +261,39 @@ void SceneDrawer::draw(const SceneState& s, int width, int height) const {
     glFlush();
 }
 
+HeaderText SceneDrawer::headerText(const SceneState& s, int width, int height) const {
+    HeaderText h;
+    h.title = "vrths " + m_style.command + "   controller: " + m_style.controller;
+    h.time = format("t = %.3f s", s.t);
+    h.lines.push_back(
+        m_style.carTables > 0
+            ? (m_style.pitchExaggeration > 0
+                   ? format("displacements x %g, pitch x %g (not to scale), ghosts = x_ref",
+                            m_style.exaggeration, m_style.pitchExaggeration)
+                   : format("displacements x %g (x + xi theta; not to scale), ghosts = x_ref",
+                            m_style.exaggeration))
+            : format("table displacements x %g, ghost = reference x_ref", m_style.exaggeration));
+    // A line of its own: beside the table's factors it does not fit 80-odd
+    // characters, which is what a frame holds at every size (the font scales with it).
+    if (m_style.bridgePanel)
+        h.lines.push_back(
+            format("bridge deflections x %g (half-sine display)", bridgeExaggeration(width, height)));
+    return h;
+}
+
 void SceneDrawer::drawHeader(const SceneState& s, const SceneLayout& L, int width, int height) const {
     const int fs = L.fontScale;
     const double m = 12 * L.unit;
-    const double y1 = L.header.y + L.header.h - m - kCellHeight * fs;
-    const double y2 = y1 - kCellHeight * fs - 0.6 * m;
+    const HeaderText h = headerText(s, width, height);
+    double y = L.header.y + L.header.h - m - kCellHeight * fs;
     color(kInk);
-    const std::string title = "vrths " + m_style.command + "   controller: " + m_style.controller;
-    text(m, y1, title, fs);
-    const std::string time = format("t = %.3f s", s.t);
-    text(width - m - textWidth(time, fs), y1, time, fs);
+    text(m, y, h.title, fs);
+    text(width - m - textWidth(h.time, fs), y, h.time, fs);
     color(kMuted);
-    std::string sub = m_style.carTables > 0
-                          ? (m_style.pitchExaggeration > 0
-                                 ? format("displacements x %g, pitch x %g (not to scale), ghosts = x_ref",
-                                          m_style.exaggeration, m_style.pitchExaggeration)
-                                 : format("displacements x %g (x + xi theta; not to scale), ghosts = x_ref",
-                                          m_style.exaggeration))
-                          : format("table displacements x %g, ghost = reference x_ref", m_style.exaggeration);
-    if (m_style.bridgePanel)
-        sub += format("   bridge deflections x %g (half-sine display)", bridgeExaggeration(width, height));
-    text(m, y2, sub, fs);
+    for (const std::string& l : h.lines) {
+        y -= kCellHeight * fs + 0.6 * m;
+        text(m, y, l, fs);
+    }
     color(kGrid);
     line(0, L.header.y, width, L.header.y, std::max(1.0, L.unit));
 }
@@ -602,7 +615,13 @@ void SceneDrawer::drawTrace(const SceneState& s, const SceneLayout& L) const {
 
     const double pad = 6 * u, ch = kCellHeight * fs;
     color(kInk);
-    text(P.x, P.y + P.h + pad, format("x_ref and x_table, last %g s", W), fs);
+    // The car's trace is table 1's (RunRecording: x_ref_1, x_table_1).
+    const bool car = m_style.carTables > 0;
+    const std::string refName = car ? "x_ref_1" : "x_ref", tableName = car ? "x_table_1" : "x_table";
+    text(P.x, P.y + P.h + pad,
+         car ? format("table 1 of %d, last %g s", m_style.carTables, W)
+             : format("x_ref and x_table, last %g s", W),
+         fs);
     color(kMuted);
     text(P.x + pad, P.y + P.h - pad - ch, "+" + lengthLabel(R), fs);
     text(P.x + pad, P.y + pad, "-" + lengthLabel(R), fs);
@@ -611,15 +630,15 @@ void SceneDrawer::drawTrace(const SceneState& s, const SceneLayout& L) const {
     // Legend centred under the panel, on the time labels' line.
     const double ly = P.y - pad - ch;
     const double sample = 28 * u, gapW = 6 * u, between = 30 * u;
-    const double legendW = 2 * (sample + gapW) + textWidth("x_ref", fs) + between + textWidth("x_table", fs);
+    const double legendW = 2 * (sample + gapW) + textWidth(refName, fs) + between + textWidth(tableName, fs);
     double lx = P.x + 0.5 * (P.w - legendW);
     color(kReference);
     line(lx, ly + 0.6 * ch, lx + sample, ly + 0.6 * ch, 2 * u);
-    text(lx + sample + gapW, ly, "x_ref", fs);
-    lx += sample + gapW + textWidth("x_ref", fs) + between;
+    text(lx + sample + gapW, ly, refName, fs);
+    lx += sample + gapW + textWidth(refName, fs) + between;
     color(kTableTrace);
     line(lx, ly + 0.6 * ch, lx + sample, ly + 0.6 * ch, 2 * u);
-    text(lx + sample + gapW, ly, "x_table", fs);
+    text(lx + sample + gapW, ly, tableName, fs);
 }
 
 void SceneDrawer::drawBridge(const SceneState& s, const SceneLayout& L, double factor) const {
@@ -682,29 +701,71 @@ void SceneDrawer::drawBridge(const SceneState& s, const SceneLayout& L, double f
     color(kReference);
     polyline(path, 1.5 * u);
 
-    // Wheel, quarter-vehicle sketch, the track deformation under it and F_I.
-    const double wx = X(s.xVehicle), wy = trackY + s.yRef * dy;
-    const double r = 7 * u;
-    color(kReference);
-    line(wx, trackY, wx, wy, 2 * u);
-    color(kWheel);
-    fillCircle(wx, wy + r, r);
-    color(kMassColors[0]);
-    fillRect(wx - 14 * u, wy + 2 * r + 6 * u, wx + 14 * u, wy + 2 * r + 14 * u);
-    color(kMassColors[1]);
-    fillRect(wx - 26 * u, wy + 2 * r + 20 * u, wx + 26 * u, wy + 2 * r + 38 * u);
+    // Wheel(s), the vehicle's sketch, the track deformation under each
+    // wheel and F_I: the quarter vehicle's one wheel at x_vehicle, or the
+    // car's four, axle 1 (the front) at x_vehicle and the others behind it
+    // at their true offsets 2 l_t, 2 l_c, 2 (l_c + l_t).
+    const bool car = !s.axleYRefs.empty();
+    // The car's wheels no wider than apart: a bogie's two axles 2 l_t apart stay two.
+    const double r = car ? std::max(1.5 * u, std::min(7 * u, 0.4 * 2 * m_style.halfWheelbase * sx)) : 7 * u;
+    std::vector<double> axleX{s.xVehicle}, axleY{s.yRef};
+    if (car) {
+        const double lc = m_style.halfBogieSpacing, lt = m_style.halfWheelbase;
+        const double offsets[4] = {0, 2 * lt, 2 * lc, 2 * (lc + lt)};
+        axleX.clear();
+        axleY = s.axleYRefs;
+        for (size_t i = 0; i < s.axleYRefs.size(); ++i)
+            axleX.push_back(s.xVehicle - offsets[std::min<size_t>(i, 3)]);
+    }
+    double left = HUGE_VAL, right = -HUGE_VAL, top = -HUGE_VAL;
+    for (size_t i = 0; i < axleX.size(); ++i) {
+        const double wx = X(axleX[i]), wy = trackY + axleY[i] * dy;
+        color(kReference);
+        line(wx, trackY, wx, wy, 2 * u);
+        color(kWheel);
+        fillCircle(wx, wy + r, r);
+        left = std::min(left, wx);
+        right = std::max(right, wx);
+        top = std::max(top, wy + 2 * r);
+    }
+    if (car) {
+        // A bogie over each pair of axles, the car body over both.
+        color(kMassColors[0]);
+        for (size_t b = 0; b + 1 < axleX.size(); b += 2)
+            fillRect(X(axleX[b + 1]) - 4 * u, top + 4 * u, X(axleX[b]) + 4 * u, top + 10 * u);
+        color(kMassColors[1]);
+        fillRect(left - 6 * u, top + 14 * u, right + 6 * u, top + 28 * u);
+        left -= 6 * u;
+        right += 6 * u;
+    } else {
+        color(kMassColors[0]);
+        fillRect(left - 14 * u, top + 6 * u, left + 14 * u, top + 14 * u);
+        color(kMassColors[1]);
+        fillRect(left - 26 * u, top + 20 * u, left + 26 * u, top + 38 * u);
+        left -= 26 * u;
+        right += 26 * u;
+    }
+    // The wheel's numbers on two lines under the panel's title, beside the
+    // sketch (right of it, else left): never under it. Two short lines fit
+    // on one side or the other of any sketch at every frame size.
     color(kInk);
-    const std::string info = format("x = %.1f m   y_ref = %+.3f mm   F_I = %.1f kN", s.xVehicle, s.yRef * 1e3,
-                                    s.contactForce * 1e-3);
-    double tx = wx - 0.5 * textWidth(info, fs);
-    tx = std::clamp(tx, P.x + pad, P.x + P.w - pad - textWidth(info, fs));
-    text(tx, P.y + P.h - pad - 2.5 * ch, info, fs);  // second line, following the wheel
+    const std::string info1 = format(car ? "x = %.1f m   F_I_1 = %.1f kN" : "x = %.1f m   F_I = %.1f kN",
+                                     s.xVehicle, s.contactForce * 1e-3),
+                      info2 = format(car ? "y_axle_1 = %+.3f mm" : "y_ref = %+.3f mm", s.yRef * 1e3);
+    const double infoW = std::max(textWidth(info1, fs), textWidth(info2, fs));
+    double tx = right + pad;
+    if (tx + infoW > P.x + P.w - pad) tx = left - pad - infoW;
+    tx = std::max(tx, P.x + pad);
+    text(tx, P.y + P.h - pad - 2.5 * ch, info1, fs);
+    text(tx, P.y + P.h - pad - 3.7 * ch, info2, fs);
 
     std::string spans;
     for (size_t i = 0; i < B.spans.size(); ++i) spans += format(i ? " + %g" : "%g", B.spans[i]);
     color(kMuted);
     text(P.x + pad, P.y + P.h - pad - ch,
-         format("bridge: %s m spans, gap %g m; wheel path y_ref (red)", spans.c_str(), B.gap), fs);
+         format("bridge: %s m spans, gap %g m; %s (red)", spans.c_str(), B.gap,
+                car ? "axle 1's path y_axle_1" : "wheel path y_ref"),
+         fs);
 }
 
 }  // namespace vrths

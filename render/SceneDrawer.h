@@ -22,6 +22,9 @@
 // body's centre, so the bodies' pitch shows at the same factor as the tables.
 // The header shows the command, the controller, the time and the factors.
 
+#include <string>
+#include <vector>
+
 #include "Scene.h"
 
 namespace vrths {
@@ -43,7 +46,16 @@ struct SceneLayout {
     int fontScale = 2;  ///< screen pixels per font pixel
 };
 
+/// The layout of a frame; with a bridge panel the header has three lines
+/// (the title, the table's factors, the bridge's), else two.
 SceneLayout computeSceneLayout(int width, int height, bool bridgePanel);
+
+/// The header's text: the title line (the time right-aligned on it) and one
+/// line per group of factors, each drawn from the left margin.
+struct HeaderText {
+    std::string title, time;
+    std::vector<std::string> lines;
+};
 
 class SceneDrawer {
 public:
@@ -51,6 +63,8 @@ public:
     const SceneStyle& style() const { return m_style; }
     /// The bridge deflection factor used (style's, or the automatic one).
     double bridgeExaggeration(int width, int height) const;
+    /// What the header shows at state s in a width x height frame.
+    HeaderText headerText(const SceneState& s, int width, int height) const;
     /// Clears and draws the whole frame of width x height pixels.
     void draw(const SceneState& state, int width, int height) const;
 

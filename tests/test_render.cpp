@@ -619,3 +619,76 @@ TEST(Render, RecordedCarRunGivesTheCarsScene) {
     EXPECT_EQ(st.halfBogieSpacing, CarParams().halfBogieSpacing);  // no config.ini: the default car
     EXPECT_EQ(autoPitchExaggeration(1e-4), 500);                   // 0.06 / 1e-4 = 600 -> 500
 }
+
+// The header's lines fit the frame at every size (before, the factors and
+// the bridge's were one line of 111 characters, wider than a frame holds at
+// any size: clipped on the right at 640x360 and 1280x720), and the title
+// does not run into the time.
+TEST(Render, HeaderTextFitsTheFrame) {
+    SceneStyle car = carStyle(100, 8.6875);
+    car.bridgePanel = true;
+    car.bridge = syntheticStyle().bridge;
+    car.bridgeExaggeration = 2000;
+    car.controller = "drc-preview";
+    for (const SceneStyle& st : {syntheticStyle(), car, carStyle(0, 8.6875)})
+        for (const auto& [w, h] : {std::pair{640, 360}, {1280, 720}, {800, 480}, {480, 270}, {1920, 1080}}) {
+            const SceneLayout L = computeSceneLayout(w, h, st.bridgePanel);
+            const int fs = L.fontScale;
+            const double m = 12 * L.unit;
+            SceneState s;
+            s.t = 123.456;
+            const HeaderText text = SceneDrawer(st).headerText(s, w, h);
+            EXPECT_EQ(text.lines.size(), st.bridgePanel ? 2u : 1u);
+            for (const std::string& line : text.lines)
+                EXPECT_LE(m + textWidth(line, fs), w - m) << w << "x" << h << ": " << line;
+            EXPECT_LT(m + textWidth(text.title, fs) + 2 * kCellWidth * fs, w - m - textWidth(text.time, fs))
+                << w << "x" << h;
+            // Every line inside the header's band.
+            const double lines = double(1 + text.lines.size());
+            EXPECT_LE(lines * kCellHeight * fs + lines * m, L.header.h + 1e-9) << w << "x" << h;
+        }
+}
+
+// The car on the bridge: a wheel at each of its four axles (before, axle 1
+// only), axle 1 at x_vehicle and the others behind it at 2 l_t, 2 l_c,
+// 2 (l_c + l_t).
+TEST(Render, CarBridgePanelHasAWheelPerAxle) {
+    SceneStyle st = carStyle(100, 8.6875);
+    st.bridgePanel = true;
+    st.bridge.spans = {66};
+    st.bridgeExaggeration = 2000;
+    st.pathStart = 0;
+    st.pathEnd = 80;
+    SceneState s;
+    s.car.xTables.assign(4, 0.0);
+    s.car.xRefs.assign(4, 0.0);
+    s.xVehicle = 50;
+    s.midspans = {0.0};
+    s.axleYRefs.assign(4, 0.0);
+    s.axleForces.assign(4, 143e3);
+    const int W = 1280, H = 720;
+    const Image im = FrameRenderer(st, W, H).render(s);
+    const SceneLayout L = computeSceneLayout(W, H, true);
+    // The wheels sit on the undeformed track (y_axle = 0): 0.52 of the panel up, radius up to 7 px.
+    const int trackRow = H - int(L.bridge.y + 0.52 * L.bridge.h);
+    const auto isWheel = [&](int x) {  // kWheel (0.18, 0.18, 0.20)
+        for (int y = trackRow - 12; y < trackRow - 2; ++y) {
+            const std::uint8_t* p = im.pixel(x, y);
+            if (std::abs(p[0] - 46) <= 4 && std::abs(p[1] - 46) <= 4 && std::abs(p[2] - 51) <= 4) return true;
+        }
+        return false;
+    };
+    std::vector<int> centres;
+    for (int x = int(L.bridge.x), start = -1; x < int(L.bridge.x + L.bridge.w); ++x) {
+        if (isWheel(x) && start < 0) start = x;
+        if (!isWheel(x) && start >= 0) {
+            centres.push_back((start + x - 1) / 2);
+            start = -1;
+        }
+    }
+    ASSERT_EQ(centres.size(), 4u);
+    const double sx = (L.bridge.w - 40 * L.unit) / 80.0;  // px per metre (pad 20 px each side)
+    const double offsets[4] = {2 * (8.6875 + 1.25), 2 * 8.6875, 2 * 1.25, 0};  // rear first, left to right
+    for (int i = 0; i < 4; ++i)
+        EXPECT_NEAR(centres[size_t(i)], L.bridge.x + 20 * L.unit + (50 - offsets[i]) * sx, 2.0) << i;
+}

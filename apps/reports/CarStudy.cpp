@@ -67,11 +67,15 @@ Figure carTablesFigure(const std::vector<CarStudyCase>& cases) {
         countSet.insert(k.tables);
     }
     const std::vector<int> counts(countSet.begin(), countSet.end());
-    std::string places;  // "1: 1 table; 3-4: 2 tables; 6-9: 4 tables"
+    // The x axis in words: each table's number under its place, the count
+    // of tables under the car centred under its places.
+    std::vector<Axes::XTick> ticks;
     for (int n : counts) {
+        for (int j = 0; j < n; ++j)
+            ticks.push_back({carTablePlace(counts, n, j), "table " + std::to_string(j + 1), 0});
         const double x0 = carTablePlace(counts, n, 0), x1 = carTablePlace(counts, n, n - 1);
-        places += (places.empty() ? "" : "; ") + formatExact(x0) + (n > 1 ? "-" + formatExact(x1) : "") +
-                  ": " + std::to_string(n) + (n == 1 ? " table" : " tables");
+        ticks.push_back(
+            {0.5 * (x0 + x1), n == 1 ? "1 table under the car" : std::to_string(n) + " tables", 1});
     }
     // Whole decades, so that the logarithmic axes are labelled.
     double lo = 1e300, hi = 0;
@@ -89,7 +93,10 @@ Figure carTablesFigure(const std::vector<CarStudyCase>& cases) {
         Axes a;
         a.title = "The car on its tables: " + std::string(p.first == "none" ? "smooth track" : p.first) +
                   ", " + formatExact(p.second) + " km/h";
-        a.xLabel = "place of the table (" + places + ")";
+        a.xLabel = "";
+        a.xTicks = ticks;
+        // One legend, on the top axes (the others keep its room, stackAxes).
+        if (!f.axes.empty()) a.legend = LegendPlace::None;
         a.yLabel = "wheel-set NRMS error [%]";
         a.logY = true;
         if (hi > 0) {
@@ -102,7 +109,11 @@ Figure carTablesFigure(const std::vector<CarStudyCase>& cases) {
             Curve c;
             c.label = controllers[i];
             c.color = seriesColor(controllers[i]);  // the others' palette from its first colour
-            c.width = 2.0;
+            // Where two controllers' errors agree (drc and drc-preview on
+            // smooth track) the later one's thinner dashed line lies on the
+            // earlier one's wider line, so both show.
+            c.width = 1.6 + 0.7 * double(controllers.size() - 1 - i);
+            if (i >= 3) c.style = LineStyle::Dashed;
             for (const auto& k : cases) {
                 if (k.tableNrms.empty() || k.controller != controllers[i] || k.irregularity != p.first ||
                     k.speedKmh != p.second)

@@ -36,7 +36,11 @@ std::vector<CarStudyCase> carStudyCases(const Study& study,
 /// One axes per (track, speed), in the cases' order: for each controller a
 /// step line over the tables, each table's value as a level 0.8 wide at its
 /// place (x = 1 for 1 table, 3-4 for 2, 6-9 for 4; a gap between the
-/// counts), logarithmic in the error. A case without a comparison is left out.
+/// counts), logarithmic in the error. The x axis in words (Axes::xTicks:
+/// "table j" under each place, "N tables" under each count); each later
+/// controller's line thinner, from the fourth on dashed, so that equal
+/// errors show both; the legend once, on the top axes. A case without a
+/// comparison is left out.
 Figure carTablesFigure(const std::vector<CarStudyCase>& cases);
 
 /// The x of table j (0-based) of a case on `tables` tables among the counts
