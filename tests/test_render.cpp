@@ -692,3 +692,29 @@ TEST(Render, CarBridgePanelHasAWheelPerAxle) {
     for (int i = 0; i < 4; ++i)
         EXPECT_NEAR(centres[size_t(i)], L.bridge.x + 20 * L.unit + (50 - offsets[i]) * sx, 2.0) << i;
 }
+
+// A car run's time series (`vrths plot --run` of a car chirp): each table's
+// columns as curves with their data, named by table (before, the axes of
+// x_ref and x_table had no data: the car records x_table_1 .. x_table_N),
+// the one reference x_ref_1 when every table follows it.
+TEST(Figures, CarRunTimeSeriesHasEachTablesCurves) {
+    TimeSeries ts({"t", "x_ref_1", "x_ref_2", "x_table_1", "x_table_2", "u_cmd_1", "u_cmd_2", "p_load_1",
+                   "p_load_2", "x_carbody", "theta_carbody", "x_bogie_1", "theta_bogie_1", "x_bogie_2",
+                   "theta_bogie_2", "a_carbody", "a_bogie_1"});
+    for (int k = 0; k < 3; ++k) {
+        const double t = 0.1 * k, x = 1e-3 * k;
+        ts.append({t, x, x, 0.9 * x, 0.8 * x, x, x, 1e6 * x, 2e6 * x, 0, 0, 0, 0, 0, 0, 0, 0});
+    }
+    const Figure f = runTimeSeriesFigure(RunRecording(ts, "chirp", "drc"));
+    ASSERT_EQ(f.axes.size(), 3u);  // displacement, command, load pressure
+    std::vector<std::string> labels;
+    for (const Curve& c : f.axes[0].curves) {
+        labels.push_back(c.label);
+        EXPECT_EQ(c.x.size(), 3u) << c.label;
+        EXPECT_EQ(c.y.size(), 3u) << c.label;
+    }
+    EXPECT_EQ(labels, (std::vector<std::string>{"x#dref,1#u", "x#dtable,1#u", "x#dtable,2#u"}));
+    EXPECT_NEAR(f.axes[0].curves[2].y[2], 1.6, 1e-12);  // x_table_2 at t = 0.2 s [mm]
+    ASSERT_EQ(f.axes[2].curves.size(), 2u);
+    EXPECT_NEAR(f.axes[2].curves[1].y[2], 4.0, 1e-12);  // p_load_2 [MPa]
+}
