@@ -110,6 +110,17 @@ TEST(CarStudy, FigurePutsEachTablesErrorAtItsPlace) {
     EXPECT_TRUE(f.axes[0].logY);
     EXPECT_EQ(f.axes[0].yMin, 1.0);  // whole decades over every value: 1 .. 23 %
     EXPECT_EQ(f.axes[0].yMax, 100.0);
+    // The x axis in words: "table 3" under x = 8, "4 tables" under 6-9; the legend once, on top.
+    const auto has = [&](double x, const std::string& text, int row) {
+        for (const auto& t : f.axes[1].xTicks)
+            if (t.x == x && t.text == text && t.row == row) return true;
+        return false;
+    };
+    EXPECT_TRUE(has(8, "table 3", 0));
+    EXPECT_TRUE(has(7.5, "4 tables", 1));
+    EXPECT_TRUE(has(1, "1 table under the car", 1));
+    EXPECT_EQ(f.axes[0].legend, LegendPlace::Outside);
+    EXPECT_EQ(f.axes[1].legend, LegendPlace::None);
 }
 
 // One short case of the study on 2 tables: the top-level wheel-set error is
