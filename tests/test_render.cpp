@@ -619,3 +619,102 @@ TEST(Render, RecordedCarRunGivesTheCarsScene) {
     EXPECT_EQ(st.halfBogieSpacing, CarParams().halfBogieSpacing);  // no config.ini: the default car
     EXPECT_EQ(autoPitchExaggeration(1e-4), 500);                   // 0.06 / 1e-4 = 600 -> 500
 }
+
+// The header's lines fit the frame at every size (before, the factors and
+// the bridge's were one line of 111 characters, wider than a frame holds at
+// any size: clipped on the right at 640x360 and 1280x720), and the title
+// does not run into the time.
+TEST(Render, HeaderTextFitsTheFrame) {
+    SceneStyle car = carStyle(100, 8.6875);
+    car.bridgePanel = true;
+    car.bridge = syntheticStyle().bridge;
+    car.bridgeExaggeration = 2000;
+    car.controller = "drc-preview";
+    for (const SceneStyle& st : {syntheticStyle(), car, carStyle(0, 8.6875)})
+        for (const auto& [w, h] : {std::pair{640, 360}, {1280, 720}, {800, 480}, {480, 270}, {1920, 1080}}) {
+            const SceneLayout L = computeSceneLayout(w, h, st.bridgePanel);
+            const int fs = L.fontScale;
+            const double m = 12 * L.unit;
+            SceneState s;
+            s.t = 123.456;
+            const HeaderText text = SceneDrawer(st).headerText(s, w, h);
+            EXPECT_EQ(text.lines.size(), st.bridgePanel ? 2u : 1u);
+            for (const std::string& line : text.lines)
+                EXPECT_LE(m + textWidth(line, fs), w - m) << w << "x" << h << ": " << line;
+            EXPECT_LT(m + textWidth(text.title, fs) + 2 * kCellWidth * fs, w - m - textWidth(text.time, fs))
+                << w << "x" << h;
+            // Every line inside the header's band.
+            const double lines = double(1 + text.lines.size());
+            EXPECT_LE(lines * kCellHeight * fs + lines * m, L.header.h + 1e-9) << w << "x" << h;
+        }
+}
+
+// The car on the bridge: a wheel at each of its four axles (before, axle 1
+// only), axle 1 at x_vehicle and the others behind it at 2 l_t, 2 l_c,
+// 2 (l_c + l_t).
+TEST(Render, CarBridgePanelHasAWheelPerAxle) {
+    SceneStyle st = carStyle(100, 8.6875);
+    st.bridgePanel = true;
+    st.bridge.spans = {66};
+    st.bridgeExaggeration = 2000;
+    st.pathStart = 0;
+    st.pathEnd = 80;
+    SceneState s;
+    s.car.xTables.assign(4, 0.0);
+    s.car.xRefs.assign(4, 0.0);
+    s.xVehicle = 50;
+    s.midspans = {0.0};
+    s.axleYRefs.assign(4, 0.0);
+    s.axleForces.assign(4, 143e3);
+    const int W = 1280, H = 720;
+    const Image im = FrameRenderer(st, W, H).render(s);
+    const SceneLayout L = computeSceneLayout(W, H, true);
+    // The wheels sit on the undeformed track (y_axle = 0): 0.52 of the panel up, radius up to 7 px.
+    const int trackRow = H - int(L.bridge.y + 0.52 * L.bridge.h);
+    const auto isWheel = [&](int x) {  // kWheel (0.18, 0.18, 0.20)
+        for (int y = trackRow - 12; y < trackRow - 2; ++y) {
+            const std::uint8_t* p = im.pixel(x, y);
+            if (std::abs(p[0] - 46) <= 4 && std::abs(p[1] - 46) <= 4 && std::abs(p[2] - 51) <= 4) return true;
+        }
+        return false;
+    };
+    std::vector<int> centres;
+    for (int x = int(L.bridge.x), start = -1; x < int(L.bridge.x + L.bridge.w); ++x) {
+        if (isWheel(x) && start < 0) start = x;
+        if (!isWheel(x) && start >= 0) {
+            centres.push_back((start + x - 1) / 2);
+            start = -1;
+        }
+    }
+    ASSERT_EQ(centres.size(), 4u);
+    const double sx = (L.bridge.w - 40 * L.unit) / 80.0;  // px per metre (pad 20 px each side)
+    const double offsets[4] = {2 * (8.6875 + 1.25), 2 * 8.6875, 2 * 1.25, 0};  // rear first, left to right
+    for (int i = 0; i < 4; ++i)
+        EXPECT_NEAR(centres[size_t(i)], L.bridge.x + 20 * L.unit + (50 - offsets[i]) * sx, 2.0) << i;
+}
+
+// A car run's time series (`vrths plot --run` of a car chirp): each table's
+// columns as curves with their data, named by table (before, the axes of
+// x_ref and x_table had no data: the car records x_table_1 .. x_table_N),
+// the one reference x_ref_1 when every table follows it.
+TEST(Figures, CarRunTimeSeriesHasEachTablesCurves) {
+    TimeSeries ts({"t", "x_ref_1", "x_ref_2", "x_table_1", "x_table_2", "u_cmd_1", "u_cmd_2", "p_load_1",
+                   "p_load_2", "x_carbody", "theta_carbody", "x_bogie_1", "theta_bogie_1", "x_bogie_2",
+                   "theta_bogie_2", "a_carbody", "a_bogie_1"});
+    for (int k = 0; k < 3; ++k) {
+        const double t = 0.1 * k, x = 1e-3 * k;
+        ts.append({t, x, x, 0.9 * x, 0.8 * x, x, x, 1e6 * x, 2e6 * x, 0, 0, 0, 0, 0, 0, 0, 0});
+    }
+    const Figure f = runTimeSeriesFigure(RunRecording(ts, "chirp", "drc"));
+    ASSERT_EQ(f.axes.size(), 3u);  // displacement, command, load pressure
+    std::vector<std::string> labels;
+    for (const Curve& c : f.axes[0].curves) {
+        labels.push_back(c.label);
+        EXPECT_EQ(c.x.size(), 3u) << c.label;
+        EXPECT_EQ(c.y.size(), 3u) << c.label;
+    }
+    EXPECT_EQ(labels, (std::vector<std::string>{"x#dref,1#u", "x#dtable,1#u", "x#dtable,2#u"}));
+    EXPECT_NEAR(f.axes[0].curves[2].y[2], 1.6, 1e-12);  // x_table_2 at t = 0.2 s [mm]
+    ASSERT_EQ(f.axes[2].curves.size(), 2u);
+    EXPECT_NEAR(f.axes[2].curves[1].y[2], 4.0, 1e-12);  // p_load_2 [MPa]
+}
