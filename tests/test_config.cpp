@@ -286,7 +286,9 @@ TEST(Config, ACommandsHelpListsOnlyWhatItReads) {
               std::string::npos);
     EXPECT_EQ(parse({"vbi", "--link.timeout", "0.5"}).config.getString("link.timeout"), "0.5");
     EXPECT_EQ(parse({"serve", "--link.timeout", "0.5"}).config.getString("link.timeout"), "0.5");
-    EXPECT_EQ(parse({"chirp", "--realtime.priority", "0"}).config.getString("realtime.priority"), "0");
+    EXPECT_EQ(parse({"chirp", "--realtime", "on", "--realtime.priority", "0"})
+                  .config.getString("realtime.priority"),
+              "0");
     EXPECT_NO_THROW(
         parse({"serve", "--openfresco.variant", findParameter("openfresco.variant")->defaultValue}));
 }

@@ -284,13 +284,14 @@ TEST(Interlock, NumericalFailureOfEveryStandardModelExitsThreeAsAnyEngine) {
     // unstable: the state overflows within ~0.1 s. The standard models and
     // standard-sampled (the quarter vehicle's and the car's) stop as the
     // reference engine does; standard-sampled once ended "failed" with exit 1.
-    const std::string stiff = " --vehicle.stiffnesses 1e15,112500 --car.primary_stiffness 1e15";
-    for (const char* args : {"--controller standard-sampled", "--controller standard",
-                             "--specimen car --tables 2 --controller standard-sampled",
-                             "--specimen car --tables 2 --controller standard"}) {
+    // Each specimen's own key: the other's would be refused as unread.
+    const std::string quarter = " --vehicle.stiffnesses 1e15,112500", car = " --car.primary_stiffness 1e15";
+    for (const std::string args :
+         {"--controller standard-sampled" + quarter, "--controller standard" + quarter,
+          "--specimen car --tables 2 --controller standard-sampled" + car,
+          "--specimen car --tables 2 --controller standard" + car}) {
         SCOPED_TRACE(args);
-        const Tripped t =
-            runTripped(std::string("vbi --engine reference ") + args + stiff, "standard_nonfinite");
+        const Tripped t = runTripped("vbi --engine reference " + args, "standard_nonfinite");
         expectKeptUpToTheTrip(t, "numerical.non_finite");
         EXPECT_TRUE(numericalFailureShape(jsonRaw(t.json, "message"))) << jsonRaw(t.json, "message");
     }

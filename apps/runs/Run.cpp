@@ -1064,9 +1064,12 @@ RunResult Case::execute(const PlantParams& simulated, const RunOutput* out, cons
     } catch (...) {
         // An output or the rows could not all be written: none of the
         // others then (a status never describes rows that are not there).
-        std::error_code ec;
-        fs::remove(dir + "/metrics.json", ec);
-        fs::remove(dir + "/" + kMatFileName, ec);
+        // removeOwned's rule: a device or FIFO the user named stays.
+        try {
+            removeOwned(dir, "metrics.json");
+            removeOwned(dir, kMatFileName);
+        } catch (const std::exception&) {  // the write's own error is the one to report
+        }
         throw;
     }
     return result;
