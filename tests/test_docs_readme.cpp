@@ -6,10 +6,10 @@
 // a controller an engine does not run). Those runs take minutes; the figures
 // are the study's (docs/FIGURES.md). README's first run is run as it stands
 // and prints what README quotes; RESULTS.md's car commands are run and print
-// each figure its prose quotes (the coupling, the step, the modes). README's Python block and RESULTS.md's table
-// of the car's study run in tests/python/test_readme.py, README's MATLAB block
-// in tests/octave/test_toolbox.m. Every relative link of README.md and docs/*.md
-// names a file that exists and, with a #anchor into a page, one of its headings.
+// each figure its prose quotes (the coupling, the step, the modes). README's Python block and RESULTS.md's
+// table of the car's study run in tests/python/test_readme.py, README's MATLAB block in
+// tests/octave/test_toolbox.m. Every relative link of README.md and docs/*.md names a file that exists and,
+// with a #anchor into a page, one of its headings.
 #include <gtest/gtest.h>
 
 #include <algorithm>
