@@ -154,10 +154,9 @@ TEST(CliCompletion, OffersCommandsOptionsKeysAndControllers) {
     EXPECT_EQ(complete("vrths chirp --table.k"), "--table.kp");
     EXPECT_EQ(complete("vrths chirp --table.kp 0.2 --ren"), "--render");
     EXPECT_EQ(complete("vrths chirp --table.kp 0"), "");  // a value: nothing to offer
-    // Every command of the table, and only those vrths help lists.
+    // Every command of the table.
     std::string all;
-    for (const CommandSpec& c : commands())
-        if (!c.hidden) all += (all.empty() ? "" : " ") + c.name;
+    for (const CommandSpec& c : commands()) all += (all.empty() ? "" : " ") + c.name;
     EXPECT_EQ(complete("vrths \"\""), all);
 }
 
@@ -185,7 +184,7 @@ TEST(CliManual, ManPageListsEveryCommandOptionAndKey) {
     ASSERT_EQ(runVrths("man", nullptr, &page), 0);
     EXPECT_EQ(page.find(".TH VRTHS 1"), page.find(".TH"));
     for (const CommandSpec& c : commands())
-        EXPECT_EQ(page.find("\n.B " + c.name + "\n") != std::string::npos, !c.hidden) << c.name;
+        EXPECT_NE(page.find("\n.B " + c.name + "\n"), std::string::npos) << c.name;
     EXPECT_NE(page.find(".BI \\-\\-controller \" V\"\n"), std::string::npos);
     EXPECT_NE(page.find(".BI \\-\\-optimizer \" NAME\"\n"), std::string::npos);
     EXPECT_NE(page.find(".BI \\-\\-table.kp \" V\"\n"), std::string::npos);

@@ -31,8 +31,7 @@ long countOption(const po::variables_map& vm, const char* key, long max) {
 
 std::string commandList() {
     std::string s;
-    for (const auto& c : commands())
-        if (!c.hidden) s += (s.empty() ? "" : ", ") + c.name;
+    for (const auto& c : commands()) s += (s.empty() ? "" : ", ") + c.name;
     return s;
 }
 
@@ -448,8 +447,7 @@ CommandLine parseCommandLine(const std::vector<std::string>& args) {
         cl.command = args[i++];
         if (!findCommand(cl.command)) {
             std::vector<std::string> names;
-            for (const auto& c : commands())
-                if (!c.hidden) names.push_back(c.name);
+            for (const auto& c : commands()) names.push_back(c.name);
             throw ConfigError("unknown command '" + oneLine(cl.command, kQuoteChars) +
                               "' (commands: " + commandList() + ")" + didYouMean(cl.command, names));
         }
@@ -608,7 +606,6 @@ std::string helpText(const std::string& command) {
               "hydraulic shaking table (Simbody plant, Eigen reference model).\n\n"
               "usage: vrths COMMAND [options]\n\ncommands:\n";
         for (const auto& c : commands()) {
-            if (c.hidden) continue;
             os << "  " << c.name << std::string(c.name.size() < 14 ? 14 - c.name.size() : 1, ' ') << c.help
                << "\n";
         }

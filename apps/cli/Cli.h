@@ -88,7 +88,6 @@ struct CommandSpec {
     std::function<bool(const std::string& key)> reads;
     std::function<ExitStatus(const CommandLine& cl, int argc, char** argv)> run;
     Config (*defaults)(Config cfg, const std::set<std::string>& given) = nullptr;
-    bool hidden = false;  ///< not listed by `vrths help` (the generators of Manual.h)
 };
 
 /// The command table (Commands.cpp), in the order `vrths help` lists it.

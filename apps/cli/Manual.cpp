@@ -63,8 +63,7 @@ std::string keySections(const std::vector<OptionDoc>& docs) {
 std::string bashCompletion() {
     declareAllParameters();
     std::vector<std::string> names;
-    for (const auto& c : commands())
-        if (!c.hidden) names.push_back(c.name);
+    for (const auto& c : commands()) names.push_back(c.name);
     std::ostringstream os;
     os << "# bash completion of vrths (commands, options, keys, controllers and choices),\n"
           "# generated from its command table by `vrths completion`.\n"
@@ -106,7 +105,6 @@ std::string bashCompletion() {
           "    local opts=\n"
           "    case ${COMP_WORDS[1]} in\n";
     for (const auto& c : commands()) {
-        if (c.hidden) continue;
         std::vector<std::string> opts;
         for (const auto& d : optionDocs(&c)) opts.push_back(d.name);
         os << "        " << c.name << ") opts=\"" << joined(opts, "--") << "\" ;;\n";
@@ -134,7 +132,6 @@ std::string manPage() {
        << ".PP\n"
        << roff(overviewNotes()) << ".SH COMMANDS\n";
     for (const auto& c : commands()) {
-        if (c.hidden) continue;
         const std::vector<OptionDoc> docs = optionDocs(&c);
         std::vector<std::string> generic;
         for (const auto& d : docs)
