@@ -268,3 +268,170 @@ double publishedCarFrequencyHz(const std::string& label) {
 }
 
 }  // namespace vrths
+
+namespace vrths {
+
+int SpecimenDescription::numCoordinates() const {
+    int n = 0;
+    for (const SpecimenBody& b : bodies) n += b.pitches ? 2 : 1;
+    return n;
+}
+
+int SpecimenDescription::bounceIndex(int body) const {
+    int n = 0;
+    for (int b = 0; b < body; ++b) n += bodies[size_t(b)].pitches ? 2 : 1;
+    return n;
+}
+
+int SpecimenDescription::pitchIndex(int body) const {
+    return bodies[size_t(body)].pitches ? bounceIndex(body) + 1 : -1;
+}
+
+std::vector<int> SpecimenDescription::wheelsetsOnTable(int table) const {
+    std::vector<int> on;
+    for (int i = 0; i < numWheelsets(); ++i)
+        if (wheelsets[size_t(i)].table == table) on.push_back(i);
+    return on;
+}
+
+std::vector<double> SpecimenDescription::levers() const {
+    std::vector<double> lever(size_t(numCoordinates()), 1.0);
+    for (int b = 0; b < numBodies(); ++b) {
+        const int p = pitchIndex(b);
+        if (p < 0) continue;
+        double arm = 0;
+        for (const SpecimenElement& e : elements)
+            for (const SpecimenPoint* pt : {&e.upper, &e.lower})
+                if (pt->body == b) arm = std::max(arm, std::abs(pt->xi));
+        lever[size_t(p)] = arm > 0 ? arm : 1.0;
+    }
+    return lever;
+}
+
+std::vector<std::string> SpecimenDescription::coordinateNames() const {
+    std::vector<std::string> names;
+    for (const SpecimenBody& b : bodies) {
+        names.push_back("x_" + b.name);
+        if (b.pitches) names.push_back("theta_" + b.name);
+    }
+    return names;
+}
+
+namespace {
+
+SpecimenDescription describeQuarter(const VehicleParams& v) {
+    SpecimenDescription d;
+    d.kind = SpecimenKind::Quarter;
+    d.tables = 1;
+    const std::vector<std::string> names = v.massNames();
+    double weight = v.wheelMass;
+    for (size_t i = 0; i < v.masses.size(); ++i) {
+        SpecimenBody b;
+        b.name = names[i];
+        b.mass = v.masses[i];
+        b.level = int(i) + 1;
+        d.bodies.push_back(b);
+        weight += v.masses[i];
+        // suspension i between mass i-1 (the wheel set for i = 0) and mass i
+        SpecimenElement e;
+        e.name = "suspension_" + std::to_string(i + 1);
+        e.upper.body = int(i);
+        if (i == 0)
+            e.lower.wheelset = 0;
+        else
+            e.lower.body = int(i) - 1;
+        e.stiffness = v.stiffnesses[i];
+        e.damping = v.dampings[i];
+        d.elements.push_back(e);
+    }
+    SpecimenWheelset w;
+    w.mass = v.wheelMass;
+    w.weight = weight;
+    d.wheelsets.push_back(w);
+    return d;
+}
+
+SpecimenDescription describeCar(const CarParams& car, int tables) {
+    SpecimenDescription d;
+    d.kind = SpecimenKind::Car;
+    d.tables = tables;
+    const double lc = car.halfBogieSpacing, lt = car.halfWheelbase;
+    d.bodies.push_back({"carbody", car.bodyMass, car.bodyPitchInertia, true, 0.0, 2});
+    d.bodies.push_back({"bogie_1", car.bogieMass, car.bogiePitchInertia, true, lc, 1});
+    d.bodies.push_back({"bogie_2", car.bogieMass, car.bogiePitchInertia, true, -lc, 1});
+    const std::vector<double> xi = carWheelsetPositions(car), offset = carAxleOffsets(car);
+    for (int i = 0; i < 4; ++i) {
+        SpecimenElement e;
+        e.name = "primary_" + std::to_string(i + 1);
+        e.upper = {1 + i / 2, -1, i % 2 == 0 ? lt : -lt};
+        e.lower.wheelset = i;
+        e.stiffness = car.primaryStiffness;
+        e.damping = car.primaryDamping;
+        d.elements.push_back(e);
+    }
+    for (int j = 0; j < 2; ++j) {
+        SpecimenElement e;
+        e.name = "secondary_" + std::to_string(j + 1);
+        e.upper = {0, -1, j == 0 ? lc : -lc};
+        e.lower = {1 + j, -1, 0.0};
+        e.stiffness = car.secondaryStiffness;
+        e.damping = car.secondaryDamping;
+        d.elements.push_back(e);
+    }
+    const double weight = car.bodyMass / 4 + car.bogieMass / 2 + car.wheelsetMass;
+    for (int i = 0; i < 4; ++i)
+        d.wheelsets.push_back({car.wheelsetMass, 0, offset[size_t(i)], xi[size_t(i)], weight});
+    for (int j = 0; j < tables; ++j)
+        for (int i : vrths::wheelsetsOnTable(tables, j)) d.wheelsets[size_t(i)].table = j;
+    return d;
+}
+
+}  // namespace
+
+SpecimenDescription describeSpecimen(const PlantParams& plant) {
+    switch (plant.specimen) {
+        case SpecimenKind::Quarter:
+            return describeQuarter(plant.vehicle);
+        case SpecimenKind::Car:
+            return describeCar(plant.car, plant.tables);
+        case SpecimenKind::Off:
+            break;
+    }
+    return SpecimenDescription{};
+}
+
+SpecimenMatrices specimenMatrices(const SpecimenDescription& d) {
+    const int n = d.numCoordinates(), w = d.numWheelsets();
+    SpecimenMatrices m;
+    m.M = Eigen::MatrixXd::Zero(n, n);
+    for (int b = 0; b < d.numBodies(); ++b) {
+        m.M(d.bounceIndex(b), d.bounceIndex(b)) = d.bodies[size_t(b)].mass;
+        if (d.pitchIndex(b) >= 0) m.M(d.pitchIndex(b), d.pitchIndex(b)) = d.bodies[size_t(b)].pitchInertia;
+    }
+    // D = a^T q + g^T z_w for each element: a, g its rows of the maps.
+    m.K = m.C = Eigen::MatrixXd::Zero(n, n);
+    m.Kw = m.Cw = Eigen::MatrixXd::Zero(n, w);
+    for (const SpecimenElement& e : d.elements) {
+        Eigen::VectorXd a = Eigen::VectorXd::Zero(n), g = Eigen::VectorXd::Zero(w);
+        const auto add = [&](const SpecimenPoint& p, double sign) {
+            if (p.onWheelset()) {
+                g[p.wheelset] += sign;
+                return;
+            }
+            a[d.bounceIndex(p.body)] += sign;
+            if (d.pitchIndex(p.body) >= 0) a[d.pitchIndex(p.body)] += sign * p.xi;
+        };
+        add(e.lower, 1.0);
+        add(e.upper, -1.0);
+        // Energy 1/2 k (a^T q + g^T z_w)^2: K += k a a^T, and the input term -k a g^T moves right.
+        m.K += e.stiffness * a * a.transpose();
+        m.C += e.damping * a * a.transpose();
+        m.Kw -= e.stiffness * a * g.transpose();
+        m.Cw -= e.damping * a * g.transpose();
+    }
+    m.coordinates = d.coordinateNames();
+    m.lever = d.levers();
+    return m;
+}
+
+}  // namespace vrths

@@ -34,6 +34,86 @@
 
 namespace vrths {
 
+/// A rigid body of a specimen. It bounces along the table axis and, when
+/// `pitches`, rotates about its centre in the pitch plane (nose-up
+/// positive); a point of it at xi (forward of its centre) moves by
+/// z + xi theta (linearized; Simbody moves it by z + xi sin theta).
+struct SpecimenBody {
+    std::string name;         ///< column stem: "bogie", "carbody", "bogie_1", ...
+    double mass = 0;          ///< [kg]
+    double pitchInertia = 0;  ///< about its centre [kg*m^2]; 0 without pitch
+    bool pitches = false;     ///< has the pitch freedom
+    double xi = 0;            ///< its centre along the vehicle, forward [m] (drawing, modes)
+    int level = 0;            ///< its rank above the wheel sets, 1 = on them (drawing)
+};
+
+/// A point a suspension element acts at: on body `body` at xi from its
+/// centre, or (body < 0) wheel set `wheelset` (xi unused: a wheel set is
+/// a point on its table or the track).
+struct SpecimenPoint {
+    int body = -1;
+    int wheelset = -1;
+    double xi = 0;  ///< [m] forward of the body's centre
+    bool onWheelset() const { return body < 0; }
+};
+
+/// A linear spring and viscous damper acting along the table axis between
+/// an upper point (on a body) and a lower one (a body or a wheel set). With
+/// D = (lower point's displacement) - (upper point's), the element's force
+/// F = k D + c D' pushes the upper point by +F and the lower one by -F.
+struct SpecimenElement {
+    std::string name;  ///< "primary_1", "secondary_2", "suspension_1" ...
+    SpecimenPoint upper, lower;
+    double stiffness = 0;  ///< k [N/m]
+    double damping = 0;    ///< c [N*s/m]
+};
+
+/// A wheel set: a point mass fixed on its table's platen in the lab (rigid
+/// contact), or on the track in the standard model.
+struct SpecimenWheelset {
+    double mass = 0;    ///< m_w [kg]
+    int table = 0;      ///< the table it stands on (0-based)
+    double offset = 0;  ///< its distance behind the first wheel set along the track [m]
+    double xi = 0;      ///< along the vehicle, forward [m]
+    double weight = 0;  ///< the static load it carries, wheel set included, per g [kg]
+};
+
+/// One description of what stands on the tables, from which every engine
+/// builds its model (Simbody plant and standard model, Eigen reference and
+/// standard model, the substructure, the drawer). Coordinates q: each body
+/// in order, its bounce z [m] then, when it pitches, its pitch theta [rad],
+/// upward and nose-up positive, from static equilibrium (recumbent: no
+/// gravity acts in the lab). A third kind of vehicle is one more describer.
+struct SpecimenDescription {
+    SpecimenKind kind = SpecimenKind::Off;
+    int tables = 1;
+    std::vector<SpecimenBody> bodies;
+    std::vector<SpecimenElement> elements;
+    std::vector<SpecimenWheelset> wheelsets;
+
+    int numBodies() const { return int(bodies.size()); }
+    int numWheelsets() const { return int(wheelsets.size()); }
+    int numCoordinates() const;
+    /// Index in q of body b's bounce, and of its pitch (-1 without).
+    int bounceIndex(int body) const;
+    int pitchIndex(int body) const;
+    /// The wheel sets on table j, in order.
+    std::vector<int> wheelsetsOnTable(int table) const;
+    /// The lever of each coordinate (1 for a bounce; for a pitch, the
+    /// largest |xi| of an element point on that body) [m].
+    std::vector<double> levers() const;
+    /// x_<name> / theta_<name> of each coordinate (recorded columns: a_ /
+    /// alpha_ for the accelerations).
+    std::vector<std::string> coordinateNames() const;
+};
+
+/// The description of plant.specimen: the quarter vehicle (its chain, one
+/// wheel set on the one table: Tab. 1), the car on plant.tables tables
+/// (bodies carbody, bogie_1, bogie_2 bouncing and pitching; primaries
+/// wheel set i -> bogie i/2 at +-l_t, secondaries bogie j -> body at
+/// s_j l_c), or nothing (the bare table: no body, no wheel set).
+SpecimenDescription describeSpecimen(const PlantParams& plant);
+
 /// M q'' + C q' + K q = K_w z_w + C_w z_w' of a specimen (SI: kg, kg*m^2,
 /// N/m, N*s/m, N*m/rad ...), its coordinates' names and the lever arm that
 /// turns each coordinate into a suspension-point displacement (1 for a
@@ -43,6 +123,11 @@ struct SpecimenMatrices {
     std::vector<std::string> coordinates;  ///< e.g. z_c, theta_c, ...
     std::vector<double> lever;             ///< [m] (1 for a displacement)
 };
+
+/// M, K, C, K_w, C_w of a description, assembled element by element from
+/// the energy 1/2 k D^2 (and the dampers' 1/2 c D'^2) with D linear in q
+/// and z_w; a code of its own beside carMatrices and quarterMatrices.
+SpecimenMatrices specimenMatrices(const SpecimenDescription& d);
 
 /// The car with its four wheel sets as inputs.
 SpecimenMatrices carMatrices(const CarParams& car);

@@ -256,5 +256,53 @@ TEST(CarGeometry, WheelSetsAndTables) {
     EXPECT_LT((G1 * G1 - G1).norm(), 1e-15);
 }
 
+/// The description's matrices, assembled element by element, equal the
+/// car's and the chain's matrices written out by their own maps (E^T E,
+/// S^T S; the chain's tridiagonal), and its bookkeeping is the car's:
+/// the tables' wheel sets, the axle offsets, the static load per axle.
+TEST(SpecimenDescription, ItsMatricesAreTheCarsAndTheChainsWrittenOut) {
+    CarParams car;
+    car.halfBogieSpacing = 9.1;  // not the defaults: every lever must be the right one
+    car.bogiePitchInertia = 2500;
+    for (int tables : {1, 2, 4}) {
+        PlantParams plant;
+        plant.specimen = SpecimenKind::Car;
+        plant.car = car;
+        plant.tables = tables;
+        const SpecimenDescription d = describeSpecimen(plant);
+        ASSERT_EQ(d.numCoordinates(), 6);
+        ASSERT_EQ(d.numWheelsets(), 4);
+        const SpecimenMatrices a = specimenMatrices(d), b = carMatrices(car);
+        for (const auto& [x, y] :
+             {std::pair{&a.M, &b.M}, {&a.K, &b.K}, {&a.C, &b.C}, {&a.Kw, &b.Kw}, {&a.Cw, &b.Cw}})
+            EXPECT_LT((*x - *y).norm(), 1e-12 * y->norm());
+        for (int j = 0; j < tables; ++j) EXPECT_EQ(d.wheelsetsOnTable(j), wheelsetsOnTable(tables, j));
+        EXPECT_EQ(d.wheelsets[3].offset, 2 * 9.1 + 2 * car.halfWheelbase);
+        EXPECT_DOUBLE_EQ(d.wheelsets[2].weight * 9.81, car.axleWeight(9.81));
+        EXPECT_EQ(a.lever, b.lever);
+    }
+    PlantParams quarter;  // Tab. 1's chain, and a three-mass one
+    for (const auto& masses :
+         {std::vector<double>{514.0, 4223.25}, std::vector<double>{300.0, 500.0, 4000.0}}) {
+        quarter.vehicle.masses = masses;
+        quarter.vehicle.stiffnesses.resize(masses.size(), 2e5);
+        quarter.vehicle.dampings.resize(masses.size(), 3e3);
+        const SpecimenDescription d = describeSpecimen(quarter);
+        const SpecimenMatrices a = specimenMatrices(d), b = quarterMatrices(quarter.vehicle);
+        for (const auto& [x, y] :
+             {std::pair{&a.M, &b.M}, {&a.K, &b.K}, {&a.C, &b.C}, {&a.Kw, &b.Kw}, {&a.Cw, &b.Cw}})
+            EXPECT_EQ(*x, *y);
+        EXPECT_EQ(a.coordinates, b.coordinates);
+        double total = quarter.vehicle.wheelMass;
+        for (double m : masses) total += m;
+        EXPECT_EQ(d.wheelsets[0].weight, total);
+        EXPECT_EQ(d.wheelsetsOnTable(0), std::vector<int>{0});
+    }
+    PlantParams bare;
+    bare.specimen = SpecimenKind::Off;
+    EXPECT_EQ(describeSpecimen(bare).numCoordinates(), 0);
+    EXPECT_EQ(describeSpecimen(bare).numWheelsets(), 0);
+}
+
 }  // namespace
 }  // namespace vrths
