@@ -6,6 +6,7 @@
 
 #include "CarSubstructure.h"
 #include "Midspan.h"
+#include "SupportPassage.h"
 #include "models/Rk4.h"
 #include "models/Specimen.h"
 

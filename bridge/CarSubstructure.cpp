@@ -101,13 +101,4 @@ size_t CarSubstructure::previewKnownOf(size_t channel, double t, double* out, si
     return n;
 }
 
-std::vector<double> supportPassageTimes(const ModalBridge& bridge, const VbiParams& vbi) {
-    std::vector<double> t;
-    for (int span = 0; span < bridge.numSpans(); ++span)
-        for (const double X : {bridge.spanStart(span), bridge.spanStart(span) + bridge.spanLength(span)})
-            for (const double d : vbi.axleOffsets) t.push_back((X + vbi.approach + d) / vbi.speed);
-    std::sort(t.begin(), t.end());
-    return t;
-}
-
 }  // namespace vrths

@@ -75,11 +75,4 @@ private:
     mutable std::vector<long> m_previewStart;
 };
 
-/// The times at which an axle of the car is over a support [s], ascending:
-/// axle i is over support X at t = (X + run.approach + d_i) / v. There the
-/// track's slope under it kinks, so the wheel sets' velocity jumps; the
-/// continuous standard models (CarStandardModel, CarBridgeCoupling) stop
-/// their integrators there rather than step across the jump.
-std::vector<double> supportPassageTimes(const ModalBridge& bridge, const VbiParams& vbi);
-
 }  // namespace vrths

@@ -84,18 +84,42 @@ std::vector<double> trainAxleOffsets(int cars, double carLength, double bogieSpa
     return d;
 }
 
+namespace {
+
+/// train = vehicles: the numerical quarter vehicles' parameters (train.vehicle).
+VbiParams vehiclesOfTrain(VbiParams p, const Config& cfg, const PlantParams& plant) {
+    if (p.train == TrainKind::Vehicles) {
+        const VehicleParams physical = plant.vehicle;
+        if (cfg.getString("train.vehicle") == "copy") {
+            p.trainVehicle = physical;
+        } else {
+            const double weight = vehicleTotalMass(physical) * p.gravity;
+            if (!(weight > 0))
+                throw ConfigError("train.vehicle", cfg.getString("train.vehicle"),
+                                  "axle-load scaling needs gravity > 0 (use copy)");
+            if (!(p.axleLoad > 0))
+                throw ConfigError("train.axle_load", cfg.getString("train.axle_load"),
+                                  "must be > 0 for train = vehicles with train.vehicle = axle-load");
+            p.trainVehicle = scaledVehicle(physical, p.axleLoad / weight);
+        }
+    }
+    return p;
+}
+
+}  // namespace
+
 VbiParams VbiParams::fromConfig(const Config& cfg) {
     VbiParams p = params().read(cfg);
     p.speed = cfg.getReal("run.speed_kmh") / 3.6;
     const PlantParams plant = PlantParams::fromConfig(cfg);
     if (plant.isCar()) {
-        // The car's four axles are the consist; the first is the run's x_v.
+        // The car's four axles lead the consist; the first is the run's x_v.
+        p.axleOffsets = carAxleOffsets(plant.car);
+        p.physicalAxle = 0;
+        p.physicalAxles = int(p.axleOffsets.size());
         if (p.train != TrainKind::Off)
             throw ConfigError("train", cfg.getString("train"),
                               "the car (specimen = car) runs alone on the bridge: train = off");
-        p.axleOffsets = carAxleOffsets(plant.car);
-        p.physicalAxle = 0;
-        return p;
     }
     if (p.train != TrainKind::Off) {
         const long cars = cfg.getInt("train.cars");
@@ -105,27 +129,25 @@ VbiParams VbiParams::fromConfig(const Config& cfg) {
         if (!(bogies + wheelbase <= length))
             throw ConfigError("train.bogie_spacing", cfg.getString("train.bogie_spacing"),
                               "bogie_spacing + wheelbase must not exceed car_length");
-        p.axleOffsets = trainAxleOffsets(int(cars), length, bogies, wheelbase);
+        const std::vector<double> consist = trainAxleOffsets(int(cars), length, bogies, wheelbase);
+        if (plant.isCar()) {
+            // The car is the consist's first car: its own four axles, then
+            // the other cars' (train.* geometry) behind it.
+            for (size_t i = p.axleOffsets.size(); i < consist.size(); ++i)
+                p.axleOffsets.push_back(consist[i]);
+            if (consist.size() > 4 && !(consist[4] > p.axleOffsets[3]))
+                throw ConfigError(
+                    "train.car_length", cfg.getString("train.car_length"),
+                    "the second car's first axle must be behind the car's last (car.* geometry)");
+            return vehiclesOfTrain(p, cfg, plant);
+        }
+        p.axleOffsets = consist;
         const long axle = cfg.getInt("train.physical_axle");
         if (axle > long(p.axleOffsets.size()))
             throw ConfigError("train.physical_axle", cfg.getString("train.physical_axle"),
                               "the train has " + std::to_string(p.axleOffsets.size()) + " axles");
         p.physicalAxle = int(axle - 1);
-        if (p.train == TrainKind::Vehicles) {
-            const VehicleParams physical = plant.vehicle;
-            if (cfg.getString("train.vehicle") == "copy") {
-                p.trainVehicle = physical;
-            } else {
-                const double weight = vehicleTotalMass(physical) * p.gravity;
-                if (!(weight > 0))
-                    throw ConfigError("train.vehicle", cfg.getString("train.vehicle"),
-                                      "axle-load scaling needs gravity > 0 (use copy)");
-                if (!(p.axleLoad > 0))
-                    throw ConfigError("train.axle_load", cfg.getString("train.axle_load"),
-                                      "must be > 0 for train = vehicles with train.vehicle = axle-load");
-                p.trainVehicle = scaledVehicle(physical, p.axleLoad / weight);
-            }
-        }
+        return vehiclesOfTrain(p, cfg, plant);
     }
     return p;
 }

@@ -95,12 +95,14 @@ struct VbiParams {
     TrainKind train = TrainKind::Off;
     std::vector<double> axleOffsets{0.0};  // d_i [m], the physical axle's included
     int physicalAxle = 0;                  // index p into axleOffsets (0-based)
-    double axleLoad = 142245.0;            // [N] every other axle's constant (or static) load
-    VehicleParams trainVehicle;            // train = vehicles: the numerical quarter vehicle
+    /// The specimen's wheel sets, axles p .. p + physicalAxles - 1 (1 for
+    /// the quarter vehicle, 4 for the car); every other axle is the train's.
+    int physicalAxles = 1;
+    double axleLoad = 142245.0;  // [N] every other axle's constant (or static) load
+    VehicleParams trainVehicle;  // train = vehicles: the numerical quarter vehicle
 
     /// Offset of the physical axle behind the first one [m].
     double physicalOffset() const { return axleOffsets[size_t(physicalAxle)]; }
-    double startPosition() const { return positionAt(0.0); }
     /// The physical axle (the quarter vehicle on the table), x_v(t) [m].
     double positionAt(double t) const { return -approach - physicalOffset() + speed * t; }
     /// Run duration for a bridge of the given total length [s]: until the
@@ -115,17 +117,23 @@ struct VbiParams {
         if (train != TrainKind::Constant) return;
         const double front = -approach + speed * t;
         for (size_t i = 0; i < axleOffsets.size(); ++i)
-            if (int(i) != physicalAxle) f(front - axleOffsets[i], axleLoad);
+            if (!isPhysical(i)) f(front - axleOffsets[i], axleLoad);
     }
     /// Numerical quarter vehicles (train = vehicles: every axle but the
     /// physical one; else none).
-    int numTrainVehicles() const { return train == TrainKind::Vehicles ? int(axleOffsets.size()) - 1 : 0; }
+    int numTrainVehicles() const {
+        return train == TrainKind::Vehicles ? int(axleOffsets.size()) - physicalAxles : 0;
+    }
+    /// Whether axle i is one of the specimen's.
+    bool isPhysical(size_t i) const {
+        return int(i) >= physicalAxle && int(i) < physicalAxle + physicalAxles;
+    }
     /// The numerical vehicles' offsets d_i behind the first axle [m], in
     /// vehicle order (empty unless train = vehicles).
     std::vector<double> trainVehicleOffsets() const {
         std::vector<double> d;
         for (size_t i = 0; i < axleOffsets.size() && train == TrainKind::Vehicles; ++i)
-            if (int(i) != physicalAxle) d.push_back(axleOffsets[i]);
+            if (!isPhysical(i)) d.push_back(axleOffsets[i]);
         return d;
     }
     /// The first axle's position x_front(t) [m].
@@ -138,7 +146,7 @@ struct VbiParams {
         const double front = -approach + speed * t;
         int j = 0;
         for (size_t i = 0; i < axleOffsets.size(); ++i)
-            if (int(i) != physicalAxle) f(j++, front - axleOffsets[i]);
+            if (!isPhysical(i)) f(j++, front - axleOffsets[i]);
     }
     static VbiParams fromConfig(const Config& cfg);
     /// The vehicle-bridge run's keys: declarations and reader (VbiParams.cpp).

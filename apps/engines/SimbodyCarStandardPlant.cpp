@@ -2,6 +2,7 @@
 
 #include "SimbodyBuild.h"
 #include "bridge/CarSubstructure.h"
+#include "bridge/SupportPassage.h"
 #include "bridge/VbiSubstructure.h"
 
 using namespace SimTK;
