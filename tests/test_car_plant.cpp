@@ -1,11 +1,9 @@
-// The car as a Simbody multibody system (apps/engines/SimbodyCar.h,
-// forces/CarSuspension.h) with its wheel sets held fixed, in free decay,
-// against the linear description of models/Specimen.h: each undamped mode
-// (dampers off) oscillates as phi cos(w t) at the mode's frequency; with the
-// dampers on, a start in every coordinate follows the matrix exponential of
-// the state matrix [[0, I], [-M^-1 K, -M^-1 C]]; and the decay of the body
-// modes, fitted from the Simbody run, gives the damping ratio `vrths modes`
-// reports.
+// The car as a Simbody multibody system (apps/engines/SimbodySpecimen.h,
+// forces/SpecimenSuspension.h, built from the car's description) with its wheel sets held fixed, in free
+// decay, against the linear description of models/Specimen.h: each undamped mode (dampers off) oscillates as
+// phi cos(w t) at the mode's frequency; with the dampers on, a start in every coordinate follows the matrix
+// exponential of the state matrix [[0, I], [-M^-1 K, -M^-1 C]]; and the decay of the body modes, fitted from
+// the Simbody run, gives the damping ratio `vrths modes` reports.
 #include <Simbody.h>
 #include <gtest/gtest.h>
 
@@ -14,12 +12,20 @@
 #include <unsupported/Eigen/MatrixFunctions>
 
 #include "apps/engines/SimbodyBuild.h"
-#include "apps/engines/SimbodyCar.h"
-#include "forces/CarSuspension.h"
+#include "apps/engines/SimbodySpecimen.h"
+#include "forces/SpecimenSuspension.h"
 #include "models/Specimen.h"
 
 namespace vrths {
 namespace {
+
+SpecimenDescription carDescription(const CarParams& car) {
+    PlantParams p;
+    p.specimen = SpecimenKind::Car;
+    p.car = car;
+    p.tables = 4;
+    return describeSpecimen(p);
+}
 
 /// q(t) of the Simbody car on fixed wheel sets, from q0 at rest, at t = k dt, k = 0..steps.
 std::vector<Eigen::VectorXd> simbodyFreeDecay(const CarParams& car, const Eigen::VectorXd& q0, double dt,
@@ -27,11 +33,10 @@ std::vector<Eigen::VectorXd> simbodyFreeDecay(const CarParams& car, const Eigen:
     SimTK::MultibodySystem system;
     SimTK::SimbodyMatterSubsystem matter(system);
     SimTK::GeneralForceSubsystem forces(system);
-    const SimbodyCar simCar(matter, car);
-    const SimTK::MobilizedBody ground = matter.Ground();
+    const SpecimenDescription d = carDescription(car);
+    const SimbodySpecimen simCar(matter, d);
     SimTK::Force::Custom(
-        forces, new CarSuspension(simCar.bodies(), car,
-                                  std::array<SimTK::MobilizedBody, 4>{ground, ground, ground, ground}));
+        forces, new SpecimenSuspension(simCar, d, std::vector<SimTK::MobilizedBody>(4, matter.Ground())));
     requireConsistentSimbody();
     SimTK::State state = system.realizeTopology();
     const double zero[6] = {0, 0, 0, 0, 0, 0};
@@ -123,6 +128,57 @@ TEST(CarPlant, FittedDecayOfTheBodyModesIsTheirDampingRatio) {
         const double wd = 2 * M_PI / Td, sigma = std::log(peaks[0] / peaks[2]) / Td;
         const double zeta = sigma / std::sqrt(sigma * sigma + wd * wd);
         EXPECT_NEAR(zeta, mode.dampingRatio, 0.01 * mode.dampingRatio) << mode.label;
+    }
+}
+
+TEST(CarPlant, SuspensionOnPlatensIsTheLinearDescriptionAndItsReactions) {
+    // The car on four platens (Sliders from Ground, each a wheel set's
+    // carrier) at a small displaced and moving state: q'' is M^-1 (K_w z_w +
+    // C_w z_w' - K q - C q') to first order in the pitches, each wheel set's
+    // force is k1 (z_w - E q) + c1 (z_w' - E q'), and each platen takes its
+    // reaction -F (its own q'' = -F / m).
+    const CarParams car;
+    const SpecimenDescription d = carDescription(car);
+    SimTK::MultibodySystem system;
+    SimTK::SimbodyMatterSubsystem matter(system);
+    SimTK::GeneralForceSubsystem forces(system);
+    std::vector<SimTK::MobilizedBody::Slider> platens;
+    const double platenMass = 3000;
+    for (int i = 0; i < 4; ++i)
+        platens.emplace_back(
+            matter.updGround(), SimTK::Transform(SimTK::Vec3(0, -d.wheelsets[size_t(i)].xi, 0)),
+            SimTK::Body::Rigid(SimTK::MassProperties(platenMass, SimTK::Vec3(0), SimTK::UnitInertia(1))),
+            SimTK::Transform());
+    const SimbodySpecimen simCar(matter, d);
+    auto* suspension =
+        new SpecimenSuspension(simCar, d, std::vector<SimTK::MobilizedBody>(platens.begin(), platens.end()));
+    SimTK::Force::Custom(forces, suspension);
+    requireConsistentSimbody();
+    SimTK::State state = system.realizeTopology();
+    Eigen::VectorXd q(6), u(6);
+    q << 1e-6, 2e-7, -1.5e-6, 3e-7, 0.8e-6, -4e-7;
+    u << 2e-5, -1e-6, 3e-5, 2e-6, -1e-5, 1e-6;
+    const Eigen::Vector4d zw(1e-6, -2e-6, 0.5e-6, 1.5e-6), zwd(-3e-5, 1e-5, 2e-5, -1e-5);
+    simCar.setCoordinates(state, q.data(), u.data());
+    for (int i = 0; i < 4; ++i) {
+        platens[size_t(i)].setOneQ(state, 0, zw[i]);
+        platens[size_t(i)].setOneU(state, 0, zwd[i]);
+    }
+    system.realize(state, SimTK::Stage::Acceleration);
+
+    const SpecimenMatrices m = carMatrices(car);
+    const Eigen::Matrix<double, 4, 6> E = carAxleBoxMap(car);
+    const Eigen::VectorXd qdd = m.M.inverse() * (m.Kw * zw + m.Cw * zwd - m.K * q - m.C * u);
+    Eigen::VectorXd a(6);
+    simCar.accelerations(state, a.data());
+    EXPECT_LT((a - qdd).cwiseAbs().maxCoeff(), 1e-6 * qdd.cwiseAbs().maxCoeff());
+
+    const Eigen::Vector4d F1 = car.primaryStiffness * (zw - E * q) + car.primaryDamping * (zwd - E * u);
+    Eigen::Vector4d F;
+    suspension->wheelsetForces(state, zw.data(), zwd.data(), F.data());
+    for (int i = 0; i < 4; ++i) {
+        EXPECT_NEAR(F[i], F1[i], 1e-6 * F1.cwiseAbs().maxCoeff()) << i;
+        EXPECT_NEAR(platens[size_t(i)].getOneUDot(state, 0), -F[i] / platenMass, 1e-12 * std::abs(F[i])) << i;
     }
 }
 
