@@ -152,9 +152,9 @@ TEST(Plant, PlatenLockedChainFrequenciesMatchEigenvaluesOfMK) {
     SimTK::State s = plant.makeInitialState();
     Eigen::Matrix2d minusMinvK;
     for (int j = 0; j < 2; ++j) {
-        for (int i = 0; i < 2; ++i) plant.getMassBody(i).setOneQ(s, 0, i == j ? 1e-3 : 0.0);
+        for (int i = 0; i < 2; ++i) plant.getSpecimen().bounce(i).setOneQ(s, 0, i == j ? 1e-3 : 0.0);
         plant.getSystem().realize(s, SimTK::Stage::Acceleration);
-        for (int i = 0; i < 2; ++i) minusMinvK(i, j) = plant.getMassBody(i).getOneUDot(s, 0) / 1e-3;
+        for (int i = 0; i < 2; ++i) minusMinvK(i, j) = plant.getSpecimen().bounce(i).getOneUDot(s, 0) / 1e-3;
     }
     const Eigen::Vector2cd lam = minusMinvK.eigenvalues();
     std::vector<double> fSimbody{std::sqrt(-lam[0].real()) / twoPi, std::sqrt(-lam[1].real()) / twoPi};
@@ -184,9 +184,9 @@ TEST(Plant, ChainOfOneMassAndZeroWheelMass) {
     p.vehicle.dampings = {2000};
     SimbodyPlant plant(p);
     SimTK::State s = plant.makeInitialState();
-    plant.getMassBody(0).setOneQ(s, 0, 1e-3);
+    plant.getSpecimen().bounce(0).setOneQ(s, 0, 1e-3);
     plant.getSystem().realize(s, SimTK::Stage::Acceleration);
-    EXPECT_NEAR(plant.getMassBody(0).getOneUDot(s, 0), -4e5 * 1e-3 / 1000, 1e-12);
+    EXPECT_NEAR(plant.getSpecimen().bounce(0).getOneUDot(s, 0), -4e5 * 1e-3 / 1000, 1e-12);
     // And both engines agree on a step.
     const auto a = runOpenLoop(
         p, engineNamed("simbody"), [](double) { return 1e-3; }, 500);

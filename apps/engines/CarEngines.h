@@ -3,7 +3,7 @@
 // runEngine, runStandardEngine and runSampledStandardEngine when the
 // plant's specimen is the car: the loop is a MultiChannelController's of
 // plant.tables channels, with carColumns().
-//   simbody:   SimbodyCarPlant (tables, car, Eq. 13 per table) / SimbodyCarStandardPlant
+//   simbody:   SimbodyPlant (every specimen: runSimbodyEngine) / SimbodyCarStandardPlant
 //   reference: CarReferenceModel / CarStandardModel, fixed-step RK4
 //   standard-sampled: ideal tables under the RTHS substructure (below)
 
@@ -11,8 +11,6 @@
 
 namespace vrths {
 
-EngineStats runSimbodyCarEngine(const EngineParams& engine, const PlantParams& plant, SampledLoop& loop,
-                                long lastSample);
 EngineStats runCarReferenceEngine(const EngineParams& engine, const PlantParams& plant, SampledLoop& loop,
                                   long lastSample);
 EngineStats runCarStandardEngine(const EngineParams& engine, const PlantParams& plant,

@@ -4,9 +4,7 @@
 #include <memory>
 #include <stdexcept>
 
-#include "CarEngines.h"
 #include "Engines.h"
-#include "SimbodyCarPlant.h"
 #include "SimbodyLoop.h"
 #include "SimbodyPlant.h"
 #include "models/Text.h"
@@ -59,27 +57,10 @@ void runSimbodyLoop(SimTK::MultibodySystem& system, const std::function<SimTK::S
 
 EngineStats runSimbodyEngine(const EngineParams& engine, const PlantParams& plant, SampledLoop& loop,
                              long lastSample) {
-    if (plant.isCar()) return runSimbodyCarEngine(engine, plant, loop, lastSample);
     const auto start = EngineClock::now();
     EngineStats stats;
     stats.engine = "simbody";
     SimbodyPlant model(plant);
-    const HydraulicActuator& actuator = model.getActuator();
-    runSimbodyLoop(
-        model.updSystem(), [&model] { return model.makeInitialState(); }, engine, loop, lastSample,
-        [&model](const SimTK::State& s) { return model.sample(s); },
-        [&actuator](SimTK::State& s, const std::vector<double>& u) { actuator.setCommand(s, u[0]); }, stats);
-    stats.clampedEvaluations = actuator.clampedEvaluations();
-    stats.wallSeconds = secondsSince(start);
-    return stats;
-}
-
-EngineStats runSimbodyCarEngine(const EngineParams& engine, const PlantParams& plant, SampledLoop& loop,
-                                long lastSample) {
-    const auto start = EngineClock::now();
-    EngineStats stats;
-    stats.engine = "simbody";
-    SimbodyCarPlant model(plant);
     runSimbodyLoop(
         model.updSystem(), [&model] { return model.makeInitialState(); }, engine, loop, lastSample,
         [&model](const SimTK::State& s) { return model.sample(s); },

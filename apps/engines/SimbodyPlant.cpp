@@ -1,19 +1,12 @@
 #include "SimbodyPlant.h"
 
 #include "SimbodyBuild.h"
+#include "forces/SpecimenSuspension.h"
+#include "forces/SuspensionChain.h"
 
 using namespace SimTK;
 
 namespace vrths {
-
-namespace {
-Body::Rigid pointMass(double m) {
-    // A translating body: only the mass matters; the unit inertia keeps the
-    // mass properties valid.
-    return Body::Rigid(MassProperties(m, Vec3(0), UnitInertia(1)));
-}
-
-}  // namespace
 
 std::vector<MobilizedBody::Slider> addSprungChain(SimbodyMatterSubsystem& matter,
                                                   GeneralForceSubsystem& forces, const VehicleParams& vehicle,
@@ -21,8 +14,9 @@ std::vector<MobilizedBody::Slider> addSprungChain(SimbodyMatterSubsystem& matter
     std::vector<MobilizedBody::Slider> masses;
     std::vector<MobilizedBody> chain;
     for (int i = 0; i < numMasses; ++i) {
-        const Transform restPosition(Vec3((i + 1) * SimbodyPlant::kSpacing, 0, 0));
-        masses.emplace_back(matter.updGround(), restPosition, pointMass(vehicle.masses[size_t(i)]),
+        const Transform restPosition(Vec3(double(i + 1), 0, 0));
+        masses.emplace_back(matter.updGround(), restPosition,
+                            Body::Rigid(MassProperties(vehicle.masses[size_t(i)], Vec3(0), UnitInertia(1))),
                             Transform());
         chain.push_back(masses.back());
     }
@@ -40,44 +34,74 @@ std::vector<MobilizedBody::Slider> addSprungChain(SimbodyMatterSubsystem& matter
 
 SimbodyPlant::SimbodyPlant(const PlantParams& params)
     : m_params(params), m_matter(m_system), m_forces(m_system) {
-    // The wheel set rides rigidly on the platen: one body of the moving mass.
-    const Transform atOrigin;
-    m_platen =
-        MobilizedBody::Slider(m_matter.updGround(), atOrigin, pointMass(params.movingMass()), atOrigin);
-
-    m_masses = addSprungChain(m_matter, m_forces, params.vehicle, params.numMasses(), &m_platen);
-
-    // The fast path of the held command (forces/HydraulicActuator.h): no
-    // force of this plant reads u, which the actuator checks at the first
-    // sample; it saves a fifth of the realizations (bit-identical results).
-    auto* actuator =
-        new HydraulicActuator(m_forces, m_platen, params.table, CommandInvalidation::PressureRateOnly);
-    Force::Custom(m_forces, actuator);  // the force subsystem owns it
-    m_actuator = actuator;
+    const SpecimenDescription d = describeSpecimen(params);
+    const int T = params.numTables();
+    std::vector<MobilizedBody> carriers(size_t(d.numWheelsets()));
+    for (int j = 0; j < T; ++j) {
+        const std::vector<int> on = d.wheelsetsOnTable(j);
+        double mass = params.tableParams(j).platenMass, at = 0;
+        for (int i : on) {
+            mass += d.wheelsets[size_t(i)].mass;
+            at += d.wheelsets[size_t(i)].xi / double(on.size());
+        }
+        // A translating body: only the mass matters, the unit inertia keeps it valid.
+        m_platens.emplace_back(m_matter.updGround(), Transform(Vec3(0, -at, 0)),
+                               Body::Rigid(MassProperties(mass, Vec3(0), UnitInertia(1))), Transform());
+        for (int i : on) carriers[size_t(i)] = m_platens.back();
+    }
+    m_specimen = std::make_unique<SimbodySpecimen>(m_matter, d);
+    if (!d.elements.empty()) Force::Custom(m_forces, new SpecimenSuspension(*m_specimen, d, carriers));
+    for (int j = 0; j < T; ++j) {
+        // The fast path of the held command: no force of this plant reads u
+        // (checked at the first sample by each actuator); it saves a fifth
+        // of the realizations (bit-identical results).
+        auto* actuator = new HydraulicActuator(m_forces, m_platens[size_t(j)], params.tableParams(j),
+                                               CommandInvalidation::PressureRateOnly);
+        Force::Custom(m_forces, actuator);  // the force subsystem owns it
+        m_actuators.push_back(actuator);
+    }
+    m_rates.resize(size_t(m_specimen->numCoordinates()));
 }
 
 State SimbodyPlant::makeInitialState() {
     requireConsistentSimbody();  // a mismatch would crash in realizeTopology()
     State state = m_system.realizeTopology();
     m_system.realizeModel(state);
-    m_actuator->setPressureErrorWeight(state);
+    for (const auto* a : m_actuators) a->setPressureErrorWeight(state);
     return state;
 }
 
 PlantSample SimbodyPlant::sample(const State& state) const {
     PlantSample s;
     s.t = state.getTime();
-    s.x_table = m_platen.getOneQ(state, 0);
-    s.v_table = m_platen.getOneU(state, 0);
-    s.a_table = m_platen.getOneUDot(state, 0);
-    s.p_load = m_actuator->loadPressure(state);
-    s.F_actuator = m_actuator->actuatorForce(state);
-    for (const auto& m : m_masses) {
-        s.x_masses.push_back(m.getOneQ(state, 0));
-        s.a_masses.push_back(m.getOneUDot(state, 0));
+    for (int j = 0; j < numTables(); ++j) {
+        const MobilizedBody::Slider& p = m_platens[size_t(j)];
+        const HydraulicActuator& a = *m_actuators[size_t(j)];
+        TableSample t;
+        t.x_table = p.getOneQ(state, 0);
+        t.v_table = p.getOneU(state, 0);
+        t.a_table = p.getOneUDot(state, 0);
+        t.p_load = a.loadPressure(state);
+        t.F_actuator = a.actuatorForce(state);
+        t.valveSaturated = a.valveSaturated(state);
+        s.setTable(size_t(j), t);
     }
-    s.valveSaturated = m_actuator->valveSaturated(state);
+    const size_t n = m_rates.size();
+    s.x_masses.resize(n);
+    s.a_masses.resize(n);
+    m_specimen->coordinates(state, s.x_masses.data(), m_rates.data());
+    m_specimen->accelerations(state, s.a_masses.data());
     return s;
+}
+
+void SimbodyPlant::setCommands(State& state, const std::vector<double>& u) const {
+    for (size_t j = 0; j < m_actuators.size(); ++j) m_actuators[j]->setCommand(state, u[j]);
+}
+
+long SimbodyPlant::clampedEvaluations() const {
+    long n = 0;
+    for (const auto* a : m_actuators) n += a->clampedEvaluations();
+    return n;
 }
 
 }  // namespace vrths

@@ -1,39 +1,43 @@
 #pragma once
-// SimbodyPlant: the shaking table with the recumbent quarter vehicle as a
-// Simbody multibody system (docs/MODEL.md section 2).
+// SimbodyPlant: the shaking tables with the specimen standing on them as one
+// Simbody multibody system (docs/MODEL.md sections 2 and 14.5), built from
+// the specimen's description (models/Specimen.h): the quarter vehicle on
+// its one table, the car on its 1, 2 or 4 tables, or the bare table.
 //
-// What it builds (all motion along Ground's X axis, the table axis):
-//   - the platen: a body on a Slider mobilizer from Ground (x1 = q); with
-//     the specimen its mass includes the wheel set's m_w (rigid wheel-rail
-//     contact: the wheel set moves with the platen, so a separate welded
-//     body would only add work);
-//   - the sprung masses (bogie, car body for Tab. 1): each a body on its own
-//     Slider from Ground, its rest position 1 m further along X;
-//   - suspensions: one SuspensionChain force element (forces/), the linear
-//     springs and dampers between neighbours computed from the sliders' q, u;
-//   - the HydraulicActuator force element (Eq. 13) pushing the platen, on
-//     the fast path of the held command (CommandInvalidation::PressureRateOnly:
-//     none of these forces reads u; checked at the first sample).
-// The vehicle is recumbent: no gravity force element at all, every
-// coordinate is measured from static equilibrium.
+// What it builds (every translation along Ground's X axis, the table axis;
+// no gravity: the specimen is recumbent, coordinates from static
+// equilibrium):
+//   - each table's platen: a body on a Slider from Ground; its mass is the
+//     platen's m_t plus the wheel sets fixed on it (rigid contact: a wheel
+//     set moves with its platen, so a separate welded body would only add
+//     work), at the mean position of those wheel sets along the vehicle;
+//   - the specimen's bodies: SimbodySpecimen (a Slider for the bounce, a Pin
+//     only for a body that pitches);
+//   - the suspensions: one SpecimenSuspension force element (every element
+//     of the description, each wheel set carried by its table's platen);
+//   - one HydraulicActuator (Eq. 13, its own p_L) per table, pushing its
+//     platen, on the fast path of the held command
+//     (CommandInvalidation::PressureRateOnly: no force of this plant reads
+//     u; each actuator checks it at the first sample).
 
 #include <Simbody.h>
 
+#include <memory>
 #include <vector>
 
+#include "SimbodySpecimen.h"
 #include "controllers/loop/SampledLoop.h"
 #include "forces/HydraulicActuator.h"
-#include "forces/SuspensionChain.h"
 #include "models/Parameters.h"
+#include "models/Specimen.h"
 
 namespace vrths {
 
-/// Adds the sprung masses of the vehicle chain, each on its own Slider from
-/// Ground (rest positions 1 m apart along X), and the suspensions between
-/// neighbours (one SuspensionChain force element); the first suspension
-/// (below mass 0) connects to `lower` (a Slider body along X) when given,
-/// otherwise it is left to the caller (the standard model's BridgeCoupling
-/// applies it).
+/// The quarter vehicle's sprung masses on Sliders from Ground (rest
+/// positions 1 m apart along X) and their suspensions as one SuspensionChain
+/// (the first, below mass 0, connects to `lower` when given, otherwise it is
+/// left to the caller). Used by SimbodyStandardPlant only, until it builds
+/// its bodies from the description (SimbodySpecimen, SpecimenSuspension).
 std::vector<SimTK::MobilizedBody::Slider> addSprungChain(SimTK::SimbodyMatterSubsystem& matter,
                                                          SimTK::GeneralForceSubsystem& forces,
                                                          const VehicleParams& vehicle, int numMasses,
@@ -47,31 +51,33 @@ public:
 
     const SimTK::MultibodySystem& getSystem() const { return m_system; }
     SimTK::MultibodySystem& updSystem() { return m_system; }
-    const HydraulicActuator& getActuator() const { return *m_actuator; }
+    int numTables() const { return int(m_platens.size()); }
+    const HydraulicActuator& getActuator(int table = 0) const { return *m_actuators[size_t(table)]; }
+    /// The specimen's bodies (its coordinates in the description's order).
+    const SimbodySpecimen& getSpecimen() const { return *m_specimen; }
 
     /// The system's default state, at rest (p_L = 0, u = 0), with the
-    /// pressure's error weight set; realized through Model.
+    /// pressures' error weights set; realized through Model.
     SimTK::State makeInitialState();
 
-    /// True plant quantities; the state must be realized through Acceleration.
+    /// True plant quantities: table 1 in the scalar fields, tables 2..N in
+    /// otherTables, the specimen's q and q'' as x_masses, a_masses (the
+    /// description's order); the state realized through Acceleration.
     PlantSample sample(const SimTK::State& state) const;
-
-    double platenDisplacement(const SimTK::State& s) const { return m_platen.getOneQ(s, 0); }
-    double massDisplacement(const SimTK::State& s, int i) const { return m_masses[size_t(i)].getOneQ(s, 0); }
-    int numMasses() const { return int(m_masses.size()); }
-    const SimTK::MobilizedBody::Slider& getPlatenBody() const { return m_platen; }
-    const SimTK::MobilizedBody::Slider& getMassBody(int i) const { return m_masses[size_t(i)]; }
-
-    static constexpr double kSpacing = 1.0;  ///< rest distance between bodies along X [m]
+    /// Holds each table's command u[j] [m].
+    void setCommands(SimTK::State& state, const std::vector<double>& u) const;
+    /// Valve-clamped derivative evaluations, all tables.
+    long clampedEvaluations() const;
 
 private:
     PlantParams m_params;
     SimTK::MultibodySystem m_system;
     SimTK::SimbodyMatterSubsystem m_matter;
     SimTK::GeneralForceSubsystem m_forces;
-    SimTK::MobilizedBody::Slider m_platen;
-    std::vector<SimTK::MobilizedBody::Slider> m_masses;
-    const HydraulicActuator* m_actuator = nullptr;  // owned by its Force::Custom
+    std::vector<SimTK::MobilizedBody::Slider> m_platens;
+    std::unique_ptr<SimbodySpecimen> m_specimen;
+    std::vector<const HydraulicActuator*> m_actuators;  // owned by their Force::Custom
+    mutable std::vector<double> m_rates;                // scratch: the coordinates' rates of a sample
 };
 
 }  // namespace vrths
