@@ -1,6 +1,7 @@
-// The custom force elements against Simbody's own: SuspensionChain (one pass
-// over the sliders' q/u) must give the accelerations that Simbody's
-// TwoPointLinearSpring + TwoPointLinearDamper give on the same bodies.
+// The custom force elements against Simbody's own: SuspensionChain and
+// SpecimenSuspension (one pass over the sliders' q/u) must give the
+// accelerations that Simbody's TwoPointLinearSpring + TwoPointLinearDamper
+// give on the same bodies.
 #include <gtest/gtest.h>
 
 #include <optional>

@@ -1,7 +1,8 @@
 #pragma once
 // SimbodyCar: the whole car's rigid bodies as Simbody mobilized bodies
-// (docs/MODEL.md section 14), shared by the car's plant on its tables
-// (SimbodyCarPlant) and its standard model (SimbodyCarStandardPlant).
+// (docs/MODEL.md section 14) for the car's standard model
+// (SimbodyCarStandardPlant) until it builds them from the description
+// (SimbodySpecimen, the plant's bodies).
 //
 // Each of the car body (index 0), the front bogie (1) and the rear bogie (2)
 // hangs from Ground by two mobilizers, in the order a textbook lists the
