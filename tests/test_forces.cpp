@@ -190,3 +190,52 @@ TEST(Forces, SpecimenSuspensionOfTheChainEqualsTwoPointSpringsAndDampers) {
             1e-9 * std::abs(F));
     }
 }
+
+TEST(Forces, SpecimenSuspensionOnAMovedWheelsetLeavesItsReactionToTheMotion) {
+    // The standard model's case: no body carries the wheel set, a
+    // WheelsetMotion moves it; the first suspension pushes the first mass
+    // by F = k (x_w - x_0) + c (v_w - v_0), and wheelsetForces returns F for
+    // the motion's owner (the bridge's load), the only other body seeing it.
+    struct Track : WheelsetMotion {
+        void wheelsets(const State&, double* x, double* v) const override { x[0] = 2e-3, v[0] = -0.04; }
+    } track;
+    const std::vector<double> m{514, 4223.25}, k{886000, 112500}, c{10000, 5000};
+    MultibodySystem system;
+    SimbodyMatterSubsystem matter(system);
+    GeneralForceSubsystem forces(system);
+    SpecimenDescription d;
+    d.wheelsets.push_back(SpecimenWheelset{});
+    BouncingBodies bodies;
+    std::vector<MobilizedBody::Slider> sliders;
+    for (size_t i = 0; i < m.size(); ++i) {
+        sliders.emplace_back(matter.updGround(), Transform(Vec3(double(i + 1), 0, 0)), Chain::body(m[i]),
+                             Transform());
+        bodies.add(sliders.back(), double(i + 1));
+        d.bodies.push_back(SpecimenBody{});
+        SpecimenElement e;
+        e.upper.body = int(i);
+        e.lower.body = int(i) - 1;
+        e.lower.wheelset = i == 0 ? 0 : -1;
+        e.stiffness = k[i];
+        e.damping = c[i];
+        d.elements.push_back(e);
+    }
+    auto* suspension = new SpecimenSuspension(bodies, d, track);
+    Force::Custom(forces, suspension);
+    State s = system.realizeTopology();
+    system.realizeModel(s);
+    const double q[2] = {1e-3, -1e-3}, u[2] = {0.01, 0.02};
+    for (size_t i = 0; i < 2; ++i) {
+        sliders[i].setOneQ(s, 0, q[i]);
+        sliders[i].setOneU(s, 0, u[i]);
+    }
+    system.realize(s, Stage::Acceleration);
+    const double F1 = k[0] * (2e-3 - q[0]) + c[0] * (-0.04 - u[0]);
+    const double F2 = k[1] * (q[0] - q[1]) + c[1] * (u[0] - u[1]);
+    EXPECT_NEAR(sliders[0].getOneUDot(s, 0), (F1 - F2) / m[0], 1e-12 * std::abs(F1 / m[0]));
+    EXPECT_NEAR(sliders[1].getOneUDot(s, 0), F2 / m[1], 1e-12 * std::abs(F2 / m[1]));
+    double F = 0;
+    const double xw = 2e-3, vw = -0.04;
+    suspension->wheelsetForces(s, &xw, &vw, &F);
+    EXPECT_NEAR(F, F1, 1e-12 * std::abs(F1));
+}
