@@ -1,29 +1,60 @@
 #pragma once
-// StandardVbiModel: the Eigen reference of the standard RTHS model (the
-// shaking table's transfer function is 1: the wheel set follows the track
-// under it exactly), the vehicle-bridge system as one monolithic ODE,
-// written independently of the Simbody BridgeCoupling force element that
-// implements the same equations (see forces/BridgeCoupling.h for them).
+// StandardVbiModel: the Eigen standard model of RTHS (docs/MODEL.md sections
+// 7 and 14.8) for any specimen: its tables ideal (transfer function 1), so
+// every platen follows the mean of the track under its wheel sets exactly;
+// the specimen (models/Specimen.h: the quarter vehicle, the car on 1, 2 or 4
+// tables), the train's other axles and the bridge as one monolithic ODE,
+// written independently of the Simbody standard coupling (forces/) that
+// implements the same equations.
 //
-// State layout (n bridge modes, N sprung masses):
-//   s[0..n)          q_j   modal displacements, downward [m]
-//   s[n..2n)         q_j'  [m/s]
-//   s[2n + 2i]       x_i   sprung mass i, upward, from static equilibrium [m]
-//   s[2n + 2i + 1]   x_i'  [m/s]
-//   s[2n + 2N + 2(j M + i) (+1)]  numerical vehicle j's mass i (train =
-//                    vehicles, VbiParams.h, M masses each), the same way
-// With the full train of numerical vehicles every wheel (the physical one
-// and the numerical ones) follows the track under it rigidly; each span's
-// modes solve (M_s + sum_wheels m_w phi phi^T) q_s'' = rhs_s by a dense
-// LDL^T per span.
-// Fixed-step RK4 (reference.substeps per control sample).
+// The specimen through the matrices of its description (specimenMatrices:
+// M, K, C, K_w, C_w with M diagonal) and, for the wheel sets' loads, each
+// wheel set's own stiffness and damping k_w, c_w (the sums over the
+// elements whose lower point it is), so that the elements push the wheel
+// sets down by F_w = k_w z_w - K_w^T q + c_w z_w' - C_w^T q'.
+//
+// Axle a at x_a(t) = x_front(t) - d_a (VbiParams.h), on the track
+//   y_a = -phi_a^T q + z(x_a),  y_a' = -(phi_a^T q' + v phi_a'^T q) + v z'(x_a),
+//   y_a'' = -phi_a^T q'' - b_a + v^2 z''(x_a),  b_a = 2 v phi_a'^T q' + v^2 phi_a''^T q.
+// The specimen's wheel sets (axles p .. p + w - 1, VbiParams::physicalAxles)
+// on their platens z_w = G y (G averages over each table's wheel sets: 1 for
+// the quarter vehicle, I for the car on 4 tables, G G = G):
+//   M q_v'' + C q_v' + K q_v = K_w z_w + C_w z_w'
+//   R = G (W + F_w + m_w z_w'')      (each axle's load, downward; W the wheel sets' static loads)
+// The train's other axles (train = constant): constant loads; (train =
+// vehicles): a numerical quarter vehicle each, its wheel rigidly on the
+// track under it (G = 1), R_j = W_j + F_j + m_wj y_j'' (Eq. 12 for it).
+// The bridge's modes (diagonal M_b, C_b, K_b):
+//   (M_b + Phi C_w Phi^T) q'' = -C_b q' - K_b q + Phi S,   S = R less its q'' part,
+// C_w the wheels' masses on the track (G diag(m_w) G for the specimen's,
+// m_wj for each numerical vehicle's), solved by the Woodbury identity over
+// the axles with a mass on the bridge (a k x k solve, k <= the axles there).
+// load = moving-force: no mass coupling, each specimen axle a constant force
+// (load.force for a one-axle specimen, else each wheel set's static load W).
+//
+// State layout (n bridge modes, N specimen coordinates, J numerical
+// vehicles of M masses):
+//   s[0..n) q (downward) [m], s[n..2n) q' [m/s]
+//   s[2n + 2c], s[2n + 2c + 1]   specimen coordinate c (models/Specimen.h) and its rate
+//   s[2n + 2N + 2(j M + i) (+1)] numerical vehicle j's mass i, the same way
+// Fixed-step RK4 (the engine's substeps), each substep split where an axle
+// passes over a support (bridge/SupportPassage.h): there the track's slope
+// kinks, the wheel sets' velocity and the dampers' forces jump, and an RK4
+// step across the jump would be first order. Over each piece every axle
+// stays on the span it is on at the piece's middle (its mode shapes
+// continued to the piece's ends), so the jump falls between two steps.
+//
+// Not for two threads at once: derivative keeps the last track profile and
+// its scratch (one model per thread, as every engine builds its own).
 
 #include <Eigen/Dense>
+#include <vector>
 
 #include "ModalBridge.h"
 #include "TrackIrregularity.h"
 #include "VbiParams.h"
 #include "models/Parameters.h"
+#include "models/Specimen.h"
 
 namespace vrths {
 
@@ -32,17 +63,27 @@ public:
     StandardVbiModel(const ModalBridge& bridge, const VbiParams& vbi, const TrackIrregularity& irregularity,
                      const PlantParams& plant);
 
-    int size() const { return 2 * m_n + 2 * m_N + 2 * m_trainMasses * m_vbi.numTrainVehicles(); }
+    int size() const { return 2 * m_n + 2 * m_specimen.coordinates + 2 * m_train.coordinates * m_J; }
     int numModes() const { return m_n; }
+    int numTables() const { return m_tables; }
+    /// The specimen's coordinates q_v (models/Specimen.h) and wheel sets.
+    int numCoordinates() const { return m_specimen.coordinates; }
+    int numWheelsets() const { return m_specimen.wheelsets; }
+    /// Specimen coordinate c of state s [m or rad].
+    double coordinate(const Eigen::VectorXd& s, int c) const { return s[2 * m_n + 2 * c]; }
 
     struct Outputs {
-        double wheelX = 0, wheelV = 0, wheelA = 0;  // wheel set, upward [m, m/s, m/s^2]
-        double contactForce = 0;                    // R, downward on the bridge [N]
-        double irregularity = 0;                    // z(x_v) [m]
-        double trainCarbodyAccMax = 0;              // max_j |a| of the numerical vehicles' top masses [m/s^2]
+        std::vector<double> tableX, tableV,
+            tableA;                        ///< each platen: the mean of its axles' track [m, m/s, m/s^2]
+        std::vector<double> axleLoad;      ///< R_i of each specimen axle, downward [N]
+        std::vector<double> axleTrack;     ///< y_i [m]
+        std::vector<double> irregularity;  ///< z(x_i) [m]
+        std::vector<double> acceleration;  ///< q_v'' [m/s^2, rad/s^2]
+        double trainCarbodyAccMax = 0;     ///< max_j |a| of the numerical vehicles' top masses [m/s^2]
     };
     /// ds/dt at time t; fills the outputs of that instant when out != nullptr.
     void derivative(double t, const Eigen::VectorXd& s, Eigen::VectorXd& ds, Outputs* out = nullptr) const;
+    /// s from t to t + h by `substeps` RK4 steps, split at the supports.
     void advance(double t, Eigen::VectorXd& s, double h, long substeps);
     /// Midspan deflection of span k (downward) [m].
     double midspan(const Eigen::VectorXd& s, int span) const;
@@ -50,17 +91,40 @@ public:
     const ModalBridge& bridge() const { return m_bridge; }
 
 private:
+    /// A specimen's linear dynamics with its wheel sets as inputs (header).
+    struct Dynamics {
+        int coordinates = 0, wheelsets = 0;
+        Eigen::VectorXd Minv;          // 1 / diag(M)
+        Eigen::MatrixXd K, C, Kw, Cw;  // models/Specimen.h
+        Eigen::VectorXd kw, cw;        // each wheel set's own k, c
+        Eigen::VectorXd weight, mass;  // W_i / g [kg], m_w [kg]
+        explicit Dynamics(const SpecimenDescription& d = {});
+    };
+    /// ds/dt at time t, each axle on the span it is on at spanTime.
+    void derivative(double t, double spanTime, const Eigen::VectorXd& s, Eigen::VectorXd& ds,
+                    Outputs* out) const;
+
     ModalBridge m_bridge;
     VbiParams m_vbi;
-    TrackIrregularity m_irregularity;
-    PlantParams m_plant;
-    int m_n, m_N;
-    int m_trainMasses;  // sprung masses per numerical vehicle
+    int m_n, m_tables, m_axles, m_J;
+    SpecimenDescription m_description;
+    Dynamics m_specimen, m_train;      // the specimen; the numerical vehicles (train = vehicles)
+    Eigen::MatrixXd m_G, m_massTrack;  // G; G diag(m_w) G (w x w)
+    bool m_specimenMassive;            // its wheel sets' masses load the bridge (load = quarter-vehicle)
+    Eigen::VectorXd m_movingForce;     // load = moving-force: each specimen axle's [N]
+    std::vector<int> m_trainVehicle;   // per axle: its numerical vehicle, or -1
+    // The track under every axle from one cos/sin per cosine.
+    AxleIrregularity m_axleIrregularity;
+    mutable Eigen::VectorXd m_z, m_dz, m_ddz;  // its z, z', z'' at m_profileFront [m]
+    mutable double m_profileFront;
+    Eigen::VectorXd m_modalMass, m_modalDamping, m_modalStiffness;  // M_b, C_b, K_b (diagonal)
+    // derivative's scratch: every axle's phi, y, y', b and load S; the
+    // Woodbury solve's columns.
+    mutable Eigen::MatrixXd m_Phi, m_P, m_Cm;
+    mutable Eigen::VectorXd m_y, m_yd, m_b, m_S, m_qdd;
+    mutable std::vector<int> m_massive;
     Eigen::VectorXd m_k1, m_k2, m_k3, m_k4, m_tmp;
-    mutable Eigen::VectorXd m_phi;         // scratch: the physical wheel's phi
-    mutable Eigen::MatrixXd m_trainPhi;    // numerical wheels' phi, one column each
-    AxleIrregularity m_trainIrregularity;  // z, z', z'' under the numerical wheels
-    mutable Eigen::VectorXd m_trainZ, m_trainDz, m_trainDdz;
+    std::vector<double> m_kinks;  // the times an axle is over a support [s], ascending
 };
 
 }  // namespace vrths

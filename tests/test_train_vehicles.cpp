@@ -16,6 +16,7 @@
 #include "bridge/ModalBridge.h"
 #include "bridge/StandardVbiModel.h"
 #include "bridge/VbiParams.h"
+#include "models/Specimen.h"
 #include "models/TimeSeries.h"
 
 using namespace vrths;
@@ -217,7 +218,163 @@ TEST(TrainVehicles, ParkedTrainRestsOnTheSuperposedStaticDeflection) {
     // a 1 m/s^2 scale: omega_1^2 q_1 = 0.8 m/s^2 here
     EXPECT_GT(q.cwiseAbs().maxCoeff(), 4e-3);
     EXPECT_LT(ds.cwiseAbs().maxCoeff(), 1e-9);
-    EXPECT_NEAR(out.contactForce, physicalWeight, 1e-6);
+    EXPECT_NEAR(out.axleLoad[0], physicalWeight, 1e-6);
+}
+
+namespace {
+
+/// The car (specimen = car) leading a consist of `cars` cars: its own four
+/// axles (car.* geometry), then the other cars' (train.* defaults).
+VbiParams carConsist(const PlantParams& plant, int cars, TrainKind train) {
+    VbiParams vbi;
+    vbi.train = train;
+    vbi.axleOffsets = carAxleOffsets(plant.car);
+    const std::vector<double> consist = trainAxleOffsets(cars, 25, 17.5, 2.5);
+    vbi.axleOffsets.insert(vbi.axleOffsets.end(), consist.begin() + 4, consist.end());
+    vbi.physicalAxle = 0;
+    vbi.physicalAxles = 4;
+    return vbi;
+}
+
+}  // namespace
+
+// The car with a train behind it (train = constant) under load =
+// moving-force: every axle a constant force (the car's its static load, the
+// train's train.axle_load), so the bridge is linear in the loads. The
+// standard model's midspans against the same moving forces stepped here on
+// ModalBridge alone (its exact modal step, the forces held at each 0.1 ms
+// step's middle position), and the train's part superposed: the run equals
+// the car alone's (the train's loads zero) plus the train's alone (gravity
+// zero: the car's loads zero). Stated 1e-6 of the peak against ModalBridge
+// (measured 2e-8) and 1e-12 for the superposition (the same steps).
+TEST(TrainVehicles, CarWithATrainOfConstantLoadsCarriesEveryAxle) {
+    const BridgeParams bp;  // 3 x 66 m, 10 modes
+    PlantParams plant;
+    plant.specimen = SpecimenKind::Car;
+    plant.tables = 2;
+    VbiParams vbi = carConsist(plant, 3, TrainKind::Constant);
+    vbi.load = LoadKind::MovingForce;
+    ASSERT_EQ(vbi.axleOffsets.size(), 12u);
+    const TrackIrregularity flat{TrackIrregularityParams{}};
+    const ModalBridge bridge(bp, 1e-3);
+    const double T = 1e-3, duration = 2.0;
+    const int samples = int(duration / T);
+    auto midspans = [&](const VbiParams& p) {
+        StandardVbiModel model(bridge, p, flat, plant);
+        Eigen::VectorXd s = Eigen::VectorXd::Zero(model.size());
+        std::vector<Eigen::Vector3d> mid;
+        for (int k = 0; k < samples; ++k) {
+            model.advance(k * T, s, T, 10);
+            mid.emplace_back(model.midspan(s, 0), model.midspan(s, 1), model.midspan(s, 2));
+        }
+        return mid;
+    };
+    const auto all = midspans(vbi);
+    VbiParams carAlone = vbi, trainAlone = vbi;
+    carAlone.axleLoad = 0;
+    trainAlone.gravity = 0;
+    const auto car = midspans(carAlone), train = midspans(trainAlone);
+
+    // Every axle's moving force on ModalBridge, 10 steps per sample.
+    ModalBridge reference(bp, T / 10);
+    const double W = plant.car.axleWeight(vbi.gravity);
+    Eigen::VectorXd P(reference.numModes());
+    double peak = 0, err = 0, superposition = 0, trainPeak = 0;
+    for (int k = 0; k < samples; ++k) {
+        for (int i = 0; i < 10; ++i) {
+            const double front = vbi.frontAt((k + (i + 0.5) / 10) * T);
+            P.setZero();
+            for (size_t a = 0; a < vbi.axleOffsets.size(); ++a)
+                reference.addModalLoad(a < 4 ? W : vbi.axleLoad, front - vbi.axleOffsets[a], P);
+            reference.stepWithModalLoad(P);
+        }
+        for (int j = 0; j < 3; ++j) {
+            const double m = reference.midspanDeflection(j);
+            peak = std::max(peak, std::abs(m));
+            trainPeak = std::max(trainPeak, std::abs(train[size_t(k)][j]));
+            err = std::max(err, std::abs(all[size_t(k)][j] - m));
+            superposition = std::max(superposition,
+                                     std::abs(all[size_t(k)][j] - car[size_t(k)][j] - train[size_t(k)][j]));
+        }
+    }
+    EXPECT_GT(peak, 1e-3);
+    EXPECT_GT(trainPeak, 0.5 * peak);  // the train's axles are on the bridge
+    EXPECT_LT(err, 1e-6 * peak);
+    EXPECT_LT(superposition, 1e-12 * peak);
+}
+
+// The car on two tables leading a train of numerical quarter vehicles
+// (train = vehicles), parked on the bridge (v -> 0): every axle's weight on
+// the superposed static deflection, each numerical chain resting on its
+// wheel, the car on its platens (the mean of each bogie's two axles' track;
+// statically determinate, so it rests without suspension forces): the
+// standard model's derivative vanishes there (asserted 1e-9 m/s^2).
+TEST(TrainVehicles, ParkedCarAndTrainRestOnTheSuperposedStaticDeflection) {
+    const BridgeParams bp;  // 3 x 66 m, gap 0.1 m, EI 1.1e12, 35 t/m, 10 modes
+    const ModalBridge bridge(bp, 1e-3);
+    PlantParams plant;
+    plant.specimen = SpecimenKind::Car;
+    plant.tables = 2;
+    VbiParams vbi = carConsist(plant, 8, TrainKind::Vehicles);
+    vbi.speed = 1e-9;
+    vbi.approach = -190;  // the first axle at x = 190 m
+    VehicleParams tv = plant.vehicle;
+    const double f = vbi.axleLoad / (5370.75 * 9.81);
+    tv.wheelMass *= f;
+    for (auto* l : {&tv.masses, &tv.stiffnesses, &tv.dampings})
+        for (double& x : *l) x *= f;
+    vbi.trainVehicle = tv;
+    const TrackIrregularity flat{TrackIrregularityParams{}};
+    StandardVbiModel model(bridge, vbi, flat, plant);
+
+    const int N = 10, n = 30;
+    const double L = 66, EI = 1.1e12, m = 35000, W = plant.car.axleWeight(vbi.gravity);
+    auto spanOf = [&](double xi, double& local) {
+        for (int k = 0; k < 3; ++k) {
+            local = xi - k * (L + 0.1);
+            if (local >= 0 && local <= L) return k;
+        }
+        return -1;
+    };
+    std::vector<double> x;  // axle positions, front first
+    for (double d : vbi.axleOffsets) x.push_back(190.0 - d);
+    Eigen::VectorXd q = Eigen::VectorXd::Zero(n);
+    for (size_t i = 0; i < x.size(); ++i) {
+        double local = 0;
+        const int k = spanOf(x[i], local);
+        for (int j = 1; j <= N && k >= 0; ++j) {
+            const double wj = std::pow(j * kPi / L, 2) * std::sqrt(EI / m);
+            q[k * N + j - 1] +=
+                2 * (i < 4 ? W : vbi.axleLoad) * std::sin(j * kPi * local / L) / (m * L * wj * wj);
+        }
+    }
+    auto trackAt = [&](double xi) {  // upward
+        double local = 0, w = 0;
+        const int k = spanOf(xi, local);
+        for (int j = 1; j <= N && k >= 0; ++j) w += std::sin(j * kPi * local / L) * q[k * N + j - 1];
+        return -w;
+    };
+    // The car's bogies each at the mean of its two axles' track, level; the
+    // body on their centres (MODEL.md 14.1 coordinates).
+    const double zt1 = 0.5 * (trackAt(x[0]) + trackAt(x[1])), zt2 = 0.5 * (trackAt(x[2]) + trackAt(x[3]));
+    const double lc = plant.car.halfBogieSpacing;
+    const double car[6] = {0.5 * (zt1 + zt2), (zt1 - zt2) / (2 * lc), zt1, 0.0, zt2, 0.0};
+    const int J = int(x.size()) - 4;
+    ASSERT_EQ(model.size(), 2 * n + 12 + 4 * J);
+    Eigen::VectorXd s = Eigen::VectorXd::Zero(model.size());
+    s.head(n) = q;
+    for (int c = 0; c < 6; ++c) s[2 * n + 2 * c] = car[c];
+    for (int j = 0; j < J; ++j)
+        for (int i = 0; i < 2; ++i) s[2 * n + 12 + 4 * j + 2 * i] = trackAt(x[size_t(j + 4)]);
+    Eigen::VectorXd ds(model.size());
+    StandardVbiModel::Outputs out;
+    model.derivative(0.0, s, ds, &out);
+    EXPECT_GT(q.cwiseAbs().maxCoeff(), 4e-3);
+    EXPECT_LT(ds.cwiseAbs().maxCoeff(), 1e-9);
+    for (int i = 0; i < 4; ++i) EXPECT_NEAR(out.axleLoad[size_t(i)], W, 1e-6) << i;
+    ASSERT_EQ(out.tableX.size(), 2u);
+    EXPECT_NEAR(out.tableX[0], zt1, 1e-15);
+    EXPECT_NEAR(out.tableX[1], zt2, 1e-15);
 }
 
 namespace {

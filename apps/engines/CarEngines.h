@@ -4,7 +4,7 @@
 // plant's specimen is the car: the loop is a MultiChannelController's of
 // plant.tables channels, with carColumns().
 //   simbody:   SimbodyCarPlant (tables, car, Eq. 13 per table) / SimbodyCarStandardPlant
-//   reference: CarReferenceModel / CarStandardModel, fixed-step RK4
+//   reference: CarReferenceModel / StandardVbiModel, fixed-step RK4
 //   standard-sampled: ideal tables under the RTHS substructure (below)
 
 #include "Engines.h"

@@ -1,7 +1,7 @@
 #pragma once
 // The one sample loop of the Eigen engines: the reference engine (the
 // quarter vehicle's ReferenceModel, the car's CarReferenceModel), the Eigen
-// standard models (StandardVbiModel, CarStandardModel) and standard-sampled
+// standard model (StandardVbiModel, any specimen) and standard-sampled
 // (the specimen on ideal tables), each a FixedStepPlant.
 //
 // Timing, at t_k = k T_s for k = 0..lastSample (the plant starts at rest):

@@ -10,7 +10,7 @@
 
 namespace vrths {
 
-/// An Eigen bridge model (StandardVbiModel, CarStandardModel: Model(bridge,
+/// An Eigen bridge model (StandardVbiModel: Model(bridge,
 /// vbi, irregularity, plant), size(), advance(t, s, h, substeps)) as a
 /// FixedStepPlant from rest, but for its sample(); the commands are ignored.
 template <class Model>

@@ -6,7 +6,6 @@
 #include "SimbodyCarStandardPlant.h"
 #include "SimbodyStandardPlant.h"
 #include "StandardEngine.h"
-#include "bridge/CarStandardModel.h"
 #include "bridge/StandardVbiModel.h"
 #include "bridge/VbiSubstructure.h"
 
@@ -14,53 +13,19 @@ namespace vrths {
 
 namespace {
 
-/// The quarter vehicle on the bridge, its wheel on the track: StandardVbiModel.
-class QuarterStandardPlant final : public BridgeModelPlant<StandardVbiModel> {
+/// Any specimen on the bridge, every platen on the track: StandardVbiModel.
+/// The quarter vehicle's columns: F_I, y_ref, irregularity of its one axle;
+/// the car's: carStandardExtras (per axle).
+class StandardPlant final : public BridgeModelPlant<StandardVbiModel> {
 public:
-    QuarterStandardPlant(const ModalBridge& bridge, const VbiParams& vbi,
-                         const TrackIrregularity& irregularity, const PlantParams& plant)
+    StandardPlant(const ModalBridge& bridge, const VbiParams& vbi, const TrackIrregularity& irregularity,
+                  const PlantParams& plant)
         : BridgeModelPlant(bridge, vbi, irregularity, plant),
-          m_masses(plant.numMasses()),
-          m_names(midspanColumns(bridge.numSpans())) {}
+          m_car(plant.isCar()),
+          m_spans(bridge.numSpans()) {}
 
     void sample(long, double t, const std::vector<double>&, PlantSample& s) override {
-        StandardVbiModel::Outputs out;
-        m_model.derivative(t, m_x, m_dx, &out);
-        const int n = m_model.numModes();
-        s.t = t;
-        s.x_table = out.wheelX;
-        s.v_table = out.wheelV;
-        s.a_table = out.wheelA;
-        s.x_masses.resize(size_t(m_masses));
-        s.a_masses.resize(size_t(m_masses));
-        for (int i = 0; i < m_masses; ++i) {
-            s.x_masses[size_t(i)] = m_x[2 * n + 2 * i];
-            s.a_masses[size_t(i)] = m_dx[2 * n + 2 * i + 1];
-        }
-        s.extras = {{"x_vehicle", m_vbi.positionAt(t)},
-                    {"F_I", out.contactForce},
-                    {"y_ref", out.wheelX},
-                    {"irregularity", out.irregularity}};
-        for (size_t j = 0; j < m_names.size(); ++j)
-            s.extras.push_back({m_names[j], m_model.midspan(m_x, int(j))});
-        if (m_vbi.train == TrainKind::Vehicles)
-            s.extras.push_back({"a_train_carbody_max", out.trainCarbodyAccMax});
-    }
-
-private:
-    int m_masses;
-    std::vector<std::string> m_names;  // midspan_1..K
-};
-
-/// The car and the bridge, every platen on the track: CarStandardModel.
-class CarStandardPlant final : public BridgeModelPlant<CarStandardModel> {
-public:
-    CarStandardPlant(const ModalBridge& bridge, const VbiParams& vbi, const TrackIrregularity& irregularity,
-                     const PlantParams& plant)
-        : BridgeModelPlant(bridge, vbi, irregularity, plant), m_spans(bridge.numSpans()) {}
-
-    void sample(long, double t, const std::vector<double>&, PlantSample& s) override {
-        CarStandardModel::Outputs out;
+        StandardVbiModel::Outputs& out = m_out;
         m_model.derivative(t, m_x, m_dx, &out);
         s.t = t;
         for (int j = 0; j < m_model.numTables(); ++j) {
@@ -70,16 +35,31 @@ public:
             tj.a_table = out.tableA[size_t(j)];
             s.setTable(size_t(j), tj);
         }
-        const int n = m_model.numModes();
-        s.x_masses.assign(m_x.data() + 2 * n, m_x.data() + 2 * n + 6);
-        s.a_masses = out.carAcceleration;
-        std::vector<double> mid;
-        for (int j = 0; j < m_spans; ++j) mid.push_back(m_model.midspan(m_x, j));
-        s.extras = carStandardExtras(m_vbi.frontAt(t), out.axleLoad, out.axleTrack, out.irregularity, mid);
+        s.x_masses.resize(size_t(m_model.numCoordinates()));
+        for (int c = 0; c < m_model.numCoordinates(); ++c) s.x_masses[size_t(c)] = m_model.coordinate(m_x, c);
+        s.a_masses = out.acceleration;
+        m_midspans.resize(size_t(m_spans));
+        for (int j = 0; j < m_spans; ++j) m_midspans[size_t(j)] = m_model.midspan(m_x, j);
+        if (m_car) {
+            s.extras = carStandardExtras(m_vbi.frontAt(t), out.axleLoad, out.axleTrack, out.irregularity,
+                                         m_midspans);
+        } else {
+            s.extras = {{"x_vehicle", m_vbi.positionAt(t)},
+                        {"F_I", out.axleLoad[0]},
+                        {"y_ref", out.tableX[0]},
+                        {"irregularity", out.irregularity[0]}};
+            const std::vector<std::string> names = midspanColumns(m_spans);
+            for (size_t j = 0; j < names.size(); ++j) s.extras.push_back({names[j], m_midspans[j]});
+        }
+        if (m_vbi.train == TrainKind::Vehicles)
+            s.extras.push_back({"a_train_carbody_max", out.trainCarbodyAccMax});
     }
 
 private:
+    bool m_car;
     int m_spans;
+    StandardVbiModel::Outputs m_out;
+    std::vector<double> m_midspans;
 };
 
 }  // namespace
@@ -87,14 +67,12 @@ private:
 EngineStats runStandardEngine(const EngineParams& engine, const PlantParams& plant,
                               const StandardVbiSetup& setup, SampledLoop& loop, long lastSample) {
     if (plant.isCar()) return runCarStandardEngine(engine, plant, setup, loop, lastSample);
-    return runStandardModel<QuarterStandardPlant, SimbodyStandardPlant>(engine, plant, setup, loop,
-                                                                        lastSample);
+    return runStandardModel<StandardPlant, SimbodyStandardPlant>(engine, plant, setup, loop, lastSample);
 }
 
 EngineStats runCarStandardEngine(const EngineParams& engine, const PlantParams& plant,
                                  const StandardVbiSetup& setup, SampledLoop& loop, long lastSample) {
-    return runStandardModel<CarStandardPlant, SimbodyCarStandardPlant>(engine, plant, setup, loop,
-                                                                       lastSample);
+    return runStandardModel<StandardPlant, SimbodyCarStandardPlant>(engine, plant, setup, loop, lastSample);
 }
 
 }  // namespace vrths
