@@ -38,6 +38,23 @@ StandardVbiModel::Dynamics::Dynamics(const SpecimenDescription& d)
         weight[i] = d.wheelsets[size_t(i)].weight, mass[i] = d.wheelsets[size_t(i)].mass;
 }
 
+void StandardVbiModel::Dynamics::evaluate(const double* x, const double* zw, const double* zwd, double* dx,
+                                          double* Fw) const {
+    // Written out (a handful of coordinates): no temporaries in the hot loop.
+    for (int c = 0; c < coordinates; ++c) {
+        double f = 0;
+        for (int k = 0; k < coordinates; ++k) f -= C(c, k) * x[2 * k + 1] + K(c, k) * x[2 * k];
+        for (int i = 0; i < wheelsets; ++i) f += Kw(c, i) * zw[i] + Cw(c, i) * zwd[i];
+        dx[2 * c] = x[2 * c + 1];
+        dx[2 * c + 1] = Minv[c] * f;
+    }
+    for (int i = 0; i < wheelsets; ++i) {
+        double F = kw[i] * zw[i] + cw[i] * zwd[i];
+        for (int k = 0; k < coordinates; ++k) F -= Kw(k, i) * x[2 * k] + Cw(k, i) * x[2 * k + 1];
+        Fw[i] = F;
+    }
+}
+
 StandardVbiModel::StandardVbiModel(const ModalBridge& bridge, const VbiParams& vbi,
                                    const TrackIrregularity& irregularity, const PlantParams& plant)
     : m_bridge(bridge),
@@ -69,8 +86,14 @@ StandardVbiModel::StandardVbiModel(const ModalBridge& bridge, const VbiParams& v
     for (int a = 0, j = 0; a < m_axles && m_J > 0; ++a)
         if (!vbi.isPhysical(size_t(a))) m_trainVehicle[size_t(a)] = j++;
     for (auto* v : {&m_z, &m_dz, &m_ddz, &m_y, &m_yd, &m_b, &m_S}) v->resize(m_axles);
-    m_Phi.resize(m_n, m_axles);
+    for (auto* v : {&m_zw, &m_zwd, &m_Fw, &m_ap, &m_Sp}) v->resize(w);
+    m_Phi = Eigen::MatrixXd::Zero(m_n, m_axles);
+    m_X.resize(m_n, w);
+    m_span.assign(size_t(m_axles), -1);
     m_qdd.resize(m_n);
+    m_block.assign(size_t(bridge.numSpans()), Eigen::MatrixXd(bridge.modesPerSpan(), bridge.modesPerSpan()));
+    m_ldlt.resize(size_t(bridge.numSpans()));
+    m_loaded.assign(size_t(bridge.numSpans()), 0);
     for (auto* v : {&m_k1, &m_k2, &m_k3, &m_k4, &m_tmp}) v->resize(size());
     m_kinks = supportPassageTimes(bridge, vbi);
     m_modalMass.resize(m_n), m_modalDamping.resize(m_n), m_modalStiffness.resize(m_n);
@@ -92,8 +115,6 @@ void StandardVbiModel::derivative(double t, const Eigen::VectorXd& s, Eigen::Vec
 
 void StandardVbiModel::derivative(double t, double spanTime, const Eigen::VectorXd& s, Eigen::VectorXd& ds,
                                   Outputs* out) const {
-    using Strided = Eigen::Map<const Eigen::VectorXd, 0, Eigen::InnerStride<2>>;
-    using StridedOut = Eigen::Map<Eigen::VectorXd, 0, Eigen::InnerStride<2>>;
     const int n = m_n, modes = m_bridge.modesPerSpan(), w = m_specimen.wheelsets, p = m_vbi.physicalAxle;
     const double v = m_vbi.speed;
     const auto q = s.head(n), qd = s.segment(n, n);
@@ -106,47 +127,54 @@ void StandardVbiModel::derivative(double t, double spanTime, const Eigen::Vector
         m_axleIrregularity.profile(front, m_z, m_dz, m_ddz);  // zeros without an irregularity
         m_profileFront = front;
     }
-    m_Phi.setZero();
-    std::vector<int>& massive = m_massive;  // the axles with a wheel mass on the bridge
-    massive.clear();
-    const bool vehicleLoad = m_vbi.load == LoadKind::QuarterVehicle;
+    bool specimenOn = false;
     for (int a = 0; a < m_axles; ++a) {
         const double d = m_vbi.axleOffsets[size_t(a)], x = front - d;
         double phiq = 0, phiqd = 0, dphiq = 0, dphiqd = 0, ddphiq = 0;
+        if (m_span[size_t(a)] >= 0) m_Phi.col(a).segment(m_span[size_t(a)] * modes, modes).setZero();
+        m_span[size_t(a)] = -1;
         if (const auto on = m_bridge.spanAt(spanFront - d)) {
+            m_span[size_t(a)] = on->span;
+            specimenOn = specimenOn || m_vbi.isPhysical(size_t(a));
             const double L = m_bridge.spanLength(on->span), local = x - m_bridge.spanStart(on->span);
+            // sin(k th), cos(k th) by the recurrence f((k+1) th) = 2 cos(th) f(k th) - f((k-1) th)
+            // (as ModalBridge): one sin and one cos per axle.
+            const double th = M_PI * local / L, twoCos = 2 * std::cos(th);
+            double sn = std::sin(th), cs = 0.5 * twoCos, snPrev = 0, csPrev = 1;
             for (int k = 1; k <= modes; ++k) {
                 const int j = on->span * modes + k - 1;
-                const double c = k * M_PI / L, sn = std::sin(c * local), cs = std::cos(c * local);
+                const double c = k * M_PI / L;
                 m_Phi(j, a) = sn;
                 phiq += sn * q[j], phiqd += sn * qd[j];
                 dphiq += c * cs * q[j], dphiqd += c * cs * qd[j];
                 ddphiq += -c * c * sn * q[j];
+                const double snNext = twoCos * sn - snPrev, csNext = twoCos * cs - csPrev;
+                snPrev = sn, sn = snNext, csPrev = cs, cs = csNext;
             }
-            const int veh = m_trainVehicle[size_t(a)];
-            if (veh >= 0 ? m_train.mass[0] > 0 : (m_specimenMassive && m_vbi.isPhysical(size_t(a))))
-                massive.push_back(a);
         }
         m_y[a] = -phiq + m_z[a];
         m_yd[a] = -(phiqd + v * dphiq) + v * m_dz[a];
         m_b[a] = 2 * v * dphiqd + v * v * ddphiq;
     }
 
-    // The specimen on its platens.
+    // The specimen on its platens: R less its q'' part, S = G (W + F_w) + G diag(m_w) G (v^2 z'' - b).
     const int N = m_specimen.coordinates;
-    const Strided qv(s.data() + 2 * n, N), qvd(s.data() + 2 * n + 1, N);
-    const Eigen::VectorXd zw = m_G * m_y.segment(p, w), zwd = m_G * m_yd.segment(p, w);
-    const Eigen::VectorXd qvdd = m_specimen.Minv.cwiseProduct(-m_specimen.C * qvd - m_specimen.K * qv +
-                                                              m_specimen.Kw * zw + m_specimen.Cw * zwd);
-    StridedOut(ds.data() + 2 * n, N) = qvd;
-    StridedOut(ds.data() + 2 * n + 1, N) = qvdd;
-    const Eigen::VectorXd Fw = m_specimen.kw.cwiseProduct(zw) - m_specimen.Kw.transpose() * qv +
-                               m_specimen.cw.cwiseProduct(zwd) - m_specimen.Cw.transpose() * qvd;
-    const Eigen::VectorXd Wp = m_vbi.gravity * m_specimen.weight;
-    const Eigen::VectorXd ap = v * v * m_ddz.segment(p, w) - m_b.segment(p, w);
-    m_S.segment(p, w) = vehicleLoad ? Eigen::VectorXd(m_G * (Wp + Fw) + m_massTrack * ap) : m_movingForce;
+    m_zw.noalias() = m_G * m_y.segment(p, w);
+    m_zwd.noalias() = m_G * m_yd.segment(p, w);
+    m_specimen.evaluate(s.data() + 2 * n, m_zw.data(), m_zwd.data(), ds.data() + 2 * n, m_Fw.data());
+    const bool vehicleLoad = m_vbi.load == LoadKind::QuarterVehicle;
+    if (vehicleLoad) {
+        m_Sp = m_vbi.gravity * m_specimen.weight + m_Fw;
+        m_ap = v * v * m_ddz.segment(p, w) - m_b.segment(p, w);
+        m_S.segment(p, w).noalias() = m_G * m_Sp;
+        m_S.segment(p, w).noalias() += m_massTrack * m_ap;
+    } else {
+        m_S.segment(p, w) = m_movingForce;
+    }
 
-    // The train's other axles: constant loads, or numerical vehicles.
+    // The train's other axles: constant loads, or numerical vehicles, each
+    // numerical wheel's mass into its span's block.
+    for (size_t span = 0; span < m_loaded.size(); ++span) m_loaded[span] = 0;
     const int M = m_train.coordinates;
     double trainCarbody = 0;
     for (int a = 0; a < m_axles; ++a) {
@@ -157,43 +185,40 @@ void StandardVbiModel::derivative(double t, double spanTime, const Eigen::Vector
             continue;
         }
         const int o = 2 * n + 2 * N + 2 * M * j;
-        const Strided x(s.data() + o, M), xd(s.data() + o + 1, M);
-        const double yw = m_y[a], ywd = m_yd[a];
-        StridedOut(ds.data() + o, M) = xd;
-        StridedOut xdd(ds.data() + o + 1, M);
-        xdd = m_train.Minv.cwiseProduct(-m_train.C * xd - m_train.K * x + m_train.Kw.col(0) * yw +
-                                        m_train.Cw.col(0) * ywd);
-        trainCarbody = std::max(trainCarbody, std::abs(xdd[M - 1]));
-        const double F =
-            m_train.kw[0] * yw - m_train.Kw.col(0).dot(x) + m_train.cw[0] * ywd - m_train.Cw.col(0).dot(xd);
+        double F = 0;
+        m_train.evaluate(s.data() + o, m_y.data() + a, m_yd.data() + a, ds.data() + o, &F);
+        trainCarbody = std::max(trainCarbody, std::abs(ds[o + 2 * M - 1]));
         m_S[a] = m_vbi.gravity * m_train.weight[0] + F + m_train.mass[0] * (v * v * m_ddz[a] - m_b[a]);
+        const int span = m_span[size_t(a)];
+        if (span < 0 || !(m_train.mass[0] > 0)) continue;
+        Eigen::MatrixXd& A = m_block[size_t(span)];
+        if (!m_loaded[size_t(span)]) {
+            A = m_bridge.modalMass(span) * Eigen::MatrixXd::Identity(modes, modes);
+            m_loaded[size_t(span)] = 1;
+        }
+        const auto ph = m_Phi.col(a).segment(span * modes, modes);
+        A.noalias() += m_train.mass[0] * ph * ph.transpose();
     }
 
-    // The bridge: (M_b + Phi C_w Phi^T) q'' = rhs.
+    // The bridge: (A0 + Phi_w C Phi_w^T) q'' = rhs, A0 the modal mass with
+    // the numerical wheels (block diagonal: a dense LDL^T per loaded span),
+    // C = G diag(m_w) G the specimen's wheel sets' (they may couple spans).
     Eigen::VectorXd& qdd = m_qdd;
-    qdd = (-m_modalDamping.cwiseProduct(qd) - m_modalStiffness.cwiseProduct(q) + m_Phi * m_S)
-              .cwiseQuotient(m_modalMass);
-    if (const int k = int(massive.size()); k > 0) {
-        // (D + P C P^T) q'' = rhs with D the diagonal modal mass, P the
-        // massive axles' phi and C their masses on the track: by the
-        // Woodbury identity q'' = D^-1 rhs - D^-1 P (I + C P^T D^-1 P)^-1 C P^T D^-1 rhs,
-        // a k x k solve instead of an n x n one. I + C P^T D^-1 P (C >= 0)
-        // has the eigenvalues of I + X^1/2 C X^1/2 >= 1: never singular.
-        m_P.resize(n, k), m_Cm.setZero(k, k);
-        for (int c = 0; c < k; ++c) {
-            const int a = massive[size_t(c)];
-            m_P.col(c) = m_Phi.col(a);
-            for (int r = 0; r < k; ++r) {
-                const int b = massive[size_t(r)];
-                if (m_vbi.isPhysical(size_t(a)) && m_vbi.isPhysical(size_t(b)))
-                    m_Cm(r, c) = m_massTrack(b - p, a - p);
-                else if (a == b)
-                    m_Cm(r, c) = m_train.mass[0];
-            }
-        }
-        const Eigen::MatrixXd DP = m_modalMass.cwiseInverse().asDiagonal() * m_P;
-        const Eigen::MatrixXd S = Eigen::MatrixXd::Identity(k, k) + m_Cm * (m_P.transpose() * DP);
-        qdd -= DP * S.partialPivLu().solve(m_Cm * (m_P.transpose() * qdd));
+    qdd = -m_modalDamping.cwiseProduct(qd) - m_modalStiffness.cwiseProduct(q);
+    qdd.noalias() += m_Phi * m_S;
+    for (size_t span = 0; span < m_loaded.size(); ++span)
+        if (m_loaded[span]) m_ldlt[span].compute(m_block[span]);
+    solveBlocks(qdd);
+    if (specimenOn && m_specimenMassive) {
+        // By the Woodbury identity, with X = A0^-1 Phi_w,
+        // q'' = A0^-1 rhs - X (I + C Phi_w^T X)^-1 C Phi_w^T A0^-1 rhs: a
+        // w x w solve. I + C Phi_w^T X (C >= 0) has the eigenvalues of
+        // I + Y^1/2 C Y^1/2 >= 1 (Y = Phi_w^T X >= 0): never singular.
+        const auto Pw = m_Phi.middleCols(p, w);
+        m_X = Pw;
+        for (int c = 0; c < w; ++c) solveBlocks(m_X.col(c));
+        const Eigen::MatrixXd S = Eigen::MatrixXd::Identity(w, w) + m_massTrack * (Pw.transpose() * m_X);
+        qdd -= m_X * S.partialPivLu().solve(m_massTrack * (Pw.transpose() * qdd));
     }
     ds.head(n) = qd;
     ds.segment(n, n) = qdd;
@@ -203,20 +228,33 @@ void StandardVbiModel::derivative(double t, double spanTime, const Eigen::Vector
             -(m_Phi.middleCols(p, w).transpose() * qdd) - m_b.segment(p, w) + v * v * m_ddz.segment(p, w);
         const Eigen::VectorXd zwdd = m_G * ydd;
         const Eigen::VectorXd R = vehicleLoad
-                                      ? Eigen::VectorXd(m_G * (Wp + Fw + m_specimen.mass.cwiseProduct(zwdd)))
+                                      ? Eigen::VectorXd(m_G * (m_vbi.gravity * m_specimen.weight + m_Fw +
+                                                               m_specimen.mass.cwiseProduct(zwdd)))
                                       : m_movingForce;
         out->tableX.clear(), out->tableV.clear(), out->tableA.clear();
         for (int j = 0; j < m_tables; ++j) {
             const int first = m_description.wheelsetsOnTable(j).front();
-            out->tableX.push_back(zw[first]);
-            out->tableV.push_back(zwd[first]);
+            out->tableX.push_back(m_zw[first]);
+            out->tableV.push_back(m_zwd[first]);
             out->tableA.push_back(zwdd[first]);
         }
         out->axleLoad.assign(R.data(), R.data() + w);
         out->axleTrack.assign(m_y.data() + p, m_y.data() + p + w);
         out->irregularity.assign(m_z.data() + p, m_z.data() + p + w);
-        out->acceleration.assign(qvdd.data(), qvdd.data() + N);
+        out->acceleration.resize(size_t(N));
+        for (int c = 0; c < N; ++c) out->acceleration[size_t(c)] = ds[2 * n + 2 * c + 1];
         out->trainCarbodyAccMax = trainCarbody;
+    }
+}
+
+void StandardVbiModel::solveBlocks(Eigen::Ref<Eigen::VectorXd> x) const {
+    const int modes = m_bridge.modesPerSpan();
+    for (int span = 0; span < m_bridge.numSpans(); ++span) {
+        auto xs = x.segment(span * modes, modes);
+        if (m_loaded[size_t(span)])
+            xs = m_ldlt[size_t(span)].solve(xs);
+        else
+            xs /= m_bridge.modalMass(span);
     }
 }
 

@@ -99,6 +99,9 @@ private:
         Eigen::VectorXd kw, cw;        // each wheel set's own k, c
         Eigen::VectorXd weight, mass;  // W_i / g [kg], m_w [kg]
         explicit Dynamics(const SpecimenDescription& d = {});
+        /// From q, q' (x[2c], x[2c + 1]) and the wheel sets' z_w, z_w': q'
+        /// and q'' into dx[2c], dx[2c + 1], and F_w (header) into Fw.
+        void evaluate(const double* x, const double* zw, const double* zwd, double* dx, double* Fw) const;
     };
     /// ds/dt at time t, each axle on the span it is on at spanTime.
     void derivative(double t, double spanTime, const Eigen::VectorXd& s, Eigen::VectorXd& ds,
@@ -118,11 +121,19 @@ private:
     mutable Eigen::VectorXd m_z, m_dz, m_ddz;  // its z, z', z'' at m_profileFront [m]
     mutable double m_profileFront;
     Eigen::VectorXd m_modalMass, m_modalDamping, m_modalStiffness;  // M_b, C_b, K_b (diagonal)
-    // derivative's scratch: every axle's phi, y, y', b and load S; the
-    // Woodbury solve's columns.
-    mutable Eigen::MatrixXd m_Phi, m_P, m_Cm;
-    mutable Eigen::VectorXd m_y, m_yd, m_b, m_S, m_qdd;
-    mutable std::vector<int> m_massive;
+    // derivative's scratch: every axle's phi, span, y, y', b and load S;
+    // the specimen's z_w, z_w', F_w, q''; each span's block of the modal
+    // mass with the numerical vehicles' wheels (loaded spans only) and its
+    // LDL^T; the specimen's Woodbury columns.
+    mutable Eigen::MatrixXd m_Phi, m_X;
+    mutable std::vector<int> m_span;
+    mutable Eigen::VectorXd m_y, m_yd, m_b, m_S, m_qdd, m_zw, m_zwd, m_Fw, m_ap, m_Sp;
+    mutable std::vector<Eigen::MatrixXd> m_block;
+    mutable std::vector<Eigen::LDLT<Eigen::MatrixXd>> m_ldlt;
+    mutable std::vector<char> m_loaded;
+    /// x <- A0^-1 x, A0 the block-diagonal modal mass with the numerical
+    /// vehicles' wheels (m_block, m_ldlt).
+    void solveBlocks(Eigen::Ref<Eigen::VectorXd> x) const;
     Eigen::VectorXd m_k1, m_k2, m_k3, m_k4, m_tmp;
     std::vector<double> m_kinks;  // the times an axle is over a support [s], ascending
 };
