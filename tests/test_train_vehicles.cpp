@@ -246,7 +246,8 @@ VbiParams carConsist(const PlantParams& plant, int cars, TrainKind train) {
 // step's middle position), and the train's part superposed: the run equals
 // the car alone's (the train's loads zero) plus the train's alone (gravity
 // zero: the car's loads zero). Stated 1e-6 of the peak against ModalBridge
-// (measured 2e-8) and 1e-12 for the superposition (the same steps).
+// (measured 2.5e-8) and 1e-12 for the superposition (the same steps;
+// measured 6e-15). Dropping the train's axles from the model fails both.
 TEST(TrainVehicles, CarWithATrainOfConstantLoadsCarriesEveryAxle) {
     const BridgeParams bp;  // 3 x 66 m, 10 modes
     PlantParams plant;
@@ -308,7 +309,9 @@ TEST(TrainVehicles, CarWithATrainOfConstantLoadsCarriesEveryAxle) {
 // the superposed static deflection, each numerical chain resting on its
 // wheel, the car on its platens (the mean of each bogie's two axles' track;
 // statically determinate, so it rests without suspension forces): the
-// standard model's derivative vanishes there (asserted 1e-9 m/s^2).
+// standard model's derivative vanishes there (asserted 1e-9 m/s^2,
+// measured 1.4e-11), each car axle carrying its static load and each
+// platen at the mean of its axles' track.
 TEST(TrainVehicles, ParkedCarAndTrainRestOnTheSuperposedStaticDeflection) {
     const BridgeParams bp;  // 3 x 66 m, gap 0.1 m, EI 1.1e12, 35 t/m, 10 modes
     const ModalBridge bridge(bp, 1e-3);
@@ -431,7 +434,9 @@ struct OneCarOneSpan {
 // One car on one span: the standard model (monolithic RK4, 10 substeps)
 // against the ODE above (RK4, 0.1 ms). Stated 1e-5 of the peak midspan
 // deflection and 1e-3 of the peak numerical car-body acceleration (measured
-// 5e-13 m and 5e-12 m/s^2: the same RK4 steps).
+// 6e-12 m, 5e-9 of the peak, and 2e-7 m/s^2, 7e-6 of it: the same RK4 steps
+// but where an axle enters or leaves the span, there the model splits its
+// step and the ODE here steps across the kink).
 TEST(TrainVehicles, OneCarOnOneSpanMatchesAnIndependentOde) {
     const TimeSeries ts = vbiRun(
         "--controller standard --engine reference --reference.substeps 10 --train vehicles"
