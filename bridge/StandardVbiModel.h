@@ -27,10 +27,14 @@
 // The bridge's modes (diagonal M_b, C_b, K_b):
 //   (M_b + Phi C_w Phi^T) q'' = -C_b q' - K_b q + Phi S,   S = R less its q'' part,
 // C_w the wheels' masses on the track (G diag(m_w) G for the specimen's,
-// m_wj for each numerical vehicle's), solved by the Woodbury identity over
-// the axles with a mass on the bridge (a k x k solve, k <= the axles there).
-// load = moving-force: no mass coupling, each specimen axle a constant force
-// (load.force for a one-axle specimen, else each wheel set's static load W).
+// m_wj for each numerical vehicle's). The numerical wheels stay within one
+// span each: A0 = M_b + their terms is block diagonal, a dense LDL^T per
+// loaded span (M_b alone elsewhere). The specimen's wheel sets may stand on
+// two spans at once (G couples them): their term by the Woodbury identity on
+// top of A0, a w x w solve (w <= 4 wheel sets).
+// load = moving-force: no mass coupling of the specimen, each of its axles a
+// constant force (load.force for a one-axle specimen, else each wheel set's
+// static load W); the numerical vehicles still load the bridge as above.
 //
 // State layout (n bridge modes, N specimen coordinates, J numerical
 // vehicles of M masses):

@@ -1,7 +1,7 @@
 #pragma once
 // The one fixed-step classical Runge-Kutta of vrths: every Eigen model
-// (ReferenceModel, CarReferenceModel, StandardVbiModel, CarStandardModel,
-// the quarter vehicle's chain, the car on its ideal tables) takes its steps
+// (ReferenceModel, CarReferenceModel, StandardVbiModel, the quarter
+// vehicle's chain, the car on its ideal tables) takes its steps
 // here, so their results differ only by their equations.
 //
 // A state is anything indexed by [i] for i < n: a raw array (double*), an

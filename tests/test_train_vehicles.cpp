@@ -107,11 +107,14 @@ TEST(TrainVehicles, BadVehicleInputIsRejected) {
 
 // The standard model with 31 numerical vehicles on both engines: the
 // Simbody BridgeCoupling (the chains as Z states, the wheels' masses by a
-// Woodbury capacitance solve) against the monolithic Eigen model (its own
-// chain code, a dense LDL^T per span), with a German-low irregularity under
-// every wheel (20 cosines: the profile is evaluated per wheel and evaluation). Stated tolerance 1e-5 of the
-// peak for the wheel set and the midspans at the default accuracies (measured 3.8e-7 .. 8.4e-7), 1e-2 for the
-// physical car body's small motion and the numerical car bodies' accelerations (measured 2.2e-5, 1.5e-4).
+// Woodbury capacitance solve) against the monolithic Eigen model (the chains'
+// matrices from their description, a dense LDL^T per span for the numerical
+// wheels and a Woodbury correction for the physical one, its RK4 split where
+// an axle passes a support), with a German-low irregularity under every wheel
+// (20 cosines). Stated tolerance 1e-5 of the peak for the wheel set and the
+// midspans at the default accuracies (measured 4.1e-7 .. 8.5e-7), 1e-2 for
+// the physical car body's small motion and the numerical car bodies'
+// accelerations (measured 7e-6, 7.4e-5).
 TEST(TrainVehicles, StandardModelWithVehiclesAgreesOnBothEngines) {
     const std::string args =
         "--controller standard --train vehicles --irregularity german-low --irregularity.components 20 "
