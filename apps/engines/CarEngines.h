@@ -4,7 +4,7 @@
 // plant's specimen is the car: the loop is a MultiChannelController's of
 // plant.tables channels, with carColumns().
 //   simbody:   SimbodyPlant (every specimen: runSimbodyEngine) / SimbodyCarStandardPlant
-//   reference: CarReferenceModel / CarStandardModel, fixed-step RK4
+//   reference: CarReferenceModel / StandardVbiModel, fixed-step RK4
 //   standard-sampled: ideal tables under the RTHS substructure (below)
 
 #include "Engines.h"
