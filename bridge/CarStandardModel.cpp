@@ -4,7 +4,6 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "CarSubstructure.h"
 #include "Midspan.h"
 #include "SupportPassage.h"
 #include "models/Rk4.h"

@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "QuarterVehicleChain.h"
+#include "models/Specimen.h"
 
 namespace vrths {
 
@@ -19,14 +21,38 @@ VbiSubstructure::VbiSubstructure(const BridgeParams& bridge, const VbiParams& vb
       m_vbi(vbi),
       m_irregularity(irregularity),
       m_Ts(Ts),
+      m_tables(plant.numTables()),
       m_trainIrregularity(m_irregularity, vbi.trainVehicleOffsets()) {
-    // The vehicle on the table: its mass is what the platen carries.
-    const bool quarter = plant.specimen == SpecimenKind::Quarter;
-    m_wheelMass = quarter ? plant.vehicle.wheelMass : 0.0;
-    if (quarter) m_masses = plant.vehicle.masses;
-    double m = m_wheelMass;
-    for (double mi : m_masses) m += mi;
-    m_weight = m * vbi.gravity;
+    // The specimen's axles and the tables they stand on (the bare table: one
+    // axle without weight on its one table).
+    const SpecimenDescription d = describeSpecimen(plant);
+    const int axles = std::max(1, d.numWheelsets());
+    if (vbi.physicalAxles != axles || vbi.physicalAxle < 0 ||
+        size_t(vbi.physicalAxle + axles) > vbi.axleOffsets.size())
+        throw std::invalid_argument("VbiSubstructure: the consist's physical axles (" +
+                                    std::to_string(vbi.physicalAxles) + ") are not the specimen's " +
+                                    std::to_string(axles) + " wheel set(s)");
+    m_oneAxle = axles == 1;
+    m_onTable.resize(size_t(m_tables));
+    for (int i = 0; i < axles; ++i) {
+        m_offset.push_back(vbi.axleOffsets[size_t(vbi.physicalAxle + i)]);
+        const bool wheelset = i < d.numWheelsets();
+        m_axleWeight.push_back(wheelset ? d.wheelsets[size_t(i)].weight * vbi.gravity : 0.0);
+        const int table = wheelset ? d.wheelsets[size_t(i)].table : 0;
+        if (table < 0 || table >= m_tables)
+            throw std::invalid_argument("VbiSubstructure: wheel set " + std::to_string(i + 1) +
+                                        " stands on table " + std::to_string(table + 1) + " of " +
+                                        std::to_string(m_tables));
+        m_onTable[size_t(table)].push_back(i);
+    }
+    for (int j = 0; j < m_tables; ++j) {
+        if (m_onTable[size_t(j)].empty())
+            throw std::invalid_argument("VbiSubstructure: table " + std::to_string(j + 1) +
+                                        " carries no axle");
+        m_platenMass.push_back(plant.tableParams(j).platenMass);
+    }
+    m_axleLoad.assign(size_t(axles), 0.0);
+    m_target.assign(size_t(axles), 0.0);
     m_load = Eigen::VectorXd::Zero(m_bridge.numModes());
     const int J = vbi.numTrainVehicles(), c = 2 * int(vbi.trainVehicle.masses.size());
     m_trainWeight = vehicleTotalMass(vbi.trainVehicle) * vbi.gravity;
@@ -35,10 +61,20 @@ VbiSubstructure::VbiSubstructure(const BridgeParams& bridge, const VbiParams& vb
         *y = Eigen::VectorXd::Zero(J);
     for (auto* v : {&m_k1, &m_k2, &m_k3, &m_k4, &m_tmp, &m_ds}) *v = Eigen::VectorXd::Zero(c);
     m_trainZ = Eigen::VectorXd::Zero(J);
-    m_signalNames = {"x_vehicle", "F_I", "y_ref", "irregularity"};
+    // The recorded layouts (header comment): the quarter vehicle's and the car's columns.
+    if (m_oneAxle) {
+        m_signalNames = {"x_vehicle", "F_I", "y_ref", "irregularity"};
+    } else {
+        m_signalNames = {"x_vehicle"};
+        for (const char* q : {"F_I_", "y_axle_", "irregularity_"})
+            for (int i = 1; i <= axles; ++i) m_signalNames.push_back(q + std::to_string(i));
+    }
+    m_midspanAt = m_signalNames.size();
     for (const std::string& name : midspanColumns(m_bridge.numSpans())) m_signalNames.push_back(name);
     if (vbi.train == TrainKind::Vehicles) m_signalNames.push_back("a_train_carbody_max");
     m_signals.assign(m_signalNames.size(), 0.0);
+    m_preview.resize(size_t(m_tables));
+    m_previewStart.assign(size_t(m_tables), 0);
 }
 
 std::vector<std::pair<std::string, double>> VbiSubstructure::signals() const {
@@ -48,25 +84,30 @@ std::vector<std::pair<std::string, double>> VbiSubstructure::signals() const {
 }
 
 void VbiSubstructure::signalValues(double* out, size_t n) const {
-    std::copy(m_signals.begin(), m_signals.begin() + std::min(n, m_signals.size()), out);
+    std::copy(m_signals.begin(), m_signals.begin() + long(std::min(n, m_signals.size())), out);
 }
 
-size_t VbiSubstructure::previewKnown(double t, double* out, size_t n) const {
-    if (!m_irregularity.active()) return 0;
+size_t VbiSubstructure::previewKnownOf(size_t channel, double t, double* out, size_t n) const {
+    if (!m_irregularity.active() || channel >= size_t(m_tables)) return 0;
+    std::vector<double>& cache = m_preview[channel];
+    long& start = m_previewStart[channel];
     const long first = std::lround(t / m_Ts);
-    const long have = long(m_preview.size());
-    if (first < m_previewStart || first > m_previewStart + have) {
-        m_preview.clear();
-        m_previewStart = first;
-    } else if (first > m_previewStart) {
-        m_preview.erase(m_preview.begin(), m_preview.begin() + (first - m_previewStart));
-        m_previewStart = first;
+    const long have = long(cache.size());
+    if (first < start || first > start + have) {
+        cache.clear();
+        start = first;
+    } else if (first > start) {
+        cache.erase(cache.begin(), cache.begin() + (first - start));
+        start = first;
     }
-    while (m_preview.size() < n) {
-        const long sample = m_previewStart + long(m_preview.size());
-        m_preview.push_back(m_irregularity.at(m_vbi.positionAt(double(sample) * m_Ts + m_Ts)));
+    const std::vector<int>& on = m_onTable[channel];
+    while (cache.size() < n) {
+        const double tTarget = double(start + long(cache.size())) * m_Ts + m_Ts;
+        double sum = 0;
+        for (int i : on) sum += m_irregularity.at(axleAt(size_t(i), tTarget));
+        cache.push_back(sum / double(on.size()));
     }
-    std::copy(m_preview.begin(), m_preview.begin() + long(n), out);
+    std::copy(cache.begin(), cache.begin() + long(n), out);
     return n;
 }
 
@@ -117,36 +158,58 @@ void VbiSubstructure::advanceTrainVehicles(double t) {
     m_trainY1 = m_trainYNow;
 }
 
-double VbiSubstructure::reference(long, double t, const Measurement& y) {
-    // Eq. 12, from the measured accelerations (upward positive).
-    double FI = m_vbi.force;
-    if (m_vbi.load == LoadKind::QuarterVehicle) {
-        FI = m_weight + m_wheelMass * y.a_table;
-        for (size_t i = 0; i < m_masses.size() && i < y.a_masses.size(); ++i)
-            FI += m_masses[i] * y.a_masses[i];
+double VbiSubstructure::reference(long k, double t, const Measurement& y) {
+    if (m_tables != 1)
+        throw std::logic_error("VbiSubstructure: a specimen on several tables takes references() together");
+    double xr = 0;
+    references(k, t, &y, &xr);
+    return xr;
+}
+
+void VbiSubstructure::references(long, double t, const Measurement* y, double* xr) {
+    // Each table's interface force from its own load cell and accelerometer,
+    // split over its axles (header comment).
+    for (int j = 0; j < m_tables; ++j) {
+        const std::vector<int>& on = m_onTable[size_t(j)];
+        const double FL = y[j].F_actuator - m_platenMass[size_t(j)] * y[j].a_table;
+        for (int i : on)
+            m_axleLoad[size_t(i)] = m_vbi.load == LoadKind::QuarterVehicle
+                                        ? m_axleWeight[size_t(i)] + FL / double(on.size())
+                                        : m_vbi.force;
     }
-    // Recorded before the step: x_vehicle, F_I and the midspans at t_k.
-    m_signals[0] = m_vbi.positionAt(t);
-    m_signals[1] = FI;
-    for (int j = 0; j < m_bridge.numSpans(); ++j) m_signals[size_t(4 + j)] = m_bridge.midspanDeflection(j);
+    // Recorded before the step: x_vehicle, the loads and the midspans at t_k.
+    const size_t n = m_axleLoad.size();
+    m_signals[0] = axleAt(0, t);
+    for (size_t i = 0; i < n; ++i) m_signals[1 + i] = m_axleLoad[i];
+    for (int s = 0; s < m_bridge.numSpans(); ++s)
+        m_signals[m_midspanAt + size_t(s)] = m_bridge.midspanDeflection(s);
     const double tLoad = m_bridge.integrator() == BridgeIntegrator::ChenRicles ? t : t + 0.5 * m_Ts;
-    const double xLoad = m_vbi.positionAt(tLoad);
-    if (m_vbi.train == TrainKind::Off) {
-        m_bridge.step(FI, xLoad);
+    if (n == 1 && m_vbi.train == TrainKind::Off) {
+        m_bridge.step(m_axleLoad[0], axleAt(0, tLoad));
     } else {
-        m_bridge.modalLoad(FI, xLoad, m_load);
+        m_load.setZero();
+        for (size_t i = 0; i < n; ++i) m_bridge.addModalLoad(m_axleLoad[i], axleAt(i, tLoad), m_load);
         m_vbi.forEachTrainLoad(tLoad, [this](double x, double F) { m_bridge.addModalLoad(F, x, m_load); });
         if (m_vbi.train == TrainKind::Vehicles) addTrainVehicleLoads(t, tLoad);
         m_bridge.stepWithModalLoad(m_load);
         if (m_vbi.train == TrainKind::Vehicles) advanceTrainVehicles(t);
     }
     ++m_samples;
-    const double xNext = m_vbi.positionAt(t + m_Ts);
-    const double z = m_irregularity.active() ? m_irregularity.at(xNext) : 0.0;
-    const double target = -m_bridge.deflectionAt(xNext) + z;
-    m_signals[2] = target;
-    m_signals[3] = z;
-    return target;
+    // The targets for t_k+1 under each axle, each table's the mean of its axles'.
+    for (size_t i = 0; i < n; ++i) {
+        const double x = axleAt(i, t + m_Ts);
+        const double z = m_irregularity.active() ? m_irregularity.at(x) : 0.0;
+        m_target[i] = -m_bridge.deflectionAt(x) + z;
+        // one axle: y_ref, irregularity; n axles: y_axle_i, irregularity_i
+        m_signals[(m_oneAxle ? 2 : 1 + n) + i] = m_target[i];
+        m_signals[(m_oneAxle ? 3 : 1 + 2 * n) + i] = z;
+    }
+    for (int j = 0; j < m_tables; ++j) {
+        const std::vector<int>& on = m_onTable[size_t(j)];
+        double sum = 0;
+        for (int i : on) sum += m_target[size_t(i)];
+        xr[j] = sum / double(on.size());
+    }
 }
 
 }  // namespace vrths

@@ -1,22 +1,45 @@
 #pragma once
 // VbiSubstructure: the bridge as the numerical substructure of the RTHS loop
-// (the paper's section 3), a ReferenceSource of the sampled loop.
+// (the paper's section 3; docs/MODEL.md sections 6, 7 and 14.7), a
+// ReferenceSource of every table of the sampled loop, for any specimen
+// (models/Specimen.h: its wheel sets, the table each stands on and their
+// offsets along the train).
 //
-// At sample k (t_k = k T_s), from the measured accelerations y[k]:
-//   F_I[k] = (m_c + m_b + m_w) g + m_c a_c + m_b a_b + m_w a_t     (Eq. 12)
-//            (load = moving-force: F_I = load.force)
-//   the modal bridge advances over [t_k, t_k+1) with F_I[k] held, applied at
-//   the wheel's mid-sample position x_v(t_k + T_s/2) (centres the hold, see
-//   ModalBridge.h; chen-ricles takes x_v(t_k), its native timing);
-//   the reference sent to the table controller is the track under the wheel
-//   at the end of that sample, the target for t_k+1:
-//   x_r[k] = y(t_k+1) = -w(x_v(t_k+1)) + z(x_v(t_k+1))   (upward positive)
-// Recorded signals of row k: x_vehicle = x_v(t_k), y_ref = x_r[k], F_I[k],
-// irregularity z(x_v(t_k+1)) and midspan_1..K, the midspan deflections
-// (downward positive) at t_k, before the step.
-// With the full train (train = constant, VbiParams.h) the other axles' loads
-// at their own mid-sample positions x_front - d_i are summed with F_I into
-// the generalized forces of the step (ModalBridge::stepWithModalLoad).
+// The specimen's n axles are the consist's axles p .. p + n - 1
+// (VbiParams::physicalAxle, physicalAxles; 1 for the quarter vehicle, 4 for
+// the car; the bare table is one axle without weight): axle i at
+// x_i(t) = x_front(t) - d_i, x_front(t) = -run.approach + v t. Table j
+// carries the axles S_j, n_j of them. At sample k (t_k = k T_s), from each
+// table's own readings y_j[k]:
+//   F_L,j[k] = F_s,j - m_t,j a_j          table j's interface force: its load
+//                                         cell less its platen's inertia
+//                                         (docs/MODEL.md section 6)
+//   R_i[k]   = W_i + F_L,j[k] / n_j       each axle of table j, downward
+//              (W_i = the wheel set's weight x g, models/Specimen.h;
+//              load = moving-force: R_i = load.force on every axle)
+//   the modal bridge advances over [t_k, t_k+1) with every R_i held at
+//   x_i(t_k + T_s/2) (centres the hold, see ModalBridge.h; chen-ricles
+//   takes x_i(t_k), its native timing);
+//   y_i[k]   = -w(x_i(t_k+1)) + z(x_i(t_k+1))   each axle's target, upward
+//   x_r,j[k] = the mean of y_i[k] over S_j       table j's reference, the
+//                                                target for t_k+1
+// For the quarter vehicle (one axle on one table) R = W + F_s - m_t a_t
+// equals Eq. 12's (m_c + m_b + m_w) g + m_c a_c + m_b a_b + m_w a_t in exact
+// arithmetic (Newton on the platen and the chain); a shared platen's force
+// is split equally over its axles, exact for the symmetric car.
+//
+// Recorded signals of row k, by the number of the specimen's axles:
+//   one axle:  x_vehicle = x_p(t_k), F_I = R, y_ref = x_r[k], irregularity
+//              z(x_p(t_k+1)), midspan_1..K[, a_train_carbody_max]
+//   n axles:   x_vehicle = x_p(t_k), F_I_1..n, y_axle_1..n, irregularity_1..n
+//              (z under each axle at t_k+1), midspan_1..K[, a_train_carbody_max]
+// midspan_1..K the midspan deflections (downward positive) at t_k, before
+// the step.
+//
+// The train behind (or around) the specimen (VbiParams.h), whatever the
+// specimen: train = constant, the other axles' loads at their own
+// mid-sample positions x_front - d_i are summed with the R_i into the
+// generalized forces of the step (ModalBridge::stepWithModalLoad).
 //
 // Numerical quarter vehicles (train = vehicles, VbiParams.h): a staggered
 // coupling, explicit like the physical vehicle's through the table. Vehicle
@@ -32,8 +55,8 @@
 //     extrapolation from F_0j[k-1]
 //   a_j = D_k + (1 + theta) (D_k - D_k-1), D_k = (y_j[k] - 2 y_j[k-1] + y_j[k-2]) / T^2
 //     (the second difference, centred at t_k-1, extrapolated)
-// (lower-order forms for the first samples). R_j is held with F_I[k] over the
-// sample at x_j(t_k + theta T) (the bridge step above); then every chain
+// (lower-order forms for the first samples). R_j is held with the R_i over
+// the sample at x_j(t_k + theta T) (the bridge step above); then every chain
 // advances over [t_k, t_k+1] by one RK4 step with its wheel moving linearly
 // from y_j[k] to y_j[k+1] = -w_k+1(x_j(t_k+1)) + z(x_j(t_k+1)) (the Tab. 1
 // chain's highest frequency, 7 Hz with the wheel held, gives omega T = 0.04
@@ -47,6 +70,12 @@
 // equilibrium (off the bridge).
 // Signal a_train_carbody_max (train = vehicles only): max_j |a| of the
 // numerical vehicles' top masses at t_k [m/s^2].
+//
+// Timing: references() is called once per sample, in sample order; it
+// allocates nothing.
+
+#include <Eigen/Core>
+#include <vector>
 
 #include "BridgeParams.h"
 #include "ModalBridge.h"
@@ -58,19 +87,33 @@ namespace vrths {
 
 class VbiSubstructure : public ReferenceSource {
 public:
+    /// The specimen is describeSpecimen(plant) on plant.numTables() tables;
+    /// each table's m_t is plant.tableParams(j).platenMass. Throws
+    /// std::invalid_argument when vbi's physical axles are not the
+    /// specimen's wheel sets.
     VbiSubstructure(const BridgeParams& bridge, const VbiParams& vbi, const PlantParams& plant,
                     const TrackIrregularityParams& irregularity, double Ts);
 
+    /// T, the plant's tables.
+    size_t channels() const override { return size_t(m_tables); }
+    /// The one table's reference (throws std::logic_error with several
+    /// tables: the loop calls references()).
     double reference(long k, double t, const Measurement& y) override;
+    /// y[j] table j's readings, xr[j] its reference (header comment).
+    void references(long k, double t, const Measurement* y, double* xr) override;
     std::vector<std::pair<std::string, double>> signals() const override;
     std::vector<std::string> signalNames() const override { return m_signalNames; }
     void signalValues(double* out, size_t n) const override;
-    /// The irregularity under the wheel at each target's instant:
-    /// out[j] = z(x_v(t + (j + 1) T_s)), the known part of x_r at sample
-    /// t + j T_s (the bridge's part -w is not previewed: it depends on F_I).
-    /// 0 values without irregularity. Values already computed for an earlier
-    /// sample are reused (the window slides by one sample per update).
-    size_t previewKnown(double t, double* out, size_t n) const override;
+    /// Table j's known part of its reference at each target's instant: the
+    /// mean irregularity under its axles, out[m] = mean_i z(x_i(t + (m + 1) T_s)),
+    /// the known part of x_r,j at sample t + m T_s (the bridge's part -w is
+    /// not previewed: it depends on the loads). None without irregularity.
+    /// Values already computed for an earlier sample are reused (the window
+    /// slides by one sample per update).
+    size_t previewKnownOf(size_t channel, double t, double* out, size_t n) const override;
+    size_t previewKnown(double t, double* out, size_t n) const override {
+        return previewKnownOf(0, t, out, n);
+    }
 
     const ModalBridge& bridge() const { return m_bridge; }
 
@@ -82,15 +125,22 @@ private:
     void addTrainVehicleLoads(double t, double tLoad);
     /// train = vehicles: every chain over [t, t + T] against the stepped bridge.
     void advanceTrainVehicles(double t);
+    /// x_i(t) of the specimen's axle i [m].
+    double axleAt(size_t i, double t) const { return m_vbi.frontAt(t) - m_offset[i]; }
 
     ModalBridge m_bridge;
     VbiParams m_vbi;
     TrackIrregularity m_irregularity;
     double m_Ts;
-    double m_weight;               // (m_w + sum m_i) g [N]
-    double m_wheelMass;            // m_w [kg]
-    std::vector<double> m_masses;  // sprung masses [kg]
-    Eigen::VectorXd m_load;        // generalized forces of the train's step [N]
+    int m_tables;                             // T
+    bool m_oneAxle;                           // the quarter's signal layout
+    std::vector<double> m_offset;             // d_i of the specimen's axles [m]
+    std::vector<double> m_axleWeight;         // W_i [N]
+    std::vector<std::vector<int>> m_onTable;  // S_j
+    std::vector<double> m_platenMass;         // m_t,j [kg]
+    std::vector<double> m_axleLoad;           // R_i of the last sample [N]
+    std::vector<double> m_target;             // y_i of the last sample [m]
+    Eigen::VectorXd m_load;                   // generalized forces of the step [N]
     // train = vehicles: chain states, 2 * masses per vehicle, vehicle-major,
     // and each wheel's track position at t_k-1, t_k-2 [m] (VbiParams order).
     double m_trainWeight = 0;  // W_j [N]
@@ -101,12 +151,13 @@ private:
     Eigen::VectorXd m_k1, m_k2, m_k3, m_k4, m_tmp, m_ds;  // one chain's scratch
     AxleIrregularity m_trainIrregularity;                 // z under the numerical wheels
     Eigen::VectorXd m_trainZ;
-    std::vector<std::string>
-        m_signalNames;  // x_vehicle, F_I, y_ref, irregularity, midspan_1..K[, a_train_carbody_max]
-    std::vector<double> m_signals;  // their values at the last sample
-    // previewKnown's cache: z at the targets of samples m_previewStart, ...
-    mutable std::vector<double> m_preview;
-    mutable long m_previewStart = 0;
+    std::vector<std::string> m_signalNames;  // the layout of the header comment
+    std::vector<double> m_signals;           // their values at the last sample
+    size_t m_midspanAt = 0;                  // index of midspan_1 in m_signals
+    // previewKnownOf's cache per table: its known part at the targets of
+    // samples m_previewStart[j], ...
+    mutable std::vector<std::vector<double>> m_preview;
+    mutable std::vector<long> m_previewStart;
 };
 
 /// Names midspan_1..midspan_K of the recorded midspan deflections.

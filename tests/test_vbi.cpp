@@ -1,6 +1,7 @@
 // The vehicle-bridge runs (`vrths vbi`): the standard model on both engines
 // against each other, the moving constant force against Fryba's solution,
-// the static start, the paper's Fig. 7 ordering, integrators, irregularity.
+// the static start, the paper's Fig. 7 ordering, integrators, irregularity,
+// the substructure's interface force by hand.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -8,6 +9,8 @@
 
 #include "TestSupport.h"
 #include "bridge/MovingLoad.h"
+#include "bridge/VbiSubstructure.h"
+#include "models/Parameters.h"
 #include "models/TimeSeries.h"
 
 using namespace vrths;
@@ -183,4 +186,73 @@ TEST(Vbi, BadInputExitsTwoWritesNothing) {
     std::string err;
     EXPECT_EQ(runVrths("chirp --controller standard --out " + tempPath("chirp_std"), &err), 2);
     EXPECT_NE(err.find("standard"), std::string::npos);
+}
+
+// --- the interface force (docs/MODEL.md section 6) -----------------------------
+
+namespace {
+
+/// The substructure of cfg's specimen at 1 kHz (no irregularity).
+VbiSubstructure substructureOf(const Config& cfg) {
+    return VbiSubstructure(BridgeParams::fromConfig(cfg), VbiParams::fromConfig(cfg),
+                           PlantParams::fromConfig(cfg), TrackIrregularityParams{}, 1e-3);
+}
+
+double signalOf(const VbiSubstructure& sub, const std::string& name) {
+    for (const auto& [n, v] : sub.signals())
+        if (n == name) return v;
+    ADD_FAILURE() << "no signal " << name;
+    return NAN;
+}
+
+}  // namespace
+
+TEST(VbiInterfaceForce, TheQuarterVehiclesIsItsWeightPlusTheLoadCellLessThePlatensInertia) {
+    // Tab. 1 and Tab. 2 by hand: W = (m_w + m_b + m_c) g = (633.5 + 514 +
+    // 4223.25) 9.81, m_t = 578.57 kg; F_I = W + F_s - m_t a_t. The sprung
+    // masses' accelerations do not enter (Eq. 12 from them would give
+    // another force here: they are not the chain's).
+    Config cfg;
+    const Measurement y{0.0, 0.0, 0.7, 12345.0, {3.0, -2.0}};
+    VbiSubstructure sub = substructureOf(cfg);
+    ASSERT_EQ(sub.channels(), 1u);
+    sub.reference(0, 0.0, y);
+    const double expected = (633.5 + 514.0 + 4223.25) * 9.81 + 12345.0 - 578.57 * 0.7;
+    EXPECT_NEAR(signalOf(sub, "F_I"), expected, 1e-9 * expected);
+    // load = moving-force: the constant load.force.
+    cfg.set("load", "moving-force");
+    cfg.set("load.force", "1000");
+    VbiSubstructure moving = substructureOf(cfg);
+    moving.reference(0, 0.0, y);
+    EXPECT_DOUBLE_EQ(signalOf(moving, "F_I"), 1000.0);
+}
+
+TEST(VbiInterfaceForce, TheCarsOnTwoTablesIsEachTablesLoadCellLessItsPlatenSplitOverItsAxles) {
+    // Two tables (table.scale auto: 4 x Tab. 2, m_t = 4 x 578.57 kg), axles
+    // 1, 2 on table 1 and 3, 4 on table 2; each axle's weight
+    // W = (m_c / 4 + m_t / 2 + m_w) g = (44000 / 4 + 2400 / 2 + 2400) 9.81;
+    // R_i = W + (F_s,j - m_t a_j) / 2.
+    Config cfg;
+    cfg.set("specimen", "car");
+    cfg.set("tables", "2");
+    VbiSubstructure sub = substructureOf(cfg);
+    ASSERT_EQ(sub.channels(), 2u);
+    const Measurement y[2] = {{0.0, 0.0, 0.3, 20000.0, {}}, {0.0, 0.0, -0.2, -5000.0, {}}};
+    double xr[2];
+    sub.references(0, 0.0, y, xr);
+    const double W = (44000.0 / 4 + 2400.0 / 2 + 2400.0) * 9.81, mt = 4 * 578.57;
+    const double front = W + (20000.0 - mt * 0.3) / 2, rear = W + (-5000.0 + mt * 0.2) / 2;
+    for (const auto& [name, expected] : std::vector<std::pair<std::string, double>>{
+             {"F_I_1", front}, {"F_I_2", front}, {"F_I_3", rear}, {"F_I_4", rear}})
+        EXPECT_NEAR(signalOf(sub, name), expected, 1e-9 * W) << name;
+    // Each table's reference is the mean of its axles' targets.
+    EXPECT_DOUBLE_EQ(xr[0], (signalOf(sub, "y_axle_1") + signalOf(sub, "y_axle_2")) / 2);
+    EXPECT_DOUBLE_EQ(xr[1], (signalOf(sub, "y_axle_3") + signalOf(sub, "y_axle_4")) / 2);
+    // load = moving-force: load.force on each of the car's axles.
+    cfg.set("load", "moving-force");
+    cfg.set("load.force", "1000");
+    VbiSubstructure moving = substructureOf(cfg);
+    moving.references(0, 0.0, y, xr);
+    for (const char* name : {"F_I_1", "F_I_2", "F_I_3", "F_I_4"})
+        EXPECT_DOUBLE_EQ(signalOf(moving, name), 1000.0);
 }

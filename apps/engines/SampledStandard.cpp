@@ -17,7 +17,7 @@ namespace {
 class QuarterSampledPlant final : public FixedStepPlant {
 public:
     QuarterSampledPlant(const PlantParams& plant, double Ts)
-        : m_vehicle(plant.vehicle), m_masses(plant.numMasses()), m_Ts(Ts) {
+        : m_vehicle(plant.vehicle), m_masses(plant.numMasses()), m_movingMass(plant.movingMass()), m_Ts(Ts) {
         // The chain on the table (none on a bare table).
         m_vehicle.masses.resize(size_t(m_masses));
         m_vehicle.stiffnesses.resize(size_t(m_masses));
@@ -31,7 +31,9 @@ public:
         p.x_table = m_y0;
         p.v_table = m_vb;
         p.a_table = k >= 2 ? (m_y0 - 2 * m_y1 + m_y2) / (m_Ts * m_Ts) : 0.0;
-        sprungChainDerivative(m_vehicle, m_y0, m_vb, m_s, m_ds);
+        const double F0 = sprungChainDerivative(m_vehicle, m_y0, m_vb, m_s, m_ds);
+        // The load cell: the platen and wheel set's inertia and the primary suspension.
+        p.F_actuator = m_movingMass * p.a_table + F0;
         p.x_masses.resize(size_t(m_masses));
         p.a_masses.resize(size_t(m_masses));
         for (int i = 0; i < m_masses; ++i) {
@@ -56,6 +58,7 @@ public:
 private:
     VehicleParams m_vehicle;
     int m_masses;
+    double m_movingMass;                  // m_t + m_w [kg]
     double m_Ts;                          // [s]
     double m_y0 = 0, m_y1 = 0, m_y2 = 0;  // wheel at t_k, t_k-1, t_k-2 [m]
     double m_vb = 0;                      // wheel velocity of the interval ending at t_k [m/s]

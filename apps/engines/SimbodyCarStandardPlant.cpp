@@ -1,7 +1,6 @@
 #include "SimbodyCarStandardPlant.h"
 
 #include "SimbodyBuild.h"
-#include "bridge/CarSubstructure.h"
 #include "bridge/SupportPassage.h"
 #include "bridge/VbiSubstructure.h"
 

@@ -17,7 +17,6 @@
 #include "apps/engines/SampledStandard.h"
 #include "apps/engines/SimbodyBuild.h"
 #include "apps/link/Pacer.h"
-#include "bridge/CarSubstructure.h"
 #include "bridge/ModalBridge.h"
 #include "bridge/VbiSubstructure.h"
 #include "controllers/DesignReport.h"
@@ -545,7 +544,7 @@ LoopResult Case::runLoop(VbiModel model, const PlantParams& simulated, CsvStream
         EngineStats stats = runStandardEngine(m_engine, simulated, m_vbi, loop, m_lastSample);
         return collect(loop, std::move(stats));
     }
-    // The substructure's Eq. 12 uses the simulated vehicle's masses.
+    // The substructure's interface force uses the simulated tables' platen masses.
     std::unique_ptr<Controller> made;
     if (!hooks.controller) made = makeController();
     Controller& law = hooks.controller ? *hooks.controller : *made;
@@ -592,7 +591,7 @@ LoopResult Case::runCarLoop(VbiModel model, const PlantParams& simulated, const 
         ideal.noise = false;
         DecentralizedController none = noneOnTables(N);
         if (model == VbiModel::StandardSampled) {
-            CarSubstructure substructure(m_vbi.bridge, m_vbi.vbi, simulated, m_vbi.irregularity,
+            VbiSubstructure substructure(m_vbi.bridge, m_vbi.vbi, simulated, m_vbi.irregularity,
                                          m_engine.samplePeriod());
             SampledLoop loop(none, substructure, ideal, m_seed, columns);
             attach(loop);
@@ -615,9 +614,9 @@ LoopResult Case::runCarLoop(VbiModel model, const PlantParams& simulated, const 
         law = makeTablesController();
     }
     TablesChirp chirp(m_chirp, N);
-    std::unique_ptr<CarSubstructure> substructure;
+    std::unique_ptr<VbiSubstructure> substructure;
     if (m_command == CaseCommand::Vbi)
-        substructure = std::make_unique<CarSubstructure>(m_vbi.bridge, m_vbi.vbi, simulated,
+        substructure = std::make_unique<VbiSubstructure>(m_vbi.bridge, m_vbi.vbi, simulated,
                                                          m_vbi.irregularity, m_engine.samplePeriod());
     ReferenceSource& reference = substructure ? *substructure : hooks.reference ? *hooks.reference : chirp;
     if (reference.channels() != N)
