@@ -8,6 +8,7 @@
 #include <fstream>
 
 #include "TestSupport.h"
+#include "apps/runs/AllParameters.h"
 #include "bridge/MovingLoad.h"
 #include "bridge/VbiSubstructure.h"
 #include "models/Parameters.h"
@@ -192,6 +193,12 @@ TEST(Vbi, BadInputExitsTwoWritesNothing) {
 
 namespace {
 
+/// A configuration of every declared key's default.
+Config defaults() {
+    declareAllParameters();
+    return Config();
+}
+
 /// The substructure of cfg's specimen at 1 kHz (no irregularity).
 VbiSubstructure substructureOf(const Config& cfg) {
     return VbiSubstructure(BridgeParams::fromConfig(cfg), VbiParams::fromConfig(cfg),
@@ -212,7 +219,7 @@ TEST(VbiInterfaceForce, TheQuarterVehiclesIsItsWeightPlusTheLoadCellLessThePlate
     // 4223.25) 9.81, m_t = 578.57 kg; F_I = W + F_s - m_t a_t. The sprung
     // masses' accelerations do not enter (Eq. 12 from them would give
     // another force here: they are not the chain's).
-    Config cfg;
+    Config cfg = defaults();
     const Measurement y{0.0, 0.0, 0.7, 12345.0, {3.0, -2.0}};
     VbiSubstructure sub = substructureOf(cfg);
     ASSERT_EQ(sub.channels(), 1u);
@@ -232,7 +239,7 @@ TEST(VbiInterfaceForce, TheCarsOnTwoTablesIsEachTablesLoadCellLessItsPlatenSplit
     // 1, 2 on table 1 and 3, 4 on table 2; each axle's weight
     // W = (m_c / 4 + m_t / 2 + m_w) g = (44000 / 4 + 2400 / 2 + 2400) 9.81;
     // R_i = W + (F_s,j - m_t a_j) / 2.
-    Config cfg;
+    Config cfg = defaults();
     cfg.set("specimen", "car");
     cfg.set("tables", "2");
     VbiSubstructure sub = substructureOf(cfg);
@@ -255,4 +262,41 @@ TEST(VbiInterfaceForce, TheCarsOnTwoTablesIsEachTablesLoadCellLessItsPlatenSplit
     moving.references(0, 0.0, y, xr);
     for (const char* name : {"F_I_1", "F_I_2", "F_I_3", "F_I_4"})
         EXPECT_DOUBLE_EQ(signalOf(moving, name), 1000.0);
+}
+
+TEST(VbiInterfaceForce, TheCarCarriesATrainsConstantLoadsOnItsOtherAxles) {
+    // The car on 4 tables with a constant train behind it (the consist laid
+    // out by hand: the car's four axles first, then two more 25 m and 27.5 m
+    // behind the first): each sample's bridge step carries the car's R_i and
+    // the train's axle loads at their mid-sample positions, as a modal bridge
+    // loaded by hand.
+    Config cfg = defaults();
+    cfg.set("specimen", "car");
+    const PlantParams plant = PlantParams::fromConfig(cfg);
+    VbiParams vbi = VbiParams::fromConfig(cfg);
+    ASSERT_EQ(vbi.physicalAxles, 4);
+    vbi.train = TrainKind::Constant;
+    vbi.axleOffsets.insert(vbi.axleOffsets.end(), {25.0, 27.5});
+    vbi.approach = -40.0;  // every axle on the first span from the start
+    const BridgeParams bp = BridgeParams::fromConfig(cfg);
+    VbiSubstructure sub(bp, vbi, plant, TrackIrregularityParams{}, 1e-3);
+    ModalBridge hand(bp, 1e-3);
+    Eigen::VectorXd P(hand.numModes());
+    const double W = (44000.0 / 4 + 2400.0 / 2 + 2400.0) * 9.81, mt = 2 * 578.57;
+    std::vector<Measurement> y(4);
+    std::vector<double> xr(4);
+    for (long k = 0; k < 50; ++k) {
+        const double t = double(k) * 1e-3;
+        for (int j = 0; j < 4; ++j) y[size_t(j)] = {t, 0.0, 0.1 * j - 0.05 * double(k % 3), 1000.0 * j, {}};
+        sub.references(k, t, y.data(), xr.data());
+        EXPECT_NEAR(signalOf(sub, "midspan_1"), hand.midspanDeflection(0), 1e-12) << k;
+        const double front = 40.0 + vbi.speed * (t + 0.5e-3);
+        P.setZero();
+        for (int i = 0; i < 4; ++i)
+            hand.addModalLoad(W + 1000.0 * i - mt * (0.1 * i - 0.05 * double(k % 3)),
+                              front - vbi.axleOffsets[size_t(i)], P);
+        for (double d : {25.0, 27.5}) hand.addModalLoad(vbi.axleLoad, front - d, P);
+        hand.stepWithModalLoad(P);
+    }
+    EXPECT_GT(hand.midspanDeflection(0), 1e-5);  // the loads did bend the span
 }
