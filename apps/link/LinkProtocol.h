@@ -1,12 +1,12 @@
 #pragma once
-// The vrths link protocol, version 1 (docs/LINK.md): the messages the
+// The vrths link protocol, version 2 (docs/LINK.md): the messages the
 // transfer system (`vrths serve`, the table) and the numerical substructure
 // (`vrths vbi --link`) exchange, one UDP datagram each, every number
 // little-endian, so that a laboratory can write its side in any language.
 //
 //   offset  size  field
 //   0       4     magic "VRTL"
-//   4       2     version, uint16 (1)
+//   4       2     version, uint16 (2)
 //   6       2     type, uint16 (MessageType)
 //   8       4     seq, uint32: the sender's message counter (0, 1, 2, ... per
 //                 message sent, a message sent again gets a new one)
@@ -30,7 +30,9 @@
 
 namespace vrths {
 
-constexpr uint16_t kLinkVersion = 1;
+/// 2: the handshake carries the specimen and its tables, the channels one
+/// table's or several tables' (numbered); 1 carried the quarter vehicle's one table.
+constexpr uint16_t kLinkVersion = 2;
 constexpr size_t kLinkHeaderBytes = 32;
 /// The largest message either side sends or accepts [bytes]: 1020 channels,
 /// or 8160 bytes of text. A longer datagram is "oversized".

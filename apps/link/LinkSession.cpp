@@ -15,21 +15,35 @@ std::vector<std::string> measurementChannels(const std::vector<std::string>& mas
     return c;
 }
 
-MeasurementChannels::MeasurementChannels(const std::vector<std::string>& channels,
-                                         const std::vector<std::string>& massNames)
-    : m_masses(massNames.size()) {
-    const std::vector<std::string> all = measurementChannels(massNames);
+std::vector<std::string> measurementChannels(const LinkTables& tables) {
+    if (!tables.numbered()) return measurementChannels(tables.massNames);
+    std::vector<std::string> c{"t"};
+    for (const char* q : {"x_table_meas", "a_table_meas", "F_actuator_meas"})
+        for (size_t j = 0; j < tables.tables; ++j) c.push_back(std::string(q) + "_" + std::to_string(j + 1));
+    return c;
+}
+
+MeasurementChannels::MeasurementChannels(const std::vector<std::string>& channels, const LinkTables& tables)
+    : m_masses(tables.numbered() ? 0 : tables.massNames.size()),
+      m_tables(tables.numbered() ? tables.tables : 1) {
+    const std::vector<std::string> all = measurementChannels(tables);
     for (const auto& name : channels) {
         size_t i = 0;
         while (i < all.size() && all[i] != name) ++i;
         if (i == all.size()) throw std::invalid_argument("the table measures no channel " + name);
-        m_fields.push_back(i < 4 ? -1 - int(i) : int(i - 4));
+        if (i == 0)
+            m_fields.push_back({0, -1});
+        else if (tables.numbered())  // t, then 3 quantities of T tables each
+            m_fields.push_back({(i - 1) % m_tables, -2 - int((i - 1) / m_tables)});
+        else
+            m_fields.push_back({0, i < 4 ? -1 - int(i) : int(i - 4)});
     }
 }
 
-void MeasurementChannels::encode(const Measurement& y, double* out) const {
+void MeasurementChannels::encode(const Measurement* ys, double* out) const {
     for (size_t i = 0; i < m_fields.size(); ++i) {
-        const int f = m_fields[i];
+        const int f = m_fields[i].quantity;
+        const Measurement& y = ys[m_fields[i].table];
         out[i] = f == -1   ? y.t
                  : f == -2 ? y.x_table
                  : f == -3 ? y.a_table
@@ -38,15 +52,16 @@ void MeasurementChannels::encode(const Measurement& y, double* out) const {
     }
 }
 
-void MeasurementChannels::decode(const double* in, Measurement& y) const {
-    y.a_masses.resize(m_masses);
+void MeasurementChannels::decode(const double* in, Measurement* ys) const {
+    for (size_t j = 0; j < m_tables; ++j) ys[j].a_masses.resize(m_masses);
     for (size_t i = 0; i < m_fields.size(); ++i) {
-        const int f = m_fields[i];
-        (f == -1   ? y.t
-         : f == -2 ? y.x_table
-         : f == -3 ? y.a_table
-         : f == -4 ? y.F_actuator
-                   : y.a_masses[size_t(f)]) = in[i];
+        const int f = m_fields[i].quantity;
+        if (f == -1) {
+            for (size_t j = 0; j < m_tables; ++j) ys[j].t = in[i];
+            continue;
+        }
+        Measurement& y = ys[m_fields[i].table];
+        (f == -2 ? y.x_table : f == -3 ? y.a_table : f == -4 ? y.F_actuator : y.a_masses[size_t(f)]) = in[i];
     }
 }
 
@@ -64,11 +79,17 @@ std::optional<BadMeasurement> badMeasurementOf(const std::vector<std::string>& c
                     said + ", not within half a period of its time " + formatExact(expected) + " s"};
             continue;
         }
-        const double bound = name == "x_table_meas"      ? kLinkMaxDisplacement
-                             : name == "F_actuator_meas" ? kLinkMaxForce
-                                                         : kLinkMaxAcceleration;
+        // One table's name, or table j's (x_table_meas_2: the car's).
+        const auto is = [&name](const std::string& q) {
+            return name == q || (name.compare(0, q.size() + 1, q + "_") == 0 &&
+                                 name.find_first_not_of("0123456789", q.size() + 1) == std::string::npos);
+        };
+        const bool displacement = is("x_table_meas"), force = is("F_actuator_meas");
+        const double bound = displacement ? kLinkMaxDisplacement
+                             : force      ? kLinkMaxForce
+                                          : kLinkMaxAcceleration;
         if (!std::isfinite(v)) return BadMeasurement{name, v, bound, said + ", not a finite number"};
-        const char* unit = name == "x_table_meas" ? " m" : name == "F_actuator_meas" ? " N" : " m/s^2";
+        const char* unit = displacement ? " m" : force ? " N" : " m/s^2";
         if (std::fabs(v) > bound)
             return BadMeasurement{name, v, bound,
                                   said + ", beyond the link's bound " + formatExact(bound) + unit};
@@ -78,6 +99,8 @@ std::optional<BadMeasurement> badMeasurementOf(const std::vector<std::string>& c
 
 Fields LinkSession::fields(const std::string& role) const {
     return {{"role", role},
+            {"specimen", specimen},
+            {"tables", std::to_string(tables)},
             {"mode", nameOf(kLinkModes, mode)},
             {"rate_hz", formatExact(rateHz)},
             {"samples", std::to_string(samples)},
@@ -118,7 +141,11 @@ bool LinkSession::read(const std::map<std::string, std::string>& f, LinkSession&
             return false;
         }
     role = f.at("role");
+    // Absent (a substructure written for one table): the quarter vehicle on one table.
+    out.specimen = f.count("specimen") ? f.at("specimen") : "quarter";
+    if (!validNames({out.specimen}, "specimen", why)) return false;
     try {
+        out.tables = f.count("tables") ? size_t(parseInteger("tables", f.at("tables"), 1, 64)) : 1;
         out.mode = valueOf(kLinkModes, "mode", f.at("mode"));
         out.rateHz = parseReal("rate_hz", f.at("rate_hz"));
         out.samples = parseInteger("samples", f.at("samples"), 1, 100000000);
@@ -131,7 +158,20 @@ bool LinkSession::read(const std::map<std::string, std::string>& f, LinkSession&
     return validNames(out.measurements, "measurements", why) && validNames(out.targets, "targets", why);
 }
 
+std::string LinkSession::specimenText() const {
+    return specimen + " on " + std::to_string(tables) + (tables == 1 ? " table" : " tables");
+}
+
+std::vector<std::string> LinkSession::referenceChannels(const LinkTables& tables) {
+    if (!tables.numbered()) return {"x_ref"};
+    std::vector<std::string> c;
+    for (size_t j = 0; j < tables.tables; ++j) c.push_back("x_ref_" + std::to_string(j + 1));
+    return c;
+}
+
 std::string LinkSession::differenceFrom(const LinkSession& o) const {
+    if (specimen != o.specimen || tables != o.tables)
+        return "the specimen is " + specimenText() + " here, " + o.specimenText() + " there";
     if (mode != o.mode)
         return std::string("link.mode is ") + nameOf(kLinkModes, mode) + " here, " +
                nameOf(kLinkModes, o.mode) + " there";

@@ -1,8 +1,8 @@
 #pragma once
 // What both sides of a link share (docs/LINK.md): the measurement channels a
-// table offers and their mapping to a Measurement, the session the
-// handshake agrees on (mode, rate, samples, the two channel lists), and the
-// counts of what came in wrong, late or not at all.
+// table offers and their mapping to each table's Measurement, the session
+// the handshake agrees on (specimen, tables, mode, rate, samples, the two
+// channel lists), and the counts of what came in wrong, late or not at all.
 
 #include <map>
 #include <optional>
@@ -16,26 +16,50 @@
 
 namespace vrths {
 
+/// What stands on the tables a link carries, and so what they measure: the
+/// specimen (quarter, car, off), its tables, and the sprung masses whose
+/// accelerations the quarter vehicle's one table measures. The car's
+/// tables' channels are numbered (x_table_meas_1 ..., as its columns), the
+/// quarter's and the bare table's are not.
+struct LinkTables {
+    std::string specimen = "quarter";
+    size_t tables = 1;
+    std::vector<std::string> massNames;  ///< the quarter's sprung masses (empty for the car)
+    bool numbered() const { return specimen == "car"; }
+};
+
 /// The channels a table with these sprung masses measures, in this order:
 /// t, x_table_meas, a_table_meas, F_actuator_meas, a_<mass>_meas (the
 /// timeseries.csv names of its sensor readings; t is t_k).
 std::vector<std::string> measurementChannels(const std::vector<std::string>& massNames);
+/// The channels the tables measure: one table's as above, the car's T
+/// tables' t, x_table_meas_1..T, a_table_meas_1..T, F_actuator_meas_1..T.
+std::vector<std::string> measurementChannels(const LinkTables& tables);
 
 /// A list of measurement channels (a subset of measurementChannels, in any
-/// order) read from and written into a Measurement.
+/// order) read from and written into each table's Measurement.
 class MeasurementChannels {
 public:
-    /// std::invalid_argument naming the first channel the table does not measure.
-    MeasurementChannels(const std::vector<std::string>& channels, const std::vector<std::string>& massNames);
+    /// std::invalid_argument naming the first channel the tables do not measure.
+    MeasurementChannels(const std::vector<std::string>& channels, const LinkTables& tables);
+    MeasurementChannels(const std::vector<std::string>& channels, const std::vector<std::string>& massNames)
+        : MeasurementChannels(channels, LinkTables{"quarter", 1, massNames}) {}
     size_t size() const { return m_fields.size(); }
-    void encode(const Measurement& y, double* out) const;
-    /// The channels' values into y (y.a_masses sized for every mass); a
-    /// channel not in the list keeps y's value.
-    void decode(const double* in, Measurement& y) const;
+    /// From y[0..tables) (t from y[0]).
+    void encode(const Measurement* y, double* out) const;
+    void encode(const Measurement& y, double* out) const { encode(&y, out); }
+    /// The channels' values into y[0..tables) (each y.a_masses sized for
+    /// every mass; t into every table's); a channel not in the list keeps y's value.
+    void decode(const double* in, Measurement* y) const;
+    void decode(const double* in, Measurement& y) const { decode(in, &y); }
 
 private:
-    std::vector<int> m_fields;  // -1 t, -2 x_table, -3 a_table, -4 F_actuator, i >= 0 a_masses[i]
-    size_t m_masses = 0;
+    struct Field {
+        size_t table;
+        int quantity;  // -1 t, -2 x_table, -3 a_table, -4 F_actuator, i >= 0 a_masses[i]
+    };
+    std::vector<Field> m_fields;
+    size_t m_masses = 0, m_tables = 1;
 };
 
 /// The bounds of the measurement channels a substructure accepts (docs/LINK.md
@@ -63,6 +87,8 @@ std::optional<BadMeasurement> badMeasurementOf(const std::vector<std::string>& c
 
 /// The session a handshake agrees on.
 struct LinkSession {
+    std::string specimen = "quarter";  ///< what stands on the tables (quarter, car, off)
+    size_t tables = 1;                 ///< the tables: one reference channel each
     LinkMode mode = LinkMode::Lockstep;
     double rateHz = 0;                      ///< control.rate_hz of both sides [Hz]
     long samples = 0;                       ///< samples of the run (last sample + 1)
@@ -78,6 +104,11 @@ struct LinkSession {
                      std::string& why);
     /// The first difference from `other` as a sentence ("" when equal).
     std::string differenceFrom(const LinkSession& other) const;
+    /// The specimen and tables as one phrase: "car on 4 tables", "quarter on 1 table".
+    std::string specimenText() const;
+    /// The target channels that are the tables' references: x_ref (one
+    /// unnumbered table) or x_ref_1..T (the car), the first of `targets`.
+    static std::vector<std::string> referenceChannels(const LinkTables& tables);
 };
 
 /// The counts metrics.json's "link" object reports.

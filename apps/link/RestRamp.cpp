@@ -7,8 +7,8 @@
 
 namespace vrths {
 
-void RestRamp::trip(long k, double t, double held, double rampTime, double Ts, const std::string& reason,
-                    const std::string& why) {
+void RestRamp::trip(long k, double t, const std::vector<double>& held, double rampTime, double Ts,
+                    const std::string& reason, const std::string& why) {
     m_active = true;
     m_sample = k;
     m_held = held;
@@ -17,11 +17,11 @@ void RestRamp::trip(long k, double t, double held, double rampTime, double Ts, c
     char text[160];
     std::snprintf(text, sizeof text,
                   " at t = %.4f s (sample %ld); the target ramped from %.6g m to rest over %ld samples", t, k,
-                  held, m_samples);
+                  held.empty() ? 0.0 : held[0], m_samples);
     m_message = reason + ": " + why + text;
 }
 
-double RestRamp::step(long k, double t) const {
+void RestRamp::step(long k, double t, double* out) const {
     const long j = k - m_sample;
     if (j >= m_samples) {
         LoopStop s;
@@ -30,9 +30,9 @@ double RestRamp::step(long k, double t) const {
         s.sample = k;
         s.time = t;
         s.message = m_message;
-        throw LoopStopRequest(s, m_samples == 0 ? m_held : 0.0);
+        throw LoopStopRequest(s, m_samples == 0 && !m_held.empty() ? m_held[0] : 0.0);
     }
-    return m_held * (1.0 - double(j) / double(m_samples));
+    for (size_t i = 0; i < m_held.size(); ++i) out[i] = m_held[i] * (1.0 - double(j) / double(m_samples));
 }
 
 JsonObject RestRamp::record() const {

@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "Pacer.h"
+#include "models/Config.h"
 
 namespace vrths {
 
@@ -33,6 +34,18 @@ void SubstructureLink::connect(const LinkSession& wanted) {
         std::string why;
         if (m.type == MessageType::Refuse) {
             parseFields(m.text, fields, why);
+            // Another specimen or number of tables: bad input on this side as on the table's.
+            const std::string specimen = fields.count("specimen") ? fields["specimen"] : wanted.specimen;
+            const std::string tables =
+                fields.count("tables") ? fields["tables"] : std::to_string(wanted.tables);
+            if (specimen != wanted.specimen || tables != std::to_string(wanted.tables)) {
+                const bool other = specimen != wanted.specimen;
+                throw ConfigError(
+                    other ? "specimen" : "tables", other ? wanted.specimen : std::to_string(wanted.tables),
+                    "this substructure runs " + wanted.specimenText() + ", the table at " + m_table.text() +
+                        " runs " + specimen + " on " + tables + (tables == "1" ? " table" : " tables") +
+                        " (give both sides the same --specimen and --tables)");
+            }
             throw std::runtime_error("the table at " + m_table.text() + " refused the link: " +
                                      (fields.count("reason") ? fields["reason"] : m.text));
         }
@@ -164,6 +177,7 @@ void SubstructureLink::bye(const std::string& status, const std::string& message
 JsonObject SubstructureLink::metrics() const {
     JsonObject o;
     o.set("role", "substructure").set("protocol_version", long(kLinkVersion)).set("table", m_table.text());
+    o.set("specimen", m_session.specimen).set("tables", long(m_session.tables));
     o.set("mode", nameOf(kLinkModes, m_params.mode)).set("timeout_s", m_params.timeout);
     o.set("measurements", joinNames(m_session.measurements)).set("targets", joinNames(m_session.targets));
     m_channel.counts().addTo(o);

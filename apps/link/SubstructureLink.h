@@ -4,8 +4,9 @@
 // session (HELLO, sent every 0.1 s until the table answers, for at most
 // link.timeout), then for each sample receives the table's measurements
 // and sends back the target the substructure computed from them. The
-// substructure (VbiSubstructure, a ReferenceSource) is driven by the run API
-// (apps/runs/Substructure.h) exactly as the sampled loop drives it in process.
+// substructure (the bridge's ReferenceSource, one reference channel per
+// table) is driven by apps/runs/LinkRuns.h exactly as the sampled loop
+// drives it in process.
 //
 // next(k) waits for MEASUREMENT k. A measurement of the sample last
 // answered again (the table's resend: our target was lost) is answered with
@@ -55,8 +56,10 @@ class SubstructureLink {
 public:
     SubstructureLink(Endpoint table, const LinkParams& params);
 
-    /// The handshake. Throws std::runtime_error with the table's reason when
-    /// it refuses, when it answers in another protocol version, or when no
+    /// The handshake. Throws ConfigError (key specimen or tables, both
+    /// sides' values) when the table refuses another specimen or number of
+    /// tables; std::runtime_error with the table's reason when it refuses
+    /// otherwise, when it answers in another protocol version, or when no
     /// table answers within link.timeout.
     void connect(const LinkSession& wanted);
     const LinkSession& session() const { return m_session; }

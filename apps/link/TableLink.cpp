@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "Pacer.h"
+#include "models/Config.h"
 
 namespace vrths {
 
@@ -25,14 +26,15 @@ std::string refusalOf(const LinkSession& asked, const std::string& role, LinkMod
         return std::to_string(asked.samples) + " samples asked, this table's run has " +
                std::to_string(offer.samples) + " (give both sides the same vbi keys)";
     try {
-        MeasurementChannels(asked.measurements, offer.massNames);
+        MeasurementChannels(asked.measurements, offer.tables);
     } catch (const std::invalid_argument& e) {
-        return std::string(e.what()) + " (it measures " + joinNames(measurementChannels(offer.massNames)) +
-               ")";
+        return std::string(e.what()) + " (it measures " + joinNames(measurementChannels(offer.tables)) + ")";
     }
-    if (asked.targets.empty() || asked.targets[0] != "x_ref")
-        return "the first target channel must be x_ref (the table's reference)";
-    for (size_t i = 1; i < asked.targets.size(); ++i)
+    const std::vector<std::string> references = LinkSession::referenceChannels(offer.tables);
+    if (asked.targets.size() < references.size() ||
+        !std::equal(references.begin(), references.end(), asked.targets.begin()))
+        return "the first target channels must be " + joinNames(references) + " (the tables' references)";
+    for (size_t i = references.size(); i < asked.targets.size(); ++i)
         if (std::find(offer.reservedNames.begin(), offer.reservedNames.end(), asked.targets[i]) !=
             offer.reservedNames.end())
             return "target channel " + asked.targets[i] + " is a column of the table's own";
@@ -40,14 +42,14 @@ std::string refusalOf(const LinkSession& asked, const std::string& role, LinkMod
 }
 
 /// What is wrong with a target's values ("" when nothing): each finite,
-/// x_ref (the first) within the link's displacement bound.
-std::string badTargetOf(const LinkMessage& m) {
+/// the references (the first `references`) within the link's displacement bound.
+std::string badTargetOf(const LinkMessage& m, const std::vector<std::string>& targets, size_t references) {
     for (size_t i = 0; i < m.values.size(); ++i) {
         const double v = m.values[i];
-        const std::string said = (i == 0 ? std::string("x_ref") : "target value " + std::to_string(i)) +
-                                 " = " + formatExact(v) + " at sample " + std::to_string(m.sample);
+        const std::string said = (i < references ? targets[i] : "target value " + std::to_string(i)) + " = " +
+                                 formatExact(v) + " at sample " + std::to_string(m.sample);
         if (!std::isfinite(v)) return said + ", not a finite number";
-        if (i == 0 && std::fabs(v) > kLinkMaxDisplacement)
+        if (i < references && std::fabs(v) > kLinkMaxDisplacement)
             return said + ", beyond the link's bound " + formatExact(kLinkMaxDisplacement) + " m";
     }
     return "";
@@ -87,6 +89,23 @@ bool TableLink::accept(const std::function<bool()>& stopWaiting) {
             m_channel.sendTo(d->from, MessageType::Refuse, -1, fieldsText({{"reason", "hello: " + why}}));
             continue;
         }
+        if (role == "substructure" &&
+            (asked.specimen != m_offer.tables.specimen || asked.tables != m_offer.tables.tables)) {
+            // Not a session that another try could fix: both sides stop before sample 0.
+            LinkSession mine;
+            mine.specimen = m_offer.tables.specimen;
+            mine.tables = m_offer.tables.tables;
+            const std::string reason = "the substructure asks for " + asked.specimenText() +
+                                       ", this table runs " + mine.specimenText() +
+                                       " (give both sides the same --specimen and --tables)";
+            m_channel.sendTo(d->from, MessageType::Refuse, -1,
+                             fieldsText({{"reason", reason},
+                                         {"specimen", mine.specimen},
+                                         {"tables", std::to_string(mine.tables)}}));
+            const bool specimen = asked.specimen != mine.specimen;
+            throw ConfigError(specimen ? "specimen" : "tables",
+                              specimen ? mine.specimen : std::to_string(mine.tables), reason);
+        }
         const std::string refusal = refusalOf(asked, role, m_params.mode, m_offer);
         if (!refusal.empty()) {
             m_channel.sendTo(d->from, MessageType::Refuse, -1, fieldsText({{"reason", refusal}}));
@@ -94,21 +113,22 @@ bool TableLink::accept(const std::function<bool()>& stopWaiting) {
         }
         m_session = asked;
         m_channel.setPeer(d->from, m.seq);
-        m_measurements.emplace(m_session.measurements, m_offer.massNames);
+        m_measurements.emplace(m_session.measurements, m_offer.tables);
         m_sendBuffer.assign(m_measurements->size(), 0.0);
         m_target.assign(m_session.targets.size(), 0.0);
+        m_references = LinkSession::referenceChannels(m_offer.tables).size();
         m_channel.send(MessageType::Welcome, -1, fieldsText(m_session.fields("table")));
         return true;
     }
 }
 
 std::vector<std::string> TableLink::signalNames() const {
-    if (m_session.targets.empty()) return {};
-    return std::vector<std::string>(m_session.targets.begin() + 1, m_session.targets.end());
+    if (m_session.targets.size() < m_references) return {};
+    return std::vector<std::string>(m_session.targets.begin() + long(m_references), m_session.targets.end());
 }
 
 void TableLink::signalValues(double* out, size_t n) const {
-    for (size_t i = 0; i < n && i + 1 < m_target.size(); ++i) out[i] = m_target[i + 1];
+    for (size_t i = 0; i < n && i + m_references < m_target.size(); ++i) out[i] = m_target[i + m_references];
 }
 
 TableLink::Handled TableLink::handle(const LinkMessage& m, long k) {
@@ -117,7 +137,8 @@ TableLink::Handled TableLink::handle(const LinkMessage& m, long k) {
         case MessageType::Target:
             if (m.values.size() != m_target.size()) {
                 ++c.malformed;  // well formed, but not the agreed channels
-            } else if (const std::string bad = badTargetOf(m); !bad.empty()) {
+            } else if (const std::string bad = badTargetOf(m, m_session.targets, m_references);
+                       !bad.empty()) {
                 // Whatever its sample: a substructure that sends such a number is broken.
                 ++c.badMeasurements;
                 m_badSaid = bad;
@@ -156,14 +177,28 @@ TableLink::Handled TableLink::handle(const LinkMessage& m, long k) {
     }
 }
 
-double TableLink::ramped(long k, double t) {
+void TableLink::ramped(long k, double t, double* xr) {
     if (m_ramp.endsAt(k)) m_silentAtStop = monotonicSeconds() - m_channel.lastGoodAt();
-    return m_ramp.step(k, t);
+    m_ramp.step(k, t, xr);
+}
+
+void TableLink::trip(long k, double t, const std::string& reason, const std::string& why, double* xr) {
+    const std::vector<double> held(m_target.begin(), m_target.begin() + long(m_references));
+    m_ramp.trip(k, t, held, m_params.rampTime, 1.0 / m_session.rateHz, reason, why);
+    ramped(k, t, xr);
 }
 
 double TableLink::reference(long k, double t, const Measurement& y) {
-    if (m_ramp.active()) return ramped(k, t);
+    if (m_references != 1) throw std::logic_error("TableLink: reference() of several tables");
+    double xr = 0;
+    references(k, t, &y, &xr);
+    return xr;
+}
+
+void TableLink::references(long k, double t, const Measurement* y, double* xr) {
+    if (m_ramp.active()) return ramped(k, t, xr);
     if (!m_measurements) throw std::logic_error("TableLink: reference before accept");
+    const auto targets = [&] { std::copy(m_target.begin(), m_target.begin() + long(m_references), xr); };
     m_measurements->encode(y, m_sendBuffer.data());
     m_channel.send(MessageType::Measurement, k, m_sendBuffer);
     const double sent = monotonicSeconds();
@@ -175,14 +210,12 @@ double TableLink::reference(long k, double t, const Measurement& y) {
     for (;;) {
         const double now = monotonicSeconds();
         const double watchdog = m_channel.lastGoodAt() + m_params.timeout;
-        if (now >= watchdog) {
-            m_ramp.trip(k, t, m_target[0], m_params.rampTime, Ts, "link.timeout",
-                        "no message from the substructure for " + formatExact(m_params.timeout) + " s");
-            return ramped(k, t);
-        }
+        if (now >= watchdog)
+            return trip(k, t, "link.timeout",
+                        "no message from the substructure for " + formatExact(m_params.timeout) + " s", xr);
         if (now >= answerBy) {
             ++m_channel.counts().held;
-            return m_target[0];
+            return targets();
         }
         if (now >= nextResend) {
             m_channel.send(MessageType::Measurement, k, m_sendBuffer);
@@ -193,17 +226,13 @@ double TableLink::reference(long k, double t, const Measurement& y) {
         std::optional<LinkMessage> m = m_channel.receiveGood(wait);
         if (!m) continue;
         const Handled h = handle(*m, k);
-        if (h == Handled::Target) return m_target[0];
-        if (h == Handled::BadTarget) {
-            m_ramp.trip(k, t, m_target[0], m_params.rampTime, Ts, "link.bad_measurement", m_badSaid);
-            return ramped(k, t);
-        }
-        if (h == Handled::PeerStopped) {
-            m_ramp.trip(
-                k, t, m_target[0], m_params.rampTime, Ts, "link.peer_stopped",
-                "the substructure stopped" + (m_peerSaid.empty() ? std::string() : " (" + m_peerSaid + ")"));
-            return ramped(k, t);
-        }
+        if (h == Handled::Target) return targets();
+        if (h == Handled::BadTarget) return trip(k, t, "link.bad_measurement", m_badSaid, xr);
+        if (h == Handled::PeerStopped)
+            return trip(
+                k, t, "link.peer_stopped",
+                "the substructure stopped" + (m_peerSaid.empty() ? std::string() : " (" + m_peerSaid + ")"),
+                xr);
     }
 }
 
@@ -215,6 +244,7 @@ void TableLink::finish(RunStatus status, const std::string& message) {
 JsonObject TableLink::metrics() const {
     JsonObject o;
     o.set("role", "table").set("protocol_version", long(kLinkVersion)).set("endpoint", m_endpoint.text());
+    o.set("specimen", m_offer.tables.specimen).set("tables", long(m_offer.tables.tables));
     if (m_channel.peer()) o.set("peer", addressText(*m_channel.peer()));
     o.set("mode", nameOf(kLinkModes, m_params.mode)).set("timeout_s", m_params.timeout);
     o.set("measurements", joinNames(m_session.measurements)).set("targets", joinNames(m_session.targets));

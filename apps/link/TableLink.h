@@ -3,19 +3,25 @@
 // ReferenceSource for the table's sampled loop whose reference comes from a
 // numerical substructure in another process (`vrths vbi --link`, or a
 // laboratory's own program speaking docs/LINK.md). Neither the table's
-// controller nor the loop knows: at sample k the loop hands over y[k] and
-// gets x_r[k] back, as from VbiSubstructure in process.
+// controller nor the loop knows: at sample k the loop hands over every
+// table's y_j[k] and gets every table's x_r,j[k] back, as from the bridge
+// substructure in process. One reference channel per table (channels():
+// 1 for the quarter vehicle and the bare table, T for the car on T tables).
 //
-// Per sample k (reference(k, t, y)):
-//   sends MEASUREMENT k (the agreed channels of y[k]) and waits for TARGET k:
+// Per sample k (references(k, t, y, xr)):
+//   sends MEASUREMENT k (the agreed channels of y_j[k]) and waits for TARGET k:
 //   lockstep  as long as it takes, sending MEASUREMENT k again every
 //             link.resend (a lost datagram); exact: the run equals the
 //             in-process run bit for bit;
 //   realtime  at most link.wait * T_s; a target not there by then is late:
 //             the last target is held (counted `held`), the late one dropped
 //             when it comes (`stale`);
-//   returns target[0] as x_r[k]; the target's other values are the
-//   reference's signals (recorded columns, the substructure's own names).
+//   returns the target's first T values as x_r,j[k]; its other values are
+//   the reference's signals (recorded columns, the substructure's own names).
+// The handshake: a hello for another specimen or number of tables is
+// refused (REFUSE naming both) and ends accept() with a ConfigError, so
+// that neither side runs a sample; any other hello it cannot serve is
+// refused and it waits on.
 // A target with a value not finite, or an x_ref beyond the link's bound
 // (kLinkMaxDisplacement, LinkSession.h), is refused as the substructure
 // refuses a bad measurement: counted bad_measurements, the last good target
@@ -25,7 +31,7 @@
 // drops (stale, ahead, of the wrong count) changes nothing but its count.
 // Watchdog. No accepted message from the substructure for link.timeout, or its
 // BYE: the target is held at its last value and ramped linearly to 0 (rest)
-// over link.ramp_time, then the run stops (LoopStopRequest: interlock
+// over link.ramp_time (each table's), then the run stops (LoopStopRequest: interlock
 // link.timeout or link.peer_stopped at the ramp's last sample, exit 3, data
 // kept). Everything that comes in wrong is counted and dropped (LinkChannel).
 
@@ -47,13 +53,13 @@ namespace vrths {
 
 class TableLink : public ReferenceSource {
 public:
-    /// What the table side offers: its rate, its samples, its sensors'
-    /// masses, and the names its own recorded columns take (a target channel
-    /// may not reuse one).
+    /// What the table side offers: its rate, its samples, its specimen and
+    /// tables (their sensors), and the names its own recorded columns take (a
+    /// target channel may not reuse one).
     struct Offer {
         double rateHz = 0;
         long samples = 0;
-        std::vector<std::string> massNames;
+        LinkTables tables;
         std::vector<std::string> reservedNames;
     };
 
@@ -66,12 +72,17 @@ public:
     /// Waits for a substructure's HELLO and answers WELCOME; a HELLO it
     /// cannot accept (another protocol version, mode, rate or run length, a
     /// channel it does not measure) is answered with REFUSE and the reason,
-    /// counted, and it waits on. Returns false when stopWaiting() (asked
-    /// every 0.2 s) says so.
+    /// counted, and it waits on. One for another specimen or number of
+    /// tables is refused and throws ConfigError (key specimen or tables,
+    /// both sides' values). Returns false when stopWaiting() (asked every
+    /// 0.2 s) says so.
     bool accept(const std::function<bool()>& stopWaiting);
     const LinkSession& session() const { return m_session; }
 
+    size_t channels() const override { return m_offer.tables.tables; }
+    /// One table's x_r[k] (channels() = 1).
     double reference(long k, double t, const Measurement& y) override;
+    void references(long k, double t, const Measurement* y, double* xr) override;
     std::vector<std::string> signalNames() const override;
     void signalValues(double* out, size_t n) const override;
 
@@ -84,8 +95,10 @@ private:
     enum class Handled { Other, Target, PeerStopped, BadTarget };
     /// A message that came while waiting for sample k's target.
     Handled handle(const LinkMessage& m, long k);
-    /// The ramp's target of sample k; at its end, how long the peer had been silent.
-    double ramped(long k, double t);
+    /// Every table's ramped target of sample k into xr; at its end, how long the peer had been silent.
+    void ramped(long k, double t, double* xr);
+    /// Trips the ramp from the last accepted targets and gives sample k's.
+    void trip(long k, double t, const std::string& reason, const std::string& why, double* xr);
 
     Endpoint m_endpoint;
     LinkParams m_params;
@@ -95,6 +108,7 @@ private:
     std::optional<MeasurementChannels> m_measurements;
     std::vector<double> m_sendBuffer;
     std::vector<double> m_target;  // the last accepted target (zeros before the first)
+    size_t m_references = 1;       // its first values: the tables' x_r
     double m_firstSentAt = 0;      // when MEASUREMENT k first left [s]
     DurationHistogram m_roundTrip;
     long m_accepted = 0;         // targets accepted

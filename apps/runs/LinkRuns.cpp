@@ -4,30 +4,27 @@
 #include <cmath>
 #include <filesystem>
 
+#include "apps/engines/Engines.h"
 #include "apps/link/Pacer.h"
+#include "bridge/CarSubstructure.h"
 #include "bridge/ModalBridge.h"
 #include "bridge/VbiSubstructure.h"
 #include "controllers/LinearModel.h"
 #include "controllers/loop/Interrupt.h"
+#include "controllers/loop/SampledLoop.h"
 #include "models/Metrics.h"
 
 namespace vrths {
 
-namespace {
-
-/// The link and the OpenFresco server carry one table: the car's tables
-/// (specimen = car) are refused before a socket is opened.
-void refuseCar(const Case& c, const std::string& what) {
-    if (c.plant().isCar())
-        throw ConfigError("specimen", "car",
-                          what + " the quarter vehicle's one table, not the car's " +
-                              std::to_string(c.plant().numTables()) + " (specimen = quarter)");
+LinkTables linkTablesOf(const Case& c) {
+    LinkTables t;
+    t.specimen = nameOf(kSpecimenNames, c.plant().specimen);
+    t.tables = size_t(c.plant().numTables());
+    if (!c.plant().isCar()) t.massNames = c.plant().vehicle.massNames();
+    return t;
 }
 
-}  // namespace
-
 void checkSubstructureCase(const Case& c) {
-    refuseCar(c, "the link carries");
     if (c.command() != CaseCommand::Vbi || c.vbiModel() != VbiModel::Rths || c.comparesStandard())
         throw ConfigError("controller", c.controllerName(),
                           "--link runs a vbi case's bridge substructure against a table (no standard model, "
@@ -39,29 +36,38 @@ void checkSubstructureCase(const Case& c) {
 }
 
 TableLink::Offer tableOfferOf(const Case& c) {
-    refuseCar(c, "the link carries");
-    std::unique_ptr<Controller> controller = c.makeController();
-    if (!controller)
-        throw ConfigError("controller", c.controllerName(),
-                          "the table side of a link runs a table controller (not a standard model)");
     TableLink::Offer offer;
     offer.rateHz = c.engine().rateHz;
     offer.samples = c.lastSample() + 1;
-    offer.massNames = c.plant().vehicle.massNames();
-    // The table's own columns (SampledLoop.cpp, Pacer.h): a target channel may not take one's name.
-    offer.reservedNames = {"t",     "x_ref",      "x_table",         "v_table",      "a_table", "p_load",
-                           "u_cmd", "F_actuator", "valve_saturated", "u_controller", "dropped", "overrun"};
-    for (const auto& m : offer.massNames)
-        for (const char* prefix : {"x_", "a_"}) offer.reservedNames.push_back(prefix + m);
-    for (const auto& name : measurementChannels(offer.massNames)) offer.reservedNames.push_back(name);
-    for (const auto& name : controller->signalNames()) offer.reservedNames.push_back(name);
+    offer.tables = linkTablesOf(c);
+    std::vector<std::string> signals;
+    if (c.plant().isCar()) {
+        // The car's own columns (SampledLoop.cpp's, numbered per table).
+        offer.reservedNames = loopOwnColumns(carColumns(), offer.tables.tables,
+                                             carColumns().accelerations.size(), false, FaultParams());
+        signals = c.makeTablesController()->signalNames();
+    } else {
+        std::unique_ptr<Controller> controller = c.makeController();
+        if (!controller)
+            throw ConfigError("controller", c.controllerName(),
+                              "the table side of a link runs a table controller (not a standard model)");
+        const std::vector<std::string>& masses = offer.tables.massNames;
+        // The table's own columns (SampledLoop.cpp, Pacer.h): a target channel may not take one's name.
+        offer.reservedNames = {"t",       "x_ref",  "x_table",    "v_table",         "a_table",
+                               "p_load",  "u_cmd",  "F_actuator", "valve_saturated", "u_controller",
+                               "dropped", "overrun"};
+        for (const auto& m : masses)
+            for (const char* prefix : {"x_", "a_"}) offer.reservedNames.push_back(prefix + m);
+        signals = controller->signalNames();
+    }
+    for (const auto& name : measurementChannels(offer.tables)) offer.reservedNames.push_back(name);
+    for (const auto& name : signals) offer.reservedNames.push_back(name);
     for (const char* name : kPacerColumns) offer.reservedNames.push_back(name);
     return offer;
 }
 
 RunResult runTableSide(const Case& c, TableLink& link, const RunOutput& out,
                        const ProgressCallback& progress) {
-    refuseCar(c, "the link carries");
     RunHooks hooks;
     hooks.substructure = &link;
     hooks.addMetrics = [&link](JsonObject& m) { m.set("link", link.metrics()); };
@@ -70,100 +76,163 @@ RunResult runTableSide(const Case& c, TableLink& link, const RunOutput& out,
     return r;
 }
 
-RunResult runSubstructureSide(const Case& c, SubstructureLink& link, const RunOutput& out,
-                              const ProgressCallback& progress) {
-    checkSubstructureCase(c);
-    const auto start = std::chrono::steady_clock::now();
-    const double Ts = c.engine().samplePeriod();
-    const StandardVbiSetup& setup = c.vbiSetup();
-    const std::vector<std::string> masses = c.plant().vehicle.massNames();
-    VbiSubstructure substructure(setup.bridge, setup.vbi, c.plant(), setup.irregularity, Ts);
+namespace {
 
+/// The case's bridge substructure: one reference channel per table.
+std::unique_ptr<ReferenceSource> bridgeSubstructureOf(const Case& c) {
+    const StandardVbiSetup& setup = c.vbiSetup();
+    const double Ts = c.engine().samplePeriod();
+    if (c.plant().isCar())
+        return std::make_unique<CarSubstructure>(setup.bridge, setup.vbi, c.plant(), setup.irregularity, Ts);
+    return std::make_unique<VbiSubstructure>(setup.bridge, setup.vbi, c.plant(), setup.irregularity, Ts);
+}
+
+/// The session the substructure side asks for: the case's specimen and
+/// tables, rate, samples, every measurement channel, and the tables'
+/// references followed by the substructure's signals as targets.
+LinkSession wantedSession(const Case& c, const ReferenceSource& substructure) {
+    const LinkTables tables = linkTablesOf(c);
     LinkSession wanted;
+    wanted.specimen = tables.specimen;
+    wanted.tables = tables.tables;
     wanted.mode = LinkParams::fromConfig(c.config()).mode;
     wanted.rateHz = c.engine().rateHz;
     wanted.samples = c.lastSample() + 1;
-    wanted.measurements = measurementChannels(masses);
-    wanted.targets = {"x_ref"};
+    wanted.measurements = measurementChannels(tables);
+    wanted.targets = LinkSession::referenceChannels(tables);
     for (const auto& s : substructure.signalNames()) wanted.targets.push_back(s);
-    link.connect(wanted);  // before anything is written
-    const MeasurementChannels channels(link.session().measurements, masses);
+    return wanted;
+}
 
-    const bool writing = !out.dir.empty();
-    std::unique_ptr<CsvStream> csv;
-    if (writing) {
+/// The substructure side's rows: t, the measurements as received (t_k
+/// once), the targets, and in realtime whether the sample was computed on
+/// the last measurements; kept in memory and streamed to timeseries.csv.part.
+class SubstructureRecord {
+public:
+    SubstructureRecord(const Case& c, const LinkSession& session, const RunOutput& out)
+        : m_recorded(recordedOf(session.measurements), linkTablesOf(c)),
+          m_realtime(session.mode == LinkMode::Realtime),
+          m_series(columnsOf(session)) {
+        m_series.reserveRows(size_t(c.lastSample() + 1));
+        m_row.assign(m_series.columns().size(), 0.0);
+        if (out.dir.empty()) return;
         prepareOutputDir(out.dir, runOutputNames());
         writeFileAtomically(out.dir + "/config.ini", out.configHeader + c.config().toIni());
-        if (out.timeseries) csv = std::make_unique<CsvStream>(out.dir + "/timeseries.csv");
+        if (!out.timeseries) return;
+        m_csv = std::make_unique<CsvStream>(out.dir + "/timeseries.csv");
+        m_csv->header(m_series.columns());
     }
-    const bool realtime = wanted.mode == LinkMode::Realtime;
-    // t, the measurements as received (t_k once), the target, and in realtime
-    // whether the sample was computed on the last measurements.
-    std::vector<std::string> recorded;
-    for (const auto& name : link.session().measurements)
-        if (name != "t") recorded.push_back(name);
-    const MeasurementChannels recordedChannels(recorded, masses);
-    std::vector<std::string> columns{"t"};
-    columns.insert(columns.end(), recorded.begin(), recorded.end());
-    columns.insert(columns.end(), wanted.targets.begin(), wanted.targets.end());
-    if (realtime) columns.push_back("measurement_held");
-    TimeSeries series(columns);
-    series.reserveRows(size_t(c.lastSample() + 1));
-    if (csv) csv->header(columns);
 
-    Measurement y;
-    y.a_masses.assign(masses.size(), 0.0);
-    std::vector<double> target(wanted.targets.size()), row(columns.size());
+    void add(double t, const Measurement* y, const std::vector<double>& target, bool held) {
+        double* v = m_row.data();
+        *v++ = t;
+        m_recorded.encode(y, v);
+        v += m_recorded.size();
+        for (double x : target) *v++ = x;
+        if (m_realtime) *v++ = held ? 1.0 : 0.0;
+        m_series.append(m_row.data());
+        if (m_csv) m_csv->row(m_row.data(), m_row.size());
+    }
+    /// A write error ends the run here, nothing committed.
+    void flush() {
+        if (m_csv) m_csv->flush();
+    }
+    /// metrics.json, then timeseries.csv (as a table's run, Run.cpp: never a
+    /// complete-looking series alone).
+    void commit(const JsonObject& metrics, const std::string& dir) {
+        if (dir.empty()) return;
+        metrics.write(dir + "/metrics.json");
+        try {
+            if (m_csv) m_csv->commit();
+        } catch (...) {
+            std::error_code ec;
+            std::filesystem::remove(dir + "/metrics.json", ec);
+            throw;
+        }
+    }
+    TimeSeries& series() { return m_series; }
+
+private:
+    static std::vector<std::string> recordedOf(const std::vector<std::string>& measurements) {
+        std::vector<std::string> recorded;
+        for (const auto& name : measurements)
+            if (name != "t") recorded.push_back(name);
+        return recorded;
+    }
+    static std::vector<std::string> columnsOf(const LinkSession& session) {
+        std::vector<std::string> columns{"t"};
+        for (const auto& name : recordedOf(session.measurements)) columns.push_back(name);
+        columns.insert(columns.end(), session.targets.begin(), session.targets.end());
+        if (session.mode == LinkMode::Realtime) columns.push_back("measurement_held");
+        return columns;
+    }
+
+    MeasurementChannels m_recorded;
+    bool m_realtime;
+    TimeSeries m_series;
+    std::vector<double> m_row;
+    std::unique_ptr<CsvStream> m_csv;
+};
+
+/// How the substructure's loop ended: its stop (none: every sample
+/// answered) and, after the watchdog, the table's silence then [s].
+struct SubstructureEnd {
     std::optional<LoopStop> stop;
-    const auto stopWith = [&](RunStatus status, const std::string& reason, long k,
-                              const std::string& message) {
-        stop = LoopStop{status, reason, "", k, double(k) * Ts, NAN, NAN, message};
+    double silentAtStop = -1;
+};
+
+/// The loop's stop for what the link's next() brought instead of a
+/// measurement of sample k (none for a measurement).
+std::optional<LoopStop> stopOf(const SubstructureLink::Next& next, long k, double Ts, double timeout) {
+    using Kind = SubstructureLink::Next::Kind;
+    const auto stopWith = [&](const std::string& reason, const std::string& message) {
+        return LoopStop{RunStatus::Interlock, reason, "", k, double(k) * Ts, NAN, NAN, message};
     };
+    if (next.kind == Kind::Timeout)
+        return stopWith("link.timeout", "link.timeout: no message from the table for " +
+                                            formatExact(timeout) + " s at sample " + std::to_string(k));
+    if (next.kind == Kind::BadMeasurement) {
+        // A number the bridge must not be driven by: the rows so far are kept.
+        LoopStop s = stopWith("link.bad_measurement", "link.bad_measurement: " + next.bad->text);
+        s.quantity = next.bad->channel;
+        s.value = next.bad->value;
+        s.threshold = next.bad->bound;
+        return s;
+    }
+    if (next.kind == Kind::Bye) {
+        const auto said = next.bye.find("message");
+        const std::string text = said == next.bye.end() ? "" : said->second;
+        return stopWith("link.peer_stopped", "link.peer_stopped: the table ended the run before sample " +
+                                                 std::to_string(k) + (text.empty() ? "" : " (" + text + ")"));
+    }
+    return std::nullopt;
+}
+
+/// One bridge step per measurement received, each answered with its
+/// target, until the last sample or a stop.
+SubstructureEnd driveSubstructure(const Case& c, ReferenceSource& substructure, SubstructureLink& link,
+                                  SubstructureRecord& record, const ProgressCallback& progress) {
+    const double Ts = c.engine().samplePeriod();
+    const LinkTables tables = linkTablesOf(c);
+    const size_t T = tables.tables;
+    const MeasurementChannels channels(link.session().measurements, tables);
+    std::vector<Measurement> y(T);
+    for (Measurement& m : y) m.a_masses.assign(tables.massNames.size(), 0.0);
+    std::vector<double> target(link.session().targets.size());
     // One bridge step at sample k on the measurements y; the row recorded.
     const auto step = [&](long k, bool held) {
-        const double t = held ? double(k) * Ts : y.t;
-        target[0] = substructure.reference(k, t, y);
-        substructure.signalValues(target.data() + 1, target.size() - 1);
-        double* v = row.data();
-        *v++ = t;
-        recordedChannels.encode(y, v);
-        v += recordedChannels.size();
-        for (double x : target) *v++ = x;
-        if (realtime) *v++ = held ? 1.0 : 0.0;
-        series.append(row.data());
-        if (csv) csv->row(row.data(), row.size());
+        const double t = held ? double(k) * Ts : y[0].t;
+        substructure.references(k, t, y.data(), target.data());
+        substructure.signalValues(target.data() + T, target.size() - T);
+        record.add(t, y.data(), target, held);
     };
-    long k = 0;
+    SubstructureEnd end;
     const long last = c.lastSample();
-    double silentAtStop = -1;  // the watchdog's: since the table's last good message [s]
-    for (; k <= last && !stop; ++k) {
+    for (long k = 0; k <= last && !end.stop; ++k) {
         SubstructureLink::Next next = link.next(k);
-        if (next.kind == SubstructureLink::Next::Kind::Timeout) {
-            silentAtStop = next.silentFor;
-            stopWith(RunStatus::Interlock, "link.timeout", k,
-                     "link.timeout: no message from the table for " +
-                         formatExact(LinkParams::fromConfig(c.config()).timeout) + " s at sample " +
-                         std::to_string(k));
-            break;
-        }
-        if (next.kind == SubstructureLink::Next::Kind::BadMeasurement) {
-            // A number the bridge must not be driven by: the rows so far are kept.
-            LoopStop s;
-            s.reason = "link.bad_measurement";
-            s.quantity = next.bad->channel;
-            s.sample = k;
-            s.time = double(k) * Ts;
-            s.value = next.bad->value;
-            s.threshold = next.bad->bound;
-            s.message = "link.bad_measurement: " + next.bad->text;
-            stop = s;
-            break;
-        }
-        if (next.kind == SubstructureLink::Next::Kind::Bye) {
-            const std::string said = next.bye.count("message") ? next.bye["message"] : "";
-            stopWith(RunStatus::Interlock, "link.peer_stopped", k,
-                     "link.peer_stopped: the table ended the run before sample " + std::to_string(k) +
-                         (said.empty() ? "" : " (" + said + ")"));
+        end.stop = stopOf(next, k, Ts, LinkParams::fromConfig(c.config()).timeout);
+        if (end.stop) {
+            if (next.kind == SubstructureLink::Next::Kind::Timeout) end.silentAtStop = next.silentFor;
             break;
         }
         try {
@@ -173,50 +242,52 @@ RunResult runSubstructureSide(const Case& c, SubstructureLink& link, const RunOu
                 ++link.counts().lost;
                 step(k, true);
             }
-            y.t = double(k) * Ts;
-            channels.decode(next.values.data(), y);
+            for (Measurement& m : y) m.t = double(k) * Ts;
+            channels.decode(next.values.data(), y.data());
             step(k, false);
         } catch (const std::exception& e) {
-            stopWith(RunStatus::Interlock, "reference.error", k, std::string("reference.error: ") + e.what());
+            end.stop = LoopStop{RunStatus::Interlock,
+                                "reference.error",
+                                "",
+                                k,
+                                double(k) * Ts,
+                                NAN,
+                                NAN,
+                                std::string("reference.error: ") + e.what()};
             break;
         }
         link.sendTarget(k, target);
         if (progress) progress("vbi substructure", k, double(k) * Ts, c.duration());
         if (interruptSignal() != 0) {
             const std::string name = signalName(interruptSignal());
-            stopWith(RunStatus::Interrupted, name, k, "interrupted by " + name);
+            end.stop = LoopStop{RunStatus::Interrupted, name, "",  k,
+                                double(k) * Ts,         NAN,  NAN, "interrupted by " + name};
         }
     }
-    if (stop)
-        link.bye(statusName(stop->status), stop->message);
-    else
-        link.awaitBye();    // answers a resend of the last measurement; ends on BYE or link.timeout
-    if (csv) csv->flush();  // a write error ends the run here, nothing committed
+    return end;
+}
 
-    RunResult r;
-    r.command = "vbi";
-    r.status = stop ? stop->status : RunStatus::Ok;
-    r.message = stop ? stop->message : "";
-    r.run.samples = long(series.rows());
-    r.run.stop = stop;
-    r.run.stats.engine = "none";
-    r.run.stats.status = r.status;
-    r.run.stats.message = r.message;
-    r.run.stats.simulatedTime = series.rows() ? double(series.rows() - 1) * Ts : 0.0;
-    r.run.stats.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+/// The substructure side's metrics.json: the run's status and stop, the
+/// case's vbi fields, the bridge's peaks (the largest of the axles' F_I
+/// with several), the link's object.
+JsonObject substructureMetrics(const Case& c, const RunResult& r, const TimeSeries& series,
+                               const SubstructureLink& link, double silentAtStop) {
     JsonObject m;
     m.set("command", "vbi").set("side", "substructure").set("status", statusName(r.status));
     if (!r.message.empty()) m.set("message", r.message);
-    addStopRecord(m, stop);
+    addStopRecord(m, r.run.stop);
     m.set("sample_rate_hz", c.engine().rateHz).set("samples", r.run.samples);
     m.set("simulated_time_s", r.run.stats.simulatedTime);
     addVbiCaseFields(m, c);
     if (series.rows() >= 2) {
         std::vector<double> maxMid;
-        for (const auto& name : midspanColumns(substructure.bridge().numSpans()))
+        for (const auto& name : midspanColumns(int(c.vbiSetup().bridge.spans.size())))
             maxMid.push_back(maxAbs(series.get(name)));
         m.set("max_midspan_deflection_m", maxMid);
-        m.set("max_F_I_N", maxAbs(series.get("F_I")));
+        double maxF = 0;
+        for (const auto& name : series.columns())
+            if (name == "F_I" || name.rfind("F_I_", 0) == 0) maxF = std::max(maxF, maxAbs(series.get(name)));
+        m.set("max_F_I_N", maxF);
     }
     JsonObject linkMetrics = link.metrics();
     if (silentAtStop >= 0) {
@@ -226,24 +297,59 @@ RunResult runSubstructureSide(const Case& c, SubstructureLink& link, const RunOu
     }
     m.set("link", linkMetrics);
     m.set("wall_time_s", r.run.stats.wallSeconds);
-    if (writing) {
-        // timeseries.csv last, as a table's run (Run.cpp): never a complete-looking series alone.
-        m.write(out.dir + "/metrics.json");
-        try {
-            if (csv) csv->commit();
-        } catch (...) {
-            std::error_code ec;
-            std::filesystem::remove(out.dir + "/metrics.json", ec);
-            throw;
-        }
-    }
+    return m;
+}
+
+}  // namespace
+
+RunResult runSubstructureSide(const Case& c, SubstructureLink& link, const RunOutput& out,
+                              const ProgressCallback& progress) {
+    checkSubstructureCase(c);
+    const auto start = std::chrono::steady_clock::now();
+    const double Ts = c.engine().samplePeriod();
+    std::unique_ptr<ReferenceSource> substructure = bridgeSubstructureOf(c);
+    link.connect(wantedSession(c, *substructure));  // before anything is written
+    SubstructureRecord record(c, link.session(), out);
+    const SubstructureEnd end = driveSubstructure(c, *substructure, link, record, progress);
+    if (end.stop)
+        link.bye(statusName(end.stop->status), end.stop->message);
+    else
+        link.awaitBye();  // answers a resend of the last measurement; ends on BYE or link.timeout
+    record.flush();
+
+    RunResult r;
+    r.command = "vbi";
+    r.status = end.stop ? end.stop->status : RunStatus::Ok;
+    r.message = end.stop ? end.stop->message : "";
+    const TimeSeries& series = record.series();
+    r.run.samples = long(series.rows());
+    r.run.stop = end.stop;
+    r.run.stats.engine = "none";
+    r.run.stats.status = r.status;
+    r.run.stats.message = r.message;
+    r.run.stats.simulatedTime = series.rows() ? double(series.rows() - 1) * Ts : 0.0;
+    r.run.stats.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    JsonObject m = substructureMetrics(c, r, series, link, end.silentAtStop);
+    record.commit(m, out.dir);
     r.metrics = std::move(m);
-    r.run.series = std::move(series);
+    r.run.series = std::move(record.series());
     return r;
 }
 
+namespace {
+
+/// The OpenFresco server serves one table: the car's tables are refused before its socket is opened.
+void refuseCar(const Case& c) {
+    if (c.plant().isCar())
+        throw ConfigError("specimen", "car",
+                          "the OpenFresco server serves the quarter vehicle's one table, not the car's " +
+                              std::to_string(c.plant().numTables()) + " (specimen = quarter)");
+}
+
+}  // namespace
+
 OpenFrescoServer::Specimen openFrescoSpecimenOf(const Case& c) {
-    refuseCar(c, "the OpenFresco server serves");
+    refuseCar(c);
     OpenFrescoServer::Specimen s;
     if (c.plant().specimen == SpecimenKind::Quarter) {
         s.wheelMass = c.plant().vehicle.wheelMass;
@@ -256,7 +362,7 @@ OpenFrescoServer::Specimen openFrescoSpecimenOf(const Case& c) {
 
 RunResult runOpenFrescoServer(const Case& c, OpenFrescoServer& server, const RunOutput& out,
                               const ProgressCallback& progress) {
-    refuseCar(c, "the OpenFresco server serves");
+    refuseCar(c);
     RunHooks hooks;
     hooks.reference = &server;
     hooks.referenceName = "openfresco";

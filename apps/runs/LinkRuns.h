@@ -8,7 +8,8 @@
 //     (bit for bit in lockstep; the substructure's signals come over the
 //     link), plus metrics.json's "link" object;
 //   substructure side (`vrths vbi --link`): the case's bridge substructure
-//     (VbiSubstructure) driven by the table's measurements; its
+//     (one reference channel per table: the quarter vehicle's one, the
+//     car's T) driven by the table's measurements; its
 //     timeseries.csv has t, the measurement channels, x_ref and the
 //     substructure's signals per sample, its metrics.json the bridge's
 //     fields and its own "link" object.
@@ -21,11 +22,14 @@
 
 namespace vrths {
 
+/// What stands on a case's tables, as the link names it: the specimen,
+/// its tables (the car's T, else 1), the quarter's sprung masses.
+LinkTables linkTablesOf(const Case& c);
+
 /// What the table of a vbi case offers a substructure (TableLink::Offer):
-/// its rate and samples, its masses, the names of its own columns.
-/// ConfigError for a case that has no table controller, or the car
-/// (specimen = car: the link carries one table). Called before the table's
-/// socket is bound.
+/// its rate and samples, its specimen and tables, the names of its own
+/// columns. ConfigError for a case that has no table controller. Called
+/// before the table's socket is bound.
 TableLink::Offer tableOfferOf(const Case& c);
 
 /// The table side of a vbi case over an accepted link: runs the case with
@@ -34,12 +38,13 @@ RunResult runTableSide(const Case& c, TableLink& link, const RunOutput& out = {}
                        const ProgressCallback& progress = {});
 
 /// ConfigError when a case cannot be a link's substructure side (not an RTHS
-/// vbi case, --compare-standard, realtime = on, the car): the checks of
+/// vbi case, --compare-standard, realtime = on): the checks of
 /// runSubstructureSide, for a caller to make before it opens the link's socket.
 void checkSubstructureCase(const Case& c);
 
-/// The substructure side of a vbi case: the handshake (std::runtime_error
-/// when the table refuses or does not answer; nothing is written then),
+/// The substructure side of a vbi case: the handshake (ConfigError when the
+/// table runs another specimen or number of tables, std::runtime_error when
+/// it refuses otherwise or does not answer; nothing is written then),
 /// then one bridge step per measurement received. Status ok when every
 /// sample was answered; interlock on the watchdog (link.timeout), when the
 /// table stopped early (link.peer_stopped), sent a value not finite or out

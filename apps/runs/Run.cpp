@@ -619,7 +619,11 @@ LoopResult Case::runCarLoop(VbiModel model, const PlantParams& simulated, const 
     if (m_command == CaseCommand::Vbi)
         substructure = std::make_unique<CarSubstructure>(m_vbi.bridge, m_vbi.vbi, simulated,
                                                          m_vbi.irregularity, m_engine.samplePeriod());
-    ReferenceSource& reference = substructure ? *substructure : hooks.reference ? *hooks.reference : chirp;
+    // Another substructure (a link's table side) takes the bridge's place.
+    ReferenceSource& reference = hooks.substructure ? *hooks.substructure
+                                 : substructure     ? *substructure
+                                 : hooks.reference  ? *hooks.reference
+                                                    : chirp;
     if (reference.channels() != N)
         throw ConfigError("reference", hooks.referenceName,
                           "gives " + std::to_string(reference.channels()) +
