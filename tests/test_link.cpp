@@ -341,21 +341,22 @@ TEST(Link, BadMessagesAreCountedAndDroppedAndTheRunGoesOn) {
     const std::string hello =
         "role=substructure\nmode=lockstep\nrate_hz=1000\nsamples=3142\nmeasurements=" + measurements +
         "\ntargets=x_ref\n";
-    // A wrong version at the handshake is refused, with the reason; the table waits on.
-    client.send(datagram(2, 1, client.nextSeq(), -1, {}, hello));
+    // A wrong version at the handshake (version 1's, one table only) is
+    // refused, with the reason; the table waits on.
+    client.send(datagram(1, 1, client.nextSeq(), -1, {}, hello));
     std::optional<Received> r = client.receive();
     ASSERT_TRUE(r);
     EXPECT_EQ(r->type, 3);
-    EXPECT_NE(r->text.find("version 2"), std::string::npos) << r->text;
+    EXPECT_NE(r->text.find("version 1, this side speaks 2"), std::string::npos) << r->text;
     // A session it cannot serve: refused with the reason.
     client.send(datagram(
-        1, 1, client.nextSeq(), -1, {},
+        2, 1, client.nextSeq(), -1, {},
         "role=substructure\nmode=lockstep\nrate_hz=2000\nsamples=3142\nmeasurements=t\ntargets=x_ref\n"));
     r = client.receive();
     ASSERT_TRUE(r);
     EXPECT_EQ(r->type, 3);
     EXPECT_NE(r->text.find("control.rate_hz 2000"), std::string::npos) << r->text;
-    client.send(datagram(1, 1, client.nextSeq(), -1, {}, hello));
+    client.send(datagram(2, 1, client.nextSeq(), -1, {}, hello));
     r = client.receive();
     ASSERT_TRUE(r);
     ASSERT_EQ(r->type, 2) << r->text;
@@ -371,7 +372,7 @@ TEST(Link, BadMessagesAreCountedAndDroppedAndTheRunGoesOn) {
         ASSERT_EQ(r->values.size(), 3u);
         EXPECT_EQ(r->values[0], 1e-3 * double(k));  // t
         if (k % 500 == 7) {
-            std::vector<unsigned char> bad = datagram(1, 5, client.nextSeq(), k, {0.0});
+            std::vector<unsigned char> bad = datagram(2, 5, client.nextSeq(), k, {0.0});
             bad[0] = 'X';  // no magic
             client.send(bad);
             ++sent["malformed"];
@@ -379,19 +380,19 @@ TEST(Link, BadMessagesAreCountedAndDroppedAndTheRunGoesOn) {
             ++sent["oversized"];
             client.send(datagram(7, 5, client.nextSeq(), k, {0.0}));  // another version
             ++sent["wrong_version"];
-            client.send(datagram(1, 5, client.nextSeq(), k, {0.0, 1.0}));  // two values where one was agreed
+            client.send(datagram(2, 5, client.nextSeq(), k, {0.0, 1.0}));  // two values where one was agreed
             ++sent["malformed"];
-            std::vector<unsigned char> cut = datagram(1, 5, client.nextSeq(), k, {0.0});
+            std::vector<unsigned char> cut = datagram(2, 5, client.nextSeq(), k, {0.0});
             cut.resize(cut.size() - 3);  // shorter than its count says
             client.send(cut);
             ++sent["malformed"];
             // Reordered: the next good one goes first, an older seq after it.
             const uint32_t older = client.nextSeq();
-            client.send(datagram(1, 5, client.nextSeq(), k, {0.0}));
-            client.send(datagram(1, 5, older, k, {0.0}));
+            client.send(datagram(2, 5, client.nextSeq(), k, {0.0}));
+            client.send(datagram(2, 5, older, k, {0.0}));
             ++sent["out_of_order"];
         } else {
-            client.send(datagram(1, 5, client.nextSeq(), k, {0.0}));
+            client.send(datagram(2, 5, client.nextSeq(), k, {0.0}));
         }
         ++answered;
     }
@@ -461,7 +462,7 @@ TEST(LinkProtocol, EveryMessageReadsBackAndEveryDefectIsNamed) {
     ASSERT_EQ(bytes.size(), 32u + 24u);
     // The documented layout, byte by byte.
     EXPECT_EQ(std::string(bytes.begin(), bytes.begin() + 4), "VRTL");
-    EXPECT_EQ(getLe(bytes.data() + 4, 2), 1u);
+    EXPECT_EQ(getLe(bytes.data() + 4, 2), 2u);
     EXPECT_EQ(getLe(bytes.data() + 6, 2), 5u);
     EXPECT_EQ(getLe(bytes.data() + 8, 4), 41u);
     EXPECT_EQ(getLe(bytes.data() + 12, 4), 3u);
@@ -473,7 +474,7 @@ TEST(LinkProtocol, EveryMessageReadsBackAndEveryDefectIsNamed) {
     EXPECT_EQ(d.message.values, m.values);
     EXPECT_EQ(d.message.sample, m.sample);
     // The same bytes the test's own writer makes.
-    EXPECT_EQ(datagram(1, 5, 41, 1234567890123, {1.0, -2.5e-300, 3.0}).size(), bytes.size());
+    EXPECT_EQ(datagram(2, 5, 41, 1234567890123, {1.0, -2.5e-300, 3.0}).size(), bytes.size());
 
     auto defect = [](std::vector<unsigned char> b, size_t length) {
         return decodeMessage(b.data(), length).problem;
@@ -602,12 +603,12 @@ TEST(Link, ANonFiniteOrAbsurdMeasurementStopsTheSubstructureAsAnInterlock) {
         const std::vector<std::string> channels = splitNames(fieldOf(r->text, "measurements"));
         ASSERT_EQ(channels[0], "t");
         ASSERT_EQ(channels[2], "a_table_meas");
-        table.send(datagram(1, 2, table.nextSeq(), -1, {}, welcome));
+        table.send(datagram(2, 2, table.nextSeq(), -1, {}, welcome));
         for (long k = 0; k <= kBadAt; ++k) {
             std::vector<double> y(channels.size(), 0.0);
             y[0] = 1e-3 * double(k);
             if (k == kBadAt) y[2] = bad;
-            table.send(datagram(1, 4, table.nextSeq(), k, y));
+            table.send(datagram(2, 4, table.nextSeq(), k, y));
             r = table.receive();
             ASSERT_TRUE(r) << "no answer at sample " << k;
             if (k < kBadAt) {
@@ -650,7 +651,7 @@ TEST(Link, AForgedSeqFromThePeerIsDroppedWithoutStateAndSeqsWrapAround) {
     const int port = listeningPort(serve);
     TestSubstructure client(port);
     uint32_t seq = 0xFFFFFF00u;
-    client.send(datagram(1, 1, seq++, -1, {},
+    client.send(datagram(2, 1, seq++, -1, {},
                          "role=substructure\nmode=lockstep\nrate_hz=1000\nsamples=3142\nmeasurements=t\n"
                          "targets=x_ref\n"));
     std::optional<Received> r = client.receive();
@@ -661,12 +662,12 @@ TEST(Link, AForgedSeqFromThePeerIsDroppedWithoutStateAndSeqsWrapAround) {
         ASSERT_TRUE(r) << "no measurement for sample " << k;
         ASSERT_EQ(r->type, 4) << r->text;
         ASSERT_EQ(r->sample, k);
-        client.send(datagram(1, 5, seq++, k, {0.0}));
+        client.send(datagram(2, 5, seq++, k, {0.0}));
         // Each arrives while the table waits for sample k + 1. Before the
         // wrap 0xFFFFFFFF is newer (a stale target, dropped); after it,
         // behind (out of order); 2^30 ahead is newer (stale).
-        if (k == 100 || k == 1000) client.send(datagram(1, 5, 0xFFFFFFFFu, k, {0.0}));
-        if (k == 2000) client.send(datagram(1, 5, seq + 0x40000000u, k, {0.0}));
+        if (k == 100 || k == 1000) client.send(datagram(2, 5, 0xFFFFFFFFu, k, {0.0}));
+        if (k == 2000) client.send(datagram(2, 5, seq + 0x40000000u, k, {0.0}));
     }
     r = client.receive();
     ASSERT_TRUE(r);
@@ -698,7 +699,7 @@ TEST(Link, ANonFiniteOrAbsurdTargetStopsTheTableAsAnInterlock) {
                       out,
                   out);
         TestSubstructure client(listeningPort(serve));
-        client.send(datagram(1, 1, client.nextSeq(), -1, {},
+        client.send(datagram(2, 1, client.nextSeq(), -1, {},
                              "role=substructure\nmode=lockstep\nrate_hz=1000\nsamples=3142\nmeasurements=t\n"
                              "targets=x_ref,F_I\n"));
         std::optional<Received> r = client.receive();
@@ -711,7 +712,7 @@ TEST(Link, ANonFiniteOrAbsurdTargetStopsTheTableAsAnInterlock) {
             ASSERT_LE(k, kBadAt) << "the table went on past the bad target";
             ASSERT_EQ(r->type, 4);
             client.send(
-                datagram(1, 5, client.nextSeq(), k, k == kBadAt ? bad : std::vector<double>{1e-3, 1.0}));
+                datagram(2, 5, client.nextSeq(), k, k == kBadAt ? bad : std::vector<double>{1e-3, 1.0}));
         }
         EXPECT_NE(r->text.find("status=interlock"), std::string::npos) << r->text;
         EXPECT_EQ(finish(serve), 3) << slurp(serve.err);
@@ -726,26 +727,97 @@ TEST(Link, ANonFiniteOrAbsurdTargetStopsTheTableAsAnInterlock) {
     }
 }
 
-// The link and the OpenFresco server carry the quarter vehicle's one table:
-// the car is refused before a socket is opened or a file written (exit 2,
-// one line naming the key and value).
-TEST(Link, TheCarIsRefusedBeforeListeningOrWriting) {
-    const std::string dir = tempPath("link_car");
-    fs::create_directories(dir);
-    for (const std::string args :
-         {"serve --listen udp://127.0.0.1:0 --specimen car --engine reference --controller drc",
-          "serve --protocol openfresco --listen tcp://127.0.0.1:0 --specimen car --engine reference "
-          "--controller drc",
-          "vbi --link udp://127.0.0.1:9 --specimen car --engine reference --controller drc"}) {
-        SCOPED_TRACE(args);
-        const Child c = start(args + " --out " + dir + "/out", dir + "/car");
-        EXPECT_EQ(finish(c, 60), 2);
-        const std::string err = slurp(c.err);
-        EXPECT_NE(err.find("'car' for specimen"), std::string::npos) << err;
-        EXPECT_NE(err.find("quarter vehicle's one table"), std::string::npos) << err;
-        EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
-        EXPECT_EQ(slurp(c.out).find("listening"), std::string::npos);
-        EXPECT_FALSE(fs::exists(dir + "/out"));
+// The link carries the car's tables: the split car run on 1, 2 and 4
+// tables (each table's measurements one way, each table's reference and the
+// bridge's signals the other) is the in-process run bit for bit, and the
+// substructure's directory holds the bridge's columns of that run.
+TEST(Link, TheCarOnOneTwoAndFourTablesSplitOverTheLinkEqualsTheInProcessRunBitForBit) {
+    for (const auto& [tables, engine] :
+         std::vector<std::pair<int, std::string>>{{1, "reference"}, {2, "simbody"}, {4, "reference"}}) {
+        SCOPED_TRACE(std::to_string(tables) + " tables, " + engine);
+        const std::string dir = tempPath("link_car_" + std::to_string(tables));
+        fs::create_directories(dir);
+        const std::string args = " --specimen car --tables " + std::to_string(tables) + " --engine " +
+                                 engine + " --controller drc";
+        const Child serve =
+            start("serve --listen udp://127.0.0.1:0" + args + " --out " + dir + "/serve", dir + "/serve");
+        const int port = listeningPort(serve);
+        const Child link = start(
+            "vbi --link udp://127.0.0.1:" + std::to_string(port) + args + " --out " + dir + "/substructure",
+            dir + "/link");
+        ASSERT_EQ(finish(link), 0) << slurp(link.err);
+        ASSERT_EQ(finish(serve), 0) << slurp(serve.err);
+        std::string err;
+        ASSERT_EQ(runVrths("vbi" + args + " --out " + dir + "/inproc", &err), 0) << err;
+
+        EXPECT_EQ(slurp(dir + "/serve/timeseries.csv"), slurp(dir + "/inproc/timeseries.csv"));
+        const auto served = metricsOf(dir + "/serve"), inproc = metricsOf(dir + "/inproc");
+        for (const auto& [key, value] : inproc.items()) {
+            if (key == "wall_time_s" || key == "real_time_factor") continue;  // the only timings
+            EXPECT_EQ(served.at(key), value) << key;
+        }
+        for (const auto& [key, value] : served.items())
+            if (key != "link") EXPECT_TRUE(inproc.contains(key)) << key;
+        const auto& link_ = served.at("link");
+        EXPECT_EQ(link_.at("specimen"), "car");
+        EXPECT_EQ(link_.at("tables").get<int>(), tables);
+        EXPECT_EQ(link_.at("targets_accepted").get<long>(), inproc.at("samples").get<long>());
+        // Every table's references and measurements crossed.
+        const TimeSeries in = TimeSeries::readCsv(dir + "/inproc/timeseries.csv");
+        const TimeSeries sub = TimeSeries::readCsv(dir + "/substructure/timeseries.csv");
+        ASSERT_EQ(sub.rows(), in.rows());
+        for (int j = 1; j <= tables; ++j)
+            for (const std::string q : {"x_ref_", "x_table_meas_", "F_actuator_meas_", "a_table_meas_"})
+                EXPECT_GE(sub.column(q + std::to_string(j)), 0) << q << j;
+        for (const char* col : {"F_I_1", "F_I_4", "midspan_1"}) EXPECT_GE(sub.column(col), 0) << col;
+        for (const auto& col : sub.columns()) {
+            ASSERT_GE(in.column(col), 0) << col << " is no column of the in-process run";
+            EXPECT_EQ(sub.get(col), in.get(col)) << col;
+        }
+        const auto bridge = metricsOf(dir + "/substructure");
+        EXPECT_EQ(bridge.at("status"), "ok");
+        EXPECT_EQ(bridge.at("max_F_I_N"), inproc.at("max_F_I_N"));
+        fs::remove_all(dir);
+    }
+}
+
+// The handshake compares what stands on the tables: sides that differ in
+// specimen or in tables both stop before sample 0 (exit 2, one line naming
+// both sides' values, nothing written on either side).
+TEST(Link, ASplitRunWhoseSidesDifferInSpecimenOrTablesIsRefusedOnBothSidesBeforeSample0) {
+    struct Mismatch {
+        std::string table, substructure, key, tableSays, substructureSays;
+    };
+    for (const Mismatch& m : std::vector<Mismatch>{{"--specimen car --tables 4", "--specimen car --tables 2",
+                                                    "'4' for tables", "car on 4 tables", "car on 2 tables"},
+                                                   {"", "--specimen car --tables 1", "'quarter' for specimen",
+                                                    "quarter on 1 table", "car on 1 table"},
+                                                   {"--specimen car --tables 1", "", "'car' for specimen",
+                                                    "car on 1 table", "quarter on 1 table"}}) {
+        SCOPED_TRACE(m.table + " | " + m.substructure);
+        const std::string dir = tempPath("link_mismatch");
+        fs::remove_all(dir);
+        fs::create_directories(dir);
+        const std::string common = " --engine reference --controller drc --link.timeout 5";
+        const Child serve =
+            start("serve --listen udp://127.0.0.1:0 " + m.table + common + " --out " + dir + "/serve",
+                  dir + "/serve");
+        const int port = listeningPort(serve);
+        const Child link = start("vbi --link udp://127.0.0.1:" + std::to_string(port) + " " + m.substructure +
+                                     common + " --out " + dir + "/substructure",
+                                 dir + "/link");
+        EXPECT_EQ(finish(link, 60), 2);
+        EXPECT_EQ(finish(serve, 60), 2);
+        for (const Child* side : {&serve, &link}) {
+            const std::string err = slurp(side->err);
+            EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+            EXPECT_NE(err.find(m.tableSays), std::string::npos) << err;
+            EXPECT_NE(err.find(m.substructureSays), std::string::npos) << err;
+        }
+        EXPECT_NE(slurp(serve.err).find(m.key), std::string::npos) << slurp(serve.err);
+        EXPECT_FALSE(fs::exists(dir + "/serve"));
+        EXPECT_FALSE(fs::exists(dir + "/substructure"));
+        fs::remove_all(dir);
     }
 }
 
@@ -771,7 +843,7 @@ TEST(LinkInbox, SeqsCompareWithWrapAroundAndADroppedMessageChangesNoState) {
     inbox.setPeer(table, 0xFFFFFFFEu, 0.0);
     const auto offer = [&](uint32_t seq, long k, std::vector<double> y, const sockaddr_in& from,
                            long expected, long answered, double now) {
-        const std::vector<unsigned char> b = datagram(1, 4, seq, k, y);
+        const std::vector<unsigned char> b = datagram(2, 4, seq, k, y);
         std::optional<ReceivedDatagram> d = inbox.screen(b.data(), b.size(), from);
         if (!d) return std::string("skipped");
         return std::to_string(
