@@ -479,3 +479,140 @@ TEST(OpenFresco, ServePrintsTheClientsLineAndBoundsItsWaitForOne) {
     }
     fs::remove_all(dir);
 }
+
+namespace {
+
+constexpr int kCarTables = 4;
+constexpr const char* kCarTable =
+    " --specimen car --tables 4 --controller drc --engine reference --chirp.duration 1.5";
+
+/// Table j's trial (0-based): the 2 mm sine scaled per table, so that a
+/// trial or a force in the wrong table's place shows.
+double carTrial(long k, int j) { return (1.0 - 0.2 * j) * trial(k); }
+
+/// The four tables' trial as the in-process run's reference.
+class CarTrial : public ReferenceSource {
+public:
+    double reference(long, double, const Measurement&) override { return NAN; }
+    size_t channels() const override { return kCarTables; }
+    void references(long k, double, const Measurement*, double* xr) override {
+        for (int j = 0; j < kCarTables; ++j) xr[j] = carTrial(std::min(k, kSteps - 1), j);
+    }
+};
+
+}  // namespace
+
+// The element variant with n = 4 displacement degrees of freedom drives the
+// car on its four tables for 1000 steps: one trial and one force per table
+// in table order, the forces each table's interface force F_s,j - m_t,j a_j
+// of an in-process run driven by the same trials (recomputed here from its
+// measured load cell and acceleration and the table's platen mass), its
+// rows the served table's, the stiffness the 4 x 4 diagonal of the tables'
+// oil-column stiffnesses. A client of another n is refused with the reason.
+TEST(OpenFresco, AFourDofElementClientDrivesTheCarOnFourTablesWithTheInProcessInterfaceForces) {
+    const std::string dir = tempPath("openfresco_car");
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    const Child serve = start("serve --protocol openfresco --listen tcp://127.0.0.1:0" +
+                                  std::string(kCarTable) + " --out " + dir + "/serve",
+                              dir + "/serve");
+    const int port = listeningPort(serve, "tcp");
+    EXPECT_NE(slurp(serve.out).find("-node 2 3 4 5 -dof 1 -dof 1 -dof 1 -dof 1"), std::string::npos)
+        << slurp(serve.out);
+    constexpr int n = kCarTables, dataSize = 256;
+    std::vector<std::vector<double>> forces;
+    std::vector<double> stiffness;
+    {
+        Connection c("tcp", port);
+        c.send(int32s({n, n, n, 0, 1, 0, 0, 0, n, 0, dataSize}));
+        std::vector<double> buf(dataSize, 0.0);
+        const auto command = [&](int code) {
+            buf[0] = code;
+            c.send(doubles(buf));
+        };
+        const auto ask = [&](int code) {
+            command(code);
+            return toDoubles(c.receive(size_t(dataSize) * 8));
+        };
+        stiffness = ask(13);
+        for (long k = 0; k < kSteps; ++k) {
+            std::fill(buf.begin(), buf.end(), 0.0);
+            for (int j = 0; j < n; ++j)
+                buf[size_t(1 + j)] = carTrial(k, j);    // displacements, then vel, accel
+            buf[size_t(1 + 3 * n)] = 1e-3 * double(k);  // time
+            command(3);
+            const std::vector<double> f = ask(10);
+            forces.emplace_back(f.begin(), f.begin() + n);
+            command(5);
+        }
+        command(99);
+    }
+    ASSERT_EQ(finish(serve), 0) << slurp(serve.err);
+
+    // The in-process run with the same trials.
+    declareAllParameters();
+    Config cfg;
+    for (const auto& [key, value] :
+         std::vector<std::pair<std::string, std::string>>{{"specimen", "car"},
+                                                          {"tables", "4"},
+                                                          {"controller", "drc"},
+                                                          {"engine", "reference"},
+                                                          {"chirp.duration", "1.5"}})
+        cfg.set(key, value);
+    const Case inCase = Case::chirp(cfg);
+    CarTrial reference;
+    RunHooks hooks;
+    hooks.reference = &reference;
+    const TimeSeries in = inCase.run({}, {}, hooks).series();
+    for (int j = 0; j < n; ++j) {
+        SCOPED_TRACE("table " + std::to_string(j + 1));
+        const double mt = inCase.plant().tableParams(j).platenMass;
+        const auto F = in.get("F_actuator_meas_" + std::to_string(j + 1));
+        const auto a = in.get("a_table_meas_" + std::to_string(j + 1));
+        ASSERT_GT(F.size(), size_t(kSteps));
+        // The force of step k is the table's response one sample later.
+        for (long k = 0; k < kSteps; ++k)
+            ASSERT_EQ(forces[size_t(k)][size_t(j)], F[size_t(k + 1)] - mt * a[size_t(k + 1)]) << "step " << k;
+        // k_h = -a32 m_t of the identified table on the diagonal, 0 off it;
+        // table.scale = auto is 2 for the car on four tables: twice the
+        // piston area and oil volume, twice the one table's stiffness.
+        const double kh = 2 * 5.0257e4 * 578.57;
+        for (int i = 0; i < n; ++i)
+            if (i == j)
+                EXPECT_NEAR(stiffness[size_t(j * n + i)], kh, 1e-4 * kh);
+            else
+                EXPECT_EQ(stiffness[size_t(j * n + i)], 0.0);
+    }
+    double peak = 0;
+    for (const auto& f : forces) peak = std::max(peak, std::abs(f[0]));
+    EXPECT_GT(peak, 1.0);  // the tables moved the car
+
+    // The served rows are the in-process run's, up to the DIE.
+    const TimeSeries served = TimeSeries::readCsv(dir + "/serve/timeseries.csv");
+    ASSERT_EQ(long(served.rows()), kSteps + 1);
+    const std::string inCsv = dir + "/inproc.csv";
+    in.writeCsv(inCsv);
+    const TimeSeries inText = TimeSeries::readCsv(inCsv);
+    for (const auto& col : inText.columns()) {
+        const auto x = served.get(col), y = inText.get(col);
+        for (long k = 0; k < kSteps; ++k) ASSERT_EQ(x[size_t(k)], y[size_t(k)]) << col << " row " << k;
+    }
+    const auto m = parseJson(slurp(dir + "/serve/metrics.json"));
+    EXPECT_EQ(m.at("ended").at("by"), "openfresco.die");
+    EXPECT_EQ(m.at("openfresco").at("degrees_of_freedom").get<int>(), n);
+
+    // One displacement against four tables: refused with the reason, nothing written.
+    const Child refused = start("serve --protocol openfresco --listen tcp://127.0.0.1:0" +
+                                    std::string(kCarTable) + " --out " + dir + "/refused",
+                                dir + "/refused");
+    {
+        Connection c("tcp", listeningPort(refused, "tcp"));
+        c.send(int32s({1, 1, 1, 0, 1, 0, 0, 0, 1, 0, dataSize}));
+        EXPECT_THROW(c.receive(8), std::runtime_error);  // closed, no answer
+    }
+    EXPECT_EQ(finish(refused), 1);
+    const std::string err = slurp(refused.err);
+    EXPECT_NE(err.find("4 displacements, one per table"), std::string::npos) << err;
+    EXPECT_FALSE(fs::exists(dir + "/refused"));
+    fs::remove_all(dir);
+}

@@ -47,14 +47,20 @@ bool announceAndAccept(Server& server, const char* peer, const std::string& hint
 }
 
 /// The client's line that connects to this server: OpenSees's GenericClient
-/// element (element variant) or OpenFresco's ShadowSite (site variant).
-std::string openFrescoClientLine(const Endpoint& e, const OpenFrescoParams& p) {
+/// element (element variant; one node and degree of freedom per table) or
+/// OpenFresco's ShadowSite (site variant).
+std::string openFrescoClientLine(const Endpoint& e, const OpenFrescoParams& p, size_t tables) {
     const std::string udp = e.scheme == "udp" ? " -udp" : "";
     if (p.variant == OpenFrescoVariant::Site)
         return "OpenFresco: expSite ShadowSite " + std::to_string(p.tag) + " \"" + e.host + "\" " +
                std::to_string(e.port) + udp;
-    return "OpenSees:   element genericClient 1 -node 2 -dof 1 -server " + std::to_string(e.port) + " " +
-           e.host + udp;
+    std::string nodes, dofs;
+    for (size_t j = 0; j < tables; ++j) {
+        nodes += " " + std::to_string(j + 2);
+        dofs += " -dof 1";
+    }
+    return "OpenSees:   element genericClient 1 -node" + nodes + dofs + " -server " + std::to_string(e.port) +
+           " " + e.host + udp;
 }
 
 /// What a split run prints at its end (both sides), and its exit status.
@@ -95,15 +101,17 @@ ExitStatus serveOpenFresco(const CommandLine& cl) {
                           "an OpenFresco client has no clock of the table's: lockstep only (pace the table "
                           "with realtime = on)");
     const Case c = Case::chirp(cl.config);
-    // Checked before the socket is bound (the car is refused here).
+    // Checked before the socket is bound.
     OpenFrescoServer::Specimen specimen = openFrescoSpecimenOf(c);
+    const size_t tables = specimen.tables();
     for (const auto& w : c.warnings()) warn(w);
     OpenFrescoServer server(parseEndpoint(cl.listen, "listen", {"tcp", "udp"}),
                             OpenFrescoParams::fromConfig(cl.config), linkParams, std::move(specimen),
                             c.engine().samplePeriod());
     const OpenFrescoParams fresco = OpenFrescoParams::fromConfig(cl.config);
-    if (!announceAndAccept(server, "an OpenFresco client", openFrescoClientLine(server.endpoint(), fresco),
-                           fresco.acceptTimeout, "openfresco.accept_timeout"))
+    if (!announceAndAccept(server, "an OpenFresco client",
+                           openFrescoClientLine(server.endpoint(), fresco, tables), fresco.acceptTimeout,
+                           "openfresco.accept_timeout"))
         return exitStatusFor(RunStatus::Interrupted);
     const RunOutput out = runOutputOf(cl);
     Progress progress;
@@ -131,7 +139,7 @@ ExitStatus serveCommand(const CommandLine& cl) {
     // A realtime link paces the table at its clock.
     if (LinkParams::fromConfig(cfg).mode == LinkMode::Realtime) cfg.set("realtime", "on");
     const Case c = Case::vbi(cfg);
-    // Checked before the socket is bound (the car is refused here).
+    // Checked before the socket is bound.
     TableLink::Offer offer = tableOfferOf(c);
     for (const auto& w : c.warnings()) warn(w);
     TableLink link(parseEndpoint(cl.listen, "listen", {"udp"}), LinkParams::fromConfig(cfg),

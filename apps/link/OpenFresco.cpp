@@ -78,31 +78,46 @@ FrescoSizes readElementHeader(const unsigned char* p) {
     return s;
 }
 
-std::string refusalOf(const FrescoSizes& s) {
+std::string refusalOf(const FrescoSizes& s, size_t n) {
     const std::string sizes = " (trial: " + sizesText(s.ctrl) + "; answer: " + sizesText(s.daq) + ")";
-    if (s.ctrl[0] != 1)
-        return "the trial must carry exactly one displacement: vrths serves one displacement-controlled "
-               "degree "
-               "of freedom" +
-               sizes;
+    const int N = int(n);
+    // One table's wording as ever; several tables' names their number.
+    const std::string dof = n == 1 ? "one degree of freedom" : std::to_string(n) + " degrees of freedom";
+    const std::string sizeText = n == 1 ? "0 or 1" : "0 or " + std::to_string(n);
+    if (s.ctrl[0] != N)
+        return n == 1 ? "the trial must carry exactly one displacement: vrths serves one "
+                        "displacement-controlled "
+                        "degree of freedom" +
+                            sizes
+                      : "the trial must carry " + std::to_string(n) +
+                            " displacements, one per table: vrths serves the car's " + std::to_string(n) +
+                            " tables as " + dof + sizes;
     if (s.ctrl[3] != 0) return "force control is not served: the table follows displacements" + sizes;
-    for (int i : {1, 2, 4})
-        if (s.ctrl[i] != 0 && s.ctrl[i] != 1)
-            return std::string("the trial's ") + kKinds[i] + " size must be 0 or 1 (one degree of freedom)" +
+    for (int i : {1, 2})
+        if (s.ctrl[i] != 0 && s.ctrl[i] != N)
+            return std::string("the trial's ") + kKinds[i] + " size must be " + sizeText + " (" + dof + ")" +
                    sizes;
-    for (int i = 0; i < 5; ++i)
-        if (s.daq[i] != 0 && s.daq[i] != 1)
-            return std::string("the answer's ") + kKinds[i] + " size must be 0 or 1 (one degree of freedom)" +
-                   sizes;
+    if (s.ctrl[4] != 0 && s.ctrl[4] != 1)
+        return std::string("the trial's time size must be 0 or 1 (") + dof + ")" + sizes;
+    for (int i = 0; i < 5; ++i) {
+        const int one = i == 4 ? 1 : N;
+        if (s.daq[i] != 0 && s.daq[i] != one)
+            return std::string("the answer's ") + kKinds[i] + " size must be " +
+                   (i == 4 ? std::string("0 or 1") : sizeText) + " (" + dof + ")" + sizes;
+    }
     long trial = 1, answer = 0;
     for (int i = 0; i < 5; ++i) {
         trial += s.ctrl[i];
         answer += s.daq[i];
     }
-    if (s.dataSize < trial || s.dataSize < answer || s.dataSize < 1 || s.dataSize > kMaxDataSize)
+    const long matrix = long(n * n);
+    if (s.dataSize < trial || s.dataSize < answer || s.dataSize < matrix || s.dataSize < 1 ||
+        s.dataSize > kMaxDataSize)
         return "dataSize " + std::to_string(s.dataSize) + " must hold the command and the trial (" +
-               std::to_string(trial) + ") and the answer (" + std::to_string(answer) + "), at most " +
-               std::to_string(kMaxDataSize) + sizes;
+               std::to_string(trial) + ") and the answer (" + std::to_string(answer) + ")" +
+               (n == 1 ? std::string()
+                       : " and the " + std::to_string(n) + " x " + std::to_string(n) + " stiffness") +
+               ", at most " + std::to_string(kMaxDataSize) + sizes;
     return "";
 }
 
@@ -192,7 +207,12 @@ OpenFrescoServer::OpenFrescoServer(Endpoint listen, const OpenFrescoParams& para
       m_link(link),
       m_specimen(std::move(specimen)),
       m_Ts(Ts),
-      m_transport(std::make_unique<Transport>()) {
+      m_transport(std::make_unique<Transport>()),
+      m_n(m_specimen.tables()),
+      m_target(m_n, 0.0),
+      m_previousX(m_n, 0.0),
+      m_force(m_n, 0.0),
+      m_response(4 * m_n + 1, 0.0) {
     if (m_endpoint.scheme == "tcp")
         m_transport->listener.emplace(TcpListener::bound(m_endpoint));
     else
@@ -254,7 +274,7 @@ bool OpenFrescoServer::accept(const std::function<bool()>& stopWaiting) {
         ints(m_sizes.ctrl, "trial sizes");
         ints(m_sizes.daq, "output sizes");
     }
-    const std::string refusal = refusalOf(m_sizes);
+    const std::string refusal = refusalOf(m_sizes, m_n);
     if (!refusal.empty()) throw std::runtime_error("openfresco: the client's sizes are refused: " + refusal);
     m_request.assign(size_t(m_sizes.dataSize), 0.0);
     m_reply.assign(size_t(m_sizes.dataSize), 0.0);
@@ -267,23 +287,85 @@ void OpenFrescoServer::reply() {
     m_transport->write(m_bytes.data(), m_bytes.size());
 }
 
-void OpenFrescoServer::signalValues(double* out, size_t n) const {
-    if (n > 0) out[0] = m_force;
+std::vector<std::string> OpenFrescoServer::signalNames() const {
+    if (m_specimen.platenMasses.empty()) return {"F_interface"};
+    std::vector<std::string> names;
+    for (size_t i = 0; i < m_n; ++i) names.push_back("F_interface_" + std::to_string(i + 1));
+    return names;
 }
 
-double OpenFrescoServer::stopped(long k, double t, const std::string& reason, const std::string& why) {
+void OpenFrescoServer::signalValues(double* out, size_t n) const {
+    for (size_t i = 0; i < n && i < m_n; ++i) out[i] = m_force[i];
+}
+
+void OpenFrescoServer::stopped(long k, double t, const std::string& reason, const std::string& why,
+                               double* xr) {
     m_ramp.trip(k, t, m_target, m_link.rampTime, m_Ts, reason, why);
-    return m_ramp.step(k, t);
+    m_ramp.step(k, t, xr);
+}
+
+void OpenFrescoServer::respond(const Measurement* y) {
+    for (size_t j = 0; j < m_n; ++j) {
+        if (m_specimen.platenMasses.empty()) {
+            // The quarter vehicle's: Eq. 12's inertia part from the measured accelerations.
+            m_force[j] = m_specimen.wheelMass * y[j].a_table;
+            for (size_t i = 0; i < m_specimen.masses.size() && i < y[j].a_masses.size(); ++i)
+                m_force[j] += m_specimen.masses[i] * y[j].a_masses[i];
+        } else {
+            // The car's: table j's load cell less its platen's inertia.
+            m_force[j] = y[j].F_actuator - m_specimen.platenMasses[j] * y[j].a_table;
+        }
+        m_response[j] = y[j].x_table;
+        m_response[m_n + j] = (y[j].x_table - m_previousX[j]) / m_Ts;
+        m_response[2 * m_n + j] = y[j].a_table;
+        m_response[3 * m_n + j] = m_force[j];
+        m_previousX[j] = y[j].x_table;
+    }
+    m_response[4 * m_n] = y[0].t;
+}
+
+bool OpenFrescoServer::answerRequest(int code) {
+    // Block kind i of the answer: n values (time: one) from m_response.
+    const auto block = [&](int i, size_t& at) {
+        const size_t size = size_t(m_sizes.daq[i]);
+        for (size_t j = 0; j < size; ++j) m_reply[at++] = m_response[size_t(i) * m_n + j];
+    };
+    if (code == kFrescoGetDaqResponse) {
+        size_t at = 0;
+        for (int i = 0; i < 5; ++i) block(i, at);
+    } else if (code >= kFrescoGetDisp && code <= kFrescoGetTime) {
+        // One block, at its place in the getDaqResponse answer.
+        const int kind = code - kFrescoGetDisp;
+        size_t at = 0;
+        for (int i = 0; i < kind; ++i) at += size_t(m_sizes.daq[i]);
+        block(kind, at);
+    } else if (code <= kFrescoGetTangentStiff) {
+        // The n x n diagonal of the tables' oil-column stiffnesses (1 x 1
+        // for one table); no damping or mass of its own (they are in the
+        // measured force): 0.
+        for (size_t j = 0; j < m_n; ++j)
+            m_reply[j * m_n + j] =
+                m_specimen.stiffnesses.empty() ? m_specimen.tangentStiffness : m_specimen.stiffnesses[j];
+    }
+    try {
+        reply();
+        return true;
+    } catch (const std::runtime_error&) {
+        return false;
+    }
 }
 
 double OpenFrescoServer::reference(long k, double t, const Measurement& y) {
-    if (m_ramp.active()) return m_ramp.step(k, t);
+    if (m_n != 1) throw std::logic_error("OpenFrescoServer: reference() of several tables");
+    double xr = 0;
+    references(k, t, &y, &xr);
+    return xr;
+}
+
+void OpenFrescoServer::references(long k, double t, const Measurement* y, double* xr) {
+    if (m_ramp.active()) return m_ramp.step(k, t, xr);
     // The answers of this sample: the response to the last trial, one sample on.
-    m_force = m_specimen.wheelMass * y.a_table;
-    for (size_t i = 0; i < m_specimen.masses.size() && i < y.a_masses.size(); ++i)
-        m_force += m_specimen.masses[i] * y.a_masses[i];
-    const double response[5] = {y.x_table, (y.x_table - m_previousX) / m_Ts, y.a_table, m_force, y.t};
-    m_previousX = y.x_table;
+    respond(y);
     const bool site = m_params.variant == OpenFrescoVariant::Site;
     const size_t n = m_request.size();
     m_bytes.resize(8 * n);
@@ -291,46 +373,44 @@ double OpenFrescoServer::reference(long k, double t, const Measurement& y) {
         const Transport::Read r = m_transport->read(m_bytes.data(), m_bytes.size(), m_link.timeout);
         if (r == Transport::Read::Timeout)
             return stopped(k, t, "link.timeout",
-                           "no request from the OpenFresco client for " + formatExact(m_link.timeout) + " s");
+                           "no request from the OpenFresco client for " + formatExact(m_link.timeout) + " s",
+                           xr);
         if (r == Transport::Read::Closed)
             return stopped(k, t, "link.peer_stopped",
-                           "the OpenFresco client closed the connection without DIE (99)");
+                           "the OpenFresco client closed the connection without DIE (99)", xr);
         for (size_t i = 0; i < n; ++i) m_request[i] = le::getDouble(m_bytes.data() + 8 * i);
         const int code = int(m_request[0]);
         ++m_commands[code];
         std::fill(m_reply.begin(), m_reply.end(), 0.0);
-        const auto answer = [&] {
-            try {
-                reply();
-                return true;
-            } catch (const std::runtime_error&) {
-                return false;
-            }
-        };
-        const auto gone = [&] {
-            return stopped(k, t, "link.peer_stopped", "the OpenFresco client closed the connection");
-        };
         if (code == kFrescoSetTrialResponse) {
-            // The trial's displacement block (its size is 1) starts at 1. A
+            // The trial's displacement block (n values) starts at 1. A
             // number no table can follow is refused as the link refuses a
             // measurement (docs/LINK.md "Bad numbers"): the last good target
             // ramps to rest.
-            const double trial = m_request[1];
-            if (!(std::fabs(trial) <= kLinkMaxDisplacement))
-                return stopped(k, t, "link.bad_measurement",
-                               "the OpenFresco client's trial displacement " + formatExact(trial) +
-                                   " at sample " + std::to_string(k) +
-                                   (std::isfinite(trial) ? ", beyond the link's bound " +
-                                                               formatExact(kLinkMaxDisplacement) + " m"
-                                                         : ", not a finite number"));
-            m_target = trial;
-            return m_target;
+            for (size_t j = 0; j < m_n; ++j) {
+                const double trial = m_request[1 + j];
+                if (!(std::fabs(trial) <= kLinkMaxDisplacement))
+                    return stopped(k, t, "link.bad_measurement",
+                                   "the OpenFresco client's trial displacement " +
+                                       (m_n == 1 ? std::string() : std::to_string(j + 1) + " ") +
+                                       formatExact(trial) + " at sample " + std::to_string(k) +
+                                       (std::isfinite(trial) ? ", beyond the link's bound " +
+                                                                   formatExact(kLinkMaxDisplacement) + " m"
+                                                             : ", not a finite number"),
+                                   xr);
+            }
+            std::copy(m_request.begin() + 1, m_request.begin() + 1 + long(m_n), m_target.begin());
+            std::copy(m_target.begin(), m_target.end(), xr);
+            return;
         }
         if (code == kFrescoDie) {
             if (site) {
                 m_reply[0] = 4;  // received
                 m_reply[1] = double(m_params.tag);
-                answer();
+                try {
+                    reply();
+                } catch (const std::runtime_error&) {
+                }
             }
             LoopStop s;
             s.status = RunStatus::Ok;
@@ -338,40 +418,24 @@ double OpenFrescoServer::reference(long k, double t, const Measurement& y) {
             s.sample = k;
             s.time = t;
             s.message = "the OpenFresco client ended the trial (DIE) at sample " + std::to_string(k);
-            throw LoopStopRequest(s, m_target);
+            throw LoopStopRequest(s, m_target[0]);
         }
         if (code == kFrescoCommitState || (!site && (code == kFrescoOpen || code == kFrescoSetup))) continue;
-        if (code == kFrescoGetDaqResponse) {
-            size_t at = 0;
-            for (int i = 0; i < 5; ++i)
-                if (m_sizes.daq[i]) m_reply[at++] = response[i];
-            if (!answer()) return gone();
-            continue;
-        }
-        if (!site && code >= kFrescoGetDisp && code <= kFrescoGetTime) {
-            // One block, at its place in the getDaqResponse answer.
-            const int kind = code - kFrescoGetDisp;
-            if (m_sizes.daq[kind] == 0)
-                return stopped(k, t, "openfresco.unsupported",
-                               "the client asked for its " + std::string(kKinds[kind]) + " (" +
-                                   commandName(code) + ") but declared none in its answer sizes");
-            size_t at = 0;
-            for (int i = 0; i < kind; ++i) at += size_t(m_sizes.daq[i]);
-            m_reply[at] = response[kind];
-            if (!answer()) return gone();
-            continue;
-        }
-        if (!site && code >= kFrescoGetInitialStiff && code <= kFrescoGetMass) {
-            // A 1 x 1 matrix at element 0: the identified table's stiffness; no damping
-            // or mass of its own (they are in the measured force).
-            m_reply[0] = code <= kFrescoGetTangentStiff ? m_specimen.tangentStiffness : 0.0;
-            if (!answer()) return gone();
-            continue;
-        }
-        return stopped(k, t, "openfresco.unsupported",
-                       "command " + std::to_string(code) + " (" + commandName(code) +
-                           ") is not served by the " + (site ? "site" : "element") +
-                           " variant (docs/LINK.md lists those that are)");
+        const bool data =
+            code == kFrescoGetDaqResponse || (!site && code >= kFrescoGetDisp && code <= kFrescoGetMass);
+        if (!data)
+            return stopped(k, t, "openfresco.unsupported",
+                           "command " + std::to_string(code) + " (" + commandName(code) +
+                               ") is not served by the " + (site ? "site" : "element") +
+                               " variant (docs/LINK.md lists those that are)",
+                           xr);
+        if (code >= kFrescoGetDisp && code <= kFrescoGetTime && m_sizes.daq[code - kFrescoGetDisp] == 0)
+            return stopped(k, t, "openfresco.unsupported",
+                           "the client asked for its " + std::string(kKinds[code - kFrescoGetDisp]) + " (" +
+                               commandName(code) + ") but declared none in its answer sizes",
+                           xr);
+        if (!answerRequest(code))
+            return stopped(k, t, "link.peer_stopped", "the OpenFresco client closed the connection", xr);
     }
 }
 
@@ -382,7 +446,11 @@ JsonObject OpenFrescoServer::metrics() const {
     if (m_transport->peer) o.set("client", addressText(*m_transport->peer));
     o.set("data_size", m_sizes.dataSize);
     o.set("trial_sizes", sizesText(m_sizes.ctrl)).set("answer_sizes", sizesText(m_sizes.daq));
-    o.set("tangent_stiffness_n_m", m_specimen.tangentStiffness);
+    if (m_specimen.stiffnesses.empty())
+        o.set("tangent_stiffness_n_m", m_specimen.tangentStiffness);
+    else
+        o.set("tangent_stiffness_n_m", m_specimen.stiffnesses);  // the diagonal, table by table
+    o.set("degrees_of_freedom", long(m_n));
     JsonObject commands;
     for (const auto& [code, count] : m_commands)
         commands.set(std::to_string(code) + " " + commandName(code), count);

@@ -7,7 +7,13 @@
 // sends (command 3) is one sample's target x_r[k], and what the client asks
 // for while the loop waits at sample k is answered from the measurements
 // y[k] there, i.e. the table's response to the previous trial one sample
-// later:
+// later. With n tables (the car on n = 1, 2 or 4) the client is an element
+// of n displacement degrees of freedom, one per table in table order: each
+// block below holds n values (table 1 first; time one), the force of table
+// j is its interface force F_s,j - m_t,j a_j (the load cell less the
+// platen's inertia, as the car's bridge substructure uses it), and the
+// stiffness is the n x n diagonal of the tables' oil-column stiffnesses.
+// One table:
 //   displacement  y.x_table (the LVDT)                               [m]
 //   velocity      (x_table[k] - x_table[k-1]) / T_s, measured        [m/s]
 //   acceleration  y.a_table                                          [m/s^2]
@@ -21,8 +27,8 @@
 //                 2.908e7 N/m with the defaults)                      [N/m]
 //   damping, mass codes 14/15: 0 (the specimen's inertia and damping are
 //                 in the measured force)
-// One degree of freedom, displacement control: anything else is refused
-// with the reason (refusalOf) before the run starts.
+// n degrees of freedom (the tables), displacement control: anything else is
+// refused with the reason (refusalOf) before the run starts.
 //
 // Wire (read from OpenFresco's and OpenSees's public source; little-endian):
 //   element variant: 11 int32 (sizeCtrl[5], sizeDaq[5] of disp, vel, accel,
@@ -87,10 +93,11 @@ struct FrescoSizes {
 };
 /// The element variant's first message: 11 little-endian int32.
 FrescoSizes readElementHeader(const unsigned char* bytes44);
-/// "" when vrths serves these sizes: ctrl {1, 0|1, 0|1, 0, 0|1}, each daq
-/// 0|1, 1 + sum ctrl <= dataSize, sum daq <= dataSize, dataSize <= 65536;
+/// "" when vrths serves these sizes for n tables: ctrl {n, 0|n, 0|n, 0,
+/// 0|1}, daq each 0|n (time 0|1), 1 + sum ctrl <= dataSize, sum daq <=
+/// dataSize, n^2 <= dataSize (the stiffness matrix), dataSize <= 65536;
 /// else the reason, one line.
-std::string refusalOf(const FrescoSizes& s);
+std::string refusalOf(const FrescoSizes& s, size_t n = 1);
 
 class OpenFrescoServer : public ReferenceSource {
 public:
@@ -98,7 +105,11 @@ public:
     struct Specimen {
         double wheelMass = 0;         ///< m_w [kg] (0: no specimen)
         std::vector<double> masses;   ///< the sprung masses [kg], as y.a_masses
-        double tangentStiffness = 0;  ///< the answer to 12 and 13 [N/m]
+        double tangentStiffness = 0;  ///< one table's answer to 12 and 13 [N/m]
+        /// The car's tables (n = their number; empty: the one table above):
+        /// each platen's mass m_t,j [kg] and oil-column stiffness [N/m].
+        std::vector<double> platenMasses, stiffnesses;
+        size_t tables() const { return platenMasses.empty() ? 1 : platenMasses.size(); }
     };
 
     /// Binds the endpoint (tcp:// or udp://; port 0: a free one). Ts [s].
@@ -114,8 +125,12 @@ public:
     bool accept(const std::function<bool()>& stopWaiting);
     const FrescoSizes& sizes() const { return m_sizes; }
 
+    size_t channels() const override { return m_n; }
+    /// One table's x_r[k] (channels() = 1).
     double reference(long k, double t, const Measurement& y) override;
-    std::vector<std::string> signalNames() const override { return {"F_interface"}; }
+    void references(long k, double t, const Measurement* y, double* xr) override;
+    /// F_interface (one table), F_interface_1..n (the car's).
+    std::vector<std::string> signalNames() const override;
     void signalValues(double* out, size_t n) const override;
 
     /// metrics.json's "openfresco" object.
@@ -125,7 +140,12 @@ private:
     struct Transport;
     /// Sends the dataSize doubles of m_reply (after `fill` set them).
     void reply();
-    double stopped(long k, double t, const std::string& reason, const std::string& why);
+    /// Trips the ramp from the last trial and gives sample k's targets.
+    void stopped(long k, double t, const std::string& reason, const std::string& why, double* xr);
+    /// The answers of sample k from every table's measurements (m_response).
+    void respond(const Measurement* y);
+    /// The reply to a request of `code` that asks for data; false when the client is gone.
+    bool answerRequest(int code);
 
     Endpoint m_endpoint;
     OpenFrescoParams m_params;
@@ -136,10 +156,12 @@ private:
     FrescoSizes m_sizes;
     std::vector<double> m_request, m_reply;
     std::vector<unsigned char> m_bytes;
-    double m_target = 0;             // the last trial displacement [m]
-    double m_previousX = 0;          // x_table of the sample before [m]
-    double m_force = 0;              // this sample's interface force [N]
-    std::map<int, long> m_commands;  // requests by code
+    size_t m_n = 1;                   // degrees of freedom: the tables
+    std::vector<double> m_target;     // the last trial displacements [m]
+    std::vector<double> m_previousX;  // x_table of the sample before [m]
+    std::vector<double> m_force;      // this sample's interface forces [N]
+    std::vector<double> m_response;   // this sample's blocks: disp, vel, accel, force (n each), time
+    std::map<int, long> m_commands;   // requests by code
     RestRamp m_ramp;
 };
 

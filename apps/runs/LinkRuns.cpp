@@ -336,33 +336,29 @@ RunResult runSubstructureSide(const Case& c, SubstructureLink& link, const RunOu
     return r;
 }
 
-namespace {
-
-/// The OpenFresco server serves one table: the car's tables are refused before its socket is opened.
-void refuseCar(const Case& c) {
-    if (c.plant().isCar())
-        throw ConfigError("specimen", "car",
-                          "the OpenFresco server serves the quarter vehicle's one table, not the car's " +
-                              std::to_string(c.plant().numTables()) + " (specimen = quarter)");
-}
-
-}  // namespace
-
 OpenFrescoServer::Specimen openFrescoSpecimenOf(const Case& c) {
-    refuseCar(c);
     OpenFrescoServer::Specimen s;
-    if (c.plant().specimen == SpecimenKind::Quarter) {
-        s.wheelMass = c.plant().vehicle.wheelMass;
-        s.masses = c.plant().vehicle.masses;
+    const PlantParams& plant = c.plant();
+    if (plant.specimen == SpecimenKind::Quarter) {
+        s.wheelMass = plant.vehicle.wheelMass;
+        s.masses = plant.vehicle.masses;
     }
-    const LinearModelParams model = LinearModelParams::fromConfig(c.config(), c.plant().table);
-    s.tangentStiffness = -model.a32 * model.platenMass;
+    // Each table's identified Eq. 5 model: k_h = -a32 m_t (the one table's as ever).
+    const auto stiffness = [&](const TableParams& table) {
+        const LinearModelParams model = LinearModelParams::fromConfig(c.config(), table);
+        return -model.a32 * model.platenMass;
+    };
+    s.tangentStiffness = stiffness(plant.table);
+    if (plant.isCar())
+        for (int j = 0; j < plant.numTables(); ++j) {
+            s.platenMasses.push_back(plant.tableParams(j).platenMass);
+            s.stiffnesses.push_back(stiffness(plant.tableParams(j)));
+        }
     return s;
 }
 
 RunResult runOpenFrescoServer(const Case& c, OpenFrescoServer& server, const RunOutput& out,
                               const ProgressCallback& progress) {
-    refuseCar(c);
     RunHooks hooks;
     hooks.reference = &server;
     hooks.referenceName = "openfresco";

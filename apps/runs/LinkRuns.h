@@ -53,11 +53,11 @@ void checkSubstructureCase(const Case& c);
 RunResult runSubstructureSide(const Case& c, SubstructureLink& link, const RunOutput& out = {},
                               const ProgressCallback& progress = {});
 
-/// What the OpenFresco server answers with for a chirp case's table: the
-/// specimen's masses (none with specimen = off) and the oil-column stiffness
-/// of the identified Eq. 5 table, k_h = -model.a32 * m_t (model.platen_mass,
-/// 0: table.platen_mass). ConfigError for the car (specimen = car: the
-/// server serves one table), before the server's socket is bound.
+/// What the OpenFresco server answers with for a chirp case's tables: the
+/// quarter vehicle's masses (none with specimen = off) and the oil-column
+/// stiffness of the identified Eq. 5 table, k_h = -model.a32 * m_t
+/// (model.platen_mass, 0: table.platen_mass); for the car each table's
+/// platen mass and k_h (the client's n = the tables degrees of freedom).
 OpenFrescoServer::Specimen openFrescoSpecimenOf(const Case& c);
 
 /// The table of a chirp case driven by an accepted OpenFresco client
