@@ -15,7 +15,7 @@ std::vector<std::string> measurementChannels(const std::vector<std::string>& mas
     return c;
 }
 
-std::vector<std::string> measurementChannels(const LinkTables& tables) {
+std::vector<std::string> measurementChannelsOf(const LinkTables& tables) {
     if (!tables.numbered()) return measurementChannels(tables.massNames);
     std::vector<std::string> c{"t"};
     for (const char* q : {"x_table_meas", "a_table_meas", "F_actuator_meas"})
@@ -26,7 +26,7 @@ std::vector<std::string> measurementChannels(const LinkTables& tables) {
 MeasurementChannels::MeasurementChannels(const std::vector<std::string>& channels, const LinkTables& tables)
     : m_masses(tables.numbered() ? 0 : tables.massNames.size()),
       m_tables(tables.numbered() ? tables.tables : 1) {
-    const std::vector<std::string> all = measurementChannels(tables);
+    const std::vector<std::string> all = measurementChannelsOf(tables);
     for (const auto& name : channels) {
         size_t i = 0;
         while (i < all.size() && all[i] != name) ++i;

@@ -34,7 +34,7 @@ struct LinkTables {
 std::vector<std::string> measurementChannels(const std::vector<std::string>& massNames);
 /// The channels the tables measure: one table's as above, the car's T
 /// tables' t, x_table_meas_1..T, a_table_meas_1..T, F_actuator_meas_1..T.
-std::vector<std::string> measurementChannels(const LinkTables& tables);
+std::vector<std::string> measurementChannelsOf(const LinkTables& tables);
 
 /// A list of measurement channels (a subset of measurementChannels, in any
 /// order) read from and written into each table's Measurement.

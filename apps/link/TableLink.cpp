@@ -28,7 +28,8 @@ std::string refusalOf(const LinkSession& asked, const std::string& role, LinkMod
     try {
         MeasurementChannels(asked.measurements, offer.tables);
     } catch (const std::invalid_argument& e) {
-        return std::string(e.what()) + " (it measures " + joinNames(measurementChannels(offer.tables)) + ")";
+        return std::string(e.what()) + " (it measures " + joinNames(measurementChannelsOf(offer.tables)) +
+               ")";
     }
     const std::vector<std::string> references = LinkSession::referenceChannels(offer.tables);
     if (asked.targets.size() < references.size() ||

@@ -60,7 +60,7 @@ TableLink::Offer tableOfferOf(const Case& c) {
             for (const char* prefix : {"x_", "a_"}) offer.reservedNames.push_back(prefix + m);
         signals = controller->signalNames();
     }
-    for (const auto& name : measurementChannels(offer.tables)) offer.reservedNames.push_back(name);
+    for (const auto& name : measurementChannelsOf(offer.tables)) offer.reservedNames.push_back(name);
     for (const auto& name : signals) offer.reservedNames.push_back(name);
     for (const char* name : kPacerColumns) offer.reservedNames.push_back(name);
     return offer;
@@ -98,7 +98,7 @@ LinkSession wantedSession(const Case& c, const ReferenceSource& substructure) {
     wanted.mode = LinkParams::fromConfig(c.config()).mode;
     wanted.rateHz = c.engine().rateHz;
     wanted.samples = c.lastSample() + 1;
-    wanted.measurements = measurementChannels(tables);
+    wanted.measurements = measurementChannelsOf(tables);
     wanted.targets = LinkSession::referenceChannels(tables);
     for (const auto& s : substructure.signalNames()) wanted.targets.push_back(s);
     return wanted;
