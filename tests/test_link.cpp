@@ -781,6 +781,67 @@ TEST(Link, TheCarOnOneTwoAndFourTablesSplitOverTheLinkEqualsTheInProcessRunBitFo
     }
 }
 
+// link.mode = realtime and the watchdog as for one table: the car on four
+// tables in realtime completes (every sample had its targets or held the
+// last ones); its substructure killed mid-run, the table's watchdog ramps
+// every table's last target to rest and stops (exit 3, rows kept).
+TEST(Link, TheCarOnFourTablesRunsInRealtimeAndItsWatchdogRampsEveryTableToRest) {
+    const std::string args =
+        " --specimen car --tables 4 --engine reference --controller drc --link.mode realtime";
+    for (const bool kill : {false, true}) {
+        SCOPED_TRACE(kill ? "substructure killed" : "to the end");
+        const std::string dir = tempPath(kill ? "link_car_kill" : "link_car_realtime");
+        fs::remove_all(dir);
+        fs::create_directories(dir);
+        // A generous watchdog for the whole run (a busy machine may hold targets); 0.5 s for the kill.
+        const std::string timeout = kill ? " --link.timeout 0.5" : " --link.timeout 2";
+        const Child serve = start(
+            "serve --listen udp://127.0.0.1:0" + args + timeout + " --out " + dir + "/serve", dir + "/serve");
+        const int port = listeningPort(serve);
+        const Child link = start("vbi --link udp://127.0.0.1:" + std::to_string(port) + args + timeout +
+                                     " --out " + dir + "/substructure",
+                                 dir + "/link");
+        if (kill) {
+            // Mid-run: the paced run lasts 3.3 s of wall time.
+            std::this_thread::sleep_for(std::chrono::milliseconds(1000));
+            ASSERT_EQ(::kill(link.pid, SIGKILL), 0);
+            EXPECT_EQ(finish(link), 128 + SIGKILL);
+            EXPECT_EQ(finish(serve, 30), 3) << slurp(serve.err);
+        } else {
+            ASSERT_EQ(finish(link), 0) << slurp(link.err);
+            ASSERT_EQ(finish(serve), 0) << slurp(serve.err);
+        }
+        const auto m = metricsOf(dir + "/serve");
+        const auto& l = m.at("link");
+        EXPECT_EQ(l.at("mode"), "realtime");
+        EXPECT_EQ(l.at("tables").get<int>(), 4);
+        const TimeSeries ts = TimeSeries::readCsv(dir + "/serve/timeseries.csv");
+        EXPECT_EQ(long(ts.rows()), m.at("samples").get<long>());
+        if (!kill) {
+            EXPECT_EQ(m.at("status"), "ok");
+            EXPECT_EQ(l.at("targets_accepted").get<long>() + l.at("held").get<long>(), long(ts.rows()));
+            continue;
+        }
+        EXPECT_EQ(m.at("interlock").at("limit"), "link.timeout");
+        const long ramp = l.at("watchdog").at("ramp_samples").get<long>();
+        ASSERT_EQ(ramp, 50);
+        ASSERT_GT(long(ts.rows()), ramp + 100);
+        const size_t trip = ts.rows() - 1 - size_t(ramp);
+        int moving = 0;
+        for (int j = 1; j <= 4; ++j) {
+            const auto xr = ts.get("x_ref_" + std::to_string(j));
+            EXPECT_EQ(xr.back(), 0.0) << j;  // at rest
+            moving += xr[trip] != 0.0;
+            for (long i = 0; i <= ramp; ++i)
+                EXPECT_NEAR(xr[trip + size_t(i)], xr[trip] * (1.0 - double(i) / double(ramp)),
+                            1e-9 * std::abs(xr[trip]))
+                    << "table " << j << ", ramp sample " << i;  // timeseries.csv's 10 digits
+        }
+        EXPECT_EQ(moving, 4);  // every table had a target of its own to ramp down
+        fs::remove_all(dir);
+    }
+}
+
 // The handshake compares what stands on the tables: sides that differ in
 // specimen or in tables both stop before sample 0 (exit 2, one line naming
 // both sides' values, nothing written on either side).
