@@ -730,15 +730,26 @@ TEST(Link, ANonFiniteOrAbsurdTargetStopsTheTableAsAnInterlock) {
 // The link carries the car's tables: the split car run on 1, 2 and 4
 // tables (each table's measurements one way, each table's reference and the
 // bridge's signals the other) is the in-process run bit for bit, and the
-// substructure's directory holds the bridge's columns of that run.
+// substructure's directory holds the bridge's columns of that run; so is a
+// preview controller's.
 TEST(Link, TheCarOnOneTwoAndFourTablesSplitOverTheLinkEqualsTheInProcessRunBitForBit) {
-    for (const auto& [tables, engine] :
-         std::vector<std::pair<int, std::string>>{{1, "reference"}, {2, "simbody"}, {4, "reference"}}) {
-        SCOPED_TRACE(std::to_string(tables) + " tables, " + engine);
+    struct Split {
+        int tables;
+        std::string options;
+    };
+    // The last: a preview controller over a rough track, whose known part
+    // of each table's reference (the track ahead) the table takes from its
+    // own copy of the bridge substructure, as in process.
+    for (const auto& [tables, options] :
+         std::vector<Split>{{1, "--engine reference --controller drc"},
+                            {2, "--engine simbody --controller drc"},
+                            {4, "--engine reference --controller drc"},
+                            {4, "--engine reference --controller drc-preview --irregularity german-high"}}) {
+        SCOPED_TRACE(std::to_string(tables) + " tables, " + options);
         const std::string dir = tempPath("link_car_" + std::to_string(tables));
+        fs::remove_all(dir);
         fs::create_directories(dir);
-        const std::string args = " --specimen car --tables " + std::to_string(tables) + " --engine " +
-                                 engine + " --controller drc";
+        const std::string args = " --specimen car --tables " + std::to_string(tables) + " " + options;
         const Child serve =
             start("serve --listen udp://127.0.0.1:0" + args + " --out " + dir + "/serve", dir + "/serve");
         const int port = listeningPort(serve);

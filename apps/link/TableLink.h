@@ -86,6 +86,20 @@ public:
     std::vector<std::string> signalNames() const override;
     void signalValues(double* out, size_t n) const override;
 
+    /// The known part of the references (ReferenceSource::previewKnownOf: the
+    /// track ahead, fixed before the run reaches it) comes from `source`, a
+    /// copy of the case's bridge substructure on the table's side that is
+    /// asked for nothing else (none: no preview). The track is measured and
+    /// the speed known, so a preview controller of the table needs no
+    /// message of the substructure's for it, and runs as in process.
+    void setPreview(const ReferenceSource* source) { m_preview = source; }
+    size_t previewKnown(double t, double* out, size_t n) const override {
+        return m_preview ? m_preview->previewKnown(t, out, n) : 0;
+    }
+    size_t previewKnownOf(size_t channel, double t, double* out, size_t n) const override {
+        return m_preview ? m_preview->previewKnownOf(channel, t, out, n) : 0;
+    }
+
     /// Tells the substructure that the run ended (BYE with the status).
     void finish(RunStatus status, const std::string& message);
     /// metrics.json's "link" object.
@@ -116,6 +130,7 @@ private:
     double m_silentAtStop = -1;  // [s] from the peer's last good message to the ramp's end
     std::string m_peerSaid;      // the substructure's BYE message
     std::string m_badSaid;       // what was wrong with a target refused (badTargetOf)
+    const ReferenceSource* m_preview = nullptr;
 };
 
 }  // namespace vrths

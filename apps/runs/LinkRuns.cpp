@@ -66,16 +66,6 @@ TableLink::Offer tableOfferOf(const Case& c) {
     return offer;
 }
 
-RunResult runTableSide(const Case& c, TableLink& link, const RunOutput& out,
-                       const ProgressCallback& progress) {
-    RunHooks hooks;
-    hooks.substructure = &link;
-    hooks.addMetrics = [&link](JsonObject& m) { m.set("link", link.metrics()); };
-    RunResult r = c.run(out, progress, hooks);
-    link.finish(r.status, r.message);
-    return r;
-}
-
 namespace {
 
 /// The case's bridge substructure: one reference channel per table.
@@ -301,6 +291,21 @@ JsonObject substructureMetrics(const Case& c, const RunResult& r, const TimeSeri
 }
 
 }  // namespace
+
+RunResult runTableSide(const Case& c, TableLink& link, const RunOutput& out,
+                       const ProgressCallback& progress) {
+    // The table's own copy of the bridge substructure, for the known part of
+    // the references only (the track ahead): a preview controller runs as in process.
+    const std::unique_ptr<ReferenceSource> preview = bridgeSubstructureOf(c);
+    link.setPreview(preview.get());
+    RunHooks hooks;
+    hooks.substructure = &link;
+    hooks.addMetrics = [&link](JsonObject& m) { m.set("link", link.metrics()); };
+    RunResult r = c.run(out, progress, hooks);
+    link.finish(r.status, r.message);
+    link.setPreview(nullptr);
+    return r;
+}
 
 RunResult runSubstructureSide(const Case& c, SubstructureLink& link, const RunOutput& out,
                               const ProgressCallback& progress) {
