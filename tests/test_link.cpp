@@ -893,6 +893,29 @@ TEST(Link, ASplitRunWhoseSidesDifferInSpecimenOrTablesIsRefusedOnBothSidesBefore
     }
 }
 
+// What a link cannot serve is bad input before a socket is opened or a file
+// written: the car's table side needs a table controller (a standard model
+// has none) as the quarter vehicle's does.
+TEST(Link, TheCarsTableWithoutATableControllerIsRefusedBeforeListening) {
+    const std::string dir = tempPath("link_car_standard");
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    for (const std::string specimen : {"", " --specimen car --tables 4"}) {
+        SCOPED_TRACE(specimen);
+        const Child c = start("serve --listen udp://127.0.0.1:0 --engine reference --controller standard" +
+                                  specimen + " --out " + dir + "/out",
+                              dir + "/serve");
+        EXPECT_EQ(finish(c, 60), 2);
+        const std::string err = slurp(c.err);
+        EXPECT_NE(err.find("'standard' for controller"), std::string::npos) << err;
+        EXPECT_NE(err.find("not a standard model"), std::string::npos) << err;
+        EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+        EXPECT_EQ(slurp(c.out).find("listening"), std::string::npos);
+        EXPECT_FALSE(fs::exists(dir + "/out"));
+    }
+    fs::remove_all(dir);
+}
+
 TEST(LinkInbox, SeqsCompareWithWrapAroundAndADroppedMessageChangesNoState) {
     EXPECT_TRUE(seqNewer(0, 0xFFFFFFFFu));
     EXPECT_TRUE(seqNewer(5, 0xFFFFFFF0u));

@@ -41,6 +41,9 @@ TableLink::Offer tableOfferOf(const Case& c) {
     offer.samples = c.lastSample() + 1;
     offer.tables = linkTablesOf(c);
     std::vector<std::string> signals;
+    if (c.vbiModel() != VbiModel::Rths)
+        throw ConfigError("controller", c.controllerName(),
+                          "the table side of a link runs a table controller (not a standard model)");
     if (c.plant().isCar()) {
         // The car's own columns (SampledLoop.cpp's, numbered per table).
         offer.reservedNames = loopOwnColumns(carColumns(), offer.tables.tables,
