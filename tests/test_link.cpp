@@ -749,7 +749,9 @@ TEST(Link, TheCarOnOneTwoAndFourTablesSplitOverTheLinkEqualsTheInProcessRunBitFo
         const std::string dir = tempPath("link_car_" + std::to_string(tables));
         fs::remove_all(dir);
         fs::create_directories(dir);
-        const std::string args = " --specimen car --tables " + std::to_string(tables) + " " + options;
+        // A generous watchdog: the table lays its track before sample 0 on a loaded machine.
+        const std::string args =
+            " --specimen car --tables " + std::to_string(tables) + " " + options + " --link.timeout 5";
         const Child serve =
             start("serve --listen udp://127.0.0.1:0" + args + " --out " + dir + "/serve", dir + "/serve");
         const int port = listeningPort(serve);

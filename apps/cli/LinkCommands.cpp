@@ -144,6 +144,8 @@ ExitStatus serveCommand(const CommandLine& cl) {
     for (const auto& w : c.warnings()) warn(w);
     TableLink link(parseEndpoint(cl.listen, "listen", {"udp"}), LinkParams::fromConfig(cfg),
                    std::move(offer));
+    const std::unique_ptr<ReferenceSource> preview = tablePreviewOf(c);  // before the handshake
+    link.setPreview(preview.get());
     if (!announceAndAccept(link, "a substructure")) return exitStatusFor(RunStatus::Interrupted);
     const RunOutput out = runOutputOf(cl);
     Progress progress;

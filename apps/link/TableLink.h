@@ -93,6 +93,7 @@ public:
     /// the speed known, so a preview controller of the table needs no
     /// message of the substructure's for it, and runs as in process.
     void setPreview(const ReferenceSource* source) { m_preview = source; }
+    const ReferenceSource* preview() const { return m_preview; }
     size_t previewKnown(double t, double* out, size_t n) const override {
         return m_preview ? m_preview->previewKnown(t, out, n) : 0;
     }

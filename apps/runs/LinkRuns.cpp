@@ -295,18 +295,24 @@ JsonObject substructureMetrics(const Case& c, const RunResult& r, const TimeSeri
 
 }  // namespace
 
+std::unique_ptr<ReferenceSource> tablePreviewOf(const Case& c) { return bridgeSubstructureOf(c); }
+
 RunResult runTableSide(const Case& c, TableLink& link, const RunOutput& out,
                        const ProgressCallback& progress) {
     // The table's own copy of the bridge substructure, for the known part of
-    // the references only (the track ahead): a preview controller runs as in process.
-    const std::unique_ptr<ReferenceSource> preview = bridgeSubstructureOf(c);
-    link.setPreview(preview.get());
+    // the references only (the track ahead): a preview controller runs as in
+    // process. Made here when the caller did not before the handshake.
+    std::unique_ptr<ReferenceSource> preview;
+    if (!link.preview()) {
+        preview = tablePreviewOf(c);
+        link.setPreview(preview.get());
+    }
     RunHooks hooks;
     hooks.substructure = &link;
     hooks.addMetrics = [&link](JsonObject& m) { m.set("link", link.metrics()); };
     RunResult r = c.run(out, progress, hooks);
     link.finish(r.status, r.message);
-    link.setPreview(nullptr);
+    if (preview) link.setPreview(nullptr);
     return r;
 }
 

@@ -32,8 +32,15 @@ LinkTables linkTablesOf(const Case& c);
 /// before the table's socket is bound.
 TableLink::Offer tableOfferOf(const Case& c);
 
+/// The table side's copy of the case's bridge substructure, asked for
+/// nothing but the known part of the references (TableLink::setPreview):
+/// made before the handshake, since laying a rough track takes a while and
+/// the substructure's watchdog runs from the handshake to sample 0.
+std::unique_ptr<ReferenceSource> tablePreviewOf(const Case& c);
+
 /// The table side of a vbi case over an accepted link: runs the case with
-/// the link as its substructure, then tells the peer how it ended (BYE).
+/// the link as its substructure (the link's preview made here when it has
+/// none), then tells the peer how it ended (BYE).
 RunResult runTableSide(const Case& c, TableLink& link, const RunOutput& out = {},
                        const ProgressCallback& progress = {});
 

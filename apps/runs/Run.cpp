@@ -616,7 +616,7 @@ LoopResult Case::runCarLoop(VbiModel model, const PlantParams& simulated, const 
     }
     TablesChirp chirp(m_chirp, N);
     std::unique_ptr<CarSubstructure> substructure;
-    if (m_command == CaseCommand::Vbi)
+    if (m_command == CaseCommand::Vbi && !hooks.substructure)
         substructure = std::make_unique<CarSubstructure>(m_vbi.bridge, m_vbi.vbi, simulated,
                                                          m_vbi.irregularity, m_engine.samplePeriod());
     // Another substructure (a link's table side) takes the bridge's place.
