@@ -6,7 +6,6 @@
 
 #include "apps/engines/Engines.h"
 #include "apps/link/Pacer.h"
-#include "bridge/CarSubstructure.h"
 #include "bridge/ModalBridge.h"
 #include "bridge/VbiSubstructure.h"
 #include "controllers/LinearModel.h"
@@ -75,8 +74,6 @@ namespace {
 std::unique_ptr<ReferenceSource> bridgeSubstructureOf(const Case& c) {
     const StandardVbiSetup& setup = c.vbiSetup();
     const double Ts = c.engine().samplePeriod();
-    if (c.plant().isCar())
-        return std::make_unique<CarSubstructure>(setup.bridge, setup.vbi, c.plant(), setup.irregularity, Ts);
     return std::make_unique<VbiSubstructure>(setup.bridge, setup.vbi, c.plant(), setup.irregularity, Ts);
 }
 
