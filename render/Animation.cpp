@@ -36,25 +36,26 @@ SceneStyle sceneStyleFor(const RunRecording& run, double exaggeration) {
     SceneStyle st;
     st.command = run.command();
     st.controller = run.controller();
-    st.massNames = run.massNames();
+    st.specimen = run.specimen();
+    st.numberedTables = run.numberedTables();
     const double maxTable = run.maxTableDisplacement();
     st.exaggeration = exaggeration > 0
                           ? exaggeration
                           : autoExaggeration(std::max(maxTable, 0.5 * run.maxMassDisplacement()));
     st.traceRange = maxTable > 0 ? 1.1 * maxTable : 1e-3;
     st.bridgePanel = run.hasBridge();
-    st.carTables = run.carTables();
-    if (st.carTables > 0) {
-        const CarParams car;  // the default car, for a run whose config.ini does not name its own
-        const auto& ini = run.config();
-        const auto length = [&](const char* key, double fallback) {
-            return ini.count(key) ? parseReal(key, ini.at(key)) : fallback;
-        };
-        st.halfBogieSpacing = length("car.half_bogie_spacing", car.halfBogieSpacing);
-        st.halfWheelbase = length("car.half_wheelbase", car.halfWheelbase);
-        // The largest body pitch of the run as a tilt of about 0.06 (3.4 degrees).
+    // The largest pitch of the topmost pitching body (the car body's) as a
+    // tilt of about 0.06 (3.4 degrees).
+    const SpecimenDescription& d = st.specimen;
+    int top = -1;
+    for (int b = 0; b < d.numBodies(); ++b)
+        if (d.bodies[size_t(b)].pitches &&
+            (top < 0 || d.bodies[size_t(b)].level > d.bodies[size_t(top)].level))
+            top = b;
+    if (top >= 0) {
         double pitch = 0;
-        for (double theta : run.column("theta_carbody")) pitch = std::max(pitch, std::abs(theta));
+        for (double theta : run.column("theta_" + d.bodies[size_t(top)].name))
+            pitch = std::max(pitch, std::abs(theta));
         st.pitchExaggeration = autoPitchExaggeration(pitch);
     }
     if (st.bridgePanel) {

@@ -261,40 +261,65 @@ Figure trackPsdFigure(const std::string& title, const std::vector<double>& omega
     return f;
 }
 
+namespace {
+
+/// "1-4", "1,3", "1-2,4": table numbers (0-based in, 1-based out), runs of consecutive ones joined.
+std::string tableList(const std::vector<int>& tables) {
+    std::string text;
+    for (size_t i = 0; i < tables.size();) {
+        size_t k = i;
+        while (k + 1 < tables.size() && tables[k + 1] == tables[k] + 1) ++k;
+        text += (text.empty() ? "" : ",") + std::to_string(tables[i] + 1);
+        if (k > i) text += (k == i + 1 ? "," : "-") + std::to_string(tables[k] + 1);
+        i = k + 1;
+    }
+    return text;
+}
+
+}  // namespace
+
 Figure runTimeSeriesFigure(const RunRecording& run) {
     const auto t = run.column("t");
     const std::string who = run.command() + " " + run.controller();
-    // The car records each table's columns as x_table_1 .. x_table_N: one
-    // curve per table (its number in the legend), the one reference x_ref_1
-    // unless another table's differs from it.
-    std::vector<std::string> tables{""};
-    if (run.column("x_table").empty() && !run.column("x_table_1").empty()) {
-        tables.clear();
-        for (int j = 1; !run.column("x_table_" + std::to_string(j)).empty(); ++j)
-            tables.push_back("_" + std::to_string(j));
-    }
-    const bool car = tables.size() > 1 || !tables[0].empty();
-    const auto label = [&](const char* symbol, const std::string& table) {
-        return std::string(symbol) + (table.empty() ? "" : "," + table.substr(1)) + "#u";
+    // Numbered tables (the car's x_table_1 .. x_table_N): one curve per
+    // table, its number in the legend; the references that are equal drawn
+    // once, named by every table whose reference they are.
+    const bool numbered = run.numberedTables();
+    const int T = std::max(1, run.tables());
+    std::vector<std::string> tables;
+    for (int j = 0; j < T; ++j) tables.push_back(numbered ? "_" + std::to_string(j + 1) : "");
+    const auto label = [&](const char* symbol, const std::string& which) {
+        return std::string(symbol) + (which.empty() ? "" : "," + which) + "#u";
     };
+    const auto number = [&](size_t j) { return numbered ? std::to_string(j + 1) : std::string(); };
     const auto tableColor = [&](size_t j, const char* single) {
-        return car ? seriesColor("", int(j)) : seriesColor(single);
+        return numbered ? seriesColor("", int(j)) : seriesColor(single);
     };
     std::vector<Axes> axes;
     Axes a;
-    a.title = who + ": platen displacement" + (car ? " of each table" : "");
+    a.title = who + ": platen displacement" + (numbered ? " of each table" : "");
     a.xLabel = "time t [s]";
     a.yLabel = "displacement [mm]";
-    const auto ref1 = run.column("x_ref" + tables[0]);
-    for (size_t j = 0; j < tables.size(); ++j) {
-        const auto ref = run.column("x_ref" + tables[j]);
-        if (j > 0 && ref == ref1) continue;
-        a.curves.push_back(curve(label("x#dref", tables[j]), t, scaled(ref, 1e3),
-                                 j == 0 ? seriesColor("reference") : tableColor(j, "reference"),
-                                 LineStyle::Dashed, 1.4));
+    std::vector<std::vector<int>> sameReference;  // tables grouped by equal x_ref_j
+    std::vector<std::vector<double>> references;
+    for (int j = 0; j < T; ++j) {
+        const auto ref = run.column("x_ref" + tables[size_t(j)]);
+        const auto same = std::find(references.begin(), references.end(), ref);
+        if (same != references.end()) {
+            sameReference[size_t(same - references.begin())].push_back(j);
+            continue;
+        }
+        references.push_back(ref);
+        sameReference.push_back({j});
+    }
+    for (size_t g = 0; g < references.size(); ++g) {
+        const size_t j = size_t(sameReference[g][0]);
+        a.curves.push_back(
+            curve(label("x#dref", numbered ? tableList(sameReference[g]) : ""), t, scaled(references[g], 1e3),
+                  j == 0 ? seriesColor("reference") : tableColor(j, "reference"), LineStyle::Dashed, 1.4));
     }
     for (size_t j = 0; j < tables.size(); ++j)
-        a.curves.push_back(curve(label("x#dtable", tables[j]), t,
+        a.curves.push_back(curve(label("x#dtable", number(j)), t,
                                  scaled(run.column("x_table" + tables[j]), 1e3), tableColor(j, "drc")));
     axes.push_back(a);
     if (!run.column("u_cmd" + tables[0]).empty()) {
@@ -303,7 +328,7 @@ Figure runTimeSeriesFigure(const RunRecording& run) {
         u.xLabel = "time t [s]";
         u.yLabel = "u#dcmd#u [mm]";
         for (size_t j = 0; j < tables.size(); ++j)
-            u.curves.push_back(curve(label("u#dcmd", tables[j]), t,
+            u.curves.push_back(curve(label("u#dcmd", number(j)), t,
                                      scaled(run.column("u_cmd" + tables[j]), 1e3), tableColor(j, "outer")));
         axes.push_back(u);
     }
@@ -317,7 +342,7 @@ Figure runTimeSeriesFigure(const RunRecording& run) {
         p.xLabel = "time t [s]";
         p.yLabel = kPa ? "p#dL#u [kPa]" : "p#dL#u [MPa]";
         for (size_t j = 0; j < tables.size(); ++j)
-            p.curves.push_back(curve(label("p#dL", tables[j]), t,
+            p.curves.push_back(curve(label("p#dL", number(j)), t,
                                      scaled(run.column("p_load" + tables[j]), kPa ? 1e-3 : 1e-6),
                                      tableColor(j, "dob")));
         axes.push_back(p);

@@ -9,6 +9,8 @@
 #include "models/Files.h"
 #include "models/Ini.h"
 #include "models/Json.h"
+#include "models/Numbers.h"
+#include "models/Parameters.h"
 #include "models/Text.h"
 
 namespace fs = std::filesystem;
@@ -78,6 +80,11 @@ RunRecording RunRecording::load(const std::string& dir) {
     } catch (const std::exception& e) {
         throw ConfigError("run", dir, oneLine(e.what(), 2 * kQuoteChars));
     }
+    try {
+        r.describe();  // with config.ini's specimen and lengths
+    } catch (const std::exception& e) {
+        throw ConfigError("run", dir, "bad specimen in config.ini: " + oneLine(e.what(), 2 * kQuoteChars));
+    }
     if (r.m_metrics.contains("controller") && r.m_metrics.at("controller").is_string())
         r.m_controller = r.m_metrics.at("controller").get<std::string>();
     else if (standardDir)
@@ -110,51 +117,93 @@ RunRecording RunRecording::load(const std::string& dir) {
     return r;
 }
 
-void RunRecording::indexColumns() {
-    const TimeSeries& s = m_series;
-    m_colT = s.column("t");
-    m_colXRef = s.column("x_ref");
-    m_colXTable = s.column("x_table");
-    m_massNames.clear();
-    m_colMasses.clear();
-    m_colCarTables.clear();
-    m_colCarRefs.clear();
-    static const char* const carColumns[6] = {"x_carbody",     "theta_carbody", "x_bogie_1",
-                                              "theta_bogie_1", "x_bogie_2",     "theta_bogie_2"};
-    bool car = m_colXTable < 0;
-    for (int i = 0; i < 6; ++i) car = car && (m_colCar[i] = s.column(carColumns[i])) >= 0;
-    if (car) {
-        for (int j = 1; s.column("x_table_" + std::to_string(j)) >= 0; ++j) {
-            m_colCarTables.push_back(s.column("x_table_" + std::to_string(j)));
-            m_colCarRefs.push_back(s.column("x_ref_" + std::to_string(j)));
-        }
-        if (m_colCarTables.empty() || *std::min_element(m_colCarRefs.begin(), m_colCarRefs.end()) < 0) {
-            m_colCarTables.clear();
-            m_colCarRefs.clear();
-        } else {
-            m_colXRef = m_colCarRefs[0];
-            m_colXTable = m_colCarTables[0];
-            m_colMasses = {m_colCar[0], m_colCar[2], m_colCar[4]};  // displacements of the bodies
-            m_colXVehicle = s.column("x_vehicle");
-            m_colYRef = s.column("y_axle_1");
-            m_colFI = s.column("F_I_1");
-            for (int i = 1; s.column("y_axle_" + std::to_string(i)) >= 0; ++i) {
-                m_colAxleYRefs.push_back(s.column("y_axle_" + std::to_string(i)));
-                m_colAxleForces.push_back(s.column("F_I_" + std::to_string(i)));
-            }
-        }
-    }
+namespace {
+
+/// The quarter vehicle's sprung masses in the header: x_<name> with a_<name>,
+/// not a table's column nor a sensor's, wheel set upward.
+std::vector<std::string> recordedMasses(const TimeSeries& s) {
+    std::vector<std::string> names;
     for (const auto& c : s.columns()) {
-        if (carTables() > 0) break;  // the car's bodies are drawn as the car, not as a chain
         if (c.size() < 3 || c.compare(0, 2, "x_") != 0) continue;
         const std::string name = c.substr(2);
         const bool sensor = name.size() > 5 && name.compare(name.size() - 5, 5, "_meas") == 0;
-        if (name == "table" || name == "ref" || sensor || s.column("a_" + name) < 0) continue;
-        m_massNames.push_back(name);
-        m_colMasses.push_back(s.column(c));
+        const bool table =
+            name == "table" || name == "ref" || name.rfind("table_", 0) == 0 || name.rfind("ref_", 0) == 0;
+        if (table || sensor || s.column("a_" + name) < 0) continue;
+        names.push_back(name);
     }
-    if (carTables() == 0) {
-        m_colXVehicle = s.column("x_vehicle");
+    return names;
+}
+
+SpecimenKind recordedKind(const TimeSeries& s, const std::map<std::string, std::string>& config) {
+    if (config.count("specimen")) {
+        for (const auto& n : kSpecimenNames)
+            if (config.at("specimen") == n.name) return n.value;
+    }
+    if (s.column("x_carbody") >= 0 && s.column("theta_carbody") >= 0) return SpecimenKind::Car;
+    return recordedMasses(s).empty() ? SpecimenKind::Off : SpecimenKind::Quarter;
+}
+
+}  // namespace
+
+SpecimenDescription recordedSpecimen(const TimeSeries& series,
+                                     const std::map<std::string, std::string>& config, int tables) {
+    PlantParams plant;
+    plant.specimen = recordedKind(series, config);
+    if (plant.specimen == SpecimenKind::Car) {
+        if (tables != 1 && tables != 2 && tables != 4)
+            return SpecimenDescription{};  // not drawable as the car
+        plant.tables = tables;
+        const auto length = [&](const char* key, double fallback) {
+            return config.count(key) ? parseReal(key, config.at(key)) : fallback;
+        };
+        plant.car.halfBogieSpacing = length("car.half_bogie_spacing", plant.car.halfBogieSpacing);
+        plant.car.halfWheelbase = length("car.half_wheelbase", plant.car.halfWheelbase);
+        return describeSpecimen(plant);
+    }
+    if (plant.specimen == SpecimenKind::Quarter) {
+        const std::vector<std::string> names = recordedMasses(series);
+        VehicleParams& v = plant.vehicle;
+        v.masses.resize(names.size(), v.masses.back());
+        v.stiffnesses.resize(names.size(), v.stiffnesses.back());
+        v.dampings.resize(names.size(), v.dampings.back());
+        SpecimenDescription d = describeSpecimen(plant);
+        for (size_t b = 0; b < names.size(); ++b) d.bodies[b].name = names[b];
+        return d;
+    }
+    return describeSpecimen(plant);
+}
+
+void RunRecording::indexColumns() {
+    const TimeSeries& s = m_series;
+    m_colT = s.column("t");
+    m_colTables.clear();
+    m_colRefs.clear();
+    m_numberedTables = s.column("x_table") < 0;
+    if (!m_numberedTables) {
+        m_colTables = {s.column("x_table")};
+        m_colRefs = {s.column("x_ref")};
+    } else {
+        for (int j = 1;
+             s.column("x_table_" + std::to_string(j)) >= 0 && s.column("x_ref_" + std::to_string(j)) >= 0;
+             ++j) {
+            m_colTables.push_back(s.column("x_table_" + std::to_string(j)));
+            m_colRefs.push_back(s.column("x_ref_" + std::to_string(j)));
+        }
+    }
+    m_colXRef = m_colRefs.empty() ? -1 : m_colRefs[0];
+    m_colXTable = m_colTables.empty() ? -1 : m_colTables[0];
+    m_colAxleYRefs.clear();
+    m_colAxleForces.clear();
+    m_colXVehicle = s.column("x_vehicle");
+    if (m_numberedTables) {  // each axle's own columns (the car's)
+        m_colYRef = s.column("y_axle_1");
+        m_colFI = s.column("F_I_1");
+        for (int i = 1; s.column("y_axle_" + std::to_string(i)) >= 0; ++i) {
+            m_colAxleYRefs.push_back(s.column("y_axle_" + std::to_string(i)));
+            m_colAxleForces.push_back(s.column("F_I_" + std::to_string(i)));
+        }
+    } else {
         m_colYRef = s.column("y_ref");
         m_colFI = s.column("F_I");
     }
@@ -162,6 +211,14 @@ void RunRecording::indexColumns() {
     for (int k = 1; s.column("midspan_" + std::to_string(k)) >= 0; ++k)
         m_colMidspans.push_back(s.column("midspan_" + std::to_string(k)));
     if (m_colYRef < 0 || m_colMidspans.empty()) m_colXVehicle = -1;  // not a usable bridge record
+    describe();
+}
+
+void RunRecording::describe() {
+    m_specimen = recordedSpecimen(m_series, m_config, tables());
+    m_colCoordinates.clear();
+    for (const std::string& name : m_specimen.coordinateNames())
+        m_colCoordinates.push_back(m_series.column(name));
 }
 
 double RunRecording::startTime() const { return m_series.at(0, m_colT); }
@@ -218,20 +275,11 @@ SceneState RunRecording::stateAt(double t, double traceWindow) const {
     s.t = t;
     s.xRef = interpolate(m_colXRef, k, w);
     s.xTable = interpolate(m_colXTable, k, w);
-    if (carTables() > 0) {
-        for (size_t j = 0; j < m_colCarTables.size(); ++j) {
-            s.car.xTables.push_back(interpolate(m_colCarTables[j], k, w));
-            s.car.xRefs.push_back(interpolate(m_colCarRefs[j], k, w));
-        }
-        s.car.xBody = interpolate(m_colCar[0], k, w);
-        s.car.thetaBody = interpolate(m_colCar[1], k, w);
-        for (int b = 0; b < 2; ++b) {
-            s.car.xBogie[b] = interpolate(m_colCar[2 + 2 * b], k, w);
-            s.car.thetaBogie[b] = interpolate(m_colCar[3 + 2 * b], k, w);
-        }
-    } else {
-        for (int c : m_colMasses) s.xMasses.push_back(interpolate(c, k, w));
+    for (size_t j = 0; j < m_colTables.size(); ++j) {
+        s.xTables.push_back(interpolate(m_colTables[j], k, w));
+        s.xRefs.push_back(interpolate(m_colRefs[j], k, w));
     }
+    for (int c : m_colCoordinates) s.coordinates.push_back(c >= 0 ? interpolate(c, k, w) : 0.0);
 
     // Trace: at most ~400 points over [t - window, t].
     const double t0 = std::max(startTime(), t - traceWindow);
@@ -271,15 +319,19 @@ double maxAbsOver(const TimeSeries& s, const std::vector<int>& columns) {
 }  // namespace
 
 double RunRecording::maxTableDisplacement() const {
-    if (carTables() > 0) {
-        std::vector<int> columns = m_colCarTables;
-        columns.insert(columns.end(), m_colCarRefs.begin(), m_colCarRefs.end());
-        return maxAbsOver(m_series, columns);
-    }
-    return maxAbsOver(m_series, {m_colXRef, m_colXTable});
+    std::vector<int> columns = m_colTables;
+    columns.insert(columns.end(), m_colRefs.begin(), m_colRefs.end());
+    return maxAbsOver(m_series, columns);
 }
 
-double RunRecording::maxMassDisplacement() const { return maxAbsOver(m_series, m_colMasses); }
+double RunRecording::maxMassDisplacement() const {
+    std::vector<int> bounces;
+    for (int b = 0; b < m_specimen.numBodies(); ++b) {
+        const int c = m_colCoordinates[size_t(m_specimen.bounceIndex(b))];
+        if (c >= 0) bounces.push_back(c);
+    }
+    return maxAbsOver(m_series, bounces);
+}
 
 double RunRecording::maxMidspanDeflection() const { return maxAbsOver(m_series, m_colMidspans); }
 

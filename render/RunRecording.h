@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "Scene.h"
+#include "models/Specimen.h"
 #include "models/TimeSeries.h"
 
 namespace vrths {
@@ -20,6 +21,15 @@ namespace vrths {
 /// the lines of models/Ini.h, a key given twice: the last value). Throws
 /// ConfigError when the file cannot be read or a line is invalid.
 std::map<std::string, std::string> readIniFile(const std::string& path);
+
+/// What stood on a recorded run's tables: config.ini's specimen (else the
+/// car's columns x_carbody, theta_carbody, else the quarter vehicle's sprung
+/// masses, x_<name> with a_<name>, else nothing) described by
+/// describeSpecimen on the recorded tables (the car's lengths from
+/// config.ini, else the default car's); the quarter vehicle's chain has the
+/// recorded masses, named as recorded.
+SpecimenDescription recordedSpecimen(const TimeSeries& series,
+                                     const std::map<std::string, std::string>& config, int tables);
 
 class RunRecording {
 public:
@@ -33,14 +43,15 @@ public:
     const std::string& command() const { return m_command; }        ///< chirp | vbi
     const std::string& controller() const { return m_controller; }  ///< e.g. drc, standard
     const TimeSeries& series() const { return m_series; }
-    /// Sprung masses from the header (x_<name> with a_<name>, not the table), wheel set upward.
-    const std::vector<std::string>& massNames() const { return m_massNames; }
+    /// What stood on the tables, as recordedSpecimen describes it.
+    const SpecimenDescription& specimen() const { return m_specimen; }
     bool hasBridge() const { return m_colXVehicle >= 0; }
-    /// The car's tables (specimen = car: columns x_table_j, theta_carbody);
-    /// 0 for the quarter vehicle or the bare table. A car's x_ref, x_table,
-    /// y_ref and F_I are table 1's and the first axle's (x_ref_1, x_table_1,
-    /// y_axle_1, F_I_1).
-    int carTables() const { return int(m_colCarTables.size()); }
+    /// The recorded tables: 1 (x_ref, x_table) or the numbered ones
+    /// (x_ref_j, x_table_j, j = 1 ..: the car's, on 1, 2 or 4 tables). With
+    /// numbered tables, x_ref, x_table, y_ref and F_I are table 1's and the
+    /// first axle's (x_ref_1, x_table_1, y_axle_1, F_I_1).
+    int tables() const { return int(m_colTables.size()); }
+    bool numberedTables() const { return m_numberedTables; }
     const BridgeLayout& bridge() const { return m_bridge; }
     /// metrics.json (an empty object when the run has none).
     const nlohmann::ordered_json& metrics() const { return m_metrics; }
@@ -57,10 +68,10 @@ public:
     /// `traceWindow` seconds and the wheel path up to t.
     SceneState stateAt(double t, double traceWindow = 2.0) const;
 
-    /// max |x_ref|, |x_table| over the run (the car: over its tables) [m].
+    /// max |x_ref_j|, |x_table_j| over the run and its tables [m].
     double maxTableDisplacement() const;
-    /// max |x_mass| over the sprung masses and the run [m] (0 for a bare
-    /// table; the car: its body and bogies).
+    /// max |x_<body>| over the specimen's bodies' bounces and the run [m]
+    /// (0 for a bare table).
     double maxMassDisplacement() const;
     /// max midspan deflection over spans and time [m] (0 without a bridge).
     double maxMidspanDeflection() const;
@@ -68,6 +79,8 @@ public:
 private:
     RunRecording() = default;
     void indexColumns();
+    /// The specimen from the columns and config.ini; its coordinates' columns.
+    void describe();
     /// Row index k and weight w with t between t_k and t_k+1.
     void locate(double t, size_t& k, double& w) const;
     double interpolate(int column, size_t k, double w) const;
@@ -76,18 +89,17 @@ private:
     std::string m_command;
     std::string m_controller;
     TimeSeries m_series;
-    std::vector<std::string> m_massNames;
+    SpecimenDescription m_specimen;
     BridgeLayout m_bridge;
     nlohmann::ordered_json m_metrics = nlohmann::ordered_json::object();
     std::map<std::string, std::string> m_config;
     int m_colT = -1, m_colXRef = -1, m_colXTable = -1;
-    std::vector<int> m_colMasses;
+    std::vector<int> m_colTables, m_colRefs;  ///< x_table_j, x_ref_j (or x_table, x_ref)
+    bool m_numberedTables = false;
+    std::vector<int> m_colCoordinates;  ///< the specimen's q, -1 where not recorded
     int m_colXVehicle = -1, m_colYRef = -1, m_colFI = -1;
-    std::vector<int> m_colAxleYRefs, m_colAxleForces;  ///< the car's y_axle_i, F_I_i
+    std::vector<int> m_colAxleYRefs, m_colAxleForces;  ///< y_axle_i, F_I_i (numbered tables)
     std::vector<int> m_colMidspans;
-    std::vector<int> m_colCarTables, m_colCarRefs;
-    int m_colCar[6] = {-1, -1, -1,
-                       -1, -1, -1};  ///< x_carbody, theta_carbody, x_bogie_1, theta_bogie_1, ..._2
 };
 
 }  // namespace vrths

@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "models/Specimen.h"
+
 namespace vrths {
 
 /// Bridge geometry from a run's config.ini ([bridge] spans, gap).
@@ -35,21 +37,17 @@ struct PathPoint {
     double y = 0;  ///< y_ref, track under the wheel, upward positive [m]
 };
 
-/// The car's pitch-plane state (specimen = car, docs/MODEL.md section 14):
-/// upward and nose-up positive, bogie 1 the front one, as recorded.
-struct CarSceneState {
-    std::vector<double> xTables;      ///< x_table_j, table j = 1 .. tables [m]
-    std::vector<double> xRefs;        ///< x_ref_j [m]
-    double xBody = 0, thetaBody = 0;  ///< x_carbody [m], theta_carbody [rad]
-    double xBogie[2] = {0, 0};        ///< x_bogie_1, x_bogie_2 [m]
-    double thetaBogie[2] = {0, 0};    ///< theta_bogie_1, theta_bogie_2 [rad]
-};
-
 struct SceneState {
-    double t = 0;                 ///< simulation time [s]
-    double xRef = 0;              ///< reference platen displacement x_ref [m]
-    double xTable = 0;            ///< platen and wheel-set displacement x_table [m]
-    std::vector<double> xMasses;  ///< sprung masses, wheel set upward [m]
+    double t = 0;       ///< simulation time [s]
+    double xRef = 0;    ///< table 1's reference platen displacement x_ref (x_ref_1) [m]
+    double xTable = 0;  ///< table 1's platen and wheel-set displacement x_table (x_table_1) [m]
+    /// Each table's x_ref_j and x_table_j, table 1 first [m]; empty: the one
+    /// table's xRef and xTable.
+    std::vector<double> xRefs, xTables;
+    /// The specimen's coordinates q in its description's order (each body's
+    /// bounce x_<name> [m], then its pitch theta_<name> [rad] if it pitches);
+    /// missing ones are 0.
+    std::vector<double> coordinates;
     // Vehicle-bridge runs only:
     double xVehicle = 0;               ///< wheel position from the first span's start [m]
     double yRef = 0;                   ///< track under the wheel sent to the table, upward positive [m]
@@ -57,34 +55,34 @@ struct SceneState {
     std::vector<double> midspans;      ///< midspan deflection of each span, DOWNWARD positive [m]
     std::vector<TracePoint> trace;     ///< recent history, oldest first (may be empty)
     std::vector<PathPoint> wheelPath;  ///< the wheel's path from the start to t (may be empty)
-    CarSceneState car;                 ///< the car (SceneStyle::carTables > 0)
-    /// The car on the bridge: y_axle_i and F_I_i of each axle, front (axle 1,
-    /// at xVehicle) first; empty otherwise.
+    /// y_axle_i and F_I_i of each axle, front (axle 1, at xVehicle) first,
+    /// of a specimen whose axles are recorded one by one (the car); empty
+    /// otherwise (yRef and contactForce are the one axle's).
     std::vector<double> axleYRefs, axleForces;
 };
 
 struct SceneStyle {
-    std::string command = "chirp";       ///< run command shown in the title
-    std::string controller = "none";     ///< controller name shown in the title
-    std::vector<std::string> massNames;  ///< sprung masses, wheel set upward; empty = bare table
-    double exaggeration = 50;            ///< table-panel displacement factor [-]
-    double traceRange = 0.006;           ///< half height of the trace plot [m]
-    double traceWindow = 2;              ///< time span of the trace plot [s]
-    bool bridgePanel = false;            ///< draw the vehicle-bridge panel
-    BridgeLayout bridge;                 ///< spans of the bridge panel
-    double bridgeExaggeration = 0;       ///< bridge deflection factor [-]; 0 = from maxMidspan
-    double maxMidspan = 1e-3;            ///< largest midspan deflection of the run (auto factor) [m]
-    double pathStart = -10;              ///< leftmost wheel position shown [m]
-    double pathEnd = 300;                ///< rightmost wheel position shown [m]
-    /// The car on its tables (1, 2 or 4) instead of the quarter vehicle; 0: not the car.
-    int carTables = 0;
-    /// The car's l_c and l_t [m] (sceneStyleFor: the run's config.ini, else
-    /// the default car): without pitchExaggeration a point of a body at its
-    /// true distance xi from the body's centre is drawn displaced by
+    std::string command = "chirp";    ///< run command shown in the title
+    std::string controller = "none";  ///< controller name shown in the title
+    /// What stands on the tables: its bodies (their xi and level), the
+    /// elements between their points, the wheel sets on each table (offsets
+    /// along the track); no body and no wheel set: the bare table.
+    SpecimenDescription specimen;
+    /// The tables' columns are numbered (x_ref_1, x_table_1 ...: the car's).
+    bool numberedTables = false;
+    double exaggeration = 50;       ///< table-panel displacement factor [-]
+    double traceRange = 0.006;      ///< half height of the trace plot [m]
+    double traceWindow = 2;         ///< time span of the trace plot [s]
+    bool bridgePanel = false;       ///< draw the vehicle-bridge panel
+    BridgeLayout bridge;            ///< spans of the bridge panel
+    double bridgeExaggeration = 0;  ///< bridge deflection factor [-]; 0 = from maxMidspan
+    double maxMidspan = 1e-3;       ///< largest midspan deflection of the run (auto factor) [m]
+    double pathStart = -10;         ///< leftmost wheel position shown [m]
+    double pathEnd = 300;           ///< rightmost wheel position shown [m]
+    /// A body's pitch drawn as a tilt of pitchExaggeration * theta [display
+    /// m per display m, per rad]; 0: as the displacements, a point at its
+    /// true distance xi from the body's centre drawn displaced by
     /// exaggeration (x + xi theta).
-    double halfBogieSpacing = 0, halfWheelbase = 0;
-    /// The car's pitch drawn as a tilt of pitchExaggeration * theta [display
-    /// m per display m, per rad]; 0: as the displacements (exaggeration, above).
     double pitchExaggeration = 0;
 };
 

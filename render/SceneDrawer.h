@@ -3,29 +3,29 @@
 // (legacy fixed-function GL, pixel coordinates, origin bottom left).
 //
 // Table panel (side view, not to scale; heights in display metres): the
-// foundation and the actuator cylinder (fixed), its piston rod and the platen
-// (x_table), the wheel set welded on the platen, each sprung mass as a solid
-// on its suspension (zig-zag spring and dashpot, left and right), all
-// displaced by exaggeration * x; a dashed red ghost of the platen at x_ref;
-// a scale bar; a trace of x_ref and x_table over the last seconds.
+// foundation, each table's actuator cylinder (fixed), its piston rod and
+// platen (x_table_j), the wheel sets on their platens, each body of the
+// specimen on the elements under it (zig-zag spring and dashpot), placed
+// from the specimen's description (SpecimenSketch.h: the quarter vehicle's
+// chain stacked over its wheel set, the car's bogies and body along it,
+// front to the right, the direction of travel); everything displaced by
+// exaggeration * x, a point of a body by exaggeration * (x + xi theta) (or
+// tilted by pitchExaggeration * theta); a dashed red ghost of each platen
+// at x_ref_j; a scale bar; a trace of table 1's x_ref and x_table over the
+// last seconds.
 // Bridge panel (vehicle-bridge runs): each span's deflected shape drawn as
 // a half sine scaled by its recorded midspan deflection (a display
-// approximation: timeseries.csv keeps only the midspans), the piers, the
-// wheel at x_vehicle riding on the track y_ref under it (the table's
-// reference), its path so far, and F_I.
-// The car (SceneStyle::carTables > 0) replaces the table panel's chain: its
-// 1, 2 or 4 tables side by side, each with its actuator, platen and ghost,
-// a wheel set at each axle, the two bogies on their primary suspensions and
-// the car body on the secondary, front (bogie 1) to the right, the direction
-// of travel. Lengths along the car are not to scale; each point of a body is
-// displaced by exaggeration * (x + xi theta) at its true distance xi from the
-// body's centre, so the bodies' pitch shows at the same factor as the tables.
+// approximation: timeseries.csv keeps only the midspans), the piers, a
+// wheel at each wheel set (axle 1 at x_vehicle, the others at their offsets
+// behind it) riding on the track under it, a sketch of the bodies over
+// them, axle 1's path so far, and F_I.
 // The header shows the command, the controller, the time and the factors.
 
 #include <string>
 #include <vector>
 
 #include "Scene.h"
+#include "SpecimenSketch.h"
 
 namespace vrths {
 
@@ -59,7 +59,7 @@ struct HeaderText {
 
 class SceneDrawer {
 public:
-    explicit SceneDrawer(SceneStyle style) : m_style(std::move(style)) {}
+    explicit SceneDrawer(SceneStyle style);
     const SceneStyle& style() const { return m_style; }
     /// The bridge deflection factor used (style's, or the automatic one).
     double bridgeExaggeration(int width, int height) const;
@@ -71,11 +71,11 @@ public:
 private:
     void drawHeader(const SceneState& s, const SceneLayout& L, int width, int height) const;
     void drawTable(const SceneState& s, const SceneLayout& L) const;
-    void drawCar(const SceneState& s, const SceneLayout& L) const;
     void drawTrace(const SceneState& s, const SceneLayout& L) const;
     void drawBridge(const SceneState& s, const SceneLayout& L, double bridgeFactor) const;
 
     SceneStyle m_style;
+    SpecimenSketch m_sketch;  ///< where the table panel draws the specimen
 };
 
 }  // namespace vrths

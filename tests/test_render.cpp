@@ -29,6 +29,7 @@
 #include "render/FrequencyResponse.h"
 #include "render/Image.h"
 #include "render/RunRecording.h"
+#include "render/SpecimenSketch.h"
 
 using namespace vrths;
 using namespace vrths::test;
@@ -79,7 +80,7 @@ SceneStyle syntheticStyle() {
     SceneStyle st;
     st.command = "vbi";
     st.controller = "drc";
-    st.massNames = {"bogie", "carbody"};
+    st.specimen = describeSpecimen(PlantParams{});  // the quarter vehicle: bogie, carbody
     st.exaggeration = 200;
     st.traceRange = 1e-3;
     st.traceWindow = 2;
@@ -98,7 +99,7 @@ SceneState syntheticState() {
     s.t = 1.234;
     s.xRef = -0.4e-3;
     s.xTable = -0.38e-3;
-    s.xMasses = {-0.3e-3, -0.1e-3};
+    s.coordinates = {-0.3e-3, -0.1e-3};
     s.xVehicle = 100;
     s.yRef = -0.41e-3;
     s.contactForce = 52700;
@@ -186,11 +187,11 @@ TEST(Render, TwoStatesDifferOnlyWhereThePartsMove) {
     FrameRenderer renderer(st, 480, 270);
     SceneState rest;
     rest.t = 0.5;
-    rest.xMasses = {0, 0};
+    rest.coordinates = {0, 0};
     SceneState moved = rest;
     moved.xRef = 1.0e-3;
     moved.xTable = 0.8e-3;
-    moved.xMasses = {0.6e-3, -0.5e-3};
+    moved.coordinates = {0.6e-3, -0.5e-3};
     const Image a = renderer.render(rest), b = renderer.render(moved);
     const SceneLayout L = computeSceneLayout(480, 270, false);
     const int top = L.table.imageTop(270), bottom = top + int(L.table.h);
@@ -303,11 +304,12 @@ TEST(Render, FrameTimesAndLinearInterpolation) {
     TimeSeries ts({"t", "x_ref", "x_table", "x_bogie", "a_bogie"});
     for (int k = 0; k <= 10; ++k) ts.append({0.1 * k, 1e-3 * k, -2e-3 * k, 3e-3 * k, 0});
     const RunRecording rec(ts, "chirp", "none");
-    ASSERT_EQ(rec.massNames(), std::vector<std::string>{"bogie"});
+    ASSERT_EQ(rec.specimen().numBodies(), 1);
+    EXPECT_EQ(rec.specimen().bodies[0].name, "bogie");
     const SceneState s = rec.stateAt(0.25);
     EXPECT_NEAR(s.xRef, 2.5e-3, 1e-15);
     EXPECT_NEAR(s.xTable, -5e-3, 1e-15);
-    EXPECT_NEAR(s.xMasses.at(0), 7.5e-3, 1e-15);
+    EXPECT_NEAR(s.coordinates.at(0), 7.5e-3, 1e-15);
     EXPECT_NEAR(rec.stateAt(5.0).xRef, 10e-3, 1e-15);  // clamped to the record
     EXPECT_DOUBLE_EQ(autoExaggeration(5e-3), 50.0);
 }
@@ -537,9 +539,13 @@ SceneStyle carStyle(double pitchExaggeration, double halfBogieSpacing) {
     st.command = "vbi";
     st.controller = "drc";
     st.exaggeration = 100;
-    st.carTables = 4;
-    st.halfBogieSpacing = halfBogieSpacing;
-    st.halfWheelbase = 1.25;
+    PlantParams car;
+    car.specimen = SpecimenKind::Car;
+    car.tables = 4;
+    car.car.halfBogieSpacing = halfBogieSpacing;
+    car.car.halfWheelbase = 1.25;
+    st.specimen = describeSpecimen(car);
+    st.numberedTables = true;
     st.pitchExaggeration = pitchExaggeration;
     return st;
 }
@@ -577,9 +583,10 @@ TEST(Render, CarFrameShowsTheBodyPitch) {
     const auto rise = [](const SceneStyle& st, double theta) {
         FrameRenderer renderer(st, 1280, 720);
         SceneState s;
-        s.car.xTables.assign(4, 0.0);
-        s.car.xRefs.assign(4, 0.0);
-        s.car.thetaBody = theta;
+        s.xTables.assign(4, 0.0);
+        s.xRefs.assign(4, 0.0);
+        s.coordinates.assign(6, 0.0);
+        s.coordinates[1] = theta;  // theta_carbody
         return bodyRise(renderer.render(s));
     };
     const SceneStyle scaled = carStyle(100, 8.6875);
@@ -602,22 +609,28 @@ TEST(Render, RecordedCarRunGivesTheCarsScene) {
     ts.append({0.0, 1e-3, 2e-3, 0.9e-3, 1.9e-3, 0.5e-3, -4e-4, 0.7e-3, 1e-4, 0.8e-3, -1e-4, 0, 0});
     ts.append({0.1, 3e-3, 4e-3, 2.9e-3, 3.9e-3, 1.5e-3, 2e-4, 1.7e-3, 3e-4, 1.8e-3, 1e-4, 0, 0});
     const RunRecording rec(ts, "chirp", "drc");
-    EXPECT_EQ(rec.carTables(), 2);
-    EXPECT_TRUE(rec.massNames().empty());  // the car is drawn as the car, not as a chain
+    EXPECT_EQ(rec.tables(), 2);
+    EXPECT_TRUE(rec.numberedTables());
+    EXPECT_EQ(rec.specimen().kind, SpecimenKind::Car);  // the car is drawn as the car, not as a chain
+    EXPECT_EQ(rec.specimen().coordinateNames(),
+              (std::vector<std::string>{"x_carbody", "theta_carbody", "x_bogie_1", "theta_bogie_1",
+                                        "x_bogie_2", "theta_bogie_2"}));
     const SceneState s = rec.stateAt(0.05);
-    ASSERT_EQ(s.car.xTables.size(), 2u);
-    EXPECT_NEAR(s.car.xTables[1], 2.9e-3, 1e-12);
-    EXPECT_NEAR(s.car.xRefs[0], 2e-3, 1e-12);
+    ASSERT_EQ(s.xTables.size(), 2u);
+    EXPECT_NEAR(s.xTables[1], 2.9e-3, 1e-12);
+    EXPECT_NEAR(s.xRefs[0], 2e-3, 1e-12);
     EXPECT_NEAR(s.xTable, 1.9e-3, 1e-12);
-    EXPECT_NEAR(s.car.thetaBody, -1e-4, 1e-12);
-    EXPECT_NEAR(s.car.xBogie[1], 1.3e-3, 1e-12);
-    EXPECT_NEAR(s.car.thetaBogie[0], 2e-4, 1e-12);
+    ASSERT_EQ(s.coordinates.size(), 6u);
+    EXPECT_NEAR(s.coordinates[1], -1e-4, 1e-12);   // theta_carbody
+    EXPECT_NEAR(s.coordinates[4], 1.3e-3, 1e-12);  // x_bogie_2
+    EXPECT_NEAR(s.coordinates[3], 2e-4, 1e-12);    // theta_bogie_1
     EXPECT_NEAR(rec.maxTableDisplacement(), 4e-3, 1e-15);
     const SceneStyle st = sceneStyleFor(rec, 0);
-    EXPECT_EQ(st.carTables, 2);
+    EXPECT_EQ(st.specimen.tables, 2);
     EXPECT_EQ(st.pitchExaggeration, 100);
-    EXPECT_EQ(st.halfBogieSpacing, CarParams().halfBogieSpacing);  // no config.ini: the default car
-    EXPECT_EQ(autoPitchExaggeration(1e-4), 500);                   // 0.06 / 1e-4 = 600 -> 500
+    // No config.ini: the default car (secondary_1 acts at l_c on the body).
+    EXPECT_EQ(st.specimen.elements[4].upper.xi, CarParams().halfBogieSpacing);
+    EXPECT_EQ(autoPitchExaggeration(1e-4), 500);  // 0.06 / 1e-4 = 600 -> 500
 }
 
 // The header's lines fit the frame at every size (before, the factors and
@@ -660,8 +673,8 @@ TEST(Render, CarBridgePanelHasAWheelPerAxle) {
     st.pathStart = 0;
     st.pathEnd = 80;
     SceneState s;
-    s.car.xTables.assign(4, 0.0);
-    s.car.xRefs.assign(4, 0.0);
+    s.xTables.assign(4, 0.0);
+    s.xRefs.assign(4, 0.0);
     s.xVehicle = 50;
     s.midspans = {0.0};
     s.axleYRefs.assign(4, 0.0);
@@ -696,7 +709,7 @@ TEST(Render, CarBridgePanelHasAWheelPerAxle) {
 // A car run's time series (`vrths plot --run` of a car chirp): each table's
 // columns as curves with their data, named by table (before, the axes of
 // x_ref and x_table had no data: the car records x_table_1 .. x_table_N),
-// the one reference x_ref_1 when every table follows it.
+// one reference curve when every table follows the same, named by all of them.
 TEST(Figures, CarRunTimeSeriesHasEachTablesCurves) {
     TimeSeries ts({"t", "x_ref_1", "x_ref_2", "x_table_1", "x_table_2", "u_cmd_1", "u_cmd_2", "p_load_1",
                    "p_load_2", "x_carbody", "theta_carbody", "x_bogie_1", "theta_bogie_1", "x_bogie_2",
@@ -713,8 +726,127 @@ TEST(Figures, CarRunTimeSeriesHasEachTablesCurves) {
         EXPECT_EQ(c.x.size(), 3u) << c.label;
         EXPECT_EQ(c.y.size(), 3u) << c.label;
     }
-    EXPECT_EQ(labels, (std::vector<std::string>{"x#dref,1#u", "x#dtable,1#u", "x#dtable,2#u"}));
+    EXPECT_EQ(labels, (std::vector<std::string>{"x#dref,1,2#u", "x#dtable,1#u", "x#dtable,2#u"}));
     EXPECT_NEAR(f.axes[0].curves[2].y[2], 1.6, 1e-12);  // x_table_2 at t = 0.2 s [mm]
     ASSERT_EQ(f.axes[2].curves.size(), 2u);
     EXPECT_NEAR(f.axes[2].curves[1].y[2], 4.0, 1e-12);  // p_load_2 [MPa]
+}
+
+namespace {
+
+/// The tables a legend names: "x#dref,1-2,4#u" -> {1, 2, 4} (after `symbol,`).
+std::set<int> tablesNamed(const std::string& label, const std::string& symbol) {
+    std::set<int> out;
+    if (label.rfind(symbol + ",", 0) != 0) return out;
+    std::string list = label.substr(symbol.size() + 1);
+    list = list.substr(0, list.find('#'));
+    std::stringstream items(list);
+    for (std::string item; std::getline(items, item, ',');) {
+        const size_t dash = item.find('-');
+        const int a = std::stoi(item.substr(0, dash)),
+                  b = dash == std::string::npos ? a : std::stoi(item.substr(dash + 1));
+        for (int j = a; j <= b; ++j) out.insert(j);
+    }
+    return out;
+}
+
+}  // namespace
+
+// `vrths plot --run` and `vrths render` of car runs on 4 tables, a chirp and
+// a vbi run: the displacement panel draws every table's reference and
+// displacement, each curve the recorded column (in mm), and the frames are
+// drawn with the tables moving (before, a car chirp's legend named table
+// 1's reference only).
+TEST(Render, CarRunsPlotAndRenderEveryTable) {
+    for (const std::string command : {"chirp --chirp.duration 0.5", "vbi"}) {
+        const std::string run = tempPath("render_car");
+        ASSERT_EQ(
+            runVrths(command + " --specimen car --tables 4 --controller drc --engine reference --out " + run),
+            0)
+            << command;
+        std::string err, out;
+        ASSERT_EQ(runVrths("plot --run " + run + " --size 640x480", &err, &out), 0) << err;
+        EXPECT_NE(out.find(run + "/plots/timeseries.png"), std::string::npos) << out;
+        const RunRecording rec = RunRecording::load(run);
+        ASSERT_EQ(rec.tables(), 4);
+        const Figure f = runTimeSeriesFigure(rec);
+        std::set<int> references, tables;
+        for (const Curve& c : f.axes.at(0).curves) {
+            for (const char* symbol : {"x#dref", "x#dtable"}) {
+                const std::set<int> named = tablesNamed(c.label, symbol);
+                if (named.empty()) continue;
+                (std::string(symbol) == "x#dref" ? references : tables).insert(named.begin(), named.end());
+                for (int j : named) {  // the curve is each named table's column
+                    const auto column = rec.column((std::string(symbol) == "x#dref" ? "x_ref_" : "x_table_") +
+                                                   std::to_string(j));
+                    ASSERT_EQ(c.y.size(), column.size()) << c.label;
+                    ASSERT_FALSE(column.empty());
+                    for (size_t i = 0; i < column.size(); i += 97)
+                        EXPECT_EQ(c.y[i], 1e3 * column[i]) << c.label;
+                }
+            }
+        }
+        EXPECT_EQ(references, (std::set<int>{1, 2, 3, 4})) << command;
+        EXPECT_EQ(tables, (std::set<int>{1, 2, 3, 4})) << command;
+
+        ASSERT_EQ(runVrths("render --run " + run + " --fps 4 --size 320x180", &err), 0) << err;
+        const int frames = countFrames(run + "/frames");
+        ASSERT_GT(frames, 2);
+        const Image first = readPng(run + "/frames/frame_00000.png"),
+                    later = readPng(run + "/frames/" + frameFileName(frames / 2));
+        EXPECT_GT(nonBackgroundFraction(first), 0.10);
+        const SceneLayout L = computeSceneLayout(320, 180, rec.hasBridge());
+        EXPECT_GT(differingPixels(first, later, int(L.table.x), L.table.imageTop(180),
+                                  int(L.table.x + L.table.w), L.table.imageTop(180) + int(L.table.h)),
+                  50)
+            << command;
+        fs::remove_all(run);
+    }
+}
+
+// Any specimen is drawn from its description: a third kind (a beam that
+// bounces and pitches on two wheel sets, one on each of two tables) is laid
+// out along the vehicle (its wheel sets under its ends' points, a platen
+// under each), and its pitch shows in the frame.
+TEST(Render, AnySpecimenIsDrawnFromItsDescription) {
+    SpecimenDescription d;
+    d.kind = SpecimenKind::Car;  // not one describeSpecimen makes: only the data matter
+    d.tables = 2;
+    d.bodies.push_back({"beam", 1000, 500, true, 0.0, 1});
+    for (int i = 0; i < 2; ++i) {
+        SpecimenElement e;
+        e.name = "spring_" + std::to_string(i + 1);
+        e.upper = {0, -1, i == 0 ? 2.0 : -2.0};
+        e.lower.wheelset = i;
+        e.stiffness = 1e5;
+        d.elements.push_back(e);
+        d.wheelsets.push_back({100, i, 4.0 * i, i == 0 ? 2.0 : -2.0, 600});
+    }
+    const SpecimenSketch k = sketchSpecimen(d);
+    EXPECT_TRUE(k.alongVehicle);
+    ASSERT_EQ(k.wheelsets.size(), 2u);
+    EXPECT_NEAR(k.wheelsets[0].x, 0.6, 1e-12);  // the farthest point of a level-1 body at 0.6 display m
+    EXPECT_NEAR(k.wheelsets[1].x, -0.6, 1e-12);
+    ASSERT_EQ(k.tables.size(), 2u);
+    EXPECT_GT(k.tables[0].x0, k.tables[1].x1);  // table 1 in front (right), each under its wheel set
+    EXPECT_EQ(k.wheelsetsUnder.at(0), (std::vector<int>{0, 1}));
+
+    SceneStyle st;
+    st.specimen = d;
+    st.numberedTables = true;
+    st.exaggeration = 100;
+    st.pitchExaggeration = 100;
+    FrameRenderer renderer(st, 480, 270);
+    SceneState level, pitched;
+    level.xTables = level.xRefs = {0.0, 0.0};
+    level.coordinates = {0.0, 0.0};
+    pitched = level;
+    pitched.coordinates[1] = 1e-3;  // theta_beam
+    const Image a = renderer.render(level), b = renderer.render(pitched);
+    const SceneLayout L = computeSceneLayout(480, 270, false);
+    const int top = L.table.imageTop(270);
+    EXPECT_GT(differingPixels(a, b, int(L.table.x), top, int(L.table.x + L.table.w), top + int(L.table.h)),
+              100);
+    EXPECT_EQ(differingPixels(a, b, 0, 0, 480, 270),
+              differingPixels(a, b, int(L.table.x), top, int(L.table.x + L.table.w), top + int(L.table.h)));
 }

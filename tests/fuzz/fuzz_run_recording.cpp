@@ -65,7 +65,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         const double t0 = r.startTime(), t1 = r.endTime();
         for (double t : {t0, 0.5 * (t0 + t1), t1}) {
             const SceneState s = r.stateAt(t);
-            if (s.xMasses.size() != r.massNames().size()) fuzz::violated("a mass without its value", dir);
+            if (s.coordinates.size() != size_t(r.specimen().numCoordinates()))
+                fuzz::violated("a coordinate without its value", dir);
             if (r.hasBridge() && s.midspans.size() != r.bridge().spans.size())
                 fuzz::violated("a span without its midspan", dir);
         }
