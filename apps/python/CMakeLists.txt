@@ -23,7 +23,10 @@ endif()
 # objects, and symbols help a debugger). Neither pybind11 nor FindPython adds
 # -DNDEBUG (python3-config --cflags would); the top CMakeLists defines it
 # only as the Simbody found was built (cmake/VrthsSimbody.cmake).
-pybind11_add_module(vrths_python MODULE NO_EXTRAS vrths_module.cpp)
+# One binding file per area (Module.h), registered from vrths_module.cpp.
+pybind11_add_module(vrths_python MODULE NO_EXTRAS vrths_module.cpp ConfigBindings.cpp StopRequests.cpp
+                    PythonHooks.cpp ResultBindings.cpp RunBindings.cpp SweepBindings.cpp ControllerBindings.cpp
+                    LabBindings.cpp ReportBindings.cpp)
 target_link_libraries(vrths_python PRIVATE vrths_reports vrths_identify vrths_runs)
 target_compile_options(vrths_python PRIVATE ${VRTHS_WARNINGS})
 set_target_properties(vrths_python PROPERTIES OUTPUT_NAME vrths LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python)

@@ -1,0 +1,140 @@
+// The runs from Python: vrths.chirp and vrths.vbi (with Python controllers
+// and references), the design report, the robustness study.
+
+#include "Module.h"
+#include "apps/runs/Robustness.h"
+#include "apps/runs/RunDefaults.h"
+
+namespace vrths::python {
+
+namespace {
+
+Result chirp(py::object config, py::object out, py::object controller, py::object reference, py::kwargs kw) {
+    ConfigValues c = makeConfig(config, kw);
+    py::object law = takeController(c, controller);
+    const Case k = Case::chirp(c.cfg);
+    return runWithHooks(k, out, law, reference, "chirp");
+}
+
+Result vbi(py::object config, py::object out, bool compareStandard, py::object controller,
+           py::object reference, py::kwargs kw) {
+    ConfigValues c = makeConfig(config, kw);
+    py::object law = takeController(c, controller);
+    const Case k = Case::vbi(c.cfg, compareStandard);
+    return runWithHooks(k, out, law, reference,
+                        "vbi");  // a reference is refused: the bridge substructure is it
+}
+
+py::object design(py::object config, py::object controller, py::kwargs kw) {
+    ConfigValues c = makeConfig(config, kw);
+    takeController(c, controller);
+    return parseJson(designOf(c.cfg).str());
+}
+
+/// The robustness table (robustness.csv's columns) from the draws: sample
+/// and the numbers as NumPy arrays, status and limit as lists of str.
+py::dict robustnessTable(const RobustnessResult& r) {
+    std::vector<double> sample;
+    std::vector<std::string> status, limit;
+    const std::vector<std::string> names = robustnessColumns(r);
+    std::vector<std::vector<double>> columns(names.size());
+    for (const RobustnessDraw& d : r.table) {
+        sample.push_back(double(d.sample));
+        status.push_back(statusName(d.status));
+        limit.push_back(d.limit);
+        const std::vector<double> v = robustnessValues(r, d);
+        for (size_t i = 0; i < names.size(); ++i) columns[i].push_back(v[i]);
+    }
+    const auto array = [](const std::vector<double>& v) {
+        return py::array_t<double>(py::ssize_t(v.size()), v.data());
+    };
+    py::dict t;
+    t["sample"] = array(sample);
+    t["status"] = status;
+    t["limit"] = limit;
+    for (size_t i = 0; i < names.size(); ++i) t[py::str(names[i])] = array(columns[i]);
+    return t;
+}
+
+py::dict robustness(py::object config, py::object out, long samples, const std::string& caseName,
+                    py::kwargs kw) {
+    ConfigValues c = makeConfig(config, kw);
+    c.cfg = withReferenceEngineByDefault(c.cfg, c.given);  // as the CLI
+    const CaseCommand runCase = caseCommandOf(caseName, "case");
+    RunOutput output;
+    if (!out.is_none()) {
+        output.dir = py::str(out);
+        output.configHeader =
+            "# vrths.robustness(samples=" + std::to_string(samples) + ", case='" + caseName + "')\n";
+    }
+    RunningCase running;
+    SignalPoll poll;
+    std::optional<RobustnessResult> r;
+    {
+        py::gil_scoped_release release;
+        r = runRobustness(c.cfg, runCase, samples, output,
+                          [&poll](long, long) { poll(16); });  // a draw is a whole run
+    }
+    raisePendingError();
+    py::dict d;
+    d["status"] = statusName(r->status);
+    d["controller"] = r->controller;
+    d["engine"] = r->engine;
+    d["draws"] = r->draws;
+    d["trips"] = r->trips;
+    d["trip_reasons"] = r->tripReasons;
+    py::dict rows;
+    for (const auto& row : r->rows) {
+        py::dict x;
+        x["label"] = row.label;
+        x["nominal"] = row.nominal;
+        x["median"] = row.s.median;
+        x["p95"] = row.s.p95;
+        x["worst"] = row.s.worst;
+        rows[row.key] = x;
+    }
+    d["rows"] = rows;
+    d["summary"] = parseJson(r->summary.str());
+    d["table"] = robustnessTable(*r);
+    d["warnings"] = r->warnings;
+    d["wall_time_s"] = r->wallSeconds;
+    return d;
+}
+
+}  // namespace
+
+void bindRuns(py::module_& m) {
+    m.def("chirp", &chirp, py::arg("config") = py::none(), py::arg("out") = py::none(),
+          py::arg("controller") = py::none(), py::arg("reference") = py::none(),
+          (std::string(R"(Runs the chirp tracking test (`vrths chirp`); returns a Result.
+
+config      a vrths.Config, a dict of keys, an INI file path or None (defaults)
+out         a directory: writes config.ini, timeseries.csv and metrics.json as the CLI
+controller  a registered name ('drc'), or a Python controller: an object with
+            update(x_ref, y) -> u (y: vrths.Measurement), or a callable f(x_ref, y);
+            optional start(info) before the run and signals() -> {name: value};
+            an exception it raises stops the run and is raised by this call
+reference   a Python reference instead of the chirp: an object with reference(k, t, y)
+            or a callable f(k, t, y) -> x_ref)") +
+           kRunKwargsDoc)
+              .c_str());
+    m.def("vbi", &vbi, py::arg("config") = py::none(), py::arg("out") = py::none(),
+          py::arg("compare_standard") = false, py::arg("controller") = py::none(),
+          py::arg("reference") = py::none(),
+          (std::string(R"(Runs the vehicle-bridge coupling (`vrths vbi`); returns a Result.
+
+compare_standard  also runs the standard model (Result.standard) and compares the wheel set
+config, out, controller as for chirp().)") +
+           kRunKwargsDoc)
+              .c_str());
+    m.def("design", &design, py::arg("config") = py::none(), py::arg("controller") = py::none(),
+          "The design report of the configured controller as a dict (`vrths design`).");
+    m.def("robustness", &robustness, py::arg("config") = py::none(), py::arg("out") = py::none(),
+          py::arg("samples") = kRobustnessSamples, py::arg("case") = "chirp",
+          R"(The robustness study (`vrths robustness`): the controller at its nominal design on
+`samples` perturbed plants. Runs on the reference engine unless `engine` is set.
+Returns a dict: status, draws, trips, trip_reasons, rows {metric: nominal, median,
+p95, worst}, summary (robustness.json), table (robustness.csv as columns), warnings.)");
+}
+
+}  // namespace vrths::python
