@@ -117,9 +117,6 @@ VbiParams VbiParams::fromConfig(const Config& cfg) {
         p.axleOffsets = carAxleOffsets(plant.car);
         p.physicalAxle = 0;
         p.physicalAxles = int(p.axleOffsets.size());
-        if (p.train != TrainKind::Off)
-            throw ConfigError("train", cfg.getString("train"),
-                              "the car (specimen = car) runs alone on the bridge: train = off");
     }
     if (p.train != TrainKind::Off) {
         const long cars = cfg.getInt("train.cars");

@@ -11,6 +11,7 @@
 #include "apps/runs/AllParameters.h"
 #include "apps/runs/Robustness.h"
 #include "apps/runs/Run.h"
+#include "models/Metrics.h"
 
 using namespace vrths;
 using namespace vrths::test;
@@ -151,4 +152,160 @@ TEST(CarCoupling, AStepOnOneTableEndsAtTheStaticsOfTheDeterminateCar) {
         const double expected = ec[j].at("peak_ratio").get<double>();
         EXPECT_NEAR(sc[j].at("peak_ratio").get<double>(), expected, 2e-5 * expected) << j + 2;
     }
+}
+
+namespace {
+
+/// x[first, first + count) of a column.
+std::vector<double> rowsOf(const TimeSeries& ts, const std::string& name, size_t first, size_t count) {
+    const std::vector<double> x = ts.get(name);
+    return std::vector<double>(x.begin() + long(first), x.begin() + long(first + count));
+}
+
+}  // namespace
+
+// metrics.window with the car: each window gives each table's J1-J3 over
+// its rows (computed here again from the series) and the worst of them;
+// with metrics.keep_series = off as well, the whole run's per-table J2 and
+// J3 merged from the windows are the whole series' (the run with the
+// series), and so are the peaks.
+TEST(CarWindows, EachTablesWindowIsItsRowsAndTheMergedWholeRunIsTheSeries) {
+    Config cfg = carChirp("reference", "4");
+    cfg.set("tables", "2");
+    cfg.set("sensors.noise", "on");
+    cfg.set("metrics.window", "2");
+    const Case c = Case::chirp(cfg);
+    const RunResult r = c.run();
+    ASSERT_EQ(r.status, RunStatus::Ok) << r.message;
+    const TimeSeries& ts = r.series();
+    const auto& windows = r.metrics.json().at("windows");
+    ASSERT_EQ(windows.size(), 2u);
+    size_t first = 0;
+    for (const auto& w : windows) {
+        const size_t n = w.at("samples").get<size_t>();
+        ASSERT_EQ(w.at("tables").size(), 2u);
+        double worst = 0;
+        for (const auto& o : w.at("tables")) {
+            const int j = o.at("table").get<int>();
+            const auto xm = rowsOf(ts, col("x_table", j), first, n),
+                       xd = rowsOf(ts, col("x_ref", j), first, n);
+            EXPECT_DOUBLE_EQ(o.at("J2_nrms_percent").get<double>(), nrmsJ2(xm, xd)) << j;
+            EXPECT_DOUBLE_EQ(o.at("J3_peak_percent").get<double>(), peakJ3(xm, xd)) << j;
+            worst = std::max(worst, nrmsJ2(xm, xd));
+        }
+        EXPECT_DOUBLE_EQ(w.at("J2_nrms_percent").get<double>(), worst);
+        first += n;
+    }
+    cfg.set("metrics.keep_series", "off");
+    const RunResult off = Case::chirp(cfg).run();
+    ASSERT_EQ(off.status, RunStatus::Ok) << off.message;
+    const auto& m = off.metrics.json();
+    ASSERT_EQ(m.at("tables_tracking").size(), 2u);
+    for (const auto& o : m.at("tables_tracking")) {
+        const int j = o.at("table").get<int>();
+        const auto xm = ts.get(col("x_table", j)), xd = ts.get(col("x_ref", j));
+        EXPECT_NEAR(o.at("J2_nrms_percent").get<double>(), nrmsJ2(xm, xd), 1e-9 * nrmsJ2(xm, xd)) << j;
+        EXPECT_NEAR(o.at("J3_peak_percent").get<double>(), peakJ3(xm, xd), 1e-9 * peakJ3(xm, xd)) << j;
+    }
+    const auto& whole = r.metrics.json();
+    EXPECT_NEAR(m.at("J2_nrms_percent").get<double>(), whole.at("J2_nrms_percent").get<double>(),
+                1e-9 * whole.at("J2_nrms_percent").get<double>());
+    EXPECT_EQ(m.at("worst_table"), whole.at("worst_table"));
+    EXPECT_EQ(m.at("max_abs_x_table_per_table"), whole.at("max_abs_x_table_per_table"));
+    EXPECT_EQ(m.at("max_carbody_acceleration_m_s2"), whole.at("max_carbody_acceleration_m_s2"));
+    EXPECT_EQ(off.series().rows(), 0u);  // the rows are gone, evaluated window by window
+}
+
+// faults.overrun_probability on several tables: one controller runs every
+// table's law, so an overrun holds every table's command alike: the tables'
+// overrun columns are equal, the count is the overrun updates', and every
+// table's command over an overrun and the samples the busy controller
+// misses is the one before it.
+TEST(CarFaults, AnOverrunHoldsEveryTablesCommandAlike) {
+    Config cfg = carChirp("reference", "2");
+    cfg.set("tables", "4");
+    cfg.set("faults.overrun_probability", "0.05");
+    cfg.set("faults.overrun_samples", "2");
+    const RunResult r = Case::chirp(cfg).run();
+    ASSERT_EQ(r.status, RunStatus::Ok) << r.message;
+    const TimeSeries& ts = r.series();
+    const auto o1 = ts.get("overrun_1");
+    long overruns = 0;
+    for (double v : o1) overruns += v > 0.5 ? 1 : 0;
+    EXPECT_GT(overruns, 20);
+    EXPECT_EQ(r.metrics.json().at("controller_overruns").get<long>(), overruns);
+    for (int j = 2; j <= 4; ++j) EXPECT_EQ(ts.get(col("overrun", j)), o1) << j;
+    for (int j = 1; j <= 4; ++j) {
+        const auto u = ts.get(col("u_cmd", j));
+        for (size_t k = 1; k + 1 < u.size(); ++k)
+            if (o1[k] > 0.5) {  // held over [t_k, t_k+2): the busy controller misses k + 1
+                EXPECT_EQ(u[k], u[k - 1]) << j << " " << k;
+                EXPECT_EQ(u[k + 1], u[k - 1]) << j << " " << k;
+            }
+    }
+}
+
+namespace {
+
+Config carVbi(const std::string& load) {
+    declareAllParameters();
+    Config cfg;
+    cfg.set("specimen", "car");
+    cfg.set("tables", "4");
+    cfg.set("controller", "none");
+    cfg.set("sensors.noise", "off");
+    cfg.set("engine", "reference");
+    cfg.set("bridge.spans", "32,32");
+    cfg.set("load", load);
+    return cfg;
+}
+
+}  // namespace
+
+// load = moving-force with the car: every axle carries load.force (F_I_i =
+// F at every sample), and on the linear bridge twice the force deflects it
+// twice as much. Needs i33-sub's substructure (the car's axles carrying
+// load.force).
+TEST(CarMovingForce, EveryAxleCarriesLoadForceAndTheBridgeIsLinearInIt) {
+    Config cfg = carVbi("moving-force");
+    cfg.set("load.force", "30000");
+    const RunResult one = Case::vbi(cfg).run();
+    ASSERT_EQ(one.status, RunStatus::Ok) << one.message;
+    for (int i = 1; i <= 4; ++i)
+        for (double F : one.series().get(col("F_I", i))) ASSERT_NEAR(F, 30000.0, 1e-9 * 30000.0) << i;
+    cfg.set("load.force", "60000");
+    const RunResult two = Case::vbi(cfg).run();
+    ASSERT_EQ(two.status, RunStatus::Ok) << two.message;
+    const auto w1 = one.series().get("midspan_1"), w2 = two.series().get("midspan_1");
+    ASSERT_EQ(w1.size(), w2.size());
+    double worst = 0;
+    for (size_t k = 0; k < w1.size(); ++k) worst = std::max(worst, std::abs(w2[k] - 2 * w1[k]));
+    EXPECT_GT(peakOf(w1), 0.0);
+    EXPECT_LT(worst, 1e-9 * peakOf(w2));
+}
+
+// train behind the car: its loads add to the car's on the linear bridge.
+// With every load a constant force (load = moving-force, train = constant)
+// the midspan deflection of car and train is the car's alone plus the
+// train's alone (the car's force 0) over the car's run. Needs the branches
+// that make the substructure carry the train's axles with the car (i33-sub)
+// and load.force per axle.
+TEST(CarTrain, TheTrainsLoadsAddToTheCarsOnTheLinearBridge) {
+    Config cfg = carVbi("moving-force");
+    cfg.set("load.force", "40000");
+    const RunResult car = Case::vbi(cfg).run();
+    cfg.set("train", "constant");
+    cfg.set("train.cars", "2");
+    const RunResult both = Case::vbi(cfg).run();
+    cfg.set("load.force", "0");
+    const RunResult train = Case::vbi(cfg).run();
+    for (const RunResult* r : {&car, &both, &train}) ASSERT_EQ(r->status, RunStatus::Ok) << r->message;
+    const auto a = car.series().get("midspan_1"), b = both.series().get("midspan_1"),
+               t = train.series().get("midspan_1");
+    ASSERT_GT(b.size(), a.size());  // the consist is longer than the car
+    ASSERT_EQ(b.size(), t.size());
+    double worst = 0;
+    for (size_t k = 0; k < a.size(); ++k) worst = std::max(worst, std::abs(b[k] - a[k] - t[k]));
+    EXPECT_GT(peakOf(t), 0.5 * peakOf(a));  // the train loads the bridge
+    EXPECT_LT(worst, 1e-9 * peakOf(b));
 }

@@ -60,7 +60,9 @@ TEST(UnreadKeys, OnTheCommandLineTheyAreRefusedNamingTheKeyThatMakesThemUnread) 
         {"modes --car.body_mass 40000", {"car.body_mass", "specimen = quarter"}, false},
         {"chirp --realtime.priority 50" + kShortChirp, {"realtime.priority", "realtime = off"}},
         {"chirp --realtime.overrun stop" + kShortChirp, {"realtime.overrun", "realtime = off"}},
-        {"vbi --engine reference --specimen car --load.force 1000", {"load.force", "specimen = car"}},
+        {"vbi --engine reference --specimen car --load.force 1000", {"load.force", "load = quarter-vehicle"}},
+        {"vbi --engine reference --specimen car --train constant --train.physical_axle 2",
+         {"train.physical_axle", "specimen = car"}},
         {"vbi --engine reference --load.force 1000", {"load.force", "load = quarter-vehicle"}},
         {"robustness --samples 1 --tables 2", {"tables", "specimen = quarter"}},
     });
@@ -172,10 +174,34 @@ TEST(SignalNames, APlugInsSignalNamedLikeAColumnOrHoldingACommaIsRefusedBeforeAn
 
 TEST(CarCommands, WhatCannotRunTheCarIsRefusedNamingSpecimenBeforeAFileIsWritten) {
     expectRefused({
-        {"excite --specimen car", {"specimen", "one table"}},
-        {"excite --specimen car --tables 1", {"specimen", "one table"}},
         {"study --specimen car", {"specimen", "studies/car.ini"}},
+        {"excite --specimen car --tables 2 --excite.table 3", {"excite.table", "'3'", "2"}},
+        {"excite --excite.table 2", {"excite.table", "'2'", "1"}},
     });
+}
+
+// excite --specimen car: the one excitation drives every table (the same
+// x_ref_j on each), or with excite.table = i table i alone, the others'
+// references 0; the driven table's reference is the same signal either way.
+TEST(CarCommands, ExciteDrivesEveryTableOrTheChosenOne) {
+    const std::string dir = tempPath("car_excite");
+    fs::remove_all(dir);
+    const std::string args = "excite --specimen car --tables 2 --engine reference --excite.duration 1 --out ";
+    std::string err;
+    ASSERT_EQ(runVrths(args + dir + "/all", &err), 0) << err;
+    ASSERT_EQ(runVrths(args + dir + "/two --excite.table 2", &err), 0) << err;
+    const TimeSeries all = TimeSeries::readCsv(dir + "/all/timeseries.csv");
+    const TimeSeries two = TimeSeries::readCsv(dir + "/two/timeseries.csv");
+    const auto x1 = all.get("x_ref_1");
+    EXPECT_GT(*std::max_element(x1.begin(), x1.end()), 1e-3);  // the 2 mm excitation
+    EXPECT_EQ(all.get("x_ref_2"), x1);
+    EXPECT_EQ(two.get("x_ref_2"), x1);
+    for (double x : two.get("x_ref_1")) ASSERT_EQ(x, 0.0);
+    EXPECT_GT(maxAbsColumn(two, "x_table_1"), 0.0);  // moved through the car alone
+    const std::string metrics = slurp(dir + "/two/metrics.json");
+    EXPECT_EQ(jsonRaw(metrics, "reference"), "excite:chirp") << metrics;
+    EXPECT_EQ(jsonRaw(metrics, "worst_table"), "2") << metrics;
+    fs::remove_all(dir);
 }
 
 TEST(UnreadKeys, ASweepsCasesMayLeaveAStudysKeyUnreadInProcessAndIsolated) {

@@ -101,8 +101,8 @@ const std::vector<CommandSpec>& commands() {
          [](const CommandLine& cl, int, char**) { return runTuneCommand(cl); }, withReferenceEngineByDefault},
         {"excite",
          "record an identification test on the simulated table: --signal chirp|multisine|prbs open loop, "
-         "bare "
-         "table (timeseries.csv, metrics.json, config.ini)",
+         "bare table by default; --specimen car: every table, or table excite.table alone (timeseries.csv, "
+         "metrics.json, config.ini)",
          V{"config", "out", "plugin", "signal"},
          [](const std::string& k) {
              return !vbiOnly(k) && !chirpOnly(k) && !robustnessOnly(k) && !sweepOnly(k) && linkless(k);

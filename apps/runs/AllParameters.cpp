@@ -34,13 +34,11 @@ std::vector<UnreadKey> unreadKeys(const Config& cfg) {
         !(has("link.mode") && cfg.getString("link.mode") == "realtime"))
         for (const char* key : {"realtime.priority", "realtime.overrun"})
             if (has(key)) unread.push_back({key, "realtime", "only realtime = on, the paced run, reads it"});
-    if (has("load.force") && has("load") && has("specimen")) {
-        if (cfg.getString("specimen") == "car")
-            unread.push_back(
-                {"load.force", "specimen", "the car's moving loads are its axle weights, car.*"});
-        else if (cfg.getString("load") != "moving-force")
-            unread.push_back({"load.force", "load", "only load = moving-force reads it"});
-    }
+    if (has("train.physical_axle") && has("specimen") && cfg.getString("specimen") == "car")
+        unread.push_back(
+            {"train.physical_axle", "specimen", "the car's four axles are the consist's physical ones"});
+    if (has("load.force") && has("load") && cfg.getString("load") != "moving-force")
+        unread.push_back({"load.force", "load", "only load = moving-force reads it"});
     return unread;
 }
 

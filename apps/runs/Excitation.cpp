@@ -34,7 +34,11 @@ const ParamList<ExcitationParams>& ExcitationParams::params() {
             .real("excite.duration", &E::duration, "s", "excite: length of the identification record",
                   positive)
             .real("excite.period", &E::period, "s",
-                  "excite: period of the multisine (its lines are 1/period apart)", positive);
+                  "excite: period of the multisine (its lines are 1/period apart)", positive)
+            .integer("excite.table", &E::table, "-",
+                     "excite: the table driven (specimen = car): 0 every table, i table i alone (the "
+                     "others' references 0)",
+                     ParamCheck::NonNegative);
     return list;
 }
 
@@ -97,23 +101,27 @@ std::vector<double> excitationSamples(ExcitationKind kind, const ExcitationParam
 }
 
 double ExcitationReference::reference(long k, double, const Measurement&) {
-    if (m_samples.empty()) return 0.0;
+    if (m_samples.empty() || !driven(0)) return 0.0;
     return m_samples[size_t(std::clamp(k, 0L, long(m_samples.size()) - 1))];
 }
 
+void ExcitationReference::references(long k, double, const Measurement*, double* xr) {
+    const double x =
+        m_samples.empty() ? 0.0 : m_samples[size_t(std::clamp(k, 0L, long(m_samples.size()) - 1))];
+    for (size_t j = 0; j < m_tables; ++j) xr[j] = driven(j) ? x : 0.0;
+}
+
 Config excitationCaseConfig(const Config& cfg) {
-    ExcitationParams::fromConfig(cfg);  // validates the excite.* keys first
-    // The test records one table's response to one excitation (the fits of
-    // vrths identify are one table's): the car's tables are not one table.
-    if (PlantParams::fromConfig(cfg).isCar())
-        throw ConfigError("specimen", cfg.getString("specimen"),
-                          "the identification test drives one table (specimen = quarter or off; the car "
-                          "stands on " +
-                              cfg.getString("tables") + " tables)");
+    const ExcitationParams p = ExcitationParams::fromConfig(cfg);  // validates the excite.* keys first
+    const int tables = PlantParams::fromConfig(cfg).numTables();
+    if (p.table > tables)
+        throw ConfigError("excite.table", cfg.getString("excite.table"),
+                          "names a table beyond the plant's " + std::to_string(tables));
     Config c = cfg;
     c.set("chirp.duration", cfg.getString("excite.duration"));
     c.set("chirp.f0", cfg.getString("excite.f0"));
     c.set("chirp.f1", cfg.getString("excite.f1"));
+    c.set("chirp.table", cfg.getString("excite.table"));
     return c;
 }
 
@@ -126,7 +134,8 @@ RunResult runExcitation(const Config& cfg, ExcitationKind kind, const RunOutput&
     const ExcitationParams p = ExcitationParams::fromConfig(cfg);
     const Case c = Case::chirp(excitationCaseConfig(cfg));
     ExcitationReference reference(excitationSamples(kind, p, c.lastSample() + 1, c.engine().samplePeriod(),
-                                                    static_cast<unsigned long>(cfg.getInt("run.seed"))));
+                                                    static_cast<unsigned long>(cfg.getInt("run.seed"))),
+                                  size_t(c.plant().numTables()), p.table);
     RunHooks hooks;
     hooks.reference = &reference;
     hooks.referenceName = std::string("excite:") + excitationName(kind);

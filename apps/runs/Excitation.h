@@ -6,6 +6,11 @@
 // (on by default). The run directory is an ordinary one (timeseries.csv,
 // metrics.json, config.ini), the recording `vrths identify` reads.
 //
+// Several tables (specimen = car): the one excitation drives every table
+// (excite.table = 0, the default) or table excite.table alone, the others'
+// references 0 (their response is the coupling through the car); the
+// columns are the car's (x_ref_j, x_table_j ...: docs/OUTPUTS.md).
+//
 // Signals (docs/MODEL.md section 12), sampled at t_k = k T_s, amplitude A =
 // excite.amplitude [m], band f0..f1 = excite.f0..excite.f1 [Hz]:
 //   chirp      logarithmic sweep x_e = A sin(phi(t)), instantaneous frequency
@@ -41,6 +46,7 @@ struct ExcitationParams {
     double f1 = 20.0;          ///< highest frequency [Hz] (chosen: beyond the 7.2 Hz poles of Eq. 5)
     double duration = 20.0;    ///< record length [s]
     double period = 2.0;       ///< multisine period [s]
+    long table = 0;            ///< the table driven (1-based; 0: every table)
     static ExcitationParams fromConfig(const Config& cfg);
     /// The excite.* keys: declarations and reader (Excitation.cpp).
     static const ParamList<ExcitationParams>& params();
@@ -54,20 +60,28 @@ std::vector<ParamSpec> excitationParameterSpecs();
 std::vector<double> excitationSamples(ExcitationKind kind, const ExcitationParams& p, long n, double Ts,
                                       unsigned long seed);
 
-/// The excitation as a reference source: x_e[k] at sample k (the last value
-/// beyond the end).
+/// The excitation as a reference source of `tables` tables: x_e[k] at
+/// sample k (the last value beyond the end) for every table (table = 0) or
+/// for table `table` (1-based) alone, 0 for the others.
 class ExcitationReference : public ReferenceSource {
 public:
-    explicit ExcitationReference(std::vector<double> samples) : m_samples(std::move(samples)) {}
+    explicit ExcitationReference(std::vector<double> samples, size_t tables = 1, long table = 0)
+        : m_samples(std::move(samples)), m_tables(tables), m_table(table) {}
     double reference(long k, double, const Measurement&) override;
+    size_t channels() const override { return m_tables; }
+    void references(long k, double t, const Measurement* y, double* xr) override;
 
 private:
+    bool driven(size_t j) const { return m_table == 0 || size_t(m_table) == j + 1; }
     std::vector<double> m_samples;
+    size_t m_tables;
+    long m_table;
 };
 
 /// The chirp case's configuration for an excitation test: cfg with
-/// chirp.duration, chirp.f0, chirp.f1 set from the excite.* keys (the FEI
-/// band is the excitation's band). ConfigError on bad input.
+/// chirp.duration, chirp.f0, chirp.f1, chirp.table set from the excite.*
+/// keys (the FEI band is the excitation's band). ConfigError on bad input
+/// (excite.table beyond the plant's tables).
 Config excitationCaseConfig(const Config& cfg);
 
 /// The comment line at the head of an excitation test's config.ini: how to

@@ -36,7 +36,7 @@
 #include <map>
 #include <random>
 
-#include "CarRun.h"
+#include "TableMetrics.h"
 #include "bridge/ModalBridge.h"
 #include "controllers/loop/Interrupt.h"
 #include "models/Metrics.h"
@@ -212,7 +212,7 @@ RobustnessResult runRobustness(const Config& cfg, CaseCommand runCase, long samp
         o.limit = r.run.stop ? r.run.stop->reason : "";
         if (nominalPlant.isCar()) {
             // The worst table's J1-J3 (each the largest over the tables, as
-            // a car chirp's metrics.json) and wheel-set errors (CarRun.h).
+            // a car chirp's metrics.json) and wheel-set errors (TableMetrics.h).
             o.errors = {-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
             for (int j = 0; j < nominalPlant.numTables(); ++j) {
                 const auto xm = r.series().get(tableColumn("x_table", j)),

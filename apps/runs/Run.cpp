@@ -12,8 +12,8 @@
 #include <map>
 #include <stdexcept>
 
-#include "CarRun.h"
 #include "MatFile.h"
+#include "TableMetrics.h"
 #include "apps/engines/SampledStandard.h"
 #include "apps/engines/SimbodyBuild.h"
 #include "apps/link/Pacer.h"
@@ -27,6 +27,7 @@
 #include "models/Files.h"
 #include "models/FrequencyMetrics.h"
 #include "models/Metrics.h"
+#include "models/Specimen.h"
 #include "models/StepMetrics.h"
 #include "models/TableScale.h"
 
@@ -243,9 +244,6 @@ void prepareOutputDir(const std::string& dir, const std::vector<std::string>& ow
 void Case::readWindows(const Config& c) {
     const double window = c.getReal("metrics.window");
     m_keepSeries = c.getFlag("metrics.keep_series");
-    if (window > 0 && m_plant.isCar())
-        throw ConfigError("metrics.window", c.getString("metrics.window"),
-                          "windows are evaluated for one table (specimen = car: 0)");
     if (window > 0) {
         const double rows = window * m_engine.rateHz;
         if (!(rows <= 1e8) || rows < 2.0 * m_maxLag * m_engine.rateHz + 2)
@@ -282,8 +280,8 @@ std::string longRunKey(const Config& c, CaseCommand command, const PlantParams& 
         keys = {{"chirp.duration", false}, {"chirp.repeat", false}};
     } else {
         if (plant.isCar()) keys = {{"car.half_bogie_spacing", false}, {"car.half_wheelbase", false}};
-        if (!plant.isCar() && c.getString("train") != "off")
-            keys = {{"train.cars", false}, {"train.car_length", false}};
+        if (c.getString("train") != "off")
+            for (const char* key : {"train.cars", "train.car_length"}) keys.push_back({key, false});
         for (const char* key : {"bridge.spans", "run.approach", "run.lead_out"}) keys.push_back({key, false});
         keys.push_back({"run.speed_kmh", true});
     }
@@ -321,9 +319,6 @@ Case::Case(CaseCommand command, const Config& cfg, bool compareStandard)
     m_controllerName = c.getString("controller");
     m_model = vbiModelOf(m_controllerName);
     m_ctx = controllerContext(m_controllerName, c, m_engine.samplePeriod());
-    if (m_plant.isCar() && m_plant.tables > 1 && m_faults.overrunProbability > 0)
-        throw ConfigError("faults.overrun_probability", c.getString("faults.overrun_probability"),
-                          "is not modelled for several tables (an overrun would hold every table's law)");
     std::unique_ptr<Controller> probe;
     std::unique_ptr<MultiChannelController> probeTables;
     if (m_model != VbiModel::Rths) {
@@ -334,18 +329,16 @@ Case::Case(CaseCommand command, const Config& cfg, bool compareStandard)
             throw ConfigError(
                 "controller", m_controllerName,
                 "the standard model is a vehicle-bridge coupling (vrths vbi), not a table controller");
-    } else if (m_plant.isCar()) {
-        probeTables = makeTablesController();  // validates the controller's own keys
-    } else {
-        probe = makeController();  // validates the controller's own keys
     }
     // The loop's own columns (the first sample's, before the signals).
-    const LoopColumns columns =
-        m_plant.isCar() ? carColumns() : LoopColumns::quarter(m_plant.vehicle.massNames());
-    const std::vector<std::string> ownColumns =
-        loopOwnColumns(columns, size_t(m_plant.numTables()),
-                       m_plant.isCar() ? columns.displacements.size() : size_t(m_plant.numMasses()),
-                       !m_plant.isCar(), m_faults);
+    const SpecimenDescription specimen = describeSpecimen(m_plant);
+    const LoopColumns columns = specimenColumns(specimen);
+    if (m_model == VbiModel::Rths && columns.numbered)
+        probeTables = makeTablesController();  // validates the controller's own keys
+    else if (m_model == VbiModel::Rths)
+        probe = makeController();
+    const std::vector<std::string> ownColumns = loopOwnColumns(
+        columns, size_t(m_plant.numTables()), size_t(specimen.numCoordinates()), !columns.numbered, m_faults);
     // The signals a built controller records, checked before anything is
     // written (the loop checks them again against every column at the first
     // sample: the reference's signals, an outside controller's).
@@ -399,7 +392,7 @@ Case::Case(CaseCommand command, const Config& cfg, bool compareStandard)
     // twice that with the standard model's comparison.
     double width = double(ownColumns.size() + signals.size());
     if (command == CaseCommand::Vbi)
-        width += double(m_vbi.bridge.spans.size()) + (m_plant.isCar() ? 13.0 : 5.0);
+        width += double(m_vbi.bridge.spans.size()) + 2.0 + 3.0 * double(specimen.numWheelsets());
     if (m_realtime.enabled) width += 3.0;
     const double rows = m_keepSeries ? double(m_lastSample + 1) : double(m_windowRows);
     const double bytes = rows * width * 8.0 * (m_compare ? 2.0 : 1.0);
@@ -462,11 +455,27 @@ std::unique_ptr<MultiChannelController> Case::makeTablesController() const {
 
 namespace {
 
-/// The track under the wheel seen by the standard model (no controller).
+/// The track under each table seen by the standard models (no controller):
+/// each table's reference is its own displacement.
 class StandardTrack : public ReferenceSource {
 public:
+    explicit StandardTrack(size_t tables) : m_tables(tables) {}
     double reference(long, double, const Measurement& y) override { return y.x_table; }
+    size_t channels() const override { return m_tables; }
+    void references(long, double, const Measurement* y, double* xr) override {
+        for (size_t j = 0; j < m_tables; ++j) xr[j] = y[j].x_table;
+    }
+
+private:
+    size_t m_tables;
 };
+
+/// `none` on every table (the standard models' loops record only).
+std::unique_ptr<MultiChannelController> noneOnTables(size_t tables) {
+    std::vector<std::unique_ptr<Controller>> laws;
+    for (size_t j = 0; j < tables; ++j) laws.push_back(std::make_unique<NoneController>());
+    return std::make_unique<DecentralizedController>(std::move(laws));
+}
 
 LoopResult collectLoop(SampledLoop& loop, EngineStats stats, const WallClockPacer* pacer) {
     if (loop.refusal()) std::rethrow_exception(loop.refusal());  // a signal's name: bad input, no row
@@ -486,15 +495,42 @@ LoopResult collectLoop(SampledLoop& loop, EngineStats stats, const WallClockPace
     return r;
 }
 
+/// The bridge substructure of a vbi case's specimen: its axles' interface
+/// forces to the bridge, each table's reference from its axles' track.
+std::unique_ptr<ReferenceSource> makeSubstructure(const StandardVbiSetup& v, const PlantParams& simulated,
+                                                  double Ts) {
+    if (simulated.isCar())
+        return std::make_unique<CarSubstructure>(v.bridge, v.vbi, simulated, v.irregularity, Ts);
+    return std::make_unique<VbiSubstructure>(v.bridge, v.vbi, simulated, v.irregularity, Ts);
+}
+
 }  // namespace
 
-LoopResult Case::runRths(SampledLoop& loop, const PlantParams& simulated,
-                         const std::function<void(SampledLoop&)>& attach, const WallClockPacer* pacer) const {
-    loop.setLimits(m_limits);
-    loop.setFaults(m_faults);
-    attach(loop);
-    EngineStats stats = runEngine(m_engine, simulated, loop, m_lastSample);
-    return collectLoop(loop, std::move(stats), pacer);
+LoopColumns specimenColumns(const SpecimenDescription& specimen) {
+    LoopColumns c;
+    c.numbered = specimen.numWheelsets() > 1;
+    for (const std::string& name : specimen.coordinateNames()) {
+        c.displacements.push_back(name);
+        // x_<body> -> a_<body>, theta_<body> -> alpha_<body>
+        c.accelerations.push_back(name.rfind("theta_", 0) == 0 ? "alpha_" + name.substr(6)
+                                                               : "a_" + name.substr(2));
+    }
+    return c;
+}
+
+std::unique_ptr<MultiChannelController> Case::tablesLaw(VbiModel model, bool numbered, const RunHooks& hooks,
+                                                        std::unique_ptr<Controller>& single) const {
+    const size_t N = size_t(m_plant.numTables());
+    if (model != VbiModel::Rths) return noneOnTables(N);
+    if (hooks.controller) {
+        if (N > 1)
+            throw ConfigError("controller", hooks.controllerName,
+                              "one outside controller cannot run " + std::to_string(N) + " tables");
+        return std::make_unique<DecentralizedController>(*hooks.controller);
+    }
+    if (numbered) return makeTablesController();
+    single = makeController();  // the one table's law, its signals unnumbered
+    return std::make_unique<DecentralizedController>(*single);
 }
 
 LoopResult Case::runLoop(VbiModel model, const PlantParams& simulated, CsvStream* stream,
@@ -503,129 +539,50 @@ LoopResult Case::runLoop(VbiModel model, const PlantParams& simulated, CsvStream
     // Made here, in the thread that runs the loop: realtime.priority applies to it.
     std::unique_ptr<WallClockPacer> pacer;
     if (paced) pacer = std::make_unique<WallClockPacer>(m_engine.samplePeriod(), m_realtime);
-    const auto collect = [&pacer](SampledLoop& loop, EngineStats stats) {
-        return collectLoop(loop, std::move(stats), pacer.get());
-    };
-    const auto attach = [&](SampledLoop& loop) {
-        loop.streamTo(stream);
-        loop.paceWith(pacer.get());
-        if (progress) loop.progress = progress;
-        if (onWindow) loop.setWindows(m_windowRows, m_keepSeries, onWindow);
-    };
-    if (simulated.isCar()) return runCarLoop(model, simulated, hooks, attach, pacer.get());
-    if (m_command == CaseCommand::Chirp) {
-        const ChirpParams chirp = m_chirp;
-        TimeFunctionReference chirpReference([chirp](double t) { return chirp.at(t); });
-        ReferenceSource& reference = hooks.reference ? *hooks.reference : chirpReference;
-        std::unique_ptr<Controller> made;  // nominal design, fresh state
-        if (!hooks.controller) made = makeController();
-        Controller& law = hooks.controller ? *hooks.controller : *made;
-        SampledLoop loop(law, reference, m_sensors, m_seed, simulated.vehicle.massNames());
-        return runRths(loop, simulated, attach, pacer.get());
-    }
-    // The standard models have ideal sensors; the continuous one has no table
-    // and so no limits (it is the reference solution); numerical checks and
-    // stop requests stay.
-    SensorParams ideal = m_sensors;
-    ideal.noise = false;
-    if (model == VbiModel::StandardSampled) {
-        NoneController none;
-        VbiSubstructure substructure(m_vbi.bridge, m_vbi.vbi, simulated, m_vbi.irregularity,
-                                     m_engine.samplePeriod());
-        SampledLoop loop(none, substructure, ideal, m_seed, simulated.vehicle.massNames());
-        attach(loop);
-        EngineStats stats = runSampledStandardEngine(m_engine, simulated, loop, m_lastSample);
-        return collect(loop, std::move(stats));
-    }
-    if (model == VbiModel::Standard) {
-        NoneController none;
-        StandardTrack track;
-        SampledLoop loop(none, track, ideal, m_seed, simulated.vehicle.massNames());
-        attach(loop);
-        EngineStats stats = runStandardEngine(m_engine, simulated, m_vbi, loop, m_lastSample);
-        return collect(loop, std::move(stats));
-    }
-    // The substructure's Eq. 12 uses the simulated vehicle's masses.
-    std::unique_ptr<Controller> made;
-    if (!hooks.controller) made = makeController();
-    Controller& law = hooks.controller ? *hooks.controller : *made;
-    VbiSubstructure substructure(m_vbi.bridge, m_vbi.vbi, simulated, m_vbi.irregularity,
-                                 m_engine.samplePeriod());
-    ReferenceSource& numerical = hooks.substructure ? *hooks.substructure : substructure;
-    SampledLoop loop(law, numerical, m_sensors, m_seed, simulated.vehicle.massNames());
-    return runRths(loop, simulated, attach, pacer.get());
-}
-
-namespace {
-
-/// The track under each table seen by the car's standard model (no controller).
-class CarStandardTrack : public ReferenceSource {
-public:
-    explicit CarStandardTrack(size_t tables) : m_tables(tables) {}
-    double reference(long, double, const Measurement& y) override { return y.x_table; }
-    size_t channels() const override { return m_tables; }
-    void references(long, double, const Measurement* y, double* xr) override {
-        for (size_t j = 0; j < m_tables; ++j) xr[j] = y[j].x_table;
-    }
-
-private:
-    size_t m_tables;
-};
-
-/// `none` on every table (the standard models' loops record only).
-DecentralizedController noneOnTables(size_t tables) {
-    std::vector<std::unique_ptr<Controller>> laws;
-    for (size_t j = 0; j < tables; ++j) laws.push_back(std::make_unique<NoneController>());
-    return DecentralizedController(std::move(laws));
-}
-
-}  // namespace
-
-LoopResult Case::runCarLoop(VbiModel model, const PlantParams& simulated, const RunHooks& hooks,
-                            const std::function<void(SampledLoop&)>& attach,
-                            const WallClockPacer* pacer) const {
     const size_t N = size_t(simulated.numTables());
-    const LoopColumns columns = carColumns();
-    if (m_command == CaseCommand::Vbi && model != VbiModel::Rths) {
-        // The standard models: ideal tables and sensors (as the quarter vehicle's).
-        SensorParams ideal = m_sensors;
-        ideal.noise = false;
-        DecentralizedController none = noneOnTables(N);
-        if (model == VbiModel::StandardSampled) {
-            CarSubstructure substructure(m_vbi.bridge, m_vbi.vbi, simulated, m_vbi.irregularity,
-                                         m_engine.samplePeriod());
-            SampledLoop loop(none, substructure, ideal, m_seed, columns);
-            attach(loop);
-            EngineStats stats = runSampledStandardEngine(m_engine, simulated, loop, m_lastSample);
-            return collectLoop(loop, std::move(stats), pacer);
-        }
-        CarStandardTrack track(N);
-        SampledLoop loop(none, track, ideal, m_seed, columns);
-        attach(loop);
-        EngineStats stats = runStandardEngine(m_engine, simulated, m_vbi, loop, m_lastSample);
-        return collectLoop(loop, std::move(stats), pacer);
-    }
-    std::unique_ptr<MultiChannelController> law;
-    if (hooks.controller) {
-        if (N > 1)
-            throw ConfigError("controller", hooks.controllerName,
-                              "one outside controller cannot run " + std::to_string(N) + " tables");
-        law = std::make_unique<DecentralizedController>(*hooks.controller);
+    const LoopColumns columns = specimenColumns(describeSpecimen(simulated));
+    std::unique_ptr<Controller> single;  // nominal design, fresh state
+    const std::unique_ptr<MultiChannelController> law = tablesLaw(model, columns.numbered, hooks, single);
+    // The tables' references: the chirp (or the caller's), the standard
+    // model's track, or the bridge substructure (the caller's, or the
+    // simulated specimen's: its interface force uses the simulated masses).
+    std::unique_ptr<ReferenceSource> own;
+    ReferenceSource* reference = nullptr;
+    if (m_command == CaseCommand::Chirp) {
+        if (!hooks.reference) own = std::make_unique<TablesChirp>(m_chirp, N);
+        reference = hooks.reference ? hooks.reference : own.get();
+    } else if (model == VbiModel::Standard) {
+        own = std::make_unique<StandardTrack>(N);
+        reference = own.get();
     } else {
-        law = makeTablesController();
+        if (model == VbiModel::StandardSampled || !hooks.substructure)
+            own = makeSubstructure(m_vbi, simulated, m_engine.samplePeriod());
+        reference = own ? own.get() : hooks.substructure;
     }
-    TablesChirp chirp(m_chirp, N);
-    std::unique_ptr<CarSubstructure> substructure;
-    if (m_command == CaseCommand::Vbi)
-        substructure = std::make_unique<CarSubstructure>(m_vbi.bridge, m_vbi.vbi, simulated,
-                                                         m_vbi.irregularity, m_engine.samplePeriod());
-    ReferenceSource& reference = substructure ? *substructure : hooks.reference ? *hooks.reference : chirp;
-    if (reference.channels() != N)
+    if (reference->channels() != N)
         throw ConfigError("reference", hooks.referenceName,
-                          "gives " + std::to_string(reference.channels()) +
-                              " table(s) a reference, the car has " + std::to_string(N));
-    SampledLoop loop(*law, reference, m_sensors, m_seed, columns);
-    return runRths(loop, simulated, attach, pacer);
+                          "gives " + std::to_string(reference->channels()) + " table(s) a reference, the " +
+                              "plant has " + std::to_string(N));
+    // The standard models have ideal sensors; the continuous one has no
+    // table and so no limits (it is the reference solution); numerical
+    // checks and stop requests stay.
+    SensorParams sensors = m_sensors;
+    if (model != VbiModel::Rths) sensors.noise = false;
+    SampledLoop loop(*law, *reference, sensors, m_seed, columns);
+    if (model == VbiModel::Rths) {
+        loop.setLimits(m_limits);
+        loop.setFaults(m_faults);
+    }
+    loop.streamTo(stream);
+    loop.paceWith(pacer.get());
+    if (progress) loop.progress = progress;
+    if (onWindow) loop.setWindows(m_windowRows, m_keepSeries, onWindow);
+    EngineStats stats = model == VbiModel::Standard
+                            ? runStandardEngine(m_engine, simulated, m_vbi, loop, m_lastSample)
+                        : model == VbiModel::StandardSampled
+                            ? runSampledStandardEngine(m_engine, simulated, loop, m_lastSample)
+                            : runEngine(m_engine, simulated, loop, m_lastSample);
+    return collectLoop(loop, std::move(stats), pacer.get());
 }
 
 namespace {
@@ -647,13 +604,21 @@ void syncToDisk(const std::string& path) {
 
 /// A run evaluated window by window (metrics.window; docs/MODEL.md section
 /// 9): each window's criteria (chirp runs: J1-J3 and the mean positions;
-/// vbi runs: the table's mean and peak), and for the whole run the peaks of
-/// the named columns and (chirp) J2 and J3 merged from the windows' moments,
-/// which is what a run with metrics.keep_series = off reports, its rows being
-/// gone.
+/// vbi runs: the table's mean and peak; on numbered tables each tracked
+/// table's under "tables", the worst J1-J3 at the window's top), and for the
+/// whole run the peaks of the named columns and (chirp) each tracked
+/// table's J2 and J3 merged from the windows' moments, which is what a run
+/// with metrics.keep_series = off reports, its rows being gone.
 class RunWindows {
 public:
-    RunWindows(bool tracking, double Ts, double maxLag) : m_tracking(tracking), m_Ts(Ts), m_maxLag(maxLag) {}
+    /// tracked: the tables evaluated (0-based; a chirp with chirp.table = i: i - 1 alone).
+    RunWindows(bool tracking, LoopColumns columns, std::vector<int> tracked, double Ts, double maxLag)
+        : m_tracking(tracking),
+          m_columns(std::move(columns)),
+          m_tracked(std::move(tracked)),
+          m_merged(m_tracked.size()),
+          m_Ts(Ts),
+          m_maxLag(maxLag) {}
 
     /// Rows first..first+count-1 of ts, the next window of the run.
     void add(const TimeSeries& ts, size_t first, size_t count) {
@@ -667,27 +632,50 @@ public:
             double& peak = m_peaks[ts.columns()[c]];
             for (size_t i = 0; i < count; ++i) peak = std::max(peak, std::abs(ts.at(first + i, int(c))));
         }
-        const std::vector<double> xm = column("x_table");
         nlohmann::ordered_json w;
         w["t_start_s"] = ts.at(first, 0);
         w["t_end_s"] = ts.at(first + count - 1, 0);
         w["samples"] = long(count);
-        if (m_tracking) {
-            const std::vector<double> xd = column("x_ref");
-            m_merged.add(xm, xd);
-            if (count < 2) return;  // a run's last sample alone (k = repeat * T / Ts) is no window
-            w["J1_delay_ms"] = delayJ1(xm, xd, m_Ts, m_maxLag);
-            w["J2_nrms_percent"] = nrmsJ2(xm, xd);
-            w["J3_peak_percent"] = peakJ3(xm, xd);
-            w["mean_x_table_m"] = mean(xm);
-            w["mean_x_ref_m"] = mean(xd);
-            std::vector<double> e(count);
-            for (size_t i = 0; i < count; ++i) e[i] = xm[i] - xd[i];
-            w["mean_error_m"] = mean(e);
+        std::vector<std::vector<double>> xm, xd;
+        for (size_t i = 0; i < m_tracked.size(); ++i) {
+            xm.push_back(column(m_columns.table("x_table", size_t(m_tracked[i]))));
+            if (!m_tracking) continue;
+            xd.push_back(column(m_columns.table("x_ref", size_t(m_tracked[i]))));
+            m_merged[i].add(xm[i], xd[i]);
+        }
+        if (count < 2) return;  // a run's last sample alone (k = repeat * T / Ts) is no window
+        nlohmann::ordered_json tables = nlohmann::ordered_json::array();
+        double J1 = -HUGE_VAL, J2 = -HUGE_VAL, J3 = -HUGE_VAL;
+        for (size_t i = 0; i < m_tracked.size(); ++i) {
+            nlohmann::ordered_json o;
+            if (m_columns.numbered) o["table"] = m_tracked[i] + 1;
+            if (m_tracking) {
+                o["J1_delay_ms"] = delayJ1(xm[i], xd[i], m_Ts, m_maxLag);
+                o["J2_nrms_percent"] = nrmsJ2(xm[i], xd[i]);
+                o["J3_peak_percent"] = peakJ3(xm[i], xd[i]);
+                o["mean_x_table_m"] = mean(xm[i]);
+                o["mean_x_ref_m"] = mean(xd[i]);
+                std::vector<double> e(count);
+                for (size_t k = 0; k < count; ++k) e[k] = xm[i][k] - xd[i][k];
+                o["mean_error_m"] = mean(e);
+                J1 = std::max(J1, o["J1_delay_ms"].get<double>());
+                J2 = std::max(J2, o["J2_nrms_percent"].get<double>());
+                J3 = std::max(J3, o["J3_peak_percent"].get<double>());
+            } else {
+                o["mean_x_table_m"] = mean(xm[i]);
+                o["max_abs_x_table_m"] = maxAbs(xm[i]);
+            }
+            tables.push_back(o);
+        }
+        if (!m_columns.numbered) {
+            w.update(tables[0]);  // the one table's criteria are the window's own
         } else {
-            if (count < 2) return;
-            w["mean_x_table_m"] = mean(xm);
-            w["max_abs_x_table_m"] = maxAbs(xm);
+            if (m_tracking) {
+                w["J1_delay_ms"] = J1;
+                w["J2_nrms_percent"] = J2;
+                w["J3_peak_percent"] = J3;
+            }
+            w["tables"] = tables;
         }
         m_windows.push_back(std::move(w));
     }
@@ -699,9 +687,11 @@ public:
         const auto it = m_peaks.find(column);
         return it == m_peaks.end() ? 0.0 : it->second;
     }
-    /// J2 and J3 over every row: the windows merged (models/Metrics.h).
-    double J2() const { return m_merged.J2(); }
-    double J3() const { return m_merged.J3(); }
+    /// The tracked tables (0-based) and J2, J3 of the i-th over every row:
+    /// the windows merged (models/Metrics.h).
+    const std::vector<int>& tracked() const { return m_tracked; }
+    double J2(size_t i = 0) const { return m_merged[i].J2(); }
+    double J3(size_t i = 0) const { return m_merged[i].J3(); }
 
 private:
     static double mean(const std::vector<double>& x) {
@@ -711,8 +701,10 @@ private:
     }
 
     bool m_tracking;
+    LoopColumns m_columns;
+    std::vector<int> m_tracked;
+    std::vector<WindowedTracking> m_merged;
     double m_Ts, m_maxLag;
-    WindowedTracking m_merged;
     std::map<std::string, double> m_peaks;
     nlohmann::ordered_json m_windows = nlohmann::ordered_json::array();
 };
@@ -798,7 +790,7 @@ RunResult Case::run(const RunOutput& out, const ProgressCallback& progress, cons
         throw ConfigError(
             "reference", hooks.referenceName,
             "only a chirp case takes another reference (a vbi case's is the bridge substructure)");
-    // The car's checks of the hooks, before anything is written (runCarLoop's own stay).
+    // The tables' checks of the hooks, before anything is written (runLoop's own stay).
     const size_t tables = size_t(m_plant.numTables());
     if (hooks.controller && tables > 1)
         throw ConfigError("controller", hooks.controllerName,
@@ -811,39 +803,65 @@ RunResult Case::run(const RunOutput& out, const ProgressCallback& progress, cons
         throw ConfigError("controller", m_controllerName,
                           "another substructure drives a vbi case's table controller only, without the "
                           "comparison");
+    if (hooks.substructure && hooks.substructure->channels() != tables)
+        throw ConfigError("specimen", m_cfg->getString("specimen"),
+                          "the substructure gives " + std::to_string(hooks.substructure->channels()) +
+                              " table(s) a reference, the plant has " + std::to_string(tables));
     return execute(m_plant, &out, progress, hooks);
 }
 
 RunResult Case::runOn(const PlantParams& simulated) const { return execute(simulated, nullptr, {}, {}); }
 
-RunResult Case::execute(const PlantParams& simulated, const RunOutput* out, const ProgressCallback& progress,
-                        const RunHooks& hooks) const {
-    const bool writing = out && !out->dir.empty();
-    const std::string dir = writing ? out->dir : "";
-    std::error_code ec;
-    const bool dirExisted = writing && fs::exists(dir, ec);
-    if (writing) {
-        // A run owns its outputs' names: what an earlier run left there under
-        // them (a killed run's .part, a comparison's standard/, frames) goes
-        // first, so the directory never mixes two runs. Other files stay.
-        prepareOutputDir(dir, runOutputNames());
-        writeFileAtomically(dir + "/config.ini", out->configHeader + m_cfg->toIni());
-        if (m_command == CaseCommand::Vbi && m_vbi.irregularity.kind != IrregularityKind::None)
-            writeFileAtomically(dir + "/track_profile.csv", trackProfileCsv(trackProfileOf(*m_cfg)));
+/// One run of a case (Case::execute), one job per member: the inputs
+/// written, the loops streamed to their files, the metrics of each command,
+/// the comparison with the standard model, and the outputs committed.
+struct CaseExecution {
+    CaseExecution(const Case& c, const PlantParams& simulated, const RunOutput* out,
+                  const ProgressCallback& progress, const RunHooks& hooks)
+        : c(c),
+          simulated(simulated),
+          out(out),
+          progress(progress),
+          hooks(hooks),
+          writing(out && !out->dir.empty()),
+          dir(writing ? out->dir : ""),
+          specimen(describeSpecimen(c.m_plant)),
+          columns(specimenColumns(specimen)),
+          tables(c.m_plant.numTables()),
+          Ts(c.m_engine.samplePeriod()),
+          windows(c.m_command == CaseCommand::Chirp, columns, trackedTables(c), Ts, c.m_maxLag) {}
+
+    /// The tables a run's windows evaluate: every one, or a chirp's driven one.
+    static std::vector<int> trackedTables(const Case& c) {
+        if (c.m_command == CaseCommand::Chirp && c.m_chirp.table > 0) return {int(c.m_chirp.table) - 1};
+        std::vector<int> all;
+        for (int j = 0; j < c.m_plant.numTables(); ++j) all.push_back(j);
+        return all;
     }
-    const char* command = commandName(m_command);
-    std::vector<std::unique_ptr<CsvStream>> streams;  // committed last, the run's own the very last
-    RunWindows windows(m_command == CaseCommand::Chirp, m_engine.samplePeriod(), m_maxLag);
-    const auto runStreamed = [&](VbiModel model, const std::string& csvPath, const std::string& label,
-                                 const SampledLoop::WindowCallback& onWindow = {}, bool paced = false) {
+
+    /// A run owns its outputs' names: what an earlier run left there under
+    /// them (a killed run's .part, a comparison's standard/, frames) goes
+    /// first, so the directory never mixes two runs. Other files stay.
+    void writeInputs() {
+        std::error_code ec;
+        dirExisted = fs::exists(dir, ec);
+        prepareOutputDir(dir, runOutputNames());
+        writeFileAtomically(dir + "/config.ini", out->configHeader + c.m_cfg->toIni());
+        if (c.m_command == CaseCommand::Vbi && c.m_vbi.irregularity.kind != IrregularityKind::None)
+            writeFileAtomically(dir + "/track_profile.csv", trackProfileCsv(trackProfileOf(*c.m_cfg)));
+    }
+
+    LoopResult runStreamed(VbiModel model, const std::string& csvPath, const std::string& label,
+                           const SampledLoop::WindowCallback& onWindow = {}, bool paced = false) {
         std::unique_ptr<CsvStream> csv;
         if (writing && out->timeseries) csv = std::make_unique<CsvStream>(csvPath);
         std::function<void(long, double)> tick;
         if (progress) {
-            const double end = m_duration;
-            tick = [&progress, label, end](long k, double t) { progress(label, k, t, end); };
+            const double end = c.m_duration;
+            const ProgressCallback& report = progress;
+            tick = [&report, label, end](long k, double t) { report(label, k, t, end); };
         }
-        LoopResult r = runLoop(model, simulated, csv.get(), tick, hooks, onWindow, paced);
+        LoopResult r = c.runLoop(model, simulated, csv.get(), tick, hooks, onWindow, paced);
         // Whatever was recorded is kept, also after a trip or a signal: the
         // rows are written now (a write error ends the run here, nothing
         // committed) and renamed to PATH once metrics.json is written.
@@ -853,186 +871,192 @@ RunResult Case::execute(const PlantParams& simulated, const RunOutput* out, cons
             streams.push_back(std::move(csv));
         }
         return r;
-    };
+    }
 
-    RunResult result;
-    result.command = command;
-    result.warnings = m_warnings;
-    if (hooks.controller) {  // the configured controller's design warnings are not this run's
-        result.warnings.clear();
-        if (m_command == CaseCommand::Chirp) {
-            const std::string w = hooks.controller->checkReference(m_chirp.f1);
-            if (!w.empty()) result.warnings.push_back(w);
+    /// The case's own run; realtime = on paces it (a comparison's standard
+    /// model is the reference solution and runs unpaced after it).
+    LoopResult runCase(const std::string& controllerName) {
+        SampledLoop::WindowCallback onWindow;
+        if (c.m_windowRows > 0)
+            onWindow = [this](const TimeSeries& ts, size_t first, size_t count) {
+                windows.add(ts, first, count);
+            };
+        try {
+            return runStreamed(
+                c.m_model, dir + "/timeseries.csv",
+                std::string(commandName(c.m_command)) + " " + controllerName + "/" + c.m_engine.engine,
+                onWindow, c.m_realtime.enabled);
+        } catch (const ConfigError&) {
+            // Refused before its first row (an outside controller's signal
+            // names, SampledLoop::refusal): bad input leaves nothing behind.
+            if (writing) {
+                std::error_code ec;
+                for (const auto& name : runOutputNames()) removeOwned(dir, name);
+                if (!dirExisted && fs::is_empty(dir, ec)) fs::remove(dir, ec);
+            }
+            throw;
         }
     }
-    const std::string controllerName = hooks.controller ? hooks.controllerName : m_controllerName;
-    SampledLoop::WindowCallback onWindow;
-    if (m_windowRows > 0)
-        onWindow = [&windows](const TimeSeries& ts, size_t first, size_t count) {
-            windows.add(ts, first, count);
-        };
-    // realtime = on paces the case's run; a comparison's standard model is
-    // the reference solution and runs unpaced after it.
-    try {
-        result.run = runStreamed(m_model, dir + "/timeseries.csv",
-                                 std::string(command) + " " + controllerName + "/" + m_engine.engine,
-                                 onWindow, m_realtime.enabled);
-    } catch (const ConfigError&) {
-        // Refused before its first row (an outside controller's signal
-        // names, SampledLoop::refusal): bad input leaves nothing behind.
-        if (writing) {
-            for (const auto& name : runOutputNames()) removeOwned(dir, name);
-            if (!dirExisted && fs::is_empty(dir, ec)) fs::remove(dir, ec);
-        }
-        throw;
-    }
-    const LoopResult& run = result.run;
-    const TimeSeries& ts = run.series;
-    JsonObject m = runMetrics(command, *this, run, hooks);
-    const double Ts = m_engine.samplePeriod();
-    RunStatus status = run.stats.status;
-    std::string message = run.stats.message;
-    // A stop request that comes after the loop ended (a loop that ended on
-    // one has answered it): the metrics still to compute are abandoned at
-    // the next checkpoint, each a bounded step (the metrics are O(n log n)).
-    bool signalAnswered = run.stats.status == RunStatus::Interrupted;
-    const auto checkpoint = [&signalAnswered] {
+
+    /// A stop request that comes after the loop ended (a loop that ended on
+    /// one has answered it): the metrics still to compute are abandoned at
+    /// the next checkpoint, each a bounded step (the metrics are O(n log n)).
+    void checkpoint() const {
         if (!signalAnswered && interruptSignal() != 0) throw MetricsInterrupted{};
-    };
-    try {
-        checkpoint();
-        // Without the series (metrics.keep_series = off) the peaks come from the
-        // windows; they are the same numbers.
-        const auto peak = [&](const std::string& column) {
-            return m_keepSeries ? maxAbs(ts.get(column)) : windows.peak(column);
+    }
+
+    // Without the series (metrics.keep_series = off) the peaks come from the
+    // windows; they are the same numbers. Every column is there in process;
+    // another substructure (hooks.substructure) may record fewer of the bridge's.
+    PeakOf peakOf(const TimeSeries& ts) const {
+        return [this, &ts](const std::string& column) {
+            return c.m_keepSeries ? maxAbs(ts.get(column)) : windows.peak(column);
         };
-        if (m_command == CaseCommand::Chirp && !m_keepSeries) {
-            // The rows were evaluated window by window and are gone: what
-            // merges from windows is given for the whole run, J1, FEI and TI
-            // (which need the whole signals) per window only.
-            if (run.samples >= 2) {
-                m.set("J2_nrms_percent", windows.J2()).set("J3_peak_percent", windows.J3());
-                m.set("max_abs_x_ref", peak("x_ref")).set("max_abs_x_table", peak("x_table"));
-                m.set("max_abs_p_load", peak("p_load"));
+    }
+    HasColumn hasOf(const TimeSeries& ts) const {
+        return [this, &ts](const std::string& column) {
+            return c.m_keepSeries ? ts.column(column) >= 0 : windows.has(column);
+        };
+    }
+
+    /// The FEI over the chirp's band (docs/MODEL.md section 9) of x_table
+    /// against x_ref; a run stopped within its first samples has no content there.
+    void addFei(JsonObject& to, const std::vector<double>& xm, const std::vector<double>& xd,
+                const LoopResult& run) const {
+        checkpoint();  // once per table
+        try {
+            const FrequencyEvaluation fei = frequencyEvaluationIndex(xm, xd, Ts, c.m_chirp.f0, c.m_chirp.f1);
+            JsonObject f;
+            f.set("amplitude", fei.amplitude).set("phase_deg", fei.phaseDeg);
+            f.set("equivalent_frequency_hz", fei.equivalentFrequency).set("delay_ms", fei.delayMs);
+            to.set("FEI", f);
+            to.set("FEI_amplitude", fei.amplitude)
+                .set("FEI_phase_deg", fei.phaseDeg)
+                .set("FEI_delay_ms", fei.delayMs);
+        } catch (const std::invalid_argument& ex) {
+            // Another reference need not fill the chirp's band.
+            if (run.stats.status == RunStatus::Ok && !hooks.reference) throw;
+            to.set("FEI_unavailable", ex.what());
+        }
+    }
+
+    /// A chirp run whose rows were evaluated window by window and are gone:
+    /// what merges from windows is given for the whole run, J1, FEI, TI and
+    /// the coupling (which need the whole signals) per window only.
+    void windowedChirpMetrics(JsonObject& m, const LoopResult& run) const {
+        if (run.samples < 2) return;
+        const PeakOf peak = peakOf(run.series);
+        if (!columns.numbered) {
+            m.set("J2_nrms_percent", windows.J2()).set("J3_peak_percent", windows.J3());
+            m.set("max_abs_x_ref", peak("x_ref")).set("max_abs_x_table", peak("x_table"));
+            m.set("max_abs_p_load", peak("p_load"));
+            return;
+        }
+        addBodyPeaks(m, specimen, peak);
+        addTablePeaks(m, columns, tables, peak);
+        nlohmann::ordered_json per = nlohmann::ordered_json::array();
+        double J2 = -HUGE_VAL, J3 = -HUGE_VAL;
+        int worst = windows.tracked().front();
+        for (size_t i = 0; i < windows.tracked().size(); ++i) {
+            JsonObject o;
+            o.set("table", windows.tracked()[i] + 1);
+            o.set("J2_nrms_percent", windows.J2(i)).set("J3_peak_percent", windows.J3(i));
+            if (windows.J2(i) > J2) {
+                J2 = windows.J2(i);
+                worst = windows.tracked()[i];
             }
-        } else if (m_command == CaseCommand::Chirp) {
-            // Frequency-domain evaluation index over the chirp's band (docs/MODEL.md
-            // section 9); a run stopped within its first samples has no content there.
-            const auto addFei = [&](JsonObject& to, const std::vector<double>& xm,
-                                    const std::vector<double>& xd) {
-                checkpoint();  // once per table
-                try {
-                    const FrequencyEvaluation fei =
-                        frequencyEvaluationIndex(xm, xd, Ts, m_chirp.f0, m_chirp.f1);
-                    JsonObject f;
-                    f.set("amplitude", fei.amplitude).set("phase_deg", fei.phaseDeg);
-                    f.set("equivalent_frequency_hz", fei.equivalentFrequency).set("delay_ms", fei.delayMs);
-                    to.set("FEI", f);
-                    to.set("FEI_amplitude", fei.amplitude)
-                        .set("FEI_phase_deg", fei.phaseDeg)
-                        .set("FEI_delay_ms", fei.delayMs);
-                } catch (const std::invalid_argument& ex) {
-                    // Another reference need not fill the chirp's band.
-                    if (run.stats.status == RunStatus::Ok && !hooks.reference) throw;
-                    to.set("FEI_unavailable", ex.what());
-                }
-            };
-            const TrackingErrors e = m_plant.isCar() ? TrackingErrors{} : trackingErrors(ts, Ts, m_maxLag);
+            J3 = std::max(J3, windows.J3(i));
+            per.push_back(o.json());
+        }
+        m.set("J2_nrms_percent", J2).set("J3_peak_percent", J3).set("worst_table", worst + 1);
+        m.set("tables_tracking", per);
+        m.set("max_abs_x_ref", peak(columns.table("x_ref", size_t(worst))));
+        m.set("max_abs_x_table", peak(columns.table("x_table", size_t(worst))));
+    }
+
+    void chirpMetrics(JsonObject& m, const LoopResult& run) const {
+        if (!c.m_keepSeries) return windowedChirpMetrics(m, run);
+        const TimeSeries& ts = run.series;
+        const auto fei = [&](JsonObject& to, const std::vector<double>& xm, const std::vector<double>& xd) {
+            addFei(to, xm, xd, run);
+        };
+        if (columns.numbered) {
             checkpoint();
-            if (m_plant.isCar()) {
-                addCarChirpMetrics(m, ts, m_plant.tables, m_chirp, Ts, m_maxLag, addFei);
-            } else if (ts.rows() >= 2) {
-                const auto xm = ts.get("x_table"), xd = ts.get("x_ref");
-                m.set("J1_delay_ms", e.J1).set("J2_nrms_percent", e.J2).set("J3_peak_percent", e.J3);
-                addFei(m, xm, xd);
-                checkpoint();
-                m.set("tracking_indicator_m2", trackingIndicator(xm, xd));
-                m.set("max_abs_x_ref", maxAbs(xd)).set("max_abs_x_table", maxAbs(xm));
-                m.set("max_abs_p_load", maxAbs(ts.get("p_load")));
-                // J2 and J3 of a step measure its transient against a jump (docs/MODEL.md section 9).
-                if (m_chirp.signal == ChirpSignal::Step)
-                    m.set("step", stepJson(stepResponseToReference(xm, xd, Ts)));
-            }
+            return addTablesChirpMetrics(m, ts, specimen, columns, tables, c.m_chirp, Ts, c.m_maxLag, fei);
+        }
+        const TrackingErrors e = trackingErrors(ts, Ts, c.m_maxLag);
+        checkpoint();
+        if (ts.rows() < 2) return;
+        const auto xm = ts.get("x_table"), xd = ts.get("x_ref");
+        m.set("J1_delay_ms", e.J1).set("J2_nrms_percent", e.J2).set("J3_peak_percent", e.J3);
+        fei(m, xm, xd);
+        checkpoint();
+        m.set("tracking_indicator_m2", trackingIndicator(xm, xd));
+        m.set("max_abs_x_ref", maxAbs(xd)).set("max_abs_x_table", maxAbs(xm));
+        m.set("max_abs_p_load", maxAbs(ts.get("p_load")));
+        // J2 and J3 of a step measure its transient against a jump (docs/MODEL.md section 9).
+        if (c.m_chirp.signal == ChirpSignal::Step)
+            m.set("step", stepJson(stepResponseToReference(xm, xd, Ts)));
+    }
+
+    void vbiMetrics(JsonObject& m, const LoopResult& run) const {
+        const ModalBridge bridge(c.m_vbi.bridge, Ts);
+        addVbiCaseFields(m, c);
+        if (run.samples >= 2)
+            addVbiPeaks(m, specimen, columns, tables, bridge.numSpans(), peakOf(run.series),
+                        hasOf(run.series));
+    }
+
+    /// The standard model's run beside the case's and the errors of the
+    /// case's tables against it ("standard"); an incomplete comparison sets
+    /// the run's status.
+    void compare(JsonObject& m, RunResult& result, RunStatus& status, std::string& message) {
+        if (writing) prepareOutputDir(dir + "/standard");
+        result.standard = std::make_shared<LoopResult>(runStreamed(
+            VbiModel::Standard, dir + "/standard/timeseries.csv", "vbi standard/" + c.m_engine.engine));
+        const LoopResult& standard = *result.standard;
+        const TimeSeries& ts = result.run.series;
+        if (standard.stats.status == RunStatus::Interrupted) signalAnswered = true;
+        JsonObject s;
+        s.set("status", statusName(standard.stats.status));
+        addStopRecord(s, standard.stop);
+        if (standard.stats.status == RunStatus::Ok && standard.series.rows() == ts.rows()) {
+            addStandardComparison(m, s, ts, standard.series, specimen, columns, tables, Ts, c.m_maxLag);
         } else {
-            const ModalBridge bridge(m_vbi.bridge, Ts);
-            addVbiCaseFields(m, *this);
-            // Every column is there in process; another substructure
-            // (hooks.substructure) may record fewer of the bridge's.
-            const auto has = [&](const std::string& column) {
-                return m_keepSeries ? ts.column(column) >= 0 : windows.has(column);
-            };
-            if (run.samples >= 2 && m_plant.isCar()) {
-                addCarVbiMetrics(m, ts, m_plant.tables, bridge.numSpans());
-            } else if (run.samples >= 2) {
-                const std::vector<std::string> midspans = midspanColumns(bridge.numSpans());
-                if (std::all_of(midspans.begin(), midspans.end(), has)) {
-                    std::vector<double> maxMid;
-                    for (const auto& name : midspans) maxMid.push_back(peak(name));
-                    m.set("max_midspan_deflection_m", maxMid);
-                }
-                const auto names = m_plant.vehicle.massNames();
-                if (m_plant.numMasses() > 0)
-                    m.set("max_carbody_acceleration_m_s2", peak("a_" + names.back()));
-                m.set("max_abs_x_table", peak("x_table"));
-                if (has("F_I")) m.set("max_F_I_N", peak("F_I"));
-                if (has("a_train_carbody_max"))
-                    m.set("max_train_carbody_acceleration_m_s2", peak("a_train_carbody_max"));
-            }
-            checkpoint();  // before the comparison's run
-            if (m_compare && status == RunStatus::Ok) {
-                if (writing) prepareOutputDir(dir + "/standard");
-                result.standard = std::make_shared<LoopResult>(runStreamed(
-                    VbiModel::Standard, dir + "/standard/timeseries.csv", "vbi standard/" + m_engine.engine));
-                const LoopResult& standard = *result.standard;
-                if (standard.stats.status == RunStatus::Interrupted) signalAnswered = true;
-                JsonObject c;
-                c.set("status", statusName(standard.stats.status));
-                addStopRecord(c, standard.stop);
-                if (standard.stats.status == RunStatus::Ok && standard.series.rows() == ts.rows() &&
-                    m_plant.isCar()) {
-                    addCarComparison(m, c, ts, standard.series, m_plant.tables, Ts, m_maxLag);
-                } else if (standard.stats.status == RunStatus::Ok && standard.series.rows() == ts.rows()) {
-                    const auto xm = ts.get("x_table"), xs = standard.series.get("x_table");
-                    c.set("wheelset_nrms_error_percent", nrmsJ2(xm, xs));
-                    c.set("wheelset_peak_error_percent", peakJ3(xm, xs));
-                    c.set("wheelset_delay_ms", delayJ1(xm, xs, Ts, m_maxLag));
-                    c.set("max_abs_x_wheelset_standard_m", maxAbs(xs));
-                    m.set("wheelset_nrms_error_percent", nrmsJ2(xm, xs));
-                    m.set("wheelset_peak_error_percent", peakJ3(xm, xs));
-                } else {
-                    c.set("message", standard.stats.message);
-                    // The comparison is incomplete: the run's status says why.
-                    status =
-                        standard.stats.status == RunStatus::Ok ? RunStatus::Interlock : standard.stats.status;
-                    message = "standard model: " + standard.stats.message;
-                    m.set("status", statusName(status)).set("message", message);
-                }
-                c.set("wall_time_s", standard.stats.wallSeconds);
-                m.set("standard", c);
+            s.set("message", standard.stats.message);
+            // The comparison is incomplete: the run's status says why.
+            status = standard.stats.status == RunStatus::Ok ? RunStatus::Interlock : standard.stats.status;
+            message = "standard model: " + standard.stats.message;
+            m.set("status", statusName(status)).set("message", message);
+        }
+        s.set("wall_time_s", standard.stats.wallSeconds);
+        m.set("standard", s);
+    }
+
+    /// The command's figures, the tables' force margin and the designed
+    /// loop's noise figure. The latter runs fresh instances of the law: only
+    /// after a run whose law ran to the end (a law that threw or tripped the
+    /// run is not run again outside the loop's guard), and a law that throws
+    /// there leaves the figure out with why.
+    void commandMetrics(JsonObject& m, const LoopResult& run) const {
+        if (c.m_keepSeries) addCommandMetrics(m, run.series, Ts);
+        if (columns.numbered) addTableForceMargin(m, c);
+        checkpoint();
+        if (hooks.controller || run.stats.status != RunStatus::Ok || c.m_model != VbiModel::Rths) return;
+        if (const auto loop = designedLoopOf(c.m_controllerName, c.m_ctx)) {
+            try {
+                m.set("command_noise_rms", commandNoiseRms(loop->first, loop->second, c.m_sensors));
+            } catch (const std::exception& e) {
+                m.set("command_noise_unavailable", std::string(e.what()));
             }
         }
-        checkpoint();
-        if (m_keepSeries) addCommandMetrics(m, ts, m_engine.samplePeriod());
-        if (m_plant.isCar()) addTableForceMargin(m, *this);
-        checkpoint();
-        // The designed loop's noise figure runs fresh instances of the law: only
-        // after a run whose law ran to the end (a law that threw or tripped the
-        // run is not run again outside the loop's guard), and a law that throws
-        // there leaves the figure out with why.
-        if (!hooks.controller && run.stats.status == RunStatus::Ok)
-            if (const auto loop = designedLoopOf(m_controllerName, m_ctx);
-                loop && m_model == VbiModel::Rths) {
-                try {
-                    m.set("command_noise_rms", commandNoiseRms(loop->first, loop->second, m_sensors));
-                } catch (const std::exception& e) {
-                    m.set("command_noise_unavailable", std::string(e.what()));
-                }
-            }
-        checkpoint();  // the last: from here on the outputs are written whole
-    } catch (const MetricsInterrupted&) {
-        // What the run itself counted stays; what would have come from its rows does not.
+    }
+
+    /// What the run itself counted stays after a stop request during the
+    /// metrics; what would have come from its rows does not.
+    JsonObject interruptedMetrics(const LoopResult& run, RunStatus& status, std::string& message) const {
         const std::string name = signalName(interruptSignal());
-        m = runMetrics(command, *this, run, hooks);
+        JsonObject m = runMetrics(commandName(c.m_command), c, run, hooks);
         status = RunStatus::Interrupted;
         message = "interrupted by " + name + " during the metrics";
         m.set("status", statusName(status)).set("message", message);
@@ -1040,39 +1064,99 @@ RunResult Case::execute(const PlantParams& simulated, const RunOutput* out, cons
         s.set("signal", name).set("during", "metrics").set("sample", run.samples - 1);
         s.set("time_s", run.samples > 0 ? double(run.samples - 1) * Ts : 0.0);
         m.set("interrupted", s);
-        if (m_command == CaseCommand::Vbi) addVbiCaseFields(m, *this);
+        if (c.m_command == CaseCommand::Vbi) addVbiCaseFields(m, c);
+        return m;
     }
-    if (m_windowRows > 0) m.set("windows", windows.windows());
-    addEngineCounts(m, m_faults, run);
-    if (run.realtime) m.set("realtime", *run.realtime);
-    if (hooks.addMetrics) hooks.addMetrics(m);
-    for (const auto& refusal : run.realtimeRefusals)
-        result.warnings.push_back("realtime.priority " + std::to_string(m_realtime.priority) + ": " +
-                                  refusal + "; the run went on at " +
-                                  (*run.realtime).json().at("scheduler").get<std::string>());
-    result.status = status;
-    result.message = message;
-    result.metrics = std::move(m);
-    if (!writing) return result;
-    // timeseries.csv is renamed into place last: beside it every other
-    // output is complete, and a run killed before leaves only .part rows
-    // (and perhaps metrics.json), never a complete-looking series alone.
-    try {
-        if (m_writeMat) writeRunMat(dir + "/" + kMatFileName, result, *m_cfg, out->timeseries);
-        result.metrics.write(dir + "/metrics.json");
-        for (auto it = streams.rbegin(); it != streams.rend(); ++it) (*it)->commit();
-    } catch (...) {
-        // An output or the rows could not all be written: none of the
-        // others then (a status never describes rows that are not there).
-        // removeOwned's rule: a device or FIFO the user named stays.
+
+    /// timeseries.csv is renamed into place last: beside it every other
+    /// output is complete, and a run killed before leaves only .part rows
+    /// (and perhaps metrics.json), never a complete-looking series alone.
+    void commit(const RunResult& result) {
         try {
-            removeOwned(dir, "metrics.json");
-            removeOwned(dir, kMatFileName);
-        } catch (const std::exception&) {  // the write's own error is the one to report
+            if (c.m_writeMat) writeRunMat(dir + "/" + kMatFileName, result, *c.m_cfg, out->timeseries);
+            result.metrics.write(dir + "/metrics.json");
+            for (auto it = streams.rbegin(); it != streams.rend(); ++it) (*it)->commit();
+        } catch (...) {
+            // An output or the rows could not all be written: none of the
+            // others then (a status never describes rows that are not there).
+            // removeOwned's rule: a device or FIFO the user named stays.
+            try {
+                removeOwned(dir, "metrics.json");
+                removeOwned(dir, kMatFileName);
+            } catch (const std::exception&) {  // the write's own error is the one to report
+            }
+            throw;
         }
-        throw;
     }
-    return result;
+
+    RunResult execute() {
+        if (writing) writeInputs();
+        RunResult result;
+        result.command = commandName(c.m_command);
+        result.warnings = c.m_warnings;
+        if (hooks.controller) {  // the configured controller's design warnings are not this run's
+            result.warnings.clear();
+            if (c.m_command == CaseCommand::Chirp) {
+                const std::string w = hooks.controller->checkReference(c.m_chirp.f1);
+                if (!w.empty()) result.warnings.push_back(w);
+            }
+        }
+        result.run = runCase(hooks.controller ? hooks.controllerName : c.m_controllerName);
+        const LoopResult& run = result.run;
+        JsonObject m = runMetrics(result.command.c_str(), c, run, hooks);
+        RunStatus status = run.stats.status;
+        std::string message = run.stats.message;
+        signalAnswered = run.stats.status == RunStatus::Interrupted;
+        try {
+            checkpoint();
+            if (c.m_command == CaseCommand::Chirp) {
+                chirpMetrics(m, run);
+            } else {
+                vbiMetrics(m, run);
+                checkpoint();  // before the comparison's run
+                if (c.m_compare && status == RunStatus::Ok) compare(m, result, status, message);
+            }
+            checkpoint();
+            commandMetrics(m, run);
+            checkpoint();  // the last: from here on the outputs are written whole
+        } catch (const MetricsInterrupted&) {
+            m = interruptedMetrics(run, status, message);
+        }
+        if (c.m_windowRows > 0) m.set("windows", windows.windows());
+        addEngineCounts(m, c.m_faults, run);
+        if (run.realtime) m.set("realtime", *run.realtime);
+        if (hooks.addMetrics) hooks.addMetrics(m);
+        for (const auto& refusal : run.realtimeRefusals)
+            result.warnings.push_back("realtime.priority " + std::to_string(c.m_realtime.priority) + ": " +
+                                      refusal + "; the run went on at " +
+                                      (*run.realtime).json().at("scheduler").get<std::string>());
+        result.status = status;
+        result.message = message;
+        result.metrics = std::move(m);
+        if (writing) commit(result);
+        return result;
+    }
+
+    const Case& c;
+    const PlantParams& simulated;
+    const RunOutput* out;
+    const ProgressCallback& progress;
+    const RunHooks& hooks;
+    const bool writing;
+    const std::string dir;
+    bool dirExisted = false;
+    const SpecimenDescription specimen;
+    const LoopColumns columns;
+    const int tables;
+    const double Ts;
+    RunWindows windows;
+    std::vector<std::unique_ptr<CsvStream>> streams;  // committed last, the run's own the very last
+    bool signalAnswered = false;
+};
+
+RunResult Case::execute(const PlantParams& simulated, const RunOutput* out, const ProgressCallback& progress,
+                        const RunHooks& hooks) const {
+    return CaseExecution(*this, simulated, out, progress, hooks).execute();
 }
 
 }  // namespace vrths

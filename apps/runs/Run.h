@@ -46,6 +46,7 @@
 namespace vrths {
 
 class WallClockPacer;  // apps/link/Pacer.h
+struct CaseExecution;  // one run of a case (Run.cpp)
 
 /// The command a case runs.
 enum class CaseCommand {
@@ -201,17 +202,21 @@ public:
     std::unique_ptr<MultiChannelController> makeTablesController() const;
 
 private:
+    friend struct CaseExecution;
     RunResult execute(const PlantParams& simulated, const RunOutput* out, const ProgressCallback& progress,
                       const RunHooks& hooks) const;
+    /// The one loop of every specimen on its tables: the tables' law
+    /// (tablesLaw), their references (the chirp, the standard model's track
+    /// or the bridge substructure), sensors, limits and faults (RTHS only),
+    /// stream, pacer and windows, run on the model's engine.
     LoopResult runLoop(VbiModel model, const PlantParams& simulated, CsvStream* stream,
                        const std::function<void(long, double)>& progress, const RunHooks& hooks,
                        const SampledLoop::WindowCallback& onWindow, bool paced) const;
-    /// An RTHS loop on the plant: the run's limits and faults, attach, the engine.
-    LoopResult runRths(SampledLoop& loop, const PlantParams& simulated,
-                       const std::function<void(SampledLoop&)>& attach, const WallClockPacer* pacer) const;
-    /// The car's loop (specimen = car): its tables' controller and references.
-    LoopResult runCarLoop(VbiModel model, const PlantParams& simulated, const RunHooks& hooks,
-                          const std::function<void(SampledLoop&)>& attach, const WallClockPacer* pacer) const;
+    /// The law of every table: `none` on each for the standard models; the
+    /// caller's (one table only); the registry's for numbered tables; else
+    /// the one table's law, made into `single`.
+    std::unique_ptr<MultiChannelController> tablesLaw(VbiModel model, bool numbered, const RunHooks& hooks,
+                                                      std::unique_ptr<Controller>& single) const;
     void readWindows(const Config& c);
 
     CaseCommand m_command;
@@ -238,7 +243,16 @@ private:
     std::vector<std::string> m_warnings;
 };
 
-struct LoopMargins;  // controllers/LoopAnalysis.h
+struct LoopMargins;          // controllers/LoopAnalysis.h
+struct SpecimenDescription;  // models/Specimen.h
+
+/// The loop's column names of a specimen: each coordinate's
+/// (SpecimenDescription::coordinateNames, x_ / theta_) and its
+/// acceleration's (a_ / alpha_); the tables numbered (x_table_1 ...) when
+/// it stands on more than one wheel set (the car, on any number of tables),
+/// else the paper's one-table columns (x_table; the quarter vehicle and the
+/// bare table), its accelerometers recorded as readings (a_<body>_meas).
+LoopColumns specimenColumns(const SpecimenDescription& specimen);
 
 /// The design of the configured controller (`vrths design`): its numbers as
 /// JSON (controllers/DesignReport.h). ConfigError for bad input and for the

@@ -75,8 +75,8 @@ bool FaultInjector::controllerRuns() {
     return false;
 }
 
-void FaultInjector::submit(double command) {
-    if (m_p.overrunProbability > 0 && m_uniform(m_rng) < m_p.overrunProbability) {
+void FaultInjector::submit(double command, bool overruns) {
+    if (overruns) {
         m_overran = true;
         m_pending = command;
         m_busy = m_p.overrunSamples;

@@ -25,7 +25,9 @@
 //            command is ready only at t_{k+m}; the table holds the previous
 //            command over [t_k, t_{k+m}) and the controller, still busy,
 //            misses samples k+1..k+m (it is not called; the plant is still
-//            sampled and recorded). It runs again at k+m+1.
+//            sampled and recorded). It runs again at k+m+1. With several
+//            tables one controller runs them all: one draw per update, and
+//            an overrun holds every table's command alike.
 //   delay:   with d = faults.delay_samples the command ready at sample k is
 //            applied at t_{k+d} (u[k] = ready[k-d], 0 for k < d: the table
 //            starts at rest).
@@ -59,8 +61,15 @@ public:
     /// Command path, step 1 (once per sample): true when the controller runs
     /// at this sample, false while an overrunning update keeps it busy.
     bool controllerRuns();
-    /// Step 2, only when controllerRuns(): the controller's output c[k].
-    void submit(double command);
+    /// Step 2, only when controllerRuns(): the controller's output c[k]
+    /// (overrunning with faults.overrun_probability: drawsOverrun()).
+    void submit(double command) { submit(command, drawsOverrun()); }
+    /// The draw of step 2 alone: whether this update overruns. Several
+    /// tables run by one controller draw once (table 1's injector) and
+    /// submit every table's command with that outcome.
+    bool drawsOverrun() { return m_p.overrunProbability > 0 && m_uniform(m_rng) < m_p.overrunProbability; }
+    /// Step 2 with the draw made: c[k], late by faults.overrun_samples when `overruns`.
+    void submit(double command, bool overruns);
     /// Step 3 (once per sample): the command applied on [t_k, t_{k+1}).
     double applied();
     /// True when the update of this sample overran.

@@ -50,23 +50,13 @@ unsigned long tableSeed(unsigned long seed, size_t table) {
 
 SampledLoop::SampledLoop(Controller& controller, ReferenceSource& reference, const SensorParams& sensors,
                          unsigned long seed, std::vector<std::string> massNames)
-    : m_single(std::make_unique<DecentralizedController>(controller)),
-      m_controller(*m_single),
-      m_reference(reference),
-      m_tables(1),
-      m_sensorParams(sensors),
-      m_seed(seed),
-      m_sensors{SensorModel(sensors, seed)},
-      m_faults{FaultInjector(FaultParams(), seed)},
-      m_columns(LoopColumns::quarter(massNames)),
-      m_quarter(true) {
-    m_measured.resize(1);
-    m_xref.assign(1, 0.0);
-    m_output.assign(1, 0.0);
-    m_update.assign(1, 0.0);
-    m_held.assign(1, 0.0);
-    // A controller that uses the preview of the reference's known part.
-    m_controller.attachReference(m_reference);
+    : SampledLoop(std::make_unique<DecentralizedController>(controller), reference, sensors, seed,
+                  LoopColumns::quarter(massNames)) {}
+
+SampledLoop::SampledLoop(std::unique_ptr<DecentralizedController> single, ReferenceSource& reference,
+                         const SensorParams& sensors, unsigned long seed, LoopColumns specimen)
+    : SampledLoop(*single, reference, sensors, seed, std::move(specimen)) {
+    m_single = std::move(single);
 }
 
 SampledLoop::SampledLoop(MultiChannelController& controller, ReferenceSource& reference,
@@ -77,10 +67,11 @@ SampledLoop::SampledLoop(MultiChannelController& controller, ReferenceSource& re
       m_sensorParams(sensors),
       m_seed(seed),
       m_columns(std::move(specimen)),
-      m_quarter(false) {
+      m_quarter(!m_columns.numbered) {
     if (m_tables == 0 || reference.channels() != m_tables)
         throw std::logic_error("SampledLoop: the controller's and the reference's tables differ");
-    m_columns.numbered = true;
+    if (m_quarter && m_tables != 1) throw std::logic_error("SampledLoop: the one-table layout has one table");
+    // A controller that uses the preview of the reference's known part gets it here.
     for (size_t j = 0; j < m_tables; ++j) {
         m_sensors.emplace_back(sensors, tableSeed(seed, j));
         m_faults.emplace_back(FaultParams(), tableSeed(seed, j));
@@ -388,12 +379,16 @@ double SampledLoop::onSample(long k, const PlantSample& s) {
                     n.message = describeStop(n);
                     stop = n;
                 }
-            if (!stop)
+            if (!stop) {
+                // One computer runs every table's law: an overrun delays the
+                // commands of every table alike (one draw, table 1's stream).
+                const bool late = m_faults[0].drawsOverrun();
                 for (size_t j = 0; j < N; ++j) {
                     m_output[j] = out[j];
-                    m_faults[j].submit(out[j]);
-                    if (m_faults[j].overran()) ++m_overrunCount;
+                    m_faults[j].submit(out[j], late);
                 }
+                if (late) ++m_overrunCount;
+            }
         }
         if (!stop)
             for (size_t j = 0; j < N; ++j) m_held[j] = m_faults[j].applied();

@@ -109,8 +109,11 @@ public:
     /// attached here (Signals.h).
     SampledLoop(Controller& controller, ReferenceSource& reference, const SensorParams& sensors,
                 unsigned long seed, std::vector<std::string> massNames);
-    /// controller.channels() tables (the car): numbered table columns, the
-    /// specimen's named by `specimen`; reference.channels() must match.
+    /// controller.channels() tables, the specimen's columns named by
+    /// `specimen`; reference.channels() must match. specimen.numbered: the
+    /// tables' columns end in _j (the car, on any number of tables);
+    /// otherwise the one-table layout of the constructor above (one table,
+    /// the specimen's accelerometers are readings: the quarter vehicle).
     SampledLoop(MultiChannelController& controller, ReferenceSource& reference, const SensorParams& sensors,
                 unsigned long seed, LoopColumns specimen);
 
@@ -183,6 +186,8 @@ public:
     std::function<void(long, double)> progress;
 
 private:
+    SampledLoop(std::unique_ptr<DecentralizedController> single, ReferenceSource& reference,
+                const SensorParams& sensors, unsigned long seed, LoopColumns specimen);
     void makeColumns(const PlantSample& s);
     void record(const PlantSample& s);
     void setStop(LoopStop stop);

@@ -1,4 +1,4 @@
-#include "CarRun.h"
+#include "TableMetrics.h"
 
 #include <algorithm>
 #include <cmath>
@@ -12,69 +12,109 @@ std::string tableColumn(const std::string& quantity, int table) {
     return quantity + "_" + std::to_string(table + 1);
 }
 
-void addCarPeaks(JsonObject& m, const TimeSeries& ts, int tables) {
-    m.set("max_carbody_acceleration_m_s2", maxAbs(ts.get("a_carbody")));
-    m.set("max_carbody_pitch_acceleration_rad_s2", maxAbs(ts.get("alpha_carbody")));
-    m.set("max_carbody_pitch_rad", maxAbs(ts.get("theta_carbody")));
-    std::vector<double> x, F, p;
+const SpecimenBody* topBody(const SpecimenDescription& specimen) {
+    const SpecimenBody* top = nullptr;
+    for (const SpecimenBody& b : specimen.bodies)
+        if (!top || b.level > top->level) top = &b;
+    return top;
+}
+
+void addBodyPeaks(JsonObject& m, const SpecimenDescription& specimen, const PeakOf& peak) {
+    const SpecimenBody* top = topBody(specimen);
+    if (!top) return;
+    m.set("max_carbody_acceleration_m_s2", peak("a_" + top->name));
+    if (!top->pitches) return;
+    m.set("max_carbody_pitch_acceleration_rad_s2", peak("alpha_" + top->name));
+    m.set("max_carbody_pitch_rad", peak("theta_" + top->name));
+}
+
+void addTablePeaks(JsonObject& m, const LoopColumns& columns, int tables, const PeakOf& peak) {
+    if (!columns.numbered) {
+        m.set("max_abs_x_table", peak("x_table"));
+        return;
+    }
+    std::vector<double> x, F;
+    double p = 0;
     for (int j = 0; j < tables; ++j) {
-        x.push_back(maxAbs(ts.get(tableColumn("x_table", j))));
-        F.push_back(maxAbs(ts.get(tableColumn("F_actuator", j))));
-        p.push_back(maxAbs(ts.get(tableColumn("p_load", j))));
+        x.push_back(peak(columns.table("x_table", size_t(j))));
+        F.push_back(peak(columns.table("F_actuator", size_t(j))));
+        p = std::max(p, peak(columns.table("p_load", size_t(j))));
     }
     m.set("max_abs_x_table_per_table", x).set("max_abs_F_actuator_per_table", F);
-    m.set("max_abs_p_load", *std::max_element(p.begin(), p.end()));
+    m.set("max_abs_p_load", p);
 }
 
-void addCarVbiMetrics(JsonObject& m, const TimeSeries& ts, int tables, int spans) {
+void addVbiPeaks(JsonObject& m, const SpecimenDescription& specimen, const LoopColumns& columns, int tables,
+                 int spans, const PeakOf& peak, const HasColumn& has) {
     std::vector<double> mid;
-    for (int s = 0; s < spans; ++s) mid.push_back(maxAbs(ts.get("midspan_" + std::to_string(s + 1))));
-    m.set("max_midspan_deflection_m", mid);
-    addCarPeaks(m, ts, tables);
+    bool every = true;
+    for (int s = 0; s < spans; ++s) {
+        const std::string name = "midspan_" + std::to_string(s + 1);
+        every = every && has(name);
+        if (every) mid.push_back(peak(name));
+    }
+    if (every) m.set("max_midspan_deflection_m", mid);
+    addBodyPeaks(m, specimen, peak);
+    addTablePeaks(m, columns, tables, peak);
+    // Another substructure (hooks.substructure) may record fewer of the bridge's columns.
+    std::vector<std::string> forces;
+    if (has("F_I")) forces.push_back("F_I");
+    for (int i = 1; has("F_I_" + std::to_string(i)); ++i) forces.push_back("F_I_" + std::to_string(i));
     double F = 0;
-    for (int i = 0; i < 4; ++i) F = std::max(F, maxAbs(ts.get("F_I_" + std::to_string(i + 1))));
-    m.set("max_F_I_N", F);
+    for (const auto& name : forces) F = std::max(F, peak(name));
+    if (!forces.empty()) m.set("max_F_I_N", F);
+    if (has("a_train_carbody_max")) m.set("max_train_carbody_acceleration_m_s2", peak("a_train_carbody_max"));
 }
 
-void addCarComparison(JsonObject& m, JsonObject& standard, const TimeSeries& ts, const TimeSeries& reference,
-                      int tables, double Ts, double maxLag) {
+void addStandardComparison(JsonObject& m, JsonObject& standard, const TimeSeries& ts,
+                           const TimeSeries& reference, const SpecimenDescription& specimen,
+                           const LoopColumns& columns, int tables, double Ts, double maxLag) {
     nlohmann::ordered_json per = nlohmann::ordered_json::array();
     double nrms = -HUGE_VAL, peak = -HUGE_VAL;
     int worst = 0;
     for (int j = 0; j < tables; ++j) {
-        const auto xm = ts.get(tableColumn("x_table", j)), xs = reference.get(tableColumn("x_table", j));
-        nlohmann::ordered_json o;
-        o["table"] = j + 1;
-        o["wheelset_nrms_error_percent"] = nrmsJ2(xm, xs);
-        o["wheelset_peak_error_percent"] = peakJ3(xm, xs);
-        o["wheelset_delay_ms"] = delayJ1(xm, xs, Ts, maxLag);
-        o["max_abs_x_wheelset_standard_m"] = maxAbs(xs);
-        if (o["wheelset_nrms_error_percent"].get<double>() > nrms) {
-            nrms = o["wheelset_nrms_error_percent"].get<double>();
+        const std::string column = columns.table("x_table", size_t(j));
+        const auto xm = ts.get(column), xs = reference.get(column);
+        JsonObject o;
+        if (columns.numbered) o.set("table", j + 1);
+        const double e2 = nrmsJ2(xm, xs), e3 = peakJ3(xm, xs);
+        o.set("wheelset_nrms_error_percent", e2).set("wheelset_peak_error_percent", e3);
+        o.set("wheelset_delay_ms", delayJ1(xm, xs, Ts, maxLag))
+            .set("max_abs_x_wheelset_standard_m", maxAbs(xs));
+        if (e2 > nrms) {
+            nrms = e2;
             worst = j;
         }
-        peak = std::max(peak, o["wheelset_peak_error_percent"].get<double>());
-        per.push_back(o);
+        peak = std::max(peak, e3);
+        if (!columns.numbered)  // the one table's figures are the comparison's own
+            for (const auto& [key, value] : o.json().items()) standard.set(key, value);
+        per.push_back(o.json());
     }
-    standard.set("tables", per);
-    standard.set("wheelset_nrms_error_percent", nrms).set("wheelset_peak_error_percent", peak);
-    standard.set("worst_table", worst + 1);
-    const auto body = [&](const char* column, const char* name) {
-        const auto a = ts.get(column), b = reference.get(column);
-        standard.set(std::string(name) + "_nrms_error_percent", nrmsJ2(a, b));
-        standard.set(std::string(name) + "_peak_error_percent", peakJ3(a, b));
-        m.set(std::string(name) + "_nrms_error_percent", nrmsJ2(a, b));
-    };
-    body("a_carbody", "carbody_acceleration");
-    body("alpha_carbody", "carbody_pitch_acceleration");
+    if (columns.numbered) {
+        standard.set("tables", per);
+        standard.set("wheelset_nrms_error_percent", nrms).set("wheelset_peak_error_percent", peak);
+        standard.set("worst_table", worst + 1);
+        const SpecimenBody* top = topBody(specimen);
+        const auto body = [&](const std::string& column, const char* name) {
+            const auto a = ts.get(column), b = reference.get(column);
+            standard.set(std::string(name) + "_nrms_error_percent", nrmsJ2(a, b));
+            standard.set(std::string(name) + "_peak_error_percent", peakJ3(a, b));
+            m.set(std::string(name) + "_nrms_error_percent", nrmsJ2(a, b));
+        };
+        if (top) body("a_" + top->name, "carbody_acceleration");
+        if (top && top->pitches) body("alpha_" + top->name, "carbody_pitch_acceleration");
+    }
     m.set("wheelset_nrms_error_percent", nrms).set("wheelset_peak_error_percent", peak);
 }
 
-void addCarChirpMetrics(
-    JsonObject& m, const TimeSeries& ts, int tables, const ChirpParams& chirp, double Ts, double maxLag,
+void addTablesChirpMetrics(
+    JsonObject& m, const TimeSeries& ts, const SpecimenDescription& specimen, const LoopColumns& columns,
+    int tables, const ChirpParams& chirp, double Ts, double maxLag,
     const std::function<void(JsonObject&, const std::vector<double>&, const std::vector<double>&)>& fei) {
     if (ts.rows() < 2) return;
-    addCarPeaks(m, ts, tables);
+    const auto peak = [&ts](const std::string& column) { return maxAbs(ts.get(column)); };
+    addBodyPeaks(m, specimen, peak);
+    addTablePeaks(m, columns, tables, peak);
     const double inf = HUGE_VAL;
     if (chirp.table == 0) {
         // Every table follows the chirp: its J1-J3, the worst of each.
