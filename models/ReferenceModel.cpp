@@ -1,95 +1,75 @@
 #include "ReferenceModel.h"
 
-#include <algorithm>
 #include <cmath>
 
 #include "Rk4.h"
 
 namespace vrths {
 
-ReferenceModel::ReferenceModel(const PlantParams& params) : m_p(params), m_n(params.numMasses()) {
-    const TableParams& t = m_p.table;
-    m_area = t.pistonArea;
-    m_supply = t.supplyPressure;
-    m_density = t.oilDensity;
-    m_leakage = t.leakage;
-    m_movingMass = m_p.movingMass();
-    const double c = 4 * t.bulkModulus / t.volume;
-    m_minusC = -c;
-    m_flowGain = c * t.valveGain * t.kp;
-    const VehicleParams& v = m_p.vehicle;
-    m_stiffness.assign(v.stiffnesses.begin(), v.stiffnesses.begin() + m_n);
-    m_damping.assign(v.dampings.begin(), v.dampings.begin() + m_n);
-    m_mass.assign(v.masses.begin(), v.masses.begin() + m_n);
-    const size_t n = size_t(size());
-    for (auto* k : {&m_k1, &m_k2, &m_k3, &m_k4, &m_tmp}) k->assign(n, 0.0);
+ReferenceModel::ReferenceModel(const PlantParams& params)
+    : m_p(params),
+      m_d(describeSpecimen(params)),
+      m_specimen(m_d),
+      m_n(m_d.numCoordinates()),
+      m_tables(params.numTables()),
+      m_tableOf(size_t(m_d.numWheelsets()), 0) {
+    for (int j = 0; j < m_tables; ++j) {
+        const TableParams& t = m_p.tableParams(j);
+        const double c = 4 * t.bulkModulus / t.volume;
+        Table tj{t.pistonArea, t.supplyPressure,       t.oilDensity,           t.leakage, t.platenMass,
+                 -c,           c * t.valveGain * t.kp, m_d.wheelsetsOnTable(j)};
+        for (int i : tj.wheelsets) {
+            tj.movingMass += m_d.wheelsets[size_t(i)].mass;
+            m_tableOf[size_t(i)] = j;
+        }
+        m_table.push_back(tj);
+    }
+    for (auto* w : {&m_zw, &m_vw, &m_Fw}) w->assign(size_t(m_d.numWheelsets()), 0.0);
+    for (auto* k : {&m_k1, &m_k2, &m_k3, &m_k4, &m_tmp}) k->assign(size_t(size()), 0.0);
 }
 
-template <int kN>
-bool ReferenceModel::derivativeOf(const double* x, double u, double* dx) const {
-    const int N = kN >= 0 ? kN : m_n;
-    const double x1 = x[0], x2 = x[1], pL = x[2];
-
-    // Suspension force F_i below each sprung mass i (positive pushes mass i
-    // in +x), lower body i-1 being the platen for i = 0.
-    double forceOnPlaten = m_area * pL;
-    double xl = x1, vl = x2;
-    const double *k = m_stiffness.data(), *c = m_damping.data(), *m = m_mass.data();
-    for (int i = 0; i < N; ++i) {
-        const double xi = x[3 + 2 * i], vi = x[4 + 2 * i];
-        const double F = k[i] * (xl - xi) + c[i] * (vl - vi);
-        if (i == 0)
-            forceOnPlaten -= F;
-        else
-            dx[4 + 2 * (i - 1)] -= F / m[i - 1];
-        dx[3 + 2 * i] = vi;
-        dx[4 + 2 * i] = F / m[i];
-        xl = xi;
-        vl = vi;
-    }
-    dx[0] = x2;
-    dx[1] = forceOnPlaten / m_movingMass;
-
-    const double e = u - x1;
+bool ReferenceModel::valveClamped(const double* x, int j, double u) const {
+    const Table& t = m_table[size_t(j)];
+    const double e = u - x[tableIndex(j)];
     const double sgn = (e > 0) - (e < 0);
-    double arg = (m_supply - sgn * pL) / m_density;
-    const bool clamped = arg <= 0;
-    if (clamped) arg = 0;
-    dx[2] = m_minusC * (m_area * x2 + m_leakage * pL) + m_flowGain * e * std::sqrt(arg);
+    return (t.supply - sgn * x[tableIndex(j) + 2]) / t.density <= 0;
+}
+
+int ReferenceModel::derivative(const double* x, const double* u, double* dx) const {
+    const int n = m_n;
+    for (size_t i = 0; i < m_tableOf.size(); ++i) {
+        const int p = tableIndex(m_tableOf[i]);
+        m_zw[i] = x[p];
+        m_vw[i] = x[p + 1];
+    }
+    for (int i = 0; i < n; ++i) dx[i] = x[n + i];
+    m_specimen.accelerations(x, x + n, m_zw.data(), m_vw.data(), dx + n, m_Fw.data());
+
+    int clamped = 0;
+    for (int j = 0; j < m_tables; ++j) {
+        const Table& t = m_table[size_t(j)];
+        const int p = tableIndex(j);
+        const double x1 = x[p], x2 = x[p + 1], pL = x[p + 2];
+        double force = t.area * pL;
+        for (int i : t.wheelsets) force -= m_Fw[size_t(i)];
+        dx[p] = x2;
+        dx[p + 1] = force / t.movingMass;
+        const double e = u[j] - x1;
+        const double sgn = (e > 0) - (e < 0);
+        double arg = (t.supply - sgn * pL) / t.density;
+        if (arg <= 0) {
+            arg = 0;
+            ++clamped;
+        }
+        dx[p + 2] = t.minusC * (t.area * x2 + t.leakage * pL) + t.flowGain * e * std::sqrt(arg);
+    }
     return clamped;
 }
 
-template <int kN>
-long ReferenceModel::advanceOf(double* x, double u, double h, long substeps) {
-    const auto f = [this, u](double, const double* s, double* ds) { return derivativeOf<kN>(s, u, ds); };
+long ReferenceModel::advance(double* x, const double* u, double h, long substeps) {
+    const auto f = [this, u](double, const double* s, double* ds) { return derivative(s, u, ds); };
     double *k1 = m_k1.data(), *k2 = m_k2.data(), *k3 = m_k3.data(), *k4 = m_k4.data(), *tmp = m_tmp.data();
-    return rk4Advance(f, 0.0, x, h, substeps, kN >= 0 ? 3 + 2 * kN : size(), k1, k2, k3, k4, tmp);
-}
-
-bool ReferenceModel::derivative(const double* x, double u, double* dx) const {
-    switch (m_n) {
-        case 0:
-            return derivativeOf<0>(x, u, dx);
-        case 1:
-            return derivativeOf<1>(x, u, dx);
-        case 2:
-            return derivativeOf<2>(x, u, dx);
-        default:
-            return derivativeOf<-1>(x, u, dx);
-    }
-}
-
-long ReferenceModel::advance(double* x, double u, double h, long substeps) {
-    switch (m_n) {
-        case 0:
-            return advanceOf<0>(x, u, h, substeps);
-        case 1:
-            return advanceOf<1>(x, u, h, substeps);
-        case 2:
-            return advanceOf<2>(x, u, h, substeps);
-        default:
-            return advanceOf<-1>(x, u, h, substeps);
-    }
+    return rk4Advance(f, 0.0, x, h, substeps, size(), k1, k2, k3, k4, tmp);
 }
 
 }  // namespace vrths

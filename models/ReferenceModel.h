@@ -1,31 +1,37 @@
 #pragma once
-// ReferenceModel: the Eigen reference model of the shaking table with the
-// recumbent quarter vehicle, written as one state-space ODE, independently of
-// the Simbody plant (docs/MODEL.md section 2; Eq. 13 with the chain of masses).
+// ReferenceModel: the Eigen reference model of the shaking tables with any
+// specimen of models/Specimen.h standing on them (the quarter vehicle's
+// chain, the car on 1, 2 or 4 tables, or nothing: the bare table), written
+// as one state-space ODE independently of the Simbody plant (docs/MODEL.md
+// section 2, Eq. 13 per table; section 14.5 for the car).
 //
-// State layout (n = 3 + 2N, N sprung masses, N = 0 for a bare table):
-//   x[0] = x1   platen displacement [m]
-//   x[1] = x2   platen velocity [m/s]
-//   x[2] = x3   load pressure p_L [Pa]
-//   x[3 + 2i]   displacement of sprung mass i (wheel set upward) [m]
-//   x[4 + 2i]   velocity of sprung mass i [m/s]
+// State layout (n = the description's coordinates, T tables; size 2n + 3T):
+//   x[0..n)       q    the specimen's coordinates (each body's bounce, then
+//                      its pitch if it pitches) [m, rad]
+//   x[n..2n)      q'   [m/s, rad/s]
+//   x[2n + 3j]    x_j  platen j's displacement [m]      (j = 0..T-1)
+//   x[2n + 3j+1]  v_j  its velocity [m/s]
+//   x[2n + 3j+2]  p_L,j its load pressure [Pa]
+// The wheel sets ride rigidly on their table's platen (z_w = x_table(w)).
 // Equations:
-//   (m_t + m_w) x1'' = A_p p_L - F_1
-//   m_i x_i''        = F_i - F_{i+1},   F_i = k_i (x_{i-1} - x_i) + c_i (v_{i-1} - v_i)
-//   p_L' = -(4 beta_e / V_t)(A_p x2 + C_tl p_L)
-//          + (4 beta_e / V_t) (C_d w k_sv) k_p (u - x1) sqrt((p_s - sgn(u - x1) p_L) / rho)
-// The square-root argument is clamped at zero (valve saturation), never NaN.
-// Integration: classical fixed-step RK4 (models/Rk4.h), the command u held
-// over the step.
-// The constants of the equations (4 beta_e / V_t, its products with the
-// valve gain, the moving mass) are formed once at construction with the
-// same operations, in the same order, as the equations above, and the RK4
-// stages run on the model's own work arrays: results are bit for bit those
-// of the plain expressions.
+//   the specimen: SpecimenDynamics (the elements' forces F = k D + c D'
+//     formed one by one from the deflections, linear in the pitches)
+//   (m_t,j + sum of its wheel sets' m_w) x_j'' = A_p p_L,j - sum over its
+//     wheel sets of the forces of the elements below them
+//   p_L,j' = -(4 beta_e / V_t)(A_p v_j + C_tl p_L,j)
+//            + (4 beta_e / V_t) (C_d w k_sv) k_p (u_j - x_j) sqrt((p_s - sgn(u_j - x_j) p_L,j) / rho)
+// with table j's own TableParams. The square-root argument is clamped at
+// zero (valve saturation), never NaN. Integration: classical fixed-step RK4
+// (models/Rk4.h), each table's command held over the step. The constants
+// of Eq. 13 (4 beta_e / V_t, its product with the valve gain, the moving
+// masses) are formed once at construction; the RK4 stages and the wheel
+// sets' motion run on the model's own work arrays: a step allocates nothing.
 #include <Eigen/Dense>
 #include <vector>
 
 #include "Parameters.h"
+#include "Specimen.h"
+#include "SpecimenDynamics.h"
 
 namespace vrths {
 
@@ -33,41 +39,50 @@ class ReferenceModel {
 public:
     explicit ReferenceModel(const PlantParams& params);
 
-    int size() const { return 3 + 2 * m_n; }
-    int numMasses() const { return m_n; }
+    int size() const { return 2 * m_n + 3 * m_tables; }
+    /// The specimen's coordinates q (0 for the bare table).
+    int numCoordinates() const { return m_n; }
+    int numTables() const { return m_tables; }
+    /// Index in the state of table j's platen displacement (its velocity and
+    /// load pressure follow).
+    int tableIndex(int j) const { return 2 * m_n + 3 * j; }
 
-    /// dx/dt at state x with held command u. Returns true when the valve's
-    /// square-root argument was clamped at zero.
-    bool derivative(const Eigen::VectorXd& x, double u, Eigen::VectorXd& dx) const {
+    /// dx/dt at state x with the held commands u[0..T) (arrays of size()
+    /// values). Returns the number of tables whose valve square-root
+    /// argument was clamped at zero.
+    int derivative(const double* x, const double* u, double* dx) const;
+    int derivative(const Eigen::VectorXd& x, const double* u, Eigen::VectorXd& dx) const {
         return derivative(x.data(), u, dx.data());
     }
-    /// The same on arrays of size() values.
-    bool derivative(const double* x, double u, double* dx) const;
-
     /// Advances x by h with `substeps` RK4 steps holding u. Returns the
-    /// number of derivative evaluations in which the valve was clamped.
-    long advance(Eigen::VectorXd& x, double u, double h, long substeps) {
+    /// number of (table, derivative evaluation) pairs with a clamped valve.
+    long advance(double* x, const double* u, double h, long substeps);
+    long advance(Eigen::VectorXd& x, const double* u, double h, long substeps) {
         return advance(x.data(), u, h, substeps);
     }
-    long advance(double* x, double u, double h, long substeps);
+    /// Whether table j's valve is clamped at state x with command u_j.
+    bool valveClamped(const double* x, int table, double u) const;
 
     const PlantParams& params() const { return m_p; }
+    const SpecimenDescription& description() const { return m_d; }
 
 private:
-    /// derivative and advance for a chain of kN masses known at compile
-    /// time (kN = -1: m_n masses); the public functions dispatch on m_n.
-    template <int kN>
-    bool derivativeOf(const double* x, double u, double* dx) const;
-    template <int kN>
-    long advanceOf(double* x, double u, double h, long substeps);
+    /// Eq. 13's constants of one table [SI]: A_p, p_s, rho, C_tl, the
+    /// moving mass m_t + its wheel sets' m_w, -4 beta_e / V_t and
+    /// (4 beta_e / V_t) (C_d w k_sv) k_p.
+    struct Table {
+        double area, supply, density, leakage, movingMass, minusC, flowGain;
+        std::vector<int> wheelsets;
+    };
 
     PlantParams m_p;
-    int m_n;
-    // Constants of the equations [SI]: A_p, p_s, rho, C_tl, m_t + m_w,
-    // -4 beta_e / V_t and (4 beta_e / V_t) (C_d w k_sv) k_p.
-    double m_area, m_supply, m_density, m_leakage, m_movingMass, m_minusC, m_flowGain;
-    std::vector<double> m_stiffness, m_damping, m_mass;  // the chain, wheel set upward
-    std::vector<double> m_k1, m_k2, m_k3, m_k4, m_tmp;   // RK4 stages
+    SpecimenDescription m_d;
+    SpecimenDynamics m_specimen;
+    int m_n, m_tables;
+    std::vector<Table> m_table;
+    std::vector<int> m_tableOf;                         // the table of each wheel set
+    mutable std::vector<double> m_zw, m_vw, m_Fw;       // the wheel sets at a stage
+    std::vector<double> m_k1, m_k2, m_k3, m_k4, m_tmp;  // RK4 stages
 };
 
 }  // namespace vrths

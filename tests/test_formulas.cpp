@@ -370,7 +370,8 @@ TEST(Formulas, Eq13PressureRateAtHalfSupplyPressureOnTheReferenceModel) {
     for (const ValveCase& v : valveCases()) {
         const double x[3] = {kX1, kX2, v.pL};
         double dx[3] = {0, 0, 0};
-        EXPECT_FALSE(model.derivative(x, kX1 + v.e, dx)) << v.name;
+        const double u = kX1 + v.e;
+        EXPECT_EQ(model.derivative(x, &u, dx), 0) << v.name;
         EXPECT_NEAR(dx[2], v.expected, 1e-12 * std::abs(v.expected)) << v.name;
     }
 }

@@ -168,9 +168,10 @@ TEST(Plant, PlatenLockedChainFrequenciesMatchEigenvaluesOfMK) {
     Eigen::VectorXd x(ref.size()), dx(ref.size());
     for (int j = 0; j < 2; ++j) {
         x.setZero();
-        x[3 + 2 * j] = 1e-3;
-        ref.derivative(x, 0.0, dx);
-        for (int i = 0; i < 2; ++i) refMinvK(i, j) = dx[4 + 2 * i] / 1e-3;
+        x[j] = 1e-3;  // q = the chain's masses, then q', then the table
+        const double u = 0.0;
+        ref.derivative(x, &u, dx);
+        for (int i = 0; i < 2; ++i) refMinvK(i, j) = dx[2 + i] / 1e-3;
     }
     EXPECT_NEAR((refMinvK - minusMinvK).norm(), 0.0, 1e-9 * minusMinvK.norm());
 }
@@ -206,11 +207,13 @@ TEST(Plant, ValveSquareRootIsClampedNeverNaN) {
 
     ReferenceModel ref(p);
     Eigen::VectorXd x = Eigen::VectorXd::Zero(ref.size()), dx(ref.size());
-    x[2] = pL;
-    EXPECT_TRUE(ref.derivative(x, u, dx));
+    const int pressure = ref.tableIndex(0) + 2;
+    x[pressure] = pL;
+    EXPECT_EQ(ref.derivative(x, &u, dx), 1);
     EXPECT_TRUE(dx.allFinite());
-    EXPECT_NEAR(dx[2], expected, 1e-9 * std::abs(expected));
-    EXPECT_FALSE(ref.derivative(x, -u, dx));  // e < 0: argument p_s + p_L > 0
+    EXPECT_NEAR(dx[pressure], expected, 1e-9 * std::abs(expected));
+    const double minusU = -u;
+    EXPECT_EQ(ref.derivative(x, &minusU, dx), 0);  // e < 0: argument p_s + p_L > 0
 
     SimbodyPlant plant(p);
     SimTK::State s = plant.makeInitialState();

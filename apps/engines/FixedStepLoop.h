@@ -1,6 +1,6 @@
 #pragma once
 // The one sample loop of the Eigen engines: the reference engine (the
-// quarter vehicle's ReferenceModel, the car's CarReferenceModel), the Eigen
+// ReferenceModel of any specimen on its tables), the Eigen
 // standard models (StandardVbiModel, CarStandardModel) and standard-sampled
 // (the specimen on ideal tables), each a FixedStepPlant.
 //

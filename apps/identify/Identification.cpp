@@ -122,7 +122,7 @@ bool simulateEq13(const PlantParams& plant, const std::vector<double>& u, double
         F[k] = area * s[2];
         a[k] = F[k] / mass;
         if (!std::isfinite(s[0]) || !std::isfinite(s[2])) return false;
-        if (k + 1 < u.size()) model.advance(s, u[k], Ts, substeps);
+        if (k + 1 < u.size()) model.advance(s, &u[k], Ts, substeps);
     }
     return true;
 }
