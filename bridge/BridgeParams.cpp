@@ -57,10 +57,6 @@ void declareBridgeParameters() {
 
 const char* integratorName(BridgeIntegrator integrator) { return nameOf(kIntegrators, integrator); }
 
-BridgeIntegrator integratorFromName(const std::string& name) {
-    return valueOf(kIntegrators, "bridge.integrator", name);
-}
-
 double BridgeParams::spanStart(int k) const {
     double x = 0.0;
     for (int i = 0; i < k; ++i) x += spans[size_t(i)] + gap;

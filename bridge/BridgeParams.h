@@ -67,8 +67,6 @@ enum class BridgeIntegrator {
 };
 /// "zoh", "chen-ricles", "newmark".
 const char* integratorName(BridgeIntegrator integrator);
-/// Inverse of integratorName; throws ConfigError("bridge.integrator", name, ..).
-BridgeIntegrator integratorFromName(const std::string& name);
 
 /// The bridge of K simply supported spans laid end to end, separated by
 /// `gap`. Global position x is measured along the track from the left

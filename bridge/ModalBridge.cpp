@@ -181,11 +181,6 @@ void ModalBridge::setSamplePeriod(double dt) {
     discretize();
 }
 
-void ModalBridge::setIntegrator(BridgeIntegrator integrator) {
-    m_params.integrator = integrator;
-    discretize();
-}
-
 void ModalBridge::discretize() {
     const double zeta = m_params.dampingRatio;
     for (size_t i = 0; i < m_omega.size(); ++i) {

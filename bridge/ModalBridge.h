@@ -122,7 +122,6 @@ public:
     BridgeIntegrator integrator() const { return m_params.integrator; }
     /// Recomputes Phi_i, Gamma_i for a new T [s] (> 0); allocation-free.
     void setSamplePeriod(double dt);
-    void setIntegrator(BridgeIntegrator integrator);
     /// Phi_i and Gamma_i of mode i (Gamma per unit generalized force [N]).
     Eigen::Matrix2d transitionMatrix(int i) const;
     Eigen::Vector2d inputVector(int i) const;

@@ -6,25 +6,31 @@
 
 namespace vrths {
 
+namespace {
+
+/// Each wheel set's slot in the state: its table's platen displacement.
+std::vector<int> platenSlots(const SpecimenDescription& d) {
+    std::vector<int> at;
+    for (const SpecimenWheelset& w : d.wheelsets) at.push_back(2 * d.numCoordinates() + 3 * w.table);
+    return at;
+}
+
+}  // namespace
+
 ReferenceModel::ReferenceModel(const PlantParams& params)
     : m_p(params),
       m_d(describeSpecimen(params)),
-      m_specimen(m_d),
+      m_specimen(m_d, platenSlots(m_d)),
       m_n(m_d.numCoordinates()),
-      m_tables(params.numTables()),
-      m_tableOf(size_t(m_d.numWheelsets()), 0) {
+      m_tables(params.numTables()) {
     for (int j = 0; j < m_tables; ++j) {
         const TableParams& t = m_p.tableParams(j);
         const double c = 4 * t.bulkModulus / t.volume;
-        Table tj{t.pistonArea, t.supplyPressure,       t.oilDensity,           t.leakage, t.platenMass,
-                 -c,           c * t.valveGain * t.kp, m_d.wheelsetsOnTable(j)};
-        for (int i : tj.wheelsets) {
-            tj.movingMass += m_d.wheelsets[size_t(i)].mass;
-            m_tableOf[size_t(i)] = j;
-        }
+        Table tj{t.pistonArea, t.supplyPressure,      t.oilDensity, t.leakage, t.platenMass,
+                 -c,           c * t.valveGain * t.kp};
+        for (int i : m_d.wheelsetsOnTable(j)) tj.movingMass += m_d.wheelsets[size_t(i)].mass;
         m_table.push_back(tj);
     }
-    for (auto* w : {&m_zw, &m_vw, &m_Fw}) w->assign(size_t(m_d.numWheelsets()), 0.0);
     for (auto* k : {&m_k1, &m_k2, &m_k3, &m_k4, &m_tmp}) k->assign(size_t(size()), 0.0);
 }
 
@@ -35,25 +41,21 @@ bool ReferenceModel::valveClamped(const double* x, int j, double u) const {
     return (t.supply - sgn * x[tableIndex(j) + 2]) / t.density <= 0;
 }
 
-int ReferenceModel::derivative(const double* x, const double* u, double* dx) const {
-    const int n = m_n;
-    for (size_t i = 0; i < m_tableOf.size(); ++i) {
-        const int p = tableIndex(m_tableOf[i]);
-        m_zw[i] = x[p];
-        m_vw[i] = x[p + 1];
-    }
+template <int kN, int kT>
+int ReferenceModel::derivativeOf(const double* __restrict x, const double* u, double* __restrict dx) const {
+    const int n = kN >= 0 ? kN : m_n, T = kT >= 0 ? kT : m_tables;
+    const Table* table = m_table.data();
     for (int i = 0; i < n; ++i) dx[i] = x[n + i];
-    m_specimen.accelerations(x, x + n, m_zw.data(), m_vw.data(), dx + n, m_Fw.data());
-
+    // Each platen: A_p p_L, less the forces of the elements above its wheel sets.
+    for (int j = 0; j < T; ++j) dx[2 * n + 3 * j + 1] = table[j].area * x[2 * n + 3 * j + 2];
+    m_specimen.accelerations<kN>(x, dx);
     int clamped = 0;
-    for (int j = 0; j < m_tables; ++j) {
-        const Table& t = m_table[size_t(j)];
-        const int p = tableIndex(j);
+    for (int j = 0; j < T; ++j) {
+        const Table& t = table[j];
+        const int p = 2 * n + 3 * j;
         const double x1 = x[p], x2 = x[p + 1], pL = x[p + 2];
-        double force = t.area * pL;
-        for (int i : t.wheelsets) force -= m_Fw[size_t(i)];
         dx[p] = x2;
-        dx[p + 1] = force / t.movingMass;
+        dx[p + 1] /= t.movingMass;
         const double e = u[j] - x1;
         const double sgn = (e > 0) - (e < 0);
         double arg = (t.supply - sgn * pL) / t.density;
@@ -66,10 +68,36 @@ int ReferenceModel::derivative(const double* x, const double* u, double* dx) con
     return clamped;
 }
 
-long ReferenceModel::advance(double* x, const double* u, double h, long substeps) {
-    const auto f = [this, u](double, const double* s, double* ds) { return derivative(s, u, ds); };
+template <int kN, int kT>
+long ReferenceModel::advanceOf(double* x, const double* u, double h, long substeps) {
+    const auto f = [this, u](double, const double* s, double* ds) { return derivativeOf<kN, kT>(s, u, ds); };
     double *k1 = m_k1.data(), *k2 = m_k2.data(), *k3 = m_k3.data(), *k4 = m_k4.data(), *tmp = m_tmp.data();
-    return rk4Advance(f, 0.0, x, h, substeps, size(), k1, k2, k3, k4, tmp);
+    const int n = kN >= 0 && kT >= 0 ? 2 * kN + 3 * kT : size();
+    return rk4Advance(f, 0.0, x, h, substeps, n, k1, k2, k3, k4, tmp);
 }
+
+// The plants' shapes known to the compiler (the bare table, the quarter
+// vehicle of Tab. 1, the car on 1, 2 or 4 tables): their loops unroll.
+#define VRTHS_REFERENCE_SHAPES(CALL)                  \
+    if (m_n == 0 && m_tables == 1) return CALL(0, 1); \
+    if (m_n == 2 && m_tables == 1) return CALL(2, 1); \
+    if (m_n == 6 && m_tables == 1) return CALL(6, 1); \
+    if (m_n == 6 && m_tables == 2) return CALL(6, 2); \
+    if (m_n == 6 && m_tables == 4) return CALL(6, 4); \
+    return CALL(-1, -1);
+
+int ReferenceModel::derivative(const double* x, const double* u, double* dx) const {
+#define VRTHS_CALL(N, T) derivativeOf<N, T>(x, u, dx)
+    VRTHS_REFERENCE_SHAPES(VRTHS_CALL)
+#undef VRTHS_CALL
+}
+
+long ReferenceModel::advance(double* x, const double* u, double h, long substeps) {
+#define VRTHS_CALL(N, T) advanceOf<N, T>(x, u, h, substeps)
+    VRTHS_REFERENCE_SHAPES(VRTHS_CALL)
+#undef VRTHS_CALL
+}
+
+#undef VRTHS_REFERENCE_SHAPES
 
 }  // namespace vrths

@@ -24,8 +24,8 @@
 // zero (valve saturation), never NaN. Integration: classical fixed-step RK4
 // (models/Rk4.h), each table's command held over the step. The constants
 // of Eq. 13 (4 beta_e / V_t, its product with the valve gain, the moving
-// masses) are formed once at construction; the RK4 stages and the wheel
-// sets' motion run on the model's own work arrays: a step allocates nothing.
+// masses) are formed once at construction; the RK4 stages run on the
+// model's own work arrays: a step allocates nothing.
 #include <Eigen/Dense>
 #include <vector>
 
@@ -67,12 +67,18 @@ public:
     const SpecimenDescription& description() const { return m_d; }
 
 private:
+    /// derivative and advance with kN coordinates on kT tables known at
+    /// compile time (-1: the model's); the public functions dispatch.
+    template <int kN, int kT>
+    int derivativeOf(const double* x, const double* u, double* dx) const;
+    template <int kN, int kT>
+    long advanceOf(double* x, const double* u, double h, long substeps);
+
     /// Eq. 13's constants of one table [SI]: A_p, p_s, rho, C_tl, the
     /// moving mass m_t + its wheel sets' m_w, -4 beta_e / V_t and
     /// (4 beta_e / V_t) (C_d w k_sv) k_p.
     struct Table {
         double area, supply, density, leakage, movingMass, minusC, flowGain;
-        std::vector<int> wheelsets;
     };
 
     PlantParams m_p;
@@ -80,8 +86,6 @@ private:
     SpecimenDynamics m_specimen;
     int m_n, m_tables;
     std::vector<Table> m_table;
-    std::vector<int> m_tableOf;                         // the table of each wheel set
-    mutable std::vector<double> m_zw, m_vw, m_Fw;       // the wheel sets at a stage
     std::vector<double> m_k1, m_k2, m_k3, m_k4, m_tmp;  // RK4 stages
 };
 

@@ -15,6 +15,11 @@
 //   J_b theta_b''  = sum of xi F over body b's points
 // Units SI: m, rad, kg, kg*m^2, N, N*m. The coordinates q are the
 // description's (each body's bounce, then its pitch if it pitches).
+//
+// Layout of the state s the caller keeps (n coordinates): q at s[0..n), q'
+// at s[n..2n), wheel set w's displacement at s[at(w)] and its rate at
+// s[at(w) + 1], `at` given at construction (several wheel sets may share a
+// slot: those on one table's platen).
 
 #include <vector>
 
@@ -24,61 +29,72 @@ namespace vrths {
 
 class SpecimenDynamics {
 public:
-    explicit SpecimenDynamics(const SpecimenDescription& d);
+    /// wheelsetAt[w]: where wheel set w's displacement is in the state.
+    SpecimenDynamics(const SpecimenDescription& d, const std::vector<int>& wheelsetAt);
 
     int numCoordinates() const { return m_n; }
-    int numWheelsets() const { return m_w; }
 
-    /// q'' [m/s^2, rad/s^2] at q, q' with the wheel sets at zw [m], vw [m/s]
-    /// (numWheelsets() each); when Fw is not null, Fw[i] = the sum of the
-    /// forces F of the elements whose lower point is wheel set i (upward on
-    /// the body above; the wheel set feels -Fw[i]) [N]. Allocates nothing.
-    void accelerations(const double* q, const double* qd, const double* zw, const double* vw, double* qdd,
-                       double* Fw) const {
-        for (int i = 0; i < m_n; ++i) qdd[i] = 0;
-        if (Fw)
-            for (int i = 0; i < m_w; ++i) Fw[i] = 0;
-        for (const Element& e : m_elements) {
-            const double D = displacement(e.lower, q, zw) - displacement(e.upper, q, zw);
-            const double Dd = displacement(e.lower, qd, vw) - displacement(e.upper, qd, vw);
-            const double F = e.k * D + e.c * Dd;
-            push(e.upper, F, qdd, Fw);
-            push(e.lower, -F, qdd, Fw);
+    /// From the state s: ds[n + i] = q_i'' [m/s^2, rad/s^2] (ds[n..2n)
+    /// overwritten), and ds[at(w) + 1] -= the sum of the forces F of the
+    /// elements whose lower point is wheel set w (the wheel set is pushed
+    /// by -F; the caller has put there what else acts on it) [N]. The rest
+    /// of ds is left alone. Allocates nothing.
+    /// kN: the number of coordinates when known at compile time (-1: any).
+    template <int kN = -1>
+    void accelerations(const double* __restrict s, double* __restrict ds) const {
+        const int n = kN >= 0 ? kN : m_n;
+        double* Q = ds + n;
+        for (int i = 0; i < n; ++i) Q[i] = 0;
+        // The upper point is on a body (Specimen.h), the lower one on a body
+        // or a wheel set; each point's displacement at s[z] (+ xi s[pz] with
+        // a pitch), its rate at s[v] (+ xi s[pv]), its force accumulated in
+        // ds[v] (+ xi F in ds[pv]). The elements are grouped by which of
+        // their points pitch, so that the common ones run without a branch.
+        for (const Element& e : m_bounce) {  // neither point pitches
+            const Point &u = e.upper, &l = e.lower;
+            const double F = e.k * (s[l.z] - s[u.z]) + e.c * (s[l.v] - s[u.v]);
+            ds[u.v] += F;
+            ds[l.v] -= F;
         }
-        for (int i = 0; i < m_n; ++i) qdd[i] /= m_inertia[size_t(i)];
+        for (const Element& e : m_upperPitch) {  // only the upper point pitches
+            const Point &u = e.upper, &l = e.lower;
+            const double F =
+                e.k * (s[l.z] - (s[u.z] + u.xi * s[u.pz])) + e.c * (s[l.v] - (s[u.v] + u.xi * s[u.pv]));
+            ds[u.v] += F;
+            ds[u.pv] += u.xi * F;
+            ds[l.v] -= F;
+        }
+        for (const Element& e : m_other) {
+            const Point &u = e.upper, &l = e.lower;
+            const double F = e.k * (displacement(l, s, l.z, l.pz) - displacement(u, s, u.z, u.pz)) +
+                             e.c * (displacement(l, s, l.v, l.pv) - displacement(u, s, u.v, u.pv));
+            ds[u.v] += F;
+            if (u.pz >= 0) ds[u.pv] += u.xi * F;
+            ds[l.v] -= F;
+            if (l.pz >= 0) ds[l.pv] -= l.xi * F;
+        }
+        for (int i = 0; i < n; ++i) Q[i] /= m_inertia[size_t(i)];
     }
 
 private:
-    /// A point: wheel set `wheelset`, or coordinate `bounce` (+ xi times
-    /// coordinate `pitch` when pitch >= 0).
+    /// A point's displacement index z and rate index v in the state, with
+    /// (pz >= 0) the pitch's pz, pv and the point's xi [m].
     struct Point {
-        int wheelset = -1, bounce = -1, pitch = -1;
-        double xi = 0;  // [m]
+        int z = -1, v = -1, pz = -1, pv = -1;
+        double xi = 0;
     };
     struct Element {
         Point upper, lower;
         double k = 0, c = 0;  // [N/m], [N*s/m]
     };
 
-    /// The point's displacement (or rate) with the coordinates q and wheel
-    /// sets z (or their rates).
-    static double displacement(const Point& p, const double* q, const double* z) {
-        if (p.wheelset >= 0) return z[p.wheelset];
-        return p.pitch >= 0 ? q[p.bounce] + p.xi * q[p.pitch] : q[p.bounce];
-    }
-    /// Adds a force F on the point (the generalized forces, or a wheel set's
-    /// -F to Fw: Fw holds the elements' F at it).
-    static void push(const Point& p, double F, double* Q, double* Fw) {
-        if (p.wheelset >= 0) {
-            if (Fw) Fw[p.wheelset] -= F;
-            return;
-        }
-        Q[p.bounce] += F;
-        if (p.pitch >= 0) Q[p.pitch] += p.xi * F;
+    /// s[i] + xi s[p] of a point (s[i] without a pitch).
+    static double displacement(const Point& q, const double* s, int i, int p) {
+        return p >= 0 ? s[i] + q.xi * s[p] : s[i];
     }
 
-    int m_n = 0, m_w = 0;
-    std::vector<Element> m_elements;
+    int m_n = 0;
+    std::vector<Element> m_bounce, m_upperPitch, m_other;  // the elements, by their points' pitches
     std::vector<double> m_inertia;  // the mass or pitch inertia of each coordinate [kg, kg*m^2]
 };
 

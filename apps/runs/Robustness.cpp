@@ -175,6 +175,142 @@ std::string robustnessCsv(const RobustnessResult& r) {
     return csv;
 }
 
+namespace {
+
+/// One draw: the nominal case on `plant`, its tracking errors (the car:
+/// its worst table's) and, for vbi, its wheel-set errors against the
+/// standard model of the same plant.
+RobustnessDraw runDraw(const Case& nominalCase, long sample, const PlantParams& plant, double Ts,
+                       double maxLag) {
+    const bool vbiCase = nominalCase.command() == CaseCommand::Vbi;
+    const PlantParams& nominalPlant = nominalCase.plant();
+    RobustnessDraw o;
+    o.sample = sample;
+    o.plant = plant;
+    const RunResult r = nominalCase.runOn(plant);
+    // A stop request during the run's metrics interrupts the draw too.
+    o.status = r.status == RunStatus::Interrupted ? r.status : r.run.stats.status;
+    o.limit = r.run.stop ? r.run.stop->reason : "";
+    if (nominalPlant.isCar()) {
+        // The worst table's J1-J3 (each the largest over the tables, as
+        // a car chirp's metrics.json) and wheel-set errors (CarRun.h).
+        o.errors = {-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
+        for (int j = 0; j < nominalPlant.numTables(); ++j) {
+            const auto xm = r.series().get(tableColumn("x_table", j)),
+                       xr = r.series().get(tableColumn("x_ref", j));
+            o.errors.J1 = std::max(o.errors.J1, delayJ1(xm, xr, Ts, maxLag));
+            o.errors.J2 = std::max(o.errors.J2, nrmsJ2(xm, xr));
+            o.errors.J3 = std::max(o.errors.J3, peakJ3(xm, xr));
+        }
+        const auto& m = r.metrics.json();
+        const auto value = [&m](const char* key) {
+            return m.contains(key) && m[key].is_number() ? m[key].get<double>() : NAN;
+        };
+        if (vbiCase && o.status == RunStatus::Ok && r.standard && r.standard->stats.status == RunStatus::Ok) {
+            o.wheelNrms = value("wheelset_nrms_error_percent");
+            o.wheelPeak = value("wheelset_peak_error_percent");
+        }
+    } else {
+        o.errors = trackingErrors(r.series(), Ts, maxLag);
+    }
+    if (vbiCase && o.status == RunStatus::Ok && r.standard) {
+        const LoopResult& s = *r.standard;
+        if (s.stats.status != RunStatus::Ok) {
+            o.status = s.stats.status;
+            o.limit = s.stop ? "standard:" + s.stop->reason : "standard";
+        } else if (!nominalPlant.isCar() && s.series.rows() == r.series().rows()) {
+            const auto xm = r.series().get("x_table"), xs = s.series.get("x_table");
+            o.wheelNrms = nrmsJ2(xm, xs);
+            o.wheelPeak = peakJ3(xm, xs);
+        }
+    }
+    return o;
+}
+
+/// The errors of the draws that ran to the end, and the interlock trips of
+/// the others by reason.
+struct DrawErrors {
+    std::vector<double> J1, J2, J3, wheelNrms, wheelPeak;
+    long trips = 0;
+    std::map<std::string, long> reasons;
+};
+
+DrawErrors drawErrors(const std::vector<RobustnessDraw>& draws) {
+    DrawErrors e;
+    for (const RobustnessDraw& o : draws) {
+        if (o.status != RunStatus::Ok) {
+            ++e.trips;
+            ++e.reasons[o.limit];
+            continue;
+        }
+        e.J1.push_back(o.errors.J1);
+        e.J2.push_back(o.errors.J2);
+        e.J3.push_back(o.errors.J3);
+        e.wheelNrms.push_back(o.wheelNrms);
+        e.wheelPeak.push_back(o.wheelPeak);
+    }
+    return e;
+}
+
+/// The reported rows: the nominal value and the distribution of each error.
+std::vector<RobustnessRow> robustnessRows(const RobustnessDraw& nominal, const DrawErrors& e, bool vbiCase) {
+    std::vector<RobustnessRow> rows{
+        {"J1_delay_ms", "J1 delay [ms]", nominal.errors.J1, summarize(e.J1, true)},
+        {"J2_nrms_percent", "J2 NRMS error [%]", nominal.errors.J2, summarize(e.J2, false)},
+        {"J3_peak_percent", "J3 peak error [%]", nominal.errors.J3, summarize(e.J3, false)}};
+    if (vbiCase) {
+        rows.push_back({"wheelset_nrms_error_percent", "wheel set NRMS [%]", nominal.wheelNrms,
+                        summarize(e.wheelNrms, false)});
+        rows.push_back({"wheelset_peak_error_percent", "wheel set peak [%]", nominal.wheelPeak,
+                        summarize(e.wheelPeak, false)});
+    }
+    return rows;
+}
+
+/// robustness.json (docs/OUTPUTS.md).
+JsonObject robustnessJson(const Config& cfg, const Case& nominalCase, const RobustnessResult& result,
+                          const RobustnessDraw& nominal, const DrawErrors& e, long samples) {
+    const SpreadParams& spreads = result.spreads;
+    JsonObject m;
+    m.set("command", "robustness").set("status", statusName(result.status));
+    if (result.status == RunStatus::Interrupted) {
+        JsonObject s;
+        s.set("signal", signalName(interruptSignal())).set("completed_samples", result.draws);
+        m.set("interrupted", s);
+    }
+    m.set("controller", nominalCase.controllerName())
+        .set("case", commandName(result.runCase))
+        .set("engine", nominalCase.engine().engine);
+    m.set("specimen", nominalCase.plant().hasSpecimen())
+        .set("sensors_noise", SensorParams::fromConfig(cfg).noise);
+    m.set("seed", long(result.seed)).set("samples_requested", samples).set("samples", result.draws);
+    m.set("samples_completed", long(e.J1.size()));
+    JsonObject sp;
+    sp.set("bulk_modulus", spreads.bulkModulus).set("platen_mass", spreads.platenMass);
+    sp.set("leakage", spreads.leakage).set("valve_gain", spreads.valveGain);
+    sp.set("vehicle_masses", spreads.vehicleMasses).set("vehicle_stiffnesses", spreads.vehicleStiffnesses);
+    sp.set("vehicle_dampings", spreads.vehicleDampings);
+    m.set("spreads", sp);
+    JsonObject nom;
+    nom.set("status", statusName(nominal.status));
+    if (!nominal.limit.empty()) nom.set("limit", nominal.limit);
+    for (const RobustnessRow& r : result.rows) nom.set(r.key, r.nominal);
+    m.set("nominal", nom);
+    m.set("interlock_trips", e.trips);
+    JsonObject why;
+    for (const auto& r : e.reasons) why.set(r.first, r.second);
+    m.set("trip_reasons", why);
+    for (const RobustnessRow& r : result.rows) {
+        JsonObject d;
+        d.set("median", r.s.median).set("p95", r.s.p95).set("worst", r.s.worst);
+        m.set(r.key, d);
+    }
+    m.set("wall_time_s", result.wallSeconds);
+    return m;
+}
+
+}  // namespace
+
 RobustnessResult runRobustness(const Config& cfg, CaseCommand runCase, long samples, const RunOutput& out,
                                const std::function<void(long, long)>& progress) {
     // 1. Validate everything before writing anything.
@@ -202,55 +338,12 @@ RobustnessResult runRobustness(const Config& cfg, CaseCommand runCase, long samp
 
     // 2. The nominal plant, then the draws.
     const auto start = std::chrono::steady_clock::now();
-    const auto runOne = [&](long sample, const PlantParams& plant) {
-        RobustnessDraw o;
-        o.sample = sample;
-        o.plant = plant;
-        const RunResult r = nominalCase.runOn(plant);
-        // A stop request during the run's metrics interrupts the draw too.
-        o.status = r.status == RunStatus::Interrupted ? r.status : r.run.stats.status;
-        o.limit = r.run.stop ? r.run.stop->reason : "";
-        if (nominalPlant.isCar()) {
-            // The worst table's J1-J3 (each the largest over the tables, as
-            // a car chirp's metrics.json) and wheel-set errors (CarRun.h).
-            o.errors = {-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
-            for (int j = 0; j < nominalPlant.numTables(); ++j) {
-                const auto xm = r.series().get(tableColumn("x_table", j)),
-                           xr = r.series().get(tableColumn("x_ref", j));
-                o.errors.J1 = std::max(o.errors.J1, delayJ1(xm, xr, Ts, maxLag));
-                o.errors.J2 = std::max(o.errors.J2, nrmsJ2(xm, xr));
-                o.errors.J3 = std::max(o.errors.J3, peakJ3(xm, xr));
-            }
-            const auto& m = r.metrics.json();
-            const auto value = [&m](const char* key) {
-                return m.contains(key) && m[key].is_number() ? m[key].get<double>() : NAN;
-            };
-            if (vbiCase && o.status == RunStatus::Ok && r.standard &&
-                r.standard->stats.status == RunStatus::Ok) {
-                o.wheelNrms = value("wheelset_nrms_error_percent");
-                o.wheelPeak = value("wheelset_peak_error_percent");
-            }
-        } else {
-            o.errors = trackingErrors(r.series(), Ts, maxLag);
-        }
-        if (vbiCase && o.status == RunStatus::Ok && r.standard) {
-            const LoopResult& s = *r.standard;
-            if (s.stats.status != RunStatus::Ok) {
-                o.status = s.stats.status;
-                o.limit = s.stop ? "standard:" + s.stop->reason : "standard";
-            } else if (!nominalPlant.isCar() && s.series.rows() == r.series().rows()) {
-                const auto xm = r.series().get("x_table"), xs = s.series.get("x_table");
-                o.wheelNrms = nrmsJ2(xm, xs);
-                o.wheelPeak = peakJ3(xm, xs);
-            }
-        }
-        return o;
-    };
-    const RobustnessDraw nominal = runOne(0, nominalPlant);
+    const RobustnessDraw nominal = runDraw(nominalCase, 0, nominalPlant, Ts, maxLag);
     std::vector<RobustnessDraw>& draws = result.table;
     RunStatus status = nominal.status == RunStatus::Interrupted ? RunStatus::Interrupted : RunStatus::Ok;
     for (long i = 1; i <= samples && status == RunStatus::Ok; ++i) {
-        RobustnessDraw o = runOne(i, perturbedPlant(nominalPlant, spreads, seed, i));
+        RobustnessDraw o =
+            runDraw(nominalCase, i, perturbedPlant(nominalPlant, spreads, seed, i), Ts, maxLag);
         if (o.status == RunStatus::Interrupted) {
             status = RunStatus::Interrupted;  // that draw is incomplete: not reported
             break;
@@ -266,68 +359,7 @@ RobustnessResult runRobustness(const Config& cfg, CaseCommand runCase, long samp
     if (writing) writeFileAtomically(dir + "/robustness.csv", robustnessCsv(result));
 
     // 4. The distribution over the draws that ran to the end.
-    std::vector<double> J1, J2, J3, WN, WP;
-    long trips = 0;
-    std::map<std::string, long> reasons;
-    for (const RobustnessDraw& o : draws) {
-        if (o.status != RunStatus::Ok) {
-            ++trips;
-            ++reasons[o.limit];
-            continue;
-        }
-        J1.push_back(o.errors.J1);
-        J2.push_back(o.errors.J2);
-        J3.push_back(o.errors.J3);
-        WN.push_back(o.wheelNrms);
-        WP.push_back(o.wheelPeak);
-    }
-    std::vector<RobustnessRow> rows{
-        {"J1_delay_ms", "J1 delay [ms]", nominal.errors.J1, summarize(J1, true)},
-        {"J2_nrms_percent", "J2 NRMS error [%]", nominal.errors.J2, summarize(J2, false)},
-        {"J3_peak_percent", "J3 peak error [%]", nominal.errors.J3, summarize(J3, false)}};
-    if (vbiCase) {
-        rows.push_back(
-            {"wheelset_nrms_error_percent", "wheel set NRMS [%]", nominal.wheelNrms, summarize(WN, false)});
-        rows.push_back(
-            {"wheelset_peak_error_percent", "wheel set peak [%]", nominal.wheelPeak, summarize(WP, false)});
-    }
-
-    JsonObject m;
-    m.set("command", "robustness").set("status", statusName(status));
-    if (status == RunStatus::Interrupted) {
-        JsonObject s;
-        s.set("signal", signalName(interruptSignal())).set("completed_samples", long(draws.size()));
-        m.set("interrupted", s);
-    }
-    m.set("controller", nominalCase.controllerName())
-        .set("case", commandName(runCase))
-        .set("engine", nominalCase.engine().engine);
-    m.set("specimen", nominalPlant.hasSpecimen()).set("sensors_noise", SensorParams::fromConfig(cfg).noise);
-    m.set("seed", long(seed)).set("samples_requested", samples).set("samples", long(draws.size()));
-    m.set("samples_completed", long(J1.size()));
-    JsonObject sp;
-    sp.set("bulk_modulus", spreads.bulkModulus).set("platen_mass", spreads.platenMass);
-    sp.set("leakage", spreads.leakage).set("valve_gain", spreads.valveGain);
-    sp.set("vehicle_masses", spreads.vehicleMasses).set("vehicle_stiffnesses", spreads.vehicleStiffnesses);
-    sp.set("vehicle_dampings", spreads.vehicleDampings);
-    m.set("spreads", sp);
-    JsonObject nom;
-    nom.set("status", statusName(nominal.status));
-    if (!nominal.limit.empty()) nom.set("limit", nominal.limit);
-    for (const RobustnessRow& r : rows) nom.set(r.key, r.nominal);
-    m.set("nominal", nom);
-    m.set("interlock_trips", trips);
-    JsonObject why;
-    for (const auto& r : reasons) why.set(r.first, r.second);
-    m.set("trip_reasons", why);
-    for (const RobustnessRow& r : rows) {
-        JsonObject d;
-        d.set("median", r.s.median).set("p95", r.s.p95).set("worst", r.s.worst);
-        m.set(r.key, d);
-    }
-    m.set("wall_time_s", wall);
-    if (writing) m.write(dir + "/robustness.json");
-
+    const DrawErrors errors = drawErrors(draws);
     result.status = status;
     result.controller = nominalCase.controllerName();
     result.engine = nominalCase.engine().engine;
@@ -335,11 +367,12 @@ RobustnessResult runRobustness(const Config& cfg, CaseCommand runCase, long samp
     result.seed = seed;
     result.spreads = spreads;
     result.draws = long(draws.size());
-    result.trips = trips;
-    result.tripReasons = reasons;
-    result.rows = rows;
+    result.trips = errors.trips;
+    result.tripReasons = errors.reasons;
+    result.rows = robustnessRows(nominal, errors, vbiCase);
     result.wallSeconds = wall;
-    result.summary = std::move(m);
+    result.summary = robustnessJson(cfg, nominalCase, result, nominal, errors, samples);
+    if (writing) result.summary.write(dir + "/robustness.json");
     return result;
 }
 

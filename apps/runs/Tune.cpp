@@ -484,11 +484,11 @@ TuneSearch searchBox(const TuneBox& box, const std::vector<double>& start, const
     return search;
 }
 
-TuneResult runTune(const Config& cfg, const std::set<std::string>& given, const TuneOptions& o,
-                   const RunOutput& out, const TuneProgress& progress) {
-    // 1. Validate everything before running or writing anything.
-    const bool vbiCase = o.runCase == CaseCommand::Vbi;
-    const Case nominal(o.runCase, cfg, vbiCase);
+namespace {
+
+/// The nominal case's controller, when it has a table controller with
+/// tunable parameters (ConfigError on "controller" otherwise).
+const ControllerInfo& tunableController(const Case& nominal) {
     if (nominal.vbiModel() != VbiModel::Rths)
         throw ConfigError("controller", nominal.controllerName(),
                           "the standard models have no table controller to tune");
@@ -497,6 +497,11 @@ TuneResult runTune(const Config& cfg, const std::set<std::string>& given, const 
         throw ConfigError(
             "controller", nominal.controllerName(),
             "declares no tunable parameters (vrths controllers --tunables lists what each can tune)");
+    return *info;
+}
+
+/// The search's counts in their ranges and its optimizer known.
+void checkSearchOptions(const TuneOptions& o) {
     const auto inRange = [](const char* key, long value, long lo, long hi) {
         if (value < lo || value > hi)
             throw ConfigError(key, std::to_string(value),
@@ -506,29 +511,40 @@ TuneResult runTune(const Config& cfg, const std::set<std::string>& given, const 
     inRange("robust", o.robust, 0, kMaxTuneRobust);
     inRange("starts", o.starts, 1, kMaxTuneStarts);
     localAlgorithm(o.optimizer);
-    const std::string objective = objectiveName(o, o.runCase);
-    const std::string metric = objectiveMetric(objective);
+}
+
+/// An objective alias of the other case is refused.
+void checkObjectiveCase(const std::string& objective, CaseCommand runCase) {
     for (const ObjectiveAlias& a : kAliases)
-        if (objective == a.name && a.runCase != o.runCase)
+        if (objective == a.name && a.runCase != runCase)
             throw ConfigError("objective", objective,
                               std::string("is a metric of the ") + commandName(a.runCase) + " case");
+}
 
+/// The parameters named by --params (each once, each a tunable of the
+/// controller), or all of the controller's.
+std::vector<TunableParam> tunedParams(const ControllerInfo& info, const TuneOptions& o) {
     std::vector<TunableParam> params;
     std::string names;
-    for (const auto& t : info->tunables) names += (names.empty() ? "" : ", ") + t.name;
+    for (const auto& t : info.tunables) names += (names.empty() ? "" : ", ") + t.name;
     for (const std::string& p : o.params) {
         const auto named = [&p](const TunableParam& t) { return t.name == p; };
-        const auto it = std::find_if(info->tunables.begin(), info->tunables.end(), named);
-        if (it == info->tunables.end())
+        const auto it = std::find_if(info.tunables.begin(), info.tunables.end(), named);
+        if (it == info.tunables.end())
             throw ConfigError("params", p,
-                              "not a tunable parameter of " + info->name + " (tunable: " + names + ")");
+                              "not a tunable parameter of " + info.name + " (tunable: " + names + ")");
         if (std::any_of(params.begin(), params.end(), named)) throw ConfigError("params", p, "named twice");
         params.push_back(*it);
     }
-    if (params.empty()) params = info->tunables;
+    if (params.empty()) params = info.tunables;
+    return params;
+}
+
+/// The parameters' box at the control rate and the start x0 (the
+/// configuration's values clamped into it).
+TuneBox tuneBox(const std::vector<TunableParam>& params, const Config& cfg, double rateHz,
+                std::vector<double>& x0) {
     TuneBox box;
-    std::vector<double> x0;
-    const double rateHz = nominal.engine().rateHz;
     for (const auto& t : params) {
         box.scale.push_back(t.scale);
         box.lower.push_back(t.lower);
@@ -538,16 +554,203 @@ TuneResult runTune(const Config& cfg, const std::set<std::string>& given, const 
                               "leaves no room for " + t.name + " (its bounds are empty at this rate)");
         x0.push_back(std::clamp(t.get(cfg), box.lower.back(), box.upper.back()));  // ConfigError if undefined
     }
-    const Evaluator evaluator(cfg, params, o, objective, metric);
-    if (objective == metric || evaluator.hasFigures()) {
-        // A metrics.json field by name, a constraint's or a penalty's
-        // figure: one run shows whether the case has it.
+    return box;
+}
+
+/// A metrics.json field by name, a constraint's or a penalty's figure: one
+/// nominal run shows whether the case has it (ConfigError if not).
+void checkFiguresExist(const Case& nominal, const Evaluator& evaluator, const std::string& objective,
+                       const std::string& metric) {
+    if (objective != metric && !evaluator.hasFigures()) return;
+    RunStatus status = RunStatus::Ok;
+    std::string message;
+    const RunResult r = nominal.run();
+    if (objective == metric) evaluator.metricOf(r, status, message);
+    if (r.status == RunStatus::Ok) evaluator.figuresOf(nominal, r);
+}
+
+/// result.best (the lowest finite objective), its configuration and its
+/// nominal objective (run again when robust, unless interrupted).
+void takeBest(TuneResult& result, const Evaluator& evaluator, const TuneOptions& o,
+              const std::vector<double>& x0, bool interrupted) {
+    const auto& evals = result.evaluations;
+    for (size_t i = 0; i < evals.size(); ++i)
+        if (std::isfinite(evals[i].objective) &&
+            (result.best < 0 || better(evals[i], evals[size_t(result.best)])))
+            result.best = long(i);
+    const TuneEvaluation* best = result.best >= 0 ? &evals[size_t(result.best)] : nullptr;
+    const std::vector<double>& bestX = best ? best->values : x0;
+    result.bestConfig = evaluator.configOf(bestX);
+    if (best && o.robust <= 0) {
+        result.bestNominal = best->value;
+    } else if (best && !interrupted) {
         RunStatus status = RunStatus::Ok;
         std::string message;
-        const RunResult r = nominal.run();
-        if (objective == metric) evaluator.metricOf(r, status, message);
-        if (r.status == RunStatus::Ok) evaluator.figuresOf(nominal, r);
+        result.bestNominal = evaluator.metricOf(evaluator.caseOf(result.bestConfig).run(), status, message);
     }
+}
+
+/// Whether the best point converged, and what decided it: the constraints
+/// it meets within 2 % or violates, the parameters at a bound.
+void describeBest(TuneResult& result, const TuneEvaluation& best, const TuneBox& box, const TuneOptions& o) {
+    result.converged = searchConverged(best, result.stopReasons);
+    for (size_t i = 0; i < o.constraints.size(); ++i) {
+        const TuneConstraint& k = o.constraints[i];
+        const double g = best.figures[i];
+        if (!(std::abs(g - k.bound) <= 0.02 * std::abs(k.bound)) && k.met(g)) continue;
+        result.active.push_back(k.text + (k.met(g) ? "" : " (violated)"));
+    }
+    const UnitMap map{box};
+    const std::vector<double> z = map.unit(best.values);
+    for (size_t i = 0; i < result.params.size(); ++i) {
+        if (z[i] <= 1e-3)
+            result.active.push_back(result.params[i].name + " at lower bound " + formatTable(box.lower[i]));
+        if (z[i] >= 1 - 1e-3)
+            result.active.push_back(result.params[i].name + " at upper bound " + formatTable(box.upper[i]));
+    }
+}
+
+/// best.ini: the keys set for the search, the engine and the controller,
+/// and every key whose value is not the default; run again it reproduces
+/// the best.
+std::string bestIniOf(const TuneResult& result, const std::set<std::string>& given, const TuneOptions& o) {
+    const auto& evals = result.evaluations;
+    const TuneEvaluation* best = result.best >= 0 ? &evals[size_t(result.best)] : nullptr;
+    std::set<std::string> keys = given;
+    keys.insert("controller");
+    keys.insert("engine");
+    const Config defaults;
+    for (const auto& [k, v] : result.bestConfig.values())
+        if (!defaults.has(k) || defaults.getString(k) != v) keys.insert(k);
+    const std::string rerun = o.runCase == CaseCommand::Vbi ? "vrths vbi --compare-standard --config best.ini"
+                                                            : "vrths chirp --config best.ini";
+    const std::string robustText =
+        o.robust > 0 ? " (95th percentile over " + std::to_string(o.robust) + " perturbed plants)" : "";
+    char head[640];
+    std::snprintf(head, sizeof head,
+                  "# vrths tune: %s, %s case, objective %s%s = %.6g (evaluation %ld of %zu)\n"
+                  "# `%s` reproduces %s = %.17g on the nominal plant\n",
+                  result.controller.c_str(), commandName(o.runCase), result.objective.c_str(),
+                  robustText.c_str(), best ? best->objective : NAN, result.best, evals.size(), rerun.c_str(),
+                  result.metric.c_str(), result.bestNominal);
+    return std::string(head) + (best ? "" : "# (no point ran to the end: these are the start values)\n") +
+           result.bestConfig.toIni([&keys](const std::string& k) { return keys.count(k) != 0; });
+}
+
+/// tune.json's constraints and penalties with the best point's figures
+/// (into j["best"] and j).
+void figuresJson(nlohmann::ordered_json& j, const TuneEvaluation* best, const TuneOptions& o) {
+    using J = nlohmann::ordered_json;
+    J ks = J::array();
+    for (size_t i = 0; i < o.constraints.size(); ++i) {
+        const double g = best ? best->figures[i] : NAN;
+        ks.push_back({{"constraint", o.constraints[i].text},
+                      {"value", finiteOrNull(g)},
+                      {"satisfied", o.constraints[i].met(g)}});
+    }
+    J pe = J::array();
+    for (size_t i = 0; i < o.penalties.size(); ++i)
+        pe.push_back({{"penalty", o.penalties[i].text},
+                      {"value", finiteOrNull(best ? best->figures[o.constraints.size() + i] : NAN)}});
+    j["best"]["value"] = finiteOrNull(best ? best->value : NAN);
+    j["best"]["feasible"] = best ? best->feasible : false;
+    j["constraints"] = ks;
+    j["penalties"] = pe;
+}
+
+/// tune.json's list of every evaluation.
+nlohmann::ordered_json evaluationsJson(const TuneResult& result, bool figures) {
+    using J = nlohmann::ordered_json;
+    J rows = J::array();
+    for (size_t i = 0; i < result.evaluations.size(); ++i) {
+        const TuneEvaluation& e = result.evaluations[i];
+        J row = {{"index", long(i)},
+                 {"stage", e.stage},
+                 {"values", valuesJson(result.params, e.values)},
+                 {"objective", finiteOrNull(e.objective)},
+                 {"status", statusName(e.status)}};
+        if (!e.message.empty()) row["message"] = e.message;
+        if (figures) {
+            row["value"] = finiteOrNull(e.value);
+            row["figures"] = J::array();
+            for (double g : e.figures) row["figures"].push_back(finiteOrNull(g));
+            row["feasible"] = e.feasible;
+        }
+        rows.push_back(row);
+    }
+    return rows;
+}
+
+/// tune.json (docs/OUTPUTS.md).
+JsonObject tuneJson(const TuneResult& result, const ControllerInfo& info, const TuneOptions& o,
+                    long globalPoints, const std::vector<double>& x0, const Config& cfg, bool figures) {
+    using J = nlohmann::ordered_json;
+    const auto& evals = result.evaluations;
+    const TuneEvaluation* best = result.best >= 0 ? &evals[size_t(result.best)] : nullptr;
+    const std::vector<double>& bestX = best ? best->values : x0;
+    const std::vector<TunableParam>& params = result.params;
+    J j = J::object();
+    j["command"] = "tune";
+    j["status"] = statusName(result.status);
+    j["controller"] = result.controller;
+    j["controller_uses_specimen"] = info.usesSpecimen;
+    j["case"] = commandName(o.runCase);
+    j["engine"] = result.engine;
+    j["objective"] = result.objective;
+    j["metric"] = result.metric;
+    j["robust"] = o.robust;
+    if (o.robust > 0) j["robust_statistic"] = "p95";
+    j["budget"] = o.budget;
+    j["evaluations_run"] = long(evals.size());
+    j["optimizer"] = {{"global", "latin-hypercube"},
+                      {"global_points", globalPoints},
+                      {"local", o.optimizer},
+                      {"starts", long(result.stopReasons.size())},
+                      {"stop_reasons", result.stopReasons}};
+    j["wall_time_s"] = result.wallSeconds;
+    J ps = J::array();
+    for (size_t i = 0; i < params.size(); ++i)
+        ps.push_back({{"name", params[i].name},
+                      {"unit", params[i].unit},
+                      {"scale", scaleName(params[i].scale)},
+                      {"lower", result.lower[i]},
+                      {"upper", result.upper[i]},
+                      {"start", x0[i]}});
+    j["parameters"] = ps;
+    j["start"] = {{"objective", finiteOrNull(evals.empty() ? NAN : evals[0].objective)},
+                  {"values", valuesJson(params, x0)}};
+    J changed = J::object();
+    for (const auto& [k, v] : result.bestConfig.values())
+        if (cfg.getString(k) != v) changed[k] = v;
+    j["best"] = {{"evaluation", result.best},
+                 {"objective", finiteOrNull(best ? best->objective : NAN)},
+                 {"nominal_objective", finiteOrNull(result.bestNominal)},
+                 {"values", valuesJson(params, bestX)},
+                 {"config", changed}};
+    if (figures) figuresJson(j, best, o);
+    j["active"] = result.active;
+    j["converged"] = result.converged;
+    j["evaluations"] = evaluationsJson(result, figures);
+    return JsonObject(j);
+}
+
+}  // namespace
+
+TuneResult runTune(const Config& cfg, const std::set<std::string>& given, const TuneOptions& o,
+                   const RunOutput& out, const TuneProgress& progress) {
+    // 1. Validate everything before running or writing anything.
+    const bool vbiCase = o.runCase == CaseCommand::Vbi;
+    const Case nominal(o.runCase, cfg, vbiCase);
+    const ControllerInfo& info = tunableController(nominal);
+    checkSearchOptions(o);
+    const std::string objective = objectiveName(o, o.runCase);
+    const std::string metric = objectiveMetric(objective);
+    checkObjectiveCase(objective, o.runCase);
+    const std::vector<TunableParam> params = tunedParams(info, o);
+    std::vector<double> x0;
+    const TuneBox box = tuneBox(params, cfg, nominal.engine().rateHz, x0);
+    const Evaluator evaluator(cfg, params, o, objective, metric);
+    checkFiguresExist(nominal, evaluator, objective, metric);
     if (!out.dir.empty()) prepareOutputDir(out.dir);
 
     // 2. The search.
@@ -580,142 +783,13 @@ TuneResult runTune(const Config& cfg, const std::set<std::string>& given, const 
             return e.status == RunStatus::Interrupted;
         });
     if (interrupted) result.status = RunStatus::Interrupted;
-    for (size_t i = 0; i < evals.size(); ++i)
-        if (std::isfinite(evals[i].objective) &&
-            (result.best < 0 || better(evals[i], evals[size_t(result.best)])))
-            result.best = long(i);
-    const TuneEvaluation* best = result.best >= 0 ? &evals[size_t(result.best)] : nullptr;
-    const std::vector<double>& bestX = best ? best->values : x0;
-    result.bestConfig = evaluator.configOf(bestX);
-    if (best && o.robust <= 0) {
-        result.bestNominal = best->value;
-    } else if (best && !interrupted) {
-        RunStatus status = RunStatus::Ok;
-        std::string message;
-        result.bestNominal = evaluator.metricOf(evaluator.caseOf(result.bestConfig).run(), status, message);
-    }
+    takeBest(result, evaluator, o, x0, interrupted);
     result.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     result.constraints = o.constraints;
     result.penalties = o.penalties;
-    if (best) {
-        result.converged = searchConverged(*best, search.stopReasons);
-        for (size_t i = 0; i < o.constraints.size(); ++i) {
-            const TuneConstraint& k = o.constraints[i];
-            const double g = best->figures[i];
-            if (!(std::abs(g - k.bound) <= 0.02 * std::abs(k.bound)) && k.met(g)) continue;
-            result.active.push_back(k.text + (k.met(g) ? "" : " (violated)"));
-        }
-        const UnitMap map{box};
-        const std::vector<double> z = map.unit(best->values);
-        for (size_t i = 0; i < params.size(); ++i) {
-            if (z[i] <= 1e-3)
-                result.active.push_back(params[i].name + " at lower bound " + formatTable(box.lower[i]));
-            if (z[i] >= 1 - 1e-3)
-                result.active.push_back(params[i].name + " at upper bound " + formatTable(box.upper[i]));
-        }
-    }
-
-    // best.ini: the keys set for the search, the engine and the controller,
-    // and every key whose value is not the default; run again it reproduces
-    // the best.
-    std::set<std::string> keys = given;
-    keys.insert("controller");
-    keys.insert("engine");
-    const Config defaults;
-    for (const auto& [k, v] : result.bestConfig.values())
-        if (!defaults.has(k) || defaults.getString(k) != v) keys.insert(k);
-    const std::string rerun =
-        vbiCase ? "vrths vbi --compare-standard --config best.ini" : "vrths chirp --config best.ini";
-    const std::string robustText =
-        o.robust > 0 ? " (95th percentile over " + std::to_string(o.robust) + " perturbed plants)" : "";
-    char head[640];
-    std::snprintf(head, sizeof head,
-                  "# vrths tune: %s, %s case, objective %s%s = %.6g (evaluation %ld of %zu)\n"
-                  "# `%s` reproduces %s = %.17g on the nominal plant\n",
-                  result.controller.c_str(), commandName(o.runCase), objective.c_str(), robustText.c_str(),
-                  best ? best->objective : NAN, result.best, evals.size(), rerun.c_str(), metric.c_str(),
-                  result.bestNominal);
-    result.bestIni = std::string(head) +
-                     (best ? "" : "# (no point ran to the end: these are the start values)\n") +
-                     result.bestConfig.toIni([&keys](const std::string& k) { return keys.count(k) != 0; });
-
-    using J = nlohmann::ordered_json;
-    J j = J::object();
-    j["command"] = "tune";
-    j["status"] = statusName(result.status);
-    j["controller"] = result.controller;
-    j["controller_uses_specimen"] = info->usesSpecimen;
-    j["case"] = commandName(o.runCase);
-    j["engine"] = result.engine;
-    j["objective"] = objective;
-    j["metric"] = metric;
-    j["robust"] = o.robust;
-    if (o.robust > 0) j["robust_statistic"] = "p95";
-    j["budget"] = o.budget;
-    j["evaluations_run"] = long(evals.size());
-    j["optimizer"] = {{"global", "latin-hypercube"},
-                      {"global_points", search.globalPoints},
-                      {"local", o.optimizer},
-                      {"starts", long(result.stopReasons.size())},
-                      {"stop_reasons", result.stopReasons}};
-    j["wall_time_s"] = result.wallSeconds;
-    J ps = J::array();
-    for (size_t i = 0; i < params.size(); ++i)
-        ps.push_back({{"name", params[i].name},
-                      {"unit", params[i].unit},
-                      {"scale", scaleName(params[i].scale)},
-                      {"lower", box.lower[i]},
-                      {"upper", box.upper[i]},
-                      {"start", x0[i]}});
-    j["parameters"] = ps;
-    j["start"] = {{"objective", finiteOrNull(evals.empty() ? NAN : evals[0].objective)},
-                  {"values", valuesJson(params, x0)}};
-    J changed = J::object();
-    for (const auto& [k, v] : result.bestConfig.values())
-        if (cfg.getString(k) != v) changed[k] = v;
-    j["best"] = {{"evaluation", result.best},
-                 {"objective", finiteOrNull(best ? best->objective : NAN)},
-                 {"nominal_objective", finiteOrNull(result.bestNominal)},
-                 {"values", valuesJson(params, bestX)},
-                 {"config", changed}};
-    if (evaluator.hasFigures()) {
-        J ks = J::array();
-        for (size_t i = 0; i < o.constraints.size(); ++i) {
-            const double g = best ? best->figures[i] : NAN;
-            ks.push_back({{"constraint", o.constraints[i].text},
-                          {"value", finiteOrNull(g)},
-                          {"satisfied", o.constraints[i].met(g)}});
-        }
-        J pe = J::array();
-        for (size_t i = 0; i < o.penalties.size(); ++i)
-            pe.push_back({{"penalty", o.penalties[i].text},
-                          {"value", finiteOrNull(best ? best->figures[o.constraints.size() + i] : NAN)}});
-        j["best"]["value"] = finiteOrNull(best ? best->value : NAN);
-        j["best"]["feasible"] = best ? best->feasible : false;
-        j["constraints"] = ks;
-        j["penalties"] = pe;
-    }
-    j["active"] = result.active;
-    j["converged"] = result.converged;
-    J rows = J::array();
-    for (size_t i = 0; i < evals.size(); ++i) {
-        const TuneEvaluation& e = evals[i];
-        J row = {{"index", long(i)},
-                 {"stage", e.stage},
-                 {"values", valuesJson(params, e.values)},
-                 {"objective", finiteOrNull(e.objective)},
-                 {"status", statusName(e.status)}};
-        if (!e.message.empty()) row["message"] = e.message;
-        if (evaluator.hasFigures()) {
-            row["value"] = finiteOrNull(e.value);
-            row["figures"] = J::array();
-            for (double g : e.figures) row["figures"].push_back(finiteOrNull(g));
-            row["feasible"] = e.feasible;
-        }
-        rows.push_back(row);
-    }
-    j["evaluations"] = rows;
-    result.json = JsonObject(j);
+    if (result.best >= 0) describeBest(result, evals[size_t(result.best)], box, o);
+    result.bestIni = bestIniOf(result, given, o);
+    result.json = tuneJson(result, info, o, search.globalPoints, x0, cfg, evaluator.hasFigures());
     if (!out.dir.empty()) {
         writeFileAtomically(out.dir + "/best.ini", out.configHeader + result.bestIni);
         result.json.write(out.dir + "/tune.json");

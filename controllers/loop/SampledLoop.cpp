@@ -344,7 +344,7 @@ double SampledLoop::onSample(long k, const PlantSample& s) {
     }
     if (!stop) stop = m_interlock.check(k, s, m_xref.data(), m_columns);
     if (!stop && m_pacer) stop = m_pacer->check(k, s.t);
-    if (!stop && m_interruptible && interruptSignal() != 0) {
+    if (!stop && interruptSignal() != 0) {
         const std::string name = signalName(interruptSignal());
         stop = LoopStop{RunStatus::Interrupted,
                         name,

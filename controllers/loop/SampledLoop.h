@@ -131,8 +131,6 @@ public:
     /// allows): SamplePacer.h's contract; its columns follow the fault
     /// columns. Call before the first sample; the pacer outlives the run.
     void paceWith(SamplePacer* pacer) { m_pacer = pacer; }
-    /// Whether a SIGINT/SIGTERM stop request ends the run (default true).
-    void setInterruptible(bool on) { m_interruptible = on; }
     /// Storage hint: the run records about `rows` rows (an engine calls it
     /// with lastSample + 1 before the first sample).
     void reserveRows(long rows) { m_rowsHint = rows > 0 ? size_t(rows) : 0; }
@@ -217,7 +215,6 @@ private:
     long m_droppedCount = 0;
     long m_overrunCount = 0;
     std::vector<double> m_held;  // commands applied over the last period (0 before the first)
-    bool m_interruptible = true;
     std::optional<LoopStop> m_stop;
     std::exception_ptr m_refusal;
 };
