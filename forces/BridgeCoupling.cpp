@@ -1,9 +1,9 @@
 #include "BridgeCoupling.h"
 
-#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
-#include <vector>
+#include <stdexcept>
+#include <string>
 
 #include "bridge/Midspan.h"
 #include "bridge/QuarterVehicleChain.h"
@@ -11,35 +11,80 @@
 // Using-declarations, not the using-directive: SimTK's generic operator
 // templates would capture Eigen's internal comparisons.
 using SimTK::GeneralForceSubsystem;
-using SimTK::MobilizedBody;
 using SimTK::Pi;
-using SimTK::SpatialVec;
 using SimTK::State;
-using SimTK::Vec3;
 using SimTK::Vector;
-using SimTK::Vector_;
 
 namespace vrths {
 
-BridgeCoupling::BridgeCoupling(const GeneralForceSubsystem& forces, std::optional<MobilizedBody> firstMass,
+BridgeCoupling::BridgeCoupling(const GeneralForceSubsystem& forces, const SpecimenDescription& specimen,
                                const ModalBridge& bridge, const VbiParams& vbi,
-                               const TrackIrregularity& irregularity, const BridgeCouplingVehicle& vehicle)
+                               const TrackIrregularity& irregularity)
     : m_forces(forces),
-      m_firstMass(std::move(firstMass)),
       m_bridge(bridge),
       m_vbi(vbi),
       m_irregularity(irregularity),
-      m_vehicle(vehicle),
       m_n(bridge.numModes()),
+      m_wheelsets(specimen.numWheelsets()),
+      m_tables(specimen.tables),
       m_trainWeight(vehicleTotalMass(vbi.trainVehicle) * vbi.gravity),
-      m_trainIrregularity(irregularity, vbi.trainVehicleOffsets()) {}
+      m_trainIrregularity(irregularity, vbi.trainVehicleOffsets()) {
+    if (m_wheelsets < 1 || m_wheelsets != vbi.physicalAxles || vbi.physicalAxle < 0 ||
+        vbi.physicalAxle + vbi.physicalAxles > int(vbi.axleOffsets.size()))
+        throw std::invalid_argument("BridgeCoupling: the specimen's " + std::to_string(m_wheelsets) +
+                                    " wheel sets are not the consist's physical axles");
+    m_G = Eigen::MatrixXd::Zero(m_wheelsets, m_wheelsets);
+    m_wheelMass.resize(m_wheelsets);
+    m_W.resize(m_wheelsets);
+    for (int j = 0; j < m_tables; ++j) {
+        const std::vector<int> on = specimen.wheelsetsOnTable(j);
+        if (on.empty()) throw std::invalid_argument("BridgeCoupling: a table without a wheel set");
+        m_tableFirst.push_back(on.front());
+        for (int a : on)
+            for (int b : on) m_G(a, b) = 1.0 / double(on.size());
+    }
+    for (int k = 0; k < m_wheelsets; ++k) {
+        m_wheelMass[k] = specimen.wheelsets[size_t(k)].mass;
+        m_W[k] = specimen.wheelsets[size_t(k)].weight * vbi.gravity;
+    }
+}
 
 void BridgeCoupling::realizeTopology(State& state) const {
     m_z0 = m_forces.allocateZ(state, Vector(2 * m_n + numTrainChainStates(), 0.0));
+    const std::vector<double> spans = spansAt(0.0);
+    m_spans = m_forces.allocateDiscreteVariable(
+        state, SimTK::Stage::Dynamics, new SimTK::Value<Vector>(Vector(int(spans.size()), spans.data())));
 }
 
 int BridgeCoupling::numTrainChainStates() const {
     return 2 * int(m_vbi.trainVehicle.masses.size()) * m_vbi.numTrainVehicles();
+}
+
+std::vector<double> BridgeCoupling::spansAt(double t) const {
+    // 1 um past the axle: beyond a support it is at, short of the next one.
+    std::vector<double> spans(m_vbi.axleOffsets.size(), -1.0);
+    for (size_t i = 0; i < spans.size(); ++i)
+        if (const auto on = m_bridge.spanAt(m_vbi.frontAt(t) - m_vbi.axleOffsets[i] + 1e-6))
+            spans[i] = on->span;
+    return spans;
+}
+
+void BridgeCoupling::updateSpans(State& state) const {
+    const std::vector<double> spans = spansAt(state.getTime());
+    SimTK::Value<Vector>::updDowncast(m_forces.updDiscreteVariable(state, m_spans)) =
+        Vector(int(spans.size()), spans.data());
+}
+
+SimTK::Real SupportPassageHandler::getNextEventTime(const State& state, bool includeCurrentTime) const {
+    const double t = state.getTime();
+    const auto next = includeCurrentTime ? std::lower_bound(m_times.begin(), m_times.end(), t)
+                                         : std::upper_bound(m_times.begin(), m_times.end(), t);
+    return next == m_times.end() ? SimTK::Infinity : *next;
+}
+
+void SupportPassageHandler::handleEvent(State& state, SimTK::Real, bool& shouldTerminate) const {
+    shouldTerminate = false;
+    m_coupling.updateSpans(state);
 }
 
 void BridgeCoupling::setErrorWeights(State& state) const {
@@ -52,177 +97,185 @@ void BridgeCoupling::setErrorWeights(State& state) const {
         w[m_z0 + 2 * m_n + i] = i % 2 == 0 ? 1.0 / 1e-3 : 1.0 / 1e-2;
 }
 
-double BridgeCoupling::primaryForce(const State& state, double xw, double vw) const {
-    if (!m_firstMass) return 0.0;
-    const double x1 = m_firstMass->getOneQ(state, 0), v1 = m_firstMass->getOneU(state, 0);
-    return m_vehicle.primaryStiffness * (xw - x1) + m_vehicle.primaryDamping * (vw - v1);
+BridgeCoupling::Contact BridgeCoupling::onTrack(const Vector& z, int span, double x, double z0, double dz,
+                                                double ddz, Eigen::Ref<Eigen::VectorXd> phi) const {
+    const double v = m_vbi.speed;
+    const int N = m_bridge.modesPerSpan();
+    Contact c;
+    c.span = span;
+    c.z = z0, c.ddz = ddz;
+    c.x = z0;
+    c.v = v * dz;
+    if (span < 0) return c;
+    // The span's mode shapes, continued to an axle a rounding error past its support.
+    const double L = m_bridge.spanLength(span), local = x - m_bridge.spanStart(span);
+    for (int n = 1; n <= N; ++n) {
+        const int j = span * N + n - 1;
+        const double kn = n * Pi / L, sn = std::sin(kn * local), cs = std::cos(kn * local);
+        const double q = z[m_z0 + j], qd = z[m_z0 + m_n + j];
+        phi[n - 1] = sn;
+        c.x -= sn * q;
+        c.v -= sn * qd + v * kn * cs * q;
+        c.b += 2 * v * kn * cs * qd - v * v * kn * kn * sn * q;
+    }
+    return c;
 }
 
-BridgeCoupling::Wheel BridgeCoupling::solve(const State& state, Vector* zdot, bool kinematicsOnly) const {
+void BridgeCoupling::physicalTrack(const State& state, std::vector<Contact>& c, Eigen::MatrixXd& phi) const {
     const Vector& z = m_forces.getZ(state);
-    const double t = state.getTime(), v = m_vbi.speed;
-    const int N = m_bridge.modesPerSpan();
+    const Vector& spans = SimTK::Value<Vector>::downcast(m_forces.getDiscreteVariable(state, m_spans));
+    const double front = m_vbi.frontAt(state.getTime());
+    phi.resize(m_bridge.modesPerSpan(), m_wheelsets);
+    c.resize(size_t(m_wheelsets));
+    for (int k = 0; k < m_wheelsets; ++k) {
+        const int i = m_vbi.physicalAxle + k;
+        const double x = front - m_vbi.axleOffsets[size_t(i)];
+        double z0 = 0, dz = 0, ddz = 0;
+        if (m_irregularity.active()) m_irregularity.profile(x, z0, dz, ddz);
+        c[size_t(k)] = onTrack(z, int(spans[i]), x, z0, dz, ddz, phi.col(k));
+    }
+}
+
+void BridgeCoupling::wheelsets(const State& state, double* x, double* v) const {
+    std::vector<Contact> c;
+    Eigen::MatrixXd phi;
+    physicalTrack(state, c, phi);
+    for (int a = 0; a < m_wheelsets; ++a) {
+        x[a] = v[a] = 0;
+        for (int b = 0; b < m_wheelsets; ++b)
+            if (m_G(a, b) != 0) x[a] += m_G(a, b) * c[size_t(b)].x, v[a] += m_G(a, b) * c[size_t(b)].v;
+    }
+}
+
+BridgeCoupling::Axles BridgeCoupling::solve(const State& state, Vector* zdot) const {
+    const Vector& z = m_forces.getZ(state);
+    const Vector& spans = SimTK::Value<Vector>::downcast(m_forces.getDiscreteVariable(state, m_spans));
+    const double t = state.getTime(), v = m_vbi.speed, front = m_vbi.frontAt(t);
+    const int N = m_bridge.modesPerSpan(), K = m_wheelsets;
     const bool vehicleLoad = m_vbi.load == LoadKind::QuarterVehicle;
 
-    // Every wheel on the track: the physical one (c = 0) and the numerical
-    // vehicles' (c = 1 + j), each with its kinematics from the modes of the
-    // span under it, its mass m_w and the force S of its vehicle that does
-    // not depend on q'' (R = S - m_w phi^T q'').
-    struct Contact {
-        std::optional<SpanPoint> on;
-        double mass = 0;             // m_w [kg] (0: no inertia coupling)
-        double x = 0, v = 0, b = 0;  // x_w, x_w', b
-        double z = 0, ddz = 0;       // z(x), z''(x)
-        double S = 0;                // [N]
-        double primary = 0;          // F_0 of its chain [N]
-    };
-    const int J = m_vbi.numTrainVehicles();
-    Eigen::MatrixXd phis(N, 1 + J);  // column c: phi_n(x) of contact c on its span
-    int next = 0;
-    // prof: z, z', z'' given (the numerical wheels), else from the profile
-    auto onTrack = [&](double x, double mass, const double* prof) {
-        Contact c;
-        auto phi = phis.col(next++);
-        c.on = m_bridge.spanAt(x);
-        c.mass = mass;
-        double dz = 0;
-        if (prof)
-            c.z = prof[0], dz = prof[1], c.ddz = prof[2];
-        else if (m_irregularity.active())
-            m_irregularity.profile(x, c.z, dz, c.ddz);
-        c.x = c.z;
-        c.v = v * dz;
-        if (c.on) {
-            const double L = m_bridge.spanLength(c.on->span);
-            for (int n = 1; n <= N; ++n) {
-                const int j = c.on->span * N + n - 1;
-                const double kn = n * Pi / L, sn = std::sin(kn * c.on->x), cs = std::cos(kn * c.on->x);
-                const double q = z[m_z0 + j], qd = z[m_z0 + m_n + j];
-                phi[n - 1] = sn;
-                c.x -= sn * q;
-                c.v -= sn * qd + v * kn * cs * q;
-                c.b += 2 * v * kn * cs * qd - v * v * kn * kn * sn * q;
-            }
-        }
-        return c;
-    };
-    std::vector<Contact> contacts;
-    contacts.reserve(size_t(1 + J));
-    contacts.push_back(onTrack(m_vbi.positionAt(t), vehicleLoad ? m_vehicle.wheelMass : 0.0, nullptr));
-    {
-        Contact& c = contacts.front();
-        c.primary = primaryForce(state, c.x, c.v);
-        c.S = vehicleLoad ? m_vehicle.totalMass * m_vbi.gravity + c.primary + c.mass * (v * v * c.ddz - c.b)
-                          : m_vbi.force;
+    // The specimen's axles, its wheel sets on them (z_w = G y) and their forces.
+    std::vector<Contact> pc;
+    Eigen::MatrixXd phiP;
+    physicalTrack(state, pc, phiP);
+    Eigen::VectorXd y(K), yd(K), b(K), ddz(K);
+    for (int k = 0; k < K; ++k) {
+        const Contact& c = pc[size_t(k)];
+        y[k] = c.x, yd[k] = c.v, b[k] = c.b, ddz[k] = c.ddz;
     }
-    if (kinematicsOnly) {
-        Wheel w;
-        w.x = contacts.front().x;
-        w.v = contacts.front().v;
-        w.irregularity = contacts.front().z;
-        return w;
-    }
-    const VehicleParams& tv = m_vbi.trainVehicle;
-    const int chainSize = 2 * int(tv.masses.size());
-    Eigen::VectorXd chain(chainSize), chainDot(chainSize);
-    double carbodyMax = 0;
-    Eigen::VectorXd zj(J), dzj(J), ddzj(J);
-    m_trainIrregularity.profile(m_vbi.frontAt(t), zj, dzj, ddzj);
-    m_vbi.forEachTrainVehicle(t, [&](int j, double x) {
-        const double prof[3] = {zj[j], dzj[j], ddzj[j]};
-        Contact c = onTrack(x, tv.wheelMass, prof);
-        const int base = m_z0 + 2 * m_n + chainSize * j;
-        for (int i = 0; i < chainSize; ++i) chain[i] = z[base + i];
-        c.primary = sprungChainDerivative(tv, c.x, c.v, chain, chainDot);
-        c.S = m_trainWeight + c.primary + c.mass * (v * v * c.ddz - c.b);
-        carbodyMax = std::max(carbodyMax, std::abs(chainDot[chainSize - 1]));
-        if (zdot)
-            for (int i = 0; i < chainSize; ++i) (*zdot)[base + i] = chainDot[i];
-        contacts.push_back(c);
-    });
+    const Eigen::VectorXd zw = m_G * y, zwd = m_G * yd;
+    Eigen::VectorXd F = Eigen::VectorXd::Zero(K);
+    if (vehicleLoad && m_wheelsetForces) m_wheelsetForces(state, zw.data(), zwd.data(), F.data());
+    const Eigen::VectorXd mw = vehicleLoad ? m_wheelMass : Eigen::VectorXd::Zero(K);
+    // S: each axle's load without its q'' terms (R = S - G m_w G Phi^T q'').
+    const Eigen::VectorXd S =
+        vehicleLoad ? Eigen::VectorXd(m_W + m_G * (F + mw.cwiseProduct(m_G * (v * v * ddz - b))))
+                    : Eigen::VectorXd::Constant(K, m_vbi.force);
 
     // Free modal dynamics and the loads: acc = M^-1 (-C q' - K q + sum phi S).
-    Eigen::VectorXd acc(m_n);
+    Eigen::VectorXd acc(m_n), invM(m_n);
     for (int span = 0; span < m_bridge.numSpans(); ++span)
         for (int n = 1; n <= N; ++n) {
             const int j = span * N + n - 1;
-            const double wn = m_bridge.naturalFrequency(span, n);
-            const double zeta = m_bridge.params().dampingRatio;
+            const double wn = m_bridge.naturalFrequency(span, n), zeta = m_bridge.params().dampingRatio;
+            invM[j] = 1.0 / m_bridge.modalMass(span);
             acc[j] = -2 * zeta * wn * z[m_z0 + m_n + j] - wn * wn * z[m_z0 + j];
         }
-    // The full train's other axles: constant loads at their positions (VbiParams.h).
-    m_vbi.forEachTrainLoad(t, [&](double x, double F) {
-        if (const auto at = m_bridge.spanAt(x)) {
-            const double L = m_bridge.spanLength(at->span), M = m_bridge.modalMass(at->span);
-            for (int n = 1; n <= N; ++n) acc[at->span * N + n - 1] += std::sin(n * Pi / L * at->x) * F / M;
-        }
-    });
-    for (int c = 0; c < int(contacts.size()); ++c)
-        if (const auto& on = contacts[size_t(c)].on)
-            acc.segment(on->span * N, N) +=
-                phis.col(c) * (contacts[size_t(c)].S / m_bridge.modalMass(on->span));
-    // The wheels' masses on the bridge: (M + Phi D Phi^T)^-1 by the Woodbury
-    // identity with the symmetric capacitance matrix of the massive wheels
-    // on the bridge, C = I + D^1/2 Phi^T M^-1 Phi D^1/2 (wheels on different
-    // spans do not couple), solved by LDL^T:
-    //   q'' = acc - M^-1 Phi D^1/2 C^-1 D^1/2 Phi^T acc.
-    std::vector<int> massive;
-    for (int c = 0; c < int(contacts.size()); ++c)
-        if (contacts[size_t(c)].on && contacts[size_t(c)].mass > 0) massive.push_back(c);
-    const int W = int(massive.size());
-    if (W > 0) {
-        Eigen::MatrixXd C = Eigen::MatrixXd::Identity(W, W);
-        Eigen::VectorXd rhs(W), scale(W);
-        for (int a = 0; a < W; ++a) {
-            const int ia = massive[size_t(a)];
-            const Contact& ca = contacts[size_t(ia)];
-            scale[a] = std::sqrt(ca.mass / m_bridge.modalMass(ca.on->span));  // (m_w / M)^1/2
-            rhs[a] = std::sqrt(ca.mass) * phis.col(ia).dot(acc.segment(ca.on->span * N, N));
-            for (int b = 0; b < a; ++b) {
-                const int ib = massive[size_t(b)];
-                if (contacts[size_t(ib)].on->span != ca.on->span) continue;
-                C(a, b) = C(b, a) = scale[a] * scale[b] * phis.col(ia).dot(phis.col(ib));
+    for (int k = 0; k < K; ++k)
+        if (const int span = pc[size_t(k)].span; span >= 0)
+            acc.segment(span * N, N) += phiP.col(k) * (S[k] * invM[span * N]);
+
+    // The massive wheels on the bridge: one column of U each (n-vectors).
+    std::vector<Eigen::VectorXd> U;
+    for (int k = 0; k < K; ++k) {
+        if (mw[k] <= 0) continue;
+        Eigen::VectorXd u = Eigen::VectorXd::Zero(m_n);
+        bool on = false;
+        for (int i = 0; i < K; ++i)
+            if (const int span = pc[size_t(i)].span; span >= 0 && m_G(i, k) != 0) {
+                u.segment(span * N, N) += phiP.col(i) * (m_G(i, k) * std::sqrt(mw[k]));
+                on = true;
             }
-            C(a, a) += scale[a] * scale[a] * phis.col(ia).squaredNorm();
+        if (on) U.push_back(std::move(u));
+    }
+
+    // The train's other axles: constant loads, or the numerical vehicles
+    // with their chains (VbiParams.h).
+    const VehicleParams& tv = m_vbi.trainVehicle;
+    const int chainSize = 2 * int(tv.masses.size()), J = m_vbi.numTrainVehicles();
+    Eigen::VectorXd zj, dzj, ddzj, chain(chainSize), chainDot(chainSize), phi(N);
+    if (J > 0) m_trainIrregularity.profile(front, zj, dzj, ddzj);
+    double carbodyMax = 0;
+    for (int i = 0, j = 0; i < int(m_vbi.axleOffsets.size()); ++i) {
+        if (m_vbi.isPhysical(size_t(i)) || m_vbi.train == TrainKind::Off) continue;
+        const int span = int(spans[i]);
+        const double x = front - m_vbi.axleOffsets[size_t(i)];
+        if (m_vbi.train == TrainKind::Constant) {
+            if (span < 0) continue;
+            const double L = m_bridge.spanLength(span), local = x - m_bridge.spanStart(span);
+            for (int n = 1; n <= N; ++n)
+                acc[span * N + n - 1] += std::sin(n * Pi / L * local) * m_vbi.axleLoad * invM[span * N];
+            continue;
         }
-        const Eigen::VectorXd u = C.ldlt().solve(rhs);
-        for (int a = 0; a < W; ++a) {
-            const int ia = massive[size_t(a)];
-            const Contact& ca = contacts[size_t(ia)];
-            acc.segment(ca.on->span * N, N) -=
-                phis.col(ia) * (std::sqrt(ca.mass) / m_bridge.modalMass(ca.on->span) * u[a]);
+        phi.setZero();
+        const Contact c = onTrack(z, span, x, zj[j], dzj[j], ddzj[j], phi);
+        const int base = m_z0 + 2 * m_n + chainSize * j;
+        for (int s = 0; s < chainSize; ++s) chain[s] = z[base + s];
+        const double primary = sprungChainDerivative(tv, c.x, c.v, chain, chainDot);
+        carbodyMax = std::max(carbodyMax, std::abs(chainDot[chainSize - 1]));
+        if (zdot)
+            for (int s = 0; s < chainSize; ++s) (*zdot)[base + s] = chainDot[s];
+        ++j;
+        if (span < 0) continue;
+        const double Sj = m_trainWeight + primary + tv.wheelMass * (v * v * c.ddz - c.b);
+        acc.segment(span * N, N) += phi * (Sj * invM[span * N]);
+        if (tv.wheelMass > 0) {
+            Eigen::VectorXd u = Eigen::VectorXd::Zero(m_n);
+            u.segment(span * N, N) = phi * std::sqrt(tv.wheelMass);
+            U.push_back(std::move(u));
         }
     }
 
-    const Contact& p = contacts.front();
-    Wheel w;
-    w.x = p.x;
-    w.v = p.v;
-    w.irregularity = p.z;
-    double phiAcc = 0;  // phi^T q''
-    if (p.on) phiAcc = phis.col(0).dot(acc.segment(p.on->span * N, N));
-    w.a = -(phiAcc + p.b) + v * v * p.ddz;
-    w.contactForce = vehicleLoad ? m_vehicle.totalMass * m_vbi.gravity + p.primary + m_vehicle.wheelMass * w.a
-                                 : m_vbi.force;
-    w.trainCarbodyAccMax = carbodyMax;
+    // (M + U U^T)^-1 r = M^-1 r - M^-1 U (I + U^T M^-1 U)^-1 U^T M^-1 r.
+    if (!U.empty()) {
+        const int W = int(U.size());
+        Eigen::MatrixXd Um(m_n, W);
+        for (int a = 0; a < W; ++a) Um.col(a) = U[size_t(a)];
+        const Eigen::MatrixXd MiU = invM.asDiagonal() * Um;
+        const Eigen::MatrixXd C = Eigen::MatrixXd::Identity(W, W) + Um.transpose() * MiU;
+        acc -= MiU * C.ldlt().solve(Um.transpose() * acc);
+    }
+
+    Eigen::VectorXd ydd(K);
+    for (int k = 0; k < K; ++k) {
+        const int span = pc[size_t(k)].span;
+        const double phiAcc = span >= 0 ? phiP.col(k).dot(acc.segment(span * N, N)) : 0.0;  // phi^T q''
+        ydd[k] = -(phiAcc + b[k]) + v * v * ddz[k];
+    }
+    const Eigen::VectorXd zwdd = m_G * ydd;
+    const Eigen::VectorXd R = vehicleLoad ? Eigen::VectorXd(m_W + m_G * (F + mw.cwiseProduct(zwdd))) : S;
+
     if (zdot)
         for (int j = 0; j < m_n; ++j) {
             (*zdot)[m_z0 + j] = z[m_z0 + m_n + j];
             (*zdot)[m_z0 + m_n + j] = acc[j];
         }
-    return w;
-}
-
-BridgeCoupling::Wheel BridgeCoupling::wheel(const State& state) const { return solve(state, nullptr); }
-
-void BridgeCoupling::calcForce(const State& state, Vector_<SpatialVec>& bodyForces, Vector_<Vec3>&,
-                               Vector&) const {
-    if (!m_firstMass) return;
-    const Wheel w = solve(state, nullptr, true);
-    m_firstMass->applyForceToBodyPoint(state, Vec3(0), Vec3(primaryForce(state, w.x, w.v), 0, 0), bodyForces);
+    Axles out;
+    for (int first : m_tableFirst) {
+        out.tableX.push_back(zw[first]);
+        out.tableV.push_back(zwd[first]);
+        out.tableA.push_back(zwdd[first]);
+    }
+    out.load.assign(R.data(), R.data() + K);
+    out.track.assign(y.data(), y.data() + K);
+    for (const Contact& c : pc) out.irregularity.push_back(c.z);
+    out.trainCarbodyAccMax = carbodyMax;
+    return out;
 }
 
 void BridgeCoupling::realizeAcceleration(const State& state) const { solve(state, &m_forces.updZDot(state)); }
+
+BridgeCoupling::Axles BridgeCoupling::axles(const State& state) const { return solve(state, nullptr); }
 
 double BridgeCoupling::midspanDeflection(const State& state, int span) const {
     const int N = m_bridge.modesPerSpan();

@@ -1,38 +1,47 @@
 #pragma once
 // BridgeCoupling: the standard RTHS model's coupling of the modal bridge to
-// the Simbody vehicle ("1 as the transfer function of the shaking table":
-// the wheel set follows the track under it exactly). A Simbody custom force
-// element that owns the bridge's modal coordinates as Z variables, so the
-// vehicle-bridge system is integrated as one continuous system (exact rigid
-// wheel-rail contact, docs/MODEL.md section 7, first of the workable forms).
+// any specimen's wheel sets in Simbody ("1 as the transfer function of the
+// shaking tables": each wheel set follows the track under its table's
+// axles exactly; docs/MODEL.md sections 7 and 14.8). A Simbody custom force
+// element that owns the bridge's modal coordinates as Z variables, so that
+// specimen and bridge are integrated as one continuous system (exact rigid
+// contact), moves the specimen's wheel sets for its suspension
+// (WheelsetMotion) and loads the bridge with the axles' forces.
 //
-// Coordinates: vehicle upward positive; bridge q and deflection downward
-// positive (ModalBridge.h); x_v(t) = -run.approach + v t on the track.
-// Wheel set (not a Simbody body: its motion is kinematic):
-//   x_w = -sum_j phi_j(x_v) q_j + z(x_v)
-//   x_w' = -sum_j (phi_j q_j' + v phi_j' q_j) + v z'
-//   x_w'' = -(phi^T q'' + b) + v^2 z'',  b = sum_j (2 v phi_j' q_j' + v^2 phi_j'' q_j)
-// Primary suspension force on the first sprung mass (applied by this element):
-//   F_1 = k_1 (x_w - x_1) + c_1 (x_w' - x_1')
-// Contact force on the bridge, downward (Eq. 12 with the true accelerations):
-//   R = (m_w + sum m_i) g + F_1 + m_w x_w''        (load = quarter-vehicle)
-//   R = load.force                                 (load = moving-force)
-// Bridge, each mode j (only the modes of the span under the wheel are loaded):
-//   M_j q_j'' + 2 zeta w_j M_j q_j' + w_j^2 M_j q_j = phi_j R
-// With R depending on q'' through x_w'' the loaded modes solve
-//   (M + m_w phi phi^T) q'' = -C q' - K q + phi (W + F_1 + m_w (v^2 z'' - b))
-// by the Sherman-Morrison formula (M is diagonal). At a support the wheel's
-// velocity jumps (the deflection line has a kink there); the momentum
-// m_w (jump) of that instant is not modelled (a documented idealization).
+// Coordinates: specimen upward positive; bridge q and deflection downward
+// positive (ModalBridge.h). The specimen's wheel sets k = 0..K-1 (its
+// SpecimenDescription) stand under the consist's axles p + k
+// (VbiParams physicalAxle .. + physicalAxles), axle i at
+// x_i(t) = x_front(t) - d_i. Each axle follows the track under it:
+//   y_i = -phi_i^T q + z(x_i),  y_i' = -(phi_i^T q' + v phi_i'^T q) + v z'(x_i),
+//   y_i'' = -(phi_i^T q'' + b_i) + v^2 z''(x_i),
+//   b_i = sum_j (2 v phi_ij' q_j' + v^2 phi_ij'' q_j)
+// and each table's wheel sets move with the mean track of the table's axles,
+//   z_w = G y,  z_w' = G y',  z_w'' = G y''   (G = the table means, G G = G).
+// The suspension's wheel-set forces F (upward on the bodies above the wheel
+// sets, SpecimenSuspension::wheelsetForces with the wheel sets at z_w, z_w')
+// and the wheel sets' inertia load the bridge, downward, axle by axle:
+//   R = W + G (F + m_w z_w'')     (load = quarter-vehicle; W_k = weight_k g)
+//   R_k = load.force              (load = moving-force: massless, every axle)
+// The train's other axles (VbiParams.h): train = constant, the constant load
+// train.axle_load each; train = vehicles, a numerical quarter vehicle each
+// (bridge/QuarterVehicleChain.h) whose chain is Z states here and whose wheel
+// follows the track under its axle rigidly: R_j = W_j + F_0j + m_wj y_j''.
+// The bridge, each mode j of a loaded span:
+//   M_j q_j'' + 2 zeta w_j M_j q_j' + w_j^2 M_j q_j = sum_i phi_ij R_i,
+// which with the loads' q'' terms is
+//   (M + U U^T) q'' = -C q' - K q + sum_i phi_i S_i,
+//   U = [Phi G m_w^1/2, phi_j m_wj^1/2 ...],
+// solved by the Woodbury identity with the capacitance I + U^T M^-1 U
+// (M diagonal; LDL^T, one column per massive wheel set on the bridge).
 //
-// The full train of numerical quarter vehicles (train = vehicles,
-// VbiParams.h): each wheel follows the track under it rigidly like the
-// physical one; its chain (bridge/QuarterVehicleChain.h) is Z states here, its
-// force R_j = W_j + F_0j + m_wj x_wj'' loads the modes of its span. With
-// several wheel masses on the bridge the loaded modes solve
-//   (M + sum_w m_w phi_w phi_w^T) q'' = -C q' - K q + sum_w phi_w S_w
-// by the Woodbury identity: a dense LDL^T of the capacitance matrix of the
-// wheels on the bridge (at most one per axle) per evaluation.
+// Each axle's span is a discrete variable, changed only by the
+// SupportPassageHandler at the instants an axle is over a support
+// (bridge/SupportPassage.h): the track's slope kinks there, and an
+// integrator step must end at the kink with the old span's mode shapes and
+// start after it with the new one's, or it is first order there. The
+// momentum m_w (velocity jump) of that instant is not modelled (a
+// documented idealization).
 //
 // Z layout: z[0..n) = q_j [m], z[n..2n) = q_j' [m/s], j = span*N + n - 1;
 // then the numerical vehicles' chains, vehicle-major, [x_0, x_0', x_1, ...]
@@ -42,68 +51,102 @@
 
 #include <Simbody.h>
 
-#include <optional>
+#include <Eigen/Dense>
+#include <functional>
+#include <vector>
 
+#include "CarSuspension.h"
 #include "bridge/ModalBridge.h"
 #include "bridge/TrackIrregularity.h"
 #include "bridge/VbiParams.h"
+#include "models/Specimen.h"
 
 namespace vrths {
 
-struct BridgeCouplingVehicle {
-    double wheelMass = 633.5;          // m_w [kg]
-    double totalMass = 5370.75;        // m_w + sum m_i [kg]
-    double primaryStiffness = 886000;  // k_1 [N/m]
-    double primaryDamping = 10000;     // c_1 [N*s/m]
-};
-
-class BridgeCoupling : public SimTK::Force::Custom::Implementation {
+class BridgeCoupling : public SimTK::Force::Custom::Implementation, public WheelsetMotion {
 public:
-    /// firstMass: the sprung mass on the primary suspension; nullopt when
-    /// the wheel set carries nothing.
-    BridgeCoupling(const SimTK::GeneralForceSubsystem& forces, std::optional<SimTK::MobilizedBody> firstMass,
-                   const ModalBridge& bridge, const VbiParams& vbi, const TrackIrregularity& irregularity,
-                   const BridgeCouplingVehicle& vehicle);
+    /// The specimen's wheel sets are vbi's physical axles (the same number).
+    BridgeCoupling(const SimTK::GeneralForceSubsystem& forces, const SpecimenDescription& specimen,
+                   const ModalBridge& bridge, const VbiParams& vbi, const TrackIrregularity& irregularity);
 
-    void calcForce(const SimTK::State& state, SimTK::Vector_<SimTK::SpatialVec>& bodyForces,
-                   SimTK::Vector_<SimTK::Vec3>& particleForces, SimTK::Vector& mobilityForces) const override;
+    /// F (upward on the bodies above, per wheel set [N]) with the wheel sets
+    /// at x, v [m, m/s]; the state realized through Velocity.
+    using WheelsetForces =
+        std::function<void(const SimTK::State& state, const double* x, const double* v, double* F)>;
+    /// The specimen suspension's wheel-set forces (SpecimenSuspension::
+    /// wheelsetForces), set once before the system is realized; without
+    /// them (a specimen without bodies) F = 0.
+    void setWheelsetForces(WheelsetForces forces) { m_wheelsetForces = std::move(forces); }
+
+    void calcForce(const SimTK::State&, SimTK::Vector_<SimTK::SpatialVec>&, SimTK::Vector_<SimTK::Vec3>&,
+                   SimTK::Vector&) const override {}
     SimTK::Real calcPotentialEnergy(const SimTK::State&) const override { return 0; }
     bool dependsOnlyOnPositions() const override { return false; }
     void realizeTopology(SimTK::State& state) const override;
     void realizeAcceleration(const SimTK::State& state) const override;
-
     void setErrorWeights(SimTK::State& state) const;
 
-    struct Wheel {
-        double x = 0, v = 0, a = 0;     // wheel-set displacement, velocity, acceleration (up) [m, m/s, m/s^2]
-        double contactForce = 0;        // R, downward on the bridge [N]
-        double irregularity = 0;        // z(x_v) [m]
-        double trainCarbodyAccMax = 0;  // max_j |a| of the numerical vehicles' top masses [m/s^2]
+    /// WheelsetMotion: z_w, z_w' of each wheel set [m, m/s].
+    void wheelsets(const SimTK::State& state, double* x, double* v) const override;
+
+    /// Sets each axle's span (-1: off the bridge) to the one it is on just
+    /// after the state's time (at the start, and at each support passage).
+    void updateSpans(SimTK::State& state) const;
+
+    struct Axles {
+        std::vector<double> tableX, tableV, tableA;     ///< each table's wheel sets [m, m/s, m/s^2]
+        std::vector<double> load, track, irregularity;  ///< per wheel set's axle: R [N], y, z(x) [m]
+        double trainCarbodyAccMax = 0;  ///< max_j |a| of the numerical vehicles' top masses [m/s^2]
     };
-    /// The wheel and the contact force; state realized through Velocity.
-    Wheel wheel(const SimTK::State& state) const;
+    /// The tables' motion and the axles' loads; state realized through Velocity.
+    Axles axles(const SimTK::State& state) const;
     /// Midspan deflection of span k (downward) [m].
     double midspanDeflection(const SimTK::State& state, int span) const;
     int numModes() const { return m_n; }
 
 private:
-    /// The wheel; with zdot, all of this element's Z derivatives (q', q'',
-    /// the chains'); the heart of the element.
-    /// kinematicsOnly: the physical wheel's x, x' and z alone (what calcForce needs).
-    Wheel solve(const SimTK::State& state, SimTK::Vector* zdot, bool kinematicsOnly = false) const;
+    /// One axle on the track: its kinematics from the modes of its span.
+    struct Contact {
+        int span = -1;               // -1: off the bridge
+        double x = 0, v = 0, b = 0;  // y, y', b
+        double z = 0, ddz = 0;       // z(x), z''(x)
+    };
+    Contact onTrack(const SimTK::Vector& z, int span, double x, double z0, double dz, double ddz,
+                    Eigen::Ref<Eigen::VectorXd> phi) const;
+    /// The physical axles' contacts and their shapes (columns of phi, N each).
+    void physicalTrack(const SimTK::State& state, std::vector<Contact>& c, Eigen::MatrixXd& phi) const;
+    /// q'' (with zdot, every Z derivative) and the axles' outputs.
+    Axles solve(const SimTK::State& state, SimTK::Vector* zdot) const;
     int numTrainChainStates() const;
-    double primaryForce(const SimTK::State& state, double xw, double vw) const;
+    std::vector<double> spansAt(double t) const;
 
     const SimTK::GeneralForceSubsystem& m_forces;
-    std::optional<SimTK::MobilizedBody> m_firstMass;
     ModalBridge m_bridge;  // geometry, frequencies, modal masses (its state is unused)
     VbiParams m_vbi;
     TrackIrregularity m_irregularity;
-    BridgeCouplingVehicle m_vehicle;
-    int m_n;
+    int m_n, m_wheelsets, m_tables;
+    Eigen::MatrixXd m_G;                   // K x K table means
+    Eigen::VectorXd m_wheelMass, m_W;      // m_w [kg], W = weight g [N] per wheel set
+    std::vector<int> m_tableFirst;         // the first wheel set of each table
     double m_trainWeight;                  // W_j of a numerical vehicle [N]
     AxleIrregularity m_trainIrregularity;  // z, z', z'' under the numerical wheels
+    WheelsetForces m_wheelsetForces;
     mutable SimTK::ZIndex m_z0;
+    mutable SimTK::DiscreteVariableIndex m_spans;  // Vector: each axle's span, -1 off the bridge
+};
+
+/// Stops the integrator at every support passage of an axle and moves the
+/// axle to its new span there (BridgeCoupling::updateSpans).
+class SupportPassageHandler : public SimTK::ScheduledEventHandler {
+public:
+    SupportPassageHandler(const BridgeCoupling& coupling, std::vector<double> times)
+        : m_coupling(coupling), m_times(std::move(times)) {}
+    SimTK::Real getNextEventTime(const SimTK::State& state, bool includeCurrentTime) const override;
+    void handleEvent(SimTK::State& state, SimTK::Real accuracy, bool& shouldTerminate) const override;
+
+private:
+    const BridgeCoupling& m_coupling;
+    std::vector<double> m_times;  // ascending [s]
 };
 
 }  // namespace vrths

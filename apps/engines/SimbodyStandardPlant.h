@@ -1,12 +1,19 @@
 #pragma once
 // SimbodyStandardPlant: the standard RTHS model in Simbody (the shaking
-// table's transfer function is 1). No table: the sprung masses of the
-// vehicle chain on Sliders (as in SimbodyPlant), the wheel set following the
-// track exactly, and the bridge's modal coordinates owned by the
-// BridgeCoupling force element (forces/BridgeCoupling.h), which also
-// applies the primary suspension force. One continuous system.
+// tables' transfer function is 1) for any specimen: no tables, the
+// specimen's bodies, its suspension with the wheel sets moved by the track,
+// and the bridge's modal coordinates owned by the BridgeCoupling force
+// element (forces/BridgeCoupling.h), which moves each table's wheel sets
+// with the mean track under its axles and loads the bridge with the axles'
+// forces. One continuous system; the integrator stops at every support
+// passage of an axle (SupportPassageHandler).
 
 #include <Simbody.h>
+
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "bridge/ModalBridge.h"
 #include "bridge/TrackIrregularity.h"
@@ -14,6 +21,7 @@
 #include "controllers/loop/SampledLoop.h"
 #include "forces/BridgeCoupling.h"
 #include "models/Parameters.h"
+#include "models/Specimen.h"
 
 namespace vrths {
 
@@ -21,26 +29,26 @@ class SimbodyStandardPlant {
 public:
     SimbodyStandardPlant(const PlantParams& plant, const ModalBridge& bridge, const VbiParams& vbi,
                          const TrackIrregularity& irregularity);
+    ~SimbodyStandardPlant();
     SimbodyStandardPlant(const SimbodyStandardPlant&) = delete;
     SimbodyStandardPlant& operator=(const SimbodyStandardPlant&) = delete;
 
-    const SimTK::MultibodySystem& getSystem() const { return m_system; }
     SimTK::MultibodySystem& updSystem() { return m_system; }
-    const BridgeCoupling& getCoupling() const { return *m_coupling; }
-
-    /// Default state: vehicle in static equilibrium, bridge at rest.
+    /// The specimen at rest in static equilibrium, the bridge at rest.
     SimTK::State makeInitialState();
-    /// The sample of the wheel set (as the "table"), masses, and extras
-    /// x_vehicle, F_I, y_ref, irregularity, midspan_1..K; state realized
-    /// through Acceleration.
+    /// Each table's wheel sets' motion as its table's (x, v, a; F_actuator
+    /// 0: no table), the specimen's q and q'', and the extras of
+    /// standardExtras() (with train = vehicles also a_train_carbody_max);
+    /// state realized through Acceleration.
     PlantSample sample(const SimTK::State& state) const;
 
 private:
+    struct Specimen;  // its bodies and their coordinates
     SimTK::MultibodySystem m_system;
     SimTK::SimbodyMatterSubsystem m_matter;
     SimTK::GeneralForceSubsystem m_forces;
-    std::vector<SimTK::MobilizedBody::Slider> m_masses;
-    const BridgeCoupling* m_coupling = nullptr;
+    std::unique_ptr<Specimen> m_specimen;
+    BridgeCoupling* m_coupling = nullptr;  // owned by its Force::Custom
     VbiParams m_vbi;
     int m_spans;
 };

@@ -3,7 +3,6 @@
 
 #include "CarEngines.h"
 #include "Engines.h"
-#include "SimbodyCarStandardPlant.h"
 #include "SimbodyStandardPlant.h"
 #include "StandardEngine.h"
 #include "bridge/CarStandardModel.h"
@@ -75,7 +74,7 @@ public:
         s.a_masses = out.carAcceleration;
         std::vector<double> mid;
         for (int j = 0; j < m_spans; ++j) mid.push_back(m_model.midspan(m_x, j));
-        s.extras = carStandardExtras(m_vbi.frontAt(t), out.axleLoad, out.axleTrack, out.irregularity, mid);
+        s.extras = standardExtras(m_vbi.frontAt(t), out.axleLoad, out.axleTrack, out.irregularity, mid);
     }
 
 private:
@@ -83,6 +82,24 @@ private:
 };
 
 }  // namespace
+
+std::vector<std::pair<std::string, double>> standardExtras(double xVehicle, const std::vector<double>& load,
+                                                           const std::vector<double>& track,
+                                                           const std::vector<double>& irregularity,
+                                                           const std::vector<double>& midspans) {
+    std::vector<std::pair<std::string, double>> e{{"x_vehicle", xVehicle}};
+    const size_t K = load.size();
+    // One wheel set: the quarter vehicle's names; several: numbered from 1.
+    auto name = [K](const char* one, const char* stem, size_t i) {
+        return K == 1 ? std::string(one) : stem + std::to_string(i + 1);
+    };
+    for (size_t i = 0; i < K; ++i) e.push_back({name("F_I", "F_I_", i), load[i]});
+    for (size_t i = 0; i < K; ++i) e.push_back({name("y_ref", "y_axle_", i), track[i]});
+    for (size_t i = 0; i < K; ++i) e.push_back({name("irregularity", "irregularity_", i), irregularity[i]});
+    const auto names = midspanColumns(int(midspans.size()));
+    for (size_t s = 0; s < midspans.size(); ++s) e.push_back({names[s], midspans[s]});
+    return e;
+}
 
 EngineStats runStandardEngine(const EngineParams& engine, const PlantParams& plant,
                               const StandardVbiSetup& setup, SampledLoop& loop, long lastSample) {
@@ -93,8 +110,7 @@ EngineStats runStandardEngine(const EngineParams& engine, const PlantParams& pla
 
 EngineStats runCarStandardEngine(const EngineParams& engine, const PlantParams& plant,
                                  const StandardVbiSetup& setup, SampledLoop& loop, long lastSample) {
-    return runStandardModel<CarStandardPlant, SimbodyCarStandardPlant>(engine, plant, setup, loop,
-                                                                       lastSample);
+    return runStandardModel<CarStandardPlant, SimbodyStandardPlant>(engine, plant, setup, loop, lastSample);
 }
 
 }  // namespace vrths
