@@ -5,8 +5,8 @@
 //   w(L/2) = sum_{n=1..N} sin(n pi / 2) q_n        downward [m]
 // The one formula behind every midspan_k column: the RTHS bridge
 // (ModalBridge), the Eigen standard models (StandardVbiModel,
-// CarStandardModel) and the Simbody couplings (forces/BridgeCoupling,
-// forces/CarBridgeCoupling), each of which keeps its q_n in its own vector.
+// CarStandardModel) and the Simbody coupling (forces/BridgeCoupling),
+// each of which keeps its q_n in its own vector.
 
 #include <cmath>
 

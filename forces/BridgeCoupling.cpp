@@ -203,7 +203,7 @@ BridgeCoupling::Axles BridgeCoupling::solve(const State& state, Vector* zdot) co
     // with their chains (VbiParams.h).
     const VehicleParams& tv = m_vbi.trainVehicle;
     const int chainSize = 2 * int(tv.masses.size()), J = m_vbi.numTrainVehicles();
-    Eigen::VectorXd zj, dzj, ddzj, chain(chainSize), chainDot(chainSize), phi(N);
+    Eigen::VectorXd zj(J), dzj(J), ddzj(J), chain(chainSize), chainDot(chainSize), phi(N);
     if (J > 0) m_trainIrregularity.profile(front, zj, dzj, ddzj);
     double carbodyMax = 0;
     for (int i = 0, j = 0; i < int(m_vbi.axleOffsets.size()); ++i) {

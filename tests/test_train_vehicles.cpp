@@ -3,18 +3,22 @@
 // massless vehicles carry their weight like constant loads; the parked train
 // rests on the superposed static deflection; one car on one span against an
 // ODE written here), and the RTHS substructure's staggered coupling against
-// the exact one.
+// the exact one; the train behind the car on the Simbody standard model.
+#include <Simbody.h>
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
 #include "TestSupport.h"
+#include "apps/engines/SimbodyStandardPlant.h"
 #include "apps/runs/AllParameters.h"
 #include "bridge/BridgeParams.h"
 #include "bridge/ModalBridge.h"
 #include "bridge/StandardVbiModel.h"
+#include "bridge/TrackIrregularity.h"
 #include "bridge/VbiParams.h"
 #include "models/TimeSeries.h"
 
@@ -225,29 +229,39 @@ namespace {
 /// One car (4 axles) on one 66 m span written here: the first axle carries
 /// no load (the physical axle as a zero moving force), axles 2..4 each a
 /// Tab. 1 quarter vehicle (train.vehicle copy) whose wheel follows the
-/// deflected span rigidly. State [q (N), q' (N), per vehicle x_b, x_b',
-/// x_c, x_c']; the bridge rows (M I + sum m_w phi phi^T) q'' = -C q' - K q
-/// + sum phi (W + F_b - m_w b), the whole matrix by partial-pivot LU; RK4.
+/// deflected span rigidly; or (d, loads) any vehicles at offsets d behind
+/// the first axle and constant loads P_l at offsets dl. State [q (N), q'
+/// (N), per vehicle x_b, x_b', x_c, x_c']; the bridge rows
+/// (M I + sum m_w phi phi^T) q'' = -C q' - K q + sum phi (W + F_b - m_w b)
+/// + sum phi_l P_l, the whole matrix by partial-pivot LU; RK4.
 struct OneCarOneSpan {
     static constexpr int N = 10;
     const double L = 66, EI = 1.1e12, m = 35000, zeta = 0.02, v = 350 / 3.6, g = 9.81;
     const double mw = 633.5, mb = 514, mc = 4223.25, kb = 886000, cb = 10000, kc = 112500, cc = 5000;
-    const double d[3] = {2.5, 17.5, 20.0};
+    std::vector<double> d{2.5, 17.5, 20.0};
+    std::vector<double> dl, loads;
+    int size() const { return 2 * N + 4 * int(d.size()); }
     double omega(int j) const { return std::pow(j * kPi / L, 2) * std::sqrt(EI / m); }
+    Eigen::VectorXd shape(double x) const {
+        Eigen::VectorXd phi = Eigen::VectorXd::Zero(N);
+        if (x >= 0 && x <= L)
+            for (int j = 1; j <= N; ++j) phi[j - 1] = std::sin(j * kPi / L * x);
+        return phi;
+    }
     Eigen::VectorXd f(double t, const Eigen::VectorXd& s) const {
         const double M = 0.5 * m * L;
         Eigen::MatrixXd A = M * Eigen::MatrixXd::Identity(N, N);
         Eigen::VectorXd rhs(N), ds(s.size());
         for (int j = 1; j <= N; ++j)
             rhs[j - 1] = -2 * zeta * omega(j) * M * s[N + j - 1] - omega(j) * omega(j) * M * s[j - 1];
-        for (int i = 0; i < 3; ++i) {
-            const double x = -10 - d[i] + v * t;
-            Eigen::VectorXd phi = Eigen::VectorXd::Zero(N);
+        for (size_t l = 0; l < dl.size(); ++l) rhs += shape(-10 - dl[l] + v * t) * loads[l];
+        for (int i = 0; i < int(d.size()); ++i) {
+            const double x = -10 - d[size_t(i)] + v * t;
+            const Eigen::VectorXd phi = shape(x);
             double y = 0, yd = 0, b = 0;
             if (x >= 0 && x <= L)
                 for (int j = 1; j <= N; ++j) {
                     const double a = j * kPi / L;
-                    phi[j - 1] = std::sin(a * x);
                     y -= std::sin(a * x) * s[j - 1];
                     yd -= std::sin(a * x) * s[N + j - 1] + v * a * std::cos(a * x) * s[j - 1];
                     b += 2 * v * a * std::cos(a * x) * s[N + j - 1] -
@@ -267,7 +281,85 @@ struct OneCarOneSpan {
         ds.segment(N, N) = A.partialPivLu().solve(rhs);
         return ds;
     }
+    /// The midspan deflection and the largest |a_c| of the vehicles at each
+    /// sample t (RK4, `sub` steps per 1 ms sample).
+    void run(const std::vector<double>& t, std::vector<double>& w, std::vector<double>& acc,
+             int sub = 10) const {
+        Eigen::VectorXd s = Eigen::VectorXd::Zero(size());
+        const double h = 1e-3 / sub;
+        for (size_t k = 0; k < t.size(); ++k) {
+            double wm = 0;
+            for (int j = 1; j <= N; ++j) wm += std::sin(j * kPi / 2) * s[j - 1];
+            w.push_back(wm);
+            const Eigen::VectorXd ds = f(t[k], s);
+            double a = 0;
+            for (int i = 0; i < int(d.size()); ++i) a = std::max(a, std::abs(ds[2 * N + 4 * i + 3]));
+            acc.push_back(a);
+            for (int i = 0; i < sub; ++i) {
+                const double ti = t[k] + i * h;
+                const Eigen::VectorXd k1 = f(ti, s), k2 = f(ti + h / 2, s + h / 2 * k1),
+                                      k3 = f(ti + h / 2, s + h / 2 * k2), k4 = f(ti + h, s + h * k3);
+                s += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+            }
+        }
+    }
 };
+
+/// The Simbody standard model (apps/engines/SimbodyStandardPlant) of the car
+/// at the head of the consist vbi on one 66 m span (10 modes, 2 %), sampled
+/// every 1 ms for `samples` samples: t, midspan_1, a_train_carbody_max (0
+/// without the column), the car body's bounce x_c.
+struct StandardRun {
+    std::vector<double> t, midspan, trainAcc, carbody;
+};
+StandardRun simbodyCarStandard(const VbiParams& vbi, int samples) {
+    BridgeParams bp;
+    bp.spans = {66.0};
+    const ModalBridge bridge(bp, 1e-3);
+    PlantParams plant;
+    plant.specimen = SpecimenKind::Car;
+    plant.tables = 4;
+    const TrackIrregularity flat{TrackIrregularityParams{}};
+    SimbodyStandardPlant model(plant, bridge, vbi, flat);
+    SimTK::State state = model.makeInitialState();
+    SimTK::RungeKuttaMersonIntegrator integ(model.updSystem());
+    integ.setAccuracy(1e-9);
+    SimTK::TimeStepper stepper(model.updSystem(), integ);
+    stepper.initialize(state);
+    StandardRun r;
+    for (int k = 0; k < samples; ++k) {
+        const double tk = 1e-3 * k;
+        if (k > 0) stepper.stepTo(tk);
+        SimTK::State s = stepper.getState();
+        model.updSystem().realize(s, SimTK::Stage::Acceleration);
+        const PlantSample p = model.sample(s);
+        r.t.push_back(s.getTime());
+        r.carbody.push_back(p.x_masses[0]);
+        double mid = 0, acc = 0;
+        for (const auto& [name, value] : p.extras) {
+            if (name == "midspan_1") mid = value;
+            if (name == "a_train_carbody_max") acc = value;
+        }
+        r.midspan.push_back(mid);
+        r.trainAcc.push_back(acc);
+    }
+    return r;
+}
+
+/// The car (its four axles 0, 2.5, 17.5, 20 m) at the head of a two-car
+/// consist, the second car's axles 25, 27.5, 42.5, 45 m behind the first.
+VbiParams carAtTheHead(TrainKind train) {
+    VbiParams vbi;
+    vbi.axleOffsets = trainAxleOffsets(2, 25, 17.5, 2.5);
+    vbi.physicalAxle = 0;
+    vbi.physicalAxles = 4;
+    vbi.train = train;
+    vbi.load = LoadKind::MovingForce;
+    vbi.force = 60000;
+    vbi.axleLoad = 142245;
+    vbi.trainVehicle = PlantParams{}.vehicle;  // train.vehicle copy
+    return vbi;
+}
 
 }  // namespace
 
@@ -283,30 +375,65 @@ TEST(TrainVehicles, OneCarOnOneSpanMatchesAnIndependentOde) {
         "onecar");
     const auto t = ts.get("t"), w = ts.get("midspan_1"), acc = ts.get("a_train_carbody_max");
     const OneCarOneSpan ode;
-    constexpr int N = OneCarOneSpan::N;
-    Eigen::VectorXd s = Eigen::VectorXd::Zero(2 * N + 12);
     std::vector<double> expected, expectedAcc;
-    const int sub = 10;
-    const double h = 1e-3 / sub;
-    for (size_t k = 0; k < t.size(); ++k) {
-        double wm = 0;
-        for (int j = 1; j <= N; ++j) wm += std::sin(j * kPi / 2) * s[j - 1];
-        expected.push_back(wm);
-        const Eigen::VectorXd ds = ode.f(t[k], s);
-        expectedAcc.push_back(
-            std::max({std::abs(ds[2 * N + 3]), std::abs(ds[2 * N + 7]), std::abs(ds[2 * N + 11])}));
-        for (int i = 0; i < sub; ++i) {
-            const double ti = t[k] + i * h;
-            const Eigen::VectorXd k1 = ode.f(ti, s), k2 = ode.f(ti + h / 2, s + h / 2 * k1),
-                                  k3 = ode.f(ti + h / 2, s + h / 2 * k2), k4 = ode.f(ti + h, s + h * k3);
-            s += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
-        }
-    }
+    ode.run(t, expected, expectedAcc);
     // up to three Tab. 1 vehicles on the span at once: above one's static deflection
     EXPECT_GT(peakOf(expected), 1.5 * 5370.75 * 9.81 * std::pow(66.0, 3) / (48 * 1.1e12));
     EXPECT_LT(maxAbsDiff(w, expected), 1e-5 * peakOf(expected));
     EXPECT_GT(peakOf(expectedAcc), 0.0);
     EXPECT_LT(maxAbsDiff(acc, expectedAcc), 1e-3 * peakOf(expectedAcc));
+}
+
+// The train behind the car (train = vehicles, hand-built VbiParams: the
+// config still refuses train with the car): the car's four axles massless
+// moving forces (load = moving-force, 60 kN each), the second car's four
+// axles Tab. 1 quarter vehicles, on the Simbody standard model (the
+// BridgeCoupling's chains as Z states) against the ODE above with the same
+// vehicles and loads. Stated 1e-6 of the peak midspan deflection and 1e-4
+// of the peak car-body acceleration of the vehicles (integrator accuracy
+// 1e-9 against RK4 at 0.1 ms; measured 9e-9 and 2.3e-5).
+TEST(TrainBehindTheCar, VehiclesMatchAnIndependentOde) {
+    const int samples =
+        int((10 + 45 + 66) / (350 / 3.6) * 1000) + 200;  // until the last axle has left, + 0.2 s
+    const StandardRun r = simbodyCarStandard(carAtTheHead(TrainKind::Vehicles), samples);
+    OneCarOneSpan ode;
+    ode.d = {25, 27.5, 42.5, 45};
+    ode.dl = {0, 2.5, 17.5, 20};
+    ode.loads.assign(4, 60000.0);
+    std::vector<double> expected, expectedAcc;
+    ode.run(r.t, expected, expectedAcc);
+    // the car's loads and three or four vehicles on the span: above one vehicle's static deflection
+    EXPECT_GT(peakOf(expected), 2.0 * 5370.75 * 9.81 * std::pow(66.0, 3) / (48 * 1.1e12));
+    EXPECT_LT(maxAbsDiff(r.midspan, expected), 1e-6 * peakOf(expected));
+    EXPECT_GT(peakOf(expectedAcc), 0.0);
+    EXPECT_LT(maxAbsDiff(r.trainAcc, expectedAcc), 1e-4 * peakOf(expectedAcc));
+    EXPECT_GT(peakOf(r.carbody), 1e-5);  // the car rides the deflected track
+}
+
+// The constant train behind the car (train = constant, hand-built
+// VbiParams): with load = moving-force every load is constant, so the
+// midspan is linear in them: the Simbody standard model's midspan equals
+// the sum of the ODE's for the car's four 60 kN loads alone and for the
+// second car's four 142245 N axle loads alone. Stated 1e-6 of the peak
+// (measured 4e-9).
+TEST(TrainBehindTheCar, ConstantLoadsGiveTheSumOfTheirMidspans) {
+    const int samples = int((10 + 45 + 66) / (350 / 3.6) * 1000) + 200;
+    const StandardRun r = simbodyCarStandard(carAtTheHead(TrainKind::Constant), samples);
+    std::vector<double> sum(r.t.size(), 0.0);
+    for (const auto& [offsets, P] :
+         {std::pair<std::vector<double>, double>{{0, 2.5, 17.5, 20}, 60000.0},
+          std::pair<std::vector<double>, double>{{25, 27.5, 42.5, 45}, 142245.0}}) {
+        OneCarOneSpan ode;
+        ode.d.clear();
+        ode.dl = offsets;
+        ode.loads.assign(4, P);
+        std::vector<double> w, acc;
+        ode.run(r.t, w, acc);
+        for (size_t k = 0; k < w.size(); ++k) sum[k] += w[k];
+    }
+    EXPECT_GT(peakOf(sum), 4 * 142245.0 * std::pow(66.0, 3) / (48 * 1.1e12) * 0.5);
+    EXPECT_LT(maxAbsDiff(r.midspan, sum), 1e-6 * peakOf(sum));
+    EXPECT_GT(peakOf(r.carbody), 1e-5);
 }
 
 // The RTHS substructure's staggered coupling of the numerical vehicles

@@ -3,7 +3,7 @@
 // runEngine, runStandardEngine and runSampledStandardEngine when the
 // plant's specimen is the car: the loop is a MultiChannelController's of
 // plant.tables channels, with carColumns().
-//   simbody:   SimbodyCarPlant (tables, car, Eq. 13 per table) / SimbodyCarStandardPlant
+//   simbody:   SimbodyCarPlant (tables, car, Eq. 13 per table) / SimbodyStandardPlant
 //   reference: CarReferenceModel / CarStandardModel, fixed-step RK4
 //   standard-sampled: ideal tables under the RTHS substructure (below)
 
