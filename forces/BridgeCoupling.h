@@ -55,7 +55,7 @@
 #include <functional>
 #include <vector>
 
-#include "CarSuspension.h"
+#include "SpecimenSuspension.h"
 #include "bridge/ModalBridge.h"
 #include "bridge/TrackIrregularity.h"
 #include "bridge/VbiParams.h"

@@ -15,6 +15,7 @@
 #include <utility>
 #include <vector>
 
+#include "SimbodySpecimen.h"
 #include "bridge/ModalBridge.h"
 #include "bridge/TrackIrregularity.h"
 #include "bridge/VbiParams.h"
@@ -29,7 +30,6 @@ class SimbodyStandardPlant {
 public:
     SimbodyStandardPlant(const PlantParams& plant, const ModalBridge& bridge, const VbiParams& vbi,
                          const TrackIrregularity& irregularity);
-    ~SimbodyStandardPlant();
     SimbodyStandardPlant(const SimbodyStandardPlant&) = delete;
     SimbodyStandardPlant& operator=(const SimbodyStandardPlant&) = delete;
 
@@ -43,11 +43,10 @@ public:
     PlantSample sample(const SimTK::State& state) const;
 
 private:
-    struct Specimen;  // its bodies and their coordinates
     SimTK::MultibodySystem m_system;
     SimTK::SimbodyMatterSubsystem m_matter;
     SimTK::GeneralForceSubsystem m_forces;
-    std::unique_ptr<Specimen> m_specimen;
+    std::unique_ptr<SimbodySpecimen> m_specimen;
     BridgeCoupling* m_coupling = nullptr;  // owned by its Force::Custom
     VbiParams m_vbi;
     int m_spans;
