@@ -355,7 +355,6 @@ VbiParams carAtTheHead(TrainKind train) {
     vbi.physicalAxles = 4;
     vbi.train = train;
     vbi.load = LoadKind::MovingForce;
-    vbi.force = 60000;
     vbi.axleLoad = 142245;
     vbi.trainVehicle = PlantParams{}.vehicle;  // train.vehicle copy
     return vbi;
@@ -386,7 +385,7 @@ TEST(TrainVehicles, OneCarOnOneSpanMatchesAnIndependentOde) {
 
 // The train behind the car (train = vehicles, hand-built VbiParams: the
 // config still refuses train with the car): the car's four axles massless
-// moving forces (load = moving-force, 60 kN each), the second car's four
+// moving forces (load = moving-force: each its static load W), the second car's four
 // axles Tab. 1 quarter vehicles, on the Simbody standard model (the
 // BridgeCoupling's chains as Z states) against the ODE above with the same
 // vehicles and loads. Stated 1e-6 of the peak midspan deflection and 1e-4
@@ -399,7 +398,7 @@ TEST(TrainBehindTheCar, VehiclesMatchAnIndependentOde) {
     OneCarOneSpan ode;
     ode.d = {25, 27.5, 42.5, 45};
     ode.dl = {0, 2.5, 17.5, 20};
-    ode.loads.assign(4, 60000.0);
+    ode.loads.assign(4, PlantParams{}.car.axleWeight(9.81));
     std::vector<double> expected, expectedAcc;
     ode.run(r.t, expected, expectedAcc);
     // the car's loads and three or four vehicles on the span: above one vehicle's static deflection
@@ -413,7 +412,7 @@ TEST(TrainBehindTheCar, VehiclesMatchAnIndependentOde) {
 // The constant train behind the car (train = constant, hand-built
 // VbiParams): with load = moving-force every load is constant, so the
 // midspan is linear in them: the Simbody standard model's midspan equals
-// the sum of the ODE's for the car's four 60 kN loads alone and for the
+// the sum of the ODE's for the car's four static loads W alone and for the
 // second car's four 142245 N axle loads alone. Stated 1e-6 of the peak
 // (measured 4e-9).
 TEST(TrainBehindTheCar, ConstantLoadsGiveTheSumOfTheirMidspans) {
@@ -421,7 +420,7 @@ TEST(TrainBehindTheCar, ConstantLoadsGiveTheSumOfTheirMidspans) {
     const StandardRun r = simbodyCarStandard(carAtTheHead(TrainKind::Constant), samples);
     std::vector<double> sum(r.t.size(), 0.0);
     for (const auto& [offsets, P] :
-         {std::pair<std::vector<double>, double>{{0, 2.5, 17.5, 20}, 60000.0},
+         {std::pair<std::vector<double>, double>{{0, 2.5, 17.5, 20}, PlantParams{}.car.axleWeight(9.81)},
           std::pair<std::vector<double>, double>{{25, 27.5, 42.5, 45}, 142245.0}}) {
         OneCarOneSpan ode;
         ode.d.clear();
