@@ -4,7 +4,7 @@
 # each also for the standard vehicle-bridge model.
 add_library(vrths_engines STATIC SimbodyPlant.cpp SimbodyStandardPlant.cpp SampledStandard.cpp Engines.cpp ReferenceEngine.cpp
                           StandardEngines.cpp SimbodyEngine.cpp
-                          SimbodyBuild.cpp SimbodySpecimen.cpp SimbodyCar.cpp
+                          SimbodyBuild.cpp SimbodySpecimen.cpp
                           FixedStepLoop.cpp)
 target_link_libraries(vrths_engines PUBLIC vrths_loop_simbody vrths_forces vrths_bridge vrths_models)
 target_compile_options(vrths_engines PRIVATE ${VRTHS_WARNINGS})
