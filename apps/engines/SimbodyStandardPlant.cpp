@@ -1,8 +1,9 @@
 #include "SimbodyStandardPlant.h"
 
 #include "SimbodyBuild.h"
-#include "SimbodyPlant.h"
-#include "bridge/VbiSubstructure.h"
+#include "StandardEngine.h"
+#include "bridge/SupportPassage.h"
+#include "forces/SpecimenSuspension.h"
 
 using namespace SimTK;
 
@@ -11,19 +12,18 @@ namespace vrths {
 SimbodyStandardPlant::SimbodyStandardPlant(const PlantParams& plant, const ModalBridge& bridge,
                                            const VbiParams& vbi, const TrackIrregularity& irregularity)
     : m_matter(m_system), m_forces(m_system), m_vbi(vbi), m_spans(bridge.numSpans()) {
-    const int N = plant.numMasses();
-    m_masses = addSprungChain(m_matter, m_forces, plant.vehicle, N, nullptr);
-    BridgeCouplingVehicle v;
-    v.wheelMass = plant.vehicle.wheelMass;
-    v.totalMass = plant.vehicle.wheelMass;
-    for (int i = 0; i < N; ++i) v.totalMass += plant.vehicle.masses[size_t(i)];
-    v.primaryStiffness = N > 0 ? plant.vehicle.stiffnesses[0] : 0.0;
-    v.primaryDamping = N > 0 ? plant.vehicle.dampings[0] : 0.0;
-    std::optional<MobilizedBody> first;
-    if (N > 0) first = m_masses[0];
-    auto* coupling = new BridgeCoupling(m_forces, first, bridge, vbi, irregularity, v);
+    const SpecimenDescription d = describeSpecimen(plant);
+    m_specimen = std::make_unique<SimbodySpecimen>(m_matter, d);
+    auto* coupling = new BridgeCoupling(m_forces, d, bridge, vbi, irregularity);
     Force::Custom(m_forces, coupling);  // the force subsystem owns it
     m_coupling = coupling;
+    if (!d.elements.empty()) {
+        auto* suspension = new SpecimenSuspension(*m_specimen, d, *coupling);
+        Force::Custom(m_forces, suspension);
+        coupling->setWheelsetForces([suspension](const State& s, const double* x, const double* v,
+                                                 double* F) { suspension->wheelsetForces(s, x, v, F); });
+    }
+    m_system.addEventHandler(new SupportPassageHandler(*coupling, supportPassageTimes(bridge, vbi)));
 }
 
 State SimbodyStandardPlant::makeInitialState() {
@@ -35,24 +35,26 @@ State SimbodyStandardPlant::makeInitialState() {
 }
 
 PlantSample SimbodyStandardPlant::sample(const State& state) const {
-    const BridgeCoupling::Wheel w = m_coupling->wheel(state);
+    const BridgeCoupling::Axles a = m_coupling->axles(state);
     PlantSample s;
     s.t = state.getTime();
-    s.x_table = w.x;
-    s.v_table = w.v;
-    s.a_table = w.a;
-    for (const auto& m : m_masses) {
-        s.x_masses.push_back(m.getOneQ(state, 0));
-        s.a_masses.push_back(m.getOneUDot(state, 0));
+    for (size_t j = 0; j < a.tableX.size(); ++j) {
+        TableSample t;
+        t.x_table = a.tableX[j];
+        t.v_table = a.tableV[j];
+        t.a_table = a.tableA[j];
+        s.setTable(j, t);
     }
-    s.extras = {{"x_vehicle", m_vbi.positionAt(s.t)},
-                {"F_I", w.contactForce},
-                {"y_ref", w.x},
-                {"irregularity", w.irregularity}};
-    const auto names = midspanColumns(m_spans);
-    for (int k = 0; k < m_spans; ++k)
-        s.extras.push_back({names[size_t(k)], m_coupling->midspanDeflection(state, k)});
-    if (m_vbi.train == TrainKind::Vehicles) s.extras.push_back({"a_train_carbody_max", w.trainCarbodyAccMax});
+    const size_t n = size_t(m_specimen->numCoordinates());
+    s.x_masses.resize(n);
+    s.a_masses.resize(n);
+    std::vector<double> u(n);
+    m_specimen->coordinates(state, s.x_masses.data(), u.data());
+    m_specimen->accelerations(state, s.a_masses.data());
+    std::vector<double> mid;
+    for (int k = 0; k < m_spans; ++k) mid.push_back(m_coupling->midspanDeflection(state, k));
+    s.extras = standardExtras(m_vbi.positionAt(s.t), a.load, a.track, a.irregularity, mid);
+    if (m_vbi.train == TrainKind::Vehicles) s.extras.push_back({"a_train_carbody_max", a.trainCarbodyAccMax});
     return s;
 }
 

@@ -1,9 +1,7 @@
 // The standard vehicle-bridge models on either engine (StandardEngine.h).
 #include <vector>
 
-#include "CarEngines.h"
 #include "Engines.h"
-#include "SimbodyCarStandardPlant.h"
 #include "SimbodyStandardPlant.h"
 #include "StandardEngine.h"
 #include "bridge/StandardVbiModel.h"
@@ -14,14 +12,12 @@ namespace vrths {
 namespace {
 
 /// Any specimen on the bridge, every platen on the track: StandardVbiModel.
-/// The quarter vehicle's columns: F_I, y_ref, irregularity of its one axle;
-/// the car's: carStandardExtras (per axle).
+/// Its columns: standardExtras (StandardEngine.h).
 class StandardPlant final : public BridgeModelPlant<StandardVbiModel> {
 public:
     StandardPlant(const ModalBridge& bridge, const VbiParams& vbi, const TrackIrregularity& irregularity,
                   const PlantParams& plant)
         : BridgeModelPlant(bridge, vbi, irregularity, plant),
-          m_car(plant.isCar()),
           m_spans(bridge.numSpans()) {}
 
     void sample(long, double t, const std::vector<double>&, PlantSample& s) override {
@@ -40,23 +36,12 @@ public:
         s.a_masses = out.acceleration;
         m_midspans.resize(size_t(m_spans));
         for (int j = 0; j < m_spans; ++j) m_midspans[size_t(j)] = m_model.midspan(m_x, j);
-        if (m_car) {
-            s.extras = carStandardExtras(m_vbi.frontAt(t), out.axleLoad, out.axleTrack, out.irregularity,
-                                         m_midspans);
-        } else {
-            s.extras = {{"x_vehicle", m_vbi.positionAt(t)},
-                        {"F_I", out.axleLoad[0]},
-                        {"y_ref", out.tableX[0]},
-                        {"irregularity", out.irregularity[0]}};
-            const std::vector<std::string> names = midspanColumns(m_spans);
-            for (size_t j = 0; j < names.size(); ++j) s.extras.push_back({names[j], m_midspans[j]});
-        }
+        s.extras = standardExtras(m_vbi.positionAt(t), out.axleLoad, out.axleTrack, out.irregularity, m_midspans);
         if (m_vbi.train == TrainKind::Vehicles)
             s.extras.push_back({"a_train_carbody_max", out.trainCarbodyAccMax});
     }
 
 private:
-    bool m_car;
     int m_spans;
     StandardVbiModel::Outputs m_out;
     std::vector<double> m_midspans;
@@ -64,15 +49,28 @@ private:
 
 }  // namespace
 
+std::vector<std::pair<std::string, double>> standardExtras(double xVehicle, const std::vector<double>& load,
+                                                           const std::vector<double>& track,
+                                                           const std::vector<double>& irregularity,
+                                                           const std::vector<double>& midspans) {
+    std::vector<std::pair<std::string, double>> e{{"x_vehicle", xVehicle}};
+    const size_t K = load.size();
+    // One wheel set: the quarter vehicle's names; several: numbered from 1.
+    auto name = [K](const char* one, const char* stem, size_t i) {
+        return K == 1 ? std::string(one) : stem + std::to_string(i + 1);
+    };
+    for (size_t i = 0; i < K; ++i) e.push_back({name("F_I", "F_I_", i), load[i]});
+    for (size_t i = 0; i < K; ++i) e.push_back({name("y_ref", "y_axle_", i), track[i]});
+    for (size_t i = 0; i < K; ++i) e.push_back({name("irregularity", "irregularity_", i), irregularity[i]});
+    const auto names = midspanColumns(int(midspans.size()));
+    for (size_t s = 0; s < midspans.size(); ++s) e.push_back({names[s], midspans[s]});
+    return e;
+}
+
 EngineStats runStandardEngine(const EngineParams& engine, const PlantParams& plant,
                               const StandardVbiSetup& setup, SampledLoop& loop, long lastSample) {
-    if (plant.isCar()) return runCarStandardEngine(engine, plant, setup, loop, lastSample);
     return runStandardModel<StandardPlant, SimbodyStandardPlant>(engine, plant, setup, loop, lastSample);
 }
 
-EngineStats runCarStandardEngine(const EngineParams& engine, const PlantParams& plant,
-                                 const StandardVbiSetup& setup, SampledLoop& loop, long lastSample) {
-    return runStandardModel<StandardPlant, SimbodyCarStandardPlant>(engine, plant, setup, loop, lastSample);
-}
 
 }  // namespace vrths
