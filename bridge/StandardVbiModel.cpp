@@ -80,8 +80,7 @@ StandardVbiModel::StandardVbiModel(const ModalBridge& bridge, const VbiParams& v
     }
     m_massTrack = m_G * m_specimen.mass.asDiagonal() * m_G;
     m_specimenMassive = vbi.load == LoadKind::QuarterVehicle && m_specimen.mass.maxCoeff() > 0;
-    m_movingForce = w == 1 ? Eigen::VectorXd::Constant(1, vbi.force)
-                           : Eigen::VectorXd(m_G * (vbi.gravity * m_specimen.weight));
+    m_movingForce = Eigen::VectorXd::Constant(w, vbi.force);
     m_trainVehicle.assign(size_t(m_axles), -1);
     for (int a = 0, j = 0; a < m_axles && m_J > 0; ++a)
         if (!vbi.isPhysical(size_t(a))) m_trainVehicle[size_t(a)] = j++;

@@ -32,9 +32,9 @@
 // loaded span (M_b alone elsewhere). The specimen's wheel sets may stand on
 // two spans at once (G couples them): their term by the Woodbury identity on
 // top of A0, a w x w solve (w <= 4 wheel sets).
-// load = moving-force: no mass coupling of the specimen, each of its axles a
-// constant force (load.force for a one-axle specimen, else each wheel set's
-// static load W); the numerical vehicles still load the bridge as above.
+// load = moving-force: no mass coupling of the specimen, each of its axles
+// the constant force load.force (as the substructure's); the numerical
+// vehicles still load the bridge as above.
 //
 // State layout (n bridge modes, N specimen coordinates, J numerical
 // vehicles of M masses):

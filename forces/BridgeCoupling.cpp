@@ -170,7 +170,7 @@ BridgeCoupling::Axles BridgeCoupling::solve(const State& state, Vector* zdot) co
     // S: each axle's load without its q'' terms (R = S - G m_w G Phi^T q'').
     const Eigen::VectorXd S =
         vehicleLoad ? Eigen::VectorXd(m_W + m_G * (F + mw.cwiseProduct(m_G * (v * v * ddz - b))))
-                    : (K == 1 ? Eigen::VectorXd::Constant(1, m_vbi.force) : Eigen::VectorXd(m_G * m_W));
+                    : Eigen::VectorXd(Eigen::VectorXd::Constant(K, m_vbi.force));
 
     // Free modal dynamics and the loads: acc = M^-1 (-C q' - K q + sum phi S).
     Eigen::VectorXd acc(m_n), invM(m_n);

@@ -22,8 +22,8 @@
 // sets, SpecimenSuspension::wheelsetForces with the wheel sets at z_w, z_w')
 // and the wheel sets' inertia load the bridge, downward, axle by axle:
 //   R = W + G (F + m_w z_w'')     (load = quarter-vehicle; W_k = weight_k g)
-//   R = load.force (one wheel set), G W (several)   (load = moving-force:
-//                                                    massless constant loads)
+//   R = load.force on each axle   (load = moving-force: massless constant
+//                                  loads, as the substructure's)
 // The train's other axles (VbiParams.h): train = constant, the constant load
 // train.axle_load each; train = vehicles, a numerical quarter vehicle each
 // (bridge/QuarterVehicleChain.h) whose chain is Z states here and whose wheel

@@ -61,7 +61,7 @@ protected:
 };
 
 /// The wheel sets' motion when no body carries them (the standard model's
-/// track, forces/CarBridgeCoupling.h).
+/// track, forces/BridgeCoupling.h).
 class WheelsetMotion {
 public:
     virtual ~WheelsetMotion() = default;

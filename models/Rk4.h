@@ -1,8 +1,8 @@
 #pragma once
 // The one fixed-step classical Runge-Kutta of vrths: every Eigen model
-// (ReferenceModel, CarReferenceModel, StandardVbiModel, the quarter
-// vehicle's chain, the car on its ideal tables) takes its steps
-// here, so their results differ only by their equations.
+// (ReferenceModel, StandardVbiModel, the train's quarter-vehicle chains,
+// any specimen on its ideal tables) takes its steps here, so their results
+// differ only by their equations.
 //
 // A state is anything indexed by [i] for i < n: a raw array (double*), an
 // Eigen vector or a segment of one. Each stage is formed element by element

@@ -1,11 +1,14 @@
 #pragma once
-// The specimens as data: the linear description of the quarter vehicle's
-// chain and of the whole car with their wheel sets as inputs, and their
-// modes with the wheel sets held fixed (`vrths modes`, docs/MODEL.md
-// sections 2 and 14). The engines build the same description twice,
-// independently: as a Simbody multibody system (apps/engines) and as Eigen
-// ODEs (models/CarReferenceModel, bridge/CarStandardModel); these matrices
-// are the third code the tests hold both against.
+// The specimens as data: one description of what stands on the tables
+// (SpecimenDescription: bodies, spring-damper elements, wheel sets, their
+// tables), from which every engine builds its model; the linear matrices
+// of the quarter vehicle's chain and of the whole car with their wheel sets
+// as inputs, and their modes with the wheel sets held fixed (`vrths modes`,
+// docs/MODEL.md sections 2 and 14). The engines build the description
+// twice, independently: as a Simbody multibody system (apps/engines:
+// SimbodySpecimen, forces/SpecimenSuspension) and as Eigen ODEs
+// (models/SpecimenDynamics, bridge/StandardVbiModel); these matrices are
+// the third code the tests hold both against.
 //
 // The car (docs/MODEL.md section 14.1). Coordinates, upward and nose-up
 // positive, from static equilibrium (the recumbent car has no gravity):

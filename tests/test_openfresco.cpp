@@ -4,8 +4,8 @@
 // and OpenFresco's C client, over TCP and UDP; the site variant of a remote
 // ExperimentalSite): a 1000-step trial gets the table response of an
 // in-process run driven by the same targets — the same rows, and forces
-// equal to the inertia part of Eq. 12 recomputed here from that run's
-// measured accelerations with Tab. 1's masses; the oil-column stiffness of
+// equal to the interface force recomputed here from that run's measured
+// load cell and platen acceleration (F_s - m_t a); the oil-column stiffness of
 // the identified Eq. 5 table; sizes and commands it does not serve are
 // refused with the reason. Every client is bounded (its steps, a poll
 // timeout) and every process killed after a generous limit.
@@ -151,7 +151,7 @@ public:
 
 struct InProcess {
     TimeSeries series;
-    std::vector<double> force;  // the inertia part of Eq. 12 at each sample, recomputed here
+    std::vector<double> force;  // the interface force F_s - m_t a at each sample, recomputed here
 };
 
 const InProcess& inProcess() {
@@ -166,13 +166,11 @@ const InProcess& inProcess() {
         hooks.reference = &reference;
         InProcess r;
         r.series = Case::chirp(cfg).run({}, {}, hooks).series();
-        // Tab. 1: m_w 633.5, m_b 514, m_c 4223.25 kg; the accelerations as measured.
-        const auto at = r.series.get("a_table_meas"), ab = r.series.get("a_bogie_meas"),
-                   ac = r.series.get("a_carbody_meas");
+        // The interface force: the load cell less the platen's inertia, both as measured.
+        const double mt = PlantParams::fromConfig(cfg).table.platenMass;
+        const auto at = r.series.get("a_table_meas"), fs = r.series.get("F_actuator_meas");
         for (size_t k = 0; k < at.size(); ++k) {
-            double f = 633.5 * at[k];
-            f += 514.0 * ab[k];
-            f += 4223.25 * ac[k];
+            const double f = fs[k] - mt * at[k];
             r.force.push_back(f);
         }
         return r;

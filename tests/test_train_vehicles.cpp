@@ -246,13 +246,13 @@ VbiParams carConsist(const PlantParams& plant, int cars, TrainKind train) {
 }  // namespace
 
 // The car with a train behind it (train = constant) under load =
-// moving-force: every axle a constant force (the car's its static load, the
-// train's train.axle_load), so the bridge is linear in the loads. The
+// moving-force: every axle a constant force (the car's load.force, here its
+// static load W, the train's train.axle_load), so the bridge is linear in the loads. The
 // standard model's midspans against the same moving forces stepped here on
 // ModalBridge alone (its exact modal step, the forces held at each 0.1 ms
 // step's middle position), and the train's part superposed: the run equals
-// the car alone's (the train's loads zero) plus the train's alone (gravity
-// zero: the car's loads zero). Stated 1e-6 of the peak against ModalBridge
+// the car alone's (the train's loads zero) plus the train's alone (the car's
+// load.force zero). Stated 1e-6 of the peak against ModalBridge
 // (measured 2.5e-8) and 1e-12 for the superposition (the same steps;
 // measured 6e-15). Dropping the train's axles from the model fails both.
 TEST(TrainVehicles, CarWithATrainOfConstantLoadsCarriesEveryAxle) {
@@ -262,6 +262,7 @@ TEST(TrainVehicles, CarWithATrainOfConstantLoadsCarriesEveryAxle) {
     plant.tables = 2;
     VbiParams vbi = carConsist(plant, 3, TrainKind::Constant);
     vbi.load = LoadKind::MovingForce;
+    vbi.force = plant.car.axleWeight(vbi.gravity);
     ASSERT_EQ(vbi.axleOffsets.size(), 12u);
     const TrackIrregularity flat{TrackIrregularityParams{}};
     const ModalBridge bridge(bp, 1e-3);
@@ -280,7 +281,7 @@ TEST(TrainVehicles, CarWithATrainOfConstantLoadsCarriesEveryAxle) {
     const auto all = midspans(vbi);
     VbiParams carAlone = vbi, trainAlone = vbi;
     carAlone.axleLoad = 0;
-    trainAlone.gravity = 0;
+    trainAlone.force = 0;
     const auto car = midspans(carAlone), train = midspans(trainAlone);
 
     // Every axle's moving force on ModalBridge, 10 steps per sample.
@@ -518,6 +519,7 @@ VbiParams carAtTheHead(TrainKind train) {
     vbi.physicalAxles = 4;
     vbi.train = train;
     vbi.load = LoadKind::MovingForce;
+    vbi.force = PlantParams{}.car.axleWeight(vbi.gravity);
     vbi.axleLoad = 142245;
     vbi.trainVehicle = PlantParams{}.vehicle;  // train.vehicle copy
     return vbi;
@@ -550,7 +552,7 @@ TEST(TrainVehicles, OneCarOnOneSpanMatchesAnIndependentOde) {
 
 // The train behind the car (train = vehicles, hand-built VbiParams: the
 // config still refuses train with the car): the car's four axles massless
-// moving forces (load = moving-force: each its static load W), the second car's four
+// moving forces (load = moving-force: each load.force = its static load W), the second car's four
 // axles Tab. 1 quarter vehicles, on the Simbody standard model (the
 // BridgeCoupling's chains as Z states) against the ODE above with the same
 // vehicles and loads. Stated 1e-6 of the peak midspan deflection and 1e-4

@@ -1,6 +1,6 @@
 #pragma once
 // The Simbody sampled-loop run shared by every Simbody plant (Engines.cpp,
-// CarEngines.cpp): the handler samples at k*Ts, the TimeStepper integrates
+// StandardEngines.cpp): the handler samples at k*Ts, the TimeStepper integrates
 // between. makeState builds the initial state; it is called after the
 // handler has been added, since adding it changes the system's topology.
 

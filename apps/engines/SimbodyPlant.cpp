@@ -2,35 +2,10 @@
 
 #include "SimbodyBuild.h"
 #include "forces/SpecimenSuspension.h"
-#include "forces/SuspensionChain.h"
 
 using namespace SimTK;
 
 namespace vrths {
-
-std::vector<MobilizedBody::Slider> addSprungChain(SimbodyMatterSubsystem& matter,
-                                                  GeneralForceSubsystem& forces, const VehicleParams& vehicle,
-                                                  int numMasses, const MobilizedBody* lower) {
-    std::vector<MobilizedBody::Slider> masses;
-    std::vector<MobilizedBody> chain;
-    for (int i = 0; i < numMasses; ++i) {
-        const Transform restPosition(Vec3(double(i + 1), 0, 0));
-        masses.emplace_back(matter.updGround(), restPosition,
-                            Body::Rigid(MassProperties(vehicle.masses[size_t(i)], Vec3(0), UnitInertia(1))),
-                            Transform());
-        chain.push_back(masses.back());
-    }
-    if (numMasses > 0) {
-        const auto n = std::vector<double>::difference_type(numMasses);
-        std::optional<MobilizedBody> below;
-        if (lower) below = *lower;
-        Force::Custom(
-            forces,
-            new SuspensionChain(below, chain, {vehicle.stiffnesses.begin(), vehicle.stiffnesses.begin() + n},
-                                {vehicle.dampings.begin(), vehicle.dampings.begin() + n}));
-    }
-    return masses;
-}
 
 SimbodyPlant::SimbodyPlant(const PlantParams& params)
     : m_params(params), m_matter(m_system), m_forces(m_system) {

@@ -33,16 +33,6 @@
 
 namespace vrths {
 
-/// The quarter vehicle's sprung masses on Sliders from Ground (rest
-/// positions 1 m apart along X) and their suspensions as one SuspensionChain
-/// (the first, below mass 0, connects to `lower` when given, otherwise it is
-/// left to the caller). Used by SimbodyStandardPlant only, until it builds
-/// its bodies from the description (SimbodySpecimen, SpecimenSuspension).
-std::vector<SimTK::MobilizedBody::Slider> addSprungChain(SimTK::SimbodyMatterSubsystem& matter,
-                                                         SimTK::GeneralForceSubsystem& forces,
-                                                         const VehicleParams& vehicle, int numMasses,
-                                                         const SimTK::MobilizedBody* lower);
-
 class SimbodyPlant {
 public:
     explicit SimbodyPlant(const PlantParams& params);

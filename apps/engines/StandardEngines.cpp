@@ -17,8 +17,7 @@ class StandardPlant final : public BridgeModelPlant<StandardVbiModel> {
 public:
     StandardPlant(const ModalBridge& bridge, const VbiParams& vbi, const TrackIrregularity& irregularity,
                   const PlantParams& plant)
-        : BridgeModelPlant(bridge, vbi, irregularity, plant),
-          m_spans(bridge.numSpans()) {}
+        : BridgeModelPlant(bridge, vbi, irregularity, plant), m_spans(bridge.numSpans()) {}
 
     void sample(long, double t, const std::vector<double>&, PlantSample& s) override {
         StandardVbiModel::Outputs& out = m_out;
@@ -36,7 +35,8 @@ public:
         s.a_masses = out.acceleration;
         m_midspans.resize(size_t(m_spans));
         for (int j = 0; j < m_spans; ++j) m_midspans[size_t(j)] = m_model.midspan(m_x, j);
-        s.extras = standardExtras(m_vbi.positionAt(t), out.axleLoad, out.axleTrack, out.irregularity, m_midspans);
+        s.extras =
+            standardExtras(m_vbi.positionAt(t), out.axleLoad, out.axleTrack, out.irregularity, m_midspans);
         if (m_vbi.train == TrainKind::Vehicles)
             s.extras.push_back({"a_train_carbody_max", out.trainCarbodyAccMax});
     }
@@ -71,6 +71,5 @@ EngineStats runStandardEngine(const EngineParams& engine, const PlantParams& pla
                               const StandardVbiSetup& setup, SampledLoop& loop, long lastSample) {
     return runStandardModel<StandardPlant, SimbodyStandardPlant>(engine, plant, setup, loop, lastSample);
 }
-
 
 }  // namespace vrths

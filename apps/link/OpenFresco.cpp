@@ -306,15 +306,11 @@ void OpenFrescoServer::stopped(long k, double t, const std::string& reason, cons
 
 void OpenFrescoServer::respond(const Measurement* y) {
     for (size_t j = 0; j < m_n; ++j) {
-        if (m_specimen.platenMasses.empty()) {
-            // The quarter vehicle's: Eq. 12's inertia part from the measured accelerations.
-            m_force[j] = m_specimen.wheelMass * y[j].a_table;
-            for (size_t i = 0; i < m_specimen.masses.size() && i < y[j].a_masses.size(); ++i)
-                m_force[j] += m_specimen.masses[i] * y[j].a_masses[i];
-        } else {
-            // The car's: table j's load cell less its platen's inertia.
-            m_force[j] = y[j].F_actuator - m_specimen.platenMasses[j] * y[j].a_table;
-        }
+        // The interface force (docs/MODEL.md section 6): table j's load cell
+        // less its platen's inertia, for every specimen.
+        const double mt =
+            m_specimen.platenMasses.empty() ? m_specimen.platenMass : m_specimen.platenMasses[j];
+        m_force[j] = y[j].F_actuator - mt * y[j].a_table;
         m_response[j] = y[j].x_table;
         m_response[m_n + j] = (y[j].x_table - m_previousX[j]) / m_Ts;
         m_response[2 * m_n + j] = y[j].a_table;

@@ -17,10 +17,10 @@
 //   displacement  y.x_table (the LVDT)                               [m]
 //   velocity      (x_table[k] - x_table[k-1]) / T_s, measured        [m/s]
 //   acceleration  y.a_table                                          [m/s^2]
-//   force         the measured interface force: the inertia part of
-//                 Eq. 12, m_w a_table + sum_i m_i a_i (measured accelerations;
-//                 positive upward on the specimen = the element's resisting
-//                 force; the weight is the numerical model's load)     [N]
+//   force         the measured interface force, the load cell less the
+//                 platen's inertia, y.F_actuator - m_t y.a_table (docs/MODEL.md
+//                 section 6; positive upward on the specimen = the element's
+//                 resisting force; the weight is the numerical model's load) [N]
 //   time          t_k                                                 [s]
 //   stiffness     codes 12/13: the oil-column stiffness of the identified
 //                 Eq. 5 table, k_h = -a32 m_t (= 4 beta_e A_p^2 / V_t of Eq. 4;
@@ -103,8 +103,7 @@ class OpenFrescoServer : public ReferenceSource {
 public:
     /// What the answers are made from (the specimen on the table and the identified table).
     struct Specimen {
-        double wheelMass = 0;         ///< m_w [kg] (0: no specimen)
-        std::vector<double> masses;   ///< the sprung masses [kg], as y.a_masses
+        double platenMass = 0;        ///< the one table's m_t [kg]
         double tangentStiffness = 0;  ///< one table's answer to 12 and 13 [N/m]
         /// The car's tables (n = their number; empty: the one table above):
         /// each platen's mass m_t,j [kg] and oil-column stiffness [N/m].

@@ -350,10 +350,7 @@ RunResult runSubstructureSide(const Case& c, SubstructureLink& link, const RunOu
 OpenFrescoServer::Specimen openFrescoSpecimenOf(const Case& c) {
     OpenFrescoServer::Specimen s;
     const PlantParams& plant = c.plant();
-    if (plant.specimen == SpecimenKind::Quarter) {
-        s.wheelMass = plant.vehicle.wheelMass;
-        s.masses = plant.vehicle.masses;
-    }
+    s.platenMass = plant.table.platenMass;
     // Each table's identified Eq. 5 model: k_h = -a32 m_t (the one table's as ever).
     const auto stiffness = [&](const TableParams& table) {
         const LinearModelParams model = LinearModelParams::fromConfig(c.config(), table);
