@@ -14,7 +14,9 @@
 #include "SafetySupport.h"
 #include "apps/engines/FixedStepLoop.h"
 #include "apps/runs/ExitStatus.h"
+#include "apps/runs/Run.h"
 #include "controllers/loop/Interrupt.h"
+#include "models/Specimen.h"
 
 using namespace vrths;
 using namespace vrths::test;
@@ -240,7 +242,7 @@ EngineRun runBrokenCar(const std::string& engine, long bad, double value, long l
     ChirpOnTables ref(size_t(plant.tables));
     SensorParams quiet;
     quiet.noise = false;
-    SampledLoop loop(law, ref, quiet, 1, carColumns());
+    SampledLoop loop(law, ref, quiet, 1, specimenColumns(describeSpecimen(plant)));
     loop.setLimits(LimitParams::disabled());
     EngineRun r;
     r.stats = runEngine(engineNamed(engine), plant, loop, lastSample);

@@ -2,7 +2,7 @@
 # of the sampled loop: the Simbody multibody plant (forces/ elements, the
 # loop's event-handler adapter) and the Eigen reference model's RK4 loop,
 # each also for the standard vehicle-bridge model.
-add_library(vrths_engines STATIC SimbodyPlant.cpp SimbodyStandardPlant.cpp SampledStandard.cpp Engines.cpp ReferenceEngine.cpp
+add_library(vrths_engines STATIC SimbodyPlant.cpp SimbodyStandardPlant.cpp SampledStandard.cpp Engines.cpp EngineLoop.cpp ReferenceEngine.cpp
                           StandardEngines.cpp SimbodyEngine.cpp
                           SimbodyBuild.cpp SimbodySpecimen.cpp
                           FixedStepLoop.cpp)

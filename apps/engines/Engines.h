@@ -34,18 +34,12 @@ struct EngineStats {
     double wallSeconds = 0;
 };
 
-/// The plant runs on `engine`: the quarter vehicle (or the bare table) on
-/// its one table, or the car on its plant.tables tables (docs/MODEL.md
-/// section 14.5; a loop built with a MultiChannelController of as many
-/// channels and carColumns()).
+/// The plant runs on `engine`: the specimen (models/Specimen.h's
+/// description: the quarter vehicle, the car, the bare table) on its
+/// plant.numTables() tables (a loop with as many channels and the
+/// specimen's columns, apps/runs specimenColumns).
 EngineStats runEngine(const EngineParams& engine, const PlantParams& plant, SampledLoop& loop,
                       long lastSample);
-
-/// The columns of the car's coordinates as an engine reports them
-/// (PlantSample x_masses, a_masses: models/Specimen.h's order): x_carbody,
-/// theta_carbody, x_bogie_1, theta_bogie_1, x_bogie_2, theta_bogie_2 [m,
-/// rad] and a_carbody, alpha_carbody, ... [m/s^2, rad/s^2].
-LoopColumns carColumns();
 
 /// What the standard vehicle-bridge model needs beside the vehicle.
 struct StandardVbiSetup {

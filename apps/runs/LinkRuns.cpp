@@ -12,6 +12,7 @@
 #include "controllers/loop/Interrupt.h"
 #include "controllers/loop/SampledLoop.h"
 #include "models/Metrics.h"
+#include "models/Specimen.h"
 
 namespace vrths {
 
@@ -45,8 +46,9 @@ TableLink::Offer tableOfferOf(const Case& c) {
                           "the table side of a link runs a table controller (not a standard model)");
     if (c.plant().isCar()) {
         // The car's own columns (SampledLoop.cpp's, numbered per table).
-        offer.reservedNames = loopOwnColumns(carColumns(), offer.tables.tables,
-                                             carColumns().accelerations.size(), false, FaultParams());
+        const LoopColumns columns = specimenColumns(describeSpecimen(c.plant()));
+        offer.reservedNames =
+            loopOwnColumns(columns, offer.tables.tables, columns.accelerations.size(), false, FaultParams());
         signals = c.makeTablesController()->signalNames();
     } else {
         std::unique_ptr<Controller> controller = c.makeController();
