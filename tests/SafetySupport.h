@@ -2,11 +2,16 @@
 // Helpers of the reliability and safety tests.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <sstream>
 #include <string>
+#include <thread>
+#include <vector>
 
 #include "TestSupport.h"
 #include "models/TimeSeries.h"
@@ -41,6 +46,32 @@ inline double maxAbsColumn(const TimeSeries& ts, const char* name) {
     double m = 0;
     for (double v : ts.get(name)) m = std::max(m, std::abs(v));
     return m;
+}
+
+/// Polls cond every 20 ms for up to `seconds` (a generous bound, not a timing check); whether it came.
+inline bool pollFor(const std::function<bool()>& cond, double seconds) {
+    const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+    while (std::chrono::steady_clock::now() < end) {
+        if (cond()) return true;
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    return cond();
+}
+
+/// The size of the file at path, 0 when it is not there.
+inline uintmax_t fileSizeOrZero(const std::string& path) {
+    std::error_code ec;
+    const uintmax_t n = std::filesystem::file_size(path, ec);
+    return ec ? 0 : n;
+}
+
+/// Files under dir whose name ends in .part.
+inline std::vector<std::string> partFiles(const std::string& dir) {
+    std::vector<std::string> parts;
+    std::error_code ec;
+    for (const auto& e : std::filesystem::recursive_directory_iterator(dir, ec))
+        if (e.path().extension() == ".part") parts.push_back(e.path().string());
+    return parts;
 }
 
 /// Every limit off but `keep` (a test sets the one it exercises).

@@ -56,21 +56,55 @@ namespace {
 
 const char* kVbi = " --controller drc --engine simbody";  // the default bridge, train and speed
 
-/// Runs the split vbi (serve + vbi --link, `extra` on both) into dir/serve and dir/substructure.
-void runSplit(const std::string& dir, const std::string& extra, int& serveStatus, int& linkStatus) {
+/// The two sides of a split vbi, started with `args` on both: serve into
+/// dir/serve, then vbi --link to its port into dir/substructure (logs dir/link.*).
+struct Split {
+    Child serve, link;
+};
+Split startSplit(const std::string& dir, const std::string& args) {
+    Split s;
+    s.serve = start("serve --listen udp://127.0.0.1:0" + args + " --out " + dir + "/serve", dir + "/serve");
+    const int port = listeningPort(s.serve);
+    s.link =
+        start("vbi --link udp://127.0.0.1:" + std::to_string(port) + args + " --out " + dir + "/substructure",
+              dir + "/link");
+    return s;
+}
+
+/// Runs the split vbi (serve + vbi --link, `extra` on both) into dir/serve and
+/// dir/substructure; both sides end with 0.
+void runSplit(const std::string& dir, const std::string& extra) {
     fs::create_directories(dir);
-    const Child serve =
-        start("serve --listen udp://127.0.0.1:0" + std::string(kVbi) + extra + " --out " + dir + "/serve",
-              dir + "/serve");
-    const int port = listeningPort(serve);
-    const Child link = start("vbi --link udp://127.0.0.1:" + std::to_string(port) + kVbi + extra + " --out " +
-                                 dir + "/substructure",
-                             dir + "/link");
-    linkStatus = finish(link);
-    serveStatus = finish(serve);
+    const Split split = startSplit(dir, std::string(kVbi) + extra);
+    const int linkStatus = finish(split.link);
+    const int serveStatus = finish(split.serve);
+    ASSERT_EQ(serveStatus, 0) << slurp(dir + "/serve.err");
+    ASSERT_EQ(linkStatus, 0) << slurp(dir + "/link.err");
+}
+
+/// serve of drc on the reference engine on a free UDP port, `extra` added,
+/// into `out` (its stdout and stderr to out.out and out.err).
+Child startDrcServe(const std::string& extra, const std::string& out) {
+    return start(
+        "serve --listen udp://127.0.0.1:0 --engine reference --controller drc" + extra + " --out " + out,
+        out);
 }
 
 nlohmann::ordered_json metricsOf(const std::string& dir) { return parseJson(slurp(dir + "/metrics.json")); }
+
+/// The table's run in dir/serve is the in-process one in dir/inproc: the
+/// same rows byte for byte, every metric but the timings the same, and
+/// "link" its only metric more.
+void expectServedIsInProcess(const std::string& dir) {
+    EXPECT_EQ(slurp(dir + "/serve/timeseries.csv"), slurp(dir + "/inproc/timeseries.csv"));
+    const auto served = metricsOf(dir + "/serve"), inproc = metricsOf(dir + "/inproc");
+    for (const auto& [key, value] : inproc.items()) {
+        if (key == "wall_time_s" || key == "real_time_factor") continue;  // the only timings
+        EXPECT_EQ(served.at(key), value) << key;
+    }
+    for (const auto& [key, value] : served.items())
+        if (key != "link") EXPECT_TRUE(inproc.contains(key)) << key;
+}
 
 // --- a substructure written from docs/LINK.md --------------------------------------
 
@@ -117,25 +151,31 @@ struct Received {
     std::string text;
 };
 
-class TestSubstructure {
+/// A UDP socket on 127.0.0.1 that sends to one peer and reads the datagrams
+/// of docs/LINK.md: what the test substructure and the test table share.
+class TestPeer {
 public:
-    explicit TestSubstructure(int port) {
-        m_fd = ::socket(AF_INET, SOCK_DGRAM, 0);
-        m_table.sin_family = AF_INET;
-        m_table.sin_port = htons(uint16_t(port));
-        ::inet_pton(AF_INET, "127.0.0.1", &m_table.sin_addr);
-    }
-    ~TestSubstructure() { ::close(m_fd); }
+    TestPeer() : m_fd(::socket(AF_INET, SOCK_DGRAM, 0)) {}
+    TestPeer(const TestPeer&) = delete;
+    TestPeer& operator=(const TestPeer&) = delete;
+    ~TestPeer() { ::close(m_fd); }
     void send(const std::vector<unsigned char>& b) {
-        ::sendto(m_fd, b.data(), b.size(), 0, reinterpret_cast<const sockaddr*>(&m_table), sizeof m_table);
+        ::sendto(m_fd, b.data(), b.size(), 0, reinterpret_cast<const sockaddr*>(&m_peer), sizeof m_peer);
     }
-    /// The next datagram within `timeout` s, decoded by the table of docs/LINK.md.
-    std::optional<Received> receive(double timeout = 5) {
+    uint32_t nextSeq() { return m_seq++; }
+
+protected:
+    /// The next datagram within `timeout` s, decoded by the table of docs/LINK.md;
+    /// with `adoptSender` its sender becomes the peer.
+    std::optional<Received> receiveWithin(double timeout, bool adoptSender) {
         pollfd p{m_fd, POLLIN, 0};
         if (::poll(&p, 1, int(timeout * 1000)) <= 0) return std::nullopt;
         unsigned char buf[9000];
-        const ssize_t n = ::recv(m_fd, buf, sizeof buf, 0);
-        if (n < 32) return std::nullopt;
+        socklen_t n = sizeof m_peer;
+        const ssize_t got =
+            adoptSender ? ::recvfrom(m_fd, buf, sizeof buf, 0, reinterpret_cast<sockaddr*>(&m_peer), &n)
+                        : ::recv(m_fd, buf, sizeof buf, 0);
+        if (got < 32) return std::nullopt;
         Received r;
         r.version = int(getLe(buf + 4, 2));
         r.type = int(getLe(buf + 6, 2));
@@ -147,34 +187,37 @@ public:
             r.text.assign(reinterpret_cast<const char*>(buf + 32), count);
         return r;
     }
-    uint32_t nextSeq() { return m_seq++; }
+
+    int m_fd = -1;
+    sockaddr_in m_peer{};
 
 private:
-    int m_fd = -1;
-    sockaddr_in m_table{};
     uint32_t m_seq = 0;
+};
+
+/// A substructure written here from docs/LINK.md: it sends to the table's port.
+class TestSubstructure : public TestPeer {
+public:
+    explicit TestSubstructure(int port) {
+        m_peer.sin_family = AF_INET;
+        m_peer.sin_port = htons(uint16_t(port));
+        ::inet_pton(AF_INET, "127.0.0.1", &m_peer.sin_addr);
+    }
+    /// The next datagram within `timeout` s, decoded by the table of docs/LINK.md.
+    std::optional<Received> receive(double timeout = 5) { return receiveWithin(timeout, false); }
 };
 
 }  // namespace
 
 TEST(Link, LockstepTwoProcessVbiEqualsTheInProcessRunBitForBit) {
     const std::string dir = tempPath("link_lockstep");
-    int serveStatus = -1, linkStatus = -1;
-    runSplit(dir, "", serveStatus, linkStatus);
-    ASSERT_EQ(serveStatus, 0) << slurp(dir + "/serve.err");
-    ASSERT_EQ(linkStatus, 0) << slurp(dir + "/link.err");
+    ASSERT_NO_FATAL_FAILURE(runSplit(dir, ""));
     std::string err;
     ASSERT_EQ(runVrths(std::string("vbi") + kVbi + " --out " + dir + "/inproc", &err), 0) << err;
 
     // The table's directory is the in-process run's, byte for byte.
-    EXPECT_EQ(slurp(dir + "/serve/timeseries.csv"), slurp(dir + "/inproc/timeseries.csv"));
+    expectServedIsInProcess(dir);
     const auto served = metricsOf(dir + "/serve"), inproc = metricsOf(dir + "/inproc");
-    for (const auto& [key, value] : inproc.items()) {
-        if (key == "wall_time_s" || key == "real_time_factor") continue;  // the only timings
-        EXPECT_EQ(served.at(key), value) << key;
-    }
-    for (const auto& [key, value] : served.items())
-        if (key != "link") EXPECT_TRUE(inproc.contains(key)) << key;
     // The substructure's directory holds the bridge's side of the same run.
     const TimeSeries in = TimeSeries::readCsv(dir + "/inproc/timeseries.csv");
     const TimeSeries sub = TimeSeries::readCsv(dir + "/substructure/timeseries.csv");
@@ -202,11 +245,8 @@ TEST(Link, LockstepTwoProcessVbiEqualsTheInProcessRunBitForBit) {
 
 TEST(Link, RealtimeModeAt1kHzCompletesWithItsLatencyFigures) {
     const std::string dir = tempPath("link_realtime");
-    int serveStatus = -1, linkStatus = -1;
     // A generous watchdog: a busy machine may hold targets, it must not stop the run.
-    runSplit(dir, " --link.mode realtime --link.timeout 2", serveStatus, linkStatus);
-    ASSERT_EQ(serveStatus, 0) << slurp(dir + "/serve.err");
-    ASSERT_EQ(linkStatus, 0) << slurp(dir + "/link.err");
+    ASSERT_NO_FATAL_FAILURE(runSplit(dir, " --link.mode realtime --link.timeout 2"));
     const auto served = metricsOf(dir + "/serve");
     const long samples = served.at("samples").get<long>();
     const auto& rt = served.at("realtime");
@@ -273,12 +313,7 @@ TEST(Link, APeerKilledWithSigkillStopsTheOtherSideByItsWatchdog) {
         SCOPED_TRACE(victim);
         const std::string dir = tempPath(std::string("link_kill_") + victim);
         fs::create_directories(dir);
-        const Child serve =
-            start("serve --listen udp://127.0.0.1:0" + args + " --out " + dir + "/serve", dir + "/serve");
-        const int port = listeningPort(serve);
-        const Child link = start(
-            "vbi --link udp://127.0.0.1:" + std::to_string(port) + args + " --out " + dir + "/substructure",
-            dir + "/link");
+        const auto [serve, link] = startSplit(dir, args);
         // Mid-run: the realtime run lasts 3.1 s of wall time; kill after 1 s.
         std::this_thread::sleep_for(std::chrono::milliseconds(1000));
         const Child& killed = std::string(victim) == "table" ? serve : link;
@@ -329,13 +364,8 @@ TEST(Link, APeerKilledWithSigkillStopsTheOtherSideByItsWatchdog) {
 TEST(Link, BadMessagesAreCountedAndDroppedAndTheRunGoesOn) {
     const std::string dir = tempPath("link_bad");
     fs::create_directories(dir);
-    const Child serve =
-        start(std::string("serve --listen udp://127.0.0.1:0 --engine reference --controller drc "
-                          "--link.timeout 5 --out ") +
-                  dir + "/serve",
-              dir + "/serve");
-    const int port = listeningPort(serve);
-    TestSubstructure client(port);
+    const Child serve = startDrcServe(" --link.timeout 5", dir + "/serve");
+    TestSubstructure client(listeningPort(serve));
     // The table's session: the vbi defaults (3142 samples at 1 kHz).
     const std::string measurements = "t,x_table_meas,a_table_meas";
     const std::string hello =
@@ -417,9 +447,7 @@ TEST(Link, BadMessagesAreCountedAndDroppedAndTheRunGoesOn) {
 TEST(Link, AMismatchedSubstructureIsRefusedWithTheReasonAndNothingWritten) {
     const std::string dir = tempPath("link_refused");
     fs::create_directories(dir);
-    const Child serve =
-        start("serve --listen udp://127.0.0.1:0 --engine reference --controller drc --out " + dir + "/serve",
-              dir + "/serve");
+    const Child serve = startDrcServe("", dir + "/serve");
     const int port = listeningPort(serve);
     // Another run length (another speed) is another session.
     const Child link =
@@ -526,10 +554,9 @@ namespace {
 
 /// A table written here from docs/LINK.md: it welcomes the substructure's
 /// hello with the same session and sends the measurements it is told to.
-class TestTable {
+class TestTable : public TestPeer {
 public:
     TestTable() {
-        m_fd = ::socket(AF_INET, SOCK_DGRAM, 0);
         sockaddr_in a{};
         a.sin_family = AF_INET;
         ::inet_pton(AF_INET, "127.0.0.1", &a.sin_addr);
@@ -538,37 +565,12 @@ public:
         ::getsockname(m_fd, reinterpret_cast<sockaddr*>(&a), &n);
         m_port = ntohs(a.sin_port);
     }
-    ~TestTable() { ::close(m_fd); }
     int port() const { return m_port; }
     /// The next datagram within `timeout` s (the sender becomes the peer); its type, sample, values, text.
-    std::optional<Received> receive(double timeout = 10) {
-        pollfd p{m_fd, POLLIN, 0};
-        if (::poll(&p, 1, int(timeout * 1000)) <= 0) return std::nullopt;
-        unsigned char buf[9000];
-        socklen_t n = sizeof m_peer;
-        const ssize_t got = ::recvfrom(m_fd, buf, sizeof buf, 0, reinterpret_cast<sockaddr*>(&m_peer), &n);
-        if (got < 32) return std::nullopt;
-        Received r;
-        r.version = int(getLe(buf + 4, 2));
-        r.type = int(getLe(buf + 6, 2));
-        const size_t count = size_t(getLe(buf + 12, 4));
-        r.sample = long(int64_t(getLe(buf + 16, 8)));
-        if (r.type == 4 || r.type == 5)
-            for (size_t i = 0; i < count; ++i) r.values.push_back(getF64(buf + 32 + 8 * i));
-        else
-            r.text.assign(reinterpret_cast<const char*>(buf + 32), count);
-        return r;
-    }
-    void send(const std::vector<unsigned char>& b) {
-        ::sendto(m_fd, b.data(), b.size(), 0, reinterpret_cast<const sockaddr*>(&m_peer), sizeof m_peer);
-    }
-    uint32_t nextSeq() { return m_seq++; }
+    std::optional<Received> receive(double timeout = 10) { return receiveWithin(timeout, true); }
 
 private:
-    int m_fd = -1;
     int m_port = 0;
-    sockaddr_in m_peer{};
-    uint32_t m_seq = 0;
 };
 
 /// The value of `key=` in a hello's lines.
@@ -643,13 +645,8 @@ TEST(Link, ANonFiniteOrAbsurdMeasurementStopsTheSubstructureAsAnInterlock) {
 TEST(Link, AForgedSeqFromThePeerIsDroppedWithoutStateAndSeqsWrapAround) {
     const std::string dir = tempPath("link_forged_seq");
     fs::create_directories(dir);
-    const Child serve =
-        start(std::string("serve --listen udp://127.0.0.1:0 --engine reference --controller drc "
-                          "--link.timeout 2 --out ") +
-                  dir + "/serve",
-              dir + "/serve");
-    const int port = listeningPort(serve);
-    TestSubstructure client(port);
+    const Child serve = startDrcServe(" --link.timeout 2", dir + "/serve");
+    TestSubstructure client(listeningPort(serve));
     uint32_t seq = 0xFFFFFF00u;
     client.send(datagram(2, 1, seq++, -1, {},
                          "role=substructure\nmode=lockstep\nrate_hz=1000\nsamples=3142\nmeasurements=t\n"
@@ -693,11 +690,7 @@ TEST(Link, ANonFiniteOrAbsurdTargetStopsTheTableAsAnInterlock) {
              {{1e-3, std::nan("")}, "nan"}, {{1e300, 0.0}, "huge"}}) {
         SCOPED_TRACE(name);
         const std::string out = dir + "/" + name;
-        const Child serve =
-            start(std::string("serve --listen udp://127.0.0.1:0 --engine reference --controller "
-                              "drc --link.timeout 5 --out ") +
-                      out,
-                  out);
+        const Child serve = startDrcServe(" --link.timeout 5", out);
         TestSubstructure client(listeningPort(serve));
         client.send(datagram(2, 1, client.nextSeq(), -1, {},
                              "role=substructure\nmode=lockstep\nrate_hz=1000\nsamples=3142\nmeasurements=t\n"
@@ -752,25 +745,14 @@ TEST(Link, TheCarOnOneTwoAndFourTablesSplitOverTheLinkEqualsTheInProcessRunBitFo
         // A generous watchdog: the table lays its track before sample 0 on a loaded machine.
         const std::string args =
             " --specimen car --tables " + std::to_string(tables) + " " + options + " --link.timeout 5";
-        const Child serve =
-            start("serve --listen udp://127.0.0.1:0" + args + " --out " + dir + "/serve", dir + "/serve");
-        const int port = listeningPort(serve);
-        const Child link = start(
-            "vbi --link udp://127.0.0.1:" + std::to_string(port) + args + " --out " + dir + "/substructure",
-            dir + "/link");
+        const auto [serve, link] = startSplit(dir, args);
         ASSERT_EQ(finish(link), 0) << slurp(link.err);
         ASSERT_EQ(finish(serve), 0) << slurp(serve.err);
         std::string err;
         ASSERT_EQ(runVrths("vbi" + args + " --out " + dir + "/inproc", &err), 0) << err;
 
-        EXPECT_EQ(slurp(dir + "/serve/timeseries.csv"), slurp(dir + "/inproc/timeseries.csv"));
+        expectServedIsInProcess(dir);
         const auto served = metricsOf(dir + "/serve"), inproc = metricsOf(dir + "/inproc");
-        for (const auto& [key, value] : inproc.items()) {
-            if (key == "wall_time_s" || key == "real_time_factor") continue;  // the only timings
-            EXPECT_EQ(served.at(key), value) << key;
-        }
-        for (const auto& [key, value] : served.items())
-            if (key != "link") EXPECT_TRUE(inproc.contains(key)) << key;
         const auto& link_ = served.at("link");
         EXPECT_EQ(link_.at("specimen"), "car");
         EXPECT_EQ(link_.at("tables").get<int>(), tables);

@@ -47,21 +47,8 @@ void writeText(const std::string& path, const std::string& text) {
     std::ofstream(path) << text;
 }
 
-/// Polls cond every 20 ms for up to `seconds` (a generous bound, not a timing check).
-bool waitFor(const std::function<bool()>& cond, double seconds = 120) {
-    const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
-    while (std::chrono::steady_clock::now() < end) {
-        if (cond()) return true;
-        std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
-    return cond();
-}
-
-uintmax_t sizeOf(const std::string& path) {
-    std::error_code ec;
-    const uintmax_t n = fs::file_size(path, ec);
-    return ec ? 0 : n;
-}
+/// pollFor with this file's bound of 120 s unless told.
+bool waitFor(const std::function<bool()>& cond, double seconds = 120) { return pollFor(cond, seconds); }
 
 /// Waits up to `seconds` for the child pid; its wait status, or nothing when
 /// it did not end in time (it is then killed and reaped).
@@ -72,6 +59,29 @@ std::optional<int> waitBounded(pid_t pid, double seconds) {
     ::kill(pid, SIGKILL);
     ::waitpid(pid, &status, 0);
     return std::nullopt;
+}
+
+/// Starts vrths ARGS --out dir with its stdout and stderr to log.
+pid_t startVrthsInto(const std::vector<std::string>& args, const std::string& dir, const std::string& log) {
+    std::vector<std::string> argv{VRTHS_BINARY};
+    argv.insert(argv.end(), args.begin(), args.end());
+    argv.insert(argv.end(), {"--out", dir});
+    ProcessOptions options;
+    options.logFile = log;
+    return startProcess(argv, options);
+}
+
+/// Sends signo to pid once ready() (within waitFor's bound), then waits up
+/// to `seconds` for it: it exits (not by a signal) with `status`. `what`
+/// starts the message of a child that did not stop; log is its output.
+void expectSignalledExit(pid_t pid, const std::function<bool()>& ready, int signo, double seconds, int status,
+                         const std::string& what, const std::string& log) {
+    EXPECT_TRUE(waitFor(ready)) << slurp(log);
+    ::kill(pid, signo);
+    const std::optional<int> end = waitBounded(pid, seconds);
+    ASSERT_TRUE(end.has_value()) << what << "did not stop within " << seconds << " s\n" << slurp(log);
+    ASSERT_TRUE(WIFEXITED(*end)) << "ended by signal " << WTERMSIG(*end);
+    EXPECT_EQ(WEXITSTATUS(*end), status) << slurp(log);
 }
 
 /// A pipe whose buffer is full: a write() to its write end blocks until
@@ -128,15 +138,6 @@ double cpuSecondsOf(pid_t pid) {
     return ticks / double(::sysconf(_SC_CLK_TCK));
 }
 
-/// Files under dir whose name ends in .part.
-std::vector<std::string> partFiles(const std::string& dir) {
-    std::vector<std::string> parts;
-    std::error_code ec;
-    for (const auto& e : fs::recursive_directory_iterator(dir, ec))
-        if (e.path().extension() == ".part") parts.push_back(e.path().string());
-    return parts;
-}
-
 }  // namespace
 
 // OUTPUTS.md "Output that survives": "SIGINT or SIGTERM stops the run cleanly
@@ -151,7 +152,7 @@ TEST(Promises, TheFirstCtrlCWritesTheInterruptedRecordAndASecondKills) {
     const pid_t pid =
         spawnWithStderr({"chirp", "--chirp.duration", "200", "--engine", "simbody", "--out", dir}, pipe[1]);
     ASSERT_GT(pid, 0);
-    ASSERT_TRUE(waitFor([&] { return sizeOf(dir + "/timeseries.csv.part") > 200000; }))
+    ASSERT_TRUE(waitFor([&] { return fileSizeOrZero(dir + "/timeseries.csv.part") > 200000; }))
         << "no rows streamed to " << dir << "/timeseries.csv.part";
     ::kill(pid, SIGINT);
     // The outputs of the interrupted run appear, timeseries.csv renamed the
@@ -346,20 +347,11 @@ TEST(Promises, ServeStoppedWhileWaitingExits130Or143AndWritesNothing) {
     for (const Wait& w : waits) {
         SCOPED_TRACE(w.args.back() + " " + signalName(w.signo));
         const std::string dir = tempPath("promise_serve_wait"), log = dir + ".log";
-        std::vector<std::string> argv{VRTHS_BINARY};
-        argv.insert(argv.end(), w.args.begin(), w.args.end());
-        argv.insert(argv.end(), {"--out", dir});
-        ProcessOptions options;
-        options.logFile = log;
-        const pid_t pid = startProcess(argv, options);
+        const pid_t pid = startVrthsInto(w.args, dir, log);
         ASSERT_GT(pid, 0);
-        EXPECT_TRUE(waitFor([&] { return slurp(log).find("listening on") != std::string::npos; }))
-            << slurp(log);
-        ::kill(pid, w.signo);
-        const std::optional<int> end = waitBounded(pid, 60);
-        ASSERT_TRUE(end.has_value()) << "serve did not stop within 60 s\n" << slurp(log);
-        ASSERT_TRUE(WIFEXITED(*end)) << "ended by signal " << WTERMSIG(*end);
-        EXPECT_EQ(WEXITSTATUS(*end), w.status) << slurp(log);
+        ASSERT_NO_FATAL_FAILURE(expectSignalledExit(
+            pid, [&] { return slurp(log).find("listening on") != std::string::npos; }, w.signo, 60, w.status,
+            "serve ", log));
         EXPECT_FALSE(fs::exists(dir)) << slurp(log);
         fs::remove(log);
         fs::remove_all(dir);
@@ -388,19 +380,11 @@ TEST(Promises, InterruptedVbiAndExciteWriteTheirRunAndExit130Or143) {
     for (const Stop& s : stops) {
         SCOPED_TRACE(s.args.front() + " " + s.name);
         const std::string dir = tempPath("promise_interrupted_" + s.args.front()), log = dir + ".log";
-        std::vector<std::string> argv{VRTHS_BINARY};
-        argv.insert(argv.end(), s.args.begin(), s.args.end());
-        argv.insert(argv.end(), {"--out", dir});
-        ProcessOptions options;
-        options.logFile = log;
-        const pid_t pid = startProcess(argv, options);
+        const pid_t pid = startVrthsInto(s.args, dir, log);
         ASSERT_GT(pid, 0);
-        EXPECT_TRUE(waitFor([&] { return sizeOf(dir + "/timeseries.csv.part") > 200000; })) << slurp(log);
-        ::kill(pid, s.signo);
-        const std::optional<int> end = waitBounded(pid, 300);
-        ASSERT_TRUE(end.has_value()) << "did not stop within 300 s\n" << slurp(log);
-        ASSERT_TRUE(WIFEXITED(*end)) << "ended by signal " << WTERMSIG(*end);
-        EXPECT_EQ(WEXITSTATUS(*end), s.status) << slurp(log);
+        ASSERT_NO_FATAL_FAILURE(expectSignalledExit(
+            pid, [&] { return fileSizeOrZero(dir + "/timeseries.csv.part") > 200000; }, s.signo, 300,
+            s.status, "", log));
         EXPECT_TRUE(partFiles(dir).empty());
         EXPECT_TRUE(fs::exists(dir + "/config.ini"));
         const auto m = readJsonFile(dir + "/metrics.json");

@@ -17,6 +17,7 @@
 #include <sstream>
 #include <tuple>
 
+#include "SafetySupport.h"
 #include "TestSupport.h"
 #include "apps/reports/PaperStudy.h"
 #include "apps/runs/AllParameters.h"
@@ -111,13 +112,6 @@ SceneState syntheticState() {
     for (int i = 0; i <= 110; ++i)
         s.wheelPath.push_back({-10.0 + i, -0.4e-3 * std::sin(kPi * (i - 10) / 66.0)});
     return s;
-}
-
-std::string slurp(const std::string& path) {
-    std::ifstream in(path);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
 }
 
 /// The text of an SVG: character references decoded, tags dropped.

@@ -77,6 +77,17 @@ void expectInterruptedOutputs(const std::string& dir, const char* signal) {
     EXPECT_TRUE(std::isfinite(jsonNumber(json, "J2_nrms_percent")));
 }
 
+/// A long run in tempPath(name) stopped by signo (named signalName): it ends with exitCode (not
+/// by the signal) and writes the outputs of an interrupted run.
+void expectSignalledRunInterrupted(const std::string& name, int signo, int exitCode, const char* signalName) {
+    const std::string dir = tempPath(name);
+    const ProcessExit child = runAndSignal(dir, signo);
+    ASSERT_EQ(child.signal, 0) << "killed by signal " << child.signal;
+    EXPECT_EQ(child.exitCode, exitCode);
+    expectInterruptedOutputs(dir, signalName);
+    fs::remove_all(dir);
+}
+
 /// Polls (every 10 ms) until done() or `seconds` have passed; whether done().
 bool waitUntil(const std::function<bool()>& done, double seconds) {
     const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
@@ -145,21 +156,11 @@ pid_t startAndAwaitThePostRunPhase(const std::string& dir, const std::string& du
 }  // namespace
 
 TEST(Interrupt, SigintMidRunWritesEverythingAndExits130) {
-    const std::string dir = tempPath("sigint");
-    const ProcessExit child = runAndSignal(dir, SIGINT);
-    ASSERT_EQ(child.signal, 0) << "killed by signal " << child.signal;
-    EXPECT_EQ(child.exitCode, 130);
-    expectInterruptedOutputs(dir, "SIGINT");
-    fs::remove_all(dir);
+    expectSignalledRunInterrupted("sigint", SIGINT, 130, "SIGINT");
 }
 
 TEST(Interrupt, SigtermMidRunWritesEverythingAndExits143) {
-    const std::string dir = tempPath("sigterm");
-    const ProcessExit child = runAndSignal(dir, SIGTERM);
-    ASSERT_EQ(child.signal, 0) << "killed by signal " << child.signal;
-    EXPECT_EQ(child.exitCode, 143);
-    expectInterruptedOutputs(dir, "SIGTERM");
-    fs::remove_all(dir);
+    expectSignalledRunInterrupted("sigterm", SIGTERM, 143, "SIGTERM");
 }
 
 TEST(Interrupt, AKilledRunLeavesItsFlushedRowsInThePartFile) {

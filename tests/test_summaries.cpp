@@ -42,6 +42,11 @@ Printed run(const std::string& args, const std::string& name) {
     return p;
 }
 
+/// run() of `command` with the car on four tables and `args`.
+Printed runCar(const std::string& command, const std::string& args, const std::string& name) {
+    return run(command + " --specimen car --tables 4 " + args, name);
+}
+
 #define EXPECT_PRINTS(printed, text) EXPECT_NE((printed).line.find(text), std::string::npos) << (printed).line
 
 std::string percent2(const nlohmann::ordered_json& v) { return fixedDigits(v.get<double>(), 2) + " %"; }
@@ -68,9 +73,7 @@ TEST(Summaries, VbiCompareStandardPrintsTheWheelSetsErrorAgainstTheStandardModel
 
 TEST(Summaries, ACarsVbiCompareStandardPrintsItsWorstTableAndWhichTable) {
     const Printed p =
-        run("vbi --specimen car --tables 4 --table.scale 2 --controller drc --engine reference "
-            "--compare-standard",
-            "car_vbi");
+        runCar("vbi", "--table.scale 2 --controller drc --engine reference --compare-standard", "car_vbi");
     const auto& s = p.metrics.at("standard");
     const long worst = s.at("worst_table").get<long>();
     const auto& table = s.at("tables").at(size_t(worst - 1));
@@ -81,10 +84,9 @@ TEST(Summaries, ACarsVbiCompareStandardPrintsItsWorstTableAndWhichTable) {
 }
 
 TEST(Summaries, ACarChirpOnOneTablePrintsTheOtherTablesPeakRatios) {
-    const Printed p =
-        run("chirp --specimen car --tables 4 --table.scale 1 --chirp.table 1 --controller drc "
-            "--engine reference --chirp.duration 5",
-            "car_coupling");
+    const Printed p = runCar(
+        "chirp", "--table.scale 1 --chirp.table 1 --controller drc --engine reference --chirp.duration 5",
+        "car_coupling");
     EXPECT_PRINTS(p, "J2 " + percent2(p.metrics.at("J2_nrms_percent")));  // table 1's tracking stays
     std::string coupling = ", coupling (peak against table 1's):";
     const auto& tables = p.metrics.at("coupling").at("tables");
@@ -114,10 +116,10 @@ TEST(Summaries, AStepPrintsItsRiseOvershootSettlingAndSteadyStateErrorNotJ2AndJ3
 
 TEST(Summaries, ACarsStepOnOneTablePrintsItsStepFiguresAndTheOtherTablesPeaks) {
     const Printed p =
-        run("chirp --specimen car --tables 4 --table.scale 1 --chirp.table 1 --controller drc "
-            "--engine reference --chirp.signal step --chirp.amplitude 0.001 --sensors.noise off "
-            "--chirp.duration 2",
-            "car_step");
+        runCar("chirp",
+               "--table.scale 1 --chirp.table 1 --controller drc --engine reference --chirp.signal step "
+               "--chirp.amplitude 0.001 --sensors.noise off --chirp.duration 2",
+               "car_step");
     EXPECT_PRINTS(p, "chirp drc/reference: step 1 mm on table 1: " + stepFigures(p.metrics.at("step")));
     EXPECT_EQ(p.line.find("J2"), std::string::npos) << p.line;
     std::string coupling = ", coupling (peak against the step):";

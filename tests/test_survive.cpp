@@ -43,21 +43,8 @@ namespace {
 
 void writeText(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
 
-/// Polls cond every 20 ms for up to `seconds` (a generous bound, not a timing check).
-bool waitFor(const std::function<bool()>& cond, double seconds = 300) {
-    const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
-    while (std::chrono::steady_clock::now() < end) {
-        if (cond()) return true;
-        std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
-    return cond();
-}
-
-uintmax_t sizeOf(const std::string& path) {
-    std::error_code ec;
-    const uintmax_t n = fs::file_size(path, ec);
-    return ec ? 0 : n;
-}
+/// pollFor with this file's bound of 300 s unless told.
+bool waitFor(const std::function<bool()>& cond, double seconds = 300) { return pollFor(cond, seconds); }
 
 /// Starts a shell command line (its stdout and stderr to log) with core dumps off.
 pid_t spawnShell(const std::string& command, const std::string& log) {
@@ -135,22 +122,13 @@ long expectWholeRows(const std::string& text, bool cutTail, const std::string& w
     return rows;
 }
 
-/// Files under dir whose name ends in .part.
-std::vector<std::string> partFiles(const std::string& dir) {
-    std::vector<std::string> parts;
-    std::error_code ec;
-    for (const auto& e : fs::recursive_directory_iterator(dir, ec))
-        if (e.path().extension() == ".part") parts.push_back(e.path().string());
-    return parts;
-}
-
 /// Starts `vrths ARGS` (stdout, stderr to log), waits until DIR's
 /// timeseries.csv.part holds more than `bytes`, kills it with SIGKILL.
 ProcessExit startAndKill(const std::string& args, const std::string& dir, uintmax_t bytes,
                          const std::string& log) {
     const pid_t pid = spawnShell(std::string(VRTHS_BINARY) + " " + args + " --out " + dir, log);
     EXPECT_GT(pid, 0);
-    const bool streaming = waitFor([&] { return sizeOf(dir + "/timeseries.csv.part") > bytes; });
+    const bool streaming = waitFor([&] { return fileSizeOrZero(dir + "/timeseries.csv.part") > bytes; });
     EXPECT_TRUE(streaming) << "no rows streamed to " << dir << "/timeseries.csv.part\n" << slurp(log);
     // Not at the moment the file grows (a write() in progress, most likely):
     // a while later, as a kill would come at any time. Not a timing check.
@@ -190,8 +168,7 @@ TEST(Survive, KilledChirpLeavesWholeRowsAndARerunMixesNothing) {
     EXPECT_EQ(jsonRaw(json, "controller"), "drc");
     EXPECT_NE(slurp(dir + "/config.ini").find("duration = 0.5"), std::string::npos);
     EXPECT_EQ(slurp(dir + "/notes.txt"), "mine\n");
-    fs::remove_all(dir);
-    fs::remove(log);
+    removePaths({dir, log});
 }
 
 TEST(Survive, KilledVbiLeavesNoFileOfTheEarlierRunBehind) {
@@ -239,25 +216,12 @@ TEST(Survive, KilledVbiLeavesNoFileOfTheEarlierRunBehind) {
     EXPECT_FALSE(fs::exists(dir + "/standard"));
     EXPECT_EQ(jsonRaw(slurp(dir + "/metrics.json"), "status"), "ok");
     EXPECT_EQ(slurp(dir + "/frames/mine.txt"), "x\n");
-    fs::remove_all(dir);
-    fs::remove(log);
+    removePaths({dir, log});
 }
 
 // --- kill -9 of a sweep ------------------------------------------------------------
 
 namespace {
-
-/// 12 chirps of 30 s on the reference engine: long enough to be running
-/// when the kill comes, short enough for a test.
-const char* kTwelveChirps =
-    "[base]\nengine = reference\ncontroller = outer\nchirp.duration = 30\n"
-    "[axes]\nrun.seed = 1:12\n[sweep]\ncommand = chirp\n";
-
-std::string writeStudy(const std::string& name, const std::string& text) {
-    const std::string path = tempPath(name + ".ini");
-    writeText(path, text);
-    return path;
-}
 
 /// The cases of a sweep directory that have a sweep.json (finished).
 size_t finishedCases(const std::string& out) {
@@ -272,10 +236,9 @@ size_t finishedCases(const std::string& out) {
 
 TEST(Survive, KilledSweepResumesToTheUninterruptedTable) {
     const std::string study = writeStudy("survive_sweep", kTwelveChirps), ref = tempPath("survive_sweep_ref");
-    std::string err;
-    ASSERT_EQ(runVrths("sweep --study " + study + " --out " + ref + " --workers 2", &err), 0) << err;
+    ASSERT_NO_FATAL_FAILURE(sweepReference(study, ref));
     for (const std::string mode : {"", " --isolate"}) {
-        const std::string out = tempPath("survive_sweep" + std::string(mode.empty() ? "" : "_isolated"));
+        const std::string out = outFor("survive_sweep", mode);
         const std::string log = out + ".log";
         const pid_t pid = spawnShell(
             std::string(VRTHS_BINARY) + " sweep --study " + study + " --out " + out + " --workers 2" + mode,
@@ -291,19 +254,11 @@ TEST(Survive, KilledSweepResumesToTheUninterruptedTable) {
         EXPECT_GE(finished, 3u) << mode;
         EXPECT_LT(finished, 12u) << mode;
         std::printf("sweep%s killed with %zu of 12 cases finished\n", mode.c_str(), finished);
-        ASSERT_EQ(runVrths("sweep --study " + study + " --out " + out + " --workers 2" + mode, &err), 0)
-            << err;
-        EXPECT_NE(err.find(std::to_string(finished) + " finished before, " + std::to_string(12 - finished) +
-                           " to run"),
-                  std::string::npos)
-            << err;
-        EXPECT_EQ(physicsTable(out + "/results.csv"), physicsTable(ref + "/results.csv")) << mode;
+        ASSERT_NO_FATAL_FAILURE(expectResumedToReference(study, out, ref, mode, finished));
         EXPECT_EQ(physicsTable(out + "/results.csv").size(), 13u);
-        fs::remove_all(out);
-        fs::remove(log);
+        removePaths({out, log});
     }
-    fs::remove_all(ref);
-    fs::remove(study);
+    removePaths({ref, study});
 }
 
 TEST(Survive, MpiSweepWithAKilledRankResumesToTheLocalTable) {
@@ -311,8 +266,8 @@ TEST(Survive, MpiSweepWithAKilledRankResumesToTheLocalTable) {
     if (launch.empty()) GTEST_SKIP() << "mpirun is not installed";
     const std::string study = writeStudy("survive_mpi", kTwelveChirps), ref = tempPath("survive_mpi_ref");
     const std::string out = tempPath("survive_mpi"), log = out + ".log";
+    ASSERT_NO_FATAL_FAILURE(sweepReference(study, ref));
     std::string err;
-    ASSERT_EQ(runVrths("sweep --study " + study + " --out " + ref + " --workers 2", &err), 0) << err;
     // mpirun under `timeout`: a launcher that hung after losing a rank would fail the test, not stall it.
     const std::string sweep = std::string(VRTHS_BINARY) + " sweep --study " + study + " --out " + out;
     const pid_t pid = spawnShell("timeout 600 env " + launch + sweep, log);
@@ -342,10 +297,7 @@ TEST(Survive, MpiSweepWithAKilledRankResumesToTheLocalTable) {
     EXPECT_NE(slurp(log).find(std::to_string(finished) + " finished before"), std::string::npos)
         << slurp(log);
     EXPECT_EQ(physicsTable(out + "/results.csv"), physicsTable(ref + "/results.csv"));
-    fs::remove_all(out);
-    fs::remove_all(ref);
-    fs::remove(log);
-    fs::remove(study);
+    removePaths({out, ref, log, study});
 }
 
 // --- a crashing plug-in ----------------------------------------------------------
@@ -393,9 +345,7 @@ TEST(Survive, CrashPluginFailsOnlyAsTold) {
     EXPECT_EQ(config.find("[crash]"), std::string::npos);
     ASSERT_EQ(runVrths("config " + plugin, nullptr, &config), 0);
     EXPECT_NE(config.find("after_samples"), std::string::npos);
-    fs::remove_all(a);
-    fs::remove_all(b);
-    fs::remove(a + ".log");
+    removePaths({a, b, a + ".log"});
 }
 
 namespace {
@@ -475,12 +425,9 @@ TEST(Survive, CrashingPluginCaseIsRecordedWithItsSignal) {
             << err;
         EXPECT_NE(err.find("6 finished before, 0 to run"), std::string::npos) << err;
         EXPECT_EQ(tableRows(out + "/results.csv"), before);
-        fs::remove_all(out);
-        fs::remove(log);
-        fs::remove(study);
+        removePaths({out, log, study});
     }
-    fs::remove_all(ref);
-    fs::remove(refStudy);
+    removePaths({ref, refStudy});
 }
 
 TEST(Survive, CrashInProcessKeepsTheFinishedCasesAndResumesIsolated) {
@@ -513,10 +460,7 @@ TEST(Survive, CrashInProcessKeepsTheFinishedCasesAndResumesIsolated) {
         << err;
     EXPECT_NE(err.find("2 finished before, 4 to run"), std::string::npos) << err;
     EXPECT_EQ(physicsTable(out + "/results.csv"), physicsTable(isolated + "/results.csv"));
-    fs::remove_all(out);
-    fs::remove_all(isolated);
-    fs::remove(log);
-    fs::remove(study);
+    removePaths({out, isolated, log, study});
 }
 
 // --- failed writes ---------------------------------------------------------------
@@ -581,8 +525,7 @@ TEST(Survive, FileSizeLimitFailsTheRunWithAClearError) {
     EXPECT_FALSE(fs::exists(dir + "/config.ini"));
     EXPECT_FALSE(fs::exists(dir + "/config.ini.part"));
     EXPECT_FALSE(fs::exists(dir + "/metrics.json"));
-    fs::remove_all(dir);
-    fs::remove_all(vbi);
+    removePaths({dir, vbi});
 }
 
 TEST(Survive, SweepTableThatCannotBeWrittenFailsAndTheCasesStay) {
@@ -592,12 +535,12 @@ TEST(Survive, SweepTableThatCannotBeWrittenFailsAndTheCasesStay) {
                                          "[sweep]\ncommand = chirp\n");
     const std::string ref = tempPath("fsize_sweep_ref"), out = tempPath("fsize_sweep");
     std::string err;
-    ASSERT_EQ(runVrths("sweep --study " + study + " --out " + ref + " --workers 2", &err), 0) << err;
+    ASSERT_EQ(runSweep(study, ref, " --workers 2", &err), 0) << err;
     // A size limit between the largest file of a case (config.ini) and the table.
     uintmax_t caseMax = err.size();
     for (const auto& e : fs::recursive_directory_iterator(ref + "/cases"))
         if (e.is_regular_file()) caseMax = std::max(caseMax, e.file_size());
-    const uintmax_t table = sizeOf(ref + "/results.csv");
+    const uintmax_t table = fileSizeOrZero(ref + "/results.csv");
     ASSERT_GT(table, caseMax + 4096) << "the table is too small for this test";
     const int kib = int((caseMax + table) / 2 / 1024);
     EXPECT_EQ(runLimited(kib, "sweep --study " + study + " --out " + out + " --workers 2", err), 1) << err;
@@ -610,12 +553,10 @@ TEST(Survive, SweepTableThatCannotBeWrittenFailsAndTheCasesStay) {
     std::printf("ulimit -f %d: the cases' files fit (largest %ju bytes), results.csv (%ju bytes) does not\n",
                 kib, caseMax, table);
     // Started again without the limit: nothing runs again, the table is written.
-    ASSERT_EQ(runVrths("sweep --study " + study + " --out " + out, &err), 0) << err;
+    ASSERT_EQ(runSweep(study, out, "", &err), 0) << err;
     EXPECT_NE(err.find("90 finished before, 0 to run"), std::string::npos) << err;
     EXPECT_EQ(physicsTable(out + "/results.csv"), physicsTable(ref + "/results.csv"));
-    fs::remove_all(out);
-    fs::remove_all(ref);
-    fs::remove(study);
+    removePaths({out, ref, study});
 }
 
 TEST(Survive, RemovedOutputDirectoryFailsTheRun) {
@@ -623,7 +564,7 @@ TEST(Survive, RemovedOutputDirectoryFailsTheRun) {
     const pid_t pid = spawnShell(
         std::string(VRTHS_BINARY) + " chirp --chirp.duration 200 --engine simbody --out " + dir, log);
     ASSERT_GT(pid, 0);
-    EXPECT_TRUE(waitFor([&] { return sizeOf(dir + "/timeseries.csv.part") > 100000; })) << slurp(log);
+    EXPECT_TRUE(waitFor([&] { return fileSizeOrZero(dir + "/timeseries.csv.part") > 100000; })) << slurp(log);
     fs::remove_all(dir);
     const ProcessExit child = waitProcess(pid);
     EXPECT_EQ(child.signal, 0);
@@ -634,8 +575,7 @@ TEST(Survive, RemovedOutputDirectoryFailsTheRun) {
     EXPECT_NE(line.find("removed"), std::string::npos) << line;
     EXPECT_FALSE(fs::exists(dir + "/metrics.json"));
     EXPECT_FALSE(fs::exists(dir + "/timeseries.csv"));
-    fs::remove_all(dir);
-    fs::remove(log);
+    removePaths({dir, log});
 }
 
 TEST(Survive, FullDiskFailsTheRunWithAClearError) {

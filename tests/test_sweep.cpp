@@ -43,10 +43,30 @@ const char* kVbiStudy =
     "[axes]\ncontroller = outer,drc\nrun.speed_kmh = 300:400:100\n"
     "[sweep]\nmode = grid\ncommand = vbi\ncompare_standard = on\n";
 
-std::string writeStudy(const std::string& name, const std::string& text) {
-    const std::string path = tempPath(name + ".ini");
-    writeText(path, text);
-    return path;
+/// Two chirps, the first with chirp.f1 = 0.05 <= chirp.f0 (a case its own run rejects).
+const char* kFailingCaseStudy =
+    "[base]\nengine = reference\ncontroller = outer\nchirp.duration = 0.5\n"
+    "[axes]\nchirp.f1 = 0.05,5\n[sweep]\ncommand = chirp\n";
+
+/// Two vbi cases of a constant-load train, physical axle 1 and 9.
+const char* kPhysicalAxleStudy =
+    "[base]\nengine = reference\ntrain = constant\nbridge.spans = 24\nbridge.modes = 4\n"
+    "[axes]\ntrain.physical_axle = 1,9\n[sweep]\ncommand = vbi\n";
+
+/// Runs the mpirun command line `cmd` of a sweep into out (its output to
+/// out.log): it ends with 0, its cases ran on `workers` worker ranks (the
+/// progress line, per case, is a terminal's only) and its table is that of
+/// the sweep in `expected`; `trace` names the case.
+void expectMpiSweepTable(const std::string& cmd, const std::string& out, int workers,
+                         const std::string& expected, const std::string& trace) {
+    const std::string line = cmd + " >" + out + ".log 2>&1";
+    const int status = std::system(line.c_str());
+    ASSERT_EQ(WIFEXITED(status) ? WEXITSTATUS(status) : -1, 0) << slurp(out + ".log");
+    EXPECT_NE(slurp(out + ".log").find("on " + std::to_string(workers) + " MPI worker rank(s)"),
+              std::string::npos)
+        << slurp(out + ".log");
+    EXPECT_EQ(physicsTable(out + "/results.csv"), physicsTable(expected + "/results.csv")) << trace;
+    removePaths({out, out + ".log"});
 }
 
 }  // namespace
@@ -54,7 +74,7 @@ std::string writeStudy(const std::string& name, const std::string& text) {
 TEST(Sweep, ResultsEqualTheCasesRunOneByOne) {
     const std::string study = writeStudy("sweep_study", kVbiStudy), out = tempPath("sweep_one_by_one");
     std::string err;
-    ASSERT_EQ(runVrths("sweep --study " + study + " --out " + out + " --workers 2", &err), 0) << err;
+    ASSERT_EQ(runSweep(study, out, " --workers 2", &err), 0) << err;
     ASSERT_TRUE(fs::exists(out + "/summary.md"));
     std::ifstream in(out + "/results.csv");
     std::string line;
@@ -108,7 +128,7 @@ TEST(Sweep, ResultsEqualTheCasesRunOneByOne) {
 TEST(Sweep, InterruptedSweepResumesToTheSameTable) {
     const std::string study = writeStudy("sweep_resume", kVbiStudy), out = tempPath("sweep_resume");
     std::string err;
-    ASSERT_EQ(runVrths("sweep --study " + study + " --out " + out + " --workers 2", &err), 0) << err;
+    ASSERT_EQ(runSweep(study, out, " --workers 2", &err), 0) << err;
     const auto full = physicsTable(out + "/results.csv");
     // Interrupted: case 1 never ran, case 2 was killed while writing its
     // metrics, case 3's directory holds a run of other parameters.
@@ -116,11 +136,11 @@ TEST(Sweep, InterruptedSweepResumesToTheSameTable) {
     writeText(out + "/cases/0002/metrics.json", "{\"command\": \"vbi\", \"status\": \"ok\", \"samp");
     writeText(out + "/cases/0003/case.ini", "command = vbi\ncontroller = none\n");
     fs::remove(out + "/results.csv");
-    ASSERT_EQ(runVrths("sweep --study " + study + " --out " + out + " --workers 2", &err), 0) << err;
+    ASSERT_EQ(runSweep(study, out, " --workers 2", &err), 0) << err;
     EXPECT_NE(err.find("1 finished before, 3 to run"), std::string::npos) << err;
     EXPECT_EQ(physicsTable(out + "/results.csv"), full);
     // A finished sweep started again runs nothing and writes the same table.
-    ASSERT_EQ(runVrths("sweep --study " + study + " --out " + out, &err), 0) << err;
+    ASSERT_EQ(runSweep(study, out, "", &err), 0) << err;
     EXPECT_NE(err.find("4 finished before, 0 to run"), std::string::npos) << err;
     EXPECT_EQ(slurp(out + "/results.csv").empty(), false);
     EXPECT_EQ(physicsTable(out + "/results.csv"), full);
@@ -134,15 +154,10 @@ TEST(Sweep, InterruptedBySignalAndResumed) {
     // them unfinished, writes no table and ends by the signal; started again
     // it runs only the rest. The cases are long enough (30 s chirps) to be
     // running when the signal comes.
-    const std::string study =
-        writeStudy("sweep_signal",
-                   "[base]\nengine = reference\ncontroller = outer\nchirp.duration = 30\n"
-                   "[axes]\nrun.seed = 1:12\n[sweep]\ncommand = chirp\n");
-    const std::string ref = tempPath("sweep_signal_ref");
-    std::string err;
-    ASSERT_EQ(runVrths("sweep --study " + study + " --out " + ref + " --workers 2", &err), 0) << err;
+    const std::string study = writeStudy("sweep_signal", kTwelveChirps), ref = tempPath("sweep_signal_ref");
+    ASSERT_NO_FATAL_FAILURE(sweepReference(study, ref));
     for (const std::string mode : {"", " --isolate"}) {
-        const std::string out = tempPath("sweep_signal" + std::string(mode.empty() ? "" : "_isolated"));
+        const std::string out = outFor("sweep_signal", mode);
         const std::string cmd = std::string(VRTHS_BINARY) + " sweep --study " + study + " --out " + out +
                                 " --workers 1" + mode + " 2>" + out +
                                 ".log & pid=$!; "
@@ -169,13 +184,7 @@ TEST(Sweep, InterruptedBySignalAndResumed) {
         // recorded (its exit was not seen) and runs again: at least the two before it.
         EXPECT_GE(finished, 2u) << mode;
         EXPECT_LT(finished, 12u) << mode;
-        ASSERT_EQ(runVrths("sweep --study " + study + " --out " + out + " --workers 2" + mode, &err), 0)
-            << err;
-        EXPECT_NE(err.find(std::to_string(finished) + " finished before, " + std::to_string(12 - finished) +
-                           " to run"),
-                  std::string::npos)
-            << err;
-        EXPECT_EQ(physicsTable(out + "/results.csv"), physicsTable(ref + "/results.csv")) << mode;
+        ASSERT_NO_FATAL_FAILURE(expectResumedToReference(study, out, ref, mode, finished));
         fs::remove_all(out);
         fs::remove(out + ".log");
         fs::remove(out + ".status");
@@ -189,24 +198,16 @@ TEST(Sweep, MpiSweepGivesTheLocalTable) {
     const std::string study = writeStudy("sweep_mpi", kVbiStudy);
     const std::string local = tempPath("sweep_mpi_local");
     std::string err;
-    ASSERT_EQ(runVrths("sweep --study " + study + " --out " + local + " --workers 1", &err), 0) << err;
+    ASSERT_EQ(runSweep(study, local, " --workers 1", &err), 0) << err;
     for (int ranks : {2, 3}) {
         const std::string out = tempPath("sweep_mpi_" + std::to_string(ranks));
         const std::string cmd = mpiSanitizerEnv() +
                                 "OMPI_MCA_btl=self,vader,tcp OMPI_MCA_btl_tcp_if_include=lo "
                                 "mpirun --oversubscribe --allow-run-as-root -np " +
                                 std::to_string(ranks) + " " + VRTHS_BINARY + " sweep --study " + study +
-                                " --out " + out + " >" + out + ".log 2>&1";
-        const int status = std::system(cmd.c_str());
-        ASSERT_EQ(WIFEXITED(status) ? WEXITSTATUS(status) : -1, 0) << slurp(out + ".log");
-        // The cases ran on the worker ranks (the progress line, per case, is a terminal's only).
-        EXPECT_NE(slurp(out + ".log").find("on " + std::to_string(ranks - 1) + " MPI worker rank(s)"),
-                  std::string::npos)
-            << slurp(out + ".log");
-        EXPECT_EQ(physicsTable(out + "/results.csv"), physicsTable(local + "/results.csv"))
-            << ranks << " ranks";
-        fs::remove_all(out);
-        fs::remove(out + ".log");
+                                " --out " + out;
+        ASSERT_NO_FATAL_FAILURE(
+            expectMpiSweepTable(cmd, out, ranks - 1, local, std::to_string(ranks) + " ranks"));
     }
     fs::remove_all(local);
     fs::remove(study);
@@ -214,13 +215,9 @@ TEST(Sweep, MpiSweepGivesTheLocalTable) {
 
 TEST(Sweep, FailingCaseIsRecordedAndTheSweepGoesOn) {
     // chirp.f1 = 0.05 <= chirp.f0: the case's own run rejects it (exit 2).
-    const std::string study =
-        writeStudy("sweep_fail",
-                   "[base]\nengine = reference\ncontroller = outer\nchirp.duration = 0.5\n"
-                   "[axes]\nchirp.f1 = 0.05,5\n[sweep]\ncommand = chirp\n");
-    const std::string out = tempPath("sweep_fail");
+    const std::string study = writeStudy("sweep_fail", kFailingCaseStudy), out = tempPath("sweep_fail");
     std::string err;
-    ASSERT_EQ(runVrths("sweep --study " + study + " --out " + out, &err), 0) << err;
+    ASSERT_EQ(runSweep(study, out, "", &err), 0) << err;
     const auto rows = physicsTable(out + "/results.csv");
     ASSERT_EQ(rows.size(), 3u);
     EXPECT_EQ(rows[1].rfind("0000,0.05,bad-input,2,", 0), 0u) << rows[1];
@@ -248,7 +245,7 @@ TEST(Sweep, BadStudyIsRejectedBeforeAnythingIsWritten) {
         const std::string study = writeStudy("sweep_bad" + std::to_string(i), bad[i].first);
         const std::string out = tempPath("sweep_bad_out" + std::to_string(i));
         std::string err;
-        EXPECT_EQ(runVrths("sweep --study " + study + " --out " + out, &err), 2) << bad[i].first;
+        EXPECT_EQ(runSweep(study, out, "", &err), 2) << bad[i].first;
         EXPECT_NE(err.find(bad[i].second), std::string::npos) << err;
         EXPECT_FALSE(fs::exists(out)) << bad[i].first;
         fs::remove(study);
@@ -265,10 +262,7 @@ TEST(Sweep, ConfigThatMakesACaseInvalidIsRefusedBeforeAnythingIsWritten) {
     // value and the case) before any case runs or anything is written, also
     // when the cases would run as child processes (which would have found it
     // only while running).
-    const std::string study =
-        writeStudy("sweep_config_invalid",
-                   "[base]\nengine = reference\ntrain = constant\nbridge.spans = 24\nbridge.modes = 4\n"
-                   "[axes]\ntrain.physical_axle = 1,9\n[sweep]\ncommand = vbi\n");
+    const std::string study = writeStudy("sweep_config_invalid", kPhysicalAxleStudy);
     const std::string config = tempPath("sweep_config_invalid_cfg.ini");
     writeText(config, "[train]\ncars = 2\n");
     for (const std::string mode : {"", " --isolate"}) {
@@ -312,8 +306,8 @@ TEST(Sweep, KeysOnTheCommandLineJoinTheBaseAndOnesTheStudySetsAreRefused) {
     std::string err;
     ASSERT_EQ(runVrths("sweep --study " + study + " --bridge.modes 4 --out " + out + " --workers 2", &err), 0)
         << err;
-    ASSERT_EQ(runVrths("sweep --study " + full + " --out " + ref + " --workers 2", &err), 0) << err;
-    ASSERT_EQ(runVrths("sweep --study " + study + " --out " + plain + " --workers 2", &err), 0) << err;
+    ASSERT_EQ(runSweep(full, ref, " --workers 2", &err), 0) << err;
+    ASSERT_EQ(runSweep(study, plain, " --workers 2", &err), 0) << err;
     EXPECT_EQ(physicsTable(out + "/results.csv"), physicsTable(ref + "/results.csv"));
     EXPECT_NE(physicsTable(plain + "/results.csv"), physicsTable(ref + "/results.csv"));
     // A key of [axes] or [base] on the command line: exit 2, nothing written.
@@ -379,9 +373,8 @@ TEST(Sweep, InProcessTableEqualsIsolatedTable) {
     const std::string threads = tempPath("sweep_inproc_threads"),
                       isolated = tempPath("sweep_inproc_isolated");
     std::string err;
-    ASSERT_EQ(runVrths("sweep --study " + study + " --out " + isolated + " --workers 2 --isolate", &err), 0)
-        << err;
-    ASSERT_EQ(runVrths("sweep --study " + study + " --out " + threads + " --workers 2", &err), 0) << err;
+    ASSERT_EQ(runSweep(study, isolated, " --workers 2 --isolate", &err), 0) << err;
+    ASSERT_EQ(runSweep(study, threads, " --workers 2", &err), 0) << err;
     const auto a = physicsTable(threads + "/results.csv"), b = physicsTable(isolated + "/results.csv");
     ASSERT_EQ(a.size(), 25u);
     EXPECT_EQ(a, b);
@@ -417,19 +410,12 @@ TEST(Sweep, MpiInProcessTableEqualsIsolatedTable) {
     const std::string study = writeStudy("sweep_mpi_inproc", kChirpStudy);
     const std::string isolated = tempPath("sweep_mpi_inproc_isolated");
     std::string err;
-    ASSERT_EQ(runVrths("sweep --study " + study + " --out " + isolated + " --workers 2 --isolate", &err), 0)
-        << err;
+    ASSERT_EQ(runSweep(study, isolated, " --workers 2 --isolate", &err), 0) << err;
     for (const std::string mode : {"", " --isolate"}) {
-        const std::string out = tempPath("sweep_mpi_inproc_2" + std::string(mode.empty() ? "" : "_isolated"));
-        const std::string cmd = launch + VRTHS_BINARY + " sweep --study " + study + " --out " + out +
-                                " --workers 2" + mode + " >" + out + ".log 2>&1";
-        const int status = std::system(cmd.c_str());
-        ASSERT_EQ(WIFEXITED(status) ? WEXITSTATUS(status) : -1, 0) << slurp(out + ".log");
-        EXPECT_NE(slurp(out + ".log").find("on 1 MPI worker rank(s)"), std::string::npos)
-            << slurp(out + ".log");
-        EXPECT_EQ(physicsTable(out + "/results.csv"), physicsTable(isolated + "/results.csv")) << mode;
-        fs::remove_all(out);
-        fs::remove(out + ".log");
+        const std::string out = outFor("sweep_mpi_inproc_2", mode);
+        const std::string cmd =
+            launch + VRTHS_BINARY + " sweep --study " + study + " --out " + out + " --workers 2" + mode;
+        ASSERT_NO_FATAL_FAILURE(expectMpiSweepTable(cmd, out, 1, isolated, mode));
     }
     fs::remove_all(isolated);
     fs::remove(study);
@@ -444,13 +430,13 @@ TEST(Sweep, SaveSummaryKeepsNoCaseFiles) {
     const std::string out = tempPath("sweep_save_summary"), ref = tempPath("sweep_save_metrics");
     const std::string cli = tempPath("sweep_save_summary_cli");
     std::string err;
-    ASSERT_EQ(runVrths("sweep --study " + study + " --out " + out + " --workers 2", &err), 0) << err;
-    ASSERT_EQ(runVrths("sweep --study " + study2 + " --out " + ref + " --workers 2", &err), 0) << err;
+    ASSERT_EQ(runSweep(study, out, " --workers 2", &err), 0) << err;
+    ASSERT_EQ(runSweep(study2, ref, " --workers 2", &err), 0) << err;
     EXPECT_EQ(physicsTable(out + "/results.csv"), physicsTable(ref + "/results.csv"));
     EXPECT_TRUE(fs::exists(out + "/summary.md"));
     EXPECT_FALSE(fs::exists(out + "/cases"));
     // Started again it keeps nothing to resume from: every case runs again.
-    ASSERT_EQ(runVrths("sweep --study " + study + " --out " + out + " --workers 2", &err), 0) << err;
+    ASSERT_EQ(runSweep(study, out, " --workers 2", &err), 0) << err;
     EXPECT_NE(err.find("0 finished before, 24 to run"), std::string::npos) << err;
     // On the command line it wins over [base]; --isolate keeps nothing either.
     ASSERT_EQ(
@@ -472,8 +458,7 @@ TEST(Sweep, SaveAllKeepsEachTimeSeries) {
     const std::string study = writeStudy("sweep_save_all", kChirpStudy);
     const std::string out = tempPath("sweep_save_all");
     std::string err;
-    ASSERT_EQ(runVrths("sweep --study " + study + " --out " + out + " --workers 2 --sweep.save all", &err), 0)
-        << err;
+    ASSERT_EQ(runSweep(study, out, " --workers 2 --sweep.save all", &err), 0) << err;
     const auto rows = physicsTable(out + "/results.csv");
     ASSERT_EQ(rows.size(), 25u);
     for (size_t r = 1; r < rows.size(); ++r) {
@@ -485,8 +470,7 @@ TEST(Sweep, SaveAllKeepsEachTimeSeries) {
     }
     // A finished sweep with `all` is only finished where the time series is kept.
     fs::remove(out + "/cases/0000/timeseries.csv");
-    ASSERT_EQ(runVrths("sweep --study " + study + " --out " + out + " --workers 2 --sweep.save all", &err), 0)
-        << err;
+    ASSERT_EQ(runSweep(study, out, " --workers 2 --sweep.save all", &err), 0) << err;
     EXPECT_NE(err.find("23 finished before, 1 to run"), std::string::npos) << err;
     EXPECT_TRUE(fs::exists(out + "/cases/0000/timeseries.csv"));
     fs::remove_all(out);
@@ -497,8 +481,8 @@ TEST(Sweep, PartialSweepResumesOnlyTheMissingCases) {
     const std::string study = writeStudy("sweep_partial", kChirpStudy);
     const std::string full = tempPath("sweep_partial_full"), out = tempPath("sweep_partial");
     std::string err;
-    ASSERT_EQ(runVrths("sweep --study " + study + " --out " + full + " --workers 2", &err), 0) << err;
-    ASSERT_EQ(runVrths("sweep --study " + study + " --out " + out + " --workers 2", &err), 0) << err;
+    ASSERT_EQ(runSweep(study, full, " --workers 2", &err), 0) << err;
+    ASSERT_EQ(runSweep(study, out, " --workers 2", &err), 0) << err;
     // What an interrupted sweep leaves: cases never started, and a case
     // stopped by the signal (its run says interrupted: not finished).
     for (const char* c : {"0004", "0010", "0017"}) fs::remove_all(out + "/cases/" + c);
@@ -513,7 +497,7 @@ TEST(Sweep, PartialSweepResumesOnlyTheMissingCases) {
         if (e.path().filename() != "0020")
             kept[e.path().filename()] = fs::last_write_time(e.path() / "metrics.json");
     ASSERT_EQ(kept.size(), 20u);
-    ASSERT_EQ(runVrths("sweep --study " + study + " --out " + out + " --workers 2", &err), 0) << err;
+    ASSERT_EQ(runSweep(study, out, " --workers 2", &err), 0) << err;
     EXPECT_NE(err.find("20 finished before, 4 to run"), std::string::npos) << err;
     for (const auto& [c, time] : kept)
         EXPECT_EQ(fs::last_write_time(out + "/cases/" + c + "/metrics.json"), time) << c;
