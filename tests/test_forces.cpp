@@ -16,6 +16,18 @@ namespace {
 /// A rigid body of the given mass on a slider (its inertia plays no part).
 Body::Rigid body(double mass) { return Body::Rigid(MassProperties(mass, Vec3(0), UnitInertia(1))); }
 
+/// The suspension of a chain's body i on the body below it (the wheel set
+/// under body 0): stiffness k, damping c.
+SpecimenElement chainElement(size_t i, double k, double c) {
+    SpecimenElement e;
+    e.upper.body = int(i);
+    e.lower.body = int(i) - 1;
+    e.lower.wheelset = i == 0 ? 0 : -1;
+    e.stiffness = k;
+    e.damping = c;
+    return e;
+}
+
 /// The bodies of a description that only bounce, as SimbodySpecimen builds
 /// them (apps/engines, not linked here): Sliders from Ground at rest 1 m apart.
 struct BouncingBodies : SpecimenBodies {
@@ -52,13 +64,7 @@ struct SpecimenChain {
             SpecimenBody b;
             b.mass = m[i];
             d.bodies.push_back(b);
-            SpecimenElement e;
-            e.upper.body = int(i);
-            e.lower.body = int(i) - 1;
-            e.lower.wheelset = i == 0 ? 0 : -1;
-            e.stiffness = k[i];
-            e.damping = c[i];
-            d.elements.push_back(e);
+            d.elements.push_back(chainElement(i, k[i], c[i]));
         }
         const MobilizedBody carrier = onPlaten ? MobilizedBody(bodies[0]) : MobilizedBody(matter.Ground());
         if (custom) {
@@ -143,13 +149,7 @@ TEST(Forces, SpecimenSuspensionOnAMovedWheelsetLeavesItsReactionToTheMotion) {
                              Transform());
         bodies.add(sliders.back(), double(i + 1));
         d.bodies.push_back(SpecimenBody{});
-        SpecimenElement e;
-        e.upper.body = int(i);
-        e.lower.body = int(i) - 1;
-        e.lower.wheelset = i == 0 ? 0 : -1;
-        e.stiffness = k[i];
-        e.damping = c[i];
-        d.elements.push_back(e);
+        d.elements.push_back(chainElement(i, k[i], c[i]));
     }
     auto* suspension = new SpecimenSuspension(bodies, d, track);
     Force::Custom(forces, suspension);

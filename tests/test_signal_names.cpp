@@ -13,6 +13,14 @@
 namespace vrths {
 namespace {
 
+/// Sample 0 of the quarter (both masses at rest) to loop.
+void feedFirstSample(SampledLoop& loop) {
+    PlantSample s;
+    s.x_masses = {0, 0};
+    s.a_masses = {0, 0};
+    loop.onSample(0, s);
+}
+
 /// u = x_ref with signals of the given names (value 1 each).
 class NamedSignals : public Controller {
 public:
@@ -60,10 +68,7 @@ TEST(SignalNames, LoopOwnColumnsAreTheFirstSamplesColumnsBeforeTheSignals) {
     NamedSignals law({"good"});
     TimeFunctionReference reference([](double) { return 0.0; });
     SampledLoop loop(law, reference, SensorParams(), 1, {"bogie", "carbody"});
-    PlantSample s;
-    s.x_masses = {0, 0};
-    s.a_masses = {0, 0};
-    loop.onSample(0, s);
+    feedFirstSample(loop);
     ASSERT_FALSE(loop.stopRequested());
     std::vector<std::string> own =
         loopOwnColumns(LoopColumns::quarter({"bogie", "carbody"}), 1, 2, true, FaultParams());
@@ -79,10 +84,7 @@ TEST(SignalNames, ARefusedNameStopsTheLoopBeforeItsFirstRow) {
         NamedSignals law(names);
         TimeFunctionReference reference([](double) { return 0.0; });
         SampledLoop loop(law, reference, SensorParams(), 1, {"bogie", "carbody"});
-        PlantSample s;
-        s.x_masses = {0, 0};
-        s.a_masses = {0, 0};
-        loop.onSample(0, s);
+        feedFirstSample(loop);
         EXPECT_TRUE(loop.stopRequested());
         EXPECT_EQ(loop.samples(), 0);
         EXPECT_EQ(loop.series().rows(), 0u);
