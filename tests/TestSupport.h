@@ -10,9 +10,11 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <initializer_list>
 #include <limits>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "apps/engines/Engines.h"
@@ -86,15 +88,26 @@ inline int runVrths(const std::string& args, std::string* err = nullptr, std::st
 /// The source tree (README.md, docs/, the toolbox).
 inline std::filesystem::path sourceDir() { return std::filesystem::path(VRTHS_SOURCE_DIR); }
 
-/// A 1 s drc chirp on the reference engine: a run of a fraction of a second.
-inline Config shortDrcChirpConfig() {
+/// A configuration of the keys and values given, every parameter declared.
+inline Config configOf(std::initializer_list<std::pair<const char*, std::string>> keys) {
     declareAllParameters();
     Config cfg;
-    cfg.set("controller", "drc");
-    cfg.set("engine", "reference");
-    cfg.set("chirp.duration", "1");
+    for (const auto& [key, value] : keys) cfg.set(key, value);
     return cfg;
 }
+
+/// A chirp of `duration` s with `controller` on the reference engine.
+inline Config referenceChirpConfig(const std::string& controller, const std::string& duration) {
+    declareAllParameters();
+    Config cfg;
+    cfg.set("controller", controller);
+    cfg.set("engine", "reference");
+    cfg.set("chirp.duration", duration);
+    return cfg;
+}
+
+/// A 1 s drc chirp on the reference engine: a run of a fraction of a second.
+inline Config shortDrcChirpConfig() { return referenceChirpConfig("drc", "1"); }
 #endif
 
 /// Largest |a_i - b_i| of two equally long signals. Series of different

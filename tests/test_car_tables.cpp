@@ -18,7 +18,9 @@ using namespace vrths::test;
 
 namespace {
 
-Config carChirp(const std::string& engine, const std::string& duration) {
+/// The car's drc chirp of `duration` s on four tables on `engine`, then the keys of `more` set.
+Config carChirp(const std::string& engine, const std::string& duration,
+                const std::vector<std::pair<std::string, std::string>>& more = {}) {
     declareAllParameters();
     Config cfg;
     cfg.set("specimen", "car");
@@ -29,6 +31,7 @@ Config carChirp(const std::string& engine, const std::string& duration) {
     cfg.set("engine", engine);
     cfg.set("simbody.accuracy", "1e-7");
     cfg.set("chirp.duration", duration);
+    for (const auto& [key, value] : more) cfg.set(key, value);
     return cfg;
 }
 
@@ -114,10 +117,8 @@ TEST(CarRobustness, BothEnginesRunEachTableOnItsOwnParameters) {
 // through the car body) 0.045 %; metrics.json's coupling reports each
 // table's peak against the step, and the Simbody plant gives the same peaks.
 TEST(CarCoupling, AStepOnOneTableEndsAtTheStaticsOfTheDeterminateCar) {
-    Config cfg = carChirp("reference", "6");
-    cfg.set("chirp.signal", "step");
-    cfg.set("chirp.table", "1");
-    cfg.set("chirp.amplitude", "0.001");
+    Config cfg = carChirp("reference", "6",
+                          {{"chirp.signal", "step"}, {"chirp.table", "1"}, {"chirp.amplitude", "0.001"}});
     const Case c = Case::chirp(cfg);
     const RunResult r = c.runOn(c.plant());
     const TimeSeries& ts = r.series();
@@ -170,10 +171,8 @@ std::vector<double> rowsOf(const TimeSeries& ts, const std::string& name, size_t
 // J3 merged from the windows are the whole series' (the run with the
 // series), and so are the peaks.
 TEST(CarWindows, EachTablesWindowIsItsRowsAndTheMergedWholeRunIsTheSeries) {
-    Config cfg = carChirp("reference", "4");
-    cfg.set("tables", "2");
-    cfg.set("sensors.noise", "on");
-    cfg.set("metrics.window", "2");
+    Config cfg =
+        carChirp("reference", "4", {{"tables", "2"}, {"sensors.noise", "on"}, {"metrics.window", "2"}});
     const Case c = Case::chirp(cfg);
     const RunResult r = c.run();
     ASSERT_EQ(r.status, RunStatus::Ok) << r.message;
@@ -248,16 +247,13 @@ TEST(CarFaults, AnOverrunHoldsEveryTablesCommandAlike) {
 namespace {
 
 Config carVbi(const std::string& load) {
-    declareAllParameters();
-    Config cfg;
-    cfg.set("specimen", "car");
-    cfg.set("tables", "4");
-    cfg.set("controller", "none");
-    cfg.set("sensors.noise", "off");
-    cfg.set("engine", "reference");
-    cfg.set("bridge.spans", "32,32");
-    cfg.set("load", load);
-    return cfg;
+    return configOf({{"specimen", "car"},
+                     {"tables", "4"},
+                     {"controller", "none"},
+                     {"sensors.noise", "off"},
+                     {"engine", "reference"},
+                     {"bridge.spans", "32,32"},
+                     {"load", load}});
 }
 
 }  // namespace

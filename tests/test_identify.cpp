@@ -24,6 +24,7 @@
 namespace vrths {
 namespace {
 
+using test::configOf;
 using test::runVrths;
 using test::tempPath;
 
@@ -44,17 +45,14 @@ void writeText(const std::string& path, const std::string& text) {
 /// The changed table of the round trip: beta_e -20 %, valve gain -10 %,
 /// leakage x2 (Tab. 2 otherwise), bare, open loop, sensor noise on.
 Config changedTableConfig(const std::string& engine, const std::string& duration) {
-    declareAllParameters();  // the model.* and excite.* keys
-    Config c;
-    c.set("controller", "none");
-    c.set("specimen", "off");
-    c.set("engine", engine);
-    c.set("sensors.noise", "on");
-    c.set("table.bulk_modulus", "6.24e8");
-    c.set("table.valve_gain", "0.00216");
-    c.set("table.leakage", "5.74e-10");
-    c.set("excite.duration", duration);
-    return c;
+    return configOf({{"controller", "none"},  // configOf declares the model.* and excite.* keys
+                     {"specimen", "off"},
+                     {"engine", engine},
+                     {"sensors.noise", "on"},
+                     {"table.bulk_modulus", "6.24e8"},
+                     {"table.valve_gain", "0.00216"},
+                     {"table.leakage", "5.74e-10"},
+                     {"excite.duration", duration}});
 }
 
 /// One excitation run's timeseries.csv (made once per process and signal).

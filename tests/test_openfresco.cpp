@@ -156,11 +156,7 @@ struct InProcess {
 
 const InProcess& inProcess() {
     static const InProcess run = [] {
-        declareAllParameters();
-        Config cfg;
-        cfg.set("controller", "drc");
-        cfg.set("engine", "reference");
-        cfg.set("chirp.duration", "1.5");
+        const Config cfg = referenceChirpConfig("drc", "1.5");
         Trial reference;
         RunHooks hooks;
         hooks.reference = &reference;
@@ -548,15 +544,11 @@ TEST(OpenFresco, AFourDofElementClientDrivesTheCarOnFourTablesWithTheInProcessIn
     ASSERT_EQ(finish(serve), 0) << slurp(serve.err);
 
     // The in-process run with the same trials.
-    declareAllParameters();
-    Config cfg;
-    for (const auto& [key, value] :
-         std::vector<std::pair<std::string, std::string>>{{"specimen", "car"},
-                                                          {"tables", "4"},
-                                                          {"controller", "drc"},
-                                                          {"engine", "reference"},
-                                                          {"chirp.duration", "1.5"}})
-        cfg.set(key, value);
+    const Config cfg = configOf({{"specimen", "car"},
+                                 {"tables", "4"},
+                                 {"controller", "drc"},
+                                 {"engine", "reference"},
+                                 {"chirp.duration", "1.5"}});
     const Case inCase = Case::chirp(cfg);
     CarTrial reference;
     RunHooks hooks;

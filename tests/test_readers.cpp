@@ -150,15 +150,12 @@ TEST(Readers, ARunsConfigIniReproducesTheRun) {
     const std::string dir = tempPath("readers_ini_run");
     fs::remove_all(dir);
     fs::create_directories(dir + "/data #1");
-    Config cfg;
-    for (const auto& [k, v] :
-         std::vector<std::pair<std::string, std::string>>{{"engine", "reference"},
-                                                          {"controller", "drc"},
-                                                          {"bridge.spans", "24"},
-                                                          {"bridge.modes", "4"},
-                                                          {"run.lead_out", "0.1"},
-                                                          {"irregularity", "german-low"}})
-        cfg.set(k, v);
+    Config cfg = configOf({{"engine", "reference"},
+                           {"controller", "drc"},
+                           {"bridge.spans", "24"},
+                           {"bridge.modes", "4"},
+                           {"run.lead_out", "0.1"},
+                           {"irregularity", "german-low"}});
     const std::string profile = dir + "/data #1/run#3;b.csv";  // '#' after a blank only in the folder
     EXPECT_NE(configErrorOf([&] { cfg.set("irregularity.file", profile); }), "");  // " #" is refused
     const std::string path = dir + "/data#1/run#3;b.csv";

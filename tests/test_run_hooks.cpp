@@ -7,6 +7,7 @@
 #include <mutex>
 #include <stdexcept>
 
+#include "TestSupport.h"
 #include "apps/runs/AllParameters.h"
 #include "apps/runs/Batch.h"
 #include "apps/runs/Run.h"
@@ -17,13 +18,9 @@ using namespace vrths;
 
 namespace {
 
+/// This file's chirp: 0.5 s on the reference engine.
 Config shortChirp(const std::string& controller) {
-    declareAllParameters();
-    Config cfg;
-    cfg.set("controller", controller);
-    cfg.set("engine", "reference");
-    cfg.set("chirp.duration", "0.5");
-    return cfg;
+    return vrths::test::referenceChirpConfig(controller, "0.5");
 }
 
 /// The `none` law written by a caller: u = x_ref.
@@ -45,15 +42,28 @@ public:
     double reference(long, double t, const Measurement&) override { return t >= 0.1 ? 1e-3 : 0.0; }
 };
 
+/// Hooks that bring the caller's law, named `name` in the metrics.
+RunHooks controllerHooks(Controller& law, const std::string& name) {
+    RunHooks hooks;
+    hooks.controller = &law;
+    hooks.controllerName = name;
+    return hooks;
+}
+
+/// Hooks that bring the caller's reference, named `name` in the metrics.
+RunHooks referenceHooks(ReferenceSource& reference, const std::string& name) {
+    RunHooks hooks;
+    hooks.reference = &reference;
+    hooks.referenceName = name;
+    return hooks;
+}
+
 }  // namespace
 
 TEST(RunHooks, ACallersControllerRunsInTheLoopAndIsNamedInTheMetrics) {
     const Case c = Case::chirp(shortChirp("none"));
     PassThrough law;
-    RunHooks hooks;
-    hooks.controller = &law;
-    hooks.controllerName = "mine";
-    const RunResult mine = c.run({}, {}, hooks), builtin = c.run();
+    const RunResult mine = c.run({}, {}, controllerHooks(law, "mine")), builtin = c.run();
     ASSERT_EQ(mine.status, RunStatus::Ok);
     EXPECT_EQ(mine.metrics.json()["controller"], "mine");
     EXPECT_EQ(mine.series().get("x_table"), builtin.series().get("x_table"));
@@ -63,10 +73,7 @@ TEST(RunHooks, ACallersControllerRunsInTheLoopAndIsNamedInTheMetrics) {
 TEST(RunHooks, ACallersReferenceReplacesTheChirp) {
     const Case c = Case::chirp(shortChirp("drc"));
     Step step;
-    RunHooks hooks;
-    hooks.reference = &step;
-    hooks.referenceName = "step";
-    const RunResult r = c.run({}, {}, hooks);
+    const RunResult r = c.run({}, {}, referenceHooks(step, "step"));
     ASSERT_EQ(r.status, RunStatus::Ok) << r.message;
     EXPECT_EQ(r.metrics.json()["reference"], "step");
     EXPECT_EQ(r.series().get("x_ref").back(), 1e-3);

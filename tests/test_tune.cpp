@@ -10,6 +10,7 @@
 #include <mutex>
 #include <sstream>
 
+#include "SafetySupport.h"
 #include "TestSupport.h"
 #include "apps/runs/AllParameters.h"
 #include "apps/runs/Pareto.h"
@@ -54,14 +55,17 @@ const TuneEvaluation& bestOf(const TuneSearch& s) {
     return *best;
 }
 
-Config shortChirp(const std::string& controller) {
-    declareAllParameters();
-    Config cfg;
-    cfg.set("controller", controller);
-    cfg.set("engine", "reference");
-    cfg.set("chirp.duration", "2");
-    return cfg;
+/// Options of a tuning of `params` in `budget` runs, on `robust` perturbed plants (0: the nominal one).
+TuneOptions tuneOptions(long budget, long robust, std::vector<std::string> params) {
+    TuneOptions o;
+    o.budget = budget;
+    o.robust = robust;
+    o.params = std::move(params);
+    return o;
 }
+
+/// This file's chirp: 2 s on the reference engine.
+Config shortChirp(const std::string& controller) { return referenceChirpConfig(controller, "2"); }
 
 /// J2 of the case on the robustness draws first..last (run.seed 1, default
 /// spreads), ascending: the draws recomputed independently of the tuner.
@@ -74,13 +78,6 @@ std::vector<double> sortedJ2OnDraws(const Case& c, long first, long last) {
                         .get<double>());
     std::sort(v.begin(), v.end());
     return v;
-}
-
-std::string readFile(const std::string& path) {
-    std::ifstream in(path);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
 }
 
 }  // namespace
@@ -142,9 +139,7 @@ TEST(TuneSearch, TheBestIsConvergedOnlyWhereItsLocalSearchStoppedByItsTolerance)
 
 TEST(Tune, BestIniReproducesTheBestObjectiveExactly) {
     const Config cfg = shortChirp("drc");
-    TuneOptions o;
-    o.budget = 12;
-    o.params = {"outer.poles.pair_hz", "drc.filter_time_constant"};
+    const TuneOptions o = tuneOptions(12, 0, {"outer.poles.pair_hz", "drc.filter_time_constant"});
     const TuneResult r = runTune(cfg, {"controller", "chirp.duration"}, o);
     ASSERT_EQ(r.status, RunStatus::Ok);
     ASSERT_GE(r.best, 0);
@@ -163,10 +158,7 @@ TEST(Tune, BestIniReproducesTheBestObjectiveExactly) {
 
 TEST(Tune, RobustObjectiveIsThe95thPercentileOfTheRobustnessDraws) {
     const Config cfg = shortChirp("outer");
-    TuneOptions o;
-    o.budget = 5;
-    o.robust = 3;
-    o.params = {"kalman.process_noise_rms"};
+    const TuneOptions o = tuneOptions(5, 3, {"kalman.process_noise_rms"});
     const TuneResult r = runTune(cfg, {}, o);  // best.ini keeps what differs from the defaults
     ASSERT_EQ(r.evaluations[0].stage, "start");
     // The start point again, on the same three perturbed plants.
@@ -185,9 +177,7 @@ TEST(Tune, RobustObjectiveIsThe95thPercentileOfTheRobustnessDraws) {
 TEST(Tune, PointsThatTripAreBadPointsNotErrors) {
     Config cfg = shortChirp("drc");
     cfg.set("limits.stroke", "1e-4");  // the 5 mm chirp trips every design
-    TuneOptions o;
-    o.budget = 6;
-    o.params = {"drc.filter_time_constant"};
+    const TuneOptions o = tuneOptions(6, 0, {"drc.filter_time_constant"});
     TuneResult r;
     ASSERT_NO_THROW(r = runTune(cfg, {}, o));
     EXPECT_EQ(r.best, -1);
@@ -208,7 +198,7 @@ TEST(TuneCommand, WritesItsFilesAndChirpWithBestIniReportsTheSameJ2) {
         << err;
     for (const char* f : {"tune.json", "best.ini", "convergence.png", "convergence.svg"})
         EXPECT_TRUE(fs::exists(dir + "/" + f)) << f;
-    const auto j = parseJson(readFile(dir + "/tune.json"));
+    const auto j = parseJson(slurp(dir + "/tune.json"));
     EXPECT_EQ(j.at("controller"), "dob");
     EXPECT_EQ(j.at("objective"), "J2");
     EXPECT_EQ(j.at("evaluations").size(), size_t(j.at("evaluations_run").get<long>()));
@@ -220,7 +210,7 @@ TEST(TuneCommand, WritesItsFilesAndChirpWithBestIniReportsTheSameJ2) {
     EXPECT_EQ(out.find("interior optimum"), std::string::npos) << out;
     EXPECT_NE(out.find("the budget was spent before a local search converged"), std::string::npos) << out;
     ASSERT_EQ(runVrths("chirp --config " + dir + "/best.ini --out " + rerun, &err), 0) << err;
-    const auto m = parseJson(readFile(rerun + "/metrics.json"));
+    const auto m = parseJson(slurp(rerun + "/metrics.json"));
     EXPECT_EQ(m.at("J2_nrms_percent").get<double>(), j.at("best").at("objective").get<double>());
     EXPECT_EQ(m.at("controller_uses_specimen"), false);
     fs::remove_all(dir);
@@ -252,10 +242,7 @@ TEST(TuneCommand, RefusesWhatCannotBeTuned) {
 
 TEST(Tune, BestAgainstBestRunsEverySettingOnHeldOutPlants) {
     const Config cfg = shortChirp("drc");
-    TuneOptions o;
-    o.budget = 6;
-    o.robust = 2;
-    o.params = {"drc.filter_time_constant"};
+    const TuneOptions o = tuneOptions(6, 2, {"drc.filter_time_constant"});
     const TunedComparison c = compareTuned(cfg, CaseCommand::Chirp, {"drc"}, o, 3);
     ASSERT_EQ(c.rows.size(), 3u);
     EXPECT_EQ(c.rows[0].settings, "paper");
@@ -281,9 +268,7 @@ TEST(Tune, BestAgainstBestRunsEverySettingOnHeldOutPlants) {
 // a progress line reaches its total once, at the end.
 TEST(Tune, FrontsCountEveryTuningsEvaluations) {
     const Config cfg = shortChirp("outer");
-    TuneOptions o;
-    o.budget = 5;
-    o.params = {"kalman.process_noise_rms"};
+    const TuneOptions o = tuneOptions(5, 0, {"kalman.process_noise_rms"});
     std::mutex m;
     long last = 0, total = 0, calls = 0;
     const ParetoResult r = traceFronts(cfg, {"outer"}, o, 2, 1, 60, "", {}, [&](long done, long all, double) {
