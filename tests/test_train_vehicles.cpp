@@ -31,6 +31,22 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
+/// The vehicle v with its wheel mass, masses, stiffnesses and dampings times f.
+VehicleParams scaledVehicle(VehicleParams v, double f) {
+    v.wheelMass *= f;
+    for (auto* l : {&v.masses, &v.stiffnesses, &v.dampings})
+        for (double& x : *l) x *= f;
+    return v;
+}
+
+/// The model's derivative at t = 0 in state s (its outputs to out).
+Eigen::VectorXd derivativeAt(const StandardVbiModel& model, const Eigen::VectorXd& s,
+                             StandardVbiModel::Outputs& out) {
+    Eigen::VectorXd ds(model.size());
+    model.derivative(0.0, s, ds, &out);
+    return ds;
+}
+
 TimeSeries vbiRun(const std::string& args, const std::string& name, std::string* metrics = nullptr) {
     const std::string dir = tempPath("trainveh_" + name);
     std::string err;
@@ -172,12 +188,7 @@ TEST(TrainVehicles, ParkedTrainRestsOnTheSuperposedStaticDeflection) {
     vbi.physicalAxle = 0;
     const PlantParams plant;
     const double physicalWeight = 5370.75 * 9.81, axleLoad = 142245.0;
-    VehicleParams tv = plant.vehicle;
-    const double f = axleLoad / physicalWeight;
-    tv.wheelMass *= f;
-    for (auto* l : {&tv.masses, &tv.stiffnesses, &tv.dampings})
-        for (double& x : *l) x *= f;
-    vbi.trainVehicle = tv;
+    vbi.trainVehicle = scaledVehicle(plant.vehicle, axleLoad / physicalWeight);
     const TrackIrregularity flat{TrackIrregularityParams{}};
     StandardVbiModel model(bridge, vbi, flat, plant);
 
@@ -219,9 +230,8 @@ TEST(TrainVehicles, ParkedTrainRestsOnTheSuperposedStaticDeflection) {
     for (int i = 0; i < 2; ++i) s[2 * n + 2 * i] = trackAt(x[0]);  // the physical chain
     for (int j = 0; j < 31; ++j)
         for (int i = 0; i < 2; ++i) s[2 * n + 4 + 4 * j + 2 * i] = trackAt(x[size_t(j + 1)]);
-    Eigen::VectorXd ds(model.size());
     StandardVbiModel::Outputs out;
-    model.derivative(0.0, s, ds, &out);
+    const Eigen::VectorXd ds = derivativeAt(model, s, out);
     // a 1 m/s^2 scale: omega_1^2 q_1 = 0.8 m/s^2 here
     EXPECT_GT(q.cwiseAbs().maxCoeff(), 4e-3);
     EXPECT_LT(ds.cwiseAbs().maxCoeff(), 1e-9);
@@ -329,12 +339,7 @@ TEST(TrainVehicles, ParkedCarAndTrainRestOnTheSuperposedStaticDeflection) {
     VbiParams vbi = carConsist(plant, 8, TrainKind::Vehicles);
     vbi.speed = 1e-9;
     vbi.approach = -190;  // the first axle at x = 190 m
-    VehicleParams tv = plant.vehicle;
-    const double f = vbi.axleLoad / (5370.75 * 9.81);
-    tv.wheelMass *= f;
-    for (auto* l : {&tv.masses, &tv.stiffnesses, &tv.dampings})
-        for (double& x : *l) x *= f;
-    vbi.trainVehicle = tv;
+    vbi.trainVehicle = scaledVehicle(plant.vehicle, vbi.axleLoad / (5370.75 * 9.81));
     const TrackIrregularity flat{TrackIrregularityParams{}};
     StandardVbiModel model(bridge, vbi, flat, plant);
 
@@ -377,9 +382,8 @@ TEST(TrainVehicles, ParkedCarAndTrainRestOnTheSuperposedStaticDeflection) {
     for (int c = 0; c < 6; ++c) s[2 * n + 2 * c] = car[c];
     for (int j = 0; j < J; ++j)
         for (int i = 0; i < 2; ++i) s[2 * n + 12 + 4 * j + 2 * i] = trackAt(x[size_t(j + 4)]);
-    Eigen::VectorXd ds(model.size());
     StandardVbiModel::Outputs out;
-    model.derivative(0.0, s, ds, &out);
+    const Eigen::VectorXd ds = derivativeAt(model, s, out);
     EXPECT_GT(q.cwiseAbs().maxCoeff(), 4e-3);
     EXPECT_LT(ds.cwiseAbs().maxCoeff(), 1e-9);
     for (int i = 0; i < 4; ++i) EXPECT_NEAR(out.axleLoad[size_t(i)], W, 1e-6) << i;
