@@ -25,11 +25,10 @@ base=$work/base
 root=$work/root
 start=$(date +%s)
 step() { echo "check-deb: [$(( $(date +%s) - start )) s] $*"; }
+tag=check-deb
+. scripts/debian-root.sh
 
-# The mirror the machine uses, so the root sees the same archive.
-mirror=$(sed -n -E 's/^URIs:[[:space:]]*([^[:space:]]*\/debian)\/?$/\1/p' /etc/apt/sources.list.d/*.sources 2>/dev/null | head -n1 || true)
-[ -n "$mirror" ] || mirror=$(sed -n -E 's/^deb[[:space:]]+(\[[^]]*\][[:space:]]+)?([^[:space:]]*\/debian)\/?[[:space:]].*/\2/p' /etc/apt/sources.list 2>/dev/null | head -n1 || true)
-[ -n "$mirror" ] || mirror=http://deb.debian.org/debian
+debian_mirror
 
 mkdir -p "$work"
 # cpack builds the whole build tree first (its preinstall target: the tests
@@ -41,26 +40,8 @@ deb=$(ls -t "$build"/vrths_*.deb | head -n1)
 step "package $deb ($(du -h "$deb" | cut -f1)); Depends:"
 dpkg-deb -f "$deb" Depends | tr ',' '\n' | sed 's/^ */  /'
 
-if [ ! -x "$base/usr/bin/apt-get" ]; then
-  step "debootstrap bookworm from $mirror into $base"
-  rm -rf "$base.part"
-  debootstrap --variant=minbase bookworm "$base.part" "$mirror" >"$work/debootstrap.log" 2>&1 || {
-    tail -n 20 "$work/debootstrap.log" >&2; echo "check-deb: debootstrap failed" >&2; exit 1; }
-  mv "$base.part" "$base"
-fi
-
-cleanup() { umount "$root/proc" 2>/dev/null || true; }
-trap cleanup EXIT
-umount "$root/proc" 2>/dev/null || true
-rm -rf "$root"
-step "fresh root $root (a copy of the debootstrapped one)"
-cp -a "$base" "$root"
-mount -t proc proc "$root/proc"
-cp /etc/resolv.conf "$root/etc/resolv.conf" 2>/dev/null || true
-# bookworm with its updates and security archive, as a user's machine has.
-security=${mirror%/debian}/debian-security
-printf 'deb %s bookworm main\ndeb %s bookworm-updates main\ndeb %s bookworm-security main\n' \
-  "$mirror" "$mirror" "$security" >"$root/etc/apt/sources.list"
+debian_base
+debian_fresh_root "fresh root $root (a copy of the debootstrapped one)"
 cp "$deb" "$root/tmp/"
 in_root() { chroot "$root" /usr/bin/env -i PATH=/usr/sbin:/usr/bin:/sbin:/bin HOME=/root LANG=C.UTF-8 \
             DEBIAN_FRONTEND=noninteractive /bin/sh -c "cd /tmp && $1"; }

@@ -22,31 +22,14 @@ base=$work/base
 root=$work/root
 start=$(date +%s)
 step() { echo "check-setup: [$(( $(date +%s) - start )) s] $*"; }
+tag=check-setup
+. scripts/debian-root.sh
 
-mirror=$(sed -n -E 's/^URIs:[[:space:]]*([^[:space:]]*\/debian)\/?$/\1/p' /etc/apt/sources.list.d/*.sources 2>/dev/null | head -n1 || true)
-[ -n "$mirror" ] || mirror=$(sed -n -E 's/^deb[[:space:]]+(\[[^]]*\][[:space:]]+)?([^[:space:]]*\/debian)\/?[[:space:]].*/\2/p' /etc/apt/sources.list 2>/dev/null | head -n1 || true)
-[ -n "$mirror" ] || mirror=http://deb.debian.org/debian
+debian_mirror
 
 mkdir -p "$work"
-if [ ! -x "$base/usr/bin/apt-get" ]; then
-  step "debootstrap bookworm from $mirror into $base"
-  rm -rf "$base.part"
-  debootstrap --variant=minbase bookworm "$base.part" "$mirror" >"$work/debootstrap.log" 2>&1 || {
-    tail -n 20 "$work/debootstrap.log" >&2; echo "check-setup: debootstrap failed" >&2; exit 1; }
-  mv "$base.part" "$base"
-fi
-
-cleanup() { umount "$root/proc" 2>/dev/null || true; }
-trap cleanup EXIT
-umount "$root/proc" 2>/dev/null || true
-rm -rf "$root"
-step "fresh root $root (a copy of the debootstrapped one), the committed tree in /root/vrths"
-cp -a "$base" "$root"
-mount -t proc proc "$root/proc"
-cp /etc/resolv.conf "$root/etc/resolv.conf" 2>/dev/null || true
-security=${mirror%/debian}/debian-security
-printf 'deb %s bookworm main\ndeb %s bookworm-updates main\ndeb %s bookworm-security main\n' \
-  "$mirror" "$mirror" "$security" >"$root/etc/apt/sources.list"
+debian_base
+debian_fresh_root "fresh root $root (a copy of the debootstrapped one), the committed tree in /root/vrths"
 mkdir -p "$root/root/vrths"
 git archive HEAD | tar -x -C "$root/root/vrths"
 in_root() { chroot "$root" /usr/bin/env -i PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin \
