@@ -33,8 +33,11 @@ std::string lengthLabel(double metres) {
 
 void color(const Color& c) { glColor4f(c.r, c.g, c.b, c.a); }
 
-void fillRect(double x0, double y0, double x1, double y1) {
-    glBegin(GL_QUADS);
+namespace {
+
+/// The rectangle's four corners, counter-clockwise from (x0, y0), as one primitive of `mode`.
+void rect(GLenum mode, double x0, double y0, double x1, double y1) {
+    glBegin(mode);
     glVertex2d(x0, y0);
     glVertex2d(x1, y0);
     glVertex2d(x1, y1);
@@ -42,14 +45,13 @@ void fillRect(double x0, double y0, double x1, double y1) {
     glEnd();
 }
 
+}  // namespace
+
+void fillRect(double x0, double y0, double x1, double y1) { rect(GL_QUADS, x0, y0, x1, y1); }
+
 void strokeRect(double x0, double y0, double x1, double y1, double width) {
     glLineWidth(float(width));
-    glBegin(GL_LINE_LOOP);
-    glVertex2d(x0, y0);
-    glVertex2d(x1, y0);
-    glVertex2d(x1, y1);
-    glVertex2d(x0, y1);
-    glEnd();
+    rect(GL_LINE_LOOP, x0, y0, x1, y1);
 }
 
 void line(double x0, double y0, double x1, double y1, double width) {

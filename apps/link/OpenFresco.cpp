@@ -9,6 +9,7 @@
 #include "LinkSession.h"
 #include "LittleEndian.h"
 #include "Pacer.h"
+#include "SingleReference.h"
 #include "controllers/loop/LoopStopRequest.h"
 #include "models/Numbers.h"
 
@@ -352,10 +353,7 @@ bool OpenFrescoServer::answerRequest(int code) {
 }
 
 double OpenFrescoServer::reference(long k, double t, const Measurement& y) {
-    if (m_n != 1) throw std::logic_error("OpenFrescoServer: reference() of several tables");
-    double xr = 0;
-    references(k, t, &y, &xr);
-    return xr;
+    return singleReference(*this, m_n, "OpenFrescoServer", k, t, y);
 }
 
 void OpenFrescoServer::references(long k, double t, const Measurement* y, double* xr) {

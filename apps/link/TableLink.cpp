@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "Pacer.h"
+#include "SingleReference.h"
 #include "models/Config.h"
 
 namespace vrths {
@@ -190,10 +191,7 @@ void TableLink::trip(long k, double t, const std::string& reason, const std::str
 }
 
 double TableLink::reference(long k, double t, const Measurement& y) {
-    if (m_references != 1) throw std::logic_error("TableLink: reference() of several tables");
-    double xr = 0;
-    references(k, t, &y, &xr);
-    return xr;
+    return singleReference(*this, m_references, "TableLink", k, t, y);
 }
 
 void TableLink::references(long k, double t, const Measurement* y, double* xr) {

@@ -113,38 +113,40 @@ private:
     std::optional<py::error_already_set> m_error;  // the first exception a call raised
 };
 
-/// A Python object's update(x_ref, y) -> u (or a callable f(x_ref, y)) as a
-/// table controller (errors and Ctrl-C: PyNumberCall; an exception stops the
-/// run as controller.error and is raised by the call that ran it).
-class PyController : public Controller {
+/// A loop hook (Base: Controller or ReferenceSource) that is a Python
+/// call: its name, its recorded signals and the exception it kept.
+template <class Base>
+class PyHook : public Base {
 public:
-    explicit PyController(py::object obj)
-        : m_call(obj, "update", "update()",
-                 "controller must be a registered name, an object with update(x_ref, y) or a callable") {}
+    PyHook(py::object obj, const char* method, const char* what, const char* usage)
+        : m_call(obj, method, what, usage) {}
     const std::string& name() const { return m_call.name(); }
-    double update(double x_ref, const Measurement& y) override { return m_call(x_ref, y); }
     std::vector<std::string> signalNames() const override { return m_call.signals().signalNames(); }
     void signalValues(double* out, size_t n) const override { m_call.signals().values(out, n); }
     void raiseKeptError(const std::string& note) { m_call.raiseKeptError(note); }
 
-private:
+protected:
     PyNumberCall m_call;
 };
 
+/// A Python object's update(x_ref, y) -> u (or a callable f(x_ref, y)) as a
+/// table controller (errors and Ctrl-C: PyNumberCall; an exception stops the
+/// run as controller.error and is raised by the call that ran it).
+class PyController : public PyHook<Controller> {
+public:
+    explicit PyController(py::object obj)
+        : PyHook(obj, "update", "update()",
+                 "controller must be a registered name, an object with update(x_ref, y) or a callable") {}
+    double update(double x_ref, const Measurement& y) override { return m_call(x_ref, y); }
+};
+
 /// A Python reference(k, t, y) -> x_ref (an object's method or a callable).
-class PyReference : public ReferenceSource {
+class PyReference : public PyHook<ReferenceSource> {
 public:
     explicit PyReference(py::object obj)
-        : m_call(obj, "reference", "reference()",
+        : PyHook(obj, "reference", "reference()",
                  "reference must be an object with reference(k, t, y) or a callable") {}
-    const std::string& name() const { return m_call.name(); }
     double reference(long k, double t, const Measurement& y) override { return m_call(k, t, y); }
-    std::vector<std::string> signalNames() const override { return m_call.signals().signalNames(); }
-    void signalValues(double* out, size_t n) const override { m_call.signals().values(out, n); }
-    void raiseKeptError(const std::string& note) { m_call.raiseKeptError(note); }
-
-private:
-    PyNumberCall m_call;
 };
 
 /// Where a run stopped, for the note of the exception a Python controller

@@ -9,6 +9,8 @@
 #include <numeric>
 #include <optional>
 #include <random>
+#include <tuple>
+#include <utility>
 
 #include "Batch.h"
 #include "Robustness.h"
@@ -55,6 +57,21 @@ const std::vector<std::string>& marginFigureNames() {
     return names;
 }
 
+namespace {
+
+/// NAME and X of text = "NAME<op>X", the operator `opLength` characters at
+/// `at` (npos: none); a missing name or operator is `expected`, an X that is
+/// not a finite number `notNumber` (ConfigError of `key`).
+std::pair<std::string, double> nameAndNumber(const std::string& text, size_t at, size_t opLength,
+                                             const char* key, const char* expected, const char* notNumber) {
+    if (at == std::string::npos || at == 0) throw ConfigError(key, text, expected);
+    const std::optional<double> x = readReal(trim(text.substr(at + opLength)));
+    if (!x) throw ConfigError(key, text, notNumber);
+    return {trim(text.substr(0, at)), *x};
+}
+
+}  // namespace
+
 TuneConstraint TuneConstraint::parse(const std::string& text) {
     TuneConstraint c;
     c.text = text;
@@ -63,25 +80,18 @@ TuneConstraint TuneConstraint::parse(const std::string& text) {
         at = text.find(">=");
         c.atMost = false;
     }
-    if (at == std::string::npos || at == 0)
-        throw ConfigError("constraint", text, "expected NAME<=X or NAME>=X (e.g. phase_margin_deg>=45)");
-    c.name = trim(text.substr(0, at));
-    const std::optional<double> v = readReal(trim(text.substr(at + 2)));
-    if (!v) throw ConfigError("constraint", text, "the bound is not a finite number");
-    c.bound = *v;
+    std::tie(c.name, c.bound) =
+        nameAndNumber(text, at, 2, "constraint", "expected NAME<=X or NAME>=X (e.g. phase_margin_deg>=45)",
+                      "the bound is not a finite number");
     return c;
 }
 
 TunePenalty TunePenalty::parse(const std::string& text) {
     TunePenalty p;
     p.text = text;
-    const size_t at = text.find('=');
-    if (at == std::string::npos || at == 0)
-        throw ConfigError("penalty", text, "expected NAME=WEIGHT (e.g. command_noise_rms=1e5)");
-    p.name = trim(text.substr(0, at));
-    const std::optional<double> w = readReal(trim(text.substr(at + 1)));
-    if (!w) throw ConfigError("penalty", text, "the weight is not a finite number");
-    p.weight = *w;
+    std::tie(p.name, p.weight) =
+        nameAndNumber(text, text.find('='), 1, "penalty", "expected NAME=WEIGHT (e.g. command_noise_rms=1e5)",
+                      "the weight is not a finite number");
     return p;
 }
 
