@@ -17,18 +17,9 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=$(cd "${1:-build}" && pwd)
-[ "$(id -u)" -eq 0 ] || { echo "check-deb: run as root (debootstrap, chroot)" >&2; exit 2; }
-command -v debootstrap >/dev/null || { echo "check-deb: no debootstrap (scripts/install-deps.sh --deb)" >&2; exit 2; }
-
-work=$build/deb-check
-base=$work/base
-root=$work/root
-start=$(date +%s)
-step() { echo "check-deb: [$(( $(date +%s) - start )) s] $*"; }
 tag=check-deb
+work=$build/deb-check
 . scripts/debian-root.sh
-
-debian_mirror
 
 mkdir -p "$work"
 # cpack builds the whole build tree first (its preinstall target: the tests

@@ -15,17 +15,9 @@
 # the committed tree (git archive HEAD) in its /root/vrths.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-[ "$(id -u)" -eq 0 ] || { echo "check-setup: run as root (debootstrap, chroot)" >&2; exit 2; }
-command -v debootstrap >/dev/null || { echo "check-setup: no debootstrap (scripts/install-deps.sh --deb)" >&2; exit 2; }
-work=${1:-/var/tmp/vrths-check-setup}
-base=$work/base
-root=$work/root
-start=$(date +%s)
-step() { echo "check-setup: [$(( $(date +%s) - start )) s] $*"; }
 tag=check-setup
+work=${1:-/var/tmp/vrths-check-setup}
 . scripts/debian-root.sh
-
-debian_mirror
 
 mkdir -p "$work"
 debian_base

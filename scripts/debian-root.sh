@@ -1,7 +1,17 @@
-# Sourced by scripts/check-deb.sh and scripts/check-setup.sh: the fresh
-# Debian 12 (bookworm) root both checks run in. The caller sets `tag` (the
-# prefix of its messages), `work`, `base` and `root`, and defines step().
-# Needs bash, root and debootstrap; nothing here runs on its own.
+# Sourced by scripts/check-deb.sh and scripts/check-setup.sh (from the
+# repository's top, after `set -euo pipefail`): the fresh Debian 12
+# (bookworm) root both checks run in. The caller sets `tag` (the prefix of
+# its messages) and `work` (its directory); sourcing refuses a user other
+# than root or a machine without debootstrap (exit 2), sets base=$work/base,
+# root=$work/root and `mirror`, and defines step() (a message with the
+# seconds since the start) and the functions below.
+
+[ "$(id -u)" -eq 0 ] || { echo "$tag: run as root (debootstrap, chroot)" >&2; exit 2; }
+command -v debootstrap >/dev/null || { echo "$tag: no debootstrap (scripts/install-deps.sh --deb)" >&2; exit 2; }
+base=$work/base
+root=$work/root
+start=$(date +%s)
+step() { echo "$tag: [$(( $(date +%s) - start )) s] $*"; }
 
 # The mirror the machine uses, so the root sees the same archive: the first
 # of /etc/apt/sources.list.d/*.sources or /etc/apt/sources.list, else
@@ -11,6 +21,7 @@ debian_mirror() {
   [ -n "$mirror" ] || mirror=$(sed -n -E 's/^deb[[:space:]]+(\[[^]]*\][[:space:]]+)?([^[:space:]]*\/debian)\/?[[:space:]].*/\2/p' /etc/apt/sources.list 2>/dev/null | head -n1 || true)
   [ -n "$mirror" ] || mirror=http://deb.debian.org/debian
 }
+debian_mirror
 
 # debootstraps $base once (kept; delete it to fetch a new one), through
 # $base.part so that an interrupted run leaves no half root behind.
