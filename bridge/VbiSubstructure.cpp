@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "QuarterVehicleChain.h"
+#include "models/InterfaceForce.h"
 #include "models/Specimen.h"
 
 namespace vrths {
@@ -171,7 +172,7 @@ void VbiSubstructure::references(long, double t, const Measurement* y, double* x
     // split over its axles (header comment).
     for (int j = 0; j < m_tables; ++j) {
         const std::vector<int>& on = m_onTable[size_t(j)];
-        const double FL = y[j].F_actuator - m_platenMass[size_t(j)] * y[j].a_table;
+        const double FL = interfaceForce(y[j], m_platenMass[size_t(j)]);
         for (int i : on)
             m_axleLoad[size_t(i)] = m_vbi.load == LoadKind::QuarterVehicle
                                         ? m_axleWeight[size_t(i)] + FL / double(on.size())

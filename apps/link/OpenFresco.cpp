@@ -11,6 +11,7 @@
 #include "Pacer.h"
 #include "SingleReference.h"
 #include "controllers/loop/LoopStopRequest.h"
+#include "models/InterfaceForce.h"
 #include "models/Numbers.h"
 
 namespace vrths {
@@ -307,11 +308,10 @@ void OpenFrescoServer::stopped(long k, double t, const std::string& reason, cons
 
 void OpenFrescoServer::respond(const Measurement* y) {
     for (size_t j = 0; j < m_n; ++j) {
-        // The interface force (docs/MODEL.md section 6): table j's load cell
-        // less its platen's inertia, for every specimen.
+        // Table j's interface force, as the bridge substructure takes it.
         const double mt =
             m_specimen.platenMasses.empty() ? m_specimen.platenMass : m_specimen.platenMasses[j];
-        m_force[j] = y[j].F_actuator - mt * y[j].a_table;
+        m_force[j] = interfaceForce(y[j], mt);
         m_response[j] = y[j].x_table;
         m_response[m_n + j] = (y[j].x_table - m_previousX[j]) / m_Ts;
         m_response[2 * m_n + j] = y[j].a_table;
