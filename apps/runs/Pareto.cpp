@@ -2,23 +2,19 @@
 
 #include <chrono>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 
 #include "Run.h"
 #include "controllers/LoopAnalysis.h"
 #include "controllers/loop/Interrupt.h"
 #include "models/Files.h"
 #include "models/Numbers.h"
-#include "models/TimeSeries.h"
 
 namespace vrths {
 
 namespace {
 
+// pareto.json is a JsonObject: its non-finite numbers are written as null.
 using J = nlohmann::ordered_json;
-
-J finite(double v) { return std::isfinite(v) ? J(v) : J(nullptr); }
 
 // The tuning of one controller under extra constraints, its best measured.
 FrontPoint tunePoint(const Config& base, const TuneOptions& o, const std::vector<TuneConstraint>& extra,
@@ -33,11 +29,8 @@ FrontPoint tunePoint(const Config& base, const TuneOptions& o, const std::vector
     if (!extra.empty()) p.bound = extra.back().text;
     p.row.active = t.active;
     if (t.best < 0) return p;
+    p.row = tunedRowOf(t, p.bound.empty() ? "tuned" : p.bound);
     p.row.controller = base.getString("controller");
-    p.row.settings = p.bound.empty() ? "tuned" : p.bound;
-    p.row.config = t.bestConfig;
-    for (size_t i = 0; i < t.params.size(); ++i)
-        p.row.tuned.emplace_back(t.params[i].name, t.evaluations[size_t(t.best)].values[i]);
     measureTunedRow(p.row, o.runCase, metric, heldOut, heldOutFirst, o.workers);
     const Case c(o.runCase, t.bestConfig, o.runCase == CaseCommand::Vbi);
     // As a run's metrics.json has it: only of a nominal run that ended ok.
@@ -50,12 +43,12 @@ J pointJson(const FrontPoint& p) {
     J tuned = J::object();
     for (const auto& [k, v] : p.row.tuned) tuned[k] = v;
     return {{"bound", p.bound},
-            {"noise_bound", finite(p.noiseBound)},
-            {"command_noise_rms", finite(p.commandNoise)},
-            {"phase_margin_deg", finite(p.phaseMarginDeg)},
-            {"nominal", finite(p.row.nominal)},
-            {"held_out_median", finite(p.row.heldOutMedian)},
-            {"held_out_p95", finite(p.row.heldOutP95)},
+            {"noise_bound", p.noiseBound},
+            {"command_noise_rms", p.commandNoise},
+            {"phase_margin_deg", p.phaseMarginDeg},
+            {"nominal", p.row.nominal},
+            {"held_out_median", p.row.heldOutMedian},
+            {"held_out_p95", p.row.heldOutP95},
             {"held_out_trips", p.row.heldOutTrips},
             {"dominated", p.dominated},
             {"active", p.row.active},
@@ -74,9 +67,7 @@ ParetoResult traceFronts(const Config& cfg, const std::vector<std::string>& cont
                          const TuneProgress& evaluations) {
     if (points < 2 || points > 12)
         throw ConfigError("pareto", std::to_string(points), "expected 2 to 12 points");
-    if (heldOut < 1 || heldOut > kMaxHeldOutPlants)
-        throw ConfigError("held-out", std::to_string(heldOut),
-                          "expected an integer from 1 to " + std::to_string(kMaxHeldOutPlants));
+    parseInteger("held-out", std::to_string(heldOut), 1, kMaxHeldOutPlants);
     const auto t0 = std::chrono::steady_clock::now();
     ParetoResult res;
     res.runCase = o.runCase;
@@ -124,9 +115,7 @@ ParetoResult traceFronts(const Config& cfg, const std::vector<std::string>& cont
     res.noiseBounds.push_back(INFINITY);
     for (int i = 1; i < points; ++i) {  // three significant digits: bounds a user can type again
         const double eps = noiseMax * std::pow(10.0, -double(i) / (points - 1));
-        char text[32];
-        std::snprintf(text, sizeof text, "%.3g", eps);
-        res.noiseBounds.push_back(std::strtod(text, nullptr));
+        res.noiseBounds.push_back(roundSignificant(eps, 3));
     }
 
     // 2. The same noise bounds for every controller, then the margin bound.
@@ -161,9 +150,7 @@ ParetoResult traceFronts(const Config& cfg, const std::vector<std::string>& cont
     j["budget"] = o.budget;
     j["held_out"] = heldOut;
     j["held_out_first"] = res.heldOutFirst;
-    J bounds = J::array();
-    for (double b : res.noiseBounds) bounds.push_back(finite(b));
-    j["noise_bounds"] = bounds;
+    j["noise_bounds"] = res.noiseBounds;
     j["phase_margin_bound_deg"] = phaseMarginBound;
     J fronts = J::array();
     for (const ParetoFront& f : res.fronts) {

@@ -1,17 +1,14 @@
 #pragma once
 // The trade-off of tuning, not one point (`vrths tune --pareto N`, `vrths
-// study --tuned --pareto N`; docs/MODEL.md section 13, "The trade-off"): each controller's
-// front of its objective (J2 of the chirp, the wheel-set NRMS of the vbi
-// run) against the command's noise, traced by epsilon-constraint tunings
-// under the same noise bounds for every controller, each front point then
-// run on held-out perturbed plants (its median and 95th percentile); and
-// the controllers tuned under one common phase-margin bound.
-//
-// The bounds: eps_0 = +inf (the unconstrained tuning), then N - 1 bounds
-// log-spaced over one decade below the largest of the controllers'
-// unconstrained command noise (eps_i = n_max 10^{-i/(N-1)}), the same for
-// every controller, so that point i of every front is a comparison at
-// equal noise. Runs in this process; progress goes to the callback.
+// study --tuned --pareto N`; docs/MODEL.md section 13, "The trade-off"): each
+// controller's front of its objective (J2 of the chirp, the wheel-set NRMS of
+// the vbi run) against the command's noise, traced by epsilon-constraint
+// tunings, each front point then run on held-out perturbed plants (its median
+// and 95th percentile); and the controllers tuned under one common
+// phase-margin bound. The noise bounds (eps_0 = +inf, then N - 1 log-spaced
+// over one decade below the noisiest unconstrained tuning) are the same for
+// every controller, so that point i of every front is a comparison at equal
+// noise. Runs in this process; progress goes to the callback.
 
 #include <functional>
 #include <string>

@@ -1,48 +1,30 @@
-// Robustness of a table controller to plant uncertainty,
-// as the RTHS benchmark problem (Silva, Dyke et al. 2020) evaluates
-// controllers: the controller keeps its NOMINAL design (its
-// ControllerContext, plant and config, are the configuration's values)
-// while the simulated plant is drawn N times with
-//   p_i = p_nominal * (1 + s_p * U(-1, 1))
-// for the bulk modulus, platen mass, leakage, valve gain, wheel-set and
-// sprung masses, suspension stiffnesses and dampings (s_p: spread.* keys,
-// uniform draws, each element of a list independently; the draw of sample i
-// depends only on run.seed and i, so a sample can be rerun alone). With the
-// car, each of its tables draws its own bulk modulus, platen mass, leakage
-// and valve gain (PlantParams::perTable), and the car's masses and pitch
-// inertias, stiffnesses and dampings are drawn under the vehicle spreads;
-// its errors are its worst table's (metrics.json). Each
-// draw runs the chirp test (or, with --case vbi, the vehicle-bridge RTHS
-// compared with the standard model of the same perturbed vehicle) with the
-// configured sensors, limits and faults; the sensor noise uses run.seed for
-// every draw, so the draws differ only in the plant. The substructure's
-// Eq. 12 uses the perturbed vehicle's masses (as if F_I came from load
-// cells under the specimen), so the wheel-set errors measure the table
-// control alone.
-//
-// Reported over the draws that ran to the end: median, 95th percentile
-// (linear interpolation between order statistics) and worst (largest; for
-// J1 the largest magnitude, sign kept) of J1-J3 and, for vbi, the wheel-set
-// NRMS and peak errors against the standard model; the number of draws an
-// interlock stopped, by reason. The nominal plant is run once beside them.
-// Engine: reference unless --engine (or the config file) sets one.
+// Robustness of a table controller to plant uncertainty, as the RTHS
+// benchmark problem (Silva, Dyke et al. 2020) evaluates controllers: the law
+// of the draws, the car's per-table draws and what is reported are in
+// docs/SWEEPS.md, "Robustness to plant uncertainty". The controller keeps its
+// NOMINAL design (its ControllerContext is the configuration's) while the
+// simulated plant is drawn; the draw of sample i depends only on run.seed and
+// i, so a sample can be rerun alone, and the sensor noise uses run.seed for
+// every draw, so the draws differ only in the plant. The substructure's Eq. 12
+// uses the perturbed vehicle's masses (as if F_I came from load cells under
+// the specimen), so the wheel-set errors measure the table control alone.
 
 #include "Robustness.h"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <map>
 #include <random>
 
 #include "TableMetrics.h"
-#include "bridge/ModalBridge.h"
 #include "controllers/loop/Interrupt.h"
 #include "models/Metrics.h"
+#include "models/Numbers.h"
 
 namespace vrths {
 
+// p = p_nominal (1 + s_p U(-1, 1)), each element of a list drawn on its own.
 PlantParams perturbedPlant(const PlantParams& nominal, const SpreadParams& s, unsigned long seed,
                            long sample) {
     std::seed_seq seq{seed, (unsigned long)sample, 0x0b057UL};
@@ -90,6 +72,7 @@ double quantileOfSorted(const std::vector<double>& sorted, double q) {
 
 namespace {
 
+/// Of the finite values: worst is the largest (byMagnitude: of the largest magnitude, sign kept).
 RobustnessSummary summarize(std::vector<double> v, bool byMagnitude) {
     RobustnessSummary s;
     v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }), v.end());
@@ -104,10 +87,6 @@ RobustnessSummary summarize(std::vector<double> v, bool byMagnitude) {
 }
 
 std::string num(double v) { return std::isfinite(v) ? formatTable(v) : "nan"; }
-
-}  // namespace
-
-namespace {
 
 /// The car's drawn parameters, as robustnessColumns names them (the car.* keys' names).
 std::vector<std::pair<const char*, double>> carDrawn(const CarParams& c) {
@@ -163,6 +142,9 @@ std::vector<double> robustnessValues(const RobustnessResult& r, const Robustness
     return v;
 }
 
+namespace {
+
+/// robustness.csv: the header "sample,status,limit," + robustnessColumns, a row per draw (%.10g).
 std::string robustnessCsv(const RobustnessResult& r) {
     std::string csv = "sample,status,limit";
     for (const auto& c : robustnessColumns(r)) csv += "," + c;
@@ -174,8 +156,6 @@ std::string robustnessCsv(const RobustnessResult& r) {
     }
     return csv;
 }
-
-namespace {
 
 /// One draw: the nominal case on `plant`, its tracking errors (the car:
 /// its worst table's) and, for vbi, its wheel-set errors against the
@@ -193,7 +173,7 @@ RobustnessDraw runDraw(const Case& nominalCase, long sample, const PlantParams& 
     o.limit = r.run.stop ? r.run.stop->reason : "";
     if (nominalPlant.isCar()) {
         // The worst table's J1-J3 (each the largest over the tables, as
-        // a car chirp's metrics.json) and wheel-set errors (TableMetrics.h).
+        // a car chirp's metrics.json; its wheel-set errors: TableMetrics.h).
         o.errors = {-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
         for (int j = 0; j < nominalPlant.numTables(); ++j) {
             const auto xm = r.series().get(tableColumn("x_table", j)),
@@ -201,14 +181,6 @@ RobustnessDraw runDraw(const Case& nominalCase, long sample, const PlantParams& 
             o.errors.J1 = std::max(o.errors.J1, delayJ1(xm, xr, Ts, maxLag));
             o.errors.J2 = std::max(o.errors.J2, nrmsJ2(xm, xr));
             o.errors.J3 = std::max(o.errors.J3, peakJ3(xm, xr));
-        }
-        const auto& m = r.metrics.json();
-        const auto value = [&m](const char* key) {
-            return m.contains(key) && m[key].is_number() ? m[key].get<double>() : NAN;
-        };
-        if (vbiCase && o.status == RunStatus::Ok && r.standard && r.standard->stats.status == RunStatus::Ok) {
-            o.wheelNrms = value("wheelset_nrms_error_percent");
-            o.wheelPeak = value("wheelset_peak_error_percent");
         }
     } else {
         o.errors = trackingErrors(r.series(), Ts, maxLag);
@@ -218,7 +190,14 @@ RobustnessDraw runDraw(const Case& nominalCase, long sample, const PlantParams& 
         if (s.stats.status != RunStatus::Ok) {
             o.status = s.stats.status;
             o.limit = s.stop ? "standard:" + s.stop->reason : "standard";
-        } else if (!nominalPlant.isCar() && s.series.rows() == r.series().rows()) {
+        } else if (nominalPlant.isCar()) {  // the worst table's, from metrics.json
+            const auto& m = r.metrics.json();
+            const auto value = [&m](const char* key) {
+                return m.contains(key) && m[key].is_number() ? m[key].get<double>() : NAN;
+            };
+            o.wheelNrms = value("wheelset_nrms_error_percent");
+            o.wheelPeak = value("wheelset_peak_error_percent");
+        } else if (s.series.rows() == r.series().rows()) {
             const auto xm = r.series().get("x_table"), xs = s.series.get("x_table");
             o.wheelNrms = nrmsJ2(xm, xs);
             o.wheelPeak = peakJ3(xm, xs);
@@ -227,50 +206,33 @@ RobustnessDraw runDraw(const Case& nominalCase, long sample, const PlantParams& 
     return o;
 }
 
-/// The errors of the draws that ran to the end, and the interlock trips of
-/// the others by reason.
-struct DrawErrors {
-    std::vector<double> J1, J2, J3, wheelNrms, wheelPeak;
-    long trips = 0;
-    std::map<std::string, long> reasons;
-};
-
-DrawErrors drawErrors(const std::vector<RobustnessDraw>& draws) {
-    DrawErrors e;
-    for (const RobustnessDraw& o : draws) {
-        if (o.status != RunStatus::Ok) {
-            ++e.trips;
-            ++e.reasons[o.limit];
-            continue;
-        }
-        e.J1.push_back(o.errors.J1);
-        e.J2.push_back(o.errors.J2);
-        e.J3.push_back(o.errors.J3);
-        e.wheelNrms.push_back(o.wheelNrms);
-        e.wheelPeak.push_back(o.wheelPeak);
-    }
-    return e;
-}
-
-/// The reported rows: the nominal value and the distribution of each error.
-std::vector<RobustnessRow> robustnessRows(const RobustnessDraw& nominal, const DrawErrors& e, bool vbiCase) {
+/// The reported rows: each error's nominal value and its distribution over
+/// the draws that ran to the end.
+std::vector<RobustnessRow> robustnessRows(const RobustnessDraw& nominal,
+                                          const std::vector<RobustnessDraw>& draws, bool vbiCase) {
+    using Draw = const RobustnessDraw&;
+    const auto row = [&](const char* key, const char* label, bool byMagnitude, double (*get)(Draw)) {
+        std::vector<double> v;
+        for (const RobustnessDraw& d : draws)
+            if (d.status == RunStatus::Ok) v.push_back(get(d));
+        return RobustnessRow{key, label, get(nominal), summarize(v, byMagnitude)};
+    };
     std::vector<RobustnessRow> rows{
-        {"J1_delay_ms", "J1 delay [ms]", nominal.errors.J1, summarize(e.J1, true)},
-        {"J2_nrms_percent", "J2 NRMS error [%]", nominal.errors.J2, summarize(e.J2, false)},
-        {"J3_peak_percent", "J3 peak error [%]", nominal.errors.J3, summarize(e.J3, false)}};
+        row("J1_delay_ms", "J1 delay [ms]", true, [](Draw d) { return d.errors.J1; }),
+        row("J2_nrms_percent", "J2 NRMS error [%]", false, [](Draw d) { return d.errors.J2; }),
+        row("J3_peak_percent", "J3 peak error [%]", false, [](Draw d) { return d.errors.J3; })};
     if (vbiCase) {
-        rows.push_back({"wheelset_nrms_error_percent", "wheel set NRMS [%]", nominal.wheelNrms,
-                        summarize(e.wheelNrms, false)});
-        rows.push_back({"wheelset_peak_error_percent", "wheel set peak [%]", nominal.wheelPeak,
-                        summarize(e.wheelPeak, false)});
+        rows.push_back(row("wheelset_nrms_error_percent", "wheel set NRMS [%]", false,
+                           [](Draw d) { return d.wheelNrms; }));
+        rows.push_back(row("wheelset_peak_error_percent", "wheel set peak [%]", false,
+                           [](Draw d) { return d.wheelPeak; }));
     }
     return rows;
 }
 
 /// robustness.json (docs/OUTPUTS.md).
 JsonObject robustnessJson(const Config& cfg, const Case& nominalCase, const RobustnessResult& result,
-                          const RobustnessDraw& nominal, const DrawErrors& e, long samples) {
-    const SpreadParams& spreads = result.spreads;
+                          const RobustnessDraw& nominal, long samples) {
     JsonObject m;
     m.set("command", "robustness").set("status", statusName(result.status));
     if (result.status == RunStatus::Interrupted) {
@@ -284,21 +246,18 @@ JsonObject robustnessJson(const Config& cfg, const Case& nominalCase, const Robu
     m.set("specimen", nominalCase.plant().hasSpecimen())
         .set("sensors_noise", SensorParams::fromConfig(cfg).noise);
     m.set("seed", long(result.seed)).set("samples_requested", samples).set("samples", result.draws);
-    m.set("samples_completed", long(e.J1.size()));
-    JsonObject sp;
-    sp.set("bulk_modulus", spreads.bulkModulus).set("platen_mass", spreads.platenMass);
-    sp.set("leakage", spreads.leakage).set("valve_gain", spreads.valveGain);
-    sp.set("vehicle_masses", spreads.vehicleMasses).set("vehicle_stiffnesses", spreads.vehicleStiffnesses);
-    sp.set("vehicle_dampings", spreads.vehicleDampings);
+    m.set("samples_completed", result.draws - result.trips);
+    JsonObject sp;  // each spread.* key's value under its name
+    for (const ParamSpec& k : SpreadParams::params().specs()) sp.set(k.key.substr(7), cfg.getReal(k.key));
     m.set("spreads", sp);
     JsonObject nom;
     nom.set("status", statusName(nominal.status));
     if (!nominal.limit.empty()) nom.set("limit", nominal.limit);
     for (const RobustnessRow& r : result.rows) nom.set(r.key, r.nominal);
     m.set("nominal", nom);
-    m.set("interlock_trips", e.trips);
+    m.set("interlock_trips", result.trips);
     JsonObject why;
-    for (const auto& r : e.reasons) why.set(r.first, r.second);
+    for (const auto& r : result.tripReasons) why.set(r.first, r.second);
     m.set("trip_reasons", why);
     for (const RobustnessRow& r : result.rows) {
         JsonObject d;
@@ -315,9 +274,7 @@ RobustnessResult runRobustness(const Config& cfg, CaseCommand runCase, long samp
                                const std::function<void(long, long)>& progress) {
     // 1. Validate everything before writing anything.
     const bool vbiCase = runCase == CaseCommand::Vbi;
-    if (samples < 1 || samples > kMaxRobustnessSamples)
-        throw ConfigError("samples", std::to_string(samples),
-                          "expected an integer from 1 to " + std::to_string(kMaxRobustnessSamples));
+    parseInteger("samples", std::to_string(samples), 1, kMaxRobustnessSamples);
     const Case nominalCase(runCase, cfg, vbiCase);  // the nominal design; a table controller
     if (nominalCase.vbiModel() != VbiModel::Rths)
         throw ConfigError(
@@ -328,10 +285,9 @@ RobustnessResult runRobustness(const Config& cfg, CaseCommand runCase, long samp
     const double Ts = nominalCase.engine().samplePeriod(), maxLag = cfg.getReal("metrics.max_lag");
     const PlantParams& nominalPlant = nominalCase.plant();
     const bool writing = !out.dir.empty();
-    const std::string dir = out.dir;
     if (writing) {
-        prepareOutputDir(dir);
-        writeFileAtomically(dir + "/config.ini", out.configHeader + cfg.toIni());
+        prepareOutputDir(out.dir);
+        writeFileAtomically(out.dir + "/config.ini", out.configHeader + cfg.toIni());
     }
     RobustnessResult result;
     result.warnings = nominalCase.warnings();
@@ -356,10 +312,14 @@ RobustnessResult runRobustness(const Config& cfg, CaseCommand runCase, long samp
     result.runCase = runCase;
     result.carTables = nominalPlant.isCar() ? nominalPlant.numTables() : 0;
     if (!nominalPlant.isCar()) result.massNames = nominalPlant.vehicle.massNames();
-    if (writing) writeFileAtomically(dir + "/robustness.csv", robustnessCsv(result));
+    if (writing) writeFileAtomically(out.dir + "/robustness.csv", robustnessCsv(result));
 
     // 4. The distribution over the draws that ran to the end.
-    const DrawErrors errors = drawErrors(draws);
+    for (const RobustnessDraw& d : draws) {
+        if (d.status == RunStatus::Ok) continue;
+        ++result.trips;
+        ++result.tripReasons[d.limit];
+    }
     result.status = status;
     result.controller = nominalCase.controllerName();
     result.engine = nominalCase.engine().engine;
@@ -367,12 +327,10 @@ RobustnessResult runRobustness(const Config& cfg, CaseCommand runCase, long samp
     result.seed = seed;
     result.spreads = spreads;
     result.draws = long(draws.size());
-    result.trips = errors.trips;
-    result.tripReasons = errors.reasons;
-    result.rows = robustnessRows(nominal, errors, vbiCase);
+    result.rows = robustnessRows(nominal, draws, vbiCase);
     result.wallSeconds = wall;
-    result.summary = robustnessJson(cfg, nominalCase, result, nominal, errors, samples);
-    if (writing) result.summary.write(dir + "/robustness.json");
+    result.summary = robustnessJson(cfg, nominalCase, result, nominal, samples);
+    if (writing) result.summary.write(out.dir + "/robustness.json");
     return result;
 }
 

@@ -1,10 +1,10 @@
 #pragma once
 // The robustness study: a table controller at its NOMINAL design on N
 // perturbed plants (the chirp test, or the vehicle-bridge run compared with
-// the standard model of the same perturbed vehicle). The perturbations and
-// the statistics are described in Robustness.cpp. Nothing is printed;
-// progress goes to the callback. Outputs (RunOutput::dir set): config.ini,
-// robustness.csv (one row per draw), robustness.json (the distribution).
+// the standard model of the same perturbed vehicle); the perturbations and
+// the statistics: docs/SWEEPS.md, "Robustness to plant uncertainty".
+// Nothing is printed; progress goes to the callback. Outputs (RunOutput::dir
+// set): config.ini, robustness.csv (one row per draw), robustness.json.
 
 #include <functional>
 #include <map>
@@ -67,8 +67,6 @@ struct RobustnessResult {
 std::vector<std::string> robustnessColumns(const RobustnessResult& r);
 /// A draw's values of robustnessColumns(r), in that order.
 std::vector<double> robustnessValues(const RobustnessResult& r, const RobustnessDraw& draw);
-/// robustness.csv: the header "sample,status,limit," + robustnessColumns, a row per draw (%.10g).
-std::string robustnessCsv(const RobustnessResult& r);
 
 /// Draw `sample` (>= 1) of the perturbed plants around `nominal` (the law in
 /// Robustness.cpp); depends only on seed and sample.

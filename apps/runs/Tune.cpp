@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <map>
 #include <mutex>
 #include <nlopt.hpp>
 #include <numeric>
@@ -18,11 +19,13 @@
 #include "controllers/loop/Interrupt.h"
 #include "models/Numbers.h"
 #include "models/Text.h"
-#include "models/TimeSeries.h"
 
 namespace vrths {
 
 namespace {
+
+// tune.json's values: a JsonObject writes non-finite numbers as null.
+using J = nlohmann::ordered_json;
 
 /// The objective names: their metrics.json field and the case that has it.
 struct ObjectiveAlias {
@@ -38,26 +41,15 @@ constexpr ObjectiveAlias kAliases[] = {
     {"wheelset_peak", "wheelset_peak_error_percent", CaseCommand::Vbi},
 };
 
-}  // namespace
-
-std::string objectiveName(const TuneOptions& o, CaseCommand runCase) {
-    if (!o.objective.empty()) return o.objective;
-    return runCase == CaseCommand::Vbi ? "wheelset_nrms" : "J2";
-}
-
-std::string objectiveMetric(const std::string& objective) {
-    for (const ObjectiveAlias& a : kAliases)
-        if (objective == a.name) return a.field;
-    return objective;
-}
-
-const std::vector<std::string>& marginFigureNames() {
-    static const std::vector<std::string> names{"phase_margin_deg", "gain_margin_db", "delay_margin_ms",
-                                                "sensitivity_peak_db"};
-    return names;
-}
-
-namespace {
+/// The margins of a design a constraint or a penalty may name.
+struct MarginFigure {
+    const char* name;
+    double LoopMargins::*field;
+};
+constexpr MarginFigure kMargins[] = {{"phase_margin_deg", &LoopMargins::phaseDeg},
+                                     {"gain_margin_db", &LoopMargins::gainDb},
+                                     {"delay_margin_ms", &LoopMargins::delayMs},
+                                     {"sensitivity_peak_db", &LoopMargins::sensitivityPeakDb}};
 
 /// NAME and X of text = "NAME<op>X", the operator `opLength` characters at
 /// `at` (npos: none); a missing name or operator is `expected`, an X that is
@@ -70,33 +62,6 @@ std::pair<std::string, double> nameAndNumber(const std::string& text, size_t at,
     return {trim(text.substr(0, at)), *x};
 }
 
-}  // namespace
-
-TuneConstraint TuneConstraint::parse(const std::string& text) {
-    TuneConstraint c;
-    c.text = text;
-    size_t at = text.find("<=");
-    if (at == std::string::npos) {
-        at = text.find(">=");
-        c.atMost = false;
-    }
-    std::tie(c.name, c.bound) =
-        nameAndNumber(text, at, 2, "constraint", "expected NAME<=X or NAME>=X (e.g. phase_margin_deg>=45)",
-                      "the bound is not a finite number");
-    return c;
-}
-
-TunePenalty TunePenalty::parse(const std::string& text) {
-    TunePenalty p;
-    p.text = text;
-    std::tie(p.name, p.weight) =
-        nameAndNumber(text, text.find('='), 1, "penalty", "expected NAME=WEIGHT (e.g. command_noise_rms=1e5)",
-                      "the weight is not a finite number");
-    return p;
-}
-
-namespace {
-
 const char* scaleName(TuneScale s) { return s == TuneScale::Log ? "log" : "linear"; }
 
 /// The unit-cube map of a box (log10 for Log coordinates).
@@ -104,29 +69,23 @@ struct UnitMap {
     const TuneBox& box;
 
     size_t size() const { return box.scale.size(); }
-    double toValue(size_t i, double z) const {
-        const double lo = box.lower[i], hi = box.upper[i];
-        z = std::clamp(z, 0.0, 1.0);
-        if (box.scale[i] == TuneScale::Log)
-            return std::pow(10.0, std::log10(lo) + z * (std::log10(hi) - std::log10(lo)));
-        return lo + z * (hi - lo);
-    }
-    double toUnit(size_t i, double x) const {
-        const double lo = box.lower[i], hi = box.upper[i];
-        x = std::clamp(x, lo, hi);
-        if (box.scale[i] == TuneScale::Log)
-            return (std::log10(x) - std::log10(lo)) / (std::log10(hi) - std::log10(lo));
-        return (x - lo) / (hi - lo);
-    }
-    std::vector<double> values(const std::vector<double>& z) const {
-        std::vector<double> x(size());
-        for (size_t i = 0; i < size(); ++i) x[i] = toValue(i, z[i]);
-        return x;
-    }
-    std::vector<double> unit(const std::vector<double>& x) const {
-        std::vector<double> z(size());
-        for (size_t i = 0; i < size(); ++i) z[i] = toUnit(i, x[i]);
+    std::vector<double> values(std::vector<double> z) const {
+        for (size_t i = 0; i < size(); ++i) {
+            const double lo = box.lower[i], hi = box.upper[i], t = std::clamp(z[i], 0.0, 1.0);
+            z[i] = box.scale[i] == TuneScale::Log
+                       ? std::pow(10.0, std::log10(lo) + t * (std::log10(hi) - std::log10(lo)))
+                       : lo + t * (hi - lo);
+        }
         return z;
+    }
+    std::vector<double> unit(std::vector<double> x) const {
+        for (size_t i = 0; i < size(); ++i) {
+            const double lo = box.lower[i], hi = box.upper[i], v = std::clamp(x[i], lo, hi);
+            x[i] = box.scale[i] == TuneScale::Log
+                       ? (std::log10(v) - std::log10(lo)) / (std::log10(hi) - std::log10(lo))
+                       : (v - lo) / (hi - lo);
+        }
+        return x;
     }
 };
 
@@ -139,22 +98,14 @@ nlopt::algorithm localAlgorithm(const std::string& name) {
 }
 
 std::string resultName(nlopt::result r) {
-    switch (r) {
-        case nlopt::SUCCESS:
-            return "success";
-        case nlopt::STOPVAL_REACHED:
-            return "stopval reached";
-        case nlopt::FTOL_REACHED:
-            return "ftol reached";
-        case nlopt::XTOL_REACHED:
-            return "xtol reached";
-        case nlopt::MAXEVAL_REACHED:
-            return "budget used";
-        case nlopt::MAXTIME_REACHED:
-            return "time limit";
-        default:
-            return "stopped (" + std::to_string(int(r)) + ")";
-    }
+    static const std::map<nlopt::result, std::string> names{{nlopt::SUCCESS, "success"},
+                                                            {nlopt::STOPVAL_REACHED, "stopval reached"},
+                                                            {nlopt::FTOL_REACHED, "ftol reached"},
+                                                            {nlopt::XTOL_REACHED, "xtol reached"},
+                                                            {nlopt::MAXEVAL_REACHED, "budget used"},
+                                                            {nlopt::MAXTIME_REACHED, "time limit"}};
+    const auto it = names.find(r);
+    return it != names.end() ? it->second : "stopped (" + std::to_string(int(r)) + ")";
 }
 
 /// The objective's value in a run's metrics (J1 as |J1|); none when absent.
@@ -189,14 +140,16 @@ public:
         return Case(m_options.runCase, c, m_options.runCase == CaseCommand::Vbi);
     }
 
-    /// The objective of a run, or NaN with why (status, message). A run that
-    /// ended well without the field is bad input: ConfigError on "objective".
-    double metricOf(const RunResult& r, RunStatus& status, std::string& message) const {
+    /// The objective of a run, or NaN with why (into e: status, message). A
+    /// run that ended well without the field is bad input: ConfigError on
+    /// "objective".
+    double metricOf(const RunResult& r, TuneEvaluation* e = nullptr) const {
         if (r.status != RunStatus::Ok) {
-            status = r.status == RunStatus::Interlock || r.status == RunStatus::Interrupted
-                         ? r.status
-                         : RunStatus::Failed;
-            message = r.message.empty() ? statusName(r.status) : r.message;
+            if (!e) return NAN;
+            e->status = r.status == RunStatus::Interlock || r.status == RunStatus::Interrupted
+                            ? r.status
+                            : RunStatus::Failed;
+            e->message = r.message.empty() ? statusName(r.status) : r.message;
             return NAN;
         }
         const std::optional<double> v = objectiveOf(r.metrics, m_metric);
@@ -204,7 +157,6 @@ public:
             throw ConfigError(
                 "objective", m_objective,
                 std::string("is not a numeric field of the ") + r.command + " case's metrics.json");
-        status = RunStatus::Ok;
         return *v;
     }
 
@@ -218,13 +170,10 @@ public:
         const auto fields = flattenNumeric(r.metrics.json());
         std::optional<LoopMargins> margins;
         const auto figure = [&](const std::string& name, const char* key, const std::string& text) {
-            const auto& m = marginFigureNames();
-            if (std::find(m.begin(), m.end(), name) != m.end()) {
+            for (const MarginFigure& m : kMargins) {
+                if (name != m.name) continue;
                 if (!margins) margins = designMarginsOf(c);
-                if (name == "phase_margin_deg") return margins->phaseDeg;
-                if (name == "gain_margin_db") return margins->gainDb;
-                if (name == "delay_margin_ms") return margins->delayMs;
-                return margins->sensitivityPeakDb;
+                return *margins.*m.field;
             }
             const auto it = fields.find(objectiveMetric(name));
             if (it == fields.end())
@@ -274,24 +223,22 @@ public:
         }
         if (m_options.robust <= 0) {
             const RunResult r = c->run();
-            e.objective = e.value = metricOf(r, e.status, e.message);
+            e.objective = e.value = metricOf(r, &e);
             if (hasFigures() && std::isfinite(e.value)) addFigures(e, *c, r);
             return e;
         }
         std::vector<double> draws;
         long trips = 0;
         for (long k = 1; k <= m_options.robust; ++k) {
-            RunStatus status = RunStatus::Ok;
-            std::string message;
-            const double v =
-                metricOf(c->runOn(perturbedPlant(c->plant(), m_spreads, m_seed, k)), status, message);
-            if (status == RunStatus::Interrupted) {
-                e.status = status;
-                e.message = message;
+            TuneEvaluation draw;
+            const double v = metricOf(c->runOn(perturbedPlant(c->plant(), m_spreads, m_seed, k)), &draw);
+            if (draw.status == RunStatus::Interrupted) {
+                e.status = draw.status;
+                e.message = draw.message;
                 return e;
             }
-            if (status != RunStatus::Ok) ++trips;
-            draws.push_back(status == RunStatus::Ok ? v : INFINITY);
+            if (draw.status != RunStatus::Ok) ++trips;
+            draws.push_back(draw.status == RunStatus::Ok ? v : INFINITY);
         }
         std::sort(draws.begin(), draws.end());
         e.objective = e.value = quantileOfSorted(draws, 0.95);
@@ -323,24 +270,6 @@ private:
     unsigned long m_seed;
 };
 
-/// Counts the evaluations done and the best so far for the progress callback.
-class ProgressTracker {
-public:
-    ProgressTracker(long budget, const TuneProgress& progress) : m_budget(budget), m_progress(progress) {}
-    void done(const TuneEvaluation& e) {
-        std::lock_guard<std::mutex> lock(m_mutex);
-        ++m_done;
-        if (std::isfinite(e.objective) && e.objective < m_best) m_best = e.objective;
-        if (m_progress) m_progress(m_done, m_budget, m_best);
-    }
-
-private:
-    std::mutex m_mutex;
-    long m_budget, m_done = 0;
-    double m_best = INFINITY;
-    const TuneProgress& m_progress;
-};
-
 /// A Latin-hypercube sample of n points in the unit cube of dimension d.
 std::vector<std::vector<double>> latinHypercube(size_t n, size_t d, unsigned long seed) {
     std::seed_seq seq{seed, 0x7e5eUL};
@@ -370,7 +299,7 @@ using EvaluateFn = std::function<TuneEvaluation(const std::vector<double>&, cons
 /// One local search from z0 (unit coordinates) with at most n evaluations
 /// into list; returns its stop reason.
 std::string localSearch(nlopt::algorithm algorithm, const UnitMap& map, std::vector<double> z, long n,
-                        const std::string& stage, const EvaluateFn& evaluate, ProgressTracker& tracker,
+                        const std::string& stage, const EvaluateFn& evaluate,
                         std::vector<TuneEvaluation>& list) {
     nlopt::opt opt(algorithm, unsigned(map.size()));
     opt.set_lower_bounds(std::vector<double>(map.size(), 0.0));
@@ -378,28 +307,18 @@ std::string localSearch(nlopt::algorithm algorithm, const UnitMap& map, std::vec
     opt.set_maxeval(int(n));
     opt.set_xtol_abs(1e-4);      // 1e-4 of the box: far below what a run can tell apart
     opt.set_initial_step(0.05);  // 5 % of the box around a point the global sample found good
-    struct Data {
-        const UnitMap& map;
-        const EvaluateFn& evaluate;
-        ProgressTracker& tracker;
-        std::vector<TuneEvaluation>& list;
-        const std::string& stage;
-        nlopt::opt& opt;
-        long n;
-    } data{map, evaluate, tracker, list, stage, opt, n};
-    opt.set_min_objective(
-        [](const std::vector<double>& zz, std::vector<double>&, void* p) {
-            auto& d = *static_cast<Data*>(p);
-            if (interruptSignal() != 0 || long(d.list.size()) >= d.n) {
-                d.opt.force_stop();
-                return kBadPoint;
-            }
-            d.list.push_back(d.evaluate(d.map.values(zz), d.stage));
-            d.tracker.done(d.list.back());
-            const double v = d.list.back().objective;
-            return std::isfinite(v) ? v : kBadPoint;
-        },
-        &data);
+    auto objective = [&](const std::vector<double>& zz) {
+        if (interruptSignal() != 0 || long(list.size()) >= n) {
+            opt.force_stop();
+            return kBadPoint;
+        }
+        list.push_back(evaluate(map.values(zz), stage));
+        const double v = list.back().objective;
+        return std::isfinite(v) ? v : kBadPoint;
+    };
+    opt.set_min_objective([](const std::vector<double>& zz, std::vector<double>&,
+                             void* f) { return (*static_cast<decltype(objective)*>(f))(zz); },
+                          &objective);
     double f = 0;
     try {
         return resultName(opt.optimize(z, f));
@@ -414,87 +333,11 @@ std::string localSearch(nlopt::algorithm algorithm, const UnitMap& map, std::vec
     }
 }
 
-}  // namespace
-
-bool searchConverged(const TuneEvaluation& best, const std::vector<std::string>& stopReasons) {
-    const std::string prefix = "local-";
-    if (best.stage.compare(0, prefix.size(), prefix) != 0) return false;
-    const size_t s = size_t(std::strtoul(best.stage.c_str() + prefix.size(), nullptr, 10));
-    if (s < 1 || s > stopReasons.size()) return false;
-    const std::string& why = stopReasons[s - 1];
-    return why == "success" || why == "ftol reached" || why == "xtol reached" || why == "stopval reached";
-}
-
-namespace {
-
-nlohmann::ordered_json valuesJson(const std::vector<TunableParam>& params, const std::vector<double>& x) {
-    nlohmann::ordered_json v = nlohmann::ordered_json::object();
+J valuesJson(const std::vector<TunableParam>& params, const std::vector<double>& x) {
+    J v = J::object();
     for (size_t i = 0; i < params.size(); ++i) v[params[i].name] = x[i];
     return v;
 }
-
-nlohmann::ordered_json finiteOrNull(double v) {
-    return std::isfinite(v) ? nlohmann::ordered_json(v) : nullptr;
-}
-
-}  // namespace
-
-TuneSearch searchBox(const TuneBox& box, const std::vector<double>& start, const TuneOptions& o,
-                     unsigned long seed, const EvaluateFn& evaluate, const TuneProgress& progress) {
-    const nlopt::algorithm algorithm = localAlgorithm(o.optimizer);
-    const UnitMap map{box};
-    ProgressTracker tracker(o.budget, progress);
-    TuneSearch search;
-
-    // 1. The start point and the global sample, in parallel.
-    search.globalPoints = std::max(1L, o.budget / 3) - 1;
-    std::vector<double> x0 = start;
-    for (size_t i = 0; i < x0.size(); ++i) x0[i] = std::clamp(x0[i], box.lower[i], box.upper[i]);
-    std::vector<std::vector<double>> points{x0};
-    for (const auto& z : latinHypercube(size_t(search.globalPoints), map.size(), seed))
-        points.push_back(map.values(z));
-    std::vector<TuneEvaluation> first(points.size());
-    std::vector<char> ran(points.size(), 0);
-    parallelFor(points.size(), o.workers, [&](size_t i) {
-        first[i] = evaluate(points[i], i == 0 ? "start" : "global");
-        ran[i] = 1;
-        tracker.done(first[i]);
-        return true;
-    });
-    for (size_t i = 0; i < first.size(); ++i)
-        if (ran[i]) search.evaluations.push_back(first[i]);
-
-    // 2. Local searches from the best points so far (bad points only when
-    // nothing better exists), the rest of the budget split between them.
-    std::vector<size_t> order(search.evaluations.size());
-    std::iota(order.begin(), order.end(), size_t(0));
-    std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
-        return better(search.evaluations[a], search.evaluations[b]);
-    });
-    std::vector<std::vector<double>> from;
-    for (size_t i : order) {
-        if (int(from.size()) == o.starts) break;
-        if (!std::isfinite(search.evaluations[i].objective) && !from.empty()) break;
-        from.push_back(map.unit(search.evaluations[i].values));
-    }
-    const long rest = o.budget - long(points.size());
-    std::vector<std::vector<TuneEvaluation>> local(from.size());
-    search.stopReasons.assign(from.size(), "not run");
-    if (interruptSignal() == 0 && rest > 0)
-        parallelFor(from.size(), o.workers, [&](size_t s) {
-            const long n = rest / long(from.size()) + (long(s) < rest % long(from.size()) ? 1 : 0);
-            if (n > 0)
-                search.stopReasons[s] =
-                    localSearch(algorithm, map, from[s], n, "local-" + std::to_string(s + 1), evaluate,
-                                tracker, local[s]);
-            return true;
-        });
-    for (auto& list : local)
-        for (auto& e : list) search.evaluations.push_back(std::move(e));
-    return search;
-}
-
-namespace {
 
 /// The nominal case's controller, when it has a table controller with
 /// tunable parameters (ConfigError on "controller" otherwise).
@@ -512,14 +355,9 @@ const ControllerInfo& tunableController(const Case& nominal) {
 
 /// The search's counts in their ranges and its optimizer known.
 void checkSearchOptions(const TuneOptions& o) {
-    const auto inRange = [](const char* key, long value, long lo, long hi) {
-        if (value < lo || value > hi)
-            throw ConfigError(key, std::to_string(value),
-                              "expected an integer from " + std::to_string(lo) + " to " + std::to_string(hi));
-    };
-    inRange("budget", o.budget, kMinTuneBudget, kMaxTuneBudget);
-    inRange("robust", o.robust, 0, kMaxTuneRobust);
-    inRange("starts", o.starts, 1, kMaxTuneStarts);
+    parseInteger("budget", std::to_string(o.budget), kMinTuneBudget, kMaxTuneBudget);
+    parseInteger("robust", std::to_string(o.robust), 0, kMaxTuneRobust);
+    parseInteger("starts", std::to_string(o.starts), 1, kMaxTuneStarts);
     localAlgorithm(o.optimizer);
 }
 
@@ -572,10 +410,8 @@ TuneBox tuneBox(const std::vector<TunableParam>& params, const Config& cfg, doub
 void checkFiguresExist(const Case& nominal, const Evaluator& evaluator, const std::string& objective,
                        const std::string& metric) {
     if (objective != metric && !evaluator.hasFigures()) return;
-    RunStatus status = RunStatus::Ok;
-    std::string message;
     const RunResult r = nominal.run();
-    if (objective == metric) evaluator.metricOf(r, status, message);
+    if (objective == metric) evaluator.metricOf(r);
     if (r.status == RunStatus::Ok) evaluator.figuresOf(nominal, r);
 }
 
@@ -584,19 +420,15 @@ void checkFiguresExist(const Case& nominal, const Evaluator& evaluator, const st
 void takeBest(TuneResult& result, const Evaluator& evaluator, const TuneOptions& o,
               const std::vector<double>& x0, bool interrupted) {
     const auto& evals = result.evaluations;
-    for (size_t i = 0; i < evals.size(); ++i)
-        if (std::isfinite(evals[i].objective) &&
-            (result.best < 0 || better(evals[i], evals[size_t(result.best)])))
-            result.best = long(i);
+    const auto lowest = std::min_element(evals.begin(), evals.end(), better);
+    if (lowest != evals.end() && std::isfinite(lowest->objective)) result.best = long(lowest - evals.begin());
     const TuneEvaluation* best = result.best >= 0 ? &evals[size_t(result.best)] : nullptr;
     const std::vector<double>& bestX = best ? best->values : x0;
     result.bestConfig = evaluator.configOf(bestX);
     if (best && o.robust <= 0) {
         result.bestNominal = best->value;
     } else if (best && !interrupted) {
-        RunStatus status = RunStatus::Ok;
-        std::string message;
-        result.bestNominal = evaluator.metricOf(evaluator.caseOf(result.bestConfig).run(), status, message);
+        result.bestNominal = evaluator.metricOf(evaluator.caseOf(result.bestConfig).run());
     }
 }
 
@@ -649,41 +481,37 @@ std::string bestIniOf(const TuneResult& result, const std::set<std::string>& giv
 
 /// tune.json's constraints and penalties with the best point's figures
 /// (into j["best"] and j).
-void figuresJson(nlohmann::ordered_json& j, const TuneEvaluation* best, const TuneOptions& o) {
-    using J = nlohmann::ordered_json;
+void figuresJson(J& j, const TuneEvaluation* best, const TuneOptions& o) {
     J ks = J::array();
     for (size_t i = 0; i < o.constraints.size(); ++i) {
         const double g = best ? best->figures[i] : NAN;
-        ks.push_back({{"constraint", o.constraints[i].text},
-                      {"value", finiteOrNull(g)},
-                      {"satisfied", o.constraints[i].met(g)}});
+        ks.push_back(
+            {{"constraint", o.constraints[i].text}, {"value", g}, {"satisfied", o.constraints[i].met(g)}});
     }
     J pe = J::array();
     for (size_t i = 0; i < o.penalties.size(); ++i)
         pe.push_back({{"penalty", o.penalties[i].text},
-                      {"value", finiteOrNull(best ? best->figures[o.constraints.size() + i] : NAN)}});
-    j["best"]["value"] = finiteOrNull(best ? best->value : NAN);
+                      {"value", best ? best->figures[o.constraints.size() + i] : NAN}});
+    j["best"]["value"] = best ? best->value : NAN;
     j["best"]["feasible"] = best ? best->feasible : false;
     j["constraints"] = ks;
     j["penalties"] = pe;
 }
 
 /// tune.json's list of every evaluation.
-nlohmann::ordered_json evaluationsJson(const TuneResult& result, bool figures) {
-    using J = nlohmann::ordered_json;
+J evaluationsJson(const TuneResult& result, bool figures) {
     J rows = J::array();
     for (size_t i = 0; i < result.evaluations.size(); ++i) {
         const TuneEvaluation& e = result.evaluations[i];
         J row = {{"index", long(i)},
                  {"stage", e.stage},
                  {"values", valuesJson(result.params, e.values)},
-                 {"objective", finiteOrNull(e.objective)},
+                 {"objective", e.objective},
                  {"status", statusName(e.status)}};
         if (!e.message.empty()) row["message"] = e.message;
         if (figures) {
-            row["value"] = finiteOrNull(e.value);
-            row["figures"] = J::array();
-            for (double g : e.figures) row["figures"].push_back(finiteOrNull(g));
+            row["value"] = e.value;
+            row["figures"] = e.figures;
             row["feasible"] = e.feasible;
         }
         rows.push_back(row);
@@ -694,7 +522,6 @@ nlohmann::ordered_json evaluationsJson(const TuneResult& result, bool figures) {
 /// tune.json (docs/OUTPUTS.md).
 JsonObject tuneJson(const TuneResult& result, const ControllerInfo& info, const TuneOptions& o,
                     long globalPoints, const std::vector<double>& x0, const Config& cfg, bool figures) {
-    using J = nlohmann::ordered_json;
     const auto& evals = result.evaluations;
     const TuneEvaluation* best = result.best >= 0 ? &evals[size_t(result.best)] : nullptr;
     const std::vector<double>& bestX = best ? best->values : x0;
@@ -727,14 +554,14 @@ JsonObject tuneJson(const TuneResult& result, const ControllerInfo& info, const 
                       {"upper", result.upper[i]},
                       {"start", x0[i]}});
     j["parameters"] = ps;
-    j["start"] = {{"objective", finiteOrNull(evals.empty() ? NAN : evals[0].objective)},
+    j["start"] = {{"objective", evals.empty() ? NAN : evals[0].objective},
                   {"values", valuesJson(params, x0)}};
     J changed = J::object();
     for (const auto& [k, v] : result.bestConfig.values())
         if (cfg.getString(k) != v) changed[k] = v;
     j["best"] = {{"evaluation", result.best},
-                 {"objective", finiteOrNull(best ? best->objective : NAN)},
-                 {"nominal_objective", finiteOrNull(result.bestNominal)},
+                 {"objective", best ? best->objective : NAN},
+                 {"nominal_objective", result.bestNominal},
                  {"values", valuesJson(params, bestX)},
                  {"config", changed}};
     if (figures) figuresJson(j, best, o);
@@ -745,6 +572,112 @@ JsonObject tuneJson(const TuneResult& result, const ControllerInfo& info, const 
 }
 
 }  // namespace
+
+std::string objectiveName(const TuneOptions& o, CaseCommand runCase) {
+    if (!o.objective.empty()) return o.objective;
+    return runCase == CaseCommand::Vbi ? "wheelset_nrms" : "J2";
+}
+
+std::string objectiveMetric(const std::string& objective) {
+    for (const ObjectiveAlias& a : kAliases)
+        if (objective == a.name) return a.field;
+    return objective;
+}
+
+TuneConstraint TuneConstraint::parse(const std::string& text) {
+    TuneConstraint c;
+    c.text = text;
+    size_t at = text.find("<=");
+    if (at == std::string::npos) {
+        at = text.find(">=");
+        c.atMost = false;
+    }
+    std::tie(c.name, c.bound) =
+        nameAndNumber(text, at, 2, "constraint", "expected NAME<=X or NAME>=X (e.g. phase_margin_deg>=45)",
+                      "the bound is not a finite number");
+    return c;
+}
+
+TunePenalty TunePenalty::parse(const std::string& text) {
+    TunePenalty p;
+    p.text = text;
+    std::tie(p.name, p.weight) =
+        nameAndNumber(text, text.find('='), 1, "penalty", "expected NAME=WEIGHT (e.g. command_noise_rms=1e5)",
+                      "the weight is not a finite number");
+    return p;
+}
+
+bool searchConverged(const TuneEvaluation& best, const std::vector<std::string>& stopReasons) {
+    const std::string prefix = "local-";
+    if (best.stage.compare(0, prefix.size(), prefix) != 0) return false;
+    const size_t s = size_t(std::strtoul(best.stage.c_str() + prefix.size(), nullptr, 10));
+    if (s < 1 || s > stopReasons.size()) return false;
+    const std::string& why = stopReasons[s - 1];
+    return why == "success" || why == "ftol reached" || why == "xtol reached" || why == "stopval reached";
+}
+
+TuneSearch searchBox(const TuneBox& box, const std::vector<double>& start, const TuneOptions& o,
+                     unsigned long seed, const EvaluateFn& evaluatePoint, const TuneProgress& progress) {
+    const nlopt::algorithm algorithm = localAlgorithm(o.optimizer);
+    const UnitMap map{box};
+    TuneSearch search;
+    std::mutex mutex;  // progress: the evaluations done and the best so far
+    long done = 0;
+    double best = INFINITY;
+    const EvaluateFn evaluate = [&](const std::vector<double>& x, const std::string& stage) {
+        TuneEvaluation e = evaluatePoint(x, stage);
+        std::lock_guard<std::mutex> lock(mutex);
+        ++done;
+        if (std::isfinite(e.objective) && e.objective < best) best = e.objective;
+        if (progress) progress(done, o.budget, best);
+        return e;
+    };
+
+    // 1. The start point and the global sample, in parallel.
+    search.globalPoints = std::max(1L, o.budget / 3) - 1;
+    std::vector<double> x0 = start;
+    for (size_t i = 0; i < x0.size(); ++i) x0[i] = std::clamp(x0[i], box.lower[i], box.upper[i]);
+    std::vector<std::vector<double>> points{x0};
+    for (const auto& z : latinHypercube(size_t(search.globalPoints), map.size(), seed))
+        points.push_back(map.values(z));
+    std::vector<TuneEvaluation> first(points.size());
+    std::vector<char> ran(points.size(), 0);
+    parallelFor(points.size(), o.workers, [&](size_t i) {
+        first[i] = evaluate(points[i], i == 0 ? "start" : "global");
+        ran[i] = 1;
+        return true;
+    });
+    for (size_t i = 0; i < first.size(); ++i)
+        if (ran[i]) search.evaluations.push_back(first[i]);
+
+    // 2. Local searches from the best points so far (bad points only when
+    // nothing better exists), the rest of the budget split between them.
+    std::vector<size_t> order(search.evaluations.size());
+    std::iota(order.begin(), order.end(), size_t(0));
+    std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+        return better(search.evaluations[a], search.evaluations[b]);
+    });
+    std::vector<std::vector<double>> from;
+    for (size_t i : order) {
+        if (int(from.size()) == o.starts) break;
+        if (!std::isfinite(search.evaluations[i].objective) && !from.empty()) break;
+        from.push_back(map.unit(search.evaluations[i].values));
+    }
+    const long rest = o.budget - long(points.size());
+    std::vector<std::vector<TuneEvaluation>> local(from.size());
+    search.stopReasons.assign(from.size(), "not run");
+    if (interruptSignal() == 0 && rest > 0)
+        parallelFor(from.size(), o.workers, [&](size_t s) {
+            const long n = rest / long(from.size()) + (long(s) < rest % long(from.size()) ? 1 : 0);
+            if (n > 0)
+                search.stopReasons[s] = localSearch(algorithm, map, from[s], n,
+                                                    "local-" + std::to_string(s + 1), evaluate, local[s]);
+            return true;
+        });
+    for (auto& list : local)
+        for (auto& e : list) search.evaluations.push_back(std::move(e));
+    return search;
+}
 
 TuneResult runTune(const Config& cfg, const std::set<std::string>& given, const TuneOptions& o,
                    const RunOutput& out, const TuneProgress& progress) {
@@ -807,9 +740,15 @@ TuneResult runTune(const Config& cfg, const std::set<std::string>& given, const 
     return result;
 }
 
-}  // namespace vrths
-
-namespace vrths {
+TunedRow tunedRowOf(const TuneResult& t, const std::string& settings) {
+    TunedRow row;
+    row.settings = settings;
+    row.config = t.bestConfig;
+    for (size_t i = 0; i < t.params.size(); ++i)
+        row.tuned.emplace_back(t.params[i].name, t.evaluations[size_t(t.best)].values[i]);
+    row.active = t.active;
+    return row;
+}
 
 void measureTunedRow(TunedRow& row, CaseCommand runCase, const std::string& metric, long heldOut, long first,
                      int workers) {
@@ -840,9 +779,7 @@ TunedComparison compareTuned(const Config& cfg, CaseCommand runCase,
                              const std::vector<std::string>& controllers, const TuneOptions& o, long heldOut,
                              const std::string& dir, const std::function<void(const std::string&)>& progress,
                              const TuneProgress& evaluations) {
-    if (heldOut < 1 || heldOut > kMaxHeldOutPlants)
-        throw ConfigError("held-out", std::to_string(heldOut),
-                          "expected an integer from 1 to " + std::to_string(kMaxHeldOutPlants));
+    parseInteger("held-out", std::to_string(heldOut), 1, kMaxHeldOutPlants);
     const auto t0 = std::chrono::steady_clock::now();
     TunedComparison cmp;
     cmp.runCase = runCase;
@@ -881,15 +818,7 @@ TunedComparison compareTuned(const Config& cfg, CaseCommand runCase,
                               name.c_str(), label.c_str(), t.evaluations.size(), t.wallSeconds);
                 progress(text);
             }
-            if (t.best >= 0 && t.status == RunStatus::Ok) {
-                TunedRow row;
-                row.settings = label;
-                row.config = t.bestConfig;
-                for (size_t i = 0; i < t.params.size(); ++i)
-                    row.tuned.emplace_back(t.params[i].name, t.evaluations[size_t(t.best)].values[i]);
-                row.active = t.active;
-                rows.push_back(std::move(row));
-            }
+            if (t.best >= 0 && t.status == RunStatus::Ok) rows.push_back(tunedRowOf(t, label));
             cmp.tunings.push_back(std::move(t));
         }
         for (TunedRow& row : rows) {

@@ -2,14 +2,9 @@
 // Tuning of a table controller (`vrths tune`): a bounded derivative-free
 // search over the controller's tunable coordinates (ControllerInfo::tunables,
 // controllers/Tunable.h) for the lowest objective of a chirp or vbi case,
-// every point run through the run API in this process.
-//
-// The search (docs/MODEL.md section 13):
-//   1. the configured values (clamped into the box), then a Latin-hypercube
-//      sample of the box (seeded by run.seed), run in parallel;
-//   2. from the best `starts` points of step 1, local searches with NLopt
-//      (Sbplx by default) in the unit box of the coordinates (log10 for Log
-//      ones), the remaining budget split between them, run in parallel.
+// every point run through the run API in this process: the configured
+// values and a Latin-hypercube sample of the box, then NLopt local searches
+// from the best of them (docs/MODEL.md section 13, "Search").
 // The objective is a function of the configuration only (the sensor noise is
 // seeded, the perturbed plants are fixed draws), so the search is
 // deterministic and independent of the number of threads, and best.ini run
@@ -18,9 +13,8 @@
 // status, given the value kBadPoint, never an error of the search.
 //
 // Nothing is printed; progress goes to the callback. Outputs (RunOutput::dir
-// set), written at the end (also after a stop request): tune.json (every
-// evaluation, the best, the optimizer and its stop reasons, wall time) and
-// best.ini (the keys set for the search and the best tuned keys).
+// set), written at the end (also after a stop request): tune.json and best.ini
+// (docs/OUTPUTS.md).
 
 #include <functional>
 #include <set>
@@ -34,7 +28,7 @@
 namespace vrths {
 
 /// `--constraint NAME<=X` or `NAME>=X`: a bound on a figure of each point
-/// (docs/MODEL.md section 13a), a numeric metrics.json field of the nominal
+/// (docs/MODEL.md section 13), a numeric metrics.json field of the nominal
 /// run (objective names too: J2, wheelset_nrms...) or a margin of the
 /// point's design: phase_margin_deg, gain_margin_db, delay_margin_ms,
 /// sensitivity_peak_db (controllers/LoopAnalysis.h).
@@ -59,9 +53,6 @@ struct TunePenalty {
     static TunePenalty parse(const std::string& text);
 };
 
-/// The margin figures a constraint or a penalty may name.
-const std::vector<std::string>& marginFigureNames();
-
 /// What a search is asked to do.
 struct TuneOptions {
     CaseCommand runCase = CaseCommand::Chirp;
@@ -77,10 +68,8 @@ struct TuneOptions {
     int starts = kTuneStarts;                ///< local searches (1..kMaxTuneStarts)
     int workers = 0;                         ///< threads (0: availableWorkers())
     std::string optimizer = kTuneOptimizer;  ///< local: sbplx | bobyqa | neldermead | cobyla
-    /// Bounds on figures of a point: the search minimizes the objective plus
-    /// 1000 (1 + |objective|) times each constraint's relative violation,
-    /// and the best is the lowest objective among the points that satisfy
-    /// every constraint (the least violating when none does).
+    /// Bounds on figures of a point, an exterior penalty on the objective;
+    /// the best meets them all when a point does (docs/MODEL.md section 13).
     std::vector<TuneConstraint> constraints;
     std::vector<TunePenalty> penalties;  ///< weighted figures added to the objective
 };
@@ -117,15 +106,12 @@ struct TuneResult {
     double wallSeconds = 0;
     std::vector<TuneConstraint> constraints;
     std::vector<TunePenalty> penalties;
-    /// What decided the best point: the constraints it meets within 2 % of
-    /// their bound (or violates), and the coordinates at a bound of their
-    /// box (within 1e-3 of its width), e.g. "phase_margin_deg>=45",
+    /// What decided the best point: the constraints near their bound (or
+    /// violated) and the coordinates on the box, e.g. "phase_margin_deg>=45",
     /// "outer.poles.frequency at upper bound 125".
     std::vector<std::string> active;
-    /// Whether the best point is where a local search stopped by its own
-    /// tolerance (success, ftol, xtol, stopval): false when the best is a start
-    /// or global point or its search spent its budget, so an empty `active`
-    /// then shows no optimum, only where the budget ran out.
+    /// searchConverged of the best: when false, an empty `active` shows no
+    /// optimum, only where the budget ran out.
     bool converged = false;
     Config bestConfig;    ///< the configuration of the best point
     std::string bestIni;  ///< best.ini
@@ -155,7 +141,7 @@ struct TuneSearch {
 /// reached), not by its budget: TuneResult::converged.
 bool searchConverged(const TuneEvaluation& best, const std::vector<std::string>& stopReasons);
 
-/// The search of runTune on any objective (steps 1 and 2 above) with the
+/// The search of runTune on any objective (docs/MODEL.md section 13) with the
 /// budget, starts, optimizer and workers of o: evaluate(values, stage) is
 /// called from several threads at once and returns the point's evaluation
 /// (objective NaN for a bad point). start is clamped into the box. A stop
@@ -180,10 +166,6 @@ std::string objectiveMetric(const std::string& objective);
 /// The objective's name: o.objective as given, or runCase's default (J2 for
 /// the chirp, wheelset_nrms for vbi).
 std::string objectiveName(const TuneOptions& o, CaseCommand runCase);
-
-}  // namespace vrths
-
-namespace vrths {
 
 /// One row of a best-against-best comparison: a controller at one setting,
 /// run on the nominal plant and on held-out perturbed plants.
@@ -210,6 +192,10 @@ struct TunedComparison {
     std::vector<TuneResult> tunings;  ///< per controller: the nominal then the robust tuning
     double wallSeconds = 0;
 };
+
+/// The row of tuning t's best (t.best >= 0) under the label `settings`: its
+/// configuration, tuned coordinates and active constraints.
+TunedRow tunedRowOf(const TuneResult& t, const std::string& settings);
 
 /// Fills row's nominal objective (metric of row.config's case) and its
 /// median, 95th percentile and trips over the held-out plants first ..
