@@ -16,29 +16,6 @@ namespace {
 // pareto.json is a JsonObject: its non-finite numbers are written as null.
 using J = nlohmann::ordered_json;
 
-// The tuning of one controller under extra constraints, its best measured.
-FrontPoint tunePoint(const Config& base, const TuneOptions& o, const std::vector<TuneConstraint>& extra,
-                     const std::string& metric, long heldOut, long heldOutFirst, const std::string& dir,
-                     const TuneProgress& evaluations) {
-    TuneOptions to = o;
-    to.constraints.insert(to.constraints.end(), extra.begin(), extra.end());
-    RunOutput out;
-    out.dir = dir;
-    const TuneResult t = runTune(base, {}, to, out, evaluations);
-    FrontPoint p;
-    if (!extra.empty()) p.bound = extra.back().text;
-    p.row.active = t.active;
-    if (t.best < 0) return p;
-    p.row = tunedRowOf(t, p.bound.empty() ? "tuned" : p.bound);
-    p.row.controller = base.getString("controller");
-    measureTunedRow(p.row, o.runCase, metric, heldOut, heldOutFirst, o.workers);
-    const Case c(o.runCase, t.bestConfig, o.runCase == CaseCommand::Vbi);
-    // As a run's metrics.json has it: only of a nominal run that ended ok.
-    if (std::isfinite(p.row.nominal)) p.commandNoise = designNoiseOf(c);
-    p.phaseMarginDeg = designMarginsOf(c).phaseDeg;
-    return p;
-}
-
 J pointJson(const FrontPoint& p) {
     J tuned = J::object();
     for (const auto& [k, v] : p.row.tuned) tuned[k] = v;
@@ -90,10 +67,26 @@ ParetoResult traceFronts(const Config& cfg, const std::vector<std::string>& cont
     const TuneProgress counted = [&](long done, long, double best) {
         if (evaluations) evaluations(before + done, total, best);
     };
+    // The tuning of one controller under extra constraints, its best measured.
     const auto point = [&](const Config& base, const std::vector<TuneConstraint>& extra,
                            const std::string& d) {
-        FrontPoint p = tunePoint(base, o, extra, res.metric, heldOut, res.heldOutFirst, d, counted);
+        TuneOptions to = o;
+        to.constraints.insert(to.constraints.end(), extra.begin(), extra.end());
+        RunOutput out;
+        out.dir = d;
+        const TuneResult t = runTune(base, {}, to, out, counted);
         before += o.budget;
+        FrontPoint p;
+        if (!extra.empty()) p.bound = extra.back().text;
+        p.row.active = t.active;
+        if (t.best < 0) return p;
+        p.row = tunedRowOf(t, p.bound.empty() ? "tuned" : p.bound);
+        p.row.controller = base.getString("controller");
+        measureTunedRow(p.row, o.runCase, res.metric, heldOut, res.heldOutFirst, o.workers);
+        const Case c(o.runCase, t.bestConfig, o.runCase == CaseCommand::Vbi);
+        // As a run's metrics.json has it: only of a nominal run that ended ok.
+        if (std::isfinite(p.row.nominal)) p.commandNoise = designNoiseOf(c);
+        p.phaseMarginDeg = designMarginsOf(c).phaseDeg;
         return p;
     };
 

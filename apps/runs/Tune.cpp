@@ -640,15 +640,13 @@ TuneSearch searchBox(const TuneBox& box, const std::vector<double>& start, const
     std::vector<std::vector<double>> points{x0};
     for (const auto& z : latinHypercube(size_t(search.globalPoints), map.size(), seed))
         points.push_back(map.values(z));
-    std::vector<TuneEvaluation> first(points.size());
-    std::vector<char> ran(points.size(), 0);
+    std::vector<std::optional<TuneEvaluation>> first(points.size());  // none: not run (a stop request)
     parallelFor(points.size(), o.workers, [&](size_t i) {
         first[i] = evaluate(points[i], i == 0 ? "start" : "global");
-        ran[i] = 1;
         return true;
     });
-    for (size_t i = 0; i < first.size(); ++i)
-        if (ran[i]) search.evaluations.push_back(first[i]);
+    for (auto& e : first)
+        if (e) search.evaluations.push_back(std::move(*e));
 
     // 2. Local searches from the best points so far (bad points only when
     // nothing better exists), the rest of the budget split between them.
@@ -758,8 +756,8 @@ void measureTunedRow(TunedRow& row, CaseCommand runCase, const std::string& metr
             r.status == RunStatus::Ok ? objectiveOf(r.metrics, metric) : std::nullopt;
         return v ? *v : double(INFINITY);
     };
-    row.nominal = value(c.run());
-    if (!std::isfinite(row.nominal)) row.nominal = NAN;
+    const auto finiteOrNan = [](double x) { return std::isfinite(x) ? x : NAN; };
+    row.nominal = finiteOrNan(value(c.run()));
     const SpreadParams spreads = SpreadParams::fromConfig(row.config);
     const unsigned long seed = (unsigned long)row.config.getInt("run.seed");
     std::vector<double> v(size_t(heldOut), INFINITY);
@@ -769,10 +767,8 @@ void measureTunedRow(TunedRow& row, CaseCommand runCase, const std::string& metr
     });
     row.heldOutTrips = long(std::count(v.begin(), v.end(), INFINITY));
     std::sort(v.begin(), v.end());
-    row.heldOutMedian = quantileOfSorted(v, 0.5);
-    row.heldOutP95 = quantileOfSorted(v, 0.95);
-    if (!std::isfinite(row.heldOutMedian)) row.heldOutMedian = NAN;
-    if (!std::isfinite(row.heldOutP95)) row.heldOutP95 = NAN;
+    row.heldOutMedian = finiteOrNan(quantileOfSorted(v, 0.5));
+    row.heldOutP95 = finiteOrNan(quantileOfSorted(v, 0.95));
 }
 
 TunedComparison compareTuned(const Config& cfg, CaseCommand runCase,
