@@ -24,6 +24,44 @@
 
 namespace vrths {
 
+namespace {
+
+/// The car's drawn parameters in the order of their draws, with their spread,
+/// named as robustnessColumns names them (the car.* keys' names).
+struct CarDrawn {
+    const char* name;
+    double CarParams::*field;
+    double SpreadParams::*spread;
+};
+constexpr CarDrawn kCarDrawn[] = {
+    {"body_mass", &CarParams::bodyMass, &SpreadParams::vehicleMasses},
+    {"body_pitch_inertia", &CarParams::bodyPitchInertia, &SpreadParams::vehicleMasses},
+    {"bogie_mass", &CarParams::bogieMass, &SpreadParams::vehicleMasses},
+    {"bogie_pitch_inertia", &CarParams::bogiePitchInertia, &SpreadParams::vehicleMasses},
+    {"wheelset_mass", &CarParams::wheelsetMass, &SpreadParams::vehicleMasses},
+    {"primary_stiffness", &CarParams::primaryStiffness, &SpreadParams::vehicleStiffnesses},
+    {"secondary_stiffness", &CarParams::secondaryStiffness, &SpreadParams::vehicleStiffnesses},
+    {"primary_damping", &CarParams::primaryDamping, &SpreadParams::vehicleDampings},
+    {"secondary_damping", &CarParams::secondaryDamping, &SpreadParams::vehicleDampings}};
+
+/// Of the finite values: worst is the largest (byMagnitude: of the largest magnitude, sign kept).
+RobustnessSummary summarize(std::vector<double> v, bool byMagnitude) {
+    RobustnessSummary s;
+    v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }), v.end());
+    if (v.empty()) return s;
+    s.worst = *std::max_element(v.begin(), v.end(), [byMagnitude](double a, double b) {
+        return byMagnitude ? std::abs(a) < std::abs(b) : a < b;
+    });
+    std::sort(v.begin(), v.end());
+    s.median = quantileOfSorted(v, 0.5);
+    s.p95 = quantileOfSorted(v, 0.95);
+    return s;
+}
+
+std::string num(double v) { return std::isfinite(v) ? formatTable(v) : "nan"; }
+
+}  // namespace
+
 // p = p_nominal (1 + s_p U(-1, 1)), each element of a list drawn on its own.
 PlantParams perturbedPlant(const PlantParams& nominal, const SpreadParams& s, unsigned long seed,
                            long sample) {
@@ -45,12 +83,7 @@ PlantParams perturbedPlant(const PlantParams& nominal, const SpreadParams& s, un
         // the model is of a symmetric car; its geometry is not drawn).
         p.perTable.assign(size_t(p.numTables()), p.table);
         for (TableParams& t : p.perTable) drawTable(t);
-        CarParams& c = p.car;
-        for (double* m :
-             {&c.bodyMass, &c.bodyPitchInertia, &c.bogieMass, &c.bogiePitchInertia, &c.wheelsetMass})
-            *m = draw(*m, s.vehicleMasses);
-        for (double* k : {&c.primaryStiffness, &c.secondaryStiffness}) *k = draw(*k, s.vehicleStiffnesses);
-        for (double* d : {&c.primaryDamping, &c.secondaryDamping}) *d = draw(*d, s.vehicleDampings);
+        for (const CarDrawn& k : kCarDrawn) p.car.*k.field = draw(p.car.*k.field, s.*k.spread);
         return p;
     }
     drawTable(p.table);
@@ -70,39 +103,6 @@ double quantileOfSorted(const std::vector<double>& sorted, double q) {
     return sorted[lo] + (h - double(lo)) * (sorted[hi] - sorted[lo]);
 }
 
-namespace {
-
-/// Of the finite values: worst is the largest (byMagnitude: of the largest magnitude, sign kept).
-RobustnessSummary summarize(std::vector<double> v, bool byMagnitude) {
-    RobustnessSummary s;
-    v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }), v.end());
-    if (v.empty()) return s;
-    s.worst = *std::max_element(v.begin(), v.end(), [byMagnitude](double a, double b) {
-        return byMagnitude ? std::abs(a) < std::abs(b) : a < b;
-    });
-    std::sort(v.begin(), v.end());
-    s.median = quantileOfSorted(v, 0.5);
-    s.p95 = quantileOfSorted(v, 0.95);
-    return s;
-}
-
-std::string num(double v) { return std::isfinite(v) ? formatTable(v) : "nan"; }
-
-/// The car's drawn parameters, as robustnessColumns names them (the car.* keys' names).
-std::vector<std::pair<const char*, double>> carDrawn(const CarParams& c) {
-    return {{"body_mass", c.bodyMass},
-            {"body_pitch_inertia", c.bodyPitchInertia},
-            {"bogie_mass", c.bogieMass},
-            {"bogie_pitch_inertia", c.bogiePitchInertia},
-            {"wheelset_mass", c.wheelsetMass},
-            {"primary_stiffness", c.primaryStiffness},
-            {"secondary_stiffness", c.secondaryStiffness},
-            {"primary_damping", c.primaryDamping},
-            {"secondary_damping", c.secondaryDamping}};
-}
-
-}  // namespace
-
 std::vector<std::string> robustnessColumns(const RobustnessResult& r) {
     std::vector<std::string> c;
     if (r.carTables > 0) {
@@ -110,7 +110,7 @@ std::vector<std::string> robustnessColumns(const RobustnessResult& r) {
         for (int j = 1; j <= r.carTables; ++j)
             for (const char* n : {"bulk_modulus_", "platen_mass_", "leakage_", "valve_gain_"})
                 c.push_back(n + std::to_string(j));
-        for (const auto& [name, value] : carDrawn(CarParams{})) c.push_back(name);
+        for (const CarDrawn& k : kCarDrawn) c.push_back(k.name);
     } else {
         c = {"bulk_modulus", "platen_mass", "leakage", "valve_gain", "wheel_mass"};
     }
@@ -129,7 +129,7 @@ std::vector<double> robustnessValues(const RobustnessResult& r, const Robustness
             const TableParams& t = d.plant.tableParams(j);
             v.insert(v.end(), {t.bulkModulus, t.platenMass, t.leakage, t.valveGain});
         }
-        for (const auto& [name, value] : carDrawn(d.plant.car)) v.push_back(value);
+        for (const CarDrawn& k : kCarDrawn) v.push_back(d.plant.car.*k.field);
     } else {
         const TableParams& t = d.plant.table;
         v = {t.bulkModulus, t.platenMass, t.leakage, t.valveGain, d.plant.vehicle.wheelMass};
