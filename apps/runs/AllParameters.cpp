@@ -13,7 +13,7 @@ void declareAllParameters() {
         ControllerRegistry::instance();  // the built-in controllers declare theirs (model.*, outer.*, ...)
         declareBridgeParameters();       // bridge.*, irregularity*, the vbi run's keys
         declareSweepParameters();        // sweep.save
-        for (const ParamSpec& s : excitationParameterSpecs()) declareParameter(s);
+        for (const ParamSpec& s : ExcitationParams::params().specs()) declareParameter(s);  // excite.*
         for (const ParamSpec& s : linkParameterSpecs())
             declareParameter(s);  // realtime*, link.*, openfresco.*
         return true;

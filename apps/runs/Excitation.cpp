@@ -42,8 +42,6 @@ const ParamList<ExcitationParams>& ExcitationParams::params() {
     return list;
 }
 
-std::vector<ParamSpec> excitationParameterSpecs() { return ExcitationParams::params().specs(); }
-
 ExcitationParams ExcitationParams::fromConfig(const Config& cfg) {
     const ExcitationParams p = params().read(cfg);
     if (!(p.f1 > p.f0))
@@ -100,14 +98,14 @@ std::vector<double> excitationSamples(ExcitationKind kind, const ExcitationParam
     return x;
 }
 
-double ExcitationReference::reference(long k, double, const Measurement&) {
-    if (m_samples.empty() || !driven(0)) return 0.0;
-    return m_samples[size_t(std::clamp(k, 0L, long(m_samples.size()) - 1))];
+double ExcitationReference::at(long k) const {
+    return m_samples.empty() ? 0.0 : m_samples[size_t(std::clamp(k, 0L, long(m_samples.size()) - 1))];
 }
 
+double ExcitationReference::reference(long k, double, const Measurement&) { return driven(0) ? at(k) : 0.0; }
+
 void ExcitationReference::references(long k, double, const Measurement*, double* xr) {
-    const double x =
-        m_samples.empty() ? 0.0 : m_samples[size_t(std::clamp(k, 0L, long(m_samples.size()) - 1))];
+    const double x = at(k);
     for (size_t j = 0; j < m_tables; ++j) xr[j] = driven(j) ? x : 0.0;
 }
 

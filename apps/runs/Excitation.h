@@ -11,18 +11,9 @@
 // references 0 (their response is the coupling through the car); the
 // columns are the car's (x_ref_j, x_table_j ...: docs/OUTPUTS.md).
 //
-// Signals (docs/MODEL.md section 12), sampled at t_k = k T_s, amplitude A =
-// excite.amplitude [m], band f0..f1 = excite.f0..excite.f1 [Hz]:
-//   chirp      logarithmic sweep x_e = A sin(phi(t)), instantaneous frequency
-//              f(t) = f0 (f1/f0)^(t/T) over T = excite.duration (equal time per
-//              octave, so the low band that fixes the DC gain is not starved);
-//   multisine  random-phase multisine, periodic with N_p = round(excite.period / T_s)
-//              samples: equal amplitudes on the lines j / (N_p T_s) inside f0..f1,
-//              phases uniform from run.seed, scaled so that its peak is A;
-//   prbs       maximum-length binary sequence (15-bit Fibonacci LFSR, taps
-//              15 and 14, period 32767 bits) of +-A, one bit held for
-//              round(rate / (2.5 f1)) samples (clock about 2.5 f1: the power
-//              spectrum is 2.4 dB down at f1), the register seeded from run.seed.
+// The signals (chirp, multisine, prbs) are docs/MODEL.md section 12's,
+// sampled at t_k = k T_s; the multisine's phases and the PRBS register's
+// start come from run.seed.
 
 #include <string>
 #include <vector>
@@ -48,13 +39,9 @@ struct ExcitationParams {
     double period = 2.0;       ///< multisine period [s]
     long table = 0;            ///< the table driven (1-based; 0: every table)
     static ExcitationParams fromConfig(const Config& cfg);
-    /// The excite.* keys: declarations and reader (Excitation.cpp).
+    /// The excite.* keys: declarations (declareAllParameters) and reader.
     static const ParamList<ExcitationParams>& params();
 };
-
-/// The excite.* parameter declarations (declared with every other key by
-/// declareAllParameters, apps/runs/AllParameters.h).
-std::vector<ParamSpec> excitationParameterSpecs();
 
 /// The samples x_e[0..n) of an excitation at sample period Ts [s].
 std::vector<double> excitationSamples(ExcitationKind kind, const ExcitationParams& p, long n, double Ts,
@@ -73,6 +60,7 @@ public:
 
 private:
     bool driven(size_t j) const { return m_table == 0 || size_t(m_table) == j + 1; }
+    double at(long k) const;
     std::vector<double> m_samples;
     size_t m_tables;
     long m_table;
