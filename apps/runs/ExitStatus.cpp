@@ -15,7 +15,7 @@ ExitStatus exitStatusFor(RunStatus status) {
         case RunStatus::Interlock:
             return kExitStopped;
         case RunStatus::Interrupted:
-            return exitStatusBySignal(interruptSignal() ? interruptSignal() : 2);
+            return ExitStatus(128 + (interruptSignal() ? interruptSignal() : 2));  // as a shell reports it
         case RunStatus::BadInput:
             return kExitBadInput;
         default:

@@ -21,9 +21,6 @@ namespace vrths {
 /// An exit status: one of the named values or 128 + a signal number.
 enum ExitStatus : int { kExitOk = 0, kExitError = 1, kExitBadInput = 2, kExitStopped = 3 };
 
-/// 128 + signo: what a shell reports for a process that signal ended.
-inline ExitStatus exitStatusBySignal(int signo) { return ExitStatus(128 + signo); }
-
 /// The exit status of a run's status: 0 for ok, 3 for interlock, 128 + the
 /// stop request's signal for interrupted (SIGINT when none is pending), 2
 /// for bad-input, 1 otherwise.
