@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <numeric>
 #include <stdexcept>
 
 #include "MatFile.h"
@@ -86,8 +87,7 @@ std::pair<ControllerMaker, SampledTablePlant> caseLoopOf(const Case& c) {
     return std::move(*loop);
 }
 
-}  // namespace
-
+/// `margins` of `vrths design`: an infinite margin is null.
 JsonObject marginsJson(const LoopMargins& m) {
     JsonObject o;
     o.set("gain_db", m.gainDb).set("phase_deg", m.phaseDeg).set("delay_ms", m.delayMs);
@@ -95,6 +95,8 @@ JsonObject marginsJson(const LoopMargins& m) {
     o.set("gain_crossover_hz", m.gainCrossoverHz).set("phase_crossover_hz", m.phaseCrossoverHz);
     return o;
 }
+
+}  // namespace
 
 LoopMargins designMarginsOf(const Case& c) {
     const auto loop = caseLoopOf(c);
@@ -126,16 +128,6 @@ JsonObject designOf(const Config& cfg) {
         }
     }
     return report;
-}
-
-long lastSampleOf(double duration, double rateHz, const std::string& key, const std::string& value) {
-    const double samples = duration * rateHz;
-    if (!std::isfinite(samples) || samples > 1e8)
-        throw ConfigError(key, value,
-                          "gives more than 1e8 samples at control.rate_hz (the rows are kept in memory)");
-    const long last = std::lround(samples);
-    if (last < 1) throw ConfigError(key, value, "shorter than one sample period of control.rate_hz");
-    return last;
 }
 
 TrackingErrors trackingErrors(const TimeSeries& ts, double Ts, double maxLag) {
@@ -269,10 +261,9 @@ namespace {
 std::string longRunKey(const Config& c, CaseCommand command, const PlantParams& plant) {
     const auto number = [&c](const std::string& key, bool atDefault) {
         const ParamSpec* spec = findParameter(key);
-        const std::string text = atDefault ? spec->defaultValue : c.getString(key);
-        double sum = 0;
-        for (double v : parseRealList(key, text)) sum += v;
-        return sum;
+        const std::vector<double> values =
+            parseRealList(key, atDefault ? spec->defaultValue : c.getString(key));
+        return std::accumulate(values.begin(), values.end(), 0.0);
     };
     std::vector<std::pair<std::string, bool>> keys;  // key, whether the rows grow with its inverse
     if (command == CaseCommand::Chirp) {
@@ -301,6 +292,18 @@ std::string longRunKey(const Config& c, CaseCommand command, const PlantParams& 
 /// The most a run's rows may take in memory [bytes] (docs/PARAMETERS.md, "Bad input").
 constexpr double kMaxSeriesBytes = 4.0 * 1024 * 1024 * 1024;
 
+/// The track positions [m] a vbi run's wheels pass, checked against the
+/// irregularity's coverage: from the rearmost axle's start (or the fade-in's
+/// start, TrackIrregularityParams::neededFirst) to the first axle's position
+/// one sample after the run's end (the last target).
+std::pair<double, double> trackRangeOf(const VbiParams& vbi, const TrackIrregularityParams& irregularity,
+                                       double duration, double Ts) {
+    const double first = irregularity.neededFirst(vbi.frontAt(0.0) - vbi.axleOffsets.back());
+    const double last = vbi.frontAt(duration + 2.0 * Ts);
+    irregularity.checkCoverage(first, last);
+    return {first, last};
+}
+
 }  // namespace
 
 Case::Case(CaseCommand command, const Config& cfg, bool compareStandard)
@@ -309,17 +312,13 @@ Case::Case(CaseCommand command, const Config& cfg, bool compareStandard)
     m_plant = PlantParams::fromConfig(c);
     m_sensors = SensorParams::fromConfig(c);
     m_engine = EngineParams::fromConfig(c);
-    // A program's Config made before the realtime keys were declared (they are
-    // declareAllParameters's; docs/examples/run_api declares only the
-    // controllers' keys) has none of them: the run is not paced, as before.
+    // A Config without declareAllParameters's keys (docs/examples/run_api) runs unpaced.
     m_realtime = c.has("realtime") ? RealtimeParams::fromConfig(c) : RealtimeParams{};
     m_limits = LimitParams::fromConfig(c);
     m_faults = FaultParams::fromConfig(c);
     m_controllerName = c.getString("controller");
     m_model = vbiModelOf(m_controllerName);
     m_ctx = controllerContext(m_controllerName, c, m_engine.samplePeriod());
-    std::unique_ptr<Controller> probe;
-    std::unique_ptr<MultiChannelController> probeTables;
     if (m_model != VbiModel::Rths) {
         if (m_model == VbiModel::StandardSampled && m_engine.engine != "reference")
             throw ConfigError("engine", m_engine.engine,
@@ -332,41 +331,41 @@ Case::Case(CaseCommand command, const Config& cfg, bool compareStandard)
     // The loop's own columns (the first sample's, before the signals).
     const SpecimenDescription specimen = describeSpecimen(m_plant);
     const LoopColumns columns = specimenColumns(specimen);
-    if (m_model == VbiModel::Rths && columns.numbered)
-        probeTables = makeTablesController();  // validates the controller's own keys
-    else if (m_model == VbiModel::Rths)
-        probe = makeController();
+    std::unique_ptr<Controller> single;  // building the law validates the controller's own keys
+    const std::unique_ptr<MultiChannelController> probe =
+        m_model == VbiModel::Rths ? tablesLaw(m_model, columns.numbered, RunHooks{}, single) : nullptr;
     const std::vector<std::string> ownColumns = loopOwnColumns(
         columns, size_t(m_plant.numTables()), size_t(specimen.numCoordinates()), !columns.numbered, m_faults);
     // The signals a built controller records, checked before anything is
     // written (the loop checks them again against every column at the first
     // sample: the reference's signals, an outside controller's).
-    const std::vector<std::string> signals = probe         ? probe->signalNames()
-                                             : probeTables ? probeTables->signalNames()
-                                                           : std::vector<std::string>{};
+    const std::vector<std::string> signals = probe ? probe->signalNames() : std::vector<std::string>{};
     checkSignalNames(signals, ownColumns, "controller");
     m_seed = (unsigned long)c.getInt("run.seed");
     m_maxLag = c.getReal("metrics.max_lag");
     readWindows(c);
     // A run whose rows could not be held is refused on the key that made it long.
-    const auto checkLength = [&] {
+    const auto lastSample = [&](const std::string& durationKey) {
         const double samples = m_duration * m_engine.rateHz;
-        if (std::isfinite(samples) && samples <= 1e8) return;
-        const std::string key = longRunKey(c, command, m_plant);
-        throw ConfigError(key, c.getString(key),
-                          "gives more than 1e8 samples at control.rate_hz (the rows are kept in memory)");
+        if (!std::isfinite(samples) || samples > 1e8) {
+            const std::string key = longRunKey(c, command, m_plant);
+            throw ConfigError(key, c.getString(key),
+                              "gives more than 1e8 samples at control.rate_hz (the rows are kept in memory)");
+        }
+        const long last = std::lround(samples);
+        if (last < 1)
+            throw ConfigError(durationKey, c.getString(durationKey),
+                              "shorter than one sample period of control.rate_hz");
+        return last;
     };
     if (command == CaseCommand::Chirp) {
         m_chirp = ChirpParams::fromConfig(c);
         m_duration = m_chirp.totalDuration();
-        checkLength();
-        m_lastSample =
-            lastSampleOf(m_duration, m_engine.rateHz, "chirp.duration", c.getString("chirp.duration"));
+        m_lastSample = lastSample("chirp.duration");
         if (m_chirp.table > m_plant.numTables())
             throw ConfigError("chirp.table", c.getString("chirp.table"),
                               "names a table beyond the plant's " + std::to_string(m_plant.numTables()));
-        const std::string w =
-            probe ? probe->checkReference(m_chirp.f1) : probeTables->checkReference(m_chirp.f1);
+        const std::string w = probe->checkReference(m_chirp.f1);
         if (!w.empty()) m_warnings.push_back(w);
     } else {
         m_vbi.bridge = BridgeParams::fromConfig(c);
@@ -374,17 +373,13 @@ Case::Case(CaseCommand command, const Config& cfg, bool compareStandard)
         m_vbi.irregularity = TrackIrregularityParams::fromConfig(c);
         const ModalBridge bridge(m_vbi.bridge, m_engine.samplePeriod());  // validates
         m_duration = m_vbi.vbi.duration(bridge.totalLength());
-        checkLength();
-        m_lastSample =
-            lastSampleOf(m_duration, m_engine.rateHz, "run.speed_kmh", c.getString("run.speed_kmh"));
+        m_lastSample = lastSample("run.speed_kmh");
         m_compare = compareStandard && m_model != VbiModel::Standard;
         if (m_compare && !m_keepSeries)
             throw ConfigError(
                 "metrics.keep_series", c.getString("metrics.keep_series"),
                 "off cannot compare with the standard model (the comparison needs the whole run)");
-        double first = 0, last = 0;
-        trackRangeOf(m_vbi.vbi, m_vbi.irregularity, m_duration, m_engine.samplePeriod(), first, last);
-        m_vbi.irregularity.checkCoverage(first, last);
+        trackRangeOf(m_vbi.vbi, m_vbi.irregularity, m_duration, m_engine.samplePeriod());
     }
     // The rows the run holds, at 8 bytes a value: the loop's own columns, the
     // controller's signals, the substructure's (vbi) and the pacer's;
@@ -406,22 +401,13 @@ Case::Case(CaseCommand command, const Config& cfg, bool compareStandard)
     }
 }
 
-void trackRangeOf(const VbiParams& vbi, const TrackIrregularityParams& irregularity, double duration,
-                  double Ts, double& first, double& last) {
-    first = irregularity.neededFirst(vbi.frontAt(0.0) - vbi.axleOffsets.back());
-    last = vbi.frontAt(duration + 2.0 * Ts);
-}
-
 TrackProfileSample trackProfileOf(const Config& cfg) {
     const BridgeParams bridgeParams = BridgeParams::fromConfig(cfg);
     const VbiParams vbi = VbiParams::fromConfig(cfg);
     const TrackIrregularityParams params = TrackIrregularityParams::fromConfig(cfg);
     const double Ts = EngineParams::fromConfig(cfg).samplePeriod();
     const ModalBridge bridge(bridgeParams, Ts);  // validates
-    const double duration = vbi.duration(bridge.totalLength());
-    double first = 0, last = 0;
-    trackRangeOf(vbi, params, duration, Ts, first, last);
-    params.checkCoverage(first, last);
+    const auto [first, last] = trackRangeOf(vbi, params, vbi.duration(bridge.totalLength()), Ts);
     TrackProfileSample sample;
     sample.kind = cfg.getString("irregularity");
     sample.spacing = params.kind == IrregularityKind::File ? params.measured->h : params.minWavelength / 30.0;
@@ -494,13 +480,6 @@ LoopResult collectLoop(SampledLoop& loop, EngineStats stats, const WallClockPace
     return r;
 }
 
-/// The bridge substructure of a vbi case's specimen: its axles' interface
-/// forces to the bridge, each table's reference from its axles' track.
-std::unique_ptr<ReferenceSource> makeSubstructure(const StandardVbiSetup& v, const PlantParams& simulated,
-                                                  double Ts) {
-    return std::make_unique<VbiSubstructure>(v.bridge, v.vbi, simulated, v.irregularity, Ts);
-}
-
 }  // namespace
 
 LoopColumns specimenColumns(const SpecimenDescription& specimen) {
@@ -517,14 +496,8 @@ LoopColumns specimenColumns(const SpecimenDescription& specimen) {
 
 std::unique_ptr<MultiChannelController> Case::tablesLaw(VbiModel model, bool numbered, const RunHooks& hooks,
                                                         std::unique_ptr<Controller>& single) const {
-    const size_t N = size_t(m_plant.numTables());
-    if (model != VbiModel::Rths) return noneOnTables(N);
-    if (hooks.controller) {
-        if (N > 1)
-            throw ConfigError("controller", hooks.controllerName,
-                              "one outside controller cannot run " + std::to_string(N) + " tables");
-        return std::make_unique<DecentralizedController>(*hooks.controller);
-    }
+    if (model != VbiModel::Rths) return noneOnTables(size_t(m_plant.numTables()));
+    if (hooks.controller) return std::make_unique<DecentralizedController>(*hooks.controller);
     if (numbered) return makeTablesController();
     single = makeController();  // the one table's law, its signals unnumbered
     return std::make_unique<DecentralizedController>(*single);
@@ -553,13 +526,10 @@ LoopResult Case::runLoop(VbiModel model, const PlantParams& simulated, CsvStream
         reference = own.get();
     } else {
         if (model == VbiModel::StandardSampled || !hooks.substructure)
-            own = makeSubstructure(m_vbi, simulated, m_engine.samplePeriod());
+            own = std::make_unique<VbiSubstructure>(m_vbi.bridge, m_vbi.vbi, simulated, m_vbi.irregularity,
+                                                    m_engine.samplePeriod());
         reference = own ? own.get() : hooks.substructure;
     }
-    if (reference->channels() != N)
-        throw ConfigError("reference", hooks.referenceName,
-                          "gives " + std::to_string(reference->channels()) + " table(s) a reference, the " +
-                              "plant has " + std::to_string(N));
     // The standard models have ideal sensors; the continuous one has no
     // table and so no limits (it is the reference solution); numerical
     // checks and stop requests stay.
@@ -642,22 +612,22 @@ public:
         }
         if (count < 2) return;  // a run's last sample alone (k = repeat * T / Ts) is no window
         nlohmann::ordered_json tables = nlohmann::ordered_json::array();
-        double J1 = -HUGE_VAL, J2 = -HUGE_VAL, J3 = -HUGE_VAL;
+        WorstTracking worst;
         for (size_t i = 0; i < m_tracked.size(); ++i) {
             nlohmann::ordered_json o;
             if (m_columns.numbered) o["table"] = m_tracked[i] + 1;
             if (m_tracking) {
-                o["J1_delay_ms"] = delayJ1(xm[i], xd[i], m_Ts, m_maxLag);
-                o["J2_nrms_percent"] = nrmsJ2(xm[i], xd[i]);
-                o["J3_peak_percent"] = peakJ3(xm[i], xd[i]);
+                const double J1 = delayJ1(xm[i], xd[i], m_Ts, m_maxLag), J2 = nrmsJ2(xm[i], xd[i]);
+                const double J3 = peakJ3(xm[i], xd[i]);
+                o["J1_delay_ms"] = J1;
+                o["J2_nrms_percent"] = J2;
+                o["J3_peak_percent"] = J3;
                 o["mean_x_table_m"] = mean(xm[i]);
                 o["mean_x_ref_m"] = mean(xd[i]);
                 std::vector<double> e(count);
                 for (size_t k = 0; k < count; ++k) e[k] = xm[i][k] - xd[i][k];
                 o["mean_error_m"] = mean(e);
-                J1 = std::max(J1, o["J1_delay_ms"].get<double>());
-                J2 = std::max(J2, o["J2_nrms_percent"].get<double>());
-                J3 = std::max(J3, o["J3_peak_percent"].get<double>());
+                worst.add(m_tracked[i], J1, J2, J3);
             } else {
                 o["mean_x_table_m"] = mean(xm[i]);
                 o["max_abs_x_table_m"] = maxAbs(xm[i]);
@@ -668,9 +638,9 @@ public:
             w.update(tables[0]);  // the one table's criteria are the window's own
         } else {
             if (m_tracking) {
-                w["J1_delay_ms"] = J1;
-                w["J2_nrms_percent"] = J2;
-                w["J3_peak_percent"] = J3;
+                w["J1_delay_ms"] = worst.J1;
+                w["J2_nrms_percent"] = worst.J2;
+                w["J3_peak_percent"] = worst.J3;
             }
             w["tables"] = tables;
         }
@@ -692,9 +662,7 @@ public:
 
 private:
     static double mean(const std::vector<double>& x) {
-        double s = 0;
-        for (double v : x) s += v;
-        return s / double(x.size());
+        return std::accumulate(x.begin(), x.end(), 0.0) / double(x.size());
     }
 
     bool m_tracking;
@@ -706,9 +674,8 @@ private:
     nlohmann::ordered_json m_windows = nlohmann::ordered_json::array();
 };
 
-/// The fields every run's metrics.json starts with.
-// The command's RMS [m] and peak rate [m/s] as recorded (u_cmd; with
-// several tables the worst table's).
+/// The command's RMS [m] and peak rate [m/s] as recorded (u_cmd; with
+/// several tables the worst table's).
 void addCommandMetrics(JsonObject& m, const TimeSeries& ts, double Ts) {
     if (ts.rows() < 2) return;
     std::vector<std::string> columns;
@@ -729,6 +696,7 @@ void addCommandMetrics(JsonObject& m, const TimeSeries& ts, double Ts) {
     m.set("command_rms", rms).set("command_rate_peak", rate);
 }
 
+/// The fields every run's metrics.json starts with.
 JsonObject runMetrics(const char* command, const Case& c, const LoopResult& run, const RunHooks& hooks) {
     JsonObject m;
     m.set("command", command).set("status", statusName(run.stats.status));
@@ -787,23 +755,23 @@ RunResult Case::run(const RunOutput& out, const ProgressCallback& progress, cons
         throw ConfigError(
             "reference", hooks.referenceName,
             "only a chirp case takes another reference (a vbi case's is the bridge substructure)");
-    // The tables' checks of the hooks, before anything is written (runLoop's own stay).
+    // The tables' checks of the hooks, before anything is written.
     const size_t tables = size_t(m_plant.numTables());
     if (hooks.controller && tables > 1)
         throw ConfigError("controller", hooks.controllerName,
                           "one outside controller cannot run " + std::to_string(tables) + " tables");
-    if (hooks.reference && hooks.reference->channels() != tables)
-        throw ConfigError("specimen", m_cfg->getString("specimen"),
-                          hooks.referenceName + " gives " + std::to_string(hooks.reference->channels()) +
-                              " table(s) a reference, the plant has " + std::to_string(tables));
+    const auto checkChannels = [&](const ReferenceSource* source, const std::string& name) {
+        if (source && source->channels() != tables)
+            throw ConfigError("specimen", m_cfg->getString("specimen"),
+                              name + " gives " + std::to_string(source->channels()) +
+                                  " table(s) a reference, the plant has " + std::to_string(tables));
+    };
+    checkChannels(hooks.reference, hooks.referenceName);
     if (hooks.substructure && (m_command != CaseCommand::Vbi || m_model != VbiModel::Rths || m_compare))
         throw ConfigError("controller", m_controllerName,
                           "another substructure drives a vbi case's table controller only, without the "
                           "comparison");
-    if (hooks.substructure && hooks.substructure->channels() != tables)
-        throw ConfigError("specimen", m_cfg->getString("specimen"),
-                          "the substructure gives " + std::to_string(hooks.substructure->channels()) +
-                              " table(s) a reference, the plant has " + std::to_string(tables));
+    checkChannels(hooks.substructure, "the substructure");
     return execute(m_plant, &out, progress, hooks);
 }
 
@@ -831,8 +799,8 @@ struct CaseExecution {
     /// The tables a run's windows evaluate: every one, or a chirp's driven one.
     static std::vector<int> trackedTables(const Case& c) {
         if (c.m_command == CaseCommand::Chirp && c.m_chirp.table > 0) return {int(c.m_chirp.table) - 1};
-        std::vector<int> all;
-        for (int j = 0; j < c.m_plant.numTables(); ++j) all.push_back(j);
+        std::vector<int> all(size_t(c.m_plant.numTables()));
+        std::iota(all.begin(), all.end(), 0);
         return all;
     }
 
@@ -853,11 +821,7 @@ struct CaseExecution {
         std::unique_ptr<CsvStream> csv;
         if (writing && out->timeseries) csv = std::make_unique<CsvStream>(csvPath);
         std::function<void(long, double)> tick;
-        if (progress) {
-            const double end = c.m_duration;
-            const ProgressCallback& report = progress;
-            tick = [&report, label, end](long k, double t) { report(label, k, t, end); };
-        }
+        if (progress) tick = [this, label](long k, double t) { progress(label, k, t, c.m_duration); };
         LoopResult r = c.runLoop(model, simulated, csv.get(), tick, hooks, onWindow, paced);
         // Whatever was recorded is kept, also after a trip or a signal: the
         // rows are written now (a write error ends the run here, nothing
@@ -952,23 +916,18 @@ struct CaseExecution {
         addBodyPeaks(m, specimen, peak);
         addTablePeaks(m, columns, tables, peak);
         nlohmann::ordered_json per = nlohmann::ordered_json::array();
-        double J2 = -HUGE_VAL, J3 = -HUGE_VAL;
-        int worst = windows.tracked().front();
+        WorstTracking worst;
         for (size_t i = 0; i < windows.tracked().size(); ++i) {
             JsonObject o;
             o.set("table", windows.tracked()[i] + 1);
             o.set("J2_nrms_percent", windows.J2(i)).set("J3_peak_percent", windows.J3(i));
-            if (windows.J2(i) > J2) {
-                J2 = windows.J2(i);
-                worst = windows.tracked()[i];
-            }
-            J3 = std::max(J3, windows.J3(i));
+            worst.add(windows.tracked()[i], -HUGE_VAL, windows.J2(i), windows.J3(i));
             per.push_back(o.json());
         }
-        m.set("J2_nrms_percent", J2).set("J3_peak_percent", J3).set("worst_table", worst + 1);
-        m.set("tables_tracking", per);
-        m.set("max_abs_x_ref", peak(columns.table("x_ref", size_t(worst))));
-        m.set("max_abs_x_table", peak(columns.table("x_table", size_t(worst))));
+        m.set("J2_nrms_percent", worst.J2).set("J3_peak_percent", worst.J3);
+        m.set("worst_table", worst.table + 1).set("tables_tracking", per);
+        m.set("max_abs_x_ref", peak(columns.table("x_ref", size_t(worst.table))));
+        m.set("max_abs_x_table", peak(columns.table("x_table", size_t(worst.table))));
     }
 
     void chirpMetrics(JsonObject& m, const LoopResult& run) const {
@@ -997,10 +956,9 @@ struct CaseExecution {
     }
 
     void vbiMetrics(JsonObject& m, const LoopResult& run) const {
-        const ModalBridge bridge(c.m_vbi.bridge, Ts);
         addVbiCaseFields(m, c);
         if (run.samples >= 2)
-            addVbiPeaks(m, specimen, columns, tables, bridge.numSpans(), peakOf(run.series),
+            addVbiPeaks(m, specimen, columns, tables, c.m_vbi.bridge.numSpans(), peakOf(run.series),
                         hasOf(run.series));
     }
 
@@ -1090,13 +1048,11 @@ struct CaseExecution {
         if (writing) writeInputs();
         RunResult result;
         result.command = commandName(c.m_command);
-        result.warnings = c.m_warnings;
-        if (hooks.controller) {  // the configured controller's design warnings are not this run's
-            result.warnings.clear();
-            if (c.m_command == CaseCommand::Chirp) {
-                const std::string w = hooks.controller->checkReference(c.m_chirp.f1);
-                if (!w.empty()) result.warnings.push_back(w);
-            }
+        // The configured controller's design warnings are not an outside controller's.
+        if (!hooks.controller) result.warnings = c.m_warnings;
+        if (hooks.controller && c.m_command == CaseCommand::Chirp) {
+            const std::string w = hooks.controller->checkReference(c.m_chirp.f1);
+            if (!w.empty()) result.warnings.push_back(w);
         }
         result.run = runCase(hooks.controller ? hooks.controllerName : c.m_controllerName);
         const LoopResult& run = result.run;

@@ -13,17 +13,12 @@
 // no shared mutable state except the process-wide stop request of
 // controllers/loop/Interrupt.h, which stops every running case).
 //
-// Outputs (RunOutput::dir set): the earlier run's files of the same names
-// removed (prepareOutputDir), config.ini first, then the rows stream to
-// timeseries.csv.part; after the metrics, with output.mat = on results.mat
-// (MatFile.h), then metrics.json, and last the rename of the .part to
-// timeseries.csv, so a timeseries.csv is only ever beside the complete
-// outputs of its run; every file appears complete or not at all. A vbi
-// case with the comparison on also writes DIR/standard/timeseries.csv
-// (renamed just before the run's own). A stop request during the metrics
-// (Interrupt.h) abandons them: status Interrupted, the rows all kept
-// (docs/OUTPUTS.md). Nothing is printed: progress goes to the callback,
-// warnings are returned.
+// Outputs (RunOutput::dir set) are written in docs/OUTPUTS.md's order
+// ("Output that survives"): config.ini first, the rows streamed to
+// timeseries.csv.part, then results.mat and metrics.json, and last the
+// rename to timeseries.csv; a stop request during the metrics abandons
+// them (status Interrupted, the rows kept). Nothing is printed: progress
+// goes to the callback, warnings are returned.
 
 #include <functional>
 #include <memory>
@@ -259,11 +254,6 @@ LoopColumns specimenColumns(const SpecimenDescription& specimen);
 /// standard models, which have no table controller.
 JsonObject designOf(const Config& cfg);
 
-/// A loop's stability margins as JSON (`margins` of `vrths design`):
-/// gain_db, phase_deg, delay_ms, sensitivity_peak_db and the crossover
-/// frequencies [Hz]; an infinite margin is null.
-JsonObject marginsJson(const LoopMargins& m);
-
 /// The stability margins of a case's table controller at its design, on the
 /// Eq. 5 model it knows (controllers/LoopAnalysis.h); ConfigError for the
 /// standard models and a controller without a single-table law.
@@ -274,10 +264,6 @@ LoopMargins designMarginsOf(const Case& c);
 /// ConfigError as designMarginsOf.
 double designNoiseOf(const Case& c);
 
-/// Number of the last sample of a run of `duration` at `rateHz`; a run
-/// shorter than one sample or longer than 1e8 samples is bad input on key.
-long lastSampleOf(double duration, double rateHz, const std::string& key, const std::string& value);
-
 /// Adds "interlock": {...} or "interrupted": {...} for a run that stopped
 /// early, "ended": {...} for one a peer ended as agreed (status ok).
 void addStopRecord(JsonObject& m, const std::optional<LoopStop>& stop);
@@ -286,17 +272,11 @@ void addStopRecord(JsonObject& m, const std::optional<LoopStop>& stop);
 /// speed_kmh, bridge_length_m, load, irregularity, bridge_frequencies_hz.
 void addVbiCaseFields(JsonObject& m, const Case& c);
 
-/// The track positions [m] a vbi run's wheels pass: from the rearmost
-/// axle's start (or the fade-in's start, TrackIrregularityParams::neededFirst)
-/// to the first axle's position one sample after the run's end (the last
-/// target).
-void trackRangeOf(const VbiParams& vbi, const TrackIrregularityParams& irregularity, double duration,
-                  double Ts, double& first, double& last);
-
-/// A vbi configuration's track profile z(x) (the window applied) over
-/// trackRangeOf at uniform spacing: the grid of a measured profile, else
-/// irregularity.min_wavelength / 30. What `vrths track` writes and a vbi run
-/// with irregularity writes beside itself (track_profile.csv).
+/// A vbi configuration's track profile z(x) (the window applied) over the
+/// positions its run's wheels pass, at uniform spacing: the grid of a
+/// measured profile, else irregularity.min_wavelength / 30. What `vrths
+/// track` writes and a vbi run with irregularity writes beside itself
+/// (track_profile.csv).
 struct TrackProfileSample {
     std::string kind;          ///< the irregularity key's value
     double spacing = 0;        ///< [m]

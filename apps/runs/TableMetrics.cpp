@@ -12,12 +12,28 @@ std::string tableColumn(const std::string& quantity, int table) {
     return quantity + "_" + std::to_string(table + 1);
 }
 
+void WorstTracking::add(int j, double j1, double j2, double j3) {
+    if (table < 0) table = j;
+    J1 = std::max(J1, j1);
+    if (j2 > J2) {
+        J2 = j2;
+        table = j;
+    }
+    J3 = std::max(J3, j3);
+}
+
+namespace {
+
+/// The specimen's top body (the highest level: the car body of both
+/// vehicles), or null for the bare table.
 const SpecimenBody* topBody(const SpecimenDescription& specimen) {
     const SpecimenBody* top = nullptr;
     for (const SpecimenBody& b : specimen.bodies)
         if (!top || b.level > top->level) top = &b;
     return top;
 }
+
+}  // namespace
 
 void addBodyPeaks(JsonObject& m, const SpecimenDescription& specimen, const PeakOf& peak) {
     const SpecimenBody* top = topBody(specimen);
@@ -115,72 +131,37 @@ void addTablesChirpMetrics(
     const auto peak = [&ts](const std::string& column) { return maxAbs(ts.get(column)); };
     addBodyPeaks(m, specimen, peak);
     addTablePeaks(m, columns, tables, peak);
-    const double inf = HUGE_VAL;
+    int i = int(chirp.table) - 1;  // the driven table, or the worst of all driven
     if (chirp.table == 0) {
         // Every table follows the chirp: its J1-J3, the worst of each.
         nlohmann::ordered_json per = nlohmann::ordered_json::array();
-        double J1 = -inf, J2 = -inf, J3 = -inf;
-        int worst = 0;
+        WorstTracking worst;
         for (int j = 0; j < tables; ++j) {
             const auto xm = ts.get(tableColumn("x_table", j)), xd = ts.get(tableColumn("x_ref", j));
-            nlohmann::ordered_json o;
-            o["table"] = j + 1;
-            o["J1_delay_ms"] = delayJ1(xm, xd, Ts, maxLag);
-            o["J2_nrms_percent"] = nrmsJ2(xm, xd);
-            o["J3_peak_percent"] = peakJ3(xm, xd);
-            J1 = std::max(J1, o["J1_delay_ms"].get<double>());
-            if (o["J2_nrms_percent"].get<double>() > J2) {
-                J2 = o["J2_nrms_percent"].get<double>();
-                worst = j;
-            }
-            J3 = std::max(J3, o["J3_peak_percent"].get<double>());
-            per.push_back(o);
+            const double J1 = delayJ1(xm, xd, Ts, maxLag), J2 = nrmsJ2(xm, xd), J3 = peakJ3(xm, xd);
+            per.push_back(nlohmann::ordered_json{
+                {"table", j + 1}, {"J1_delay_ms", J1}, {"J2_nrms_percent", J2}, {"J3_peak_percent", J3}});
+            worst.add(j, J1, J2, J3);
         }
-        m.set("J1_delay_ms", J1).set("J2_nrms_percent", J2).set("J3_peak_percent", J3);
-        m.set("worst_table", worst + 1);
+        m.set("J1_delay_ms", worst.J1).set("J2_nrms_percent", worst.J2).set("J3_peak_percent", worst.J3);
+        m.set("worst_table", worst.table + 1);
         m.set("tables_tracking", per);
-        const auto xm = ts.get(tableColumn("x_table", worst)), xd = ts.get(tableColumn("x_ref", worst));
-        fei(m, xm, xd);
-        m.set("max_abs_x_ref", maxAbs(xd)).set("max_abs_x_table", maxAbs(xm));
-        if (chirp.signal == ChirpSignal::Step) m.set("step", stepJson(stepResponseToReference(xm, xd, Ts)));
-        return;
+        i = worst.table;
     }
-    // One table driven: its tracking, and how much every other table moves.
-    const int i = int(chirp.table) - 1;
     const auto xi = ts.get(tableColumn("x_table", i)), xd = ts.get(tableColumn("x_ref", i));
-    m.set("J1_delay_ms", delayJ1(xi, xd, Ts, maxLag)).set("J2_nrms_percent", nrmsJ2(xi, xd));
-    m.set("J3_peak_percent", peakJ3(xi, xd)).set("worst_table", i + 1);
-    if (chirp.signal == ChirpSignal::Step) {
-        m.set("max_abs_x_ref", maxAbs(xd)).set("max_abs_x_table", maxAbs(xi));
-        m.set("step", stepJson(stepResponseToReference(xi, xd, Ts)));
-        // The step response of every other table: its peak and when, and
-        // where it ends (0 for the statically determinate car: a table's
-        // static offset loads no other, docs/MODEL.md 14.3).
-        JsonObject c;
-        c.set("driven_table", i + 1).set("signal", "step").set("step_m", chirp.amplitude);
-        c.set("final_x_table_m", xi.back());
-        nlohmann::ordered_json others = nlohmann::ordered_json::array();
-        for (int j = 0; j < tables; ++j) {
-            if (j == i) continue;
-            const auto xj = ts.get(tableColumn("x_table", j));
-            size_t at = 0;
-            for (size_t k = 0; k < xj.size(); ++k)
-                if (std::abs(xj[k]) > std::abs(xj[at])) at = k;
-            nlohmann::ordered_json o;
-            o["table"] = j + 1;
-            o["max_abs_x_table_m"] = std::abs(xj[at]);
-            o["peak_ratio"] = std::abs(xj[at]) / chirp.amplitude;
-            o["peak_time_s"] = double(at) * Ts;
-            o["final_x_table_m"] = xj.back();
-            others.push_back(o);
-        }
-        c.set("tables", others);
-        m.set("coupling", c);
-        return;
+    if (chirp.table > 0) {
+        m.set("J1_delay_ms", delayJ1(xi, xd, Ts, maxLag)).set("J2_nrms_percent", nrmsJ2(xi, xd));
+        m.set("J3_peak_percent", peakJ3(xi, xd)).set("worst_table", i + 1);
     }
-    fei(m, xi, xd);
+    const bool step = chirp.signal == ChirpSignal::Step;
+    if (chirp.table == 0 || !step) fei(m, xi, xd);
     m.set("max_abs_x_ref", maxAbs(xd)).set("max_abs_x_table", maxAbs(xi));
-    // Bands of the sweep: equal time slices, each named by its mean frequency.
+    if (step) m.set("step", stepJson(stepResponseToReference(xi, xd, Ts)));
+    if (chirp.table == 0) return;
+    // How much every other table moves. A step: its peak and when, and where
+    // it ends (0 for the statically determinate car: a table's static offset
+    // loads no other, docs/MODEL.md 14.3). A sweep: the peak and RMS ratios,
+    // also per band (equal time slices, each named by its mean frequency).
     const size_t bands = 10, n = xi.size() / bands;
     std::vector<double> bandHz;
     for (size_t b = 0; b < bands; ++b) {
@@ -194,19 +175,33 @@ void addTablesChirpMetrics(
         return std::sqrt(s / double(count));
     };
     JsonObject c;
-    c.set("driven_table", i + 1).set("band_frequency_hz", bandHz);
+    c.set("driven_table", i + 1);
+    if (step)
+        c.set("signal", "step").set("step_m", chirp.amplitude).set("final_x_table_m", xi.back());
+    else
+        c.set("band_frequency_hz", bandHz);
     nlohmann::ordered_json others = nlohmann::ordered_json::array();
     for (int j = 0; j < tables; ++j) {
         if (j == i) continue;
         const auto xj = ts.get(tableColumn("x_table", j));
         nlohmann::ordered_json o;
         o["table"] = j + 1;
-        o["max_abs_x_table_m"] = maxAbs(xj);
-        o["peak_ratio"] = maxAbs(xj) / maxAbs(xi);
-        o["rms_ratio"] = rms(xj, 0, xj.size()) / rms(xi, 0, xi.size());
-        std::vector<double> band;
-        for (size_t b = 0; b < bands; ++b) band.push_back(rms(xj, b * n, n) / rms(xi, b * n, n));
-        o["band_rms_ratio"] = band;
+        if (step) {
+            size_t at = 0;
+            for (size_t k = 0; k < xj.size(); ++k)
+                if (std::abs(xj[k]) > std::abs(xj[at])) at = k;
+            o["max_abs_x_table_m"] = std::abs(xj[at]);
+            o["peak_ratio"] = std::abs(xj[at]) / chirp.amplitude;
+            o["peak_time_s"] = double(at) * Ts;
+            o["final_x_table_m"] = xj.back();
+        } else {
+            o["max_abs_x_table_m"] = maxAbs(xj);
+            o["peak_ratio"] = maxAbs(xj) / maxAbs(xi);
+            o["rms_ratio"] = rms(xj, 0, xj.size()) / rms(xi, 0, xi.size());
+            std::vector<double> band;
+            for (size_t b = 0; b < bands; ++b) band.push_back(rms(xj, b * n, n) / rms(xi, b * n, n));
+            o["band_rms_ratio"] = band;
+        }
         others.push_back(o);
     }
     c.set("tables", others);

@@ -8,6 +8,7 @@
 // comes from the whole series or from its windows (metrics.window), so
 // the same code serves a run whose rows are gone (metrics.keep_series = off).
 
+#include <cmath>
 #include <functional>
 #include <string>
 #include <vector>
@@ -43,9 +44,13 @@ private:
     size_t m_tables;
 };
 
-/// The specimen's top body (the highest level: the car body of both
-/// vehicles), or null for the bare table.
-const SpecimenBody* topBody(const SpecimenDescription& specimen);
+/// The worst of several tables' J1-J3: the largest of each, and the table
+/// (0-based) of the largest J2 (the first one added while none is larger).
+struct WorstTracking {
+    double J1 = -HUGE_VAL, J2 = -HUGE_VAL, J3 = -HUGE_VAL;
+    int table = -1;
+    void add(int j, double j1, double j2, double j3);
+};
 
 /// The top body's peaks: max_carbody_acceleration_m_s2 and, when it
 /// pitches, max_carbody_pitch_acceleration_rad_s2 and max_carbody_pitch_rad.
