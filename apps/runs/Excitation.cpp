@@ -98,16 +98,33 @@ std::vector<double> excitationSamples(ExcitationKind kind, const ExcitationParam
     return x;
 }
 
-double ExcitationReference::at(long k) const {
-    return m_samples.empty() ? 0.0 : m_samples[size_t(std::clamp(k, 0L, long(m_samples.size()) - 1))];
-}
+namespace {
 
-double ExcitationReference::reference(long k, double, const Measurement&) { return driven(0) ? at(k) : 0.0; }
+/// The excitation as a reference source of `tables` tables: x_e[k] at
+/// sample k (the last value beyond the end) for every table (table = 0) or
+/// for table `table` (1-based) alone, 0 for the others.
+class ExcitationReference : public ReferenceSource {
+public:
+    ExcitationReference(std::vector<double> samples, size_t tables, long table)
+        : m_samples(std::move(samples)), m_tables(tables), m_table(table) {}
+    double reference(long k, double, const Measurement&) override { return driven(0) ? at(k) : 0.0; }
+    size_t channels() const override { return m_tables; }
+    void references(long k, double, const Measurement*, double* xr) override {
+        const double x = at(k);
+        for (size_t j = 0; j < m_tables; ++j) xr[j] = driven(j) ? x : 0.0;
+    }
 
-void ExcitationReference::references(long k, double, const Measurement*, double* xr) {
-    const double x = at(k);
-    for (size_t j = 0; j < m_tables; ++j) xr[j] = driven(j) ? x : 0.0;
-}
+private:
+    bool driven(size_t j) const { return m_table == 0 || size_t(m_table) == j + 1; }
+    double at(long k) const {
+        return m_samples.empty() ? 0.0 : m_samples[size_t(std::clamp(k, 0L, long(m_samples.size()) - 1))];
+    }
+    std::vector<double> m_samples;
+    size_t m_tables;
+    long m_table;
+};
+
+}  // namespace
 
 Config excitationCaseConfig(const Config& cfg) {
     const ExcitationParams p = ExcitationParams::fromConfig(cfg);  // validates the excite.* keys first

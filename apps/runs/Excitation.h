@@ -21,7 +21,6 @@
 #include "Run.h"
 #include "models/Config.h"
 #include "models/ParamList.h"
-#include "models/Signals.h"
 
 namespace vrths {
 
@@ -46,25 +45,6 @@ struct ExcitationParams {
 /// The samples x_e[0..n) of an excitation at sample period Ts [s].
 std::vector<double> excitationSamples(ExcitationKind kind, const ExcitationParams& p, long n, double Ts,
                                       unsigned long seed);
-
-/// The excitation as a reference source of `tables` tables: x_e[k] at
-/// sample k (the last value beyond the end) for every table (table = 0) or
-/// for table `table` (1-based) alone, 0 for the others.
-class ExcitationReference : public ReferenceSource {
-public:
-    explicit ExcitationReference(std::vector<double> samples, size_t tables = 1, long table = 0)
-        : m_samples(std::move(samples)), m_tables(tables), m_table(table) {}
-    double reference(long k, double, const Measurement&) override;
-    size_t channels() const override { return m_tables; }
-    void references(long k, double t, const Measurement* y, double* xr) override;
-
-private:
-    bool driven(size_t j) const { return m_table == 0 || size_t(m_table) == j + 1; }
-    double at(long k) const;
-    std::vector<double> m_samples;
-    size_t m_tables;
-    long m_table;
-};
 
 /// The chirp case's configuration for an excitation test: cfg with
 /// chirp.duration, chirp.f0, chirp.f1, chirp.table set from the excite.*
