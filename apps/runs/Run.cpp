@@ -147,23 +147,19 @@ void addStopRecord(JsonObject& m, const std::optional<LoopStop>& stop) {
         s.set("by", stop->reason).set("sample", stop->sample).set("time_s", stop->time);
         s.set("message", stop->message);
         m.set("ended", s);
-        return;
-    }
-    if (stop->status == RunStatus::Interrupted) {
-        s.set("signal", stop->reason)
-            .set("during", "run")
-            .set("sample", stop->sample)
-            .set("time_s", stop->time);
+    } else if (stop->status == RunStatus::Interrupted) {
+        s.set("signal", stop->reason).set("during", "run").set("sample", stop->sample);
+        s.set("time_s", stop->time);
         m.set("interrupted", s);
-        return;
+    } else {
+        s.set("limit", stop->reason);
+        if (!stop->quantity.empty()) s.set("quantity", stop->quantity);
+        s.set("sample", stop->sample).set("time_s", stop->time);
+        if (!stop->quantity.empty()) s.set("value", stop->value);  // null when not finite
+        if (std::isfinite(stop->threshold)) s.set("threshold", stop->threshold);
+        s.set("message", stop->message);
+        m.set("interlock", s);
     }
-    s.set("limit", stop->reason);
-    if (!stop->quantity.empty()) s.set("quantity", stop->quantity);
-    s.set("sample", stop->sample).set("time_s", stop->time);
-    if (!stop->quantity.empty()) s.set("value", stop->value);  // null when not finite
-    if (std::isfinite(stop->threshold)) s.set("threshold", stop->threshold);
-    s.set("message", stop->message);
-    m.set("interlock", s);
 }
 
 void addVbiCaseFields(JsonObject& m, const Case& c) {
@@ -517,19 +513,15 @@ LoopResult Case::runLoop(VbiModel model, const PlantParams& simulated, CsvStream
     // model's track, or the bridge substructure (the caller's, or the
     // simulated specimen's: its interface force uses the simulated masses).
     std::unique_ptr<ReferenceSource> own;
-    ReferenceSource* reference = nullptr;
-    if (m_command == CaseCommand::Chirp) {
-        if (!hooks.reference) own = std::make_unique<TablesChirp>(m_chirp, N);
-        reference = hooks.reference ? hooks.reference : own.get();
-    } else if (model == VbiModel::Standard) {
+    if (m_command == CaseCommand::Chirp && !hooks.reference)
+        own = std::make_unique<TablesChirp>(m_chirp, N);
+    else if (model == VbiModel::Standard)
         own = std::make_unique<StandardTrack>(N);
-        reference = own.get();
-    } else {
-        if (model == VbiModel::StandardSampled || !hooks.substructure)
-            own = std::make_unique<VbiSubstructure>(m_vbi.bridge, m_vbi.vbi, simulated, m_vbi.irregularity,
-                                                    m_engine.samplePeriod());
-        reference = own ? own.get() : hooks.substructure;
-    }
+    else if (m_command == CaseCommand::Vbi && (model == VbiModel::StandardSampled || !hooks.substructure))
+        own = std::make_unique<VbiSubstructure>(m_vbi.bridge, m_vbi.vbi, simulated, m_vbi.irregularity,
+                                                m_engine.samplePeriod());
+    // Case::run admits a reference to a chirp case only, a substructure to a vbi case only.
+    ReferenceSource* reference = own ? own.get() : hooks.reference ? hooks.reference : hooks.substructure;
     // The standard models have ideal sensors; the continuous one has no
     // table and so no limits (it is the reference solution); numerical
     // checks and stop requests stay.
@@ -569,13 +561,10 @@ void syncToDisk(const std::string& path) {
     ::close(fd);
 }
 
-/// A run evaluated window by window (metrics.window; docs/MODEL.md section
-/// 9): each window's criteria (chirp runs: J1-J3 and the mean positions;
-/// vbi runs: the table's mean and peak; on numbered tables each tracked
-/// table's under "tables", the worst J1-J3 at the window's top), and for the
-/// whole run the peaks of the named columns and (chirp) each tracked
-/// table's J2 and J3 merged from the windows' moments, which is what a run
-/// with metrics.keep_series = off reports, its rows being gone.
+/// A run evaluated window by window (metrics.window; docs/OUTPUTS.md and
+/// MODEL.md section 9): each window's criteria, and for the whole run the
+/// peaks of the columns and (chirp) each tracked table's J2 and J3 merged
+/// from the windows, what a run with metrics.keep_series = off reports.
 class RunWindows {
 public:
     /// tracked: the tables evaluated (0-based; a chirp with chirp.table = i: i - 1 alone).
@@ -804,9 +793,6 @@ struct CaseExecution {
         return all;
     }
 
-    /// A run owns its outputs' names: what an earlier run left there under
-    /// them (a killed run's .part, a comparison's standard/, frames) goes
-    /// first, so the directory never mixes two runs. Other files stay.
     void writeInputs() {
         std::error_code ec;
         dirExisted = fs::exists(dir, ec);

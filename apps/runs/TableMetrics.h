@@ -67,28 +67,20 @@ void addTablePeaks(JsonObject& m, const LoopColumns& columns, int tables, const 
 void addVbiPeaks(JsonObject& m, const SpecimenDescription& specimen, const LoopColumns& columns, int tables,
                  int spans, const PeakOf& peak, const HasColumn& has);
 
-/// Per-table J1-J3 of a chirp run on numbered tables and their worst;
-/// with chirp.table = i the coupling: every other table's response against
-/// table i's (peak and RMS ratios, and the RMS ratio per band of the
-/// sweep; for chirp.signal = step each one's peak against the step, its
-/// time and its final value; a step also gives "step", the step response of
-/// the driven table, or of the worst with chirp.table = 0:
-/// models/StepMetrics.h). Adds the body's and tables' peaks, "tables_tracking"
-/// (or "coupling"), the worst J1-J3 as J1_delay_ms, J2_nrms_percent,
-/// J3_peak_percent and the FEI of the worst table (fei: the FEI of x_table
-/// against x_ref, which may throw for a run without the chirp's band).
+/// A chirp run's metrics on numbered tables (docs/OUTPUTS.md): the body's
+/// and tables' peaks, the worst J1-J3 and worst_table, of the driven (or
+/// worst) table the FEI (none for a driven step) and a step's "step", and
+/// "tables_tracking" or, with chirp.table = i, "coupling". fei: the FEI of
+/// x_table against x_ref, which may throw for a run without the chirp's band.
 void addTablesChirpMetrics(
     JsonObject& m, const TimeSeries& ts, const SpecimenDescription& specimen, const LoopColumns& columns,
     int tables, const ChirpParams& chirp, double Ts, double maxLag,
     const std::function<void(JsonObject&, const std::vector<double>&, const std::vector<double>&)>& fei);
 
-/// The run against its standard model, table by table: each table's
-/// wheel-set (platen) NRMS and peak errors and delay of x_table and the
-/// standard model's peak. The one table's go into `standard` (the
-/// comparison's object) as they are; numbered tables' as "tables", their
-/// worst and the top body's bounce (and pitch) acceleration errors. The
-/// worst wheel-set errors also at the top of m (wheelset_nrms_error_percent,
-/// wheelset_peak_error_percent).
+/// The run against its standard model, table by table (docs/OUTPUTS.md,
+/// "standard"): the one table's figures go into `standard` as they are,
+/// numbered tables' as "tables" with their worst and the top body's
+/// errors; the worst wheel-set errors also at the top of m.
 void addStandardComparison(JsonObject& m, JsonObject& standard, const TimeSeries& ts,
                            const TimeSeries& reference, const SpecimenDescription& specimen,
                            const LoopColumns& columns, int tables, double Ts, double maxLag);
