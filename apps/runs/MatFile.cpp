@@ -10,12 +10,11 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <memory>
 #include <set>
 #include <stdexcept>
 
 #include "models/Files.h"
-#include "models/Numbers.h"
+#include "models/Text.h"
 #include "models/TimeSeries.h"
 
 namespace fs = std::filesystem;
@@ -30,48 +29,16 @@ namespace {
 
 // MATLAB's and Octave's keywords: neither takes one as a variable or field name.
 const std::set<std::string>& keywords() {
-    static const std::set<std::string> k{"break",
-                                         "case",
-                                         "catch",
-                                         "classdef",
-                                         "continue",
-                                         "do",
-                                         "else",
-                                         "elseif",
-                                         "end",
-                                         "end_try_catch",
-                                         "end_unwind_protect",
-                                         "endclassdef",
-                                         "endenumeration",
-                                         "endevents",
-                                         "endfor",
-                                         "endfunction",
-                                         "endif",
-                                         "endmethods",
-                                         "endparfor",
-                                         "endproperties",
-                                         "endspmd",
-                                         "endswitch",
-                                         "endwhile",
-                                         "enumeration",
-                                         "events",
-                                         "for",
-                                         "function",
-                                         "global",
-                                         "if",
-                                         "methods",
-                                         "otherwise",
-                                         "parfor",
-                                         "persistent",
-                                         "properties",
-                                         "return",
-                                         "spmd",
-                                         "switch",
-                                         "try",
-                                         "until",
-                                         "unwind_protect",
-                                         "unwind_protect_cleanup",
-                                         "while"};
+    static const std::set<std::string> k = [] {
+        const std::vector<std::string> words = split(
+            "break case catch classdef continue do else elseif end end_try_catch end_unwind_protect "
+            "endclassdef endenumeration endevents endfor endfunction endif endmethods endparfor "
+            "endproperties endspmd endswitch endwhile enumeration events for function global if methods "
+            "otherwise parfor persistent properties return spmd switch try until unwind_protect "
+            "unwind_protect_cleanup while",
+            ' ');
+        return std::set<std::string>(words.begin(), words.end());
+    }();
     return k;
 }
 
