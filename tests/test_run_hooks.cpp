@@ -4,7 +4,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <mutex>
 #include <stdexcept>
 
 #include "TestSupport.h"
@@ -104,7 +103,7 @@ TEST(RunHooks, HooksWhereTheCaseHasNoPlaceForThemAreBadInput) {
     EXPECT_THROW(Case::vbi(cfg).run({}, {}, reference), ConfigError);
 }
 
-TEST(Batch, RunCasesKeepsTheOrderAndGivesTheSingleRunsResults) {
+TEST(Batch, ParallelForRunsEachCaseOnceAndGivesTheSingleRunsResults) {
     std::vector<Case> cases;
     for (const char* law : {"none", "outer", "drc"}) {
         Config cfg = shortChirp(law);
@@ -114,14 +113,14 @@ TEST(Batch, RunCasesKeepsTheOrderAndGivesTheSingleRunsResults) {
     Config trips = shortChirp("drc");
     trips.set("limits.force", "1");
     cases.push_back(Case::chirp(trips));
-    size_t done = 0;
-    std::mutex m;
-    const auto results = runCases(cases, 2, {}, [&](size_t, const RunResult&) {
-        std::lock_guard<std::mutex> lock(m);
-        ++done;
+    std::vector<RunResult> results(cases.size());
+    std::vector<int> calls(cases.size(), 0);
+    parallelFor(cases.size(), 2, [&](size_t i) {
+        results[i] = cases[i].run();
+        ++calls[i];
+        return true;
     });
-    ASSERT_EQ(results.size(), cases.size());
-    EXPECT_EQ(done, cases.size());
+    EXPECT_EQ(calls, std::vector<int>(cases.size(), 1));
     for (size_t i = 0; i < 3; ++i) {
         EXPECT_EQ(results[i].status, RunStatus::Ok);
         EXPECT_EQ(results[i].series().get("x_table"), cases[i].run().series().get("x_table"));

@@ -185,7 +185,11 @@ TEST(TrackCleanStart, NoControllerTripsAtTheStartAndThePeakErrorIsOnTheTrack) {
                 cases.push_back(Case::vbi(shortVbi(c, irr, seed), true));
                 names.push_back(std::string(irr) + " " + c + " seed " + std::to_string(seed));
             }
-    const std::vector<RunResult> results = runCases(cases, 0);
+    std::vector<RunResult> results(cases.size());
+    parallelFor(cases.size(), 0, [&](size_t i) {
+        results[i] = cases[i].run();
+        return true;
+    });
     double worstRatio = 0;
     for (size_t i = 0; i < results.size(); ++i) {
         const RunResult& r = results[i];

@@ -3,12 +3,13 @@
 #include <sched.h>
 
 #include <algorithm>
-#include <atomic>
 #include <exception>
 #include <mutex>
 #include <thread>
+#include <vector>
 
 #include "controllers/loop/Interrupt.h"
+#include "models/Config.h"
 
 namespace vrths {
 
@@ -58,36 +59,6 @@ void parallelFor(size_t n, int workers, const std::function<bool(size_t)>& task)
     work();
     for (auto& t : pool) t.join();
     if (failure) std::rethrow_exception(failure);
-}
-
-std::vector<RunResult> runCases(const std::vector<Case>& cases, int workers,
-                                const std::vector<RunOutput>& outputs,
-                                const std::function<void(size_t, const RunResult&)>& onDone) {
-    std::vector<RunResult> results(cases.size());
-    std::vector<char> ran(cases.size(), 0);
-    parallelFor(cases.size(), workers, [&](size_t i) {
-        RunResult& r = results[i];
-        try {
-            r = cases[i].run(i < outputs.size() ? outputs[i] : RunOutput{});
-        } catch (const std::exception& e) {
-            r.command = commandName(cases[i].command());
-            r.status = RunStatus::Error;
-            r.message = e.what();
-        }
-        ran[i] = 1;
-        if (onDone) onDone(i, r);
-        return true;
-    });
-    // The cases a stop request kept from starting.
-    for (size_t i = 0; i < cases.size(); ++i) {
-        if (ran[i]) continue;
-        RunResult& r = results[i];
-        r.command = commandName(cases[i].command());
-        r.status = RunStatus::Interrupted;
-        r.message = "not run: interrupted by " + signalName(interruptSignal());
-        if (onDone) onDone(i, r);
-    }
-    return results;
 }
 
 }  // namespace vrths
