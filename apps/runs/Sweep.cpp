@@ -15,7 +15,6 @@
 #include <sstream>
 
 #include "Batch.h"
-#include "MatFile.h"
 #include "bridge/BridgeParams.h"
 #include "bridge/VbiParams.h"
 #include "controllers/Controller.h"
@@ -40,10 +39,6 @@ std::string recordText(const std::string& path) {
         return "";
     }
 }
-
-/// PATH.part, synced and renamed: readers never see a half-written file, and
-/// a write that fails (a full disk) is an error naming the file (exit 1).
-void writeFile(const std::string& path, const std::string& text) { writeFileAtomically(path, text); }
 
 /// Checks of a case beyond single keys: the controller exists, a standard
 /// model only for vbi, vbi's bridge and run parameters.
@@ -142,6 +137,14 @@ bool fileSystemOf(const std::string& path, struct statvfs& vfs) {
         if (!p.has_relative_path()) return false;
         p = p.parent_path();
     }
+}
+
+/// Whether every case's value of axis a is a number (a double column of
+/// results.mat, a table of its own in summary.md).
+bool isNumericAxis(const Study& s, size_t a) {
+    for (const auto& values : s.cases)
+        if (!readReal(values[a])) return false;
+    return true;
 }
 
 double median(std::vector<double> v) {
@@ -261,7 +264,7 @@ void Sweep::createDirectory(const std::string& studyFile) const {
     std::error_code ec;
     fs::create_directories(writesCaseDirs() ? dir + "/cases" : dir, ec);
     if (ec || !fs::is_directory(dir)) throw ConfigError("out", dir, "cannot create the directory");
-    if (!studyFile.empty()) writeFile(dir + "/study.ini", readFile(studyFile, "study"));
+    if (!studyFile.empty()) writeFileAtomically(dir + "/study.ini", readFile(studyFile, "study"));
 }
 
 bool Sweep::loadFinished(size_t c) {
@@ -273,12 +276,13 @@ bool Sweep::loadFinished(size_t c) {
         return false;
     CaseRecord r;
     try {
+        const std::string metrics = recordText(d + "/metrics.json");
         std::string status;
-        flattenMetrics(recordText(d + "/metrics.json"), &status);  // complete JSON with a status
+        flattenMetrics(metrics, &status);  // complete JSON with a status
         if (!statusFromName(status)) return false;
         const auto sweepRecord = flattenMetrics(recordText(d + "/sweep.json"));
         if (!sweepRecord.count("exit_code")) return false;
-        r = recordOf(recordText(d + "/metrics.json"), ExitStatus(recordedExitCode(sweepRecord, "exit_code")));
+        r = recordOf(metrics, ExitStatus(recordedExitCode(sweepRecord, "exit_code")));
     } catch (const std::exception&) {
         return false;  // half-written: run again
     }
@@ -304,7 +308,7 @@ void Sweep::prepareCase(size_t c) const {
     std::error_code ec;
     fs::remove_all(d, ec);
     fs::create_directories(d);
-    writeFile(d + "/case.ini", caseIni(c));
+    writeFileAtomically(d + "/case.ini", caseIni(c));
 }
 
 void Sweep::prepareOnWorker(size_t c) const {
@@ -349,7 +353,7 @@ CaseOutcome Sweep::runInProcess(size_t c) {
         result->command = commandName(m_study.command);
         result->message = e.what();
     }
-    if (keep && !log.empty()) writeFile(d + "/log.txt", log);
+    if (keep && !log.empty()) writeFileAtomically(d + "/log.txt", log);
     CaseOutcome o = record(c, code, 0, text);
     if (text.empty()) {  // it did not run: its result is the record
         result->status = m_records[c].status;
@@ -420,7 +424,7 @@ CaseOutcome Sweep::record(size_t c, ExitStatus code, int signal, const std::stri
     r.exitCode = code;
     if (keepsCaseFiles()) {
         const std::string d = caseDir(c);
-        if (!ok) writeFile(d + "/metrics.json", kept);
+        if (!ok) writeFileAtomically(d + "/metrics.json", kept);
         // The exit code is kept next to the metrics (resumed sweeps read it back).
         sweepRecord(code, ok ? 0 : signal).write(d + "/sweep.json");
     }
@@ -437,8 +441,8 @@ void Sweep::recordReport(size_t c, ExitStatus code, const std::string& metricsTe
     const std::string d = caseDir(c);
     if (keepsCaseFiles() && !fs::exists(d + "/metrics.json")) {  // another machine's file system
         fs::create_directories(d);
-        writeFile(d + "/case.ini", caseIni(c));
-        writeFile(d + "/metrics.json", metricsText);
+        writeFileAtomically(d + "/case.ini", caseIni(c));
+        writeFileAtomically(d + "/metrics.json", metricsText);
         sweepRecord(code, r.signal).write(d + "/sweep.json");
     }
     m_records[c] = std::move(r);
@@ -456,44 +460,39 @@ std::map<std::string, int> Sweep::statusCounts() const {
     return counts;
 }
 
-void Sweep::writeResultsMat(const std::set<std::string>& metricNames) const {
-    // results.csv's columns, in its order: text where results.csv has text.
+std::vector<MatColumn> Sweep::resultColumns(const std::set<std::string>& metricNames) const {
+    // Each column's text as results.csv has it (`text`, else the number's)
+    // and, unless it is a text column of results.mat, its numbers (NaN: none;
+    // a metric is never NaN, flattenNumeric keeps finite numbers only).
     std::vector<MatColumn> columns;
-    const auto textColumn = [&](const std::string& name, const std::function<std::string(size_t)>& value) {
-        MatColumn col{name, true, {}, {}};
-        for (size_t c = 0; c < m_records.size(); ++c) col.text.push_back(value(c));
+    const auto add = [&](const std::string& name, const std::function<std::string(size_t)>& text,
+                         const std::function<double(size_t)>& number = {}) {
+        MatColumn col{name, !number, {}, {}};
+        for (size_t c = 0; c < m_records.size(); ++c) {
+            const double x = number ? number(c) : NAN;
+            col.text.push_back(text ? text(c) : std::isnan(x) ? std::string() : formatTable(x));
+            if (number) col.numbers.push_back(x);
+        }
         columns.push_back(std::move(col));
     };
-    textColumn("case", [this](size_t c) { return caseId(c); });
+    add("case", [this](size_t c) { return caseId(c); });
     for (size_t a = 0; a < m_study.axes.size(); ++a) {
-        // A numeric axis (every value a number) is a double column, else text.
-        MatColumn col{m_study.axes[a].key, false, {}, {}};
-        for (size_t c = 0; c < m_records.size() && !col.isText; ++c) {
-            const std::optional<double> x = readReal(m_study.cases[c][a]);
-            if (x)
-                col.numbers.push_back(*x);
-            else
-                col.isText = true;
-        }
-        if (col.isText) {
-            col.numbers.clear();
-            for (size_t c = 0; c < m_records.size(); ++c) col.text.push_back(m_study.cases[c][a]);
-        }
-        columns.push_back(std::move(col));
+        const auto text = [&](size_t c) { return m_study.cases[c][a]; };
+        if (isNumericAxis(m_study, a))
+            add(m_study.axes[a].key, text, [&](size_t c) { return *readReal(m_study.cases[c][a]); });
+        else
+            add(m_study.axes[a].key, text);
     }
-    textColumn("status", [this](size_t c) { return std::string(statusName(m_records[c].status)); });
-    MatColumn exit{"exit_code", false, {}, {}};
-    for (const auto& r : m_records) exit.numbers.push_back(double(int(r.exitCode)));
-    columns.push_back(std::move(exit));
-    for (const auto& n : metricNames) {
-        MatColumn col{n, false, {}, {}};
-        for (const auto& r : m_records) {
-            const auto it = r.metrics.find(n);
-            col.numbers.push_back(it != r.metrics.end() ? it->second : NAN);
-        }
-        columns.push_back(std::move(col));
-    }
-    writeTableMat(m_out.dir + "/" + kMatFileName, columns);
+    add("status", [this](size_t c) { return std::string(statusName(m_records[c].status)); });
+    add(
+        "exit_code", [this](size_t c) { return std::to_string(int(m_records[c].exitCode)); },
+        [this](size_t c) { return double(int(m_records[c].exitCode)); });
+    for (const auto& n : metricNames)
+        add(n, {}, [&](size_t c) {
+            const auto it = m_records[c].metrics.find(n);
+            return it != m_records[c].metrics.end() ? it->second : NAN;
+        });
+    return columns;
 }
 
 void Sweep::writeTables(const std::string& title) const {
@@ -502,26 +501,15 @@ void Sweep::writeTables(const std::string& title) const {
     std::set<std::string> names;
     for (const auto& r : m_records)
         for (const auto& [k, v] : r.metrics) names.insert(k);
+    const std::vector<MatColumn> columns = resultColumns(names);
     std::ostringstream csv;
-    csv << "case";
-    for (const auto& a : m_study.axes) csv << "," << csvField(a.key);
-    csv << ",status,exit_code";
-    for (const auto& n : names) csv << "," << csvField(n);
-    csv << "\n";
-    for (size_t c = 0; c < m_records.size(); ++c) {
-        const auto& r = m_records[c];
-        csv << caseId(c);
-        for (const auto& v : m_study.cases[c]) csv << "," << csvField(v);
-        csv << "," << statusName(r.status) << "," << int(r.exitCode);
-        for (const auto& n : names) {
-            csv << ",";
-            const auto it = r.metrics.find(n);
-            if (it != r.metrics.end()) csv << formatTable(it->second);
-        }
+    for (size_t c = 0; c <= m_records.size(); ++c) {  // the header, then a row per case
+        for (size_t i = 0; i < columns.size(); ++i)
+            csv << (i ? "," : "") << csvField(c == 0 ? columns[i].name : columns[i].text[c - 1]);
         csv << "\n";
     }
-    writeFile(m_out.dir + "/results.csv", csv.str());
-    if (m_out.mat) writeResultsMat(names);
+    writeFileAtomically(m_out.dir + "/results.csv", csv.str());
+    if (m_out.mat) writeTableMat(m_out.dir + "/" + kMatFileName, columns);
 
     // Main metrics present in this sweep.
     const std::vector<std::string> candidates{"max_midspan_deflection_m_max",
@@ -574,11 +562,7 @@ void Sweep::writeTables(const std::string& title) const {
     // Per numeric axis: min/median/max of the main metrics per axis value.
     for (size_t a = 0; a < m_study.axes.size(); ++a) {
         const auto& axis = m_study.axes[a];
-        bool numeric = true;
-        for (size_t c = 0; c < m_study.cases.size() && numeric; ++c) {
-            numeric = readReal(m_study.cases[c][a]).has_value();
-        }
-        if (!numeric || main.empty()) continue;
+        if (main.empty() || !isNumericAxis(m_study, a)) continue;
         std::map<double, std::vector<size_t>> byValue;
         for (size_t c = 0; c < m_study.cases.size(); ++c)
             byValue[*readReal(m_study.cases[c][a])].push_back(c);
@@ -607,7 +591,7 @@ void Sweep::writeTables(const std::string& title) const {
             md << "\n";
         }
     }
-    writeFile(m_out.dir + "/summary.md", md.str());
+    writeFileAtomically(m_out.dir + "/summary.md", md.str());
 }
 
 void runSweepCases(Sweep& sweep, const std::vector<size_t>& which, int workers,

@@ -6,74 +6,16 @@
 // plumbing) and Python's vrths.sweep both stand on it, so the same study
 // gives the same results.csv and summary.md either way.
 //
-// Study file (INI), read by readStudy (Study.h):
-//   [base]    any config keys, the same for every case (`controller = drc`)
-//   [axes]    the keys to vary, each a comma list (`controller = outer,drc`)
-//             or a range a:b[:step] (`run.speed_kmh = 200:400:10`; the step
-//             defaults to 1, the range includes b when it lands on it);
-//             a list-valued key separates its values by ';'
-//             (`vehicle.masses = 514,4223.25; 600,4223.25`), and so may any key
-//   [linked]  keys that follow an axis (`table.scale = tables: 8,4,2`): in
-//             each case the value at the place of that axis's value (Study.h)
-//   [sweep]   mode = grid|random       grid: every combination, the first
-//                                      axis varying slowest; random: `samples`
-//                                      cases, each axis drawn independently
-//             samples = N              random mode: number of cases
-//             seed = S                 random mode: seed of the draws
-//             command = vbi|chirp      the command each case runs (default vbi)
-//             compare_standard = on|off  vbi: also run the standard model (off)
-//   In random mode a list or a stepped range is drawn uniformly from its
-//   values; a range a:b without a step is uniform on [a, b] (an integer key:
-//   on the integers a..b).
-//
-// A case's configuration, the one composition: the built-in defaults, then
-// the base (`vrths sweep --config FILE` and the keys on its command line,
-// none the study sets itself; Python's base configuration), then
-// [base], then the case's axis values and linked values (Study::caseValues). Every case's configuration is
-// composed and checked when the Sweep is made, before anything is written
-// (each key's value, the controller, a standard model only for vbi, vbi's
-// bridge and train): a ConfigError naming the case (exit 2). What only the
-// run itself checks (Case, Run.h) makes the case "bad-input" when it runs.
-//
-// Case c is `caseId(c)` (its number, zero-padded to at least 4 digits) and
-// lives in DIR/cases/<id>: case.ini (its parameters: the command, [base] and
-// its axis values; compared on a resume), the run's own files (config.ini,
-// metrics.json, and with sweep.save = all timeseries.csv), log.txt (the
-// warnings and errors it printed), sweep.json ({"exit_code": N}, written
-// last: it marks the case finished). A case that throws is recorded as
-// bad-input (a ConfigError, exit_code 2) or error (any other exception,
-// exit_code 1), one that trips an interlock as interlock (exit_code 3), one
-// whose own process a signal ended (run by the CLI with --isolate) as
-// crashed (exit_code 128 + the signal, with "signal" and "signal_name" in
-// its sweep.json and metrics.json); either way the sweep goes on. For a case
-// without metrics of its own the sweep writes its metrics.json:
-// {"status": ..., "sweep_exit_code": N[, "signal": S, "signal_name": ...]}.
-//
-// What is kept, key sweep.save (in [base], the base, or on the CLI's command
-// line, which wins; it is not part of a case's parameters):
-//   summary   DIR/results.csv, DIR/summary.md and DIR/study.ini only
-//   metrics   (default) also each case's directory as above, without its
-//             timeseries.csv
-//   all       also each case's timeseries.csv (and standard/timeseries.csv)
-// Resume: a case whose directory holds a complete metrics.json (not of an
-// interrupted run) and sweep.json for the same parameters (case.ini), and
-// with `all` its timeseries.csv, is finished: a sweep started again runs only
-// the others (their directories emptied first). With `summary` nothing of a
-// case is kept, so every case runs again.
-//
-// Outputs: DIR/results.csv (one row per case, sorted by case id: case, the
-// axis values, status, exit_code, then every numeric metric in a fixed,
-// sorted column order; nested objects flattened as `standard.x`, short
-// arrays of numbers as `name_1..name_K` plus `name_max`, an array's other
-// elements as `name_i.x` (the car's `standard.tables_2.wheelset_nrms_error_percent`,
-// table 2's); the values are read back from
-// each case's metrics.json text however it ran), DIR/summary.md (counts per
-// status, the table of the main metrics, and for each numeric axis the
-// min/median/max of the main metrics per axis value), and with
-// SweepOutput::mat DIR/results.mat: results.csv's columns for MATLAB/Octave
-// (MatFile.h). output.mat on the sweep's command line asks for that table
-// only; in [base] or --config FILE it is every case's key too, so each case
-// writes its own results.mat as well.
+// The study file, a case's configuration (the defaults, the base: `vrths
+// sweep --config FILE` and the keys on its command line, or Python's base;
+// then [base], then the case's axis and linked values: caseConfig), what
+// sweep.save keeps, a case's directory DIR/cases/<id> and its records, the
+// resume, results.csv, summary.md and results.mat: docs/SWEEPS.md. Every
+// case's configuration is composed and checked when the Sweep is made,
+// before anything is written (a ConfigError naming the case, exit 2); what
+// only the run itself checks (Case, Run.h) makes the case "bad-input" when
+// it runs. A case that throws or stops is recorded with its status and the
+// sweep goes on.
 //
 // Threads: the methods that take a case (prepareCase, runInProcess,
 // recordProcess, ...) may run at once on several threads for different
@@ -87,6 +29,7 @@
 #include <string>
 #include <vector>
 
+#include "MatFile.h"
 #include "Run.h"
 #include "Study.h"
 
@@ -151,25 +94,17 @@ public:
     /// the cases' own processes write them).
     bool writesCaseDirs() const;
 
-    /// An estimate of the bytes the sweep writes into DIR (docs/SWEEPS.md,
-    /// "Disk space"), for the cases not finished there before (no sweep.json
-    /// in their directory): each case's directory and record files (case.ini,
-    /// config.ini, metrics.json, sweep.json), each rounded up to whole blocks
-    /// of blockBytes (the file system's); with sweep.save = all also its time
-    /// series, its rows times the fewest columns a run of its command records
-    /// times the fewest bytes a value takes (Sweep.cpp: 18 columns for chirp,
-    /// 25 for vbi, 10 bytes); and a row of results.csv per case. It leaves out
-    /// what not every case writes (log.txt, a case's own results.mat,
-    /// track_profile.csv): it errs low, never refusing a sweep that fits.
-    /// counted: the number of cases counted.
+    /// An estimate of the bytes the sweep writes into DIR for the cases not
+    /// finished there before (no sweep.json in their directory), each file
+    /// rounded up to whole blocks of blockBytes: docs/SWEEPS.md, "Disk space"
+    /// (it errs low, never refusing a sweep that fits). counted: the cases counted.
     double estimatedBytes(double blockBytes, size_t* counted = nullptr) const;
 
     /// Creates DIR (and DIR/cases when case directories are written) and
     /// copies the study file to DIR/study.ini (when studyFile is not "").
-    /// ConfigError on key "out" when DIR cannot be made, and before anything
-    /// is written when estimatedBytes exceeds the free space of the file
-    /// system DIR is on (statvfs of DIR or its nearest existing ancestor),
-    /// the message saying both in binary units (KiB, MiB, GiB, ...).
+    /// ConfigError on key "out" when DIR cannot be made, or, before anything
+    /// is written, when estimatedBytes exceeds the free space of DIR's file
+    /// system (its nearest existing ancestor's).
     void createDirectory(const std::string& studyFile) const;
     /// The cases to run: those not finished before (the others loaded).
     std::vector<size_t> pendingCases();
@@ -203,7 +138,7 @@ public:
     void writeTables(const std::string& title) const;
 
 private:
-    void writeResultsMat(const std::set<std::string>& metricNames) const;
+    std::vector<MatColumn> resultColumns(const std::set<std::string>& metricNames) const;
     CaseOutcome record(size_t c, ExitStatus code, int signal, const std::string& text);
     bool keepsCaseFiles() const;
     bool loadFinished(size_t c);
