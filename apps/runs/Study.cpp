@@ -19,6 +19,13 @@ namespace {
 
 std::string clip(const std::string& text) { return oneLine(text, kQuoteChars); }
 
+/// The declaration of key, or ConfigError naming it and where it stands.
+const ParamSpec& specOf(const std::string& key, const std::string& where) {
+    const ParamSpec* spec = findParameter(key);
+    if (!spec) throw ConfigError("unknown key '" + clip(key) + "'" + where);
+    return *spec;
+}
+
 /// A value its key accepts (Config::set's check), or ConfigError naming the
 /// key, the value and where it stands. The composed cases are checked again
 /// by the sweep that runs them (Sweep.h), on top of its base.
@@ -40,13 +47,12 @@ StudyAxis parseAxis(const std::string& key, const std::string& text, const std::
                     const std::string& where, std::size_t maxCases) {
     StudyAxis axis;
     axis.key = key;
-    const ParamSpec* spec = findParameter(key);
-    if (!spec) throw ConfigError("unknown key '" + clip(key) + "'" + where);
-    axis.integer = spec->type == ParamType::Int;
-    const bool listType = spec->type == ParamType::RealList;
+    const ParamSpec& spec = specOf(key, where);
+    axis.integer = spec.type == ParamType::Int;
+    const bool listType = spec.type == ParamType::RealList;
     // A range needs a numeric key; list-valued keys take ';'-separated values.
     const auto colon = split(text, ':');
-    const bool numericKey = spec->type == ParamType::Real || spec->type == ParamType::Int;
+    const bool numericKey = spec.type == ParamType::Real || spec.type == ParamType::Int;
     if (numericKey && (colon.size() == 2 || colon.size() == 3)) {
         const double a = parseReal(key, colon[0]), b = parseReal(key, colon[1]);
         if (!(b >= a)) throw ConfigError(key, text, "a range a:b[:step] needs b >= a" + where);
@@ -79,7 +85,7 @@ StudyAxis parseAxis(const std::string& key, const std::string& text, const std::
     axis.values = split(text, listType || text.find(';') != std::string::npos ? ';' : ',');
     for (const auto& v : axis.values) {
         if (v.empty()) throw ConfigError(key, text, "an empty value in the axis" + where);
-        checkValue(*spec, v, where);
+        checkValue(spec, v, where);
     }
     return axis;
 }
@@ -143,8 +149,7 @@ const char* Study::sectionSetting(const std::string& key) const {
 }
 
 void linkStudyKey(Study& s, const std::string& key, const std::string& text, const std::string& where) {
-    const ParamSpec* spec = findParameter(key);
-    if (!spec) throw ConfigError("unknown key '" + clip(key) + "'" + where);
+    const ParamSpec& spec = specOf(key, where);
     const size_t colon = text.find(':');
     const std::string axisKey = trim(text.substr(0, colon));
     size_t a = 0;
@@ -161,7 +166,7 @@ void linkStudyKey(Study& s, const std::string& key, const std::string& text, con
     for (auto& v : link.values) {
         v = trim(v);
         if (v.empty()) throw ConfigError(key, text, "an empty value" + where);
-        checkValue(*spec, v, where);
+        checkValue(spec, v, where);
     }
     if (link.values.size() != s.axes[a].values.size())
         throw ConfigError(key, text,
@@ -196,15 +201,13 @@ Study parseStudy(const std::string& text, const std::string& source, std::size_t
         if (!seen.insert(section + "/" + key).second)
             throw ConfigError("key '" + clip(key) + "' twice in [" + section + "]" + where);
         if (section == "base") {
-            const ParamSpec* spec = findParameter(key);
-            if (!spec) throw ConfigError("unknown key '" + clip(key) + "'" + where);
-            checkValue(*spec, value, where);
+            checkValue(specOf(key, where), value, where);
             s.base.push_back({key, value});
         } else if (section == "axes") {
-            if (!findParameter(key)) throw ConfigError("unknown key '" + clip(key) + "'" + where);
+            specOf(key, where);
             axesText.push_back({key, value});
         } else if (section == "linked") {
-            if (!findParameter(key)) throw ConfigError("unknown key '" + clip(key) + "'" + where);
+            specOf(key, where);
             linksText.push_back({key, value, where});
         } else if (key == "mode") {
             if (value != "grid" && value != "random")
@@ -231,9 +234,9 @@ Study parseStudy(const std::string& text, const std::string& source, std::size_t
                               "' in [sweep] (mode, samples, seed, command, compare_standard)" + where);
         }
     }
-    for (const auto& [k, v] : axesText)
-        for (const auto& [bk, bv] : s.base)
-            if (bk == k) throw ConfigError("key '" + k + "' is both in [base] and in [axes] of " + path);
+    for (const auto& [k, v] : axesText)  // [linked] and [axes] not yet filled
+        if (s.sectionSetting(k))
+            throw ConfigError("key '" + k + "' is both in [base] and in [axes] of " + path);
     for (const auto& [k, v] : axesText)
         s.axes.push_back(parseAxis(k, v, s.mode, " in [axes] of " + path, maxCases));
     for (const auto& l : linksText) linkStudyKey(s, l.key, l.value, l.where);

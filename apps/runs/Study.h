@@ -1,7 +1,7 @@
 #pragma once
 // A study: the keys and values a sweep varies, and its cases, one value per
 // axis each. Read from the study file of `vrths sweep --study FILE` (its
-// format: Sweep.h), or built by a program (Python's vrths.sweep); either way
+// format: docs/SWEEPS.md), or built by a program (Python's vrths.sweep); either way
 // expandStudy makes the cases, the one grid and random expansion. Running
 // and recording the cases is Sweep.h's. Here, below the CLI, so the reader
 // of this outside input is callable without Boost.Program_options (the fuzz
