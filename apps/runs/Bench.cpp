@@ -21,11 +21,18 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-/// A top-level number of metrics.json; NaN when absent (or null).
+/// A number of a JSON object (metrics.json); NaN when absent (or null).
 double jsonNumber(const nlohmann::ordered_json& metrics, const std::string& key) {
     return metrics.is_object() && metrics.contains(key) && metrics.at(key).is_number()
                ? metrics.at(key).get<double>()
                : NAN;
+}
+
+/// An empty path of this process's own in the temporary directory.
+std::string scratchPath(const std::string& name) {
+    const std::string path = (fs::temp_directory_path() / (name + std::to_string(getpid()))).string();
+    fs::remove_all(path);
+    return path;
 }
 
 /// Runs `vrths ARGS [--engine ENGINE] --out DIR` once; its measurements.
@@ -34,9 +41,7 @@ BenchMeasurement measureRun(const RunBinary& runBinary, const std::string& name,
     BenchMeasurement r;
     r.name = name;
     r.engine = engine;
-    const std::string dir =
-        (fs::temp_directory_path() / ("vrths_bench_" + std::to_string(getpid()))).string();
-    fs::remove_all(dir);
+    const std::string dir = scratchPath("vrths_bench_");
     std::vector<std::string> argv = args;
     if (!engine.empty()) argv.insert(argv.end(), {"--engine", engine});
     argv.insert(argv.end(), {"--out", dir});
@@ -98,15 +103,31 @@ CommandTiming timeCommand(const RunBinary& runBinary, const std::string& name,
 
 /// studies/scaling_200.ini, written where the child can read it from any directory.
 std::string writeScalingStudy() {
-    const std::string path =
-        (fs::temp_directory_path() / ("vrths_bench_study_" + std::to_string(getpid()) + ".ini")).string();
+    const std::string path = scratchPath("vrths_bench_study_") + ".ini";
     std::ofstream(path)
         << "[base]\nengine = reference\ncontroller = drc\nchirp.duration = 2\nsweep.save = metrics\n"
            "[axes]\nrun.seed = 1:200\n[sweep]\nmode = grid\ncommand = chirp\n";
     return path;
 }
 
-SampleCost summarize(const std::string& piece, std::vector<double>& us) {
+/// A result the compiler cannot prove unused, so the timed work is done.
+volatile double g_sink = 0;
+
+/// Times `samples` calls of call(k) (each returning a result to keep), after
+/// 1000 untimed warm-up calls; prepare(k) sets up each call outside the timing.
+template <class Prepare, class Call>
+SampleCost timeCalls(const std::string& piece, long samples, Prepare prepare, Call call) {
+    std::vector<double> us;
+    us.reserve(size_t(samples));
+    double sink = 0;
+    for (long k = 0; k < samples + 1000; ++k) {
+        prepare(k);
+        const auto t0 = Clock::now();
+        sink += call(k);
+        const auto t1 = Clock::now();
+        if (k >= 1000) us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+    }
+    g_sink = sink;
     std::sort(us.begin(), us.end());
     SampleCost s;
     s.piece = piece;
@@ -116,84 +137,63 @@ SampleCost summarize(const std::string& piece, std::vector<double>& us) {
     return s;
 }
 
-/// A result the compiler cannot prove unused, so the timed work is done.
-volatile double g_sink = 0;
+/// A table's measurements at t of a 5 mm, 1 Hz sine shifted by `phase` [rad].
+void sineMeasurement(Measurement& y, double t, double phase) {
+    y.t = t;
+    y.x_table = 0.005 * std::sin(2 * M_PI * t + phase);
+    y.a_table = -0.005 * 4 * M_PI * M_PI * std::sin(2 * M_PI * t + phase);
+    y.F_actuator = 1e3 * std::sin(2 * M_PI * t + 0.3 + phase);
+}
 
 SampleCost timeControllerUpdate(const std::string& name, long samples) {
     Config cfg;
     const ControllerContext ctx = controllerContext(name, cfg, 1e-3);
     auto c = ControllerRegistry::instance().create(name, ctx);
-    std::vector<double> us;
-    us.reserve(size_t(samples));
     Measurement y;
     y.a_masses = {0.0, 0.0};
-    double sink = 0;
-    for (long k = 0; k < samples + 1000; ++k) {
-        const double t = double(k) * 1e-3;
-        y.t = t;
-        y.x_table = 0.005 * std::sin(2 * M_PI * t);
-        y.a_table = -0.005 * 4 * M_PI * M_PI * std::sin(2 * M_PI * t);
-        y.F_actuator = 1e3 * std::sin(2 * M_PI * t + 0.3);
-        const auto t0 = Clock::now();
-        sink += c->update(0.005 * std::sin(2 * M_PI * (t + 0.002)), y);
-        const auto t1 = Clock::now();
-        if (k >= 1000) us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
-    }
-    g_sink = sink;
-    return summarize("update " + name, us);
+    return timeCalls(
+        "update " + name, samples, [&](long k) { sineMeasurement(y, double(k) * 1e-3, 0); },
+        [&](long) { return c->update(0.005 * std::sin(2 * M_PI * (y.t + 0.002)), y); });
 }
 
 /// One update of the named controller on the car's 4 tables (each table its
 /// own law, or the controller's coupled one: the run's createForTables),
-/// every table reading the same sine.
+/// each table reading the sine 0.1 rad after the one before.
 SampleCost timeCarControllerUpdate(const std::string& name, long samples) {
     Config cfg;
     cfg.set("specimen", "car");
     cfg.set("tables", "4");
     const ControllerContext ctx = controllerContext(name, cfg, 1e-3);
     auto c = ControllerRegistry::instance().createForTables(name, ctx, 4);
-    std::vector<double> us;
-    us.reserve(size_t(samples));
     Measurement y[4];
     double xr[4], u[4];
-    double sink = 0;
-    for (long k = 0; k < samples + 1000; ++k) {
-        const double t = double(k) * 1e-3;
-        for (int j = 0; j < 4; ++j) {
-            y[j].t = t;
-            y[j].x_table = 0.005 * std::sin(2 * M_PI * t + 0.1 * j);
-            y[j].a_table = -0.005 * 4 * M_PI * M_PI * std::sin(2 * M_PI * t + 0.1 * j);
-            y[j].F_actuator = 1e3 * std::sin(2 * M_PI * t + 0.3 + 0.1 * j);
-            xr[j] = 0.005 * std::sin(2 * M_PI * (t + 0.002) + 0.1 * j);
-        }
-        const auto t0 = Clock::now();
-        c->update(xr, y, u);
-        const auto t1 = Clock::now();
-        sink += u[0] + u[3];
-        if (k >= 1000) us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
-    }
-    g_sink = sink;
-    return summarize("update " + name + ", car on 4 tables", us);
+    return timeCalls(
+        "update " + name + ", car on 4 tables", samples,
+        [&](long k) {
+            for (int j = 0; j < 4; ++j) {
+                sineMeasurement(y[j], double(k) * 1e-3, 0.1 * j);
+                xr[j] = 0.005 * std::sin(2 * M_PI * (y[j].t + 0.002) + 0.1 * j);
+            }
+        },
+        [&](long) {
+            c->update(xr, y, u);
+            return u[0] + u[3];
+        });
 }
 
 SampleCost timeBridgeStep(int modes, long samples) {
     BridgeParams p;
     p.modesPerSpan = modes;
     ModalBridge bridge(p, 1e-3);
-    std::vector<double> us;
-    us.reserve(size_t(samples));
     const double v = 350 / 3.6;
-    double sink = 0;
-    for (long k = 0; k < samples + 1000; ++k) {
-        const double x = std::fmod(double(k) * 1e-3 * v, bridge.totalLength());
-        const auto t0 = Clock::now();
-        bridge.step(52687.0, x);
-        sink += bridge.deflectionAt(x);
-        const auto t1 = Clock::now();
-        if (k >= 1000) us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
-    }
-    g_sink = sink;
-    return summarize("bridge step 3 x " + std::to_string(modes) + " modes", us);
+    double x = 0;
+    return timeCalls(
+        "bridge step 3 x " + std::to_string(modes) + " modes", samples,
+        [&](long k) { x = std::fmod(double(k) * 1e-3 * v, bridge.totalLength()); },
+        [&](long) {
+            bridge.step(52687.0, x);
+            return bridge.deflectionAt(x);
+        });
 }
 
 std::string machine() {
@@ -214,9 +214,7 @@ std::vector<DurationHistogram::Bin> columnBins(const TimeSeries& ts, const std::
 
 RealtimeCase measureRealtime(const RunBinary& runBinary) {
     RealtimeCase r;
-    const std::string dir =
-        (fs::temp_directory_path() / ("vrths_bench_realtime_" + std::to_string(getpid()))).string();
-    fs::remove_all(dir);
+    const std::string dir = scratchPath("vrths_bench_realtime_");
     const ProcessMeasurement child =
         runBinary({"chirp", "--controller", "drc", "--realtime", "on", "--out", dir});
     r.status = child.exitCode == 0 ? RunStatus::Ok : RunStatus::Failed;
@@ -263,15 +261,12 @@ JsonObject timingJson(const CommandTiming& t) {
 
 double RealtimeCase::microseconds(const std::string& duration, const std::string& quantile) const {
     const nlohmann::ordered_json& rt = realtime.json();
-    return rt.contains(duration) && rt.at(duration).contains(quantile) &&
-                   rt.at(duration).at(quantile).is_number()
-               ? 1e6 * rt.at(duration).at(quantile).get<double>()
-               : NAN;
+    return rt.contains(duration) ? 1e6 * jsonNumber(rt.at(duration), quantile) : NAN;
 }
 
 long RealtimeCase::count(const std::string& key) const {
-    const nlohmann::ordered_json& rt = realtime.json();
-    return rt.contains(key) && rt.at(key).is_number() ? rt.at(key).get<long>() : -1;
+    const double n = jsonNumber(realtime.json(), key);
+    return std::isnan(n) ? -1 : long(n);
 }
 
 std::string RealtimeCase::scheduler() const {

@@ -1,24 +1,16 @@
 #pragma once
-// The performance cases of docs/PERFORMANCE.md (`vrths bench`, later
-// Python's vrths.bench). Speed is measured and reported, never asserted in
-// tests.
+// The performance cases of docs/PERFORMANCE.md (`vrths bench`, Python's
+// vrths.bench). Speed is measured and reported, never asserted in tests.
 //
-// Whole runs are whole processes of the vrths binary, so that each one's
-// peak memory is its own: the caller runs them (RunBinary; the libraries
-// run nothing as a process) and this code reads the engine wall time,
-// integrator steps and realizations from the metrics.json each wrote. Each
-// case runs `repeat` times: the fastest is reported, with the median and
-// the slowest beside it (a shared VM's speed varies by ~30 % between runs).
-// The sweep throughput times `vrths sweep` of 200 two-second reference drc
-// chirps on 2 workers (in process and --isolate) against one 400 s chirp
-// (the same simulated time in one run), each as a whole command.
-// The per-sample costs time, in this process, the code a real-time
-// controller runs every sample: a controller update and the numerical
-// bridge step, each call timed with steady_clock (the clock's own cost,
-// ~20 ns, is included). The real-time case runs the 20 s drc chirp paced
-// at the wall clock (`realtime = on`, Simbody, the normal scheduler; the
-// machine's own load shows in it) as one process and reads its pacing
-// figures back. Nothing is printed.
+// Whole runs and the sweep throughput's commands are whole processes of the
+// vrths binary, so that each one's peak memory is its own: the caller runs
+// them (RunBinary) and this code reads the engine wall time, integrator
+// steps and realizations from the metrics.json each wrote. Each runs
+// `repeat` times: the fastest is reported, with the median and the slowest
+// beside it (a shared VM's speed varies by ~30 % between runs). The
+// per-sample costs time, in this process, each call of the code a real-time
+// controller runs every sample (a controller update, the numerical bridge
+// step) with steady_clock (the clock's own ~20 ns included). Nothing is printed.
 
 #include <functional>
 #include <string>
