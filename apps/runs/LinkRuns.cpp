@@ -16,6 +16,10 @@
 
 namespace vrths {
 
+namespace {
+
+/// What stands on a case's tables, as the link names it: the specimen,
+/// its tables (the car's T, else 1), the quarter's sprung masses.
 LinkTables linkTablesOf(const Case& c) {
     LinkTables t;
     t.specimen = nameOf(kSpecimenNames, c.plant().specimen);
@@ -23,6 +27,8 @@ LinkTables linkTablesOf(const Case& c) {
     if (!c.plant().isCar()) t.massNames = c.plant().vehicle.massNames();
     return t;
 }
+
+}  // namespace
 
 void checkSubstructureCase(const Case& c) {
     if (c.command() != CaseCommand::Vbi || c.vbiModel() != VbiModel::Rths || c.comparesStandard())
@@ -173,19 +179,23 @@ struct SubstructureEnd {
     double silentAtStop = -1;
 };
 
+/// The substructure's loop stopped at sample k.
+LoopStop stopAt(long k, double Ts, const std::string& reason, const std::string& message,
+                RunStatus status = RunStatus::Interlock) {
+    return LoopStop{status, reason, "", k, double(k) * Ts, NAN, NAN, message};
+}
+
 /// The loop's stop for what the link's next() brought instead of a
 /// measurement of sample k (none for a measurement).
 std::optional<LoopStop> stopOf(const SubstructureLink::Next& next, long k, double Ts, double timeout) {
     using Kind = SubstructureLink::Next::Kind;
-    const auto stopWith = [&](const std::string& reason, const std::string& message) {
-        return LoopStop{RunStatus::Interlock, reason, "", k, double(k) * Ts, NAN, NAN, message};
-    };
     if (next.kind == Kind::Timeout)
-        return stopWith("link.timeout", "link.timeout: no message from the table for " +
-                                            formatExact(timeout) + " s at sample " + std::to_string(k));
+        return stopAt(k, Ts, "link.timeout",
+                      "link.timeout: no message from the table for " + formatExact(timeout) +
+                          " s at sample " + std::to_string(k));
     if (next.kind == Kind::BadMeasurement) {
         // A number the bridge must not be driven by: the rows so far are kept.
-        LoopStop s = stopWith("link.bad_measurement", "link.bad_measurement: " + next.bad->text);
+        LoopStop s = stopAt(k, Ts, "link.bad_measurement", "link.bad_measurement: " + next.bad->text);
         s.quantity = next.bad->channel;
         s.value = next.bad->value;
         s.threshold = next.bad->bound;
@@ -194,8 +204,9 @@ std::optional<LoopStop> stopOf(const SubstructureLink::Next& next, long k, doubl
     if (next.kind == Kind::Bye) {
         const auto said = next.bye.find("message");
         const std::string text = said == next.bye.end() ? "" : said->second;
-        return stopWith("link.peer_stopped", "link.peer_stopped: the table ended the run before sample " +
-                                                 std::to_string(k) + (text.empty() ? "" : " (" + text + ")"));
+        return stopAt(k, Ts, "link.peer_stopped",
+                      "link.peer_stopped: the table ended the run before sample " + std::to_string(k) +
+                          (text.empty() ? "" : " (" + text + ")"));
     }
     return std::nullopt;
 }
@@ -238,22 +249,14 @@ SubstructureEnd driveSubstructure(const Case& c, ReferenceSource& substructure, 
             channels.decode(next.values.data(), y.data());
             step(k, false);
         } catch (const std::exception& e) {
-            end.stop = LoopStop{RunStatus::Interlock,
-                                "reference.error",
-                                "",
-                                k,
-                                double(k) * Ts,
-                                NAN,
-                                NAN,
-                                std::string("reference.error: ") + e.what()};
+            end.stop = stopAt(k, Ts, "reference.error", std::string("reference.error: ") + e.what());
             break;
         }
         link.sendTarget(k, target);
         if (progress) progress("vbi substructure", k, double(k) * Ts, c.duration());
         if (interruptSignal() != 0) {
             const std::string name = signalName(interruptSignal());
-            end.stop = LoopStop{RunStatus::Interrupted, name, "",  k,
-                                double(k) * Ts,         NAN,  NAN, "interrupted by " + name};
+            end.stop = stopAt(k, Ts, name, "interrupted by " + name, RunStatus::Interrupted);
         }
     }
     return end;
@@ -298,9 +301,7 @@ std::unique_ptr<ReferenceSource> tablePreviewOf(const Case& c) { return bridgeSu
 
 RunResult runTableSide(const Case& c, TableLink& link, const RunOutput& out,
                        const ProgressCallback& progress) {
-    // The table's own copy of the bridge substructure, for the known part of
-    // the references only (the track ahead): a preview controller runs as in
-    // process. Made here when the caller did not before the handshake.
+    // The known part of the references (the track ahead): a preview controller runs as in process.
     std::unique_ptr<ReferenceSource> preview;
     if (!link.preview()) {
         preview = tablePreviewOf(c);

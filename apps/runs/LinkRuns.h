@@ -1,19 +1,11 @@
 #pragma once
-// A vbi case split over a link (docs/LINK.md): its two halves as runs of the
-// run API, each writing its own run directory.
-//
-//   table side (`vrths serve`): the case's plant, sensors, table controller
-//     and interlocks, the reference from a TableLink instead of the bridge;
-//     its timeseries.csv and metrics.json are those of the in-process run
-//     (bit for bit in lockstep; the substructure's signals come over the
-//     link), plus metrics.json's "link" object;
-//   substructure side (`vrths vbi --link`): the case's bridge substructure
-//     (one reference channel per table: the quarter vehicle's one, the
-//     car's T) driven by the table's measurements; its
-//     timeseries.csv has t, the measurement channels, x_ref and the
-//     substructure's signals per sample, its metrics.json the bridge's
-//     fields and its own "link" object.
-// Joined, the two directories hold what the in-process run's holds.
+// A vbi case split over a link (docs/LINK.md), its two halves as runs of the
+// run API, each writing its own run directory: the table side (`vrths
+// serve`: the case's plant, sensors, table controller and interlocks, the
+// reference from a TableLink instead of the bridge) and the substructure
+// side (`vrths vbi --link`: the case's bridge substructure, one reference
+// channel per table, driven by the table's measurements). What each side
+// writes, and that joined they hold the in-process run's: docs/LINK.md.
 
 #include "Run.h"
 #include "apps/link/OpenFresco.h"
@@ -21,10 +13,6 @@
 #include "apps/link/TableLink.h"
 
 namespace vrths {
-
-/// What stands on a case's tables, as the link names it: the specimen,
-/// its tables (the car's T, else 1), the quarter's sprung masses.
-LinkTables linkTablesOf(const Case& c);
 
 /// What the table of a vbi case offers a substructure (TableLink::Offer):
 /// its rate and samples, its specimen and tables, the names of its own
