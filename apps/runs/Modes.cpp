@@ -12,18 +12,6 @@ PlantParams specimenOf(const Config& cfg) {
     return plant;
 }
 
-}  // namespace
-
-std::vector<SpecimenMode> specimenModesOf(const Config& cfg) {
-    const PlantParams plant = specimenOf(cfg);
-    return plant.isCar() ? carModes(plant.car) : quarterModes(plant.vehicle);
-}
-
-std::vector<std::string> specimenCoordinatesOf(const Config& cfg) {
-    const PlantParams plant = specimenOf(cfg);
-    return plant.isCar() ? carMatrices(plant.car).coordinates : quarterMatrices(plant.vehicle).coordinates;
-}
-
 bool carIsPublished(const CarParams& c) {
     const CarParams d;
     return c.bodyMass == d.bodyMass && c.bodyPitchInertia == d.bodyPitchInertia &&
@@ -34,12 +22,20 @@ bool carIsPublished(const CarParams& c) {
            c.halfWheelbase == d.halfWheelbase;
 }
 
+}  // namespace
+
+std::vector<SpecimenMode> specimenModesOf(const Config& cfg) {
+    const PlantParams plant = specimenOf(cfg);
+    return plant.isCar() ? carModes(plant.car) : quarterModes(plant.vehicle);
+}
+
 JsonObject modesJson(const Config& cfg) {
     const PlantParams plant = specimenOf(cfg);
     const bool published = plant.isCar() && carIsPublished(plant.car);
     JsonObject j;
     j.set("specimen", plant.isCar() ? "car" : "quarter");
-    j.set("coordinates", nlohmann::ordered_json(specimenCoordinatesOf(cfg)));
+    const SpecimenMatrices matrices = plant.isCar() ? carMatrices(plant.car) : quarterMatrices(plant.vehicle);
+    j.set("coordinates", nlohmann::ordered_json(matrices.coordinates));
     nlohmann::ordered_json modes = nlohmann::ordered_json::array();
     for (const SpecimenMode& m : specimenModesOf(cfg)) {
         nlohmann::ordered_json o;

@@ -14,13 +14,10 @@ namespace vrths {
 /// The modes of the specimen the configuration names (quarter or car);
 /// ConfigError on key specimen for a bare table.
 std::vector<SpecimenMode> specimenModesOf(const Config& cfg);
-/// The coordinates the modes' shapes are given in (z_carbody, ... or x_bogie, ...).
-std::vector<std::string> specimenCoordinatesOf(const Config& cfg);
-/// True when every car.* key has its default: the published car, whose
-/// frequencies (publishedCarFrequencyHz) stand beside ours.
-bool carIsPublished(const CarParams& car);
 /// {"specimen", "coordinates", "modes": [{"frequency_hz", "damping_ratio",
-/// "overdamped", "label", "shape"[, "published_frequency_hz"]}][, "source"]}.
+/// "overdamped", "label", "shape"[, "published_frequency_hz"]}][, "source"]}:
+/// the shapes in the coordinates z_carbody, ... or x_bogie, ...; the published
+/// car's frequencies beside ours when every car.* key has its default.
 JsonObject modesJson(const Config& cfg);
 
 }  // namespace vrths
