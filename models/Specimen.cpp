@@ -12,15 +12,6 @@ namespace {
 
 constexpr double kTwoPi = 6.283185307179586476925;
 
-/// S (2x6): the secondary deflections D2 = S q (header of Specimen.h).
-Eigen::Matrix<double, 2, 6> secondaryMap(const CarParams& car) {
-    const double lc = car.halfBogieSpacing;
-    Eigen::Matrix<double, 2, 6> S = Eigen::Matrix<double, 2, 6>::Zero();
-    S(0, 0) = -1, S(0, 1) = -lc, S(0, 2) = 1;  // D2_1 = z_t1 - z_c - l_c theta_c
-    S(1, 0) = -1, S(1, 1) = lc, S(1, 4) = 1;   // D2_2 = z_t2 - z_c + l_c theta_c
-    return S;
-}
-
 /// The orthonormal bases of the joint eigenspaces of commuting involutions.
 std::vector<Eigen::MatrixXd> jointEigenspaces(int n, const std::vector<Eigen::MatrixXd>& symmetries) {
     std::vector<Eigen::MatrixXd> spaces{Eigen::MatrixXd::Identity(n, n)};
@@ -54,68 +45,22 @@ struct Root {
     int mode = -1;
 };
 
-}  // namespace
-
-Eigen::Matrix<double, 4, 6> carAxleBoxMap(const CarParams& car) {
-    const double lt = car.halfWheelbase;
-    Eigen::Matrix<double, 4, 6> E = Eigen::Matrix<double, 4, 6>::Zero();
-    E(0, 2) = 1, E(0, 3) = lt;   // w1: front bogie, ahead of its centre
-    E(1, 2) = 1, E(1, 3) = -lt;  // w2: front bogie, behind
-    E(2, 4) = 1, E(2, 5) = lt;   // w3: rear bogie, ahead
-    E(3, 4) = 1, E(3, 5) = -lt;  // w4: rear bogie, behind
-    return E;
+/// The coordinate of x whose suspension-point displacement |x_i lever_i| is
+/// the largest (the first of equals).
+size_t largestPoint(const std::vector<double>& x, const std::vector<double>& lever) {
+    size_t big = 0;
+    for (size_t i = 1; i < x.size(); ++i)
+        if (std::abs(x[i] * lever[i]) > std::abs(x[big] * lever[big])) big = i;
+    return big;
 }
 
-SpecimenMatrices carMatrices(const CarParams& car) {
-    const Eigen::Matrix<double, 4, 6> E = carAxleBoxMap(car);
-    const Eigen::Matrix<double, 2, 6> S = secondaryMap(car);
-    SpecimenMatrices m;
-    m.M = Eigen::VectorXd((Eigen::VectorXd(6) << car.bodyMass, car.bodyPitchInertia, car.bogieMass,
-                           car.bogiePitchInertia, car.bogieMass, car.bogiePitchInertia)
-                              .finished())
-              .asDiagonal();
-    // From the suspensions' energy 1/2 k1 |z_w - E q|^2 + 1/2 k2 |S q|^2 (and the same for the dampers).
-    m.K = car.primaryStiffness * E.transpose() * E + car.secondaryStiffness * S.transpose() * S;
-    m.C = car.primaryDamping * E.transpose() * E + car.secondaryDamping * S.transpose() * S;
-    m.Kw = car.primaryStiffness * E.transpose();
-    m.Cw = car.primaryDamping * E.transpose();
-    m.coordinates = {"z_carbody",     "theta_carbody", "z_bogie_1",
-                     "theta_bogie_1", "z_bogie_2",     "theta_bogie_2"};
-    m.lever = {1.0, car.halfBogieSpacing, 1.0, car.halfWheelbase, 1.0, car.halfWheelbase};
-    return m;
-}
-
-SpecimenMatrices quarterMatrices(const VehicleParams& v) {
-    const int n = int(v.masses.size());
-    SpecimenMatrices m;
-    m.M = Eigen::MatrixXd::Zero(n, n);
-    m.K = Eigen::MatrixXd::Zero(n, n);
-    m.C = Eigen::MatrixXd::Zero(n, n);
-    m.Kw = Eigen::MatrixXd::Zero(n, 1);
-    m.Cw = Eigen::MatrixXd::Zero(n, 1);
-    for (int i = 0; i < n; ++i) {
-        m.M(i, i) = v.masses[size_t(i)];
-        // suspension i between mass i-1 (the wheel set for i = 0) and mass i
-        const double k = v.stiffnesses[size_t(i)], c = v.dampings[size_t(i)];
-        m.K(i, i) += k, m.C(i, i) += c;
-        if (i == 0) {
-            m.Kw(0, 0) = k, m.Cw(0, 0) = c;
-        } else {
-            m.K(i - 1, i - 1) += k, m.C(i - 1, i - 1) += c;
-            m.K(i, i - 1) = m.K(i - 1, i) = -k;
-            m.C(i, i - 1) = m.C(i - 1, i) = -c;
-        }
-    }
-    const std::vector<std::string> names = v.massNames();
-    for (int i = 0; i < n; ++i) m.coordinates.push_back("x_" + names[size_t(i)]);
-    m.lever.assign(size_t(n), 1.0);
-    return m;
-}
-
+/// Longitudinal position xi of each wheel set on the car, forward positive [m].
 std::vector<double> carWheelsetPositions(const CarParams& car) {
     const double lc = car.halfBogieSpacing, lt = car.halfWheelbase;
     return {lc + lt, lc - lt, -lc + lt, -lc - lt};
 }
+
+}  // namespace
 
 std::vector<double> carAxleOffsets(const CarParams& car) {
     const std::vector<double> xi = carWheelsetPositions(car);
@@ -129,16 +74,6 @@ std::vector<int> wheelsetsOnTable(int tables, int table) {
     if (tables == 2) return {2 * table, 2 * table + 1};
     if (tables == 1) return {0, 1, 2, 3};
     throw std::invalid_argument("wheelsetsOnTable: tables must be 1, 2 or 4");
-}
-
-Eigen::Matrix4d tableMeans(int tables) {
-    Eigen::Matrix4d G = Eigen::Matrix4d::Zero();
-    for (int j = 0; j < tables; ++j) {
-        const std::vector<int> on = wheelsetsOnTable(tables, j);
-        for (int a : on)
-            for (int b : on) G(a, b) = 1.0 / double(on.size());
-    }
-    return G;
 }
 
 std::vector<SpecimenMode> specimenModes(const SpecimenMatrices& m,
@@ -206,12 +141,10 @@ std::vector<SpecimenMode> specimenModes(const SpecimenMatrices& m,
             }
             // The shape, scaled by its largest suspension-point displacement.
             const Eigen::VectorXd phi = B * Phi.col(k);
-            int big = 0;
-            for (int i = 1; i < n; ++i)
-                if (std::abs(phi[i] * m.lever[size_t(i)]) > std::abs(phi[big] * m.lever[size_t(big)]))
-                    big = i;
-            const double scale = phi[big] * m.lever[size_t(big)];
-            for (int i = 0; i < n; ++i) mode.shape.push_back(phi[i] / scale);
+            mode.shape.assign(phi.data(), phi.data() + n);
+            const size_t big = largestPoint(mode.shape, m.lever);
+            const double scale = mode.shape[big] * m.lever[big];
+            for (double& x : mode.shape) x /= scale;
             mode.label = label(mode.shape);
             modes.push_back(std::move(mode));
         }
@@ -223,7 +156,10 @@ std::vector<SpecimenMode> specimenModes(const SpecimenMatrices& m,
 }
 
 std::vector<SpecimenMode> carModes(const CarParams& car) {
-    const SpecimenMatrices m = carMatrices(car);
+    PlantParams plant;
+    plant.specimen = SpecimenKind::Car;
+    plant.car = car;
+    const SpecimenMatrices m = specimenMatrices(describeSpecimen(plant));
     // The front-rear mirror xi -> -xi: z_c, -theta_c, bogies swapped with their pitch reversed.
     Eigen::MatrixXd mirror = Eigen::MatrixXd::Zero(6, 6);
     mirror(0, 0) = 1, mirror(1, 1) = -1;
@@ -235,10 +171,7 @@ std::vector<SpecimenMode> carModes(const CarParams& car) {
     pitch(3, 3) = pitch(5, 5) = -1;
     const std::vector<double> lever = m.lever;
     return specimenModes(m, {mirror, pitch}, [lever](const std::vector<double>& s) {
-        int big = 0;
-        for (int i = 1; i < 6; ++i)
-            if (std::abs(s[size_t(i)] * lever[size_t(i)]) > std::abs(s[size_t(big)] * lever[size_t(big)]))
-                big = i;
+        const size_t big = largestPoint(s, lever);
         if (big == 0) return std::string("body bounce");
         if (big == 1) return std::string("body pitch");
         const bool bounce = big == 2 || big == 4;
@@ -249,13 +182,13 @@ std::vector<SpecimenMode> carModes(const CarParams& car) {
 }
 
 std::vector<SpecimenMode> quarterModes(const VehicleParams& vehicle) {
+    PlantParams plant;
+    plant.vehicle = vehicle;
     const std::vector<std::string> names = vehicle.massNames();
-    return specimenModes(quarterMatrices(vehicle), {}, [names](const std::vector<double>& s) {
-        size_t big = 0;
-        for (size_t i = 1; i < s.size(); ++i)
-            if (std::abs(s[i]) > std::abs(s[big])) big = i;
-        return names[big] + " bounce";
-    });
+    return specimenModes(specimenMatrices(describeSpecimen(plant)), {},
+                         [names](const std::vector<double>& s) {
+                             return names[largestPoint(s, std::vector<double>(s.size(), 1.0))] + " bounce";
+                         });
 }
 
 double publishedCarFrequencyHz(const std::string& label) {
@@ -267,15 +200,7 @@ double publishedCarFrequencyHz(const std::string& label) {
     return std::numeric_limits<double>::quiet_NaN();
 }
 
-}  // namespace vrths
-
-namespace vrths {
-
-int SpecimenDescription::numCoordinates() const {
-    int n = 0;
-    for (const SpecimenBody& b : bodies) n += b.pitches ? 2 : 1;
-    return n;
-}
+int SpecimenDescription::numCoordinates() const { return bounceIndex(numBodies()); }
 
 int SpecimenDescription::bounceIndex(int body) const {
     int n = 0;

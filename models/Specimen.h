@@ -1,32 +1,15 @@
 #pragma once
 // The specimens as data: one description of what stands on the tables
 // (SpecimenDescription: bodies, spring-damper elements, wheel sets, their
-// tables), from which every engine builds its model; the linear matrices
-// of the quarter vehicle's chain and of the whole car with their wheel sets
-// as inputs, and their modes with the wheel sets held fixed (`vrths modes`,
-// docs/MODEL.md sections 2 and 14). The engines build the description
-// twice, independently: as a Simbody multibody system (apps/engines:
-// SimbodySpecimen, forces/SpecimenSuspension) and as Eigen ODEs
-// (models/SpecimenDynamics, bridge/StandardVbiModel); these matrices are
-// the third code the tests hold both against.
-//
-// The car (docs/MODEL.md section 14.1). Coordinates, upward and nose-up
-// positive, from static equilibrium (the recumbent car has no gravity):
-//   q = [z_c, theta_c, z_t1, theta_t1, z_t2, theta_t2]
-// body bounce and pitch, front bogie (at xi = +l_c), rear bogie (xi = -l_c);
-// a point of a body at xi (forward positive) moves by z + xi theta. Wheel
-// sets, front to rear, at xi = l_c + l_t, l_c - l_t, -l_c + l_t, -l_c - l_t:
-//   z_w = [z_w1, z_w2, z_w3, z_w4]
-// Suspension deflections and forces (upward on the upper body):
-//   D1_i = z_wi - z_t,j(i) - r_i l_t theta_t,j(i),  F1_i = k1 D1_i + c1 D1_i'
-//   D2_j = z_tj - z_c - s_j l_c theta_c,           F2_j = k2 D2_j + c2 D2_j'
-// (r = +1, -1, +1, -1; j(i) = 1, 1, 2, 2; s = +1, -1), so that
-//   M q'' + C q' + K q = K_w z_w + C_w z_w',   F1 = k1 (z_w - E q) + c1 (z_w' - E q')
-// with M = diag(m_c, J_c, m_t, J_t, m_t, J_t), E the 4x6 map of q to the
-// axle-box points, K_w = k1 E^T, C_w = c1 E^T (K and C: MODEL.md 14.1).
-//
-// The quarter vehicle: q = the chain's masses, wheel set upward (Tab. 1:
-// bogie, car body), z_w its one wheel set.
+// tables), from which every engine builds its model; a description's linear
+// matrices with its wheel sets as inputs, and its modes with the wheel sets
+// held fixed (`vrths modes`, docs/MODEL.md sections 2 and 14; the car's
+// coordinates and equations: section 14.1). The engines build the
+// description twice, independently: as a Simbody multibody system
+// (apps/engines: SimbodySpecimen, forces/SpecimenSuspension) and as Eigen
+// ODEs (models/SpecimenDynamics, bridge/StandardVbiModel); these matrices
+// are the third code the tests hold both against, and the car's and the
+// chain's matrices written out by hand (tests/SpecimenOracles.h) the fourth.
 
 #include <Eigen/Dense>
 #include <functional>
@@ -129,29 +112,15 @@ struct SpecimenMatrices {
 
 /// M, K, C, K_w, C_w of a description, assembled element by element from
 /// the energy 1/2 k D^2 (and the dampers' 1/2 c D'^2) with D linear in q
-/// and z_w; a code of its own beside carMatrices and quarterMatrices.
+/// and z_w.
 SpecimenMatrices specimenMatrices(const SpecimenDescription& d);
 
-/// The car with its four wheel sets as inputs.
-SpecimenMatrices carMatrices(const CarParams& car);
-/// E (4x6): the axle-box points' displacements E q of the car's bogies.
-Eigen::Matrix<double, 4, 6> carAxleBoxMap(const CarParams& car);
-/// The chain of the quarter vehicle with its wheel set as the input.
-SpecimenMatrices quarterMatrices(const VehicleParams& vehicle);
-
-/// Longitudinal position xi of each wheel set on the car (forward positive)
-/// and its offset behind the first, d_i = xi_1 - xi_i [m].
-std::vector<double> carWheelsetPositions(const CarParams& car);
+/// Each wheel set's offset behind the first along the car, d_i = xi_1 - xi_i [m].
 std::vector<double> carAxleOffsets(const CarParams& car);
 
 /// The wheel sets on table j (0-based) with `tables` tables: 4 -> {j},
 /// 2 -> {2j, 2j+1}, 1 -> {0, 1, 2, 3}.
 std::vector<int> wheelsetsOnTable(int tables, int table);
-
-/// G (4x4): the mean over each table's wheel sets, G(a, b) = 1/n_j for
-/// wheel sets a and b on the same table j of n_j (I for 4 tables); the
-/// platens' motion z_w = G y of the axles' track y, G G = G.
-Eigen::Matrix4d tableMeans(int tables);
 
 /// One mode of a specimen with its wheel sets held fixed.
 struct SpecimenMode {

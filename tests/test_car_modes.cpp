@@ -12,6 +12,7 @@
 #include <complex>
 #include <map>
 
+#include "SpecimenOracles.h"
 #include "models/Specimen.h"
 
 namespace vrths {
@@ -65,7 +66,7 @@ TEST(CarModes, MatricesMoveTheRigidCarOnItsWheelSets) {
     // static solution of K q = K_w z_w is the whole car moving with them:
     // every body at h + alpha xi, pitched by alpha (no suspension deflects).
     const CarParams car;
-    const SpecimenMatrices m = carMatrices(car);
+    const SpecimenMatrices m = test::carMatrices(car);
     const double lc = car.halfBogieSpacing, lt = car.halfWheelbase;
     const double xi[4] = {lc + lt, lc - lt, -lc + lt, -lc - lt};
     for (const auto& [h, alpha] : {std::pair{1e-3, 0.0}, std::pair{0.0, 2e-4}, std::pair{-5e-4, 1e-4}}) {
@@ -244,16 +245,6 @@ TEST(CarGeometry, WheelSetsAndTables) {
     EXPECT_EQ(wheelsetsOnTable(4, 2), std::vector<int>{2});
     EXPECT_EQ(wheelsetsOnTable(2, 1), (std::vector<int>{2, 3}));
     EXPECT_EQ(wheelsetsOnTable(1, 0), (std::vector<int>{0, 1, 2, 3}));
-    // The platens' mean: with 2 tables each bogie's two axles average, with
-    // 1 all four; a mean of a mean is the mean (G G = G).
-    const Eigen::Matrix4d G2 = tableMeans(2), G1 = tableMeans(1);
-    EXPECT_EQ(tableMeans(4), Eigen::Matrix4d::Identity());
-    EXPECT_EQ(G2(0, 1), 0.5);
-    EXPECT_EQ(G2(3, 2), 0.5);
-    EXPECT_EQ(G2(1, 2), 0.0);
-    EXPECT_EQ(G1(3, 0), 0.25);
-    EXPECT_LT((G2 * G2 - G2).norm(), 1e-15);
-    EXPECT_LT((G1 * G1 - G1).norm(), 1e-15);
 }
 
 /// The description's matrices, assembled element by element, equal the
@@ -272,7 +263,7 @@ TEST(SpecimenDescription, ItsMatricesAreTheCarsAndTheChainsWrittenOut) {
         const SpecimenDescription d = describeSpecimen(plant);
         ASSERT_EQ(d.numCoordinates(), 6);
         ASSERT_EQ(d.numWheelsets(), 4);
-        const SpecimenMatrices a = specimenMatrices(d), b = carMatrices(car);
+        const SpecimenMatrices a = specimenMatrices(d), b = test::carMatrices(car);
         for (const auto& [x, y] :
              {std::pair{&a.M, &b.M}, {&a.K, &b.K}, {&a.C, &b.C}, {&a.Kw, &b.Kw}, {&a.Cw, &b.Cw}})
             EXPECT_LT((*x - *y).norm(), 1e-12 * y->norm());
@@ -288,7 +279,7 @@ TEST(SpecimenDescription, ItsMatricesAreTheCarsAndTheChainsWrittenOut) {
         quarter.vehicle.stiffnesses.resize(masses.size(), 2e5);
         quarter.vehicle.dampings.resize(masses.size(), 3e3);
         const SpecimenDescription d = describeSpecimen(quarter);
-        const SpecimenMatrices a = specimenMatrices(d), b = quarterMatrices(quarter.vehicle);
+        const SpecimenMatrices a = specimenMatrices(d), b = test::quarterMatrices(quarter.vehicle);
         for (const auto& [x, y] :
              {std::pair{&a.M, &b.M}, {&a.K, &b.K}, {&a.C, &b.C}, {&a.Kw, &b.Kw}, {&a.Cw, &b.Cw}})
             EXPECT_EQ(*x, *y);

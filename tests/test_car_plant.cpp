@@ -11,6 +11,7 @@
 #include <cmath>
 #include <unsupported/Eigen/MatrixFunctions>
 
+#include "SpecimenOracles.h"
 #include "apps/engines/SimbodyBuild.h"
 #include "apps/engines/SimbodySpecimen.h"
 #include "forces/SpecimenSuspension.h"
@@ -81,7 +82,7 @@ TEST(CarPlant, UndampedModesOscillateAtTheirFrequencies) {
 
 TEST(CarPlant, DampedFreeDecayFollowsTheLinearDescription) {
     const CarParams car;  // the default car, its bogie modes overdamped
-    const SpecimenMatrices m = carMatrices(car);
+    const SpecimenMatrices m = test::carMatrices(car);
     Eigen::MatrixXd A = Eigen::MatrixXd::Zero(12, 12);
     A.topRightCorner(6, 6).setIdentity();
     A.bottomLeftCorner(6, 6) = -m.M.inverse() * m.K;
@@ -166,8 +167,8 @@ TEST(CarPlant, SuspensionOnPlatensIsTheLinearDescriptionAndItsReactions) {
     }
     system.realize(state, SimTK::Stage::Acceleration);
 
-    const SpecimenMatrices m = carMatrices(car);
-    const Eigen::Matrix<double, 4, 6> E = carAxleBoxMap(car);
+    const SpecimenMatrices m = test::carMatrices(car);
+    const Eigen::Matrix<double, 4, 6> E = test::carAxleBoxMap(car);
     const Eigen::VectorXd qdd = m.M.inverse() * (m.Kw * zw + m.Cw * zwd - m.K * q - m.C * u);
     Eigen::VectorXd a(6);
     simCar.accelerations(state, a.data());

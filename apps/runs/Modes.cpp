@@ -21,7 +21,9 @@ std::vector<SpecimenMode> specimenModesOf(const Config& cfg) {
 
 std::vector<std::string> specimenCoordinatesOf(const Config& cfg) {
     const PlantParams plant = specimenOf(cfg);
-    return plant.isCar() ? carMatrices(plant.car).coordinates : quarterMatrices(plant.vehicle).coordinates;
+    if (!plant.isCar()) return describeSpecimen(plant).coordinateNames();
+    // The car's bounces are z (docs/MODEL.md 14.1), the chain's masses x.
+    return {"z_carbody", "theta_carbody", "z_bogie_1", "theta_bogie_1", "z_bogie_2", "theta_bogie_2"};
 }
 
 bool carIsPublished(const CarParams& c) {
