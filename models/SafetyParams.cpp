@@ -20,13 +20,6 @@ const UpperBound kMaxDelay{1000000, false, "must be <= 1000000"};
 
 }  // namespace
 
-std::vector<ParamSpec> safetyParameterSpecs() {
-    std::vector<ParamSpec> specs = LimitParams::params().specs();
-    for (const auto* list : {&FaultParams::params().specs(), &SpreadParams::params().specs()})
-        specs.insert(specs.end(), list->begin(), list->end());
-    return specs;
-}
-
 // Every key is one line of its struct's list: the field's initializer
 // (SafetyParams.h) is the default, written once.
 
