@@ -1,10 +1,13 @@
 #include "Numbers.h"
 
+#include <locale.h>
+
 #include <algorithm>
 #include <cfloat>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <system_error>
 
@@ -47,37 +50,6 @@ bool decimalSyntax(std::string_view t) {
     return i == n;
 }
 
-/// The decimal order of magnitude of a text of decimalSyntax without its
-/// sign, enough to tell an overflow (> 0) from an underflow.
-long decimalOrder(std::string_view t) {
-    long order = 0;
-    bool found = false, fraction = false;
-    long intDigits = 0, fractionIndex = 0;
-    size_t i = 0;
-    for (; i < t.size() && t[i] != 'e' && t[i] != 'E'; ++i) {
-        if (t[i] == '.') {
-            fraction = true;
-            continue;
-        }
-        if (fraction) ++fractionIndex;
-        if (!found && t[i] != '0') {
-            found = true;
-            order = fraction ? -fractionIndex : 0;
-        }
-        if (!fraction && found) ++intDigits;
-    }
-    if (!found) return 0;
-    if (order == 0) order = intDigits - 1;
-    long exponent = 0;
-    if (i < t.size()) {
-        const size_t sign = i + 1 < t.size() && (t[i + 1] == '-' || t[i + 1] == '+') ? 1 : 0;
-        for (size_t k = i + 1 + sign; k < t.size(); ++k)
-            exponent = std::min(exponent * 10 + (t[k] - '0'), 100000000L);
-        if (sign && t[i + 1] == '-') exponent = -exponent;
-    }
-    return order + exponent;
-}
-
 enum class RealRead { Ok, NotANumber, NonFinite, OutOfRange };
 
 RealRead readRealInto(std::string_view t, RealRange range, double& v) {
@@ -97,9 +69,10 @@ RealRead readRealInto(std::string_view t, RealRange range, double& v) {
     const auto r = std::from_chars(begin, end, x, std::chars_format::general);
     if (r.ec == std::errc::result_out_of_range) {
         if (range == RealRange::Finite) return RealRead::OutOfRange;
-        // Beyond the doubles: what strtod gives, inf above them, 0 below.
-        x = decimalOrder(std::string_view(begin, size_t(end - begin))) > 0 ? HUGE_VAL : 0.0;
-        if (t[0] == '-') x = -x;
+        // Beyond the doubles: strtod's inf above them, 0 below (in the "C"
+        // locale, whatever the process's).
+        static const locale_t c = newlocale(LC_ALL_MASK, "C", locale_t(0));
+        x = strtod_l(std::string(begin, end).c_str(), nullptr, c);
     } else if (r.ec != std::errc() || r.ptr != end) {
         return RealRead::NotANumber;  // cannot happen after decimalSyntax; kept as the net
     }
@@ -227,9 +200,7 @@ std::optional<double> readReal(std::string_view text, RealRange range) {
 
 std::optional<long> readInteger(std::string_view t) {
     const size_t sign = (!t.empty() && (t[0] == '+' || t[0] == '-')) ? 1 : 0;
-    if (t.size() == sign) return std::nullopt;
-    for (size_t i = sign; i < t.size(); ++i)
-        if (!isDigit(t[i])) return std::nullopt;
+    if (t.size() == sign || !isDigit(t[sign])) return std::nullopt;  // from_chars reads the rest
     long v = 0;
     const char* begin = t.data() + (t[0] == '+' ? 1 : 0);
     const auto r = std::from_chars(begin, t.data() + t.size(), v);
@@ -237,19 +208,31 @@ std::optional<long> readInteger(std::string_view t) {
     return v;
 }
 
-double parseReal(const std::string& key, const std::string& text) {
+namespace {
+
+/// The finite real `item` spells (text itself, or an element of the list text), or ConfigError(key, text,
+/// ..).
+double finiteReal(const std::string& key, const std::string& text, const std::string& item, bool element) {
     double v = 0;
-    switch (readRealInto(text, RealRange::Finite, v)) {
+    switch (readRealInto(item, RealRange::Finite, v)) {
         case RealRead::Ok:
             return v;
         case RealRead::NonFinite:
             throw ConfigError(key, text, "must be finite");
         case RealRead::OutOfRange:
-            throw ConfigError(key, text, "out of range (beyond 1.8e308, or not 0 and below 2.2e-308)");
+            throw ConfigError(key, text,
+                              !element ? "out of range (beyond 1.8e308, or not 0 and below 2.2e-308)"
+                                       : "element '" + oneLine(item, kQuoteChars) + "' is out of range");
         case RealRead::NotANumber:
             break;
     }
     throw ConfigError(key, text, "expected a number");
+}
+
+}  // namespace
+
+double parseReal(const std::string& key, const std::string& text) {
+    return finiteReal(key, text, text, false);
 }
 
 long parseInteger(const std::string& key, const std::string& text) {
@@ -271,19 +254,7 @@ std::vector<double> parseRealList(const std::string& key, const std::string& tex
     if (trim(text).empty()) return out;
     for (const std::string& item : split(text, ',')) {
         if (item.empty()) throw ConfigError(key, text, "empty element in comma-separated list");
-        double v = 0;
-        switch (readRealInto(item, RealRange::Finite, v)) {
-            case RealRead::Ok:
-                out.push_back(v);
-                continue;
-            case RealRead::NonFinite:
-                throw ConfigError(key, text, "must be finite");
-            case RealRead::OutOfRange:
-                throw ConfigError(key, text, "element '" + oneLine(item, kQuoteChars) + "' is out of range");
-            case RealRead::NotANumber:
-                break;
-        }
-        throw ConfigError(key, text, "expected a number");
+        out.push_back(finiteReal(key, text, item, true));
     }
     return out;
 }
