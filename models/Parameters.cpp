@@ -31,13 +31,9 @@ ParamSpec autoScaleSpec() {
 
 bool tableScaleIsAuto(const Config& cfg) { return cfg.getString("table.scale") == "auto"; }
 
-double autoTableScale(const Config& cfg) {
-    if (cfg.getString("specimen") != "car") return 1.0;
-    return 2.0 * 4.0 / double(cfg.getInt("tables"));
-}
-
 double tableScale(const Config& cfg) {
-    return tableScaleIsAuto(cfg) ? autoTableScale(cfg) : cfg.getReal("table.scale");
+    if (!tableScaleIsAuto(cfg)) return cfg.getReal("table.scale");
+    return cfg.getString("specimen") == "car" ? 2.0 * 4.0 / double(cfg.getInt("tables")) : 1.0;
 }
 
 const ParamList<TableParams>& TableParams::params() {

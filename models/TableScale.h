@@ -9,11 +9,8 @@
 
 namespace vrths {
 
-/// What `table.scale = auto` stands for: 2 x the wheel sets on each platen
-/// for specimen = car (`tables` 1, 2, 4 -> 8, 4, 2), 1 otherwise.
-double autoTableScale(const Config& cfg);
-/// table.scale as a run uses it: the key's number, or autoTableScale(cfg)
-/// for `auto` (ConfigError naming the key otherwise).
+/// table.scale as a run uses it: the key's number, or what `auto` stands
+/// for (above); ConfigError naming the key otherwise.
 double tableScale(const Config& cfg);
 /// Whether the key reads `auto`.
 bool tableScaleIsAuto(const Config& cfg);
