@@ -89,21 +89,11 @@ JsonObject::JsonObject(ordered_json object) : m_json(finiteOrNull(std::move(obje
     if (!m_json.is_object()) throw std::invalid_argument("JsonObject: not a JSON object: " + m_json.dump());
 }
 
-JsonObject& JsonObject::set(const std::string& key, double value) {
-    m_json[key] = std::isfinite(value) ? ordered_json(value) : ordered_json(nullptr);
-    return *this;
-}
-JsonObject& JsonObject::set(const std::string& key, long value) {
-    m_json[key] = value;
-    return *this;
-}
-JsonObject& JsonObject::set(const std::string& key, bool value) {
-    m_json[key] = value;
-    return *this;
-}
+JsonObject& JsonObject::set(const std::string& key, double value) { return set(key, ordered_json(value)); }
+JsonObject& JsonObject::set(const std::string& key, long value) { return set(key, ordered_json(value)); }
+JsonObject& JsonObject::set(const std::string& key, bool value) { return set(key, ordered_json(value)); }
 JsonObject& JsonObject::set(const std::string& key, const std::string& value) {
-    m_json[key] = value;
-    return *this;
+    return set(key, ordered_json(value));
 }
 JsonObject& JsonObject::set(const std::string& key, const std::vector<double>& values) {
     return set(key, ordered_json(values));
@@ -115,9 +105,6 @@ JsonObject& JsonObject::set(const std::string& key, const JsonObject& object) {
 JsonObject& JsonObject::set(const std::string& key, const ordered_json& value) {
     m_json[key] = finiteOrNull(value);
     return *this;
-}
-JsonObject& JsonObject::setRaw(const std::string& key, const std::string& json) {
-    return set(key, parseJson(json));
 }
 
 std::string JsonObject::str(int indent) const {

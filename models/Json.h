@@ -29,8 +29,6 @@ public:
     JsonObject& set(const std::string& key, const JsonObject& object);
     /// Any JSON value (arrays of arrays, of objects); non-finite numbers in it become null.
     JsonObject& set(const std::string& key, const nlohmann::ordered_json& value);
-    /// Parses JSON text and sets it; throws std::runtime_error on bad JSON.
-    JsonObject& setRaw(const std::string& key, const std::string& json);
 
     /// The text: objects one key per line, indented by `indent` spaces per
     /// level; arrays on one line.

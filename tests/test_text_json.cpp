@@ -109,7 +109,7 @@ TEST(Json, ObjectKeepsInsertionOrderAndWritesNonFiniteAsNull) {
     o.set("zeta", "text \"quoted\"\n").set("alpha", true).set("nan", std::nan(""));
     o.set("inf", std::numeric_limits<double>::infinity()).set("list", std::vector<double>{1.0, NAN, -2.5});
     o.set("inner", inner).set("empty", JsonObject()).set("zeta", 7);  // replaced in place
-    o.setRaw("raw", "[[1, 2], [3, 4]]");
+    o.set("raw", parseJson("[[1, 2], [3, 4]]"));
     EXPECT_EQ(o.str(),
               "{\n"
               "  \"zeta\": 7,\n"
@@ -126,7 +126,7 @@ TEST(Json, ObjectKeepsInsertionOrderAndWritesNonFiniteAsNull) {
               "}");
     EXPECT_TRUE(o.json().at("nan").is_null());
     EXPECT_EQ(JsonObject().str(), "{}");
-    EXPECT_THROW(o.setRaw("bad", "[1,"), std::runtime_error);
+    EXPECT_THROW(parseJson("[1,"), std::runtime_error);
 
     // Built from a parsed object: the same text, the same order.
     const JsonObject again(parseJson(o.str()));
