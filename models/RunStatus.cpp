@@ -2,16 +2,13 @@
 
 #include <ostream>
 
+#include "Config.h"
+
 namespace vrths {
 
 namespace {
 
-struct StatusName {
-    RunStatus status;
-    const char* name;
-};
-
-constexpr StatusName kNames[] = {
+constexpr NamedValue<RunStatus> kNames[] = {
     {RunStatus::Ok, "ok"},
     {RunStatus::Interlock, "interlock"},
     {RunStatus::Interrupted, "interrupted"},
@@ -24,15 +21,11 @@ constexpr StatusName kNames[] = {
 
 }  // namespace
 
-const char* statusName(RunStatus status) {
-    for (const auto& n : kNames)
-        if (n.status == status) return n.name;
-    return "error";  // unreachable: every enumerator is listed
-}
+const char* statusName(RunStatus status) { return nameOf(kNames, status); }
 
 std::optional<RunStatus> statusFromName(const std::string& name) {
     for (const auto& n : kNames)
-        if (name == n.name) return n.status;
+        if (name == n.name) return n.value;
     return std::nullopt;
 }
 
