@@ -145,23 +145,20 @@ std::string Config::toIni() const {
 
 std::string Config::toIni(const std::function<bool(const std::string&)>& include) const {
     // Group by section, keys without a section first, in declaration order.
+    const auto sectionOf = [](const std::string& key) { return key.substr(0, key.find('.') + 1); };
     std::vector<std::string> sections{""};
-    for (const auto& s : registry()) {
-        const auto dot = s.key.find('.');
-        const std::string sec = dot == std::string::npos ? "" : s.key.substr(0, dot);
-        if (std::find(sections.begin(), sections.end(), sec) == sections.end()) sections.push_back(sec);
-    }
+    for (const auto& s : registry())
+        if (std::find(sections.begin(), sections.end(), sectionOf(s.key)) == sections.end())
+            sections.push_back(sectionOf(s.key));
     std::ostringstream os;
     os << "# vrths effective configuration (SI units)\n";
     for (const auto& sec : sections) {
         bool header = false;
         for (const auto& s : registry()) {
-            const auto dot = s.key.find('.');
-            const std::string ksec = dot == std::string::npos ? "" : s.key.substr(0, dot);
-            if (ksec != sec || !has(s.key) || !include(s.key)) continue;
-            if (!header && !sec.empty()) os << "\n[" << sec << "]\n";
+            if (sectionOf(s.key) != sec || !has(s.key) || !include(s.key)) continue;
+            if (!header && !sec.empty()) os << "\n[" << sec.substr(0, sec.size() - 1) << "]\n";
             header = true;
-            const std::string name = dot == std::string::npos ? s.key : s.key.substr(dot + 1);
+            const std::string name = s.key.substr(sec.size());
             os << "# " << s.help << " [" << s.unit << "]";
             if (!s.choices.empty()) {
                 os << " (";

@@ -60,16 +60,10 @@ struct ParamSpec {
     ParamCheck check = ParamCheck::None;
     std::vector<std::string> choices;  ///< for ParamType::Choice
 
-    // The builder every declaration uses (models, bridge, controllers, the
-    // run API, plug-ins; a parameter struct's keys through its ParamList,
-    // models/ParamList.h):
-    //     ParamSpec::real("drc.filter_time_constant", 0.002, "s", "help", ParamCheck::Positive)
-    // (key, default, unit, help, check: none unless given). A default is
-    // written once. A numeric one is a number, spelled here by formatExact
-    // (models/Numbers.h): the shortest text that reads back as that double,
-    // so `vrths config` prints the value a run uses; a struct's key takes it
-    // from the field's initializer (ParamList), so the declaration cannot
-    // drift from the struct.
+    // The builder every declaration uses (a parameter struct's keys through
+    // its ParamList, models/ParamList.h): key, default, unit, help, check.
+    // A numeric default is spelled by formatExact (models/Numbers.h), so
+    // `vrths config` prints the very value a run uses.
     static ParamSpec real(std::string key, double def, std::string unit, std::string help,
                           ParamCheck check = ParamCheck::None) {
         return make(std::move(key), ParamType::Real, formatExact(def), std::move(unit), std::move(help),
