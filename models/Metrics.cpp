@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <functional>
 #include <limits>
+#include <numeric>
 #include <stdexcept>
 #include <unsupported/Eigen/FFT>
 
@@ -26,9 +28,14 @@ bool isFlat(const std::vector<double>& x) {
 }
 
 double mean(const std::vector<double>& x) {
-    double s = 0;
-    for (double v : x) s += v;
-    return s / double(x.size());
+    return std::accumulate(x.begin(), x.end(), 0.0) / double(x.size());
+}
+
+/// x_m - x_d, sample by sample.
+std::vector<double> difference(const std::vector<double>& xm, const std::vector<double>& xd) {
+    std::vector<double> e(xm.size());
+    std::transform(xm.begin(), xm.end(), xd.begin(), e.begin(), std::minus<double>());
+    return e;
 }
 }  // namespace
 
@@ -142,8 +149,7 @@ double delayJ1(const std::vector<double>& xm, const std::vector<double>& xd, dou
 
 double nrmsJ2(const std::vector<double>& xm, const std::vector<double>& xd) {
     checkSizes(xm, xd);
-    std::vector<double> e(xm.size());
-    for (size_t i = 0; i < e.size(); ++i) e[i] = xm[i] - xd[i];
+    const std::vector<double> e = difference(xm, xd);
     const double sd = standardDeviation(xd);
     return !isFlat(xd) && sd > 0 ? 100.0 * standardDeviation(e) / sd : kNaN;
 }
@@ -170,8 +176,7 @@ void WindowedTracking::Moments::merge(const std::vector<double>& x) {
 void WindowedTracking::add(const std::vector<double>& xm, const std::vector<double>& xd) {
     if (xm.empty() && xd.empty()) return;
     checkSizes(xm, xd);
-    std::vector<double> e(xm.size());
-    for (size_t i = 0; i < e.size(); ++i) e[i] = xm[i] - xd[i];
+    const std::vector<double> e = difference(xm, xd);
     m_error.merge(e);
     m_ref.merge(xd);
     m_maxError = std::max(m_maxError, maxAbs(e));

@@ -13,26 +13,22 @@
 // a Python session with a German LC_NUMERIC reads 0.5 as 0.5). By default
 // (RealRange::Finite) the value must be finite and a normal double or 0:
 // inf, nan, 1e309 and 1e-320 (a subnormal; 1e-400 would read as 0) are
-// refused, as strtod's ERANGE refused them before. Data vrths recorded
+// refused. Data vrths recorded
 // itself (a CSV of a diverged run, a decayed value) reads with
 // RealRange::Recorded, which also takes [+-]?(nan|inf|infinity) in any case
 // and any magnitude. An integer is [+-]? D+ within the range of a long.
 //
-// Writing, two named formats:
+// Writing, two named formats (which file takes which: docs/OUTPUTS.md):
 //   formatExact  the shortest text that reads back as the same double
 //                (std::to_chars), laid out as printf's %g lays out digits:
 //                fixed for decimal exponents -4 <= x < max(6, digits), else
-//                d.ddde<x> with a bare exponent (1e-5, 2.7e7, -1.5213e6).
-//                For what must give back the very value: parameter defaults
-//                and config.ini, tuned values, track_profile.csv, messages
-//                quoting a computed value.
-//   formatTable  printf's "%.10g", byte for byte (10 significant digits): the
-//                tables one reads or plots (timeseries.csv, results.csv,
-//                summary.md, robustness.csv, identified.ini). Ten digits lie
-//                beyond every figure vrths quotes and keep the files small;
-//                the CSV stream writes millions of them, so it is a fast
-//                formatter of its own (one multiplication by an exact power
-//                of ten in the usual case), tested against printf.
+//                d.ddde<x> with a bare exponent (1e-5, 2.7e7, -1.5213e6),
+//                for what must give back the very value.
+//   formatTable  printf's "%.10g", byte for byte: ten digits lie beyond every
+//                figure vrths quotes and keep the tables small; the CSV
+//                stream writes millions of them, so it is a fast formatter of
+//                its own (one multiplication by an exact power of ten in the
+//                usual case), tested against printf.
 
 #include <cstddef>
 #include <optional>

@@ -13,14 +13,9 @@
 //   x[2n + 3j+1]  v_j  its velocity [m/s]
 //   x[2n + 3j+2]  p_L,j its load pressure [Pa]
 // The wheel sets ride rigidly on their table's platen (z_w = x_table(w)).
-// Equations:
-//   the specimen: SpecimenDynamics (the elements' forces F = k D + c D'
-//     formed one by one from the deflections, linear in the pitches)
-//   (m_t,j + sum of its wheel sets' m_w) x_j'' = A_p p_L,j - sum over its
-//     wheel sets of the forces of the elements below them
-//   p_L,j' = -(4 beta_e / V_t)(A_p v_j + C_tl p_L,j)
-//            + (4 beta_e / V_t) (C_d w k_sv) k_p (u_j - x_j) sqrt((p_s - sgn(u_j - x_j) p_L,j) / rho)
-// with table j's own TableParams. The square-root argument is clamped at
+// Equations: the specimen's by SpecimenDynamics, each platen's and p_L,j's
+// those of docs/MODEL.md sections 2 (Eq. 13) and 14.1, with table j's own
+// TableParams. The square-root argument is clamped at
 // zero (valve saturation), never NaN. Integration: classical fixed-step RK4
 // (models/Rk4.h), each table's command held over the step. The constants
 // of Eq. 13 (4 beta_e / V_t, its product with the valve gain, the moving
@@ -62,9 +57,6 @@ public:
     }
     /// Whether table j's valve is clamped at state x with command u_j.
     bool valveClamped(const double* x, int table, double u) const;
-
-    const PlantParams& params() const { return m_p; }
-    const SpecimenDescription& description() const { return m_d; }
 
 private:
     /// derivative and advance with kN coordinates on kT tables known at

@@ -6,11 +6,8 @@
 // of the specimen (ReferenceModel: on its tables' platens; the ideal tables
 // of standard-sampled) take their accelerations here.
 //
-// A point of a body at xi moves by z + xi theta (linear in the pitch), a
-// wheel set's point by z_w. Each element's deflection D = (lower point) -
-// (upper point), its force F = k D + c D' pushes the upper point by +F and
-// the lower one by -F; on a body a force F at xi gives the bounce F and the
-// pitch moment xi F:
+// Each element's force F = k D + c D' (SpecimenElement) pushes its points;
+// on a body a force F at xi gives the bounce F and the pitch moment xi F:
 //   m_b z_b''      = sum of the forces on body b
 //   J_b theta_b''  = sum of xi F over body b's points
 // Units SI: m, rad, kg, kg*m^2, N, N*m. The coordinates q are the

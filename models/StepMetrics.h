@@ -1,21 +1,11 @@
 #pragma once
 // Step-response figures of a sampled response x_k = x(k T_s) to a step of
-// the reference applied at sample k_s (docs/MODEL.md section 9, "A step"),
-// the textbook definitions (Ogata, Modern Control Engineering, 5.3) on the
-// response's own final value:
-//   x_0   the value before the step (x at k_s - 1; x_0 at k_s = 0),
-//   x_f   the final value: the mean of the last tenth of the samples from k_s on,
-//   r_k   = (x_k - x_0) / (x_f - x_0), the normalized response,
-//   t_k   = (k - k_s) T_s, times from the step.
-// Rise time t_r [s]: from the first time r reaches 0.1 to the first time it
-// reaches 0.9 (each crossing interpolated linearly between its samples).
-// Overshoot M_p [%]: 100 max(0, max_k r_k - 1).
-// Settling time t_s [s]: the time after which |r - 1| stays within the
-// band (0.02: 2 %), interpolated between the last sample outside and the
-// next; 0 when no sample from k_s on is outside, NaN when the last one is.
-// Steady-state error e_ss [m]: target - x_f (positive: x ends short of the step).
-// A response that does not move (x_f = x_0) has no scale: t_r, M_p and t_s
-// are NaN (metrics.json writes null), t_r also when r never reaches 0.9.
+// the reference applied at sample k_s: rise time t_r [s], overshoot M_p [%],
+// settling time t_s [s] and steady-state error e_ss [m], by the textbook
+// definitions on the response's own final value x_f, as docs/MODEL.md
+// section 9 ("A step") states them. A response that does not move has no
+// scale: t_r, M_p and t_s are NaN (metrics.json writes null), t_r also when
+// the response never reaches 0.9 of its change.
 
 #include <cstddef>
 #include <vector>

@@ -7,6 +7,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <cmath>
@@ -64,9 +65,8 @@ void deallocateRowStorage(void* p, size_t bytes) {
 }
 
 int TimeSeries::column(const std::string& name) const {
-    for (size_t i = 0; i < m_columns.size(); ++i)
-        if (m_columns[i] == name) return int(i);
-    return -1;
+    const auto it = std::find(m_columns.begin(), m_columns.end(), name);
+    return it == m_columns.end() ? -1 : int(it - m_columns.begin());
 }
 
 void TimeSeries::append(const std::vector<double>& row) {
@@ -131,8 +131,8 @@ void appendWhole(int fd, const char* data, size_t size, const std::string& path)
                                  ": the file was removed while it was written (its directory deleted?)");
 }
 
-}  // namespace
-
+/// One CSV row (appendCsvRow) at out, which must have room for
+/// n * (kMaxFormattedDouble + 1) + 1 chars; returns the end.
 char* formatCsvRow(char* out, const double* values, size_t n) {
     for (size_t c = 0; c < n; ++c) {
         if (c) *out++ = ',';
@@ -141,6 +141,8 @@ char* formatCsvRow(char* out, const double* values, size_t n) {
     *out++ = '\n';
     return out;
 }
+
+}  // namespace
 
 void appendCsvRow(std::string& out, const double* values, size_t n) {
     const size_t old = out.size();

@@ -4,11 +4,9 @@
 // a header row; a run that stops early still writes every row it recorded.
 //
 // Files never appear half-written: writeCsv, CsvStream and
-// writeFileAtomically write PATH.part and rename it to PATH when complete
-// (rename is atomic on POSIX file systems). A PATH that is a device, a FIFO
-// or /dev/stdout is written through instead, and a symbolic link's target is
-// what is replaced: the one rule of models/Files.h (outputTargetOf), so
-// `--json /dev/null` never replaces /dev/null. CsvStream streams the rows of a
+// writeFileAtomically follow the one rule of models/Files.h (outputTargetOf:
+// PATH.part renamed to PATH when complete, a device written through, a
+// symbolic link's target replaced). CsvStream streams the rows of a
 // running run to PATH.part in whole rows, flushed at intervals, so even a
 // process killed outright leaves its rows up to the last flush in PATH.part
 // (only a kill inside a write() call could cut the last of them; rows handed
@@ -86,11 +84,8 @@ private:
     std::vector<double, RowStorageAllocator<double>> m_data;  // row-major
 };
 
-/// Writes one CSV row (values in the table format, models/Numbers.h formatTable:
-/// %.10g, comma-separated, newline) at out,
-/// which must have room for n * (kMaxFormattedDouble + 1) + 1 chars; returns the end.
-char* formatCsvRow(char* out, const double* values, size_t n);
-/// Appends one CSV row (as formatCsvRow) to out.
+/// Appends one CSV row to out: the values in the table format
+/// (models/Numbers.h formatTable: %.10g), comma-separated, a newline.
 void appendCsvRow(std::string& out, const double* values, size_t n);
 
 /// Writes text to PATH.part, flushes it to disk and renames it to PATH; a
