@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
-#include <functional>
 #include <limits>
 #include <numeric>
 #include <stdexcept>
@@ -29,13 +28,6 @@ bool isFlat(const std::vector<double>& x) {
 
 double mean(const std::vector<double>& x) {
     return std::accumulate(x.begin(), x.end(), 0.0) / double(x.size());
-}
-
-/// x_m - x_d, sample by sample.
-std::vector<double> difference(const std::vector<double>& xm, const std::vector<double>& xd) {
-    std::vector<double> e(xm.size());
-    std::transform(xm.begin(), xm.end(), xd.begin(), e.begin(), std::minus<double>());
-    return e;
 }
 }  // namespace
 
@@ -149,7 +141,8 @@ double delayJ1(const std::vector<double>& xm, const std::vector<double>& xd, dou
 
 double nrmsJ2(const std::vector<double>& xm, const std::vector<double>& xd) {
     checkSizes(xm, xd);
-    const std::vector<double> e = difference(xm, xd);
+    std::vector<double> e(xm.size());
+    for (size_t i = 0; i < e.size(); ++i) e[i] = xm[i] - xd[i];
     const double sd = standardDeviation(xd);
     return !isFlat(xd) && sd > 0 ? 100.0 * standardDeviation(e) / sd : kNaN;
 }
@@ -176,7 +169,8 @@ void WindowedTracking::Moments::merge(const std::vector<double>& x) {
 void WindowedTracking::add(const std::vector<double>& xm, const std::vector<double>& xd) {
     if (xm.empty() && xd.empty()) return;
     checkSizes(xm, xd);
-    const std::vector<double> e = difference(xm, xd);
+    std::vector<double> e(xm.size());
+    for (size_t i = 0; i < e.size(); ++i) e[i] = xm[i] - xd[i];
     m_error.merge(e);
     m_ref.merge(xd);
     m_maxError = std::max(m_maxError, maxAbs(e));
