@@ -4,6 +4,7 @@
 #include <cmath>
 #include <complex>
 #include <limits>
+#include <numeric>
 #include <stdexcept>
 #include <unsupported/Eigen/FFT>
 
@@ -26,9 +27,7 @@ bool isFlat(const std::vector<double>& x) {
 }
 
 double mean(const std::vector<double>& x) {
-    double s = 0;
-    for (double v : x) s += v;
-    return s / double(x.size());
+    return std::accumulate(x.begin(), x.end(), 0.0) / double(x.size());
 }
 }  // namespace
 

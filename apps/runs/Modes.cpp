@@ -12,6 +12,12 @@ PlantParams specimenOf(const Config& cfg) {
     return plant;
 }
 
+std::vector<std::string> specimenCoordinatesOf(const PlantParams& plant) {
+    if (!plant.isCar()) return describeSpecimen(plant).coordinateNames();
+    // The car's bounces are z (docs/MODEL.md 14.1), the chain's masses x.
+    return {"z_carbody", "theta_carbody", "z_bogie_1", "theta_bogie_1", "z_bogie_2", "theta_bogie_2"};
+}
+
 bool carIsPublished(const CarParams& c) {
     const CarParams d;
     return c.bodyMass == d.bodyMass && c.bodyPitchInertia == d.bodyPitchInertia &&
@@ -34,8 +40,7 @@ JsonObject modesJson(const Config& cfg) {
     const bool published = plant.isCar() && carIsPublished(plant.car);
     JsonObject j;
     j.set("specimen", plant.isCar() ? "car" : "quarter");
-    const SpecimenMatrices matrices = plant.isCar() ? carMatrices(plant.car) : quarterMatrices(plant.vehicle);
-    j.set("coordinates", nlohmann::ordered_json(matrices.coordinates));
+    j.set("coordinates", nlohmann::ordered_json(specimenCoordinatesOf(plant)));
     nlohmann::ordered_json modes = nlohmann::ordered_json::array();
     for (const SpecimenMode& m : specimenModesOf(cfg)) {
         nlohmann::ordered_json o;
