@@ -1,5 +1,5 @@
 # vrths_bridge: the numerical substructure's math (modal bridge of simply supported
-# spans and its integrators, track irregularity, Fryba's moving force). Plain C++/Eigen:
+# spans and its integrators, track irregularity, the substructure, the standard model). Plain C++/Eigen:
 # nothing here includes Simbody.
 file(GLOB VRTHS_BRIDGE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(vrths_bridge STATIC ${VRTHS_BRIDGE_SOURCES})

@@ -16,10 +16,10 @@
 #include <unsupported/Eigen/FFT>
 #include <unsupported/Eigen/MatrixFunctions>
 
+#include "MovingLoad.h"
 #include "TestSupport.h"
 #include "bridge/BridgeParams.h"
 #include "bridge/ModalBridge.h"
-#include "bridge/MovingLoad.h"
 #include "bridge/TrackIrregularity.h"
 
 using namespace vrths;

@@ -7,9 +7,9 @@
 
 #include <filesystem>
 
+#include "MovingLoad.h"
 #include "TestSupport.h"
 #include "bridge/ModalBridge.h"
-#include "bridge/MovingLoad.h"
 #include "bridge/VbiParams.h"
 #include "models/TimeSeries.h"
 

@@ -7,9 +7,9 @@
 #include <filesystem>
 #include <fstream>
 
+#include "MovingLoad.h"
 #include "TestSupport.h"
 #include "apps/runs/AllParameters.h"
-#include "bridge/MovingLoad.h"
 #include "bridge/VbiSubstructure.h"
 #include "models/Parameters.h"
 #include "models/TimeSeries.h"
