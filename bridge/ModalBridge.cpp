@@ -28,10 +28,7 @@ inline void forEachModeShape(double theta, int N, F&& f) {
     }
 }
 
-/// One mode's discrete update [q;q̇]+ = [a11 a12; a21 a22][q;q̇] + [b1; b2] P.
-struct StepCoefficients {
-    double a11, a12, a21, a22, b1, b2;
-};
+using StepCoefficients = ModalStepCoefficients;
 
 /// Exact zero-order hold of M q̈ + 2 zeta w M q̇ + w^2 M q = P, P held over T
 /// (closed-form exp(A T) of the underdamped oscillator).
@@ -116,7 +113,8 @@ ModalBridge::ModalBridge(const BridgeParams& params, double samplePeriod) : m_pa
             m_modalMass[size_t(modeIndex(k, n))] = 0.5 * m_params.massPerLength * L;
         }
     }
-    for (auto* v : {&m_a11, &m_a12, &m_a21, &m_a22, &m_b1, &m_b2}) v->resize(size_t(K * N));
+    m_step.resize(size_t(K * N));
+    m_P.resize(K * N);
     m_state.q = Eigen::VectorXd::Zero(K * N);
     m_state.qdot = Eigen::VectorXd::Zero(K * N);
     setSamplePeriod(samplePeriod);
@@ -185,36 +183,29 @@ void ModalBridge::discretize() {
     const double zeta = m_params.dampingRatio;
     for (size_t i = 0; i < m_omega.size(); ++i) {
         const double w = m_omega[i], M = m_modalMass[i];
-        StepCoefficients k{};
         switch (m_params.integrator) {
             case BridgeIntegrator::Zoh:
-                k = zohCoefficients(w, zeta, M, m_dt);
+                m_step[i] = zohCoefficients(w, zeta, M, m_dt);
                 break;
             case BridgeIntegrator::ChenRicles:
-                k = chenRiclesCoefficients(w, zeta, M, m_dt);
+                m_step[i] = chenRiclesCoefficients(w, zeta, M, m_dt);
                 break;
             case BridgeIntegrator::Newmark:
-                k = newmarkCoefficients(w, zeta, M, m_dt);
+                m_step[i] = newmarkCoefficients(w, zeta, M, m_dt);
                 break;
         }
-        m_a11[i] = k.a11;
-        m_a12[i] = k.a12;
-        m_a21[i] = k.a21;
-        m_a22[i] = k.a22;
-        m_b1[i] = k.b1;
-        m_b2[i] = k.b2;
     }
 }
 
 Eigen::Matrix2d ModalBridge::transitionMatrix(int i) const {
-    const size_t j = size_t(i);
+    const StepCoefficients& k = m_step.at(size_t(i));
     Eigen::Matrix2d Phi;
-    Phi << m_a11.at(j), m_a12.at(j), m_a21.at(j), m_a22.at(j);
+    Phi << k.a11, k.a12, k.a21, k.a22;
     return Phi;
 }
 
 Eigen::Vector2d ModalBridge::inputVector(int i) const {
-    return Eigen::Vector2d(m_b1.at(size_t(i)), m_b2.at(size_t(i)));
+    return Eigen::Vector2d(m_step.at(size_t(i)).b1, m_step.at(size_t(i)).b2);
 }
 
 void ModalBridge::reset() {
@@ -229,16 +220,16 @@ void ModalBridge::setStaticState(double F, double xGlobal) {
     m_state.qdot.setZero();
 }
 
+void ModalBridge::checkSize(const char* what, long size) const {
+    if (size != numModes())
+        throw std::invalid_argument(std::string(what) + " has " + std::to_string(size) +
+                                    " elements, expected " + std::to_string(numModes()));
+}
+
 void ModalBridge::modalLoad(double F, double xGlobal, Eigen::Ref<Eigen::VectorXd> P) const {
-    if (P.size() != numModes())
-        throw std::invalid_argument("modalLoad: P has " + std::to_string(P.size()) + " elements, expected " +
-                                    std::to_string(numModes()));
+    checkSize("modalLoad: P", P.size());
     P.setZero();
-    const auto at = spanAt(xGlobal);
-    if (!at) return;
-    const int base = at->span * modesPerSpan();
-    forEachModeShape(kPi * at->x / m_params.spans[size_t(at->span)], modesPerSpan(),
-                     [&](int j, double phi) { P[base + j] = phi * F; });
+    addModalLoad(F, xGlobal, P);
 }
 
 Eigen::VectorXd ModalBridge::modalLoad(double F, double xGlobal) const {
@@ -247,37 +238,8 @@ Eigen::VectorXd ModalBridge::modalLoad(double F, double xGlobal) const {
     return P;
 }
 
-void ModalBridge::step(double F, double xGlobal) {
-    double* q = m_state.q.data();
-    double* v = m_state.qdot.data();
-    const auto at = spanAt(xGlobal);
-    const int loaded = at ? at->span : -1;
-    const int N = modesPerSpan();
-    for (int k = 0; k < numSpans(); ++k) {
-        const int base = k * N;
-        if (k == loaded) {
-            forEachModeShape(kPi * at->x / m_params.spans[size_t(k)], N, [&](int j, double phi) {
-                const size_t i = size_t(base + j);
-                const double P = phi * F;
-                const double qi = q[i], vi = v[i];
-                q[i] = m_a11[i] * qi + m_a12[i] * vi + m_b1[i] * P;
-                v[i] = m_a21[i] * qi + m_a22[i] * vi + m_b2[i] * P;
-            });
-        } else {
-            for (int j = 0; j < N; ++j) {
-                const size_t i = size_t(base + j);
-                const double qi = q[i], vi = v[i];
-                q[i] = m_a11[i] * qi + m_a12[i] * vi;
-                v[i] = m_a21[i] * qi + m_a22[i] * vi;
-            }
-        }
-    }
-}
-
 void ModalBridge::addModalLoad(double F, double xGlobal, Eigen::Ref<Eigen::VectorXd> P) const {
-    if (P.size() != numModes())
-        throw std::invalid_argument("addModalLoad: P has " + std::to_string(P.size()) +
-                                    " elements, expected " + std::to_string(numModes()));
+    checkSize("addModalLoad: P", P.size());
     const auto at = spanAt(xGlobal);
     if (!at) return;
     const int base = at->span * modesPerSpan();
@@ -285,16 +247,20 @@ void ModalBridge::addModalLoad(double F, double xGlobal, Eigen::Ref<Eigen::Vecto
                      [&](int j, double phi) { P[base + j] += phi * F; });
 }
 
+void ModalBridge::step(double F, double xGlobal) {
+    modalLoad(F, xGlobal, m_P);
+    stepWithModalLoad(m_P);
+}
+
 void ModalBridge::stepWithModalLoad(const Eigen::Ref<const Eigen::VectorXd>& P) {
-    if (P.size() != numModes())
-        throw std::invalid_argument("stepWithModalLoad: P has " + std::to_string(P.size()) +
-                                    " elements, expected " + std::to_string(numModes()));
+    checkSize("stepWithModalLoad: P", P.size());
     double* q = m_state.q.data();
     double* v = m_state.qdot.data();
     for (size_t i = 0; i < size_t(numModes()); ++i) {
+        const StepCoefficients& k = m_step[i];
         const double qi = q[i], vi = v[i], Pi = P[long(i)];
-        q[i] = m_a11[i] * qi + m_a12[i] * vi + m_b1[i] * Pi;
-        v[i] = m_a21[i] * qi + m_a22[i] * vi + m_b2[i] * Pi;
+        q[i] = k.a11 * qi + k.a12 * vi + k.b1 * Pi;
+        v[i] = k.a21 * qi + k.a22 * vi + k.b2 * Pi;
     }
 }
 
@@ -304,9 +270,7 @@ void ModalBridge::step(double F, double xGlobal, double dt) {
 }
 
 double ModalBridge::deflectionAt(const Eigen::VectorXd& q, double xGlobal) const {
-    if (q.size() != numModes())
-        throw std::invalid_argument("deflectionAt: q has " + std::to_string(q.size()) +
-                                    " elements, expected " + std::to_string(numModes()));
+    checkSize("deflectionAt: q", q.size());
     const auto at = spanAt(xGlobal);
     if (!at) return 0.0;
     const int base = at->span * modesPerSpan();

@@ -1,69 +1,41 @@
 #pragma once
 // ModalBridge: the numerical substructure of the RTHS, a bridge of K simply
-// supported Euler-Bernoulli spans by modal superposition (docs/MODEL.md section 7),
-// loaded by one moving point force (the interaction force F_I of Eq. 12).
-// Plain C++/Eigen: nothing here includes Simbody (an adapter elsewhere
-// connects it to the multibody system).
-//
-// Model, span k of length L, mode number n = 1..N (spans are simply
-// supported and uncoupled, so every span's modes are independent):
-//
-//   phi_n(x)  = sin(n pi x / L),         x local, 0 <= x <= L
-//   omega_n   = (n pi / L)^2 sqrt(EI / m̄)                         [rad/s]
-//   M_n       = m̄ L / 2                  (modal mass, same for every n) [kg]
-//   M_n q̈_n + 2 zeta omega_n M_n q̇_n + omega_n^2 M_n q_n = P_n(t)
-//   P_n(t)    = phi_n(x_v(t)) F(t)        if the force sits on span k, else 0
-//   w(x, t)   = sum_n phi_n(x) q_n(t)     deflection of span k at local x
+// supported Euler-Bernoulli spans by modal superposition, loaded by moving
+// point forces (docs/MODEL.md section 7: phi_n, omega_n, M_n, the modal
+// equations and the three integrators). Plain C++/Eigen: nothing here
+// includes Simbody.
 //
 // Sign convention: F is positive downward (F_I of Eq. 12 is the weight plus
 // the inertia forces, downward positive) and so are q_n and the deflection
 // w: a positive F gives a positive (downward) w. The track deformation under
-// the wheel, y = w(x_v), is therefore a downward displacement; the vertical
-// track coordinate (upward positive) is -y. Code that drives the table with
-// an upward-positive displacement flips the sign once, at that boundary.
+// the wheel, y = w(x_v), is therefore a downward displacement; code that
+// drives the table with an upward-positive displacement flips the sign once,
+// at that boundary.
 //
 // Geometry: global x is measured along the track from the left support of
 // the first span; span k starts at sum_{i<k} (L_i + gap). On a gap or off
 // the bridge there is no span: the force loads no mode (the 0.1 m gap is
 // crossed in 1 ms at 350 km/h) and the deflection there is 0.
 //
-// Discrete update, one sample T = samplePeriod(): step(F, x) takes the force
-// sample F_k at x_k (t_k) and advances every mode i from t_k to t_k+1 by
-//
-//   [q_i; q̇_i](k+1) = Phi_i [q_i; q̇_i](k) + Gamma_i P_i(k),  P_i(k) = phi_n(x_k) F_k
-//
-// with the 2x2 Phi_i and 2x1 Gamma_i precomputed per mode for the chosen
-// integrator (per mode: C = 2 zeta omega_n M_n, K = omega_n^2 M_n):
-//   zoh          Phi = exp(A T), Gamma = (int_0^T exp(A s) ds) B, A = [0 1;
-//                -omega^2 -2 zeta omega], B = [0; 1/M_n] (closed form,
-//                underdamped): the exact response to P held over [t_k, t_k+1).
-//   chen-ricles  a_k = (P_k - C q̇_k - K q_k)/M_n, alpha = 4 (4M + 2TC + T^2 K)^-1 M,
-//                q̇_k+1 = q̇_k + T alpha a_k, q_k+1 = q_k + T q̇_k + T^2 alpha a_k
-//                (Chen & Ricles; docs/MODEL.md section 7).
-//   newmark      average acceleration (gamma = 1/2, beta = 1/4) with the force
-//                held, F_k+1 = F_k: q_k+1 = q_k + T q̇_k + T^2/4 (a_k + a_k+1),
-//                q̇_k+1 = q̇_k + T/2 (a_k + a_k+1), M a_k+1 = P_k - C q̇_k+1 - K q_k+1.
-// The acceleration a_k is evaluated from the equation of motion with the new
-// force sample, so all three are linear maps of (q, q̇, P): the state is
-// (q, q̇) alone (a run can be reset and replayed from it) and the three share
-// one allocation-free step.
+// Discrete update, one sample T = samplePeriod(): every mode i advances by
+//   [q_i; q̇_i](k+1) = Phi_i [q_i; q̇_i](k) + Gamma_i P_i(k),  P_i(k) = phi_n(x_k) F_k,
+// the 2x2 Phi_i and 2x1 Gamma_i precomputed per mode for the integrator
+// (zoh: the exact hold; chen-ricles and newmark: their one-step maps, all
+// three linear in (q, q̇, P)), so the state is (q, q̇) alone and the three
+// share one allocation-free step.
 //
 // Timing contract. zoh and newmark hold F_k over the sample, so against a
 // continuously varying force (a moving load) their response lags by about
-// T/2 (first order in T; pass the position at t_k + T/2 to centre the hold).
-// chen-ricles uses F_k as the force at the instant t_k in its explicit
-// displacement update, its native RTHS form, and follows a continuously
-// varying force without that delay (0.03 % of the static deflection at
-// T = 1 ms, alpha = 0.5, tests/test_bridge.cpp). chen-ricles and newmark have
-// the trapezoidal rule's eigenvalues: no numerical damping, period errors
-// (about (omega_n T)^2 / 12) for modes with omega_n T not small; zoh has none
-// and is exact for a force that really is held (the table's sampled F_I).
+// T/2 (pass the position at t_k + T/2 to centre the hold). chen-ricles uses
+// F_k as the force at the instant t_k, its native RTHS form, and follows a
+// continuously varying force without that delay (0.03 % of the static
+// deflection at T = 1 ms, alpha = 0.5, tests/test_bridge.cpp). zoh is exact
+// for a force that really is held (the table's sampled F_I).
 //
 // References: C. Chen, J. M. Ricles, "Development of direct integration
 // algorithms for structural dynamics using discrete control theory",
 // J. Eng. Mech. 134(8), 2008; N. M. Newmark, "A method of computation for
-// structural dynamics", J. Eng. Mech. Div. 85(3), 1959; L. Fryba, Vibration
-// of Solids and Structures under Moving Loads, 1972 (MovingLoad.h).
+// structural dynamics", J. Eng. Mech. Div. 85(3), 1959.
 //
 // State layout: modal index i = span * N + (n - 1) (span-major); ModalState
 // holds q_i [m] and q̇_i [m/s] (q_n multiplies the dimensionless phi_n).
@@ -80,6 +52,11 @@ namespace vrths {
 struct SpanPoint {
     int span = 0;
     double x = 0.0;  // [m]
+};
+
+/// One mode's discrete update [q;q̇]+ = [a11 a12; a21 a22][q;q̇] + [b1; b2] P.
+struct ModalStepCoefficients {
+    double a11, a12, a21, a22, b1, b2;
 };
 
 /// Modal coordinates of all spans, modal index i = span * N + (n - 1).
@@ -169,15 +146,17 @@ public:
 
 private:
     void checkSpan(int span) const;
+    /// Throws std::invalid_argument unless size is numModes().
+    void checkSize(const char* what, long size) const;
     void discretize();
 
     BridgeParams m_params;
     double m_dt = 0.0;
-    std::vector<double> m_start;      // spanStart(k) [m]
-    std::vector<double> m_omega;      // omega_i [rad/s]
-    std::vector<double> m_modalMass;  // M_i [kg]
-    // Per-mode discrete update, [q;q̇]+ = [a11 a12; a21 a22][q;q̇] + [b1; b2] P.
-    std::vector<double> m_a11, m_a12, m_a21, m_a22, m_b1, m_b2;
+    std::vector<double> m_start;                // spanStart(k) [m]
+    std::vector<double> m_omega;                // omega_i [rad/s]
+    std::vector<double> m_modalMass;            // M_i [kg]
+    std::vector<ModalStepCoefficients> m_step;  // per mode
+    Eigen::VectorXd m_P;                        // step(F, x)'s generalized forces (scratch)
     ModalState m_state;
 };
 
