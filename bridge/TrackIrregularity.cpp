@@ -13,6 +13,8 @@ namespace vrths {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
+/// Most rows a profile file may have (bounded memory for any input).
+constexpr long kMaxProfileRows = 2000000;
 
 constexpr NamedValue<IrregularityKind> kKindNames[] = {
     {IrregularityKind::None, "none"},
@@ -35,8 +37,6 @@ bool parseField(const std::string& field, double& v) {
 }
 
 }  // namespace
-
-const char* irregularityName(IrregularityKind kind) { return nameOf(kKindNames, kind); }
 
 bool isSpectrum(IrregularityKind kind) {
     return kind != IrregularityKind::None && kind != IrregularityKind::File;
@@ -239,60 +239,18 @@ double TrackSpectrum::variance(double Omega1, double Omega2) const {
 }
 
 TrackSpectrum spectrumOf(IrregularityKind kind) {
-    TrackSpectrum s;
-    switch (kind) {
-        case IrregularityKind::GermanLow:
-        case IrregularityKind::GermanHigh:
-            s.Av = germanRoughness(kind);
-            s.OmegaC = kGermanOmegaC;
-            s.OmegaR = kGermanOmegaR;
-            return s;
-        case IrregularityKind::Fra1:
-        case IrregularityKind::Fra2:
-        case IrregularityKind::Fra3:
-        case IrregularityKind::Fra4:
-        case IrregularityKind::Fra5:
-        case IrregularityKind::Fra6: {
-            // docs/MODEL.md section 10: Omega [rad/m] = Omega [rad/ft] / 0.3048;
-            // S dOmega is a variance, so A_v [m^2*rad/m] = A_v [in^2*rad/ft] * 0.0254^2 / 0.3048.
-            const int cls = int(kind) - int(IrregularityKind::Fra1);
-            s.k = kFraK;
-            s.Av = kFraAvInches[cls] * kMetresPerInch * kMetresPerInch / kMetresPerFoot;
-            s.OmegaC = kFraOmegaCPerFoot / kMetresPerFoot;
-            s.OmegaR = 0.0;
-            return s;
-        }
-        default:
-            s.Av = 0.0;
-            return s;
-    }
-}
-
-double germanRoughness(IrregularityKind kind) {
-    switch (kind) {
-        case IrregularityKind::GermanLow:
-            return kGermanLowAv;
-        case IrregularityKind::GermanHigh:
-            return kGermanHighAv;
-        default:
-            return 0.0;
-    }
-}
-
-double germanVerticalPsd(double Av, double Omega) {
-    TrackSpectrum s;
-    s.Av = Av;
-    s.OmegaC = kGermanOmegaC;
-    s.OmegaR = kGermanOmegaR;
-    return s.psd(Omega);
-}
-
-double germanVerticalVariance(double Av, double Omega1, double Omega2) {
-    TrackSpectrum s;
-    s.Av = Av;
-    s.OmegaC = kGermanOmegaC;
-    s.OmegaR = kGermanOmegaR;
-    return s.variance(Omega1, Omega2);
+    if (kind == IrregularityKind::GermanLow || kind == IrregularityKind::GermanHigh)
+        return {1, kind == IrregularityKind::GermanLow ? 4.032e-7 : 1.08e-6, 0.8246, 0.0206};
+    if (!isSpectrum(kind)) return {1, 0, 1, 0};
+    // FRA, published in US units: A_v [in^2*rad/ft] of classes 1-6, Omega_c =
+    // 0.8245 rad/ft, k = 0.25. docs/MODEL.md section 10: Omega [rad/m] =
+    // Omega [rad/ft] / 0.3048; S dOmega is a variance, so A_v [m^2*rad/m] =
+    // A_v [in^2*rad/ft] * 0.0254^2 / 0.3048.
+    constexpr double kFraAvInches[6] = {1.2107, 1.0181, 0.6816, 0.5376, 0.2095, 0.0339};
+    constexpr double kMetresPerInch = 0.0254, kMetresPerFoot = 0.3048;
+    const int cls = int(kind) - int(IrregularityKind::Fra1);
+    return {0.25, kFraAvInches[cls] * kMetresPerInch * kMetresPerInch / kMetresPerFoot,
+            0.8245 / kMetresPerFoot, 0.0};
 }
 
 TrackIrregularity::TrackIrregularity(const TrackIrregularityParams& params) : m_params(params) {

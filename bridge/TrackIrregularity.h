@@ -1,49 +1,20 @@
 #pragma once
-// TrackIrregularity: the vertical track profile z(x) under the wheel
-// (docs/MODEL.md section 10), added to the track deformation under the
-// wheel. Plain C++. The profile is one of
-//
-//   a sample of a spectrum (irregularity = german-low | german-high |
-//   fra-1 .. fra-6), one-sided in the spatial angular frequency Omega [rad/m]
-//   (the variance of the profile over a band is the integral of S over that
-//   band):
-//     German: S(Omega) = A_v Omega_c^2 / ((Omega^2 + Omega_r^2)(Omega^2 + Omega_c^2))
-//             Omega_c = 0.8246 rad/m, Omega_r = 0.0206 rad/m,
-//             A_v = 4.032e-7 m*rad (low interference), 1.08e-6 m*rad (high);
-//     US FRA: S(Omega) = k A_v Omega_c^2 / (Omega^2 (Omega^2 + Omega_c^2)), k = 0.25,
-//             the published A_v [in^2*rad/ft] and Omega_c = 0.8245 rad/ft
-//             converted to SI (fraSpectrum; the conversion in MODEL.md
-//             section 10);
-//   a measured profile (irregularity = file): irregularity.file, a CSV of
-//     position [m], elevation [irregularity.units] with a header,
-//     resampled by linear interpolation onto a uniform grid of the file's
-//     mean spacing (its number of rows) and evaluated between the grid
-//     points by a natural cubic spline (C2: the standard model's wheel needs
-//     z'').
-//
-// A spectrum's sample is a sum of cosines (spectral representation):
-//
-//   z(x) = sum_k sqrt(2 S(Omega_k) dOmega) cos(Omega_k x + phi_k),
-//   Omega_k = Omega_min + (k + 1/2) dOmega, k = 0..Nc-1,
-//   dOmega = (Omega_max - Omega_min) / Nc,
-//   Omega_min = 2 pi / max_wavelength, Omega_max = 2 pi / min_wavelength,
-//
-// phi_k uniform on [0, 2 pi) drawn in order k = 0.. from a std::mt19937_64.
-// Its variance is sum_k S(Omega_k) dOmega, the midpoint rule for the band
-// integral (bandVariance(), in closed form). The generator is seeded with
-// std::seed_seq{run.seed, kStreamTag}: the same run.seed gives the same
-// profile, and the profile's stream differs from the sensor-noise generator,
-// which is seeded with run.seed alone.
-//
-// The clean start (irregularity.fade_in = L [m], docs/MODEL.md section 10):
-// every profile is multiplied by the window
-//   W(x) = 0 for x <= x_a,  1 for x >= x_a + L,
-//   W = 10 s^3 - 15 s^4 + 6 s^5 between, s = (x - x_a) / L,
-// x_a = -run.approach, the first axle's position at t = 0 (every axle starts
-// at or behind it, so every wheel starts on a flat track at rest and W is C2:
-// z, z', z'' start at 0). L = 0: no window. The window is part of the
+// TrackIrregularity: the vertical track profile z(x) under the wheel,
+// added to the track deformation under the wheel (docs/MODEL.md section 10:
+// the German and US FRA spectra and their conversion to SI, the sum of
+// cosines that samples them, measured profiles, the clean start's window).
+// Plain C++. The profile is a sample of a spectrum (irregularity =
+// german-low | german-high | fra-1 .. fra-6, TrackSpectrum) or a measured
+// profile (irregularity = file, MeasuredProfile), times the clean start's
+// window W(x), 0 up to x_a = -run.approach (where the first axle stands at
+// t = 0), 1 from x_a + L on (L = irregularity.fade_in; 0: none). The window is part of the
 // profile, so every model (RTHS substructure, standard models, either
 // engine) sees the same track.
+//
+// The phases phi_k are drawn in order k = 0.. from a std::mt19937_64 seeded
+// with std::seed_seq{run.seed, kStreamTag}: the same run.seed gives the same
+// profile, and the profile's stream differs from the sensor-noise generator,
+// which is seeded with run.seed alone.
 //
 // Sign: z is in the same convention as the bridge deflection (ModalBridge.h,
 // downward positive), so the track deformation under the wheel is
@@ -65,8 +36,6 @@ namespace vrths {
 
 enum class IrregularityKind { None, GermanLow, GermanHigh, Fra1, Fra2, Fra3, Fra4, Fra5, Fra6, File };
 
-/// The name of a kind as the `irregularity` key spells it.
-const char* irregularityName(IrregularityKind kind);
 /// Whether the kind is a spectrum's sample (German or FRA).
 bool isSpectrum(IrregularityKind kind);
 
@@ -83,13 +52,14 @@ struct MeasuredProfile {
     void profile(double x, double& z, double& dz, double& ddz) const;
 };
 
-/// Most rows a profile file may have (bounded memory for any input).
-constexpr long kMaxProfileRows = 2000000;
 /// Reads a measured profile (CSV: a header line, then position [m],
-/// elevation [m, or mm: divided by 1000] per row; ',' separated): throws ConfigError on key
+/// elevation [m, or mm: divided by 1000] per row; ',' separated), resampled
+/// by linear interpolation onto a uniform grid of the file's mean spacing
+/// and evaluated between the grid points by a natural cubic spline (C2: the
+/// standard model's wheel needs z''). Throws ConfigError on key
 /// irregularity.file naming the row for a missing or unreadable file, a row
 /// that is not two finite numbers, positions not strictly increasing, fewer
-/// than 2 or more than kMaxProfileRows rows, a line over 1000 characters.
+/// than 2 or more than 2,000,000 rows, a line over 1000 characters.
 /// Messages quote the input through oneLine (one printable line).
 MeasuredProfile readMeasuredProfile(const std::string& path, bool millimetres);
 
@@ -136,26 +106,6 @@ struct TrackSpectrum {
 };
 /// The spectrum of a kind (A_v = 0 for none and file).
 TrackSpectrum spectrumOf(IrregularityKind kind);
-
-/// Omega_c, Omega_r [rad/m] and A_v [m*rad] of the German spectra.
-constexpr double kGermanOmegaC = 0.8246;
-constexpr double kGermanOmegaR = 0.0206;
-constexpr double kGermanLowAv = 4.032e-7;
-constexpr double kGermanHighAv = 1.08e-6;
-/// The FRA spectra as published (US units): A_v [in^2*rad/ft] of classes
-/// 1-6, Omega_c [rad/ft], k [-]; and the conversions to SI.
-constexpr double kFraAvInches[6] = {1.2107, 1.0181, 0.6816, 0.5376, 0.2095, 0.0339};
-constexpr double kFraOmegaCPerFoot = 0.8245;
-constexpr double kFraK = 0.25;
-constexpr double kMetresPerInch = 0.0254, kMetresPerFoot = 0.3048;
-
-/// A_v of a German kind (0 otherwise).
-double germanRoughness(IrregularityKind kind);
-/// S_v(Omega) [m^2/(rad/m)] for Omega [rad/m].
-double germanVerticalPsd(double Av, double Omega);
-/// Integral of S_v from Omega1 to Omega2 [m^2], in closed form (partial
-/// fractions: atan terms).
-double germanVerticalVariance(double Av, double Omega1, double Omega2);
 
 class TrackIrregularity {
 public:

@@ -503,19 +503,21 @@ TEST(BridgeIrregularity, SpectrumIntegralIsTheQuadratureOfTheSpectrum) {
     const double O1 = 2 * kPi / 120, O2 = 2 * kPi / 1.5;
     const int n = 200000;
     const double h = (O2 - O1) / n;
-    double s = germanVerticalPsd(kGermanLowAv, O1) + germanVerticalPsd(kGermanLowAv, O2);
-    for (int i = 1; i < n; ++i) s += (i % 2 ? 4 : 2) * germanVerticalPsd(kGermanLowAv, O1 + i * h);
-    EXPECT_NEAR(germanVerticalVariance(kGermanLowAv, O1, O2), s * h / 3, 1e-9 * s * h / 3);
+    const TrackSpectrum low = spectrumOf(IrregularityKind::GermanLow);
+    double s = low.psd(O1) + low.psd(O2);
+    for (int i = 1; i < n; ++i) s += (i % 2 ? 4 : 2) * low.psd(O1 + i * h);
+    EXPECT_NEAR(low.variance(O1, O2), s * h / 3, 1e-9 * s * h / 3);
     // S_v at Omega_c: A_v Omega_c^2 / ((Omega_c^2 + Omega_r^2) 2 Omega_c^2).
-    EXPECT_NEAR(germanVerticalPsd(1.08e-6, 0.8246), 1.08e-6 / (2 * (0.8246 * 0.8246 + 0.0206 * 0.0206)),
-                1e-18);
+    EXPECT_NEAR(spectrumOf(IrregularityKind::GermanHigh).psd(0.8246),
+                1.08e-6 / (2 * (0.8246 * 0.8246 + 0.0206 * 0.0206)), 1e-18);
 }
 
 TEST(BridgeIrregularity, SampleVarianceAndPsdMatchTheGermanSpectrum) {
     TrackIrregularityParams p;
     p.kind = IrregularityKind::GermanLow;
     const TrackIrregularity z(p);
-    const double bandVar = germanVerticalVariance(kGermanLowAv, 2 * kPi / 120, 2 * kPi / 1.5);
+    const TrackSpectrum low = spectrumOf(IrregularityKind::GermanLow);
+    const double bandVar = low.variance(2 * kPi / 120, 2 * kPi / 1.5);
     EXPECT_NEAR(z.bandVariance(), bandVar, 1e-12 * bandVar);
     EXPECT_NEAR(z.sampleVariance(), bandVar, 1e-3 * bandVar);  // midpoint rule, measured 4.5e-4
 
@@ -541,7 +543,7 @@ TEST(BridgeIrregularity, SampleVarianceAndPsdMatchTheGermanSpectrum) {
         double power = 0;  // one-sided periodogram summed over the band
         for (int k = 1; k < N / 2; ++k)
             if (k * dOmega >= O1 && k * dOmega < O2) power += 2 * std::norm(Z[size_t(k)]) / (double(N) * N);
-        const double expected = germanVerticalVariance(kGermanLowAv, O1, O2);
+        const double expected = low.variance(O1, O2);
         EXPECT_NEAR(power, expected, 0.05 * expected) << edges[b] << "-" << edges[b + 1] << " m";
     }
     // High interference scales the spectrum by A_v.
