@@ -136,17 +136,16 @@ VbiParams VbiParams::fromConfig(const Config& cfg) {
                 throw ConfigError(
                     "train.car_length", cfg.getString("train.car_length"),
                     "the second car's first axle must be behind the car's last (car.* geometry)");
-            return vehiclesOfTrain(p, cfg, plant);
+        } else {
+            p.axleOffsets = consist;
+            const long axle = cfg.getInt("train.physical_axle");
+            if (axle > long(p.axleOffsets.size()))
+                throw ConfigError("train.physical_axle", cfg.getString("train.physical_axle"),
+                                  "the train has " + std::to_string(p.axleOffsets.size()) + " axles");
+            p.physicalAxle = int(axle - 1);
         }
-        p.axleOffsets = consist;
-        const long axle = cfg.getInt("train.physical_axle");
-        if (axle > long(p.axleOffsets.size()))
-            throw ConfigError("train.physical_axle", cfg.getString("train.physical_axle"),
-                              "the train has " + std::to_string(p.axleOffsets.size()) + " axles");
-        p.physicalAxle = int(axle - 1);
-        return vehiclesOfTrain(p, cfg, plant);
     }
-    return p;
+    return vehiclesOfTrain(p, cfg, plant);
 }
 
 }  // namespace vrths
