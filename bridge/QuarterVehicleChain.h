@@ -1,8 +1,8 @@
 #pragma once
 // The sprung chain of a quarter vehicle on a prescribed wheel motion: the
 // numerical quarter vehicles of the full train (train = vehicles,
-// VbiParams.h) in the RTHS substructure and in the Simbody standard model,
-// and the ideal table's vehicle of `standard-sampled`. Plain C++/Eigen.
+// VbiParams.h) in the RTHS substructure and in the Simbody standard model.
+// Plain C++/Eigen.
 //
 // Chain (docs/MODEL.md section 2, upward positive, from static equilibrium):
 // suspension i (k_i, c_i) below mass i, the lower body the wheel for i = 0,

@@ -13,9 +13,8 @@
 // elements whose lower point it is), so that the elements push the wheel
 // sets down by F_w = k_w z_w - K_w^T q + c_w z_w' - C_w^T q'.
 //
-// Axle a at x_a(t) = x_front(t) - d_a (VbiParams.h), on the track
-//   y_a = -phi_a^T q + z(x_a),  y_a' = -(phi_a^T q' + v phi_a'^T q) + v z'(x_a),
-//   y_a'' = -phi_a^T q'' - b_a + v^2 z''(x_a),  b_a = 2 v phi_a'^T q' + v^2 phi_a''^T q.
+// Axle a at x_a(t) = x_front(t) - d_a (VbiParams.h) on the track y_a, y_a',
+// y_a'' = -phi_a^T q'' - b_a + v^2 z''(x_a) (docs/MODEL.md section 7).
 // The specimen's wheel sets (axles p .. p + w - 1, VbiParams::physicalAxles)
 // on their platens z_w = G y (G averages over each table's wheel sets: 1 for
 // the quarter vehicle, I for the car on 4 tables, G G = G):

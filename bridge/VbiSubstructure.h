@@ -6,27 +6,21 @@
 // offsets along the train).
 //
 // The specimen's n axles are the consist's axles p .. p + n - 1
-// (VbiParams::physicalAxle, physicalAxles; 1 for the quarter vehicle, 4 for
-// the car; the bare table is one axle without weight): axle i at
-// x_i(t) = x_front(t) - d_i, x_front(t) = -run.approach + v t. Table j
-// carries the axles S_j, n_j of them. At sample k (t_k = k T_s), from each
-// table's own readings y_j[k]:
-//   F_L,j[k] = F_s,j - m_t,j a_j          table j's interface force: its load
-//                                         cell less its platen's inertia
-//                                         (docs/MODEL.md section 6)
-//   R_i[k]   = W_i + F_L,j[k] / n_j       each axle of table j, downward
-//              (W_i = the wheel set's weight x g, models/Specimen.h;
-//              load = moving-force: R_i = load.force on every axle)
+// (VbiParams::physicalAxle, physicalAxles; the bare table is one axle
+// without weight): axle i at x_i(t) = x_front(t) - d_i. Table j carries the
+// axles S_j, n_j of them. At sample k (t_k = k T_s), from each table's own
+// readings y_j[k]:
+//   F_L,j[k] = F_s,j - m_t,j a_j          table j's interface force (docs/MODEL.md section 6)
+//   R_i[k]   = W_i + F_L,j[k] / n_j       each axle of table j, downward (W_i the wheel
+//                                         set's weight x g; load = moving-force: load.force)
 //   the modal bridge advances over [t_k, t_k+1) with every R_i held at
-//   x_i(t_k + T_s/2) (centres the hold, see ModalBridge.h; chen-ricles
-//   takes x_i(t_k), its native timing);
+//   x_i(t_k + T_s/2) (centres the hold, ModalBridge.h; chen-ricles takes
+//   x_i(t_k), its native timing);
 //   y_i[k]   = -w(x_i(t_k+1)) + z(x_i(t_k+1))   each axle's target, upward
-//   x_r,j[k] = the mean of y_i[k] over S_j       table j's reference, the
-//                                                target for t_k+1
-// For the quarter vehicle (one axle on one table) R = W + F_s - m_t a_t
-// equals Eq. 12's (m_c + m_b + m_w) g + m_c a_c + m_b a_b + m_w a_t in exact
-// arithmetic (Newton on the platen and the chain); a shared platen's force
-// is split equally over its axles, exact for the symmetric car.
+//   x_r,j[k] = the mean of y_i[k] over S_j       table j's reference, the target for t_k+1
+// For the quarter vehicle R equals Eq. 12's in exact arithmetic (Newton on
+// the platen and the chain); a shared platen's force is split equally over
+// its axles, exact for the symmetric car.
 //
 // Recorded signals of row k, by the number of the specimen's axles:
 //   one axle:  x_vehicle = x_p(t_k), F_I = R, y_ref = x_r[k], irregularity
@@ -34,42 +28,29 @@
 //   n axles:   x_vehicle = x_p(t_k), F_I_1..n, y_axle_1..n, irregularity_1..n
 //              (z under each axle at t_k+1), midspan_1..K[, a_train_carbody_max]
 // midspan_1..K the midspan deflections (downward positive) at t_k, before
-// the step.
-//
-// The train behind (or around) the specimen (VbiParams.h), whatever the
-// specimen: train = constant, the other axles' loads at their own
-// mid-sample positions x_front - d_i are summed with the R_i into the
-// generalized forces of the step (ModalBridge::stepWithModalLoad).
-//
-// Numerical quarter vehicles (train = vehicles, VbiParams.h): a staggered
-// coupling, explicit like the physical vehicle's through the table. Vehicle
-// j at x_j(t) = x_front(t) - d_j, its wheel on the track of the current
-// bridge state, y_j[k] = -w_k(x_j(t_k)) + z(x_j(t_k)), its chain state
-// s_j[k] (QuarterVehicleChain.h):
-//   R_j = W_j + F_0j + m_wj a_j                                   (Eq. 12)
-// evaluated for the load instant t_k + theta T of the bridge step (theta =
-// 1/2, the mid-sample of zoh / newmark; 0 for chen-ricles) from the
-// wheel's sampled track:
-//   v_j[k] = (3 y_j[k] - 4 y_j[k-1] + y_j[k-2]) / 2T   (second-order backward)
-//   F_0j at t_k from s_j[k], y_j[k], v_j[k]; F_0j(t_k + theta T) by linear
-//     extrapolation from F_0j[k-1]
-//   a_j = D_k + (1 + theta) (D_k - D_k-1), D_k = (y_j[k] - 2 y_j[k-1] + y_j[k-2]) / T^2
-//     (the second difference, centred at t_k-1, extrapolated)
-// (lower-order forms for the first samples). R_j is held with the R_i over
-// the sample at x_j(t_k + theta T) (the bridge step above); then every chain
-// advances over [t_k, t_k+1] by one RK4 step with its wheel moving linearly
-// from y_j[k] to y_j[k+1] = -w_k+1(x_j(t_k+1)) + z(x_j(t_k+1)) (the Tab. 1
-// chain's highest frequency, 7 Hz with the wheel held, gives omega T = 0.04
-// at 1 kHz). Accuracy against the exactly coupled standard model (load =
-// moving-force, controller none, default train and bridge, 350 km/h): the
-// midspan deflections within 7e-6 of their peak at 1 kHz, 2.6e-6 at 2 kHz
-// (the plain backward velocity and second difference, first order, gave
-// 9e-5 and 4.6e-5: the damper's and the wheel mass's T/2 and 3T/2 lags).
-// The wheel-velocity kink at a support is seen one or two samples late (a
-// short spike of R_j where phi is ~0). The chains start at rest in static
-// equilibrium (off the bridge).
-// Signal a_train_carbody_max (train = vehicles only): max_j |a| of the
+// the step; a_train_carbody_max (train = vehicles) max_j |a| of the
 // numerical vehicles' top masses at t_k [m/s^2].
+//
+// The train (VbiParams.h): train = constant, the other axles' loads at their
+// mid-sample positions are summed with the R_i into the step's generalized
+// forces (ModalBridge::stepWithModalLoad). train = vehicles, a staggered
+// coupling: vehicle j's wheel on the track of the current bridge state,
+// y_j[k] = -w_k(x_j(t_k)) + z(x_j(t_k)), its chain state s_j[k]
+// (QuarterVehicleChain.h), R_j = W_j + F_0j + m_wj a_j (Eq. 12) evaluated
+// for the bridge step's load instant t_k + theta T (theta = 1/2 for zoh and
+// newmark, 0 for chen-ricles) from the wheel's sampled track:
+//   v_j[k] = (3 y_j[k] - 4 y_j[k-1] + y_j[k-2]) / 2T   (second-order backward)
+//   F_0j at t_k from s_j[k], y_j[k], v_j[k], extrapolated linearly from F_0j[k-1]
+//   a_j = D_k + (1 + theta) (D_k - D_k-1), D_k = (y_j[k] - 2 y_j[k-1] + y_j[k-2]) / T^2
+// (lower-order forms for the first samples); then every chain advances over
+// [t_k, t_k+1] by one RK4 step with its wheel moving linearly to
+// y_j[k+1] = -w_k+1(x_j(t_k+1)) + z(x_j(t_k+1)). Why these forms: against
+// the exactly coupled standard model (load = moving-force, controller none,
+// default train and bridge, 350 km/h) the midspans are within 7e-6 of their
+// peak at 1 kHz (the plain first-order backward forms gave 9e-5: the
+// damper's and the wheel mass's T/2 and 3T/2 lags). The wheel-velocity kink
+// at a support is seen one or two samples late (a short spike of R_j where
+// phi is ~0). The chains start at rest in static equilibrium.
 //
 // Timing: references() is called once per sample, in sample order; it
 // allocates nothing.

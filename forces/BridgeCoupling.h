@@ -11,29 +11,22 @@
 // Coordinates: specimen upward positive; bridge q and deflection downward
 // positive (ModalBridge.h). The specimen's wheel sets k = 0..K-1 (its
 // SpecimenDescription) stand under the consist's axles p + k
-// (VbiParams physicalAxle .. + physicalAxles), axle i at
-// x_i(t) = x_front(t) - d_i. Each axle follows the track under it:
-//   y_i = -phi_i^T q + z(x_i),  y_i' = -(phi_i^T q' + v phi_i'^T q) + v z'(x_i),
-//   y_i'' = -(phi_i^T q'' + b_i) + v^2 z''(x_i),
-//   b_i = sum_j (2 v phi_ij' q_j' + v^2 phi_ij'' q_j)
-// and each table's wheel sets move with the mean track of the table's axles,
-//   z_w = G y,  z_w' = G y',  z_w'' = G y''   (G = the table means, G G = G).
-// The suspension's wheel-set forces F (upward on the bodies above the wheel
-// sets, SpecimenSuspension::wheelsetForces with the wheel sets at z_w, z_w')
-// and the wheel sets' inertia load the bridge, downward, axle by axle:
+// (VbiParams physicalAxle .. + physicalAxles). Each axle follows the track
+// under it (y_i, y_i', y_i'' = -(phi_i^T q'' + b_i) + v^2 z''(x_i): docs/MODEL.md
+// section 7) and each table's wheel sets move with the mean track of the
+// table's axles, z_w = G y (G = the table means, G G = G). The suspension's
+// wheel-set forces F (SpecimenSuspension::wheelsetForces with the wheel sets
+// at z_w, z_w') and the wheel sets' inertia load the bridge, axle by axle:
 //   R = W + G (F + m_w z_w'')     (load = quarter-vehicle; W_k = weight_k g)
-//   R = load.force on each axle   (load = moving-force: massless constant
-//                                  loads, as the substructure's)
+//   R = load.force on each axle   (load = moving-force, as the substructure's)
 // The train's other axles (VbiParams.h): train = constant, the constant load
 // train.axle_load each; train = vehicles, a numerical quarter vehicle each
 // (bridge/QuarterVehicleChain.h) whose chain is Z states here and whose wheel
 // follows the track under its axle rigidly: R_j = W_j + F_0j + m_wj y_j''.
-// The bridge, each mode j of a loaded span:
-//   M_j q_j'' + 2 zeta w_j M_j q_j' + w_j^2 M_j q_j = sum_i phi_ij R_i,
-// which with the loads' q'' terms is
+// With the loads' q'' terms the bridge's modes solve
 //   (M + U U^T) q'' = -C q' - K q + sum_i phi_i S_i,
 //   U = [Phi G m_w^1/2, phi_j m_wj^1/2 ...],
-// solved by the Woodbury identity with the capacitance I + U^T M^-1 U
+// by the Woodbury identity with the capacitance I + U^T M^-1 U
 // (M diagonal; LDL^T, one column per massive wheel set on the bridge).
 //
 // Each axle's span is a discrete variable, changed only by the
