@@ -112,6 +112,11 @@ VbiParams VbiParams::fromConfig(const Config& cfg) {
     VbiParams p = params().read(cfg);
     p.speed = cfg.getReal("run.speed_kmh") / 3.6;
     const PlantParams plant = PlantParams::fromConfig(cfg);
+    if (plant.specimen == SpecimenKind::Spring)
+        throw ConfigError(
+            "specimen", cfg.getString("specimen"),
+            "the spring (the RTHS benchmark's specimen) is no vehicle on the bridge: quarter, car "
+            "or off");
     if (plant.isCar()) {
         // The car's four axles lead the consist; the first is the run's x_v.
         p.axleOffsets = carAxleOffsets(plant.car);

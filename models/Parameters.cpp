@@ -122,12 +122,64 @@ const ParamList<VehicleParams>& VehicleParams::params() {
     return list;
 }
 
+double SpringParams::damping() const { return 2 * dampingRatio * std::sqrt(stiffness * mass); }
+
+const ParamList<SpringParams>& SpringParams::params() {
+    using S = SpringParams;
+    static const auto list =
+        ParamList<S>()
+            .real("spring.mass", &S::mass, "kg",
+                  "mass m_e moving with the rod (the RTHS benchmark's specimen)", ParamCheck::Positive)
+            .real("spring.stiffness", &S::stiffness, "N/m",
+                  "stiffness k_e to the ground (the RTHS benchmark's)", ParamCheck::NonNegative)
+            .real("spring.damping_ratio", &S::dampingRatio, "-",
+                  "damping ratio zeta_e: c_e = 2 zeta_e sqrt(k_e m_e) to the ground (the RTHS benchmark's)",
+                  ParamCheck::NonNegative);
+    return list;
+}
+
+const ParamList<BenchmarkActuatorParams>& BenchmarkActuatorParams::params() {
+    using B = BenchmarkActuatorParams;
+    constexpr auto positive = ParamCheck::Positive;
+    constexpr auto nonNegative = ParamCheck::NonNegative;
+    static const auto list =
+        ParamList<B>()
+            .real("benchmark.a1_beta0", &B::a1beta0, "N/(m*s^3)",
+                  "servo valve gain a1*beta0 of G_s = a1beta0 / (s^2 + beta1 s + beta2) (RTHS benchmark)",
+                  positive)
+            .real("benchmark.beta1", &B::beta1, "1/s", "servo valve beta1 of G_s (RTHS benchmark)",
+                  nonNegative)
+            .real("benchmark.beta2", &B::beta2, "1/s^2", "servo valve beta2 of G_s (RTHS benchmark)",
+                  positive)
+            .real("benchmark.a3", &B::a3, "1/s", "actuator pole a3 of G_a = 1 / (s + a3) (RTHS benchmark)",
+                  nonNegative)
+            .real("benchmark.a2", &B::a2, "N/m",
+                  "control-structure interaction: a2 times the rod's velocity fed back into G_a (RTHS "
+                  "benchmark)",
+                  nonNegative)
+            .real("benchmark.gain", &B::gain, "-", "command gain: the valve sees gain u - x (RTHS benchmark)",
+                  positive)
+            .real(
+                "benchmark.force_limit", &B::forceLimit, "N",
+                "the force on the rod clipped at +-this; 0: no limit (the benchmark has none; a copy of its "
+                "code clips at 8900)",
+                nonNegative)
+            .real("benchmark.rod_mass", &B::rodMass, "kg",
+                  "mass moving with the rod besides the specimen's (the benchmark's G_e has m_e only: 0)",
+                  nonNegative);
+    return list;
+}
+
 const ParamList<PlantParams>& PlantParams::params() {
     static const auto list =
         ParamList<PlantParams>()
             .choice("specimen", &PlantParams::specimen, kSpecimenNames,
                     "on the table(s): quarter (the paper's quarter vehicle, vehicle.*; on = quarter), car "
-                    "(the whole car, car.*, on `tables` tables) or off (bare table)")
+                    "(the whole car, car.*, on `tables` tables), spring (the RTHS benchmark's m_e, k_e, c_e, "
+                    "spring.*) or off (bare table)")
+            .choice("actuator.model", &PlantParams::actuator, kActuatorModelNames,
+                    "each table's actuator: eq13 (the paper's Eq. 13, table.*) or benchmark (the RTHS "
+                    "benchmark's linear servo valve and actuator, benchmark.*)")
             .declare(ParamSpec::choice("tables", "4", {"4", "2", "1"},
                                        "specimen = car: 4 tables (one per wheel set), 2 (one per bogie) "
                                        "or 1 (one platen under all four wheel sets)"));
@@ -211,6 +263,8 @@ std::vector<ParamSpec> builtinParameterSpecs() {
     append(specs, TableParams::params().specs());
     append(specs, VehicleParams::params().specs());
     append(specs, CarParams::params().specs());
+    append(specs, SpringParams::params().specs());
+    append(specs, BenchmarkActuatorParams::params().specs());
     specs.push_back(engine.spec("control.rate_hz"));
     append(specs, SensorParams::params().specs());
     specs.push_back(P::integer("run.seed", long(kDefaultSeed), "-", "seed of every random generator of a run",
@@ -259,6 +313,12 @@ PlantParams PlantParams::fromConfig(const Config& cfg) {
     p.table = p.table.scaled();
     p.vehicle = VehicleParams::params().read(cfg);
     p.car = CarParams::params().read(cfg);
+    p.spring = SpringParams::params().read(cfg);
+    p.benchmark = BenchmarkActuatorParams::params().read(cfg);
+    if (p.benchmarkActuator() && !(p.movingMass() > 0 || (p.isCar() && p.car.wheelsetMass > 0)))
+        throw ConfigError("benchmark.rod_mass", cfg.getString("benchmark.rod_mass"),
+                          "leaves the rod without mass with specimen = " + cfg.getString("specimen") +
+                              " and actuator.model = benchmark (its force needs a mass to move)");
     const VehicleParams& v = p.vehicle;
     if (v.masses.empty())
         throw ConfigError("vehicle.masses", cfg.getString("vehicle.masses"),

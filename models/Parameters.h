@@ -85,11 +85,48 @@ struct CarParams {
     static const ParamList<CarParams>& params();
 };
 
-/// What stands on the table(s): the paper's quarter vehicle, the car, nothing.
-enum class SpecimenKind { Quarter, Car, Off };
+/// The RTHS benchmark's specimen (Silva et al. 2020; docs/MODEL.md section
+/// 16): a mass m_e moving with the actuator's rod, held to the ground by a
+/// spring k_e and a damper c_e = 2 zeta_e sqrt(k_e m_e).
+struct SpringParams {
+    double mass = 29.13;           // m_e [kg]
+    double stiffness = 1.19e6;     // k_e [N/m]
+    double dampingRatio = 0.0097;  // zeta_e [-]
+    double damping() const;        // c_e [N*s/m]
+    /// The spring.* keys: declarations and reader (Parameters.cpp).
+    static const ParamList<SpringParams>& params();
+};
+
+/// The RTHS benchmark's servo valve and actuator (docs/MODEL.md section 17),
+/// one per table: G_s = a1beta0 / (s^2 + beta1 s + beta2) on the valve's
+/// error gain u - x, G_a = 1 / (s + a3) on the valve's output less the
+/// velocity feedback a2 x', its output the force on the rod.
+struct BenchmarkActuatorParams {
+    double a1beta0 = 2.1283e13;  // servo valve gain a1*beta0 [N/(m*s^3)]
+    double beta1 = 425.0;        // servo valve [1/s]
+    double beta2 = 9.9976e4;     // servo valve [1/s^2]
+    double a3 = 3.3;             // actuator pole [1/s]
+    double a2 = 4.2297e6;        // control-structure interaction, velocity feedback [N/m]
+    double gain = 1.0261;        // command gain of the valve's loop [-]
+    double forceLimit = 0.0;     // |force on the rod| at most this [N]; 0: no limit
+    double rodMass = 0.0;        // mass moving with the rod besides the specimen's [kg]
+    /// The benchmark.* keys: declarations and reader (Parameters.cpp).
+    static const ParamList<BenchmarkActuatorParams>& params();
+};
+
+/// Which actuator drives each table: Eq. 13's (TableParams) or the
+/// benchmark's linear one (BenchmarkActuatorParams).
+enum class ActuatorModel { Eq13, Benchmark };
+constexpr NamedValue<ActuatorModel> kActuatorModelNames[] = {{ActuatorModel::Eq13, "eq13"},
+                                                             {ActuatorModel::Benchmark, "benchmark"}};
+
+/// What stands on the table(s): the paper's quarter vehicle, the car, the
+/// benchmark's spring, nothing.
+enum class SpecimenKind { Quarter, Car, Spring, Off };
 /// The names of `specimen` (on: the quarter vehicle, the key's former on|off).
 constexpr NamedValue<SpecimenKind> kSpecimenNames[] = {{SpecimenKind::Quarter, "quarter"},
                                                        {SpecimenKind::Car, "car"},
+                                                       {SpecimenKind::Spring, "spring"},
                                                        {SpecimenKind::Off, "off"},
                                                        {SpecimenKind::Quarter, "on"}};
 
@@ -100,7 +137,10 @@ struct PlantParams {
     std::vector<TableParams> perTable;
     VehicleParams vehicle;
     CarParams car;
+    SpringParams spring;
     SpecimenKind specimen = SpecimenKind::Quarter;
+    ActuatorModel actuator = ActuatorModel::Eq13;
+    BenchmarkActuatorParams benchmark;  ///< every table's, with actuator = Benchmark
     /// Tables under the car (tables key): 4 (one per wheel set), 2 (one per
     /// bogie), 1 (one platen under all four); 1 for the quarter vehicle and
     /// the bare table.
@@ -115,10 +155,18 @@ struct PlantParams {
     /// Number of sprung masses of the quarter vehicle's chain on the table
     /// (0 for a bare table and for the car, which is no chain).
     int numMasses() const { return specimen == SpecimenKind::Quarter ? int(vehicle.masses.size()) : 0; }
-    /// Mass moving with the piston of the one table: platen plus (with the
-    /// quarter vehicle) its wheel set.
+    bool benchmarkActuator() const { return actuator == ActuatorModel::Benchmark; }
+    /// The mass the actuator itself moves on each table: Eq. 13's platen
+    /// m_t, or the benchmark's rod (benchmark.rod_mass; its G_e has m_e only).
+    double carrierMass(int j) const {
+        return benchmarkActuator() ? benchmark.rodMass : tableParams(j).platenMass;
+    }
+    /// Mass moving with the piston of the one table: the carrier (platen or
+    /// rod) plus the quarter vehicle's wheel set or the spring's m_e.
     double movingMass() const {
-        return table.platenMass + (specimen == SpecimenKind::Quarter ? vehicle.wheelMass : 0.0);
+        return carrierMass(0) + (specimen == SpecimenKind::Quarter  ? vehicle.wheelMass
+                                 : specimen == SpecimenKind::Spring ? spring.mass
+                                                                    : 0.0);
     }
 
     static PlantParams fromConfig(const Config& cfg);

@@ -1,6 +1,9 @@
 #include "ReferenceModel.h"
 
+#include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include "Rk4.h"
 
@@ -9,9 +12,9 @@ namespace vrths {
 namespace {
 
 /// Each wheel set's slot in the state: its table's platen displacement.
-std::vector<int> platenSlots(const SpecimenDescription& d) {
+std::vector<int> platenSlots(const SpecimenDescription& d, int stride) {
     std::vector<int> at;
-    for (const SpecimenWheelset& w : d.wheelsets) at.push_back(2 * d.numCoordinates() + 3 * w.table);
+    for (const SpecimenWheelset& w : d.wheelsets) at.push_back(2 * d.numCoordinates() + stride * w.table);
     return at;
 }
 
@@ -20,21 +23,45 @@ std::vector<int> platenSlots(const SpecimenDescription& d) {
 ReferenceModel::ReferenceModel(const PlantParams& params)
     : m_p(params),
       m_d(describeSpecimen(params)),
-      m_specimen(m_d, platenSlots(m_d)),
+      m_stride(params.benchmarkActuator() ? 5 : 3),
+      m_specimen(m_d, platenSlots(m_d, m_stride)),
       m_n(m_d.numCoordinates()),
       m_tables(params.numTables()) {
     for (int j = 0; j < m_tables; ++j) {
         const TableParams& t = m_p.tableParams(j);
         const double c = 4 * t.bulkModulus / t.volume;
-        Table tj{t.pistonArea, t.supplyPressure,      t.oilDensity, t.leakage, t.platenMass,
+        Table tj{t.pistonArea, t.supplyPressure,      t.oilDensity, t.leakage, m_p.carrierMass(j),
                  -c,           c * t.valveGain * t.kp};
         for (int i : m_d.wheelsetsOnTable(j)) tj.movingMass += m_d.wheelsets[size_t(i)].mass;
+        if (!(tj.movingMass > 0))
+            throw std::invalid_argument("ReferenceModel: table " + std::to_string(j + 1) +
+                                        " moves no mass (benchmark.rod_mass)");
         m_table.push_back(tj);
     }
+    for (const SpecimenAnchor& a : m_d.anchors)
+        m_anchors.push_back({tableIndex(a.table), a.stiffness, a.damping});
     for (auto* k : {&m_k1, &m_k2, &m_k3, &m_k4, &m_tmp}) k->assign(size_t(size()), 0.0);
 }
 
+double ReferenceModel::benchmarkForce(double f) const {
+    const double limit = m_p.benchmark.forceLimit;
+    return limit > 0 ? std::clamp(f, -limit, limit) : f;
+}
+
+double ReferenceModel::actuatorForce(const double* x, int j) const {
+    const double f = x[tableIndex(j) + 2];
+    return m_p.benchmarkActuator() ? benchmarkForce(f) : m_table[size_t(j)].area * f;
+}
+
+double ReferenceModel::loadPressure(const double* x, int j) const {
+    return m_p.benchmarkActuator() ? 0.0 : x[tableIndex(j) + 2];
+}
+
 bool ReferenceModel::valveClamped(const double* x, int j, double u) const {
+    if (m_p.benchmarkActuator()) {
+        const double limit = m_p.benchmark.forceLimit;
+        return limit > 0 && std::abs(x[tableIndex(j) + 2]) > limit;
+    }
     const Table& t = m_table[size_t(j)];
     const double e = u - x[tableIndex(j)];
     const double sgn = (e > 0) - (e < 0);
@@ -49,6 +76,7 @@ int ReferenceModel::derivativeOf(const double* __restrict x, const double* u, do
     // Each platen: A_p p_L, less the forces of the elements above its wheel sets.
     for (int j = 0; j < T; ++j) dx[2 * n + 3 * j + 1] = table[j].area * x[2 * n + 3 * j + 2];
     m_specimen.accelerations<kN>(x, dx);
+    for (const Anchor& a : m_anchors) dx[a.at + 1] -= a.k * x[a.at] + a.c * x[a.at + 1];
     int clamped = 0;
     for (int j = 0; j < T; ++j) {
         const Table& t = table[j];
@@ -64,6 +92,28 @@ int ReferenceModel::derivativeOf(const double* __restrict x, const double* u, do
             ++clamped;
         }
         dx[p + 2] = t.minusC * (t.area * x2 + t.leakage * pL) + t.flowGain * e * std::sqrt(arg);
+    }
+    return clamped;
+}
+
+int ReferenceModel::benchmarkDerivative(const double* __restrict x, const double* u,
+                                        double* __restrict dx) const {
+    const int n = m_n;
+    const BenchmarkActuatorParams& b = m_p.benchmark;
+    for (int i = 0; i < n; ++i) dx[i] = x[n + i];
+    for (int j = 0; j < m_tables; ++j) dx[tableIndex(j) + 1] = benchmarkForce(x[tableIndex(j) + 2]);
+    m_specimen.accelerations(x, dx);
+    for (const Anchor& a : m_anchors) dx[a.at + 1] -= a.k * x[a.at] + a.c * x[a.at + 1];
+    int clamped = 0;
+    for (int j = 0; j < m_tables; ++j) {
+        const int p = tableIndex(j);
+        const double x1 = x[p], v = x[p + 1], f = x[p + 2], y = x[p + 3], yRate = x[p + 4];
+        dx[p] = v;
+        dx[p + 1] /= m_table[size_t(j)].movingMass;
+        dx[p + 2] = y - b.a2 * v - b.a3 * f;
+        dx[p + 3] = yRate;
+        dx[p + 4] = b.a1beta0 * (b.gain * u[j] - x1) - b.beta1 * yRate - b.beta2 * y;
+        if (b.forceLimit > 0 && std::abs(f) > b.forceLimit) ++clamped;
     }
     return clamped;
 }
@@ -87,12 +137,21 @@ long ReferenceModel::advanceOf(double* x, const double* u, double h, long subste
     return CALL(-1, -1);
 
 int ReferenceModel::derivative(const double* x, const double* u, double* dx) const {
+    if (m_p.benchmarkActuator()) return benchmarkDerivative(x, u, dx);
 #define VRTHS_CALL(N, T) derivativeOf<N, T>(x, u, dx)
     VRTHS_REFERENCE_SHAPES(VRTHS_CALL)
 #undef VRTHS_CALL
 }
 
 long ReferenceModel::advance(double* x, const double* u, double h, long substeps) {
+    if (m_p.benchmarkActuator()) {
+        const auto f = [this, u](double, const double* s, double* ds) {
+            return benchmarkDerivative(s, u, ds);
+        };
+        double *k1 = m_k1.data(), *k2 = m_k2.data(), *k3 = m_k3.data(), *k4 = m_k4.data(),
+               *tmp = m_tmp.data();
+        return rk4Advance(f, 0.0, x, h, substeps, size(), k1, k2, k3, k4, tmp);
+    }
 #define VRTHS_CALL(N, T) advanceOf<N, T>(x, u, h, substeps)
     VRTHS_REFERENCE_SHAPES(VRTHS_CALL)
 #undef VRTHS_CALL

@@ -5,14 +5,19 @@
 // as one state-space ODE independently of the Simbody plant (docs/MODEL.md
 // section 2, Eq. 13 per table; section 14.5 for the car).
 //
-// State layout (n = the description's coordinates, T tables; size 2n + 3T):
+// State layout (n = the description's coordinates, T tables, S = 3 states
+// per table with Eq. 13's actuator, 5 with the benchmark's; size 2n + ST):
 //   x[0..n)       q    the specimen's coordinates (each body's bounce, then
 //                      its pitch if it pitches) [m, rad]
 //   x[n..2n)      q'   [m/s, rad/s]
-//   x[2n + 3j]    x_j  platen j's displacement [m]      (j = 0..T-1)
-//   x[2n + 3j+1]  v_j  its velocity [m/s]
-//   x[2n + 3j+2]  p_L,j its load pressure [Pa]
-// The wheel sets ride rigidly on their table's platen (z_w = x_table(w)).
+//   x[2n + Sj]    x_j  platen j's displacement [m]      (j = 0..T-1)
+//   x[2n + Sj+1]  v_j  its velocity [m/s]
+//   x[2n + Sj+2]  p_L,j its load pressure [Pa] (Eq. 13), or
+//                 f_j  the benchmark actuator's force [N], then
+//   x[2n + Sj+3]  y_j  the benchmark's servo valve output [N/s]
+//   x[2n + Sj+4]  y_j' [N/s^2]
+// The wheel sets ride rigidly on their table's platen (z_w = x_table(w));
+// an anchor (the spring specimen's k_e, c_e) pushes its platen by -k x - c v.
 // Equations:
 //   the specimen: SpecimenDynamics (the elements' forces F = k D + c D'
 //     formed one by one from the deflections, linear in the pitches)
@@ -21,10 +26,14 @@
 //   p_L,j' = -(4 beta_e / V_t)(A_p v_j + C_tl p_L,j)
 //            + (4 beta_e / V_t) (C_d w k_sv) k_p (u_j - x_j) sqrt((p_s - sgn(u_j - x_j) p_L,j) / rho)
 // with table j's own TableParams. The square-root argument is clamped at
-// zero (valve saturation), never NaN. Integration: classical fixed-step RK4
-// (models/Rk4.h), each table's command held over the step. The constants
-// of Eq. 13 (4 beta_e / V_t, its product with the valve gain, the moving
-// masses) are formed once at construction; the RK4 stages run on the
+// zero (valve saturation), never NaN. The benchmark's actuator
+// (docs/MODEL.md section 17), m the rod's mass plus its wheel sets':
+//   m x_j'' = sat(f_j) - (the elements' and anchors' forces)
+//   f_j'  = y_j - a2 v_j - a3 f_j
+//   y_j'' = a1beta0 (gain u_j - x_j) - beta1 y_j' - beta2 y_j
+// sat the force limit (none at 0; the clipped tables counted as clamped). Integration: classical fixed-step
+// RK4 (models/Rk4.h), each table's command held over the step. The constants of Eq. 13 (4 beta_e / V_t, its
+// product with the valve gain, the moving masses) are formed once at construction; the RK4 stages run on the
 // model's own work arrays: a step allocates nothing.
 #include <Eigen/Dense>
 #include <vector>
@@ -39,13 +48,17 @@ class ReferenceModel {
 public:
     explicit ReferenceModel(const PlantParams& params);
 
-    int size() const { return 2 * m_n + 3 * m_tables; }
+    int size() const { return 2 * m_n + m_stride * m_tables; }
     /// The specimen's coordinates q (0 for the bare table).
     int numCoordinates() const { return m_n; }
     int numTables() const { return m_tables; }
     /// Index in the state of table j's platen displacement (its velocity and
-    /// load pressure follow).
-    int tableIndex(int j) const { return 2 * m_n + 3 * j; }
+    /// its actuator's states follow).
+    int tableIndex(int j) const { return 2 * m_n + m_stride * j; }
+    /// Table j's actuator force on its platen [N] and load pressure [Pa]
+    /// (0 with the benchmark's actuator, which has none) at state x.
+    double actuatorForce(const double* x, int table) const;
+    double loadPressure(const double* x, int table) const;
 
     /// dx/dt at state x with the held commands u[0..T) (arrays of size()
     /// values). Returns the number of tables whose valve square-root
@@ -60,7 +73,8 @@ public:
     long advance(Eigen::VectorXd& x, const double* u, double h, long substeps) {
         return advance(x.data(), u, h, substeps);
     }
-    /// Whether table j's valve is clamped at state x with command u_j.
+    /// Whether table j's valve is clamped (the benchmark's force at its
+    /// limit) at state x with command u_j.
     bool valveClamped(const double* x, int table, double u) const;
 
     const PlantParams& params() const { return m_p; }
@@ -73,6 +87,10 @@ private:
     int derivativeOf(const double* x, const double* u, double* dx) const;
     template <int kN, int kT>
     long advanceOf(double* x, const double* u, double h, long substeps);
+    /// The same with the benchmark's actuator on every table.
+    int benchmarkDerivative(const double* x, const double* u, double* dx) const;
+    /// The force the benchmark's actuator applies for its state f (clipped).
+    double benchmarkForce(double f) const;
 
     /// Eq. 13's constants of one table [SI]: A_p, p_s, rho, C_tl, the
     /// moving mass m_t + its wheel sets' m_w, -4 beta_e / V_t and
@@ -81,11 +99,19 @@ private:
         double area, supply, density, leakage, movingMass, minusC, flowGain;
     };
 
+    /// An anchor's platen slot in the state, k [N/m], c [N*s/m].
+    struct Anchor {
+        int at;
+        double k, c;
+    };
+
     PlantParams m_p;
     SpecimenDescription m_d;
+    int m_stride;  // states per table
     SpecimenDynamics m_specimen;
     int m_n, m_tables;
     std::vector<Table> m_table;
+    std::vector<Anchor> m_anchors;
     std::vector<double> m_k1, m_k2, m_k3, m_k4, m_tmp;  // RK4 stages
 };
 

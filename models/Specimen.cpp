@@ -386,6 +386,17 @@ SpecimenDescription describeCar(const CarParams& car, int tables) {
     return d;
 }
 
+/// The RTHS benchmark's specimen: m_e rides the rod like a wheel set on its
+/// platen, k_e and c_e hold that table to the ground.
+SpecimenDescription describeSpring(const SpringParams& spring) {
+    SpecimenDescription d;
+    d.kind = SpecimenKind::Spring;
+    d.tables = 1;
+    d.wheelsets.push_back({spring.mass, 0, 0.0, 0.0, spring.mass});
+    d.anchors.push_back({"spring", 0, spring.stiffness, spring.damping()});
+    return d;
+}
+
 }  // namespace
 
 SpecimenDescription describeSpecimen(const PlantParams& plant) {
@@ -394,6 +405,8 @@ SpecimenDescription describeSpecimen(const PlantParams& plant) {
             return describeQuarter(plant.vehicle);
         case SpecimenKind::Car:
             return describeCar(plant.car, plant.tables);
+        case SpecimenKind::Spring:
+            return describeSpring(plant.spring);
         case SpecimenKind::Off:
             break;
     }

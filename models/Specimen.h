@@ -81,6 +81,16 @@ struct SpecimenWheelset {
     double weight = 0;  ///< the static load it carries, wheel set included, per g [kg]
 };
 
+/// A linear spring and viscous damper from table `table`'s platen (the
+/// benchmark's rod) to the ground: the force -k x - c x' on it, x the
+/// platen's displacement (the RTHS benchmark's specimen, k_e and c_e).
+struct SpecimenAnchor {
+    std::string name;  ///< "spring"
+    int table = 0;
+    double stiffness = 0;  ///< k [N/m]
+    double damping = 0;    ///< c [N*s/m]
+};
+
 /// One description of what stands on the tables, from which every engine
 /// builds its model (Simbody plant and standard model, Eigen reference and
 /// standard model, the substructure, the drawer). Coordinates q: each body
@@ -93,6 +103,7 @@ struct SpecimenDescription {
     std::vector<SpecimenBody> bodies;
     std::vector<SpecimenElement> elements;
     std::vector<SpecimenWheelset> wheelsets;
+    std::vector<SpecimenAnchor> anchors;
 
     int numBodies() const { return int(bodies.size()); }
     int numWheelsets() const { return int(wheelsets.size()); }
@@ -114,7 +125,9 @@ struct SpecimenDescription {
 /// wheel set on the one table: Tab. 1), the car on plant.tables tables
 /// (bodies carbody, bogie_1, bogie_2 bouncing and pitching; primaries
 /// wheel set i -> bogie i/2 at +-l_t, secondaries bogie j -> body at
-/// s_j l_c), or nothing (the bare table: no body, no wheel set).
+/// s_j l_c), the benchmark's spring (its m_e a wheel set on the one table,
+/// k_e and c_e an anchor of that table to the ground; no body), or nothing
+/// (the bare table: no body, no wheel set).
 SpecimenDescription describeSpecimen(const PlantParams& plant);
 
 /// M q'' + C q' + K q = K_w z_w + C_w z_w' of a specimen (SI: kg, kg*m^2,

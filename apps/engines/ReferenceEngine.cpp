@@ -14,7 +14,7 @@ namespace {
 class ReferencePlant final : public FixedStepPlant {
 public:
     explicit ReferencePlant(const PlantParams& plant)
-        : m_plant(plant), m_model(plant), m_x(size_t(m_model.size()), 0.0), m_dx(m_x) {}
+        : m_model(plant), m_x(size_t(m_model.size()), 0.0), m_dx(m_x) {}
 
     void sample(long, double t, const std::vector<double>& held, PlantSample& s) override {
         const size_t n = size_t(m_model.numCoordinates());
@@ -26,8 +26,8 @@ public:
             tj.x_table = m_x[p];
             tj.v_table = m_x[p + 1];
             tj.a_table = m_dx[p + 1];
-            tj.p_load = m_x[p + 2];
-            tj.F_actuator = m_plant.tableParams(j).pistonArea * tj.p_load;
+            tj.p_load = m_model.loadPressure(m_x.data(), j);
+            tj.F_actuator = m_model.actuatorForce(m_x.data(), j);
             tj.valveSaturated = m_model.valveClamped(m_x.data(), j, held[size_t(j)]);
             s.setTable(size_t(j), tj);
         }
@@ -40,7 +40,6 @@ public:
     bool finite() const override { return allFinite(m_x.data(), m_x.size()); }
 
 private:
-    PlantParams m_plant;
     ReferenceModel m_model;
     std::vector<double> m_x, m_dx;
 };

@@ -14,7 +14,7 @@ SimbodyPlant::SimbodyPlant(const PlantParams& params)
     std::vector<MobilizedBody> carriers(size_t(d.numWheelsets()));
     for (int j = 0; j < T; ++j) {
         const std::vector<int> on = d.wheelsetsOnTable(j);
-        double mass = params.tableParams(j).platenMass, at = 0;
+        double mass = params.carrierMass(j), at = 0;
         for (int i : on) {
             mass += d.wheelsets[size_t(i)].mass;
             at += d.wheelsets[size_t(i)].xi / double(on.size());
@@ -26,7 +26,17 @@ SimbodyPlant::SimbodyPlant(const PlantParams& params)
     }
     m_specimen = std::make_unique<SimbodySpecimen>(m_matter, d);
     if (!d.elements.empty()) Force::Custom(m_forces, new SpecimenSuspension(*m_specimen, d, carriers));
-    for (int j = 0; j < T; ++j) {
+    for (const SpecimenAnchor& a : d.anchors) {
+        Force::MobilityLinearSpring(m_forces, m_platens[size_t(a.table)], MobilizerQIndex(0), a.stiffness,
+                                    0.0);
+        Force::MobilityLinearDamper(m_forces, m_platens[size_t(a.table)], MobilizerUIndex(0), a.damping);
+    }
+    for (int j = 0; j < T && params.benchmarkActuator(); ++j) {
+        auto* actuator = new BenchmarkActuator(m_forces, m_platens[size_t(j)], params.benchmark);
+        Force::Custom(m_forces, actuator);
+        m_benchmarks.push_back(actuator);
+    }
+    for (int j = 0; j < T && !params.benchmarkActuator(); ++j) {
         // The fast path of the held command: no force of this plant reads u
         // (checked at the first sample by each actuator); it saves a fifth
         // of the realizations (bit-identical results).
@@ -43,6 +53,7 @@ State SimbodyPlant::makeInitialState() {
     State state = m_system.realizeTopology();
     m_system.realizeModel(state);
     for (const auto* a : m_actuators) a->setPressureErrorWeight(state);
+    for (const auto* a : m_benchmarks) a->setErrorWeights(state);
     return state;
 }
 
@@ -51,14 +62,21 @@ PlantSample SimbodyPlant::sample(const State& state) const {
     s.t = state.getTime();
     for (int j = 0; j < numTables(); ++j) {
         const MobilizedBody::Slider& p = m_platens[size_t(j)];
-        const HydraulicActuator& a = *m_actuators[size_t(j)];
         TableSample t;
         t.x_table = p.getOneQ(state, 0);
         t.v_table = p.getOneU(state, 0);
         t.a_table = p.getOneUDot(state, 0);
-        t.p_load = a.loadPressure(state);
-        t.F_actuator = a.actuatorForce(state);
-        t.valveSaturated = a.valveSaturated(state);
+        if (m_benchmarks.empty()) {
+            const HydraulicActuator& a = *m_actuators[size_t(j)];
+            t.p_load = a.loadPressure(state);
+            t.F_actuator = a.actuatorForce(state);
+            t.valveSaturated = a.valveSaturated(state);
+        } else {
+            const BenchmarkActuator& a = *m_benchmarks[size_t(j)];
+            t.p_load = 0;  // the benchmark's actuator has no pressure state
+            t.F_actuator = a.actuatorForce(state);
+            t.valveSaturated = a.forceLimited(state);
+        }
         s.setTable(size_t(j), t);
     }
     const size_t n = m_rates.size();
@@ -71,6 +89,7 @@ PlantSample SimbodyPlant::sample(const State& state) const {
 
 void SimbodyPlant::setCommands(State& state, const std::vector<double>& u) const {
     for (size_t j = 0; j < m_actuators.size(); ++j) m_actuators[j]->setCommand(state, u[j]);
+    for (size_t j = 0; j < m_benchmarks.size(); ++j) m_benchmarks[j]->setCommand(state, u[j]);
 }
 
 long SimbodyPlant::clampedEvaluations() const {

@@ -18,7 +18,12 @@
 //   - one HydraulicActuator (Eq. 13, its own p_L) per table, pushing its
 //     platen, on the fast path of the held command
 //     (CommandInvalidation::PressureRateOnly: no force of this plant reads
-//     u; each actuator checks it at the first sample).
+//     u; each actuator checks it at the first sample); or, with
+//     actuator.model = benchmark, one BenchmarkActuator per table (its
+//     valve's and force's states), the platen then the rod with
+//     benchmark.rod_mass instead of m_t;
+//   - the anchors (the spring specimen's k_e, c_e to the ground): Simbody's
+//     own MobilityLinearSpring and MobilityLinearDamper on the platen's slider.
 
 #include <Simbody.h>
 
@@ -27,6 +32,7 @@
 
 #include "SimbodySpecimen.h"
 #include "controllers/loop/SampledLoop.h"
+#include "forces/BenchmarkActuator.h"
 #include "forces/HydraulicActuator.h"
 #include "models/Parameters.h"
 #include "models/Specimen.h"
@@ -42,7 +48,12 @@ public:
     const SimTK::MultibodySystem& getSystem() const { return m_system; }
     SimTK::MultibodySystem& updSystem() { return m_system; }
     int numTables() const { return int(m_platens.size()); }
+    /// Table j's Eq. 13 actuator (actuator.model = eq13).
     const HydraulicActuator& getActuator(int table = 0) const { return *m_actuators[size_t(table)]; }
+    /// Table j's benchmark actuator (actuator.model = benchmark).
+    const BenchmarkActuator& getBenchmarkActuator(int table = 0) const {
+        return *m_benchmarks[size_t(table)];
+    }
     /// The specimen's bodies (its coordinates in the description's order).
     const SimbodySpecimen& getSpecimen() const { return *m_specimen; }
 
@@ -66,8 +77,9 @@ private:
     SimTK::GeneralForceSubsystem m_forces;
     std::vector<SimTK::MobilizedBody::Slider> m_platens;
     std::unique_ptr<SimbodySpecimen> m_specimen;
-    std::vector<const HydraulicActuator*> m_actuators;  // owned by their Force::Custom
-    mutable std::vector<double> m_rates;                // scratch: the coordinates' rates of a sample
+    std::vector<const HydraulicActuator*> m_actuators;   // owned by their Force::Custom
+    std::vector<const BenchmarkActuator*> m_benchmarks;  // likewise; one of the two is empty
+    mutable std::vector<double> m_rates;                 // scratch: the coordinates' rates of a sample
 };
 
 }  // namespace vrths

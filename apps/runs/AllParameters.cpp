@@ -30,6 +30,15 @@ std::vector<UnreadKey> unreadKeys(const Config& cfg) {
         for (const ParamSpec& s : parameterSpecs())
             if (s.key.rfind("car.", 0) == 0 && has(s.key)) unread.push_back({s.key, "specimen", why});
     }
+    const auto unreadUnless = [&](const std::string& prefix, const std::string& key,
+                                  const std::string& value) {
+        if (!has(key) || cfg.getString(key) == value) return;
+        for (const ParamSpec& s : parameterSpecs())
+            if (s.key.rfind(prefix, 0) == 0 && has(s.key))
+                unread.push_back({s.key, key, "only " + key + " = " + value + " reads it"});
+    };
+    unreadUnless("spring.", "specimen", "spring");
+    unreadUnless("benchmark.", "actuator.model", "benchmark");
     if (has("realtime") && !cfg.getFlag("realtime") &&
         !(has("link.mode") && cfg.getString("link.mode") == "realtime"))
         for (const char* key : {"realtime.priority", "realtime.overrun"})

@@ -9,6 +9,9 @@ PlantParams specimenOf(const Config& cfg) {
     if (!plant.hasSpecimen())
         throw ConfigError("specimen", cfg.getString("specimen"),
                           "a bare table has no modes (quarter or car)");
+    if (plant.specimen == SpecimenKind::Spring)
+        throw ConfigError("specimen", cfg.getString("specimen"),
+                          "the spring's one mass rides the rod: no modes with it held (quarter or car)");
     return plant;
 }
 
