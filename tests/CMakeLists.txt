@@ -31,6 +31,7 @@ set(VRTHS_CLI_TESTS
     test_track_cli.cpp test_tune.cpp)
 list(APPEND VRTHS_UNIT_TESTS test_ini.cpp test_parse_format.cpp test_car_modes.cpp test_loop_analysis.cpp)
 list(APPEND VRTHS_INTEGRATION_TESTS test_car_plant.cpp test_car_vbi.cpp test_command_costs.cpp test_car_tables.cpp)
+list(APPEND VRTHS_INTEGRATION_TESTS test_benchmark_engines.cpp)
 list(APPEND VRTHS_UNIT_TESTS test_output_files.cpp)
 list(APPEND VRTHS_CLI_TESTS test_readers.cpp test_car_cli.cpp test_car_study.cpp test_cli_assist.cpp)
 list(APPEND VRTHS_CLI_TESTS test_promises.cpp)
