@@ -32,7 +32,7 @@ struct Published {
     double me = 29.13, ke = 1.19e6, zeta = 0.0097;
 };
 
-/// PLANT.md's G_plant(jw).
+/// The benchmark's published G_plant(jw).
 Complex publishedPlant(const Published& c, double w) {
     const Complex s(0, w);
     const double ce = 2 * c.zeta * std::sqrt(c.ke * c.me);
