@@ -68,6 +68,30 @@ TEST(UnreadKeys, OnTheCommandLineTheyAreRefusedNamingTheKeyThatMakesThemUnread) 
     });
 }
 
+// The RTHS benchmark's keys (docs/MODEL.md section 17): spring.* only with
+// specimen = spring, benchmark.* only with actuator.model = benchmark; a rod
+// that would move no mass; the spring on the bridge or in `vrths modes`.
+TEST(UnreadKeys, TheBenchmarksKeysAndSpecimenAreRefusedWhereTheyCannotAct) {
+    expectRefused({
+        {"chirp --spring.mass 30" + kShortChirp, {"spring.mass", "specimen = quarter"}},
+        {"chirp --benchmark.a3 3" + kShortChirp, {"benchmark.a3", "actuator.model = eq13"}},
+        {"chirp --actuator.model benchmark --specimen off" + kShortChirp,
+         {"benchmark.rod_mass", "specimen = off", "actuator.model = benchmark"}},
+        {"vbi --engine reference --specimen spring", {"specimen", "spring"}},
+        {"modes --specimen spring", {"specimen", "spring"}, false},
+        {"chirp --actuator.model eq14" + kShortChirp, {"actuator.model", "eq14"}},
+    });
+    const std::string dir = tempPath("benchmark_keys");
+    std::string err;
+    EXPECT_EQ(
+        runVrths("chirp --actuator.model benchmark --specimen spring --spring.mass 30 --benchmark.a3 3" +
+                     kShortChirp + " --out " + dir,
+                 &err),
+        0)
+        << err;
+    fs::remove_all(dir);
+}
+
 TEST(UnreadKeys, ReadTheyRun) {
     const std::string dir = tempPath("read_keys");
     std::string err;
