@@ -4,6 +4,7 @@
 #include "DrcController.h"
 #include "NoneController.h"
 #include "OuterLoop.h"
+#include "PiLeadController.h"
 #include "PreviewController.h"
 
 namespace vrths {
@@ -33,6 +34,13 @@ void registerBuiltinControllers(ControllerRegistry& registry) {
          drcPreviewParameterSpecs(),
          [](const ControllerContext& ctx) { return std::make_unique<DrcPreviewController>(ctx); },
          drcPreviewTunables()});
+    registry.add(
+        {"pi-lead",
+         "the RTHS benchmark's sample controller: PI k_p + k_i/s on the error, phase lead on the target "
+         "(Tustin)",
+         piLeadParameterSpecs(),
+         [](const ControllerContext& ctx) { return std::make_unique<PiLeadController>(ctx); },
+         piLeadTunables()});
 }
 
 }  // namespace vrths

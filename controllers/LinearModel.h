@@ -21,6 +21,7 @@
 #include "models/Config.h"
 #include "models/ParamList.h"
 #include "models/Parameters.h"
+#include "models/Zoh.h"
 
 namespace vrths {
 
@@ -71,18 +72,6 @@ private:
     Eigen::Matrix3d m_A;
     Eigen::Vector3d m_B;
 };
-
-/// Zero-order-hold discretization of any (A, B) pair via expm of the
-/// augmented matrix M = [A B; 0 0] T_s. Returns (Phi, Gamma). M is first
-/// balanced exactly (expm(M) = D expm(D^-1 M D) D^-1, D from
-/// balancingScales): for Eq. 5 at 1 ms its entries span 1e-3 to 1.5e3, and
-/// unbalanced scaling and squaring loses ~6 digits in the small entries.
-std::pair<Eigen::MatrixXd, Eigen::MatrixXd> zohDiscretize(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
-                                                          double Ts);
-
-/// Diagonal balancing (Parlett-Reinsch, powers of 2, so exact): d such that
-/// diag(d)^-1 M diag(d) has rows and columns of similar size.
-Eigen::VectorXd balancingScales(const Eigen::MatrixXd& M);
 
 /// The configuration a controller reads: ctx.config, or the declared
 /// defaults when a caller left it null.

@@ -4,6 +4,7 @@
 #include "Excitation.h"
 #include "apps/link/LinkParams.h"
 #include "bridge/BridgeParams.h"
+#include "bridge/SeismicData.h"
 #include "controllers/Controller.h"
 
 namespace vrths {
@@ -13,6 +14,7 @@ void declareAllParameters() {
         ControllerRegistry::instance();  // the built-in controllers declare theirs (model.*, outer.*, ...)
         declareBridgeParameters();       // bridge.*, irregularity*, the vbi run's keys
         declareSweepParameters();        // sweep.save
+        for (const ParamSpec& s : seismicParameterSpecs()) declareParameter(s);  // seismic.*
         for (const ParamSpec& s : excitationParameterSpecs()) declareParameter(s);
         for (const ParamSpec& s : linkParameterSpecs())
             declareParameter(s);  // realtime*, link.*, openfresco.*
