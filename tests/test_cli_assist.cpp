@@ -98,12 +98,12 @@ TEST(CliSuggestions, UnknownOptionKeyCommandAndController) {
         "'reference'?\n");
     EXPECT_EQ(refused("chrp"),
               "vrths: unknown command 'chrp' (commands: chirp, vbi, serve, sweep, robustness, "
-              "tune, excite, identify, design, modes, bench, render, plot, track, study, config, "
+              "tune, excite, identify, design, modes, seismic, bench, render, plot, track, study, config, "
               "controllers, completion, man, help) \u2014 did you mean 'chirp'?\n");
     EXPECT_EQ(
         refused("chirp --controller drx --engine reference --chirp.duration 0.1"),
         "vrths: invalid value 'drx' for controller: unknown controller (registered: none, outer, drc, dob, "
-        "drc-preview) \u2014 did you mean 'drc'?\n");
+        "drc-preview, pi-lead) \u2014 did you mean 'drc'?\n");
     const std::string ini = tempPath("suggest.ini");
     std::ofstream(ini) << "[table]\nkp = 0.2\n[run]\ncontroler = drc\n";
     std::ofstream(ini + "2") << "controler = drc\n";

@@ -1,7 +1,7 @@
 # vrths_apps: the command-line front end (Boost.Program_options): parses
 # options, calls the run API (apps/runs), prints and returns exit statuses.
 add_library(vrths_apps STATIC Cli.cpp Commands.cpp Runs.cpp RunSupport.cpp Bench.cpp Sweep.cpp RenderCommands.cpp LinkCommands.cpp
-            Identify.cpp Process.cpp Modes.cpp Manual.cpp)
+            Identify.cpp Process.cpp Modes.cpp Manual.cpp Seismic.cpp)
 target_link_libraries(vrths_apps PUBLIC vrths_reports vrths_runs vrths_render vrths_identify Boost::program_options)
 target_compile_options(vrths_apps PRIVATE ${VRTHS_WARNINGS})
 set_source_files_properties(Cli.cpp Manual.cpp PROPERTIES COMPILE_DEFINITIONS VRTHS_VERSION="${PROJECT_VERSION}")

@@ -12,8 +12,10 @@
 #include "Modes.h"
 #include "RenderCommands.h"
 #include "Runs.h"
+#include "Seismic.h"
 #include "Sweep.h"
 #include "apps/runs/RunDefaults.h"
+#include "apps/runs/Seismic.h"
 #include "models/Config.h"
 
 namespace vrths {
@@ -30,6 +32,7 @@ bool vbiOnly(const std::string& key) {
     return false;
 }
 bool chirpOnly(const std::string& key) { return startsWith(key, "chirp."); }
+bool seismicOnly(const std::string& key) { return startsWith(key, "seismic."); }
 bool robustnessOnly(const std::string& key) { return startsWith(key, "spread."); }
 bool sweepOnly(const std::string& key) { return startsWith(key, "sweep."); }
 bool exciteOnly(const std::string& key) { return startsWith(key, "excite."); }
@@ -45,7 +48,8 @@ bool linkless(const std::string& key) { return !linkKey(key) && !openFrescoKey(k
 /// What a controller's design reads: the plant, the sample rate, the
 /// sensors' noise levels and the controllers' own keys.
 bool designReads(const std::string& key) {
-    if (vbiOnly(key) || chirpOnly(key) || robustnessOnly(key) || sweepOnly(key) || exciteOnly(key))
+    if (vbiOnly(key) || chirpOnly(key) || robustnessOnly(key) || sweepOnly(key) || seismicOnly(key) ||
+        exciteOnly(key))
         return false;
     for (const char* p : {"limits.", "faults.", "simbody.", "reference.", "metrics.", "output.", "run.",
                           "engine", "realtime", "link.", "openfresco."})
@@ -62,7 +66,8 @@ const std::vector<CommandSpec>& commands() {
          "run the 0.1-5 Hz chirp tracking test on the table (timeseries.csv, metrics.json, config.ini)",
          V{"config", "out", "plugin", "render", "fps", "size", "exaggeration"},
          [](const std::string& k) {
-             return !vbiOnly(k) && !robustnessOnly(k) && !sweepOnly(k) && !exciteOnly(k) && linkless(k);
+             return !vbiOnly(k) && !robustnessOnly(k) && !sweepOnly(k) && !seismicOnly(k) && !exciteOnly(k) &&
+                    linkless(k);
          },
          [](const CommandLine& cl, int, char**) { return runChirpCommand(cl); }},
         {"vbi",
@@ -70,15 +75,17 @@ const std::vector<CommandSpec>& commands() {
          "metrics.json)",
          V{"config", "out", "plugin", "compare-standard", "link", "render", "fps", "size", "exaggeration"},
          [](const std::string& k) {
-             return !chirpOnly(k) && !robustnessOnly(k) && !sweepOnly(k) && !exciteOnly(k) &&
-                    !openFrescoKey(k);
+             return !chirpOnly(k) && !robustnessOnly(k) && !sweepOnly(k) && !seismicOnly(k) &&
+                    !exciteOnly(k) && !openFrescoKey(k);
          },
          [](const CommandLine& cl, int, char**) { return runVbiCommand(cl); }},
         {"serve",
          "the transfer system of a split vbi run (table, controller, interlocks) waiting at --listen URL for "
          "its substructure (vrths vbi --link) or an OpenFresco client (--protocol openfresco)",
          V{"config", "out", "plugin", "listen", "protocol"},
-         [](const std::string& k) { return !robustnessOnly(k) && !sweepOnly(k) && !exciteOnly(k); },
+         [](const std::string& k) {
+             return !robustnessOnly(k) && !sweepOnly(k) && !seismicOnly(k) && !exciteOnly(k);
+         },
          [](const CommandLine& cl, int, char**) { return serveCommand(cl); }},
         {"sweep",
          "run a study (--study FILE): many chirp/vbi cases in parallel or under mpirun (results.csv, "
@@ -89,7 +96,9 @@ const std::vector<CommandSpec>& commands() {
          "the chirp (or --case vbi) on N perturbed plants, the controller at its nominal design: J1-J3 "
          "distribution (robustness.csv, robustness.json)",
          V{"config", "out", "plugin", "samples", "case"},
-         [](const std::string& k) { return !sweepOnly(k) && !exciteOnly(k) && linkless(k); },
+         [](const std::string& k) {
+             return !sweepOnly(k) && !seismicOnly(k) && !exciteOnly(k) && linkless(k);
+         },
          [](const CommandLine& cl, int, char**) { return runRobustnessCommand(cl); },
          withReferenceEngineByDefault},
         {"tune",
@@ -97,7 +106,9 @@ const std::vector<CommandSpec>& commands() {
          "(vbi), optionally over perturbed plants (tune.json, best.ini, convergence.png)",
          V{"config", "out", "plugin", "case", "objective", "params", "constraint", "penalty", "budget",
            "robust", "starts", "optimizer", "workers", "pareto", "held-out", "margin"},
-         [](const std::string& k) { return !sweepOnly(k) && !exciteOnly(k) && linkless(k); },
+         [](const std::string& k) {
+             return !sweepOnly(k) && !seismicOnly(k) && !exciteOnly(k) && linkless(k);
+         },
          [](const CommandLine& cl, int, char**) { return runTuneCommand(cl); }, withReferenceEngineByDefault},
         {"excite",
          "record an identification test on the simulated table: --signal chirp|multisine|prbs open loop, "
@@ -105,7 +116,8 @@ const std::vector<CommandSpec>& commands() {
          "metrics.json, config.ini)",
          V{"config", "out", "plugin", "signal"},
          [](const std::string& k) {
-             return !vbiOnly(k) && !chirpOnly(k) && !robustnessOnly(k) && !sweepOnly(k) && linkless(k);
+             return !vbiOnly(k) && !chirpOnly(k) && !robustnessOnly(k) && !sweepOnly(k) && !seismicOnly(k) &&
+                    linkless(k);
          },
          [](const CommandLine& cl, int, char**) { return exciteCommand(cl); },
          withOpenLoopBareTableByDefault},
@@ -129,6 +141,13 @@ const std::vector<CommandSpec>& commands() {
              return k == "specimen" || startsWith(k, "vehicle.") || startsWith(k, "car.");
          },
          [](const CommandLine& cl, int, char**) { return modesCommand(cl); }},
+        {"seismic",
+         "the RTHS benchmark's frame (Silva et al. 2020) under a scaled record, its substructure and "
+         "reference "
+         "structure, an ideal actuator: J1-J9 (timeseries.csv, metrics.json, config.ini)",
+         V{"config", "out"},
+         [](const std::string& k) { return startsWith(k, "seismic.") || k == "control.rate_hz"; },
+         [](const CommandLine& cl, int, char**) { return seismicCommand(cl); }, withBenchmarkRateByDefault},
         {"bench",
          "performance: whole runs, real-time factors, per-sample controller and bridge cost, a run paced at "
          "the wall clock and its latency histogram (--out DIR: latency.png/.svg; --json FILE)",
@@ -158,7 +177,7 @@ const std::vector<CommandSpec>& commands() {
          V{"config", "out", "plugin", "size", "tuned", "budget", "robust", "held-out", "workers", "pareto",
            "margin"},
          [](const std::string& k) {
-             return !robustnessOnly(k) && !sweepOnly(k) && !exciteOnly(k) && linkless(k);
+             return !robustnessOnly(k) && !sweepOnly(k) && !seismicOnly(k) && !exciteOnly(k) && linkless(k);
          },
          [](const CommandLine& cl, int argc, char** argv) {
              return studyCommand(cl, std::vector<std::string>(argv, argv + argc));

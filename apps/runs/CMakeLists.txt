@@ -6,7 +6,7 @@
 # benchmark's measurements (`vrths bench`, Bench.h). No
 # Boost.Program_options, no printing.
 add_library(vrths_runs STATIC Run.cpp ExitStatus.cpp Robustness.cpp Batch.cpp Tune.cpp Pareto.cpp Excitation.cpp Study.cpp LinkRuns.cpp
-            Sweep.cpp AllParameters.cpp Bench.cpp MatFile.cpp Modes.cpp TableMetrics.cpp)
+            Sweep.cpp AllParameters.cpp Bench.cpp MatFile.cpp Modes.cpp TableMetrics.cpp Seismic.cpp)
 find_package(Threads REQUIRED)
 target_link_libraries(vrths_runs PRIVATE NLopt::nlopt)
 # libmatio (Debian libmatio-dev): the MAT-files of `output.mat = on` (MatFile.h).

@@ -1,0 +1,89 @@
+#include "Seismic.h"
+
+#include <cmath>
+#include <string>
+
+#include "bridge/SeismicFrame.h"
+
+namespace vrths {
+
+SeismicRun runIdealSeismic(const SeismicParams& params, const SeismicRunOptions& options) {
+    if (!(options.rateHz > 0) || !std::isfinite(options.rateHz))
+        throw ConfigError("control.rate_hz", std::to_string(options.rateHz), "must be positive");
+    if (options.forceDelay != 0 && options.forceDelay != 1)
+        throw ConfigError("force delay", std::to_string(options.forceDelay), "expected 0 or 1 samples");
+    const GroundMotion ground = params.groundMotion();
+    const FramePartition partition = params.frame();
+    SeismicRun run;
+    run.Ts = 1.0 / options.rateHz;
+    SeismicFrame sub = SeismicFrame::numerical(partition, run.Ts),
+                 ref = SeismicFrame::reference(partition, run.Ts);
+    const Eigen::Index n = sub.floors();
+    if (n < 3)
+        throw ConfigError("seismic.frame_file", params.frameFile, "the criteria need three floors or more");
+    std::vector<std::string> columns = {"t", "a_g", "x_target", "x_m", "f_e"};
+    for (const char* frame : {"x_n_", "x_ref_"})
+        for (Eigen::Index i = 1; i <= n; ++i) columns.push_back(frame + std::to_string(i));
+    run.series = TimeSeries(columns);
+    const long samples = long(std::floor(ground.duration() / run.Ts)) + 1;
+    run.series.reserveRows(size_t(samples));
+    std::array<std::vector<double>, 3> xn, xr;
+    std::vector<double> xm;
+    const PhysicalPart& part = params.physical;
+    double heldForce = 0;  // the force the substructure sees over this sample [N]
+    std::vector<double> row(columns.size());
+    for (long k = 0; k < samples; ++k) {
+        const double t = double(k) * run.Ts, ag = ground.at(t);
+        // The specimen moves with floor 1: its force at t_k with the floor's
+        // acceleration under the force applied over the coming sample.
+        double force;
+        if (options.forceDelay == 0) {
+            force = idealSpecimenForce(sub, part, ag);
+            heldForce = force;
+        } else {
+            force = part.stiffness * sub.displacement()[0] + part.damping() * sub.velocity()[0] +
+                    part.mass * sub.acceleration(ag, heldForce)[0];
+        }
+        const Eigen::VectorXd x = sub.displacement(), y = ref.displacement();
+        row[0] = t, row[1] = ag, row[2] = x[0], row[3] = x[0], row[4] = force;
+        for (Eigen::Index i = 0; i < n; ++i) {
+            row[size_t(5 + i)] = x[i];
+            row[size_t(5 + n + i)] = y[i];
+            if (i < 3) {
+                xn[size_t(i)].push_back(x[i]);
+                xr[size_t(i)].push_back(y[i]);
+            }
+        }
+        xm.push_back(x[0]);
+        run.series.append(row);
+        sub.step(ag, heldForce);
+        ref.step(ag, 0);
+        heldForce = force;  // measured at t_k, used from t_k+1 (forceDelay = 1)
+    }
+    run.J = benchmarkCriteria(xm, xn, xr, run.Ts);
+    return run;
+}
+
+JsonObject seismicMetricsJson(const SeismicRun& run, const SeismicParams& params,
+                              const SeismicRunOptions& options) {
+    JsonObject benchmark;
+    for (size_t j = 0; j < run.J.size(); ++j) benchmark.set("J" + std::to_string(j + 1), run.J[j]);
+    JsonObject seismic;
+    seismic.set("record", params.record)
+        .set("partition", params.partition)
+        .set("intensity", params.intensity)
+        .set("rate_hz", options.rateHz)
+        .set("force_delay_samples", options.forceDelay)
+        .set("actuator", "ideal");
+    JsonObject m;
+    m.set("status", "ok").set("benchmark", benchmark).set("seismic", seismic);
+    for (const std::string& c : run.series.columns()) {
+        if (c.rfind("x_n_", 0) != 0 && c.rfind("x_ref_", 0) != 0) continue;
+        double peak = 0;
+        for (double v : run.series.get(c)) peak = std::max(peak, std::abs(v));
+        m.set("peak_" + c, peak);
+    }
+    return m;
+}
+
+}  // namespace vrths
