@@ -90,9 +90,9 @@ FrameMatrices benchmarkFrame(int partitionCase) {
 FrameMatrices parseFrameJson(const std::string& text, const std::string& key, const std::string& value) {
     nlohmann::ordered_json j;
     try {
-        j = parseJson(text, value);
+        j = parseJson(text, "JSON");
     } catch (const std::runtime_error& e) {
-        throw ConfigError(key, value, e.what());
+        throw ConfigError(key, value, oneLine(e.what(), 100));  // clipped: the line names the file already
     }
     try {
         return frameOfJson(j, key, value);

@@ -62,8 +62,7 @@ std::string configErrorKey(const std::function<void()>& f) {
 // ---- the shipped data ----
 
 TEST(SeismicData, ShippedPartitionsEqualTheJsonFile) {
-    const nlohmann::json cases =
-        nlohmann::json::parse(sourceFile("data/benchmark/partitions.json"))["cases"];
+    const nlohmann::json cases = nlohmann::json::parse(sourceFile("data/benchmark/partitions.json"))["cases"];
     ASSERT_EQ(cases.size(), 4u);
     const double masses[] = {1000, 1100, 1300, 1000};
     for (int c = 1; c <= 4; ++c) {
@@ -149,6 +148,14 @@ TEST(SeismicData, RefusesBadRecordsFramesAndKeys) {
         configErrorKey([&] { parseFrameJson(R"({"M": [[1, 0], [0, 1]], "K": [[1]], "C": [[0]]})", k, "f"); }),
         k);
     EXPECT_EQ(configErrorKey([&] { parseFrameJson("[", k, "f"); }), k);
+    // Found by fuzzing (tests/fuzz/regressions/seismic/long_json_message): a
+    // parse error's message quoted the JSON library's long one after the file's name.
+    try {
+        parseFrameJson(std::string("{\"M : [[1]],\0, \"K\": [[1]]}", 26), k, "frame.json");
+        ADD_FAILURE() << "no error";
+    } catch (const ConfigError& e) {
+        EXPECT_LE(std::string(e.what()).size(), 300u) << e.what();
+    }
     const FrameMatrices one = parseFrameJson(R"({"M": [[2]], "K": [[8]], "C": [[0.5]]})", k, "f");
     EXPECT_EQ(one.K(0, 0), 8.0);
 

@@ -7,13 +7,14 @@
 #   otherwise (the normal build, any compiler): fuzz_NAME_replay, the
 #       harness with replay_main.cpp, and the CTest test fuzz.NAME (label
 #       fuzz) feeding it every kept input of corpus/NAME and regressions/NAME.
-set(VRTHS_FUZZ_HARNESSES ini json study run_recording recording track_profile plugin link openfresco link_session)
+set(VRTHS_FUZZ_HARNESSES ini json study run_recording recording track_profile plugin link openfresco link_session seismic)
 set(VRTHS_FUZZ_LIBS_ini vrths_runs)
 set(VRTHS_FUZZ_LIBS_json vrths_runs vrths_models)
 set(VRTHS_FUZZ_LIBS_study vrths_runs)
 set(VRTHS_FUZZ_LIBS_run_recording vrths_render vrths_models)
 set(VRTHS_FUZZ_LIBS_recording vrths_identify)
 set(VRTHS_FUZZ_LIBS_track_profile vrths_bridge vrths_models)
+set(VRTHS_FUZZ_LIBS_seismic vrths_bridge vrths_models)
 set(VRTHS_FUZZ_LIBS_plugin vrths_controllers vrths_models)
 set(VRTHS_FUZZ_LIBS_link vrths_link)
 set(VRTHS_FUZZ_LIBS_openfresco vrths_link)
