@@ -176,7 +176,7 @@ foreach(set core render apps)
 endforeach()
 install(TARGETS vrths_plugin_extrapolation LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/vrths/plugins)
 # The RTHS benchmark's data, also compiled into vrths_bridge (bridge/CMakeLists.txt).
-install(DIRECTORY data/benchmark/ DESTINATION ${CMAKE_INSTALL_DATADIR}/vrths/benchmark)
+install(DIRECTORY studies/benchmark/ DESTINATION ${CMAKE_INSTALL_DATADIR}/vrths/benchmark)
 # The MATLAB/Octave toolbox (addpath PREFIX/share/vrths/matlab).
 install(DIRECTORY apps/matlab/ DESTINATION ${CMAKE_INSTALL_DATADIR}/vrths/matlab FILES_MATCHING PATTERN "*.m")
 # The same in the build tree, beside build/apps/vrths as beside PREFIX/bin/vrths

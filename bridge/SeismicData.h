@@ -13,7 +13,7 @@
 //   seismic.frame_file  ""          the frame of seismic.partition = file: JSON
 //                                   {"M": [[..]], "K": [[..]], "C": [[..]]}
 //
-// The shipped files are data/benchmark/ compiled into the library
+// The shipped files are studies/benchmark/ compiled into the library
 // (bridge/CMakeLists.txt) and installed in PREFIX/share/vrths/benchmark.
 
 #include <Eigen/Dense>
@@ -96,7 +96,7 @@ struct SeismicParams {
 };
 std::vector<ParamSpec> seismicParameterSpecs();
 
-/// The shipped files by name (generated from data/benchmark/).
+/// The shipped files by name (generated from studies/benchmark/).
 std::vector<std::pair<std::string_view, std::string_view>> shippedBenchmarkFiles();
 /// One shipped file's text; std::logic_error if it is not shipped.
 std::string_view shippedBenchmarkFile(std::string_view name);

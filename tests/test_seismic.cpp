@@ -62,7 +62,7 @@ std::string configErrorKey(const std::function<void()>& f) {
 // ---- the shipped data ----
 
 TEST(SeismicData, ShippedPartitionsEqualTheJsonFile) {
-    const nlohmann::json cases = nlohmann::json::parse(sourceFile("data/benchmark/partitions.json"))["cases"];
+    const nlohmann::json cases = nlohmann::json::parse(sourceFile("studies/benchmark/partitions.json"))["cases"];
     ASSERT_EQ(cases.size(), 4u);
     const double masses[] = {1000, 1100, 1300, 1000};
     for (int c = 1; c <= 4; ++c) {
@@ -111,7 +111,7 @@ TEST(SeismicData, RecordInterpolatesLinearlyBetweenSamples) {
     EXPECT_DOUBLE_EQ(g.scaled(0.4).at(0.25), 0.4);
 
     // The shipped El Centro against its CSV read here: row 101 and 102, and midway.
-    const std::string csv = sourceFile("data/benchmark/el_centro.csv");
+    const std::string csv = sourceFile("studies/benchmark/el_centro.csv");
     std::istringstream in(csv);
     std::string line;
     std::vector<std::pair<double, double>> rows;
