@@ -112,9 +112,6 @@ struct PlantParams {
     int numTables() const { return isCar() ? tables : 1; }
     /// Table j's parameters (0-based): perTable[j] when set, else `table`.
     const TableParams& tableParams(int j) const { return perTable.empty() ? table : perTable[size_t(j)]; }
-    /// Number of sprung masses of the quarter vehicle's chain on the table
-    /// (0 for a bare table and for the car, which is no chain).
-    int numMasses() const { return specimen == SpecimenKind::Quarter ? int(vehicle.masses.size()) : 0; }
     /// Mass moving with the piston of the one table: platen plus (with the
     /// quarter vehicle) its wheel set.
     double movingMass() const {

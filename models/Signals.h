@@ -51,41 +51,23 @@ struct TableSample {
     bool valveSaturated = false;                   // sqrt argument <= 0 now
 };
 
-/// True plant quantities at a sample instant, read by an engine. The
-/// scalar table fields are table 1's, the only table of the quarter
-/// vehicle's plant; a plant of several tables (the car on 2 or 4) puts
-/// tables 2..N in otherTables.
+/// True plant quantities at a sample instant, read by an engine.
 struct PlantSample {
     double t = 0;
-    double x_table = 0, v_table = 0, a_table = 0;  // platen [m, m/s, m/s^2]
-    double p_load = 0;                             // load pressure p_L [Pa]
-    double F_actuator = 0;                         // A_p*p_L [N]
+    /// Every table's quantities, table 0 first (one table for the quarter
+    /// vehicle's plant; the car's 1, 2 or 4).
+    std::vector<TableSample> tables = std::vector<TableSample>(1);
     /// The specimen's coordinates and their accelerations: the quarter
     /// vehicle's sprung masses (wheel upward), or the car's q and q''
     /// (models/Specimen.h: z_c, theta_c, z_t1, theta_t1, z_t2, theta_t2).
     std::vector<double> x_masses, a_masses;
-    bool valveSaturated = false;  // sqrt argument <= 0 now
     /// Further named plant quantities an engine reports (recorded as columns).
     std::vector<std::pair<std::string, double>> extras;
-    /// Tables 2..N (empty for one table).
-    std::vector<TableSample> otherTables;
 
-    size_t numTables() const { return 1 + otherTables.size(); }
+    size_t numTables() const { return tables.size(); }
     /// Table j (0-based).
-    TableSample table(size_t j) const {
-        if (j > 0) return otherTables[j - 1];
-        return {x_table, v_table, a_table, p_load, F_actuator, valveSaturated};
-    }
-    /// Sets table j (0-based), growing otherTables to hold it.
-    void setTable(size_t j, const TableSample& s) {
-        if (j > 0) {
-            if (otherTables.size() < j) otherTables.resize(j);
-            otherTables[j - 1] = s;
-            return;
-        }
-        x_table = s.x_table, v_table = s.v_table, a_table = s.a_table;
-        p_load = s.p_load, F_actuator = s.F_actuator, valveSaturated = s.valveSaturated;
-    }
+    const TableSample& table(size_t j = 0) const { return tables[j]; }
+    TableSample& table(size_t j = 0) { return tables[j]; }
 };
 
 /// Source of the reference x_r[k] sent to the table controller; with

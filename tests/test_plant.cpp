@@ -10,6 +10,7 @@
 #include "TestSupport.h"
 #include "apps/engines/SimbodyPlant.h"
 #include "models/ReferenceModel.h"
+#include "models/Specimen.h"
 
 using namespace vrths;
 using namespace vrths::test;
@@ -30,7 +31,7 @@ PlantParams bareTable() {
 /// State [x1 v1 pL (x_i v_i)...], input u; returns the augmented [[A B];[0 0]].
 Eigen::MatrixXd linearizedAugmented(const PlantParams& p) {
     const TableParams& t = p.table;
-    const int N = p.numMasses(), n = 3 + 2 * N;
+    const int N = describeSpecimen(p).numCoordinates(), n = 3 + 2 * N;  // the chain's masses
     Eigen::MatrixXd M = Eigen::MatrixXd::Zero(n + 1, n + 1);
     const double c = 4 * t.bulkModulus / t.volume;
     const double kq = t.valveGain * t.kp * std::sqrt(t.supplyPressure / t.oilDensity);
@@ -108,7 +109,8 @@ TEST(Plant, SmallSignalStepMatchesAnalyticalLinearization) {
         p.specimen = specimen ? SpecimenKind::Quarter : SpecimenKind::Off;
         // exact ZOH, computed with p_L in MPa (similarity D M D^-1) so the
         // matrix exponential is well scaled (entries ~1e11 otherwise).
-        Eigen::MatrixXd D = Eigen::MatrixXd::Identity(3 + 2 * p.numMasses() + 1, 3 + 2 * p.numMasses() + 1);
+        const int n = 3 + 2 * describeSpecimen(p).numCoordinates() + 1;
+        Eigen::MatrixXd D = Eigen::MatrixXd::Identity(n, n);
         D(2, 2) = 1e-6;
         const Eigen::MatrixXd Phi = D.inverse() * (D * linearizedAugmented(p) * D.inverse() * Ts).exp() * D;
         Eigen::VectorXd z = Eigen::VectorXd::Zero(Phi.rows());

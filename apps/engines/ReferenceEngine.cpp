@@ -1,5 +1,6 @@
-// The reference engine: the Eigen reference model of any specimen on its
-// tables (models/ReferenceModel) under the fixed-step loop.
+// The reference engine: the Eigen reference model of any specimen (or none:
+// the bare table) on its tables (models/ReferenceModel) under the fixed-step
+// loop.
 #include <vector>
 
 #include "Engines.h"
@@ -10,7 +11,6 @@ namespace vrths {
 
 namespace {
 
-/// The specimen (or nothing: the bare table) on its tables: ReferenceModel.
 class ReferencePlant final : public FixedStepPlant {
 public:
     explicit ReferencePlant(const PlantParams& plant)
@@ -20,16 +20,15 @@ public:
         const size_t n = size_t(m_model.numCoordinates());
         s.t = t;
         m_model.derivative(m_x.data(), held.data(), m_dx.data());
+        s.tables.resize(size_t(m_model.numTables()));
         for (int j = 0; j < m_model.numTables(); ++j) {
             const size_t p = size_t(m_model.tableIndex(j));
-            TableSample tj;
-            tj.x_table = m_x[p];
-            tj.v_table = m_x[p + 1];
-            tj.a_table = m_dx[p + 1];
-            tj.p_load = m_x[p + 2];
-            tj.F_actuator = m_plant.tableParams(j).pistonArea * tj.p_load;
-            tj.valveSaturated = m_model.valveClamped(m_x.data(), j, held[size_t(j)]);
-            s.setTable(size_t(j), tj);
+            s.table(size_t(j)) = {m_x[p],
+                                  m_x[p + 1],
+                                  m_dx[p + 1],
+                                  m_x[p + 2],
+                                  m_plant.tableParams(j).pistonArea * m_x[p + 2],
+                                  m_model.valveClamped(m_x.data(), j, held[size_t(j)])};
         }
         s.x_masses.assign(m_x.begin(), m_x.begin() + long(n));
         s.a_masses.assign(m_dx.begin() + long(n), m_dx.begin() + long(2 * n));

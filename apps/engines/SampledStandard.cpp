@@ -41,17 +41,15 @@ public:
         const double T = m_Ts;
         p.t = t;
         derivative(m_s.data(), m_ds.data());
+        p.tables.resize(size_t(m_tables));
         for (int j = 0; j < m_tables; ++j) {
             const size_t J = size_t(j);
             const double y0 = m_s[size_t(platen(j))];
-            TableSample tj;
-            tj.x_table = y0;
-            tj.v_table = m_s[size_t(platen(j) + 1)];
-            tj.a_table = k >= 2 ? (y0 - 2 * m_y1[J] + m_y2[J]) / (T * T) : 0.0;
+            const double a = k >= 2 ? (y0 - 2 * m_y1[J] + m_y2[J]) / (T * T) : 0.0;
             // The load cell: the platen's and its wheel sets' inertia and the
             // forces of the elements above them.
-            tj.F_actuator = m_platenMass[J] * tj.a_table + (m_wheelsetMass[J] * tj.a_table + m_onPlaten[J]);
-            p.setTable(J, tj);
+            p.table(J) = {y0, m_s[size_t(platen(j) + 1)], a, 0.0,
+                          m_platenMass[J] * a + (m_wheelsetMass[J] * a + m_onPlaten[J])};
         }
         p.x_masses.assign(m_s.begin(), m_s.begin() + m_n);
         p.a_masses.assign(m_ds.begin() + m_n, m_ds.begin() + 2 * m_n);

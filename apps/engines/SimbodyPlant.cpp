@@ -7,8 +7,7 @@ using namespace SimTK;
 
 namespace vrths {
 
-SimbodyPlant::SimbodyPlant(const PlantParams& params)
-    : m_params(params), m_matter(m_system), m_forces(m_system) {
+SimbodyPlant::SimbodyPlant(const PlantParams& params) : m_matter(m_system), m_forces(m_system) {
     const SpecimenDescription d = describeSpecimen(params);
     const int T = params.numTables();
     std::vector<MobilizedBody> carriers(size_t(d.numWheelsets()));
@@ -49,17 +48,12 @@ State SimbodyPlant::makeInitialState() {
 PlantSample SimbodyPlant::sample(const State& state) const {
     PlantSample s;
     s.t = state.getTime();
-    for (int j = 0; j < numTables(); ++j) {
-        const MobilizedBody::Slider& p = m_platens[size_t(j)];
-        const HydraulicActuator& a = *m_actuators[size_t(j)];
-        TableSample t;
-        t.x_table = p.getOneQ(state, 0);
-        t.v_table = p.getOneU(state, 0);
-        t.a_table = p.getOneUDot(state, 0);
-        t.p_load = a.loadPressure(state);
-        t.F_actuator = a.actuatorForce(state);
-        t.valveSaturated = a.valveSaturated(state);
-        s.setTable(size_t(j), t);
+    s.tables.resize(m_platens.size());
+    for (size_t j = 0; j < m_platens.size(); ++j) {
+        const MobilizedBody::Slider& p = m_platens[j];
+        const HydraulicActuator& a = *m_actuators[j];
+        s.table(j) = {p.getOneQ(state, 0),   p.getOneU(state, 0),    p.getOneUDot(state, 0),
+                      a.loadPressure(state), a.actuatorForce(state), a.valveSaturated(state)};
     }
     const size_t n = m_rates.size();
     s.x_masses.resize(n);

@@ -41,7 +41,6 @@ public:
 
     const SimTK::MultibodySystem& getSystem() const { return m_system; }
     SimTK::MultibodySystem& updSystem() { return m_system; }
-    int numTables() const { return int(m_platens.size()); }
     const HydraulicActuator& getActuator(int table = 0) const { return *m_actuators[size_t(table)]; }
     /// The specimen's bodies (its coordinates in the description's order).
     const SimbodySpecimen& getSpecimen() const { return *m_specimen; }
@@ -50,9 +49,9 @@ public:
     /// pressures' error weights set; realized through Model.
     SimTK::State makeInitialState();
 
-    /// True plant quantities: table 1 in the scalar fields, tables 2..N in
-    /// otherTables, the specimen's q and q'' as x_masses, a_masses (the
-    /// description's order); the state realized through Acceleration.
+    /// True plant quantities: every table's, the specimen's q and q'' as
+    /// x_masses, a_masses (the description's order); the state realized
+    /// through Acceleration.
     PlantSample sample(const SimTK::State& state) const;
     /// Holds each table's command u[j] [m].
     void setCommands(SimTK::State& state, const std::vector<double>& u) const;
@@ -60,7 +59,6 @@ public:
     long clampedEvaluations() const;
 
 private:
-    PlantParams m_params;
     SimTK::MultibodySystem m_system;
     SimTK::SimbodyMatterSubsystem m_matter;
     SimTK::GeneralForceSubsystem m_forces;

@@ -38,13 +38,8 @@ PlantSample SimbodyStandardPlant::sample(const State& state) const {
     const BridgeCoupling::Axles a = m_coupling->axles(state);
     PlantSample s;
     s.t = state.getTime();
-    for (size_t j = 0; j < a.tableX.size(); ++j) {
-        TableSample t;
-        t.x_table = a.tableX[j];
-        t.v_table = a.tableV[j];
-        t.a_table = a.tableA[j];
-        s.setTable(j, t);
-    }
+    s.tables.resize(a.tableX.size());
+    for (size_t j = 0; j < s.tables.size(); ++j) s.table(j) = {a.tableX[j], a.tableV[j], a.tableA[j]};
     const size_t n = size_t(m_specimen->numCoordinates());
     s.x_masses.resize(n);
     s.a_masses.resize(n);

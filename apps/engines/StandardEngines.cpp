@@ -23,13 +23,9 @@ public:
         StandardVbiModel::Outputs& out = m_out;
         m_model.derivative(t, m_x, m_dx, &out);
         s.t = t;
-        for (int j = 0; j < m_model.numTables(); ++j) {
-            TableSample tj;
-            tj.x_table = out.tableX[size_t(j)];
-            tj.v_table = out.tableV[size_t(j)];
-            tj.a_table = out.tableA[size_t(j)];
-            s.setTable(size_t(j), tj);
-        }
+        s.tables.resize(size_t(m_model.numTables()));
+        for (size_t j = 0; j < s.tables.size(); ++j)
+            s.table(j) = {out.tableX[j], out.tableV[j], out.tableA[j]};
         s.x_masses.resize(size_t(m_model.numCoordinates()));
         for (int c = 0; c < m_model.numCoordinates(); ++c) s.x_masses[size_t(c)] = m_model.coordinate(m_x, c);
         s.a_masses = out.acceleration;

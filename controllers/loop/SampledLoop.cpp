@@ -17,9 +17,9 @@ SensorModel::SensorModel(const SensorParams& params, unsigned long seed) : m_p(p
 
 void SensorModel::measure(const PlantSample& s, Measurement& y) {
     y.t = s.t;
-    y.x_table = s.x_table;
-    y.a_table = s.a_table;
-    y.F_actuator = s.F_actuator;
+    y.x_table = s.table().x_table;
+    y.a_table = s.table().a_table;
+    y.F_actuator = s.table().F_actuator;
     y.a_masses = s.a_masses;
     if (m_p.noise) {
         y.x_table += m_p.displacementRms * m_normal(m_rng);
@@ -216,12 +216,12 @@ void SampledLoop::record(const PlantSample& s) {
     put(s.t);
     const size_t N = m_tables;
     for (size_t j = 0; j < N; ++j) put(m_xref[j]);
-    for (size_t j = 0; j < N; ++j) put(j == 0 ? s.x_table : s.otherTables[j - 1].x_table);
-    for (size_t j = 0; j < N; ++j) put(j == 0 ? s.v_table : s.otherTables[j - 1].v_table);
-    for (size_t j = 0; j < N; ++j) put(j == 0 ? s.a_table : s.otherTables[j - 1].a_table);
-    for (size_t j = 0; j < N; ++j) put(j == 0 ? s.p_load : s.otherTables[j - 1].p_load);
+    for (size_t j = 0; j < N; ++j) put(s.table(j).x_table);
+    for (size_t j = 0; j < N; ++j) put(s.table(j).v_table);
+    for (size_t j = 0; j < N; ++j) put(s.table(j).a_table);
+    for (size_t j = 0; j < N; ++j) put(s.table(j).p_load);
     for (size_t j = 0; j < N; ++j) put(m_held[j]);
-    for (size_t j = 0; j < N; ++j) put(j == 0 ? s.F_actuator : s.otherTables[j - 1].F_actuator);
+    for (size_t j = 0; j < N; ++j) put(s.table(j).F_actuator);
     for (double value : s.x_masses) put(value);
     for (double value : s.a_masses) put(value);
     for (size_t j = 0; j < N; ++j) put(m_measured[j].x_table);
@@ -229,8 +229,7 @@ void SampledLoop::record(const PlantSample& s) {
     for (size_t j = 0; j < N; ++j) put(m_measured[j].F_actuator);
     if (m_quarter)
         for (double value : m_measured[0].a_masses) put(value);
-    for (size_t j = 0; j < N; ++j)
-        put((j == 0 ? s.valveSaturated : s.otherTables[j - 1].valveSaturated) ? 1.0 : 0.0);
+    for (size_t j = 0; j < N; ++j) put(s.table(j).valveSaturated ? 1.0 : 0.0);
     const auto putSignals = [&](auto& source, size_t count) {
         if (size_t(row + m_row.size() - v) < count)
             throw std::logic_error("SampledLoop: a sample has more values than columns");
@@ -307,14 +306,13 @@ double SampledLoop::onSample(long k, const PlantSample& s) {
         if (m_quarter)
             m_sensors[0].measure(s, y);
         else
-            m_sensors[j].measureTable(s.t, j == 0 ? s.table(0) : s.otherTables[j - 1], y);
+            m_sensors[j].measureTable(s.t, s.table(j), y);
         m_faults[j].sense(y);
         dropped = dropped || m_faults[j].dropped();
     }
     if (dropped) ++m_droppedCount;
-    bool saturated = s.valveSaturated;
-    for (const TableSample& t : s.otherTables) saturated = saturated || t.valveSaturated;
-    if (saturated) ++m_saturated;
+    if (std::any_of(s.tables.begin(), s.tables.end(), [](const TableSample& t) { return t.valveSaturated; }))
+        ++m_saturated;
 
     std::fill(m_xref.begin(), m_xref.end(), std::numeric_limits<double>::quiet_NaN());
     std::optional<LoopStop> stop;

@@ -72,7 +72,7 @@ public:
         measure(s, y);
         return y;
     }
-    /// The readings of s into y (reusing y's storage).
+    /// The readings of s's table 0 and sprung masses into y (reusing y's storage).
     void measure(const PlantSample& s, Measurement& y);
     /// One table's readings alone (no specimen accelerometers): the car's tables.
     void measureTable(double t, const TableSample& s, Measurement& y);
