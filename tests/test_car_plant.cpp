@@ -27,6 +27,18 @@ SpecimenDescription carDescription(const CarParams& car) {
     return describeSpecimen(p);
 }
 
+/// Sets the specimen's q and its rate (the inverse of coordinates(): a free-decay start).
+void setCoordinates(const SimbodySpecimen& specimen, SimTK::State& state, const double* q, const double* u) {
+    int k = 0;
+    for (int b = 0; b < specimen.numBodies(); ++b) {
+        specimen.bounce(b).setOneQ(state, 0, q[k]);
+        specimen.bounce(b).setOneU(state, 0, u[k++]);
+        if (!specimen.pitches(b)) continue;
+        specimen.body(b).setOneQ(state, 0, q[k]);  // a pitching body is its pin
+        specimen.body(b).setOneU(state, 0, u[k++]);
+    }
+}
+
 /// q(t) of the Simbody car on fixed wheel sets, from q0 at rest, at t = k dt, k = 0..steps.
 std::vector<Eigen::VectorXd> simbodyFreeDecay(const CarParams& car, const Eigen::VectorXd& q0, double dt,
                                               int steps) {
@@ -40,7 +52,7 @@ std::vector<Eigen::VectorXd> simbodyFreeDecay(const CarParams& car, const Eigen:
     requireConsistentSimbody();
     SimTK::State state = system.realizeTopology();
     const double zero[6] = {0, 0, 0, 0, 0, 0};
-    simCar.setCoordinates(state, q0.data(), zero);
+    setCoordinates(simCar, state, q0.data(), zero);
     SimTK::RungeKuttaMersonIntegrator integ(system);
     integ.setAccuracy(1e-10);
     integ.setAllowInterpolation(false);  // the state at each report time, integrated there
@@ -159,7 +171,7 @@ TEST(CarPlant, SuspensionOnPlatensIsTheLinearDescriptionAndItsReactions) {
     q << 1e-6, 2e-7, -1.5e-6, 3e-7, 0.8e-6, -4e-7;
     u << 2e-5, -1e-6, 3e-5, 2e-6, -1e-5, 1e-6;
     const Eigen::Vector4d zw(1e-6, -2e-6, 0.5e-6, 1.5e-6), zwd(-3e-5, 1e-5, 2e-5, -1e-5);
-    simCar.setCoordinates(state, q.data(), u.data());
+    setCoordinates(simCar, state, q.data(), u.data());
     for (int i = 0; i < 4; ++i) {
         platens[size_t(i)].setOneQ(state, 0, zw[i]);
         platens[size_t(i)].setOneU(state, 0, zwd[i]);

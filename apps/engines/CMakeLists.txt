@@ -2,10 +2,9 @@
 # of the sampled loop: the Simbody multibody plant (forces/ elements, the
 # loop's event-handler adapter) and the Eigen reference model's RK4 loop,
 # each also for the standard vehicle-bridge model.
-add_library(vrths_engines STATIC SimbodyPlant.cpp SimbodyStandardPlant.cpp SampledStandard.cpp Engines.cpp EngineLoop.cpp ReferenceEngine.cpp
-                          StandardEngines.cpp SimbodyEngine.cpp
-                          SimbodyBuild.cpp SimbodySpecimen.cpp
-                          FixedStepLoop.cpp)
+add_library(vrths_engines STATIC SimbodyPlant.cpp SimbodyStandardPlant.cpp SampledStandard.cpp Engines.cpp
+                          ReferenceEngine.cpp StandardEngines.cpp SimbodyEngine.cpp SimbodyBuild.cpp
+                          SimbodySpecimen.cpp FixedStepLoop.cpp)
 target_link_libraries(vrths_engines PUBLIC vrths_loop_simbody vrths_forces vrths_bridge vrths_models)
 target_compile_options(vrths_engines PRIVATE ${VRTHS_WARNINGS})
 # Which Simbody the configure found (cmake/VrthsSimbody.cmake), for SimbodyBuild.h.

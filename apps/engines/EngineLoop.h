@@ -12,9 +12,16 @@ namespace vrths {
 using EngineClock = std::chrono::steady_clock;
 
 /// Seconds since `start` on the engines' clock.
-double secondsSince(EngineClock::time_point start);
+inline double secondsSince(EngineClock::time_point start) {
+    return std::chrono::duration<double>(EngineClock::now() - start).count();
+}
 
 /// The run's status is the loop's: ok unless it stopped early.
-void takeLoopStatus(const SampledLoop& loop, EngineStats& stats);
+inline void takeLoopStatus(const SampledLoop& loop, EngineStats& stats) {
+    if (const auto& stop = loop.stop()) {
+        stats.status = stop->status;
+        stats.message = stop->message;
+    }
+}
 
 }  // namespace vrths

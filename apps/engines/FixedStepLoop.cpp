@@ -40,12 +40,6 @@ EngineStats runFixedStepLoop(FixedStepPlant& plant, const std::string& engine, d
     return stats;
 }
 
-long bridgeSubsteps(const ModalBridge& bridge, const EngineParams& engine) {
-    double omegaMax = 0;
-    for (double f : bridge.naturalFrequenciesHz()) omegaMax = std::max(omegaMax, 2 * M_PI * f);
-    return std::max(engine.substeps, long(std::ceil(omegaMax * engine.samplePeriod() / 2.0)));
-}
-
 bool allFinite(const double* x, size_t n) {
     return std::all_of(x, x + n, [](double v) { return std::isfinite(v); });
 }

@@ -24,7 +24,6 @@
 #include <vector>
 
 #include "EngineLoop.h"
-#include "bridge/ModalBridge.h"
 
 namespace vrths {
 
@@ -49,12 +48,6 @@ public:
 /// `engine`, its wall time from `start` (the plant's construction counts).
 EngineStats runFixedStepLoop(FixedStepPlant& plant, const std::string& engine, double Ts, long substeps,
                              SampledLoop& loop, long lastSample, EngineClock::time_point start);
-
-/// RK4 substeps per sample for a model with the bridge: at least
-/// engine.substeps, and enough for the bridge's highest mode (RK4 is stable
-/// for |lambda| h < 2.8; with 10 modes per 66 m span reference.substeps = 4
-/// suffices, 40 modes need ~10 per 1 ms sample).
-long bridgeSubsteps(const ModalBridge& bridge, const EngineParams& engine);
 
 /// Whether the n values at x are finite.
 bool allFinite(const double* x, size_t n);

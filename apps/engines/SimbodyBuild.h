@@ -1,15 +1,11 @@
 #pragma once
 // Which Simbody this binary runs with, so that timings can be compared
 // (`vrths --version`, `vrths bench`, metrics.json's engine_build and
-// simbody_version; docs/OUTPUTS.md).
-//
-// Two builds are known (cmake/VrthsSimbody.cmake, docs/PERFORMANCE.md):
-// "debian-binary", Debian's libsimbody 3.7, compiled without NDEBUG, and
-// "release-from-source", Debian's own source built Release by
-// scripts/install-deps.sh --fast-simbody. vrths must be compiled with NDEBUG
-// exactly when the loaded SimTKcommon was (StateImpl.h's layout depends on
-// it): the configure checks the library it links, requireConsistentSimbody()
-// the one the dynamic loader actually gave (LD_LIBRARY_PATH, another prefix).
+// simbody_version; docs/OUTPUTS.md; the builds: docs/PERFORMANCE.md, "The
+// fast Simbody"). vrths must be compiled with NDEBUG exactly when the loaded
+// SimTKcommon was (StateImpl.h's layout depends on it): the configure checks
+// the library it links, requireConsistentSimbody() the one the dynamic loader
+// actually gave (LD_LIBRARY_PATH, another prefix).
 
 #include <string>
 

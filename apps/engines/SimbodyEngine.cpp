@@ -23,10 +23,12 @@ std::unique_ptr<SimTK::Integrator> makeIntegrator(const std::string& name, const
 
 }  // namespace
 
-void runSimbodyLoop(SimTK::MultibodySystem& system, const std::function<SimTK::State()>& makeState,
-                    const EngineParams& engine, SampledLoop& loop, long lastSample,
-                    SimbodySampledLoopHandler::Sense sense, SimbodySampledLoopHandler::Hold hold,
-                    EngineStats& stats) {
+EngineStats runSimbodyLoop(SimTK::MultibodySystem& system, const std::function<SimTK::State()>& makeState,
+                           const EngineParams& engine, SampledLoop& loop, long lastSample,
+                           SimbodySampledLoopHandler::Sense sense, SimbodySampledLoopHandler::Hold hold,
+                           EngineClock::time_point start) {
+    EngineStats stats;
+    stats.engine = "simbody";
     const double Ts = engine.samplePeriod();
     loop.reserveRows(lastSample + 1);
     auto* handler =
@@ -53,20 +55,19 @@ void runSimbodyLoop(SimTK::MultibodySystem& system, const std::function<SimTK::S
     stats.realizations = integ->getNumRealizations();
     stats.simulatedTime = double(std::max(0L, handler->lastHandledSample())) * Ts;
     takeLoopStatus(loop, stats);
+    stats.wallSeconds = secondsSince(start);
+    return stats;
 }
 
 EngineStats runSimbodyEngine(const EngineParams& engine, const PlantParams& plant, SampledLoop& loop,
                              long lastSample) {
     const auto start = EngineClock::now();
-    EngineStats stats;
-    stats.engine = "simbody";
     SimbodyPlant model(plant);
-    runSimbodyLoop(
+    EngineStats stats = runSimbodyLoop(
         model.updSystem(), [&model] { return model.makeInitialState(); }, engine, loop, lastSample,
         [&model](const SimTK::State& s) { return model.sample(s); },
-        [&model](SimTK::State& s, const std::vector<double>& u) { model.setCommands(s, u); }, stats);
+        [&model](SimTK::State& s, const std::vector<double>& u) { model.setCommands(s, u); }, start);
     stats.clampedEvaluations = model.clampedEvaluations();
-    stats.wallSeconds = secondsSince(start);
     return stats;
 }
 

@@ -45,15 +45,4 @@ void SimbodySpecimen::accelerations(const State& state, double* udot) const {
     }
 }
 
-void SimbodySpecimen::setCoordinates(State& state, const double* q, const double* u) const {
-    int k = 0;
-    for (int b = 0; b < numBodies(); ++b) {
-        m_bounce[size_t(b)].setOneQ(state, 0, q[k]);
-        m_bounce[size_t(b)].setOneU(state, 0, u[k++]);
-        if (!pitches(b)) continue;
-        m_pitch[size_t(b)].setOneQ(state, 0, q[k]);
-        m_pitch[size_t(b)].setOneU(state, 0, u[k++]);
-    }
-}
-
 }  // namespace vrths

@@ -38,8 +38,6 @@ public:
     void coordinates(const SimTK::State& state, double* q, double* u) const;
     /// q'' in the description's order; the state realized through Acceleration.
     void accelerations(const SimTK::State& state, double* udot) const;
-    /// Sets q and its rate (a free-decay start).
-    void setCoordinates(SimTK::State& state, const double* q, const double* u) const;
 
 private:
     std::vector<SimTK::MobilizedBody::Pin> m_pitch;  // empty handles for the bodies that only bounce

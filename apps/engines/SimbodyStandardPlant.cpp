@@ -1,7 +1,6 @@
 #include "SimbodyStandardPlant.h"
 
 #include "SimbodyBuild.h"
-#include "StandardEngine.h"
 #include "bridge/SupportPassage.h"
 #include "forces/SpecimenSuspension.h"
 
@@ -14,16 +13,15 @@ SimbodyStandardPlant::SimbodyStandardPlant(const PlantParams& plant, const Modal
     : m_matter(m_system), m_forces(m_system), m_vbi(vbi), m_spans(bridge.numSpans()) {
     const SpecimenDescription d = describeSpecimen(plant);
     m_specimen = std::make_unique<SimbodySpecimen>(m_matter, d);
-    auto* coupling = new BridgeCoupling(m_forces, d, bridge, vbi, irregularity);
-    Force::Custom(m_forces, coupling);  // the force subsystem owns it
-    m_coupling = coupling;
+    m_coupling = new BridgeCoupling(m_forces, d, bridge, vbi, irregularity);
+    Force::Custom(m_forces, m_coupling);  // the force subsystem owns it
     if (!d.elements.empty()) {
-        auto* suspension = new SpecimenSuspension(*m_specimen, d, *coupling);
+        auto* suspension = new SpecimenSuspension(*m_specimen, d, *m_coupling);
         Force::Custom(m_forces, suspension);
-        coupling->setWheelsetForces([suspension](const State& s, const double* x, const double* v,
-                                                 double* F) { suspension->wheelsetForces(s, x, v, F); });
+        m_coupling->setWheelsetForces([suspension](const State& s, const double* x, const double* v,
+                                                   double* F) { suspension->wheelsetForces(s, x, v, F); });
     }
-    m_system.addEventHandler(new SupportPassageHandler(*coupling, supportPassageTimes(bridge, vbi)));
+    m_system.addEventHandler(new SupportPassageHandler(*m_coupling, supportPassageTimes(bridge, vbi)));
 }
 
 State SimbodyStandardPlant::makeInitialState() {

@@ -52,4 +52,13 @@ private:
     int m_spans;
 };
 
+/// The extras of the standard models, in order: x_vehicle (the first
+/// wheel set's axle), each wheel set's axle load R [N], track y [m] and
+/// irregularity z [m] (one wheel set: F_I, y_ref, irregularity; several:
+/// F_I_1.., y_axle_1.., irregularity_1..), midspan_1..K [m].
+std::vector<std::pair<std::string, double>> standardExtras(double xVehicle, const std::vector<double>& load,
+                                                           const std::vector<double>& track,
+                                                           const std::vector<double>& irregularity,
+                                                           const std::vector<double>& midspans);
+
 }  // namespace vrths

@@ -1,9 +1,16 @@
-// The standard vehicle-bridge models on either engine (StandardEngine.h).
+// The standard vehicle-bridge model on either engine: the bridge
+// discretized at T_s, then the Eigen model (StandardVbiModel, RK4 substeps
+// for the bridge's highest mode) under runFixedStepLoop, or the Simbody model
+// (SimbodyStandardPlant) under runSimbodyLoop; the loop's commands are
+// ignored.
+#include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include "Engines.h"
+#include "FixedStepLoop.h"
+#include "SimbodyLoop.h"
 #include "SimbodyStandardPlant.h"
-#include "StandardEngine.h"
 #include "bridge/StandardVbiModel.h"
 #include "bridge/VbiSubstructure.h"
 
@@ -11,13 +18,17 @@ namespace vrths {
 
 namespace {
 
-/// Any specimen on the bridge, every platen on the track: StandardVbiModel.
-/// Its columns: standardExtras (StandardEngine.h).
-class StandardPlant final : public BridgeModelPlant<StandardVbiModel> {
+/// Any specimen on the bridge, every platen on the track: StandardVbiModel
+/// from rest. Its columns: standardExtras (SimbodyStandardPlant.h).
+class StandardPlant final : public FixedStepPlant {
 public:
     StandardPlant(const ModalBridge& bridge, const VbiParams& vbi, const TrackIrregularity& irregularity,
                   const PlantParams& plant)
-        : BridgeModelPlant(bridge, vbi, irregularity, plant), m_spans(bridge.numSpans()) {}
+        : m_model(bridge, vbi, irregularity, plant),
+          m_vbi(vbi),
+          m_x(Eigen::VectorXd::Zero(m_model.size())),
+          m_dx(m_model.size()),
+          m_spans(bridge.numSpans()) {}
 
     void sample(long, double t, const std::vector<double>&, PlantSample& s) override {
         StandardVbiModel::Outputs& out = m_out;
@@ -36,12 +47,30 @@ public:
         if (m_vbi.train == TrainKind::Vehicles)
             s.extras.push_back({"a_train_carbody_max", out.trainCarbodyAccMax});
     }
+    long advance(double t, double h, long substeps, const std::vector<double>&) override {
+        m_model.advance(t, m_x, h, substeps);
+        return 0;
+    }
+    bool finite() const override { return m_x.allFinite(); }
 
 private:
+    StandardVbiModel m_model;
+    VbiParams m_vbi;
+    Eigen::VectorXd m_x, m_dx;  // the state and its derivative at the last sample
     int m_spans;
     StandardVbiModel::Outputs m_out;
     std::vector<double> m_midspans;
 };
+
+/// RK4 substeps per sample for a model with the bridge: at least
+/// engine.substeps, and enough for the bridge's highest mode (RK4 is stable
+/// for |lambda| h < 2.8; with 10 modes per 66 m span reference.substeps = 4
+/// suffices, 40 modes need ~10 per 1 ms sample).
+long bridgeSubsteps(const ModalBridge& bridge, const EngineParams& engine) {
+    double omegaMax = 0;
+    for (double f : bridge.naturalFrequenciesHz()) omegaMax = std::max(omegaMax, 2 * M_PI * f);
+    return std::max(engine.substeps, long(std::ceil(omegaMax * engine.samplePeriod() / 2.0)));
+}
 
 }  // namespace
 
@@ -65,7 +94,20 @@ std::vector<std::pair<std::string, double>> standardExtras(double xVehicle, cons
 
 EngineStats runStandardEngine(const EngineParams& engine, const PlantParams& plant,
                               const StandardVbiSetup& setup, SampledLoop& loop, long lastSample) {
-    return runStandardModel<StandardPlant, SimbodyStandardPlant>(engine, plant, setup, loop, lastSample);
+    const auto start = EngineClock::now();
+    const double Ts = engine.samplePeriod();
+    const ModalBridge bridge(setup.bridge, Ts);
+    const TrackIrregularity irregularity(setup.irregularity);
+    if (engine.engine != "simbody") {
+        StandardPlant model(bridge, setup.vbi, irregularity, plant);
+        return runFixedStepLoop(model, engine.engine, Ts, bridgeSubsteps(bridge, engine), loop, lastSample,
+                                start);
+    }
+    SimbodyStandardPlant model(plant, bridge, setup.vbi, irregularity);
+    return runSimbodyLoop(
+        model.updSystem(), [&model] { return model.makeInitialState(); }, engine, loop, lastSample,
+        [&model](const SimTK::State& s) { return model.sample(s); },
+        [](SimTK::State&, const std::vector<double>&) {}, start);
 }
 
 }  // namespace vrths
