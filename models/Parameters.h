@@ -152,9 +152,6 @@ struct PlantParams {
     int numTables() const { return isCar() ? tables : 1; }
     /// Table j's parameters (0-based): perTable[j] when set, else `table`.
     const TableParams& tableParams(int j) const { return perTable.empty() ? table : perTable[size_t(j)]; }
-    /// Number of sprung masses of the quarter vehicle's chain on the table
-    /// (0 for a bare table and for the car, which is no chain).
-    int numMasses() const { return specimen == SpecimenKind::Quarter ? int(vehicle.masses.size()) : 0; }
     bool benchmarkActuator() const { return actuator == ActuatorModel::Benchmark; }
     /// The mass the actuator itself moves on each table: Eq. 13's platen
     /// m_t, or the benchmark's rod (benchmark.rod_mass; its G_e has m_e only).

@@ -47,7 +47,6 @@ public:
 
     const SimTK::MultibodySystem& getSystem() const { return m_system; }
     SimTK::MultibodySystem& updSystem() { return m_system; }
-    int numTables() const { return int(m_platens.size()); }
     /// Table j's Eq. 13 actuator (actuator.model = eq13).
     const HydraulicActuator& getActuator(int table = 0) const { return *m_actuators[size_t(table)]; }
     /// Table j's benchmark actuator (actuator.model = benchmark).
@@ -61,9 +60,9 @@ public:
     /// pressures' error weights set; realized through Model.
     SimTK::State makeInitialState();
 
-    /// True plant quantities: table 1 in the scalar fields, tables 2..N in
-    /// otherTables, the specimen's q and q'' as x_masses, a_masses (the
-    /// description's order); the state realized through Acceleration.
+    /// True plant quantities: every table's, the specimen's q and q'' as
+    /// x_masses, a_masses (the description's order); the state realized
+    /// through Acceleration.
     PlantSample sample(const SimTK::State& state) const;
     /// Holds each table's command u[j] [m].
     void setCommands(SimTK::State& state, const std::vector<double>& u) const;
@@ -71,7 +70,6 @@ public:
     long clampedEvaluations() const;
 
 private:
-    PlantParams m_params;
     SimTK::MultibodySystem m_system;
     SimTK::SimbodyMatterSubsystem m_matter;
     SimTK::GeneralForceSubsystem m_forces;
