@@ -175,7 +175,17 @@ const ParamList<SeismicParams>& SeismicParams::params() {
                 "or file: seismic.frame_file")
             .declare(ParamSpec::text(
                 "seismic.frame_file", "", "-",
-                "seismic.partition = file: a JSON frame {\"M\", \"K\", \"C\"} [kg, N/m, N s/m]"));
+                "seismic.partition = file: a JSON frame {\"M\", \"K\", \"C\"} [kg, N/m, N s/m]"))
+            .choice("seismic.actuator", &S::actuator, {"plant", "ideal"},
+                    "plant: the configured actuator, specimen, controller and engine in the sampled loop; "
+                    "ideal: the specimen follows the target exactly")
+            .real("seismic.converter_step", &S::converterStep, "m",
+                  "the A/D and D/A quantizer's step around the controller (the benchmark's 18 bits: 2^-18; "
+                  "0: off)",
+                  ParamCheck::NonNegative)
+            .real("seismic.converter_limit", &S::converterLimit, "m",
+                  "the A/D and D/A saturation around the controller (the benchmark's 3.8; 0: none)",
+                  ParamCheck::NonNegative);
     return list;
 }
 

@@ -84,7 +84,13 @@ struct SeismicParams {
     double intensity = 0.4;
     std::string partition = "1";
     std::string frameFile;
-    PhysicalPart physical;  ///< the specimen's own keys (not seismic.*): set by the caller
+    /// plant: the configured table (actuator.model, specimen, controller,
+    /// engine) in the sampled loop; ideal: the specimen follows the target
+    /// exactly (no plant, no controller, no sensors).
+    std::string actuator = "plant";
+    double converterStep = 0x1p-18;  ///< the A/D and D/A quantizer's step [m] (0: off)
+    double converterLimit = 3.8;     ///< their saturation [m] (0: none)
+    PhysicalPart physical;           ///< the specimen's own keys (not seismic.*): set by the caller
 
     static const ParamList<SeismicParams>& params();
     /// Reads the keys and checks that a file is named when one is chosen.

@@ -1,5 +1,7 @@
 #include "SeismicFrame.h"
 
+#include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #include "models/Zoh.h"
@@ -49,6 +51,63 @@ double idealSpecimenForce(const SeismicFrame& numerical, const PhysicalPart& par
     const double b = numerical.accelerationPerForce()[0];
     const double x1 = numerical.displacement()[0], v1 = numerical.velocity()[0];
     return (part.stiffness * x1 + part.damping() * v1 + part.mass * a0) / (1 - part.mass * b);
+}
+
+double Converter::operator()(double v) const {
+    if (step > 0) v = std::round(v / step) * step;
+    if (limit > 0) v = std::clamp(v, -limit, limit);
+    return v;
+}
+
+SeismicSubstructure::SeismicSubstructure(const FramePartition& partition, GroundMotion ground, double Ts,
+                                         int forceDelay, Converter adc)
+    : m_sub(SeismicFrame::numerical(partition, Ts)),
+      m_ref(SeismicFrame::reference(partition, Ts)),
+      m_ground(std::move(ground)),
+      m_Ts(Ts),
+      m_delay(forceDelay),
+      m_adc(adc) {
+    if (forceDelay != 0 && forceDelay != 1)
+        throw std::invalid_argument("SeismicSubstructure: the force's delay is 0 or 1 samples");
+    if (m_sub.floors() < 3)
+        throw std::invalid_argument("SeismicSubstructure: the criteria need three floors");
+    m_names = {"a_g", "f_frame"};
+    for (const char* frame : {"x_n_", "x_ref_"})
+        for (Eigen::Index i = 1; i <= m_sub.floors(); ++i) m_names.push_back(frame + std::to_string(i));
+    m_values.assign(m_names.size(), 0.0);
+}
+
+std::vector<std::pair<std::string, double>> SeismicSubstructure::signals() const {
+    std::vector<std::pair<std::string, double>> s;
+    for (size_t i = 0; i < m_names.size(); ++i) s.push_back({m_names[i], m_values[i]});
+    return s;
+}
+
+void SeismicSubstructure::signalValues(double* out, size_t n) const {
+    std::copy(m_values.begin(), m_values.begin() + long(std::min(n, m_values.size())), out);
+}
+
+double SeismicSubstructure::reference(long k, double, const Measurement& y) {
+    // a_g at k T_s, as the ideal run takes it (the loop's t_k is the same sample).
+    const double ag = m_ground.at(double(k) * m_Ts);
+    const double force = m_delay == 0 ? y.F_actuator : m_lastForce;
+    m_lastForce = y.F_actuator;
+    const Eigen::Index n = m_sub.floors();
+    const Eigen::VectorXd x = m_sub.displacement(), r = m_ref.displacement();
+    m_values[0] = ag;
+    m_values[1] = force;
+    for (Eigen::Index i = 0; i < n; ++i) {
+        m_values[size_t(2 + i)] = x[i];
+        m_values[size_t(2 + n + i)] = r[i];
+    }
+    m_xm.push_back(m_adc(y.x_table));
+    for (size_t i = 0; i < 3; ++i) {
+        m_xn[i].push_back(x[Eigen::Index(i)]);
+        m_xr[i].push_back(r[Eigen::Index(i)]);
+    }
+    m_sub.step(ag, force);
+    m_ref.step(ag, 0);
+    return x[0];
 }
 
 }  // namespace vrths

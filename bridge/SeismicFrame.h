@@ -15,8 +15,12 @@
 // expm([A B; 0 0] T_s) (models/Zoh.h), so the only error is the hold itself.
 
 #include <Eigen/Dense>
+#include <array>
+#include <string>
+#include <vector>
 
 #include "SeismicData.h"
+#include "models/Signals.h"
 
 namespace vrths {
 
@@ -58,5 +62,63 @@ private:
 /// x1'' the substructure's own acceleration under that force (solved, the
 /// loop being algebraic) [N].
 double idealSpecimenForce(const SeismicFrame& numerical, const PhysicalPart& part, double groundAcceleration);
+
+/// The benchmark's A/D and D/A converters: a quantizer of step q on the
+/// signal in metres, saturating at +-limit (q = 2^-18, limit = 3.8 in the
+/// benchmark; q = 0: off, the signal passes unchanged).
+struct Converter {
+    double step = 0;   ///< q [m]; 0: no quantization
+    double limit = 0;  ///< saturation [m]; 0: none
+    double operator()(double v) const;
+};
+
+/// SeismicSubstructure: the frame's numerical substructure as the sampled
+/// loop's ReferenceSource (docs/MODEL.md section 18), the reference structure
+/// stepped beside it; the seismic analogue of bridge/VbiSubstructure.
+///
+/// At sample k (t_k = k T_s), from the table's readings y[k] (the loop's
+/// sensors: noise, faults):
+///   f_e[k]  = y.F_actuator, the measured force of the specimen on the rod [N]
+///   x_r[k]  = x_n,1(t_k), the substructure's floor 1 at t_k: the target of
+///             this sample (no preview: the benchmark's controller sees the
+///             sampled x_n,1(t_k));
+///   then both frames advance over [t_k, t_k+1) with a_g(t_k) held and, in
+///   the substructure, the force f_e[k - d] held (d = forceDelay: 1 the
+///   benchmark's Unit Delay, f_e[-1] = 0; 0 the force of this sample).
+/// Recorded signals of row k (before the step): a_g, f_frame (the force the
+/// substructure sees over [t_k, t_k+1)), x_n_1..n, x_ref_1..n (the reference
+/// structure's floors) [m/s^2, N, m].
+/// The criteria's series are kept: x_m[k] = adc(y.x_table) (adc: the
+/// converter on the measured displacement, as the controller receives it),
+/// x_n and the reference's first three floors.
+///
+/// Timing: references() once per sample, in sample order.
+class SeismicSubstructure : public ReferenceSource {
+public:
+    SeismicSubstructure(const FramePartition& partition, GroundMotion ground, double Ts, int forceDelay = 1,
+                        Converter adc = {});
+    double reference(long k, double, const Measurement& y) override;
+    std::vector<std::string> signalNames() const override { return m_names; }
+    std::vector<std::pair<std::string, double>> signals() const override;
+    void signalValues(double* out, size_t n) const override;
+
+    /// x_m, x_n (floor 1) and the floors 1..3 of both frames, one value per sample.
+    const std::vector<double>& measured() const { return m_xm; }
+    const std::array<std::vector<double>, 3>& substructureFloors() const { return m_xn; }
+    const std::array<std::vector<double>, 3>& referenceFloors() const { return m_xr; }
+    const SeismicFrame& substructure() const { return m_sub; }
+
+private:
+    SeismicFrame m_sub, m_ref;
+    GroundMotion m_ground;
+    double m_Ts;
+    int m_delay;
+    Converter m_adc;
+    double m_lastForce = 0;  // f_e[k-1] [N]
+    std::vector<std::string> m_names;
+    std::vector<double> m_values;
+    std::vector<double> m_xm;
+    std::array<std::vector<double>, 3> m_xn, m_xr;
+};
 
 }  // namespace vrths

@@ -142,12 +142,16 @@ const std::vector<CommandSpec>& commands() {
          },
          [](const CommandLine& cl, int, char**) { return modesCommand(cl); }},
         {"seismic",
-         "the RTHS benchmark's frame (Silva et al. 2020) under a scaled record, its substructure and "
-         "reference "
-         "structure, an ideal actuator: J1-J9 (timeseries.csv, metrics.json, config.ini)",
-         V{"config", "out"},
-         [](const std::string& k) { return startsWith(k, "seismic.") || k == "control.rate_hz"; },
-         [](const CommandLine& cl, int, char**) { return seismicCommand(cl); }, withBenchmarkRateByDefault},
+         "the RTHS benchmark's frame (Silva et al. 2020) under a scaled record: its substructure drives the "
+         "table (default pi-lead, actuator.model benchmark, specimen spring, 4096 Hz; seismic.actuator = "
+         "ideal: an ideal actuator), the reference structure beside it: J1-J9 (timeseries.csv, metrics.json, "
+         "config.ini)",
+         V{"config", "out", "plugin"},
+         [](const std::string& k) {
+             return !vbiOnly(k) && !chirpOnly(k) && !robustnessOnly(k) && !sweepOnly(k) && !exciteOnly(k) &&
+                    linkless(k);
+         },
+         [](const CommandLine& cl, int, char**) { return seismicCommand(cl); }, withSeismicDefaults},
         {"bench",
          "performance: whole runs, real-time factors, per-sample controller and bridge cost, a run paced at "
          "the wall clock and its latency histogram (--out DIR: latency.png/.svg; --json FILE)",

@@ -1,11 +1,24 @@
 #include "Seismic.h"
 
 #include <cmath>
+#include <memory>
+#include <sstream>
 #include <string>
 
 #include "bridge/SeismicFrame.h"
+#include "controllers/Controller.h"
+#include "models/Parameters.h"
 
 namespace vrths {
+
+SeismicParams seismicParamsOf(const Config& cfg) {
+    SeismicParams params = SeismicParams::fromConfig(cfg);
+    const SpringParams spring = PlantParams::fromConfig(cfg).spring;
+    params.physical.mass = spring.mass;
+    params.physical.stiffness = spring.stiffness;
+    params.physical.dampingRatio = spring.dampingRatio;
+    return params;
+}
 
 SeismicRun runIdealSeismic(const SeismicParams& params, const SeismicRunOptions& options) {
     if (!(options.rateHz > 0) || !std::isfinite(options.rateHz))
@@ -84,6 +97,93 @@ JsonObject seismicMetricsJson(const SeismicRun& run, const SeismicParams& params
         m.set("peak_" + c, peak);
     }
     return m;
+}
+
+namespace {
+
+/// The table controller behind the benchmark's converters: its reference
+/// and the measured displacement through the A/D, its command through the
+/// D/A (Converter: quantized, saturated). Its signals are the law's.
+class ConvertedController : public Controller {
+public:
+    ConvertedController(Controller& law, Converter converter) : m_law(law), m_q(converter) {}
+    double update(double x_ref, const Measurement& y) override {
+        m_y = y;
+        m_y.x_table = m_q(y.x_table);
+        return m_q(m_law.update(m_q(x_ref), m_y));
+    }
+    std::vector<std::pair<std::string, double>> signals() const override { return m_law.signals(); }
+    std::vector<std::string> signalNames() const override { return m_law.signalNames(); }
+    void signalValues(double* out, size_t n) const override { m_law.signalValues(out, n); }
+    std::string checkReference(double maxFrequencyHz) const override {
+        return m_law.checkReference(maxFrequencyHz);
+    }
+
+private:
+    Controller& m_law;
+    Converter m_q;
+    Measurement m_y;  // the converted readings (no allocation after the first sample)
+};
+
+std::string exactText(double v) {
+    std::ostringstream o;
+    o.precision(17);
+    o << v;
+    return o.str();
+}
+
+}  // namespace
+
+Config seismicCaseConfig(const Config& cfg, const SeismicParams& params) {
+    const PlantParams plant = PlantParams::fromConfig(cfg);
+    if (plant.specimen != SpecimenKind::Spring)
+        throw ConfigError("specimen", cfg.getString("specimen"),
+                          "seismic.actuator = plant needs specimen = spring (the frame's physical part)");
+    Config c = cfg;
+    c.set("chirp.duration", exactText(params.groundMotion().duration()));
+    c.set("chirp.repeat", "1");
+    c.set("chirp.table", "0");
+    return c;
+}
+
+SeismicLoopRun runSeismicLoop(const Config& cfg, const RunOutput& out, const ProgressCallback& progress) {
+    const SeismicParams params = seismicParamsOf(cfg);
+    const Case c = Case::chirp(seismicCaseConfig(cfg, params));  // validates every key before writing
+    SeismicLoopRun run;
+    run.Ts = c.engine().samplePeriod();
+    const Converter converter{params.converterStep, params.converterLimit};
+    SeismicSubstructure substructure(params.frame(), params.groundMotion(), run.Ts, 1, converter);
+    const std::unique_ptr<Controller> law = c.makeController();
+    ConvertedController controller(*law, converter);
+    RunHooks hooks;
+    hooks.reference = &substructure;
+    hooks.referenceName = "seismic:" + params.record;
+    hooks.controller = &controller;
+    hooks.controllerName = c.controllerName();
+    hooks.addMetrics = [&](JsonObject& m) {
+        run.J = benchmarkCriteria(substructure.measured(), substructure.substructureFloors(),
+                                  substructure.referenceFloors(), run.Ts);
+        JsonObject benchmark;
+        for (size_t j = 0; j < run.J.size(); ++j) benchmark.set("J" + std::to_string(j + 1), run.J[j]);
+        JsonObject seismic;
+        seismic.set("record", params.record)
+            .set("partition", params.partition)
+            .set("intensity", params.intensity)
+            .set("rate_hz", 1.0 / run.Ts)
+            .set("force_delay_samples", 1)
+            .set("actuator", "plant")
+            .set("converter_step", params.converterStep)
+            .set("converter_limit", params.converterLimit);
+        m.set("command", "seismic").set("benchmark", benchmark).set("seismic", seismic);
+        for (size_t i = 0; i < 3; ++i) {
+            double pn = 0, pr = 0;
+            for (double v : substructure.substructureFloors()[i]) pn = std::max(pn, std::abs(v));
+            for (double v : substructure.referenceFloors()[i]) pr = std::max(pr, std::abs(v));
+            m.set("peak_x_n_" + std::to_string(i + 1), pn).set("peak_x_ref_" + std::to_string(i + 1), pr);
+        }
+    };
+    run.result = c.run(out, progress, hooks);
+    return run;
 }
 
 }  // namespace vrths

@@ -2,19 +2,34 @@
 // `vrths seismic`: the RTHS benchmark's seismic case (docs/MODEL.md section
 // 18): the frame's numerical substructure driven by the scaled record and the
 // specimen's force, the reference structure alongside, and the criteria
-// J1-J9. This run's actuator is ideal: the specimen follows the target
+// J1-J9.
+//
+// seismic.actuator = plant (the default): runSeismicLoop. The substructure
+// (bridge/SeismicFrame.h's SeismicSubstructure) is the reference source of a
+// chirp case of the run API (apps/runs/Run.h, RunHooks::reference, as `vrths
+// excite` drives its signal): the configured table controller, actuator,
+// specimen, engine, sensors, faults and limits all serve it. The
+// controller sees its reference, the measured displacement and sends its
+// command through the A/D and D/A converter (seismic.converter_step,
+// seismic.converter_limit). The command's defaults (withSeismicDefaults) are
+// the benchmark's: pi-lead on actuator.model = benchmark with specimen =
+// spring at 4096 Hz, its sensor noise.
+//
+// seismic.actuator = ideal: runIdealSeismic. The specimen follows the target
 // exactly (x_m = x_n), and its force f_e = k_e x_m + c_e x_m' + m_e x_m''
 // reaches the substructure after `forceDelay` samples (1: the benchmark's
-// Unit Delay). The benchmark's own actuator is wired in when it lands.
+// Unit Delay).
 //
-// Timing: samples t_k = k T_s, k = 0 .. floor(duration / T_s); at t_k the
-// target and the measured force are read, then both frames step to t_k+1
-// with a_g(t_k) and the substructure's force held over the sample.
+// Timing (ideal): samples t_k = k T_s, k = 0 .. floor(duration / T_s); at
+// t_k the target and the measured force are read, then both frames step to
+// t_k+1 with a_g(t_k) and the substructure's force held over the sample.
+// The loop's timing is SeismicSubstructure's, the same.
 
 #include <array>
 #include <set>
 #include <vector>
 
+#include "Run.h"
 #include "bridge/SeismicData.h"
 #include "models/BenchmarkCriteria.h"
 #include "models/Config.h"
@@ -28,6 +43,25 @@ inline Config withBenchmarkRateByDefault(Config cfg, const std::set<std::string>
     if (!given.count("control.rate_hz")) cfg.set("control.rate_hz", "4096");
     return cfg;
 }
+
+/// `vrths seismic`'s defaults beside the rate, unless given: controller
+/// pi-lead, actuator.model benchmark, specimen spring and the benchmark's
+/// sensor noise, sensors.displacement_rms 1.6e-5 m and sensors.force_rms
+/// 2.18 N (its band-limited white noise held over a 1/4096 s sample).
+inline Config withSeismicDefaults(Config cfg, const std::set<std::string>& given) {
+    cfg = withBenchmarkRateByDefault(std::move(cfg), given);
+    const std::pair<const char*, const char*> defaults[] = {{"controller", "pi-lead"},
+                                                            {"actuator.model", "benchmark"},
+                                                            {"specimen", "spring"},
+                                                            {"sensors.displacement_rms", "1.6e-5"},
+                                                            {"sensors.force_rms", "2.18"}};
+    for (const auto& [key, value] : defaults)
+        if (!given.count(key)) cfg.set(key, value);
+    return cfg;
+}
+
+/// The seismic keys with the physical part taken from the spring.* keys.
+SeismicParams seismicParamsOf(const Config& cfg);
 
 /// The ideal-actuator seismic case's options.
 struct SeismicRunOptions {
@@ -51,5 +85,25 @@ SeismicRun runIdealSeismic(const SeismicParams& params, const SeismicRunOptions&
 /// the floors of both frames: "peak_x_n_1".., "peak_x_ref_1"..}.
 JsonObject seismicMetricsJson(const SeismicRun& run, const SeismicParams& params,
                               const SeismicRunOptions& options);
+
+/// The loop's run (seismic.actuator = plant).
+struct SeismicLoopRun {
+    RunResult result;       ///< the chirp case's result; metrics.json's fields with "benchmark", "seismic"
+    BenchmarkCriteria J{};  ///< J1-J9 of x_m (converted), x_n and the reference's floors
+    double Ts = 0;
+};
+
+/// The chirp case the loop runs in: cfg with chirp.duration the record's
+/// duration and chirp.repeat 1. ConfigError on bad input (specimen not
+/// spring: the partition's physical part is the spring).
+Config seismicCaseConfig(const Config& cfg, const SeismicParams& params);
+
+/// Runs the loop and writes out.dir as a run's directory (out.dir empty:
+/// nothing). metrics.json: the run's fields, "command": "seismic",
+/// "benchmark" {J1..J9}, "seismic" {record, partition, intensity, rate_hz,
+/// force_delay_samples, actuator: "plant", converter_step, converter_limit}
+/// and peak_x_n_i, peak_x_ref_i. Every input is validated before anything
+/// is written (ConfigError).
+SeismicLoopRun runSeismicLoop(const Config& cfg, const RunOutput& out, const ProgressCallback& progress = {});
 
 }  // namespace vrths
