@@ -46,7 +46,7 @@ TEST(SeismicRun, MetricsHoldTheNineCriteria) {
     EXPECT_GT(m["peak_x_ref_3"].get<double>(), m["peak_x_ref_1"].get<double>());
 }
 
-TEST(SeismicRun, SubstructureFedTheIdealRunsReadingsSteppsAsTheIdealRun) {
+TEST(SeismicRun, SubstructureFedTheIdealRunsReadingsStepsAsTheIdealRun) {
     // The loop's reference source, given at each sample the readings of the
     // ideal run (x_m = x_n, its specimen force), must reproduce that run's
     // frames and criteria exactly: the same timing (force measured at t_k,
@@ -54,7 +54,8 @@ TEST(SeismicRun, SubstructureFedTheIdealRunsReadingsSteppsAsTheIdealRun) {
     const SeismicParams params;
     const SeismicRun ideal = runIdealSeismic(params, {4096, 1});
     SeismicSubstructure sub(params.frame(), params.groundMotion(), ideal.Ts, 1);
-    const std::vector<double> xm = ideal.series.get("x_m"), fe = ideal.series.get("f_e");
+    const std::vector<double> xm = ideal.series.get("x_m"), fe = ideal.series.get("f_e"),
+                              target = ideal.series.get("x_target");
     double worst = 0;
     for (size_t k = 0; k < xm.size(); ++k) {
         Measurement y;
@@ -62,7 +63,7 @@ TEST(SeismicRun, SubstructureFedTheIdealRunsReadingsSteppsAsTheIdealRun) {
         y.x_table = xm[k];
         y.F_actuator = fe[k];
         const double xr = sub.reference(long(k), y.t, y);
-        worst = std::max(worst, std::abs(xr - ideal.series.get("x_target")[k]));
+        worst = std::max(worst, std::abs(xr - target[k]));
     }
     EXPECT_EQ(worst, 0.0);
     for (size_t i = 0; i < 3; ++i) {
@@ -119,7 +120,7 @@ TEST(SeismicRun, LoopOnTheBenchmarkPlantAgreesOnBothEnginesAndReportsItsCriteria
     for (const char* column : {"x_table", "F_actuator", "x_n_1", "x_ref_3"}) {
         const double gap = maxAbsDiff(ta.get(column), tb.get(column)) / peakOf(ta.get(column));
         std::printf("%s: Simbody vs Eigen %.3g of the peak\n", column, gap);
-        EXPECT_LT(gap, 1e-4) << column;
+        EXPECT_LT(gap, 1e-6) << column;  // measured: 2.9e-8 (x_table), 9.9e-8 (F_actuator)
     }
     // J2, J3 recomputed from the recorded columns: x_m the measured
     // displacement through the 18-bit converter, x_n the target.
