@@ -63,6 +63,10 @@ TEST(Cli, BadInputExitsTwoWritesNothing) {
         "chirp --controller nosuch",
         "nosuchcommand",
         "chirp --vehicle.masses 514,0",
+        "seismic --seismic.actuator bogus",
+        "seismic --specimen quarter",
+        "seismic --seismic.converter_step -1",
+        "seismic --chirp.duration 2",
     };
     for (const auto& args : bad) {
         const std::string dir = tempPath("bad");
