@@ -67,6 +67,10 @@ TEST(Cli, BadInputExitsTwoWritesNothing) {
         "seismic --specimen quarter",
         "seismic --seismic.converter_step -1",
         "seismic --chirp.duration 2",
+        "seismic --record nosuch",
+        "seismic --partition 5",
+        "seismic --record kobe --seismic.record kobe",
+        "chirp --record kobe",
     };
     for (const auto& args : bad) {
         const std::string dir = tempPath("bad");

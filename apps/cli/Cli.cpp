@@ -249,6 +249,8 @@ const std::vector<GenericOption>& genericOptionList() {
         {"video", "FILE.mp4", "render: also assemble a video (needs ffmpeg)"},
         {"render", "", "chirp, vbi: render the animation frames (RUN/frames) right after the run"},
         {"signal", "chirp|multisine|prbs", "excite: the excitation signal (default chirp; excite.* keys)"},
+        {"record", "NAME", "seismic: the ground motion, --seismic.record NAME"},
+        {"partition", "CASE", "seismic: the partitioning case, --seismic.partition CASE"},
         {"data", "FILE.csv",
          "identify: the recording (a CSV with a header row; vrths's timeseries.csv names)"},
         {"columns", "q=NAME,...",
@@ -533,6 +535,16 @@ CommandLine parseCommandLine(const std::vector<std::string>& args) {
     }
     applyValues(vm, cl.config, &cl.givenKeys);
     applyValues(vm, cl.config, &cl.commandLineKeys);
+    // seismic's shorthands: the keys themselves, set as if given.
+    for (const char* name : {"record", "partition"}) {
+        if (!vm.count(name)) continue;
+        const std::string key = std::string("seismic.") + name, value = vm[name].as<std::string>();
+        if (cl.commandLineKeys.count(key))
+            throw ConfigError(name, value, "--" + key + " is given too: give one of them");
+        cl.config.set(key, value);
+        cl.givenKeys.insert(key);
+        cl.commandLineKeys.insert(key);
+    }
     const CommandSpec* spec = findCommand(cl.command);
     // After the values' own checks: a bad value is named as such first.
     if (!cl.help && !cl.version) refuseOptionsOfOtherCommands(*spec, vm);

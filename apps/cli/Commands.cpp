@@ -146,7 +146,7 @@ const std::vector<CommandSpec>& commands() {
          "table (default pi-lead, actuator.model benchmark, specimen spring, 4096 Hz; seismic.actuator = "
          "ideal: an ideal actuator), the reference structure beside it: J1-J9 (timeseries.csv, metrics.json, "
          "config.ini)",
-         V{"config", "out", "plugin"},
+         V{"config", "out", "plugin", "record", "partition"},
          [](const std::string& k) {
              return !vbiOnly(k) && !chirpOnly(k) && !robustnessOnly(k) && !sweepOnly(k) && !exciteOnly(k) &&
                     linkless(k);
