@@ -63,6 +63,14 @@ TEST(Cli, BadInputExitsTwoWritesNothing) {
         "chirp --controller nosuch",
         "nosuchcommand",
         "chirp --vehicle.masses 514,0",
+        "seismic --seismic.actuator bogus",
+        "seismic --specimen quarter",
+        "seismic --seismic.converter_step -1",
+        "seismic --chirp.duration 2",
+        "seismic --record nosuch",
+        "seismic --partition 5",
+        "seismic --record kobe --seismic.record kobe",
+        "chirp --record kobe",
     };
     for (const auto& args : bad) {
         const std::string dir = tempPath("bad");
