@@ -62,7 +62,8 @@ std::string configErrorKey(const std::function<void()>& f) {
 // ---- the shipped data ----
 
 TEST(SeismicData, ShippedPartitionsEqualTheJsonFile) {
-    const nlohmann::json cases = nlohmann::json::parse(sourceFile("studies/benchmark/partitions.json"))["cases"];
+    const nlohmann::json cases =
+        nlohmann::json::parse(sourceFile("studies/benchmark/partitions.json"))["cases"];
     ASSERT_EQ(cases.size(), 4u);
     const double masses[] = {1000, 1100, 1300, 1000};
     for (int c = 1; c <= 4; ++c) {
