@@ -77,19 +77,34 @@ SeismicRun runIdealSeismic(const SeismicParams& params, const SeismicRunOptions&
     return run;
 }
 
-JsonObject seismicMetricsJson(const SeismicRun& run, const SeismicParams& params,
-                              const SeismicRunOptions& options) {
+namespace {
+
+/// metrics.json's `benchmark` (J1..J9) and `seismic` (the case) objects.
+JsonObject criteriaJson(const BenchmarkCriteria& J) {
     JsonObject benchmark;
-    for (size_t j = 0; j < run.J.size(); ++j) benchmark.set("J" + std::to_string(j + 1), run.J[j]);
+    for (size_t j = 0; j < J.size(); ++j) benchmark.set("J" + std::to_string(j + 1), J[j]);
+    return benchmark;
+}
+
+JsonObject caseJson(const SeismicParams& params, double rateHz, int forceDelay, const char* actuator) {
     JsonObject seismic;
     seismic.set("record", params.record)
         .set("partition", params.partition)
         .set("intensity", params.intensity)
-        .set("rate_hz", options.rateHz)
-        .set("force_delay_samples", options.forceDelay)
-        .set("actuator", "ideal");
+        .set("rate_hz", rateHz)
+        .set("force_delay_samples", forceDelay)
+        .set("actuator", actuator);
+    return seismic;
+}
+
+}  // namespace
+
+JsonObject seismicMetricsJson(const SeismicRun& run, const SeismicParams& params,
+                              const SeismicRunOptions& options) {
     JsonObject m;
-    m.set("status", "ok").set("benchmark", benchmark).set("seismic", seismic);
+    m.set("status", "ok")
+        .set("benchmark", criteriaJson(run.J))
+        .set("seismic", caseJson(params, options.rateHz, options.forceDelay, "ideal"));
     for (const std::string& c : run.series.columns()) {
         if (c.rfind("x_n_", 0) != 0 && c.rfind("x_ref_", 0) != 0) continue;
         double peak = 0;
@@ -163,18 +178,9 @@ SeismicLoopRun runSeismicLoop(const Config& cfg, const RunOutput& out, const Pro
     hooks.addMetrics = [&](JsonObject& m) {
         run.J = benchmarkCriteria(substructure.measured(), substructure.substructureFloors(),
                                   substructure.referenceFloors(), run.Ts);
-        JsonObject benchmark;
-        for (size_t j = 0; j < run.J.size(); ++j) benchmark.set("J" + std::to_string(j + 1), run.J[j]);
-        JsonObject seismic;
-        seismic.set("record", params.record)
-            .set("partition", params.partition)
-            .set("intensity", params.intensity)
-            .set("rate_hz", 1.0 / run.Ts)
-            .set("force_delay_samples", 1)
-            .set("actuator", "plant")
-            .set("converter_step", params.converterStep)
-            .set("converter_limit", params.converterLimit);
-        m.set("command", "seismic").set("benchmark", benchmark).set("seismic", seismic);
+        JsonObject seismic = caseJson(params, 1.0 / run.Ts, 1, "plant");
+        seismic.set("converter_step", params.converterStep).set("converter_limit", params.converterLimit);
+        m.set("command", "seismic").set("benchmark", criteriaJson(run.J)).set("seismic", seismic);
         for (size_t i = 0; i < 3; ++i) {
             double pn = 0, pr = 0;
             for (double v : substructure.substructureFloors()[i]) pn = std::max(pn, std::abs(v));
