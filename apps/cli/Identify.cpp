@@ -22,11 +22,7 @@ ExitStatus exciteCommand(const CommandLine& cl) {
     Progress progress;
     const RunResult r = runExcitation(cfg, kind, out, progress.callback());
     progress.finish();
-    if (r.status != RunStatus::Ok) {
-        std::fprintf(stderr, "vrths: excite stopped at t = %.4f s (%s): %s (recorded samples kept in %s)\n",
-                     r.run.stats.simulatedTime, statusName(r.status), r.message.c_str(), out.dir.c_str());
-        return r.exitStatus();
-    }
+    if (r.status != RunStatus::Ok) return reportStop("excite", r, out.dir);
     std::printf(
         "excite %s: %.3g-%.3g Hz, amplitude %.3g mm, controller %s, specimen %s, %s engine, %ld samples, "
         "%.2f s wall -> %s/timeseries.csv\n",

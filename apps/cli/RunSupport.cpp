@@ -101,4 +101,11 @@ std::string pacingSummary(const nlohmann::ordered_json& metrics) {
            micro(late.at("p50")) + " us, p99 " + micro(late.at("p99")) + " us";
 }
 
+ExitStatus reportStop(const std::string& command, const RunResult& r, const std::string& dir) {
+    std::fprintf(stderr, "vrths: %s stopped at t = %.4f s (%s): %s (recorded samples kept in %s)\n",
+                 command.c_str(), r.run.stats.simulatedTime, statusName(r.status), r.message.c_str(),
+                 dir.c_str());
+    return r.exitStatus();
+}
+
 }  // namespace vrths

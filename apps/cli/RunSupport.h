@@ -65,5 +65,8 @@ std::string figure(const char* format, double v);
 /// overruns, the samples missed, the wake-up lateness p50 and p99 in us):
 /// ", paced: ..."; "" for a run without it.
 std::string pacingSummary(const nlohmann::ordered_json& metrics);
+/// A run that did not end ok: one line on stderr naming the command, where
+/// and why it stopped and where its samples are kept; its exit status.
+ExitStatus reportStop(const std::string& command, const RunResult& r, const std::string& dir);
 
 }  // namespace vrths

@@ -19,14 +19,6 @@ namespace vrths {
 
 namespace {
 
-// The run's status and message: the loop's own, or a stop request's during the metrics after it.
-ExitStatus reportStop(const RunResult& r, const std::string& dir) {
-    std::fprintf(stderr, "vrths: %s stopped at t = %.4f s (%s): %s (recorded samples kept in %s)\n",
-                 r.command.c_str(), r.run.stats.simulatedTime, statusName(r.status), r.message.c_str(),
-                 dir.c_str());
-    return r.exitStatus();
-}
-
 /// Runs a case into the command's output directory with progress on stderr.
 RunResult runInto(const Case& c, const CommandLine& cl, const std::string& dir) {
     for (const auto& w : c.warnings()) warn(w);
@@ -135,7 +127,7 @@ ExitStatus runChirpCommand(const CommandLine& cl) {
     if (cl.render) render = renderOptionsFromCommandLine(cl);  // validated before any output
     const std::string dir = outputDir(cl);
     const RunResult r = runInto(c, cl, dir);
-    if (r.status != RunStatus::Ok) return reportStop(r, dir);
+    if (r.status != RunStatus::Ok) return reportStop(r.command, r, dir);
     const auto& m = r.metrics.json();
     std::printf("chirp %s/%s: %s%s, %ld samples, %.2f s wall -> %s\n", c.controllerName().c_str(),
                 r.run.stats.engine.c_str(), chirpFigures(m, c.config()).c_str(), pacingSummary(m).c_str(),
@@ -151,7 +143,8 @@ ExitStatus runVbiCommand(const CommandLine& cl) {
     if (cl.render) render = renderOptionsFromCommandLine(cl);  // validated before any output
     const std::string dir = outputDir(cl);
     const RunResult r = runInto(c, cl, dir);
-    if (r.run.stats.status != RunStatus::Ok || r.status == RunStatus::Interrupted) return reportStop(r, dir);
+    if (r.run.stats.status != RunStatus::Ok || r.status == RunStatus::Interrupted)
+        return reportStop(r.command, r, dir);
     if (r.status != RunStatus::Ok) {
         std::fprintf(stderr, "vrths: the standard model for --compare-standard stopped (%s)\n",
                      statusName(r.status));

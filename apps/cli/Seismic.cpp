@@ -50,11 +50,7 @@ ExitStatus seismicCommand(const CommandLine& cl) {
     const SeismicLoopRun run = runSeismicLoop(cfg, out, progress.callback());
     progress.finish();
     const RunResult& r = run.result;
-    if (r.status != RunStatus::Ok) {
-        std::fprintf(stderr, "vrths: seismic stopped at t = %.4f s (%s): %s (recorded samples kept in %s)\n",
-                     r.run.stats.simulatedTime, statusName(r.status), r.message.c_str(), out.dir.c_str());
-        return r.exitStatus();
-    }
+    if (r.status != RunStatus::Ok) return reportStop("seismic", r, out.dir);
     std::printf(
         "seismic %s x %g, partition %s, controller %s on actuator.model %s, specimen spring, %s engine, "
         "%.0f Hz, %ld samples, %.2f s wall:\n",
