@@ -116,19 +116,29 @@ std::optional<double> objectiveOf(const JsonObject& metrics, const std::string& 
     return metric == "J1_delay_ms" ? std::abs(it->second) : it->second;
 }
 
+/// value(run) of case c on the perturbed plants first .. first + n - 1
+/// (Robustness.h's draws), sorted, a run not ok +inf; on `workers` threads.
+std::vector<double> sortedOnDraws(const Case& c, long first, long n, int workers,
+                                  const std::function<double(const RunResult&)>& value) {
+    const SpreadParams spreads = SpreadParams::fromConfig(c.config());
+    const unsigned long seed = (unsigned long)c.config().getInt("run.seed");
+    std::vector<double> v(size_t(n), INFINITY);
+    parallelFor(v.size(), workers, [&](size_t i) {
+        const RunResult r = c.runOn(perturbedPlant(c.plant(), spreads, seed, first + long(i)));
+        if (r.status == RunStatus::Ok) v[i] = value(r);
+        return true;
+    });
+    std::sort(v.begin(), v.end());
+    return v;
+}
+
 /// Runs one point of a controller's tuning: the configuration with the
 /// coordinates set, the case, the objective (or a bad point's status).
 class Evaluator {
 public:
     Evaluator(const Config& base, const std::vector<TunableParam>& params, const TuneOptions& o,
               const std::string& objective, const std::string& metric)
-        : m_base(base),
-          m_params(params),
-          m_options(o),
-          m_objective(objective),
-          m_metric(metric),
-          m_spreads(SpreadParams::fromConfig(base)),
-          m_seed((unsigned long)base.getInt("run.seed")) {}
+        : m_base(base), m_params(params), m_options(o), m_objective(objective), m_metric(metric) {}
 
     Config configOf(const std::vector<double>& x) const {
         Config c = m_base;
@@ -227,20 +237,14 @@ public:
             if (hasFigures() && std::isfinite(e.value)) addFigures(e, *c, r);
             return e;
         }
-        std::vector<double> draws;
-        long trips = 0;
-        for (long k = 1; k <= m_options.robust; ++k) {
-            TuneEvaluation draw;
-            const double v = metricOf(c->runOn(perturbedPlant(c->plant(), m_spreads, m_seed, k)), &draw);
-            if (draw.status == RunStatus::Interrupted) {
-                e.status = draw.status;
-                e.message = draw.message;
-                return e;
-            }
-            if (draw.status != RunStatus::Ok) ++trips;
-            draws.push_back(draw.status == RunStatus::Ok ? v : INFINITY);
+        const std::vector<double> draws =
+            sortedOnDraws(*c, 1, m_options.robust, 1, [this](const RunResult& r) { return metricOf(r); });
+        if (interruptSignal() != 0) {  // a stop request ended a draw
+            e.status = RunStatus::Interrupted;
+            e.message = "interrupted by " + signalName(interruptSignal());
+            return e;
         }
-        std::sort(draws.begin(), draws.end());
+        const long trips = long(std::count(draws.begin(), draws.end(), INFINITY));
         e.objective = e.value = quantileOfSorted(draws, 0.95);
         if (!std::isfinite(e.objective)) {
             e.objective = e.value = NAN;
@@ -266,8 +270,6 @@ private:
     const std::vector<TunableParam>& m_params;
     const TuneOptions& m_options;
     std::string m_objective, m_metric;
-    SpreadParams m_spreads;
-    unsigned long m_seed;
 };
 
 /// A Latin-hypercube sample of n points in the unit cube of dimension d.
@@ -758,15 +760,8 @@ void measureTunedRow(TunedRow& row, CaseCommand runCase, const std::string& metr
     };
     const auto finiteOrNan = [](double x) { return std::isfinite(x) ? x : NAN; };
     row.nominal = finiteOrNan(value(c.run()));
-    const SpreadParams spreads = SpreadParams::fromConfig(row.config);
-    const unsigned long seed = (unsigned long)row.config.getInt("run.seed");
-    std::vector<double> v(size_t(heldOut), INFINITY);
-    parallelFor(v.size(), workers, [&](size_t i) {
-        v[i] = value(c.runOn(perturbedPlant(c.plant(), spreads, seed, first + long(i))));
-        return true;
-    });
+    const std::vector<double> v = sortedOnDraws(c, first, heldOut, workers, value);
     row.heldOutTrips = long(std::count(v.begin(), v.end(), INFINITY));
-    std::sort(v.begin(), v.end());
     row.heldOutMedian = finiteOrNan(quantileOfSorted(v, 0.5));
     row.heldOutP95 = finiteOrNan(quantileOfSorted(v, 0.95));
 }
