@@ -44,25 +44,18 @@ const std::set<std::string>& keywords() {
 
 constexpr size_t kMaxName = 63;  // MATLAB's namelengthmax
 
-/// Names made unique within one struct or one file: the later of two equal
-/// MATLAB names gets _2, _3, ...
-class NameSet {
-public:
-    explicit NameSet(std::set<std::string> taken = {}) : m_taken(std::move(taken)) {}
-    std::string add(const std::string& name) {
-        const std::string base = matlabName(name);
-        std::string n = base;
-        for (int i = 2; m_taken.count(n); ++i) {
-            const std::string suffix = "_" + std::to_string(i);
-            n = base.substr(0, kMaxName - suffix.size()) + suffix;
-        }
-        m_taken.insert(n);
-        return n;
+/// name's MATLAB name made unique among `taken` (one struct's or one
+/// file's): the later of two equal ones gets _2, _3, ...
+std::string uniqueName(const std::string& name, std::set<std::string>& taken) {
+    const std::string base = matlabName(name);
+    std::string n = base;
+    for (int i = 2; taken.count(n); ++i) {
+        const std::string suffix = "_" + std::to_string(i);
+        n = base.substr(0, kMaxName - suffix.size()) + suffix;
     }
-
-private:
-    std::set<std::string> m_taken;
-};
+    taken.insert(n);
+    return n;
+}
 
 /// UTF-8 to the UTF-16 code units MATLAB keeps its characters in (a byte
 /// that is not valid UTF-8 becomes U+FFFD).
@@ -98,12 +91,19 @@ std::vector<uint16_t> utf16(const std::string& s) {
 
 // --- variables (matio copies the data of every variable made here) -----------
 
+/// An items.size() x 1 (column) or 1 x items.size() matrix, 0 x 0 when empty.
+template <class T>
+matvar_t* matrix(const char* name, matio_classes type, matio_types data, std::vector<T> items, bool column) {
+    size_t dims[2] = {column ? items.size() : 1, column ? 1 : items.size()};
+    if (items.empty()) {
+        dims[0] = dims[1] = 0;
+        items.resize(1);  // data to point at
+    }
+    return Mat_VarCreate(name, type, data, 2, dims, items.data(), 0);
+}
+
 matvar_t* doubles(const char* name, const std::vector<double>& v, bool column) {
-    size_t dims[2] = {column ? v.size() : 1, column ? 1 : v.size()};
-    if (v.empty()) dims[0] = dims[1] = 0;
-    static double none = 0;
-    return Mat_VarCreate(name, MAT_C_DOUBLE, MAT_T_DOUBLE, 2, dims,
-                         v.empty() ? &none : const_cast<double*>(v.data()), 0);
+    return matrix(name, MAT_C_DOUBLE, MAT_T_DOUBLE, v, column);
 }
 
 matvar_t* scalar(const char* name, double x) { return doubles(name, {x}, false); }
@@ -115,19 +115,12 @@ matvar_t* logical(const char* name, bool b) {
 }
 
 matvar_t* chars(const char* name, const std::string& s) {
-    std::vector<uint16_t> u = utf16(s);
-    size_t dims[2] = {1, u.size()};
-    if (u.empty()) dims[0] = 0;
-    static uint16_t none = 0;
-    return Mat_VarCreate(name, MAT_C_CHAR, MAT_T_UINT16, 2, dims, u.empty() ? &none : u.data(), 0);
+    return matrix(name, MAT_C_CHAR, MAT_T_UINT16, utf16(s), false);
 }
 
 /// A cell array of the variables (which it then owns), rows x 1 or 1 x n.
 matvar_t* cell(const char* name, std::vector<matvar_t*> items, bool column) {
-    size_t dims[2] = {column ? items.size() : 1, column ? 1 : items.size()};
-    if (items.empty()) dims[0] = dims[1] = 0;
-    static matvar_t* none = nullptr;
-    return Mat_VarCreate(name, MAT_C_CELL, MAT_T_CELL, 2, dims, items.empty() ? &none : items.data(), 0);
+    return matrix(name, MAT_C_CELL, MAT_T_CELL, std::move(items), column);
 }
 
 matvar_t* texts(const char* name, const std::vector<std::string>& v) {
@@ -140,9 +133,9 @@ matvar_t* texts(const char* name, const std::vector<std::string>& v) {
 /// unique); value(i, f) makes element i's field f.
 template <class Value>
 matvar_t* structArray(const char* name, size_t n, const std::vector<std::string>& fields, Value value) {
-    NameSet names;
+    std::set<std::string> names;
     std::vector<std::string> mapped;
-    for (const auto& f : fields) mapped.push_back(names.add(f));
+    for (const auto& f : fields) mapped.push_back(uniqueName(f, names));
     std::vector<const char*> fieldNames;
     for (const auto& m : mapped) fieldNames.push_back(m.c_str());
     size_t dims[2] = {1, n};
@@ -283,8 +276,6 @@ private:
     bool m_committed = false;
 };
 
-const std::set<std::string> kRunVariables{"kind", "columns", "units", "metrics", "config", "standard"};
-
 }  // namespace
 
 std::string matlabName(const std::string& name) {
@@ -325,10 +316,10 @@ void writeRunMat(const std::string& path, const RunResult& result, const Config&
     const TimeSeries& ts = result.series();
     std::vector<std::string> columns = withSeries ? ts.columns() : std::vector<std::string>{};
     mat.write(texts("columns", columns), "columns");
-    NameSet names(kRunVariables);
+    std::set<std::string> names{"kind", "columns", "units", "metrics", "config", "standard"};
     std::vector<std::string> variables;
     for (const auto& c : columns) {
-        variables.push_back(names.add(c));
+        variables.push_back(uniqueName(c, names));
         mat.write(doubles(variables.back().c_str(), ts.get(c), true), c);
     }
     mat.write(structArray("units", 1, variables,
@@ -355,9 +346,9 @@ void writeTableMat(const std::string& path, const std::vector<MatColumn>& column
     std::vector<std::string> header;
     for (const auto& c : columns) header.push_back(c.name);
     mat.write(texts("columns", header), "columns");
-    NameSet names({"kind", "columns"});
+    std::set<std::string> names{"kind", "columns"};
     for (const auto& c : columns) {
-        const std::string v = names.add(c.name);
+        const std::string v = uniqueName(c.name, names);
         mat.write(!c.isText ? doubles(v.c_str(), c.numbers, true) : texts(v.c_str(), c.text), c.name);
     }
     mat.commit();
