@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -56,8 +55,9 @@ void validateCase(CaseCommand command, const Config& cfg) {
 }
 
 /// A case record read back from the text kept as its metrics.json (a
-/// finished case's, a worker rank's report) and its exit status.
-CaseRecord recordOf(const std::string& metricsText, ExitStatus code) {
+/// finished case's, a worker rank's report) and its exit status; *known:
+/// whether the text is complete JSON with a status.
+CaseRecord recordOf(const std::string& metricsText, ExitStatus code, bool* known = nullptr) {
     CaseRecord r;
     r.exitCode = code;
     std::string status;
@@ -65,7 +65,9 @@ CaseRecord recordOf(const std::string& metricsText, ExitStatus code) {
         r.metrics = flattenMetrics(metricsText, &status);
     } catch (const std::exception&) {
     }
-    r.status = statusFromName(status).value_or(RunStatus::Error);
+    const std::optional<RunStatus> s = statusFromName(status);
+    if (known) *known = s.has_value();
+    r.status = s.value_or(RunStatus::Error);
     if (r.status == RunStatus::Crashed && r.metrics.count("signal"))
         r.signal = recordedExitCode(r.metrics, "signal");
     r.metrics.erase("sweep_exit_code");
@@ -276,15 +278,14 @@ bool Sweep::loadFinished(size_t c) {
         return false;
     CaseRecord r;
     try {
-        const std::string metrics = recordText(d + "/metrics.json");
-        std::string status;
-        flattenMetrics(metrics, &status);  // complete JSON with a status
-        if (!statusFromName(status)) return false;
         const auto sweepRecord = flattenMetrics(recordText(d + "/sweep.json"));
         if (!sweepRecord.count("exit_code")) return false;
-        r = recordOf(metrics, ExitStatus(recordedExitCode(sweepRecord, "exit_code")));
+        bool known = false;
+        r = recordOf(recordText(d + "/metrics.json"), ExitStatus(recordedExitCode(sweepRecord, "exit_code")),
+                     &known);
+        if (!known) return false;  // half-written: run again
     } catch (const std::exception&) {
-        return false;  // half-written: run again
+        return false;
     }
     if (r.status == RunStatus::Interrupted) return false;
     // With sweep.save = all a case that ran (not one rejected before) keeps its time series.
@@ -397,31 +398,19 @@ void Sweep::discardUnfinished(size_t c) const {
 /// whose process a signal ended is "crashed", with the signal's number
 /// (results.csv's `signal` column) and name.
 CaseOutcome Sweep::record(size_t c, ExitStatus code, int signal, const std::string& text) {
-    CaseRecord r;
-    std::string status;
-    try {
-        if (!text.empty()) r.metrics = flattenMetrics(text, &status);
-    } catch (const std::exception&) {
-    }
-    const bool ok = statusFromName(status).has_value();
+    bool ok = false;
+    CaseRecord r = recordOf(text, code, &ok);
     std::string kept = text;
-    if (ok) {
-        r.status = *statusFromName(status);
-    } else {
-        r.metrics.clear();
-        r.status = code == kExitBadInput ? RunStatus::BadInput
-                   : signal              ? RunStatus::Crashed
-                                         : RunStatus::Error;
+    if (!ok) {
+        const RunStatus status = code == kExitBadInput ? RunStatus::BadInput
+                                 : signal              ? RunStatus::Crashed
+                                                       : RunStatus::Error;
         JsonObject failure;
-        failure.set("status", statusName(r.status)).set("sweep_exit_code", int(code));
-        if (signal) {
-            r.signal = signal;
-            r.metrics["signal"] = signal;
-            failure.set("signal", signal).set("signal_name", signalName(signal));
-        }
+        failure.set("status", statusName(status)).set("sweep_exit_code", int(code));
+        if (signal) failure.set("signal", signal).set("signal_name", signalName(signal));
         kept = failure.str() + "\n";  // as JsonObject::write writes it
+        r = recordOf(kept, code);
     }
-    r.exitCode = code;
     if (keepsCaseFiles()) {
         const std::string d = caseDir(c);
         if (!ok) writeFileAtomically(d + "/metrics.json", kept);
