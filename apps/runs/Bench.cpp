@@ -62,22 +62,27 @@ BenchMeasurement measureRun(const RunBinary& runBinary, const std::string& name,
     return r;
 }
 
-/// measureRun `repeats` times: the fastest run, with the median and slowest
-/// engine wall times and the largest peak memory; failed if any run failed.
+/// measureRun `repeats` times, sorted by `wall`, the fastest first.
+std::vector<BenchMeasurement> measureRuns(const RunBinary& runBinary, const std::string& name,
+                                          const std::string& engine, const std::vector<std::string>& args,
+                                          int repeats, double BenchMeasurement::*wall) {
+    std::vector<BenchMeasurement> runs;
+    for (int i = 0; i < repeats; ++i) runs.push_back(measureRun(runBinary, name, engine, args));
+    std::stable_sort(runs.begin(), runs.end(),
+                     [wall](const auto& a, const auto& b) { return a.*wall < b.*wall; });
+    return runs;
+}
+
+/// The fastest run by engine wall time, with the median and slowest engine
+/// wall times and the largest peak memory; failed if any run failed.
 BenchMeasurement measureRepeated(const RunBinary& runBinary, const std::string& name,
                                  const std::string& engine, const std::vector<std::string>& args,
                                  int repeats) {
-    std::vector<BenchMeasurement> runs;
-    for (int i = 0; i < repeats; ++i) runs.push_back(measureRun(runBinary, name, engine, args));
-    std::vector<double> walls;
-    for (const auto& r : runs) walls.push_back(r.engineWall);
-    std::sort(walls.begin(), walls.end());
-    BenchMeasurement best = *std::min_element(
-        runs.begin(), runs.end(),
-        [](const BenchMeasurement& a, const BenchMeasurement& b) { return a.engineWall < b.engineWall; });
+    const auto runs = measureRuns(runBinary, name, engine, args, repeats, &BenchMeasurement::engineWall);
+    BenchMeasurement best = runs.front();
     best.repeats = repeats;
-    best.engineWallMedian = walls[walls.size() / 2];
-    best.engineWallMax = walls.back();
+    best.engineWallMedian = runs[runs.size() / 2].engineWall;
+    best.engineWallMax = runs.back().engineWall;
     for (const auto& r : runs) {
         best.peakMB = std::max(best.peakMB, r.peakMB);
         if (r.status != RunStatus::Ok) best.status = r.status;
@@ -87,17 +92,10 @@ BenchMeasurement measureRepeated(const RunBinary& runBinary, const std::string& 
 
 CommandTiming timeCommand(const RunBinary& runBinary, const std::string& name,
                           const std::vector<std::string>& args, int repeats) {
-    CommandTiming t;
-    std::vector<double> walls;
-    for (int i = 0; i < repeats; ++i) {
-        const BenchMeasurement r = measureRun(runBinary, name, "", args);
-        walls.push_back(r.processWall);
+    const auto runs = measureRuns(runBinary, name, "", args, repeats, &BenchMeasurement::processWall);
+    CommandTiming t{runs.front().processWall, runs[runs.size() / 2].processWall, runs.back().processWall};
+    for (const auto& r : runs)
         if (r.status != RunStatus::Ok) t.status = r.status;
-    }
-    std::sort(walls.begin(), walls.end());
-    t.fastest = walls.front();
-    t.median = walls[walls.size() / 2];
-    t.slowest = walls.back();
     return t;
 }
 
