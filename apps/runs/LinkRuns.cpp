@@ -4,9 +4,7 @@
 #include <cmath>
 #include <filesystem>
 
-#include "apps/engines/Engines.h"
 #include "apps/link/Pacer.h"
-#include "bridge/ModalBridge.h"
 #include "bridge/VbiSubstructure.h"
 #include "controllers/LinearModel.h"
 #include "controllers/loop/Interrupt.h"
@@ -27,56 +25,6 @@ LinkTables linkTablesOf(const Case& c) {
     if (!c.plant().isCar()) t.massNames = c.plant().vehicle.massNames();
     return t;
 }
-
-}  // namespace
-
-void checkSubstructureCase(const Case& c) {
-    if (c.command() != CaseCommand::Vbi || c.vbiModel() != VbiModel::Rths || c.comparesStandard())
-        throw ConfigError("controller", c.controllerName(),
-                          "--link runs a vbi case's bridge substructure against a table (no standard model, "
-                          "no --compare-standard)");
-    if (c.realtime().enabled)
-        throw ConfigError("realtime", "on",
-                          "the substructure side is paced by the table's messages: set realtime (or "
-                          "link.mode = realtime) on the table's side");
-}
-
-TableLink::Offer tableOfferOf(const Case& c) {
-    TableLink::Offer offer;
-    offer.rateHz = c.engine().rateHz;
-    offer.samples = c.lastSample() + 1;
-    offer.tables = linkTablesOf(c);
-    std::vector<std::string> signals;
-    if (c.vbiModel() != VbiModel::Rths)
-        throw ConfigError("controller", c.controllerName(),
-                          "the table side of a link runs a table controller (not a standard model)");
-    if (c.plant().isCar()) {
-        // The car's own columns (SampledLoop.cpp's, numbered per table).
-        const LoopColumns columns = specimenColumns(describeSpecimen(c.plant()));
-        offer.reservedNames =
-            loopOwnColumns(columns, offer.tables.tables, columns.accelerations.size(), false, FaultParams());
-        signals = c.makeTablesController()->signalNames();
-    } else {
-        std::unique_ptr<Controller> controller = c.makeController();
-        if (!controller)
-            throw ConfigError("controller", c.controllerName(),
-                              "the table side of a link runs a table controller (not a standard model)");
-        const std::vector<std::string>& masses = offer.tables.massNames;
-        // The table's own columns (SampledLoop.cpp, Pacer.h): a target channel may not take one's name.
-        offer.reservedNames = {"t",       "x_ref",  "x_table",    "v_table",         "a_table",
-                               "p_load",  "u_cmd",  "F_actuator", "valve_saturated", "u_controller",
-                               "dropped", "overrun"};
-        for (const auto& m : masses)
-            for (const char* prefix : {"x_", "a_"}) offer.reservedNames.push_back(prefix + m);
-        signals = controller->signalNames();
-    }
-    for (const auto& name : measurementChannelsOf(offer.tables)) offer.reservedNames.push_back(name);
-    for (const auto& name : signals) offer.reservedNames.push_back(name);
-    for (const char* name : kPacerColumns) offer.reservedNames.push_back(name);
-    return offer;
-}
-
-namespace {
 
 /// The case's bridge substructure: one reference channel per table.
 std::unique_ptr<ReferenceSource> bridgeSubstructureOf(const Case& c) {
@@ -296,6 +244,47 @@ JsonObject substructureMetrics(const Case& c, const RunResult& r, const TimeSeri
 }
 
 }  // namespace
+
+void checkSubstructureCase(const Case& c) {
+    if (c.command() != CaseCommand::Vbi || c.vbiModel() != VbiModel::Rths || c.comparesStandard())
+        throw ConfigError("controller", c.controllerName(),
+                          "--link runs a vbi case's bridge substructure against a table (no standard model, "
+                          "no --compare-standard)");
+    if (c.realtime().enabled)
+        throw ConfigError("realtime", "on",
+                          "the substructure side is paced by the table's messages: set realtime (or "
+                          "link.mode = realtime) on the table's side");
+}
+
+TableLink::Offer tableOfferOf(const Case& c) {
+    TableLink::Offer offer;
+    offer.rateHz = c.engine().rateHz;
+    offer.samples = c.lastSample() + 1;
+    offer.tables = linkTablesOf(c);
+    std::vector<std::string> signals;
+    if (c.vbiModel() != VbiModel::Rths)
+        throw ConfigError("controller", c.controllerName(),
+                          "the table side of a link runs a table controller (not a standard model)");
+    if (c.plant().isCar()) {
+        // The car's own columns (SampledLoop.cpp's, numbered per table).
+        const LoopColumns columns = specimenColumns(describeSpecimen(c.plant()));
+        offer.reservedNames =
+            loopOwnColumns(columns, offer.tables.tables, columns.accelerations.size(), false, FaultParams());
+        signals = c.makeTablesController()->signalNames();
+    } else {
+        // The table's own columns (SampledLoop.cpp, Pacer.h): a target channel may not take one's name.
+        offer.reservedNames = {"t",       "x_ref",  "x_table",    "v_table",         "a_table",
+                               "p_load",  "u_cmd",  "F_actuator", "valve_saturated", "u_controller",
+                               "dropped", "overrun"};
+        for (const auto& m : offer.tables.massNames)
+            for (const char* prefix : {"x_", "a_"}) offer.reservedNames.push_back(prefix + m);
+        signals = c.makeController()->signalNames();
+    }
+    for (const auto& name : measurementChannelsOf(offer.tables)) offer.reservedNames.push_back(name);
+    for (const auto& name : signals) offer.reservedNames.push_back(name);
+    for (const char* name : kPacerColumns) offer.reservedNames.push_back(name);
+    return offer;
+}
 
 std::unique_ptr<ReferenceSource> tablePreviewOf(const Case& c) { return bridgeSubstructureOf(c); }
 
