@@ -6,8 +6,6 @@
 #include <set>
 
 #include "AllParameters.h"
-#include "bridge/BridgeParams.h"
-#include "controllers/Controller.h"
 #include "models/Files.h"
 #include "models/Ini.h"
 #include "models/Numbers.h"
