@@ -780,7 +780,12 @@ TunedComparison compareTuned(const Config& cfg, CaseCommand runCase,
     cmp.objective = objectiveName(o, runCase);
     cmp.metric = objectiveMetric(cmp.objective);
     cmp.engine = cfg.getString("engine");
-    long tuningsDone = 0;
+    // Each tuning's evaluations counted on from the tunings before it.
+    const long total = long(controllers.size()) * 2 * o.budget;
+    long before = 0;
+    const TuneProgress counted = [&](long done, long, double best) {
+        if (evaluations) evaluations(before + done, total, best);
+    };
     for (const std::string& name : controllers) {
         Config base = cfg;
         base.set("controller", name);
@@ -795,14 +800,8 @@ TunedComparison compareTuned(const Config& cfg, CaseCommand runCase,
             const std::string label = robust ? "tuned-robust" : "tuned";
             RunOutput out;
             if (!dir.empty()) out.dir = dir + "/" + commandName(runCase) + "_" + name + "_" + label;
-            TuneProgress counted;
-            if (evaluations)
-                counted = [&evaluations, before = tuningsDone * o.budget,
-                           total = long(controllers.size()) * 2 * o.budget](long done, long, double best) {
-                    evaluations(before + done, total, best);
-                };
             TuneResult t = runTune(base, {}, to, out, counted);
-            ++tuningsDone;
+            before += o.budget;
             if (progress) {
                 char text[256];
                 std::snprintf(text, sizeof text, "%s %s %s: %zu evaluations, %.1f s", commandName(runCase),
