@@ -568,10 +568,8 @@ void Sweep::writeTables(const std::string& title) const {
                     if (it != m_records[c].metrics.end() && std::isfinite(it->second))
                         v.push_back(it->second);
                 }
-                char buf[128];
-                if (v.empty())
-                    std::snprintf(buf, sizeof buf, "–");
-                else
+                char buf[128] = "–";
+                if (!v.empty())
                     std::snprintf(buf, sizeof buf, "%.4g / %.4g / %.4g",
                                   *std::min_element(v.begin(), v.end()), median(v),
                                   *std::max_element(v.begin(), v.end()));
