@@ -20,18 +20,17 @@ ExitStatus idealSeismic(const CommandLine& cl, const SeismicParams& params) {
     const Config& cfg = cl.config;
     SeismicRunOptions options;
     options.rateHz = cfg.getReal("control.rate_hz");
-    const SeismicRun run = runIdealSeismic(params, options);  // every input read before anything is written
-    const JsonObject metrics = seismicMetricsJson(run, params, options);
-    const std::string dir = outputDir(cl);
-    prepareOutputDir(dir, {"config.ini", "timeseries.csv", "metrics.json"});
-    writeFileAtomically(dir + "/config.ini", pluginHeader(cl) + cfg.toIni());
-    run.series.writeCsv(dir + "/timeseries.csv");
-    metrics.write(dir + "/metrics.json");
+    SeismicRun run = runIdealSeismic(params, options);  // every input read before anything is written
+    const BenchmarkCriteria J = run.J;
+    RunOutput out;
+    out.dir = outputDir(cl);
+    out.configHeader = pluginHeader(cl);
+    const RunResult r = idealSeismicResult(std::move(run), params, options, cfg, out);
     std::printf(
         "seismic %s x %g, partition %s, ideal actuator (force after %d sample), %.0f Hz, %zu samples:\n",
         params.record.c_str(), params.intensity, params.partition.c_str(), options.forceDelay, options.rateHz,
-        run.series.rows());
-    printCriteria(run.J, dir);
+        r.series().rows());
+    printCriteria(J, out.dir);
     return kExitOk;
 }
 

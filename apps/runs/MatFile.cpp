@@ -303,7 +303,7 @@ std::string columnUnit(const std::string& column) {
     static const std::vector<std::pair<const char*, const char*>> exact{
         {"t", "s"},        {"valve_saturated", "-"}, {"dropped", "-"}, {"overrun", "-"}, {"x_vehicle", "m"},
         {"y_ref", "m"},    {"irregularity", "m"},    {"d_e", "m"},     {"d_hat", "m"},   {"xhat_x", "m"},
-        {"xhat_v", "m/s"}, {"xhat_a", "m/s^2"},      {"p_load", "Pa"}};
+        {"xhat_v", "m/s"}, {"xhat_a", "m/s^2"},      {"p_load", "Pa"}, {"f_e", "N"},     {"f_frame", "N"}};
     std::string c = column;
     const std::string meas = "_meas";
     if (c.size() > meas.size() && c.compare(c.size() - meas.size(), meas.size(), meas) == 0)

@@ -5,6 +5,7 @@
 #include <sstream>
 #include <string>
 
+#include "MatFile.h"
 #include "bridge/SeismicFrame.h"
 #include "controllers/Controller.h"
 #include "models/Parameters.h"
@@ -112,6 +113,22 @@ JsonObject seismicMetricsJson(const SeismicRun& run, const SeismicParams& params
         m.set("peak_" + c, peak);
     }
     return m;
+}
+
+RunResult idealSeismicResult(SeismicRun run, const SeismicParams& params, const SeismicRunOptions& options,
+                             const Config& cfg, const RunOutput& out) {
+    RunResult r;
+    r.command = "seismic";
+    r.metrics = seismicMetricsJson(run, params, options);
+    r.run.samples = long(run.series.rows());
+    r.run.series = std::move(run.series);
+    if (out.dir.empty()) return r;
+    prepareOutputDir(out.dir, {"config.ini", "timeseries.csv", kMatFileName, "metrics.json"});
+    writeFileAtomically(out.dir + "/config.ini", out.configHeader + cfg.toIni());
+    r.series().writeCsv(out.dir + "/timeseries.csv");
+    if (writesMat(cfg)) writeRunMat(out.dir + "/" + kMatFileName, r, cfg, true);
+    r.metrics.write(out.dir + "/metrics.json");
+    return r;
 }
 
 namespace {

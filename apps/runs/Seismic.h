@@ -86,6 +86,13 @@ SeismicRun runIdealSeismic(const SeismicParams& params, const SeismicRunOptions&
 JsonObject seismicMetricsJson(const SeismicRun& run, const SeismicParams& params,
                               const SeismicRunOptions& options);
 
+/// The ideal run as a run's result (command "seismic", status ok, its series
+/// and seismicMetricsJson), written as a run's directory when out.dir is not
+/// empty: config.ini (out.configHeader, then cfg), timeseries.csv,
+/// metrics.json and, with output.mat = on, results.mat.
+RunResult idealSeismicResult(SeismicRun run, const SeismicParams& params, const SeismicRunOptions& options,
+                             const Config& cfg, const RunOutput& out);
+
 /// The loop's run (seismic.actuator = plant).
 struct SeismicLoopRun {
     RunResult result;       ///< the chirp case's result; metrics.json's fields with "benchmark", "seismic"
