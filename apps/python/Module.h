@@ -38,7 +38,7 @@ namespace py = pybind11;
 void bindConfig(py::module_& m);       ///< Config (ConfigBindings.cpp)
 void bindMeasurement(py::module_& m);  ///< Measurement (ControllerBindings.cpp)
 void bindResults(py::module_& m);      ///< Series, Result (ResultBindings.cpp)
-void bindRuns(py::module_& m);         ///< chirp, vbi, design, robustness (RunBindings.cpp)
+void bindRuns(py::module_& m);         ///< chirp, vbi, seismic, design, robustness (RunBindings.cpp)
 void bindSweep(py::module_& m);        ///< sweep (SweepBindings.cpp)
 void bindControllers(py::module_& m);  ///< controllers (ControllerBindings.cpp)
 void bindLabLoop(py::module_& m);      ///< excite, identify, tune (LabBindings.cpp)
@@ -143,6 +143,8 @@ public:
     std::vector<std::string> warnings;
     Series series;
     py::object stop, metrics, standard = py::none();
+    /// A seismic run's metrics.json "benchmark" (J1..J9) and "seismic" objects (None otherwise).
+    py::object benchmark = py::none(), seismic = py::none();
 };
 
 py::array_t<double> numpyArray(const std::vector<double>& v);

@@ -56,6 +56,9 @@ Result::Result(RunResult&& r)
       stop(stopDict(r.run.stop)),
       metrics(parseJson(r.metrics.str())) {
     if (r.standard) standard = py::cast(Series(shareSeries(std::move(r.standard->series))));
+    const py::dict m = metrics;
+    if (m.contains("benchmark")) benchmark = m["benchmark"];
+    if (m.contains("seismic")) seismic = m["seismic"];
 }
 
 py::array_t<double> numpyArray(const std::vector<double>& v) {
@@ -87,7 +90,9 @@ void bindResults(py::module_& m) {
   metrics   dict, the fields of metrics.json
   stop      the stop record (dict: status, reason, quantity, sample, time_s, value,
             threshold, message) or None
-  standard  the standard model's Series of a vbi run with compare_standard, else None)")
+  standard  the standard model's Series of a vbi run with compare_standard, else None
+  benchmark a seismic run's criteria {J1 .. J9} (metrics.json "benchmark"), else None
+  seismic   a seismic run's case (metrics.json "seismic": record, partition, ...), else None)")
         .def_readonly("command", &Result::command)
         .def_readonly("status", &Result::status)
         .def_readonly("message", &Result::message)
@@ -99,6 +104,8 @@ void bindResults(py::module_& m) {
         .def_readonly("metrics", &Result::metrics)
         .def_readonly("stop", &Result::stop)
         .def_readonly("standard", &Result::standard)
+        .def_readonly("benchmark", &Result::benchmark)
+        .def_readonly("seismic", &Result::seismic)
         .def_property_readonly(
             "exit_status", [](const Result& r) { return int(exitStatusFor(r.runStatus)); },
             "the CLI's exit status for this result")

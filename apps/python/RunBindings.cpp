@@ -1,9 +1,11 @@
 // The runs from Python: vrths.chirp and vrths.vbi (with Python controllers
-// and references), the design report, the robustness study.
+// and references), vrths.seismic (the RTHS benchmark), the design report,
+// the robustness study.
 
 #include "Module.h"
 #include "apps/runs/Robustness.h"
 #include "apps/runs/RunDefaults.h"
+#include "apps/runs/Seismic.h"
 
 namespace vrths::python {
 
@@ -23,6 +25,54 @@ Result vbi(py::object config, py::object out, bool compareStandard, py::object c
     const Case k = Case::vbi(c.cfg, compareStandard);
     return runWithHooks(k, out, law, reference,
                         "vbi");  // a reference is refused: the bridge substructure is it
+}
+
+/// vrths.seismic's own keywords: the last part of a seismic.* key
+/// (record= is seismic.record), as the CLI's --record and --partition.
+constexpr const char* kSeismicNames[] = {"record",    "partition", "file",           "frame_file",
+                                         "intensity", "actuator",  "converter_step", "converter_limit"};
+
+Result seismic(py::object config, py::object out, py::object record, py::object partition, py::object file,
+               py::object frameFile, py::object intensity, py::object actuator, py::object converterStep,
+               py::object converterLimit, py::object controller, py::kwargs kw) {
+    ConfigValues c = makeConfig(config, kw);
+    for (auto item : kw) {  // the CLI refuses them: the case sets them from the record
+        const std::string key = resolveKey(py::str(item.first));
+        if (key.rfind("chirp.", 0) == 0)
+            throw ConfigError(key, c.cfg.getString(key),
+                              "not read by vrths.seismic (the record sets the run's length)");
+    }
+    const py::object named[] = {record,    partition, file,          frameFile,
+                                intensity, actuator,  converterStep, converterLimit};
+    for (size_t i = 0; i < std::size(named); ++i) {
+        if (named[i].is_none()) continue;
+        const std::string key = std::string("seismic.") + kSeismicNames[i];
+        for (auto item : kw)  // as the CLI's --record with --seismic.record
+            if (resolveKey(py::str(item.first)) == key)
+                throw ConfigError(kSeismicNames[i], formatValue(key, named[i]),
+                                  std::string(py::str(item.first)) + "= is given too: give one of them");
+        setKey(c, key, named[i]);
+    }
+    if (!controller.is_none() && !py::isinstance<py::str>(controller))
+        throw py::type_error("vrths.seismic: controller must be a registered name (vrths.controllers())");
+    takeController(c, controller);
+    const Config cfg = withSeismicDefaults(c.cfg, c.given);  // as the CLI
+    const SeismicParams params = seismicParamsOf(cfg);
+    RunOutput output;
+    if (!out.is_none()) output.dir = py::str(out);
+    if (params.actuator == "ideal") {
+        SeismicRunOptions options;
+        options.rateHz = cfg.getReal("control.rate_hz");
+        std::optional<RunResult> r;
+        runPolled(
+            [&] { r = idealSeismicResult(runIdealSeismic(params, options), params, options, cfg, output); });
+        return Result(std::move(*r));
+    }
+    output.configHeader = "# vrths seismic\n";  // the CLI's config.ini
+    RunResult r = runCasePolled(
+        [&](const ProgressCallback& progress) { return runSeismicLoop(cfg, output, progress).result; });
+    r.command = "seismic";  // the loop's case is a chirp case's (metrics.json says seismic)
+    return Result(std::move(r));
 }
 
 py::object design(py::object config, py::object controller, py::kwargs kw) {
@@ -125,6 +175,33 @@ reference   a Python reference instead of the chirp: an object with reference(k,
 
 compare_standard  also runs the standard model (Result.standard) and compares the wheel set
 config, out, controller as for chirp().)") +
+           kRunKwargsDoc)
+              .c_str());
+    m.def("seismic", &seismic, py::arg("config") = py::none(), py::arg("out") = py::none(),
+          py::arg("record") = py::none(), py::arg("partition") = py::none(), py::arg("file") = py::none(),
+          py::arg("frame_file") = py::none(), py::arg("intensity") = py::none(),
+          py::arg("actuator") = py::none(), py::arg("converter_step") = py::none(),
+          py::arg("converter_limit") = py::none(), py::arg("controller") = py::none(),
+          (std::string(R"(Runs the RTHS benchmark's seismic case (`vrths seismic`); returns a Result.
+
+The frame's numerical substructure under the scaled record drives the table,
+the reference structure beside it; the CLI's defaults: controller pi-lead,
+actuator.model benchmark, specimen spring, control.rate_hz 4096, the
+benchmark's sensor noise (each unless given).
+
+record, partition, file, frame_file, intensity, actuator, converter_step,
+converter_limit   the seismic.* keys (record='kobe' is seismic.record = kobe):
+            record el-centro | kobe | morgan-hill | file (file: a CSV t, a_g),
+            partition 1 | 2 | 3 | 4 | file (frame_file: a JSON {M, K, C}),
+            intensity (default 0.4), actuator plant | ideal
+controller  a registered name (default pi-lead)
+config, out as for chirp(); out writes config.ini, timeseries.csv,
+            metrics.json (and results.mat with output_mat=True) as the CLI.
+
+Result.benchmark is metrics.json's {"J1": ..., "J9": ...} (J1 in ms, the
+others in %; None where undefined), Result.seismic its "seismic" object;
+r["x_n_1"], r["x_ref_1"], ... the floors of the substructure and of the
+reference structure (NumPy).)") +
            kRunKwargsDoc)
               .c_str());
     m.def("design", &design, py::arg("config") = py::none(), py::arg("controller") = py::none(),
