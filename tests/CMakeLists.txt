@@ -157,11 +157,15 @@ if(VRTHS_OCTAVE)
   add_test(NAME octave.Toolbox
            COMMAND ${VRTHS_OCTAVE} --no-gui --norc --quiet --eval
                    "addpath('${CMAKE_CURRENT_SOURCE_DIR}/octave'); test_toolbox('$<TARGET_FILE:vrths>', '${CMAKE_CURRENT_BINARY_DIR}/octave_runs')")
+  add_test(NAME octave.Seismic
+           COMMAND ${VRTHS_OCTAVE} --no-gui --norc --quiet --eval
+                   "addpath('${CMAKE_CURRENT_SOURCE_DIR}/octave'); test_seismic_toolbox('$<TARGET_FILE:vrths>', '${CMAKE_CURRENT_BINARY_DIR}/octave_seismic')")
 else()
   add_test(NAME octave.Toolbox COMMAND ${CMAKE_COMMAND} -E false)
-  message(WARNING "octave-cli not found (scripts/install-deps.sh installs it): the test octave.Toolbox fails")
+  add_test(NAME octave.Seismic COMMAND ${CMAKE_COMMAND} -E false)
+  message(WARNING "octave-cli not found (scripts/install-deps.sh installs it): the tests octave.* fail")
 endif()
-set_tests_properties(octave.Toolbox PROPERTIES LABELS octave TIMEOUT 300)
+set_tests_properties(octave.Toolbox octave.Seismic PROPERTIES LABELS octave TIMEOUT 300)
 
 # The fuzz harnesses replayed on their kept corpus and regressions (label
 # fuzz); the fuzz build (-DVRTHS_FUZZ=ON) builds them as libFuzzer binaries.
