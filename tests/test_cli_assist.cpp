@@ -193,7 +193,8 @@ TEST(CliManual, ManPageListsEveryCommandOptionAndKey) {
         if (!line.empty() && (line[0] == '.' || line[0] == '\''))
             EXPECT_TRUE(line.rfind(".TH", 0) == 0 || line.rfind(".SH", 0) == 0 || line.rfind(".TP", 0) == 0 ||
                         line.rfind(".B", 0) == 0 || line.rfind(".PP", 0) == 0 || line.rfind(".RI", 0) == 0 ||
-                        line.rfind(".I ", 0) == 0 || line.rfind(".br", 0) == 0 || line.rfind(".\\\"", 0) == 0)
+                        line.rfind(".I ", 0) == 0 || line.rfind(".br", 0) == 0 ||
+                        line.rfind(".\\\"", 0) == 0 || line == ".nf" || line == ".fi")
                 << line;
 }
 

@@ -206,6 +206,51 @@ TEST(Config, ACommandsHelpShowsTheDefaultsItRunsWith) {
     EXPECT_EQ(parse({"chirp"}).config.getString("engine"), "simbody");
 }
 
+TEST(Config, SeismicHelpSaysWhatItRunsAndWritesWithExamplesThatParse) {
+    // seismic --help named neither the shorthands' values nor its files'
+    // contents, and had no example; its own sections came after [car].
+    declareAllParameters();
+    const std::string h = helpText("seismic");
+    const auto optionLine = [&h](const std::string& option) {
+        const size_t at = h.find("  --" + option + " ");
+        return at == std::string::npos ? std::string() : h.substr(at, h.find("\n  --", at + 1) - at);
+    };
+    EXPECT_NE(optionLine("record").find("(el-centro|kobe|morgan-hill|file), default el-centro"),
+              std::string::npos)
+        << optionLine("record");
+    EXPECT_NE(optionLine("partition").find("(1|2|3|4|file), default 1"), std::string::npos)
+        << optionLine("partition");
+    for (const char* word :
+         {"config.ini", "timeseries.csv", "metrics.json", "results.mat", "x_n_1", "x_ref_1", "f_frame",
+          "\"benchmark\": J1 (ms)", "J2-J9 (%)", "Exit status", "vrths.seismic"})
+        EXPECT_NE(h.find(word), std::string::npos) << word;
+    // The benchmark's own sections first, the Eq. 13 table's named only.
+    const std::vector<size_t> order{h.find("\n[seismic]:"), h.find("\n[spring]:"), h.find("\n[benchmark]:"),
+                                    h.find("\n[pi_lead]:"), h.find("also read"),   h.find("  [table]")};
+    for (size_t i = 0; i < order.size(); ++i) EXPECT_NE(order[i], std::string::npos) << i;
+    EXPECT_TRUE(std::is_sorted(order.begin(), order.end()));
+    EXPECT_EQ(h.find("--table.kp"), std::string::npos);
+    // Every example is a command line vrths takes, with the values it says.
+    std::vector<std::vector<std::string>> examples;
+    std::istringstream lines(h);
+    for (std::string line; std::getline(lines, line);)
+        if (line.rfind("  vrths seismic ", 0) == 0) examples.push_back(split(trim(line), ' '));
+    ASSERT_GE(examples.size(), 3u);
+    for (auto& args : examples) {
+        args.erase(args.begin());  // "vrths"
+        std::string text;
+        for (const auto& a : args) text += a + " ";
+        EXPECT_EQ(errorOf(args), "") << text;
+        const CommandLine cl = parse(args);
+        for (size_t i = 1; i + 1 < args.size(); i += 2) {
+            const std::string name = args[i].substr(2);
+            const std::string key = findParameter(name) ? name : "seismic." + name;
+            if (findParameter(key)) EXPECT_EQ(cl.config.getString(key), args[i + 1]) << text;
+        }
+    }
+    EXPECT_EQ(parse({"seismic", "--record", "kobe"}).config.getString("seismic.record"), "kobe");
+}
+
 TEST(Config, ACommandsHelpListsOnlyWhatItReads) {
     // chirp --help listed [link] and [openfresco], tune's --workers said
     // "sweep: ...", every --out listed every command's default.
@@ -215,7 +260,9 @@ TEST(Config, ACommandsHelpListsOnlyWhatItReads) {
         {"vbi", {"chirp", "openfresco", "spread", "sweep", "excite"}},
         {"tune", {"link", "openfresco", "sweep", "excite"}},
         {"serve", {"spread", "sweep", "excite"}},
-        {"sweep", {}}};
+        {"sweep", {}},
+        {"seismic",
+         {"chirp", "link", "openfresco", "spread", "sweep", "excite", "bridge", "train", "irregularity"}}};
     for (const auto& [command, sections] : notRead) {
         const std::string h = helpText(command);
         // The keys it names: as --KEY, and those of its "also read" lines

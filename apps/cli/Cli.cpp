@@ -69,6 +69,8 @@ const std::vector<std::string>& helpSections(const std::string& command) {
         {"excite", {"", "excite", "table"}},
         {"study", {"", "spread"}},
         {"design", {"", "model", "outer", "kalman", "drc", "dob", "preview"}},
+        {"seismic",
+         {"", "seismic", "spring", "benchmark", "pi_lead", "actuator", "control", "sensors", "output"}},
         {"config", {""}},
     };
     static const std::vector<std::string> none;
@@ -249,8 +251,8 @@ const std::vector<GenericOption>& genericOptionList() {
         {"video", "FILE.mp4", "render: also assemble a video (needs ffmpeg)"},
         {"render", "", "chirp, vbi: render the animation frames (RUN/frames) right after the run"},
         {"signal", "chirp|multisine|prbs", "excite: the excitation signal (default chirp; excite.* keys)"},
-        {"record", "NAME", "seismic: the ground motion, --seismic.record NAME"},
-        {"partition", "CASE", "seismic: the partitioning case, --seismic.partition CASE"},
+        {"record", "NAME", "seismic: the ground motion, the key seismic.record"},
+        {"partition", "CASE", "seismic: the frame's partitioning case, the key seismic.partition"},
         {"data", "FILE.csv",
          "identify: the recording (a CSV with a header row; vrths's timeseries.csv names)"},
         {"columns", "q=NAME,...",
@@ -281,6 +283,11 @@ std::string optionText(const GenericOption& o, const CommandSpec* command) {
     for (const auto& [name, text] : o.own)
         if (name == command->name) return text;
     if (std::string(o.name) == "out") return "output directory (default runs/" + command->name + ")";
+    if (const ParamSpec* key = findParameter(command->name + "." + o.name)) {  // a shorthand of the key
+        std::string text = o.help.substr(o.help.find(": ") + 2) + " (";
+        for (size_t i = 0; i < key->choices.size(); ++i) text += (i ? "|" : "") + key->choices[i];
+        return text + "), default " + key->defaultValue;
+    }
     const size_t colon = o.help.find(": ");
     if (colon == std::string::npos) return o.help;
     for (const std::string& piece : split(o.help.substr(0, colon), ','))
@@ -626,7 +633,7 @@ std::string helpText(const std::string& command) {
     }
     os << "usage: vrths " << command << " [options]\n"
        << spec->help << "\n\n"
-       << genericOptions(spec) << "\n";
+       << (spec->details.empty() ? "" : spec->details + "\n") << genericOptions(spec) << "\n";
     std::vector<std::pair<std::string, std::string>> brief;
     const auto groups = parameterGroups(spec, &brief);
     if (!groups.empty()) os << "parameters (every key also as `key = value` in --config FILE):\n\n";

@@ -80,7 +80,9 @@ struct CommandLine {
 /// reads (null: none), the function that runs it (returns the exit status)
 /// and the command's own defaults (null: the keys' declared ones):
 /// parseCommandLine applies them to the configuration, and the command's
-/// --help shows them, so the two cannot differ.
+/// --help shows them, so the two cannot differ. `details` (optional): what
+/// the command runs, the files it writes and examples, printed by its
+/// --help under the one-line help and in the man page.
 struct CommandSpec {
     std::string name;
     std::string help;
@@ -88,6 +90,7 @@ struct CommandSpec {
     std::function<bool(const std::string& key)> reads;
     std::function<ExitStatus(const CommandLine& cl, int argc, char** argv)> run;
     Config (*defaults)(Config cfg, const std::set<std::string>& given) = nullptr;
+    std::string details = {};
 };
 
 /// The command table (Commands.cpp), in the order `vrths help` lists it.

@@ -57,6 +57,35 @@ bool designReads(const std::string& key) {
     return true;
 }
 
+/// `vrths seismic --help`'s text beside its one-line help.
+const char* const kSeismicDetails =
+    "The vRTHS benchmark (Silva et al., MSSP 2020; docs/MODEL.md sections 17-18): a three-storey frame\n"
+    "under a ground motion (seismic.record) times seismic.intensity, part of floor 1 a physical specimen\n"
+    "(spring.*) on one actuator (benchmark.*). The frame's numerical substructure (seismic.partition)\n"
+    "gives the table its target, its floor 1, and takes the specimen's measured force one sample later;\n"
+    "the whole frame, the reference structure, is solved beside it. seismic.actuator = plant (default):\n"
+    "the controller, actuator, specimen and engine in the sampled loop at control.rate_hz, with the A/D\n"
+    "and D/A converters (seismic.converter_*) around the controller; ideal: the specimen follows floor 1\n"
+    "exactly (no plant, controller or sensors; J4-J9 are then what the force's delay alone costs).\n"
+    "\n"
+    "writes, in --out DIR (docs/OUTPUTS.md, the seismic case):\n"
+    "  config.ini      the run's keys\n"
+    "  timeseries.csv  a row per sample: the loop's columns (t, x_ref the target, x_table, x_table_meas,\n"
+    "                  F_actuator_meas, u_cmd, ...), a_g, f_frame (the force the substructure takes),\n"
+    "                  x_n_1..x_n_3 (the substructure's floors), x_ref_1..x_ref_3 (the reference's), the\n"
+    "                  controller's signals; ideal: t, a_g, x_target, x_m, f_e, x_n_1.., x_ref_1..\n"
+    "  metrics.json    \"benchmark\": J1 (ms) and J2-J9 (%), unrounded; \"seismic\": the case; the floors'\n"
+    "                  peaks peak_x_n_1.., peak_x_ref_1..; plant: also the run's tracking fields\n"
+    "  results.mat     with --output.mat on: all of it for MATLAB/Octave (apps/matlab: vrths_run)\n"
+    "and prints J1-J9. Exit status 0 ok, 2 bad input (nothing written), 3 stopped by an interlock (the\n"
+    "samples so far kept), 130/143 interrupted. Python: vrths.seismic (docs/PYTHON.md).\n"
+    "\n"
+    "examples:\n"
+    "  vrths seismic --record el-centro --partition 1 --controller pi-lead\n"
+    "  vrths seismic --record kobe --partition 3 --seismic.actuator ideal --out runs/kobe-ideal\n"
+    "  vrths seismic --record file --seismic.file record.csv --seismic.intensity 1 --engine reference\n"
+    "  vrths seismic --partition file --seismic.frame_file frame.json --actuator.model eq13\n";
+
 }  // namespace
 
 const std::vector<CommandSpec>& commands() {
@@ -151,7 +180,8 @@ const std::vector<CommandSpec>& commands() {
              return !vbiOnly(k) && !chirpOnly(k) && !robustnessOnly(k) && !sweepOnly(k) && !exciteOnly(k) &&
                     linkless(k);
          },
-         [](const CommandLine& cl, int, char**) { return seismicCommand(cl); }, withSeismicDefaults},
+         [](const CommandLine& cl, int, char**) { return seismicCommand(cl); }, withSeismicDefaults,
+         kSeismicDetails},
         {"bench",
          "performance: whole runs, real-time factors, per-sample controller and bridge cost, a run paced at "
          "the wall clock and its latency histogram (--out DIR: latency.png/.svg; --json FILE)",

@@ -137,6 +137,7 @@ std::string manPage() {
         for (const auto& d : docs)
             if (!d.isKey) generic.push_back(d.name);
         os << ".TP\n.B " << c.name << "\n" << roff(c.help) << "\n";
+        if (!c.details.empty()) os << ".br\n.nf\n" << roff(c.details) << ".fi\n";
         os << ".br\n" << roff("options: " + joined(generic, "--")) << "\n";
         if (const std::string sections = keySections(docs); !sections.empty())
             os << ".br\n" << roff("keys: " + sections) << "\n";
