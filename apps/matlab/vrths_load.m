@@ -9,8 +9,11 @@ function r = vrths_load(path)
 %   names in file order), r.units (column -> unit text), r.metrics
 %   (metrics.json as a struct), r.config (every key, '.' written '_':
 %   r.config.table_kp), and for vbi --compare-standard r.standard (the
-%   standard model's columns). A sweep (r.kind = 'sweep'): each column of
-%   results.csv as a column vector, one row per case (text columns as cells).
+%   standard model's columns). A seismic run: its criteria in
+%   r.metrics.benchmark (J1 .. J9), its case in r.metrics.seismic, the
+%   floors as r.x_n_1 .. and r.x_ref_1 ... A sweep (r.kind = 'sweep'):
+%   each column of results.csv as a column vector, one row per case (text
+%   columns as cells).
 %   The MAT-file is written by runs with output.mat = on (vrths_run sets
 %   it); docs/OUTPUTS.md describes it and the name mapping.
 %

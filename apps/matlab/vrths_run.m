@@ -5,10 +5,14 @@ function r = vrths_run(command, varargin)
 %                 'chirp.duration', 5);
 %   plot(r.t, r.x_ref, r.t, r.x_table); r.metrics.J2_nrms_percent
 %
+%   s = vrths_run('seismic', 'record', 'el-centro', 'partition', 1);
+%   s.metrics.benchmark.J2, plot(s.t, s.x_ref_1, s.t, s.x_n_1)
+%
 %   COMMAND is a vrths command that writes a run directory or a sweep's:
-%   chirp, vbi, excite, sweep. Each name-value pair becomes an option of
-%   the command line: a dotted key ('table.kp', 0.3 -> --table.kp 0.3) or
-%   any option of the command ('study', 'my.ini' -> --study my.ini).
+%   chirp, vbi, excite, seismic, sweep. Each name-value pair becomes an
+%   option of the command line: a dotted key ('table.kp', 0.3 ->
+%   --table.kp 0.3) or any option of the command ('study', 'my.ini' ->
+%   --study my.ini; seismic's 'record', 'partition').
 %   Values: numbers (exactly, %.17g; a vector becomes a comma list),
 %   text, and true/false, which are on/off for a key and, for the options
 %   that take no value (compare-standard, isolate, render), the option
@@ -22,9 +26,10 @@ function r = vrths_run(command, varargin)
 %   vrths_run adds --output.mat on, runs the program and returns
 %   vrths_load(out): the time series as column vectors named as in
 %   timeseries.csv, and the structs metrics, config and units (a sweep: the
-%   columns of results.csv). Exit status 3 (an interlock stopped the run,
-%   its data kept) returns the results with a warning; any other failure
-%   is an error quoting what vrths printed.
+%   columns of results.csv; seismic: its J1-J9 in metrics.benchmark, the
+%   floors x_n_1.. and x_ref_1.. among the columns). Exit status 3 (an
+%   interlock stopped the run, its data kept) returns the results with a
+%   warning; any other failure is an error quoting what vrths printed.
 %
 %   See also VRTHS_LOAD, VRTHS_PLOT_EXAMPLE.
 
