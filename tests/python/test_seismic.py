@@ -3,6 +3,12 @@
 against the criteria's definitions, and the reference structure against a solution of
 the frame's equation computed here from the shipped partition matrices."""
 import json
+import os
+import signal
+import subprocess
+import sys
+import textwrap
+import time
 
 import numpy as np
 import pytest
@@ -165,3 +171,29 @@ def test_seismic_refuses_what_the_cli_refuses(tmp_path):
     with pytest.raises(TypeError, match="registered name"):
         vrths.seismic(controller=lambda x_ref, y: 0.0)
     assert not (tmp_path / "a").exists() and not (tmp_path / "b").exists()
+
+
+def test_ctrl_c_stops_the_loop_as_interrupted_and_the_next_run_is_not_stopped(tmp_path):
+    script = textwrap.dedent("""
+        import vrths
+        print("ready", flush=True)
+        r = vrths.seismic(engine="reference", out=%r, **{"reference.substeps": 200})  # minutes of wall time
+        print(r.status, r.stop["reason"] if r.stop else "", r.series.rows, flush=True)
+        r = vrths.seismic(engine="reference", actuator="ideal", record="kobe")
+        print(r.status, flush=True)
+    """ % str(tmp_path / "run"))
+    # SIGINT's default in the child whatever this process inherited (a background job's is ignored)
+    p = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                         env=os.environ | {"PYTHONPATH": os.pathsep.join(sys.path)},
+                         preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+    assert p.stdout.readline().strip() == "ready"
+    time.sleep(1.0)
+    p.send_signal(signal.SIGINT)
+    first = p.stdout.readline().split()
+    second = p.stdout.readline().strip()
+    _, err = p.communicate(timeout=120)
+    assert p.returncode == 0, err
+    assert first[:2] == ["interrupted", "SIGINT"] and 0 < int(first[2]) < 168674, first
+    assert second == "ok"
+    m = load_metrics(tmp_path / "run")  # the samples so far written, their criteria with them
+    assert m["status"] == "interrupted" and set(m["benchmark"]) == {f"J{j}" for j in range(1, 10)}
