@@ -231,6 +231,10 @@ TEST(MatFile, UnitsOfColumnsByName) {
                                                           {"x_ff", "m"},
                                                           {"a_mass3_meas", "m/s^2"},
                                                           {"p_load_meas", "Pa"},
+                                                          {"f_e", "N"},
+                                                          {"f_frame", "N"},
+                                                          {"a_g", "m/s^2"},
+                                                          {"x_n_2", "m"},
                                                           {"my_signal", ""}})
         EXPECT_EQ(columnUnit(c), u) << c;
 }
