@@ -1,7 +1,7 @@
 // The Python module vrths: the run API (apps/runs), the reports
 // (apps/reports) and the identification (apps/identify) for scripts and
-// notebooks. Configurations by dotted key, chirp/vbi runs with their time
-// series as NumPy arrays and metrics as dicts, the design report, the
+// notebooks. Configurations by dotted key, chirp/vbi/seismic runs with their
+// time series as NumPy arrays and metrics as dicts, the design report, the
 // robustness study, sweeps on a thread pool, every other command of the CLI
 // as a call of the same library functions (excite, identify, tune, track,
 // study, bench, controllers: the CLI's options as keywords, its defaults,
