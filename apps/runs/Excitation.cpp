@@ -4,6 +4,8 @@
 #include <cmath>
 #include <random>
 
+#include "TableMetrics.h"
+
 namespace vrths {
 
 namespace {
@@ -98,34 +100,6 @@ std::vector<double> excitationSamples(ExcitationKind kind, const ExcitationParam
     return x;
 }
 
-namespace {
-
-/// The excitation as a reference source of `tables` tables: x_e[k] at
-/// sample k (the last value beyond the end) for every table (table = 0) or
-/// for table `table` (1-based) alone, 0 for the others.
-class ExcitationReference : public ReferenceSource {
-public:
-    ExcitationReference(std::vector<double> samples, size_t tables, long table)
-        : m_samples(std::move(samples)), m_tables(tables), m_table(table) {}
-    double reference(long k, double, const Measurement&) override { return driven(0) ? at(k) : 0.0; }
-    size_t channels() const override { return m_tables; }
-    void references(long k, double, const Measurement*, double* xr) override {
-        const double x = at(k);
-        for (size_t j = 0; j < m_tables; ++j) xr[j] = driven(j) ? x : 0.0;
-    }
-
-private:
-    bool driven(size_t j) const { return m_table == 0 || size_t(m_table) == j + 1; }
-    double at(long k) const {
-        return m_samples.empty() ? 0.0 : m_samples[size_t(std::clamp(k, 0L, long(m_samples.size()) - 1))];
-    }
-    std::vector<double> m_samples;
-    size_t m_tables;
-    long m_table;
-};
-
-}  // namespace
-
 Config excitationCaseConfig(const Config& cfg) {
     const ExcitationParams p = ExcitationParams::fromConfig(cfg);  // validates the excite.* keys first
     const int tables = PlantParams::fromConfig(cfg).numTables();
@@ -148,9 +122,12 @@ RunResult runExcitation(const Config& cfg, ExcitationKind kind, const RunOutput&
                         const ProgressCallback& progress) {
     const ExcitationParams p = ExcitationParams::fromConfig(cfg);
     const Case c = Case::chirp(excitationCaseConfig(cfg));
-    ExcitationReference reference(excitationSamples(kind, p, c.lastSample() + 1, c.engine().samplePeriod(),
-                                                    static_cast<unsigned long>(cfg.getInt("run.seed"))),
-                                  size_t(c.plant().numTables()), p.table);
+    const std::vector<double> x = excitationSamples(kind, p, c.lastSample() + 1, c.engine().samplePeriod(),
+                                                    static_cast<unsigned long>(cfg.getInt("run.seed")));
+    // x_e[k] at sample k, the last value beyond the end.
+    DrivenTables reference(
+        [&x](long k, double) { return x.empty() ? 0.0 : x[size_t(std::clamp(k, 0L, long(x.size()) - 1))]; },
+        size_t(c.plant().numTables()), p.table);
     RunHooks hooks;
     hooks.reference = &reference;
     hooks.referenceName = std::string("excite:") + excitationName(kind);

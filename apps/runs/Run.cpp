@@ -514,7 +514,8 @@ LoopResult Case::runLoop(VbiModel model, const PlantParams& simulated, CsvStream
     // simulated specimen's: its interface force uses the simulated masses).
     std::unique_ptr<ReferenceSource> own;
     if (m_command == CaseCommand::Chirp && !hooks.reference)
-        own = std::make_unique<TablesChirp>(m_chirp, N);
+        own = std::make_unique<DrivenTables>([chirp = m_chirp](long, double t) { return chirp.at(t); }, N,
+                                             m_chirp.table);
     else if (model == VbiModel::Standard)
         own = std::make_unique<StandardTrack>(N);
     else if (m_command == CaseCommand::Vbi && (model == VbiModel::StandardSampled || !hooks.substructure))
@@ -560,108 +561,6 @@ void syncToDisk(const std::string& path) {
     ::fsync(fd);
     ::close(fd);
 }
-
-/// A run evaluated window by window (metrics.window; docs/OUTPUTS.md and
-/// MODEL.md section 9): each window's criteria, and for the whole run the
-/// peaks of the columns and (chirp) each tracked table's J2 and J3 merged
-/// from the windows, what a run with metrics.keep_series = off reports.
-class RunWindows {
-public:
-    /// tracked: the tables evaluated (0-based; a chirp with chirp.table = i: i - 1 alone).
-    RunWindows(bool tracking, LoopColumns columns, std::vector<int> tracked, double Ts, double maxLag)
-        : m_tracking(tracking),
-          m_columns(std::move(columns)),
-          m_tracked(std::move(tracked)),
-          m_merged(m_tracked.size()),
-          m_Ts(Ts),
-          m_maxLag(maxLag) {}
-
-    /// Rows first..first+count-1 of ts, the next window of the run.
-    void add(const TimeSeries& ts, size_t first, size_t count) {
-        const auto column = [&](const std::string& name) {
-            const int c = ts.column(name);
-            std::vector<double> x(count);
-            for (size_t i = 0; i < count; ++i) x[i] = ts.at(first + i, c);
-            return x;
-        };
-        for (size_t c = 0; c < ts.columns().size(); ++c) {
-            double& peak = m_peaks[ts.columns()[c]];
-            for (size_t i = 0; i < count; ++i) peak = std::max(peak, std::abs(ts.at(first + i, int(c))));
-        }
-        nlohmann::ordered_json w;
-        w["t_start_s"] = ts.at(first, 0);
-        w["t_end_s"] = ts.at(first + count - 1, 0);
-        w["samples"] = long(count);
-        std::vector<std::vector<double>> xm, xd;
-        for (size_t i = 0; i < m_tracked.size(); ++i) {
-            xm.push_back(column(m_columns.table("x_table", size_t(m_tracked[i]))));
-            if (!m_tracking) continue;
-            xd.push_back(column(m_columns.table("x_ref", size_t(m_tracked[i]))));
-            m_merged[i].add(xm[i], xd[i]);
-        }
-        if (count < 2) return;  // a run's last sample alone (k = repeat * T / Ts) is no window
-        nlohmann::ordered_json tables = nlohmann::ordered_json::array();
-        WorstTracking worst;
-        for (size_t i = 0; i < m_tracked.size(); ++i) {
-            nlohmann::ordered_json o;
-            if (m_columns.numbered) o["table"] = m_tracked[i] + 1;
-            if (m_tracking) {
-                const double J1 = delayJ1(xm[i], xd[i], m_Ts, m_maxLag), J2 = nrmsJ2(xm[i], xd[i]);
-                const double J3 = peakJ3(xm[i], xd[i]);
-                o["J1_delay_ms"] = J1;
-                o["J2_nrms_percent"] = J2;
-                o["J3_peak_percent"] = J3;
-                o["mean_x_table_m"] = mean(xm[i]);
-                o["mean_x_ref_m"] = mean(xd[i]);
-                std::vector<double> e(count);
-                for (size_t k = 0; k < count; ++k) e[k] = xm[i][k] - xd[i][k];
-                o["mean_error_m"] = mean(e);
-                worst.add(m_tracked[i], J1, J2, J3);
-            } else {
-                o["mean_x_table_m"] = mean(xm[i]);
-                o["max_abs_x_table_m"] = maxAbs(xm[i]);
-            }
-            tables.push_back(o);
-        }
-        if (!m_columns.numbered) {
-            w.update(tables[0]);  // the one table's criteria are the window's own
-        } else {
-            if (m_tracking) {
-                w["J1_delay_ms"] = worst.J1;
-                w["J2_nrms_percent"] = worst.J2;
-                w["J3_peak_percent"] = worst.J3;
-            }
-            w["tables"] = tables;
-        }
-        m_windows.push_back(std::move(w));
-    }
-
-    const nlohmann::ordered_json& windows() const { return m_windows; }
-    bool has(const std::string& column) const { return m_peaks.count(column) != 0; }
-    /// max |column| over every row seen (0 for a column never seen).
-    double peak(const std::string& column) const {
-        const auto it = m_peaks.find(column);
-        return it == m_peaks.end() ? 0.0 : it->second;
-    }
-    /// The tracked tables (0-based) and J2, J3 of the i-th over every row:
-    /// the windows merged (models/Metrics.h).
-    const std::vector<int>& tracked() const { return m_tracked; }
-    double J2(size_t i = 0) const { return m_merged[i].J2(); }
-    double J3(size_t i = 0) const { return m_merged[i].J3(); }
-
-private:
-    static double mean(const std::vector<double>& x) {
-        return std::accumulate(x.begin(), x.end(), 0.0) / double(x.size());
-    }
-
-    bool m_tracking;
-    LoopColumns m_columns;
-    std::vector<int> m_tracked;
-    std::vector<WindowedTracking> m_merged;
-    double m_Ts, m_maxLag;
-    std::map<std::string, double> m_peaks;
-    nlohmann::ordered_json m_windows = nlohmann::ordered_json::array();
-};
 
 /// The command's RMS [m] and peak rate [m/s] as recorded (u_cmd; with
 /// several tables the worst table's).
@@ -852,18 +751,10 @@ struct CaseExecution {
         if (!signalAnswered && interruptSignal() != 0) throw MetricsInterrupted{};
     }
 
-    // Without the series (metrics.keep_series = off) the peaks come from the
-    // windows; they are the same numbers. Every column is there in process;
-    // another substructure (hooks.substructure) may record fewer of the bridge's.
-    PeakOf peakOf(const TimeSeries& ts) const {
-        return [this, &ts](const std::string& column) {
-            return c.m_keepSeries ? maxAbs(ts.get(column)) : windows.peak(column);
-        };
-    }
-    HasColumn hasOf(const TimeSeries& ts) const {
-        return [this, &ts](const std::string& column) {
-            return c.m_keepSeries ? ts.column(column) >= 0 : windows.has(column);
-        };
+    /// What a run's metrics read: without the series (metrics.keep_series =
+    /// off) the windows.
+    RunRecord record(const LoopResult& run) const {
+        return {specimen, columns, tables, Ts, c.m_maxLag, run.series, windows, c.m_keepSeries, run.samples};
     }
 
     /// The FEI over the chirp's band (docs/MODEL.md section 9) of x_table
@@ -887,65 +778,9 @@ struct CaseExecution {
         }
     }
 
-    /// A chirp run whose rows were evaluated window by window and are gone:
-    /// what merges from windows is given for the whole run, J1, FEI, TI and
-    /// the coupling (which need the whole signals) per window only.
-    void windowedChirpMetrics(JsonObject& m, const LoopResult& run) const {
-        if (run.samples < 2) return;
-        const PeakOf peak = peakOf(run.series);
-        if (!columns.numbered) {
-            m.set("J2_nrms_percent", windows.J2()).set("J3_peak_percent", windows.J3());
-            m.set("max_abs_x_ref", peak("x_ref")).set("max_abs_x_table", peak("x_table"));
-            m.set("max_abs_p_load", peak("p_load"));
-            return;
-        }
-        addBodyPeaks(m, specimen, peak);
-        addTablePeaks(m, columns, tables, peak);
-        nlohmann::ordered_json per = nlohmann::ordered_json::array();
-        WorstTracking worst;
-        for (size_t i = 0; i < windows.tracked().size(); ++i) {
-            JsonObject o;
-            o.set("table", windows.tracked()[i] + 1);
-            o.set("J2_nrms_percent", windows.J2(i)).set("J3_peak_percent", windows.J3(i));
-            worst.add(windows.tracked()[i], -HUGE_VAL, windows.J2(i), windows.J3(i));
-            per.push_back(o.json());
-        }
-        m.set("J2_nrms_percent", worst.J2).set("J3_peak_percent", worst.J3);
-        m.set("worst_table", worst.table + 1).set("tables_tracking", per);
-        m.set("max_abs_x_ref", peak(columns.table("x_ref", size_t(worst.table))));
-        m.set("max_abs_x_table", peak(columns.table("x_table", size_t(worst.table))));
-    }
-
-    void chirpMetrics(JsonObject& m, const LoopResult& run) const {
-        if (!c.m_keepSeries) return windowedChirpMetrics(m, run);
-        const TimeSeries& ts = run.series;
-        const auto fei = [&](JsonObject& to, const std::vector<double>& xm, const std::vector<double>& xd) {
-            addFei(to, xm, xd, run);
-        };
-        if (columns.numbered) {
-            checkpoint();
-            return addTablesChirpMetrics(m, ts, specimen, columns, tables, c.m_chirp, Ts, c.m_maxLag, fei);
-        }
-        const TrackingErrors e = trackingErrors(ts, Ts, c.m_maxLag);
-        checkpoint();
-        if (ts.rows() < 2) return;
-        const auto xm = ts.get("x_table"), xd = ts.get("x_ref");
-        m.set("J1_delay_ms", e.J1).set("J2_nrms_percent", e.J2).set("J3_peak_percent", e.J3);
-        fei(m, xm, xd);
-        checkpoint();
-        m.set("tracking_indicator_m2", trackingIndicator(xm, xd));
-        m.set("max_abs_x_ref", maxAbs(xd)).set("max_abs_x_table", maxAbs(xm));
-        m.set("max_abs_p_load", maxAbs(ts.get("p_load")));
-        // J2 and J3 of a step measure its transient against a jump (docs/MODEL.md section 9).
-        if (c.m_chirp.signal == ChirpSignal::Step)
-            m.set("step", stepJson(stepResponseToReference(xm, xd, Ts)));
-    }
-
     void vbiMetrics(JsonObject& m, const LoopResult& run) const {
         addVbiCaseFields(m, c);
-        if (run.samples >= 2)
-            addVbiPeaks(m, specimen, columns, tables, c.m_vbi.bridge.numSpans(), peakOf(run.series),
-                        hasOf(run.series));
+        if (run.samples >= 2) addVbiPeaks(m, record(run), c.m_vbi.bridge.numSpans());
     }
 
     /// The standard model's run beside the case's and the errors of the
@@ -956,13 +791,12 @@ struct CaseExecution {
         result.standard = std::make_shared<LoopResult>(runStreamed(
             VbiModel::Standard, dir + "/standard/timeseries.csv", "vbi standard/" + c.m_engine.engine));
         const LoopResult& standard = *result.standard;
-        const TimeSeries& ts = result.run.series;
         if (standard.stats.status == RunStatus::Interrupted) signalAnswered = true;
         JsonObject s;
         s.set("status", statusName(standard.stats.status));
         addStopRecord(s, standard.stop);
-        if (standard.stats.status == RunStatus::Ok && standard.series.rows() == ts.rows()) {
-            addStandardComparison(m, s, ts, standard.series, specimen, columns, tables, Ts, c.m_maxLag);
+        if (standard.stats.status == RunStatus::Ok && standard.series.rows() == result.run.series.rows()) {
+            addStandardComparison(m, s, record(result.run), standard.series);
         } else {
             s.set("message", standard.stats.message);
             // The comparison is incomplete: the run's status says why.
@@ -1049,7 +883,9 @@ struct CaseExecution {
         try {
             checkpoint();
             if (c.m_command == CaseCommand::Chirp) {
-                chirpMetrics(m, run);
+                addChirpMetrics(m, record(run), c.m_chirp,
+                                [&](JsonObject& to, const std::vector<double>& xm,
+                                    const std::vector<double>& xd) { addFei(to, xm, xd, run); });
             } else {
                 vbiMetrics(m, run);
                 checkpoint();  // before the comparison's run
