@@ -261,22 +261,20 @@ std::string longRunKey(const Config& c, CaseCommand command, const PlantParams& 
             parseRealList(key, atDefault ? spec->defaultValue : c.getString(key));
         return std::accumulate(values.begin(), values.end(), 0.0);
     };
-    std::vector<std::pair<std::string, bool>> keys;  // key, whether the rows grow with its inverse
+    std::vector<std::string> keys;
     if (command == CaseCommand::Chirp) {
-        keys = {{"chirp.duration", false}, {"chirp.repeat", false}};
+        keys = {"chirp.duration", "chirp.repeat"};
     } else {
-        if (plant.isCar()) keys = {{"car.half_bogie_spacing", false}, {"car.half_wheelbase", false}};
-        if (c.getString("train") != "off")
-            for (const char* key : {"train.cars", "train.car_length"}) keys.push_back({key, false});
-        for (const char* key : {"bridge.spans", "run.approach", "run.lead_out"}) keys.push_back({key, false});
-        keys.push_back({"run.speed_kmh", true});
+        if (plant.isCar()) keys = {"car.half_bogie_spacing", "car.half_wheelbase"};
+        if (c.getString("train") != "off") keys.insert(keys.end(), {"train.cars", "train.car_length"});
+        keys.insert(keys.end(), {"bridge.spans", "run.approach", "run.lead_out", "run.speed_kmh"});
     }
-    keys.push_back({"control.rate_hz", false});
-    std::string worst = keys.front().first;
+    keys.push_back("control.rate_hz");
+    std::string worst = keys.front();
     double worstRatio = -1;
-    for (const auto& [key, inverse] : keys) {
+    for (const std::string& key : keys) {
         const double value = number(key, false), fallback = number(key, true);
-        const double ratio = inverse ? fallback / value : value / fallback;
+        const double ratio = key == "run.speed_kmh" ? fallback / value : value / fallback;
         if (ratio > worstRatio || std::isnan(ratio)) {
             worst = key;
             worstRatio = std::isnan(ratio) ? INFINITY : ratio;
@@ -458,24 +456,6 @@ std::unique_ptr<MultiChannelController> noneOnTables(size_t tables) {
     return std::make_unique<DecentralizedController>(std::move(laws));
 }
 
-LoopResult collectLoop(SampledLoop& loop, EngineStats stats, const WallClockPacer* pacer) {
-    if (loop.refusal()) std::rethrow_exception(loop.refusal());  // a signal's name: bad input, no row
-    loop.endWindows();
-    LoopResult r;
-    r.series = loop.series();
-    r.samples = loop.samples();
-    r.stats = std::move(stats);
-    r.stop = loop.stop();
-    r.saturated = loop.valveSaturatedSamples();
-    r.dropped = loop.droppedSamples();
-    r.overruns = loop.overruns();
-    if (pacer) {
-        r.realtime = pacer->metrics();
-        r.realtimeRefusals = pacer->outcome().refusals;
-    }
-    return r;
-}
-
 }  // namespace
 
 LoopColumns specimenColumns(const SpecimenDescription& specimen) {
@@ -497,52 +477,6 @@ std::unique_ptr<MultiChannelController> Case::tablesLaw(VbiModel model, bool num
     if (numbered) return makeTablesController();
     single = makeController();  // the one table's law, its signals unnumbered
     return std::make_unique<DecentralizedController>(*single);
-}
-
-LoopResult Case::runLoop(VbiModel model, const PlantParams& simulated, CsvStream* stream,
-                         const std::function<void(long, double)>& progress, const RunHooks& hooks,
-                         const SampledLoop::WindowCallback& onWindow, bool paced) const {
-    // Made here, in the thread that runs the loop: realtime.priority applies to it.
-    std::unique_ptr<WallClockPacer> pacer;
-    if (paced) pacer = std::make_unique<WallClockPacer>(m_engine.samplePeriod(), m_realtime);
-    const size_t N = size_t(simulated.numTables());
-    const LoopColumns columns = specimenColumns(describeSpecimen(simulated));
-    std::unique_ptr<Controller> single;  // nominal design, fresh state
-    const std::unique_ptr<MultiChannelController> law = tablesLaw(model, columns.numbered, hooks, single);
-    // The tables' references: the chirp (or the caller's), the standard
-    // model's track, or the bridge substructure (the caller's, or the
-    // simulated specimen's: its interface force uses the simulated masses).
-    std::unique_ptr<ReferenceSource> own;
-    if (m_command == CaseCommand::Chirp && !hooks.reference)
-        own = std::make_unique<DrivenTables>([chirp = m_chirp](long, double t) { return chirp.at(t); }, N,
-                                             m_chirp.table);
-    else if (model == VbiModel::Standard)
-        own = std::make_unique<StandardTrack>(N);
-    else if (m_command == CaseCommand::Vbi && (model == VbiModel::StandardSampled || !hooks.substructure))
-        own = std::make_unique<VbiSubstructure>(m_vbi.bridge, m_vbi.vbi, simulated, m_vbi.irregularity,
-                                                m_engine.samplePeriod());
-    // Case::run admits a reference to a chirp case only, a substructure to a vbi case only.
-    ReferenceSource* reference = own ? own.get() : hooks.reference ? hooks.reference : hooks.substructure;
-    // The standard models have ideal sensors; the continuous one has no
-    // table and so no limits (it is the reference solution); numerical
-    // checks and stop requests stay.
-    SensorParams sensors = m_sensors;
-    if (model != VbiModel::Rths) sensors.noise = false;
-    SampledLoop loop(*law, *reference, sensors, m_seed, columns);
-    if (model == VbiModel::Rths) {
-        loop.setLimits(m_limits);
-        loop.setFaults(m_faults);
-    }
-    loop.streamTo(stream);
-    loop.paceWith(pacer.get());
-    if (progress) loop.progress = progress;
-    if (onWindow) loop.setWindows(m_windowRows, m_keepSeries, onWindow);
-    EngineStats stats = model == VbiModel::Standard
-                            ? runStandardEngine(m_engine, simulated, m_vbi, loop, m_lastSample)
-                        : model == VbiModel::StandardSampled
-                            ? runSampledStandardEngine(m_engine, simulated, loop, m_lastSample)
-                            : runEngine(m_engine, simulated, loop, m_lastSample);
-    return collectLoop(loop, std::move(stats), pacer.get());
 }
 
 namespace {
@@ -635,37 +569,7 @@ void addEngineCounts(JsonObject& m, const FaultParams& faults, const LoopResult&
 
 }  // namespace
 
-RunResult Case::run(const RunOutput& out, const ProgressCallback& progress, const RunHooks& hooks) const {
-    if (hooks.controller && m_model != VbiModel::Rths)
-        throw ConfigError("controller", m_controllerName,
-                          "the standard models have no table controller to replace");
-    if (hooks.reference && m_command != CaseCommand::Chirp)
-        throw ConfigError(
-            "reference", hooks.referenceName,
-            "only a chirp case takes another reference (a vbi case's is the bridge substructure)");
-    // The tables' checks of the hooks, before anything is written.
-    const size_t tables = size_t(m_plant.numTables());
-    if (hooks.controller && tables > 1)
-        throw ConfigError("controller", hooks.controllerName,
-                          "one outside controller cannot run " + std::to_string(tables) + " tables");
-    const auto checkChannels = [&](const ReferenceSource* source, const std::string& name) {
-        if (source && source->channels() != tables)
-            throw ConfigError("specimen", m_cfg->getString("specimen"),
-                              name + " gives " + std::to_string(source->channels()) +
-                                  " table(s) a reference, the plant has " + std::to_string(tables));
-    };
-    checkChannels(hooks.reference, hooks.referenceName);
-    if (hooks.substructure && (m_command != CaseCommand::Vbi || m_model != VbiModel::Rths || m_compare))
-        throw ConfigError("controller", m_controllerName,
-                          "another substructure drives a vbi case's table controller only, without the "
-                          "comparison");
-    checkChannels(hooks.substructure, "the substructure");
-    return execute(m_plant, &out, progress, hooks);
-}
-
-RunResult Case::runOn(const PlantParams& simulated) const { return execute(simulated, nullptr, {}, {}); }
-
-/// One run of a case (Case::execute), one job per member: the inputs
+/// One run of a case (Case::run, runOn), one job per member: the inputs
 /// written, the loops streamed to their files, the metrics of each command,
 /// the comparison with the standard model, and the outputs committed.
 struct CaseExecution {
@@ -701,13 +605,76 @@ struct CaseExecution {
             writeFileAtomically(dir + "/track_profile.csv", trackProfileCsv(trackProfileOf(*c.m_cfg)));
     }
 
-    LoopResult runStreamed(VbiModel model, const std::string& csvPath, const std::string& label,
-                           const SampledLoop::WindowCallback& onWindow = {}, bool paced = false) {
+    /// One loop on the tables: the case's own (own: its windows and, with
+    /// realtime = on, its pacer) or the comparison's standard model (the
+    /// reference solution, unpaced after it). The tables' law (tablesLaw),
+    /// their references (the chirp, the standard model's track or the bridge
+    /// substructure), sensors, limits and faults (RTHS only), run on the
+    /// model's engine, the rows streamed to csvPath.
+    LoopResult runLoop(VbiModel model, const std::string& csvPath, const std::string& label, bool own) {
         std::unique_ptr<CsvStream> csv;
         if (writing && out->timeseries) csv = std::make_unique<CsvStream>(csvPath);
-        std::function<void(long, double)> tick;
-        if (progress) tick = [this, label](long k, double t) { progress(label, k, t, c.m_duration); };
-        LoopResult r = c.runLoop(model, simulated, csv.get(), tick, hooks, onWindow, paced);
+        // Made here, in the thread that runs the loop: realtime.priority applies to it.
+        std::unique_ptr<WallClockPacer> pacer;
+        if (own && c.m_realtime.enabled) pacer = std::make_unique<WallClockPacer>(Ts, c.m_realtime);
+        const size_t N = size_t(simulated.numTables());
+        const LoopColumns loopColumns = specimenColumns(describeSpecimen(simulated));
+        std::unique_ptr<Controller> single;  // nominal design, fresh state
+        const std::unique_ptr<MultiChannelController> law =
+            c.tablesLaw(model, loopColumns.numbered, hooks, single);
+        // The tables' references: the chirp (or the caller's), the standard
+        // model's track, or the bridge substructure (the caller's, or the
+        // simulated specimen's: its interface force uses the simulated masses).
+        std::unique_ptr<ReferenceSource> source;
+        if (c.m_command == CaseCommand::Chirp && !hooks.reference)
+            source = std::make_unique<DrivenTables>(
+                [chirp = c.m_chirp](long, double t) { return chirp.at(t); }, N, c.m_chirp.table);
+        else if (model == VbiModel::Standard)
+            source = std::make_unique<StandardTrack>(N);
+        else if (c.m_command == CaseCommand::Vbi &&
+                 (model == VbiModel::StandardSampled || !hooks.substructure))
+            source = std::make_unique<VbiSubstructure>(c.m_vbi.bridge, c.m_vbi.vbi, simulated,
+                                                       c.m_vbi.irregularity, Ts);
+        // Case::run admits a reference to a chirp case only, a substructure to a vbi case only.
+        ReferenceSource* reference = source            ? source.get()
+                                     : hooks.reference ? hooks.reference
+                                                       : hooks.substructure;
+        // The standard models have ideal sensors; the continuous one has no
+        // table and so no limits (it is the reference solution); numerical
+        // checks and stop requests stay.
+        SensorParams sensors = c.m_sensors;
+        if (model != VbiModel::Rths) sensors.noise = false;
+        SampledLoop loop(*law, *reference, sensors, c.m_seed, loopColumns);
+        if (model == VbiModel::Rths) {
+            loop.setLimits(c.m_limits);
+            loop.setFaults(c.m_faults);
+        }
+        loop.streamTo(csv.get());
+        loop.paceWith(pacer.get());
+        if (progress)
+            loop.progress = [this, label](long k, double t) { progress(label, k, t, c.m_duration); };
+        if (own && c.m_windowRows > 0)
+            loop.setWindows(
+                c.m_windowRows, c.m_keepSeries,
+                [this](const TimeSeries& ts, size_t first, size_t count) { windows.add(ts, first, count); });
+        LoopResult r;
+        r.stats = model == VbiModel::Standard
+                      ? runStandardEngine(c.m_engine, simulated, c.m_vbi, loop, c.m_lastSample)
+                  : model == VbiModel::StandardSampled
+                      ? runSampledStandardEngine(c.m_engine, simulated, loop, c.m_lastSample)
+                      : runEngine(c.m_engine, simulated, loop, c.m_lastSample);
+        if (loop.refusal()) std::rethrow_exception(loop.refusal());  // a signal's name: bad input, no row
+        loop.endWindows();
+        r.series = loop.series();
+        r.samples = loop.samples();
+        r.stop = loop.stop();
+        r.saturated = loop.valveSaturatedSamples();
+        r.dropped = loop.droppedSamples();
+        r.overruns = loop.overruns();
+        if (pacer) {
+            r.realtime = pacer->metrics();
+            r.realtimeRefusals = pacer->outcome().refusals;
+        }
         // Whatever was recorded is kept, also after a trip or a signal: the
         // rows are written now (a write error ends the run here, nothing
         // committed) and renamed to PATH once metrics.json is written.
@@ -719,19 +686,12 @@ struct CaseExecution {
         return r;
     }
 
-    /// The case's own run; realtime = on paces it (a comparison's standard
-    /// model is the reference solution and runs unpaced after it).
+    /// The case's own run (a bad signal name refused at its first sample leaves nothing behind).
     LoopResult runCase(const std::string& controllerName) {
-        SampledLoop::WindowCallback onWindow;
-        if (c.m_windowRows > 0)
-            onWindow = [this](const TimeSeries& ts, size_t first, size_t count) {
-                windows.add(ts, first, count);
-            };
         try {
-            return runStreamed(
+            return runLoop(
                 c.m_model, dir + "/timeseries.csv",
-                std::string(commandName(c.m_command)) + " " + controllerName + "/" + c.m_engine.engine,
-                onWindow, c.m_realtime.enabled);
+                std::string(commandName(c.m_command)) + " " + controllerName + "/" + c.m_engine.engine, true);
         } catch (const ConfigError&) {
             // Refused before its first row (an outside controller's signal
             // names, SampledLoop::refusal): bad input leaves nothing behind.
@@ -788,8 +748,9 @@ struct CaseExecution {
     /// the run's status.
     void compare(JsonObject& m, RunResult& result, RunStatus& status, std::string& message) {
         if (writing) prepareOutputDir(dir + "/standard");
-        result.standard = std::make_shared<LoopResult>(runStreamed(
-            VbiModel::Standard, dir + "/standard/timeseries.csv", "vbi standard/" + c.m_engine.engine));
+        result.standard =
+            std::make_shared<LoopResult>(runLoop(VbiModel::Standard, dir + "/standard/timeseries.csv",
+                                                 "vbi standard/" + c.m_engine.engine, false));
         const LoopResult& standard = *result.standard;
         if (standard.stats.status == RunStatus::Interrupted) signalAnswered = true;
         JsonObject s;
@@ -929,9 +890,36 @@ struct CaseExecution {
     bool signalAnswered = false;
 };
 
-RunResult Case::execute(const PlantParams& simulated, const RunOutput* out, const ProgressCallback& progress,
-                        const RunHooks& hooks) const {
-    return CaseExecution(*this, simulated, out, progress, hooks).execute();
+RunResult Case::run(const RunOutput& out, const ProgressCallback& progress, const RunHooks& hooks) const {
+    if (hooks.controller && m_model != VbiModel::Rths)
+        throw ConfigError("controller", m_controllerName,
+                          "the standard models have no table controller to replace");
+    if (hooks.reference && m_command != CaseCommand::Chirp)
+        throw ConfigError(
+            "reference", hooks.referenceName,
+            "only a chirp case takes another reference (a vbi case's is the bridge substructure)");
+    // The tables' checks of the hooks, before anything is written.
+    const size_t tables = size_t(m_plant.numTables());
+    if (hooks.controller && tables > 1)
+        throw ConfigError("controller", hooks.controllerName,
+                          "one outside controller cannot run " + std::to_string(tables) + " tables");
+    const auto checkChannels = [&](const ReferenceSource* source, const std::string& name) {
+        if (source && source->channels() != tables)
+            throw ConfigError("specimen", m_cfg->getString("specimen"),
+                              name + " gives " + std::to_string(source->channels()) +
+                                  " table(s) a reference, the plant has " + std::to_string(tables));
+    };
+    checkChannels(hooks.reference, hooks.referenceName);
+    if (hooks.substructure && (m_command != CaseCommand::Vbi || m_model != VbiModel::Rths || m_compare))
+        throw ConfigError("controller", m_controllerName,
+                          "another substructure drives a vbi case's table controller only, without the "
+                          "comparison");
+    checkChannels(hooks.substructure, "the substructure");
+    return CaseExecution(*this, m_plant, &out, progress, hooks).execute();
+}
+
+RunResult Case::runOn(const PlantParams& simulated) const {
+    return CaseExecution(*this, simulated, nullptr, {}, {}).execute();
 }
 
 }  // namespace vrths

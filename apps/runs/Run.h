@@ -14,9 +14,7 @@
 // controllers/loop/Interrupt.h, which stops every running case).
 //
 // Outputs (RunOutput::dir set) are written in docs/OUTPUTS.md's order
-// ("Output that survives"): config.ini first, the rows streamed to
-// timeseries.csv.part, then results.mat and metrics.json, and last the
-// rename to timeseries.csv; a stop request during the metrics abandons
+// ("Output that survives"); a stop request during the metrics abandons
 // them (status Interrupted, the rows kept). Nothing is printed: progress
 // goes to the callback, warnings are returned.
 
@@ -198,15 +196,6 @@ public:
 
 private:
     friend struct CaseExecution;
-    RunResult execute(const PlantParams& simulated, const RunOutput* out, const ProgressCallback& progress,
-                      const RunHooks& hooks) const;
-    /// The one loop of every specimen on its tables: the tables' law
-    /// (tablesLaw), their references (the chirp, the standard model's track
-    /// or the bridge substructure), sensors, limits and faults (RTHS only),
-    /// stream, pacer and windows, run on the model's engine.
-    LoopResult runLoop(VbiModel model, const PlantParams& simulated, CsvStream* stream,
-                       const std::function<void(long, double)>& progress, const RunHooks& hooks,
-                       const SampledLoop::WindowCallback& onWindow, bool paced) const;
     /// The law of every table: `none` on each for the standard models; the
     /// caller's (one table only); the registry's for numbered tables; else
     /// the one table's law, made into `single`.
