@@ -26,21 +26,18 @@ void declareAllParameters() {
 std::vector<UnreadKey> unreadKeys(const Config& cfg) {
     std::vector<UnreadKey> unread;
     const auto has = [&cfg](const std::string& key) { return cfg.has(key); };
-    if (has("specimen") && cfg.getString("specimen") != "car") {
-        const std::string why = "only specimen = car reads it";
-        if (has("tables")) unread.push_back({"tables", "specimen", why});
-        for (const ParamSpec& s : parameterSpecs())
-            if (s.key.rfind("car.", 0) == 0 && has(s.key)) unread.push_back({s.key, "specimen", why});
-    }
-    const auto unreadUnless = [&](const std::string& prefix, const std::string& key,
-                                  const std::string& value) {
+    // The keys named and those under prefix, unless key = value.
+    const auto unreadUnless = [&](std::vector<std::string> keys, const std::string& prefix,
+                                  const std::string& key, const std::string& value) {
         if (!has(key) || cfg.getString(key) == value) return;
         for (const ParamSpec& s : parameterSpecs())
-            if (s.key.rfind(prefix, 0) == 0 && has(s.key))
-                unread.push_back({s.key, key, "only " + key + " = " + value + " reads it"});
+            if (s.key.rfind(prefix, 0) == 0) keys.push_back(s.key);
+        for (const std::string& k : keys)
+            if (has(k)) unread.push_back({k, key, "only " + key + " = " + value + " reads it"});
     };
-    unreadUnless("spring.", "specimen", "spring");
-    unreadUnless("benchmark.", "actuator.model", "benchmark");
+    unreadUnless({"tables"}, "car.", "specimen", "car");
+    unreadUnless({}, "spring.", "specimen", "spring");
+    unreadUnless({}, "benchmark.", "actuator.model", "benchmark");
     if (has("realtime") && !cfg.getFlag("realtime") &&
         !(has("link.mode") && cfg.getString("link.mode") == "realtime"))
         for (const char* key : {"realtime.priority", "realtime.overrun"})

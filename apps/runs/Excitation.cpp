@@ -107,10 +107,8 @@ Config excitationCaseConfig(const Config& cfg) {
         throw ConfigError("excite.table", cfg.getString("excite.table"),
                           "names a table beyond the plant's " + std::to_string(tables));
     Config c = cfg;
-    c.set("chirp.duration", cfg.getString("excite.duration"));
-    c.set("chirp.f0", cfg.getString("excite.f0"));
-    c.set("chirp.f1", cfg.getString("excite.f1"));
-    c.set("chirp.table", cfg.getString("excite.table"));
+    for (const std::string name : {"duration", "f0", "f1", "table"})
+        c.set("chirp." + name, cfg.getString("excite." + name));
     return c;
 }
 

@@ -15,17 +15,20 @@ std::string tableColumn(const std::string& quantity, int table) {
     return quantity + "_" + std::to_string(table + 1);
 }
 
-void WorstTracking::add(int j, double j1, double j2, double j3) {
-    if (table < 0) table = j;
-    J1 = std::max(J1, j1);
-    if (j2 > J2) {
-        J2 = j2;
-        table = j;
-    }
-    J3 = std::max(J3, j3);
-}
-
 namespace {
+
+/// The worst of several tables' J1-J3: the largest of each, and the table
+/// (0-based) of the largest J2 (the first one added while none is larger).
+struct WorstTracking {
+    double J1 = -HUGE_VAL, J2 = -HUGE_VAL, J3 = -HUGE_VAL;
+    int table = -1;
+    void add(int j, double j1, double j2, double j3) {
+        if (table < 0 || j2 > J2) table = j;
+        J1 = std::max(J1, j1);
+        J2 = std::max(J2, j2);
+        J3 = std::max(J3, j3);
+    }
+};
 
 /// The specimen's top body (the highest level: the car body of both
 /// vehicles), or null for the bare table.

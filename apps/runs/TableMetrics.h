@@ -45,14 +45,6 @@ private:
     long m_table;
 };
 
-/// The worst of several tables' J1-J3: the largest of each, and the table
-/// (0-based) of the largest J2 (the first one added while none is larger).
-struct WorstTracking {
-    double J1 = -HUGE_VAL, J2 = -HUGE_VAL, J3 = -HUGE_VAL;
-    int table = -1;
-    void add(int j, double j1, double j2, double j3);
-};
-
 /// A run evaluated window by window (metrics.window; docs/OUTPUTS.md and
 /// MODEL.md section 9): each window's criteria, and for the whole run the
 /// peaks of the columns and (chirp) each tracked table's J2 and J3 merged
