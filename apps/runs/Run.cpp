@@ -261,22 +261,20 @@ std::string longRunKey(const Config& c, CaseCommand command, const PlantParams& 
             parseRealList(key, atDefault ? spec->defaultValue : c.getString(key));
         return std::accumulate(values.begin(), values.end(), 0.0);
     };
-    std::vector<std::pair<std::string, bool>> keys;  // key, whether the rows grow with its inverse
+    std::vector<std::string> keys;
     if (command == CaseCommand::Chirp) {
-        keys = {{"chirp.duration", false}, {"chirp.repeat", false}};
+        keys = {"chirp.duration", "chirp.repeat"};
     } else {
-        if (plant.isCar()) keys = {{"car.half_bogie_spacing", false}, {"car.half_wheelbase", false}};
-        if (c.getString("train") != "off")
-            for (const char* key : {"train.cars", "train.car_length"}) keys.push_back({key, false});
-        for (const char* key : {"bridge.spans", "run.approach", "run.lead_out"}) keys.push_back({key, false});
-        keys.push_back({"run.speed_kmh", true});
+        if (plant.isCar()) keys = {"car.half_bogie_spacing", "car.half_wheelbase"};
+        if (c.getString("train") != "off") keys.insert(keys.end(), {"train.cars", "train.car_length"});
+        keys.insert(keys.end(), {"bridge.spans", "run.approach", "run.lead_out", "run.speed_kmh"});
     }
-    keys.push_back({"control.rate_hz", false});
-    std::string worst = keys.front().first;
+    keys.push_back("control.rate_hz");
+    std::string worst = keys.front();
     double worstRatio = -1;
-    for (const auto& [key, inverse] : keys) {
+    for (const std::string& key : keys) {
         const double value = number(key, false), fallback = number(key, true);
-        const double ratio = inverse ? fallback / value : value / fallback;
+        const double ratio = key == "run.speed_kmh" ? fallback / value : value / fallback;
         if (ratio > worstRatio || std::isnan(ratio)) {
             worst = key;
             worstRatio = std::isnan(ratio) ? INFINITY : ratio;
@@ -458,24 +456,6 @@ std::unique_ptr<MultiChannelController> noneOnTables(size_t tables) {
     return std::make_unique<DecentralizedController>(std::move(laws));
 }
 
-LoopResult collectLoop(SampledLoop& loop, EngineStats stats, const WallClockPacer* pacer) {
-    if (loop.refusal()) std::rethrow_exception(loop.refusal());  // a signal's name: bad input, no row
-    loop.endWindows();
-    LoopResult r;
-    r.series = loop.series();
-    r.samples = loop.samples();
-    r.stats = std::move(stats);
-    r.stop = loop.stop();
-    r.saturated = loop.valveSaturatedSamples();
-    r.dropped = loop.droppedSamples();
-    r.overruns = loop.overruns();
-    if (pacer) {
-        r.realtime = pacer->metrics();
-        r.realtimeRefusals = pacer->outcome().refusals;
-    }
-    return r;
-}
-
 }  // namespace
 
 LoopColumns specimenColumns(const SpecimenDescription& specimen) {
@@ -499,51 +479,6 @@ std::unique_ptr<MultiChannelController> Case::tablesLaw(VbiModel model, bool num
     return std::make_unique<DecentralizedController>(*single);
 }
 
-LoopResult Case::runLoop(VbiModel model, const PlantParams& simulated, CsvStream* stream,
-                         const std::function<void(long, double)>& progress, const RunHooks& hooks,
-                         const SampledLoop::WindowCallback& onWindow, bool paced) const {
-    // Made here, in the thread that runs the loop: realtime.priority applies to it.
-    std::unique_ptr<WallClockPacer> pacer;
-    if (paced) pacer = std::make_unique<WallClockPacer>(m_engine.samplePeriod(), m_realtime);
-    const size_t N = size_t(simulated.numTables());
-    const LoopColumns columns = specimenColumns(describeSpecimen(simulated));
-    std::unique_ptr<Controller> single;  // nominal design, fresh state
-    const std::unique_ptr<MultiChannelController> law = tablesLaw(model, columns.numbered, hooks, single);
-    // The tables' references: the chirp (or the caller's), the standard
-    // model's track, or the bridge substructure (the caller's, or the
-    // simulated specimen's: its interface force uses the simulated masses).
-    std::unique_ptr<ReferenceSource> own;
-    if (m_command == CaseCommand::Chirp && !hooks.reference)
-        own = std::make_unique<TablesChirp>(m_chirp, N);
-    else if (model == VbiModel::Standard)
-        own = std::make_unique<StandardTrack>(N);
-    else if (m_command == CaseCommand::Vbi && (model == VbiModel::StandardSampled || !hooks.substructure))
-        own = std::make_unique<VbiSubstructure>(m_vbi.bridge, m_vbi.vbi, simulated, m_vbi.irregularity,
-                                                m_engine.samplePeriod());
-    // Case::run admits a reference to a chirp case only, a substructure to a vbi case only.
-    ReferenceSource* reference = own ? own.get() : hooks.reference ? hooks.reference : hooks.substructure;
-    // The standard models have ideal sensors; the continuous one has no
-    // table and so no limits (it is the reference solution); numerical
-    // checks and stop requests stay.
-    SensorParams sensors = m_sensors;
-    if (model != VbiModel::Rths) sensors.noise = false;
-    SampledLoop loop(*law, *reference, sensors, m_seed, columns);
-    if (model == VbiModel::Rths) {
-        loop.setLimits(m_limits);
-        loop.setFaults(m_faults);
-    }
-    loop.streamTo(stream);
-    loop.paceWith(pacer.get());
-    if (progress) loop.progress = progress;
-    if (onWindow) loop.setWindows(m_windowRows, m_keepSeries, onWindow);
-    EngineStats stats = model == VbiModel::Standard
-                            ? runStandardEngine(m_engine, simulated, m_vbi, loop, m_lastSample)
-                        : model == VbiModel::StandardSampled
-                            ? runSampledStandardEngine(m_engine, simulated, loop, m_lastSample)
-                            : runEngine(m_engine, simulated, loop, m_lastSample);
-    return collectLoop(loop, std::move(stats), pacer.get());
-}
-
 namespace {
 
 /// Thrown at a checkpoint of the post-run metrics when a stop request came
@@ -560,108 +495,6 @@ void syncToDisk(const std::string& path) {
     ::fsync(fd);
     ::close(fd);
 }
-
-/// A run evaluated window by window (metrics.window; docs/OUTPUTS.md and
-/// MODEL.md section 9): each window's criteria, and for the whole run the
-/// peaks of the columns and (chirp) each tracked table's J2 and J3 merged
-/// from the windows, what a run with metrics.keep_series = off reports.
-class RunWindows {
-public:
-    /// tracked: the tables evaluated (0-based; a chirp with chirp.table = i: i - 1 alone).
-    RunWindows(bool tracking, LoopColumns columns, std::vector<int> tracked, double Ts, double maxLag)
-        : m_tracking(tracking),
-          m_columns(std::move(columns)),
-          m_tracked(std::move(tracked)),
-          m_merged(m_tracked.size()),
-          m_Ts(Ts),
-          m_maxLag(maxLag) {}
-
-    /// Rows first..first+count-1 of ts, the next window of the run.
-    void add(const TimeSeries& ts, size_t first, size_t count) {
-        const auto column = [&](const std::string& name) {
-            const int c = ts.column(name);
-            std::vector<double> x(count);
-            for (size_t i = 0; i < count; ++i) x[i] = ts.at(first + i, c);
-            return x;
-        };
-        for (size_t c = 0; c < ts.columns().size(); ++c) {
-            double& peak = m_peaks[ts.columns()[c]];
-            for (size_t i = 0; i < count; ++i) peak = std::max(peak, std::abs(ts.at(first + i, int(c))));
-        }
-        nlohmann::ordered_json w;
-        w["t_start_s"] = ts.at(first, 0);
-        w["t_end_s"] = ts.at(first + count - 1, 0);
-        w["samples"] = long(count);
-        std::vector<std::vector<double>> xm, xd;
-        for (size_t i = 0; i < m_tracked.size(); ++i) {
-            xm.push_back(column(m_columns.table("x_table", size_t(m_tracked[i]))));
-            if (!m_tracking) continue;
-            xd.push_back(column(m_columns.table("x_ref", size_t(m_tracked[i]))));
-            m_merged[i].add(xm[i], xd[i]);
-        }
-        if (count < 2) return;  // a run's last sample alone (k = repeat * T / Ts) is no window
-        nlohmann::ordered_json tables = nlohmann::ordered_json::array();
-        WorstTracking worst;
-        for (size_t i = 0; i < m_tracked.size(); ++i) {
-            nlohmann::ordered_json o;
-            if (m_columns.numbered) o["table"] = m_tracked[i] + 1;
-            if (m_tracking) {
-                const double J1 = delayJ1(xm[i], xd[i], m_Ts, m_maxLag), J2 = nrmsJ2(xm[i], xd[i]);
-                const double J3 = peakJ3(xm[i], xd[i]);
-                o["J1_delay_ms"] = J1;
-                o["J2_nrms_percent"] = J2;
-                o["J3_peak_percent"] = J3;
-                o["mean_x_table_m"] = mean(xm[i]);
-                o["mean_x_ref_m"] = mean(xd[i]);
-                std::vector<double> e(count);
-                for (size_t k = 0; k < count; ++k) e[k] = xm[i][k] - xd[i][k];
-                o["mean_error_m"] = mean(e);
-                worst.add(m_tracked[i], J1, J2, J3);
-            } else {
-                o["mean_x_table_m"] = mean(xm[i]);
-                o["max_abs_x_table_m"] = maxAbs(xm[i]);
-            }
-            tables.push_back(o);
-        }
-        if (!m_columns.numbered) {
-            w.update(tables[0]);  // the one table's criteria are the window's own
-        } else {
-            if (m_tracking) {
-                w["J1_delay_ms"] = worst.J1;
-                w["J2_nrms_percent"] = worst.J2;
-                w["J3_peak_percent"] = worst.J3;
-            }
-            w["tables"] = tables;
-        }
-        m_windows.push_back(std::move(w));
-    }
-
-    const nlohmann::ordered_json& windows() const { return m_windows; }
-    bool has(const std::string& column) const { return m_peaks.count(column) != 0; }
-    /// max |column| over every row seen (0 for a column never seen).
-    double peak(const std::string& column) const {
-        const auto it = m_peaks.find(column);
-        return it == m_peaks.end() ? 0.0 : it->second;
-    }
-    /// The tracked tables (0-based) and J2, J3 of the i-th over every row:
-    /// the windows merged (models/Metrics.h).
-    const std::vector<int>& tracked() const { return m_tracked; }
-    double J2(size_t i = 0) const { return m_merged[i].J2(); }
-    double J3(size_t i = 0) const { return m_merged[i].J3(); }
-
-private:
-    static double mean(const std::vector<double>& x) {
-        return std::accumulate(x.begin(), x.end(), 0.0) / double(x.size());
-    }
-
-    bool m_tracking;
-    LoopColumns m_columns;
-    std::vector<int> m_tracked;
-    std::vector<WindowedTracking> m_merged;
-    double m_Ts, m_maxLag;
-    std::map<std::string, double> m_peaks;
-    nlohmann::ordered_json m_windows = nlohmann::ordered_json::array();
-};
 
 /// The command's RMS [m] and peak rate [m/s] as recorded (u_cmd; with
 /// several tables the worst table's).
@@ -736,37 +569,7 @@ void addEngineCounts(JsonObject& m, const FaultParams& faults, const LoopResult&
 
 }  // namespace
 
-RunResult Case::run(const RunOutput& out, const ProgressCallback& progress, const RunHooks& hooks) const {
-    if (hooks.controller && m_model != VbiModel::Rths)
-        throw ConfigError("controller", m_controllerName,
-                          "the standard models have no table controller to replace");
-    if (hooks.reference && m_command != CaseCommand::Chirp)
-        throw ConfigError(
-            "reference", hooks.referenceName,
-            "only a chirp case takes another reference (a vbi case's is the bridge substructure)");
-    // The tables' checks of the hooks, before anything is written.
-    const size_t tables = size_t(m_plant.numTables());
-    if (hooks.controller && tables > 1)
-        throw ConfigError("controller", hooks.controllerName,
-                          "one outside controller cannot run " + std::to_string(tables) + " tables");
-    const auto checkChannels = [&](const ReferenceSource* source, const std::string& name) {
-        if (source && source->channels() != tables)
-            throw ConfigError("specimen", m_cfg->getString("specimen"),
-                              name + " gives " + std::to_string(source->channels()) +
-                                  " table(s) a reference, the plant has " + std::to_string(tables));
-    };
-    checkChannels(hooks.reference, hooks.referenceName);
-    if (hooks.substructure && (m_command != CaseCommand::Vbi || m_model != VbiModel::Rths || m_compare))
-        throw ConfigError("controller", m_controllerName,
-                          "another substructure drives a vbi case's table controller only, without the "
-                          "comparison");
-    checkChannels(hooks.substructure, "the substructure");
-    return execute(m_plant, &out, progress, hooks);
-}
-
-RunResult Case::runOn(const PlantParams& simulated) const { return execute(simulated, nullptr, {}, {}); }
-
-/// One run of a case (Case::execute), one job per member: the inputs
+/// One run of a case (Case::run, runOn), one job per member: the inputs
 /// written, the loops streamed to their files, the metrics of each command,
 /// the comparison with the standard model, and the outputs committed.
 struct CaseExecution {
@@ -802,13 +605,76 @@ struct CaseExecution {
             writeFileAtomically(dir + "/track_profile.csv", trackProfileCsv(trackProfileOf(*c.m_cfg)));
     }
 
-    LoopResult runStreamed(VbiModel model, const std::string& csvPath, const std::string& label,
-                           const SampledLoop::WindowCallback& onWindow = {}, bool paced = false) {
+    /// One loop on the tables: the case's own (own: its windows and, with
+    /// realtime = on, its pacer) or the comparison's standard model (the
+    /// reference solution, unpaced after it). The tables' law (tablesLaw),
+    /// their references (the chirp, the standard model's track or the bridge
+    /// substructure), sensors, limits and faults (RTHS only), run on the
+    /// model's engine, the rows streamed to csvPath.
+    LoopResult runLoop(VbiModel model, const std::string& csvPath, const std::string& label, bool own) {
         std::unique_ptr<CsvStream> csv;
         if (writing && out->timeseries) csv = std::make_unique<CsvStream>(csvPath);
-        std::function<void(long, double)> tick;
-        if (progress) tick = [this, label](long k, double t) { progress(label, k, t, c.m_duration); };
-        LoopResult r = c.runLoop(model, simulated, csv.get(), tick, hooks, onWindow, paced);
+        // Made here, in the thread that runs the loop: realtime.priority applies to it.
+        std::unique_ptr<WallClockPacer> pacer;
+        if (own && c.m_realtime.enabled) pacer = std::make_unique<WallClockPacer>(Ts, c.m_realtime);
+        const size_t N = size_t(simulated.numTables());
+        const LoopColumns loopColumns = specimenColumns(describeSpecimen(simulated));
+        std::unique_ptr<Controller> single;  // nominal design, fresh state
+        const std::unique_ptr<MultiChannelController> law =
+            c.tablesLaw(model, loopColumns.numbered, hooks, single);
+        // The tables' references: the chirp (or the caller's), the standard
+        // model's track, or the bridge substructure (the caller's, or the
+        // simulated specimen's: its interface force uses the simulated masses).
+        std::unique_ptr<ReferenceSource> source;
+        if (c.m_command == CaseCommand::Chirp && !hooks.reference)
+            source = std::make_unique<DrivenTables>(
+                [chirp = c.m_chirp](long, double t) { return chirp.at(t); }, N, c.m_chirp.table);
+        else if (model == VbiModel::Standard)
+            source = std::make_unique<StandardTrack>(N);
+        else if (c.m_command == CaseCommand::Vbi &&
+                 (model == VbiModel::StandardSampled || !hooks.substructure))
+            source = std::make_unique<VbiSubstructure>(c.m_vbi.bridge, c.m_vbi.vbi, simulated,
+                                                       c.m_vbi.irregularity, Ts);
+        // Case::run admits a reference to a chirp case only, a substructure to a vbi case only.
+        ReferenceSource* reference = source            ? source.get()
+                                     : hooks.reference ? hooks.reference
+                                                       : hooks.substructure;
+        // The standard models have ideal sensors; the continuous one has no
+        // table and so no limits (it is the reference solution); numerical
+        // checks and stop requests stay.
+        SensorParams sensors = c.m_sensors;
+        if (model != VbiModel::Rths) sensors.noise = false;
+        SampledLoop loop(*law, *reference, sensors, c.m_seed, loopColumns);
+        if (model == VbiModel::Rths) {
+            loop.setLimits(c.m_limits);
+            loop.setFaults(c.m_faults);
+        }
+        loop.streamTo(csv.get());
+        loop.paceWith(pacer.get());
+        if (progress)
+            loop.progress = [this, label](long k, double t) { progress(label, k, t, c.m_duration); };
+        if (own && c.m_windowRows > 0)
+            loop.setWindows(
+                c.m_windowRows, c.m_keepSeries,
+                [this](const TimeSeries& ts, size_t first, size_t count) { windows.add(ts, first, count); });
+        LoopResult r;
+        r.stats = model == VbiModel::Standard
+                      ? runStandardEngine(c.m_engine, simulated, c.m_vbi, loop, c.m_lastSample)
+                  : model == VbiModel::StandardSampled
+                      ? runSampledStandardEngine(c.m_engine, simulated, loop, c.m_lastSample)
+                      : runEngine(c.m_engine, simulated, loop, c.m_lastSample);
+        if (loop.refusal()) std::rethrow_exception(loop.refusal());  // a signal's name: bad input, no row
+        loop.endWindows();
+        r.series = loop.series();
+        r.samples = loop.samples();
+        r.stop = loop.stop();
+        r.saturated = loop.valveSaturatedSamples();
+        r.dropped = loop.droppedSamples();
+        r.overruns = loop.overruns();
+        if (pacer) {
+            r.realtime = pacer->metrics();
+            r.realtimeRefusals = pacer->outcome().refusals;
+        }
         // Whatever was recorded is kept, also after a trip or a signal: the
         // rows are written now (a write error ends the run here, nothing
         // committed) and renamed to PATH once metrics.json is written.
@@ -820,19 +686,12 @@ struct CaseExecution {
         return r;
     }
 
-    /// The case's own run; realtime = on paces it (a comparison's standard
-    /// model is the reference solution and runs unpaced after it).
+    /// The case's own run (a bad signal name refused at its first sample leaves nothing behind).
     LoopResult runCase(const std::string& controllerName) {
-        SampledLoop::WindowCallback onWindow;
-        if (c.m_windowRows > 0)
-            onWindow = [this](const TimeSeries& ts, size_t first, size_t count) {
-                windows.add(ts, first, count);
-            };
         try {
-            return runStreamed(
+            return runLoop(
                 c.m_model, dir + "/timeseries.csv",
-                std::string(commandName(c.m_command)) + " " + controllerName + "/" + c.m_engine.engine,
-                onWindow, c.m_realtime.enabled);
+                std::string(commandName(c.m_command)) + " " + controllerName + "/" + c.m_engine.engine, true);
         } catch (const ConfigError&) {
             // Refused before its first row (an outside controller's signal
             // names, SampledLoop::refusal): bad input leaves nothing behind.
@@ -852,18 +711,10 @@ struct CaseExecution {
         if (!signalAnswered && interruptSignal() != 0) throw MetricsInterrupted{};
     }
 
-    // Without the series (metrics.keep_series = off) the peaks come from the
-    // windows; they are the same numbers. Every column is there in process;
-    // another substructure (hooks.substructure) may record fewer of the bridge's.
-    PeakOf peakOf(const TimeSeries& ts) const {
-        return [this, &ts](const std::string& column) {
-            return c.m_keepSeries ? maxAbs(ts.get(column)) : windows.peak(column);
-        };
-    }
-    HasColumn hasOf(const TimeSeries& ts) const {
-        return [this, &ts](const std::string& column) {
-            return c.m_keepSeries ? ts.column(column) >= 0 : windows.has(column);
-        };
+    /// What a run's metrics read: without the series (metrics.keep_series =
+    /// off) the windows.
+    RunRecord record(const LoopResult& run) const {
+        return {specimen, columns, tables, Ts, c.m_maxLag, run.series, windows, c.m_keepSeries, run.samples};
     }
 
     /// The FEI over the chirp's band (docs/MODEL.md section 9) of x_table
@@ -887,65 +738,9 @@ struct CaseExecution {
         }
     }
 
-    /// A chirp run whose rows were evaluated window by window and are gone:
-    /// what merges from windows is given for the whole run, J1, FEI, TI and
-    /// the coupling (which need the whole signals) per window only.
-    void windowedChirpMetrics(JsonObject& m, const LoopResult& run) const {
-        if (run.samples < 2) return;
-        const PeakOf peak = peakOf(run.series);
-        if (!columns.numbered) {
-            m.set("J2_nrms_percent", windows.J2()).set("J3_peak_percent", windows.J3());
-            m.set("max_abs_x_ref", peak("x_ref")).set("max_abs_x_table", peak("x_table"));
-            m.set("max_abs_p_load", peak("p_load"));
-            return;
-        }
-        addBodyPeaks(m, specimen, peak);
-        addTablePeaks(m, columns, tables, peak);
-        nlohmann::ordered_json per = nlohmann::ordered_json::array();
-        WorstTracking worst;
-        for (size_t i = 0; i < windows.tracked().size(); ++i) {
-            JsonObject o;
-            o.set("table", windows.tracked()[i] + 1);
-            o.set("J2_nrms_percent", windows.J2(i)).set("J3_peak_percent", windows.J3(i));
-            worst.add(windows.tracked()[i], -HUGE_VAL, windows.J2(i), windows.J3(i));
-            per.push_back(o.json());
-        }
-        m.set("J2_nrms_percent", worst.J2).set("J3_peak_percent", worst.J3);
-        m.set("worst_table", worst.table + 1).set("tables_tracking", per);
-        m.set("max_abs_x_ref", peak(columns.table("x_ref", size_t(worst.table))));
-        m.set("max_abs_x_table", peak(columns.table("x_table", size_t(worst.table))));
-    }
-
-    void chirpMetrics(JsonObject& m, const LoopResult& run) const {
-        if (!c.m_keepSeries) return windowedChirpMetrics(m, run);
-        const TimeSeries& ts = run.series;
-        const auto fei = [&](JsonObject& to, const std::vector<double>& xm, const std::vector<double>& xd) {
-            addFei(to, xm, xd, run);
-        };
-        if (columns.numbered) {
-            checkpoint();
-            return addTablesChirpMetrics(m, ts, specimen, columns, tables, c.m_chirp, Ts, c.m_maxLag, fei);
-        }
-        const TrackingErrors e = trackingErrors(ts, Ts, c.m_maxLag);
-        checkpoint();
-        if (ts.rows() < 2) return;
-        const auto xm = ts.get("x_table"), xd = ts.get("x_ref");
-        m.set("J1_delay_ms", e.J1).set("J2_nrms_percent", e.J2).set("J3_peak_percent", e.J3);
-        fei(m, xm, xd);
-        checkpoint();
-        m.set("tracking_indicator_m2", trackingIndicator(xm, xd));
-        m.set("max_abs_x_ref", maxAbs(xd)).set("max_abs_x_table", maxAbs(xm));
-        m.set("max_abs_p_load", maxAbs(ts.get("p_load")));
-        // J2 and J3 of a step measure its transient against a jump (docs/MODEL.md section 9).
-        if (c.m_chirp.signal == ChirpSignal::Step)
-            m.set("step", stepJson(stepResponseToReference(xm, xd, Ts)));
-    }
-
     void vbiMetrics(JsonObject& m, const LoopResult& run) const {
         addVbiCaseFields(m, c);
-        if (run.samples >= 2)
-            addVbiPeaks(m, specimen, columns, tables, c.m_vbi.bridge.numSpans(), peakOf(run.series),
-                        hasOf(run.series));
+        if (run.samples >= 2) addVbiPeaks(m, record(run), c.m_vbi.bridge.numSpans());
     }
 
     /// The standard model's run beside the case's and the errors of the
@@ -953,16 +748,16 @@ struct CaseExecution {
     /// the run's status.
     void compare(JsonObject& m, RunResult& result, RunStatus& status, std::string& message) {
         if (writing) prepareOutputDir(dir + "/standard");
-        result.standard = std::make_shared<LoopResult>(runStreamed(
-            VbiModel::Standard, dir + "/standard/timeseries.csv", "vbi standard/" + c.m_engine.engine));
+        result.standard =
+            std::make_shared<LoopResult>(runLoop(VbiModel::Standard, dir + "/standard/timeseries.csv",
+                                                 "vbi standard/" + c.m_engine.engine, false));
         const LoopResult& standard = *result.standard;
-        const TimeSeries& ts = result.run.series;
         if (standard.stats.status == RunStatus::Interrupted) signalAnswered = true;
         JsonObject s;
         s.set("status", statusName(standard.stats.status));
         addStopRecord(s, standard.stop);
-        if (standard.stats.status == RunStatus::Ok && standard.series.rows() == ts.rows()) {
-            addStandardComparison(m, s, ts, standard.series, specimen, columns, tables, Ts, c.m_maxLag);
+        if (standard.stats.status == RunStatus::Ok && standard.series.rows() == result.run.series.rows()) {
+            addStandardComparison(m, s, record(result.run), standard.series);
         } else {
             s.set("message", standard.stats.message);
             // The comparison is incomplete: the run's status says why.
@@ -1049,7 +844,9 @@ struct CaseExecution {
         try {
             checkpoint();
             if (c.m_command == CaseCommand::Chirp) {
-                chirpMetrics(m, run);
+                addChirpMetrics(m, record(run), c.m_chirp,
+                                [&](JsonObject& to, const std::vector<double>& xm,
+                                    const std::vector<double>& xd) { addFei(to, xm, xd, run); });
             } else {
                 vbiMetrics(m, run);
                 checkpoint();  // before the comparison's run
@@ -1093,9 +890,36 @@ struct CaseExecution {
     bool signalAnswered = false;
 };
 
-RunResult Case::execute(const PlantParams& simulated, const RunOutput* out, const ProgressCallback& progress,
-                        const RunHooks& hooks) const {
-    return CaseExecution(*this, simulated, out, progress, hooks).execute();
+RunResult Case::run(const RunOutput& out, const ProgressCallback& progress, const RunHooks& hooks) const {
+    if (hooks.controller && m_model != VbiModel::Rths)
+        throw ConfigError("controller", m_controllerName,
+                          "the standard models have no table controller to replace");
+    if (hooks.reference && m_command != CaseCommand::Chirp)
+        throw ConfigError(
+            "reference", hooks.referenceName,
+            "only a chirp case takes another reference (a vbi case's is the bridge substructure)");
+    // The tables' checks of the hooks, before anything is written.
+    const size_t tables = size_t(m_plant.numTables());
+    if (hooks.controller && tables > 1)
+        throw ConfigError("controller", hooks.controllerName,
+                          "one outside controller cannot run " + std::to_string(tables) + " tables");
+    const auto checkChannels = [&](const ReferenceSource* source, const std::string& name) {
+        if (source && source->channels() != tables)
+            throw ConfigError("specimen", m_cfg->getString("specimen"),
+                              name + " gives " + std::to_string(source->channels()) +
+                                  " table(s) a reference, the plant has " + std::to_string(tables));
+    };
+    checkChannels(hooks.reference, hooks.referenceName);
+    if (hooks.substructure && (m_command != CaseCommand::Vbi || m_model != VbiModel::Rths || m_compare))
+        throw ConfigError("controller", m_controllerName,
+                          "another substructure drives a vbi case's table controller only, without the "
+                          "comparison");
+    checkChannels(hooks.substructure, "the substructure");
+    return CaseExecution(*this, m_plant, &out, progress, hooks).execute();
+}
+
+RunResult Case::runOn(const PlantParams& simulated) const {
+    return CaseExecution(*this, simulated, nullptr, {}, {}).execute();
 }
 
 }  // namespace vrths
