@@ -1,9 +1,13 @@
 // `vrths robustness`: the plant is perturbed, the controller keeps
 // its nominal design; the outputs hold one row per draw and the
-// distribution of J1-J3.
+// distribution of J1-J3 (the seismic case: J1-J9).
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include "SafetySupport.h"
+#include "apps/runs/Robustness.h"
+#include "bridge/SeismicData.h"
 
 using namespace vrths;
 using namespace vrths::test;
@@ -124,4 +128,142 @@ TEST(Robustness, ZeroSpreadsReproduceTheNominalRunAndTheVbiCaseReportsWheelSetEr
                 1e-8 * expected);
     fs::remove_all(dir);
     fs::remove_all(single);
+}
+
+namespace {
+
+/// `seconds` of El Centro (unscaled) from its first motion at 5 s, shifted
+/// to start at 0, as a record file; its path.
+std::string shortRecord(double seconds) {
+    const GroundMotion g = benchmarkRecord("el-centro");
+    const std::string path = tempPath("el_centro_short") + ".csv";
+    std::ofstream f(path);
+    f.precision(17);
+    f << "t,a_g\n";
+    for (size_t i = 0; i < g.t.size() && g.t[i] <= 5 + seconds; ++i)
+        if (g.t[i] >= 5) f << g.t[i] - 5 << "," << g.a[i] << "\n";
+    return path;
+}
+
+nlohmann::json readJson(const std::string& path) { return nlohmann::json::parse(slurp(path)); }
+
+}  // namespace
+
+TEST(Robustness, SeismicDrawsAreTheBenchmarksNormalPerturbations) {
+    // The benchmark (Silva et al. 2020) draws k_e + 50e3 N(0,1), beta1 +
+    // 3.3 N(0,1), beta2 + 3.3e3 N(0,1), a3 + 1.3 N(0,1). Over n draws the
+    // sample mean is within 5 sigma / sqrt(n) of the nominal value and the
+    // sample standard deviation within 5 / sqrt(2 n) of sigma (relative;
+    // each bound five standard errors of its estimate).
+    PlantParams benchmark;
+    benchmark.specimen = SpecimenKind::Spring;
+    benchmark.actuator = ActuatorModel::Benchmark;
+    PlantParams eq13 = benchmark;
+    eq13.actuator = ActuatorModel::Eq13;
+    const SpreadParams spreads;
+    const long n = 20000;
+    struct Drawn {
+        const char* name;
+        double nominal, sigma;
+        double (*get)(const PlantParams&);
+    };
+    const Drawn drawn[] = {{"k_e", 1.19e6, 50e3, [](const PlantParams& p) { return p.spring.stiffness; }},
+                           {"beta1", 425, 3.3, [](const PlantParams& p) { return p.benchmark.beta1; }},
+                           {"beta2", 9.9976e4, 3.3e3, [](const PlantParams& p) { return p.benchmark.beta2; }},
+                           {"a3", 3.3, 1.3, [](const PlantParams& p) { return p.benchmark.a3; }}};
+    std::vector<std::vector<double>> values(4);
+    std::vector<double> eq13Stiffness;
+    for (long i = 1; i <= n; ++i) {
+        const PlantParams p = perturbedPlant(benchmark, spreads, 1, i);
+        for (size_t k = 0; k < 4; ++k) values[k].push_back(drawn[k].get(p));
+        // c_e follows k_e through zeta_e; Eq. 13's table is not drawn on the benchmark's actuator.
+        ASSERT_NEAR(p.spring.damping(), 2 * 0.0097 * std::sqrt(p.spring.stiffness * 29.13), 1e-9);
+        ASSERT_EQ(p.table.bulkModulus, benchmark.table.bulkModulus);
+        // On Eq. 13's table: its own draws within the spreads, and k_e as the benchmark draws it.
+        const PlantParams q = perturbedPlant(eq13, spreads, 1, i);
+        ASSERT_LE(std::abs(q.table.leakage / eq13.table.leakage - 1), spreads.leakage);
+        ASSERT_EQ(q.benchmark.beta1, 425.0);
+        eq13Stiffness.push_back(q.spring.stiffness);
+    }
+    values.push_back(eq13Stiffness);
+    for (size_t k = 0; k < values.size(); ++k) {
+        const Drawn& d = drawn[k < 4 ? k : 0];
+        double mean = 0, s2 = 0;
+        for (double v : values[k]) mean += v / double(n);
+        for (double v : values[k]) s2 += (v - mean) * (v - mean) / double(n - 1);
+        EXPECT_NEAR(mean, d.nominal, 5 * d.sigma / std::sqrt(double(n))) << d.name << " " << k;
+        EXPECT_NEAR(std::sqrt(s2) / d.sigma, 1.0, 5 / std::sqrt(2.0 * double(n))) << d.name << " " << k;
+    }
+    // A draw depends on the seed and its number only.
+    EXPECT_EQ(perturbedPlant(benchmark, spreads, 1, 7).benchmark.a3, values[3][6]);
+    EXPECT_NE(perturbedPlant(benchmark, spreads, 2, 7).benchmark.a3, values[3][6]);
+}
+
+TEST(Robustness, SeismicCaseReportsJ1ToJ9AndItsNominalTrialIsThePlainSeismicRun) {
+    const std::string record = shortRecord(3.0);
+    const std::string keys = " --seismic.record file --seismic.file " + record;
+    const std::string dir = tempPath("robust_seismic"), plain = tempPath("robust_seismic_plain");
+    std::string out, err;
+    ASSERT_EQ(runVrths("robustness --case seismic --samples 3" + keys + " --out " + dir, &err, &out), 0)
+        << err;
+    ASSERT_EQ(runVrths("seismic --engine reference" + keys + " --out " + plain, &err), 0) << err;
+    for (const char* line :
+         {"J1 delay [ms]", "J2 NRMS x_m-x_n [%]", "J9 peak floor 3 [%]", "mean", "interlock trips: 0 of 3"})
+        EXPECT_NE(out.find(line), std::string::npos) << line << "\n" << out;
+    const nlohmann::json j = readJson(dir + "/robustness.json"), m = readJson(plain + "/metrics.json");
+    EXPECT_EQ(j["case"], "seismic");
+    EXPECT_EQ(j["controller"], "pi-lead");  // vrths seismic's defaults
+    EXPECT_EQ(j["engine"], "reference");
+    EXPECT_EQ(j["seismic"]["record"], "file");
+    EXPECT_EQ(j["samples"], 3);
+    EXPECT_EQ(j["normal_sigmas"]["spring.stiffness"], 50e3);
+    EXPECT_EQ(j["normal_sigmas"]["benchmark.a3"], 1.3);
+    const auto rows = readRows(dir + "/robustness.csv");
+    ASSERT_EQ(rows.size(), 4u);
+    for (const char* c :
+         {"spring_stiffness", "spring_damping", "benchmark_beta1", "benchmark_beta2", "benchmark_a3"})
+        indexOf(rows[0], c);
+    for (int k = 1; k <= 9; ++k) {
+        const std::string J = "J" + std::to_string(k);
+        // The nominal trial is `vrths seismic` on the same keys, bit for bit.
+        EXPECT_EQ(j["nominal"][J].get<double>(), m["benchmark"][J].get<double>()) << J;
+        // mean, p95 and worst of the table's column.
+        std::vector<double> v;
+        for (size_t r = 1; r < rows.size(); ++r) v.push_back(std::stod(rows[r][indexOf(rows[0], J)]));
+        std::sort(v.begin(), v.end());
+        const double mean = (v[0] + v[1] + v[2]) / 3, p95 = v[1] + 0.9 * (v[2] - v[1]);
+        EXPECT_NEAR(j[J]["mean"].get<double>(), mean, 1e-9 * std::abs(mean)) << J;
+        EXPECT_NEAR(j[J]["p95"].get<double>(), p95, 1e-9 * std::abs(p95)) << J;
+        EXPECT_NEAR(j[J]["worst"].get<double>(), v[2], 1e-9 * std::abs(v[2])) << J;
+        EXPECT_NEAR(j[J]["median"].get<double>(), v[1], 1e-9 * std::abs(v[1])) << J;
+    }
+    // Every draw is another plant and its criteria differ.
+    EXPECT_NE(rows[1][indexOf(rows[0], "J2")], rows[2][indexOf(rows[0], "J2")]);
+    EXPECT_NE(rows[1][indexOf(rows[0], "spring_stiffness")], rows[2][indexOf(rows[0], "spring_stiffness")]);
+    for (const auto& d : {dir, plain}) fs::remove_all(d);
+    fs::remove(record);
+}
+
+TEST(Robustness, SeismicCaseRefusesBadInputAndWritesNothing) {
+    const std::string record = shortRecord(1.0);
+    const std::string keys = " --seismic.record file --seismic.file " + record;
+    const std::vector<std::pair<std::string, std::vector<std::string>>> cases = {
+        {"--case seismic --samples 0" + keys, {"samples", "'0'"}},
+        {"--case seismic --samples 3 --seismic.record nowhere", {"seismic.record", "nowhere"}},
+        {"--case seismic --samples 3 --seismic.actuator ideal" + keys, {"seismic.actuator", "ideal"}},
+        {"--case seismic --samples 3 --specimen quarter" + keys, {"specimen", "quarter"}},
+        {"--case quake --samples 3", {"case", "quake"}},
+        {"--case chirp --samples 3 --record kobe", {"seismic.record", "kobe", "--case seismic"}},
+        {"--samples 3 --seismic.partition 2", {"seismic.partition", "'2'", "--case seismic"}},
+    };
+    for (const auto& [args, words] : cases) {
+        const std::string dir = tempPath("robust_seismic_bad");
+        fs::remove_all(dir);
+        std::string err;
+        EXPECT_EQ(runVrths("robustness " + args + " --out " + dir, &err), 2) << args;
+        for (const std::string& w : words) EXPECT_NE(err.find(w), std::string::npos) << args << ": " << err;
+        EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+        EXPECT_FALSE(fs::exists(dir)) << args;
+    }
+    fs::remove(record);
 }

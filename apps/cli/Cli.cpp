@@ -13,6 +13,7 @@
 #include "Sweep.h"
 #include "apps/engines/SimbodyBuild.h"
 #include "apps/runs/AllParameters.h"
+#include "apps/runs/Seismic.h"
 #include "controllers/Controller.h"
 #include "controllers/Plugin.h"
 #include "models/Numbers.h"
@@ -166,9 +167,9 @@ const std::vector<GenericOption>& genericOptionList() {
         {"compare-standard", "", "vbi: also run the standard model (table transfer function 1) and compare"},
         {"plugin", "PATH.so", "load a controller plug-in (repeatable; before the options are read)"},
         {"samples", "N", "robustness: number of perturbed plants (default " + num(kRobustnessSamples) + ")"},
-        {"case", "chirp|vbi",
-         "robustness, tune: the chirp test or the vehicle-bridge run compared with the standard model "
-         "(default chirp)"},
+        {"case", "chirp|vbi|seismic",
+         "robustness, tune: the chirp test, the vehicle-bridge run compared with the standard model or the "
+         "RTHS benchmark's seismic case with its defaults (vrths seismic's; default chirp)"},
         {"objective", "KEY",
          "tune: J1, J2, J3 (chirp), wheelset_nrms, wheelset_peak (vbi) or any numeric metrics.json field "
          "(default J2 / wheelset_nrms)"},
@@ -249,8 +250,8 @@ const std::vector<GenericOption>& genericOptionList() {
         {"video", "FILE.mp4", "render: also assemble a video (needs ffmpeg)"},
         {"render", "", "chirp, vbi: render the animation frames (RUN/frames) right after the run"},
         {"signal", "chirp|multisine|prbs", "excite: the excitation signal (default chirp; excite.* keys)"},
-        {"record", "NAME", "seismic: the ground motion, --seismic.record NAME"},
-        {"partition", "CASE", "seismic: the partitioning case, --seismic.partition CASE"},
+        {"record", "NAME", "seismic, --case seismic: the ground motion, --seismic.record NAME"},
+        {"partition", "CASE", "seismic, --case seismic: the partitioning case, --seismic.partition CASE"},
         {"data", "FILE.csv",
          "identify: the recording (a CSV with a header row; vrths's timeseries.csv names)"},
         {"columns", "q=NAME,...",
@@ -415,6 +416,18 @@ void checkUnreadKeys(CommandLine& cl) {
     }
 }
 
+/// robustness and tune read the seismic.* keys (and --record, --partition)
+/// with --case seismic only: given on the command line otherwise they
+/// would change nothing, and are refused.
+void refuseSeismicKeysOffTheSeismicCase(const CommandLine& cl) {
+    if (cl.seismicCase || (cl.command != "robustness" && cl.command != "tune")) return;
+    for (const std::string& key : cl.commandLineKeys)
+        if (key.rfind("seismic.", 0) == 0)
+            throw ConfigError(
+                key, cl.config.getString(key),
+                std::string("is read with --case seismic only (--case ") + commandName(cl.caseKind) + ")");
+}
+
 void applyValues(const po::variables_map& vm, Config& cfg, std::set<std::string>* given = nullptr) {
     for (const auto& s : parameterSpecs())
         if (vm.count(s.key)) {
@@ -528,7 +541,13 @@ CommandLine parseCommandLine(const std::vector<std::string>& args) {
     if (vm.count("starts")) cl.starts = int(countOption(vm, "starts", kMaxTuneStarts));
     if (vm.count("optimizer")) cl.optimizer = vm["optimizer"].as<std::string>();
     if (vm.count("repeat")) cl.repeat = int(countOption(vm, "repeat", kMaxBenchRepeat));
-    if (vm.count("case")) cl.caseKind = caseCommandOf(vm["case"].as<std::string>(), "case");
+    if (vm.count("case")) {
+        const std::string name = vm["case"].as<std::string>();
+        cl.seismicCase = name == "seismic";
+        if (!cl.seismicCase && name != "chirp" && name != "vbi")
+            throw ConfigError("case", name, "expected chirp, vbi or seismic");
+        if (!cl.seismicCase) cl.caseKind = caseCommandOf(name, "case");
+    }
     if (vm.count("config")) {
         cl.configFile = vm["config"].as<std::string>();
         applyConfigFile(cl.configFile, cl.config, &cl.givenKeys);
@@ -549,6 +568,8 @@ CommandLine parseCommandLine(const std::vector<std::string>& args) {
     // After the values' own checks: a bad value is named as such first.
     if (!cl.help && !cl.version) refuseOptionsOfOtherCommands(*spec, vm);
     if (spec->defaults) cl.config = spec->defaults(cl.config, cl.givenKeys);
+    if (cl.seismicCase) cl.config = withSeismicDefaults(cl.config, cl.givenKeys);
+    if (!cl.help && !cl.version) refuseSeismicKeysOffTheSeismicCase(cl);
     if (!cl.help && !cl.version) checkUnreadKeys(cl);
     return cl;
 }

@@ -93,22 +93,18 @@ const std::vector<CommandSpec>& commands() {
          V{"config", "out", "plugin", "study", "workers", "isolate"}, any,
          [](const CommandLine& cl, int argc, char** argv) { return sweepCommand(cl, argc, argv); }},
         {"robustness",
-         "the chirp (or --case vbi) on N perturbed plants, the controller at its nominal design: J1-J3 "
-         "distribution (robustness.csv, robustness.json)",
-         V{"config", "out", "plugin", "samples", "case"},
-         [](const std::string& k) {
-             return !sweepOnly(k) && !seismicOnly(k) && !exciteOnly(k) && linkless(k);
-         },
+         "the chirp (or --case vbi, --case seismic) on N perturbed plants, the controller at its nominal "
+         "design: J1-J3 (seismic: J1-J9) distribution (robustness.csv, robustness.json)",
+         V{"config", "out", "plugin", "samples", "case", "record", "partition"},
+         [](const std::string& k) { return !sweepOnly(k) && !exciteOnly(k) && linkless(k); },
          [](const CommandLine& cl, int, char**) { return runRobustnessCommand(cl); },
          withReferenceEngineByDefault},
         {"tune",
-         "search a controller's tunable parameters (NLopt) for the lowest J2 (chirp) or wheel-set error "
-         "(vbi), optionally over perturbed plants (tune.json, best.ini, convergence.png)",
+         "search a controller's tunable parameters (NLopt) for the lowest J2 (chirp, seismic) or wheel-set "
+         "error (vbi), optionally over perturbed plants (tune.json, best.ini, convergence.png)",
          V{"config", "out", "plugin", "case", "objective", "params", "constraint", "penalty", "budget",
-           "robust", "starts", "optimizer", "workers", "pareto", "held-out", "margin"},
-         [](const std::string& k) {
-             return !sweepOnly(k) && !seismicOnly(k) && !exciteOnly(k) && linkless(k);
-         },
+           "robust", "starts", "optimizer", "workers", "pareto", "held-out", "margin", "record", "partition"},
+         [](const std::string& k) { return !sweepOnly(k) && !exciteOnly(k) && linkless(k); },
          [](const CommandLine& cl, int, char**) { return runTuneCommand(cl); }, withReferenceEngineByDefault},
         {"excite",
          "record an identification test on the simulated table: --signal chirp|multisine|prbs open loop, "

@@ -177,30 +177,47 @@ ExitStatus runVbiCommand(const CommandLine& cl) {
 ExitStatus runRobustnessCommand(const CommandLine& cl) {
     const Config& cfg = cl.config;  // on the reference engine unless given (the command table's defaults)
     const CaseCommand runCase = cl.caseKind;
+    const std::string caseName = cl.seismicCase ? "seismic" : commandName(runCase);
     RunOutput out;
     out.dir = outputDir(cl);
-    out.configHeader = "# vrths robustness --samples " + std::to_string(cl.samples) + " --case " +
-                       commandName(runCase) + "\n" + pluginHeader(cl);
+    out.configHeader = "# vrths robustness --samples " + std::to_string(cl.samples) + " --case " + caseName +
+                       "\n" + pluginHeader(cl);
     Progress progress;
-    const RobustnessResult r = runRobustness(cfg, runCase, cl.samples, out, [&progress](long i, long n) {
-        progress.step("robustness", i, n, "perturbed plants");
-    });
+    const auto step = [&progress](long i, long n) { progress.step("robustness", i, n, "perturbed plants"); };
+    const RobustnessResult r = cl.seismicCase ? runSeismicRobustness(cfg, cl.samples, out, step)
+                                              : runRobustness(cfg, runCase, cl.samples, out, step);
     progress.finish();
     for (const auto& w : r.warnings) warn(w);
     const SpreadParams& spreads = r.spreads;
+    const std::string what = r.seismic ? "seismic " + cfg.getString("seismic.record") + ", partition " +
+                                             cfg.getString("seismic.partition") + ", actuator.model " +
+                                             cfg.getString("actuator.model")
+                             : runCase == CaseCommand::Vbi ? "vehicle-bridge vs standard model"
+                                                           : "chirp";
     std::printf("robustness: %s, %s (specimen %s), %ld perturbed plants, %s engine, run.seed %lu\n",
-                r.controller.c_str(),
-                runCase == CaseCommand::Vbi ? "vehicle-bridge vs standard model" : "chirp",
-                r.specimen ? "on" : "off", r.draws, r.engine.c_str(), r.seed);
-    std::printf(
-        "spreads (uniform +-): bulk modulus %g, platen mass %g, leakage %g, valve gain %g, vehicle masses "
-        "%g, stiffnesses %g, dampings %g\n",
-        spreads.bulkModulus, spreads.platenMass, spreads.leakage, spreads.valveGain, spreads.vehicleMasses,
-        spreads.vehicleStiffnesses, spreads.vehicleDampings);
-    std::printf("%-22s %10s %10s %10s %10s\n", "metric", "nominal", "median", "p95", "worst");
+                r.controller.c_str(), what.c_str(),
+                r.seismic    ? cfg.getString("specimen").c_str()
+                : r.specimen ? "on"
+                             : "off",
+                r.draws, r.engine.c_str(), r.seed);
+    if (r.spring || r.benchmarkActuator) {
+        const auto& sigma = r.summary.json()["normal_sigmas"];
+        std::printf("normal draws (+- sigma):");
+        for (const auto& [key, value] : sigma.items())
+            std::printf(" %s %g", key.c_str(), value.get<double>());
+        std::printf("\n");
+    }
+    if (!r.benchmarkActuator || !r.spring)
+        std::printf(
+            "spreads (uniform +-): bulk modulus %g, platen mass %g, leakage %g, valve gain %g, vehicle "
+            "masses "
+            "%g, stiffnesses %g, dampings %g\n",
+            spreads.bulkModulus, spreads.platenMass, spreads.leakage, spreads.valveGain,
+            spreads.vehicleMasses, spreads.vehicleStiffnesses, spreads.vehicleDampings);
+    std::printf("%-22s %10s %10s %10s %10s %10s\n", "metric", "nominal", "mean", "median", "p95", "worst");
     for (const RobustnessRow& row : r.rows)
-        std::printf("%-22s %10.3f %10.3f %10.3f %10.3f\n", row.label, row.nominal, row.s.median, row.s.p95,
-                    row.s.worst);
+        std::printf("%-22s %10.3f %10.3f %10.3f %10.3f %10.3f\n", row.label, row.nominal, row.s.mean,
+                    row.s.median, row.s.p95, row.s.worst);
     std::printf("interlock trips: %ld of %ld", r.trips, r.draws);
     for (const auto& [reason, n] : r.tripReasons) std::printf(" (%s: %ld)", reason.c_str(), n);
     std::printf("\n-> %s (%.1f s wall)\n", out.dir.c_str(), r.wallSeconds);

@@ -5,7 +5,9 @@
 // NOMINAL design (its ControllerContext is the configuration's) while the
 // simulated plant is drawn; the draw of sample i depends only on run.seed and
 // i, so a sample can be rerun alone, and the sensor noise uses run.seed for
-// every draw, so the draws differ only in the plant. The substructure's Eq. 12
+// every draw, so the draws differ only in the plant. The seismic case's
+// substructure is built from the drawn k_e (the benchmark's KN = K - KE),
+// its reference structure is the nominal frame. The substructure's Eq. 12
 // uses the perturbed vehicle's masses (as if F_I came from load cells under
 // the specimen), so the wheel-set errors measure the table control alone.
 
@@ -15,8 +17,10 @@
 #include <chrono>
 #include <cmath>
 #include <map>
+#include <numeric>
 #include <random>
 
+#include "Seismic.h"
 #include "TableMetrics.h"
 #include "controllers/loop/Interrupt.h"
 #include "models/Metrics.h"
@@ -44,11 +48,15 @@ constexpr CarDrawn kCarDrawn[] = {
     {"primary_damping", &CarParams::primaryDamping, &SpreadParams::vehicleDampings},
     {"secondary_damping", &CarParams::secondaryDamping, &SpreadParams::vehicleDampings}};
 
+/// The benchmark's plant uncertainty (Silva et al. 2020): p + sigma N(0, 1), in the order drawn.
+constexpr double kSpringStiffnessSigma = 50e3, kBeta1Sigma = 3.3, kBeta2Sigma = 3.3e3, kA3Sigma = 1.3;
+
 /// Of the finite values: worst is the largest (byMagnitude: of the largest magnitude, sign kept).
 RobustnessSummary summarize(std::vector<double> v, bool byMagnitude) {
     RobustnessSummary s;
     v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return !std::isfinite(x); }), v.end());
     if (v.empty()) return s;
+    s.mean = std::accumulate(v.begin(), v.end(), 0.0) / double(v.size());
     s.worst = *std::max_element(v.begin(), v.end(), [byMagnitude](double a, double b) {
         return byMagnitude ? std::abs(a) < std::abs(b) : a < b;
     });
@@ -62,13 +70,16 @@ std::string num(double v) { return std::isfinite(v) ? formatTable(v) : "nan"; }
 
 }  // namespace
 
-// p = p_nominal (1 + s_p U(-1, 1)), each element of a list drawn on its own.
+// p = p_nominal (1 + s_p U(-1, 1)), each element of a list drawn on its own;
+// the benchmark's parameters p_nominal + sigma_p N(0, 1).
 PlantParams perturbedPlant(const PlantParams& nominal, const SpreadParams& s, unsigned long seed,
                            long sample) {
     std::seed_seq seq{seed, (unsigned long)sample, 0x0b057UL};
     std::mt19937_64 rng(seq);
     std::uniform_real_distribution<double> u(-1.0, 1.0);
+    std::normal_distribution<double> n(0.0, 1.0);
     const auto draw = [&](double value, double spread) { return value * (1.0 + spread * u(rng)); };
+    const auto normal = [&](double& value, double sigma) { value += sigma * n(rng); };
     const auto drawTable = [&](TableParams& t) {
         t.bulkModulus = draw(t.bulkModulus, s.bulkModulus);
         t.platenMass = draw(t.platenMass, s.platenMass);
@@ -86,7 +97,16 @@ PlantParams perturbedPlant(const PlantParams& nominal, const SpreadParams& s, un
         for (const CarDrawn& k : kCarDrawn) p.car.*k.field = draw(p.car.*k.field, s.*k.spread);
         return p;
     }
-    drawTable(p.table);
+    // The benchmark's order: k_e (c_e follows through zeta_e), beta1, beta2, a3.
+    if (p.specimen == SpecimenKind::Spring) normal(p.spring.stiffness, kSpringStiffnessSigma);
+    if (p.benchmarkActuator()) {
+        normal(p.benchmark.beta1, kBeta1Sigma);
+        normal(p.benchmark.beta2, kBeta2Sigma);
+        normal(p.benchmark.a3, kA3Sigma);
+    } else {
+        drawTable(p.table);
+    }
+    if (p.specimen == SpecimenKind::Spring) return p;
     p.vehicle.wheelMass = draw(p.vehicle.wheelMass, s.vehicleMasses);
     for (double& m : p.vehicle.masses) m = draw(m, s.vehicleMasses);
     for (double& k : p.vehicle.stiffnesses) k = draw(k, s.vehicleStiffnesses);
@@ -112,10 +132,22 @@ std::vector<std::string> robustnessColumns(const RobustnessResult& r) {
                 c.push_back(n + std::to_string(j));
         for (const CarDrawn& k : kCarDrawn) c.push_back(k.name);
     } else {
-        c = {"bulk_modulus", "platen_mass", "leakage", "valve_gain", "wheel_mass"};
+        if (r.benchmarkActuator)
+            c = {"benchmark_beta1", "benchmark_beta2", "benchmark_a3"};
+        else
+            c = {"bulk_modulus", "platen_mass", "leakage", "valve_gain"};
+        if (r.spring) {
+            c.insert(c.begin(), {"spring_stiffness", "spring_damping"});
+        } else {
+            c.push_back("wheel_mass");
+        }
     }
     for (const char* what : {"mass_", "stiffness_", "damping_"})
         for (const auto& n : r.massNames) c.push_back(what + n);
+    if (r.seismic) {
+        for (int j = 1; j <= 9; ++j) c.push_back("J" + std::to_string(j));
+        return c;
+    }
     for (const char* m : {"J1_delay_ms", "J2_nrms_percent", "J3_peak_percent"}) c.push_back(m);
     if (r.runCase == CaseCommand::Vbi)
         for (const char* m : {"wheelset_nrms_error_percent", "wheelset_peak_error_percent"}) c.push_back(m);
@@ -132,10 +164,22 @@ std::vector<double> robustnessValues(const RobustnessResult& r, const Robustness
         for (const CarDrawn& k : kCarDrawn) v.push_back(d.plant.car.*k.field);
     } else {
         const TableParams& t = d.plant.table;
-        v = {t.bulkModulus, t.platenMass, t.leakage, t.valveGain, d.plant.vehicle.wheelMass};
-        for (const auto* list :
-             {&d.plant.vehicle.masses, &d.plant.vehicle.stiffnesses, &d.plant.vehicle.dampings})
-            v.insert(v.end(), list->begin(), list->end());
+        const BenchmarkActuatorParams& b = d.plant.benchmark;
+        if (r.spring) v = {d.plant.spring.stiffness, d.plant.spring.damping()};
+        if (r.benchmarkActuator)
+            v.insert(v.end(), {b.beta1, b.beta2, b.a3});
+        else
+            v.insert(v.end(), {t.bulkModulus, t.platenMass, t.leakage, t.valveGain});
+        if (!r.spring) {
+            v.push_back(d.plant.vehicle.wheelMass);
+            for (const auto* list :
+                 {&d.plant.vehicle.masses, &d.plant.vehicle.stiffnesses, &d.plant.vehicle.dampings})
+                v.insert(v.end(), list->begin(), list->end());
+        }
+    }
+    if (r.seismic) {
+        v.insert(v.end(), d.benchmark.begin(), d.benchmark.end());
+        return v;
     }
     v.insert(v.end(), {d.errors.J1, d.errors.J2, d.errors.J3});
     if (r.runCase == CaseCommand::Vbi) v.insert(v.end(), {d.wheelNrms, d.wheelPeak});
@@ -206,17 +250,49 @@ RobustnessDraw runDraw(const Case& nominalCase, long sample, const PlantParams& 
     return o;
 }
 
+/// One draw of the seismic case: the loop on `plant`, its J1-J9.
+RobustnessDraw seismicDraw(const Case& nominalCase, long sample, const PlantParams& plant) {
+    RobustnessDraw o;
+    o.sample = sample;
+    o.plant = plant;
+    const SeismicLoopRun s = runSeismicCase(nominalCase, &plant);
+    const RunResult& r = s.result;
+    o.status = r.status == RunStatus::Interrupted ? r.status : r.run.stats.status;
+    o.limit = r.run.stop ? r.run.stop->reason : "";
+    if (o.status == RunStatus::Ok) o.benchmark = s.J;
+    return o;
+}
+
+/// The seismic case's rows: J1-J9, keyed and labelled as metrics.json's benchmark object.
+constexpr const char* kCriteriaKeys[] = {"J1", "J2", "J3", "J4", "J5", "J6", "J7", "J8", "J9"};
+constexpr const char* kCriteriaLabels[] = {
+    "J1 delay [ms]",       "J2 NRMS x_m-x_n [%]", "J3 peak x_m-x_n [%]",
+    "J4 NRMS floor 1 [%]", "J5 peak floor 1 [%]", "J6 NRMS floor 2 [%]",
+    "J7 NRMS floor 3 [%]", "J8 peak floor 2 [%]", "J9 peak floor 3 [%]"};
+
 /// The reported rows: each error's nominal value and its distribution over
 /// the draws that ran to the end.
 std::vector<RobustnessRow> robustnessRows(const RobustnessDraw& nominal,
-                                          const std::vector<RobustnessDraw>& draws, bool vbiCase) {
+                                          const std::vector<RobustnessDraw>& draws, bool vbiCase,
+                                          bool seismic) {
     using Draw = const RobustnessDraw&;
-    const auto row = [&](const char* key, const char* label, bool byMagnitude, double (*get)(Draw)) {
+    const auto summary = [&](const std::function<double(Draw)>& get, bool byMagnitude) {
         std::vector<double> v;
         for (const RobustnessDraw& d : draws)
             if (d.status == RunStatus::Ok) v.push_back(get(d));
-        return RobustnessRow{key, label, get(nominal), summarize(v, byMagnitude)};
+        return summarize(v, byMagnitude);
     };
+    const auto row = [&](const char* key, const char* label, bool byMagnitude, double (*get)(Draw)) {
+        return RobustnessRow{key, label, get(nominal), summary(get, byMagnitude)};
+    };
+    if (seismic) {
+        std::vector<RobustnessRow> rows;
+        for (size_t j = 0; j < 9; ++j) {
+            const auto get = [j](Draw d) { return d.benchmark[j]; };
+            rows.push_back({kCriteriaKeys[j], kCriteriaLabels[j], get(nominal), summary(get, false)});
+        }
+        return rows;
+    }
     std::vector<RobustnessRow> rows{
         row("J1_delay_ms", "J1 delay [ms]", true, [](Draw d) { return d.errors.J1; }),
         row("J2_nrms_percent", "J2 NRMS error [%]", false, [](Draw d) { return d.errors.J2; }),
@@ -241,8 +317,14 @@ JsonObject robustnessJson(const Config& cfg, const Case& nominalCase, const Robu
         m.set("interrupted", s);
     }
     m.set("controller", nominalCase.controllerName())
-        .set("case", commandName(result.runCase))
+        .set("case", result.seismic ? "seismic" : commandName(result.runCase))
         .set("engine", nominalCase.engine().engine);
+    if (result.seismic) {
+        const SeismicParams p = SeismicParams::fromConfig(cfg);
+        JsonObject c;
+        c.set("record", p.record).set("partition", p.partition).set("intensity", p.intensity);
+        m.set("seismic", c);
+    }
     m.set("specimen", nominalCase.plant().hasSpecimen())
         .set("sensors_noise", SensorParams::fromConfig(cfg).noise);
     m.set("seed", long(result.seed)).set("samples_requested", samples).set("samples", result.draws);
@@ -250,6 +332,15 @@ JsonObject robustnessJson(const Config& cfg, const Case& nominalCase, const Robu
     JsonObject sp;  // each spread.* key's value under its name
     for (const ParamSpec& k : SpreadParams::params().specs()) sp.set(k.key.substr(7), cfg.getReal(k.key));
     m.set("spreads", sp);
+    if (result.spring || result.benchmarkActuator) {
+        JsonObject sigma;  // the benchmark's normal draws: each key's standard deviation
+        if (result.spring) sigma.set("spring.stiffness", kSpringStiffnessSigma);
+        if (result.benchmarkActuator)
+            sigma.set("benchmark.beta1", kBeta1Sigma)
+                .set("benchmark.beta2", kBeta2Sigma)
+                .set("benchmark.a3", kA3Sigma);
+        m.set("normal_sigmas", sigma);
+    }
     JsonObject nom;
     nom.set("status", statusName(nominal.status));
     if (!nominal.limit.empty()) nom.set("limit", nominal.limit);
@@ -261,28 +352,22 @@ JsonObject robustnessJson(const Config& cfg, const Case& nominalCase, const Robu
     m.set("trip_reasons", why);
     for (const RobustnessRow& r : result.rows) {
         JsonObject d;
-        d.set("median", r.s.median).set("p95", r.s.p95).set("worst", r.s.worst);
+        d.set("median", r.s.median).set("p95", r.s.p95).set("worst", r.s.worst).set("mean", r.s.mean);
         m.set(r.key, d);
     }
     m.set("wall_time_s", result.wallSeconds);
     return m;
 }
 
-}  // namespace
+using DrawRunner = std::function<RobustnessDraw(long sample, const PlantParams& plant)>;
 
-RobustnessResult runRobustness(const Config& cfg, CaseCommand runCase, long samples, const RunOutput& out,
-                               const std::function<void(long, long)>& progress) {
-    // 1. Validate everything before writing anything.
-    const bool vbiCase = runCase == CaseCommand::Vbi;
-    parseInteger("samples", std::to_string(samples), 1, kMaxRobustnessSamples);
-    const Case nominalCase(runCase, cfg, vbiCase);  // the nominal design; a table controller
-    if (nominalCase.vbiModel() != VbiModel::Rths)
-        throw ConfigError(
-            "controller", nominalCase.controllerName(),
-            "the standard model is a vehicle-bridge coupling (vrths vbi), not a table controller");
+/// The study of a validated nominal case: its plant, then the draws, each
+/// run by runOne; the outputs written when out.dir is set.
+RobustnessResult robustnessOf(const Config& cfg, const Case& nominalCase, bool seismic, long samples,
+                              const RunOutput& out, const std::function<void(long, long)>& progress,
+                              const DrawRunner& runOne) {
     const SpreadParams spreads = SpreadParams::fromConfig(cfg);
     const unsigned long seed = (unsigned long)cfg.getInt("run.seed");
-    const double Ts = nominalCase.engine().samplePeriod(), maxLag = cfg.getReal("metrics.max_lag");
     const PlantParams& nominalPlant = nominalCase.plant();
     const bool writing = !out.dir.empty();
     if (writing) {
@@ -292,14 +377,13 @@ RobustnessResult runRobustness(const Config& cfg, CaseCommand runCase, long samp
     RobustnessResult result;
     result.warnings = nominalCase.warnings();
 
-    // 2. The nominal plant, then the draws.
+    // 1. The nominal plant, then the draws.
     const auto start = std::chrono::steady_clock::now();
-    const RobustnessDraw nominal = runDraw(nominalCase, 0, nominalPlant, Ts, maxLag);
+    const RobustnessDraw nominal = runOne(0, nominalPlant);
     std::vector<RobustnessDraw>& draws = result.table;
     RunStatus status = nominal.status == RunStatus::Interrupted ? RunStatus::Interrupted : RunStatus::Ok;
     for (long i = 1; i <= samples && status == RunStatus::Ok; ++i) {
-        RobustnessDraw o =
-            runDraw(nominalCase, i, perturbedPlant(nominalPlant, spreads, seed, i), Ts, maxLag);
+        RobustnessDraw o = runOne(i, perturbedPlant(nominalPlant, spreads, seed, i));
         if (o.status == RunStatus::Interrupted) {
             status = RunStatus::Interrupted;  // that draw is incomplete: not reported
             break;
@@ -308,13 +392,16 @@ RobustnessResult runRobustness(const Config& cfg, CaseCommand runCase, long samp
         if (progress) progress(i, samples);
     }
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    // 3. robustness.csv: one row per draw.
-    result.runCase = runCase;
+    // 2. robustness.csv: one row per draw.
+    result.runCase = nominalCase.command();
+    result.seismic = seismic;
     result.carTables = nominalPlant.isCar() ? nominalPlant.numTables() : 0;
-    if (!nominalPlant.isCar()) result.massNames = nominalPlant.vehicle.massNames();
+    result.spring = nominalPlant.specimen == SpecimenKind::Spring;
+    result.benchmarkActuator = !nominalPlant.isCar() && nominalPlant.benchmarkActuator();
+    if (!nominalPlant.isCar() && !result.spring) result.massNames = nominalPlant.vehicle.massNames();
     if (writing) writeFileAtomically(out.dir + "/robustness.csv", robustnessCsv(result));
 
-    // 4. The distribution over the draws that ran to the end.
+    // 3. The distribution over the draws that ran to the end.
     for (const RobustnessDraw& d : draws) {
         if (d.status == RunStatus::Ok) continue;
         ++result.trips;
@@ -327,11 +414,37 @@ RobustnessResult runRobustness(const Config& cfg, CaseCommand runCase, long samp
     result.seed = seed;
     result.spreads = spreads;
     result.draws = long(draws.size());
-    result.rows = robustnessRows(nominal, draws, vbiCase);
+    result.rows = robustnessRows(nominal, draws, result.runCase == CaseCommand::Vbi, seismic);
     result.wallSeconds = wall;
     result.summary = robustnessJson(cfg, nominalCase, result, nominal, samples);
     if (writing) result.summary.write(out.dir + "/robustness.json");
     return result;
+}
+
+}  // namespace
+
+RobustnessResult runRobustness(const Config& cfg, CaseCommand runCase, long samples, const RunOutput& out,
+                               const std::function<void(long, long)>& progress) {
+    // Validate everything before writing anything.
+    const bool vbiCase = runCase == CaseCommand::Vbi;
+    parseInteger("samples", std::to_string(samples), 1, kMaxRobustnessSamples);
+    const Case nominalCase(runCase, cfg, vbiCase);  // the nominal design; a table controller
+    if (nominalCase.vbiModel() != VbiModel::Rths)
+        throw ConfigError(
+            "controller", nominalCase.controllerName(),
+            "the standard model is a vehicle-bridge coupling (vrths vbi), not a table controller");
+    const double Ts = nominalCase.engine().samplePeriod(), maxLag = cfg.getReal("metrics.max_lag");
+    return robustnessOf(
+        cfg, nominalCase, false, samples, out, progress,
+        [&](long i, const PlantParams& plant) { return runDraw(nominalCase, i, plant, Ts, maxLag); });
+}
+
+RobustnessResult runSeismicRobustness(const Config& cfg, long samples, const RunOutput& out,
+                                      const std::function<void(long, long)>& progress) {
+    parseInteger("samples", std::to_string(samples), 1, kMaxRobustnessSamples);
+    const Case nominalCase = seismicCase(cfg);  // validates every key
+    return robustnessOf(cfg, nominalCase, true, samples, out, progress,
+                        [&](long i, const PlantParams& plant) { return seismicDraw(nominalCase, i, plant); });
 }
 
 }  // namespace vrths

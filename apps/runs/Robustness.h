@@ -1,8 +1,9 @@
 #pragma once
 // The robustness study: a table controller at its NOMINAL design on N
-// perturbed plants (the chirp test, or the vehicle-bridge run compared with
-// the standard model of the same perturbed vehicle); the perturbations and
-// the statistics: docs/SWEEPS.md, "Robustness to plant uncertainty".
+// perturbed plants (the chirp test, the vehicle-bridge run compared with
+// the standard model of the same perturbed vehicle, or the RTHS benchmark's
+// seismic case with its J1-J9); the perturbations and the statistics:
+// docs/SWEEPS.md, "Robustness to plant uncertainty".
 // Nothing is printed; progress goes to the callback. Outputs (RunOutput::dir
 // set): config.ini, robustness.csv (one row per draw), robustness.json.
 
@@ -13,13 +14,14 @@
 
 #include "Run.h"
 #include "RunDefaults.h"
+#include "models/BenchmarkCriteria.h"
 #include "models/SafetyParams.h"
 
 namespace vrths {
 
-/// Median, 95th percentile and worst of a metric over the completed draws.
+/// Median, mean, 95th percentile and worst of a metric over the completed draws.
 struct RobustnessSummary {
-    double median = NAN, p95 = NAN, worst = NAN;
+    double median = NAN, p95 = NAN, worst = NAN, mean = NAN;
 };
 
 /// One metric's row of the robustness table.
@@ -38,11 +40,13 @@ struct RobustnessDraw {
     std::string limit;                 ///< why it stopped ("standard:" + reason: the standard model's run)
     TrackingErrors errors;             ///< J1-J3 of x_table against x_ref
     double wheelNrms = NAN, wheelPeak = NAN;  ///< vbi: the wheel-set errors against the standard model [%]
+    BenchmarkCriteria benchmark{NAN, NAN, NAN, NAN, NAN, NAN, NAN, NAN, NAN};  ///< seismic: J1-J9
 };
 
 struct RobustnessResult {
     RunStatus status = RunStatus::Ok;  ///< Ok or Interrupted
     CaseCommand runCase = CaseCommand::Chirp;
+    bool seismic = false;  ///< the seismic case (runSeismicRobustness; runCase chirp beneath it)
     std::string controller, engine;
     bool specimen = true;
     unsigned long seed = 1;
@@ -55,6 +59,8 @@ struct RobustnessResult {
     std::vector<RobustnessDraw> table;
     std::vector<std::string> massNames;  ///< the sprung masses, bottom up (the table's per-mass columns)
     int carTables = 0;                   ///< the car's tables (0: the quarter vehicle or none)
+    bool spring = false;                 ///< specimen = spring (its k_e, c_e columns)
+    bool benchmarkActuator = false;      ///< actuator.model = benchmark (its beta1, beta2, a3 columns)
     double wallSeconds = 0;
     JsonObject summary;  ///< robustness.json
     std::vector<std::string> warnings;
@@ -62,14 +68,19 @@ struct RobustnessResult {
 };
 
 /// The numeric columns of the table after sample, status and limit, in
-/// robustness.csv's order: the plant (bulk_modulus ... damping_<mass>),
-/// J1_delay_ms, J2_nrms_percent, J3_peak_percent and, for vbi, the wheel-set errors.
+/// robustness.csv's order: the plant (the table's: bulk_modulus ..
+/// valve_gain, or benchmark_beta1, benchmark_beta2, benchmark_a3; the
+/// specimen's: wheel_mass ... damping_<mass>, or spring_stiffness,
+/// spring_damping), then J1_delay_ms, J2_nrms_percent, J3_peak_percent and,
+/// for vbi, the wheel-set errors; for the seismic case J1 ... J9 instead.
 std::vector<std::string> robustnessColumns(const RobustnessResult& r);
 /// A draw's values of robustnessColumns(r), in that order.
 std::vector<double> robustnessValues(const RobustnessResult& r, const RobustnessDraw& draw);
 
 /// Draw `sample` (>= 1) of the perturbed plants around `nominal` (the law in
-/// Robustness.cpp); depends only on seed and sample.
+/// Robustness.cpp: Eq. 13's table and the vehicle uniform within the
+/// spreads, the benchmark's actuator and spring normal as the benchmark
+/// draws them); depends only on seed and sample.
 PlantParams perturbedPlant(const PlantParams& nominal, const SpreadParams& spreads, unsigned long seed,
                            long sample);
 
@@ -85,5 +96,10 @@ double quantileOfSorted(const std::vector<double>& sorted, double q);
 RobustnessResult runRobustness(const Config& cfg, CaseCommand runCase, long samples,
                                const RunOutput& out = {},
                                const std::function<void(long, long)>& progress = {});
+
+/// The same for the seismic case (apps/runs/Seismic.h, cfg as `vrths
+/// seismic` reads it): each draw the whole loop on its plant, its J1-J9.
+RobustnessResult runSeismicRobustness(const Config& cfg, long samples, const RunOutput& out = {},
+                                      const std::function<void(long, long)>& progress = {});
 
 }  // namespace vrths

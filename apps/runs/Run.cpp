@@ -764,7 +764,9 @@ RunResult Case::run(const RunOutput& out, const ProgressCallback& progress, cons
     return execute(m_plant, &out, progress, hooks);
 }
 
-RunResult Case::runOn(const PlantParams& simulated) const { return execute(simulated, nullptr, {}, {}); }
+RunResult Case::runOn(const PlantParams& simulated, const RunHooks& hooks) const {
+    return execute(simulated, nullptr, {}, hooks);
+}
 
 /// One run of a case (Case::execute), one job per member: the inputs
 /// written, the loops streamed to their files, the metrics of each command,

@@ -169,8 +169,8 @@ public:
     RunResult run(const RunOutput& out = {}, const ProgressCallback& progress = {},
                   const RunHooks& hooks = {}) const;
     /// Runs the case on another simulated plant, the controller keeping its
-    /// nominal design (robustness); nothing is written.
-    RunResult runOn(const PlantParams& simulated) const;
+    /// nominal design (robustness); nothing is written. hooks as run()'s.
+    RunResult runOn(const PlantParams& simulated, const RunHooks& hooks = {}) const;
 
     CaseCommand command() const { return m_command; }
     const Config& config() const { return *m_cfg; }

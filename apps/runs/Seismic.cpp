@@ -161,9 +161,26 @@ Config seismicCaseConfig(const Config& cfg, const SeismicParams& params) {
     return c;
 }
 
-SeismicLoopRun runSeismicLoop(const Config& cfg, const RunOutput& out, const ProgressCallback& progress) {
+Case seismicCase(const Config& cfg) {
     const SeismicParams params = seismicParamsOf(cfg);
-    const Case c = Case::chirp(seismicCaseConfig(cfg, params));  // validates every key before writing
+    if (params.actuator != "plant")
+        throw ConfigError("seismic.actuator", params.actuator,
+                          "the ideal actuator has no plant and no controller (expected plant)");
+    return Case::chirp(seismicCaseConfig(cfg, params));
+}
+
+SeismicLoopRun runSeismicLoop(const Config& cfg, const RunOutput& out, const ProgressCallback& progress) {
+    return runSeismicCase(seismicCase(cfg), nullptr, out, progress);  // validates every key before writing
+}
+
+SeismicLoopRun runSeismicCase(const Case& c, const PlantParams* simulated, const RunOutput& out,
+                              const ProgressCallback& progress) {
+    SeismicParams params = seismicParamsOf(c.config());
+    if (simulated) {
+        params.physical.mass = simulated->spring.mass;
+        params.physical.stiffness = simulated->spring.stiffness;
+        params.physical.dampingRatio = simulated->spring.dampingRatio;
+    }
     SeismicLoopRun run;
     run.Ts = c.engine().samplePeriod();
     const Converter converter{params.converterStep, params.converterLimit};
@@ -188,7 +205,7 @@ SeismicLoopRun runSeismicLoop(const Config& cfg, const RunOutput& out, const Pro
             m.set("peak_x_n_" + std::to_string(i + 1), pn).set("peak_x_ref_" + std::to_string(i + 1), pr);
         }
     };
-    run.result = c.run(out, progress, hooks);
+    run.result = simulated ? c.runOn(*simulated, hooks) : c.run(out, progress, hooks);
     return run;
 }
 

@@ -106,4 +106,14 @@ Config seismicCaseConfig(const Config& cfg, const SeismicParams& params);
 /// is written (ConfigError).
 SeismicLoopRun runSeismicLoop(const Config& cfg, const RunOutput& out, const ProgressCallback& progress = {});
 
+/// The loop's case of cfg (seismicCaseConfig's chirp case; ConfigError on
+/// bad input and for seismic.actuator = ideal, which has no loop).
+Case seismicCase(const Config& cfg);
+/// runSeismicLoop of the case c = seismicCase(cfg) on the plant `simulated`
+/// (robustness: the controller keeps c's nominal design; nothing written),
+/// or on c's own plant when null. The substructure's physical part is the
+/// simulated spring, as the benchmark builds KN = K - KE from the drawn k_e.
+SeismicLoopRun runSeismicCase(const Case& c, const PlantParams* simulated, const RunOutput& out = {},
+                              const ProgressCallback& progress = {});
+
 }  // namespace vrths
