@@ -6,8 +6,8 @@
 #include <nlohmann/json.hpp>
 
 #include "SafetySupport.h"
+#include "SeismicSupport.h"
 #include "apps/runs/Robustness.h"
-#include "bridge/SeismicData.h"
 
 using namespace vrths;
 using namespace vrths::test;
@@ -132,19 +132,6 @@ TEST(Robustness, ZeroSpreadsReproduceTheNominalRunAndTheVbiCaseReportsWheelSetEr
 
 namespace {
 
-/// `seconds` of El Centro (unscaled) from its first motion at 5 s, shifted
-/// to start at 0, as a record file; its path.
-std::string shortRecord(double seconds) {
-    const GroundMotion g = benchmarkRecord("el-centro");
-    const std::string path = tempPath("el_centro_short") + ".csv";
-    std::ofstream f(path);
-    f.precision(17);
-    f << "t,a_g\n";
-    for (size_t i = 0; i < g.t.size() && g.t[i] <= 5 + seconds; ++i)
-        if (g.t[i] >= 5) f << g.t[i] - 5 << "," << g.a[i] << "\n";
-    return path;
-}
-
 nlohmann::json readJson(const std::string& path) { return nlohmann::json::parse(slurp(path)); }
 
 }  // namespace
@@ -200,7 +187,7 @@ TEST(Robustness, SeismicDrawsAreTheBenchmarksNormalPerturbations) {
 }
 
 TEST(Robustness, SeismicCaseReportsJ1ToJ9AndItsNominalTrialIsThePlainSeismicRun) {
-    const std::string record = shortRecord(3.0);
+    const std::string record = shortElCentroFile(3.0);
     const std::string keys = " --seismic.record file --seismic.file " + record;
     const std::string dir = tempPath("robust_seismic"), plain = tempPath("robust_seismic_plain");
     std::string out, err;
@@ -245,7 +232,7 @@ TEST(Robustness, SeismicCaseReportsJ1ToJ9AndItsNominalTrialIsThePlainSeismicRun)
 }
 
 TEST(Robustness, SeismicCaseRefusesBadInputAndWritesNothing) {
-    const std::string record = shortRecord(1.0);
+    const std::string record = shortElCentroFile(1.0);
     const std::string keys = " --seismic.record file --seismic.file " + record;
     const std::vector<std::pair<std::string, std::vector<std::string>>> cases = {
         {"--case seismic --samples 0" + keys, {"samples", "'0'"}},

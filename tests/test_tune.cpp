@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "SafetySupport.h"
+#include "SeismicSupport.h"
 #include "TestSupport.h"
 #include "apps/runs/AllParameters.h"
 #include "apps/runs/Pareto.h"
@@ -281,4 +282,77 @@ TEST(Tune, FrontsCountEveryTuningsEvaluations) {
     EXPECT_EQ(total, 15);
     EXPECT_EQ(last, 15);
     EXPECT_EQ(calls, 15);
+}
+
+TEST(TuneCommand, SeismicCaseLowersJ2FromAPoorStartAndSeismicWithBestIniReproducesIt) {
+    // pi-lead from a deliberately poor start (k_p 0.3, k_i 5: a sluggish
+    // loop) on 3 s of El Centro's strong motion.
+    const std::string record = shortElCentroFile(3.0);
+    const std::string keys = " --seismic.record file --seismic.file " + record;
+    const std::string dir = tempPath("tune_seismic"), rerun = tempPath("tune_seismic_rerun");
+    std::string err, out;
+    ASSERT_EQ(
+        runVrths("tune --case seismic --pi_lead.kp 0.3 --pi_lead.ki 5 --budget 12" + keys + " --out " + dir,
+                 &err, &out),
+        0)
+        << err;
+    const auto j = parseJson(slurp(dir + "/tune.json"));
+    EXPECT_EQ(j.at("case"), "seismic");
+    EXPECT_EQ(j.at("controller"), "pi-lead");  // vrths seismic's defaults
+    EXPECT_EQ(j.at("objective"), "J2");
+    EXPECT_EQ(j.at("metric"), "benchmark.J2");
+    const double start = j.at("start").at("objective").get<double>();
+    const double best = j.at("best").at("objective").get<double>();
+    EXPECT_LT(best, 0.5 * start) << "start " << start << ", best " << best;
+    // The start point's J2 is a plain seismic run's with those gains.
+    const std::string plain = tempPath("tune_seismic_start");
+    ASSERT_EQ(
+        runVrths("seismic --engine reference --pi_lead.kp 0.3 --pi_lead.ki 5" + keys + " --out " + plain,
+                 &err),
+        0)
+        << err;
+    EXPECT_EQ(parseJson(slurp(plain + "/metrics.json")).at("benchmark").at("J2").get<double>(), start);
+    // best.ini, run by vrths seismic, gives the best J2 exactly.
+    EXPECT_NE(slurp(dir + "/best.ini").find("vrths seismic --config best.ini"), std::string::npos);
+    ASSERT_EQ(runVrths("seismic --config " + dir + "/best.ini --out " + rerun, &err), 0) << err;
+    EXPECT_EQ(parseJson(slurp(rerun + "/metrics.json")).at("benchmark").at("J2").get<double>(), best);
+    // Bad input: exit 2, nothing written.
+    const std::string bad = tempPath("tune_seismic_bad");
+    EXPECT_EQ(runVrths("tune --case seismic --objective wheelset_nrms" + keys + " --out " + bad, &err), 2);
+    EXPECT_NE(err.find("wheelset_nrms"), std::string::npos) << err;
+    EXPECT_EQ(runVrths("tune --case seismic --seismic.actuator ideal" + keys + " --out " + bad, &err), 2);
+    EXPECT_NE(err.find("seismic.actuator"), std::string::npos) << err;
+    EXPECT_FALSE(fs::exists(bad));
+    for (const auto& d : {dir, rerun, plain}) fs::remove_all(d);
+}
+
+TEST(TuneCommand, SeismicRobustObjectiveIsThe95thPercentileOfTheSeismicRobustnessDraws) {
+    const std::string record = shortElCentroFile(2.0);
+    const std::string keys = " --seismic.record file --seismic.file " + record + " --pi_lead.kp 0.5";
+    const std::string dir = tempPath("tune_seismic_robust"), draws = tempPath("tune_seismic_draws");
+    std::string err;
+    ASSERT_EQ(
+        runVrths("tune --case seismic --robust 3 --budget 5 --params pi_lead.kp" + keys + " --out " + dir,
+                 &err),
+        0)
+        << err;
+    ASSERT_EQ(runVrths("robustness --case seismic --samples 3" + keys + " --out " + draws, &err), 0) << err;
+    // The start point's objective: the p95 of J2 over the robustness command's draws 1..3.
+    std::vector<double> v;
+    std::ifstream csv(draws + "/robustness.csv");
+    std::string line, header;
+    std::getline(csv, header);
+    size_t column = 0;
+    for (std::stringstream h(header); std::getline(h, line, ',') && line != "J2";) ++column;
+    while (std::getline(csv, line)) {
+        std::stringstream row(line);
+        std::string cell;
+        for (size_t c = 0; c <= column; ++c) std::getline(row, cell, ',');
+        v.push_back(std::stod(cell));
+    }
+    ASSERT_EQ(v.size(), 3u);
+    std::sort(v.begin(), v.end());
+    const auto j = parseJson(slurp(dir + "/tune.json"));
+    EXPECT_NEAR(j.at("start").at("objective").get<double>(), v[1] + 0.9 * (v[2] - v[1]), 1e-8 * v[2]);
+    for (const auto& d : {dir, draws}) fs::remove_all(d);
 }

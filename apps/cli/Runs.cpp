@@ -271,6 +271,10 @@ ExitStatus runTuneCommand(const CommandLine& cl) {
     const std::set<std::string>& given = cl.givenKeys;
     TuneOptions o;
     o.runCase = cl.caseKind;
+    o.seismic = cl.seismicCase;
+    if (o.seismic && cl.pareto > 0)
+        throw ConfigError("pareto", std::to_string(cl.pareto),
+                          "traces fronts of the chirp and vbi cases only (--case seismic)");
     o.objective = cl.objective;
     o.params = cl.params;
     o.budget = cl.budget > 0 ? cl.budget : kTuneBudget;
@@ -294,7 +298,8 @@ ExitStatus runTuneCommand(const CommandLine& cl) {
     writeTuneConvergence(r, out.dir);
 
     std::printf("tune %s, %s case, %s engine: objective %s%s, %zu evaluations (%s), %.1f s wall\n",
-                r.controller.c_str(), commandName(r.runCase), r.engine.c_str(), r.objective.c_str(),
+                r.controller.c_str(), r.seismic ? "seismic" : commandName(r.runCase), r.engine.c_str(),
+                r.objective.c_str(),
                 r.robust > 0 ? (" (p95 over " + std::to_string(r.robust) + " perturbed plants)").c_str() : "",
                 r.evaluations.size(), r.optimizer.c_str(), r.wallSeconds);
     const TuneEvaluation* best = r.best >= 0 ? &r.evaluations[size_t(r.best)] : nullptr;

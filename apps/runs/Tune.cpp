@@ -15,6 +15,7 @@
 
 #include "Batch.h"
 #include "Robustness.h"
+#include "Seismic.h"
 #include "controllers/LoopAnalysis.h"
 #include "controllers/loop/Interrupt.h"
 #include "models/Numbers.h"
@@ -137,7 +138,14 @@ public:
     }
 
     Case caseOf(const Config& c) const {
+        if (m_options.seismic) return seismicCase(c);
         return Case(m_options.runCase, c, m_options.runCase == CaseCommand::Vbi);
+    }
+
+    /// A run of case c on its plant or on `simulated` (the seismic case: its loop).
+    RunResult runOf(const Case& c, const PlantParams* simulated = nullptr) const {
+        if (m_options.seismic) return runSeismicCase(c, simulated).result;
+        return simulated ? c.runOn(*simulated) : c.run();
     }
 
     /// The objective of a run, or NaN with why (into e: status, message). A
@@ -222,7 +230,7 @@ public:
             return e;
         }
         if (m_options.robust <= 0) {
-            const RunResult r = c->run();
+            const RunResult r = runOf(*c);
             e.objective = e.value = metricOf(r, &e);
             if (hasFigures() && std::isfinite(e.value)) addFigures(e, *c, r);
             return e;
@@ -231,7 +239,8 @@ public:
         long trips = 0;
         for (long k = 1; k <= m_options.robust; ++k) {
             TuneEvaluation draw;
-            const double v = metricOf(c->runOn(perturbedPlant(c->plant(), m_spreads, m_seed, k)), &draw);
+            const PlantParams plant = perturbedPlant(c->plant(), m_spreads, m_seed, k);
+            const double v = metricOf(runOf(*c, &plant), &draw);
             if (draw.status == RunStatus::Interrupted) {
                 e.status = draw.status;
                 e.message = draw.message;
@@ -248,7 +257,7 @@ public:
             e.message = std::to_string(trips) + " of " + std::to_string(m_options.robust) +
                         " perturbed plants stopped: the 95th percentile is unbounded";
         } else if (hasFigures()) {
-            const RunResult r = c->run();  // the figures are the nominal plant's
+            const RunResult r = runOf(*c);  // the figures are the nominal plant's
             if (r.status == RunStatus::Ok) {
                 addFigures(e, *c, r);
             } else {
@@ -410,7 +419,7 @@ TuneBox tuneBox(const std::vector<TunableParam>& params, const Config& cfg, doub
 void checkFiguresExist(const Case& nominal, const Evaluator& evaluator, const std::string& objective,
                        const std::string& metric) {
     if (objective != metric && !evaluator.hasFigures()) return;
-    const RunResult r = nominal.run();
+    const RunResult r = evaluator.runOf(nominal);
     if (objective == metric) evaluator.metricOf(r);
     if (r.status == RunStatus::Ok) evaluator.figuresOf(nominal, r);
 }
@@ -428,7 +437,7 @@ void takeBest(TuneResult& result, const Evaluator& evaluator, const TuneOptions&
     if (best && o.robust <= 0) {
         result.bestNominal = best->value;
     } else if (best && !interrupted) {
-        result.bestNominal = evaluator.metricOf(evaluator.caseOf(result.bestConfig).run());
+        result.bestNominal = evaluator.metricOf(evaluator.runOf(evaluator.caseOf(result.bestConfig)));
     }
 }
 
@@ -464,17 +473,19 @@ std::string bestIniOf(const TuneResult& result, const std::set<std::string>& giv
     const Config defaults;
     for (const auto& [k, v] : result.bestConfig.values())
         if (!defaults.has(k) || defaults.getString(k) != v) keys.insert(k);
-    const std::string rerun = o.runCase == CaseCommand::Vbi ? "vrths vbi --compare-standard --config best.ini"
-                                                            : "vrths chirp --config best.ini";
+    const std::string rerun = o.seismic ? "vrths seismic --config best.ini"
+                              : o.runCase == CaseCommand::Vbi
+                                  ? "vrths vbi --compare-standard --config best.ini"
+                                  : "vrths chirp --config best.ini";
     const std::string robustText =
         o.robust > 0 ? " (95th percentile over " + std::to_string(o.robust) + " perturbed plants)" : "";
     char head[640];
     std::snprintf(head, sizeof head,
                   "# vrths tune: %s, %s case, objective %s%s = %.6g (evaluation %ld of %zu)\n"
                   "# `%s` reproduces %s = %.17g on the nominal plant\n",
-                  result.controller.c_str(), commandName(o.runCase), result.objective.c_str(),
-                  robustText.c_str(), best ? best->objective : NAN, result.best, evals.size(), rerun.c_str(),
-                  result.metric.c_str(), result.bestNominal);
+                  result.controller.c_str(), o.seismic ? "seismic" : commandName(o.runCase),
+                  result.objective.c_str(), robustText.c_str(), best ? best->objective : NAN, result.best,
+                  evals.size(), rerun.c_str(), result.metric.c_str(), result.bestNominal);
     return std::string(head) + (best ? "" : "# (no point ran to the end: these are the start values)\n") +
            result.bestConfig.toIni([&keys](const std::string& k) { return keys.count(k) != 0; });
 }
@@ -531,7 +542,7 @@ JsonObject tuneJson(const TuneResult& result, const ControllerInfo& info, const 
     j["status"] = statusName(result.status);
     j["controller"] = result.controller;
     j["controller_uses_specimen"] = info.usesSpecimen;
-    j["case"] = commandName(o.runCase);
+    j["case"] = o.seismic ? "seismic" : commandName(o.runCase);
     j["engine"] = result.engine;
     j["objective"] = result.objective;
     j["metric"] = result.metric;
@@ -680,12 +691,14 @@ TuneSearch searchBox(const TuneBox& box, const std::vector<double>& start, const
 TuneResult runTune(const Config& cfg, const std::set<std::string>& given, const TuneOptions& o,
                    const RunOutput& out, const TuneProgress& progress) {
     // 1. Validate everything before running or writing anything.
-    const bool vbiCase = o.runCase == CaseCommand::Vbi;
-    const Case nominal(o.runCase, cfg, vbiCase);
+    const Case nominal = o.seismic ? seismicCase(cfg) : Case(o.runCase, cfg, o.runCase == CaseCommand::Vbi);
     const ControllerInfo& info = tunableController(nominal);
     checkSearchOptions(o);
     const std::string objective = objectiveName(o, o.runCase);
-    const std::string metric = objectiveMetric(objective);
+    // The seismic case's J1 .. J9 are the benchmark's criteria of its metrics.json.
+    const bool criterion = o.seismic && objective.size() == 2 && objective[0] == 'J' && objective[1] >= '1' &&
+                           objective[1] <= '9';
+    const std::string metric = criterion ? "benchmark." + objective : objectiveMetric(objective);
     checkObjectiveCase(objective, o.runCase);
     const std::vector<TunableParam> params = tunedParams(info, o);
     std::vector<double> x0;
@@ -710,6 +723,7 @@ TuneResult runTune(const Config& cfg, const std::set<std::string>& given, const 
     result.objective = objective;
     result.metric = metric;
     result.runCase = o.runCase;
+    result.seismic = o.seismic;
     result.robust = o.robust;
     result.budget = o.budget;
     result.params = params;

@@ -56,6 +56,10 @@ struct TunePenalty {
 /// What a search is asked to do.
 struct TuneOptions {
     CaseCommand runCase = CaseCommand::Chirp;
+    /// The seismic case (apps/runs/Seismic.h, runCase chirp beneath it): its
+    /// loop on the configured frame and record; objectives J1 .. J9 are its
+    /// benchmark.J1 .. J9, the default J2; robust draws the benchmark's plants.
+    bool seismic = false;
     /// J1 (|J1|), J2, J3 (chirp), wheelset_nrms, wheelset_peak (vbi), or any
     /// numeric metrics.json field by its dotted name; "" = J2 (chirp),
     /// wheelset_nrms (vbi).
@@ -93,6 +97,7 @@ struct TuneResult {
     RunStatus status = RunStatus::Ok;  ///< Ok or Interrupted
     std::string controller, engine, objective, metric;
     CaseCommand runCase = CaseCommand::Chirp;
+    bool seismic = false;  ///< TuneOptions::seismic
     long robust = 0, budget = 0;
     std::vector<TunableParam> params;         ///< the searched coordinates
     std::vector<double> lower, upper;         ///< their bounds at the case's sample rate
