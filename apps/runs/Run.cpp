@@ -918,8 +918,8 @@ RunResult Case::run(const RunOutput& out, const ProgressCallback& progress, cons
     return CaseExecution(*this, m_plant, &out, progress, hooks).execute();
 }
 
-RunResult Case::runOn(const PlantParams& simulated) const {
-    return CaseExecution(*this, simulated, nullptr, {}, {}).execute();
+RunResult Case::runOn(const PlantParams& simulated, const RunHooks& hooks) const {
+    return CaseExecution(*this, simulated, nullptr, {}, hooks).execute();
 }
 
 }  // namespace vrths
