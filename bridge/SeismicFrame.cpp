@@ -60,13 +60,12 @@ double Converter::operator()(double v) const {
 }
 
 SeismicSubstructure::SeismicSubstructure(const FramePartition& partition, GroundMotion ground, double Ts,
-                                         int forceDelay, Converter adc)
+                                         int forceDelay)
     : m_sub(SeismicFrame::numerical(partition, Ts)),
       m_ref(SeismicFrame::reference(partition, Ts)),
       m_ground(std::move(ground)),
       m_Ts(Ts),
-      m_delay(forceDelay),
-      m_adc(adc) {
+      m_delay(forceDelay) {
     if (forceDelay != 0 && forceDelay != 1)
         throw std::invalid_argument("SeismicSubstructure: the force's delay is 0 or 1 samples");
     if (m_sub.floors() < 3)
@@ -100,7 +99,7 @@ double SeismicSubstructure::reference(long k, double, const Measurement& y) {
         m_values[size_t(2 + i)] = x[i];
         m_values[size_t(2 + n + i)] = r[i];
     }
-    m_xm.push_back(m_adc(y.x_table));
+    m_xm.push_back(y.x_table);
     for (size_t i = 0; i < 3; ++i) {
         m_xn[i].push_back(x[Eigen::Index(i)]);
         m_xr[i].push_back(r[Eigen::Index(i)]);

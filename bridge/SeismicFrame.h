@@ -88,15 +88,14 @@ struct Converter {
 /// Recorded signals of row k (before the step): a_g, f_frame (the force the
 /// substructure sees over [t_k, t_k+1)), x_n_1..n, x_ref_1..n (the reference
 /// structure's floors) [m/s^2, N, m].
-/// The criteria's series are kept: x_m[k] = adc(y.x_table) (adc: the
-/// converter on the measured displacement, as the controller receives it),
-/// x_n and the reference's first three floors.
+/// The criteria's series are kept: x_m[k] = y.x_table (the sensor's
+/// reading before any A/D, the benchmark's X_m), x_n and the reference's
+/// first three floors.
 ///
 /// Timing: references() once per sample, in sample order.
 class SeismicSubstructure : public ReferenceSource {
 public:
-    SeismicSubstructure(const FramePartition& partition, GroundMotion ground, double Ts, int forceDelay = 1,
-                        Converter adc = {});
+    SeismicSubstructure(const FramePartition& partition, GroundMotion ground, double Ts, int forceDelay = 1);
     double reference(long k, double, const Measurement& y) override;
     std::vector<std::string> signalNames() const override { return m_names; }
     std::vector<std::pair<std::string, double>> signals() const override;
@@ -113,7 +112,6 @@ private:
     GroundMotion m_ground;
     double m_Ts;
     int m_delay;
-    Converter m_adc;
     double m_lastForce = 0;  // f_e[k-1] [N]
     std::vector<std::string> m_names;
     std::vector<double> m_values;

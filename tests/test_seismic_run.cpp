@@ -3,6 +3,7 @@
 // the benchmark's one-sample delay (docs/MODEL.md section 18).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -122,14 +123,13 @@ TEST(SeismicRun, LoopOnTheBenchmarkPlantAgreesOnBothEnginesAndReportsItsCriteria
         std::printf("%s: Simbody vs Eigen %.3g of the peak\n", column, gap);
         EXPECT_LT(gap, 1e-6) << column;  // measured: 2.9e-8 (x_table), 9.9e-8 (F_actuator)
     }
-    // J2, J3 recomputed from the recorded columns: x_m the measured
-    // displacement through the 18-bit converter, x_n the target.
+    // J2, J3 recomputed from the recorded columns: x_m the sensor's reading
+    // before the A/D (the benchmark's X_m), x_n the target.
     const std::vector<double> xm = ta.get("x_table_meas"), xn = ta.get("x_ref");
     std::vector<double> e(xm.size());
     double peakE = 0, peakN = 0;
     for (size_t k = 0; k < xm.size(); ++k) {
-        const double q = 0x1p-18;
-        e[k] = std::round(xm[k] / q) * q - xn[k];
+        e[k] = xm[k] - xn[k];
         peakE = std::max(peakE, std::abs(e[k]));
         peakN = std::max(peakN, std::abs(xn[k]));
     }
@@ -154,6 +154,37 @@ TEST(SeismicRun, LoopOnTheBenchmarkPlantAgreesOnBothEnginesAndReportsItsCriteria
         EXPECT_EQ(m["benchmark"]["J" + std::to_string(j)].get<double>(), a.J[size_t(j - 1)]) << j;
     std::printf("reference: J1 %.2f ms J2 %.3f %% J3 %.3f %%; simbody: J1 %.2f J2 %.3f J3 %.3f\n", a.J[0],
                 a.J[1], a.J[2], b.J[0], b.J[1], b.J[2]);
+}
+
+TEST(SeismicRun, PiLeadSitsBetweenTheConvertersAsTheBenchmarksDiagramWiresThem) {
+    // The diagram: the target through the A/D into the lead, the lead's
+    // output through the D/A; the error (that - x_m, x_m unconverted)
+    // through the A/D into the PI, its command through the D/A. Replayed
+    // from the recorded target and reading with Tustin's maps written out
+    // (docs/MODEL.md section 18), the command must be the recorded one.
+    const SeismicLoopRun run = runSeismicLoop(seismicConfig("reference", {}), RunOutput{});
+    ASSERT_EQ(run.result.status, RunStatus::Ok) << run.result.message;
+    const TimeSeries& ts = run.result.series();
+    const std::vector<double> xr = ts.get("x_ref"), xm = ts.get("x_table_meas"), u = ts.get("u_cmd"),
+                              lead = ts.get("x_lead");
+    const double Ts = 1.0 / 4096, q = 0x1p-18, kp = 2, ki = 95, b1 = 50.83163360273612,
+                 b0 = 8570.397339444286, a0 = 8570.397339444286;
+    const auto Q = [q](double v) { return std::clamp(std::round(v / q) * q, -3.8, 3.8); };
+    double r1 = 0, w1 = 0, e1 = 0, u1 = 0, worstU = 0, worstLead = 0;
+    for (size_t k = 0; k < xr.size(); ++k) {
+        const double r = Q(xr[k]);
+        const double w =
+            ((2 * b1 / Ts + b0) * r + (b0 - 2 * b1 / Ts) * r1 - (a0 - 2 / Ts) * w1) / (2 / Ts + a0);
+        const double target = Q(w), e = Q(target - xm[k]);
+        const double uk = u1 + (kp + ki * Ts / 2) * e + (ki * Ts / 2 - kp) * e1;
+        worstU = std::max(worstU, std::abs(Q(uk) - u[k]));
+        worstLead = std::max(worstLead, std::abs(target - lead[k]));
+        r1 = r, w1 = w, e1 = e, u1 = uk;
+    }
+    // The filters' own rounding (transposed direct form II there, the
+    // difference equations here) is far below a quantizer step.
+    EXPECT_LT(worstLead, 1e-3 * q);
+    EXPECT_LT(worstU, 1e-3 * q);
 }
 
 TEST(SeismicRun, LoopRefusesASpecimenOtherThanTheSpring) {

@@ -2,14 +2,43 @@
 
 #include <cmath>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <string>
 
 #include "bridge/SeismicFrame.h"
 #include "controllers/Controller.h"
+#include "controllers/PiLeadController.h"
+#include "models/Numbers.h"
 #include "models/Parameters.h"
 
 namespace vrths {
+
+namespace {
+
+std::string text(double v, int digits = 17) {
+    std::ostringstream o;
+    o.precision(digits);
+    o << v;
+    return o.str();
+}
+
+}  // namespace
+
+Config withSeismicDefaults(Config cfg, const std::set<std::string>& given) {
+    cfg = withBenchmarkRateByDefault(std::move(cfg), given);
+    const std::optional<double> rate = readReal(cfg.getString("control.rate_hz"));
+    const double rateHz = rate && *rate > 0 ? *rate : 4096.0;
+    const std::pair<const char*, std::string> defaults[] = {
+        {"controller", "pi-lead"},
+        {"actuator.model", "benchmark"},
+        {"specimen", "spring"},
+        {"sensors.displacement_rms", text(std::sqrt(kBenchmarkDisplacementNoiseCov * rateHz), 12)},
+        {"sensors.force_rms", text(std::sqrt(kBenchmarkForceNoiseCov * rateHz), 12)}};
+    for (const auto& [key, value] : defaults)
+        if (!given.count(key)) cfg.set(key, value);
+    return cfg;
+}
 
 SeismicParams seismicParamsOf(const Config& cfg) {
     SeismicParams params = SeismicParams::fromConfig(cfg);
@@ -116,20 +145,43 @@ JsonObject seismicMetricsJson(const SeismicRun& run, const SeismicParams& params
 
 namespace {
 
-/// The table controller behind the benchmark's converters: its reference
-/// and the measured displacement through the A/D, its command through the
-/// D/A (Converter: quantized, saturated). Its signals are the law's.
+/// The table controller behind the benchmark's converters (Converter:
+/// quantized, saturated). pi-lead as the benchmark's diagram wires it: the
+/// target through the A/D into the lead, the lead's output through the D/A,
+/// the error (lead output - x_m) through the A/D into the PI, its command
+/// through the D/A (docs/MODEL.md section 18). Any other law: its reference
+/// and the measured displacement through the A/D, its command through the D/A.
 class ConvertedController : public Controller {
 public:
-    ConvertedController(Controller& law, Converter converter) : m_law(law), m_q(converter) {}
+    ConvertedController(Controller& law, Converter converter) : m_law(law), m_q(converter) {
+        if (const auto* p = dynamic_cast<const PiLeadController*>(&law)) {
+            m_piLead = true;
+            m_lead = p->lead();
+            m_pi = p->pi();
+        }
+    }
     double update(double x_ref, const Measurement& y) override {
+        if (m_piLead) {
+            m_target = m_q(m_lead.step(m_q(x_ref)));
+            return m_q(m_pi.step(m_q(m_target - y.x_table)));
+        }
         m_y = y;
         m_y.x_table = m_q(y.x_table);
         return m_q(m_law.update(m_q(x_ref), m_y));
     }
-    std::vector<std::pair<std::string, double>> signals() const override { return m_law.signals(); }
-    std::vector<std::string> signalNames() const override { return m_law.signalNames(); }
-    void signalValues(double* out, size_t n) const override { m_law.signalValues(out, n); }
+    std::vector<std::pair<std::string, double>> signals() const override {
+        if (m_piLead) return {{"x_lead", m_target}};
+        return m_law.signals();
+    }
+    std::vector<std::string> signalNames() const override {
+        return m_piLead ? signalNamesOf(signals()) : m_law.signalNames();
+    }
+    void signalValues(double* out, size_t n) const override {
+        if (m_piLead)
+            copySignalValues(signals(), out, n);
+        else
+            m_law.signalValues(out, n);
+    }
     std::string checkReference(double maxFrequencyHz) const override {
         return m_law.checkReference(maxFrequencyHz);
     }
@@ -138,14 +190,10 @@ private:
     Controller& m_law;
     Converter m_q;
     Measurement m_y;  // the converted readings (no allocation after the first sample)
+    bool m_piLead = false;
+    DiscreteTransferFunction m_lead, m_pi;  // pi-lead's own, stepped between the converters
+    double m_target = 0;                    // the lead's output through the D/A [m]
 };
-
-std::string exactText(double v) {
-    std::ostringstream o;
-    o.precision(17);
-    o << v;
-    return o.str();
-}
 
 }  // namespace
 
@@ -155,7 +203,7 @@ Config seismicCaseConfig(const Config& cfg, const SeismicParams& params) {
         throw ConfigError("specimen", cfg.getString("specimen"),
                           "seismic.actuator = plant needs specimen = spring (the frame's physical part)");
     Config c = cfg;
-    c.set("chirp.duration", exactText(params.groundMotion().duration()));
+    c.set("chirp.duration", text(params.groundMotion().duration()));
     c.set("chirp.repeat", "1");
     c.set("chirp.table", "0");
     return c;
@@ -167,7 +215,7 @@ SeismicLoopRun runSeismicLoop(const Config& cfg, const RunOutput& out, const Pro
     SeismicLoopRun run;
     run.Ts = c.engine().samplePeriod();
     const Converter converter{params.converterStep, params.converterLimit};
-    SeismicSubstructure substructure(params.frame(), params.groundMotion(), run.Ts, 1, converter);
+    SeismicSubstructure substructure(params.frame(), params.groundMotion(), run.Ts, 1);
     const std::unique_ptr<Controller> law = c.makeController();
     ConvertedController controller(*law, converter);
     RunHooks hooks;

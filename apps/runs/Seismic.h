@@ -44,21 +44,18 @@ inline Config withBenchmarkRateByDefault(Config cfg, const std::set<std::string>
     return cfg;
 }
 
+/// The benchmark's sensor noise: band-limited white noise of these
+/// "covariances" (Simulink's block: a draw per sample of sigma =
+/// sqrt(cov / T_s), held over it) on the displacement [m^2 s] and the force [N^2 s].
+constexpr double kBenchmarkDisplacementNoiseCov = 6.25e-14, kBenchmarkForceNoiseCov = 1.16e-3;
+
 /// `vrths seismic`'s defaults beside the rate, unless given: controller
 /// pi-lead, actuator.model benchmark, specimen spring and the benchmark's
-/// sensor noise, sensors.displacement_rms 1.6e-5 m and sensors.force_rms
-/// 2.18 N (its band-limited white noise held over a 1/4096 s sample).
-inline Config withSeismicDefaults(Config cfg, const std::set<std::string>& given) {
-    cfg = withBenchmarkRateByDefault(std::move(cfg), given);
-    const std::pair<const char*, const char*> defaults[] = {{"controller", "pi-lead"},
-                                                            {"actuator.model", "benchmark"},
-                                                            {"specimen", "spring"},
-                                                            {"sensors.displacement_rms", "1.6e-5"},
-                                                            {"sensors.force_rms", "2.18"}};
-    for (const auto& [key, value] : defaults)
-        if (!given.count(key)) cfg.set(key, value);
-    return cfg;
-}
+/// sensor noise at the configured rate, sensors.displacement_rms
+/// sqrt(cov_x rate) and sensors.force_rms sqrt(cov_f rate) (1.6e-5 m and
+/// 2.1798 N at 4096 Hz; a rate that is no positive number leaves the noise
+/// at those for the rate's own check to refuse).
+Config withSeismicDefaults(Config cfg, const std::set<std::string>& given);
 
 /// The seismic keys with the physical part taken from the spring.* keys.
 SeismicParams seismicParamsOf(const Config& cfg);
