@@ -179,6 +179,15 @@ const ParamList<SeismicParams>& SeismicParams::params() {
             .choice("seismic.actuator", &S::actuator, {"plant", "ideal"},
                     "plant: the configured actuator, specimen, controller and engine in the sampled loop; "
                     "ideal: the specimen follows the target exactly")
+            .choice("seismic.force", &S::force, {"load-cell", "difference"},
+                    "the force the substructure sees: load-cell, the loop's force reading (the rod's "
+                    "force, its noise sensors.force_rms); difference, k_e x + c_e Dx + m_e D(Dx) of the "
+                    "measured displacement, D the difference over a sample (the benchmark's Simulink "
+                    "Derivative blocks; needs sensors.noise = off)")
+            .choice("seismic.integration", &S::integration, {"exact", "rk4"},
+                    "the frames' steps: exact, with a_g and the force held over the sample; rk4, one "
+                    "classical RK4 step per sample with a_g at its stages' instants and the force held "
+                    "(the benchmark's Simulink ode4)")
             .real("seismic.converter_step", &S::converterStep, "m",
                   "the A/D and D/A quantizer's step around the controller (the benchmark's 18 bits: 2^-18; "
                   "0: off)",

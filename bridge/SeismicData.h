@@ -88,6 +88,14 @@ struct SeismicParams {
     /// engine) in the sampled loop; ideal: the specimen follows the target
     /// exactly (no plant, no controller, no sensors).
     std::string actuator = "plant";
+    /// load-cell: the substructure sees the loop's force reading; difference:
+    /// k_e x + c_e D x + m_e D(D x) of the measured displacement
+    /// (DifferenceForce, bridge/SeismicFrame.h), as the benchmark's diagram.
+    std::string force = "load-cell";
+    /// exact: both frames stepped exactly with their inputs held over the
+    /// sample; rk4: one classical RK4 step per sample, a_g at the stages'
+    /// instants (Simulink's ode4 at T_s).
+    std::string integration = "exact";
     double converterStep = 0x1p-18;  ///< the A/D and D/A quantizer's step [m] (0: off)
     double converterLimit = 3.8;     ///< their saturation [m] (0: none)
     PhysicalPart physical;           ///< the specimen's own keys (not seismic.*): set by the caller

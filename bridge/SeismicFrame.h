@@ -37,6 +37,10 @@ public:
 
     /// Advances one sample with a_g [m/s^2] and f [N] held.
     void step(double groundAcceleration, double force);
+    /// Advances one sample from t [s] by one classical RK4 step (models/Rk4.h)
+    /// with a_g = ground.at() at the stages' instants and f held: the
+    /// benchmark's Simulink ode4 at T_s.
+    void stepRk4(const GroundMotion& ground, double t, double force);
     /// Sets the state (x [m], x' [m/s]) at the current instant.
     void setState(const Eigen::VectorXd& x, const Eigen::VectorXd& v);
 
@@ -54,7 +58,27 @@ private:
     Eigen::Index m_n;
     Eigen::MatrixXd m_A, m_B;  // continuous: z' = A z + B [a_g; f]
     Eigen::MatrixXd m_Phi, m_Gamma;
+    double m_Ts;
     Eigen::VectorXd m_z;
+    Eigen::VectorXd m_k1, m_k2, m_k3, m_k4, m_tmp;  // stepRk4's stages
+};
+
+/// The specimen's force as the benchmark's Simulink diagram computes it from
+/// the displacement: f[k] = k_e x[k] + c_e D x[k] + m_e D(D x)[k], D its
+/// Derivative block seen at the samples, the backward difference
+/// D u[k] = (u[k] - u[k-1]) / T_s, 0 at k = 0 (the block's first output).
+/// Against the exact force, D x lags x' by T_s/2 and D(D x) lags x'' by T_s
+/// (docs/MODEL.md section 18). One call per sample, in order [m -> N].
+class DifferenceForce {
+public:
+    DifferenceForce(const PhysicalPart& part, double Ts) : m_part(part), m_Ts(Ts) {}
+    double operator()(double x);
+
+private:
+    PhysicalPart m_part;
+    double m_Ts;
+    bool m_started = false;
+    double m_x1 = 0, m_v1 = 0;  // x[k-1], D x[k-1]
 };
 
 /// The force of the physical part moving with floor 1 and with nothing
@@ -92,10 +116,22 @@ struct Converter {
 /// reading before any A/D, the benchmark's X_m), x_n and the reference's
 /// first three floors.
 ///
+/// With seismic.force = difference (`differenceForce`) f_e[k] is
+/// DifferenceForce of y.x_table instead; with seismic.integration = rk4
+/// both frames take SeismicFrame::stepRk4 instead of their exact step.
+///
 /// Timing: references() once per sample, in sample order.
 class SeismicSubstructure : public ReferenceSource {
 public:
+    struct Options {
+        int forceDelay = 1;            ///< d: 0 or 1 samples
+        bool differenceForce = false;  ///< f_e from the displacement (DifferenceForce of `part`)
+        bool rk4 = false;              ///< the frames by RK4 instead of exactly
+        PhysicalPart part;             ///< the specimen the difference force is of
+    };
     SeismicSubstructure(const FramePartition& partition, GroundMotion ground, double Ts, int forceDelay = 1);
+    SeismicSubstructure(const FramePartition& partition, GroundMotion ground, double Ts,
+                        const Options& options);
     double reference(long k, double, const Measurement& y) override;
     std::vector<std::string> signalNames() const override { return m_names; }
     std::vector<std::pair<std::string, double>> signals() const override;
@@ -106,15 +142,21 @@ public:
     const std::array<std::vector<double>, 3>& substructureFloors() const { return m_xn; }
     const std::array<std::vector<double>, 3>& referenceFloors() const { return m_xr; }
     const SeismicFrame& substructure() const { return m_sub; }
+    /// f_e[k] of the last reference() call [N].
+    double measuredForce() const { return m_lastForce; }
+    /// max |.| over the samples so far of x_n_i and x_ref_i, in the order
+    /// of signalNames() from x_n_1 on [m].
+    const std::vector<double>& floorPeaks() const { return m_peaks; }
 
 private:
     SeismicFrame m_sub, m_ref;
     GroundMotion m_ground;
     double m_Ts;
-    int m_delay;
+    Options m_options;
+    DifferenceForce m_difference;
     double m_lastForce = 0;  // f_e[k-1] [N]
     std::vector<std::string> m_names;
-    std::vector<double> m_values;
+    std::vector<double> m_values, m_peaks;
     std::vector<double> m_xm;
     std::array<std::vector<double>, 3> m_xn, m_xr;
 };

@@ -267,6 +267,69 @@ TEST(SeismicFrame, HeldGroundAccelerationMatchesTheModalStepResponse) {
     EXPECT_LT(worst, 1e-9 * peak);
 }
 
+TEST(SeismicFrame, Rk4StepAgreesWithTheExactStepWhenItsInputsAreHeld) {
+    // With a_g and f constant the exact step has no hold error, so the two
+    // differ by RK4's own error alone, (w T_s)^5 / 120 per step.
+    const FramePartition p = partitionFrame(benchmarkFrame(1), PhysicalPart{});
+    SeismicFrame exact = SeismicFrame::numerical(p, kTs), rk4 = SeismicFrame::numerical(p, kTs);
+    const GroundMotion ground{{0.0, 10.0}, {1.5, 1.5}};
+    double worst = 0, peak = 0;
+    for (int k = 0; k < 4096; ++k) {
+        exact.step(1.5, 200.0);
+        rk4.stepRk4(ground, k * kTs, 200.0);
+        worst = std::max(worst, (exact.displacement() - rk4.displacement()).cwiseAbs().maxCoeff());
+        peak = std::max(peak, exact.displacement().cwiseAbs().maxCoeff());
+    }
+    EXPECT_LT(worst, 1e-8 * peak);
+    EXPECT_GT(peak, 1e-3);
+}
+
+TEST(SeismicFrame, DifferenceForceOfASinusoidIsTheBackwardDifferencesClosedForm) {
+    // x = A sin(w t + p) sampled at t_k = k h. The backward differences are
+    //   D x[k]    = (2/h) sin(w h/2) A cos(w (t_k - h/2) + p)
+    //   D(Dx)[k]  = -(4/h^2) sin^2(w h/2) A sin(w (t_k - h) + p)      (k >= 2)
+    // so against f = k x + c x' + m x'' the velocity lags by h/2 and the
+    // acceleration by h, each with an amplitude of 1 - O((w h)^2); to first
+    // order in h, f_D - f = -c (h/2) x'' - m h x''' (docs/MODEL.md section 18).
+    const PhysicalPart part;  // the benchmark's m_e, c_e, k_e
+    const double h = kTs, A = 2e-3, w = 2 * M_PI * 20, p = 0.3;
+    const double m = part.mass, c = part.damping(), kk = part.stiffness;
+    DifferenceForce force(part, h);
+    const auto x = [&](int k) { return A * std::sin(w * k * h + p); };
+    const double amplitude = A * kk;
+    double worstClosed = 0, worstLag = 0, worstFirstOrder = 0;
+    for (int k = 0; k < 2000; ++k) {
+        const double f = force(x(k)), t = k * h;
+        if (k == 0) {
+            EXPECT_EQ(f, kk * x(0));  // the Derivative blocks' first output is 0
+            continue;
+        }
+        if (k == 1) {
+            const double v = (x(1) - x(0)) / h;
+            EXPECT_NEAR(f, kk * x(1) + c * v + m * v / h, 1e-9 * amplitude);
+            continue;
+        }
+        const double s = std::sin(w * h / 2);
+        const double closed = kk * x(k) + c * (2 / h) * s * A * std::cos(w * (t - h / 2) + p) -
+                              m * (4 / (h * h)) * s * s * A * std::sin(w * (t - h) + p);
+        worstClosed = std::max(worstClosed, std::abs(f - closed));
+        const double lagged =
+            kk * x(k) + c * A * w * std::cos(w * (t - h / 2) + p) - m * A * w * w * std::sin(w * (t - h) + p);
+        worstLag = std::max(worstLag, std::abs(f - lagged));
+        const double exact =
+            kk * x(k) + c * A * w * std::cos(w * t + p) - m * A * w * w * std::sin(w * t + p);
+        const double firstOrder =
+            c * (h / 2) * A * w * w * std::sin(w * t + p) + m * h * A * w * w * w * std::cos(w * t + p);
+        worstFirstOrder = std::max(worstFirstOrder, std::abs((f - exact) - firstOrder));
+    }
+    EXPECT_LT(worstClosed, 1e-9 * amplitude);
+    // The lags alone leave the amplitudes' shares of order (w h)^2.
+    EXPECT_LT(worstLag, m * A * w * w * (w * h) * (w * h) / 4);
+    const double firstOrderPeak = A * h * std::hypot(c * w * w / 2, m * w * w * w);
+    EXPECT_LT(worstFirstOrder, 0.05 * firstOrderPeak);
+    EXPECT_GT(firstOrderPeak, 0.1);  // N: an effect there to be seen
+}
+
 TEST(SeismicFrame, SubstructureStepResponsesMatchItsComplexModes) {
     // MN, CN, KN are not classically damped (CE is floor 1's alone), so the
     // independent result is z(t) = V diag((e^{l t} - 1)/l) V^-1 B u + V e^{L t} V^-1 z0

@@ -49,60 +49,76 @@ SeismicParams seismicParamsOf(const Config& cfg) {
     return params;
 }
 
+namespace {
+
+/// The substructure the keys ask for (seismic.force, seismic.integration)
+/// with the benchmark's one-sample force delay or `forceDelay`.
+SeismicSubstructure substructureOf(const SeismicParams& params, double Ts, int forceDelay) {
+    const FramePartition partition = params.frame();
+    if (partition.whole.M.rows() < 3)
+        throw ConfigError("seismic.frame_file", params.frameFile, "the criteria need three floors or more");
+    SeismicSubstructure::Options options;
+    options.forceDelay = forceDelay;
+    options.differenceForce = params.force == "difference";
+    options.rk4 = params.integration == "rk4";
+    options.part = params.physical;
+    return SeismicSubstructure(partition, params.groundMotion(), Ts, options);
+}
+
+/// peak_x_n_i, peak_x_ref_i of every floor i (metrics.json's order).
+std::vector<std::pair<std::string, double>> floorPeaksOf(const SeismicSubstructure& sub) {
+    const std::vector<double>& peaks = sub.floorPeaks();
+    const size_t n = peaks.size() / 2;
+    std::vector<std::pair<std::string, double>> out;
+    for (size_t i = 0; i < n; ++i) {
+        out.push_back({"peak_x_n_" + std::to_string(i + 1), peaks[i]});
+        out.push_back({"peak_x_ref_" + std::to_string(i + 1), peaks[n + i]});
+    }
+    return out;
+}
+
+}  // namespace
+
 SeismicRun runIdealSeismic(const SeismicParams& params, const SeismicRunOptions& options) {
     if (!(options.rateHz > 0) || !std::isfinite(options.rateHz))
         throw ConfigError("control.rate_hz", std::to_string(options.rateHz), "must be positive");
     if (options.forceDelay != 0 && options.forceDelay != 1)
         throw ConfigError("force delay", std::to_string(options.forceDelay), "expected 0 or 1 samples");
-    const GroundMotion ground = params.groundMotion();
-    const FramePartition partition = params.frame();
     SeismicRun run;
     run.Ts = 1.0 / options.rateHz;
-    SeismicFrame sub = SeismicFrame::numerical(partition, run.Ts),
-                 ref = SeismicFrame::reference(partition, run.Ts);
-    const Eigen::Index n = sub.floors();
-    if (n < 3)
-        throw ConfigError("seismic.frame_file", params.frameFile, "the criteria need three floors or more");
+    SeismicSubstructure sub = substructureOf(params, run.Ts, options.forceDelay);
+    const GroundMotion ground = params.groundMotion();
+    // The substructure's signals are a_g, f_frame, x_n_1..n, x_ref_1..n.
     std::vector<std::string> columns = {"t", "a_g", "x_target", "x_m", "f_e"};
-    for (const char* frame : {"x_n_", "x_ref_"})
-        for (Eigen::Index i = 1; i <= n; ++i) columns.push_back(frame + std::to_string(i));
+    const std::vector<std::string> names = sub.signalNames();
+    columns.insert(columns.end(), names.begin() + 2, names.end());
     run.series = TimeSeries(columns);
     const long samples = long(std::floor(ground.duration() / run.Ts)) + 1;
     run.series.reserveRows(size_t(samples));
-    std::array<std::vector<double>, 3> xn, xr;
-    std::vector<double> xm;
     const PhysicalPart& part = params.physical;
     double heldForce = 0;  // the force the substructure sees over this sample [N]
-    std::vector<double> row(columns.size());
+    std::vector<double> signals(names.size()), row(columns.size());
+    Measurement y;
     for (long k = 0; k < samples; ++k) {
         const double t = double(k) * run.Ts, ag = ground.at(t);
         // The specimen moves with floor 1: its force at t_k with the floor's
         // acceleration under the force applied over the coming sample.
-        double force;
-        if (options.forceDelay == 0) {
-            force = idealSpecimenForce(sub, part, ag);
-            heldForce = force;
-        } else {
-            force = part.stiffness * sub.displacement()[0] + part.damping() * sub.velocity()[0] +
-                    part.mass * sub.acceleration(ag, heldForce)[0];
-        }
-        const Eigen::VectorXd x = sub.displacement(), y = ref.displacement();
-        row[0] = t, row[1] = ag, row[2] = x[0], row[3] = x[0], row[4] = force;
-        for (Eigen::Index i = 0; i < n; ++i) {
-            row[size_t(5 + i)] = x[i];
-            row[size_t(5 + n + i)] = y[i];
-            if (i < 3) {
-                xn[size_t(i)].push_back(x[i]);
-                xr[size_t(i)].push_back(y[i]);
-            }
-        }
-        xm.push_back(x[0]);
+        const SeismicFrame& frame = sub.substructure();
+        y.t = t;
+        y.x_table = frame.displacement()[0];
+        y.F_actuator = options.forceDelay == 0
+                           ? idealSpecimenForce(frame, part, ag)
+                           : part.stiffness * y.x_table + part.damping() * frame.velocity()[0] +
+                                 part.mass * frame.acceleration(ag, heldForce)[0];
+        sub.reference(k, t, y);
+        sub.signalValues(signals.data(), signals.size());
+        row[0] = t, row[1] = ag, row[2] = y.x_table, row[3] = y.x_table, row[4] = sub.measuredForce();
+        std::copy(signals.begin() + 2, signals.end(), row.begin() + 5);
         run.series.append(row);
-        sub.step(ag, heldForce);
-        ref.step(ag, 0);
-        heldForce = force;  // measured at t_k, used from t_k+1 (forceDelay = 1)
+        heldForce = sub.measuredForce();  // measured at t_k, used from t_k+1 (forceDelay = 1)
     }
-    run.J = benchmarkCriteria(xm, xn, xr, run.Ts);
+    run.J = benchmarkCriteria(sub.measured(), sub.substructureFloors(), sub.referenceFloors(), run.Ts);
+    run.floorPeaks = floorPeaksOf(sub);
     return run;
 }
 
@@ -134,12 +150,7 @@ JsonObject seismicMetricsJson(const SeismicRun& run, const SeismicParams& params
     m.set("status", "ok")
         .set("benchmark", criteriaJson(run.J))
         .set("seismic", caseJson(params, options.rateHz, options.forceDelay, "ideal"));
-    for (const std::string& c : run.series.columns()) {
-        if (c.rfind("x_n_", 0) != 0 && c.rfind("x_ref_", 0) != 0) continue;
-        double peak = 0;
-        for (double v : run.series.get(c)) peak = std::max(peak, std::abs(v));
-        m.set("peak_" + c, peak);
-    }
+    for (const auto& [name, peak] : run.floorPeaks) m.set(name, peak);
     return m;
 }
 
@@ -202,6 +213,11 @@ Config seismicCaseConfig(const Config& cfg, const SeismicParams& params) {
     if (plant.specimen != SpecimenKind::Spring)
         throw ConfigError("specimen", cfg.getString("specimen"),
                           "seismic.actuator = plant needs specimen = spring (the frame's physical part)");
+    if (params.force == "difference" && cfg.getFlag("sensors.noise"))
+        throw ConfigError(
+            "seismic.force", params.force,
+            "differentiates the measured displacement: needs sensors.noise = off (the benchmark "
+            "differentiates the noise-free one)");
     Config c = cfg;
     c.set("chirp.duration", text(params.groundMotion().duration()));
     c.set("chirp.repeat", "1");
@@ -215,7 +231,7 @@ SeismicLoopRun runSeismicLoop(const Config& cfg, const RunOutput& out, const Pro
     SeismicLoopRun run;
     run.Ts = c.engine().samplePeriod();
     const Converter converter{params.converterStep, params.converterLimit};
-    SeismicSubstructure substructure(params.frame(), params.groundMotion(), run.Ts, 1);
+    SeismicSubstructure substructure = substructureOf(params, run.Ts, 1);
     const std::unique_ptr<Controller> law = c.makeController();
     ConvertedController controller(*law, converter);
     RunHooks hooks;
@@ -229,12 +245,7 @@ SeismicLoopRun runSeismicLoop(const Config& cfg, const RunOutput& out, const Pro
         JsonObject seismic = caseJson(params, 1.0 / run.Ts, 1, "plant");
         seismic.set("converter_step", params.converterStep).set("converter_limit", params.converterLimit);
         m.set("command", "seismic").set("benchmark", criteriaJson(run.J)).set("seismic", seismic);
-        for (size_t i = 0; i < 3; ++i) {
-            double pn = 0, pr = 0;
-            for (double v : substructure.substructureFloors()[i]) pn = std::max(pn, std::abs(v));
-            for (double v : substructure.referenceFloors()[i]) pr = std::max(pr, std::abs(v));
-            m.set("peak_x_n_" + std::to_string(i + 1), pn).set("peak_x_ref_" + std::to_string(i + 1), pr);
-        }
+        for (const auto& [name, peak] : floorPeaksOf(substructure)) m.set(name, peak);
     };
     run.result = c.run(out, progress, hooks);
     return run;

@@ -72,6 +72,8 @@ struct SeismicRun {
     /// floors), x_ref_1..3 (the reference's) [s, m/s^2, m, m, N, m].
     TimeSeries series;
     BenchmarkCriteria J{};
+    /// peak_x_n_i, peak_x_ref_i: max |.| of each floor of both frames [m].
+    std::vector<std::pair<std::string, double>> floorPeaks;
 };
 
 /// The whole record with an ideal actuator; ConfigError on a bad option.
