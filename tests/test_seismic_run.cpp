@@ -150,6 +150,11 @@ TEST(SeismicRun, LoopOnTheBenchmarkPlantAgreesOnBothEnginesAndReportsItsCriteria
     EXPECT_EQ(m["command"], "seismic");
     EXPECT_EQ(m["seismic"]["actuator"], "plant");
     EXPECT_EQ(m["controller"], "pi-lead");
+    ASSERT_TRUE(m.contains("controller_uses_specimen"));  // as every table-controller run has it
+    EXPECT_EQ(m["controller_uses_specimen"], false);
+    // The chirp's frequency evaluation (over chirp.f0..f1) is no seismic criterion.
+    for (const char* chirpOnly : {"FEI", "FEI_amplitude", "FEI_phase_deg", "FEI_delay_ms"})
+        EXPECT_FALSE(m.contains(chirpOnly)) << chirpOnly;
     for (int j = 1; j <= 9; ++j)
         EXPECT_EQ(m["benchmark"]["J" + std::to_string(j)].get<double>(), a.J[size_t(j - 1)]) << j;
     std::printf("reference: J1 %.2f ms J2 %.3f %% J3 %.3f %%; simbody: J1 %.2f J2 %.3f J3 %.3f\n", a.J[0],

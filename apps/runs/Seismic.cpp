@@ -240,6 +240,17 @@ SeismicLoopRun runSeismicLoop(const Config& cfg, const RunOutput& out, const Pro
     hooks.controller = &controller;
     hooks.controllerName = c.controllerName();
     hooks.addMetrics = [&](JsonObject& m) {
+        // The chirp case's frequency evaluation is over chirp.f0..f1, a band
+        // the record does not sweep: it means nothing here. The controller
+        // is this command's own (hooks.controller), so the run API leaves
+        // out controller_uses_specimen: it goes where other runs have it.
+        nlohmann::ordered_json fields = nlohmann::ordered_json::object();
+        for (const auto& [key, value] : m.json().items()) {
+            if (key.rfind("FEI", 0) == 0) continue;
+            fields[key] = value;
+            if (key == "controller") fields["controller_uses_specimen"] = c.usesSpecimen();
+        }
+        m = JsonObject(std::move(fields));
         run.J = benchmarkCriteria(substructure.measured(), substructure.substructureFloors(),
                                   substructure.referenceFloors(), run.Ts);
         JsonObject seismic = caseJson(params, 1.0 / run.Ts, 1, "plant");
