@@ -138,7 +138,9 @@ JsonObject caseJson(const SeismicParams& params, double rateHz, int forceDelay, 
         .set("intensity", params.intensity)
         .set("rate_hz", rateHz)
         .set("force_delay_samples", forceDelay)
-        .set("actuator", actuator);
+        .set("actuator", actuator)
+        .set("force", params.force)
+        .set("integration", params.integration);
     return seismic;
 }
 

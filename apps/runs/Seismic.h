@@ -8,17 +8,19 @@
 // (bridge/SeismicFrame.h's SeismicSubstructure) is the reference source of a
 // chirp case of the run API (apps/runs/Run.h, RunHooks::reference, as `vrths
 // excite` drives its signal): the configured table controller, actuator,
-// specimen, engine, sensors, faults and limits all serve it. The
-// controller sees its reference, the measured displacement and sends its
-// command through the A/D and D/A converter (seismic.converter_step,
-// seismic.converter_limit). The command's defaults (withSeismicDefaults) are
+// specimen, engine, sensors, faults and limits all serve it. The A/D and
+// D/A converters (seismic.converter_step, seismic.converter_limit) sit
+// where the benchmark's diagram has them for pi-lead (around the lead and
+// around the PI); any other controller gets its reference and the measured
+// displacement through the A/D and sends its command through the D/A. The command's defaults (withSeismicDefaults) are
 // the benchmark's: pi-lead on actuator.model = benchmark with specimen =
 // spring at 4096 Hz, its sensor noise.
 //
 // seismic.actuator = ideal: runIdealSeismic. The specimen follows the target
 // exactly (x_m = x_n), and its force f_e = k_e x_m + c_e x_m' + m_e x_m''
 // reaches the substructure after `forceDelay` samples (1: the benchmark's
-// Unit Delay).
+// Unit Delay); the substructure (SeismicSubstructure, as in the loop) is
+// fed x_m and that force as the loop's readings.
 //
 // Timing (ideal): samples t_k = k T_s, k = 0 .. floor(duration / T_s); at
 // t_k the target and the measured force are read, then both frames step to
