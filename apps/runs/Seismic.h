@@ -12,9 +12,10 @@
 // D/A converters (seismic.converter_step, seismic.converter_limit) sit
 // where the benchmark's diagram has them for pi-lead (around the lead and
 // around the PI); any other controller gets its reference and the measured
-// displacement through the A/D and sends its command through the D/A. The command's defaults (withSeismicDefaults) are
-// the benchmark's: pi-lead on actuator.model = benchmark with specimen =
-// spring at 4096 Hz, its sensor noise.
+// displacement through the A/D and sends its command through the D/A.
+// The command's defaults (withSeismicDefaults) are the benchmark's:
+// pi-lead on actuator.model = benchmark with specimen = spring at 4096 Hz,
+// its sensor noise.
 //
 // seismic.actuator = ideal: runIdealSeismic. The specimen follows the target
 // exactly (x_m = x_n), and its force f_e = k_e x_m + c_e x_m' + m_e x_m''
