@@ -66,6 +66,7 @@ TEST(Cli, BadInputExitsTwoWritesNothing) {
         "seismic --seismic.actuator bogus",
         "seismic --specimen quarter",
         "seismic --seismic.converter_step -1",
+        "seismic --seismic.force difference",
         "seismic --chirp.duration 2",
         "seismic --record nosuch",
         "seismic --partition 5",
