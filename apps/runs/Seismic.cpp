@@ -2,15 +2,44 @@
 
 #include <cmath>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <string>
 
 #include "MatFile.h"
 #include "bridge/SeismicFrame.h"
 #include "controllers/Controller.h"
+#include "controllers/PiLeadController.h"
+#include "models/Numbers.h"
 #include "models/Parameters.h"
 
 namespace vrths {
+
+namespace {
+
+std::string text(double v, int digits = 17) {
+    std::ostringstream o;
+    o.precision(digits);
+    o << v;
+    return o.str();
+}
+
+}  // namespace
+
+Config withSeismicDefaults(Config cfg, const std::set<std::string>& given) {
+    cfg = withBenchmarkRateByDefault(std::move(cfg), given);
+    const std::optional<double> rate = readReal(cfg.getString("control.rate_hz"));
+    const double rateHz = rate && *rate > 0 ? *rate : 4096.0;
+    const std::pair<const char*, std::string> defaults[] = {
+        {"controller", "pi-lead"},
+        {"actuator.model", "benchmark"},
+        {"specimen", "spring"},
+        {"sensors.displacement_rms", text(std::sqrt(kBenchmarkDisplacementNoiseCov * rateHz), 12)},
+        {"sensors.force_rms", text(std::sqrt(kBenchmarkForceNoiseCov * rateHz), 12)}};
+    for (const auto& [key, value] : defaults)
+        if (!given.count(key)) cfg.set(key, value);
+    return cfg;
+}
 
 SeismicParams seismicParamsOf(const Config& cfg) {
     SeismicParams params = SeismicParams::fromConfig(cfg);
@@ -21,60 +50,76 @@ SeismicParams seismicParamsOf(const Config& cfg) {
     return params;
 }
 
+namespace {
+
+/// The substructure the keys ask for (seismic.force, seismic.integration)
+/// with the benchmark's one-sample force delay or `forceDelay`.
+SeismicSubstructure substructureOf(const SeismicParams& params, double Ts, int forceDelay) {
+    const FramePartition partition = params.frame();
+    if (partition.whole.M.rows() < 3)
+        throw ConfigError("seismic.frame_file", params.frameFile, "the criteria need three floors or more");
+    SeismicSubstructure::Options options;
+    options.forceDelay = forceDelay;
+    options.differenceForce = params.force == "difference";
+    options.rk4 = params.integration == "rk4";
+    options.part = params.physical;
+    return SeismicSubstructure(partition, params.groundMotion(), Ts, options);
+}
+
+/// peak_x_n_i, peak_x_ref_i of every floor i (metrics.json's order).
+std::vector<std::pair<std::string, double>> floorPeaksOf(const SeismicSubstructure& sub) {
+    const std::vector<double>& peaks = sub.floorPeaks();
+    const size_t n = peaks.size() / 2;
+    std::vector<std::pair<std::string, double>> out;
+    for (size_t i = 0; i < n; ++i) {
+        out.push_back({"peak_x_n_" + std::to_string(i + 1), peaks[i]});
+        out.push_back({"peak_x_ref_" + std::to_string(i + 1), peaks[n + i]});
+    }
+    return out;
+}
+
+}  // namespace
+
 SeismicRun runIdealSeismic(const SeismicParams& params, const SeismicRunOptions& options) {
     if (!(options.rateHz > 0) || !std::isfinite(options.rateHz))
         throw ConfigError("control.rate_hz", std::to_string(options.rateHz), "must be positive");
     if (options.forceDelay != 0 && options.forceDelay != 1)
         throw ConfigError("force delay", std::to_string(options.forceDelay), "expected 0 or 1 samples");
-    const GroundMotion ground = params.groundMotion();
-    const FramePartition partition = params.frame();
     SeismicRun run;
     run.Ts = 1.0 / options.rateHz;
-    SeismicFrame sub = SeismicFrame::numerical(partition, run.Ts),
-                 ref = SeismicFrame::reference(partition, run.Ts);
-    const Eigen::Index n = sub.floors();
-    if (n < 3)
-        throw ConfigError("seismic.frame_file", params.frameFile, "the criteria need three floors or more");
+    SeismicSubstructure sub = substructureOf(params, run.Ts, options.forceDelay);
+    const GroundMotion ground = params.groundMotion();
+    // The substructure's signals are a_g, f_frame, x_n_1..n, x_ref_1..n.
     std::vector<std::string> columns = {"t", "a_g", "x_target", "x_m", "f_e"};
-    for (const char* frame : {"x_n_", "x_ref_"})
-        for (Eigen::Index i = 1; i <= n; ++i) columns.push_back(frame + std::to_string(i));
+    const std::vector<std::string> names = sub.signalNames();
+    columns.insert(columns.end(), names.begin() + 2, names.end());
     run.series = TimeSeries(columns);
     const long samples = long(std::floor(ground.duration() / run.Ts)) + 1;
     run.series.reserveRows(size_t(samples));
-    std::array<std::vector<double>, 3> xn, xr;
-    std::vector<double> xm;
     const PhysicalPart& part = params.physical;
     double heldForce = 0;  // the force the substructure sees over this sample [N]
-    std::vector<double> row(columns.size());
+    std::vector<double> signals(names.size()), row(columns.size());
+    Measurement y;
     for (long k = 0; k < samples; ++k) {
         const double t = double(k) * run.Ts, ag = ground.at(t);
         // The specimen moves with floor 1: its force at t_k with the floor's
         // acceleration under the force applied over the coming sample.
-        double force;
-        if (options.forceDelay == 0) {
-            force = idealSpecimenForce(sub, part, ag);
-            heldForce = force;
-        } else {
-            force = part.stiffness * sub.displacement()[0] + part.damping() * sub.velocity()[0] +
-                    part.mass * sub.acceleration(ag, heldForce)[0];
-        }
-        const Eigen::VectorXd x = sub.displacement(), y = ref.displacement();
-        row[0] = t, row[1] = ag, row[2] = x[0], row[3] = x[0], row[4] = force;
-        for (Eigen::Index i = 0; i < n; ++i) {
-            row[size_t(5 + i)] = x[i];
-            row[size_t(5 + n + i)] = y[i];
-            if (i < 3) {
-                xn[size_t(i)].push_back(x[i]);
-                xr[size_t(i)].push_back(y[i]);
-            }
-        }
-        xm.push_back(x[0]);
+        const SeismicFrame& frame = sub.substructure();
+        y.t = t;
+        y.x_table = frame.displacement()[0];
+        y.F_actuator = options.forceDelay == 0
+                           ? idealSpecimenForce(frame, part, ag)
+                           : part.stiffness * y.x_table + part.damping() * frame.velocity()[0] +
+                                 part.mass * frame.acceleration(ag, heldForce)[0];
+        sub.reference(k, t, y);
+        sub.signalValues(signals.data(), signals.size());
+        row[0] = t, row[1] = ag, row[2] = y.x_table, row[3] = y.x_table, row[4] = sub.measuredForce();
+        std::copy(signals.begin() + 2, signals.end(), row.begin() + 5);
         run.series.append(row);
-        sub.step(ag, heldForce);
-        ref.step(ag, 0);
-        heldForce = force;  // measured at t_k, used from t_k+1 (forceDelay = 1)
+        heldForce = sub.measuredForce();  // measured at t_k, used from t_k+1 (forceDelay = 1)
     }
-    run.J = benchmarkCriteria(xm, xn, xr, run.Ts);
+    run.J = benchmarkCriteria(sub.measured(), sub.substructureFloors(), sub.referenceFloors(), run.Ts);
+    run.floorPeaks = floorPeaksOf(sub);
     return run;
 }
 
@@ -94,7 +139,9 @@ JsonObject caseJson(const SeismicParams& params, double rateHz, int forceDelay, 
         .set("intensity", params.intensity)
         .set("rate_hz", rateHz)
         .set("force_delay_samples", forceDelay)
-        .set("actuator", actuator);
+        .set("actuator", actuator)
+        .set("force", params.force)
+        .set("integration", params.integration);
     return seismic;
 }
 
@@ -106,12 +153,7 @@ JsonObject seismicMetricsJson(const SeismicRun& run, const SeismicParams& params
     m.set("status", "ok")
         .set("benchmark", criteriaJson(run.J))
         .set("seismic", caseJson(params, options.rateHz, options.forceDelay, "ideal"));
-    for (const std::string& c : run.series.columns()) {
-        if (c.rfind("x_n_", 0) != 0 && c.rfind("x_ref_", 0) != 0) continue;
-        double peak = 0;
-        for (double v : run.series.get(c)) peak = std::max(peak, std::abs(v));
-        m.set("peak_" + c, peak);
-    }
+    for (const auto& [name, peak] : run.floorPeaks) m.set(name, peak);
     return m;
 }
 
@@ -133,20 +175,43 @@ RunResult idealSeismicResult(SeismicRun run, const SeismicParams& params, const 
 
 namespace {
 
-/// The table controller behind the benchmark's converters: its reference
-/// and the measured displacement through the A/D, its command through the
-/// D/A (Converter: quantized, saturated). Its signals are the law's.
+/// The table controller behind the benchmark's converters (Converter:
+/// quantized, saturated). pi-lead as the benchmark's diagram wires it: the
+/// target through the A/D into the lead, the lead's output through the D/A,
+/// the error (lead output - x_m) through the A/D into the PI, its command
+/// through the D/A (docs/MODEL.md section 18). Any other law: its reference
+/// and the measured displacement through the A/D, its command through the D/A.
 class ConvertedController : public Controller {
 public:
-    ConvertedController(Controller& law, Converter converter) : m_law(law), m_q(converter) {}
+    ConvertedController(Controller& law, Converter converter) : m_law(law), m_q(converter) {
+        if (const auto* p = dynamic_cast<const PiLeadController*>(&law)) {
+            m_piLead = true;
+            m_lead = p->lead();
+            m_pi = p->pi();
+        }
+    }
     double update(double x_ref, const Measurement& y) override {
+        if (m_piLead) {
+            m_target = m_q(m_lead.step(m_q(x_ref)));
+            return m_q(m_pi.step(m_q(m_target - y.x_table)));
+        }
         m_y = y;
         m_y.x_table = m_q(y.x_table);
         return m_q(m_law.update(m_q(x_ref), m_y));
     }
-    std::vector<std::pair<std::string, double>> signals() const override { return m_law.signals(); }
-    std::vector<std::string> signalNames() const override { return m_law.signalNames(); }
-    void signalValues(double* out, size_t n) const override { m_law.signalValues(out, n); }
+    std::vector<std::pair<std::string, double>> signals() const override {
+        if (m_piLead) return {{"x_lead", m_target}};
+        return m_law.signals();
+    }
+    std::vector<std::string> signalNames() const override {
+        return m_piLead ? signalNamesOf(signals()) : m_law.signalNames();
+    }
+    void signalValues(double* out, size_t n) const override {
+        if (m_piLead)
+            copySignalValues(signals(), out, n);
+        else
+            m_law.signalValues(out, n);
+    }
     std::string checkReference(double maxFrequencyHz) const override {
         return m_law.checkReference(maxFrequencyHz);
     }
@@ -155,14 +220,10 @@ private:
     Controller& m_law;
     Converter m_q;
     Measurement m_y;  // the converted readings (no allocation after the first sample)
+    bool m_piLead = false;
+    DiscreteTransferFunction m_lead, m_pi;  // pi-lead's own, stepped between the converters
+    double m_target = 0;                    // the lead's output through the D/A [m]
 };
-
-std::string exactText(double v) {
-    std::ostringstream o;
-    o.precision(17);
-    o << v;
-    return o.str();
-}
 
 }  // namespace
 
@@ -171,8 +232,13 @@ Config seismicCaseConfig(const Config& cfg, const SeismicParams& params) {
     if (plant.specimen != SpecimenKind::Spring)
         throw ConfigError("specimen", cfg.getString("specimen"),
                           "seismic.actuator = plant needs specimen = spring (the frame's physical part)");
+    if (params.force == "difference" && cfg.getFlag("sensors.noise"))
+        throw ConfigError(
+            "seismic.force", params.force,
+            "differentiates the measured displacement: needs sensors.noise = off (the benchmark "
+            "differentiates the noise-free one)");
     Config c = cfg;
-    c.set("chirp.duration", exactText(params.groundMotion().duration()));
+    c.set("chirp.duration", text(params.groundMotion().duration()));
     c.set("chirp.repeat", "1");
     c.set("chirp.table", "0");
     return c;
@@ -201,7 +267,7 @@ SeismicLoopRun runSeismicCase(const Case& c, const PlantParams* simulated, const
     SeismicLoopRun run;
     run.Ts = c.engine().samplePeriod();
     const Converter converter{params.converterStep, params.converterLimit};
-    SeismicSubstructure substructure(params.frame(), params.groundMotion(), run.Ts, 1, converter);
+    SeismicSubstructure substructure = substructureOf(params, run.Ts, 1);
     const std::unique_ptr<Controller> law = c.makeController();
     ConvertedController controller(*law, converter);
     RunHooks hooks;
@@ -210,17 +276,23 @@ SeismicLoopRun runSeismicCase(const Case& c, const PlantParams* simulated, const
     hooks.controller = &controller;
     hooks.controllerName = c.controllerName();
     hooks.addMetrics = [&](JsonObject& m) {
+        // The chirp case's frequency evaluation is over chirp.f0..f1, a band
+        // the record does not sweep: it means nothing here. The controller
+        // is this command's own (hooks.controller), so the run API leaves
+        // out controller_uses_specimen: it goes where other runs have it.
+        nlohmann::ordered_json fields = nlohmann::ordered_json::object();
+        for (const auto& [key, value] : m.json().items()) {
+            if (key.rfind("FEI", 0) == 0) continue;
+            fields[key] = value;
+            if (key == "controller") fields["controller_uses_specimen"] = c.usesSpecimen();
+        }
+        m = JsonObject(std::move(fields));
         run.J = benchmarkCriteria(substructure.measured(), substructure.substructureFloors(),
                                   substructure.referenceFloors(), run.Ts);
         JsonObject seismic = caseJson(params, 1.0 / run.Ts, 1, "plant");
         seismic.set("converter_step", params.converterStep).set("converter_limit", params.converterLimit);
         m.set("command", "seismic").set("benchmark", criteriaJson(run.J)).set("seismic", seismic);
-        for (size_t i = 0; i < 3; ++i) {
-            double pn = 0, pr = 0;
-            for (double v : substructure.substructureFloors()[i]) pn = std::max(pn, std::abs(v));
-            for (double v : substructure.referenceFloors()[i]) pr = std::max(pr, std::abs(v));
-            m.set("peak_x_n_" + std::to_string(i + 1), pn).set("peak_x_ref_" + std::to_string(i + 1), pr);
-        }
+        for (const auto& [name, peak] : floorPeaksOf(substructure)) m.set(name, peak);
     };
     run.result = simulated ? c.runOn(*simulated, hooks) : c.run(out, progress, hooks);
     return run;

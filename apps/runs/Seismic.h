@@ -8,17 +8,20 @@
 // (bridge/SeismicFrame.h's SeismicSubstructure) is the reference source of a
 // chirp case of the run API (apps/runs/Run.h, RunHooks::reference, as `vrths
 // excite` drives its signal): the configured table controller, actuator,
-// specimen, engine, sensors, faults and limits all serve it. The
-// controller sees its reference, the measured displacement and sends its
-// command through the A/D and D/A converter (seismic.converter_step,
-// seismic.converter_limit). The command's defaults (withSeismicDefaults) are
-// the benchmark's: pi-lead on actuator.model = benchmark with specimen =
-// spring at 4096 Hz, its sensor noise.
+// specimen, engine, sensors, faults and limits all serve it. The A/D and
+// D/A converters (seismic.converter_step, seismic.converter_limit) sit
+// where the benchmark's diagram has them for pi-lead (around the lead and
+// around the PI); any other controller gets its reference and the measured
+// displacement through the A/D and sends its command through the D/A.
+// The command's defaults (withSeismicDefaults) are the benchmark's:
+// pi-lead on actuator.model = benchmark with specimen = spring at 4096 Hz,
+// its sensor noise.
 //
 // seismic.actuator = ideal: runIdealSeismic. The specimen follows the target
 // exactly (x_m = x_n), and its force f_e = k_e x_m + c_e x_m' + m_e x_m''
 // reaches the substructure after `forceDelay` samples (1: the benchmark's
-// Unit Delay).
+// Unit Delay); the substructure (SeismicSubstructure, as in the loop) is
+// fed x_m and that force as the loop's readings.
 //
 // Timing (ideal): samples t_k = k T_s, k = 0 .. floor(duration / T_s); at
 // t_k the target and the measured force are read, then both frames step to
@@ -44,21 +47,18 @@ inline Config withBenchmarkRateByDefault(Config cfg, const std::set<std::string>
     return cfg;
 }
 
+/// The benchmark's sensor noise: band-limited white noise of these
+/// "covariances" (Simulink's block: a draw per sample of sigma =
+/// sqrt(cov / T_s), held over it) on the displacement [m^2 s] and the force [N^2 s].
+constexpr double kBenchmarkDisplacementNoiseCov = 6.25e-14, kBenchmarkForceNoiseCov = 1.16e-3;
+
 /// `vrths seismic`'s defaults beside the rate, unless given: controller
 /// pi-lead, actuator.model benchmark, specimen spring and the benchmark's
-/// sensor noise, sensors.displacement_rms 1.6e-5 m and sensors.force_rms
-/// 2.18 N (its band-limited white noise held over a 1/4096 s sample).
-inline Config withSeismicDefaults(Config cfg, const std::set<std::string>& given) {
-    cfg = withBenchmarkRateByDefault(std::move(cfg), given);
-    const std::pair<const char*, const char*> defaults[] = {{"controller", "pi-lead"},
-                                                            {"actuator.model", "benchmark"},
-                                                            {"specimen", "spring"},
-                                                            {"sensors.displacement_rms", "1.6e-5"},
-                                                            {"sensors.force_rms", "2.18"}};
-    for (const auto& [key, value] : defaults)
-        if (!given.count(key)) cfg.set(key, value);
-    return cfg;
-}
+/// sensor noise at the configured rate, sensors.displacement_rms
+/// sqrt(cov_x rate) and sensors.force_rms sqrt(cov_f rate) (1.6e-5 m and
+/// 2.1798 N at 4096 Hz; a rate that is no positive number leaves the noise
+/// at those for the rate's own check to refuse).
+Config withSeismicDefaults(Config cfg, const std::set<std::string>& given);
 
 /// The seismic keys with the physical part taken from the spring.* keys.
 SeismicParams seismicParamsOf(const Config& cfg);
@@ -75,6 +75,8 @@ struct SeismicRun {
     /// floors), x_ref_1..3 (the reference's) [s, m/s^2, m, m, N, m].
     TimeSeries series;
     BenchmarkCriteria J{};
+    /// peak_x_n_i, peak_x_ref_i: max |.| of each floor of both frames [m].
+    std::vector<std::pair<std::string, double>> floorPeaks;
 };
 
 /// The whole record with an ideal actuator; ConfigError on a bad option.
