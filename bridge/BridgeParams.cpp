@@ -43,16 +43,10 @@ const ParamList<BridgeParams>& BridgeParams::params() {
     return list;
 }
 
-std::vector<ParamSpec> bridgeParameterSpecs() {
-    std::vector<ParamSpec> specs = BridgeParams::params().specs();
-    const auto& irregularity = TrackIrregularityParams::params().specs();
-    specs.insert(specs.end(), irregularity.begin(), irregularity.end());
-    return specs;
-}
-
 void declareBridgeParameters() {
-    for (const ParamSpec& s : bridgeParameterSpecs()) declareParameter(s);
-    for (const ParamSpec& s : vbiParameterSpecs()) declareParameter(s);
+    for (const auto* specs : {&BridgeParams::params().specs(), &TrackIrregularityParams::params().specs(),
+                              &VbiParams::params().specs()})
+        for (const ParamSpec& s : *specs) declareParameter(s);
 }
 
 const char* integratorName(BridgeIntegrator integrator) { return nameOf(kIntegrators, integrator); }

@@ -26,9 +26,8 @@
 
 namespace vrths {
 
-/// Declarations of the bridge.* and irregularity* keys.
-std::vector<ParamSpec> bridgeParameterSpecs();
-/// Declares bridgeParameterSpecs() into the registry. Idempotent.
+/// Declares the bridge.*, irregularity* and vehicle-bridge run (VbiParams)
+/// keys into the registry. Idempotent.
 void declareBridgeParameters();
 
 /// Time integration of the modal equations over one sample (ModalBridge.h).

@@ -67,11 +67,9 @@ public:
                      const PlantParams& plant);
 
     int size() const { return 2 * m_n + 2 * m_specimen.coordinates + 2 * m_train.coordinates * m_J; }
-    int numModes() const { return m_n; }
     int numTables() const { return m_tables; }
-    /// The specimen's coordinates q_v (models/Specimen.h) and wheel sets.
+    /// The specimen's coordinates q_v (models/Specimen.h).
     int numCoordinates() const { return m_specimen.coordinates; }
-    int numWheelsets() const { return m_specimen.wheelsets; }
     /// Specimen coordinate c of state s [m or rad].
     double coordinate(const Eigen::VectorXd& s, int c) const { return s[2 * m_n + 2 * c]; }
 
@@ -90,8 +88,6 @@ public:
     void advance(double t, Eigen::VectorXd& s, double h, long substeps);
     /// Midspan deflection of span k (downward) [m].
     double midspan(const Eigen::VectorXd& s, int span) const;
-
-    const ModalBridge& bridge() const { return m_bridge; }
 
 private:
     /// A specimen's linear dynamics with its wheel sets as inputs (header).

@@ -68,8 +68,6 @@ const ParamList<VbiParams>& VbiParams::params() {
     return list;
 }
 
-std::vector<ParamSpec> vbiParameterSpecs() { return VbiParams::params().specs(); }
-
 std::vector<double> trainAxleOffsets(int cars, double carLength, double bogieSpacing, double wheelbase) {
     std::vector<double> behindFront;  // distance of each axle behind the train's front end [m]
     for (int c = 0; c < cars; ++c) {

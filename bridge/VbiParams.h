@@ -43,8 +43,6 @@
 
 namespace vrths {
 
-std::vector<ParamSpec> vbiParameterSpecs();
-
 enum class LoadKind { QuarterVehicle, MovingForce };
 enum class TrainKind { Off, Constant, Vehicles };
 

@@ -96,8 +96,6 @@ public:
         return previewKnownOf(0, t, out, n);
     }
 
-    const ModalBridge& bridge() const { return m_bridge; }
-
 private:
     /// The track under a wheel at x [m], upward: -w(x) + z(x).
     double trackAt(double x) const;

@@ -96,7 +96,6 @@ public:
     Axles axles(const SimTK::State& state) const;
     /// Midspan deflection of span k (downward) [m].
     double midspanDeflection(const SimTK::State& state, int span) const;
-    int numModes() const { return m_n; }
 
 private:
     /// One axle on the track: its kinematics from the modes of its span.

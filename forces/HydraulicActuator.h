@@ -94,9 +94,6 @@ public:
     /// (a diagnostic; counts trial evaluations of the integrator too).
     long clampedEvaluations() const { return m_clamped; }
 
-    const TableParams& params() const { return m_p; }
-    CommandInvalidation commandInvalidation() const { return m_invalidation; }
-
 private:
     /// p_L' and whether the square-root argument was clamped.
     double pressureRate(const SimTK::State& state, bool& clamped) const;

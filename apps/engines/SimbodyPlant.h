@@ -49,10 +49,6 @@ public:
     SimTK::MultibodySystem& updSystem() { return m_system; }
     /// Table j's Eq. 13 actuator (actuator.model = eq13).
     const HydraulicActuator& getActuator(int table = 0) const { return *m_actuators[size_t(table)]; }
-    /// Table j's benchmark actuator (actuator.model = benchmark).
-    const BenchmarkActuator& getBenchmarkActuator(int table = 0) const {
-        return *m_benchmarks[size_t(table)];
-    }
     /// The specimen's bodies (its coordinates in the description's order).
     const SimbodySpecimen& getSpecimen() const { return *m_specimen; }
 
