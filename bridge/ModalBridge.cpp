@@ -103,14 +103,12 @@ ModalBridge::ModalBridge(const BridgeParams& params, double samplePeriod) : m_pa
     const double stiffnessRatio = std::sqrt(m_params.flexuralRigidity / m_params.massPerLength);
     m_start.resize(size_t(K));
     m_omega.resize(size_t(K * N));
-    m_modalMass.resize(size_t(K * N));
     for (int k = 0; k < K; ++k) {
         const double L = m_params.spans[size_t(k)];
         m_start[size_t(k)] = m_params.spanStart(k);
         for (int n = 1; n <= N; ++n) {
             const double beta = n * kPi / L;  // wavenumber n pi / L [1/m]
             m_omega[size_t(modeIndex(k, n))] = beta * beta * stiffnessRatio;
-            m_modalMass[size_t(modeIndex(k, n))] = 0.5 * m_params.massPerLength * L;
         }
     }
     m_step.resize(size_t(K * N));
@@ -155,10 +153,6 @@ int ModalBridge::modeIndex(int span, int n) const {
 
 double ModalBridge::naturalFrequency(int span, int n) const { return m_omega[size_t(modeIndex(span, n))]; }
 
-double ModalBridge::naturalFrequencyHz(int span, int n) const {
-    return naturalFrequency(span, n) / (2.0 * kPi);
-}
-
 std::vector<double> ModalBridge::naturalFrequenciesHz() const {
     std::vector<double> f(m_omega.size());
     for (size_t i = 0; i < f.size(); ++i) f[i] = m_omega[i] / (2.0 * kPi);
@@ -166,11 +160,6 @@ std::vector<double> ModalBridge::naturalFrequenciesHz() const {
 }
 
 double ModalBridge::modalMass(int span) const { return 0.5 * m_params.massPerLength * spanLength(span); }
-
-double ModalBridge::modeShape(int span, int n, double xLocal) const {
-    modeIndex(span, n);  // range checks
-    return std::sin(n * kPi * xLocal / spanLength(span));
-}
 
 void ModalBridge::setSamplePeriod(double dt) {
     if (!(dt > 0) || !std::isfinite(dt))
@@ -182,7 +171,7 @@ void ModalBridge::setSamplePeriod(double dt) {
 void ModalBridge::discretize() {
     const double zeta = m_params.dampingRatio;
     for (size_t i = 0; i < m_omega.size(); ++i) {
-        const double w = m_omega[i], M = m_modalMass[i];
+        const double w = m_omega[i], M = modalMass(int(i) / modesPerSpan());
         switch (m_params.integrator) {
             case BridgeIntegrator::Zoh:
                 m_step[i] = zohCoefficients(w, zeta, M, m_dt);
@@ -197,45 +186,10 @@ void ModalBridge::discretize() {
     }
 }
 
-Eigen::Matrix2d ModalBridge::transitionMatrix(int i) const {
-    const StepCoefficients& k = m_step.at(size_t(i));
-    Eigen::Matrix2d Phi;
-    Phi << k.a11, k.a12, k.a21, k.a22;
-    return Phi;
-}
-
-Eigen::Vector2d ModalBridge::inputVector(int i) const {
-    return Eigen::Vector2d(m_step.at(size_t(i)).b1, m_step.at(size_t(i)).b2);
-}
-
-void ModalBridge::reset() {
-    m_state.q.setZero();
-    m_state.qdot.setZero();
-}
-
-void ModalBridge::setStaticState(double F, double xGlobal) {
-    modalLoad(F, xGlobal, m_state.q);
-    for (int i = 0; i < numModes(); ++i)
-        m_state.q[i] /= m_modalMass[size_t(i)] * m_omega[size_t(i)] * m_omega[size_t(i)];
-    m_state.qdot.setZero();
-}
-
 void ModalBridge::checkSize(const char* what, long size) const {
     if (size != numModes())
         throw std::invalid_argument(std::string(what) + " has " + std::to_string(size) +
                                     " elements, expected " + std::to_string(numModes()));
-}
-
-void ModalBridge::modalLoad(double F, double xGlobal, Eigen::Ref<Eigen::VectorXd> P) const {
-    checkSize("modalLoad: P", P.size());
-    P.setZero();
-    addModalLoad(F, xGlobal, P);
-}
-
-Eigen::VectorXd ModalBridge::modalLoad(double F, double xGlobal) const {
-    Eigen::VectorXd P(numModes());
-    modalLoad(F, xGlobal, P);
-    return P;
 }
 
 void ModalBridge::addModalLoad(double F, double xGlobal, Eigen::Ref<Eigen::VectorXd> P) const {
@@ -248,7 +202,8 @@ void ModalBridge::addModalLoad(double F, double xGlobal, Eigen::Ref<Eigen::Vecto
 }
 
 void ModalBridge::step(double F, double xGlobal) {
-    modalLoad(F, xGlobal, m_P);
+    m_P.setZero();
+    addModalLoad(F, xGlobal, m_P);
     stepWithModalLoad(m_P);
 }
 
@@ -262,11 +217,6 @@ void ModalBridge::stepWithModalLoad(const Eigen::Ref<const Eigen::VectorXd>& P) 
         q[i] = k.a11 * qi + k.a12 * vi + k.b1 * Pi;
         v[i] = k.a21 * qi + k.a22 * vi + k.b2 * Pi;
     }
-}
-
-void ModalBridge::step(double F, double xGlobal, double dt) {
-    if (dt != m_dt) setSamplePeriod(dt);
-    step(F, xGlobal);
 }
 
 double ModalBridge::deflectionAt(const Eigen::VectorXd& q, double xGlobal) const {
@@ -285,12 +235,6 @@ double ModalBridge::deflectionAt(double xGlobal) const { return deflectionAt(m_s
 double ModalBridge::midspanDeflection(int span) const {
     checkSpan(span);
     return midspanDeflectionOf(m_state.q, span * modesPerSpan(), modesPerSpan());
-}
-
-std::vector<double> ModalBridge::midspanDeflections() const {
-    std::vector<double> w(static_cast<size_t>(numSpans()));
-    for (int k = 0; k < numSpans(); ++k) w[size_t(k)] = midspanDeflection(k);
-    return w;
 }
 
 }  // namespace vrths

@@ -87,12 +87,10 @@ public:
     std::optional<SpanPoint> spanAt(double xGlobal) const;
 
     // --- modes (n = mode number 1..N, span = 0..K-1) --------------------------
-    int modeIndex(int span, int n) const;                    // i = span * N + n - 1
-    double naturalFrequency(int span, int n) const;          // omega_n [rad/s]
-    double naturalFrequencyHz(int span, int n) const;        // omega_n / (2 pi) [Hz]
-    std::vector<double> naturalFrequenciesHz() const;        // all modes, index i [Hz]
-    double modalMass(int span) const;                        // M_n = m̄ L / 2 [kg]
-    double modeShape(int span, int n, double xLocal) const;  // phi_n(x) [-]
+    int modeIndex(int span, int n) const;              // i = span * N + n - 1
+    double naturalFrequency(int span, int n) const;    // omega_n [rad/s]
+    std::vector<double> naturalFrequenciesHz() const;  // all modes, index i [Hz]
+    double modalMass(int span) const;                  // M_n = m̄ L / 2 [kg]
 
     // --- discretization -------------------------------------------------------
     double samplePeriod() const { return m_dt; }  // T [s]
@@ -100,28 +98,19 @@ public:
     /// Recomputes Phi_i, Gamma_i for a new T [s] (> 0); allocation-free.
     void setSamplePeriod(double dt);
     /// Phi_i and Gamma_i of mode i (Gamma per unit generalized force [N]).
-    Eigen::Matrix2d transitionMatrix(int i) const;
-    Eigen::Vector2d inputVector(int i) const;
+    const ModalStepCoefficients& stepCoefficients(int i) const { return m_step.at(size_t(i)); }
 
     // --- state ---------------------------------------------------------------
     const ModalState& getState() const { return m_state; }
     /// Mutable access (sizes must stay numModes()).
     ModalState& updState() { return m_state; }
-    /// Bridge at rest. Idempotent.
-    void reset();
-    /// The static solution under F [N] at global x [m]: q_n = phi_n F /
-    /// (M_n omega_n^2), q̇ = 0. Idempotent.
-    void setStaticState(double F, double xGlobal);
 
     // --- loads ---------------------------------------------------------------
-    /// Generalized forces P_i = phi_n(x) F [N] of a point force F [N]
-    /// (downward positive) at global x [m]; zero for the other spans and
-    /// everywhere when x is on a gap or off the bridge. P must have
-    /// numModes() elements (allocation-free).
-    void modalLoad(double F, double xGlobal, Eigen::Ref<Eigen::VectorXd> P) const;
-    Eigen::VectorXd modalLoad(double F, double xGlobal) const;
-    /// P_i += phi_n(x) F: accumulates the generalized forces of several
-    /// point forces (a train's axles); allocation-free.
+    /// P_i += phi_n(x) F: the generalized forces [N] of a point force F [N]
+    /// (downward positive) at global x [m], added to P (numModes()
+    /// elements); nothing for the other spans and nothing when x is on a
+    /// gap or off the bridge. Accumulates several point forces (a train's
+    /// axles); allocation-free.
     void addModalLoad(double F, double xGlobal, Eigen::Ref<Eigen::VectorXd> P) const;
 
     // --- time stepping (allocation-free) -------------------------------------
@@ -131,8 +120,6 @@ public:
     /// Advances all modes over one sample T with the generalized forces P
     /// (numModes() elements, e.g. summed by addModalLoad) held.
     void stepWithModalLoad(const Eigen::Ref<const Eigen::VectorXd>& P);
-    /// As step(F, x), after setSamplePeriod(dt) when dt differs from T.
-    void step(double F, double xGlobal, double dt);
 
     // --- outputs -------------------------------------------------------------
     /// Deflection w(x) [m], downward positive, of the current state; 0 on a
@@ -142,7 +129,6 @@ public:
     double deflectionAt(const Eigen::VectorXd& q, double xGlobal) const;
     /// w(L_k / 2) of span k [m].
     double midspanDeflection(int span) const;
-    std::vector<double> midspanDeflections() const;
 
 private:
     void checkSpan(int span) const;
@@ -154,7 +140,6 @@ private:
     double m_dt = 0.0;
     std::vector<double> m_start;                // spanStart(k) [m]
     std::vector<double> m_omega;                // omega_i [rad/s]
-    std::vector<double> m_modalMass;            // M_i [kg]
     std::vector<ModalStepCoefficients> m_step;  // per mode
     Eigen::VectorXd m_P;                        // step(F, x)'s generalized forces (scratch)
     ModalState m_state;

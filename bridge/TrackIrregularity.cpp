@@ -352,12 +352,6 @@ void sampleProfile(const TrackIrregularity& irregularity, double x1, double x2, 
     }
 }
 
-double TrackIrregularity::sampleVariance() const {
-    double v = 0.0;
-    for (double a : m_amplitude) v += 0.5 * a * a;
-    return v;
-}
-
 double TrackIrregularity::bandVariance() const {
     if (!isSpectrum(m_params.kind)) return 0.0;
     return spectrum().variance(minWavenumber(), maxWavenumber());

@@ -132,8 +132,6 @@ public:
     /// Omega_min, Omega_max [rad/m] of the band.
     double minWavenumber() const;
     double maxWavenumber() const;
-    /// Variance of the sample, sum_k a_k^2 / 2 [m^2] (0 unless a spectrum).
-    double sampleVariance() const;
     /// Integral of the spectrum over the band [m^2] (0 unless a spectrum).
     double bandVariance() const;
     /// The kind's spectrum (A_v = 0 unless a spectrum).

@@ -36,6 +36,43 @@ Config bridgeConfig() {
 
 std::string errorOf(const std::function<void()>& f) { return test::configErrorOf(f); }
 
+/// The variance of an irregularity's sample, sum_k a_k^2 / 2 [m^2].
+double sampleVariance(const TrackIrregularity& z) {
+    double v = 0.0;
+    for (double a : z.amplitudes()) v += 0.5 * a * a;
+    return v;
+}
+
+/// f_n = omega_n / (2 pi) of span k's mode n [Hz].
+double frequencyHz(const ModalBridge& b, int k, int n) { return b.naturalFrequency(k, n) / (2.0 * kPi); }
+
+/// The generalized forces P_i = phi_n(x) F of one point force [N].
+Eigen::VectorXd modalLoadOf(const ModalBridge& b, double F, double x) {
+    Eigen::VectorXd P = Eigen::VectorXd::Zero(b.numModes());
+    b.addModalLoad(F, x, P);
+    return P;
+}
+
+/// The static solution under F [N] at x [m]: q_n = phi_n F / (M_n omega_n^2), q' = 0.
+void setStaticState(ModalBridge& b, double F, double x) {
+    b.updState().q = modalLoadOf(b, F, x);
+    for (int k = 0; k < b.numSpans(); ++k)
+        for (int n = 1; n <= b.modesPerSpan(); ++n)
+            b.updState().q[b.modeIndex(k, n)] /= b.modalMass(k) * std::pow(b.naturalFrequency(k, n), 2);
+    b.updState().qdot.setZero();
+}
+
+/// Mode i's discrete update [q; q']+ = Phi [q; q'] + Gamma P.
+Eigen::Matrix2d transitionMatrix(const ModalBridge& b, int i) {
+    const ModalStepCoefficients& k = b.stepCoefficients(i);
+    Eigen::Matrix2d Phi;
+    Phi << k.a11, k.a12, k.a21, k.a22;
+    return Phi;
+}
+Eigen::Vector2d inputVector(const ModalBridge& b, int i) {
+    return Eigen::Vector2d(b.stepCoefficients(i).b1, b.stepCoefficients(i).b2);
+}
+
 /// One 66 m default-girder span, undamped, 10 modes: Fryba's beam.
 BridgeParams frybaBeam(BridgeIntegrator integrator) {
     BridgeParams p;
@@ -184,14 +221,14 @@ TEST(BridgeModes, NaturalFrequenciesFollowEulerBernoulli) {
             // f_n = (n pi / L)^2 sqrt(EI / m̄) / (2 pi), docs/MODEL.md section 7
             const double expected = std::pow(n * kPi / p.spans[size_t(k)], 2) *
                                     std::sqrt(p.flexuralRigidity / p.massPerLength) / (2 * kPi);
-            EXPECT_NEAR(b.naturalFrequencyHz(k, n), expected, 1e-12 * expected) << k << " " << n;
-            EXPECT_DOUBLE_EQ(all[size_t(b.modeIndex(k, n))], b.naturalFrequencyHz(k, n));
+            EXPECT_NEAR(frequencyHz(b, k, n), expected, 1e-12 * expected) << k << " " << n;
+            EXPECT_DOUBLE_EQ(all[size_t(b.modeIndex(k, n))], frequencyHz(b, k, n));
         }
     EXPECT_DOUBLE_EQ(b.modalMass(1), 35000 * 40.0 / 2);
     // The default 66 m span: f1 = 2.0216 Hz (docs/MODEL.md: "f1 ~ 2.0 Hz").
     const ModalBridge d(BridgeParams(), 1e-3);
-    EXPECT_NEAR(d.naturalFrequencyHz(0, 1), 2.0216, 1e-4);
-    EXPECT_NEAR(d.naturalFrequencyHz(2, 10), 100 * d.naturalFrequencyHz(2, 1), 1e-9);
+    EXPECT_NEAR(frequencyHz(d, 0, 1), 2.0216, 1e-4);
+    EXPECT_NEAR(frequencyHz(d, 2, 10), 100 * frequencyHz(d, 2, 1), 1e-9);
 }
 
 TEST(BridgeModes, ModalLoadIsModeShapeTimesForceOnTheLoadedSpanOnly) {
@@ -200,7 +237,7 @@ TEST(BridgeModes, ModalLoadIsModeShapeTimesForceOnTheLoadedSpanOnly) {
     const ModalBridge b(p, 1e-3);
     const double F = 5e4;
     for (double x : {0.0, 0.37, 17.0, 33.0, 65.99, 66.1, 99.0, 150.0, 198.2}) {
-        const Eigen::VectorXd P = b.modalLoad(F, x);
+        const Eigen::VectorXd P = modalLoadOf(b, F, x);
         const auto at = b.spanAt(x);
         ASSERT_TRUE(at.has_value());
         for (int k = 0; k < 3; ++k)
@@ -208,11 +245,10 @@ TEST(BridgeModes, ModalLoadIsModeShapeTimesForceOnTheLoadedSpanOnly) {
                 const double expected =
                     k == at->span ? F * std::sin(n * kPi * at->x / 66.0) : 0.0;  // phi_n(x) F
                 EXPECT_NEAR(P[b.modeIndex(k, n)], expected, 1e-11 * F) << x << " " << k << " " << n;
-                EXPECT_NEAR(b.modeShape(k, n, at->x), std::sin(n * kPi * at->x / 66.0), 1e-15);
             }
     }
-    EXPECT_EQ(b.modalLoad(F, 66.05).norm(), 0.0);  // on a gap
-    EXPECT_EQ(b.modalLoad(F, -3.0).norm(), 0.0);   // on the approach
+    EXPECT_EQ(modalLoadOf(b, F, 66.05).norm(), 0.0);  // on a gap
+    EXPECT_EQ(modalLoadOf(b, F, -3.0).norm(), 0.0);   // on the approach
 }
 
 // --- statics ----------------------------------------------------------------
@@ -225,7 +261,7 @@ TEST(BridgeStatic, MidspanDeflectionUnderMidspanLoadConvergesToPL3Over48EI) {
         BridgeParams p;
         p.modesPerSpan = modes;
         ModalBridge b(p, 1e-3);
-        b.setStaticState(P, 66.1 + 33.0);  // midspan of the middle span
+        setStaticState(b, P, 66.1 + 33.0);  // midspan of the middle span
         const double error = std::abs(b.midspanDeflection(1) / exact - 1);
         EXPECT_LT(error, previousError + 1e-15) << modes;  // converges (odd modes only add)
         previousError = error;
@@ -244,7 +280,7 @@ TEST(BridgeStatic, DeflectionLineUnderAnOffCentreLoadMatchesTheBeamFormula) {
     p.modesPerSpan = 30;
     ModalBridge bridge(p, 1e-3);
     const double P = 1e5, L = 66.0, EI = 1.1e12, a = 0.3 * L, b = L - a;
-    bridge.setStaticState(P, a);
+    setStaticState(bridge, P, a);
     const double wLoad = P * a * a * b * b / (3 * EI * L);
     for (double x : {5.0, 10.0, a}) {
         const double expected = P * b * x * (L * L - b * b - x * x) / (6 * L * EI);
@@ -265,7 +301,7 @@ TEST(BridgeStatic, EveryIntegratorSettlesToTheStaticSolutionUnderAHeldForce) {
         ModalBridge b(p, 1e-3);
         ModalBridge statics(p, 1e-3);
         const double F = 5e4, x = 66.1 + 20.0;
-        statics.setStaticState(F, x);
+        setStaticState(statics, F, x);
         for (int k = 0; k < 60000; ++k) b.step(F, x);  // 60 s: e^-(zeta w1 t) = 4e-7
         EXPECT_NEAR(b.deflectionAt(x) / statics.deflectionAt(x), 1.0, 1e-5) << integratorName(integrator);
         EXPECT_NEAR((b.getState().q - statics.getState().q).norm() / statics.getState().q.norm(), 0, 1e-5);
@@ -292,8 +328,8 @@ TEST(BridgeZoh, StepMatricesAreTheMatrixExponentialOfEveryMode) {
                 Eigen::Matrix3d aug;
                 aug << 0, 1, 0, -1, -2 * z, 1, 0, 0, 0;
                 const Eigen::Matrix3d E = (aug * (w * dt)).exp();
-                const Eigen::Matrix2d Phi = b.transitionMatrix(i);
-                const Eigen::Vector2d Gamma = b.inputVector(i);
+                const Eigen::Matrix2d Phi = transitionMatrix(b, i);
+                const Eigen::Vector2d Gamma = inputVector(b, i);
                 EXPECT_NEAR(Phi(0, 0), E(0, 0), 1e-12) << i;
                 EXPECT_NEAR(Phi(0, 1) * w, E(0, 1), 1e-12) << i;
                 EXPECT_NEAR(Phi(1, 0) / w, E(1, 0), 1e-12) << i;
@@ -335,19 +371,22 @@ TEST(BridgeZoh, StepsAreTheExactFreePlusForcedResponseToAHeldForce) {
     EXPECT_NEAR(b.getState().qdot[0], v(2000 * dt), 1e-10 * std::abs(v0));
 
     // From rest, the first step's response is Gamma P; a force on no span, or
-    // F = 0, leaves a bridge at rest at rest; reset() returns to rest.
-    b.reset();
+    // F = 0, leaves a bridge at rest at rest.
+    b.updState().q.setZero();
+    b.updState().qdot.setZero();
     b.step(F, 33.0);
-    EXPECT_NEAR(b.getState().q[0], qs * (1 - b.transitionMatrix(0)(0, 0)), 1e-15);
+    EXPECT_NEAR(b.getState().q[0], qs * (1 - transitionMatrix(b, 0)(0, 0)), 1e-15);
     EXPECT_GT(b.getState().q[0], 0.0);
-    b.reset();
+    b.updState().q.setZero();
+    b.updState().qdot.setZero();
     b.step(F, 70.0);
     b.step(0.0, 33.0);
     EXPECT_EQ(b.getState().q[0], 0.0);
     EXPECT_EQ(b.getState().qdot[0], 0.0);
     // A new dt re-discretizes: one step of 2 dt equals two steps of dt.
     ModalBridge one(p, dt), two(p, dt);
-    one.step(F, 33.0, 2 * dt);
+    one.setSamplePeriod(2 * dt);
+    one.step(F, 33.0);
     two.step(F, 33.0);
     two.step(F, 33.0);
     EXPECT_NEAR(one.getState().q[0], two.getState().q[0], 1e-12 * std::abs(two.getState().q[0]));
@@ -381,8 +420,8 @@ TEST(BridgeIntegrators, NewmarkIsTheTrapezoidalRuleAndChenRiclesSharesItsEigenva
                 const Eigen::Matrix2d left = (I - 0.5 * dt * A).inverse();
                 const Eigen::Matrix2d Phi = left * (I + 0.5 * dt * A);
                 const Eigen::Vector2d Gamma = left * Eigen::Vector2d(0, dt / M);
-                const Eigen::Matrix2d PhiNm = nm.transitionMatrix(i);
-                const Eigen::Vector2d GammaNm = nm.inputVector(i);
+                const Eigen::Matrix2d PhiNm = transitionMatrix(nm, i);
+                const Eigen::Vector2d GammaNm = inputVector(nm, i);
                 EXPECT_NEAR(PhiNm(0, 0), Phi(0, 0), 1e-12) << n;  // balanced as in BridgeZoh
                 EXPECT_NEAR(PhiNm(0, 1) * w, Phi(0, 1) * w, 1e-12) << n;
                 EXPECT_NEAR(PhiNm(1, 0) / w, Phi(1, 0) / w, 1e-12) << n;
@@ -395,7 +434,7 @@ TEST(BridgeIntegrators, NewmarkIsTheTrapezoidalRuleAndChenRiclesSharesItsEigenva
                     const std::complex<double> r = std::sqrt(tr * tr / 4.0 - det);
                     return std::pair<std::complex<double>, std::complex<double>>{tr / 2.0 + r, tr / 2.0 - r};
                 };
-                const auto [l1, l2] = eig(cr.transitionMatrix(i));
+                const auto [l1, l2] = eig(transitionMatrix(cr, i));
                 const auto [t1, t2] = eig(Phi);
                 EXPECT_NEAR(std::abs(l1 - t1) + std::abs(l2 - t2), 0.0, 1e-11) << n;
                 if (zeta == 0.0) {
@@ -474,7 +513,7 @@ TEST(BridgeMovingForce, TheThreeIntegratorsAgreeOnTheDefaultBridgeAt350kmh) {
         const long n = long(std::ceil((b.totalLength() + 20.0) / v / T));
         for (long k = 0; k < n; ++k) {
             b.step(F, v * k * T);
-            for (double w : b.midspanDeflections()) midspans[j].push_back(w);
+            for (int s = 0; s < b.numSpans(); ++s) midspans[j].push_back(b.midspanDeflection(s));
             underLoad[j].push_back(b.deflectionAt(v * (k + 1) * T));
         }
     }
@@ -519,7 +558,7 @@ TEST(BridgeIrregularity, SampleVarianceAndPsdMatchTheGermanSpectrum) {
     const TrackSpectrum low = spectrumOf(IrregularityKind::GermanLow);
     const double bandVar = low.variance(2 * kPi / 120, 2 * kPi / 1.5);
     EXPECT_NEAR(z.bandVariance(), bandVar, 1e-12 * bandVar);
-    EXPECT_NEAR(z.sampleVariance(), bandVar, 1e-3 * bandVar);  // midpoint rule, measured 4.5e-4
+    EXPECT_NEAR(sampleVariance(z), bandVar, 1e-3 * bandVar);  // midpoint rule, measured 4.5e-4
 
     // Empirical variance and band powers of a 16.4 km record (dx = 0.25 m,
     // 2^16 points). Tolerances: the finite record (random-phase cross terms,
@@ -548,7 +587,7 @@ TEST(BridgeIrregularity, SampleVarianceAndPsdMatchTheGermanSpectrum) {
     }
     // High interference scales the spectrum by A_v.
     p.kind = IrregularityKind::GermanHigh;
-    EXPECT_NEAR(TrackIrregularity(p).sampleVariance() / z.sampleVariance(), 1.08e-6 / 4.032e-7, 1e-12);
+    EXPECT_NEAR(sampleVariance(TrackIrregularity(p)) / sampleVariance(z), 1.08e-6 / 4.032e-7, 1e-12);
 }
 
 TEST(BridgeIrregularity, SameSeedSameProfileOtherSeedOtherProfile) {
@@ -564,7 +603,7 @@ TEST(BridgeIrregularity, SameSeedSameProfileOtherSeedOtherProfile) {
         EXPECT_EQ(a.at(x), b.at(x)) << x;
         diff = std::max(diff, std::abs(a.at(x) - c.at(x)));
     }
-    EXPECT_GT(diff, 0.1 * std::sqrt(a.sampleVariance()));
+    EXPECT_GT(diff, 0.1 * std::sqrt(sampleVariance(a)));
     EXPECT_EQ(a.phases(), b.phases());
     EXPECT_NE(a.phases(), c.phases());
     for (double phi : a.phases()) {

@@ -259,7 +259,9 @@ TEST(TrackFile, ASampleWrittenAndReadBackIsTheSameTrack) {
     const TrackIrregularity measured(TrackIrregularityParams::fromConfig(cfg));
     // 30 points per shortest wavelength: the spline is within 1e-4 of the RMS.
     // (Past the window only: read back, the written profile is faded in again.)
-    const double rms = std::sqrt(spectral.sampleVariance());
+    double variance = 0;  // the sample's, sum_k a_k^2 / 2
+    for (double a : spectral.amplitudes()) variance += 0.5 * a * a;
+    const double rms = std::sqrt(variance);
     double worst = 0;
     for (double x = 0; x < sample.x.back(); x += 0.0137)
         worst = std::max(worst, std::abs(measured.at(x) - spectral.at(x)));
