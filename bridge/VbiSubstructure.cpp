@@ -16,6 +16,17 @@ std::vector<std::string> midspanColumns(int spans) {
     return names;
 }
 
+std::vector<std::string> vbiColumns(int axles, int spans, bool trainVehicles) {
+    const std::pair<const char*, const char*> kinds[] = {
+        {"F_I", "F_I_"}, {"y_ref", "y_axle_"}, {"irregularity", "irregularity_"}};  // one axle, several
+    std::vector<std::string> names{"x_vehicle"};
+    for (const auto& [one, stem] : kinds)
+        for (int i = 1; i <= axles; ++i) names.push_back(axles == 1 ? one : stem + std::to_string(i));
+    for (const std::string& name : midspanColumns(spans)) names.push_back(name);
+    if (trainVehicles) names.push_back("a_train_carbody_max");
+    return names;
+}
+
 VbiSubstructure::VbiSubstructure(const BridgeParams& bridge, const VbiParams& vbi, const PlantParams& plant,
                                  const TrackIrregularityParams& irregularity, double Ts)
     : m_bridge(bridge, Ts),
@@ -33,7 +44,6 @@ VbiSubstructure::VbiSubstructure(const BridgeParams& bridge, const VbiParams& vb
         throw std::invalid_argument("VbiSubstructure: the consist's physical axles (" +
                                     std::to_string(vbi.physicalAxles) + ") are not the specimen's " +
                                     std::to_string(axles) + " wheel set(s)");
-    m_oneAxle = axles == 1;
     m_onTable.resize(size_t(m_tables));
     for (int i = 0; i < axles; ++i) {
         m_offset.push_back(vbi.axleOffsets[size_t(vbi.physicalAxle + i)]);
@@ -62,17 +72,7 @@ VbiSubstructure::VbiSubstructure(const BridgeParams& bridge, const VbiParams& vb
         *y = Eigen::VectorXd::Zero(J);
     for (auto* v : {&m_k1, &m_k2, &m_k3, &m_k4, &m_tmp, &m_ds}) *v = Eigen::VectorXd::Zero(c);
     m_trainZ = Eigen::VectorXd::Zero(J);
-    // The recorded layouts (header comment): the quarter vehicle's and the car's columns.
-    if (m_oneAxle) {
-        m_signalNames = {"x_vehicle", "F_I", "y_ref", "irregularity"};
-    } else {
-        m_signalNames = {"x_vehicle"};
-        for (const char* q : {"F_I_", "y_axle_", "irregularity_"})
-            for (int i = 1; i <= axles; ++i) m_signalNames.push_back(q + std::to_string(i));
-    }
-    m_midspanAt = m_signalNames.size();
-    for (const std::string& name : midspanColumns(m_bridge.numSpans())) m_signalNames.push_back(name);
-    if (vbi.train == TrainKind::Vehicles) m_signalNames.push_back("a_train_carbody_max");
+    m_signalNames = vbiColumns(axles, m_bridge.numSpans(), vbi.train == TrainKind::Vehicles);
     m_signals.assign(m_signalNames.size(), 0.0);
     m_preview.resize(size_t(m_tables));
     m_previewStart.assign(size_t(m_tables), 0);
@@ -178,32 +178,28 @@ void VbiSubstructure::references(long, double t, const Measurement* y, double* x
                                         ? m_axleWeight[size_t(i)] + FL / double(on.size())
                                         : m_vbi.force;
     }
-    // Recorded before the step: x_vehicle, the loads and the midspans at t_k.
+    // Recorded before the step: x_vehicle, the loads and the midspans at t_k
+    // (vbiColumns: the n loads, targets and irregularities, then the midspans).
     const size_t n = m_axleLoad.size();
     m_signals[0] = axleAt(0, t);
     for (size_t i = 0; i < n; ++i) m_signals[1 + i] = m_axleLoad[i];
     for (int s = 0; s < m_bridge.numSpans(); ++s)
-        m_signals[m_midspanAt + size_t(s)] = m_bridge.midspanDeflection(s);
+        m_signals[1 + 3 * n + size_t(s)] = m_bridge.midspanDeflection(s);
     const double tLoad = m_bridge.integrator() == BridgeIntegrator::ChenRicles ? t : t + 0.5 * m_Ts;
-    if (n == 1 && m_vbi.train == TrainKind::Off) {
-        m_bridge.step(m_axleLoad[0], axleAt(0, tLoad));
-    } else {
-        m_load.setZero();
-        for (size_t i = 0; i < n; ++i) m_bridge.addModalLoad(m_axleLoad[i], axleAt(i, tLoad), m_load);
-        m_vbi.forEachTrainLoad(tLoad, [this](double x, double F) { m_bridge.addModalLoad(F, x, m_load); });
-        if (m_vbi.train == TrainKind::Vehicles) addTrainVehicleLoads(t, tLoad);
-        m_bridge.stepWithModalLoad(m_load);
-        if (m_vbi.train == TrainKind::Vehicles) advanceTrainVehicles(t);
-    }
+    m_load.setZero();
+    for (size_t i = 0; i < n; ++i) m_bridge.addModalLoad(m_axleLoad[i], axleAt(i, tLoad), m_load);
+    m_vbi.forEachTrainLoad(tLoad, [this](double x, double F) { m_bridge.addModalLoad(F, x, m_load); });
+    if (m_vbi.train == TrainKind::Vehicles) addTrainVehicleLoads(t, tLoad);
+    m_bridge.stepWithModalLoad(m_load);
+    if (m_vbi.train == TrainKind::Vehicles) advanceTrainVehicles(t);
     ++m_samples;
     // The targets for t_k+1 under each axle, each table's the mean of its axles'.
     for (size_t i = 0; i < n; ++i) {
         const double x = axleAt(i, t + m_Ts);
         const double z = m_irregularity.active() ? m_irregularity.at(x) : 0.0;
         m_target[i] = -m_bridge.deflectionAt(x) + z;
-        // one axle: y_ref, irregularity; n axles: y_axle_i, irregularity_i
-        m_signals[(m_oneAxle ? 2 : 1 + n) + i] = m_target[i];
-        m_signals[(m_oneAxle ? 3 : 1 + 2 * n) + i] = z;
+        m_signals[1 + n + i] = m_target[i];
+        m_signals[1 + 2 * n + i] = z;
     }
     for (int j = 0; j < m_tables; ++j) {
         const std::vector<int>& on = m_onTable[size_t(j)];

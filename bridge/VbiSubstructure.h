@@ -22,11 +22,8 @@
 // the platen and the chain); a shared platen's force is split equally over
 // its axles, exact for the symmetric car.
 //
-// Recorded signals of row k, by the number of the specimen's axles:
-//   one axle:  x_vehicle = x_p(t_k), F_I = R, y_ref = x_r[k], irregularity
-//              z(x_p(t_k+1)), midspan_1..K[, a_train_carbody_max]
-//   n axles:   x_vehicle = x_p(t_k), F_I_1..n, y_axle_1..n, irregularity_1..n
-//              (z under each axle at t_k+1), midspan_1..K[, a_train_carbody_max]
+// Recorded signals of row k (vbiColumns): x_vehicle = x_p(t_k); each axle's
+// R (F_I), target y_i[k] (y_ref: x_r[k] for one axle) and z(x_i(t_k+1));
 // midspan_1..K the midspan deflections (downward positive) at t_k, before
 // the step; a_train_carbody_max (train = vehicles) max_j |a| of the
 // numerical vehicles' top masses at t_k [m/s^2].
@@ -112,7 +109,6 @@ private:
     TrackIrregularity m_irregularity;
     double m_Ts;
     int m_tables;                             // T
-    bool m_oneAxle;                           // the quarter's signal layout
     std::vector<double> m_offset;             // d_i of the specimen's axles [m]
     std::vector<double> m_axleWeight;         // W_i [N]
     std::vector<std::vector<int>> m_onTable;  // S_j
@@ -130,9 +126,8 @@ private:
     Eigen::VectorXd m_k1, m_k2, m_k3, m_k4, m_tmp, m_ds;  // one chain's scratch
     AxleIrregularity m_trainIrregularity;                 // z under the numerical wheels
     Eigen::VectorXd m_trainZ;
-    std::vector<std::string> m_signalNames;  // the layout of the header comment
+    std::vector<std::string> m_signalNames;  // vbiColumns
     std::vector<double> m_signals;           // their values at the last sample
-    size_t m_midspanAt = 0;                  // index of midspan_1 in m_signals
     // previewKnownOf's cache per table: its known part at the targets of
     // samples m_previewStart[j], ...
     mutable std::vector<std::vector<double>> m_preview;
@@ -141,5 +136,11 @@ private:
 
 /// Names midspan_1..midspan_K of the recorded midspan deflections.
 std::vector<std::string> midspanColumns(int spans);
+/// The vehicle-bridge columns of the substructure and of the standard
+/// models, for `axles` axles of the specimen on `spans` spans: x_vehicle;
+/// F_I, y_ref, irregularity (one axle) or F_I_1.., y_axle_1..,
+/// irregularity_1.. (several); midspan_1..K; a_train_carbody_max with the
+/// train's numerical vehicles.
+std::vector<std::string> vbiColumns(int axles, int spans, bool trainVehicles);
 
 }  // namespace vrths

@@ -46,8 +46,7 @@ PlantSample SimbodyStandardPlant::sample(const State& state) const {
     m_specimen->accelerations(state, s.a_masses.data());
     std::vector<double> mid;
     for (int k = 0; k < m_spans; ++k) mid.push_back(m_coupling->midspanDeflection(state, k));
-    s.extras = standardExtras(m_vbi.positionAt(s.t), a.load, a.track, a.irregularity, mid);
-    if (m_vbi.train == TrainKind::Vehicles) s.extras.push_back({"a_train_carbody_max", a.trainCarbodyAccMax});
+    s.extras = standardExtras(m_vbi, s.t, a.load, a.track, a.irregularity, mid, a.trainCarbodyAccMax);
     return s;
 }
 

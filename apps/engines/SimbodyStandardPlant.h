@@ -38,8 +38,7 @@ public:
     SimTK::State makeInitialState();
     /// Each table's wheel sets' motion as its table's (x, v, a; F_actuator
     /// 0: no table), the specimen's q and q'', and the extras of
-    /// standardExtras() (with train = vehicles also a_train_carbody_max);
-    /// state realized through Acceleration.
+    /// standardExtras(); state realized through Acceleration.
     PlantSample sample(const SimTK::State& state) const;
 
 private:
@@ -52,13 +51,12 @@ private:
     int m_spans;
 };
 
-/// The extras of the standard models, in order: x_vehicle (the first
-/// wheel set's axle), each wheel set's axle load R [N], track y [m] and
-/// irregularity z [m] (one wheel set: F_I, y_ref, irregularity; several:
-/// F_I_1.., y_axle_1.., irregularity_1..), midspan_1..K [m].
-std::vector<std::pair<std::string, double>> standardExtras(double xVehicle, const std::vector<double>& load,
-                                                           const std::vector<double>& track,
-                                                           const std::vector<double>& irregularity,
-                                                           const std::vector<double>& midspans);
+/// The extras of the standard models at t [s], the columns vbiColumns names
+/// (bridge/VbiSubstructure.h): x_vehicle (the first wheel set's axle), each
+/// wheel set's axle load R [N], track y [m] and irregularity z [m], the
+/// midspans [m] and, with train = vehicles, a_train_carbody_max [m/s^2].
+std::vector<std::pair<std::string, double>> standardExtras(
+    const VbiParams& vbi, double t, const std::vector<double>& load, const std::vector<double>& track,
+    const std::vector<double>& irregularity, const std::vector<double>& midspans, double trainCarbodyAccMax);
 
 }  // namespace vrths

@@ -42,10 +42,8 @@ public:
         s.a_masses = out.acceleration;
         m_midspans.resize(size_t(m_spans));
         for (int j = 0; j < m_spans; ++j) m_midspans[size_t(j)] = m_model.midspan(m_x, j);
-        s.extras =
-            standardExtras(m_vbi.positionAt(t), out.axleLoad, out.axleTrack, out.irregularity, m_midspans);
-        if (m_vbi.train == TrainKind::Vehicles)
-            s.extras.push_back({"a_train_carbody_max", out.trainCarbodyAccMax});
+        s.extras = standardExtras(m_vbi, t, out.axleLoad, out.axleTrack, out.irregularity, m_midspans,
+                                  out.trainCarbodyAccMax);
     }
     long advance(double t, double h, long substeps, const std::vector<double>&) override {
         m_model.advance(t, m_x, h, substeps);
@@ -74,21 +72,17 @@ long bridgeSubsteps(const ModalBridge& bridge, const EngineParams& engine) {
 
 }  // namespace
 
-std::vector<std::pair<std::string, double>> standardExtras(double xVehicle, const std::vector<double>& load,
-                                                           const std::vector<double>& track,
-                                                           const std::vector<double>& irregularity,
-                                                           const std::vector<double>& midspans) {
-    std::vector<std::pair<std::string, double>> e{{"x_vehicle", xVehicle}};
-    const size_t K = load.size();
-    // One wheel set: the quarter vehicle's names; several: numbered from 1.
-    auto name = [K](const char* one, const char* stem, size_t i) {
-        return K == 1 ? std::string(one) : stem + std::to_string(i + 1);
-    };
-    for (size_t i = 0; i < K; ++i) e.push_back({name("F_I", "F_I_", i), load[i]});
-    for (size_t i = 0; i < K; ++i) e.push_back({name("y_ref", "y_axle_", i), track[i]});
-    for (size_t i = 0; i < K; ++i) e.push_back({name("irregularity", "irregularity_", i), irregularity[i]});
-    const auto names = midspanColumns(int(midspans.size()));
-    for (size_t s = 0; s < midspans.size(); ++s) e.push_back({names[s], midspans[s]});
+std::vector<std::pair<std::string, double>> standardExtras(
+    const VbiParams& vbi, double t, const std::vector<double>& load, const std::vector<double>& track,
+    const std::vector<double>& irregularity, const std::vector<double>& midspans, double trainCarbodyAccMax) {
+    const std::vector<std::string> names =
+        vbiColumns(int(load.size()), int(midspans.size()), vbi.train == TrainKind::Vehicles);
+    std::vector<double> values{vbi.positionAt(t)};
+    for (const auto* v : {&load, &track, &irregularity, &midspans})
+        values.insert(values.end(), v->begin(), v->end());
+    values.push_back(trainCarbodyAccMax);  // named with train = vehicles only
+    std::vector<std::pair<std::string, double>> e;
+    for (size_t i = 0; i < names.size(); ++i) e.push_back({names[i], values[i]});
     return e;
 }
 
