@@ -81,51 +81,51 @@ void SpecimenSuspension::realizeModel(State& state) const {
     }
 }
 
-void SpecimenSuspension::pointAlongX(const State& state, const Vector& q, const Vector& u, const End& e,
-                                     double& x, double& v) const {
-    if (e.wheelset >= 0) {
-        x = m_x[size_t(e.wheelset)];
-        v = m_v[size_t(e.wheelset)];
-    } else if (e.slider >= 0) {
-        x = q[m_q[size_t(e.slider)]];
-        v = u[m_u[size_t(e.slider)]];
-    } else {
-        x = e.body.findStationLocationInGround(state, e.station)[0] - e.restX;
-        v = e.body.findStationVelocityInGround(state, e.station)[0];
+template <class F>
+void SpecimenSuspension::forEachElement(const State& state, const double* wx, const double* wv, F&& f) const {
+    const Vector& q = m_sliders.empty() ? state.getQ() : state.getQ(m_matter);
+    const Vector& u = m_sliders.empty() ? state.getU() : state.getU(m_matter);
+    const bool wheelsetsOnly = wx != nullptr;
+    if (!wheelsetsOnly) {
+        if (m_motion && m_wheelsets > 0) m_motion->wheelsets(state, m_x.data(), m_v.data());
+        for (size_t i = 0; i < size_t(m_wheelsets) && !m_motion; ++i) {
+            const int s = m_carrierSlider[i];
+            m_x[i] = s < 0 ? 0.0 : q[m_q[size_t(s)]];
+            m_v[i] = s < 0 ? 0.0 : u[m_u[size_t(s)]];
+        }
+        wx = m_x.data(), wv = m_v.data();
     }
-}
-
-void SpecimenSuspension::wheelsetMotion(const State& state, const Vector& q, const Vector& u) const {
-    if (m_motion) {
-        if (m_wheelsets > 0) m_motion->wheelsets(state, m_x.data(), m_v.data());
-        return;
-    }
-    for (size_t i = 0; i < size_t(m_wheelsets); ++i) {
-        const int s = m_carrierSlider[i];
-        m_x[i] = s < 0 ? 0.0 : q[m_q[size_t(s)]];
-        m_v[i] = s < 0 ? 0.0 : u[m_u[size_t(s)]];
+    const auto along = [&](const End& e, double& x, double& v) {
+        if (e.wheelset >= 0) {
+            x = wx[e.wheelset];
+            v = wv[e.wheelset];
+        } else if (e.slider >= 0) {
+            x = q[m_q[size_t(e.slider)]];
+            v = u[m_u[size_t(e.slider)]];
+        } else {
+            x = e.body.findStationLocationInGround(state, e.station)[0] - e.restX;
+            v = e.body.findStationVelocityInGround(state, e.station)[0];
+        }
+    };
+    for (const Element& el : m_elements) {
+        if (wheelsetsOnly && el.lower.wheelset < 0) continue;
+        double xu, vu, xl, vl;
+        along(el.upper, xu, vu);
+        along(el.lower, xl, vl);
+        f(el, xl - xu, vl - vu);
     }
 }
 
 void SpecimenSuspension::wheelsetForces(const State& state, const double* x, const double* v,
                                         double* F) const {
-    const Vector& q = m_sliders.empty() ? state.getQ() : state.getQ(m_matter);
-    const Vector& u = m_sliders.empty() ? state.getU() : state.getU(m_matter);
     for (int i = 0; i < m_wheelsets; ++i) F[i] = 0;
-    for (const Element& el : m_elements) {
-        if (el.lower.wheelset < 0) continue;
-        double xu, vu;
-        pointAlongX(state, q, u, el.upper, xu, vu);
-        const int i = el.lower.wheelset;
-        F[i] += el.k * (x[i] - xu) + el.c * (v[i] - vu);
-    }
+    forEachElement(state, x, v, [F](const Element& el, double D, double Dd) {
+        F[el.lower.wheelset] += el.k * D + el.c * Dd;
+    });
 }
 
 void SpecimenSuspension::calcForce(const State& state, Vector_<SpatialVec>& bodyForces, Vector_<Vec3>&,
                                    Vector& mobilityForces) const {
-    const Vector& q = m_sliders.empty() ? state.getQ() : state.getQ(m_matter);
-    const Vector& u = m_sliders.empty() ? state.getU() : state.getU(m_matter);
-    wheelsetMotion(state, q, u);
     const auto apply = [&](const End& e, double F) {
         if (e.wheelset >= 0) {
             // The reaction on the wheel set's carrier; a moved wheel set's
@@ -138,27 +138,17 @@ void SpecimenSuspension::calcForce(const State& state, Vector_<SpatialVec>& body
             e.body.applyForceToBodyPoint(state, e.station, Vec3(F, 0, 0), bodyForces);
         }
     };
-    for (const Element& el : m_elements) {
-        double xu, vu, xl, vl;
-        pointAlongX(state, q, u, el.upper, xu, vu);
-        pointAlongX(state, q, u, el.lower, xl, vl);
-        const double F = el.k * (xl - xu) + el.c * (vl - vu);
+    forEachElement(state, nullptr, nullptr, [&](const Element& el, double D, double Dd) {
+        const double F = el.k * D + el.c * Dd;
         apply(el.upper, F);
         apply(el.lower, -F);
-    }
+    });
 }
 
 Real SpecimenSuspension::calcPotentialEnergy(const State& state) const {
-    const Vector& q = m_sliders.empty() ? state.getQ() : state.getQ(m_matter);
-    const Vector& u = m_sliders.empty() ? state.getU() : state.getU(m_matter);
-    wheelsetMotion(state, q, u);
     Real energy = 0;
-    for (const Element& el : m_elements) {
-        double xu, vu, xl, vl;
-        pointAlongX(state, q, u, el.upper, xu, vu);
-        pointAlongX(state, q, u, el.lower, xl, vl);
-        energy += 0.5 * el.k * (xl - xu) * (xl - xu);
-    }
+    forEachElement(state, nullptr, nullptr,
+                   [&energy](const Element& el, double D, double) { energy += 0.5 * el.k * D * D; });
     return energy;
 }
 

@@ -110,11 +110,13 @@ private:
     void build(const SpecimenBodies& bodies, const SpecimenDescription& description);
     /// The index in m_sliders of b, added if new.
     int sliderOf(const SimTK::MobilizedBody& b);
-    /// A body end's displacement and velocity along X from rest.
-    void pointAlongX(const SimTK::State& state, const SimTK::Vector& q, const SimTK::Vector& u, const End& e,
-                     double& x, double& v) const;
-    /// Each wheel set's displacement and velocity along X (m_x, m_v).
-    void wheelsetMotion(const SimTK::State& state, const SimTK::Vector& q, const SimTK::Vector& u) const;
+    /// Calls f(element, D, D') for every element (D, D' along X as in the
+    /// header comment), the wheel sets at wx, wv [m, m/s], and then only for
+    /// the elements whose lower point is a wheel set; wx = nullptr: for
+    /// every element, the wheel sets where their carriers or the motion put
+    /// them (into m_x, m_v).
+    template <class F>
+    void forEachElement(const SimTK::State& state, const double* wx, const double* wv, F&& f) const;
 
     std::vector<Element> m_elements;
     std::vector<SimTK::MobilizedBody> m_sliders;  // the Slider path's bodies (and carriers)
