@@ -1,5 +1,7 @@
 #include "QuarterVehicleChain.h"
 
+#include <numeric>
+
 #include "models/Rk4.h"
 
 namespace vrths {
@@ -34,9 +36,7 @@ void advanceSprungChain(const VehicleParams& v, double xw, double vw, double h, 
 }
 
 double vehicleTotalMass(const VehicleParams& v) {
-    double m = v.wheelMass;
-    for (double mi : v.masses) m += mi;
-    return m;
+    return std::accumulate(v.masses.begin(), v.masses.end(), v.wheelMass);
 }
 
 VehicleParams scaledVehicle(const VehicleParams& v, double factor) {

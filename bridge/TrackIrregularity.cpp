@@ -1,10 +1,10 @@
 #include "TrackIrregularity.h"
 
+#include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <fstream>
+#include <optional>
 #include <random>
-#include <sstream>
 
 #include "models/Text.h"
 
@@ -28,13 +28,6 @@ constexpr NamedValue<IrregularityKind> kKindNames[] = {
     {IrregularityKind::Fra6, "fra-6"},
     {IrregularityKind::File, "file"},
 };
-
-/// One number of a profile row: the whole field, finite.
-bool parseField(const std::string& field, double& v) {
-    const auto x = readReal(field);
-    if (x) v = *x;
-    return x.has_value();
-}
 
 }  // namespace
 
@@ -83,10 +76,11 @@ MeasuredProfile readMeasuredProfile(const std::string& path, bool millimetres) {
         const std::string text = trim(line);
         if (text.empty()) continue;
         const std::vector<std::string> fields = split(text, ',');
-        double x = 0, z = 0;
-        const bool numbers = fields.size() == 2 && parseField(fields[0], x) && parseField(fields[1], z);
+        // Each field whole and finite.
+        const std::optional<double> x = fields.size() == 2 ? readReal(fields[0]) : std::nullopt;
+        const std::optional<double> z = fields.size() == 2 ? readReal(fields[1]) : std::nullopt;
         if (!header) {
-            if (numbers || fields.size() != 2)
+            if ((x && z) || fields.size() != 2)
                 throw fail(row, "expected a header line of two names (position, elevation), got '" +
                                     oneLine(text, kQuoteChars) + "'");
             header = true;
@@ -95,17 +89,15 @@ MeasuredProfile readMeasuredProfile(const std::string& path, bool millimetres) {
         if (fields.size() != 2)
             throw fail(row,
                        "expected two fields (position, elevation), got '" + oneLine(text, kQuoteChars) + "'");
-        if (!parseField(fields[0], x))
-            throw fail(row, "position '" + oneLine(fields[0], kQuoteChars) + "' is not a finite number");
-        if (!parseField(fields[1], z))
-            throw fail(row, "elevation '" + oneLine(fields[1], kQuoteChars) + "' is not a finite number");
-        if (!xs.empty() && !(x > xs.back()))
-            throw fail(row, "position " + formatExact(x) + " m is not above the previous row's " +
+        if (!x) throw fail(row, "position '" + oneLine(fields[0], kQuoteChars) + "' is not a finite number");
+        if (!z) throw fail(row, "elevation '" + oneLine(fields[1], kQuoteChars) + "' is not a finite number");
+        if (!xs.empty() && !(*x > xs.back()))
+            throw fail(row, "position " + formatExact(*x) + " m is not above the previous row's " +
                                 formatExact(xs.back()) + " m (positions must increase strictly)");
         if (long(xs.size()) >= kMaxProfileRows)
             throw fail(row, "more than " + std::to_string(kMaxProfileRows) + " rows");
-        xs.push_back(x);
-        zs.push_back(millimetres ? z / 1000.0 : z);  // divided: mm and m files give the same doubles
+        xs.push_back(*x);
+        zs.push_back(millimetres ? *z / 1000.0 : *z);  // divided: mm and m files give the same doubles
     }
     if (!header) throw fail(0, "empty file (expected a header line and rows of position, elevation)");
     if (xs.size() < 2) throw fail(0, "fewer than 2 rows of position, elevation");
@@ -294,19 +286,17 @@ double TrackIrregularity::at(double x) const {
     return w * z;
 }
 
-void TrackIrregularity::rawProfile(double x, double& z, double& dz, double& ddz) const {
+void TrackIrregularity::profile(double x, double& z, double& dz, double& ddz) const {
     z = dz = ddz = 0.0;
-    if (m_params.kind == IrregularityKind::File) {
-        m_params.measured->profile(x, z, dz, ddz);
-        return;
-    }
-    for (size_t k = 0; k < m_wavenumber.size(); ++k) {
+    if (m_params.kind == IrregularityKind::File) m_params.measured->profile(x, z, dz, ddz);
+    for (size_t k = 0; k < m_wavenumber.size(); ++k) {  // no cosines unless a spectrum
         const double w = m_wavenumber[k], arg = w * x + m_phase[k];
         const double c = m_amplitude[k] * std::cos(arg), s = m_amplitude[k] * std::sin(arg);
         z += c;
         dz -= w * s;
         ddz -= w * w * c;
     }
+    applyWindow(x, z, dz, ddz);
 }
 
 void TrackIrregularity::window(double x, double& w, double& dw, double& ddw) const {
@@ -333,11 +323,6 @@ void TrackIrregularity::applyWindow(double x, double& z, double& dz, double& ddz
     ddz = w * ddz + 2.0 * dw * dz + ddw * z;  // (W z)'' = W z'' + 2 W' z' + W'' z
     dz = w * dz + dw * z;
     z = w * z;
-}
-
-void TrackIrregularity::profile(double x, double& z, double& dz, double& ddz) const {
-    rawProfile(x, z, dz, ddz);
-    applyWindow(x, z, dz, ddz);
 }
 
 void sampleProfile(const TrackIrregularity& irregularity, double x1, double x2, double dx,

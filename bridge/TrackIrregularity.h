@@ -142,8 +142,6 @@ public:
     const std::vector<double>& phases() const { return m_phase; }            // phi_k [rad]
 
 private:
-    /// The profile without the window.
-    void rawProfile(double x, double& z, double& dz, double& ddz) const;
     TrackIrregularityParams m_params;
     std::vector<double> m_wavenumber, m_amplitude, m_phase;
 };
