@@ -1,39 +1,24 @@
 #pragma once
-// StandardVbiModel: the Eigen standard model of RTHS (docs/MODEL.md sections
-// 7 and 14.8) for any specimen: its tables ideal (transfer function 1), so
-// every platen follows the mean of the track under its wheel sets exactly;
-// the specimen (models/Specimen.h: the quarter vehicle, the car on 1, 2 or 4
-// tables), the train's other axles and the bridge as one monolithic ODE,
-// written independently of the Simbody standard coupling (forces/) that
-// implements the same equations.
+// StandardVbiModel: the Eigen standard model of RTHS for any specimen
+// (models/Specimen.h: the quarter vehicle, the car on 1, 2 or 4 tables): its
+// tables ideal (transfer function 1), so every platen follows the mean of
+// the track under its wheel sets exactly, z_w = G y (the specimen's axles
+// p .. p + w - 1, VbiParams::physicalAxles); the specimen, the train's other
+// axles and the bridge as one monolithic ODE, written independently of the
+// Simbody standard coupling (forces/BridgeCoupling.h) that implements the
+// same equations (docs/MODEL.md section 7: the track under each axle, the
+// full train; section 14.8: the loads and the bridge's q'').
 //
 // The specimen through the matrices of its description (specimenMatrices:
-// M, K, C, K_w, C_w with M diagonal) and, for the wheel sets' loads, each
-// wheel set's own stiffness and damping k_w, c_w (the sums over the
-// elements whose lower point it is), so that the elements push the wheel
-// sets down by F_w = k_w z_w - K_w^T q + c_w z_w' - C_w^T q'.
-//
-// Axle a at x_a(t) = x_front(t) - d_a (VbiParams.h) on the track y_a, y_a',
-// y_a'' = -phi_a^T q'' - b_a + v^2 z''(x_a) (docs/MODEL.md section 7).
-// The specimen's wheel sets (axles p .. p + w - 1, VbiParams::physicalAxles)
-// on their platens z_w = G y (G averages over each table's wheel sets: 1 for
-// the quarter vehicle, I for the car on 4 tables, G G = G):
-//   M q_v'' + C q_v' + K q_v = K_w z_w + C_w z_w'
-//   R = G (W + F_w + m_w z_w'')      (each axle's load, downward; W the wheel sets' static loads)
-// The train's other axles (train = constant): constant loads; (train =
-// vehicles): a numerical quarter vehicle each, its wheel rigidly on the
-// track under it (G = 1), R_j = W_j + F_j + m_wj y_j'' (Eq. 12 for it).
-// The bridge's modes (diagonal M_b, C_b, K_b):
-//   (M_b + Phi C_w Phi^T) q'' = -C_b q' - K_b q + Phi S,   S = R less its q'' part,
-// C_w the wheels' masses on the track (G diag(m_w) G for the specimen's,
-// m_wj for each numerical vehicle's). The numerical wheels stay within one
-// span each: A0 = M_b + their terms is block diagonal, a dense LDL^T per
-// loaded span (M_b alone elsewhere). The specimen's wheel sets may stand on
-// two spans at once (G couples them): their term by the Woodbury identity on
-// top of A0, a w x w solve (w <= 4 wheel sets).
-// load = moving-force: no mass coupling of the specimen, each of its axles
-// the constant force load.force (as the substructure's); the numerical
-// vehicles still load the bridge as above.
+// M, K, C, K_w, C_w with M diagonal) and each wheel set's own k_w, c_w (the
+// sums over the elements whose lower point it is): the elements push the
+// wheel sets down by F_w = k_w z_w - K_w^T q + c_w z_w' - C_w^T q', and each
+// axle's load is R = G (W + F_w + m_w z_w'') (load = moving-force: load.force
+// on each, no mass coupling). The bridge's q'': the numerical vehicles'
+// wheels stay within one span each, so the modal mass M_b with their terms,
+// A0, is block diagonal (a dense LDL^T per loaded span, M_b elsewhere);
+// the specimen's wheel sets, which may stand on two spans at once (G couples
+// them), on top of A0 by the Woodbury identity (a w x w solve, w <= 4).
 //
 // State layout (n bridge modes, N specimen coordinates, J numerical
 // vehicles of M masses):

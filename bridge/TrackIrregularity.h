@@ -1,26 +1,23 @@
 #pragma once
-// TrackIrregularity: the vertical track profile z(x) under the wheel,
-// added to the track deformation under the wheel (docs/MODEL.md section 10:
-// the German and US FRA spectra and their conversion to SI, the sum of
-// cosines that samples them, measured profiles, the clean start's window).
-// Plain C++. The profile is a sample of a spectrum (irregularity =
-// german-low | german-high | fra-1 .. fra-6, TrackSpectrum) or a measured
-// profile (irregularity = file, MeasuredProfile), times the clean start's
-// window W(x), 0 up to x_a = -run.approach (where the first axle stands at
-// t = 0), 1 from x_a + L on (L = irregularity.fade_in; 0: none). The window is part of the
-// profile, so every model (RTHS substructure, standard models, either
-// engine) sees the same track.
+// TrackIrregularity: the vertical track profile z(x) under the wheel
+// (docs/MODEL.md section 10: the German and US FRA spectra and their
+// conversion to SI, the sum of cosines that samples them, measured profiles,
+// the clean start's window). Plain C++. The profile is a sample of a
+// spectrum (irregularity = german-low | german-high | fra-1 .. fra-6,
+// TrackSpectrum) or a measured profile (irregularity = file,
+// MeasuredProfile), times the window W(x), so that every model (RTHS
+// substructure, standard models, either engine) sees the same track.
 //
 // The phases phi_k are drawn in order k = 0.. from a std::mt19937_64 seeded
 // with std::seed_seq{run.seed, kStreamTag}: the same run.seed gives the same
 // profile, and the profile's stream differs from the sensor-noise generator,
 // which is seeded with run.seed alone.
 //
-// Sign: z is in the same convention as the bridge deflection (ModalBridge.h,
-// downward positive), so the track deformation under the wheel is
-// y = w(x_v) + z(x_v); x is the global track position [m] (from the first
-// span's left support; z is defined on the approach too). With kind none,
-// z = 0 everywhere.
+// Sign: z [m] is an elevation, upward positive, so the track under the wheel
+// is y = -w(x_v) + z(x_v) (w the bridge deflection, downward positive,
+// ModalBridge.h); x is the global track position [m] (from the first span's
+// left support; z is defined on the approach too). With kind none, z = 0
+// everywhere.
 
 #include <Eigen/Core>
 #include <cstdint>
@@ -69,8 +66,9 @@ struct TrackIrregularityParams {
     double maxWavelength = 120.0;       // longest wavelength [m]
     long components = 1000;             // number of cosines Nc [-]
     unsigned long seed = kDefaultSeed;  // run.seed
-    // The clean start's window (header comment). A struct built in code has
-    // no window; the key irregularity.fade_in defaults to 10 m.
+    // The clean start's window W: 0 up to x_a, 1 from x_a + L on (L = 0:
+    // none; docs/MODEL.md section 10). A struct built in code has no window;
+    // the key irregularity.fade_in defaults to 10 m.
     double fadeIn = 0.0;     // L [m]
     double fadeStart = 0.0;  // x_a [m] (= -run.approach from the configuration)
     /// kind file: the profile read (shared by copies; read once per case).

@@ -13,14 +13,9 @@
 // controllers' estimators to settle on a flat track; run.lead_out = 1 s, two
 // periods of the 2.02 Hz first mode of free vibration.
 //
-// The full train (docs/MODEL.md section 7). train = off: the specimen alone
-// (the paper). train = constant: every axle but the specimen's is a constant
-// moving load train.axle_load. train = vehicles: under every other axle a
-// numerical quarter vehicle (bridge/QuarterVehicleChain.h) whose wheel
-// follows the track under it rigidly, y_j = -w(x_j) + z(x_j); its parameters
-// are the physical vehicle's (train.vehicle = copy) or those scaled by
-// train.axle_load / ((m_w + sum m_i) g) (axle-load: that static load, the
-// physical vehicle's natural frequencies and damping ratios).
+// The full train: docs/MODEL.md section 7 (train = off, constant, vehicles;
+// the numerical vehicles' train.vehicle scaling: scaledVehicle,
+// bridge/QuarterVehicleChain.h).
 // Geometry of car c = 0..cars-1 (front of the train first): its front end
 // c * car_length behind the train's front, its bogie centres
 // (car_length -/+ bogie_spacing) / 2 behind its front end, each bogie's two

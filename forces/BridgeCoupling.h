@@ -11,23 +11,17 @@
 // Coordinates: specimen upward positive; bridge q and deflection downward
 // positive (ModalBridge.h). The specimen's wheel sets k = 0..K-1 (its
 // SpecimenDescription) stand under the consist's axles p + k
-// (VbiParams physicalAxle .. + physicalAxles). Each axle follows the track
-// under it (y_i, y_i', y_i'' = -(phi_i^T q'' + b_i) + v^2 z''(x_i): docs/MODEL.md
-// section 7) and each table's wheel sets move with the mean track of the
-// table's axles, z_w = G y (G = the table means, G G = G). The suspension's
-// wheel-set forces F (SpecimenSuspension::wheelsetForces with the wheel sets
-// at z_w, z_w') and the wheel sets' inertia load the bridge, axle by axle:
-//   R = W + G (F + m_w z_w'')     (load = quarter-vehicle; W_k = weight_k g)
-//   R = load.force on each axle   (load = moving-force, as the substructure's)
-// The train's other axles (VbiParams.h): train = constant, the constant load
-// train.axle_load each; train = vehicles, a numerical quarter vehicle each
-// (bridge/QuarterVehicleChain.h) whose chain is Z states here and whose wheel
-// follows the track under its axle rigidly: R_j = W_j + F_0j + m_wj y_j''.
-// With the loads' q'' terms the bridge's modes solve
-//   (M + U U^T) q'' = -C q' - K q + sum_i phi_i S_i,
-//   U = [Phi G m_w^1/2, phi_j m_wj^1/2 ...],
-// by the Woodbury identity with the capacitance I + U^T M^-1 U
-// (M diagonal; LDL^T, one column per massive wheel set on the bridge).
+// (VbiParams physicalAxle .. + physicalAxles); each table's wheel sets move
+// with the mean track of its axles, z_w = G y, and the suspension's
+// wheel-set forces F (SpecimenSuspension::wheelsetForces at z_w, z_w') and
+// the wheel sets' inertia load the bridge, R = W + G (F + m_w z_w'') (W_k =
+// weight_k g; load = moving-force: load.force on each axle). The train's
+// other axles: constant loads, or numerical quarter vehicles
+// (bridge/QuarterVehicleChain.h) whose chains are Z states here. The
+// bridge's q'' with the massive wheels: (M + U U^T) q'' = -C q' - K q +
+// sum_i phi_i S_i, U = [Phi G m_w^1/2, phi_j m_wj^1/2 ...], by the Woodbury
+// identity (M diagonal; the capacitance I + U^T M^-1 U by LDL^T, one column
+// per massive wheel set on the bridge). docs/MODEL.md sections 7 and 14.8.
 //
 // Each axle's span is a discrete variable, changed only by the
 // SupportPassageHandler at the instants an axle is over a support

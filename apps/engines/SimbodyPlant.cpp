@@ -36,9 +36,7 @@ SimbodyPlant::SimbodyPlant(const PlantParams& params) : m_matter(m_system), m_fo
         m_benchmarks.push_back(actuator);
     }
     for (int j = 0; j < T && !params.benchmarkActuator(); ++j) {
-        // The fast path of the held command: no force of this plant reads u
-        // (checked at the first sample by each actuator); it saves a fifth
-        // of the realizations (bit-identical results).
+        // The fast path (header): it saves a fifth of the realizations, bit-identical results.
         auto* actuator = new HydraulicActuator(m_forces, m_platens[size_t(j)], params.tableParams(j),
                                                CommandInvalidation::PressureRateOnly);
         Force::Custom(m_forces, actuator);  // the force subsystem owns it

@@ -4,19 +4,16 @@
 // bogies) as Simbody mobilized bodies, shared by the plant on its tables
 // (SimbodyPlant) and the standard model (the Simbody standard plant).
 //
-// Each body hangs from Ground by the freedoms it has, in the order a
-// textbook lists them: a Slider along Ground's X (bounce along the table
-// axis: the specimen is recumbent, no gravity) and, only for a body that
-// pitches, a Pin about Z on it (pitch). The body's mass sits on the last
-// mobilizer: on the Pin (mass and pitch moment of inertia, Inertia(J): only
-// its Z component acts; the Slider then carries a massless frame), or on the
-// Slider of a body that only bounces (a point mass; the unit inertia keeps
-// the mass properties valid). A body's longitudinal axis xi (forward) is its
-// -Y axis, so with the pin angle theta a point at xi moves along X by
-// z + xi sin(theta): theta is nose-up positive, as in models/Specimen.h.
-// Rest positions: a body of level n at X = n m (the quarter's masses 1 m
-// apart above the platen at 0; the car's bogies at 1 m, its body at 2 m),
-// Y = -xi of its centre.
+// Each body hangs from Ground by the freedoms it has (the mobilizers and the
+// geometry of SpecimenBodies, forces/SpecimenSuspension.h: a Slider along
+// Ground's X, a Pin about Z on it only for a body that pitches). The body's
+// mass sits on the last mobilizer: on the Pin (mass and pitch moment of
+// inertia, Inertia(J): only its Z component acts; the Slider then carries a
+// massless frame), or on the Slider of a body that only bounces (a point
+// mass; the unit inertia keeps the mass properties valid). Rest positions:
+// a body of level n at X = n m (the quarter's masses 1 m apart above the
+// platen at 0; the car's bogies at 1 m, its body at 2 m), Y = -xi of its
+// centre.
 // The elements between them are one SpecimenSuspension force element (forces/).
 
 #include <Simbody.h>
