@@ -90,11 +90,10 @@ void checkParameterValue(const ParamSpec& spec, const std::string& value) {
             break;
         }
         case ParamType::Choice:
-            if (std::find(spec.choices.begin(), spec.choices.end(), value) == spec.choices.end()) {
-                std::string list;
-                for (const auto& c : spec.choices) list += (list.empty() ? "" : "|") + c;
-                throw ConfigError(key, value, "expected one of " + list + didYouMean(value, spec.choices));
-            }
+            if (std::find(spec.choices.begin(), spec.choices.end(), value) == spec.choices.end())
+                throw ConfigError(
+                    key, value,
+                    "expected one of " + join(spec.choices, "|") + didYouMean(value, spec.choices));
             break;
         case ParamType::Text:
             if (spec.check == ParamCheck::NonEmpty && value.empty())
@@ -139,10 +138,6 @@ std::vector<double> Config::getRealList(const std::string& key) const {
 
 bool Config::getFlag(const std::string& key) const { return getString(key) == "on"; }
 
-std::string Config::toIni() const {
-    return toIni([](const std::string&) { return true; });
-}
-
 std::string Config::toIni(const std::function<bool(const std::string&)>& include) const {
     // Group by section, keys without a section first, in declaration order.
     const auto sectionOf = [](const std::string& key) { return key.substr(0, key.find('.') + 1); };
@@ -155,16 +150,12 @@ std::string Config::toIni(const std::function<bool(const std::string&)>& include
     for (const auto& sec : sections) {
         bool header = false;
         for (const auto& s : registry()) {
-            if (sectionOf(s.key) != sec || !has(s.key) || !include(s.key)) continue;
+            if (sectionOf(s.key) != sec || !has(s.key) || (include && !include(s.key))) continue;
             if (!header && !sec.empty()) os << "\n[" << sec.substr(0, sec.size() - 1) << "]\n";
             header = true;
             const std::string name = s.key.substr(sec.size());
             os << "# " << s.help << " [" << s.unit << "]";
-            if (!s.choices.empty()) {
-                os << " (";
-                for (size_t i = 0; i < s.choices.size(); ++i) os << (i ? "|" : "") << s.choices[i];
-                os << ")";
-            }
+            if (!s.choices.empty()) os << " (" << join(s.choices, "|") << ")";
             os << "\n" << name << " = " << getString(s.key) << "\n";
         }
     }

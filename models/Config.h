@@ -98,14 +98,7 @@ struct ParamSpec {
 private:
     static ParamSpec make(std::string key, ParamType type, std::string def, std::string unit,
                           std::string help, ParamCheck check) {
-        ParamSpec s;
-        s.key = std::move(key);
-        s.type = type;
-        s.defaultValue = std::move(def);
-        s.unit = std::move(unit);
-        s.help = std::move(help);
-        s.check = check;
-        return s;
+        return {std::move(key), type, std::move(def), std::move(unit), std::move(help), check, {}};
     }
 };
 
@@ -139,12 +132,10 @@ std::vector<std::string> namesOf(const NamedValue<E> (&table)[N]) {
 /// otherwise, with the nearest name if one is near.
 template <class E, size_t N>
 E valueOf(const NamedValue<E> (&table)[N], const std::string& key, const std::string& name) {
-    std::string list;
-    for (const auto& n : table) {
+    for (const auto& n : table)
         if (name == n.name) return n.value;
-        list += (list.empty() ? "" : "|") + std::string(n.name);
-    }
-    throw ConfigError(key, name, "expected one of " + list + didYouMean(name, namesOf(table)));
+    const std::vector<std::string> names = namesOf(table);
+    throw ConfigError(key, name, "expected one of " + join(names, "|") + didYouMean(name, names));
 }
 
 /// The process-wide list of declared parameters. Built-in parameters are
@@ -183,12 +174,10 @@ public:
     /// Choice parameters with choices {on, off}.
     bool getFlag(const std::string& key) const;
 
-    /// The effective configuration as INI: every key, its value, its unit
-    /// and help in a comment; keys without a section first.
-    std::string toIni() const;
-    /// The same for the keys `include` selects only (sections without one
-    /// of them left out).
-    std::string toIni(const std::function<bool(const std::string& key)>& include) const;
+    /// The effective configuration as INI: every key (or the keys `include`
+    /// selects only, sections without one of them left out), its value, its
+    /// unit and help in a comment; keys without a section first.
+    std::string toIni(const std::function<bool(const std::string& key)>& include = nullptr) const;
 
     const std::map<std::string, std::string>& values() const { return m_values; }
 

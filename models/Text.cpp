@@ -58,6 +58,12 @@ std::vector<std::string> split(const std::string& text, char sep) {
     }
 }
 
+std::string join(const std::vector<std::string>& parts, const std::string& sep) {
+    std::string out;
+    for (std::size_t i = 0; i < parts.size(); ++i) out += (i ? sep : "") + parts[i];
+    return out;
+}
+
 std::string oneLine(const std::string& text, std::size_t maxChars) {
     std::string out;
     std::vector<std::size_t> starts;  // byte offset of each character in out

@@ -16,6 +16,9 @@ std::string trim(const std::string& text);
 /// field of an empty text) are kept for the caller to reject.
 std::vector<std::string> split(const std::string& text, char sep);
 
+/// The parts joined by `sep` ("" for none).
+std::string join(const std::vector<std::string>& parts, const std::string& sep);
+
 /// `text` made safe to print on one line: tabs and line breaks become a
 /// space, other control characters and bytes that are not valid UTF-8 become
 /// '?'; longer than `maxChars` characters (code points), it is cut to

@@ -86,12 +86,6 @@ std::vector<double> TimeSeries::get(const std::string& name) const {
 
 namespace {
 
-std::string csvHeader(const std::vector<std::string>& columns) {
-    std::string h;
-    for (size_t i = 0; i < columns.size(); ++i) h += (i ? "," : "") + columns[i];
-    return h + "\n";
-}
-
 /// Writes all of data to fd; throws naming path. written: the bytes that
 /// reached the file, also when it throws.
 void writeAll(int fd, const char* data, size_t size, const std::string& path, size_t* written = nullptr) {
@@ -174,7 +168,7 @@ void writeFileAtomically(const std::string& path, const std::string& text) {
 }
 
 void TimeSeries::writeCsv(const std::string& path) const {
-    std::string text = csvHeader(m_columns);
+    std::string text = join(m_columns, ",") + "\n";
     const size_t n = m_columns.size();
     text.reserve(text.size() + rows() * n * 12);
     for (size_t r = 0; r < rows(); ++r) appendCsvRow(text, &m_data[r * n], n);
@@ -354,7 +348,7 @@ void CsvStream::throwIfFailed() {
 
 void CsvStream::header(const std::vector<std::string>& columns) {
     flush();
-    const std::string h = csvHeader(columns);
+    const std::string h = join(columns, ",") + "\n";
     if (m_fd < 0) return;
     try {
         appendWhole(m_fd, h.data(), h.size(), partPath());
