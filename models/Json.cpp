@@ -89,15 +89,6 @@ JsonObject::JsonObject(ordered_json object) : m_json(finiteOrNull(std::move(obje
     if (!m_json.is_object()) throw std::invalid_argument("JsonObject: not a JSON object: " + m_json.dump());
 }
 
-JsonObject& JsonObject::set(const std::string& key, double value) { return set(key, ordered_json(value)); }
-JsonObject& JsonObject::set(const std::string& key, long value) { return set(key, ordered_json(value)); }
-JsonObject& JsonObject::set(const std::string& key, bool value) { return set(key, ordered_json(value)); }
-JsonObject& JsonObject::set(const std::string& key, const std::string& value) {
-    return set(key, ordered_json(value));
-}
-JsonObject& JsonObject::set(const std::string& key, const std::vector<double>& values) {
-    return set(key, ordered_json(values));
-}
 JsonObject& JsonObject::set(const std::string& key, const JsonObject& object) {
     m_json[key] = object.m_json;
     return *this;

@@ -18,17 +18,16 @@ public:
     /// std::invalid_argument when `object` is not one.
     explicit JsonObject(nlohmann::ordered_json object);
 
-    /// Sets key (in place when it exists, else appended).
-    JsonObject& set(const std::string& key, double value);
-    JsonObject& set(const std::string& key, long value);
-    JsonObject& set(const std::string& key, int value) { return set(key, long(value)); }
-    JsonObject& set(const std::string& key, bool value);
-    JsonObject& set(const std::string& key, const std::string& value);
-    JsonObject& set(const std::string& key, const char* value) { return set(key, std::string(value)); }
-    JsonObject& set(const std::string& key, const std::vector<double>& values);
-    JsonObject& set(const std::string& key, const JsonObject& object);
-    /// Any JSON value (arrays of arrays, of objects); non-finite numbers in it become null.
+    /// Sets key (in place when it exists, else appended) to any JSON value
+    /// (a number, a string, an array of arrays, of objects); non-finite
+    /// numbers in it become null.
     JsonObject& set(const std::string& key, const nlohmann::ordered_json& value);
+    JsonObject& set(const std::string& key, const JsonObject& object);
+    /// A value nlohmann-json converts (a number, bool, string, std::vector ...).
+    template <class T>
+    JsonObject& set(const std::string& key, const T& value) {
+        return set(key, nlohmann::ordered_json(value));
+    }
 
     /// The text: objects one key per line, indented by `indent` spaces per
     /// level; arrays on one line.
