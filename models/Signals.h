@@ -8,7 +8,6 @@
 // reference source) and the loop share it from the bottom layer.
 
 #include <cstddef>
-#include <functional>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -134,16 +133,6 @@ public:
     virtual ~ReferencePreviewUser() = default;
     /// The reference source of the run (outlives the run's updates).
     virtual void attachPreview(const ReferenceSource& source) = 0;
-};
-
-/// A reference that is a known function of time (the chirp).
-class TimeFunctionReference : public ReferenceSource {
-public:
-    explicit TimeFunctionReference(std::function<double(double)> f) : m_f(std::move(f)) {}
-    double reference(long, double t, const Measurement&) override { return m_f(t); }
-
-private:
-    std::function<double(double)> m_f;
 };
 
 }  // namespace vrths

@@ -27,6 +27,16 @@
 
 namespace vrths::test {
 
+/// A reference that is a known function of time (the chirp).
+class TimeFunctionReference : public ReferenceSource {
+public:
+    explicit TimeFunctionReference(std::function<double(double)> f) : m_f(std::move(f)) {}
+    double reference(long, double t, const Measurement&) override { return m_f(t); }
+
+private:
+    std::function<double(double)> m_f;
+};
+
 /// What one engine run of a sampled loop gave: its rows, the engine's
 /// counts, the samples with the valve clamped.
 struct EngineRun {

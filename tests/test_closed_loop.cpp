@@ -11,6 +11,7 @@
 #include <map>
 #include <string>
 
+#include "TestSupport.h"
 #include "apps/engines/Engines.h"
 #include "apps/runs/AllParameters.h"
 #include "controllers/Controller.h"
@@ -46,7 +47,7 @@ ChirpTracking runChirp(const std::string& controller, bool specimen, bool noise,
     const EngineParams engine = EngineParams::fromConfig(cfg);
     const ControllerContext ctx = controllerContext(controller, cfg, engine.samplePeriod());
     auto c = ControllerRegistry::instance().create(controller, ctx);
-    TimeFunctionReference reference([&chirp](double t) { return chirp.at(t); });
+    test::TimeFunctionReference reference([&chirp](double t) { return chirp.at(t); });
     SampledLoop loop(*c, reference, SensorParams::fromConfig(cfg), (unsigned long)cfg.getInt("run.seed"),
                      plant.vehicle.massNames());
     const EngineStats stats = runEngine(engine, plant, loop, std::lround(chirp.duration * engine.rateHz));
