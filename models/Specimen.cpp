@@ -69,13 +69,6 @@ std::vector<double> carAxleOffsets(const CarParams& car) {
     return d;
 }
 
-std::vector<int> wheelsetsOnTable(int tables, int table) {
-    if (tables == 4) return {table};
-    if (tables == 2) return {2 * table, 2 * table + 1};
-    if (tables == 1) return {0, 1, 2, 3};
-    throw std::invalid_argument("wheelsetsOnTable: tables must be 1, 2 or 4");
-}
-
 std::vector<SpecimenMode> specimenModes(const SpecimenMatrices& m,
                                         const std::vector<Eigen::MatrixXd>& symmetries,
                                         const std::function<std::string(const std::vector<double>&)>& label) {
@@ -251,28 +244,15 @@ SpecimenDescription describeQuarter(const VehicleParams& v) {
     const std::vector<std::string> names = v.massNames();
     double weight = v.wheelMass;
     for (size_t i = 0; i < v.masses.size(); ++i) {
-        SpecimenBody b;
-        b.name = names[i];
-        b.mass = v.masses[i];
-        b.level = int(i) + 1;
-        d.bodies.push_back(b);
+        const int b = int(i);
+        d.bodies.push_back({names[i], v.masses[i], 0.0, false, 0.0, b + 1});
         weight += v.masses[i];
         // suspension i between mass i-1 (the wheel set for i = 0) and mass i
-        SpecimenElement e;
-        e.name = "suspension_" + std::to_string(i + 1);
-        e.upper.body = int(i);
-        if (i == 0)
-            e.lower.wheelset = 0;
-        else
-            e.lower.body = int(i) - 1;
-        e.stiffness = v.stiffnesses[i];
-        e.damping = v.dampings[i];
-        d.elements.push_back(e);
+        const SpecimenPoint below = i == 0 ? SpecimenPoint{-1, 0, 0.0} : SpecimenPoint{b - 1, -1, 0.0};
+        d.elements.push_back(
+            {"suspension_" + std::to_string(i + 1), {b, -1, 0.0}, below, v.stiffnesses[i], v.dampings[i]});
     }
-    SpecimenWheelset w;
-    w.mass = v.wheelMass;
-    w.weight = weight;
-    d.wheelsets.push_back(w);
+    d.wheelsets.push_back({v.wheelMass, 0, 0.0, 0.0, weight});
     return d;
 }
 
@@ -285,29 +265,22 @@ SpecimenDescription describeCar(const CarParams& car, int tables) {
     d.bodies.push_back({"bogie_1", car.bogieMass, car.bogiePitchInertia, true, lc, 1});
     d.bodies.push_back({"bogie_2", car.bogieMass, car.bogiePitchInertia, true, -lc, 1});
     const std::vector<double> xi = carWheelsetPositions(car), offset = carAxleOffsets(car);
-    for (int i = 0; i < 4; ++i) {
-        SpecimenElement e;
-        e.name = "primary_" + std::to_string(i + 1);
-        e.upper = {1 + i / 2, -1, i % 2 == 0 ? lt : -lt};
-        e.lower.wheelset = i;
-        e.stiffness = car.primaryStiffness;
-        e.damping = car.primaryDamping;
-        d.elements.push_back(e);
-    }
-    for (int j = 0; j < 2; ++j) {
-        SpecimenElement e;
-        e.name = "secondary_" + std::to_string(j + 1);
-        e.upper = {0, -1, j == 0 ? lc : -lc};
-        e.lower = {1 + j, -1, 0.0};
-        e.stiffness = car.secondaryStiffness;
-        e.damping = car.secondaryDamping;
-        d.elements.push_back(e);
-    }
+    for (int i = 0; i < 4; ++i)
+        d.elements.push_back({"primary_" + std::to_string(i + 1),
+                              {1 + i / 2, -1, i % 2 == 0 ? lt : -lt},
+                              {-1, i, 0.0},
+                              car.primaryStiffness,
+                              car.primaryDamping});
+    for (int j = 0; j < 2; ++j)
+        d.elements.push_back({"secondary_" + std::to_string(j + 1),
+                              {0, -1, j == 0 ? lc : -lc},
+                              {1 + j, -1, 0.0},
+                              car.secondaryStiffness,
+                              car.secondaryDamping});
+    // Wheel set i on table i * tables / 4: 4 tables one each, 2 one per bogie, 1 all four.
     const double weight = car.bodyMass / 4 + car.bogieMass / 2 + car.wheelsetMass;
     for (int i = 0; i < 4; ++i)
-        d.wheelsets.push_back({car.wheelsetMass, 0, offset[size_t(i)], xi[size_t(i)], weight});
-    for (int j = 0; j < tables; ++j)
-        for (int i : vrths::wheelsetsOnTable(tables, j)) d.wheelsets[size_t(i)].table = j;
+        d.wheelsets.push_back({car.wheelsetMass, i * tables / 4, offset[size_t(i)], xi[size_t(i)], weight});
     return d;
 }
 

@@ -131,10 +131,6 @@ SpecimenMatrices specimenMatrices(const SpecimenDescription& d);
 /// Each wheel set's offset behind the first along the car, d_i = xi_1 - xi_i [m].
 std::vector<double> carAxleOffsets(const CarParams& car);
 
-/// The wheel sets on table j (0-based) with `tables` tables: 4 -> {j},
-/// 2 -> {2j, 2j+1}, 1 -> {0, 1, 2, 3}.
-std::vector<int> wheelsetsOnTable(int tables, int table);
-
 /// One mode of a specimen with its wheel sets held fixed.
 struct SpecimenMode {
     double frequencyHz = 0;   ///< undamped natural frequency, eig(M^-1 K) [Hz]
@@ -147,23 +143,14 @@ struct SpecimenMode {
     std::vector<double> shape;
 };
 
-/// The modes of M, K, C (wheel sets fixed), ordered by frequency.
-///   frequency: the undamped f_n of K phi = w^2 M phi.
-///   damping ratio: from the two damped eigenvalues of the state matrix
-///     [[0, I], [-M^-1 K, -M^-1 C]] that belong to mode n (the two whose
-///     eigenvectors' displacements correlate best, mass-weighted, with
-///     phi_n): a complex pair gives zeta = -Re(lambda)/|lambda|, two real
-///     roots (overdamped) zeta = -(l1 + l2)/(2 sqrt(l1 l2)), exact for one
-///     degree of freedom.
-///   symmetries: commuting involutions P (signed permutations, P^2 = I)
-///     with P M = M P, P K = K P, P C = C P (the car's front-rear mirror,
-///     its bogies' pitch reversal), or none. The analysis runs in their
-///     joint eigenspaces separately (the car: the four blocks of MODEL.md
-///     14.3), so that modes of equal frequency (the car's two bogie-pitch
-///     modes) come out as the symmetries' own in-phase and anti-phase
-///     shapes, never as mixtures; within one eigenspace the frequencies are
-///     assumed distinct.
-///   label(shape): names a mode from its scaled shape.
+/// The modes of M, K, C (wheel sets fixed), ordered by frequency: the
+/// undamped f_n, the damping ratio of the mode's two damped eigenvalues (the
+/// two whose displacements correlate best, mass-weighted, with phi_n) and
+/// the shape, as docs/MODEL.md section 14.4 defines them. symmetries:
+/// commuting involutions P (signed permutations) with P M = M P, P K = K P,
+/// P C = C P, in whose joint eigenspaces the analysis runs (modes of equal
+/// frequency come out as the symmetries' own shapes; within one eigenspace
+/// the frequencies are assumed distinct). label(shape) names a mode.
 std::vector<SpecimenMode> specimenModes(const SpecimenMatrices& m,
                                         const std::vector<Eigen::MatrixXd>& symmetries,
                                         const std::function<std::string(const std::vector<double>&)>& label);

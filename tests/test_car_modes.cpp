@@ -242,15 +242,22 @@ TEST(CarGeometry, WheelSetsAndTables) {
     EXPECT_DOUBLE_EQ(d[1], 2 * car.halfWheelbase);
     EXPECT_DOUBLE_EQ(d[2], 2 * car.halfBogieSpacing);
     EXPECT_DOUBLE_EQ(d[3], 2 * car.halfBogieSpacing + 2 * car.halfWheelbase);
-    EXPECT_EQ(wheelsetsOnTable(4, 2), std::vector<int>{2});
-    EXPECT_EQ(wheelsetsOnTable(2, 1), (std::vector<int>{2, 3}));
-    EXPECT_EQ(wheelsetsOnTable(1, 0), (std::vector<int>{0, 1, 2, 3}));
+    // 4 tables: one per wheel set; 2: one per bogie; 1: all four.
+    const std::map<int, std::vector<std::vector<int>>> on{
+        {4, {{0}, {1}, {2}, {3}}}, {2, {{0, 1}, {2, 3}}}, {1, {{0, 1, 2, 3}}}};
+    for (const auto& [tables, wheelsets] : on) {
+        PlantParams plant;
+        plant.specimen = SpecimenKind::Car;
+        plant.tables = tables;
+        const SpecimenDescription d = describeSpecimen(plant);
+        for (int j = 0; j < tables; ++j) EXPECT_EQ(d.wheelsetsOnTable(j), wheelsets[size_t(j)]) << tables;
+    }
 }
 
 /// The description's matrices, assembled element by element, equal the
 /// car's and the chain's matrices written out by their own maps (E^T E,
 /// S^T S; the chain's tridiagonal), and its bookkeeping is the car's:
-/// the tables' wheel sets, the axle offsets, the static load per axle.
+/// the axle offsets, the static load per axle.
 TEST(SpecimenDescription, ItsMatricesAreTheCarsAndTheChainsWrittenOut) {
     CarParams car;
     car.halfBogieSpacing = 9.1;  // not the defaults: every lever must be the right one
@@ -267,7 +274,6 @@ TEST(SpecimenDescription, ItsMatricesAreTheCarsAndTheChainsWrittenOut) {
         for (const auto& [x, y] :
              {std::pair{&a.M, &b.M}, {&a.K, &b.K}, {&a.C, &b.C}, {&a.Kw, &b.Kw}, {&a.Cw, &b.Cw}})
             EXPECT_LT((*x - *y).norm(), 1e-12 * y->norm());
-        for (int j = 0; j < tables; ++j) EXPECT_EQ(d.wheelsetsOnTable(j), wheelsetsOnTable(tables, j));
         EXPECT_EQ(d.wheelsets[3].offset, 2 * 9.1 + 2 * car.halfWheelbase);
         EXPECT_DOUBLE_EQ(d.wheelsets[2].weight * 9.81, car.axleWeight(9.81));
         EXPECT_EQ(a.lever, b.lever);
