@@ -104,11 +104,8 @@ double delayJ1(const std::vector<double>& xm, const std::vector<double>& xd, dou
     // J1 are those of the direct sums at every lag (the search as it reads:
     // the first largest from -maxLag, lag 0 unless another is larger).
     const std::vector<double> r = crossCorrelation(xm, xd, maxLag);
-    double normM = 0, normD = 0;
-    for (long i = 0; i < n; ++i) {
-        normM += xm[size_t(i)] * xm[size_t(i)];
-        normD += xd[size_t(i)] * xd[size_t(i)];
-    }
+    const double normM = std::inner_product(xm.begin(), xm.end(), xm.begin(), 0.0),
+                 normD = std::inner_product(xd.begin(), xd.end(), xd.begin(), 0.0);
     // Far above the FFT's rounding (~1e-15 log2(N) of the norms' product,
     // which bounds every |r(L)| by Cauchy-Schwarz).
     const double rounding = 1e-11 * std::sqrt(normM) * std::sqrt(normD);

@@ -2,11 +2,9 @@
 // Tracking metrics of docs/MODEL.md section 9 (RTHS benchmark, Silva, Dyke et al.
 // 2020; their definitions, and NaN for a flat reference, there): J1 time
 // delay [ms] (positive: x_m lags x_d), J2 NRMS tracking error [%], J3 peak
-// tracking error [%]; x_d desired (reference), x_m measured. J1's
-// correlation at every lag comes from Eigen's FFT (blocks of x_d against
-// zero-padded stretches of x_m: O(n log maxLag) time, O(maxLag) memory);
-// the lags within its rounding of the maximum and the parabola's points are
-// summed directly, so the result is that of the direct sums.
+// tracking error [%]; x_d desired (reference), x_m measured. J1 is the
+// direct sums' (its correlation by FFT, the lags near the peak summed
+// directly: MODEL.md section 9, crossCorrelation below).
 
 #include <cmath>
 #include <vector>

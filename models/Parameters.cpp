@@ -7,10 +7,6 @@
 
 namespace vrths {
 
-// Every key of a struct below is one line of its ParamList: the key, the
-// field (whose initializer in Parameters.h is the default), unit, help,
-// check. builtinParameterSpecs and fromConfig both read these lists.
-
 namespace {
 
 // table.scale: a positive number or `auto` (Config.cpp's check accepts

@@ -20,13 +20,9 @@ const UpperBound kMaxDelay{1000000, false, "must be <= 1000000"};
 
 }  // namespace
 
-// Every key is one line of its struct's list: the field's initializer
-// (SafetyParams.h) is the default, written once.
-
 const ParamList<LimitParams>& LimitParams::params() {
     using L = LimitParams;
     constexpr auto nonNegative = ParamCheck::NonNegative;
-    // Limit detectors on the true plant quantities; 0 disables a limit.
     static const auto list =
         ParamList<L>()
             .real("limits.stroke", &L::stroke, "m",
@@ -126,12 +122,7 @@ const ParamList<SpreadParams>& SpreadParams::params() {
     return list;
 }
 
-LimitParams LimitParams::disabled() {
-    LimitParams l;
-    l.stroke = l.velocity = l.force = l.pressure = l.trackingError = l.specimenAcceleration = 0;
-    l.valveSaturationSamples = 0;
-    return l;
-}
+LimitParams LimitParams::disabled() { return {0, 0, 0, 0, 0, 0, 0}; }
 
 LimitParams LimitParams::fromConfig(const Config& cfg) {
     LimitParams l = params().read(cfg);

@@ -8,14 +8,10 @@
 // faults, robustness spreads); what a trip and a fault do: docs/SAFETY.md.
 //
 // The limits (0 disables one) are checked at every sample on the TRUE plant
-// quantities the engine hands to the sampled loop (PlantSample), like a
-// laboratory controller's limit detectors wired to their own transducers:
-// a faulty or stuck feedback sensor (faults.*) cannot blind them. With the
-// default pressure limit the pressure trips before the valve saturates
-// (saturation needs |p_L| >= p_s). Numerical failure needs no key: a NaN or
-// Inf in any plant quantity or in a controller's command, or an integrator
-// that cannot proceed, always stops the run the same way (reasons
-// numerical.non_finite, numerical.integrator).
+// quantities the engine hands to the sampled loop (PlantSample), so that a
+// faulty sensor (faults.*) cannot blind them; numerical failure needs no key
+// (docs/SAFETY.md). With the default pressure limit the pressure trips
+// before the valve saturates (saturation needs |p_L| >= p_s).
 
 #include <string>
 #include <vector>

@@ -29,8 +29,6 @@ public:
     /// wheelsetAt[w]: where wheel set w's displacement is in the state.
     SpecimenDynamics(const SpecimenDescription& d, const std::vector<int>& wheelsetAt);
 
-    int numCoordinates() const { return m_n; }
-
     /// From the state s: ds[n + i] = q_i'' [m/s^2, rad/s^2] (ds[n..2n)
     /// overwritten), and ds[at(w) + 1] -= the sum of the forces F of the
     /// elements whose lower point is wheel set w (the wheel set is pushed

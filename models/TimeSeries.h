@@ -4,13 +4,12 @@
 // a header row; a run that stops early still writes every row it recorded.
 //
 // Files never appear half-written: writeCsv, CsvStream and
-// writeFileAtomically follow the one rule of models/Files.h (outputTargetOf:
-// PATH.part renamed to PATH when complete, a device written through, a
-// symbolic link's target replaced). CsvStream streams the rows of a
-// running run to PATH.part in whole rows, flushed at intervals, so even a
-// process killed outright leaves its rows up to the last flush in PATH.part
-// (only a kill inside a write() call could cut the last of them; rows handed
-// to the stream's writer thread but not yet written are lost with it too).
+// writeFileAtomically follow the one rule of models/Files.h (outputTargetOf).
+// CsvStream streams the rows of a running run to PATH.part in whole rows,
+// flushed at intervals, so even a process killed outright leaves its rows up
+// to the last flush in PATH.part (only a kill inside a write() call could cut
+// the last of them; rows handed to the stream's writer thread but not yet
+// written are lost with it too).
 
 #include <cstddef>
 #include <memory>
