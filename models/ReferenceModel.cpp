@@ -68,61 +68,54 @@ bool ReferenceModel::valveClamped(const double* x, int j, double u) const {
     return (t.supply - sgn * x[tableIndex(j) + 2]) / t.density <= 0;
 }
 
-template <int kN, int kT>
+template <int kN, int kT, bool kBenchmark>
 int ReferenceModel::derivativeOf(const double* __restrict x, const double* u, double* __restrict dx) const {
-    const int n = kN >= 0 ? kN : m_n, T = kT >= 0 ? kT : m_tables;
+    const int n = kN >= 0 ? kN : m_n, T = kT >= 0 ? kT : m_tables, S = kBenchmark ? 5 : 3;
     const Table* table = m_table.data();
     for (int i = 0; i < n; ++i) dx[i] = x[n + i];
-    // Each platen: A_p p_L, less the forces of the elements above its wheel sets.
-    for (int j = 0; j < T; ++j) dx[2 * n + 3 * j + 1] = table[j].area * x[2 * n + 3 * j + 2];
+    // Each platen: its actuator's force, less the forces of the elements above its wheel sets.
+    for (int j = 0; j < T; ++j) {
+        const double f = x[2 * n + S * j + 2];
+        dx[2 * n + S * j + 1] = kBenchmark ? benchmarkForce(f) : table[j].area * f;
+    }
     m_specimen.accelerations<kN>(x, dx);
     for (const Anchor& a : m_anchors) dx[a.at + 1] -= a.k * x[a.at] + a.c * x[a.at + 1];
     int clamped = 0;
     for (int j = 0; j < T; ++j) {
         const Table& t = table[j];
-        const int p = 2 * n + 3 * j;
-        const double x1 = x[p], x2 = x[p + 1], pL = x[p + 2];
+        const int p = 2 * n + S * j;
+        const double x1 = x[p], x2 = x[p + 1];
         dx[p] = x2;
         dx[p + 1] /= t.movingMass;
-        const double e = u[j] - x1;
-        const double sgn = (e > 0) - (e < 0);
-        double arg = (t.supply - sgn * pL) / t.density;
-        if (arg <= 0) {
-            arg = 0;
-            ++clamped;
+        if constexpr (kBenchmark) {
+            const BenchmarkActuatorParams& b = m_p.benchmark;
+            const double f = x[p + 2], y = x[p + 3], yRate = x[p + 4];
+            dx[p + 2] = y - b.a2 * x2 - b.a3 * f;
+            dx[p + 3] = yRate;
+            dx[p + 4] = b.a1beta0 * (b.gain * u[j] - x1) - b.beta1 * yRate - b.beta2 * y;
+            if (b.forceLimit > 0 && std::abs(f) > b.forceLimit) ++clamped;
+        } else {
+            const double pL = x[p + 2];
+            const double e = u[j] - x1;
+            const double sgn = (e > 0) - (e < 0);
+            double arg = (t.supply - sgn * pL) / t.density;
+            if (arg <= 0) {
+                arg = 0;
+                ++clamped;
+            }
+            dx[p + 2] = t.minusC * (t.area * x2 + t.leakage * pL) + t.flowGain * e * std::sqrt(arg);
         }
-        dx[p + 2] = t.minusC * (t.area * x2 + t.leakage * pL) + t.flowGain * e * std::sqrt(arg);
     }
     return clamped;
 }
 
-int ReferenceModel::benchmarkDerivative(const double* __restrict x, const double* u,
-                                        double* __restrict dx) const {
-    const int n = m_n;
-    const BenchmarkActuatorParams& b = m_p.benchmark;
-    for (int i = 0; i < n; ++i) dx[i] = x[n + i];
-    for (int j = 0; j < m_tables; ++j) dx[tableIndex(j) + 1] = benchmarkForce(x[tableIndex(j) + 2]);
-    m_specimen.accelerations(x, dx);
-    for (const Anchor& a : m_anchors) dx[a.at + 1] -= a.k * x[a.at] + a.c * x[a.at + 1];
-    int clamped = 0;
-    for (int j = 0; j < m_tables; ++j) {
-        const int p = tableIndex(j);
-        const double x1 = x[p], v = x[p + 1], f = x[p + 2], y = x[p + 3], yRate = x[p + 4];
-        dx[p] = v;
-        dx[p + 1] /= m_table[size_t(j)].movingMass;
-        dx[p + 2] = y - b.a2 * v - b.a3 * f;
-        dx[p + 3] = yRate;
-        dx[p + 4] = b.a1beta0 * (b.gain * u[j] - x1) - b.beta1 * yRate - b.beta2 * y;
-        if (b.forceLimit > 0 && std::abs(f) > b.forceLimit) ++clamped;
-    }
-    return clamped;
-}
-
-template <int kN, int kT>
+template <int kN, int kT, bool kBenchmark>
 long ReferenceModel::advanceOf(double* x, const double* u, double h, long substeps) {
-    const auto f = [this, u](double, const double* s, double* ds) { return derivativeOf<kN, kT>(s, u, ds); };
+    const auto f = [this, u](double, const double* s, double* ds) {
+        return derivativeOf<kN, kT, kBenchmark>(s, u, ds);
+    };
     double *k1 = m_k1.data(), *k2 = m_k2.data(), *k3 = m_k3.data(), *k4 = m_k4.data(), *tmp = m_tmp.data();
-    const int n = kN >= 0 && kT >= 0 ? 2 * kN + 3 * kT : size();
+    const int n = kN >= 0 && kT >= 0 ? 2 * kN + (kBenchmark ? 5 : 3) * kT : size();
     return rk4Advance(f, 0.0, x, h, substeps, n, k1, k2, k3, k4, tmp);
 }
 
@@ -137,22 +130,15 @@ long ReferenceModel::advanceOf(double* x, const double* u, double h, long subste
     return CALL(-1, -1);
 
 int ReferenceModel::derivative(const double* x, const double* u, double* dx) const {
-    if (m_p.benchmarkActuator()) return benchmarkDerivative(x, u, dx);
-#define VRTHS_CALL(N, T) derivativeOf<N, T>(x, u, dx)
+    if (m_p.benchmarkActuator()) return derivativeOf<-1, -1, true>(x, u, dx);
+#define VRTHS_CALL(N, T) derivativeOf<N, T, false>(x, u, dx)
     VRTHS_REFERENCE_SHAPES(VRTHS_CALL)
 #undef VRTHS_CALL
 }
 
 long ReferenceModel::advance(double* x, const double* u, double h, long substeps) {
-    if (m_p.benchmarkActuator()) {
-        const auto f = [this, u](double, const double* s, double* ds) {
-            return benchmarkDerivative(s, u, ds);
-        };
-        double *k1 = m_k1.data(), *k2 = m_k2.data(), *k3 = m_k3.data(), *k4 = m_k4.data(),
-               *tmp = m_tmp.data();
-        return rk4Advance(f, 0.0, x, h, substeps, size(), k1, k2, k3, k4, tmp);
-    }
-#define VRTHS_CALL(N, T) advanceOf<N, T>(x, u, h, substeps)
+    if (m_p.benchmarkActuator()) return advanceOf<-1, -1, true>(x, u, h, substeps);
+#define VRTHS_CALL(N, T) advanceOf<N, T, false>(x, u, h, substeps)
     VRTHS_REFERENCE_SHAPES(VRTHS_CALL)
 #undef VRTHS_CALL
 }

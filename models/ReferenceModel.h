@@ -26,8 +26,7 @@
 // classical fixed-step RK4 (models/Rk4.h), each table's command held over
 // the step. The constants of Eq. 13 (4 beta_e / V_t, its product with the
 // valve gain, the moving masses) are formed once at construction; the RK4
-// stages run on the
-// model's own work arrays: a step allocates nothing.
+// stages run on the model's own work arrays: a step allocates nothing.
 #include <Eigen/Dense>
 #include <vector>
 
@@ -72,13 +71,12 @@ public:
 
 private:
     /// derivative and advance with kN coordinates on kT tables known at
-    /// compile time (-1: the model's); the public functions dispatch.
-    template <int kN, int kT>
+    /// compile time (-1: the model's), with Eq. 13's actuator on every table
+    /// or the benchmark's; the public functions dispatch.
+    template <int kN, int kT, bool kBenchmark>
     int derivativeOf(const double* x, const double* u, double* dx) const;
-    template <int kN, int kT>
+    template <int kN, int kT, bool kBenchmark>
     long advanceOf(double* x, const double* u, double h, long substeps);
-    /// The same with the benchmark's actuator on every table.
-    int benchmarkDerivative(const double* x, const double* u, double* dx) const;
     /// The force the benchmark's actuator applies for its state f (clipped).
     double benchmarkForce(double f) const;
 
