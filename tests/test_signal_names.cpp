@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "TestSupport.h"
 #include "controllers/Names.h"
 #include "controllers/loop/SampledLoop.h"
 
@@ -66,7 +67,7 @@ TEST(SignalNames, AreWordsLikeKeysNeverTwiceAndNeverARecordedColumn) {
 
 TEST(SignalNames, LoopOwnColumnsAreTheFirstSamplesColumnsBeforeTheSignals) {
     NamedSignals law({"good"});
-    TimeFunctionReference reference([](double) { return 0.0; });
+    test::TimeFunctionReference reference([](double) { return 0.0; });
     SampledLoop loop(law, reference, SensorParams(), 1, {"bogie", "carbody"});
     feedFirstSample(loop);
     ASSERT_FALSE(loop.stopRequested());
@@ -82,7 +83,7 @@ TEST(SignalNames, ARefusedNameStopsTheLoopBeforeItsFirstRow) {
     for (const std::vector<std::string>& names :
          std::vector<std::vector<std::string>>{{"x_table", "a,b"}, {"a,b"}, {"p_load"}}) {
         NamedSignals law(names);
-        TimeFunctionReference reference([](double) { return 0.0; });
+        test::TimeFunctionReference reference([](double) { return 0.0; });
         SampledLoop loop(law, reference, SensorParams(), 1, {"bogie", "carbody"});
         feedFirstSample(loop);
         EXPECT_TRUE(loop.stopRequested());

@@ -194,6 +194,14 @@ TEST(Text, SplitKeepsEveryFieldTrimmed) {
     EXPECT_EQ(split("514,4223.25; 600,4223.25", ';'), (V{"514,4223.25", "600,4223.25"}));
 }
 
+TEST(Text, JoinPutsTheSeparatorBetweenTheParts) {
+    using V = std::vector<std::string>;
+    EXPECT_EQ(join(V{}, ","), "");
+    EXPECT_EQ(join(V{"a"}, ","), "a");
+    EXPECT_EQ(join(V{"a", "", "b"}, "|"), "a||b");
+    EXPECT_EQ(join(split(" x ,y", ','), ", "), "x, y");
+}
+
 TEST(Text, ListsRejectEmptyFields) {
     EXPECT_EQ(parseRealList("k", " 1, 2.5 "), (std::vector<double>{1, 2.5}));
     EXPECT_TRUE(parseRealList("k", "  ").empty());
