@@ -15,6 +15,7 @@
 #include <sstream>
 
 #include "Batch.h"
+#include "Seismic.h"
 #include "bridge/BridgeParams.h"
 #include "bridge/VbiParams.h"
 #include "controllers/Controller.h"
@@ -201,7 +202,7 @@ std::string Sweep::caseId(size_t c) const {
 std::string Sweep::caseDir(size_t c) const { return m_out.dir + "/cases/" + caseId(c); }
 
 std::string Sweep::caseIni(size_t c) const {
-    std::string s = "# vrths sweep case " + caseId(c) + "\ncommand = " + commandName(m_study.command) + "\n";
+    std::string s = "# vrths sweep case " + caseId(c) + "\ncommand = " + m_study.commandText() + "\n";
     if (m_study.compareStandard) s += "compare_standard = on\n";
     for (const auto& [k, v] : m_study.base)
         if (k != "sweep.save") s += k + " = " + v + "\n";  // what is kept does not change the case
@@ -332,7 +333,8 @@ CaseOutcome Sweep::runInProcess(size_t c) {
             out.configHeader = m_out.configHeader;
             out.timeseries = m_out.save == SaveMode::All;
         }
-        result = run.run(out);  // no progress callback: the sweep reports per case
+        // no progress callback: the sweep reports per case
+        result = m_study.seismic ? runSeismicLoop(caseConfig(c), out).result : run.run(out);
         if (result->status == RunStatus::Interrupted) {
             discardUnfinished(c);  // the case did not finish
             CaseOutcome o;
@@ -350,7 +352,7 @@ CaseOutcome Sweep::runInProcess(size_t c) {
         code = f.status;
         log += f.message + "\n";
         result.emplace();
-        result->command = commandName(m_study.command);
+        result->command = m_study.commandText();
         result->message = e.what();
     }
     if (keep && !log.empty()) writeFileAtomically(d + "/log.txt", log);
@@ -532,7 +534,7 @@ void Sweep::writeTables(const std::string& title) const {
 
     std::ostringstream md;
     md << "# Sweep " << title << "\n\n"
-       << m_records.size() << " cases of `vrths " << commandName(m_study.command) << "` (" << m_study.mode
+       << m_records.size() << " cases of `vrths " << m_study.commandText() << "` (" << m_study.mode
        << (m_study.mode == "random" ? ", seed " + std::to_string(m_study.seed) : std::string()) << "):";
     for (const auto& [s, n] : statusCounts()) md << " " << n << " " << s << ";";
     md << " full table in results.csv.\n\n";
