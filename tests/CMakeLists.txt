@@ -43,6 +43,7 @@ list(APPEND VRTHS_UNIT_TESTS test_benchmark_plant.cpp)
 list(APPEND VRTHS_CLI_TESTS test_summaries.cpp)
 list(APPEND VRTHS_UNIT_TESTS test_seismic.cpp)
 list(APPEND VRTHS_INTEGRATION_TESTS test_seismic_run.cpp)
+list(APPEND VRTHS_CLI_TESTS test_benchmark_study.cpp)
 
 file(GLOB VRTHS_TEST_FILES RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)

@@ -1,0 +1,256 @@
+"""The RTHS benchmark's ranking (issue 36 item 5; docs/RESULTS.md, "The RTHS
+benchmark: our controllers ranked"; a study, not part of CI).
+
+    /usr/bin/python3 scripts/benchmark_ranking.py [--vrths build/apps/vrths]
+        [--out build/benchmark_ranking] [--samples 20] [--workers 2]
+        [--figure docs/benchmark_ranking.png] [--p95-records el-centro,kobe,morgan-hill]
+
+1. The lab's identification of the benchmark's table: `vrths excite` (the
+   default chirp, 0.1-20 Hz, 2 mm, open loop, the spring on) at 4096 Hz
+   with the benchmark's sensor noise, then `vrths identify --model eq5`;
+   the identified model is checked against the one studies/benchmark.ini
+   links to actuator.model = benchmark (it stops if they differ).
+2. The study: `vrths sweep --study studies/benchmark.ini` (3 records x 4
+   partitions x pi-lead, outer, drc, dob on both actuator models, each
+   controller at its default settings on the nominal plant) -> OUT/nominal.
+3. The tuned best (when `vrths tune --case seismic` is there): each
+   controller tuned on each table for J2 on El Centro, partition 1 (the
+   benchmark's own sample case); its settings are then used in every cell.
+4. The 95th percentiles (when `vrths robustness --case seismic` is there):
+   each cell, default and tuned, on --samples perturbed plants as the
+   benchmark draws them (run.seed 1), records --p95-records.
+5. OUT/ranking.csv, OUT/ranking.md (the table of docs/RESULTS.md) and the
+   figure (--figure).
+Reference engine throughout; every number is of these runs.
+"""
+import argparse
+import csv
+import json
+import math
+import os
+import re
+import subprocess
+import sys
+import time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+STUDY = os.path.join(ROOT, "studies", "benchmark.ini")
+RECORDS = ["el-centro", "kobe", "morgan-hill"]
+PARTITIONS = ["1", "2", "3", "4"]
+CONTROLLERS = ["pi-lead", "outer", "drc", "dob"]
+ACTUATORS = ["benchmark", "eq13"]
+CRITERIA = ["J2", "J4", "J6"]
+# The study's [base]: the benchmark's rate and sensor noise, the spring, the reference engine.
+BASE = ["--engine", "reference", "--specimen", "spring", "--control.rate_hz", "4096",
+        "--sensors.displacement_rms", "1.6e-5", "--sensors.force_rms", "2.18", "--run.seed", "1"]
+
+
+def run(vrths, args, check=True):
+    p = subprocess.run([vrths] + args, capture_output=True, text=True)
+    if check and p.returncode not in (0, 3):
+        sys.exit(f"vrths {' '.join(args)}: exit {p.returncode}\n{p.stderr}")
+    return p
+
+
+def linked(actuator):
+    """The study's [linked] keys of one actuator model, as options."""
+    text = open(STUDY).read().split("[linked]")[1].split("[")[0]
+    place = ACTUATORS.index(actuator)
+    opts = []
+    for line in text.splitlines():
+        m = re.match(r"\s*([\w.]+)\s*=\s*actuator\.model:\s*(.+)", line)
+        if m:
+            opts += ["--" + m.group(1), m.group(2).split(",")[place].strip()]
+    return opts
+
+
+def identify(vrths, out):
+    exc, idd = os.path.join(out, "excite"), os.path.join(out, "identify")
+    run(vrths, ["excite", "--signal", "chirp", "--actuator.model", "benchmark", "--out", exc] + BASE)
+    run(vrths, ["identify", "--data", os.path.join(exc, "timeseries.csv"), "--model", "eq5", "--out", idd])
+    found = dict(re.findall(r"^(a31|a32|a33|b3) = (\S+)$", open(os.path.join(idd, "identified.ini")).read(), re.M))
+    study = dict(zip(linked("benchmark")[0::2], linked("benchmark")[1::2]))
+    for k, v in found.items():
+        s = float(study["--model." + k])
+        if abs(s / float(v) - 1) > 1e-6:
+            sys.exit(f"the identified model.{k} = {v} is not the study's {s}: update studies/benchmark.ini")
+    return found
+
+
+def cell_options(actuator, record, partition, controller):
+    return (BASE + ["--actuator.model", actuator, "--record", record, "--partition", partition,
+                    "--controller", controller] + (linked(actuator) if controller != "pi-lead" else []))
+
+
+def has_case(vrths, command):
+    return "seismic" in run(vrths, [command, "--help"], check=False).stdout.split("--case")[1][:80]
+
+
+def tuned_settings(vrths, out, actuator, controller):
+    """The tuned keys of `controller` on El Centro, partition 1, as options ([] when none)."""
+    d = os.path.join(out, "tune", f"{actuator}_{controller}")
+    p = run(vrths, ["tune", "--case", "seismic", "--objective", "J2", "--out", d]
+            + cell_options(actuator, "el-centro", "1", controller), check=False)
+    path = os.path.join(d, "tuned.ini")
+    if p.returncode != 0 or not os.path.exists(path):
+        print(f"tune {actuator} {controller}: exit {p.returncode} {p.stderr.strip()[-200:]}", flush=True)
+        return None
+    opts = []
+    for line in open(path):
+        m = re.match(r"^([\w.]+) = (.+)$", line.strip())
+        if m:
+            opts += ["--" + m.group(1), m.group(2)]
+    return opts
+
+
+def p95(vrths, out, name, options, samples):
+    d = os.path.join(out, "robustness", name)
+    p = run(vrths, ["robustness", "--case", "seismic", "--samples", str(samples), "--out", d] + options, check=False)
+    path = os.path.join(d, "robustness.json")
+    if not os.path.exists(path):
+        print(f"robustness {name}: exit {p.returncode} {p.stderr.strip()[-200:]}", flush=True)
+        return {}
+    j = json.load(open(path))
+    found = {}
+    for c in CRITERIA:
+        for key, row in j.get("metrics", {}).items():
+            if key == c or key.startswith(c + "_") or key == "benchmark." + c:
+                found[c] = row.get("p95")
+    found["trips"] = j.get("trips", j.get("interlocks", ""))
+    return found
+
+
+def nominal_rows(out, workers, vrths):
+    d = os.path.join(out, "nominal")
+    t0 = time.time()
+    run(vrths, ["sweep", "--study", STUDY, "--out", d, "--workers", str(workers)])
+    print(f"sweep: {time.time() - t0:.0f} s", flush=True)
+    rows = {}
+    for r in csv.DictReader(open(os.path.join(d, "results.csv"))):
+        key = (r["actuator.model"], r["seismic.record"], r["seismic.partition"], r["controller"])
+        rows[key] = r
+    return rows
+
+
+def fmt(v):
+    return "–" if v is None or v == "" or (isinstance(v, float) and not math.isfinite(v)) else f"{float(v):.2f}"
+
+
+def figure(path, table):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(len(ACTUATORS), len(CRITERIA), figsize=(15, 7.5), sharex=True)
+    cells = [(r, p) for r in RECORDS for p in PARTITIONS]
+    for i, a in enumerate(ACTUATORS):
+        for j, c in enumerate(CRITERIA):
+            ax = axes[i][j]
+            for k, ctl in enumerate(CONTROLLERS):
+                x = [n + (k - 1.5) * 0.18 for n in range(len(cells))]
+                y = [table.get((a, r, p, ctl, "default"), {}).get(c) for r, p in cells]
+                ax.bar(x, [v if v is not None else float("nan") for v in y], width=0.18, label=ctl,
+                       color=f"C{k}")
+                stopped = [xi for xi, v in zip(x, y) if v is None]
+                ax.plot(stopped, [0.0] * len(stopped), "x", color=f"C{k}", markersize=7, clip_on=False)
+                yp = [table.get((a, r, p, ctl, "default"), {}).get(c + "_p95") for r, p in cells]
+                if any(v is not None for v in yp):
+                    ax.plot(x, [v if v is not None else float("nan") for v in yp], "v", color=f"C{k}",
+                            markersize=4)
+                yt = [table.get((a, r, p, ctl, "tuned"), {}).get(c) for r, p in cells]
+                if any(v is not None and v == v for v in yt):
+                    ax.plot(x, [v if v is not None else float("nan") for v in yt], "k_", markersize=6)
+            ax.set_title(f"{c}, {'the benchmark table' if a == 'benchmark' else 'the Eq. 13 table'}")
+            ax.set_ylabel(f"{c} [%]")
+            ax.set_xticks(range(len(cells)))
+            ax.set_xticklabels([f"{r[:4]} {p}" for r, p in cells], rotation=90, fontsize=8)
+            ax.grid(axis="y", alpha=0.3)
+    axes[0][0].legend(fontsize=8, loc="lower right")
+    fig.suptitle("The RTHS benchmark's records and partitions: bars the nominal plant at the default settings, "
+                 "- the tuned ones, v the 95th percentile over the perturbed plants, x at 0: stopped by an interlock")
+    fig.tight_layout()
+    fig.savefig(path, dpi=90)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--vrths", default=os.path.join(ROOT, "build", "apps", "vrths"))
+    ap.add_argument("--out", default=os.path.join(ROOT, "build", "benchmark_ranking"))
+    ap.add_argument("--samples", type=int, default=20)
+    ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--figure", default=os.path.join(ROOT, "docs", "benchmark_ranking.png"))
+    ap.add_argument("--p95-records", default=",".join(RECORDS))
+    ap.add_argument("--skip-sweep", action="store_true", help="reuse OUT/nominal")
+    args = ap.parse_args()
+    os.makedirs(args.out, exist_ok=True)
+    t0 = time.time()
+    model = identify(args.vrths, args.out)
+    print(f"identified: {model}", flush=True)
+    if args.skip_sweep:
+        d = os.path.join(args.out, "nominal", "results.csv")
+        rows = {(r["actuator.model"], r["seismic.record"], r["seismic.partition"], r["controller"]): r
+                for r in csv.DictReader(open(d))}
+    else:
+        rows = nominal_rows(args.out, args.workers, args.vrths)
+    tune_ok, robust_ok = has_case(args.vrths, "tune"), has_case(args.vrths, "robustness")
+    tuned = {}
+    if tune_ok:
+        for a in ACTUATORS:
+            for ctl in CONTROLLERS:
+                tuned[(a, ctl)] = tuned_settings(args.vrths, args.out, a, ctl)
+                print(f"tuned {a} {ctl}: {tuned[(a, ctl)]}", flush=True)
+    table = {}
+    for a in ACTUATORS:
+        for r in RECORDS:
+            for p in PARTITIONS:
+                for ctl in CONTROLLERS:
+                    n = rows[(a, r, p, ctl)]
+                    e = {c: float(n[f"benchmark.{c}"]) if n["status"] == "ok" else None for c in CRITERIA}
+                    e["status"] = n["status"]
+                    e["settings"] = "default"
+                    if robust_ok and r in args.p95_records.split(","):
+                        e.update({c + "_p95": v for c, v in p95(args.vrths, args.out, f"{a}_{r}_{p}_{ctl}",
+                                                                cell_options(a, r, p, ctl), args.samples).items()})
+                    table[(a, r, p, ctl, "default")] = e
+                    t = tuned.get((a, ctl))
+                    if t:
+                        d = os.path.join(args.out, "tuned", f"{a}_{r}_{p}_{ctl}")
+                        run(args.vrths, ["seismic", "--out", d] + cell_options(a, r, p, ctl) + t)
+                        m = json.load(open(os.path.join(d, "metrics.json")))
+                        e = {c: m["benchmark"][c] if m["status"] == "ok" else None for c in CRITERIA}
+                        e["status"], e["settings"] = m["status"], " ".join(t)
+                        if robust_ok and r in args.p95_records.split(","):
+                            e.update({c + "_p95": v for c, v in p95(args.vrths, args.out, f"{a}_{r}_{p}_{ctl}_tuned",
+                                                                    cell_options(a, r, p, ctl) + t,
+                                                                    args.samples).items()})
+                        table[(a, r, p, ctl, "tuned")] = e
+                print(f"{a} {r} {p}: done ({time.time() - t0:.0f} s)", flush=True)
+    with open(os.path.join(args.out, "ranking.csv"), "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["actuator.model", "record", "partition", "controller", "settings_kind", "status"]
+                   + CRITERIA + [c + "_p95" for c in CRITERIA] + ["settings"])
+        for (a, r, p, ctl, kind), e in table.items():
+            w.writerow([a, r, p, ctl, kind, e["status"]] + [e.get(c) for c in CRITERIA]
+                       + [e.get(c + "_p95") for c in CRITERIA] + [e["settings"]])
+    with open(os.path.join(args.out, "ranking.md"), "w") as f:
+        for a in ACTUATORS:
+            f.write(f"\n`actuator.model = {a}`\n\n| record | case | controller | settings | "
+                    + " | ".join(f"{c} | {c} p95" for c in CRITERIA) + " |\n|---|---|---|---|"
+                    + "---|---|" * len(CRITERIA) + "\n")
+            for r in RECORDS:
+                for p in PARTITIONS:
+                    for ctl in CONTROLLERS:
+                        for kind in ("default", "tuned"):
+                            e = table.get((a, r, p, ctl, kind))
+                            if not e:
+                                continue
+                            vals = " | ".join(f"{fmt(e.get(c)) if e['status'] == 'ok' else e['status']} | "
+                                              f"{fmt(e.get(c + '_p95'))}" for c in CRITERIA)
+                            f.write(f"| {r} | {p} | {ctl} | {kind} | {vals} |\n")
+    figure(args.figure, table)
+    print(f"wrote {args.out}/ranking.csv, ranking.md and {args.figure} in {time.time() - t0:.0f} s")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,210 @@
+// The RTHS benchmark's ranking (issue 36 item 5, studies/benchmark.ini):
+// what outer, drc and dob know of the benchmark's table is a lab's
+// identification of it (vrths excite, then vrths identify: the Eq. 5 model
+// it writes into the study's [linked] keys), and that model is the
+// benchmark's published transfer function (docs/MODEL.md section 17,
+// written out here) within what the fit's own residual allows; the study
+// file expands to the issue's cells, and a case of it runs through the
+// sweep exactly as `vrths seismic` runs it.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <complex>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+#include "SweepSupport.h"
+#include "TestSupport.h"
+#include "apps/identify/Identification.h"
+#include "apps/identify/Recording.h"
+#include "apps/runs/Excitation.h"
+#include "apps/runs/Study.h"
+#include "apps/runs/Sweep.h"
+#include "bridge/SeismicData.h"
+#include "models/Json.h"
+
+using namespace vrths;
+using namespace vrths::test;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+std::string benchmarkStudyText() {
+    std::ifstream in(sourceDir() / "studies/benchmark.ini");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+}
+
+/// The value of `key` the study links to actuator.model's value `model`.
+double linkedValue(const Study& s, const std::string& key, const std::string& model) {
+    for (size_t c = 0; c < s.cases.size(); ++c) {
+        if (s.cases[c][0] != model) continue;
+        for (const auto& [k, v] : s.caseValues(c))
+            if (k == key) return std::stod(v);
+    }
+    ADD_FAILURE() << key << " is not linked for " << model;
+    return NAN;
+}
+
+/// x/u of the benchmark's table with its spring, PLANT.md's transfer
+/// functions with their published numbers: G_s = a1b0/(s^2 + b1 s + b2),
+/// G_a = 1/(s + a3), G_e = 1/(m s^2 + c s + k), the velocity feedback a2 s,
+/// G0 = G_a G_e / (1 + G_a G_e a2 s), x/u = g G_s G0 / (1 + G_s G0).
+std::complex<double> publishedPlant(double hz) {
+    const std::complex<double> s(0, 2 * kPi * hz);
+    const double a1b0 = 2.1283e13, b1 = 425, b2 = 9.9976e4, a3 = 3.3, a2 = 4.2297e6, g = 1.0261;
+    const double m = 29.13, k = 1.19e6, c = 2 * 0.0097 * std::sqrt(k * m);
+    const std::complex<double> Gs = a1b0 / (s * s + b1 * s + b2), Ga = 1.0 / (s + a3),
+                               Ge = 1.0 / (m * s * s + c * s + k);
+    const std::complex<double> G0 = Ga * Ge / (1.0 + Ga * Ge * a2 * s);
+    return g * Gs * G0 / (1.0 + Gs * G0);
+}
+
+/// Eq. 5's b3 / (s^3 - a33 s^2 - a32 s - a31).
+std::complex<double> eq5Response(const LinearModelParams& p, double hz) {
+    const std::complex<double> s(0, 2 * kPi * hz);
+    return p.b3 / (s * s * s - p.a33 * s * s - p.a32 * s - p.a31);
+}
+
+}  // namespace
+
+TEST(BenchmarkStudy, IdentifiedBenchmarkTableIsThePublishedTransferFunctionWithinTheFitsResidual) {
+    // The lab's test on the simulated benchmark table, as
+    // scripts/benchmark_ranking.py runs it: `vrths excite` (the default
+    // chirp, 0.1-20 Hz, 2 mm, open loop, the spring on) at 4096 Hz with the
+    // benchmark's sensor noise, then the Eq. 5 fit of `vrths identify`.
+    const std::string dir = tempPath("benchmark_identify");
+    Config cfg = configOf({{"engine", "reference"},
+                           {"actuator.model", "benchmark"},
+                           {"specimen", "spring"},
+                           {"control.rate_hz", "4096"},
+                           {"sensors.displacement_rms", "1.6e-5"},
+                           {"sensors.force_rms", "2.18"},
+                           {"run.seed", "1"}});
+    RunOutput out;
+    out.dir = dir;
+    ASSERT_EQ(runExcitation(cfg, ExcitationKind::Chirp, out).status, RunStatus::Ok);
+    const ColumnMap columns = ColumnMap::parse("", "");
+    const Identification id = identify(readRecording(dir + "/timeseries.csv", columns), columns, "eq5", cfg);
+    ASSERT_TRUE(id.eq5 && id.eq5->converged);
+    const LinearModelParams& p = id.eq5->model;
+    double fitX = 0;
+    for (const ChannelFit& f : id.eq5->fits)
+        if (f.channel == "x") fitX = f.percent;
+    // The bound. The fit leaves a relative output error e = sqrt(1 - fit/100)
+    // of x's variance (noise included). The log chirp spends the same time in
+    // each octave of its band, so octave j carries a share of x's energy in
+    // proportion to |H(f_j)|^2; a model error confined to the octave of f
+    // would have to be e * sqrt(sum_j |H(f_j)|^2 / |H(f)|^2) there to leave e
+    // over the record. No error at f can be larger and still fit as well.
+    const double e = std::sqrt(1 - fitX / 100), f0 = 0.1, f1 = 20;
+    const int octaves = int(std::ceil(std::log2(f1 / f0)));
+    double energy = 0;
+    for (int j = 0; j < octaves; ++j) energy += std::norm(publishedPlant(f0 * std::pow(2.0, j + 0.5)));
+    for (double hz : {0.5, 1.0, 2.0, 5.0, 10.0, 15.0}) {
+        const std::complex<double> h = publishedPlant(hz), m = eq5Response(p, hz);
+        const double gap = std::abs(m - h) / std::abs(h), bound = e * std::sqrt(energy / std::norm(h));
+        std::printf("%5.1f Hz: |H| %.4f, identified %.4f, relative gap %.4f (bound %.4f)\n", hz, std::abs(h),
+                    std::abs(m), gap, bound);
+        EXPECT_LT(gap, bound) << hz << " Hz";
+    }
+    // The paper's Eq. 5 (the keys' defaults), a table with 7.2 Hz poles, is
+    // not the benchmark's: the test tells them apart.
+    EXPECT_GT(std::abs(eq5Response(LinearModelParams{}, 10.0) - publishedPlant(10.0)) /
+                  std::abs(publishedPlant(10.0)),
+              e * std::sqrt(energy / std::norm(publishedPlant(10.0))));
+    // The study's [linked] model of the benchmark table is this identification's, to its written digits.
+    const Study s = parseStudy(benchmarkStudyText(), "studies/benchmark.ini");
+    EXPECT_NEAR(linkedValue(s, "model.a31", "benchmark") / p.a31, 1.0, 1e-6);
+    EXPECT_NEAR(linkedValue(s, "model.a32", "benchmark") / p.a32, 1.0, 1e-6);
+    EXPECT_NEAR(linkedValue(s, "model.a33", "benchmark") / p.a33, 1.0, 1e-6);
+    EXPECT_NEAR(linkedValue(s, "model.b3", "benchmark") / p.b3, 1.0, 1e-6);
+}
+
+TEST(BenchmarkStudy, StudyFileExpandsToTheIssuesCells) {
+    const Study s = parseStudy(benchmarkStudyText(), "studies/benchmark.ini");
+    EXPECT_TRUE(s.seismic);
+    EXPECT_STREQ(s.commandText(), "seismic");
+    // 2 actuator models x 3 records x 4 partitions x 4 controllers, the first axis slowest.
+    ASSERT_EQ(s.cases.size(), 2u * 3u * 4u * 4u);
+    EXPECT_EQ(s.cases.front(), (std::vector<std::string>{"benchmark", "el-centro", "1", "pi-lead"}));
+    EXPECT_EQ(s.cases[5], (std::vector<std::string>{"benchmark", "el-centro", "2", "outer"}));
+    EXPECT_EQ(s.cases.back(), (std::vector<std::string>{"eq13", "morgan-hill", "4", "dob"}));
+    // The Eq. 13 table keeps the paper's own Eq. 5 (the keys' defaults) and its accelerometer.
+    const Sweep sweep(s, Config(), SweepOutput{});
+    const Config eq13 = sweep.caseConfig(s.cases.size() - 1);
+    EXPECT_EQ(eq13.getReal("model.a33"), LinearModelParams{}.a33);
+    EXPECT_EQ(eq13.getString("kalman.use_acceleration"), "on");
+    const Config bench = sweep.caseConfig(1);
+    EXPECT_EQ(bench.getString("kalman.use_acceleration"), "off");  // the benchmark measures x and f only
+    EXPECT_EQ(bench.getString("specimen"), "spring");
+    EXPECT_EQ(bench.getReal("control.rate_hz"), 4096.0);
+    // Any other command is still chirp or vbi only.
+    try {
+        parseStudy("[sweep]\ncommand = quake\n", "s.ini");
+        ADD_FAILURE() << "accepted command = quake";
+    } catch (const ConfigError& e) {
+        EXPECT_NE(std::string(e.what()).find("command"), std::string::npos) << e.what();
+    }
+}
+
+TEST(BenchmarkStudy, ShortCellSweepsAsVrthsSeismicRunsIt) {
+    // The study with one record (the first 2 s of El Centro), one partition
+    // and one controller: its two cases (benchmark, eq13) in the sweep.
+    const std::string dir = tempPath("benchmark_study_sweep"), record = tempPath("benchmark_short.csv");
+    {
+        const GroundMotion g = benchmarkRecord("el-centro");
+        std::ofstream f(record);
+        f.precision(17);
+        f << "t,a_g\n";
+        for (size_t i = 0; i < g.t.size() && g.t[i] <= 2.0; ++i) f << g.t[i] << "," << g.a[i] << "\n";
+    }
+    std::string text = benchmarkStudyText();
+    const auto replace = [&text](const std::string& from, const std::string& to) {
+        const size_t at = text.find(from);
+        ASSERT_NE(at, std::string::npos) << from;
+        text.replace(at, from.size(), to);
+    };
+    replace("seismic.record = el-centro,kobe,morgan-hill", "seismic.record = file");
+    replace("seismic.partition = 1,2,3,4", "seismic.partition = 2");
+    replace("controller = pi-lead,outer,drc,dob", "controller = outer");
+    replace("[base]\n", "[base]\nseismic.file = " + record + "\n");
+    const std::string study = dir + ".ini";
+    std::ofstream(study) << text;
+    std::string err;
+    ASSERT_EQ(runVrths("sweep --study " + study + " --workers 1 --out " + dir, &err), 0) << err;
+    const auto rows = tableRows(dir + "/results.csv");
+    ASSERT_EQ(rows.size(), 2u);
+    std::ifstream caseIni(dir + "/cases/0000/case.ini");
+    std::stringstream ci;
+    ci << caseIni.rdbuf();
+    EXPECT_NE(ci.str().find("command = seismic\n"), std::string::npos) << ci.str();
+    // The benchmark's case as `vrths seismic` runs it with the same keys.
+    const std::string single = tempPath("benchmark_study_single");
+    ASSERT_EQ(runVrths("seismic --engine reference --control.rate_hz 4096 --sensors.displacement_rms 1.6e-5 "
+                       "--sensors.force_rms 2.18 --run.seed 1 --actuator.model benchmark --specimen spring "
+                       "--seismic.record file --seismic.file " +
+                           record +
+                           " --seismic.partition 2 --controller outer --model.a31 -2711608.228 "
+                           "--model.a32 -68015.20044 --model.a33 -273.4573482 --model.b3 2739829.471 "
+                           "--kalman.use_acceleration off --out " +
+                           single,
+                       &err),
+              0)
+        << err;
+    const auto m = readJsonFile(single + "/metrics.json");
+    const auto swept = readJsonFile(dir + "/cases/0000/metrics.json");
+    EXPECT_EQ(swept["command"], "seismic");
+    EXPECT_EQ(swept["controller_uses_specimen"], false);
+    for (const char* j : {"J1", "J2", "J4", "J6"}) {
+        EXPECT_EQ(swept["benchmark"][j].get<double>(), m["benchmark"][j].get<double>()) << j;
+        EXPECT_EQ(rows[0].at("status"), "ok");
+        EXPECT_EQ(std::stod(rows[0].at(std::string("benchmark.") + j)), m["benchmark"][j].get<double>()) << j;
+        EXPECT_GT(std::stod(rows[1].at(std::string("benchmark.") + j)), 0.0) << j;  // the Eq. 13 table's
+    }
+    EXPECT_EQ(rows[1].at("actuator.model"), "eq13");
+}
