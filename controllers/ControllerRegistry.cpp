@@ -201,8 +201,8 @@ void DecentralizedController::attachReference(const ReferenceSource& source) {
 }
 
 bool isSpecimenKey(const std::string& key) {
-    for (const char* p :
-         {"vehicle.", "car.", "bridge.", "irregularity", "load", "train", "faults.", "spread."})
+    for (const char* p : {"vehicle.", "car.", "spring.", "bridge.", "seismic.", "irregularity", "load",
+                          "train", "faults.", "spread."})
         if (key.rfind(p, 0) == 0) return true;
     return key == "specimen" || key == "gravity";
 }

@@ -40,6 +40,7 @@ PARTITIONS = ["1", "2", "3", "4"]
 CONTROLLERS = ["pi-lead", "outer", "drc", "dob"]
 ACTUATORS = ["benchmark", "eq13"]
 CRITERIA = ["J2", "J4", "J6"]
+WORKERS = 2
 # The study's [base]: the benchmark's rate and sensor noise, the spring, the reference engine.
 BASE = ["--engine", "reference", "--specimen", "spring", "--control.rate_hz", "4096",
         "--sensors.displacement_rms", "1.6e-5", "--sensors.force_rms", "2.18", "--run.seed", "1"]
@@ -89,17 +90,15 @@ def has_case(vrths, command):
 def tuned_settings(vrths, out, actuator, controller):
     """The tuned keys of `controller` on El Centro, partition 1, as options ([] when none)."""
     d = os.path.join(out, "tune", f"{actuator}_{controller}")
-    p = run(vrths, ["tune", "--case", "seismic", "--objective", "J2", "--out", d]
+    p = run(vrths, ["tune", "--case", "seismic", "--objective", "J2", "--workers", str(WORKERS), "--out", d]
             + cell_options(actuator, "el-centro", "1", controller), check=False)
-    path = os.path.join(d, "tuned.ini")
+    path = os.path.join(d, "tune.json")
     if p.returncode != 0 or not os.path.exists(path):
         print(f"tune {actuator} {controller}: exit {p.returncode} {p.stderr.strip()[-200:]}", flush=True)
         return None
     opts = []
-    for line in open(path):
-        m = re.match(r"^([\w.]+) = (.+)$", line.strip())
-        if m:
-            opts += ["--" + m.group(1), m.group(2)]
+    for k, v in sorted(json.load(open(path))["best"]["config"].items()):
+        opts += ["--" + k, v]
     return opts
 
 
@@ -111,12 +110,8 @@ def p95(vrths, out, name, options, samples):
         print(f"robustness {name}: exit {p.returncode} {p.stderr.strip()[-200:]}", flush=True)
         return {}
     j = json.load(open(path))
-    found = {}
-    for c in CRITERIA:
-        for key, row in j.get("metrics", {}).items():
-            if key == c or key.startswith(c + "_") or key == "benchmark." + c:
-                found[c] = row.get("p95")
-    found["trips"] = j.get("trips", j.get("interlocks", ""))
+    found = {c: j[c]["p95"] for c in CRITERIA if isinstance(j.get(c), dict) and j[c].get("p95") is not None}
+    found["trips"] = j.get("interlock_trips")
     return found
 
 
@@ -173,6 +168,37 @@ def figure(path, table):
     fig.savefig(path, dpi=90)
 
 
+def median(values):
+    v = sorted(x for x in values if x is not None)
+    return None if not v else (v[len(v) // 2] if len(v) % 2 else 0.5 * (v[len(v) // 2 - 1] + v[len(v) // 2]))
+
+
+def summary(path, table):
+    """Per table and controller: the settings, El Centro case 1 (the benchmark's sample case) and the
+    median over the 12 cells of J2, J4, J6 nominal and p95; the cells stopped by an interlock."""
+    with open(path, "w") as f:
+        for a in ACTUATORS:
+            f.write(f"\n`actuator.model = {a}`\n\n| controller | settings | cell | "
+                    + " | ".join(f"{c} | {c} p95" for c in CRITERIA) + " | stopped |\n|---|---|---|"
+                    + "---|---|" * len(CRITERIA) + "---|\n")
+            for ctl in CONTROLLERS:
+                for kind in ("default", "tuned"):
+                    cells = [table.get((a, r, p, ctl, kind)) for r in RECORDS for p in PARTITIONS]
+                    if not any(cells):
+                        continue
+                    cells = [e or {} for e in cells]
+                    first = cells[0]
+                    stopped = sum(1 for e in cells if e.get("status") not in (None, "ok"))
+                    trips = sum(int(e.get("trips_p95") or 0) for e in cells)
+                    settings = first.get("settings", kind)
+                    for label, get in (("El Centro, 1", lambda c: (first.get(c), first.get(c + "_p95"))),
+                                       ("median of 12", lambda c: (median(e.get(c) for e in cells),
+                                                                   median(e.get(c + "_p95") for e in cells)))):
+                        vals = " | ".join(f"{fmt(get(c)[0])} | {fmt(get(c)[1])}" for c in CRITERIA)
+                        f.write(f"| {ctl} | {settings if label.startswith('El') else ''} | {label} | {vals} | "
+                                f"{f'{stopped}/12, {trips} draws' if label.startswith('median') else ''} |\n")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--vrths", default=os.path.join(ROOT, "build", "apps", "vrths"))
@@ -183,6 +209,8 @@ def main():
     ap.add_argument("--p95-records", default=",".join(RECORDS))
     ap.add_argument("--skip-sweep", action="store_true", help="reuse OUT/nominal")
     args = ap.parse_args()
+    global WORKERS
+    WORKERS = args.workers
     os.makedirs(args.out, exist_ok=True)
     t0 = time.time()
     model = identify(args.vrths, args.out)
@@ -229,10 +257,10 @@ def main():
     with open(os.path.join(args.out, "ranking.csv"), "w", newline="") as f:
         w = csv.writer(f)
         w.writerow(["actuator.model", "record", "partition", "controller", "settings_kind", "status"]
-                   + CRITERIA + [c + "_p95" for c in CRITERIA] + ["settings"])
+                   + CRITERIA + [c + "_p95" for c in CRITERIA] + ["trips", "settings"])
         for (a, r, p, ctl, kind), e in table.items():
             w.writerow([a, r, p, ctl, kind, e["status"]] + [e.get(c) for c in CRITERIA]
-                       + [e.get(c + "_p95") for c in CRITERIA] + [e["settings"]])
+                       + [e.get(c + "_p95") for c in CRITERIA] + [e.get("trips_p95"), e["settings"]])
     with open(os.path.join(args.out, "ranking.md"), "w") as f:
         for a in ACTUATORS:
             f.write(f"\n`actuator.model = {a}`\n\n| record | case | controller | settings | "
@@ -248,6 +276,7 @@ def main():
                             vals = " | ".join(f"{fmt(e.get(c)) if e['status'] == 'ok' else e['status']} | "
                                               f"{fmt(e.get(c + '_p95'))}" for c in CRITERIA)
                             f.write(f"| {r} | {p} | {ctl} | {kind} | {vals} |\n")
+    summary(os.path.join(args.out, "summary.md"), table)
     figure(args.figure, table)
     print(f"wrote {args.out}/ranking.csv, ranking.md and {args.figure} in {time.time() - t0:.0f} s")
 

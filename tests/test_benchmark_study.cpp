@@ -12,7 +12,6 @@
 #include <complex>
 #include <filesystem>
 #include <fstream>
-#include <regex>
 #include <sstream>
 
 #include "SweepSupport.h"
@@ -23,6 +22,7 @@
 #include "apps/runs/Study.h"
 #include "apps/runs/Sweep.h"
 #include "bridge/SeismicData.h"
+#include "controllers/Controller.h"
 #include "models/Json.h"
 
 using namespace vrths;
@@ -153,7 +153,7 @@ TEST(BenchmarkStudy, StudyFileExpandsToTheIssuesCells) {
 }
 
 TEST(BenchmarkStudy, ShortCellSweepsAsVrthsSeismicRunsIt) {
-    // The study with one record (the first 2 s of El Centro), one partition
+    // The study with one record (the first 6 s of El Centro, its strong part), one partition
     // and one controller: its two cases (benchmark, eq13) in the sweep.
     const std::string dir = tempPath("benchmark_study_sweep"), record = tempPath("benchmark_short.csv");
     {
@@ -161,7 +161,7 @@ TEST(BenchmarkStudy, ShortCellSweepsAsVrthsSeismicRunsIt) {
         std::ofstream f(record);
         f.precision(17);
         f << "t,a_g\n";
-        for (size_t i = 0; i < g.t.size() && g.t[i] <= 2.0; ++i) f << g.t[i] << "," << g.a[i] << "\n";
+        for (size_t i = 0; i < g.t.size() && g.t[i] <= 6.0; ++i) f << g.t[i] << "," << g.a[i] << "\n";
     }
     std::string text = benchmarkStudyText();
     const auto replace = [&text](const std::string& from, const std::string& to) {
@@ -199,12 +199,37 @@ TEST(BenchmarkStudy, ShortCellSweepsAsVrthsSeismicRunsIt) {
     const auto m = readJsonFile(single + "/metrics.json");
     const auto swept = readJsonFile(dir + "/cases/0000/metrics.json");
     EXPECT_EQ(swept["command"], "seismic");
+    ASSERT_TRUE(swept.contains("controller_uses_specimen"));
     EXPECT_EQ(swept["controller_uses_specimen"], false);
+    EXPECT_EQ(rows[0].at("status"), "ok");
     for (const char* j : {"J1", "J2", "J4", "J6"}) {
-        EXPECT_EQ(swept["benchmark"][j].get<double>(), m["benchmark"][j].get<double>()) << j;
-        EXPECT_EQ(rows[0].at("status"), "ok");
-        EXPECT_EQ(std::stod(rows[0].at(std::string("benchmark.") + j)), m["benchmark"][j].get<double>()) << j;
-        EXPECT_GT(std::stod(rows[1].at(std::string("benchmark.") + j)), 0.0) << j;  // the Eq. 13 table's
+        const double single = m["benchmark"][j].get<double>();
+        EXPECT_EQ(swept["benchmark"][j].get<double>(), single) << j;
+        // results.csv's digits (SWEEPS.md) of the same value.
+        EXPECT_NEAR(std::stod(rows[0].at(std::string("benchmark.") + j)), single, 1e-9 * single) << j;
     }
+    for (const char* j : {"J2", "J4", "J6"})  // the Eq. 13 table's case ran its own loop
+        EXPECT_GT(std::stod(rows[1].at(std::string("benchmark.") + j)), 0.0) << j;
     EXPECT_EQ(rows[1].at("actuator.model"), "eq13");
+}
+
+TEST(BenchmarkStudy, ATableControllerCannotReadTheSpringNorTheFrame) {
+    // What outer, drc and dob design from is the identified model: the
+    // spring's true parameters and the frame (the numerical substructure,
+    // as bridge.* is in a vbi run) are the specimen's and the test's.
+    Config cfg = configOf({{"actuator.model", "benchmark"}, {"specimen", "spring"}});
+    for (const char* name : {"outer", "drc", "dob", "pi-lead"}) {
+        const ControllerContext ctx = controllerContext(name, cfg, 1.0 / 4096);
+        EXPECT_NO_THROW(ctx.config->getReal("model.a33"));
+        EXPECT_NO_THROW(ctx.config->getReal("benchmark.a3"));  // the table's actuator: the lab's own
+        for (const char* key :
+             {"spring.stiffness", "spring.mass", "spring.damping_ratio", "seismic.partition"}) {
+            try {
+                ctx.config->getString(key);
+                ADD_FAILURE() << name << " read " << key;
+            } catch (const ConfigError& e) {
+                EXPECT_NE(std::string(e.what()).find("specimen knowledge"), std::string::npos) << e.what();
+            }
+        }
+    }
 }

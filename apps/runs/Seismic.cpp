@@ -180,7 +180,9 @@ SeismicLoopRun runSeismicLoop(const Config& cfg, const RunOutput& out, const Pro
                                   substructure.referenceFloors(), run.Ts);
         JsonObject seismic = caseJson(params, 1.0 / run.Ts, 1, "plant");
         seismic.set("converter_step", params.converterStep).set("converter_limit", params.converterLimit);
-        m.set("command", "seismic").set("benchmark", criteriaJson(run.J)).set("seismic", seismic);
+        // The law behind the converters is the case's: whether it read the specimen's keys.
+        m.set("command", "seismic").set("controller_uses_specimen", c.usesSpecimen());
+        m.set("benchmark", criteriaJson(run.J)).set("seismic", seismic);
         for (size_t i = 0; i < 3; ++i) {
             double pn = 0, pr = 0;
             for (double v : substructure.substructureFloors()[i]) pn = std::max(pn, std::abs(v));
