@@ -19,8 +19,9 @@ benchmark: our controllers ranked"; a study, not part of CI).
 4. The 95th percentiles (when `vrths robustness --case seismic` is there):
    each cell, default and tuned, on --samples perturbed plants as the
    benchmark draws them (run.seed 1), records --p95-records.
-5. OUT/ranking.csv, OUT/ranking.md (the table of docs/RESULTS.md) and the
-   figure (--figure).
+5. OUT/ranking.csv, OUT/summary.md (the table of docs/RESULTS.md), the
+   table cell by cell (--table, docs/benchmark_ranking.md) and the figure
+   (--figure, docs/benchmark_ranking.png).
 Reference engine throughout; every number is of these runs.
 """
 import argparse
@@ -161,10 +162,12 @@ def figure(path, table):
             ax.set_xticks(range(len(cells)))
             ax.set_xticklabels([f"{r[:4]} {p}" for r, p in cells], rotation=90, fontsize=8)
             ax.grid(axis="y", alpha=0.3)
-    axes[0][0].legend(fontsize=8, loc="lower right")
-    fig.suptitle("The RTHS benchmark's records and partitions: bars the nominal plant at the default settings, "
-                 "- the tuned ones, v the 95th percentile over the perturbed plants, x at 0: stopped by an interlock")
-    fig.tight_layout()
+    handles, labels = axes[0][0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="upper right", ncol=len(CONTROLLERS), fontsize=9)
+    fig.suptitle("The RTHS benchmark's records and partitions (reference engine, run.seed 1)\n"
+                 "bars: the nominal plant at the default settings; -: the tuned settings; v: the 95th percentile "
+                 "over the perturbed plants; x at 0: stopped by an interlock", x=0.02, ha="left", fontsize=10)
+    fig.tight_layout(rect=(0, 0, 1, 0.94))
     fig.savefig(path, dpi=90)
 
 
@@ -194,7 +197,7 @@ def summary(path, table):
                     for label, get in (("El Centro, 1", lambda c: (first.get(c), first.get(c + "_p95"))),
                                        ("median of 12", lambda c: (median(e.get(c) for e in cells),
                                                                    median(e.get(c + "_p95") for e in cells)))):
-                        vals = " | ".join(f"{fmt(get(c)[0])} | {fmt(get(c)[1])}" for c in CRITERIA)
+                        vals = " | ".join(f"{fmt(get(c)[0]) if get(c)[0] is not None or label.startswith('m') else first.get('status')} | {fmt(get(c)[1])}" for c in CRITERIA)
                         f.write(f"| {ctl} | {settings if label.startswith('El') else ''} | {label} | {vals} | "
                                 f"{f'{stopped}/12, {trips} draws' if label.startswith('median') else ''} |\n")
 
@@ -207,6 +210,7 @@ def main():
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--figure", default=os.path.join(ROOT, "docs", "benchmark_ranking.png"))
     ap.add_argument("--p95-records", default=",".join(RECORDS))
+    ap.add_argument("--table", default=os.path.join(ROOT, "docs", "benchmark_ranking.md"))
     ap.add_argument("--skip-sweep", action="store_true", help="reuse OUT/nominal")
     args = ap.parse_args()
     global WORKERS
@@ -261,7 +265,12 @@ def main():
         for (a, r, p, ctl, kind), e in table.items():
             w.writerow([a, r, p, ctl, kind, e["status"]] + [e.get(c) for c in CRITERIA]
                        + [e.get(c + "_p95") for c in CRITERIA] + [e.get("trips_p95"), e["settings"]])
-    with open(os.path.join(args.out, "ranking.md"), "w") as f:
+    with open(args.table, "w") as f:
+        f.write("# The RTHS benchmark's ranking, cell by cell\n\nMade by `scripts/benchmark_ranking.py` "
+                f"(reference engine, run.seed 1, {args.samples} perturbed plants per p95; the settings and "
+                "how each controller was designed: [RESULTS.md](RESULTS.md#the-rths-benchmark-our-controllers-ranked)). "
+                "J2, J4, J6 in % on the nominal plant, and their 95th percentile over the perturbed plants "
+                "(– where not run); `interlock`: the run stopped by a limit.\n")
         for a in ACTUATORS:
             f.write(f"\n`actuator.model = {a}`\n\n| record | case | controller | settings | "
                     + " | ".join(f"{c} | {c} p95" for c in CRITERIA) + " |\n|---|---|---|---|"
@@ -278,7 +287,7 @@ def main():
                             f.write(f"| {r} | {p} | {ctl} | {kind} | {vals} |\n")
     summary(os.path.join(args.out, "summary.md"), table)
     figure(args.figure, table)
-    print(f"wrote {args.out}/ranking.csv, ranking.md and {args.figure} in {time.time() - t0:.0f} s")
+    print(f"wrote {args.out}/ranking.csv, summary.md, {args.table} and {args.figure} in {time.time() - t0:.0f} s")
 
 
 if __name__ == "__main__":
