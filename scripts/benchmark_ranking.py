@@ -33,6 +33,7 @@ import re
 import subprocess
 import sys
 import time
+from concurrent.futures import ThreadPoolExecutor
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 STUDY = os.path.join(ROOT, "studies", "benchmark.ini")
@@ -113,6 +114,7 @@ def p95(vrths, out, name, options, samples):
     j = json.load(open(path))
     found = {c: j[c]["p95"] for c in CRITERIA if isinstance(j.get(c), dict) and j[c].get("p95") is not None}
     found["trips"] = j.get("interlock_trips")
+    found["nominal_J2"] = j.get("nominal", {}).get("J2")
     return found
 
 
@@ -126,6 +128,24 @@ def nominal_rows(out, workers, vrths):
         key = (r["actuator.model"], r["seismic.record"], r["seismic.partition"], r["controller"])
         rows[key] = r
     return rows
+
+
+def tuned_rows(vrths, out, actuator, controller, settings, workers):
+    """The nominal cells of one table and controller at its tuned settings: a sweep of the records and
+    partitions with the study's [base], its linked keys and the tuned keys in [base]."""
+    d = os.path.join(out, "tuned", f"{actuator}_{controller}")
+    os.makedirs(os.path.dirname(d), exist_ok=True)
+    base = [(BASE[i][2:], BASE[i + 1]) for i in range(0, len(BASE), 2)]
+    keys = base + [("actuator.model", actuator), ("controller", controller)]
+    opts = linked(actuator) + settings
+    keys += [(opts[i][2:], opts[i + 1]) for i in range(0, len(opts), 2)]
+    study = d + ".ini"
+    with open(study, "w") as f:
+        f.write("[base]\n" + "".join(f"{k} = {v}\n" for k, v in dict(keys).items())
+                + "[axes]\nseismic.record = " + ",".join(RECORDS) + "\nseismic.partition = " + ",".join(PARTITIONS)
+                + "\n[sweep]\nmode = grid\ncommand = seismic\n")
+    run(vrths, ["sweep", "--study", study, "--out", d, "--workers", str(workers)])
+    return {(r["seismic.record"], r["seismic.partition"]): r for r in csv.DictReader(open(os.path.join(d, "results.csv")))}
 
 
 def fmt(v):
@@ -233,31 +253,29 @@ def main():
                 tuned[(a, ctl)] = tuned_settings(args.vrths, args.out, a, ctl)
                 print(f"tuned {a} {ctl}: {tuned[(a, ctl)]}", flush=True)
     table = {}
-    for a in ACTUATORS:
-        for r in RECORDS:
-            for p in PARTITIONS:
-                for ctl in CONTROLLERS:
-                    n = rows[(a, r, p, ctl)]
-                    e = {c: float(n[f"benchmark.{c}"]) if n["status"] == "ok" else None for c in CRITERIA}
-                    e["status"] = n["status"]
-                    e["settings"] = "default"
-                    if robust_ok and r in args.p95_records.split(","):
-                        e.update({c + "_p95": v for c, v in p95(args.vrths, args.out, f"{a}_{r}_{p}_{ctl}",
-                                                                cell_options(a, r, p, ctl), args.samples).items()})
-                    table[(a, r, p, ctl, "default")] = e
-                    t = tuned.get((a, ctl))
-                    if t:
-                        d = os.path.join(args.out, "tuned", f"{a}_{r}_{p}_{ctl}")
-                        run(args.vrths, ["seismic", "--out", d] + cell_options(a, r, p, ctl) + t)
-                        m = json.load(open(os.path.join(d, "metrics.json")))
-                        e = {c: m["benchmark"][c] if m["status"] == "ok" else None for c in CRITERIA}
-                        e["status"], e["settings"] = m["status"], " ".join(t)
-                        if robust_ok and r in args.p95_records.split(","):
-                            e.update({c + "_p95": v for c, v in p95(args.vrths, args.out, f"{a}_{r}_{p}_{ctl}_tuned",
-                                                                    cell_options(a, r, p, ctl) + t,
-                                                                    args.samples).items()})
-                        table[(a, r, p, ctl, "tuned")] = e
-                print(f"{a} {r} {p}: done ({time.time() - t0:.0f} s)", flush=True)
+    for (a, r, p, ctl), n in rows.items():
+        e = {c: float(n[f"benchmark.{c}"]) if n["status"] == "ok" else None for c in CRITERIA}
+        e["status"], e["settings"] = n["status"], "default"
+        table[(a, r, p, ctl, "default")] = e
+    for (a, ctl), t in tuned.items():
+        if not t:
+            continue
+        for (r, p), n in tuned_rows(args.vrths, args.out, a, ctl, t, args.workers).items():
+            e = {c: float(n[f"benchmark.{c}"]) if n["status"] == "ok" else None for c in CRITERIA}
+            e["status"], e["settings"] = n["status"], " ".join(t)
+            table[(a, r, p, ctl, "tuned")] = e
+    print(f"nominal cells: {len(table)} ({time.time() - t0:.0f} s)", flush=True)
+    if robust_ok:
+        jobs = []
+        for (a, r, p, ctl, kind), e in table.items():
+            if r in args.p95_records.split(","):
+                extra = tuned[(a, ctl)] if kind == "tuned" else []
+                jobs.append(((a, r, p, ctl, kind), f"{a}_{r}_{p}_{ctl}_{kind}", cell_options(a, r, p, ctl) + extra))
+        with ThreadPoolExecutor(max_workers=args.workers) as pool:
+            done = pool.map(lambda j: (j[0], p95(args.vrths, args.out, j[1], j[2], args.samples)), jobs)
+            for n, (key, found) in enumerate(done):
+                table[key].update({c + "_p95": v for c, v in found.items()})
+                print(f"p95 {n + 1}/{len(jobs)} {key}: {found} ({time.time() - t0:.0f} s)", flush=True)
     with open(os.path.join(args.out, "ranking.csv"), "w", newline="") as f:
         w = csv.writer(f)
         w.writerow(["actuator.model", "record", "partition", "controller", "settings_kind", "status"]
