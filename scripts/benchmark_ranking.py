@@ -4,6 +4,7 @@ benchmark: our controllers ranked"; a study, not part of CI).
     /usr/bin/python3 scripts/benchmark_ranking.py [--vrths build/apps/vrths]
         [--out build/benchmark_ranking] [--samples 20] [--workers 2]
         [--figure docs/benchmark_ranking.png] [--p95-records el-centro,kobe,morgan-hill]
+        [--p95-partitions 1,2,3,4] [--skip-sweep]
 
 1. The lab's identification of the benchmark's table: `vrths excite` (the
    default chirp, 0.1-20 Hz, 2 mm, open loop, the spring on) at 4096 Hz
@@ -18,7 +19,9 @@ benchmark: our controllers ranked"; a study, not part of CI).
    benchmark's own sample case); its settings are then used in every cell.
 4. The 95th percentiles (when `vrths robustness --case seismic` is there):
    each cell, default and tuned, on --samples perturbed plants as the
-   benchmark draws them (run.seed 1), records --p95-records.
+   benchmark draws them (run.seed 1), records --p95-records, partitions
+   --p95-partitions. Finished tunings and robustness runs in OUT are kept:
+   run again, the script resumes.
 5. OUT/ranking.csv, OUT/summary.md (the table of docs/RESULTS.md), the
    table cell by cell (--table, docs/benchmark_ranking.md) and the figure
    (--figure, docs/benchmark_ranking.png).
@@ -92,12 +95,13 @@ def has_case(vrths, command):
 def tuned_settings(vrths, out, actuator, controller):
     """The tuned keys of `controller` on El Centro, partition 1, as options ([] when none)."""
     d = os.path.join(out, "tune", f"{actuator}_{controller}")
-    p = run(vrths, ["tune", "--case", "seismic", "--objective", "J2", "--workers", str(WORKERS), "--out", d]
-            + cell_options(actuator, "el-centro", "1", controller), check=False)
     path = os.path.join(d, "tune.json")
-    if p.returncode != 0 or not os.path.exists(path):
-        print(f"tune {actuator} {controller}: exit {p.returncode} {p.stderr.strip()[-200:]}", flush=True)
-        return None
+    if not os.path.exists(path):  # a finished tuning is kept: the script resumes
+        p = run(vrths, ["tune", "--case", "seismic", "--objective", "J2", "--workers", str(WORKERS), "--out", d]
+                + cell_options(actuator, "el-centro", "1", controller), check=False)
+        if p.returncode != 0 or not os.path.exists(path):
+            print(f"tune {actuator} {controller}: exit {p.returncode} {p.stderr.strip()[-300:]}", flush=True)
+            return None
     opts = []
     for k, v in sorted(json.load(open(path))["best"]["config"].items()):
         opts += ["--" + k, v]
@@ -106,8 +110,11 @@ def tuned_settings(vrths, out, actuator, controller):
 
 def p95(vrths, out, name, options, samples):
     d = os.path.join(out, "robustness", name)
-    p = run(vrths, ["robustness", "--case", "seismic", "--samples", str(samples), "--out", d] + options, check=False)
     path = os.path.join(d, "robustness.json")
+    done = os.path.exists(path) and json.load(open(path)).get("samples_requested") == samples
+    if not done:  # a finished one of the same size is kept: the script resumes
+        p = run(vrths, ["robustness", "--case", "seismic", "--samples", str(samples), "--out", d] + options,
+                check=False)
     if not os.path.exists(path):
         print(f"robustness {name}: exit {p.returncode} {p.stderr.strip()[-200:]}", flush=True)
         return {}
@@ -230,6 +237,7 @@ def main():
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--figure", default=os.path.join(ROOT, "docs", "benchmark_ranking.png"))
     ap.add_argument("--p95-records", default=",".join(RECORDS))
+    ap.add_argument("--p95-partitions", default=",".join(PARTITIONS))
     ap.add_argument("--table", default=os.path.join(ROOT, "docs", "benchmark_ranking.md"))
     ap.add_argument("--skip-sweep", action="store_true", help="reuse OUT/nominal")
     args = ap.parse_args()
@@ -268,7 +276,7 @@ def main():
     if robust_ok:
         jobs = []
         for (a, r, p, ctl, kind), e in table.items():
-            if r in args.p95_records.split(","):
+            if r in args.p95_records.split(",") and p in args.p95_partitions.split(","):
                 extra = tuned[(a, ctl)] if kind == "tuned" else []
                 jobs.append(((a, r, p, ctl, kind), f"{a}_{r}_{p}_{ctl}_{kind}", cell_options(a, r, p, ctl) + extra))
         with ThreadPoolExecutor(max_workers=args.workers) as pool:
