@@ -89,7 +89,7 @@ def cell_options(actuator, record, partition, controller):
 
 
 def has_case(vrths, command):
-    return "seismic" in run(vrths, [command, "--help"], check=False).stdout.split("--case")[1][:80]
+    return re.search(r"--case [a-z|]*seismic", run(vrths, [command, "--help"], check=False).stdout) is not None
 
 
 def tuned_settings(vrths, out, actuator, controller):
@@ -102,8 +102,12 @@ def tuned_settings(vrths, out, actuator, controller):
         if p.returncode != 0 or not os.path.exists(path):
             print(f"tune {actuator} {controller}: exit {p.returncode} {p.stderr.strip()[-300:]}", flush=True)
             return None
+    j = json.load(open(path))
+    if j.get("case") != "seismic":  # a vrths whose tune reads --case seismic but tunes another case
+        print(f"tune {actuator} {controller}: tuned the {j.get('case')} case, not the seismic one", flush=True)
+        return None
     opts = []
-    for k, v in sorted(json.load(open(path))["best"]["config"].items()):
+    for k, v in sorted(j["best"]["config"].items()):
         opts += ["--" + k, v]
     return opts
 
@@ -221,8 +225,10 @@ def summary(path, table):
                     stopped = sum(1 for e in cells if e.get("status") not in (None, "ok"))
                     trips = sum(int(e.get("trips_p95") or 0) for e in cells)
                     settings = first.get("settings", kind)
+                    with_p95 = sum(1 for e in cells if e.get("J2_p95") is not None or e.get("trips_p95"))
+                    of = "median of 12" + (f" (p95: of the {with_p95} run)" if 0 < with_p95 < 12 else "")
                     for label, get in (("El Centro, 1", lambda c: (first.get(c), first.get(c + "_p95"))),
-                                       ("median of 12", lambda c: (median(e.get(c) for e in cells),
+                                       (of, lambda c: (median(e.get(c) for e in cells),
                                                                    median(e.get(c + "_p95") for e in cells)))):
                         vals = " | ".join(f"{fmt(get(c)[0]) if get(c)[0] is not None or label.startswith('m') else first.get('status')} | {fmt(get(c)[1])}" for c in CRITERIA)
                         f.write(f"| {ctl} | {settings if label.startswith('El') else ''} | {label} | {vals} | "
@@ -240,6 +246,7 @@ def main():
     ap.add_argument("--p95-partitions", default=",".join(PARTITIONS))
     ap.add_argument("--table", default=os.path.join(ROOT, "docs", "benchmark_ranking.md"))
     ap.add_argument("--skip-sweep", action="store_true", help="reuse OUT/nominal")
+    ap.add_argument("--no-tune", action="store_true", help="the default settings only")
     args = ap.parse_args()
     global WORKERS
     WORKERS = args.workers
@@ -253,7 +260,8 @@ def main():
                 for r in csv.DictReader(open(d))}
     else:
         rows = nominal_rows(args.out, args.workers, args.vrths)
-    tune_ok, robust_ok = has_case(args.vrths, "tune"), has_case(args.vrths, "robustness")
+    tune_ok = not args.no_tune and has_case(args.vrths, "tune")
+    robust_ok = has_case(args.vrths, "robustness")
     tuned = {}
     if tune_ok:
         for a in ACTUATORS:
