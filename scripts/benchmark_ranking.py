@@ -46,6 +46,7 @@ CONTROLLERS = ["pi-lead", "outer", "drc", "dob"]
 ACTUATORS = ["benchmark", "eq13"]
 CRITERIA = ["J2", "J4", "J6"]
 WORKERS = 2
+BUDGET = 120
 # The study's [base]: the benchmark's rate and sensor noise, the spring, the reference engine.
 BASE = ["--engine", "reference", "--specimen", "spring", "--control.rate_hz", "4096",
         "--sensors.displacement_rms", "1.6e-5", "--sensors.force_rms", "2.18", "--run.seed", "1"]
@@ -97,7 +98,8 @@ def tuned_settings(vrths, out, actuator, controller):
     d = os.path.join(out, "tune", f"{actuator}_{controller}")
     path = os.path.join(d, "tune.json")
     if not os.path.exists(path):  # a finished tuning is kept: the script resumes
-        p = run(vrths, ["tune", "--case", "seismic", "--objective", "J2", "--workers", str(WORKERS), "--out", d]
+        p = run(vrths, ["tune", "--case", "seismic", "--objective", "J2", "--workers", str(WORKERS),
+                        "--budget", str(BUDGET), "--out", d]
                 + cell_options(actuator, "el-centro", "1", controller), check=False)
         if p.returncode != 0 or not os.path.exists(path):
             print(f"tune {actuator} {controller}: exit {p.returncode} {p.stderr.strip()[-300:]}", flush=True)
@@ -224,7 +226,8 @@ def summary(path, table):
                     first = cells[0]
                     stopped = sum(1 for e in cells if e.get("status") not in (None, "ok"))
                     trips = sum(int(e.get("trips_p95") or 0) for e in cells)
-                    settings = first.get("settings", kind)
+                    settings = re.sub(r"-?\d+\.\d+(e-?\d+)?", lambda m: f"{float(m.group(0)):.4g}",
+                                      first.get("settings", kind)).replace("--", "")
                     with_p95 = sum(1 for e in cells if e.get("J2_p95") is not None or e.get("trips_p95"))
                     of = "median of 12" + (f" (p95: of the {with_p95} run)" if 0 < with_p95 < 12 else "")
                     for label, get in (("El Centro, 1", lambda c: (first.get(c), first.get(c + "_p95"))),
@@ -244,12 +247,14 @@ def main():
     ap.add_argument("--figure", default=os.path.join(ROOT, "docs", "benchmark_ranking.png"))
     ap.add_argument("--p95-records", default=",".join(RECORDS))
     ap.add_argument("--p95-partitions", default=",".join(PARTITIONS))
+    ap.add_argument("--p95-tuned-partitions", default=None, help="the tuned cells' (default: --p95-partitions)")
+    ap.add_argument("--tune-budget", type=int, default=120, help="vrths tune --budget")
     ap.add_argument("--table", default=os.path.join(ROOT, "docs", "benchmark_ranking.md"))
     ap.add_argument("--skip-sweep", action="store_true", help="reuse OUT/nominal")
     ap.add_argument("--no-tune", action="store_true", help="the default settings only")
     args = ap.parse_args()
-    global WORKERS
-    WORKERS = args.workers
+    global WORKERS, BUDGET
+    WORKERS, BUDGET = args.workers, args.tune_budget
     os.makedirs(args.out, exist_ok=True)
     t0 = time.time()
     model = identify(args.vrths, args.out)
@@ -284,7 +289,8 @@ def main():
     if robust_ok:
         jobs = []
         for (a, r, p, ctl, kind), e in table.items():
-            if r in args.p95_records.split(",") and p in args.p95_partitions.split(","):
+            parts = args.p95_tuned_partitions if kind == "tuned" and args.p95_tuned_partitions else args.p95_partitions
+            if r in args.p95_records.split(",") and p in parts.split(","):
                 extra = tuned[(a, ctl)] if kind == "tuned" else []
                 jobs.append(((a, r, p, ctl, kind), f"{a}_{r}_{p}_{ctl}_{kind}", cell_options(a, r, p, ctl) + extra))
         with ThreadPoolExecutor(max_workers=args.workers) as pool:
