@@ -46,9 +46,9 @@ struct ControllerContext {
 };
 
 /// Keys a table controller does not know unless it declares usesSpecimen:
-/// the specimen (specimen, vehicle.*, car.*), the numerical substructure and its
-/// track (bridge.*, irregularity*, load*, train*, gravity) and the test's
-/// own conditions (faults.*, spread.*).
+/// the specimen (specimen, vehicle.*, car.*, spring.*), the numerical
+/// substructure and its track or record (bridge.*, seismic.*, irregularity*,
+/// load*, train*, gravity) and the test's own conditions (faults.*, spread.*).
 bool isSpecimenKey(const std::string& key);
 
 class Controller {
