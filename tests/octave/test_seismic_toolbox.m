@@ -43,9 +43,8 @@ function test_seismic_toolbox(binary, dir)
     check(iscolumn(r.(c{1})) && numel(r.(c{1})) == numel(r.t) && strcmp(r.units.(c{1}), 'm'), c{1});
   end
   check(strcmp(r.units.a_g, 'm/s^2') && strcmp(r.units.f_frame, 'N'), 'units of a_g and f_frame');
-  % J2 from the columns: x_m is the measured displacement through the A/D.
-  step = r.metrics.seismic.converter_step;
-  xm = round(r.x_table_meas / step) * step;
+  % J2 from the columns: x_m is the measured displacement, read before the A/D.
+  xm = r.x_table_meas;
   J2 = 100 * std(xm - r.x_n_1, 1) / std(r.x_n_1, 1);
   check(abs(J2 - m.benchmark.J2) <= 1e-9 * m.benchmark.J2, ...
         sprintf('J2 from the MAT columns %.12g against %.12g', J2, m.benchmark.J2));

@@ -72,7 +72,8 @@ def test_seismic_defaults_are_the_clis(tmp_path, binary, record):
     assert (tmp_path / "py/config.ini").read_bytes() == (tmp_path / "cli/config.ini").read_bytes()
     cfg = vrths.Config.from_ini(tmp_path / "py/config.ini")
     assert (cfg["controller"], cfg["actuator.model"], cfg["specimen"]) == ("pi-lead", "benchmark", "spring")
-    assert cfg["control.rate_hz"] == 4096 and cfg["sensors.force_rms"] == 2.18
+    # the benchmark's force-noise covariance 1.16e-3 N^2 s held over a sample: sigma = sqrt(cov * rate), 12 digits
+    assert cfg["control.rate_hz"] == 4096 and abs(cfg["sensors.force_rms"] / (1.16e-3 * 4096) ** 0.5 - 1) < 1e-11
     assert r.metrics["controller"] == "pi-lead" and r.seismic["intensity"] == 0.4
     # a key given wins over the command's default, as on the command line
     k = vrths.seismic(record="file", file=record, engine="reference", actuator="ideal", control_rate_hz=2048)
@@ -81,10 +82,9 @@ def test_seismic_defaults_are_the_clis(tmp_path, binary, record):
 
 def test_seismic_columns_give_the_criteria(record):
     """J1-J9 recomputed here from the result's columns by the benchmark's definitions
-    (models/BenchmarkCriteria.h): x_m the measured displacement through the 2^-18 m A/D."""
+    (models/BenchmarkCriteria.h): x_m the measured displacement, read before the A/D."""
     r = vrths.seismic(record="file", file=record, engine="reference")
-    step = r.seismic["converter_step"]
-    xm = np.round(r["x_table_meas"] / step) * step
+    xm = r["x_table_meas"]
     xn, xr = [r[f"x_n_{i}"] for i in (1, 2, 3)], [r[f"x_ref_{i}"] for i in (1, 2, 3)]
     assert np.array_equal(r["x_ref"], xn[0])  # the target is the substructure's floor 1
 
