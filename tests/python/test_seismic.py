@@ -3,19 +3,14 @@
 against the criteria's definitions, and the reference structure against a solution of
 the frame's equation computed here from the shipped partition matrices."""
 import json
-import os
-import signal
-import subprocess
-import sys
 import textwrap
-import time
 
 import numpy as np
 import pytest
 import scipy.linalg
 
 import vrths
-from test_vrths import cli, load_metrics
+from test_vrths import cli, interrupted_child, load_metrics
 
 TIMING = {"wall_time_s", "real_time_factor"}
 SECONDS = 8.0  # El Centro's first 8 s: its motion starts at 5 s (the record's leading zeros)
@@ -182,13 +177,7 @@ def test_ctrl_c_stops_the_loop_as_interrupted_and_the_next_run_is_not_stopped(tm
         r = vrths.seismic(engine="reference", actuator="ideal", record="kobe")
         print(r.status, flush=True)
     """ % str(tmp_path / "run"))
-    # SIGINT's default in the child whatever this process inherited (a background job's is ignored)
-    p = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                         env=os.environ | {"PYTHONPATH": os.pathsep.join(sys.path)},
-                         preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
-    assert p.stdout.readline().strip() == "ready"
-    time.sleep(1.0)
-    p.send_signal(signal.SIGINT)
+    p = interrupted_child(script)
     first = p.stdout.readline().split()
     second = p.stdout.readline().strip()
     _, err = p.communicate(timeout=120)

@@ -350,6 +350,19 @@ def test_interlock_returns_its_record(binary, tmp_path):
     assert load_metrics(tmp_path / "cli")["interlock"] == r.metrics["interlock"]
 
 
+def interrupted_child(script):
+    """A Python child running script, sent SIGINT 1 s after it prints "ready".
+    The child takes SIGINT's default whatever this process inherited: a
+    shell's background job starts with SIGINT ignored, which Python keeps."""
+    p = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                         env=os.environ | {"PYTHONPATH": os.pathsep.join(sys.path)},
+                         preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+    assert p.stdout.readline().strip() == "ready"
+    time.sleep(1.0)
+    p.send_signal(signal.SIGINT)
+    return p
+
+
 def test_ctrl_c_stops_a_run_as_interrupted_and_the_next_run_is_not_stopped():
     script = textwrap.dedent("""
         import sys, vrths
@@ -365,14 +378,7 @@ def test_ctrl_c_stops_a_run_as_interrupted_and_the_next_run_is_not_stopped():
         r = vrths.chirp(controller=Slow(), engine="reference", **slow)
         print(r.status, flush=True)
     """)
-    # The child takes SIGINT's default whatever this process inherited: a
-    # shell's background job starts with SIGINT ignored, which Python keeps.
-    p = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                         env=os.environ | {"PYTHONPATH": os.pathsep.join(sys.path)},
-                         preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
-    assert p.stdout.readline().strip() == "ready"
-    time.sleep(1.0)
-    p.send_signal(signal.SIGINT)
+    p = interrupted_child(script)
     first = p.stdout.readline().split()
     second = p.stdout.readline().strip()
     time.sleep(1.0)
