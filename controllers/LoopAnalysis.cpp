@@ -183,8 +183,12 @@ double commandNoiseRms(const ControllerMaker& make, const SampledTablePlant& pla
     const long minSamples = std::lround(1.0 / T), maxSamples = std::lround(30.0 / T);
     const long tail = std::lround(0.2 / T);
     double variance = 0;
+    // sensors.noise_streams = shared: F's noise is x's scaled, one channel
+    // whose impulse is on both readings at once.
+    const bool shared = sensors.streams == NoiseStreams::Shared;
     for (int channel = 0; channel < 3; ++channel) {
-        if (sigmas[channel] == 0) continue;
+        if (shared && channel == 2) continue;
+        if (sigmas[channel] == 0 && !(shared && channel == 0)) continue;
         std::unique_ptr<Controller> c = make();
         Eigen::VectorXd x = Eigen::VectorXd::Zero(plant.Phi.rows());
         double energy = 0, recent = 0;
@@ -197,7 +201,7 @@ double commandNoiseRms(const ControllerMaker& make, const SampledTablePlant& pla
                 // is the load cell's own, not the platen's inertia.
                 if (channel == 0) y.x_table += sigmas[0];
                 if (channel == 1) y.a_table += sigmas[1];
-                if (channel == 2) y.F_actuator += sigmas[2];
+                if (channel == 2 || (shared && channel == 0)) y.F_actuator += sigmas[2];
             }
             const double u = c->update(0.0, y);
             if (!std::isfinite(u)) return kInf;

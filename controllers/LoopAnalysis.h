@@ -30,7 +30,10 @@
 // on the readings (LVDT, accelerometer, load cell), the closed loop's
 // command has variance sum_i sigma_i^2 sum_k h_i[k]^2, h_i the closed-loop
 // response of u to a unit impulse on reading i: the linear noise-to-command
-// gain of the designed loop, the RMS of u caused by the noise alone.
+// gain of the designed loop, the RMS of u caused by the noise alone. With
+// sensors.noise_streams = shared the LVDT's and the load cell's noise are
+// one draw: their term is the response to sigma_x on x and sigma_F on F
+// at once, in place of the two apart.
 //
 // Timing: a few 10^5 controller updates per analysis (tens of ms); no state
 // kept between calls.

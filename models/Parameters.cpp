@@ -211,7 +211,11 @@ const ParamList<SensorParams>& SensorParams::params() {
                   "platen displacement sensor noise RMS", nonNegative)
             .real("sensors.acceleration_rms", &S::accelerationRms, "m/s^2", "accelerometer noise RMS",
                   nonNegative)
-            .real("sensors.force_rms", &S::forceRms, "N", "actuator load-cell noise RMS", nonNegative);
+            .real("sensors.force_rms", &S::forceRms, "N", "actuator load-cell noise RMS", nonNegative)
+            .choice("sensors.noise_streams", &S::streams, kNoiseStreamsNames,
+                    "independent: the load cell's noise is a draw of its own; shared: force_rms times the "
+                    "displacement noise's draw of the same sample (the benchmark's diagram, one seed for "
+                    "both noise blocks); the acceleration noise keeps its own draw either way");
     return list;
 }
 

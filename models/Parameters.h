@@ -197,12 +197,22 @@ struct ChirpParams {
     static const ParamList<ChirpParams>& params();
 };
 
+/// How the load cell's noise relates to the LVDT's (sensors.noise_streams):
+/// Independent, a draw of its own; Shared, forceRms times the displacement
+/// noise's standard normal of the same sample (the benchmark's Simulink
+/// diagram seeds both noise blocks alike, so its force noise is a scaled
+/// copy of its displacement noise).
+enum class NoiseStreams { Independent, Shared };
+constexpr NamedValue<NoiseStreams> kNoiseStreamsNames[] = {{NoiseStreams::Independent, "independent"},
+                                                           {NoiseStreams::Shared, "shared"}};
+
 /// Sensor noise: zero-mean Gaussian, seeded (run.seed).
 struct SensorParams {
     bool noise = true;
-    double displacementRms = 1e-5;  // LVDT [m]
-    double accelerationRms = 0.01;  // accelerometers [m/s^2]
-    double forceRms = 20.0;         // actuator load cell [N]
+    double displacementRms = 1e-5;                     // LVDT [m]
+    double accelerationRms = 0.01;                     // accelerometers [m/s^2]
+    double forceRms = 20.0;                            // actuator load cell [N]
+    NoiseStreams streams = NoiseStreams::Independent;  // sensors.noise_streams
     static SensorParams fromConfig(const Config& cfg);
     /// The sensors.* keys: declarations and reader (Parameters.cpp).
     static const ParamList<SensorParams>& params();

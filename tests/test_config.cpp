@@ -114,6 +114,15 @@ TEST(Config, PrintedIniReadsBackToTheSameConfiguration) {
     std::remove(path.c_str());
 }
 
+TEST(Config, NoiseStreamsReadsIndependentByDefaultAndShared) {
+    EXPECT_EQ(SensorParams::fromConfig(parse({"chirp"}).config).streams, NoiseStreams::Independent);
+    EXPECT_EQ(SensorParams::fromConfig(parse({"chirp", "--sensors.noise_streams", "shared"}).config).streams,
+              NoiseStreams::Shared);
+    EXPECT_EQ(
+        SensorParams::fromConfig(parse({"seismic", "--sensors.noise_streams", "independent"}).config).streams,
+        NoiseStreams::Independent);
+}
+
 TEST(Config, BadInputNamesKeyAndValue) {
     struct Case {
         std::vector<std::string> args;
@@ -126,6 +135,7 @@ TEST(Config, BadInputNamesKeyAndValue) {
         {{"chirp", "--table.kp", "1.5x"}, "'1.5x' for table.kp"},
         {{"chirp", "--run.seed", "1.5"}, "'1.5' for run.seed"},
         {{"chirp", "--sensors.noise", "maybe"}, "'maybe' for sensors.noise"},
+        {{"chirp", "--sensors.noise_streams", "one"}, "'one' for sensors.noise_streams"},
         {{"chirp", "--engine", "matlab"}, "'matlab' for engine"},
         {{"chirp", "--table.platen_mass", "0"}, "'0' for table.platen_mass"},
         {{"chirp", "--table.piston_area", "-1"}, "'-1' for table.piston_area"},

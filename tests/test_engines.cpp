@@ -91,6 +91,64 @@ TEST(Engines, SensorNoiseIsSeededWithConfiguredRms) {
     EXPECT_EQ(a.series.get("x_table"), quiet.series.get("x_table"));
 }
 
+// sensors.noise_streams = shared (the benchmark's diagram: one seed for
+// both noise blocks): each sample's load-cell noise is sigma_F / sigma_x
+// times its LVDT noise; the x, a and masses' noise are those of the
+// independent draws (the stream advances alike, SampledLoop.h), F's not.
+TEST(Engines, SharedNoiseStreamsScaleTheDisplacementNoiseIntoTheForceNoise) {
+    SensorParams independent;
+    independent.displacementRms = 1.6e-5;
+    independent.forceRms = 2.18;
+    SensorParams shared = independent;
+    shared.streams = NoiseStreams::Shared;
+    const double ratio = shared.forceRms / shared.displacementRms;
+    const auto ref = [](double t) { return 1e-3 * std::sin(10 * t); };
+    const EngineRun a = runOpenLoop(PlantParams{}, engineNamed("reference"), ref, 2000, independent, 7);
+    const EngineRun b = runOpenLoop(PlantParams{}, engineNamed("reference"), ref, 2000, shared, 7);
+    const auto noise = [](const EngineRun& r, const char* column) {
+        const auto m = r.series.get(std::string(column) + "_meas"), t = r.series.get(column);
+        std::vector<double> n(m.size());
+        for (size_t i = 0; i < m.size(); ++i) n[i] = m[i] - t[i];
+        return n;
+    };
+    // The open loop (controller none) moves the plant alike in both.
+    ASSERT_EQ(a.series.get("F_actuator"), b.series.get("F_actuator"));
+    const auto xa = noise(a, "x_table"), xb = noise(b, "x_table");
+    const auto fa = noise(a, "F_actuator"), fb = noise(b, "F_actuator");
+    ASSERT_EQ(xb.size(), 2001u);
+    size_t copies = 0;
+    double sxf = 0, sxx = 0, sff = 0;
+    for (size_t i = 0; i < xb.size(); ++i) {
+        EXPECT_EQ(xa[i], xb[i]) << i;
+        // to the rounding of F + noise (|F| ~ 1e4 N) and of x + noise
+        if (std::abs(fb[i] - ratio * xb[i]) <= 1e-9 * (std::abs(b.series.get("F_actuator")[i]) + 1.0))
+            ++copies;
+        sxf += xa[i] * fa[i];
+        sxx += xa[i] * xa[i];
+        sff += fa[i] * fa[i];
+    }
+    EXPECT_EQ(copies, xb.size());
+    // Independent: the force noise is no copy (correlation ~ 1/sqrt(2001)).
+    EXPECT_LT(std::abs(sxf) / std::sqrt(sxx * sff), 0.1);
+    EXPECT_EQ(noise(a, "a_table"), noise(b, "a_table"));
+    EXPECT_EQ(noise(a, "a_carbody"), noise(b, "a_carbody"));
+
+    // The car's tables (measureTable) draw the same way.
+    TableSample table;
+    table.x_table = 0.01;
+    table.F_actuator = 500.0;
+    SensorModel one(shared, 3), other(independent, 3);
+    for (int k = 0; k < 100; ++k) {
+        Measurement y, z;
+        one.measureTable(k * 1e-3, table, y);
+        other.measureTable(k * 1e-3, table, z);
+        EXPECT_EQ(y.x_table, z.x_table);
+        EXPECT_EQ(y.a_table, z.a_table);
+        EXPECT_NEAR(y.F_actuator - table.F_actuator, ratio * (y.x_table - table.x_table), 1e-9);
+        EXPECT_GT(std::abs(z.F_actuator - table.F_actuator - ratio * (z.x_table - table.x_table)), 1e-9);
+    }
+}
+
 // The default accuracy (simbody.accuracy 3e-6, chosen for speed:
 // RK-Merson takes one step per 1 ms sample on this run) keeps the 20 s drc
 // chirp within 1e-4 of its peak of a run at tight accuracy (1e-9); measured

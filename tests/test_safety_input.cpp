@@ -91,6 +91,8 @@ TEST(BadInput, CatalogueExitsTwoWithOneLineNamingTheKeyOrFileAndWritesNothing) {
         {"chirp --faults.stuck_sensor lvdt", "faults.stuck_sensor"},
         {"chirp --faults.delay_samples -1", "faults.delay_samples"},
         {"chirp --engine warp", "engine"},
+        {"chirp --sensors.noise_streams one", "sensors.noise_streams"},
+        {"seismic --sensors.noise_streams same", "sensors.noise_streams"},
         {"chirp --controller nosuch", "controller"},
         {"design --controller outer --outer.poles 1,2", "outer.poles", false},
         // inconsistent lists

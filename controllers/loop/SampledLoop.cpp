@@ -15,6 +15,17 @@ namespace vrths {
 
 SensorModel::SensorModel(const SensorParams& params, unsigned long seed) : m_p(params), m_rng(seed) {}
 
+void SensorModel::addNoise(Measurement& y) {
+    const double zx = m_normal(m_rng);
+    const double za = m_normal(m_rng);
+    // Drawn in both modes: the stream advances alike, so only F's noise
+    // tells shared from independent.
+    const double zF = m_normal(m_rng);
+    y.x_table += m_p.displacementRms * zx;
+    y.a_table += m_p.accelerationRms * za;
+    y.F_actuator += m_p.forceRms * (m_p.streams == NoiseStreams::Shared ? zx : zF);
+}
+
 void SensorModel::measure(const PlantSample& s, Measurement& y) {
     y.t = s.t;
     y.x_table = s.table().x_table;
@@ -22,9 +33,7 @@ void SensorModel::measure(const PlantSample& s, Measurement& y) {
     y.F_actuator = s.table().F_actuator;
     y.a_masses = s.a_masses;
     if (m_p.noise) {
-        y.x_table += m_p.displacementRms * m_normal(m_rng);
-        y.a_table += m_p.accelerationRms * m_normal(m_rng);
-        y.F_actuator += m_p.forceRms * m_normal(m_rng);
+        addNoise(y);
         for (double& a : y.a_masses) a += m_p.accelerationRms * m_normal(m_rng);
     }
 }
@@ -36,9 +45,7 @@ void SensorModel::measureTable(double t, const TableSample& s, Measurement& y) {
     y.F_actuator = s.F_actuator;
     y.a_masses.clear();
     if (m_p.noise) {
-        y.x_table += m_p.displacementRms * m_normal(m_rng);
-        y.a_table += m_p.accelerationRms * m_normal(m_rng);
-        y.F_actuator += m_p.forceRms * m_normal(m_rng);
+        addNoise(y);
     }
 }
 

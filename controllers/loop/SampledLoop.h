@@ -64,6 +64,11 @@ namespace vrths {
 
 /// Sensors: platen LVDT, platen accelerometer, actuator load cell, one
 /// accelerometer per sprung mass; zero-mean Gaussian noise when enabled.
+/// Each sample draws three standard normals from the seeded stream, z_x,
+/// z_a, z_F in this order, then one per sprung mass: x += sigma_x z_x,
+/// a += sigma_a z_a, F += sigma_F z_F (sensors.noise_streams = independent)
+/// or F += sigma_F z_x (shared: z_F is drawn and discarded, so the stream,
+/// the x, a and masses' noise are the same in both modes, only F's differs).
 class SensorModel {
 public:
     SensorModel(const SensorParams& params, unsigned long seed);
@@ -78,6 +83,9 @@ public:
     void measureTable(double t, const TableSample& s, Measurement& y);
 
 private:
+    /// The table's x, a and F noise of one sample (the stream order above).
+    void addNoise(Measurement& y);
+
     SensorParams m_p;
     std::mt19937_64 m_rng;
     std::normal_distribution<double> m_normal{0.0, 1.0};
