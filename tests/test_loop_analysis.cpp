@@ -27,6 +27,21 @@ private:
     double m_K, m_last = 0;
 };
 
+// u[k] = -K x_meas[k-1] - G F_meas[k-1]: the same, reading the load cell too.
+class DelayedTwoGain : public Controller {
+public:
+    DelayedTwoGain(double K, double G) : m_K(K), m_G(G) {}
+    double update(double, const Measurement& y) override {
+        const double u = -m_K * m_x - m_G * m_F;
+        m_x = y.x_table;
+        m_F = y.F_actuator;
+        return u;
+    }
+
+private:
+    double m_K, m_G, m_x = 0, m_F = 0;
+};
+
 // The plant x[k+1] = x[k] + g T u[k] (a sampled integrator), read as x.
 SampledTablePlant integrator(double g, double T) {
     SampledTablePlant p;
@@ -103,4 +118,35 @@ TEST(LoopAnalysis, CommandNoiseIsTheImpulseEnergyOfTheClosedLoop) {
     EXPECT_NEAR(rms, std::sqrt(energy), 1e-9 * std::sqrt(energy));
     s.noise = false;
     EXPECT_EQ(commandNoiseRms([K] { return std::make_unique<DelayedGain>(K); }, integrator(g, T), s), 0.0);
+}
+
+// sensors.noise_streams = shared: the load cell's noise is the LVDT's
+// scaled, so the command's noise is the response to both impulses at once
+// (sigma_x on x and sigma_F on F at k = 0), not the root-sum-square of the
+// two apart. The same loop as above with the law reading F as well (the
+// integrator's F reading is 0: the impulse alone), summed by its recursion.
+TEST(LoopAnalysis, SharedNoiseStreamsAddTheLvdtAndLoadCellResponsesBeforeSquaring) {
+    const double T = 1e-3, g = 100.0, K = 2.0, G = 5e-7;
+    SensorParams s;
+    s.displacementRms = 1e-5;
+    s.accelerationRms = 0;
+    s.forceRms = 20;
+    const auto energyOf = [&](double sx, double sF) {
+        double x = 0, meas = 0, force = 0, energy = 0;
+        for (int k = 0; k < 100000; ++k) {
+            const double u = -K * meas - G * force;
+            meas = x + (k == 0 ? sx : 0.0);
+            force = k == 0 ? sF : 0.0;
+            energy += u * u;
+            x += g * T * u;
+        }
+        return energy;
+    };
+    const auto make = [K, G] { return std::make_unique<DelayedTwoGain>(K, G); };
+    const double apart = std::sqrt(energyOf(s.displacementRms, 0) + energyOf(0, s.forceRms));
+    const double together = std::sqrt(energyOf(s.displacementRms, s.forceRms));
+    ASSERT_GT(std::abs(together - apart), 0.1 * apart);  // the case tells the two apart
+    EXPECT_NEAR(commandNoiseRms(make, integrator(g, T), s), apart, 1e-9 * apart);
+    s.streams = NoiseStreams::Shared;
+    EXPECT_NEAR(commandNoiseRms(make, integrator(g, T), s), together, 1e-9 * together);
 }
