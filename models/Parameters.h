@@ -141,6 +141,10 @@ struct PlantParams {
     SpecimenKind specimen = SpecimenKind::Quarter;
     ActuatorModel actuator = ActuatorModel::Eq13;
     BenchmarkActuatorParams benchmark;  ///< every table's, with actuator = Benchmark
+    /// Table j's own benchmark actuator where the tables differ (the
+    /// robustness study's draws of the car on the benchmark's actuator, one
+    /// set per table; not a key); empty: every table's is `benchmark`.
+    std::vector<BenchmarkActuatorParams> perTableBenchmark;
     /// Tables under the car (tables key): 4 (one per wheel set), 2 (one per
     /// bogie), 1 (one platen under all four); 1 for the quarter vehicle and
     /// the bare table.
@@ -153,6 +157,10 @@ struct PlantParams {
     /// Table j's parameters (0-based): perTable[j] when set, else `table`.
     const TableParams& tableParams(int j) const { return perTable.empty() ? table : perTable[size_t(j)]; }
     bool benchmarkActuator() const { return actuator == ActuatorModel::Benchmark; }
+    /// Table j's benchmark actuator (0-based): perTableBenchmark[j] when set, else `benchmark`.
+    const BenchmarkActuatorParams& benchmarkParams(int j) const {
+        return perTableBenchmark.empty() ? benchmark : perTableBenchmark[size_t(j)];
+    }
     /// The mass the actuator itself moves on each table: Eq. 13's platen
     /// m_t, or the benchmark's rod (benchmark.rod_mass; its G_e has m_e only).
     double carrierMass(int j) const {

@@ -44,6 +44,7 @@ ReferenceModel::ReferenceModel(const PlantParams& params)
 }
 
 double ReferenceModel::benchmarkForce(double f) const {
+    // Every table's limit: a draw perturbs beta1, beta2 and a3 only.
     const double limit = m_p.benchmark.forceLimit;
     return limit > 0 ? std::clamp(f, -limit, limit) : f;
 }
@@ -88,7 +89,7 @@ int ReferenceModel::derivativeOf(const double* __restrict x, const double* u, do
         dx[p] = x2;
         dx[p + 1] /= t.movingMass;
         if constexpr (kBenchmark) {
-            const BenchmarkActuatorParams& b = m_p.benchmark;
+            const BenchmarkActuatorParams& b = m_p.benchmarkParams(j);
             const double f = x[p + 2], y = x[p + 3], yRate = x[p + 4];
             dx[p + 2] = y - b.a2 * x2 - b.a3 * f;
             dx[p + 3] = yRate;

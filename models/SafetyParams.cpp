@@ -1,5 +1,7 @@
 #include "SafetyParams.h"
 
+#include <utility>
+
 #include "TableScale.h"
 
 namespace vrths {
@@ -95,7 +97,8 @@ const ParamList<SpreadParams>& SpreadParams::params() {
     using S = SpreadParams;
     constexpr auto nonNegative = ParamCheck::NonNegative;
     // Plant-parameter spreads of `vrths robustness`: relative half-widths of
-    // uniform draws nominal*(1 + s*U(-1,1)), 0 <= s < 1.
+    // uniform draws nominal*(1 + s*U(-1,1)), 0 <= s < 1. The table's four are
+    // Eq. 13's: the benchmark's actuator draws its own (fromConfig).
     static const auto list =
         ParamList<S>()
             .real("spread.bulk_modulus", &S::bulkModulus, "-",
@@ -133,6 +136,22 @@ LimitParams LimitParams::fromConfig(const Config& cfg) {
 
 FaultParams FaultParams::fromConfig(const Config& cfg) { return params().read(cfg); }
 
-SpreadParams SpreadParams::fromConfig(const Config& cfg) { return params().read(cfg); }
+SpreadParams SpreadParams::fromConfig(const Config& cfg) {
+    const SpreadParams s = params().read(cfg);
+    // The benchmark's actuator has no Eq. 13 table to spread: its draws are
+    // its own (beta1, beta2, a3 normal); the vehicle's spreads still apply.
+    if (cfg.getString("actuator.model") == "benchmark") {
+        const SpreadParams defaults;
+        for (const auto& [key, field] : {std::pair{"spread.bulk_modulus", &SpreadParams::bulkModulus},
+                                         {"spread.platen_mass", &SpreadParams::platenMass},
+                                         {"spread.leakage", &SpreadParams::leakage},
+                                         {"spread.valve_gain", &SpreadParams::valveGain}})
+            if (s.*field != defaults.*field)
+                throw ConfigError(key, cfg.getString(key),
+                                  "spreads Eq. 13's table, which actuator.model = benchmark does not have "
+                                  "(its draws are benchmark.beta1, beta2, a3 + sigma N(0, 1))");
+    }
+    return s;
+}
 
 }  // namespace vrths

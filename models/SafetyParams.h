@@ -61,7 +61,12 @@ struct FaultParams {
     static const ParamList<FaultParams>& params();
 };
 
-/// Relative half-widths of the uniform plant-parameter draws of `vrths robustness`.
+/// Relative half-widths of the uniform plant-parameter draws of `vrths
+/// robustness` (and `vrths tune --robust`). The table's four (bulk modulus,
+/// platen mass, leakage, valve gain) spread Eq. 13's table only: fromConfig
+/// refuses one away from its default with actuator.model = benchmark, whose
+/// own draws are normal (apps/runs/Robustness.cpp); the vehicle's apply to
+/// either actuator.
 struct SpreadParams {
     double bulkModulus = 0.2;
     double platenMass = 0.1;

@@ -105,6 +105,43 @@ TEST(CarRobustness, BothEnginesRunEachTableOnItsOwnParameters) {
     }
 }
 
+// The car on 2 tables on the benchmark's actuator: a draw gives each table
+// its own beta1, beta2, a3 (Eq. 13's table is not drawn), both engines read
+// each table's own, so the tables that moved alike on the nominal plant
+// differ on the draw, and the Simbody plant and the Eigen reference agree.
+TEST(CarRobustness, BenchmarkActuatorTablesRunOnTheirOwnDraws) {
+    // The benchmark's actuator (sized for its 29 kg specimen) is no car's: the
+    // interlocks off, the test compares the dynamics only.
+    const std::vector<std::pair<std::string, std::string>> keys{
+        {"tables", "2"},          {"actuator.model", "benchmark"},
+        {"controller", "none"},   {"limits.force", "0"},
+        {"limits.velocity", "0"}, {"limits.tracking_error", "0"},
+        {"limits.stroke", "0"},   {"limits.specimen_acceleration", "0"}};
+    Config rc = carChirp("reference", "0.5", keys), sc = carChirp("simbody", "0.5", keys);
+    const Case ref = Case::chirp(rc), sb = Case::chirp(sc);
+    const PlantParams p = perturbedPlant(ref.plant(), SpreadParams::fromConfig(ref.config()), 1, 3);
+    ASSERT_EQ(p.perTableBenchmark.size(), 2u);
+    EXPECT_TRUE(p.perTable.empty());
+    for (double BenchmarkActuatorParams::*f :
+         {&BenchmarkActuatorParams::beta1, &BenchmarkActuatorParams::beta2, &BenchmarkActuatorParams::a3}) {
+        EXPECT_NE(p.benchmarkParams(0).*f, ref.plant().benchmark.*f);
+        EXPECT_NE(p.benchmarkParams(0).*f, p.benchmarkParams(1).*f);
+    }
+    EXPECT_EQ(p.benchmarkParams(1).a1beta0, ref.plant().benchmark.a1beta0);
+    const TimeSeries nominal = ref.runOn(ref.plant()).series();
+    const RunResult ra = ref.runOn(p), rb = sb.runOn(p);
+    ASSERT_EQ(ra.run.stats.status, RunStatus::Ok);
+    ASSERT_EQ(rb.run.stats.status, RunStatus::Ok);
+    const TimeSeries &a = ra.series(), &b = rb.series();
+    const double peak = peakOf(nominal.get("x_table_1"));
+    EXPECT_LT(maxAbsDiff(nominal.get("x_table_1"), nominal.get("x_table_2")), 1e-9 * peak);
+    EXPECT_GT(maxAbsDiff(a.get("x_table_1"), a.get("x_table_2")), 1e-4 * peak);
+    for (int j = 1; j <= 2; ++j)
+        EXPECT_LT(maxAbsDiff(a.get(col("x_table", j)), b.get(col("x_table", j))),
+                  3e-5 * peakOf(a.get(col("x_table", j))))
+            << j;
+}
+
 // A 1 mm step on table 1 of 4 (drc, the others holding 0; 5 mm would trip
 // limits.force at once). The car is statically determinate on its four
 // wheel sets, so once the transient has died out no spring is loaded: the

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
+#include <random>
 
 #include "SafetySupport.h"
 #include "SeismicSupport.h"
@@ -252,5 +253,133 @@ TEST(Robustness, SeismicCaseRefusesBadInputAndWritesNothing) {
         EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
         EXPECT_FALSE(fs::exists(dir)) << args;
     }
+    fs::remove(record);
+}
+
+namespace {
+
+/// Draw `sample` of run.seed `seed`'s stream as Robustness.cpp documents it
+/// (mt19937_64 seeded by seed_seq{seed, sample, 0x0b057}, one
+/// std::normal_distribution(0, 1), one std::uniform_real_distribution(-1, 1)).
+struct DrawStream {
+    std::seed_seq seq;
+    std::mt19937_64 rng;
+    std::normal_distribution<double> n{0.0, 1.0};
+    std::uniform_real_distribution<double> u{-1.0, 1.0};
+    DrawStream(unsigned long seed, long sample) : seq{seed, (unsigned long)sample, 0x0b057UL}, rng(seq) {}
+    double normal() { return n(rng); }
+    double uniform() { return u(rng); }
+};
+
+/// The cell of `row` in column `name` as a number.
+double cell(const std::vector<std::vector<std::string>>& rows, size_t row, const std::string& name) {
+    return std::stod(rows.at(row).at(indexOf(rows[0], name)));
+}
+
+}  // namespace
+
+// The benchmark's actuator (Silva et al. 2020) draws beta1 + 3.3 N(0,1),
+// beta2 + 3.3e3 N(0,1), a3 + 1.3 N(0,1) on every table; the car on 2
+// tables draws each table's three on its own (table 1 first), then its
+// masses and stiffnesses within spread.vehicle_*; the quarter vehicle its
+// three, then its wheel and masses. The expected values come from the
+// documented stream, drawn here by hand; robustness.csv prints 10 digits.
+TEST(Robustness, BenchmarkActuatorChirpDrawsBeta1Beta2A3OnEveryTable) {
+    const std::string dir = tempPath("robust_bm_car"), quarter = tempPath("robust_bm_quarter");
+    std::string err;
+    // The car on the benchmark's (29 kg specimen) actuator trips at once; the draws are still reported.
+    ASSERT_EQ(runVrths("robustness --specimen car --tables 2 --actuator.model benchmark --samples 3 "
+                       "--chirp.duration 0.2 --out " +
+                           dir,
+                       &err),
+              0)
+        << err;
+    const auto near = [](double v, double expected) { EXPECT_NEAR(v, expected, 1e-9 * std::abs(expected)); };
+    auto rows = readRows(dir + "/robustness.csv");
+    ASSERT_EQ(rows.size(), 4u);
+    for (const char* absent : {"bulk_modulus_1", "valve_gain_2", "benchmark_beta1", "benchmark_beta1_3"})
+        EXPECT_EQ(std::find(rows[0].begin(), rows[0].end(), absent), rows[0].end()) << absent;
+    for (long i = 1; i <= 3; ++i) {
+        DrawStream s(1, i);
+        for (int j = 1; j <= 2; ++j) {
+            const std::string t = "_" + std::to_string(j);
+            near(cell(rows, size_t(i), "benchmark_beta1" + t), 425.0 + 3.3 * s.normal());
+            near(cell(rows, size_t(i), "benchmark_beta2" + t), 9.9976e4 + 3.3e3 * s.normal());
+            near(cell(rows, size_t(i), "benchmark_a3" + t), 3.3 + 1.3 * s.normal());
+        }
+        near(cell(rows, size_t(i), "body_mass"), 44000.0 * (1 + 0.1 * s.uniform()));
+        near(cell(rows, size_t(i), "body_pitch_inertia"), 2.7e6 * (1 + 0.1 * s.uniform()));
+    }
+    const nlohmann::json j = readJson(dir + "/robustness.json");
+    EXPECT_EQ(j["normal_sigmas"]["benchmark.beta2"], 3.3e3);
+    EXPECT_FALSE(j["normal_sigmas"].contains("spring.stiffness"));
+
+    ASSERT_EQ(
+        runVrths("robustness --actuator.model benchmark --samples 2 --chirp.duration 0.2 --out " + quarter,
+                 &err),
+        0)
+        << err;
+    rows = readRows(quarter + "/robustness.csv");
+    ASSERT_EQ(rows.size(), 3u);
+    EXPECT_EQ(std::find(rows[0].begin(), rows[0].end(), "bulk_modulus"), rows[0].end());
+    for (long i = 1; i <= 2; ++i) {
+        DrawStream s(1, i);
+        near(cell(rows, size_t(i), "benchmark_beta1"), 425.0 + 3.3 * s.normal());
+        near(cell(rows, size_t(i), "benchmark_beta2"), 9.9976e4 + 3.3e3 * s.normal());
+        near(cell(rows, size_t(i), "benchmark_a3"), 3.3 + 1.3 * s.normal());
+        near(cell(rows, size_t(i), "wheel_mass"), 633.5 * (1 + 0.1 * s.uniform()));
+        near(cell(rows, size_t(i), "mass_bogie"), 514.0 * (1 + 0.1 * s.uniform()));
+    }
+    for (const auto& d : {dir, quarter}) fs::remove_all(d);
+}
+
+// Eq. 13's table spreads (spread.bulk_modulus, platen_mass, leakage,
+// valve_gain) mean nothing on the benchmark's actuator: away from their
+// defaults they are refused, from the command line or a --config file, by
+// robustness (chirp, the car, seismic) and tune --robust, nothing written.
+// The vehicle's spreads apply to the benchmark's actuator too, and a table
+// spread at its default (as a run's config.ini carries it) is accepted.
+TEST(Robustness, TableSpreadsWithTheBenchmarkActuatorAreRefused) {
+    const std::string record = shortElCentroFile(1.0);
+    const std::string seismic = " --case seismic --seismic.record file --seismic.file " + record;
+    const std::string ini = tempPath("robust_bm_spread.ini");
+    {
+        std::ofstream f(ini);
+        f << "actuator.model = benchmark\n[spread]\nvalve_gain = 0.05\n";
+    }
+    const std::vector<std::pair<std::string, std::vector<std::string>>> cases = {
+        {"robustness --actuator.model benchmark --samples 2 --spread.bulk_modulus 0.3",
+         {"spread.bulk_modulus", "'0.3'", "actuator.model = benchmark"}},
+        {"robustness --actuator.model benchmark --specimen car --tables 2 --samples 2 --spread.leakage 0",
+         {"spread.leakage", "'0'", "actuator.model = benchmark"}},
+        {"robustness --samples 2 --spread.platen_mass 0.05" + seismic,
+         {"spread.platen_mass", "'0.05'", "actuator.model = benchmark"}},
+        {"robustness --samples 2 --config " + ini,
+         {"spread.valve_gain", "'0.05'", "actuator.model = benchmark"}},
+        {"tune --controller outer --actuator.model benchmark --robust 2 --budget 5 --chirp.duration 0.2 "
+         "--spread.valve_gain 0.4",
+         {"spread.valve_gain", "'0.4'", "actuator.model = benchmark"}},
+        {"tune --robust 2 --budget 5 --params pi_lead.kp --spread.bulk_modulus 0.1" + seismic,
+         {"spread.bulk_modulus", "'0.1'", "actuator.model = benchmark"}},
+    };
+    for (const auto& [args, words] : cases) {
+        const std::string dir = tempPath("robust_bm_spread");
+        fs::remove_all(dir);
+        std::string err;
+        EXPECT_EQ(runVrths(args + " --out " + dir, &err), 2) << args;
+        for (const std::string& w : words) EXPECT_NE(err.find(w), std::string::npos) << args << ": " << err;
+        EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+        EXPECT_FALSE(fs::exists(dir)) << args;
+    }
+    const std::string ok = tempPath("robust_bm_spread_ok");
+    std::string err;
+    EXPECT_EQ(runVrths("robustness --actuator.model benchmark --samples 1 --chirp.duration 0.2 "
+                       "--spread.vehicle_masses 0.3 --spread.bulk_modulus 0.2 --out " +
+                           ok,
+                       &err),
+              0)
+        << err;
+    fs::remove_all(ok);
+    fs::remove(ini);
     fs::remove(record);
 }

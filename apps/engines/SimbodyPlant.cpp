@@ -31,7 +31,7 @@ SimbodyPlant::SimbodyPlant(const PlantParams& params) : m_matter(m_system), m_fo
         Force::MobilityLinearDamper(m_forces, m_platens[size_t(a.table)], MobilizerUIndex(0), a.damping);
     }
     for (int j = 0; j < T && params.benchmarkActuator(); ++j) {
-        auto* actuator = new BenchmarkActuator(m_forces, m_platens[size_t(j)], params.benchmark);
+        auto* actuator = new BenchmarkActuator(m_forces, m_platens[size_t(j)], params.benchmarkParams(j));
         Force::Custom(m_forces, actuator);
         m_benchmarks.push_back(actuator);
     }

@@ -13,6 +13,7 @@
 #include "controllers/loop/Interrupt.h"
 #include "models/Json.h"
 #include "models/Parameters.h"
+#include "models/SafetyParams.h"
 #include "models/TimeSeries.h"
 #include "render/Figures.h"
 #include "render/RunRecording.h"
@@ -387,6 +388,7 @@ PaperStudyResult runPaperStudy(const Config& cfg, const PaperStudyOptions& optio
         throw ConfigError("specimen", cfg.getString("specimen"),
                           "the paper's study is the quarter vehicle's on one table (the car's: vrths sweep "
                           "--study studies/car.ini)");
+    if (options.tuned) SpreadParams::fromConfig(cfg);  // the robust tunings' spreads (refused ones throw)
     PaperStudyResult result;
     result.dir = dir;
     result.runs = studyRuns();

@@ -51,6 +51,13 @@ constexpr CarDrawn kCarDrawn[] = {
 /// The benchmark's plant uncertainty (Silva et al. 2020): p + sigma N(0, 1), in the order drawn.
 constexpr double kSpringStiffnessSigma = 50e3, kBeta1Sigma = 3.3, kBeta2Sigma = 3.3e3, kA3Sigma = 1.3;
 
+/// robustness.csv's names of a table's drawn parameters, in their order
+/// (the car: each with "_<table>"): Eq. 13's or the benchmark actuator's.
+std::vector<std::string> drawnTableColumns(bool benchmarkActuator) {
+    if (benchmarkActuator) return {"benchmark_beta1", "benchmark_beta2", "benchmark_a3"};
+    return {"bulk_modulus", "platen_mass", "leakage", "valve_gain"};
+}
+
 /// Of the finite values: worst is the largest (byMagnitude: of the largest magnitude, sign kept).
 RobustnessSummary summarize(std::vector<double> v, bool byMagnitude) {
     RobustnessSummary s;
@@ -70,8 +77,12 @@ std::string num(double v) { return std::isfinite(v) ? formatTable(v) : "nan"; }
 
 }  // namespace
 
-// p = p_nominal (1 + s_p U(-1, 1)), each element of a list drawn on its own;
-// the benchmark's parameters p_nominal + sigma_p N(0, 1).
+// One stream per draw: mt19937_64 seeded by seed_seq{seed, sample, 0x0b057},
+// read by one std::uniform_real_distribution(-1, 1) (p = p_nominal (1 +
+// s_p U), each element of a list drawn on its own) and one
+// std::normal_distribution(0, 1) (the benchmark's p_nominal + sigma_p N), in
+// the order below; always the same number of draws in the same order for a
+// given plant layout, whatever the spreads.
 PlantParams perturbedPlant(const PlantParams& nominal, const SpreadParams& s, unsigned long seed,
                            long sample) {
     std::seed_seq seq{seed, (unsigned long)sample, 0x0b057UL};
@@ -86,26 +97,35 @@ PlantParams perturbedPlant(const PlantParams& nominal, const SpreadParams& s, un
         t.leakage = draw(t.leakage, s.leakage);
         t.valveGain = draw(t.valveGain, s.valveGain);
     };
+    // The benchmark's actuator: beta1, beta2, a3 (its a1beta0, a2, gain,
+    // force limit and rod mass are not drawn).
+    const auto drawBenchmark = [&](BenchmarkActuatorParams& b) {
+        normal(b.beta1, kBeta1Sigma);
+        normal(b.beta2, kBeta2Sigma);
+        normal(b.a3, kA3Sigma);
+    };
     PlantParams p = nominal;
-    // Always the same number of draws in the same order, whatever the spreads.
     if (p.isCar()) {
-        // Each table is a machine of its own: its own draw, table 1 first;
+        // Each table is a machine of its own: its own draw (Eq. 13's four
+        // parameters or the benchmark actuator's three), table 1 first;
         // then the car's masses, stiffnesses and dampings (one value each:
         // the model is of a symmetric car; its geometry is not drawn).
-        p.perTable.assign(size_t(p.numTables()), p.table);
-        for (TableParams& t : p.perTable) drawTable(t);
+        if (p.benchmarkActuator()) {
+            p.perTableBenchmark.assign(size_t(p.numTables()), p.benchmark);
+            for (BenchmarkActuatorParams& b : p.perTableBenchmark) drawBenchmark(b);
+        } else {
+            p.perTable.assign(size_t(p.numTables()), p.table);
+            for (TableParams& t : p.perTable) drawTable(t);
+        }
         for (const CarDrawn& k : kCarDrawn) p.car.*k.field = draw(p.car.*k.field, s.*k.spread);
         return p;
     }
     // The benchmark's order: k_e (c_e follows through zeta_e), beta1, beta2, a3.
     if (p.specimen == SpecimenKind::Spring) normal(p.spring.stiffness, kSpringStiffnessSigma);
-    if (p.benchmarkActuator()) {
-        normal(p.benchmark.beta1, kBeta1Sigma);
-        normal(p.benchmark.beta2, kBeta2Sigma);
-        normal(p.benchmark.a3, kA3Sigma);
-    } else {
+    if (p.benchmarkActuator())
+        drawBenchmark(p.benchmark);
+    else
         drawTable(p.table);
-    }
     if (p.specimen == SpecimenKind::Spring) return p;
     p.vehicle.wheelMass = draw(p.vehicle.wheelMass, s.vehicleMasses);
     for (double& m : p.vehicle.masses) m = draw(m, s.vehicleMasses);
@@ -126,16 +146,14 @@ double quantileOfSorted(const std::vector<double>& sorted, double q) {
 std::vector<std::string> robustnessColumns(const RobustnessResult& r) {
     std::vector<std::string> c;
     if (r.carTables > 0) {
-        // The car: each table's draw (bulk_modulus_1 ...), the car's; its worst table's J1-J3.
+        // The car: each table's draw (bulk_modulus_1 ..., or benchmark_beta1_1
+        // ...), the car's; its worst table's J1-J3.
         for (int j = 1; j <= r.carTables; ++j)
-            for (const char* n : {"bulk_modulus_", "platen_mass_", "leakage_", "valve_gain_"})
-                c.push_back(n + std::to_string(j));
+            for (const std::string& n : drawnTableColumns(r.benchmarkActuator))
+                c.push_back(n + "_" + std::to_string(j));
         for (const CarDrawn& k : kCarDrawn) c.push_back(k.name);
     } else {
-        if (r.benchmarkActuator)
-            c = {"benchmark_beta1", "benchmark_beta2", "benchmark_a3"};
-        else
-            c = {"bulk_modulus", "platen_mass", "leakage", "valve_gain"};
+        c = drawnTableColumns(r.benchmarkActuator);
         if (r.spring) {
             c.insert(c.begin(), {"spring_stiffness", "spring_damping"});
         } else {
@@ -159,7 +177,11 @@ std::vector<double> robustnessValues(const RobustnessResult& r, const Robustness
     if (r.carTables > 0) {
         for (int j = 0; j < r.carTables; ++j) {
             const TableParams& t = d.plant.tableParams(j);
-            v.insert(v.end(), {t.bulkModulus, t.platenMass, t.leakage, t.valveGain});
+            const BenchmarkActuatorParams& b = d.plant.benchmarkParams(j);
+            if (r.benchmarkActuator)
+                v.insert(v.end(), {b.beta1, b.beta2, b.a3});
+            else
+                v.insert(v.end(), {t.bulkModulus, t.platenMass, t.leakage, t.valveGain});
         }
         for (const CarDrawn& k : kCarDrawn) v.push_back(d.plant.car.*k.field);
     } else {
@@ -397,7 +419,7 @@ RobustnessResult robustnessOf(const Config& cfg, const Case& nominalCase, bool s
     result.seismic = seismic;
     result.carTables = nominalPlant.isCar() ? nominalPlant.numTables() : 0;
     result.spring = nominalPlant.specimen == SpecimenKind::Spring;
-    result.benchmarkActuator = !nominalPlant.isCar() && nominalPlant.benchmarkActuator();
+    result.benchmarkActuator = nominalPlant.benchmarkActuator();
     if (!nominalPlant.isCar() && !result.spring) result.massNames = nominalPlant.vehicle.massNames();
     if (writing) writeFileAtomically(out.dir + "/robustness.csv", robustnessCsv(result));
 

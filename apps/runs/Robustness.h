@@ -69,7 +69,8 @@ struct RobustnessResult {
 
 /// The numeric columns of the table after sample, status and limit, in
 /// robustness.csv's order: the plant (the table's: bulk_modulus ..
-/// valve_gain, or benchmark_beta1, benchmark_beta2, benchmark_a3; the
+/// valve_gain, or benchmark_beta1, benchmark_beta2, benchmark_a3, the car's
+/// each with "_<table>" then its car.* parameters; the
 /// specimen's: wheel_mass ... damping_<mass>, or spring_stiffness,
 /// spring_damping), then J1_delay_ms, J2_nrms_percent, J3_peak_percent and,
 /// for vbi, the wheel-set errors; for the seismic case J1 ... J9 instead.
@@ -77,10 +78,12 @@ std::vector<std::string> robustnessColumns(const RobustnessResult& r);
 /// A draw's values of robustnessColumns(r), in that order.
 std::vector<double> robustnessValues(const RobustnessResult& r, const RobustnessDraw& draw);
 
-/// Draw `sample` (>= 1) of the perturbed plants around `nominal` (the law in
-/// Robustness.cpp: Eq. 13's table and the vehicle uniform within the
-/// spreads, the benchmark's actuator and spring normal as the benchmark
-/// draws them); depends only on seed and sample.
+/// Draw `sample` (>= 1) of the perturbed plants around `nominal` (the law
+/// and the order of the draws in Robustness.cpp and docs/SWEEPS.md: Eq. 13's
+/// table and the vehicle uniform within the spreads, the benchmark's
+/// actuator and spring normal as the benchmark draws them; the car's tables
+/// each on its own, in PlantParams::perTable or perTableBenchmark); depends
+/// only on seed and sample.
 PlantParams perturbedPlant(const PlantParams& nominal, const SpreadParams& spreads, unsigned long seed,
                            long sample);
 

@@ -698,6 +698,7 @@ TuneResult runTune(const Config& cfg, const std::set<std::string>& given, const 
     const Case nominal = o.seismic ? seismicCase(cfg) : Case(o.runCase, cfg, o.runCase == CaseCommand::Vbi);
     const ControllerInfo& info = tunableController(nominal);
     checkSearchOptions(o);
+    if (o.robust > 0) SpreadParams::fromConfig(nominal.config());  // the draws' spreads (refused ones throw)
     const std::string objective = objectiveName(o, o.runCase);
     // The seismic case's J1 .. J9 are the benchmark's criteria of its metrics.json.
     const bool criterion = o.seismic && objective.size() == 2 && objective[0] == 'J' && objective[1] >= '1' &&
@@ -787,6 +788,7 @@ TunedComparison compareTuned(const Config& cfg, CaseCommand runCase,
                              const std::string& dir, const std::function<void(const std::string&)>& progress,
                              const TuneProgress& evaluations) {
     parseInteger("held-out", std::to_string(heldOut), 1, kMaxHeldOutPlants);
+    SpreadParams::fromConfig(cfg);  // the robust tunings' and held-out draws' spreads (refused ones throw)
     const auto t0 = std::chrono::steady_clock::now();
     TunedComparison cmp;
     cmp.runCase = runCase;
