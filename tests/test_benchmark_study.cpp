@@ -19,8 +19,10 @@
 #include "apps/identify/Identification.h"
 #include "apps/identify/Recording.h"
 #include "apps/runs/Excitation.h"
+#include "apps/runs/Seismic.h"
 #include "apps/runs/Study.h"
 #include "apps/runs/Sweep.h"
+#include "apps/runs/Tune.h"
 #include "bridge/SeismicData.h"
 #include "controllers/Controller.h"
 #include "models/Json.h"
@@ -127,8 +129,8 @@ TEST(BenchmarkStudy, IdentifiedBenchmarkTableIsThePublishedTransferFunctionWithi
 
 TEST(BenchmarkStudy, StudyFileExpandsToTheIssuesCells) {
     const Study s = parseStudy(benchmarkStudyText(), "studies/benchmark.ini");
-    EXPECT_TRUE(s.seismic);
-    EXPECT_STREQ(s.commandText(), "seismic");
+    EXPECT_EQ(s.command, CaseCommand::Seismic);
+    EXPECT_STREQ(commandName(s.command), "seismic");
     // 2 actuator models x 3 records x 4 partitions x 4 controllers, the first axis slowest.
     ASSERT_EQ(s.cases.size(), 2u * 3u * 4u * 4u);
     EXPECT_EQ(s.cases.front(), (std::vector<std::string>{"benchmark", "el-centro", "1", "pi-lead"}));
@@ -232,4 +234,138 @@ TEST(BenchmarkStudy, ATableControllerCannotReadTheSpringNorTheFrame) {
             }
         }
     }
+}
+
+namespace {
+
+/// The first `seconds` of El Centro as a record file (seismic.record = file).
+std::string shortRecord(const std::string& name, double seconds) {
+    const std::string record = tempPath(name);
+    const GroundMotion g = benchmarkRecord("el-centro");
+    std::ofstream f(record);
+    f.precision(17);
+    f << "t,a_g\n";
+    for (size_t i = 0; i < g.t.size() && g.t[i] <= seconds; ++i) f << g.t[i] << "," << g.a[i] << "\n";
+    return record;
+}
+
+}  // namespace
+
+TEST(BenchmarkStudy, TheSeismicCaseIsACaseCommandOfTheRunApi) {
+    EXPECT_EQ(caseCommandOf("seismic", "case"), CaseCommand::Seismic);
+    EXPECT_STREQ(commandName(CaseCommand::Seismic), "seismic");
+    try {
+        caseCommandOf("quake", "case");
+        ADD_FAILURE() << "accepted quake";
+    } catch (const ConfigError& e) {
+        EXPECT_NE(std::string(e.what()).find("expected chirp, vbi or seismic"), std::string::npos)
+            << e.what();
+    }
+    const std::string record = shortRecord("seismic_case_record.csv", 1.0);
+    Config cfg = withSeismicDefaults(configOf({{"engine", "reference"},
+                                               {"seismic.record", "file"},
+                                               {"seismic.file", record},
+                                               {"seismic.partition", "2"}}),
+                                     {"engine", "seismic.record", "seismic.file", "seismic.partition"});
+    // Its keys are checked by the case, as `vrths seismic` checks them.
+    Config bad = cfg;
+    bad.set("seismic.actuator", "plant");
+    bad.set("specimen", "quarter");
+    EXPECT_THROW(Case(CaseCommand::Seismic, bad), ConfigError);
+    const Case c(CaseCommand::Seismic, cfg);
+    ASSERT_TRUE(c.hasLoop());
+    EXPECT_EQ(c.command(), CaseCommand::Seismic);
+    EXPECT_EQ(c.controllerName(), "pi-lead");
+    const RunResult r = c.run();
+    ASSERT_EQ(r.status, RunStatus::Ok) << r.message;
+    EXPECT_EQ(r.command, "seismic");
+    EXPECT_EQ(r.metrics.json()["command"], "seismic");
+    EXPECT_EQ(r.series().rows(),
+              size_t(std::lround(r.metrics.json()["simulated_time_s"].get<double>() * 4096)) + 1);
+    // The same as the loop's run through runSeismicLoop, and on its own plant through runOn.
+    const SeismicLoopRun loop = runSeismicLoop(cfg, RunOutput{});
+    const RunResult on = c.runOn(c.plant());
+    for (size_t j = 0; j < 9; ++j) {
+        EXPECT_EQ(benchmarkOf(r.metrics)[j], loop.J[j]) << j;
+        EXPECT_EQ(benchmarkOf(on.metrics)[j], loop.J[j]) << j;
+    }
+    // A stiffer spring: the substructure is built from the simulated k_e (KN = K - KE).
+    PlantParams stiffer = c.plant();
+    stiffer.spring.stiffness *= 1.5;
+    EXPECT_NE(benchmarkOf(c.runOn(stiffer).metrics)[1], loop.J[1]);
+    // The ideal actuator: a case without a loop, run by the same call.
+    cfg.set("seismic.actuator", "ideal");
+    const Case ideal(CaseCommand::Seismic, cfg);
+    EXPECT_FALSE(ideal.hasLoop());
+    const RunResult i = ideal.run();
+    EXPECT_EQ(i.status, RunStatus::Ok);
+    EXPECT_EQ(i.metrics.json()["seismic"]["actuator"], "ideal");
+    EXPECT_THROW(ideal.runOn(c.plant()), ConfigError);
+}
+
+TEST(BenchmarkStudy, ASeismicSweepCellGetsVrthsSeismicDefaultsUnderWhatItSets) {
+    const Study s =
+        parseStudy("[axes]\nseismic.record = kobe,el-centro\n[sweep]\ncommand = seismic\n", "s.ini");
+    const Config cell = Sweep(s, Config(), SweepOutput{}).caseConfig(0);
+    EXPECT_EQ(cell.getReal("control.rate_hz"), 4096.0);
+    EXPECT_EQ(cell.getString("controller"), "pi-lead");
+    EXPECT_EQ(cell.getString("actuator.model"), "benchmark");
+    EXPECT_EQ(cell.getString("specimen"), "spring");
+    EXPECT_NEAR(cell.getReal("sensors.force_rms"), std::sqrt(1.16e-3 * 4096), 1e-9);
+    EXPECT_NEAR(cell.getReal("sensors.displacement_rms"), std::sqrt(6.25e-14 * 4096), 1e-15);
+    EXPECT_EQ(cell.getString("seismic.record"), "kobe");
+    // What the study and the sweep's base set win; the noise follows the rate given.
+    const Study given = parseStudy(
+        "[base]\ncontrol.rate_hz = 2048\n[axes]\ncontroller = outer\n[sweep]\ncommand = seismic\n", "g.ini");
+    Config base;
+    base.set("actuator.model", "eq13");
+    const Config mine = Sweep(given, base, SweepOutput{}).caseConfig(0);
+    EXPECT_EQ(mine.getReal("control.rate_hz"), 2048.0);
+    EXPECT_EQ(mine.getString("controller"), "outer");
+    EXPECT_EQ(mine.getString("actuator.model"), "eq13");
+    EXPECT_EQ(mine.getString("specimen"), "spring");
+    EXPECT_NEAR(mine.getReal("sensors.force_rms"), std::sqrt(1.16e-3 * 2048), 1e-9);
+    // Other commands keep the keys' own defaults.
+    const Study chirp = parseStudy("[axes]\ncontroller = drc\n[sweep]\ncommand = chirp\n", "c.ini");
+    EXPECT_EQ(Sweep(chirp, Config(), SweepOutput{}).caseConfig(0).getString("specimen"), "quarter");
+}
+
+TEST(BenchmarkStudy, TuneTracesTheSeismicCasesFront) {
+    const std::string record = shortRecord("seismic_pareto_record.csv", 0.5);
+    const std::string dir = tempPath("seismic_pareto");
+    std::string err;
+    ASSERT_EQ(runVrths("tune --case seismic --record file --seismic.file " + record +
+                           " --pareto 2 --budget 5 --held-out 1 --workers 1 --out " + dir,
+                       &err),
+              0)
+        << err;
+    const auto p = readJsonFile(dir + "/pareto.json");
+    EXPECT_EQ(p["case"], "seismic");
+    EXPECT_EQ(p["objective"], "J2");
+    EXPECT_EQ(p["metric"], "benchmark.J2");
+    // Each tuning's best is the seismic case's (tune.json of the unconstrained point).
+    const auto t = readJsonFile(dir + "/pi-lead_0/tune.json");
+    EXPECT_EQ(t["case"], "seismic");
+    EXPECT_EQ(t["metric"], "benchmark.J2");
+}
+
+TEST(BenchmarkStudy, CompareTunedTakesTheSeismicCase) {
+    // What `vrths study --tuned` runs per case, here for the seismic one.
+    const std::string record = shortRecord("seismic_tuned_record.csv", 0.5);
+    const Config cfg = withSeismicDefaults(
+        configOf({{"engine", "reference"}, {"seismic.record", "file"}, {"seismic.file", record}}),
+        {"engine", "seismic.record", "seismic.file"});
+    TuneOptions o;
+    o.budget = 5;
+    o.robust = 1;
+    o.workers = 1;
+    const TunedComparison c = compareTuned(cfg, CaseCommand::Seismic, {"pi-lead"}, o, 1);
+    EXPECT_EQ(c.metric, "benchmark.J2");
+    ASSERT_EQ(c.tunings.size(), 2u);
+    EXPECT_EQ(c.tunings[0].runCase, CaseCommand::Seismic);
+    ASSERT_GE(c.rows.size(), 2u);
+    EXPECT_EQ(c.rows[0].settings, "paper");
+    // The paper row's nominal is the seismic run's J2.
+    const RunResult r = Case(CaseCommand::Seismic, cfg).run();
+    EXPECT_EQ(c.rows[0].nominal, benchmarkOf(r.metrics)[1]);
 }

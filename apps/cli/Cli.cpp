@@ -427,7 +427,7 @@ void checkUnreadKeys(CommandLine& cl) {
 /// with --case seismic only: given on the command line otherwise they
 /// would change nothing, and are refused.
 void refuseSeismicKeysOffTheSeismicCase(const CommandLine& cl) {
-    if (cl.seismicCase || (cl.command != "robustness" && cl.command != "tune")) return;
+    if (cl.caseKind == CaseCommand::Seismic || (cl.command != "robustness" && cl.command != "tune")) return;
     for (const std::string& key : cl.commandLineKeys)
         if (key.rfind("seismic.", 0) == 0)
             throw ConfigError(
@@ -548,13 +548,7 @@ CommandLine parseCommandLine(const std::vector<std::string>& args) {
     if (vm.count("starts")) cl.starts = int(countOption(vm, "starts", kMaxTuneStarts));
     if (vm.count("optimizer")) cl.optimizer = vm["optimizer"].as<std::string>();
     if (vm.count("repeat")) cl.repeat = int(countOption(vm, "repeat", kMaxBenchRepeat));
-    if (vm.count("case")) {
-        const std::string name = vm["case"].as<std::string>();
-        cl.seismicCase = name == "seismic";
-        if (!cl.seismicCase && name != "chirp" && name != "vbi")
-            throw ConfigError("case", name, "expected chirp, vbi or seismic");
-        if (!cl.seismicCase) cl.caseKind = caseCommandOf(name, "case");
-    }
+    if (vm.count("case")) cl.caseKind = caseCommandOf(vm["case"].as<std::string>(), "case");
     if (vm.count("config")) {
         cl.configFile = vm["config"].as<std::string>();
         applyConfigFile(cl.configFile, cl.config, &cl.givenKeys);
@@ -575,7 +569,7 @@ CommandLine parseCommandLine(const std::vector<std::string>& args) {
     // After the values' own checks: a bad value is named as such first.
     if (!cl.help && !cl.version) refuseOptionsOfOtherCommands(*spec, vm);
     if (spec->defaults) cl.config = spec->defaults(cl.config, cl.givenKeys);
-    if (cl.seismicCase) cl.config = withSeismicDefaults(cl.config, cl.givenKeys);
+    cl.config = withCaseDefaults(cl.caseKind, cl.config, cl.givenKeys);
     if (!cl.help && !cl.version) refuseSeismicKeysOffTheSeismicCase(cl);
     if (!cl.help && !cl.version) checkUnreadKeys(cl);
     return cl;

@@ -37,8 +37,7 @@ struct CommandLine {
     bool isolate = false;                       ///< sweep --isolate: each case in a child process
     long samples = kRobustnessSamples;          ///< robustness --samples N
     int repeat = kBenchRepeat;                  ///< bench --repeat N
-    CaseCommand caseKind = CaseCommand::Chirp;  ///< robustness, tune: --case chirp|vbi
-    bool seismicCase = false;                   ///< robustness, tune: --case seismic (caseKind chirp)
+    CaseCommand caseKind = CaseCommand::Chirp;  ///< robustness, tune: --case chirp|vbi|seismic
     std::string objective;                      ///< tune --objective KEY ("" = the case's default)
     std::vector<std::string> params;            ///< tune --params k1,k2 (empty = every tunable)
     std::vector<TuneConstraint> constraints;    ///< tune --constraint NAME<=X (repeatable)

@@ -177,26 +177,26 @@ ExitStatus runVbiCommand(const CommandLine& cl) {
 ExitStatus runRobustnessCommand(const CommandLine& cl) {
     const Config& cfg = cl.config;  // on the reference engine unless given (the command table's defaults)
     const CaseCommand runCase = cl.caseKind;
-    const std::string caseName = cl.seismicCase ? "seismic" : commandName(runCase);
+    const std::string caseName = commandName(runCase);
     RunOutput out;
     out.dir = outputDir(cl);
     out.configHeader = "# vrths robustness --samples " + std::to_string(cl.samples) + " --case " + caseName +
                        "\n" + pluginHeader(cl);
     Progress progress;
     const auto step = [&progress](long i, long n) { progress.step("robustness", i, n, "perturbed plants"); };
-    const RobustnessResult r = cl.seismicCase ? runSeismicRobustness(cfg, cl.samples, out, step)
-                                              : runRobustness(cfg, runCase, cl.samples, out, step);
+    const RobustnessResult r = runRobustness(cfg, runCase, cl.samples, out, step);
     progress.finish();
     for (const auto& w : r.warnings) warn(w);
     const SpreadParams& spreads = r.spreads;
-    const std::string what = r.seismic ? "seismic " + cfg.getString("seismic.record") + ", partition " +
-                                             cfg.getString("seismic.partition") + ", actuator.model " +
-                                             cfg.getString("actuator.model")
+    const bool seismic = runCase == CaseCommand::Seismic;
+    const std::string what = seismic ? "seismic " + cfg.getString("seismic.record") + ", partition " +
+                                           cfg.getString("seismic.partition") + ", actuator.model " +
+                                           cfg.getString("actuator.model")
                              : runCase == CaseCommand::Vbi ? "vehicle-bridge vs standard model"
                                                            : "chirp";
     std::printf("robustness: %s, %s (specimen %s), %ld perturbed plants, %s engine, run.seed %lu\n",
                 r.controller.c_str(), what.c_str(),
-                r.seismic    ? cfg.getString("specimen").c_str()
+                seismic      ? cfg.getString("specimen").c_str()
                 : r.specimen ? "on"
                              : "off",
                 r.draws, r.engine.c_str(), r.seed);
@@ -271,10 +271,6 @@ ExitStatus runTuneCommand(const CommandLine& cl) {
     const std::set<std::string>& given = cl.givenKeys;
     TuneOptions o;
     o.runCase = cl.caseKind;
-    o.seismic = cl.seismicCase;
-    if (o.seismic && cl.pareto > 0)
-        throw ConfigError("pareto", std::to_string(cl.pareto),
-                          "traces fronts of the chirp and vbi cases only (--case seismic)");
     o.objective = cl.objective;
     o.params = cl.params;
     o.budget = cl.budget > 0 ? cl.budget : kTuneBudget;
@@ -298,8 +294,7 @@ ExitStatus runTuneCommand(const CommandLine& cl) {
     writeTuneConvergence(r, out.dir);
 
     std::printf("tune %s, %s case, %s engine: objective %s%s, %zu evaluations (%s), %.1f s wall\n",
-                r.controller.c_str(), r.seismic ? "seismic" : commandName(r.runCase), r.engine.c_str(),
-                r.objective.c_str(),
+                r.controller.c_str(), commandName(r.runCase), r.engine.c_str(), r.objective.c_str(),
                 r.robust > 0 ? (" (p95 over " + std::to_string(r.robust) + " perturbed plants)").c_str() : "",
                 r.evaluations.size(), r.optimizer.c_str(), r.wallSeconds);
     const TuneEvaluation* best = r.best >= 0 ? &r.evaluations[size_t(r.best)] : nullptr;

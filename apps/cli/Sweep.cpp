@@ -120,7 +120,7 @@ private:
     /// case (defaults, --config FILE, [base], the axis values).
     std::vector<std::string> args(size_t c) const {
         const Study& s = m_sweep.study();
-        std::vector<std::string> a{m_exe, s.commandText()};
+        std::vector<std::string> a{m_exe, commandName(s.command)};
         for (const auto& p : m_cl.plugins) a.insert(a.end(), {"--plugin", p});
         if (!m_cl.configFile.empty()) a.insert(a.end(), {"--config", m_cl.configFile});
         for (const auto& [k, v] : s.base)  // sweep.* is the sweep's, not the case's (a run refuses it)
@@ -428,7 +428,7 @@ ExitStatus sweepCommand(const CommandLine& cl, int argc, char** argv) {
         const size_t already = sweep.numCases() - pending.size();
         std::fprintf(
             stderr, "sweep: %zu cases of vrths %s, %zu finished before, %zu to run on %s\n", sweep.numCases(),
-            sweep.study().commandText(), already, pending.size(),
+            commandName(sweep.study().command), already, pending.size(),
             (mpi ? std::to_string(ranks - 1) + " MPI worker rank(s) x " + std::to_string(workers) +
                        (cl.isolate ? " isolated worker(s)" : " worker thread(s)")
                  : std::to_string(workers) + (cl.isolate ? " local isolated worker(s)" : " local worker(s)"))

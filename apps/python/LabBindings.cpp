@@ -8,6 +8,7 @@
 #include "apps/reports/TuneFigure.h"
 #include "apps/runs/Excitation.h"
 #include "apps/runs/RunDefaults.h"
+#include "apps/runs/Seismic.h"
 #include "apps/runs/Tune.h"
 #include "models/Files.h"
 
@@ -197,9 +198,10 @@ py::dict tune(py::object config, py::object out, const std::string& caseName, co
               py::object workers, py::object constraint, py::object penalty, int pareto, long heldOut,
               double margin, py::kwargs kw) {
     ConfigValues c = makeConfig(config, kw);
-    const Config cfg = withReferenceEngineByDefault(c.cfg, c.given);  // as the CLI
     TuneOptions o;
     o.runCase = caseCommandOf(caseName, "case");
+    const Config cfg =
+        withCaseDefaults(o.runCase, withReferenceEngineByDefault(c.cfg, c.given), c.given);  // as the CLI
     o.objective = objective;
     if (!params.is_none()) {
         if (py::isinstance<py::str>(params)) params = py::make_tuple(params);

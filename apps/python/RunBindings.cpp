@@ -56,23 +56,17 @@ Result seismic(py::object config, py::object out, py::object record, py::object 
     if (!controller.is_none() && !py::isinstance<py::str>(controller))
         throw py::type_error("vrths.seismic: controller must be a registered name (vrths.controllers())");
     takeController(c, controller);
-    const Config cfg = withSeismicDefaults(c.cfg, c.given);  // as the CLI
-    const SeismicParams params = seismicParamsOf(cfg);
+    const Config cfg = withCaseDefaults(CaseCommand::Seismic, c.cfg, c.given);  // as the CLI
+    const Case k(CaseCommand::Seismic, cfg);
     RunOutput output;
     if (!out.is_none()) output.dir = py::str(out);
-    if (params.actuator == "ideal") {
-        SeismicRunOptions options;
-        options.rateHz = cfg.getReal("control.rate_hz");
+    if (!k.hasLoop()) {  // no progress to poll at: polled beside it
         std::optional<RunResult> r;
-        runPolled(
-            [&] { r = idealSeismicResult(runIdealSeismic(params, options), params, options, cfg, output); });
+        runPolled([&] { r = k.run(output); });
         return Result(std::move(*r));
     }
     output.configHeader = "# vrths seismic\n";  // the CLI's config.ini
-    RunResult r = runCasePolled(
-        [&](const ProgressCallback& progress) { return runSeismicLoop(cfg, output, progress).result; });
-    r.command = "seismic";  // the loop's case is a chirp case's (metrics.json says seismic)
-    return Result(std::move(r));
+    return Result(runCasePolled([&](const ProgressCallback& progress) { return k.run(output, progress); }));
 }
 
 py::object design(py::object config, py::object controller, py::kwargs kw) {
@@ -111,6 +105,7 @@ py::dict robustness(py::object config, py::object out, long samples, const std::
     ConfigValues c = makeConfig(config, kw);
     c.cfg = withReferenceEngineByDefault(c.cfg, c.given);  // as the CLI
     const CaseCommand runCase = caseCommandOf(caseName, "case");
+    c.cfg = withCaseDefaults(runCase, c.cfg, c.given);
     RunOutput output;
     if (!out.is_none()) {
         output.dir = py::str(out);

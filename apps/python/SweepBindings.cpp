@@ -84,7 +84,7 @@ py::list sweep(py::object base, py::dict axes, py::object workers, py::object ou
     for (size_t c = 0; c < results.size(); ++c) {
         if (!results[c]) {  // a stop request kept it from starting
             results[c].emplace();
-            results[c]->command = s.commandText();
+            results[c]->command = commandName(s.command);
             results[c]->status = RunStatus::Interrupted;
             results[c]->message = "not run: interrupted";
         }

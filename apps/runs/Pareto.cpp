@@ -49,7 +49,7 @@ ParetoResult traceFronts(const Config& cfg, const std::vector<std::string>& cont
     ParetoResult res;
     res.runCase = o.runCase;
     res.objective = objectiveName(o, o.runCase);
-    res.metric = objectiveMetric(res.objective);
+    res.metric = objectiveMetric(res.objective, o.runCase);
     res.heldOut = heldOut;
     res.budget = o.budget;
     res.phaseMarginBound = phaseMarginBound;

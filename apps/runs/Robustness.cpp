@@ -144,7 +144,7 @@ std::vector<std::string> robustnessColumns(const RobustnessResult& r) {
     }
     for (const char* what : {"mass_", "stiffness_", "damping_"})
         for (const auto& n : r.massNames) c.push_back(what + n);
-    if (r.seismic) {
+    if (r.runCase == CaseCommand::Seismic) {
         for (int j = 1; j <= 9; ++j) c.push_back("J" + std::to_string(j));
         return c;
     }
@@ -177,7 +177,7 @@ std::vector<double> robustnessValues(const RobustnessResult& r, const Robustness
                 v.insert(v.end(), list->begin(), list->end());
         }
     }
-    if (r.seismic) {
+    if (r.runCase == CaseCommand::Seismic) {
         v.insert(v.end(), d.benchmark.begin(), d.benchmark.end());
         return v;
     }
@@ -255,11 +255,10 @@ RobustnessDraw seismicDraw(const Case& nominalCase, long sample, const PlantPara
     RobustnessDraw o;
     o.sample = sample;
     o.plant = plant;
-    const SeismicLoopRun s = runSeismicCase(nominalCase, &plant);
-    const RunResult& r = s.result;
+    const RunResult r = nominalCase.runOn(plant);
     o.status = r.status == RunStatus::Interrupted ? r.status : r.run.stats.status;
     o.limit = r.run.stop ? r.run.stop->reason : "";
-    if (o.status == RunStatus::Ok) o.benchmark = s.J;
+    if (o.status == RunStatus::Ok) o.benchmark = benchmarkOf(r.metrics);
     return o;
 }
 
@@ -273,8 +272,7 @@ constexpr const char* kCriteriaLabels[] = {
 /// The reported rows: each error's nominal value and its distribution over
 /// the draws that ran to the end.
 std::vector<RobustnessRow> robustnessRows(const RobustnessDraw& nominal,
-                                          const std::vector<RobustnessDraw>& draws, bool vbiCase,
-                                          bool seismic) {
+                                          const std::vector<RobustnessDraw>& draws, CaseCommand runCase) {
     using Draw = const RobustnessDraw&;
     const auto summary = [&](const std::function<double(Draw)>& get, bool byMagnitude) {
         std::vector<double> v;
@@ -285,7 +283,7 @@ std::vector<RobustnessRow> robustnessRows(const RobustnessDraw& nominal,
     const auto row = [&](const char* key, const char* label, bool byMagnitude, double (*get)(Draw)) {
         return RobustnessRow{key, label, get(nominal), summary(get, byMagnitude)};
     };
-    if (seismic) {
+    if (runCase == CaseCommand::Seismic) {
         std::vector<RobustnessRow> rows;
         for (size_t j = 0; j < 9; ++j) {
             const auto get = [j](Draw d) { return d.benchmark[j]; };
@@ -297,7 +295,7 @@ std::vector<RobustnessRow> robustnessRows(const RobustnessDraw& nominal,
         row("J1_delay_ms", "J1 delay [ms]", true, [](Draw d) { return d.errors.J1; }),
         row("J2_nrms_percent", "J2 NRMS error [%]", false, [](Draw d) { return d.errors.J2; }),
         row("J3_peak_percent", "J3 peak error [%]", false, [](Draw d) { return d.errors.J3; })};
-    if (vbiCase) {
+    if (runCase == CaseCommand::Vbi) {
         rows.push_back(row("wheelset_nrms_error_percent", "wheel set NRMS [%]", false,
                            [](Draw d) { return d.wheelNrms; }));
         rows.push_back(row("wheelset_peak_error_percent", "wheel set peak [%]", false,
@@ -317,9 +315,9 @@ JsonObject robustnessJson(const Config& cfg, const Case& nominalCase, const Robu
         m.set("interrupted", s);
     }
     m.set("controller", nominalCase.controllerName())
-        .set("case", result.seismic ? "seismic" : commandName(result.runCase))
+        .set("case", commandName(result.runCase))
         .set("engine", nominalCase.engine().engine);
-    if (result.seismic) {
+    if (result.runCase == CaseCommand::Seismic) {
         const SeismicParams p = SeismicParams::fromConfig(cfg);
         JsonObject c;
         c.set("record", p.record).set("partition", p.partition).set("intensity", p.intensity);
@@ -363,9 +361,8 @@ using DrawRunner = std::function<RobustnessDraw(long sample, const PlantParams& 
 
 /// The study of a validated nominal case: its plant, then the draws, each
 /// run by runOne; the outputs written when out.dir is set.
-RobustnessResult robustnessOf(const Config& cfg, const Case& nominalCase, bool seismic, long samples,
-                              const RunOutput& out, const std::function<void(long, long)>& progress,
-                              const DrawRunner& runOne) {
+RobustnessResult robustnessOf(const Config& cfg, const Case& nominalCase, long samples, const RunOutput& out,
+                              const std::function<void(long, long)>& progress, const DrawRunner& runOne) {
     const SpreadParams spreads = SpreadParams::fromConfig(cfg);
     const unsigned long seed = (unsigned long)cfg.getInt("run.seed");
     const PlantParams& nominalPlant = nominalCase.plant();
@@ -394,7 +391,6 @@ RobustnessResult robustnessOf(const Config& cfg, const Case& nominalCase, bool s
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     // 2. robustness.csv: one row per draw.
     result.runCase = nominalCase.command();
-    result.seismic = seismic;
     result.carTables = nominalPlant.isCar() ? nominalPlant.numTables() : 0;
     result.spring = nominalPlant.specimen == SpecimenKind::Spring;
     result.benchmarkActuator = !nominalPlant.isCar() && nominalPlant.benchmarkActuator();
@@ -414,7 +410,7 @@ RobustnessResult robustnessOf(const Config& cfg, const Case& nominalCase, bool s
     result.seed = seed;
     result.spreads = spreads;
     result.draws = long(draws.size());
-    result.rows = robustnessRows(nominal, draws, result.runCase == CaseCommand::Vbi, seismic);
+    result.rows = robustnessRows(nominal, draws, result.runCase);
     result.wallSeconds = wall;
     result.summary = robustnessJson(cfg, nominalCase, result, nominal, samples);
     if (writing) result.summary.write(out.dir + "/robustness.json");
@@ -429,22 +425,19 @@ RobustnessResult runRobustness(const Config& cfg, CaseCommand runCase, long samp
     const bool vbiCase = runCase == CaseCommand::Vbi;
     parseInteger("samples", std::to_string(samples), 1, kMaxRobustnessSamples);
     const Case nominalCase(runCase, cfg, vbiCase);  // the nominal design; a table controller
+    requireSeismicLoop(nominalCase);
     if (nominalCase.vbiModel() != VbiModel::Rths)
         throw ConfigError(
             "controller", nominalCase.controllerName(),
             "the standard model is a vehicle-bridge coupling (vrths vbi), not a table controller");
+    if (runCase == CaseCommand::Seismic)
+        return robustnessOf(cfg, nominalCase, samples, out, progress, [&](long i, const PlantParams& plant) {
+            return seismicDraw(nominalCase, i, plant);
+        });
     const double Ts = nominalCase.engine().samplePeriod(), maxLag = cfg.getReal("metrics.max_lag");
-    return robustnessOf(
-        cfg, nominalCase, false, samples, out, progress,
-        [&](long i, const PlantParams& plant) { return runDraw(nominalCase, i, plant, Ts, maxLag); });
-}
-
-RobustnessResult runSeismicRobustness(const Config& cfg, long samples, const RunOutput& out,
-                                      const std::function<void(long, long)>& progress) {
-    parseInteger("samples", std::to_string(samples), 1, kMaxRobustnessSamples);
-    const Case nominalCase = seismicCase(cfg);  // validates every key
-    return robustnessOf(cfg, nominalCase, true, samples, out, progress,
-                        [&](long i, const PlantParams& plant) { return seismicDraw(nominalCase, i, plant); });
+    return robustnessOf(cfg, nominalCase, samples, out, progress, [&](long i, const PlantParams& plant) {
+        return runDraw(nominalCase, i, plant, Ts, maxLag);
+    });
 }
 
 }  // namespace vrths

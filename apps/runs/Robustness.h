@@ -44,9 +44,8 @@ struct RobustnessDraw {
 };
 
 struct RobustnessResult {
-    RunStatus status = RunStatus::Ok;  ///< Ok or Interrupted
-    CaseCommand runCase = CaseCommand::Chirp;
-    bool seismic = false;  ///< the seismic case (runSeismicRobustness; runCase chirp beneath it)
+    RunStatus status = RunStatus::Ok;          ///< Ok or Interrupted
+    CaseCommand runCase = CaseCommand::Chirp;  ///< chirp, vbi or seismic
     std::string controller, engine;
     bool specimen = true;
     unsigned long seed = 1;
@@ -91,15 +90,12 @@ double quantileOfSorted(const std::vector<double>& sorted, double q);
 
 /// Runs the nominal plant and `samples` (1..kMaxRobustnessSamples,
 /// RunDefaults.h) perturbed plants of the case `runCase` configured by cfg
-/// (the engine as configured). progress(i, n) after each draw. Throws
-/// ConfigError on bad input before writing anything.
+/// (the engine as configured; the seismic case's cfg as `vrths seismic`
+/// reads it, each draw the whole loop on its plant, its J1-J9).
+/// progress(i, n) after each draw. Throws ConfigError on bad input before
+/// writing anything.
 RobustnessResult runRobustness(const Config& cfg, CaseCommand runCase, long samples,
                                const RunOutput& out = {},
                                const std::function<void(long, long)>& progress = {});
-
-/// The same for the seismic case (apps/runs/Seismic.h, cfg as `vrths
-/// seismic` reads it): each draw the whole loop on its plant, its J1-J9.
-RobustnessResult runSeismicRobustness(const Config& cfg, long samples, const RunOutput& out = {},
-                                      const std::function<void(long, long)>& progress = {});
 
 }  // namespace vrths

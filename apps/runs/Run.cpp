@@ -47,12 +47,22 @@ const std::vector<StandardModelInfo>& standardModels() {
     return models;
 }
 
-const char* commandName(CaseCommand command) { return command == CaseCommand::Chirp ? "chirp" : "vbi"; }
+const char* commandName(CaseCommand command) {
+    switch (command) {
+        case CaseCommand::Chirp:
+            return "chirp";
+        case CaseCommand::Vbi:
+            return "vbi";
+        case CaseCommand::Seismic:
+            return "seismic";
+    }
+    return "chirp";
+}
 
 CaseCommand caseCommandOf(const std::string& name, const std::string& key, const std::string& where) {
-    if (name == "chirp") return CaseCommand::Chirp;
-    if (name == "vbi") return CaseCommand::Vbi;
-    throw ConfigError(key, name, "expected chirp or vbi" + where);
+    for (const CaseCommand c : {CaseCommand::Chirp, CaseCommand::Vbi, CaseCommand::Seismic})
+        if (name == commandName(c)) return c;
+    throw ConfigError(key, name, "expected chirp, vbi or seismic" + where);
 }
 
 VbiModel vbiModelOf(const std::string& controllerName) {
@@ -302,6 +312,10 @@ std::pair<double, double> trackRangeOf(const VbiParams& vbi, const TrackIrregula
 
 Case::Case(CaseCommand command, const Config& cfg, bool compareStandard)
     : m_command(command), m_cfg(std::make_shared<const Config>(cfg)) {
+    if (command == CaseCommand::Seismic) {
+        initSeismic(cfg);
+        return;
+    }
     const Config& c = *m_cfg;
     m_plant = PlantParams::fromConfig(c);
     m_sensors = SensorParams::fromConfig(c);
@@ -891,6 +905,7 @@ struct CaseExecution {
 };
 
 RunResult Case::run(const RunOutput& out, const ProgressCallback& progress, const RunHooks& hooks) const {
+    if (m_command == CaseCommand::Seismic) return runSeismic(nullptr, out, progress, hooks);
     if (hooks.controller && m_model != VbiModel::Rths)
         throw ConfigError("controller", m_controllerName,
                           "the standard models have no table controller to replace");
@@ -919,6 +934,7 @@ RunResult Case::run(const RunOutput& out, const ProgressCallback& progress, cons
 }
 
 RunResult Case::runOn(const PlantParams& simulated, const RunHooks& hooks) const {
+    if (m_command == CaseCommand::Seismic) return runSeismic(&simulated, {}, {}, hooks);
     return CaseExecution(*this, simulated, nullptr, {}, hooks).execute();
 }
 

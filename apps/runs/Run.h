@@ -45,11 +45,15 @@ struct CaseExecution;  // one run of a case (Run.cpp)
 enum class CaseCommand {
     Chirp,  ///< the chirp tracking test on the table (Fig. 6)
     Vbi,    ///< the vehicle-bridge run (Fig. 7)
+    /// The RTHS benchmark's seismic case (apps/runs/Seismic.h): the frame's
+    /// substructure as the reference of the table's loop, or its ideal actuator.
+    Seismic,
 };
-/// "chirp" or "vbi".
+/// "chirp", "vbi" or "seismic".
 const char* commandName(CaseCommand command);
-/// The command "chirp" or "vbi" names: the one reader of that choice (the
-/// CLI's --case, a study's [sweep] command, Python's case= and command=).
+/// The command "chirp", "vbi" or "seismic" names: the one reader of that
+/// choice (the CLI's --case, a study's [sweep] command, Python's case= and
+/// command=).
 /// ConfigError on `key` for any other text (`where` is appended to the
 /// message: a file and line).
 CaseCommand caseCommandOf(const std::string& name, const std::string& key, const std::string& where = "");
@@ -155,6 +159,9 @@ public:
     /// Validates every key the command reads (ConfigError naming the key and
     /// the value). vbi: compareStandard also runs the standard model and
     /// compares the wheel set against it (ignored for the standard model itself).
+    /// seismic: the seismic.* keys; with seismic.actuator = plant the case is
+    /// the chirp case its loop runs in (Seismic.h, seismicCaseConfig: config()
+    /// is that case's, plant() its spring, controllerName() the table's law).
     Case(CaseCommand command, const Config& cfg, bool compareStandard = false);
     static Case chirp(const Config& cfg) { return Case(CaseCommand::Chirp, cfg); }
     static Case vbi(const Config& cfg, bool compareStandard = false) {
@@ -168,6 +175,8 @@ public:
                   const RunHooks& hooks = {}) const;
     /// Runs the case on another simulated plant, the controller keeping its
     /// nominal design (robustness); nothing is written. hooks as run()'s.
+    /// seismic: the substructure's physical part is the simulated spring (the
+    /// benchmark's KN = K - KE of the drawn k_e); ConfigError for the ideal actuator.
     RunResult runOn(const PlantParams& simulated, const RunHooks& hooks = {}) const;
 
     CaseCommand command() const { return m_command; }
@@ -194,8 +203,18 @@ public:
     /// The same for every table of the car (ControllerRegistry::createForTables).
     std::unique_ptr<MultiChannelController> makeTablesController() const;
 
+    /// seismic: whether it runs the table's loop (seismic.actuator = plant),
+    /// not the ideal actuator; true for every other command.
+    bool hasLoop() const { return m_command != CaseCommand::Seismic || m_loop != nullptr; }
+    /// seismic with a loop: the chirp case the loop runs in; *this otherwise.
+    const Case& loopCase() const;
+
 private:
     friend struct CaseExecution;
+    /// The seismic case's construction and run (Seismic.cpp).
+    void initSeismic(const Config& cfg);
+    RunResult runSeismic(const PlantParams* simulated, const RunOutput& out, const ProgressCallback& progress,
+                         const RunHooks& hooks) const;
     /// The law of every table: `none` on each for the standard models; the
     /// caller's (one table only); the registry's for numbered tables; else
     /// the one table's law, made into `single`.
@@ -225,6 +244,8 @@ private:
     double m_duration = 0;
     long m_lastSample = 0;
     std::vector<std::string> m_warnings;
+    /// seismic.actuator = plant: the chirp case the loop runs in (null otherwise).
+    std::shared_ptr<const Case> m_loop;
 };
 
 struct LoopMargins;          // controllers/LoopAnalysis.h

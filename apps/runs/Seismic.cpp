@@ -10,6 +10,7 @@
 #include "bridge/SeismicFrame.h"
 #include "controllers/Controller.h"
 #include "controllers/PiLeadController.h"
+#include "controllers/loop/Interrupt.h"
 #include "models/Numbers.h"
 #include "models/Parameters.h"
 
@@ -102,6 +103,18 @@ SeismicRun runIdealSeismic(const SeismicParams& params, const SeismicRunOptions&
     Measurement y;
     for (long k = 0; k < samples; ++k) {
         const double t = double(k) * run.Ts, ag = ground.at(t);
+        if (interruptSignal() != 0) {  // as the loop reads it, before the sample
+            const std::string name = signalName(interruptSignal());
+            run.stop = LoopStop{RunStatus::Interrupted,
+                                name,
+                                "",
+                                k,
+                                t,
+                                NAN,
+                                NAN,
+                                "interrupted by " + name + " at t = " + std::to_string(t) + " s"};
+            break;
+        }
         // The specimen moves with floor 1: its force at t_k with the floor's
         // acceleration under the force applied over the coming sample.
         const SeismicFrame& frame = sub.substructure();
@@ -118,7 +131,9 @@ SeismicRun runIdealSeismic(const SeismicParams& params, const SeismicRunOptions&
         run.series.append(row);
         heldForce = sub.measuredForce();  // measured at t_k, used from t_k+1 (forceDelay = 1)
     }
-    run.J = benchmarkCriteria(sub.measured(), sub.substructureFloors(), sub.referenceFloors(), run.Ts);
+    run.J.fill(NAN);
+    if (run.series.rows() >= 2)
+        run.J = benchmarkCriteria(sub.measured(), sub.substructureFloors(), sub.referenceFloors(), run.Ts);
     run.floorPeaks = floorPeaksOf(sub);
     return run;
 }
@@ -150,8 +165,10 @@ JsonObject caseJson(const SeismicParams& params, double rateHz, int forceDelay, 
 JsonObject seismicMetricsJson(const SeismicRun& run, const SeismicParams& params,
                               const SeismicRunOptions& options) {
     JsonObject m;
-    m.set("status", "ok")
-        .set("benchmark", criteriaJson(run.J))
+    m.set("status", statusName(run.stop ? run.stop->status : RunStatus::Ok));
+    if (run.stop) m.set("message", run.stop->message);
+    addStopRecord(m, run.stop);
+    m.set("benchmark", criteriaJson(run.J))
         .set("seismic", caseJson(params, options.rateHz, options.forceDelay, "ideal"));
     for (const auto& [name, peak] : run.floorPeaks) m.set(name, peak);
     return m;
@@ -163,6 +180,12 @@ RunResult idealSeismicResult(SeismicRun run, const SeismicParams& params, const 
     r.command = "seismic";
     r.metrics = seismicMetricsJson(run, params, options);
     r.run.samples = long(run.series.rows());
+    r.run.stats.simulatedTime = run.series.rows() > 0 ? double(run.series.rows() - 1) * run.Ts : 0.0;
+    if (run.stop) {
+        r.status = r.run.stats.status = run.stop->status;
+        r.message = r.run.stats.message = run.stop->message;
+        r.run.stop = run.stop;
+    }
     r.run.series = std::move(run.series);
     if (out.dir.empty()) return r;
     prepareOutputDir(out.dir, {"config.ini", "timeseries.csv", kMatFileName, "metrics.json"});
@@ -244,20 +267,39 @@ Config seismicCaseConfig(const Config& cfg, const SeismicParams& params) {
     return c;
 }
 
-Case seismicCase(const Config& cfg) {
-    const SeismicParams params = seismicParamsOf(cfg);
-    if (params.actuator != "plant")
-        throw ConfigError("seismic.actuator", params.actuator,
+SeismicLoopRun runSeismicLoop(const Config& cfg, const RunOutput& out, const ProgressCallback& progress) {
+    const Case c(CaseCommand::Seismic, cfg);  // validates every key before writing
+    if (!c.hasLoop())
+        throw ConfigError("seismic.actuator", cfg.getString("seismic.actuator"),
                           "the ideal actuator has no plant and no controller (expected plant)");
-    return Case::chirp(seismicCaseConfig(cfg, params));
+    return runSeismicCase(c.loopCase(), nullptr, out, progress);
 }
 
-SeismicLoopRun runSeismicLoop(const Config& cfg, const RunOutput& out, const ProgressCallback& progress) {
-    return runSeismicCase(seismicCase(cfg), nullptr, out, progress);  // validates every key before writing
+void requireSeismicLoop(const Case& c) {
+    if (!c.hasLoop())
+        throw ConfigError("seismic.actuator", c.config().getString("seismic.actuator"),
+                          "the ideal actuator has no plant and no controller (expected plant)");
+}
+
+Config withCaseDefaults(CaseCommand command, Config cfg, const std::set<std::string>& given) {
+    return command == CaseCommand::Seismic ? withSeismicDefaults(std::move(cfg), given) : cfg;
+}
+
+BenchmarkCriteria benchmarkOf(const JsonObject& metrics) {
+    BenchmarkCriteria J;
+    J.fill(NAN);
+    const auto& m = metrics.json();
+    if (!m.contains("benchmark")) return J;
+    for (size_t j = 0; j < J.size(); ++j) {
+        const auto& v = m["benchmark"]["J" + std::to_string(j + 1)];
+        if (v.is_number()) J[j] = v.get<double>();
+    }
+    return J;
 }
 
 SeismicLoopRun runSeismicCase(const Case& c, const PlantParams* simulated, const RunOutput& out,
-                              const ProgressCallback& progress) {
+                              const ProgressCallback& progress,
+                              const std::function<void(JsonObject&)>& more) {
     SeismicParams params = seismicParamsOf(c.config());
     if (simulated) {
         params.physical.mass = simulated->spring.mass;
@@ -293,9 +335,51 @@ SeismicLoopRun runSeismicCase(const Case& c, const PlantParams* simulated, const
         seismic.set("converter_step", params.converterStep).set("converter_limit", params.converterLimit);
         m.set("command", "seismic").set("benchmark", criteriaJson(run.J)).set("seismic", seismic);
         for (const auto& [name, peak] : floorPeaksOf(substructure)) m.set(name, peak);
+        if (more) more(m);
     };
     run.result = simulated ? c.runOn(*simulated, hooks) : c.run(out, progress, hooks);
     return run;
 }
+
+// --- the seismic case of the run API (Run.h) -----------------------------------
+
+void Case::initSeismic(const Config& cfg) {
+    const SeismicParams params = seismicParamsOf(cfg);  // every seismic.* key
+    if (params.actuator != "plant") {
+        // The ideal actuator: no plant and no controller, the configuration
+        // as given (config.ini); runIdealSeismic checks the rate.
+        m_plant = PlantParams::fromConfig(cfg);
+        m_controllerName = cfg.getString("controller");
+        m_engine.engine = cfg.getString("engine");
+        return;
+    }
+    Case loop(CaseCommand::Chirp, seismicCaseConfig(cfg, params));
+    *this = loop;  // its configuration, plant, engine, law and warnings
+    m_command = CaseCommand::Seismic;
+    m_loop = std::make_shared<const Case>(std::move(loop));
+}
+
+RunResult Case::runSeismic(const PlantParams* simulated, const RunOutput& out,
+                           const ProgressCallback& progress, const RunHooks& hooks) const {
+    if (hooks.controller || hooks.reference || hooks.substructure)
+        throw ConfigError(hooks.controller ? "controller" : "reference",
+                          hooks.controller ? hooks.controllerName : hooks.referenceName,
+                          "the seismic case runs its configured controller on the frame's substructure");
+    if (!m_loop) {
+        const SeismicParams params = seismicParamsOf(*m_cfg);
+        if (simulated)
+            throw ConfigError("seismic.actuator", params.actuator,
+                              "the ideal actuator has no plant and no controller (expected plant)");
+        SeismicRunOptions options;
+        options.rateHz = m_cfg->getReal("control.rate_hz");
+        RunResult r = idealSeismicResult(runIdealSeismic(params, options), params, options, *m_cfg, out);
+        return r;
+    }
+    RunResult r = runSeismicCase(*m_loop, simulated, out, progress, hooks.addMetrics).result;
+    r.command = commandName(CaseCommand::Seismic);  // metrics.json says so too
+    return r;
+}
+
+const Case& Case::loopCase() const { return m_loop ? *m_loop : *this; }
 
 }  // namespace vrths

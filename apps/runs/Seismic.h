@@ -4,7 +4,11 @@
 // specimen's force, the reference structure alongside, and the criteria
 // J1-J9.
 //
-// seismic.actuator = plant (the default): runSeismicLoop. The substructure
+// Case(CaseCommand::Seismic, cfg) (apps/runs/Run.h) runs it, so that every
+// caller of the run API (the CLI, the sweep, robustness, tune, Python) runs
+// it by its command alone.
+//
+// seismic.actuator = plant (the default): runSeismicCase. The substructure
 // (bridge/SeismicFrame.h's SeismicSubstructure) is the reference source of a
 // chirp case of the run API (apps/runs/Run.h, RunHooks::reference, as `vrths
 // excite` drives its signal): the configured table controller, actuator,
@@ -29,6 +33,8 @@
 // The loop's timing is SeismicSubstructure's, the same.
 
 #include <array>
+#include <functional>
+#include <optional>
 #include <set>
 #include <vector>
 
@@ -77,18 +83,23 @@ struct SeismicRun {
     BenchmarkCriteria J{};
     /// peak_x_n_i, peak_x_ref_i: max |.| of each floor of both frames [m].
     std::vector<std::pair<std::string, double>> floorPeaks;
+    /// A stop request (controllers/loop/Interrupt.h) ended it: the samples
+    /// before it are kept, the criteria are theirs.
+    std::optional<LoopStop> stop;
 };
 
-/// The whole record with an ideal actuator; ConfigError on a bad option.
+/// The whole record with an ideal actuator; ConfigError on a bad option. A
+/// stop request is read at every sample, as the loop does.
 SeismicRun runIdealSeismic(const SeismicParams& params, const SeismicRunOptions& options);
 
-/// metrics.json: {"status": "ok", "benchmark": {"J1" .. "J9"}, "seismic": {record, partition,
-/// intensity, rate_hz, force_delay_samples, actuator: "ideal"}, the peaks of
-/// the floors of both frames: "peak_x_n_1".., "peak_x_ref_1"..}.
+/// metrics.json: {"status": "ok" (or "interrupted" with "message" and
+/// "interrupted" {signal, during, sample, time_s}), "benchmark": {"J1" .. "J9"}, "seismic": {record,
+/// partition, intensity, rate_hz, force_delay_samples, actuator: "ideal"}, the peaks of the floors of both
+/// frames: "peak_x_n_1".., "peak_x_ref_1"..}.
 JsonObject seismicMetricsJson(const SeismicRun& run, const SeismicParams& params,
                               const SeismicRunOptions& options);
 
-/// The ideal run as a run's result (command "seismic", status ok, its series
+/// The ideal run as a run's result (command "seismic", status ok or interrupted, its series
 /// and seismicMetricsJson), written as a run's directory when out.dir is not
 /// empty: config.ini (out.configHeader, then cfg), timeseries.csv,
 /// metrics.json and, with output.mat = on, results.mat.
@@ -107,22 +118,35 @@ struct SeismicLoopRun {
 /// spring: the partition's physical part is the spring).
 Config seismicCaseConfig(const Config& cfg, const SeismicParams& params);
 
-/// Runs the loop and writes out.dir as a run's directory (out.dir empty:
-/// nothing). metrics.json: the run's fields, "command": "seismic",
-/// "benchmark" {J1..J9}, "seismic" {record, partition, intensity, rate_hz,
+/// Runs the loop of Case(CaseCommand::Seismic, cfg) and writes out.dir as
+/// a run's directory (out.dir empty: nothing); Case::run returns its result.
+/// metrics.json: the run's fields, "command": "seismic", "benchmark"
+/// {J1..J9}, "seismic" {record, partition, intensity, rate_hz,
 /// force_delay_samples, actuator: "plant", converter_step, converter_limit}
 /// and peak_x_n_i, peak_x_ref_i. Every input is validated before anything
-/// is written (ConfigError).
+/// is written (ConfigError; also for seismic.actuator = ideal, which has no loop).
 SeismicLoopRun runSeismicLoop(const Config& cfg, const RunOutput& out, const ProgressCallback& progress = {});
 
-/// The loop's case of cfg (seismicCaseConfig's chirp case; ConfigError on
-/// bad input and for seismic.actuator = ideal, which has no loop).
-Case seismicCase(const Config& cfg);
-/// runSeismicLoop of the case c = seismicCase(cfg) on the plant `simulated`
-/// (robustness: the controller keeps c's nominal design; nothing written),
-/// or on c's own plant when null. The substructure's physical part is the
+/// What Case::run and Case::runOn of a seismic case run: the loop of c (the
+/// chirp case it runs in, Case::loopCase) on the plant `simulated`
+/// (robustness: the controller keeps c's nominal design; nothing written), or
+/// on c's own plant when null. The substructure's physical part is the
 /// simulated spring, as the benchmark builds KN = K - KE from the drawn k_e.
+/// more: further metrics.json fields (RunHooks::addMetrics), added last.
 SeismicLoopRun runSeismicCase(const Case& c, const PlantParams* simulated, const RunOutput& out = {},
-                              const ProgressCallback& progress = {});
+                              const ProgressCallback& progress = {},
+                              const std::function<void(JsonObject&)>& more = {});
+
+/// ConfigError on seismic.actuator for a seismic case without a loop (the
+/// ideal actuator: no plant to perturb, no controller to tune).
+void requireSeismicLoop(const Case& c);
+
+/// A command's own defaults for the keys not in `given`: the seismic case's
+/// withSeismicDefaults (`vrths seismic`'s), none for chirp and vbi. What
+/// the CLI's --case, a sweep's cases and Python's case= apply.
+Config withCaseDefaults(CaseCommand command, Config cfg, const std::set<std::string>& given);
+
+/// J1..J9 of a seismic run's metrics.json "benchmark" (NaN where absent or null).
+BenchmarkCriteria benchmarkOf(const JsonObject& metrics);
 
 }  // namespace vrths

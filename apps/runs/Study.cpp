@@ -222,8 +222,7 @@ Study parseStudy(const std::string& text, const std::string& source, std::size_t
             if (!n || *n < 0) throw ConfigError("seed", value, "must be an integer >= 0" + where);
             s.seed = (unsigned long)*n;
         } else if (key == "command") {
-            s.seismic = value == "seismic";  // a chirp case beneath (Seismic.h)
-            s.command = s.seismic ? CaseCommand::Chirp : caseCommandOf(value, "command", where);
+            s.command = caseCommandOf(value, "command", where);
         } else if (key == "compare_standard") {
             if (value != "on" && value != "off")
                 throw ConfigError("compare_standard", value, "expected on|off" + where);

@@ -48,12 +48,10 @@ struct Study {
     std::string mode = "grid";
     long samples = 0;
     unsigned long seed = 1;
+    /// What each case runs: chirp, vbi or seismic (the RTHS benchmark's
+    /// case, apps/runs/Seismic.h, with `vrths seismic`'s defaults for the
+    /// keys the study and the sweep's base do not set: Sweep::caseConfig).
     CaseCommand command = CaseCommand::Vbi;
-    /// command = seismic: each case the RTHS benchmark's seismic loop
-    /// (apps/runs/Seismic.h, runSeismicLoop) on the chirp case it runs in.
-    bool seismic = false;
-    /// The command a case runs as: chirp, vbi or seismic.
-    const char* commandText() const { return seismic ? "seismic" : commandName(command); }
     bool compareStandard = false;
     /// The cases: each one value per axis (same order as axes).
     std::vector<std::vector<std::string>> cases;

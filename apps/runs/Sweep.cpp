@@ -105,7 +105,7 @@ constexpr double kResultsRowBytes = 100;  // a row of results.csv (its metrics: 
 double seriesRowsOf(CaseCommand command, bool compareStandard, const Config& cfg) {
     try {
         const double rate = EngineParams::fromConfig(cfg).rateHz;
-        if (command == CaseCommand::Chirp)
+        if (command != CaseCommand::Vbi)
             return std::floor(ChirpParams::fromConfig(cfg).totalDuration() * rate) + 1;
         const double length = BridgeParams::fromConfig(cfg).totalLength();
         const double rows = std::floor(VbiParams::fromConfig(cfg).duration(length) * rate) + 1;
@@ -204,7 +204,7 @@ std::string Sweep::caseId(size_t c) const {
 std::string Sweep::caseDir(size_t c) const { return m_out.dir + "/cases/" + caseId(c); }
 
 std::string Sweep::caseIni(size_t c) const {
-    std::string s = "# vrths sweep case " + caseId(c) + "\ncommand = " + m_study.commandText() + "\n";
+    std::string s = "# vrths sweep case " + caseId(c) + "\ncommand = " + commandName(m_study.command) + "\n";
     if (m_study.compareStandard) s += "compare_standard = on\n";
     for (const auto& [k, v] : m_study.base)
         if (k != "sweep.save") s += k + " = " + v + "\n";  // what is kept does not change the case
@@ -214,9 +214,16 @@ std::string Sweep::caseIni(size_t c) const {
 
 Config Sweep::caseConfig(size_t c) const {
     Config cfg = m_base;
-    for (const auto& [k, v] : m_study.base) cfg.set(k, v);
-    for (const auto& [k, v] : m_study.caseValues(c)) cfg.set(k, v);
-    return cfg;
+    std::set<std::string> given;  // the keys set for the case, its command's defaults beneath them
+    for (const auto& [k, v] : m_study.base) cfg.set(k, v), given.insert(k);
+    for (const auto& [k, v] : m_study.caseValues(c)) cfg.set(k, v), given.insert(k);
+    if (m_study.command == CaseCommand::Vbi || m_study.command == CaseCommand::Chirp) return cfg;
+    // The base's own keys: those off their defaults (what --config FILE, the
+    // command line or Python's base set), as a case's own process sees them given.
+    const Config defaults;
+    for (const auto& [k, v] : m_base.values())
+        if (!defaults.has(k) || defaults.getString(k) != v) given.insert(k);
+    return withCaseDefaults(m_study.command, std::move(cfg), given);
 }
 
 bool Sweep::writesCaseDirs() const {
@@ -238,7 +245,7 @@ double Sweep::estimatedBytes(double block, size_t* counted) const {
         perCase += inBlocks(double(m_out.configHeader.size() + caseConfig(0).toIni().size()), block);
         perCase += inBlocks(kMetricsBytes, block) + inBlocks(kSweepRecordBytes, block);
     }
-    const double columns = m_study.command == CaseCommand::Chirp ? kChirpColumns : kVbiColumns;
+    const double columns = m_study.command == CaseCommand::Vbi ? kVbiColumns : kChirpColumns;
     double bytes = 0;
     for (size_t c = 0; c < numCases(); ++c) {
         if (resumed && fs::exists(caseDir(c) + "/sweep.json", ec)) continue;  // finished: its bytes are there
@@ -335,7 +342,7 @@ CaseOutcome Sweep::runInProcess(size_t c) {
             out.timeseries = m_out.save == SaveMode::All;
         }
         // no progress callback: the sweep reports per case
-        result = m_study.seismic ? runSeismicLoop(caseConfig(c), out).result : run.run(out);
+        result = run.run(out);
         if (result->status == RunStatus::Interrupted) {
             discardUnfinished(c);  // the case did not finish
             CaseOutcome o;
@@ -353,7 +360,7 @@ CaseOutcome Sweep::runInProcess(size_t c) {
         code = f.status;
         log += f.message + "\n";
         result.emplace();
-        result->command = m_study.commandText();
+        result->command = commandName(m_study.command);
         result->message = e.what();
     }
     if (keep && !log.empty()) writeFileAtomically(d + "/log.txt", log);
@@ -523,7 +530,7 @@ void Sweep::writeTables(const std::string& title) const {
 
     std::ostringstream md;
     md << "# Sweep " << title << "\n\n"
-       << m_records.size() << " cases of `vrths " << m_study.commandText() << "` (" << m_study.mode
+       << m_records.size() << " cases of `vrths " << commandName(m_study.command) << "` (" << m_study.mode
        << (m_study.mode == "random" ? ", seed " + std::to_string(m_study.seed) : std::string()) << "):";
     for (const auto& [s, n] : statusCounts()) md << " " << n << " " << s << ";";
     md << " full table in results.csv.\n\n";

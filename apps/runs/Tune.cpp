@@ -120,14 +120,13 @@ std::optional<double> objectiveOf(const JsonObject& metrics, const std::string& 
 /// value(run) of case c on the perturbed plants first .. first + n - 1
 /// (Robustness.h's draws), sorted, a run not ok +inf; on `workers` threads.
 std::vector<double> sortedOnDraws(const Case& c, long first, long n, int workers,
-                                  const std::function<double(const RunResult&)>& value,
-                                  bool seismic = false) {
+                                  const std::function<double(const RunResult&)>& value) {
     const SpreadParams spreads = SpreadParams::fromConfig(c.config());
     const unsigned long seed = (unsigned long)c.config().getInt("run.seed");
     std::vector<double> v(size_t(n), INFINITY);
     parallelFor(v.size(), workers, [&](size_t i) {
         const PlantParams plant = perturbedPlant(c.plant(), spreads, seed, first + long(i));
-        const RunResult r = seismic ? runSeismicCase(c, &plant).result : c.runOn(plant);
+        const RunResult r = c.runOn(plant);
         if (r.status == RunStatus::Ok) v[i] = value(r);
         return true;
     });
@@ -150,13 +149,13 @@ public:
     }
 
     Case caseOf(const Config& c) const {
-        if (m_options.seismic) return seismicCase(c);
-        return Case(m_options.runCase, c, m_options.runCase == CaseCommand::Vbi);
+        const Case k(m_options.runCase, c, m_options.runCase == CaseCommand::Vbi);
+        requireSeismicLoop(k);
+        return k;
     }
 
-    /// A run of case c on its plant or on `simulated` (the seismic case: its loop).
+    /// A run of case c on its plant or on `simulated`.
     RunResult runOf(const Case& c, const PlantParams* simulated = nullptr) const {
-        if (m_options.seismic) return runSeismicCase(c, simulated).result;
         return simulated ? c.runOn(*simulated) : c.run();
     }
 
@@ -195,6 +194,9 @@ public:
                 if (!margins) margins = designMarginsOf(c);
                 return *margins.*m.field;
             }
+            // The seismic case's law sits behind its converters: its run
+            // leaves out the designed loop's noise figure, the same as this.
+            if (name == "command_noise_rms" && !fields.count(name)) return designNoiseOf(c);
             const auto it = fields.find(objectiveMetric(name));
             if (it == fields.end())
                 throw ConfigError(key, text,
@@ -247,9 +249,8 @@ public:
             if (hasFigures() && std::isfinite(e.value)) addFigures(e, *c, r);
             return e;
         }
-        const std::vector<double> draws = sortedOnDraws(
-            *c, 1, m_options.robust, 1, [this](const RunResult& r) { return metricOf(r); },
-            m_options.seismic);
+        const std::vector<double> draws =
+            sortedOnDraws(*c, 1, m_options.robust, 1, [this](const RunResult& r) { return metricOf(r); });
         if (interruptSignal() != 0) {  // a stop request ended a draw
             e.status = RunStatus::Interrupted;
             e.message = "interrupted by " + signalName(interruptSignal());
@@ -477,7 +478,7 @@ std::string bestIniOf(const TuneResult& result, const std::set<std::string>& giv
     const Config defaults;
     for (const auto& [k, v] : result.bestConfig.values())
         if (!defaults.has(k) || defaults.getString(k) != v) keys.insert(k);
-    const std::string rerun = o.seismic ? "vrths seismic --config best.ini"
+    const std::string rerun = o.runCase == CaseCommand::Seismic ? "vrths seismic --config best.ini"
                               : o.runCase == CaseCommand::Vbi
                                   ? "vrths vbi --compare-standard --config best.ini"
                                   : "vrths chirp --config best.ini";
@@ -487,9 +488,9 @@ std::string bestIniOf(const TuneResult& result, const std::set<std::string>& giv
     std::snprintf(head, sizeof head,
                   "# vrths tune: %s, %s case, objective %s%s = %.6g (evaluation %ld of %zu)\n"
                   "# `%s` reproduces %s = %.17g on the nominal plant\n",
-                  result.controller.c_str(), o.seismic ? "seismic" : commandName(o.runCase),
-                  result.objective.c_str(), robustText.c_str(), best ? best->objective : NAN, result.best,
-                  evals.size(), rerun.c_str(), result.metric.c_str(), result.bestNominal);
+                  result.controller.c_str(), commandName(o.runCase), result.objective.c_str(),
+                  robustText.c_str(), best ? best->objective : NAN, result.best, evals.size(), rerun.c_str(),
+                  result.metric.c_str(), result.bestNominal);
     return std::string(head) + (best ? "" : "# (no point ran to the end: these are the start values)\n") +
            result.bestConfig.toIni([&keys](const std::string& k) { return keys.count(k) != 0; });
 }
@@ -546,7 +547,7 @@ JsonObject tuneJson(const TuneResult& result, const ControllerInfo& info, const 
     j["status"] = statusName(result.status);
     j["controller"] = result.controller;
     j["controller_uses_specimen"] = info.usesSpecimen;
-    j["case"] = o.seismic ? "seismic" : commandName(o.runCase);
+    j["case"] = commandName(o.runCase);
     j["engine"] = result.engine;
     j["objective"] = result.objective;
     j["metric"] = result.metric;
@@ -597,6 +598,20 @@ std::string objectiveMetric(const std::string& objective) {
     for (const ObjectiveAlias& a : kAliases)
         if (objective == a.name) return a.field;
     return objective;
+}
+
+namespace {
+
+/// The seismic case's J1 .. J9: the benchmark's criteria of its metrics.json.
+bool isCriterion(const std::string& objective, CaseCommand runCase) {
+    return runCase == CaseCommand::Seismic && objective.size() == 2 && objective[0] == 'J' &&
+           objective[1] >= '1' && objective[1] <= '9';
+}
+
+}  // namespace
+
+std::string objectiveMetric(const std::string& objective, CaseCommand runCase) {
+    return isCriterion(objective, runCase) ? "benchmark." + objective : objectiveMetric(objective);
 }
 
 TuneConstraint TuneConstraint::parse(const std::string& text) {
@@ -695,15 +710,15 @@ TuneSearch searchBox(const TuneBox& box, const std::vector<double>& start, const
 TuneResult runTune(const Config& cfg, const std::set<std::string>& given, const TuneOptions& o,
                    const RunOutput& out, const TuneProgress& progress) {
     // 1. Validate everything before running or writing anything.
-    const Case nominal = o.seismic ? seismicCase(cfg) : Case(o.runCase, cfg, o.runCase == CaseCommand::Vbi);
+    const Case nominal(o.runCase, cfg, o.runCase == CaseCommand::Vbi);
+    requireSeismicLoop(nominal);
     const ControllerInfo& info = tunableController(nominal);
     checkSearchOptions(o);
     const std::string objective = objectiveName(o, o.runCase);
-    // The seismic case's J1 .. J9 are the benchmark's criteria of its metrics.json.
-    const bool criterion = o.seismic && objective.size() == 2 && objective[0] == 'J' && objective[1] >= '1' &&
-                           objective[1] <= '9';
-    const std::string metric = criterion ? "benchmark." + objective : objectiveMetric(objective);
-    checkObjectiveCase(objective, o.runCase);
+    const std::string metric = objectiveMetric(objective, o.runCase);
+    // The seismic case's aliases are its criteria; the chirp's tracking errors are beneath them.
+    if (!isCriterion(objective, o.runCase))
+        checkObjectiveCase(objective, o.runCase == CaseCommand::Seismic ? CaseCommand::Chirp : o.runCase);
     const std::vector<TunableParam> params = tunedParams(info, o);
     std::vector<double> x0;
     const TuneBox box = tuneBox(params, cfg, nominal.engine().rateHz, x0);
@@ -727,7 +742,6 @@ TuneResult runTune(const Config& cfg, const std::set<std::string>& given, const 
     result.objective = objective;
     result.metric = metric;
     result.runCase = o.runCase;
-    result.seismic = o.seismic;
     result.robust = o.robust;
     result.budget = o.budget;
     result.params = params;
@@ -794,7 +808,7 @@ TunedComparison compareTuned(const Config& cfg, CaseCommand runCase,
     cmp.robust = o.robust;
     cmp.heldOut = heldOut;
     cmp.objective = objectiveName(o, runCase);
-    cmp.metric = objectiveMetric(cmp.objective);
+    cmp.metric = objectiveMetric(cmp.objective, runCase);
     cmp.engine = cfg.getString("engine");
     // Each tuning's evaluations counted on from the tunings before it.
     const long total = long(controllers.size()) * 2 * o.budget;

@@ -55,11 +55,10 @@ struct TunePenalty {
 
 /// What a search is asked to do.
 struct TuneOptions {
+    /// chirp, vbi or seismic (apps/runs/Seismic.h: its loop on the configured
+    /// frame and record; objectives J1 .. J9 are its benchmark.J1 .. J9, the
+    /// default J2; robust draws the benchmark's plants).
     CaseCommand runCase = CaseCommand::Chirp;
-    /// The seismic case (apps/runs/Seismic.h, runCase chirp beneath it): its
-    /// loop on the configured frame and record; objectives J1 .. J9 are its
-    /// benchmark.J1 .. J9, the default J2; robust draws the benchmark's plants.
-    bool seismic = false;
     /// J1 (|J1|), J2, J3 (chirp), wheelset_nrms, wheelset_peak (vbi), or any
     /// numeric metrics.json field by its dotted name; "" = J2 (chirp),
     /// wheelset_nrms (vbi).
@@ -97,7 +96,6 @@ struct TuneResult {
     RunStatus status = RunStatus::Ok;  ///< Ok or Interrupted
     std::string controller, engine, objective, metric;
     CaseCommand runCase = CaseCommand::Chirp;
-    bool seismic = false;  ///< TuneOptions::seismic
     long robust = 0, budget = 0;
     std::vector<TunableParam> params;         ///< the searched coordinates
     std::vector<double> lower, upper;         ///< their bounds at the case's sample rate
@@ -167,9 +165,12 @@ TuneResult runTune(const Config& cfg, const std::set<std::string>& given, const 
 /// The metrics.json field an objective name means (J2 -> J2_nrms_percent,
 /// ...); other names are returned as they are.
 std::string objectiveMetric(const std::string& objective);
+/// The same in runCase's metrics.json: the seismic case's J1 .. J9 are its
+/// benchmark.J1 .. J9.
+std::string objectiveMetric(const std::string& objective, CaseCommand runCase);
 
 /// The objective's name: o.objective as given, or runCase's default (J2 for
-/// the chirp, wheelset_nrms for vbi).
+/// the chirp and the seismic case, wheelset_nrms for vbi).
 std::string objectiveName(const TuneOptions& o, CaseCommand runCase);
 
 /// One row of a best-against-best comparison: a controller at one setting,

@@ -3,7 +3,10 @@
 against the criteria's definitions, and the reference structure against a solution of
 the frame's equation computed here from the shipped partition matrices."""
 import json
+import signal
+import subprocess
 import textwrap
+import time
 
 import numpy as np
 import pytest
@@ -168,21 +171,83 @@ def test_seismic_refuses_what_the_cli_refuses(tmp_path):
     assert not (tmp_path / "a").exists() and not (tmp_path / "b").exists()
 
 
-def test_ctrl_c_stops_the_loop_as_interrupted_and_the_next_run_is_not_stopped(tmp_path):
+def interrupted_seismic(tmp_path, keys):
+    """vrths.seismic(out=tmp_path/run, **keys) in a child sent SIGINT, then a short ideal run
+    that the stop request must not stop: the first run's rows and its metrics.json."""
     script = textwrap.dedent("""
         import vrths
         print("ready", flush=True)
-        r = vrths.seismic(engine="reference", out=%r, **{"reference.substeps": 200})  # minutes of wall time
+        r = vrths.seismic(out=%r, **%r)
         print(r.status, r.stop["reason"] if r.stop else "", r.series.rows, flush=True)
         r = vrths.seismic(engine="reference", actuator="ideal", record="kobe")
         print(r.status, flush=True)
-    """ % str(tmp_path / "run"))
+    """ % (str(tmp_path / "run"), keys))
     p = interrupted_child(script)
     first = p.stdout.readline().split()
     second = p.stdout.readline().strip()
     _, err = p.communicate(timeout=120)
     assert p.returncode == 0, err
-    assert first[:2] == ["interrupted", "SIGINT"] and 0 < int(first[2]) < 168674, first
+    assert first[:2] == ["interrupted", "SIGINT"] and int(first[2]) > 0, first
     assert second == "ok"
     m = load_metrics(tmp_path / "run")  # the samples so far written, their criteria with them
     assert m["status"] == "interrupted" and set(m["benchmark"]) == {f"J{j}" for j in range(1, 10)}
+    return int(first[2]), m
+
+
+def test_ctrl_c_stops_the_loop_as_interrupted_and_the_next_run_is_not_stopped(tmp_path):
+    rows, _ = interrupted_seismic(tmp_path, {"engine": "reference", "reference.substeps": 200})  # minutes
+    assert rows < 168674
+
+
+def test_robustness_takes_the_seismic_case_as_the_cli(tmp_path, binary, record):
+    cli(binary, "robustness", "--case", "seismic", "--samples", 2, "--record", "file", "--seismic.file", record,
+        "--out", tmp_path / "cli")
+    r = vrths.robustness(case="seismic", samples=2, out=tmp_path / "py", seismic_record="file",
+                         seismic_file=str(record))
+    assert r["summary"]["case"] == "seismic" and r["summary"]["controller"] == "pi-lead"
+    assert set(r["rows"]) == {f"J{j}" for j in range(1, 10)}
+    assert (tmp_path / "py" / "robustness.csv").read_bytes() == (tmp_path / "cli" / "robustness.csv").read_bytes()
+    m = json.loads((tmp_path / "cli" / "robustness.json").read_text())
+    assert without(r["summary"], {"wall_time_s"}) == without(m, {"wall_time_s"})
+
+
+def test_tune_takes_the_seismic_case_as_the_cli(tmp_path, binary, record):
+    cli(binary, "tune", "--case", "seismic", "--budget", 5, "--workers", 1, "--record", "file", "--seismic.file",
+        record, "--out", tmp_path / "cli")
+    t = vrths.tune(case="seismic", budget=5, workers=1, seismic_record="file", seismic_file=str(record),
+                   out=tmp_path / "py")
+    m = json.loads((tmp_path / "cli" / "tune.json").read_text())
+    assert t["case"] == "seismic" and t["summary"]["metric"] == "benchmark.J2" == m["metric"]
+    assert t["summary"]["best"]["objective"] == m["best"]["objective"]
+    assert [e["objective"] for e in t["summary"]["evaluations"]] == [e["objective"] for e in m["evaluations"]]
+
+
+def test_sweep_runs_the_seismic_case_with_its_defaults(tmp_path, record):
+    base = {"engine": "reference", "seismic.record": "file", "seismic.file": str(record)}
+    rs = vrths.sweep(base, {"seismic.partition": [1, 2]}, command="seismic", workers=1, out=tmp_path)
+    single = vrths.seismic(record="file", file=record, partition=2, engine="reference")
+    for r in rs:
+        assert r.status == "ok" and r.command == "seismic", r.message
+        # `vrths seismic`'s defaults, the study setting none of them
+        assert r.metrics["sample_rate_hz"] == 4096 and r.metrics["controller"] == "pi-lead"
+        assert set(r.benchmark) == {f"J{j}" for j in range(1, 10)}
+    assert rs[1].benchmark == single.benchmark
+    assert np.array_equal(rs[1]["x_n_1"], single["x_n_1"])
+
+
+def test_ctrl_c_stops_the_ideal_seismic_run_as_interrupted(tmp_path, binary):
+    rate = 32768  # El Centro at 8 x the benchmark's rate: about 30 s of wall time
+    rows, m = interrupted_seismic(tmp_path, {"actuator": "ideal", "control_rate_hz": rate})
+    assert rows < 168674 // 4096 * rate
+    assert m["interrupted"]["signal"] == "SIGINT" and m["interrupted"]["during"] == "run"
+    assert (tmp_path / "run" / "timeseries.csv").read_text().count("\n") - 1 == rows
+    # The CLI's: exit 130, the same files.
+    c = subprocess.Popen([binary, "seismic", "--seismic.actuator", "ideal", "--control.rate_hz", str(rate), "--out",
+                          str(tmp_path / "cli")], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                         preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+    time.sleep(1.5)
+    c.send_signal(signal.SIGINT)
+    _, err = c.communicate(timeout=120)
+    assert c.returncode == 130, err
+    m = load_metrics(tmp_path / "cli")
+    assert m["status"] == "interrupted" and m["interrupted"]["signal"] == "SIGINT"
