@@ -261,7 +261,7 @@ TEST(BenchmarkStudy, TheSeismicCaseIsACaseCommandOfTheRunApi) {
         EXPECT_NE(std::string(e.what()).find("expected chirp, vbi or seismic"), std::string::npos)
             << e.what();
     }
-    const std::string record = shortRecord("seismic_case_record.csv", 1.0);
+    const std::string record = shortRecord("seismic_case_record.csv", 6.0);  // its strong part starts at 5 s
     Config cfg = withSeismicDefaults(configOf({{"engine", "reference"},
                                                {"seismic.record", "file"},
                                                {"seismic.file", record},
@@ -286,6 +286,7 @@ TEST(BenchmarkStudy, TheSeismicCaseIsACaseCommandOfTheRunApi) {
     const SeismicLoopRun loop = runSeismicLoop(cfg, RunOutput{});
     const RunResult on = c.runOn(c.plant());
     for (size_t j = 0; j < 9; ++j) {
+        ASSERT_TRUE(std::isfinite(loop.J[j])) << j;
         EXPECT_EQ(benchmarkOf(r.metrics)[j], loop.J[j]) << j;
         EXPECT_EQ(benchmarkOf(on.metrics)[j], loop.J[j]) << j;
     }
@@ -318,12 +319,14 @@ TEST(BenchmarkStudy, ASeismicSweepCellGetsVrthsSeismicDefaultsUnderWhatItSets) {
     const Study given = parseStudy(
         "[base]\ncontrol.rate_hz = 2048\n[axes]\ncontroller = outer\n[sweep]\ncommand = seismic\n", "g.ini");
     Config base;
-    base.set("actuator.model", "eq13");
-    const Config mine = Sweep(given, base, SweepOutput{}).caseConfig(0);
+    base.set("actuator.model", "eq13");  // its default, set: it wins too
+    base.set("spring.mass", "20");       // off its default: set, whoever set it
+    const Config mine = Sweep(given, base, SweepOutput{}, {"actuator.model"}).caseConfig(0);
     EXPECT_EQ(mine.getReal("control.rate_hz"), 2048.0);
     EXPECT_EQ(mine.getString("controller"), "outer");
     EXPECT_EQ(mine.getString("actuator.model"), "eq13");
     EXPECT_EQ(mine.getString("specimen"), "spring");
+    EXPECT_EQ(mine.getReal("spring.mass"), 20.0);
     EXPECT_NEAR(mine.getReal("sensors.force_rms"), std::sqrt(1.16e-3 * 2048), 1e-9);
     // Other commands keep the keys' own defaults.
     const Study chirp = parseStudy("[axes]\ncontroller = drc\n[sweep]\ncommand = chirp\n", "c.ini");

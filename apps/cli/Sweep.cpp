@@ -381,7 +381,8 @@ ExitStatus sweepCommand(const CommandLine& cl, int argc, char** argv) {
     // and its axis values go on top (as on a child's command line). A key the
     // study sets itself would be overridden there: refused, not ignored.
     Config base;
-    if (!cl.configFile.empty()) applyConfigFile(cl.configFile, base);
+    std::set<std::string> baseKeys;  // what --config FILE and the command line set
+    if (!cl.configFile.empty()) applyConfigFile(cl.configFile, base, &baseKeys);
     for (const std::string& key : cl.givenKeys) {
         if (key == "sweep.save" || key == "output.mat" || !onCommandLine(argc, argv, key)) continue;
         if (const char* section = study.sectionSetting(key))
@@ -389,6 +390,7 @@ ExitStatus sweepCommand(const CommandLine& cl, int argc, char** argv) {
                               std::string("the study sets it in its [") + section + "] (" + cl.study +
                                   "), which a case applies over the command line: change it there");
         base.set(key, cl.config.getString(key));
+        baseKeys.insert(key);
     }
     SweepOutput out;
     out.dir = cl.out.empty() ? "runs/sweep" : cl.out;
@@ -398,7 +400,8 @@ ExitStatus sweepCommand(const CommandLine& cl, int argc, char** argv) {
         onCommandLine(argc, argv, "output.mat") ? cl.config.getFlag("output.mat") : writesMatOf(study, base);
     out.configHeader = pluginHeader(cl);
     out.childProcesses = cl.isolate;
-    Sweep sweep(std::move(study), std::move(base), out);  // every case checked: before any output
+    Sweep sweep(std::move(study), std::move(base), out,
+                std::move(baseKeys));  // every case checked: before any output
 
     int rank = 0, ranks = 1;
     bool mpi = false;

@@ -30,7 +30,8 @@ int main(int argc, char** argv) {
         for (const auto& w : cl.warnings) std::fprintf(stderr, "vrths: warning: %s\n", w.c_str());
         // Runs stop cleanly on SIGINT/SIGTERM and still write their outputs.
         if (cl.command == "chirp" || cl.command == "vbi" || cl.command == "robustness" ||
-            cl.command == "study" || cl.command == "excite" || cl.command == "tune" || cl.command == "serve")
+            cl.command == "study" || cl.command == "excite" || cl.command == "tune" ||
+            cl.command == "serve" || cl.command == "seismic")
             installInterruptHandlers();
         return command->run(cl, argc, argv);
     } catch (const std::exception& e) {

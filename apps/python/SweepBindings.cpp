@@ -67,7 +67,7 @@ py::list sweep(py::object base, py::dict axes, py::object workers, py::object ou
     if (!out.is_none()) output.dir = py::str(out);
     output.save = saveModeOf(study, b.cfg);
     output.mat = writesMatOf(study, b.cfg);
-    Sweep runs(std::move(study), b.cfg, output);  // every case checked before anything is written
+    Sweep runs(std::move(study), b.cfg, output, b.given);  // every case checked before anything is written
     if (!output.dir.empty()) runs.createDirectory(studyPath);
     std::vector<size_t> all(runs.numCases());
     for (size_t c = 0; c < all.size(); ++c) all[c] = c;

@@ -176,8 +176,11 @@ bool writesMatOf(const Study& study, const Config& base) {
     return writesMat(c);
 }
 
-Sweep::Sweep(Study study, Config base, SweepOutput output)
-    : m_study(std::move(study)), m_base(std::move(base)), m_out(std::move(output)) {
+Sweep::Sweep(Study study, Config base, SweepOutput output, std::set<std::string> baseKeys)
+    : m_study(std::move(study)),
+      m_base(std::move(base)),
+      m_baseKeys(std::move(baseKeys)),
+      m_out(std::move(output)) {
     const size_t n = m_study.cases.size();
     m_width = std::max<size_t>(4, std::to_string(n == 0 ? 0 : n - 1).size());
     m_records.resize(n);
@@ -214,7 +217,8 @@ std::string Sweep::caseIni(size_t c) const {
 
 Config Sweep::caseConfig(size_t c) const {
     Config cfg = m_base;
-    std::set<std::string> given;  // the keys set for the case, its command's defaults beneath them
+    std::set<std::string> given =
+        m_baseKeys;  // the keys set for the case, its command's defaults beneath them
     for (const auto& [k, v] : m_study.base) cfg.set(k, v), given.insert(k);
     for (const auto& [k, v] : m_study.caseValues(c)) cfg.set(k, v), given.insert(k);
     if (m_study.command == CaseCommand::Vbi || m_study.command == CaseCommand::Chirp) return cfg;

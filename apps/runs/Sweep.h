@@ -75,10 +75,12 @@ struct SweepOutput {
 
 class Sweep {
 public:
-    /// base: the defaults with --config FILE (or Python's base) applied.
+    /// base: the defaults with --config FILE (or Python's base) applied;
+    /// baseKeys: the keys set there (besides those off their defaults, which
+    /// count as set too), under which a seismic case's defaults do not go.
     /// Composes and checks every case's configuration (ConfigError naming the
     /// case); writes nothing.
-    Sweep(Study study, Config base, SweepOutput output);
+    Sweep(Study study, Config base, SweepOutput output, std::set<std::string> baseKeys = {});
 
     size_t numCases() const { return m_study.cases.size(); }
     const Study& study() const { return m_study; }
@@ -145,6 +147,7 @@ private:
 
     Study m_study;
     Config m_base;
+    std::set<std::string> m_baseKeys;
     SweepOutput m_out;
     size_t m_width = 4;
     std::vector<CaseRecord> m_records;
