@@ -269,9 +269,7 @@ Config seismicCaseConfig(const Config& cfg, const SeismicParams& params) {
 
 SeismicLoopRun runSeismicLoop(const Config& cfg, const RunOutput& out, const ProgressCallback& progress) {
     const Case c(CaseCommand::Seismic, cfg);  // validates every key before writing
-    if (!c.hasLoop())
-        throw ConfigError("seismic.actuator", cfg.getString("seismic.actuator"),
-                          "the ideal actuator has no plant and no controller (expected plant)");
+    requireSeismicLoop(c);
     return runSeismicCase(c.loopCase(), nullptr, out, progress);
 }
 
@@ -366,14 +364,11 @@ RunResult Case::runSeismic(const PlantParams* simulated, const RunOutput& out,
                           hooks.controller ? hooks.controllerName : hooks.referenceName,
                           "the seismic case runs its configured controller on the frame's substructure");
     if (!m_loop) {
+        if (simulated) requireSeismicLoop(*this);
         const SeismicParams params = seismicParamsOf(*m_cfg);
-        if (simulated)
-            throw ConfigError("seismic.actuator", params.actuator,
-                              "the ideal actuator has no plant and no controller (expected plant)");
         SeismicRunOptions options;
         options.rateHz = m_cfg->getReal("control.rate_hz");
-        RunResult r = idealSeismicResult(runIdealSeismic(params, options), params, options, *m_cfg, out);
-        return r;
+        return idealSeismicResult(runIdealSeismic(params, options), params, options, *m_cfg, out);
     }
     RunResult r = runSeismicCase(*m_loop, simulated, out, progress, hooks.addMetrics).result;
     r.command = commandName(CaseCommand::Seismic);  // metrics.json says so too
