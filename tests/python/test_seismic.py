@@ -236,7 +236,9 @@ def test_sweep_runs_the_seismic_case_with_its_defaults(tmp_path, record):
 
 
 def test_ctrl_c_stops_the_ideal_seismic_run_as_interrupted(tmp_path, binary):
-    rate = 32768  # El Centro at 8 x the benchmark's rate: about 30 s of wall time
+    # El Centro at 32 x the benchmark's rate: its loop alone (5.4e6 samples) takes about 4 s on an idle
+    # 2-core machine, so both signals (1 s and 1.5 s in) arrive inside it; 8 x ran to its end first
+    rate = 131072
     rows, m = interrupted_seismic(tmp_path, {"actuator": "ideal", "control_rate_hz": rate})
     assert rows < 168674 // 4096 * rate
     assert m["interrupted"]["signal"] == "SIGINT" and m["interrupted"]["during"] == "run"
