@@ -33,9 +33,25 @@ export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1:dete
 # MPI's runtime keeps, and partly unloads, its allocations at exit).
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 export LSAN_OPTIONS="suppressions=$PWD/tests/sanitize/lsan.supp:print_suppressions=0"
-# The whole suite but its slowest physics tests (minutes each under ASan),
-# whose code the shorter tests also run here; the plain suite runs them.
-skip='^(TrainVehicles[.](StaggeredCouplingMatchesTheExactCoupling|RthsWithVehiclesAgainstTheStandardModel|StandardModelWithVehiclesAgreesOnBothEngines)|TrackCleanStart[.].*|Engines[.]DefaultAccuracyIsWithin1e4OfATightRun)$'
+# The whole suite but these tests, whose code shorter tests also run here
+# (the plain suite runs them all; under ASan each takes 14-20x its
+# plain time):
+skipped=(
+  # long physics comparisons: the train's exact coupling, the clean track
+  # start on both engines, the tight-tolerance run (~20 min together)
+  'TrainVehicles[.](StaggeredCouplingMatchesTheExactCoupling|RthsWithVehiclesAgainstTheStandardModel|StandardModelWithVehiclesAgreesOnBothEngines)'
+  'TrackCleanStart[.].*'
+  'Engines[.]DefaultAccuracyIsWithin1e4OfATightRun'
+  # a million-case study expanded before its disk check refuses it (80 s under
+  # ASan, 6 s plain, near the test's own 120 s kill); the expansion and the
+  # refusal of smaller studies run in the other Sweep tests
+  'Sweep[.]ASweepLargerThanItsDiskIsRefusedBeforeAnythingIsWritten'
+  # ~80 tunings of a 2 s chirp (42 s under ASan); the same constrained tuning,
+  # its margin bound and the front run here in pytest's
+  # test_constrained_tune_and_pareto_equal_cli, in process and in the binary
+  'ConstrainedTuning[.]TheBestMeetsItsConstraintOnTheBoundAndSaysSo'
+)
+skip="^($(IFS='|'; echo "${skipped[*]}"))\$"
 if [ $# -eq 0 ]; then set -- -E "$skip"; full=1; else full=0; fi
 (cd "$build" && ctest --output-on-failure -j"$(nproc)" -LE python "$@")
 [ $full -eq 1 ] || exit 0
@@ -46,7 +62,11 @@ if [ $# -eq 0 ]; then set -- -E "$skip"; full=1; else full=0; fi
 python=$(sed -n 's/^Python3_EXECUTABLE:[A-Z]*=//p' "$build/CMakeCache.txt")
 runtimes="$(g++ -print-file-name=libasan.so):$(g++ -print-file-name=libubsan.so)"
 # VRTHS_SANITIZED=1: pytest skips its slowest test (the car study's 60 cases).
+# -k leaves out the million-case sweep's refusal (a quarter of this pytest's
+# time under ASan): the C++ of it is the CTest test skipped above, and the
+# module's sweep (study files, refusals as ValueError) runs in the other
+# sweep tests here.
 LD_PRELOAD="$runtimes" ASAN_OPTIONS="${ASAN_OPTIONS/detect_leaks=1/detect_leaks=0}" VRTHS_SANITIZED=1 \
   PYTHONPATH="$PWD/$build/python${PYTHONPATH:+:$PYTHONPATH}" VRTHS_BUILD="$PWD/$build" \
   VRTHS_PLUGIN=$(ls "$build"/controllers/plugins/extrapolation/*.so 2>/dev/null | head -1) \
-  "${python:-python3}" -m pytest -q tests/python
+  "${python:-python3}" -m pytest -q -k 'not larger_than_its_disk' tests/python
