@@ -2,9 +2,11 @@
 # Builds vrths with AddressSanitizer and UndefinedBehaviorSanitizer
 # (-DVRTHS_SANITIZE=address,undefined, in build-sanitize) and runs the
 # test suite under them: every CTest test (unit, integration, cli, the install
-# test and the configure checks) but the slowest physics ones (skip, below),
-# and the Python module's pytest suite. A
-# sanitizer report (a memory error, a leak, undefined behaviour) aborts the
+# test, the fuzz replays, octave and the configure checks) but the few whose
+# code shorter tests run here too (skipped, below), and the Python module's
+# pytest suite but its two slowest (below). The test programs' own code is
+# built at -O1 here (tests/CMakeLists.txt: a third less compile time), vrths
+# at -O2. A sanitizer report (a memory error, a leak, undefined behaviour) aborts the
 # process that made it, so the test fails. CI (.ci/run) runs it after the
 # plain suite. Options by environment, as scripts/test.sh:
 #   VRTHS_SANITIZE_BUILD_DIR  build directory (default build-sanitize)
@@ -15,7 +17,7 @@
 # Usage: scripts/sanitize.sh [CTEST_ARGS...]   (e.g. -R Sweep to run a subset; then pytest is skipped)
 set -euo pipefail
 cd "$(dirname "$0")/.."
-case "${1:-}" in -h|--help) sed -n '2,15p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;; esac
+case "${1:-}" in -h|--help) sed -n '2,17p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;; esac
 bash scripts/install-deps.sh
 build=${VRTHS_SANITIZE_BUILD_DIR:-build-sanitize}
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DVRTHS_SANITIZE=address,undefined -DVRTHS_WERROR=OFF \
@@ -66,7 +68,26 @@ runtimes="$(g++ -print-file-name=libasan.so):$(g++ -print-file-name=libubsan.so)
 # time under ASan): the C++ of it is the CTest test skipped above, and the
 # module's sweep (study files, refusals as ValueError) runs in the other
 # sweep tests here.
-LD_PRELOAD="$runtimes" ASAN_OPTIONS="${ASAN_OPTIONS/detect_leaks=1/detect_leaks=0}" VRTHS_SANITIZED=1 \
-  PYTHONPATH="$PWD/$build/python${PYTHONPATH:+:$PYTHONPATH}" VRTHS_BUILD="$PWD/$build" \
-  VRTHS_PLUGIN=$(ls "$build"/controllers/plugins/extrapolation/*.so 2>/dev/null | head -1) \
-  "${python:-python3}" -m pytest -q -k 'not larger_than_its_disk' tests/python
+pytest_sanitized() {
+  LD_PRELOAD="$runtimes" ASAN_OPTIONS="${ASAN_OPTIONS/detect_leaks=1/detect_leaks=0}" VRTHS_SANITIZED=1 \
+    PYTHONPATH="$PWD/$build/python${PYTHONPATH:+:$PYTHONPATH}" VRTHS_BUILD="$PWD/$build" \
+    VRTHS_PLUGIN=$(ls "$build"/controllers/plugins/extrapolation/*.so 2>/dev/null | head -1) \
+    "${python:-python3}" -m pytest -q -p no:cacheprovider -k 'not larger_than_its_disk' "$@"
+}
+# pytest runs one test at a time: on two cores or more, two pytest processes,
+# test_commands.py (the tunings, about half of this pytest's time) beside the
+# other files, each in its own temporary directory; their reports are shown
+# one after the other, and either failing fails this script.
+if [ "$(nproc)" -lt 2 ]; then
+  pytest_sanitized tests/python
+  exit
+fi
+work=$(mktemp -d "${TMPDIR:-/tmp}/vrths_sanitize_pytest.XXXXXX")
+trap 'rm -rf "$work"' EXIT
+pytest_sanitized --basetemp="$work/a" tests/python/test_commands.py >"$work/a.log" 2>&1 &
+first=$!
+status=0
+pytest_sanitized --basetemp="$work/b" --ignore=tests/python/test_commands.py tests/python >"$work/b.log" 2>&1 || status=1
+wait $first || status=1
+cat "$work/a.log" "$work/b.log"
+exit $status
