@@ -72,22 +72,22 @@ pytest_sanitized() {
   LD_PRELOAD="$runtimes" ASAN_OPTIONS="${ASAN_OPTIONS/detect_leaks=1/detect_leaks=0}" VRTHS_SANITIZED=1 \
     PYTHONPATH="$PWD/$build/python${PYTHONPATH:+:$PYTHONPATH}" VRTHS_BUILD="$PWD/$build" \
     VRTHS_PLUGIN=$(ls "$build"/controllers/plugins/extrapolation/*.so 2>/dev/null | head -1) \
-    "${python:-python3}" -m pytest -q -p no:cacheprovider -k 'not larger_than_its_disk' "$@"
+    "${python:-python3}" -m pytest -q -p no:cacheprovider "$@" tests/python
 }
 # pytest runs one test at a time: on two cores or more, two pytest processes,
-# test_commands.py (the tunings, about half of this pytest's time) beside the
-# other files, each in its own temporary directory; their reports are shown
-# one after the other, and either failing fails this script.
+# the tests named for tune (the tunings: about half of this pytest's time) beside
+# the rest, each in its own temporary directory; together they run every test
+# once. Their reports are shown one after the other; either failing fails this.
 if [ "$(nproc)" -lt 2 ]; then
-  pytest_sanitized tests/python
+  pytest_sanitized -k 'not larger_than_its_disk'
   exit
 fi
 work=$(mktemp -d "${TMPDIR:-/tmp}/vrths_sanitize_pytest.XXXXXX")
 trap 'rm -rf "$work"' EXIT
-pytest_sanitized --basetemp="$work/a" tests/python/test_commands.py >"$work/a.log" 2>&1 &
+pytest_sanitized --basetemp="$work/a" -k 'tune and not larger_than_its_disk' >"$work/a.log" 2>&1 &
 first=$!
 status=0
-pytest_sanitized --basetemp="$work/b" --ignore=tests/python/test_commands.py tests/python >"$work/b.log" 2>&1 || status=1
+pytest_sanitized --basetemp="$work/b" -k 'not tune and not larger_than_its_disk' >"$work/b.log" 2>&1 || status=1
 wait $first || status=1
 cat "$work/a.log" "$work/b.log"
 exit $status
