@@ -181,6 +181,13 @@ set_tests_properties(octave.Toolbox octave.Seismic PROPERTIES LABELS octave TIME
 # fuzz); the fuzz build (-DVRTHS_FUZZ=ON) builds them as libFuzzer binaries.
 if(NOT VRTHS_FUZZ)
   add_subdirectory(fuzz)
+  # The replay harnesses are test programs too: -O1 under the sanitizers (above).
+  if(VRTHS_SANITIZE)
+    get_property(fuzz_targets DIRECTORY fuzz PROPERTY BUILDSYSTEM_TARGETS)
+    foreach(t IN LISTS fuzz_targets)
+      target_compile_options(${t} PRIVATE -O1)
+    endforeach()
+  endif()
 endif()
 
 # The Python module's pytest suite (scripts/test.sh runs it after the rest).
