@@ -4,11 +4,12 @@
 # test suite under them: every CTest test (unit, integration, cli, the install
 # test, the fuzz replays, octave and the configure checks) but the few whose
 # code shorter tests run here too (skipped, below), and the Python module's
-# pytest suite but its two slowest (below). The test programs' own code is
-# built at -O1 here (tests/CMakeLists.txt: a third less compile time), vrths
-# at -O2. A sanitizer report (a memory error, a leak, undefined behaviour) aborts the
-# process that made it, so the test fails. CI (.ci/run) runs it after the
-# plain suite. Options by environment, as scripts/test.sh:
+# pytest suite but two of its tests, in two processes (below). The test
+# programs' own code is built at -O1 here (tests/CMakeLists.txt: a fifth to
+# two fifths less compile time), vrths at -O2. A sanitizer report (a memory
+# error, a leak, undefined behaviour) aborts the process that made it, so the
+# test fails. CI (.ci/run) runs it after the plain suite. Options by
+# environment, as scripts/test.sh:
 #   VRTHS_SANITIZE_BUILD_DIR  build directory (default build-sanitize)
 #   VRTHS_SIMBODY_DIR  as for scripts/test.sh
 # Warnings are not errors here (the plain build, scripts/test.sh with
