@@ -18,7 +18,7 @@
 # Usage: scripts/sanitize.sh [CTEST_ARGS...]   (e.g. -R Sweep to run a subset; then pytest is skipped)
 set -euo pipefail
 cd "$(dirname "$0")/.."
-case "${1:-}" in -h|--help) sed -n '2,17p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;; esac
+case "${1:-}" in -h|--help) sed -n '2,18p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;; esac
 bash scripts/install-deps.sh
 build=${VRTHS_SANITIZE_BUILD_DIR:-build-sanitize}
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DVRTHS_SANITIZE=address,undefined -DVRTHS_WERROR=OFF \
