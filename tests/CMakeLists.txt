@@ -74,10 +74,11 @@ function(vrths_add_tests name label)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${label})
   # Under the sanitizers (build-sanitize, scripts/sanitize.sh) the test
   # programs' own code is compiled at -O1, the level AddressSanitizer is made
-  # for: GCC compiles a GoogleTest file with ASan a third faster there than at
-  # -O2, which is most of that build's time, while vrths's libraries, whose
-  # code the tests exercise, stay at -O2. The checks are the same (-O1 only
-  # inlines less, so the instrumentation sees every access it saw at -O2).
+  # for: GCC compiles a GoogleTest file with ASan a fifth to two fifths faster
+  # there than at -O2, and these files are about half of that build's time,
+  # while vrths's libraries, whose code the tests exercise, stay at -O2. The
+  # checks are the same (-O1 only inlines less, so the instrumentation sees
+  # every access it saw at -O2).
   if(VRTHS_SANITIZE)
     target_compile_options(${name} PRIVATE -O1)
   endif()
