@@ -223,9 +223,9 @@ std::string robustnessCsv(const RobustnessResult& r) {
     return csv;
 }
 
-/// One draw: the nominal case on `plant`, its tracking errors (the car:
-/// its worst table's) and, for vbi, its wheel-set errors against the
-/// standard model of the same plant.
+/// One draw: the nominal case on `plant`; the seismic case's J1-J9, else
+/// its tracking errors (the car: its worst table's) and, for vbi, its
+/// wheel-set errors against the standard model of the same plant.
 RobustnessDraw runDraw(const Case& nominalCase, long sample, const PlantParams& plant, double Ts,
                        double maxLag) {
     const bool vbiCase = nominalCase.command() == CaseCommand::Vbi;
@@ -237,6 +237,10 @@ RobustnessDraw runDraw(const Case& nominalCase, long sample, const PlantParams& 
     // A stop request during the run's metrics interrupts the draw too.
     o.status = r.status == RunStatus::Interrupted ? r.status : r.run.stats.status;
     o.limit = r.run.stop ? r.run.stop->reason : "";
+    if (nominalCase.command() == CaseCommand::Seismic) {
+        if (o.status == RunStatus::Ok) o.benchmark = benchmarkOf(r.metrics);
+        return o;
+    }
     if (nominalPlant.isCar()) {
         // The worst table's J1-J3 (each the largest over the tables, as
         // a car chirp's metrics.json; its wheel-set errors: TableMetrics.h).
@@ -269,18 +273,6 @@ RobustnessDraw runDraw(const Case& nominalCase, long sample, const PlantParams& 
             o.wheelPeak = peakJ3(xm, xs);
         }
     }
-    return o;
-}
-
-/// One draw of the seismic case: the loop on `plant`, its J1-J9.
-RobustnessDraw seismicDraw(const Case& nominalCase, long sample, const PlantParams& plant) {
-    RobustnessDraw o;
-    o.sample = sample;
-    o.plant = plant;
-    const RunResult r = nominalCase.runOn(plant);
-    o.status = r.status == RunStatus::Interrupted ? r.status : r.run.stats.status;
-    o.limit = r.run.stop ? r.run.stop->reason : "";
-    if (o.status == RunStatus::Ok) o.benchmark = benchmarkOf(r.metrics);
     return o;
 }
 
@@ -452,10 +444,6 @@ RobustnessResult runRobustness(const Config& cfg, CaseCommand runCase, long samp
         throw ConfigError(
             "controller", nominalCase.controllerName(),
             "the standard model is a vehicle-bridge coupling (vrths vbi), not a table controller");
-    if (runCase == CaseCommand::Seismic)
-        return robustnessOf(cfg, nominalCase, samples, out, progress, [&](long i, const PlantParams& plant) {
-            return seismicDraw(nominalCase, i, plant);
-        });
     const double Ts = nominalCase.engine().samplePeriod(), maxLag = cfg.getReal("metrics.max_lag");
     return robustnessOf(cfg, nominalCase, samples, out, progress, [&](long i, const PlantParams& plant) {
         return runDraw(nominalCase, i, plant, Ts, maxLag);
